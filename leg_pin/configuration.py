@@ -65,7 +65,8 @@ def close_loops(
     """Project q0 onto the loop-closure manifold by Newton steps on the loop residuals.
 
     Each step is the minimum-norm least-squares correction ``dq = -J^+ r`` (the redundant
-    out-of-plane rows make J rank deficient; the pseudo-inverse handles them).
+    out-of-plane rows make J rank deficient; the pseudo-inverse handles them), halved until the
+    residual norm decreases.
 
     Args:
         leg: The loaded model.
@@ -87,18 +88,30 @@ def close_loops(
     columns = np.arange(leg.model.nv)
     if hold_actuated:
         columns = np.setdiff1d(columns, leg.actuated_idx_v)
-    error = np.inf
+    r = loop_residuals(leg, data, q).ravel()
+    error = float(np.abs(r).max())
     for _ in range(max_iterations):
-        r = loop_residuals(leg, data, q).ravel()
-        error = float(np.abs(r).max())
         if error < tol:
             return q
         jac = constraint_jacobian(leg, data, q)[:, columns]
         step, *_ = np.linalg.lstsq(jac, -r, rcond=1e-10)
         dv = np.zeros(leg.model.nv)
         dv[columns] = step
-        q = pin.integrate(leg.model, q, dv)
+        # Backtracking on the residual norm keeps the iteration from jumping to another branch.
+        norm = float(np.linalg.norm(r))
+        for _halving in range(20):
+            trial = pin.integrate(leg.model, q, dv)
+            r_trial = loop_residuals(leg, data, trial).ravel()
+            if np.linalg.norm(r_trial) < norm or norm < 1e-14:
+                break
+            dv *= 0.5
+        q, r = trial, r_trial
+        error = float(np.abs(r).max())
+    if error < tol:
+        return q
+    held = f" with the cylinder lengths held at {q[leg.actuated_idx_q].tolist()} m" if hold_actuated else ""
     raise SingularityError(
-        f"loop closure did not converge in {max_iterations} Newton steps: largest loop residual {error:.3e} m "
-        f"> tolerance {tol:g} m (start too far from a closed configuration, or at a singularity)"
+        f"loop closure did not converge in {max_iterations} Newton steps{held}: largest loop residual "
+        f"{error:.3e} m > tolerance {tol:g} m (start too far from a closed configuration, lengths that cannot "
+        "assemble the mechanism, or a singularity)"
     )

@@ -27,6 +27,9 @@ from .params import LegParameters, default_parameters
 POINT_NAMES = ("O", "A", "B", "C", "D", "E", "F", "G", "H", "I", "J", "K", "M", "N")
 #: Cylinder names in the order of the length vector (l2, l4, l8).
 CYLINDERS = ("upper", "lower", "swing")
+#: Round-off allowance on every limit [m or rad]: a pose computed exactly at a limit (e.g. the
+#: inverse kinematics of a stroke end) is still accepted. Far below any physical tolerance.
+LIMIT_TOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -119,16 +122,17 @@ def _violations(params: LegParameters, pose: LegPose, b_angle: float) -> list[tu
     """Boolean masks (True = violated) with a description of each limit."""
     lim = params.limits
     deg = np.degrees
+    t = LIMIT_TOL
     out = [
-        (pose.theta < lim.theta_min, f"theta >= theta_min = {deg(lim.theta_min):g} deg"),
-        (pose.theta > lim.theta_max, f"theta <= theta_max = {deg(lim.theta_max):g} deg"),
-        (pose.phi < lim.phi_min, f"phi >= phi_min = {deg(lim.phi_min):g} deg"),
-        (pose.phi > lim.phi_max, f"phi <= phi_max = {deg(lim.phi_max):g} deg"),
+        (pose.theta < lim.theta_min - t, f"theta >= theta_min = {deg(lim.theta_min):g} deg"),
+        (pose.theta > lim.theta_max + t, f"theta <= theta_max = {deg(lim.theta_max):g} deg"),
+        (pose.phi < lim.phi_min - t, f"phi >= phi_min = {deg(lim.phi_min):g} deg"),
+        (pose.phi > lim.phi_max + t, f"phi <= phi_max = {deg(lim.phi_max):g} deg"),
     ]
     for j, (name, symbol) in enumerate(zip(CYLINDERS, ("l2", "l4", "l8"), strict=True)):
         length = pose.lengths[:, j]
-        out.append((length < lim.stroke_min, f"{symbol} ({name} cylinder) >= stroke_min = {lim.stroke_min:g} m"))
-        out.append((length > lim.stroke_max, f"{symbol} ({name} cylinder) <= stroke_max = {lim.stroke_max:g} m"))
+        out.append((length < lim.stroke_min - t, f"{symbol} ({name} cylinder) >= stroke_min = {lim.stroke_min:g} m"))
+        out.append((length > lim.stroke_max + t, f"{symbol} ({name} cylinder) <= stroke_max = {lim.stroke_max:g} m"))
     out.append(
         (
             np.sin(pose.theta1 - b_angle) <= 0.0,
@@ -292,14 +296,14 @@ def forward_kinematics(lengths, params: LegParameters | None = None, check: bool
     lengths, _ = _as_samples(lengths, 3, "cylinder lengths (l2, l4, l8)")
     for j, symbol in enumerate(("l2", "l4", "l8")):
         for mask, limit in (
-            (lengths[:, j] < lim.stroke_min, f"stroke_min = {lim.stroke_min:g} m"),
-            (lengths[:, j] > lim.stroke_max, f"stroke_max = {lim.stroke_max:g} m"),
+            (lengths[:, j] < lim.stroke_min - LIMIT_TOL, f"stroke_min = {lim.stroke_min:g} m"),
+            (lengths[:, j] > lim.stroke_max + LIMIT_TOL, f"stroke_max = {lim.stroke_max:g} m"),
         ):
             if mask.any():
                 i = int(np.flatnonzero(mask)[0])
                 raise WorkspaceError(
                     f"cylinder length outside its stroke: sample {i}, {symbol} ({CYLINDERS[j]} cylinder) = "
-                    f"{lengths[i, j]!r} m breaks {limit}"
+                    f"{float(lengths[i, j])!r} m breaks {limit}"
                 )
     l2, l4, l8 = lengths.T
     # Lateral four-bar: |N - K(phi)| = l8  <=>  2 l7 (l10 sin(phi) - l9 cos(phi)) = l8^2 - l7^2 - l9^2 - l10^2.

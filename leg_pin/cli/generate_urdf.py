@@ -1,0 +1,38 @@
+"""``scripts/generate_urdf.py``: write (or ``--check``) the URDF and loop sidecar."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import LegPinError
+from ..params import load_parameters
+from ..urdf_writer import stale_files, write_files
+
+REPO_URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--params", type=Path, default=None, help="parameter YAML (default: the packaged one)")
+    parser.add_argument("--out", type=Path, default=REPO_URDF_DIR, help="output folder (default: the repo's urdf/)")
+    parser.add_argument(
+        "--check", action="store_true", help="write nothing; exit 1 if the files in --out differ from the generator"
+    )
+    args = parser.parse_args(argv)
+    try:
+        params = load_parameters(args.params)
+        if args.check:
+            stale = stale_files(args.out, params)
+            if stale:
+                print(f"out of date in {args.out}: {', '.join(stale)} (run scripts/generate_urdf.py)", file=sys.stderr)
+                return 1
+            print(f"{args.out}: up to date")
+            return 0
+        for path in write_files(args.out, params):
+            print(f"wrote {path}")
+    except (LegPinError, OSError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
