@@ -131,6 +131,7 @@ MATERIALS = {
     "rod_b": (0.80, 0.15, 0.20, 1.0),
     "collar": (0.55, 0.25, 0.70, 1.0),
     "foot": (0.10, 0.10, 0.10, 1.0),
+    "trunk": (0.75, 0.72, 0.62, 1.0),
 }
 
 
@@ -461,3 +462,51 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
     ]
     links += [Link(frame) for frame in frames]
     return links, joints
+
+
+# --------------------------------------------------------------------------------------------
+# Tree transforms used to place several legs on one trunk
+
+_MIRROR_Y = np.diag([1.0, -1.0, 1.0])
+
+
+def mirror_tree(links: list[Link], joints: list[Joint]) -> tuple[list[Link], list[Joint]]:
+    """Mirror a tree in its root frame's XZ plane (y -> -y), keeping right-handed frames.
+
+    Every transform T becomes S T S with S = diag(1, -1, 1): positions y -> -y, rotations
+    R -> S R S. A revolute axis a becomes -S a (an axial vector), a prismatic axis S a, so the
+    same joint values give the mirror image of the original configuration.
+    """
+    s = _MIRROR_Y
+
+    def point(v) -> tuple[float, float, float]:
+        return _xyz(s @ np.asarray(v, dtype=float))
+
+    new_joints = []
+    for j in joints:
+        axis = np.asarray(j.axis, dtype=float)
+        axis = -(s @ axis) if j.kind == "revolute" else s @ axis
+        new_joints.append(
+            Joint(
+                j.name, j.kind, j.parent, j.child, point(j.xyz), s @ j.rotation @ s, _xyz(axis + 0.0), j.lower, j.upper
+            )
+        )
+    new_links = []
+    for link in links:
+        inertial = None
+        if link.inertial is not None:
+            i = link.inertial
+            inertial = Inertial(i.mass, point(i.com), i.principal, s @ i.rotation @ s)
+        visuals = tuple(Visual(v.shape, v.size, point(v.xyz), v.material, v.angle) for v in link.visuals)
+        new_links.append(Link(link.name, inertial, visuals))
+    return new_links, new_joints
+
+
+def prefix_tree(links: list[Link], joints: list[Joint], prefix: str) -> tuple[list[Link], list[Joint]]:
+    """Prefix every link and joint name with ``prefix`` (e.g. ``"lf_"``)."""
+    new_links = [Link(prefix + link.name, link.inertial, link.visuals) for link in links]
+    new_joints = [
+        Joint(prefix + j.name, j.kind, prefix + j.parent, prefix + j.child, j.xyz, j.rotation, j.axis, j.lower, j.upper)
+        for j in joints
+    ]
+    return new_links, new_joints

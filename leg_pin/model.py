@@ -19,7 +19,7 @@ import yaml
 
 from .description import FOOT_FRAME, POINT_FRAMES
 from .errors import ModelFileError
-from .urdf_writer import SIDECAR_NAME, URDF_NAME
+from .urdf_writer import URDF_NAME
 
 #: Relative singular-value threshold used to count the constraint Jacobian's rank.
 RANK_RTOL = 1e-9
@@ -91,20 +91,23 @@ def read_sidecar(path: str | Path) -> LoopSidecar:
     return LoopSidecar([(str(a), str(b)) for a, b in pairs], types, motors)
 
 
+def _frame_id(model: pin.Model, name: str, where: str) -> int:
+    if not model.existFrame(name):
+        raise ModelFileError(f"{where}: frame {name!r} is not in the URDF")
+    return model.getFrameId(name)
+
+
 @dataclass
-class ClosedLoopLeg:
-    """A Pinocchio model of the leg with its loop closures and actuation.
+class ClosedLoopModel:
+    """A spanning-tree Pinocchio model with its loop closures and actuation.
 
     Attributes:
-        model: The spanning-tree model (fixed base at the hip mount).
+        model: The spanning-tree model.
         constraint_models: One ``pin.RigidConstraintModel`` per loop.
         loop_frames: The frame-name pair of each loop.
         actuated_joints: Names of the actuated (cylinder) joints, in sidecar order.
         actuated_idx_q: Their indices in q.
         actuated_idx_v: Their indices in v.
-        foot_frame_id: Id of the foot frame (its origin is the foot point I).
-        point_frame_ids: Mechanism point name -> frame id.
-        urdf_path: File the model was built from.
     """
 
     model: pin.Model
@@ -113,9 +116,6 @@ class ClosedLoopLeg:
     actuated_joints: list[str]
     actuated_idx_q: np.ndarray
     actuated_idx_v: np.ndarray
-    foot_frame_id: int
-    point_frame_ids: dict[str, int]
-    urdf_path: Path
 
     def create_data(self) -> pin.Data:
         """A fresh ``pin.Data`` for the model."""
@@ -131,35 +131,45 @@ class ClosedLoopLeg:
         return int(sum(cm.residualSize() for cm in self.constraint_models))
 
 
-def _frame_id(model: pin.Model, name: str, where: str) -> int:
-    if not model.existFrame(name):
-        raise ModelFileError(f"{where}: frame {name!r} is not in the URDF")
-    return model.getFrameId(name)
+@dataclass
+class ClosedLoopLeg(ClosedLoopModel):
+    """The single leg (fixed base at the hip mount) with its loops and actuation.
+
+    Attributes:
+        foot_frame_id: Id of the foot frame (its origin is the foot point I).
+        point_frame_ids: Mechanism point name -> frame id.
+        urdf_path: File the model was built from.
+    """
+
+    foot_frame_id: int
+    point_frame_ids: dict[str, int]
+    urdf_path: Path
 
 
-def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None) -> ClosedLoopLeg:
-    """Load the leg from its URDF and loop sidecar.
+def build_closed_loop_model(
+    urdf_path: str | Path, sidecar_path: str | Path, root_joint: pin.JointModel | None = None
+) -> ClosedLoopModel:
+    """Build the tree model from a URDF and one ``RigidConstraintModel`` per sidecar loop.
 
     Args:
-        urdf_path: URDF file (default: the packaged ``hybrid_leg.urdf``).
-        sidecar_path: Loop sidecar (default: the ``.loops.yaml`` next to the URDF).
+        urdf_path: URDF file.
+        sidecar_path: Loop sidecar (YAML).
+        root_joint: Optional root joint (e.g. ``pin.JointModelFreeFlyer()``).
 
     Raises:
         ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
     """
-    urdf_path = Path(urdf_path) if urdf_path is not None else urdf_dir() / URDF_NAME
-    if sidecar_path is None:
-        sidecar_path = (
-            urdf_path.with_name(SIDECAR_NAME) if urdf_path.name == URDF_NAME else (urdf_path.with_suffix(".loops.yaml"))
-        )
-    sidecar_path = Path(sidecar_path)
+    urdf_path, sidecar_path = Path(urdf_path), Path(sidecar_path)
     if not urdf_path.is_file():
         raise ModelFileError(f"URDF file {urdf_path} does not exist")
     sidecar = read_sidecar(sidecar_path)
-    model = pin.buildModelFromUrdf(str(urdf_path))
+    if root_joint is None:
+        model = pin.buildModelFromUrdf(str(urdf_path))
+    else:
+        model = pin.buildModelFromUrdf(str(urdf_path), root_joint)
+    where = f"loop sidecar {sidecar_path}"
     constraint_models = []
     for (name1, name2), kind in zip(sidecar.closed_loop, sidecar.types, strict=True):
-        where = f"loop sidecar {sidecar_path}"
         f1 = model.frames[_frame_id(model, name1, where)]
         f2 = model.frames[_frame_id(model, name2, where)]
         contact = pin.ContactType.CONTACT_3D if kind == "3d" else pin.ContactType.CONTACT_6D
@@ -171,27 +181,45 @@ def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | Non
     idx_q, idx_v = [], []
     for name in sidecar.name_mot:
         if not model.existJointName(name):
-            raise ModelFileError(f"loop sidecar {sidecar_path}: actuated joint {name!r} is not in the URDF")
+            raise ModelFileError(f"{where}: actuated joint {name!r} is not in the URDF")
         joint = model.joints[model.getJointId(name)]
         if joint.nq != 1 or joint.nv != 1:
             raise ModelFileError(f"actuated joint {name!r} must have one coordinate, has nq = {joint.nq}")
         idx_q.append(joint.idx_q)
         idx_v.append(joint.idx_v)
+    return ClosedLoopModel(
+        model,
+        constraint_models,
+        list(sidecar.closed_loop),
+        list(sidecar.name_mot),
+        np.array(idx_q, dtype=int),
+        np.array(idx_v, dtype=int),
+    )
+
+
+def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None) -> ClosedLoopLeg:
+    """Load the leg from its URDF and loop sidecar.
+
+    Args:
+        urdf_path: URDF file (default: the packaged ``hybrid_leg.urdf``).
+        sidecar_path: Loop sidecar (default: ``<urdf stem>.loops.yaml`` next to the URDF).
+
+    Raises:
+        ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
+    """
+    urdf_path = Path(urdf_path) if urdf_path is not None else urdf_dir() / URDF_NAME
+    sidecar_path = Path(sidecar_path) if sidecar_path is not None else urdf_path.with_suffix(".loops.yaml")
+    built = build_closed_loop_model(urdf_path, sidecar_path)
     where = f"URDF {urdf_path}"
     return ClosedLoopLeg(
-        model=model,
-        constraint_models=constraint_models,
-        loop_frames=list(sidecar.closed_loop),
-        actuated_joints=list(sidecar.name_mot),
-        actuated_idx_q=np.array(idx_q, dtype=int),
-        actuated_idx_v=np.array(idx_v, dtype=int),
-        foot_frame_id=_frame_id(model, FOOT_FRAME, where),
-        point_frame_ids={p: _frame_id(model, f, where) for p, f in POINT_FRAMES.items()},
+        **vars(built),
+        foot_frame_id=_frame_id(built.model, FOOT_FRAME, where),
+        point_frame_ids={p: _frame_id(built.model, f, where) for p, f in POINT_FRAMES.items()},
         urdf_path=urdf_path,
     )
 
 
-def loop_residuals(leg: ClosedLoopLeg, data: pin.Data, q: np.ndarray) -> np.ndarray:
+def loop_residuals(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:
     """Position error of every loop at ``q``: (n_loops, 3), frame 1 minus frame 2 in the hip
     frame [m]. Runs the forward kinematics."""
     pin.framesForwardKinematics(leg.model, data, q)
@@ -202,7 +230,7 @@ def loop_residuals(leg: ClosedLoopLeg, data: pin.Data, q: np.ndarray) -> np.ndar
     return out
 
 
-def constraint_jacobian(leg: ClosedLoopLeg, data: pin.Data, q: np.ndarray) -> np.ndarray:
+def constraint_jacobian(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:
     """Jacobian of the stacked loop residuals (3 rows per loop, hip axes) w.r.t. v."""
     pin.computeJointJacobians(leg.model, data, q)
     pin.updateFramePlacements(leg.model, data)
@@ -227,8 +255,8 @@ class Diagnosis:
         redundant_rows: rows - rank (one per planar loop closed with a 3-D point).
         singular_values: All singular values of the constraint Jacobian.
         max_residual_m: Largest loop position error [m].
-        actuated_full_rank: The actuated coordinates parametrise the motion (the constraint
-            Jacobian restricted to the passive columns has rank nv - mobility).
+        actuated_full_rank: The actuated coordinates (and a free-flyer base) parametrise the motion:
+            the constraint Jacobian restricted to the passive columns has full column rank.
     """
 
     nv: int
@@ -248,14 +276,16 @@ class Diagnosis:
         )
 
 
-def diagnose(leg: ClosedLoopLeg, q: np.ndarray, data: pin.Data | None = None) -> Diagnosis:
+def diagnose(leg: ClosedLoopModel, q: np.ndarray, data: pin.Data | None = None) -> Diagnosis:
     """Rank of the constraint Jacobian and mobility of the mechanism at ``q``."""
     data = data or leg.create_data()
     residual = loop_residuals(leg, data, q)
     jac = constraint_jacobian(leg, data, q)
     sv = np.linalg.svd(jac, compute_uv=False)
     rank = int(np.sum(sv > RANK_RTOL * sv[0]))
-    passive = np.setdiff1d(np.arange(leg.model.nv), leg.actuated_idx_v)
+    # Passive joints: neither actuated nor the free-flyer base (whose motion no loop constrains).
+    base = np.arange(6) if leg.model.joints[1].shortname() == "JointModelFreeFlyer" else np.arange(0)
+    passive = np.setdiff1d(np.arange(leg.model.nv), np.concatenate([leg.actuated_idx_v, base]))
     sv_p = np.linalg.svd(jac[:, passive], compute_uv=False)
     rank_p = int(np.sum(sv_p > RANK_RTOL * sv[0]))
     return Diagnosis(

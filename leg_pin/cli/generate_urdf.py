@@ -1,4 +1,5 @@
-"""``scripts/generate_urdf.py``: write (or ``--check``) the URDF and loop sidecar."""
+"""``scripts/generate_urdf.py``: write (or ``--check``) the URDFs and loop sidecars of the single
+leg and of the quadruped."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from pathlib import Path
 
 from ..errors import LegPinError
 from ..params import load_parameters
+from ..quadruped_description import load_quadruped_parameters
 from ..urdf_writer import stale_files, write_files
 
 REPO_URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
@@ -16,6 +18,9 @@ REPO_URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--params", type=Path, default=None, help="parameter YAML (default: the packaged one)")
+    parser.add_argument(
+        "--quadruped-params", type=Path, default=None, help="quadruped YAML (default: the packaged one)"
+    )
     parser.add_argument("--out", type=Path, default=REPO_URDF_DIR, help="output folder (default: the repo's urdf/)")
     parser.add_argument(
         "--check", action="store_true", help="write nothing; exit 1 if the files in --out differ from the generator"
@@ -23,14 +28,15 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         params = load_parameters(args.params)
+        quadruped = load_quadruped_parameters(args.quadruped_params, leg=params)
         if args.check:
-            stale = stale_files(args.out, params)
+            stale = stale_files(args.out, params, quadruped)
             if stale:
                 print(f"out of date in {args.out}: {', '.join(stale)} (run scripts/generate_urdf.py)", file=sys.stderr)
                 return 1
             print(f"{args.out}: up to date")
             return 0
-        for path in write_files(args.out, params):
+        for path in write_files(args.out, params, quadruped):
             print(f"wrote {path}")
     except (LegPinError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
