@@ -1,0 +1,132 @@
+"""``scripts/gait.py``: one leg's gait cycle (paper eq. 105-106) through a dynamics model; the
+cylinder forces as a CSV (--csv) or a short summary.
+
+Defaults: the paper's validation case (lateral, step 0.10 m, lift 0.20 m, swing 1 s, stance 1 s,
+load 1200 N, height 0.80 m), 2001 samples, hand-derived Lagrangian model.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import LegPinError
+from ..gait import DIRECTIONS, FootTrajectory, GaitSpec, check_workspace, gait_trajectory
+from ..params import LegParameters, default_parameters
+from ..trajectory_csv import CYLINDER_NAMES, check_output_path, write_csv
+
+MODELS = ("hand", "pinocchio")
+
+
+def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters):
+    """Cylinder lengths, rates and forces along ``traj`` with the chosen model.
+
+    Args:
+        model: "hand" (Lagrangian model, leg_pin.lagrangian) or "pinocchio" (constrained inverse
+            dynamics on the URDF, leg_pin.pin_dynamics).
+        traj: The foot trajectory.
+        params: Leg parameters.
+
+    Returns:
+        An object with ``tau``, ``lengths`` and ``ldot``, each (N, 3) (upper, lower, swing) [N, m, m/s].
+    """
+    if model == "hand":
+        from ..lagrangian import inverse_dynamics
+
+        return inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, params=params)
+    if model == "pinocchio":
+        from ..model import load_leg
+        from ..pin_dynamics import inverse_dynamics as pin_inverse_dynamics
+
+        return pin_inverse_dynamics(load_leg(), traj.p, traj.v, traj.a, traj.f_ground)
+    raise LegPinError(f"model must be one of {MODELS}, got {model!r}")
+
+
+def _summary(spec: GaitSpec, traj: FootTrajectory, result, model: str) -> str:
+    tau, lengths, ldot = (np.asarray(getattr(result, name)) for name in ("tau", "lengths", "ldot"))
+    lines = [
+        f"{spec.direction} gait: step {spec.step_m:g} m, lift {spec.lift_m:g} m, swing {spec.swing_s:g} s, "
+        f"stance {spec.stance_s:g} s, load {spec.load_n:g} N, height {spec.height_m:g} m; "
+        f"{len(traj)} samples, model {model}",
+        f"{'cylinder':<9} {'peak |tau| [N]':>14} {'at t [s]':>9} {'phase':>7} {'stroke [m]':>19} {'ldot [m/s]':>19}",
+    ]
+    for j, name in enumerate(CYLINDER_NAMES):
+        i = int(np.argmax(np.abs(tau[:, j])))
+        phase = "stance" if traj.stance[i] else "swing"
+        lines.append(
+            f"{name:<9} {abs(tau[i, j]):14.2f} {traj.t[i]:9.4f} {phase:>7} "
+            f"{lengths[:, j].min():9.5f}..{lengths[:, j].max():.5f} {ldot[:, j].min():+9.5f}..{ldot[:, j].max():+.5f}"
+        )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    defaults = GaitSpec()
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument(
+        "--direction",
+        choices=sorted(DIRECTIONS),
+        default=defaults.direction,
+        help="straight: step along X; lateral: along Y (default %(default)s)",
+    )
+    parser.add_argument(
+        "--step", type=float, default=defaults.step_m, help="step length lambda [m] (default %(default)s)"
+    )
+    parser.add_argument("--lift", type=float, default=defaults.lift_m, help="lift height H [m] (default %(default)s)")
+    parser.add_argument(
+        "--swing", type=float, default=defaults.swing_s, help="swing duration T0 [s] (default %(default)s)"
+    )
+    parser.add_argument(
+        "--stance", type=float, default=defaults.stance_s, help="stance duration [s] (default %(default)s)"
+    )
+    parser.add_argument(
+        "--load",
+        type=float,
+        default=defaults.load_n,
+        help="vertical ground force on the foot in stance [N] (default %(default)s)",
+    )
+    parser.add_argument(
+        "--height",
+        type=float,
+        default=defaults.height_m,
+        help="nominal stance height: path centred on (0, 0, -height) [m] (default %(default)s)",
+    )
+    parser.add_argument(
+        "--samples",
+        type=int,
+        default=2001,
+        help="equally spaced instants over one period, both ends included (default %(default)s)",
+    )
+    parser.add_argument("--model", choices=MODELS, default="hand", help="dynamics model (default %(default)s)")
+    parser.add_argument("--csv", type=Path, default=None, help="write the samples to this CSV file")
+    args = parser.parse_args(argv)
+    try:
+        if args.csv is not None:
+            check_output_path(args.csv)
+        spec = GaitSpec(
+            direction=args.direction,
+            step_m=args.step,
+            lift_m=args.lift,
+            swing_s=args.swing,
+            stance_s=args.stance,
+            load_n=args.load,
+            height_m=args.height,
+        )
+        params = default_parameters()
+        traj = gait_trajectory(spec, args.samples)
+        check_workspace(traj, params)
+        result = run_dynamics(args.model, traj, params)
+        if args.csv is not None:
+            write_csv(args.csv, traj, result.lengths, result.ldot, result.tau)
+    except LegPinError as exc:
+        message = " ".join(str(exc).split())
+        print(f"gait: error: {message}", file=sys.stderr)
+        return 2
+    if args.csv is not None:
+        print(f"wrote {args.csv} ({len(traj)} samples, model {args.model})")
+    else:
+        print(_summary(spec, traj, result, args.model))
+    return 0
