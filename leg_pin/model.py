@@ -17,9 +17,9 @@ import numpy as np
 import pinocchio as pin
 import yaml
 
-from .description import FOOT_FRAME, POINT_FRAMES
+from .description import ACTUATED_JOINTS, FOOT_FRAME, LOOP_CLOSURES, POINT_FRAMES
 from .errors import ModelFileError
-from .urdf_writer import URDF_NAME
+from .urdf_writer import URDF_NAME, build_urdf
 
 #: Relative singular-value threshold used to count the constraint Jacobian's rank.
 RANK_RTOL = 1e-9
@@ -167,7 +167,15 @@ def build_closed_loop_model(
         model = pin.buildModelFromUrdf(str(urdf_path))
     else:
         model = pin.buildModelFromUrdf(str(urdf_path), root_joint)
-    where = f"loop sidecar {sidecar_path}"
+    return assemble_closed_loop_model(model, sidecar, f"loop sidecar {sidecar_path}")
+
+
+def assemble_closed_loop_model(model: pin.Model, sidecar: LoopSidecar, where: str = "loop sidecar") -> ClosedLoopModel:
+    """Attach a sidecar's loop constraints and actuation to a tree model.
+
+    Raises:
+        ModelFileError: The sidecar names a frame or joint the model lacks.
+    """
     constraint_models = []
     for (name1, name2), kind in zip(sidecar.closed_loop, sidecar.types, strict=True):
         f1 = model.frames[_frame_id(model, name1, where)]
@@ -197,6 +205,30 @@ def build_closed_loop_model(
     )
 
 
+def _leg_from_built(built: ClosedLoopModel, urdf_path: Path) -> ClosedLoopLeg:
+    where = f"URDF {urdf_path}"
+    return ClosedLoopLeg(
+        **vars(built),
+        foot_frame_id=_frame_id(built.model, FOOT_FRAME, where),
+        point_frame_ids={p: _frame_id(built.model, f, where) for p, f in POINT_FRAMES.items()},
+        urdf_path=urdf_path,
+    )
+
+
+def leg_from_parameters(params) -> ClosedLoopLeg:
+    """Build the leg's closed-loop model in memory from (possibly varied) parameters.
+
+    The URDF text is generated and parsed without touching the disk, so a parameter study can
+    run the Pinocchio model for every variant. ``urdf_path`` is ``Path("<generated>")``.
+
+    Args:
+        params: :class:`~leg_pin.params.LegParameters`.
+    """
+    model = pin.buildModelFromXML(build_urdf(params))
+    sidecar = LoopSidecar(list(LOOP_CLOSURES), ["3d"] * len(LOOP_CLOSURES), list(ACTUATED_JOINTS))
+    return _leg_from_built(assemble_closed_loop_model(model, sidecar, "generated sidecar"), Path("<generated>"))
+
+
 def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None) -> ClosedLoopLeg:
     """Load the leg from its URDF and loop sidecar.
 
@@ -209,14 +241,7 @@ def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | Non
     """
     urdf_path = Path(urdf_path) if urdf_path is not None else urdf_dir() / URDF_NAME
     sidecar_path = Path(sidecar_path) if sidecar_path is not None else urdf_path.with_suffix(".loops.yaml")
-    built = build_closed_loop_model(urdf_path, sidecar_path)
-    where = f"URDF {urdf_path}"
-    return ClosedLoopLeg(
-        **vars(built),
-        foot_frame_id=_frame_id(built.model, FOOT_FRAME, where),
-        point_frame_ids={p: _frame_id(built.model, f, where) for p, f in POINT_FRAMES.items()},
-        urdf_path=urdf_path,
-    )
+    return _leg_from_built(build_closed_loop_model(urdf_path, sidecar_path), urdf_path)
 
 
 def loop_residuals(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:

@@ -145,3 +145,19 @@ def test_sidecar_errors(tmp_path):
         load_leg(bad)
     with pytest.raises(ModelFileError, match="does not exist"):
         load_leg(tmp_path / "nothing.urdf")
+
+
+def test_leg_from_varied_parameters_matches_its_kinematics(params):
+    """The in-memory model of varied parameters follows the analytic model of the same parameters."""
+    from leg_pin.model import leg_from_parameters
+
+    varied = params.replace(geometry__l7=0.12, geometry__l10=0.28, nominal_height=0.75).with_mass_scale(2.0)
+    leg = leg_from_parameters(varied)
+    data = leg.create_data()
+    feet = random_reachable_feet(10, seed=4, params=varied)
+    pose = inverse_kinematics(feet, varied)
+    for k, q in enumerate(configuration_from_foot(leg, feet, varied)):
+        assert np.abs(loop_residuals(leg, data, q)).max() <= 1e-12
+        for name, fid in leg.point_frame_ids.items():
+            assert_close(data.oMf[fid].translation, pose.points[name][k], atol=1e-12, what=f"point {name}")
+    assert_close(pin.computeTotalMass(leg.model), 2 * 16.75, atol=1e-12, what="scaled mass")
