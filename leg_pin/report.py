@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._atomic import write_atomic
 from .energy import PointFailure
 from .errors import LegPinError
 from .studies import (
@@ -28,7 +29,6 @@ from .studies import (
     StudyResults,
     robust_claims,
 )
-from .urdf_writer import write_atomic
 from .workspace import save_figure
 
 #: Figure file names written by :func:`write_figures`.

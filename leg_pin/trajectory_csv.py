@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ._atomic import write_atomic
 from .errors import LegPinError
 from .gait import FootTrajectory
-from .urdf_writer import write_atomic
 
 #: Cylinder names in column order (upper = AB, lower = CD, swing = KN).
 CYLINDER_NAMES = ("upper", "lower", "swing")

@@ -9,12 +9,11 @@ Files are written atomically (temporary file, then rename) and the ``--check`` m
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from ._atomic import write_atomic
 from .description import ACTUATED_JOINTS, LOOP_CLOSURES, MATERIALS, Joint, Link, Visual, build_tree
 from .params import LegParameters, default_parameters
 from .quadruped_description import (
@@ -190,20 +189,6 @@ def generated_files(
         QUADRUPED_URDF_NAME: build_quadruped_urdf(quadruped),
         QUADRUPED_SIDECAR_NAME: build_sidecar(quadruped_loops(), quadruped_actuated_joints(), QUADRUPED_URDF_NAME),
     }
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as handle:
-            handle.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def stale_files(

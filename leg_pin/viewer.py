@@ -47,6 +47,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import _meshcat_scene as scene
+from ._atomic import write_atomic
 from .errors import LegPinError, WorkspaceError
 
 #: Default vertical field of view of the camera [deg].
@@ -247,7 +248,7 @@ class Recording:
         path = check_output_path(path)
         data = self.html().encode("utf-8")
         try:
-            write_bytes_atomic(path, data)
+            write_atomic(path, data)
         except OSError as exc:
             raise ViewerError(f"cannot write {path}: {exc.strerror or exc}") from exc
         return path
@@ -261,19 +262,6 @@ def check_output_path(path: str | Path) -> Path:
     if path.is_dir():
         raise ViewerError(f"cannot write {path}: it is a folder")
     return path
-
-
-def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to a temporary file next to ``path`` and rename it onto ``path``."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 # --------------------------------------------------------------------------------------------

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from ._atomic import write_atomic
 from .errors import LegPinError
 from .kinematics import forward_kinematics, reachable, within_limits
 from .params import LegParameters, default_parameters
@@ -65,18 +65,13 @@ def plane_slice(
 
 
 def save_figure(figure, path: Path) -> None:
-    """Save a matplotlib figure atomically (temporary file in the same folder, then rename)."""
+    """Save a matplotlib figure as PNG atomically (rendered in memory, then written and renamed)."""
     path = Path(path)
     if not path.parent.is_dir():
         raise LegPinError(f"output folder {path.parent} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        figure.savefig(tmp, dpi=120)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, dpi=120, format="png")
+    write_atomic(path, buffer.getvalue())
 
 
 def plot_workspace(workspace: Workspace, path: Path, params: LegParameters | None = None) -> None:
