@@ -176,38 +176,42 @@ def format_table(results: list[CaseResult]) -> str:
     return "\n".join(lines)
 
 
-def plot_forces(result: CaseResult, path: Path) -> None:
-    """Write the paper's Fig. 4 analogue: the three cylinder forces over the cycle from both
-    models, and their difference, as a PNG."""
-    import matplotlib
+def plot_forces(results: list[CaseResult], path: Path) -> None:
+    """Write the paper's Fig. 4 analogue as one PNG: per case (one column each), the three
+    cylinder forces over the cycle from both models, and their difference."""
+    from matplotlib.figure import Figure  # no pyplot: nothing interactive, faster start-up
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    t = result.trajectory.t
-    stance = result.trajectory.stance
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    for j, (ax, name) in enumerate(zip(axes[:3], CYLINDERS, strict=True)):
-        ax.plot(t, result.pinocchio.tau[:, j], lw=2.5, color="tab:blue", label="Pinocchio (constrained RNEA)")
-        ax.plot(t, result.hand.tau[:, j], lw=1.0, ls="--", color="tab:orange", label="hand-derived Lagrangian")
-        ax.set_ylabel(f"tau_{name} [N]")
-        ax.grid(True, alpha=0.3)
-        ax.axvspan(t[stance][0], t[-1], color="0.9", zorder=0) if stance.any() else None
-    axes[0].legend(loc="best", fontsize=8)
-    axes[0].set_title(f"Cylinder forces, {result.name} (shaded: stance, ground force on the foot)")
-    for j, name in enumerate(CYLINDERS):
-        axes[3].plot(t, result.hand.tau[:, j] - result.pinocchio.tau[:, j], lw=1.0, label=name)
-    axes[3].set_ylabel("hand - Pinocchio [N]")
-    axes[3].set_xlabel("t [s]")
-    axes[3].legend(loc="best", fontsize=8)
-    axes[3].grid(True, alpha=0.3)
-    fig.tight_layout()
+    fig = Figure(figsize=(6.5 * len(results), 10))
+    axes = fig.subplots(4, len(results), sharex="col", squeeze=False)
+    for col, result in enumerate(results):
+        t, stance = result.trajectory.t, result.trajectory.stance
+        spec = result.trajectory.spec
+        for j, name in enumerate(CYLINDERS):
+            ax = axes[j, col]
+            ax.plot(t, result.pinocchio.tau[:, j], lw=2.5, color="tab:blue", label="Pinocchio (constrained RNEA)")
+            ax.plot(t, result.hand.tau[:, j], lw=1.0, ls="--", color="tab:orange", label="hand-derived Lagrangian")
+            if stance.any():
+                ax.axvspan(t[stance][0], t[stance][-1], color="0.9", zorder=0)
+            ax.set_ylabel(f"tau_{name} [N]")
+            ax.grid(True, alpha=0.3)
+        axes[0, col].set_title(
+            f"{result.name}: {spec.direction}, step {spec.step_m:g} m, lift {spec.lift_m:g} m\n"
+            f"(shaded: stance, {spec.load_n:g} N ground force on the foot)",
+            fontsize=10,
+        )
+        for j, name in enumerate(CYLINDERS):
+            axes[3, col].plot(t, result.hand.tau[:, j] - result.pinocchio.tau[:, j], lw=0.8, label=name)
+        axes[3, col].set_ylabel("hand - Pinocchio [N]")
+        axes[3, col].set_xlabel("t [s]")
+        axes[3, col].grid(True, alpha=0.3)
+        axes[3, col].legend(loc="upper left", fontsize=8)
+    axes[0, 0].legend(loc="center left", fontsize=8)
+    fig.subplots_adjust(left=0.08, right=0.98, top=0.94, bottom=0.05, hspace=0.12, wspace=0.22)
     save_figure(fig, path)
-    plt.close(fig)
 
 
 def write_outputs(results: list[CaseResult], out_dir: Path) -> list[Path]:
-    """Write Fig. 4 (one PNG per case) and both models' gait CSVs into ``out_dir``."""
+    """Write Fig. 4 (``fig4_cylinder_forces.png``) and both models' gait CSVs into ``out_dir``."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
@@ -216,7 +220,7 @@ def write_outputs(results: list[CaseResult], out_dir: Path) -> list[Path]:
             path = out_dir / f"{r.name}_{model}.csv"
             write_csv(path, r.trajectory, res.lengths, res.ldot, res.tau)
             written.append(path)
-        path = out_dir / f"fig4_{r.name}.png"
-        plot_forces(r, path)
-        written.append(path)
+    path = out_dir / "fig4_cylinder_forces.png"
+    plot_forces(results, path)
+    written.append(path)
     return written

@@ -859,11 +859,9 @@ class LegDynamics:
             q: Joint coordinates, (N, 15).
         """
         q = _samples(q, self.model.nq, "q")
-        out = np.empty((q.shape[0], self.model.nv, self.model.nv))
-        for i, qi in enumerate(q):
-            m = pin.crba(self.model, self.data, qi)
-            out[i] = np.triu(m) + np.triu(m, 1).T
-        return out
+        upper = np.array([pin.crba(self.model, self.data, qi) for qi in q])  # crba fills the upper triangle
+        strict = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool), 1)
+        return np.where(strict.T, np.swapaxes(upper, -1, -2), upper)
 
     def foot_mass_matrix(self, foot) -> np.ndarray:
         """D_pin = Z^T M Z, the mass matrix in foot coordinates (T = 1/2 v^T D v), (N, 3, 3) [kg].

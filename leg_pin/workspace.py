@@ -55,22 +55,26 @@ def sample_workspace(grid_size: int = 40, params: LegParameters | None = None) -
     return Workspace(pose.foot[ok], lengths[ok], grid_size, float(ok.mean()))
 
 
-def plane_slice(
-    x_m: np.ndarray, z_m: np.ndarray, y_m: float = 0.0, params: LegParameters | None = None
-) -> np.ndarray:
+def plane_slice(x_m: np.ndarray, z_m: np.ndarray, y_m: float = 0.0, params: LegParameters | None = None) -> np.ndarray:
     """Reachability on a grid of the plane y = y_m: boolean (len(x_m), len(z_m))."""
     x, z = np.meshgrid(np.asarray(x_m, float), np.asarray(z_m, float), indexing="ij")
     points = np.stack([x.ravel(), np.full(x.size, float(y_m)), z.ravel()], axis=-1)
     return reachable(points, params).reshape(x.shape)
 
 
-def save_figure(figure, path: Path) -> None:
-    """Save a matplotlib figure as PNG atomically (rendered in memory, then written and renamed)."""
+def save_figure(figure, path: Path, dpi: int = 100) -> None:
+    """Save a matplotlib figure as PNG atomically (rendered in memory, then written and renamed).
+
+    Args:
+        figure: A matplotlib figure.
+        path: Destination PNG; its folder must exist.
+        dpi: Resolution [dots per inch].
+    """
     path = Path(path)
     if not path.parent.is_dir():
         raise LegPinError(f"output folder {path.parent} does not exist")
     buffer = io.BytesIO()
-    figure.savefig(buffer, dpi=120, format="png")
+    figure.savefig(buffer, dpi=dpi, format="png")
     write_atomic(path, buffer.getvalue())
 
 
@@ -90,7 +94,7 @@ def plot_workspace(workspace: Workspace, path: Path, params: LegParameters | Non
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     ax.set_zlabel("Z [m]")
-    ax.set_title(f"Foot workspace ({len(pts)} of {workspace.grid_size ** 3} stroke-grid samples)")
+    ax.set_title(f"Foot workspace ({len(pts)} of {workspace.grid_size**3} stroke-grid samples)")
     ax2 = fig.add_subplot(1, 2, 2)
     x = np.linspace(-0.85, 0.85, 341)
     z = np.linspace(-1.1, -0.1, 201)

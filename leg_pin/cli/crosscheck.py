@@ -27,7 +27,7 @@ def main(argv: list[str] | None = None) -> int:
     except (LegPinError, OSError) as exc:
         print(f"crosscheck: error: {exc}", file=sys.stderr)
         return 2
-    print(f"wrote {len(written)} files into {args.out}/ (fig4_*.png, *_hand.csv, *_pinocchio.csv)")
+    print(f"wrote {len(written)} files into {args.out}/ (fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)")
     ok = all(r.passed for r in results)
     print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s after imports)")
     return 0 if ok else 1

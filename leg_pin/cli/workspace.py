@@ -30,11 +30,21 @@ def main(argv: list[str] | None = None) -> int:
     extent = ws.extent()
     span_mm = {axis: 1000.0 * (hi - lo) for axis, (lo, hi) in extent.items()}
     if args.json:
-        print(json.dumps({"extent_m": extent, "span_mm": span_mm, "samples": len(ws.foot),
-                          "fraction_reachable": ws.fraction_reachable}))
+        print(
+            json.dumps(
+                {
+                    "extent_m": extent,
+                    "span_mm": span_mm,
+                    "samples": len(ws.foot),
+                    "fraction_reachable": ws.fraction_reachable,
+                }
+            )
+        )
         return 0
-    print(f"workspace from a {args.grid}^3 stroke grid: {len(ws.foot)} reachable samples "
-          f"({100 * ws.fraction_reachable:.1f} % of the stroke cube)")
+    print(
+        f"workspace from a {args.grid}^3 stroke grid: {len(ws.foot)} reachable samples "
+        f"({100 * ws.fraction_reachable:.1f} % of the stroke cube)"
+    )
     for axis, (lo, hi) in extent.items():
         paper = f"   (paper: about {PAPER_EXTENT_MM[axis]:.0f} mm)" if axis in PAPER_EXTENT_MM else ""
         print(f"  {axis.upper()}: {1000 * lo:8.1f} .. {1000 * hi:8.1f} mm, span {span_mm[axis]:7.1f} mm{paper}")
