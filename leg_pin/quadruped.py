@@ -11,7 +11,7 @@ import pinocchio as pin
 from .description import FOOT_FRAME, POINT_FRAMES, ROOT_LINK, joint_values
 from .errors import LegPinError, ModelFileError
 from .kinematics import inverse_kinematics
-from .model import ClosedLoopModel, build_closed_loop_model, urdf_dir
+from .model import ClosedLoopModel, LoopSidecar, assemble_closed_loop_model, build_closed_loop_model, urdf_dir
 from .quadruped_description import (
     LEG_NAMES,
     MIRROR_Y,
@@ -21,7 +21,10 @@ from .quadruped_description import (
     check_leg_name,
     is_mirrored,
     load_quadruped_parameters,
+    quadruped_actuated_joints,
+    quadruped_loops,
 )
+from .urdf_writer import build_quadruped_urdf
 
 
 @dataclass
@@ -64,6 +67,10 @@ def load_quadruped(
     urdf_path = Path(urdf_path) if urdf_path is not None else urdf_dir() / QUADRUPED_URDF_NAME
     sidecar_path = Path(sidecar_path) if sidecar_path is not None else urdf_path.with_name(QUADRUPED_SIDECAR_NAME)
     built = build_closed_loop_model(urdf_path, sidecar_path, pin.JointModelFreeFlyer())
+    return _quadruped_from_built(built, params or load_quadruped_parameters(), urdf_path)
+
+
+def _quadruped_from_built(built: ClosedLoopModel, params: QuadrupedParameters, urdf_path: Path) -> ClosedLoopQuadruped:
     model = built.model
 
     def frame(name: str) -> int:
@@ -75,7 +82,7 @@ def load_quadruped(
         **vars(built),
         foot_frame_ids={leg: frame(f"{leg}_{FOOT_FRAME}") for leg in LEG_NAMES},
         hip_frame_ids={leg: frame(f"{leg}_{ROOT_LINK}") for leg in LEG_NAMES},
-        params=params or load_quadruped_parameters(),
+        params=params,
         urdf_path=urdf_path,
     )
 
@@ -115,3 +122,17 @@ def quadruped_configuration(
             joint = model.joints[model.getJointId(f"{leg}_{name}")]
             q[:, joint.idx_q] = value
     return q[0] if single else q
+
+
+def quadruped_from_parameters(params: QuadrupedParameters) -> ClosedLoopQuadruped:
+    """Build the quadruped's closed-loop model (free-flyer base) in memory from (possibly varied)
+    parameters, without touching the disk; ``urdf_path`` is ``Path("<generated>")``.
+
+    Args:
+        params: Trunk, hip and leg parameters.
+    """
+    model = pin.buildModelFromXML(build_quadruped_urdf(params), pin.JointModelFreeFlyer())
+    loops = quadruped_loops()
+    sidecar = LoopSidecar(loops, ["3d"] * len(loops), quadruped_actuated_joints())
+    built = assemble_closed_loop_model(model, sidecar, "generated quadruped sidecar")
+    return _quadruped_from_built(built, params, Path("<generated>"))

@@ -1,0 +1,216 @@
+"""The quadruped's trot: diagonal pairs, stance feet fixed in the world, the stop-and-go trunk, the
+closed-loop configurations, the clearance check, the recording, and bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from conftest import assert_close
+
+from leg_pin.cli.view_quadruped import main as view_main
+from leg_pin.cli.view_quadruped import record_trot
+from leg_pin.energy import EnergyError, TrotSpec
+from leg_pin.errors import LegPinError, WorkspaceError
+from leg_pin.gait import foot_trajectory
+from leg_pin.model import loop_residuals
+from leg_pin.quadruped import load_quadruped
+from leg_pin.quadruped_clearance import (
+    ClearanceError,
+    box_depth,
+    check_clearance,
+    leg_clearance,
+    segment_distance,
+)
+from leg_pin.quadruped_description import LEG_NAMES, load_quadruped_parameters
+from leg_pin.trot import PAIRS, TrotError, peak_instants, trot_configurations, trot_motion
+
+STRAIGHT = TrotSpec("straight", 0.6, 0.10)
+LATERAL = TrotSpec("lateral", 0.15, 0.05)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_quadruped()
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_quadruped_parameters()
+
+
+@pytest.mark.parametrize("trot", [STRAIGHT, LATERAL], ids=["straight", "lateral"])
+def test_stance_feet_stay_put_and_the_pairs_alternate(trot):
+    t = np.linspace(-0.37, 2.41, 1391)  # several periods, switch instants included
+    motion = trot_motion(trot, t)
+    stance = motion.stance()
+    # exactly one diagonal pair on the ground at every instant
+    for a, b in PAIRS:
+        assert (stance[:, LEG_NAMES.index(a)] == stance[:, LEG_NAMES.index(b)]).all()
+    assert (stance.sum(axis=1) == 2).all()
+    for k, leg in enumerate(LEG_NAMES):
+        world = motion.foot_world_m(leg)
+        on = stance[:, k]
+        assert_close(motion.foot_world_velocity_m_s(leg)[on], np.zeros((on.sum(), 3)), atol=1e-12, what=f"{leg} v")
+        assert_close(world[on, 2], np.zeros(on.sum()), atol=1e-12, what=f"{leg} stance foot on the ground")
+        # within each stance the foot does not move in the world
+        starts = np.flatnonzero(np.diff(np.concatenate([[False], on]).astype(int)) == 1)
+        ends = np.flatnonzero(np.diff(np.concatenate([on, [False]]).astype(int)) == -1)
+        assert len(starts) >= 3
+        for s, e in zip(starts, ends, strict=True):
+            assert_close(world[s : e + 1], np.tile(world[s], (e + 1 - s, 1)), atol=1e-12, what=f"{leg} foothold")
+        # successive footholds are 2 lambda apart along the walking direction
+        holds = world[starts]
+        axis = trot.gait().axis
+        assert_close(np.diff(holds[:, axis]), np.full(len(holds) - 1, 2 * trot.step_m), atol=1e-12, what="stride")
+
+
+def test_feet_follow_the_leg_gait_in_their_hip_frames():
+    trot = STRAIGHT
+    spec = trot.gait()
+    t = np.linspace(0.013, 0.987, 76)  # no switch instant (there the trot takes the state just after)
+    for trunk in ("moving", "fixed"):
+        motion = trot_motion(trot, t, trunk=trunk)
+        for leg in LEG_NAMES:
+            shift = 0.0 if leg in PAIRS[0] else 0.5 * trot.period_s
+            ref = foot_trajectory(spec, t + shift)
+            for name in ("p", "v", "a", "f_ground"):
+                assert_close(getattr(motion.feet[leg], name), getattr(ref, name), atol=1e-12, what=f"{leg} {name}")
+    fixed = trot_motion(trot, t, trunk="fixed")
+    assert_close(fixed.trunk_velocity_m_s, np.zeros((len(t), 3)), atol=0.0, what="fixed trunk velocity")
+    assert fixed.distance_per_period_m == 0.0
+
+
+def test_trunk_advances_stop_and_go():
+    trot = STRAIGHT
+    lam, half = trot.step_m, 0.5 * trot.period_s
+    switches = np.array([0.0, 0.5, 1.0, 1.5])
+    for left in (False, True):
+        m = trot_motion(trot, switches, left_limit=left)
+        assert_close(m.trunk_velocity_m_s, np.zeros((4, 3)), atol=1e-12, what="trunk at rest at every switch")
+        assert_close(m.trunk_position_m[:, 0], 2 * lam * switches, atol=1e-12, what="lambda per half period")
+        sign = -1.0 if left else 1.0  # decelerating into a switch, accelerating out of it
+        assert_close(m.trunk_acceleration_m_s2[:, 0], np.full(4, sign * 4 * lam / half**2), atol=1e-9, what="accel")
+    mid = trot_motion(trot, [0.25, 0.75])
+    assert_close(mid.trunk_velocity_m_s[:, 0], [2 * lam / half] * 2, atol=1e-12, what="mid-stance speed")
+    assert trot_motion(trot, [0.0]).distance_per_period_m == 2 * lam
+    # velocity and acceleration are the time derivatives of the position (away from the jumps)
+    t = np.linspace(0.02, 0.98, 97)
+    t = t[np.min(np.abs(t[:, None] - np.array([0.25, 0.5, 0.75])[None]), axis=1) > 0.01]
+    h = 1e-6
+    plus, minus, here = trot_motion(trot, t + h), trot_motion(trot, t - h), trot_motion(trot, t)
+    fd_v = (plus.trunk_position_m - minus.trunk_position_m) / (2 * h)
+    fd_a = (plus.trunk_velocity_m_s - minus.trunk_velocity_m_s) / (2 * h)
+    assert_close(here.trunk_velocity_m_s, fd_v, atol=1e-6, what="trunk velocity = d position/dt")
+    assert_close(here.trunk_acceleration_m_s2, fd_a, atol=1e-5, what="trunk acceleration = d velocity/dt")
+
+
+def test_switch_instants_have_consistent_one_sided_states():
+    trot = LATERAL
+    t, left = peak_instants(trot, 8)
+    assert_close(t[[4, 8, 9]], [0.5, 0.5, 1.0], atol=0.0, what="switch instants on the grid")
+    m = trot_motion(trot, t, left_limit=left)
+    stance = m.stance()
+    assert stance[4].tolist() == [True, False, False, True]  # right limit at T/2: lf + rh land
+    assert stance[8].tolist() == [False, True, True, False]  # left limit at T/2: rf + lh still stand
+    assert stance[9].tolist() == [True, False, False, True]  # left limit at T: lf + rh still stand
+    loads = np.stack([m.feet[leg].f_ground[:, 2] for leg in LEG_NAMES], axis=1)
+    assert_close(loads.sum(axis=1), np.full(len(t), 2 * trot.load_n), atol=0.0, what="two loaded feet")
+    # both sides of a switch are the same place and posture, only loads and accelerations differ
+    right = trot_motion(trot, [0.5])
+    for leg in LEG_NAMES:
+        assert_close(m.feet[leg].p[8], right.feet[leg].p[0], atol=1e-15, what=f"{leg} continuous at the switch")
+    assert_close(m.trunk_position_m[8], right.trunk_position_m[0], atol=1e-15, what="trunk continuous")
+
+
+def test_configurations_close_every_loop_and_put_the_feet_where_the_trot_says(robot):
+    trot = LATERAL
+    t = np.linspace(0.0, 1.0, 23)
+    motion = trot_motion(trot, t)
+    qs = trot_configurations(robot, motion)
+    data = robot.create_data()
+    for i, q in enumerate(qs):
+        assert np.abs(loop_residuals(robot, data, q)).max() <= 1e-12  # also updates the frames
+        for leg in LEG_NAMES:
+            foot = data.oMf[robot.foot_frame_ids[leg]].translation
+            assert_close(foot, motion.foot_world_m(leg)[i], atol=1e-12, what=f"{leg} foot in the world, frame {i}")
+
+
+def test_clearance_geometry_against_brute_force():
+    rng = np.random.default_rng(7)
+    p0, p1, q0, q1 = (rng.normal(size=(60, 3)) for _ in range(4))
+    s = np.linspace(0.0, 1.0, 401)
+    x = p0[:, None] + s[None, :, None] * (p1 - p0)[:, None]
+    y = q0[:, None] + s[None, :, None] * (q1 - q0)[:, None]
+    brute = np.linalg.norm(x[:, :, None] - y[:, None], axis=-1).min(axis=(1, 2))
+    exact = segment_distance(p0, p1, q0, q1)
+    assert (exact <= brute + 1e-12).all()
+    assert_close(exact, brute, atol=5e-3, what="segment distance vs sampled segments")
+    parallel = segment_distance(np.zeros(3), np.array([1.0, 0, 0]), np.array([0.5, 0.2, 0]), np.array([2.0, 0.2, 0]))
+    assert_close(parallel, 0.2, atol=1e-15, what="overlapping parallel segments")
+    half = np.array([0.6, 0.25, 0.125])
+    sampled = (half - np.abs(x)).min(axis=-1).max(axis=1)
+    depth = box_depth(p0, p1, half)
+    assert (depth >= sampled - 1e-12).all()
+    assert_close(depth, sampled, atol=5e-3, what="deepest point in the box vs sampled segments")
+
+
+def test_clearance_of_the_packaged_robot_and_of_colliding_parameters(params):
+    report = check_clearance(params)
+    assert report.clear
+    assert_close(report.max_trunk_depth_m, 0.0, atol=1e-12, what="leg planes lie in the trunk's side faces")
+    assert_close(report.min_leg_distance_m, 0.5, atol=1e-12, what="left and right legs 2 x hip y apart")
+    # the leg planes lie in the side faces: any link thickness touches the trunk
+    thick = leg_clearance(params, link_radius_m=0.028)
+    assert not thick.clear and {i.other for i in thick.interferences} == {"trunk"}
+    with pytest.raises(ClearanceError, match=r"lf leg_frame and lh leg_frame are 0.0000 m apart"):
+        check_clearance(dataclasses.replace(params, hip_x=0.15))
+    with pytest.raises(ClearanceError, match=r"lf leg_frame enters the trunk by 0.1000 m"):
+        check_clearance(dataclasses.replace(params, hip_y=0.15))
+    with pytest.raises(ClearanceError, match=r"lf leg_frame enters the trunk by 0.0500 m"):
+        check_clearance(dataclasses.replace(params, trunk_size=(1.2, 0.6, 0.25)))
+    with pytest.raises(ClearanceError, match=r"legs collide at the trot's nominal stance"):
+        trot_motion(STRAIGHT, [0.1], dataclasses.replace(params, hip_x=0.15))
+    with pytest.raises(ClearanceError, match=r"link radius link_radius_m = -0.01 must be a finite number >= 0 m"):
+        leg_clearance(params, link_radius_m=-0.01)
+
+
+def test_recording_of_the_trot(robot, tmp_path):
+    rec = record_trot(robot, TrotSpec("straight", 0.3, 0.1), periods=1, fps=10.0)
+    assert rec.frame_count == 11
+    moving = set(rec.moving_bodies)
+    for leg in LEG_NAMES:
+        assert any(name.startswith(f"{leg}_") for name in moving), leg
+    assert "trunk" in moving  # the free-flyer trunk moves
+    motion = trot_motion(TrotSpec("straight", 0.3, 0.1), np.linspace(0.0, 1.0, 11))
+    assert_close(rec.qs, trot_configurations(robot, motion), atol=0.0, what="recorded configurations")
+    page = tmp_path / "trot.html"
+    assert view_main(["--html", str(page), "--periods", "1", "--fps", "10"]) == 0
+    paths = {str(c.get("path")) for c in rec.scene_commands if isinstance(c, dict)}
+    for leg in LEG_NAMES:
+        assert f"/meshcat/extras/{leg}_foot_path" in paths and any(
+            p.startswith(f"/meshcat/extras/{leg}_ground_force") for p in paths
+        )
+    assert "/meshcat/extras/ground" in paths
+    assert 0 < page.stat().st_size < 3e6
+    assert view_main(["--html", str(tmp_path / "no" / "x.html")]) == 2
+
+
+def test_bad_input(params):
+    with pytest.raises(TrotError, match="trunk mode must be one of"):
+        trot_motion(STRAIGHT, [0.1], trunk="flying")
+    with pytest.raises(TrotError, match=r"trot instant 1 is not finite: nan"):
+        trot_motion(STRAIGHT, [0.1, float("nan")])
+    with pytest.raises(TrotError, match="must be a leg_pin.energy.TrotSpec"):
+        trot_motion("straight", [0.1])
+    with pytest.raises(TrotError, match="even integer"):
+        peak_instants(STRAIGHT, 7)
+    with pytest.raises(EnergyError, match=r"step length lambda \(step_m\) must be finite, got inf"):
+        TrotSpec("lateral", float("inf"), 0.1)
+    with pytest.raises(WorkspaceError, match=r"^lf leg: gait trajectory leaves the workspace at t = "):
+        trot_motion(TrotSpec("straight", 1.5, 0.1), np.linspace(0, 1, 11))
+    with pytest.raises(LegPinError, match=r"unknown leg\(s\) \['xx'\]"):
+        leg_clearance(params, {"lf": [0, 0, -0.8], "rf": [0, 0, -0.8], "lh": [0, 0, -0.8], "xx": [0, 0, -0.8]})
+    with pytest.raises(LegPinError, match="unknown leg name 'front'"):
+        params.hip_position("front")
