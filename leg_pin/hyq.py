@@ -59,6 +59,7 @@ import pinocchio as pin
 
 from . import _hyq_kinematics as _kin
 from ._hyq_files import HYQ_URDF_ENV, HYQ_URDF_NAME, find_hyq_urdf, hyq_package_dir
+from ._samples import sample_array
 from .errors import LegPinError, ModelFileError, ParameterError, SingularityError, WorkspaceError
 from .gait import FootTrajectory, GaitSpec, gait_trajectory
 
@@ -248,24 +249,6 @@ def load_hyq_leg(leg: str = "lf", urdf_path=None, knee_flexion_rad: float | None
 # Kinematics
 
 
-def _samples(values, what: str, n: int | None = None) -> np.ndarray:
-    """A finite float (N, 3) array from (3,) or (N, 3) input (broadcast to n samples if given)."""
-    array = np.asarray(values, dtype=float)
-    if array.ndim == 1:
-        array = array[None, :]
-    if array.ndim != 2 or array.shape[1] != 3:
-        raise LegPinError(f"{what} must have shape (3,) or (N, 3), got {np.shape(values)}")
-    if n is not None and array.shape[0] != n:
-        if array.shape[0] != 1:
-            raise LegPinError(f"{what} has {array.shape[0]} samples, expected {n}")
-        array = np.repeat(array, n, axis=0)
-    bad = ~np.isfinite(array).all(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise LegPinError(f"{what}: sample {i} is not finite: {array[i].tolist()}")
-    return array
-
-
 def _world_points(leg: HyQLeg, foot_hip_m: np.ndarray) -> np.ndarray:
     return foot_hip_m @ leg.hip_placement.rotation.T + leg.hip_placement.translation
 
@@ -284,7 +267,7 @@ def foot_position(leg: HyQLeg, q) -> np.ndarray:
     Returns:
         Foot positions, (N, 3) [m].
     """
-    q = _samples(q, "joint angles q")
+    q = sample_array(q, 3, "joint angles q", error=LegPinError)
     out = np.empty_like(q)
     inv = leg.hip_placement.inverse()
     for i, qi in enumerate(q):
@@ -378,7 +361,7 @@ def inverse_kinematics(leg: HyQLeg, foot_hip_m, *, where: Callable[[int], str] |
 
 def _ik(leg: HyQLeg, foot_hip_m, where=None) -> tuple[np.ndarray, np.ndarray]:
     """:func:`inverse_kinematics`, also returning the foot Jacobians at the solution, (N, 3, 3)."""
-    foot = _samples(foot_hip_m, "foot points")
+    foot = sample_array(foot_hip_m, 3, "foot points", error=LegPinError)
     sol = _kin.solve(leg.geometry, foot)
     if (sol.code != _kin.OK).any():
         _raise_unreachable(leg, sol, foot, "inverse kinematics", where)
@@ -442,8 +425,8 @@ def _joint_motion(leg: HyQLeg, foot_hip_m, v_hip, a_hip, where=None) -> tuple[Jo
     """:func:`joint_motion`, also returning the foot Jacobians, (N, 3, 3)."""
     q, J = _ik(leg, foot_hip_m, where)
     n = q.shape[0]
-    v = _world_vectors(leg, _samples(v_hip, "foot velocity", n))
-    a = _world_vectors(leg, _samples(a_hip, "foot acceleration", n))
+    v = _world_vectors(leg, sample_array(v_hip, 3, "foot velocity", n, broadcast=True, error=LegPinError))
+    a = _world_vectors(leg, sample_array(a_hip, 3, "foot acceleration", n, broadcast=True, error=LegPinError))
     _check_conditioning(leg, q, J)
     qd = np.linalg.solve(J, v[..., None])[..., 0]
     drift = np.empty_like(q)  # J_dot q_dot: classical acceleration of the foot at q_ddot = 0
@@ -470,10 +453,17 @@ def inverse_dynamics(leg: HyQLeg, q, qd, qdd, f_ground_hip=None) -> np.ndarray:
     Returns:
         Joint torques (HAA, HFE, KFE), (N, 3) [N m]; > 0 along each joint's URDF axis.
     """
-    q = _samples(q, "joint angles q")
+    q = sample_array(q, 3, "joint angles q", error=LegPinError)
     n = q.shape[0]
-    qd, qdd = _samples(qd, "joint rates", n), _samples(qdd, "joint accelerations", n)
-    f = np.zeros((n, 3)) if f_ground_hip is None else _world_vectors(leg, _samples(f_ground_hip, "ground force", n))
+    qd, qdd = (
+        sample_array(qd, 3, "joint rates", n, broadcast=True, error=LegPinError),
+        sample_array(qdd, 3, "joint accelerations", n, broadcast=True, error=LegPinError),
+    )
+    f = (
+        np.zeros((n, 3))
+        if f_ground_hip is None
+        else _world_vectors(leg, sample_array(f_ground_hip, 3, "ground force", n, broadcast=True, error=LegPinError))
+    )
     return _torques(leg, q, qd, qdd, f, _foot_jacobians(leg, q)[0])
 
 
@@ -547,7 +537,9 @@ def gait_dynamics(leg: HyQLeg, gait: GaitSpec | FootTrajectory, samples: int = 2
         err.sample, err.foot_m, err.limit = exc.sample, exc.foot_m, exc.limit
         err.time_s = float(traj.t[exc.sample])
         raise err from None
-    f = _world_vectors(leg, _samples(traj.f_ground, "ground force", len(traj)))
+    f = _world_vectors(
+        leg, sample_array(traj.f_ground, 3, "ground force", len(traj), broadcast=True, error=LegPinError)
+    )
     tau = _torques(leg, motion.q, motion.qd, motion.qdd, f, J)
     return HyQGait(trajectory=traj, motion=motion, tau=tau, power_w=tau * motion.qd)
 

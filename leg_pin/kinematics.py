@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._samples import sample_array
 from .errors import WorkspaceError
 from .params import LegParameters, default_parameters
 
@@ -75,21 +76,6 @@ class LegPose:
 def wrap_angle(angle: np.ndarray) -> np.ndarray:
     """Wrap angles to [-pi, pi)."""
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
-
-
-def _as_samples(values, width: int, what: str) -> tuple[np.ndarray, bool]:
-    """Return a float (N, width) array and whether the input was a single sample."""
-    array = np.asarray(values, dtype=float)
-    single = array.ndim == 1
-    if single:
-        array = array[None, :]
-    if array.ndim != 2 or array.shape[1] != width:
-        raise WorkspaceError(f"{what}: expected shape ({width},) or (N, {width}), got {np.shape(values)}")
-    bad = ~np.isfinite(array).all(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise WorkspaceError(f"{what}: sample {i} is not finite: {array[i].tolist()}")
-    return array, single
 
 
 def frame_points_in_plane(params: LegParameters) -> dict[str, tuple[float, float]]:
@@ -177,7 +163,7 @@ def pose_from_angles(theta, psi, phi, params: LegParameters | None = None, check
     params = params or default_parameters()
     theta, psi, phi = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (theta, psi, phi)))
     stacked = np.stack([theta, psi, phi], axis=-1)
-    _as_samples(stacked, 3, "leg angles (theta, psi, phi)")
+    sample_array(stacked, 3, "leg angles (theta, psi, phi)")
     g = params.geometry
     alpha = 1.5 * np.pi - psi + theta  # angle of OE (eq. 5)
     beta = 1.5 * np.pi - psi - theta  # angle of OF
@@ -243,7 +229,7 @@ def inverse_kinematics(foot, params: LegParameters | None = None, check: bool = 
         The :class:`LegPose` (always with a leading sample dimension).
     """
     params = params or default_parameters()
-    p, _ = _as_samples(foot, 3, "foot point")
+    p = sample_array(foot, 3, "foot point")
     reach = 4.0 * params.geometry.l
     r = np.linalg.norm(p, axis=1)
     rho = np.hypot(p[:, 1], p[:, 2])  # = r cos(psi), the leg length projected on YZ
@@ -266,7 +252,7 @@ def inverse_kinematics(foot, params: LegParameters | None = None, check: bool = 
 def reachable(foot, params: LegParameters | None = None) -> np.ndarray:
     """Boolean mask (N,) of the foot points inside the workspace (every limit, both modes)."""
     params = params or default_parameters()
-    p, _ = _as_samples(foot, 3, "foot point")
+    p = sample_array(foot, 3, "foot point")
     r = np.linalg.norm(p, axis=1)
     ok = (r < 4.0 * params.geometry.l) & (p[:, 2] < 0.0)
     out = np.zeros(len(p), dtype=bool)
@@ -293,7 +279,7 @@ def forward_kinematics(lengths, params: LegParameters | None = None, check: bool
     """
     params = params or default_parameters()
     g, lim = params.geometry, params.limits
-    lengths, _ = _as_samples(lengths, 3, "cylinder lengths (l2, l4, l8)")
+    lengths = sample_array(lengths, 3, "cylinder lengths (l2, l4, l8)")
     for j, symbol in enumerate(("l2", "l4", "l8")):
         for mask, limit in (
             (lengths[:, j] < lim.stroke_min - LIMIT_TOL, f"stroke_min = {lim.stroke_min:g} m"),

@@ -43,6 +43,7 @@ import numpy as np
 
 from . import _lagrangian_bodies as bodies
 from ._lagrangian_bodies import BODY_NAMES, Geometry
+from ._samples import sample_array
 from .errors import LegPinError, SingularityError
 from .kinematics import LegPose, inverse_kinematics
 from .params import LegParameters, default_parameters
@@ -224,20 +225,6 @@ def _to_drivers(x: np.ndarray) -> np.ndarray:
 # Input handling and singularity checks
 
 
-def _per_sample(values, n: int, what: str) -> np.ndarray:
-    """A float (n, 3) array from (3,) (broadcast to every sample) or (n, 3) input."""
-    array = np.asarray(values, dtype=float)
-    if array.shape == (3,):
-        array = np.broadcast_to(array, (n, 3))
-    if array.shape != (n, 3):
-        raise LegPinError(f"{what}: expected shape (3,) or ({n}, 3) to match the foot samples, got {np.shape(values)}")
-    bad = ~np.isfinite(array).all(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise LegPinError(f"{what}: sample {i} is not finite: {array[i].tolist()}")
-    return array
-
-
 def _raise_if_singular(pose: LegPose, checks, what: str) -> None:
     for values, reason in checks:
         bad = np.abs(values) < SINGULARITY_TOLERANCE
@@ -349,8 +336,8 @@ def body_accelerations(foot, v, a, params: LegParameters | None = None) -> Accel
         The :class:`AccelerationModel`; with a = 0 its omega_dot and a_com are G_i_dot v and GC_i_dot v.
     """
     model = _Model(foot, params, "acceleration model")
-    v = _per_sample(v, model.n, "foot velocity v")
-    a = _per_sample(a, model.n, "foot acceleration a")
+    v = sample_array(v, 3, "foot velocity v", model.n, broadcast=True, error=LegPinError)
+    a = sample_array(a, 3, "foot acceleration a", model.n, broadcast=True, error=LegPinError)
     q_dot, q_ddot, u_dot, u_ddot = model.speeds(v, a)
     tm = bodies.track_motion(model.geo, u_dot, u_ddot)
     hip = bodies.BodyTable(model.geo).body_motion(tm)
@@ -410,7 +397,7 @@ def velocity_product(foot, v, params: LegParameters | None = None) -> np.ndarray
         H v, (N, 3) [N].
     """
     model = _Model(foot, params, "velocity-product force")
-    v = _per_sample(v, model.n, "foot velocity v")
+    v = sample_array(v, 3, "foot velocity v", model.n, broadcast=True, error=LegPinError)
     _, _, u_dot, u_ddot = model.speeds(v, np.zeros_like(v))
     tm = bodies.track_motion(model.geo, u_dot, u_ddot)
     return model.foot_force(bodies.generalized_force(model.geo, tm, gravity=0.0), model.driver_jacobian())
@@ -442,7 +429,7 @@ def kinetic_energy(foot, v, params: LegParameters | None = None) -> np.ndarray:
         T, (N,) [J].
     """
     model = _Model(foot, params, "kinetic energy")
-    v = _per_sample(v, model.n, "foot velocity v")
+    v = sample_array(v, 3, "foot velocity v", model.n, broadcast=True, error=LegPinError)
     _, _, u_dot, _ = model.speeds(v, np.zeros_like(v))
     d_aa, d_ab, d_bb, d_pp = bodies.BodyTable(model.geo).mass_matrix()
     al_d, be_d, ph_d = u_dot
@@ -493,9 +480,13 @@ def inverse_dynamics(foot, v, a, f_ground=None, params: LegParameters | None = N
     model = _Model(foot, params, "inverse dynamics")
     model.check_cylinders()
     n = model.n
-    v = _per_sample(v, n, "foot velocity v")
-    a = _per_sample(a, n, "foot acceleration a")
-    f_ground = np.zeros((n, 3)) if f_ground is None else _per_sample(f_ground, n, "ground force f_ground")
+    v = sample_array(v, 3, "foot velocity v", n, broadcast=True, error=LegPinError)
+    a = sample_array(a, 3, "foot acceleration a", n, broadcast=True, error=LegPinError)
+    f_ground = (
+        np.zeros((n, 3))
+        if f_ground is None
+        else sample_array(f_ground, 3, "ground force f_ground", n, broadcast=True, error=LegPinError)
+    )
     _, _, u_dot, u_ddot = model.speeds(v, a)
     tm = bodies.track_motion(model.geo, u_dot, u_ddot)
     f_u = bodies.generalized_force(model.geo, tm, model.params.gravity)

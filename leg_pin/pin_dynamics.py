@@ -82,8 +82,9 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 
+from ._samples import sample_array
 from .configuration import configuration_from_pose
-from .errors import ModelFileError, SingularityError, WorkspaceError
+from .errors import ModelFileError, SingularityError
 from .kinematics import inverse_kinematics
 from .model import ClosedLoopLeg, load_leg
 from .params import LegParameters, default_parameters
@@ -185,21 +186,6 @@ class ForwardDynamicsResult:
     iterations: np.ndarray
 
 
-def _samples(values, width: int, what: str, n: int | None = None) -> np.ndarray:
-    """A finite float (N, width) array; raises WorkspaceError naming the first bad sample."""
-    array = np.asarray(values, dtype=float)
-    if array.ndim == 1:
-        array = array[None, :]
-    if array.ndim != 2 or array.shape[1] != width or (n is not None and array.shape[0] != n):
-        want = f"({n}, {width})" if n is not None else f"({width},) or (N, {width})"
-        raise WorkspaceError(f"{what}: expected shape {want}, got {np.shape(values)}")
-    bad = ~np.isfinite(array).all(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise WorkspaceError(f"{what}: sample {i} is not finite: {array[i].tolist()}")
-    return array
-
-
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Cross product of component-major vectors (3, ...), broadcasting over the rest."""
     return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
@@ -250,6 +236,23 @@ def _condition(a: np.ndarray, a_inv: np.ndarray) -> np.ndarray:
     n = a.shape[0]
     with np.errstate(invalid="ignore"):
         return np.abs(a.reshape(n, -1)).max(axis=1) * np.abs(a_inv.reshape(n, -1)).max(axis=1)
+
+
+def rnea_batch(pool, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray, num_threads: int = 1) -> np.ndarray:
+    """rnea(q, qdot, qddot) of every sample in one ``pin.rneaInParallel`` call, (N, nv).
+
+    Args:
+        pool: A ``pin.ModelPool`` of the model.
+        q: Joint coordinates, (N, nq).
+        qdot: Joint velocities, (N, nv).
+        qddot: Joint accelerations, (N, nv).
+        num_threads: Threads of the parallel call.
+    """
+    out = np.empty((qdot.shape[1], q.shape[0]), order="F")
+    pin.rneaInParallel(
+        num_threads, pool, np.asfortranarray(q.T), np.asfortranarray(qdot.T), np.asfortranarray(qddot.T), out
+    )
+    return out.T
 
 
 class BlockTriangular:
@@ -676,9 +679,9 @@ class LegDynamics:
                 workspace (naming the sample and the limit).
             SingularityError: A sample at a singular configuration.
         """
-        p = _samples(p, 3, "foot position p")
+        p = sample_array(p, 3, "foot position p")
         n = p.shape[0]
-        v, a = _samples(v, 3, "foot velocity v", n), _samples(a, 3, "foot acceleration a", n)
+        v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
         return self._joint_trajectory(p, v, a)[0]
 
     def _joint_trajectory(self, p: np.ndarray, v: np.ndarray, a: np.ndarray) -> tuple[JointTrajectory, _FootMap]:
@@ -707,16 +710,7 @@ class LegDynamics:
             qdot: Joint velocities, (N, 15).
             qddot: Joint accelerations, (N, 15).
         """
-        out = np.empty((self.model.nv, q.shape[0]), order="F")
-        pin.rneaInParallel(
-            self.num_threads,
-            self.pool,
-            np.asfortranarray(q.T),
-            np.asfortranarray(qdot.T),
-            np.asfortranarray(qddot.T),
-            out,
-        )
-        return out.T
+        return rnea_batch(self.pool, q, qdot, qddot, self.num_threads)
 
     def inverse_dynamics(self, p, v, a, f_ground=None) -> InverseDynamicsResult:
         """Cylinder forces along a foot trajectory.
@@ -735,10 +729,10 @@ class LegDynamics:
                 workspace (naming the sample and the limit).
             SingularityError: A sample at a singular configuration or actuation.
         """
-        p = _samples(p, 3, "foot position p")
+        p = sample_array(p, 3, "foot position p")
         n = p.shape[0]
-        v, a = _samples(v, 3, "foot velocity v", n), _samples(a, 3, "foot acceleration a", n)
-        f = np.zeros((n, 3)) if f_ground is None else _samples(f_ground, 3, "ground force f_ground", n)
+        v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
+        f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
         traj, fm = self._joint_trajectory(p, v, a)
         b0 = self.rnea(traj.q, traj.qdot, traj.qddot)
         b = b0 - (f[:, None, :] @ traj.foot_jacobian)[:, 0]
@@ -784,11 +778,11 @@ class LegDynamics:
             SingularityError: The proximal solver did not converge at some sample.
         """
         model, data = self.model, self._forward_data
-        q = _samples(q, model.nq, "q")
+        q = sample_array(q, model.nq, "q")
         n = q.shape[0]
-        qdot = _samples(qdot, model.nv, "qdot", n)
-        tau = _samples(tau, 3, "cylinder forces tau", n)
-        f = np.zeros((n, 3)) if f_ground is None else _samples(f_ground, 3, "ground force f_ground", n)
+        qdot = sample_array(qdot, model.nv, "qdot", n)
+        tau = sample_array(tau, 3, "cylinder forces tau", n)
+        f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
         fid = self.leg.foot_frame_id
         qddot = np.empty((n, model.nv))
         acc = np.empty((n, 3))
@@ -819,8 +813,8 @@ class LegDynamics:
             q: Joint coordinates, (N, 15).
             qdot: Joint velocities, (N, 15).
         """
-        q = _samples(q, self.model.nq, "q")
-        qdot = _samples(qdot, self.model.nv, "qdot", q.shape[0])
+        q = sample_array(q, self.model.nq, "q")
+        qdot = sample_array(qdot, self.model.nv, "qdot", q.shape[0])
         model, data = self.model, self.data
         return np.array([pin.computeKineticEnergy(model, data, qi, vi) for qi, vi in zip(q, qdot, strict=True)])
 
@@ -830,7 +824,7 @@ class LegDynamics:
         Args:
             q: Joint coordinates, (N, 15).
         """
-        q = _samples(q, self.model.nq, "q")
+        q = sample_array(q, self.model.nq, "q")
         return np.array([pin.computePotentialEnergy(self.model, self.data, qi) for qi in q])
 
     def foot_maps(self, foot) -> tuple[np.ndarray, np.ndarray]:
@@ -839,7 +833,7 @@ class LegDynamics:
         Args:
             foot: Foot points, (N, 3) [m], hip frame.
         """
-        p = _samples(foot, 3, "foot position p")
+        p = sample_array(foot, 3, "foot position p")
         fm = self._foot_map(p)
         return fm.z, fm.q
 
@@ -858,7 +852,7 @@ class LegDynamics:
         Args:
             q: Joint coordinates, (N, 15).
         """
-        q = _samples(q, self.model.nq, "q")
+        q = sample_array(q, self.model.nq, "q")
         upper = np.array([pin.crba(self.model, self.data, qi) for qi in q])  # crba fills the upper triangle
         strict = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool), 1)
         return np.where(strict.T, np.swapaxes(upper, -1, -2), upper)

@@ -56,7 +56,7 @@ import pinocchio as pin
 from .energy import DEFAULT_SAMPLES, TrotSpec, abs_integral, quadrature
 from .errors import LegPinError, SingularityError
 from .model import leg_from_parameters
-from .pin_dynamics import SINGULAR_CONDITION, LegDynamics
+from .pin_dynamics import SINGULAR_CONDITION, LegDynamics, rnea_batch
 from .quadruped import ClosedLoopQuadruped, load_quadruped
 from .quadruped_clearance import check_clearance
 from .quadruped_description import LEG_NAMES, MIRROR_Y, check_leg_name, is_mirrored
@@ -189,16 +189,7 @@ class QuadrupedDynamics:
 
     def rnea(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """rnea(q, v, a) of every sample of the whole model in one pin.rneaInParallel call, (N, 66)."""
-        out = np.empty((self.model.nv, q.shape[0]), order="F")
-        pin.rneaInParallel(
-            self.num_threads,
-            self.pool,
-            np.asfortranarray(q.T),
-            np.asfortranarray(v.T),
-            np.asfortranarray(a.T),
-            out,
-        )
-        return out.T
+        return rnea_batch(self.pool, q, v, a, self.num_threads)
 
     def inverse_dynamics(self, motion: TrotMotion, check_workspace: bool = True) -> QuadrupedDynamicsResult:
         """Cylinder forces of all legs and the unbalanced base wrench along a prescribed motion.
