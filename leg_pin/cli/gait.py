@@ -14,9 +14,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import LegPinError
-from ..gait import DIRECTIONS, FootTrajectory, GaitSpec, check_workspace, gait_trajectory
+from ..gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
 from ..params import LegParameters, default_parameters
 from ..trajectory_csv import CYLINDER_NAMES, check_output_path, write_csv
+from ._gait_options import add_gait_options, gait_spec
 
 MODELS = ("hand", "pinocchio")
 
@@ -64,57 +65,15 @@ def _summary(spec: GaitSpec, traj: FootTrajectory, result, model: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    defaults = GaitSpec()
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument(
-        "--direction",
-        choices=sorted(DIRECTIONS),
-        default=defaults.direction,
-        help="straight: step along X; lateral: along Y (default %(default)s)",
-    )
-    parser.add_argument(
-        "--step", type=float, default=defaults.step_m, help="step length lambda [m] (default %(default)s)"
-    )
-    parser.add_argument("--lift", type=float, default=defaults.lift_m, help="lift height H [m] (default %(default)s)")
-    parser.add_argument(
-        "--swing", type=float, default=defaults.swing_s, help="swing duration T0 [s] (default %(default)s)"
-    )
-    parser.add_argument(
-        "--stance", type=float, default=defaults.stance_s, help="stance duration [s] (default %(default)s)"
-    )
-    parser.add_argument(
-        "--load",
-        type=float,
-        default=defaults.load_n,
-        help="vertical ground force on the foot in stance [N] (default %(default)s)",
-    )
-    parser.add_argument(
-        "--height",
-        type=float,
-        default=defaults.height_m,
-        help="nominal stance height: path centred on (0, 0, -height) [m] (default %(default)s)",
-    )
-    parser.add_argument(
-        "--samples",
-        type=int,
-        default=2001,
-        help="equally spaced instants over one period, both ends included (default %(default)s)",
-    )
+    add_gait_options(parser)
     parser.add_argument("--model", choices=MODELS, default="hand", help="dynamics model (default %(default)s)")
     parser.add_argument("--csv", type=Path, default=None, help="write the samples to this CSV file")
     args = parser.parse_args(argv)
     try:
         if args.csv is not None:
             check_output_path(args.csv)
-        spec = GaitSpec(
-            direction=args.direction,
-            step_m=args.step,
-            lift_m=args.lift,
-            swing_s=args.swing,
-            stance_s=args.stance,
-            load_n=args.load,
-            height_m=args.height,
-        )
+        spec = gait_spec(args)
         params = default_parameters()
         traj = gait_trajectory(spec, args.samples)
         check_workspace(traj, params)

@@ -23,22 +23,13 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import LegPinError
-from ..gait import DIRECTIONS, GaitSpec, check_workspace, foot_trajectory, gait_trajectory, sample_times
+from ..gait import check_workspace, foot_trajectory, gait_trajectory, sample_times
 from ..model import load_leg
 from ..trajectory_csv import read_csv
 from ..viewer import LiveServer, Recording, ViewerError, check_output_path, record_foot_motion
+from ._gait_options import DEFAULT_SAMPLES, GAIT_OPTIONS, add_gait_options, gait_spec
 
 #: Gait options and the GaitSpec field each sets.
-GAIT_OPTIONS = {
-    "direction": "direction",
-    "step": "step_m",
-    "lift": "lift_m",
-    "swing": "swing_s",
-    "stance": "stance_s",
-    "load": "load_n",
-    "height": "height_m",
-}
-DEFAULT_SAMPLES = 2001
 
 
 def frame_times(t_start_s: float, t_end_s: float, fps: float) -> np.ndarray:
@@ -51,21 +42,9 @@ def frame_times(t_start_s: float, t_end_s: float, fps: float) -> np.ndarray:
 
 
 def _parser() -> argparse.ArgumentParser:
-    defaults = GaitSpec()
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     gait = parser.add_argument_group("gait (as scripts/gait.py; not with --csv)")
-    gait.add_argument("--direction", choices=sorted(DIRECTIONS), help=f"default {defaults.direction}")
-    gait.add_argument("--step", type=float, help=f"step length lambda [m] (default {defaults.step_m:g})")
-    gait.add_argument("--lift", type=float, help=f"lift height H [m] (default {defaults.lift_m:g})")
-    gait.add_argument("--swing", type=float, help=f"swing duration T0 [s] (default {defaults.swing_s:g})")
-    gait.add_argument("--stance", type=float, help=f"stance duration [s] (default {defaults.stance_s:g})")
-    gait.add_argument(
-        "--load", type=float, help=f"ground force on the foot in stance [N] (default {defaults.load_n:g})"
-    )
-    gait.add_argument("--height", type=float, help=f"nominal stance height [m] (default {defaults.height_m:g})")
-    gait.add_argument(
-        "--samples", type=int, help=f"gait instants of the foot path and workspace check (default {DEFAULT_SAMPLES})"
-    )
+    add_gait_options(gait, with_defaults=False)
     parser.add_argument("--csv", type=Path, help="record the motion of this gait CSV (written by scripts/gait.py)")
     parser.add_argument("--html", type=Path, help="write the self-contained page here")
     parser.add_argument("--fps", type=float, default=50.0, help="recorded frames per second (default %(default)g)")
@@ -77,10 +56,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _gait_motion(args) -> tuple[dict, str]:
-    given = {
-        field: getattr(args, option) for option, field in GAIT_OPTIONS.items() if getattr(args, option) is not None
-    }
-    spec = GaitSpec(**given)
+    spec = gait_spec(args)
     samples = DEFAULT_SAMPLES if args.samples is None else args.samples
     path = gait_trajectory(spec, samples)
     check_workspace(path)
