@@ -8,6 +8,8 @@ import pytest
 from leg_pin.kinematics import forward_kinematics, within_limits
 from leg_pin.model import load_leg
 from leg_pin.params import default_parameters
+from leg_pin.quadruped import load_quadruped
+from leg_pin.quadruped_description import load_quadruped_parameters
 
 
 def assert_close(actual, expected, *, atol: float = 0.0, rtol: float = 0.0, what: str = "value") -> None:
@@ -40,6 +42,17 @@ def params():
 @pytest.fixture(scope="session")
 def leg():
     return load_leg()
+
+
+@pytest.fixture(scope="session")
+def robot():
+    """The quadruped (free-flyer base, 24 loops)."""
+    return load_quadruped()
+
+
+@pytest.fixture(scope="session")
+def quadruped_params():
+    return load_quadruped_parameters()
 
 
 def random_reachable_lengths(n: int, seed: int, params=None, margin: float = 1e-4) -> np.ndarray:

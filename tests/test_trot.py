@@ -15,7 +15,6 @@ from leg_pin.energy import EnergyError, TrotSpec
 from leg_pin.errors import LegPinError, WorkspaceError
 from leg_pin.gait import foot_trajectory
 from leg_pin.model import loop_residuals
-from leg_pin.quadruped import load_quadruped
 from leg_pin.quadruped_clearance import (
     ClearanceError,
     box_depth,
@@ -23,21 +22,11 @@ from leg_pin.quadruped_clearance import (
     leg_clearance,
     segment_distance,
 )
-from leg_pin.quadruped_description import LEG_NAMES, load_quadruped_parameters
+from leg_pin.quadruped_description import LEG_NAMES
 from leg_pin.trot import PAIRS, TrotError, peak_instants, trot_configurations, trot_motion
 
 STRAIGHT = TrotSpec("straight", 0.6, 0.10)
 LATERAL = TrotSpec("lateral", 0.15, 0.05)
-
-
-@pytest.fixture(scope="module")
-def robot():
-    return load_quadruped()
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_quadruped_parameters()
 
 
 @pytest.mark.parametrize("trot", [STRAIGHT, LATERAL], ids=["straight", "lateral"])
@@ -156,24 +145,24 @@ def test_clearance_geometry_against_brute_force():
     assert_close(depth, sampled, atol=5e-3, what="deepest point in the box vs sampled segments")
 
 
-def test_clearance_of_the_packaged_robot_and_of_colliding_parameters(params):
-    report = check_clearance(params)
+def test_clearance_of_the_packaged_robot_and_of_colliding_parameters(quadruped_params):
+    report = check_clearance(quadruped_params)
     assert report.clear
     assert_close(report.max_trunk_depth_m, 0.0, atol=1e-12, what="leg planes lie in the trunk's side faces")
     assert_close(report.min_leg_distance_m, 0.5, atol=1e-12, what="left and right legs 2 x hip y apart")
     # the leg planes lie in the side faces: any link thickness touches the trunk
-    thick = leg_clearance(params, link_radius_m=0.028)
+    thick = leg_clearance(quadruped_params, link_radius_m=0.028)
     assert not thick.clear and {i.other for i in thick.interferences} == {"trunk"}
     with pytest.raises(ClearanceError, match=r"lf leg_frame and lh leg_frame are 0.0000 m apart"):
-        check_clearance(dataclasses.replace(params, hip_x=0.15))
+        check_clearance(dataclasses.replace(quadruped_params, hip_x=0.15))
     with pytest.raises(ClearanceError, match=r"lf leg_frame enters the trunk by 0.1000 m"):
-        check_clearance(dataclasses.replace(params, hip_y=0.15))
+        check_clearance(dataclasses.replace(quadruped_params, hip_y=0.15))
     with pytest.raises(ClearanceError, match=r"lf leg_frame enters the trunk by 0.0500 m"):
-        check_clearance(dataclasses.replace(params, trunk_size=(1.2, 0.6, 0.25)))
+        check_clearance(dataclasses.replace(quadruped_params, trunk_size=(1.2, 0.6, 0.25)))
     with pytest.raises(ClearanceError, match=r"legs collide at the trot's nominal stance"):
-        trot_motion(STRAIGHT, [0.1], dataclasses.replace(params, hip_x=0.15))
+        trot_motion(STRAIGHT, [0.1], dataclasses.replace(quadruped_params, hip_x=0.15))
     with pytest.raises(ClearanceError, match=r"link radius link_radius_m = -0.01 must be a finite number >= 0 m"):
-        leg_clearance(params, link_radius_m=-0.01)
+        leg_clearance(quadruped_params, link_radius_m=-0.01)
 
 
 def test_recording_of_the_trot(robot, tmp_path):
@@ -197,7 +186,7 @@ def test_recording_of_the_trot(robot, tmp_path):
     assert view_main(["--html", str(tmp_path / "no" / "x.html")]) == 2
 
 
-def test_bad_input(params):
+def test_bad_input(quadruped_params):
     with pytest.raises(TrotError, match="trunk mode must be one of"):
         trot_motion(STRAIGHT, [0.1], trunk="flying")
     with pytest.raises(TrotError, match=r"trot instant 1 is not finite: nan"):
@@ -211,6 +200,8 @@ def test_bad_input(params):
     with pytest.raises(WorkspaceError, match=r"^lf leg: gait trajectory leaves the workspace at t = "):
         trot_motion(TrotSpec("straight", 1.5, 0.1), np.linspace(0, 1, 11))
     with pytest.raises(LegPinError, match=r"unknown leg\(s\) \['xx'\]"):
-        leg_clearance(params, {"lf": [0, 0, -0.8], "rf": [0, 0, -0.8], "lh": [0, 0, -0.8], "xx": [0, 0, -0.8]})
+        leg_clearance(
+            quadruped_params, {"lf": [0, 0, -0.8], "rf": [0, 0, -0.8], "lh": [0, 0, -0.8], "xx": [0, 0, -0.8]}
+        )
     with pytest.raises(LegPinError, match="unknown leg name 'front'"):
-        params.hip_position("front")
+        quadruped_params.hip_position("front")
