@@ -16,12 +16,12 @@ from pathlib import Path
 import numpy as np
 
 from . import lagrangian
+from .fig4 import FigureWorker, force_case, plot_cylinder_forces
 from .gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
 from .model import ClosedLoopLeg, load_leg
 from .params import LegParameters, default_parameters
 from .pin_dynamics import leg_dynamics
 from .trajectory_csv import write_csv
-from .workspace import save_figure
 
 #: Relative tolerance (to the largest |value| of the case) for every static quantity and tau.
 TOLERANCE_REL = 1e-9
@@ -29,7 +29,6 @@ TOLERANCE_REL = 1e-9
 FORWARD_TOLERANCE_REL = 1e-8
 #: The paper's theory-vs-ADAMS force error range (section 3.1) [N].
 PAPER_FORCE_ERROR_N = (-17.31, 17.74)
-CYLINDERS = ("upper", "lower", "swing")
 
 #: The cases of the main job: the paper's validation gait and a straight gait.
 DEFAULT_CASES = {
@@ -176,51 +175,41 @@ def format_table(results: list[CaseResult]) -> str:
     return "\n".join(lines)
 
 
-def plot_forces(results: list[CaseResult], path: Path) -> None:
-    """Write the paper's Fig. 4 analogue as one PNG: per case (one column each), the three
-    cylinder forces over the cycle from both models, and their difference."""
-    from matplotlib.figure import Figure  # no pyplot: nothing interactive, faster start-up
-
-    fig = Figure(figsize=(6.5 * len(results), 10))
-    axes = fig.subplots(4, len(results), sharex="col", squeeze=False)
-    for col, result in enumerate(results):
-        t, stance = result.trajectory.t, result.trajectory.stance
-        spec = result.trajectory.spec
-        for j, name in enumerate(CYLINDERS):
-            ax = axes[j, col]
-            ax.plot(t, result.pinocchio.tau[:, j], lw=2.5, color="tab:blue", label="Pinocchio (constrained RNEA)")
-            ax.plot(t, result.hand.tau[:, j], lw=1.0, ls="--", color="tab:orange", label="hand-derived Lagrangian")
-            if stance.any():
-                ax.axvspan(t[stance][0], t[stance][-1], color="0.9", zorder=0)
-            ax.set_ylabel(f"tau_{name} [N]")
-            ax.grid(True, alpha=0.3)
-        axes[0, col].set_title(
-            f"{result.name}: {spec.direction}, step {spec.step_m:g} m, lift {spec.lift_m:g} m\n"
-            f"(shaded: stance, {spec.load_n:g} N ground force on the foot)",
-            fontsize=10,
+def force_cases(results: list[CaseResult]) -> list[dict]:
+    """The Fig. 4 columns (:func:`leg_pin.fig4.force_case`) of the results."""
+    cases = []
+    for r in results:
+        spec = r.trajectory.spec
+        title = (
+            f"{spec.direction}, step {spec.step_m:g} m, lift {spec.lift_m:g} m\n"
+            f"(shaded: stance, {spec.load_n:g} N ground force on the foot)"
         )
-        for j, name in enumerate(CYLINDERS):
-            axes[3, col].plot(t, result.hand.tau[:, j] - result.pinocchio.tau[:, j], lw=0.8, label=name)
-        axes[3, col].set_ylabel("hand - Pinocchio [N]")
-        axes[3, col].set_xlabel("t [s]")
-        axes[3, col].grid(True, alpha=0.3)
-        axes[3, col].legend(loc="upper left", fontsize=8)
-    axes[0, 0].legend(loc="center left", fontsize=8)
-    fig.subplots_adjust(left=0.08, right=0.98, top=0.94, bottom=0.05, hspace=0.12, wspace=0.22)
-    save_figure(fig, path)
+        cases.append(force_case(r.name, title, r.trajectory.t, r.trajectory.stance, r.pinocchio.tau, r.hand.tau))
+    return cases
 
 
-def write_outputs(results: list[CaseResult], out_dir: Path) -> list[Path]:
-    """Write Fig. 4 (``fig4_cylinder_forces.png``) and both models' gait CSVs into ``out_dir``."""
+def write_outputs(results: list[CaseResult], out_dir: Path, worker: FigureWorker | None = None) -> list[Path]:
+    """Write Fig. 4 (``fig4_cylinder_forces.png``) and both models' gait CSVs into ``out_dir``.
+
+    Args:
+        results: The compared cases.
+        out_dir: Output folder (created).
+        worker: A running :class:`~leg_pin.fig4.FigureWorker` to draw the figure while the CSVs
+            are written; ``None`` draws it in this process.
+    """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    figure = out_dir / "fig4_cylinder_forces.png"
+    if worker is not None:
+        worker.submit(force_cases(results), figure)
     written = []
     for r in results:
         for model, res in (("hand", r.hand), ("pinocchio", r.pinocchio)):
             path = out_dir / f"{r.name}_{model}.csv"
             write_csv(path, r.trajectory, res.lengths, res.ldot, res.tau)
             written.append(path)
-    path = out_dir / "fig4_cylinder_forces.png"
-    plot_forces(results, path)
-    written.append(path)
-    return written
+    if worker is not None:
+        worker.wait()
+    else:
+        plot_cylinder_forces(force_cases(results), figure)
+    return [*written, figure]

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._atomic import write_atomic
+from ._atomic import save_figure, write_atomic
 from .energy import PointFailure
 from .errors import LegPinError
 from .studies import (
@@ -29,7 +29,6 @@ from .studies import (
     StudyResults,
     robust_claims,
 )
-from .workspace import save_figure
 
 #: Figure file names written by :func:`write_figures`.
 FIGURES = {

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ._atomic import write_atomic
+from ._atomic import save_figure
 from .errors import LegPinError
 from .kinematics import forward_kinematics, reachable, within_limits
 from .params import LegParameters, default_parameters
@@ -60,22 +59,6 @@ def plane_slice(x_m: np.ndarray, z_m: np.ndarray, y_m: float = 0.0, params: LegP
     x, z = np.meshgrid(np.asarray(x_m, float), np.asarray(z_m, float), indexing="ij")
     points = np.stack([x.ravel(), np.full(x.size, float(y_m)), z.ravel()], axis=-1)
     return reachable(points, params).reshape(x.shape)
-
-
-def save_figure(figure, path: Path, dpi: int = 100) -> None:
-    """Save a matplotlib figure as PNG atomically (rendered in memory, then written and renamed).
-
-    Args:
-        figure: A matplotlib figure.
-        path: Destination PNG; its folder must exist.
-        dpi: Resolution [dots per inch].
-    """
-    path = Path(path)
-    if not path.parent.is_dir():
-        raise LegPinError(f"output folder {path.parent} does not exist")
-    buffer = io.BytesIO()
-    figure.savefig(buffer, dpi=dpi, format="png")
-    write_atomic(path, buffer.getvalue())
 
 
 def plot_workspace(workspace: Workspace, path: Path, params: LegParameters | None = None) -> None:

@@ -10,8 +10,8 @@ import sys
 import time
 from pathlib import Path
 
-from ..crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
 from ..errors import LegPinError
+from ..fig4 import FigureWorker
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -21,13 +21,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--samples", type=int, default=2001, help="instants per gait period (default 2001)")
     args = parser.parse_args(argv)
     try:
-        results = [run_case(name, spec, args.samples) for name, spec in DEFAULT_CASES.items()]
-        print(format_table(results))
-        written = write_outputs(results, args.out)
+        # The figure is drawn by a helper process that imports matplotlib while this one imports
+        # Pinocchio and the models (hence the import here, after the helper has started) and runs them.
+        with FigureWorker() as worker:
+            from ..crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
+
+            results = [run_case(name, spec, args.samples) for name, spec in DEFAULT_CASES.items()]
+            print(format_table(results))
+            written = write_outputs(results, args.out, worker)
     except (LegPinError, OSError) as exc:
         print(f"crosscheck: error: {exc}", file=sys.stderr)
         return 2
     print(f"wrote {len(written)} files into {args.out}/ (fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)")
     ok = all(r.passed for r in results)
-    print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s after imports)")
+    print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s)")
     return 0 if ok else 1
