@@ -593,30 +593,43 @@ def _energy_axes(ax, results: StudyResults, name: str, title: str) -> None:
     ax.legend(fontsize=7, loc="center right")
 
 
-def figure6(results: StudyResults, path: Path) -> None:
-    """Fig. 6: energy index of straight walking vs step (a) and vs lift (b)."""
+def _energy_figure(results: StudyResults, path: Path, panels: tuple[tuple[str, str], tuple[str, str]]) -> None:
+    """Two energy-index panels (sweep name, title) side by side, as in the paper's Fig. 6 and 7."""
     plt = _pyplot()
     s = results.settings
     fig, axes = plt.subplots(1, 2, figsize=(13, 5))
-    _energy_axes(axes[0], results, "6a", f"(a) straight walking, lift {_mm(s.fig6a_lift_m)} mm")
-    _energy_axes(axes[1], results, "6b", f"(b) straight walking, step {_mm(s.fig6b_step_m)} mm")
+    for ax, (name, title) in zip(axes, panels, strict=True):
+        _energy_axes(ax, results, name, title)
     fig.suptitle(f"Energy index, trot with period {s.period_s:g} s, m g = {2 * s.load_n:g} N (model {results.model})")
     _layout(fig, rows=1)
     save_figure(fig, path)
     plt.close(fig)
+
+
+def figure6(results: StudyResults, path: Path) -> None:
+    """Fig. 6: energy index of straight walking vs step (a) and vs lift (b)."""
+    s = results.settings
+    _energy_figure(
+        results,
+        path,
+        (
+            ("6a", f"(a) straight walking, lift {_mm(s.fig6a_lift_m)} mm"),
+            ("6b", f"(b) straight walking, step {_mm(s.fig6b_step_m)} mm"),
+        ),
+    )
 
 
 def figure7(results: StudyResults, path: Path) -> None:
     """Fig. 7: energy index of lateral walking vs step (a) and vs lift (b)."""
-    plt = _pyplot()
     s = results.settings
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
-    _energy_axes(axes[0], results, "7a", f"(a) lateral walking, lift {_mm(s.fig7a_lift_m)} mm")
-    _energy_axes(axes[1], results, "7b", f"(b) lateral walking, step {_mm(s.fig7b_step_m)} mm")
-    fig.suptitle(f"Energy index, trot with period {s.period_s:g} s, m g = {2 * s.load_n:g} N (model {results.model})")
-    _layout(fig, rows=1)
-    save_figure(fig, path)
-    plt.close(fig)
+    _energy_figure(
+        results,
+        path,
+        (
+            ("7a", f"(a) lateral walking, lift {_mm(s.fig7a_lift_m)} mm"),
+            ("7b", f"(b) lateral walking, step {_mm(s.fig7b_step_m)} mm"),
+        ),
+    )
 
 
 def _pressure_axes(ax, results: StudyResults, name: str, value: float, title: str) -> None:
