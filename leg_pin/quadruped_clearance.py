@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .description import ROOT_LINK
 from .errors import LegPinError, WorkspaceError
 from .kinematics import inverse_kinematics
 from .quadruped_description import LEG_NAMES, MIRROR_Y, QuadrupedParameters, is_mirrored
@@ -55,7 +56,7 @@ LEG_PARTS: dict[str, tuple[tuple[str, str], ...]] = {
     "foot_guide": (("G", "I"),),
 }
 #: Name of the body-fixed bracket carrying N (checked against other legs only).
-HIP_MOUNT = "hip_mount"
+HIP_MOUNT = ROOT_LINK  # the part name is the URDF link name
 #: Round-off allowance on the trunk depth: a centre line lying in a face is not inside [m].
 TRUNK_TOLERANCE_M = 1e-9
 #: Default smallest allowed distance between the centre lines of two legs' links [m].
