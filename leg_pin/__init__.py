@@ -1,50 +1,75 @@
 """leg_pin: Pinocchio model and analytic model of a serial-parallel hybrid hydraulic leg.
 
-The short public surface is re-exported here; each concept lives in its own module
-(``params``, ``kinematics``, ``model``, ``configuration``, ``lagrangian``, ``pin_dynamics``,
-``gait``, ``viewer``, ...). The re-exports are resolved on first use, so importing a light module
-(e.g. the figure renderer) does not load Pinocchio.
+The short public surface is re-exported here; the code lives in subpackages by layer
+(``model`` <- ``loaders`` <- ``dynamics`` <- ``motion`` <- ``quadruped``, ``baselines`` <-
+``analysis``, ``viewer`` <- ``cli``; see the README's "Architecture"). The re-exports are
+resolved on first use, so importing a light module (e.g. the figure renderer) does not load
+Pinocchio.
 """
 
 from __future__ import annotations
 
-import importlib
+from typing import TYPE_CHECKING
+
+from ._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .errors import LegPinError, ModelFileError, ParameterError, SingularityError, WorkspaceError
+    from .model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
+    from .model.kinematics import LegPose, forward_kinematics, inverse_kinematics, reachable
+    from .model.loader import ClosedLoopLeg, diagnose, leg_from_parameters, load_leg
+    from .model.params import LegParameters, default_parameters, load_parameters
+    from .model.quadruped import load_quadruped
+    from .motion.gait import GaitSpec, gait_trajectory
 
 #: Public name -> module that defines it.
 _EXPORTS = {
-    "close_loops": "configuration",
-    "configuration_from_foot": "configuration",
-    "configuration_from_lengths": "configuration",
+    "close_loops": "model.configuration",
+    "configuration_from_foot": "model.configuration",
+    "configuration_from_lengths": "model.configuration",
     "LegPinError": "errors",
     "ModelFileError": "errors",
     "ParameterError": "errors",
     "SingularityError": "errors",
     "WorkspaceError": "errors",
-    "LegPose": "kinematics",
-    "forward_kinematics": "kinematics",
-    "inverse_kinematics": "kinematics",
-    "reachable": "kinematics",
-    "ClosedLoopLeg": "model",
-    "diagnose": "model",
-    "load_leg": "model",
-    "LegParameters": "params",
-    "default_parameters": "params",
-    "load_parameters": "params",
-    "GaitSpec": "gait",
-    "gait_trajectory": "gait",
-    "load_quadruped": "quadruped",
+    "LegPose": "model.kinematics",
+    "forward_kinematics": "model.kinematics",
+    "inverse_kinematics": "model.kinematics",
+    "reachable": "model.kinematics",
+    "ClosedLoopLeg": "model.loader",
+    "diagnose": "model.loader",
+    "leg_from_parameters": "model.loader",
+    "load_leg": "model.loader",
+    "LegParameters": "model.params",
+    "default_parameters": "model.params",
+    "load_parameters": "model.params",
+    "GaitSpec": "motion.gait",
+    "gait_trajectory": "motion.gait",
+    "load_quadruped": "model.quadruped",
 }
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str):
-    if name in _EXPORTS:
-        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'leg_pin' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__all__ = [
+    "ClosedLoopLeg",
+    "GaitSpec",
+    "LegParameters",
+    "LegPinError",
+    "LegPose",
+    "ModelFileError",
+    "ParameterError",
+    "SingularityError",
+    "WorkspaceError",
+    "close_loops",
+    "configuration_from_foot",
+    "configuration_from_lengths",
+    "default_parameters",
+    "diagnose",
+    "forward_kinematics",
+    "gait_trajectory",
+    "inverse_kinematics",
+    "leg_from_parameters",
+    "load_leg",
+    "load_parameters",
+    "load_quadruped",
+    "reachable",
+]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

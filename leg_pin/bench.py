@@ -1,7 +1,7 @@
 """Benchmarks measured side by side in one run (never asserted by tests).
 
 * the hand-derived Lagrangian inverse dynamics, vectorised over the samples of a gait;
-* Pinocchio's constrained inverse dynamics (:class:`~leg_pin.pin_dynamics.LegDynamics`) on the
+* Pinocchio's constrained inverse dynamics (:class:`~leg_pin.dynamics.pinocchio_model.LegDynamics`) on the
   same samples;
 * one bare ``pin.rnea`` call on the same model, the unit the constrained pipeline is priced in;
 * optionally the main job ``scripts/crosscheck.py`` end to end, imports included.
@@ -19,10 +19,10 @@ from pathlib import Path
 
 import pinocchio as pin
 
-from . import lagrangian
-from .gait import GaitSpec, gait_trajectory
-from .model import load_leg
-from .pin_dynamics import LegDynamics
+from .dynamics import lagrangian
+from .dynamics.pinocchio_model import LegDynamics
+from .model.loader import load_leg
+from .motion.gait import GaitSpec, gait_trajectory
 
 
 def _best(fn, repeats: int) -> tuple[float, float]:

@@ -1,21 +1,82 @@
-"""Exceptions raised by leg_pin. All derive from :class:`LegPinError` (a ``ValueError``)."""
+"""Every exception leg_pin raises, in one hierarchy.
+
+:class:`LegPinError` is the base of all of them. Bad values (a parameter, a foot point, a gait
+option) derive from ``ValueError`` as well; problems with a file (missing, unreadable, malformed,
+not writable) derive from :class:`LegPinFileError`, an ``OSError``, never from ``ValueError``.
+"""
+
+from __future__ import annotations
 
 
-class LegPinError(ValueError):
-    """Base class of every error leg_pin raises for bad input."""
+class LegPinError(Exception):
+    """Base class of every error leg_pin raises."""
 
 
-class ParameterError(LegPinError):
-    """A parameter file or value is missing, unknown, non-numeric or non-physical."""
+# ------------------------------------------------------------------------------ bad values
+class LegPinValueError(LegPinError, ValueError):
+    """A value is invalid: out of range, non-finite, of the wrong shape or type."""
 
 
-class WorkspaceError(LegPinError):
+class ParameterError(LegPinValueError):
+    """A parameter value is missing, unknown, non-numeric or non-physical."""
+
+
+class WorkspaceError(LegPinValueError):
     """A foot point, cylinder length or joint angle lies outside the leg's limits."""
 
 
-class SingularityError(LegPinError):
+class SingularityError(LegPinValueError):
     """A configuration is at (or numerically at) a true singularity of the mechanism."""
 
 
-class ModelFileError(LegPinError):
+class GaitError(LegPinValueError):
+    """A gait specification is invalid (unknown direction, non-positive duration, ...)."""
+
+
+class TrotError(GaitError):
+    """A trot specification or trot request is invalid."""
+
+
+class EnergyError(LegPinValueError):
+    """An energy-index request is invalid (bad quadrature, nodes or weights)."""
+
+
+class HydraulicsError(LegPinValueError):
+    """A hydraulic cylinder specification or force array is invalid."""
+
+
+class ClearanceError(LegPinValueError):
+    """Legs of the quadruped collide with each other or enter the trunk."""
+
+
+class QuadrupedMotionError(LegPinValueError):
+    """A whole-robot motion is inconsistent (shapes, legs, non-finite samples)."""
+
+
+class ViewerError(LegPinValueError):
+    """A recording request is invalid (configurations, times, frames, scene extras)."""
+
+
+class DynamicsModelError(LegPinValueError):
+    """An unknown dynamics model name, or a model asked for something it cannot give."""
+
+
+# ------------------------------------------------------------------------------ file problems
+class LegPinFileError(LegPinError, OSError):
+    """A file is missing, unreadable, malformed or cannot be written."""
+
+
+class ModelFileError(LegPinFileError):
     """A URDF or loop-closure sidecar file is missing or inconsistent."""
+
+
+class ParameterFileError(LegPinFileError):
+    """A parameter file is missing, unreadable or not valid YAML."""
+
+
+class TrajectoryFileError(LegPinFileError):
+    """A gait CSV file is missing, malformed or inconsistent."""
+
+
+class OutputPathError(LegPinFileError):
+    """An output path cannot be written (missing folder, a folder given as a file, no permission)."""

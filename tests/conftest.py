@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from leg_pin.kinematics import forward_kinematics, within_limits
-from leg_pin.model import load_leg
-from leg_pin.params import default_parameters
-from leg_pin.quadruped import load_quadruped
-from leg_pin.quadruped_description import load_quadruped_parameters
+from leg_pin.model.kinematics import forward_kinematics, within_limits
+from leg_pin.model.loader import load_leg
+from leg_pin.model.params import default_parameters
+from leg_pin.model.quadruped import load_quadruped
+from leg_pin.model.quadruped_description import load_quadruped_parameters
 
 
 def assert_close(actual, expected, *, atol: float = 0.0, rtol: float = 0.0, what: str = "value") -> None:

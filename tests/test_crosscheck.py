@@ -9,12 +9,13 @@ import numpy as np
 import pytest
 from conftest import assert_close
 
-from leg_pin import crosscheck, lagrangian
+from leg_pin.analysis import crosscheck
+from leg_pin.analysis.fig4 import FigureWorker
 from leg_pin.cli.crosscheck import main
+from leg_pin.dynamics import lagrangian
 from leg_pin.errors import WorkspaceError
-from leg_pin.fig4 import FigureWorker
-from leg_pin.gait import GaitSpec
-from leg_pin.trajectory_csv import read_csv
+from leg_pin.motion.gait import GaitSpec
+from leg_pin.motion.trajectory_csv import read_csv
 
 
 def _alive(pid: int) -> bool:

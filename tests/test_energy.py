@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 from conftest import assert_close
 
-from leg_pin.cli.energy import main as energy_main
-from leg_pin.energy import (
+from leg_pin.analysis.energy import (
     LEGS,
     EnergyError,
     TrotSpec,
@@ -21,8 +20,7 @@ from leg_pin.energy import (
     quadrature,
     trot_energy,
 )
-from leg_pin.gait import GaitSpec, foot_trajectory, sample_times
-from leg_pin.hydraulics import (
+from leg_pin.analysis.hydraulics import (
     CylinderSpec,
     HydraulicsError,
     chamber_pressure,
@@ -31,6 +29,9 @@ from leg_pin.hydraulics import (
     supply_energy,
     supply_flow,
 )
+from leg_pin.cli.energy import main as energy_main
+from leg_pin.errors import TrotError
+from leg_pin.motion.gait import GaitSpec, foot_trajectory, sample_times
 
 #: One case inside each sweep of Fig. 6a, 6b, 7a, 7b (direction, step [m], lift [m]).
 SWEEP_CASES = {
@@ -106,7 +107,7 @@ def test_bad_sample_counts_are_clear_errors():
 )
 def test_trot_spec_rejects_bad_values_naming_them(field, value, name):
     kwargs = {"direction": "straight", "step_m": 0.4, "lift_m": 0.1, field: value}
-    with pytest.raises(EnergyError, match=name):
+    with pytest.raises(TrotError, match=name):
         TrotSpec(**kwargs)
 
 
@@ -286,7 +287,7 @@ def test_cylinder_spec_rejects_bad_values(kwargs):
 
 
 def test_trot_energies_batches_a_sweep_and_reports_bad_points(hand):
-    from leg_pin.energy import PointFailure, trot_energies
+    from leg_pin.analysis.energy import PointFailure, trot_energies
 
     trots = [TrotSpec("straight", 0.3, 0.1), TrotSpec("straight", 1.6, 0.1), TrotSpec("lateral", 0.1, 0.05)]
     results = trot_energies(trots, samples=128, dynamics=hand)

@@ -9,9 +9,9 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close
 
-from leg_pin import hyq
+from leg_pin.baselines import hyq
 from leg_pin.errors import LegPinError, ModelFileError, ParameterError, WorkspaceError
-from leg_pin.gait import foot_trajectory, gait_trajectory
+from leg_pin.motion.gait import foot_trajectory, gait_trajectory
 
 
 @pytest.fixture(scope="module")
@@ -123,7 +123,7 @@ def test_ik_round_trip_every_leg(name):
 
 
 def test_closed_form_forward_matches_pinocchio(lf):
-    from leg_pin._hyq_kinematics import forward
+    from leg_pin.baselines._hyq_kinematics import forward
 
     q = random_configurations(lf, 100, seed=3)
     assert_close(forward(lf.geometry, q), hyq.foot_position(lf, q), atol=1e-10, what="closed-form FK [m]")
@@ -195,7 +195,7 @@ def test_joint_motion_reproduces_foot_motion(lf, direction, step, lift):
 
 
 def test_foot_jacobian_matches_finite_differences(lf):
-    from leg_pin.hyq import _foot_jacobians
+    from leg_pin.baselines.hyq import _foot_jacobians
 
     q = random_configurations(lf, 10, seed=9)
     J, _ = _foot_jacobians(lf, q)
@@ -312,7 +312,7 @@ def test_actuator_summary_by_hand():
 
 
 def test_compare_with_hybrid(lf):
-    from leg_pin.lagrangian import inverse_dynamics as hybrid_id
+    from leg_pin.dynamics.lagrangian import inverse_dynamics as hybrid_id
 
     specs = [
         hyq.trot_spec("straight", 0.3, 0.10),

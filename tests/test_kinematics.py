@@ -7,8 +7,8 @@ import pytest
 from conftest import assert_close, random_reachable_feet, random_reachable_lengths
 
 from leg_pin.errors import WorkspaceError
-from leg_pin.kinematics import forward_kinematics, inverse_kinematics, pose_from_angles, reachable
-from leg_pin.workspace import sample_workspace
+from leg_pin.model.kinematics import forward_kinematics, inverse_kinematics, pose_from_angles, reachable
+from leg_pin.model.workspace import sample_workspace
 
 
 def test_nominal_pose(params):

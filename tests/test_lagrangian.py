@@ -1,4 +1,4 @@
-"""Hand-derived velocity model and Lagrangian dynamics (leg_pin.lagrangian).
+"""Hand-derived velocity model and Lagrangian dynamics (leg_pin.dynamics.lagrangian).
 
 The references here are built from the mechanism points of the position kinematics only (body
 axes, plane normal and centres of mass from point differences), then differentiated by central
@@ -11,9 +11,7 @@ import numpy as np
 import pytest
 from conftest import assert_close, random_reachable_feet, random_reachable_lengths
 
-from leg_pin.errors import LegPinError, SingularityError, WorkspaceError
-from leg_pin.kinematics import forward_kinematics, inverse_kinematics, pose_from_angles, within_limits
-from leg_pin.lagrangian import (
+from leg_pin.dynamics.lagrangian import (
     BODY_NAMES,
     SINGULARITY_TOLERANCE,
     body_accelerations,
@@ -25,6 +23,8 @@ from leg_pin.lagrangian import (
     velocity_model,
     velocity_product,
 )
+from leg_pin.errors import LegPinError, SingularityError, WorkspaceError
+from leg_pin.model.kinematics import forward_kinematics, inverse_kinematics, pose_from_angles, within_limits
 
 H_POS = 1e-6  # finite-difference step in the foot position [m]
 NOMINAL = np.array([0.0, 0.0, -0.80])

@@ -5,10 +5,10 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close, random_reachable_feet
 
-from leg_pin.configuration import close_loops, configuration_from_foot, configuration_from_lengths
 from leg_pin.errors import ModelFileError, SingularityError, WorkspaceError
-from leg_pin.kinematics import inverse_kinematics
-from leg_pin.model import diagnose, load_leg, loop_residuals, urdf_dir
+from leg_pin.model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
+from leg_pin.model.kinematics import inverse_kinematics
+from leg_pin.model.loader import diagnose, load_leg, loop_residuals, urdf_dir
 
 FEET = random_reachable_feet(100, seed=11)
 
@@ -149,7 +149,7 @@ def test_sidecar_errors(tmp_path):
 
 def test_leg_from_varied_parameters_matches_its_kinematics(params):
     """The in-memory model of varied parameters follows the analytic model of the same parameters."""
-    from leg_pin.model import leg_from_parameters
+    from leg_pin.model.loader import leg_from_parameters
 
     varied = params.replace(geometry__l7=0.12, geometry__l10=0.28, nominal_height=0.75).with_mass_scale(2.0)
     leg = leg_from_parameters(varied)

@@ -6,8 +6,8 @@ from importlib import resources as _resources
 import pytest
 import yaml
 
-from leg_pin.errors import ParameterError
-from leg_pin.params import default_parameters, load_parameters, parameters_from_dict
+from leg_pin.errors import ParameterError, ParameterFileError
+from leg_pin.model.params import default_parameters, load_parameters, parameters_from_dict
 
 
 def _raw():
@@ -61,14 +61,16 @@ def test_bad_parameter_files_name_the_key(tmp_path, mutate, message):
 
 
 def test_unreadable_and_invalid_yaml(tmp_path):
-    with pytest.raises(ParameterError, match="cannot read parameter file"):
+    # file problems are OSErrors of leg_pin's hierarchy, never ValueErrors
+    assert issubclass(ParameterFileError, OSError) and not issubclass(ParameterFileError, ValueError)
+    with pytest.raises(ParameterFileError, match="cannot read parameter file"):
         load_parameters(tmp_path / "missing.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("geometry: [1, 2\n")
-    with pytest.raises(ParameterError, match="not valid YAML"):
+    with pytest.raises(ParameterFileError, match="not valid YAML"):
         load_parameters(bad)
     bad.write_text("!!python/object/apply:os.system ['true']\n")
-    with pytest.raises(ParameterError, match="not valid YAML"):  # safe_load refuses arbitrary objects
+    with pytest.raises(ParameterFileError, match="not valid YAML"):  # safe_load refuses arbitrary objects
         load_parameters(bad)
 
 

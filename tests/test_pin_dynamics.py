@@ -9,13 +9,8 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close, random_reachable_feet
 
-from leg_pin import lagrangian
-from leg_pin.configuration import configuration_from_pose
-from leg_pin.errors import LegPinError, SingularityError, WorkspaceError
-from leg_pin.gait import GaitSpec, gait_trajectory
-from leg_pin.kinematics import forward_kinematics, inverse_kinematics, reachable
-from leg_pin.model import loop_residuals
-from leg_pin.pin_dynamics import (
+from leg_pin.dynamics import lagrangian
+from leg_pin.dynamics.pinocchio_model import (
     BlockTriangular,
     LegDynamics,
     _condition,
@@ -26,6 +21,11 @@ from leg_pin.pin_dynamics import (
     potential_energy,
     velocity_map,
 )
+from leg_pin.errors import LegPinError, SingularityError, WorkspaceError
+from leg_pin.model.configuration import configuration_from_pose
+from leg_pin.model.kinematics import forward_kinematics, inverse_kinematics, reachable
+from leg_pin.model.loader import loop_residuals
+from leg_pin.motion.gait import GaitSpec, gait_trajectory
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _rng = np.random.default_rng(2024)
@@ -284,7 +284,7 @@ def test_velocity_map_against_finite_differences(dyn):
     ids=["validation", "straight"],
 )
 def test_agrees_with_the_hand_derived_model(dyn, spec):
-    """GV, D, T, U and tau against leg_pin.lagrangian along whole gaits, <= 1e-9 relative to the
+    """GV, D, T, U and tau against leg_pin.dynamics.lagrangian along whole gaits, <= 1e-9 relative to the
     largest |value| of each quantity."""
     traj = gait_trajectory(spec, samples=101)
     res = inverse_dynamics(dyn.leg, traj.p, traj.v, traj.a, traj.f_ground, dyn.params)

@@ -11,21 +11,21 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close
 
+from leg_pin.analysis.energy import TrotSpec, quadrature, trot_energy
 from leg_pin.cli.quadruped import main as quadruped_main
-from leg_pin.energy import EnergyError, TrotSpec, quadrature, trot_energy
-from leg_pin.errors import LegPinError, WorkspaceError
-from leg_pin.gait import foot_trajectory
-from leg_pin.pin_dynamics import LegDynamics
-from leg_pin.quadruped import quadruped_from_parameters
-from leg_pin.quadruped_clearance import ClearanceError
-from leg_pin.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, load_quadruped_parameters
-from leg_pin.quadruped_dynamics import (
+from leg_pin.dynamics.pinocchio_model import LegDynamics
+from leg_pin.errors import LegPinError, TrotError, WorkspaceError
+from leg_pin.model.quadruped import quadruped_from_parameters
+from leg_pin.model.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, load_quadruped_parameters
+from leg_pin.motion.gait import foot_trajectory
+from leg_pin.quadruped.clearance import ClearanceError
+from leg_pin.quadruped.dynamics import (
     QuadrupedDynamics,
     QuadrupedMotionError,
     compare_trunk_motion,
     trot_dynamics,
 )
-from leg_pin.trot import mirrored_trajectory, peak_instants, trot_motion
+from leg_pin.quadruped.trot import mirrored_trajectory, peak_instants, trot_motion
 
 STRAIGHT = TrotSpec("straight", 0.6, 0.10)
 LATERAL = TrotSpec("lateral", 0.15, 0.05)
@@ -67,7 +67,7 @@ def test_fixed_trunk_reproduces_the_single_leg(dyn, single, trot):
 def test_fixed_trunk_energy_index_equals_the_single_leg_analysis(dyn, trot):
     quad = trot_dynamics(trot, dyn, "fixed", energy_samples=512, peak_samples=200)
     ref = trot_energy(trot, model="pinocchio", samples=512)
-    assert_close(quad.eta, ref.eta, rtol=1e-6, what="eta, trunk fixed vs leg_pin.energy")
+    assert_close(quad.eta, ref.eta, rtol=1e-6, what="eta, trunk fixed vs leg_pin.analysis.energy")
     assert_close(quad.energy_abs_J, ref.energy_abs_J, rtol=1e-6, what="PE")
     for k, leg in enumerate(LEG_NAMES):  # mirrored legs too (see the lateral test below for why)
         assert_close(quad.leg_abs_J[k], ref.leg_abs_J, rtol=1e-6, what=f"{leg} energy per cylinder")
@@ -256,9 +256,9 @@ def test_bad_input(dyn):
         dyn.inverse_dynamics(dataclasses.replace(motion, feet=feet))
     with pytest.raises(LegPinError, match="unknown leg name 'xx'"):
         dyn.inverse_dynamics(motion).leg("xx")
-    with pytest.raises(EnergyError, match=r"step length lambda \(step_m\) must be finite, got nan"):
+    with pytest.raises(TrotError, match=r"step length lambda \(step_m\) must be finite, got nan"):
         TrotSpec("straight", float("nan"), 0.1)
-    with pytest.raises(EnergyError, match=r"walking period T \(period_s\) must be finite"):
+    with pytest.raises(TrotError, match=r"walking period T \(period_s\) must be finite"):
         TrotSpec("straight", 0.3, 0.1, period_s=float("inf"))
     with pytest.raises(WorkspaceError, match=r"^lf leg: gait trajectory leaves the workspace"):
         trot_dynamics(TrotSpec("straight", 2.0, 0.1), dyn, energy_samples=64, peak_samples=20)

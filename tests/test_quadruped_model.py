@@ -7,10 +7,10 @@ import yourdfpy
 from conftest import assert_close, random_reachable_feet
 
 from leg_pin.errors import LegPinError, ParameterError
-from leg_pin.kinematics import inverse_kinematics
-from leg_pin.model import diagnose, loop_residuals, urdf_dir
-from leg_pin.quadruped import quadruped_configuration
-from leg_pin.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, load_quadruped_parameters
+from leg_pin.model.kinematics import inverse_kinematics
+from leg_pin.model.loader import diagnose, loop_residuals, urdf_dir
+from leg_pin.model.quadruped import quadruped_configuration
+from leg_pin.model.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, load_quadruped_parameters
 
 
 def test_structure_and_weight(robot):

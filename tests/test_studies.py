@@ -10,10 +10,9 @@ import numpy as np
 import pytest
 from conftest import assert_close
 
-import leg_pin.report as report
-from leg_pin.cli.study import main as study_main
-from leg_pin.energy import PointFailure, dynamics_function
-from leg_pin.studies import (
+import leg_pin.analysis.report as report
+from leg_pin.analysis.energy import PointFailure, dynamics_function
+from leg_pin.analysis.studies import (
     FAILS,
     HOLDS,
     PARTLY,
@@ -27,6 +26,7 @@ from leg_pin.studies import (
     run_study,
     sensitivity_study,
 )
+from leg_pin.cli.study import main as study_main
 
 #: A small version of the study (coarse sweeps, few samples) to keep the tests fast.
 SMALL = StudySettings(

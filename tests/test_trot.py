@@ -11,19 +11,19 @@ from conftest import assert_close
 
 from leg_pin.cli.view_quadruped import main as view_main
 from leg_pin.cli.view_quadruped import record_trot
-from leg_pin.energy import EnergyError, TrotSpec
 from leg_pin.errors import LegPinError, WorkspaceError
-from leg_pin.gait import foot_trajectory
-from leg_pin.model import loop_residuals
-from leg_pin.quadruped_clearance import (
+from leg_pin.model.loader import loop_residuals
+from leg_pin.model.quadruped_description import LEG_NAMES
+from leg_pin.motion.gait import foot_trajectory
+from leg_pin.motion.trot import TrotSpec
+from leg_pin.quadruped.clearance import (
     ClearanceError,
     box_depth,
     check_clearance,
     leg_clearance,
     segment_distance,
 )
-from leg_pin.quadruped_description import LEG_NAMES
-from leg_pin.trot import PAIRS, TrotError, peak_instants, trot_configurations, trot_motion
+from leg_pin.quadruped.trot import PAIRS, TrotError, peak_instants, trot_configurations, trot_motion
 
 STRAIGHT = TrotSpec("straight", 0.6, 0.10)
 LATERAL = TrotSpec("lateral", 0.15, 0.05)
@@ -191,11 +191,11 @@ def test_bad_input(quadruped_params):
         trot_motion(STRAIGHT, [0.1], trunk="flying")
     with pytest.raises(TrotError, match=r"trot instant 1 is not finite: nan"):
         trot_motion(STRAIGHT, [0.1, float("nan")])
-    with pytest.raises(TrotError, match="must be a leg_pin.energy.TrotSpec"):
+    with pytest.raises(TrotError, match="must be a leg_pin.motion.trot.TrotSpec"):
         trot_motion("straight", [0.1])
     with pytest.raises(TrotError, match="even integer"):
         peak_instants(STRAIGHT, 7)
-    with pytest.raises(EnergyError, match=r"step length lambda \(step_m\) must be finite, got inf"):
+    with pytest.raises(TrotError, match=r"step length lambda \(step_m\) must be finite, got inf"):
         TrotSpec("lateral", float("inf"), 0.1)
     with pytest.raises(WorkspaceError, match=r"^lf leg: gait trajectory leaves the workspace at t = "):
         trot_motion(TrotSpec("straight", 1.5, 0.1), np.linspace(0, 1, 11))

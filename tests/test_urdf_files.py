@@ -13,9 +13,9 @@ import yourdfpy
 from conftest import assert_close, random_reachable_feet
 
 from leg_pin.cli.generate_urdf import main as generate_main
-from leg_pin.configuration import configuration_from_foot
-from leg_pin.model import urdf_dir
-from leg_pin.urdf_writer import generated_files, stale_files
+from leg_pin.model.configuration import configuration_from_foot
+from leg_pin.model.loader import urdf_dir
+from leg_pin.model.urdf import generated_files, stale_files
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -112,7 +112,7 @@ def test_wheel_ships_the_urdf_files(tmp_path):
         assert needed in names
     site = tmp_path / "site"
     zipfile.ZipFile(wheel).extractall(site)
-    probe = "import leg_pin.model as m; leg = m.load_leg(); print(m.urdf_dir()); print(leg.model.nq)"
+    probe = "import leg_pin.model.loader as m; leg = m.load_leg(); print(m.urdf_dir()); print(leg.model.nq)"
     env = dict(os.environ, PYTHONPATH=str(site))
     run = subprocess.run(
         [sys.executable, "-c", probe], capture_output=True, text=True, cwd=tmp_path, env=env, timeout=120

@@ -18,13 +18,13 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close
 
-from leg_pin import _meshcat_scene as scene
-from leg_pin import viewer
 from leg_pin.cli.view_motion import main
-from leg_pin.configuration import configuration_from_foot
-from leg_pin.gait import GaitSpec, foot_trajectory, gait_trajectory, sample_times
-from leg_pin.trajectory_csv import COLUMNS, write_csv
-from leg_pin.viewer import LiveServer, ViewerError, load_visual_model, record_foot_motion, record_motion
+from leg_pin.model.configuration import configuration_from_foot
+from leg_pin.motion.gait import GaitSpec, foot_trajectory, gait_trajectory, sample_times
+from leg_pin.motion.trajectory_csv import COLUMNS, write_csv
+from leg_pin.viewer import _scene as scene
+from leg_pin.viewer import recording as viewer
+from leg_pin.viewer.recording import LiveServer, ViewerError, load_visual_model, record_foot_motion, record_motion
 
 REPO = Path(__file__).resolve().parent.parent
 CHROMIUM = "/usr/bin/chromium"
@@ -169,7 +169,7 @@ def test_force_arrow_follows_the_ground_force(page_path, validation_gait):
 
 
 def test_scene_shows_leg_colours_hip_mount_ground_path_and_frames_the_motion(leg, visual_model, page_path, recording):
-    from leg_pin.description import MATERIALS
+    from leg_pin.model.description import MATERIALS
 
     commands = _commands(page_path)
     objects = {c["path"]: c["object"] for c in commands if c["type"] == "set_object"}
@@ -314,7 +314,7 @@ def _colour_pixels(png: bytes, rgb, tol: float = 0.035) -> int:
 def test_page_plays_in_a_headless_browser_with_network_blocked(
     browser_context, page_path, recording, leg, visual_model
 ):
-    from leg_pin.description import MATERIALS
+    from leg_pin.model.description import MATERIALS
 
     browser_context.set_offline(True)
     try:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..gait import DIRECTIONS, GaitSpec
+from ..motion.gait import DIRECTIONS, GaitSpec
 
 #: Command-line option -> GaitSpec field.
 GAIT_OPTIONS = {

@@ -10,8 +10,8 @@ import sys
 import time
 from pathlib import Path
 
+from ..analysis.fig4 import FigureWorker
 from ..errors import LegPinError
-from ..fig4 import FigureWorker
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -24,7 +24,7 @@ def main(argv: list[str] | None = None) -> int:
         # The figure is drawn by a helper process that imports matplotlib while this one imports
         # Pinocchio and the models (hence the import here, after the helper has started) and runs them.
         with FigureWorker() as worker:
-            from ..crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
+            from ..analysis.crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
 
             results = [run_case(name, spec, args.samples) for name, spec in DEFAULT_CASES.items()]
             print(format_table(results))

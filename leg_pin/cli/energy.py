@@ -13,11 +13,11 @@ import argparse
 import json
 import sys
 
-from ..energy import DEFAULT_SAMPLES, MODELS, PERIOD_S, STANCE_LOAD_N, TrotSpec, trot_energy
+from ..analysis.energy import DEFAULT_SAMPLES, MODELS, PERIOD_S, STANCE_LOAD_N, TrotSpec, trot_energy
+from ..analysis.hydraulics import CylinderSpec, summarize
 from ..errors import LegPinError
-from ..gait import DIRECTIONS
-from ..hydraulics import CylinderSpec, summarize
-from ..params import default_parameters
+from ..model.params import default_parameters
+from ..motion.gait import DIRECTIONS
 
 CYLINDERS = ("upper", "lower", "swing")
 

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import LegPinError
-from ..gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
-from ..params import LegParameters, default_parameters
-from ..trajectory_csv import CYLINDER_NAMES, check_output_path, write_csv
+from ..model.params import LegParameters, default_parameters
+from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
+from ..motion.trajectory_csv import CYLINDER_NAMES, check_output_path, write_csv
 from ._gait_options import add_gait_options, gait_spec
 
 MODELS = ("hand", "pinocchio")
@@ -26,8 +26,8 @@ def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters):
     """Cylinder lengths, rates and forces along ``traj`` with the chosen model.
 
     Args:
-        model: "hand" (Lagrangian model, leg_pin.lagrangian) or "pinocchio" (constrained inverse
-            dynamics on the URDF, leg_pin.pin_dynamics).
+        model: "hand" (Lagrangian model, leg_pin.dynamics.lagrangian) or "pinocchio" (constrained inverse
+            dynamics on the URDF, leg_pin.dynamics.pinocchio_model).
         traj: The foot trajectory.
         params: Leg parameters.
 
@@ -35,12 +35,12 @@ def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters):
         An object with ``tau``, ``lengths`` and ``ldot``, each (N, 3) (upper, lower, swing) [N, m, m/s].
     """
     if model == "hand":
-        from ..lagrangian import inverse_dynamics
+        from ..dynamics.lagrangian import inverse_dynamics
 
         return inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, params=params)
     if model == "pinocchio":
-        from ..model import load_leg
-        from ..pin_dynamics import inverse_dynamics as pin_inverse_dynamics
+        from ..dynamics.pinocchio_model import inverse_dynamics as pin_inverse_dynamics
+        from ..model.loader import load_leg
 
         return pin_inverse_dynamics(load_leg(), traj.p, traj.v, traj.a, traj.f_ground)
     raise LegPinError(f"model must be one of {MODELS}, got {model!r}")

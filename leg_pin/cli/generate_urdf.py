@@ -8,9 +8,9 @@ import sys
 from pathlib import Path
 
 from ..errors import LegPinError
-from ..params import load_parameters
-from ..quadruped_description import load_quadruped_parameters
-from ..urdf_writer import stale_files, write_files
+from ..model.params import load_parameters
+from ..model.quadruped_description import load_quadruped_parameters
+from ..model.urdf import stale_files, write_files
 
 REPO_URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
 

@@ -7,7 +7,7 @@ Main case (--direction, --step, --lift, --period, --height; default: straight, s
 trunk fixed (hips fixed, the paper's analysis) and moving (stance feet not slipping), the energy
 index eta and the unbalanced base wrench. Sweep (unless --no-sweep): the energy sweeps of Fig. 6a
 (straight, lift 0.10 m, steps 0.1-0.9 m) and Fig. 7a (lateral, lift 0.05 m, steps 0.05-0.25 m).
-HyQ (unless --no-hyq): ``leg_pin.hyq.compare_with_hybrid`` on the same sweeps. Prints progress and
+HyQ (unless --no-hyq): ``leg_pin.baselines.hyq.compare_with_hybrid`` on the same sweeps. Prints progress and
 where it wrote the files.
 """
 
@@ -23,13 +23,13 @@ from pathlib import Path
 import numpy as np
 
 from .._atomic import write_atomic
-from ..energy import DEFAULT_SAMPLES, TrotSpec
+from ..analysis.energy import DEFAULT_SAMPLES, TrotSpec
 from ..errors import LegPinError
-from ..gait import DIRECTIONS
-from ..quadruped import load_quadruped, quadruped_from_parameters
-from ..quadruped_clearance import LEG_GAP_M, leg_clearance
-from ..quadruped_description import LEG_NAMES, load_quadruped_parameters
-from ..quadruped_dynamics import (
+from ..model.quadruped import load_quadruped, quadruped_from_parameters
+from ..model.quadruped_description import LEG_NAMES, load_quadruped_parameters
+from ..motion.gait import DIRECTIONS
+from ..quadruped.clearance import LEG_GAP_M, leg_clearance
+from ..quadruped.dynamics import (
     CYLINDERS,
     PEAK_SAMPLES,
     QuadrupedDynamics,
@@ -38,7 +38,7 @@ from ..quadruped_dynamics import (
     compare_trunk_motion,
     relative_change,
 )
-from ..trot import trot_motion
+from ..quadruped.trot import trot_motion
 
 REPORT_NAME = "quadruped_report.md"
 SUMMARY_NAME = "quadruped_summary.json"
@@ -188,7 +188,7 @@ def clearance_markdown(dynamics: QuadrupedDynamics, trot: TrotSpec) -> str:
     pairs = ", ".join(f"{a}-{b} {d:.3f} m ({pa} / {pb})" for (a, b), (d, pa, pb) in nominal.leg_distance_m.items())
     lines = [
         "Link centre lines (segments between mechanism points) against the trunk box and between legs "
-        f"(leg_pin.quadruped_clearance; legs must stay {LEG_GAP_M:g} m apart, nothing may enter the trunk box):",
+        f"(leg_pin.quadruped.clearance; legs must stay {LEG_GAP_M:g} m apart, nothing may enter the trunk box):",
         "",
         f"* nominal stance: {'clear' if nominal.clear else 'INTERFERENCE'}; deepest part in the trunk "
         f"{nominal.max_trunk_depth_m:.4f} m (0 = lying in a face); closest legs: {pairs}.",
@@ -279,7 +279,8 @@ def build_report(args, progress=print) -> tuple[str, dict]:
         f"2 lambda / (T/2) at mid-stance ({4 * main_trot.step_m / main_trot.period_s:g} m/s in the main case) and "
         f"accelerates at +-4 lambda / (T/2)^2 ({16 * main_trot.step_m / main_trot.period_s**2:g} m/s^2).",
         f"* The trunk travels 2 lambda per period (two stances of lambda each), {m.distance_per_period_m:g} m in the "
-        "main case. The single-leg energy index (leg_pin.energy) divides by L1 = lambda per period; both are shown.",
+        "main case. The single-leg energy index (leg_pin.analysis.energy) divides by L1 = lambda per period; "
+        "both are shown.",
         "* Trunk fixed = the paper's analysis: the hips held still, each leg the single leg on the gait (the feet "
         "slide back in stance); the whole-robot model then reproduces the single-leg forces and eta (tested to "
         "<= 1e-6 relative). Trunk moving = the same foot paths relative to the hips with the trunk carried; a trunk "
@@ -322,7 +323,7 @@ def build_report(args, progress=print) -> tuple[str, dict]:
     if not args.no_hyq:
         parts += ["## Serial-leg baseline: HyQ (fixed hip) against the hybrid leg (fixed hip)", ""]
         try:
-            from ..hyq import compare_with_hybrid, comparison_markdown
+            from ..baselines.hyq import compare_with_hybrid, comparison_markdown
 
             hyq_start = time.perf_counter()
             parts.append(comparison_markdown(compare_with_hybrid()))
@@ -330,7 +331,8 @@ def build_report(args, progress=print) -> tuple[str, dict]:
         except (LegPinError, ImportError) as exc:
             parts.append(f"HyQ baseline not available: {' '.join(str(exc).split())}\n")
     parts.append(
-        f"Numerics: energies on {args.energy_samples} Gauss nodes per period (leg_pin.energy.quadrature); peaks on "
+        f"Numerics: energies on {args.energy_samples} Gauss nodes per period "
+        "(leg_pin.analysis.energy.quadrature); peaks on "
         f"{args.peak_samples} instants per period plus both one-sided states at the switch instants; wrench "
         f"statistics on the {args.peak_samples} instants.\n"
     )

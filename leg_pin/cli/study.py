@@ -15,11 +15,9 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from ..energy import MODELS
-from ..errors import LegPinError
-from ..params import default_parameters
-from ..report import REPORT_NAME, report_markdown, write_figures, write_report
-from ..studies import (
+from ..analysis.energy import MODELS
+from ..analysis.report import REPORT_NAME, report_markdown, write_figures, write_report
+from ..analysis.studies import (
     StudySettings,
     judge_claims,
     light_settings,
@@ -27,6 +25,8 @@ from ..studies import (
     run_study,
     sensitivity_study,
 )
+from ..errors import LegPinError
+from ..model.params import default_parameters
 
 
 def _output_folder(path: Path) -> Path:

@@ -2,7 +2,7 @@
 off-screen, into one self-contained HTML page that plays it in a loop: the trunk and four legs, the
 ground (z = 0), every foot's path in the world and the ground force on each stance foot.
 
-The trot is :mod:`leg_pin.trot`'s (options as scripts/energy.py's: --direction, --step, --lift,
+The trot is :mod:`leg_pin.quadruped.trot`'s (options as scripts/energy.py's: --direction, --step, --lift,
 --period, --height; default: straight, step 0.3 m, lift 0.10 m, period 1 s). With --trunk moving
 (default) the trunk is carried so that stance feet do not slip (it advances stop-and-go, 2 lambda
 per period); with --trunk fixed it is held still and the feet slide back in stance (the paper's
@@ -20,13 +20,21 @@ from pathlib import Path
 
 import numpy as np
 
-from ..energy import TrotSpec
 from ..errors import LegPinError
-from ..gait import DIRECTIONS
-from ..quadruped import load_quadruped
-from ..quadruped_description import LEG_NAMES
-from ..trot import TRUNK_MODES, trot_configurations, trot_motion
-from ..viewer import Camera, ForceArrow, GroundPlane, Polyline, check_output_path, load_visual_model, record_motion
+from ..model.quadruped import load_quadruped
+from ..model.quadruped_description import LEG_NAMES
+from ..motion.gait import DIRECTIONS
+from ..motion.trot import TrotSpec
+from ..quadruped.trot import TRUNK_MODES, trot_configurations, trot_motion
+from ..viewer.recording import (
+    Camera,
+    ForceArrow,
+    GroundPlane,
+    Polyline,
+    check_output_path,
+    load_visual_model,
+    record_motion,
+)
 
 #: Colours of the feet's paths, per leg.
 PATH_RGB = {"lf": (0.85, 0.05, 0.70), "rf": (0.05, 0.45, 0.85), "lh": (0.95, 0.50, 0.05), "rh": (0.10, 0.65, 0.20)}
@@ -40,7 +48,7 @@ def record_trot(
     """Record the quadruped trotting.
 
     Args:
-        robot: The loaded :class:`~leg_pin.quadruped.ClosedLoopQuadruped`.
+        robot: The loaded :class:`~leg_pin.model.quadruped.ClosedLoopQuadruped`.
         trot: The trot.
         trunk: "moving" or "fixed".
         periods: Number of periods recorded, >= 1.
@@ -48,7 +56,7 @@ def record_trot(
         visual_model: Visual geometry (default: from ``robot.urdf_path``).
 
     Returns:
-        The :class:`~leg_pin.viewer.Recording`.
+        The :class:`~leg_pin.viewer.recording.Recording`.
 
     Raises:
         LegPinError: Bad options, feet outside the workspace, legs interfering.

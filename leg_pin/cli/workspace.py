@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from ..errors import LegPinError
-from ..workspace import plot_workspace, sample_workspace
+from ..model.workspace import plot_workspace, sample_workspace
 
 #: The paper's reported extent (section 1.3): about 1000 mm along X and 450 mm of height.
 PAPER_EXTENT_MM = {"x": 1000.0, "z": 450.0}

@@ -1,0 +1,924 @@
+"""Constrained inverse and forward dynamics of the leg with Pinocchio, along a foot trajectory.
+
+Given a foot trajectory (p, v, a) in the hip frame and the force of the ground on the foot, this
+module builds constraint-consistent joint trajectories of the closed-loop model of
+:func:`~leg_pin.model.loader.load_leg` and solves for the three cylinder forces. Everything is batched
+over samples: arrays are (N, ...), SI units, hip frame unless stated otherwise.
+
+Position level
+    q comes from the analytic pose (:func:`~leg_pin.model.configuration.configuration_from_pose`,
+    every loop closed to round-off).
+
+Velocity level
+    One ``pin.computeJointJacobians`` call per sample gives the world-frame joint Jacobian J
+    (column k: the spatial motion of joint k, linear part at the hip origin O). A point P
+    carried by body j moves with ``J_P qdot``, ``J_P = J_lin - [P]x J_ang`` restricted to the
+    columns supporting j (what ``pin.getFrameJacobian(..., LOCAL_WORLD_ALIGNED)`` returns). Each
+    loop k is a pin shared by two bodies whose frames coincide at the mechanism point P_k (taken
+    from the analytic pose; at construction each loop's frames are matched to a mechanism point
+    against Pinocchio's frame placements, and the tests compare the Jacobians with
+    ``pin.getConstraintsJacobian`` and ``pin.getFrameJacobian`` to round-off); its
+    rows ``J_c,k = R_leg^T (J_P,1 - J_P,2)`` are expressed in the leg-frame axes (the hip frame
+    rolled by the hip roll phi). Every loop is planar, so one row per loop, along its plane
+    normal, is identically zero (18 rows, rank 12): leg-frame y for the five loops of the leg
+    plane, x for the swing-cylinder loop K (lateral plane x = x_M). These rows are located, not
+    assumed: at construction the row of each loop that vanishes at several configurations is
+    found and the remaining 12 are checked to be independent. With the foot rows,
+
+        A qdot = [J_sel; R_leg^T J_foot] qdot = [0; R_leg^T v],   Z = A^-1[:, 12:] R_leg^T,
+
+    qdot = Z v: Z maps the foot velocity (hip axes) to qdot (J_c Z = 0, J_foot Z = I).
+
+Acceleration level
+    The classical acceleration of P at qddot = 0 (the drift) is
+    ``gamma_P = a_j + alpha_j x P + omega_j x v_P``: (a_j, alpha_j) is body j's spatial
+    acceleration at O at qddot = 0, ``sum_{k in support(j)} dJ_k qdot_k``, with
+    ``dJ_k = V_parent(k) x J_k`` (spatial cross product, V the bodies' spatial velocities from J
+    and qdot). This is Pinocchio's ``data.dJ`` of ``computeJointJacobiansTimeVariation`` (the
+    tests compare the two to round-off), here obtained without a second Pinocchio pass. Then
+
+        A qddot = [-gamma_sel; R_leg^T (a - gamma_foot)].
+
+    Drift terms are used rather than a particular solution of ``pin.constraintDynamics`` plus a
+    null-space correction because they are exact (no proximal iterations) and cost no extra
+    Pinocchio call; ``pin.constraintDynamics`` stays as the independent forward check.
+
+    A is block lower-triangular up to a permutation of rows and columns (the hip roll, the swing
+    loop, the pantograph, and each planar cylinder loop form separate blocks), found once at
+    construction from its sparsity; A^-1 is then built block by block (one 8x8 block, the rest
+    1x1 and 2x2), which is several times cheaper than a dense batched inverse. Entries outside
+    that structure are exact zeros or round-off (|x| <= 1e-12 of the largest entry, checked on
+    every call).
+
+Dynamics
+    ``pin.rneaInParallel`` (one call for all samples) gives b0 = rnea(q, qdot, qddot). With S the
+    selection of the three cylinder coordinates (upper AB, lower CD, swing KN),
+
+        S^T tau + J_c^T lam = b0 - J_foot^T F_ground = b.
+
+    [S^T, J_sel^T] is square and regular away from singularities, so tau and the 12 in-plane loop
+    forces are unique; the six plane-normal components of lam multiply zero rows of J_c and are
+    undetermined (returned as 0). Projecting on Z (J_c Z = 0): ``GV^T tau = Z^T b`` with
+    ``GV = S Z`` (l_dot = GV v), so ``tau = GV^-T Z^T b``; the loop forces solve
+    ``A^T [lam_sel; 0] = b - S^T tau``. tau > 0 pushes the cylinder apart (it is the generalised
+    force on the prismatic coordinate = cylinder length). lam_k is the force on the body of the
+    loop's first frame from the body of its second frame, leg-frame axes [N].
+
+Forward direction
+    :meth:`LegDynamics.forward_dynamics` feeds ``S^T tau + J_foot^T F_ground`` to
+    ``pin.constraintDynamics`` (proximal settings: the zero rows make its plain Cholesky
+    singular) and returns qddot and Pinocchio's classical foot acceleration.
+
+Energies and foot-coordinate maps
+    ``pin.computeKineticEnergy`` and ``pin.computePotentialEnergy`` per sample; GV_pin = S Z and
+    D_pin = Z^T M Z (M from ``pin.crba``) for comparison with the hand-derived model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import pinocchio as pin
+
+from .._samples import sample_array
+from ..errors import ModelFileError, SingularityError
+from ..model.configuration import configuration_from_pose
+from ..model.kinematics import inverse_kinematics
+from ..model.loader import ClosedLoopLeg, load_leg
+from ..model.params import LegParameters, default_parameters
+
+#: Condition estimate (max|a_ij| max|(a^-1)_ij|) of A or of GV above which a sample is reported as
+#: singular. Over the workspace A stays below ~12 and GV below ~70; near a cylinder's dead point
+#: GV's estimate grows like 3.7 / s with s the transmission sine, so 1e7 flags s < ~4e-7, close to
+#: the hand-derived model's threshold (lagrangian.SINGULARITY_TOLERANCE = 1e-6 on s).
+SINGULAR_CONDITION = 1e7
+#: Entries of the loop/foot Jacobians below this fraction of the largest one are structural
+#: zeros (exact zeros or round-off), both for the plane-normal rows and for the block structure.
+STRUCTURAL_ZERO_RTOL = 1e-12
+#: pin.constraintDynamics proximal settings. Its absolute residual includes the undetermined
+#: plane-normal rows and never vanishes, so convergence is judged by the change of the loop forces
+#: between iterations [N]. PROX_MU is the proximal regularisation added to the Delassus matrix.
+PROX_ABSOLUTE_ACCURACY = 1e-14
+PROX_LAMBDA_STEP_N = 1e-6
+PROX_MU = 1e-6
+PROX_MAX_ITER = 30
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+@dataclass(frozen=True)
+class JointTrajectory:
+    """Constraint-consistent joint trajectory of the tree model, with its foot-level maps.
+
+    Attributes:
+        q: Joint coordinates, (N, 15) [rad or m].
+        qdot: Joint velocities, (N, 15) [rad/s or m/s].
+        qddot: Joint accelerations, (N, 15) [rad/s^2 or m/s^2].
+        z_map: Z, foot velocity (hip axes) -> qdot at fixed q, (N, 15, 3) [rad/m or 1].
+        foot_jacobian: J_foot, the foot point's translation Jacobian in hip axes, (N, 3, 15).
+        loop_entries: Non-zero entries of J_c, (N, n) [m or 1].
+        loop_entry_index: Their flat indices in an (18, 15) matrix, (n,).
+    """
+
+    q: np.ndarray
+    qdot: np.ndarray
+    qddot: np.ndarray
+    z_map: np.ndarray
+    foot_jacobian: np.ndarray
+    loop_entries: np.ndarray
+    loop_entry_index: np.ndarray
+
+    @cached_property
+    def loop_jacobian(self) -> np.ndarray:
+        """J_c, the 18 loop rows in leg-frame axes, (N, 18, 15) [m or 1]; the six plane-normal
+        rows are identically zero."""
+        n, nv = self.q.shape
+        jc = np.zeros((n, 18 * nv))
+        jc[:, self.loop_entry_index] = self.loop_entries
+        return jc.reshape(n, 18, nv)
+
+
+@dataclass(frozen=True)
+class InverseDynamicsResult:
+    """Cylinder forces and loop forces along a foot trajectory.
+
+    Attributes:
+        tau: Cylinder forces (upper AB, lower CD, swing KN), (N, 3) [N]; > 0 pushes apart.
+        lam: Loop forces, 3 per loop in the order of ``ClosedLoopLeg.constraint_models``, on the
+            body of the loop's first frame, leg-frame axes, (N, 18) [N]; plane-normal entries 0.
+        q: Joint coordinates, (N, 15).
+        qdot: Joint velocities, (N, 15).
+        qddot: Joint accelerations, (N, 15).
+        lengths: Cylinder lengths (l2, l4, l8) = actuated q, (N, 3) [m].
+        ldot: Cylinder rates, (N, 3) [m/s].
+        residual: S^T tau + J_c^T lam - (rnea(q, qdot, qddot) - J_foot^T F_ground), (N, 15)
+            [N or N m].
+        rnea: rnea(q, qdot, qddot), (N, 15) [N or N m].
+        trajectory: The joint trajectory and its Jacobians.
+    """
+
+    tau: np.ndarray
+    lam: np.ndarray
+    q: np.ndarray
+    qdot: np.ndarray
+    qddot: np.ndarray
+    lengths: np.ndarray
+    ldot: np.ndarray
+    residual: np.ndarray
+    rnea: np.ndarray
+    trajectory: JointTrajectory
+
+
+@dataclass(frozen=True)
+class ForwardDynamicsResult:
+    """Output of ``pin.constraintDynamics`` per sample.
+
+    Attributes:
+        qddot: Joint accelerations, (N, 15).
+        foot_acceleration: Classical acceleration of the foot point, hip axes, (N, 3) [m/s^2].
+        iterations: Proximal iterations used per sample, (N,).
+    """
+
+    qddot: np.ndarray
+    foot_acceleration: np.ndarray
+    iterations: np.ndarray
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product of component-major vectors (3, ...), broadcasting over the rest."""
+    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _to_leg_axes(x: np.ndarray, c: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """R_x(phi)^T x of component-major vectors (3, N, ...); c, s = cos, sin phi broadcast to (N, ...)."""
+    return np.stack([x[0], c * x[1] + s * x[2], c * x[2] - s * x[1]])
+
+
+def _inverse_small(m: np.ndarray) -> np.ndarray:
+    """Inverses of a batch (N, k, k) of small matrices; singular samples give inf or nan."""
+    k = m.shape[-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if k == 1:
+            return 1.0 / m
+        if k == 2:
+            det = m[:, 0, 0] * m[:, 1, 1] - m[:, 0, 1] * m[:, 1, 0]
+            adj = np.stack([m[:, 1, 1], -m[:, 0, 1], -m[:, 1, 0], m[:, 0, 0]], axis=-1).reshape(m.shape)
+            return adj / det[:, None, None]
+        if k == 3:
+            a, b, c = m[:, 0, 0], m[:, 0, 1], m[:, 0, 2]
+            d, e, f = m[:, 1, 0], m[:, 1, 1], m[:, 1, 2]
+            g, h, i = m[:, 2, 0], m[:, 2, 1], m[:, 2, 2]
+            adj = np.stack(
+                [e * i - f * h, c * h - b * i, b * f - c * e]
+                + [f * g - d * i, a * i - c * g, c * d - a * f]
+                + [d * h - e * g, b * g - a * h, a * e - b * d],
+                axis=-1,
+            ).reshape(m.shape)
+            det = a * adj[:, 0, 0] + b * adj[:, 1, 0] + c * adj[:, 2, 0]
+            return adj / det[:, None, None]
+    try:
+        return np.linalg.inv(m)
+    except np.linalg.LinAlgError:  # exactly singular samples: mark them, invert the others
+        out = np.full_like(m, np.inf)
+        for i in range(m.shape[0]):
+            try:
+                out[i] = np.linalg.inv(m[i])
+            except np.linalg.LinAlgError:
+                pass
+        return out
+
+
+def _condition(a: np.ndarray, a_inv: np.ndarray) -> np.ndarray:
+    """Condition estimate max|a_ij| max|(a^-1)_ij| of a batch (N, n, n) of matrices from the
+    matrices and their inverses; it lies between cond_inf / n^2 and cond_inf. nan if singular."""
+    n = a.shape[0]
+    with np.errstate(invalid="ignore"):
+        return np.abs(a.reshape(n, -1)).max(axis=1) * np.abs(a_inv.reshape(n, -1)).max(axis=1)
+
+
+def rnea_batch(pool, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray, num_threads: int = 1) -> np.ndarray:
+    """rnea(q, qdot, qddot) of every sample in one ``pin.rneaInParallel`` call, (N, nv).
+
+    Args:
+        pool: A ``pin.ModelPool`` of the model.
+        q: Joint coordinates, (N, nq).
+        qdot: Joint velocities, (N, nv).
+        qddot: Joint accelerations, (N, nv).
+        num_threads: Threads of the parallel call.
+    """
+    out = np.empty((qdot.shape[1], q.shape[0]), order="F")
+    pin.rneaInParallel(
+        num_threads, pool, np.asfortranarray(q.T), np.asfortranarray(qdot.T), np.asfortranarray(qddot.T), out
+    )
+    return out.T
+
+
+class BlockTriangular:
+    """Row and column permutations bringing a square sparsity pattern to block lower-triangular
+    form (maximum matching, then strongly connected components: the Dulmage-Mendelsohn fine
+    decomposition), and batched inversion in that form.
+
+    Args:
+        pattern: (n, n) boolean sparsity pattern, structurally nonsingular.
+
+    Attributes:
+        rows: T = A[rows][:, cols] is block lower-triangular.
+        cols: See ``rows``.
+        blocks: (offset, size) of each diagonal block of T, in solving order.
+        pattern: (n, n) pattern of T (permuted input pattern).
+        couplings: Per block, the earlier columns of T its rows involve.
+
+    Raises:
+        ModelFileError: The pattern is structurally singular.
+    """
+
+    def __init__(self, pattern: np.ndarray) -> None:
+        n = pattern.shape[0]
+        row_of_col = np.full(n, -1)
+
+        def augment(r: int, seen: np.ndarray) -> bool:
+            for c in np.flatnonzero(pattern[r]):
+                if not seen[c]:
+                    seen[c] = True
+                    if row_of_col[c] < 0 or augment(int(row_of_col[c]), seen):
+                        row_of_col[c] = r
+                        return True
+            return False
+
+        for r in range(n):
+            if not augment(r, np.zeros(n, dtype=bool)):
+                raise ModelFileError(f"the foot-coordinate map has a structurally singular pattern (row {r})")
+        # Column c is solved from row row_of_col[c], which also involves the columns deps[c].
+        deps = [np.flatnonzero(pattern[row_of_col[c]]) for c in range(n)]
+        index: dict[int, int] = {}
+        low: dict[int, int] = {}
+        stack: list[int] = []
+        blocks: list[list[int]] = []
+
+        def visit(c: int) -> None:  # Tarjan: a component is emitted after everything it depends on
+            index[c] = low[c] = len(index)
+            stack.append(c)
+            for d in deps[c]:
+                d = int(d)
+                if d not in index:
+                    visit(d)
+                    low[c] = min(low[c], low[d])
+                elif d in stack:
+                    low[c] = min(low[c], index[d])
+            if low[c] == index[c]:
+                block = []
+                while True:
+                    x = stack.pop()
+                    block.append(x)
+                    if x == c:
+                        break
+                blocks.append(sorted(block))
+
+        for c in range(n):
+            if c not in index:
+                visit(c)
+        self.cols = np.concatenate([np.array(b, dtype=int) for b in blocks])
+        self.rows = row_of_col[self.cols]
+        sizes = [len(b) for b in blocks]
+        offsets = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int)
+        self.blocks = [(int(o), int(k)) for o, k in zip(offsets, sizes, strict=True)]
+        self.pattern = pattern[self.rows][:, self.cols]
+        for o, k in self.blocks:
+            if self.pattern[o : o + k, o + k :].any():
+                raise AssertionError("block decomposition is not triangular")  # cannot happen (Tarjan order)
+        self.couplings = [np.flatnonzero(self.pattern[o : o + k, :o].any(axis=0)) for o, k in self.blocks]
+
+    def inverse(self, t: np.ndarray) -> np.ndarray:
+        """T^-1 of a batch (N, n, n) of permuted matrices with T's pattern, by block forward
+        substitution (T^-1 is block lower-triangular too). Singular diagonal blocks give inf or
+        nan entries."""
+        x = np.zeros_like(t)
+        eye = np.eye(t.shape[1])
+        with np.errstate(invalid="ignore", over="ignore"):
+            for (o, k), dep in zip(self.blocks, self.couplings, strict=True):
+                d_inv = _inverse_small(t[:, o : o + k, o : o + k])
+                if dep.size:
+                    rhs = eye[o : o + k, : o + k] - t[:, o : o + k, dep] @ x[:, dep, : o + k]
+                    x[:, o : o + k, : o + k] = d_inv @ rhs
+                else:
+                    x[:, o : o + k, o : o + k] = d_inv
+        return x
+
+
+@dataclass(frozen=True)
+class _FootMap:
+    """Position-level quantities of N samples (internal).
+
+    Attributes: q (N, nq); t, t_inv: A permuted to block-triangular form and its inverse
+    (N, nv, nv); jw: joint Jacobians (6, N, nv); pts: tracked points (3, N, F) [m]; vals_hip:
+    non-zero point-Jacobian entries, hip axes (3, N, E); flat_leg: the same in leg-frame axes,
+    flattened to (N, 3E) with index r * E + e; c, s: cos, sin of the hip roll (N,);
+    z: foot velocity -> qdot (N, nv, 3).
+    """
+
+    q: np.ndarray
+    t: np.ndarray
+    t_inv: np.ndarray
+    jw: np.ndarray
+    pts: np.ndarray
+    vals_hip: np.ndarray
+    flat_leg: np.ndarray
+    c: np.ndarray
+    s: np.ndarray
+    z: np.ndarray
+
+
+class LegDynamics:
+    """Pinocchio dynamics of the closed-loop leg, batched over samples.
+
+    Build once and reuse: construction copies the model (gravity set from the parameters),
+    allocates Pinocchio data and a model pool for ``pin.rneaInParallel``, locates the redundant
+    loop rows and the block structure of the foot-coordinate map.
+
+    Args:
+        leg: The loaded model (default: :func:`~leg_pin.model.loader.load_leg`).
+        params: The parameters the model was generated from (default: the packaged ones).
+        num_threads: Threads of ``pin.rneaInParallel`` (default 1: on a 2-core machine the
+            threading overhead outweighs the gain for this small model).
+
+    Raises:
+        ModelFileError: The loops are not planar point loops, or the model's frames do not sit
+            on the analytic mechanism points of ``params``.
+    """
+
+    def __init__(
+        self, leg: ClosedLoopLeg | None = None, params: LegParameters | None = None, num_threads: int = 1
+    ) -> None:
+        self.leg = leg or load_leg()
+        self.params = params or default_parameters()
+        self.num_threads = int(num_threads)
+        model = pin.Model(self.leg.model)
+        model.gravity = pin.Motion(np.array([0.0, 0.0, -self.params.gravity]), np.zeros(3))
+        self.model = model
+        self.data = model.createData()
+        self.pool = pin.ModelPool(model, self.num_threads)
+        self.idx_q = np.asarray(self.leg.actuated_idx_q)
+        self.idx_v = np.asarray(self.leg.actuated_idx_v)
+        self.hip_idx_q = model.joints[model.getJointId("hip_roll")].idx_q
+        nv, nj = model.nv, model.njoints
+        # support[j, c] = 1 where column c moves body j; parent_of_column[c]: parent body of joint c.
+        self._support = np.zeros((nj, nv))
+        self._parent_of_column = np.zeros(nv, dtype=int)
+        for j in range(1, nj):
+            jm = model.joints[j]
+            self._parent_of_column[jm.idx_v : jm.idx_v + jm.nv] = model.parents[j]
+            for s in model.supports[j]:
+                if s > 0:
+                    sm = model.joints[s]
+                    self._support[j, sm.idx_v : sm.idx_v + sm.nv] = 1.0
+        cms = self.leg.constraint_models
+        for cm in cms:
+            if cm.type != pin.ContactType.CONTACT_3D:
+                raise ModelFileError(f"constraint {cm.name}: expected a 3-D point loop, got {cm.type}")
+        self.n_loops = n_loops = len(cms)
+        foot_joint = model.frames[self.leg.foot_frame_id].parentJoint
+        # Tracked frames: the first frames of all loops, their second frames, then the foot.
+        self._frame_joints = np.array([cm.joint1_id for cm in cms] + [cm.joint2_id for cm in cms] + [foot_joint])
+        self._loop_points, self._foot_point = self._match_points()
+        # Point Jacobians needed: each loop (mask = support difference of its two bodies), the foot.
+        masks = np.vstack(
+            [self._support[self._frame_joints[:n_loops]] - self._support[self._frame_joints[n_loops:-1]]]
+            + [self._support[foot_joint][None]]
+        )
+        self._entry_frame, self._entry_col = np.nonzero(masks)
+        self._entry_sign = masks[self._entry_frame, self._entry_col]
+        # Entry values are stored component-major, flattened as r * E + e (r = x, y, z).
+        n_entries = len(self._entry_col)
+        comp = np.repeat(np.arange(3), n_entries)
+        frame = np.tile(self._entry_frame, 3)
+        col = np.tile(self._entry_col, 3)
+        self._entry_row = 3 * frame + comp  # row among the 18 loop rows + 3 foot rows
+        self._entry_flat_col = col
+        loop = frame < n_loops
+        self._jc_src, self._jfoot_src = np.flatnonzero(loop), np.flatnonzero(~loop)
+        self._jc_dst = (self._entry_row * nv + col)[loop]
+        self._jc_rows = self._entry_row[loop]
+        self._jc_onehot = np.zeros((len(self._jc_src), nv))  # J_c^T lam = (entries * lam[rows]) @ onehot
+        self._jc_onehot[np.arange(len(self._jc_src)), col[loop]] = 1.0
+        self._jfoot_dst = (comp * nv + col)[~loop]
+        self.kept_rows = self._find_kept_rows()
+        self._setup_blocks()
+        self._cmodels = pin.StdVec_RigidConstraintModel()
+        self._cdatas = pin.StdVec_RigidConstraintData()
+        for cm in cms:
+            self._cmodels.append(cm)
+            self._cdatas.append(cm.createData())
+        self._forward_data = model.createData()
+        pin.initConstraintDynamics(model, self._forward_data, self._cmodels, self._cdatas)
+
+    # ----------------------------------------------------------------------------------- set-up
+    def _reference_feet(self) -> np.ndarray:
+        h = self.params.nominal_height
+        return np.array([[0.0, 0.0, -h], [0.08, 0.05, -0.9 * h], [-0.1, -0.06, -1.05 * h]])
+
+    def _reference(self):
+        pose = inverse_kinematics(self._reference_feet(), self.params)
+        return pose, configuration_from_pose(self.leg, pose, self.params)
+
+    def _match_points(self) -> tuple[list[str], str]:
+        """Analytic mechanism point of each loop (both frames) and of the foot frame, checked
+        against Pinocchio's frame placements at reference configurations."""
+        pose, qs = self._reference()
+        model, data = self.model, self.data
+        cms = self.leg.constraint_models
+        foot = model.frames[self.leg.foot_frame_id]
+        pairs = [(cm.joint1_id, cm.joint1_placement, cm.joint2_id, cm.joint2_placement) for cm in cms]
+        pairs.append((foot.parentJoint, foot.placement, foot.parentJoint, foot.placement))
+        positions = np.empty((len(pairs), 2, len(qs), 3))
+        for k, q in enumerate(qs):
+            pin.forwardKinematics(model, data, q)
+            for f, (j1, m1, j2, m2) in enumerate(pairs):
+                positions[f, 0, k] = (data.oMi[j1] * m1).translation
+                positions[f, 1, k] = (data.oMi[j2] * m2).translation
+        names = []
+        for f in range(len(pairs)):
+            found = [n for n, pts in pose.points.items() if np.abs(positions[f] - pts[None]).max() < 1e-9]
+            if not found:
+                raise ModelFileError(
+                    f"frame pair {f} of the loops/foot sits on no analytic mechanism point: "
+                    "the model does not match the parameters"
+                )
+            names.append(found[0])
+        return names[:-1], names[-1]
+
+    def _find_kept_rows(self) -> np.ndarray:
+        """Indices (into the 18 stacked loop rows) of the 12 rows that are not identically zero."""
+        pose, qs = self._reference()
+        jc, jfoot = self.jacobians_at(qs, pose.points)
+        scale = np.abs(jc).max()
+        rows_max = np.abs(jc).max(axis=(0, 2)).reshape(self.n_loops, 3)
+        kept = []
+        for k in range(self.n_loops):
+            zero = np.flatnonzero(rows_max[k] <= STRUCTURAL_ZERO_RTOL * scale)
+            if len(zero) != 1:
+                raise ModelFileError(
+                    f"loop {self.leg.constraint_models[k].name}: expected exactly one identically zero row "
+                    f"(plane normal) in leg-frame axes, row maxima {rows_max[k].tolist()}"
+                )
+            kept += [3 * k + r for r in range(3) if r != zero[0]]
+        kept = np.array(kept)
+        sv = np.linalg.svd(np.concatenate([jc[:, kept], jfoot], axis=1), compute_uv=False)
+        if (sv[:, -1] <= 1e-6 * sv[:, 0]).any():
+            raise ModelFileError("the independent loop rows and the foot Jacobian do not form a regular system")
+        return kept
+
+    def _setup_blocks(self) -> None:
+        """Block-triangular structure of A = [J_sel; R_leg^T J_foot] and scatter indices into it."""
+        pose, qs = self._reference()
+        jw = self.joint_jacobians(qs)
+        phi = qs[:, self.hip_idx_q]
+        _, vals_leg = self._entry_values(jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi))
+        n, nv, n_rows = len(qs), self.model.nv, 3 * (self.n_loops + 1)
+        full = np.zeros((n, n_rows * nv))
+        full[:, self._entry_row * nv + self._entry_flat_col] = vals_leg.transpose(1, 0, 2).reshape(n, -1)
+        a_rows = np.concatenate([self.kept_rows, 3 * self.n_loops + np.arange(3)])
+        a = full.reshape(n, n_rows, nv)[:, a_rows]
+        self._blocks = BlockTriangular((np.abs(a) > STRUCTURAL_ZERO_RTOL * np.abs(a).max()).any(axis=0))
+        t_row = np.full(n_rows, -1)
+        t_row[a_rows[self._blocks.rows]] = np.arange(nv)
+        t_col = np.empty(nv, dtype=int)
+        t_col[self._blocks.cols] = np.arange(nv)
+        rows, cols = t_row[self._entry_row], t_col[self._entry_flat_col]
+        used = rows >= 0  # False on the plane-normal rows
+        structural = np.zeros(rows.shape, dtype=bool)
+        structural[used] = self._blocks.pattern[rows[used], cols[used]]
+        # Entries going into T; the others (plane-normal rows, round-off) are checked to be ~0.
+        self._t_src = np.flatnonzero(structural)
+        self._t_dst = (rows * nv + cols)[self._t_src]
+        self._roundoff_src = np.flatnonzero(~structural)
+        self._foot_t_rows = t_row[3 * self.n_loops + np.arange(3)]  # positions of A's foot rows in T
+
+    # ---------------------------------------------------------------------------- kinematics
+    def joint_jacobians(self, q: np.ndarray) -> np.ndarray:
+        """World-frame joint Jacobians ``data.J`` (pin.computeJointJacobians), component-major
+        (6, N, nv): rows (linear at the hip origin, angular)."""
+        model, data = self.model, self.data
+        out = np.empty((6, q.shape[0], model.nv))
+        for i in range(q.shape[0]):
+            out[:, i] = pin.computeJointJacobians(model, data, q[i])
+        return out
+
+    def jacobian_time_variation(self, jw: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """dJ/dt of the world-frame joint Jacobians and the bodies' spatial velocities.
+
+        Args:
+            jw: Joint Jacobians, component-major (6, N, nv).
+            qdot: Joint velocities, (N, nv).
+
+        Returns:
+            dJ (6, N, nv), column k = V_parent(k) x J_k (spatial cross product), and V (6, N,
+            njoints), each body's spatial velocity (linear at the origin, angular).
+        """
+        v_body = (jw * qdot) @ self._support.T
+        vp = v_body[:, :, self._parent_of_column]
+        dj = np.concatenate([_cross(vp[3:], jw[:3]) + _cross(vp[:3], jw[3:]), _cross(vp[3:], jw[3:])])
+        return dj, v_body
+
+    def _tracked_motion(self, jw: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Spatial velocity V and spatial acceleration at qddot = 0, sum_k dJ_k qdot_k, of the
+        bodies carrying the tracked frames, (6, N, F) each (linear at the origin, angular).
+        Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k qdot_k)."""
+        u = jw * qdot  # J_k qdot_k, (6, N, nv)
+        vp = (u @ self._support.T)[:, :, self._parent_of_column]
+        bias = np.concatenate([_cross(vp[3:], u[:3]) + _cross(vp[:3], u[3:]), _cross(vp[3:], u[3:])])
+        support = self._support[self._frame_joints].T
+        return u @ support, bias @ support
+
+    def _point_stack(self, points: dict[str, np.ndarray]) -> np.ndarray:
+        """Points of the tracked frames (loops' first frames, second frames, foot), (3, N, F) [m]."""
+        names = self._loop_points + self._loop_points + [self._foot_point]
+        return np.stack([points[name] for name in names], axis=-1).transpose(1, 0, 2)
+
+    def _entry_values(self, jw: np.ndarray, pts: np.ndarray, c: np.ndarray, s: np.ndarray):
+        """Non-zero entries of the loop and foot point Jacobians, hip and leg axes, (3, N, E).
+
+        Args:
+            jw: Joint Jacobians, (6, N, nv).
+            pts: Tracked points, (3, N, F) [m].
+            c: cos of the hip roll, (N,).
+            s: sin of the hip roll, (N,).
+        """
+        frames = np.where(self._entry_frame < self.n_loops, self._entry_frame, 2 * self.n_loops)
+        jlin, jang = jw[:3][:, :, self._entry_col], jw[3:][:, :, self._entry_col]
+        vals = (jlin + _cross(jang, pts[:, :, frames])) * self._entry_sign
+        return vals, _to_leg_axes(vals, c[:, None], s[:, None])
+
+    def jacobians_at(self, q: np.ndarray, points: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """Loop rows J_c in leg-frame axes (N, 18, 15) and foot Jacobian in hip axes (N, 3, 15).
+
+        Args:
+            q: Closed-loop joint coordinates, (N, 15).
+            points: The analytic mechanism points of the same samples, each (N, 3) [m].
+        """
+        phi = q[:, self.hip_idx_q]
+        vals_hip, vals_leg = self._entry_values(
+            self.joint_jacobians(q), self._point_stack(points), np.cos(phi), np.sin(phi)
+        )
+        return self._scatter_jacobians(vals_hip, vals_leg)
+
+    def _scatter_jacobians(self, vals_hip: np.ndarray, vals_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        n, nv = vals_hip.shape[1], self.model.nv
+        jc = np.zeros((n, 3 * self.n_loops * nv))
+        jc[:, self._jc_dst] = vals_leg.transpose(1, 0, 2).reshape(n, -1)[:, self._jc_src]
+        jfoot = np.zeros((n, 3 * nv))
+        jfoot[:, self._jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._jfoot_src]
+        return jc.reshape(n, 3 * self.n_loops, nv), jfoot.reshape(n, 3, nv)
+
+    def _check_singular(self, cond: np.ndarray, what: str, foot: np.ndarray) -> None:
+        bad = ~(cond <= SINGULAR_CONDITION)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise SingularityError(
+                f"sample {i}, foot point {np.round(foot[i], 6).tolist()} m: {what} is singular "
+                f"(condition number estimate {cond[i]:.3e} > {SINGULAR_CONDITION:g})"
+            )
+
+    def _foot_map(self, p: np.ndarray) -> _FootMap:
+        """Configuration, Jacobians and the inverse foot-coordinate map of foot points p (N, 3)."""
+        pose = inverse_kinematics(p, self.params)
+        q = configuration_from_pose(self.leg, pose, self.params)
+        jw = self.joint_jacobians(q)
+        pts = self._point_stack(pose.points)
+        c = np.cos(q[:, self.hip_idx_q])
+        s = np.sin(q[:, self.hip_idx_q])
+        vals_hip, vals_leg = self._entry_values(jw, pts, c, s)
+        n, nv = q.shape[0], self.model.nv
+        flat = vals_leg.transpose(1, 0, 2).reshape(n, -1)  # (N, 3E), index r * E + e
+        scale = np.abs(flat).max(axis=1)
+        off = np.abs(flat[:, self._roundoff_src]).max(axis=1)
+        bad = ~(off <= STRUCTURAL_ZERO_RTOL * scale)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise SingularityError(
+                f"sample {i}, foot point {np.round(p[i], 6).tolist()} m: a loop or foot Jacobian entry that is "
+                f"zero by structure (plane-normal row or decoupled joint) is {off[i]:.3e}, not round-off"
+            )
+        t = np.zeros((n, nv * nv))
+        t[:, self._t_dst] = flat[:, self._t_src]
+        t = t.reshape(n, nv, nv)
+        t_inv = self._blocks.inverse(t)
+        with np.errstate(invalid="ignore"):
+            cond = scale * np.abs(t_inv.reshape(n, -1)).max(axis=1)  # = _condition(A, A^-1)
+        self._check_singular(cond, "the foot-coordinate map A = [J_loops; R_leg^T J_foot]", p)
+        rot_t = np.zeros((n, 3, 3))  # R_leg^T
+        rot_t[:, 0, 0] = 1.0
+        rot_t[:, 1, 1], rot_t[:, 1, 2], rot_t[:, 2, 1], rot_t[:, 2, 2] = c, s, -s, c
+        z = np.empty((n, nv, 3))
+        z[:, self._blocks.cols] = t_inv[:, :, self._foot_t_rows]  # A^-1[:, foot rows]
+        return _FootMap(q, t, t_inv, jw, pts, vals_hip, flat, c, s, z @ rot_t)
+
+    def _solve(self, fm: _FootMap, rhs: np.ndarray) -> np.ndarray:
+        """A^-1 rhs for rhs (N, 15)."""
+        x = np.empty_like(rhs)
+        x[:, self._blocks.cols] = (fm.t_inv @ rhs[:, self._blocks.rows, None])[:, :, 0]
+        return x
+
+    def _solve_transposed(self, fm: _FootMap, rhs: np.ndarray) -> np.ndarray:
+        """A^-T rhs for rhs (N, 15)."""
+        y = np.empty_like(rhs)
+        y[:, self._blocks.rows] = (rhs[:, None, self._blocks.cols] @ fm.t_inv)[:, 0]
+        return y
+
+    def joint_trajectory(self, p, v, a) -> JointTrajectory:
+        """Constraint-consistent q, qdot, qddot of a foot trajectory.
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+            v: Foot velocities, (N, 3) [m/s].
+            a: Foot accelerations, (N, 3) [m/s^2].
+
+        Raises:
+            WorkspaceError: Wrong shapes, non-finite samples, or a foot point outside the
+                workspace (naming the sample and the limit).
+            SingularityError: A sample at a singular configuration.
+        """
+        p = sample_array(p, 3, "foot position p")
+        n = p.shape[0]
+        v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
+        return self._joint_trajectory(p, v, a)[0]
+
+    def _joint_trajectory(self, p: np.ndarray, v: np.ndarray, a: np.ndarray) -> tuple[JointTrajectory, _FootMap]:
+        fm = self._foot_map(p)
+        n, nl = p.shape[0], self.n_loops
+        qdot = (fm.z @ v[:, :, None])[:, :, 0]
+        vb, ab = self._tracked_motion(fm.jw, qdot)
+        v_pt = vb[:3] + _cross(vb[3:], fm.pts)
+        gamma = ab[:3] + _cross(ab[3:], fm.pts) + _cross(vb[3:], v_pt)  # drift of the tracked frames, (3, N, F)
+        g_loops = _to_leg_axes(gamma[:, :, :nl] - gamma[:, :, nl : 2 * nl], fm.c[:, None], fm.s[:, None])
+        g_loops = g_loops.transpose(1, 2, 0).reshape(n, 3 * nl)
+        foot_rhs = _to_leg_axes(a.T - gamma[:, :, -1], fm.c, fm.s).T  # R_leg^T (a - gamma_foot)
+        qddot = self._solve(fm, np.concatenate([-g_loops[:, self.kept_rows], foot_rhs], axis=1))
+        jfoot = np.zeros((n, 3 * self.model.nv))
+        jfoot[:, self._jfoot_dst] = fm.vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._jfoot_src]
+        loop_entries = fm.flat_leg[:, self._jc_src]
+        traj = JointTrajectory(fm.q, qdot, qddot, fm.z, jfoot.reshape(n, 3, -1), loop_entries, self._jc_dst)
+        return traj, fm
+
+    # ------------------------------------------------------------------------------- dynamics
+    def rnea(self, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray) -> np.ndarray:
+        """rnea(q, qdot, qddot) of every sample in one pin.rneaInParallel call, (N, nv) [N or N m].
+
+        Args:
+            q: Joint coordinates, (N, 15).
+            qdot: Joint velocities, (N, 15).
+            qddot: Joint accelerations, (N, 15).
+        """
+        return rnea_batch(self.pool, q, qdot, qddot, self.num_threads)
+
+    def inverse_dynamics(self, p, v, a, f_ground=None) -> InverseDynamicsResult:
+        """Cylinder forces along a foot trajectory.
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+            v: Foot velocities, (N, 3) [m/s].
+            a: Foot accelerations, (N, 3) [m/s^2].
+            f_ground: Force of the ground on the foot, (N, 3) [N] (default 0).
+
+        Returns:
+            The :class:`InverseDynamicsResult`.
+
+        Raises:
+            WorkspaceError: Wrong shapes, non-finite samples, or a foot point outside the
+                workspace (naming the sample and the limit).
+            SingularityError: A sample at a singular configuration or actuation.
+        """
+        p = sample_array(p, 3, "foot position p")
+        n = p.shape[0]
+        v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
+        f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
+        traj, fm = self._joint_trajectory(p, v, a)
+        b0 = self.rnea(traj.q, traj.qdot, traj.qddot)
+        b = b0 - (f[:, None, :] @ traj.foot_jacobian)[:, 0]
+        gv = traj.z_map[:, self.idx_v]  # l_dot = GV v
+        gv_inv = _inverse_small(gv)
+        self._check_singular(_condition(gv, gv_inv), "the actuation map GV = d l / d p", p)
+        tau = ((b[:, None, :] @ traj.z_map) @ gv_inv)[:, 0]  # (GV^-T Z^T b)^T = b^T Z GV^-1
+        s_tau = np.zeros_like(b)
+        s_tau[:, self.idx_v] = tau
+        y = self._solve_transposed(fm, b - s_tau)  # A^-T (b - S^T tau) = [lam_sel; 0]
+        lam = np.zeros((n, 3 * self.n_loops))
+        lam[:, self.kept_rows] = y[:, : len(self.kept_rows)]
+        residual = s_tau + (traj.loop_entries * lam[:, self._jc_rows]) @ self._jc_onehot - b
+        return InverseDynamicsResult(
+            tau=tau,
+            lam=lam,
+            q=traj.q,
+            qdot=traj.qdot,
+            qddot=traj.qddot,
+            lengths=traj.q[:, self.idx_q],
+            ldot=traj.qdot[:, self.idx_v],
+            residual=residual,
+            rnea=b0,
+            trajectory=traj,
+        )
+
+    def forward_dynamics(self, q, qdot, tau, f_ground=None) -> ForwardDynamicsResult:
+        """``pin.constraintDynamics`` driven by cylinder forces and the ground force.
+
+        The joint-space force is ``S^T tau + J_foot^T f_ground`` (J_foot from
+        ``pin.getFrameJacobian``, LOCAL_WORLD_ALIGNED); the foot acceleration is
+        ``pin.getFrameClassicalAcceleration`` at the returned qddot. Not batched: one
+        constraintDynamics call per sample.
+
+        Args:
+            q: Joint coordinates, (N, 15).
+            qdot: Joint velocities, (N, 15), satisfying the loop constraints.
+            tau: Cylinder forces, (N, 3) [N].
+            f_ground: Force of the ground on the foot, (N, 3) [N] (default 0).
+
+        Raises:
+            WorkspaceError: Wrong shapes or non-finite samples.
+            SingularityError: The proximal solver did not converge at some sample.
+        """
+        model, data = self.model, self._forward_data
+        q = sample_array(q, model.nq, "q")
+        n = q.shape[0]
+        qdot = sample_array(qdot, model.nv, "qdot", n)
+        tau = sample_array(tau, 3, "cylinder forces tau", n)
+        f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
+        fid = self.leg.foot_frame_id
+        qddot = np.empty((n, model.nv))
+        acc = np.empty((n, 3))
+        iterations = np.empty(n, dtype=int)
+        for i in range(n):
+            pin.computeJointJacobians(model, data, q[i])
+            tau_full = pin.getFrameJacobian(model, data, fid, _LWA)[:3].T @ f[i]
+            tau_full[self.idx_v] += tau[i]
+            settings = pin.ProximalSettings(PROX_ABSOLUTE_ACCURACY, PROX_LAMBDA_STEP_N, PROX_MU, PROX_MAX_ITER)
+            qddot[i] = pin.constraintDynamics(
+                model, data, q[i], qdot[i], tau_full, self._cmodels, self._cdatas, settings
+            )
+            if not (np.isfinite(qddot[i]).all() and settings.relative_residual <= PROX_LAMBDA_STEP_N):
+                raise SingularityError(
+                    f"sample {i}: pin.constraintDynamics did not converge in {settings.iter} proximal iterations "
+                    f"(loop-force step {settings.relative_residual:.3e} N > {PROX_LAMBDA_STEP_N:g} N)"
+                )
+            iterations[i] = settings.iter
+            pin.forwardKinematics(model, data, q[i], qdot[i], qddot[i])
+            acc[i] = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).linear
+        return ForwardDynamicsResult(qddot=qddot, foot_acceleration=acc, iterations=iterations)
+
+    # ----------------------------------------------------------------- energies and foot maps
+    def kinetic_energy(self, q, qdot) -> np.ndarray:
+        """T = 1/2 qdot^T M(q) qdot per sample (pin.computeKineticEnergy), (N,) [J].
+
+        Args:
+            q: Joint coordinates, (N, 15).
+            qdot: Joint velocities, (N, 15).
+        """
+        q = sample_array(q, self.model.nq, "q")
+        qdot = sample_array(qdot, self.model.nv, "qdot", q.shape[0])
+        model, data = self.model, self.data
+        return np.array([pin.computeKineticEnergy(model, data, qi, vi) for qi, vi in zip(q, qdot, strict=True)])
+
+    def potential_energy(self, q) -> np.ndarray:
+        """U = g sum m_i z_Ci per sample (pin.computePotentialEnergy), (N,) [J], zero at z = 0.
+
+        Args:
+            q: Joint coordinates, (N, 15).
+        """
+        q = sample_array(q, self.model.nq, "q")
+        return np.array([pin.computePotentialEnergy(self.model, self.data, qi) for qi in q])
+
+    def foot_maps(self, foot) -> tuple[np.ndarray, np.ndarray]:
+        """Z (foot velocity, hip axes -> qdot), (N, 15, 3), and q, (N, 15), at foot points.
+
+        Args:
+            foot: Foot points, (N, 3) [m], hip frame.
+        """
+        p = sample_array(foot, 3, "foot position p")
+        fm = self._foot_map(p)
+        return fm.z, fm.q
+
+    def velocity_map(self, foot) -> np.ndarray:
+        """GV_pin = d l / d p = S Z, (N, 3, 3) [m/m]: l_dot = GV v.
+
+        Args:
+            foot: Foot points, (N, 3) [m], hip frame.
+        """
+        z, _ = self.foot_maps(foot)
+        return z[:, self.idx_v]
+
+    def mass_matrix(self, q) -> np.ndarray:
+        """Joint-space mass matrix M(q) (pin.crba, symmetrised), (N, 15, 15) [kg, kg m or kg m^2].
+
+        Args:
+            q: Joint coordinates, (N, 15).
+        """
+        q = sample_array(q, self.model.nq, "q")
+        upper = np.array([pin.crba(self.model, self.data, qi) for qi in q])  # crba fills the upper triangle
+        strict = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool), 1)
+        return np.where(strict.T, np.swapaxes(upper, -1, -2), upper)
+
+    def foot_mass_matrix(self, foot) -> np.ndarray:
+        """D_pin = Z^T M Z, the mass matrix in foot coordinates (T = 1/2 v^T D v), (N, 3, 3) [kg].
+
+        Args:
+            foot: Foot points, (N, 3) [m], hip frame.
+        """
+        z, q = self.foot_maps(foot)
+        return np.swapaxes(z, -1, -2) @ self.mass_matrix(q) @ z
+
+
+_LAST: list = []
+
+
+def leg_dynamics(leg: ClosedLoopLeg | None = None, params: LegParameters | None = None) -> LegDynamics:
+    """A :class:`LegDynamics` of ``leg`` and ``params``; reuses the last one built for the same objects.
+
+    Args:
+        leg: The loaded model (``None``: the packaged one).
+        params: Parameters of the model (``None``: the packaged ones).
+    """
+    if _LAST and _LAST[0][0] is leg and _LAST[0][1] is params:
+        return _LAST[0][2]
+    dyn = LegDynamics(leg, params)
+    _LAST[:] = [(leg, params, dyn)]
+    return dyn
+
+
+def inverse_dynamics(leg, p, v, a, f_ground=None, params: LegParameters | None = None) -> InverseDynamicsResult:
+    """Cylinder forces along a foot trajectory; see :meth:`LegDynamics.inverse_dynamics`.
+
+    Args:
+        leg: The loaded model (``None``: the packaged one).
+        p: Foot positions, (N, 3) [m].
+        v: Foot velocities, (N, 3) [m/s].
+        a: Foot accelerations, (N, 3) [m/s^2].
+        f_ground: Force of the ground on the foot, (N, 3) [N] (default 0).
+        params: Parameters of the model (default: the packaged ones).
+    """
+    return leg_dynamics(leg, params).inverse_dynamics(p, v, a, f_ground)
+
+
+def forward_dynamics(leg, q, qdot, tau, f_ground=None, params: LegParameters | None = None) -> ForwardDynamicsResult:
+    """pin.constraintDynamics driven by cylinder forces tau (N, 3) [N] and the ground force
+    (N, 3) [N] at q, qdot (N, 15); see :meth:`LegDynamics.forward_dynamics`."""
+    return leg_dynamics(leg, params).forward_dynamics(q, qdot, tau, f_ground)
+
+
+def kinetic_energy(leg, q, qdot, params: LegParameters | None = None) -> np.ndarray:
+    """Kinetic energy per sample (pin.computeKineticEnergy), (N,) [J]; q, qdot (N, 15)."""
+    return leg_dynamics(leg, params).kinetic_energy(q, qdot)
+
+
+def potential_energy(leg, q, params: LegParameters | None = None) -> np.ndarray:
+    """Gravitational potential energy per sample (pin.computePotentialEnergy), (N,) [J]; q (N, 15)."""
+    return leg_dynamics(leg, params).potential_energy(q)
+
+
+def velocity_map(leg, foot, params: LegParameters | None = None) -> np.ndarray:
+    """GV_pin (N, 3, 3): l_dot = GV v at foot points (N, 3) [m], from Pinocchio Jacobians."""
+    return leg_dynamics(leg, params).velocity_map(foot)
+
+
+def foot_mass_matrix(leg, foot, params: LegParameters | None = None) -> np.ndarray:
+    """D_pin = Z^T M Z (N, 3, 3) [kg] at foot points (N, 3) [m]."""
+    return leg_dynamics(leg, params).foot_mass_matrix(foot)

@@ -1,0 +1,67 @@
+"""The robot models: parameters, analytic kinematics, the URDF descriptions of the leg and the
+quadruped, their closed-loop Pinocchio loaders, configurations and the workspace.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from .._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .configuration import close_loops, configuration_from_foot, configuration_from_lengths
+    from .kinematics import LegPose, forward_kinematics, inverse_kinematics, reachable
+    from .loader import ClosedLoopLeg, ClosedLoopModel, diagnose, leg_from_parameters, load_leg, urdf_dir
+    from .params import LegParameters, default_parameters, load_parameters
+    from .quadruped import ClosedLoopQuadruped, load_quadruped, quadruped_configuration
+    from .quadruped_description import QuadrupedParameters, load_quadruped_parameters
+
+#: Public name -> submodule that defines it.
+_EXPORTS = {
+    "ClosedLoopLeg": "loader",
+    "ClosedLoopModel": "loader",
+    "ClosedLoopQuadruped": "quadruped",
+    "LegParameters": "params",
+    "LegPose": "kinematics",
+    "QuadrupedParameters": "quadruped_description",
+    "close_loops": "configuration",
+    "configuration_from_foot": "configuration",
+    "configuration_from_lengths": "configuration",
+    "default_parameters": "params",
+    "diagnose": "loader",
+    "forward_kinematics": "kinematics",
+    "inverse_kinematics": "kinematics",
+    "leg_from_parameters": "loader",
+    "load_leg": "loader",
+    "load_parameters": "params",
+    "load_quadruped": "quadruped",
+    "load_quadruped_parameters": "quadruped_description",
+    "quadruped_configuration": "quadruped",
+    "reachable": "kinematics",
+    "urdf_dir": "loader",
+}
+
+__all__ = [
+    "ClosedLoopLeg",
+    "ClosedLoopModel",
+    "ClosedLoopQuadruped",
+    "LegParameters",
+    "LegPose",
+    "QuadrupedParameters",
+    "close_loops",
+    "configuration_from_foot",
+    "configuration_from_lengths",
+    "default_parameters",
+    "diagnose",
+    "forward_kinematics",
+    "inverse_kinematics",
+    "leg_from_parameters",
+    "load_leg",
+    "load_parameters",
+    "load_quadruped",
+    "load_quadruped_parameters",
+    "quadruped_configuration",
+    "reachable",
+    "urdf_dir",
+]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

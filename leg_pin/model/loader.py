@@ -1,0 +1,325 @@
+"""Load the leg as a closed-loop Pinocchio model: tree + loop constraints + actuation.
+
+The URDF holds the spanning tree; the sidecar YAML names the loop closures (pairs of frames on
+the two bodies sharing a pin) and the actuated joints. Each loop becomes one
+``pin.RigidConstraintModel``. Planar loops closed by 3-D point constraints have one redundant
+(out-of-plane) row each, so the stacked constraint Jacobian is rank deficient by design:
+:func:`diagnose` reports its rank and the mechanism's mobility.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import yaml
+
+from ..errors import ModelFileError
+from .description import ACTUATED_JOINTS, FOOT_FRAME, LOOP_CLOSURES, POINT_FRAMES
+from .urdf import URDF_NAME, build_urdf
+
+#: Relative singular-value threshold used to count the constraint Jacobian's rank.
+RANK_RTOL = 1e-9
+
+
+def urdf_dir() -> Path:
+    """Folder holding the generated URDF files.
+
+    In an installed wheel the files ship inside the package (``leg_pin/urdf``); in a source
+    checkout (editable install) they are the repository's ``urdf/`` folder.
+    """
+    packaged = resources.files("leg_pin").joinpath("urdf")
+    if packaged.is_dir() and packaged.joinpath(URDF_NAME).is_file():
+        return Path(str(packaged))
+    checkout = Path(__file__).resolve().parents[2] / "urdf"
+    if checkout.joinpath(URDF_NAME).is_file():
+        return checkout
+    raise ModelFileError(f"cannot find {URDF_NAME}: looked in {packaged} and {checkout}")
+
+
+@dataclass
+class LoopSidecar:
+    """Contents of a loop-closure sidecar.
+
+    Attributes:
+        closed_loop: Pairs of frame names, one pair per loop.
+        types: ``"3d"`` (point contact) or ``"6d"`` (weld) per pair.
+        name_mot: Names of the actuated joints.
+    """
+
+    closed_loop: list[tuple[str, str]]
+    types: list[str]
+    name_mot: list[str]
+
+
+def read_sidecar(path: str | Path) -> LoopSidecar:
+    """Read and check the structure of a loop-closure sidecar (YAML, safe loader).
+
+    Raises:
+        ModelFileError: Missing file, invalid YAML, missing or malformed keys.
+    """
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ModelFileError(f"cannot read loop sidecar {path}: {exc}") from exc
+    except yaml.YAMLError as exc:
+        raise ModelFileError(f"loop sidecar {path} is not valid YAML: {exc}") from exc
+    if not isinstance(raw, dict):
+        raise ModelFileError(f"loop sidecar {path}: expected a mapping at top level")
+    for key in ("closed_loop", "type", "name_mot"):
+        if key not in raw:
+            raise ModelFileError(f"loop sidecar {path}: missing key {key!r}")
+    pairs = raw["closed_loop"]
+    if not isinstance(pairs, list) or not all(isinstance(p, list) and len(p) == 2 for p in pairs):
+        raise ModelFileError(f"loop sidecar {path}: closed_loop must be a list of [frame, frame] pairs")
+    types = raw["type"]
+    if not isinstance(types, list) or len(types) != len(pairs):
+        raise ModelFileError(
+            f"loop sidecar {path}: type must list one entry per closed_loop pair ({len(pairs)}), got {types!r}"
+        )
+    types = [str(t).lower() for t in types]
+    for t in types:
+        if t not in ("3d", "6d"):
+            raise ModelFileError(f"loop sidecar {path}: unknown loop type {t!r} (expected 3d or 6d)")
+    motors = raw["name_mot"]
+    if not isinstance(motors, list) or not all(isinstance(m, str) for m in motors):
+        raise ModelFileError(f"loop sidecar {path}: name_mot must be a list of joint names")
+    return LoopSidecar([(str(a), str(b)) for a, b in pairs], types, motors)
+
+
+def _frame_id(model: pin.Model, name: str, where: str) -> int:
+    if not model.existFrame(name):
+        raise ModelFileError(f"{where}: frame {name!r} is not in the URDF")
+    return model.getFrameId(name)
+
+
+@dataclass
+class ClosedLoopModel:
+    """A spanning-tree Pinocchio model with its loop closures and actuation.
+
+    Attributes:
+        model: The spanning-tree model.
+        constraint_models: One ``pin.RigidConstraintModel`` per loop.
+        loop_frames: The frame-name pair of each loop.
+        actuated_joints: Names of the actuated (cylinder) joints, in sidecar order.
+        actuated_idx_q: Their indices in q.
+        actuated_idx_v: Their indices in v.
+    """
+
+    model: pin.Model
+    constraint_models: list
+    loop_frames: list[tuple[str, str]]
+    actuated_joints: list[str]
+    actuated_idx_q: np.ndarray
+    actuated_idx_v: np.ndarray
+
+    def create_data(self) -> pin.Data:
+        """A fresh ``pin.Data`` for the model."""
+        return self.model.createData()
+
+    def create_constraint_datas(self) -> list:
+        """One fresh constraint data per constraint model."""
+        return [cm.createData() for cm in self.constraint_models]
+
+    @property
+    def constraint_size(self) -> int:
+        """Number of stacked constraint rows (3 per point loop, 6 per weld)."""
+        return int(sum(cm.residualSize() for cm in self.constraint_models))
+
+
+@dataclass
+class ClosedLoopLeg(ClosedLoopModel):
+    """The single leg (fixed base at the hip mount) with its loops and actuation.
+
+    Attributes:
+        foot_frame_id: Id of the foot frame (its origin is the foot point I).
+        point_frame_ids: Mechanism point name -> frame id.
+        urdf_path: File the model was built from.
+    """
+
+    foot_frame_id: int
+    point_frame_ids: dict[str, int]
+    urdf_path: Path
+
+
+def build_closed_loop_model(
+    urdf_path: str | Path, sidecar_path: str | Path, root_joint: pin.JointModel | None = None
+) -> ClosedLoopModel:
+    """Build the tree model from a URDF and one ``RigidConstraintModel`` per sidecar loop.
+
+    Args:
+        urdf_path: URDF file.
+        sidecar_path: Loop sidecar (YAML).
+        root_joint: Optional root joint (e.g. ``pin.JointModelFreeFlyer()``).
+
+    Raises:
+        ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
+    """
+    urdf_path, sidecar_path = Path(urdf_path), Path(sidecar_path)
+    if not urdf_path.is_file():
+        raise ModelFileError(f"URDF file {urdf_path} does not exist")
+    sidecar = read_sidecar(sidecar_path)
+    if root_joint is None:
+        model = pin.buildModelFromUrdf(str(urdf_path))
+    else:
+        model = pin.buildModelFromUrdf(str(urdf_path), root_joint)
+    return assemble_closed_loop_model(model, sidecar, f"loop sidecar {sidecar_path}")
+
+
+def assemble_closed_loop_model(model: pin.Model, sidecar: LoopSidecar, where: str = "loop sidecar") -> ClosedLoopModel:
+    """Attach a sidecar's loop constraints and actuation to a tree model.
+
+    Raises:
+        ModelFileError: The sidecar names a frame or joint the model lacks.
+    """
+    constraint_models = []
+    for (name1, name2), kind in zip(sidecar.closed_loop, sidecar.types, strict=True):
+        f1 = model.frames[_frame_id(model, name1, where)]
+        f2 = model.frames[_frame_id(model, name2, where)]
+        contact = pin.ContactType.CONTACT_3D if kind == "3d" else pin.ContactType.CONTACT_6D
+        cm = pin.RigidConstraintModel(
+            contact, model, f1.parentJoint, f1.placement, f2.parentJoint, f2.placement, pin.ReferenceFrame.LOCAL
+        )
+        cm.name = f"{name1}__{name2}"
+        constraint_models.append(cm)
+    idx_q, idx_v = [], []
+    for name in sidecar.name_mot:
+        if not model.existJointName(name):
+            raise ModelFileError(f"{where}: actuated joint {name!r} is not in the URDF")
+        joint = model.joints[model.getJointId(name)]
+        if joint.nq != 1 or joint.nv != 1:
+            raise ModelFileError(f"actuated joint {name!r} must have one coordinate, has nq = {joint.nq}")
+        idx_q.append(joint.idx_q)
+        idx_v.append(joint.idx_v)
+    return ClosedLoopModel(
+        model,
+        constraint_models,
+        list(sidecar.closed_loop),
+        list(sidecar.name_mot),
+        np.array(idx_q, dtype=int),
+        np.array(idx_v, dtype=int),
+    )
+
+
+def _leg_from_built(built: ClosedLoopModel, urdf_path: Path) -> ClosedLoopLeg:
+    where = f"URDF {urdf_path}"
+    return ClosedLoopLeg(
+        **vars(built),
+        foot_frame_id=_frame_id(built.model, FOOT_FRAME, where),
+        point_frame_ids={p: _frame_id(built.model, f, where) for p, f in POINT_FRAMES.items()},
+        urdf_path=urdf_path,
+    )
+
+
+def leg_from_parameters(params) -> ClosedLoopLeg:
+    """Build the leg's closed-loop model in memory from (possibly varied) parameters.
+
+    The URDF text is generated and parsed without touching the disk, so a parameter study can
+    run the Pinocchio model for every variant. ``urdf_path`` is ``Path("<generated>")``.
+
+    Args:
+        params: :class:`~leg_pin.model.params.LegParameters`.
+    """
+    model = pin.buildModelFromXML(build_urdf(params))
+    sidecar = LoopSidecar(list(LOOP_CLOSURES), ["3d"] * len(LOOP_CLOSURES), list(ACTUATED_JOINTS))
+    return _leg_from_built(assemble_closed_loop_model(model, sidecar, "generated sidecar"), Path("<generated>"))
+
+
+def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None) -> ClosedLoopLeg:
+    """Load the leg from its URDF and loop sidecar.
+
+    Args:
+        urdf_path: URDF file (default: the packaged ``hybrid_leg.urdf``).
+        sidecar_path: Loop sidecar (default: ``<urdf stem>.loops.yaml`` next to the URDF).
+
+    Raises:
+        ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
+    """
+    urdf_path = Path(urdf_path) if urdf_path is not None else urdf_dir() / URDF_NAME
+    sidecar_path = Path(sidecar_path) if sidecar_path is not None else urdf_path.with_suffix(".loops.yaml")
+    return _leg_from_built(build_closed_loop_model(urdf_path, sidecar_path), urdf_path)
+
+
+def loop_residuals(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:
+    """Position error of every loop at ``q``: (n_loops, 3), frame 1 minus frame 2 in the hip
+    frame [m]. Runs the forward kinematics."""
+    pin.framesForwardKinematics(leg.model, data, q)
+    out = np.empty((len(leg.loop_frames), 3))
+    for k, (a, b) in enumerate(leg.loop_frames):
+        ia, ib = leg.model.getFrameId(a), leg.model.getFrameId(b)
+        out[k] = data.oMf[ia].translation - data.oMf[ib].translation
+    return out
+
+
+def constraint_jacobian(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:
+    """Jacobian of the stacked loop residuals (3 rows per loop, hip axes) w.r.t. v."""
+    pin.computeJointJacobians(leg.model, data, q)
+    pin.updateFramePlacements(leg.model, data)
+    rows = []
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    for a, b in leg.loop_frames:
+        ja = pin.getFrameJacobian(leg.model, data, leg.model.getFrameId(a), world)[:3]
+        jb = pin.getFrameJacobian(leg.model, data, leg.model.getFrameId(b), world)[:3]
+        rows.append(ja - jb)
+    return np.vstack(rows)
+
+
+@dataclass
+class Diagnosis:
+    """Constraint analysis at one configuration.
+
+    Attributes:
+        nv: Tree degrees of freedom.
+        rows: Stacked constraint rows.
+        rank: Rank of the constraint Jacobian (singular values above RANK_RTOL x largest).
+        mobility: nv - rank, the mechanism's degrees of freedom.
+        redundant_rows: rows - rank (one per planar loop closed with a 3-D point).
+        singular_values: All singular values of the constraint Jacobian.
+        max_residual_m: Largest loop position error [m].
+        actuated_full_rank: The actuated coordinates (and a free-flyer base) parametrise the motion:
+            the constraint Jacobian restricted to the passive columns has full column rank.
+    """
+
+    nv: int
+    rows: int
+    rank: int
+    mobility: int
+    redundant_rows: int
+    singular_values: np.ndarray
+    max_residual_m: float
+    actuated_full_rank: bool
+
+    def __str__(self) -> str:
+        return (
+            f"constraint rows {self.rows}, rank {self.rank} ({self.redundant_rows} redundant), tree dof {self.nv}, "
+            f"mobility {self.mobility}, largest loop residual {self.max_residual_m:.3e} m, "
+            f"actuation {'non-singular' if self.actuated_full_rank else 'SINGULAR'}"
+        )
+
+
+def diagnose(leg: ClosedLoopModel, q: np.ndarray, data: pin.Data | None = None) -> Diagnosis:
+    """Rank of the constraint Jacobian and mobility of the mechanism at ``q``."""
+    data = data or leg.create_data()
+    residual = loop_residuals(leg, data, q)
+    jac = constraint_jacobian(leg, data, q)
+    sv = np.linalg.svd(jac, compute_uv=False)
+    rank = int(np.sum(sv > RANK_RTOL * sv[0]))
+    # Passive joints: neither actuated nor the free-flyer base (whose motion no loop constrains).
+    base = np.arange(6) if leg.model.joints[1].shortname() == "JointModelFreeFlyer" else np.arange(0)
+    passive = np.setdiff1d(np.arange(leg.model.nv), np.concatenate([leg.actuated_idx_v, base]))
+    sv_p = np.linalg.svd(jac[:, passive], compute_uv=False)
+    rank_p = int(np.sum(sv_p > RANK_RTOL * sv[0]))
+    return Diagnosis(
+        nv=leg.model.nv,
+        rows=jac.shape[0],
+        rank=rank,
+        mobility=leg.model.nv - rank,
+        redundant_rows=jac.shape[0] - rank,
+        singular_values=sv,
+        max_residual_m=float(np.abs(residual).max()),
+        actuated_full_rank=rank_p == rank and len(passive) - rank_p == 0,
+    )

@@ -1,0 +1,423 @@
+"""The leg's parameters: one validated source of truth, loaded from a YAML file.
+
+The packaged file ``leg_pin/data/hybrid_leg.yaml`` holds the paper's values and the assumed
+ones, each with its meaning. Everything else (the URDF, the analytic model) is derived from a
+:class:`LegParameters` instance, so a study that varies a parameter varies it everywhere.
+
+Lengths are in metres, masses in kilograms, inertias in kg m^2. The file gives angles in
+degrees (keys ending in ``_deg``); the dataclasses hold radians.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ..errors import ParameterError, ParameterFileError
+
+DEFAULT_PARAMETERS_FILE = "hybrid_leg.yaml"
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """Link lengths and fixed angles (paper symbols kept as names).
+
+    Attributes:
+        l: Pantograph side |OF| = |OE| = |FG| = |GJ| = |EG| = |GH| = |HI| = |JI| [m].
+        l1: Crank arm |OA| [m].
+        l5: Crank arm |OD| [m].
+        l3: Frame segment |BC| [m].
+        l6: Frame segment |OC| along +X [m].
+        theta3: Angle of BC [rad]; B = C + l3 (-cos theta3, 0, sin theta3) in the leg plane.
+        gamma: Angle DOE of crank ODE [rad].
+        gamma_prime: Angle AOF of crank AOF [rad].
+        l7: Lateral crank |MK| [m] (assumed).
+        l9: Height of the swing-cylinder base N above the hip axis [m] (assumed).
+        l10: Lateral offset of N from the hip axis [m] (assumed).
+        x_m: X coordinate of M, the lateral four-bar's plane [m] (assumed).
+    """
+
+    l: float
+    l1: float
+    l5: float
+    l3: float
+    l6: float
+    theta3: float
+    gamma: float
+    gamma_prime: float
+    l7: float
+    l9: float
+    l10: float
+    x_m: float
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Joint-space limits of the leg.
+
+    Attributes:
+        theta_min: Smallest pantograph half-angle [rad] (leg stretched).
+        theta_max: Largest pantograph half-angle [rad] (leg folded).
+        phi_min: Smallest hip roll [rad].
+        phi_max: Largest hip roll [rad].
+        stroke_min: Shortest cylinder length, pivot to pivot [m].
+        stroke_max: Longest cylinder length, pivot to pivot [m].
+    """
+
+    theta_min: float
+    theta_max: float
+    phi_min: float
+    phi_max: float
+    stroke_min: float
+    stroke_max: float
+
+
+@dataclass(frozen=True)
+class AxialBody:
+    """Inertial data of an axisymmetric body.
+
+    Attributes:
+        mass: Mass [kg].
+        i_axial: Moment of inertia about the body's axis, at its centre of mass [kg m^2].
+        i_t: Moment of inertia about a transverse axis, at its centre of mass [kg m^2].
+        com: Distance of the centre of mass along the axis from the body's reference pivot
+            [m] (barrel: from its base pivot; piston rod: from its rod-end pivot; crank: from
+            O). ``None`` where the centre of mass is fixed by the design (G, mid-point, I).
+    """
+
+    mass: float
+    i_axial: float
+    i_t: float
+    com: float | None = None
+
+
+@dataclass(frozen=True)
+class FrameBody:
+    """Inertial data of the leg frame, given in hip axes.
+
+    Attributes:
+        mass: Mass [kg].
+        com_xyz: Centre of mass in the hip frame at phi = 0 [m].
+        inertia_diag: Principal moments about the centre of mass, hip axes [kg m^2].
+    """
+
+    mass: float
+    com_xyz: tuple[float, float, float]
+    inertia_diag: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Inertia:
+    """Inertial data of every body type of the leg (see the YAML file for each meaning)."""
+
+    barrel: AxialBody
+    piston_rod: AxialBody
+    crank: AxialBody
+    cross_rod: AxialBody
+    end_rod: AxialBody
+    foot: AxialBody
+    collar: AxialBody
+    leg_frame: FrameBody
+
+    def total_mass(self) -> float:
+        """Mass of the whole leg [kg]: 3 barrels, 3 rods, 2 cranks, 2 + 2 rods, foot, collar,
+        leg frame."""
+        return (
+            3 * (self.barrel.mass + self.piston_rod.mass)
+            + 2 * (self.crank.mass + self.cross_rod.mass + self.end_rod.mass)
+            + self.foot.mass
+            + self.collar.mass
+            + self.leg_frame.mass
+        )
+
+
+@dataclass(frozen=True)
+class LegParameters:
+    """All parameters of one hybrid leg.
+
+    Attributes:
+        geometry: Link lengths and fixed angles.
+        limits: Joint-space limits.
+        inertia: Inertial data per body type.
+        gravity: Magnitude of gravity, acting along -Z [m/s^2].
+        nominal_height: Stance foot point is (0, 0, -nominal_height) in the hip frame [m].
+    """
+
+    geometry: Geometry
+    limits: Limits
+    inertia: Inertia
+    gravity: float
+    nominal_height: float
+
+    def replace(self, **changes: Any) -> LegParameters:
+        """Copy with top-level fields or ``section__field`` entries changed, re-validated.
+
+        Example: ``params.replace(geometry__l7=0.12, nominal_height=0.75)``.
+        """
+        top: dict[str, Any] = {}
+        nested: dict[str, dict[str, Any]] = {}
+        for key, value in changes.items():
+            if "__" in key:
+                section, field = key.split("__", 1)
+                nested.setdefault(section, {})[field] = value
+            else:
+                top[key] = value
+        for section, fields in nested.items():
+            if not hasattr(self, section):
+                raise ParameterError(f"unknown parameter section {section!r}")
+            current = getattr(self, section)
+            names = {f.name for f in dataclasses.fields(current)}
+            for field in fields:
+                if field not in names:
+                    raise ParameterError(f"unknown parameter {section}.{field}")
+            top[section] = dataclasses.replace(current, **fields)
+        new = dataclasses.replace(self, **top)
+        validate(new)
+        return new
+
+    def with_mass_scale(self, factor: float) -> LegParameters:
+        """Copy with every mass and inertia multiplied by ``factor`` (geometry unchanged)."""
+        if not (math.isfinite(factor) and factor > 0.0):
+            raise ParameterError(f"mass scale factor must be finite and > 0, got {factor!r}")
+
+        def scale(body):
+            if isinstance(body, FrameBody):
+                return dataclasses.replace(
+                    body,
+                    mass=body.mass * factor,
+                    inertia_diag=tuple(v * factor for v in body.inertia_diag),
+                )
+            return dataclasses.replace(
+                body, mass=body.mass * factor, i_axial=body.i_axial * factor, i_t=body.i_t * factor
+            )
+
+        inertia = Inertia(**{f.name: scale(getattr(self.inertia, f.name)) for f in dataclasses.fields(Inertia)})
+        return dataclasses.replace(self, inertia=inertia)
+
+
+# --------------------------------------------------------------------------------------------
+# Loading and validation
+
+_GEOMETRY_KEYS = {
+    "l_m": "l",
+    "l1_m": "l1",
+    "l5_m": "l5",
+    "l3_m": "l3",
+    "l6_m": "l6",
+    "theta3_deg": "theta3",
+    "gamma_deg": "gamma",
+    "gamma_prime_deg": "gamma_prime",
+    "l7_m": "l7",
+    "l9_m": "l9",
+    "l10_m": "l10",
+    "x_m_m": "x_m",
+}
+_LIMIT_KEYS = {
+    "theta_min_deg": "theta_min",
+    "theta_max_deg": "theta_max",
+    "phi_min_deg": "phi_min",
+    "phi_max_deg": "phi_max",
+    "stroke_min_m": "stroke_min",
+    "stroke_max_m": "stroke_max",
+}
+_AXIAL_KEYS = {"mass_kg": "mass", "i_axial_kg_m2": "i_axial", "i_t_kg_m2": "i_t", "com_m": "com"}
+# Bodies whose centre of mass is placed by a parameter (the others: fixed by the design).
+_BODIES_WITH_COM = {"barrel", "piston_rod", "crank"}
+_FRAME_KEYS = {"mass_kg": "mass", "com_xyz_m": "com_xyz", "inertia_diag_kg_m2": "inertia_diag"}
+_TOP_KEYS = {"geometry", "limits", "inertia", "gravity_m_s2", "nominal_height_m"}
+
+
+def _check_keys(where: str, mapping: Any, expected: set[str]) -> None:
+    if not isinstance(mapping, dict):
+        raise ParameterError(f"{where}: expected a mapping, got {type(mapping).__name__}")
+    missing = sorted(expected - set(mapping))
+    unknown = sorted(set(mapping) - expected)
+    if missing:
+        raise ParameterError(f"{where}: missing key(s) {', '.join(missing)}")
+    if unknown:
+        raise ParameterError(f"{where}: unknown key(s) {', '.join(unknown)}")
+
+
+def _number(where: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f"{where} = {value!r}: expected a number")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"{where} = {value!r}: must be finite")
+    return value
+
+
+def _convert(where: str, key: str, value: Any) -> float:
+    number = _number(f"{where}.{key}", value)
+    return math.radians(number) if key.endswith("_deg") else number
+
+
+def _triple(where: str, value: Any) -> tuple[float, float, float]:
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        raise ParameterError(f"{where} = {value!r}: expected a list of 3 numbers")
+    return tuple(_number(f"{where}[{i}]", v) for i, v in enumerate(value))  # type: ignore[return-value]
+
+
+def parameters_from_dict(raw: Any, source: str = "parameters") -> LegParameters:
+    """Build and validate :class:`LegParameters` from the YAML file's structure.
+
+    Args:
+        raw: Mapping as read from the YAML file (keys with units, angles in degrees).
+        source: Name used in error messages (e.g. the file path).
+
+    Raises:
+        ParameterError: Missing or unknown key, non-numeric, non-finite or non-physical value.
+    """
+    _check_keys(source, raw, _TOP_KEYS)
+    _check_keys(f"{source}: geometry", raw["geometry"], set(_GEOMETRY_KEYS))
+    geometry = Geometry(
+        **{name: _convert(f"{source}: geometry", key, raw["geometry"][key]) for key, name in _GEOMETRY_KEYS.items()}
+    )
+    _check_keys(f"{source}: limits", raw["limits"], set(_LIMIT_KEYS))
+    limits = Limits(
+        **{name: _convert(f"{source}: limits", key, raw["limits"][key]) for key, name in _LIMIT_KEYS.items()}
+    )
+    inertia_raw = raw["inertia"]
+    _check_keys(f"{source}: inertia", inertia_raw, {f.name for f in dataclasses.fields(Inertia)})
+    bodies: dict[str, Any] = {}
+    for body in (f.name for f in dataclasses.fields(Inertia)):
+        where = f"{source}: inertia.{body}"
+        entry = inertia_raw[body]
+        if body == "leg_frame":
+            _check_keys(where, entry, set(_FRAME_KEYS))
+            bodies[body] = FrameBody(
+                mass=_number(f"{where}.mass_kg", entry["mass_kg"]),
+                com_xyz=_triple(f"{where}.com_xyz_m", entry["com_xyz_m"]),
+                inertia_diag=_triple(f"{where}.inertia_diag_kg_m2", entry["inertia_diag_kg_m2"]),
+            )
+            continue
+        keys = set(_AXIAL_KEYS) if body in _BODIES_WITH_COM else set(_AXIAL_KEYS) - {"com_m"}
+        _check_keys(where, entry, keys)
+        bodies[body] = AxialBody(**{_AXIAL_KEYS[k]: _number(f"{where}.{k}", entry[k]) for k in keys})
+    params = LegParameters(
+        geometry=geometry,
+        limits=limits,
+        inertia=Inertia(**bodies),
+        gravity=_number(f"{source}: gravity_m_s2", raw["gravity_m_s2"]),
+        nominal_height=_number(f"{source}: nominal_height_m", raw["nominal_height_m"]),
+    )
+    validate(params, source)
+    return params
+
+
+def _positive(where: str, value: float) -> None:
+    if not (math.isfinite(value) and value > 0.0):
+        raise ParameterError(f"{where} = {value!r}: must be finite and > 0")
+
+
+def validate(params: LegParameters, source: str = "parameters") -> None:
+    """Check that the parameters describe a physical, assemblable leg.
+
+    Raises:
+        ParameterError: naming the offending parameter, its value and the violated limit.
+    """
+    g, lim = params.geometry, params.limits
+    for name in ("l", "l1", "l5", "l3", "l6", "l7", "l9", "l10"):
+        _positive(f"{source}: geometry.{name}", getattr(g, name))
+    for name in ("theta3", "gamma", "gamma_prime", "x_m"):
+        value = getattr(g, name)
+        if not math.isfinite(value):
+            raise ParameterError(f"{source}: geometry.{name} = {value!r}: must be finite")
+    if not 0.0 < lim.theta_min < lim.theta_max < math.pi / 2:
+        raise ParameterError(
+            f"{source}: limits theta_min = {math.degrees(lim.theta_min):g} deg, theta_max = "
+            f"{math.degrees(lim.theta_max):g} deg: need 0 < theta_min < theta_max < 90 deg"
+        )
+    if not -math.pi / 2 < lim.phi_min < lim.phi_max < math.pi / 2:
+        raise ParameterError(
+            f"{source}: limits phi_min = {math.degrees(lim.phi_min):g} deg, phi_max = "
+            f"{math.degrees(lim.phi_max):g} deg: need -90 < phi_min < phi_max < 90 deg"
+        )
+    _positive(f"{source}: limits.stroke_min", lim.stroke_min)
+    if not lim.stroke_min < lim.stroke_max:
+        raise ParameterError(
+            f"{source}: limits stroke_min = {lim.stroke_min!r} m, stroke_max = {lim.stroke_max!r} m: "
+            "need stroke_min < stroke_max"
+        )
+    for body in dataclasses.fields(Inertia):
+        entry = getattr(params.inertia, body.name)
+        where = f"{source}: inertia.{body.name}"
+        _positive(f"{where}.mass", entry.mass)
+        if isinstance(entry, FrameBody):
+            for i, value in enumerate(entry.inertia_diag):
+                _positive(f"{where}.inertia_diag[{i}]", value)
+            a, b, c = entry.inertia_diag
+            if a > b + c or b > a + c or c > a + b:
+                raise ParameterError(
+                    f"{where}.inertia_diag = {entry.inertia_diag!r}: violates the triangle "
+                    "inequality of principal moments (each <= sum of the other two)"
+                )
+            continue
+        _positive(f"{where}.i_axial", entry.i_axial)
+        _positive(f"{where}.i_t", entry.i_t)
+        if entry.i_axial > 2.0 * entry.i_t:
+            raise ParameterError(
+                f"{where}: i_axial = {entry.i_axial!r} > 2 i_t = {2 * entry.i_t!r}: not a physical "
+                "axisymmetric body (triangle inequality)"
+            )
+        if entry.com is not None:
+            _positive(f"{where}.com", entry.com)
+    for name in ("barrel", "piston_rod"):
+        com = getattr(params.inertia, name).com
+        if com >= lim.stroke_max:
+            raise ParameterError(
+                f"{source}: inertia.{name}.com = {com!r} m: must be shorter than the longest "
+                f"cylinder length stroke_max = {lim.stroke_max!r} m"
+            )
+    _positive(f"{source}: gravity", params.gravity)
+    _positive(f"{source}: nominal_height", params.nominal_height)
+    reach = 4.0 * g.l
+    if not 4 * g.l * math.cos(lim.theta_max) < params.nominal_height < reach * math.cos(lim.theta_min):
+        raise ParameterError(
+            f"{source}: nominal_height = {params.nominal_height!r} m: outside the leg's length range "
+            f"4 l cos(theta) = [{reach * math.cos(lim.theta_max):.4f}, {reach * math.cos(lim.theta_min):.4f}] m"
+        )
+
+
+def load_parameters(path: str | Path | None = None) -> LegParameters:
+    """Load and validate the leg's parameters.
+
+    Args:
+        path: YAML file; ``None`` loads the packaged defaults (the paper's values plus the
+            project's assumed ones).
+
+    Raises:
+        ParameterError: The file is missing, is not valid YAML, or fails validation.
+    """
+    if path is None:
+        text = resources.files("leg_pin").joinpath("data", DEFAULT_PARAMETERS_FILE).read_text()
+        source = DEFAULT_PARAMETERS_FILE
+    else:
+        path = Path(path)
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise ParameterFileError(f"cannot read parameter file {path}: {exc}") from exc
+        source = str(path)
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ParameterFileError(f"{source}: not valid YAML: {exc}") from exc
+    return parameters_from_dict(raw, source)
+
+
+def default_parameters() -> LegParameters:
+    """The packaged defaults (cached: the dataclasses are immutable)."""
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = load_parameters()
+    return _DEFAULT
+
+
+_DEFAULT: LegParameters | None = None

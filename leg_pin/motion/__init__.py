@@ -1,0 +1,29 @@
+"""Motions of one leg: the paper's gait (eq. 105-106), the trot bookkeeping and the gait CSV format."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from .._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .gait import FootTrajectory, GaitSpec, gait_trajectory
+    from .trajectory_csv import read_csv, write_csv
+
+#: Public name -> submodule that defines it.
+_EXPORTS = {
+    "FootTrajectory": "gait",
+    "GaitSpec": "gait",
+    "gait_trajectory": "gait",
+    "read_csv": "trajectory_csv",
+    "write_csv": "trajectory_csv",
+}
+
+__all__ = [
+    "FootTrajectory",
+    "GaitSpec",
+    "gait_trajectory",
+    "read_csv",
+    "write_csv",
+]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

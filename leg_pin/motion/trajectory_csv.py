@@ -1,0 +1,213 @@
+"""The gait CSV file: one row per sample instant, SI units, hip frame.
+
+Columns (header row first, in this order)::
+
+    t,px,py,pz,vx,vy,vz,ax,ay,az,fx_ground,fy_ground,fz_ground,
+    l_upper,l_lower,l_swing,ldot_upper,ldot_lower,ldot_swing,tau_upper,tau_lower,tau_swing
+
+t [s]; foot position p [m], velocity v [m/s], acceleration a [m/s^2]; force of the ground on the
+foot f_ground [N]; cylinder lengths l [m], their rates ldot [m/s] and forces tau [N] (> 0 pushes
+the cylinder apart) for upper = cylinder AB, lower = CD, swing = KN. Values are written with
+Python's ``repr`` (shortest text that reads back to the same double), so a round trip is exact.
+
+:func:`write_csv` refuses non-finite values, non-increasing time and an output folder that does not
+exist, and writes through a temporary file renamed into place (never a half-written file).
+:func:`read_csv` checks the header, that every value is a finite number and that time increases.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .._atomic import write_atomic
+from ..errors import TrajectoryFileError
+from .gait import FootTrajectory
+
+#: Cylinder names in column order (upper = AB, lower = CD, swing = KN).
+CYLINDER_NAMES = ("upper", "lower", "swing")
+#: Column groups: name of the (N, 3) array -> its three column names ("t" is the only (N,) one).
+COLUMN_GROUPS = {
+    "p": ("px", "py", "pz"),
+    "v": ("vx", "vy", "vz"),
+    "a": ("ax", "ay", "az"),
+    "f_ground": ("fx_ground", "fy_ground", "fz_ground"),
+    "lengths": tuple(f"l_{c}" for c in CYLINDER_NAMES),
+    "ldot": tuple(f"ldot_{c}" for c in CYLINDER_NAMES),
+    "tau": tuple(f"tau_{c}" for c in CYLINDER_NAMES),
+}
+#: The header, exactly.
+COLUMNS = ("t", *(name for group in COLUMN_GROUPS.values() for name in group))
+
+
+@dataclass(frozen=True)
+class GaitTable:
+    """Contents of a gait CSV file (SI units, hip frame).
+
+    Attributes:
+        t: Sample instants, (N,) [s], strictly increasing.
+        p: Foot position, (N, 3) [m].
+        v: Foot velocity, (N, 3) [m/s].
+        a: Foot acceleration, (N, 3) [m/s^2].
+        f_ground: Force of the ground on the foot, (N, 3) [N].
+        lengths: Cylinder lengths (upper, lower, swing), (N, 3) [m].
+        ldot: Cylinder length rates, (N, 3) [m/s].
+        tau: Cylinder forces, (N, 3) [N].
+    """
+
+    t: np.ndarray
+    p: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    f_ground: np.ndarray
+    lengths: np.ndarray
+    ldot: np.ndarray
+    tau: np.ndarray
+
+    def __len__(self) -> int:
+        return self.t.shape[0]
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Column name -> (N,) array, in file order."""
+        out = {"t": self.t}
+        for group, names in COLUMN_GROUPS.items():
+            values = getattr(self, group)
+            out.update({name: values[:, j] for j, name in enumerate(names)})
+        return out
+
+
+def check_output_path(path: str | Path) -> Path:
+    """Return ``path`` as a Path if a file can be written there (its folder exists, it is not a
+    folder itself); raise :class:`TrajectoryFileError` otherwise."""
+    path = Path(path)
+    folder = path.parent
+    if not folder.is_dir():
+        raise TrajectoryFileError(f"cannot write {path}: output folder {folder} does not exist")
+    if path.is_dir():
+        raise TrajectoryFileError(f"cannot write {path}: it is a folder")
+    return path
+
+
+def _group(name: str, values, n: int) -> np.ndarray:
+    array = np.asarray(values, dtype=float)
+    if array.shape != (n, 3):
+        raise TrajectoryFileError(f"{name}: expected shape ({n}, 3) (one row per sample), got {array.shape}")
+    return array
+
+
+def _check_table(table: np.ndarray, what: str, label) -> None:
+    """Finite values and strictly increasing time in an (N, 22) table; ``label(i)`` names row i."""
+    if table.shape[0] == 0:
+        raise TrajectoryFileError(f"{what}: no samples")
+    bad = ~np.isfinite(table)
+    if bad.any():
+        i, j = (int(k) for k in np.argwhere(bad)[0])
+        at = f"t = {table[i, 0]!r} s" if np.isfinite(table[i, 0]) else "time not finite"
+        raise TrajectoryFileError(f"{what}: column {COLUMNS[j]!r} is not finite at {label(i)} ({at}): {table[i, j]!r}")
+    steps = np.diff(table[:, 0])
+    if (steps <= 0.0).any():
+        i = int(np.flatnonzero(steps <= 0.0)[0])
+        raise TrajectoryFileError(
+            f"{what}: time must increase strictly, but {label(i + 1)} has t = {table[i + 1, 0]!r} s "
+            f"after t = {table[i, 0]!r} s"
+        )
+
+
+def write_csv(path: str | Path, traj: FootTrajectory, lengths, ldot, tau) -> Path:
+    """Write the gait CSV atomically.
+
+    Args:
+        path: Output file; its folder must exist.
+        traj: Foot trajectory (t, p, v, a, f_ground) of N samples, time strictly increasing.
+        lengths: Cylinder lengths (upper, lower, swing), (N, 3) [m].
+        ldot: Cylinder length rates, (N, 3) [m/s].
+        tau: Cylinder forces, (N, 3) [N].
+
+    Returns:
+        The path written.
+
+    Raises:
+        TrajectoryFileError: Missing output folder, wrong shapes, a non-finite value (naming the
+            column and row) or non-increasing time. Nothing is written in that case.
+    """
+    path = check_output_path(path)
+    t = np.asarray(traj.t, dtype=float)
+    if t.ndim != 1:
+        raise TrajectoryFileError(f"t: expected a 1-D array of instants, got shape {t.shape}")
+    n = t.shape[0]
+    groups = {
+        "p": traj.p,
+        "v": traj.v,
+        "a": traj.a,
+        "f_ground": traj.f_ground,
+        "lengths": lengths,
+        "ldot": ldot,
+        "tau": tau,
+    }
+    table = np.column_stack([t, *(_group(name, values, n) for name, values in groups.items())])
+    _check_table(table, f"refusing to write {path}", lambda i: f"sample {i}")
+    lines = [",".join(COLUMNS)]
+    lines.extend(",".join(map(repr, row)) for row in table.tolist())
+    write_atomic(path, "\n".join(lines) + "\n")
+    return path
+
+
+def read_csv(path: str | Path) -> GaitTable:
+    """Read and validate a gait CSV.
+
+    Columns may come in any order and extra columns are ignored; every column of
+    :data:`COLUMNS` must be present exactly once.
+
+    Args:
+        path: The CSV file.
+
+    Returns:
+        The :class:`GaitTable`.
+
+    Raises:
+        TrajectoryFileError: Missing file, missing or duplicated column (named), a row with the
+            wrong number of fields, a value that is not a finite number (naming row and column),
+            no data rows, or time not strictly increasing.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise TrajectoryFileError(f"gait CSV {path} does not exist or is not a file")
+    with path.open(newline="") as handle:
+        rows = list(csv.reader(handle))
+    if not rows:
+        raise TrajectoryFileError(f"{path}: empty file (expected a header row: {','.join(COLUMNS)})")
+    header = [name.strip() for name in rows[0]]
+    duplicated = sorted({name for name in header if header.count(name) > 1})
+    if duplicated:
+        raise TrajectoryFileError(f"{path}: duplicated column(s) {', '.join(duplicated)} in the header")
+    missing = [name for name in COLUMNS if name not in header]
+    if missing:
+        raise TrajectoryFileError(
+            f"{path}: missing column(s) {', '.join(missing)} in the header (expected {','.join(COLUMNS)})"
+        )
+    index = [header.index(name) for name in COLUMNS]
+    data = rows[1:]
+    while data and not any(field.strip() for field in data[-1]):  # tolerate trailing blank lines
+        data.pop()
+    table = np.empty((len(data), len(COLUMNS)))
+    for r, row in enumerate(data):
+        line = r + 2  # 1-based line number in the file
+        if len(row) != len(header):
+            raise TrajectoryFileError(f"{path}: line {line} has {len(row)} fields, the header has {len(header)}")
+        for j, k in enumerate(index):
+            try:
+                table[r, j] = float(row[k])
+            except ValueError:
+                raise TrajectoryFileError(
+                    f"{path}: line {line}, column {COLUMNS[j]!r}: {row[k]!r} is not a number"
+                ) from None
+    _check_table(table, str(path), lambda i: f"line {i + 2}")  # data row i sits on file line i + 2
+    arrays = {"t": table[:, 0].copy()}
+    col = 1
+    for group in COLUMN_GROUPS:
+        arrays[group] = table[:, col : col + 3].copy()
+        col += 3
+    return GaitTable(**arrays)
