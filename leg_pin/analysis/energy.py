@@ -50,8 +50,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..dynamics.registry import get_model
 from ..errors import EnergyError, LegPinError, SingularityError, WorkspaceError
-from ..model.params import LegParameters, default_parameters
+from ..model.params import LegParameters
 from ..motion.gait import FootTrajectory, check_workspace, foot_trajectory
 from ..motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
 from ..motion.trot import PERIOD_S, STANCE_LEGS_TROT, STANCE_LOAD_N, TrotSpec
@@ -71,38 +72,28 @@ DynamicsFunction = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tu
 
 
 def dynamics_function(model: str = "hand", params: LegParameters | None = None) -> DynamicsFunction:
-    """The cylinder forces and rates along foot samples, with the chosen model.
+    """The cylinder forces and rates along foot samples, with a model of the registry.
 
     Args:
-        model: "hand" (hand-derived Lagrangian model) or "pinocchio" (constrained inverse dynamics;
-            the packaged URDF for the default parameters, else the model built in memory from
-            ``params`` by :func:`leg_pin.model.loader.leg_from_parameters`).
+        model: A registered dynamics model (:func:`leg_pin.dynamics.available_models`): "hand"
+            (hand-derived Lagrangian model) or "pinocchio" (constrained inverse dynamics; the
+            packaged URDF for the default parameters, else the model built in memory from
+            ``params``).
         params: Leg parameters (default: the packaged ones).
 
     Returns:
         f(p, v, a, f_ground) -> (tau [N], ldot [m/s]), all arrays (N, 3).
+
+    Raises:
+        DynamicsModelError: Unknown model name.
     """
-    if model == "hand":
-        from ..dynamics.lagrangian import inverse_dynamics
+    dynamics = get_model(model, params)
 
-        def hand(p, v, a, f_ground):
-            result = inverse_dynamics(p, v, a, f_ground, params=params)
-            return np.asarray(result.tau), np.asarray(result.ldot)
+    def run(p, v, a, f_ground):
+        result = dynamics.inverse_dynamics(p, v, a, f_ground)
+        return np.asarray(result.tau), np.asarray(result.ldot)
 
-        return hand
-    if model == "pinocchio":
-        from ..dynamics.pinocchio_model import LegDynamics
-        from ..model.loader import leg_from_parameters, load_leg
-
-        leg = load_leg() if params is None else leg_from_parameters(params)
-        dynamics = LegDynamics(leg, params or default_parameters())
-
-        def pinocchio(p, v, a, f_ground):
-            result = dynamics.inverse_dynamics(p, v, a, f_ground)
-            return np.asarray(result.tau), np.asarray(result.ldot)
-
-        return pinocchio
-    raise EnergyError(f"dynamics model must be one of {MODELS}, got {model!r}")
+    return run
 
 
 @dataclass(frozen=True)

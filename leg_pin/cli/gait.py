@@ -13,37 +13,27 @@ from pathlib import Path
 
 import numpy as np
 
+from ..dynamics.base import DynamicsResult
+from ..dynamics.registry import available_models, get_model
 from ..errors import LegPinError
 from ..model.params import LegParameters, default_parameters
 from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
 from ..motion.trajectory_csv import CYLINDER_NAMES, check_output_path, write_csv
 from ._gait_options import add_gait_options, gait_spec
 
-MODELS = ("hand", "pinocchio")
 
-
-def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters):
-    """Cylinder lengths, rates and forces along ``traj`` with the chosen model.
+def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters) -> DynamicsResult:
+    """Cylinder lengths, rates and forces along ``traj`` with a model of the registry.
 
     Args:
-        model: "hand" (Lagrangian model, leg_pin.dynamics.lagrangian) or "pinocchio" (constrained inverse
-            dynamics on the URDF, leg_pin.dynamics.pinocchio_model).
+        model: A registered dynamics model ("hand", "pinocchio", ...).
         traj: The foot trajectory.
         params: Leg parameters.
 
     Returns:
-        An object with ``tau``, ``lengths`` and ``ldot``, each (N, 3) (upper, lower, swing) [N, m, m/s].
+        The :class:`~leg_pin.dynamics.base.DynamicsResult` (tau, lengths, ldot, each (N, 3)).
     """
-    if model == "hand":
-        from ..dynamics.lagrangian import inverse_dynamics
-
-        return inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, params=params)
-    if model == "pinocchio":
-        from ..dynamics.pinocchio_model import inverse_dynamics as pin_inverse_dynamics
-        from ..model.loader import load_leg
-
-        return pin_inverse_dynamics(load_leg(), traj.p, traj.v, traj.a, traj.f_ground)
-    raise LegPinError(f"model must be one of {MODELS}, got {model!r}")
+    return get_model(model, params).inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t)
 
 
 def _summary(spec: GaitSpec, traj: FootTrajectory, result, model: str) -> str:
@@ -67,7 +57,9 @@ def _summary(spec: GaitSpec, traj: FootTrajectory, result, model: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_gait_options(parser)
-    parser.add_argument("--model", choices=MODELS, default="hand", help="dynamics model (default %(default)s)")
+    parser.add_argument(
+        "--model", choices=available_models(), default="hand", help="dynamics model (default %(default)s)"
+    )
     parser.add_argument("--csv", type=Path, default=None, help="write the samples to this CSV file")
     args = parser.parse_args(argv)
     try:

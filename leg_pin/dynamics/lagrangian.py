@@ -47,9 +47,11 @@ from ..model.kinematics import LegPose, inverse_kinematics
 from ..model.params import LegParameters, default_parameters
 from . import _lagrangian_bodies as bodies
 from ._lagrangian_bodies import BODY_NAMES, Geometry
+from .base import DynamicsResult
 
 __all__ = [
     "BODY_NAMES",
+    "HandModel",
     "SINGULARITY_TOLERANCE",
     "AccelerationModel",
     "HandDynamics",
@@ -506,3 +508,30 @@ def inverse_dynamics(foot, v, a, f_ground=None, params: LegParameters | None = N
         f_ground=np.array(f_ground),
         pose=model.pose,
     )
+
+
+class HandModel:
+    """The hand-derived Lagrangian model behind the :class:`~leg_pin.dynamics.base.DynamicsModel`
+    interface (registry name ``"hand"``).
+
+    Args:
+        params: Leg parameters (``None``: the packaged ones).
+    """
+
+    name = "hand"
+
+    def __init__(self, params: LegParameters | None = None) -> None:
+        self.params = params or default_parameters()
+
+    def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None) -> DynamicsResult:
+        """Cylinder forces along a foot motion; see :func:`inverse_dynamics` (``t`` is not used).
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+            v: Foot velocities, (N, 3) [m/s].
+            a: Foot accelerations, (N, 3) [m/s^2].
+            f_ground: Force of the ground on the foot, (N, 3) [N] (``None``: zero).
+            t: Sample instants [s] (unused: the model is algebraic in p, v, a).
+        """
+        result = inverse_dynamics(p, v, a, f_ground, params=self.params)
+        return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, result.lddot, result)

@@ -88,6 +88,7 @@ from ..model.configuration import configuration_from_pose
 from ..model.kinematics import inverse_kinematics
 from ..model.loader import ClosedLoopLeg, load_leg
 from ..model.params import LegParameters, default_parameters
+from .base import DynamicsResult
 
 #: Condition estimate (max|a_ij| max|(a^-1)_ij|) of A or of GV above which a sample is reported as
 #: singular. Over the workspace A stays below ~12 and GV below ~70; near a cylinder's dead point
@@ -922,3 +923,43 @@ def velocity_map(leg, foot, params: LegParameters | None = None) -> np.ndarray:
 def foot_mass_matrix(leg, foot, params: LegParameters | None = None) -> np.ndarray:
     """D_pin = Z^T M Z (N, 3, 3) [kg] at foot points (N, 3) [m]."""
     return leg_dynamics(leg, params).foot_mass_matrix(foot)
+
+
+class PinocchioModel:
+    """The Pinocchio constrained model behind the :class:`~leg_pin.dynamics.base.DynamicsModel`
+    interface (registry name ``"pinocchio"``).
+
+    Args:
+        params: Leg parameters (``None``: the packaged ones and the packaged URDF; otherwise the
+            closed-loop model is built in memory from ``params``).
+        leg: An already loaded model to use instead (must match ``params``).
+    """
+
+    name = "pinocchio"
+
+    def __init__(self, params: LegParameters | None = None, leg: ClosedLoopLeg | None = None) -> None:
+        from ..model.loader import leg_from_parameters
+
+        self.params = params or default_parameters()
+        if leg is None:
+            leg = load_leg() if params is None else leg_from_parameters(params)
+        self.dynamics = LegDynamics(leg, self.params)
+
+    @property
+    def leg(self) -> ClosedLoopLeg:
+        """The closed-loop Pinocchio model."""
+        return self.dynamics.leg
+
+    def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None) -> DynamicsResult:
+        """Cylinder forces along a foot motion; see :meth:`LegDynamics.inverse_dynamics`.
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+            v: Foot velocities, (N, 3) [m/s].
+            a: Foot accelerations, (N, 3) [m/s^2].
+            f_ground: Force of the ground on the foot, (N, 3) [N] (``None``: zero).
+            t: Sample instants [s] (unused: the model is algebraic in p, v, a).
+        """
+        result = self.dynamics.inverse_dynamics(p, v, a, f_ground)
+        lddot = result.qddot[:, self.dynamics.idx_v]
+        return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, lddot, result)

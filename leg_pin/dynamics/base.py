@@ -1,0 +1,82 @@
+"""The one interface every dynamics model of the leg implements, and the result they all return.
+
+A dynamics model turns a foot motion (positions, velocities, accelerations and the ground's force
+on the foot, in the hip frame) into the three cylinder forces and the cylinder motion. The
+hand-derived Lagrangian model, the Pinocchio constrained model and any later model (e.g. a MuJoCo
+simulation) implement :class:`DynamicsModel`; :mod:`leg_pin.dynamics.registry` finds them by
+name.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from ..model.params import LegParameters
+
+#: Cylinder names, in the order of every force, length and rate vector (l2 = AB, l4 = CD, l8 = KN).
+CYLINDERS = ("upper", "lower", "swing")
+
+
+@dataclass(frozen=True)
+class DynamicsResult:
+    """Cylinder forces and cylinder motion of N samples, the same fields from every model.
+
+    Attributes:
+        model: Registry name of the model that produced the result.
+        tau: Cylinder forces (upper AB, lower CD, swing KN), (N, 3) [N]; > 0 pushes a cylinder apart.
+        lengths: Cylinder lengths (l2, l4, l8), (N, 3) [m].
+        ldot: Cylinder rates, (N, 3) [m/s].
+        lddot: Cylinder accelerations, (N, 3) [m/s^2].
+        details: The model's own, richer result (e.g. :class:`~leg_pin.dynamics.lagrangian.HandDynamics`
+            or :class:`~leg_pin.dynamics.pinocchio_model.InverseDynamicsResult`).
+    """
+
+    model: str
+    tau: np.ndarray
+    lengths: np.ndarray
+    ldot: np.ndarray
+    lddot: np.ndarray
+    details: Any = None
+
+    def __len__(self) -> int:
+        """Number of samples N."""
+        return int(self.tau.shape[0])
+
+
+@runtime_checkable
+class DynamicsModel(Protocol):
+    """A dynamics model of one leg, built for one set of parameters.
+
+    Attributes:
+        name: Registry name of the model.
+        params: The leg parameters the model was built from.
+    """
+
+    name: str
+    params: LegParameters
+
+    def inverse_dynamics(
+        self,
+        p: np.ndarray,
+        v: np.ndarray,
+        a: np.ndarray,
+        f_ground: np.ndarray | None = None,
+        *,
+        t: np.ndarray | None = None,
+    ) -> DynamicsResult:
+        """Cylinder forces along a foot motion.
+
+        Args:
+            p: Foot positions in the hip frame, (N, 3) or (3,) [m].
+            v: Foot velocities, (N, 3) [m/s].
+            a: Foot accelerations, (N, 3) [m/s^2].
+            f_ground: Force of the ground on the foot, (N, 3) [N]; ``None`` for zero (swing).
+            t: Sample instants, (N,) [s]; needed only by models that simulate in time.
+
+        Returns:
+            The :class:`DynamicsResult` of the N samples.
+        """
+        ...

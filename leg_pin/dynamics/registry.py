@@ -1,0 +1,83 @@
+"""One registry of the leg's dynamics models, by name.
+
+Analyses, the quadruped, the viewer and the command line look models up here::
+
+    from leg_pin.dynamics import get_model
+    model = get_model("pinocchio", params)       # params=None: the packaged leg
+    result = model.inverse_dynamics(p, v, a, f_ground)
+    result.tau, result.lengths, result.ldot
+
+A new model registers a factory ``factory(params) -> DynamicsModel`` under its name with
+:func:`register_model`; the built-in ones are registered by module path, so looking up
+``"hand"`` never imports Pinocchio.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+
+from ..errors import DynamicsModelError
+from ..model.params import LegParameters
+from .base import DynamicsModel
+
+#: A factory building a model for the given parameters (``None``: the packaged ones).
+ModelFactory = Callable[[LegParameters | None], DynamicsModel]
+
+#: Built-in models: name -> "module:factory" (imported on first use).
+_BUILTIN: dict[str, str] = {
+    "hand": "leg_pin.dynamics.lagrangian:HandModel",
+    "pinocchio": "leg_pin.dynamics.pinocchio_model:PinocchioModel",
+}
+_FACTORIES: dict[str, ModelFactory | str] = dict(_BUILTIN)
+
+
+def register_model(name: str, factory: ModelFactory | str, *, replace: bool = False) -> None:
+    """Register a dynamics model under ``name``.
+
+    Args:
+        name: Registry name (lower case, no spaces), e.g. ``"mujoco"``.
+        factory: ``factory(params) -> DynamicsModel``, or ``"module:attribute"`` naming one
+            (imported on first use).
+        replace: Allow replacing an existing registration.
+
+    Raises:
+        DynamicsModelError: A bad name, or the name is taken and ``replace`` is false.
+    """
+    if not isinstance(name, str) or not name or not name.isidentifier() or name != name.lower():
+        raise DynamicsModelError(f"model name must be a lower-case identifier, got {name!r}")
+    if name in _FACTORIES and not replace:
+        raise DynamicsModelError(f"a dynamics model named {name!r} is already registered")
+    _FACTORIES[name] = factory
+
+
+def available_models() -> tuple[str, ...]:
+    """Names of the registered dynamics models, in registration order."""
+    return tuple(_FACTORIES)
+
+
+def _resolve(name: str) -> ModelFactory:
+    factory = _FACTORIES[name]
+    if isinstance(factory, str):
+        module, _, attribute = factory.partition(":")
+        factory = getattr(importlib.import_module(module), attribute)
+        _FACTORIES[name] = factory
+    return factory
+
+
+def get_model(name: str, params: LegParameters | None = None) -> DynamicsModel:
+    """Build the dynamics model ``name`` for a leg.
+
+    Args:
+        name: A name of :func:`available_models` (``"hand"``, ``"pinocchio"``, ...).
+        params: Leg parameters (``None``: the packaged ones).
+
+    Returns:
+        A fresh model; keep it to reuse its set-up (Pinocchio data, ...) over many calls.
+
+    Raises:
+        DynamicsModelError: Unknown model name.
+    """
+    if name not in _FACTORIES:
+        raise DynamicsModelError(f"dynamics model must be one of {', '.join(available_models())}; got {name!r}")
+    return _resolve(name)(params)
