@@ -4,7 +4,7 @@
 * Pinocchio's constrained inverse dynamics (:class:`~leg_pin.dynamics.pinocchio_model.LegDynamics`) on the
   same samples;
 * one bare ``pin.rnea`` call on the same model, the unit the constrained pipeline is priced in;
-* optionally the main job ``scripts/crosscheck.py`` end to end, imports included.
+* optionally the main job (``python -m leg_pin crosscheck``) end to end, imports included.
 
 Each timing is the best of several repeats (wall clock, ``time.perf_counter``); the CPU time of
 the same best run is reported beside it, since a loaded machine inflates wall time.
@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -21,7 +22,8 @@ import pinocchio as pin
 
 from .dynamics import lagrangian
 from .dynamics.pinocchio_model import LegDynamics
-from .model.loader import load_leg
+from .model.loader import leg_from_parameters, load_leg
+from .model.params import LegParameters
 from .motion.gait import GaitSpec, gait_trajectory
 
 
@@ -37,13 +39,17 @@ def _best(fn, repeats: int) -> tuple[float, float]:
     return best
 
 
-def run(samples: int = 2001, repeats: int = 7, crosscheck: bool = True) -> dict[str, float]:
+def run(
+    samples: int = 2001, repeats: int = 7, crosscheck: bool = True, params: LegParameters | None = None
+) -> dict[str, float]:
     """Measure every benchmark once, side by side.
 
     Args:
         samples: Gait samples per call (the validation gait).
         repeats: Repeats per timing (the best is kept).
-        crosscheck: Also time ``scripts/crosscheck.py`` end to end in a fresh interpreter.
+        crosscheck: Also time ``python -m leg_pin crosscheck`` end to end in a fresh interpreter
+            (the packaged leg; its outputs go to a temporary folder).
+        params: Leg parameters of the models (default: the packaged leg and its files).
 
     Returns:
         A flat dict of the measurements (times in seconds or microseconds, rates per second,
@@ -51,11 +57,11 @@ def run(samples: int = 2001, repeats: int = 7, crosscheck: bool = True) -> dict[
     """
     traj = gait_trajectory(GaitSpec(), samples)
     p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
-    leg = load_leg()
-    dyn = LegDynamics(leg)
-    lagrangian.inverse_dynamics(p, v, a, f)  # warm-up (imports, caches)
+    leg = load_leg() if params is None else leg_from_parameters(params)
+    dyn = LegDynamics(leg, params)
+    lagrangian.inverse_dynamics(p, v, a, f, params)  # warm-up (imports, caches)
     dyn.inverse_dynamics(p, v, a, f)
-    hand_wall, hand_cpu = _best(lambda: lagrangian.inverse_dynamics(p, v, a, f), repeats)
+    hand_wall, hand_cpu = _best(lambda: lagrangian.inverse_dynamics(p, v, a, f, params), repeats)
     pin_wall, pin_cpu = _best(lambda: dyn.inverse_dynamics(p, v, a, f), repeats)
 
     result = dyn.inverse_dynamics(p, v, a, f)
@@ -83,14 +89,14 @@ def run(samples: int = 2001, repeats: int = 7, crosscheck: bool = True) -> dict[
         "hand_over_pinocchio_speedup": pin_wall / hand_wall,
     }
     if crosscheck:
-        script = Path(__file__).resolve().parents[1] / "scripts" / "crosscheck.py"
-        if script.is_file():
+        with tempfile.TemporaryDirectory(prefix="leg_pin_bench_") as tmp:
 
             def job() -> None:
                 subprocess.run(
-                    [sys.executable, str(script), "--out", str(Path("out") / "bench_crosscheck")],
+                    [sys.executable, "-m", "leg_pin", "crosscheck", "--out", str(Path(tmp) / "crosscheck")],
                     check=True,
                     capture_output=True,
+                    cwd=tmp,
                 )
 
             out["crosscheck_s"], _ = _best(job, max(1, repeats // 3))
@@ -112,6 +118,6 @@ def format_report(m: dict[str, float]) -> str:
     ]
     if "crosscheck_s" in m:
         lines.append(
-            f"scripts/crosscheck.py end to end {m['crosscheck_s']:12.2f} s         (imports included; target <= 2 s)"
+            f"leg-pin crosscheck end to end    {m['crosscheck_s']:12.2f} s         (imports included; target <= 2 s)"
         )
     return "\n".join(lines)

@@ -1,6 +1,11 @@
 """Benchmarks: hand model vs Pinocchio constrained inverse dynamics vs a bare rnea call, and the
-main job end to end, measured side by side in one run (--json for one JSON object)."""
+main job end to end, measured side by side in one run (--json for one JSON object).
 
-from leg_pin.cli.bench import main
+The same as ``leg-pin bench`` (``python -m leg_pin bench``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["bench", *sys.argv[1:]]))

@@ -1,6 +1,11 @@
 """The main job: hand-derived Lagrangian model vs Pinocchio's constrained dynamics along the
-paper's gaits (table, Fig. 4, CSVs in out/crosscheck/; exit 1 on disagreement)."""
+paper's gaits (table, Fig. 4, CSVs in out/crosscheck/; exit 1 on disagreement).
 
-from leg_pin.cli.crosscheck import main
+The same as ``leg-pin crosscheck`` (``python -m leg_pin crosscheck``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["crosscheck", *sys.argv[1:]]))

@@ -1,5 +1,10 @@
-"""Energy index eta = PE / (m g L1) of one trot (paper eq. 107-108); --json prints one JSON object."""
+"""Energy index eta = PE / (m g L1) of one trot (paper eq. 107-108); --json prints one JSON object.
 
-from leg_pin.cli.energy import main
+The same as ``leg-pin energy`` (``python -m leg_pin energy``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["energy", *sys.argv[1:]]))

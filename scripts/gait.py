@@ -1,5 +1,10 @@
-"""One leg's gait cycle through a dynamics model: cylinder forces as CSV (--csv) or a summary."""
+"""One leg's gait cycle through a dynamics model: cylinder forces as CSV (--csv) or a summary.
 
-from leg_pin.cli.gait import main
+The same as ``leg-pin gait`` (``python -m leg_pin gait``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["gait", *sys.argv[1:]]))

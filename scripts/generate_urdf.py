@@ -1,5 +1,10 @@
-"""Generate urdf/hybrid_leg.urdf and its loop sidecar from the parameters (--check: verify only)."""
+"""Generate urdf/hybrid_leg.urdf and its loop sidecar from the parameters (--check: verify only).
 
-from leg_pin.cli.generate_urdf import main
+The same as ``leg-pin generate-urdf`` (``python -m leg_pin generate-urdf``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["generate-urdf", *sys.argv[1:]]))

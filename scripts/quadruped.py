@@ -1,5 +1,10 @@
-"""Whole-quadruped trot: forces, energy index, base wrench and the HyQ baseline into a Markdown report (see --help)."""
+"""Whole-quadruped trot: forces, energy index, base wrench and the HyQ baseline into a Markdown report (see --help).
 
-from leg_pin.cli.quadruped import main
+The same as ``leg-pin quadruped`` (``python -m leg_pin quadruped``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["quadruped", *sys.argv[1:]]))

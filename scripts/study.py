@@ -1,5 +1,10 @@
-"""The paper's analyses (Fig. 5-7) reproduced and judged: figures and a Markdown report in out/study/."""
+"""The paper's analyses (Fig. 5-7) reproduced and judged: figures and a Markdown report in out/study/.
 
-from leg_pin.cli.study import main
+The same as ``leg-pin study`` (``python -m leg_pin study``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["study", *sys.argv[1:]]))

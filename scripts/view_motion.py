@@ -1,5 +1,10 @@
-"""Record a leg gait off-screen into one self-contained HTML page, or serve it live (see --help)."""
+"""Record a leg gait off-screen into one self-contained HTML page, or serve it live (see --help).
 
-from leg_pin.cli.view_motion import main
+The same as ``leg-pin view-motion`` (``python -m leg_pin view-motion``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["view-motion", *sys.argv[1:]]))

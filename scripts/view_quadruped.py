@@ -1,5 +1,10 @@
-"""Record the quadruped trotting off-screen into one self-contained HTML page (see --help)."""
+"""Record the quadruped trotting off-screen into one self-contained HTML page (see --help).
 
-from leg_pin.cli.view_quadruped import main
+The same as ``leg-pin view-quadruped`` (``python -m leg_pin view-quadruped``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["view-quadruped", *sys.argv[1:]]))

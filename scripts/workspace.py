@@ -1,5 +1,10 @@
-"""Sample the foot workspace, print its extent and write the paper's Fig. 3 analogue (--png)."""
+"""Sample the foot workspace, print its extent and write the paper's Fig. 3 analogue (--png).
 
-from leg_pin.cli.workspace import main
+The same as ``leg-pin workspace`` (``python -m leg_pin workspace``); ``--help`` lists the options.
+"""
 
-raise SystemExit(main())
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["workspace", *sys.argv[1:]]))

@@ -2,7 +2,12 @@
 
 import json
 
-from leg_pin.cli.bench import main
+from leg_pin.cli import main as leg_pin_main
+
+
+def main(argv):
+    """``leg-pin bench ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["bench", *argv])
 
 
 def test_bench_json_has_the_promised_keys(capsys):

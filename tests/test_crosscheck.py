@@ -11,11 +11,16 @@ from conftest import assert_close
 
 from leg_pin.analysis import crosscheck
 from leg_pin.analysis.fig4 import FigureWorker
-from leg_pin.cli.crosscheck import main
+from leg_pin.cli import main as leg_pin_main
 from leg_pin.dynamics import lagrangian
 from leg_pin.errors import WorkspaceError
 from leg_pin.motion.gait import GaitSpec
 from leg_pin.motion.trajectory_csv import read_csv
+
+
+def main(argv):
+    """``leg-pin crosscheck ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["crosscheck", *argv])
 
 
 def _alive(pid: int) -> bool:

@@ -29,9 +29,15 @@ from leg_pin.analysis.hydraulics import (
     supply_energy,
     supply_flow,
 )
-from leg_pin.cli.energy import main as energy_main
+from leg_pin.cli import main as leg_pin_main
 from leg_pin.errors import TrotError
 from leg_pin.motion.gait import GaitSpec, foot_trajectory, sample_times
+
+
+def energy_main(argv):
+    """``leg-pin energy ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["energy", *argv])
+
 
 #: One case inside each sweep of Fig. 6a, 6b, 7a, 7b (direction, step [m], lift [m]).
 SWEEP_CASES = {

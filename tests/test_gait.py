@@ -7,11 +7,17 @@ import numpy as np
 import pytest
 from conftest import assert_close
 
-from leg_pin.cli.gait import main as gait_main
+from leg_pin.cli import main as leg_pin_main
 from leg_pin.errors import LegPinError, WorkspaceError
 from leg_pin.model.kinematics import reachable
 from leg_pin.motion.gait import GaitError, GaitSpec, check_workspace, foot_trajectory, gait_trajectory, sample_times
 from leg_pin.motion.trajectory_csv import COLUMNS, TrajectoryFileError, read_csv, write_csv
+
+
+def gait_main(argv):
+    """``leg-pin gait ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["gait", *argv])
+
 
 #: Gaits used by most tests: the validation case, a straight gait with T0 != Ts, and a seeded random one.
 _rng = np.random.default_rng(1234)

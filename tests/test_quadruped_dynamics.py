@@ -12,7 +12,7 @@ import pytest
 from conftest import assert_close
 
 from leg_pin.analysis.energy import TrotSpec, quadrature, trot_energy
-from leg_pin.cli.quadruped import main as quadruped_main
+from leg_pin.cli import main as leg_pin_main
 from leg_pin.dynamics.pinocchio_model import LegDynamics
 from leg_pin.errors import LegPinError, TrotError, WorkspaceError
 from leg_pin.model.quadruped import quadruped_from_parameters
@@ -26,6 +26,12 @@ from leg_pin.quadruped.dynamics import (
     trot_dynamics,
 )
 from leg_pin.quadruped.trot import mirrored_trajectory, peak_instants, trot_motion
+
+
+def quadruped_main(argv):
+    """``leg-pin quadruped ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["quadruped", *argv])
+
 
 STRAIGHT = TrotSpec("straight", 0.6, 0.10)
 LATERAL = TrotSpec("lateral", 0.15, 0.05)

@@ -26,7 +26,13 @@ from leg_pin.analysis.studies import (
     run_study,
     sensitivity_study,
 )
-from leg_pin.cli.study import main as study_main
+from leg_pin.cli import main as leg_pin_main
+
+
+def study_main(argv):
+    """``leg-pin study ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["study", *argv])
+
 
 #: A small version of the study (coarse sweeps, few samples) to keep the tests fast.
 SMALL = StudySettings(

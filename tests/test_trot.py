@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 from conftest import assert_close
 
-from leg_pin.cli.view_quadruped import main as view_main
-from leg_pin.cli.view_quadruped import record_trot
+from leg_pin.cli import main as leg_pin_main
 from leg_pin.errors import LegPinError, WorkspaceError
 from leg_pin.model.loader import loop_residuals
 from leg_pin.model.quadruped_description import LEG_NAMES
@@ -24,6 +23,13 @@ from leg_pin.quadruped.clearance import (
     segment_distance,
 )
 from leg_pin.quadruped.trot import PAIRS, TrotError, peak_instants, trot_configurations, trot_motion
+from leg_pin.viewer.trot import record_trot
+
+
+def view_main(argv):
+    """``leg-pin view-quadruped ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["view-quadruped", *argv])
+
 
 STRAIGHT = TrotSpec("straight", 0.6, 0.10)
 LATERAL = TrotSpec("lateral", 0.15, 0.05)

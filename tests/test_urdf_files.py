@@ -12,10 +12,16 @@ import pinocchio as pin
 import yourdfpy
 from conftest import assert_close, random_reachable_feet
 
-from leg_pin.cli.generate_urdf import main as generate_main
+from leg_pin.cli import main as leg_pin_main
 from leg_pin.model.configuration import configuration_from_foot
 from leg_pin.model.loader import urdf_dir
 from leg_pin.model.urdf import generated_files, stale_files
+
+
+def generate_main(argv):
+    """``leg-pin generate-urdf ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["generate-urdf", *argv])
+
 
 REPO = Path(__file__).resolve().parents[1]
 

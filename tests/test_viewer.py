@@ -18,13 +18,19 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close
 
-from leg_pin.cli.view_motion import main
+from leg_pin.cli import main as leg_pin_main
 from leg_pin.model.configuration import configuration_from_foot
 from leg_pin.motion.gait import GaitSpec, foot_trajectory, gait_trajectory, sample_times
 from leg_pin.motion.trajectory_csv import COLUMNS, write_csv
 from leg_pin.viewer import _scene as scene
 from leg_pin.viewer import recording as viewer
 from leg_pin.viewer.recording import LiveServer, ViewerError, load_visual_model, record_foot_motion, record_motion
+
+
+def main(argv):
+    """``leg-pin view-motion ARGV``: the subcommand through the command line's one error wrapper."""
+    return leg_pin_main(["view-motion", *argv])
+
 
 REPO = Path(__file__).resolve().parent.parent
 CHROMIUM = "/usr/bin/chromium"
@@ -419,7 +425,7 @@ def test_cli_rejects_a_bad_csv_and_writes_nothing(tmp_path, capsys, damage, mess
     out = tmp_path / "out.html"
     assert main(["--csv", str(csv_path), "--html", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("view_motion: error: ") and message in err
+    assert err.count("\n") == 1 and err.startswith("leg-pin view-motion: error: ") and message in err
     assert _folder_listing(tmp_path) == ["gait.csv"]
 
 
@@ -440,7 +446,7 @@ def test_cli_rejects_an_output_folder_that_does_not_exist(tmp_path, capsys):
     out = tmp_path / "missing" / "out.html"
     assert main(["--html", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err == f"view_motion: error: cannot write {out}: output folder {out.parent} does not exist\n"
+    assert err == f"leg-pin view-motion: error: cannot write {out}: output folder {out.parent} does not exist\n"
     assert _folder_listing(tmp_path) == []
 
 

@@ -1,1 +1,114 @@
-"""Command-line entry points (the scripts in scripts/ call these)."""
+"""The ``leg-pin`` command line: ``leg-pin SUBCOMMAND ...`` or ``python -m leg_pin SUBCOMMAND ...``.
+
+One error wrapper for every subcommand (:func:`main`):
+
+* exit 0: done;
+* exit 1: a failed check or a disagreement (the subcommand says which);
+* exit 2: bad input (a :class:`~leg_pin.errors.LegPinError`, an unusable file, a usage error): one
+  line ``leg-pin SUB: error: <message>`` on stderr, no traceback;
+* exit 130: interrupted (Ctrl-C): one line ``leg-pin SUB: interrupted``.
+
+An unexpected exception (a bug) still shows its traceback. The subcommands are listed in
+:mod:`leg_pin.cli.commands`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+from types import ModuleType
+
+from ..errors import LegPinError, LegPinValueError
+from .commands import COMMANDS
+
+PROG = "leg-pin"
+#: Exit codes of every subcommand.
+EXIT_OK, EXIT_FAILED_CHECK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class UsageError(LegPinValueError):
+    """The command line itself is wrong: an unknown option, a missing or malformed value."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser that raises :class:`UsageError` instead of printing usage and exiting."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        """Raise the usage error (the wrapper prints it as one line and exits 2).
+
+        Args:
+            message: argparse's description of the problem.
+        """
+        raise UsageError(message)
+
+
+def _selected(argv: Sequence[str]) -> str | None:
+    """The subcommand named in ``argv`` (the first word that is not an option), if it is one."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
+
+
+def _module(name: str) -> ModuleType:
+    return importlib.import_module(COMMANDS[name][0])
+
+
+def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
+    """The ``leg-pin`` parser; only the ``selected`` subcommand's options are added (and its module imported).
+
+    Args:
+        selected: Subcommand whose options to add; ``None`` adds none (enough for ``--help``).
+
+    Returns:
+        The parser; a parsed namespace has ``command`` (the subcommand name).
+    """
+    parser = _Parser(
+        prog=PROG,
+        description="Models and analyses of the hydraulic serial-parallel hybrid quadruped leg.",
+        epilog="exit codes: 0 done, 1 failed check or models disagree, 2 bad input, 130 interrupted. "
+        "'leg-pin SUBCOMMAND --help' shows a subcommand's options.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="SUBCOMMAND", parser_class=_Parser)
+    for name, (_, summary) in COMMANDS.items():
+        if name == selected:
+            module = _module(name)
+            child = sub.add_parser(
+                name, help=summary, description=module.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+            )
+            module.add_arguments(child)
+        else:
+            sub.add_parser(name, help=summary, add_help=False)
+    return parser
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one ``leg-pin`` subcommand.
+
+    Args:
+        argv: The arguments after the program name (default ``sys.argv[1:]``), the subcommand first.
+
+    Returns:
+        The exit code: 0 done, 1 failed check or disagreement, 2 bad input, 130 interrupted.
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    name = _selected(argv)
+    prog = PROG if name is None else f"{PROG} {name}"
+    try:
+        parser = build_parser(name)
+        args = parser.parse_args(argv)
+        if args.command is None:
+            raise UsageError(f"give a subcommand: {', '.join(COMMANDS)} (see leg-pin --help)")
+        return int(_module(args.command).run(args))
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except (LegPinError, OSError) as exc:
+        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT

@@ -1,22 +1,50 @@
-"""``scripts/bench.py``: benchmarks measured side by side in one run, printed as ratios."""
+"""Benchmarks measured side by side in one run, printed as ratios (--json: one JSON object): the hand
+model, Pinocchio's constrained inverse dynamics and one bare rnea call on the same gait, and the
+main job (leg-pin crosscheck) end to end in a fresh interpreter.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 
-from ..bench import format_report, run
+from ..errors import LegPinValueError
+from . import _options as opt
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--samples", type=int, default=2001, help="gait samples per call (default 2001)")
-    parser.add_argument("--repeats", type=int, default=7, help="repeats per timing, best kept (default 7)")
-    parser.add_argument("--no-crosscheck", action="store_true", help="skip timing scripts/crosscheck.py")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    args = parser.parse_args(argv)
-    if args.samples < 2 or args.repeats < 1:
-        parser.error(f"need --samples >= 2 and --repeats >= 1, got {args.samples} and {args.repeats}")
-    measurements = run(args.samples, args.repeats, crosscheck=not args.no_crosscheck)
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the count, parameter and output options.
+
+    Args:
+        parser: The subcommand's parser.
+    """
+    opt.add_instants_option(parser, "instants of the validation gait per timed call")
+    parser.add_argument("--repeats", type=int, default=7, help="repeats per timing, best kept (default %(default)s)")
+    parser.add_argument("--no-crosscheck", action="store_true", help="skip timing leg-pin crosscheck end to end")
+    opt.add_params_option(parser)
+    opt.add_json_option(parser)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Measure and print.
+
+    Args:
+        args: Parsed arguments of :func:`add_arguments`.
+
+    Returns:
+        0.
+
+    Raises:
+        LegPinValueError: Fewer than 2 instants or 1 repeat.
+    """
+    if args.instants < 2 or args.repeats < 1:
+        raise LegPinValueError(
+            f"need --instants >= 2 and --repeats >= 1, got --instants {args.instants} and --repeats {args.repeats}"
+        )
+    from ..bench import format_report
+    from ..bench import run as measure
+
+    params = None if args.params is None else opt.leg_parameters(args)
+    measurements = measure(args.instants, args.repeats, crosscheck=not args.no_crosscheck, params=params)
     print(json.dumps(measurements) if args.json else format_report(measurements))
     return 0

@@ -1,37 +1,55 @@
-"""``scripts/crosscheck.py``: the project's main job. Runs the paper's validation gait and a
-straight gait through the hand-derived Lagrangian model and Pinocchio's constrained dynamics,
-prints their largest differences per quantity, writes Fig. 4 and the gait CSVs, and exits 1 if
-the models disagree beyond tolerance."""
+"""The project's main job. Runs the paper's validation gait and a straight gait through the
+hand-derived Lagrangian model and Pinocchio's constrained dynamics, prints their largest
+differences per quantity, writes Fig. 4 and the gait CSVs into --out, and exits 1 if the models
+disagree beyond tolerance. With --params the leg and its loops are built in memory from your
+parameter file and the gaits run at its nominal height.
+"""
 
 from __future__ import annotations
 
 import argparse
-import sys
+import dataclasses
 import time
-from pathlib import Path
 
-from ..analysis.fig4 import FigureWorker
-from ..errors import LegPinError
+from . import _options as opt
 
 
-def main(argv: list[str] | None = None) -> int:
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the output, count and parameter options.
+
+    Args:
+        parser: The subcommand's parser.
+    """
+    opt.add_out_option(parser, "out/crosscheck", "Fig. 4 and both models' gait CSVs (created)")
+    opt.add_instants_option(parser, "instants per gait period")
+    opt.add_params_option(parser)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compare the models along both gaits; write the outputs.
+
+    Args:
+        args: Parsed arguments of :func:`add_arguments`.
+
+    Returns:
+        0 if the models agree, 1 if they disagree beyond tolerance.
+    """
     start = time.perf_counter()
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--out", type=Path, default=Path("out/crosscheck"), help="output folder (created)")
-    parser.add_argument("--samples", type=int, default=2001, help="instants per gait period (default 2001)")
-    args = parser.parse_args(argv)
-    try:
-        # The figure is drawn by a helper process that imports matplotlib while this one imports
-        # Pinocchio and the models (hence the import here, after the helper has started) and runs them.
-        with FigureWorker() as worker:
-            from ..analysis.crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
+    from ..analysis.fig4 import FigureWorker
 
-            results = [run_case(name, spec, args.samples) for name, spec in DEFAULT_CASES.items()]
-            print(format_table(results))
-            written = write_outputs(results, args.out, worker)
-    except (LegPinError, OSError) as exc:
-        print(f"crosscheck: error: {exc}", file=sys.stderr)
-        return 2
+    # The figure is drawn by a helper process that imports matplotlib while this one imports
+    # Pinocchio and the models (hence the imports here, after the helper has started) and runs them.
+    with FigureWorker() as worker:
+        from ..analysis.crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
+
+        params = opt.leg_parameters(args)
+        leg = opt.closed_loop_leg(args, params)
+        cases = {
+            name: dataclasses.replace(spec, height_m=params.nominal_height) for name, spec in DEFAULT_CASES.items()
+        }
+        results = [run_case(name, spec, args.instants, leg=leg, params=params) for name, spec in cases.items()]
+        print(format_table(results))
+        written = write_outputs(results, args.out, worker)
     print(f"wrote {len(written)} files into {args.out}/ (fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)")
     ok = all(r.passed for r in results)
     print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s)")

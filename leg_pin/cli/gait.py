@@ -1,25 +1,36 @@
-"""``scripts/gait.py``: one leg's gait cycle (paper eq. 105-106) through a dynamics model; the
-cylinder forces as a CSV (--csv) or a short summary.
+"""One leg's gait cycle (paper eq. 105-106) through a dynamics model; the cylinder forces as a CSV
+(--csv: t, p, v, a, ground force, cylinder lengths, rates and forces, SI units) or a short summary.
 
 Defaults: the paper's validation case (lateral, step 0.10 m, lift 0.20 m, swing 1 s, stance 1 s,
-load 1200 N, height 0.80 m), 2001 samples, hand-derived Lagrangian model.
+load 1200 N, height = the parameter file's nominal height, 0.80 m), 2001 instants, hand-derived
+Lagrangian model, the packaged leg (--params: your own leg parameter file).
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
 
 import numpy as np
 
 from ..dynamics.base import DynamicsResult
-from ..dynamics.registry import available_models, get_model
-from ..errors import LegPinError
-from ..model.params import LegParameters, default_parameters
+from ..dynamics.registry import get_model
+from ..model.params import LegParameters
 from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
 from ..motion.trajectory_csv import CYLINDER_NAMES, check_output_path, write_csv
-from ._gait_options import add_gait_options, gait_spec
+from . import _options as opt
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the gait, count, model, parameter and output options.
+
+    Args:
+        parser: The subcommand's parser.
+    """
+    opt.add_gait_options(parser)
+    opt.add_instants_option(parser, "equally spaced instants over one period, both ends included")
+    opt.add_model_option(parser)
+    opt.add_params_option(parser)
+    opt.add_csv_option(parser, "write the samples to this CSV file")
 
 
 def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters) -> DynamicsResult:
@@ -27,7 +38,7 @@ def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters) -> Dyn
 
     Args:
         model: A registered dynamics model ("hand", "pinocchio", ...).
-        traj: The foot trajectory.
+        traj: The foot trajectory [m, m/s, m/s^2, N].
         params: Leg parameters.
 
     Returns:
@@ -36,7 +47,15 @@ def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters) -> Dyn
     return get_model(model, params).inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t)
 
 
-def _summary(spec: GaitSpec, traj: FootTrajectory, result, model: str) -> str:
+def summary(spec: GaitSpec, traj: FootTrajectory, result: DynamicsResult, model: str) -> str:
+    """Peak force, its instant and phase, stroke and rate range per cylinder, as text.
+
+    Args:
+        spec: The gait.
+        traj: Its trajectory.
+        result: The model's forces [N], lengths [m] and rates [m/s] along it.
+        model: The model's registry name.
+    """
     tau, lengths, ldot = (np.asarray(getattr(result, name)) for name in ("tau", "lengths", "ldot"))
     lines = [
         f"{spec.direction} gait: step {spec.step_m:g} m, lift {spec.lift_m:g} m, swing {spec.swing_s:g} s, "
@@ -54,30 +73,25 @@ def _summary(spec: GaitSpec, traj: FootTrajectory, result, model: str) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_gait_options(parser)
-    parser.add_argument(
-        "--model", choices=available_models(), default="hand", help="dynamics model (default %(default)s)"
-    )
-    parser.add_argument("--csv", type=Path, default=None, help="write the samples to this CSV file")
-    args = parser.parse_args(argv)
-    try:
-        if args.csv is not None:
-            check_output_path(args.csv)
-        spec = gait_spec(args)
-        params = default_parameters()
-        traj = gait_trajectory(spec, args.samples)
-        check_workspace(traj, params)
-        result = run_dynamics(args.model, traj, params)
-        if args.csv is not None:
-            write_csv(args.csv, traj, result.lengths, result.ldot, result.tau)
-    except LegPinError as exc:
-        message = " ".join(str(exc).split())
-        print(f"gait: error: {message}", file=sys.stderr)
-        return 2
+def run(args: argparse.Namespace) -> int:
+    """Run the gait through the model; write the CSV or print the summary.
+
+    Args:
+        args: Parsed arguments of :func:`add_arguments`.
+
+    Returns:
+        0.
+    """
     if args.csv is not None:
+        check_output_path(args.csv)
+    params = opt.leg_parameters(args)
+    spec = opt.gait_spec(args, params)
+    traj = gait_trajectory(spec, args.instants)
+    check_workspace(traj, params)
+    result = run_dynamics(args.model, traj, params)
+    if args.csv is not None:
+        write_csv(args.csv, traj, result.lengths, result.ldot, result.tau)
         print(f"wrote {args.csv} ({len(traj)} samples, model {args.model})")
     else:
-        print(_summary(spec, traj, result, args.model))
+        print(summary(spec, traj, result, args.model))
     return 0

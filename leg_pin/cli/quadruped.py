@@ -1,357 +1,83 @@
-"""``scripts/quadruped.py``: the whole quadruped trotting, fixed-hip single-leg analysis against the
-whole-robot inverse dynamics with the trunk carried, and the HyQ serial-leg baseline; writes a
-Markdown report (``quadruped_report.md``) and a JSON summary (``quadruped_summary.json``) into --out.
+"""The whole quadruped trotting: fixed-hip single-leg analysis against the whole-robot inverse
+dynamics with the trunk carried, and the HyQ serial-leg baseline; writes a Markdown report
+(``quadruped_report.md``) and a JSON summary (``quadruped_summary.json``) into --out.
 
-Main case (--direction, --step, --lift, --period, --height; default: straight, step 0.6 m, lift
-0.10 m, period 1 s, the paper's Fig. 6b step): per-leg peak cylinder forces and energies with the
-trunk fixed (hips fixed, the paper's analysis) and moving (stance feet not slipping), the energy
-index eta and the unbalanced base wrench. Sweep (unless --no-sweep): the energy sweeps of Fig. 6a
-(straight, lift 0.10 m, steps 0.1-0.9 m) and Fig. 7a (lateral, lift 0.05 m, steps 0.05-0.25 m).
-HyQ (unless --no-hyq): ``leg_pin.baselines.hyq.compare_with_hybrid`` on the same sweeps. Prints progress and
-where it wrote the files.
+Main case (trot options; default: straight, step 0.6 m, lift 0.10 m, period 1 s, the paper's
+Fig. 6b step): per-leg peak cylinder forces and energies with the trunk fixed (hips fixed, the
+paper's analysis) and moving (stance feet not slipping), the energy index eta and the unbalanced
+base wrench. Sweep (unless --no-sweep): the energy sweeps of Fig. 6a (straight, lift 0.10 m, steps
+0.1-0.9 m) and Fig. 7a (lateral, lift 0.05 m, steps 0.05-0.25 m). HyQ (unless --no-hyq):
+``leg_pin.baselines.hyq.compare_with_hybrid`` on the same sweeps. Prints progress and where it
+wrote the files. --params / --quadruped-params: your own leg / trunk, built in memory.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
-import sys
-import time
-from pathlib import Path
 
-import numpy as np
-
-from .._atomic import write_atomic
-from ..analysis.energy import DEFAULT_SAMPLES, TrotSpec
-from ..errors import LegPinError
-from ..model.quadruped import load_quadruped, quadruped_from_parameters
-from ..model.quadruped_description import LEG_NAMES, load_quadruped_parameters
-from ..motion.gait import DIRECTIONS
-from ..quadruped.clearance import LEG_GAP_M, leg_clearance
-from ..quadruped.dynamics import (
-    CYLINDERS,
-    PEAK_SAMPLES,
-    QuadrupedDynamics,
-    TrotDynamics,
-    TrunkComparison,
-    compare_trunk_motion,
-    relative_change,
-)
-from ..quadruped.trot import trot_motion
+from ..motion.quadrature import DEFAULT_NODES
+from ..quadruped.dynamics import PEAK_SAMPLES
+from . import _options as opt
 
 REPORT_NAME = "quadruped_report.md"
 SUMMARY_NAME = "quadruped_summary.json"
-#: Link radius of the optional contact count at the nominal stance: the cylinder barrels' radius in
-#: the URDF visuals [m].
-BARREL_RADIUS_M = 0.028
 
 
-def sweep_trots(period_s: float = 1.0, height_m: float = 0.80) -> list[TrotSpec]:
-    """The energy sweeps of Fig. 6a (straight, lift 0.10 m, step 0.1-0.9 m) and Fig. 7a (lateral,
-    lift 0.05 m, step 0.05-0.25 m), as trots of period ``period_s`` [s] at ``height_m`` [m]."""
-    straight = [TrotSpec("straight", round(0.1 * k, 10), 0.10, period_s, height_m=height_m) for k in range(1, 10)]
-    lateral = [TrotSpec("lateral", round(0.05 * k, 10), 0.05, period_s, height_m=height_m) for k in range(1, 6)]
-    return straight + lateral
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the output, trot, count, switch and parameter options.
 
-
-def _pct(value: float) -> str:
-    return "-" if not math.isfinite(value) else f"{100.0 * value:+.2f} %"
-
-
-def _triple(values, fmt: str = "{:.0f}") -> str:
-    return " / ".join(fmt.format(v) for v in values)
-
-
-def _case(trot: TrotSpec) -> str:
-    return f"{trot.direction}, step {trot.step_m:g} m, lift {trot.lift_m:g} m, period {trot.period_s:g} s"
-
-
-def summary_dict(comparison: TrunkComparison) -> dict:
-    """JSON-ready numbers of one comparison (SI units)."""
-
-    def one(d: TrotDynamics) -> dict:
-        return {
-            "peak_tau_n": {leg: dict(zip(CYLINDERS, map(float, d.peak_tau_n[k]), strict=True)) for k, leg in
-                           enumerate(LEG_NAMES)},
-            "peak_phase": {leg: dict(zip(CYLINDERS, map(str, d.peak_phase[k]), strict=True)) for k, leg in
-                           enumerate(LEG_NAMES)},
-            "leg_energy_abs_J": {leg: dict(zip(CYLINDERS, map(float, d.leg_abs_J[k]), strict=True)) for k, leg in
-                                 enumerate(LEG_NAMES)},
-            "energy_abs_J": d.energy_abs_J,
-            "energy_signed_J": d.energy_signed_J,
-            "eta": d.eta,
-            "eta_travelled": d.eta_travelled,
-            "distance_per_period_m": d.distance_per_period_m,
-            "base_force_peak_n": d.base_force_peak_n,
-            "base_moment_peak_nm": d.base_moment_peak_nm,
-            "base_force_rms_n": d.base_force_rms_n,
-            "base_moment_rms_nm": d.base_moment_rms_nm,
-            "base_wrench_peak": [float(x) for x in d.base_wrench_peak],
-            "base_wrench_mean": [float(x) for x in d.base_wrench_mean],
-        }  # fmt: skip
-
-    t = comparison.fixed.trot
-    return {
-        "direction": t.direction,
-        "step_m": t.step_m,
-        "lift_m": t.lift_m,
-        "period_s": t.period_s,
-        "height_m": t.height_m,
-        "load_n": t.load_n,
-        "weight_n": t.weight,
-        "fixed": one(comparison.fixed),
-        "moving": one(comparison.moving),
-        "peak_change": [float(x) for x in comparison.peak_change],
-        "eta_change": comparison.eta_change,
-    }
-
-
-def main_case_markdown(c: TrunkComparison) -> str:
-    """Per-leg tables of one trot, trunk fixed against trunk moving."""
-    f, m = c.fixed, c.moving
-    lines = [
-        f"### Main case: {_case(f.trot)}",
-        "",
-        "Peak |cylinder force| per leg over one period [N] (upper AB / lower CD / swing KN), and where in the "
-        "leg's own cycle it occurs:",
-        "",
-        "| leg | trunk fixed (hips fixed) | at | trunk moving | at | change |",
-        "|---|---|---|---|---|---|",
-    ]
-    for k, leg in enumerate(LEG_NAMES):
-        change = relative_change(m.peak_tau_n[k], f.peak_tau_n[k])
-        shown = np.isfinite(change)  # negligible (round-off) peaks have no meaningful instant
-        at_f = " / ".join(p if ok else "-" for p, ok in zip(f.peak_phase[k], shown, strict=True))
-        at_m = " / ".join(p if ok else "-" for p, ok in zip(m.peak_phase[k], shown, strict=True))
-        lines.append(
-            f"| {leg} | {_triple(f.peak_tau_n[k])} | {at_f} | {_triple(m.peak_tau_n[k])} "
-            f"| {at_m} | {' / '.join(_pct(x) for x in change)} |"
-        )
-    lines += [
-        "",
-        "Energy per leg, int |tau l_dot| dt over one period [J] (upper / lower / swing):",
-        "",
-        "| leg | trunk fixed | trunk moving |",
-        "|---|---|---|",
-    ]
-    for k, leg in enumerate(LEG_NAMES):
-        lines.append(f"| {leg} | {_triple(f.leg_abs_J[k], '{:.2f}')} | {_triple(m.leg_abs_J[k], '{:.2f}')} |")
-    lines += [
-        "",
-        f"* PE (four legs, |tau l_dot|): fixed {f.energy_abs_J:.2f} J, moving {m.energy_abs_J:.2f} J "
-        f"({_pct(m.energy_abs_J / f.energy_abs_J - 1.0)}); signed: fixed {f.energy_signed_J:.3f} J, moving "
-        f"{m.energy_signed_J:.3f} J.",
-        f"* eta = PE / (m g lambda), m g = {f.trot.weight:g} N: fixed {f.eta:.4f}, moving {m.eta:.4f} "
-        f"({_pct(c.eta_change)}). Per distance the trunk really travels ({m.distance_per_period_m:g} m per "
-        f"period = 2 lambda): eta = {m.eta_travelled:.4f}.",
-        f"* Unbalanced base wrench over the period (trunk moving): peak |force| {m.base_force_peak_n:.1f} N "
-        f"(RMS {m.base_force_rms_n:.1f} N), peak |moment about the trunk origin| {m.base_moment_peak_nm:.1f} N m "
-        f"(RMS {m.base_moment_rms_nm:.1f} N m); peak per component (Fx, Fy, Fz [N]; Mx, My, Mz [N m]) "
-        f"{_triple(m.base_wrench_peak, '{:.1f}')}; mean {_triple(m.base_wrench_mean, '{:.2f}')}.",
-        f"* With the trunk held still: peak |force| {f.base_force_peak_n:.1f} N, peak |moment| "
-        f"{f.base_moment_peak_nm:.1f} N m (per component {_triple(f.base_wrench_peak, '{:.1f}')}).",
-    ]
-    return "\n".join(lines) + "\n"
-
-
-def sweep_markdown(rows: list[tuple[TrotSpec, TrunkComparison | str]]) -> str:
-    """One row per trot: peaks and eta with the trunk fixed and moving, and the base wrench."""
-    lines = [
-        "| gait | step [m] | lift [m] | peak force fixed [N] | peak force moving [N] | change "
-        "| eta fixed | eta moving | change | eta per distance travelled | peak unbalanced force [N] "
-        "| peak unbalanced moment [N m] |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for trot, c in rows:
-        head = f"| {trot.direction} | {trot.step_m:g} | {trot.lift_m:g} "
-        if isinstance(c, str):
-            lines.append(head + f"| not walkable: {c} |" + " |" * 8)
-            continue
-        f, m = c.fixed, c.moving
-        lines.append(
-            head + f"| {_triple(f.peak_cylinder_n)} | {_triple(m.peak_cylinder_n)} "
-            f"| {' / '.join(_pct(x) for x in c.peak_change)} | {f.eta:.4f} | {m.eta:.4f} | {_pct(c.eta_change)} "
-            f"| {m.eta_travelled:.4f} | {m.base_force_peak_n:.0f} | {m.base_moment_peak_nm:.0f} |"
-        )
-    return "\n".join(lines) + "\n"
-
-
-def clearance_markdown(dynamics: QuadrupedDynamics, trot: TrotSpec) -> str:
-    """Clearance at the nominal stance and along one period of the trot."""
-    params = dynamics.params
-    nominal = leg_clearance(params)
-    t = np.linspace(0.0, trot.period_s, 101)
-    motion = trot_motion(trot, t, params, check=False)
-    along = leg_clearance(params, {leg: motion.feet[leg].p for leg in LEG_NAMES})
-    thick = leg_clearance(params, link_radius_m=BARREL_RADIUS_M)
-    pairs = ", ".join(f"{a}-{b} {d:.3f} m ({pa} / {pb})" for (a, b), (d, pa, pb) in nominal.leg_distance_m.items())
-    lines = [
-        "Link centre lines (segments between mechanism points) against the trunk box and between legs "
-        f"(leg_pin.quadruped.clearance; legs must stay {LEG_GAP_M:g} m apart, nothing may enter the trunk box):",
-        "",
-        f"* nominal stance: {'clear' if nominal.clear else 'INTERFERENCE'}; deepest part in the trunk "
-        f"{nominal.max_trunk_depth_m:.4f} m (0 = lying in a face); closest legs: {pairs}.",
-        f"* along one period of the main case (101 instants): {'clear' if along.clear else 'INTERFERENCE'}; "
-        f"deepest {along.max_trunk_depth_m:.4f} m, closest legs {along.min_leg_distance_m:.3f} m"
-        + ("" if along.clear else ": " + "; ".join(i.describe() for i in along.interferences[:4]))
-        + ".",
-        f"* the hips sit on the trunk's side faces (hip y {params.hip_y:g} m = half the trunk width "
-        f"{params.trunk_size[1] / 2:g} m), so each leg plane lies in a side face: with links {BARREL_RADIUS_M:g} m "
-        f"thick in radius (the barrels) {len(thick.interferences)} part/trunk contacts are reported at the nominal "
-        "stance. The check treats centre lines; a real build needs the hips moved out by a link radius.",
-    ]
-    return "\n".join(lines) + "\n"
-
-
-def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", type=Path, default=Path("quadruped_out"), help="output folder (created if missing)")
-    parser.add_argument("--direction", choices=sorted(DIRECTIONS), default="straight", help="main case direction")
-    parser.add_argument("--step", type=float, default=0.6, help="main case step lambda [m] (default %(default)g)")
-    parser.add_argument("--lift", type=float, default=0.10, help="main case lift H [m] (default %(default)g)")
-    parser.add_argument("--period", type=float, default=1.0, help="trot period T [s] (default %(default)g)")
-    parser.add_argument("--height", type=float, default=0.80, help="nominal stance height [m] (default %(default)g)")
+    Args:
+        parser: The subcommand's parser.
+    """
+    opt.add_out_option(parser, "quadruped_out", f"{REPORT_NAME} and {SUMMARY_NAME} (created)")
+    opt.add_trot_options(parser)
+    opt.add_nodes_option(parser, "--energy-samples", default=DEFAULT_NODES)
     parser.add_argument(
-        "--energy-samples", type=int, default=DEFAULT_SAMPLES, help="quadrature nodes per period (default %(default)d)"
-    )
-    parser.add_argument(
-        "--peak-samples", type=int, default=PEAK_SAMPLES, help="peak-search instants per period (default %(default)d)"
+        "--peak-instants",
+        "--peak-samples",
+        dest="peak_instants",
+        type=int,
+        default=PEAK_SAMPLES,
+        metavar="N",
+        help="peak-search instants per period (default %(default)d; --peak-samples is the same option)",
     )
     parser.add_argument("--no-sweep", action="store_true", help="skip the Fig. 6a / 7a sweeps")
     parser.add_argument("--no-hyq", action="store_true", help="skip the HyQ baseline")
-    parser.add_argument("--quadruped-params", type=Path, help="quadruped YAML (trunk, hips; default: the packaged one)")
-    return parser
+    opt.add_params_option(parser)
+    opt.add_quadruped_params_option(parser)
 
 
-def build_report(args, progress=print) -> tuple[str, dict]:
-    """Run every analysis the arguments ask for; return (Markdown report, JSON summary)."""
-    for name in ("step", "lift", "period", "height"):
-        value = getattr(args, name)
-        if not math.isfinite(value):
-            raise LegPinError(f"--{name} must be finite, got {value!r}")
-    if args.quadruped_params is not None:
-        robot = quadruped_from_parameters(load_quadruped_parameters(args.quadruped_params))
-    else:
-        robot = load_quadruped()
-    dynamics = QuadrupedDynamics(robot)
-    params = dynamics.params
-    main_trot = TrotSpec(args.direction, args.step, args.lift, args.period, height_m=args.height)
-    start = time.perf_counter()
-    main = compare_trunk_motion(main_trot, dynamics, args.energy_samples, args.peak_samples)
-    progress(f"main case ({_case(main_trot)}) in {time.perf_counter() - start:.1f} s")
-    summary = {"main": summary_dict(main), "sweep": [], "energy_samples": args.energy_samples,
-               "peak_samples": args.peak_samples}  # fmt: skip
-    sweep_rows: list[tuple[TrotSpec, TrunkComparison | str]] = []
-    if not args.no_sweep:
-        trots = sweep_trots(args.period, args.height)
-        for k, trot in enumerate(trots):
-            try:
-                c = compare_trunk_motion(trot, dynamics, args.energy_samples, args.peak_samples)
-                sweep_rows.append((trot, c))
-                summary["sweep"].append(summary_dict(c))
-            except LegPinError as exc:
-                reason = " ".join(str(exc).split())
-                sweep_rows.append((trot, f"{type(exc).__name__}: {reason[:200]}"))
-                summary["sweep"].append({"direction": trot.direction, "step_m": trot.step_m, "lift_m": trot.lift_m,
-                                         "error": reason})  # fmt: skip
-            progress(f"sweep {k + 1}/{len(trots)}: {_case(trot)} ({time.perf_counter() - start:.1f} s)")
-    m = main.moving
-    sx, sy, sz = params.trunk_size
-    parts = [
-        "# Quadruped trot: whole-robot cylinder forces, energy index and base wrench",
-        "",
-        f"Robot: trunk box {sx:g} x {sy:g} x {sz:g} m, robot + payload weight m g = {params.robot_weight:g} N "
-        f"(trunk {params.trunk_mass:.2f} kg, each leg {params.leg.inertia.total_mass():.2f} kg), hips at "
-        f"(+-{params.hip_x:g}, +-{params.hip_y:g}, {params.hip_z:g}) m; right legs mirrored. Model: "
-        f"{robot.urdf_path.name} with a free-flyer base and the 24 loop closures.",
-        "",
-        "## The trot",
-        "",
-        f"* Period {main_trot.period_s:g} s: each leg swings for {main_trot.period_s / 2:g} s then stands for "
-        f"{main_trot.period_s / 2:g} s; the diagonal pairs lf + rh and rf + lh alternate half a period apart, so "
-        "exactly one pair is on the ground at every instant. Every foot follows the leg gait (eq. 105-106, "
-        f"parabolic stance back by lambda) in its own hip frame; each stance foot carries (0, 0, "
-        f"{main_trot.load_n:g}) N in the world (m g = {main_trot.weight:g} N shared by the two stance feet).",
-        "* Trunk level at constant height, carried so that the stance feet do not slip: its velocity is minus the "
-        "stance foot's velocity relative to the hip. With the paper's parabolic stance profile (at rest at "
-        "touchdown and lift-off) the trunk advances **stop-and-go**: it stops at every touchdown, reaches "
-        f"2 lambda / (T/2) at mid-stance ({4 * main_trot.step_m / main_trot.period_s:g} m/s in the main case) and "
-        f"accelerates at +-4 lambda / (T/2)^2 ({16 * main_trot.step_m / main_trot.period_s**2:g} m/s^2).",
-        f"* The trunk travels 2 lambda per period (two stances of lambda each), {m.distance_per_period_m:g} m in the "
-        "main case. The single-leg energy index (leg_pin.analysis.energy) divides by L1 = lambda per period; "
-        "both are shown.",
-        "* Trunk fixed = the paper's analysis: the hips held still, each leg the single leg on the gait (the feet "
-        "slide back in stance); the whole-robot model then reproduces the single-leg forces and eta (tested to "
-        "<= 1e-6 relative). Trunk moving = the same foot paths relative to the hips with the trunk carried; a trunk "
-        "that only translates acts on the legs as gravity g - a_trunk.",
-        "* Right legs are mirror images: a right leg walking path p has the single leg's forces on the mirrored "
-        "path S p. In straight walking S p = p. In lateral walking the mirrored path of this gait is the original "
-        "run backwards in time, so a right leg's forces are a left leg's at the time-reversed instant (rates "
-        "reversed): the same peaks and the same energy.",
-        "",
-        "## Clearance",
-        "",
-        clearance_markdown(dynamics, main_trot),
-        "## Trunk fixed against trunk moving",
-        "",
-        main_case_markdown(main),
-    ]
-    if sweep_rows:
-        parts += [
-            "### Energy sweeps (Fig. 6a straight, lift 0.10 m; Fig. 7a lateral, lift 0.05 m)",
-            "",
-            "Peak forces: max over the four legs per cylinder (upper / lower / swing). eta = PE / (m g lambda) "
-            "(L1 = lambda, as the single-leg analysis); 'per distance travelled' divides by the trunk's 2 lambda. "
-            "Unbalanced wrench: with the trunk moving, peak over the period.",
-            "",
-            sweep_markdown(sweep_rows),
-        ]
-    parts += [
-        "## The base wrench the per-leg load leaves unbalanced",
-        "",
-        "The free-flyer rows of the whole-robot inverse dynamics, rnea(q, v, a) - sum_feet J_foot^T F, are the "
-        "wrench an external agent would have to apply to the trunk for it to follow the prescribed motion with the "
-        "prescribed foot forces: W = m a_com - m g - sum F (force) and the matching moment. Vertically the two "
-        "stance feet carry exactly m g, so only the legs' own vertical accelerations remain; horizontally nothing "
-        "balances the trunk's stop-and-go acceleration (about m x 4 lambda / (T/2)^2); and the two vertical forces "
-        "at the diagonal feet, displaced by the stance foot's position along the walking direction, leave a pitch "
-        "(straight) or roll (lateral) moment. A physically consistent trot needs horizontal ground forces and "
-        "unequal vertical ones; the paper's (0, 0, 1200) N per stance leg is that far from it.",
-        "",
-    ]
-    if not args.no_hyq:
-        parts += ["## Serial-leg baseline: HyQ (fixed hip) against the hybrid leg (fixed hip)", ""]
-        try:
-            from ..baselines.hyq import compare_with_hybrid, comparison_markdown
+def run(args: argparse.Namespace) -> int:
+    """Build the report in the library, write it and the summary, print the headline.
 
-            hyq_start = time.perf_counter()
-            parts.append(comparison_markdown(compare_with_hybrid()))
-            progress(f"HyQ baseline in {time.perf_counter() - hyq_start:.1f} s")
-        except (LegPinError, ImportError) as exc:
-            parts.append(f"HyQ baseline not available: {' '.join(str(exc).split())}\n")
-    parts.append(
-        f"Numerics: energies on {args.energy_samples} Gauss nodes per period "
-        "(leg_pin.analysis.energy.quadrature); peaks on "
-        f"{args.peak_samples} instants per period plus both one-sided states at the switch instants; wrench "
-        f"statistics on the {args.peak_samples} instants.\n"
+    Args:
+        args: Parsed arguments of :func:`add_arguments`.
+
+    Returns:
+        0.
+    """
+    from .._atomic import write_atomic
+    from ..analysis.quadruped_report import build_report
+    from ..errors import OutputPathError
+
+    if args.out.exists() and not args.out.is_dir():
+        raise OutputPathError(f"--out {args.out} exists and is not a folder")
+    params = opt.leg_parameters(args)
+    trot = opt.trot_spec(args, params)
+    robot = opt.quadruped_robot(args, params)
+    report, summary = build_report(
+        robot,
+        trot,
+        nodes=args.nodes,
+        peak_instants=args.peak_instants,
+        sweep=not args.no_sweep,
+        hyq=not args.no_hyq,
+        progress=lambda text: print(text, flush=True),
     )
-    return "\n".join(parts), summary
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = _parser()
-    args = parser.parse_args(argv)
-    try:
-        if args.out.exists() and not args.out.is_dir():
-            raise LegPinError(f"--out {args.out} exists and is not a folder")
-        report, summary = build_report(args, progress=lambda text: print(text, flush=True))
-        args.out.mkdir(parents=True, exist_ok=True)
-        write_atomic(args.out / REPORT_NAME, report)
-        write_atomic(args.out / SUMMARY_NAME, json.dumps(summary, indent=2) + "\n")
-    except LegPinError as exc:
-        print(f"quadruped: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 2
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_atomic(args.out / REPORT_NAME, report)
+    write_atomic(args.out / SUMMARY_NAME, json.dumps(summary, indent=2) + "\n")
     m = summary["main"]
     print(
         f"eta fixed {m['fixed']['eta']:.4f}, moving {m['moving']['eta']:.4f} ({100 * m['eta_change']:+.2f} %); "

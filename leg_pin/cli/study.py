@@ -1,9 +1,9 @@
-"""``scripts/study.py``: the paper's analyses (Fig. 5-7) reproduced and judged, with a sensitivity study.
+"""The paper's analyses (Fig. 5-7) reproduced and judged, with a sensitivity study.
 
 Writes into the output folder (default out/study/): fig5_peak_forces.png, fig6_energy_straight.png,
 fig7_energy_lateral.png, hydraulics.png and report.md (claims verdict table, peak-force, energy,
 hydraulic and sensitivity tables, all computed from the runs). Progress goes to stderr on stages
-that take more than a second; the verdicts are printed on stdout.
+that take more than a second; the verdicts are printed on stdout. --params studies your own leg.
 """
 
 from __future__ import annotations
@@ -15,44 +15,31 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from ..analysis.energy import MODELS
-from ..analysis.report import REPORT_NAME, report_markdown, write_figures, write_report
-from ..analysis.studies import (
-    StudySettings,
-    judge_claims,
-    light_settings,
-    model_crosscheck,
-    run_study,
-    sensitivity_study,
-)
-from ..errors import LegPinError
-from ..model.params import default_parameters
+from ..analysis.studies import StudySettings
+from ..errors import LegPinValueError, OutputPathError
+from . import _options as opt
 
 
-def _output_folder(path: Path) -> Path:
-    if path.exists() and not path.is_dir():
-        raise LegPinError(f"output folder {path} exists and is not a folder")
-    path.mkdir(parents=True, exist_ok=True)
-    return path
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the output, model, count, parallelism and parameter options.
 
-
-def main(argv: list[str] | None = None) -> int:
+    Args:
+        parser: The subcommand's parser.
+    """
     defaults = StudySettings()
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", type=Path, default=Path("out/study"), help="output folder (default %(default)s)")
-    parser.add_argument("--model", choices=MODELS, default="hand", help="dynamics model (default %(default)s)")
+    opt.add_out_option(parser, "out/study", "figures and report.md (created)")
+    opt.add_model_option(parser)
     parser.add_argument(
+        "--peak-instants",
         "--peak-samples",
+        dest="peak_instants",
         type=int,
         default=defaults.peak_samples,
-        help="instants per Fig. 5 gait cycle, both ends included (default %(default)s)",
+        metavar="N",
+        help="instants per Fig. 5 gait cycle, both ends included (default %(default)s; --peak-samples is the same "
+        "option)",
     )
-    parser.add_argument(
-        "--energy-samples",
-        type=int,
-        default=defaults.energy_samples,
-        help="quadrature nodes per trot period, multiple of 8 (default %(default)s)",
-    )
+    opt.add_nodes_option(parser, "--energy-samples", default=defaults.energy_samples)
     parser.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity study")
     parser.add_argument("--no-convergence", action="store_true", help="skip the doubled-nodes convergence run")
     parser.add_argument(
@@ -62,39 +49,56 @@ def main(argv: list[str] | None = None) -> int:
         help="worker processes for the sensitivity study (default %(default)s)",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    args = parser.parse_args(argv)
+    opt.add_params_option(parser)
+
+
+def _output_folder(path: Path) -> Path:
+    if path.exists() and not path.is_dir():
+        raise OutputPathError(f"output folder {path} exists and is not a folder")
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the study, judge the claims, write the figures and the report.
+
+    Args:
+        args: Parsed arguments of :func:`add_arguments`.
+
+    Returns:
+        0.
+    """
+    from ..analysis.report import REPORT_NAME, report_markdown, write_figures, write_report
+    from ..analysis.studies import judge_claims, light_settings, model_crosscheck, run_study, sensitivity_study
+
     stream = None if args.quiet else sys.stderr
     start = time.perf_counter()
-    try:
-        if args.jobs < 1:
-            raise LegPinError(f"--jobs = {args.jobs} breaks the limit jobs >= 1")
-        settings = replace(
-            defaults,
-            peak_samples=args.peak_samples,
-            energy_samples=args.energy_samples,
-            convergence=not args.no_convergence,
-        )
-        out = _output_folder(args.out)
-        params = default_parameters()
-        results = run_study(params, settings, args.model, "baseline", stream=stream)
-        verdicts = judge_claims(results)
-        timings = {"baseline sweeps": results.seconds}
-        sensitivity = None
-        if not args.no_sensitivity:
-            t0 = time.perf_counter()
-            sensitivity = sensitivity_study(params, light_settings(settings), args.model, args.jobs, stream)
-            timings["sensitivity"] = time.perf_counter() - t0
+    if args.jobs < 1:
+        raise LegPinValueError(f"--jobs = {args.jobs} breaks the limit jobs >= 1")
+    settings = replace(
+        StudySettings(),
+        peak_samples=args.peak_instants,
+        energy_samples=args.nodes,
+        convergence=not args.no_convergence,
+    )
+    out = _output_folder(args.out)
+    params = opt.leg_parameters(args)
+    results = run_study(params, settings, args.model, "baseline", stream=stream)
+    verdicts = judge_claims(results)
+    timings = {"baseline sweeps": results.seconds}
+    sensitivity = None
+    if not args.no_sensitivity:
         t0 = time.perf_counter()
-        crosscheck = model_crosscheck(results, "pinocchio" if args.model == "hand" else "hand")
-        timings["model cross-check"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        figures = write_figures(results, out)
-        timings["figures"] = time.perf_counter() - t0
-        timings["total before writing the report"] = time.perf_counter() - start
-        write_report(out / REPORT_NAME, report_markdown(results, verdicts, sensitivity, figures, timings, crosscheck))
-    except LegPinError as exc:
-        print(f"study: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 2
+        sensitivity = sensitivity_study(params, light_settings(settings), args.model, args.jobs, stream)
+        timings["sensitivity"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    crosscheck = model_crosscheck(results, "pinocchio" if args.model == "hand" else "hand")
+    timings["model cross-check"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    figures = write_figures(results, out)
+    timings["figures"] = time.perf_counter() - t0
+    timings["total before writing the report"] = time.perf_counter() - start
+    write_report(out / REPORT_NAME, report_markdown(results, verdicts, sensitivity, figures, timings, crosscheck))
     for v in verdicts:
         print(f"claim {v.claim:>2}: {v.verdict:<13} {v.model}")
     failures = results.failures()

@@ -1,13 +1,13 @@
-"""``scripts/view_motion.py``: record one leg's gait cycle through the Pinocchio model with meshcat,
-off-screen, into one self-contained HTML page (--html) that plays it in a loop; optionally serve
-it live from a meshcat server on 127.0.0.1 (--live).
+"""Record one leg's gait cycle through the Pinocchio model with meshcat, off-screen, into one
+self-contained HTML page (--html) that plays it in a loop; optionally serve it live from a meshcat
+server on 127.0.0.1 (--live).
 
-The motion is the gait of scripts/gait.py (same options and defaults: the paper's validation
-case) or a gait CSV written by it (--csv). Frames are sampled at --fps over one cycle (both ends
-included, so the loop is seamless); every frame is an exact closed-loop configuration of the
-foot point. --samples is the number of gait instants of the drawn foot path and of the workspace
-check (default 2001, as scripts/gait.py). Prints the page size and the time taken to record and
-to write it.
+The motion is the gait of leg-pin gait (same options and defaults: the paper's validation case)
+or a gait CSV written by it (--csv). Frames are sampled at --fps over one cycle (both ends
+included, so the loop is seamless); every frame is an exact closed-loop configuration of the foot
+point. --instants (alias --samples) is the number of gait instants of the drawn foot path and of
+the workspace check (default 2001, as leg-pin gait). --params: your own leg, built in memory.
+Prints the page size and the time taken to record and to write it.
 """
 
 from __future__ import annotations
@@ -15,21 +15,17 @@ from __future__ import annotations
 import argparse
 import math
 import signal
-import sys
 import threading
 import time
-from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from ..errors import LegPinError
-from ..model.loader import load_leg
+from ..errors import LegPinValueError, ViewerError
+from ..model.params import LegParameters
 from ..motion.gait import check_workspace, foot_trajectory, gait_trajectory, sample_times
 from ..motion.trajectory_csv import read_csv
-from ..viewer.recording import LiveServer, Recording, ViewerError, check_output_path, record_foot_motion
-from ._gait_options import DEFAULT_SAMPLES, GAIT_OPTIONS, add_gait_options, gait_spec
-
-#: Gait options and the GaitSpec field each sets.
+from . import _options as opt
 
 
 def frame_times(t_start_s: float, t_end_s: float, fps: float) -> np.ndarray:
@@ -41,27 +37,32 @@ def frame_times(t_start_s: float, t_end_s: float, fps: float) -> np.ndarray:
     return times
 
 
-def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    gait = parser.add_argument_group("gait (as scripts/gait.py; not with --csv)")
-    add_gait_options(gait, with_defaults=False)
-    parser.add_argument("--csv", type=Path, help="record the motion of this gait CSV (written by scripts/gait.py)")
-    parser.add_argument("--html", type=Path, help="write the self-contained page here")
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the gait, input, output, recording and parameter options.
+
+    Args:
+        parser: The subcommand's parser.
+    """
+    gait = parser.add_argument_group("gait (as leg-pin gait; not with --csv)")
+    opt.add_gait_options(gait, with_defaults=False)
+    opt.add_instants_option(gait, "gait instants of the drawn foot path and of the workspace check", default=None)
+    opt.add_csv_option(parser, "record the motion of this gait CSV (written by leg-pin gait)")
+    opt.add_html_option(parser)
     parser.add_argument("--fps", type=float, default=50.0, help="recorded frames per second (default %(default)g)")
     parser.add_argument("--live", action="store_true", help="serve the scene from a meshcat server on 127.0.0.1")
     parser.add_argument(
         "--live-seconds", type=float, help="with --live: stop the server after this many seconds (default: Ctrl-C)"
     )
-    return parser
+    opt.add_params_option(parser)
 
 
-def _gait_motion(args) -> tuple[dict, str]:
-    spec = gait_spec(args)
-    samples = DEFAULT_SAMPLES if args.samples is None else args.samples
-    path = gait_trajectory(spec, samples)
-    check_workspace(path)
+def _gait_motion(args: argparse.Namespace, params: LegParameters) -> tuple[dict, str]:
+    spec = opt.gait_spec(args, params)
+    instants = opt.DEFAULT_INSTANTS if args.instants is None else args.instants
+    path = gait_trajectory(spec, instants)
+    check_workspace(path, params)
     frames = foot_trajectory(spec, sample_times(spec, max(2, round(spec.period_s * args.fps) + 1)))
-    check_workspace(frames)
+    check_workspace(frames, params)
     caption = (
         f"hybrid leg, {spec.direction} gait: step {spec.step_m:g} m, lift {spec.lift_m:g} m, swing {spec.swing_s:g} s, "
         f"stance {spec.stance_s:g} s, load {spec.load_n:g} N, height {spec.height_m:g} m"
@@ -76,7 +77,7 @@ def _gait_motion(args) -> tuple[dict, str]:
     return motion, caption
 
 
-def _csv_motion(args) -> tuple[dict, str]:
+def _csv_motion(args: argparse.Namespace) -> tuple[dict, str]:
     table = read_csv(args.csv)
     if len(table) < 2:
         raise ViewerError(f"{args.csv}: a motion needs at least 2 samples, the file has {len(table)}")
@@ -96,8 +97,10 @@ def _csv_motion(args) -> tuple[dict, str]:
     return motion, caption
 
 
-def _serve(recording: Recording, seconds: float | None) -> None:
+def _serve(recording: Any, seconds: float | None) -> None:
     """Serve ``recording`` live until Ctrl-C, SIGTERM or ``seconds`` elapse; the server is always stopped."""
+    from ..viewer.recording import LiveServer
+
     previous = None
     if threading.current_thread() is threading.main_thread():
 
@@ -125,51 +128,58 @@ def _serve(recording: Recording, seconds: float | None) -> None:
             signal.signal(signal.SIGTERM, previous)
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = _parser()
-    args = parser.parse_args(argv)
+def run(args: argparse.Namespace) -> int:
+    """Record the motion; write the page and/or serve it live.
+
+    Args:
+        args: Parsed arguments of :func:`add_arguments`.
+
+    Returns:
+        0.
+
+    Raises:
+        LegPinValueError: Nothing to do, --csv with gait options, a bad --fps or --live-seconds.
+    """
+    from ..viewer.recording import check_output_path, record_foot_motion
+
     if args.html is None and not args.live:
-        parser.error("nothing to do: give --html PATH and/or --live")
+        raise LegPinValueError("nothing to do: give --html PATH and/or --live")
     if args.csv is not None:
-        clash = [f"--{option}" for option in [*GAIT_OPTIONS, "samples"] if getattr(args, option) is not None]
+        clash = [f"--{option}" for option in [*opt.GAIT_OPTIONS, "instants"] if getattr(args, option) is not None]
         if clash:
-            parser.error(f"--csv replaces the gait options; drop {', '.join(clash)}")
+            raise LegPinValueError(f"--csv replaces the gait options; drop {', '.join(clash)}")
     if not (math.isfinite(args.fps) and args.fps > 0.0):
-        parser.error(f"--fps must be a finite number > 0, got {args.fps!r}")
+        raise LegPinValueError(f"--fps must be a finite number > 0, got {args.fps!r}")
     if args.live_seconds is not None and not (
         args.live and math.isfinite(args.live_seconds) and args.live_seconds >= 0
     ):
-        parser.error("--live-seconds needs --live and a finite number of seconds >= 0")
-    try:
-        if args.html is not None:
-            check_output_path(args.html)
-        motion, caption = _csv_motion(args) if args.csv is not None else _gait_motion(args)
-        leg = load_leg()
-        start = time.perf_counter()
-        frames = len(motion["times_s"])
-        duration = motion["times_s"][-1] - motion["times_s"][0]
-        caption += (
-            f"\n{frames} frames at {args.fps:g} fps over {duration:g} s, looping; hip frame axes X red, Y green, Z blue"
+        raise LegPinValueError("--live-seconds needs --live and a finite number of seconds >= 0")
+    if args.html is not None:
+        check_output_path(args.html)
+    params = opt.leg_parameters(args)
+    motion, caption = _csv_motion(args) if args.csv is not None else _gait_motion(args, params)
+    leg = opt.closed_loop_leg(args, params)
+    start = time.perf_counter()
+    frames = len(motion["times_s"])
+    duration = motion["times_s"][-1] - motion["times_s"][0]
+    caption += (
+        f"\n{frames} frames at {args.fps:g} fps over {duration:g} s, looping; hip frame axes X red, Y green, Z blue"
+    )
+    recording = record_foot_motion(leg, title=f"leg_pin: {caption.splitlines()[0]}", caption=caption, **motion)
+    recorded = time.perf_counter()
+    summary = (
+        f"recorded {recording.frame_count} frames ({len(recording.moving_bodies)} moving bodies) "
+        f"in {recorded - start:.3f} s"
+    )
+    if args.html is not None:
+        recording.write_html(args.html)
+        written = time.perf_counter()
+        size = args.html.stat().st_size
+        summary += (
+            f"; wrote {args.html} ({size / 1e6:.2f} MB) in {written - recorded:.3f} s; "
+            f"record + write {written - start:.3f} s (targets: <= 2 MB, <= 1 s)"
         )
-        recording = record_foot_motion(leg, title=f"leg_pin: {caption.splitlines()[0]}", caption=caption, **motion)
-        recorded = time.perf_counter()
-        summary = (
-            f"recorded {recording.frame_count} frames ({len(recording.moving_bodies)} moving bodies) "
-            f"in {recorded - start:.3f} s"
-        )
-        if args.html is not None:
-            recording.write_html(args.html)
-            written = time.perf_counter()
-            size = args.html.stat().st_size
-            summary += (
-                f"; wrote {args.html} ({size / 1e6:.2f} MB) in {written - recorded:.3f} s; "
-                f"record + write {written - start:.3f} s (targets: <= 2 MB, <= 1 s)"
-            )
-        print(summary, flush=True)
-        if args.live:
-            _serve(recording, args.live_seconds)
-    except LegPinError as exc:
-        message = " ".join(str(exc).split())
-        print(f"view_motion: error: {message}", file=sys.stderr)
-        return 2
+    print(summary, flush=True)
+    if args.live:
+        _serve(recording, args.live_seconds)
     return 0

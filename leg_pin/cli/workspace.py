@@ -1,45 +1,53 @@
-"""``scripts/workspace.py``: sample the foot workspace, report its extent, write Fig. 3 as a PNG."""
+"""Sample the foot workspace, report its extent, write Fig. 3 as a PNG (--png)."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
-from pathlib import Path
 
-from ..errors import LegPinError
-from ..model.workspace import plot_workspace, sample_workspace
+from . import _options as opt
 
 #: The paper's reported extent (section 1.3): about 1000 mm along X and 450 mm of height.
 PAPER_EXTENT_MM = {"x": 1000.0, "z": 450.0}
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--grid", type=int, default=40, help="samples per cylinder stroke (default 40)")
-    parser.add_argument("--png", type=Path, default=None, help="write the figure here")
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the grid, parameter and output options.
+
+    Args:
+        parser: The subcommand's parser.
+    """
+    parser.add_argument("--grid", type=int, default=40, help="samples per cylinder stroke (default %(default)s)")
+    opt.add_params_option(parser)
+    opt.add_png_option(parser)
     parser.add_argument("--json", action="store_true", help="print the extent as one JSON object")
-    args = parser.parse_args(argv)
-    try:
-        ws = sample_workspace(args.grid)
-        if args.png is not None:
-            plot_workspace(ws, args.png)
-    except LegPinError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+
+
+def run(args: argparse.Namespace) -> int:
+    """Sample the workspace; print its extent, optionally write the figure.
+
+    Args:
+        args: Parsed arguments of :func:`add_arguments`.
+
+    Returns:
+        0.
+    """
+    from ..model.workspace import plot_workspace, sample_workspace
+
+    params = opt.leg_parameters(args)
+    ws = sample_workspace(args.grid, params)
+    if args.png is not None:
+        plot_workspace(ws, args.png, params)
     extent = ws.extent()
     span_mm = {axis: 1000.0 * (hi - lo) for axis, (lo, hi) in extent.items()}
     if args.json:
-        print(
-            json.dumps(
-                {
-                    "extent_m": extent,
-                    "span_mm": span_mm,
-                    "samples": len(ws.foot),
-                    "fraction_reachable": ws.fraction_reachable,
-                }
-            )
-        )
+        record = {
+            "extent_m": extent,
+            "span_mm": span_mm,
+            "samples": len(ws.foot),
+            "fraction_reachable": ws.fraction_reachable,
+        }
+        print(json.dumps(record))
         return 0
     print(
         f"workspace from a {args.grid}^3 stroke grid: {len(ws.foot)} reachable samples "

@@ -1,0 +1,346 @@
+"""The option groups of the ``leg-pin`` subcommands, defined once with one set of defaults.
+
+* parameters: ``--params PATH`` (every subcommand);
+* model: ``--model`` (choices: the dynamics registry's models);
+* gait: ``--direction --step --lift --swing --stance --load --height`` (one leg's gait cycle);
+* trot: ``--direction --step --lift --period --load --height`` (the four-leg trot);
+* counts: ``--instants`` (equally spaced instants per gait period), ``--nodes`` (quadrature nodes per
+  period), each keeping the command's former ``--samples`` spelling as an alias;
+* output: ``--out DIR``, ``--csv PATH``, ``--html PATH``, ``--png PATH``, ``--json``.
+
+``--height`` defaults to the parameter file's nominal stance height in both the gait and the trot.
+This module stays light (no Pinocchio): ``leg-pin --help`` imports it.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ..dynamics.registry import available_models
+from ..motion.gait import DIRECTIONS, GaitSpec
+from ..motion.quadrature import DEFAULT_NODES
+from ..motion.trot import PERIOD_S, STANCE_LOAD_N, TrotSpec
+
+if TYPE_CHECKING:
+    from ..model.loader import ClosedLoopLeg
+    from ..model.params import LegParameters
+    from ..model.quadruped import ClosedLoopQuadruped
+
+#: Gait option -> GaitSpec field.
+GAIT_OPTIONS = {
+    "direction": "direction",
+    "step": "step_m",
+    "lift": "lift_m",
+    "swing": "swing_s",
+    "stance": "stance_s",
+    "load": "load_n",
+    "height": "height_m",
+}
+#: Equally spaced instants per gait period when --instants is not given.
+DEFAULT_INSTANTS = 2001
+#: The trot every trot subcommand (energy, quadruped, view-quadruped) runs by default: straight,
+#: the paper's Fig. 6b step lambda = 0.6 m, lift H = 0.10 m, period 1 s, 1200 N per stance leg.
+TROT_DEFAULTS = {"direction": "straight", "step": 0.6, "lift": 0.10, "period": PERIOD_S, "load": STANCE_LOAD_N}
+
+Parser = argparse.ArgumentParser | argparse._ArgumentGroup
+
+
+# ------------------------------------------------------------------------------ parameters, model
+def add_params_option(parser: Parser) -> None:
+    """Add ``--params PATH``: the leg parameter YAML the leg, its URDF and loops are built from.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+    """
+    parser.add_argument(
+        "--params",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="leg parameter YAML (a copy of leg_pin/data/hybrid_leg.yaml; default: the packaged one)",
+    )
+
+
+def leg_parameters(args: argparse.Namespace) -> LegParameters:
+    """The leg parameters of ``--params`` (the packaged ones when not given), validated.
+
+    Args:
+        args: Parsed arguments with ``params`` (a path or ``None``).
+
+    Raises:
+        ParameterError: A missing, unknown or non-physical value (named with the key).
+        ParameterFileError: The file is missing or is not valid YAML.
+    """
+    from ..model.params import default_parameters, load_parameters
+
+    return default_parameters() if args.params is None else load_parameters(args.params)
+
+
+def closed_loop_leg(args: argparse.Namespace, params: LegParameters) -> ClosedLoopLeg:
+    """The leg's closed-loop Pinocchio model: the packaged files, or built in memory from ``--params``.
+
+    Args:
+        args: Parsed arguments with ``params``.
+        params: The parameters of ``--params`` (:func:`leg_parameters`).
+    """
+    from ..model.loader import leg_from_parameters, load_leg
+
+    return load_leg() if args.params is None else leg_from_parameters(params)
+
+
+def quadruped_robot(args: argparse.Namespace, params: LegParameters) -> ClosedLoopQuadruped:
+    """The quadruped: the packaged files, or built in memory when ``--params`` or ``--quadruped-params`` is given.
+
+    Args:
+        args: Parsed arguments with ``params`` and (optionally) ``quadruped_params``.
+        params: The leg parameters of ``--params``.
+    """
+    from ..model.quadruped import load_quadruped, quadruped_from_parameters
+    from ..model.quadruped_description import load_quadruped_parameters
+
+    quadruped_path = getattr(args, "quadruped_params", None)
+    if args.params is None and quadruped_path is None:
+        return load_quadruped()
+    return quadruped_from_parameters(load_quadruped_parameters(quadruped_path, leg=params))
+
+
+def add_quadruped_params_option(parser: Parser) -> None:
+    """Add ``--quadruped-params PATH``: trunk size, robot weight and hip positions.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+    """
+    parser.add_argument(
+        "--quadruped-params",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="quadruped YAML (trunk, weight, hips; default: the packaged leg_pin/data/quadruped.yaml)",
+    )
+
+
+def add_model_option(parser: Parser, default: str = "hand") -> None:
+    """Add ``--model``, one of the dynamics registry's models.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+        default: The default model's registry name.
+    """
+    parser.add_argument(
+        "--model", choices=available_models(), default=default, help="dynamics model (default %(default)s)"
+    )
+
+
+# ------------------------------------------------------------------------------ counts
+def add_instants_option(parser: Parser, help_text: str, default: int | None = DEFAULT_INSTANTS) -> None:
+    """Add ``--instants N`` (alias ``--samples``): equally spaced instants per gait period.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+        help_text: What the instants are used for (the default is appended).
+        default: Default count (``None``: unset, the command decides).
+    """
+    shown = DEFAULT_INSTANTS if default is None else default
+    parser.add_argument(
+        "--instants",
+        "--samples",
+        dest="instants",
+        type=int,
+        default=default,
+        metavar="N",
+        help=f"{help_text} (default {shown}; --samples is the same option)",
+    )
+
+
+def add_nodes_option(parser: Parser, *aliases: str, default: int = DEFAULT_NODES) -> None:
+    """Add ``--nodes N``: Gauss quadrature nodes per trot period, a multiple of 8.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+        *aliases: The command's former spellings kept working (e.g. ``"--samples"``).
+        default: Default node count.
+    """
+    same = f"; {', '.join(aliases)} {'is' if len(aliases) == 1 else 'are'} the same option" if aliases else ""
+    parser.add_argument(
+        "--nodes",
+        *aliases,
+        dest="nodes",
+        type=int,
+        default=default,
+        metavar="N",
+        help=f"quadrature nodes per period, multiple of 8 (default {default}{same})",
+    )
+
+
+# ------------------------------------------------------------------------------ gait
+def add_gait_options(parser: Parser, with_defaults: bool = True) -> None:
+    """Add ``--direction --step --lift --swing --stance --load --height`` (one leg's gait cycle).
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+        with_defaults: Store the paper's validation case as defaults; otherwise leave unset options
+            at ``None`` (for commands where the gait options exclude another input).
+    """
+    d = GaitSpec()
+
+    def default(value: Any) -> Any:
+        return value if with_defaults else None
+
+    parser.add_argument(
+        "--direction",
+        choices=sorted(DIRECTIONS),
+        default=default(d.direction),
+        help=f"straight: step along X; lateral: along Y (default {d.direction})",
+    )
+    parser.add_argument(
+        "--step", type=float, default=default(d.step_m), help=f"step length lambda [m] (default {d.step_m:g})"
+    )
+    parser.add_argument(
+        "--lift", type=float, default=default(d.lift_m), help=f"lift height H [m] (default {d.lift_m:g})"
+    )
+    parser.add_argument(
+        "--swing", type=float, default=default(d.swing_s), help=f"swing duration T0 [s] (default {d.swing_s:g})"
+    )
+    parser.add_argument(
+        "--stance", type=float, default=default(d.stance_s), help=f"stance duration [s] (default {d.stance_s:g})"
+    )
+    parser.add_argument(
+        "--load",
+        type=float,
+        default=default(d.load_n),
+        help=f"vertical ground force on the foot in stance [N] (default {d.load_n:g})",
+    )
+    _add_height(parser)
+
+
+def _add_height(parser: Parser) -> None:
+    parser.add_argument(
+        "--height",
+        type=float,
+        default=None,
+        help="nominal stance height: path centred on (0, 0, -height) [m] (default: the parameter file's, 0.8)",
+    )
+
+
+def given_gait_options(args: argparse.Namespace) -> dict[str, Any]:
+    """GaitSpec fields of the gait options that were given (not ``None``).
+
+    Args:
+        args: Parsed arguments of :func:`add_gait_options`.
+    """
+    return {field: getattr(args, opt) for opt, field in GAIT_OPTIONS.items() if getattr(args, opt) is not None}
+
+
+def gait_spec(args: argparse.Namespace, params: LegParameters) -> GaitSpec:
+    """The GaitSpec of the given options (validation case for the others, the parameters' height).
+
+    Args:
+        args: Parsed arguments of :func:`add_gait_options`.
+        params: Leg parameters; their nominal height [m] is the default ``--height``.
+
+    Raises:
+        GaitError: A value outside its limit (named).
+    """
+    fields = {"height_m": params.nominal_height, **given_gait_options(args)}
+    return GaitSpec(**fields)
+
+
+# ------------------------------------------------------------------------------ trot
+def add_trot_options(parser: Parser) -> None:
+    """Add ``--direction --step --lift --period --load --height`` (the four-leg trot), defaults :data:`TROT_DEFAULTS`.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+    """
+    d = TROT_DEFAULTS
+    parser.add_argument(
+        "--direction",
+        choices=sorted(DIRECTIONS),
+        default=d["direction"],
+        help="straight: step along X; lateral: along Y (default %(default)s)",
+    )
+    parser.add_argument("--step", type=float, default=d["step"], help="step length lambda [m] (default %(default)g)")
+    parser.add_argument("--lift", type=float, default=d["lift"], help="lift height H [m] (default %(default)g)")
+    parser.add_argument(
+        "--period",
+        type=float,
+        default=d["period"],
+        help="trot period T, swing T/2 + stance T/2 [s] (default %(default)g)",
+    )
+    parser.add_argument(
+        "--load", type=float, default=d["load"], help="vertical ground force per stance leg [N] (default %(default)g)"
+    )
+    _add_height(parser)
+
+
+def trot_spec(args: argparse.Namespace, params: LegParameters) -> TrotSpec:
+    """The TrotSpec of the trot options (``--height`` defaulting to the parameters' nominal height).
+
+    Args:
+        args: Parsed arguments of :func:`add_trot_options`.
+        params: Leg parameters; their nominal height [m] is the default ``--height``.
+
+    Raises:
+        TrotError: A value outside its limit (named).
+    """
+    height = params.nominal_height if args.height is None else args.height
+    return TrotSpec(args.direction, args.step, args.lift, args.period, args.load, height)
+
+
+# ------------------------------------------------------------------------------ output
+def add_out_option(parser: Parser, default: str | None, what: str) -> None:
+    """Add ``--out DIR``: an output folder (created), relative to the current directory.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+        default: Default folder (``None``: required).
+        what: What goes into it.
+    """
+    if default is None:
+        parser.add_argument("--out", type=Path, required=True, metavar="DIR", help=f"output folder: {what}")
+    else:
+        parser.add_argument(
+            "--out", type=Path, default=Path(default), metavar="DIR", help=f"output folder: {what} (default {default})"
+        )
+
+
+def add_csv_option(parser: Parser, help_text: str) -> None:
+    """Add ``--csv PATH``.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+        help_text: What the file holds.
+    """
+    parser.add_argument("--csv", type=Path, default=None, metavar="PATH", help=help_text)
+
+
+def add_html_option(parser: Parser, required: bool = False) -> None:
+    """Add ``--html PATH``: the self-contained page of a recording.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+        required: Whether the page is the command's only output.
+    """
+    parser.add_argument(
+        "--html", type=Path, default=None, required=required, metavar="PATH", help="write the self-contained page here"
+    )
+
+
+def add_png_option(parser: Parser) -> None:
+    """Add ``--png PATH``: write the figure here.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+    """
+    parser.add_argument("--png", type=Path, default=None, metavar="PATH", help="write the figure here")
+
+
+def add_json_option(parser: Parser) -> None:
+    """Add ``--json``: print one JSON object instead of text.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+    """
+    parser.add_argument("--json", action="store_true", help="print one JSON object")

@@ -1,0 +1,105 @@
+"""The quadruped's trot recorded with meshcat, off-screen (:func:`record_trot`): the trunk and four
+legs, the ground (z = 0), every foot's path in the world and the ground force on each stance foot,
+every frame an exact closed-loop configuration.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import ViewerError
+from ..model.quadruped import ClosedLoopQuadruped
+from ..model.quadruped_description import LEG_NAMES
+from ..motion.trot import TrotSpec
+from ..quadruped.trot import trot_configurations, trot_motion
+from .recording import Camera, ForceArrow, GroundPlane, Polyline, Recording, load_visual_model, record_motion
+
+#: Colours of the feet's paths, per leg.
+PATH_RGB = {"lf": (0.85, 0.05, 0.70), "rf": (0.05, 0.45, 0.85), "lh": (0.95, 0.50, 0.05), "rh": (0.10, 0.65, 0.20)}
+#: Samples per period of the drawn foot paths.
+PATH_SAMPLES = 200
+
+
+def record_trot(
+    robot: ClosedLoopQuadruped,
+    trot: TrotSpec,
+    *,
+    trunk: str = "moving",
+    periods: int = 2,
+    fps: float = 25.0,
+    visual_model=None,
+) -> Recording:
+    """Record the quadruped trotting.
+
+    Args:
+        robot: The loaded :class:`~leg_pin.model.quadruped.ClosedLoopQuadruped`.
+        trot: The trot (step [m], lift [m], period [s], load [N], height [m]).
+        trunk: "moving" (carried so that stance feet do not slip) or "fixed" (held still).
+        periods: Number of periods recorded, >= 1.
+        fps: Frames per second [1/s], > 0.
+        visual_model: Visual geometry (default: from ``robot.urdf_path``).
+
+    Returns:
+        The :class:`~leg_pin.viewer.recording.Recording`.
+
+    Raises:
+        ViewerError: Bad periods or frames per second.
+        LegPinError: Feet outside the workspace, legs interfering.
+    """
+    if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
+        raise ViewerError(f"number of periods must be an integer >= 1, got {periods!r}")
+    if not (math.isfinite(fps) and fps > 0.0):
+        raise ViewerError(f"frames per second must be a finite number > 0, got {fps!r}")
+    duration = periods * trot.period_s
+    frames = max(2, round(duration * fps) + 1)
+    t = np.linspace(0.0, duration, frames)
+    motion = trot_motion(trot, t, robot.params, trunk)
+    qs = trot_configurations(robot, motion)
+    path_t = np.linspace(0.0, duration, periods * PATH_SAMPLES + 1)
+    path = trot_motion(trot, path_t, robot.params, trunk, check=False)
+    feet_world = {leg: motion.foot_world_m(leg) for leg in LEG_NAMES}
+    everything = np.concatenate([path.foot_world_m(leg) for leg in LEG_NAMES] + [motion.trunk_position_m])
+    lo, hi = everything.min(axis=0), everything.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    size = (float(hi[0] - lo[0]) + 1.6, float(hi[1] - lo[1]) + 1.2)
+    extras: list[GroundPlane | Polyline | ForceArrow] = [GroundPlane(0.0, (float(centre[0]), float(centre[1])), size)]
+    for leg in LEG_NAMES:
+        extras.append(Polyline(f"{leg}_foot_path", path.foot_world_m(leg), rgb=PATH_RGB[leg], radius_m=0.006))
+    for leg in LEG_NAMES:
+        extras.append(
+            ForceArrow(
+                f"{leg}_ground_force",
+                motion.feet[leg].f_ground,
+                origin_m=feet_world[leg],
+                scale_m_per_n=0.25 / trot.load_n,
+                label=f"ground force on the {leg} foot",
+            )
+        )
+    target = np.array([centre[0], centre[1], 0.5 * trot.height_m])
+    reach = float(np.linalg.norm(hi - lo)) + 1.5
+    eye = target + reach * np.array([0.45, -0.85, 0.35])
+    camera = Camera(
+        (float(eye[0]), float(eye[1]), float(eye[2])), (float(target[0]), float(target[1]), float(target[2]))
+    )
+    visual_model = visual_model or load_visual_model(robot.model, robot.urdf_path)
+    speed = motion.distance_per_period_m / trot.period_s
+    caption = (
+        f"hybrid quadruped trot ({trunk} trunk): {trot.direction}, step {trot.step_m:g} m, lift {trot.lift_m:g} m, "
+        f"period {trot.period_s:g} s (swing {trot.period_s / 2:g} s, stance {trot.period_s / 2:g} s), diagonal pairs "
+        f"lf+rh / rf+lh; mean trunk speed {speed:g} m/s (stop-and-go)\n"
+        f"{len(t)} frames at {fps:g} fps over {duration:g} s, looping; foot paths: lf magenta, rf blue, lh orange, "
+        "rh green"
+    )
+    return record_motion(
+        robot.model,
+        visual_model,
+        qs,
+        t,
+        extras=extras,
+        camera=camera,
+        root="quadruped",
+        title=f"leg_pin: quadruped trot, {trot.direction}, step {trot.step_m:g} m",
+        caption=caption,
+    )
