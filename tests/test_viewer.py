@@ -457,9 +457,9 @@ def test_cli_rejects_contradictory_options(tmp_path, capsys):
         (["--html", "o.html", "--fps", "0"], "--fps must be a finite number > 0"),
         (["--html", "o.html", "--live-seconds", "1"], "--live-seconds needs --live"),
     ]:
-        with pytest.raises(SystemExit) as exc:
-            main(argv)
-        assert exc.value.code == 2 and message in capsys.readouterr().err
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and err.startswith("leg-pin view-motion: error: ") and message in err
 
 
 def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):

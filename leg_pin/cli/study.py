@@ -81,8 +81,8 @@ def run(args: argparse.Namespace) -> int:
         energy_samples=args.nodes,
         convergence=not args.no_convergence,
     )
-    out = _output_folder(args.out)
     params = opt.leg_parameters(args)
+    out = _output_folder(args.out)
     results = run_study(params, settings, args.model, "baseline", stream=stream)
     verdicts = judge_claims(results)
     timings = {"baseline sweeps": results.seconds}
