@@ -220,7 +220,8 @@ def _add_height(parser: Parser) -> None:
         "--height",
         type=float,
         default=None,
-        help="nominal stance height: path centred on (0, 0, -height) [m] (default: the parameter file's, 0.8)",
+        help="nominal stance height: path centred on (0, 0, -height) [m] (default: the parameter file's "
+        "nominal_height_m)",
     )
 
 
