@@ -61,6 +61,10 @@ class DynamicsModelError(LegPinValueError):
     """An unknown dynamics model name, or a model asked for something it cannot give."""
 
 
+class DesignError(LegPinValueError):
+    """A design-optimisation request is invalid (budget, bounds, scheduler address, problem file)."""
+
+
 # ------------------------------------------------------------------------------ file problems
 class LegPinFileError(LegPinError, OSError):
     """A file is missing, unreadable, malformed or cannot be written."""

@@ -1,0 +1,181 @@
+"""Multi-objective optimisation of the leg's design with pymoo's NSGA-II, seeded and reproducible.
+
+The optimiser runs pymoo's ask-and-tell loop: NSGA-II proposes a batch of designs, a back-end
+(:mod:`~leg_pin.analysis.design.backends`) evaluates them, the results are told back. Constraints
+are handled the pymoo way (constraint domination: a feasible design beats an infeasible one,
+infeasible ones are ranked by their total violation).
+
+Reproducibility: pymoo draws every random number from one ``numpy.random.Generator`` seeded by
+``seed``; the evaluations are pure and returned in batch order, so the same seed gives the same
+designs, the same evaluations and the same Pareto front with any back-end and any number of
+workers.
+
+Initial population: Latin hypercube sampling of the bounds (pymoo's ``LHS``, same generator) with
+its first member replaced by the paper's design, so the search starts from the published leg as a
+designer would (it is infeasible only by its lower dead point, see
+:mod:`~leg_pin.analysis.design.evaluate`).
+
+Budget: exactly ``budget`` evaluations; the last generation is truncated if the budget is not a
+multiple of the population size (pymoo accepts a partial ``tell``). The Pareto set is taken over
+every evaluation made (feasible, non-dominated), which with NSGA-II's elitism is also the final
+population's front.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import DesignError
+from .backends import BatchInterrupted, DaskBackend, LocalBackend
+from .evaluate import DesignEvaluation
+from .problem import CONSTRAINT_NAMES, OBJECTIVE_NAMES, DesignProblem
+
+
+@dataclass(frozen=True)
+class DesignRun:
+    """The outcome of one optimisation.
+
+    Attributes:
+        problem: The design problem.
+        seed: The seed.
+        budget: The evaluations asked for.
+        evaluations: Every evaluation, in the order made.
+        generations: Batches told to NSGA-II (the initial population counts as one).
+        interrupted: True if Ctrl-C stopped the run early (``evaluations`` is what finished).
+        backend: Description of the back-end.
+        seconds: Wall time of the optimisation [s].
+    """
+
+    problem: DesignProblem
+    seed: int
+    budget: int
+    evaluations: tuple[DesignEvaluation, ...]
+    generations: int
+    interrupted: bool
+    backend: str
+    seconds: float
+
+    def pareto_indices(self) -> list[int]:
+        """Indices into ``evaluations`` of the feasible non-dominated designs, by increasing peak force.
+
+        Equal objective vectors are kept once (the first evaluated).
+        """
+        feasible = [i for i, e in enumerate(self.evaluations) if e.feasible]
+        if not feasible:
+            return []
+        F = np.array([self.evaluations[i].F for i in feasible])
+        keep = []
+        seen: set[tuple[float, ...]] = set()
+        for k, i in enumerate(feasible):
+            dominated = np.any(np.all(F <= F[k], axis=1) & np.any(F < F[k], axis=1))
+            key = tuple(F[k])
+            if not dominated and key not in seen:
+                seen.add(key)
+                keep.append(i)
+        return sorted(keep, key=lambda i: tuple(self.evaluations[i].F))
+
+    def pareto(self) -> list[DesignEvaluation]:
+        """The feasible non-dominated evaluations, by increasing peak force."""
+        return [self.evaluations[i] for i in self.pareto_indices()]
+
+
+def _check_budget(budget) -> int:
+    if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)):
+        raise DesignError(f"budget must be an integer number of evaluations >= 1, got {budget!r}")
+    if budget < 1:
+        raise DesignError(f"budget = {budget} breaks the limit budget >= 1 (evaluations)")
+    return int(budget)
+
+
+def _check_seed(seed) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise DesignError(f"seed must be an integer >= 0, got {seed!r}")
+    return int(seed)
+
+
+def optimise(
+    problem: DesignProblem,
+    budget: int,
+    seed: int = 0,
+    backend: LocalBackend | DaskBackend | None = None,
+    progress: bool | None = None,
+) -> DesignRun:
+    """Run NSGA-II on the design problem for ``budget`` evaluations.
+
+    Args:
+        problem: The design problem.
+        budget: Number of design evaluations, >= 1.
+        seed: Seed of pymoo's random generator, >= 0.
+        backend: Where to evaluate (default: this process).
+        progress: Show a tqdm bar on stderr (runs over a second only); None: if stderr is a terminal.
+
+    Returns:
+        The :class:`DesignRun`; on Ctrl-C it holds what had finished (``interrupted=True``).
+
+    Raises:
+        DesignError: A bad budget or seed.
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.evaluator import Evaluator
+    from pymoo.core.problem import Problem
+    from pymoo.core.termination import NoTermination
+    from pymoo.operators.sampling.lhs import LHS
+    from pymoo.problems.static import StaticProblem
+    from tqdm import tqdm
+
+    budget = _check_budget(budget)
+    seed = _check_seed(seed)
+    backend = backend or LocalBackend(1)
+    pop_size = max(2, min(problem.pop_size, budget))
+    pm = Problem(
+        n_var=len(problem.variables),
+        n_obj=len(OBJECTIVE_NAMES),
+        n_ieq_constr=len(CONSTRAINT_NAMES),
+        xl=problem.lower,
+        xu=problem.upper,
+    )
+    initial = LHS().do(pm, pop_size, random_state=np.random.default_rng(seed)).get("X")
+    initial[0] = np.clip(problem.baseline_x(), problem.lower, problem.upper)
+    algorithm = NSGA2(pop_size=pop_size, sampling=initial, eliminate_duplicates=True)
+    algorithm.setup(pm, termination=NoTermination(), seed=seed, verbose=False)
+
+    show = sys.stderr.isatty() if progress is None else progress
+    bar = tqdm(total=budget, unit="design", file=sys.stderr, delay=1.0, disable=not show, desc="design")
+    evaluations: list[DesignEvaluation] = []
+    generations = 0
+    interrupted = False
+    start = time.perf_counter()
+    try:
+        while len(evaluations) < budget:
+            pop = algorithm.ask()
+            pop = pop[: budget - len(evaluations)]
+            try:
+                batch = backend.map(problem, pop.get("X"), bar.update)
+            except BatchInterrupted as stop:
+                evaluations.extend(stop.finished[i] for i in sorted(stop.finished))
+                interrupted = True
+                break
+            evaluations.extend(batch)
+            F = np.array([e.F for e in batch])
+            G = np.array([e.G for e in batch])
+            Evaluator().eval(StaticProblem(pm, F=F, G=G), pop)
+            algorithm.tell(infills=pop)
+            generations += 1
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        bar.close()
+    return DesignRun(
+        problem=problem,
+        seed=seed,
+        budget=budget,
+        evaluations=tuple(evaluations),
+        generations=generations,
+        interrupted=interrupted,
+        backend=backend.description,
+        seconds=time.perf_counter() - start,
+    )

@@ -1,0 +1,418 @@
+"""The leg's design problem: variables with bounds, the gait set of the objectives, the constraints.
+
+The packaged file ``leg_pin/data/design_problem.yaml`` holds the default problem, each entry
+with its meaning; :func:`load_problem` reads it (or another file of the same form) with
+``yaml.safe_load`` and validates every value. A design is a vector ``x`` of the variables in the
+file's order (SI units, angles in degrees as in the file); :meth:`DesignProblem.parameters`
+turns it into the :class:`~leg_pin.model.params.LegParameters` of that leg.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ...errors import DesignError, ParameterError
+from ...model.params import LegParameters, default_parameters
+from ..hydraulics import CylinderSpec
+
+DEFAULT_PROBLEM_FILE = "design_problem.yaml"
+#: Parameter-file keys (geometry section, or top level) a variable may name, -> LegParameters field.
+_GEOMETRY_FIELDS = {
+    "l3_m": "l3",
+    "theta3_deg": "theta3",
+    "l6_m": "l6",
+    "l1_m": "l1",
+    "l5_m": "l5",
+    "gamma_deg": "gamma",
+    "gamma_prime_deg": "gamma_prime",
+    "l7_m": "l7",
+    "l9_m": "l9",
+    "l10_m": "l10",
+    "x_m_m": "x_m",
+}
+_TOP_FIELDS = {"nominal_height_m": "nominal_height"}
+_TOP_KEYS = {"variables", "peak_force_gaits", "energy_trots", "constraints", "cylinder", "optimiser"}
+_DIRECTIONS = ("straight", "lateral")
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One design variable.
+
+    Attributes:
+        name: Its key in the problem file, e.g. ``"geometry.l3_m"`` or ``"nominal_height_m"``.
+        lower: Lower bound, in the file's unit (m, or deg for ``_deg`` keys).
+        upper: Upper bound, same unit, > lower.
+    """
+
+    name: str
+    lower: float
+    upper: float
+
+    @property
+    def key(self) -> str:
+        """The parameter-file key (``"l3_m"``, ``"nominal_height_m"``)."""
+        return self.name.split(".", 1)[-1]
+
+    @property
+    def replace_key(self) -> str:
+        """The :meth:`LegParameters.replace` keyword of this variable."""
+        if self.name.startswith("geometry."):
+            return f"geometry__{_GEOMETRY_FIELDS[self.key]}"
+        return _TOP_FIELDS[self.key]
+
+    @property
+    def degrees(self) -> bool:
+        """True if the file's unit is degrees (the parameters hold radians)."""
+        return self.key.endswith("_deg")
+
+    def value_of(self, params: LegParameters) -> float:
+        """This variable's value in ``params``, in the file's unit."""
+        section, _, field = self.replace_key.rpartition("__")
+        value = getattr(getattr(params, section), field) if section else getattr(params, field)
+        return math.degrees(value) if self.degrees else float(value)
+
+
+@dataclass(frozen=True)
+class PeakForceGaits:
+    """The Fig. 5 gait set of the peak-force objective.
+
+    Attributes:
+        swing_s: Swing duration T0 [s].
+        stance_s: Stance duration Ts [s].
+        load_n: Stance load [N].
+        samples: Instants per cycle, both ends included (touchdown on the grid).
+        straight_lift_m: Lift of the straight steps [m].
+        straight_steps_m: Straight step lengths [m].
+        lateral_lift_m: Lift of the lateral steps [m].
+        lateral_steps_m: Lateral step lengths [m].
+    """
+
+    swing_s: float
+    stance_s: float
+    load_n: float
+    samples: int
+    straight_lift_m: float
+    straight_steps_m: tuple[float, ...]
+    lateral_lift_m: float
+    lateral_steps_m: tuple[float, ...]
+
+    def cases(self) -> list[tuple[str, float, float]]:
+        """(direction, step [m], lift [m]) of every gait, straight first."""
+        return [("straight", s, self.straight_lift_m) for s in self.straight_steps_m] + [
+            ("lateral", s, self.lateral_lift_m) for s in self.lateral_steps_m
+        ]
+
+
+@dataclass(frozen=True)
+class EnergyTrots:
+    """The trots of the energy objective (their mean eta).
+
+    Attributes:
+        period_s: Trot period [s].
+        load_n: Stance load per leg [N].
+        samples: Quadrature nodes per period (a positive multiple of 8).
+        cases: (direction, step [m], lift [m]) of each trot.
+    """
+
+    period_s: float
+    load_n: float
+    samples: int
+    cases: tuple[tuple[str, float, float], ...]
+
+
+@dataclass(frozen=True)
+class Constraints:
+    """Limits every feasible design meets.
+
+    Attributes:
+        stroke_margin_m: Smallest distance of every gait sample's cylinder length from a stroke end [m].
+        min_transmission_angle_deg: Smallest angle between crank arm and cylinder over each whole stroke [deg].
+        workspace_x_extent_m: Smallest workspace extent along X [m].
+        workspace_z_extent_m: Smallest workspace extent along Z (height) [m].
+        workspace_grid: Stroke-cube samples per cylinder used for the extent.
+        min_hydraulic_margin: Smallest force margin 1 - |tau| / supply force [-].
+    """
+
+    stroke_margin_m: float
+    min_transmission_angle_deg: float
+    workspace_x_extent_m: float
+    workspace_z_extent_m: float
+    workspace_grid: int
+    min_hydraulic_margin: float
+
+
+#: Constraint names, in the order of the constraint vector G (G <= 0 is feasible).
+CONSTRAINT_NAMES = (
+    "gait_stroke_margin",
+    "gait_joint_limits",
+    "dead_point_transmission_angle",
+    "workspace_x_extent",
+    "workspace_z_extent",
+    "hydraulic_margin",
+)
+#: Objective names, in the order of the objective vector F (both minimised).
+OBJECTIVE_NAMES = ("peak_force_n", "eta")
+
+
+@dataclass(frozen=True)
+class DesignProblem:
+    """The whole design problem (immutable and picklable: it travels to every worker).
+
+    Attributes:
+        variables: The design variables, in the order of a design vector.
+        peak_gaits: Gait set of the peak-force objective.
+        trots: Trots of the energy objective.
+        constraints: Constraint limits.
+        cylinder: Hydraulic cylinder and supply.
+        pop_size: NSGA-II population size.
+        base: Parameters every design starts from (the paper's leg by default).
+        source: Where the problem came from (for messages).
+    """
+
+    variables: tuple[Variable, ...]
+    peak_gaits: PeakForceGaits
+    trots: EnergyTrots
+    constraints: Constraints
+    cylinder: CylinderSpec
+    pop_size: int
+    base: LegParameters
+    source: str = DEFAULT_PROBLEM_FILE
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Variable names, in design-vector order."""
+        return tuple(v.name for v in self.variables)
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower bounds, (n_var,)."""
+        return np.array([v.lower for v in self.variables])
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper bounds, (n_var,)."""
+        return np.array([v.upper for v in self.variables])
+
+    def baseline_x(self) -> np.ndarray:
+        """The base parameters (the paper's design) as a design vector."""
+        return np.array([v.value_of(self.base) for v in self.variables])
+
+    def parameters(self, x: Sequence[float]) -> LegParameters:
+        """The leg of design ``x``.
+
+        Args:
+            x: Design vector (n_var,), in the file's units (m, deg).
+
+        Raises:
+            DesignError: Wrong length or a non-finite entry.
+            ParameterError: The resulting leg is not physical (see :func:`leg_pin.model.params.validate`).
+        """
+        x = np.asarray(x, dtype=float)
+        if x.shape != (len(self.variables),):
+            raise DesignError(f"design vector must have shape ({len(self.variables)},), got {x.shape}")
+        if not np.isfinite(x).all():
+            i = int(np.flatnonzero(~np.isfinite(x))[0])
+            raise DesignError(f"design variable {self.variables[i].name} = {x[i]!r}: must be finite")
+        changes = {v.replace_key: math.radians(value) if v.degrees else float(value) for v, value in zip(self.variables, x, strict=True)}
+        return self.base.replace(**changes)
+
+
+# --------------------------------------------------------------------------------------------
+# Loading and validation
+
+
+def _mapping(where: str, raw: Any, keys: set[str], optional: set[str] = frozenset()) -> dict:
+    if not isinstance(raw, dict):
+        raise DesignError(f"{where}: expected a mapping, got {type(raw).__name__}")
+    missing = sorted(keys - set(raw))
+    unknown = sorted(set(raw) - keys - optional)
+    if missing:
+        raise DesignError(f"{where}: missing key(s) {', '.join(missing)}")
+    if unknown:
+        raise DesignError(f"{where}: unknown key(s) {', '.join(unknown)}")
+    return raw
+
+
+def _number(where: str, value: Any, limit: str = "", ok=lambda v: True) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise DesignError(f"{where} = {value!r}: expected a number")
+    value = float(value)
+    if not math.isfinite(value):
+        raise DesignError(f"{where} = {value!r}: must be finite")
+    if not ok(value):
+        raise DesignError(f"{where} = {value!r} breaks the limit {limit}")
+    return value
+
+
+def _integer(where: str, value: Any, limit: str, ok) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or not ok(value):
+        raise DesignError(f"{where} = {value!r}: must be an integer {limit}")
+    return value
+
+
+def _steps(where: str, value: Any) -> tuple[float, ...]:
+    if not isinstance(value, list) or not value:
+        raise DesignError(f"{where} = {value!r}: expected a non-empty list of step lengths [m]")
+    return tuple(_number(f"{where}[{i}]", v, "> 0 m", lambda s: s > 0) for i, v in enumerate(value))
+
+
+def _variables(where: str, raw: Any, base: LegParameters) -> tuple[Variable, ...]:
+    if not isinstance(raw, dict) or not raw:
+        raise DesignError(f"{where}: expected a non-empty mapping name -> [lower, upper]")
+    out = []
+    for name, bounds in raw.items():
+        section, _, key = str(name).rpartition(".")
+        known = _GEOMETRY_FIELDS if section == "geometry" else _TOP_FIELDS if section == "" else {}
+        if key not in known:
+            allowed = [f"geometry.{k}" for k in _GEOMETRY_FIELDS] + list(_TOP_FIELDS)
+            raise DesignError(f"{where}: unknown design variable {name!r}; allowed: {', '.join(allowed)}")
+        if not isinstance(bounds, list) or len(bounds) != 2:
+            raise DesignError(f"{where}.{name} = {bounds!r}: expected [lower, upper]")
+        lower = _number(f"{where}.{name}[0] (lower bound)", bounds[0])
+        upper = _number(f"{where}.{name}[1] (upper bound)", bounds[1])
+        if not lower < upper:
+            raise DesignError(f"{where}.{name}: bounds cross: lower = {lower!r} must be < upper = {upper!r}")
+        variable = Variable(str(name), lower, upper)
+        try:
+            base.replace(**{variable.replace_key: math.radians(lower) if variable.degrees else lower})
+            base.replace(**{variable.replace_key: math.radians(upper) if variable.degrees else upper})
+        except ParameterError as exc:
+            raise DesignError(f"{where}.{name}: bounds [{lower!r}, {upper!r}] leave the physical leg: {exc}") from exc
+        out.append(variable)
+    return tuple(out)
+
+
+def problem_from_dict(raw: Any, source: str = "design problem", base: LegParameters | None = None) -> DesignProblem:
+    """Build and validate a :class:`DesignProblem` from the problem file's structure.
+
+    Args:
+        raw: Mapping as read from the YAML file.
+        source: Name used in error messages (e.g. the file path).
+        base: Parameters every design starts from (default: the packaged ones).
+
+    Raises:
+        DesignError: Missing or unknown key, a non-numeric or out-of-range value, crossing bounds.
+    """
+    base = base or default_parameters()
+    _mapping(source, raw, _TOP_KEYS)
+    variables = _variables(f"{source}: variables", raw["variables"], base)
+
+    where = f"{source}: peak_force_gaits"
+    g = _mapping(where, raw["peak_force_gaits"], {"swing_s", "stance_s", "load_n", "samples", "straight", "lateral"})
+    positive = ("> 0", lambda v: v > 0)
+    swing = _number(f"{where}.swing_s", g["swing_s"], *positive)
+    stance = _number(f"{where}.stance_s", g["stance_s"], *positive)
+    samples = _integer(f"{where}.samples", g["samples"], ">= 3", lambda n: n >= 3)
+    k = (samples - 1) * swing / (swing + stance)
+    if abs(k - round(k)) > 1e-9:
+        raise DesignError(
+            f"{where}.samples = {samples}: touchdown t = {swing:g} s is not on the grid (need (samples - 1) x "
+            "swing_s / (swing_s + stance_s) to be an integer)"
+        )
+    sweeps = {}
+    for direction in _DIRECTIONS:
+        entry = _mapping(f"{where}.{direction}", g[direction], {"lift_m", "steps_m"})
+        sweeps[direction] = (
+            _number(f"{where}.{direction}.lift_m", entry["lift_m"], ">= 0 m", lambda v: v >= 0),
+            _steps(f"{where}.{direction}.steps_m", entry["steps_m"]),
+        )
+    peak = PeakForceGaits(
+        swing_s=swing,
+        stance_s=stance,
+        load_n=_number(f"{where}.load_n", g["load_n"], *positive),
+        samples=samples,
+        straight_lift_m=sweeps["straight"][0],
+        straight_steps_m=sweeps["straight"][1],
+        lateral_lift_m=sweeps["lateral"][0],
+        lateral_steps_m=sweeps["lateral"][1],
+    )
+
+    where = f"{source}: energy_trots"
+    t = _mapping(where, raw["energy_trots"], {"period_s", "load_n", "samples", "cases"})
+    if not isinstance(t["cases"], list) or not t["cases"]:
+        raise DesignError(f"{where}.cases: expected a non-empty list of trots")
+    cases = []
+    for i, case in enumerate(t["cases"]):
+        c = _mapping(f"{where}.cases[{i}]", case, {"direction", "step_m", "lift_m"})
+        if c["direction"] not in _DIRECTIONS:
+            raise DesignError(f"{where}.cases[{i}].direction = {c['direction']!r}: must be one of {_DIRECTIONS}")
+        cases.append(
+            (
+                c["direction"],
+                _number(f"{where}.cases[{i}].step_m", c["step_m"], "> 0 m", lambda v: v > 0),
+                _number(f"{where}.cases[{i}].lift_m", c["lift_m"], ">= 0 m", lambda v: v >= 0),
+            )
+        )
+    trots = EnergyTrots(
+        period_s=_number(f"{where}.period_s", t["period_s"], *positive),
+        load_n=_number(f"{where}.load_n", t["load_n"], *positive),
+        samples=_integer(f"{where}.samples", t["samples"], "> 0 and a multiple of 8", lambda n: n > 0 and n % 8 == 0),
+        cases=tuple(cases),
+    )
+
+    where = f"{source}: constraints"
+    c = _mapping(where, raw["constraints"], {f for f in Constraints.__dataclass_fields__})
+    constraints = Constraints(
+        stroke_margin_m=_number(f"{where}.stroke_margin_m", c["stroke_margin_m"], ">= 0 m", lambda v: v >= 0),
+        min_transmission_angle_deg=_number(
+            f"{where}.min_transmission_angle_deg", c["min_transmission_angle_deg"], "0 < angle < 90 deg", lambda v: 0 < v < 90
+        ),
+        workspace_x_extent_m=_number(f"{where}.workspace_x_extent_m", c["workspace_x_extent_m"], ">= 0 m", lambda v: v >= 0),
+        workspace_z_extent_m=_number(f"{where}.workspace_z_extent_m", c["workspace_z_extent_m"], ">= 0 m", lambda v: v >= 0),
+        workspace_grid=_integer(f"{where}.workspace_grid", c["workspace_grid"], ">= 2", lambda n: n >= 2),
+        min_hydraulic_margin=_number(f"{where}.min_hydraulic_margin", c["min_hydraulic_margin"], "< 1", lambda v: v < 1),
+    )
+
+    where = f"{source}: cylinder"
+    cyl = _mapping(where, raw["cylinder"], {"bore_m", "rod_m", "supply_pa", "return_pa"})
+    try:
+        cylinder = CylinderSpec(**cyl)
+    except (TypeError, ValueError) as exc:
+        raise DesignError(f"{where}: {exc}") from exc
+    opt = _mapping(f"{source}: optimiser", raw["optimiser"], {"pop_size"})
+    pop_size = _integer(f"{source}: optimiser.pop_size", opt["pop_size"], ">= 4", lambda n: n >= 4)
+    return DesignProblem(variables, peak, trots, constraints, cylinder, pop_size, base, source)
+
+
+def load_problem(path: str | Path | None = None, base: LegParameters | None = None) -> DesignProblem:
+    """Load and validate a design problem.
+
+    Args:
+        path: YAML file; ``None`` loads the packaged ``design_problem.yaml``.
+        base: Parameters every design starts from (default: the packaged ones).
+
+    Raises:
+        DesignError: Invalid content (naming the key, the value and the limit).
+        ParameterFileError: The file is missing, unreadable or not valid YAML.
+    """
+    from ...errors import ParameterFileError
+
+    if path is None:
+        text = resources.files("leg_pin").joinpath("data", DEFAULT_PROBLEM_FILE).read_text()
+        source = DEFAULT_PROBLEM_FILE
+    else:
+        path = Path(path)
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise ParameterFileError(f"cannot read design problem file {path}: {exc}") from exc
+        source = str(path)
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ParameterFileError(f"{source}: not valid YAML: {exc}") from exc
+    return problem_from_dict(raw, source, base)
+
+
+def default_problem_dict() -> dict:
+    """The packaged problem file's content as a mapping (to vary in code, then :func:`problem_from_dict`)."""
+    return yaml.safe_load(resources.files("leg_pin").joinpath("data", DEFAULT_PROBLEM_FILE).read_text())

@@ -1,0 +1,112 @@
+"""``scripts/design.py``: multi-objective design of the leg (NSGA-II), on this machine or a Dask cluster.
+
+Searches the geometry of the design problem (``leg_pin/data/design_problem.yaml``, or
+``--problem``) for the designs that minimise the peak cylinder force over the paper's Fig. 5 gait
+set and the energy index of the nominal trots, under the stroke, dead-point, workspace and
+hydraulic constraints. Evaluations run on a local process pool over ``--workers`` cores (default:
+all), or on the Dask scheduler at ``--scheduler ADDRESS``; the same ``--seed`` gives the same
+Pareto front on any back-end. Writes into ``--out``: pareto.csv, front.png, one folder per Pareto
+design (params.yaml for ``--params``, its URDF and loop sidecar) and report.md. A progress bar
+goes to stderr; Ctrl-C stops and writes what finished (exit code 130).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ..analysis.design.backends import CONNECT_TIMEOUT_S, DaskBackend, LocalBackend
+from ..analysis.design.optimise import optimise
+from ..analysis.design.outputs import write_outputs
+from ..analysis.design.problem import load_problem
+from ..errors import LegPinError
+from ..model.params import load_parameters
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The command's options.
+
+    Args:
+        parser: The parser to extend.
+    """
+    parser.add_argument("--budget", type=int, default=480, help="design evaluations, >= 1 (default %(default)s)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the optimiser, >= 0 (default %(default)s)")
+    parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: every core)")
+    parser.add_argument(
+        "--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address (tcp://host:8786) instead of local"
+    )
+    parser.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=CONNECT_TIMEOUT_S,
+        help="seconds allowed to reach the scheduler (default %(default)s)",
+    )
+    parser.add_argument("--out", type=Path, default=Path("out/design"), help="output folder (default %(default)s)")
+    parser.add_argument("--problem", type=Path, default=None, help="design problem YAML (default: the packaged one)")
+    parser.add_argument("--params", type=Path, default=None, help="base parameter YAML (default: the packaged one)")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the optimisation and write the outputs.
+
+    Args:
+        args: Parsed options of :func:`add_arguments`.
+
+    Returns:
+        0 on success, 2 on bad input, 130 if interrupted (outputs of what finished are written).
+    """
+    backend = None
+    try:
+        if args.scheduler is not None and args.workers is not None:
+            raise LegPinError("--workers applies to the local pool; with --scheduler the cluster's workers are used")
+        if not args.connect_timeout > 0:
+            raise LegPinError(f"--connect-timeout = {args.connect_timeout!r} breaks the limit > 0 s")
+        base = load_parameters(args.params) if args.params is not None else None
+        problem = load_problem(args.problem, base)
+        if args.scheduler is not None:
+            backend = DaskBackend(args.scheduler, timeout_s=args.connect_timeout)
+        else:
+            backend = LocalBackend(args.workers)
+        result = optimise(problem, args.budget, args.seed, backend, progress=None if not args.quiet else False)
+        summary = write_outputs(result, args.out)
+    except LegPinError as exc:
+        print(f"design: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 2
+    finally:
+        if backend is not None:
+            backend.close()
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        base_peak = summary["baseline"]["peak_force_n"]
+        print(
+            f"{summary['evaluations']} evaluations, {summary['feasible_evaluations']} feasible, "
+            f"{len(summary['pareto'])} Pareto designs; paper's design {base_peak:,.0f} N, eta "
+            f"{summary['baseline']['eta']:.4f}"
+        )
+        for entry in summary["pareto"]:
+            mark = f"  <- {entry['chosen']}" if entry["chosen"] else ""
+            print(f"  {entry['peak_force_n']:10,.0f} N  eta {entry['eta']:.4f}  {entry['params_file']}{mark}")
+        print(f"wrote {summary['report']}")
+    if result.interrupted:
+        print("design: interrupted: wrote the results of the evaluations that finished", file=sys.stderr)
+        return 130
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``scripts/design.py``.
+
+    Args:
+        argv: Command-line arguments (default: ``sys.argv[1:]``).
+
+    Returns:
+        The exit code.
+    """
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_arguments(parser)
+    return run(parser.parse_args(argv))
