@@ -105,7 +105,9 @@ class LocalBackend:
                 raise BatchInterrupted(out) from None
             return [out[i] for i in range(len(xs))]
         pool = self._executor()
-        futures = {pool.submit(evaluate_chunk, problem, xs[lo:hi]): (lo, hi) for lo, hi in _chunks(len(xs), self.workers)}
+        futures = {
+            pool.submit(evaluate_chunk, problem, xs[lo:hi]): (lo, hi) for lo, hi in _chunks(len(xs), self.workers)
+        }
         return _collect(futures, len(xs), progress, lambda fs: [f.cancel() for f in fs])
 
     def close(self) -> None:

@@ -253,11 +253,20 @@ def evaluate_design(problem: DesignProblem, x) -> DesignEvaluation:
     metrics["min_transmission_angle_deg"] = math.degrees(math.acos(min(worst_cos, 1.0)))
     if g_dead > 0.0:
         j, end = np.unravel_index(int(np.argmax(np.abs(cos_mu))), cos_mu.shape)
-        where = "inside the stroke" if worst_cos > 1.0 else "at" if worst_cos == 1.0 else "near"
+        cylinder, stroke_end = _CYLINDERS[j], ("stroke_min", "stroke_max")[end]
+        if worst_cos > 1.0 + 1e-12:
+            what = (
+                f"the {cylinder} cylinder's dead point lies inside its stroke (the crank cannot reach {stroke_end}: "
+                f"|cos mu| = {worst_cos:.4f} > 1)"
+            )
+        elif worst_cos >= 1.0 - 1e-12:
+            what = f"the {cylinder} cylinder reaches its dead point at {stroke_end} (|cos mu| = {worst_cos:.6f})"
+        else:
+            angle = metrics["min_transmission_angle_deg"]
+            what = f"the {cylinder} cylinder's transmission angle at {stroke_end} is {angle:.2f} deg"
         violations.append(
-            f"dead_point_transmission_angle: the {_CYLINDERS[j]} cylinder's dead point is {where} its stroke end "
-            f"{('stroke_min', 'stroke_max')[end]} (|cos mu| = {worst_cos:.4f}, transmission angle "
-            f"{metrics['min_transmission_angle_deg']:.2f} deg < {c.min_transmission_angle_deg:g} deg)"
+            f"dead_point_transmission_angle: {what}; every transmission angle must be >= "
+            f"{c.min_transmission_angle_deg:g} deg"
         )
 
     # Kinematics of every gait sample.

@@ -197,7 +197,7 @@ def _row(label: str, e: DesignEvaluation) -> str:
 def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, files, timings) -> str:
     """The Markdown report of a run (see the module docstring)."""
     problem = run.problem
-    c = problem.constraints
+    c, pg = problem.constraints, problem.peak_gaits
     lines = [
         "# Design of the hybrid leg: NSGA-II on the paper's gait set",
         "",
@@ -207,9 +207,9 @@ def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, 
         f"Feasible designs: {sum(e.feasible for e in run.evaluations)}; Pareto set: {len(run.pareto_indices())}.",
         "",
         "Objectives (minimised): the peak |cylinder force| over the Fig. 5 gait set (straight steps "
-        f"{', '.join(f'{s:g}' for s in problem.peak_gaits.straight_steps_m)} m at {problem.peak_gaits.straight_lift_m:g} m "
-        f"lift, lateral steps {', '.join(f'{s:g}' for s in problem.peak_gaits.lateral_steps_m)} m at "
-        f"{problem.peak_gaits.lateral_lift_m:g} m lift, {problem.peak_gaits.samples} instants per cycle, hand model) and "
+        f"{', '.join(f'{s:g}' for s in pg.straight_steps_m)} m at {pg.straight_lift_m:g} m "
+        f"lift, lateral steps {', '.join(f'{s:g}' for s in pg.lateral_steps_m)} m at "
+        f"{pg.lateral_lift_m:g} m lift, {pg.samples} instants per cycle, hand model) and "
         "the mean energy index eta (|tau ldot|) of the nominal trots "
         + ", ".join(f"{d} {s:g} m / lift {h:g} m" for d, s, h in problem.trots.cases)
         + ".",
@@ -227,8 +227,15 @@ def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, 
         _row("paper", baseline),
     ]
     for label, i in chosen:
-        lines.append(_row(f"{label} ([{files[i].parent.name}]({files[i].parent.name}/{PARAMS_NAME}))", run.evaluations[i]))
-    lines += ["", "## Variables", "", "| variable | bounds | paper | " + " | ".join(label for label, _ in chosen) + " |"]
+        lines.append(
+            _row(f"{label} ([{files[i].parent.name}]({files[i].parent.name}/{PARAMS_NAME}))", run.evaluations[i])
+        )
+    lines += [
+        "",
+        "## Variables",
+        "",
+        "| variable | bounds | paper | " + " | ".join(label for label, _ in chosen) + " |",
+    ]
     lines.append("|---|---|---|" + "---|" * len(chosen))
     for k, v in enumerate(problem.variables):
         values = " | ".join(f"{run.evaluations[i].x[k]:.4f}" for _, i in chosen)
@@ -247,9 +254,19 @@ def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, 
                 f"{'yes' if check.passed else 'NO'} |"
             )
     if VIRTUAL_PROTOTYPE_MODEL not in available_models():
-        lines += ["", f"The MuJoCo virtual prototype (model `{VIRTUAL_PROTOTYPE_MODEL}`) is not registered yet: not run."]
-    lines += ["", "## Files", "", f"`{PARETO_CSV}` (the Pareto set), `{FRONT_PNG}` (the front, paper's design marked), "]
-    lines[-1] += f"one folder per Pareto design with `{PARAMS_NAME}` (for `--params`), `{URDF_NAME}` and `{SIDECAR_NAME}`."
+        lines += [
+            "",
+            f"The MuJoCo virtual prototype (model `{VIRTUAL_PROTOTYPE_MODEL}`) is not registered yet: not run.",
+        ]
+    lines += [
+        "",
+        "## Files",
+        "",
+        f"`{PARETO_CSV}` (the Pareto set), `{FRONT_PNG}` (the front, paper's design marked), ",
+    ]
+    lines[-1] += (
+        f"one folder per Pareto design with `{PARAMS_NAME}` (for `--params`), `{URDF_NAME}` and `{SIDECAR_NAME}`."
+    )
     lines += ["", "## Timings (this machine, shared)", ""]
     lines += [f"* {name}: {seconds:.2f} s" for name, seconds in timings.items()]
     return "\n".join(lines) + "\n"
@@ -270,18 +287,23 @@ def write_outputs(run: DesignRun, out: Path, crosscheck_models: tuple[str, ...] 
     baseline = evaluate_design(problem, problem.baseline_x())
     front = run.pareto_indices()
     width = max(2, len(str(len(front))))
-    files = {i: _write_design(problem, run.evaluations[i], out / f"design_{k:0{width}d}", f"Pareto design {k}") for k, i in enumerate(front)}
+    files = {
+        i: _write_design(problem, run.evaluations[i], out / f"design_{k:0{width}d}", f"Pareto design {k}")
+        for k, i in enumerate(front)
+    }
     write_atomic(out / PARETO_CSV, _pareto_csv(run, files, out))
     _front_figure(run, baseline, out / FRONT_PNG)
     timings["files and figure"] = time.perf_counter() - t0
     chosen = chosen_designs(run)
     t0 = time.perf_counter()
-    models = tuple(crosscheck_models) + ((VIRTUAL_PROTOTYPE_MODEL,) if VIRTUAL_PROTOTYPE_MODEL in available_models() else ())
+    models = tuple(crosscheck_models) + (
+        (VIRTUAL_PROTOTYPE_MODEL,) if VIRTUAL_PROTOTYPE_MODEL in available_models() else ()
+    )
     checks = [[crosscheck(problem, run.evaluations[i].x, m) for m in models] for _, i in chosen]
     timings["cross-checks"] = time.perf_counter() - t0
     write_atomic(out / REPORT_NAME, report_markdown(run, baseline, chosen, checks, files, timings))
     pareto = []
-    for k, i in enumerate(front):
+    for i in front:
         entry = {"params_file": str(files[i]), **_design_summary(problem, run.evaluations[i])}
         entry["chosen"] = next((label for label, j in chosen if j == i), None)
         pareto.append(entry)
@@ -304,4 +326,3 @@ def write_outputs(run: DesignRun, out: Path, crosscheck_models: tuple[str, ...] 
         "report": str(out / REPORT_NAME),
         "constraints": list(CONSTRAINT_NAMES),
     }
-

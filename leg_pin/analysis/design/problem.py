@@ -222,7 +222,10 @@ class DesignProblem:
         if not np.isfinite(x).all():
             i = int(np.flatnonzero(~np.isfinite(x))[0])
             raise DesignError(f"design variable {self.variables[i].name} = {x[i]!r}: must be finite")
-        changes = {v.replace_key: math.radians(value) if v.degrees else float(value) for v, value in zip(self.variables, x, strict=True)}
+        changes = {
+            v.replace_key: math.radians(value) if v.degrees else float(value)
+            for v, value in zip(self.variables, x, strict=True)
+        }
         return self.base.replace(**changes)
 
 
@@ -364,12 +367,21 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
     constraints = Constraints(
         stroke_margin_m=_number(f"{where}.stroke_margin_m", c["stroke_margin_m"], ">= 0 m", lambda v: v >= 0),
         min_transmission_angle_deg=_number(
-            f"{where}.min_transmission_angle_deg", c["min_transmission_angle_deg"], "0 < angle < 90 deg", lambda v: 0 < v < 90
+            f"{where}.min_transmission_angle_deg",
+            c["min_transmission_angle_deg"],
+            "0 < angle < 90 deg",
+            lambda v: 0 < v < 90,
         ),
-        workspace_x_extent_m=_number(f"{where}.workspace_x_extent_m", c["workspace_x_extent_m"], ">= 0 m", lambda v: v >= 0),
-        workspace_z_extent_m=_number(f"{where}.workspace_z_extent_m", c["workspace_z_extent_m"], ">= 0 m", lambda v: v >= 0),
+        workspace_x_extent_m=_number(
+            f"{where}.workspace_x_extent_m", c["workspace_x_extent_m"], ">= 0 m", lambda v: v >= 0
+        ),
+        workspace_z_extent_m=_number(
+            f"{where}.workspace_z_extent_m", c["workspace_z_extent_m"], ">= 0 m", lambda v: v >= 0
+        ),
         workspace_grid=_integer(f"{where}.workspace_grid", c["workspace_grid"], ">= 2", lambda n: n >= 2),
-        min_hydraulic_margin=_number(f"{where}.min_hydraulic_margin", c["min_hydraulic_margin"], "< 1", lambda v: v < 1),
+        min_hydraulic_margin=_number(
+            f"{where}.min_hydraulic_margin", c["min_hydraulic_margin"], "< 1", lambda v: v < 1
+        ),
     )
 
     where = f"{source}: cylinder"
