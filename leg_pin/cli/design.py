@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 on success, 2 on bad input, 130 if interrupted (outputs of what finished are written).
     """
-    backend = None
+    backend: DaskBackend | LocalBackend | None = None
     try:
         if args.scheduler is not None and args.workers is not None:
             raise LegPinError("--workers applies to the local pool; with --scheduler the cluster's workers are used")

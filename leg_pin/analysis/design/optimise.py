@@ -119,13 +119,13 @@ def optimise(
     Raises:
         DesignError: A bad budget or seed.
     """
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.core.evaluator import Evaluator
-    from pymoo.core.problem import Problem
-    from pymoo.core.termination import NoTermination
-    from pymoo.operators.sampling.lhs import LHS
-    from pymoo.problems.static import StaticProblem
-    from tqdm import tqdm
+    from pymoo.algorithms.moo.nsga2 import NSGA2  # type: ignore[import-untyped]
+    from pymoo.core.evaluator import Evaluator  # type: ignore[import-untyped]
+    from pymoo.core.problem import Problem  # type: ignore[import-untyped]
+    from pymoo.core.termination import NoTermination  # type: ignore[import-untyped]
+    from pymoo.operators.sampling.lhs import LHS  # type: ignore[import-untyped]
+    from pymoo.problems.static import StaticProblem  # type: ignore[import-untyped]
+    from tqdm import tqdm  # type: ignore[import-untyped]
 
     budget = _check_budget(budget)
     seed = _check_seed(seed)

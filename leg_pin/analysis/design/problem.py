@@ -206,7 +206,7 @@ class DesignProblem:
         """The base parameters (the paper's design) as a design vector."""
         return np.array([v.value_of(self.base) for v in self.variables])
 
-    def parameters(self, x: Sequence[float]) -> LegParameters:
+    def parameters(self, x: Sequence[float] | np.ndarray) -> LegParameters:
         """The leg of design ``x``.
 
         Args:
@@ -233,7 +233,7 @@ class DesignProblem:
 # Loading and validation
 
 
-def _mapping(where: str, raw: Any, keys: set[str], optional: set[str] = frozenset()) -> dict:
+def _mapping(where: str, raw: Any, keys: set[str], optional: frozenset[str] = frozenset()) -> dict:
     if not isinstance(raw, dict):
         raise DesignError(f"{where}: expected a mapping, got {type(raw).__name__}")
     missing = sorted(keys - set(raw))
