@@ -21,4 +21,5 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "view-quadruped": ("leg_pin.cli.view_quadruped", "record the quadruped's trot into a self-contained HTML page"),
     "generate-urdf": ("leg_pin.cli.generate_urdf", "write (or --check) the URDFs and loop sidecars"),
     "bench": ("leg_pin.cli.bench", "benchmarks measured side by side in one run"),
+    "design": ("leg_pin.cli.design", "multi-objective design of the leg (NSGA-II), local pool or Dask cluster"),
 }

@@ -1,0 +1,10 @@
+"""Multi-objective design of the leg (NSGA-II) on this machine or a Dask cluster: Pareto set, front, report.
+
+The same as ``leg-pin design`` (``python -m leg_pin design``); ``--help`` lists the options.
+"""
+
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["design", *sys.argv[1:]]))
