@@ -10,12 +10,12 @@ from .._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from .energy import trot_energy
-    from .studies import judge_claims, run_study
+    from .study import judge_claims, run_study
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
-    "judge_claims": "studies",
-    "run_study": "studies",
+    "judge_claims": "study",
+    "run_study": "study",
     "trot_energy": "energy",
 }
 

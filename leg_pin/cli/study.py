@@ -16,14 +16,17 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..analysis.energy import MODELS
-from ..analysis.report import REPORT_NAME, report_markdown, write_figures, write_report
-from ..analysis.studies import (
+from ..analysis.study import (
+    REPORT_NAME,
     StudySettings,
     judge_claims,
     light_settings,
     model_crosscheck,
+    report_markdown,
     run_study,
     sensitivity_study,
+    write_figures,
+    write_report,
 )
 from ..errors import LegPinError
 from ..model.params import default_parameters
