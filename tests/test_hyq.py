@@ -123,7 +123,7 @@ def test_ik_round_trip_every_leg(name):
 
 
 def test_closed_form_forward_matches_pinocchio(lf):
-    from leg_pin.baselines._hyq_kinematics import forward
+    from leg_pin.baselines.hyq._kinematics import forward
 
     q = random_configurations(lf, 100, seed=3)
     assert_close(forward(lf.geometry, q), hyq.foot_position(lf, q), atol=1e-10, what="closed-form FK [m]")
@@ -195,7 +195,7 @@ def test_joint_motion_reproduces_foot_motion(lf, direction, step, lift):
 
 
 def test_foot_jacobian_matches_finite_differences(lf):
-    from leg_pin.baselines.hyq import _foot_jacobians
+    from leg_pin.baselines.hyq.leg import _foot_jacobians
 
     q = random_configurations(lf, 10, seed=9)
     J, _ = _foot_jacobians(lf, q)

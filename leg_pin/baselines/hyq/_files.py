@@ -27,7 +27,7 @@ import sys
 from importlib import metadata
 from pathlib import Path
 
-from ..errors import ModelFileError
+from ...errors import ModelFileError
 
 #: File name of HyQ's description without sensor links.
 HYQ_URDF_NAME = "hyq_no_sensors.urdf"

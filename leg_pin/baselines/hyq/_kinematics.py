@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ModelFileError
+from ...errors import ModelFileError
 
 #: Tolerance [m or dimensionless] on the structural checks of the model (axis directions, planarity).
 STRUCTURE_TOL = 1e-9
