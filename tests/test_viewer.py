@@ -19,12 +19,14 @@ import pytest
 from conftest import assert_close
 
 from leg_pin.cli.view_motion import main
+from leg_pin.errors import ViewerError
 from leg_pin.model.configuration import configuration_from_foot
 from leg_pin.motion.gait import GaitSpec, foot_trajectory, gait_trajectory, sample_times
 from leg_pin.motion.trajectory_csv import COLUMNS, write_csv
 from leg_pin.viewer import _scene as scene
-from leg_pin.viewer import recording as viewer
-from leg_pin.viewer.recording import LiveServer, ViewerError, load_visual_model, record_foot_motion, record_motion
+from leg_pin.viewer.extras import DEFAULT_PEAK_ARROW_M, ForceArrow, MotionContext, RenderedExtra
+from leg_pin.viewer.live import LiveServer
+from leg_pin.viewer.recording import load_visual_model, record_foot_motion, record_motion
 
 REPO = Path(__file__).resolve().parent.parent
 CHROMIUM = "/usr/bin/chromium"
@@ -160,7 +162,7 @@ def test_force_arrow_follows_the_ground_force(page_path, validation_gait):
     scale = np.array(shaft[".scale"]["values"]).reshape(-1, 3)
     tail = np.array(shaft[".position"]["values"]).reshape(-1, 3)
     peak = np.linalg.norm(frames.f_ground, axis=1).max()
-    length_m = viewer.DEFAULT_PEAK_ARROW_M * np.linalg.norm(frames.f_ground[visible], axis=1) / peak
+    length_m = DEFAULT_PEAK_ARROW_M * np.linalg.norm(frames.f_ground[visible], axis=1) / peak
     assert_close(scale[visible, 1], length_m, atol=1e-12, what="arrow length [m]")
     assert_close(tail[visible], frames.p[visible], atol=1e-12, what="arrow tail = foot point [m]")
     head = np.array(clips["/meshcat/extras/ground_force/head"][".position"]["values"]).reshape(-1, 3)
@@ -475,7 +477,7 @@ def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):
             self.handle.write(data[: len(data) // 2])  # half the page reaches the disk, then the disk is full
             raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(viewer.os, "fdopen", lambda fd, mode: DiskFull(real_fdopen(fd, mode)))
+    monkeypatch.setattr(os, "fdopen", lambda fd, mode: DiskFull(real_fdopen(fd, mode)))
     with pytest.raises(ViewerError, match="cannot write .*No space left on device"):
         recording.write_html(out)
     assert out.read_text() == "previous page"
@@ -496,12 +498,52 @@ def test_record_motion_rejects_bad_configurations(leg, visual_model, validation_
         record_motion(leg.model, visual_model, qs, times[[0, 2, 1, 3, 4]])
     with pytest.raises(ViewerError, match="frame 'no_such_frame' is not in the model"):
         record_motion(
-            leg.model, visual_model, qs, times, extras=[viewer.ForceArrow("f", np.ones((5, 3)), frame="no_such_frame")]
+            leg.model, visual_model, qs, times, extras=[ForceArrow("f", np.ones((5, 3)), frame="no_such_frame")]
         )
     with pytest.raises(ViewerError, match=r"expected shape \(5, 3\), got \(4, 3\)"):
-        record_motion(
-            leg.model, visual_model, qs, times, extras=[viewer.ForceArrow("f", np.ones((4, 3)), frame="foot")]
-        )
+        record_motion(leg.model, visual_model, qs, times, extras=[ForceArrow("f", np.ones((4, 3)), frame="foot")])
+    with pytest.raises(ViewerError, match="unknown scene extra 'ground'"):
+        record_motion(leg.model, visual_model, qs, times, extras=["ground"])
+
+
+def test_a_new_kind_of_extra_renders_itself_into_the_recording(leg, visual_model, validation_gait):
+    """record_motion only collects what each extra renders: a class with a render method is enough."""
+    _, frames = validation_gait
+    qs = configuration_from_foot(leg, frames.p[:5])
+    times = frames.t[:5]
+
+    class FootMarker:
+        """A marker following the foot frame: one object, a position track, a caption line."""
+
+        def render(self, motion: MotionContext) -> RenderedExtra:
+            origins = motion.frame_origins("foot", "foot marker")
+            poses = np.array([scene.homogeneous(translation=o) for o in origins])
+            path = "/meshcat/extras/marker"
+            return RenderedExtra(
+                commands=[scene.set_transform(path, poses[0])],
+                clips={path: scene.pose_tracks(motion.times_s, poses)},
+                caption=["marker on the foot"],
+                view_points=[origins],
+            )
+
+    plain = record_motion(leg.model, visual_model, qs, times)
+    marked = record_motion(leg.model, visual_model, qs, times, extras=[FootMarker()])
+    assert marked.caption == "marker on the foot"
+    # The marker's command comes after the bodies' and before the animation, which gains its track.
+    assert marked.scene_commands[:-2] == plain.scene_commands[:-1]
+    assert marked.scene_commands[-2]["path"] == "/meshcat/extras/marker"
+    animation = marked.scene_commands[-1]
+    assert animation["type"] == "set_animation" and plain.scene_commands[-1]["type"] == "set_animation"
+    # The track follows the foot: its positions are those of the foot frame at each instant.
+    (clip,) = [a["clip"] for a in animation["animations"] if a["path"] == "/meshcat/extras/marker"]
+    (position,) = [track for track in clip["tracks"] if track["name"] == ".position"]
+    data = leg.model.createData()
+    foot = []
+    for q in qs:
+        pin.framesForwardKinematics(leg.model, data, q)
+        foot.append(data.oMf[leg.model.getFrameId("foot")].translation.copy())
+    assert_close(np.reshape(position["values"], (-1, 3)), np.array(foot), atol=1e-12, what="marker track")
+    assert_close(marked.scene_commands[-2]["matrix"][12:15], foot[0], atol=1e-12, what="marker initial pose")
 
 
 # --------------------------------------------------------------------------------------------

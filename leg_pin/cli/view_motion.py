@@ -22,11 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import LegPinError
+from ..errors import LegPinError, ViewerError
 from ..model.loader import load_leg
 from ..motion.gait import check_workspace, foot_trajectory, gait_trajectory, sample_times
 from ..motion.trajectory_csv import read_csv
-from ..viewer.recording import LiveServer, Recording, ViewerError, check_output_path, record_foot_motion
+from ..viewer.live import LiveServer
+from ..viewer.recording import Recording, check_output_path, record_foot_motion
 from ._gait_options import DEFAULT_SAMPLES, GAIT_OPTIONS, add_gait_options, gait_spec
 
 #: Gait options and the GaitSpec field each sets.

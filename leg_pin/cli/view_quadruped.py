@@ -26,15 +26,9 @@ from ..model.quadruped_description import LEG_NAMES
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TrotSpec
 from ..quadruped.trot import TRUNK_MODES, trot_configurations, trot_motion
-from ..viewer.recording import (
-    Camera,
-    ForceArrow,
-    GroundPlane,
-    Polyline,
-    check_output_path,
-    load_visual_model,
-    record_motion,
-)
+from ..viewer.camera import Camera
+from ..viewer.extras import ForceArrow, GroundPlane, Polyline
+from ..viewer.recording import check_output_path, load_visual_model, record_motion
 
 #: Colours of the feet's paths, per leg.
 PATH_RGB = {"lf": (0.85, 0.05, 0.70), "rf": (0.05, 0.45, 0.85), "lh": (0.95, 0.50, 0.05), "rh": (0.10, 0.65, 0.20)}

@@ -1,4 +1,11 @@
-"""Off-screen meshcat recordings of the leg's and the quadruped's motion as self-contained HTML."""
+"""Off-screen meshcat recordings of the leg's and the quadruped's motion as self-contained HTML.
+
+* :mod:`.recording`: :class:`Recording`, :func:`record_motion`, :func:`record_foot_motion`;
+* :mod:`.extras`: scene extras that render themselves (:class:`GroundPlane`, :class:`Polyline`,
+  :class:`ForceArrow`, the :class:`SceneExtra` protocol);
+* :mod:`.camera`: :class:`Camera`, :func:`default_camera`;
+* :mod:`.live`: :class:`LiveServer`, the scene served live on 127.0.0.1.
+"""
 
 from __future__ import annotations
 
@@ -7,19 +14,38 @@ from typing import TYPE_CHECKING
 from .._lazy import lazy_exports
 
 if TYPE_CHECKING:
-    from .recording import LiveServer, Recording, record_foot_motion, record_motion
+    from .camera import Camera, default_camera
+    from .extras import ForceArrow, GroundPlane, Polyline, SceneExtra
+    from .live import LiveServer
+    from .recording import Recording, check_output_path, load_visual_model, record_foot_motion, record_motion
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
-    "LiveServer": "recording",
+    "Camera": "camera",
+    "ForceArrow": "extras",
+    "GroundPlane": "extras",
+    "LiveServer": "live",
+    "Polyline": "extras",
     "Recording": "recording",
+    "SceneExtra": "extras",
+    "check_output_path": "recording",
+    "default_camera": "camera",
+    "load_visual_model": "recording",
     "record_foot_motion": "recording",
     "record_motion": "recording",
 }
 
 __all__ = [
+    "Camera",
+    "ForceArrow",
+    "GroundPlane",
     "LiveServer",
+    "Polyline",
     "Recording",
+    "SceneExtra",
+    "check_output_path",
+    "default_camera",
+    "load_visual_model",
     "record_foot_motion",
     "record_motion",
 ]
