@@ -230,18 +230,54 @@ def joint_values(pose: LegPose, params: LegParameters) -> dict[str, np.ndarray]:
     return values
 
 
+#: Radii of the drawn barrels, piston rods and links [m] (visuals only).
+BARREL_RADIUS_M, PISTON_RADIUS_M, LINK_RADIUS_M = 0.028, 0.012, 0.012
+#: The three cylinders: (name, barrel link, rod link), in the order of ACTUATED_JOINTS.
+CYLINDER_LINKS = (
+    ("upper", "barrel_upper", "rod_upper"),
+    ("lower", "barrel_lower", "rod_lower"),
+    ("swing", "barrel_swing", "rod_swing"),
+)
+
+
 def _xyz(v) -> tuple[float, float, float]:
     return tuple(float(a) for a in v)  # type: ignore[return-value]
 
 
-def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
-    """Links and joints of the leg's spanning tree (root: the hip mount)."""
-    g, lim, m = params.geometry, params.limits, params.inertia
+@dataclass(frozen=True)
+class _ReferenceFrames:
+    """The reference pose seen from the planar bodies' frames.
+
+    Attributes:
+        points: Mechanism point -> its position at the reference pose, hip frame = leg frame, (3,) [m].
+        angles: Planar body -> its in-plane angle at the reference pose [rad] (leg frame: 0).
+        origins: Planar body -> its frame origin (its joint's pin), (3,) [m].
+    """
+
+    points: dict[str, np.ndarray]
+    angles: dict[str, float]
+    origins: dict[str, np.ndarray]
+
+    def local(self, body: str, point: np.ndarray) -> tuple[float, float, float]:
+        """A reference-pose point in a planar body's frame.
+
+        Args:
+            body: The planar body.
+            point: The point in the leg frame, (3,) [m].
+
+        Returns:
+            Its coordinates in the body's frame [m].
+        """
+        return _xyz(in_plane_rotation(self.angles[body]).T @ (point - self.origins[body]))
+
+
+def _reference_frames(params: LegParameters) -> _ReferenceFrames:
+    """The points, body angles and body frame origins of the reference pose."""
     ref = reference_pose(params)
-    pts = {name: v[0] for name, v in ref.points.items()}  # reference pose, hip frame = leg frame
-    absolute = {name: float(v[0]) for name, v in body_angles(ref).items()}
-    absolute["leg_frame"] = 0.0
-    origin = {  # each planar body's frame origin (its joint's pin)
+    pts = {name: v[0] for name, v in ref.points.items()}
+    angles = {name: float(v[0]) for name, v in body_angles(ref).items()}
+    angles["leg_frame"] = 0.0
+    origins = {
         "leg_frame": pts["O"],
         "crank_aof": pts["O"],
         "crank_ode": pts["O"],
@@ -253,12 +289,13 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
         "rod_ji": pts["J"],
         "guide_collar": pts["G"],
     }
+    return _ReferenceFrames(pts, angles, origins)
 
-    def local(body: str, point: np.ndarray) -> tuple[float, float, float]:
-        """A reference-pose point in a planar body's frame."""
-        return _xyz(in_plane_rotation(absolute[body]).T @ (point - origin[body]))
 
-    joints: list[Joint] = [
+def _revolute_joints(params: LegParameters, ref: _ReferenceFrames) -> list[Joint]:
+    """The hip roll, the leg plane's revolute joints and the swing barrel's pivot."""
+    lim = params.limits
+    joints = [
         Joint(
             "hip_roll",
             "revolute",
@@ -277,42 +314,44 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
                 "revolute",
                 parent,
                 child,
-                local(parent, origin[child]),
-                rotation=in_plane_rotation(absolute[child] - absolute[parent]),
+                ref.local(parent, ref.origins[child]),
+                rotation=in_plane_rotation(ref.angles[child] - ref.angles[parent]),
                 lower=-math.pi,
                 upper=math.pi,
             )
         )
-    swing_rotation = _rot_x(absolute["barrel_swing"]) @ _rot_z(0.5 * math.pi)  # x along N->K, -y along +X
+    swing_rotation = _rot_x(ref.angles["barrel_swing"]) @ _rot_z(0.5 * math.pi)  # x along N->K, -y along +X
     joints.append(
         Joint(
             "barrel_swing_joint",
             "revolute",
             "hip_mount",
             "barrel_swing",
-            _xyz(pts["N"]),
+            _xyz(ref.points["N"]),
             rotation=swing_rotation,
             lower=-math.pi,
             upper=math.pi,
         )
     )
-    for cylinder, barrel, rod in (
-        ("upper", "barrel_upper", "rod_upper"),
-        ("lower", "barrel_lower", "rod_lower"),
-        ("swing", "barrel_swing", "rod_swing"),
-    ):
-        joints.append(
-            Joint(
-                f"cylinder_{cylinder}",
-                "prismatic",
-                barrel,
-                rod,
-                (0.0, 0.0, 0.0),
-                axis=(1.0, 0.0, 0.0),
-                lower=lim.stroke_min,
-                upper=lim.stroke_max,
-            )
+    return joints
+
+
+def _prismatic_joints(params: LegParameters) -> list[Joint]:
+    """The three cylinders (barrel -> rod, coordinate = pivot-to-pivot length) and the foot's slide."""
+    g, lim = params.geometry, params.limits
+    joints = [
+        Joint(
+            f"cylinder_{cylinder}",
+            "prismatic",
+            barrel,
+            rod,
+            (0.0, 0.0, 0.0),
+            axis=(1.0, 0.0, 0.0),
+            lower=lim.stroke_min,
+            upper=lim.stroke_max,
         )
+        for cylinder, barrel, rod in CYLINDER_LINKS
+    ]
     joints.append(
         Joint(
             "foot_slide",
@@ -325,9 +364,13 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
             upper=2 * g.l * math.cos(lim.theta_min),
         )
     )
+    return joints
 
-    # Massless frames on fixed joints: loop ends and named mechanism points.
-    frames = {
+
+def _massless_frames(params: LegParameters, ref: _ReferenceFrames) -> dict[str, tuple[str, tuple[float, float, float]]]:
+    """Massless frames on fixed joints, loop ends and named mechanism points: name -> (parent link, origin [m])."""
+    g, pts, local = params.geometry, ref.points, ref.local
+    return {
         "point_O": ("leg_frame", (0.0, 0.0, 0.0)),
         "point_B": ("leg_frame", _xyz(pts["B"])),
         "point_C": ("leg_frame", _xyz(pts["C"])),
@@ -349,14 +392,19 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
         "I_on_rod_ji": ("rod_ji", (g.l, 0.0, 0.0)),
         "I_on_foot": ("foot", (0.0, 0.0, 0.0)),
     }
-    for frame, (parent, xyz) in frames.items():
-        joints.append(Joint(f"{frame}_fixed", "fixed", parent, frame, xyz))
 
-    def axial(body, x_com: float) -> Inertial:
-        return Inertial(body.mass, (x_com, 0.0, 0.0), (body.i_axial, body.i_t, body.i_t))
 
-    crank_aof_f = local("crank_aof", pts["F"])
-    crank_ode_e = local("crank_ode", pts["E"])
+def _axial(body, x_com: float) -> Inertial:
+    """Inertia of a slender body along its frame's x-axis, centre of mass at x_com [m]."""
+    return Inertial(body.mass, (x_com, 0.0, 0.0), (body.i_axial, body.i_t, body.i_t))
+
+
+def _frame_links(params: LegParameters, ref: _ReferenceFrames) -> list[Link]:
+    """The hip mount, the leg frame and the two cranks (AOF, ODE)."""
+    g, m = params.geometry, params.inertia
+    pts = ref.points
+    crank_aof_f = ref.local("crank_aof", pts["F"])
+    crank_ode_e = ref.local("crank_ode", pts["E"])
 
     def crank(arm_xyz) -> Inertial:
         angle = math.atan2(arm_xyz[2], arm_xyz[0])  # direction of OF (OE) in the crank frame
@@ -368,11 +416,9 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
             in_plane_rotation(angle),
         )
 
-    r_bar, r_rod, r_link = 0.028, 0.012, 0.012
-    barrel_len = 0.9 * lim.stroke_min
-    rod_len = 0.9 * lim.stroke_min
+    r_link = LINK_RADIUS_M
     lf = m.leg_frame
-    links = [
+    return [
         Link(
             "hip_mount",
             None,
@@ -414,53 +460,92 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
             ),
         ),
     ]
-    for barrel, rod in (("barrel_upper", "rod_upper"), ("barrel_lower", "rod_lower"), ("barrel_swing", "rod_swing")):
+
+
+def _cylinder_links(params: LegParameters) -> list[Link]:
+    """Barrel and piston rod of each cylinder, in the order of ACTUATED_JOINTS."""
+    m = params.inertia
+    barrel_len = 0.9 * params.limits.stroke_min
+    rod_len = 0.9 * params.limits.stroke_min
+    links = []
+    for _, barrel, rod in CYLINDER_LINKS:
         links.append(
             Link(
                 barrel,
-                axial(m.barrel, m.barrel.com),
-                (Visual("cylinder_x", (r_bar, 0.0, barrel_len), material="barrel"),),
+                _axial(m.barrel, m.barrel.com),
+                (Visual("cylinder_x", (BARREL_RADIUS_M, 0.0, barrel_len), material="barrel"),),
             )
         )
         links.append(
             Link(
                 rod,
-                axial(m.piston_rod, -m.piston_rod.com),
-                (Visual("cylinder_x", (r_rod, -rod_len, 0.0), material="piston"),),
+                _axial(m.piston_rod, -m.piston_rod.com),
+                (Visual("cylinder_x", (PISTON_RADIUS_M, -rod_len, 0.0), material="piston"),),
             )
         )
-    links += [
+    return links
+
+
+def _pantograph_links(params: LegParameters) -> list[Link]:
+    """The pantograph's rods (FGJ, EGH, HI, JI), the guide collar at G and the foot."""
+    g, lim, m = params.geometry, params.limits, params.inertia
+    r_link = LINK_RADIUS_M
+    return [
         Link(
             "rod_fgj",
-            axial(m.cross_rod, g.l),
+            _axial(m.cross_rod, g.l),
             (Visual("cylinder_x", (r_link, 0.0, 2 * g.l), (0.0, 0.02, 0.0), "rod_a"),),
         ),
         Link(
             "rod_egh",
-            axial(m.cross_rod, g.l),
+            _axial(m.cross_rod, g.l),
             (Visual("cylinder_x", (r_link, 0.0, 2 * g.l), (0.0, -0.02, 0.0), "rod_b"),),
         ),
         Link(
             "rod_hi",
-            axial(m.end_rod, 0.5 * g.l),
+            _axial(m.end_rod, 0.5 * g.l),
             (Visual("cylinder_x", (r_link, 0.0, g.l), (0.0, 0.02, 0.0), "rod_a"),),
         ),
         Link(
             "rod_ji",
-            axial(m.end_rod, 0.5 * g.l),
+            _axial(m.end_rod, 0.5 * g.l),
             (Visual("cylinder_x", (r_link, 0.0, g.l), (0.0, -0.02, 0.0), "rod_b"),),
         ),
-        Link("guide_collar", axial(m.collar, 0.0), (Visual("cylinder_x", (0.022, -0.03, 0.03), material="collar"),)),
+        Link("guide_collar", _axial(m.collar, 0.0), (Visual("cylinder_x", (0.022, -0.03, 0.03), material="collar"),)),
         Link(
             "foot",
-            axial(m.foot, 0.0),
+            _axial(m.foot, 0.0),
             (
                 Visual("cylinder_x", (0.01, -2 * g.l * math.cos(lim.theta_max), 0.0), material="piston"),
                 Visual("sphere", (0.035,), material="foot"),
             ),
         ),
     ]
-    links += [Link(frame) for frame in frames]
+
+
+def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
+    """Links and joints of the leg's spanning tree (root: the hip mount).
+
+    Args:
+        params: Leg parameters (geometry, limits, inertia).
+
+    Returns:
+        (links, joints): the frame links, cylinders and pantograph, then the massless frames;
+        the revolute joints, the prismatic ones, then the fixed joints of the massless frames.
+    """
+    ref = _reference_frames(params)
+    frames = _massless_frames(params, ref)
+    joints = [
+        *_revolute_joints(params, ref),
+        *_prismatic_joints(params),
+        *(Joint(f"{frame}_fixed", "fixed", parent, frame, xyz) for frame, (parent, xyz) in frames.items()),
+    ]
+    links = [
+        *_frame_links(params, ref),
+        *_cylinder_links(params),
+        *_pantograph_links(params),
+        *(Link(frame) for frame in frames),
+    ]
     return links, joints
 
 
