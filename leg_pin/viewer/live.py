@@ -41,6 +41,12 @@ class LiveServer:
     """
 
     def __init__(self, startup_timeout_s: float = 30.0, reply_timeout_s: float = 10.0):
+        """A server not yet started.
+
+        Args:
+            startup_timeout_s: How long to wait for the server to report its URLs [s].
+            reply_timeout_s: How long to wait for each command's acknowledgement [s].
+        """
         self.startup_timeout_s = startup_timeout_s
         self.reply_timeout_s = reply_timeout_s
         self._proc: subprocess.Popen | None = None
@@ -56,10 +62,12 @@ class LiveServer:
         return None if self._proc is None else self._proc.pid
 
     def __enter__(self) -> LiveServer:
+        """Start the server (see :meth:`start`)."""
         self.start()
         return self
 
     def __exit__(self, *exc_info) -> None:
+        """Stop the server, also when the block raised (see :meth:`stop`)."""
         self.stop()
 
     def start(self) -> None:
@@ -138,8 +146,13 @@ class LiveServer:
             raise ViewerError(f"meshcat server refused a {command['type']} command: {reply!r}")
 
     def show(self, recording: Recording) -> None:
-        """Send a recording's scene and animation; the camera orbits meshcat's origin (see
-        :func:`live_camera`)."""
+        """Send a recording's scene and animation.
+
+        The camera orbits meshcat's origin (see :func:`~leg_pin.viewer.camera.live_camera`).
+
+        Args:
+            recording: The recording to show.
+        """
         for command in recording.commands(live_camera(recording.camera)):
             self.send(command)
 

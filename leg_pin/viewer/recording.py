@@ -158,7 +158,7 @@ def load_visual_model(model: pin.Model, urdf_path: str | Path) -> pin.GeometryMo
 
 
 def _primitive(geometry, name: str):
-    """meshcat geometry and intrinsic transform (geometry frame -> three.js object) of a coal shape."""
+    """The meshcat geometry and intrinsic transform (geometry frame -> three.js object) of a coal shape."""
     kind = type(geometry).__name__
     if kind == "Box":
         return scene.with_uuid(mg.Box([float(2.0 * h) for h in geometry.halfSide]), name, "geometry"), np.eye(4)

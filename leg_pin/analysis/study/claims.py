@@ -73,6 +73,14 @@ CLAIM_TEXT = {
 
 
 def claim_1(r: StudyResults) -> ClaimVerdict:
+    """Claim 1: every peak at touchdown, independent of the lift (Fig. 5 and the lift sweeps).
+
+    Args:
+        r: The study run.
+
+    Returns:
+        The verdict (UNTESTED if fewer than 3 points of the sweep were evaluated).
+    """
     events, at_td, total = [], 0, 0
     for name in ("fig5_straight", "fig5_lateral"):
         sweep = r.peak_sweeps[name]
@@ -148,6 +156,14 @@ def claim_1(r: StudyResults) -> ClaimVerdict:
 
 
 def claim_2(r: StudyResults) -> ClaimVerdict:
+    """Claim 2: straight walking, swing force 0, planar peaks increasing, the upper one flattening.
+
+    Args:
+        r: The study run.
+
+    Returns:
+        The verdict (UNTESTED if fewer than 3 points of the sweep were evaluated).
+    """
     sweep = r.peak_sweeps["fig5_straight"]
     x, pts = sweep.ok()
     if len(pts) < 3:
@@ -203,6 +219,14 @@ def claim_2(r: StudyResults) -> ClaimVerdict:
 
 
 def claim_3(r: StudyResults) -> ClaimVerdict:
+    """Claim 3: lateral walking, swing peak almost linear in the step and the largest.
+
+    Args:
+        r: The study run.
+
+    Returns:
+        The verdict (UNTESTED if fewer than 3 points of the sweep were evaluated).
+    """
     sweep = r.peak_sweeps["fig5_lateral"]
     x, pts = sweep.ok()
     if len(pts) < 3:
@@ -255,6 +279,14 @@ def _energy_why_straight(pts) -> str:
 
 
 def claim_4a(r: StudyResults) -> ClaimVerdict:
+    """Claim 4a: Fig. 6a, eta decreasing with the step and flat at 700-900 mm.
+
+    Args:
+        r: The study run.
+
+    Returns:
+        The verdict (UNTESTED if fewer than 3 points of the sweep were evaluated).
+    """
     x, eta, pts = _eta(r.energy_sweeps["6a"])
     if len(pts) < 3:
         return ClaimVerdict("4a", CLAIM_TEXT["4a"], f"only {len(pts)} points evaluated", UNTESTED, "", {})
@@ -279,6 +311,16 @@ def claim_4a(r: StudyResults) -> ClaimVerdict:
 
 
 def lift_claim(r: StudyResults, claim: str, sweep_name: str) -> ClaimVerdict:
+    """Claims 4b and 4d: eta increasing with the lift at every step of the sweep.
+
+    Args:
+        r: The study run.
+        claim: "4b" or "4d".
+        sweep_name: Its energy sweep ("6b" or "7b").
+
+    Returns:
+        The verdict (UNTESTED if fewer than 3 points of the sweep were evaluated).
+    """
     x, eta, pts = _eta(r.energy_sweeps[sweep_name])
     if len(pts) < 3:
         return ClaimVerdict(claim, CLAIM_TEXT[claim], f"only {len(pts)} points evaluated", UNTESTED, "", {})
@@ -300,6 +342,14 @@ def lift_claim(r: StudyResults, claim: str, sweep_name: str) -> ClaimVerdict:
 
 
 def claim_4c(r: StudyResults) -> ClaimVerdict:
+    """Claim 4c: Fig. 7a, eta with an interior minimum near 100 mm.
+
+    Args:
+        r: The study run.
+
+    Returns:
+        The verdict (UNTESTED if fewer than 3 points of the sweep were evaluated).
+    """
     x, eta, pts = _eta(r.energy_sweeps["7a"])
     if len(pts) < 3:
         return ClaimVerdict("4c", CLAIM_TEXT["4c"], f"only {len(pts)} points evaluated", UNTESTED, "", {})

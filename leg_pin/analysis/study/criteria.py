@@ -57,8 +57,17 @@ HOLDS, PARTLY, FAILS, UNTESTED = "holds", "partly", "does not hold", "not evalua
 
 
 def combine(parts: Mapping[str, bool | None]) -> str:
-    """HOLDS / PARTLY / FAILS over the tested parts; a part that could not be tested (None, e.g.
-    its sweep points left the workspace) is flagged in the verdict."""
+    """HOLDS / PARTLY / FAILS over the tested parts.
+
+    A part that could not be tested (None, e.g. its sweep points left the workspace) is flagged in
+    the verdict; no part tested gives UNTESTED.
+
+    Args:
+        parts: Part name -> True, False or None.
+
+    Returns:
+        The verdict word.
+    """
     tested = [v for v in parts.values() if v is not None]
     if not tested:
         return UNTESTED
@@ -67,6 +76,15 @@ def combine(parts: Mapping[str, bool | None]) -> str:
 
 
 def monotonic(y: np.ndarray, increasing: bool) -> bool:
+    """Whether every step of a sampled curve goes strictly in one direction.
+
+    Args:
+        y: The samples, in the order of the sweep.
+        increasing: True for increasing, False for decreasing.
+
+    Returns:
+        False for fewer than 2 samples or any step that is level or goes the other way.
+    """
     d = np.diff(y)
     return bool(len(d) > 0 and (np.all(d > 0) if increasing else np.all(d < 0)))
 

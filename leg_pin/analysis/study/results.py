@@ -92,6 +92,7 @@ class Sweep:
         return np.array([v for v, _ in pairs]), [p for _, p in pairs]
 
     def failures(self) -> list[tuple[float, PointFailure]]:
+        """(value, failure) of the points that could not be evaluated."""
         return [(v, p) for v, p in zip(self.values, self.points, strict=True) if isinstance(p, PointFailure)]
 
 

@@ -66,8 +66,14 @@ def _variant_job(args) -> SensitivityRow:
 
 
 def light_settings(settings: StudySettings | None = None) -> StudySettings:
-    """The study's settings at the sensitivity study's resolution (401 instants per Fig. 5 cycle,
-    256 nodes per trot, no convergence re-run)."""
+    """The study's settings at the sensitivity study's resolution.
+
+    Args:
+        settings: The full-resolution settings (default: :class:`StudySettings`).
+
+    Returns:
+        The same sweeps with 401 instants per Fig. 5 cycle, 256 nodes per trot, no convergence re-run.
+    """
     settings = settings or StudySettings()
     return replace(settings, peak_samples=401, energy_samples=256, convergence=False)
 

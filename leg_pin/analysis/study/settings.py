@@ -63,6 +63,7 @@ class StudySettings:
     cylinder: CylinderSpec = field(default_factory=CylinderSpec)
 
     def __post_init__(self) -> None:
+        """Check the durations, load and resolutions (EnergyError naming the bad value and its limit)."""
         for name in ("swing_s", "stance_s", "period_s", "load_n"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):

@@ -291,7 +291,7 @@ def run_study(
 
 
 def model_crosscheck(results: StudyResults, other_model: str = "pinocchio") -> dict[str, tuple[float, float, float]]:
-    """eta of the middle point of every energy sweep recomputed with another dynamics model.
+    """The eta of the middle point of every energy sweep recomputed with another dynamics model.
 
     Args:
         results: A study run (its parameters, settings and energy sweeps are used).

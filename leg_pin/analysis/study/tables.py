@@ -26,6 +26,15 @@ def claims_table(verdicts: Sequence[ClaimVerdict]) -> list[str]:
 
 
 def peak_rows(results: StudyResults, name: str) -> list[list[str]]:
+    """Rows of a Fig. 5 peak table: per step, each cylinder's peak, when and where, and its touchdown value.
+
+    Args:
+        results: The study run.
+        name: The peak sweep ("fig5_straight" or "fig5_lateral").
+
+    Returns:
+        One row per swept value (a failed point names its reason).
+    """
     sweep = results.peak_sweeps[name]
     rows = []
     for value, point in zip(sweep.values, sweep.points, strict=True):
@@ -52,6 +61,14 @@ def peak_rows(results: StudyResults, name: str) -> list[list[str]]:
 
 
 def lift_rows(results: StudyResults) -> list[list[str]]:
+    """Rows of the lift-independence table: per lift sweep, each cylinder's peak range and relative spread.
+
+    Args:
+        results: The study run.
+
+    Returns:
+        One row per lift sweep.
+    """
     rows = []
     for name, sweep in results.peak_sweeps.items():
         if not name.startswith("lift_"):
@@ -72,6 +89,15 @@ def lift_rows(results: StudyResults) -> list[list[str]]:
 
 
 def energy_rows(results: StudyResults, name: str) -> list[list[str]]:
+    """Rows of an energy table: eta, PE, signed eta, ground work, shares, eta_hyd and peak flow per point.
+
+    Args:
+        results: The study run.
+        name: The energy sweep ("6a", "6b", "7a" or "7b").
+
+    Returns:
+        One row per swept value (a failed point names its reason).
+    """
     sweep = results.energy_sweeps[name]
     rows = []
     for value, point in zip(sweep.values, sweep.points, strict=True):
@@ -95,6 +121,14 @@ def energy_rows(results: StudyResults, name: str) -> list[list[str]]:
 
 
 def hydraulic_rows(results: StudyResults) -> list[list[str]]:
+    """Rows of the hydraulic table: per Fig. 5 sweep and cylinder, the worst pressure, margin and flow.
+
+    Args:
+        results: The study run.
+
+    Returns:
+        One row per (sweep, cylinder) with evaluated points.
+    """
     rows = []
     for name in ("fig5_straight", "fig5_lateral"):
         sweep = results.peak_sweeps[name]
@@ -121,6 +155,14 @@ def hydraulic_rows(results: StudyResults) -> list[list[str]]:
 
 
 def failure_lines(results: StudyResults) -> list[str]:
+    """Bullet lines naming every sweep point that could not be evaluated (or one line saying none).
+
+    Args:
+        results: The study run.
+
+    Returns:
+        Markdown bullet lines.
+    """
     lines = []
     for sweep_name, value, failure in results.failures():
         lines.append(f"* {sweep_name}, value {_mm(value)} mm (point {failure.index}): {failure.message}")
@@ -134,6 +176,14 @@ def limit_broken(failure: PointFailure) -> str:
 
 
 def grouped_failures(results: StudyResults) -> list[str]:
+    """Per sweep, the values not evaluated and the limits they break (for the sensitivity runs).
+
+    Args:
+        results: The study run.
+
+    Returns:
+        One line per sweep with failures.
+    """
     groups: dict[str, list] = {}
     for sweep_name, value, failure in results.failures():
         groups.setdefault(sweep_name, []).append((value, failure))

@@ -247,8 +247,10 @@ def _foot_jacobians(leg: HyQLeg, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 
 def _polish(leg: HyQLeg, q: np.ndarray, target_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Newton iterations on Pinocchio's forward kinematics (the closed form is exact up to the URDF's
-    rounding of pi/2, a few 1e-12 m). Returns q and the foot Jacobians at q."""
+    """Newton iterations on Pinocchio's forward kinematics; returns q and the foot Jacobians at q.
+
+    The closed form is exact up to the URDF's rounding of pi/2, a few 1e-12 m.
+    """
     q = q.copy()
     J, pos = _foot_jacobians(leg, q)
     for _ in range(8):
