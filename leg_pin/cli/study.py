@@ -15,7 +15,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from ..analysis.studies import StudySettings
+from ..analysis.study import StudySettings
 from ..errors import LegPinValueError, OutputPathError
 from . import _options as opt
 
@@ -68,8 +68,17 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0.
     """
-    from ..analysis.report import REPORT_NAME, report_markdown, write_figures, write_report
-    from ..analysis.studies import judge_claims, light_settings, model_crosscheck, run_study, sensitivity_study
+    from ..analysis.study import (
+        REPORT_NAME,
+        judge_claims,
+        light_settings,
+        model_crosscheck,
+        report_markdown,
+        run_study,
+        sensitivity_study,
+        write_figures,
+        write_report,
+    )
 
     stream = None if args.quiet else sys.stderr
     start = time.perf_counter()

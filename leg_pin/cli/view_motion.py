@@ -99,7 +99,7 @@ def _csv_motion(args: argparse.Namespace) -> tuple[dict, str]:
 
 def _serve(recording: Any, seconds: float | None) -> None:
     """Serve ``recording`` live until Ctrl-C, SIGTERM or ``seconds`` elapse; the server is always stopped."""
-    from ..viewer.recording import LiveServer
+    from ..viewer.live import LiveServer
 
     previous = None
     if threading.current_thread() is threading.main_thread():

@@ -14,7 +14,9 @@ from ..model.quadruped import ClosedLoopQuadruped
 from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
 from ..quadruped.trot import trot_configurations, trot_motion
-from .recording import Camera, ForceArrow, GroundPlane, Polyline, Recording, load_visual_model, record_motion
+from .camera import Camera
+from .extras import ForceArrow, GroundPlane, Polyline
+from .recording import Recording, load_visual_model, record_motion
 
 #: Colours of the feet's paths, per leg.
 PATH_RGB = {"lf": (0.85, 0.05, 0.70), "rf": (0.05, 0.45, 0.85), "lh": (0.95, 0.50, 0.05), "rh": (0.10, 0.65, 0.20)}
