@@ -4,18 +4,24 @@
 * Pinocchio's constrained inverse dynamics (:class:`~leg_pin.dynamics.pinocchio_model.LegDynamics`) on the
   same samples;
 * one bare ``pin.rnea`` call on the same model, the unit the constrained pipeline is priced in;
-* optionally the main job ``scripts/crosscheck.py`` end to end, imports included.
+* optionally the main job, the installed ``crosscheck`` command, end to end in a fresh interpreter
+  (imports included), writing into a temporary folder.
 
-Each timing is the best of several repeats (wall clock, ``time.perf_counter``); the CPU time of
-the same best run is reported beside it, since a loaded machine inflates wall time.
+Each timing is the best of several repeats of the wall clock (``time.perf_counter``); the CPU time
+(``time.process_time``) of the same best run is reported beside it, since a loaded machine inflates
+wall time. Both clocks are arguments of :func:`run`, so the arithmetic of the reported figures can be
+checked against a clock with known ticks.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import subprocess
 import sys
+import tempfile
 import time
-from pathlib import Path
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import pinocchio as pin
 
@@ -24,41 +30,140 @@ from .dynamics.pinocchio_model import LegDynamics
 from .model.loader import load_leg
 from .motion.gait import GaitSpec, gait_trajectory
 
+#: A clock: seconds as a float, only differences matter.
+Clock = Callable[[], float]
 
-def _best(fn, repeats: int) -> tuple[float, float]:
-    """(wall, cpu) seconds of the fastest of ``repeats`` calls of ``fn``."""
-    best = (float("inf"), float("inf"))
+#: Longest the crosscheck job may run before it is reported as failed [s].
+CROSSCHECK_TIMEOUT_S = 600.0
+
+
+@dataclass(frozen=True)
+class Timing:
+    """The fastest of several repeats of one job.
+
+    Attributes:
+        wall_s: Wall-clock time of the fastest repeat [s].
+        cpu_s: CPU time of that same repeat [s].
+    """
+
+    wall_s: float
+    cpu_s: float
+
+
+def best_of(fn: Callable[[], object], repeats: int, clock: Clock, cpu_clock: Clock) -> Timing:
+    """Time ``fn`` ``repeats`` times and keep the fastest repeat by wall clock.
+
+    Args:
+        fn: The job (its result is ignored).
+        repeats: Number of repeats (>= 1).
+        clock: Wall clock [s].
+        cpu_clock: CPU clock [s].
+
+    Returns:
+        The wall and CPU time of the fastest repeat.
+    """
+    best = Timing(float("inf"), float("inf"))
     for _ in range(repeats):
-        w0, c0 = time.perf_counter(), time.process_time()
+        w0, c0 = clock(), cpu_clock()
         fn()
-        w, c = time.perf_counter() - w0, time.process_time() - c0
-        if w < best[0]:
-            best = (w, c)
+        w, c = clock() - w0, cpu_clock() - c0
+        if w < best.wall_s:
+            best = Timing(w, c)
     return best
 
 
-def run(samples: int = 2001, repeats: int = 7, crosscheck: bool = True) -> dict[str, float]:
+def crosscheck_command(out_dir: str) -> list[str]:
+    """The installed main job, as a fresh interpreter runs it.
+
+    ``python -m leg_pin crosscheck`` once the package has a ``__main__``; until then the
+    crosscheck command's ``main`` called through ``-c`` (same code, same options).
+
+    Args:
+        out_dir: Folder the job writes its figure and CSVs into.
+
+    Returns:
+        The argument vector.
+    """
+    if importlib.util.find_spec("leg_pin.__main__") is not None:
+        return [sys.executable, "-m", "leg_pin", "crosscheck", "--out", out_dir]
+    call = "import sys; from leg_pin.cli.crosscheck import main; sys.exit(main(sys.argv[1:]))"
+    return [sys.executable, "-c", call, "--out", out_dir]
+
+
+class _JobFailed(Exception):
+    """The crosscheck job could not run or exited with an error."""
+
+
+def _run_job(argv: list[str]) -> None:
+    try:
+        done = subprocess.run(argv, capture_output=True, text=True, timeout=CROSSCHECK_TIMEOUT_S)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise _JobFailed(f"{argv[0]}: {exc}") from exc
+    if done.returncode != 0:
+        lines = (done.stderr.strip() or done.stdout.strip() or "no output").splitlines()
+        raise _JobFailed(f"exit code {done.returncode}: {lines[-1]}")
+
+
+def figures(samples: int, hand: Timing, pinocchio: Timing, rnea: Timing) -> dict[str, float]:
+    """The reported figures of the three model timings.
+
+    Args:
+        samples: Gait samples per call.
+        hand: Best time of one vectorised hand-model call on all samples.
+        pinocchio: Best time of one constrained inverse-dynamics call on all samples.
+        rnea: Best time of ``samples`` bare ``pin.rnea`` calls.
+
+    Returns:
+        Seconds (``*_s``), microseconds per sample (``*_us``), samples per second and ratios.
+    """
+    return {
+        "samples": float(samples),
+        "hand_s": hand.wall_s,
+        "hand_cpu_s": hand.cpu_s,
+        "hand_samples_per_s": samples / hand.wall_s,
+        "pinocchio_s": pinocchio.wall_s,
+        "pinocchio_cpu_s": pinocchio.cpu_s,
+        "pinocchio_samples_per_s": samples / pinocchio.wall_s,
+        "pinocchio_us_per_sample": 1e6 * pinocchio.wall_s / samples,
+        "rnea_us": 1e6 * rnea.wall_s / samples,
+        "rnea_cpu_us": 1e6 * rnea.cpu_s / samples,
+        "pinocchio_over_rnea": pinocchio.wall_s / rnea.wall_s,
+        "pinocchio_over_rnea_cpu": pinocchio.cpu_s / rnea.cpu_s if rnea.cpu_s > 0 else float("nan"),
+        "hand_over_pinocchio_speedup": pinocchio.wall_s / hand.wall_s,
+    }
+
+
+def run(
+    samples: int = 2001,
+    repeats: int = 7,
+    crosscheck: bool = True,
+    *,
+    clock: Clock = time.perf_counter,
+    cpu_clock: Clock = time.process_time,
+) -> dict[str, float | str]:
     """Measure every benchmark once, side by side.
 
     Args:
         samples: Gait samples per call (the validation gait).
         repeats: Repeats per timing (the best is kept).
-        crosscheck: Also time ``scripts/crosscheck.py`` end to end in a fresh interpreter.
+        crosscheck: Also time the crosscheck command end to end in a fresh interpreter, writing
+            into a temporary folder (best of ``max(1, repeats // 3)`` runs).
+        clock: Wall clock [s] (default ``time.perf_counter``).
+        cpu_clock: CPU clock [s] (default ``time.process_time``).
 
     Returns:
-        A flat dict of the measurements (times in seconds or microseconds, rates per second,
-        and the ratios).
+        A flat dict of the measurements (see :func:`figures`), plus ``crosscheck_s`` [s] when the
+        job ran, or ``crosscheck_error`` (why it could not) when it did not.
     """
     traj = gait_trajectory(GaitSpec(), samples)
     p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
     leg = load_leg()
     dyn = LegDynamics(leg)
     lagrangian.inverse_dynamics(p, v, a, f)  # warm-up (imports, caches)
-    dyn.inverse_dynamics(p, v, a, f)
-    hand_wall, hand_cpu = _best(lambda: lagrangian.inverse_dynamics(p, v, a, f), repeats)
-    pin_wall, pin_cpu = _best(lambda: dyn.inverse_dynamics(p, v, a, f), repeats)
-
     result = dyn.inverse_dynamics(p, v, a, f)
+    hand = best_of(lambda: lagrangian.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
+    pinocchio = best_of(lambda: dyn.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
+
     model, data = leg.model, leg.create_data()
     q, qd, qdd = result.q, result.qdot, result.qddot
 
@@ -66,43 +171,33 @@ def run(samples: int = 2001, repeats: int = 7, crosscheck: bool = True) -> dict[
         for i in range(samples):
             pin.rnea(model, data, q[i], qd[i], qdd[i])
 
-    rnea_wall, rnea_cpu = _best(bare_rnea, repeats)
-    out = {
-        "samples": float(samples),
-        "hand_s": hand_wall,
-        "hand_cpu_s": hand_cpu,
-        "hand_samples_per_s": samples / hand_wall,
-        "pinocchio_s": pin_wall,
-        "pinocchio_cpu_s": pin_cpu,
-        "pinocchio_samples_per_s": samples / pin_wall,
-        "pinocchio_us_per_sample": 1e6 * pin_wall / samples,
-        "rnea_us": 1e6 * rnea_wall / samples,
-        "rnea_cpu_us": 1e6 * rnea_cpu / samples,
-        "pinocchio_over_rnea": pin_wall / rnea_wall,
-        "pinocchio_over_rnea_cpu": pin_cpu / rnea_cpu if rnea_cpu > 0 else float("nan"),
-        "hand_over_pinocchio_speedup": pin_wall / hand_wall,
-    }
+    rnea = best_of(bare_rnea, repeats, clock, cpu_clock)
+    out: dict[str, float | str] = dict(figures(samples, hand, pinocchio, rnea))
     if crosscheck:
-        script = Path(__file__).resolve().parents[1] / "scripts" / "crosscheck.py"
-        if script.is_file():
-
-            def job() -> None:
-                subprocess.run(
-                    [sys.executable, str(script), "--out", str(Path("out") / "bench_crosscheck")],
-                    check=True,
-                    capture_output=True,
-                )
-
-            out["crosscheck_s"], _ = _best(job, max(1, repeats // 3))
+        with tempfile.TemporaryDirectory(prefix="leg_pin_bench_") as tmp:
+            argv = crosscheck_command(tmp)
+            try:
+                job = best_of(lambda: _run_job(argv), max(1, repeats // 3), clock, cpu_clock)
+            except _JobFailed as exc:
+                out["crosscheck_error"] = f"crosscheck job did not run ({' '.join(argv[1:3])} ...): {exc}"
+            else:
+                out["crosscheck_s"] = job.wall_s
     return out
 
 
-def format_report(m: dict[str, float]) -> str:
-    """Human-readable lines of :func:`run`'s measurements, with the project's targets."""
+def format_report(m: dict[str, float | str]) -> str:
+    """Human-readable lines of :func:`run`'s measurements, with the project's targets.
+
+    Args:
+        m: The measurements.
+
+    Returns:
+        The report, one line per figure.
+    """
     lines = [
         f"validation gait, {int(m['samples'])} samples per call, best of several runs (wall clock; CPU in brackets)",
         f"hand model (vectorised)          {m['hand_samples_per_s']:12,.0f} samples/s   "
-        f"({1e6 * m['hand_s'] / m['samples']:.2f} us/sample; target >= 200,000 samples/s)",
+        f"({1e6 * float(m['hand_s']) / float(m['samples']):.2f} us/sample; target >= 200,000 samples/s)",
         f"Pinocchio constrained inv. dyn.  {m['pinocchio_samples_per_s']:12,.0f} samples/s   "
         f"({m['pinocchio_us_per_sample']:.2f} us/sample)",
         f"bare pin.rnea call               {m['rnea_us']:12.2f} us        (CPU {m['rnea_cpu_us']:.2f} us)",
@@ -112,6 +207,8 @@ def format_report(m: dict[str, float]) -> str:
     ]
     if "crosscheck_s" in m:
         lines.append(
-            f"scripts/crosscheck.py end to end {m['crosscheck_s']:12.2f} s         (imports included; target <= 2 s)"
+            f"crosscheck command end to end    {m['crosscheck_s']:12.2f} s         (imports included; target <= 2 s)"
         )
+    if "crosscheck_error" in m:
+        lines.append(f"crosscheck command end to end    not measured: {m['crosscheck_error']}")
     return "\n".join(lines)

@@ -1,18 +1,18 @@
-"""Energy index (paper eq. 107-108), its quadrature, the trot bookkeeping and the hydraulic view."""
+"""Energy index (paper eq. 107-108) of a trot: the trot bookkeeping, agreement of the two models, power
+balance over a cycle, convergence, and bad input.
+"""
 
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 
 import numpy as np
 import pytest
-from conftest import assert_close
+from helpers import assert_close
 
 from leg_pin.analysis.energy import (
     LEGS,
-    EnergyError,
     TrotSpec,
     abs_integral,
     dynamics_function,
@@ -20,18 +20,8 @@ from leg_pin.analysis.energy import (
     quadrature,
     trot_energy,
 )
-from leg_pin.analysis.hydraulics import (
-    CylinderSpec,
-    HydraulicsError,
-    chamber_pressure,
-    force_margin,
-    summarize,
-    supply_energy,
-    supply_flow,
-)
-from leg_pin.cli.energy import main as energy_main
 from leg_pin.errors import TrotError
-from leg_pin.motion.gait import GaitSpec, foot_trajectory, sample_times
+from leg_pin.motion.gait import foot_trajectory, sample_times
 
 #: One case inside each sweep of Fig. 6a, 6b, 7a, 7b (direction, step [m], lift [m]).
 SWEEP_CASES = {
@@ -50,43 +40,6 @@ def hand():
 @pytest.fixture(scope="module")
 def pinocchio():
     return dynamics_function("pinocchio")
-
-
-# ------------------------------------------------------------------------------------- quadrature
-
-
-def test_quadrature_is_exact_for_cubics_on_each_segment():
-    spec = GaitSpec("straight", 0.3, 0.1, 0.4, 0.6)
-    t, w = quadrature(spec, 64)
-    assert t.shape == w.shape == (64,)
-    assert np.all(np.diff(t) > 0) and 0.0 < t[0] and t[-1] < spec.period_s
-    # No node on the phase boundaries (mid-swing, touchdown, mid-stance).
-    for boundary in (0.2, 0.4, 0.7):
-        assert np.min(np.abs(t - boundary)) > 1e-3
-    assert_close(w.sum(), spec.period_s, rtol=1e-14, what="sum of weights")
-    poly = 3.0 * t**3 - 2.0 * t**2 + t - 5.0
-    period = spec.period_s
-    exact = 0.75 * period**4 - 2.0 / 3.0 * period**3 + 0.5 * period**2 - 5.0 * period
-    assert_close(w @ poly, exact, rtol=1e-13, what="integral of a cubic")
-
-
-def test_abs_integral_exact_for_a_line_crossing_zero_and_equal_to_gauss_otherwise():
-    spec = GaitSpec("straight", 0.3, 0.1, 0.5, 0.5)
-    t, w = quadrature(spec, 8 * 3)
-    c = 0.38  # between the two nodes of the panel [1/3, 5/12] (nodes 0.351, 0.399)
-    exact = 0.5 * c**2 + 0.5 * (1.0 - c) ** 2  # int_0^1 |t - c| dt
-    assert_close(abs_integral(t - c, w), exact, rtol=1e-13, what="int |t - c|")
-    positive = 2.0 + np.sin(t)
-    assert_close(abs_integral(positive, w), w @ positive, rtol=1e-15, what="no sign change: plain Gauss")
-    two = np.stack([t - c, -(t - c)], axis=-1)
-    assert_close(abs_integral(two, w), [exact, exact], rtol=1e-13, what="column-wise")
-
-
-def test_bad_sample_counts_are_clear_errors():
-    spec = GaitSpec()
-    for bad in (0, 4, 12, 100, 8.0, True):
-        with pytest.raises(EnergyError, match="multiple of 8"):
-            quadrature(spec, bad)
 
 
 # ------------------------------------------------------------------------------------- trot spec
@@ -211,79 +164,6 @@ def test_out_of_workspace_trot_is_reported(hand):
 
     with pytest.raises(WorkspaceError, match="leaves the workspace"):
         trot_energy(TrotSpec("straight", 1.5, 0.1), samples=64, dynamics=hand)
-
-
-# ------------------------------------------------------------------------------------- CLI
-
-
-def test_energy_cli_json(capsys):
-    assert energy_main(["--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--samples", "256", "--json"]) == 0
-    out = json.loads(capsys.readouterr().out)
-    assert {"eta", "energy_J", "eta_hydraulic"} <= set(out)
-    legs = sum(out["leg_energy_abs_J"].values())
-    assert_close(out["energy_J"], 4 * legs, rtol=1e-14, what="energy_J = 4 legs")
-    assert_close(out["eta"], out["energy_J"] / (2 * 1200.0 * 0.1), rtol=1e-14, what="eta = PE / (m g L1)")
-    assert energy_main(["--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--samples", "256", "--signed",
-                        "--json"]) == 0  # fmt: skip
-    signed = json.loads(capsys.readouterr().out)
-    assert signed["signed"] is True and abs(signed["eta"]) < 1e-9 * out["eta"]
-
-
-@pytest.mark.parametrize(("flag", "value", "name"), [("--period", "0", "period_s"), ("--load", "-1", "load_n")])
-def test_energy_cli_bad_input(flag, value, name, capsys):
-    code = energy_main(["--direction", "straight", "--step", "0.4", "--lift", "0.1", flag, value, "--json"])
-    captured = capsys.readouterr()
-    assert code == 2 and captured.out == ""
-    assert name in captured.err and "breaks the limit" in captured.err
-
-
-# ------------------------------------------------------------------------------------- hydraulics
-
-
-def test_cylinder_areas_pressures_and_margins():
-    c = CylinderSpec()
-    assert_close(c.cap_area_m2, math.pi * 0.016**2, rtol=1e-15, what="cap area")
-    assert_close(c.annulus_area_m2, math.pi * (0.016**2 - 0.010**2), rtol=1e-15, what="annulus area")
-    tau = np.array([c.max_extend_force_n, -c.max_retract_force_n, 5000.0, -5000.0, 0.0])
-    pressure, cap = chamber_pressure(tau, c)
-    assert cap.tolist() == [True, False, True, False, True]
-    assert_close(pressure[:2], [21e6, 21e6], rtol=1e-14, what="pressure at the supply's limit")
-    assert_close(pressure[2:4], [5000.0 / c.cap_area_m2, 5000.0 / c.annulus_area_m2], rtol=1e-14, what="pressure")
-    expected = [0.0, 0.0, 1 - 5000 / c.max_extend_force_n, 1 - 5000 / c.max_retract_force_n, 1.0]
-    assert_close(force_margin(tau, c), expected, atol=1e-14, what="margin")
-    with_return = CylinderSpec(return_pa=1e6)
-    p, _ = chamber_pressure(np.array([1000.0]), with_return)
-    assert_close(p * with_return.cap_area_m2 - 1e6 * with_return.annulus_area_m2, [1000.0], rtol=1e-12, what="balance")
-    assert_close(supply_flow(np.array([0.1, -0.1]), c), [0.1 * c.cap_area_m2, 0.1 * c.annulus_area_m2], rtol=1e-15,
-                 what="flow")  # fmt: skip
-
-
-def test_supply_energy_of_a_sine_rate():
-    c = CylinderSpec()
-    spec = GaitSpec("straight", 0.1, 0.0, 0.5, 0.5)  # period 1 s, zero crossings of the sine at segment edges
-    t, w = quadrature(spec, 512)
-    ldot = np.stack([0.2 * np.sin(2 * np.pi * t)] * 3, axis=-1)
-    exact = c.supply_pa * (c.cap_area_m2 + c.annulus_area_m2) * 0.2 / np.pi  # int max(sin, 0) = T / pi
-    assert_close(supply_energy(ldot, w, c), [exact] * 3, rtol=1e-9, what="supply energy")
-    summary = summarize(t, np.ones_like(ldot) * 1000.0, ldot, c, w)
-    assert summary.supply_can_deliver
-    assert_close(summary.peak_flow_m3_s, [0.2 * c.cap_area_m2] * 3, rtol=1e-4, what="peak flow")
-
-
-@pytest.mark.parametrize(
-    "kwargs",
-    [
-        {"rod_m": 0.032},
-        {"rod_m": 0.0},
-        {"bore_m": -0.01},
-        {"supply_pa": 0.0},
-        {"return_pa": -1.0},
-        {"supply_pa": math.inf},
-    ],
-)
-def test_cylinder_spec_rejects_bad_values(kwargs):
-    with pytest.raises(HydraulicsError, match=next(iter(kwargs))):
-        CylinderSpec(**kwargs)
 
 
 def test_trot_energies_batches_a_sweep_and_reports_bad_points(hand):

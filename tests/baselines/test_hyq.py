@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import assert_close
+from helpers import assert_close
 
 from leg_pin.baselines import hyq
 from leg_pin.errors import LegPinError, ModelFileError, ParameterError, WorkspaceError

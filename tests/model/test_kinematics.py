@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import assert_close, random_reachable_feet, random_reachable_lengths
+from helpers import assert_close, random_reachable_feet, random_reachable_lengths
 
 from leg_pin.errors import WorkspaceError
 from leg_pin.model.kinematics import forward_kinematics, inverse_kinematics, pose_from_angles, reachable

@@ -3,7 +3,7 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import assert_close, random_reachable_feet
+from helpers import assert_close, random_reachable_feet
 
 from leg_pin.errors import ModelFileError, SingularityError, WorkspaceError
 from leg_pin.model.configuration import close_loops, configuration_from_foot, configuration_from_lengths

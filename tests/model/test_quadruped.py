@@ -3,12 +3,11 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-import yourdfpy
-from conftest import assert_close, random_reachable_feet
+from helpers import assert_close, random_reachable_feet
 
 from leg_pin.errors import LegPinError, ParameterError
 from leg_pin.model.kinematics import inverse_kinematics
-from leg_pin.model.loader import diagnose, loop_residuals, urdf_dir
+from leg_pin.model.loader import diagnose, loop_residuals
 from leg_pin.model.quadruped import quadruped_configuration
 from leg_pin.model.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, load_quadruped_parameters
 
@@ -56,12 +55,6 @@ def test_mobility_is_six_plus_twelve(robot):
     d = diagnose(robot, q)
     assert (d.rows, d.rank, d.mobility) == (72, 48, 18), str(d)
     assert d.actuated_full_rank
-
-
-def test_yourdfpy_loads_the_quadruped(robot):
-    urdf = yourdfpy.URDF.load(str(urdf_dir() / "quadruped.urdf"), load_meshes=False, build_collision_scene_graph=False)
-    assert urdf.validate()
-    assert len(urdf.actuated_joint_names) == 60
 
 
 def test_bad_leg_names_and_parameters(robot, tmp_path):

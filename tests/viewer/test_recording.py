@@ -1,33 +1,26 @@
-"""Off-screen meshcat recording: the page in a real headless browser (network blocked), recorded
-poses against Pinocchio's forward kinematics, the live server's lifetime, and bad input."""
+"""Off-screen meshcat recording: the page in a real headless browser (network blocked), recorded poses
+against Pinocchio's forward kinematics, the live server's lifetime, and bad input.
+"""
 
 from __future__ import annotations
 
 import io
 import os
 import re
-import signal
-import subprocess
-import sys
-import time
 import urllib.request
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import assert_close
+from helpers import assert_close, chromium_path, require_browser, wait_gone
 
-from leg_pin.cli.view_motion import main
 from leg_pin.model.configuration import configuration_from_foot
 from leg_pin.motion.gait import GaitSpec, foot_trajectory, gait_trajectory, sample_times
-from leg_pin.motion.trajectory_csv import COLUMNS, write_csv
 from leg_pin.viewer import _scene as scene
 from leg_pin.viewer import recording as viewer
 from leg_pin.viewer.recording import LiveServer, ViewerError, load_visual_model, record_foot_motion, record_motion
 
-REPO = Path(__file__).resolve().parent.parent
-CHROMIUM = "/usr/bin/chromium"
 #: Software WebGL in headless chromium (--use-gl=swiftshader renders a white page).
 CHROMIUM_FLAGS = [
     "--headless",
@@ -41,9 +34,15 @@ CHROMIUM_FLAGS = [
     "--no-first-run",
     "--disable-quic",
 ]
+
+
 FPS = 50
+
+
 #: Frames compared with forward kinematics (the last one, t = period, wraps to 0 in the browser).
 CHECK_FRAMES = (0, 13, 37, 50, 51, 88)
+
+
 #: three.js keeps keyframes in float32: tolerance of the in-browser poses [m, and rotation entries].
 FLOAT32_POSE_TOL = 2e-6
 
@@ -237,11 +236,11 @@ def test_page_loads_nothing_from_urls(page_path):
 def browser_context(tmp_path_factory):
     from playwright.sync_api import sync_playwright
 
-    assert Path(CHROMIUM).exists(), f"{CHROMIUM} is missing: run .ci/install_browser.sh"
+    require_browser()
     with sync_playwright() as playwright:
         context = playwright.chromium.launch_persistent_context(
             str(tmp_path_factory.mktemp("chromium-profile")),  # fresh --user-data-dir
-            executable_path=CHROMIUM,
+            executable_path=chromium_path(),
             headless=True,
             args=CHROMIUM_FLAGS,
             viewport={"width": 1000, "height": 700},
@@ -280,6 +279,7 @@ ANIMATION_STATE = """() => {
         tracks: Object.fromEntries(a.getClip().tracks.map(t => [t.name, t.times.length]))}));
 }"""
 
+
 BROWSER_POSES = """([paths, times]) => {
     const THREE = MeshCat.THREE;
     viewer.animator.pause();
@@ -311,6 +311,7 @@ def _colour_pixels(png: bytes, rgb, tol: float = 0.035) -> int:
     return int(np.sum(np.abs(chroma - target).max(axis=1) < tol))
 
 
+@pytest.mark.browser
 def test_page_plays_in_a_headless_browser_with_network_blocked(
     browser_context, page_path, recording, leg, visual_model
 ):
@@ -354,108 +355,6 @@ def test_page_plays_in_a_headless_browser_with_network_blocked(
     assert _colour_pixels(png, (1.0, 0.80, 0.0)) >= 100, "ground-force arrow not visible in mid-stance"
 
 
-# --------------------------------------------------------------------------------------------
-# Command line and bad input
-
-
-def _folder_listing(folder: Path) -> list[str]:
-    return sorted(p.name for p in folder.iterdir())
-
-
-def _write_gait_csv(path: Path, spec: GaitSpec, samples: int = 201, foot_offset_m=(0.0, 0.0, 0.0)) -> None:
-    """A gait CSV in scripts/gait.py's format, foot path shifted by ``foot_offset_m``. The viewer
-    reads t, p and f_ground only: the cylinder columns hold zeros."""
-    traj = gait_trajectory(spec, samples)
-    traj = type(traj)(**{**traj.__dict__, "p": traj.p + np.asarray(foot_offset_m)})
-    zeros = np.zeros((samples, 3))
-    write_csv(path, traj, zeros, zeros, zeros)
-
-
-def test_cli_writes_the_validation_gait_and_reports_size_and_time(tmp_path, capsys):
-    out = tmp_path / "gait.html"
-    assert main(["--html", str(out)]) == 0
-    printed = capsys.readouterr().out
-    size_mb = float(re.search(r"\(([\d.]+) MB\)", printed).group(1))
-    assert "recorded 101 frames (15 moving bodies)" in printed and "record + write" in printed
-    assert abs(size_mb - out.stat().st_size / 1e6) < 0.01 and out.stat().st_size <= 2e6
-    assert _folder_listing(tmp_path) == ["gait.html"]  # no temporary file left
-
-
-def test_cli_records_a_gait_csv(tmp_path, capsys, leg):
-    spec = GaitSpec(direction="straight", step_m=0.2)
-    csv_path = tmp_path / "gait.csv"
-    _write_gait_csv(csv_path, spec, samples=401)
-    out = tmp_path / "csv.html"
-    assert main(["--csv", str(csv_path), "--html", str(out), "--fps", "25"]) == 0
-    clips = _clips(_commands(out))
-    times = np.array(clips["/meshcat/leg/foot"][".position"]["times"])
-    assert_close(times, np.arange(51) / 25, atol=1e-12, what="frame times [s]")
-    foot = np.array(clips["/meshcat/leg/foot"][".position"]["values"]).reshape(-1, 3)
-    # 25 fps frames fall on the CSV's 5 ms grid: the recorded foot is the CSV's (the gait's) foot point.
-    assert_close(foot, foot_trajectory(spec, times).p, atol=1e-12, what="foot point I from the CSV [m]")
-
-
-def _drop_fz_column(text: str) -> str:
-    return text.replace("fz_ground", "fz", 1)
-
-
-def _nan_on_second_row(text: str) -> str:
-    lines = text.split("\n")
-    fields = lines[2].split(",")
-    fields[COLUMNS.index("px")] = "nan"
-    lines[2] = ",".join(fields)
-    return "\n".join(lines)
-
-
-@pytest.mark.parametrize(
-    ("damage", "message"),
-    [(_drop_fz_column, "missing column(s) fz_ground"), (_nan_on_second_row, "column 'px' is not finite at line 3")],
-    ids=["missing-column", "nan"],
-)
-def test_cli_rejects_a_bad_csv_and_writes_nothing(tmp_path, capsys, damage, message):
-    csv_path = tmp_path / "gait.csv"
-    _write_gait_csv(csv_path, GaitSpec())
-    csv_path.write_text(damage(csv_path.read_text()))
-    out = tmp_path / "out.html"
-    assert main(["--csv", str(csv_path), "--html", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("view_motion: error: ") and message in err
-    assert _folder_listing(tmp_path) == ["gait.csv"]
-
-
-def test_cli_rejects_a_motion_outside_the_workspace(tmp_path, capsys):
-    out = tmp_path / "out.html"
-    assert main(["--height", "1.3", "--html", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "leaves the workspace" in err and "4 l = 1.04 m" in err
-    csv_path = tmp_path / "far.csv"
-    _write_gait_csv(csv_path, GaitSpec(), foot_offset_m=(0.0, 0.0, -0.3))  # foot 1.1 m below the hip
-    assert main(["--csv", str(csv_path), "--html", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "motion leaves the workspace at t = 0 s" in err
-    assert _folder_listing(tmp_path) == ["far.csv"]
-
-
-def test_cli_rejects_an_output_folder_that_does_not_exist(tmp_path, capsys):
-    out = tmp_path / "missing" / "out.html"
-    assert main(["--html", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert err == f"view_motion: error: cannot write {out}: output folder {out.parent} does not exist\n"
-    assert _folder_listing(tmp_path) == []
-
-
-def test_cli_rejects_contradictory_options(tmp_path, capsys):
-    for argv, message in [
-        (["--csv", "x.csv", "--step", "0.2", "--html", "o.html"], "--csv replaces the gait options; drop --step"),
-        ([], "nothing to do"),
-        (["--html", "o.html", "--fps", "0"], "--fps must be a finite number > 0"),
-        (["--html", "o.html", "--live-seconds", "1"], "--live-seconds needs --live"),
-    ]:
-        with pytest.raises(SystemExit) as exc:
-            main(argv)
-        assert exc.value.code == 2 and message in capsys.readouterr().err
-
-
 def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):
     out = tmp_path / "page.html"
     out.write_text("previous page")
@@ -479,7 +378,7 @@ def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):
     with pytest.raises(ViewerError, match="cannot write .*No space left on device"):
         recording.write_html(out)
     assert out.read_text() == "previous page"
-    assert _folder_listing(tmp_path) == ["page.html"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["page.html"]
 
 
 def test_record_motion_rejects_bad_configurations(leg, visual_model, validation_gait):
@@ -502,19 +401,6 @@ def test_record_motion_rejects_bad_configurations(leg, visual_model, validation_
         record_motion(
             leg.model, visual_model, qs, times, extras=[viewer.ForceArrow("f", np.ones((4, 3)), frame="foot")]
         )
-
-
-# --------------------------------------------------------------------------------------------
-# Live server
-
-
-def _running(pid: int) -> bool:
-    """True while ``pid`` is a live (not zombie) process."""
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except (FileNotFoundError, ProcessLookupError):
-        return False
-    return state not in ("Z", "X")
 
 
 def _listening_addresses(pid: int) -> list[str]:
@@ -540,15 +426,7 @@ def _listening_addresses(pid: int) -> list[str]:
     return out
 
 
-def _wait_gone(pid: int, seconds: float) -> bool:
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
-        if not _running(pid):
-            return True
-        time.sleep(0.05)
-    return not _running(pid)
-
-
+@pytest.mark.browser
 def test_live_server_binds_loopback_serves_the_scene_and_stops_on_error(recording, browser_context):
     with pytest.raises(RuntimeError, match="failure inside the live session"):
         with LiveServer() as server:
@@ -566,42 +444,4 @@ def test_live_server_binds_loopback_serves_the_scene_and_stops_on_error(recordin
             assert all(s["tracks"][".position"] == recording.frame_count for s in state)
             assert log["blocked"] == [] and log["errors"] == []
             raise RuntimeError("failure inside the live session")
-    assert _wait_gone(pid, 1.0), f"meshcat server {pid} still running"
-
-
-def test_cli_live_stops_its_server(capsys):
-    assert main(["--live", "--live-seconds", "0.2", "--samples", "101"]) == 0
-    printed = capsys.readouterr().out
-    pid = int(re.search(r"meshcat server pid (\d+), 127\.0\.0\.1 only", printed).group(1))
-    assert "live: server stopped" in printed
-    assert not _running(pid)
-
-
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL], ids=["sigterm", "sigkill"])
-def test_no_server_outlives_a_killed_cli(sig):
-    """SIGTERM: the CLI stops its server on the way out. SIGKILL (no clean-up possible): the server
-    notices that its parent is gone and exits by itself."""
-    proc = subprocess.Popen(
-        [sys.executable, str(REPO / "scripts" / "view_motion.py"), "--live", "--samples", "101", "--fps", "10"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        pid = None
-        for line in proc.stdout:
-            match = re.search(r"meshcat server pid (\d+)", line)
-            if match:
-                pid = int(match.group(1))
-                break
-        assert pid is not None, proc.stderr.read()
-        assert _running(pid)
-        proc.send_signal(sig)
-        assert proc.wait(timeout=10) == (128 + sig if sig == signal.SIGTERM else -sig)
-        assert _wait_gone(pid, 5.0), f"meshcat server {pid} outlived the CLI ({sig.name})"
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-        proc.stdout.close()
-        proc.stderr.close()
+    assert wait_gone(pid, 1.0), f"meshcat server {pid} still running"

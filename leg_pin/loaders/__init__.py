@@ -1,0 +1,32 @@
+"""One loader per consumer of the robot models: Pinocchio with loops, yourdfpy, MuJoCo.
+
+Every loader takes ``robot = "leg"`` (the single leg, hip fixed: frame ``hip_mount`` = the
+paper's OXYZ, X forward, Z up) or ``"quadruped"`` (the trunk on a free joint / free flyer;
+world frame Z up). Joint names are the URDF's in every consumer, and a prismatic cylinder
+joint's coordinate is the cylinder's pivot-to-pivot length [m], so a configuration maps joint
+by joint by name. Each consumer is imported only when its loader is first used.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from .._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from ._files import ROBOTS, robot_files
+    from .mujoco import load_mujoco_urdf
+    from .pinocchio import load_pinocchio
+    from .yourdfpy import load_yourdfpy
+
+#: Public name -> submodule that defines it.
+_EXPORTS = {
+    "ROBOTS": "_files",
+    "load_mujoco_urdf": "mujoco",
+    "load_pinocchio": "pinocchio",
+    "load_yourdfpy": "yourdfpy",
+    "robot_files": "_files",
+}
+
+__all__ = ["ROBOTS", "load_mujoco_urdf", "load_pinocchio", "load_yourdfpy", "robot_files"]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -1,0 +1,15 @@
+"""The bench command prints its measurements as one JSON object (smoke test: its figures' arithmetic
+is tested in tests/test_bench.py with injected clocks)."""
+
+import json
+
+from leg_pin.cli.bench import main
+
+
+def test_bench_json_has_the_promised_keys(capsys):
+    assert main(["--samples", "51", "--repeats", "1", "--no-crosscheck", "--json"]) == 0
+    m = json.loads(capsys.readouterr().out)
+    assert m["samples"] == 51
+    for key in ("hand_samples_per_s", "pinocchio_samples_per_s", "rnea_us", "pinocchio_over_rnea"):
+        assert m[key] > 0, key
+    assert "crosscheck_s" not in m and "crosscheck_error" not in m

@@ -1,0 +1,39 @@
+"""The crosscheck command: figure and CSVs written, a disagreement exits 1."""
+
+import struct
+
+from helpers import assert_close
+
+from leg_pin.analysis import crosscheck
+from leg_pin.cli.crosscheck import main
+from leg_pin.dynamics import lagrangian
+from leg_pin.motion.trajectory_csv import read_csv
+
+
+def test_main_job_writes_figure_and_csvs(tmp_path, capsys):
+    out = tmp_path / "cc"
+    assert main(["--out", str(out), "--samples", "101"]) == 0
+    text = capsys.readouterr().out
+    assert "models agree" in text
+    png = (out / "fig4_cylinder_forces.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    width, height = struct.unpack(">II", png[16:24])
+    assert width > 800 and height > 800
+    for case in crosscheck.DEFAULT_CASES:
+        hand, pin_table = read_csv(out / f"{case}_hand.csv"), read_csv(out / f"{case}_pinocchio.csv")
+        assert len(hand.t) == 101
+        assert_close(hand.tau, pin_table.tau, rtol=1e-9, what=f"{case} tau in the CSVs")
+    assert oct((out / "straight_hand.csv").stat().st_mode & 0o777) != "0o600"  # not mkstemp's private mode
+
+
+def test_disagreement_exits_one(tmp_path, monkeypatch, capsys):
+    real = lagrangian.inverse_dynamics
+
+    def off_by_a_newton(*args, **kwargs):
+        result = real(*args, **kwargs)
+        result.tau[:, 0] += 1.0
+        return result
+
+    monkeypatch.setattr(lagrangian, "inverse_dynamics", off_by_a_newton)
+    assert main(["--out", str(tmp_path), "--samples", "51"]) == 1
+    assert "MODELS DISAGREE" in capsys.readouterr().out

@@ -1,0 +1,27 @@
+"""The generate-urdf command: the committed files match the generator, and --check detects drift."""
+
+from helpers import REPO
+
+from leg_pin.cli.generate_urdf import main as generate_main
+from leg_pin.model.urdf import generated_files, stale_files
+
+
+def test_committed_files_match_the_generator(capsys):
+    assert stale_files(REPO / "urdf") == []
+    assert generate_main(["--check", "--out", str(REPO / "urdf")]) == 0
+
+
+def test_check_mode_detects_drift(tmp_path, params, capsys):
+    assert generate_main(["--out", str(tmp_path)]) == 0
+    assert generate_main(["--check", "--out", str(tmp_path)]) == 0
+    urdf = tmp_path / "hybrid_leg.urdf"
+    urdf.write_text(urdf.read_text().replace('value="4.0"', 'value="4.5"'))
+    assert generate_main(["--check", "--out", str(tmp_path)]) == 1
+    assert "hybrid_leg.urdf" in capsys.readouterr().err
+    # a changed parameter changes the generated URDF
+    assert (
+        generated_files(params.replace(geometry__l7=0.12))["hybrid_leg.urdf"]
+        != generated_files(params)["hybrid_leg.urdf"]
+    )
+    assert generate_main(["--out", str(tmp_path / "missing")]) == 2
+    assert not list(tmp_path.glob(".*.tmp"))

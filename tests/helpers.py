@@ -1,0 +1,156 @@
+"""Helpers shared by the tests: the one tolerance helper, seeded reachable samples, process and browser probes.
+
+Imported as ``from helpers import ...`` (``tests/`` is on pytest's ``pythonpath``). Fixtures live in
+``conftest.py``; nothing is imported from there.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from leg_pin.model.kinematics import forward_kinematics, within_limits
+from leg_pin.model.params import LegParameters, default_parameters
+
+#: The repository root (tests/ sits directly below it).
+REPO = Path(__file__).resolve().parents[1]
+
+#: Environment variable naming the chromium executable of the browser tests.
+CHROMIUM_ENV = "LEG_PIN_CHROMIUM"
+#: Where Debian's chromium lives (what ``.ci/install_browser.sh`` installs).
+DEFAULT_CHROMIUM = "/usr/bin/chromium"
+
+
+def assert_close(actual, expected, *, atol: float = 0.0, rtol: float = 0.0, what: str = "value") -> None:
+    """Assert ``|actual - expected| <= atol + rtol * scale`` elementwise.
+
+    The scale is the largest ``|expected|``, so relative tolerances are relative to the case's
+    magnitude, not per entry. The message reports the largest error, where it is, and the tolerance.
+
+    Args:
+        actual: The computed value (array-like, any shape).
+        expected: The reference value (same shape as ``actual``).
+        atol: Absolute tolerance, in the unit of the values.
+        rtol: Tolerance relative to the largest ``|expected|`` (dimensionless).
+        what: Name of the quantity, for the message.
+
+    Raises:
+        AssertionError: If the shapes differ, an entry is not finite, or the error exceeds the tolerance.
+    """
+    actual = np.asarray(actual, dtype=float)
+    expected = np.asarray(expected, dtype=float)
+    assert actual.shape == expected.shape, f"{what}: shape {actual.shape} != {expected.shape}"
+    assert np.isfinite(actual).all(), f"{what}: non-finite entries"
+    scale = float(np.abs(expected).max()) if expected.size else 0.0
+    tol = atol + rtol * scale
+    err = np.abs(actual - expected)
+    worst = float(err.max()) if err.size else 0.0
+    if worst > tol:
+        idx = np.unravel_index(int(np.argmax(err)), err.shape)
+        raise AssertionError(
+            f"{what}: largest error {worst:.3e} at {idx} (actual {actual[idx]!r}, expected {expected[idx]!r}) "
+            f"> tolerance {tol:.3e} (atol {atol:g}, rtol {rtol:g} x scale {scale:.3e})"
+        )
+
+
+def random_reachable_lengths(
+    n: int, seed: int, params: LegParameters | None = None, margin: float = 1e-4
+) -> np.ndarray:
+    """Seeded random cylinder-length triples whose poses are inside the workspace.
+
+    Args:
+        n: Number of samples.
+        seed: Seed of the random generator.
+        params: Leg parameters (default: the packaged ones).
+        margin: Distance kept from every stroke and angle limit [m or rad].
+
+    Returns:
+        (n, 3) cylinder lengths (upper, lower, swing) [m].
+    """
+    params = params or default_parameters()
+    rng = np.random.default_rng(seed)
+    lim = params.limits
+    out = []
+    while sum(len(o) for o in out) < n:
+        lengths = rng.uniform(lim.stroke_min + margin, lim.stroke_max - margin, size=(4 * n, 3))
+        pose = forward_kinematics(lengths, params, check=False)
+        ok = within_limits(pose, params)
+        ok &= (pose.theta > lim.theta_min + margin) & (pose.theta < lim.theta_max - margin)
+        ok &= (pose.phi > lim.phi_min + margin) & (pose.phi < lim.phi_max - margin)
+        out.append(lengths[ok])
+    return np.concatenate(out)[:n]
+
+
+def random_reachable_feet(n: int, seed: int, params: LegParameters | None = None) -> np.ndarray:
+    """Seeded random foot points inside the workspace.
+
+    Args:
+        n: Number of samples.
+        seed: Seed of the random generator.
+        params: Leg parameters (default: the packaged ones).
+
+    Returns:
+        (n, 3) foot points in the hip frame [m].
+    """
+    return forward_kinematics(random_reachable_lengths(n, seed, params), params).foot
+
+
+def process_running(pid: int) -> bool:
+    """Tell whether a process is alive and not a zombie.
+
+    Args:
+        pid: Process id.
+
+    Returns:
+        True while ``pid`` runs (state neither Z nor X in ``/proc/PID/stat``).
+    """
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (FileNotFoundError, ProcessLookupError):
+        return False
+    return state not in ("Z", "X")
+
+
+def wait_gone(pid: int, seconds: float) -> bool:
+    """Wait until a process has ended.
+
+    Args:
+        pid: Process id.
+        seconds: Longest wait [s].
+
+    Returns:
+        True if the process ended within ``seconds``.
+    """
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if not process_running(pid):
+            return True
+        time.sleep(0.05)
+    return not process_running(pid)
+
+
+def chromium_path() -> str:
+    """The chromium executable of the browser tests: ``$LEG_PIN_CHROMIUM``, default ``/usr/bin/chromium``."""
+    return os.environ.get(CHROMIUM_ENV, DEFAULT_CHROMIUM)
+
+
+def missing_browser_message() -> str | None:
+    """One line saying the browser tests' chromium is missing and how to install it, or None if present."""
+    path = chromium_path()
+    if os.path.isfile(path) and os.access(path, os.X_OK):
+        return None
+    return f"chromium not found at {path} (${CHROMIUM_ENV}): install it with `bash .ci/install_browser.sh`"
+
+
+def require_browser() -> None:
+    """Skip the current test if chromium is missing, or fail it when the environment has ``CI=true``."""
+    message = missing_browser_message()
+    if message is None:
+        return
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"CI=true: {message}", pytrace=False)
+    pytest.skip(message)
