@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
-# Install Debian's chromium for the headless-browser test of the recorded HTML page
-# (tests/test_viewer.py drives it with Playwright, executable /usr/bin/chromium). No-op when present.
+# Install Debian's chromium for the browser tests (pytest marker `browser`: tests/viewer/test_recording.py
+# drives it with Playwright). The tests use $LEG_PIN_CHROMIUM, default /usr/bin/chromium. No-op when present.
 set -euo pipefail
 
-if [ -x /usr/bin/chromium ]; then
+chromium="${LEG_PIN_CHROMIUM:-/usr/bin/chromium}"
+if [ -x "$chromium" ]; then
     exit 0
+fi
+if [ "$chromium" != /usr/bin/chromium ]; then
+    echo "install_browser.sh: LEG_PIN_CHROMIUM=$chromium is not an executable (unset it to install /usr/bin/chromium)" >&2
+    exit 1
 fi
 if [ "$(id -u)" -ne 0 ]; then
     if command -v sudo >/dev/null 2>&1; then

@@ -6,9 +6,11 @@ import sys
 import zipfile
 from pathlib import Path
 
+import pytest
 from helpers import REPO
 
 
+@pytest.mark.slow
 def test_wheel_ships_the_urdf_files(tmp_path):
     """A plain (non-editable) wheel must carry the URDF files and find them when installed."""
     build = subprocess.run(

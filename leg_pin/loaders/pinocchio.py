@@ -34,12 +34,16 @@ def load_pinocchio(
         LegPinValueError: Unknown robot, or parameters of the wrong kind for it.
         ModelFileError: A packaged file is missing or inconsistent.
     """
-    check_robot(robot)
-    expected = LegParameters if robot == "leg" else QuadrupedParameters
-    if params is not None and not isinstance(params, expected):
-        raise LegPinValueError(
-            f"params for robot {robot!r} must be {expected.__name__} or None, got {type(params).__name__}"
-        )
-    if robot == "leg":
-        return load_leg() if params is None else leg_from_parameters(params)
-    return load_quadruped() if params is None else quadruped_from_parameters(params)  # type: ignore[arg-type]
+    if check_robot(robot) == "leg":
+        if params is None:
+            return load_leg()
+        if isinstance(params, LegParameters):
+            return leg_from_parameters(params)
+        expected = "LegParameters"
+    else:
+        if params is None:
+            return load_quadruped()
+        if isinstance(params, QuadrupedParameters):
+            return quadruped_from_parameters(params)
+        expected = "QuadrupedParameters"
+    raise LegPinValueError(f"params for robot {robot!r} must be {expected} or None, got {type(params).__name__}")
