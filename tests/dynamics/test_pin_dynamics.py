@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import assert_close, random_reachable_feet
+from helpers import assert_close, random_reachable_feet
 
 from leg_pin.dynamics import lagrangian
 from leg_pin.dynamics.pinocchio_model import (

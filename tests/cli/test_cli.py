@@ -15,14 +15,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import assert_close
+from helpers import assert_close
 
 import leg_pin.cli.gait
 from leg_pin.cli import build_parser, main
 from leg_pin.cli.commands import COMMANDS
 from leg_pin.model.params import DEFAULT_PARAMETERS_FILE
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PACKAGED_PARAMS = REPO / "leg_pin" / "data" / DEFAULT_PARAMETERS_FILE
 TEN_SUBCOMMANDS = {
     "generate-urdf",

@@ -8,7 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from conftest import assert_close
+from helpers import assert_close
 
 import leg_pin.analysis.study.figures as figures
 from leg_pin.analysis.energy import PointFailure, TrotSpec, dynamics_function

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import assert_close, random_reachable_feet, random_reachable_lengths
+from helpers import assert_close, random_reachable_feet, random_reachable_lengths
 
 from leg_pin.dynamics.lagrangian import (
     BODY_NAMES,
