@@ -6,12 +6,7 @@ Helpers (``assert_close``, seeded reachable samples, ...) live in ``helpers.py``
 from __future__ import annotations
 
 import pytest
-from helpers import (  # noqa: F401  (re-exported while tests/dynamics and tests/analysis/test_studies.py switch over)
-    assert_close,
-    random_reachable_feet,
-    random_reachable_lengths,
-    require_browser,
-)
+from helpers import require_browser
 
 from leg_pin.model.loader import load_leg
 from leg_pin.model.params import default_parameters

@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import assert_close
+from helpers import assert_close
 
 from leg_pin.analysis.design._params_yaml import parameters_yaml
 from leg_pin.analysis.design.backends import BatchInterrupted, DaskBackend, LocalBackend
