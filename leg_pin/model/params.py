@@ -12,13 +12,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from .._text import short_repr, shorten
+from .._yaml import load_strict_yaml, parse_strict_yaml
 from ..errors import ParameterError, ParameterFileError
 
 DEFAULT_PARAMETERS_FILE = "hybrid_leg.yaml"
@@ -156,49 +157,94 @@ class LegParameters:
     nominal_height: float
 
     def replace(self, **changes: Any) -> LegParameters:
-        """Copy with top-level fields or ``section__field`` entries changed, re-validated.
+        """Copy with fields changed at any depth (``section__field``), then re-validated.
 
-        Example: ``params.replace(geometry__l7=0.12, nominal_height=0.75)``.
+        Example: ``params.replace(geometry__l7=0.12, nominal_height=0.75, inertia__foot__mass=0.9)``.
+
+        Args:
+            **changes: Field path (parts joined by ``__``) -> new value (numbers in SI units and
+                radians, as the dataclasses hold them).
+
+        Returns:
+            The new, validated parameters.
+
+        Raises:
+            ParameterError: An unknown field (named, with the known ones), a value of the wrong
+                type, or parameters that fail :func:`validate`.
         """
-        top: dict[str, Any] = {}
-        nested: dict[str, dict[str, Any]] = {}
+        tree: dict[str, Any] = {}
         for key, value in changes.items():
-            if "__" in key:
-                section, field = key.split("__", 1)
-                nested.setdefault(section, {})[field] = value
-            else:
-                top[key] = value
-        for section, fields in nested.items():
-            if not hasattr(self, section):
-                raise ParameterError(f"unknown parameter section {section!r}")
-            current = getattr(self, section)
-            names = {f.name for f in dataclasses.fields(current)}
-            for field in fields:
-                if field not in names:
-                    raise ParameterError(f"unknown parameter {section}.{field}")
-            top[section] = dataclasses.replace(current, **fields)
-        new = dataclasses.replace(self, **top)
+            parts = key.split("__")
+            node = tree
+            for part in parts[:-1]:
+                child = node.setdefault(part, {})
+                if not isinstance(child, dict):
+                    raise ParameterError(
+                        f"parameter {shorten('.'.join(parts))}: {part} is given both whole and by field"
+                    )
+                node = child
+            if isinstance(node.get(parts[-1]), dict):
+                raise ParameterError(f"parameter {shorten('.'.join(parts))}: given both whole and by field")
+            node[parts[-1]] = value
+        new = _replace_fields(self, tree, "")
         validate(new)
         return new
 
     def with_mass_scale(self, factor: float) -> LegParameters:
-        """Copy with every mass and inertia multiplied by ``factor`` (geometry unchanged)."""
-        if not (math.isfinite(factor) and factor > 0.0):
-            raise ParameterError(f"mass scale factor must be finite and > 0, got {factor!r}")
+        """Copy with every mass and inertia multiplied by ``factor`` (geometry unchanged).
 
-        def scale(body):
+        Args:
+            factor: Scale of every mass and inertia [-], finite and > 0.
+
+        Returns:
+            The scaled, validated parameters.
+
+        Raises:
+            ParameterError: ``factor`` is not a finite positive number, or a scaled mass or inertia
+                is no longer a finite positive float (e.g. ``1e308`` overflows).
+        """
+        if (
+            isinstance(factor, bool)
+            or not isinstance(factor, numbers.Real)
+            or not (math.isfinite(factor) and factor > 0.0)
+        ):
+            raise ParameterError(f"mass scale factor must be finite and > 0, got {short_repr(factor)}")
+
+        def scale(body: AxialBody | FrameBody) -> AxialBody | FrameBody:
             if isinstance(body, FrameBody):
                 return dataclasses.replace(
                     body,
                     mass=body.mass * factor,
-                    inertia_diag=tuple(v * factor for v in body.inertia_diag),
+                    inertia_diag=tuple(v * factor for v in body.inertia_diag),  # type: ignore[arg-type]
                 )
             return dataclasses.replace(
                 body, mass=body.mass * factor, i_axial=body.i_axial * factor, i_t=body.i_t * factor
             )
 
         inertia = Inertia(**{f.name: scale(getattr(self.inertia, f.name)) for f in dataclasses.fields(Inertia)})
-        return dataclasses.replace(self, inertia=inertia)
+        new = dataclasses.replace(self, inertia=inertia)
+        validate(new, f"mass scale factor {factor!r}")
+        return new
+
+
+def _replace_fields(obj: Any, changes: dict[str, Any], where: str) -> Any:
+    """``dataclasses.replace`` applied along a tree of field names; leaves must be known fields."""
+    names = [f.name for f in dataclasses.fields(obj)]
+    updates: dict[str, Any] = {}
+    for name, value in changes.items():
+        path = f"{where}.{name}" if where else name
+        if name not in names:
+            raise ParameterError(f"unknown parameter {shorten(path)} (known here: {', '.join(names)})")
+        current = getattr(obj, name)
+        if isinstance(value, dict):
+            if not dataclasses.is_dataclass(current):
+                raise ParameterError(
+                    f"unknown parameter {shorten(path + '.' + next(iter(value)))}: {path} has no fields"
+                )
+            updates[name] = _replace_fields(current, value, path)
+        else:
+            updates[name] = value
+    return dataclasses.replace(obj, **updates)
 
 
 # --------------------------------------------------------------------------------------------
@@ -233,24 +279,41 @@ _FRAME_KEYS = {"mass_kg": "mass", "com_xyz_m": "com_xyz", "inertia_diag_kg_m2": 
 _TOP_KEYS = {"geometry", "limits", "inertia", "gravity_m_s2", "nominal_height_m"}
 
 
+#: Most unknown or missing keys one message lists (the rest are counted).
+MAX_KEYS_LISTED = 5
+
+
+def _key_list(keys: list[Any]) -> str:
+    """At most :data:`MAX_KEYS_LISTED` key names, each shortened, and how many more there are."""
+    shown = ", ".join(shorten(str(k), 40) for k in keys[:MAX_KEYS_LISTED])
+    return shown + (f" and {len(keys) - MAX_KEYS_LISTED} more" if len(keys) > MAX_KEYS_LISTED else "")
+
+
 def _check_keys(where: str, mapping: Any, expected: set[str]) -> None:
+    """Raise :class:`ParameterError` unless ``mapping`` is a mapping with exactly the ``expected`` keys."""
     if not isinstance(mapping, dict):
         raise ParameterError(f"{where}: expected a mapping, got {type(mapping).__name__}")
     missing = sorted(expected - set(mapping))
-    unknown = sorted(set(mapping) - expected)
+    unknown = sorted(set(mapping) - expected, key=str)
     if missing:
-        raise ParameterError(f"{where}: missing key(s) {', '.join(missing)}")
+        raise ParameterError(f"{where}: missing key(s) {_key_list(missing)}")
     if unknown:
-        raise ParameterError(f"{where}: unknown key(s) {', '.join(unknown)}")
+        raise ParameterError(f"{where}: unknown key(s) {_key_list(unknown)}")
 
 
 def _number(where: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{where} = {value!r}: expected a number")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ParameterError(f"{where} = {value!r}: must be finite")
-    return value
+    """``value`` as a finite float, or :class:`ParameterError` naming ``where`` and the (shortened) value."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterError(f"{where} = {short_repr(value)}: expected a number")
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond the float range
+        raise ParameterError(
+            f"{where} = {short_repr(value)}: beyond the range of a float (|x| < {1.7976931348623157e308:g})"
+        ) from None
+    if not math.isfinite(number):
+        raise ParameterError(f"{where} = {number!r}: must be finite")
+    return number
 
 
 def _convert(where: str, key: str, value: Any) -> float:
@@ -260,7 +323,7 @@ def _convert(where: str, key: str, value: Any) -> float:
 
 def _triple(where: str, value: Any) -> tuple[float, float, float]:
     if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise ParameterError(f"{where} = {value!r}: expected a list of 3 numbers")
+        raise ParameterError(f"{where} = {short_repr(value)}: expected a list of 3 numbers")
     return tuple(_number(f"{where}[{i}]", v) for i, v in enumerate(value))  # type: ignore[return-value]
 
 
@@ -316,12 +379,45 @@ def _positive(where: str, value: float) -> None:
         raise ParameterError(f"{where} = {value!r}: must be finite and > 0")
 
 
+#: Dataclass of each section field (the rest are numbers, triples or ``com`` = number or None).
+_SECTIONS: dict[str, type] = {
+    "geometry": Geometry,
+    "limits": Limits,
+    "inertia": Inertia,
+    **{f.name: AxialBody for f in dataclasses.fields(Inertia) if f.name != "leg_frame"},
+    "leg_frame": FrameBody,
+}
+
+
+def _check_structure(obj: Any, cls: type, where: str) -> None:
+    """Every section is its dataclass and every value a real number (not a bool), any depth."""
+    if not isinstance(obj, cls):
+        raise ParameterError(f"{where} = {short_repr(obj)}: expected {cls.__name__}")
+    for f in dataclasses.fields(cls):
+        value = getattr(obj, f.name)
+        path = f"{where}.{f.name}" if cls is not LegParameters else f"{where}: {f.name}"
+        if f.name in _SECTIONS and cls in (LegParameters, Inertia):
+            _check_structure(value, _SECTIONS[f.name], path)
+        elif f.name in ("com_xyz", "inertia_diag"):
+            if not isinstance(value, tuple) or len(value) != 3:
+                raise ParameterError(f"{path} = {short_repr(value)}: expected a tuple of 3 numbers")
+            for i, v in enumerate(value):
+                _number(f"{path}[{i}]", v)
+        elif not (f.name == "com" and value is None):
+            _number(path, value)
+
+
 def validate(params: LegParameters, source: str = "parameters") -> None:
     """Check that the parameters describe a physical, assemblable leg.
+
+    Args:
+        params: The parameters to check.
+        source: Name used in error messages (e.g. the file path).
 
     Raises:
         ParameterError: naming the offending parameter, its value and the violated limit.
     """
+    _check_structure(params, LegParameters, source)
     g, lim = params.geometry, params.limits
     for name in ("l", "l1", "l5", "l3", "l6", "l7", "l9", "l10"):
         _positive(f"{source}: geometry.{name}", getattr(g, name))
@@ -393,23 +489,17 @@ def load_parameters(path: str | Path | None = None) -> LegParameters:
             project's assumed ones).
 
     Raises:
-        ParameterError: The file is missing, is not valid YAML, or fails validation.
+        ParameterFileError: The file is missing, unreadable, larger than 256 KiB, binary or not
+            UTF-8, or not valid strict YAML (anchors, aliases, merge keys, duplicate keys and
+            nesting deeper than 16 levels are refused); one line naming the file and the problem.
+        ParameterError: A missing or unknown key, or a value that fails validation (named).
     """
     if path is None:
         text = resources.files("leg_pin").joinpath("data", DEFAULT_PARAMETERS_FILE).read_text()
-        source = DEFAULT_PARAMETERS_FILE
-    else:
-        path = Path(path)
-        try:
-            text = path.read_text()
-        except OSError as exc:
-            raise ParameterFileError(f"cannot read parameter file {path}: {exc}") from exc
-        source = str(path)
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ParameterFileError(f"{source}: not valid YAML: {exc}") from exc
-    return parameters_from_dict(raw, source)
+        raw = parse_strict_yaml(text, DEFAULT_PARAMETERS_FILE, ParameterFileError)
+        return parameters_from_dict(raw, DEFAULT_PARAMETERS_FILE)
+    raw = load_strict_yaml(path, "parameter file", ParameterFileError)
+    return parameters_from_dict(raw, str(path))
 
 
 def default_parameters() -> LegParameters:
