@@ -15,14 +15,19 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import yaml
 
-from ..errors import ModelFileError
+from .._text import read_text_file, short_repr
+from .._yaml import load_strict_yaml
+from ..errors import ModelFileError, ParameterError
 from .description import ACTUATED_JOINTS, FOOT_FRAME, LOOP_CLOSURES, POINT_FRAMES
+from .params import LegParameters, validate
 from .urdf import URDF_NAME, build_urdf
+from .urdf_check import check_model_inertias, read_urdf_inertials
 
 #: Relative singular-value threshold used to count the constraint Jacobian's rank.
 RANK_RTOL = 1e-9
+#: Largest URDF file a loader reads [bytes] (the packaged quadruped's is about 0.2 MB).
+MAX_URDF_BYTES = 32 * 1024 * 1024
 
 
 def urdf_dir() -> Path:
@@ -56,44 +61,49 @@ class LoopSidecar:
 
 
 def read_sidecar(path: str | Path) -> LoopSidecar:
-    """Read and check the structure of a loop-closure sidecar (YAML, safe loader).
+    """Read and check the structure of a loop-closure sidecar (strict YAML, see :mod:`leg_pin._yaml`).
+
+    Args:
+        path: The sidecar file.
+
+    Returns:
+        The loop pairs, their types and the actuated joints.
 
     Raises:
-        ModelFileError: Missing file, invalid YAML, missing or malformed keys.
+        ModelFileError: Missing, unreadable, binary or oversized file, invalid or non-strict YAML
+            (anchors, aliases, merge keys, duplicate keys), missing or malformed keys.
     """
     path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ModelFileError(f"cannot read loop sidecar {path}: {exc}") from exc
-    except yaml.YAMLError as exc:
-        raise ModelFileError(f"loop sidecar {path} is not valid YAML: {exc}") from exc
+    raw = load_strict_yaml(path, "loop sidecar", ModelFileError)
     if not isinstance(raw, dict):
         raise ModelFileError(f"loop sidecar {path}: expected a mapping at top level")
     for key in ("closed_loop", "type", "name_mot"):
         if key not in raw:
             raise ModelFileError(f"loop sidecar {path}: missing key {key!r}")
     pairs = raw["closed_loop"]
-    if not isinstance(pairs, list) or not all(isinstance(p, list) and len(p) == 2 for p in pairs):
-        raise ModelFileError(f"loop sidecar {path}: closed_loop must be a list of [frame, frame] pairs")
+    if not isinstance(pairs, list) or not all(
+        isinstance(p, list) and len(p) == 2 and all(isinstance(name, str) for name in p) for p in pairs
+    ):
+        raise ModelFileError(f"loop sidecar {path}: closed_loop must be a list of [frame, frame] pairs of names")
     types = raw["type"]
     if not isinstance(types, list) or len(types) != len(pairs):
         raise ModelFileError(
-            f"loop sidecar {path}: type must list one entry per closed_loop pair ({len(pairs)}), got {types!r}"
+            f"loop sidecar {path}: type must list one entry per closed_loop pair ({len(pairs)}), "
+            f"got {short_repr(types)}"
         )
-    types = [str(t).lower() for t in types]
-    for t in types:
+    kinds = [t.lower() if isinstance(t, str) else t for t in types]
+    for t in kinds:
         if t not in ("3d", "6d"):
-            raise ModelFileError(f"loop sidecar {path}: unknown loop type {t!r} (expected 3d or 6d)")
+            raise ModelFileError(f"loop sidecar {path}: unknown loop type {short_repr(t)} (expected 3d or 6d)")
     motors = raw["name_mot"]
     if not isinstance(motors, list) or not all(isinstance(m, str) for m in motors):
         raise ModelFileError(f"loop sidecar {path}: name_mot must be a list of joint names")
-    return LoopSidecar([(str(a), str(b)) for a, b in pairs], types, motors)
+    return LoopSidecar([(a, b) for a, b in pairs], kinds, motors)
 
 
 def _frame_id(model: pin.Model, name: str, where: str) -> int:
     if not model.existFrame(name):
-        raise ModelFileError(f"{where}: frame {name!r} is not in the URDF")
+        raise ModelFileError(f"{where}: frame {short_repr(name)} is not in the URDF")
     return model.getFrameId(name)
 
 
@@ -157,16 +167,22 @@ def build_closed_loop_model(
         root_joint: Optional root joint (e.g. ``pin.JointModelFreeFlyer()``).
 
     Raises:
-        ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
+        ModelFileError: A missing, unreadable, binary or oversized file; an inertial that is not
+            physical or that the URDF parser dropped (see :mod:`leg_pin.model.urdf_check`); a
+            sidecar naming a frame or joint the URDF lacks.
     """
     urdf_path, sidecar_path = Path(urdf_path), Path(sidecar_path)
     if not urdf_path.is_file():
         raise ModelFileError(f"URDF file {urdf_path} does not exist")
+    text = read_text_file(urdf_path, "URDF file", ModelFileError, MAX_URDF_BYTES)
+    where = f"URDF {urdf_path}"
+    file_mass_kg = sum(inertial.mass for inertial in read_urdf_inertials(text, where))
     sidecar = read_sidecar(sidecar_path)
-    if root_joint is None:
-        model = pin.buildModelFromUrdf(str(urdf_path))
-    else:
-        model = pin.buildModelFromUrdf(str(urdf_path), root_joint)
+    try:
+        model = pin.buildModelFromXML(text) if root_joint is None else pin.buildModelFromXML(text, root_joint)
+    except (RuntimeError, ValueError) as exc:
+        raise ModelFileError(f"{where}: Pinocchio cannot build a model: {' '.join(str(exc).split())[:200]}") from None
+    check_model_inertias(model, where, file_mass_kg)
     return assemble_closed_loop_model(model, sidecar, f"loop sidecar {sidecar_path}")
 
 
@@ -215,7 +231,7 @@ def _leg_from_built(built: ClosedLoopModel, urdf_path: Path) -> ClosedLoopLeg:
     )
 
 
-def leg_from_parameters(params) -> ClosedLoopLeg:
+def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
     """Build the leg's closed-loop model in memory from (possibly varied) parameters.
 
     The URDF text is generated and parsed without touching the disk, so a parameter study can
@@ -223,8 +239,16 @@ def leg_from_parameters(params) -> ClosedLoopLeg:
 
     Args:
         params: :class:`~leg_pin.model.params.LegParameters`.
+
+    Raises:
+        ParameterError: ``params`` is not a :class:`~leg_pin.model.params.LegParameters` or fails
+            :func:`~leg_pin.model.params.validate`.
     """
+    if not isinstance(params, LegParameters):
+        raise ParameterError(f"leg_from_parameters: expected LegParameters, got {type(params).__name__}")
+    validate(params, "leg_from_parameters")
     model = pin.buildModelFromXML(build_urdf(params))
+    check_model_inertias(model, "generated URDF")
     sidecar = LoopSidecar(list(LOOP_CLOSURES), ["3d"] * len(LOOP_CLOSURES), list(ACTUATED_JOINTS))
     return _leg_from_built(assemble_closed_loop_model(model, sidecar, "generated sidecar"), Path("<generated>"))
 

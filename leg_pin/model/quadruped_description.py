@@ -16,8 +16,9 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import yaml
 
+from .._text import short_repr
+from .._yaml import load_strict_yaml, parse_strict_yaml
 from ..errors import LegPinError, ParameterError, ParameterFileError
 from .description import (
     ACTUATED_JOINTS,
@@ -101,19 +102,20 @@ def load_quadruped_parameters(path: str | Path | None = None, leg: LegParameters
         leg: Leg parameters (default: the packaged ones).
 
     Raises:
+        ParameterFileError: The file is missing, unreadable, too large, binary or not UTF-8, or not
+            valid strict YAML (see :mod:`leg_pin._yaml`).
         ParameterError: Missing/unknown key, non-physical value, or a trunk lighter than zero.
     """
+    if leg is not None and not isinstance(leg, LegParameters):
+        raise ParameterError(f"leg parameters: expected LegParameters, got {type(leg).__name__}")
     if path is None:
-        text, source = resources.files("leg_pin").joinpath("data", "quadruped.yaml").read_text(), "quadruped.yaml"
+        source = "quadruped.yaml"
+        raw = parse_strict_yaml(
+            resources.files("leg_pin").joinpath("data", source).read_text(), source, ParameterFileError
+        )
     else:
-        try:
-            text, source = Path(path).read_text(), str(path)
-        except OSError as exc:
-            raise ParameterFileError(f"cannot read parameter file {path}: {exc}") from exc
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ParameterFileError(f"{source}: not valid YAML: {exc}") from exc
+        source = str(path)
+        raw = load_strict_yaml(Path(path), "parameter file", ParameterFileError)
     _check_keys(source, raw, {"trunk", "hips"})
     _check_keys(f"{source}: trunk", raw["trunk"], {"size_m", "robot_weight_n"})
     _check_keys(f"{source}: hips", raw["hips"], {"x_m", "y_m", "z_m"})
@@ -130,7 +132,28 @@ def load_quadruped_parameters(path: str | Path | None = None, leg: LegParameters
 
 
 def validate_quadruped(params: QuadrupedParameters, source: str = "quadruped parameters") -> None:
-    """Check the trunk and hips describe a buildable robot (positive sizes, positive trunk mass)."""
+    """Check the trunk and hips describe a buildable robot (positive sizes, positive trunk mass).
+
+    Args:
+        params: The quadruped parameters.
+        source: Name used in error messages (e.g. the file path).
+
+    Raises:
+        ParameterError: Naming the offending parameter, its value and the violated limit.
+    """
+    if not isinstance(params.leg, LegParameters):
+        raise ParameterError(f"{source}: leg = {short_repr(params.leg)}: expected LegParameters")
+    if not isinstance(params.trunk_size, tuple) or len(params.trunk_size) != 3:
+        raise ParameterError(f"{source}: trunk.size_m = {short_repr(params.trunk_size)}: expected 3 numbers")
+    for i, value in enumerate(params.trunk_size):
+        _number(f"{source}: trunk.size_m[{i}]", value)
+    for name, value in (
+        ("trunk.robot_weight_n", params.robot_weight),
+        ("hips.x_m", params.hip_x),
+        ("hips.y_m", params.hip_y),
+        ("hips.z_m", params.hip_z),
+    ):
+        _number(f"{source}: {name}", value)
     for i, axis in enumerate("xyz"):
         _positive(f"{source}: trunk.size_m[{i}] ({axis})", params.trunk_size[i])
     _positive(f"{source}: trunk.robot_weight_n", params.robot_weight)
@@ -143,6 +166,12 @@ def validate_quadruped(params: QuadrupedParameters, source: str = "quadruped par
             f"{source}: trunk.robot_weight_n = {params.robot_weight!r} N gives a trunk mass of "
             f"{params.trunk_mass:.3f} kg: must exceed the weight of four legs "
             f"({4 * params.leg.inertia.total_mass() * params.leg.gravity:.1f} N)"
+        )
+    sx, sy, sz = params.trunk_size
+    if not math.isfinite(params.trunk_mass * (max(sx, sy, sz) ** 2)):
+        raise ParameterError(
+            f"{source}: trunk.size_m = {params.trunk_size!r} m with a trunk mass of {params.trunk_mass:g} kg: "
+            "the trunk's inertia overflows the float range"
         )
 
 

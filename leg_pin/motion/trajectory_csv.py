@@ -13,6 +13,10 @@ Python's ``repr`` (shortest text that reads back to the same double), so a round
 :func:`write_csv` refuses non-finite values, non-increasing time and an output folder that does not
 exist, and writes through a temporary file renamed into place (never a half-written file).
 :func:`read_csv` checks the header, that every value is a finite number and that time increases.
+A UTF-8 byte-order mark (spreadsheet exports) is accepted. Both functions bound the work a file can
+cause: at most :data:`MAX_ROWS` samples spanning at most :data:`MAX_TIME_SPAN_S` seconds, and
+:func:`read_csv` refuses a file larger than :data:`MAX_CSV_BYTES`, binary or non-UTF-8 content and
+a field longer than the csv module's limit, each with a message naming the file and the limit.
 """
 
 from __future__ import annotations
@@ -23,9 +27,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .._atomic import write_atomic
-from ..errors import TrajectoryFileError
+from .._atomic import check_output_writable, write_atomic
+from .._text import short_repr
+from ..errors import OutputPathError, TrajectoryFileError
 from .gait import FootTrajectory
+
+#: Most samples (data rows) a gait CSV may hold.
+MAX_ROWS = 1_000_000
+#: Longest time span t[-1] - t[0] of a gait CSV [s].
+MAX_TIME_SPAN_S = 3600.0
+#: Largest gait CSV file :func:`read_csv` reads [bytes] (MAX_ROWS rows of 22 numbers fit).
+MAX_CSV_BYTES = 1024 * 1024 * 1024
 
 #: Cylinder names in column order (upper = AB, lower = CD, swing = KN).
 CYLINDER_NAMES = ("upper", "lower", "swing")
@@ -80,15 +92,22 @@ class GaitTable:
 
 
 def check_output_path(path: str | Path) -> Path:
-    """Return ``path`` as a Path if a file can be written there (its folder exists, it is not a
-    folder itself); raise :class:`TrajectoryFileError` otherwise."""
-    path = Path(path)
-    folder = path.parent
-    if not folder.is_dir():
-        raise TrajectoryFileError(f"cannot write {path}: output folder {folder} does not exist")
-    if path.is_dir():
-        raise TrajectoryFileError(f"cannot write {path}: it is a folder")
-    return path
+    """Check up front that a gait CSV can be written at ``path``.
+
+    Args:
+        path: The output file.
+
+    Returns:
+        ``path`` as a Path.
+
+    Raises:
+        TrajectoryFileError: The folder is missing or not writable, the path is a folder, a
+            read-only file or a special file (see :func:`leg_pin._atomic.check_output_writable`).
+    """
+    try:
+        return check_output_writable(path)
+    except OutputPathError as exc:
+        raise TrajectoryFileError(str(exc)) from None
 
 
 def _group(name: str, values, n: int) -> np.ndarray:
@@ -102,6 +121,8 @@ def _check_table(table: np.ndarray, what: str, label) -> None:
     """Finite values and strictly increasing time in an (N, 22) table; ``label(i)`` names row i."""
     if table.shape[0] == 0:
         raise TrajectoryFileError(f"{what}: no samples")
+    if table.shape[0] > MAX_ROWS:
+        raise TrajectoryFileError(f"{what}: {table.shape[0]} samples, more than the limit of {MAX_ROWS}")
     bad = ~np.isfinite(table)
     if bad.any():
         i, j = (int(k) for k in np.argwhere(bad)[0])
@@ -113,6 +134,12 @@ def _check_table(table: np.ndarray, what: str, label) -> None:
         raise TrajectoryFileError(
             f"{what}: time must increase strictly, but {label(i + 1)} has t = {table[i + 1, 0]!r} s "
             f"after t = {table[i, 0]!r} s"
+        )
+    span = float(table[-1, 0] - table[0, 0])
+    if not span <= MAX_TIME_SPAN_S:  # also catches an overflowing difference (inf)
+        raise TrajectoryFileError(
+            f"{what}: time spans {span:g} s (t = {table[0, 0]!r} ... {table[-1, 0]!r} s), more than the limit "
+            f"of {MAX_TIME_SPAN_S:g} s"
         )
 
 
@@ -131,7 +158,9 @@ def write_csv(path: str | Path, traj: FootTrajectory, lengths, ldot, tau) -> Pat
 
     Raises:
         TrajectoryFileError: Missing output folder, wrong shapes, a non-finite value (naming the
-            column and row) or non-increasing time. Nothing is written in that case.
+            column and row), non-increasing time, more than :data:`MAX_ROWS` samples or a time
+            span over :data:`MAX_TIME_SPAN_S`. Nothing is written in that case.
+        OutputPathError: The file cannot be written (read-only, a special file, disk full).
     """
     path = check_output_path(path)
     t = np.asarray(traj.t, dtype=float)
@@ -168,21 +197,51 @@ def read_csv(path: str | Path) -> GaitTable:
         The :class:`GaitTable`.
 
     Raises:
-        TrajectoryFileError: Missing file, missing or duplicated column (named), a row with the
-            wrong number of fields, a value that is not a finite number (naming row and column),
-            no data rows, or time not strictly increasing.
+        TrajectoryFileError: Missing, unreadable, binary, non-UTF-8 or oversized file, a field
+            longer than the csv module's limit, missing or duplicated column (named), a row with
+            the wrong number of fields, a value that is not a finite number (naming row and
+            column), no data rows or more than :data:`MAX_ROWS`, time not strictly increasing or
+            spanning more than :data:`MAX_TIME_SPAN_S`.
     """
     path = Path(path)
     if not path.is_file():
         raise TrajectoryFileError(f"gait CSV {path} does not exist or is not a file")
-    with path.open(newline="") as handle:
-        rows = list(csv.reader(handle))
+    try:
+        size = path.stat().st_size
+        with path.open("rb") as raw:
+            head = raw.read(8192)
+    except OSError as exc:
+        raise TrajectoryFileError(f"cannot read gait CSV {path}: {exc.strerror or exc}") from exc
+    if size > MAX_CSV_BYTES:
+        raise TrajectoryFileError(f"gait CSV {path} has {size} bytes, more than the limit of {MAX_CSV_BYTES}")
+    if b"\0" in head:
+        raise TrajectoryFileError(f"gait CSV {path} is binary, not text (NUL byte at offset {head.index(0)})")
+    reader = None
+    try:
+        with path.open(newline="", encoding="utf-8-sig") as handle:
+            reader = csv.reader(handle)
+            rows: list[list[str]] = []
+            for row in reader:
+                if len(rows) > MAX_ROWS:  # header + MAX_ROWS data rows already read
+                    raise TrajectoryFileError(f"{path}: more than the limit of {MAX_ROWS} samples")
+                rows.append(row)
+    except UnicodeDecodeError as exc:
+        line = reader.line_num + 1 if reader is not None else 1
+        raise TrajectoryFileError(
+            f"gait CSV {path} is not UTF-8 text (byte 0x{exc.object[exc.start]:02x} near line {line})"
+        ) from None
+    except csv.Error as exc:
+        line = reader.line_num if reader is not None else 1
+        raise TrajectoryFileError(f"{path}: line {line}: {exc}") from None
+    except OSError as exc:
+        raise TrajectoryFileError(f"cannot read gait CSV {path}: {exc.strerror or exc}") from exc
     if not rows:
         raise TrajectoryFileError(f"{path}: empty file (expected a header row: {','.join(COLUMNS)})")
     header = [name.strip() for name in rows[0]]
     duplicated = sorted({name for name in header if header.count(name) > 1})
     if duplicated:
-        raise TrajectoryFileError(f"{path}: duplicated column(s) {', '.join(duplicated)} in the header")
+        shown = ", ".join(short_repr(name, 30)[1:-1] for name in duplicated[:5])
+        raise TrajectoryFileError(f"{path}: duplicated column(s) {shown} in the header")
     missing = [name for name in COLUMNS if name not in header]
     if missing:
         raise TrajectoryFileError(
@@ -202,7 +261,7 @@ def read_csv(path: str | Path) -> GaitTable:
                 table[r, j] = float(row[k])
             except ValueError:
                 raise TrajectoryFileError(
-                    f"{path}: line {line}, column {COLUMNS[j]!r}: {row[k]!r} is not a number"
+                    f"{path}: line {line}, column {COLUMNS[j]!r}: {short_repr(row[k])} is not a number"
                 ) from None
     _check_table(table, str(path), lambda i: f"line {i + 2}")  # data row i sits on file line i + 2
     arrays = {"t": table[:, 0].copy()}
