@@ -34,7 +34,7 @@ def short_repr(value: object, limit: int = SHORT_REPR_CHARS) -> str:
         The shortened representation (``...`` marks a cut).
     """
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 128:
-        return f"<integer of about {int(value.bit_length() * 0.30103) + 1} digits>"
+        return f"<integer of about {int((value.bit_length() - 1) * 0.30103) + 1} digits>"
     try:
         text = _REPR.repr(value)
     except Exception:  # a repr that fails must not hide the error being reported

@@ -128,14 +128,15 @@ def _check_table(table: np.ndarray, what: str, label) -> None:
         i, j = (int(k) for k in np.argwhere(bad)[0])
         at = f"t = {table[i, 0]!r} s" if np.isfinite(table[i, 0]) else "time not finite"
         raise TrajectoryFileError(f"{what}: column {COLUMNS[j]!r} is not finite at {label(i)} ({at}): {table[i, j]!r}")
-    steps = np.diff(table[:, 0])
+    with np.errstate(over="ignore"):  # a difference beyond the float range is inf: refused below
+        steps = np.diff(table[:, 0])
     if (steps <= 0.0).any():
         i = int(np.flatnonzero(steps <= 0.0)[0])
         raise TrajectoryFileError(
             f"{what}: time must increase strictly, but {label(i + 1)} has t = {table[i + 1, 0]!r} s "
             f"after t = {table[i, 0]!r} s"
         )
-    span = float(table[-1, 0] - table[0, 0])
+    span = float(table[-1, 0]) - float(table[0, 0])
     if not span <= MAX_TIME_SPAN_S:  # also catches an overflowing difference (inf)
         raise TrajectoryFileError(
             f"{what}: time spans {span:g} s (t = {table[0, 0]!r} ... {table[-1, 0]!r} s), more than the limit "
