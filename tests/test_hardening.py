@@ -580,16 +580,16 @@ NASTY = [
 @st.composite
 def mutated_parameter_text(draw):
     lines = PARAMS_TEXT.splitlines()
-    value_lines = [
-        i for i, line in enumerate(lines) if re.match(r"\s*\w+:\s*\S", line) and not line.lstrip().startswith("#")
-    ]
     for _ in range(draw(st.integers(1, 3))):
         kind = draw(st.sampled_from(["value", "delete", "duplicate", "insert", "indent"]))
-        i = draw(st.sampled_from(value_lines)) if kind == "value" else draw(st.integers(0, len(lines) - 1))
-        if kind == "value" and i < len(lines):
+        value_lines = [i for i, line in enumerate(lines) if re.match(r"\s*\w+:\s*[^\s#]", line)]
+        if kind == "value" and value_lines:
+            i = draw(st.sampled_from(value_lines))
             key, _, _ = lines[i].partition(":")
             lines[i] = f"{key}: {draw(st.sampled_from(NASTY) | st.text(max_size=20))}"
-        elif kind == "delete":
+            continue
+        i = draw(st.integers(0, len(lines) - 1))
+        if kind == "delete":
             del lines[i]
         elif kind == "duplicate":
             lines.insert(i, lines[i])
