@@ -22,6 +22,8 @@ a field longer than the csv module's limit, each with a message naming the file 
 from __future__ import annotations
 
 import csv
+from array import array
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -185,6 +187,54 @@ def write_csv(path: str | Path, traj: FootTrajectory, lengths, ldot, tau) -> Pat
     return path
 
 
+def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
+    """Header check, then every data row parsed straight into floats: an (N, 22) table in file order.
+
+    Rows are converted as they are read (8 bytes per value held, not the text), blank rows are
+    tolerated at the end only, and reading stops past :data:`MAX_ROWS` data rows.
+    """
+    first = next(reader, None)
+    if first is None:
+        raise TrajectoryFileError(f"{path}: empty file (expected a header row: {','.join(COLUMNS)})")
+    header = [name.strip() for name in first]
+    duplicated = sorted({name for name in header if header.count(name) > 1})
+    if duplicated:
+        shown = ", ".join(short_repr(name, 30)[1:-1] for name in duplicated[:5])
+        raise TrajectoryFileError(f"{path}: duplicated column(s) {shown} in the header")
+    missing = [name for name in COLUMNS if name not in header]
+    if missing:
+        raise TrajectoryFileError(
+            f"{path}: missing column(s) {', '.join(missing)} in the header (expected {','.join(COLUMNS)})"
+        )
+    index = [header.index(name) for name in COLUMNS]
+    values = array("d")
+    blank: tuple[list[str], int] | None = None  # first blank row since the last data row, and its line
+    line = 1  # 1-based line number in the file (one row per line)
+
+    def parse(row: list[str], line: int) -> None:
+        if len(row) != len(header):
+            raise TrajectoryFileError(f"{path}: line {line} has {len(row)} fields, the header has {len(header)}")
+        for j, k in enumerate(index):
+            try:
+                values.append(float(row[k]))
+            except ValueError:
+                raise TrajectoryFileError(
+                    f"{path}: line {line}, column {COLUMNS[j]!r}: {short_repr(row[k])} is not a number"
+                ) from None
+
+    for row in reader:
+        line += 1
+        if not any(field.strip() for field in row):
+            blank = blank or (row, line)
+            continue
+        if blank is not None:  # a blank row inside the data: refused as that row
+            parse(*blank)
+        if len(values) >= MAX_ROWS * len(COLUMNS):
+            raise TrajectoryFileError(f"{path}: more than the limit of {MAX_ROWS} samples (line {line})")
+        parse(row, line)
+    return np.frombuffer(values, dtype=float).reshape(-1, len(COLUMNS)).copy()
+
+
 def read_csv(path: str | Path) -> GaitTable:
     """Read and validate a gait CSV.
 
@@ -221,11 +271,9 @@ def read_csv(path: str | Path) -> GaitTable:
     try:
         with path.open(newline="", encoding="utf-8-sig") as handle:
             reader = csv.reader(handle)
-            rows: list[list[str]] = []
-            for row in reader:
-                if len(rows) > MAX_ROWS:  # header + MAX_ROWS data rows already read
-                    raise TrajectoryFileError(f"{path}: more than the limit of {MAX_ROWS} samples")
-                rows.append(row)
+            table = _parse_rows(path, reader)
+    except TrajectoryFileError:
+        raise
     except UnicodeDecodeError as exc:
         line = reader.line_num + 1 if reader is not None else 1
         raise TrajectoryFileError(
@@ -236,34 +284,6 @@ def read_csv(path: str | Path) -> GaitTable:
         raise TrajectoryFileError(f"{path}: line {line}: {exc}") from None
     except OSError as exc:
         raise TrajectoryFileError(f"cannot read gait CSV {path}: {exc.strerror or exc}") from exc
-    if not rows:
-        raise TrajectoryFileError(f"{path}: empty file (expected a header row: {','.join(COLUMNS)})")
-    header = [name.strip() for name in rows[0]]
-    duplicated = sorted({name for name in header if header.count(name) > 1})
-    if duplicated:
-        shown = ", ".join(short_repr(name, 30)[1:-1] for name in duplicated[:5])
-        raise TrajectoryFileError(f"{path}: duplicated column(s) {shown} in the header")
-    missing = [name for name in COLUMNS if name not in header]
-    if missing:
-        raise TrajectoryFileError(
-            f"{path}: missing column(s) {', '.join(missing)} in the header (expected {','.join(COLUMNS)})"
-        )
-    index = [header.index(name) for name in COLUMNS]
-    data = rows[1:]
-    while data and not any(field.strip() for field in data[-1]):  # tolerate trailing blank lines
-        data.pop()
-    table = np.empty((len(data), len(COLUMNS)))
-    for r, row in enumerate(data):
-        line = r + 2  # 1-based line number in the file
-        if len(row) != len(header):
-            raise TrajectoryFileError(f"{path}: line {line} has {len(row)} fields, the header has {len(header)}")
-        for j, k in enumerate(index):
-            try:
-                table[r, j] = float(row[k])
-            except ValueError:
-                raise TrajectoryFileError(
-                    f"{path}: line {line}, column {COLUMNS[j]!r}: {short_repr(row[k])} is not a number"
-                ) from None
     _check_table(table, str(path), lambda i: f"line {i + 2}")  # data row i sits on file line i + 2
     arrays = {"t": table[:, 0].copy()}
     col = 1
