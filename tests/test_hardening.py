@@ -632,3 +632,29 @@ def test_default_loaders_still_agree_with_the_packaged_files():
     assert raw["geometry"]["l_m"] == default_parameters().geometry.l
     assert load_quadruped_parameters().robot_weight == yaml.safe_load(QUADRUPED_TEXT)["trunk"]["robot_weight_n"]
     assert loader.MAX_URDF_BYTES > LEG_URDF.stat().st_size
+
+
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        (
+            "robot_weight_n: ",
+            "robot_weight_n: " + "9" * 400 + " #",
+            "trunk.robot_weight_n = <integer of about 400 digits>",
+        ),
+        ("size_m: ", "size_m: [1.0e+200, 0.4, 0.2] #", "the trunk's inertia overflows the float range"),
+        ("x_m: ", "x_m: .nan #", "hips.x_m = nan: must be finite"),
+    ],
+)
+def test_quadruped_file_values_at_the_edges_name_the_key(tmp_path, old, new, message):
+    lines = QUADRUPED_TEXT.splitlines()
+    i = next(k for k, line in enumerate(lines) if line.strip().startswith(old))
+    indent = lines[i][: len(lines[i]) - len(lines[i].lstrip())]
+    lines[i] = indent + new
+    path = tmp_path / "q.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ParameterError) as info:
+        load_quadruped_parameters(path)
+    assert message in _one_line(info.value)
+    with pytest.raises(ParameterError, match="expected LegParameters, got str"):
+        load_quadruped_parameters(None, leg="leg")  # type: ignore[arg-type]

@@ -168,7 +168,8 @@ def validate_quadruped(params: QuadrupedParameters, source: str = "quadruped par
             f"({4 * params.leg.inertia.total_mass() * params.leg.gravity:.1f} N)"
         )
     sx, sy, sz = params.trunk_size
-    if not math.isfinite(params.trunk_mass * (max(sx, sy, sz) ** 2)):
+    largest = max(sx, sy, sz)
+    if not math.isfinite(params.trunk_mass * largest * largest):  # float ** would raise OverflowError
         raise ParameterError(
             f"{source}: trunk.size_m = {params.trunk_size!r} m with a trunk mass of {params.trunk_mass:g} kg: "
             "the trunk's inertia overflows the float range"
