@@ -51,8 +51,11 @@ def _is_read_only(st: os.stat_result, target: Path) -> bool:
 
 
 def _reaches_proc(path: Path) -> bool:
-    """The path, or a link on its way, lies under /proc: an open file of a process (/dev/stdout,
-    /dev/fd/N, /proc/self/fd/N), which is a stream to write to, not a file to replace."""
+    """Whether the path, or a link on its way, lies under /proc.
+
+    Such a path is an open file of a process (``/dev/stdout``, ``/dev/fd/N``, ``/proc/self/fd/N``):
+    a stream to write to, not a file to replace.
+    """
     current = Path(os.path.abspath(path))
     for _ in range(40):
         if current.parts[1:2] == ("proc",):

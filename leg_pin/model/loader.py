@@ -269,8 +269,16 @@ def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | Non
 
 
 def loop_residuals(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:
-    """Position error of every loop at ``q``: (n_loops, 3), frame 1 minus frame 2 in the hip
-    frame [m]. Runs the forward kinematics."""
+    """Position error of every loop at ``q``, frame 1 minus frame 2 in the hip frame [m].
+
+    Args:
+        leg: The closed-loop model.
+        data: Its data (the forward kinematics is run into it).
+        q: Configuration, (nq,).
+
+    Returns:
+        (n_loops, 3) residuals [m].
+    """
     pin.framesForwardKinematics(leg.model, data, q)
     out = np.empty((len(leg.loop_frames), 3))
     for k, (a, b) in enumerate(leg.loop_frames):
@@ -318,6 +326,7 @@ class Diagnosis:
     actuated_full_rank: bool
 
     def __str__(self) -> str:
+        """One line: rows, rank, mobility, largest residual and whether the actuation is singular."""
         return (
             f"constraint rows {self.rows}, rank {self.rank} ({self.redundant_rows} redundant), tree dof {self.nv}, "
             f"mobility {self.mobility}, largest loop residual {self.max_residual_m:.3e} m, "

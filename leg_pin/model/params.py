@@ -127,8 +127,11 @@ class Inertia:
     leg_frame: FrameBody
 
     def total_mass(self) -> float:
-        """Mass of the whole leg [kg]: 3 barrels, 3 rods, 2 cranks, 2 + 2 rods, foot, collar,
-        leg frame."""
+        """Mass of the whole leg [kg].
+
+        Returns:
+            3 barrels, 3 rods, 2 cranks, 2 + 2 rods, foot, collar and leg frame together [kg].
+        """
         return (
             3 * (self.barrel.mass + self.piston_rod.mass)
             + 2 * (self.crank.mass + self.cross_rod.mass + self.end_rod.mass)

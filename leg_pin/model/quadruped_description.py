@@ -1,5 +1,6 @@
-"""The whole quadruped's description: a box trunk carrying four hybrid legs (left legs as the
-single leg, right legs mirrored in the trunk's XZ plane), and its loop closures.
+"""The whole quadruped's description: a box trunk carrying four hybrid legs, and its loop closures.
+
+Left legs are the single leg, right legs the single leg mirrored in the trunk's XZ plane.
 
 Parameters come from ``leg_pin/data/quadruped.yaml`` (trunk, hips) plus the leg's own file. The
 trunk mass is what makes the robot's total weight equal ``robot_weight_n`` (m g of the energy

@@ -82,6 +82,7 @@ class GaitTable:
     tau: np.ndarray
 
     def __len__(self) -> int:
+        """Number of samples N."""
         return self.t.shape[0]
 
     def columns(self) -> dict[str, np.ndarray]:
