@@ -10,17 +10,8 @@ import pytest
 from conftest import assert_close, random_reachable_feet
 
 from leg_pin.dynamics import lagrangian
-from leg_pin.dynamics.pinocchio_model import (
-    BlockTriangular,
-    LegDynamics,
-    _condition,
-    foot_mass_matrix,
-    forward_dynamics,
-    inverse_dynamics,
-    kinetic_energy,
-    potential_energy,
-    velocity_map,
-)
+from leg_pin.dynamics._block_triangular import BlockTriangular, condition_estimate
+from leg_pin.dynamics.pinocchio_model import LegDynamics
 from leg_pin.errors import LegPinError, SingularityError, WorkspaceError
 from leg_pin.model.configuration import configuration_from_pose
 from leg_pin.model.kinematics import forward_kinematics, inverse_kinematics, reachable
@@ -142,7 +133,7 @@ def test_jacobians_and_time_variation_match_pinocchio(dyn):
 def test_block_triangular_inverse_matches_dense(dyn):
     fm = dyn._foot_map(random_reachable_feet(10, seed=8))
     assert_close(fm.t_inv, np.linalg.inv(fm.t), rtol=1e-12, what="block inverse of the foot map")
-    assert sorted(k for _, k in dyn._blocks.blocks) == [1, 2, 2, 2, 8]  # hip roll, 3 loops of 2, pantograph
+    assert sorted(k for _, k in dyn._foot_index.blocks.blocks) == [1, 2, 2, 2, 8]  # hip roll, 3 loops of 2, pantograph
     # A random matrix with hidden dense diagonal blocks (sizes 1, 3, 2, 1, 2), scrambled.
     rng = np.random.default_rng(7)
     sizes = [1, 3, 2, 1, 2]
@@ -214,7 +205,7 @@ def test_tau_is_unique_and_the_constrained_equation_holds(dyn, case):
 
 def test_constraint_dynamics_returns_the_foot_acceleration(dyn, case):
     (p, v, a, f), res = case
-    fwd = forward_dynamics(dyn.leg, res.q, res.qdot, res.tau, f, params=dyn.params)
+    fwd = dyn.forward_dynamics(res.q, res.qdot, res.tau, f)
     assert_close(fwd.foot_acceleration, a, rtol=1e-8, what="pin.constraintDynamics foot acceleration")
     assert_close(fwd.qddot, res.qddot, rtol=1e-8, what="pin.constraintDynamics qddot")
     assert (fwd.iterations <= 10).all()
@@ -239,7 +230,7 @@ def test_power_balance(dyn):
     for dt in (-h, h):
         pp, vv, aa, ff = sinusoid(t + dt)
         r = dyn.inverse_dynamics(pp, vv, aa, ff)
-        energy.append(kinetic_energy(dyn.leg, r.q, r.qdot, dyn.params) + potential_energy(dyn.leg, r.q, dyn.params))
+        energy.append(dyn.kinetic_energy(r.q, r.qdot) + dyn.potential_energy(r.q))
     de_dt = (energy[1] - energy[0]) / (2 * h)
     scale = max(np.abs(res.tau * res.ldot).max(), np.abs(f * v).max())
     assert scale > 100.0  # the cylinders and the ground do real work; most of it cancels
@@ -249,7 +240,7 @@ def test_power_balance(dyn):
 def test_energies_and_foot_mass_matrix(dyn, case):
     (p, v, _, _), res = case
     kin = dyn.kinetic_energy(res.q, res.qdot)
-    d = foot_mass_matrix(dyn.leg, p, dyn.params)
+    d = dyn.foot_mass_matrix(p)
     assert_close(d, np.swapaxes(d, 1, 2), atol=0.0, rtol=1e-14, what="D symmetric")
     assert (np.linalg.eigvalsh(d) > 0).all()
     assert_close(0.5 * np.einsum("ni,nij,nj->n", v, d, v), kin, rtol=1e-12, what="T = 1/2 v^T D v")
@@ -262,13 +253,13 @@ def test_energies_and_foot_mass_matrix(dyn, case):
 
 def test_velocity_map_against_finite_differences(dyn):
     feet = random_reachable_feet(20, seed=12)
-    gv = velocity_map(dyn.leg, feet, dyn.params)
+    gv = dyn.velocity_map(feet)
     # Far from the singularity threshold everywhere in the workspace.
     wide = random_reachable_feet(400, seed=13)
     fm = dyn._foot_map(wide)
     gv_wide = fm.z[:, dyn.idx_v]
-    assert _condition(fm.t, fm.t_inv).max() < 1e2
-    assert _condition(gv_wide, np.linalg.inv(gv_wide)).max() < 1e3
+    assert condition_estimate(fm.t, fm.t_inv).max() < 1e2
+    assert condition_estimate(gv_wide, np.linalg.inv(gv_wide)).max() < 1e3
     h = 1e-6
     fd = np.empty_like(gv)
     for j in range(3):
@@ -287,7 +278,7 @@ def test_agrees_with_the_hand_derived_model(dyn, spec):
     """GV, D, T, U and tau against leg_pin.dynamics.lagrangian along whole gaits, <= 1e-9 relative to the
     largest |value| of each quantity."""
     traj = gait_trajectory(spec, samples=101)
-    res = inverse_dynamics(dyn.leg, traj.p, traj.v, traj.a, traj.f_ground, dyn.params)
+    res = dyn.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
     hand = lagrangian.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, dyn.params)
     assert_close(res.tau, hand.tau, rtol=1e-9, what="tau")
     assert_close(res.ldot, hand.ldot, rtol=1e-9, what="l_dot")
@@ -349,7 +340,7 @@ def test_singular_configuration_is_reported(dyn, params):
     # A degenerate foot map (singular diagonal block) gives a non-finite estimate, also reported.
     t = np.broadcast_to(np.eye(15), (2, 15, 15)).copy()
     t[1, 5, 5] = 0.0
-    cond = _condition(t, dyn._blocks.inverse(t))
+    cond = condition_estimate(t, dyn._foot_index.blocks.inverse(t))
     assert cond[0] == 1.0 and not np.isfinite(cond[1])
     with pytest.raises(SingularityError, match="sample 1"):
         dyn._check_singular(cond, "test map", np.zeros((2, 3)))

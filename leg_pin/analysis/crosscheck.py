@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dynamics import lagrangian
-from ..dynamics.pinocchio_model import leg_dynamics
+from ..dynamics.pinocchio_model import LegDynamics
 from ..model.loader import ClosedLoopLeg, load_leg
 from ..model.params import LegParameters, default_parameters
 from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
@@ -121,7 +121,7 @@ def run_case(
     check_workspace(traj, params)
     p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
     hand = lagrangian.inverse_dynamics(p, v, a, f, params)
-    dyn = leg_dynamics(leg, params)
+    dyn = LegDynamics(leg, params)
     pin_result = dyn.inverse_dynamics(p, v, a, f)
     z = pin_result.trajectory.z_map  # foot velocity -> qdot, (N, 15, 3)
     gv_pin = z[:, leg.actuated_idx_v, :]

@@ -88,6 +88,8 @@ from ..model.configuration import configuration_from_pose
 from ..model.kinematics import inverse_kinematics
 from ..model.loader import ClosedLoopLeg, load_leg
 from ..model.params import LegParameters, default_parameters
+from ._block_triangular import condition_estimate, inverse_small
+from ._constraint_index import STRUCTURAL_ZERO_RTOL, entry_index, foot_map_index, kept_loop_rows
 from .base import DynamicsResult
 
 #: Condition estimate (max|a_ij| max|(a^-1)_ij|) of A or of GV above which a sample is reported as
@@ -95,9 +97,6 @@ from .base import DynamicsResult
 #: GV's estimate grows like 3.7 / s with s the transmission sine, so 1e7 flags s < ~4e-7, close to
 #: the hand-derived model's threshold (lagrangian.SINGULARITY_TOLERANCE = 1e-6 on s).
 SINGULAR_CONDITION = 1e7
-#: Entries of the loop/foot Jacobians below this fraction of the largest one are structural
-#: zeros (exact zeros or round-off), both for the plane-normal rows and for the block structure.
-STRUCTURAL_ZERO_RTOL = 1e-12
 #: pin.constraintDynamics proximal settings. Its absolute residual includes the undetermined
 #: plane-normal rows and never vanishes, so convergence is judged by the change of the loop forces
 #: between iterations [N]. PROX_MU is the proximal regularisation added to the Delassus matrix.
@@ -187,6 +186,11 @@ class ForwardDynamicsResult:
     iterations: np.ndarray
 
 
+def _flat(vals: np.ndarray) -> np.ndarray:
+    """Component-major entry values (3, N, E) flattened per sample to (N, 3E), index r * E + e."""
+    return vals.transpose(1, 0, 2).reshape(vals.shape[1], -1)
+
+
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Cross product of component-major vectors (3, ...), broadcasting over the rest."""
     return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
@@ -195,48 +199,6 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _to_leg_axes(x: np.ndarray, c: np.ndarray, s: np.ndarray) -> np.ndarray:
     """R_x(phi)^T x of component-major vectors (3, N, ...); c, s = cos, sin phi broadcast to (N, ...)."""
     return np.stack([x[0], c * x[1] + s * x[2], c * x[2] - s * x[1]])
-
-
-def _inverse_small(m: np.ndarray) -> np.ndarray:
-    """Inverses of a batch (N, k, k) of small matrices; singular samples give inf or nan."""
-    k = m.shape[-1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        if k == 1:
-            return 1.0 / m
-        if k == 2:
-            det = m[:, 0, 0] * m[:, 1, 1] - m[:, 0, 1] * m[:, 1, 0]
-            adj = np.stack([m[:, 1, 1], -m[:, 0, 1], -m[:, 1, 0], m[:, 0, 0]], axis=-1).reshape(m.shape)
-            return adj / det[:, None, None]
-        if k == 3:
-            a, b, c = m[:, 0, 0], m[:, 0, 1], m[:, 0, 2]
-            d, e, f = m[:, 1, 0], m[:, 1, 1], m[:, 1, 2]
-            g, h, i = m[:, 2, 0], m[:, 2, 1], m[:, 2, 2]
-            adj = np.stack(
-                [e * i - f * h, c * h - b * i, b * f - c * e]
-                + [f * g - d * i, a * i - c * g, c * d - a * f]
-                + [d * h - e * g, b * g - a * h, a * e - b * d],
-                axis=-1,
-            ).reshape(m.shape)
-            det = a * adj[:, 0, 0] + b * adj[:, 1, 0] + c * adj[:, 2, 0]
-            return adj / det[:, None, None]
-    try:
-        return np.linalg.inv(m)
-    except np.linalg.LinAlgError:  # exactly singular samples: mark them, invert the others
-        out = np.full_like(m, np.inf)
-        for i in range(m.shape[0]):
-            try:
-                out[i] = np.linalg.inv(m[i])
-            except np.linalg.LinAlgError:
-                pass
-        return out
-
-
-def _condition(a: np.ndarray, a_inv: np.ndarray) -> np.ndarray:
-    """Condition estimate max|a_ij| max|(a^-1)_ij| of a batch (N, n, n) of matrices from the
-    matrices and their inverses; it lies between cond_inf / n^2 and cond_inf. nan if singular."""
-    n = a.shape[0]
-    with np.errstate(invalid="ignore"):
-        return np.abs(a.reshape(n, -1)).max(axis=1) * np.abs(a_inv.reshape(n, -1)).max(axis=1)
 
 
 def rnea_batch(pool, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray, num_threads: int = 1) -> np.ndarray:
@@ -254,98 +216,6 @@ def rnea_batch(pool, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray, num_thr
         num_threads, pool, np.asfortranarray(q.T), np.asfortranarray(qdot.T), np.asfortranarray(qddot.T), out
     )
     return out.T
-
-
-class BlockTriangular:
-    """Row and column permutations bringing a square sparsity pattern to block lower-triangular
-    form (maximum matching, then strongly connected components: the Dulmage-Mendelsohn fine
-    decomposition), and batched inversion in that form.
-
-    Args:
-        pattern: (n, n) boolean sparsity pattern, structurally nonsingular.
-
-    Attributes:
-        rows: T = A[rows][:, cols] is block lower-triangular.
-        cols: See ``rows``.
-        blocks: (offset, size) of each diagonal block of T, in solving order.
-        pattern: (n, n) pattern of T (permuted input pattern).
-        couplings: Per block, the earlier columns of T its rows involve.
-
-    Raises:
-        ModelFileError: The pattern is structurally singular.
-    """
-
-    def __init__(self, pattern: np.ndarray) -> None:
-        n = pattern.shape[0]
-        row_of_col = np.full(n, -1)
-
-        def augment(r: int, seen: np.ndarray) -> bool:
-            for c in np.flatnonzero(pattern[r]):
-                if not seen[c]:
-                    seen[c] = True
-                    if row_of_col[c] < 0 or augment(int(row_of_col[c]), seen):
-                        row_of_col[c] = r
-                        return True
-            return False
-
-        for r in range(n):
-            if not augment(r, np.zeros(n, dtype=bool)):
-                raise ModelFileError(f"the foot-coordinate map has a structurally singular pattern (row {r})")
-        # Column c is solved from row row_of_col[c], which also involves the columns deps[c].
-        deps = [np.flatnonzero(pattern[row_of_col[c]]) for c in range(n)]
-        index: dict[int, int] = {}
-        low: dict[int, int] = {}
-        stack: list[int] = []
-        blocks: list[list[int]] = []
-
-        def visit(c: int) -> None:  # Tarjan: a component is emitted after everything it depends on
-            index[c] = low[c] = len(index)
-            stack.append(c)
-            for d in deps[c]:
-                d = int(d)
-                if d not in index:
-                    visit(d)
-                    low[c] = min(low[c], low[d])
-                elif d in stack:
-                    low[c] = min(low[c], index[d])
-            if low[c] == index[c]:
-                block = []
-                while True:
-                    x = stack.pop()
-                    block.append(x)
-                    if x == c:
-                        break
-                blocks.append(sorted(block))
-
-        for c in range(n):
-            if c not in index:
-                visit(c)
-        self.cols = np.concatenate([np.array(b, dtype=int) for b in blocks])
-        self.rows = row_of_col[self.cols]
-        sizes = [len(b) for b in blocks]
-        offsets = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int)
-        self.blocks = [(int(o), int(k)) for o, k in zip(offsets, sizes, strict=True)]
-        self.pattern = pattern[self.rows][:, self.cols]
-        for o, k in self.blocks:
-            if self.pattern[o : o + k, o + k :].any():
-                raise AssertionError("block decomposition is not triangular")  # cannot happen (Tarjan order)
-        self.couplings = [np.flatnonzero(self.pattern[o : o + k, :o].any(axis=0)) for o, k in self.blocks]
-
-    def inverse(self, t: np.ndarray) -> np.ndarray:
-        """T^-1 of a batch (N, n, n) of permuted matrices with T's pattern, by block forward
-        substitution (T^-1 is block lower-triangular too). Singular diagonal blocks give inf or
-        nan entries."""
-        x = np.zeros_like(t)
-        eye = np.eye(t.shape[1])
-        with np.errstate(invalid="ignore", over="ignore"):
-            for (o, k), dep in zip(self.blocks, self.couplings, strict=True):
-                d_inv = _inverse_small(t[:, o : o + k, o : o + k])
-                if dep.size:
-                    rhs = eye[o : o + k, : o + k] - t[:, o : o + k, dep] @ x[:, dep, : o + k]
-                    x[:, o : o + k, : o + k] = d_inv @ rhs
-                else:
-                    x[:, o : o + k, o : o + k] = d_inv
-        return x
 
 
 @dataclass(frozen=True)
@@ -403,49 +273,17 @@ class LegDynamics:
         self.idx_q = np.asarray(self.leg.actuated_idx_q)
         self.idx_v = np.asarray(self.leg.actuated_idx_v)
         self.hip_idx_q = model.joints[model.getJointId("hip_roll")].idx_q
-        nv, nj = model.nv, model.njoints
-        # support[j, c] = 1 where column c moves body j; parent_of_column[c]: parent body of joint c.
-        self._support = np.zeros((nj, nv))
-        self._parent_of_column = np.zeros(nv, dtype=int)
-        for j in range(1, nj):
-            jm = model.joints[j]
-            self._parent_of_column[jm.idx_v : jm.idx_v + jm.nv] = model.parents[j]
-            for s in model.supports[j]:
-                if s > 0:
-                    sm = model.joints[s]
-                    self._support[j, sm.idx_v : sm.idx_v + sm.nv] = 1.0
         cms = self.leg.constraint_models
-        for cm in cms:
-            if cm.type != pin.ContactType.CONTACT_3D:
-                raise ModelFileError(f"constraint {cm.name}: expected a 3-D point loop, got {cm.type}")
-        self.n_loops = n_loops = len(cms)
+        self.n_loops = len(cms)
         foot_joint = model.frames[self.leg.foot_frame_id].parentJoint
-        # Tracked frames: the first frames of all loops, their second frames, then the foot.
-        self._frame_joints = np.array([cm.joint1_id for cm in cms] + [cm.joint2_id for cm in cms] + [foot_joint])
+        self._index = entry_index(model, cms, foot_joint)
         self._loop_points, self._foot_point = self._match_points()
-        # Point Jacobians needed: each loop (mask = support difference of its two bodies), the foot.
-        masks = np.vstack(
-            [self._support[self._frame_joints[:n_loops]] - self._support[self._frame_joints[n_loops:-1]]]
-            + [self._support[foot_joint][None]]
-        )
-        self._entry_frame, self._entry_col = np.nonzero(masks)
-        self._entry_sign = masks[self._entry_frame, self._entry_col]
-        # Entry values are stored component-major, flattened as r * E + e (r = x, y, z).
-        n_entries = len(self._entry_col)
-        comp = np.repeat(np.arange(3), n_entries)
-        frame = np.tile(self._entry_frame, 3)
-        col = np.tile(self._entry_col, 3)
-        self._entry_row = 3 * frame + comp  # row among the 18 loop rows + 3 foot rows
-        self._entry_flat_col = col
-        loop = frame < n_loops
-        self._jc_src, self._jfoot_src = np.flatnonzero(loop), np.flatnonzero(~loop)
-        self._jc_dst = (self._entry_row * nv + col)[loop]
-        self._jc_rows = self._entry_row[loop]
-        self._jc_onehot = np.zeros((len(self._jc_src), nv))  # J_c^T lam = (entries * lam[rows]) @ onehot
-        self._jc_onehot[np.arange(len(self._jc_src)), col[loop]] = 1.0
-        self._jfoot_dst = (comp * nv + col)[~loop]
-        self.kept_rows = self._find_kept_rows()
-        self._setup_blocks()
+        pose, qs = self._reference()
+        jw = self.joint_jacobians(qs)
+        phi = qs[:, self.hip_idx_q]
+        vals_hip, vals_leg = self._entry_values(jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi))
+        self.kept_rows = kept_loop_rows(*self._scatter_jacobians(vals_hip, vals_leg), [cm.name for cm in cms])
+        self._foot_index = foot_map_index(self._index, self.kept_rows, _flat(vals_leg))
         self._cmodels = pin.StdVec_RigidConstraintModel()
         self._cdatas = pin.StdVec_RigidConstraintData()
         for cm in cms:
@@ -489,53 +327,6 @@ class LegDynamics:
             names.append(found[0])
         return names[:-1], names[-1]
 
-    def _find_kept_rows(self) -> np.ndarray:
-        """Indices (into the 18 stacked loop rows) of the 12 rows that are not identically zero."""
-        pose, qs = self._reference()
-        jc, jfoot = self.jacobians_at(qs, pose.points)
-        scale = np.abs(jc).max()
-        rows_max = np.abs(jc).max(axis=(0, 2)).reshape(self.n_loops, 3)
-        kept = []
-        for k in range(self.n_loops):
-            zero = np.flatnonzero(rows_max[k] <= STRUCTURAL_ZERO_RTOL * scale)
-            if len(zero) != 1:
-                raise ModelFileError(
-                    f"loop {self.leg.constraint_models[k].name}: expected exactly one identically zero row "
-                    f"(plane normal) in leg-frame axes, row maxima {rows_max[k].tolist()}"
-                )
-            kept += [3 * k + r for r in range(3) if r != zero[0]]
-        kept = np.array(kept)
-        sv = np.linalg.svd(np.concatenate([jc[:, kept], jfoot], axis=1), compute_uv=False)
-        if (sv[:, -1] <= 1e-6 * sv[:, 0]).any():
-            raise ModelFileError("the independent loop rows and the foot Jacobian do not form a regular system")
-        return kept
-
-    def _setup_blocks(self) -> None:
-        """Block-triangular structure of A = [J_sel; R_leg^T J_foot] and scatter indices into it."""
-        pose, qs = self._reference()
-        jw = self.joint_jacobians(qs)
-        phi = qs[:, self.hip_idx_q]
-        _, vals_leg = self._entry_values(jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi))
-        n, nv, n_rows = len(qs), self.model.nv, 3 * (self.n_loops + 1)
-        full = np.zeros((n, n_rows * nv))
-        full[:, self._entry_row * nv + self._entry_flat_col] = vals_leg.transpose(1, 0, 2).reshape(n, -1)
-        a_rows = np.concatenate([self.kept_rows, 3 * self.n_loops + np.arange(3)])
-        a = full.reshape(n, n_rows, nv)[:, a_rows]
-        self._blocks = BlockTriangular((np.abs(a) > STRUCTURAL_ZERO_RTOL * np.abs(a).max()).any(axis=0))
-        t_row = np.full(n_rows, -1)
-        t_row[a_rows[self._blocks.rows]] = np.arange(nv)
-        t_col = np.empty(nv, dtype=int)
-        t_col[self._blocks.cols] = np.arange(nv)
-        rows, cols = t_row[self._entry_row], t_col[self._entry_flat_col]
-        used = rows >= 0  # False on the plane-normal rows
-        structural = np.zeros(rows.shape, dtype=bool)
-        structural[used] = self._blocks.pattern[rows[used], cols[used]]
-        # Entries going into T; the others (plane-normal rows, round-off) are checked to be ~0.
-        self._t_src = np.flatnonzero(structural)
-        self._t_dst = (rows * nv + cols)[self._t_src]
-        self._roundoff_src = np.flatnonzero(~structural)
-        self._foot_t_rows = t_row[3 * self.n_loops + np.arange(3)]  # positions of A's foot rows in T
-
     # ---------------------------------------------------------------------------- kinematics
     def joint_jacobians(self, q: np.ndarray) -> np.ndarray:
         """World-frame joint Jacobians ``data.J`` (pin.computeJointJacobians), component-major
@@ -557,8 +348,8 @@ class LegDynamics:
             dJ (6, N, nv), column k = V_parent(k) x J_k (spatial cross product), and V (6, N,
             njoints), each body's spatial velocity (linear at the origin, angular).
         """
-        v_body = (jw * qdot) @ self._support.T
-        vp = v_body[:, :, self._parent_of_column]
+        v_body = (jw * qdot) @ self._index.support.T
+        vp = v_body[:, :, self._index.parent_of_column]
         dj = np.concatenate([_cross(vp[3:], jw[:3]) + _cross(vp[:3], jw[3:]), _cross(vp[3:], jw[3:])])
         return dj, v_body
 
@@ -567,9 +358,9 @@ class LegDynamics:
         bodies carrying the tracked frames, (6, N, F) each (linear at the origin, angular).
         Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k qdot_k)."""
         u = jw * qdot  # J_k qdot_k, (6, N, nv)
-        vp = (u @ self._support.T)[:, :, self._parent_of_column]
+        vp = (u @ self._index.support.T)[:, :, self._index.parent_of_column]
         bias = np.concatenate([_cross(vp[3:], u[:3]) + _cross(vp[:3], u[3:]), _cross(vp[3:], u[3:])])
-        support = self._support[self._frame_joints].T
+        support = self._index.support[self._index.frame_joints].T
         return u @ support, bias @ support
 
     def _point_stack(self, points: dict[str, np.ndarray]) -> np.ndarray:
@@ -586,9 +377,9 @@ class LegDynamics:
             c: cos of the hip roll, (N,).
             s: sin of the hip roll, (N,).
         """
-        frames = np.where(self._entry_frame < self.n_loops, self._entry_frame, 2 * self.n_loops)
-        jlin, jang = jw[:3][:, :, self._entry_col], jw[3:][:, :, self._entry_col]
-        vals = (jlin + _cross(jang, pts[:, :, frames])) * self._entry_sign
+        idx = self._index
+        jlin, jang = jw[:3][:, :, idx.entry_col], jw[3:][:, :, idx.entry_col]
+        vals = (jlin + _cross(jang, pts[:, :, idx.entry_point])) * idx.entry_sign
         return vals, _to_leg_axes(vals, c[:, None], s[:, None])
 
     def jacobians_at(self, q: np.ndarray, points: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -607,9 +398,9 @@ class LegDynamics:
     def _scatter_jacobians(self, vals_hip: np.ndarray, vals_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         n, nv = vals_hip.shape[1], self.model.nv
         jc = np.zeros((n, 3 * self.n_loops * nv))
-        jc[:, self._jc_dst] = vals_leg.transpose(1, 0, 2).reshape(n, -1)[:, self._jc_src]
+        jc[:, self._index.jc_dst] = vals_leg.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jc_src]
         jfoot = np.zeros((n, 3 * nv))
-        jfoot[:, self._jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._jfoot_src]
+        jfoot[:, self._index.jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jfoot_src]
         return jc.reshape(n, 3 * self.n_loops, nv), jfoot.reshape(n, 3, nv)
 
     def _check_singular(self, cond: np.ndarray, what: str, foot: np.ndarray) -> None:
@@ -633,7 +424,7 @@ class LegDynamics:
         n, nv = q.shape[0], self.model.nv
         flat = vals_leg.transpose(1, 0, 2).reshape(n, -1)  # (N, 3E), index r * E + e
         scale = np.abs(flat).max(axis=1)
-        off = np.abs(flat[:, self._roundoff_src]).max(axis=1)
+        off = np.abs(flat[:, self._foot_index.roundoff_src]).max(axis=1)
         bad = ~(off <= STRUCTURAL_ZERO_RTOL * scale)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
@@ -642,29 +433,29 @@ class LegDynamics:
                 f"zero by structure (plane-normal row or decoupled joint) is {off[i]:.3e}, not round-off"
             )
         t = np.zeros((n, nv * nv))
-        t[:, self._t_dst] = flat[:, self._t_src]
+        t[:, self._foot_index.t_dst] = flat[:, self._foot_index.t_src]
         t = t.reshape(n, nv, nv)
-        t_inv = self._blocks.inverse(t)
+        t_inv = self._foot_index.blocks.inverse(t)
         with np.errstate(invalid="ignore"):
-            cond = scale * np.abs(t_inv.reshape(n, -1)).max(axis=1)  # = _condition(A, A^-1)
+            cond = scale * np.abs(t_inv.reshape(n, -1)).max(axis=1)  # = condition_estimate(A, A^-1)
         self._check_singular(cond, "the foot-coordinate map A = [J_loops; R_leg^T J_foot]", p)
         rot_t = np.zeros((n, 3, 3))  # R_leg^T
         rot_t[:, 0, 0] = 1.0
         rot_t[:, 1, 1], rot_t[:, 1, 2], rot_t[:, 2, 1], rot_t[:, 2, 2] = c, s, -s, c
         z = np.empty((n, nv, 3))
-        z[:, self._blocks.cols] = t_inv[:, :, self._foot_t_rows]  # A^-1[:, foot rows]
+        z[:, self._foot_index.blocks.cols] = t_inv[:, :, self._foot_index.foot_t_rows]  # A^-1[:, foot rows]
         return _FootMap(q, t, t_inv, jw, pts, vals_hip, flat, c, s, z @ rot_t)
 
     def _solve(self, fm: _FootMap, rhs: np.ndarray) -> np.ndarray:
         """A^-1 rhs for rhs (N, 15)."""
         x = np.empty_like(rhs)
-        x[:, self._blocks.cols] = (fm.t_inv @ rhs[:, self._blocks.rows, None])[:, :, 0]
+        x[:, self._foot_index.blocks.cols] = (fm.t_inv @ rhs[:, self._foot_index.blocks.rows, None])[:, :, 0]
         return x
 
     def _solve_transposed(self, fm: _FootMap, rhs: np.ndarray) -> np.ndarray:
         """A^-T rhs for rhs (N, 15)."""
         y = np.empty_like(rhs)
-        y[:, self._blocks.rows] = (rhs[:, None, self._blocks.cols] @ fm.t_inv)[:, 0]
+        y[:, self._foot_index.blocks.rows] = (rhs[:, None, self._foot_index.blocks.cols] @ fm.t_inv)[:, 0]
         return y
 
     def joint_trajectory(self, p, v, a) -> JointTrajectory:
@@ -697,9 +488,9 @@ class LegDynamics:
         foot_rhs = _to_leg_axes(a.T - gamma[:, :, -1], fm.c, fm.s).T  # R_leg^T (a - gamma_foot)
         qddot = self._solve(fm, np.concatenate([-g_loops[:, self.kept_rows], foot_rhs], axis=1))
         jfoot = np.zeros((n, 3 * self.model.nv))
-        jfoot[:, self._jfoot_dst] = fm.vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._jfoot_src]
-        loop_entries = fm.flat_leg[:, self._jc_src]
-        traj = JointTrajectory(fm.q, qdot, qddot, fm.z, jfoot.reshape(n, 3, -1), loop_entries, self._jc_dst)
+        jfoot[:, self._index.jfoot_dst] = fm.vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jfoot_src]
+        loop_entries = fm.flat_leg[:, self._index.jc_src]
+        traj = JointTrajectory(fm.q, qdot, qddot, fm.z, jfoot.reshape(n, 3, -1), loop_entries, self._index.jc_dst)
         return traj, fm
 
     # ------------------------------------------------------------------------------- dynamics
@@ -738,15 +529,15 @@ class LegDynamics:
         b0 = self.rnea(traj.q, traj.qdot, traj.qddot)
         b = b0 - (f[:, None, :] @ traj.foot_jacobian)[:, 0]
         gv = traj.z_map[:, self.idx_v]  # l_dot = GV v
-        gv_inv = _inverse_small(gv)
-        self._check_singular(_condition(gv, gv_inv), "the actuation map GV = d l / d p", p)
+        gv_inv = inverse_small(gv)
+        self._check_singular(condition_estimate(gv, gv_inv), "the actuation map GV = d l / d p", p)
         tau = ((b[:, None, :] @ traj.z_map) @ gv_inv)[:, 0]  # (GV^-T Z^T b)^T = b^T Z GV^-1
         s_tau = np.zeros_like(b)
         s_tau[:, self.idx_v] = tau
         y = self._solve_transposed(fm, b - s_tau)  # A^-T (b - S^T tau) = [lam_sel; 0]
         lam = np.zeros((n, 3 * self.n_loops))
         lam[:, self.kept_rows] = y[:, : len(self.kept_rows)]
-        residual = s_tau + (traj.loop_entries * lam[:, self._jc_rows]) @ self._jc_onehot - b
+        residual = s_tau + (traj.loop_entries * lam[:, self._index.jc_rows]) @ self._index.jc_onehot - b
         return InverseDynamicsResult(
             tau=tau,
             lam=lam,
@@ -866,63 +657,6 @@ class LegDynamics:
         """
         z, q = self.foot_maps(foot)
         return np.swapaxes(z, -1, -2) @ self.mass_matrix(q) @ z
-
-
-_LAST: list = []
-
-
-def leg_dynamics(leg: ClosedLoopLeg | None = None, params: LegParameters | None = None) -> LegDynamics:
-    """A :class:`LegDynamics` of ``leg`` and ``params``; reuses the last one built for the same objects.
-
-    Args:
-        leg: The loaded model (``None``: the packaged one).
-        params: Parameters of the model (``None``: the packaged ones).
-    """
-    if _LAST and _LAST[0][0] is leg and _LAST[0][1] is params:
-        return _LAST[0][2]
-    dyn = LegDynamics(leg, params)
-    _LAST[:] = [(leg, params, dyn)]
-    return dyn
-
-
-def inverse_dynamics(leg, p, v, a, f_ground=None, params: LegParameters | None = None) -> InverseDynamicsResult:
-    """Cylinder forces along a foot trajectory; see :meth:`LegDynamics.inverse_dynamics`.
-
-    Args:
-        leg: The loaded model (``None``: the packaged one).
-        p: Foot positions, (N, 3) [m].
-        v: Foot velocities, (N, 3) [m/s].
-        a: Foot accelerations, (N, 3) [m/s^2].
-        f_ground: Force of the ground on the foot, (N, 3) [N] (default 0).
-        params: Parameters of the model (default: the packaged ones).
-    """
-    return leg_dynamics(leg, params).inverse_dynamics(p, v, a, f_ground)
-
-
-def forward_dynamics(leg, q, qdot, tau, f_ground=None, params: LegParameters | None = None) -> ForwardDynamicsResult:
-    """pin.constraintDynamics driven by cylinder forces tau (N, 3) [N] and the ground force
-    (N, 3) [N] at q, qdot (N, 15); see :meth:`LegDynamics.forward_dynamics`."""
-    return leg_dynamics(leg, params).forward_dynamics(q, qdot, tau, f_ground)
-
-
-def kinetic_energy(leg, q, qdot, params: LegParameters | None = None) -> np.ndarray:
-    """Kinetic energy per sample (pin.computeKineticEnergy), (N,) [J]; q, qdot (N, 15)."""
-    return leg_dynamics(leg, params).kinetic_energy(q, qdot)
-
-
-def potential_energy(leg, q, params: LegParameters | None = None) -> np.ndarray:
-    """Gravitational potential energy per sample (pin.computePotentialEnergy), (N,) [J]; q (N, 15)."""
-    return leg_dynamics(leg, params).potential_energy(q)
-
-
-def velocity_map(leg, foot, params: LegParameters | None = None) -> np.ndarray:
-    """GV_pin (N, 3, 3): l_dot = GV v at foot points (N, 3) [m], from Pinocchio Jacobians."""
-    return leg_dynamics(leg, params).velocity_map(foot)
-
-
-def foot_mass_matrix(leg, foot, params: LegParameters | None = None) -> np.ndarray:
-    """D_pin = Z^T M Z (N, 3, 3) [kg] at foot points (N, 3) [m]."""
-    return leg_dynamics(leg, params).foot_mass_matrix(foot)
 
 
 class PinocchioModel:
