@@ -39,6 +39,7 @@ class EntryIndex:
         nv: Number of joint velocities.
         support: (njoints, nv), 1 where column c moves body j.
         parent_of_column: (nv,), parent body of the joint of each column.
+        tree: Per joint j = 1 .. njoints-1 in Pinocchio's order (parents first): (j, parent, idx_v, nv_j).
         frame_joints: (F,), body (joint id) carrying each tracked frame.
         entry_frame: (E,), loop index (0 .. L-1) or L for the foot.
         entry_col: (E,), joint column of each entry.
@@ -49,7 +50,9 @@ class EntryIndex:
         jc_src: Flat entries belonging to the loop rows.
         jc_dst: Their flat indices in a (3 L, nv) matrix.
         jc_rows: Their rows among the 3 L loop rows.
-        jc_onehot: (len(jc_src), nv), one-hot column map: J_c^T lam = (entries * lam[jc_rows]) @ jc_onehot.
+        jc_by_column: Loop entries (indices into ``jc_src``) sorted by their joint column.
+        jc_column_starts: Start of each column's run in ``jc_by_column`` (for ``numpy.add.reduceat``).
+        jc_columns: The joint column of each run.
         jfoot_src: Flat entries belonging to the foot rows.
         jfoot_dst: Their flat indices in a (3, nv) matrix.
     """
@@ -58,6 +61,7 @@ class EntryIndex:
     nv: int
     support: np.ndarray
     parent_of_column: np.ndarray
+    tree: tuple[tuple[int, int, int, int], ...]
     frame_joints: np.ndarray
     entry_frame: np.ndarray
     entry_col: np.ndarray
@@ -68,7 +72,9 @@ class EntryIndex:
     jc_src: np.ndarray
     jc_dst: np.ndarray
     jc_rows: np.ndarray
-    jc_onehot: np.ndarray
+    jc_by_column: np.ndarray
+    jc_column_starts: np.ndarray
+    jc_columns: np.ndarray
     jfoot_src: np.ndarray
     jfoot_dst: np.ndarray
 
@@ -109,6 +115,29 @@ def _support(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
     return support, parent_of_column
 
 
+def body_sums(index: EntryIndex, x: np.ndarray) -> np.ndarray:
+    """Sum of per-column quantities over each body's supporting columns, x @ support.T.
+
+    Walks the tree once (a body's sum is its parent's plus its own joint's columns), so each sum
+    adds the columns in increasing order, like the matrix product with the 0/1 support matrix,
+    but without a large BLAS call (which would start BLAS threads).
+
+    Args:
+        index: The :class:`EntryIndex`.
+        x: Per-column quantities, (6, N, nv) (e.g. J_k qdot_k, spatial, at the origin).
+
+    Returns:
+        The per-body sums, (njoints, 6, N); body 0 (the universe) is zero.
+    """
+    out = np.empty((len(index.tree) + 1,) + x.shape[:-1])
+    out[0] = 0.0
+    for j, parent, idx_v, nv_j in index.tree:
+        np.add(out[parent], x[..., idx_v], out=out[j])
+        for c in range(idx_v + 1, idx_v + nv_j):
+            out[j] += x[..., c]
+    return out
+
+
 def entry_index(model: pin.Model, constraint_models: Sequence, foot_joint: int) -> EntryIndex:
     """The entry bookkeeping of the loop and foot point Jacobians, from the model's topology.
 
@@ -143,13 +172,17 @@ def entry_index(model: pin.Model, constraint_models: Sequence, foot_joint: int) 
     entry_row = 3 * frame + comp  # row among the 3 L loop rows + 3 foot rows
     loop = frame < n_loops
     jc_src = np.flatnonzero(loop)
-    jc_onehot = np.zeros((len(jc_src), nv))
-    jc_onehot[np.arange(len(jc_src)), col[loop]] = 1.0
+    jc_by_column = np.argsort(col[loop], kind="stable")
+    jc_columns, jc_column_starts = np.unique(col[loop][jc_by_column], return_index=True)
     return EntryIndex(
         n_loops=n_loops,
         nv=nv,
         support=support,
         parent_of_column=parent_of_column,
+        tree=tuple(
+            (j, int(model.parents[j]), int(model.joints[j].idx_v), int(model.joints[j].nv))
+            for j in range(1, model.njoints)
+        ),
         frame_joints=frame_joints,
         entry_frame=entry_frame,
         entry_col=entry_col,
@@ -160,7 +193,9 @@ def entry_index(model: pin.Model, constraint_models: Sequence, foot_joint: int) 
         jc_src=jc_src,
         jc_dst=(entry_row * nv + col)[loop],
         jc_rows=entry_row[loop],
-        jc_onehot=jc_onehot,
+        jc_by_column=jc_by_column,
+        jc_column_starts=jc_column_starts,
+        jc_columns=jc_columns,
         jfoot_src=np.flatnonzero(~loop),
         jfoot_dst=(comp * nv + col)[~loop],
     )

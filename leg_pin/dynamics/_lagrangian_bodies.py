@@ -265,7 +265,7 @@ class Cylinder:
         return sigma_dot, sigma_ddot, l_ddot, u_dot, u_ddot
 
 
-class Geometry:
+class MechanismState:
     """Position-level quantities of N samples: tracks, cylinders and their rate coefficients.
 
     Attributes:
@@ -344,7 +344,7 @@ class TrackMotion:
     slope: dict
 
 
-def track_motion(geo: Geometry, u_dot: np.ndarray, u_ddot: np.ndarray) -> TrackMotion:
+def track_motion(geo: MechanismState, u_dot: np.ndarray, u_ddot: np.ndarray) -> TrackMotion:
     """Velocities and accelerations of every track from the generalised speeds.
 
     Args:
@@ -372,7 +372,7 @@ def track_motion(geo: Geometry, u_dot: np.ndarray, u_ddot: np.ndarray) -> TrackM
     return TrackMotion(rate, acc, vel, accel, np.stack(l_ddot), slope)
 
 
-def generalized_force(geo: Geometry, tm: TrackMotion, gravity: float) -> np.ndarray:
+def generalized_force(geo: MechanismState, tm: TrackMotion, gravity: float) -> np.ndarray:
     """Kane's generalised force on (alpha, beta, phi), (3, N) [N m] (the fast path):
 
     f_u = sum_i (d omega_i/d u_dot)^T (I_i omega_dot_i + omega_i x I_i omega_i) + (d v_Ci/d u_dot)^T m_i (a_Ci + g Z),
@@ -437,7 +437,7 @@ def generalized_force(geo: Geometry, tm: TrackMotion, gravity: float) -> np.ndar
     return np.stack([f[d] + zero for d in DRIVERS])
 
 
-def gravity_force(geo: Geometry, gravity: float) -> np.ndarray:
+def gravity_force(geo: MechanismState, gravity: float) -> np.ndarray:
     """Gravity's generalised force on (alpha, beta, phi), dU/du, (3, N) [N m]."""
     k = geo.constants
     c, s = geo.cos_phi, geo.sin_phi
@@ -455,7 +455,7 @@ def gravity_force(geo: Geometry, gravity: float) -> np.ndarray:
     return np.stack([f[d] + zero for d in DRIVERS])
 
 
-def potential_energy(geo: Geometry, gravity: float) -> np.ndarray:
+def potential_energy(geo: MechanismState, gravity: float) -> np.ndarray:
     """U = g sum_i m_i z_Ci (hip frame), (N,) [J]."""
     k = geo.constants
     c, s = geo.cos_phi, geo.sin_phi
@@ -477,7 +477,7 @@ class BodyTable:
         geo: Position-level data.
     """
 
-    def __init__(self, geo: Geometry):
+    def __init__(self, geo: MechanismState):
         k, m = geo.constants, geo.params.inertia
         self.geo, self.n = geo, geo.n
         c, s = geo.cos_phi, geo.sin_phi

@@ -46,7 +46,7 @@ from ..errors import LegPinError, SingularityError
 from ..model.kinematics import LegPose, inverse_kinematics
 from ..model.params import LegParameters, default_parameters
 from . import _lagrangian_bodies as bodies
-from ._lagrangian_bodies import BODY_NAMES, Geometry
+from ._lagrangian_bodies import BODY_NAMES, MechanismState
 from .base import DynamicsResult
 
 __all__ = [
@@ -260,7 +260,7 @@ class _Model:
         )
         self.what = what
         self.l = self.params.geometry.l
-        self.geo = Geometry(self.pose, self.params)
+        self.geo = MechanismState(self.pose, self.params)
 
     def check_cylinders(self) -> None:
         t = self.geo.transmission

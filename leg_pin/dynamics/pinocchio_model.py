@@ -89,7 +89,7 @@ from ..model.kinematics import inverse_kinematics
 from ..model.loader import ClosedLoopLeg, load_leg
 from ..model.params import LegParameters, default_parameters
 from ._block_triangular import condition_estimate, inverse_small
-from ._constraint_index import STRUCTURAL_ZERO_RTOL, entry_index, foot_map_index, kept_loop_rows
+from ._constraint_index import STRUCTURAL_ZERO_RTOL, body_sums, entry_index, foot_map_index, kept_loop_rows
 from .base import DynamicsResult
 
 #: Condition estimate (max|a_ij| max|(a^-1)_ij|) of A or of GV above which a sample is reported as
@@ -186,19 +186,55 @@ class ForwardDynamicsResult:
     iterations: np.ndarray
 
 
-def _flat(vals: np.ndarray) -> np.ndarray:
-    """Component-major entry values (3, N, E) flattened per sample to (N, 3E), index r * E + e."""
-    return vals.transpose(1, 0, 2).reshape(vals.shape[1], -1)
+def _abs_max(x: np.ndarray) -> np.ndarray:
+    """max |x| over the last axis of (N, m) without an |x| temporary (exact: max(max x, -min x))."""
+    return np.maximum(x.max(axis=1), -x.min(axis=1))
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross product of component-major vectors (3, ...), broadcasting over the rest."""
-    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+def _cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """Cross product of component-major vectors (3, ...), broadcasting over the rest.
+
+    Args:
+        a: First factors, (3, ...).
+        b: Second factors, (3, ...).
+        out: Array to write into, (3, ...) of the broadcast shape (``None``: a new one).
+
+    Returns:
+        a x b, (3, ...); ``out`` if given.
+    """
+    if out is None:
+        out = np.empty((3,) + np.broadcast_shapes(a.shape[1:], b.shape[1:]))
+    tmp = np.empty(out.shape[1:])
+    for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):  # (a x b)_k = a_i b_j - a_j b_i
+        np.multiply(a[i], b[j], out=out[k])
+        np.multiply(a[j], b[i], out=tmp)
+        out[k] -= tmp
+    return out
 
 
-def _to_leg_axes(x: np.ndarray, c: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """R_x(phi)^T x of component-major vectors (3, N, ...); c, s = cos, sin phi broadcast to (N, ...)."""
-    return np.stack([x[0], c * x[1] + s * x[2], c * x[2] - s * x[1]])
+def _to_leg_axes(x: np.ndarray, c: np.ndarray, s: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """R_x(phi)^T x of component-major vectors (3, N, ...).
+
+    Args:
+        x: Vectors in hip axes, (3, N, ...).
+        c: cos phi, broadcast to (N, ...).
+        s: sin phi, broadcast to (N, ...).
+        out: Array to write into, (3, N, ...) or a view of that shape (``None``: a new one).
+
+    Returns:
+        The vectors in leg-frame axes, (3, N, ...); ``out`` if given.
+    """
+    if out is None:
+        out = np.empty(x.shape)
+    tmp = np.empty(x.shape[1:])
+    out[0] = x[0]
+    np.multiply(c, x[1], out=out[1])
+    np.multiply(s, x[2], out=tmp)
+    out[1] += tmp
+    np.multiply(c, x[2], out=out[2])
+    np.multiply(s, x[1], out=tmp)
+    out[2] -= tmp
+    return out
 
 
 def rnea_batch(pool, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray, num_threads: int = 1) -> np.ndarray:
@@ -281,9 +317,9 @@ class LegDynamics:
         pose, qs = self._reference()
         jw = self.joint_jacobians(qs)
         phi = qs[:, self.hip_idx_q]
-        vals_hip, vals_leg = self._entry_values(jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi))
-        self.kept_rows = kept_loop_rows(*self._scatter_jacobians(vals_hip, vals_leg), [cm.name for cm in cms])
-        self._foot_index = foot_map_index(self._index, self.kept_rows, _flat(vals_leg))
+        vals_hip, flat_leg = self._entry_values(jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi))
+        self.kept_rows = kept_loop_rows(*self._scatter_jacobians(vals_hip, flat_leg), [cm.name for cm in cms])
+        self._foot_index = foot_map_index(self._index, self.kept_rows, flat_leg)
         self._cmodels = pin.StdVec_RigidConstraintModel()
         self._cdatas = pin.StdVec_RigidConstraintData()
         for cm in cms:
@@ -348,39 +384,65 @@ class LegDynamics:
             dJ (6, N, nv), column k = V_parent(k) x J_k (spatial cross product), and V (6, N,
             njoints), each body's spatial velocity (linear at the origin, angular).
         """
-        v_body = (jw * qdot) @ self._index.support.T
-        vp = v_body[:, :, self._index.parent_of_column]
+        v_body = body_sums(self._index, jw * qdot)
+        vp = v_body[self._index.parent_of_column].transpose(1, 2, 0)
         dj = np.concatenate([_cross(vp[3:], jw[:3]) + _cross(vp[:3], jw[3:]), _cross(vp[3:], jw[3:])])
-        return dj, v_body
+        return dj, v_body.transpose(1, 2, 0)
 
     def _tracked_motion(self, jw: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Spatial velocity V and spatial acceleration at qddot = 0, sum_k dJ_k qdot_k, of the
-        bodies carrying the tracked frames, (6, N, F) each (linear at the origin, angular).
-        Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k qdot_k)."""
+        """Spatial velocity and drift acceleration of the bodies carrying the tracked frames.
+
+        Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k qdot_k);
+        the sums over each body's supporting columns walk the tree (:func:`body_sums`).
+
+        Args:
+            jw: Joint Jacobians, (6, N, nv).
+            qdot: Joint velocities, (N, nv).
+
+        Returns:
+            V and the spatial acceleration at qddot = 0, sum_k dJ_k qdot_k, each (6, N, F)
+            (linear at the origin, angular).
+        """
         u = jw * qdot  # J_k qdot_k, (6, N, nv)
-        vp = (u @ self._index.support.T)[:, :, self._index.parent_of_column]
-        bias = np.concatenate([_cross(vp[3:], u[:3]) + _cross(vp[:3], u[3:]), _cross(vp[3:], u[3:])])
-        support = self._index.support[self._index.frame_joints].T
-        return u @ support, bias @ support
+        v_body = body_sums(self._index, u)  # (njoints, 6, N)
+        vp = v_body[self._index.parent_of_column].transpose(1, 2, 0)  # V_parent(k), (6, N, nv)
+        bias = np.empty_like(u)
+        _cross(vp[3:], u[:3], out=bias[:3])
+        bias[:3] += _cross(vp[:3], u[3:], out=bias[3:])
+        _cross(vp[3:], u[3:], out=bias[3:])
+        a_body = body_sums(self._index, bias)
+        frames = self._index.frame_joints
+        return v_body[frames].transpose(1, 2, 0), a_body[frames].transpose(1, 2, 0)
 
     def _point_stack(self, points: dict[str, np.ndarray]) -> np.ndarray:
         """Points of the tracked frames (loops' first frames, second frames, foot), (3, N, F) [m]."""
         names = self._loop_points + self._loop_points + [self._foot_point]
         return np.stack([points[name] for name in names], axis=-1).transpose(1, 0, 2)
 
-    def _entry_values(self, jw: np.ndarray, pts: np.ndarray, c: np.ndarray, s: np.ndarray):
-        """Non-zero entries of the loop and foot point Jacobians, hip and leg axes, (3, N, E).
+    def _entry_values(
+        self, jw: np.ndarray, pts: np.ndarray, c: np.ndarray, s: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Non-zero entries of the loop and foot point Jacobians, hip and leg axes.
 
         Args:
-            jw: Joint Jacobians, (6, N, nv).
+            jw: Joint Jacobians, (6, N, nv) [m or 1].
             pts: Tracked points, (3, N, F) [m].
             c: cos of the hip roll, (N,).
             s: sin of the hip roll, (N,).
+
+        Returns:
+            The entries in hip axes, (3, N, E), and in leg-frame axes flattened per sample,
+            (N, 3E) with index r * E + e [m or 1].
         """
         idx = self._index
-        jlin, jang = jw[:3][:, :, idx.entry_col], jw[3:][:, :, idx.entry_col]
-        vals = (jlin + _cross(jang, pts[:, :, idx.entry_point])) * idx.entry_sign
-        return vals, _to_leg_axes(vals, c[:, None], s[:, None])
+        cols = jw.take(idx.entry_col, axis=2)  # (6, N, E)
+        vals = _cross(cols[3:], pts.take(idx.entry_point, axis=2))
+        vals += cols[:3]  # = J_lin + J_ang x P (addition commutes exactly)
+        vals *= idx.entry_sign
+        n = vals.shape[1]
+        flat_leg = np.empty((n, 3, vals.shape[2]))
+        _to_leg_axes(vals, c[:, None], s[:, None], out=flat_leg.transpose(1, 0, 2))
+        return vals, flat_leg.reshape(n, -1)
 
     def jacobians_at(self, q: np.ndarray, points: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """Loop rows J_c in leg-frame axes (N, 18, 15) and foot Jacobian in hip axes (N, 3, 15).
@@ -390,15 +452,16 @@ class LegDynamics:
             points: The analytic mechanism points of the same samples, each (N, 3) [m].
         """
         phi = q[:, self.hip_idx_q]
-        vals_hip, vals_leg = self._entry_values(
+        vals_hip, flat_leg = self._entry_values(
             self.joint_jacobians(q), self._point_stack(points), np.cos(phi), np.sin(phi)
         )
-        return self._scatter_jacobians(vals_hip, vals_leg)
+        return self._scatter_jacobians(vals_hip, flat_leg)
 
-    def _scatter_jacobians(self, vals_hip: np.ndarray, vals_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _scatter_jacobians(self, vals_hip: np.ndarray, flat_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Dense J_c (N, 3 L, nv), leg-frame axes, and J_foot (N, 3, nv), hip axes, from their entries."""
         n, nv = vals_hip.shape[1], self.model.nv
         jc = np.zeros((n, 3 * self.n_loops * nv))
-        jc[:, self._index.jc_dst] = vals_leg.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jc_src]
+        jc[:, self._index.jc_dst] = flat_leg[:, self._index.jc_src]
         jfoot = np.zeros((n, 3 * nv))
         jfoot[:, self._index.jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jfoot_src]
         return jc.reshape(n, 3 * self.n_loops, nv), jfoot.reshape(n, 3, nv)
@@ -420,11 +483,10 @@ class LegDynamics:
         pts = self._point_stack(pose.points)
         c = np.cos(q[:, self.hip_idx_q])
         s = np.sin(q[:, self.hip_idx_q])
-        vals_hip, vals_leg = self._entry_values(jw, pts, c, s)
+        vals_hip, flat = self._entry_values(jw, pts, c, s)  # flat: (N, 3E), index r * E + e
         n, nv = q.shape[0], self.model.nv
-        flat = vals_leg.transpose(1, 0, 2).reshape(n, -1)  # (N, 3E), index r * E + e
-        scale = np.abs(flat).max(axis=1)
-        off = np.abs(flat[:, self._foot_index.roundoff_src]).max(axis=1)
+        scale = _abs_max(flat)
+        off = _abs_max(flat[:, self._foot_index.roundoff_src])
         bad = ~(off <= STRUCTURAL_ZERO_RTOL * scale)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
@@ -437,7 +499,7 @@ class LegDynamics:
         t = t.reshape(n, nv, nv)
         t_inv = self._foot_index.blocks.inverse(t)
         with np.errstate(invalid="ignore"):
-            cond = scale * np.abs(t_inv.reshape(n, -1)).max(axis=1)  # = condition_estimate(A, A^-1)
+            cond = scale * _abs_max(t_inv.reshape(n, -1))  # = condition_estimate(A, A^-1)
         self._check_singular(cond, "the foot-coordinate map A = [J_loops; R_leg^T J_foot]", p)
         rot_t = np.zeros((n, 3, 3))  # R_leg^T
         rot_t[:, 0, 0] = 1.0
@@ -525,6 +587,7 @@ class LegDynamics:
         n = p.shape[0]
         v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
         f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
+        idx = self._index
         traj, fm = self._joint_trajectory(p, v, a)
         b0 = self.rnea(traj.q, traj.qdot, traj.qddot)
         b = b0 - (f[:, None, :] @ traj.foot_jacobian)[:, 0]
@@ -537,7 +600,10 @@ class LegDynamics:
         y = self._solve_transposed(fm, b - s_tau)  # A^-T (b - S^T tau) = [lam_sel; 0]
         lam = np.zeros((n, 3 * self.n_loops))
         lam[:, self.kept_rows] = y[:, : len(self.kept_rows)]
-        residual = s_tau + (traj.loop_entries * lam[:, self._index.jc_rows]) @ self._index.jc_onehot - b
+        residual = s_tau - b
+        residual[:, idx.jc_columns] += np.add.reduceat(  # J_c^T lam, column by column
+            (traj.loop_entries * lam[:, idx.jc_rows])[:, idx.jc_by_column], idx.jc_column_starts, axis=1
+        )
         return InverseDynamicsResult(
             tau=tau,
             lam=lam,
