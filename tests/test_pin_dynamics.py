@@ -344,3 +344,24 @@ def test_singular_configuration_is_reported(dyn, params):
     assert cond[0] == 1.0 and not np.isfinite(cond[1])
     with pytest.raises(SingularityError, match="sample 1"):
         dyn._check_singular(cond, "test map", np.zeros((2, 3)))
+
+
+def test_results_do_not_depend_on_the_chunk_size(leg, params, case):
+    """The pipeline runs in chunks of samples; the samples are independent, so any chunk size gives
+    the same numbers bit for bit, and an error in a later chunk names the sample's index in the
+    whole input."""
+    (p, v, a, f), whole = case
+    chunked = LegDynamics(leg, params, chunk_samples=7)  # 30 samples: chunks of 7, 7, 7, 7, 2
+    res = chunked.inverse_dynamics(p, v, a, f)
+    for name in ("tau", "lam", "q", "qdot", "qddot", "lengths", "ldot", "residual", "rnea"):
+        assert np.array_equal(getattr(res, name), getattr(whole, name)), name
+    traj = chunked.joint_trajectory(p, v, a)
+    for name in ("q", "qdot", "qddot", "z_map", "foot_jacobian", "loop_entries"):
+        assert np.array_equal(getattr(traj, name), getattr(whole.trajectory, name)), name
+    assert np.array_equal(traj.loop_jacobian, whole.trajectory.loop_jacobian)
+    far = p.copy()
+    far[23] = [0.0, 0.0, -0.2]  # in the fourth chunk
+    with pytest.raises(WorkspaceError, match=r"sample 23\b"):
+        chunked.inverse_dynamics(far, v, a, f)
+    with pytest.raises(LegPinError, match="chunk_samples"):
+        LegDynamics(leg, params, chunk_samples=0)

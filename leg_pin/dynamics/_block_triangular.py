@@ -56,9 +56,9 @@ def inverse_small(m: np.ndarray) -> np.ndarray:
         return np.linalg.inv(m)
     except np.linalg.LinAlgError:  # exactly singular samples: mark them, invert the others
         out = np.full_like(m, np.inf)
-        for i in range(m.shape[0]):
+        for sample in range(m.shape[0]):
             try:
-                out[i] = np.linalg.inv(m[i])
+                out[sample] = np.linalg.inv(m[sample])
             except np.linalg.LinAlgError:
                 pass
         return out

@@ -76,14 +76,16 @@ Energies and foot-coordinate maps
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TypeVar
 
 import numpy as np
 import pinocchio as pin
 
 from .._samples import sample_array
-from ..errors import ModelFileError, SingularityError
+from ..errors import LegPinError, ModelFileError, ParameterError, SingularityError
 from ..model.configuration import configuration_from_pose
 from ..model.kinematics import inverse_kinematics
 from ..model.loader import ClosedLoopLeg, load_leg
@@ -104,8 +106,12 @@ PROX_ABSOLUTE_ACCURACY = 1e-14
 PROX_LAMBDA_STEP_N = 1e-6
 PROX_MU = 1e-6
 PROX_MAX_ITER = 30
+#: Samples per pass of the batched pipeline: small enough that the (chunk, 15, 15) temporaries stay
+#: in cache, large enough that the per-pass Python overhead is small (measured on the validation gait).
+CHUNK_SAMPLES = 512
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_T = TypeVar("_T")
 
 
 @dataclass(frozen=True)
@@ -277,6 +283,15 @@ class _FootMap:
     z: np.ndarray
 
 
+def _merge_trajectories(parts: list[JointTrajectory]) -> JointTrajectory:
+    """One :class:`JointTrajectory` of consecutive chunks."""
+    if len(parts) == 1:
+        return parts[0]
+    fields = ("q", "qdot", "qddot", "z_map", "foot_jacobian", "loop_entries")
+    merged = {name: np.concatenate([getattr(t, name) for t in parts]) for name in fields}
+    return JointTrajectory(**merged, loop_entry_index=parts[0].loop_entry_index)
+
+
 class LegDynamics:
     """Pinocchio dynamics of the closed-loop leg, batched over samples.
 
@@ -289,6 +304,7 @@ class LegDynamics:
         params: The parameters the model was generated from (default: the packaged ones).
         num_threads: Threads of ``pin.rneaInParallel`` (default 1: on a 2-core machine the
             threading overhead outweighs the gain for this small model).
+        chunk_samples: Samples processed per pass (results do not depend on it, bit for bit).
 
     Raises:
         ModelFileError: The loops are not planar point loops, or the model's frames do not sit
@@ -296,11 +312,18 @@ class LegDynamics:
     """
 
     def __init__(
-        self, leg: ClosedLoopLeg | None = None, params: LegParameters | None = None, num_threads: int = 1
+        self,
+        leg: ClosedLoopLeg | None = None,
+        params: LegParameters | None = None,
+        num_threads: int = 1,
+        chunk_samples: int = CHUNK_SAMPLES,
     ) -> None:
         self.leg = leg or load_leg()
         self.params = params or default_parameters()
         self.num_threads = int(num_threads)
+        self.chunk_samples = int(chunk_samples)
+        if self.chunk_samples < 1:
+            raise ParameterError(f"chunk_samples must be >= 1, got {chunk_samples!r}")
         model = pin.Model(self.leg.model)
         model.gravity = pin.Motion(np.array([0.0, 0.0, -self.params.gravity]), np.zeros(3))
         self.model = model
@@ -536,7 +559,22 @@ class LegDynamics:
         p = sample_array(p, 3, "foot position p")
         n = p.shape[0]
         v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
-        return self._joint_trajectory(p, v, a)[0]
+        return _merge_trajectories(self._in_chunks(lambda sl: self._joint_trajectory(p[sl], v[sl], a[sl])[0], n))
+
+    def _in_chunks(self, step: Callable[[slice], _T], n: int) -> list[_T]:
+        """``step`` over consecutive slices of at most ``chunk_samples`` of N samples.
+
+        Chunks keep the temporaries small (in cache, no BLAS threads); the samples are
+        independent, so the results are those of one call on all N samples, bit for bit. If a chunk
+        raises, the whole input is run once more so that the error names the sample's index in it.
+        """
+        slices = [slice(i, min(i + self.chunk_samples, n)) for i in range(0, max(n, 1), self.chunk_samples)]
+        try:
+            return [step(sl) for sl in slices]
+        except LegPinError:
+            if len(slices) > 1:
+                step(slice(0, n))
+            raise
 
     def _joint_trajectory(self, p: np.ndarray, v: np.ndarray, a: np.ndarray) -> tuple[JointTrajectory, _FootMap]:
         fm = self._foot_map(p)
@@ -587,6 +625,18 @@ class LegDynamics:
         n = p.shape[0]
         v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
         f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
+        parts = self._in_chunks(lambda sl: self._inverse_dynamics(p[sl], v[sl], a[sl], f[sl]), n)
+        if len(parts) == 1:
+            return parts[0]
+        merged = {
+            name: np.concatenate([getattr(r, name) for r in parts])
+            for name in ("tau", "lam", "q", "qdot", "qddot", "lengths", "ldot", "residual", "rnea")
+        }
+        return InverseDynamicsResult(**merged, trajectory=_merge_trajectories([r.trajectory for r in parts]))
+
+    def _inverse_dynamics(self, p: np.ndarray, v: np.ndarray, a: np.ndarray, f: np.ndarray) -> InverseDynamicsResult:
+        """:meth:`inverse_dynamics` of validated (N, 3) arrays in one pass."""
+        n = p.shape[0]
         idx = self._index
         traj, fm = self._joint_trajectory(p, v, a)
         b0 = self.rnea(traj.q, traj.qdot, traj.qddot)
