@@ -45,10 +45,20 @@ Acceleration level
 
     A is block lower-triangular up to a permutation of rows and columns (the hip roll, the swing
     loop, the pantograph, and each planar cylinder loop form separate blocks), found once at
-    construction from its sparsity; A^-1 is then built block by block (one 8x8 block, the rest
-    1x1 and 2x2), which is several times cheaper than a dense batched inverse. Entries outside
-    that structure are exact zeros or round-off (|x| <= 1e-12 of the largest entry, checked on
-    every call).
+    construction from its sparsity (:mod:`leg_pin.dynamics._block_triangular`); A^-1 is then built
+    block by block (one 8x8 block, the rest 1x1 and 2x2). Measured side by side on the same
+    samples (``python -m leg_pin.dynamics._solver_comparison``), this is about 3x cheaper than the
+    batched ``numpy.linalg.solve`` calls on the stacked (N, 15, 15) systems the model would need
+    instead, so the block form is kept. Entries outside that structure are exact zeros or
+    round-off (|x| <= 1e-12 of the largest entry, checked on every call). Which entries of the
+    Jacobians are computed and where they go is worked out once, at construction
+    (:mod:`leg_pin.dynamics._constraint_index`).
+
+Batching
+    Every step is batched over samples, in chunks of :data:`CHUNK_SAMPLES` (the samples are
+    independent: any chunk size gives the same numbers bit for bit). Sums over a body's
+    supporting joints walk the tree rather than multiplying by a 0/1 matrix, so no large BLAS
+    call starts BLAS threads, which on a shared 2-core machine cost more than they save.
 
 Dynamics
     ``pin.rneaInParallel`` (one call for all samples) gives b0 = rnea(q, qdot, qddot). With S the
