@@ -129,12 +129,13 @@ def body_sums(index: EntryIndex, x: np.ndarray) -> np.ndarray:
     Returns:
         The per-body sums, (njoints, 6, N); body 0 (the universe) is zero.
     """
+    columns = np.ascontiguousarray(np.moveaxis(x, -1, 0))  # (nv, 6, N): one contiguous slab per column
     out = np.empty((len(index.tree) + 1,) + x.shape[:-1])
     out[0] = 0.0
     for j, parent, idx_v, nv_j in index.tree:
-        np.add(out[parent], x[..., idx_v], out=out[j])
+        np.add(out[parent], columns[idx_v], out=out[j])
         for c in range(idx_v + 1, idx_v + nv_j):
-            out[j] += x[..., c]
+            out[j] += columns[c]
     return out
 
 
