@@ -10,8 +10,9 @@ Why not one batched ``numpy.linalg.solve`` on the stacked (N, 15, 15) systems? T
 A^-1 for three foot columns (the map Z), for one acceleration right-hand side and, transposed, for
 the loop forces, plus max|A^-1| for the singularity check. Measured side by side on the 2001
 samples of the validation gait (``python -m leg_pin.dynamics._solver_comparison``), the block
-inverse costs about as much as *one* dense batched solve with four right-hand sides and less than
-the three solves (and the condition estimate) the model would need, so the block form is kept.
+inverse with its three products costs about a third of the three dense batched solves plus the
+inverse the condition estimate needs, and less than the three solves alone, so the block form is
+kept.
 """
 
 from __future__ import annotations

@@ -1,5 +1,6 @@
-"""Closed-form kinematics and inertial forces of the leg's 15 bodies (private helper of
-:mod:`leg_pin.dynamics.lagrangian`).
+"""Closed-form kinematics and inertial forces of the leg's 15 bodies.
+
+Private helper of :mod:`leg_pin.dynamics.lagrangian`.
 
 Generalised speeds used inside: u_dot = (alpha_dot, beta_dot, phi_dot), the rates of the crank
 angles of OE (alpha = theta5 + gamma) and OF (beta = theta1 + gamma') and of the hip roll
@@ -373,7 +374,7 @@ def track_motion(geo: MechanismState, u_dot: np.ndarray, u_ddot: np.ndarray) -> 
 
 
 def generalized_force(geo: MechanismState, tm: TrackMotion, gravity: float) -> np.ndarray:
-    """Kane's generalised force on (alpha, beta, phi), (3, N) [N m] (the fast path):
+    """Kane's generalised force on (alpha, beta, phi), (3, N) [N m] (the fast path).
 
     f_u = sum_i (d omega_i/d u_dot)^T (I_i omega_dot_i + omega_i x I_i omega_i) + (d v_Ci/d u_dot)^T m_i (a_Ci + g Z),
 

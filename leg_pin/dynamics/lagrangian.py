@@ -511,8 +511,9 @@ def inverse_dynamics(foot, v, a, f_ground=None, params: LegParameters | None = N
 
 
 class HandModel:
-    """The hand-derived Lagrangian model behind the :class:`~leg_pin.dynamics.base.DynamicsModel`
-    interface (registry name ``"hand"``).
+    """The hand-derived Lagrangian model behind the one dynamics interface (registry name ``"hand"``).
+
+    It implements :class:`~leg_pin.dynamics.base.DynamicsModel`.
 
     Args:
         params: Leg parameters (``None``: the packaged ones).
@@ -521,6 +522,7 @@ class HandModel:
     name = "hand"
 
     def __init__(self, params: LegParameters | None = None) -> None:
+        """Keep the parameters (see the class docstring)."""
         self.params = params or default_parameters()
 
     def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None) -> DynamicsResult:

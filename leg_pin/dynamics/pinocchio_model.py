@@ -47,9 +47,10 @@ Acceleration level
     loop, the pantograph, and each planar cylinder loop form separate blocks), found once at
     construction from its sparsity (:mod:`leg_pin.dynamics._block_triangular`); A^-1 is then built
     block by block (one 8x8 block, the rest 1x1 and 2x2). Measured side by side on the same
-    samples (``python -m leg_pin.dynamics._solver_comparison``), this is about 3x cheaper than the
+    samples (``python -m leg_pin.dynamics._solver_comparison``), this costs about a third of the
     batched ``numpy.linalg.solve`` calls on the stacked (N, 15, 15) systems the model would need
-    instead, so the block form is kept. Entries outside that structure are exact zeros or
+    instead (three solves and the inverse for the singularity estimate) and less than the three
+    solves alone, so the block form is kept. Entries outside that structure are exact zeros or
     round-off (|x| <= 1e-12 of the largest entry, checked on every call). Which entries of the
     Jacobians are computed and where they go is worked out once, at construction
     (:mod:`leg_pin.dynamics._constraint_index`).
@@ -148,8 +149,10 @@ class JointTrajectory:
 
     @cached_property
     def loop_jacobian(self) -> np.ndarray:
-        """J_c, the 18 loop rows in leg-frame axes, (N, 18, 15) [m or 1]; the six plane-normal
-        rows are identically zero."""
+        """J_c, the 18 loop rows in leg-frame axes, (N, 18, 15) [m or 1].
+
+        The six plane-normal rows are identically zero.
+        """
         n, nv = self.q.shape
         jc = np.zeros((n, 18 * nv))
         jc[:, self.loop_entry_index] = self.loop_entries
@@ -203,7 +206,7 @@ class ForwardDynamicsResult:
 
 
 def _abs_max(x: np.ndarray) -> np.ndarray:
-    """max |x| over the last axis of (N, m) without an |x| temporary (exact: max(max x, -min x))."""
+    """Largest |x| per row of (N, m), without an |x| temporary (exact: max(max x, -min x))."""
     return np.maximum(x.max(axis=1), -x.min(axis=1))
 
 
@@ -328,6 +331,7 @@ class LegDynamics:
         num_threads: int = 1,
         chunk_samples: int = CHUNK_SAMPLES,
     ) -> None:
+        """Set the model up (see the class docstring)."""
         self.leg = leg or load_leg()
         self.params = params or default_parameters()
         self.num_threads = int(num_threads)
@@ -371,8 +375,16 @@ class LegDynamics:
         return pose, configuration_from_pose(self.leg, pose, self.params)
 
     def _match_points(self) -> tuple[list[str], str]:
-        """Analytic mechanism point of each loop (both frames) and of the foot frame, checked
-        against Pinocchio's frame placements at reference configurations."""
+        """Analytic mechanism point of each loop (both frames) and of the foot frame.
+
+        Checked against Pinocchio's frame placements at reference configurations.
+
+        Returns:
+            The point names of the loops and of the foot.
+
+        Raises:
+            ModelFileError: A frame pair sits on no analytic mechanism point.
+        """
         pose, qs = self._reference()
         model, data = self.model, self.data
         cms = self.leg.constraint_models
@@ -398,8 +410,14 @@ class LegDynamics:
 
     # ---------------------------------------------------------------------------- kinematics
     def joint_jacobians(self, q: np.ndarray) -> np.ndarray:
-        """World-frame joint Jacobians ``data.J`` (pin.computeJointJacobians), component-major
-        (6, N, nv): rows (linear at the hip origin, angular)."""
+        """World-frame joint Jacobians ``data.J`` (pin.computeJointJacobians), component-major.
+
+        Args:
+            q: Joint coordinates, (N, nq).
+
+        Returns:
+            (6, N, nv): rows (linear at the hip origin, angular) [m or 1].
+        """
         model, data = self.model, self.data
         out = np.empty((6, q.shape[0], model.nv))
         for i in range(q.shape[0]):
@@ -605,7 +623,7 @@ class LegDynamics:
 
     # ------------------------------------------------------------------------------- dynamics
     def rnea(self, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray) -> np.ndarray:
-        """rnea(q, qdot, qddot) of every sample in one pin.rneaInParallel call, (N, nv) [N or N m].
+        """Unconstrained inverse dynamics of every sample in one pin.rneaInParallel call, (N, nv) [N or N m].
 
         Args:
             q: Joint coordinates, (N, 15).
@@ -786,8 +804,9 @@ class LegDynamics:
 
 
 class PinocchioModel:
-    """The Pinocchio constrained model behind the :class:`~leg_pin.dynamics.base.DynamicsModel`
-    interface (registry name ``"pinocchio"``).
+    """The Pinocchio constrained model behind the one dynamics interface (registry name ``"pinocchio"``).
+
+    It implements :class:`~leg_pin.dynamics.base.DynamicsModel`.
 
     Args:
         params: Leg parameters (``None``: the packaged ones and the packaged URDF; otherwise the
@@ -798,6 +817,7 @@ class PinocchioModel:
     name = "pinocchio"
 
     def __init__(self, params: LegParameters | None = None, leg: ClosedLoopLeg | None = None) -> None:
+        """Build the model (see the class docstring)."""
         from ..model.loader import leg_from_parameters
 
         self.params = params or default_parameters()
