@@ -365,3 +365,13 @@ def test_results_do_not_depend_on_the_chunk_size(leg, params, case):
         chunked.inverse_dynamics(far, v, a, f)
     with pytest.raises(LegPinError, match="chunk_samples"):
         LegDynamics(leg, params, chunk_samples=0)
+
+
+def test_solver_comparison_solves_the_same_systems():
+    """The benchmark of the block-triangular inverse against batched numpy.linalg.solve compares
+    like with like: both give the same Z columns, solves and singularity estimates."""
+    from leg_pin.dynamics._solver_comparison import compare
+
+    m = compare(samples=40, repeats=1)
+    assert m["max_rel_difference"] <= 1e-13
+    assert m["block_ms"] > 0.0 and m["dense_solve_ms"] > 0.0

@@ -9,10 +9,9 @@ form once from the sparsity pattern and then inverts N samples block by block.
 Why not one batched ``numpy.linalg.solve`` on the stacked (N, 15, 15) systems? The model needs
 A^-1 for three foot columns (the map Z), for one acceleration right-hand side and, transposed, for
 the loop forces, plus max|A^-1| for the singularity check. Measured side by side on the 2001
-samples of the validation gait (``python -m leg_pin.dynamics._solver_comparison``), the block
+foot points (``python -m leg_pin.dynamics._solver_comparison``), the block
 inverse with its three products costs about a third of the three dense batched solves plus the
-inverse the condition estimate needs, and less than the three solves alone, so the block form is
-kept.
+inverse the condition estimate needs, and less than the three solves alone, so the block form is kept.
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
 """Side-by-side timing of the two ways to solve the foot-coordinate systems A of the Pinocchio model.
 
 Run ``python -m leg_pin.dynamics._solver_comparison [--samples N] [--repeats R]``. Both ways get the
-same (N, 15, 15) systems of the validation gait and produce what
+same (N, 15, 15) systems, at N feet on a closed path like the validation gait's (a lateral step of
+0.10 m and a lift of 0.10 m around the nominal foot point), and produce what
 :class:`~leg_pin.dynamics.pinocchio_model.LegDynamics` needs per sample: Z's three columns
 A^-1[:, foot rows], one solve A^-1 r (the joint accelerations), one transposed solve A^-T r (the
 loop forces) and the singularity estimate max|A| max|A^-1|:
@@ -24,7 +25,6 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..motion.gait import GaitSpec, gait_trajectory
 from .pinocchio_model import LegDynamics
 
 
@@ -32,16 +32,18 @@ def compare(samples: int = 2001, repeats: int = 15) -> dict[str, float]:
     """Time both solvers on the same systems.
 
     Args:
-        samples: Validation-gait samples [1].
+        samples: Foot points on the path [1].
         repeats: Interleaved repeats; the best of each is kept [1].
 
     Returns:
         ``block_ms``, ``dense_solve_ms`` (per call of all N samples) [ms], their ratio and the
         largest relative difference of the answers [1].
     """
-    traj = gait_trajectory(GaitSpec(), samples)
     dyn = LegDynamics()
-    fm = dyn._foot_map(traj.p)
+    s = np.linspace(0.0, 1.0, samples)
+    h = dyn.params.nominal_height
+    feet = np.stack([np.zeros(samples), 0.05 * np.sin(2 * np.pi * s), -h + 0.05 * (1 - np.cos(2 * np.pi * s))], axis=1)
+    fm = dyn._foot_map(feet)
     blocks, foot_rows = dyn._foot_index.blocks, dyn._foot_index.foot_t_rows
     t = fm.t
     rng = np.random.default_rng(0)
@@ -103,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
         Exit code 0.
     """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--samples", type=int, default=2001, help="validation-gait samples (default 2001)")
+    parser.add_argument("--samples", type=int, default=2001, help="foot points on the path (default 2001)")
     parser.add_argument("--repeats", type=int, default=15, help="interleaved repeats, best kept (default 15)")
     args = parser.parse_args(argv)
     m = compare(args.samples, args.repeats)
