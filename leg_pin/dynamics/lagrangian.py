@@ -46,7 +46,7 @@ from ..errors import LegPinError, SingularityError
 from ..model.kinematics import LegPose, inverse_kinematics
 from ..model.params import LegParameters, default_parameters
 from . import _lagrangian_bodies as bodies
-from ._lagrangian_bodies import BODY_NAMES, Geometry
+from ._lagrangian_bodies import BODY_NAMES, MechanismState
 from .base import DynamicsResult
 
 __all__ = [
@@ -260,7 +260,7 @@ class _Model:
         )
         self.what = what
         self.l = self.params.geometry.l
-        self.geo = Geometry(self.pose, self.params)
+        self.geo = MechanismState(self.pose, self.params)
 
     def check_cylinders(self) -> None:
         t = self.geo.transmission
@@ -511,8 +511,9 @@ def inverse_dynamics(foot, v, a, f_ground=None, params: LegParameters | None = N
 
 
 class HandModel:
-    """The hand-derived Lagrangian model behind the :class:`~leg_pin.dynamics.base.DynamicsModel`
-    interface (registry name ``"hand"``).
+    """The hand-derived Lagrangian model behind the one dynamics interface (registry name ``"hand"``).
+
+    It implements :class:`~leg_pin.dynamics.base.DynamicsModel`.
 
     Args:
         params: Leg parameters (``None``: the packaged ones).
@@ -521,6 +522,7 @@ class HandModel:
     name = "hand"
 
     def __init__(self, params: LegParameters | None = None) -> None:
+        """Keep the parameters (see the class docstring)."""
         self.params = params or default_parameters()
 
     def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None) -> DynamicsResult:

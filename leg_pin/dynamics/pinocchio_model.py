@@ -45,10 +45,21 @@ Acceleration level
 
     A is block lower-triangular up to a permutation of rows and columns (the hip roll, the swing
     loop, the pantograph, and each planar cylinder loop form separate blocks), found once at
-    construction from its sparsity; A^-1 is then built block by block (one 8x8 block, the rest
-    1x1 and 2x2), which is several times cheaper than a dense batched inverse. Entries outside
-    that structure are exact zeros or round-off (|x| <= 1e-12 of the largest entry, checked on
-    every call).
+    construction from its sparsity (:mod:`leg_pin.dynamics._block_triangular`); A^-1 is then built
+    block by block (one 8x8 block, the rest 1x1 and 2x2). Measured side by side on the same
+    samples (``python -m leg_pin.dynamics._solver_comparison``), this costs about a third of the
+    batched ``numpy.linalg.solve`` calls on the stacked (N, 15, 15) systems the model would need
+    instead (three solves and the inverse for the singularity estimate) and less than the three
+    solves alone, so the block form is kept. Entries outside that structure are exact zeros or
+    round-off (|x| <= 1e-12 of the largest entry, checked on every call). Which entries of the
+    Jacobians are computed and where they go is worked out once, at construction
+    (:mod:`leg_pin.dynamics._constraint_index`).
+
+Batching
+    Every step is batched over samples, in chunks of :data:`CHUNK_SAMPLES` (the samples are
+    independent: any chunk size gives the same numbers bit for bit). Sums over a body's
+    supporting joints walk the tree rather than multiplying by a 0/1 matrix, so no large BLAS
+    call starts BLAS threads, which on a shared 2-core machine cost more than they save.
 
 Dynamics
     ``pin.rneaInParallel`` (one call for all samples) gives b0 = rnea(q, qdot, qddot). With S the
@@ -76,18 +87,22 @@ Energies and foot-coordinate maps
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TypeVar
 
 import numpy as np
 import pinocchio as pin
 
 from .._samples import sample_array
-from ..errors import ModelFileError, SingularityError
+from ..errors import LegPinError, ModelFileError, ParameterError, SingularityError
 from ..model.configuration import configuration_from_pose
 from ..model.kinematics import inverse_kinematics
 from ..model.loader import ClosedLoopLeg, load_leg
 from ..model.params import LegParameters, default_parameters
+from ._block_triangular import condition_estimate, inverse_small
+from ._constraint_index import STRUCTURAL_ZERO_RTOL, body_sums, entry_index, foot_map_index, kept_loop_rows
 from .base import DynamicsResult
 
 #: Condition estimate (max|a_ij| max|(a^-1)_ij|) of A or of GV above which a sample is reported as
@@ -95,9 +110,6 @@ from .base import DynamicsResult
 #: GV's estimate grows like 3.7 / s with s the transmission sine, so 1e7 flags s < ~4e-7, close to
 #: the hand-derived model's threshold (lagrangian.SINGULARITY_TOLERANCE = 1e-6 on s).
 SINGULAR_CONDITION = 1e7
-#: Entries of the loop/foot Jacobians below this fraction of the largest one are structural
-#: zeros (exact zeros or round-off), both for the plane-normal rows and for the block structure.
-STRUCTURAL_ZERO_RTOL = 1e-12
 #: pin.constraintDynamics proximal settings. Its absolute residual includes the undetermined
 #: plane-normal rows and never vanishes, so convergence is judged by the change of the loop forces
 #: between iterations [N]. PROX_MU is the proximal regularisation added to the Delassus matrix.
@@ -105,8 +117,12 @@ PROX_ABSOLUTE_ACCURACY = 1e-14
 PROX_LAMBDA_STEP_N = 1e-6
 PROX_MU = 1e-6
 PROX_MAX_ITER = 30
+#: Samples per pass of the batched pipeline: small enough that the (chunk, 15, 15) temporaries stay
+#: in cache, large enough that the per-pass Python overhead is small (measured on the validation gait).
+CHUNK_SAMPLES = 512
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_T = TypeVar("_T")
 
 
 @dataclass(frozen=True)
@@ -133,8 +149,10 @@ class JointTrajectory:
 
     @cached_property
     def loop_jacobian(self) -> np.ndarray:
-        """J_c, the 18 loop rows in leg-frame axes, (N, 18, 15) [m or 1]; the six plane-normal
-        rows are identically zero."""
+        """J_c, the 18 loop rows in leg-frame axes, (N, 18, 15) [m or 1].
+
+        The six plane-normal rows are identically zero.
+        """
         n, nv = self.q.shape
         jc = np.zeros((n, 18 * nv))
         jc[:, self.loop_entry_index] = self.loop_entries
@@ -187,56 +205,55 @@ class ForwardDynamicsResult:
     iterations: np.ndarray
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross product of component-major vectors (3, ...), broadcasting over the rest."""
-    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+def _abs_max(x: np.ndarray) -> np.ndarray:
+    """Largest |x| per row of (N, m), without an |x| temporary (exact: max(max x, -min x))."""
+    return np.maximum(x.max(axis=1), -x.min(axis=1))
 
 
-def _to_leg_axes(x: np.ndarray, c: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """R_x(phi)^T x of component-major vectors (3, N, ...); c, s = cos, sin phi broadcast to (N, ...)."""
-    return np.stack([x[0], c * x[1] + s * x[2], c * x[2] - s * x[1]])
+def _cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """Cross product of component-major vectors (3, ...), broadcasting over the rest.
+
+    Args:
+        a: First factors, (3, ...).
+        b: Second factors, (3, ...).
+        out: Array to write into, (3, ...) of the broadcast shape (``None``: a new one).
+
+    Returns:
+        a x b, (3, ...); ``out`` if given.
+    """
+    if out is None:
+        out = np.empty((3,) + np.broadcast_shapes(a.shape[1:], b.shape[1:]))
+    tmp = np.empty(out.shape[1:])
+    for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):  # (a x b)_k = a_i b_j - a_j b_i
+        np.multiply(a[i], b[j], out=out[k])
+        np.multiply(a[j], b[i], out=tmp)
+        out[k] -= tmp
+    return out
 
 
-def _inverse_small(m: np.ndarray) -> np.ndarray:
-    """Inverses of a batch (N, k, k) of small matrices; singular samples give inf or nan."""
-    k = m.shape[-1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        if k == 1:
-            return 1.0 / m
-        if k == 2:
-            det = m[:, 0, 0] * m[:, 1, 1] - m[:, 0, 1] * m[:, 1, 0]
-            adj = np.stack([m[:, 1, 1], -m[:, 0, 1], -m[:, 1, 0], m[:, 0, 0]], axis=-1).reshape(m.shape)
-            return adj / det[:, None, None]
-        if k == 3:
-            a, b, c = m[:, 0, 0], m[:, 0, 1], m[:, 0, 2]
-            d, e, f = m[:, 1, 0], m[:, 1, 1], m[:, 1, 2]
-            g, h, i = m[:, 2, 0], m[:, 2, 1], m[:, 2, 2]
-            adj = np.stack(
-                [e * i - f * h, c * h - b * i, b * f - c * e]
-                + [f * g - d * i, a * i - c * g, c * d - a * f]
-                + [d * h - e * g, b * g - a * h, a * e - b * d],
-                axis=-1,
-            ).reshape(m.shape)
-            det = a * adj[:, 0, 0] + b * adj[:, 1, 0] + c * adj[:, 2, 0]
-            return adj / det[:, None, None]
-    try:
-        return np.linalg.inv(m)
-    except np.linalg.LinAlgError:  # exactly singular samples: mark them, invert the others
-        out = np.full_like(m, np.inf)
-        for i in range(m.shape[0]):
-            try:
-                out[i] = np.linalg.inv(m[i])
-            except np.linalg.LinAlgError:
-                pass
-        return out
+def _to_leg_axes(x: np.ndarray, c: np.ndarray, s: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """R_x(phi)^T x of component-major vectors (3, N, ...).
 
+    Args:
+        x: Vectors in hip axes, (3, N, ...).
+        c: cos phi, broadcast to (N, ...).
+        s: sin phi, broadcast to (N, ...).
+        out: Array to write into, (3, N, ...) or a view of that shape (``None``: a new one).
 
-def _condition(a: np.ndarray, a_inv: np.ndarray) -> np.ndarray:
-    """Condition estimate max|a_ij| max|(a^-1)_ij| of a batch (N, n, n) of matrices from the
-    matrices and their inverses; it lies between cond_inf / n^2 and cond_inf. nan if singular."""
-    n = a.shape[0]
-    with np.errstate(invalid="ignore"):
-        return np.abs(a.reshape(n, -1)).max(axis=1) * np.abs(a_inv.reshape(n, -1)).max(axis=1)
+    Returns:
+        The vectors in leg-frame axes, (3, N, ...); ``out`` if given.
+    """
+    if out is None:
+        out = np.empty(x.shape)
+    tmp = np.empty(x.shape[1:])
+    out[0] = x[0]
+    np.multiply(c, x[1], out=out[1])
+    np.multiply(s, x[2], out=tmp)
+    out[1] += tmp
+    np.multiply(c, x[2], out=out[2])
+    np.multiply(s, x[1], out=tmp)
+    out[2] -= tmp
+    return out
 
 
 def rnea_batch(pool, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray, num_threads: int = 1) -> np.ndarray:
@@ -254,98 +271,6 @@ def rnea_batch(pool, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray, num_thr
         num_threads, pool, np.asfortranarray(q.T), np.asfortranarray(qdot.T), np.asfortranarray(qddot.T), out
     )
     return out.T
-
-
-class BlockTriangular:
-    """Row and column permutations bringing a square sparsity pattern to block lower-triangular
-    form (maximum matching, then strongly connected components: the Dulmage-Mendelsohn fine
-    decomposition), and batched inversion in that form.
-
-    Args:
-        pattern: (n, n) boolean sparsity pattern, structurally nonsingular.
-
-    Attributes:
-        rows: T = A[rows][:, cols] is block lower-triangular.
-        cols: See ``rows``.
-        blocks: (offset, size) of each diagonal block of T, in solving order.
-        pattern: (n, n) pattern of T (permuted input pattern).
-        couplings: Per block, the earlier columns of T its rows involve.
-
-    Raises:
-        ModelFileError: The pattern is structurally singular.
-    """
-
-    def __init__(self, pattern: np.ndarray) -> None:
-        n = pattern.shape[0]
-        row_of_col = np.full(n, -1)
-
-        def augment(r: int, seen: np.ndarray) -> bool:
-            for c in np.flatnonzero(pattern[r]):
-                if not seen[c]:
-                    seen[c] = True
-                    if row_of_col[c] < 0 or augment(int(row_of_col[c]), seen):
-                        row_of_col[c] = r
-                        return True
-            return False
-
-        for r in range(n):
-            if not augment(r, np.zeros(n, dtype=bool)):
-                raise ModelFileError(f"the foot-coordinate map has a structurally singular pattern (row {r})")
-        # Column c is solved from row row_of_col[c], which also involves the columns deps[c].
-        deps = [np.flatnonzero(pattern[row_of_col[c]]) for c in range(n)]
-        index: dict[int, int] = {}
-        low: dict[int, int] = {}
-        stack: list[int] = []
-        blocks: list[list[int]] = []
-
-        def visit(c: int) -> None:  # Tarjan: a component is emitted after everything it depends on
-            index[c] = low[c] = len(index)
-            stack.append(c)
-            for d in deps[c]:
-                d = int(d)
-                if d not in index:
-                    visit(d)
-                    low[c] = min(low[c], low[d])
-                elif d in stack:
-                    low[c] = min(low[c], index[d])
-            if low[c] == index[c]:
-                block = []
-                while True:
-                    x = stack.pop()
-                    block.append(x)
-                    if x == c:
-                        break
-                blocks.append(sorted(block))
-
-        for c in range(n):
-            if c not in index:
-                visit(c)
-        self.cols = np.concatenate([np.array(b, dtype=int) for b in blocks])
-        self.rows = row_of_col[self.cols]
-        sizes = [len(b) for b in blocks]
-        offsets = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int)
-        self.blocks = [(int(o), int(k)) for o, k in zip(offsets, sizes, strict=True)]
-        self.pattern = pattern[self.rows][:, self.cols]
-        for o, k in self.blocks:
-            if self.pattern[o : o + k, o + k :].any():
-                raise AssertionError("block decomposition is not triangular")  # cannot happen (Tarjan order)
-        self.couplings = [np.flatnonzero(self.pattern[o : o + k, :o].any(axis=0)) for o, k in self.blocks]
-
-    def inverse(self, t: np.ndarray) -> np.ndarray:
-        """T^-1 of a batch (N, n, n) of permuted matrices with T's pattern, by block forward
-        substitution (T^-1 is block lower-triangular too). Singular diagonal blocks give inf or
-        nan entries."""
-        x = np.zeros_like(t)
-        eye = np.eye(t.shape[1])
-        with np.errstate(invalid="ignore", over="ignore"):
-            for (o, k), dep in zip(self.blocks, self.couplings, strict=True):
-                d_inv = _inverse_small(t[:, o : o + k, o : o + k])
-                if dep.size:
-                    rhs = eye[o : o + k, : o + k] - t[:, o : o + k, dep] @ x[:, dep, : o + k]
-                    x[:, o : o + k, : o + k] = d_inv @ rhs
-                else:
-                    x[:, o : o + k, o : o + k] = d_inv
-        return x
 
 
 @dataclass(frozen=True)
@@ -371,6 +296,15 @@ class _FootMap:
     z: np.ndarray
 
 
+def _merge_trajectories(parts: list[JointTrajectory]) -> JointTrajectory:
+    """One :class:`JointTrajectory` of consecutive chunks."""
+    if len(parts) == 1:
+        return parts[0]
+    fields = ("q", "qdot", "qddot", "z_map", "foot_jacobian", "loop_entries")
+    merged = {name: np.concatenate([getattr(t, name) for t in parts]) for name in fields}
+    return JointTrajectory(**merged, loop_entry_index=parts[0].loop_entry_index)
+
+
 class LegDynamics:
     """Pinocchio dynamics of the closed-loop leg, batched over samples.
 
@@ -383,6 +317,7 @@ class LegDynamics:
         params: The parameters the model was generated from (default: the packaged ones).
         num_threads: Threads of ``pin.rneaInParallel`` (default 1: on a 2-core machine the
             threading overhead outweighs the gain for this small model).
+        chunk_samples: Samples processed per pass (results do not depend on it, bit for bit).
 
     Raises:
         ModelFileError: The loops are not planar point loops, or the model's frames do not sit
@@ -390,11 +325,19 @@ class LegDynamics:
     """
 
     def __init__(
-        self, leg: ClosedLoopLeg | None = None, params: LegParameters | None = None, num_threads: int = 1
+        self,
+        leg: ClosedLoopLeg | None = None,
+        params: LegParameters | None = None,
+        num_threads: int = 1,
+        chunk_samples: int = CHUNK_SAMPLES,
     ) -> None:
+        """Set the model up (see the class docstring)."""
         self.leg = leg or load_leg()
         self.params = params or default_parameters()
         self.num_threads = int(num_threads)
+        self.chunk_samples = int(chunk_samples)
+        if self.chunk_samples < 1:
+            raise ParameterError(f"chunk_samples must be >= 1, got {chunk_samples!r}")
         model = pin.Model(self.leg.model)
         model.gravity = pin.Motion(np.array([0.0, 0.0, -self.params.gravity]), np.zeros(3))
         self.model = model
@@ -403,49 +346,17 @@ class LegDynamics:
         self.idx_q = np.asarray(self.leg.actuated_idx_q)
         self.idx_v = np.asarray(self.leg.actuated_idx_v)
         self.hip_idx_q = model.joints[model.getJointId("hip_roll")].idx_q
-        nv, nj = model.nv, model.njoints
-        # support[j, c] = 1 where column c moves body j; parent_of_column[c]: parent body of joint c.
-        self._support = np.zeros((nj, nv))
-        self._parent_of_column = np.zeros(nv, dtype=int)
-        for j in range(1, nj):
-            jm = model.joints[j]
-            self._parent_of_column[jm.idx_v : jm.idx_v + jm.nv] = model.parents[j]
-            for s in model.supports[j]:
-                if s > 0:
-                    sm = model.joints[s]
-                    self._support[j, sm.idx_v : sm.idx_v + sm.nv] = 1.0
         cms = self.leg.constraint_models
-        for cm in cms:
-            if cm.type != pin.ContactType.CONTACT_3D:
-                raise ModelFileError(f"constraint {cm.name}: expected a 3-D point loop, got {cm.type}")
-        self.n_loops = n_loops = len(cms)
+        self.n_loops = len(cms)
         foot_joint = model.frames[self.leg.foot_frame_id].parentJoint
-        # Tracked frames: the first frames of all loops, their second frames, then the foot.
-        self._frame_joints = np.array([cm.joint1_id for cm in cms] + [cm.joint2_id for cm in cms] + [foot_joint])
+        self._index = entry_index(model, cms, foot_joint)
         self._loop_points, self._foot_point = self._match_points()
-        # Point Jacobians needed: each loop (mask = support difference of its two bodies), the foot.
-        masks = np.vstack(
-            [self._support[self._frame_joints[:n_loops]] - self._support[self._frame_joints[n_loops:-1]]]
-            + [self._support[foot_joint][None]]
-        )
-        self._entry_frame, self._entry_col = np.nonzero(masks)
-        self._entry_sign = masks[self._entry_frame, self._entry_col]
-        # Entry values are stored component-major, flattened as r * E + e (r = x, y, z).
-        n_entries = len(self._entry_col)
-        comp = np.repeat(np.arange(3), n_entries)
-        frame = np.tile(self._entry_frame, 3)
-        col = np.tile(self._entry_col, 3)
-        self._entry_row = 3 * frame + comp  # row among the 18 loop rows + 3 foot rows
-        self._entry_flat_col = col
-        loop = frame < n_loops
-        self._jc_src, self._jfoot_src = np.flatnonzero(loop), np.flatnonzero(~loop)
-        self._jc_dst = (self._entry_row * nv + col)[loop]
-        self._jc_rows = self._entry_row[loop]
-        self._jc_onehot = np.zeros((len(self._jc_src), nv))  # J_c^T lam = (entries * lam[rows]) @ onehot
-        self._jc_onehot[np.arange(len(self._jc_src)), col[loop]] = 1.0
-        self._jfoot_dst = (comp * nv + col)[~loop]
-        self.kept_rows = self._find_kept_rows()
-        self._setup_blocks()
+        pose, qs = self._reference()
+        jw = self.joint_jacobians(qs)
+        phi = qs[:, self.hip_idx_q]
+        vals_hip, flat_leg = self._entry_values(jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi))
+        self.kept_rows = kept_loop_rows(*self._scatter_jacobians(vals_hip, flat_leg), [cm.name for cm in cms])
+        self._foot_index = foot_map_index(self._index, self.kept_rows, flat_leg)
         self._cmodels = pin.StdVec_RigidConstraintModel()
         self._cdatas = pin.StdVec_RigidConstraintData()
         for cm in cms:
@@ -464,8 +375,16 @@ class LegDynamics:
         return pose, configuration_from_pose(self.leg, pose, self.params)
 
     def _match_points(self) -> tuple[list[str], str]:
-        """Analytic mechanism point of each loop (both frames) and of the foot frame, checked
-        against Pinocchio's frame placements at reference configurations."""
+        """Analytic mechanism point of each loop (both frames) and of the foot frame.
+
+        Checked against Pinocchio's frame placements at reference configurations.
+
+        Returns:
+            The point names of the loops and of the foot.
+
+        Raises:
+            ModelFileError: A frame pair sits on no analytic mechanism point.
+        """
         pose, qs = self._reference()
         model, data = self.model, self.data
         cms = self.leg.constraint_models
@@ -489,57 +408,16 @@ class LegDynamics:
             names.append(found[0])
         return names[:-1], names[-1]
 
-    def _find_kept_rows(self) -> np.ndarray:
-        """Indices (into the 18 stacked loop rows) of the 12 rows that are not identically zero."""
-        pose, qs = self._reference()
-        jc, jfoot = self.jacobians_at(qs, pose.points)
-        scale = np.abs(jc).max()
-        rows_max = np.abs(jc).max(axis=(0, 2)).reshape(self.n_loops, 3)
-        kept = []
-        for k in range(self.n_loops):
-            zero = np.flatnonzero(rows_max[k] <= STRUCTURAL_ZERO_RTOL * scale)
-            if len(zero) != 1:
-                raise ModelFileError(
-                    f"loop {self.leg.constraint_models[k].name}: expected exactly one identically zero row "
-                    f"(plane normal) in leg-frame axes, row maxima {rows_max[k].tolist()}"
-                )
-            kept += [3 * k + r for r in range(3) if r != zero[0]]
-        kept = np.array(kept)
-        sv = np.linalg.svd(np.concatenate([jc[:, kept], jfoot], axis=1), compute_uv=False)
-        if (sv[:, -1] <= 1e-6 * sv[:, 0]).any():
-            raise ModelFileError("the independent loop rows and the foot Jacobian do not form a regular system")
-        return kept
-
-    def _setup_blocks(self) -> None:
-        """Block-triangular structure of A = [J_sel; R_leg^T J_foot] and scatter indices into it."""
-        pose, qs = self._reference()
-        jw = self.joint_jacobians(qs)
-        phi = qs[:, self.hip_idx_q]
-        _, vals_leg = self._entry_values(jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi))
-        n, nv, n_rows = len(qs), self.model.nv, 3 * (self.n_loops + 1)
-        full = np.zeros((n, n_rows * nv))
-        full[:, self._entry_row * nv + self._entry_flat_col] = vals_leg.transpose(1, 0, 2).reshape(n, -1)
-        a_rows = np.concatenate([self.kept_rows, 3 * self.n_loops + np.arange(3)])
-        a = full.reshape(n, n_rows, nv)[:, a_rows]
-        self._blocks = BlockTriangular((np.abs(a) > STRUCTURAL_ZERO_RTOL * np.abs(a).max()).any(axis=0))
-        t_row = np.full(n_rows, -1)
-        t_row[a_rows[self._blocks.rows]] = np.arange(nv)
-        t_col = np.empty(nv, dtype=int)
-        t_col[self._blocks.cols] = np.arange(nv)
-        rows, cols = t_row[self._entry_row], t_col[self._entry_flat_col]
-        used = rows >= 0  # False on the plane-normal rows
-        structural = np.zeros(rows.shape, dtype=bool)
-        structural[used] = self._blocks.pattern[rows[used], cols[used]]
-        # Entries going into T; the others (plane-normal rows, round-off) are checked to be ~0.
-        self._t_src = np.flatnonzero(structural)
-        self._t_dst = (rows * nv + cols)[self._t_src]
-        self._roundoff_src = np.flatnonzero(~structural)
-        self._foot_t_rows = t_row[3 * self.n_loops + np.arange(3)]  # positions of A's foot rows in T
-
     # ---------------------------------------------------------------------------- kinematics
     def joint_jacobians(self, q: np.ndarray) -> np.ndarray:
-        """World-frame joint Jacobians ``data.J`` (pin.computeJointJacobians), component-major
-        (6, N, nv): rows (linear at the hip origin, angular)."""
+        """World-frame joint Jacobians ``data.J`` (pin.computeJointJacobians), component-major.
+
+        Args:
+            q: Joint coordinates, (N, nq).
+
+        Returns:
+            (6, N, nv): rows (linear at the hip origin, angular) [m or 1].
+        """
         model, data = self.model, self.data
         out = np.empty((6, q.shape[0], model.nv))
         for i in range(q.shape[0]):
@@ -557,39 +435,65 @@ class LegDynamics:
             dJ (6, N, nv), column k = V_parent(k) x J_k (spatial cross product), and V (6, N,
             njoints), each body's spatial velocity (linear at the origin, angular).
         """
-        v_body = (jw * qdot) @ self._support.T
-        vp = v_body[:, :, self._parent_of_column]
+        v_body = body_sums(self._index, jw * qdot)
+        vp = v_body[self._index.parent_of_column].transpose(1, 2, 0)
         dj = np.concatenate([_cross(vp[3:], jw[:3]) + _cross(vp[:3], jw[3:]), _cross(vp[3:], jw[3:])])
-        return dj, v_body
+        return dj, v_body.transpose(1, 2, 0)
 
     def _tracked_motion(self, jw: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Spatial velocity V and spatial acceleration at qddot = 0, sum_k dJ_k qdot_k, of the
-        bodies carrying the tracked frames, (6, N, F) each (linear at the origin, angular).
-        Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k qdot_k)."""
+        """Spatial velocity and drift acceleration of the bodies carrying the tracked frames.
+
+        Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k qdot_k);
+        the sums over each body's supporting columns walk the tree (:func:`body_sums`).
+
+        Args:
+            jw: Joint Jacobians, (6, N, nv).
+            qdot: Joint velocities, (N, nv).
+
+        Returns:
+            V and the spatial acceleration at qddot = 0, sum_k dJ_k qdot_k, each (6, N, F)
+            (linear at the origin, angular).
+        """
         u = jw * qdot  # J_k qdot_k, (6, N, nv)
-        vp = (u @ self._support.T)[:, :, self._parent_of_column]
-        bias = np.concatenate([_cross(vp[3:], u[:3]) + _cross(vp[:3], u[3:]), _cross(vp[3:], u[3:])])
-        support = self._support[self._frame_joints].T
-        return u @ support, bias @ support
+        v_body = body_sums(self._index, u)  # (njoints, 6, N)
+        vp = v_body[self._index.parent_of_column].transpose(1, 2, 0)  # V_parent(k), (6, N, nv)
+        bias = np.empty_like(u)
+        _cross(vp[3:], u[:3], out=bias[:3])
+        bias[:3] += _cross(vp[:3], u[3:], out=bias[3:])
+        _cross(vp[3:], u[3:], out=bias[3:])
+        a_body = body_sums(self._index, bias)
+        frames = self._index.frame_joints
+        return v_body[frames].transpose(1, 2, 0), a_body[frames].transpose(1, 2, 0)
 
     def _point_stack(self, points: dict[str, np.ndarray]) -> np.ndarray:
         """Points of the tracked frames (loops' first frames, second frames, foot), (3, N, F) [m]."""
         names = self._loop_points + self._loop_points + [self._foot_point]
         return np.stack([points[name] for name in names], axis=-1).transpose(1, 0, 2)
 
-    def _entry_values(self, jw: np.ndarray, pts: np.ndarray, c: np.ndarray, s: np.ndarray):
-        """Non-zero entries of the loop and foot point Jacobians, hip and leg axes, (3, N, E).
+    def _entry_values(
+        self, jw: np.ndarray, pts: np.ndarray, c: np.ndarray, s: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Non-zero entries of the loop and foot point Jacobians, hip and leg axes.
 
         Args:
-            jw: Joint Jacobians, (6, N, nv).
+            jw: Joint Jacobians, (6, N, nv) [m or 1].
             pts: Tracked points, (3, N, F) [m].
             c: cos of the hip roll, (N,).
             s: sin of the hip roll, (N,).
+
+        Returns:
+            The entries in hip axes, (3, N, E), and in leg-frame axes flattened per sample,
+            (N, 3E) with index r * E + e [m or 1].
         """
-        frames = np.where(self._entry_frame < self.n_loops, self._entry_frame, 2 * self.n_loops)
-        jlin, jang = jw[:3][:, :, self._entry_col], jw[3:][:, :, self._entry_col]
-        vals = (jlin + _cross(jang, pts[:, :, frames])) * self._entry_sign
-        return vals, _to_leg_axes(vals, c[:, None], s[:, None])
+        idx = self._index
+        cols = jw.take(idx.entry_col, axis=2)  # (6, N, E)
+        vals = _cross(cols[3:], pts.take(idx.entry_point, axis=2))
+        vals += cols[:3]  # = J_lin + J_ang x P (addition commutes exactly)
+        vals *= idx.entry_sign
+        n = vals.shape[1]
+        flat_leg = np.empty((n, 3, vals.shape[2]))
+        _to_leg_axes(vals, c[:, None], s[:, None], out=flat_leg.transpose(1, 0, 2))
+        return vals, flat_leg.reshape(n, -1)
 
     def jacobians_at(self, q: np.ndarray, points: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """Loop rows J_c in leg-frame axes (N, 18, 15) and foot Jacobian in hip axes (N, 3, 15).
@@ -599,17 +503,18 @@ class LegDynamics:
             points: The analytic mechanism points of the same samples, each (N, 3) [m].
         """
         phi = q[:, self.hip_idx_q]
-        vals_hip, vals_leg = self._entry_values(
+        vals_hip, flat_leg = self._entry_values(
             self.joint_jacobians(q), self._point_stack(points), np.cos(phi), np.sin(phi)
         )
-        return self._scatter_jacobians(vals_hip, vals_leg)
+        return self._scatter_jacobians(vals_hip, flat_leg)
 
-    def _scatter_jacobians(self, vals_hip: np.ndarray, vals_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _scatter_jacobians(self, vals_hip: np.ndarray, flat_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Dense J_c (N, 3 L, nv), leg-frame axes, and J_foot (N, 3, nv), hip axes, from their entries."""
         n, nv = vals_hip.shape[1], self.model.nv
         jc = np.zeros((n, 3 * self.n_loops * nv))
-        jc[:, self._jc_dst] = vals_leg.transpose(1, 0, 2).reshape(n, -1)[:, self._jc_src]
+        jc[:, self._index.jc_dst] = flat_leg[:, self._index.jc_src]
         jfoot = np.zeros((n, 3 * nv))
-        jfoot[:, self._jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._jfoot_src]
+        jfoot[:, self._index.jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jfoot_src]
         return jc.reshape(n, 3 * self.n_loops, nv), jfoot.reshape(n, 3, nv)
 
     def _check_singular(self, cond: np.ndarray, what: str, foot: np.ndarray) -> None:
@@ -629,11 +534,10 @@ class LegDynamics:
         pts = self._point_stack(pose.points)
         c = np.cos(q[:, self.hip_idx_q])
         s = np.sin(q[:, self.hip_idx_q])
-        vals_hip, vals_leg = self._entry_values(jw, pts, c, s)
+        vals_hip, flat = self._entry_values(jw, pts, c, s)  # flat: (N, 3E), index r * E + e
         n, nv = q.shape[0], self.model.nv
-        flat = vals_leg.transpose(1, 0, 2).reshape(n, -1)  # (N, 3E), index r * E + e
-        scale = np.abs(flat).max(axis=1)
-        off = np.abs(flat[:, self._roundoff_src]).max(axis=1)
+        scale = _abs_max(flat)
+        off = _abs_max(flat[:, self._foot_index.roundoff_src])
         bad = ~(off <= STRUCTURAL_ZERO_RTOL * scale)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
@@ -642,29 +546,29 @@ class LegDynamics:
                 f"zero by structure (plane-normal row or decoupled joint) is {off[i]:.3e}, not round-off"
             )
         t = np.zeros((n, nv * nv))
-        t[:, self._t_dst] = flat[:, self._t_src]
+        t[:, self._foot_index.t_dst] = flat[:, self._foot_index.t_src]
         t = t.reshape(n, nv, nv)
-        t_inv = self._blocks.inverse(t)
+        t_inv = self._foot_index.blocks.inverse(t)
         with np.errstate(invalid="ignore"):
-            cond = scale * np.abs(t_inv.reshape(n, -1)).max(axis=1)  # = _condition(A, A^-1)
+            cond = scale * _abs_max(t_inv.reshape(n, -1))  # = condition_estimate(A, A^-1)
         self._check_singular(cond, "the foot-coordinate map A = [J_loops; R_leg^T J_foot]", p)
         rot_t = np.zeros((n, 3, 3))  # R_leg^T
         rot_t[:, 0, 0] = 1.0
         rot_t[:, 1, 1], rot_t[:, 1, 2], rot_t[:, 2, 1], rot_t[:, 2, 2] = c, s, -s, c
         z = np.empty((n, nv, 3))
-        z[:, self._blocks.cols] = t_inv[:, :, self._foot_t_rows]  # A^-1[:, foot rows]
+        z[:, self._foot_index.blocks.cols] = t_inv[:, :, self._foot_index.foot_t_rows]  # A^-1[:, foot rows]
         return _FootMap(q, t, t_inv, jw, pts, vals_hip, flat, c, s, z @ rot_t)
 
     def _solve(self, fm: _FootMap, rhs: np.ndarray) -> np.ndarray:
         """A^-1 rhs for rhs (N, 15)."""
         x = np.empty_like(rhs)
-        x[:, self._blocks.cols] = (fm.t_inv @ rhs[:, self._blocks.rows, None])[:, :, 0]
+        x[:, self._foot_index.blocks.cols] = (fm.t_inv @ rhs[:, self._foot_index.blocks.rows, None])[:, :, 0]
         return x
 
     def _solve_transposed(self, fm: _FootMap, rhs: np.ndarray) -> np.ndarray:
         """A^-T rhs for rhs (N, 15)."""
         y = np.empty_like(rhs)
-        y[:, self._blocks.rows] = (rhs[:, None, self._blocks.cols] @ fm.t_inv)[:, 0]
+        y[:, self._foot_index.blocks.rows] = (rhs[:, None, self._foot_index.blocks.cols] @ fm.t_inv)[:, 0]
         return y
 
     def joint_trajectory(self, p, v, a) -> JointTrajectory:
@@ -683,7 +587,22 @@ class LegDynamics:
         p = sample_array(p, 3, "foot position p")
         n = p.shape[0]
         v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
-        return self._joint_trajectory(p, v, a)[0]
+        return _merge_trajectories(self._in_chunks(lambda sl: self._joint_trajectory(p[sl], v[sl], a[sl])[0], n))
+
+    def _in_chunks(self, step: Callable[[slice], _T], n: int) -> list[_T]:
+        """``step`` over consecutive slices of at most ``chunk_samples`` of N samples.
+
+        Chunks keep the temporaries small (in cache, no BLAS threads); the samples are
+        independent, so the results are those of one call on all N samples, bit for bit. If a chunk
+        raises, the whole input is run once more so that the error names the sample's index in it.
+        """
+        slices = [slice(i, min(i + self.chunk_samples, n)) for i in range(0, max(n, 1), self.chunk_samples)]
+        try:
+            return [step(sl) for sl in slices]
+        except LegPinError:
+            if len(slices) > 1:
+                step(slice(0, n))
+            raise
 
     def _joint_trajectory(self, p: np.ndarray, v: np.ndarray, a: np.ndarray) -> tuple[JointTrajectory, _FootMap]:
         fm = self._foot_map(p)
@@ -697,14 +616,14 @@ class LegDynamics:
         foot_rhs = _to_leg_axes(a.T - gamma[:, :, -1], fm.c, fm.s).T  # R_leg^T (a - gamma_foot)
         qddot = self._solve(fm, np.concatenate([-g_loops[:, self.kept_rows], foot_rhs], axis=1))
         jfoot = np.zeros((n, 3 * self.model.nv))
-        jfoot[:, self._jfoot_dst] = fm.vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._jfoot_src]
-        loop_entries = fm.flat_leg[:, self._jc_src]
-        traj = JointTrajectory(fm.q, qdot, qddot, fm.z, jfoot.reshape(n, 3, -1), loop_entries, self._jc_dst)
+        jfoot[:, self._index.jfoot_dst] = fm.vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jfoot_src]
+        loop_entries = fm.flat_leg[:, self._index.jc_src]
+        traj = JointTrajectory(fm.q, qdot, qddot, fm.z, jfoot.reshape(n, 3, -1), loop_entries, self._index.jc_dst)
         return traj, fm
 
     # ------------------------------------------------------------------------------- dynamics
     def rnea(self, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray) -> np.ndarray:
-        """rnea(q, qdot, qddot) of every sample in one pin.rneaInParallel call, (N, nv) [N or N m].
+        """Unconstrained inverse dynamics of every sample in one pin.rneaInParallel call, (N, nv) [N or N m].
 
         Args:
             q: Joint coordinates, (N, 15).
@@ -734,19 +653,35 @@ class LegDynamics:
         n = p.shape[0]
         v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
         f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
+        parts = self._in_chunks(lambda sl: self._inverse_dynamics(p[sl], v[sl], a[sl], f[sl]), n)
+        if len(parts) == 1:
+            return parts[0]
+        merged = {
+            name: np.concatenate([getattr(r, name) for r in parts])
+            for name in ("tau", "lam", "q", "qdot", "qddot", "lengths", "ldot", "residual", "rnea")
+        }
+        return InverseDynamicsResult(**merged, trajectory=_merge_trajectories([r.trajectory for r in parts]))
+
+    def _inverse_dynamics(self, p: np.ndarray, v: np.ndarray, a: np.ndarray, f: np.ndarray) -> InverseDynamicsResult:
+        """:meth:`inverse_dynamics` of validated (N, 3) arrays in one pass."""
+        n = p.shape[0]
+        idx = self._index
         traj, fm = self._joint_trajectory(p, v, a)
         b0 = self.rnea(traj.q, traj.qdot, traj.qddot)
         b = b0 - (f[:, None, :] @ traj.foot_jacobian)[:, 0]
         gv = traj.z_map[:, self.idx_v]  # l_dot = GV v
-        gv_inv = _inverse_small(gv)
-        self._check_singular(_condition(gv, gv_inv), "the actuation map GV = d l / d p", p)
+        gv_inv = inverse_small(gv)
+        self._check_singular(condition_estimate(gv, gv_inv), "the actuation map GV = d l / d p", p)
         tau = ((b[:, None, :] @ traj.z_map) @ gv_inv)[:, 0]  # (GV^-T Z^T b)^T = b^T Z GV^-1
         s_tau = np.zeros_like(b)
         s_tau[:, self.idx_v] = tau
         y = self._solve_transposed(fm, b - s_tau)  # A^-T (b - S^T tau) = [lam_sel; 0]
         lam = np.zeros((n, 3 * self.n_loops))
         lam[:, self.kept_rows] = y[:, : len(self.kept_rows)]
-        residual = s_tau + (traj.loop_entries * lam[:, self._jc_rows]) @ self._jc_onehot - b
+        residual = s_tau - b
+        residual[:, idx.jc_columns] += np.add.reduceat(  # J_c^T lam, column by column
+            (traj.loop_entries * lam[:, idx.jc_rows])[:, idx.jc_by_column], idx.jc_column_starts, axis=1
+        )
         return InverseDynamicsResult(
             tau=tau,
             lam=lam,
@@ -868,66 +803,10 @@ class LegDynamics:
         return np.swapaxes(z, -1, -2) @ self.mass_matrix(q) @ z
 
 
-_LAST: list = []
-
-
-def leg_dynamics(leg: ClosedLoopLeg | None = None, params: LegParameters | None = None) -> LegDynamics:
-    """A :class:`LegDynamics` of ``leg`` and ``params``; reuses the last one built for the same objects.
-
-    Args:
-        leg: The loaded model (``None``: the packaged one).
-        params: Parameters of the model (``None``: the packaged ones).
-    """
-    if _LAST and _LAST[0][0] is leg and _LAST[0][1] is params:
-        return _LAST[0][2]
-    dyn = LegDynamics(leg, params)
-    _LAST[:] = [(leg, params, dyn)]
-    return dyn
-
-
-def inverse_dynamics(leg, p, v, a, f_ground=None, params: LegParameters | None = None) -> InverseDynamicsResult:
-    """Cylinder forces along a foot trajectory; see :meth:`LegDynamics.inverse_dynamics`.
-
-    Args:
-        leg: The loaded model (``None``: the packaged one).
-        p: Foot positions, (N, 3) [m].
-        v: Foot velocities, (N, 3) [m/s].
-        a: Foot accelerations, (N, 3) [m/s^2].
-        f_ground: Force of the ground on the foot, (N, 3) [N] (default 0).
-        params: Parameters of the model (default: the packaged ones).
-    """
-    return leg_dynamics(leg, params).inverse_dynamics(p, v, a, f_ground)
-
-
-def forward_dynamics(leg, q, qdot, tau, f_ground=None, params: LegParameters | None = None) -> ForwardDynamicsResult:
-    """pin.constraintDynamics driven by cylinder forces tau (N, 3) [N] and the ground force
-    (N, 3) [N] at q, qdot (N, 15); see :meth:`LegDynamics.forward_dynamics`."""
-    return leg_dynamics(leg, params).forward_dynamics(q, qdot, tau, f_ground)
-
-
-def kinetic_energy(leg, q, qdot, params: LegParameters | None = None) -> np.ndarray:
-    """Kinetic energy per sample (pin.computeKineticEnergy), (N,) [J]; q, qdot (N, 15)."""
-    return leg_dynamics(leg, params).kinetic_energy(q, qdot)
-
-
-def potential_energy(leg, q, params: LegParameters | None = None) -> np.ndarray:
-    """Gravitational potential energy per sample (pin.computePotentialEnergy), (N,) [J]; q (N, 15)."""
-    return leg_dynamics(leg, params).potential_energy(q)
-
-
-def velocity_map(leg, foot, params: LegParameters | None = None) -> np.ndarray:
-    """GV_pin (N, 3, 3): l_dot = GV v at foot points (N, 3) [m], from Pinocchio Jacobians."""
-    return leg_dynamics(leg, params).velocity_map(foot)
-
-
-def foot_mass_matrix(leg, foot, params: LegParameters | None = None) -> np.ndarray:
-    """D_pin = Z^T M Z (N, 3, 3) [kg] at foot points (N, 3) [m]."""
-    return leg_dynamics(leg, params).foot_mass_matrix(foot)
-
-
 class PinocchioModel:
-    """The Pinocchio constrained model behind the :class:`~leg_pin.dynamics.base.DynamicsModel`
-    interface (registry name ``"pinocchio"``).
+    """The Pinocchio constrained model behind the one dynamics interface (registry name ``"pinocchio"``).
+
+    It implements :class:`~leg_pin.dynamics.base.DynamicsModel`.
 
     Args:
         params: Leg parameters (``None``: the packaged ones and the packaged URDF; otherwise the
@@ -938,6 +817,7 @@ class PinocchioModel:
     name = "pinocchio"
 
     def __init__(self, params: LegParameters | None = None, leg: ClosedLoopLeg | None = None) -> None:
+        """Build the model (see the class docstring)."""
         from ..model.loader import leg_from_parameters
 
         self.params = params or default_parameters()
