@@ -52,19 +52,15 @@ import numpy as np
 
 from ..dynamics.registry import get_model
 from ..errors import EnergyError, LegPinError, SingularityError, WorkspaceError
+from ..model.kinematics import CYLINDERS
 from ..model.params import LegParameters
+from ..model.quadruped_description import LEG_NAMES
 from ..motion.gait import FootTrajectory, check_workspace, foot_trajectory
 from ..motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
 from ..motion.trot import PERIOD_S, STANCE_LEGS_TROT, STANCE_LOAD_N, TrotSpec
 
-#: Legs of the robot (paper eq. 108 sums over i = 1..4).
-LEGS = 4
-#: Default number of quadrature nodes per period (see :mod:`leg_pin.motion.quadrature`).
-DEFAULT_SAMPLES = DEFAULT_NODES
-#: Dynamics models: "hand" (leg_pin.dynamics.lagrangian) and "pinocchio" (leg_pin.dynamics.pinocchio_model).
-MODELS = ("hand", "pinocchio")
-#: Cylinder names, in the order of the force and rate vectors.
-CYLINDERS = ("upper", "lower", "swing")
+#: Number of legs of the robot (paper eq. 108 sums over i = 1..4).
+LEG_COUNT = len(LEG_NAMES)
 
 
 #: A dynamics function: (p, v, a, f_ground), each (N, 3) in SI units -> (tau [N], ldot [m/s]), each (N, 3).
@@ -157,12 +153,12 @@ class EnergyResult:
     @property
     def energy_abs_J(self) -> float:
         """PE with |tau ldot|: all legs and cylinders, one period [J] (eq. 108, no recovery)."""
-        return LEGS * float(self.leg_abs_J.sum())
+        return LEG_COUNT * float(self.leg_abs_J.sum())
 
     @property
     def energy_signed_J(self) -> float:
         """PE with tau ldot: all legs and cylinders, one period [J]."""
-        return LEGS * float(self.leg_signed_J.sum())
+        return LEG_COUNT * float(self.leg_signed_J.sum())
 
     @property
     def energy_J(self) -> float:
@@ -203,7 +199,7 @@ class EnergyResult:
             "height_m": t.height_m,
             "weight_n": t.weight,
             "distance_m": t.distance_m,
-            "legs": LEGS,
+            "legs": LEG_COUNT,
             "model": self.model,
             "samples": self.samples,
             "signed": self.signed,
@@ -223,7 +219,7 @@ def leg_cycle(
     trot: TrotSpec,
     params: LegParameters | None = None,
     model: str = "hand",
-    samples: int = DEFAULT_SAMPLES,
+    samples: int = DEFAULT_NODES,
     dynamics: DynamicsFunction | None = None,
     phase_s: float = 0.0,
 ) -> LegCycle:
@@ -267,7 +263,7 @@ def trot_energy(
     trot: TrotSpec,
     params: LegParameters | None = None,
     model: str = "hand",
-    samples: int = DEFAULT_SAMPLES,
+    samples: int = DEFAULT_NODES,
     signed: bool = False,
     dynamics: DynamicsFunction | None = None,
 ) -> EnergyResult:
@@ -369,7 +365,7 @@ def trot_energies(
     trots: Sequence[TrotSpec],
     params: LegParameters | None = None,
     model: str = "hand",
-    samples: int = DEFAULT_SAMPLES,
+    samples: int = DEFAULT_NODES,
     signed: bool = False,
     dynamics: DynamicsFunction | None = None,
 ) -> list[EnergyResult | PointFailure]:
@@ -398,9 +394,8 @@ def trot_energies(
 
 __all__ = [
     "CYLINDERS",
-    "DEFAULT_SAMPLES",
-    "LEGS",
-    "MODELS",
+    "DEFAULT_NODES",
+    "LEG_COUNT",
     "PERIOD_S",
     "STANCE_LEGS_TROT",
     "STANCE_LOAD_N",

@@ -19,8 +19,8 @@ import numpy as np
 
 from .._atomic import save_figure
 from ..errors import LegPinError
+from ..model.kinematics import CYLINDERS
 
-CYLINDERS = ("upper", "lower", "swing")
 #: How long the caller waits for the helper to finish drawing [s].
 WORKER_TIMEOUT_S = 120.0
 

@@ -14,9 +14,10 @@ import numpy as np
 
 from ..dynamics.base import DynamicsResult
 from ..dynamics.registry import get_model
+from ..model.kinematics import CYLINDERS
 from ..model.params import LegParameters
 from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
-from ..motion.trajectory_csv import CYLINDER_NAMES, check_output_path, write_csv
+from ..motion.trajectory_csv import check_output_path, write_csv
 from . import _options as opt
 
 
@@ -63,7 +64,7 @@ def summary(spec: GaitSpec, traj: FootTrajectory, result: DynamicsResult, model:
         f"{len(traj)} samples, model {model}",
         f"{'cylinder':<9} {'peak |tau| [N]':>14} {'at t [s]':>9} {'phase':>7} {'stroke [m]':>19} {'ldot [m/s]':>19}",
     ]
-    for j, name in enumerate(CYLINDER_NAMES):
+    for j, name in enumerate(CYLINDERS):
         i = int(np.argmax(np.abs(tau[:, j])))
         phase = "stance" if traj.stance[i] else "swing"
         lines.append(

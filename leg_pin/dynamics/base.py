@@ -14,10 +14,10 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from ..model.kinematics import CYLINDERS
 from ..model.params import LegParameters
 
-#: Cylinder names, in the order of every force, length and rate vector (l2 = AB, l4 = CD, l8 = KN).
-CYLINDERS = ("upper", "lower", "swing")
+__all__ = ["CYLINDERS", "DynamicsModel", "DynamicsResult"]
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,7 @@ import numpy as np
 from .._atomic import check_output_writable, write_atomic
 from .._text import short_repr
 from ..errors import OutputPathError, TrajectoryFileError
+from ..model.kinematics import CYLINDERS
 from .gait import FootTrajectory
 
 #: Most samples (data rows) a gait CSV may hold.
@@ -42,16 +43,15 @@ MAX_TIME_SPAN_S = 3600.0
 MAX_CSV_BYTES = 1024 * 1024 * 1024
 
 #: Cylinder names in column order (upper = AB, lower = CD, swing = KN).
-CYLINDER_NAMES = ("upper", "lower", "swing")
 #: Column groups: name of the (N, 3) array -> its three column names ("t" is the only (N,) one).
 COLUMN_GROUPS = {
     "p": ("px", "py", "pz"),
     "v": ("vx", "vy", "vz"),
     "a": ("ax", "ay", "az"),
     "f_ground": ("fx_ground", "fy_ground", "fz_ground"),
-    "lengths": tuple(f"l_{c}" for c in CYLINDER_NAMES),
-    "ldot": tuple(f"ldot_{c}" for c in CYLINDER_NAMES),
-    "tau": tuple(f"tau_{c}" for c in CYLINDER_NAMES),
+    "lengths": tuple(f"l_{c}" for c in CYLINDERS),
+    "ldot": tuple(f"ldot_{c}" for c in CYLINDERS),
+    "tau": tuple(f"tau_{c}" for c in CYLINDERS),
 }
 #: The header, exactly.
 COLUMNS = ("t", *(name for group in COLUMN_GROUPS.values() for name in group))

@@ -55,17 +55,15 @@ import pinocchio as pin
 
 from ..dynamics.pinocchio_model import SINGULAR_CONDITION, LegDynamics, rnea_batch
 from ..errors import LegPinError, QuadrupedMotionError, SingularityError
+from ..model.kinematics import CYLINDERS
 from ..model.loader import leg_from_parameters
 from ..model.quadruped import ClosedLoopQuadruped, load_quadruped
 from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, check_leg_name, is_mirrored
-from ..motion.quadrature import DEFAULT_NODES as DEFAULT_SAMPLES
-from ..motion.quadrature import abs_integral, quadrature
+from ..motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
 from ..motion.trot import TrotSpec
 from .clearance import check_clearance
 from .trot import TrotMotion, check_leg_workspace, mirrored_trajectory, peak_instants, trot_motion
 
-#: Cylinder names in the order of the force vectors.
-CYLINDERS = ("upper", "lower", "swing")
 #: Default instants per period of the peak search (:func:`leg_pin.quadruped.trot.peak_instants`).
 PEAK_SAMPLES = 2000
 #: Peak forces below this fraction of the largest peak are round-off (e.g. the swing cylinder in
@@ -355,7 +353,7 @@ def trot_dynamics(
     trot: TrotSpec,
     dynamics: QuadrupedDynamics | None = None,
     trunk: str = "moving",
-    energy_samples: int = DEFAULT_SAMPLES,
+    energy_samples: int = DEFAULT_NODES,
     peak_samples: int = PEAK_SAMPLES,
 ) -> TrotDynamics:
     """Peak cylinder forces, energy index and unbalanced base wrench of a trot.
@@ -463,7 +461,7 @@ class TrunkComparison:
 def compare_trunk_motion(
     trot: TrotSpec,
     dynamics: QuadrupedDynamics | None = None,
-    energy_samples: int = DEFAULT_SAMPLES,
+    energy_samples: int = DEFAULT_NODES,
     peak_samples: int = PEAK_SAMPLES,
 ) -> TrunkComparison:
     """:func:`trot_dynamics` with the trunk fixed and moving."""

@@ -12,7 +12,7 @@ import pytest
 from helpers import assert_close
 
 from leg_pin.analysis.energy import (
-    LEGS,
+    LEG_COUNT,
     TrotSpec,
     abs_integral,
     dynamics_function,
@@ -137,7 +137,7 @@ def test_every_leg_contributes_the_same_integral(hand):
     legs = [leg_cycle(trot, samples=512, dynamics=hand, phase_s=s * period) for s in (0.0, 0.5, 0.5, 0.0)]
     total = sum(float(leg.energy_abs_J().sum()) for leg in legs)
     result = trot_energy(trot, samples=512, dynamics=hand)
-    assert LEGS == 4
+    assert LEG_COUNT == 4
     assert_close(total, result.energy_abs_J, rtol=1e-12, what="sum over four phase-shifted legs")
     # An arbitrary phase, integrated independently (trapezoid on a fine uniform grid over [s, s + T]).
     s = 0.37 * period

@@ -110,7 +110,7 @@ def test_bad_leg_and_knee_flexion():
 # Kinematics
 
 
-@pytest.mark.parametrize("name", hyq.LEGS)
+@pytest.mark.parametrize("name", hyq.LEG_NAMES)
 def test_ik_round_trip_every_leg(name):
     leg = hyq.load_hyq_leg(name)
     q = random_configurations(leg, 200, seed=11)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...motion.gait import FootTrajectory, GaitSpec
-from ..energy import LEGS, TrotSpec, abs_integral
+from ..energy import LEG_COUNT, TrotSpec, abs_integral
 from ..hydraulics import CylinderSpec, summarize, supply_energy, supply_flow
 from .results import EnergyPoint, PeakPoint
 
@@ -45,14 +45,14 @@ def energy_point(trot: TrotSpec, traj: FootTrajectory, w, tau, ldot, cylinder: C
     robot_flow = 2.0 * (flow + np.roll(flow, half))
     return EnergyPoint(
         trot=trot,
-        eta_abs=LEGS * float(leg_abs.sum()) / distance_weight,
-        eta_signed=LEGS * float((w @ power).sum()) / distance_weight,
+        eta_abs=LEG_COUNT * float(leg_abs.sum()) / distance_weight,
+        eta_signed=LEG_COUNT * float((w @ power).sum()) / distance_weight,
         leg_abs_J=leg_abs,
         leg_signed_J=w @ power,
         leg_abs_stance_J=abs_integral(stance_power, w),
         ground_work_J=float(w @ np.einsum("ni,ni->n", traj.f_ground, traj.v)),
         supply_J=supply,
-        eta_hydraulic=LEGS * float(supply.sum()) / distance_weight,
+        eta_hydraulic=LEG_COUNT * float(supply.sum()) / distance_weight,
         robot_peak_flow_m3_s=float(robot_flow.max()),
         samples=samples,
     )

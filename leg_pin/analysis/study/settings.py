@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ..energy import DEFAULT_SAMPLES, EnergyError
+from ..energy import DEFAULT_NODES, EnergyError
 from ..hydraulics import CylinderSpec
 
 
@@ -43,7 +43,7 @@ class StudySettings:
     load_n: float = 1200.0
     period_s: float = 1.0
     peak_samples: int = 1001
-    energy_samples: int = DEFAULT_SAMPLES
+    energy_samples: int = DEFAULT_NODES
     fig5_straight_lift_m: float = 0.15
     fig5_straight_steps_m: tuple[float, ...] = _grid(0.1, 0.9, 0.1)
     fig5_lateral_lift_m: float = 0.20

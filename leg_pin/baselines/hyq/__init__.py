@@ -66,7 +66,7 @@ from .gait import (
     trot_spec,
 )
 from .leg import (
-    LEGS,
+    LEG_NAMES,
     SRDF_STANDING_KNEE_FLEXION_RAD,
     HyQLeg,
     JointMotion,
@@ -81,7 +81,7 @@ __all__ = [
     "ACTUATORS_HYBRID",
     "HYQ_URDF_ENV",
     "HYQ_URDF_NAME",
-    "LEGS",
+    "LEG_NAMES",
     "SRDF_STANDING_KNEE_FLEXION_RAD",
     "ActuatorSummary",
     "ComparisonRow",

@@ -17,12 +17,9 @@ import pinocchio as pin
 
 from ..._samples import sample_array
 from ...errors import LegPinError, ModelFileError, ParameterError, SingularityError, WorkspaceError
+from ...model.quadruped_description import LEG_NAMES
 from . import _kinematics as _kin
 from ._files import find_hyq_urdf
-
-#: HyQ's leg prefixes (left/right, front/hind).
-LEGS = ("lf", "rf", "lh", "rh")
-
 
 #: Knee flexion [rad] of HyQ's ``standing`` posture in the package's SRDF (an alternative nominal; the default
 #: nominal knee flexion is the middle of the KFE range).
@@ -95,7 +92,7 @@ def load_hyq_leg(leg: str = "lf", urdf_path=None, knee_flexion_rad: float | None
     """Load one HyQ leg with the trunk fixed (no geometry: meshes are not needed).
 
     Args:
-        leg: Leg prefix, one of :data:`LEGS`.
+        leg: Leg prefix, one of :data:`LEG_NAMES`.
         urdf_path: Location of ``hyq_no_sensors.urdf`` (file or folder); None to search (environment
             variable ``LEG_PIN_HYQ_URDF``, then the installed ``example-robot-data``).
         knee_flexion_rad: Knee flexion of the nominal stance [rad] (angle between the thigh's and the
@@ -111,8 +108,8 @@ def load_hyq_leg(leg: str = "lf", urdf_path=None, knee_flexion_rad: float | None
             the expected joints and foot frame.
         ParameterError: Knee flexion outside the KFE range.
     """
-    if not isinstance(leg, str) or leg not in LEGS:
-        raise LegPinError(f"unknown HyQ leg {leg!r}; expected one of {list(LEGS)}")
+    if not isinstance(leg, str) or leg not in LEG_NAMES:
+        raise LegPinError(f"unknown HyQ leg {leg!r}; expected one of {list(LEG_NAMES)}")
     path = find_hyq_urdf(urdf_path, search_roots=search_roots)
     try:
         full = pin.buildModelFromUrdf(str(path))
