@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .._atomic import write_atomic
-from .description import ACTUATED_JOINTS, LOOP_CLOSURES, MATERIALS, Joint, Link, Visual, build_tree
+from .description import ACTUATED_JOINTS, LOOP_CLOSURES, MATERIALS, Inertial, Joint, Link, Visual, build_tree
 from .params import LegParameters, default_parameters
 from .quadruped_description import (
     QUADRUPED_SIDECAR_NAME,
@@ -25,6 +25,9 @@ from .quadruped_description import (
     quadruped_actuated_joints,
     quadruped_loops,
 )
+
+#: The inertial written for a massless frame (link without inertial data).
+_MASSLESS = Inertial(0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
 URDF_NAME = "hybrid_leg.urdf"
 SIDECAR_NAME = "hybrid_leg.loops.yaml"
@@ -85,17 +88,19 @@ def _visual(v: Visual) -> list[str]:
 
 def _link(link: Link) -> list[str]:
     lines = [f'  <link name="{link.name}">']
-    if link.inertial is not None:
-        i = link.inertial
-        tensor = i.rotation @ np.diag(i.principal) @ i.rotation.T
-        lines += [
-            "    <inertial>",
-            _origin(i.com, None, "      "),
-            f'      <mass value="{_num(i.mass)}"/>',
-            f'      <inertia ixx="{_num(tensor[0, 0])}" ixy="{_num(tensor[0, 1])}" ixz="{_num(tensor[0, 2])}" '
-            f'iyy="{_num(tensor[1, 1])}" iyz="{_num(tensor[1, 2])}" izz="{_num(tensor[2, 2])}"/>',
-            "    </inertial>",
-        ]
+    # Every link carries an explicit <inertial>: a massless frame gets mass 0 and zero inertia, which
+    # Pinocchio, MuJoCo, yourdfpy and check_urdf read as massless, and which keeps PyBullet from giving
+    # it its default of 1 kg and unit inertia.
+    i = link.inertial if link.inertial is not None else _MASSLESS
+    tensor = i.rotation @ np.diag(i.principal) @ i.rotation.T
+    lines += [
+        "    <inertial>",
+        _origin(i.com, None, "      "),
+        f'      <mass value="{_num(i.mass)}"/>',
+        f'      <inertia ixx="{_num(tensor[0, 0])}" ixy="{_num(tensor[0, 1])}" ixz="{_num(tensor[0, 2])}" '
+        f'iyy="{_num(tensor[1, 1])}" iyz="{_num(tensor[1, 2])}" izz="{_num(tensor[2, 2])}"/>',
+        "    </inertial>",
+    ]
     for visual in link.visuals:
         lines += _visual(visual)
     lines.append("  </link>")

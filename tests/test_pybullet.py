@@ -1,0 +1,71 @@
+"""PyBullet sees the model's masses and closes its loops: static forces hold the leg, none drop it."""
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+from conftest import assert_close
+
+from leg_pin.dynamics.lagrangian import HandModel
+from leg_pin.errors import LegPinValueError
+from leg_pin.model.description import ACTUATED_JOINTS, joint_values
+from leg_pin.model.kinematics import inverse_kinematics
+from leg_pin.model.loader import urdf_dir
+
+pybullet = pytest.importorskip("pybullet")
+
+from leg_pin.loaders.pybullet import load_pybullet  # noqa: E402
+
+FOOT_M = np.array([[0.0, 0.0, -0.8]])
+
+
+@pytest.mark.parametrize("name", ["hybrid_leg.urdf", "quadruped.urdf"])
+def test_every_urdf_link_has_an_explicit_inertial(name):
+    root = ET.parse(urdf_dir() / name).getroot()
+    links = root.findall("link")
+    assert links and all(link.find("inertial") is not None for link in links)
+
+
+@pytest.mark.parametrize(("robot", "mass_kg", "loops"), [("leg", 16.75, 6), ("quadruped", 244.648318043, 24)])
+def test_total_mass_and_loop_constraints(robot, mass_kg, loops):
+    loaded = load_pybullet(robot)
+    try:
+        assert_close(loaded.total_mass(), mass_kg, atol=1e-9, what=f"{robot} mass [kg]")
+        assert len(loaded.constraint_ids) == loops
+        assert len(set(loaded.constraint_ids)) == loops
+    finally:
+        loaded.disconnect()
+
+
+def _hold(params, force_scale: float, seconds: float = 1.0, dt_s: float = 1e-3):
+    """Foot displacement and largest loop gap after holding the nominal pose with scaled static forces."""
+    values = {k: float(v[0]) for k, v in joint_values(inverse_kinematics(FOOT_M, params), params).items()}
+    tau = HandModel(params).inverse_dynamics(FOOT_M, np.zeros((1, 3)), np.zeros((1, 3))).tau[0]
+    loaded = load_pybullet("leg")
+    try:
+        loaded.set_joint_positions(values)
+        gap0 = float(loaded.loop_gaps().max())
+        pybullet.setGravity(0.0, 0.0, -params.gravity, physicsClientId=loaded.client)
+        pybullet.setTimeStep(dt_s, physicsClientId=loaded.client)
+        start = loaded.link_position("foot")
+        forces = dict(zip(ACTUATED_JOINTS, force_scale * tau, strict=True))
+        for _ in range(round(seconds / dt_s)):
+            loaded.apply_joint_forces(forces)
+            pybullet.stepSimulation(physicsClientId=loaded.client)
+        return float(np.linalg.norm(loaded.link_position("foot") - start)), gap0, float(loaded.loop_gaps().max())
+    finally:
+        loaded.disconnect()
+
+
+def test_static_forces_hold_the_foot_and_zero_force_drops_it(params):
+    drift, gap0, gap = _hold(params, 1.0)
+    assert gap0 <= 1e-12, "the joint values of the analytic pose close the loops"
+    assert drift <= 1e-3, f"foot moved {drift:.3e} m in 1 s under the static cylinder forces"
+    assert gap <= 1e-3
+    drop, _, _ = _hold(params, 0.0)
+    assert drop >= 0.05, f"with no cylinder force the foot should fall, moved {drop:.3e} m"
+
+
+def test_unknown_robot_is_refused():
+    with pytest.raises(LegPinValueError, match="robot must be one of"):
+        load_pybullet("hexapod")
