@@ -1,0 +1,357 @@
+"""Serialise the leg's and the quadruped's description as MuJoCo MJCF, loops closed by site connects.
+
+The MJCF is written from the same :mod:`leg_pin.model.description` objects as the URDF, with
+every number as Python's ``repr`` (MuJoCo's own writers keep 6 significant digits, which opens
+the loops by ~1e-6 m). Conventions:
+
+* Joint names are the URDF's; joint coordinates are the URDF's (and Pinocchio's) too: revolute
+  angles from the reference pose, prismatic coordinates as lengths. Each joint's ``ref`` is its
+  value in the *stance pose* (foot at (0, 0, -STANCE_HEIGHT_M) in the hip frame) and the bodies
+  are placed at that pose, so ``qpos0`` is the stance pose with every loop closed.
+* Massless frames of the URDF (loop ends, mechanism points) are sites of their parent body, named
+  as the URDF's frame links; each loop is one ``<equality><connect site1 site2>``.
+* ``solref``/``solimp`` of the loops: time constant 2 timesteps (the smallest MuJoCo allows) and
+  impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint MuJoCo offers. The loops
+  still yield by (1 - d) of the constraint force's share: this is what limits the accuracy of
+  forces simulated in MuJoCo (see the README).
+* Each cylinder joint has two actuators: ``<joint>_force``, a force actuator (ctrl = force [N])
+  within the hydraulic force range (32 mm bore, 20 mm rod, 21 MPa: pull 10.3 kN, push 16.9 kN),
+  and ``<joint>_servo``, a stiff position servo with ctrl = target length minus the stance length
+  [m] (so ctrl = 0 holds the stance), force = kp (ctrl + l_stance - l) - kv ldot, same force range.
+* Only the quadruped's feet (a sphere at each foot point I) and its trunk touch the ground
+  plane; the leg's own links never collide (visual geoms have contype = conaffinity = 0).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .._atomic import write_atomic
+from ..errors import ModelFileError
+from .description import ACTUATED_JOINTS, LOOP_CLOSURES, MATERIALS, Inertial, Joint, Link, Visual, build_tree
+from .kinematics import inverse_kinematics
+from .params import LegParameters, default_parameters
+from .quadruped_description import (
+    LEG_NAMES,
+    TRUNK_LINK,
+    QuadrupedParameters,
+    build_quadruped_tree,
+    load_quadruped_parameters,
+    quadruped_actuated_joints,
+    quadruped_loops,
+)
+
+MJCF_LEG_NAME = "hybrid_leg.xml"
+MJCF_QUADRUPED_NAME = "quadruped.xml"
+#: Nominal stance height of the foot below the hip [m] (GaitSpec's and TrotSpec's default height).
+STANCE_HEIGHT_M = 0.80
+#: Simulation timestep [s]: the servos' natural period (~1.5 ms) spans ~15 steps.
+TIMESTEP_S = 1.0e-4
+#: Loop-connect solref (time constant [s], damping ratio): 2 timesteps, critically damped.
+LOOP_SOLREF = (2.0 * TIMESTEP_S, 1.0)
+#: Loop-connect solimp (d0, d_width, width [m], midpoint, power): d = 0.9999 everywhere.
+LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+#: Hydraulic cylinder: bore, rod diameter [m], supply pressure [Pa] (leg_pin.analysis.hydraulics).
+BORE_M, ROD_M, SUPPLY_PA = 0.032, 0.020, 21.0e6
+#: Largest push (cap side) and pull (annulus side) force of a cylinder [N].
+PUSH_FORCE_N = SUPPLY_PA * 0.25 * math.pi * BORE_M**2
+PULL_FORCE_N = SUPPLY_PA * 0.25 * math.pi * (BORE_M**2 - ROD_M**2)
+#: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder.
+SERVO_KP_N_PER_M = 1.0e8
+SERVO_KV_N_S_PER_M = 1.0e5
+#: Radius of the quadruped's contact sphere at each foot point [m] (the foot's visual sphere).
+FOOT_RADIUS_M = 0.035
+#: Foot-ground friction coefficient (rubber on concrete).
+FOOT_FRICTION = 1.0
+
+
+def _num(value: float) -> str:
+    text = repr(float(value))
+    return "0" if text in ("-0.0", "0.0") else text
+
+
+def _vec(values) -> str:
+    return " ".join(_num(v) for v in values)
+
+
+def quat_from_matrix(rotation: np.ndarray) -> np.ndarray:
+    """Unit quaternion (w, x, y, z) of a rotation matrix, w >= 0 (Shepperd's method)."""
+    r = np.asarray(rotation, dtype=float)
+    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    if trace > 0.0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        q = np.array([0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s])
+    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
+        q = np.array([(r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s])
+    elif r[1, 1] > r[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
+        q = np.array([(r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s])
+    else:
+        s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
+        q = np.array([(r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s])
+    q /= np.linalg.norm(q)
+    return -q if q[0] < 0.0 else q
+
+
+def _axis_rotation(axis, angle: float) -> np.ndarray:
+    """Rotation by ``angle`` [rad] about the unit vector ``axis`` (Rodrigues)."""
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    k = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+
+
+def _pose_attrs(pos, rotation: np.ndarray | None) -> str:
+    text = f'pos="{_vec(pos)}"'
+    if rotation is not None and not np.array_equal(rotation, np.eye(3)):
+        text += f' quat="{_vec(quat_from_matrix(rotation))}"'
+    return text
+
+
+def _geom(v: Visual) -> str:
+    common = f'material="{v.material}" contype="0" conaffinity="0" group="1"'
+    if v.shape == "cylinder_x":
+        radius, x0, x1 = v.size
+        c, s = math.cos(v.angle), math.sin(v.angle)
+        a = (v.xyz[0] + x0 * c, v.xyz[1], v.xyz[2] + x0 * s)
+        b = (v.xyz[0] + x1 * c, v.xyz[1], v.xyz[2] + x1 * s)
+        return f'<geom type="cylinder" size="{_num(radius)}" fromto="{_vec(a)} {_vec(b)}" {common}/>'
+    if v.shape == "box":
+        return f'<geom type="box" size="{_vec(0.5 * np.asarray(v.size))}" pos="{_vec(v.xyz)}" {common}/>'
+    if v.shape == "sphere":
+        return f'<geom type="sphere" size="{_num(v.size[0])}" pos="{_vec(v.xyz)}" {common}/>'
+    raise ModelFileError(f"unknown visual shape {v.shape!r}")  # pragma: no cover - guarded by the description
+
+
+def _inertial(i: Inertial) -> str:
+    tensor = i.rotation @ np.diag(i.principal) @ i.rotation.T
+    full = (tensor[0, 0], tensor[1, 1], tensor[2, 2], tensor[0, 1], tensor[0, 2], tensor[1, 2])
+    return f'<inertial pos="{_vec(i.com)}" mass="{_num(i.mass)}" fullinertia="{_vec(full)}"/>'
+
+
+def _is_frame(link: Link, joint: Joint) -> bool:
+    """A massless, geometry-free link on a fixed joint: a site of its parent body."""
+    return joint.kind == "fixed" and link.inertial is None and not link.visuals
+
+
+class _TreeWriter:
+    """Nested ``<body>`` elements of a spanning tree, the bodies placed at given joint values."""
+
+    def __init__(self, links: list[Link], joints: list[Joint], values: dict[str, float], foot_links: set[str]):
+        self.links = {link.name: link for link in links}
+        self.children: dict[str, list[Joint]] = {}
+        for joint in joints:
+            self.children.setdefault(joint.parent, []).append(joint)
+        self.values = values
+        self.foot_links = foot_links
+
+    def body(self, link_name: str, pos, rotation, indent: str, extra: list[str] | None = None) -> list[str]:
+        link = self.links[link_name]
+        inner = indent + "  "
+        lines = [f'{indent}<body name="{link_name}" {_pose_attrs(pos, rotation)}>']
+        lines += [inner + line for line in extra or []]
+        if link.inertial is not None:
+            lines.append(inner + _inertial(link.inertial))
+        lines += [inner + _geom(v) for v in link.visuals]
+        if link_name in self.foot_links:
+            lines.append(
+                f'{inner}<geom name="{link_name}_contact" type="sphere" size="{_num(FOOT_RADIUS_M)}" '
+                f'material="foot" contype="1" conaffinity="0" condim="3" '
+                f'friction="{_num(FOOT_FRICTION)} 0.005 0.0001"/>'
+            )
+        for joint in self.children.get(link_name, []):
+            child = self.links[joint.child]
+            if _is_frame(child, joint):
+                lines.append(f'{inner}<site name="{child.name}" pos="{_vec(joint.xyz)}" size="0.008" group="3"/>')
+                continue
+            lines += self._child(joint, inner)
+        lines.append(f"{indent}</body>")
+        return lines
+
+    def _child(self, joint: Joint, indent: str) -> list[str]:
+        rotation, pos = np.asarray(joint.rotation, dtype=float), np.asarray(joint.xyz, dtype=float)
+        if joint.kind == "fixed":
+            return self.body(joint.child, pos, rotation, indent)
+        value = float(self.values[joint.name])
+        axis = np.asarray(joint.axis, dtype=float)
+        if joint.kind == "revolute":
+            placed_rotation, placed_pos = rotation @ _axis_rotation(axis, value), pos
+            kind = "hinge"
+        else:
+            placed_rotation, placed_pos = rotation, pos + rotation @ (axis * value)
+            kind = "slide"
+        # The URDF's +-pi on passive revolute joints is a placeholder, not a stop: leave them unlimited.
+        if joint.kind == "revolute" and joint.lower <= -math.pi and joint.upper >= math.pi:
+            limit = 'limited="false"'
+        else:
+            limit = f'limited="true" range="{_num(joint.lower)} {_num(joint.upper)}"'
+        element = f'<joint name="{joint.name}" type="{kind}" axis="{_vec(axis)}" ref="{_num(value)}" {limit}/>'
+        return self.body(joint.child, placed_pos, placed_rotation, indent, [element])
+
+
+def stance_joint_values(params: LegParameters, height_m: float = STANCE_HEIGHT_M) -> dict[str, float]:
+    """Every moving joint's coordinate with the foot at (0, 0, -height_m) in the hip frame [rad or m].
+
+    Raises:
+        WorkspaceError: The stance point is outside the leg's workspace.
+    """
+    from .description import joint_values
+
+    pose = inverse_kinematics(np.array([[0.0, 0.0, -height_m]]), params)
+    return {name: float(v[0]) for name, v in joint_values(pose, params).items()}
+
+
+def _header(model: str, comment: str, gravity: float) -> list[str]:
+    lines = [
+        "<!-- Generated by scripts/generate_urdf.py from leg_pin/data/*.yaml: do not edit. -->",
+        f"<!-- {comment} -->",
+        f'<mujoco model="{model}">',
+        '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
+        f'  <option timestep="{_num(TIMESTEP_S)}" integrator="implicitfast" gravity="0 0 {_num(-gravity)}" '
+        'solver="Newton" iterations="100" tolerance="1e-12"/>',
+        '  <visual><global offwidth="1280" offheight="960"/></visual>',
+        "  <default>",
+        f'    <equality solref="{_vec(LOOP_SOLREF)}" solimp="{_vec(LOOP_SOLIMP)}"/>',
+        "  </default>",
+        "  <asset>",
+        '    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" '
+        'width="512" height="512"/>',
+        '    <material name="ground" texture="grid" texrepeat="8 8" reflectance="0.1"/>',
+    ]
+    lines += [f'    <material name="{name}" rgba="{_vec(rgba)}"/>' for name, rgba in MATERIALS.items()]
+    lines.append("  </asset>")
+    return lines
+
+
+def _equalities(loops) -> list[str]:
+    lines = ["  <equality>"]
+    lines += [f'    <connect name="{a}__{b}" site1="{a}" site2="{b}"/>' for a, b in loops]
+    lines.append("  </equality>")
+    return lines
+
+
+def _actuators(cylinders: list[str], stance: dict[str, float]) -> list[str]:
+    force = f'forcerange="{_num(-PULL_FORCE_N)} {_num(PUSH_FORCE_N)}"'
+    lines = ["  <actuator>"]
+    for name in cylinders:
+        lines.append(
+            f'    <motor name="{name}_force" joint="{name}" gear="1" ctrlrange="{_num(-PULL_FORCE_N)} '
+            f'{_num(PUSH_FORCE_N)}" {force}/>'
+        )
+    for name in cylinders:
+        l0 = stance[name]
+        lines.append(
+            f'    <general name="{name}_servo" joint="{name}" gaintype="fixed" biastype="affine" '
+            f'gainprm="{_num(SERVO_KP_N_PER_M)}" biasprm="{_num(SERVO_KP_N_PER_M * l0)} {_num(-SERVO_KP_N_PER_M)} '
+            f'{_num(-SERVO_KV_N_S_PER_M)}" ctrlrange="-0.2 0.2" {force}/>'
+        )
+    lines.append("  </actuator>")
+    return lines
+
+
+def build_leg_mjcf(params: LegParameters | None = None) -> str:
+    """The single leg's MJCF text: hip mount fixed in the world, six loop connects, six actuators."""
+    params = params or default_parameters()
+    links, joints = build_tree(params)
+    stance = stance_joint_values(params)
+    writer = _TreeWriter(links, joints, stance, set())
+    lines = _header(
+        "hybrid_leg",
+        "Hybrid leg, hip mount fixed; loops as site connects; qpos0 = stance (foot at (0, 0, "
+        f"-{_num(STANCE_HEIGHT_M)}) m). Hip frame: X forward, Z up, Y left, origin at the crank pivot O.",
+        params.gravity,
+    )
+    lines += [
+        "  <worldbody>",
+        '    <light pos="0 -2 2" dir="0 1 -1" directional="true"/>',
+        *writer.body("hip_mount", (0.0, 0.0, 0.0), None, "    "),
+        "  </worldbody>",
+        *_equalities(LOOP_CLOSURES),
+        *_actuators(list(ACTUATED_JOINTS), stance),
+        "</mujoco>",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def quadruped_stance_height_m(params: QuadrupedParameters) -> float:
+    """Trunk-centre height above the ground with every foot sphere touching it at the stance [m]."""
+    return STANCE_HEIGHT_M - params.hip_z + FOOT_RADIUS_M
+
+
+def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
+    """The quadruped's MJCF text: free trunk standing on a ground plane, 24 loop connects, 24 actuators."""
+    params = params or load_quadruped_parameters()
+    links, joints = build_quadruped_tree(params)
+    leg_stance = stance_joint_values(params.leg)
+    stance = {f"{leg}_{name}": value for leg in LEG_NAMES for name, value in leg_stance.items()}
+    writer = _TreeWriter(links, joints, stance, {f"{leg}_foot" for leg in LEG_NAMES})
+    height = quadruped_stance_height_m(params)
+    trunk_geom = (
+        f'<geom name="trunk_contact" type="box" size="{_vec(0.5 * np.asarray(params.trunk_size))}" '
+        'material="trunk" contype="1" conaffinity="0" group="2"/>'
+    )
+    lines = _header(
+        "hybrid_quadruped",
+        "Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the ground at qpos0 "
+        f"(stance: feet {_num(STANCE_HEIGHT_M)} m below the hips). Trunk frame: X forward, Z up, Y left.",
+        params.leg.gravity,
+    )
+    lines += [
+        "  <worldbody>",
+        '    <light pos="0 -3 4" dir="0 1 -1.2" directional="true"/>',
+        '    <geom name="ground" type="plane" size="0 0 0.05" material="ground" contype="0" conaffinity="1"/>',
+        *writer.body(TRUNK_LINK, (0.0, 0.0, height), None, "    ", ['<freejoint name="trunk_free"/>', trunk_geom]),
+        "  </worldbody>",
+        *_equalities(quadruped_loops()),
+        *_actuators(quadruped_actuated_joints(), stance),
+        "</mujoco>",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def mjcf_files(
+    params: LegParameters | None = None, quadruped_params: QuadrupedParameters | None = None
+) -> dict[str, str]:
+    """File name -> text of the generated MJCF files (single leg and quadruped).
+
+    Args:
+        params: Leg parameters (default: the packaged ones).
+        quadruped_params: Quadruped parameters (default: the packaged ones, with ``params`` as legs).
+    """
+    params = params or default_parameters()
+    quadruped_params = quadruped_params or load_quadruped_parameters(leg=params)
+    return {MJCF_LEG_NAME: build_leg_mjcf(params), MJCF_QUADRUPED_NAME: build_quadruped_mjcf(quadruped_params)}
+
+
+def stale_mjcf_files(
+    out_dir: str | Path, params: LegParameters | None = None, quadruped_params: QuadrupedParameters | None = None
+) -> list[str]:
+    """Names of the MJCF files in ``out_dir`` that are missing or differ from a fresh generation."""
+    out_dir = Path(out_dir)
+    return [
+        name
+        for name, text in mjcf_files(params, quadruped_params).items()
+        if not (out_dir / name).is_file() or (out_dir / name).read_text() != text
+    ]
+
+
+def write_mjcf_files(
+    out_dir: str | Path, params: LegParameters | None = None, quadruped_params: QuadrupedParameters | None = None
+) -> list[Path]:
+    """Generate the MJCF files into ``out_dir`` (which must exist), each written atomically.
+
+    Raises:
+        ModelFileError: ``out_dir`` is not an existing folder.
+    """
+    out_dir = Path(out_dir)
+    if not out_dir.is_dir():
+        raise ModelFileError(f"MJCF output folder {out_dir} does not exist")
+    written = []
+    for name, text in mjcf_files(params, quadruped_params).items():
+        write_atomic(out_dir / name, text)
+        written.append(out_dir / name)
+    return written

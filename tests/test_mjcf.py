@@ -1,0 +1,177 @@
+"""The committed MJCF files: generated from the parameters, loops closed by site connects, loadable
+by plain MuJoCo, masses and static forces as leg_pin's."""
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import assert_close, random_reachable_feet
+
+from leg_pin.cli.generate_urdf import main as generate_main
+from leg_pin.dynamics.lagrangian import HandModel
+from leg_pin.model.configuration import configuration_from_foot
+from leg_pin.model.description import ACTUATED_JOINTS, LOOP_CLOSURES
+from leg_pin.model.mjcf import (
+    MJCF_LEG_NAME,
+    MJCF_QUADRUPED_NAME,
+    PULL_FORCE_N,
+    PUSH_FORCE_N,
+    STANCE_HEIGHT_M,
+    mjcf_files,
+    quat_from_matrix,
+    stale_mjcf_files,
+)
+from leg_pin.model.quadruped_description import quadruped_loops
+
+mujoco = pytest.importorskip("mujoco")
+
+REPO = Path(__file__).resolve().parents[1]
+MJCF = REPO / "mjcf"
+
+
+def _load(name: str):
+    model = mujoco.MjModel.from_xml_path(str(MJCF / name))
+    return model, mujoco.MjData(model)
+
+
+def _loop_gaps(model, data) -> np.ndarray:
+    mujoco.mj_kinematics(model, data)
+    return np.array(
+        [
+            np.linalg.norm(data.site_xpos[model.eq_obj1id[k]] - data.site_xpos[model.eq_obj2id[k]])
+            for k in range(model.neq)
+        ]
+    )
+
+
+def test_committed_mjcf_match_the_generator():
+    assert stale_mjcf_files(MJCF) == []
+    assert generate_main(["--check", "--out", str(REPO / "urdf"), "--mjcf-out", str(MJCF)]) == 0
+
+
+def test_check_mode_detects_mjcf_drift(tmp_path, params, capsys):
+    urdf, mjcf = tmp_path / "urdf", tmp_path / "mjcf"
+    urdf.mkdir()
+    assert generate_main(["--out", str(urdf)]) == 0  # default --mjcf-out: mjcf/ beside urdf/
+    assert stale_mjcf_files(mjcf) == []
+    assert generate_main(["--check", "--out", str(urdf)]) == 0
+    leg = mjcf / MJCF_LEG_NAME
+    leg.write_text(leg.read_text().replace('mass="4.0"', 'mass="4.5"', 1))
+    assert generate_main(["--check", "--out", str(urdf)]) == 1
+    assert MJCF_LEG_NAME in capsys.readouterr().err
+    assert mjcf_files(params.replace(geometry__l7=0.12))[MJCF_LEG_NAME] != mjcf_files(params)[MJCF_LEG_NAME]
+    assert generate_main(["--out", str(urdf), "--mjcf-out", str(tmp_path / "missing")]) == 2
+    assert not list(mjcf.glob(".*.tmp"))
+
+
+@pytest.mark.parametrize(
+    ("name", "mass_kg", "loops", "cylinders"),
+    [(MJCF_LEG_NAME, 16.75, 6, 3), (MJCF_QUADRUPED_NAME, 244.648318043, 24, 12)],
+)
+def test_both_load_with_their_masses_loops_and_actuators(name, mass_kg, loops, cylinders):
+    model, _ = _load(name)
+    assert_close(model.body_mass.sum(), mass_kg, atol=1e-9, what=f"{name} mass [kg]")
+    assert model.neq == loops
+    assert all(model.eq_type[k] == mujoco.mjtEq.mjEQ_CONNECT for k in range(model.neq))
+    assert all(model.eq_objtype[k] == mujoco.mjtObj.mjOBJ_SITE for k in range(model.neq))
+    assert model.nu == 2 * cylinders  # a force actuator and a position servo on each cylinder
+    for k in range(model.nu):
+        assert_close(model.actuator_forcerange[k], [-PULL_FORCE_N, PUSH_FORCE_N], rtol=1e-15, what="force range [N]")
+
+
+def test_hydraulic_force_range_is_the_hydraulics_view():
+    from leg_pin.analysis.hydraulics import BORE_M, ROD_M, SUPPLY_PA
+
+    assert_close(PUSH_FORCE_N, SUPPLY_PA * math.pi * BORE_M**2 / 4, rtol=1e-15, what="push force [N]")
+    assert_close(PULL_FORCE_N, SUPPLY_PA * math.pi * (BORE_M**2 - ROD_M**2) / 4, rtol=1e-15, what="pull force [N]")
+
+
+def test_numbers_are_written_in_full_precision():
+    text = (MJCF / MJCF_LEG_NAME).read_text()
+    digits = [len(m.group(1).replace(".", "").lstrip("0")) for m in re.finditer(r"(-?\d+\.\d+)(?:e-?\d+)?", text)]
+    assert max(digits) >= 15, "MJCF numbers must carry repr(float) precision, not MuJoCo's 6 digits"
+
+
+def test_names_are_the_urdfs(leg):
+    model, _ = _load(MJCF_LEG_NAME)
+    mj_joints = {model.joint(k).name for k in range(model.njnt)}
+    assert mj_joints == set(leg.model.names[1:])
+    sites = {model.site(k).name for k in range(model.nsite)}
+    assert {f for pair in LOOP_CLOSURES for f in pair} <= sites
+    for k in range(model.neq):
+        a, b = model.site(model.eq_obj1id[k]).name, model.site(model.eq_obj2id[k]).name
+        assert (a, b) == LOOP_CLOSURES[k]
+    for name in ACTUATED_JOINTS:
+        jnt = model.joint(name)
+        idx_q = leg.model.joints[leg.model.getJointId(name)].idx_q
+        assert jnt.limited[0] and jnt.type[0] == mujoco.mjtJoint.mjJNT_SLIDE
+        expected = [leg.model.lowerPositionLimit[idx_q], leg.model.upperPositionLimit[idx_q]]
+        assert_close(jnt.range, expected, atol=0.0, what=f"{name} range [m]")
+
+
+def test_loops_closed_at_stance_and_at_the_projects_configurations(leg):
+    model, data = _load(MJCF_LEG_NAME)
+    assert _loop_gaps(model, data).max() <= 1e-9, "qpos0 is the stance pose with every loop closed"
+    mujoco.mj_kinematics(model, data)
+    assert_close(data.xpos[model.body("foot").id], [0.0, 0.0, -STANCE_HEIGHT_M], atol=1e-12, what="stance foot [m]")
+    feet = random_reachable_feet(10, seed=5)
+    for foot, q in zip(feet, configuration_from_foot(leg, feet), strict=True):
+        for j in range(1, leg.model.njoints):
+            data.qpos[model.joint(leg.model.names[j]).qposadr[0]] = q[leg.model.joints[j].idx_q]
+        assert _loop_gaps(model, data).max() <= 1e-9
+        assert_close(data.xpos[model.body("foot").id], foot, atol=1e-12, what="foot [m]")
+
+
+def test_quadruped_loops_closed_and_feet_on_the_ground():
+    model, data = _load(MJCF_QUADRUPED_NAME)
+    assert _loop_gaps(model, data).max() <= 1e-9
+    names = [(model.site(model.eq_obj1id[k]).name, model.site(model.eq_obj2id[k]).name) for k in range(model.neq)]
+    assert names == quadruped_loops()
+    assert model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
+    for leg in ("lf", "rf", "lh", "rh"):
+        geom = model.geom(f"{leg}_foot_contact")
+        mujoco.mj_kinematics(model, data)
+        assert_close(data.geom_xpos[geom.id][2] - geom.size[0], 0.0, atol=1e-12, what=f"{leg} foot sphere bottom [m]")
+
+
+def test_no_collision_between_the_legs_own_links():
+    model, _ = _load(MJCF_QUADRUPED_NAME)
+    colliding = [k for k in range(model.ngeom) if model.geom_contype[k] or model.geom_conaffinity[k]]
+    names = sorted(model.geom(k).name for k in colliding)
+    assert names == sorted(["ground", "trunk_contact"] + [f"{leg}_foot_contact" for leg in ("lf", "rf", "lh", "rh")])
+    for k in colliding:  # bodies collide with the ground only (contype & conaffinity never both on a body geom)
+        if model.geom(k).name != "ground":
+            assert model.geom_conaffinity[k] == 0
+
+
+def test_static_forces_hold_the_leg():
+    """Actuators silenced, leg_pin's static cylinder forces on the cylinder dofs: max |qacc| <= 1e-3 of
+    the unheld value (MuJoCo's soft loops leave a small residual, see the README)."""
+    model, data = _load(MJCF_LEG_NAME)
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_ACTUATION
+    foot = np.array([[0.0, 0.0, -STANCE_HEIGHT_M]])
+    tau = HandModel().inverse_dynamics(foot, np.zeros((1, 3)), np.zeros((1, 3))).tau[0]
+
+    def qacc(scale: float) -> np.ndarray:
+        mujoco.mj_resetData(model, data)
+        for j, name in enumerate(ACTUATED_JOINTS):
+            data.qfrc_applied[model.joint(name).dofadr[0]] = scale * tau[j]
+        mujoco.mj_forward(model, data)
+        return data.qacc.copy()
+
+    held, unheld = np.abs(qacc(1.0)).max(), np.abs(qacc(0.0)).max()
+    assert unheld > 1.0, "with no cylinder force the leg must fall"
+    assert held <= 1e-3 * unheld, f"max |qacc| held {held:.3e} vs unheld {unheld:.3e}"
+
+
+def test_quaternion_round_trip():
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        rotation = np.zeros(9)
+        mujoco.mju_quat2Mat(rotation, q)
+        expected = q if q[0] >= 0 else -q
+        assert_close(quat_from_matrix(rotation.reshape(3, 3)), expected, atol=1e-15, what="quaternion")
