@@ -61,6 +61,10 @@ class DynamicsModelError(LegPinValueError):
     """An unknown dynamics model name, or a model asked for something it cannot give."""
 
 
+class SimulationError(DynamicsModelError):
+    """A forward simulation diverged (non-finite state, loops opening beyond their limit)."""
+
+
 # ------------------------------------------------------------------------------ file problems
 class LegPinFileError(LegPinError, OSError):
     """A file is missing, unreadable, malformed or cannot be written."""

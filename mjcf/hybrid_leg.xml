@@ -2,10 +2,10 @@
 <!-- Hybrid leg, hip mount fixed; loops as site connects; qpos0 = stance (foot at (0, 0, -0.8) m). Hip frame: X forward, Z up, Y left, origin at the crank pivot O. -->
 <mujoco model="hybrid_leg">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="0.0001" integrator="implicitfast" gravity="0 0 -9.81" solver="Newton" iterations="100" tolerance="1e-12"/>
+  <option timestep="5e-05" integrator="Euler" gravity="0 0 -9.81" solver="Newton" iterations="100" tolerance="1e-12"/>
   <visual><global offwidth="1280" offheight="960"/></visual>
   <default>
-    <equality solref="0.0002 1.0" solimp="0.9999 0.9999 0.001 0.5 2.0"/>
+    <equality solref="0.0001 1.0" solimp="0.9999 0.9999 0.001 0.5 2.0"/>
   </default>
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" width="512" height="512"/>
@@ -143,8 +143,13 @@
     <motor name="cylinder_upper_force" joint="cylinder_upper" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
     <motor name="cylinder_lower_force" joint="cylinder_lower" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
     <motor name="cylinder_swing_force" joint="cylinder_swing" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="cylinder_upper_servo" joint="cylinder_upper" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28741994.598519903 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="cylinder_lower_servo" joint="cylinder_lower" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28770250.95400281 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="cylinder_swing_servo" joint="cylinder_swing" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="29750000.0 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="cylinder_upper_servo" joint="cylinder_upper" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="cylinder_lower_servo" joint="cylinder_lower" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="cylinder_swing_servo" joint="cylinder_swing" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
   </actuator>
+  <sensor>
+    <framepos name="foot_pos" objtype="site" objname="I_on_foot"/>
+    <framelinvel name="foot_vel" objtype="site" objname="I_on_foot"/>
+    <framelinacc name="foot_acc" objtype="site" objname="I_on_foot"/>
+  </sensor>
 </mujoco>

@@ -2,10 +2,10 @@
 <!-- Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the ground at qpos0 (stance: feet 0.8 m below the hips). Trunk frame: X forward, Z up, Y left. -->
 <mujoco model="hybrid_quadruped">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="0.0001" integrator="implicitfast" gravity="0 0 -9.81" solver="Newton" iterations="100" tolerance="1e-12"/>
+  <option timestep="5e-05" integrator="Euler" gravity="0 0 -9.81" solver="Newton" iterations="100" tolerance="1e-12"/>
   <visual><global offwidth="1280" offheight="960"/></visual>
   <default>
-    <equality solref="0.0002 1.0" solimp="0.9999 0.9999 0.001 0.5 2.0"/>
+    <equality solref="0.0001 1.0" solimp="0.9999 0.9999 0.001 0.5 2.0"/>
   </default>
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" width="512" height="512"/>
@@ -502,17 +502,17 @@
     <motor name="rh_cylinder_upper_force" joint="rh_cylinder_upper" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
     <motor name="rh_cylinder_lower_force" joint="rh_cylinder_lower" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
     <motor name="rh_cylinder_swing_force" joint="rh_cylinder_swing" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lf_cylinder_upper_servo" joint="lf_cylinder_upper" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28741994.598519903 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lf_cylinder_lower_servo" joint="lf_cylinder_lower" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28770250.95400281 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lf_cylinder_swing_servo" joint="lf_cylinder_swing" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="29750000.0 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rf_cylinder_upper_servo" joint="rf_cylinder_upper" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28741994.598519903 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rf_cylinder_lower_servo" joint="rf_cylinder_lower" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28770250.95400281 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rf_cylinder_swing_servo" joint="rf_cylinder_swing" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="29750000.0 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lh_cylinder_upper_servo" joint="lh_cylinder_upper" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28741994.598519903 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lh_cylinder_lower_servo" joint="lh_cylinder_lower" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28770250.95400281 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lh_cylinder_swing_servo" joint="lh_cylinder_swing" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="29750000.0 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rh_cylinder_upper_servo" joint="rh_cylinder_upper" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28741994.598519903 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rh_cylinder_lower_servo" joint="rh_cylinder_lower" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="28770250.95400281 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rh_cylinder_swing_servo" joint="rh_cylinder_swing" gaintype="fixed" biastype="affine" gainprm="100000000.0" biasprm="29750000.0 -100000000.0 -100000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="lf_cylinder_upper_servo" joint="lf_cylinder_upper" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="lf_cylinder_lower_servo" joint="lf_cylinder_lower" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="lf_cylinder_swing_servo" joint="lf_cylinder_swing" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="rf_cylinder_upper_servo" joint="rf_cylinder_upper" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="rf_cylinder_lower_servo" joint="rf_cylinder_lower" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="rf_cylinder_swing_servo" joint="rf_cylinder_swing" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="lh_cylinder_upper_servo" joint="lh_cylinder_upper" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="lh_cylinder_lower_servo" joint="lh_cylinder_lower" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="lh_cylinder_swing_servo" joint="lh_cylinder_swing" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="rh_cylinder_upper_servo" joint="rh_cylinder_upper" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="rh_cylinder_lower_servo" joint="rh_cylinder_lower" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
+    <general name="rh_cylinder_swing_servo" joint="rh_cylinder_swing" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.2 0.2" forcerange="-10291.857533160162 16889.20210569873"/>
   </actuator>
 </mujoco>

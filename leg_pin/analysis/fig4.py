@@ -25,7 +25,13 @@ CYLINDERS = ("upper", "lower", "swing")
 WORKER_TIMEOUT_S = 120.0
 
 
-def force_case(name: str, title: str, t, stance, tau_pinocchio, tau_hand) -> dict[str, np.ndarray | str]:
+#: Legend label of the model compared with the hand-derived one, unless a case names another.
+DEFAULT_LABEL = "Pinocchio (constrained RNEA)"
+
+
+def force_case(
+    name: str, title: str, t, stance, tau_pinocchio, tau_hand, label: str = DEFAULT_LABEL
+) -> dict[str, np.ndarray | str]:
     """One column of the figure.
 
     Args:
@@ -35,6 +41,7 @@ def force_case(name: str, title: str, t, stance, tau_pinocchio, tau_hand) -> dic
         stance: Stance mask, (N,).
         tau_pinocchio: Cylinder forces of the Pinocchio model, (N, 3) [N].
         tau_hand: Cylinder forces of the hand-derived model, (N, 3) [N].
+        label: Legend label of the model behind ``tau_pinocchio`` (e.g. the MuJoCo virtual prototype).
     """
     return {
         "name": name,
@@ -43,6 +50,7 @@ def force_case(name: str, title: str, t, stance, tau_pinocchio, tau_hand) -> dic
         "stance": np.asarray(stance, dtype=bool),
         "tau_pinocchio": np.asarray(tau_pinocchio, dtype=float),
         "tau_hand": np.asarray(tau_hand, dtype=float),
+        "label": label,
     }
 
 
@@ -54,9 +62,11 @@ def plot_cylinder_forces(cases: list[dict], path: str | Path) -> None:
     axes = fig.subplots(4, len(cases), sharex="col", squeeze=False)
     for col, case in enumerate(cases):
         t, stance = case["t"], case["stance"]
+        label = str(case.get("label", DEFAULT_LABEL))
+        short = label.split(" (")[0]
         for j, name in enumerate(CYLINDERS):
             ax = axes[j, col]
-            ax.plot(t, case["tau_pinocchio"][:, j], lw=2.5, color="tab:blue", label="Pinocchio (constrained RNEA)")
+            ax.plot(t, case["tau_pinocchio"][:, j], lw=2.5, color="tab:blue", label=label)
             ax.plot(t, case["tau_hand"][:, j], lw=1.0, ls="--", color="tab:orange", label="hand-derived Lagrangian")
             if stance.any():
                 ax.axvspan(t[stance][0], t[stance][-1], color="0.9", zorder=0)
@@ -65,7 +75,7 @@ def plot_cylinder_forces(cases: list[dict], path: str | Path) -> None:
         axes[0, col].set_title(f"{case['name']}: {case['title']}", fontsize=10)
         for j, name in enumerate(CYLINDERS):
             axes[3, col].plot(t, case["tau_hand"][:, j] - case["tau_pinocchio"][:, j], lw=0.8, label=name)
-        axes[3, col].set_ylabel("hand - Pinocchio [N]")
+        axes[3, col].set_ylabel(f"hand - {short} [N]")
         axes[3, col].set_xlabel("t [s]")
         axes[3, col].grid(True, alpha=0.3)
         axes[3, col].legend(loc="upper left", fontsize=8)
@@ -90,6 +100,7 @@ def _unpack(data: bytes) -> tuple[list[dict], Path]:
         for k in range(int(z["count"])):
             case = {key: z[f"{k}/{key}"] for key in ("t", "stance", "tau_pinocchio", "tau_hand")}
             case["name"], case["title"] = str(z[f"{k}/name"]), str(z[f"{k}/title"])
+            case["label"] = str(z[f"{k}/label"]) if f"{k}/label" in z else DEFAULT_LABEL
             cases.append(case)
         return cases, Path(str(z["path"]))
 

@@ -28,6 +28,7 @@ ModelFactory = Callable[[LegParameters | None], DynamicsModel]
 _BUILTIN: dict[str, str] = {
     "hand": "leg_pin.dynamics.lagrangian:HandModel",
     "pinocchio": "leg_pin.dynamics.pinocchio_model:PinocchioModel",
+    "mujoco": "leg_pin.dynamics.mujoco_model:MujocoModel",
 }
 _FACTORIES: dict[str, ModelFactory | str] = dict(_BUILTIN)
 

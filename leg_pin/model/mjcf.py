@@ -48,8 +48,11 @@ MJCF_LEG_NAME = "hybrid_leg.xml"
 MJCF_QUADRUPED_NAME = "quadruped.xml"
 #: Nominal stance height of the foot below the hip [m] (GaitSpec's and TrotSpec's default height).
 STANCE_HEIGHT_M = 0.80
-#: Simulation timestep [s]: the servos' natural period (~1.5 ms) spans ~15 steps.
-TIMESTEP_S = 1.0e-4
+#: Simulation timestep [s] and integrator (semi-implicit Euler). The servos below are stable at this
+#: step with a margin of 2 in kv dt (kv = 2e6 N s/m diverged on the swing cylinder at 5e-5 s);
+#: ``implicitfast`` diverged with stiff servos at 1e-4 s and 5e-5 s.
+TIMESTEP_S = 5.0e-5
+INTEGRATOR = "Euler"
 #: Loop-connect solref (time constant [s], damping ratio): 2 timesteps, critically damped.
 LOOP_SOLREF = (2.0 * TIMESTEP_S, 1.0)
 #: Loop-connect solimp (d0, d_width, width [m], midpoint, power): d = 0.9999 everywhere.
@@ -59,9 +62,11 @@ BORE_M, ROD_M, SUPPLY_PA = 0.032, 0.020, 21.0e6
 #: Largest push (cap side) and pull (annulus side) force of a cylinder [N].
 PUSH_FORCE_N = SUPPLY_PA * 0.25 * math.pi * BORE_M**2
 PULL_FORCE_N = SUPPLY_PA * 0.25 * math.pi * (BORE_M**2 - ROD_M**2)
-#: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder.
-SERVO_KP_N_PER_M = 1.0e8
-SERVO_KV_N_S_PER_M = 1.0e5
+#: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder. The stiffness is what limits
+#: the virtual prototype's accuracy: under a force F a cylinder lags its target by F / kp (8 kN in
+#: stance: 8 um, ~0.1 mm at the foot); the loops' softness changes the forces by far less.
+SERVO_KP_N_PER_M = 1.0e9
+SERVO_KV_N_S_PER_M = 1.0e6
 #: Radius of the quadruped's contact sphere at each foot point [m] (the foot's visual sphere).
 FOOT_RADIUS_M = 0.035
 #: Foot-ground friction coefficient (rubber on concrete).
@@ -211,7 +216,7 @@ def _header(model: str, comment: str, gravity: float) -> list[str]:
         f"<!-- {comment} -->",
         f'<mujoco model="{model}">',
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
-        f'  <option timestep="{_num(TIMESTEP_S)}" integrator="implicitfast" gravity="0 0 {_num(-gravity)}" '
+        f'  <option timestep="{_num(TIMESTEP_S)}" integrator="{INTEGRATOR}" gravity="0 0 {_num(-gravity)}" '
         'solver="Newton" iterations="100" tolerance="1e-12"/>',
         '  <visual><global offwidth="1280" offheight="960"/></visual>',
         "  <default>",
@@ -272,6 +277,11 @@ def build_leg_mjcf(params: LegParameters | None = None) -> str:
         "  </worldbody>",
         *_equalities(LOOP_CLOSURES),
         *_actuators(list(ACTUATED_JOINTS), stance),
+        "  <sensor>",
+        '    <framepos name="foot_pos" objtype="site" objname="I_on_foot"/>',
+        '    <framelinvel name="foot_vel" objtype="site" objname="I_on_foot"/>',
+        '    <framelinacc name="foot_acc" objtype="site" objname="I_on_foot"/>',
+        "  </sensor>",
         "</mujoco>",
     ]
     return "\n".join(lines) + "\n"

@@ -1,0 +1,287 @@
+"""The MuJoCo virtual prototype of the leg (registry name ``"mujoco"``): the paper's ADAMS check redone.
+
+The leg of ``mjcf/hybrid_leg.xml`` (hip fixed, loops as site connects) is simulated forward in
+time. Its three cylinders are **position-servoed** along the gait's cylinder lengths by the MJCF's
+``*_servo`` actuators (kp = 1e8 N/m, kv = 1e5 N s/m, target velocity fed through the control so the
+damping acts on the tracking error only); the force actuators stay at zero and no force from
+leg_pin's dynamics models is fed forward: the recorded cylinder forces are the servo forces MuJoCo
+needs to make the leg follow the path. The stance load is an external force on the foot body (at
+the foot point I, its centre of mass).
+
+Set-up (documented numbers, see :mod:`leg_pin.model.mjcf`): timestep <= 1e-4 s (each sample
+interval split into equal steps no longer than that), semi-implicit Euler, Newton solver at
+tolerance 1e-12, loop ``solref`` = (2e-4 s, 1), ``solimp`` d = 0.9999. Targets between samples:
+cubic Hermite interpolation of the foot path (p, v), then the analytic inverse kinematics. The
+initial state is the closed configuration of the first sample with its joint velocities. With
+``settle_cycles`` = 1 (default) a periodic sample sequence (one full gait cycle) is run once to
+settle the servos before the recorded pass.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import DynamicsModelError, SimulationError
+from ..loaders.mujoco import MujocoRobot, mujoco_from_parameters
+from ..model.description import ACTUATED_JOINTS, joint_values
+from ..model.kinematics import inverse_kinematics
+from ..model.mjcf import TIMESTEP_S
+from ..model.params import LegParameters, default_parameters
+from .base import DynamicsResult
+
+#: Largest loop gap tolerated during a simulation before it is declared diverged [m].
+MAX_LOOP_GAP_M = 1e-3
+#: Tolerance of the periodicity check of a sample sequence (p and v, first vs last sample).
+PERIODIC_ATOL = 1e-9
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """What the MuJoCo simulation recorded at the sample instants (hip frame, SI units).
+
+    Attributes:
+        t: Sample instants, (N,) [s].
+        p: Simulated foot position, (N, 3) [m].
+        v: Simulated foot velocity, (N, 3) [m/s].
+        a: Simulated foot acceleration, (N, 3) [m/s^2].
+        tau: Servo forces (upper, lower, swing), (N, 3) [N].
+        lengths: Simulated cylinder lengths, (N, 3) [m].
+        ldot: Simulated cylinder rates, (N, 3) [m/s].
+        lddot: Simulated cylinder accelerations, (N, 3) [m/s^2].
+        target_lengths: Servo targets at the samples, (N, 3) [m].
+        loop_gap_m: Largest loop gap at each sample, (N,) [m].
+        timestep_s: Largest simulation step used [s].
+        settle_cycles: Passes of the sample sequence run before the recorded one.
+        steps: Simulation steps taken in all (settling included).
+        wall_s: Wall-clock time of the simulation [s].
+    """
+
+    t: np.ndarray
+    p: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    tau: np.ndarray
+    lengths: np.ndarray
+    ldot: np.ndarray
+    lddot: np.ndarray
+    target_lengths: np.ndarray
+    loop_gap_m: np.ndarray
+    timestep_s: float
+    settle_cycles: int
+    steps: int
+    wall_s: float
+
+
+def path_error(result: SimulationResult, p: np.ndarray) -> np.ndarray:
+    """Distance between the simulated and the commanded foot position at each sample, (N,) [m]."""
+    return np.linalg.norm(result.p - np.asarray(p, dtype=float), axis=1)
+
+
+def _hermite(t: np.ndarray, p: np.ndarray, v: np.ndarray, tq: np.ndarray) -> np.ndarray:
+    """Cubic Hermite interpolation of positions p with slopes v at instants tq, (M, 3) [m]."""
+    k = np.clip(np.searchsorted(t, tq, side="right") - 1, 0, len(t) - 2)
+    h = (t[k + 1] - t[k])[:, None]
+    s = ((tq - t[k]) / (t[k + 1] - t[k]))[:, None]
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    return h00 * p[k] + h10 * h * v[k] + h01 * p[k + 1] + h11 * h * v[k + 1]
+
+
+def _as_samples(name: str, value, n: int) -> np.ndarray:
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 1:
+        array = array[None, :]
+    if array.shape != (n, 3):
+        raise DynamicsModelError(f"{name}: expected shape ({n}, 3), got {array.shape}")
+    if not np.isfinite(array).all():
+        raise DynamicsModelError(f"{name}: non-finite values")
+    return array
+
+
+class MujocoModel:
+    """The MuJoCo virtual prototype behind the :class:`~leg_pin.dynamics.base.DynamicsModel` interface.
+
+    Args:
+        params: Leg parameters (``None``: the packaged ones); the MJCF is generated in memory from them.
+        settle_cycles: Passes of a periodic sample sequence run before the recorded one.
+        max_timestep_s: Largest simulation step [s].
+    """
+
+    name = "mujoco"
+
+    def __init__(
+        self, params: LegParameters | None = None, settle_cycles: int = 1, max_timestep_s: float = TIMESTEP_S
+    ) -> None:
+        if not (isinstance(settle_cycles, int) and settle_cycles >= 0):
+            raise DynamicsModelError(f"settle_cycles must be an integer >= 0, got {settle_cycles!r}")
+        if not (math.isfinite(max_timestep_s) and 0.0 < max_timestep_s <= 1e-3):
+            raise DynamicsModelError(
+                f"max_timestep_s = {max_timestep_s!r} breaks the limit 0 < max_timestep_s <= 1e-3 s"
+            )
+        self.params = params or default_parameters()
+        self.settle_cycles = settle_cycles
+        self.max_timestep_s = float(max_timestep_s)
+        self.robot: MujocoRobot = mujoco_from_parameters(self.params)
+
+    # ------------------------------------------------------------------ set-up
+    def _indices(self):
+        m = self.robot.model
+        servo = np.array([m.actuator(f"{name}_servo").id for name in ACTUATED_JOINTS])
+        qadr = np.array([m.joint(name).qposadr[0] for name in ACTUATED_JOINTS])
+        dadr = np.array([m.joint(name).dofadr[0] for name in ACTUATED_JOINTS])
+        return servo, qadr, dadr
+
+    def _joint_state(self, p0: np.ndarray, v0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """qpos of the closed configuration at foot p0 and qvel of the foot velocity v0 (central difference)."""
+        m = self.robot.model
+        h = 1e-6  # [s]
+        feet = np.stack([p0, p0 + h * v0, p0 - h * v0])
+        values = joint_values(inverse_kinematics(feet, self.params), self.params)
+        qpos, qvel = m.qpos0.copy(), np.zeros(m.nv)
+        for name, value in values.items():
+            joint = m.joint(name)
+            qpos[joint.qposadr[0]] = value[0]
+            delta = (value[1] - value[2] + np.pi) % (2 * np.pi) - np.pi if joint.type[0] == 3 else value[1] - value[2]
+            qvel[joint.dofadr[0]] = delta / (2 * h)
+        return qpos, qvel
+
+    def _gap(self) -> float:
+        """Largest loop gap at the positions of the last kinematics pass [m]."""
+        m, d = self.robot.model, self.robot.data
+        return float(np.linalg.norm(d.site_xpos[m.eq_obj1id] - d.site_xpos[m.eq_obj2id], axis=1).max())
+
+    def _check(self, t_s: float, record: bool) -> None:
+        """Raise :class:`SimulationError` if the state is not finite or a loop has opened beyond its limit."""
+        import mujoco
+
+        d = self.robot.data
+        worst = self._gap()
+        bad = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0
+        if bad or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all() and worst <= MAX_LOOP_GAP_M):
+            phase = "" if record else " of the settling cycle"
+            raise SimulationError(
+                f"MuJoCo simulation diverged by t = {t_s:.6g} s{phase}: largest loop gap {worst:.3e} m "
+                f"(limit {MAX_LOOP_GAP_M:g} m), MuJoCo's bad-acceleration warning {'on' if bad else 'off'}"
+            )
+
+    # ------------------------------------------------------------------ simulation
+    def simulate(self, t, p, v, f_ground=None) -> SimulationResult:
+        """Servo the cylinders along the foot path (t, p, v) with the ground force and record the leg.
+
+        Args:
+            t: Sample instants, (N,) [s], strictly increasing, N >= 2.
+            p: Foot positions in the hip frame, (N, 3) [m].
+            v: Foot velocities, (N, 3) [m/s].
+            f_ground: Force of the ground on the foot, (N, 3) [N] (``None``: zero), held over each interval.
+
+        Returns:
+            The :class:`SimulationResult` of the recorded pass.
+
+        Raises:
+            WorkspaceError: A sample (or an interpolated target) leaves the workspace or the strokes.
+            DynamicsModelError: Bad shapes or times, or settling asked for a non-periodic sequence.
+            SimulationError: The simulation diverged (non-finite state, a loop open beyond 1 mm).
+        """
+        import mujoco
+
+        t = np.asarray(t, dtype=float)
+        if t.ndim != 1 or t.size < 2 or not np.isfinite(t).all() or (np.diff(t) <= 0).any():
+            raise DynamicsModelError("t: the MuJoCo model needs >= 2 finite, strictly increasing sample instants [s]")
+        n = t.size
+        p, v = _as_samples("p", p, n), _as_samples("v", v, n)
+        f = np.zeros((n, 3)) if f_ground is None else _as_samples("f_ground", f_ground, n)
+        inverse_kinematics(p, self.params)  # WorkspaceError names the first sample outside the workspace
+        periodic = np.abs(p[-1] - p[0]).max() <= PERIODIC_ATOL and np.abs(v[-1] - v[0]).max() <= PERIODIC_ATOL
+        if self.settle_cycles and not periodic:
+            raise DynamicsModelError(
+                "settling needs a periodic sample sequence (one full gait cycle: first and last sample equal in p "
+                f"and v within {PERIODIC_ATOL:g}); got |dp| = {np.abs(p[-1] - p[0]).max():.3e} m, |dv| = "
+                f"{np.abs(v[-1] - v[0]).max():.3e} m/s: use settle_cycles=0"
+            )
+        m, d = self.robot.model, self.robot.data
+        servo, qadr, dadr = self._indices()
+        foot_body = m.body("foot").id
+        kp, kv = m.actuator_gainprm[servo, 0], m.dof_damping[dadr] - m.actuator_biasprm[servo, 2]
+        l_stance = m.actuator_biasprm[servo, 0] / kp
+        # sub-step grid: each interval split into equal steps <= max_timestep_s
+        counts = np.ceil(np.diff(t) / self.max_timestep_s - 1e-9).astype(int)
+        steps_h = np.repeat(np.diff(t) / counts, counts)
+        start = np.repeat(np.arange(n - 1), counts)
+        offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        tq = np.append(t[start] + offset * steps_h, t[-1])
+        lengths_q = inverse_kinematics(_hermite(t, p, v, tq), self.params).lengths
+        ldot_q = np.gradient(lengths_q, tq, axis=0)
+        ctrl_q = (lengths_q - l_stance) + (kv / kp) * ldot_q
+        sample_step = np.append(np.cumsum(counts) - counts, counts.sum())  # grid index of each sample
+
+        mujoco.mj_resetData(m, d)
+        d.qpos[:], d.qvel[:] = self._joint_state(p[0], v[0])
+        d.ctrl[:] = 0.0  # the force actuators stay at zero: the servos alone carry the leg
+        rec = {k: np.empty((n, 3)) for k in ("p", "v", "a", "tau", "lengths", "ldot", "lddot")}
+        gap = np.empty(n)
+        began = time.perf_counter()
+        total = 0
+        for cycle in range(self.settle_cycles + 1):
+            record = cycle == self.settle_cycles
+            for k in range(n):
+                g = sample_step[k]
+                d.ctrl[servo] = ctrl_q[g]
+                d.xfrc_applied[foot_body, :3] = f[k]
+                if record:
+                    mujoco.mj_forward(m, d)
+                self._check(t[k], record)
+                if record:
+                    rec["p"][k] = d.sensor("foot_pos").data
+                    rec["v"][k] = d.sensor("foot_vel").data
+                    # framelinacc reads the acceleration relative to a frame falling freely (gravity included)
+                    rec["a"][k] = d.sensor("foot_acc").data + m.opt.gravity
+                    rec["tau"][k] = d.actuator_force[servo] + d.qfrc_damper[dadr]
+                    rec["lengths"][k] = d.qpos[qadr]
+                    rec["ldot"][k] = d.qvel[dadr]
+                    rec["lddot"][k] = d.qacc[dadr]
+                    gap[k] = self._gap()
+                if k == n - 1:
+                    break
+                for j in range(counts[k]):
+                    m.opt.timestep = steps_h[g + j]
+                    d.ctrl[servo] = ctrl_q[g + j]
+                    mujoco.mj_step(m, d)
+                total += counts[k]
+        if not np.isfinite(rec["tau"]).all():
+            raise SimulationError("MuJoCo simulation produced non-finite servo forces")
+        return SimulationResult(
+            t=t.copy(),
+            **rec,
+            target_lengths=lengths_q[sample_step],
+            loop_gap_m=gap,
+            timestep_s=float(steps_h.max()),
+            settle_cycles=self.settle_cycles,
+            steps=total,
+            wall_s=time.perf_counter() - began,
+        )
+
+    def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None) -> DynamicsResult:
+        """Cylinder forces along a foot motion, measured in the MuJoCo simulation (servo forces).
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+            v: Foot velocities, (N, 3) [m/s].
+            a: Foot accelerations, (N, 3) [m/s^2] (only checked: the servos follow p and v).
+            f_ground: Force of the ground on the foot, (N, 3) [N] (``None``: zero).
+            t: Sample instants, (N,) [s]: required (the model simulates in time).
+
+        Returns:
+            The :class:`~leg_pin.dynamics.base.DynamicsResult`; ``details`` is the :class:`SimulationResult`.
+
+        Raises:
+            DynamicsModelError: ``t`` missing; see :meth:`simulate` for the others.
+        """
+        if t is None:
+            raise DynamicsModelError("the mujoco model simulates in time: pass the sample instants t [s]")
+        n = np.asarray(t).size
+        _as_samples("a", a, n)
+        result = self.simulate(t, p, v, f_ground)
+        return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, result.lddot, result)

@@ -1,0 +1,132 @@
+"""Load the leg or the quadruped into MuJoCo from the generated MJCF (loops as site connects).
+
+:func:`load_mujoco` reads the committed ``mjcf/*.xml`` (or the packaged copy);
+:func:`mujoco_from_parameters` builds the same model in memory from (possibly varied) parameters.
+Both check that the loops are closed at ``qpos0`` (the stance pose) and raise a leg_pin error if
+MuJoCo cannot assemble the leg.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import LegPinValueError, ModelFileError
+from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, build_leg_mjcf, build_quadruped_mjcf
+from ..model.params import LegParameters
+from ..model.quadruped_description import QuadrupedParameters
+
+#: Robot name -> MJCF file name.
+MJCF_ROBOTS = {"leg": MJCF_LEG_NAME, "quadruped": MJCF_QUADRUPED_NAME}
+#: Largest loop gap accepted at ``qpos0`` [m].
+ASSEMBLY_TOLERANCE_M = 1e-9
+
+
+def mjcf_dir() -> Path:
+    """Folder holding the generated MJCF files (``leg_pin/mjcf`` in a wheel, ``mjcf/`` in a checkout).
+
+    Raises:
+        ModelFileError: Neither folder holds the files.
+    """
+    packaged = resources.files("leg_pin").joinpath("mjcf")
+    if packaged.is_dir() and packaged.joinpath(MJCF_LEG_NAME).is_file():
+        return Path(str(packaged))
+    checkout = Path(__file__).resolve().parents[2] / "mjcf"
+    if checkout.joinpath(MJCF_LEG_NAME).is_file():
+        return checkout
+    raise ModelFileError(f"cannot find {MJCF_LEG_NAME}: looked in {packaged} and {checkout}")
+
+
+@dataclass
+class MujocoRobot:
+    """A MuJoCo model of the leg or the quadruped and its data.
+
+    Attributes:
+        model: The ``mujoco.MjModel``.
+        data: A ``mujoco.MjData`` at ``qpos0`` (the stance pose).
+        source: The file read, or ``"<generated>"``.
+    """
+
+    model: Any
+    data: Any
+    source: str
+
+    def qpos_index(self, joint: str) -> int:
+        """Index in ``qpos`` of a one-coordinate joint (URDF joint name)."""
+        return int(self.model.joint(joint).qposadr[0])
+
+    def dof_index(self, joint: str) -> int:
+        """Index in ``qvel`` / ``qfrc_applied`` of a one-coordinate joint."""
+        return int(self.model.joint(joint).dofadr[0])
+
+    def loop_gaps(self) -> np.ndarray:
+        """Distance between the two sites of every loop connect at the current ``qpos`` [m]."""
+        import mujoco
+
+        mujoco.mj_kinematics(self.model, self.data)
+        one, two = self.model.eq_obj1id, self.model.eq_obj2id
+        return np.linalg.norm(self.data.site_xpos[one] - self.data.site_xpos[two], axis=1)
+
+
+def _assemble(xml: str, source: str) -> MujocoRobot:
+    import mujoco
+
+    try:
+        model = mujoco.MjModel.from_xml_string(xml)
+    except ValueError as exc:
+        raise ModelFileError(f"MuJoCo cannot compile {source}: {exc}") from exc
+    robot = MujocoRobot(model, mujoco.MjData(model), source)
+    gaps = robot.loop_gaps()
+    if gaps.size and not gaps.max() <= ASSEMBLY_TOLERANCE_M:
+        k = int(np.nanargmax(gaps))
+        raise ModelFileError(
+            f"{source}: MuJoCo cannot assemble the leg: loop {model.eq(k).name} is open by {gaps[k]:.3e} m at qpos0 "
+            f"(limit {ASSEMBLY_TOLERANCE_M:g} m)"
+        )
+    return robot
+
+
+def load_mujoco(robot: str = "leg", path: str | Path | None = None) -> MujocoRobot:
+    """Load the leg (hip fixed) or the quadruped (free trunk on a ground plane) from its MJCF.
+
+    Args:
+        robot: ``"leg"`` or ``"quadruped"``.
+        path: MJCF file (default: the committed/packaged file of ``robot``).
+
+    Raises:
+        LegPinValueError: Unknown robot name.
+        ModelFileError: A missing file, one MuJoCo cannot compile, or loops open at ``qpos0``.
+    """
+    if robot not in MJCF_ROBOTS:
+        raise LegPinValueError(f"robot must be one of {', '.join(MJCF_ROBOTS)}, got {robot!r}")
+    file = Path(path) if path is not None else mjcf_dir() / MJCF_ROBOTS[robot]
+    try:
+        xml = file.read_text()
+    except OSError as exc:
+        raise ModelFileError(f"cannot read MJCF file {file}: {exc}") from exc
+    return _assemble(xml, str(file))
+
+
+def mujoco_from_parameters(
+    params: LegParameters | None = None, quadruped: QuadrupedParameters | None = None, robot: str = "leg"
+) -> MujocoRobot:
+    """Build the leg or quadruped MuJoCo model in memory from parameters.
+
+    Args:
+        params: Leg parameters (default: the packaged ones); used for ``robot="leg"``.
+        quadruped: Quadruped parameters (default: the packaged ones); used for ``robot="quadruped"``.
+        robot: ``"leg"`` or ``"quadruped"``.
+
+    Raises:
+        WorkspaceError: The stance pose is outside the leg's workspace (the leg cannot be assembled).
+        ModelFileError: MuJoCo cannot compile the model, or its loops are open at ``qpos0``.
+    """
+    if robot == "leg":
+        return _assemble(build_leg_mjcf(params), "<generated leg>")
+    if robot == "quadruped":
+        return _assemble(build_quadruped_mjcf(quadruped), "<generated quadruped>")
+    raise LegPinValueError(f"robot must be one of {', '.join(MJCF_ROBOTS)}, got {robot!r}")
