@@ -18,7 +18,6 @@ from leg_pin.model.mjcf import (
     MJCF_QUADRUPED_NAME,
     PULL_FORCE_N,
     PUSH_FORCE_N,
-    STANCE_HEIGHT_M,
     mjcf_files,
     quat_from_matrix,
     stale_mjcf_files,
@@ -111,11 +110,13 @@ def test_names_are_the_urdfs(leg):
         assert_close(jnt.range, expected, atol=0.0, what=f"{name} range [m]")
 
 
-def test_loops_closed_at_stance_and_at_the_projects_configurations(leg):
+def test_loops_closed_at_stance_and_at_the_projects_configurations(leg, params):
     model, data = _load(MJCF_LEG_NAME)
     assert _loop_gaps(model, data).max() <= 1e-9, "qpos0 is the stance pose with every loop closed"
     mujoco.mj_kinematics(model, data)
-    assert_close(data.xpos[model.body("foot").id], [0.0, 0.0, -STANCE_HEIGHT_M], atol=1e-12, what="stance foot [m]")
+    assert_close(
+        data.xpos[model.body("foot").id], [0.0, 0.0, -params.nominal_height], atol=1e-12, what="stance foot [m]"
+    )
     feet = random_reachable_feet(10, seed=5)
     for foot, q in zip(feet, configuration_from_foot(leg, feet), strict=True):
         for j in range(1, leg.model.njoints):
@@ -146,12 +147,12 @@ def test_no_collision_between_the_legs_own_links():
             assert model.geom_conaffinity[k] == 0
 
 
-def test_static_forces_hold_the_leg():
+def test_static_forces_hold_the_leg(params):
     """Actuators silenced, leg_pin's static cylinder forces on the cylinder dofs: max |qacc| <= 1e-3 of
     the unheld value (MuJoCo's soft loops leave a small residual, see the README)."""
     model, data = _load(MJCF_LEG_NAME)
     model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_ACTUATION
-    foot = np.array([[0.0, 0.0, -STANCE_HEIGHT_M]])
+    foot = np.array([[0.0, 0.0, -params.nominal_height]])
     tau = HandModel().inverse_dynamics(foot, np.zeros((1, 3)), np.zeros((1, 3))).tau[0]
 
     def qacc(scale: float) -> np.ndarray:

@@ -153,18 +153,28 @@ class MujocoModel:
         m, d = self.robot.model, self.robot.data
         return float(np.linalg.norm(d.site_xpos[m.eq_obj1id] - d.site_xpos[m.eq_obj2id], axis=1).max())
 
-    def _check(self, t_s: float, record: bool) -> None:
-        """Raise :class:`SimulationError` if the state is not finite or a loop has opened beyond its limit."""
+    def _check(self, t_s: float, record: bool, servo: np.ndarray) -> None:
+        """Raise :class:`SimulationError` if the state is not finite, a loop has opened beyond its limit or a
+        servo force has reached the cylinder's hydraulic limit (a servo chattering at its limit is unstable)."""
         import mujoco
 
-        d = self.robot.data
+        m, d = self.robot.model, self.robot.data
+        phase = "" if record else " of the settling cycle"
         worst = self._gap()
         bad = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0
         if bad or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all() and worst <= MAX_LOOP_GAP_M):
-            phase = "" if record else " of the settling cycle"
             raise SimulationError(
                 f"MuJoCo simulation diverged by t = {t_s:.6g} s{phase}: largest loop gap {worst:.3e} m "
                 f"(limit {MAX_LOOP_GAP_M:g} m), MuJoCo's bad-acceleration warning {'on' if bad else 'off'}"
+            )
+        forces, limits = d.actuator_force[servo], m.actuator_forcerange[servo]
+        at_limit = (forces <= limits[:, 0] * (1 - 1e-9)) | (forces >= limits[:, 1] * (1 - 1e-9))
+        if at_limit.any():
+            j = int(np.flatnonzero(at_limit)[0])
+            raise SimulationError(
+                f"MuJoCo simulation: the {ACTUATED_JOINTS[j]} servo force {forces[j]:.1f} N reached the hydraulic "
+                f"limit [{limits[j, 0]:.1f}, {limits[j, 1]:.1f}] N by t = {t_s:.6g} s{phase} (unstable servo at "
+                f"this timestep, or a gait the cylinder cannot drive)"
             )
 
     # ------------------------------------------------------------------ simulation
@@ -213,7 +223,7 @@ class MujocoModel:
         offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
         tq = np.append(t[start] + offset * steps_h, t[-1])
         lengths_q = inverse_kinematics(_hermite(t, p, v, tq), self.params).lengths
-        ldot_q = np.gradient(lengths_q, tq, axis=0)
+        ldot_q = np.gradient(lengths_q, tq, axis=0, edge_order=2)
         ctrl_q = (lengths_q - l_stance) + (kv / kp) * ldot_q
         sample_step = np.append(np.cumsum(counts) - counts, counts.sum())  # grid index of each sample
 
@@ -232,7 +242,7 @@ class MujocoModel:
                 d.xfrc_applied[foot_body, :3] = f[k]
                 if record:
                     mujoco.mj_forward(m, d)
-                self._check(t[k], record)
+                self._check(t[k], record, servo)
                 if record:
                     rec["p"][k] = d.sensor("foot_pos").data
                     rec["v"][k] = d.sensor("foot_vel").data

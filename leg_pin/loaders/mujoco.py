@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import LegPinValueError, ModelFileError
+from ..errors import LegPinValueError, ModelFileError, WorkspaceError
 from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, build_leg_mjcf, build_quadruped_mjcf
 from ..model.params import LegParameters
 from ..model.quadruped_description import QuadrupedParameters
@@ -125,8 +125,12 @@ def mujoco_from_parameters(
         WorkspaceError: The stance pose is outside the leg's workspace (the leg cannot be assembled).
         ModelFileError: MuJoCo cannot compile the model, or its loops are open at ``qpos0``.
     """
-    if robot == "leg":
-        return _assemble(build_leg_mjcf(params), "<generated leg>")
-    if robot == "quadruped":
-        return _assemble(build_quadruped_mjcf(quadruped), "<generated quadruped>")
-    raise LegPinValueError(f"robot must be one of {', '.join(MJCF_ROBOTS)}, got {robot!r}")
+    if robot not in MJCF_ROBOTS:
+        raise LegPinValueError(f"robot must be one of {', '.join(MJCF_ROBOTS)}, got {robot!r}")
+    try:
+        xml = build_leg_mjcf(params) if robot == "leg" else build_quadruped_mjcf(quadruped)
+    except WorkspaceError as exc:
+        if "cannot assemble" in str(exc):
+            raise
+        raise WorkspaceError(f"cannot assemble the leg for MuJoCo: {exc}") from exc
+    return _assemble(xml, f"<generated {robot}>")

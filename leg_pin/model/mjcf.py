@@ -6,7 +6,7 @@ the loops by ~1e-6 m). Conventions:
 
 * Joint names are the URDF's; joint coordinates are the URDF's (and Pinocchio's) too: revolute
   angles from the reference pose, prismatic coordinates as lengths. Each joint's ``ref`` is its
-  value in the *stance pose* (foot at (0, 0, -STANCE_HEIGHT_M) in the hip frame) and the bodies
+  value in the *stance pose* (foot at (0, 0, -nominal_height) in the hip frame) and the bodies
   are placed at that pose, so ``qpos0`` is the stance pose with every loop closed.
 * Massless frames of the URDF (loop ends, mechanism points) are sites of their parent body, named
   as the URDF's frame links; each loop is one ``<equality><connect site1 site2>``.
@@ -30,8 +30,18 @@ from pathlib import Path
 import numpy as np
 
 from .._atomic import write_atomic
-from ..errors import ModelFileError
-from .description import ACTUATED_JOINTS, LOOP_CLOSURES, MATERIALS, Inertial, Joint, Link, Visual, build_tree
+from ..errors import ModelFileError, WorkspaceError
+from .description import (
+    ACTUATED_JOINTS,
+    LOOP_CLOSURES,
+    MATERIALS,
+    Inertial,
+    Joint,
+    Link,
+    Visual,
+    build_tree,
+    joint_values,
+)
 from .kinematics import inverse_kinematics
 from .params import LegParameters, default_parameters
 from .quadruped_description import (
@@ -46,8 +56,6 @@ from .quadruped_description import (
 
 MJCF_LEG_NAME = "hybrid_leg.xml"
 MJCF_QUADRUPED_NAME = "quadruped.xml"
-#: Nominal stance height of the foot below the hip [m] (GaitSpec's and TrotSpec's default height).
-STANCE_HEIGHT_M = 0.80
 #: Simulation timestep [s] and integrator (semi-implicit Euler). The servos below are stable at this
 #: step with a margin of 2 in kv dt (kv = 2e6 N s/m diverged on the swing cylinder at 5e-5 s);
 #: ``implicitfast`` diverged with stiff servos at 1e-4 s and 5e-5 s.
@@ -198,15 +206,20 @@ class _TreeWriter:
         return self.body(joint.child, placed_pos, placed_rotation, indent, [element])
 
 
-def stance_joint_values(params: LegParameters, height_m: float = STANCE_HEIGHT_M) -> dict[str, float]:
-    """Every moving joint's coordinate with the foot at (0, 0, -height_m) in the hip frame [rad or m].
+def stance_joint_values(params: LegParameters) -> dict[str, float]:
+    """Every moving joint's coordinate with the foot at the stance point (0, 0, -nominal_height) [rad or m].
 
     Raises:
-        WorkspaceError: The stance point is outside the leg's workspace.
+        WorkspaceError: The stance point is outside the leg's workspace: MuJoCo cannot assemble the leg there.
     """
-    from .description import joint_values
-
-    pose = inverse_kinematics(np.array([[0.0, 0.0, -height_m]]), params)
+    foot = np.array([[0.0, 0.0, -params.nominal_height]])
+    try:
+        pose = inverse_kinematics(foot, params)
+    except WorkspaceError as exc:
+        raise WorkspaceError(
+            f"cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, {-params.nominal_height!r}) m): "
+            f"{exc}"
+        ) from exc
     return {name: float(v[0]) for name, v in joint_values(pose, params).items()}
 
 
@@ -267,7 +280,7 @@ def build_leg_mjcf(params: LegParameters | None = None) -> str:
     lines = _header(
         "hybrid_leg",
         "Hybrid leg, hip mount fixed; loops as site connects; qpos0 = stance (foot at (0, 0, "
-        f"-{_num(STANCE_HEIGHT_M)}) m). Hip frame: X forward, Z up, Y left, origin at the crank pivot O.",
+        f"-{_num(params.nominal_height)}) m). Hip frame: X forward, Z up, Y left, origin at the crank pivot O.",
         params.gravity,
     )
     lines += [
@@ -289,7 +302,7 @@ def build_leg_mjcf(params: LegParameters | None = None) -> str:
 
 def quadruped_stance_height_m(params: QuadrupedParameters) -> float:
     """Trunk-centre height above the ground with every foot sphere touching it at the stance [m]."""
-    return STANCE_HEIGHT_M - params.hip_z + FOOT_RADIUS_M
+    return params.leg.nominal_height - params.hip_z + FOOT_RADIUS_M
 
 
 def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
@@ -307,7 +320,7 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
     lines = _header(
         "hybrid_quadruped",
         "Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the ground at qpos0 "
-        f"(stance: feet {_num(STANCE_HEIGHT_M)} m below the hips). Trunk frame: X forward, Z up, Y left.",
+        f"(stance: feet {_num(params.leg.nominal_height)} m below the hips). Trunk frame: X forward, Z up, Y left.",
         params.leg.gravity,
     )
     lines += [
