@@ -133,6 +133,19 @@ def run_check(
     return VirtualPrototypeCheck(name, spec, traj, mujoco, hand, away_from_jumps(traj.t, spec))
 
 
+def validation_gait_simulation(samples: int = 2001, model: MujocoModel | None = None) -> SimulationResult:
+    """The MuJoCo simulation of the validation gait alone (settling cycle + recorded cycle): what a
+    benchmark times.
+
+    Args:
+        samples: Instants over one period.
+        model: A MuJoCo model to reuse (default: a new one for the packaged leg).
+    """
+    traj = gait_trajectory(GaitSpec(), samples)
+    model = model or MujocoModel()
+    return model.simulate(traj.t, traj.p, traj.v, traj.f_ground)
+
+
 def standard_checks(samples: int = 2001, params: LegParameters | None = None) -> list[VirtualPrototypeCheck]:
     """The validation gait and the straight gait (step 0.6 m, lift 0.15 m)."""
     model = MujocoModel(params)
