@@ -23,7 +23,7 @@
   </asset>
   <worldbody>
     <light pos="0 -3 4" dir="0 1 -1.2" directional="true"/>
-    <geom name="ground" type="plane" size="0 0 0.05" material="ground" contype="0" conaffinity="1"/>
+    <geom name="ground" type="plane" size="0 0 0.05" material="ground" contype="0" conaffinity="1" solref="0.004 1.0"/>
     <body name="trunk" pos="0 0 0.8350000000000001">
       <freejoint name="trunk_free"/>
       <geom name="trunk_contact" type="box" size="0.6 0.25 0.125" material="trunk" contype="1" conaffinity="0" group="2"/>
@@ -65,7 +65,7 @@
                   <inertial pos="0 0 0" mass="0.8" fullinertia="0.0004 0.002 0.002 0 0 0"/>
                   <geom type="cylinder" size="0.01" fromto="-0.13458590345331078 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
                   <geom type="sphere" size="0.035" pos="0 0 0" material="foot" contype="0" conaffinity="0" group="1"/>
-                  <geom name="lf_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" friction="1.0 0.005 0.0001"/>
+                  <geom name="lf_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" solref="0.004 1.0" friction="1.0 0.005 0.0001"/>
                   <site name="lf_I_on_foot" pos="0 0 0" size="0.008" group="3"/>
                 </body>
               </body>
@@ -173,7 +173,7 @@
                   <inertial pos="0 0 0" mass="0.8" fullinertia="0.0004 0.002 0.002 0 0 0"/>
                   <geom type="cylinder" size="0.01" fromto="-0.13458590345331078 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
                   <geom type="sphere" size="0.035" pos="0 0 0" material="foot" contype="0" conaffinity="0" group="1"/>
-                  <geom name="rf_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" friction="1.0 0.005 0.0001"/>
+                  <geom name="rf_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" solref="0.004 1.0" friction="1.0 0.005 0.0001"/>
                   <site name="rf_I_on_foot" pos="0 0 0" size="0.008" group="3"/>
                 </body>
               </body>
@@ -281,7 +281,7 @@
                   <inertial pos="0 0 0" mass="0.8" fullinertia="0.0004 0.002 0.002 0 0 0"/>
                   <geom type="cylinder" size="0.01" fromto="-0.13458590345331078 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
                   <geom type="sphere" size="0.035" pos="0 0 0" material="foot" contype="0" conaffinity="0" group="1"/>
-                  <geom name="lh_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" friction="1.0 0.005 0.0001"/>
+                  <geom name="lh_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" solref="0.004 1.0" friction="1.0 0.005 0.0001"/>
                   <site name="lh_I_on_foot" pos="0 0 0" size="0.008" group="3"/>
                 </body>
               </body>
@@ -389,7 +389,7 @@
                   <inertial pos="0 0 0" mass="0.8" fullinertia="0.0004 0.002 0.002 0 0 0"/>
                   <geom type="cylinder" size="0.01" fromto="-0.13458590345331078 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
                   <geom type="sphere" size="0.035" pos="0 0 0" material="foot" contype="0" conaffinity="0" group="1"/>
-                  <geom name="rh_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" friction="1.0 0.005 0.0001"/>
+                  <geom name="rh_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" solref="0.004 1.0" friction="1.0 0.005 0.0001"/>
                   <site name="rh_I_on_foot" pos="0 0 0" size="0.008" group="3"/>
                 </body>
               </body>

@@ -19,7 +19,8 @@ the loops by ~1e-6 m). Conventions:
   and ``<joint>_servo``, a stiff position servo with ctrl = target length minus the stance length
   [m] (so ctrl = 0 holds the stance), force = kp (ctrl + l_stance - l) - kv ldot, same force range.
 * Only the quadruped's feet (a sphere at each foot point I) and its trunk touch the ground
-  plane; the leg's own links never collide (visual geoms have contype = conaffinity = 0).
+  plane; the leg's own links never collide (visual geoms have contype = conaffinity = 0). Foot
+  contacts: friction 1, ``solref`` = (0.004 s, 1), so a standing foot sinks ~0.5 mm.
 """
 
 from __future__ import annotations
@@ -79,6 +80,9 @@ SERVO_KV_N_S_PER_M = 1.0e6
 FOOT_RADIUS_M = 0.035
 #: Foot-ground friction coefficient (rubber on concrete).
 FOOT_FRICTION = 1.0
+#: Foot-ground contact solref (time constant [s], damping ratio): MuJoCo's default 0.02 s lets a
+#: foot sink ~12 mm under its 600 N; 0.004 s, ~0.5 mm.
+CONTACT_SOLREF = (0.004, 1.0)
 
 
 def _num(value: float) -> str:
@@ -173,7 +177,7 @@ class _TreeWriter:
         if link_name in self.foot_links:
             lines.append(
                 f'{inner}<geom name="{link_name}_contact" type="sphere" size="{_num(FOOT_RADIUS_M)}" '
-                f'material="foot" contype="1" conaffinity="0" condim="3" '
+                f'material="foot" contype="1" conaffinity="0" condim="3" solref="{_vec(CONTACT_SOLREF)}" '
                 f'friction="{_num(FOOT_FRICTION)} 0.005 0.0001"/>'
             )
         for joint in self.children.get(link_name, []):
@@ -326,7 +330,8 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
     lines += [
         "  <worldbody>",
         '    <light pos="0 -3 4" dir="0 1 -1.2" directional="true"/>',
-        '    <geom name="ground" type="plane" size="0 0 0.05" material="ground" contype="0" conaffinity="1"/>',
+        '    <geom name="ground" type="plane" size="0 0 0.05" material="ground" contype="0" conaffinity="1" '
+        f'solref="{_vec(CONTACT_SOLREF)}"/>',
         *writer.body(TRUNK_LINK, (0.0, 0.0, height), None, "    ", ['<freejoint name="trunk_free"/>', trunk_geom]),
         "  </worldbody>",
         *_equalities(quadruped_loops()),
