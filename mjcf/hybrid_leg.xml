@@ -131,6 +131,7 @@
       <site name="point_N" pos="-0.1 0.2975 0.15" size="0.008" group="3"/>
     </body>
   </worldbody>
+  <!-- One site-to-site connect per loop (both sites on the same physical pin). solref/solimp in <default>: time constant 2 timesteps, impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint. -->
   <equality>
     <connect name="A_on_crank_aof__A_on_rod_upper" site1="A_on_crank_aof" site2="A_on_rod_upper"/>
     <connect name="D_on_crank_ode__D_on_rod_lower" site1="D_on_crank_ode" site2="D_on_rod_lower"/>
@@ -139,6 +140,7 @@
     <connect name="I_on_rod_hi__I_on_rod_ji" site1="I_on_rod_hi" site2="I_on_rod_ji"/>
     <connect name="I_on_foot__I_on_rod_hi" site1="I_on_foot" site2="I_on_rod_hi"/>
   </equality>
+  <!-- Per cylinder: <joint>_force, ctrl = force [N]; <joint>_servo, ctrl = target length - stance length [m], force = kp (ctrl + l_stance - l) - kv ldot, kp = 1000000000.0 N/m, kv = 1000000.0 N s/m. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). -->
   <actuator>
     <motor name="cylinder_upper_force" joint="cylinder_upper" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
     <motor name="cylinder_lower_force" joint="cylinder_lower" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>

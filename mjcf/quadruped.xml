@@ -463,6 +463,7 @@
       </body>
     </body>
   </worldbody>
+  <!-- One site-to-site connect per loop (both sites on the same physical pin). solref/solimp in <default>: time constant 2 timesteps, impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint. -->
   <equality>
     <connect name="lf_A_on_crank_aof__lf_A_on_rod_upper" site1="lf_A_on_crank_aof" site2="lf_A_on_rod_upper"/>
     <connect name="lf_D_on_crank_ode__lf_D_on_rod_lower" site1="lf_D_on_crank_ode" site2="lf_D_on_rod_lower"/>
@@ -489,6 +490,7 @@
     <connect name="rh_I_on_rod_hi__rh_I_on_rod_ji" site1="rh_I_on_rod_hi" site2="rh_I_on_rod_ji"/>
     <connect name="rh_I_on_foot__rh_I_on_rod_hi" site1="rh_I_on_foot" site2="rh_I_on_rod_hi"/>
   </equality>
+  <!-- Per cylinder: <joint>_force, ctrl = force [N]; <joint>_servo, ctrl = target length - stance length [m], force = kp (ctrl + l_stance - l) - kv ldot, kp = 1000000000.0 N/m, kv = 1000000.0 N s/m. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). -->
   <actuator>
     <motor name="lf_cylinder_upper_force" joint="lf_cylinder_upper" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
     <motor name="lf_cylinder_lower_force" joint="lf_cylinder_lower" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>

@@ -1,5 +1,7 @@
 """PyBullet sees the model's masses and closes its loops: static forces hold the leg, none drop it."""
 
+import shutil
+import subprocess
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -69,3 +71,25 @@ def test_static_forces_hold_the_foot_and_zero_force_drops_it(params):
 def test_unknown_robot_is_refused():
     with pytest.raises(LegPinValueError, match="robot must be one of"):
         load_pybullet("hexapod")
+
+
+@pytest.mark.parametrize(("name", "mass_kg"), [("hybrid_leg.urdf", 16.75), ("quadruped.urdf", 244.648318043)])
+def test_pinocchio_and_mujoco_see_the_same_masses_as_pybullet(name, mass_kg):
+    import mujoco
+    import pinocchio as pin
+
+    path = str(urdf_dir() / name)
+    model = pin.buildModelFromUrdf(path)
+    assert_close(sum(i.mass for i in model.inertias), mass_kg, atol=1e-9, what="Pinocchio mass [kg]")
+    frames = [f.name for f in model.frames if f.name.startswith(("point_", "A_on", "I_on")) or "_on_" in f.name]
+    assert frames, "the loop and point frames are frames of Pinocchio's model"
+    mj = mujoco.MjModel.from_xml_path(path)  # MuJoCo welds the URDF root: the trunk's mass is dropped
+    trunk_kg = 0.0 if name == "hybrid_leg.urdf" else mass_kg - 4 * 16.75
+    assert_close(mj.body_mass.sum(), mass_kg - trunk_kg, atol=1e-9, what="MuJoCo mass [kg]")
+
+
+@pytest.mark.skipif(shutil.which("check_urdf") is None, reason="check_urdf (liburdfdom-tools) is not installed")
+@pytest.mark.parametrize("name", ["hybrid_leg.urdf", "quadruped.urdf"])
+def test_check_urdf_parses_the_massless_inertials(name):
+    out = subprocess.run(["check_urdf", str(urdf_dir() / name)], capture_output=True, text=True, check=False)
+    assert out.returncode == 0 and "Successfully Parsed XML" in out.stdout, out.stderr

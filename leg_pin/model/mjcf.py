@@ -250,7 +250,11 @@ def _header(model: str, comment: str, gravity: float) -> list[str]:
 
 
 def _equalities(loops) -> list[str]:
-    lines = ["  <equality>"]
+    lines = [
+        "  <!-- One site-to-site connect per loop (both sites on the same physical pin). solref/solimp in <default>: "
+        "time constant 2 timesteps, impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint. -->",
+        "  <equality>",
+    ]
     lines += [f'    <connect name="{a}__{b}" site1="{a}" site2="{b}"/>' for a, b in loops]
     lines.append("  </equality>")
     return lines
@@ -258,7 +262,12 @@ def _equalities(loops) -> list[str]:
 
 def _actuators(cylinders: list[str], stance: dict[str, float]) -> list[str]:
     force = f'forcerange="{_num(-PULL_FORCE_N)} {_num(PUSH_FORCE_N)}"'
-    lines = ["  <actuator>"]
+    lines = [
+        "  <!-- Per cylinder: <joint>_force, ctrl = force [N]; <joint>_servo, ctrl = target length - stance length "
+        f"[m], force = kp (ctrl + l_stance - l) - kv ldot, kp = {_num(SERVO_KP_N_PER_M)} N/m, "
+        f"kv = {_num(SERVO_KV_N_S_PER_M)} N s/m. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). -->",
+        "  <actuator>",
+    ]
     for name in cylinders:
         lines.append(
             f'    <motor name="{name}_force" joint="{name}" gear="1" ctrlrange="{_num(-PULL_FORCE_N)} '
