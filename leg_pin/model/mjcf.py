@@ -265,7 +265,8 @@ def _actuators(cylinders: list[str], stance: dict[str, float]) -> list[str]:
     lines = [
         "  <!-- Per cylinder: <joint>_force, ctrl = force [N]; <joint>_servo, ctrl = target length - stance length "
         f"[m], force = kp (ctrl + l_stance - l) - kv ldot, kp = {_num(SERVO_KP_N_PER_M)} N/m, "
-        f"kv = {_num(SERVO_KV_N_S_PER_M)} N s/m. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). -->",
+        f"kv = {_num(SERVO_KV_N_S_PER_M)} N s/m. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, "
+        "21 MPa). -->",
         "  <actuator>",
     ]
     for name in cylinders:
