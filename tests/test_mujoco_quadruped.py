@@ -23,3 +23,28 @@ def test_quadruped_stands_in_mujoco():
     assert result.vertical_force_error <= 5e-3
     assert result.cylinder_force_error.max() <= 1e-2
     assert_close(result.contact_force_n[-1, :, 2], result.static_loads_n, rtol=5e-3, what="foot loads [N]")
+
+
+def test_short_trot_and_its_viewer_page(tmp_path):
+    """A fifth of a trot period: the replay's Pinocchio configurations put the feet where MuJoCo had them."""
+    import pinocchio as pin
+
+    from leg_pin.cli.mujoco_quadruped import pinocchio_configurations, write_trot_page
+    from leg_pin.model.quadruped import load_quadruped
+    from leg_pin.model.quadruped_description import LEG_NAMES
+    from leg_pin.motion.trot import TrotSpec
+    from leg_pin.quadruped.mujoco_stand import simulate_trot
+
+    result = simulate_trot(TrotSpec("straight", 0.1, 0.05, 1.0), periods=0.2, settle_s=0.1)
+    assert result.t.size == 41 and np.isfinite(result.tau).all()
+    robot = load_quadruped()
+    qs = pinocchio_configurations(result, robot)
+    data = robot.model.createData()
+    for i in (0, 20, 40):
+        pin.framesForwardKinematics(robot.model, data, qs[i])
+        for k, leg in enumerate(LEG_NAMES):
+            foot = data.oMf[robot.foot_frame_ids[leg]].translation
+            mj_foot = result.foot_position_m[i, k]
+            assert_close(foot, mj_foot, atol=1e-9, what=f"{leg} foot at sample {i} [m]")
+    page = write_trot_page(result, tmp_path / "trot.html")
+    assert page.stat().st_size > 10_000 and "MuJoCo" in page.read_text()[:20_000]
