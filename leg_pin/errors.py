@@ -65,6 +65,10 @@ class DesignError(LegPinValueError):
     """A design-optimisation request is invalid (budget, bounds, scheduler address, problem file)."""
 
 
+class SimulationError(DynamicsModelError):
+    """A forward simulation diverged (non-finite state, loops opening beyond their limit)."""
+
+
 # ------------------------------------------------------------------------------ file problems
 class LegPinFileError(LegPinError, OSError):
     """A file is missing, unreadable, malformed or cannot be written."""

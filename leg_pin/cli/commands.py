@@ -20,6 +20,11 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "view-motion": ("leg_pin.cli.view_motion", "record one leg's gait into a self-contained HTML page"),
     "view-quadruped": ("leg_pin.cli.view_quadruped", "record the quadruped's trot into a self-contained HTML page"),
     "generate-urdf": ("leg_pin.cli.generate_urdf", "write (or --check) the URDFs and loop sidecars"),
+    "simulate": (
+        "leg_pin.cli.simulate",
+        "the MuJoCo virtual prototype: a gait with servoed cylinders vs the hand model (the ADAMS check)",
+    ),
+    "mujoco-quadruped": ("leg_pin.cli.mujoco_quadruped", "the quadruped standing in MuJoCo, then a servoed trot"),
     "bench": ("leg_pin.cli.bench", "benchmarks measured side by side in one run"),
     "design": ("leg_pin.cli.design", "multi-objective design of the leg (NSGA-II), local pool or Dask cluster"),
 }

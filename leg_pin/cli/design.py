@@ -48,6 +48,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_params_option(parser)
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--no-virtual-prototype",
+        action="store_true",
+        help="skip the MuJoCo virtual prototype of the chosen designs in the report (about 5 s per design)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -75,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             backend = LocalBackend(args.workers)
         result = optimise(problem, args.budget, args.seed, backend, progress=None if not args.quiet else False)
-        summary = write_outputs(result, args.out)
+        summary = write_outputs(result, args.out, virtual_prototype=not args.no_virtual_prototype)
     finally:
         if backend is not None:
             backend.close()

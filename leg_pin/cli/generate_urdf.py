@@ -1,13 +1,15 @@
-"""Write (or --check) the URDFs and loop sidecars of the single leg and of the quadruped, generated
-from the parameter files (--params, --quadruped-params; default: the packaged ones) into --out
-(default ./urdf, which from the repository root is the committed folder). --check writes nothing
-and exits 1 if the files in --out differ from what the generator writes.
+"""Write (or --check) the generated description files: the URDFs and loop sidecars of the single
+leg and of the quadruped into --out (default ./urdf, which from the repository root is the
+committed folder) and their MJCF files into --mjcf-out (default: mjcf/ beside --out), generated
+from the parameter files (--params, --quadruped-params; default: the packaged ones). --check
+writes nothing and exits 1 if any file there differs from what the generator writes.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from . import _options as opt
 
@@ -22,6 +24,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_quadruped_params_option(parser)
     opt.add_out_option(parser, "urdf", "the URDFs and loop sidecars")
     parser.add_argument(
+        "--mjcf-out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="folder of the MJCF files (default: mjcf/ beside --out, i.e. ./mjcf)",
+    )
+    parser.add_argument(
         "--check", action="store_true", help="write nothing; exit 1 if the files in --out differ from the generator"
     )
 
@@ -35,18 +44,24 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 written or up to date; 1 with --check if a file is out of date.
     """
+    from ..model.mjcf import stale_mjcf_files, write_mjcf_files
     from ..model.quadruped_description import load_quadruped_parameters
     from ..model.urdf import stale_files, write_files
 
     params = opt.leg_parameters(args)
     quadruped = load_quadruped_parameters(args.quadruped_params, leg=params)
+    mjcf_out = args.mjcf_out if args.mjcf_out is not None else args.out.parent / "mjcf"
     if args.check:
-        stale = stale_files(args.out, params, quadruped)
+        stale = [str(args.out / name) for name in stale_files(args.out, params, quadruped)]
+        stale += [str(mjcf_out / name) for name in stale_mjcf_files(mjcf_out, params, quadruped)]
         if stale:
-            print(f"out of date in {args.out}: {', '.join(stale)} (run leg-pin generate-urdf)", file=sys.stderr)
+            print(f"out of date: {', '.join(stale)} (run leg-pin generate-urdf)", file=sys.stderr)
             return 1
-        print(f"{args.out}: up to date")
+        print(f"{args.out}, {mjcf_out}: up to date")
         return 0
-    for path in write_files(args.out, params, quadruped):
+    written = write_files(args.out, params, quadruped)
+    if args.mjcf_out is None:
+        mjcf_out.mkdir(exist_ok=True)  # the default sibling of an existing --out folder
+    for path in [*written, *write_mjcf_files(mjcf_out, params, quadruped)]:
         print(f"wrote {path}")
     return 0

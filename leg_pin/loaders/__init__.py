@@ -1,4 +1,4 @@
-"""One loader per consumer of the robot models: Pinocchio with loops, yourdfpy, MuJoCo.
+"""One loader per consumer of the robot models: Pinocchio with loops, yourdfpy, MuJoCo, PyBullet.
 
 Every loader takes ``robot = "leg"`` (the single leg, hip fixed: frame ``hip_mount`` = the
 paper's OXYZ, X forward, Z up) or ``"quadruped"`` (the trunk on a free joint / free flyer;
@@ -15,18 +15,35 @@ from .._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from ._files import ROBOTS, robot_files
-    from .mujoco import load_mujoco_urdf
+    from .mujoco import MujocoRobot, load_mujoco, load_mujoco_urdf, mujoco_from_parameters
     from .pinocchio import load_pinocchio
+    from .pybullet import PyBulletRobot, load_pybullet
     from .yourdfpy import load_yourdfpy
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
     "ROBOTS": "_files",
+    "MujocoRobot": "mujoco",
+    "PyBulletRobot": "pybullet",
+    "load_mujoco": "mujoco",
     "load_mujoco_urdf": "mujoco",
+    "load_pybullet": "pybullet",
+    "mujoco_from_parameters": "mujoco",
     "load_pinocchio": "pinocchio",
     "load_yourdfpy": "yourdfpy",
     "robot_files": "_files",
 }
 
-__all__ = ["ROBOTS", "load_mujoco_urdf", "load_pinocchio", "load_yourdfpy", "robot_files"]
+__all__ = [
+    "ROBOTS",
+    "MujocoRobot",
+    "PyBulletRobot",
+    "load_mujoco",
+    "load_mujoco_urdf",
+    "load_pinocchio",
+    "load_pybullet",
+    "load_yourdfpy",
+    "mujoco_from_parameters",
+    "robot_files",
+]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -6,13 +6,15 @@ every frame an exact closed-loop configuration.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
 from ..errors import ViewerError
-from ..model.quadruped import ClosedLoopQuadruped
+from ..model.quadruped import ClosedLoopQuadruped, load_quadruped
 from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
+from ..quadruped.mujoco_stand import TrotResult, pinocchio_configurations, trot_report
 from ..quadruped.trot import trot_configurations, trot_motion
 from .camera import Camera
 from .extras import ForceArrow, GroundPlane, Polyline
@@ -105,3 +107,30 @@ def record_trot(
         title=f"leg_pin: quadruped trot, {trot.direction}, step {trot.step_m:g} m",
         caption=caption,
     )
+
+
+def write_mujoco_trot_page(result: TrotResult, path: Path) -> Path:
+    """Write a trot simulated in MuJoCo as a self-contained HTML page of the project's viewer.
+
+    Args:
+        result: The MuJoCo trot (:func:`leg_pin.quadruped.mujoco_stand.simulate_trot`).
+        path: Destination HTML file.
+
+    Returns:
+        The path written.
+    """
+    robot = load_quadruped()
+    qs = pinocchio_configurations(result, robot)
+    centre = qs[:, :2].mean(axis=0)
+    span = np.ptp(qs[:, :2], axis=0) + 2.5
+    recording = record_motion(
+        robot.model,
+        load_visual_model(robot.model, robot.urdf_path),
+        qs,
+        result.t,
+        extras=[GroundPlane(0.0, (float(centre[0]), float(centre[1])), (float(span[0]), float(span[1])))],
+        root="quadruped",
+        title=f"leg_pin: quadruped trot simulated in MuJoCo, {result.trot.direction}, step {result.trot.step_m:g} m",
+        caption=trot_report(result).splitlines()[0] + "\n" + trot_report(result).splitlines()[1],
+    )
+    return recording.write_html(path)

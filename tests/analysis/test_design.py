@@ -203,7 +203,23 @@ def test_cli_bad_input_is_a_clear_error(tmp_path, capsys):
 
 
 def test_cli_json(tmp_path, capsys):
-    assert main(["--budget", "24", "--seed", "1", "--workers", "1", "--out", str(tmp_path), "--json", "--quiet"]) == 0
+    argv = ["--budget", "24", "--seed", "1", "--workers", "1", "--out", str(tmp_path), "--json", "--quiet"]
+    assert main([*argv, "--no-virtual-prototype"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["evaluations"] == 24 and "peak_force_n" in summary["baseline"]
     assert all(math.isfinite(p["peak_force_n"]) and p["params_file"] for p in summary["pareto"])
+
+
+@pytest.mark.slow
+def test_chosen_designs_pass_the_virtual_prototype(problem, small_run, tmp_path):
+    """Each chosen design's validation and straight gaits through MuJoCo: the report's table and the JSON agree."""
+    summary = write_outputs(small_run, tmp_path / "out", virtual_prototype=True)
+    rows = summary["virtual_prototype"]
+    assert rows and all(len(r) == 2 for r in rows.values())
+    for label, checks in rows.items():
+        for check in checks:
+            # the prototype's servo forces follow the hand model within the paper's ADAMS band
+            assert check["meets_targets"], (label, check)
+            assert max(check["max_force_difference_n"]) <= 17.0 and check["max_path_error_m"] <= 1e-3
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "## The MuJoCo virtual prototype" in report and "| NO |" not in report

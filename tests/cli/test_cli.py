@@ -311,6 +311,7 @@ def test_the_installed_wheel_works_from_any_directory(tmp_path):
     assert "models agree" in cross.stdout and (work / "X" / "fig4_cylinder_forces.png").is_file()
     copy = work / "urdf_copy"
     shutil.copytree(REPO / "urdf", copy)
+    shutil.copytree(REPO / "mjcf", work / "mjcf")  # --mjcf-out defaults to mjcf/ beside --out
     check = run("generate-urdf", "--check", "--out", str(copy))
     assert check.returncode == 0, check.stderr
     urdf = copy / "hybrid_leg.urdf"

@@ -5,13 +5,15 @@ Every file is written atomically (:func:`leg_pin._atomic.write_atomic` / ``save_
 report compares the paper's design with two or three chosen Pareto designs (least peak force,
 least eta, and the compromise closest to the ideal point of the normalised front) and cross-checks
 each chosen design's forces with the Pinocchio model built from its own generated URDF
-(:func:`leg_pin.dynamics.get_model`, ``"pinocchio"``). The MuJoCo virtual prototype joins the
-cross-check once a ``"mujoco"`` model is registered (:data:`VIRTUAL_PROTOTYPE_MODEL`).
+(:func:`leg_pin.dynamics.get_model`, ``"pinocchio"``, to 1e-9) and, on request, runs each
+chosen design's validation and straight gaits through the MuJoCo virtual prototype
+(:func:`prototype_checks`: the paper's ADAMS check, 17 N and 1 mm targets).
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..._atomic import save_figure, write_atomic
-from ...dynamics.registry import available_models, get_model
+from ...dynamics.registry import get_model
 from ...errors import OutputPathError
 from ...model.urdf import SIDECAR_NAME, URDF_NAME, build_sidecar, build_urdf
 from ._params_yaml import parameters_yaml
@@ -33,8 +35,8 @@ REPORT_NAME = "report.md"
 PARAMS_NAME = "params.yaml"
 #: Largest relative force difference accepted between the hand and the Pinocchio model.
 CROSSCHECK_RTOL = 1e-9
-#: Registry name of the virtual prototype model used when it is registered.
-VIRTUAL_PROTOTYPE_MODEL = "mujoco"
+#: Instants per period of the virtual prototype's gaits in the report.
+VIRTUAL_PROTOTYPE_INSTANTS = 2001
 
 
 @dataclass(frozen=True)
@@ -86,6 +88,49 @@ def crosscheck(problem: DesignProblem, x, model: str = "pinocchio") -> CrossChec
     other = get_model(model, params).inverse_dynamics(p, tpl.v, tpl.a, tpl.f_ground).tau
     err = float(np.abs(np.asarray(other) - hand).max() / np.abs(hand).max())
     return CrossCheck(model, len(p), err, err <= CROSSCHECK_RTOL)
+
+
+@dataclass(frozen=True)
+class PrototypeCheck:
+    """A chosen design's validation and straight gaits through the MuJoCo virtual prototype.
+
+    Attributes:
+        gait: "validation" or "straight" (at the design's own nominal stance height).
+        max_force_difference_n: Per cylinder, largest |tau_MuJoCo - tau_hand| away from the jumps, (3,) [N].
+        max_path_error_m: Largest distance of the simulated foot from its path [m].
+        meets_targets: Within 17 N per cylinder and 1 mm.
+    """
+
+    gait: str
+    max_force_difference_n: tuple[float, float, float]
+    max_path_error_m: float
+    meets_targets: bool
+
+
+def prototype_checks(problem: DesignProblem, x, instants: int = VIRTUAL_PROTOTYPE_INSTANTS) -> list[PrototypeCheck]:
+    """The paper's ADAMS check of design ``x``, redone with the MuJoCo virtual prototype.
+
+    Args:
+        problem: The design problem.
+        x: A design whose gaits are inside the workspace.
+        instants: Instants per gait period of the simulated gaits.
+    """
+    from ...dynamics.mujoco_model import MujocoModel
+    from ...motion.gait import GaitSpec
+    from ..virtual_prototype import STRAIGHT_GAIT, run_check
+
+    params = problem.parameters(x)
+    model = MujocoModel(params)
+    out = []
+    for name, spec in (("validation", GaitSpec()), ("straight", STRAIGHT_GAIT)):
+        check = run_check(name, dataclasses.replace(spec, height_m=params.nominal_height), instants, params, model)
+        diff = check.max_force_difference_n
+        out.append(
+            PrototypeCheck(
+                name, (float(diff[0]), float(diff[1]), float(diff[2])), check.max_path_error_m, check.meets_targets
+            )
+        )
+    return out
 
 
 def chosen_designs(run: DesignRun) -> list[tuple[str, int]]:
@@ -194,7 +239,7 @@ def _row(label: str, e: DesignEvaluation) -> str:
     )
 
 
-def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, files, timings) -> str:
+def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, files, timings, prototypes=None) -> str:
     """The Markdown report of a run (see the module docstring)."""
     problem = run.problem
     c, pg = problem.constraints, problem.peak_gaits
@@ -253,11 +298,25 @@ def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, 
                 f"| {label} | {check.model} | {check.samples} | {check.max_rel_error:.2e} | "
                 f"{'yes' if check.passed else 'NO'} |"
             )
-    if VIRTUAL_PROTOTYPE_MODEL not in available_models():
-        lines += [
-            "",
-            f"The MuJoCo virtual prototype (model `{VIRTUAL_PROTOTYPE_MODEL}`) is not registered yet: not run.",
-        ]
+    lines += ["", "## The MuJoCo virtual prototype (the paper's ADAMS check) of each chosen design", ""]
+    if prototypes is None:
+        lines.append("Not run (`--no-virtual-prototype`).")
+    else:
+        lines.append(
+            "Each chosen design's validation gait and straight gait (step 0.6 m, lift 0.15 m), at its own nominal "
+            "stance height, simulated in MuJoCo with servoed cylinders (`leg-pin simulate`); largest |tau_MuJoCo - "
+            "tau_hand| per cylinder away from the gait's jumps, against the 17 N target (the paper's ADAMS range "
+            "-17.31..17.74 N), and the largest foot path error (target 1 mm)."
+        )
+        lines += ["", "| design | gait | upper [N] | lower [N] | swing [N] | foot path [mm] | targets met |"]
+        lines.append("|---|---|---|---|---|---|---|")
+        for (label, _), rows in zip(chosen, prototypes, strict=True):
+            for r in rows:
+                d = r.max_force_difference_n
+                lines.append(
+                    f"| {label} | {r.gait} | {d[0]:.2f} | {d[1]:.2f} | {d[2]:.2f} | {1e3 * r.max_path_error_m:.3f} | "
+                    f"{'yes' if r.meets_targets else 'NO'} |"
+                )
     lines += [
         "",
         "## Files",
@@ -272,8 +331,17 @@ def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, 
     return "\n".join(lines) + "\n"
 
 
-def write_outputs(run: DesignRun, out: Path, crosscheck_models: tuple[str, ...] = ("pinocchio",)) -> dict:
+def write_outputs(
+    run: DesignRun, out: Path, crosscheck_models: tuple[str, ...] = ("pinocchio",), virtual_prototype: bool = False
+) -> dict:
     """Write every output of a run into ``out`` and return the JSON summary.
+
+    Args:
+        run: The optimisation run.
+        out: Output folder (created if missing; its parent must exist).
+        crosscheck_models: Exact models whose forces must agree with the hand model's to 1e-9.
+        virtual_prototype: Also run each chosen design through the MuJoCo virtual prototype
+            (:func:`prototype_checks`, about 5 s per design).
 
     Returns:
         ``{"baseline": {...}, "pareto": [{"params_file": ..., "peak_force_n": ..., ...}], "evaluations": N, ...}``.
@@ -296,12 +364,15 @@ def write_outputs(run: DesignRun, out: Path, crosscheck_models: tuple[str, ...] 
     timings["files and figure"] = time.perf_counter() - t0
     chosen = chosen_designs(run)
     t0 = time.perf_counter()
-    models = tuple(crosscheck_models) + (
-        (VIRTUAL_PROTOTYPE_MODEL,) if VIRTUAL_PROTOTYPE_MODEL in available_models() else ()
-    )
-    checks = [[crosscheck(problem, run.evaluations[i].x, m) for m in models] for _, i in chosen]
+    checks = [[crosscheck(problem, run.evaluations[i].x, m) for m in crosscheck_models] for _, i in chosen]
     timings["cross-checks"] = time.perf_counter() - t0
-    write_atomic(out / REPORT_NAME, report_markdown(run, baseline, chosen, checks, files, timings))
+    prototypes = None
+    if virtual_prototype:
+        t0 = time.perf_counter()
+        prototypes = [prototype_checks(problem, run.evaluations[i].x) for _, i in chosen]
+        timings["virtual prototype"] = time.perf_counter() - t0
+    report = report_markdown(run, baseline, chosen, checks, files, timings, prototypes)
+    write_atomic(out / REPORT_NAME, report)
     pareto = []
     for i in front:
         entry = {"params_file": str(files[i]), **_design_summary(problem, run.evaluations[i])}
@@ -323,6 +394,11 @@ def write_outputs(run: DesignRun, out: Path, crosscheck_models: tuple[str, ...] 
         "backend": run.backend,
         "seconds": run.seconds,
         "crosscheck": chosen_checks,
+        "virtual_prototype": None
+        if prototypes is None
+        else {
+            label: [dataclasses.asdict(r) for r in rows] for (label, _), rows in zip(chosen, prototypes, strict=True)
+        },
         "report": str(out / REPORT_NAME),
         "constraints": list(CONSTRAINT_NAMES),
     }

@@ -1,0 +1,10 @@
+"""One leg's gait cycle simulated in MuJoCo (virtual prototype): servo forces vs the hand-derived model.
+
+The same as ``leg-pin simulate`` (``python -m leg_pin simulate``); ``--help`` lists the options.
+"""
+
+import sys
+
+from leg_pin.cli import main
+
+raise SystemExit(main(["simulate", *sys.argv[1:]]))
