@@ -1075,6 +1075,27 @@ def _variant_job(args) -> SensitivityRow:
     return SensitivityRow(label, judge_claims(results), results.light())
 
 
+def _indexed_variant_job(item) -> tuple[int, SensitivityRow]:
+    k, task = item
+    return k, _variant_job(task)
+
+
+def _worker_signals() -> None:
+    """In a pool worker: die on SIGTERM (the pool's terminate), leave Ctrl-C to the parent, and get
+    SIGTERM when the parent dies (Linux), so no worker outlives it."""
+    import signal
+
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG = 1
+        except (OSError, AttributeError):
+            pass
+
+
 def light_settings(settings: StudySettings | None = None) -> StudySettings:
     """The study's settings at the sensitivity study's resolution (401 instants per Fig. 5 cycle,
     256 nodes per trot, no convergence re-run)."""
@@ -1107,14 +1128,13 @@ def sensitivity_study(
     rows: list[SensitivityRow | None] = [None] * len(tasks)
     if jobs > 1 and len(tasks) > 1:
         import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
 
+        # Leaving the with block terminates the workers whatever happened (an error, Ctrl-C, SIGTERM
+        # turned into an exception by the command line), so none outlives the study.
         context = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
-            futures = {pool.submit(_variant_job, task): k for k, task in enumerate(tasks)}
-            for future in as_completed(futures):
-                k = futures[future]
-                rows[k] = future.result()
+        with context.Pool(min(jobs, len(tasks)), initializer=_worker_signals) as pool:
+            for k, row in pool.imap_unordered(_indexed_variant_job, enumerate(tasks)):
+                rows[k] = row
                 progress.advance(1, tasks[k][0])
     else:
         for k, task in enumerate(tasks):

@@ -6,7 +6,11 @@ One error wrapper for every subcommand (:func:`main`):
 * exit 1: a failed check or a disagreement (the subcommand says which);
 * exit 2: bad input (a :class:`~leg_pin.errors.LegPinError`, an unusable file, a usage error): one
   line ``leg-pin SUB: error: <message>`` on stderr, no traceback;
-* exit 130: interrupted (Ctrl-C): one line ``leg-pin SUB: interrupted``.
+* exit 130: interrupted (Ctrl-C, SIGINT): one line ``leg-pin SUB: interrupted``;
+* exit 143: terminated (SIGTERM): one line ``leg-pin SUB: terminated``.
+
+On SIGINT and SIGTERM the command unwinds (:mod:`leg_pin.cli._signals`): temporary files are
+removed, worker processes and servers stopped, and an existing output is left as it was.
 
 An unexpected exception (a bug) still shows its traceback. The subcommands are listed in
 :mod:`leg_pin.cli.commands`.
@@ -21,11 +25,14 @@ from collections.abc import Sequence
 from types import ModuleType
 
 from ..errors import LegPinError, LegPinValueError
+from ._signals import Terminated, signals_unwind
 from .commands import COMMANDS
 
 PROG = "leg-pin"
 #: Exit codes of every subcommand.
 EXIT_OK, EXIT_FAILED_CHECK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+#: Exit code after SIGTERM (128 + 15, as a shell reports a process killed by it).
+EXIT_TERMINATED = 143
 
 
 class UsageError(LegPinValueError):
@@ -68,7 +75,8 @@ def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
         description="Models and analyses of the hydraulic serial-parallel hybrid quadruped leg.",
-        epilog="exit codes: 0 done, 1 failed check or models disagree, 2 bad input, 130 interrupted. "
+        epilog="exit codes: 0 done, 1 failed check or models disagree, 2 bad input, 130 interrupted, 143 "
+        "terminated. "
         "'leg-pin SUBCOMMAND --help' shows a subcommand's options.",
     )
     sub = parser.add_subparsers(dest="command", metavar="SUBCOMMAND", parser_class=_Parser)
@@ -95,20 +103,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         argv: The arguments after the program name (default ``sys.argv[1:]``), the subcommand first.
 
     Returns:
-        The exit code: 0 done, 1 failed check or disagreement, 2 bad input, 130 interrupted.
+        The exit code: 0 done, 1 failed check or disagreement, 2 bad input, 130 interrupted, 143 terminated.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     name = _selected(argv)
     prog = PROG if name is None else f"{PROG} {name}"
     try:
-        parser = build_parser(name)
-        args = parser.parse_args(argv)
-        if args.command is None:
-            raise UsageError(f"give a subcommand: {', '.join(COMMANDS)} (see leg-pin --help)")
-        return int(_module(args.command).run(args))
+        with signals_unwind():
+            parser = build_parser(name)
+            args = parser.parse_args(argv)
+            if args.command is None:
+                raise UsageError(f"give a subcommand: {', '.join(COMMANDS)} (see leg-pin --help)")
+            return int(_module(args.command).run(args))
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except Terminated:
+        print(f"{prog}: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
     except (LegPinError, OSError) as exc:
         print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -15,13 +15,16 @@ This module stays light (no Pinocchio): ``leg-pin --help`` imports it.
 from __future__ import annotations
 
 import argparse
+import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..dynamics.registry import available_models
-from ..motion.gait import DIRECTIONS, GaitSpec
-from ..motion.quadrature import DEFAULT_NODES
-from ..motion.trot import PERIOD_S, STANCE_LOAD_N, TrotSpec
+from ..motion._bounds import Bound
+from ..motion.gait import DIRECTIONS, GAIT_BOUNDS, MAX_INSTANTS, GaitSpec
+from ..motion.quadrature import DEFAULT_NODES, MAX_NODES
+from ..motion.trot import PERIOD_S, STANCE_LOAD_N, TROT_BOUNDS, TrotSpec
 
 if TYPE_CHECKING:
     from ..model.loader import ClosedLoopLeg
@@ -45,6 +48,63 @@ DEFAULT_INSTANTS = 2001
 TROT_DEFAULTS = {"direction": "straight", "step": 0.6, "lift": 0.10, "period": PERIOD_S, "load": STANCE_LOAD_N}
 
 Parser = argparse.ArgumentParser | argparse._ArgumentGroup
+
+
+# ------------------------------------------------------------------------------ bounded values
+def count(lo: int, hi: int, multiple: int = 1) -> Callable[[str], int]:
+    """An argparse ``type``: an integer in [lo, hi] (and a multiple of ``multiple``), else a usage error.
+
+    Args:
+        lo: Smallest accepted value.
+        hi: Largest accepted value (the documented bound on the work a command does).
+        multiple: Accepted values are multiples of this.
+
+    Returns:
+        The parser of one option value; argparse names the option in its error.
+    """
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if not lo <= value <= hi or value % multiple:
+            of = f", a multiple of {multiple}" if multiple > 1 else ""
+            raise argparse.ArgumentTypeError(f"{value} breaks the limit {lo} <= N <= {hi}{of}")
+        return value
+
+    parse.__name__ = "count"
+    return parse
+
+
+def number(bound: Bound, symbol: str) -> Callable[[str], float]:
+    """An argparse ``type``: a finite float inside ``bound``, else a usage error naming the limit.
+
+    Args:
+        bound: The documented range (and unit).
+        symbol: The quantity's name in the message (e.g. ``swing``).
+
+    Returns:
+        The parser of one option value.
+    """
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{text!r} is not finite (limit {bound.text(symbol)})")
+        if not bound.holds(value):
+            raise argparse.ArgumentTypeError(f"{value!r} breaks the limit {bound.text(symbol)}")
+        return value
+
+    parse.__name__ = "number"
+    return parse
+
+
+def _range(bound: Bound) -> str:
+    return f"{'(' if bound.lo_open else '['}{bound.lo:g}, {bound.hi:g}]"
 
 
 # ------------------------------------------------------------------------------ parameters, model
@@ -147,10 +207,10 @@ def add_instants_option(parser: Parser, help_text: str, default: int | None = DE
         "--instants",
         "--samples",
         dest="instants",
-        type=int,
+        type=count(2, MAX_INSTANTS),
         default=default,
         metavar="N",
-        help=f"{help_text} (default {shown}; --samples is the same option)",
+        help=f"{help_text}, 2..{MAX_INSTANTS} (default {shown}; --samples is the same option)",
     )
 
 
@@ -167,10 +227,10 @@ def add_nodes_option(parser: Parser, *aliases: str, default: int = DEFAULT_NODES
         "--nodes",
         *aliases,
         dest="nodes",
-        type=int,
+        type=count(8, MAX_NODES, multiple=8),
         default=default,
         metavar="N",
-        help=f"quadrature nodes per period, multiple of 8 (default {default}{same})",
+        help=f"quadrature nodes per period, a multiple of 8 in 8..{MAX_NODES} (default {default}{same})",
     )
 
 
@@ -194,34 +254,32 @@ def add_gait_options(parser: Parser, with_defaults: bool = True) -> None:
         default=default(d.direction),
         help=f"straight: step along X; lateral: along Y (default {d.direction})",
     )
-    parser.add_argument(
-        "--step", type=float, default=default(d.step_m), help=f"step length lambda [m] (default {d.step_m:g})"
-    )
-    parser.add_argument(
-        "--lift", type=float, default=default(d.lift_m), help=f"lift height H [m] (default {d.lift_m:g})"
-    )
-    parser.add_argument(
-        "--swing", type=float, default=default(d.swing_s), help=f"swing duration T0 [s] (default {d.swing_s:g})"
-    )
-    parser.add_argument(
-        "--stance", type=float, default=default(d.stance_s), help=f"stance duration [s] (default {d.stance_s:g})"
-    )
-    parser.add_argument(
-        "--load",
-        type=float,
-        default=default(d.load_n),
-        help=f"vertical ground force on the foot in stance [N] (default {d.load_n:g})",
-    )
+    for option, symbol, help_text in (
+        ("step", "lambda", "step length lambda [m]"),
+        ("lift", "H", "lift height H [m]"),
+        ("swing", "T0", "swing duration T0 [s]"),
+        ("stance", "Ts", "stance duration [s]"),
+        ("load", "load", "vertical ground force on the foot in stance [N]"),
+    ):
+        field = GAIT_OPTIONS[option]
+        bound = GAIT_BOUNDS[field][1]
+        parser.add_argument(
+            f"--{option}",
+            type=number(bound, symbol),
+            default=default(getattr(d, field)),
+            help=f"{help_text}, in {_range(bound)} (default {getattr(d, field):g})",
+        )
     _add_height(parser)
 
 
 def _add_height(parser: Parser) -> None:
+    bound = GAIT_BOUNDS["height_m"][1]
     parser.add_argument(
         "--height",
-        type=float,
+        type=number(bound, "height"),
         default=None,
-        help="nominal stance height: path centred on (0, 0, -height) [m] (default: the parameter file's "
-        "nominal_height_m)",
+        help=f"nominal stance height: path centred on (0, 0, -height) [m], in {_range(bound)} (default: the "
+        "parameter file's nominal_height_m)",
     )
 
 
@@ -262,17 +320,19 @@ def add_trot_options(parser: Parser) -> None:
         default=d["direction"],
         help="straight: step along X; lateral: along Y (default %(default)s)",
     )
-    parser.add_argument("--step", type=float, default=d["step"], help="step length lambda [m] (default %(default)g)")
-    parser.add_argument("--lift", type=float, default=d["lift"], help="lift height H [m] (default %(default)g)")
-    parser.add_argument(
-        "--period",
-        type=float,
-        default=d["period"],
-        help="trot period T, swing T/2 + stance T/2 [s] (default %(default)g)",
-    )
-    parser.add_argument(
-        "--load", type=float, default=d["load"], help="vertical ground force per stance leg [N] (default %(default)g)"
-    )
+    for option, field, symbol, help_text in (
+        ("step", "step_m", "lambda", "step length lambda [m]"),
+        ("lift", "lift_m", "H", "lift height H [m]"),
+        ("period", "period_s", "T", "trot period T, swing T/2 + stance T/2 [s]"),
+        ("load", "load_n", "load", "vertical ground force per stance leg [N]"),
+    ):
+        bound = TROT_BOUNDS[field][1]
+        parser.add_argument(
+            f"--{option}",
+            type=number(bound, symbol),
+            default=d[option],
+            help=f"{help_text}, in {_range(bound)} (default {d[option]:g})",
+        )
     _add_height(parser)
 
 

@@ -11,6 +11,9 @@ import json
 from ..errors import LegPinValueError
 from . import _options as opt
 
+#: Most repeats per timing.
+MAX_REPEATS = 100
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the count, parameter and output options.
@@ -19,7 +22,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         parser: The subcommand's parser.
     """
     opt.add_instants_option(parser, "instants of the validation gait per timed call")
-    parser.add_argument("--repeats", type=int, default=7, help="repeats per timing, best kept (default %(default)s)")
+    parser.add_argument(
+        "--repeats",
+        type=opt.count(1, MAX_REPEATS),
+        default=7,
+        help=f"repeats per timing, best kept, 1..{MAX_REPEATS} (default %(default)s)",
+    )
     parser.add_argument("--no-crosscheck", action="store_true", help="skip timing leg-pin crosscheck end to end")
     opt.add_params_option(parser)
     opt.add_json_option(parser)

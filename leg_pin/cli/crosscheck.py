@@ -12,6 +12,14 @@ import dataclasses
 import time
 
 from . import _options as opt
+from ._paths import output_folder
+
+#: Files written into --out (Fig. 4 and both models' CSVs of both default gaits,
+#: ``leg_pin.analysis.crosscheck.DEFAULT_CASES``; not imported here, it loads Pinocchio).
+OUTPUT_NAMES = (
+    "fig4_cylinder_forces.png",
+    *(f"{case}_{model}.csv" for case in ("validation_lateral", "straight") for model in ("hand", "pinocchio")),
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,6 +43,7 @@ def run(args: argparse.Namespace) -> int:
         0 if the models agree, 1 if they disagree beyond tolerance.
     """
     start = time.perf_counter()
+    output_folder(args.out, "--out", OUTPUT_NAMES, {"--params": args.params})
     from ..analysis.fig4 import FigureWorker
 
     # The figure is drawn by a helper process that imports matplotlib while this one imports

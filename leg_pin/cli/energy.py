@@ -16,6 +16,7 @@ from typing import Any
 
 from ..dynamics.base import CYLINDERS
 from . import _options as opt
+from ._finite import require_finite
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -87,6 +88,7 @@ def run(args: argparse.Namespace) -> int:
         params = params.replace(nominal_height=trot.height_m)
     result = trot_energy(trot, params, args.model, args.nodes, args.signed)
     summary = energy_summary(result, CylinderSpec())
+    require_finite(summary, "energy summary")
     if args.json:
         print(json.dumps(summary))
         return 0

@@ -16,8 +16,10 @@ from ..dynamics.base import DynamicsResult
 from ..dynamics.registry import get_model
 from ..model.params import LegParameters
 from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
-from ..motion.trajectory_csv import CYLINDER_NAMES, check_output_path, write_csv
+from ..motion.trajectory_csv import CYLINDER_NAMES, write_csv
 from . import _options as opt
+from ._finite import require_finite
+from ._paths import output_file
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -83,12 +85,13 @@ def run(args: argparse.Namespace) -> int:
         0.
     """
     if args.csv is not None:
-        check_output_path(args.csv)
+        output_file(args.csv, "--csv", {"--params": args.params})
     params = opt.leg_parameters(args)
     spec = opt.gait_spec(args, params)
     traj = gait_trajectory(spec, args.instants)
     check_workspace(traj, params)
     result = run_dynamics(args.model, traj, params)
+    require_finite({name: np.asarray(getattr(result, name)) for name in ("tau", "lengths", "ldot")}, "gait result")
     if args.csv is not None:
         write_csv(args.csv, traj, result.lengths, result.ldot, result.tau)
         print(f"wrote {args.csv} ({len(traj)} samples, model {args.model})")

@@ -10,6 +10,7 @@ import argparse
 import sys
 
 from . import _options as opt
+from ._paths import output_folder
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -47,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
             return 1
         print(f"{args.out}: up to date")
         return 0
+    output_folder(args.out, "--out", (), {"--params": args.params, "--quadruped-params": args.quadruped_params})
     for path in write_files(args.out, params, quadruped):
         print(f"wrote {path}")
     return 0

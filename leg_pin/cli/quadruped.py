@@ -16,9 +16,12 @@ from __future__ import annotations
 import argparse
 import json
 
+from ..motion.gait import MAX_INSTANTS
 from ..motion.quadrature import DEFAULT_NODES
 from ..quadruped.dynamics import PEAK_SAMPLES
 from . import _options as opt
+from ._finite import require_finite
+from ._paths import output_folder
 
 REPORT_NAME = "quadruped_report.md"
 SUMMARY_NAME = "quadruped_summary.json"
@@ -37,10 +40,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--peak-instants",
         "--peak-samples",
         dest="peak_instants",
-        type=int,
+        type=opt.count(2, MAX_INSTANTS),
         default=PEAK_SAMPLES,
         metavar="N",
-        help="peak-search instants per period (default %(default)d; --peak-samples is the same option)",
+        help=f"peak-search instants per period, 2..{MAX_INSTANTS} (default %(default)d; --peak-samples is the same "
+        "option)",
     )
     parser.add_argument("--no-sweep", action="store_true", help="skip the Fig. 6a / 7a sweeps")
     parser.add_argument("--no-hyq", action="store_true", help="skip the HyQ baseline")
@@ -59,10 +63,9 @@ def run(args: argparse.Namespace) -> int:
     """
     from .._atomic import write_atomic
     from ..analysis.quadruped_report import build_report
-    from ..errors import OutputPathError
 
-    if args.out.exists() and not args.out.is_dir():
-        raise OutputPathError(f"--out {args.out} exists and is not a folder")
+    inputs = {"--params": args.params, "--quadruped-params": args.quadruped_params}
+    output_folder(args.out, "--out", (REPORT_NAME, SUMMARY_NAME), inputs)
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)
     robot = opt.quadruped_robot(args, params)
@@ -75,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
         hyq=not args.no_hyq,
         progress=lambda text: print(text, flush=True),
     )
+    require_finite(summary, "quadruped summary")
     args.out.mkdir(parents=True, exist_ok=True)
     write_atomic(args.out / REPORT_NAME, report)
     write_atomic(args.out / SUMMARY_NAME, json.dumps(summary, indent=2) + "\n")

@@ -13,11 +13,14 @@ import os
 import sys
 import time
 from dataclasses import replace
-from pathlib import Path
 
 from ..analysis.studies import StudySettings
-from ..errors import LegPinValueError, OutputPathError
+from ..motion.gait import MAX_INSTANTS
 from . import _options as opt
+from ._paths import output_folder
+
+#: Most worker processes of the sensitivity study.
+MAX_JOBS = 64
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -33,30 +36,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--peak-instants",
         "--peak-samples",
         dest="peak_instants",
-        type=int,
+        type=opt.count(2, MAX_INSTANTS),
         default=defaults.peak_samples,
         metavar="N",
-        help="instants per Fig. 5 gait cycle, both ends included (default %(default)s; --peak-samples is the same "
-        "option)",
+        help=f"instants per Fig. 5 gait cycle, both ends included, 2..{MAX_INSTANTS} (default %(default)s; "
+        "--peak-samples is the same option)",
     )
     opt.add_nodes_option(parser, "--energy-samples", default=defaults.energy_samples)
     parser.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity study")
     parser.add_argument("--no-convergence", action="store_true", help="skip the doubled-nodes convergence run")
     parser.add_argument(
         "--jobs",
-        type=int,
+        type=opt.count(1, MAX_JOBS),
         default=min(2, os.cpu_count() or 1),
-        help="worker processes for the sensitivity study (default %(default)s)",
+        help=f"worker processes for the sensitivity study, 1..{MAX_JOBS} (default %(default)s)",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     opt.add_params_option(parser)
-
-
-def _output_folder(path: Path) -> Path:
-    if path.exists() and not path.is_dir():
-        raise OutputPathError(f"output folder {path} exists and is not a folder")
-    path.mkdir(parents=True, exist_ok=True)
-    return path
 
 
 def run(args: argparse.Namespace) -> int:
@@ -68,21 +64,19 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0.
     """
-    from ..analysis.report import REPORT_NAME, report_markdown, write_figures, write_report
+    from ..analysis.report import FIGURES, REPORT_NAME, report_markdown, write_figures, write_report
     from ..analysis.studies import judge_claims, light_settings, model_crosscheck, run_study, sensitivity_study
 
     stream = None if args.quiet else sys.stderr
     start = time.perf_counter()
-    if args.jobs < 1:
-        raise LegPinValueError(f"--jobs = {args.jobs} breaks the limit jobs >= 1")
     settings = replace(
         StudySettings(),
         peak_samples=args.peak_instants,
         energy_samples=args.nodes,
         convergence=not args.no_convergence,
     )
+    output_folder(args.out, "--out", (REPORT_NAME, *FIGURES.values()), {"--params": args.params})
     params = opt.leg_parameters(args)
-    out = _output_folder(args.out)
     results = run_study(params, settings, args.model, "baseline", stream=stream)
     verdicts = judge_claims(results)
     timings = {"baseline sweeps": results.seconds}
@@ -95,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
     crosscheck = model_crosscheck(results, "pinocchio" if args.model == "hand" else "hand")
     timings["model cross-check"] = time.perf_counter() - t0
     t0 = time.perf_counter()
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
     figures = write_figures(results, out)
     timings["figures"] = time.perf_counter() - t0
     timings["total before writing the report"] = time.perf_counter() - start

@@ -14,8 +14,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import signal
-import threading
 import time
 from typing import Any
 
@@ -23,13 +21,29 @@ import numpy as np
 
 from ..errors import LegPinValueError, ViewerError
 from ..model.params import LegParameters
-from ..motion.gait import check_workspace, foot_trajectory, gait_trajectory, sample_times
+from ..motion._bounds import Bound
+from ..motion.gait import MAX_INSTANTS, check_workspace, foot_trajectory, gait_trajectory, sample_times
 from ..motion.trajectory_csv import read_csv
+from ..viewer.limits import MAX_FPS, MAX_FRAMES, MAX_LIVE_SECONDS, frame_count
 from . import _options as opt
+from ._paths import output_file
 
 
 def frame_times(t_start_s: float, t_end_s: float, fps: float) -> np.ndarray:
-    """Instants every 1/fps from ``t_start_s``, plus ``t_end_s`` if it is not on that grid [s]."""
+    """Instants every 1/fps from ``t_start_s``, plus ``t_end_s`` if it is not on that grid [s].
+
+    Args:
+        t_start_s: First instant [s].
+        t_end_s: Last instant [s], after the first.
+        fps: Frames per second [1/s].
+
+    Returns:
+        The instants [s], at most :data:`~leg_pin.viewer.limits.MAX_FRAMES` + 1 of them.
+
+    Raises:
+        ViewerError: Bad fps or more frames than the limit (checked before any array is made).
+    """
+    frame_count(t_end_s - t_start_s, fps)
     count = math.floor((t_end_s - t_start_s) * fps + 1e-9)
     times = t_start_s + np.arange(count + 1) / fps
     if t_end_s - times[-1] > 1e-9:
@@ -48,10 +62,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_instants_option(gait, "gait instants of the drawn foot path and of the workspace check", default=None)
     opt.add_csv_option(parser, "record the motion of this gait CSV (written by leg-pin gait)")
     opt.add_html_option(parser)
-    parser.add_argument("--fps", type=float, default=50.0, help="recorded frames per second (default %(default)g)")
+    parser.add_argument(
+        "--fps",
+        type=opt.number(Bound(0.0, MAX_FPS, "1/s", lo_open=True), "fps"),
+        default=50.0,
+        help=f"recorded frames per second, in (0, {MAX_FPS:g}]; at most {MAX_FRAMES} frames over the cycle "
+        "(default %(default)g)",
+    )
     parser.add_argument("--live", action="store_true", help="serve the scene from a meshcat server on 127.0.0.1")
     parser.add_argument(
-        "--live-seconds", type=float, help="with --live: stop the server after this many seconds (default: Ctrl-C)"
+        "--live-seconds",
+        type=opt.number(Bound(0.0, MAX_LIVE_SECONDS, "s"), "seconds"),
+        help=f"with --live: stop the server after this many seconds, in [0, {MAX_LIVE_SECONDS:g}] (default: Ctrl-C)",
     )
     opt.add_params_option(parser)
 
@@ -61,7 +83,7 @@ def _gait_motion(args: argparse.Namespace, params: LegParameters) -> tuple[dict,
     instants = opt.DEFAULT_INSTANTS if args.instants is None else args.instants
     path = gait_trajectory(spec, instants)
     check_workspace(path, params)
-    frames = foot_trajectory(spec, sample_times(spec, max(2, round(spec.period_s * args.fps) + 1)))
+    frames = foot_trajectory(spec, sample_times(spec, frame_count(spec.period_s, args.fps)))
     check_workspace(frames, params)
     caption = (
         f"hybrid leg, {spec.direction} gait: step {spec.step_m:g} m, lift {spec.lift_m:g} m, swing {spec.swing_s:g} s, "
@@ -79,8 +101,11 @@ def _gait_motion(args: argparse.Namespace, params: LegParameters) -> tuple[dict,
 
 def _csv_motion(args: argparse.Namespace) -> tuple[dict, str]:
     table = read_csv(args.csv)
-    if len(table) < 2:
-        raise ViewerError(f"{args.csv}: a motion needs at least 2 samples, the file has {len(table)}")
+    if not 2 <= len(table) <= MAX_INSTANTS:
+        raise ViewerError(
+            f"{args.csv}: a motion needs 2 to {MAX_INSTANTS} samples (as leg-pin gait writes), "
+            f"the file has {len(table)}"
+        )
     times = frame_times(float(table.t[0]), float(table.t[-1]), args.fps)
     foot = np.column_stack([np.interp(times, table.t, table.p[:, j]) for j in range(3)])
     force = np.column_stack([np.interp(times, table.t, table.f_ground[:, j]) for j in range(3)])
@@ -98,16 +123,13 @@ def _csv_motion(args: argparse.Namespace) -> tuple[dict, str]:
 
 
 def _serve(recording: Any, seconds: float | None) -> None:
-    """Serve ``recording`` live until Ctrl-C, SIGTERM or ``seconds`` elapse; the server is always stopped."""
+    """Serve ``recording`` live until Ctrl-C, SIGTERM or ``seconds`` elapse; the server is always stopped.
+
+    SIGTERM unwinds through the ``with`` block like Ctrl-C (the command line's handler,
+    :mod:`leg_pin.cli._signals`), so the server is stopped either way.
+    """
     from ..viewer.recording import LiveServer
 
-    previous = None
-    if threading.current_thread() is threading.main_thread():
-
-        def terminate(signum, frame):  # SIGTERM: unwind through the finally blocks below
-            raise SystemExit(128 + signum)
-
-        previous = signal.signal(signal.SIGTERM, terminate)
     started = False
     try:
         with LiveServer() as server:
@@ -124,8 +146,6 @@ def _serve(recording: Any, seconds: float | None) -> None:
     finally:
         if started:  # the with block has stopped it
             print("live: server stopped", flush=True)
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -140,7 +160,7 @@ def run(args: argparse.Namespace) -> int:
     Raises:
         LegPinValueError: Nothing to do, --csv with gait options, a bad --fps or --live-seconds.
     """
-    from ..viewer.recording import check_output_path, record_foot_motion
+    from ..viewer.recording import record_foot_motion
 
     if args.html is None and not args.live:
         raise LegPinValueError("nothing to do: give --html PATH and/or --live")
@@ -148,14 +168,10 @@ def run(args: argparse.Namespace) -> int:
         clash = [f"--{option}" for option in [*opt.GAIT_OPTIONS, "instants"] if getattr(args, option) is not None]
         if clash:
             raise LegPinValueError(f"--csv replaces the gait options; drop {', '.join(clash)}")
-    if not (math.isfinite(args.fps) and args.fps > 0.0):
-        raise LegPinValueError(f"--fps must be a finite number > 0, got {args.fps!r}")
-    if args.live_seconds is not None and not (
-        args.live and math.isfinite(args.live_seconds) and args.live_seconds >= 0
-    ):
-        raise LegPinValueError("--live-seconds needs --live and a finite number of seconds >= 0")
+    if args.live_seconds is not None and not args.live:
+        raise LegPinValueError("--live-seconds needs --live")
     if args.html is not None:
-        check_output_path(args.html)
+        output_file(args.html, "--html", {"--csv": args.csv, "--params": args.params})
     params = opt.leg_parameters(args)
     motion, caption = _csv_motion(args) if args.csv is not None else _gait_motion(args, params)
     leg = opt.closed_loop_leg(args, params)

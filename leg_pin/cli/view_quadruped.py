@@ -15,8 +15,11 @@ from __future__ import annotations
 import argparse
 import time
 
+from ..motion._bounds import Bound
 from ..quadruped.trot import TRUNK_MODES
+from ..viewer.limits import MAX_FPS, MAX_FRAMES, MAX_PERIODS, frame_count
 from . import _options as opt
+from ._paths import output_file
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -28,8 +31,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_html_option(parser, required=True)
     opt.add_trot_options(parser)
     parser.add_argument("--trunk", choices=TRUNK_MODES, default="moving", help="default %(default)s")
-    parser.add_argument("--periods", type=int, default=2, help="periods recorded (default %(default)d)")
-    parser.add_argument("--fps", type=float, default=25.0, help="frames per second (default %(default)g)")
+    parser.add_argument(
+        "--periods",
+        type=opt.count(1, MAX_PERIODS),
+        default=2,
+        help=f"periods recorded, 1..{MAX_PERIODS} (default %(default)d)",
+    )
+    parser.add_argument(
+        "--fps",
+        type=opt.number(Bound(0.0, MAX_FPS, "1/s", lo_open=True), "fps"),
+        default=25.0,
+        help=f"frames per second, in (0, {MAX_FPS:g}]; at most {MAX_FRAMES} frames in all (default %(default)g)",
+    )
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
 
@@ -43,12 +56,13 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0.
     """
-    from ..viewer.recording import check_output_path
     from ..viewer.trot import record_trot
 
-    check_output_path(args.html)
+    inputs = {"--params": args.params, "--quadruped-params": args.quadruped_params}
+    output_file(args.html, "--html", inputs)
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)
+    frame_count(args.periods * trot.period_s, args.fps)  # refuse too many frames before loading the robot
     start = time.perf_counter()
     robot = opt.quadruped_robot(args, params)
     recording = record_trot(robot, trot, trunk=args.trunk, periods=args.periods, fps=args.fps)

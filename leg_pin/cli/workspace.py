@@ -5,7 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 
+from ..model.workspace import MAX_GRID
 from . import _options as opt
+from ._finite import require_finite
+from ._paths import output_file
 
 #: The paper's reported extent (section 1.3): about 1000 mm along X and 450 mm of height.
 PAPER_EXTENT_MM = {"x": 1000.0, "z": 450.0}
@@ -17,7 +20,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
-    parser.add_argument("--grid", type=int, default=40, help="samples per cylinder stroke (default %(default)s)")
+    parser.add_argument(
+        "--grid",
+        type=opt.count(2, MAX_GRID),
+        default=40,
+        help=f"samples per cylinder stroke, 2..{MAX_GRID} (grid^3 poses; default %(default)s)",
+    )
     opt.add_params_option(parser)
     opt.add_png_option(parser)
     parser.add_argument("--json", action="store_true", help="print the extent as one JSON object")
@@ -34,11 +42,14 @@ def run(args: argparse.Namespace) -> int:
     """
     from ..model.workspace import plot_workspace, sample_workspace
 
+    if args.png is not None:
+        output_file(args.png, "--png", {"--params": args.params})
     params = opt.leg_parameters(args)
     ws = sample_workspace(args.grid, params)
+    extent = ws.extent()  # raises if nothing is reachable on this grid
+    require_finite(extent, "workspace extent")
     if args.png is not None:
         plot_workspace(ws, args.png, params)
-    extent = ws.extent()
     span_mm = {axis: 1000.0 * (hi - lo) for axis, (lo, hi) in extent.items()}
     if args.json:
         record = {

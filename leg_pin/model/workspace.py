@@ -8,9 +8,13 @@ from pathlib import Path
 import numpy as np
 
 from .._atomic import save_figure
-from ..errors import LegPinError
+from ..errors import WorkspaceError
 from .kinematics import forward_kinematics, reachable, within_limits
 from .params import LegParameters, default_parameters
+
+#: Most samples per cylinder stroke of :func:`sample_workspace` (MAX_GRID^3 = 1e6 poses, about 1 s
+#: and 0.8 GB): bounds its time and memory.
+MAX_GRID = 100
 
 
 @dataclass(frozen=True)
@@ -30,7 +34,19 @@ class Workspace:
     fraction_reachable: float
 
     def extent(self) -> dict[str, tuple[float, float]]:
-        """(min, max) of the foot coordinates along X, Y and Z [m]."""
+        """(min, max) of the foot coordinates along X, Y and Z [m].
+
+        Returns:
+            Axis name -> (min, max) [m].
+
+        Raises:
+            WorkspaceError: No sample is reachable (the extent of nothing is undefined).
+        """
+        if len(self.foot) == 0:
+            raise WorkspaceError(
+                f"no reachable foot point on the {self.grid_size}^3 stroke grid: every pose breaks a joint limit "
+                "(use a finer grid)"
+            )
         lo, hi = self.foot.min(axis=0), self.foot.max(axis=0)
         return {axis: (float(lo[i]), float(hi[i])) for i, axis in enumerate("xyz")}
 
@@ -40,11 +56,17 @@ def sample_workspace(grid_size: int = 40, params: LegParameters | None = None) -
     respect every limit (theta, phi, both assembly modes).
 
     Args:
-        grid_size: Samples per cylinder (grid_size^3 in all), >= 2.
+        grid_size: Samples per cylinder (grid_size^3 in all), an integer in [2, MAX_GRID].
         params: Leg parameters (default: the packaged ones).
+
+    Returns:
+        The reachable samples (possibly none on a coarse grid: see :meth:`Workspace.extent`).
+
+    Raises:
+        WorkspaceError: ``grid_size`` is not an integer in [2, :data:`MAX_GRID`].
     """
-    if not isinstance(grid_size, int) or grid_size < 2:
-        raise LegPinError(f"grid_size must be an integer >= 2, got {grid_size!r}")
+    if isinstance(grid_size, bool) or not isinstance(grid_size, int) or not 2 <= grid_size <= MAX_GRID:
+        raise WorkspaceError(f"grid_size must be an integer in [2, {MAX_GRID}], got {grid_size!r}")
     params = params or default_parameters()
     lim = params.limits
     axis = np.linspace(lim.stroke_min, lim.stroke_max, grid_size)

@@ -38,7 +38,6 @@ T0 = Ts. The ground force jumps from 0 to the load at touchdown and back at lift
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,9 +45,22 @@ import numpy as np
 from ..errors import GaitError, WorkspaceError
 from ..model.kinematics import inverse_kinematics, reachable
 from ..model.params import LegParameters, default_parameters
+from ._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S, Bound, checked_number
 
 #: Walking directions and the index of their moving coordinate in the hip frame (X = 0, Y = 1).
 DIRECTIONS = {"straight": 0, "lateral": 1}
+#: Most instants of one sampled gait cycle (ten times the default 2001: 0.1 ms apart over the
+#: validation case's 2 s); bounds the time and memory of every command that samples a gait.
+MAX_INSTANTS = 20_001
+#: GaitSpec field -> (what it is, its documented range); see :mod:`leg_pin.motion._bounds`.
+GAIT_BOUNDS = {
+    "step_m": ("step length lambda", Bound(0.0, MAX_LENGTH_M, "m")),
+    "lift_m": ("lift height H", Bound(0.0, MAX_LENGTH_M, "m")),
+    "swing_s": ("swing duration T0", Bound(MIN_DURATION_S, MAX_DURATION_S, "s")),
+    "stance_s": ("stance duration Ts", Bound(MIN_DURATION_S, MAX_DURATION_S, "s")),
+    "load_n": ("stance load", Bound(0.0, MAX_LOAD_N, "N")),
+    "height_m": ("nominal stance height", Bound(0.0, MAX_LENGTH_M, "m", lo_open=True)),
+}
 
 
 @dataclass(frozen=True)
@@ -57,12 +69,16 @@ class GaitSpec:
 
     Attributes:
         direction: "straight" (moving coordinate X) or "lateral" (moving coordinate Y).
-        step_m: Step length lambda [m], >= 0 (paper's symbol lambda).
-        lift_m: Lift height H of the swing foot [m], >= 0 (paper's symbol H).
-        swing_s: Swing duration T0 [s], > 0 (paper's symbol T0).
-        stance_s: Stance duration Ts [s], > 0.
-        load_n: Vertical force of the ground on the foot during stance [N], >= 0.
-        height_m: Nominal stance height [m], > 0; the foot path is centred on (0, 0, -height_m).
+        step_m: Step length lambda [m], in [0, 10] (paper's symbol lambda).
+        lift_m: Lift height H of the swing foot [m], in [0, 10] (paper's symbol H).
+        swing_s: Swing duration T0 [s], in [1e-3, 1e3] (paper's symbol T0).
+        stance_s: Stance duration Ts [s], in [1e-3, 1e3].
+        load_n: Vertical force of the ground on the foot during stance [N], in [0, 1e6].
+        height_m: Nominal stance height [m], in (0, 10]; the foot path is centred on (0, 0, -height_m).
+
+    Raises:
+        GaitError: A field that is not a finite number inside its range (:data:`GAIT_BOUNDS`), named
+            with its value and the limit.
     """
 
     direction: str = "lateral"
@@ -76,24 +92,8 @@ class GaitSpec:
     def __post_init__(self) -> None:
         if not isinstance(self.direction, str) or self.direction not in DIRECTIONS:
             raise GaitError(f"gait direction must be one of {sorted(DIRECTIONS)}, got {self.direction!r}")
-        checks = (
-            ("step_m", "step length lambda", ">= 0 m", lambda v: v >= 0.0),
-            ("lift_m", "lift height H", ">= 0 m", lambda v: v >= 0.0),
-            ("swing_s", "swing duration T0", "> 0 s", lambda v: v > 0.0),
-            ("stance_s", "stance duration Ts", "> 0 s", lambda v: v > 0.0),
-            ("load_n", "stance load", ">= 0 N", lambda v: v >= 0.0),
-            ("height_m", "nominal stance height", "> 0 m", lambda v: v > 0.0),
-        )
-        for field, what, limit, ok in checks:
-            value = getattr(self, field)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise GaitError(f"{what} ({field}) must be a number, got {value!r}")
-            value = float(value)
-            if not math.isfinite(value):
-                raise GaitError(f"{what} ({field}) must be finite, got {value!r}")
-            if not ok(value):
-                raise GaitError(f"{what} ({field}) = {value!r} breaks the limit {field} {limit}")
-            object.__setattr__(self, field, value)
+        for field, (what, bound) in GAIT_BOUNDS.items():
+            object.__setattr__(self, field, checked_number(getattr(self, field), field, what, bound, GaitError))
 
     @property
     def period_s(self) -> float:
@@ -269,13 +269,16 @@ def sample_times(spec: GaitSpec, samples: int) -> np.ndarray:
 
     Args:
         spec: The gait.
-        samples: Number of instants N, an integer >= 2.
+        samples: Number of instants N, an integer in [2, MAX_INSTANTS].
 
     Returns:
         Instants (N,) [s] from 0 to the period.
+
+    Raises:
+        GaitError: ``samples`` is not an integer in [2, :data:`MAX_INSTANTS`].
     """
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-        raise GaitError(f"number of samples must be an integer >= 2, got {samples!r}")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not 2 <= samples <= MAX_INSTANTS:
+        raise GaitError(f"number of samples must be an integer in [2, {MAX_INSTANTS}], got {samples!r}")
     return np.arange(samples, dtype=float) * spec.period_s / (samples - 1)
 
 

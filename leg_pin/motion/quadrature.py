@@ -20,16 +20,24 @@ from .gait import GaitSpec
 #: changes eta by < 1e-5 relative over the paper's sweeps (measured in the study report and in
 #: the energy tests).
 DEFAULT_NODES = 1024
+#: Most quadrature nodes per period (16 x the default): bounds the time and memory of an energy
+#: evaluation (doubling the default already changes eta by < 1e-5).
+MAX_NODES = 16_384
 
 # Gauss-Legendre two-point rule on [-1, 1]: nodes -+1/sqrt(3), weights 1.
 _GAUSS_NODE = 1.0 / math.sqrt(3.0)
 
 
 def _check_samples(samples) -> int:
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 8 or samples % 8:
+    if (
+        isinstance(samples, bool)
+        or not isinstance(samples, (int, np.integer))
+        or not 8 <= samples <= MAX_NODES
+        or samples % 8
+    ):
         raise EnergyError(
             f"number of quadrature samples must be a positive multiple of 8 (4 segments x panels x 2 "
-            f"Gauss nodes), got {samples!r}"
+            f"Gauss nodes) up to {MAX_NODES}, got {samples!r}"
         )
     return int(samples)
 
@@ -42,7 +50,7 @@ def quadrature(spec: GaitSpec, samples: int = DEFAULT_NODES) -> tuple[np.ndarray
 
     Args:
         spec: The gait (swing and stance durations [s]).
-        samples: Total number of nodes, a positive multiple of 8.
+        samples: Total number of nodes, a positive multiple of 8 up to :data:`MAX_NODES`.
 
     Returns:
         (t, w): nodes (samples,) [s] strictly inside the segments, increasing; weights (samples,) [s],

@@ -9,12 +9,10 @@ build on it.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from ..errors import TrotError
+from ._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S, Bound, checked_number
 from .gait import DIRECTIONS, GaitSpec
 
 #: The paper's stance load per leg (validation case, section 3.1) [N].
@@ -23,6 +21,17 @@ STANCE_LOAD_N = 1200.0
 STANCE_LEGS_TROT = 2
 #: Walking period of the paper's energy study (section 3.3) [s].
 PERIOD_S = 1.0
+#: Largest weight m g of robot and payload [N]: four legs at the largest stance load.
+MAX_WEIGHT_N = 4.0 * MAX_LOAD_N
+#: TrotSpec field -> (what it is, its documented range); the period's range keeps its halves (the
+#: swing and the stance) within the gait's duration range [1e-3, 1e3] s.
+TROT_BOUNDS = {
+    "step_m": ("step length lambda", Bound(0.0, MAX_LENGTH_M, "m", lo_open=True)),
+    "lift_m": ("lift height H", Bound(0.0, MAX_LENGTH_M, "m")),
+    "period_s": ("walking period T", Bound(2.0 * MIN_DURATION_S, 2.0 * MAX_DURATION_S, "s")),
+    "load_n": ("stance load", Bound(0.0, MAX_LOAD_N, "N", lo_open=True)),
+    "height_m": ("nominal stance height", Bound(0.0, MAX_LENGTH_M, "m", lo_open=True)),
+}
 
 
 @dataclass(frozen=True)
@@ -31,12 +40,16 @@ class TrotSpec:
 
     Attributes:
         direction: "straight" (step along X) or "lateral" (step along Y).
-        step_m: Step length lambda [m], > 0 (the body advances lambda per period; paper's lambda).
-        lift_m: Lift height H of the swing foot [m], >= 0 (paper's H).
-        period_s: Leg cycle period T [s], > 0 (swing T/2, stance T/2).
-        load_n: Vertical ground force on a stance foot [N], > 0.
-        height_m: Nominal stance height [m], > 0 (the foot path is centred on (0, 0, -height)).
-        weight_n: Weight m g of robot and payload [N], > 0; None for STANCE_LEGS_TROT x load_n.
+        step_m: Step length lambda [m], in (0, 10] (the body advances lambda per period; paper's lambda).
+        lift_m: Lift height H of the swing foot [m], in [0, 10] (paper's H).
+        period_s: Leg cycle period T [s], in [2e-3, 2e3] (swing T/2, stance T/2).
+        load_n: Vertical ground force on a stance foot [N], in (0, 1e6].
+        height_m: Nominal stance height [m], in (0, 10] (the foot path is centred on (0, 0, -height)).
+        weight_n: Weight m g of robot and payload [N], in (0, 4e6]; None for STANCE_LEGS_TROT x load_n.
+
+    Raises:
+        TrotError: A field that is not a finite number inside its range (:data:`TROT_BOUNDS`), named
+            with its value and the limit.
     """
 
     direction: str
@@ -50,25 +63,11 @@ class TrotSpec:
     def __post_init__(self) -> None:
         if not isinstance(self.direction, str) or self.direction not in DIRECTIONS:
             raise TrotError(f"trot direction must be one of {sorted(DIRECTIONS)}, got {self.direction!r}")
-        checks = [
-            ("step_m", "step length lambda", "> 0 m (the distance L1 = lambda divides the index)", lambda v: v > 0),
-            ("lift_m", "lift height H", ">= 0 m", lambda v: v >= 0),
-            ("period_s", "walking period T", "> 0 s", lambda v: v > 0),
-            ("load_n", "stance load", "> 0 N", lambda v: v > 0),
-            ("height_m", "nominal stance height", "> 0 m", lambda v: v > 0),
-        ]
+        bounds = dict(TROT_BOUNDS)
         if self.weight_n is not None:
-            checks.append(("weight_n", "weight m g", "> 0 N", lambda v: v > 0))
-        for name, what, limit, ok in checks:
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise TrotError(f"{what} ({name}) must be a number, got {value!r}")
-            value = float(value)
-            if not math.isfinite(value):
-                raise TrotError(f"{what} ({name}) must be finite, got {value!r}")
-            if not ok(value):
-                raise TrotError(f"{what} ({name}) = {value!r} breaks the limit {name} {limit}")
-            object.__setattr__(self, name, value)
+            bounds["weight_n"] = ("weight m g", Bound(0.0, MAX_WEIGHT_N, "N", lo_open=True))
+        for name, (what, bound) in bounds.items():
+            object.__setattr__(self, name, checked_number(getattr(self, name), name, what, bound, TrotError))
 
     @property
     def weight(self) -> float:

@@ -49,6 +49,7 @@ import pinocchio as pin
 from .._atomic import write_atomic
 from ..errors import ViewerError, WorkspaceError
 from . import _scene as scene
+from .limits import check_frames
 
 #: Default vertical field of view of the camera [deg].
 DEFAULT_FOV_DEG = 45.0
@@ -288,6 +289,7 @@ def _check_times(times_s, n: int) -> np.ndarray:
     times = _as_array(times_s, (), "frame times [s]", n)
     if n < 2:
         raise ViewerError(f"a motion needs at least 2 frames, got {n}")
+    check_frames(n)
     steps = np.diff(times)
     if (steps <= 0.0).any():
         i = int(np.flatnonzero(steps <= 0.0)[0])

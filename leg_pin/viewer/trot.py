@@ -5,8 +5,6 @@ every frame an exact closed-loop configuration.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ..errors import ViewerError
@@ -14,6 +12,7 @@ from ..model.quadruped import ClosedLoopQuadruped
 from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
 from ..quadruped.trot import trot_configurations, trot_motion
+from .limits import MAX_PERIODS, frame_count
 from .recording import Camera, ForceArrow, GroundPlane, Polyline, Recording, load_visual_model, record_motion
 
 #: Colours of the feet's paths, per leg.
@@ -37,23 +36,21 @@ def record_trot(
         robot: The loaded :class:`~leg_pin.model.quadruped.ClosedLoopQuadruped`.
         trot: The trot (step [m], lift [m], period [s], load [N], height [m]).
         trunk: "moving" (carried so that stance feet do not slip) or "fixed" (held still).
-        periods: Number of periods recorded, >= 1.
-        fps: Frames per second [1/s], > 0.
+        periods: Number of periods recorded, in [1, MAX_PERIODS].
+        fps: Frames per second [1/s], in (0, MAX_FPS]; at most MAX_FRAMES frames in all.
         visual_model: Visual geometry (default: from ``robot.urdf_path``).
 
     Returns:
         The :class:`~leg_pin.viewer.recording.Recording`.
 
     Raises:
-        ViewerError: Bad periods or frames per second.
+        ViewerError: Bad periods or frames per second, or too many frames (:mod:`leg_pin.viewer.limits`).
         LegPinError: Feet outside the workspace, legs interfering.
     """
-    if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
-        raise ViewerError(f"number of periods must be an integer >= 1, got {periods!r}")
-    if not (math.isfinite(fps) and fps > 0.0):
-        raise ViewerError(f"frames per second must be a finite number > 0, got {fps!r}")
+    if isinstance(periods, bool) or not isinstance(periods, int) or not 1 <= periods <= MAX_PERIODS:
+        raise ViewerError(f"number of periods must be an integer in [1, {MAX_PERIODS}], got {periods!r}")
     duration = periods * trot.period_s
-    frames = max(2, round(duration * fps) + 1)
+    frames = frame_count(duration, fps)
     t = np.linspace(0.0, duration, frames)
     motion = trot_motion(trot, t, robot.params, trunk)
     qs = trot_configurations(robot, motion)

@@ -1,0 +1,55 @@
+"""No non-finite number ever leaves a command: results are checked before they are printed or written."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from ..errors import LegPinValueError
+
+
+class NonFiniteResultError(LegPinValueError):
+    """A computed result is NaN or infinite (the inputs reached the edge of floating point)."""
+
+
+def _first_bad(value: Any, where: str) -> str | None:
+    if isinstance(value, Mapping):
+        for key, item in value.items():
+            bad = _first_bad(item, f"{where}.{key}" if where else str(key))
+            if bad is not None:
+                return bad
+        return None
+    if isinstance(value, (list, tuple)):
+        for k, item in enumerate(value):
+            bad = _first_bad(item, f"{where}[{k}]")
+            if bad is not None:
+                return bad
+        return None
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind in "fc" and not np.isfinite(value).all():
+            index = tuple(int(i) for i in np.argwhere(~np.isfinite(value))[0])
+            return f"{where}{list(index)} = {value[index]!r}"
+        return None
+    if isinstance(value, (float, np.floating)) and not math.isfinite(float(value)):
+        return f"{where} = {float(value)!r}"
+    return None
+
+
+def require_finite(value: Any, what: str) -> None:
+    """Raise if ``value`` (a number, an array, or nested dicts and lists of them) holds NaN or inf.
+
+    Args:
+        value: The result to check.
+        what: What it is, for the message (e.g. ``"energy summary"``).
+
+    Raises:
+        NonFiniteResultError: Naming the first non-finite entry (its key path and value).
+    """
+    bad = _first_bad(value, "")
+    if bad is not None:
+        raise NonFiniteResultError(
+            f"{what} is not finite ({bad.lstrip('.')}): the inputs are beyond what floating point can represent"
+        )
