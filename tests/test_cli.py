@@ -159,7 +159,7 @@ def test_bench_json_keeps_its_keys_and_uses_the_error_wrapper(capsys):
     assert set(out) == BENCH_JSON_KEYS and out["samples"] == 21
     assert main(["bench", "--instants", "1", "--no-crosscheck"]) == 2
     line = _one_error_line(capsys.readouterr().err, "leg-pin bench: error: ")
-    assert "--instants >= 2" in line and "got --instants 1" in line
+    assert "argument --instants/--samples: 1 breaks the limit 2 <= N <= 20001" in line
 
 
 # ------------------------------------------------------------------------------ one error wrapper

@@ -207,13 +207,13 @@ def test_validation_gait_is_inside_the_workspace(params):
 @pytest.mark.parametrize(
     "changes, words",
     [
-        ({"swing_s": 0.0}, ["swing_s", "> 0"]),
-        ({"swing_s": -1.0}, ["swing_s", "> 0"]),
-        ({"stance_s": 0.0}, ["stance_s", "> 0"]),
-        ({"step_m": -0.1}, ["step_m", ">= 0"]),
-        ({"lift_m": -0.01}, ["lift_m", ">= 0"]),
-        ({"load_n": -5.0}, ["load_n", ">= 0"]),
-        ({"height_m": 0.0}, ["height_m", "> 0"]),
+        ({"swing_s": 0.0}, ["swing_s", "0.001 <= swing_s <= 1000 s"]),
+        ({"swing_s": -1.0}, ["swing_s", "0.001 <= swing_s"]),
+        ({"stance_s": 0.0}, ["stance_s", "0.001 <= stance_s"]),
+        ({"step_m": -0.1}, ["step_m", "0 <= step_m <= 10 m"]),
+        ({"lift_m": -0.01}, ["lift_m", "0 <= lift_m"]),
+        ({"load_n": -5.0}, ["load_n", "0 <= load_n <= 1e+06 N"]),
+        ({"height_m": 0.0}, ["height_m", "0 < height_m"]),
         ({"step_m": float("nan")}, ["step_m", "finite"]),
         ({"swing_s": float("inf")}, ["swing_s", "finite"]),
         ({"load_n": "1200"}, ["load_n", "number"]),
@@ -382,10 +382,10 @@ def test_csv_reader_rejects_bad_files(tmp_path):
 @pytest.mark.parametrize(
     "argv, words",
     [
-        (["--swing", "0"], ["swing_s", "> 0"]),
-        (["--step", "-0.1"], ["step_m", ">= 0"]),
+        (["--swing", "0"], ["swing_s", "0.001 <= swing_s"]),
+        (["--step", "-0.1"], ["step_m", "0 <= step_m"]),
         (["--lift", "nan"], ["lift_m", "finite"]),
-        (["--samples", "1"], ["samples", ">= 2"]),
+        (["--samples", "1"], ["samples", "2 <= N"]),
         (["--direction", "lateral", "--step", "0.8"], ["leaves the workspace", "t = ", "foot point"]),
     ],
 )

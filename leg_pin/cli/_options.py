@@ -64,16 +64,13 @@ def count(lo: int, hi: int, multiple: int = 1) -> Callable[[str], int]:
     """
 
     def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        value = int(text)  # a ValueError reads "invalid int value: '...'" (argparse uses this function's name)
         if not lo <= value <= hi or value % multiple:
             of = f", a multiple of {multiple}" if multiple > 1 else ""
             raise argparse.ArgumentTypeError(f"{value} breaks the limit {lo} <= N <= {hi}{of}")
         return value
 
-    parse.__name__ = "count"
+    parse.__name__ = "int"
     return parse
 
 
@@ -82,24 +79,21 @@ def number(bound: Bound, symbol: str) -> Callable[[str], float]:
 
     Args:
         bound: The documented range (and unit).
-        symbol: The quantity's name in the message (e.g. ``swing``).
+        symbol: The quantity's name in the message (the library field, e.g. ``swing_s``).
 
     Returns:
         The parser of one option value.
     """
 
     def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        value = float(text)  # a ValueError reads "invalid float value: '...'"
         if not math.isfinite(value):
             raise argparse.ArgumentTypeError(f"{text!r} is not finite (limit {bound.text(symbol)})")
         if not bound.holds(value):
             raise argparse.ArgumentTypeError(f"{value!r} breaks the limit {bound.text(symbol)}")
         return value
 
-    parse.__name__ = "number"
+    parse.__name__ = "float"
     return parse
 
 
@@ -254,18 +248,18 @@ def add_gait_options(parser: Parser, with_defaults: bool = True) -> None:
         default=default(d.direction),
         help=f"straight: step along X; lateral: along Y (default {d.direction})",
     )
-    for option, symbol, help_text in (
-        ("step", "lambda", "step length lambda [m]"),
-        ("lift", "H", "lift height H [m]"),
-        ("swing", "T0", "swing duration T0 [s]"),
-        ("stance", "Ts", "stance duration [s]"),
-        ("load", "load", "vertical ground force on the foot in stance [N]"),
+    for option, help_text in (
+        ("step", "step length lambda [m]"),
+        ("lift", "lift height H [m]"),
+        ("swing", "swing duration T0 [s]"),
+        ("stance", "stance duration [s]"),
+        ("load", "vertical ground force on the foot in stance [N]"),
     ):
         field = GAIT_OPTIONS[option]
         bound = GAIT_BOUNDS[field][1]
         parser.add_argument(
             f"--{option}",
-            type=number(bound, symbol),
+            type=number(bound, field),
             default=default(getattr(d, field)),
             help=f"{help_text}, in {_range(bound)} (default {getattr(d, field):g})",
         )
@@ -276,7 +270,7 @@ def _add_height(parser: Parser) -> None:
     bound = GAIT_BOUNDS["height_m"][1]
     parser.add_argument(
         "--height",
-        type=number(bound, "height"),
+        type=number(bound, "height_m"),
         default=None,
         help=f"nominal stance height: path centred on (0, 0, -height) [m], in {_range(bound)} (default: the "
         "parameter file's nominal_height_m)",
@@ -320,16 +314,16 @@ def add_trot_options(parser: Parser) -> None:
         default=d["direction"],
         help="straight: step along X; lateral: along Y (default %(default)s)",
     )
-    for option, field, symbol, help_text in (
-        ("step", "step_m", "lambda", "step length lambda [m]"),
-        ("lift", "lift_m", "H", "lift height H [m]"),
-        ("period", "period_s", "T", "trot period T, swing T/2 + stance T/2 [s]"),
-        ("load", "load_n", "load", "vertical ground force per stance leg [N]"),
+    for option, field, help_text in (
+        ("step", "step_m", "step length lambda [m]"),
+        ("lift", "lift_m", "lift height H [m]"),
+        ("period", "period_s", "trot period T, swing T/2 + stance T/2 [s]"),
+        ("load", "load_n", "vertical ground force per stance leg [N]"),
     ):
         bound = TROT_BOUNDS[field][1]
         parser.add_argument(
             f"--{option}",
-            type=number(bound, symbol),
+            type=number(bound, field),
             default=d[option],
             help=f"{help_text}, in {_range(bound)} (default {d[option]:g})",
         )
