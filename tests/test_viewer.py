@@ -446,7 +446,7 @@ def test_cli_rejects_an_output_folder_that_does_not_exist(tmp_path, capsys):
     out = tmp_path / "missing" / "out.html"
     assert main(["--html", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err == f"leg-pin view-motion: error: cannot write {out}: output folder {out.parent} does not exist\n"
+    assert err == f"leg-pin view-motion: error: cannot write --html {out}: output folder {out.parent} does not exist\n"
     assert _folder_listing(tmp_path) == []
 
 
@@ -454,7 +454,7 @@ def test_cli_rejects_contradictory_options(tmp_path, capsys):
     for argv, message in [
         (["--csv", "x.csv", "--step", "0.2", "--html", "o.html"], "--csv replaces the gait options; drop --step"),
         ([], "nothing to do"),
-        (["--html", "o.html", "--fps", "0"], "--fps must be a finite number > 0"),
+        (["--html", "o.html", "--fps", "0"], "argument --fps: 0.0 breaks the limit 0 < fps <= 240"),
         (["--html", "o.html", "--live-seconds", "1"], "--live-seconds needs --live"),
     ]:
         assert main(argv) == 2

@@ -15,40 +15,45 @@ class NonFiniteResultError(LegPinValueError):
     """A computed result is NaN or infinite (the inputs reached the edge of floating point)."""
 
 
-def _first_bad(value: Any, where: str) -> str | None:
+def _first_bad(value: Any, where: str, undefined: frozenset[str], nan_ok: bool = False) -> str | None:
     if isinstance(value, Mapping):
         for key, item in value.items():
-            bad = _first_bad(item, f"{where}.{key}" if where else str(key))
+            bad = _first_bad(item, f"{where}.{key}" if where else str(key), undefined, nan_ok or key in undefined)
             if bad is not None:
                 return bad
         return None
     if isinstance(value, (list, tuple)):
         for k, item in enumerate(value):
-            bad = _first_bad(item, f"{where}[{k}]")
+            bad = _first_bad(item, f"{where}[{k}]", undefined, nan_ok)
             if bad is not None:
                 return bad
         return None
     if isinstance(value, np.ndarray):
-        if value.dtype.kind in "fc" and not np.isfinite(value).all():
-            index = tuple(int(i) for i in np.argwhere(~np.isfinite(value))[0])
+        bad = ~np.isfinite(value) & ~(np.isnan(value) & nan_ok) if value.dtype.kind in "fc" else None
+        if bad is not None and bad.any():
+            index = tuple(int(i) for i in np.argwhere(bad)[0])
             return f"{where}{list(index)} = {value[index]!r}"
         return None
-    if isinstance(value, (float, np.floating)) and not math.isfinite(float(value)):
-        return f"{where} = {float(value)!r}"
+    if isinstance(value, (float, np.floating)):
+        number = float(value)
+        if math.isinf(number) or (math.isnan(number) and not nan_ok):
+            return f"{where} = {number!r}"
     return None
 
 
-def require_finite(value: Any, what: str) -> None:
+def require_finite(value: Any, what: str, undefined: tuple[str, ...] = ()) -> None:
     """Raise if ``value`` (a number, an array, or nested dicts and lists of them) holds NaN or inf.
 
     Args:
         value: The result to check.
         what: What it is, for the message (e.g. ``"energy summary"``).
+        undefined: Keys whose values may be NaN by definition (documented as "not defined", e.g. a
+            relative change of a zero peak); infinity is refused there too.
 
     Raises:
         NonFiniteResultError: Naming the first non-finite entry (its key path and value).
     """
-    bad = _first_bad(value, "")
+    bad = _first_bad(value, "", frozenset(undefined))
     if bad is not None:
         raise NonFiniteResultError(
             f"{what} is not finite ({bad.lstrip('.')}): the inputs are beyond what floating point can represent"

@@ -78,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
         hyq=not args.no_hyq,
         progress=lambda text: print(text, flush=True),
     )
-    require_finite(summary, "quadruped summary")
+    # peak_change is nan by definition where a fixed-trunk peak is round-off (TrunkComparison.peak_change)
+    require_finite(summary, "quadruped summary", undefined=("peak_change",))
     args.out.mkdir(parents=True, exist_ok=True)
     write_atomic(args.out / REPORT_NAME, report)
     write_atomic(args.out / SUMMARY_NAME, json.dumps(summary, indent=2) + "\n")
