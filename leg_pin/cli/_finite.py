@@ -29,9 +29,9 @@ def _first_bad(value: Any, where: str, undefined: frozenset[str], nan_ok: bool =
                 return bad
         return None
     if isinstance(value, np.ndarray):
-        bad = ~np.isfinite(value) & ~(np.isnan(value) & nan_ok) if value.dtype.kind in "fc" else None
-        if bad is not None and bad.any():
-            index = tuple(int(i) for i in np.argwhere(bad)[0])
+        mask = ~np.isfinite(value) & ~(np.isnan(value) & nan_ok) if value.dtype.kind in "fc" else None
+        if mask is not None and mask.any():
+            index = tuple(int(i) for i in np.argwhere(mask)[0])
             return f"{where}{list(index)} = {value[index]!r}"
         return None
     if isinstance(value, (float, np.floating)):
