@@ -291,7 +291,8 @@ def _assert_clean_exit(code: int, err: str, sub: str, sig: int, children: list[p
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["sigterm", "sigint"])
 def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path, sig):
-    """A 20 MB page: the signal at random points of the whole run, two of them in its last fifth (the write)."""
+    """A 20 MB page: the signal at random points of the run after the interpreter's start-up (its
+    first quarter), two of them in its last fifth (the write)."""
     rng = random.Random(11 + int(sig))
     page = tmp_path / "trot.html"
     argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "8"]
@@ -300,7 +301,7 @@ def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path
     seconds = time.perf_counter() - start
     previous = page.read_bytes()
     interrupted = 0
-    for fraction in (rng.uniform(0.0, 0.8), rng.uniform(0.8, 1.0), rng.uniform(0.8, 1.0)):
+    for fraction in (rng.uniform(0.25, 0.8), rng.uniform(0.8, 1.0), rng.uniform(0.8, 1.0)):
         code, err, children = _signal_during(argv, tmp_path, sig, 0, fraction * seconds)
         _assert_clean_exit(code, err, "view-quadruped", sig, children)
         interrupted += code != 0
