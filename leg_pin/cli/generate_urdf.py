@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from . import _options as opt
+from ._paths import output_folder
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -59,6 +60,11 @@ def run(args: argparse.Namespace) -> int:
             return 1
         print(f"{args.out}, {mjcf_out}: up to date")
         return 0
+    output_folder(args.out, "--out", (), {"--params": args.params, "--quadruped-params": args.quadruped_params})
+    if args.mjcf_out is not None:
+        output_folder(
+            args.mjcf_out, "--mjcf-out", (), {"--params": args.params, "--quadruped-params": args.quadruped_params}
+        )
     written = write_files(args.out, params, quadruped)
     if args.mjcf_out is None:
         mjcf_out.mkdir(exist_ok=True)  # the default sibling of an existing --out folder

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ViewerError
+from .limits import check_frames
 
 
 def as_array(values, shape_tail: tuple[int, ...], what: str, n: int | None = None) -> np.ndarray:
@@ -32,6 +33,7 @@ def check_times(times_s, n: int) -> np.ndarray:
     times = as_array(times_s, (), "frame times [s]", n)
     if n < 2:
         raise ViewerError(f"a motion needs at least 2 frames, got {n}")
+    check_frames(n)
     steps = np.diff(times)
     if (steps <= 0.0).any():
         i = int(np.flatnonzero(steps <= 0.0)[0])

@@ -19,10 +19,10 @@ def gait_main(argv):
 @pytest.mark.parametrize(
     "argv, words",
     [
-        (["--swing", "0"], ["swing_s", "> 0"]),
-        (["--step", "-0.1"], ["step_m", ">= 0"]),
+        (["--swing", "0"], ["swing_s", "0.001 <= swing_s"]),
+        (["--step", "-0.1"], ["step_m", "0 <= step_m"]),
         (["--lift", "nan"], ["lift_m", "finite"]),
-        (["--samples", "1"], ["samples", ">= 2"]),
+        (["--samples", "1"], ["samples", "2 <= N"]),
         (["--direction", "lateral", "--step", "0.8"], ["leaves the workspace", "t = ", "foot point"]),
     ],
 )
