@@ -419,10 +419,10 @@ class LegDynamics:
             (6, N, nv): rows (linear at the hip origin, angular) [m or 1].
         """
         model, data = self.model, self.data
-        out = np.empty((6, q.shape[0], model.nv))
-        for i in range(q.shape[0]):
-            out[:, i] = pin.computeJointJacobians(model, data, q[i])
-        return out
+        out = np.empty((q.shape[0], 6, model.nv))  # filled sample by sample: contiguous rows
+        for i, q_i in enumerate(list(q)):  # iterating a list of row views is cheaper than indexing q
+            out[i] = pin.computeJointJacobians(model, data, q_i)
+        return out.transpose(1, 0, 2)
 
     def jacobian_time_variation(self, jw: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """dJ/dt of the world-frame joint Jacobians and the bodies' spatial velocities.
@@ -536,8 +536,9 @@ class LegDynamics:
         s = np.sin(q[:, self.hip_idx_q])
         vals_hip, flat = self._entry_values(jw, pts, c, s)  # flat: (N, 3E), index r * E + e
         n, nv = q.shape[0], self.model.nv
-        scale = _abs_max(flat)
-        off = _abs_max(flat[:, self._foot_index.roundoff_src])
+        abs_flat = np.abs(flat)
+        scale = abs_flat.max(axis=1)
+        off = abs_flat[:, self._foot_index.roundoff_src].max(axis=1)
         bad = ~(off <= STRUCTURAL_ZERO_RTOL * scale)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
@@ -548,7 +549,7 @@ class LegDynamics:
         t = np.zeros((n, nv * nv))
         t[:, self._foot_index.t_dst] = flat[:, self._foot_index.t_src]
         t = t.reshape(n, nv, nv)
-        t_inv = self._foot_index.blocks.inverse(t)
+        t_inv = self._foot_index.blocks.inverse(t, scale)  # scale = max|A| >= max|T_ij|
         with np.errstate(invalid="ignore"):
             cond = scale * _abs_max(t_inv.reshape(n, -1))  # = condition_estimate(A, A^-1)
         self._check_singular(cond, "the foot-coordinate map A = [J_loops; R_leg^T J_foot]", p)
@@ -656,11 +657,19 @@ class LegDynamics:
         parts = self._in_chunks(lambda sl: self._inverse_dynamics(p[sl], v[sl], a[sl], f[sl]), n)
         if len(parts) == 1:
             return parts[0]
+        traj = _merge_trajectories([r.trajectory for r in parts])
         merged = {
-            name: np.concatenate([getattr(r, name) for r in parts])
-            for name in ("tau", "lam", "q", "qdot", "qddot", "lengths", "ldot", "residual", "rnea")
+            name: np.concatenate([getattr(r, name) for r in parts]) for name in ("tau", "lam", "residual", "rnea")
         }
-        return InverseDynamicsResult(**merged, trajectory=_merge_trajectories([r.trajectory for r in parts]))
+        return InverseDynamicsResult(
+            **merged,
+            q=traj.q,  # the chunks' q, qdot, qddot are their trajectories' arrays: merged once
+            qdot=traj.qdot,
+            qddot=traj.qddot,
+            lengths=traj.q[:, self.idx_q],
+            ldot=traj.qdot[:, self.idx_v],
+            trajectory=traj,
+        )
 
     def _inverse_dynamics(self, p: np.ndarray, v: np.ndarray, a: np.ndarray, f: np.ndarray) -> InverseDynamicsResult:
         """:meth:`inverse_dynamics` of validated (N, 3) arrays in one pass."""

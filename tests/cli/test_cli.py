@@ -44,7 +44,7 @@ GAIT_CSV_SHA256 = {
         ["--direction", "straight", "--step", "0.6", "--lift", "0.15"],
         "57c51238f6b5eb474484df6b70b1d917435501f5fca3b75a4bc4543555729682",
     ),
-    "pinocchio": (["--model", "pinocchio"], "3be210d0c38fb7b36849d87d046109428abac4e8f0d77824e7771c955980031c"),
+    "pinocchio": (["--model", "pinocchio"], "7c899acb1b1fae87e59092ecba7a2d9ba8da3ed36cfac8cffbd0b5285116d0ea"),
 }
 #: The keys scripts/energy.py --json printed before the refactor.
 ENERGY_JSON_KEYS = {
