@@ -46,7 +46,8 @@ Acceleration level
     A is block lower-triangular up to a permutation of rows and columns (the hip roll, the swing
     loop, the pantograph, and each planar cylinder loop form separate blocks), found once at
     construction from its sparsity (:mod:`leg_pin.dynamics._block_triangular`); A^-1 is then built
-    block by block (one 8x8 block, the rest 1x1 and 2x2). Measured side by side on the same
+    block by block (one 8x8 block, inverted through a 2x2 border around three 2x2 rhombus blocks;
+    the rest 1x1 and 2x2). Measured side by side on the same
     samples (``python -m leg_pin.dynamics._solver_comparison``), this costs about a third of the
     batched ``numpy.linalg.solve`` calls on the stacked (N, 15, 15) systems the model would need
     instead (three solves and the inverse for the singularity estimate) and less than the three
@@ -419,10 +420,10 @@ class LegDynamics:
             (6, N, nv): rows (linear at the hip origin, angular) [m or 1].
         """
         model, data = self.model, self.data
-        out = np.empty((q.shape[0], 6, model.nv))  # filled sample by sample: contiguous rows
+        out = np.empty((6, q.shape[0], model.nv))
         for i, q_i in enumerate(list(q)):  # iterating a list of row views is cheaper than indexing q
-            out[i] = pin.computeJointJacobians(model, data, q_i)
-        return out.transpose(1, 0, 2)
+            out[:, i] = pin.computeJointJacobians(model, data, q_i)
+        return out
 
     def jacobian_time_variation(self, jw: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """dJ/dt of the world-frame joint Jacobians and the bodies' spatial velocities.

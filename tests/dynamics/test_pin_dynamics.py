@@ -155,6 +155,28 @@ def test_block_triangular_inverse_matches_dense(dyn):
         BlockTriangular(np.array([[True, True], [False, False]]))
 
 
+def test_bordered_pantograph_block_matches_dense(dyn):
+    """The pantograph's 8 x 8 block is inverted through a 2 x 2 border around three 2 x 2 blocks;
+    on random values with its pattern it matches numpy.linalg.inv, and a sample whose interior
+    pivot is nearly singular (the block itself regular) falls back to the pivoting inverse."""
+    blocks = dyn._foot_index.blocks
+    big = [i for i, (_, k) in enumerate(blocks.blocks) if k == 8]
+    assert len(big) == 1
+    o, k = blocks.blocks[big[0]]
+    bordered = blocks.bordered[big[0]]
+    assert bordered is not None and bordered.interior_size == 6
+    assert [size for _, size in bordered.interior.blocks] == [2, 2, 2]
+    pattern = blocks.pattern[o : o + k, o : o + k]
+    rng = np.random.default_rng(11)
+    d = np.where(pattern, rng.normal(size=(6, k, k)), 0.0)
+    first = bordered.interior.blocks[0][0]
+    d[5, first : first + 2, first : first + 2] = [[1.0, 2.0], [1.0, 2.0 + 1e-9]]  # interior pivot cond ~1e10
+    assert np.linalg.cond(d[5]) < 1e12, "the block itself stays regular"
+    scale = np.abs(d).reshape(6, -1).max(axis=1)
+    assert_close(bordered.inverse(d, scale), np.linalg.inv(d), rtol=1e-10, what="bordered inverse")
+    assert_close(bordered.inverse(d[:5], scale[:5]), np.linalg.inv(d[:5]), rtol=1e-12, what="bordered, good pivots")
+
+
 def test_tau_is_unique_and_the_constrained_equation_holds(dyn, case):
     (p, v, a, f), res = case
     model = dyn.leg.model  # the loaded model itself, not the copy inside LegDynamics
