@@ -7,6 +7,11 @@ not writable) derive from :class:`LegPinFileError`, an ``OSError``, never from `
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import numpy as np
+
 
 class LegPinError(Exception):
     """Base class of every error leg_pin raises."""
@@ -22,7 +27,22 @@ class ParameterError(LegPinValueError):
 
 
 class WorkspaceError(LegPinValueError):
-    """A foot point, cylinder length or joint angle lies outside the leg's limits."""
+    """A foot point, cylinder length or joint angle lies outside the leg's limits.
+
+    Raisers that check a sampled trajectory fill in where it first fails; each attribute stays
+    ``None`` when the raiser does not know it.
+
+    Attributes:
+        sample: Index of the first sample outside the limits.
+        time_s: Instant of that sample [s].
+        foot_m: Foot point of that sample, shape (3,) [m] (hip frame).
+        limit: Name of the limit that sample breaks (e.g. ``"KFE limit"``).
+    """
+
+    sample: int | None = None
+    time_s: float | None = None
+    foot_m: np.ndarray | None = None
+    limit: str | None = None
 
 
 class SingularityError(LegPinValueError):

@@ -1,5 +1,6 @@
-"""Benchmarks: hand model vs Pinocchio constrained inverse dynamics vs a bare rnea call, and the
-main job end to end, measured side by side in one run (--json for one JSON object).
+"""Benchmarks measured side by side in one run (--json for one JSON object).
+
+Hand model vs Pinocchio constrained inverse dynamics vs a bare rnea call, and the main job end to end.
 
 The same as ``leg-pin bench`` (``python -m leg_pin bench``); ``--help`` lists the options.
 """

@@ -1,5 +1,6 @@
-"""The main job: hand-derived Lagrangian model vs Pinocchio's constrained dynamics along the
-paper's gaits (table, Fig. 4, CSVs in out/crosscheck/; exit 1 on disagreement).
+"""The main job: hand-derived Lagrangian model vs Pinocchio's constrained dynamics along the paper's gaits.
+
+It writes a table, Fig. 4 and CSVs in out/crosscheck/, and exits 1 on disagreement.
 
 The same as ``leg-pin crosscheck`` (``python -m leg_pin crosscheck``); ``--help`` lists the options.
 """

@@ -1,5 +1,7 @@
-"""The paper's analyses: the cross-check of both models, the energy index, the hydraulic view and
-the study of Fig. 5-7 with its claims and sensitivity.
+"""The paper's analyses of the leg and of the quadruped.
+
+The cross-check of both models, the energy index, the hydraulic view and the study of Fig. 5-7
+with its claims and sensitivity.
 """
 
 from __future__ import annotations

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from ..dynamics import lagrangian
-from ..dynamics.pinocchio_model import LegDynamics
+from ..dynamics.lagrangian import HandDynamics
+from ..dynamics.pinocchio_model import InverseDynamicsResult, LegDynamics
 from ..model.loader import ClosedLoopLeg, load_leg
 from ..model.params import LegParameters, default_parameters
 from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
@@ -80,12 +81,13 @@ class CaseResult:
 
     name: str
     trajectory: FootTrajectory
-    hand: object
-    pinocchio: object
+    hand: HandDynamics
+    pinocchio: InverseDynamicsResult
     checks: list[QuantityCheck]
 
     @property
     def passed(self) -> bool:
+        """Whether every quantity agrees within its tolerance."""
         return all(c.passed for c in self.checks)
 
 

@@ -114,11 +114,15 @@ class LegCycle:
         return self.tau * self.ldot
 
     def energy_abs_J(self) -> np.ndarray:
-        """int |tau ldot| dt per cylinder over the period, (3,) [J] (kink-aware rule, :func:`abs_integral`)."""
+        """Energy of each cylinder over the period, int |tau ldot| dt, (3,) [J].
+
+        Returns:
+            The integral by the kink-aware rule of :func:`abs_integral`, (3,) [J].
+        """
         return abs_integral(self.power, self.weights)
 
     def energy_signed_J(self) -> np.ndarray:
-        """int tau ldot dt per cylinder over the period, (3,) [J]."""
+        """Net work of each cylinder over the period, int tau ldot dt, (3,) [J]."""
         return self.weights @ self.power
 
     def ground_work_J(self) -> float:
@@ -167,12 +171,12 @@ class EnergyResult:
 
     @property
     def eta_abs(self) -> float:
-        """eta from |tau ldot| [-]."""
+        """Energy index eta from |tau ldot| [-]."""
         return self.energy_abs_J / (self.trot.weight * self.trot.distance_m)
 
     @property
     def eta_signed(self) -> float:
-        """eta from tau ldot [-]."""
+        """Energy index eta from tau ldot [-]."""
         return self.energy_signed_J / (self.trot.weight * self.trot.distance_m)
 
     @property
@@ -305,14 +309,28 @@ class PointFailure:
 
     @staticmethod
     def from_error(index: int, exc: LegPinError) -> PointFailure:
+        """Record why the sweep point ``index`` failed.
+
+        Args:
+            index: Position of the point in the sweep.
+            exc: The error the point raised (a :class:`SingularityError` or a workspace error that may
+                carry ``time_s`` [s] and ``foot_m`` [m] of its first bad sample).
+
+        Returns:
+            The :class:`PointFailure` with the error's one-line message.
+        """
         reason = "singular" if isinstance(exc, SingularityError) else "workspace"
         foot = getattr(exc, "foot_m", None)
+        foot_m = None
+        if foot is not None:
+            x, y, z = (float(c) for c in foot)
+            foot_m = (x, y, z)
         return PointFailure(
             index=index,
             reason=reason,
             message=" ".join(str(exc).split()),
             time_s=getattr(exc, "time_s", None),
-            foot_m=None if foot is None else tuple(float(x) for x in foot),
+            foot_m=foot_m,
         )
 
 
@@ -382,7 +400,7 @@ def trot_energies(
         t, w = quadrature(spec, samples)
         trajs.append(foot_trajectory(spec, t))
         weights.append(w)
-    results = []
+    results: list[EnergyResult | PointFailure] = []
     for trot, traj, w, out in zip(trots, trajs, weights, batched_dynamics(trajs, params, dynamics), strict=True):
         if isinstance(out, PointFailure):
             results.append(out)

@@ -1,5 +1,6 @@
-"""The paper's Fig. 4: the three cylinder forces over the gait cycle from both models, and their
-difference, one column per gait.
+"""The paper's Fig. 4: the three cylinder forces over the gait cycle from both models.
+
+The figure also shows the difference of the two models, one column per gait.
 
 Drawing needs matplotlib, whose import alone costs about a second. :class:`FigureWorker` starts a
 helper process (``python -m leg_pin.analysis.fig4``) that imports it while the caller computes, then draws
@@ -14,6 +15,7 @@ import io
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 
@@ -80,7 +82,9 @@ def _pack(cases: list[dict], path: Path) -> bytes:
         for key, value in case.items():
             arrays[f"{k}/{key}"] = np.asarray(value)
     buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
+    # numpy's stub types savez's **kwds alongside its bool keyword allow_pickle, which a str-keyed
+    # mapping could name; these keys ("path", "count", "<k>/<key>") never do.
+    np.savez(buffer, **cast("dict[str, Any]", arrays))
     return buffer.getvalue()
 
 
@@ -97,14 +101,20 @@ def _unpack(data: bytes) -> tuple[list[dict], Path]:
 class FigureWorker:
     """A helper process that draws the figure; use as a context manager.
 
-    Start it before the computation (it imports matplotlib meanwhile), then call :meth:`render`.
-    Leaving the ``with`` block ends the process whatever happened.
+    Start it before the computation (it imports matplotlib meanwhile), then call :meth:`submit` and
+    :meth:`wait`. Leaving the ``with`` block ends the process whatever happened.
     """
 
     def __init__(self) -> None:
+        """Prepare a worker; the process starts on entering the ``with`` block."""
         self._process: subprocess.Popen | None = None
 
     def __enter__(self) -> FigureWorker:
+        """Start the helper process (``python -m leg_pin.analysis.fig4``).
+
+        Returns:
+            This worker.
+        """
         self._process = subprocess.Popen(
             [sys.executable, "-m", "leg_pin.analysis.fig4"],
             stdin=subprocess.PIPE,
@@ -131,6 +141,8 @@ class FigureWorker:
             LegPinError: The helper failed (its error message is included) or timed out.
         """
         process = self._process
+        if process is None:
+            raise LegPinError("figure worker is not running (use it as a context manager)")
         try:
             _, err = process.communicate(timeout=WORKER_TIMEOUT_S)
         except subprocess.TimeoutExpired:
@@ -140,7 +152,12 @@ class FigureWorker:
             lines = err.decode(errors="replace").strip().splitlines()
             raise LegPinError(f"figure worker failed: {lines[-1] if lines else f'exit code {process.returncode}'}")
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
+        """End the helper process if it still runs (whatever happened in the ``with`` block).
+
+        Args:
+            *exc: The exception type, value and traceback of the ``with`` block (ignored).
+        """
         process = self._process
         if process is not None and process.poll() is None:
             process.kill()

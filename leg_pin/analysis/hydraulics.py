@@ -1,5 +1,6 @@
-"""Hydraulic view of the cylinder forces (beyond the paper): chamber pressure, force margin, flow,
-and an energy index from the supply power.
+"""Hydraulic view of the cylinder forces (beyond the paper).
+
+Chamber pressure, force margin, flow, and an energy index from the supply power.
 
 Model: each leg cylinder is a single-rod (differential) cylinder driven by a four-way servo
 valve from a constant-pressure supply p_s, with the other chamber at the return pressure p_r.
@@ -61,6 +62,12 @@ class CylinderSpec:
     return_pa: float = RETURN_PA
 
     def __post_init__(self) -> None:
+        """Convert the fields to float and check their limits.
+
+        Raises:
+            HydraulicsError: A field is not a finite number or breaks its limit (named with the limit),
+                or the supply gives no pulling force.
+        """
         for name in ("bore_m", "rod_m", "supply_pa", "return_pa"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
@@ -188,7 +195,7 @@ class HydraulicSummary:
 
 
 def supply_energy(ldot, weights, cylinder: CylinderSpec | None = None) -> np.ndarray:
-    """int p_s Q dt per cylinder with quadrature weights [J].
+    """Energy the supply delivers to each cylinder, int p_s Q dt, with quadrature weights [J].
 
     Args:
         ldot: Cylinder rates at the quadrature nodes, (N, 3) [m/s].

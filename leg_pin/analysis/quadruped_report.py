@@ -1,6 +1,7 @@
-"""The quadruped's trot report: fixed-hip single-leg analysis against the whole-robot inverse
-dynamics with the trunk carried, the Fig. 6a / 7a energy sweeps, the clearance and the HyQ
-serial-leg baseline, as a Markdown report and a JSON-ready summary (:func:`build_report`).
+"""The quadruped's trot report, as Markdown and as a JSON-ready summary (:func:`build_report`).
+
+It sets the fixed-hip single-leg analysis against the whole-robot inverse dynamics with the trunk
+carried, and adds the Fig. 6a / 7a energy sweeps, the clearance and the HyQ serial-leg baseline.
 
 Main case: per-leg peak cylinder forces and energies with the trunk fixed (hips fixed, the paper's
 analysis) and moving (stance feet not slipping), the energy index eta and the unbalanced base
@@ -43,8 +44,17 @@ BARREL_RADIUS_M = 0.028
 
 
 def sweep_trots(period_s: float = 1.0, height_m: float = 0.80) -> list[TrotSpec]:
-    """The energy sweeps of Fig. 6a (straight, lift 0.10 m, step 0.1-0.9 m) and Fig. 7a (lateral,
-    lift 0.05 m, step 0.05-0.25 m), as trots of period ``period_s`` [s] at ``height_m`` [m]."""
+    """The energy sweeps of Fig. 6a and Fig. 7a as trots.
+
+    Fig. 6a: straight, lift 0.10 m, step 0.1-0.9 m; Fig. 7a: lateral, lift 0.05 m, step 0.05-0.25 m.
+
+    Args:
+        period_s: Period of every trot [s].
+        height_m: Nominal stance height of every trot [m] (the foot path is centred on (0, 0, -height)).
+
+    Returns:
+        The 9 straight trots, then the 5 lateral ones.
+    """
     straight = [TrotSpec("straight", round(0.1 * k, 10), 0.10, period_s, height_m=height_m) for k in range(1, 10)]
     lateral = [TrotSpec("lateral", round(0.05 * k, 10), 0.05, period_s, height_m=height_m) for k in range(1, 6)]
     return straight + lateral

@@ -99,7 +99,7 @@ def _plane_recipes(params: LegParameters):
     angles: alpha, beta, axis (of OI, (alpha + beta)/2), upper and lower (the cylinder angles).
     """
     m, l = params.inertia, params.geometry.l
-    cb, cr, cc = m.barrel.com, m.piston_rod.com, m.crank.com
+    cb, cr, cc = m.barrel.com_from_pivot_m, m.piston_rod.com_from_pivot_m, m.crank.com_from_pivot_m
     return {
         "crank_aof": ((("F", cc / l),), "e_beta", "beta", m.crank),  # CoM on OF, axis OF, turns with theta1
         "crank_ode": ((("E", cc / l),), "e_alpha", "alpha", m.crank),  # CoM on OE, axis OE, turns with theta5
@@ -148,7 +148,8 @@ class _Constants:
 
 def _lumped(bodies) -> tuple[dict, dict]:
     """Track mass matrix and weights of bodies given as (mass, ((track, coefficient), ...))."""
-    mass, weight = {}, {}
+    mass: dict[tuple[str, str], float] = {}
+    weight: dict[str, float] = {}
     for m, terms in bodies:
         for t, c in terms:
             weight[t] = weight.get(t, 0.0) + m * c
@@ -177,7 +178,7 @@ def _constants(params: LegParameters) -> _Constants:
         group[1] += body.i_t
         group[2] += body.i_axial - body.i_t
     plane_mass, plane_weight = _lumped((r[3].mass, r[0]) for r in recipes)
-    cb, cr = m.barrel.com, m.piston_rod.com
+    cb, cr = m.barrel.com_from_pivot_m, m.piston_rod.com_from_pivot_m
     lateral_mass, lateral_weight = _lumped(
         ((m.barrel.mass, (("N", 1.0), ("u_swing", cb))), (m.piston_rod.mass, (("K", 1.0), ("u_swing", -cr))))
     )
@@ -305,23 +306,23 @@ class MechanismState:
             "F": ("beta", _perp(f_pt)),
             "K": ("phi", _perp(k_pt)),
         }
-        self.cylinder = {}
+        self.cylinder: dict[str, Cylinder] = {}
         for name, end, base in (("upper", "A", b_pt), ("lower", "D", c_pt), ("swing", "K", n_pt)):
             p, (driver, d_end) = self.track[end], self.driver[end]
             cyl = Cylinder(end, driver, (p[0] - base[0], p[1] - base[1]), d_end)
             self.cylinder[name] = cyl
             self.track[f"u_{name}"] = cyl.u
             self.driver[f"u_{name}"] = (driver, (cyl.kappa * cyl.u_perp[0], cyl.kappa * cyl.u_perp[1]))
-        cyl = self.cylinder
+        cylinders = self.cylinder
         g_len = 2.0 * g.l * np.cos(pose.theta)  # |OG|
         self.unit = {
             "e_alpha": (e_pt[0] / g.l, e_pt[1] / g.l),
             "e_beta": (f_pt[0] / g.l, f_pt[1] / g.l),
             "e_axis": ((e_pt[0] + f_pt[0]) / g_len, (e_pt[1] + f_pt[1]) / g_len),
-            "u_upper": cyl["upper"].u,
-            "u_lower": cyl["lower"].u,
+            "u_upper": cylinders["upper"].u,
+            "u_lower": cylinders["lower"].u,
         }
-        self.crank_gain = np.stack([cyl["upper"].k, cyl["lower"].k, cyl["swing"].k], axis=-1)
+        self.crank_gain = np.stack([cylinders["upper"].k, cylinders["lower"].k, cylinders["swing"].k], axis=-1)
         self.transmission = self.crank_gain / np.array([g.l1, g.l5, g.l7])
 
 
@@ -494,7 +495,7 @@ class BodyTable:
         self.mass, self.i_t, self.i_diff = k.mass, k.i_t, k.i_diff
         # Roll group: leg frame (CoM R_x(phi) c0), swing barrel (N + cb u8), swing rod (K - cr u8).
         _, y0, z0 = m.leg_frame.com_xyz
-        cb, cr = m.barrel.com, m.piston_rod.com
+        cb, cr = m.barrel.com_from_pivot_m, m.piston_rod.com_from_pivot_m
         ly, lz = c * y0 - s * z0, s * y0 + c * z0
         (ny, nz), (ky, kz), (uy, uz) = geo.track["N"], geo.track["K"], geo.track["u_swing"]
         (dky, dkz), (duy, duz) = geo.driver["K"][1], geo.driver["u_swing"][1]
@@ -616,10 +617,10 @@ class BodyTable:
             np.stack([vx, -ph_d * self.z, vz]),
             np.stack([ax, -2.0 * ph_d * vz - ph_dd * self.z, az - ph_d**2 * self.z]),
         )
-        fields = [self._to_hip(f) for f in fields]
-        out = {name: tuple(f[:, i].T for f in fields) for i, name in enumerate(PLANE_BODIES)}
+        hip_fields = [self._to_hip(f) for f in fields]
+        out = {name: tuple(f[:, i].T for f in hip_fields) for i, name in enumerate(PLANE_BODIES)}
         # Roll bodies: leg frame (circle about X), swing barrel N + cb u8, swing rod K - cr u8.
-        cb, cr = m.barrel.com, m.piston_rod.com
+        cb, cr = m.barrel.com_from_pivot_m, m.piston_rod.com_from_pivot_m
         (uvy, uvz), (uay, uaz) = tm.vel["u_swing"], tm.accel["u_swing"]
         (kvy, kvz), (kay, kaz) = tm.vel["K"], tm.accel["K"]
         ly, lz = self.roll_y[0], self.roll_z[0]

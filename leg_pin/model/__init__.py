@@ -1,5 +1,7 @@
-"""The robot models: parameters, analytic kinematics, the URDF descriptions of the leg and the
-quadruped, their closed-loop Pinocchio loaders, configurations and the workspace.
+"""The robot models of the leg and of the quadruped.
+
+Parameters, analytic kinematics, the URDF descriptions of the leg and the quadruped, their
+closed-loop Pinocchio loaders, configurations and the workspace.
 """
 
 from __future__ import annotations

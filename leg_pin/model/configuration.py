@@ -40,15 +40,26 @@ def configuration_from_pose(leg: ClosedLoopLeg, pose: LegPose, params: LegParame
 
 
 def configuration_from_foot(leg: ClosedLoopLeg, foot, params: LegParameters | None = None) -> np.ndarray:
-    """q (shape (nq,) or (N, nq)) of foot point(s) [m] in the hip frame; raises
-    :class:`~leg_pin.errors.WorkspaceError` outside the workspace."""
+    """Joint coordinates q of foot point(s) in the hip frame.
+
+    Args:
+        leg: The loaded model.
+        foot: Foot point, shape (3,), or N of them, shape (N, 3) [m] (hip frame).
+        params: The parameters the model was generated from (default: the packaged ones).
+
+    Returns:
+        q of shape (nq,) for one point, (N, nq) for N.
+
+    Raises:
+        WorkspaceError: A foot point lies outside the workspace.
+    """
     single = np.ndim(foot) == 1
     q = configuration_from_pose(leg, inverse_kinematics(foot, params), params)
     return q[0] if single else q
 
 
 def configuration_from_lengths(leg: ClosedLoopLeg, lengths, params: LegParameters | None = None) -> np.ndarray:
-    """q of cylinder lengths (l2, l4, l8) [m], shape (3,) or (N, 3)."""
+    """Joint coordinates q of cylinder lengths (l2, l4, l8) [m], shape (3,) or (N, 3)."""
     single = np.ndim(lengths) == 1
     q = configuration_from_pose(leg, forward_kinematics(lengths, params), params)
     return q[0] if single else q

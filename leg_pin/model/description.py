@@ -162,11 +162,16 @@ def in_plane_rotation(angle: float) -> np.ndarray:
 
 
 def body_angles(pose: LegPose) -> dict[str, np.ndarray]:
-    """Absolute angle of each planar body's x-axis in the leg plane, and of the swing barrel
-    in the lateral plane, for every sample [rad].
+    """Absolute angle of each body for every sample [rad].
 
-    Planar angles are measured from the leg frame's +x toward its +z; the swing barrel's from
-    +Y toward +Z about +X.
+    Each planar body's x-axis is measured in the leg plane, from the leg frame's +x toward its +z;
+    the swing barrel's in the lateral plane, from +Y toward +Z about +X.
+
+    Args:
+        pose: Analytic pose of N samples.
+
+    Returns:
+        Body name -> its angle, (N,) [rad].
     """
     p = pose.points
     upper = p["A"] - p["B"]
@@ -208,8 +213,16 @@ PLANAR_JOINTS = (
 
 
 def relative_angles(pose: LegPose) -> dict[str, np.ndarray]:
-    """Child-minus-parent angle of every revolute joint of the leg plane and of the swing
-    barrel (not yet offset by the reference pose) [rad]."""
+    """Child-minus-parent angle of every revolute joint of the leg plane and of the swing barrel [rad].
+
+    The angles are not yet offset by the reference pose.
+
+    Args:
+        pose: Analytic pose of N samples.
+
+    Returns:
+        Joint name -> its angle, (N,) [rad].
+    """
     absolute = body_angles(pose)
     absolute["leg_frame"] = np.zeros_like(pose.theta)
     out = {name: absolute[child] - absolute[parent] for name, parent, child in PLANAR_JOINTS}
@@ -241,7 +254,8 @@ CYLINDER_LINKS = (
 
 
 def _xyz(v) -> tuple[float, float, float]:
-    return tuple(float(a) for a in v)  # type: ignore[return-value]
+    x, y, z = (float(a) for a in v)
+    return (x, y, z)
 
 
 @dataclass(frozen=True)
@@ -408,7 +422,7 @@ def _frame_links(params: LegParameters, ref: _ReferenceFrames) -> list[Link]:
 
     def crank(arm_xyz) -> Inertial:
         angle = math.atan2(arm_xyz[2], arm_xyz[0])  # direction of OF (OE) in the crank frame
-        u = m.crank.com / g.l
+        u = m.crank.com_from_pivot_m / g.l
         return Inertial(
             m.crank.mass,
             (arm_xyz[0] * u, 0.0, arm_xyz[2] * u),
@@ -472,14 +486,14 @@ def _cylinder_links(params: LegParameters) -> list[Link]:
         links.append(
             Link(
                 barrel,
-                _axial(m.barrel, m.barrel.com),
+                _axial(m.barrel, m.barrel.com_from_pivot_m),
                 (Visual("cylinder_x", (BARREL_RADIUS_M, 0.0, barrel_len), material="barrel"),),
             )
         )
         links.append(
             Link(
                 rod,
-                _axial(m.piston_rod, -m.piston_rod.com),
+                _axial(m.piston_rod, -m.piston_rod.com_from_pivot_m),
                 (Visual("cylinder_x", (PISTON_RADIUS_M, -rod_len, 0.0), material="piston"),),
             )
         )

@@ -70,6 +70,7 @@ class LegPose:
         return 1.5 * np.pi - self.psi - self.theta
 
     def __len__(self) -> int:
+        """Number of samples N of the pose."""
         return self.foot.shape[0]
 
 

@@ -97,6 +97,20 @@ class AxialBody:
     i_t: float
     com: float | None = None
 
+    @property
+    def com_from_pivot_m(self) -> float:
+        """The ``com`` of a body that has one (barrel, piston rod, crank) [m].
+
+        Returns:
+            Distance of the centre of mass along the axis from the body's reference pivot [m].
+
+        Raises:
+            ParameterError: The body has no ``com`` (its centre of mass is fixed by the design).
+        """
+        if self.com is None:
+            raise ParameterError("this body has no com: its centre of mass is fixed by the design")
+        return self.com
+
 
 @dataclass(frozen=True)
 class FrameBody:
@@ -218,7 +232,11 @@ class LegParameters:
                 return dataclasses.replace(
                     body,
                     mass=body.mass * factor,
-                    inertia_diag=tuple(v * factor for v in body.inertia_diag),  # type: ignore[arg-type]
+                    inertia_diag=(
+                        body.inertia_diag[0] * factor,
+                        body.inertia_diag[1] * factor,
+                        body.inertia_diag[2] * factor,
+                    ),
                 )
             return dataclasses.replace(
                 body, mass=body.mass * factor, i_axial=body.i_axial * factor, i_t=body.i_t * factor
@@ -327,7 +345,7 @@ def _convert(where: str, key: str, value: Any) -> float:
 def _triple(where: str, value: Any) -> tuple[float, float, float]:
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise ParameterError(f"{where} = {short_repr(value)}: expected a list of 3 numbers")
-    return tuple(_number(f"{where}[{i}]", v) for i, v in enumerate(value))  # type: ignore[return-value]
+    return (_number(f"{where}[0]", value[0]), _number(f"{where}[1]", value[1]), _number(f"{where}[2]", value[2]))
 
 
 def parameters_from_dict(raw: Any, source: str = "parameters") -> LegParameters:
@@ -498,7 +516,7 @@ def load_parameters(path: str | Path | None = None) -> LegParameters:
         ParameterError: A missing or unknown key, or a value that fails validation (named).
     """
     if path is None:
-        text = resources.files("leg_pin").joinpath("data", DEFAULT_PARAMETERS_FILE).read_text()
+        text = resources.files("leg_pin").joinpath("data").joinpath(DEFAULT_PARAMETERS_FILE).read_text()
         raw = parse_strict_yaml(text, DEFAULT_PARAMETERS_FILE, ParameterFileError)
         return parameters_from_dict(raw, DEFAULT_PARAMETERS_FILE)
     raw = load_strict_yaml(path, "parameter file", ParameterFileError)

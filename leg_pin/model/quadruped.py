@@ -90,7 +90,7 @@ def _quadruped_from_built(built: ClosedLoopModel, params: QuadrupedParameters, u
 def quadruped_configuration(
     robot: ClosedLoopQuadruped, feet_in_hips: dict[str, np.ndarray], base_pose: pin.SE3 | None = None
 ) -> np.ndarray:
-    """q of the quadruped with each foot at a point of its own hip frame, every loop closed.
+    """Joint coordinates q of the quadruped with each foot at a point of its own hip frame, every loop closed.
 
     Args:
         robot: The loaded quadruped.
@@ -125,11 +125,15 @@ def quadruped_configuration(
 
 
 def quadruped_from_parameters(params: QuadrupedParameters) -> ClosedLoopQuadruped:
-    """Build the quadruped's closed-loop model (free-flyer base) in memory from (possibly varied)
-    parameters, without touching the disk; ``urdf_path`` is ``Path("<generated>")``.
+    """Build the quadruped's closed-loop model (free-flyer base) in memory, without touching the disk.
+
+    The parameters may be varied ones; the model's ``urdf_path`` is ``Path("<generated>")``.
 
     Args:
         params: Trunk, hip and leg parameters.
+
+    Returns:
+        The closed-loop quadruped.
     """
     model = pin.buildModelFromXML(build_quadruped_urdf(params), pin.JointModelFreeFlyer())
     loops = quadruped_loops()

@@ -112,7 +112,7 @@ def load_quadruped_parameters(path: str | Path | None = None, leg: LegParameters
     if path is None:
         source = "quadruped.yaml"
         raw = parse_strict_yaml(
-            resources.files("leg_pin").joinpath("data", source).read_text(), source, ParameterFileError
+            resources.files("leg_pin").joinpath("data").joinpath(source).read_text(), source, ParameterFileError
         )
     else:
         source = str(path)
@@ -192,14 +192,9 @@ def build_quadruped_tree(params: QuadrupedParameters) -> tuple[list[Link], list[
         tree = mirror_tree(leg_links, leg_joints) if is_mirrored(leg) else (leg_links, leg_joints)
         prefixed_links, prefixed_joints = prefix_tree(*tree, f"{leg}_")
         links += prefixed_links
+        hip_x_m, hip_y_m, hip_z_m = (float(v) for v in params.hip_position(leg))
         joints.append(
-            Joint(
-                f"{leg}_{ROOT_LINK}_fixed",
-                "fixed",
-                TRUNK_LINK,
-                f"{leg}_{ROOT_LINK}",
-                tuple(float(v) for v in params.hip_position(leg)),
-            )
+            Joint(f"{leg}_{ROOT_LINK}_fixed", "fixed", TRUNK_LINK, f"{leg}_{ROOT_LINK}", (hip_x_m, hip_y_m, hip_z_m))
         )
         joints += prefixed_joints
     return links, joints

@@ -85,6 +85,7 @@ class Interference:
     sample: int
 
     def describe(self) -> str:
+        """One line naming the leg, the part and the penetration or gap [m]."""
         if self.other == "trunk":
             return f"{self.leg} {self.part} enters the trunk by {self.amount_m:.4f} m"
         return f"{self.leg} {self.part} and {self.other} are {self.amount_m:.4f} m apart"
@@ -169,8 +170,10 @@ def segment_distance(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndar
     Closest points by the clamped parametric method (parallel and degenerate segments included).
 
     Args:
-        p0, p1: First segments' ends, (..., 3) [m].
-        q0, q1: Second segments' ends, (..., 3) [m].
+        p0: First segments' start points, (..., 3) [m].
+        p1: First segments' end points, (..., 3) [m].
+        q0: Second segments' start points, (..., 3) [m].
+        q1: Second segments' end points, (..., 3) [m].
 
     Returns:
         Distances, (...) [m].

@@ -1,5 +1,7 @@
-"""Whole-robot inverse dynamics of the trotting quadruped (free-flyer model): cylinder forces, energy
-index and the base wrench the prescribed foot forces leave unbalanced.
+"""Whole-robot inverse dynamics of the trotting quadruped (free-flyer model).
+
+It gives the cylinder forces, the energy index and the base wrench the prescribed foot forces leave
+unbalanced.
 
 Prescribed. The trunk's motion and every foot's motion relative to its hip (:mod:`leg_pin.quadruped.trot`),
 and the force of the ground on each foot, (0, 0, load) world in stance and 0 in swing (the paper's
@@ -121,8 +123,15 @@ def _check_array(value, shape: tuple[int, ...], what: str) -> np.ndarray:
 
 
 def check_motion(motion: TrotMotion) -> None:
-    """Raise :class:`QuadrupedMotionError` unless every array of the motion has the right shape
-    and finite values (naming the field, e.g. the trunk velocity, and the first bad sample)."""
+    """Check that every array of the motion has the right shape and finite values.
+
+    Args:
+        motion: The trunk and feet motion of N samples.
+
+    Raises:
+        QuadrupedMotionError: An array of the wrong shape or with a non-finite value (naming the field,
+            e.g. the trunk velocity, and the first bad sample), or feet of unknown or missing legs.
+    """
     n = len(motion.t)
     _check_array(motion.t, (n,), "instants t [s]")
     _check_array(motion.trunk_position_m, (n, 3), "trunk position [m]")
@@ -145,16 +154,19 @@ class QuadrupedDynamics:
     model (gravity from the leg parameters), allocates a model pool for ``pin.rneaInParallel`` and
     the single leg's :class:`~leg_pin.dynamics.pinocchio_model.LegDynamics` (built from the same parameters),
     and maps every leg's joints to the single leg's.
-
-    Args:
-        robot: The quadruped (default: :func:`~leg_pin.model.quadruped.load_quadruped`).
-        num_threads: Threads of ``pin.rneaInParallel``.
-
-    Raises:
-        ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
     """
 
     def __init__(self, robot: ClosedLoopQuadruped | None = None, num_threads: int = 1) -> None:
+        """Check the clearance, copy the model and build the pool, the single leg and the index maps.
+
+        Args:
+            robot: The quadruped (default: :func:`~leg_pin.model.quadruped.load_quadruped`).
+            num_threads: Threads of ``pin.rneaInParallel``.
+
+        Raises:
+            ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
+            LegPinError: A leg joint of the quadruped or the single leg without exactly one coordinate.
+        """
         self.robot = robot or load_quadruped()
         self.params = self.robot.params
         check_clearance(self.params)
@@ -184,7 +196,16 @@ class QuadrupedDynamics:
         self.cylinder_idx_v = np.asarray(self.legdyn.idx_v)  # single-leg v indices of (upper, lower, swing)
 
     def rnea(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """rnea(q, v, a) of every sample of the whole model in one pin.rneaInParallel call, (N, 66)."""
+        """Joint forces of the whole model (recursive Newton-Euler) at every sample, in one parallel call.
+
+        Args:
+            q: Configurations, (N, 67).
+            v: Velocities, (N, 66).
+            a: Accelerations, (N, 66).
+
+        Returns:
+            rnea(q, v, a) by ``pin.rneaInParallel``, (N, 66) [N or N m].
+        """
         return rnea_batch(self.pool, q, v, a, self.num_threads)
 
     def inverse_dynamics(self, motion: TrotMotion, check_workspace: bool = True) -> QuadrupedDynamicsResult:
@@ -325,19 +346,25 @@ class TrotDynamics:
 
     @property
     def eta(self) -> float:
-        """eta = PE / (m g lambda), the single-leg bookkeeping of :mod:`leg_pin.analysis.energy` (L1 = lambda) [-]."""
+        """Energy index eta = PE / (m g lambda) [-].
+
+        The single-leg bookkeeping of :mod:`leg_pin.analysis.energy` (L1 = lambda).
+        """
         return self.energy_abs_J / (self.trot.weight * self.trot.step_m)
 
     @property
     def eta_travelled(self) -> float | None:
-        """eta = PE / (m g x distance the trunk travels per period); None if the trunk does not move [-]."""
+        """Energy index eta = PE / (m g x distance the trunk travels per period) [-].
+
+        ``None`` if the trunk does not move.
+        """
         if self.distance_per_period_m <= 0.0:
             return None
         return self.energy_abs_J / (self.trot.weight * self.distance_per_period_m)
 
     @property
     def peak_cylinder_n(self) -> np.ndarray:
-        """max |tau| per cylinder over the four legs, (3,) [N]."""
+        """Largest |tau| per cylinder over the four legs, (3,) [N]."""
         return self.peak_tau_n.max(axis=0)
 
 
@@ -426,8 +453,16 @@ def trot_dynamics(
 
 
 def relative_change(value: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """value / reference - 1 per entry; nan where the reference is below NEGLIGIBLE_FORCE_RTOL x its
-    largest entry (round-off), [-]."""
+    """Relative change value / reference - 1 per entry [-].
+
+    Args:
+        value: The changed values.
+        reference: The reference values, same shape and unit as ``value``.
+
+    Returns:
+        The relative change; nan where the reference is below :data:`NEGLIGIBLE_FORCE_RTOL` x its
+        largest entry (round-off) [-].
+    """
     value, reference = np.asarray(value, dtype=float), np.asarray(reference, dtype=float)
     significant = reference > NEGLIGIBLE_FORCE_RTOL * np.abs(reference).max()
     return np.where(significant, value / np.where(significant, reference, 1.0) - 1.0, np.nan)
@@ -447,8 +482,10 @@ class TrunkComparison:
 
     @property
     def peak_change(self) -> np.ndarray:
-        """Relative change of the peak force per cylinder (max over legs), moving vs fixed, (3,) [-];
-        nan where the fixed peak is round-off (:func:`relative_change`)."""
+        """Relative change of the peak force per cylinder (max over legs), moving vs fixed, (3,) [-].
+
+        nan where the fixed peak is round-off (:func:`relative_change`).
+        """
         f, m = self.fixed.peak_cylinder_n, self.moving.peak_cylinder_n
         return relative_change(m, f)
 

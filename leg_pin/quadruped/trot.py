@@ -99,6 +99,7 @@ class TrotMotion:
     hips_m: dict[str, np.ndarray]
 
     def __len__(self) -> int:
+        """Number of samples N of the motion."""
         return self.t.shape[0]
 
     @property
@@ -131,8 +132,16 @@ def _instants(t) -> np.ndarray:
 
 
 def mirrored_trajectory(leg: str, traj: FootTrajectory) -> FootTrajectory:
-    """The single leg's foot trajectory realising ``traj`` on ``leg``: itself for a left leg,
-    mirrored (p, v, a, f_ground -> S x, S = diag(1, -1, 1)) for a right leg."""
+    """The single leg's foot trajectory realising ``traj`` on ``leg``.
+
+    Args:
+        leg: Leg name (one of :data:`~leg_pin.model.quadruped_description.LEG_NAMES`).
+        traj: The foot trajectory of that leg in its hip frame.
+
+    Returns:
+        ``traj`` itself for a left leg; for a right leg, ``traj`` mirrored in the XZ plane
+        (p, v, a, f_ground -> S x, S = diag(1, -1, 1)).
+    """
     if not is_mirrored(leg):
         return traj
     return dataclasses.replace(
@@ -234,8 +243,9 @@ def trot_motion(
 
 
 def peak_instants(trot: TrotSpec, samples: int = 2000) -> tuple[np.ndarray, np.ndarray]:
-    """Instants for peak searches over one period: a uniform grid of right limits plus the left
-    limits at the two switch instants.
+    """Instants for peak searches over one period.
+
+    A uniform grid of right limits plus the left limits at the two switch instants.
 
     Args:
         trot: The trot.
@@ -245,6 +255,9 @@ def peak_instants(trot: TrotSpec, samples: int = 2000) -> tuple[np.ndarray, np.n
         (t [s], left_limit): ``samples`` instants k T/samples (k = 0 .. samples-1, right limits)
         followed by T/2 and T as left limits; each leg's cycle is then sampled on the closed grid
         [0, T] of its own cycle time, touchdown (stance side) and lift-off (stance side) included.
+
+    Raises:
+        TrotError: ``samples`` is not an even integer >= 2.
     """
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2 or samples % 2:
         raise TrotError(f"peak samples per period must be an even integer >= 2, got {samples!r}")

@@ -168,8 +168,19 @@ def tube(points: np.ndarray, radius: float, max_points: int, sides: int = 8) -> 
 
 
 def grid_segments(cx: float, cy: float, sx: float, sy: float, step: float, z: float) -> np.ndarray:
-    """End points (2 L, 3) of grid lines at multiples of ``step`` inside the rectangle of centre
-    (cx, cy) and size (sx, sy), at height ``z`` [m]."""
+    """End points of the grid lines at multiples of ``step`` inside a rectangle at height ``z``.
+
+    Args:
+        cx: x of the rectangle's centre [m].
+        cy: y of the rectangle's centre [m].
+        sx: Size of the rectangle along x [m].
+        sy: Size of the rectangle along y [m].
+        step: Spacing of the lines [m], > 0.
+        z: Height of the grid [m].
+
+    Returns:
+        The two end points of each of the L lines, (2 L, 3) [m].
+    """
     x0, x1, y0, y1 = cx - 0.5 * sx, cx + 0.5 * sx, cy - 0.5 * sy, cy + 0.5 * sy
     xs = step * np.arange(math.ceil(x0 / step - 1e-9), math.floor(x1 / step + 1e-9) + 1)
     ys = step * np.arange(math.ceil(y0 / step - 1e-9), math.floor(y1 / step + 1e-9) + 1)
@@ -294,7 +305,7 @@ def set_animation(clips: dict[str, list[Track]], loop: bool = True) -> dict:
 
 
 def pack(command: dict) -> bytes:
-    """msgpack bytes of a lowered command, as meshcat's zmq client sends them."""
+    """Encode a lowered command as msgpack bytes, as meshcat's zmq client sends them."""
     return umsgpack.packb(command)
 
 

@@ -14,11 +14,15 @@ import sys
 import tempfile
 import threading
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import ViewerError
 from . import _scene as scene
 from .camera import live_camera
 from .recording import Recording
+
+if TYPE_CHECKING:
+    import zmq
 
 #: Loopback address every live-server socket binds to.
 LIVE_HOST = "127.0.0.1"
@@ -51,8 +55,8 @@ class LiveServer:
         self.reply_timeout_s = reply_timeout_s
         self._proc: subprocess.Popen | None = None
         self._drain: threading.Thread | None = None
-        self._context = None
-        self._socket = None
+        self._context: zmq.Context | None = None
+        self._socket: zmq.Socket | None = None
         self.zmq_url: str | None = None
         self.web_url: str | None = None
 

@@ -92,3 +92,13 @@ def test_replace_and_mass_scale_revalidate():
 def test_parameters_from_dict_rejects_non_mapping():
     with pytest.raises(ParameterError, match="expected a mapping"):
         parameters_from_dict([1, 2, 3])
+
+
+def test_com_from_pivot_is_the_com_of_the_bodies_that_have_one():
+    inertia = default_parameters().inertia
+    for name in ("barrel", "piston_rod", "crank"):
+        body = getattr(inertia, name)
+        assert body.com is not None and body.com_from_pivot_m == body.com
+    for name in ("cross_rod", "end_rod", "foot", "collar"):
+        with pytest.raises(ParameterError, match="has no com"):
+            _ = getattr(inertia, name).com_from_pivot_m

@@ -111,7 +111,11 @@ def extract_geometry(model: pin.Model, joint_ids, foot_frame_id: int, hip_placem
     for j in joint_ids:
         joint = model.joints[j]
         sub = joint.shortname()
-        local = {"JointModelRX": [1, 0, 0], "JointModelRY": [0, 1, 0], "JointModelRZ": [0, 0, 1]}.get(sub)
+        local: list[int] | np.ndarray | None = {
+            "JointModelRX": [1, 0, 0],
+            "JointModelRY": [0, 1, 0],
+            "JointModelRZ": [0, 0, 1],
+        }.get(sub)
         if local is None and sub == "JointModelRevoluteUnaligned":
             local = np.asarray(joint.extract().axis)
         if local is None:
