@@ -1,4 +1,4 @@
-"""The code base stays ruff-clean (lint and format), so CI enforces it with the tests."""
+"""The code base stays ruff-clean (lint with docstrings, format), so CI enforces it with the tests."""
 
 import subprocess
 import sys
