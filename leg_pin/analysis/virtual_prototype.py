@@ -38,8 +38,13 @@ STRAIGHT_GAIT = GaitSpec(direction="straight", step_m=0.6, lift_m=0.15)
 
 
 def jump_instants(spec: GaitSpec) -> np.ndarray:
-    """Instants of one cycle where the gait's acceleration or load jumps: lift-off, mid-swing,
-    touchdown, mid-stance [s] (0, T0/2, T0, T0 + Ts/2)."""
+    """Instants of one cycle where the gait's acceleration or load jumps [s].
+
+    Lift-off, mid-swing, touchdown and mid-stance: (0, T0/2, T0, T0 + Ts/2).
+
+    Args:
+        spec: The gait.
+    """
     return np.array([0.0, 0.5 * spec.swing_s, spec.swing_s, spec.swing_s + 0.5 * spec.stance_s])
 
 
@@ -134,8 +139,9 @@ def run_check(
 
 
 def validation_gait_simulation(samples: int = 2001, model: MujocoModel | None = None) -> SimulationResult:
-    """The MuJoCo simulation of the validation gait alone (settling cycle + recorded cycle): what a
-    benchmark times.
+    """The MuJoCo simulation of the validation gait alone (what a benchmark times).
+
+    The settling cycle and the recorded cycle, nothing else.
 
     Args:
         samples: Instants over one period.

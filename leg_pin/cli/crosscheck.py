@@ -1,4 +1,6 @@
-"""The project's main job. Runs the paper's validation gait and a straight gait through the
+"""The project's main job: the hand-derived model against Pinocchio along the paper's gaits.
+
+Runs the paper's validation gait and a straight gait through the
 hand-derived Lagrangian model and Pinocchio's constrained dynamics, prints their largest
 differences per quantity, writes Fig. 4 and the gait CSVs into --out, and exits 1 if the models
 disagree beyond tolerance. With --params the leg and its loops are built in memory from your

@@ -1,5 +1,7 @@
-"""One leg's gait cycle (paper eq. 105-106) through a dynamics model; the cylinder forces as a CSV
-(--csv: t, p, v, a, ground force, cylinder lengths, rates and forces, SI units) or a short summary.
+"""One leg's gait cycle (paper eq. 105-106) through a dynamics model: forces as a CSV or a summary.
+
+--csv writes t, p, v, a, ground force, cylinder lengths, rates and forces (SI units); without it
+a short summary is printed.
 
 Defaults: the paper's validation case (lateral, step 0.10 m, lift 0.20 m, swing 1 s, stance 1 s,
 load 1200 N, height = the parameter file's nominal height, 0.80 m), 2001 instants, hand-derived

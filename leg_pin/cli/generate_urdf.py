@@ -1,4 +1,6 @@
-"""Write (or --check) the generated description files: the URDFs and loop sidecars of the single
+"""Write (or --check) the generated description files of the leg and the quadruped.
+
+The URDFs and loop sidecars of the single
 leg and of the quadruped into --out (default ./urdf, which from the repository root is the
 committed folder) and their MJCF files into --mjcf-out (default: mjcf/ beside --out), generated
 from the parameter files (--params, --quadruped-params; default: the packaged ones). --check

@@ -1,5 +1,7 @@
-"""The whole quadruped trotting: fixed-hip single-leg analysis against the whole-robot inverse
-dynamics with the trunk carried, and the HyQ serial-leg baseline; writes a Markdown report
+"""The whole quadruped trotting, against the fixed-hip single-leg analysis and the HyQ baseline.
+
+Fixed-hip single-leg analysis against the whole-robot inverse dynamics with the trunk carried,
+and the HyQ serial-leg baseline; writes a Markdown report
 (``quadruped_report.md``) and a JSON summary (``quadruped_summary.json``) into --out.
 
 Main case (trot options; default: straight, step 0.6 m, lift 0.10 m, period 1 s, the paper's

@@ -1,6 +1,7 @@
-"""Record one leg's gait cycle through the Pinocchio model with meshcat, off-screen, into one
-self-contained HTML page (--html) that plays it in a loop; optionally serve it live from a meshcat
-server on 127.0.0.1 (--live).
+"""Record one leg's gait cycle, off-screen, into one self-contained HTML page (--html).
+
+The Pinocchio model drawn with meshcat; the page plays the cycle in a loop. Optionally the scene
+is served live from a meshcat server on 127.0.0.1 (--live).
 
 The motion is the gait of leg-pin gait (same options and defaults: the paper's validation case)
 or a gait CSV written by it (--csv). Frames are sampled at --fps over one cycle (both ends

@@ -1,5 +1,6 @@
-"""Record the quadruped's trot through the Pinocchio model with meshcat, off-screen, into one
-self-contained HTML page that plays it in a loop: the trunk and four legs, the ground (z = 0),
+"""Record the quadruped's trot, off-screen, into one self-contained HTML page.
+
+The Pinocchio model drawn with meshcat, played in a loop: the trunk and four legs, the ground (z = 0),
 every foot's path in the world and the ground force on each stance foot.
 
 The trot is :mod:`leg_pin.quadruped.trot`'s (trot options as leg-pin energy's; default: straight,

@@ -115,6 +115,11 @@ class MujocoModel:
     def __init__(
         self, params: LegParameters | None = None, settle_cycles: int = 1, max_timestep_s: float = TIMESTEP_S
     ) -> None:
+        """Build the MuJoCo model of the leg (see the class for the arguments).
+
+        Raises:
+            DynamicsModelError: A negative or non-integer ``settle_cycles``, or a bad timestep.
+        """
         if not (isinstance(settle_cycles, int) and settle_cycles >= 0):
             raise DynamicsModelError(f"settle_cycles must be an integer >= 0, got {settle_cycles!r}")
         if not (math.isfinite(max_timestep_s) and 0.0 < max_timestep_s <= 1e-3):
@@ -135,7 +140,7 @@ class MujocoModel:
         return servo, qadr, dadr
 
     def _joint_state(self, p0: np.ndarray, v0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """qpos of the closed configuration at foot p0 and qvel of the foot velocity v0 (central difference)."""
+        """Qpos of the closed configuration at foot p0 and qvel of the foot velocity v0 (central difference)."""
         m = self.robot.model
         h = 1e-6  # [s]
         feet = np.stack([p0, p0 + h * v0, p0 - h * v0])
@@ -154,8 +159,11 @@ class MujocoModel:
         return float(np.linalg.norm(d.site_xpos[m.eq_obj1id] - d.site_xpos[m.eq_obj2id], axis=1).max())
 
     def _check(self, t_s: float, record: bool, servo: np.ndarray) -> None:
-        """Raise :class:`SimulationError` if the state is not finite, a loop has opened beyond its limit or a
-        servo force has reached the cylinder's hydraulic limit (a servo chattering at its limit is unstable)."""
+        """Raise :class:`SimulationError` if the simulation is no longer trustworthy.
+
+        That is: the state is not finite, a loop has opened beyond its limit, or a servo force has
+        reached the cylinder's hydraulic limit (a servo chattering at its limit is unstable).
+        """
         import mujoco
 
         m, d = self.robot.model, self.robot.data

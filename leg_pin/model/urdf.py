@@ -199,8 +199,13 @@ def generated_files(
 def stale_files(
     out_dir: Path, params: LegParameters | None = None, quadruped: QuadrupedParameters | None = None
 ) -> list[str]:
-    """Names of the generated files in ``out_dir`` that are missing or differ from a fresh
-    generation."""
+    """Names of the generated files in ``out_dir`` that are missing or differ from a fresh generation.
+
+    Args:
+        out_dir: Folder holding the files.
+        params: Leg parameters (default: the packaged ones).
+        quadruped: Quadruped parameters (default: the packaged ones, with ``params`` as legs).
+    """
     out_dir = Path(out_dir)
     stale = []
     for name, text in generated_files(params, quadruped).items():

@@ -52,8 +52,9 @@ class Workspace:
 
 
 def sample_workspace(grid_size: int = 40, params: LegParameters | None = None) -> Workspace:
-    """Sample the stroke cube [stroke_min, stroke_max]^3 on a regular grid, keep the poses that
-    respect every limit (theta, phi, both assembly modes).
+    """Sample the stroke cube [stroke_min, stroke_max]^3 on a regular grid; keep the reachable poses.
+
+    A pose is kept if it respects every limit (theta, phi, both assembly modes).
 
     Args:
         grid_size: Samples per cylinder (grid_size^3 in all), an integer in [2, MAX_GRID].

@@ -1,5 +1,6 @@
-"""Foot trajectory of one leg over a gait cycle (paper section 3, eq. 105-106), with analytic
-velocity and acceleration, vectorised over sample instants.
+"""Foot trajectory of one leg over a gait cycle (paper section 3, eq. 105-106).
+
+With analytic velocity and acceleration, vectorised over sample instants.
 
 One leg cycle of period T0 + Ts is a swing phase (0 <= t < T0) followed by a stance phase
 (T0 <= t <= T0 + Ts). The foot path lies in the hip frame, centred on the nominal stance point
@@ -90,6 +91,11 @@ class GaitSpec:
     height_m: float = 0.80
 
     def __post_init__(self) -> None:
+        """Validate every field, naming the bad value and the limit it breaks.
+
+        Raises:
+            GaitError: A field outside its documented range.
+        """
         if not isinstance(self.direction, str) or self.direction not in DIRECTIONS:
             raise GaitError(f"gait direction must be one of {sorted(DIRECTIONS)}, got {self.direction!r}")
         for field, (what, bound) in GAIT_BOUNDS.items():
@@ -134,6 +140,7 @@ class FootTrajectory:
     spec: GaitSpec
 
     def __len__(self) -> int:
+        """Number of sample instants N."""
         return self.t.shape[0]
 
 

@@ -71,7 +71,7 @@ def quadrature(spec: GaitSpec, samples: int = DEFAULT_NODES) -> tuple[np.ndarray
 
 
 def abs_integral(values: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """int |f| dt with the two-point Gauss nodes of :func:`quadrature`, kinks included.
+    """Int |f| dt with the two-point Gauss nodes of :func:`quadrature`, kinks included.
 
     On each panel (nodes 2k, 2k + 1; weight h/2 each, so the panel width h is twice the
     weight) with node values f1, f2 of the same sign the plain Gauss value (h/2)(|f1| + |f2|) is

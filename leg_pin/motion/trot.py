@@ -61,6 +61,11 @@ class TrotSpec:
     weight_n: float | None = None
 
     def __post_init__(self) -> None:
+        """Validate every field, naming the bad value and the limit it breaks.
+
+        Raises:
+            TrotError: A field outside its documented range.
+        """
         if not isinstance(self.direction, str) or self.direction not in DIRECTIONS:
             raise TrotError(f"trot direction must be one of {sorted(DIRECTIONS)}, got {self.direction!r}")
         bounds = dict(TROT_BOUNDS)
@@ -71,7 +76,7 @@ class TrotSpec:
 
     @property
     def weight(self) -> float:
-        """m g [N] (explicit ``weight_n`` or STANCE_LEGS_TROT x load_n)."""
+        """M g [N] (explicit ``weight_n`` or STANCE_LEGS_TROT x load_n)."""
         return self.weight_n if self.weight_n is not None else STANCE_LEGS_TROT * self.load_n
 
     @property

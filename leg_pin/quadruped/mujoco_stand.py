@@ -176,9 +176,11 @@ class StandResult:
 
     @property
     def cylinder_force_error(self) -> np.ndarray:
-        """Per leg and cylinder, largest |tau_MuJoCo - tau_static| over the hold divided by the leg's
-        largest |tau_static| (the swing cylinders carry ~0 N standing, so a per-cylinder ratio would
-        divide by round-off), (4, 3)."""
+        """Per leg and cylinder, the force error over the hold relative to the leg's largest force, (4, 3).
+
+        Largest |tau_MuJoCo - tau_static| over the hold divided by the leg's largest |tau_static|
+        (the swing cylinders carry ~0 N standing, so a per-cylinder ratio would divide by round-off).
+        """
         scale = np.abs(self.static_tau).max(axis=1, keepdims=True)
         return np.abs(self.tau - self.static_tau).max(axis=0) / scale
 

@@ -1,5 +1,6 @@
-"""meshcat's zmq/websocket bridge with every socket on 127.0.0.1 (private; run by
-:class:`leg_pin.viewer.recording.LiveServer` as ``python -m leg_pin.viewer._server``).
+"""Meshcat's zmq/websocket bridge with every socket on 127.0.0.1.
+
+Private: run by :class:`leg_pin.viewer.live.LiveServer` as ``python -m leg_pin.viewer._server``.
 
 meshcat 0.3.2's ``meshcat-server`` binds its zmq socket to 127.0.0.1 but its web server
 (``tornado.web.Application.listen(port)`` without an address) to every interface. Here the

@@ -1,6 +1,8 @@
-"""The quadruped's trot recorded with meshcat, off-screen (:func:`record_trot`): the trunk and four
-legs, the ground (z = 0), every foot's path in the world and the ground force on each stance foot,
-every frame an exact closed-loop configuration.
+"""The quadruped's trot recorded with meshcat, off-screen.
+
+:func:`record_trot`: the trunk and four legs, the ground (z = 0), every foot's path in the world
+and the ground force on each stance foot, every frame an exact closed-loop configuration;
+:func:`write_mujoco_trot_page`: a trot simulated in MuJoCo, replayed the same way.
 """
 
 from __future__ import annotations

@@ -71,8 +71,11 @@ def _indexed_variant_job(item) -> tuple[int, SensitivityRow]:
 
 
 def _worker_signals() -> None:
-    """In a pool worker: die on SIGTERM (the pool's terminate), leave Ctrl-C to the parent, and get
-    SIGTERM when the parent dies (Linux), so no worker outlives it."""
+    """Set a pool worker's signals so that no worker outlives the study.
+
+    The worker dies on SIGTERM (the pool's terminate), leaves Ctrl-C to the parent, and gets
+    SIGTERM when the parent dies (Linux).
+    """
     import signal
 
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
