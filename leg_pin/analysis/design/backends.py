@@ -5,12 +5,24 @@ batch of design vectors and returns the evaluations in the batch's order, whatev
 workers finish in, so the optimiser sees the same numbers from every back-end.
 
 * :class:`LocalBackend` with ``workers=1`` evaluates in this process; with more it uses a
-  ``concurrent.futures.ProcessPoolExecutor`` (spawned workers that ignore Ctrl-C, so only this
-  process handles it), chunks of designs per task to keep the inter-process traffic small.
+  ``concurrent.futures.ProcessPoolExecutor`` of spawned workers. Each worker is set up once by
+  an initializer (:func:`_init_worker`): it ignores Ctrl-C (only this process handles it), keeps
+  the design problem (so a task carries only its rows of design vectors, never the problem) and
+  evaluates the paper's design once, which imports the models and builds the gait template
+  (trajectories and quadrature nodes of every gait) before the first task arrives. A pool serves
+  one problem; :meth:`LocalBackend.map` with another problem restarts it.
 * :class:`DaskBackend` submits the same chunks to a ``dask.distributed`` scheduler (its workers
-  need ``leg_pin`` importable). The address is checked before connecting and the connection has
-  a timeout, so a typo or an unreachable scheduler fails within seconds with a
-  :class:`~leg_pin.errors.DesignError`.
+  need ``leg_pin`` importable; the problem is scattered to them once). The address is checked
+  before connecting and the connection has a timeout, so a typo or an unreachable scheduler
+  fails within seconds with a :class:`~leg_pin.errors.DesignError`.
+
+Chunks (:func:`chunk_bounds`): guided self-scheduling. A batch is cut into chunks whose size
+falls with the designs still unassigned, ``ceil(remaining / (CHUNKS_PER_WORKER * workers))``:
+large chunks first (few round trips, about 0.1 ms each), single designs at the end, so a worker
+that drew cheap designs (an infeasible one skips the dynamics: 1.5-6 ms per design) takes more
+work instead of waiting for the other at the end of every generation. The split depends only on
+the batch size and the number of workers, and the results are put back in batch order, so it
+cannot change a result.
 
 A ``KeyboardInterrupt`` while a batch runs cancels what has not started and propagates as
 :class:`BatchInterrupted`, carrying the evaluations that had finished (in batch order).
@@ -22,6 +34,8 @@ import math
 import multiprocessing
 import os
 import signal
+import threading
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any
@@ -32,8 +46,10 @@ from ...errors import DesignError
 from .evaluate import DesignEvaluation, evaluate_design
 from .problem import DesignProblem
 
-#: Chunks per worker and batch (more: better balance, fewer: less traffic).
+#: Guided-scheduling divisor: each chunk takes 1 / (CHUNKS_PER_WORKER * workers) of the designs left.
 CHUNKS_PER_WORKER = 2
+#: Seconds allowed for every worker of a local pool to start and warm up.
+START_TIMEOUT_S = 120.0
 #: Seconds allowed to reach a Dask scheduler.
 CONNECT_TIMEOUT_S = 5.0
 
@@ -50,17 +66,74 @@ class BatchInterrupted(KeyboardInterrupt):
 
 
 def evaluate_chunk(problem: DesignProblem, xs: np.ndarray) -> list[DesignEvaluation]:
-    """Evaluate the rows of ``xs`` (k, n_var) in order (the unit of work sent to a worker)."""
+    """Evaluate the rows of a chunk of design vectors in order.
+
+    Args:
+        problem: The design problem.
+        xs: Design vectors (k, n_var), in the problem file's units (m, deg).
+
+    Returns:
+        The k evaluations, in row order.
+    """
     return [evaluate_design(problem, x) for x in np.atleast_2d(xs)]
 
 
-def _chunks(n: int, workers: int) -> list[tuple[int, int]]:
-    size = max(1, math.ceil(n / (workers * CHUNKS_PER_WORKER)))
-    return [(lo, min(n, lo + size)) for lo in range(0, n, size)]
+#: A worker: (process id, thread id) of the thread that evaluated a chunk.
+WorkerId = tuple[int, int]
+#: What a task sends back: the chunk's evaluations, the worker that evaluated them, its CPU time on the chunk [s].
+ChunkResult = tuple[list[DesignEvaluation], WorkerId, float]
 
 
-def _ignore_sigint() -> None:
+def _timed_chunk(problem: DesignProblem, xs: np.ndarray) -> ChunkResult:
+    """Evaluate a chunk and report who did it and its CPU time (the unit of work of a Dask task)."""
+    start = time.thread_time()
+    evaluations = evaluate_chunk(problem, xs)
+    return evaluations, (os.getpid(), threading.get_ident()), time.thread_time() - start
+
+
+#: The problem of this worker process, set once by :func:`_init_worker`.
+_WORKER_PROBLEM: DesignProblem | None = None
+
+
+def _init_worker(problem: DesignProblem) -> None:
+    """Set up a pool worker: ignore Ctrl-C, keep the problem, warm the imports and the gait template."""
+    global _WORKER_PROBLEM
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _WORKER_PROBLEM = problem
+    evaluate_design(problem, problem.baseline_x())
+
+
+def _pool_chunk(xs: np.ndarray) -> ChunkResult:
+    """The unit of work of a pool task: rows of this worker's problem (see :func:`_init_worker`)."""
+    if _WORKER_PROBLEM is None:  # pragma: no cover - only if the initializer did not run
+        raise DesignError("design pool worker has no problem: it was not started by LocalBackend")
+    return _timed_chunk(_WORKER_PROBLEM, xs)
+
+
+def _worker_pid(hold_s: float) -> int:
+    """This worker's process id, after holding it ``hold_s`` seconds (so that the others take the next tasks)."""
+    time.sleep(hold_s)
+    return os.getpid()
+
+
+def chunk_bounds(n: int, workers: int) -> list[tuple[int, int]]:
+    """Guided self-scheduling split of a batch: (lo, hi) row bounds of chunks of falling size.
+
+    Args:
+        n: Designs in the batch.
+        workers: Workers sharing it, >= 1.
+
+    Returns:
+        Consecutive bounds covering ``range(n)``; chunk k has
+        ``ceil(remaining / (CHUNKS_PER_WORKER * workers))`` designs, at least 1.
+    """
+    bounds = []
+    lo = 0
+    while lo < n:
+        size = max(1, math.ceil((n - lo) / (CHUNKS_PER_WORKER * workers)))
+        bounds.append((lo, min(n, lo + size)))
+        lo += size
+    return bounds
 
 
 class LocalBackend:
@@ -68,6 +141,11 @@ class LocalBackend:
 
     Args:
         workers: Worker processes, >= 1 (default: every core, ``os.cpu_count()``).
+
+    Attributes:
+        workers: Number of workers.
+        last_worker_cpu_s: CPU time [s] each worker (:data:`WorkerId`) spent evaluating in the
+            last :meth:`map` (this thread with one worker).
     """
 
     def __init__(self, workers: int | None = None) -> None:
@@ -76,26 +154,72 @@ class LocalBackend:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise DesignError(f"workers = {workers!r} breaks the limit workers >= 1 (an integer)")
         self.workers = workers
+        self.last_worker_cpu_s: dict[WorkerId, float] = {}
         self._pool: ProcessPoolExecutor | None = None
+        self._pool_problem: DesignProblem | None = None
 
     @property
     def description(self) -> str:
         """What runs the evaluations."""
         return "this process" if self.workers == 1 else f"local process pool, {self.workers} workers"
 
-    def _executor(self) -> ProcessPoolExecutor:
+    def _executor(self, problem: DesignProblem) -> ProcessPoolExecutor:
+        if self._pool is not None and self._pool_problem is not problem:
+            self.close()
         if self._pool is None:
             context = multiprocessing.get_context("spawn")
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_ignore_sigint)
+            self._pool = ProcessPoolExecutor(
+                self.workers, mp_context=context, initializer=_init_worker, initargs=(problem,)
+            )
+            self._pool_problem = problem
         return self._pool
+
+    def start(self, problem: DesignProblem, timeout_s: float = START_TIMEOUT_S) -> None:
+        """Start every worker for ``problem`` and wait until each has warmed up (no-op with one worker).
+
+        :meth:`map` starts the pool itself when needed; call this first to keep the start-up (about
+        0.5 s: a fresh interpreter per worker, its imports and gait template) out of a timing.
+
+        Args:
+            problem: The design problem the workers will evaluate.
+            timeout_s: Seconds allowed for all workers to answer [s].
+
+        Raises:
+            DesignError: Not every worker answered within ``timeout_s``.
+        """
+        if self.workers == 1:
+            return
+        pool = self._executor(problem)
+        deadline = time.monotonic() + timeout_s
+        seen: set[int] = set()
+        while len(seen) < self.workers:  # a worker answers only after its initializer has finished
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise DesignError(f"only {len(seen)} of {self.workers} design workers started within {timeout_s:g} s")
+            futures = [pool.submit(_worker_pid, 0.02) for _ in range(self.workers)]
+            done, _ = wait(futures, timeout=left)
+            seen.update(f.result() for f in done)
 
     def map(
         self, problem: DesignProblem, xs: np.ndarray, progress: ProgressCallback | None = None
     ) -> list[DesignEvaluation]:
-        """Evaluations of the rows of ``xs``, in order."""
+        """Evaluate a batch of designs.
+
+        Args:
+            problem: The design problem.
+            xs: Design vectors (n, n_var), in the problem file's units (m, deg).
+            progress: Called with the number of designs just finished.
+
+        Returns:
+            The n evaluations, in row order.
+
+        Raises:
+            BatchInterrupted: Ctrl-C; it carries the evaluations that had finished.
+        """
         xs = np.atleast_2d(np.asarray(xs, dtype=float))
         if self.workers == 1:
             out: dict[int, DesignEvaluation] = {}
+            start = time.thread_time()
             try:
                 for i, x in enumerate(xs):
                     out[i] = evaluate_design(problem, x)
@@ -103,33 +227,54 @@ class LocalBackend:
                         progress(1)
             except KeyboardInterrupt:
                 raise BatchInterrupted(out) from None
+            finally:
+                self.last_worker_cpu_s = {(os.getpid(), threading.get_ident()): time.thread_time() - start}
             return [out[i] for i in range(len(xs))]
-        pool = self._executor()
-        futures = {
-            pool.submit(evaluate_chunk, problem, xs[lo:hi]): (lo, hi) for lo, hi in _chunks(len(xs), self.workers)
-        }
-        return _collect(futures, len(xs), progress, lambda fs: [f.cancel() for f in fs])
+        pool = self._executor(problem)
+        futures = {pool.submit(_pool_chunk, xs[lo:hi]): (lo, hi) for lo, hi in chunk_bounds(len(xs), self.workers)}
+        self.last_worker_cpu_s = {}
+        return _collect(futures, len(xs), progress, lambda fs: [f.cancel() for f in fs], self.last_worker_cpu_s)
 
     def close(self) -> None:
         """Stop the worker processes (running chunks are abandoned)."""
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
+            self._pool_problem = None
 
 
-def _collect(futures: dict, n: int, progress: ProgressCallback | None, cancel) -> list[DesignEvaluation]:
-    """Wait for every chunk future; on Ctrl-C cancel the rest and raise :class:`BatchInterrupted`."""
+def _collect(
+    futures: dict,
+    n: int,
+    progress: ProgressCallback | None,
+    cancel: Callable[[list], object],
+    worker_cpu_s: dict[WorkerId, float],
+) -> list[DesignEvaluation]:
+    """Wait for every chunk future; on Ctrl-C cancel the rest and raise :class:`BatchInterrupted`.
+
+    Args:
+        futures: Future of a :data:`ChunkResult` -> the chunk's (lo, hi) row bounds.
+        n: Designs in the batch.
+        progress: Called with the number of designs just finished.
+        cancel: Cancels the futures still pending.
+        worker_cpu_s: Filled with each worker's CPU time on the batch [s].
+
+    Returns:
+        The n evaluations, in row order.
+    """
     out: dict[int, DesignEvaluation] = {}
     pending = set(futures)
     try:
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:
-                lo, _ = futures[future]
-                for k, evaluation in enumerate(future.result()):
+                lo, hi = futures[future]
+                evaluations, worker, cpu_s = future.result()
+                for k, evaluation in enumerate(evaluations):
                     out[lo + k] = evaluation
+                worker_cpu_s[worker] = worker_cpu_s.get(worker, 0.0) + cpu_s
                 if progress:
-                    progress(futures[future][1] - lo)
+                    progress(hi - lo)
     except KeyboardInterrupt:
         cancel(list(pending))
         raise BatchInterrupted(out) from None
@@ -190,6 +335,7 @@ class DaskBackend:
         self.client = client
         self.address = client.scheduler.address
         self.workers = max(1, len(client.scheduler_info().get("workers", {})))
+        self.last_worker_cpu_s: dict[WorkerId, float] = {}
         self._problem: tuple[DesignProblem, Any] | None = None
 
     @property
@@ -205,10 +351,11 @@ class DaskBackend:
         if self._problem is None or self._problem[0] is not problem:
             self._problem = (problem, self.client.scatter(problem, broadcast=True))
         shared = self._problem[1]
-        bounds = _chunks(len(xs), self.workers)
-        dask_futures = [self.client.submit(evaluate_chunk, shared, xs[lo:hi], pure=False) for lo, hi in bounds]
+        bounds = chunk_bounds(len(xs), self.workers)
+        dask_futures = [self.client.submit(_timed_chunk, shared, xs[lo:hi], pure=False) for lo, hi in bounds]
         bridged = {_bridge(f): b for f, b in zip(dask_futures, bounds, strict=True)}
-        return _collect(bridged, len(xs), progress, lambda _: self.client.cancel(dask_futures))
+        self.last_worker_cpu_s = {}
+        return _collect(bridged, len(xs), progress, lambda _: self.client.cancel(dask_futures), self.last_worker_cpu_s)
 
     def close(self) -> None:
         """Disconnect (only a client this back-end opened)."""
@@ -242,6 +389,7 @@ __all__: Sequence[str] = (
     "DaskBackend",
     "LocalBackend",
     "check_scheduler_address",
+    "chunk_bounds",
     "evaluate_chunk",
     "make_backend",
 )

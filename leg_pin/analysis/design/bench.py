@@ -1,17 +1,34 @@
 """Benchmarks of the design optimisation, measured side by side in one run (never asserted by tests).
 
 * ``design_evals_per_s``: evaluations per second of :func:`~leg_pin.analysis.design.evaluate.evaluate_design`
-  in one process (one worker), the full default gait set, on a Latin-hypercube batch of designs;
+  in one process (one worker), the full default gait set, on a uniform random batch of designs;
 * ``design_scaling_2_workers``: wall time of the same batch on one worker over its wall time on a
-  two-worker local process pool (pool started and warmed up before timing);
+  two-worker local process pool (pool started and warmed up before timing). The two are timed in
+  alternation, ``repeats`` times each, and the best of each is kept, so a change of the machine's
+  load during the run falls on both;
+* ``design_scaling_2_workers_cpu``: the same ratio from CPU times: the one-worker CPU time over the
+  CPU time of the busier pool worker. It is what the split of the work allows when each worker has
+  a core of its own (it leaves out the round trips and the waits), so on a shared machine it is the
+  figure to compare with the wall-clock one: a large gap means the cores were busy with other work;
+* ``design_optimise_scaling_2_workers``: a whole seeded NSGA-II run of the larger budget on one
+  worker over the same run on a started two-worker pool: the batch ratio with the optimiser's own
+  serial part (ask and tell, about 4 ms per generation) and one batch per generation;
+  ``design_optimise_scaling_2_workers_cpu`` is its critical-path CPU form: the one-worker run's CPU
+  time over (this process's CPU time during the pool run + the sum over generations of the busier
+  worker's CPU time), the wall ratio a machine with a free core per process would show;
+* ``design_pool_start_s``: starting and warming a two-worker pool (kept out of the other timings);
 * ``design_budget_<N>_s`` for two budgets: a whole seeded NSGA-II run in one process, and
   ``design_budget_cost_ratio`` = (time per evaluation at the larger budget) / (at the smaller): 1 for a
-  cost linear in the budget.
+  cost linear in the budget;
+* ``design_load_avg_1min``: the machine's one-minute load average at the end (``os.getloadavg``;
+  above the core count, other work competed for the cores).
 """
 
 from __future__ import annotations
 
+import os
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -26,38 +43,72 @@ def _batch(problem: DesignProblem, n: int, seed: int) -> np.ndarray:
     return problem.lower + rng.random((n, len(problem.variables))) * (problem.upper - problem.lower)
 
 
+def _timed(fn: Callable[[], object]) -> tuple[float, float]:
+    """Wall time [s] of one call of ``fn`` and the CPU time [s] of this thread during it."""
+    w0, c0 = time.perf_counter(), time.thread_time()
+    fn()
+    return time.perf_counter() - w0, time.thread_time() - c0
+
+
+class _CriticalPath:
+    """A back-end wrapper adding up, per batch, the CPU time of the busier worker [s]."""
+
+    def __init__(self, backend: LocalBackend) -> None:
+        self.backend = backend
+        self.description = backend.description
+        self.busiest_cpu_s = 0.0
+
+    def map(self, problem, xs, progress=None):
+        out = self.backend.map(problem, xs, progress)
+        self.busiest_cpu_s += max(self.backend.last_worker_cpu_s.values(), default=0.0)
+        return out
+
+
+def _optimise_cpu(problem: DesignProblem, budget: int, backend: LocalBackend) -> tuple[float, float]:
+    """Wall time [s] and critical-path CPU time [s] of one seeded NSGA-II run on ``backend``."""
+    path = _CriticalPath(backend)
+    wall, main_cpu = _timed(lambda: optimise(problem, budget, seed=0, backend=path, progress=False))  # type: ignore[arg-type]
+    return wall, main_cpu if backend.workers == 1 else main_cpu + path.busiest_cpu_s
+
+
 def measure(
     designs: int = 400, budgets: tuple[int, int] = (120, 480), repeats: int = 3, problem: DesignProblem | None = None
 ) -> dict[str, float]:
     """Measure every design benchmark once, side by side.
 
     Args:
-        designs: Designs per timed batch.
-        budgets: Two optimisation budgets (evaluations) for the linear-cost check.
-        repeats: Repeats per timing (the best is kept).
+        designs: Designs per timed batch, >= 2.
+        budgets: Two optimisation budgets (evaluations) for the linear-cost check, smaller first.
+        repeats: Repeats per timing, >= 1 (the best is kept).
         problem: The design problem (default: the packaged one).
 
     Returns:
-        A flat dict: rates per second, wall times [s] and the ratios.
+        A flat dict: rates per second, wall and CPU times [s], the ratios and the load average.
     """
     problem = problem or load_problem()
     xs = _batch(problem, designs, 0)
     evaluate_design(problem, xs[0])  # warm-up (imports, template cache)
-
-    def best(fn) -> float:
-        times = []
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            fn()
-            times.append(time.perf_counter() - t0)
-        return min(times)
+    small, large = budgets
 
     serial = LocalBackend(1)
-    one = best(lambda: serial.map(problem, xs))
     pool = LocalBackend(2)
+    one = two = one_cpu = two_cpu = opt_one = opt_two = opt_one_cpu = opt_two_cpu = float("inf")
     try:
-        pool.map(problem, xs[:8])  # start and warm the workers
-        two = best(lambda: pool.map(problem, xs))
+        start_s, _ = _timed(lambda: pool.start(problem))
+        for _ in range(repeats):  # alternate, so that a change of load falls on both
+            wall, _ = _timed(lambda: serial.map(problem, xs))
+            if wall < one:
+                one, one_cpu = wall, sum(serial.last_worker_cpu_s.values())
+            wall, _ = _timed(lambda: pool.map(problem, xs))
+            if wall < two:
+                two, two_cpu = wall, max(pool.last_worker_cpu_s.values())
+        for _ in range(repeats):
+            wall, cpu = _optimise_cpu(problem, large, serial)
+            if wall < opt_one:
+                opt_one, opt_one_cpu = wall, cpu
+            wall, cpu = _optimise_cpu(problem, large, pool)
+            if wall < opt_two:
+                opt_two, opt_two_cpu = wall, cpu
     finally:
         pool.close()
     out = {
@@ -66,13 +117,20 @@ def measure(
         "design_batch_1_worker_s": one,
         "design_batch_2_workers_s": two,
         "design_scaling_2_workers": one / two,
+        "design_batch_1_worker_cpu_s": one_cpu,
+        "design_batch_2_workers_busiest_cpu_s": two_cpu,
+        "design_scaling_2_workers_cpu": one_cpu / two_cpu,
+        "design_pool_start_s": start_s,
+        f"design_optimise_{large}_1_worker_s": opt_one,
+        f"design_optimise_{large}_2_workers_s": opt_two,
+        "design_optimise_scaling_2_workers": opt_one / opt_two,
+        "design_optimise_scaling_2_workers_cpu": opt_one_cpu / opt_two_cpu,
     }
-    small, large = budgets
-    t_small = best(lambda: optimise(problem, small, seed=0, progress=False))
-    t_large = best(lambda: optimise(problem, large, seed=0, progress=False))
+    t_small = min(_timed(lambda: optimise(problem, small, seed=0, progress=False))[0] for _ in range(repeats))
     out[f"design_budget_{small}_s"] = t_small
-    out[f"design_budget_{large}_s"] = t_large
-    out["design_budget_cost_ratio"] = (t_large / large) / (t_small / small)
+    out[f"design_budget_{large}_s"] = opt_one  # the one-worker run above: same call, same budget
+    out["design_budget_cost_ratio"] = (opt_one / large) / (t_small / small)
+    out["design_load_avg_1min"] = os.getloadavg()[0]
     return out
 
 

@@ -170,15 +170,21 @@ def stroke_transmission(params: LegParameters) -> np.ndarray:
 
 
 def _transmission_sines(pose) -> np.ndarray:
-    """|sin mu| of the three cylinders at each sample of a pose, (N, 3)."""
+    """|sin mu| of the three cylinders at each sample of a pose, (N, 3).
+
+    |sin mu| = |arm x rod| / (|arm| |rod|), written out per component (one pass over the columns,
+    no temporaries of ``np.cross`` and ``np.linalg.norm``: a third of their time on a gait set).
+    """
     pts = pose.points
-    out = []
-    for pivot, crank, base in (("O", "A", "B"), ("O", "D", "C"), ("M", "K", "N")):
+    out = np.empty((len(pose.theta), 3))
+    for j, (pivot, crank, base) in enumerate((("O", "A", "B"), ("O", "D", "C"), ("M", "K", "N"))):
         arm = pts[crank] - pts[pivot]
         rod = pts[base] - pts[crank]
-        cross = np.linalg.norm(np.cross(arm, rod), axis=1)
-        out.append(cross / (np.linalg.norm(arm, axis=1) * np.linalg.norm(rod, axis=1)))
-    return np.stack(out, axis=-1)
+        ax, ay, az = arm.T
+        rx, ry, rz = rod.T
+        cross_sq = (ay * rz - az * ry) ** 2 + (az * rx - ax * rz) ** 2 + (ax * ry - ay * rx) ** 2
+        out[:, j] = np.sqrt(cross_sq / (np.einsum("ij,ij->i", arm, arm) * np.einsum("ij,ij->i", rod, rod)))
+    return out
 
 
 def workspace_extent(params: LegParameters, grid: int) -> tuple[float, float, float]:
