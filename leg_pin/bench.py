@@ -5,7 +5,13 @@
   same samples;
 * one bare ``pin.rnea`` call on the same model, the unit the constrained pipeline is priced in;
 * optionally the main job, the installed ``crosscheck`` command, end to end in a fresh interpreter
-  (imports included), writing into a temporary folder.
+  (imports included), writing into a temporary folder;
+* optionally the design optimisation (:func:`leg_pin.analysis.design.bench.measure`): evaluations per
+  second on one worker, the scaling over two workers (wall clock and CPU time), the cost of two
+  budgets (``design_*`` keys; ``design_error`` says why if it could not run);
+* optionally the MuJoCo virtual prototype's simulation of the validation gait
+  (``simulate_validation_s``), when a ``"mujoco"`` model is registered in
+  :mod:`leg_pin.dynamics.registry`; otherwise ``simulate_validation_error`` says why it was not measured.
 
 Each timing is the best of several repeats of the wall clock (``time.perf_counter``); the CPU time
 (``time.process_time``) of the same best run is reported beside it, since a loaded machine inflates
@@ -26,15 +32,22 @@ import pinocchio as pin
 
 from .dynamics import lagrangian
 from .dynamics.pinocchio_model import LegDynamics
+from .dynamics.registry import available_models, get_model
+from .errors import LegPinError
 from .model.loader import leg_from_parameters, load_leg
 from .model.params import LegParameters
-from .motion.gait import GaitSpec, gait_trajectory
+from .motion.gait import FootTrajectory, GaitSpec, gait_trajectory
 
 #: A clock: seconds as a float, only differences matter.
 Clock = Callable[[], float]
 
 #: Longest the crosscheck job may run before it is reported as failed [s].
 CROSSCHECK_TIMEOUT_S = 600.0
+#: Registry name of the model timed by ``simulate_validation_s``.
+SIMULATION_MODEL = "mujoco"
+
+#: The design benchmark: () -> flat dict of ``design_*`` figures.
+DesignMeasure = Callable[[], dict[str, float]]
 
 
 @dataclass(frozen=True)
@@ -127,12 +140,66 @@ def figures(samples: int, hand: Timing, pinocchio: Timing, rnea: Timing) -> dict
     }
 
 
+def default_design_measure(repeats: int, params: LegParameters | None = None) -> DesignMeasure:
+    """The design benchmark of :func:`run`: the packaged design problem, its default sizes.
+
+    Args:
+        repeats: Repeats per timing (the best is kept).
+        params: Base leg of the design problem (default: the packaged leg).
+
+    Returns:
+        A call of :func:`leg_pin.analysis.design.bench.measure`.
+    """
+
+    def measure() -> dict[str, float]:
+        from .analysis.design.bench import measure as design_measure
+        from .analysis.design.problem import load_problem
+
+        return design_measure(repeats=repeats, problem=load_problem(base=params))
+
+    return measure
+
+
+def simulate_validation(
+    traj: FootTrajectory, repeats: int, params: LegParameters | None, clock: Clock, cpu_clock: Clock
+) -> dict[str, float | str]:
+    """Time the MuJoCo virtual prototype's simulation of the validation gait, if it is registered.
+
+    Args:
+        traj: The validation gait (its instants ``t`` drive the simulation).
+        repeats: Repeats (the best is kept).
+        params: Leg parameters (default: the packaged leg).
+        clock: Wall clock [s].
+        cpu_clock: CPU clock [s].
+
+    Returns:
+        ``simulate_validation_s`` and ``simulate_validation_cpu_s`` [s] (best wall-clock run), or
+        ``simulate_validation_error`` saying why it was not measured.
+    """
+    if SIMULATION_MODEL not in available_models():
+        return {
+            "simulate_validation_error": f"no {SIMULATION_MODEL!r} dynamics model is registered "
+            f"(available: {', '.join(available_models())})"
+        }
+    try:
+        model = get_model(SIMULATION_MODEL, params)
+        timing = best_of(
+            lambda: model.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t), repeats, clock, cpu_clock
+        )
+    except (LegPinError, ImportError, OSError) as exc:
+        return {"simulate_validation_error": f"the {SIMULATION_MODEL!r} model failed: {' '.join(str(exc).split())}"}
+    return {"simulate_validation_s": timing.wall_s, "simulate_validation_cpu_s": timing.cpu_s}
+
+
 def run(
     samples: int = 2001,
     repeats: int = 7,
     crosscheck: bool = True,
     params: LegParameters | None = None,
     *,
+    design: bool = True,
+    simulate: bool = True,
+    design_measure: DesignMeasure | None = None,
     clock: Clock = time.perf_counter,
     cpu_clock: Clock = time.process_time,
 ) -> dict[str, float | str]:
@@ -144,12 +211,18 @@ def run(
         crosscheck: Also time the crosscheck command end to end in a fresh interpreter, writing
             into a temporary folder (best of ``max(1, repeats // 3)`` runs).
         params: Leg parameters of the models (default: the packaged leg and its files).
+        design: Also run the design benchmark (``design_measure``).
+        simulate: Also time the MuJoCo simulation of the validation gait (best of
+            ``max(1, repeats // 3)`` runs), if that model is registered.
+        design_measure: The design benchmark (default: :func:`default_design_measure` with
+            ``max(1, repeats // 3)`` repeats); it times itself, side by side, with its own clocks.
         clock: Wall clock [s] (default ``time.perf_counter``).
         cpu_clock: CPU clock [s] (default ``time.process_time``).
 
     Returns:
         A flat dict of the measurements (see :func:`figures`), plus ``crosscheck_s`` [s] when the
-        job ran, or ``crosscheck_error`` (why it could not) when it did not.
+        job ran, or ``crosscheck_error`` (why it could not) when it did not; the ``design_*``
+        figures or ``design_error``; ``simulate_validation_s`` or ``simulate_validation_error``.
     """
     traj = gait_trajectory(GaitSpec(), samples)
     p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
@@ -178,6 +251,14 @@ def run(
                 out["crosscheck_error"] = f"crosscheck job did not run ({' '.join(argv[1:3])} ...): {exc}"
             else:
                 out["crosscheck_s"] = job.wall_s
+    if simulate:
+        out.update(simulate_validation(traj, max(1, repeats // 3), params, clock, cpu_clock))
+    if design:
+        measure = design_measure or default_design_measure(max(1, repeats // 3), params)
+        try:
+            out.update(measure())
+        except (LegPinError, OSError, RuntimeError) as exc:  # RuntimeError: a broken process pool
+            out["design_error"] = f"design benchmark did not run: {' '.join(str(exc).split()) or type(exc).__name__}"
     return out
 
 
@@ -207,4 +288,34 @@ def format_report(m: dict[str, float | str]) -> str:
         )
     if "crosscheck_error" in m:
         lines.append(f"crosscheck command end to end    not measured: {m['crosscheck_error']}")
+    if "simulate_validation_s" in m:
+        lines.append(
+            f"MuJoCo simulation, validation gait {m['simulate_validation_s']:11.3f} s         "
+            f"(CPU {m['simulate_validation_cpu_s']:.3f} s)"
+        )
+    if "simulate_validation_error" in m:
+        lines.append(f"MuJoCo simulation, validation gait not measured: {m['simulate_validation_error']}")
+    if "design_evals_per_s" in m:
+        lines += _design_lines(m)
+    if "design_error" in m:
+        lines.append(f"design optimisation              not measured: {m['design_error']}")
     return "\n".join(lines)
+
+
+def _design_lines(m: dict[str, float | str]) -> list[str]:
+    """Report lines of the ``design_*`` figures (see :func:`leg_pin.analysis.design.bench.measure`)."""
+    small, large = int(m["design_budget_small"]), int(m["design_budget_large"])
+    return [
+        f"design optimisation, batches of {int(m['design_batch'])} designs (load average "
+        f"{m['design_load_avg_1min']:.2f} on this machine)",
+        f"design evaluations, one worker   {m['design_evals_per_s']:12,.0f} designs/s   (target >= 100 per core)",
+        f"design batch, 2 workers / 1      {m['design_scaling_2_workers']:12.2f} x         "
+        f"(CPU {m['design_scaling_2_workers_cpu']:.2f} x; target >= 1.7 x)",
+        f"NSGA-II run of {large}, 2 workers / 1 {m['design_optimise_scaling_2_workers']:9.2f} x         "
+        f"(CPU {m['design_optimise_scaling_2_workers_cpu']:.2f} x; {m['design_optimise_1_worker_s']:.2f} s vs "
+        f"{m['design_optimise_2_workers_s']:.2f} s)",
+        f"design pool start (2 workers)    {m['design_pool_start_s']:12.2f} s",
+        f"NSGA-II cost per evaluation      {m['design_budget_cost_ratio']:12.2f} x         "
+        f"(budget {large}: {m['design_budget_large_s']:.2f} s over budget {small}: "
+        f"{m['design_budget_small_s']:.2f} s, per evaluation; linear: 1)",
+    ]

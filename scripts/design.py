@@ -7,4 +7,5 @@ import sys
 
 from leg_pin.cli import main
 
-raise SystemExit(main(["design", *sys.argv[1:]]))
+if __name__ == "__main__":  # a spawned worker process re-imports this file: it must not run the command
+    raise SystemExit(main(["design", *sys.argv[1:]]))

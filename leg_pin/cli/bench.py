@@ -1,6 +1,8 @@
 """Benchmarks measured side by side in one run, printed as ratios (--json: one JSON object): the hand
-model, Pinocchio's constrained inverse dynamics and one bare rnea call on the same gait, and the
-main job (leg-pin crosscheck) end to end in a fresh interpreter.
+model, Pinocchio's constrained inverse dynamics and one bare rnea call on the same gait, the main
+job (leg-pin crosscheck) end to end in a fresh interpreter, the MuJoCo simulation of the same gait
+(once that model is registered) and the design optimisation (evaluations per second, scaling over
+two workers, two budgets).
 """
 
 from __future__ import annotations
@@ -21,6 +23,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_instants_option(parser, "instants of the validation gait per timed call")
     parser.add_argument("--repeats", type=int, default=7, help="repeats per timing, best kept (default %(default)s)")
     parser.add_argument("--no-crosscheck", action="store_true", help="skip timing leg-pin crosscheck end to end")
+    parser.add_argument(
+        "--no-design", action="store_true", help="skip the design optimisation benchmark (evaluations/s, scaling)"
+    )
+    parser.add_argument(
+        "--no-simulate", action="store_true", help="skip timing the MuJoCo simulation of the validation gait"
+    )
     opt.add_params_option(parser)
     opt.add_json_option(parser)
 
@@ -45,6 +53,13 @@ def run(args: argparse.Namespace) -> int:
     from ..bench import run as measure
 
     params = None if args.params is None else opt.leg_parameters(args)
-    measurements = measure(args.instants, args.repeats, crosscheck=not args.no_crosscheck, params=params)
+    measurements = measure(
+        args.instants,
+        args.repeats,
+        crosscheck=not args.no_crosscheck,
+        params=params,
+        design=not args.no_design,
+        simulate=not args.no_simulate,
+    )
     print(json.dumps(measurements) if args.json else format_report(measurements))
     return 0

@@ -2,16 +2,27 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
+import subprocess
+import sys
+import textwrap
 import time
 
 import numpy as np
 import pytest
-from helpers import assert_close
+from helpers import REPO, assert_close
 
+from leg_pin.analysis.design import bench as design_bench
 from leg_pin.analysis.design._params_yaml import parameters_yaml
-from leg_pin.analysis.design.backends import BatchInterrupted, DaskBackend, LocalBackend
+from leg_pin.analysis.design.backends import (
+    CHUNKS_PER_WORKER,
+    BatchInterrupted,
+    DaskBackend,
+    LocalBackend,
+    chunk_bounds,
+)
 from leg_pin.analysis.design.evaluate import _transmission_sines, evaluate_design, stroke_transmission
 from leg_pin.analysis.design.optimise import optimise
 from leg_pin.analysis.design.outputs import write_outputs
@@ -207,3 +218,118 @@ def test_cli_json(tmp_path, capsys):
     summary = json.loads(capsys.readouterr().out)
     assert summary["evaluations"] == 24 and "peak_force_n" in summary["baseline"]
     assert all(math.isfinite(p["peak_force_n"]) and p["params_file"] for p in summary["pareto"])
+
+
+@pytest.mark.parametrize(("n", "workers"), [(1, 2), (5, 2), (24, 2), (24, 3), (400, 2), (7, 1)])
+def test_chunks_cover_the_batch_in_falling_sizes(n, workers):
+    bounds = chunk_bounds(n, workers)
+    assert bounds[0][0] == 0 and bounds[-1][1] == n
+    assert all(hi == lo for (_, hi), (lo, _) in zip(bounds, bounds[1:], strict=False))  # contiguous
+    sizes = [hi - lo for lo, hi in bounds]
+    assert min(sizes) >= 1 and sizes == sorted(sizes, reverse=True)
+    for (lo, _), size in zip(bounds, sizes, strict=True):  # guided: a share of what is left
+        assert size == max(1, math.ceil((n - lo) / (CHUNKS_PER_WORKER * workers)))
+    if n >= CHUNKS_PER_WORKER * workers:
+        assert sizes[-1] == 1  # the tail is single designs: no worker waits for a large last chunk
+
+
+def _same(a, b):
+    return all(
+        np.array_equal(x.F, y.F) and np.array_equal(x.G, y.G) and x.violations == y.violations
+        for x, y in zip(a, b, strict=True)
+    )
+
+
+def test_warm_pool_matches_this_process_and_restarts_for_another_problem(problem):
+    xs = design_bench._batch(problem, 12, 5)
+    stricter = dataclasses.replace(problem, constraints=dataclasses.replace(problem.constraints, stroke_margin_m=0.020))
+    serial = [evaluate_design(problem, x) for x in xs]
+    serial_stricter = [evaluate_design(stricter, x) for x in xs]
+    stroke = CONSTRAINT_NAMES.index("gait_stroke_margin")
+    assert not np.array_equal([e.G[stroke] for e in serial], [e.G[stroke] for e in serial_stricter])
+    pool = LocalBackend(2)
+    try:
+        pool.start(problem)
+        assert _same(pool.map(problem, xs), serial)
+        assert 1 <= len(pool.last_worker_cpu_s) <= 2 and all(c > 0 for c in pool.last_worker_cpu_s.values())
+        # another problem: the workers keep their problem, so the pool must restart with the new one
+        assert _same(pool.map(stricter, xs), serial_stricter)
+    finally:
+        pool.close()
+
+
+def _run_script(code: str, tmp_path, timeout_s: float = 120.0) -> subprocess.CompletedProcess:
+    script = tmp_path / "run_design.py"
+    script.write_text(textwrap.dedent(code))
+    return subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=timeout_s, cwd=tmp_path
+    )
+
+
+def test_design_script_runs_on_a_two_worker_pool(tmp_path):
+    # spawned workers import the main script: scripts/design.py must not run its command then
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(REPO / "scripts" / "design.py"),
+            "--budget",
+            "24",
+            "--seed",
+            "1",
+            "--workers",
+            "2",
+            "--out",
+            str(tmp_path / "out"),
+            "--json",
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert json.loads(done.stdout)["evaluations"] == 24
+
+
+def test_a_worker_that_dies_is_a_design_error(tmp_path):
+    # no main guard: each spawned worker re-runs this file while it starts, and dies
+    done = _run_script(
+        """
+        from leg_pin.analysis.design.backends import LocalBackend
+        from leg_pin.analysis.design.problem import load_problem
+
+        problem = load_problem()
+        LocalBackend(2).map(problem, [problem.baseline_x()] * 4)
+        """,
+        tmp_path,
+    )
+    assert done.returncode != 0
+    assert "DesignError: a design worker process exited abruptly" in done.stderr
+    assert 'needs an `if __name__ == "__main__":` guard' in done.stderr
+
+
+def test_design_benchmark_figures_are_consistent(problem):
+    """The figures' arithmetic on a tiny run (the timings themselves are never asserted)."""
+    m = design_bench.measure(designs=6, budgets=(6, 12), repeats=1, problem=problem)
+    assert all(isinstance(v, float) and math.isfinite(v) and v > 0 for v in m.values()), m
+    assert_close(m["design_evals_per_s"], 6 / m["design_batch_1_worker_s"], rtol=1e-12, what="evaluations/s")
+    assert_close(
+        m["design_scaling_2_workers"], m["design_batch_1_worker_s"] / m["design_batch_2_workers_s"], rtol=1e-12
+    )
+    assert_close(
+        m["design_scaling_2_workers_cpu"],
+        m["design_batch_1_worker_cpu_s"] / m["design_batch_2_workers_busiest_cpu_s"],
+        rtol=1e-12,
+    )
+    assert_close(
+        m["design_optimise_scaling_2_workers"],
+        m["design_optimise_1_worker_s"] / m["design_optimise_2_workers_s"],
+        rtol=1e-12,
+    )
+    assert (m["design_budget_small"], m["design_budget_large"]) == (6.0, 12.0)
+    assert_close(
+        m["design_budget_cost_ratio"], (m["design_budget_large_s"] / 12) / (m["design_budget_small_s"] / 6), rtol=1e-12
+    )
+    for bad in ({"designs": 1}, {"repeats": 0}, {"budgets": (12, 6)}):
+        with pytest.raises(DesignError, match="design benchmark needs"):
+            design_bench.measure(problem=problem, **bad)

@@ -38,6 +38,7 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 import numpy as np
@@ -50,6 +51,12 @@ from .problem import DesignProblem
 CHUNKS_PER_WORKER = 2
 #: Seconds allowed for every worker of a local pool to start and warm up.
 START_TIMEOUT_S = 120.0
+#: Why a pool worker may die while starting, said with the error.
+_BROKEN_POOL_HINT = (
+    "a design worker process exited abruptly (out of memory, killed, or the main script runs its command on "
+    'import: a script that starts a pool needs an `if __name__ == "__main__":` guard, since each spawned '
+    "worker imports it)"
+)
 #: Seconds allowed to reach a Dask scheduler.
 CONNECT_TIMEOUT_S = 5.0
 
@@ -185,11 +192,17 @@ class LocalBackend:
             timeout_s: Seconds allowed for all workers to answer [s].
 
         Raises:
-            DesignError: Not every worker answered within ``timeout_s``.
+            DesignError: Not every worker answered within ``timeout_s``, or a worker died.
         """
         if self.workers == 1:
             return
-        pool = self._executor(problem)
+        try:
+            self._start(self._executor(problem), timeout_s)
+        except BrokenProcessPool:
+            self.close()
+            raise DesignError(_BROKEN_POOL_HINT) from None
+
+    def _start(self, pool: ProcessPoolExecutor, timeout_s: float) -> None:
         deadline = time.monotonic() + timeout_s
         seen: set[int] = set()
         while len(seen) < self.workers:  # a worker answers only after its initializer has finished
@@ -215,6 +228,7 @@ class LocalBackend:
 
         Raises:
             BatchInterrupted: Ctrl-C; it carries the evaluations that had finished.
+            DesignError: A worker process died (the pool is closed; the next call starts a new one).
         """
         xs = np.atleast_2d(np.asarray(xs, dtype=float))
         if self.workers == 1:
@@ -231,9 +245,13 @@ class LocalBackend:
                 self.last_worker_cpu_s = {(os.getpid(), threading.get_ident()): time.thread_time() - start}
             return [out[i] for i in range(len(xs))]
         pool = self._executor(problem)
-        futures = {pool.submit(_pool_chunk, xs[lo:hi]): (lo, hi) for lo, hi in chunk_bounds(len(xs), self.workers)}
         self.last_worker_cpu_s = {}
-        return _collect(futures, len(xs), progress, lambda fs: [f.cancel() for f in fs], self.last_worker_cpu_s)
+        try:
+            futures = {pool.submit(_pool_chunk, xs[lo:hi]): (lo, hi) for lo, hi in chunk_bounds(len(xs), self.workers)}
+            return _collect(futures, len(xs), progress, lambda fs: [f.cancel() for f in fs], self.last_worker_cpu_s)
+        except BrokenProcessPool:
+            self.close()
+            raise DesignError(_BROKEN_POOL_HINT) from None
 
     def close(self) -> None:
         """Stop the worker processes (running chunks are abandoned)."""

@@ -11,15 +11,16 @@
   a core of its own (it leaves out the round trips and the waits), so on a shared machine it is the
   figure to compare with the wall-clock one: a large gap means the cores were busy with other work;
 * ``design_optimise_scaling_2_workers``: a whole seeded NSGA-II run of the larger budget on one
-  worker over the same run on a started two-worker pool: the batch ratio with the optimiser's own
+  worker (``design_optimise_1_worker_s``) over the same run on a started two-worker pool
+  (``design_optimise_2_workers_s``): the batch ratio with the optimiser's own
   serial part (ask and tell, about 4 ms per generation) and one batch per generation;
   ``design_optimise_scaling_2_workers_cpu`` is its critical-path CPU form: the one-worker run's CPU
   time over (this process's CPU time during the pool run + the sum over generations of the busier
   worker's CPU time), the wall ratio a machine with a free core per process would show;
 * ``design_pool_start_s``: starting and warming a two-worker pool (kept out of the other timings);
-* ``design_budget_<N>_s`` for two budgets: a whole seeded NSGA-II run in one process, and
-  ``design_budget_cost_ratio`` = (time per evaluation at the larger budget) / (at the smaller): 1 for a
-  cost linear in the budget;
+* ``design_budget_small_s`` / ``design_budget_large_s``: a whole seeded NSGA-II run in one process
+  of ``design_budget_small`` / ``design_budget_large`` evaluations, and ``design_budget_cost_ratio`` =
+  (time per evaluation at the larger budget) / (at the smaller): 1 for a cost linear in the budget;
 * ``design_load_avg_1min``: the machine's one-minute load average at the end (``os.getloadavg``;
   above the core count, other work competed for the cores).
 """
@@ -32,6 +33,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ...errors import DesignError
 from .backends import LocalBackend
 from .evaluate import evaluate_design
 from .optimise import optimise
@@ -85,6 +87,11 @@ def measure(
     Returns:
         A flat dict: rates per second, wall and CPU times [s], the ratios and the load average.
     """
+    if designs < 2 or repeats < 1 or not 1 <= budgets[0] < budgets[1]:
+        raise DesignError(
+            f"design benchmark needs designs >= 2, repeats >= 1 and budgets 1 <= small < large; got designs "
+            f"{designs}, repeats {repeats}, budgets {budgets}"
+        )
     problem = problem or load_problem()
     xs = _batch(problem, designs, 0)
     evaluate_design(problem, xs[0])  # warm-up (imports, template cache)
@@ -121,14 +128,16 @@ def measure(
         "design_batch_2_workers_busiest_cpu_s": two_cpu,
         "design_scaling_2_workers_cpu": one_cpu / two_cpu,
         "design_pool_start_s": start_s,
-        f"design_optimise_{large}_1_worker_s": opt_one,
-        f"design_optimise_{large}_2_workers_s": opt_two,
+        "design_optimise_1_worker_s": opt_one,
+        "design_optimise_2_workers_s": opt_two,
         "design_optimise_scaling_2_workers": opt_one / opt_two,
         "design_optimise_scaling_2_workers_cpu": opt_one_cpu / opt_two_cpu,
     }
     t_small = min(_timed(lambda: optimise(problem, small, seed=0, progress=False))[0] for _ in range(repeats))
-    out[f"design_budget_{small}_s"] = t_small
-    out[f"design_budget_{large}_s"] = opt_one  # the one-worker run above: same call, same budget
+    out["design_budget_small"] = float(small)
+    out["design_budget_small_s"] = t_small
+    out["design_budget_large"] = float(large)
+    out["design_budget_large_s"] = opt_one  # the one-worker run above: same call, same budget
     out["design_budget_cost_ratio"] = (opt_one / large) / (t_small / small)
     out["design_load_avg_1min"] = os.getloadavg()[0]
     return out
