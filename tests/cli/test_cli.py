@@ -154,7 +154,12 @@ def test_energy_json_keeps_its_keys(capsys):
 
 
 def test_bench_json_keeps_its_keys_and_uses_the_error_wrapper(capsys):
-    assert main(["bench", "--samples", "21", "--repeats", "1", "--no-crosscheck", "--json"]) == 0
+    assert (
+        main(
+            ["bench", "--samples", "21", "--repeats", "1", "--no-crosscheck", "--no-design", "--no-simulate", "--json"]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert set(out) == BENCH_JSON_KEYS and out["samples"] == 21
     assert main(["bench", "--instants", "1", "--no-crosscheck"]) == 2
