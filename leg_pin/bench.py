@@ -311,9 +311,9 @@ def _design_lines(m: dict[str, float | str]) -> list[str]:
         f"design evaluations, one worker   {m['design_evals_per_s']:12,.0f} designs/s   (target >= 100 per core)",
         f"design batch, 2 workers / 1      {m['design_scaling_2_workers']:12.2f} x         "
         f"(CPU {m['design_scaling_2_workers_cpu']:.2f} x; target >= 1.7 x)",
-        f"NSGA-II run of {large}, 2 workers / 1 {m['design_optimise_scaling_2_workers']:9.2f} x         "
-        f"(CPU {m['design_optimise_scaling_2_workers_cpu']:.2f} x; {m['design_optimise_1_worker_s']:.2f} s vs "
-        f"{m['design_optimise_2_workers_s']:.2f} s)",
+        f"NSGA-II run, 2 workers / 1       {m['design_optimise_scaling_2_workers']:12.2f} x         "
+        f"(CPU {m['design_optimise_scaling_2_workers_cpu']:.2f} x; budget {large}: "
+        f"{m['design_optimise_1_worker_s']:.2f} s vs {m['design_optimise_2_workers_s']:.2f} s)",
         f"design pool start (2 workers)    {m['design_pool_start_s']:12.2f} s",
         f"NSGA-II cost per evaluation      {m['design_budget_cost_ratio']:12.2f} x         "
         f"(budget {large}: {m['design_budget_large_s']:.2f} s over budget {small}: "

@@ -159,7 +159,8 @@ def test_design_figures_join_the_run_and_the_report():
     assert "batches of 400 designs (load average 2.50 on this machine)" in report
     assert "250 designs/s   (target >= 100 per core)" in report
     assert "1.60 x         (CPU 1.88 x; target >= 1.7 x)" in report
-    assert "NSGA-II run of 480, 2 workers / 1      1.60 x         (CPU 1.75 x; 2.40 s vs 1.50 s)" in report
+    assert "NSGA-II run, 2 workers / 1               1.60 x" in report
+    assert "1.60 x         (CPU 1.75 x; budget 480: 2.40 s vs 1.50 s)" in report
     assert "1.00 x         (budget 480: 2.40 s over budget 120: 0.60 s, per evaluation; linear: 1)" in report
     assert "design pool start (2 workers)            0.50 s" in report
 
