@@ -1,5 +1,6 @@
-"""Benchmarks measured side by side in one run, printed as ratios (--json: one JSON object): the hand
-model, Pinocchio's constrained inverse dynamics and one bare rnea call on the same gait, the main
+"""Benchmarks measured side by side in one run, printed as ratios (--json: one JSON object).
+
+The hand model, Pinocchio's constrained inverse dynamics and one bare rnea call on the same gait, the main
 job (leg-pin crosscheck) end to end in a fresh interpreter, the MuJoCo simulation of the same gait
 (once that model is registered) and the design optimisation (evaluations per second, scaling over
 two workers, two budgets).

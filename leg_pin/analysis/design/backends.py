@@ -68,6 +68,7 @@ class BatchInterrupted(KeyboardInterrupt):
     """Ctrl-C during a batch; ``finished`` maps batch index -> evaluation of the designs that completed."""
 
     def __init__(self, finished: dict[int, DesignEvaluation]):
+        """Keep the finished evaluations (see the class docstring)."""
         super().__init__("interrupted")
         self.finished = finished
 
@@ -156,6 +157,7 @@ class LocalBackend:
     """
 
     def __init__(self, workers: int | None = None) -> None:
+        """Check the number of workers; the pool starts on first use (see the class docstring)."""
         if workers is None:
             workers = os.cpu_count() or 1
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
@@ -339,6 +341,7 @@ class DaskBackend:
     """
 
     def __init__(self, address: str | None = None, client: Any = None, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+        """Connect to the scheduler (see the class docstring)."""
         from distributed import Client
 
         self._owns = client is None

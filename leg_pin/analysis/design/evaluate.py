@@ -159,7 +159,9 @@ def _cylinder_geometry(params: LegParameters) -> tuple[np.ndarray, np.ndarray]:
 
 
 def stroke_transmission(params: LegParameters) -> np.ndarray:
-    """cos mu at the two stroke ends of each cylinder, (3, 2) (rows upper, lower, swing; columns min, max).
+    """The transmission cosine cos mu at both stroke ends of each cylinder, (3, 2) (rows: cylinders; columns: min, max).
+
+    Rows are the upper, lower and swing cylinders; columns stroke_min and stroke_max.
 
     |cos mu| = 1 is a dead point; |cos mu| > 1 means the mechanism cannot assemble at that length
     (the dead point lies inside the stroke).

@@ -1,5 +1,7 @@
-"""What a design run writes: the Pareto set (CSV), the front (PNG), each design's parameter YAML,
-URDF and loop sidecar, ``report.md`` and the JSON summary.
+"""What a design run writes: Pareto CSV, front PNG, parameter YAML, URDF, report and JSON summary.
+
+The Pareto set (CSV), the front (PNG), each design's parameter YAML, URDF and loop sidecar,
+``report.md`` and the JSON summary.
 
 Every file is written atomically (:func:`leg_pin._atomic.write_atomic` / ``save_figure``). The
 report compares the paper's design with two or three chosen Pareto designs (least peak force,
