@@ -119,13 +119,13 @@ def optimise(
     Raises:
         DesignError: A bad budget or seed.
     """
-    from pymoo.algorithms.moo.nsga2 import NSGA2  # type: ignore[import-untyped]
-    from pymoo.core.evaluator import Evaluator  # type: ignore[import-untyped]
-    from pymoo.core.problem import Problem  # type: ignore[import-untyped]
-    from pymoo.core.termination import NoTermination  # type: ignore[import-untyped]
-    from pymoo.operators.sampling.lhs import LHS  # type: ignore[import-untyped]
-    from pymoo.problems.static import StaticProblem  # type: ignore[import-untyped]
-    from tqdm import tqdm  # type: ignore[import-untyped]
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.evaluator import Evaluator
+    from pymoo.core.problem import Problem
+    from pymoo.core.termination import NoTermination
+    from pymoo.operators.sampling.lhs import LHS
+    from pymoo.problems.static import StaticProblem
+    from tqdm import tqdm
 
     budget = _check_budget(budget)
     seed = _check_seed(seed)
@@ -146,6 +146,10 @@ def optimise(
     show = sys.stderr.isatty() if progress is None else progress
     bar = tqdm(total=budget, unit="design", file=sys.stderr, delay=1.0, disable=not show, desc="design")
     evaluations: list[DesignEvaluation] = []
+
+    def advance(done: int) -> None:
+        bar.update(done)
+
     generations = 0
     interrupted = False
     start = time.perf_counter()
@@ -154,7 +158,7 @@ def optimise(
             pop = algorithm.ask()
             pop = pop[: budget - len(evaluations)]
             try:
-                batch = backend.map(problem, pop.get("X"), bar.update)
+                batch = backend.map(problem, pop.get("X"), advance)
             except BatchInterrupted as stop:
                 evaluations.extend(stop.finished[i] for i in sorted(stop.finished))
                 interrupted = True

@@ -1,10 +1,11 @@
 """The leg's design problem: variables with bounds, the gait set of the objectives, the constraints.
 
 The packaged file ``leg_pin/data/design_problem.yaml`` holds the default problem, each entry
-with its meaning; :func:`load_problem` reads it (or another file of the same form) with
-``yaml.safe_load`` and validates every value. A design is a vector ``x`` of the variables in the
-file's order (SI units, angles in degrees as in the file); :meth:`DesignProblem.parameters`
-turns it into the :class:`~leg_pin.model.params.LegParameters` of that leg.
+with its meaning; :func:`load_problem` reads it (or another file of the same form) with the
+strict YAML loader (:mod:`leg_pin._yaml`: no aliases, no duplicate keys) and validates every
+value. A design is a vector ``x`` of the variables in the file's order (SI units, angles in
+degrees as in the file); :meth:`DesignProblem.parameters` turns it into the
+:class:`~leg_pin.model.params.LegParameters` of that leg.
 """
 
 from __future__ import annotations
@@ -17,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
+from ..._yaml import load_strict_yaml, parse_strict_yaml
 from ...errors import DesignError, ParameterError
 from ...model.params import LegParameters, default_parameters
 from ..hydraulics import CylinderSpec
@@ -409,22 +410,17 @@ def load_problem(path: str | Path | None = None, base: LegParameters | None = No
     from ...errors import ParameterFileError
 
     if path is None:
-        text = resources.files("leg_pin").joinpath("data", DEFAULT_PROBLEM_FILE).read_text()
-        source = DEFAULT_PROBLEM_FILE
-    else:
-        path = Path(path)
-        try:
-            text = path.read_text()
-        except OSError as exc:
-            raise ParameterFileError(f"cannot read design problem file {path}: {exc}") from exc
-        source = str(path)
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ParameterFileError(f"{source}: not valid YAML: {exc}") from exc
-    return problem_from_dict(raw, source, base)
+        text = resources.files("leg_pin").joinpath("data").joinpath(DEFAULT_PROBLEM_FILE).read_text()
+        return problem_from_dict(
+            parse_strict_yaml(text, DEFAULT_PROBLEM_FILE, ParameterFileError), DEFAULT_PROBLEM_FILE, base
+        )
+    raw = load_strict_yaml(path, "design problem file", ParameterFileError)
+    return problem_from_dict(raw, str(path), base)
 
 
 def default_problem_dict() -> dict:
     """The packaged problem file's content as a mapping (to vary in code, then :func:`problem_from_dict`)."""
-    return yaml.safe_load(resources.files("leg_pin").joinpath("data", DEFAULT_PROBLEM_FILE).read_text())
+    from ...errors import ParameterFileError
+
+    text = resources.files("leg_pin").joinpath("data").joinpath(DEFAULT_PROBLEM_FILE).read_text()
+    return parse_strict_yaml(text, DEFAULT_PROBLEM_FILE, ParameterFileError)
