@@ -14,6 +14,7 @@ from pathlib import Path
 
 from ..motion.gait import DIRECTIONS
 from . import _options as opt
+from ._paths import output_file
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -47,12 +48,11 @@ def run(args: argparse.Namespace) -> int:
     from ..model.quadruped_description import load_quadruped_parameters
     from ..motion.trot import TrotSpec
     from ..quadruped.mujoco_stand import simulate_stand, simulate_trot, stand_report, trot_report
-    from ..viewer.recording import check_output_path
     from ..viewer.trot import write_mujoco_trot_page
 
     params = load_quadruped_parameters(args.quadruped_params, leg=opt.leg_parameters(args))
     if args.html is not None:
-        check_output_path(args.html)
+        output_file(args.html, "--html", {"--params": args.params, "--quadruped-params": args.quadruped_params})
     print(stand_report(simulate_stand(args.settle, args.hold, params)))
     if not args.no_trot:
         trot = TrotSpec(args.direction, args.step, args.lift, args.period)

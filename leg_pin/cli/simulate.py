@@ -20,6 +20,7 @@ from pathlib import Path
 
 from ..errors import LegPinValueError
 from . import _options as opt
+from ._paths import output_file
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -49,14 +50,15 @@ def run(args: argparse.Namespace) -> int:
     """
     from ..analysis.virtual_prototype import plot_checks, report, run_check, standard_checks
     from ..motion.gait import FootTrajectory
-    from ..motion.trajectory_csv import check_output_path, write_csv
+    from ..motion.trajectory_csv import write_csv
 
     if args.adams_check and args.csv is not None:
         raise LegPinValueError("--csv writes one gait: leave it out with --adams-check")
     params = opt.leg_parameters(args)
-    for path in (args.csv, args.figure):
+    inputs = {"--params": args.params}
+    for path, option in ((args.csv, "--csv"), (args.figure, "--figure")):
         if path is not None:
-            check_output_path(path)
+            output_file(path, option, inputs)
     if args.adams_check:
         checks = standard_checks(args.instants, params)
     else:

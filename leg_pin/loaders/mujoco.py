@@ -11,13 +11,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..errors import LegPinValueError, ModelFileError, WorkspaceError
+from ..model._files import generated_dir
 from ..model.loader import read_sidecar
 from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, build_leg_mjcf, build_quadruped_mjcf
 from ..model.params import LegParameters
@@ -36,13 +36,7 @@ def mjcf_dir() -> Path:
     Raises:
         ModelFileError: Neither folder holds the files.
     """
-    packaged = resources.files("leg_pin").joinpath("mjcf")
-    if packaged.is_dir() and packaged.joinpath(MJCF_LEG_NAME).is_file():
-        return Path(str(packaged))
-    checkout = Path(__file__).resolve().parents[2] / "mjcf"
-    if checkout.joinpath(MJCF_LEG_NAME).is_file():
-        return checkout
-    raise ModelFileError(f"cannot find {MJCF_LEG_NAME}: looked in {packaged} and {checkout}")
+    return generated_dir("mjcf", MJCF_LEG_NAME)
 
 
 @dataclass

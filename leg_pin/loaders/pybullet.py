@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import LegPinValueError, ModelFileError
+from ..errors import LegPinError, LegPinValueError, ModelFileError
 from ..model.loader import read_sidecar, urdf_dir
 from ..model.quadruped_description import QUADRUPED_URDF_NAME
 from ..model.urdf import URDF_NAME
@@ -120,8 +120,12 @@ def load_pybullet(
     Raises:
         LegPinValueError: Unknown robot name.
         ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
+        LegPinError: PyBullet is not installed (it is the optional extra ``leg_pin[pybullet]``).
     """
-    import pybullet as p
+    try:
+        import pybullet as p
+    except ImportError as exc:
+        raise LegPinError(f"PyBullet is not installed ({exc}): pip install 'leg_pin[pybullet]'") from None
 
     if robot not in ROBOTS:
         raise LegPinValueError(f"robot must be one of {', '.join(ROBOTS)}, got {robot!r}")

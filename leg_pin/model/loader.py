@@ -10,7 +10,6 @@ the two bodies sharing a pin) and the actuated joints. Each loop becomes one
 from __future__ import annotations
 
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +18,7 @@ import pinocchio as pin
 from .._text import read_text_file, short_repr
 from .._yaml import load_strict_yaml
 from ..errors import ModelFileError, ParameterError
+from ._files import generated_dir
 from .description import ACTUATED_JOINTS, FOOT_FRAME, LOOP_CLOSURES, POINT_FRAMES
 from .params import LegParameters, validate
 from .urdf import URDF_NAME, build_urdf
@@ -36,13 +36,7 @@ def urdf_dir() -> Path:
     In an installed wheel the files ship inside the package (``leg_pin/urdf``); in a source
     checkout (editable install) they are the repository's ``urdf/`` folder.
     """
-    packaged = resources.files("leg_pin").joinpath("urdf")
-    if packaged.is_dir() and packaged.joinpath(URDF_NAME).is_file():
-        return Path(str(packaged))
-    checkout = Path(__file__).resolve().parents[2] / "urdf"
-    if checkout.joinpath(URDF_NAME).is_file():
-        return checkout
-    raise ModelFileError(f"cannot find {URDF_NAME}: looked in {packaged} and {checkout}")
+    return generated_dir("urdf", URDF_NAME)
 
 
 @dataclass
