@@ -68,8 +68,12 @@ class _StrictLoader(yaml.SafeLoader):
     def construct_yaml_int(self, node: ScalarNode) -> int:
         try:
             return super().construct_yaml_int(node)
-        except ValueError:  # more digits than Python converts (4300)
-            raise ConstructorError(None, None, "integer with too many digits", node.start_mark) from None
+        except ValueError as exc:
+            # more digits than Python converts (4300), or a malformed one (``!!int 1_0x``)
+            problem = (
+                "integer with too many digits" if "digits" in str(exc) else f"not an integer: {short_repr(node.value)}"
+            )
+            raise ConstructorError(None, None, problem, node.start_mark) from None
 
 
 _StrictLoader.add_constructor("tag:yaml.org,2002:int", _StrictLoader.construct_yaml_int)
@@ -110,6 +114,9 @@ def parse_strict_yaml(text: str, source: str, error: type[LegPinFileError]) -> A
         raise error(f"{source}: not valid YAML: {_one_line(exc)}") from None
     except RecursionError:  # not expected with the depth limit; never let it escape
         raise error(f"{source}: not valid YAML: nesting too deep") from None
+    except (ValueError, TypeError, OverflowError) as exc:
+        # a scalar PyYAML's safe constructors cannot convert (``2001-02-30``, ``!!float abc``)
+        raise error(f"{source}: not valid YAML: a value cannot be read ({short_repr(str(exc))})") from None
     finally:
         if loader is not None:
             loader.dispose()

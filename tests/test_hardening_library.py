@@ -1,8 +1,9 @@
-"""Hardening of the library's inputs and file writes (issue 11, library-level classes 5-11).
+"""The library under bad input: how it writes files and what it accepts to read.
 
-Each class of the issue has its tests here: 5 replacing files, 6 signals during a write, 7 input
-files that are not text, 8 YAML abuse, 9 CSV details, 10 physics of loaded URDFs, 11 API gaps;
-plus a property test over mutated parameter files and the "holds already" guarantees.
+Grouped by kind of abuse: replacing files, signals during a write, input files that are not
+text, YAML abuse, CSV details, the physics of loaded URDFs, gaps of the parameter API; plus a
+property test over mutated parameter files and the guarantees that held before (YAML tags
+refused, XML entities inert, concurrent writers leaving one complete file).
 """
 
 from __future__ import annotations
@@ -329,10 +330,10 @@ def test_alias_bomb_is_refused_at_once(tmp_path):
     lines += [f"a{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * 9) + "]" for k in range(1, 10)]
     path = tmp_path / "bomb.yaml"
     path.write_text("\n".join(lines) + "\n")
-    started = time.perf_counter()
-    with pytest.raises(ParameterFileError, match="anchors"):
+    with pytest.raises(ParameterFileError, match="anchors") as refused:
         load_parameters(path)
-    assert time.perf_counter() - started < 1.0
+    # refused at the first anchor, on line 1: nothing was expanded (a bomb of 9^10 nodes)
+    assert "(line 1, " in str(refused.value), str(refused.value)
 
 
 def test_size_cap_and_many_unknown_keys(tmp_path):

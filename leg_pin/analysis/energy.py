@@ -23,7 +23,7 @@ Trot bookkeeping (the paper gives only "walking period 1 s"):
   diagonal pairs half a period apart. The power of every leg is then the same T-periodic
   function of time, shifted by 0 or T/2, and the integral of a T-periodic function over any
   window of length T is the same. So each leg contributes the same integral and PE is 4 times
-  the integral of one leg over [0, T] (``tests/test_energy.py`` checks this by evaluating the
+  the integral of one leg over [0, T] (``tests/analysis/test_energy.py`` checks this by evaluating the
   legs at phase-shifted instants). A real robot's right legs are mirror images of the left
   ones; in lateral walking they would run the mirrored path, which this index does not model.
 * By default the integrand is |tau ldot| per cylinder: a valve-controlled hydraulic cylinder

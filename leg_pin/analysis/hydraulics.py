@@ -204,7 +204,7 @@ def supply_energy(ldot, weights, cylinder: CylinderSpec | None = None) -> np.nda
 
     Returns:
         (3,) [J]. Q = A ldot is linear on each side of ldot = 0, so its kinks are mild; the rule's
-        accuracy is that of :func:`leg_pin.analysis.energy.abs_integral`.
+        accuracy is that of :func:`leg_pin.motion.quadrature.abs_integral`.
     """
     from ..motion.quadrature import abs_integral
 

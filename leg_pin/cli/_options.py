@@ -175,15 +175,20 @@ def add_quadruped_params_option(parser: Parser) -> None:
     )
 
 
-def add_model_option(parser: Parser, default: str = "hand") -> None:
+def add_model_option(parser: Parser, default: str = "hand", timed: bool = True) -> None:
     """Add ``--model``, one of the dynamics registry's models.
 
     Args:
         parser: An ``argparse`` parser or argument group.
         default: The default model's registry name.
+        timed: Offer the models that simulate in time (they need a time series of samples);
+            ``False`` for commands that evaluate models on quadrature nodes or scattered samples.
     """
     parser.add_argument(
-        "--model", choices=available_models(), default=default, help="dynamics model (default %(default)s)"
+        "--model",
+        choices=available_models(timed=timed),
+        default=default,
+        help="dynamics model (default %(default)s)",
     )
 
 

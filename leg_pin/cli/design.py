@@ -17,12 +17,13 @@ import json
 import sys
 from pathlib import Path
 
-from ..analysis.design.backends import CONNECT_TIMEOUT_S, DaskBackend, LocalBackend
-from ..analysis.design.optimise import optimise
-from ..analysis.design.outputs import write_outputs
+from ..analysis.design.backends import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, MAX_WORKERS, DaskBackend, LocalBackend
+from ..analysis.design.optimise import MAX_BUDGET, optimise
+from ..analysis.design.outputs import FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
 from ..analysis.design.problem import load_problem
 from ..errors import DesignError
 from ._options import add_params_option, leg_parameters
+from ._paths import output_folder
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,9 +32,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The parser to extend.
     """
-    parser.add_argument("--budget", type=int, default=480, help="design evaluations, >= 1 (default %(default)s)")
+    parser.add_argument(
+        "--budget", type=int, default=480, help=f"design evaluations, 1..{MAX_BUDGET} (default %(default)s)"
+    )
     parser.add_argument("--seed", type=int, default=0, help="seed of the optimiser, >= 0 (default %(default)s)")
-    parser.add_argument("--workers", type=int, default=None, help="local worker processes (default: every core)")
+    parser.add_argument(
+        "--workers", type=int, default=None, help=f"local worker processes, 1..{MAX_WORKERS} (default: every core)"
+    )
     parser.add_argument(
         "--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address (tcp://host:8786) instead of local"
     )
@@ -41,7 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--connect-timeout",
         type=float,
         default=CONNECT_TIMEOUT_S,
-        help="seconds allowed to reach the scheduler (default %(default)s)",
+        help=f"seconds allowed to reach the scheduler, (0, {MAX_CONNECT_TIMEOUT_S:g}] (default %(default)s)",
     )
     parser.add_argument("--out", type=Path, default=Path("out/design"), help="output folder (default %(default)s)")
     parser.add_argument("--problem", type=Path, default=None, help="design problem YAML (default: the packaged one)")
@@ -71,8 +76,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         if args.scheduler is not None and args.workers is not None:
             raise DesignError("--workers applies to the local pool; with --scheduler the cluster's workers are used")
-        if not args.connect_timeout > 0:
-            raise DesignError(f"--connect-timeout = {args.connect_timeout!r} breaks the limit > 0 s")
+        output_folder(args.out, "--out", (PARETO_CSV, FRONT_PNG, REPORT_NAME), {"--params": args.params})
         base = leg_parameters(args) if args.params is not None else None
         problem = load_problem(args.problem, base)
         if args.scheduler is not None:

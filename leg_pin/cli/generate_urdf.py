@@ -13,6 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..errors import OutputPathError
 from . import _options as opt
 from ._paths import output_folder
 
@@ -62,14 +63,16 @@ def run(args: argparse.Namespace) -> int:
             return 1
         print(f"{args.out}, {mjcf_out}: up to date")
         return 0
-    output_folder(args.out, "--out", (), {"--params": args.params, "--quadruped-params": args.quadruped_params})
-    if args.mjcf_out is not None:
-        output_folder(
-            args.mjcf_out, "--mjcf-out", (), {"--params": args.params, "--quadruped-params": args.quadruped_params}
-        )
+    inputs = {"--params": args.params, "--quadruped-params": args.quadruped_params}
+    # --out and an explicit --mjcf-out must exist (the generator never guesses a repository's
+    # layout); the default mjcf/ beside --out is created when missing.
+    output_folder(args.out, "--out", (), inputs)
+    output_folder(mjcf_out, "--mjcf-out", (), inputs)
+    for folder, option in ((args.out, "--out"), (args.mjcf_out, "--mjcf-out")):
+        if folder is not None and not folder.is_dir():
+            raise OutputPathError(f"cannot write {option} {folder}: output folder {folder} does not exist")
+    mjcf_out.mkdir(exist_ok=True)
     written = write_files(args.out, params, quadruped)
-    if args.mjcf_out is None:
-        mjcf_out.mkdir(exist_ok=True)  # the default sibling of an existing --out folder
     for path in [*written, *write_mjcf_files(mjcf_out, params, quadruped)]:
         print(f"wrote {path}")
     return 0

@@ -31,7 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     defaults = StudySettings()
     opt.add_out_option(parser, "out/study", "figures and report.md (created)")
-    opt.add_model_option(parser)
+    opt.add_model_option(parser, timed=False)  # the sweeps evaluate scattered instants
     parser.add_argument(
         "--peak-instants",
         "--peak-samples",

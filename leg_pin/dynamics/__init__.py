@@ -4,7 +4,9 @@
   f_ground, *, t=None) -> DynamicsResult`` with ``tau``, ``lengths``, ``ldot``, ``lddot``);
 * :func:`get_model`, :func:`register_model`, :func:`available_models`: the registry;
 * ``"hand"``: the hand-derived Lagrangian model (:mod:`leg_pin.dynamics.lagrangian`, the paper's
-  method); ``"pinocchio"``: the constrained model on the URDF (:mod:`leg_pin.dynamics.pinocchio_model`).
+  method); ``"pinocchio"``: the constrained model on the URDF (:mod:`leg_pin.dynamics.pinocchio_model`);
+  ``"mujoco"``: the virtual prototype, a forward simulation with servoed cylinders
+  (:mod:`leg_pin.dynamics.mujoco_model`).
 
 Nothing here caches models or results at module level: a caller keeps the model it built
 (``get_model(name, params)`` or a :class:`LegDynamics`) as long as it needs it.
@@ -17,10 +19,10 @@ Adding a model
        :class:`~leg_pin.dynamics.base.DynamicsResult` (hip frame, SI units, forces > 0 pushing the
        cylinders apart, in the order of :data:`CYLINDERS`). ``t`` [s] is for models that
        simulate in time; algebraic models ignore it. Put the class in its own module of this
-       package (e.g. ``leg_pin/dynamics/mujoco_model.py``); it may import only from
-       :mod:`leg_pin.model` and :mod:`leg_pin.dynamics` (the layer contract).
-    2. A built-in model adds one line to ``registry._BUILTIN``, e.g.
-       ``"mujoco": "leg_pin.dynamics.mujoco_model:MujocoModel"``: the module is imported on the
+       package (as ``leg_pin/dynamics/mujoco_model.py``); it may import only from
+       :mod:`leg_pin.model`, :mod:`leg_pin.loaders` and :mod:`leg_pin.dynamics` (the layer contract).
+    2. A built-in model adds one line to ``registry._BUILTIN``, as
+       ``"mujoco": "leg_pin.dynamics.mujoco_model:MujocoModel"`` does: the module is imported on the
        first ``get_model("mujoco")``, so looking up another model never imports MuJoCo. A model
        outside the package registers at run time::
 
@@ -29,7 +31,7 @@ Adding a model
 
        Names are lower-case identifiers; registering a taken name raises
        :class:`~leg_pin.errors.DynamicsModelError` unless ``replace=True``.
-    3. Test it against ``"hand"`` through the interface, as ``tests/test_registry.py`` does for
+    3. Test it against ``"hand"`` through the interface, as ``tests/dynamics/test_registry.py`` does for
        ``"pinocchio"`` (same tau, lengths, ldot, lddot on random reachable motions; a varied leg).
 """
 

@@ -2,8 +2,8 @@
 
 A dynamics model turns a foot motion (positions, velocities, accelerations and the ground's force
 on the foot, in the hip frame) into the three cylinder forces and the cylinder motion. The
-hand-derived Lagrangian model, the Pinocchio constrained model and any later model (e.g. a MuJoCo
-simulation) implement :class:`DynamicsModel`; :mod:`leg_pin.dynamics.registry` finds them by
+hand-derived Lagrangian model, the Pinocchio constrained model and the MuJoCo virtual prototype
+(a forward simulation) implement :class:`DynamicsModel`; :mod:`leg_pin.dynamics.registry` finds them by
 name.
 """
 

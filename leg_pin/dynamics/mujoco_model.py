@@ -2,14 +2,15 @@
 
 The leg of ``mjcf/hybrid_leg.xml`` (hip fixed, loops as site connects) is simulated forward in
 time. Its three cylinders are **position-servoed** along the gait's cylinder lengths by the MJCF's
-``*_servo`` actuators (kp = 1e8 N/m, kv = 1e5 N s/m, target velocity fed through the control so the
-damping acts on the tracking error only); the force actuators stay at zero and no force from
+``*_servo`` actuators (kp = :data:`~leg_pin.model.mjcf.SERVO_KP_N_PER_M` = 1e9 N/m, kv =
+:data:`~leg_pin.model.mjcf.SERVO_KV_N_S_PER_M` = 1e6 N s/m, target velocity fed through the control
+so the damping acts on the tracking error only); the force actuators stay at zero and no force from
 leg_pin's dynamics models is fed forward: the recorded cylinder forces are the servo forces MuJoCo
 needs to make the leg follow the path. The stance load is an external force on the foot body (at
 the foot point I, its centre of mass).
 
-Set-up (documented numbers, see :mod:`leg_pin.model.mjcf`): timestep <= 1e-4 s (each sample
-interval split into equal steps no longer than that), semi-implicit Euler, Newton solver at
+Set-up (documented numbers, see :mod:`leg_pin.model.mjcf`): timestep <= :data:`~leg_pin.model.mjcf.TIMESTEP_S`
+= 5e-5 s (each sample interval split into equal steps no longer than that), semi-implicit Euler, Newton solver at
 tolerance 1e-12, loop ``solref`` = (2e-4 s, 1), ``solimp`` d = 0.9999. Targets between samples:
 cubic Hermite interpolation of the foot path (p, v), then the analytic inverse kinematics. The
 initial state is the closed configuration of the first sample with its joint velocities. With
@@ -25,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._samples import sample_array
 from ..errors import DynamicsModelError, SimulationError
 from ..loaders.mujoco import MujocoRobot, mujoco_from_parameters
 from ..model.description import ACTUATED_JOINTS, joint_values
@@ -35,6 +37,9 @@ from .base import DynamicsResult
 
 #: Largest loop gap tolerated during a simulation before it is declared diverged [m].
 MAX_LOOP_GAP_M = 1e-3
+#: Most MuJoCo steps one simulation may take, settling included (about 80 s of simulated leg time at
+#: the default step, a few minutes of wall time): every accepted input finishes in bounded time.
+MAX_STEPS = 1_600_000
 #: Tolerance of the periodicity check of a sample sequence (p and v, first vs last sample).
 PERIODIC_ATOL = 1e-9
 
@@ -91,14 +96,8 @@ def _hermite(t: np.ndarray, p: np.ndarray, v: np.ndarray, tq: np.ndarray) -> np.
 
 
 def _as_samples(name: str, value, n: int) -> np.ndarray:
-    array = np.asarray(value, dtype=float)
-    if array.ndim == 1:
-        array = array[None, :]
-    if array.shape != (n, 3):
-        raise DynamicsModelError(f"{name}: expected shape ({n}, 3), got {array.shape}")
-    if not np.isfinite(array).all():
-        raise DynamicsModelError(f"{name}: non-finite values")
-    return array
+    """A finite (n, 3) sample array (see :func:`leg_pin._samples.sample_array`), else a model error."""
+    return sample_array(value, 3, name, n, error=DynamicsModelError)
 
 
 class MujocoModel:
@@ -226,6 +225,13 @@ class MujocoModel:
         l_stance = m.actuator_biasprm[servo, 0] / kp
         # sub-step grid: each interval split into equal steps <= max_timestep_s
         counts = np.ceil(np.diff(t) / self.max_timestep_s - 1e-9).astype(int)
+        steps = int(counts.sum()) * (1 + self.settle_cycles)
+        if steps > MAX_STEPS:
+            raise DynamicsModelError(
+                f"simulating t = {t[0]:g}..{t[-1]:g} s at steps of at most {self.max_timestep_s:g} s takes {steps} "
+                f"MuJoCo steps (settling included), more than the limit MAX_STEPS = {MAX_STEPS} "
+                f"({MAX_STEPS * self.max_timestep_s:g} s of simulated time)"
+            )
         steps_h = np.repeat(np.diff(t) / counts, counts)
         start = np.repeat(np.arange(n - 1), counts)
         offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)

@@ -31,9 +31,11 @@ _BUILTIN: dict[str, str] = {
     "mujoco": "leg_pin.dynamics.mujoco_model:MujocoModel",
 }
 _FACTORIES: dict[str, ModelFactory | str] = dict(_BUILTIN)
+#: Models that simulate in time: their ``inverse_dynamics`` needs the sample instants ``t``.
+_TIMED: set[str] = {"mujoco"}
 
 
-def register_model(name: str, factory: ModelFactory | str, *, replace: bool = False) -> None:
+def register_model(name: str, factory: ModelFactory | str, *, replace: bool = False, timed: bool = False) -> None:
     """Register a dynamics model under ``name``.
 
     Args:
@@ -41,6 +43,8 @@ def register_model(name: str, factory: ModelFactory | str, *, replace: bool = Fa
         factory: ``factory(params) -> DynamicsModel``, or ``"module:attribute"`` naming one
             (imported on first use).
         replace: Allow replacing an existing registration.
+        timed: The model simulates in time (its ``inverse_dynamics`` needs ``t``), so analyses that
+            evaluate it on quadrature nodes or scattered samples cannot use it.
 
     Raises:
         DynamicsModelError: A bad name, or the name is taken and ``replace`` is false.
@@ -49,19 +53,39 @@ def register_model(name: str, factory: ModelFactory | str, *, replace: bool = Fa
         raise DynamicsModelError(f"model name must be a lower-case identifier, got {name!r}")
     if name in _FACTORIES and not replace:
         raise DynamicsModelError(f"a dynamics model named {name!r} is already registered")
+    if isinstance(factory, str):
+        module, colon, attribute = factory.partition(":")
+        if not (colon and all(part.isidentifier() for part in module.split(".")) and attribute.isidentifier()):
+            raise DynamicsModelError(f"model factory must be 'package.module:attribute', got {factory!r}")
+    elif not callable(factory):
+        raise DynamicsModelError(f"model factory must be callable or 'package.module:attribute', got {factory!r}")
     _FACTORIES[name] = factory
+    if timed:
+        _TIMED.add(name)
+    else:
+        _TIMED.discard(name)
 
 
-def available_models() -> tuple[str, ...]:
-    """Names of the registered dynamics models, in registration order."""
-    return tuple(_FACTORIES)
+def available_models(*, timed: bool = True) -> tuple[str, ...]:
+    """Names of the registered dynamics models, in registration order.
+
+    Args:
+        timed: Include the models that simulate in time (they need the sample instants ``t``);
+            ``False`` lists only the algebraic models, usable on any set of samples.
+    """
+    return tuple(name for name in _FACTORIES if timed or name not in _TIMED)
 
 
 def _resolve(name: str) -> ModelFactory:
     factory = _FACTORIES[name]
     if isinstance(factory, str):
         module, _, attribute = factory.partition(":")
-        factory = getattr(importlib.import_module(module), attribute)
+        try:
+            factory = getattr(importlib.import_module(module), attribute)
+        except (ImportError, AttributeError, ValueError) as exc:
+            raise DynamicsModelError(
+                f"dynamics model {name!r}: cannot import its factory {_FACTORIES[name]!r}: {exc}"
+            ) from exc
         _FACTORIES[name] = factory
     return factory
 

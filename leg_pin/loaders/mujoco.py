@@ -16,16 +16,19 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import LegPinValueError, ModelFileError, WorkspaceError
+from .._text import read_text_file
+from ..errors import ModelFileError, WorkspaceError
 from ..model._files import generated_dir
 from ..model.loader import read_sidecar
 from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, build_leg_mjcf, build_quadruped_mjcf
 from ..model.params import LegParameters
 from ..model.quadruped_description import QuadrupedParameters
-from ._files import robot_files
+from ._files import check_robot, robot_files
 
 #: Robot name -> MJCF file name.
 MJCF_ROBOTS = {"leg": MJCF_LEG_NAME, "quadruped": MJCF_QUADRUPED_NAME}
+#: Largest MJCF file read [bytes] (the quadruped's is about 0.2 MB).
+MAX_MJCF_BYTES = 32 * 1024 * 1024
 #: Largest loop gap accepted at ``qpos0`` [m].
 ASSEMBLY_TOLERANCE_M = 1e-9
 
@@ -99,14 +102,9 @@ def load_mujoco(robot: str = "leg", path: str | Path | None = None) -> MujocoRob
         LegPinValueError: Unknown robot name.
         ModelFileError: A missing file, one MuJoCo cannot compile, or loops open at ``qpos0``.
     """
-    if robot not in MJCF_ROBOTS:
-        raise LegPinValueError(f"robot must be one of {', '.join(MJCF_ROBOTS)}, got {robot!r}")
+    check_robot(robot)
     file = Path(path) if path is not None else mjcf_dir() / MJCF_ROBOTS[robot]
-    try:
-        xml = file.read_text()
-    except OSError as exc:
-        raise ModelFileError(f"cannot read MJCF file {file}: {exc}") from exc
-    return _assemble(xml, str(file))
+    return _assemble(read_text_file(file, "MJCF file", ModelFileError, MAX_MJCF_BYTES), str(file))
 
 
 def mujoco_from_parameters(
@@ -123,8 +121,7 @@ def mujoco_from_parameters(
         WorkspaceError: The stance pose is outside the leg's workspace (the leg cannot be assembled).
         ModelFileError: MuJoCo cannot compile the model, or its loops are open at ``qpos0``.
     """
-    if robot not in MJCF_ROBOTS:
-        raise LegPinValueError(f"robot must be one of {', '.join(MJCF_ROBOTS)}, got {robot!r}")
+    check_robot(robot)
     try:
         xml = build_leg_mjcf(params) if robot == "leg" else build_quadruped_mjcf(quadruped)
     except WorkspaceError as exc:

@@ -16,13 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import LegPinError, LegPinValueError, ModelFileError
-from ..model.loader import read_sidecar, urdf_dir
-from ..model.quadruped_description import QUADRUPED_URDF_NAME
-from ..model.urdf import URDF_NAME
+from ..errors import LegPinError, ModelFileError
+from ..model.loader import read_sidecar
+from ._files import check_robot, robot_files
 
-#: Robot name -> URDF file name.
-ROBOTS = {"leg": URDF_NAME, "quadruped": QUADRUPED_URDF_NAME}
 #: Largest force a loop constraint may apply [N]: far above any pin force of the leg (PyBullet's
 #: default of 500 N would let the loops open under the stance load).
 LOOP_MAX_FORCE_N = 1.0e7
@@ -127,15 +124,30 @@ def load_pybullet(
     except ImportError as exc:
         raise LegPinError(f"PyBullet is not installed ({exc}): pip install 'leg_pin[pybullet]'") from None
 
-    if robot not in ROBOTS:
-        raise LegPinValueError(f"robot must be one of {', '.join(ROBOTS)}, got {robot!r}")
-    path = Path(urdf_path) if urdf_path is not None else urdf_dir() / ROBOTS[robot]
+    check_robot(robot)
+    path = Path(urdf_path) if urdf_path is not None else robot_files(robot)[0]
     if not path.is_file():
         raise ModelFileError(f"URDF file {path} does not exist")
     sidecar = read_sidecar(path.with_suffix(".loops.yaml"))
+    for (a, b), kind in zip(sidecar.closed_loop, sidecar.types, strict=True):
+        if kind != "3d":
+            raise ModelFileError(
+                f"loop sidecar of {path}: loop {a} -- {b} is of type {kind!r}; PyBullet's point-to-point "
+                "constraint closes 3d (point) loops only"
+            )
     owns = client is None
     if client is None:
         client = p.connect(p.DIRECT)
+    try:
+        return _load(p, client, owns, robot, path, sidecar, base_position_m)
+    except BaseException:
+        if owns:  # never leave a client this call connected behind
+            p.disconnect(physicsClientId=client)
+        raise
+
+
+def _load(p, client: int, owns: bool, robot: str, path: Path, sidecar, base_position_m) -> PyBulletRobot:
+    """Load the URDF into ``client``, switch off the default motors and close the loops."""
     body = p.loadURDF(
         str(path),
         basePosition=[float(v) for v in base_position_m],

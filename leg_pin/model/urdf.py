@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .._atomic import write_atomic
+from ..errors import OutputPathError
 from .description import ACTUATED_JOINTS, LOOP_CLOSURES, MATERIALS, Inertial, Joint, Link, Visual, build_tree
 from .params import LegParameters, default_parameters
 from .quadruped_description import (
@@ -221,7 +222,7 @@ def write_files(
     """Generate every description file into ``out_dir`` (which must exist)."""
     out_dir = Path(out_dir)
     if not out_dir.is_dir():
-        raise FileNotFoundError(f"output folder {out_dir} does not exist")
+        raise OutputPathError(f"output folder {out_dir} does not exist")
     written = []
     for name, text in generated_files(params, quadruped).items():
         write_atomic(out_dir / name, text)

@@ -73,6 +73,11 @@ class TrotSpec:
             bounds["weight_n"] = ("weight m g", Bound(0.0, MAX_WEIGHT_N, "N", lo_open=True))
         for name, (what, bound) in bounds.items():
             object.__setattr__(self, name, checked_number(getattr(self, name), name, what, bound, TrotError))
+        if not self.weight * self.distance_m > 0.0:  # both > 0, but their product can underflow
+            raise TrotError(
+                f"weight m g = {self.weight!r} N times step length lambda = {self.distance_m!r} m underflows to 0: "
+                "the energy index divides by it (use values that are not both tiny)"
+            )
 
     @property
     def weight(self) -> float:

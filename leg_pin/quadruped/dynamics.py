@@ -40,8 +40,8 @@ that only translates acts on the legs like a change of gravity, g -> g - a_trunk
 this), which is how the trunk's stop-and-go acceleration changes the peak forces and eta.
 
 Energy. PE = sum over the four legs and three cylinders of int_0^T |tau l_dot| dt over one period
-with the quadrature of :func:`leg_pin.analysis.energy.quadrature` and the kink-aware
-:func:`leg_pin.analysis.energy.abs_integral` (the same rule and nodes as the single-leg energy index: its
+with the quadrature of :func:`leg_pin.motion.quadrature.quadrature` and the kink-aware
+:func:`leg_pin.motion.quadrature.abs_integral` (the same rule and nodes as the single-leg energy index: its
 segment edges, the touchdowns and mid-stances, are where the trunk's acceleration jumps too).
 eta = PE / (m g L1) with m g = ``trot.weight`` and L1 = lambda (the single-leg bookkeeping of
 :mod:`leg_pin.analysis.energy`); ``eta_travelled`` divides by the distance the trunk really covers per period
@@ -55,6 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from ..dynamics._block_triangular import condition_estimate, inverse_small
 from ..dynamics.pinocchio_model import SINGULAR_CONDITION, LegDynamics, rnea_batch
 from ..errors import LegPinError, QuadrupedMotionError, SingularityError
 from ..model.kinematics import CYLINDERS
@@ -266,17 +267,18 @@ class QuadrupedDynamics:
             rows = slice(k * n, (k + 1) * n)
             z = traj.z_map[rows]  # (N, 15, 3): qdot_leg = Z v_foot (single-leg hip axes)
             gv = z[:, self.cylinder_idx_v]  # l_dot = GV v_foot
-            cond = np.linalg.cond(gv)
+            gv_inv = inverse_small(gv)
+            cond = condition_estimate(gv, gv_inv)  # the single leg's estimate and threshold
             bad = ~(cond <= SINGULAR_CONDITION)
             if bad.any():
                 i = int(np.flatnonzero(bad)[0])
                 raise SingularityError(
                     f"{leg} leg, sample {i} (t = {motion.t[i]:.6g} s), foot point "
                     f"{np.round(motion.feet[leg].p[i], 6).tolist()} m: the actuation map GV = d l / d p is singular "
-                    f"(condition number {cond[i]:.3e} > {SINGULAR_CONDITION:g})"
+                    f"(condition estimate max|GV| max|GV^-1| = {cond[i]:.3e} > {SINGULAR_CONDITION:g})"
                 )
             zb = (b[:, self.leg_idx_v[leg]][:, None, :] @ z)[:, 0]  # (Z^T b)^T, (N, 3)
-            tau[:, k] = np.linalg.solve(np.swapaxes(gv, 1, 2), zb[:, :, None])[:, :, 0]  # GV^T tau = Z^T b
+            tau[:, k] = (zb[:, None, :] @ gv_inv)[:, 0]  # GV^T tau = Z^T b, so tau^T = (Z^T b)^T GV^-1
             ldot[:, k] = traj.qdot[rows][:, self.cylinder_idx_v]
         return QuadrupedDynamicsResult(
             motion=motion,
@@ -387,7 +389,7 @@ def trot_dynamics(
 
     Peaks: over :func:`leg_pin.quadruped.trot.peak_instants` (a uniform grid of ``peak_samples`` instants per
     period plus the one-sided states at the switch instants, so every leg's touchdown and lift-off
-    are sampled exactly). Energy: on the ``energy_samples`` nodes of :func:`leg_pin.analysis.energy.quadrature`.
+    are sampled exactly). Energy: on the ``energy_samples`` nodes of :func:`leg_pin.motion.quadrature.quadrature`.
     Wrench statistics: on the uniform grid (one consistent state per instant).
 
     Args:

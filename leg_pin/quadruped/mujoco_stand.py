@@ -9,7 +9,7 @@ forward.
   the trunk height change, the sum of the four vertical contact forces against m g, and each
   cylinder's servo force against leg_pin's whole-robot static forces
   (:func:`whole_robot_static_forces`, the free-flyer inverse dynamics of
-  :mod:`leg_pin.quadruped.dynamics` with each foot carrying m g / 4).
+  :mod:`leg_pin.quadruped.dynamics` with the front and hind foot loads that balance the robot).
 * :func:`simulate_trot`: targets along each leg's trot foot path in its hip frame
   (:func:`leg_pin.quadruped.trot.trot_motion`, trunk moving), contacts doing the rest: how far the
   trunk goes, how much the stance feet slip, how much the trunk tips, the peak servo forces against
@@ -18,6 +18,7 @@ forward.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -28,7 +29,7 @@ from ..errors import SimulationError
 from ..loaders.mujoco import MujocoRobot, load_mujoco, mujoco_from_parameters
 from ..model.description import ACTUATED_JOINTS, joint_values
 from ..model.kinematics import inverse_kinematics
-from ..model.quadruped import ClosedLoopQuadruped, load_quadruped
+from ..model.quadruped import ClosedLoopQuadruped, load_quadruped, quadruped_from_parameters
 from ..model.quadruped_description import (
     LEG_NAMES,
     MIRROR_Y,
@@ -84,7 +85,7 @@ def whole_robot_static_forces(params: QuadrupedParameters | None = None) -> tupl
         the vertical foot loads, (4,) [N].
     """
     params = params or load_quadruped_parameters()
-    dynamics = QuadrupedDynamics()
+    dynamics = QuadrupedDynamics(quadruped_from_parameters(params))
     front = np.array([leg[1] == "f" for leg in LEG_NAMES], dtype=float)
     quarter = params.robot_weight / 4
     trial = np.array([np.full(4, quarter), np.full(4, quarter) + front, np.full(4, quarter) + (1 - front)])
@@ -137,6 +138,27 @@ class _Quadruped:
             )
 
 
+#: Documented bounds of the simulated spans [s] (the quadruped steps at about 10,000 steps per
+#: simulated second on the development machine, so these keep a run within minutes).
+MAX_SETTLE_S = 10.0
+MAX_HOLD_S = 30.0
+#: Most trot periods a run may simulate (any positive number up to it).
+MAX_PERIODS = 20.0
+#: Targets of the standing test: trunk height change [m], vertical force error, cylinder force error.
+STAND_TARGETS = (1e-3, 5e-3, 1e-2)
+
+
+def _span(value: float, lo: float, hi: float, what: str, unit: str, lo_open: bool = False) -> float:
+    """Check one simulated span; a bad value raises naming the value and its range."""
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if ok:
+        ok = (lo < value if lo_open else lo <= value) and value <= hi
+    if not ok:
+        left = "(" if lo_open else "["
+        raise SimulationError(f"{what} = {value!r} {unit}: must be a finite number in {left}{lo:g}, {hi:g}] {unit}")
+    return float(value)
+
+
 @dataclass(frozen=True)
 class StandResult:
     """The quadruped standing in MuJoCo (samples every SAMPLE_S over the hold).
@@ -184,6 +206,16 @@ class StandResult:
         scale = np.abs(self.static_tau).max(axis=1, keepdims=True)
         return np.abs(self.tau - self.static_tau).max(axis=0) / scale
 
+    @property
+    def meets_targets(self) -> bool:
+        """Trunk height within 1 mm, contact forces within 0.5 % of m g, cylinders within 1 %."""
+        height, force, cylinder = STAND_TARGETS
+        return bool(
+            self.height_change_m <= height
+            and self.vertical_force_error <= force
+            and self.cylinder_force_error.max() <= cylinder
+        )
+
 
 def simulate_stand(
     settle_s: float = 1.0, hold_s: float = 5.0, params: QuadrupedParameters | None = None
@@ -200,6 +232,8 @@ def simulate_stand(
     """
     import mujoco
 
+    settle_s = _span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
+    hold_s = _span(hold_s, 0.0, MAX_HOLD_S, "hold time hold_s", "s", lo_open=True)
     params = params or load_quadruped_parameters()
     robot = mujoco_from_parameters(quadruped=params, robot="quadruped")
     q = _Quadruped(robot)
@@ -318,6 +352,8 @@ def simulate_trot(
     """
     import mujoco
 
+    periods = _span(periods, 0.0, MAX_PERIODS, "trot periods", "periods", lo_open=True)
+    settle_s = _span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
     params = params or load_quadruped_parameters()
     robot = mujoco_from_parameters(quadruped=params, robot="quadruped")
     q = _Quadruped(robot)
@@ -367,7 +403,7 @@ def simulate_trot(
     wall = time.perf_counter() - began
     samples = np.arange(n) * per_sample
     stance = np.stack([motion.feet[leg].stance[samples] for leg in LEG_NAMES], axis=1)
-    peaks = trot_dynamics(trot).peak_tau_n
+    peaks = trot_dynamics(trot, QuadrupedDynamics(quadruped_from_parameters(params))).peak_tau_n
     return TrotResult(
         trot=trot,
         t=np.arange(n) * SAMPLE_S,

@@ -60,7 +60,7 @@ def _with(problem, **values):
 
 def test_paper_design_measures_and_its_lower_dead_point(problem):
     e = evaluate_design(problem, problem.baseline_x())
-    # the paper's leg: peak 12.5 kN, 26 % hydraulic margin at the 0.9 m step (issue 12's measurements)
+    # the paper's leg: peak 12.5 kN, 26 % hydraulic margin at the 0.9 m step (measured before the optimiser existed)
     assert_close(e.metrics["peak_force_n"], 12500.0, rtol=0.01, what="paper's peak force")
     assert_close(e.metrics["min_hydraulic_margin"], 0.26, atol=0.01, what="paper's hydraulic margin")
     # l6 - l5 = stroke_min: the lower cylinder's dead point sits on its stroke end (cos mu = -1, G = 1)

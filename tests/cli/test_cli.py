@@ -37,7 +37,9 @@ TEN_SUBCOMMANDS = {
     "bench",
 }
 
-#: sha256 of the CSVs the pre-refactor scripts/gait.py wrote (the scripts' public contract).
+#: sha256 of the CSVs scripts/gait.py writes (the scripts' public contract): the hand model's are the
+#: pre-refactor script's, byte for byte; the Pinocchio one was re-recorded when the pantograph block's
+#: inverse changed its last bits (<= 1.3e-15 relative per column against the pre-refactor CSV).
 GAIT_CSV_SHA256 = {
     "validation": ([], "ccac6d535f3b55e07e076f79c999db6ed10d26241934ef66678d8e27a71b0730"),
     "straight": (
@@ -241,7 +243,7 @@ def test_a_changed_leg_gives_other_forces_and_both_models_still_agree(tmp_path, 
     ],
     ids=["unknown-key", "negative-mass"],
 )
-@pytest.mark.parametrize("name", sorted(TEN_SUBCOMMANDS))
+@pytest.mark.parametrize("name", sorted(COMMANDS))
 def test_a_bad_parameter_file_exits_2_naming_the_key(tmp_path, capsys, name, edit, words):
     bad = _leg_file(tmp_path, "bad_leg.yaml", edit)
     extra = {
@@ -249,6 +251,7 @@ def test_a_bad_parameter_file_exits_2_naming_the_key(tmp_path, capsys, name, edi
         "view-quadruped": ["--html", str(tmp_path / "x.html")],
     }
     extra.update({k: ["--out", str(tmp_path / "out")] for k in ("crosscheck", "study", "quadruped", "generate-urdf")})
+    extra["design"] = ["--out", str(tmp_path / "out"), "--quiet", "--no-virtual-prototype"]
     assert main([name, "--params", str(bad), *extra.get(name, [])]) == 2
     line = _one_error_line(capsys.readouterr().err, f"leg-pin {name}: error: ")
     for word in words:

@@ -1,4 +1,4 @@
-"""Issue 11, command level: every bad input gets one clear line and exit 2, no file is half-written
+"""The commands under bad input: every bad input gets one clear line and exit 2, no file is half-written
 or wrongly replaced, nothing is left running.
 
 One test (or a few) per class on the real commands (``python -m leg_pin ...`` in a subprocess):
@@ -318,7 +318,8 @@ def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path
     seconds = time.perf_counter() - start
     previous = page.read_bytes()
     interrupted = 0
-    for fraction in (rng.uniform(0.25, 0.8), rng.uniform(0.8, 1.0), rng.uniform(0.8, 1.0)):
+    # counted from the moment leg_pin's handlers are in place: the first point lands inside the run
+    for fraction in (rng.uniform(0.25, 0.6), rng.uniform(0.8, 1.0), rng.uniform(0.8, 1.0)):
         code, err, children = _signal_during(argv, tmp_path, sig, 0, fraction * seconds)
         _assert_clean_exit(code, err, "view-quadruped", sig, children)
         interrupted += code != 0

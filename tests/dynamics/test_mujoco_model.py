@@ -124,7 +124,7 @@ def test_loaders_read_the_committed_files():
     leg, quadruped = load_mujoco("leg"), load_mujoco("quadruped")
     assert leg.model.nq == 15 and quadruped.model.nq == 7 + 60
     assert leg.loop_gaps().max() <= 1e-9 and quadruped.loop_gaps().max() <= 1e-9
-    with pytest.raises(LegPinError, match="robot must be one of"):
+    with pytest.raises(LegPinError, match="robot .hexapod. is not one of"):
         load_mujoco("hexapod")
 
 

@@ -69,7 +69,7 @@ def test_static_forces_hold_the_foot_and_zero_force_drops_it(params):
 
 
 def test_unknown_robot_is_refused():
-    with pytest.raises(LegPinValueError, match="robot must be one of"):
+    with pytest.raises(LegPinValueError, match="robot .hexapod. is not one of"):
         load_pybullet("hexapod")
 
 

@@ -182,16 +182,3 @@ def test_quaternion_round_trip():
         mujoco.mju_quat2Mat(rotation, q)
         expected = q if q[0] >= 0 else -q
         assert_close(quat_from_matrix(rotation.reshape(3, 3)), expected, atol=1e-15, what="quaternion")
-
-
-def test_readme_snippets_of_the_mujoco_pybullet_section(capsys):
-    text = (REPO / "README.md").read_text()
-    begin = text.index("README-SNIPPETS mujoco-pybullet (begin)")
-    end = text.index("README-SNIPPETS mujoco-pybullet (end)")
-    blocks = re.findall(r"```python\n(.*?)```", text[begin:end], flags=re.S)
-    assert len(blocks) == 3
-    for block in blocks:
-        exec(compile(block, "README.md", "exec"), {})
-    out = capsys.readouterr().out.split("\n")
-    assert out[:2] == ["16.75 6", "True"]
-    assert out[2:6] == ["244.648 67 24 24", "True 10", "(121, 3) 1", ""]

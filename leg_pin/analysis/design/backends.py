@@ -59,6 +59,10 @@ _BROKEN_POOL_HINT = (
 )
 #: Seconds allowed to reach a Dask scheduler.
 CONNECT_TIMEOUT_S = 5.0
+#: Longest accepted time to reach a Dask scheduler [s].
+MAX_CONNECT_TIMEOUT_S = 300.0
+#: Most local worker processes a pool may start.
+MAX_WORKERS = 64
 
 #: Called with the number of designs just finished.
 ProgressCallback = Callable[[int], None]
@@ -160,8 +164,8 @@ class LocalBackend:
         """Check the number of workers; the pool starts on first use (see the class docstring)."""
         if workers is None:
             workers = os.cpu_count() or 1
-        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-            raise DesignError(f"workers = {workers!r} breaks the limit workers >= 1 (an integer)")
+        if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
+            raise DesignError(f"workers = {workers!r} breaks the limit 1 <= workers <= {MAX_WORKERS} (an integer)")
         self.workers = workers
         self.last_worker_cpu_s: dict[WorkerId, float] = {}
         self._pool: ProcessPoolExecutor | None = None
@@ -342,6 +346,14 @@ class DaskBackend:
 
     def __init__(self, address: str | None = None, client: Any = None, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
         """Connect to the scheduler (see the class docstring)."""
+        if (
+            isinstance(timeout_s, bool)
+            or not isinstance(timeout_s, (int, float))
+            or not 0 < timeout_s <= MAX_CONNECT_TIMEOUT_S
+        ):
+            raise DesignError(
+                f"connect timeout = {timeout_s!r} s breaks the limit 0 < timeout <= {MAX_CONNECT_TIMEOUT_S:g} s"
+            )
         from distributed import Client
 
         self._owns = client is None

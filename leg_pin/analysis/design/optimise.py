@@ -83,11 +83,17 @@ class DesignRun:
         return [self.evaluations[i] for i in self.pareto_indices()]
 
 
+#: Most evaluations one run may take (about 5 min on one worker of the development machine).
+MAX_BUDGET = 100_000
+
+
 def _check_budget(budget) -> int:
     if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)):
         raise DesignError(f"budget must be an integer number of evaluations >= 1, got {budget!r}")
     if budget < 1:
         raise DesignError(f"budget = {budget} breaks the limit budget >= 1 (evaluations)")
+    if budget > MAX_BUDGET:
+        raise DesignError(f"budget = {budget} breaks the limit budget <= {MAX_BUDGET} (evaluations)")
     return int(budget)
 
 

@@ -46,7 +46,7 @@ class HyQLeg:
         foot_frame: Name of the foot frame.
         foot_frame_id: Its index in ``model.frames``.
         hip_placement: Hip frame (origin HAA joint, trunk axes) in the model's world frame.
-        geometry: Closed-form leg geometry (:class:`leg_pin.baselines._hyq_kinematics.LegGeometry`).
+        geometry: Closed-form leg geometry (:class:`leg_pin.baselines.hyq._kinematics.LegGeometry`).
         lower_rad: Lower joint limits from the URDF, (3,) [rad].
         upper_rad: Upper joint limits, (3,) [rad].
         effort_limit_nm: URDF effort limits, (3,) [N m] (reported, not enforced).
