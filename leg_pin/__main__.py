@@ -17,6 +17,6 @@ def _early_exit(signum, frame):
 for _sig in (signal.SIGINT, signal.SIGTERM):
     signal.signal(_sig, _early_exit)
 
-from leg_pin.cli import main  # noqa: E402 (after the handlers, so an early Ctrl-C is one line too)
+from leg_pin.cli import console_main  # noqa: E402 (after the handlers, so an early Ctrl-C is one line too)
 
-raise SystemExit(main())
+console_main()

@@ -7,7 +7,7 @@ The same as ``leg-pin bench`` (``python -m leg_pin bench``); ``--help`` lists th
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
 if __name__ == "__main__":  # a spawned worker process re-imports this file: it must not run the command
-    raise SystemExit(main(["bench", *sys.argv[1:]]))
+    console_main(["bench", *sys.argv[1:]])

@@ -7,6 +7,6 @@ The same as ``leg-pin crosscheck`` (``python -m leg_pin crosscheck``); ``--help`
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["crosscheck", *sys.argv[1:]]))
+console_main(["crosscheck", *sys.argv[1:]])

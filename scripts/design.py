@@ -5,7 +5,7 @@ The same as ``leg-pin design`` (``python -m leg_pin design``); ``--help`` lists 
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
 if __name__ == "__main__":  # a spawned worker process re-imports this file: it must not run the command
-    raise SystemExit(main(["design", *sys.argv[1:]]))
+    console_main(["design", *sys.argv[1:]])

@@ -5,6 +5,6 @@ The same as ``leg-pin energy`` (``python -m leg_pin energy``); ``--help`` lists 
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["energy", *sys.argv[1:]]))
+console_main(["energy", *sys.argv[1:]])

@@ -5,6 +5,6 @@ The same as ``leg-pin gait`` (``python -m leg_pin gait``); ``--help`` lists the 
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["gait", *sys.argv[1:]]))
+console_main(["gait", *sys.argv[1:]])

@@ -5,6 +5,6 @@ The same as ``leg-pin generate-urdf`` (``python -m leg_pin generate-urdf``); ``-
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["generate-urdf", *sys.argv[1:]]))
+console_main(["generate-urdf", *sys.argv[1:]])

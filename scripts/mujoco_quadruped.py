@@ -5,6 +5,6 @@ The same as ``leg-pin mujoco-quadruped`` (``python -m leg_pin mujoco-quadruped``
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["mujoco-quadruped", *sys.argv[1:]]))
+console_main(["mujoco-quadruped", *sys.argv[1:]])

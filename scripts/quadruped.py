@@ -5,6 +5,6 @@ The same as ``leg-pin quadruped`` (``python -m leg_pin quadruped``); ``--help`` 
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["quadruped", *sys.argv[1:]]))
+console_main(["quadruped", *sys.argv[1:]])

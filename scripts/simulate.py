@@ -5,6 +5,6 @@ The same as ``leg-pin simulate`` (``python -m leg_pin simulate``); ``--help`` li
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["simulate", *sys.argv[1:]]))
+console_main(["simulate", *sys.argv[1:]])

@@ -5,6 +5,6 @@ The same as ``leg-pin study`` (``python -m leg_pin study``); ``--help`` lists th
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["study", *sys.argv[1:]]))
+console_main(["study", *sys.argv[1:]])

@@ -5,6 +5,6 @@ The same as ``leg-pin view-motion`` (``python -m leg_pin view-motion``); ``--hel
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["view-motion", *sys.argv[1:]]))
+console_main(["view-motion", *sys.argv[1:]])

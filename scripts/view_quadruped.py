@@ -5,6 +5,6 @@ The same as ``leg-pin view-quadruped`` (``python -m leg_pin view-quadruped``); `
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["view-quadruped", *sys.argv[1:]]))
+console_main(["view-quadruped", *sys.argv[1:]])

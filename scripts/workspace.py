@@ -5,6 +5,6 @@ The same as ``leg-pin workspace`` (``python -m leg_pin workspace``); ``--help`` 
 
 import sys
 
-from leg_pin.cli import main
+from leg_pin.cli import console_main
 
-raise SystemExit(main(["workspace", *sys.argv[1:]]))
+console_main(["workspace", *sys.argv[1:]])

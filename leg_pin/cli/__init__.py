@@ -20,12 +20,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 from collections.abc import Sequence
 from types import ModuleType
+from typing import NoReturn
 
 from ..errors import LegPinError, LegPinValueError
-from ._signals import Terminated, signals_unwind
+from ._signals import SIGNALS, Terminated, signals_unwind
 from .commands import COMMANDS
 
 PROG = "leg-pin"
@@ -94,6 +96,22 @@ def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
 
 def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def console_main(argv: Sequence[str] | None = None) -> NoReturn:
+    """Entry point of the ``leg-pin`` command, ``python -m leg_pin`` and ``scripts/*.py``: run, then exit.
+
+    Once the subcommand has returned (its outputs complete, its clean-up done), SIGINT and SIGTERM
+    are ignored while the interpreter shuts down: Python's finalisation would otherwise restore their
+    default action, and a late signal would turn a finished run into a death by that signal.
+
+    Args:
+        argv: The arguments after the program name (default ``sys.argv[1:]``), the subcommand first.
+    """
+    code = main(argv)
+    for sig in SIGNALS:
+        signal.signal(sig, signal.SIG_IGN)
+    sys.exit(code)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
