@@ -99,6 +99,7 @@ import pinocchio as pin
 from .._samples import sample_array
 from ..errors import LegPinError, ModelFileError, ParameterError, SingularityError
 from ..model.configuration import configuration_from_pose
+from ..model.description import reference_angles
 from ..model.kinematics import inverse_kinematics
 from ..model.loader import ClosedLoopLeg, load_leg
 from ..model.params import LegParameters, default_parameters
@@ -335,6 +336,7 @@ class LegDynamics:
         """Set the model up (see the class docstring)."""
         self.leg = leg or load_leg()
         self.params = params or default_parameters()
+        self._reference_angles = reference_angles(self.params)  # the tree's zero pose, kept for every call
         self.num_threads = int(num_threads)
         self.chunk_samples = int(chunk_samples)
         if self.chunk_samples < 1:
@@ -373,7 +375,7 @@ class LegDynamics:
 
     def _reference(self):
         pose = inverse_kinematics(self._reference_feet(), self.params)
-        return pose, configuration_from_pose(self.leg, pose, self.params)
+        return pose, configuration_from_pose(self.leg, pose, self.params, self._reference_angles)
 
     def _match_points(self) -> tuple[list[str], str]:
         """Analytic mechanism point of each loop (both frames) and of the foot frame.
@@ -530,7 +532,7 @@ class LegDynamics:
     def _foot_map(self, p: np.ndarray) -> _FootMap:
         """Configuration, Jacobians and the inverse foot-coordinate map of foot points p (N, 3)."""
         pose = inverse_kinematics(p, self.params)
-        q = configuration_from_pose(self.leg, pose, self.params)
+        q = configuration_from_pose(self.leg, pose, self.params, self._reference_angles)
         jw = self.joint_jacobians(q)
         pts = self._point_stack(pose.points)
         c = np.cos(q[:, self.hip_idx_q])

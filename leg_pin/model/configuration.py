@@ -18,19 +18,26 @@ from .loader import ClosedLoopLeg, constraint_jacobian, loop_residuals
 from .params import LegParameters, default_parameters
 
 
-def configuration_from_pose(leg: ClosedLoopLeg, pose: LegPose, params: LegParameters | None = None) -> np.ndarray:
+def configuration_from_pose(
+    leg: ClosedLoopLeg,
+    pose: LegPose,
+    params: LegParameters | None = None,
+    reference: dict[str, float] | None = None,
+) -> np.ndarray:
     """Joint coordinates q of the model for every sample of an analytic pose.
 
     Args:
         leg: The loaded model.
         pose: Analytic pose of N samples.
         params: The parameters the model was generated from (default: the packaged ones).
+        reference: :func:`~leg_pin.model.description.reference_angles` of ``params``, for a caller
+            that converts many poses of the same leg (computed here otherwise).
 
     Returns:
         q of shape (N, nq).
     """
     params = params or default_parameters()
-    values = joint_values(pose, params)
+    values = joint_values(pose, params, reference)
     model = leg.model
     q = np.zeros((len(pose), model.nq))
     for joint_id in range(1, model.njoints):

@@ -230,11 +230,32 @@ def relative_angles(pose: LegPose) -> dict[str, np.ndarray]:
     return out
 
 
-def joint_values(pose: LegPose, params: LegParameters) -> dict[str, np.ndarray]:
-    """Every moving joint's coordinate for every sample of ``pose`` [rad or m]."""
-    ref = relative_angles(reference_pose(params))
+def reference_angles(params: LegParameters) -> dict[str, float]:
+    """The relative angle of every revolute joint at the reference pose (where its coordinate is 0) [rad].
+
+    Args:
+        params: Leg parameters.
+    """
+    return {name: float(value[0]) for name, value in relative_angles(reference_pose(params)).items()}
+
+
+def joint_values(
+    pose: LegPose, params: LegParameters, reference: dict[str, float] | None = None
+) -> dict[str, np.ndarray]:
+    """Every moving joint's coordinate for every sample of ``pose`` [rad or m].
+
+    Args:
+        pose: Analytic pose of N samples.
+        params: The parameters of the tree the coordinates are for.
+        reference: :func:`reference_angles` of ``params``, when the caller keeps them (computed
+            here otherwise).
+
+    Returns:
+        Joint name -> coordinates, (N,) each.
+    """
+    ref = reference_angles(params) if reference is None else reference
     rel = relative_angles(pose)
-    values = {name: (rel[name] - ref[name][0] + np.pi) % (2 * np.pi) - np.pi for name in rel}
+    values = {name: (rel[name] - ref[name] + np.pi) % (2 * np.pi) - np.pi for name in rel}
     values["hip_roll"] = pose.phi
     values["cylinder_upper"] = pose.lengths[:, 0]
     values["cylinder_lower"] = pose.lengths[:, 1]

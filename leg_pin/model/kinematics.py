@@ -188,7 +188,13 @@ def pose_from_angles(theta, psi, phi, params: LegParameters | None = None, check
     }
     for name, (x, z) in frame_points_in_plane(params).items():
         plane[name] = (x + 0.0 * theta, z + 0.0 * theta)
-    points = {name: _plane_to_hip(np.asarray(x), np.asarray(z), phi) for name, (x, z) in plane.items()}
+    names = list(plane)
+    hip = _plane_to_hip(
+        np.stack([np.asarray(plane[name][0]) for name in names]),
+        np.stack([np.asarray(plane[name][1]) for name in names]),
+        phi,
+    )  # every in-plane point at once: (points, N, 3)
+    points = {name: hip[k] for k, name in enumerate(names)}
     points.update(lateral_points(params, phi))
     points = {name: points[name] for name in POINT_NAMES}
     lengths = np.stack(
