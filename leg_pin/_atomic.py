@@ -11,8 +11,11 @@ file (or nothing) behind. Around that:
 * a read-only file (no write bit in its mode, checked for root too) or a file the process may not
   write is refused, never silently replaced;
 * an existing file keeps its permission bits; a new one gets the umask's default (0666 & ~umask);
+* the new content is flushed to disk (``fsync``) before the rename, and the folder after it, as
+  SQLite and Git do, so a crash or power loss leaves either the old file or the new one;
 * SIGINT or SIGTERM during the write removes the temporary file, restores the previous handler and
-  then delivers the signal to it (default action: the process ends by that signal).
+  then delivers the signal to it (default action: the process ends by that signal); a signal that
+  arrives while the temporary file is being removed is delivered after, the same way.
 
 :func:`check_output_writable` runs the same checks up front, so a command can refuse a bad output
 path before it computes anything.
@@ -155,24 +158,26 @@ def _cleanup_on_signals() -> Iterator[list[str]]:
     registry: list[str] = []
     received: list[int] = []
     previous: dict[int, Any] = {}
+    interrupting = [True]  # False once the block has ended: a signal during clean-up is only recorded
 
     def handler(signum: int, frame: FrameType | None) -> None:
         received.append(signum)
-        if len(received) == 1:
+        if len(received) == 1 and interrupting[0]:
             raise _Interrupted(signum)
 
-    if threading.current_thread() is threading.main_thread():
-        for signum in CLEANUP_SIGNALS:
-            old = signal.getsignal(signum)
-            if old is signal.SIG_IGN or old is None:  # ignored, or installed outside Python: leave it
-                continue
-            previous[signum] = old
-            signal.signal(signum, handler)
     try:
+        if threading.current_thread() is threading.main_thread():
+            for signum in CLEANUP_SIGNALS:
+                old = signal.getsignal(signum)
+                if old is signal.SIG_IGN or old is None:  # ignored, or installed outside Python: leave it
+                    continue
+                previous[signum] = old
+                signal.signal(signum, handler)
         yield registry
     except _Interrupted:
         pass  # re-delivered below, once the temporary files are gone and the handlers restored
     finally:
+        interrupting[0] = False
         for name in registry:
             try:
                 os.unlink(name)
@@ -190,6 +195,20 @@ def _redeliver(signum: int, old: Any) -> None:
         old(signum, None)  # e.g. signal.default_int_handler raises KeyboardInterrupt
         return
     os.kill(os.getpid(), signum)  # SIG_DFL: the default action ends the process by this signal
+
+
+def _fsync_folder(folder: Path) -> None:
+    """Flush a folder's entries to disk (after a rename into it); a no-op where folders cannot be opened."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass  # some file systems do not sync folders; the rename itself is already atomic
+    finally:
+        os.close(fd)
 
 
 def _write_direct(path: Path, payload: bytes, append: bool) -> None:
@@ -237,7 +256,9 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
                 handle.write(payload)
                 handle.flush()
                 os.fchmod(handle.fileno(), mode)
+                os.fsync(handle.fileno())  # the new content is on disk before it replaces the old
             os.replace(tmp, target)
+            _fsync_folder(target.parent)  # and so is the rename (as SQLite and Git do)
             registry.clear()
         except OSError as exc:
             raise OutputPathError(f"cannot write {path}: {exc.strerror or exc}") from exc
