@@ -101,6 +101,24 @@ def _range(bound: Bound) -> str:
     return f"{'(' if bound.lo_open else '['}{bound.lo:g}, {bound.hi:g}]"
 
 
+#: Options that name a file a command reads (argparse dest -> option), on whichever command has them.
+INPUT_OPTIONS = {"params": "--params", "quadruped_params": "--quadruped-params", "problem": "--problem"}
+
+
+def input_files(args: argparse.Namespace, **more: Path | None) -> dict[str, Path | None]:
+    """The command's input files, option -> path, for the up-front output checks.
+
+    An output may be none of them (:mod:`leg_pin.cli._paths`).
+
+    Args:
+        args: Parsed arguments; every option of :data:`INPUT_OPTIONS` the command has is included.
+        **more: Further inputs of this command, option name without dashes (``csv=args.csv``).
+    """
+    found = {option: getattr(args, dest) for dest, option in INPUT_OPTIONS.items() if hasattr(args, dest)}
+    found.update({f"--{name.replace('_', '-')}": path for name, path in more.items()})
+    return found
+
+
 # ------------------------------------------------------------------------------ parameters, model
 def add_params_option(parser: Parser) -> None:
     """Add ``--params PATH``: the leg parameter YAML the leg, its URDF and loops are built from.

@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
         0 if the models agree, 1 if they disagree beyond tolerance.
     """
     start = time.perf_counter()
-    output_folder(args.out, "--out", OUTPUT_NAMES, {"--params": args.params})
+    output_folder(args.out, "--out", OUTPUT_NAMES, opt.input_files(args))
     from ..analysis.fig4 import FigureWorker
 
     # The figure is drawn by a helper process that imports matplotlib while this one imports

@@ -22,7 +22,7 @@ from ..analysis.design.optimise import MAX_BUDGET, optimise
 from ..analysis.design.outputs import FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
 from ..analysis.design.problem import load_problem
 from ..errors import DesignError
-from ._options import add_params_option, leg_parameters
+from ._options import add_params_option, input_files, leg_parameters
 from ._paths import output_folder
 
 
@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         if args.scheduler is not None and args.workers is not None:
             raise DesignError("--workers applies to the local pool; with --scheduler the cluster's workers are used")
-        output_folder(args.out, "--out", (PARETO_CSV, FRONT_PNG, REPORT_NAME), {"--params": args.params})
+        output_folder(args.out, "--out", (PARETO_CSV, FRONT_PNG, REPORT_NAME), input_files(args))
         base = leg_parameters(args) if args.params is not None else None
         problem = load_problem(args.problem, base)
         if args.scheduler is not None:

@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
         0.
     """
     if args.csv is not None:
-        output_file(args.csv, "--csv", {"--params": args.params})
+        output_file(args.csv, "--csv", opt.input_files(args))
     params = opt.leg_parameters(args)
     spec = opt.gait_spec(args, params)
     traj = gait_trajectory(spec, args.instants)

@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
             return 1
         print(f"{args.out}, {mjcf_out}: up to date")
         return 0
-    inputs = {"--params": args.params, "--quadruped-params": args.quadruped_params}
+    inputs = opt.input_files(args)
     # --out and an explicit --mjcf-out must exist (the generator never guesses a repository's
     # layout); the default mjcf/ beside --out is created when missing.
     output_folder(args.out, "--out", (), inputs)

@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
         raise LegPinValueError("--html writes the trot's page: leave it out with --no-trot")
     params = load_quadruped_parameters(args.quadruped_params, leg=opt.leg_parameters(args))
     if args.html is not None:
-        output_file(args.html, "--html", {"--params": args.params, "--quadruped-params": args.quadruped_params})
+        output_file(args.html, "--html", opt.input_files(args))
     stand = simulate_stand(args.settle, args.hold, params)
     print(stand_report(stand))
     if not args.no_trot:

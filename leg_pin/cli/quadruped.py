@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     from .._atomic import write_atomic
     from ..analysis.quadruped_report import build_report
 
-    inputs = {"--params": args.params, "--quadruped-params": args.quadruped_params}
+    inputs = opt.input_files(args)
     output_folder(args.out, "--out", (REPORT_NAME, SUMMARY_NAME), inputs)
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)

@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     if args.adams_check and args.csv is not None:
         raise LegPinValueError("--csv writes one gait: leave it out with --adams-check")
     params = opt.leg_parameters(args)
-    inputs = {"--params": args.params}
+    inputs = opt.input_files(args)
     for path, option in ((args.csv, "--csv"), (args.figure, "--figure")):
         if path is not None:
             output_file(path, option, inputs)

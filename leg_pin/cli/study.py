@@ -85,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
         energy_samples=args.nodes,
         convergence=not args.no_convergence,
     )
-    output_folder(args.out, "--out", (REPORT_NAME, *FIGURES.values()), {"--params": args.params})
+    output_folder(args.out, "--out", (REPORT_NAME, *FIGURES.values()), opt.input_files(args))
     params = opt.leg_parameters(args)
     results = run_study(params, settings, args.model, "baseline", stream=stream)
     verdicts = judge_claims(results)

@@ -172,7 +172,7 @@ def run(args: argparse.Namespace) -> int:
     if args.live_seconds is not None and not args.live:
         raise LegPinValueError("--live-seconds needs --live")
     if args.html is not None:
-        output_file(args.html, "--html", {"--csv": args.csv, "--params": args.params})
+        output_file(args.html, "--html", opt.input_files(args, csv=args.csv))
     params = opt.leg_parameters(args)
     motion, caption = _csv_motion(args) if args.csv is not None else _gait_motion(args, params)
     leg = opt.closed_loop_leg(args, params)

@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     """
     from ..viewer.trot import record_trot
 
-    inputs = {"--params": args.params, "--quadruped-params": args.quadruped_params}
+    inputs = opt.input_files(args)
     output_file(args.html, "--html", inputs)
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)

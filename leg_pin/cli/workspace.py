@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     from ..model.workspace import plot_workspace, sample_workspace
 
     if args.png is not None:
-        output_file(args.png, "--png", {"--params": args.params})
+        output_file(args.png, "--png", opt.input_files(args))
     params = opt.leg_parameters(args)
     ws = sample_workspace(args.grid, params)
     extent = ws.extent()  # raises if nothing is reachable on this grid
