@@ -108,3 +108,12 @@ class TrajectoryFileError(LegPinFileError):
 
 class OutputPathError(LegPinFileError):
     """An output path cannot be written (missing folder, a folder given as a file, no permission)."""
+
+
+class MujocoWarning(UserWarning):
+    """A warning MuJoCo raised while compiling or simulating (e.g. an unstable step).
+
+    MuJoCo's own default prints it and appends it to ``MUJOCO_LOG.TXT`` in the current directory;
+    leg_pin routes it here instead (:func:`leg_pin.loaders.mujoco.import_mujoco`), so that a command
+    shows it as one ``warning:`` line and leaves no file it did not name.
+    """

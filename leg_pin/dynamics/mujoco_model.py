@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._mujoco import import_mujoco
 from .._samples import sample_array
 from ..errors import DynamicsModelError, SimulationError
 from ..loaders.mujoco import MujocoRobot, mujoco_from_parameters
@@ -163,7 +164,7 @@ class MujocoModel:
         That is: the state is not finite, a loop has opened beyond its limit, or a servo force has
         reached the cylinder's hydraulic limit (a servo chattering at its limit is unstable).
         """
-        import mujoco
+        mujoco = import_mujoco()
 
         m, d = self.robot.model, self.robot.data
         phase = "" if record else " of the settling cycle"
@@ -202,7 +203,7 @@ class MujocoModel:
             DynamicsModelError: Bad shapes or times, or settling asked for a non-periodic sequence.
             SimulationError: The simulation diverged (non-finite state, a loop open beyond 1 mm).
         """
-        import mujoco
+        mujoco = import_mujoco()
 
         t = np.asarray(t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.isfinite(t).all() or (np.diff(t) <= 0).any():

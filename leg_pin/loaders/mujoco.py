@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from .._mujoco import import_mujoco
 from .._text import read_text_file
 from ..errors import ModelFileError, WorkspaceError
 from ..model._files import generated_dir
@@ -66,7 +67,7 @@ class MujocoRobot:
 
     def loop_gaps(self) -> np.ndarray:
         """Distance between the two sites of every loop connect at the current ``qpos`` [m]."""
-        import mujoco
+        mujoco = import_mujoco()
 
         mujoco.mj_kinematics(self.model, self.data)
         one, two = self.model.eq_obj1id, self.model.eq_obj2id
@@ -74,7 +75,7 @@ class MujocoRobot:
 
 
 def _assemble(xml: str, source: str) -> MujocoRobot:
-    import mujoco
+    mujoco = import_mujoco()
 
     try:
         model = mujoco.MjModel.from_xml_string(xml)
@@ -152,7 +153,7 @@ def load_mujoco_urdf(robot: str = "leg") -> tuple[Any, Any]:
         LegPinValueError: Unknown robot name.
         ModelFileError: The sidecar is missing or malformed.
     """
-    import mujoco
+    mujoco = import_mujoco()
     import yourdfpy
 
     urdf_path, sidecar_path = robot_files(robot)

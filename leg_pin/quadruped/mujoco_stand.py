@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._mujoco import import_mujoco
 from ..dynamics.mujoco_model import MAX_LOOP_GAP_M
 from ..errors import SimulationError
 from ..loaders.mujoco import MujocoRobot, load_mujoco, mujoco_from_parameters
@@ -114,7 +115,7 @@ class _Quadruped:
 
     def contact_forces(self) -> np.ndarray:
         """World force of the ground on each foot, (4, 3) [N]."""
-        import mujoco
+        mujoco = import_mujoco()
 
         m, d = self.robot.model, self.robot.data
         out = np.zeros((4, 3))
@@ -230,7 +231,7 @@ def simulate_stand(
     Raises:
         SimulationError: The simulation diverged (non-finite state, loops open beyond 1 mm).
     """
-    import mujoco
+    mujoco = import_mujoco()
 
     settle_s = _span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
     hold_s = _span(hold_s, 0.0, MAX_HOLD_S, "hold time hold_s", "s", lo_open=True)
@@ -350,7 +351,7 @@ def simulate_trot(
         WorkspaceError: A foot path outside its leg's workspace.
         SimulationError: The simulation diverged.
     """
-    import mujoco
+    mujoco = import_mujoco()
 
     periods = _span(periods, 0.0, MAX_PERIODS, "trot periods", "periods", lo_open=True)
     settle_s = _span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
