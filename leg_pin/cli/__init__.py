@@ -9,6 +9,11 @@ One error wrapper for every subcommand (:func:`main`):
 * exit 130: interrupted (Ctrl-C, SIGINT): one line ``leg-pin SUB: interrupted``;
 * exit 143: terminated (SIGTERM): one line ``leg-pin SUB: terminated``.
 
+A missing runtime dependency (pinocchio, MuJoCo, ...) is bad input too: one line naming the
+package and its install command (:mod:`leg_pin.cli._dependencies`). MuJoCo's warnings (an unstable
+step, say) are printed as one ``leg-pin SUB: warning: MuJoCo: ...`` line each, never written to
+``MUJOCO_LOG.TXT``.
+
 On SIGINT and SIGTERM the command unwinds (:mod:`leg_pin.cli._signals`): temporary files are
 removed, worker processes and servers stopped, and an existing output is left as it was.
 
@@ -22,11 +27,13 @@ import argparse
 import importlib
 import signal
 import sys
+import warnings
 from collections.abc import Sequence
 from types import ModuleType
 from typing import NoReturn
 
-from ..errors import LegPinError, LegPinValueError
+from ..errors import LegPinError, LegPinValueError, MujocoWarning
+from ._dependencies import missing_dependency_message
 from ._signals import SIGNALS, Terminated, signals_unwind
 from .commands import COMMANDS
 
@@ -98,6 +105,19 @@ def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
+def _warning_printer(prog: str):
+    """A ``warnings.showwarning`` that prints MuJoCo's warnings as one line (others as Python does)."""
+    default = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, MujocoWarning):
+            print(f"{prog}: warning: {_one_line(Warning(message))}", file=sys.stderr)
+        else:
+            default(message, category, filename, lineno, file, line)
+
+    return show
+
+
 def console_main(argv: Sequence[str] | None = None) -> NoReturn:
     """Entry point of the ``leg-pin`` command, ``python -m leg_pin`` and ``scripts/*.py``: run, then exit.
 
@@ -127,7 +147,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     name = _selected(argv)
     prog = PROG if name is None else f"{PROG} {name}"
     try:
-        with signals_unwind():
+        with signals_unwind(), warnings.catch_warnings():
+            warnings.showwarning = _warning_printer(prog)
             parser = build_parser(name)
             args = parser.parse_args(argv)
             if args.command is None:
@@ -141,4 +162,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_TERMINATED
     except (LegPinError, OSError) as exc:
         print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ModuleNotFoundError as exc:
+        message = missing_dependency_message(exc)
+        if message is None:
+            raise
+        print(f"{prog}: error: {message}", file=sys.stderr)
         return EXIT_BAD_INPUT
