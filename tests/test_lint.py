@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-PATHS = ["leg_pin", "scripts", "tests"]
+PATHS = ["leg_pin", "scripts", "tests", ".ci"]
 
 
 def _ruff(*args: str) -> subprocess.CompletedProcess:

@@ -270,6 +270,37 @@ def test_generate_urdf_writes_the_users_leg(tmp_path, capsys):
 
 
 # ------------------------------------------------------------------------------ installed as a wheel
+_DEPENDENCY_PATHS = """\
+import os, site, sys
+for d in {dirs!r}:
+    if os.path.isdir(d) and d not in sys.path:
+        sys.path.append(d)
+        for name in sorted(os.listdir(d)):
+            if name.endswith(".pth") and "leg_pin" not in name:
+                site.addpackage(d, name, None)
+"""
+
+
+def _see_the_running_dependencies(python: Path) -> None:
+    """Let a fresh venv import the running interpreter's installed packages, but not its leg_pin.
+
+    Works whether the tests run inside a virtual environment or not: the running interpreter's own
+    package folders (``sys.path``'s site-/dist-packages) are appended after the venv's, with their
+    ``.pth`` files (pinocchio's wheel adds its prefix by one) except leg_pin's editable-install one,
+    so the checkout is never on the venv's path and its wheel comes first.
+    """
+    dirs = [p for p in sys.path if Path(p).name in ("site-packages", "dist-packages")]
+    purelib = subprocess.run(
+        [str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=60,
+    ).stdout.strip()
+    (Path(purelib) / "_running_dependencies.py").write_text(_DEPENDENCY_PATHS.format(dirs=dirs))
+    (Path(purelib) / "_running_dependencies.pth").write_text("import _running_dependencies\n")
+
+
 @pytest.mark.slow
 def test_the_installed_wheel_works_from_any_directory(tmp_path):
     wheels = tmp_path / "wheels"
@@ -282,14 +313,13 @@ def test_the_installed_wheel_works_from_any_directory(tmp_path):
     assert build.returncode == 0, build.stderr
     (wheel,) = wheels.glob("leg_pin-*.whl")
     venv = tmp_path / "venv"
-    made = subprocess.run(
-        [sys.executable, "-m", "venv", "--system-site-packages", str(venv)], capture_output=True, text=True, timeout=300
-    )
+    made = subprocess.run([sys.executable, "-m", "venv", str(venv)], capture_output=True, text=True, timeout=300)
     assert made.returncode == 0, made.stderr
     bindir = venv / ("Scripts" if os.name == "nt" else "bin")
     python = bindir / "python"
+    _see_the_running_dependencies(python)
     install = subprocess.run(
-        [str(python), "-m", "pip", "install", "--no-deps", "-q", str(wheel)],
+        [str(python), "-m", "pip", "install", "--no-deps", "--no-index", "-q", str(wheel)],
         capture_output=True,
         text=True,
         timeout=300,
@@ -297,10 +327,9 @@ def test_the_installed_wheel_works_from_any_directory(tmp_path):
     assert install.returncode == 0, install.stderr
     work = tmp_path / "elsewhere"
     work.mkdir()
-    # The dev checkout's editable install is on the system path too: the venv must import the wheel's copy.
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     where = subprocess.run(
-        [str(python), "-c", "import leg_pin; print(leg_pin.__file__)"],
+        [str(python), "-c", "import leg_pin, pinocchio; print(leg_pin.__file__)"],
         capture_output=True,
         text=True,
         cwd=work,
@@ -308,7 +337,7 @@ def test_the_installed_wheel_works_from_any_directory(tmp_path):
         timeout=60,
     )
     assert where.returncode == 0, where.stderr
-    assert Path(where.stdout.strip()).is_relative_to(venv), where.stdout
+    assert Path(where.stdout.strip()).is_relative_to(venv), where.stdout  # the wheel's copy, not the checkout
     leg_pin_exe = bindir / "leg-pin"
 
     def run(*argv: str) -> subprocess.CompletedProcess:
