@@ -27,7 +27,16 @@ def test_the_quick_start_is_set_up_main_job_tests():
     assert commands[0] == 'python -m pip install -e ".[test]"'
     assert commands[1] == "python scripts/crosscheck.py"
     assert commands[2].startswith("python -m pytest")
-    assert "quickstart.py" in (REPO / ".ci" / "run").read_text()
+
+
+def test_ci_runs_the_quick_start_in_a_fresh_venv_with_the_browser_before_the_tests():
+    ci = [line.strip() for line in (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()]
+    assert "export CI=true" in ci
+    assert 'python3 -m venv "$workdir/venv"' in ci and '. "$workdir/venv/bin/activate"' in ci
+    order = ['mapfile -t steps < <(python .ci/quickstart.py)', 'eval "${steps[0]}"', 'eval "${steps[1]}"',
+             "bash .ci/install_browser.sh", 'eval "${steps[2]}"']  # fmt: skip
+    assert [ci.index(line) for line in order] == sorted(ci.index(line) for line in order)
+    assert not [line for line in ci if "pip install" in line or "pytest" in line]  # only the README's commands
 
 
 @pytest.mark.parametrize(

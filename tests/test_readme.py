@@ -59,15 +59,3 @@ def test_readme_block_runs(line, code, workdir):
     for expected in _PRINTS.findall(code):
         assert expected in printed, f"README.md:{line}: expected a line {expected!r}, got {printed}"
         printed = printed[printed.index(expected) + 1 :]  # in order
-
-
-def test_ci_runs_exactly_the_readme_test_command():
-    """``.ci/run`` installs from pyproject.toml and runs the Quick start's test command, nothing else."""
-    quick_start = (REPO / "README.md").read_text(encoding="utf-8").split("## Quick start", 1)[1].split("```", 2)[1]
-    commands = [line.split("#", 1)[0].strip() for line in quick_start.splitlines()[1:]]
-    readme_tests = [c for c in commands if "pytest" in c]
-    ci = [line.strip() for line in (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()]
-    assert readme_tests == ["python -m pytest -q"]
-    assert [line for line in ci if "pytest" in line] == readme_tests
-    assert 'python -m pip install -e ".[test]"' in ci and "bash .ci/install_browser.sh" in ci
-    assert "export CI=true" in ci
