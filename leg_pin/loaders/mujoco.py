@@ -3,7 +3,13 @@
 * :func:`load_mujoco` reads the generated MJCF (``mjcf/*.xml`` or the packaged copy) and
   :func:`mujoco_from_parameters` builds the same model in memory from (possibly varied)
   parameters; both check that the loops are closed at ``qpos0`` (the stance pose) and raise a
-  leg_pin error if MuJoCo cannot assemble the leg.
+  leg_pin error if MuJoCo cannot assemble the leg. The quadruped comes in its scene (the robot
+  file included by ``scene_quadruped.xml``: ground plane and light), the leg alone (hip fixed in
+  the air; ``scene=True`` adds its ground). ``actuation="servo"`` (default) leaves both actuator
+  groups on: the position servos hold their targets and the force actuators add their ctrl (0 by
+  default) as a feed-forward force; ``actuation="force"`` disables the servo group
+  (``model.opt.disableactuator``, MuJoCo's ``actuatorgroupdisable``), so only the force actuators
+  act, ctrl = cylinder force [N].
 * :func:`load_mujoco_urdf` goes the other way a user without the MJCF would: the URDF through
   ``MjSpec``, a free joint for the quadruped, a site at every loop frame and one connect per loop.
 """
@@ -17,10 +23,18 @@ from typing import Any
 import numpy as np
 
 from .._text import read_text_file
-from ..errors import ModelFileError, WorkspaceError
+from ..errors import LegPinValueError, ModelFileError, WorkspaceError
 from ..model._files import generated_dir
 from ..model.loader import read_sidecar
-from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, build_leg_mjcf, build_quadruped_mjcf
+from ..model.mjcf import (
+    MJCF_LEG_NAME,
+    MJCF_QUADRUPED_NAME,
+    SCENE_NAMES,
+    SERVO_GROUP,
+    build_leg_mjcf,
+    build_quadruped_mjcf,
+    scene_files,
+)
 from ..model.params import LegParameters
 from ..model.quadruped_description import QuadrupedParameters
 from ._files import check_robot, robot_files
@@ -31,6 +45,8 @@ MJCF_ROBOTS = {"leg": MJCF_LEG_NAME, "quadruped": MJCF_QUADRUPED_NAME}
 MAX_MJCF_BYTES = 32 * 1024 * 1024
 #: Largest loop gap accepted at ``qpos0`` [m].
 ASSEMBLY_TOLERANCE_M = 1e-9
+#: Actuation modes: ``"servo"`` both actuator groups on; ``"force"`` the servo group disabled.
+ACTUATIONS = ("servo", "force")
 
 
 def mjcf_dir() -> Path:
@@ -73,13 +89,28 @@ class MujocoRobot:
         return np.linalg.norm(self.data.site_xpos[one] - self.data.site_xpos[two], axis=1)
 
 
-def _assemble(xml: str, source: str) -> MujocoRobot:
+def _check_actuation(actuation: object) -> str:
+    if not isinstance(actuation, str) or actuation not in ACTUATIONS:
+        raise LegPinValueError(f"actuation {actuation!r} is not one of {list(ACTUATIONS)}")
+    return actuation
+
+
+def _compile(xml: str, source: str, assets: dict[str, bytes] | None = None, path: Path | None = None) -> Any:
     import mujoco
 
     try:
-        model = mujoco.MjModel.from_xml_string(xml)
+        if path is not None:
+            return mujoco.MjModel.from_xml_path(str(path))
+        return mujoco.MjModel.from_xml_string(xml, assets or {})
     except ValueError as exc:
         raise ModelFileError(f"MuJoCo cannot compile {source}: {exc}") from exc
+
+
+def _assemble(model: Any, source: str, actuation: str) -> MujocoRobot:
+    import mujoco
+
+    if actuation == "force":
+        model.opt.disableactuator |= 1 << SERVO_GROUP
     robot = MujocoRobot(model, mujoco.MjData(model), source)
     gaps = robot.loop_gaps()
     if gaps.size and not gaps.max() <= ASSEMBLY_TOLERANCE_M:
@@ -91,24 +122,49 @@ def _assemble(xml: str, source: str) -> MujocoRobot:
     return robot
 
 
-def load_mujoco(robot: str = "leg", path: str | Path | None = None) -> MujocoRobot:
+def _with_scene(robot: str, scene: bool | None) -> bool:
+    if scene is not None and not isinstance(scene, bool):
+        raise LegPinValueError(f"scene {scene!r} is not True, False or None")
+    return robot == "quadruped" if scene is None else scene
+
+
+def load_mujoco(
+    robot: str = "leg", path: str | Path | None = None, *, actuation: str = "servo", scene: bool | None = None
+) -> MujocoRobot:
     """Load the leg (hip fixed) or the quadruped (free trunk on a ground plane) from its MJCF.
 
     Args:
         robot: ``"leg"`` or ``"quadruped"``.
-        path: MJCF file (default: the committed/packaged file of ``robot``).
+        path: MJCF file (default: the committed/packaged file of ``robot``, or its scene); files it
+            includes are read from its folder.
+        actuation: ``"servo"`` (both actuator groups on: servos hold their targets, force actuators
+            add their ctrl [N]) or ``"force"`` (the servo group disabled: ctrl of ``<joint>_force`` =
+            cylinder force [N], the servos apply nothing).
+        scene: Load the robot's scene file (ground plane, light) instead of the robot file; default
+            ``None``: the quadruped in its scene, the leg alone. Ignored with ``path``.
 
     Raises:
-        LegPinValueError: Unknown robot name.
+        LegPinValueError: Unknown robot name, actuation or scene value.
         ModelFileError: A missing file, one MuJoCo cannot compile, or loops open at ``qpos0``.
     """
     check_robot(robot)
-    file = Path(path) if path is not None else mjcf_dir() / MJCF_ROBOTS[robot]
-    return _assemble(read_text_file(file, "MJCF file", ModelFileError, MAX_MJCF_BYTES), str(file))
+    _check_actuation(actuation)
+    if path is not None:
+        file = Path(path)
+    else:
+        name = MJCF_ROBOTS[robot]
+        file = mjcf_dir() / (SCENE_NAMES[name] if _with_scene(robot, scene) else name)
+    read_text_file(file, "MJCF file", ModelFileError, MAX_MJCF_BYTES)  # exists, is text, is not huge
+    return _assemble(_compile("", str(file), path=file), str(file), actuation)
 
 
 def mujoco_from_parameters(
-    params: LegParameters | None = None, quadruped: QuadrupedParameters | None = None, robot: str = "leg"
+    params: LegParameters | None = None,
+    quadruped: QuadrupedParameters | None = None,
+    robot: str = "leg",
+    *,
+    actuation: str = "servo",
+    scene: bool | None = None,
 ) -> MujocoRobot:
     """Build the leg or quadruped MuJoCo model in memory from parameters.
 
@@ -116,19 +172,30 @@ def mujoco_from_parameters(
         params: Leg parameters (default: the packaged ones); used for ``robot="leg"``.
         quadruped: Quadruped parameters (default: the packaged ones); used for ``robot="quadruped"``.
         robot: ``"leg"`` or ``"quadruped"``.
+        actuation: ``"servo"`` or ``"force"``, as in :func:`load_mujoco`.
+        scene: With the robot's ground plane and light, as in :func:`load_mujoco` (default: the
+            quadruped yes, the leg no).
 
     Raises:
+        LegPinValueError: Unknown robot name, actuation or scene value.
         WorkspaceError: The stance pose is outside the leg's workspace (the leg cannot be assembled).
         ModelFileError: MuJoCo cannot compile the model, or its loops are open at ``qpos0``.
     """
     check_robot(robot)
+    _check_actuation(actuation)
+    with_scene = _with_scene(robot, scene)
     try:
         xml = build_leg_mjcf(params) if robot == "leg" else build_quadruped_mjcf(quadruped)
     except WorkspaceError as exc:
         if "cannot assemble" in str(exc):
             raise
         raise WorkspaceError(f"cannot assemble the leg for MuJoCo: {exc}") from exc
-    return _assemble(xml, f"<generated {robot}>")
+    source = f"<generated {robot}>"
+    if not with_scene:
+        return _assemble(_compile(xml, source), source, actuation)
+    name = MJCF_ROBOTS[robot]
+    scene_xml = scene_files(params)[SCENE_NAMES[name]]
+    return _assemble(_compile(scene_xml, source, {name: xml.encode()}), source, actuation)
 
 
 def load_mujoco_urdf(robot: str = "leg") -> tuple[Any, Any]:

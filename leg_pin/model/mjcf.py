@@ -10,6 +10,12 @@ the loops by ~1e-6 m). Conventions:
   are placed at that pose, so ``qpos0`` is the stance pose with every loop closed.
 * Massless frames of the URDF (loop ends, mechanism points) are sites of their parent body, named
   as the URDF's frame links; each loop is one ``<equality><connect site1 site2>``.
+* Each robot file (``hybrid_leg.xml``, ``quadruped.xml``) holds the robot alone, as in MuJoCo
+  Menagerie; ``scene_hybrid_leg.xml`` / ``scene_quadruped.xml`` include it and add the ground plane
+  and a light. Every body carries an explicit ``<inertial>`` (massless ones mass 0), so
+  Pinocchio's MJCF parser reads the files too.
+* ``<keyframe>``: ``stance`` (= ``qpos0``, every servo ctrl 0) and, on the quadruped,
+  ``trot_start`` (the default trot's first instant, every foot on the ground, servos holding it).
 * ``solref``/``solimp`` of the loops: time constant 2 timesteps (the smallest MuJoCo allows) and
   impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint MuJoCo offers. The loops
   still yield by (1 - d) of the constraint force's share: this is what limits the accuracy of
@@ -17,10 +23,18 @@ the loops by ~1e-6 m). Conventions:
 * Each cylinder joint has two actuators: ``<joint>_force``, a force actuator (ctrl = force [N])
   within the hydraulic force range (32 mm bore, 20 mm rod, 21 MPa: pull 10.3 kN, push 16.9 kN),
   and ``<joint>_servo``, a stiff position servo with ctrl = target length minus the stance length
-  [m] (so ctrl = 0 holds the stance), force = kp (ctrl + l_stance - l) - kv ldot, same force range.
-* Only the quadruped's feet (a sphere at each foot point I) and its trunk touch the ground
-  plane; the leg's own links never collide (visual geoms have contype = conaffinity = 0). Foot
-  contacts: friction 1, ``solref`` = (0.004 s, 1), so a standing foot sinks ~0.5 mm.
+  [m] (so ctrl = 0 holds the stance), force = kp (ctrl + l_stance - l) - kv ldot, same force range,
+  ``ctrlrange`` = the usable stroke (stroke_min - l_stance .. stroke_max - l_stance). The force
+  actuators are actuator group :data:`FORCE_GROUP`, the servos :data:`SERVO_GROUP`: MuJoCo's
+  ``<option actuatorgroupdisable="2"/>`` (``model.opt.disableactuator = 1 << SERVO_GROUP``;
+  ``leg_pin.loaders.mujoco.load_mujoco(..., actuation="force")``) switches the servos off.
+* Only the feet (a sphere at each foot point I) and the quadruped's trunk touch the ground
+  plane; the other links never collide with each other or the ground (visual geoms have
+  contype = conaffinity = 0; contact geoms contype 1, conaffinity 0, the ground contype 0,
+  conaffinity 1, so robot geoms never collide with each other). Foot contacts: friction 1,
+  ``solref`` = (0.004 s, 1), so a standing foot sinks ~0.5 mm.
+* Joint limits are the URDF's: the cylinders' strokes, the hip roll and the foot slide, and
+  +-pi on the passive revolute joints (no stop within one turn).
 """
 
 from __future__ import annotations
@@ -34,8 +48,10 @@ from .._atomic import write_atomic
 from ..errors import ModelFileError, WorkspaceError
 from .description import (
     ACTUATED_JOINTS,
+    FOOT_FRAME,
     LOOP_CLOSURES,
     MATERIALS,
+    ROOT_LINK,
     Inertial,
     Joint,
     Link,
@@ -47,9 +63,11 @@ from .kinematics import inverse_kinematics
 from .params import LegParameters, default_parameters
 from .quadruped_description import (
     LEG_NAMES,
+    MIRROR_Y,
     TRUNK_LINK,
     QuadrupedParameters,
     build_quadruped_tree,
+    is_mirrored,
     load_quadruped_parameters,
     quadruped_actuated_joints,
     quadruped_loops,
@@ -57,6 +75,10 @@ from .quadruped_description import (
 
 MJCF_LEG_NAME = "hybrid_leg.xml"
 MJCF_QUADRUPED_NAME = "quadruped.xml"
+#: Robot file name -> its scene file name (ground plane and light; includes the robot file).
+SCENE_NAMES = {MJCF_LEG_NAME: "scene_hybrid_leg.xml", MJCF_QUADRUPED_NAME: "scene_quadruped.xml"}
+#: Actuator groups: the force actuators and the position servos (``actuatorgroupdisable`` bits).
+FORCE_GROUP, SERVO_GROUP = 1, 2
 #: Simulation timestep [s] and integrator (semi-implicit Euler). The servos below are stable at this
 #: step with a margin of 2 in kv dt (kv = 2e6 N s/m diverged on the swing cylinder at 5e-5 s);
 #: ``implicitfast`` diverged with stiff servos at 1e-4 s and 5e-5 s.
@@ -78,11 +100,20 @@ SERVO_KP_N_PER_M = 1.0e9
 SERVO_KV_N_S_PER_M = 1.0e6
 #: Radius of the quadruped's contact sphere at each foot point [m] (the foot's visual sphere).
 FOOT_RADIUS_M = 0.035
+#: The foot's touch-sensor site reaches this far beyond its contact sphere [m].
+TOUCH_MARGIN_M = 0.005
 #: Foot-ground friction coefficient (rubber on concrete).
 FOOT_FRICTION = 1.0
 #: Foot-ground contact solref (time constant [s], damping ratio): MuJoCo's default 0.02 s lets a
 #: foot sink ~12 mm under its 600 N; 0.004 s, ~0.5 mm.
 CONTACT_SOLREF = (0.004, 1.0)
+#: Step of the trot whose first instant is the quadruped's ``trot_start`` keyframe [m]: the default
+#: trot's of the ``quadruped`` and ``energy`` commands (straight, the paper's Fig. 6b).
+TROT_START_STEP_M = 0.6
+
+
+#: The inertial written on a massless body (MuJoCo refuses a zero ``fullinertia``, not a zero diagonal).
+_MASSLESS = '<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>'
 
 
 def _num(value: float) -> str:
@@ -165,21 +196,26 @@ class _TreeWriter:
             self.children.setdefault(joint.parent, []).append(joint)
         self.values = values
         self.foot_links = foot_links
+        #: Moving joints in the order MuJoCo numbers their qpos (the order they are written).
+        self.joint_order: list[str] = []
 
     def body(self, link_name: str, pos, rotation, indent: str, extra: list[str] | None = None) -> list[str]:
         link = self.links[link_name]
         inner = indent + "  "
         lines = [f'{indent}<body name="{link_name}" {_pose_attrs(pos, rotation)}>']
         lines += [inner + line for line in extra or []]
-        if link.inertial is not None:
-            lines.append(inner + _inertial(link.inertial))
+        # A massless body gets an explicit zero <inertial>: Pinocchio's MJCF parser needs one on every
+        # body when inertiafromgeom="false"; MuJoCo reads it as the massless body it is.
+        lines.append(inner + (_inertial(link.inertial) if link.inertial else _MASSLESS))
         lines += [inner + _geom(v) for v in link.visuals]
         if link_name in self.foot_links:
-            lines.append(
+            lines += [
                 f'{inner}<geom name="{link_name}_contact" type="sphere" size="{_num(FOOT_RADIUS_M)}" '
                 f'material="foot" contype="1" conaffinity="0" condim="3" solref="{_vec(CONTACT_SOLREF)}" '
-                f'friction="{_num(FOOT_FRICTION)} 0.005 0.0001"/>'
-            )
+                f'friction="{_num(FOOT_FRICTION)} 0.005 0.0001"/>',
+                f'{inner}<site name="{link_name}_touch" type="sphere" size="{_num(FOOT_RADIUS_M + TOUCH_MARGIN_M)}" '
+                'group="4"/>',
+            ]
         for joint in self.children.get(link_name, []):
             child = self.links[joint.child]
             if _is_frame(child, joint):
@@ -201,11 +237,8 @@ class _TreeWriter:
         else:
             placed_rotation, placed_pos = rotation, pos + rotation @ (axis * value)
             kind = "slide"
-        # The URDF's +-pi on passive revolute joints is a placeholder, not a stop: leave them unlimited.
-        if joint.kind == "revolute" and joint.lower <= -math.pi and joint.upper >= math.pi:
-            limit = 'limited="false"'
-        else:
-            limit = f'limited="true" range="{_num(joint.lower)} {_num(joint.upper)}"'
+        self.joint_order.append(joint.name)
+        limit = f'limited="true" range="{_num(joint.lower)} {_num(joint.upper)}"'
         element = f'<joint name="{joint.name}" type="{kind}" axis="{_vec(axis)}" ref="{_num(value)}" {limit}/>'
         return self.body(joint.child, placed_pos, placed_rotation, indent, [element])
 
@@ -240,9 +273,6 @@ def _header(model: str, comment: str, gravity: float) -> list[str]:
         f'    <equality solref="{_vec(LOOP_SOLREF)}" solimp="{_vec(LOOP_SOLIMP)}"/>',
         "  </default>",
         "  <asset>",
-        '    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" '
-        'width="512" height="512"/>',
-        '    <material name="ground" texture="grid" texrepeat="8 8" reflectance="0.1"/>',
     ]
     lines += [f'    <material name="{name}" rgba="{_vec(rgba)}"/>' for name, rgba in MATERIALS.items()]
     lines.append("  </asset>")
@@ -260,29 +290,60 @@ def _equalities(loops) -> list[str]:
     return lines
 
 
-def _actuators(cylinders: list[str], stance: dict[str, float]) -> list[str]:
+def servo_ctrlrange_m(params: LegParameters, stance_length_m: float) -> tuple[float, float]:
+    """A servo's control range: the usable stroke relative to the stance length [m].
+
+    Args:
+        params: Leg parameters (the stroke limits).
+        stance_length_m: The cylinder's length at the stance [m].
+    """
+    return params.limits.stroke_min - stance_length_m, params.limits.stroke_max - stance_length_m
+
+
+def _actuators(cylinders: list[str], stance: dict[str, float], params: LegParameters) -> list[str]:
     force = f'forcerange="{_num(-PULL_FORCE_N)} {_num(PUSH_FORCE_N)}"'
     lines = [
-        "  <!-- Per cylinder: <joint>_force, ctrl = force [N]; <joint>_servo, ctrl = target length - stance length "
-        f"[m], force = kp (ctrl + l_stance - l) - kv ldot, kp = {_num(SERVO_KP_N_PER_M)} N/m, "
-        f"kv = {_num(SERVO_KV_N_S_PER_M)} N s/m. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, "
-        "21 MPa). -->",
+        f"  <!-- Per cylinder: <joint>_force (group {FORCE_GROUP}), ctrl = force [N]; <joint>_servo (group "
+        f"{SERVO_GROUP}), ctrl = target length - stance length [m] within the usable stroke, force = kp (ctrl + "
+        f"l_stance - l) - kv ldot, kp = {_num(SERVO_KP_N_PER_M)} N/m, kv = {_num(SERVO_KV_N_S_PER_M)} N s/m. "
+        "Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control: "
+        f'<option actuatorgroupdisable="{SERVO_GROUP}"/> switches the servos off. -->',
         "  <actuator>",
     ]
     for name in cylinders:
         lines.append(
-            f'    <motor name="{name}_force" joint="{name}" gear="1" ctrlrange="{_num(-PULL_FORCE_N)} '
-            f'{_num(PUSH_FORCE_N)}" {force}/>'
+            f'    <motor name="{name}_force" joint="{name}" group="{FORCE_GROUP}" gear="1" '
+            f'ctrlrange="{_num(-PULL_FORCE_N)} {_num(PUSH_FORCE_N)}" {force}/>'
         )
     for name in cylinders:
         l0 = stance[name]
         lines.append(
-            f'    <general name="{name}_servo" joint="{name}" gaintype="fixed" biastype="affine" '
+            f'    <general name="{name}_servo" joint="{name}" group="{SERVO_GROUP}" gaintype="fixed" biastype="affine" '
             f'gainprm="{_num(SERVO_KP_N_PER_M)}" biasprm="{_num(SERVO_KP_N_PER_M * l0)} {_num(-SERVO_KP_N_PER_M)} '
-            f'{_num(-SERVO_KV_N_S_PER_M)}" ctrlrange="-0.2 0.2" {force}/>'
+            f'{_num(-SERVO_KV_N_S_PER_M)}" ctrlrange="{_vec(servo_ctrlrange_m(params, l0))}" {force}/>'
         )
     lines.append("  </actuator>")
     return lines
+
+
+def _cylinder_sensors(cylinders: list[str]) -> list[str]:
+    lines = []
+    for name in cylinders:
+        lines += [
+            f'    <jointpos name="{name}_jointpos" joint="{name}"/>',
+            f'    <jointvel name="{name}_jointvel" joint="{name}"/>',
+            f'    <jointactuatorfrc name="{name}_actuatorfrc" joint="{name}"/>',
+        ]
+    return lines
+
+
+def _key(name: str, qpos: list[float], ctrl: list[float]) -> str:
+    return f'    <key name="{name}" qpos="{_vec(qpos)}" ctrl="{_vec(ctrl)}"/>'
+
+
+def _servo_ctrl(cylinders: list[str], stance: dict[str, float], pose: dict[str, float]) -> list[float]:
+    """The ``ctrl`` of every actuator (force actuators first, then servos) holding ``pose``."""
+    return [0.0] * len(cylinders) + [pose[name] - stance[name] for name in cylinders]
 
 
 def build_leg_mjcf(params: LegParameters | None = None) -> str:
@@ -290,25 +351,32 @@ def build_leg_mjcf(params: LegParameters | None = None) -> str:
     params = params or default_parameters()
     links, joints = build_tree(params)
     stance = stance_joint_values(params)
-    writer = _TreeWriter(links, joints, stance, set())
+    writer = _TreeWriter(links, joints, stance, {FOOT_FRAME})
     lines = _header(
         "hybrid_leg",
         "Hybrid leg, hip mount fixed; loops as site connects; qpos0 = stance (foot at (0, 0, "
-        f"-{_num(params.nominal_height)}) m). Hip frame: X forward, Z up, Y left, origin at the crank pivot O.",
+        f"-{_num(params.nominal_height)}) m). Hip frame: X forward, Z up, Y left, origin at the crank pivot O. "
+        f"Ground and light: {SCENE_NAMES[MJCF_LEG_NAME]}.",
         params.gravity,
     )
+    body = writer.body(ROOT_LINK, (0.0, 0.0, 0.0), None, "    ")
+    cylinders = list(ACTUATED_JOINTS)
     lines += [
         "  <worldbody>",
-        '    <light pos="0 -2 2" dir="0 1 -1" directional="true"/>',
-        *writer.body("hip_mount", (0.0, 0.0, 0.0), None, "    "),
+        *body,
         "  </worldbody>",
         *_equalities(LOOP_CLOSURES),
-        *_actuators(list(ACTUATED_JOINTS), stance),
+        *_actuators(cylinders, stance, params),
         "  <sensor>",
         '    <framepos name="foot_pos" objtype="site" objname="I_on_foot"/>',
         '    <framelinvel name="foot_vel" objtype="site" objname="I_on_foot"/>',
         '    <framelinacc name="foot_acc" objtype="site" objname="I_on_foot"/>',
+        f'    <touch name="{FOOT_FRAME}_touch" site="{FOOT_FRAME}_touch"/>',
+        *_cylinder_sensors(cylinders),
         "  </sensor>",
+        "  <keyframe>",
+        _key("stance", [stance[name] for name in writer.joint_order], _servo_ctrl(cylinders, stance, stance)),
+        "  </keyframe>",
         "</mujoco>",
     ]
     return "\n".join(lines) + "\n"
@@ -319,42 +387,132 @@ def quadruped_stance_height_m(params: QuadrupedParameters) -> float:
     return params.leg.nominal_height - params.hip_z + FOOT_RADIUS_M
 
 
+def trot_start_feet(params: QuadrupedParameters) -> dict[str, tuple[float, float, float]]:
+    """Each leg's foot in its hip frame at the default trot's first instant [m].
+
+    The trot of :mod:`leg_pin.quadruped.trot` (straight, step :data:`TROT_START_STEP_M`) starts with
+    lf + rh lifting off at the back of their stride and rf + lh touching down at its front; every
+    foot is on the ground (z = -nominal height) and the trunk at rest.
+    """
+    half = 0.5 * TROT_START_STEP_M
+    z = -params.leg.nominal_height
+    return {leg: ((-half if leg in ("lf", "rh") else half), 0.0, z) for leg in LEG_NAMES}
+
+
+def _quadruped_pose(params: QuadrupedParameters, feet: dict[str, tuple[float, float, float]]) -> dict[str, float]:
+    """Every leg joint's coordinate with each foot at ``feet[leg]`` in its hip frame [rad or m]."""
+    values = {}
+    for leg in LEG_NAMES:
+        foot = np.array([feet[leg]])
+        if is_mirrored(leg):
+            foot = foot @ MIRROR_Y  # a right leg is the mirrored single leg
+        pose = inverse_kinematics(foot, params.leg)
+        values.update({f"{leg}_{name}": float(v[0]) for name, v in joint_values(pose, params.leg).items()})
+    return values
+
+
+def _quadruped_sensors(cylinders: list[str]) -> list[str]:
+    return [
+        "  <sensor>",
+        f'    <framequat name="{TRUNK_LINK}_framequat" objtype="site" objname="{TRUNK_LINK}_imu"/>',
+        f'    <gyro name="{TRUNK_LINK}_gyro" site="{TRUNK_LINK}_imu"/>',
+        f'    <accelerometer name="{TRUNK_LINK}_accelerometer" site="{TRUNK_LINK}_imu"/>',
+        f'    <velocimeter name="{TRUNK_LINK}_velocimeter" site="{TRUNK_LINK}_imu"/>',
+        *(f'    <touch name="{leg}_foot_touch" site="{leg}_foot_touch"/>' for leg in LEG_NAMES),
+        *_cylinder_sensors(cylinders),
+        "  </sensor>",
+    ]
+
+
 def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
-    """The quadruped's MJCF text: free trunk standing on a ground plane, 24 loop connects, 24 actuators."""
+    """The quadruped's MJCF text: free trunk (standing at qpos0), 24 loop connects, 24 actuators."""
     params = params or load_quadruped_parameters()
     links, joints = build_quadruped_tree(params)
     leg_stance = stance_joint_values(params.leg)
     stance = {f"{leg}_{name}": value for leg in LEG_NAMES for name, value in leg_stance.items()}
     writer = _TreeWriter(links, joints, stance, {f"{leg}_foot" for leg in LEG_NAMES})
     height = quadruped_stance_height_m(params)
-    trunk_geom = (
+    trunk = [
+        '<freejoint name="trunk_free"/>',
         f'<geom name="trunk_contact" type="box" size="{_vec(0.5 * np.asarray(params.trunk_size))}" '
-        'material="trunk" contype="1" conaffinity="0" group="2"/>'
-    )
+        'material="trunk" contype="1" conaffinity="0" group="2"/>',
+        f'<site name="{TRUNK_LINK}_imu" pos="0 0 0" size="0.01" group="4"/>',
+    ]
+    body = writer.body(TRUNK_LINK, (0.0, 0.0, height), None, "    ", trunk)
+    cylinders = quadruped_actuated_joints()
+    trot = _quadruped_pose(params, trot_start_feet(params))
+    base = [0.0, 0.0, height, 1.0, 0.0, 0.0, 0.0]
     lines = _header(
         "hybrid_quadruped",
-        "Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the ground at qpos0 "
-        f"(stance: feet {_num(params.leg.nominal_height)} m below the hips). Trunk frame: X forward, Z up, Y left.",
+        "Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the ground z = 0 at qpos0 "
+        f"(stance: feet {_num(params.leg.nominal_height)} m below the hips). Trunk frame: X forward, Z up, Y left. "
+        f"Ground and light: {SCENE_NAMES[MJCF_QUADRUPED_NAME]}.",
         params.leg.gravity,
     )
     lines += [
         "  <worldbody>",
-        '    <light pos="0 -3 4" dir="0 1 -1.2" directional="true"/>',
-        '    <geom name="ground" type="plane" size="0 0 0.05" material="ground" contype="0" conaffinity="1" '
-        f'solref="{_vec(CONTACT_SOLREF)}"/>',
-        *writer.body(TRUNK_LINK, (0.0, 0.0, height), None, "    ", ['<freejoint name="trunk_free"/>', trunk_geom]),
+        *body,
         "  </worldbody>",
         *_equalities(quadruped_loops()),
-        *_actuators(quadruped_actuated_joints(), stance),
+        *_actuators(cylinders, stance, params.leg),
+        *_quadruped_sensors(cylinders),
+        "  <keyframe>",
+        _key("stance", base + [stance[n] for n in writer.joint_order], _servo_ctrl(cylinders, stance, stance)),
+        _key("trot_start", base + [trot[n] for n in writer.joint_order], _servo_ctrl(cylinders, stance, trot)),
+        "  </keyframe>",
         "</mujoco>",
     ]
     return "\n".join(lines) + "\n"
 
 
+def build_scene_mjcf(robot_file: str, ground_z_m: float, light_pos: str, light_dir: str) -> str:
+    """A MuJoCo Menagerie style scene: the ground plane and a light, then the robot file included.
+
+    Args:
+        robot_file: The robot's MJCF file name (in the same folder).
+        ground_z_m: Height of the ground plane in the world [m].
+        light_pos: The directional light's position (``"x y z"`` [m]).
+        light_dir: Its direction (``"x y z"``).
+    """
+    lines = [
+        "<!-- Generated by scripts/generate_urdf.py from leg_pin/data/*.yaml: do not edit. -->",
+        f"<!-- Scene: {robot_file} on a ground plane (contype 0, conaffinity 1: the robot's contact geoms touch it, "
+        "never each other). python -m mujoco.viewer --mjcf this file. -->",
+        f'<mujoco model="{robot_file.removesuffix(".xml")} scene">',
+        "  <asset>",
+        '    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" '
+        'width="512" height="512"/>',
+        '    <material name="ground" texture="grid" texrepeat="8 8" reflectance="0.1"/>',
+        "  </asset>",
+        "  <worldbody>",
+        f'    <light pos="{light_pos}" dir="{light_dir}" directional="true"/>',
+        f'    <geom name="ground" type="plane" size="0 0 0.05" pos="0 0 {_num(ground_z_m)}" material="ground" '
+        f'contype="0" conaffinity="1" solref="{_vec(CONTACT_SOLREF)}"/>',
+        "  </worldbody>",
+        f'  <include file="{robot_file}"/>',
+        "</mujoco>",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def scene_files(params: LegParameters | None = None) -> dict[str, str]:
+    """Scene file name -> text: the leg's ground at its stance foot sphere's bottom, the quadruped's at z = 0.
+
+    Args:
+        params: Leg parameters (the nominal stance height; default: the packaged ones).
+    """
+    params = params or default_parameters()
+    leg_ground = -(params.nominal_height + FOOT_RADIUS_M)
+    return {
+        SCENE_NAMES[MJCF_LEG_NAME]: build_scene_mjcf(MJCF_LEG_NAME, leg_ground, "0 -2 2", "0 1 -1"),
+        SCENE_NAMES[MJCF_QUADRUPED_NAME]: build_scene_mjcf(MJCF_QUADRUPED_NAME, 0.0, "0 -3 4", "0 1 -1.2"),
+    }
+
+
 def mjcf_files(
     params: LegParameters | None = None, quadruped_params: QuadrupedParameters | None = None
 ) -> dict[str, str]:
-    """File name -> text of the generated MJCF files (single leg and quadruped).
+    """File name -> text of the generated MJCF files (single leg and quadruped, each robot file and its scene).
 
     Args:
         params: Leg parameters (default: the packaged ones).
@@ -362,7 +520,11 @@ def mjcf_files(
     """
     params = params or default_parameters()
     quadruped_params = quadruped_params or load_quadruped_parameters(leg=params)
-    return {MJCF_LEG_NAME: build_leg_mjcf(params), MJCF_QUADRUPED_NAME: build_quadruped_mjcf(quadruped_params)}
+    return {
+        MJCF_LEG_NAME: build_leg_mjcf(params),
+        MJCF_QUADRUPED_NAME: build_quadruped_mjcf(quadruped_params),
+        **scene_files(params),
+    }
 
 
 def stale_mjcf_files(

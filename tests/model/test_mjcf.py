@@ -14,10 +14,15 @@ from leg_pin.dynamics.lagrangian import HandModel
 from leg_pin.model.configuration import configuration_from_foot
 from leg_pin.model.description import ACTUATED_JOINTS, LOOP_CLOSURES
 from leg_pin.model.mjcf import (
+    FOOT_RADIUS_M,
+    FORCE_GROUP,
     MJCF_LEG_NAME,
     MJCF_QUADRUPED_NAME,
     PULL_FORCE_N,
     PUSH_FORCE_N,
+    SCENE_NAMES,
+    SERVO_GROUP,
+    TROT_START_STEP_M,
     mjcf_files,
     quat_from_matrix,
     stale_mjcf_files,
@@ -144,7 +149,7 @@ def test_quadruped_loops_closed_and_feet_on_the_ground():
 
 
 def test_no_collision_between_the_legs_own_links():
-    model, _ = _load(MJCF_QUADRUPED_NAME)
+    model, _ = _load(SCENE_NAMES[MJCF_QUADRUPED_NAME])
     colliding = [k for k in range(model.ngeom) if model.geom_contype[k] or model.geom_conaffinity[k]]
     names = sorted(model.geom(k).name for k in colliding)
     assert names == sorted(["ground", "trunk_contact"] + [f"{leg}_foot_contact" for leg in ("lf", "rf", "lh", "rh")])
@@ -182,3 +187,142 @@ def test_quaternion_round_trip():
         mujoco.mju_quat2Mat(rotation, q)
         expected = q if q[0] >= 0 else -q
         assert_close(quat_from_matrix(rotation.reshape(3, 3)), expected, atol=1e-15, what="quaternion")
+
+
+@pytest.mark.parametrize("robot", [MJCF_LEG_NAME, MJCF_QUADRUPED_NAME])
+def test_scene_includes_the_robot_with_the_ground_first(robot):
+    """What ``python -m mujoco.viewer --mjcf mjcf/scene_*.xml`` loads: the robot file plus ground and light."""
+    alone, _ = _load(robot)
+    model, data = _load(SCENE_NAMES[robot])
+    assert (model.nq, model.nv, model.nu, model.neq, model.nkey) == (
+        alone.nq,
+        alone.nv,
+        alone.nu,
+        alone.neq,
+        alone.nkey,
+    )
+    assert model.geom(0).name == "ground" and "ground" not in {alone.geom(k).name for k in range(alone.ngeom)}
+    assert model.nlight == 1
+    mujoco.mj_kinematics(model, data)
+    foot = "foot_contact" if robot == MJCF_LEG_NAME else "lf_foot_contact"
+    geom = model.geom(foot)
+    ground_z = model.geom_pos[0][2]
+    assert_close(data.geom_xpos[geom.id][2] - geom.size[0], ground_z, atol=1e-12, what="foot sphere on the ground [m]")
+
+
+@pytest.mark.parametrize("robot", [MJCF_LEG_NAME, MJCF_QUADRUPED_NAME])
+def test_keyframes_close_the_loops_and_hold_with_the_servos(robot):
+    model, data = _load(robot)
+    names = [model.key(k).name for k in range(model.nkey)]
+    assert names == (["stance"] if robot == MJCF_LEG_NAME else ["stance", "trot_start"])
+    assert_close(model.key("stance").qpos, model.qpos0, atol=0.0, what="stance keyframe = qpos0")
+    for name in names:
+        mujoco.mj_resetDataKeyframe(model, data, model.key(name).id)
+        assert _loop_gaps(model, data).max() <= 1e-12, f"{name}: loops open"
+        # the keyframe's servo targets are its cylinder lengths: no servo force beyond gravity's share
+        servo = [k for k in range(model.nu) if model.actuator(k).name.endswith("_servo")]
+        joints = model.actuator_trnid[servo, 0]
+        target = data.ctrl[servo] + model.actuator_biasprm[servo, 0] / model.actuator_gainprm[servo, 0]
+        assert_close(target, data.qpos[model.jnt_qposadr[joints]], atol=1e-15, what=f"{name} servo targets [m]")
+
+
+def test_trot_start_keyframe_is_the_trots_first_instant():
+    from leg_pin.motion.trot import TrotSpec
+    from leg_pin.quadruped.trot import trot_motion
+
+    model, data = _load(MJCF_QUADRUPED_NAME)
+    motion = trot_motion(TrotSpec("straight", TROT_START_STEP_M, 0.1), np.array([0.0]))
+    mujoco.mj_resetDataKeyframe(model, data, model.key("trot_start").id)
+    mujoco.mj_kinematics(model, data)
+    trunk = data.xpos[model.body("trunk").id]
+    for leg in ("lf", "rf", "lh", "rh"):
+        foot = data.site_xpos[model.site(f"{leg}_I_on_foot").id] - trunk
+        expected = motion.hips_m[leg] + motion.feet[leg].p[0]
+        assert_close(foot, expected, atol=1e-12, what=f"{leg} foot at trot start [m]")
+        assert_close(trunk[2] + expected[2] - FOOT_RADIUS_M, 0.0, atol=1e-12, what=f"{leg} foot on the ground [m]")
+
+
+def test_quadruped_sensors_are_named_after_the_urdf():
+    model, _ = _load(MJCF_QUADRUPED_NAME)
+    names = {model.sensor(k).name: int(model.sensor_type[k]) for k in range(model.nsensor)}
+    t = mujoco.mjtSensor
+    expected = {
+        "trunk_framequat": t.mjSENS_FRAMEQUAT,
+        "trunk_gyro": t.mjSENS_GYRO,
+        "trunk_accelerometer": t.mjSENS_ACCELEROMETER,
+        "trunk_velocimeter": t.mjSENS_VELOCIMETER,
+    }
+    for leg in ("lf", "rf", "lh", "rh"):
+        expected[f"{leg}_foot_touch"] = t.mjSENS_TOUCH
+        for c in ACTUATED_JOINTS:
+            expected.update(
+                {
+                    f"{leg}_{c}_jointpos": t.mjSENS_JOINTPOS,
+                    f"{leg}_{c}_jointvel": t.mjSENS_JOINTVEL,
+                    f"{leg}_{c}_actuatorfrc": t.mjSENS_JOINTACTFRC,
+                }
+            )
+    assert names == {k: int(v) for k, v in expected.items()}
+
+
+def test_standing_quadruped_sensors_read_the_state():
+    model, data = _load(SCENE_NAMES[MJCF_QUADRUPED_NAME])
+    for _ in range(200):
+        mujoco.mj_step(model, data)
+    mujoco.mj_forward(model, data)  # sensors of the current state (mj_step evaluates them before integrating)
+
+    def read(name):
+        return data.sensor(name).data
+
+    site = model.site("trunk_imu").id
+    rotation = data.site_xmat[site].reshape(3, 3)
+    assert_close(read("trunk_framequat"), data.qpos[3:7], atol=1e-15, what="trunk quaternion")
+    assert_close(rotation @ read("trunk_velocimeter"), data.qvel[:3], atol=1e-12, what="trunk velocity [m/s]")
+    assert_close(read("trunk_gyro"), data.qvel[3:6], atol=1e-12, what="trunk angular velocity [rad/s]")
+    for leg in ("lf", "rf", "lh", "rh"):  # touch = the normal force of the foot's contacts
+        geom, normal, wrench = model.geom(f"{leg}_foot_contact").id, 0.0, np.zeros(6)
+        for i in range(data.ncon):
+            if geom in (data.contact[i].geom1, data.contact[i].geom2):
+                mujoco.mj_contactForce(model, data, i, wrench)
+                normal += wrench[0]
+        assert normal > 100.0, f"{leg} foot carries load"
+        assert_close(read(f"{leg}_foot_touch")[0], normal, rtol=1e-12, what=f"{leg} touch [N]")
+    # accelerometer = the site's acceleration minus gravity, in the site frame: against one step's
+    # finite difference of the (site = trunk origin) velocity
+    accelerometer_world = rotation @ read("trunk_accelerometer")
+    v0 = data.qvel[:3].copy()
+    mujoco.mj_step(model, data)
+    finite_difference = (data.qvel[:3] - v0) / model.opt.timestep
+    assert_close(accelerometer_world, finite_difference - model.opt.gravity, atol=1e-6, what="accelerometer [m/s^2]")
+    mujoco.mj_forward(model, data)
+    name = "lf_cylinder_upper"
+    assert_close(read(f"{name}_jointpos")[0], data.qpos[model.joint(name).qposadr[0]], atol=0, what="jointpos")
+    frc = (
+        data.actuator_force[model.actuator(f"{name}_servo").id]
+        + data.actuator_force[model.actuator(f"{name}_force").id]
+    )
+    assert_close(read(f"{name}_actuatorfrc")[0], frc, rtol=1e-12, what="actuatorfrc [N]")
+
+
+def test_servo_ctrlrange_is_the_usable_stroke_and_groups_are_separate(params):
+    model, _ = _load(MJCF_LEG_NAME)
+    for name in ACTUATED_JOINTS:
+        servo, force = model.actuator(f"{name}_servo"), model.actuator(f"{name}_force")
+        l_stance = servo.biasprm[0] / servo.gainprm[0]
+        lim = params.limits
+        assert_close(servo.ctrlrange, [lim.stroke_min - l_stance, lim.stroke_max - l_stance], atol=1e-15, what=name)
+        assert (int(force.group[0]), int(servo.group[0])) == (FORCE_GROUP, SERVO_GROUP)
+
+
+def test_mjcf_joint_limits_are_the_urdfs():
+    import yourdfpy
+
+    for urdf_name, mjcf_name in (("hybrid_leg.urdf", MJCF_LEG_NAME), ("quadruped.urdf", MJCF_QUADRUPED_NAME)):
+        urdf = yourdfpy.URDF.load(str(REPO / "urdf" / urdf_name), load_meshes=False, build_scene_graph=False)
+        model, _ = _load(mjcf_name)
+        for joint in urdf.robot.joints:
+            if joint.type == "fixed":
+                continue
+            jnt = model.joint(joint.name)
+            assert jnt.limited[0], joint.name
+            assert_close(jnt.range, [joint.limit.lower, joint.limit.upper], atol=0.0, what=f"{joint.name} range")
