@@ -1,4 +1,4 @@
-"""One loader per consumer of the robot models: Pinocchio with loops, yourdfpy, MuJoCo, PyBullet.
+"""One loader per consumer of the robot models: Pinocchio (URDF or MJCF), yourdfpy, MuJoCo, PyBullet, Drake.
 
 Every loader takes ``robot = "leg"`` (the single leg, hip fixed: frame ``hip_mount`` = the
 paper's OXYZ, X forward, Z up) or ``"quadruped"`` (the trunk on a free joint / free flyer;
@@ -17,6 +17,7 @@ if TYPE_CHECKING:
     from ._files import ROBOTS, robot_files
     from .mujoco import MujocoRobot, load_mujoco, load_mujoco_urdf, mujoco_from_parameters
     from .pinocchio import load_pinocchio
+    from .pinocchio_mjcf import load_pinocchio_mjcf
     from .pybullet import PyBulletRobot, load_pybullet
     from .yourdfpy import load_yourdfpy
 
@@ -30,6 +31,7 @@ _EXPORTS = {
     "load_pybullet": "pybullet",
     "mujoco_from_parameters": "mujoco",
     "load_pinocchio": "pinocchio",
+    "load_pinocchio_mjcf": "pinocchio_mjcf",
     "load_yourdfpy": "yourdfpy",
     "robot_files": "_files",
 }
@@ -41,6 +43,7 @@ __all__ = [
     "load_mujoco",
     "load_mujoco_urdf",
     "load_pinocchio",
+    "load_pinocchio_mjcf",
     "load_pybullet",
     "load_yourdfpy",
     "mujoco_from_parameters",
