@@ -268,6 +268,10 @@
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
+    <collision>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+    </collision>
   </link>
   <link name="point_O">
     <inertial>
@@ -491,21 +495,21 @@
     <child link="rod_upper"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="100000.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="cylinder_lower" type="prismatic">
     <parent link="barrel_lower"/>
     <child link="rod_lower"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="100000.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="cylinder_swing" type="prismatic">
     <parent link="barrel_swing"/>
     <child link="rod_swing"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="100000.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="foot_slide" type="prismatic">
     <parent link="guide_collar"/>
@@ -614,4 +618,67 @@
     <child link="I_on_foot"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
   </joint>
+  <transmission name="cylinder_upper_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="cylinder_upper">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="cylinder_upper_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="cylinder_lower_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="cylinder_lower">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="cylinder_lower_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="cylinder_swing_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="cylinder_swing">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="cylinder_swing_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <!-- The hydraulic force range: push 16889.20210569873 N, pull 10291.857533160162 N (a <limit> effort is symmetric: it carries the push). -->
+  <ros2_control name="hybrid_leg" type="system">
+    <hardware>
+      <plugin>mock_components/GenericSystem</plugin>
+    </hardware>
+    <joint name="cylinder_upper">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="cylinder_lower">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="cylinder_swing">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+  </ros2_control>
 </robot>

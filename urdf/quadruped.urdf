@@ -43,6 +43,10 @@
       <geometry><box size="1.2 0.5 0.25"/></geometry>
       <material name="trunk"/>
     </visual>
+    <collision>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <geometry><box size="1.2 0.5 0.25"/></geometry>
+    </collision>
   </link>
   <link name="lf_hip_mount">
     <inertial>
@@ -280,6 +284,10 @@
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
+    <collision>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+    </collision>
   </link>
   <link name="lf_point_O">
     <inertial>
@@ -657,6 +665,10 @@
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
+    <collision>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+    </collision>
   </link>
   <link name="rf_point_O">
     <inertial>
@@ -1034,6 +1046,10 @@
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
+    <collision>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+    </collision>
   </link>
   <link name="lh_point_O">
     <inertial>
@@ -1411,6 +1427,10 @@
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
+    <collision>
+      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+    </collision>
   </link>
   <link name="rh_point_O">
     <inertial>
@@ -1639,21 +1659,21 @@
     <child link="lf_rod_upper"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="lf_cylinder_lower" type="prismatic">
     <parent link="lf_barrel_lower"/>
     <child link="lf_rod_lower"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="lf_cylinder_swing" type="prismatic">
     <parent link="lf_barrel_swing"/>
     <child link="lf_rod_swing"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="lf_foot_slide" type="prismatic">
     <parent link="lf_guide_collar"/>
@@ -1849,21 +1869,21 @@
     <child link="rf_rod_upper"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="rf_cylinder_lower" type="prismatic">
     <parent link="rf_barrel_lower"/>
     <child link="rf_rod_lower"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="rf_cylinder_swing" type="prismatic">
     <parent link="rf_barrel_swing"/>
     <child link="rf_rod_swing"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="rf_foot_slide" type="prismatic">
     <parent link="rf_guide_collar"/>
@@ -2059,21 +2079,21 @@
     <child link="lh_rod_upper"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="lh_cylinder_lower" type="prismatic">
     <parent link="lh_barrel_lower"/>
     <child link="lh_rod_lower"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="lh_cylinder_swing" type="prismatic">
     <parent link="lh_barrel_swing"/>
     <child link="lh_rod_swing"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="lh_foot_slide" type="prismatic">
     <parent link="lh_guide_collar"/>
@@ -2269,21 +2289,21 @@
     <child link="rh_rod_upper"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="rh_cylinder_lower" type="prismatic">
     <parent link="rh_barrel_lower"/>
     <child link="rh_rod_lower"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="rh_cylinder_swing" type="prismatic">
     <parent link="rh_barrel_swing"/>
     <child link="rh_rod_swing"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
     <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="0.0" velocity="10"/>
+    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
   </joint>
   <joint name="rh_foot_slide" type="prismatic">
     <parent link="rh_guide_collar"/>
@@ -2392,4 +2412,238 @@
     <child link="rh_I_on_foot"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
   </joint>
+  <transmission name="lf_cylinder_upper_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="lf_cylinder_upper">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="lf_cylinder_upper_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="lf_cylinder_lower_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="lf_cylinder_lower">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="lf_cylinder_lower_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="lf_cylinder_swing_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="lf_cylinder_swing">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="lf_cylinder_swing_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="rf_cylinder_upper_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="rf_cylinder_upper">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="rf_cylinder_upper_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="rf_cylinder_lower_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="rf_cylinder_lower">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="rf_cylinder_lower_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="rf_cylinder_swing_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="rf_cylinder_swing">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="rf_cylinder_swing_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="lh_cylinder_upper_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="lh_cylinder_upper">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="lh_cylinder_upper_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="lh_cylinder_lower_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="lh_cylinder_lower">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="lh_cylinder_lower_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="lh_cylinder_swing_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="lh_cylinder_swing">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="lh_cylinder_swing_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="rh_cylinder_upper_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="rh_cylinder_upper">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="rh_cylinder_upper_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="rh_cylinder_lower_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="rh_cylinder_lower">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="rh_cylinder_lower_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <transmission name="rh_cylinder_swing_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="rh_cylinder_swing">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="rh_cylinder_swing_actuator">
+      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>
+      <mechanicalReduction>1</mechanicalReduction>
+    </actuator>
+  </transmission>
+  <!-- The hydraulic force range: push 16889.20210569873 N, pull 10291.857533160162 N (a <limit> effort is symmetric: it carries the push). -->
+  <ros2_control name="hybrid_quadruped" type="system">
+    <hardware>
+      <plugin>mock_components/GenericSystem</plugin>
+    </hardware>
+    <joint name="lf_cylinder_upper">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="lf_cylinder_lower">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="lf_cylinder_swing">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="rf_cylinder_upper">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="rf_cylinder_lower">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="rf_cylinder_swing">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="lh_cylinder_upper">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="lh_cylinder_lower">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="lh_cylinder_swing">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="rh_cylinder_upper">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="rh_cylinder_lower">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="rh_cylinder_swing">
+      <command_interface name="effort">
+        <param name="min">-10291.857533160162</param>
+        <param name="max">16889.20210569873</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+  </ros2_control>
 </robot>

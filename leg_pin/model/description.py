@@ -31,6 +31,13 @@ from .params import LegParameters
 
 #: Actuated joints, in the order (upper = AB, lower = CD, swing = KN).
 ACTUATED_JOINTS = ("cylinder_upper", "cylinder_lower", "cylinder_swing")
+#: Hydraulic cylinder: bore, rod diameter [m], supply pressure [Pa] (leg_pin.analysis.hydraulics).
+BORE_M, ROD_M, SUPPLY_PA = 0.032, 0.020, 21.0e6
+#: Largest push (cap side) and pull (annulus side) force of a cylinder [N].
+PUSH_FORCE_N = SUPPLY_PA * 0.25 * math.pi * BORE_M**2
+PULL_FORCE_N = SUPPLY_PA * 0.25 * math.pi * (BORE_M**2 - ROD_M**2)
+#: Radius of the foot's contact sphere at the foot point I [m] (the foot's visual sphere).
+FOOT_RADIUS_M = 0.035
 ROOT_LINK = "hip_mount"
 FOOT_FRAME = "foot"
 
@@ -113,11 +120,12 @@ class Inertial:
 
 @dataclass(frozen=True)
 class Link:
-    """One link: inertial data (None for massless frames) and visuals."""
+    """One link: inertial data (None for massless frames), visuals and contact geometry (collisions)."""
 
     name: str
     inertial: Inertial | None = None
     visuals: tuple[Visual, ...] = ()
+    collisions: tuple[Visual, ...] = ()
 
 
 #: RGBA of each material.
@@ -552,8 +560,11 @@ def _pantograph_links(params: LegParameters) -> list[Link]:
             _axial(m.foot, 0.0),
             (
                 Visual("cylinder_x", (0.01, -2 * g.l * math.cos(lim.theta_max), 0.0), material="piston"),
-                Visual("sphere", (0.035,), material="foot"),
+                Visual("sphere", (FOOT_RADIUS_M,), material="foot"),
             ),
+            # The foot is the only link of the leg that touches anything: the mechanism's own links
+            # never reach each other outside the assembly mode, and would collide at every shared pin.
+            (Visual("sphere", (FOOT_RADIUS_M,), material="foot"),),
         ),
     ]
 
@@ -618,13 +629,14 @@ def mirror_tree(links: list[Link], joints: list[Joint]) -> tuple[list[Link], lis
             i = link.inertial
             inertial = Inertial(i.mass, point(i.com), i.principal, s @ i.rotation @ s)
         visuals = tuple(Visual(v.shape, v.size, point(v.xyz), v.material, v.angle) for v in link.visuals)
-        new_links.append(Link(link.name, inertial, visuals))
+        collisions = tuple(Visual(v.shape, v.size, point(v.xyz), v.material, v.angle) for v in link.collisions)
+        new_links.append(Link(link.name, inertial, visuals, collisions))
     return new_links, new_joints
 
 
 def prefix_tree(links: list[Link], joints: list[Joint], prefix: str) -> tuple[list[Link], list[Joint]]:
     """Prefix every link and joint name with ``prefix`` (e.g. ``"lf_"``)."""
-    new_links = [Link(prefix + link.name, link.inertial, link.visuals) for link in links]
+    new_links = [Link(prefix + link.name, link.inertial, link.visuals, link.collisions) for link in links]
     new_joints = [
         Joint(prefix + j.name, j.kind, prefix + j.parent, prefix + j.child, j.xyz, j.rotation, j.axis, j.lower, j.upper)
         for j in joints

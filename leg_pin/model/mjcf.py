@@ -49,8 +49,11 @@ from ..errors import ModelFileError, WorkspaceError
 from .description import (
     ACTUATED_JOINTS,
     FOOT_FRAME,
+    FOOT_RADIUS_M,
     LOOP_CLOSURES,
     MATERIALS,
+    PULL_FORCE_N,
+    PUSH_FORCE_N,
     ROOT_LINK,
     Inertial,
     Joint,
@@ -88,18 +91,11 @@ INTEGRATOR = "Euler"
 LOOP_SOLREF = (2.0 * TIMESTEP_S, 1.0)
 #: Loop-connect solimp (d0, d_width, width [m], midpoint, power): d = 0.9999 everywhere.
 LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
-#: Hydraulic cylinder: bore, rod diameter [m], supply pressure [Pa] (leg_pin.analysis.hydraulics).
-BORE_M, ROD_M, SUPPLY_PA = 0.032, 0.020, 21.0e6
-#: Largest push (cap side) and pull (annulus side) force of a cylinder [N].
-PUSH_FORCE_N = SUPPLY_PA * 0.25 * math.pi * BORE_M**2
-PULL_FORCE_N = SUPPLY_PA * 0.25 * math.pi * (BORE_M**2 - ROD_M**2)
 #: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder. The stiffness is what limits
 #: the virtual prototype's accuracy: under a force F a cylinder lags its target by F / kp (8 kN in
 #: stance: 8 um, ~0.1 mm at the foot); the loops' softness changes the forces by far less.
 SERVO_KP_N_PER_M = 1.0e9
 SERVO_KV_N_S_PER_M = 1.0e6
-#: Radius of the quadruped's contact sphere at each foot point [m] (the foot's visual sphere).
-FOOT_RADIUS_M = 0.035
 #: The foot's touch-sensor site reaches this far beyond its contact sphere [m].
 TOUCH_MARGIN_M = 0.005
 #: Foot-ground friction coefficient (rubber on concrete).

@@ -185,6 +185,7 @@ def build_quadruped_tree(params: QuadrupedParameters) -> tuple[list[Link], list[
         TRUNK_LINK,
         Inertial(m, (0.0, 0.0, 0.0), (m * (sy**2 + sz**2) / 12, m * (sx**2 + sz**2) / 12, m * (sx**2 + sy**2) / 12)),
         (Visual("box", (sx, sy, sz), material="trunk"),),
+        (Visual("box", (sx, sy, sz), material="trunk"),),
     )
     links, joints = [trunk], []
     leg_links, leg_joints = build_tree(params.leg)

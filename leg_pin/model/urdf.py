@@ -2,6 +2,20 @@
 
 The sidecar follows the convention of Gepetto's example-parallel-robots: ``closed_loop`` (list
 of frame-name pairs), ``type`` (``3d`` or ``6d`` per pair) and ``name_mot`` (actuated joints).
+
+What ROS, Drake and PyBullet users expect beside the tree:
+
+* ``<collision>``: the foot's contact sphere (radius 0.035 m at the foot point I) and the
+  quadruped's trunk box, the MJCF's contact geometry; no other link collides (the mechanism's
+  links share pins, so their shapes overlap by construction, and never reach each other otherwise).
+* effort limits: a cylinder's ``effort`` is its largest force, the push of 16.89 kN (21 MPa on the
+  32 mm bore); the pull is only 10.29 kN (annulus side, 20 mm rod), which a URDF ``<limit>`` cannot
+  say: the ``<ros2_control>`` block's effort command interface carries min -10.29 kN / max +16.89 kN.
+  Passive joints have effort 0.
+* one ``<transmission>`` per cylinder joint (``transmission_interface/SimpleTransmission``,
+  ``EffortJointInterface``, reduction 1): what Drake turns into a joint actuator, and the ROS 1 /
+  Gazebo convention; plus a ``<ros2_control>`` system (``mock_components/GenericSystem``) with an
+  effort command interface and position / velocity / effort state interfaces per cylinder.
 Files are written atomically (temporary file, then rename) and the ``--check`` mode of
 ``scripts/generate_urdf.py`` compares the committed files with a fresh generation.
 """
@@ -15,7 +29,18 @@ import numpy as np
 
 from .._atomic import write_atomic
 from ..errors import OutputPathError
-from .description import ACTUATED_JOINTS, LOOP_CLOSURES, MATERIALS, Inertial, Joint, Link, Visual, build_tree
+from .description import (
+    ACTUATED_JOINTS,
+    LOOP_CLOSURES,
+    MATERIALS,
+    PULL_FORCE_N,
+    PUSH_FORCE_N,
+    Inertial,
+    Joint,
+    Link,
+    Visual,
+    build_tree,
+)
 from .params import LegParameters, default_parameters
 from .quadruped_description import (
     QUADRUPED_SIDECAR_NAME,
@@ -61,7 +86,7 @@ def _origin(xyz, rotation=None, indent: str = "    ") -> str:
     return f'{indent}<origin xyz="{_vec(xyz)}" rpy="{_vec(rpy)}"/>'
 
 
-def _visual(v: Visual) -> list[str]:
+def _visual(v: Visual, element: str = "visual") -> list[str]:
     if v.shape == "cylinder_x":
         radius, x0, x1 = v.size
         mid = 0.5 * (x0 + x1)
@@ -78,12 +103,13 @@ def _visual(v: Visual) -> list[str]:
         geometry = f'<sphere radius="{_num(v.size[0])}"/>'
     else:  # pragma: no cover - guarded by the description module
         raise ValueError(f"unknown visual shape {v.shape!r}")
+    material = [f'      <material name="{v.material}"/>'] if element == "visual" else []
     return [
-        "    <visual>",
+        f"    <{element}>",
         f'      <origin xyz="{_vec(xyz)}" rpy="{_vec(rpy)}"/>',
         f"      <geometry>{geometry}</geometry>",
-        f'      <material name="{v.material}"/>',
-        "    </visual>",
+        *material,
+        f"    </{element}>",
     ]
 
 
@@ -104,11 +130,13 @@ def _link(link: Link) -> list[str]:
     ]
     for visual in link.visuals:
         lines += _visual(visual)
+    for collision in link.collisions:
+        lines += _visual(collision, "collision")
     lines.append("  </link>")
     return lines
 
 
-def _joint(joint: Joint) -> list[str]:
+def _joint(joint: Joint, cylinders: set[str]) -> list[str]:
     lines = [
         f'  <joint name="{joint.name}" type="{joint.kind}">',
         f'    <parent link="{joint.parent}"/>',
@@ -116,7 +144,7 @@ def _joint(joint: Joint) -> list[str]:
         _origin(joint.xyz, joint.rotation),
     ]
     if joint.kind != "fixed":
-        effort = 1.0e5 if joint.name in ACTUATED_JOINTS else 0.0
+        effort = PUSH_FORCE_N if joint.name in cylinders else 0.0
         lines += [
             f'    <axis xyz="{_vec(joint.axis)}"/>',
             f'    <limit lower="{_num(joint.lower)}" upper="{_num(joint.upper)}" '
@@ -126,7 +154,50 @@ def _joint(joint: Joint) -> list[str]:
     return lines
 
 
-def _robot_urdf(name: str, links: list[Link], joints: list[Joint], comment: str) -> str:
+def _transmissions(cylinders: list[str]) -> list[str]:
+    lines = []
+    for name in cylinders:
+        lines += [
+            f'  <transmission name="{name}_transmission">',
+            "    <type>transmission_interface/SimpleTransmission</type>",
+            f'    <joint name="{name}">',
+            "      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>",
+            "    </joint>",
+            f'    <actuator name="{name}_actuator">',
+            "      <hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface>",
+            "      <mechanicalReduction>1</mechanicalReduction>",
+            "    </actuator>",
+            "  </transmission>",
+        ]
+    return lines
+
+
+def _ros2_control(name: str, cylinders: list[str]) -> list[str]:
+    lines = [
+        f"  <!-- The hydraulic force range: push {_num(PUSH_FORCE_N)} N, pull {_num(PULL_FORCE_N)} N (a <limit> effort "
+        "is symmetric: it carries the push). -->",
+        f'  <ros2_control name="{name}" type="system">',
+        "    <hardware>",
+        "      <plugin>mock_components/GenericSystem</plugin>",
+        "    </hardware>",
+    ]
+    for joint in cylinders:
+        lines += [
+            f'    <joint name="{joint}">',
+            '      <command_interface name="effort">',
+            f'        <param name="min">{_num(-PULL_FORCE_N)}</param>',
+            f'        <param name="max">{_num(PUSH_FORCE_N)}</param>',
+            "      </command_interface>",
+            '      <state_interface name="position"/>',
+            '      <state_interface name="velocity"/>',
+            '      <state_interface name="effort"/>',
+            "    </joint>",
+        ]
+    lines.append("  </ros2_control>")
+    return lines
+
+
+def _robot_urdf(name: str, links: list[Link], joints: list[Joint], comment: str, cylinders: list[str]) -> str:
     lines = [
         '<?xml version="1.0"?>',
         "<!-- Generated by scripts/generate_urdf.py from leg_pin/data/*.yaml: do not edit. -->",
@@ -138,7 +209,9 @@ def _robot_urdf(name: str, links: list[Link], joints: list[Joint], comment: str)
     for link in links:
         lines += _link(link)
     for joint in joints:
-        lines += _joint(joint)
+        lines += _joint(joint, set(cylinders))
+    lines += _transmissions(cylinders)
+    lines += _ros2_control(name, cylinders)
     lines.append("</robot>")
     return "\n".join(lines) + "\n"
 
@@ -150,7 +223,7 @@ def build_urdf(params: LegParameters | None = None) -> str:
         f"Spanning tree of the hybrid leg; loop closures in {SIDECAR_NAME}. Hip frame: X forward, Z up, Y left, "
         "origin at the crank pivot O."
     )
-    return _robot_urdf("hybrid_leg", links, joints, comment)
+    return _robot_urdf("hybrid_leg", links, joints, comment, list(ACTUATED_JOINTS))
 
 
 def build_quadruped_urdf(params: QuadrupedParameters | None = None) -> str:
@@ -160,7 +233,7 @@ def build_quadruped_urdf(params: QuadrupedParameters | None = None) -> str:
         f"Spanning tree of the quadruped; loop closures in {QUADRUPED_SIDECAR_NAME}. Trunk frame: X forward, Z up, "
         "Y left; right legs are the left leg mirrored in the XZ plane. Load with a free-flyer root joint."
     )
-    return _robot_urdf("hybrid_quadruped", links, joints, comment)
+    return _robot_urdf("hybrid_quadruped", links, joints, comment, quadruped_actuated_joints())
 
 
 def build_sidecar(loops=LOOP_CLOSURES, motors=ACTUATED_JOINTS, urdf_name: str = URDF_NAME) -> str:
