@@ -15,6 +15,7 @@ from .._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from ._files import ROBOTS, robot_files
+    from .drake import DrakeRobot, load_drake
     from .mujoco import MujocoRobot, load_mujoco, load_mujoco_urdf, mujoco_from_parameters
     from .pinocchio import load_pinocchio
     from .pinocchio_mjcf import load_pinocchio_mjcf
@@ -24,6 +25,8 @@ if TYPE_CHECKING:
 #: Public name -> submodule that defines it.
 _EXPORTS = {
     "ROBOTS": "_files",
+    "DrakeRobot": "drake",
+    "load_drake": "drake",
     "MujocoRobot": "mujoco",
     "PyBulletRobot": "pybullet",
     "load_mujoco": "mujoco",
@@ -38,8 +41,10 @@ _EXPORTS = {
 
 __all__ = [
     "ROBOTS",
+    "DrakeRobot",
     "MujocoRobot",
     "PyBulletRobot",
+    "load_drake",
     "load_mujoco",
     "load_mujoco_urdf",
     "load_pinocchio",
