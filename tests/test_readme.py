@@ -1,5 +1,5 @@
 """Every ```python block of README.md runs, in a fresh interpreter, from a temporary folder holding a
-copy of the repository's ``urdf/``; a ``# prints: TEXT`` comment is checked against the output.
+copy of the repository's ``urdf/`` and ``mjcf/``; a ``# prints: TEXT`` comment is checked against the output.
 
 A block that does not mention leg_pin must run without importing it (the plain-Pinocchio snippet
 needs only pinocchio and pyyaml).
@@ -39,6 +39,11 @@ def test_the_loading_snippets_are_there():
     assert any("buildModelFromUrdf" in c and "leg_pin" not in c for c in codes)
     assert any("MjSpec.from_file" in c and "leg_pin" not in c for c in codes)
     assert any("yourdfpy.URDF.load" in c and "leg_pin" not in c for c in codes)
+    # the "load it in your tool" table: one plain snippet per tool
+    assert any("buildModelAndLegacyConstraintsFromMJCF" in c and "leg_pin" not in c for c in codes)
+    assert any("scene_quadruped.xml" in c and "leg_pin" not in c for c in codes)
+    assert any("JOINT_POINT2POINT" in c and "leg_pin" not in c for c in codes)
+    assert any("AddBallConstraint" in c and "leg_pin" not in c for c in codes)
     assert all(_PRINTS.search(c) for c in codes if "leg_pin" not in c)
 
 
@@ -46,6 +51,7 @@ def test_the_loading_snippets_are_there():
 def workdir(tmp_path_factory):
     folder = tmp_path_factory.mktemp("readme")
     shutil.copytree(REPO / "urdf", folder / "urdf")
+    shutil.copytree(REPO / "mjcf", folder / "mjcf")
     return folder
 
 

@@ -11,7 +11,7 @@ the foot point I, its centre of mass).
 
 Set-up (documented numbers, see :mod:`leg_pin.model.mjcf`): timestep <= :data:`~leg_pin.model.mjcf.TIMESTEP_S`
 = 5e-5 s (each sample interval split into equal steps no longer than that), semi-implicit Euler, Newton solver at
-tolerance 1e-12, loop ``solref`` = (2e-4 s, 1), ``solimp`` d = 0.9999. Targets between samples:
+tolerance 1e-12, loop ``solref`` = (1e-4 s, 1) (two timesteps), ``solimp`` d = 0.9999. Targets between samples:
 cubic Hermite interpolation of the foot path (p, v), then the analytic inverse kinematics. The
 initial state is the closed configuration of the first sample with its joint velocities. With
 ``settle_cycles`` = 1 (default) a periodic sample sequence (one full gait cycle) is run once to

@@ -20,8 +20,10 @@ from ..errors import LegPinError, ModelFileError
 from ..model.loader import read_sidecar
 from ._files import check_robot, robot_files
 
-#: Largest force a loop constraint may apply [N]: far above any pin force of the leg (PyBullet's
-#: default of 500 N would let the loops open under the stance load).
+#: Largest force a loop constraint may apply [N]: far above any pin force of the leg. PyBullet's
+#: default of 500 N is enough for the leg hanging under gravity (pin forces up to 221 N) but not
+#: under the stance load: with 1200 N on the foot the pin forces reach 8.06 kN and the 500 N limit
+#: let the loops open by 61 mm within 20 ms (1e7 N: 1.7e-5 m).
 LOOP_MAX_FORCE_N = 1.0e7
 
 

@@ -1,7 +1,7 @@
 """The quadruped in MuJoCo: standing on its four feet, and the trot, with the cylinders servoed.
 
-Model: ``mjcf/quadruped.xml`` (free trunk, loops as site connects, a sphere contact at each foot
-point, ground plane, friction 1). The twelve cylinders are position-servoed by the MJCF's
+Model: ``mjcf/scene_quadruped.xml`` (``mjcf/quadruped.xml`` on its ground plane: free trunk, loops as
+site connects, a sphere contact at each foot point, friction 1). The twelve cylinders are position-servoed by the MJCF's
 ``*_servo`` actuators (kp = 1e9 N/m, kv = 1e6 N s/m); nothing from leg_pin's dynamics is fed
 forward.
 
