@@ -4,7 +4,9 @@ The URDFs and loop sidecars of the single
 leg and of the quadruped into --out (default ./urdf, which from the repository root is the
 committed folder) and their MJCF files into --mjcf-out (default: mjcf/ beside --out), generated
 from the parameter files (--params, --quadruped-params; default: the packaged ones). --check
-writes nothing and exits 1 if any file there differs from what the generator writes.
+writes nothing and exits 1 if any file there differs from what the generator writes. Before
+writing, MuJoCo compiles every generated scene: a model it refuses (e.g. a mass below its
+minimum) is a one-line error, exit 2, and nothing is written.
 """
 
 from __future__ import annotations
@@ -48,6 +50,8 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 written or up to date; 1 with --check if a file is out of date.
     """
+    from ..loaders import ROBOTS
+    from ..loaders.mujoco import mujoco_from_parameters
     from ..model.mjcf import stale_mjcf_files, write_mjcf_files
     from ..model.quadruped_description import load_quadruped_parameters
     from ..model.urdf import stale_files, write_files
@@ -71,6 +75,9 @@ def run(args: argparse.Namespace) -> int:
     for folder, option in ((args.out, "--out"), (args.mjcf_out, "--mjcf-out")):
         if folder is not None and not folder.is_dir():
             raise OutputPathError(f"cannot write {option} {folder}: output folder {folder} does not exist")
+    # Nothing is written unless MuJoCo builds what would be (a mass it refuses is one line, exit 2).
+    for robot in ROBOTS:
+        mujoco_from_parameters(params, quadruped, robot, scene=True)
     mjcf_out.mkdir(exist_ok=True)
     written = write_files(args.out, params, quadruped)
     for path in [*written, *write_mjcf_files(mjcf_out, params, quadruped)]:

@@ -103,7 +103,7 @@ def _compile(xml: str, source: str, assets: dict[str, bytes] | None = None, path
             return mujoco.MjModel.from_xml_path(str(path))
         return mujoco.MjModel.from_xml_string(xml, assets or {})
     except ValueError as exc:
-        raise ModelFileError(f"MuJoCo cannot compile {source}: {exc}") from exc
+        raise ModelFileError(f"MuJoCo cannot compile {source}: {' '.join(str(exc).split())}") from exc
 
 
 def _assemble(model: Any, source: str, actuation: str) -> MujocoRobot:

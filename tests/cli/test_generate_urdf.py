@@ -30,3 +30,15 @@ def test_check_mode_detects_drift(tmp_path, params, capsys):
     )
     assert generate_main(["--out", str(tmp_path / "missing")]) == 2
     assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_a_model_mujoco_refuses_is_one_line_and_nothing_is_written(tmp_path, capsys):
+    text = (REPO / "leg_pin" / "data" / "hybrid_leg.yaml").read_text()
+    params = tmp_path / "tiny_foot.yaml"
+    params.write_text(text.replace("mass_kg: 0.8\n", "mass_kg: 1.0e-20\n", 1))
+    out = tmp_path / "urdf"
+    out.mkdir()
+    assert generate_main(["--params", str(params), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "MuJoCo cannot compile" in err and "mass" in err, err
+    assert list(out.iterdir()) == [] and not (tmp_path / "mjcf").exists()
