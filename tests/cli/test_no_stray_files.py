@@ -11,6 +11,7 @@ import os
 import subprocess
 import sys
 import warnings
+from pathlib import Path
 
 import pytest
 
@@ -50,6 +51,7 @@ def test_mujoco_commands_leave_only_their_outputs(tmp_path, argv, outputs, codes
 def test_an_unstable_mujoco_step_is_a_python_warning_not_a_log_file(tmp_path):
     code = """
 import warnings
+from pathlib import Path
 import numpy as np
 from leg_pin.loaders.mujoco import load_mujoco
 from leg_pin._mujoco import import_mujoco
@@ -83,3 +85,15 @@ def test_the_command_line_prints_a_mujoco_warning_as_one_line(capsys):
         err
         == "leg-pin simulate: warning: MuJoCo: Nan, Inf or huge value in QACC at DOF 1. The simulation is unstable.\n"
     )
+
+
+def test_every_module_imports_mujoco_through_the_warning_router():
+    package = Path(__file__).resolve().parents[2] / "leg_pin"
+    direct = [
+        f"{path.relative_to(package)}:{n}"
+        for path in sorted(package.rglob("*.py"))
+        if path.name != "_mujoco.py"
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+        if line.strip() in ("import mujoco", "from mujoco import *") or line.strip().startswith("import mujoco.")
+    ]
+    assert direct == [], "import MuJoCo with leg_pin._mujoco.import_mujoco() (no MUJOCO_LOG.TXT): " + ", ".join(direct)
