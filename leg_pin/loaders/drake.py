@@ -91,10 +91,17 @@ class DrakeRobot:
         return float(sum(plant.get_body(drake.BodyIndex(i)).default_mass() for i in range(1, plant.num_bodies())))
 
     def set_joint_positions(self, positions: dict[str, float]) -> None:
-        """Set one-coordinate joints by URDF name [rad or m]; the others keep their values."""
+        """Set one-coordinate joints by URDF name [rad or m]; the others keep their values.
+
+        Raises:
+            LegPinValueError: A name that is not a one-coordinate joint of the plant, or a value
+                that is not a finite number.
+        """
         q = self.plant.GetPositions(self.plant_context)
         for name, value in positions.items():
-            q[self.plant.GetJointByName(name).position_start()] = value
+            if not self.plant.HasJointNamed(name) or self.plant.GetJointByName(name).num_positions() != 1:
+                raise LegPinValueError(f"joint {name!r} is not a one-coordinate joint of this Drake plant")
+            q[self.plant.GetJointByName(name).position_start()] = _finite_vector(value, 1, f"joint {name}")[0]
         self.plant.SetPositions(self.plant_context, q)
 
     def set_base_pose(self, position_m, quaternion_wxyz=(1.0, 0.0, 0.0, 0.0)) -> None:
@@ -104,21 +111,28 @@ class DrakeRobot:
         self.plant.SetFreeBodyPose(self.plant_context, self.plant.GetBodyByName(TRUNK_LINK), pose)
 
     def set_cylinder_forces(self, forces_n) -> None:
-        """Fix the actuation input: one force per cylinder [N], in :attr:`actuated_joints` order."""
-        self.plant.get_actuation_input_port().FixValue(self.plant_context, np.asarray(forces_n, dtype=float))
+        """Fix the actuation input: one force per cylinder [N], in :attr:`actuated_joints` order.
+
+        Raises:
+            LegPinValueError: Not one finite force per cylinder.
+        """
+        forces = _finite_vector(forces_n, len(self.actuated_joints), "cylinder forces [N]")
+        self.plant.get_actuation_input_port().FixValue(self.plant_context, forces)
 
     def set_servo_targets(self, lengths_m, rates_m_s=None) -> None:
         """Fix the servos' desired state: cylinder lengths [m] and rates [m/s] (default 0), actuator order.
 
         Raises:
-            LegPinValueError: The plant was built without servos (``servo_gains=None``).
+            LegPinValueError: The plant was built without servos (``servo_gains=None``), or not one
+                finite length (rate) per cylinder.
         """
         if not self.servo:
             raise LegPinValueError(
                 "this Drake plant has no servos: build it with load_drake(..., servo_gains=(kp, kv))"
             )
-        lengths = np.asarray(lengths_m, dtype=float)
-        rates = np.zeros_like(lengths) if rates_m_s is None else np.asarray(rates_m_s, dtype=float)
+        n = len(self.actuated_joints)
+        lengths = _finite_vector(lengths_m, n, "servo target lengths [m]")
+        rates = np.zeros(n) if rates_m_s is None else _finite_vector(rates_m_s, n, "servo target rates [m/s]")
         instance = self.plant.get_joint_actuator(self.plant.GetJointActuatorIndices()[0]).model_instance()
         port = self.plant.get_desired_state_input_port(instance)
         port.FixValue(self.plant_context, np.concatenate([lengths, rates]))
@@ -150,6 +164,32 @@ class _DropMessage(logging.Filter):
         return self.text not in record.getMessage()
 
 
+def _finite_vector(values: Any, size: int, what: str) -> np.ndarray:
+    """``values`` as a float vector of ``size`` finite numbers, else a one-line LegPinValueError."""
+    try:
+        vector = np.asarray(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise LegPinValueError(f"{what} = {values!r}: not numbers") from None
+    if vector.size != size:
+        raise LegPinValueError(f"{what}: {vector.size} values given, the plant needs {size}")
+    if not np.isfinite(vector).all():
+        raise LegPinValueError(f"{what} = {vector.tolist()}: must be finite")
+    return vector
+
+
+def _check_gains(servo_gains: Any) -> tuple[float, float] | None:
+    """``None``, or ``(kp, kv)`` as two finite numbers >= 0 (Drake aborts the process on others)."""
+    if servo_gains is None:
+        return None
+    try:
+        kp, kv = (float(g) for g in servo_gains)
+    except (TypeError, ValueError):
+        raise LegPinValueError(f"servo_gains = {servo_gains!r}: must be None or (kp [N/m], kv [N s/m])") from None
+    if not (np.isfinite([kp, kv]).all() and kp >= 0.0 and kv >= 0.0):
+        raise LegPinValueError(f"servo_gains = ({kp!r}, {kv!r}): kp and kv must be finite numbers >= 0")
+    return kp, kv
+
+
 def _actuator_order(plant: Any) -> list[str]:
     return [plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices()]
 
@@ -173,19 +213,22 @@ def load_drake(
 
     Raises:
         DrakeMissingError: Drake is not installed.
-        LegPinValueError: Unknown robot, or a time step that is not a positive number.
+        LegPinValueError: Unknown robot, a time step that is not a positive number, or servo
+            gains that are not two finite numbers >= 0.
         ModelFileError: The URDF or the sidecar is missing or malformed.
         LegPinError: Drake refuses the model (the message names Drake and its reason).
     """
     check_robot(robot)
-    if not isinstance(time_step_s, (int, float)) or not 0.0 < time_step_s < float("inf"):
+    number = isinstance(time_step_s, (int, float)) and not isinstance(time_step_s, bool)
+    if not number or not 0.0 < time_step_s < float("inf"):
         raise LegPinValueError(f"time_step_s = {time_step_s!r} s must be a positive finite number")
+    gains = _check_gains(servo_gains)
     # Drake warns that a rigid half space takes no part in *deformable* contact (there is none):
     # that one message is dropped, every other one passes.
     quiet = _DropMessage("half spaces are not currently supported for deformable contact")
     logging.getLogger("drake").addFilter(quiet)
     try:
-        return _build(robot, float(time_step_s), servo_gains)
+        return _build(robot, float(time_step_s), gains)
     finally:
         logging.getLogger("drake").removeFilter(quiet)
 
@@ -209,7 +252,7 @@ def _build(robot: str, time_step_s: float, servo_gains: tuple[float, float] | No
         for a, b in loops:
             plant.AddBallConstraint(plant.GetBodyByName(a), np.zeros(3), plant.GetBodyByName(b), np.zeros(3))
         if servo_gains is not None:
-            kp, kv = (float(g) for g in servo_gains)
+            kp, kv = servo_gains
             for index in plant.GetJointActuatorIndices():
                 plant.get_joint_actuator(index).set_controller_gains(drake.PdControllerGains(p=kp, d=kv))
         plant.Finalize()

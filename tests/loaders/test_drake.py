@@ -88,6 +88,17 @@ def test_bad_values_and_missing_drake_are_one_line_errors(monkeypatch):
         load_drake("leg", time_step_s=0.0)
     with pytest.raises(LegPinValueError, match="no servos"):
         load_drake("leg").set_servo_targets([0.3, 0.3, 0.3])
+    # Drake ends the process (SystemExit) on a negative or NaN gain: refused before it sees them
+    for gains in [(-1.0, 0.0), (1e9, float("nan")), (1e9,)]:
+        with pytest.raises(LegPinValueError, match="servo_gains"):
+            load_drake("leg", servo_gains=gains)
+    leg = load_drake("leg")
+    with pytest.raises(LegPinValueError, match="2 values given, the plant needs 3"):
+        leg.set_cylinder_forces([1.0, 2.0])
+    with pytest.raises(LegPinValueError, match="must be finite"):
+        leg.set_cylinder_forces([0.0, float("nan"), 0.0])
+    with pytest.raises(LegPinValueError, match="'hip_roll_typo' is not a one-coordinate joint"):
+        leg.set_joint_positions({"hip_roll_typo": 0.0})
     monkeypatch.setitem(sys.modules, "pydrake", None)  # Drake hidden from the import system
     monkeypatch.setitem(sys.modules, "pydrake.all", None)
     with pytest.raises(DrakeMissingError) as info:
