@@ -73,8 +73,13 @@ def test_pinocchio_from_mjcf_equals_pinocchio_from_urdf(models, name, loops):
     assert mjcf.loop_frames == loops and mjcf.actuated_joints == urdf.actuated_joints
     assert_close(sum(i.mass for i in mjcf.model.inertias), sum(i.mass for i in urdf.model.inertias), atol=1e-12)
     iq, iv = _index_maps(urdf.model, mjcf.model)
-    assert_close(mjcf.model.lowerPositionLimit[7:], urdf.model.lowerPositionLimit[iq][7:], atol=1e-15, what="lower")
-    assert_close(mjcf.model.upperPositionLimit[7:], urdf.model.upperPositionLimit[iq][7:], atol=1e-15, what="upper")
+    # the maps are permutations: every URDF coordinate is one of the MJCF model's, none twice
+    assert sorted(iq) == list(range(urdf.model.nq)) and sorted(iv) == list(range(urdf.model.nv))
+    assert not np.array_equal(iv, np.arange(urdf.model.nv)), "the orders differ: the test exercises the map"
+    joints = 7 if robot == "quadruped" else 0  # the free flyer's limits are not the file's
+    lower, upper = urdf.model.lowerPositionLimit[iq][joints:], urdf.model.upperPositionLimit[iq][joints:]
+    assert_close(mjcf.model.lowerPositionLimit[joints:], lower, atol=1e-15, what="lower limits")
+    assert_close(mjcf.model.upperPositionLimit[joints:], upper, atol=1e-15, what="upper limits")
     rng = np.random.default_rng(16)
     du, dm = urdf.model.createData(), mjcf.model.createData()
     rank = {"leg": 12, "quadruped": 48}[robot]
