@@ -1,9 +1,18 @@
 """Load the leg or the quadruped into PyBullet, with the loops closed by point-to-point constraints.
 
 PyBullet reads the URDF's spanning tree only; each loop of the sidecar becomes one
-``JOINT_POINT2POINT`` user constraint between the two loop frames (massless links on fixed
-joints, so a link's frame is its URDF frame). Every URDF link carries an explicit ``<inertial>``
-(mass 0 on the frames): PyBullet would otherwise give each frame 1 kg and unit inertia.
+``JOINT_POINT2POINT`` user constraint between the two loop frames. Every URDF link carries an
+explicit ``<inertial>`` (mass 0 on the frames): PyBullet would otherwise give each frame 1 kg and
+unit inertia.
+
+PyBullet (3.2) reports no state at all of a body with more than :data:`MAX_PYBULLET_LINKS` links
+(``getLinkState``, ``getJointState`` and ``getBasePositionAndOrientation`` fail), and the
+quadruped's URDF has 144. Such a URDF is loaded with ``URDF_MERGE_FIXED_LINKS``: the massless frame
+links (loop ends, mechanism points, hip mounts) are merged into the moving link that carries them
+(the quadruped: 60 links), and each loop constraint's pivots are the frames' points in those links.
+Merging costs PyBullet's link poses precision: at the quadruped's closed configurations the links
+lie within 1e-7 m of Pinocchio's and the loops read up to 1e-7 m open (unmerged: ~1e-16 m); the leg
+(35 links) is loaded unmerged.
 
 The default velocity motors PyBullet puts on every joint are switched off, so the model moves
 under gravity and the forces the caller applies (``TORQUE_CONTROL``) only.
@@ -11,6 +20,10 @@ under gravity and the forces the caller applies (``TORQUE_CONTROL``) only.
 
 from __future__ import annotations
 
+import os
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,6 +38,8 @@ from ._files import check_robot, robot_files
 #: under the stance load: with 1200 N on the foot the pin forces reach 8.06 kN and the 500 N limit
 #: let the loops open by 61 mm within 20 ms (1e7 N: 1.7e-5 m).
 LOOP_MAX_FORCE_N = 1.0e7
+#: Most links (beside the base) of a body whose state PyBullet reports; a URDF with more is merged.
+MAX_PYBULLET_LINKS = 128
 
 
 @dataclass
@@ -36,8 +51,12 @@ class PyBulletRobot:
         body_id: The multibody's id.
         constraint_ids: One user-constraint id per loop, in sidecar order.
         loop_frames: The frame-name pair of each loop.
-        joint_index: Joint name -> PyBullet joint index (moving and fixed joints).
-        link_index: Link name -> PyBullet link index (-1 for the root link).
+        joint_index: Joint name -> PyBullet joint index (moving and fixed joints; a merged URDF's
+            fixed joints are gone).
+        link_index: URDF link name -> index of the PyBullet link that carries it (-1: the root
+            link); a merged frame link maps to the moving link it was merged into.
+        frame_offsets: URDF link name -> position of its origin in the frame of the PyBullet link
+            that carries it [m] (zero for the links themselves and for an unmerged URDF).
         actuated_joints: The cylinder joints (sidecar ``name_mot`` order).
         urdf_path: The URDF loaded.
         owns_client: True when :func:`load_pybullet` connected the client itself.
@@ -52,6 +71,7 @@ class PyBulletRobot:
     actuated_joints: list[str]
     urdf_path: Path
     owns_client: bool = field(default=False)
+    frame_offsets: dict[str, np.ndarray] = field(default_factory=dict)
 
     def total_mass(self) -> float:
         """Sum of the masses PyBullet gives the root and every link [kg]."""
@@ -77,14 +97,20 @@ class PyBulletRobot:
             )
 
     def link_position(self, link: str) -> np.ndarray:
-        """World position of a link's frame origin [m] (for the massless frames: the frame point)."""
+        """World position of a URDF link's frame origin [m] (for the massless frames: the frame point)."""
         import pybullet as p
 
         index = self.link_index[link]
-        if index < 0:
-            return np.array(p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)[0])
-        state = p.getLinkState(self.body_id, index, computeForwardKinematics=True, physicsClientId=self.client)
-        return np.array(state[4])
+        offset = self.frame_offsets.get(link, np.zeros(3))
+        if index < 0:  # the base: PyBullet gives its inertial frame's pose
+            com, com_quat = p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
+            local, local_quat = p.getDynamicsInfo(self.body_id, -1, physicsClientId=self.client)[3:5]
+            pos, quat = p.multiplyTransforms(com, com_quat, *p.invertTransform(local, local_quat))
+        else:
+            state = p.getLinkState(self.body_id, index, computeForwardKinematics=True, physicsClientId=self.client)
+            pos, quat = state[4], state[5]
+        rotation = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+        return np.asarray(pos) + rotation @ offset
 
     def loop_gaps(self) -> np.ndarray:
         """Distance between the two frames of every loop [m]."""
@@ -148,15 +174,54 @@ def load_pybullet(
         raise
 
 
+@contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """Silence the process's standard output (file descriptor 1): PyBullet's C++ prints every merge."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _frames_in_moving_links(path: Path) -> dict[str, tuple[str | None, np.ndarray]]:
+    """URDF link -> (its moving joint, None for the root; its origin in that joint's link frame [m])."""
+    import pinocchio as pin
+
+    try:
+        model = pin.buildModelFromUrdf(str(path))
+    except (RuntimeError, ValueError) as exc:
+        raise ModelFileError(f"Pinocchio cannot read {path}: {' '.join(str(exc).split())}") from exc
+    return {
+        frame.name: (model.names[frame.parentJoint] if frame.parentJoint > 0 else None, frame.placement.translation)
+        for frame in model.frames
+        if frame.type == pin.FrameType.BODY
+    }
+
+
+def _com_point(p, client: int, body: int, index: int, point_m: np.ndarray) -> list[float]:
+    """A point given in a PyBullet link's frame, in that link's inertial frame (constraint pivots) [m]."""
+    local, local_quat = p.getDynamicsInfo(body, index, physicsClientId=client)[3:5]
+    return list(p.multiplyTransforms(*p.invertTransform(local, local_quat), point_m.tolist(), [0, 0, 0, 1])[0])
+
+
 def _load(p, client: int, owns: bool, robot: str, path: Path, sidecar, base_position_m) -> PyBulletRobot:
-    """Load the URDF into ``client``, switch off the default motors and close the loops."""
-    body = p.loadURDF(
-        str(path),
-        basePosition=[float(v) for v in base_position_m],
-        useFixedBase=robot == "leg",
-        flags=p.URDF_USE_INERTIA_FROM_FILE,
-        physicsClientId=client,
-    )
+    """Load the URDF into ``client`` (fixed links merged if it has too many), switch off the motors, close the loops."""
+    frames = _frames_in_moving_links(path)
+    merge = len(frames) - 1 > MAX_PYBULLET_LINKS
+    flags = p.URDF_USE_INERTIA_FROM_FILE | (p.URDF_MERGE_FIXED_LINKS if merge else 0)
+    with _quiet_stdout():  # PyBullet's C++ prints every merged link
+        body = p.loadURDF(
+            str(path),
+            basePosition=[float(v) for v in base_position_m],
+            useFixedBase=robot == "leg",
+            flags=flags,
+            physicsClientId=client,
+        )
     if body < 0:  # pragma: no cover - PyBullet raises on a file it cannot parse
         raise ModelFileError(f"PyBullet could not load {path}")
     joint_index: dict[str, int] = {}
@@ -167,6 +232,10 @@ def _load(p, client: int, owns: bool, robot: str, path: Path, sidecar, base_posi
         link_index[info[12].decode()] = k
         if info[2] != p.JOINT_FIXED:  # switch off the default velocity motor
             p.setJointMotorControl2(body, k, p.VELOCITY_CONTROL, force=0.0, physicsClientId=client)
+    offsets = {name: np.zeros(3) for name in link_index}
+    if merge:
+        link_index = {name: -1 if joint is None else joint_index[joint] for name, (joint, _) in frames.items()}
+        offsets = {name: np.array(origin) for name, (_, origin) in frames.items()}
     for name in sidecar.name_mot:
         if name not in joint_index:
             raise ModelFileError(f"loop sidecar of {path}: actuated joint {name!r} is not in the URDF")
@@ -182,8 +251,8 @@ def _load(p, client: int, owns: bool, robot: str, path: Path, sidecar, base_posi
             link_index[b],
             p.JOINT_POINT2POINT,
             [0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0],
+            _com_point(p, client, body, link_index[a], offsets[a]),
+            _com_point(p, client, body, link_index[b], offsets[b]),
             physicsClientId=client,
         )
         p.changeConstraint(cid, maxForce=LOOP_MAX_FORCE_N, physicsClientId=client)
@@ -198,4 +267,5 @@ def _load(p, client: int, owns: bool, robot: str, path: Path, sidecar, base_posi
         list(sidecar.name_mot),
         path,
         owns,
+        offsets,
     )

@@ -93,3 +93,30 @@ def test_pinocchio_and_mujoco_see_the_same_masses_as_pybullet(name, mass_kg):
 def test_check_urdf_parses_the_massless_inertials(name):
     out = subprocess.run(["check_urdf", str(urdf_dir() / name)], capture_output=True, text=True, check=False)
     assert out.returncode == 0 and "Successfully Parsed XML" in out.stdout, out.stderr
+
+
+def test_quadruped_state_is_readable_and_its_feet_stand_on_the_ground(quadruped_params, capfd):
+    """144 links are more than PyBullet reports a state of: the loader merges the frame links (quietly);
+    the URDF's foot spheres then stop the falling robot on a ground plane."""
+    from leg_pin.model.mjcf import quadruped_stance_height_m, stance_joint_values
+    from leg_pin.model.quadruped_description import LEG_NAMES
+
+    robot = load_pybullet("quadruped", base_position_m=(0.0, 0.0, quadruped_stance_height_m(quadruped_params)))
+    try:
+        client = robot.client
+        ground = pybullet.createMultiBody(0, pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=client))
+        stance = stance_joint_values(quadruped_params.leg)
+        robot.set_joint_positions({f"{leg}_{name}": v for leg in LEG_NAMES for name, v in stance.items()})
+        assert robot.loop_gaps().max() <= 1e-6, "stance loops closed (merged links: ~1e-8 m of PyBullet precision)"
+        feet = [f"{leg}_foot" for leg in LEG_NAMES]
+        assert_close([robot.link_position(f)[2] for f in feet], [0.035] * 4, atol=1e-6, what="foot centres [m]")
+        pybullet.setGravity(0.0, 0.0, -9.81, physicsClientId=client)
+        pybullet.setTimeStep(1e-3, physicsClientId=client)
+        for _ in range(150):  # unactuated, the robot sags; without foot collisions the feet would fall 0.11 m
+            pybullet.stepSimulation(physicsClientId=client)
+        contacts = pybullet.getContactPoints(robot.body_id, ground, physicsClientId=client)
+        assert {c[3] for c in contacts} == {robot.link_index[f] for f in feet}, "the four feet touch the ground"
+        assert_close([robot.link_position(f)[2] for f in feet], [0.035] * 4, atol=1e-3, what="feet on the ground [m]")
+    finally:
+        robot.disconnect()
+    assert "merge" not in capfd.readouterr().out, "PyBullet's merge log is silenced"
