@@ -91,6 +91,15 @@ def test_both_load_with_their_masses_loops_and_actuators(name, mass_kg, loops, c
         assert_close(model.actuator_forcerange[k], [-PULL_FORCE_N, PUSH_FORCE_N], rtol=1e-15, what="force range [N]")
 
 
+def test_every_generated_file_is_well_formed_xml():
+    """MuJoCo's parser tolerates what XML forbids (a "--" inside a comment); other tools' parsers do not."""
+    import xml.etree.ElementTree as ET
+
+    for name, text in mjcf_files().items():
+        ET.fromstring(text)  # raises ParseError on a malformed file
+        assert "--" not in "".join(re.findall(r"<!--(.*?)-->", text, re.S)), name
+
+
 def test_hydraulic_force_range_is_the_hydraulics_view():
     from leg_pin.analysis.hydraulics import BORE_M, ROD_M, SUPPLY_PA
 
