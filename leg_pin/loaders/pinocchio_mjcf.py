@@ -48,6 +48,11 @@ def _mjcf_loops_and_motors(text: str, where: str) -> tuple[list[tuple[str, str]]
             loops.append((attrs.get("site1", ""), attrs.get("site2", "")))
         elif tag == "motor" and "joint" in attrs:
             motors.append(attrs["joint"])
+        elif tag == "include":
+            raise ModelFileError(
+                f"{where}: includes {attrs.get('file', '?')!r}, which Pinocchio's MJCF parser does not follow "
+                "(a scene file): load the robot file it includes"
+            )
 
     def refuse_dtd(*args: Any) -> None:
         raise ModelFileError(f"{where}: has a DOCTYPE: DTDs and entities are not allowed in an MJCF file")

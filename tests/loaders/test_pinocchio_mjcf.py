@@ -115,3 +115,10 @@ def test_a_body_without_inertial_is_a_one_line_pinocchio_error(tmp_path):
     with pytest.raises(ModelFileError, match="Pinocchio cannot build a model from .*inertia") as info:
         load_pinocchio_mjcf("leg", path)
     assert "\n" not in str(info.value)
+
+
+def test_a_scene_file_names_the_robot_file_to_load():
+    from leg_pin.loaders.mujoco import mjcf_dir
+
+    with pytest.raises(ModelFileError, match="includes 'quadruped.xml'.*load the robot file it includes"):
+        load_pinocchio_mjcf("quadruped", mjcf_dir() / "scene_quadruped.xml")
