@@ -23,7 +23,7 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -214,7 +214,7 @@ def _load(p, client: int, owns: bool, robot: str, path: Path, sidecar, base_posi
     frames = _frames_in_moving_links(path)
     merge = len(frames) - 1 > MAX_PYBULLET_LINKS
     flags = p.URDF_USE_INERTIA_FROM_FILE | (p.URDF_MERGE_FIXED_LINKS if merge else 0)
-    with _quiet_stdout():  # PyBullet's C++ prints every merged link
+    with _quiet_stdout() if merge else nullcontext():  # PyBullet's C++ prints every merged link
         body = p.loadURDF(
             str(path),
             basePosition=[float(v) for v in base_position_m],
