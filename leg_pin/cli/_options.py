@@ -30,6 +30,7 @@ if TYPE_CHECKING:
     from ..model.loader import ClosedLoopLeg
     from ..model.params import LegParameters
     from ..model.quadruped import ClosedLoopQuadruped
+    from ..model.quadruped_description import QuadrupedParameters
 
 #: Gait option -> GaitSpec field.
 GAIT_OPTIONS = {
@@ -97,7 +98,12 @@ def number(bound: Bound, symbol: str) -> Callable[[str], float]:
     return parse
 
 
-def _range(bound: Bound) -> str:
+def bound_range(bound: Bound) -> str:
+    """A bound as an interval for a help text, e.g. ``(0, 10]``.
+
+    Args:
+        bound: The documented range.
+    """
     return f"{'(' if bound.lo_open else '['}{bound.lo:g}, {bound.hi:g}]"
 
 
@@ -162,20 +168,46 @@ def closed_loop_leg(args: argparse.Namespace, params: LegParameters) -> ClosedLo
     return load_leg() if args.params is None else leg_from_parameters(params)
 
 
+def quadruped_parameters(args: argparse.Namespace, params: LegParameters) -> QuadrupedParameters:
+    """The quadruped parameters of ``--quadruped-params`` (the packaged ones when not given), checked.
+
+    Beyond the file's own checks, the legs must clear the trunk and each other at the nominal
+    stance (:func:`~leg_pin.quadruped.clearance.check_clearance`), so every command refuses a
+    robot whose legs collide, whether it simulates, records or only writes it.
+
+    Args:
+        args: Parsed arguments with (optionally) ``quadruped_params``.
+        params: The leg parameters of ``--params``.
+
+    Raises:
+        ParameterError: A missing, unknown or non-physical value (named with the key).
+        ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
+    """
+    from ..model.quadruped_description import load_quadruped_parameters
+    from ..quadruped.clearance import check_clearance
+
+    quadruped = load_quadruped_parameters(getattr(args, "quadruped_params", None), leg=params)
+    check_clearance(quadruped)
+    return quadruped
+
+
 def quadruped_robot(args: argparse.Namespace, params: LegParameters) -> ClosedLoopQuadruped:
     """The quadruped: the packaged files, or built in memory when ``--params`` or ``--quadruped-params`` is given.
 
     Args:
         args: Parsed arguments with ``params`` and (optionally) ``quadruped_params``.
         params: The leg parameters of ``--params``.
+
+    Raises:
+        ParameterError: See :func:`quadruped_parameters`.
+        ClearanceError: See :func:`quadruped_parameters`.
     """
     from ..model.quadruped import load_quadruped, quadruped_from_parameters
-    from ..model.quadruped_description import load_quadruped_parameters
 
     quadruped_path = getattr(args, "quadruped_params", None)
     if args.params is None and quadruped_path is None:
         return load_quadruped()
-    return quadruped_from_parameters(load_quadruped_parameters(quadruped_path, leg=params))
+    return quadruped_from_parameters(quadruped_parameters(args, params))
 
 
 def add_quadruped_params_option(parser: Parser) -> None:
@@ -284,7 +316,7 @@ def add_gait_options(parser: Parser, with_defaults: bool = True) -> None:
             f"--{option}",
             type=number(bound, field),
             default=default(getattr(d, field)),
-            help=f"{help_text}, in {_range(bound)} (default {getattr(d, field):g})",
+            help=f"{help_text}, in {bound_range(bound)} (default {getattr(d, field):g})",
         )
     _add_height(parser)
 
@@ -295,7 +327,7 @@ def _add_height(parser: Parser) -> None:
         "--height",
         type=number(bound, "height_m"),
         default=None,
-        help=f"nominal stance height: path centred on (0, 0, -height) [m], in {_range(bound)} (default: the "
+        help=f"nominal stance height: path centred on (0, 0, -height) [m], in {bound_range(bound)} (default: the "
         "parameter file's nominal_height_m)",
     )
 
@@ -348,7 +380,7 @@ def add_trot_options(parser: Parser) -> None:
             f"--{option}",
             type=number(bound, field),
             default=d[option],
-            help=f"{help_text}, in {_range(bound)} (default {d[option]:g})",
+            help=f"{help_text}, in {bound_range(bound)} (default {d[option]:g})",
         )
     _add_height(parser)
 

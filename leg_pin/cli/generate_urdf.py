@@ -49,11 +49,10 @@ def run(args: argparse.Namespace) -> int:
         0 written or up to date; 1 with --check if a file is out of date.
     """
     from ..model.mjcf import stale_mjcf_files, write_mjcf_files
-    from ..model.quadruped_description import load_quadruped_parameters
     from ..model.urdf import stale_files, write_files
 
     params = opt.leg_parameters(args)
-    quadruped = load_quadruped_parameters(args.quadruped_params, leg=params)
+    quadruped = opt.quadruped_parameters(args, params)
     mjcf_out = args.mjcf_out if args.mjcf_out is not None else args.out.parent / "mjcf"
     if args.check:
         stale = [str(args.out / name) for name in stale_files(args.out, params, quadruped)]

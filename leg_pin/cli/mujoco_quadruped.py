@@ -15,7 +15,8 @@ from pathlib import Path
 from ..errors import LegPinValueError
 from ..motion._bounds import Bound
 from ..motion.gait import DIRECTIONS
-from ..quadruped.mujoco_stand import MAX_HOLD_S, MAX_PERIODS, MAX_SETTLE_S
+from ..motion.trot import TROT_BOUNDS
+from ..quadruped.mujoco_stand import MAX_HOLD_S, MAX_PERIODS, MAX_SETTLE_S, MAX_TROT_S
 from . import _options as opt
 from ._paths import output_file
 
@@ -39,14 +40,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help=f"standing: recorded hold, (0, {MAX_HOLD_S:g}] s (default %(default)g)",
     )
     parser.add_argument("--direction", choices=sorted(DIRECTIONS), default="straight", help="trot direction")
-    parser.add_argument("--step", type=float, default=0.1, help="trot step lambda [m] (default %(default)g)")
-    parser.add_argument("--lift", type=float, default=0.05, help="trot lift H [m] (default %(default)g)")
-    parser.add_argument("--period", type=float, default=1.0, help="trot period T [s] (default %(default)g)")
+    for option, field, default, what in (
+        ("step", "step_m", 0.1, "trot step lambda [m]"),
+        ("lift", "lift_m", 0.05, "trot lift H [m]"),
+        ("period", "period_s", 1.0, "trot period T [s]"),
+    ):
+        bound = TROT_BOUNDS[field][1]
+        parser.add_argument(
+            f"--{option}",
+            type=opt.number(bound, field),
+            default=default,
+            help=f"{what}, in {opt.bound_range(bound)} (default %(default)g)",
+        )
     parser.add_argument(
         "--periods",
         type=opt.number(Bound(0.0, MAX_PERIODS, "periods", lo_open=True), "periods"),
         default=3.0,
-        help=f"trot periods simulated, (0, {MAX_PERIODS:g}] (default %(default)g)",
+        help=f"trot periods simulated, (0, {MAX_PERIODS:g}], at most {MAX_TROT_S:g} s simulated in all "
+        "(periods x period; default %(default)g)",
     )
     parser.add_argument("--no-trot", action="store_true", help="only the standing test")
     parser.add_argument("--html", type=Path, default=None, help="write the MuJoCo trot as a viewer page here")
@@ -64,22 +75,26 @@ def run(args: argparse.Namespace) -> int:
         0 when the standing test meets its targets, 1 when it misses one (bad input and diverging
         simulations raise a :class:`~leg_pin.errors.LegPinError`).
     """
-    from ..model.quadruped_description import load_quadruped_parameters
     from ..motion.trot import TrotSpec
-    from ..quadruped.mujoco_stand import simulate_stand, simulate_trot, stand_report, trot_report
+    from ..quadruped.mujoco_stand import check_trot_run, simulate_stand, simulate_trot, stand_report, trot_report
     from ..viewer.trot import write_mujoco_trot_page
 
     if args.html is not None and args.no_trot:
         raise LegPinValueError("--html writes the trot's page: leave it out with --no-trot")
-    params = load_quadruped_parameters(args.quadruped_params, leg=opt.leg_parameters(args))
     if args.html is not None:
         output_file(args.html, "--html", opt.input_files(args))
+    leg = opt.leg_parameters(args)
+    params = opt.quadruped_parameters(args, leg)
+    trot = None
+    if not args.no_trot:  # every check before the standing test
+        trot = TrotSpec(args.direction, args.step, args.lift, args.period, height_m=leg.nominal_height)
+        check_trot_run(trot, args.periods, params)
     stand = simulate_stand(args.settle, args.hold, params)
     print(stand_report(stand))
-    if not args.no_trot:
-        trot = TrotSpec(args.direction, args.step, args.lift, args.period)
+    if trot is not None:
         result = simulate_trot(trot, args.periods, params=params)
         print(trot_report(result))
         if args.html is not None:
-            print(f"wrote {write_mujoco_trot_page(result, args.html)}")
+            robot = opt.quadruped_robot(args, leg)
+            print(f"wrote {write_mujoco_trot_page(result, args.html, robot)}")
     return 0 if stand.meets_targets else 1

@@ -9,7 +9,7 @@ the two bodies sharing a pin) and the actuated joints. Each loop becomes one
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -142,12 +142,15 @@ class ClosedLoopLeg(ClosedLoopModel):
     Attributes:
         foot_frame_id: Id of the foot frame (its origin is the foot point I).
         point_frame_ids: Mechanism point name -> frame id.
-        urdf_path: File the model was built from.
+        urdf_path: File the model was built from (``<generated>``: built in memory).
+        urdf_text: The URDF text of a model built in memory (its visuals are read from it); empty
+            when the model was read from ``urdf_path``.
     """
 
     foot_frame_id: int
     point_frame_ids: dict[str, int]
     urdf_path: Path
+    urdf_text: str = field(default="", repr=False)
 
 
 def build_closed_loop_model(
@@ -215,13 +218,14 @@ def assemble_closed_loop_model(model: pin.Model, sidecar: LoopSidecar, where: st
     )
 
 
-def _leg_from_built(built: ClosedLoopModel, urdf_path: Path) -> ClosedLoopLeg:
+def _leg_from_built(built: ClosedLoopModel, urdf_path: Path, urdf_text: str = "") -> ClosedLoopLeg:
     where = f"URDF {urdf_path}"
     return ClosedLoopLeg(
         **vars(built),
         foot_frame_id=_frame_id(built.model, FOOT_FRAME, where),
         point_frame_ids={p: _frame_id(built.model, f, where) for p, f in POINT_FRAMES.items()},
         urdf_path=urdf_path,
+        urdf_text=urdf_text,
     )
 
 
@@ -229,7 +233,8 @@ def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
     """Build the leg's closed-loop model in memory from (possibly varied) parameters.
 
     The URDF text is generated and parsed without touching the disk, so a parameter study can
-    run the Pinocchio model for every variant. ``urdf_path`` is ``Path("<generated>")``.
+    run the Pinocchio model for every variant. ``urdf_path`` is ``Path("<generated>")`` and
+    ``urdf_text`` the generated URDF (the viewer reads the visuals from it).
 
     Args:
         params: :class:`~leg_pin.model.params.LegParameters`.
@@ -241,10 +246,12 @@ def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
     if not isinstance(params, LegParameters):
         raise ParameterError(f"leg_from_parameters: expected LegParameters, got {type(params).__name__}")
     validate(params, "leg_from_parameters")
-    model = pin.buildModelFromXML(build_urdf(params))
+    text = build_urdf(params)
+    model = pin.buildModelFromXML(text)
     check_model_inertias(model, "generated URDF")
     sidecar = LoopSidecar(list(LOOP_CLOSURES), ["3d"] * len(LOOP_CLOSURES), list(ACTUATED_JOINTS))
-    return _leg_from_built(assemble_closed_loop_model(model, sidecar, "generated sidecar"), Path("<generated>"))
+    built = assemble_closed_loop_model(model, sidecar, "generated sidecar")
+    return _leg_from_built(built, Path("<generated>"), text)
 
 
 def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None) -> ClosedLoopLeg:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -38,13 +38,16 @@ class ClosedLoopQuadruped(ClosedLoopModel):
         foot_frame_ids: Leg name -> id of its foot frame.
         hip_frame_ids: Leg name -> id of its hip frame (the leg's hip mount).
         params: The quadruped parameters the files were generated from.
-        urdf_path: File the model was built from.
+        urdf_path: File the model was built from (``<generated>``: built in memory).
+        urdf_text: The URDF text of a model built in memory (its visuals are read from it); empty
+            when the model was read from ``urdf_path``.
     """
 
     foot_frame_ids: dict[str, int]
     hip_frame_ids: dict[str, int]
     params: QuadrupedParameters
     urdf_path: Path
+    urdf_text: str = field(default="", repr=False)
 
     def point_frame_id(self, leg: str, point: str) -> int:
         """Frame id of a mechanism point (``"O"``, ``"A"``, ... ``"N"``) of one leg."""
@@ -70,7 +73,9 @@ def load_quadruped(
     return _quadruped_from_built(built, params or load_quadruped_parameters(), urdf_path)
 
 
-def _quadruped_from_built(built: ClosedLoopModel, params: QuadrupedParameters, urdf_path: Path) -> ClosedLoopQuadruped:
+def _quadruped_from_built(
+    built: ClosedLoopModel, params: QuadrupedParameters, urdf_path: Path, urdf_text: str = ""
+) -> ClosedLoopQuadruped:
     model = built.model
 
     def frame(name: str) -> int:
@@ -84,6 +89,7 @@ def _quadruped_from_built(built: ClosedLoopModel, params: QuadrupedParameters, u
         hip_frame_ids={leg: frame(f"{leg}_{ROOT_LINK}") for leg in LEG_NAMES},
         params=params,
         urdf_path=urdf_path,
+        urdf_text=urdf_text,
     )
 
 
@@ -127,7 +133,8 @@ def quadruped_configuration(
 def quadruped_from_parameters(params: QuadrupedParameters) -> ClosedLoopQuadruped:
     """Build the quadruped's closed-loop model (free-flyer base) in memory, without touching the disk.
 
-    The parameters may be varied ones; the model's ``urdf_path`` is ``Path("<generated>")``.
+    The parameters may be varied ones; the model's ``urdf_path`` is ``Path("<generated>")`` and
+    ``urdf_text`` the generated URDF (the viewer reads the visuals from it).
 
     Args:
         params: Trunk, hip and leg parameters.
@@ -135,8 +142,9 @@ def quadruped_from_parameters(params: QuadrupedParameters) -> ClosedLoopQuadrupe
     Returns:
         The closed-loop quadruped.
     """
-    model = pin.buildModelFromXML(build_quadruped_urdf(params), pin.JointModelFreeFlyer())
+    text = build_quadruped_urdf(params)
+    model = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
     loops = quadruped_loops()
     sidecar = LoopSidecar(loops, ["3d"] * len(loops), quadruped_actuated_joints())
     built = assemble_closed_loop_model(model, sidecar, "generated quadruped sidecar")
-    return _quadruped_from_built(built, params, Path("<generated>"))
+    return _quadruped_from_built(built, params, Path("<generated>"), text)

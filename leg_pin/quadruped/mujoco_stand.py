@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..dynamics.mujoco_model import MAX_LOOP_GAP_M
-from ..errors import SimulationError
+from ..errors import SimulationError, TrotError
 from ..loaders.mujoco import MujocoRobot, load_mujoco, mujoco_from_parameters
 from ..model.description import ACTUATED_JOINTS, joint_values
 from ..model.kinematics import inverse_kinematics
@@ -144,6 +144,11 @@ MAX_SETTLE_S = 10.0
 MAX_HOLD_S = 30.0
 #: Most trot periods a run may simulate (any positive number up to it).
 MAX_PERIODS = 20.0
+#: Longest simulated trot, periods x period [s]: the controls of every time step are computed up
+#: front (about 100 MB for 60 s at the 5e-5 s timestep), so this bounds memory and time (~2 min).
+MAX_TROT_S = 60.0
+#: Instants per period of the up-front workspace check of a trot's foot paths.
+CHECK_INSTANTS = 401
 #: Targets of the standing test: trunk height change [m], vertical force error, cylinder force error.
 STAND_TARGETS = (1e-3, 5e-3, 1e-2)
 
@@ -335,6 +340,39 @@ def _rpy(quat_wxyz: np.ndarray) -> np.ndarray:
     return np.array([roll, pitch, yaw])
 
 
+def check_trot_run(trot: TrotSpec, periods: float, params: QuadrupedParameters | None = None) -> float:
+    """Check a trot run before any simulation: the periods, the simulated time, the feet's paths.
+
+    Cheap (one period of foot paths at :data:`CHECK_INSTANTS` instants), so a command calls it
+    before the standing test as well.
+
+    Args:
+        trot: The trot.
+        periods: Periods to simulate, in (0, :data:`MAX_PERIODS`].
+        params: Quadruped parameters (default: the packaged ones).
+
+    Returns:
+        ``periods`` as a float.
+
+    Raises:
+        SimulationError: Bad periods, or periods x period beyond :data:`MAX_TROT_S`.
+        TrotError: Not a :class:`~leg_pin.motion.trot.TrotSpec`.
+        ClearanceError: Legs interfering at the trot's nominal stance.
+        WorkspaceError: A foot path outside its leg's workspace.
+    """
+    periods = _span(periods, 0.0, MAX_PERIODS, "trot periods", "periods", lo_open=True)
+    if not isinstance(trot, TrotSpec):
+        raise TrotError(f"trot must be a leg_pin.motion.trot.TrotSpec, got {trot!r}")
+    simulated = periods * trot.period_s
+    if simulated > MAX_TROT_S:
+        raise SimulationError(
+            f"trot of {periods:g} periods x {trot.period_s:g} s = {simulated:g} s simulated: the limit is "
+            f"{MAX_TROT_S:g} s (fewer --periods or a shorter --period)"
+        )
+    trot_motion(trot, np.linspace(0.0, trot.period_s, CHECK_INSTANTS), params or load_quadruped_parameters())
+    return periods
+
+
 def simulate_trot(
     trot: TrotSpec, periods: float = 3.0, settle_s: float = 0.5, params: QuadrupedParameters | None = None
 ) -> TrotResult:
@@ -352,9 +390,9 @@ def simulate_trot(
     """
     import mujoco
 
-    periods = _span(periods, 0.0, MAX_PERIODS, "trot periods", "periods", lo_open=True)
-    settle_s = _span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
     params = params or load_quadruped_parameters()
+    periods = check_trot_run(trot, periods, params)
+    settle_s = _span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
     robot = mujoco_from_parameters(quadruped=params, robot="quadruped")
     q = _Quadruped(robot)
     m, d = robot.model, robot.data

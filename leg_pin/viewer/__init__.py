@@ -17,7 +17,14 @@ if TYPE_CHECKING:
     from .camera import Camera, default_camera
     from .extras import ForceArrow, GroundPlane, Polyline, SceneExtra
     from .live import LiveServer
-    from .recording import Recording, check_output_path, load_visual_model, record_foot_motion, record_motion
+    from .recording import (
+        Recording,
+        check_output_path,
+        load_visual_model,
+        record_foot_motion,
+        record_motion,
+        visual_model_of,
+    )
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
@@ -33,6 +40,7 @@ _EXPORTS = {
     "load_visual_model": "recording",
     "record_foot_motion": "recording",
     "record_motion": "recording",
+    "visual_model_of": "recording",
 }
 
 __all__ = [
@@ -48,5 +56,6 @@ __all__ = [
     "load_visual_model",
     "record_foot_motion",
     "record_motion",
+    "visual_model_of",
 ]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -32,6 +32,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import meshcat.geometry as mg
 import numpy as np
@@ -153,8 +154,31 @@ def check_output_path(path: str | Path) -> Path:
 
 
 def load_visual_model(model: pin.Model, urdf_path: str | Path) -> pin.GeometryModel:
-    """The VISUAL geometry model of ``model`` from its URDF (primitives and materials)."""
+    """The VISUAL geometry model of ``model`` from its URDF file (primitives and materials).
+
+    Args:
+        model: The kinematic model built from that file.
+        urdf_path: The URDF file.
+    """
     return pin.buildGeomFromUrdf(model, str(urdf_path), pin.GeometryType.VISUAL)
+
+
+def visual_model_of(robot: Any) -> pin.GeometryModel:
+    """The VISUAL geometry model of a loaded leg or quadruped, from the URDF it was built from.
+
+    A robot built in memory from parameter files (``--params``, ``--quadruped-params``) carries its
+    generated URDF text (``urdf_text``): its visuals are read from that text, so they are the
+    user's own leg and trunk, not the packaged files'.
+
+    Args:
+        robot: A :class:`~leg_pin.model.loader.ClosedLoopLeg` or
+            :class:`~leg_pin.model.quadruped.ClosedLoopQuadruped` (``model``, ``urdf_path``,
+            ``urdf_text``).
+    """
+    text = getattr(robot, "urdf_text", "")
+    if text:
+        return pin.buildGeomFromUrdfString(robot.model, text, pin.GeometryType.VISUAL)
+    return load_visual_model(robot.model, robot.urdf_path)
 
 
 def _primitive(geometry, name: str):
@@ -368,7 +392,7 @@ def record_foot_motion(
             f"foot point {np.round(foot[i], 6).tolist()} m: {reason}"
         )
     qs = configuration_from_foot(leg, foot, params)
-    visual_model = visual_model or load_visual_model(leg.model, leg.urdf_path)
+    visual_model = visual_model or visual_model_of(leg)
     extras: list[SceneExtra] = []
     if ground_z_m is not None:
         path_xy = foot[:, :2] if foot_path_m is None else as_array(foot_path_m, (3,), "foot path [m]")[:, :2]

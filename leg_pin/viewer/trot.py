@@ -20,7 +20,7 @@ from ..quadruped.trot import trot_configurations, trot_motion
 from .camera import Camera
 from .extras import ForceArrow, GroundPlane, Polyline
 from .limits import MAX_PERIODS, frame_count
-from .recording import Recording, load_visual_model, record_motion
+from .recording import Recording, record_motion, visual_model_of
 
 #: Colours of the feet's paths, per leg.
 PATH_RGB = {"lf": (0.85, 0.05, 0.70), "rf": (0.05, 0.45, 0.85), "lh": (0.95, 0.50, 0.05), "rh": (0.10, 0.65, 0.20)}
@@ -45,7 +45,7 @@ def record_trot(
         trunk: "moving" (carried so that stance feet do not slip) or "fixed" (held still).
         periods: Number of periods recorded, in [1, MAX_PERIODS].
         fps: Frames per second [1/s], in (0, MAX_FPS]; at most MAX_FRAMES frames in all.
-        visual_model: Visual geometry (default: from ``robot.urdf_path``).
+        visual_model: Visual geometry (default: the robot's own, :func:`~leg_pin.viewer.recording.visual_model_of`).
 
     Returns:
         The :class:`~leg_pin.viewer.recording.Recording`.
@@ -87,7 +87,7 @@ def record_trot(
     camera = Camera(
         (float(eye[0]), float(eye[1]), float(eye[2])), (float(target[0]), float(target[1]), float(target[2]))
     )
-    visual_model = visual_model or load_visual_model(robot.model, robot.urdf_path)
+    visual_model = visual_model or visual_model_of(robot)
     speed = motion.distance_per_period_m / trot.period_s
     caption = (
         f"hybrid quadruped trot ({trunk} trunk): {trot.direction}, step {trot.step_m:g} m, lift {trot.lift_m:g} m, "
@@ -109,23 +109,25 @@ def record_trot(
     )
 
 
-def write_mujoco_trot_page(result: TrotResult, path: Path) -> Path:
+def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuadruped | None = None) -> Path:
     """Write a trot simulated in MuJoCo as a self-contained HTML page of the project's viewer.
 
     Args:
         result: The MuJoCo trot (:func:`leg_pin.quadruped.mujoco_stand.simulate_trot`).
         path: Destination HTML file.
+        robot: The Pinocchio quadruped of the simulated parameters (drawn with its own trunk and
+            legs); default: the packaged one.
 
     Returns:
         The path written.
     """
-    robot = load_quadruped()
+    robot = robot or load_quadruped()
     qs = pinocchio_configurations(result, robot)
     centre = qs[:, :2].mean(axis=0)
     span = np.ptp(qs[:, :2], axis=0) + 2.5
     recording = record_motion(
         robot.model,
-        load_visual_model(robot.model, robot.urdf_path),
+        visual_model_of(robot),
         qs,
         result.t,
         extras=[GroundPlane(0.0, (float(centre[0]), float(centre[1])), (float(span[0]), float(span[1])))],
