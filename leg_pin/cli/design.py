@@ -18,11 +18,12 @@ import sys
 from pathlib import Path
 
 from ..analysis.design.backends import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, MAX_WORKERS, DaskBackend, LocalBackend
-from ..analysis.design.optimise import MAX_BUDGET, optimise
+from ..analysis.design.optimise import MAX_BUDGET, check_budget, check_seed, optimise
 from ..analysis.design.outputs import FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
 from ..analysis.design.problem import load_problem
 from ..errors import DesignError
-from ._options import add_params_option, input_files, leg_parameters
+from ..motion._bounds import Bound
+from ._options import add_params_option, input_files, leg_parameters, number
 from ._paths import output_folder
 
 
@@ -44,9 +45,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--connect-timeout",
-        type=float,
-        default=CONNECT_TIMEOUT_S,
-        help=f"seconds allowed to reach the scheduler, (0, {MAX_CONNECT_TIMEOUT_S:g}] (default %(default)s)",
+        type=number(Bound(0.0, MAX_CONNECT_TIMEOUT_S, "s", lo_open=True), "connect_timeout"),
+        default=None,
+        help=f"with --scheduler: seconds allowed to reach the scheduler and complete its handshake, "
+        f"(0, {MAX_CONNECT_TIMEOUT_S:g}] (default {CONNECT_TIMEOUT_S:g})",
     )
     parser.add_argument("--out", type=Path, default=Path("out/design"), help="output folder (default %(default)s)")
     parser.add_argument("--problem", type=Path, default=None, help="design problem YAML (default: the packaged one)")
@@ -76,11 +78,16 @@ def run(args: argparse.Namespace) -> int:
     try:
         if args.scheduler is not None and args.workers is not None:
             raise DesignError("--workers applies to the local pool; with --scheduler the cluster's workers are used")
+        if args.scheduler is None and args.connect_timeout is not None:
+            raise DesignError("--connect-timeout applies to --scheduler; the local pool has no connection to time out")
+        check_budget(args.budget)
+        check_seed(args.seed)
         output_folder(args.out, "--out", (PARETO_CSV, FRONT_PNG, REPORT_NAME), input_files(args))
         base = leg_parameters(args) if args.params is not None else None
         problem = load_problem(args.problem, base)
         if args.scheduler is not None:
-            backend = DaskBackend(args.scheduler, timeout_s=args.connect_timeout)
+            timeout = CONNECT_TIMEOUT_S if args.connect_timeout is None else args.connect_timeout
+            backend = DaskBackend(args.scheduler, timeout_s=timeout)
         else:
             backend = LocalBackend(args.workers)
         result = optimise(problem, args.budget, args.seed, backend, progress=None if not args.quiet else False)

@@ -27,6 +27,8 @@ from ._paths import output_folder
 
 REPORT_NAME = "quadruped_report.md"
 SUMMARY_NAME = "quadruped_summary.json"
+#: Most peak-search instants per period: the largest even count within the instants' limit.
+MAX_PEAK_INSTANTS = MAX_INSTANTS // 2 * 2
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -42,11 +44,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--peak-instants",
         "--peak-samples",
         dest="peak_instants",
-        type=opt.count(2, MAX_INSTANTS),
+        type=opt.count(2, MAX_PEAK_INSTANTS, multiple=2),
         default=PEAK_SAMPLES,
         metavar="N",
-        help=f"peak-search instants per period, 2..{MAX_INSTANTS} (default %(default)d; --peak-samples is the same "
-        "option)",
+        help="peak-search instants per period, an even number (the switch at T/2 on the grid) in "
+        f"2..{MAX_PEAK_INSTANTS} (default %(default)d; --peak-samples is the same option)",
     )
     parser.add_argument("--no-sweep", action="store_true", help="skip the Fig. 6a / 7a sweeps")
     parser.add_argument("--no-hyq", action="store_true", help="skip the HyQ baseline")

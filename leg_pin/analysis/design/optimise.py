@@ -26,6 +26,7 @@ from __future__ import annotations
 import sys
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -87,7 +88,16 @@ class DesignRun:
 MAX_BUDGET = 100_000
 
 
-def _check_budget(budget) -> int:
+#: Largest seed (numpy's seeds are 32-bit).
+MAX_SEED = 2**32 - 1
+
+
+def check_budget(budget: Any) -> int:
+    """The budget as an int, or :class:`DesignError` naming the value and the limit 1..MAX_BUDGET.
+
+    Args:
+        budget: Design evaluations.
+    """
     if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)):
         raise DesignError(f"budget must be an integer number of evaluations >= 1, got {budget!r}")
     if budget < 1:
@@ -97,9 +107,14 @@ def _check_budget(budget) -> int:
     return int(budget)
 
 
-def _check_seed(seed) -> int:
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise DesignError(f"seed must be an integer >= 0, got {seed!r}")
+def check_seed(seed: Any) -> int:
+    """The seed as an int, or :class:`DesignError` naming the value and the limit 0..MAX_SEED.
+
+    Args:
+        seed: Seed of the optimiser.
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed <= MAX_SEED:
+        raise DesignError(f"seed must be an integer in [0, {MAX_SEED}], got {seed!r}")
     return int(seed)
 
 
@@ -133,8 +148,8 @@ def optimise(
     from pymoo.problems.static import StaticProblem
     from tqdm import tqdm
 
-    budget = _check_budget(budget)
-    seed = _check_seed(seed)
+    budget = check_budget(budget)
+    seed = check_seed(seed)
     backend = backend or LocalBackend(1)
     pop_size = max(2, min(problem.pop_size, budget))
     pm = Problem(

@@ -19,9 +19,14 @@ from typing import Any
 
 import numpy as np
 
+from ..._text import short_repr
 from ..._yaml import load_strict_yaml, parse_strict_yaml
 from ...errors import DesignError, ParameterError
 from ...model.params import LegParameters, default_parameters
+from ...model.workspace import MAX_GRID
+from ...motion._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S
+from ...motion.gait import MAX_INSTANTS
+from ...motion.quadrature import MAX_NODES
 from ..hydraulics import CylinderSpec
 
 DEFAULT_PROBLEM_FILE = "design_problem.yaml"
@@ -42,6 +47,15 @@ _GEOMETRY_FIELDS = {
 _TOP_FIELDS = {"nominal_height_m": "nominal_height"}
 _TOP_KEYS = {"variables", "peak_force_gaits", "energy_trots", "constraints", "cylinder", "optimiser"}
 _DIRECTIONS = ("straight", "lateral")
+#: Most gaits per direction of the peak-force set, and most trots of the energy objective.
+MAX_GAITS = 32
+MAX_TROTS = 16
+#: Largest population of the optimiser (a generation is one batch of this many designs).
+MAX_POP_SIZE = 1000
+#: Most gait instants and quadrature nodes one design is evaluated at, over every gait and trot
+#: (the packaged problem: 8 x 101 + 2 x 256 = 1320); with the counts above, this bounds the
+#: memory and time of each evaluation (about 1 s per design at this limit, a few hundred MB).
+MAX_SAMPLES_PER_DESIGN = 200_000
 
 
 @dataclass(frozen=True)
@@ -263,10 +277,14 @@ def _integer(where: str, value: Any, limit: str, ok) -> int:
     return value
 
 
+_LENGTH = (f"0 <= m <= {MAX_LENGTH_M:g} m", lambda v: 0 <= v <= MAX_LENGTH_M)
+_STEP = (f"0 < m <= {MAX_LENGTH_M:g} m", lambda v: 0 < v <= MAX_LENGTH_M)
+
+
 def _steps(where: str, value: Any) -> tuple[float, ...]:
-    if not isinstance(value, list) or not value:
-        raise DesignError(f"{where} = {value!r}: expected a non-empty list of step lengths [m]")
-    return tuple(_number(f"{where}[{i}]", v, "> 0 m", lambda s: s > 0) for i, v in enumerate(value))
+    if not isinstance(value, list) or not 1 <= len(value) <= MAX_GAITS:
+        raise DesignError(f"{where}: expected a list of 1 to {MAX_GAITS} step lengths [m], got {short_repr(value)}")
+    return tuple(_number(f"{where}[{i}]", v, *_STEP) for i, v in enumerate(value))
 
 
 def _variables(where: str, raw: Any, base: LegParameters) -> tuple[Variable, ...]:
@@ -312,10 +330,11 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
 
     where = f"{source}: peak_force_gaits"
     g = _mapping(where, raw["peak_force_gaits"], {"swing_s", "stance_s", "load_n", "samples", "straight", "lateral"})
-    positive = ("> 0", lambda v: v > 0)
-    swing = _number(f"{where}.swing_s", g["swing_s"], *positive)
-    stance = _number(f"{where}.stance_s", g["stance_s"], *positive)
-    samples = _integer(f"{where}.samples", g["samples"], ">= 3", lambda n: n >= 3)
+    duration = (f"{MIN_DURATION_S:g} <= s <= {MAX_DURATION_S:g} s", lambda v: MIN_DURATION_S <= v <= MAX_DURATION_S)
+    load = (f"0 < N <= {MAX_LOAD_N:g} N", lambda v: 0 < v <= MAX_LOAD_N)
+    swing = _number(f"{where}.swing_s", g["swing_s"], *duration)
+    stance = _number(f"{where}.stance_s", g["stance_s"], *duration)
+    samples = _integer(f"{where}.samples", g["samples"], f"in [3, {MAX_INSTANTS}]", lambda n: 3 <= n <= MAX_INSTANTS)
     k = (samples - 1) * swing / (swing + stance)
     if abs(k - round(k)) > 1e-9:
         raise DesignError(
@@ -326,13 +345,13 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
     for direction in _DIRECTIONS:
         entry = _mapping(f"{where}.{direction}", g[direction], {"lift_m", "steps_m"})
         sweeps[direction] = (
-            _number(f"{where}.{direction}.lift_m", entry["lift_m"], ">= 0 m", lambda v: v >= 0),
+            _number(f"{where}.{direction}.lift_m", entry["lift_m"], *_LENGTH),
             _steps(f"{where}.{direction}.steps_m", entry["steps_m"]),
         )
     peak = PeakForceGaits(
         swing_s=swing,
         stance_s=stance,
-        load_n=_number(f"{where}.load_n", g["load_n"], *positive),
+        load_n=_number(f"{where}.load_n", g["load_n"], *load),
         samples=samples,
         straight_lift_m=sweeps["straight"][0],
         straight_steps_m=sweeps["straight"][1],
@@ -342,8 +361,8 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
 
     where = f"{source}: energy_trots"
     t = _mapping(where, raw["energy_trots"], {"period_s", "load_n", "samples", "cases"})
-    if not isinstance(t["cases"], list) or not t["cases"]:
-        raise DesignError(f"{where}.cases: expected a non-empty list of trots")
+    if not isinstance(t["cases"], list) or not 1 <= len(t["cases"]) <= MAX_TROTS:
+        raise DesignError(f"{where}.cases: expected a list of 1 to {MAX_TROTS} trots")
     cases = []
     for i, case in enumerate(t["cases"]):
         c = _mapping(f"{where}.cases[{i}]", case, {"direction", "step_m", "lift_m"})
@@ -352,14 +371,24 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
         cases.append(
             (
                 c["direction"],
-                _number(f"{where}.cases[{i}].step_m", c["step_m"], "> 0 m", lambda v: v > 0),
-                _number(f"{where}.cases[{i}].lift_m", c["lift_m"], ">= 0 m", lambda v: v >= 0),
+                _number(f"{where}.cases[{i}].step_m", c["step_m"], *_STEP),
+                _number(f"{where}.cases[{i}].lift_m", c["lift_m"], *_LENGTH),
             )
         )
     trots = EnergyTrots(
-        period_s=_number(f"{where}.period_s", t["period_s"], *positive),
-        load_n=_number(f"{where}.load_n", t["load_n"], *positive),
-        samples=_integer(f"{where}.samples", t["samples"], "> 0 and a multiple of 8", lambda n: n > 0 and n % 8 == 0),
+        period_s=_number(
+            f"{where}.period_s",
+            t["period_s"],
+            f"{2 * MIN_DURATION_S:g} <= s <= {2 * MAX_DURATION_S:g} s",
+            lambda v: 2 * MIN_DURATION_S <= v <= 2 * MAX_DURATION_S,
+        ),
+        load_n=_number(f"{where}.load_n", t["load_n"], *load),
+        samples=_integer(
+            f"{where}.samples",
+            t["samples"],
+            f"in [8, {MAX_NODES}] and a multiple of 8",
+            lambda n: 8 <= n <= MAX_NODES and n % 8 == 0,
+        ),
         cases=tuple(cases),
     )
 
@@ -379,7 +408,9 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
         workspace_z_extent_m=_number(
             f"{where}.workspace_z_extent_m", c["workspace_z_extent_m"], ">= 0 m", lambda v: v >= 0
         ),
-        workspace_grid=_integer(f"{where}.workspace_grid", c["workspace_grid"], ">= 2", lambda n: n >= 2),
+        workspace_grid=_integer(
+            f"{where}.workspace_grid", c["workspace_grid"], f"in [2, {MAX_GRID}]", lambda n: 2 <= n <= MAX_GRID
+        ),
         min_hydraulic_margin=_number(
             f"{where}.min_hydraulic_margin", c["min_hydraulic_margin"], "< 1", lambda v: v < 1
         ),
@@ -392,7 +423,16 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
     except (TypeError, ValueError) as exc:
         raise DesignError(f"{where}: {exc}") from exc
     opt = _mapping(f"{source}: optimiser", raw["optimiser"], {"pop_size"})
-    pop_size = _integer(f"{source}: optimiser.pop_size", opt["pop_size"], ">= 4", lambda n: n >= 4)
+    pop_size = _integer(
+        f"{source}: optimiser.pop_size", opt["pop_size"], f"in [4, {MAX_POP_SIZE}]", lambda n: 4 <= n <= MAX_POP_SIZE
+    )
+    gaits = len(peak.straight_steps_m) + len(peak.lateral_steps_m)
+    per_design = gaits * peak.samples + len(trots.cases) * trots.samples
+    if per_design > MAX_SAMPLES_PER_DESIGN:
+        raise DesignError(
+            f"{source}: {gaits} gaits x {peak.samples} samples + {len(trots.cases)} trots x {trots.samples} samples "
+            f"= {per_design} samples per design breaks the limit {MAX_SAMPLES_PER_DESIGN}"
+        )
     return DesignProblem(variables, peak, trots, constraints, cylinder, pop_size, base, source)
 
 

@@ -18,6 +18,7 @@ from .claims import ClaimVerdict
 from .criteria import FLAT_RATIO, LIFT_RTOL, LINEAR_R2, MINIMUM_WINDOW_M, TOUCHDOWN_RTOL
 from .results import StudyResults
 from .sensitivity import SensitivityRow, robust_claims
+from .sweeps import convergence_nodes
 from .tables import (
     claims_table,
     energy_rows,
@@ -67,7 +68,8 @@ def _measured_section(
     if results.convergence:
         worst = max(results.convergence.values())
         lines.append(
-            f"* Convergence, measured: doubling the nodes to {2 * s.energy_samples} changes eta by at most "
+            f"* Convergence, measured: {s.energy_samples} against {convergence_nodes(s.energy_samples)} nodes "
+            "per period changes eta by at most "
             + ", ".join(f"{v:.1e} ({k})" for k, v in results.convergence.items())
             + f" relative (worst {worst:.1e})."
         )

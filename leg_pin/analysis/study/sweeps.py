@@ -18,6 +18,7 @@ import numpy as np
 
 from ...model.params import LegParameters, default_parameters
 from ...motion.gait import FootTrajectory, GaitSpec, foot_trajectory, sample_times
+from ...motion.quadrature import MAX_NODES
 from ..energy import PointFailure, TrotSpec, batched_dynamics, dynamics_function, quadrature
 from ._points import energy_point, peak_point
 from ._progress import Progress
@@ -201,6 +202,21 @@ def static_levers(params: LegParameters, points: dict[str, np.ndarray]) -> dict[
     return out
 
 
+def convergence_nodes(nodes: int) -> int:
+    """The node count of the convergence run: twice the study's, or half of it near the limit.
+
+    Doubling stays within :data:`~leg_pin.motion.quadrature.MAX_NODES` up to half the limit;
+    above that the run compares with half the nodes (rounded down to a multiple of 8), so every
+    documented ``--nodes`` value is accepted.
+
+    Args:
+        nodes: The study's quadrature nodes per period (a multiple of 8).
+    """
+    if 2 * nodes <= MAX_NODES:
+        return 2 * nodes
+    return max(8, (nodes // 2) // 8 * 8)
+
+
 def node_convergence(base: dict[str, Sweep], fine: dict[str, Sweep]) -> dict[str, float]:
     """Per energy sweep, the largest relative change of eta between two node counts.
 
@@ -273,8 +289,11 @@ def run_study(
     energies = energy_sweeps(params, settings, dynamics, None, progress, per_point)
     convergence = None
     if settings.convergence:
-        doubled = energy_sweeps(params, settings, dynamics, 2 * settings.energy_samples, progress, per_point)
-        convergence = node_convergence(energies, doubled)
+        nodes = convergence_nodes(settings.energy_samples)
+        other = energy_sweeps(params, settings, dynamics, nodes, progress, per_point)
+        convergence = (
+            node_convergence(energies, other) if nodes > settings.energy_samples else node_convergence(other, energies)
+        )
     progress.finish()
     levers = static_levers(params, lever_feet(params, settings))
     return StudyResults(
