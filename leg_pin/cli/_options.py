@@ -25,6 +25,7 @@ from ..motion._bounds import Bound
 from ..motion.gait import DIRECTIONS, GAIT_BOUNDS, MAX_INSTANTS, GaitSpec
 from ..motion.quadrature import DEFAULT_NODES, MAX_NODES
 from ..motion.trot import PERIOD_S, STANCE_LOAD_N, TROT_BOUNDS, TrotSpec
+from ._paths import file_path
 
 if TYPE_CHECKING:
     from ..model.loader import ClosedLoopLeg
@@ -423,7 +424,7 @@ def add_csv_option(parser: Parser, help_text: str) -> None:
         parser: An ``argparse`` parser or argument group.
         help_text: What the file holds.
     """
-    parser.add_argument("--csv", type=Path, default=None, metavar="PATH", help=help_text)
+    parser.add_argument("--csv", type=file_path, default=None, metavar="PATH", help=help_text)
 
 
 def add_html_option(parser: Parser, required: bool = False) -> None:
@@ -434,7 +435,12 @@ def add_html_option(parser: Parser, required: bool = False) -> None:
         required: Whether the page is the command's only output.
     """
     parser.add_argument(
-        "--html", type=Path, default=None, required=required, metavar="PATH", help="write the self-contained page here"
+        "--html",
+        type=file_path,
+        default=None,
+        required=required,
+        metavar="PATH",
+        help="write the self-contained page here",
     )
 
 
@@ -444,7 +450,7 @@ def add_png_option(parser: Parser) -> None:
     Args:
         parser: An ``argparse`` parser or argument group.
     """
-    parser.add_argument("--png", type=Path, default=None, metavar="PATH", help="write the figure here")
+    parser.add_argument("--png", type=file_path, default=None, metavar="PATH", help="write the figure here")
 
 
 def add_json_option(parser: Parser) -> None:

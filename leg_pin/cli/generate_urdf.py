@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..errors import OutputPathError
 from . import _options as opt
-from ._paths import output_folder
+from ._paths import FolderOutput, check_outputs
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -48,8 +48,9 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 written or up to date; 1 with --check if a file is out of date.
     """
-    from ..model.mjcf import stale_mjcf_files, write_mjcf_files
-    from ..model.urdf import stale_files, write_files
+    from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, stale_mjcf_files, write_mjcf_files
+    from ..model.quadruped_description import QUADRUPED_SIDECAR_NAME, QUADRUPED_URDF_NAME
+    from ..model.urdf import SIDECAR_NAME, URDF_NAME, stale_files, write_files
 
     params = opt.leg_parameters(args)
     quadruped = opt.quadruped_parameters(args, params)
@@ -62,11 +63,14 @@ def run(args: argparse.Namespace) -> int:
             return 1
         print(f"{args.out}, {mjcf_out}: up to date")
         return 0
-    inputs = opt.input_files(args)
     # --out and an explicit --mjcf-out must exist (the generator never guesses a repository's
     # layout); the default mjcf/ beside --out is created when missing.
-    output_folder(args.out, "--out", (), inputs)
-    output_folder(mjcf_out, "--mjcf-out", (), inputs)
+    urdf_names = (URDF_NAME, SIDECAR_NAME, QUADRUPED_URDF_NAME, QUADRUPED_SIDECAR_NAME)
+    outputs = {
+        "--out": FolderOutput(args.out, urdf_names),
+        "--mjcf-out": FolderOutput(mjcf_out, (MJCF_LEG_NAME, MJCF_QUADRUPED_NAME)),
+    }
+    check_outputs(outputs, opt.input_files(args))
     for folder, option in ((args.out, "--out"), (args.mjcf_out, "--mjcf-out")):
         if folder is not None and not folder.is_dir():
             raise OutputPathError(f"cannot write {option} {folder}: output folder {folder} does not exist")

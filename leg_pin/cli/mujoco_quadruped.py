@@ -10,7 +10,6 @@ whole-robot inverse dynamics. ``--html`` writes the MuJoCo trot as a self-contai
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from ..errors import LegPinValueError
 from ..motion._bounds import Bound
@@ -18,7 +17,7 @@ from ..motion.gait import DIRECTIONS
 from ..motion.trot import TROT_BOUNDS
 from ..quadruped.mujoco_stand import MAX_HOLD_S, MAX_PERIODS, MAX_SETTLE_S, MAX_TROT_S
 from . import _options as opt
-from ._paths import output_file
+from ._paths import file_path, output_file
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -60,7 +59,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "(periods x period; default %(default)g)",
     )
     parser.add_argument("--no-trot", action="store_true", help="only the standing test")
-    parser.add_argument("--html", type=Path, default=None, help="write the MuJoCo trot as a viewer page here")
+    parser.add_argument(
+        "--html", type=file_path, default=None, metavar="PATH", help="write the MuJoCo trot as a viewer page here"
+    )
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
 

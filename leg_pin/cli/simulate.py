@@ -16,11 +16,10 @@ load 1200 N, height = the parameter file's nominal height), 2001 instants.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from ..errors import LegPinValueError
 from . import _options as opt
-from ._paths import output_file
+from ._paths import check_outputs, file_path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -33,7 +32,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_instants_option(parser, "equally spaced instants over one period, both ends included")
     opt.add_params_option(parser)
     opt.add_csv_option(parser, "write the simulated cycle to this CSV file")
-    parser.add_argument("--figure", type=Path, default=None, help="draw the forces like the paper's Fig. 4 (PNG)")
+    parser.add_argument(
+        "--figure", type=file_path, default=None, metavar="PNG", help="draw the forces like the paper's Fig. 4 (PNG)"
+    )
     parser.add_argument(
         "--adams-check", action="store_true", help="run the validation and the straight gait (ignores gait options)"
     )
@@ -55,10 +56,7 @@ def run(args: argparse.Namespace) -> int:
     if args.adams_check and args.csv is not None:
         raise LegPinValueError("--csv writes one gait: leave it out with --adams-check")
     params = opt.leg_parameters(args)
-    inputs = opt.input_files(args)
-    for path, option in ((args.csv, "--csv"), (args.figure, "--figure")):
-        if path is not None:
-            output_file(path, option, inputs)
+    check_outputs({"--csv": args.csv, "--figure": args.figure}, opt.input_files(args))
     if args.adams_check:
         checks = standard_checks(args.instants, params)
     else:

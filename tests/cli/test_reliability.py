@@ -7,6 +7,7 @@ enough, so the tests stay quick; the signal, disk and process tests are in ``tes
 
 from __future__ import annotations
 
+import re
 import shutil
 import time
 from pathlib import Path
@@ -15,6 +16,7 @@ import pytest
 import yaml
 
 from leg_pin.cli import main
+from leg_pin.motion.gait import GaitSpec
 from leg_pin.viewer import _scene as scene
 
 DATA = Path(__file__).resolve().parents[2] / "leg_pin" / "data"
@@ -75,3 +77,66 @@ def test_mujoco_quadruped_refuses_before_simulating(argv, words, capsys):
     assert time.perf_counter() - start < 2.0  # refused before the 5 s standing test, not after it
     line = _error(capsys)
     assert all(word in line for word in words), line
+
+
+def test_a_design_problem_that_sizes_too_much_work_is_refused_by_name():
+    from leg_pin.analysis.design.problem import default_problem_dict, problem_from_dict
+    from leg_pin.errors import DesignError
+
+    for section, key, value, words in [
+        ("constraints", "workspace_grid", 10**6, "workspace_grid = 1000000: must be an integer in [2, 100]"),
+        ("energy_trots", "samples", 2**40, "energy_trots.samples"),
+        ("optimiser", "pop_size", 10**9, "pop_size"),
+        ("peak_force_gaits", "swing_s", 1e300, "swing_s"),
+    ]:
+        raw = default_problem_dict()
+        raw[section][key] = value
+        with pytest.raises(DesignError, match=re.escape(words)):
+            problem_from_dict(raw)
+    raw = default_problem_dict()
+    raw["peak_force_gaits"]["samples"] = 20001
+    raw["peak_force_gaits"]["straight"]["steps_m"] = [0.1] * 30
+    with pytest.raises(DesignError, match="samples per design breaks the limit 200000"):
+        problem_from_dict(raw)
+
+
+# ------------------------------------------------------------------------------ 5. limits as documented
+def test_the_documented_maxima_are_accepted_and_the_help_matches(capsys):
+    from leg_pin.analysis.study.sweeps import convergence_nodes
+    from leg_pin.motion.quadrature import MAX_NODES, quadrature
+
+    # study --nodes 16384: the convergence run compares with 8192 nodes instead of asking for 32768
+    assert convergence_nodes(1024) == 2048 and convergence_nodes(MAX_NODES) == MAX_NODES // 2
+    quadrature(GaitSpec(), convergence_nodes(MAX_NODES))
+    # quadruped --peak-instants: the help says even, the code takes every even count up to it
+    with pytest.raises(SystemExit):
+        main(["quadruped", "--help"])
+    assert "an even number" in capsys.readouterr().out
+    assert main(["quadruped", "--peak-instants", "20001"]) == 2
+    assert "20001 breaks the limit 2 <= N <= 20000, a multiple of 2" in _error(capsys)
+    # --connect-timeout is an option of --scheduler only, and bounded
+    assert main(["design", "--connect-timeout", "-5"]) == 2
+    assert "0 < connect_timeout <= 300 s" in _error(capsys)
+    assert main(["design", "--connect-timeout", "5"]) == 2
+    assert "--connect-timeout applies to --scheduler" in _error(capsys)
+
+
+# ------------------------------------------------------------------------------ 6. paths
+def test_one_rule_for_what_outputs_and_inputs_may_share(tmp_path, capsys):
+    (tmp_path / "DIR").mkdir()
+    assert main(["gait", "--csv", f"{tmp_path}/DIR/missing/"]) == 2
+    assert "names a folder (it ends in '/')" in _error(capsys)
+    assert not (tmp_path / "DIR" / "missing").exists()
+    same = tmp_path / "X"
+    assert main(["simulate", "--csv", str(same), "--figure", f"{tmp_path}/./X"]) == 2
+    assert "--csv" in (line := _error(capsys)) and "is the same file" in line
+    (tmp_path / "loop").symlink_to(tmp_path / "loop")
+    assert main(["design", "--out", str(tmp_path / "loop" / "x"), "--budget", "24"]) == 2
+    assert "Too many levels of symbolic links" in _error(capsys)
+    out = tmp_path / "urdf"
+    out.mkdir()
+    sidecar = out / "quadruped.loops.yaml"
+    shutil.copy(DATA / "quadruped.yaml", sidecar)
+    assert main(["generate-urdf", "--quadruped-params", str(sidecar), "--out", str(out)]) == 2
+    assert "it would overwrite quadruped.loops.yaml, the input --quadruped-params" in _error(capsys)
+    assert sidecar.read_text() == (DATA / "quadruped.yaml").read_text()
