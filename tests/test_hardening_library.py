@@ -51,6 +51,7 @@ from leg_pin.motion.trajectory_csv import COLUMNS, read_csv
 
 PARAMS_TEXT = resources.files("leg_pin").joinpath("data", "hybrid_leg.yaml").read_text()
 QUADRUPED_TEXT = resources.files("leg_pin").joinpath("data", "quadruped.yaml").read_text()
+DESIGN_PROBLEM_TEXT = resources.files("leg_pin").joinpath("data", "design_problem.yaml").read_text()
 LEG_URDF = urdf_dir() / "hybrid_leg.urdf"
 LEG_SIDECAR = urdf_dir() / "hybrid_leg.loops.yaml"
 #: Longest message a refused input may produce [characters].
@@ -579,8 +580,8 @@ NASTY = [
 
 
 @st.composite
-def mutated_parameter_text(draw):
-    lines = PARAMS_TEXT.splitlines()
+def mutated_parameter_text(draw, source: str = PARAMS_TEXT):
+    lines = source.splitlines()
     for _ in range(draw(st.integers(1, 3))):
         kind = draw(st.sampled_from(["value", "delete", "duplicate", "insert", "indent"]))
         value_lines = [i for i, line in enumerate(lines) if re.match(r"\s*\w+:\s*[^\s#]", line)]
@@ -624,6 +625,51 @@ def test_mutated_parameter_files_load_or_fail_with_one_line(data):
             assert isinstance(params, LegParameters)
             values = [v for f in dataclasses.fields(params.geometry) for v in [getattr(params.geometry, f.name)]]
             assert all(math.isfinite(v) for v in values) and math.isfinite(params.inertia.total_mass())
+            assert 0 < params.inertia.crank.com <= params.geometry.l  # the centre of mass on the crank's arm
+        assert time.perf_counter() - started < 5.0
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=mutated_parameter_text(QUADRUPED_TEXT))
+def test_mutated_quadruped_files_load_clear_of_collisions_or_fail_with_one_line(data):
+    from leg_pin.errors import LegPinError
+    from leg_pin.quadruped.clearance import check_clearance
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "mutated.yaml"
+        path.write_bytes(data)
+        try:
+            params = load_quadruped_parameters(path)
+            check_clearance(params)  # what every command checks after loading (legs clear at the stance)
+        except LegPinError as exc:
+            text = _one_line(exc)
+            assert text.strip() and "\n" not in text
+        else:
+            assert math.isfinite(params.robot_weight) and params.robot_weight > 0
+            assert all(math.isfinite(v) and v > 0 for v in params.trunk_size)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=mutated_parameter_text(DESIGN_PROBLEM_TEXT))
+def test_mutated_design_problem_files_load_with_bounded_work_or_fail_with_one_line(data):
+    from leg_pin.analysis.design.problem import MAX_POP_SIZE, MAX_SAMPLES_PER_DESIGN, load_problem
+    from leg_pin.errors import LegPinError
+    from leg_pin.model.workspace import MAX_GRID
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "mutated.yaml"
+        path.write_bytes(data)
+        started = time.perf_counter()
+        try:
+            problem = load_problem(path)
+        except LegPinError as exc:
+            assert _one_line(exc).strip()
+        else:
+            gaits = problem.peak_gaits
+            per_design = (len(gaits.straight_steps_m) + len(gaits.lateral_steps_m)) * gaits.samples
+            per_design += len(problem.trots.cases) * problem.trots.samples
+            assert per_design <= MAX_SAMPLES_PER_DESIGN
+            assert 2 <= problem.constraints.workspace_grid <= MAX_GRID and 4 <= problem.pop_size <= MAX_POP_SIZE
         assert time.perf_counter() - started < 5.0
 
 

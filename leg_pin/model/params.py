@@ -428,6 +428,34 @@ def _check_structure(obj: Any, cls: type, where: str) -> None:
             _number(path, value)
 
 
+#: How far the leg frame's centre of mass may lie outside the box of its pivots O, C, B, M, K [m]
+#: (plates and bosses around the pivots).
+FRAME_COM_MARGIN_M = 0.05
+
+
+def _check_body_extents(params: LegParameters, source: str) -> None:
+    """Each centre of mass lies within its body: a crank's on its arm, the leg frame's near its pivots."""
+    g = params.geometry
+    crank = params.inertia.crank
+    if crank.com is not None and crank.com > g.l:
+        raise ParameterError(
+            f"{source}: inertia.crank.com = {crank.com!r} m: outside the crank, whose arm OF (OE) is "
+            f"l = {g.l!r} m long (need 0 < com <= l)"
+        )
+    b = (g.l6 - g.l3 * math.cos(g.theta3), g.l3 * math.sin(g.theta3))
+    xs, zs = (0.0, g.l6, b[0], g.x_m, g.x_m), (0.0, 0.0, b[1], 0.0, g.l7)  # O, C, B, M, K at phi = 0
+    margin = FRAME_COM_MARGIN_M
+    box = ((min(xs) - margin, max(xs) + margin), (-margin, margin), (min(zs) - margin, max(zs) + margin))
+    com = params.inertia.leg_frame.com_xyz
+    for axis, value, (lo, hi) in zip("xyz", com, box, strict=True):
+        if not lo <= value <= hi:
+            raise ParameterError(
+                f"{source}: inertia.leg_frame.com_xyz_m = {list(com)!r} m: {axis} = {value!r} m lies outside the leg "
+                f"frame, whose pivots O, C, B, M, K span {axis} in [{lo + margin:.4g}, {hi - margin:.4g}] m "
+                f"(limit: within {margin:g} m of that range)"
+            )
+
+
 def validate(params: LegParameters, source: str = "parameters") -> None:
     """Check that the parameters describe a physical, assemblable leg.
 
@@ -492,6 +520,7 @@ def validate(params: LegParameters, source: str = "parameters") -> None:
                 f"{source}: inertia.{name}.com = {com!r} m: must be shorter than the longest "
                 f"cylinder length stroke_max = {lim.stroke_max!r} m"
             )
+    _check_body_extents(params, source)
     _positive(f"{source}: gravity", params.gravity)
     _positive(f"{source}: nominal_height", params.nominal_height)
     reach = 4.0 * g.l

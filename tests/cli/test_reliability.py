@@ -140,3 +140,30 @@ def test_one_rule_for_what_outputs_and_inputs_may_share(tmp_path, capsys):
     assert main(["generate-urdf", "--quadruped-params", str(sidecar), "--out", str(out)]) == 2
     assert "it would overwrite quadruped.loops.yaml, the input --quadruped-params" in _error(capsys)
     assert sidecar.read_text() == (DATA / "quadruped.yaml").read_text()
+
+
+# ------------------------------------------------------------------------------ 7. physically plausible parameters
+def test_impossible_but_finite_parameters_are_refused_by_name(tmp_path, capsys):
+    leg = yaml.safe_load((DATA / "hybrid_leg.yaml").read_text())
+    leg["inertia"]["crank"]["com_m"] = 5.0
+    bad_leg = tmp_path / "crank.yaml"
+    bad_leg.write_text(yaml.safe_dump(leg))
+    assert main(["gait", "--params", str(bad_leg)]) == 2
+    assert "inertia.crank.com = 5.0 m: outside the crank" in _error(capsys)
+    leg = yaml.safe_load((DATA / "hybrid_leg.yaml").read_text())
+    leg["inertia"]["leg_frame"]["com_xyz_m"] = [0.15, 0.0, -3.0]
+    bad_leg.write_text(yaml.safe_dump(leg))
+    assert main(["energy", "--params", str(bad_leg)]) == 2
+    assert "inertia.leg_frame.com_xyz_m" in (line := _error(capsys)) and "z = -3.0 m lies outside" in line
+    quadruped = yaml.safe_load((DATA / "quadruped.yaml").read_text())
+    quadruped["hips"].update(x_m=0.01, y_m=0.01)
+    hips = tmp_path / "hips.yaml"
+    hips.write_text(yaml.safe_dump(quadruped))
+    (tmp_path / "urdf").mkdir()
+    for argv in (
+        ["generate-urdf", "--out", str(tmp_path / "urdf")],
+        ["view-quadruped", "--html", str(tmp_path / "q.html")],
+    ):
+        assert main([*argv, "--quadruped-params", str(hips)]) == 2
+        assert "legs collide at the nominal stance" in _error(capsys)
+    assert list((tmp_path / "urdf").iterdir()) == [] and not (tmp_path / "q.html").exists()

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..._text import short_repr
+from ..._text import short_repr, shorten
 from ..._yaml import load_strict_yaml, parse_strict_yaml
 from ...errors import DesignError, ParameterError
 from ...model.params import LegParameters, default_parameters
@@ -254,26 +254,29 @@ def _mapping(where: str, raw: Any, keys: set[str], optional: frozenset[str] = fr
     missing = sorted(keys - set(raw))
     unknown = sorted(set(raw) - keys - optional)
     if missing:
-        raise DesignError(f"{where}: missing key(s) {', '.join(missing)}")
+        raise DesignError(f"{where}: missing key(s) {shorten(', '.join(map(str, missing)))}")
     if unknown:
-        raise DesignError(f"{where}: unknown key(s) {', '.join(unknown)}")
+        raise DesignError(f"{where}: unknown key(s) {shorten(', '.join(map(str, unknown)))}")
     return raw
 
 
 def _number(where: str, value: Any, limit: str = "", ok=lambda v: True) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise DesignError(f"{where} = {value!r}: expected a number")
-    value = float(value)
+        raise DesignError(f"{where} = {short_repr(value)}: expected a number")
+    try:
+        value = float(value)
+    except OverflowError:  # an integer beyond any float
+        raise DesignError(f"{where} = {short_repr(value)}: must be finite") from None
     if not math.isfinite(value):
-        raise DesignError(f"{where} = {value!r}: must be finite")
+        raise DesignError(f"{where} = {short_repr(value)}: must be finite")
     if not ok(value):
-        raise DesignError(f"{where} = {value!r} breaks the limit {limit}")
+        raise DesignError(f"{where} = {short_repr(value)} breaks the limit {limit}")
     return value
 
 
 def _integer(where: str, value: Any, limit: str, ok) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or not ok(value):
-        raise DesignError(f"{where} = {value!r}: must be an integer {limit}")
+        raise DesignError(f"{where} = {short_repr(value)}: must be an integer {limit}")
     return value
 
 
@@ -296,9 +299,9 @@ def _variables(where: str, raw: Any, base: LegParameters) -> tuple[Variable, ...
         known = _GEOMETRY_FIELDS if section == "geometry" else _TOP_FIELDS if section == "" else {}
         if key not in known:
             allowed = [f"geometry.{k}" for k in _GEOMETRY_FIELDS] + list(_TOP_FIELDS)
-            raise DesignError(f"{where}: unknown design variable {name!r}; allowed: {', '.join(allowed)}")
+            raise DesignError(f"{where}: unknown design variable {short_repr(name)}; allowed: {', '.join(allowed)}")
         if not isinstance(bounds, list) or len(bounds) != 2:
-            raise DesignError(f"{where}.{name} = {bounds!r}: expected [lower, upper]")
+            raise DesignError(f"{where}.{name} = {short_repr(bounds)}: expected [lower, upper]")
         lower = _number(f"{where}.{name}[0] (lower bound)", bounds[0])
         upper = _number(f"{where}.{name}[1] (upper bound)", bounds[1])
         if not lower < upper:
@@ -367,7 +370,9 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
     for i, case in enumerate(t["cases"]):
         c = _mapping(f"{where}.cases[{i}]", case, {"direction", "step_m", "lift_m"})
         if c["direction"] not in _DIRECTIONS:
-            raise DesignError(f"{where}.cases[{i}].direction = {c['direction']!r}: must be one of {_DIRECTIONS}")
+            raise DesignError(
+                f"{where}.cases[{i}].direction = {short_repr(c['direction'])}: must be one of {_DIRECTIONS}"
+            )
         cases.append(
             (
                 c["direction"],
@@ -420,8 +425,8 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
     cyl = _mapping(where, raw["cylinder"], {"bore_m", "rod_m", "supply_pa", "return_pa"})
     try:
         cylinder = CylinderSpec(**cyl)
-    except (TypeError, ValueError) as exc:
-        raise DesignError(f"{where}: {exc}") from exc
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise DesignError(f"{where}: {shorten(str(exc))}") from exc
     opt = _mapping(f"{source}: optimiser", raw["optimiser"], {"pop_size"})
     pop_size = _integer(
         f"{source}: optimiser.pop_size", opt["pop_size"], f"in [4, {MAX_POP_SIZE}]", lambda n: 4 <= n <= MAX_POP_SIZE
