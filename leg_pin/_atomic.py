@@ -13,7 +13,7 @@ file (or nothing) behind. Around that:
 * an existing file keeps its permission bits; a new one gets the umask's default (0666 & ~umask);
 * the new content is flushed to disk (``fsync``) before the rename, and the folder after it, as
   SQLite and Git do, so a crash or power loss leaves either the old file or the new one;
-* SIGINT or SIGTERM during the write removes the temporary file, restores the previous handler and
+* SIGINT, SIGTERM, SIGHUP or SIGQUIT during the write removes the temporary file, restores the previous handler and
   then delivers the signal to it (default action: the process ends by that signal); a signal that
   arrives while the temporary file is being removed is delivered after, the same way.
 
@@ -37,8 +37,9 @@ from typing import Any
 
 from .errors import OutputPathError
 
-#: Signals that abort a write cleanly (the temporary file is removed before they take effect).
-CLEANUP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+#: Signals that abort a write cleanly (the temporary file is removed before they take effect): Ctrl-C,
+#: a termination request, the terminal closing, Ctrl-backslash.
+CLEANUP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT)
 
 
 def _file_mode() -> int:
@@ -146,7 +147,7 @@ class _Interrupted(BaseException):
 
 @contextmanager
 def _cleanup_on_signals() -> Iterator[list[str]]:
-    """Turn SIGINT/SIGTERM into an exception inside the block; clean up, then re-deliver them.
+    """Turn the cleanup signals into an exception inside the block; clean up, then re-deliver them.
 
     Yields a registry: temporary files the block appends are removed when the block ends, unless
     the block removed or renamed them itself. A signal received inside the block interrupts it (the

@@ -85,6 +85,10 @@ class DesignError(LegPinValueError):
     """A design-optimisation request is invalid (budget, bounds, scheduler address, problem file)."""
 
 
+class WorkerError(LegPinError):
+    """A helper process (a pool worker) died before it finished its task."""
+
+
 class SimulationError(DynamicsModelError):
     """A forward simulation diverged (non-finite state, loops opening beyond their limit)."""
 

@@ -154,3 +154,16 @@ def require_browser() -> None:
     if os.environ.get("CI") == "true":
         pytest.fail(f"CI=true: {message}", pytrace=False)
     pytest.skip(message)
+
+
+def default_signals() -> None:
+    """A ``preexec_fn`` giving a child the default SIGINT, SIGTERM, SIGHUP and SIGQUIT.
+
+    Signal tests set what they need in the child, whatever pytest inherited: under ``nohup`` or as
+    a background job SIGHUP or SIGINT and SIGQUIT are ignored, and a command keeps an inherited
+    ignored signal ignored.
+    """
+    import signal
+
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT):
+        signal.signal(sig, signal.SIG_DFL)

@@ -181,8 +181,12 @@ def test_gait_csv_output_check_refuses_a_read_only_file(tmp_path):
 
 _WRITER = textwrap.dedent(
     """
-    import sys
+    import signal, sys
     from leg_pin._atomic import write_atomic
+    # this test's dispositions, whatever the child inherited (nohup, a background job: SIGINT ignored)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
     path, size, repeats = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
     print("ready", flush=True)
     for k in range(repeats):
@@ -206,7 +210,7 @@ def test_two_concurrent_writers_leave_one_complete_file(tmp_path):
 
 
 # ------------------------------------------------------------------------------ class 6: signals
-@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP])
 def test_signal_during_a_long_write_leaves_no_temporary_file_and_the_old_output(tmp_path, signum):
     path = tmp_path / "out.bin"
     path.write_bytes(b"previous output")
@@ -219,10 +223,9 @@ def test_signal_during_a_long_write_leaves_no_temporary_file_and_the_old_output(
         proc.send_signal(signum)
         code = proc.wait(timeout=60)
         proc.stdout.close()
-        if signum == signal.SIGTERM:
-            assert code == -signal.SIGTERM  # the default action, delivered after the cleanup
-        else:
-            assert code == -signal.SIGINT  # KeyboardInterrupt reached the top; Python exits by SIGINT
+        # SIGTERM, SIGHUP: the default action, delivered after the cleanup; SIGINT: KeyboardInterrupt
+        # reached the top and Python exits by SIGINT
+        assert code == -signum
         assert _temps(tmp_path) == []
         data = path.read_bytes()
         assert data == b"previous output" or (len(data) == size and data == data[:1] * size)
@@ -234,16 +237,22 @@ def test_handlers_are_restored_after_a_write(tmp_path):
     def mine(signum, frame):
         seen.append(signum)
 
+    # set what the test needs: pytest may have inherited SIGINT ignored (nohup, a background job)
     old = signal.signal(signal.SIGTERM, mine)
+    old_int = signal.signal(signal.SIGINT, signal.default_int_handler)
+    old_hup = signal.signal(signal.SIGHUP, signal.SIG_IGN)
     try:
         write_atomic(tmp_path / "x", "x")
         assert signal.getsignal(signal.SIGTERM) is mine
         assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN  # an ignored signal stays ignored
         os.kill(os.getpid(), signal.SIGTERM)
         time.sleep(0.05)
         assert seen == [signal.SIGTERM]
     finally:
         signal.signal(signal.SIGTERM, old)
+        signal.signal(signal.SIGINT, old_int)
+        signal.signal(signal.SIGHUP, old_hup)
 
 
 def test_previous_python_handler_gets_the_signal_caught_mid_write(tmp_path):

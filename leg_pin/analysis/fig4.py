@@ -12,6 +12,7 @@ the work. The helper imports only numpy, matplotlib and this module; it reads th
 from __future__ import annotations
 
 import io
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -25,6 +26,8 @@ from ..model.kinematics import CYLINDERS
 
 #: How long the caller waits for the helper to finish drawing [s].
 WORKER_TIMEOUT_S = 120.0
+#: Seconds a stopped helper gets to remove its temporary file before it is killed.
+STOP_TIMEOUT_S = 5.0
 
 
 #: Legend label of the model compared with the hand-derived one, unless a case names another.
@@ -127,7 +130,7 @@ class FigureWorker:
             This worker.
         """
         self._process = subprocess.Popen(
-            [sys.executable, "-m", "leg_pin.analysis.fig4"],
+            [sys.executable, "-m", "leg_pin.analysis.fig4", str(os.getpid())],
             stdin=subprocess.PIPE,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE,
@@ -171,12 +174,20 @@ class FigureWorker:
         """
         process = self._process
         if process is not None and process.poll() is None:
-            process.kill()
-            process.wait()
+            process.terminate()  # SIGTERM: a write in progress removes its temporary file first
+            try:
+                process.wait(timeout=STOP_TIMEOUT_S)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
         self._process = None
 
 
 def _main() -> int:
+    from .._children import die_with_parent
+
+    if len(sys.argv) > 1:  # the parent's pid: this helper ends (cleaning up) when the parent dies
+        die_with_parent(int(sys.argv[1]))
     import matplotlib.figure  # noqa: F401  (imported before the data arrives: that is the point)
     from matplotlib.backends import backend_agg  # noqa: F401
 

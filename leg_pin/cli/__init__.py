@@ -7,10 +7,12 @@ One error wrapper for every subcommand (:func:`main`):
 * exit 2: bad input (a :class:`~leg_pin.errors.LegPinError`, an unusable file, a usage error): one
   line ``leg-pin SUB: error: <message>`` on stderr, no traceback;
 * exit 130: interrupted (Ctrl-C, SIGINT): one line ``leg-pin SUB: interrupted``;
-* exit 143: terminated (SIGTERM): one line ``leg-pin SUB: terminated``.
+* exit 143: terminated (SIGTERM): one line ``leg-pin SUB: terminated``; likewise 129 ``hung up``
+  (SIGHUP, the terminal closed) and 131 ``quit`` (SIGQUIT).
 
-On SIGINT and SIGTERM the command unwinds (:mod:`leg_pin.cli._signals`): temporary files are
-removed, worker processes and servers stopped, and an existing output is left as it was.
+On these signals the command unwinds (:mod:`leg_pin.cli._signals`): temporary files are
+removed, worker processes and servers stopped, and an existing output is left as it was. A signal
+the command inherited as ignored (``nohup``, a background job) stays ignored.
 
 An unexpected exception (a bug) still shows its traceback. The subcommands are listed in
 :mod:`leg_pin.cli.commands`.
@@ -27,7 +29,7 @@ from types import ModuleType
 from typing import NoReturn
 
 from ..errors import LegPinError, LegPinValueError
-from ._signals import SIGNALS, Terminated, signals_unwind
+from ._signals import SIGNAL_WORDS, SIGNALS, Terminated, signals_unwind
 from .commands import COMMANDS
 
 PROG = "leg-pin"
@@ -136,9 +138,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except Terminated:
-        print(f"{prog}: terminated", file=sys.stderr)
-        return EXIT_TERMINATED
+    except Terminated as stop:
+        print(f"{prog}: {SIGNAL_WORDS.get(stop.signum, 'terminated')}", file=sys.stderr)
+        return 128 + stop.signum
     except (LegPinError, OSError) as exc:
         print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -1,11 +1,16 @@
-"""SIGTERM and SIGINT during a subcommand: unwind through every ``finally`` and ``with`` block.
+"""SIGINT, SIGTERM, SIGHUP and SIGQUIT during a subcommand: unwind through every ``finally`` and ``with``.
 
-While :func:`signals_unwind` is active, SIGTERM raises :class:`Terminated` and SIGINT raises
-``KeyboardInterrupt`` in the main thread, so temporary files are removed, worker processes and
-servers are stopped on the way out; the command line then prints one line and exits 128 + the
-signal's number. After the first signal both are ignored until the block ends, so a second Ctrl-C
-cannot interrupt the clean-up. A process forked meanwhile (a pool worker) that receives one of the
-signals before installing its own handlers exits at once with 128 + the signal's number.
+While :func:`signals_unwind` is active, SIGINT raises ``KeyboardInterrupt`` and SIGTERM, SIGHUP
+(the terminal closed) and SIGQUIT (Ctrl-backslash) raise :class:`Terminated` in the main thread, so
+temporary files are removed, worker processes and servers are stopped on the way out; the command
+line then prints one line and exits 128 + the signal's number (130, 143, 129, 131). After the
+first signal all of them are ignored until the block ends, so a second Ctrl-C cannot interrupt the
+clean-up. A process forked meanwhile (a pool worker) that receives one of the signals before
+installing its own handlers exits at once with 128 + the signal's number.
+
+A signal the process inherited as ignored stays ignored, as a well-kept Unix command does: under
+``nohup`` SIGHUP is ignored, and a background job of a non-interactive shell (``leg-pin ... &``)
+ignores SIGINT and SIGQUIT, so that Ctrl-C in the terminal or closing it does not stop the job.
 """
 
 from __future__ import annotations
@@ -16,11 +21,18 @@ import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-SIGNALS = (signal.SIGTERM, signal.SIGINT)
+SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGQUIT)
+#: What the command line prints for each signal (``leg-pin SUB: <word>``).
+SIGNAL_WORDS: dict[int, str] = {
+    signal.SIGTERM: "terminated",
+    signal.SIGINT: "interrupted",
+    signal.SIGHUP: "hung up",
+    signal.SIGQUIT: "quit",
+}
 
 
 class Terminated(BaseException):  # noqa: N818 (named like KeyboardInterrupt, which it mirrors)
-    """SIGTERM arrived (a BaseException, like KeyboardInterrupt, so ``except Exception`` lets it through).
+    """SIGTERM, SIGHUP or SIGQUIT arrived (a BaseException like KeyboardInterrupt: ``except Exception`` lets it by).
 
     Attributes:
         signum: The signal's number.
@@ -38,7 +50,9 @@ class Terminated(BaseException):  # noqa: N818 (named like KeyboardInterrupt, wh
 
 @contextmanager
 def signals_unwind() -> Iterator[None]:
-    """Turn SIGTERM into :class:`Terminated` and SIGINT into ``KeyboardInterrupt`` (main thread only).
+    """Turn SIGINT into ``KeyboardInterrupt`` and the other :data:`SIGNALS` into :class:`Terminated`.
+
+    Main thread only; a signal ignored on entry is left ignored.
 
     Yields:
         Nothing; the previous handlers are restored on exit.
@@ -57,7 +71,7 @@ def signals_unwind() -> Iterator[None]:
             raise KeyboardInterrupt
         raise Terminated(signum)
 
-    previous = {sig: signal.signal(sig, handler) for sig in SIGNALS}
+    previous = {sig: signal.signal(sig, handler) for sig in SIGNALS if signal.getsignal(sig) is not signal.SIG_IGN}
     try:
         yield
     finally:

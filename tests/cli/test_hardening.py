@@ -23,6 +23,7 @@ from pathlib import Path
 
 import psutil
 import pytest
+from helpers import default_signals
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
@@ -268,7 +269,12 @@ def _signal_during(argv: list[str], cwd: Path, sig: int, wait_for_children: int,
     ``wait_for_children`` descendants (0: none needed), then ``delay_s`` more, send ``sig``; return
     (exit code, stderr, every descendant seen)."""
     popen = subprocess.Popen(
-        [sys.executable, "-m", "leg_pin", *argv], cwd=cwd, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE
+        [sys.executable, "-m", "leg_pin", *argv],
+        cwd=cwd,
+        env=_env(),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        preexec_fn=default_signals,  # whatever pytest inherited (nohup, a background job)
     )
     seen: dict[int, psutil.Process] = {}
     try:

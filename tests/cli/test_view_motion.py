@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import REPO, assert_close, process_running, wait_gone
+from helpers import REPO, assert_close, default_signals, process_running, wait_gone
 
 from leg_pin.cli import main as leg_pin_main
 from leg_pin.motion.gait import GaitSpec, foot_trajectory, gait_trajectory
@@ -153,6 +153,7 @@ def test_no_server_outlives_a_killed_cli(sig):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=default_signals,  # whatever pytest inherited (nohup, a background job)
     )
     try:
         pid = None

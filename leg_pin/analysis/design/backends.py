@@ -31,7 +31,6 @@ A ``KeyboardInterrupt`` while a batch runs cancels what has not started and prop
 from __future__ import annotations
 
 import math
-import multiprocessing
 import os
 import signal
 import threading
@@ -43,6 +42,7 @@ from typing import Any
 
 import numpy as np
 
+from ..._children import pool_executor
 from ...errors import DesignError
 from .evaluate import DesignEvaluation, evaluate_design
 from .problem import DesignProblem
@@ -180,10 +180,8 @@ class LocalBackend:
         if self._pool is not None and self._pool_problem is not problem:
             self.close()
         if self._pool is None:
-            context = multiprocessing.get_context("spawn")
-            self._pool = ProcessPoolExecutor(
-                self.workers, mp_context=context, initializer=_init_worker, initargs=(problem,)
-            )
+            # workers ignore Ctrl-C (the parent handles it) and die with the parent, even by kill -9
+            self._pool = pool_executor(self.workers, "spawn", initializer=_init_worker, initargs=(problem,))
             self._pool_problem = problem
         return self._pool
 

@@ -8,8 +8,12 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
+from concurrent.futures import as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, replace
 
+from ..._children import process_pool
+from ...errors import WorkerError
 from ...model.params import LegParameters, default_parameters
 from ._format import mm_text as _mm
 from ._progress import Progress
@@ -70,25 +74,6 @@ def _indexed_variant_job(item) -> tuple[int, SensitivityRow]:
     return k, _variant_job(task)
 
 
-def _worker_signals() -> None:
-    """Set a pool worker's signals so that no worker outlives the study.
-
-    The worker dies on SIGTERM (the pool's terminate), leaves Ctrl-C to the parent, and gets
-    SIGTERM when the parent dies (Linux).
-    """
-    import signal
-
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        try:
-            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG = 1
-        except (OSError, AttributeError):
-            pass
-
-
 def light_settings(settings: StudySettings | None = None) -> StudySettings:
     """The study's settings at the sensitivity study's resolution.
 
@@ -126,15 +111,20 @@ def sensitivity_study(
     progress = Progress(f"sensitivity [{model}]", len(tasks), stream)
     rows: list[SensitivityRow | None] = [None] * len(tasks)
     if jobs > 1 and len(tasks) > 1:
-        import multiprocessing
-
-        # Leaving the with block terminates the workers whatever happened (an error, Ctrl-C, SIGTERM
-        # turned into an exception by the command line), so none outlives the study.
-        context = multiprocessing.get_context("fork")
-        with context.Pool(min(jobs, len(tasks)), initializer=_worker_signals) as pool:
-            for k, row in pool.imap_unordered(_indexed_variant_job, enumerate(tasks)):
-                rows[k] = row
-                progress.advance(1, tasks[k][0])
+        # Leaving the with block by an exception (an error, Ctrl-C, SIGTERM turned into an exception
+        # by the command line) terminates the workers; they die with this process too, and a worker
+        # that dies fails the study at once (concurrent.futures' broken pool) instead of hanging it.
+        with process_pool(min(jobs, len(tasks)), "fork") as pool:
+            futures = {pool.submit(_indexed_variant_job, item): item[0] for item in enumerate(tasks)}
+            try:
+                for future in as_completed(futures):
+                    k, row = future.result()
+                    rows[k] = row
+                    progress.advance(1, tasks[k][0])
+            except BrokenProcessPool:
+                raise WorkerError(
+                    "a sensitivity-study worker process died (killed, or out of memory); the study stopped"
+                ) from None
     else:
         for k, task in enumerate(tasks):
             rows[k] = _variant_job(task)

@@ -1,0 +1,119 @@
+"""Helper processes that never outlive the process that started them.
+
+* :func:`die_with_parent`: called first thing in a helper process (a pool worker's initializer,
+  the figure helper's main), it asks Linux to send the helper a signal when its parent dies
+  (``prctl(PR_SET_PDEATHSIG)`` through ctypes), so even ``kill -9`` of the parent leaves no
+  orphan; where that is not available it does nothing.
+* :func:`process_pool`: a :class:`~concurrent.futures.ProcessPoolExecutor` whose workers die with
+  the parent; a worker that dies makes the pool's futures fail (``BrokenProcessPool``), never
+  hang, and leaving the block by an exception (an error, Ctrl-C, SIGTERM) terminates the workers
+  instead of waiting for their tasks, as ``concurrent.futures`` and Dask treat a lost worker.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+import sys
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
+from typing import Any
+
+#: prctl option number of PR_SET_PDEATHSIG (linux/prctl.h).
+PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(parent_pid: int, signum: int = signal.SIGTERM) -> bool:
+    """Have this process receive ``signum`` when its parent dies (Linux); exit now if it already has.
+
+    Args:
+        parent_pid: Process id of the parent that started this process (checked after the call,
+            since the parent may have died before it).
+        signum: Signal to receive (SIGTERM lets a helper remove its temporary files first).
+
+    Returns:
+        Whether the request is in place (False where prctl is not available).
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(PR_SET_PDEATHSIG, int(signum), 0, 0, 0) != 0:
+            return False
+    except (OSError, AttributeError):
+        return False
+    if os.getppid() != parent_pid:  # the parent died before the request was in place
+        os.kill(os.getpid(), signum)
+    return True
+
+
+def _init_worker(parent_pid: int, initializer: Callable[..., object] | None, initargs: tuple) -> None:
+    """A pool worker's set-up: default SIGTERM, Ctrl-C left to the parent, death with the parent."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    die_with_parent(parent_pid, signal.SIGKILL)  # a worker owns no files: nothing to clean up
+    if initializer is not None:
+        initializer(*initargs)
+
+
+def pool_executor(
+    workers: int, start_method: str = "spawn", initializer: Callable[..., object] | None = None, initargs: tuple = ()
+) -> ProcessPoolExecutor:
+    """A process pool whose workers ignore Ctrl-C (the parent handles it) and die with the parent.
+
+    Args:
+        workers: Worker processes, >= 1.
+        start_method: ``"spawn"`` or ``"fork"`` (multiprocessing's start methods).
+        initializer: Called once in each worker after the set-up, with ``initargs``.
+        initargs: Arguments of ``initializer``.
+
+    Returns:
+        The executor; stop it with :func:`terminate_pool` on errors, ``shutdown`` otherwise.
+    """
+    return ProcessPoolExecutor(
+        workers,
+        mp_context=multiprocessing.get_context(start_method),
+        initializer=_init_worker,
+        initargs=(os.getpid(), initializer, initargs),
+    )
+
+
+def terminate_pool(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool's workers now (running tasks abandoned) and wait until they are gone.
+
+    Args:
+        pool: The executor.
+    """
+    known = getattr(pool, "_processes", None)  # CPython's pid -> Process map (None once shut down)
+    processes = list(known.values()) if isinstance(known, dict) else []
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    pool.shutdown(wait=True, cancel_futures=True)
+    for process in processes:
+        process.join(timeout=5.0)
+
+
+@contextmanager
+def process_pool(workers: int, start_method: str = "spawn", **kwargs: Any) -> Iterator[ProcessPoolExecutor]:
+    """:func:`pool_executor` as a context: shut down on success, terminated on any exception.
+
+    Args:
+        workers: Worker processes, >= 1.
+        start_method: ``"spawn"`` or ``"fork"``.
+        **kwargs: ``initializer`` and ``initargs`` of :func:`pool_executor`.
+
+    Yields:
+        The executor.
+    """
+    pool = pool_executor(workers, start_method, **kwargs)
+    try:
+        yield pool
+    except BaseException:
+        terminate_pool(pool)
+        raise
+    pool.shutdown(wait=True)
