@@ -13,8 +13,9 @@ import argparse
 import dataclasses
 import time
 
+from .._folder import folder_unit
 from . import _options as opt
-from ._paths import output_folder
+from ._paths import FolderOutput, check_outputs
 
 #: Files written into --out (Fig. 4 and both models' CSVs of both default gaits,
 #: ``leg_pin.analysis.crosscheck.DEFAULT_CASES``; not imported here, it loads Pinocchio).
@@ -45,12 +46,15 @@ def run(args: argparse.Namespace) -> int:
         0 if the models agree, 1 if they disagree beyond tolerance.
     """
     start = time.perf_counter()
-    output_folder(args.out, "--out", OUTPUT_NAMES, opt.input_files(args))
+    outputs = FolderOutput(args.out, OUTPUT_NAMES)
+    check_outputs({"--out": outputs}, opt.input_files(args))
     from ..analysis.fig4 import FigureWorker
 
     # The figure is drawn by a helper process that imports matplotlib while this one imports
     # Pinocchio and the models (hence the imports here, after the helper has started) and runs them.
-    with FigureWorker() as worker:
+    # The folder is locked and its files replaced as one unit (leg_pin._folder); the helper is
+    # stopped before the staging folder is swapped in or removed.
+    with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage, FigureWorker() as worker:
         from ..analysis.crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
 
         params = opt.leg_parameters(args)
@@ -60,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         }
         results = [run_case(name, spec, args.instants, leg=leg, params=params) for name, spec in cases.items()]
         print(format_table(results))
-        written = write_outputs(results, args.out, worker)
+        written = write_outputs(results, stage, worker)
     print(f"wrote {len(written)} files into {args.out}/ (fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)")
     ok = all(r.passed for r in results)
     print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s)")

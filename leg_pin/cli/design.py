@@ -17,14 +17,15 @@ import json
 import sys
 from pathlib import Path
 
+from .._folder import folder_unit
 from ..analysis.design.backends import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, MAX_WORKERS, DaskBackend, LocalBackend
 from ..analysis.design.optimise import MAX_BUDGET, check_budget, check_seed, optimise
-from ..analysis.design.outputs import FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
+from ..analysis.design.outputs import DESIGN_FOLDER_PATTERN, FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
 from ..analysis.design.problem import load_problem
 from ..errors import DesignError
 from ..motion._bounds import Bound
 from ._options import add_params_option, input_files, leg_parameters, number
-from ._paths import output_folder
+from ._paths import FolderOutput, check_outputs
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -74,27 +75,30 @@ def run(args: argparse.Namespace) -> int:
     Raises:
         LegPinError: Bad input (the command line turns it into exit 2).
     """
-    backend: DaskBackend | LocalBackend | None = None
-    try:
-        if args.scheduler is not None and args.workers is not None:
-            raise DesignError("--workers applies to the local pool; with --scheduler the cluster's workers are used")
-        if args.scheduler is None and args.connect_timeout is not None:
-            raise DesignError("--connect-timeout applies to --scheduler; the local pool has no connection to time out")
-        check_budget(args.budget)
-        check_seed(args.seed)
-        output_folder(args.out, "--out", (PARETO_CSV, FRONT_PNG, REPORT_NAME), input_files(args))
-        base = leg_parameters(args) if args.params is not None else None
-        problem = load_problem(args.problem, base)
-        if args.scheduler is not None:
-            timeout = CONNECT_TIMEOUT_S if args.connect_timeout is None else args.connect_timeout
-            backend = DaskBackend(args.scheduler, timeout_s=timeout)
-        else:
-            backend = LocalBackend(args.workers)
-        result = optimise(problem, args.budget, args.seed, backend, progress=None if not args.quiet else False)
-        summary = write_outputs(result, args.out, virtual_prototype=not args.no_virtual_prototype)
-    finally:
-        if backend is not None:
-            backend.close()
+    if args.scheduler is not None and args.workers is not None:
+        raise DesignError("--workers applies to the local pool; with --scheduler the cluster's workers are used")
+    if args.scheduler is None and args.connect_timeout is not None:
+        raise DesignError("--connect-timeout applies to --scheduler; the local pool has no connection to time out")
+    check_budget(args.budget)
+    check_seed(args.seed)
+    outputs = FolderOutput(args.out, (PARETO_CSV, FRONT_PNG, REPORT_NAME), DESIGN_FOLDER_PATTERN)
+    check_outputs({"--out": outputs}, input_files(args))
+    base = leg_parameters(args) if args.params is not None else None
+    problem = load_problem(args.problem, base)
+    # the folder is locked from here on and replaced as a whole at the end (leg_pin._folder)
+    with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage:
+        backend: DaskBackend | LocalBackend | None = None
+        try:
+            if args.scheduler is not None:
+                timeout = CONNECT_TIMEOUT_S if args.connect_timeout is None else args.connect_timeout
+                backend = DaskBackend(args.scheduler, timeout_s=timeout)
+            else:
+                backend = LocalBackend(args.workers)
+            result = optimise(problem, args.budget, args.seed, backend, progress=None if not args.quiet else False)
+        finally:
+            if backend is not None:
+                backend.close()
+        summary = write_outputs(result, stage, virtual_prototype=not args.no_virtual_prototype, shown_as=args.out)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:

@@ -18,12 +18,13 @@ from __future__ import annotations
 import argparse
 import json
 
+from .._folder import folder_unit
 from ..motion.gait import MAX_INSTANTS
 from ..motion.quadrature import DEFAULT_NODES
 from ..quadruped.dynamics import PEAK_SAMPLES
 from . import _options as opt
 from ._finite import require_finite
-from ._paths import output_folder
+from ._paths import FolderOutput, check_outputs
 
 REPORT_NAME = "quadruped_report.md"
 SUMMARY_NAME = "quadruped_summary.json"
@@ -68,25 +69,26 @@ def run(args: argparse.Namespace) -> int:
     from .._atomic import write_atomic
     from ..analysis.quadruped_report import build_report
 
-    inputs = opt.input_files(args)
-    output_folder(args.out, "--out", (REPORT_NAME, SUMMARY_NAME), inputs)
+    outputs = FolderOutput(args.out, (REPORT_NAME, SUMMARY_NAME))
+    check_outputs({"--out": outputs}, opt.input_files(args))
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)
     robot = opt.quadruped_robot(args, params)
-    report, summary = build_report(
-        robot,
-        trot,
-        nodes=args.nodes,
-        peak_instants=args.peak_instants,
-        sweep=not args.no_sweep,
-        hyq=not args.no_hyq,
-        progress=lambda text: print(text, flush=True),
-    )
-    # peak_change is nan by definition where a fixed-trunk peak is round-off (TrunkComparison.peak_change)
-    require_finite(summary, "quadruped summary", undefined=("peak_change",))
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_atomic(args.out / REPORT_NAME, report)
-    write_atomic(args.out / SUMMARY_NAME, json.dumps(summary, indent=2) + "\n")
+    # the folder is locked from here on; both files are replaced together at the end
+    with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage:
+        report, summary = build_report(
+            robot,
+            trot,
+            nodes=args.nodes,
+            peak_instants=args.peak_instants,
+            sweep=not args.no_sweep,
+            hyq=not args.no_hyq,
+            progress=lambda text: print(text, flush=True),
+        )
+        # peak_change is nan by definition where a fixed-trunk peak is round-off (TrunkComparison.peak_change)
+        require_finite(summary, "quadruped summary", undefined=("peak_change",))
+        write_atomic(stage / REPORT_NAME, report)
+        write_atomic(stage / SUMMARY_NAME, json.dumps(summary, indent=2) + "\n")
     m = summary["main"]
     print(
         f"eta fixed {m['fixed']['eta']:.4f}, moving {m['moving']['eta']:.4f} ({100 * m['eta_change']:+.2f} %); "

@@ -13,11 +13,15 @@ import os
 import sys
 import time
 from dataclasses import replace
+from pathlib import Path
+from typing import TextIO
 
+from .._folder import folder_unit
 from ..analysis.study import StudySettings
+from ..model.params import LegParameters
 from ..motion.gait import MAX_INSTANTS
 from . import _options as opt
-from ._paths import output_folder
+from ._paths import FolderOutput, check_outputs
 
 #: Most worker processes of the sensitivity study.
 MAX_JOBS = 64
@@ -64,8 +68,39 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0.
     """
+    from ..analysis.study import FIGURES, REPORT_NAME
+
+    stream = None if args.quiet else sys.stderr
+    start = time.perf_counter()
+    settings = replace(
+        StudySettings(),
+        peak_samples=args.peak_instants,
+        energy_samples=args.nodes,
+        convergence=not args.no_convergence,
+    )
+    outputs = FolderOutput(args.out, (REPORT_NAME, *FIGURES.values()))
+    check_outputs({"--out": outputs}, opt.input_files(args))
+    params = opt.leg_parameters(args)
+    with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage:  # locked, replaced as one unit
+        verdicts, failures = _run(args, params, settings, stream, start, stage)
+    for v in verdicts:
+        print(f"claim {v.claim:>2}: {v.verdict:<13} {v.model}")
+    if failures:
+        print(f"{len(failures)} sweep point(s) not evaluated (see the report)")
+    print(f"wrote {args.out / REPORT_NAME} and {len(FIGURES)} figures in {time.perf_counter() - start:.2f} s")
+    return 0
+
+
+def _run(
+    args: argparse.Namespace,
+    params: LegParameters,
+    settings: StudySettings,
+    stream: TextIO | None,
+    start: float,
+    out: Path,
+) -> tuple[list, list]:
+    """The study's runs, its figures and report written into ``out``; (verdicts, failed points)."""
     from ..analysis.study import (
-        FIGURES,
         REPORT_NAME,
         judge_claims,
         light_settings,
@@ -77,16 +112,6 @@ def run(args: argparse.Namespace) -> int:
         write_report,
     )
 
-    stream = None if args.quiet else sys.stderr
-    start = time.perf_counter()
-    settings = replace(
-        StudySettings(),
-        peak_samples=args.peak_instants,
-        energy_samples=args.nodes,
-        convergence=not args.no_convergence,
-    )
-    output_folder(args.out, "--out", (REPORT_NAME, *FIGURES.values()), opt.input_files(args))
-    params = opt.leg_parameters(args)
     results = run_study(params, settings, args.model, "baseline", stream=stream)
     verdicts = judge_claims(results)
     timings = {"baseline sweeps": results.seconds}
@@ -99,16 +124,8 @@ def run(args: argparse.Namespace) -> int:
     crosscheck = model_crosscheck(results, "pinocchio" if args.model == "hand" else "hand")
     timings["model cross-check"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    out = args.out
-    out.mkdir(parents=True, exist_ok=True)
     figures = write_figures(results, out)
     timings["figures"] = time.perf_counter() - t0
     timings["total before writing the report"] = time.perf_counter() - start
     write_report(out / REPORT_NAME, report_markdown(results, verdicts, sensitivity, figures, timings, crosscheck))
-    for v in verdicts:
-        print(f"claim {v.claim:>2}: {v.verdict:<13} {v.model}")
-    failures = results.failures()
-    if failures:
-        print(f"{len(failures)} sweep point(s) not evaluated (see the report)")
-    print(f"wrote {out / REPORT_NAME} and {len(figures)} figures in {time.perf_counter() - start:.2f} s")
-    return 0
+    return list(verdicts), list(results.failures())

@@ -127,3 +127,37 @@ def test_a_killed_study_worker_is_an_error_not_a_hang(tmp_path):
     assert not (tmp_path / "s" / "report.md").exists()
     _, alive = psutil.wait_procs(workers, timeout=10)
     assert not alive
+
+
+def _consistent_design_folder(out: Path) -> str:
+    """The folder is one run's whole result: its report names its seed, its CSV lists its design folders."""
+    report = (out / "report.md").read_text()
+    rows = (out / "pareto.csv").read_text().splitlines()[1:]
+    assert len(rows) == len(list(out.glob("design_*"))), (rows, list(out.iterdir()))
+    assert (out / "front.png").stat().st_size > 0
+    return report
+
+
+@pytest.mark.slow
+def test_concurrent_designs_into_one_folder_and_signals_leave_one_whole_result(tmp_path):
+    out = tmp_path / "D"
+    argv = ["design", "--budget", "72", "--workers", "1", "--out", str(out), "--quiet"]
+    procs = [_start([*argv, "--seed", str(seed), "--no-virtual-prototype"], tmp_path) for seed in (1, 2, 3, 4)]
+    results = [(p.wait(timeout=120), p.communicate()[1]) for p in procs]
+    assert all(code in (0, 2) for code, _ in results), results
+    assert any(code == 0 for code, _ in results)
+    assert all("in use by another leg-pin run" in err for code, err in results if code == 2), results
+    previous = _consistent_design_folder(out)
+    assert _temporaries(tmp_path) == [] and not list(tmp_path.glob(".*.lock"))
+    # SIGTERM and Ctrl-C at random points, the virtual-prototype stage included: old or new folder, whole
+    rng = random.Random(5)
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        proc = _start([*argv, "--seed", "4"], tmp_path)
+        _wait_started(proc)
+        time.sleep(rng.uniform(0.5, 4.0))
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode in (0, 130, 143), err
+        report = _consistent_design_folder(out)
+        assert report == previous or "seed 4" in report
+        assert _temporaries(tmp_path) == [] and not list(tmp_path.glob(".*.lock"))

@@ -167,3 +167,61 @@ def test_impossible_but_finite_parameters_are_refused_by_name(tmp_path, capsys):
         assert main([*argv, "--quadruped-params", str(hips)]) == 2
         assert "legs collide at the nominal stance" in _error(capsys)
     assert list((tmp_path / "urdf").iterdir()) == [] and not (tmp_path / "q.html").exists()
+
+
+# ------------------------------------------------------------------------------ 2. a folder of outputs is one unit
+def _snapshot(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def _design(out: Path, *more: str) -> int:
+    argv = ["design", "--budget", "72", "--seed", "4", "--workers", "1", "--no-virtual-prototype", "--quiet"]
+    return main([*argv, "--out", str(out), *more])
+
+
+def test_a_design_folder_is_replaced_as_one_unit(tmp_path, capsys, monkeypatch):
+    import errno
+
+    from leg_pin import _atomic
+    from leg_pin._folder import folder_unit
+
+    out = tmp_path / "D"
+    for k in range(6):  # a previous run with a larger front, and a file of the user's
+        (out / f"design_{k:02d}").mkdir(parents=True)
+        (out / f"design_{k:02d}" / "params.yaml").write_text(f"old {k}\n")
+    for name in ("report.md", "pareto.csv", "front.png", "notes.txt"):
+        (out / name).write_text(f"old {name}\n")
+    before = _snapshot(out)
+    # the input may not lie in what the run replaces
+    assert _design(out, "--params", str(out / "design_00" / "params.yaml")) == 2
+    assert "lies in design_00, which this run replaces" in _error(capsys)
+    # a full disk on the third file: nothing of the old folder replaced, nothing left behind
+    calls = []
+    real_fsync = _atomic.os.fsync
+
+    def full_disk(fd: int) -> None:
+        calls.append(fd)
+        if len(calls) == 3:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real_fsync(fd)
+
+    monkeypatch.setattr(_atomic.os, "fsync", full_disk)
+    assert _design(out) == 2
+    assert "No space left on device" in _error(capsys)
+    assert _snapshot(out) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["D"]  # no staging folder, no lock file
+    monkeypatch.setattr(_atomic.os, "fsync", real_fsync)
+    # another run holds the folder: refused at once, before any work
+    with folder_unit(out):
+        start = time.perf_counter()
+        assert _design(out) == 2
+        assert time.perf_counter() - start < 1.0
+    assert "the folder is in use by another leg-pin run" in _error(capsys)
+    # a complete run: its own files only, the previous run's extra design folders gone, the user's file kept
+    assert _design(out) == 0
+    capsys.readouterr()
+    rows = (out / "pareto.csv").read_text().splitlines()[1:]
+    designs = sorted(p.name for p in out.glob("design_*"))
+    assert len(designs) == len(rows) == 1 and (out / "notes.txt").read_text() == "old notes.txt\n"
+    assert (out / "report.md").read_text().startswith("#")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["D"]

@@ -34,6 +34,8 @@ from .problem import CONSTRAINT_NAMES, DesignProblem
 PARETO_CSV = "pareto.csv"
 FRONT_PNG = "front.png"
 REPORT_NAME = "report.md"
+#: Name pattern of the per-design folders (design_00, design_01, ...; more digits past 100 designs).
+DESIGN_FOLDER_PATTERN = r"design_[0-9]+"
 PARAMS_NAME = "params.yaml"
 #: Largest relative force difference accepted between the hand and the Pinocchio model.
 CROSSCHECK_RTOL = 1e-9
@@ -334,9 +336,17 @@ def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, 
 
 
 def write_outputs(
-    run: DesignRun, out: Path, crosscheck_models: tuple[str, ...] = ("pinocchio",), virtual_prototype: bool = False
+    run: DesignRun,
+    out: Path,
+    crosscheck_models: tuple[str, ...] = ("pinocchio",),
+    virtual_prototype: bool = False,
+    shown_as: Path | None = None,
 ) -> dict:
     """Write every output of a run into ``out`` and return the JSON summary.
+
+    To replace a previous run's folder as a whole (no stale ``design_NN``, nothing half-written),
+    write into the staging folder of :func:`leg_pin._folder.folder_unit` and name the final
+    folder as ``shown_as``.
 
     Args:
         run: The optimisation run.
@@ -344,6 +354,7 @@ def write_outputs(
         crosscheck_models: Exact models whose forces must agree with the hand model's to 1e-9.
         virtual_prototype: Also run each chosen design through the MuJoCo virtual prototype
             (:func:`prototype_checks`, about 5 s per design).
+        shown_as: The folder the summary names as holding the files (default ``out``).
 
     Returns:
         ``{"baseline": {...}, "pareto": [{"params_file": ..., "peak_force_n": ..., ...}], "evaluations": N, ...}``.
@@ -351,6 +362,7 @@ def write_outputs(
     import time
 
     out = output_folder(out)
+    shown = out if shown_as is None else Path(shown_as)
     problem = run.problem
     timings = {"optimisation": run.seconds}
     t0 = time.perf_counter()
@@ -377,7 +389,7 @@ def write_outputs(
     write_atomic(out / REPORT_NAME, report)
     pareto = []
     for i in front:
-        entry = {"params_file": str(files[i]), **_design_summary(problem, run.evaluations[i])}
+        entry = {"params_file": str(shown / files[i].relative_to(out)), **_design_summary(problem, run.evaluations[i])}
         entry["chosen"] = next((label for label, j in chosen if j == i), None)
         pareto.append(entry)
     chosen_checks = {
@@ -401,6 +413,6 @@ def write_outputs(
         else {
             label: [dataclasses.asdict(r) for r in rows] for (label, _), rows in zip(chosen, prototypes, strict=True)
         },
-        "report": str(out / REPORT_NAME),
+        "report": str(shown / REPORT_NAME),
         "constraints": list(CONSTRAINT_NAMES),
     }
