@@ -349,3 +349,41 @@ def test_design_benchmark_figures_are_consistent(problem):
     for bad in ({"designs": 1}, {"repeats": 0}, {"budgets": (12, 6)}):
         with pytest.raises(DesignError, match="design benchmark needs"):
             design_bench.measure(problem=problem, **bad)
+
+
+def test_a_silent_listener_or_an_http_server_is_no_scheduler_within_the_timeout():
+    import http.server
+    import socket
+    import threading
+
+    silent = socket.create_server(("127.0.0.1", 0))  # accepts (the kernel's backlog) and never writes
+    http_server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.BaseHTTPRequestHandler)
+    threading.Thread(target=http_server.serve_forever, daemon=True).start()
+    try:
+        cases = [
+            (f"tcp://127.0.0.1:{silent.getsockname()[1]}", "no Dask scheduler answered"),
+            (f"tcp://127.0.0.1:{http_server.server_port}", "no Dask scheduler answered"),
+            (f"ws://127.0.0.1:{http_server.server_port}", "an HTTP server, not a Dask websocket endpoint"),
+        ]
+        for address, message in cases:
+            start = time.perf_counter()
+            with pytest.raises(DesignError, match=message):
+                DaskBackend(address, timeout_s=0.5)
+            assert time.perf_counter() - start < 2.0  # before: no limit of its own (45 s until killed)
+    finally:
+        http_server.shutdown()
+        http_server.server_close()
+        silent.close()
+
+
+def test_a_real_scheduler_passes_the_handshake_probe():
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None, protocol="tcp://"
+    ) as cluster:
+        backend = DaskBackend(cluster.scheduler_address, timeout_s=5.0)
+        try:
+            assert backend.workers == 1 and backend.address == cluster.scheduler_address
+        finally:
+            backend.close()

@@ -330,6 +330,66 @@ def check_scheduler_address(address: str) -> str:
     return text
 
 
+#: The websocket upgrade request of :func:`probe_scheduler` (RFC 6455; the key is the RFC's example).
+_WS_UPGRADE = (
+    "GET / HTTP/1.1\r\nHost: {host}:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+    "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n"
+)
+
+
+def probe_scheduler(address: str, timeout_s: float) -> None:
+    """Check within ``timeout_s`` that a Dask endpoint at a ``tcp://`` address starts its handshake.
+
+    A Dask comm writes its handshake as soon as it accepts a connection, so a listener that
+    accepts and stays silent (a stalled process, an HTTP server waiting for a request) is found
+    here, within the time limit, instead of hanging the client; a ``ws://`` endpoint must answer a
+    websocket upgrade (an HTTP server does not). The whole probe (connect and first bytes) shares
+    one deadline. Other schemes (``tls://``, ``wss://``) are left to the client's own timeout.
+
+    Args:
+        address: A normalised address (:func:`check_scheduler_address`).
+        timeout_s: Seconds allowed [s].
+
+    Raises:
+        DesignError: Nothing listens there, or it sent nothing, or it sent an HTTP answer.
+    """
+    import socket
+
+    from distributed.comm import get_address_host_port, parse_address
+
+    scheme, _ = parse_address(address)
+    if scheme not in ("tcp", "ws"):
+        return
+    host, port = get_address_host_port(address)
+    deadline = time.monotonic() + timeout_s
+    try:
+        with socket.create_connection((host, port), timeout=timeout_s) as sock:
+            sock.settimeout(max(1e-3, deadline - time.monotonic()))
+            if scheme == "ws":  # a websocket endpoint answers an upgrade request with 101
+                sock.sendall(_WS_UPGRADE.format(host=host, port=port).encode())
+                status = sock.recv(64).split(b"\r\n", 1)[0]
+                if not status.startswith(b"HTTP/1.1 101"):
+                    shown = status.decode(errors="replace")[:60] or "nothing"
+                    raise DesignError(
+                        f"no Dask scheduler at {address}: the server answered a websocket upgrade with {shown!r} "
+                        "(an HTTP server, not a Dask websocket endpoint)"
+                    )
+                return
+            first = sock.recv(8)
+    except TimeoutError:
+        raise DesignError(
+            f"no Dask scheduler answered at {address} within {timeout_s:g} s (nothing answered the connection, or "
+            "the listener sent no Dask handshake)"
+        ) from None
+    except OSError as exc:
+        raise DesignError(
+            f"cannot reach a Dask scheduler at {address} within {timeout_s:g} s: {exc.strerror or exc}"
+        ) from None
+    if not first or first.startswith(b"HTTP/"):
+        what = "closed the connection" if not first else "is an HTTP server"
+        raise DesignError(f"no Dask scheduler at {address}: the listener {what} instead of a Dask handshake")
+
+
 class DaskBackend:
     """A ``dask.distributed`` scheduler (an address, or a client already connected).
 
@@ -357,11 +417,14 @@ class DaskBackend:
         self._owns = client is None
         if client is None:
             address = check_scheduler_address(address)  # type: ignore[arg-type]
+            probe_scheduler(address, timeout_s)
             try:
                 client = Client(address, timeout=f"{timeout_s}s", set_as_default=False)
-            except (OSError, TimeoutError, ValueError) as exc:
+            except Exception as exc:  # noqa: BLE001 - any failure to connect (OSError, a websocket error, ...)
+                reason = " ".join(str(exc).split()) or type(exc).__name__
                 raise DesignError(
-                    f"cannot reach a Dask scheduler at {address} within {timeout_s:g} s: {' '.join(str(exc).split())}"
+                    f"cannot reach a Dask scheduler at {address} within {timeout_s:g} s: {type(exc).__name__}: "
+                    f"{reason[:200]}"
                 ) from None
         self.client = client
         self.address = client.scheduler.address
@@ -420,6 +483,7 @@ __all__: Sequence[str] = (
     "DaskBackend",
     "LocalBackend",
     "check_scheduler_address",
+    "probe_scheduler",
     "chunk_bounds",
     "evaluate_chunk",
     "make_backend",
