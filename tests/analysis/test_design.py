@@ -368,7 +368,7 @@ def test_a_silent_listener_or_an_http_server_is_no_scheduler_within_the_timeout(
         for address, message in cases:
             start = time.perf_counter()
             with pytest.raises(DesignError, match=message):
-                DaskBackend(address, timeout_s=0.5)
+                DaskBackend(address, timeout_s=0.3)
             assert time.perf_counter() - start < 2.0  # before: no limit of its own (45 s until killed)
     finally:
         http_server.shutdown()
