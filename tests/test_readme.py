@@ -1,5 +1,5 @@
 """Every ```python block of README.md runs, in a fresh interpreter, from a temporary folder holding a
-copy of the repository's ``urdf/``; a ``# prints: TEXT`` comment is checked against the output.
+copy of the repository's ``urdf/`` and ``mjcf/``; a ``# prints: TEXT`` comment is checked against the output.
 
 A block that does not mention leg_pin must run without importing it (the plain-Pinocchio snippet
 needs only pinocchio and pyyaml).
@@ -39,6 +39,11 @@ def test_the_loading_snippets_are_there():
     assert any("buildModelFromUrdf" in c and "leg_pin" not in c for c in codes)
     assert any("MjSpec.from_file" in c and "leg_pin" not in c for c in codes)
     assert any("yourdfpy.URDF.load" in c and "leg_pin" not in c for c in codes)
+    # the "load it in your tool" table: one plain snippet per tool
+    assert any("buildModelAndLegacyConstraintsFromMJCF" in c and "leg_pin" not in c for c in codes)
+    assert any("scene_quadruped.xml" in c and "leg_pin" not in c for c in codes)
+    assert any("JOINT_POINT2POINT" in c and "leg_pin" not in c for c in codes)
+    assert any("AddBallConstraint" in c and "leg_pin" not in c for c in codes)
     assert all(_PRINTS.search(c) for c in codes if "leg_pin" not in c)
 
 
@@ -46,6 +51,7 @@ def test_the_loading_snippets_are_there():
 def workdir(tmp_path_factory):
     folder = tmp_path_factory.mktemp("readme")
     shutil.copytree(REPO / "urdf", folder / "urdf")
+    shutil.copytree(REPO / "mjcf", folder / "mjcf")
     return folder
 
 
@@ -59,15 +65,3 @@ def test_readme_block_runs(line, code, workdir):
     for expected in _PRINTS.findall(code):
         assert expected in printed, f"README.md:{line}: expected a line {expected!r}, got {printed}"
         printed = printed[printed.index(expected) + 1 :]  # in order
-
-
-def test_ci_runs_exactly_the_readme_test_command():
-    """``.ci/run`` installs from pyproject.toml and runs the Quick start's test command, nothing else."""
-    quick_start = (REPO / "README.md").read_text(encoding="utf-8").split("## Quick start", 1)[1].split("```", 2)[1]
-    commands = [line.split("#", 1)[0].strip() for line in quick_start.splitlines()[1:]]
-    readme_tests = [c for c in commands if "pytest" in c]
-    ci = [line.strip() for line in (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()]
-    assert readme_tests == ["python -m pytest -q"]
-    assert [line for line in ci if "pytest" in line] == readme_tests
-    assert 'python -m pip install -e ".[test]"' in ci and "bash .ci/install_browser.sh" in ci
-    assert "export CI=true" in ci

@@ -11,7 +11,7 @@ the foot point I, its centre of mass).
 
 Set-up (documented numbers, see :mod:`leg_pin.model.mjcf`): timestep <= :data:`~leg_pin.model.mjcf.TIMESTEP_S`
 = 5e-5 s (each sample interval split into equal steps no longer than that), semi-implicit Euler, Newton solver at
-tolerance 1e-12, loop ``solref`` = (2e-4 s, 1), ``solimp`` d = 0.9999. Targets between samples:
+tolerance 1e-12, loop ``solref`` = (1e-4 s, 1) (two timesteps), ``solimp`` d = 0.9999. Targets between samples:
 cubic Hermite interpolation of the foot path (p, v), then the analytic inverse kinematics. The
 initial state is the closed configuration of the first sample with its joint velocities. With
 ``settle_cycles`` = 1 (default) a periodic sample sequence (one full gait cycle) is run once to
@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._mujoco import import_mujoco
 from .._samples import sample_array
 from ..errors import DynamicsModelError, SimulationError
 from ..loaders.mujoco import MujocoRobot, mujoco_from_parameters
@@ -163,7 +164,7 @@ class MujocoModel:
         That is: the state is not finite, a loop has opened beyond its limit, or a servo force has
         reached the cylinder's hydraulic limit (a servo chattering at its limit is unstable).
         """
-        import mujoco
+        mujoco = import_mujoco()
 
         m, d = self.robot.model, self.robot.data
         phase = "" if record else " of the settling cycle"
@@ -202,7 +203,7 @@ class MujocoModel:
             DynamicsModelError: Bad shapes or times, or settling asked for a non-periodic sequence.
             SimulationError: The simulation diverged (non-finite state, a loop open beyond 1 mm).
         """
-        import mujoco
+        mujoco = import_mujoco()
 
         t = np.asarray(t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.isfinite(t).all() or (np.diff(t) <= 0).any():

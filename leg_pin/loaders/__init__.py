@@ -1,4 +1,4 @@
-"""One loader per consumer of the robot models: Pinocchio with loops, yourdfpy, MuJoCo, PyBullet.
+"""One loader per consumer of the robot models: Pinocchio (URDF or MJCF), yourdfpy, MuJoCo, PyBullet, Drake.
 
 Every loader takes ``robot = "leg"`` (the single leg, hip fixed: frame ``hip_mount`` = the
 paper's OXYZ, X forward, Z up) or ``"quadruped"`` (the trunk on a free joint / free flyer;
@@ -15,14 +15,18 @@ from .._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from ._files import ROBOTS, robot_files
+    from .drake import DrakeRobot, load_drake
     from .mujoco import MujocoRobot, load_mujoco, load_mujoco_urdf, mujoco_from_parameters
     from .pinocchio import load_pinocchio
+    from .pinocchio_mjcf import load_pinocchio_mjcf
     from .pybullet import PyBulletRobot, load_pybullet
     from .yourdfpy import load_yourdfpy
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
     "ROBOTS": "_files",
+    "DrakeRobot": "drake",
+    "load_drake": "drake",
     "MujocoRobot": "mujoco",
     "PyBulletRobot": "pybullet",
     "load_mujoco": "mujoco",
@@ -30,17 +34,21 @@ _EXPORTS = {
     "load_pybullet": "pybullet",
     "mujoco_from_parameters": "mujoco",
     "load_pinocchio": "pinocchio",
+    "load_pinocchio_mjcf": "pinocchio_mjcf",
     "load_yourdfpy": "yourdfpy",
     "robot_files": "_files",
 }
 
 __all__ = [
     "ROBOTS",
+    "DrakeRobot",
     "MujocoRobot",
     "PyBulletRobot",
+    "load_drake",
     "load_mujoco",
     "load_mujoco_urdf",
     "load_pinocchio",
+    "load_pinocchio_mjcf",
     "load_pybullet",
     "load_yourdfpy",
     "mujoco_from_parameters",

@@ -1,7 +1,7 @@
 """The quadruped in MuJoCo: standing on its four feet, and the trot, with the cylinders servoed.
 
-Model: ``mjcf/quadruped.xml`` (free trunk, loops as site connects, a sphere contact at each foot
-point, ground plane, friction 1). The twelve cylinders are position-servoed by the MJCF's
+Model: ``mjcf/scene_quadruped.xml`` (``mjcf/quadruped.xml`` on its ground plane: free trunk, loops as
+site connects, a sphere contact at each foot point, friction 1). The twelve cylinders are position-servoed by the MJCF's
 ``*_servo`` actuators (kp = 1e9 N/m, kv = 1e6 N s/m); nothing from leg_pin's dynamics is fed
 forward.
 
@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._mujoco import import_mujoco
 from ..dynamics.mujoco_model import MAX_LOOP_GAP_M
 from ..errors import SimulationError, TrotError
 from ..loaders.mujoco import MujocoRobot, load_mujoco, mujoco_from_parameters
@@ -114,7 +115,7 @@ class _Quadruped:
 
     def contact_forces(self) -> np.ndarray:
         """World force of the ground on each foot, (4, 3) [N]."""
-        import mujoco
+        mujoco = import_mujoco()
 
         m, d = self.robot.model, self.robot.data
         out = np.zeros((4, 3))
@@ -235,7 +236,7 @@ def simulate_stand(
     Raises:
         SimulationError: The simulation diverged (non-finite state, loops open beyond 1 mm).
     """
-    import mujoco
+    mujoco = import_mujoco()
 
     settle_s = _span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
     hold_s = _span(hold_s, 0.0, MAX_HOLD_S, "hold time hold_s", "s", lo_open=True)
@@ -388,7 +389,7 @@ def simulate_trot(
         WorkspaceError: A foot path outside its leg's workspace.
         SimulationError: The simulation diverged.
     """
-    import mujoco
+    mujoco = import_mujoco()
 
     params = params or load_quadruped_parameters()
     periods = check_trot_run(trot, periods, params)
