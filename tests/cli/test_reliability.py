@@ -2,7 +2,8 @@
 bounded before it starts, limits as documented, one rule for output paths, plausible parameters).
 
 In process through the command line's one error wrapper (``leg_pin.cli.main``) where that is
-enough, so the tests stay quick; the signal, disk and process tests are in ``test_unit_outputs.py``.
+enough, so the tests stay quick; the signal, concurrency and killed-process tests are in
+``test_helper_processes.py``.
 """
 
 from __future__ import annotations
