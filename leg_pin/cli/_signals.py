@@ -31,6 +31,16 @@ SIGNAL_WORDS: dict[int, str] = {
 }
 
 
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C (SIGINT) turned into an exception: a ``KeyboardInterrupt``, caught as one everywhere.
+
+    A subclass rather than ``KeyboardInterrupt`` itself: CPython 3.11 remembers a bare
+    ``KeyboardInterrupt`` raised inside code run by ``exec`` (a dataclass being built while a
+    module is imported) even when it is handled, and then ends the finished process by SIGINT at
+    exit instead of with the exit code 130 the command returned; it checks the exact type only.
+    """
+
+
 class Terminated(BaseException):  # noqa: N818 (named like KeyboardInterrupt, which it mirrors)
     """SIGTERM, SIGHUP or SIGQUIT arrived (a BaseException like KeyboardInterrupt: ``except Exception`` lets it by).
 
@@ -68,7 +78,7 @@ def signals_unwind() -> Iterator[None]:
         for sig in SIGNALS:
             signal.signal(sig, signal.SIG_IGN)
         if signum == signal.SIGINT:
-            raise KeyboardInterrupt
+            raise Interrupted
         raise Terminated(signum)
 
     previous = {sig: signal.signal(sig, handler) for sig in SIGNALS if signal.getsignal(sig) is not signal.SIG_IGN}

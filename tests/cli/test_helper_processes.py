@@ -36,13 +36,13 @@ def _start(argv: list[str], cwd: Path) -> subprocess.Popen:
 
 
 def _handlers_installed(pid: int) -> bool:
-    """leg_pin's handlers are in place (SIGTERM caught: the interpreter's start-up is over)."""
+    """leg_pin's handlers are in place (all four signals caught: the interpreter's start-up is over)."""
     try:
         status = Path(f"/proc/{pid}/status").read_text()
     except OSError:
         return False
     mask = next((int(line.split()[1], 16) for line in status.splitlines() if line.startswith("SigCgt:")), 0)
-    return bool(mask & (1 << (signal.SIGTERM - 1)))
+    return all(mask & (1 << (sig - 1)) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT))
 
 
 def _wait_for(condition, seconds: float = 60.0) -> None:
@@ -76,7 +76,7 @@ def test_hangup_and_quit_unwind_like_sigterm(tmp_path, sig, code, word):
         assert proc.returncode in (0, code), err
         if proc.returncode == code:
             interrupted += 1
-            assert err.strip() == f"leg-pin gait: {word}"
+            assert err.strip() in (f"leg-pin gait: {word}", f"leg-pin: {word}")  # the latter: before the imports
             assert csv.read_text() == "previous\n"
         assert _temporaries(tmp_path) == [] and not list(tmp_path.glob("core*"))
     assert interrupted >= 1
