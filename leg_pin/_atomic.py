@@ -187,11 +187,16 @@ def _cleanup_on_signals() -> Iterator[list[str]]:
         for number, old in previous.items():
             signal.signal(number, old)
     if received:
-        _redeliver(received[0], previous[received[0]])
+        redeliver(received[0], previous[received[0]])
 
 
-def _redeliver(signum: int, old: Any) -> None:
-    """Hand a signal caught during a write to the handler that was in place before."""
+def redeliver(signum: int, old: Any) -> None:
+    """Hand a signal caught during a write to the handler that was in place before.
+
+    Args:
+        signum: The signal.
+        old: The handler in place before (a Python callable, or SIG_DFL: the default action).
+    """
     if callable(old):
         old(signum, None)  # e.g. signal.default_int_handler raises KeyboardInterrupt
         return

@@ -11,7 +11,7 @@
   every output there, so a full disk, an error or a signal during the run leaves the previous
   folder untouched and the staging folder is removed (one left by a killed run is removed by the
   next run into the same folder);
-* **the swap** when the block ends normally: with SIGINT, SIGTERM, SIGHUP and SIGQUIT held back,
+* **the swap** when the block ends normally: with SIGINT, SIGTERM, SIGHUP and SIGQUIT deferred,
   every entry of the staging folder is renamed into the target (a replaced folder entry is moved
   aside first), and entries the command owns but this run did not write (``design_05/`` of a
   previous, larger front) are moved aside too; renames allocate no space, so the swap cannot run
@@ -28,11 +28,13 @@ import os
 import shutil
 import signal
 import tempfile
+import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
-from ._atomic import CLEANUP_SIGNALS
+from ._atomic import CLEANUP_SIGNALS, redeliver
 from .errors import OutputPathError
 
 #: Suffix of staging folders (``.NAME.XXXX.stage``) and name pattern of lock files (``.NAME.lock``).
@@ -114,6 +116,34 @@ def _swap(stage: Path, target: Path, owns: Callable[[str], bool]) -> None:
 
 
 @contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """Hold SIGINT, SIGTERM, SIGHUP and SIGQUIT back until the block ends, then deliver the first.
+
+    In the main thread the handlers are replaced by one that only records the signal (blocking
+    it with a signal mask would not do: another thread may receive it and the main thread would
+    still run the handler); the previous handlers are then restored and the signal handed to them.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received: list[int] = []
+    previous: dict[int, Any] = {}
+    for signum in CLEANUP_SIGNALS:
+        old = signal.getsignal(signum)
+        if old is signal.SIG_IGN or old is None:
+            continue
+        previous[signum] = old
+        signal.signal(signum, lambda number, frame: received.append(number))
+    try:
+        yield
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        if received:
+            redeliver(received[0], previous[received[0]])
+
+
+@contextmanager
 def folder_unit(
     path: str | Path, owns: Callable[[str], bool] = lambda name: False, shown: str | None = None
 ) -> Iterator[Path]:
@@ -153,18 +183,16 @@ def folder_unit(
         try:
             os.chmod(stage, _folder_mode())  # mkdtemp's 0700 would become the folder's mode
             yield stage
-            held = signal.pthread_sigmask(signal.SIG_BLOCK, CLEANUP_SIGNALS)
-            try:
-                _swap(stage, target, owns)
-            except OSError as exc:
-                raise _refuse(shown, f"cannot move the outputs into place ({exc.strerror or exc})") from None
-            finally:
-                shutil.rmtree(stage, ignore_errors=True)
-                signal.pthread_sigmask(signal.SIG_SETMASK, held)
+            with _signals_deferred():
+                try:
+                    _swap(stage, target, owns)
+                except OSError as exc:
+                    raise _refuse(shown, f"cannot move the outputs into place ({exc.strerror or exc})") from None
+                finally:
+                    shutil.rmtree(stage, ignore_errors=True)
         finally:
-            held = signal.pthread_sigmask(signal.SIG_BLOCK, CLEANUP_SIGNALS)
-            shutil.rmtree(stage, ignore_errors=True)
-            signal.pthread_sigmask(signal.SIG_SETMASK, held)
+            with _signals_deferred():
+                shutil.rmtree(stage, ignore_errors=True)
     finally:
         try:
             os.unlink(lock_path)
