@@ -51,6 +51,7 @@ from leg_pin.motion.trajectory_csv import COLUMNS, read_csv
 
 PARAMS_TEXT = resources.files("leg_pin").joinpath("data", "hybrid_leg.yaml").read_text()
 QUADRUPED_TEXT = resources.files("leg_pin").joinpath("data", "quadruped.yaml").read_text()
+DESIGN_PROBLEM_TEXT = resources.files("leg_pin").joinpath("data", "design_problem.yaml").read_text()
 LEG_URDF = urdf_dir() / "hybrid_leg.urdf"
 LEG_SIDECAR = urdf_dir() / "hybrid_leg.loops.yaml"
 #: Longest message a refused input may produce [characters].
@@ -180,8 +181,12 @@ def test_gait_csv_output_check_refuses_a_read_only_file(tmp_path):
 
 _WRITER = textwrap.dedent(
     """
-    import sys
+    import signal, sys
     from leg_pin._atomic import write_atomic
+    # this test's dispositions, whatever the child inherited (nohup, a background job: SIGINT ignored)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
     path, size, repeats = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
     print("ready", flush=True)
     for k in range(repeats):
@@ -205,7 +210,7 @@ def test_two_concurrent_writers_leave_one_complete_file(tmp_path):
 
 
 # ------------------------------------------------------------------------------ class 6: signals
-@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP])
 def test_signal_during_a_long_write_leaves_no_temporary_file_and_the_old_output(tmp_path, signum):
     path = tmp_path / "out.bin"
     path.write_bytes(b"previous output")
@@ -218,10 +223,9 @@ def test_signal_during_a_long_write_leaves_no_temporary_file_and_the_old_output(
         proc.send_signal(signum)
         code = proc.wait(timeout=60)
         proc.stdout.close()
-        if signum == signal.SIGTERM:
-            assert code == -signal.SIGTERM  # the default action, delivered after the cleanup
-        else:
-            assert code == -signal.SIGINT  # KeyboardInterrupt reached the top; Python exits by SIGINT
+        # SIGTERM, SIGHUP: the default action, delivered after the cleanup; SIGINT: KeyboardInterrupt
+        # reached the top and Python exits by SIGINT
+        assert code == -signum
         assert _temps(tmp_path) == []
         data = path.read_bytes()
         assert data == b"previous output" or (len(data) == size and data == data[:1] * size)
@@ -233,16 +237,22 @@ def test_handlers_are_restored_after_a_write(tmp_path):
     def mine(signum, frame):
         seen.append(signum)
 
+    # set what the test needs: pytest may have inherited SIGINT ignored (nohup, a background job)
     old = signal.signal(signal.SIGTERM, mine)
+    old_int = signal.signal(signal.SIGINT, signal.default_int_handler)
+    old_hup = signal.signal(signal.SIGHUP, signal.SIG_IGN)
     try:
         write_atomic(tmp_path / "x", "x")
         assert signal.getsignal(signal.SIGTERM) is mine
         assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN  # an ignored signal stays ignored
         os.kill(os.getpid(), signal.SIGTERM)
         time.sleep(0.05)
         assert seen == [signal.SIGTERM]
     finally:
         signal.signal(signal.SIGTERM, old)
+        signal.signal(signal.SIGINT, old_int)
+        signal.signal(signal.SIGHUP, old_hup)
 
 
 def test_previous_python_handler_gets_the_signal_caught_mid_write(tmp_path):
@@ -579,8 +589,8 @@ NASTY = [
 
 
 @st.composite
-def mutated_parameter_text(draw):
-    lines = PARAMS_TEXT.splitlines()
+def mutated_parameter_text(draw, source: str = PARAMS_TEXT):
+    lines = source.splitlines()
     for _ in range(draw(st.integers(1, 3))):
         kind = draw(st.sampled_from(["value", "delete", "duplicate", "insert", "indent"]))
         value_lines = [i for i, line in enumerate(lines) if re.match(r"\s*\w+:\s*[^\s#]", line)]
@@ -624,6 +634,51 @@ def test_mutated_parameter_files_load_or_fail_with_one_line(data):
             assert isinstance(params, LegParameters)
             values = [v for f in dataclasses.fields(params.geometry) for v in [getattr(params.geometry, f.name)]]
             assert all(math.isfinite(v) for v in values) and math.isfinite(params.inertia.total_mass())
+            assert 0 < params.inertia.crank.com <= params.geometry.l  # the centre of mass on the crank's arm
+        assert time.perf_counter() - started < 5.0
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=mutated_parameter_text(QUADRUPED_TEXT))
+def test_mutated_quadruped_files_load_clear_of_collisions_or_fail_with_one_line(data):
+    from leg_pin.errors import LegPinError
+    from leg_pin.quadruped.clearance import check_clearance
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "mutated.yaml"
+        path.write_bytes(data)
+        try:
+            params = load_quadruped_parameters(path)
+            check_clearance(params)  # what every command checks after loading (legs clear at the stance)
+        except LegPinError as exc:
+            text = _one_line(exc)
+            assert text.strip() and "\n" not in text
+        else:
+            assert math.isfinite(params.robot_weight) and params.robot_weight > 0
+            assert all(math.isfinite(v) and v > 0 for v in params.trunk_size)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=mutated_parameter_text(DESIGN_PROBLEM_TEXT))
+def test_mutated_design_problem_files_load_with_bounded_work_or_fail_with_one_line(data):
+    from leg_pin.analysis.design.problem import MAX_POP_SIZE, MAX_SAMPLES_PER_DESIGN, load_problem
+    from leg_pin.errors import LegPinError
+    from leg_pin.model.workspace import MAX_GRID
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "mutated.yaml"
+        path.write_bytes(data)
+        started = time.perf_counter()
+        try:
+            problem = load_problem(path)
+        except LegPinError as exc:
+            assert _one_line(exc).strip()
+        else:
+            gaits = problem.peak_gaits
+            per_design = (len(gaits.straight_steps_m) + len(gaits.lateral_steps_m)) * gaits.samples
+            per_design += len(problem.trots.cases) * problem.trots.samples
+            assert per_design <= MAX_SAMPLES_PER_DESIGN
+            assert 2 <= problem.constraints.workspace_grid <= MAX_GRID and 4 <= problem.pop_size <= MAX_POP_SIZE
         assert time.perf_counter() - started < 5.0
 
 
