@@ -184,11 +184,6 @@ class EnergyResult:
         """Energy index eta = PE / (m g L1) (eq. 107) as selected by ``signed`` [-]."""
         return self.eta_signed if self.signed else self.eta_abs
 
-    def cylinder_share(self) -> np.ndarray:
-        """Share of each cylinder in the |tau ldot| energy, (3,) [-] (zeros if no energy)."""
-        total = float(self.leg_abs_J.sum())
-        return self.leg_abs_J / total if total > 0.0 else np.zeros(3)
-
     def as_dict(self) -> dict:
         """JSON-ready summary (SI units)."""
         t = self.trot

@@ -88,12 +88,6 @@ class VirtualPrototypeCheck:
         return np.abs(self.mujoco.tau - self.hand.tau)[self.away].max(axis=0)
 
     @property
-    def force_difference_range_n(self) -> tuple[float, float]:
-        """Smallest and largest tau_MuJoCo - tau_hand over the cylinders away from the jumps [N]."""
-        diff = (self.mujoco.tau - self.hand.tau)[self.away]
-        return float(diff.min()), float(diff.max())
-
-    @property
     def max_path_error_m(self) -> float:
         """Largest distance of the simulated foot from its path, over every sample [m]."""
         return float(path_error(self.simulation, self.trajectory.p).max())
@@ -136,20 +130,6 @@ def run_check(
     mujoco = model.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t)
     hand = get_model("hand", params).inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
     return VirtualPrototypeCheck(name, spec, traj, mujoco, hand, away_from_jumps(traj.t, spec))
-
-
-def validation_gait_simulation(samples: int = 2001, model: MujocoModel | None = None) -> SimulationResult:
-    """The MuJoCo simulation of the validation gait alone (what a benchmark times).
-
-    The settling cycle and the recorded cycle, nothing else.
-
-    Args:
-        samples: Instants over one period.
-        model: A MuJoCo model to reuse (default: a new one for the packaged leg).
-    """
-    traj = gait_trajectory(GaitSpec(), samples)
-    model = model or MujocoModel()
-    return model.simulate(traj.t, traj.p, traj.v, traj.f_ground)
 
 
 def standard_checks(samples: int = 2001, params: LegParameters | None = None) -> list[VirtualPrototypeCheck]:

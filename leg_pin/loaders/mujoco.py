@@ -77,10 +77,6 @@ class MujocoRobot:
         """Index in ``qpos`` of a one-coordinate joint (URDF joint name)."""
         return int(self.model.joint(joint).qposadr[0])
 
-    def dof_index(self, joint: str) -> int:
-        """Index in ``qvel`` / ``qfrc_applied`` of a one-coordinate joint."""
-        return int(self.model.joint(joint).dofadr[0])
-
     def loop_gaps(self) -> np.ndarray:
         """Distance between the two sites of every loop connect at the current ``qpos`` [m]."""
         mujoco = import_mujoco()

@@ -125,10 +125,6 @@ class ClosedLoopModel:
         """A fresh ``pin.Data`` for the model."""
         return self.model.createData()
 
-    def create_constraint_datas(self) -> list:
-        """One fresh constraint data per constraint model."""
-        return [cm.createData() for cm in self.constraint_models]
-
     @property
     def constraint_size(self) -> int:
         """Number of stacked constraint rows (3 per point loop, 6 per weld)."""

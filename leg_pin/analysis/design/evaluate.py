@@ -60,7 +60,7 @@ from ...motion.gait import GaitSpec, foot_trajectory, sample_times
 from ...motion.quadrature import abs_integral, quadrature
 from ...motion.trot import STANCE_LEGS_TROT, TrotSpec
 from ..hydraulics import force_margin
-from .problem import CONSTRAINT_NAMES, OBJECTIVE_NAMES, DesignProblem, EnergyTrots, PeakForceGaits
+from .problem import CONSTRAINT_NAMES, DesignProblem, EnergyTrots, PeakForceGaits
 
 #: Objective value of a design whose peak force cannot be evaluated at all [N].
 PENALTY_FORCE_N = 1.0e6
@@ -102,10 +102,6 @@ class DesignEvaluation:
     def violated(self) -> tuple[str, ...]:
         """Names of the violated constraints."""
         return tuple(name for name, g in zip(CONSTRAINT_NAMES, self.G, strict=True) if g > 0.0)
-
-    def objectives(self) -> dict[str, float]:
-        """Objective name -> value."""
-        return dict(zip(OBJECTIVE_NAMES, map(float, self.F), strict=True))
 
 
 @dataclass(frozen=True)
