@@ -37,6 +37,7 @@ def test_wheel_ships_the_urdf_files(tmp_path):
         "leg_pin/urdf/hybrid_leg.urdf",
         "leg_pin/urdf/hybrid_leg.loops.yaml",
         "leg_pin/data/hybrid_leg.yaml",
+        "leg_pin/py.typed",  # PEP 561: type checkers read the package's annotations
     ):
         assert needed in names
     site = tmp_path / "site"
