@@ -3,19 +3,20 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from .errors import LegPinError, WorkspaceError
 
 
 def sample_array(
-    values,
+    values: npt.ArrayLike,
     width: int,
     what: str,
     n: int | None = None,
     *,
     broadcast: bool = False,
     error: type[LegPinError] = WorkspaceError,
-) -> np.ndarray:
+) -> npt.NDArray[np.float64]:
     """A finite float (N, width) array from (width,) or (N, width) input.
 
     Args:

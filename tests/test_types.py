@@ -17,3 +17,61 @@ def test_mypy_passes():
     run = subprocess.run([sys.executable, "-m", "mypy"], cwd=REPO, capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "Success: no issues found" in run.stdout, run.stdout
+
+
+def _public_array_api():
+    from leg_pin.dynamics import base, lagrangian, mujoco_model, pinocchio_model
+    from leg_pin.model import kinematics
+
+    functions = [
+        getattr(kinematics, name)
+        for name in ("inverse_kinematics", "forward_kinematics", "pose_from_angles", "reachable", "within_limits")
+    ]
+    functions += [
+        getattr(lagrangian, name)
+        for name in (
+            "velocity_model",
+            "body_accelerations",
+            "mass_matrix",
+            "velocity_product",
+            "gravity_force",
+            "kinetic_energy",
+            "potential_energy",
+            "inverse_dynamics",
+        )
+    ]
+    legdyn = pinocchio_model.LegDynamics
+    functions += [
+        getattr(legdyn, name) for name in dir(legdyn) if not name.startswith("_") and callable(getattr(legdyn, name))
+    ]
+    functions.append(pinocchio_model.rnea_batch)
+    for cls in (lagrangian.HandModel, pinocchio_model.PinocchioModel, mujoco_model.MujocoModel, base.DynamicsModel):
+        functions.append(cls.inverse_dynamics)
+    return functions
+
+
+def test_public_array_api_is_annotated_with_numpy_typing():
+    """Every parameter and return of the core array API is annotated, arrays as npt.ArrayLike / npt.NDArray[...]."""
+    import dataclasses
+    import inspect
+
+    from leg_pin.dynamics.base import DynamicsResult
+    from leg_pin.model.kinematics import LegPose
+
+    functions = _public_array_api()
+    assert len(functions) >= 25  # the LegDynamics methods were found
+    for function in functions:
+        signature = inspect.signature(function)
+        where = f"{function.__module__}.{function.__qualname__}"
+        assert signature.return_annotation is not inspect.Signature.empty, f"{where}: return not annotated"
+        for name, parameter in signature.parameters.items():
+            if name == "self":
+                continue
+            assert parameter.annotation is not inspect.Parameter.empty, f"{where}: parameter {name} not annotated"
+            assert "np.ndarray" not in str(parameter.annotation), f"{where}: {name} is a bare np.ndarray"
+        assert "np.ndarray" not in str(signature.return_annotation), f"{where}: returns a bare np.ndarray"
+    for cls in (LegPose, DynamicsResult):
+        arrays = [f for f in dataclasses.fields(cls) if "NDArray" in str(f.type)]
+        assert {f.name for f in arrays} >= {"lengths"}, cls
+        assert all(str(f.type).startswith(("npt.NDArray[np.float64]", "dict[str, npt.NDArray")) for f in arrays)
+        assert not [f.name for f in dataclasses.fields(cls) if "np.ndarray" in str(f.type)], cls

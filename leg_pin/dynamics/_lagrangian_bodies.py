@@ -44,6 +44,7 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from ..model.kinematics import LegPose, frame_points_in_plane
 from ..model.params import LegParameters
@@ -443,7 +444,7 @@ def gravity_force(geo: MechanismState, gravity: float) -> np.ndarray:
     """Gravity's generalised force on (alpha, beta, phi), dU/du, (3, N) [N m]."""
     k = geo.constants
     c, s = geo.cos_phi, geo.sin_phi
-    f = {"alpha": 0.0, "beta": 0.0, "phi": 0.0}
+    f: dict[str, npt.NDArray[np.float64] | float] = {"alpha": 0.0, "beta": 0.0, "phi": 0.0}
     for t in PLANE_TRACKS:  # U_t = g mu_t z_t cos(phi)
         w = k.plane_weight[t] * gravity
         f["phi"] = f["phi"] - w * s * geo.track[t][1]

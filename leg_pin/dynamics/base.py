@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
+import numpy.typing as npt
 
 from ..model.kinematics import CYLINDERS
 from ..model.params import LegParameters
@@ -35,10 +36,10 @@ class DynamicsResult:
     """
 
     model: str
-    tau: np.ndarray
-    lengths: np.ndarray
-    ldot: np.ndarray
-    lddot: np.ndarray
+    tau: npt.NDArray[np.float64]
+    lengths: npt.NDArray[np.float64]
+    ldot: npt.NDArray[np.float64]
+    lddot: npt.NDArray[np.float64]
     details: Any = None
 
     def __len__(self) -> int:
@@ -60,12 +61,12 @@ class DynamicsModel(Protocol):
 
     def inverse_dynamics(
         self,
-        p: np.ndarray,
-        v: np.ndarray,
-        a: np.ndarray,
-        f_ground: np.ndarray | None = None,
+        p: npt.ArrayLike,
+        v: npt.ArrayLike,
+        a: npt.ArrayLike,
+        f_ground: npt.ArrayLike | None = None,
         *,
-        t: np.ndarray | None = None,
+        t: npt.ArrayLike | None = None,
     ) -> DynamicsResult:
         """Cylinder forces along a foot motion.
 

@@ -37,9 +37,11 @@ All functions are vectorised over N samples and accept one sample as shape (3,).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .._samples import sample_array
 from ..errors import LegPinError, SingularityError
@@ -93,16 +95,16 @@ class VelocityModel:
     """
 
     pose: LegPose
-    GV: np.ndarray
-    G_theta: np.ndarray
-    G_psi: np.ndarray
-    G_phi: np.ndarray
-    G: dict[str, np.ndarray]
-    GC: dict[str, np.ndarray]
-    com: dict[str, np.ndarray]
-    inertia: dict[str, np.ndarray]
+    GV: npt.NDArray[np.float64]
+    G_theta: npt.NDArray[np.float64]
+    G_psi: npt.NDArray[np.float64]
+    G_phi: npt.NDArray[np.float64]
+    G: dict[str, npt.NDArray[np.float64]]
+    GC: dict[str, npt.NDArray[np.float64]]
+    com: dict[str, npt.NDArray[np.float64]]
+    inertia: dict[str, npt.NDArray[np.float64]]
     mass: dict[str, float]
-    transmission: np.ndarray
+    transmission: npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -120,14 +122,14 @@ class AccelerationModel:
         a_com: Centre-of-mass acceleration per body, (N, 3) [m/s^2] (= GC_i a + GC_i_dot v).
     """
 
-    q_dot: np.ndarray
-    q_ddot: np.ndarray
-    ldot: np.ndarray
-    lddot: np.ndarray
-    omega: dict[str, np.ndarray]
-    omega_dot: dict[str, np.ndarray]
-    v_com: dict[str, np.ndarray]
-    a_com: dict[str, np.ndarray]
+    q_dot: npt.NDArray[np.float64]
+    q_ddot: npt.NDArray[np.float64]
+    ldot: npt.NDArray[np.float64]
+    lddot: npt.NDArray[np.float64]
+    omega: dict[str, npt.NDArray[np.float64]]
+    omega_dot: dict[str, npt.NDArray[np.float64]]
+    v_com: dict[str, npt.NDArray[np.float64]]
+    a_com: dict[str, npt.NDArray[np.float64]]
 
 
 @dataclass(frozen=True)
@@ -145,13 +147,13 @@ class HandDynamics:
         pose: The analytic pose of the samples.
     """
 
-    tau: np.ndarray
-    lengths: np.ndarray
-    ldot: np.ndarray
-    lddot: np.ndarray
-    f: np.ndarray
-    Wg: np.ndarray
-    f_ground: np.ndarray
+    tau: npt.NDArray[np.float64]
+    lengths: npt.NDArray[np.float64]
+    ldot: npt.NDArray[np.float64]
+    lddot: npt.NDArray[np.float64]
+    f: npt.NDArray[np.float64]
+    Wg: npt.NDArray[np.float64]
+    f_ground: npt.NDArray[np.float64]
     pose: LegPose
 
 
@@ -159,7 +161,7 @@ class HandDynamics:
 # Spherical coordinates of the foot: p <-> (theta, psi, phi) and their derivatives
 
 
-def _angle_jacobian(foot: np.ndarray, pose: LegPose, l: float) -> np.ndarray:
+def _angle_jacobian(foot: npt.NDArray[np.float64], pose: LegPose, l: float) -> npt.NDArray[np.float64]:
     """d(theta, psi, phi)/dp in closed form, (3, N, 3): [angle, sample, foot component] [rad/m].
 
     |p| = 4 l cos(theta) gives theta_dot = -(p . v) / (|p| 4 l sin(theta)) (the radial rate; no
@@ -176,7 +178,9 @@ def _angle_jacobian(foot: np.ndarray, pose: LegPose, l: float) -> np.ndarray:
     return np.stack([g_theta, g_psi, g_phi])
 
 
-def _angle_rates(foot: np.ndarray, v: np.ndarray, a: np.ndarray, pose: LegPose, l: float):
+def _angle_rates(
+    foot: npt.NDArray[np.float64], v: npt.NDArray[np.float64], a: npt.NDArray[np.float64], pose: LegPose, l: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Rates and accelerations of (theta, psi, phi), each (3, N), from the foot's p, v, a.
 
     With r = |p|: r_dot = p.v/r, r_ddot = (v.v + p.a - r_dot^2)/r, and r = 4 l cos(theta) gives
@@ -206,7 +210,7 @@ def _angle_rates(foot: np.ndarray, v: np.ndarray, a: np.ndarray, pose: LegPose, 
     return np.stack([th_d, ps_d, ph_d]), np.stack([th_dd, ps_dd, ph_dd])
 
 
-def _foot_jacobian(pose: LegPose, l: float) -> np.ndarray:
+def _foot_jacobian(pose: LegPose, l: float) -> npt.NDArray[np.float64]:
     """dp/d(theta, psi, phi) of p = R_x(phi) R_y(psi) (0, 0, -4 l cos(theta)), (3, N, 3): [angle, sample, component]."""
     p = pose.foot
     r = 4.0 * l * np.cos(pose.theta)
@@ -218,7 +222,7 @@ def _foot_jacobian(pose: LegPose, l: float) -> np.ndarray:
     return np.stack([d_theta, d_psi, d_phi])
 
 
-def _to_drivers(x: np.ndarray) -> np.ndarray:
+def _to_drivers(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """(theta, psi, phi) components -> (alpha, beta, phi): alpha = 3pi/2 - psi + theta, beta = 3pi/2 - psi - theta."""
     return np.stack([x[0] - x[1], -x[0] - x[1], x[2]])
 
@@ -227,7 +231,7 @@ def _to_drivers(x: np.ndarray) -> np.ndarray:
 # Input handling and singularity checks
 
 
-def _raise_if_singular(pose: LegPose, checks, what: str) -> None:
+def _raise_if_singular(pose: LegPose, checks: Iterable[tuple[npt.NDArray[np.float64], str]], what: str) -> None:
     for values, reason in checks:
         bad = np.abs(values) < SINGULARITY_TOLERANCE
         if bad.any():
@@ -243,7 +247,7 @@ def _raise_if_singular(pose: LegPose, checks, what: str) -> None:
 class _Model:
     """Pose, position-level data and the foot <-> generalised-speed maps of N samples."""
 
-    def __init__(self, foot, params: LegParameters | None, what: str):
+    def __init__(self, foot: npt.ArrayLike, params: LegParameters | None, what: str) -> None:
         self.params = params or default_parameters()
         self.pose = inverse_kinematics(foot, self.params)  # validates shape, finiteness, workspace
         self.foot = self.pose.foot
@@ -270,16 +274,18 @@ class _Model:
         )
         _raise_if_singular(self.pose, checks, self.what)
 
-    def driver_jacobian(self) -> np.ndarray:
+    def driver_jacobian(self) -> npt.NDArray[np.float64]:
         """d(alpha, beta, phi)/dp, (3, N, 3): [driver, sample, foot component] [rad/m]."""
         return _to_drivers(_angle_jacobian(self.foot, self.pose, self.l))
 
-    def speeds(self, v: np.ndarray, a: np.ndarray):
+    def speeds(
+        self, v: npt.NDArray[np.float64], a: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Generalised speeds (alpha_dot, beta_dot, phi_dot) and their rates, each (3, N)."""
         q_dot, q_ddot = _angle_rates(self.foot, v, a, self.pose, self.l)
         return q_dot, q_ddot, _to_drivers(q_dot), _to_drivers(q_ddot)
 
-    def foot_force(self, f_u: np.ndarray, ju: np.ndarray) -> np.ndarray:
+    def foot_force(self, f_u: npt.NDArray[np.float64], ju: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """Generalised force on the foot coordinates, f = (du/dp)^T f_u, (N, 3) [N]."""
         return ju[0] * f_u[0][:, None] + ju[1] * f_u[1][:, None] + ju[2] * f_u[2][:, None]
 
@@ -288,7 +294,7 @@ class _Model:
 # Public API
 
 
-def velocity_model(foot, params: LegParameters | None = None) -> VelocityModel:
+def velocity_model(foot: npt.ArrayLike, params: LegParameters | None = None) -> VelocityModel:
     """Explicit velocity model at N foot points (paper eq. 31-86, closed form).
 
     Args:
@@ -325,7 +331,9 @@ def velocity_model(foot, params: LegParameters | None = None) -> VelocityModel:
     )
 
 
-def body_accelerations(foot, v, a, params: LegParameters | None = None) -> AccelerationModel:
+def body_accelerations(
+    foot: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike, params: LegParameters | None = None
+) -> AccelerationModel:
     """Analytic second-order kinematics along a foot motion.
 
     Args:
@@ -356,7 +364,7 @@ def body_accelerations(foot, v, a, params: LegParameters | None = None) -> Accel
     )
 
 
-def mass_matrix(foot, params: LegParameters | None = None) -> np.ndarray:
+def mass_matrix(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.NDArray[np.float64]:
     """Generalised inertia matrix D(p) = sum_i G_i^T I_i G_i + m_i GC_i^T GC_i (eq. 90).
 
     Assembled on the crank speeds u = (alpha, beta, phi) (where it is block diagonal) and mapped
@@ -384,7 +392,9 @@ def mass_matrix(foot, params: LegParameters | None = None) -> np.ndarray:
     return d
 
 
-def velocity_product(foot, v, params: LegParameters | None = None) -> np.ndarray:
+def velocity_product(
+    foot: npt.ArrayLike, v: npt.ArrayLike, params: LegParameters | None = None
+) -> npt.NDArray[np.float64]:
     """Velocity-product force H(p, v) v = D_dot v - dT/dp (eq. 92-101), in closed form.
 
     Computed by Kane's method as sum_i G_i^T (I_i G_i_dot v + omega_i x I_i omega_i) + m_i GC_i^T GC_i_dot v
@@ -405,7 +415,7 @@ def velocity_product(foot, v, params: LegParameters | None = None) -> np.ndarray
     return model.foot_force(bodies.generalized_force(model.geo, tm, gravity=0.0), model.driver_jacobian())
 
 
-def gravity_force(foot, params: LegParameters | None = None) -> np.ndarray:
+def gravity_force(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.NDArray[np.float64]:
     """Gravity force Wg(p) = dU/dp = g sum_i m_i (row z of GC_i) (eq. 91, gravity along -Z).
 
     Args:
@@ -419,7 +429,9 @@ def gravity_force(foot, params: LegParameters | None = None) -> np.ndarray:
     return model.foot_force(bodies.gravity_force(model.geo, model.params.gravity), model.driver_jacobian())
 
 
-def kinetic_energy(foot, v, params: LegParameters | None = None) -> np.ndarray:
+def kinetic_energy(
+    foot: npt.ArrayLike, v: npt.ArrayLike, params: LegParameters | None = None
+) -> npt.NDArray[np.float64]:
     """Kinetic energy T = 1/2 v^T D v = 1/2 sum_i (omega_i . I_i omega_i + m_i |v_Ci|^2) (eq. 89).
 
     Args:
@@ -438,7 +450,7 @@ def kinetic_energy(foot, v, params: LegParameters | None = None) -> np.ndarray:
     return 0.5 * (d_aa * al_d**2 + 2.0 * d_ab * al_d * be_d + d_bb * be_d**2 + d_pp * ph_d**2)
 
 
-def potential_energy(foot, params: LegParameters | None = None) -> np.ndarray:
+def potential_energy(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.NDArray[np.float64]:
     """Potential energy U = g sum_i m_i z_Ci (eq. 91), zero at the hip height.
 
     Args:
@@ -452,7 +464,13 @@ def potential_energy(foot, params: LegParameters | None = None) -> np.ndarray:
     return bodies.potential_energy(model.geo, model.params.gravity)
 
 
-def inverse_dynamics(foot, v, a, f_ground=None, params: LegParameters | None = None) -> HandDynamics:
+def inverse_dynamics(
+    foot: npt.ArrayLike,
+    v: npt.ArrayLike,
+    a: npt.ArrayLike,
+    f_ground: npt.ArrayLike | None = None,
+    params: LegParameters | None = None,
+) -> HandDynamics:
     """Cylinder forces along a foot motion: tau = GV^{-T} (f - f_ground), f = D a + H v + Wg (eq. 102-104).
 
     f is evaluated by Kane's method on the crank speeds u = (alpha, beta, phi),
@@ -525,7 +543,15 @@ class HandModel:
         """Keep the parameters (see the class docstring)."""
         self.params = params or default_parameters()
 
-    def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None) -> DynamicsResult:
+    def inverse_dynamics(
+        self,
+        p: npt.ArrayLike,
+        v: npt.ArrayLike,
+        a: npt.ArrayLike,
+        f_ground: npt.ArrayLike | None = None,
+        *,
+        t: npt.ArrayLike | None = None,
+    ) -> DynamicsResult:
         """Cylinder forces along a foot motion; see :func:`inverse_dynamics` (``t`` is not used).
 
         Args:

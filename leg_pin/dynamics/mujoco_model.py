@@ -25,6 +25,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .._mujoco import import_mujoco
 from .._samples import sample_array
@@ -288,7 +289,15 @@ class MujocoModel:
             wall_s=time.perf_counter() - began,
         )
 
-    def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None) -> DynamicsResult:
+    def inverse_dynamics(
+        self,
+        p: npt.ArrayLike,
+        v: npt.ArrayLike,
+        a: npt.ArrayLike,
+        f_ground: npt.ArrayLike | None = None,
+        *,
+        t: npt.ArrayLike | None = None,
+    ) -> DynamicsResult:
         """Cylinder forces along a foot motion, measured in the MuJoCo simulation (servo forces).
 
         Args:

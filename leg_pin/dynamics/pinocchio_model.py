@@ -94,13 +94,14 @@ from functools import cached_property
 from typing import TypeVar
 
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from .._samples import sample_array
 from ..errors import LegPinError, ModelFileError, ParameterError, SingularityError
 from ..model.configuration import configuration_from_pose
 from ..model.description import reference_angles
-from ..model.kinematics import inverse_kinematics
+from ..model.kinematics import LegPose, inverse_kinematics
 from ..model.loader import ClosedLoopLeg, load_leg
 from ..model.params import LegParameters, default_parameters
 from ._block_triangular import condition_estimate, inverse_small
@@ -141,16 +142,16 @@ class JointTrajectory:
         loop_entry_index: Their flat indices in an (18, 15) matrix, (n,).
     """
 
-    q: np.ndarray
-    qdot: np.ndarray
-    qddot: np.ndarray
-    z_map: np.ndarray
-    foot_jacobian: np.ndarray
-    loop_entries: np.ndarray
-    loop_entry_index: np.ndarray
+    q: npt.NDArray[np.float64]
+    qdot: npt.NDArray[np.float64]
+    qddot: npt.NDArray[np.float64]
+    z_map: npt.NDArray[np.float64]
+    foot_jacobian: npt.NDArray[np.float64]
+    loop_entries: npt.NDArray[np.float64]
+    loop_entry_index: npt.NDArray[np.intp]
 
     @cached_property
-    def loop_jacobian(self) -> np.ndarray:
+    def loop_jacobian(self) -> npt.NDArray[np.float64]:
         """J_c, the 18 loop rows in leg-frame axes, (N, 18, 15) [m or 1].
 
         The six plane-normal rows are identically zero.
@@ -180,15 +181,15 @@ class InverseDynamicsResult:
         trajectory: The joint trajectory and its Jacobians.
     """
 
-    tau: np.ndarray
-    lam: np.ndarray
-    q: np.ndarray
-    qdot: np.ndarray
-    qddot: np.ndarray
-    lengths: np.ndarray
-    ldot: np.ndarray
-    residual: np.ndarray
-    rnea: np.ndarray
+    tau: npt.NDArray[np.float64]
+    lam: npt.NDArray[np.float64]
+    q: npt.NDArray[np.float64]
+    qdot: npt.NDArray[np.float64]
+    qddot: npt.NDArray[np.float64]
+    lengths: npt.NDArray[np.float64]
+    ldot: npt.NDArray[np.float64]
+    residual: npt.NDArray[np.float64]
+    rnea: npt.NDArray[np.float64]
     trajectory: JointTrajectory
 
 
@@ -202,17 +203,19 @@ class ForwardDynamicsResult:
         iterations: Proximal iterations used per sample, (N,).
     """
 
-    qddot: np.ndarray
-    foot_acceleration: np.ndarray
-    iterations: np.ndarray
+    qddot: npt.NDArray[np.float64]
+    foot_acceleration: npt.NDArray[np.float64]
+    iterations: npt.NDArray[np.int_]
 
 
-def _abs_max(x: np.ndarray) -> np.ndarray:
+def _abs_max(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Largest |x| per row of (N, m), without an |x| temporary (exact: max(max x, -min x))."""
     return np.maximum(x.max(axis=1), -x.min(axis=1))
 
 
-def _cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+def _cross(
+    a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], out: npt.NDArray[np.float64] | None = None
+) -> npt.NDArray[np.float64]:
     """Cross product of component-major vectors (3, ...), broadcasting over the rest.
 
     Args:
@@ -233,7 +236,12 @@ def _cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.nd
     return out
 
 
-def _to_leg_axes(x: np.ndarray, c: np.ndarray, s: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+def _to_leg_axes(
+    x: npt.NDArray[np.float64],
+    c: npt.NDArray[np.float64],
+    s: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64] | None = None,
+) -> npt.NDArray[np.float64]:
     """R_x(phi)^T x of component-major vectors (3, N, ...).
 
     Args:
@@ -258,7 +266,13 @@ def _to_leg_axes(x: np.ndarray, c: np.ndarray, s: np.ndarray, out: np.ndarray | 
     return out
 
 
-def rnea_batch(pool, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray, num_threads: int = 1) -> np.ndarray:
+def rnea_batch(
+    pool: pin.ModelPool,
+    q: npt.NDArray[np.float64],
+    qdot: npt.NDArray[np.float64],
+    qddot: npt.NDArray[np.float64],
+    num_threads: int = 1,
+) -> npt.NDArray[np.float64]:
     """rnea(q, qdot, qddot) of every sample in one ``pin.rneaInParallel`` call, (N, nv).
 
     Args:
@@ -286,16 +300,16 @@ class _FootMap:
     z: foot velocity -> qdot (N, nv, 3).
     """
 
-    q: np.ndarray
-    t: np.ndarray
-    t_inv: np.ndarray
-    jw: np.ndarray
-    pts: np.ndarray
-    vals_hip: np.ndarray
-    flat_leg: np.ndarray
-    c: np.ndarray
-    s: np.ndarray
-    z: np.ndarray
+    q: npt.NDArray[np.float64]
+    t: npt.NDArray[np.float64]
+    t_inv: npt.NDArray[np.float64]
+    jw: npt.NDArray[np.float64]
+    pts: npt.NDArray[np.float64]
+    vals_hip: npt.NDArray[np.float64]
+    flat_leg: npt.NDArray[np.float64]
+    c: npt.NDArray[np.float64]
+    s: npt.NDArray[np.float64]
+    z: npt.NDArray[np.float64]
 
 
 def _merge_trajectories(parts: list[JointTrajectory]) -> JointTrajectory:
@@ -369,11 +383,11 @@ class LegDynamics:
         pin.initConstraintDynamics(model, self._forward_data, self._cmodels, self._cdatas)
 
     # ----------------------------------------------------------------------------------- set-up
-    def _reference_feet(self) -> np.ndarray:
+    def _reference_feet(self) -> npt.NDArray[np.float64]:
         h = self.params.nominal_height
         return np.array([[0.0, 0.0, -h], [0.08, 0.05, -0.9 * h], [-0.1, -0.06, -1.05 * h]])
 
-    def _reference(self):
+    def _reference(self) -> tuple[LegPose, npt.NDArray[np.float64]]:
         pose = inverse_kinematics(self._reference_feet(), self.params)
         return pose, configuration_from_pose(self.leg, pose, self.params, self._reference_angles)
 
@@ -412,7 +426,7 @@ class LegDynamics:
         return names[:-1], names[-1]
 
     # ---------------------------------------------------------------------------- kinematics
-    def joint_jacobians(self, q: np.ndarray) -> np.ndarray:
+    def joint_jacobians(self, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """World-frame joint Jacobians ``data.J`` (pin.computeJointJacobians), component-major.
 
         Args:
@@ -427,7 +441,9 @@ class LegDynamics:
             out[:, i] = pin.computeJointJacobians(model, data, q_i)
         return out
 
-    def jacobian_time_variation(self, jw: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def jacobian_time_variation(
+        self, jw: npt.NDArray[np.float64], qdot: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """dJ/dt of the world-frame joint Jacobians and the bodies' spatial velocities.
 
         Args:
@@ -443,7 +459,9 @@ class LegDynamics:
         dj = np.concatenate([_cross(vp[3:], jw[:3]) + _cross(vp[:3], jw[3:]), _cross(vp[3:], jw[3:])])
         return dj, v_body.transpose(1, 2, 0)
 
-    def _tracked_motion(self, jw: np.ndarray, qdot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _tracked_motion(
+        self, jw: npt.NDArray[np.float64], qdot: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Spatial velocity and drift acceleration of the bodies carrying the tracked frames.
 
         Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k qdot_k);
@@ -468,14 +486,18 @@ class LegDynamics:
         frames = self._index.frame_joints
         return v_body[frames].transpose(1, 2, 0), a_body[frames].transpose(1, 2, 0)
 
-    def _point_stack(self, points: dict[str, np.ndarray]) -> np.ndarray:
+    def _point_stack(self, points: dict[str, npt.NDArray[np.float64]]) -> npt.NDArray[np.float64]:
         """Points of the tracked frames (loops' first frames, second frames, foot), (3, N, F) [m]."""
         names = self._loop_points + self._loop_points + [self._foot_point]
         return np.stack([points[name] for name in names], axis=-1).transpose(1, 0, 2)
 
     def _entry_values(
-        self, jw: np.ndarray, pts: np.ndarray, c: np.ndarray, s: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
+        self,
+        jw: npt.NDArray[np.float64],
+        pts: npt.NDArray[np.float64],
+        c: npt.NDArray[np.float64],
+        s: npt.NDArray[np.float64],
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Non-zero entries of the loop and foot point Jacobians, hip and leg axes.
 
         Args:
@@ -498,7 +520,9 @@ class LegDynamics:
         _to_leg_axes(vals, c[:, None], s[:, None], out=flat_leg.transpose(1, 0, 2))
         return vals, flat_leg.reshape(n, -1)
 
-    def jacobians_at(self, q: np.ndarray, points: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    def jacobians_at(
+        self, q: npt.NDArray[np.float64], points: dict[str, npt.NDArray[np.float64]]
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Loop rows J_c in leg-frame axes (N, 18, 15) and foot Jacobian in hip axes (N, 3, 15).
 
         Args:
@@ -511,7 +535,9 @@ class LegDynamics:
         )
         return self._scatter_jacobians(vals_hip, flat_leg)
 
-    def _scatter_jacobians(self, vals_hip: np.ndarray, flat_leg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _scatter_jacobians(
+        self, vals_hip: npt.NDArray[np.float64], flat_leg: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Dense J_c (N, 3 L, nv), leg-frame axes, and J_foot (N, 3, nv), hip axes, from their entries."""
         n, nv = vals_hip.shape[1], self.model.nv
         jc = np.zeros((n, 3 * self.n_loops * nv))
@@ -520,7 +546,7 @@ class LegDynamics:
         jfoot[:, self._index.jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jfoot_src]
         return jc.reshape(n, 3 * self.n_loops, nv), jfoot.reshape(n, 3, nv)
 
-    def _check_singular(self, cond: np.ndarray, what: str, foot: np.ndarray) -> None:
+    def _check_singular(self, cond: npt.NDArray[np.float64], what: str, foot: npt.NDArray[np.float64]) -> None:
         bad = ~(cond <= SINGULAR_CONDITION)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
@@ -529,7 +555,7 @@ class LegDynamics:
                 f"(condition number estimate {cond[i]:.3e} > {SINGULAR_CONDITION:g})"
             )
 
-    def _foot_map(self, p: np.ndarray) -> _FootMap:
+    def _foot_map(self, p: npt.NDArray[np.float64]) -> _FootMap:
         """Configuration, Jacobians and the inverse foot-coordinate map of foot points p (N, 3)."""
         pose = inverse_kinematics(p, self.params)
         q = configuration_from_pose(self.leg, pose, self.params, self._reference_angles)
@@ -563,19 +589,19 @@ class LegDynamics:
         z[:, self._foot_index.blocks.cols] = t_inv[:, :, self._foot_index.foot_t_rows]  # A^-1[:, foot rows]
         return _FootMap(q, t, t_inv, jw, pts, vals_hip, flat, c, s, z @ rot_t)
 
-    def _solve(self, fm: _FootMap, rhs: np.ndarray) -> np.ndarray:
+    def _solve(self, fm: _FootMap, rhs: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """A^-1 rhs for rhs (N, 15)."""
         x = np.empty_like(rhs)
         x[:, self._foot_index.blocks.cols] = (fm.t_inv @ rhs[:, self._foot_index.blocks.rows, None])[:, :, 0]
         return x
 
-    def _solve_transposed(self, fm: _FootMap, rhs: np.ndarray) -> np.ndarray:
+    def _solve_transposed(self, fm: _FootMap, rhs: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """A^-T rhs for rhs (N, 15)."""
         y = np.empty_like(rhs)
         y[:, self._foot_index.blocks.rows] = (rhs[:, None, self._foot_index.blocks.cols] @ fm.t_inv)[:, 0]
         return y
 
-    def joint_trajectory(self, p, v, a) -> JointTrajectory:
+    def joint_trajectory(self, p: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> JointTrajectory:
         """Constraint-consistent q, qdot, qddot of a foot trajectory.
 
         Args:
@@ -608,7 +634,9 @@ class LegDynamics:
                 step(slice(0, n))
             raise
 
-    def _joint_trajectory(self, p: np.ndarray, v: np.ndarray, a: np.ndarray) -> tuple[JointTrajectory, _FootMap]:
+    def _joint_trajectory(
+        self, p: npt.NDArray[np.float64], v: npt.NDArray[np.float64], a: npt.NDArray[np.float64]
+    ) -> tuple[JointTrajectory, _FootMap]:
         fm = self._foot_map(p)
         n, nl = p.shape[0], self.n_loops
         qdot = (fm.z @ v[:, :, None])[:, :, 0]
@@ -626,7 +654,9 @@ class LegDynamics:
         return traj, fm
 
     # ------------------------------------------------------------------------------- dynamics
-    def rnea(self, q: np.ndarray, qdot: np.ndarray, qddot: np.ndarray) -> np.ndarray:
+    def rnea(
+        self, q: npt.NDArray[np.float64], qdot: npt.NDArray[np.float64], qddot: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]:
         """Unconstrained inverse dynamics of every sample in one pin.rneaInParallel call, (N, nv) [N or N m].
 
         Args:
@@ -636,7 +666,9 @@ class LegDynamics:
         """
         return rnea_batch(self.pool, q, qdot, qddot, self.num_threads)
 
-    def inverse_dynamics(self, p, v, a, f_ground=None) -> InverseDynamicsResult:
+    def inverse_dynamics(
+        self, p: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike, f_ground: npt.ArrayLike | None = None
+    ) -> InverseDynamicsResult:
         """Cylinder forces along a foot trajectory.
 
         Args:
@@ -674,7 +706,13 @@ class LegDynamics:
             trajectory=traj,
         )
 
-    def _inverse_dynamics(self, p: np.ndarray, v: np.ndarray, a: np.ndarray, f: np.ndarray) -> InverseDynamicsResult:
+    def _inverse_dynamics(
+        self,
+        p: npt.NDArray[np.float64],
+        v: npt.NDArray[np.float64],
+        a: npt.NDArray[np.float64],
+        f: npt.NDArray[np.float64],
+    ) -> InverseDynamicsResult:
         """:meth:`inverse_dynamics` of validated (N, 3) arrays in one pass."""
         n = p.shape[0]
         idx = self._index
@@ -707,7 +745,9 @@ class LegDynamics:
             trajectory=traj,
         )
 
-    def forward_dynamics(self, q, qdot, tau, f_ground=None) -> ForwardDynamicsResult:
+    def forward_dynamics(
+        self, q: npt.ArrayLike, qdot: npt.ArrayLike, tau: npt.ArrayLike, f_ground: npt.ArrayLike | None = None
+    ) -> ForwardDynamicsResult:
         """``pin.constraintDynamics`` driven by cylinder forces and the ground force.
 
         The joint-space force is ``S^T tau + J_foot^T f_ground`` (J_foot from
@@ -754,7 +794,7 @@ class LegDynamics:
         return ForwardDynamicsResult(qddot=qddot, foot_acceleration=acc, iterations=iterations)
 
     # ----------------------------------------------------------------- energies and foot maps
-    def kinetic_energy(self, q, qdot) -> np.ndarray:
+    def kinetic_energy(self, q: npt.ArrayLike, qdot: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """T = 1/2 qdot^T M(q) qdot per sample (pin.computeKineticEnergy), (N,) [J].
 
         Args:
@@ -766,7 +806,7 @@ class LegDynamics:
         model, data = self.model, self.data
         return np.array([pin.computeKineticEnergy(model, data, qi, vi) for qi, vi in zip(q, qdot, strict=True)])
 
-    def potential_energy(self, q) -> np.ndarray:
+    def potential_energy(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """U = g sum m_i z_Ci per sample (pin.computePotentialEnergy), (N,) [J], zero at z = 0.
 
         Args:
@@ -775,7 +815,7 @@ class LegDynamics:
         q = sample_array(q, self.model.nq, "q")
         return np.array([pin.computePotentialEnergy(self.model, self.data, qi) for qi in q])
 
-    def foot_maps(self, foot) -> tuple[np.ndarray, np.ndarray]:
+    def foot_maps(self, foot: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Z (foot velocity, hip axes -> qdot), (N, 15, 3), and q, (N, 15), at foot points.
 
         Args:
@@ -785,7 +825,7 @@ class LegDynamics:
         fm = self._foot_map(p)
         return fm.z, fm.q
 
-    def velocity_map(self, foot) -> np.ndarray:
+    def velocity_map(self, foot: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """GV_pin = d l / d p = S Z, (N, 3, 3) [m/m]: l_dot = GV v.
 
         Args:
@@ -794,7 +834,7 @@ class LegDynamics:
         z, _ = self.foot_maps(foot)
         return z[:, self.idx_v]
 
-    def mass_matrix(self, q) -> np.ndarray:
+    def mass_matrix(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Joint-space mass matrix M(q) (pin.crba, symmetrised), (N, 15, 15) [kg, kg m or kg m^2].
 
         Args:
@@ -805,7 +845,7 @@ class LegDynamics:
         strict = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool), 1)
         return np.where(strict.T, np.swapaxes(upper, -1, -2), upper)
 
-    def foot_mass_matrix(self, foot) -> np.ndarray:
+    def foot_mass_matrix(self, foot: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """D_pin = Z^T M Z, the mass matrix in foot coordinates (T = 1/2 v^T D v), (N, 3, 3) [kg].
 
         Args:
@@ -842,7 +882,15 @@ class PinocchioModel:
         """The closed-loop Pinocchio model."""
         return self.dynamics.leg
 
-    def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None) -> DynamicsResult:
+    def inverse_dynamics(
+        self,
+        p: npt.ArrayLike,
+        v: npt.ArrayLike,
+        a: npt.ArrayLike,
+        f_ground: npt.ArrayLike | None = None,
+        *,
+        t: npt.ArrayLike | None = None,
+    ) -> DynamicsResult:
         """Cylinder forces along a foot motion; see :meth:`LegDynamics.inverse_dynamics`.
 
         Args:

@@ -16,9 +16,11 @@ would need the other mode (a cylinder past its dead point) are outside the works
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from .._samples import sample_array
 from ..errors import WorkspaceError
@@ -49,23 +51,23 @@ class LegPose:
         points: Mechanism points O, A, ..., N in the hip frame, each (N, 3) [m].
     """
 
-    foot: np.ndarray
-    theta: np.ndarray
-    psi: np.ndarray
-    phi: np.ndarray
-    theta1: np.ndarray
-    theta5: np.ndarray
-    theta6: np.ndarray
-    lengths: np.ndarray
-    points: dict[str, np.ndarray]
+    foot: npt.NDArray[np.float64]
+    theta: npt.NDArray[np.float64]
+    psi: npt.NDArray[np.float64]
+    phi: npt.NDArray[np.float64]
+    theta1: npt.NDArray[np.float64]
+    theta5: npt.NDArray[np.float64]
+    theta6: npt.NDArray[np.float64]
+    lengths: npt.NDArray[np.float64]
+    points: dict[str, npt.NDArray[np.float64]]
 
     @property
-    def alpha(self) -> np.ndarray:
+    def alpha(self) -> npt.NDArray[np.float64]:
         """In-plane angle of OE (and of rods FGJ, HI), (N,) [rad] (eq. 5)."""
         return 1.5 * np.pi - self.psi + self.theta
 
     @property
-    def beta(self) -> np.ndarray:
+    def beta(self) -> npt.NDArray[np.float64]:
         """In-plane angle of OF (and of rods EGH, JI), (N,) [rad] (eq. 5)."""
         return 1.5 * np.pi - self.psi - self.theta
 
@@ -74,7 +76,7 @@ class LegPose:
         return self.foot.shape[0]
 
 
-def wrap_angle(angle: np.ndarray) -> np.ndarray:
+def wrap_angle(angle: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Wrap angles to [-pi, pi)."""
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
 
@@ -88,7 +90,7 @@ def frame_points_in_plane(params: LegParameters) -> dict[str, tuple[float, float
     }
 
 
-def lateral_points(params: LegParameters, phi: np.ndarray) -> dict[str, np.ndarray]:
+def lateral_points(params: LegParameters, phi: npt.ArrayLike) -> dict[str, npt.NDArray[np.float64]]:
     """Points M (on the hip axis), K (leg frame) and N (body) in the hip frame, each (N, 3) [m]."""
     g = params.geometry
     phi = np.asarray(phi, dtype=float)
@@ -100,12 +102,14 @@ def lateral_points(params: LegParameters, phi: np.ndarray) -> dict[str, np.ndarr
     }
 
 
-def _plane_to_hip(x: np.ndarray, z: np.ndarray, phi: np.ndarray) -> np.ndarray:
+def _plane_to_hip(
+    x: npt.NDArray[np.float64], z: npt.NDArray[np.float64], phi: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
     """Map in-plane (x, z) coordinates to the hip frame: (x, -z sin(phi), z cos(phi))."""
     return np.stack([x, -z * np.sin(phi), z * np.cos(phi)], axis=-1)
 
 
-def _violations(params: LegParameters, pose: LegPose, b_angle: float) -> list[tuple[np.ndarray, str]]:
+def _violations(params: LegParameters, pose: LegPose, b_angle: float) -> list[tuple[npt.NDArray[np.bool_], str]]:
     """Boolean masks (True = violated) with a description of each limit."""
     lim = params.limits
     deg = np.degrees
@@ -139,7 +143,7 @@ def _describe(pose: LegPose, i: int) -> str:
     )
 
 
-def _raise_first(params: LegParameters, pose: LegPose, what: str, labels=None) -> None:
+def _raise_first(params: LegParameters, pose: LegPose, what: str, labels: Callable[[int], str] | None = None) -> None:
     b = frame_points_in_plane(params)["B"]
     for mask, limit in _violations(params, pose, float(np.arctan2(b[1], b[0]))):
         if mask.any():
@@ -148,7 +152,13 @@ def _raise_first(params: LegParameters, pose: LegPose, what: str, labels=None) -
             raise WorkspaceError(f"{what}: {where}, {_describe(pose, i)}, violates {limit}")
 
 
-def pose_from_angles(theta, psi, phi, params: LegParameters | None = None, check: bool = True) -> LegPose:
+def pose_from_angles(
+    theta: npt.ArrayLike,
+    psi: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    params: LegParameters | None = None,
+    check: bool = True,
+) -> LegPose:
     """All mechanism points and cylinder lengths from the leg angles (eq. 1, 3-10).
 
     Args:
@@ -221,7 +231,7 @@ def pose_from_angles(theta, psi, phi, params: LegParameters | None = None, check
     return pose
 
 
-def inverse_kinematics(foot, params: LegParameters | None = None, check: bool = True) -> LegPose:
+def inverse_kinematics(foot: npt.ArrayLike, params: LegParameters | None = None, check: bool = True) -> LegPose:
     """Foot point(s) -> leg angles, every mechanism point and the cylinder lengths (eq. 2-10).
 
     Args:
@@ -256,7 +266,7 @@ def inverse_kinematics(foot, params: LegParameters | None = None, check: bool = 
     return pose
 
 
-def reachable(foot, params: LegParameters | None = None) -> np.ndarray:
+def reachable(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.NDArray[np.bool_]:
     """Boolean mask (N,) of the foot points inside the workspace (every limit, both modes)."""
     params = params or default_parameters()
     p = sample_array(foot, 3, "foot point")
@@ -268,7 +278,7 @@ def reachable(foot, params: LegParameters | None = None) -> np.ndarray:
     return out
 
 
-def forward_kinematics(lengths, params: LegParameters | None = None, check: bool = True) -> LegPose:
+def forward_kinematics(lengths: npt.ArrayLike, params: LegParameters | None = None, check: bool = True) -> LegPose:
     """Cylinder lengths (l2, l4, l8) -> foot point and the whole pose.
 
     Solves the lateral four-bar (eq. 10) for phi and the two crank circles (eq. 7-8) for
@@ -330,7 +340,7 @@ def forward_kinematics(lengths, params: LegParameters | None = None, check: bool
     return pose
 
 
-def within_limits(pose: LegPose, params: LegParameters | None = None) -> np.ndarray:
+def within_limits(pose: LegPose, params: LegParameters | None = None) -> npt.NDArray[np.bool_]:
     """Boolean mask (N,) of the samples of ``pose`` that respect every limit and mode."""
     params = params or default_parameters()
     b = frame_points_in_plane(params)["B"]
