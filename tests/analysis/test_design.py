@@ -13,6 +13,8 @@ import time
 import numpy as np
 import pytest
 from helpers import REPO, assert_close
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from leg_pin.analysis.design import bench as design_bench
 from leg_pin.analysis.design._params_yaml import parameters_yaml
@@ -236,17 +238,23 @@ def test_chosen_designs_pass_the_virtual_prototype(problem, small_run, tmp_path)
     assert "## The MuJoCo virtual prototype" in report and "| NO |" not in report
 
 
-@pytest.mark.parametrize(("n", "workers"), [(1, 2), (5, 2), (24, 2), (24, 3), (400, 2), (7, 1)])
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(n=st.integers(0, 5000), workers=st.integers(1, 16))
 def test_chunks_cover_the_batch_in_falling_sizes(n, workers):
+    """Properties of the guided split, not its formula: an exact ordered cover, falling sizes, no chunk over
+    a fair share, single designs at the tail, every worker busy, and O(K log n) chunks (K chunks per round)."""
     bounds = chunk_bounds(n, workers)
-    assert bounds[0][0] == 0 and bounds[-1][1] == n
-    assert all(hi == lo for (_, hi), (lo, _) in zip(bounds, bounds[1:], strict=False))  # contiguous
+    assert [i for lo, hi in bounds for i in range(lo, hi)] == list(range(n))  # every design once, in order
     sizes = [hi - lo for lo, hi in bounds]
-    assert min(sizes) >= 1 and sizes == sorted(sizes, reverse=True)
-    for (lo, _), size in zip(bounds, sizes, strict=True):  # guided: a share of what is left
-        assert size == max(1, math.ceil((n - lo) / (CHUNKS_PER_WORKER * workers)))
-    if n >= CHUNKS_PER_WORKER * workers:
-        assert sizes[-1] == 1  # the tail is single designs: no worker waits for a large last chunk
+    assert all(size >= 1 for size in sizes) and sizes == sorted(sizes, reverse=True)
+    k = CHUNKS_PER_WORKER * workers
+    assert all(size <= math.ceil(n / k) for size in sizes)  # no chunk larger than a 1/K share of the batch
+    # The last min(n, K - 1) chunks hold one design each: no worker waits long for a large last chunk.
+    tail = min(n, k - 1)
+    assert sizes[len(sizes) - tail :] == [1] * tail
+    assert len(bounds) >= min(n, workers)  # every worker gets a chunk when there are enough designs
+    # Each chunk takes at least 1/K of what is left, so the designs left fall by (1 - 1/K) per chunk down to K.
+    assert len(bounds) <= k * math.log(max(n / k, 1.0)) + k + 1
 
 
 def _same(a, b):

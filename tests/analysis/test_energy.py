@@ -21,7 +21,9 @@ from leg_pin.analysis.energy import (
     trot_energy,
 )
 from leg_pin.errors import TrotError
+from leg_pin.model.quadruped_description import LEG_NAMES
 from leg_pin.motion.gait import foot_trajectory, sample_times
+from leg_pin.quadruped.trot import PAIRS as TROT_PAIRS
 
 #: One case inside each sweep of Fig. 6a, 6b, 7a, 7b (direction, step [m], lift [m]).
 SWEEP_CASES = {
@@ -133,12 +135,14 @@ def test_every_leg_contributes_the_same_integral(hand):
     shifted = leg_cycle(trot, samples=512, dynamics=hand, phase_s=0.5 * period)
     assert not np.allclose(shifted.traj.p, base.traj.p)  # really a different instant per node
     assert_close(shifted.energy_abs_J(), base.energy_abs_J(), rtol=1e-12, what="leg half a period later")
-    # The four legs (phases 0, T/2, T/2, 0) summed explicitly give PE.
-    legs = [leg_cycle(trot, samples=512, dynamics=hand, phase_s=s * period) for s in (0.0, 0.5, 0.5, 0.0)]
+    # The robot's legs, each at its phase in the quadruped's trot (diagonal pair k runs k T/2 later), summed
+    # explicitly give PE: the energy counts every leg of the robot once (eq. 108).
+    phases = {leg: 0.5 * k for k, pair in enumerate(TROT_PAIRS) for leg in pair}
+    assert sorted(phases) == sorted(LEG_NAMES) and LEG_COUNT == len(phases)
+    legs = [leg_cycle(trot, samples=512, dynamics=hand, phase_s=phases[leg] * period) for leg in LEG_NAMES]
     total = sum(float(leg.energy_abs_J().sum()) for leg in legs)
     result = trot_energy(trot, samples=512, dynamics=hand)
-    assert LEG_COUNT == 4
-    assert_close(total, result.energy_abs_J, rtol=1e-12, what="sum over four phase-shifted legs")
+    assert_close(total, result.energy_abs_J, rtol=1e-12, what="sum over the robot's phase-shifted legs")
     # An arbitrary phase, integrated independently (trapezoid on a fine uniform grid over [s, s + T]).
     s = 0.37 * period
     gait = trot.gait()

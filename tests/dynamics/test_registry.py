@@ -19,11 +19,17 @@ AGREEMENT_RTOL = 1e-9
 FIELDS = ("tau", "lengths", "ldot", "lddot")
 
 
+def _isolate_registry(monkeypatch):
+    """Give the registry private copies of its tables; ``monkeypatch`` puts the originals back on undo."""
+    monkeypatch.setattr(registry, "_FACTORIES", dict(registry._FACTORIES))
+    monkeypatch.setattr(registry, "_TIMED", set(registry._TIMED))
+    return registry._FACTORIES
+
+
 @pytest.fixture
 def isolated_registry(monkeypatch):
-    """The registry's table, restored after the test (registrations made in a test do not leak)."""
-    monkeypatch.setattr(registry, "_FACTORIES", dict(registry._FACTORIES))
-    return registry._FACTORIES
+    """The registry's tables, restored after the test (registrations made in a test do not leak)."""
+    return _isolate_registry(monkeypatch)
 
 
 def random_motion(n: int, seed: int, params=None):
@@ -77,8 +83,20 @@ def test_register_rejects_duplicates_unless_replace(isolated_registry):
     assert isinstance(get_model("by_path"), HandModel)
 
 
-def test_registrations_do_not_leak_between_tests():
-    assert "doubled" not in available_models() and "by_path" not in available_models()
+def test_isolated_registrations_are_undone():
+    """What the isolated_registry fixture does, in one test: a registration (new or replacing, timed or not)
+    is visible inside and gone afterwards, the tables exactly as before."""
+    before = (dict(registry._FACTORIES), set(registry._TIMED))
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        _isolate_registry(monkeypatch)
+        register_model("leaky", HandModel, timed=True)
+        register_model("hand", "leg_pin.dynamics.lagrangian:HandModel", replace=True, timed=True)
+        assert "leaky" in available_models() and isinstance(get_model("leaky"), HandModel)
+        assert not {"leaky", "hand"} & set(available_models(timed=False))
+    assert (registry._FACTORIES, registry._TIMED) == before
+    assert "leaky" not in available_models() and "hand" in available_models(timed=False)
+    with pytest.raises(DynamicsModelError, match="'leaky'"):
+        get_model("leaky")
 
 
 @pytest.mark.parametrize("name", ["hand", "pinocchio"])
