@@ -2,7 +2,7 @@
 <!-- Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the ground z = 0 at qpos0 (stance: feet 0.8 m below the hips). Trunk frame: X forward, Z up, Y left. Ground and light: scene_quadruped.xml. -->
 <mujoco model="hybrid_quadruped">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="5e-05" integrator="Euler" gravity="0 0 -9.81" solver="Newton" iterations="100" tolerance="1e-12"/>
+  <option timestep="5e-05" integrator="Euler" gravity="0 0 -9.81" solver="Newton" iterations="100" tolerance="1e-12" cone="elliptic" impratio="100.0"/>
   <visual><global offwidth="1280" offheight="960"/></visual>
   <default>
     <equality solref="0.0001 1.0" solimp="0.9999 0.9999 0.001 0.5 2.0"/>

@@ -32,7 +32,8 @@ the loops by ~1e-6 m). Conventions:
   plane; the other links never collide with each other or the ground (visual geoms have
   contype = conaffinity = 0; contact geoms contype 1, conaffinity 0, the ground contype 0,
   conaffinity 1, so robot geoms never collide with each other). Foot contacts: friction 1,
-  ``solref`` = (0.004 s, 1), so a standing foot sinks ~0.5 mm.
+  ``solref`` = (0.004 s, 1), so a standing foot sinks ~0.5 mm; elliptic friction cones with
+  ``impratio`` 100 (:data:`FRICTION_CONE`, :data:`IMPRATIO`), so a stance foot does not creep.
 * Joint limits are the URDF's: the cylinders' strokes, the hip roll and the foot slide, and
   +-pi on the passive revolute joints (no stop within one turn).
 """
@@ -100,6 +101,14 @@ SERVO_KV_N_S_PER_M = 1.0e6
 TOUCH_MARGIN_M = 0.005
 #: Foot-ground friction coefficient (rubber on concrete).
 FOOT_FRICTION = 1.0
+#: Friction cone and the frictional-to-normal impedance ratio of every contact. With MuJoCo's default
+#: pyramidal cone and impratio 1 a foot's friction acts like a damper: its contact point creeps in
+#: proportion to the tangential force (18 mm/s at 120 N, measured on a force-controlled stance foot),
+#: which no rubber foot on concrete does. An elliptic cone with impratio 100 (the setting of MuJoCo
+#: Menagerie's legged robots) makes friction nearly rigid: the walk's stance-foot slip fell from
+#: 6.5 mm to 0.14 mm (straight, step 0.3 m), measured side by side.
+FRICTION_CONE = "elliptic"
+IMPRATIO = 100.0
 #: Foot-ground contact solref (time constant [s], damping ratio): MuJoCo's default 0.02 s lets a
 #: foot sink ~12 mm under its 600 N; 0.004 s, ~0.5 mm.
 CONTACT_SOLREF = (0.004, 1.0)
@@ -263,7 +272,7 @@ def _header(model: str, comment: str, gravity: float) -> list[str]:
         f'<mujoco model="{model}">',
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
         f'  <option timestep="{_num(TIMESTEP_S)}" integrator="{INTEGRATOR}" gravity="0 0 {_num(-gravity)}" '
-        'solver="Newton" iterations="100" tolerance="1e-12"/>',
+        f'solver="Newton" iterations="100" tolerance="1e-12" cone="{FRICTION_CONE}" impratio="{_num(IMPRATIO)}"/>',
         '  <visual><global offwidth="1280" offheight="960"/></visual>',
         "  <default>",
         f'    <equality solref="{_vec(LOOP_SOLREF)}" solimp="{_vec(LOOP_SOLIMP)}"/>',
