@@ -1,0 +1,152 @@
+"""The walk's targets (issue table): speed, attitude, height, stance-foot slip, cylinder forces, push recovery.
+
+Every figure is measured over the walk after the start-up (t >= START_S), on the recorded samples:
+
+* mean speed: the trunk centre's displacement along the walking direction over the measured time,
+  against the commanded 2 lambda / T;
+* attitude: the largest |roll| and |pitch|;
+* height: the largest deviation of the trunk centre's height from its nominal standing height (the
+  MJCF's stance: hips ``nominal_height`` above the ground plus the foot sphere's radius);
+* slip: per stance (a run of samples in which the leg is force-controlled), the largest horizontal
+  travel of the foot over the middle 80 % of the stance, relative to its first sample there;
+* forces: the largest |tau| and the fraction of control steps x cylinders limited to the hydraulic range;
+* a push: no fall, and the mean speed over the period that ends 2 s after the push ends within 5 %.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...model.mjcf import quadruped_stance_height_m
+from ...model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
+from ...motion.gait import DIRECTIONS
+from .simulate import START_S, WalkResult
+
+#: Targets per gait class: (speed tolerance, attitude [deg], height [m], slip [m], saturated fraction).
+TARGETS = {"nominal": (0.05, 1.0, 0.010, 0.005, 0.01), "fast": (0.10, 3.0, 0.040, 0.010, 0.01)}
+#: Steps from which a walk is judged against the "fast" row (the energy study's 0.6 m step).
+FAST_STEP_M = 0.6
+#: Push recovery: speed within this fraction, this long after the push ends [s].
+PUSH_SPEED_TOLERANCE = 0.05
+PUSH_RECOVERY_S = 2.0
+
+
+@dataclass(frozen=True)
+class WalkMetrics:
+    """The measured walk against its targets.
+
+    Attributes:
+        duration_s: Time measured (after the start-up; up to a fall) [s].
+        mean_speed_m_s: Mean speed along the walking direction [m/s]. commanded_speed_m_s: 2 lambda / T.
+        max_roll_deg, max_pitch_deg: Largest |roll|, |pitch| [deg].
+        height_error_m: Largest |trunk height - nominal| [m].
+        max_slip_m: Largest stance-foot slip (middle 80 % of a stance) [m].
+        peak_tau_n: Largest |tau| per leg and cylinder, (4, 3) [N].
+        saturated_fraction: Fraction of control steps x cylinders at the hydraulic limit.
+        recovered_speed_m_s: Mean speed over the period ending PUSH_RECOVERY_S after the push (None: no push).
+        fell: Whether the robot fell. targets: The row judged against (speed tol, deg, m, m, fraction).
+    """
+
+    duration_s: float
+    mean_speed_m_s: float
+    commanded_speed_m_s: float
+    max_roll_deg: float
+    max_pitch_deg: float
+    height_error_m: float
+    max_slip_m: float
+    peak_tau_n: np.ndarray
+    saturated_fraction: float
+    recovered_speed_m_s: float | None
+    fell: bool
+    targets: tuple[float, float, float, float, float]
+
+    @property
+    def speed_error(self) -> float:
+        """|mean speed / commanded - 1|."""
+        return abs(self.mean_speed_m_s / self.commanded_speed_m_s - 1.0)
+
+    def checks(self) -> dict[str, bool]:
+        """Target name -> met."""
+        speed, tilt, height, slip, saturation = self.targets
+        out = {
+            "no fall": not self.fell,
+            "speed": self.speed_error <= speed,
+            "attitude": max(self.max_roll_deg, self.max_pitch_deg) <= tilt,
+            "height": self.height_error_m <= height,
+            "slip": self.max_slip_m <= slip,
+            "forces": self.saturated_fraction <= saturation,
+        }
+        if self.recovered_speed_m_s is not None:
+            out["push recovery"] = abs(self.recovered_speed_m_s / self.commanded_speed_m_s - 1) <= PUSH_SPEED_TOLERANCE
+        return out
+
+    @property
+    def met(self) -> bool:
+        """Every target met."""
+        return all(self.checks().values())
+
+
+def stance_slip_m(t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_s: float) -> float:
+    """Largest horizontal foot travel over the middle 80 % of any stance that begins at or after t_from_s [m].
+
+    Args:
+        t: Instants, (N,) [s].
+        feet_m: Foot points, world, (N, 4, 3) [m].
+        stance: Stance flags, (N, 4).
+        t_from_s: First instant considered [s].
+    """
+    worst = 0.0
+    for k in range(feet_m.shape[1]):
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], stance[:, k].astype(int), [0]])))
+        for a, b in zip(edges[::2], edges[1::2], strict=True):
+            if t[a] < t_from_s or b - a < 3:
+                continue
+            margin = max(1, round(0.1 * (b - a)))
+            seg = feet_m[a + margin : b - margin, k, :2]
+            if len(seg) > 1:
+                worst = max(worst, float(np.linalg.norm(seg - seg[0], axis=1).max()))
+    return worst
+
+
+def walk_metrics(result: WalkResult, params: QuadrupedParameters | None = None) -> WalkMetrics:
+    """Measure a walk against the targets of its gait class.
+
+    Args:
+        result: The simulated walk.
+        params: Quadruped parameters (its nominal height; default: the packaged ones).
+    """
+    params = params or load_quadruped_parameters()
+    spec = result.spec
+    axis = DIRECTIONS[spec.trot.direction]
+    w = result.t >= START_S - 1e-9
+    t, pos = result.t[w], result.trunk_position_m[w]
+    duration = float(t[-1] - t[0]) if t.size > 1 else 0.0
+    speed = float((pos[-1, axis] - pos[0, axis]) / duration) if duration > 0 else 0.0
+    rpy = np.degrees(np.abs(result.trunk_rpy_rad[w]))
+    recovered = None
+    if spec.push is not None:
+        end = START_S + spec.push.start_s + spec.push.duration_s + PUSH_RECOVERY_S
+        win = (result.t >= end - spec.trot.period_s - 1e-9) & (result.t <= end + 1e-9)
+        if result.fell_at_s is None and win.sum() > 1 and result.t[-1] >= end - 1e-9:
+            tt, pp = result.t[win], result.trunk_position_m[win, axis]
+            recovered = float((pp[-1] - pp[0]) / (tt[-1] - tt[0]))
+        else:
+            recovered = math.nan
+    row = "fast" if spec.trot.step_m >= FAST_STEP_M - 1e-12 else "nominal"
+    return WalkMetrics(
+        duration_s=duration,
+        mean_speed_m_s=speed,
+        commanded_speed_m_s=spec.commanded_speed_m_s,
+        max_roll_deg=float(rpy[:, 0].max()) if rpy.size else math.nan,
+        max_pitch_deg=float(rpy[:, 1].max()) if rpy.size else math.nan,
+        height_error_m=float(np.abs(pos[:, 2] - quadruped_stance_height_m(params)).max()) if pos.size else math.nan,
+        max_slip_m=stance_slip_m(result.t, result.foot_position_m, result.stance, START_S),
+        peak_tau_n=np.abs(result.tau_n[w]).max(axis=0) if w.any() else np.full((4, 3), math.nan),
+        saturated_fraction=result.saturated_fraction,
+        recovered_speed_m_s=recovered,
+        fell=result.fell_at_s is not None,
+        targets=TARGETS[row],
+    )

@@ -1,0 +1,275 @@
+"""The trot controller: gait schedule, trunk wrench, stance-force QP, swing legs, all in cylinder forces.
+
+Sensing (:class:`Measurement`): what the robot measures, nothing else: the trunk's position,
+orientation, linear velocity (world) and angular velocity (trunk frame) — read directly, state
+estimation is out of scope —, the twelve cylinder lengths and rates, and one binary contact flag
+per foot. The controller never sees contact forces, constraint forces or a plan's ideal forces.
+
+One control step (:meth:`TrotController.step`):
+
+1. the schedule (:mod:`.schedule`) says which legs stand and which swing;
+2. the legs' maps (:mod:`.leg_maps`): foot points from the lengths (forward kinematics), their
+   velocities through the closed-loop foot Jacobian, and one call of the hand-derived inverse
+   dynamics giving each leg's cylinder forces as an affine function of its ground force;
+3. stance (:mod:`.stance_qp`): a trunk wrench from pose and twist feedback (PD on the centre of
+   mass's position and velocity, PD on the orientation and angular velocity, gravity compensated
+   with the total robot mass), spread over the stance feet by the QP, and mapped to cylinder forces
+   through each leg's statics plus its own gravity and dynamics;
+4. swing (:mod:`.swing`): Raibert's foothold and the paper's foot path, tracked in cylinder space
+   (PD on the lengths and rates that the inverse kinematics of the path gives) with the leg's own
+   inverse dynamics along the path as feed-forward;
+5. every force inside the hydraulic range (a force beyond it is the cylinder's limit: counted).
+
+The robot: :func:`leg_pin.control._body.robot_body` (one rigid body at the nominal stance). The
+commanded speed is 2 lambda / T along the walking direction, the speed of ``leg-pin quadruped``'s
+trot (its stance feet do not slip), ramped up from rest over ``ramp_s``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters
+from ..motion.gait import DIRECTIONS
+from ..motion.trot import TrotSpec
+from ._body import robot_body
+from .leg_maps import MIRRORS, TAU_MAX_N, TAU_MIN_N, LegMaps
+from .schedule import TrotSchedule
+from .stance_qp import QPSettings, StanceQP
+from .swing import SwingSettings, foothold, swing_target
+
+#: Radius of the foot's contact sphere [m]: the foot point is its centre (the MJCF's feet).
+FOOT_RADIUS_M = 0.035
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """What the controller reads at one instant.
+
+    Attributes:
+        t_s: Time [s].
+        trunk_position_m: Trunk centre in the world, (3,) [m].
+        trunk_rotation: World-from-trunk rotation matrix, (3, 3).
+        trunk_velocity_m_s: Trunk centre's velocity, world axes, (3,) [m/s].
+        trunk_angular_velocity_rad_s: Trunk angular velocity, trunk axes (a gyroscope), (3,) [rad/s].
+        lengths_m: Cylinder lengths, (4, 3) [m] (legs in LEG_NAMES order; upper, lower, swing).
+        rates_m_s: Cylinder rates, (4, 3) [m/s].
+        contact: Binary contact of each foot, (4,).
+    """
+
+    t_s: float
+    trunk_position_m: np.ndarray
+    trunk_rotation: np.ndarray
+    trunk_velocity_m_s: np.ndarray
+    trunk_angular_velocity_rad_s: np.ndarray
+    lengths_m: np.ndarray
+    rates_m_s: np.ndarray
+    contact: np.ndarray
+
+
+@dataclass(frozen=True)
+class Gains:
+    """Feedback gains.
+
+    Attributes:
+        position: Centre-of-mass position gains (x, y, z) [1/s^2] (times the mass: N/m).
+        velocity: Its velocity gains [1/s].
+        orientation: Orientation gains (roll, pitch, yaw) [1/s^2] (times the inertia: N m/rad).
+        angular_velocity: Angular-velocity gains [1/s].
+        swing_kp_n_m: Swing legs' cylinder stiffness [N/m].
+        swing_kd_n_s_m: Swing legs' cylinder damping [N s/m].
+    """
+
+    position: tuple[float, float, float] = (100.0, 100.0, 400.0)
+    velocity: tuple[float, float, float] = (20.0, 20.0, 40.0)
+    orientation: tuple[float, float, float] = (400.0, 400.0, 100.0)
+    angular_velocity: tuple[float, float, float] = (40.0, 40.0, 20.0)
+    swing_kp_n_m: float = 1.0e6
+    swing_kd_n_s_m: float = 2.0e4
+
+
+@dataclass(frozen=True)
+class ControlOutput:
+    """One control step's result.
+
+    Attributes:
+        tau_n: Cylinder forces to apply, (4, 3) [N], inside the hydraulic range.
+        stance: Legs controlled as stance legs (force distribution), (4,).
+        qp_solved: False when the QP fell back to the static share (True with no stance foot).
+        saturated: Cylinders whose force was limited to the hydraulic range, (4, 3).
+        foot_targets_m: Swing legs' desired foot points in the world, (4, 3) [m] (NaN for stance legs).
+    """
+
+    tau_n: np.ndarray
+    stance: np.ndarray
+    qp_solved: bool
+    saturated: np.ndarray
+    foot_targets_m: np.ndarray
+
+
+def _rotation_error(rotation: np.ndarray) -> np.ndarray:
+    """Rotation vector taking the trunk back to level and heading +X, world axes [rad]."""
+    cos = np.clip(0.5 * (np.trace(rotation) - 1.0), -1.0, 1.0)
+    angle = float(np.arccos(cos))
+    axis = 0.5 * np.array(
+        [rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]]
+    )
+    scale = 1.0 if angle < 1e-9 else angle / np.sin(angle)
+    return -scale * axis
+
+
+@dataclass
+class _SwingMemory:
+    start_m: np.ndarray = field(default_factory=lambda: np.full((4, 3), np.nan))
+    hold_xy_m: np.ndarray = field(default_factory=lambda: np.full((4, 2), np.nan))
+    was_stance: np.ndarray = field(default_factory=lambda: np.ones(4, dtype=bool))
+
+
+class TrotController:
+    """Balance controller of the trot (see the module docstring).
+
+    Args:
+        params: Quadruped parameters.
+        trot: The trot (direction, step lambda, lift H, period T; load and weight are not used).
+        start_s: Instant the trot starts (every leg stands before) [s].
+        ramp_s: Time the commanded speed takes to rise from 0 to 2 lambda / T [s].
+        gains: Feedback gains.
+        qp: Force-distribution settings.
+        swing: Foothold and swing-path settings.
+    """
+
+    def __init__(
+        self,
+        params: QuadrupedParameters,
+        trot: TrotSpec,
+        start_s: float = 0.3,
+        ramp_s: float = 1.0,
+        gains: Gains | None = None,
+        qp: QPSettings | None = None,
+        swing: SwingSettings | None = None,
+    ) -> None:
+        """Set up the maps, the QP and the schedule (see the class docstring)."""
+        self.params, self.trot = params, trot
+        self.gains, self.swing = gains or Gains(), swing or SwingSettings()
+        self.body = robot_body(params)
+        self.weight_n = self.body.mass_kg * params.leg.gravity
+        self.maps = LegMaps(params)
+        self.qp = StanceQP(self.weight_n, qp)
+        self.schedule = TrotSchedule(trot.period_s, start_s)
+        self.ramp_s = float(ramp_s)
+        self.hips_m = np.stack([params.hip_position(leg) for leg in LEG_NAMES])
+        self.speed_m_s = 2.0 * trot.step_m / trot.period_s
+        self.axis = np.eye(3)[DIRECTIONS[trot.direction]]
+        stance = np.tile([0.0, 0.0, -params.leg.nominal_height], (4, 1))
+        self._jacobian = self.maps.evaluate(stance, 0 * stance, 0 * stance).jacobian
+        self._memory = _SwingMemory()
+        self._origin_m: np.ndarray | None = None
+        self.saturation_count = 0
+        self.steps = 0
+
+    def command(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """Commanded centre-of-mass displacement since the start [m] and velocity [m/s], world, each (3,)."""
+        u = t_s - self.schedule.start_s
+        r = self.ramp_s
+        if u <= 0.0:
+            return np.zeros(3), np.zeros(3)
+        if u < r:
+            return self.axis * self.speed_m_s * u * u / (2.0 * r), self.axis * self.speed_m_s * u / r
+        return self.axis * self.speed_m_s * (u - 0.5 * r), self.axis * self.speed_m_s
+
+    def _wrench(self, m: Measurement, com_m: np.ndarray, omega_w: np.ndarray) -> np.ndarray:
+        g = self.gains
+        if self._origin_m is None:
+            self._origin_m = com_m.copy()
+        offset, v_cmd = self.command(m.t_s)
+        target = self._origin_m + offset
+        acc = np.asarray(g.position) * (target - com_m) + np.asarray(g.velocity) * (v_cmd - m.trunk_velocity_m_s)
+        force = self.body.mass_kg * (acc + np.array([0.0, 0.0, self.params.leg.gravity]))
+        alpha = np.asarray(g.orientation) * _rotation_error(m.trunk_rotation) - np.asarray(g.angular_velocity) * omega_w
+        inertia_w = m.trunk_rotation @ self.body.inertia_kg_m2 @ m.trunk_rotation.T
+        return np.concatenate([force, inertia_w @ alpha])
+
+    def _swing_targets(self, m: Measurement, feet_w: np.ndarray, phase, swing: np.ndarray, omega_w: np.ndarray):
+        """Desired hip-frame motion of the swing legs, (4, 3, 3) (position, velocity, acceleration), and world points.
+
+        A leg the schedule swings follows its path to the foothold; one the schedule puts in stance
+        without contact keeps descending: at the end of its path (late touchdown) or where it is
+        (contact lost in stance).
+        """
+        rot = m.trunk_rotation
+        mem = self._memory
+        _, v_cmd = self.command(m.t_s)
+        swing_s = self.schedule.swing_s
+        targets = np.full((4, 3, 3), np.nan)
+        world = np.full((4, 3), np.nan)
+        for k in np.flatnonzero(swing):
+            hip_w = m.trunk_position_m + rot @ self.hips_m[k]
+            if mem.was_stance[k]:
+                mem.start_m[k] = feet_w[k]
+                mem.hold_xy_m[k] = feet_w[k, :2]
+            if phase.stance[k]:
+                since = swing_s + (float(phase.phase_time_s[k]) if np.isfinite(phase.phase_duration_s[k]) else 0.0)
+                if mem.was_stance[k]:
+                    since = swing_s
+            else:
+                since = float(phase.phase_time_s[k])
+                mem.hold_xy_m[k] = foothold(
+                    hip_w, m.trunk_velocity_m_s, v_cmd, swing_s - since, self.schedule.stance_s,
+                    rot @ self.body.com_m, self.swing.raibert_gain_s,
+                )
+            target = swing_target(
+                mem.start_m[k], mem.hold_xy_m[k], FOOT_RADIUS_M, self.trot.lift_m, since, swing_s, self.swing
+            )
+            hip_velocity = m.trunk_velocity_m_s + np.cross(omega_w, rot @ self.hips_m[k])
+            targets[k, 0] = rot.T @ (target.position_m - hip_w)
+            targets[k, 1] = rot.T @ (target.velocity_m_s - hip_velocity)
+            targets[k, 2] = rot.T @ target.acceleration_m_s2
+            world[k] = target.position_m
+        return targets, world
+
+    def step(self, m: Measurement) -> ControlOutput:
+        """Cylinder forces for one measurement.
+
+        Args:
+            m: The :class:`Measurement`.
+
+        Returns:
+            The :class:`ControlOutput`.
+        """
+        rot = m.trunk_rotation
+        omega_w = rot @ m.trunk_angular_velocity_rad_s
+        phase = self.schedule.phase(m.t_s)
+        legs = self.maps.feet(m.lengths_m, m.rates_m_s, self._jacobian)
+        feet_w = m.trunk_position_m + (rot @ (self.hips_m + legs.foot_m).T).T
+        contact = np.asarray(m.contact, dtype=bool)
+        stance = phase.stance & contact
+        swing = ~stance
+        targets, world = self._swing_targets(m, feet_w, phase, swing, omega_w)
+        self._memory.was_stance = stance.copy()
+        p = np.where(swing[:, None], targets[:, 0], legs.foot_m)
+        v = np.where(swing[:, None], targets[:, 1], legs.foot_velocity_m_s)
+        a = np.where(swing[:, None], targets[:, 2], 0.0)
+        dyn = self.maps.evaluate(p, v, a)
+        self._jacobian = np.where(stance[:, None, None], dyn.jacobian, self._jacobian)
+        tau = dyn.tau0_n.copy()
+        solved = True
+        if stance.any():
+            com = m.trunk_position_m + rot @ self.body.com_m
+            statics_w = dyn.statics[stance] @ rot.T
+            result = self.qp.solve(feet_w[stance] - com, self._wrench(m, com, omega_w), dyn.tau0_n[stance], statics_w)
+            tau[stance] += np.einsum("kij,kj->ki", statics_w, result.forces_n)
+            solved = result.solved
+        g = self.gains
+        tau[swing] += g.swing_kp_n_m * (dyn.lengths_m[swing] - m.lengths_m[swing]) + g.swing_kd_n_s_m * (
+            dyn.rates_m_s[swing] - m.rates_m_s[swing]
+        )
+        limited = np.clip(tau, TAU_MIN_N, TAU_MAX_N)
+        saturated = limited != tau
+        self.saturation_count += int(saturated.sum())
+        self.steps += 1
+        return ControlOutput(limited, stance, solved, saturated, world)
+
+
+__all__ = ["MIRRORS", "ControlOutput", "Gains", "Measurement", "TrotController"]

@@ -1,0 +1,89 @@
+"""Gait schedule of the trot: diagonal pairs, period T, swing T/2 then stance T/2 (paper section 3.3).
+
+The pairs of :data:`leg_pin.quadruped.trot.PAIRS` alternate: lf + rh start their cycle (a swing of
+T/2, then a stance of T/2) at the trot's start, rf + lh half a period later, so exactly one pair is
+in stance at every instant. Before the trot starts every leg stands. The lift profile of the swing
+is eq. 106 (:mod:`leg_pin.motion.gait`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import LegPinValueError
+from ..model.quadruped_description import LEG_NAMES
+
+#: Diagonal pairs (the trot of leg_pin.quadruped.trot): pair 0 swings first.
+PAIRS = (("lf", "rh"), ("rf", "lh"))
+#: Cycle offset of each leg in LEG_NAMES order, as a fraction of the period: 0 for pair 0, 1/2 for pair 1.
+LEG_OFFSET = np.array([0.0 if leg in PAIRS[0] else 0.5 for leg in LEG_NAMES])
+
+
+@dataclass(frozen=True)
+class LegPhase:
+    """Where every leg is in its cycle at one instant (arrays in LEG_NAMES order).
+
+    Attributes:
+        stance: True for a leg in (scheduled) stance, (4,).
+        phase_time_s: Time since the current phase (swing or stance) began, (4,) [s].
+        phase_duration_s: Duration of the current phase, (4,) [s] (infinite while standing).
+    """
+
+    stance: np.ndarray
+    phase_time_s: np.ndarray
+    phase_duration_s: np.ndarray
+
+
+@dataclass(frozen=True)
+class TrotSchedule:
+    """The trot's timing: four legs stand until ``start_s``, then trot with period ``period_s``.
+
+    Attributes:
+        period_s: Leg cycle period T [s] (swing T/2, then stance T/2).
+        start_s: Instant the first pair lifts off [s].
+    """
+
+    period_s: float
+    start_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        """Check the period and the start.
+
+        Raises:
+            LegPinValueError: A period that is not a positive finite number, or a negative start.
+        """
+        if not (np.isfinite(self.period_s) and self.period_s > 0.0):
+            raise LegPinValueError(f"trot period = {self.period_s!r} s: must be a finite number > 0 s")
+        if not (np.isfinite(self.start_s) and self.start_s >= 0.0):
+            raise LegPinValueError(f"trot start = {self.start_s!r} s: must be a finite number >= 0 s")
+
+    @property
+    def swing_s(self) -> float:
+        """Swing duration T/2 [s]."""
+        return 0.5 * self.period_s
+
+    @property
+    def stance_s(self) -> float:
+        """Stance duration T/2 [s]."""
+        return 0.5 * self.period_s
+
+    def phase(self, t_s: float) -> LegPhase:
+        """Every leg's phase at instant t.
+
+        Args:
+            t_s: Time [s].
+
+        Returns:
+            The :class:`LegPhase`. Before ``start_s`` every leg stands (stance, infinite duration);
+            a leg of pair 1 stands until its own first lift-off, half a period later.
+        """
+        cycle = (t_s - self.start_s) / self.period_s - LEG_OFFSET  # cycles since each leg's first lift-off
+        standing = cycle < 0.0
+        u = np.mod(cycle, 1.0) * self.period_s
+        swing = (~standing) & (u < self.swing_s)
+        since = np.where(swing, u, u - self.swing_s)
+        since = np.where(standing, t_s, since)
+        duration = np.where(standing, np.inf, self.swing_s)
+        return LegPhase(stance=~swing, phase_time_s=since, phase_duration_s=duration)

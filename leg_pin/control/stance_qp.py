@@ -1,0 +1,174 @@
+"""Force distribution over the stance feet: a quadratic programme (MIT Cheetah 3's balance controller).
+
+Given the trunk wrench w = (force, moment about the centre of mass) the controller wants from the
+ground, find the ground forces f_i on the n stance feet (world frame) that
+
+    minimise   1/2 (A f - w)^T W (A f - w) + 1/2 alpha |f|^2,     A = [I ... I; [r_1]x ... [r_n]x]
+
+(r_i: foot i from the centre of mass, W the wrench weights, alpha a small regularisation that also
+fixes the internal force a pair of feet could squeeze with), subject to, per foot,
+
+* the friction pyramid |f_x| <= mu f_z, |f_y| <= mu f_z (world axes, flat ground), mu below the
+  simulated ground's friction coefficient (1.0) so that the feet stay off the edge of the cone;
+* the normal force f_z in [f_min, f_max];
+* the cylinder force limits: tau = tau_0 + B f inside the hydraulic range (scaled by a margin),
+  with B the leg's closed-loop statics map rotated to the world (:mod:`leg_pin.control.leg_maps`).
+
+Solved by ProxQP (proxsuite, dense back-end). If the solver does not report the problem solved
+(infeasible constraints, e.g. a leg whose own dynamics already need more than a cylinder gives, or
+the iteration limit), the **fallback** is the static share: every stance foot carries m g / n
+vertically, no tangential force. Every fallback is counted (:attr:`StanceQP.fallbacks`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .leg_maps import TAU_MAX_N, TAU_MIN_N
+
+
+@dataclass(frozen=True)
+class QPSettings:
+    """Weights and bounds of the force-distribution QP.
+
+    Attributes:
+        friction: Friction coefficient of the pyramids mu [-] (the ground's is 1.0).
+        fz_min_n: Smallest normal force of a stance foot [N].
+        fz_max_n: Largest normal force of a stance foot [N].
+        force_weight: Weight of the force rows of the wrench error [1/N^2].
+        moment_weight: Weight of the moment rows [1/(N m)^2].
+        regularisation: alpha, weight of |f|^2 [1/N^2].
+        tau_margin: Fraction of the hydraulic range the QP may use [-].
+        eps_abs: ProxQP's absolute tolerance [N].
+        max_iter: ProxQP's iteration limit.
+    """
+
+    friction: float = 0.6
+    fz_min_n: float = 10.0
+    fz_max_n: float = 5000.0
+    force_weight: float = 1.0
+    moment_weight: float = 20.0
+    regularisation: float = 1e-6
+    tau_margin: float = 0.95
+    eps_abs: float = 1e-9
+    max_iter: int = 200
+
+
+@dataclass(frozen=True)
+class QPResult:
+    """The ground forces chosen for the stance feet.
+
+    Attributes:
+        forces_n: Ground force on each stance foot, world frame, (n, 3) [N].
+        solved: True when ProxQP solved the QP, False when the fallback was used.
+        wrench: The wrench the forces produce, (6,) [N, N m].
+    """
+
+    forces_n: np.ndarray
+    solved: bool
+    wrench: np.ndarray
+
+
+def _skew(r: np.ndarray) -> np.ndarray:
+    x, y, z = r
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def wrench_matrix(feet_from_com_m: np.ndarray) -> np.ndarray:
+    """A: the trunk wrench (force, moment about the centre of mass) of the feet's forces, (6, 3 n).
+
+    Args:
+        feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
+    """
+    n = feet_from_com_m.shape[0]
+    a = np.zeros((6, 3 * n))
+    for i, r in enumerate(feet_from_com_m):
+        a[:3, 3 * i : 3 * i + 3] = np.eye(3)
+        a[3:, 3 * i : 3 * i + 3] = _skew(r)
+    return a
+
+
+class StanceQP:
+    """ProxQP force distribution (see the module docstring); one solver per number of stance feet.
+
+    Args:
+        weight_n: The robot's weight m g [N] (the fallback's static share).
+        settings: Weights and bounds (default :class:`QPSettings`).
+    """
+
+    def __init__(self, weight_n: float, settings: QPSettings | None = None) -> None:
+        """Keep the settings (see the class docstring)."""
+        self.weight_n = float(weight_n)
+        self.settings = settings or QPSettings()
+        self.solves = 0
+        self.fallbacks = 0
+        self._solvers: dict[int, object] = {}
+
+    def constraints(self, tau0_n: np.ndarray, statics_world: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """C, l, u of l <= C f <= u: friction pyramids, normal force, cylinder limits (8 rows per foot).
+
+        Args:
+            tau0_n: Cylinder forces at zero ground force of each stance leg, (n, 3) [N].
+            statics_world: d(tau)/d(f) of each stance leg, world-frame force, (n, 3, 3) [N/N].
+        """
+        s, n = self.settings, tau0_n.shape[0]
+        c = np.zeros((8 * n, 3 * n))
+        lo = np.full(8 * n, -np.inf)
+        hi = np.zeros(8 * n)
+        pyramid = np.array([[1.0, 0.0, -s.friction], [-1.0, 0.0, -s.friction], [0.0, 1.0, -s.friction],
+                            [0.0, -1.0, -s.friction]])
+        for i in range(n):
+            rows, cols = slice(8 * i, 8 * i + 8), slice(3 * i, 3 * i + 3)
+            block = np.zeros((8, 3))
+            block[:4] = pyramid
+            block[4] = (0.0, 0.0, 1.0)
+            block[5:] = statics_world[i]
+            c[rows, cols] = block
+            lo[8 * i + 4], hi[8 * i + 4] = s.fz_min_n, s.fz_max_n
+            lo[8 * i + 5 : 8 * i + 8] = s.tau_margin * TAU_MIN_N - tau0_n[i]
+            hi[8 * i + 5 : 8 * i + 8] = s.tau_margin * TAU_MAX_N - tau0_n[i]
+        return c, lo, hi
+
+    def solve(
+        self, feet_from_com_m: np.ndarray, wrench: np.ndarray, tau0_n: np.ndarray, statics_world: np.ndarray
+    ) -> QPResult:
+        """Ground forces of the stance feet for a desired wrench.
+
+        Args:
+            feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
+            wrench: Desired wrench from the ground (force [N], moment about the centre of mass [N m]), (6,).
+            tau0_n: Cylinder forces of each stance leg at zero ground force, (n, 3) [N].
+            statics_world: d(tau)/d(f) of each stance leg for a world-frame ground force, (n, 3, 3) [N/N].
+
+        Returns:
+            The :class:`QPResult` (the fallback's when the QP is not solved: counted in ``fallbacks``).
+        """
+        import proxsuite
+
+        s, n = self.settings, feet_from_com_m.shape[0]
+        a = wrench_matrix(feet_from_com_m)
+        w = np.array([s.force_weight] * 3 + [s.moment_weight] * 3)
+        h = a.T @ (w[:, None] * a) + s.regularisation * np.eye(3 * n)
+        g = -a.T @ (w * wrench)
+        c, lo, hi = self.constraints(tau0_n, statics_world)
+        qp = proxsuite.proxqp.dense.QP(3 * n, 0, 8 * n)
+        qp.settings.eps_abs = s.eps_abs
+        qp.settings.eps_rel = 0.0
+        qp.settings.max_iter = s.max_iter
+        qp.settings.verbose = False
+        qp.init(h, g, None, None, c, lo, hi)
+        qp.solve()
+        self.solves += 1
+        x = np.asarray(qp.results.x)
+        solved = qp.results.info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED and bool(np.isfinite(x).all())
+        if solved:
+            slack = max(float(np.max(c @ x - hi)), float(np.max(lo - c @ x)))
+            solved = slack <= 1e-6 * max(1.0, self.weight_n)
+        if not solved:
+            self.fallbacks += 1
+            x = np.zeros(3 * n)
+            x[2::3] = self.weight_n / n
+        forces = x.reshape(n, 3)
+        return QPResult(forces, solved, a @ x)
