@@ -31,6 +31,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import LegPinValueError
+from ..model.kinematics import reachable
+from ..model.mjcf import FOOT_RADIUS_M
 from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TrotSpec
@@ -40,8 +43,6 @@ from .schedule import TrotSchedule
 from .stance_qp import QPSettings, StanceQP
 from .swing import SwingSettings, foothold, swing_target
 
-#: Radius of the foot's contact sphere [m]: the foot point is its centre (the MJCF's feet).
-FOOT_RADIUS_M = 0.035
 
 
 @dataclass(frozen=True)
@@ -84,8 +85,8 @@ class Gains:
 
     position: tuple[float, float, float] = (100.0, 100.0, 400.0)
     velocity: tuple[float, float, float] = (20.0, 20.0, 40.0)
-    orientation: tuple[float, float, float] = (400.0, 400.0, 100.0)
-    angular_velocity: tuple[float, float, float] = (40.0, 40.0, 20.0)
+    orientation: tuple[float, float, float] = (1000.0, 1000.0, 100.0)
+    angular_velocity: tuple[float, float, float] = (60.0, 60.0, 20.0)
     swing_kp_n_m: float = 1.0e6
     swing_kd_n_s_m: float = 2.0e4
 
@@ -167,6 +168,7 @@ class TrotController:
         self._memory = _SwingMemory()
         self._origin_m: np.ndarray | None = None
         self.saturation_count = 0
+        self.workspace_holds = 0
         self.steps = 0
 
     def command(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -251,7 +253,14 @@ class TrotController:
         p = np.where(swing[:, None], targets[:, 0], legs.foot_m)
         v = np.where(swing[:, None], targets[:, 1], legs.foot_velocity_m_s)
         a = np.where(swing[:, None], targets[:, 2], 0.0)
-        dyn = self.maps.evaluate(p, v, a)
+        try:
+            dyn = self.maps.evaluate(p, v, a)
+        except LegPinValueError:  # a swing target outside its leg's workspace: those legs hold where they are
+            out = swing & ~reachable(np.einsum("kij,kj->ki", MIRRORS, p), self.params.leg)
+            self.workspace_holds += int(out.sum())
+            p, v, a = (np.where(out[:, None], x, y) for x, y in ((legs.foot_m, p), (0 * v, v), (0 * a, a)))
+            world[out] = feet_w[out]
+            dyn = self.maps.evaluate(p, v, a)
         self._jacobian = np.where(stance[:, None, None], dyn.jacobian, self._jacobian)
         tau = dyn.tau0_n.copy()
         solved = True
@@ -272,4 +281,4 @@ class TrotController:
         return ControlOutput(limited, stance, solved, saturated, world)
 
 
-__all__ = ["MIRRORS", "ControlOutput", "Gains", "Measurement", "TrotController"]
+

@@ -97,6 +97,17 @@ class WalkModel:
             contact=contact,
         )
 
+    def foot_twists(self, data: Any) -> tuple[np.ndarray, np.ndarray]:
+        """For the record only: each foot sphere's centre velocity and angular velocity, world axes, (4, 3) each."""
+        import mujoco
+
+        linear, angular = np.zeros((4, 3)), np.zeros((4, 3))
+        twist = np.zeros(6)
+        for k, body in enumerate(self.feet_body):
+            mujoco.mj_objectVelocity(self.model, data, mujoco.mjtObj.mjOBJ_BODY, int(body), twist, 0)
+            angular[k], linear[k] = twist[:3], twist[3:]
+        return linear, angular
+
     def contact_forces(self, data: Any) -> np.ndarray:
         """For the record only: the world force of the ground on each foot, (4, 3) [N]."""
         import mujoco

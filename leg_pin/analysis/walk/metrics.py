@@ -8,7 +8,8 @@ Every figure is measured over the walk after the start-up (t >= START_S), on the
 * height: the largest deviation of the trunk centre's height from its nominal standing height (the
   MJCF's stance: hips ``nominal_height`` above the ground plus the foot sphere's radius);
 * slip: per stance (a run of samples in which the leg is force-controlled), the largest horizontal
-  travel of the foot over the middle 80 % of the stance, relative to its first sample there;
+  sliding of the foot's contact point over the middle 80 % of the stance (:func:`contact_slip_m`;
+  the foot sphere's centre also rolls, reported beside it);
 * forces: the largest |tau| and the fraction of control steps x cylinders limited to the hydraulic range;
 * a push: no fall, and the mean speed over the period that ends 2 s after the push ends within 5 %.
 """
@@ -20,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...model.mjcf import quadruped_stance_height_m
+from ...model.mjcf import FOOT_RADIUS_M, quadruped_stance_height_m
 from ...model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
 from ...motion.gait import DIRECTIONS
 from .simulate import START_S, WalkResult
@@ -43,7 +44,8 @@ class WalkMetrics:
         mean_speed_m_s: Mean speed along the walking direction [m/s]. commanded_speed_m_s: 2 lambda / T.
         max_roll_deg, max_pitch_deg: Largest |roll|, |pitch| [deg].
         height_error_m: Largest |trunk height - nominal| [m].
-        max_slip_m: Largest stance-foot slip (middle 80 % of a stance) [m].
+        max_slip_m: Largest stance-foot slip: sliding of the contact point (middle 80 % of a stance) [m].
+        max_foot_travel_m: Largest travel of a stance foot's sphere centre, rolling included [m].
         peak_tau_n: Largest |tau| per leg and cylinder, (4, 3) [N].
         saturated_fraction: Fraction of control steps x cylinders at the hydraulic limit.
         recovered_speed_m_s: Mean speed over the period ending PUSH_RECOVERY_S after the push (None: no push).
@@ -57,6 +59,7 @@ class WalkMetrics:
     max_pitch_deg: float
     height_error_m: float
     max_slip_m: float
+    max_foot_travel_m: float
     peak_tau_n: np.ndarray
     saturated_fraction: float
     recovered_speed_m_s: float | None
@@ -111,6 +114,29 @@ def stance_slip_m(t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_
     return worst
 
 
+def contact_slip_m(
+    t: np.ndarray, velocity_m_s: np.ndarray, omega_rad_s: np.ndarray, stance: np.ndarray, t_from_s: float
+) -> float:
+    """Largest sliding of a foot's contact point over the middle 80 % of a stance beginning at or after t_from_s [m].
+
+    The foot is a sphere of radius r fixed to the foot body, which turns with the leg's axis (the
+    foot points along OI): over a stance it rolls, so its centre travels r times the leg's swing
+    angle (13 mm at step 0.3 m) without sliding. The slip is the travel of the material point in
+    contact, the integral of v + omega x (0, 0, -r) (trapezoid rule on the recorded samples).
+
+    Args:
+        t: Instants, (N,) [s].
+        velocity_m_s: Foot sphere centre velocities, world, (N, 4, 3) [m/s].
+        omega_rad_s: Foot angular velocities, world, (N, 4, 3) [rad/s].
+        stance: Stance flags, (N, 4).
+        t_from_s: First instant considered [s].
+    """
+    contact = velocity_m_s + np.cross(omega_rad_s, np.array([0.0, 0.0, -FOOT_RADIUS_M]))
+    steps = 0.5 * (contact[1:] + contact[:-1]) * np.diff(t)[:, None, None]
+    travel = np.concatenate([np.zeros((1,) + contact.shape[1:]), np.cumsum(steps, axis=0)])
+    return stance_slip_m(t, travel, stance, t_from_s)
+
+
 def walk_metrics(result: WalkResult, params: QuadrupedParameters | None = None) -> WalkMetrics:
     """Measure a walk against the targets of its gait class.
 
@@ -143,7 +169,10 @@ def walk_metrics(result: WalkResult, params: QuadrupedParameters | None = None) 
         max_roll_deg=float(rpy[:, 0].max()) if rpy.size else math.nan,
         max_pitch_deg=float(rpy[:, 1].max()) if rpy.size else math.nan,
         height_error_m=float(np.abs(pos[:, 2] - quadruped_stance_height_m(params)).max()) if pos.size else math.nan,
-        max_slip_m=stance_slip_m(result.t, result.foot_position_m, result.stance, START_S),
+        max_slip_m=contact_slip_m(
+            result.t, result.foot_velocity_m_s, result.foot_angular_velocity_rad_s, result.stance, START_S
+        ),
+        max_foot_travel_m=stance_slip_m(result.t, result.foot_position_m, result.stance, START_S),
         peak_tau_n=np.abs(result.tau_n[w]).max(axis=0) if w.any() else np.full((4, 3), math.nan),
         saturated_fraction=result.saturated_fraction,
         recovered_speed_m_s=recovered,

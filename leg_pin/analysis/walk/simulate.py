@@ -21,7 +21,7 @@ import numpy as np
 
 from ...control.controller import TrotController
 from ...dynamics.mujoco_model import MAX_LOOP_GAP_M
-from ...errors import LegPinValueError
+from ...errors import LegPinError, LegPinValueError
 from ...loaders.mujoco import mujoco_from_parameters
 from ...model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
 from ...motion.trot import TrotSpec
@@ -111,7 +111,9 @@ class WalkResult:
         t: Instants, (N,) [s].
         trunk_position_m: (N, 3) [m]. trunk_rpy_rad: roll, pitch, yaw, (N, 3) [rad].
         trunk_velocity_m_s: (N, 3) [m/s] (world). trunk_angular_velocity_rad_s: (N, 3) [rad/s] (trunk axes).
-        foot_position_m: Foot points, world, (N, 4, 3) [m].
+        foot_position_m: Foot points (the contact spheres' centres), world, (N, 4, 3) [m].
+        foot_velocity_m_s, foot_angular_velocity_rad_s: The foot spheres' velocity and angular velocity,
+            world axes, (N, 4, 3) [m/s, rad/s] (record only: the slip of the contact point).
         contact_force_n: Ground force on each foot as MuJoCo computed it (record only), (N, 4, 3) [N].
         stance: Legs under force control, (N, 4).
         lengths_m, rates_m_s, tau_n: Cylinder lengths [m], rates [m/s], forces [N], each (N, 4, 3).
@@ -129,6 +131,8 @@ class WalkResult:
     trunk_velocity_m_s: np.ndarray
     trunk_angular_velocity_rad_s: np.ndarray
     foot_position_m: np.ndarray
+    foot_velocity_m_s: np.ndarray
+    foot_angular_velocity_rad_s: np.ndarray
     contact_force_n: np.ndarray
     stance: np.ndarray
     lengths_m: np.ndarray
@@ -185,7 +189,7 @@ def simulate_walk(
     steps = round((START_S + spec.duration_s) * CONTROL_HZ)
     trunk_body = m.body("trunk").id
     push = spec.push
-    keys = ("t", "pos", "rpy", "vel", "omega", "feet", "contact", "stance", "l", "ld", "tau", "qpos")
+    keys = ("t", "pos", "rpy", "vel", "omega", "feet", "foot_v", "foot_w", "contact", "stance", "l", "ld", "tau", "qpos")
     rec: dict[str, list] = {k: [] for k in keys}
     mujoco.mj_forward(m, d)
     began, control_s, saturated = time.perf_counter(), 0.0, 0
@@ -194,7 +198,11 @@ def simulate_walk(
         t = i / CONTROL_HZ
         meas = walk.measure(d, t)
         tic = time.perf_counter()
-        out = ctl.step(meas)
+        try:
+            out = ctl.step(meas)
+        except LegPinError as exc:  # e.g. a measured foot outside its leg's workspace: the walk has failed
+            fell_at, reason = t, f"the controller stopped: {exc}"
+            break
         control_s += time.perf_counter() - tic
         saturated += int(out.saturated.sum())
         d.ctrl[walk.force.ravel()] = out.tau_n.ravel()
@@ -202,7 +210,7 @@ def simulate_walk(
         if i % per_record == 0:
             for key, value in zip(keys, (t, meas.trunk_position_m, angles, meas.trunk_velocity_m_s,
                                          meas.trunk_angular_velocity_rad_s, d.xpos[walk.feet_body].copy(),
-                                         walk.contact_forces(d), out.stance, meas.lengths_m, meas.rates_m_s,
+                                         *walk.foot_twists(d), walk.contact_forces(d), out.stance, meas.lengths_m, meas.rates_m_s,
                                          out.tau_n, d.qpos.copy()), strict=True):
                 rec[key].append(value)
         reason = _fall(walk, d, meas.trunk_position_m, angles, robot) if i % per_record == 0 else ""
@@ -218,7 +226,8 @@ def simulate_walk(
     arr = {k: np.array(v) for k, v in rec.items()}
     return WalkResult(
         spec=spec, t=arr["t"], trunk_position_m=arr["pos"], trunk_rpy_rad=arr["rpy"], trunk_velocity_m_s=arr["vel"],
-        trunk_angular_velocity_rad_s=arr["omega"], foot_position_m=arr["feet"], contact_force_n=arr["contact"],
+        trunk_angular_velocity_rad_s=arr["omega"], foot_position_m=arr["feet"], foot_velocity_m_s=arr["foot_v"],
+        foot_angular_velocity_rad_s=arr["foot_w"], contact_force_n=arr["contact"],
         stance=arr["stance"], lengths_m=arr["l"], rates_m_s=arr["ld"], tau_n=arr["tau"], qpos=arr["qpos"],
         saturated_fraction=saturated / (12.0 * ctl.steps) if ctl.steps else 0.0,
         qp_solves=ctl.qp.solves, qp_fallbacks=ctl.qp.fallbacks, fell_at_s=fell_at, fall_reason=reason,

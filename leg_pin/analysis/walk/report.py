@@ -1,0 +1,224 @@
+"""What the walk shows: targets, peak cylinder forces and the energy index beside the quasi-static trot.
+
+Energy index (paper eq. 107-108) of the simulated walk: PE = sum over the twelve cylinders of the
+integral of |tau l_dot| over the measured walk (hydraulic cylinders do not recover energy),
+eta = PE / (m g L1) with L1 the distance the trunk actually travelled over the same time (per period:
+both scale alike). Beside it, the quasi-static whole-robot inverse dynamics of the same trot
+(:func:`leg_pin.quadruped.dynamics.trot_dynamics`, trunk carried without slipping, L1 = 2 lambda
+per period, the distance that trot travels) — the numbers ``leg-pin quadruped`` reports.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..._atomic import save_figure, write_atomic
+from ...model.description import ACTUATED_JOINTS
+from ...model.quadruped_description import LEG_NAMES, QuadrupedParameters, load_quadruped_parameters
+from ...motion.gait import DIRECTIONS
+from .metrics import WalkMetrics, walk_metrics
+from .simulate import START_S, WalkResult
+
+#: Cylinder names of the CSV columns.
+CYLINDER_NAMES = tuple(c.split("_")[-1] for c in ACTUATED_JOINTS)
+
+
+@dataclass(frozen=True)
+class WalkReport:
+    """A walk measured against its targets and set beside the quasi-static trot.
+
+    Attributes:
+        result: The simulated walk.
+        metrics: Its targets.
+        eta: Energy index of the walk (|tau l_dot|, L1 travelled).
+        eta_quasi_static: The quasi-static trot's (None when not computed).
+        peak_quasi_static_n: Its peak |tau| per leg and cylinder, (4, 3) [N] (None when not computed).
+    """
+
+    result: WalkResult
+    metrics: WalkMetrics
+    eta: float
+    eta_quasi_static: float | None
+    peak_quasi_static_n: np.ndarray | None
+
+
+def energy_index(result: WalkResult, weight_n: float) -> float:
+    """eta = PE / (m g L1) of the measured walk (NaN if it travelled nothing).
+
+    Args:
+        result: The simulated walk.
+        weight_n: m g [N].
+    """
+    w = result.t >= START_S - 1e-9
+    t = result.t[w]
+    if t.size < 2:
+        return math.nan
+    power = np.abs(result.tau_n[w] * result.rates_m_s[w]).sum(axis=(1, 2))
+    pe = float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(t)))
+    axis = DIRECTIONS[result.spec.trot.direction]
+    distance = float(abs(result.trunk_position_m[w][-1, axis] - result.trunk_position_m[w][0, axis]))
+    return pe / (weight_n * distance) if distance > 0 else math.nan
+
+
+def walk_report(result: WalkResult, params: QuadrupedParameters | None = None, quasi_static: bool = True) -> WalkReport:
+    """Measure the walk and run the quasi-static trot beside it.
+
+    Args:
+        result: The simulated walk.
+        params: Quadruped parameters (default: the packaged ones).
+        quasi_static: Also run the whole-robot inverse dynamics of the same trot.
+    """
+    params = params or load_quadruped_parameters()
+    eta_qs, peak_qs = None, None
+    if quasi_static:
+        from ...model.quadruped import quadruped_from_parameters
+        from ...quadruped.dynamics import QuadrupedDynamics, trot_dynamics
+
+        qs = trot_dynamics(result.spec.trot, QuadrupedDynamics(quadruped_from_parameters(params)))
+        eta_qs = float(qs.leg_abs_J.sum() / (params.robot_weight * qs.distance_per_period_m))
+        peak_qs = np.asarray(qs.peak_tau_n)
+    weight = params.total_mass * params.leg.gravity
+    return WalkReport(result, walk_metrics(result, params), energy_index(result, weight), eta_qs, peak_qs)
+
+
+def report_summary(report: WalkReport) -> dict[str, Any]:
+    """The report as a JSON-ready dictionary (SI units)."""
+    r, m = report.result, report.metrics
+    s = r.spec
+    out: dict[str, Any] = {
+        "trot": {"direction": s.trot.direction, "step_m": s.trot.step_m, "lift_m": s.trot.lift_m,
+                 "period_s": s.trot.period_s},
+        "duration_s": s.duration_s,
+        "push": None if s.push is None else {"force_n": s.push.force_n, "duration_s": s.push.duration_s,
+                                             "start_s": s.push.start_s, "impulse_n_s": s.push.impulse_n_s},
+        "fell_at_s": r.fell_at_s,
+        "fall_reason": r.fall_reason,
+        "measured_s": m.duration_s,
+        "mean_speed_m_s": m.mean_speed_m_s,
+        "commanded_speed_m_s": m.commanded_speed_m_s,
+        "speed_error": m.speed_error,
+        "max_roll_deg": m.max_roll_deg,
+        "max_pitch_deg": m.max_pitch_deg,
+        "height_error_m": m.height_error_m,
+        "max_slip_m": m.max_slip_m,
+        "max_foot_travel_m": m.max_foot_travel_m,
+        "peak_tau_n": {leg: dict(zip(CYLINDER_NAMES, m.peak_tau_n[k].tolist(), strict=True))
+                       for k, leg in enumerate(LEG_NAMES)},
+        "saturated_fraction": m.saturated_fraction,
+        "recovered_speed_m_s": m.recovered_speed_m_s,
+        "qp_solves": r.qp_solves,
+        "qp_fallbacks": r.qp_fallbacks,
+        "eta": report.eta,
+        "eta_quasi_static": report.eta_quasi_static,
+        "peak_quasi_static_n": None if report.peak_quasi_static_n is None else float(report.peak_quasi_static_n.max()),
+        "control_step_us": 1e6 * r.control_s / max(r.control_steps, 1),
+        "wall_s": r.wall_s,
+        "checks": m.checks(),
+        "met": m.met,
+    }
+    return out
+
+
+def report_text(report: WalkReport) -> str:
+    """The report as text: targets (met or missed), forces and energy beside the quasi-static trot."""
+    r, m = report.result, report.metrics
+    s = r.spec
+    speed, tilt, height, slip, sat = m.targets
+    checks = m.checks()
+    mark = {True: "met", False: "MISSED"}
+    lines = [
+        f"walk in MuJoCo: {s.trot.direction}, step {s.trot.step_m:g} m, lift {s.trot.lift_m:g} m, period "
+        f"{s.trot.period_s:g} s; start-up {START_S:g} s, then {m.duration_s:.2f} s measured (wall {r.wall_s:.1f} s)",
+    ]
+    if s.push is not None:
+        lines.append(f"  push: {s.push.force_n:g} N sideways for {s.push.duration_s:g} s at {s.push.start_s:g} s "
+                     f"({s.push.impulse_n_s:g} N s)")
+    if r.fell_at_s is not None:
+        lines.append(f"  FELL at t = {r.fell_at_s:.3f} s: {r.fall_reason}")
+    lines += [
+        f"  mean speed {m.mean_speed_m_s:.4f} m/s vs commanded {m.commanded_speed_m_s:.4f} m/s "
+        f"({100 * m.speed_error:.2f} %, target <= {100 * speed:g} %): {mark[checks['speed']]}",
+        f"  |roll| <= {m.max_roll_deg:.3f} deg, |pitch| <= {m.max_pitch_deg:.3f} deg (target <= {tilt:g} deg): "
+        f"{mark[checks['attitude']]}",
+        f"  trunk height within {1e3 * m.height_error_m:.2f} mm of nominal (target {1e3 * height:g} mm): "
+        f"{mark[checks['height']]}",
+        f"  stance-foot slip (contact point, middle 80 %) <= {1e3 * m.max_slip_m:.2f} mm (target {1e3 * slip:g} mm): "
+        f"{mark[checks['slip']]}; foot centre travel, rolling included: {1e3 * m.max_foot_travel_m:.2f} mm",
+        f"  cylinder forces: peak {m.peak_tau_n.max():.0f} N, at the hydraulic limit {100 * m.saturated_fraction:.3f} "
+        f"% of the time (target <= {100 * sat:g} %): {mark[checks['forces']]}",
+        f"  QP: {r.qp_solves} solved by ProxQP, {r.qp_fallbacks} fallbacks (static share)",
+        f"  control step {1e6 * r.control_s / max(r.control_steps, 1):.0f} us (mean of {r.control_steps})",
+    ]
+    if m.recovered_speed_m_s is not None:
+        lines.append(f"  speed over the period ending 2 s after the push: {m.recovered_speed_m_s:.4f} m/s: "
+                     f"{mark[checks['push recovery']]}")
+    qs = report.peak_quasi_static_n
+    lines.append("  peak |tau| [N], walk vs quasi-static whole-robot inverse dynamics of the same trot:")
+    for k, leg in enumerate(LEG_NAMES):
+        cells = ", ".join(
+            f"{c} {m.peak_tau_n[k, j]:8.1f}" + ("" if qs is None else f" vs {qs[k, j]:8.1f}")
+            for j, c in enumerate(CYLINDER_NAMES)
+        )
+        lines.append(f"    {leg}: {cells}")
+    eta_qs = "" if report.eta_quasi_static is None else f" vs quasi-static {report.eta_quasi_static:.4f}"
+    lines.append(f"  energy index eta (|tau l_dot|, L1 travelled) {report.eta:.4f}{eta_qs}")
+    lines.append(f"  targets: {'all met' if m.met else 'missed: ' + ', '.join(k for k, v in checks.items() if not v)}")
+    return "\n".join(lines)
+
+
+def csv_text(result: WalkResult) -> str:
+    """The recorded walk as CSV (SI units; contact forces as MuJoCo computed them, for the record)."""
+    cols = ["t", "trunk_x", "trunk_y", "trunk_z", "trunk_roll", "trunk_pitch", "trunk_yaw",
+            "trunk_vx", "trunk_vy", "trunk_vz", "trunk_wx", "trunk_wy", "trunk_wz"]
+    parts = [result.t[:, None], result.trunk_position_m, result.trunk_rpy_rad, result.trunk_velocity_m_s,
+             result.trunk_angular_velocity_rad_s]
+    for k, leg in enumerate(LEG_NAMES):
+        cols += [f"foot_{leg}_{a}" for a in "xyz"] + [f"contact_{leg}_f{a}" for a in "xyz"] + [f"stance_{leg}"]
+        parts += [result.foot_position_m[:, k], result.contact_force_n[:, k], result.stance[:, k, None].astype(float)]
+    for k, leg in enumerate(LEG_NAMES):
+        for j, c in enumerate(CYLINDER_NAMES):
+            cols += [f"length_{leg}_{c}", f"rate_{leg}_{c}", f"tau_{leg}_{c}", f"power_{leg}_{c}"]
+            l, v, f = result.lengths_m[:, k, j], result.rates_m_s[:, k, j], result.tau_n[:, k, j]
+            parts.append(np.stack([l, v, f, f * v], axis=1))
+    table = np.concatenate(parts, axis=1)
+    rows = [",".join(cols)] + [",".join(f"{x:.9g}" for x in row) for row in table]
+    return "\n".join(rows) + "\n"
+
+
+def write_csv(result: WalkResult, path: Path) -> Path:
+    """Write :func:`csv_text` atomically; returns the path."""
+    write_atomic(path, csv_text(result))
+    return path
+
+
+def write_figure(report: WalkReport, path: Path) -> Path:
+    """Trunk path, attitude and cylinder forces, as a PNG written atomically; returns the path."""
+    from matplotlib.figure import Figure
+
+    r = report.result
+    fig = Figure(figsize=(10, 9))
+    ax_path, ax_att, ax_tau = fig.subplots(3, 1)
+    ax_path.plot(r.trunk_position_m[:, 0], r.trunk_position_m[:, 1], label="trunk")
+    for k, leg in enumerate(LEG_NAMES):
+        st = r.stance[:, k]
+        ax_path.plot(r.foot_position_m[st, k, 0], r.foot_position_m[st, k, 1], ".", ms=1, label=f"{leg} stance")
+    ax_path.set(xlabel="x [m]", ylabel="y [m]", title="trunk path and stance feet (world)")
+    ax_path.legend(fontsize=7, ncol=5)
+    for i, name in enumerate(("roll", "pitch", "yaw")):
+        ax_att.plot(r.t, np.degrees(r.trunk_rpy_rad[:, i]), label=name)
+    ax_att.axvline(START_S, color="k", lw=0.5)
+    ax_att.set(xlabel="t [s]", ylabel="[deg]", title="trunk attitude")
+    ax_att.legend(fontsize=7)
+    for k, leg in enumerate(LEG_NAMES):
+        for j, c in enumerate(CYLINDER_NAMES):
+            ax_tau.plot(r.t, 1e-3 * r.tau_n[:, k, j], lw=0.6, label=f"{leg} {c}")
+    ax_tau.set(xlabel="t [s]", ylabel="[kN]", title="cylinder forces")
+    ax_tau.legend(fontsize=6, ncol=6)
+    fig.tight_layout()
+    save_figure(fig, path)
+    return path

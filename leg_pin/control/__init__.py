@@ -1,0 +1,28 @@
+"""Balance control of the quadruped's trot: schedule, leg maps, stance-force QP, swing legs (no MuJoCo here)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from .._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .controller import ControlOutput, Gains, Measurement, TrotController
+    from .leg_maps import LegMaps
+    from .schedule import TrotSchedule
+    from .stance_qp import QPSettings, StanceQP
+
+#: Public name -> submodule that defines it.
+_EXPORTS = {
+    "ControlOutput": "controller",
+    "Gains": "controller",
+    "LegMaps": "leg_maps",
+    "Measurement": "controller",
+    "QPSettings": "stance_qp",
+    "StanceQP": "stance_qp",
+    "TrotController": "controller",
+    "TrotSchedule": "schedule",
+}
+
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
