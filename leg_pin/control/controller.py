@@ -75,16 +75,17 @@ class Gains:
     """Feedback gains.
 
     Attributes:
-        position: Centre-of-mass position gains (x, y, z) [1/s^2] (times the mass: N/m).
-        velocity: Its velocity gains [1/s].
+        position: Centre-of-mass position gains along the walking direction, across it, vertical [1/s^2]
+            (times the mass: N/m).
+        velocity: Its velocity gains, same axes [1/s].
         orientation: Orientation gains (roll, pitch, yaw) [1/s^2] (times the inertia: N m/rad).
         angular_velocity: Angular-velocity gains [1/s].
         swing_kp_n_m: Swing legs' cylinder stiffness [N/m].
         swing_kd_n_s_m: Swing legs' cylinder damping [N s/m].
     """
 
-    position: tuple[float, float, float] = (100.0, 100.0, 400.0)
-    velocity: tuple[float, float, float] = (20.0, 20.0, 40.0)
+    position: tuple[float, float, float] = (50.0, 10.0, 400.0)
+    velocity: tuple[float, float, float] = (10.0, 3.0, 40.0)
     orientation: tuple[float, float, float] = (1000.0, 1000.0, 100.0)
     angular_velocity: tuple[float, float, float] = (60.0, 60.0, 20.0)
     swing_kp_n_m: float = 1.0e6
@@ -163,10 +164,13 @@ class TrotController:
         self.hips_m = np.stack([params.hip_position(leg) for leg in LEG_NAMES])
         self.speed_m_s = 2.0 * trot.step_m / trot.period_s
         self.axis = np.eye(3)[DIRECTIONS[trot.direction]]
+        #: Rows: along the walking direction, across it (horizontal), vertical (world axes).
+        self.walk_frame = np.stack([self.axis, np.cross([0.0, 0.0, 1.0], self.axis), [0.0, 0.0, 1.0]])
         stance = np.tile([0.0, 0.0, -params.leg.nominal_height], (4, 1))
         self._jacobian = self.maps.evaluate(stance, 0 * stance, 0 * stance).jacobian
         self._memory = _SwingMemory()
         self._origin_m: np.ndarray | None = None
+        self._com_error_m = np.zeros(3)
         self.saturation_count = 0
         self.workspace_holds = 0
         self.steps = 0
@@ -181,13 +185,23 @@ class TrotController:
             return self.axis * self.speed_m_s * u * u / (2.0 * r), self.axis * self.speed_m_s * u / r
         return self.axis * self.speed_m_s * (u - 0.5 * r), self.axis * self.speed_m_s
 
-    def _wrench(self, m: Measurement, com_m: np.ndarray, omega_w: np.ndarray) -> np.ndarray:
-        g = self.gains
+    def _track(self, m: Measurement, com_m: np.ndarray) -> None:
+        """Commanded centre-of-mass position (from where it stood at the first step) and its error."""
         if self._origin_m is None:
             self._origin_m = com_m.copy()
-        offset, v_cmd = self.command(m.t_s)
-        target = self._origin_m + offset
-        acc = np.asarray(g.position) * (target - com_m) + np.asarray(g.velocity) * (v_cmd - m.trunk_velocity_m_s)
+        offset, _ = self.command(m.t_s)
+        self._com_error_m = com_m - (self._origin_m + offset)
+
+    def _wrench(self, m: Measurement, com_m: np.ndarray, omega_w: np.ndarray) -> np.ndarray:
+        """Desired ground wrench on the robot (force [N], moment about the centre of mass [N m]), world."""
+        g = self.gains
+        _, v_cmd = self.command(m.t_s)
+        target = com_m - self._com_error_m
+        frame = self.walk_frame
+        acc = frame.T @ (
+            np.asarray(g.position) * (frame @ (target - com_m))
+            + np.asarray(g.velocity) * (frame @ (v_cmd - m.trunk_velocity_m_s))
+        )
         force = self.body.mass_kg * (acc + np.array([0.0, 0.0, self.params.leg.gravity]))
         alpha = np.asarray(g.orientation) * _rotation_error(m.trunk_rotation) - np.asarray(g.angular_velocity) * omega_w
         inertia_w = m.trunk_rotation @ self.body.inertia_kg_m2 @ m.trunk_rotation.T
@@ -219,7 +233,8 @@ class TrotController:
                 since = float(phase.phase_time_s[k])
                 mem.hold_xy_m[k] = foothold(
                     hip_w, m.trunk_velocity_m_s, v_cmd, swing_s - since, self.schedule.stance_s,
-                    rot @ self.body.com_m, self.swing.raibert_gain_s,
+                    rot @ self.body.com_m, self.swing.raibert_gain_s, np.asarray(self.swing.foothold_limit_m),
+                    self._com_error_m, self.swing.position_gain,
                 )
             target = swing_target(
                 mem.start_m[k], mem.hold_xy_m[k], FOOT_RADIUS_M, self.trot.lift_m, since, swing_s, self.swing
@@ -248,6 +263,8 @@ class TrotController:
         contact = np.asarray(m.contact, dtype=bool)
         stance = phase.stance & contact
         swing = ~stance
+        com = m.trunk_position_m + rot @ self.body.com_m
+        self._track(m, com)
         targets, world = self._swing_targets(m, feet_w, phase, swing, omega_w)
         self._memory.was_stance = stance.copy()
         p = np.where(swing[:, None], targets[:, 0], legs.foot_m)
@@ -265,7 +282,6 @@ class TrotController:
         tau = dyn.tau0_n.copy()
         solved = True
         if stance.any():
-            com = m.trunk_position_m + rot @ self.body.com_m
             statics_w = dyn.statics[stance] @ rot.T
             result = self.qp.solve(feet_w[stance] - com, self._wrench(m, com, omega_w), dyn.tau0_n[stance], statics_w)
             tau[stance] += np.einsum("kij,kj->ki", statics_w, result.forces_n)

@@ -1,9 +1,9 @@
 """Swing legs: a foothold from the trunk's velocity (Raibert), the paper's foot path to it.
 
 Foothold (world, horizontal): the hip's position at touchdown, predicted with the trunk's measured
-velocity, plus half the stance's travel v T_stance / 2 (so that the stance is centred under the
+velocity, plus half the stance's travel v_cmd T_stance / 2 (so that the stance is centred under the
 hip), plus k (v - v_cmd) (Raibert's velocity feedback: a trunk that runs ahead steps further out),
-plus the offset of the robot's centre of mass from the trunk centre (so that each diagonal's
+plus a shift with the centre of mass's position error across, plus the offset of the robot's centre of mass from the trunk centre (so that each diagonal's
 support line passes under it), v in the world frame.
 
 Path (world): from the lift-off point to the foothold with the paper's profiles: horizontal eq. 105
@@ -27,14 +27,24 @@ class SwingSettings:
     """Foothold rule and swing path.
 
     Attributes:
-        raibert_gain_s: k of the velocity feedback k (v - v_cmd) [s].
+        raibert_gain_s: k of the velocity feedback k (v - v_cmd) along world x and y [s]. Across the
+            diagonal support line a foothold shifted by dy changes the lateral velocity by about
+            (g / h) (2 / sqrt(5)) dy T_stance over a stance (the inverted pendulum about the line), so
+            k_y ~ 0.18 s would cancel a lateral velocity in one stance; k_y = 0.15 s stays below it.
+        position_gain: Foothold shift per metre of centre-of-mass position error, world x and y [m/m]
+            (a trunk right of its course steps right to be pushed back left).
+        foothold_limit_m: Largest |x|, |y| of a foothold from its hip [m] (the workspace at the nominal
+            height: |x| < 0.61 m, |y| < 0.21 m, the hip roll limit of 15 deg).
         touchdown_depth_m: Touchdown target below the ground contact height [m].
         descend_m_s: Descent speed of a foot the schedule puts in stance before it touches [m/s].
     """
 
-    raibert_gain_s: float = 0.1
-    touchdown_depth_m: float = 0.005
+    raibert_gain_s: tuple[float, float] = (0.35, 0.15)
+    position_gain: tuple[float, float] = (0.0, 0.2)
+    foothold_limit_m: tuple[float, float] = (0.45, 0.12)
+    touchdown_depth_m: float = 0.02
     descend_m_s: float = 0.3
+
 
 
 @dataclass(frozen=True)
@@ -59,7 +69,10 @@ def foothold(
     remaining_s: float,
     stance_s: float,
     offset_m: np.ndarray,
-    gain_s: float,
+    gain_s: tuple[float, float],
+    limit_m: np.ndarray,
+    position_error_m: np.ndarray,
+    position_gain: tuple[float, float],
 ) -> np.ndarray:
     """Raibert's foothold, world horizontal components (x, y) [m].
 
@@ -70,10 +83,16 @@ def foothold(
         remaining_s: Time left until touchdown [s].
         stance_s: Stance duration [s].
         offset_m: Offset of the centre of mass from the trunk centre, world axes, (3,) [m].
-        gain_s: Raibert gain k [s].
+        gain_s: Raibert gains k along world x and y [s].
+        limit_m: Largest |x|, |y| of the foothold from the predicted hip (inside the leg's workspace), (2,) [m].
+        position_error_m: Centre of mass minus its commanded position, world, (3,) [m].
+        position_gain: Gains of the position error along world x and y [m/m].
     """
     v, vc = velocity_m_s[:2], command_m_s[:2]
-    return hip_world_m[:2] + v * max(remaining_s, 0.0) + 0.5 * stance_s * v + gain_s * (v - vc) + offset_m[:2]
+    hip = hip_world_m[:2] + v * max(remaining_s, 0.0)
+    step = 0.5 * stance_s * vc + np.asarray(gain_s) * (v - vc) + np.asarray(position_gain) * position_error_m[:2]
+    step = np.clip(step + offset_m[:2], -limit_m, limit_m)
+    return hip + step
 
 
 def swing_target(

@@ -35,7 +35,7 @@ RECORD_HZ = 200.0
 #: commanded speed ramped up over RAMP_S.
 START_S = 2.0
 TROT_START_S = 0.3
-RAMP_S = 1.0
+RAMP_S = 1.5
 #: Longest measured walk [s] (the quadruped simulates at roughly 1/3 to 1/2 of real time).
 MAX_DURATION_S = 60.0
 #: A fall: trunk centre below this height [m], or roll or pitch beyond this angle [rad].
