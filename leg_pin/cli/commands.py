@@ -27,4 +27,5 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "mujoco-quadruped": ("leg_pin.cli.mujoco_quadruped", "the quadruped standing in MuJoCo, then a servoed trot"),
     "bench": ("leg_pin.cli.bench", "benchmarks measured side by side in one run"),
     "design": ("leg_pin.cli.design", "multi-objective design of the leg (NSGA-II), local pool or Dask cluster"),
+    "walk": ("leg_pin.cli.walk", "the quadruped trots in MuJoCo under a balance controller (force control, QP)"),
 }

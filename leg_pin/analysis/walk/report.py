@@ -21,9 +21,12 @@ from ..._atomic import save_figure, write_atomic
 from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES, QuadrupedParameters, load_quadruped_parameters
 from ...motion.gait import DIRECTIONS
+from ...quadruped.mujoco_stand import TrotResult
 from .metrics import WalkMetrics, walk_metrics
 from .simulate import START_S, WalkResult
 
+#: Frames per second of the viewer page.
+VIEWER_FPS = 25.0
 #: Cylinder names of the CSV columns.
 CYLINDER_NAMES = tuple(c.split("_")[-1] for c in ACTUATED_JOINTS)
 
@@ -45,6 +48,22 @@ class WalkReport:
     eta: float
     eta_quasi_static: float | None
     peak_quasi_static_n: np.ndarray | None
+
+    def as_trot_result(self, fps: float = VIEWER_FPS) -> TrotResult:
+        """The walk as a MuJoCo trot of :mod:`leg_pin.quadruped.mujoco_stand` (for its viewer page), at ``fps``.
+
+        Args:
+            fps: Frames per second kept [1/s].
+        """
+        r = self.result
+        every = max(1, round(1.0 / (fps * float(np.median(np.diff(r.t))))))
+        k = slice(None, None, every)
+        peaks = self.peak_quasi_static_n if self.peak_quasi_static_n is not None else np.full((4, 3), np.nan)
+        return TrotResult(
+            trot=r.spec.trot, t=r.t[k], trunk_position_m=r.trunk_position_m[k], trunk_rpy_rad=r.trunk_rpy_rad[k],
+            foot_position_m=r.foot_position_m[k], contact_force_n=r.contact_force_n[k], stance=r.stance[k],
+            tau=r.tau_n[k], qpos=r.qpos[k], peak_inverse_dynamics_n=peaks, wall_s=r.wall_s,
+        )
 
 
 def energy_index(result: WalkResult, weight_n: float) -> float:
@@ -121,7 +140,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "checks": m.checks(),
         "met": m.met,
     }
-    return out
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()}
 
 
 def report_text(report: WalkReport) -> str:
