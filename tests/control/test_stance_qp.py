@@ -1,0 +1,77 @@
+"""The stance QP: forces inside the friction pyramids, a feasible wrench reproduced, an infeasible QP's fallback."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from helpers import assert_close
+
+from leg_pin.control.leg_maps import TAU_MAX_N, TAU_MIN_N, LegMaps
+from leg_pin.control.stance_qp import QPSettings, StanceQP, wrench_matrix
+from leg_pin.model.quadruped_description import load_quadruped_parameters
+
+WEIGHT_N = 2400.0
+#: Four stance feet relative to the centre of mass (world) [m], and the diagonal pair lf + rh.
+FEET = np.array([[0.5, 0.25, -0.85], [0.5, -0.25, -0.85], [-0.5, 0.25, -0.85], [-0.5, -0.25, -0.85]])
+
+
+@pytest.fixture(scope="module")
+def legs():
+    maps = LegMaps(load_quadruped_parameters())
+    hip_feet = np.tile([0.0, 0.0, -0.8], (4, 1))
+    return maps.evaluate(hip_feet, 0 * hip_feet, 0 * hip_feet)
+
+
+def _pyramid_ok(forces, mu, tol=1e-6):
+    return bool(np.all(np.abs(forces[:, :2]) <= mu * forces[:, 2:3] + tol))
+
+
+@pytest.mark.parametrize("feet", [slice(None), [0, 3]], ids=["four feet", "diagonal pair"])
+def test_feasible_wrench_is_reproduced_inside_the_pyramids(legs, feet):
+    qp = StanceQP(WEIGHT_N)
+    r = FEET[feet]
+    n = len(r)
+    # a wrench made by known forces well inside every constraint
+    rng = np.random.default_rng(3)
+    truth = np.column_stack([rng.uniform(-80, 80, n), rng.uniform(-80, 80, n), rng.uniform(900, 1300, n)])
+    if n == 2:  # no internal force along the pair's line: the minimum-norm solution is unique
+        a = wrench_matrix(r)
+        truth = (np.linalg.pinv(a) @ (a @ truth.ravel())).reshape(n, 3)
+    wrench = wrench_matrix(r) @ truth.ravel()
+    result = qp.solve(r, wrench, legs.tau0_n[feet], legs.statics[feet])
+    assert result.solved and qp.fallbacks == 0
+    assert_close(result.wrench, wrench, rtol=1e-6, what="wrench of the QP's forces")
+    assert _pyramid_ok(result.forces_n, qp.settings.friction)
+    tau = legs.tau0_n[feet] + np.einsum("kij,kj->ki", legs.statics[feet], result.forces_n)
+    assert np.all(tau <= qp.settings.tau_margin * TAU_MAX_N + 1e-3)
+    assert np.all(tau >= qp.settings.tau_margin * TAU_MIN_N - 1e-3)
+
+
+def test_tangential_demand_beyond_friction_stays_in_the_pyramids(legs):
+    qp = StanceQP(WEIGHT_N)
+    wrench = np.array([3000.0, -2000.0, WEIGHT_N, 0.0, 0.0, 0.0])  # more than mu m g sideways
+    result = qp.solve(FEET, wrench, legs.tau0_n, legs.statics)
+    assert result.solved
+    assert _pyramid_ok(result.forces_n, qp.settings.friction)
+    assert np.all(result.forces_n[:, 2] >= qp.settings.fz_min_n - 1e-6)
+    assert np.all(result.forces_n[:, 2] <= qp.settings.fz_max_n + 1e-6)
+
+
+def test_cylinder_limits_bound_the_forces(legs):
+    qp = StanceQP(WEIGHT_N, QPSettings(fz_max_n=1e5))
+    wrench = np.array([0.0, 0.0, 40 * WEIGHT_N, 0.0, 0.0, 0.0])  # far beyond what the cylinders push
+    result = qp.solve(FEET, wrench, legs.tau0_n, legs.statics)
+    assert result.solved
+    tau = legs.tau0_n + np.einsum("kij,kj->ki", legs.statics, result.forces_n)
+    assert tau.max() <= qp.settings.tau_margin * TAU_MAX_N + 1e-3
+    assert tau.max() >= 0.99 * qp.settings.tau_margin * TAU_MAX_N  # the binding limit is the cylinder's
+
+
+def test_infeasible_qp_falls_back_to_the_static_share_and_counts(legs):
+    qp = StanceQP(WEIGHT_N)
+    tau0 = legs.tau0_n.copy()
+    tau0[1, 0] = 2.0 * TAU_MAX_N  # a leg whose own dynamics already need twice what its upper cylinder gives
+    result = qp.solve(FEET, np.array([0.0, 0.0, WEIGHT_N, 0.0, 0.0, 0.0]), tau0, legs.statics)
+    assert not result.solved
+    assert qp.fallbacks == 1 and qp.solves == 1
+    assert_close(result.forces_n, np.tile([0.0, 0.0, WEIGHT_N / 4], (4, 1)), atol=0.0, what="fallback forces")
