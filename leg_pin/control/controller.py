@@ -84,8 +84,8 @@ class Gains:
         swing_kd_n_s_m: Swing legs' cylinder damping [N s/m].
     """
 
-    position: tuple[float, float, float] = (50.0, 10.0, 400.0)
-    velocity: tuple[float, float, float] = (10.0, 3.0, 40.0)
+    position: tuple[float, float, float] = (10.0, 10.0, 400.0)
+    velocity: tuple[float, float, float] = (3.0, 3.0, 40.0)
     orientation: tuple[float, float, float] = (1000.0, 1000.0, 100.0)
     angular_velocity: tuple[float, float, float] = (60.0, 60.0, 20.0)
     swing_kp_n_m: float = 1.0e6
@@ -214,36 +214,34 @@ class TrotController:
         without contact keeps descending: at the end of its path (late touchdown) or where it is
         (contact lost in stance).
         """
-        rot = m.trunk_rotation
-        mem = self._memory
-        _, v_cmd = self.command(m.t_s)
-        swing_s = self.schedule.swing_s
+        rot, mem, swing_s = m.trunk_rotation, self._memory, self.schedule.swing_s
         targets = np.full((4, 3, 3), np.nan)
         world = np.full((4, 3), np.nan)
-        for k in np.flatnonzero(swing):
-            hip_w = m.trunk_position_m + rot @ self.hips_m[k]
-            if mem.was_stance[k]:
-                mem.start_m[k] = feet_w[k]
-                mem.hold_xy_m[k] = feet_w[k, :2]
-            if phase.stance[k]:
-                since = swing_s + (float(phase.phase_time_s[k]) if np.isfinite(phase.phase_duration_s[k]) else 0.0)
-                if mem.was_stance[k]:
-                    since = swing_s
-            else:
-                since = float(phase.phase_time_s[k])
-                mem.hold_xy_m[k] = foothold(
-                    hip_w, m.trunk_velocity_m_s, v_cmd, swing_s - since, self.schedule.stance_s,
-                    rot @ self.body.com_m, self.swing.raibert_gain_s, np.asarray(self.swing.foothold_limit_m),
-                    self._com_error_m, self.swing.position_gain,
-                )
-            target = swing_target(
-                mem.start_m[k], mem.hold_xy_m[k], FOOT_RADIUS_M, self.trot.lift_m, since, swing_s, self.swing
+        legs = np.flatnonzero(swing)
+        if legs.size == 0:
+            return targets, world
+        lifted = mem.was_stance[legs]
+        mem.start_m[legs[lifted]] = feet_w[legs[lifted]]
+        mem.hold_xy_m[legs[lifted]] = feet_w[legs[lifted], :2]
+        hips_w = (rot @ self.hips_m[legs].T).T
+        scheduled = phase.stance[legs]
+        timed = np.where(np.isfinite(phase.phase_duration_s[legs]), phase.phase_time_s[legs], 0.0)
+        since = np.where(scheduled, swing_s + np.where(lifted, 0.0, timed), phase.phase_time_s[legs])
+        moving = legs[~scheduled]
+        if moving.size:
+            _, v_cmd = self.command(m.t_s)
+            mem.hold_xy_m[moving] = foothold(
+                m.trunk_position_m + hips_w[~scheduled], m.trunk_velocity_m_s, v_cmd, swing_s - since[~scheduled],
+                self.schedule.stance_s, rot @ self.body.com_m, self.swing, self._com_error_m,
             )
-            hip_velocity = m.trunk_velocity_m_s + np.cross(omega_w, rot @ self.hips_m[k])
-            targets[k, 0] = rot.T @ (target.position_m - hip_w)
-            targets[k, 1] = rot.T @ (target.velocity_m_s - hip_velocity)
-            targets[k, 2] = rot.T @ target.acceleration_m_s2
-            world[k] = target.position_m
+        target = swing_target(
+            mem.start_m[legs], mem.hold_xy_m[legs], FOOT_RADIUS_M, self.trot.lift_m, since, swing_s, self.swing
+        )
+        hip_velocity = m.trunk_velocity_m_s + np.cross(omega_w, hips_w)
+        targets[legs, 0] = (target.position_m - m.trunk_position_m - hips_w) @ rot
+        targets[legs, 1] = (target.velocity_m_s - hip_velocity) @ rot
+        targets[legs, 2] = target.acceleration_m_s2 @ rot
+        world[legs] = target.position_m
         return targets, world
 
     def step(self, m: Measurement) -> ControlOutput:

@@ -23,6 +23,7 @@ vertically, no tangential force. Every fallback is counted (:attr:`StanceQP.fall
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -52,8 +53,8 @@ class QPSettings:
     moment_weight: float = 20.0
     regularisation: float = 1e-6
     tau_margin: float = 0.95
-    eps_abs: float = 1e-9
-    max_iter: int = 200
+    eps_abs: float = 1e-7
+    max_iter: int = 1000
 
 
 @dataclass(frozen=True)
@@ -71,23 +72,22 @@ class QPResult:
     wrench: np.ndarray
 
 
-def _skew(r: np.ndarray) -> np.ndarray:
-    x, y, z = r
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-
-
 def wrench_matrix(feet_from_com_m: np.ndarray) -> np.ndarray:
     """A: the trunk wrench (force, moment about the centre of mass) of the feet's forces, (6, 3 n).
 
     Args:
         feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
     """
-    n = feet_from_com_m.shape[0]
-    a = np.zeros((6, 3 * n))
-    for i, r in enumerate(feet_from_com_m):
-        a[:3, 3 * i : 3 * i + 3] = np.eye(3)
-        a[3:, 3 * i : 3 * i + 3] = _skew(r)
-    return a
+    r = np.asarray(feet_from_com_m, dtype=float)
+    n = r.shape[0]
+    a = np.zeros((6, n, 3))
+    a[[0, 1, 2], :, [0, 1, 2]] = 1.0
+    x, y, z = r.T
+    # moment rows: r x f = [[0, -z, y], [z, 0, -x], [-y, x, 0]] f
+    a[3, :, 1], a[3, :, 2] = -z, y
+    a[4, :, 0], a[4, :, 2] = z, -x
+    a[5, :, 0], a[5, :, 1] = -y, x
+    return a.reshape(6, 3 * n)
 
 
 class StanceQP:
@@ -104,7 +104,7 @@ class StanceQP:
         self.settings = settings or QPSettings()
         self.solves = 0
         self.fallbacks = 0
-        self._solvers: dict[int, object] = {}
+        self._solvers: dict[int, Any] = {}
 
     def constraints(self, tau0_n: np.ndarray, statics_world: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """C, l, u of l <= C f <= u: friction pyramids, normal force, cylinder limits (8 rows per foot).
@@ -114,22 +114,20 @@ class StanceQP:
             statics_world: d(tau)/d(f) of each stance leg, world-frame force, (n, 3, 3) [N/N].
         """
         s, n = self.settings, tau0_n.shape[0]
-        c = np.zeros((8 * n, 3 * n))
-        lo = np.full(8 * n, -np.inf)
-        hi = np.zeros(8 * n)
-        pyramid = np.array([[1.0, 0.0, -s.friction], [-1.0, 0.0, -s.friction], [0.0, 1.0, -s.friction],
-                            [0.0, -1.0, -s.friction]])
-        for i in range(n):
-            rows, cols = slice(8 * i, 8 * i + 8), slice(3 * i, 3 * i + 3)
-            block = np.zeros((8, 3))
-            block[:4] = pyramid
-            block[4] = (0.0, 0.0, 1.0)
-            block[5:] = statics_world[i]
-            c[rows, cols] = block
-            lo[8 * i + 4], hi[8 * i + 4] = s.fz_min_n, s.fz_max_n
-            lo[8 * i + 5 : 8 * i + 8] = s.tau_margin * TAU_MIN_N - tau0_n[i]
-            hi[8 * i + 5 : 8 * i + 8] = s.tau_margin * TAU_MAX_N - tau0_n[i]
-        return c, lo, hi
+        blocks = np.zeros((n, 8, 3))
+        mu = s.friction
+        blocks[:, :4] = [[1.0, 0.0, -mu], [-1.0, 0.0, -mu], [0.0, 1.0, -mu], [0.0, -1.0, -mu]]
+        blocks[:, 4, 2] = 1.0
+        blocks[:, 5:] = statics_world
+        c = np.zeros((n, 8, n, 3))
+        c[np.arange(n), :, np.arange(n), :] = blocks
+        lo = np.empty((n, 8))
+        hi = np.empty((n, 8))
+        lo[:, :4], hi[:, :4] = -np.inf, 0.0
+        lo[:, 4], hi[:, 4] = s.fz_min_n, s.fz_max_n
+        lo[:, 5:] = s.tau_margin * TAU_MIN_N - tau0_n
+        hi[:, 5:] = s.tau_margin * TAU_MAX_N - tau0_n
+        return c.reshape(8 * n, 3 * n), lo.ravel(), hi.ravel()
 
     def solve(
         self, feet_from_com_m: np.ndarray, wrench: np.ndarray, tau0_n: np.ndarray, statics_world: np.ndarray
@@ -153,12 +151,18 @@ class StanceQP:
         h = a.T @ (w[:, None] * a) + s.regularisation * np.eye(3 * n)
         g = -a.T @ (w * wrench)
         c, lo, hi = self.constraints(tau0_n, statics_world)
-        qp = proxsuite.proxqp.dense.QP(3 * n, 0, 8 * n)
-        qp.settings.eps_abs = s.eps_abs
-        qp.settings.eps_rel = 0.0
-        qp.settings.max_iter = s.max_iter
-        qp.settings.verbose = False
-        qp.init(h, g, None, None, c, lo, hi)
+        qp = self._solvers.get(n)
+        if qp is None:
+            qp = proxsuite.proxqp.dense.QP(3 * n, 0, 8 * n)
+            qp.settings.eps_abs = s.eps_abs
+            qp.settings.eps_rel = 0.0
+            qp.settings.max_iter = s.max_iter
+            qp.settings.verbose = False
+            qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            qp.init(h, g, None, None, c, lo, hi)
+            self._solvers[n] = qp
+        else:
+            qp.update(h, g, None, None, c, lo, hi)
         qp.solve()
         self.solves += 1
         x = np.asarray(qp.results.x)

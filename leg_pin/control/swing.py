@@ -40,7 +40,7 @@ class SwingSettings:
     """
 
     raibert_gain_s: tuple[float, float] = (0.35, 0.15)
-    position_gain: tuple[float, float] = (0.0, 0.2)
+    position_gain: tuple[float, float] = (0.0, 0.1)
     foothold_limit_m: tuple[float, float] = (0.45, 0.12)
     touchdown_depth_m: float = 0.02
     descend_m_s: float = 0.3
@@ -49,12 +49,12 @@ class SwingSettings:
 
 @dataclass(frozen=True)
 class FootTarget:
-    """Desired foot motion in the world.
+    """Desired foot motions in the world, one row per swing leg.
 
     Attributes:
-        position_m: (3,) [m].
-        velocity_m_s: (3,) [m/s].
-        acceleration_m_s2: (3,) [m/s^2].
+        position_m: (k, 3) [m].
+        velocity_m_s: (k, 3) [m/s].
+        acceleration_m_s2: (k, 3) [m/s^2].
     """
 
     position_m: np.ndarray
@@ -66,33 +66,30 @@ def foothold(
     hip_world_m: np.ndarray,
     velocity_m_s: np.ndarray,
     command_m_s: np.ndarray,
-    remaining_s: float,
+    remaining_s: np.ndarray,
     stance_s: float,
     offset_m: np.ndarray,
-    gain_s: tuple[float, float],
-    limit_m: np.ndarray,
+    settings: SwingSettings,
     position_error_m: np.ndarray,
-    position_gain: tuple[float, float],
 ) -> np.ndarray:
-    """Raibert's foothold, world horizontal components (x, y) [m].
+    """Raibert's footholds, world horizontal components (x, y), (k, 2) [m].
 
     Args:
-        hip_world_m: Hip position now, (3,) [m].
+        hip_world_m: Hips now, (k, 3) [m].
         velocity_m_s: Trunk velocity (world), (3,) [m/s].
         command_m_s: Commanded trunk velocity (world), (3,) [m/s].
-        remaining_s: Time left until touchdown [s].
+        remaining_s: Time left until each touchdown, (k,) [s].
         stance_s: Stance duration [s].
         offset_m: Offset of the centre of mass from the trunk centre, world axes, (3,) [m].
-        gain_s: Raibert gains k along world x and y [s].
-        limit_m: Largest |x|, |y| of the foothold from the predicted hip (inside the leg's workspace), (2,) [m].
+        settings: Gains and limits.
         position_error_m: Centre of mass minus its commanded position, world, (3,) [m].
-        position_gain: Gains of the position error along world x and y [m/m].
     """
     v, vc = velocity_m_s[:2], command_m_s[:2]
-    hip = hip_world_m[:2] + v * max(remaining_s, 0.0)
-    step = 0.5 * stance_s * vc + np.asarray(gain_s) * (v - vc) + np.asarray(position_gain) * position_error_m[:2]
-    step = np.clip(step + offset_m[:2], -limit_m, limit_m)
-    return hip + step
+    hip = hip_world_m[:, :2] + np.maximum(remaining_s, 0.0)[:, None] * v
+    step = 0.5 * stance_s * vc + np.asarray(settings.raibert_gain_s) * (v - vc)
+    step = step + np.asarray(settings.position_gain) * position_error_m[:2] + offset_m[:2]
+    limit = np.asarray(settings.foothold_limit_m)
+    return hip + np.clip(step, -limit, limit)
 
 
 def swing_target(
@@ -100,35 +97,36 @@ def swing_target(
     end_xy_m: np.ndarray,
     ground_z_m: float,
     lift_m: float,
-    since_s: float,
+    since_s: np.ndarray,
     swing_s: float,
     settings: SwingSettings,
 ) -> FootTarget:
-    """The foot's desired motion ``since_s`` after lift-off (eq. 105 horizontally, eq. 106 vertically).
+    """The feet's desired motion ``since_s`` after lift-off (eq. 105 horizontally, eq. 106 vertically).
 
     Args:
-        start_m: Foot at lift-off, world, (3,) [m].
-        end_xy_m: Foothold, world (x, y), (2,) [m].
+        start_m: Feet at lift-off, world, (k, 3) [m].
+        end_xy_m: Footholds, world (x, y), (k, 2) [m].
         ground_z_m: Height of the foot point when it touches the ground [m].
         lift_m: Lift height H [m].
-        since_s: Time since lift-off [s] (beyond ``swing_s``: late touchdown, the foot keeps descending).
+        since_s: Time since lift-off, (k,) [s] (beyond ``swing_s``: late touchdown, the foot keeps descending).
         swing_s: Swing duration [s].
         settings: Touchdown depth and descent speed.
     """
-    u = np.array([min(max(since_s, 0.0), swing_s)])
-    s, sd, sdd = (x[0] for x in _parabolic(u, swing_s, 1.0))
-    z, zd, zdd = (x[0] for x in _cycloid_lift(u, swing_s, lift_m))
-    end = np.array([end_xy_m[0], end_xy_m[1], ground_z_m - settings.touchdown_depth_m])
+    since = np.asarray(since_s, dtype=float)
+    u = np.clip(since, 0.0, swing_s)
+    s, sd, sdd = _parabolic(u, swing_s, 1.0)
+    z, zd, zdd = _cycloid_lift(u, swing_s, lift_m)
+    end = np.column_stack([end_xy_m, np.full(len(u), ground_z_m - settings.touchdown_depth_m)])
     span = end - start_m
-    position = start_m + span * s
-    position[2] = start_m[2] + span[2] * s + z
-    velocity = span * sd
-    velocity[2] += zd
-    acceleration = span * sdd
-    acceleration[2] += zdd
-    late = since_s - swing_s
-    if late > 0.0:
-        position[2] -= settings.descend_m_s * late
-        velocity = np.array([0.0, 0.0, -settings.descend_m_s])
-        acceleration = np.zeros(3)
+    position = start_m + span * s[:, None]
+    velocity = span * sd[:, None]
+    acceleration = span * sdd[:, None]
+    position[:, 2] += z
+    velocity[:, 2] += zd
+    acceleration[:, 2] += zdd
+    late = np.maximum(since - swing_s, 0.0)
+    position[:, 2] -= settings.descend_m_s * late
+    is_late = late > 0.0
+    velocity[is_late] = (0.0, 0.0, -settings.descend_m_s)
+    acceleration[is_late] = 0.0
     return FootTarget(position, velocity, acceleration)
