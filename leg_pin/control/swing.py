@@ -39,7 +39,7 @@ class SwingSettings:
         descend_m_s: Descent speed of a foot the schedule puts in stance before it touches [m/s].
     """
 
-    raibert_gain_s: tuple[float, float] = (0.35, 0.15)
+    raibert_gain_s: tuple[float, float] = (0.35, 0.25)
     position_gain: tuple[float, float] = (0.0, 0.1)
     foothold_limit_m: tuple[float, float] = (0.45, 0.12)
     touchdown_depth_m: float = 0.02
