@@ -9,6 +9,9 @@
 * optionally the design optimisation (:func:`leg_pin.analysis.design.bench.measure`): evaluations per
   second on one worker, the scaling over two workers (wall clock and CPU time), the cost of two
   budgets (``design_*`` keys; ``design_error`` says why if it could not run);
+* optionally the walk (:mod:`leg_pin.analysis.walk.bench`): one control step of the trot controller
+  (``walk_control_step_us``, target <= 1 ms) and 10 s of walking simulated in MuJoCo (``walk_10s_s``,
+  target <= 60 s); ``walk_error`` says why if it could not run;
 * optionally the MuJoCo virtual prototype's simulation of the validation gait
   (``simulate_validation_s``), when a ``"mujoco"`` model is registered in
   :mod:`leg_pin.dynamics.registry`; otherwise ``simulate_validation_error`` says why it was not measured.
@@ -48,6 +51,8 @@ SIMULATION_MODEL = "mujoco"
 
 #: The design benchmark: () -> flat dict of ``design_*`` figures.
 DesignMeasure = Callable[[], dict[str, float]]
+#: The walk benchmark: (repeats, clock, cpu_clock) -> flat dict of ``walk_*`` figures.
+WalkMeasure = Callable[[int, "Clock", "Clock"], dict[str, float]]
 
 
 @dataclass(frozen=True)
@@ -160,6 +165,19 @@ def default_design_measure(repeats: int, params: LegParameters | None = None) ->
     return measure
 
 
+def default_walk_measure(repeats: int, clock: Clock, cpu_clock: Clock) -> dict[str, float]:
+    """The walk benchmark of :func:`run`: :func:`leg_pin.analysis.walk.bench.measure`.
+
+    Args:
+        repeats: Repeats of the control-step timing (the best is kept).
+        clock: Wall clock [s].
+        cpu_clock: CPU clock [s].
+    """
+    from .analysis.walk.bench import measure
+
+    return measure(lambda job, n: best_of(job, n, clock, cpu_clock), repeats)
+
+
 def simulate_validation(
     traj: FootTrajectory, repeats: int, params: LegParameters | None, clock: Clock, cpu_clock: Clock
 ) -> dict[str, float | str]:
@@ -200,6 +218,8 @@ def run(
     design: bool = True,
     simulate: bool = True,
     design_measure: DesignMeasure | None = None,
+    walk: bool = False,
+    walk_measure: WalkMeasure | None = None,
     clock: Clock = time.perf_counter,
     cpu_clock: Clock = time.process_time,
 ) -> dict[str, float | str]:
@@ -216,13 +236,17 @@ def run(
             ``max(1, repeats // 3)`` runs), if that model is registered.
         design_measure: The design benchmark (default: :func:`default_design_measure` with
             ``max(1, repeats // 3)`` repeats); it times itself, side by side, with its own clocks.
+        walk: Also run the walk benchmark (``walk_measure``).
+        walk_measure: The walk benchmark, called with (repeats, clock, cpu_clock) (default:
+            :func:`leg_pin.analysis.walk.bench.measure`).
         clock: Wall clock [s] (default ``time.perf_counter``).
         cpu_clock: CPU clock [s] (default ``time.process_time``).
 
     Returns:
         A flat dict of the measurements (see :func:`figures`), plus ``crosscheck_s`` [s] when the
         job ran, or ``crosscheck_error`` (why it could not) when it did not; the ``design_*``
-        figures or ``design_error``; ``simulate_validation_s`` or ``simulate_validation_error``.
+        figures or ``design_error``; ``simulate_validation_s`` or ``simulate_validation_error``;
+        the ``walk_*`` figures or ``walk_error``.
     """
     traj = gait_trajectory(GaitSpec(), samples)
     p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
@@ -259,6 +283,11 @@ def run(
             out.update(measure())
         except (LegPinError, OSError, RuntimeError) as exc:  # RuntimeError: a broken process pool
             out["design_error"] = f"design benchmark did not run: {' '.join(str(exc).split()) or type(exc).__name__}"
+    if walk:
+        try:
+            out.update((walk_measure or default_walk_measure)(repeats, clock, cpu_clock))
+        except (LegPinError, ImportError, OSError) as exc:
+            out["walk_error"] = f"walk benchmark did not run: {' '.join(str(exc).split()) or type(exc).__name__}"
     return out
 
 
@@ -295,6 +324,15 @@ def format_report(m: dict[str, float | str]) -> str:
         )
     if "simulate_validation_error" in m:
         lines.append(f"MuJoCo simulation, validation gait not measured: {m['simulate_validation_error']}")
+    if "walk_control_step_us" in m:
+        lines += [
+            f"walk: one control step           {m['walk_control_step_us']:12.1f} us        "
+            f"(CPU {m['walk_control_step_cpu_us']:.1f} us; target <= 1000 us)",
+            f"walk: 10 s of walking simulated  {m['walk_10s_s']:12.1f} s         "
+            f"(CPU {m['walk_10s_cpu_s']:.1f} s; target <= 60 s; control step in it {m['walk_10s_control_us']:.0f} us)",
+        ]
+    if "walk_error" in m:
+        lines.append(f"walk: not measured: {m['walk_error']}")
     if "design_evals_per_s" in m:
         lines += _design_lines(m)
     if "design_error" in m:

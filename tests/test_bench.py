@@ -226,3 +226,43 @@ def test_simulation_without_mujoco_is_reported_not_measured(monkeypatch):
     assert m["simulate_validation_error"] == "no 'mujoco' dynamics model is registered (available: hand, pinocchio)"
     report = bench.format_report(m)
     assert "MuJoCo simulation, validation gait not measured: no 'mujoco' dynamics model is registered" in report
+
+
+def test_walk_figures_are_the_walk_measures_and_reported(monkeypatch):
+    calls = []
+
+    def fake_walk(repeats, clock, cpu_clock):
+        calls.append(repeats)
+        return {
+            "walk_control_step_us": 612.5,
+            "walk_control_step_cpu_us": 600.0,
+            "walk_10s_s": 31.0,
+            "walk_10s_cpu_s": 30.5,
+            "walk_10s_control_us": 700.0,
+        }
+
+    wall, cpu = _three_jobs_clocks()
+    m = bench.run(
+        SAMPLES,
+        repeats=3,
+        crosscheck=False,
+        design=False,
+        simulate=False,
+        walk=True,
+        walk_measure=fake_walk,
+        clock=wall,
+        cpu_clock=cpu,
+    )
+    assert calls == [3] and m["walk_10s_s"] == 31.0
+    report = bench.format_report(m)
+    assert "walk: one control step                  612.5 us        (CPU 600.0 us; target <= 1000 us)" in report
+    assert "walk: 10 s of walking simulated          31.0 s" in report
+
+
+def test_a_walk_benchmark_that_cannot_run_is_reported():
+    def failing(repeats, clock, cpu_clock):
+        raise DesignError("no MuJoCo here")
+
+    m = bench.run(21, repeats=1, crosscheck=False, design=False, simulate=False, walk=True, walk_measure=failing)
+    assert m["walk_error"] == "walk benchmark did not run: no MuJoCo here"
+    assert "walk: not measured: walk benchmark did not run: no MuJoCo here" in bench.format_report(m)

@@ -2,8 +2,8 @@
 
 The hand model, Pinocchio's constrained inverse dynamics and one bare rnea call on the same gait, the main
 job (leg-pin crosscheck) end to end in a fresh interpreter, the MuJoCo simulation of the same gait
-(once that model is registered) and the design optimisation (evaluations per second, scaling over
-two workers, two budgets).
+(once that model is registered), the walk (one control step, 10 s of walking) and the design
+optimisation (evaluations per second, scaling over two workers, two budgets).
 """
 
 from __future__ import annotations
@@ -38,6 +38,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--no-simulate", action="store_true", help="skip timing the MuJoCo simulation of the validation gait"
     )
+    parser.add_argument(
+        "--no-walk",
+        action="store_true",
+        help="skip the walk benchmark (one control step of the trot controller, 10 s of walking in MuJoCo)",
+    )
     opt.add_params_option(parser)
     opt.add_json_option(parser)
 
@@ -69,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
         params=params,
         design=not args.no_design,
         simulate=not args.no_simulate,
+        walk=not args.no_walk,
     )
     print(json.dumps(measurements) if args.json else format_report(measurements))
     return 0

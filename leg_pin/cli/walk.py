@@ -54,22 +54,46 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from ..analysis.walk.simulate import MAX_DURATION_S
 
     d = WALK_DEFAULTS
-    parser.add_argument("--direction", choices=sorted(DIRECTIONS), default=d["direction"],
-                        help="straight: step along X; lateral: along Y (default %(default)s)")
-    for option, field, text in (("step", "step_m", "step length lambda [m]"), ("lift", "lift_m", "lift height H [m]"),
-                                ("period", "period_s", "trot period T, swing T/2 + stance T/2 [s]")):
+    parser.add_argument(
+        "--direction",
+        choices=sorted(DIRECTIONS),
+        default=d["direction"],
+        help="straight: step along X; lateral: along Y (default %(default)s)",
+    )
+    for option, field, text in (
+        ("step", "step_m", "step length lambda [m]"),
+        ("lift", "lift_m", "lift height H [m]"),
+        ("period", "period_s", "trot period T, swing T/2 + stance T/2 [s]"),
+    ):
         bound = TROT_BOUNDS[field][1]
-        parser.add_argument(f"--{option}", type=opt.number(bound, field), default=d[option],
-                            help=f"{text}, in {opt._range(bound)} (default {d[option]:g})")
-    parser.add_argument("--duration", type=opt.number(Bound(0.0, MAX_DURATION_S, "s", lo_open=True), "duration_s"),
-                        default=d["duration"],
-                        help=f"measured walk after the start-up, (0, {MAX_DURATION_S:g}] s (default %(default)g)")
-    parser.add_argument("--push", type=parse_push, default=None, metavar="N,S,T",
-                        help="a push of N newtons sideways (+Y) on the trunk for S seconds, T seconds into the walk")
+        parser.add_argument(
+            f"--{option}",
+            type=opt.number(bound, field),
+            default=d[option],
+            help=f"{text}, in {opt._range(bound)} (default {d[option]:g})",
+        )
+    parser.add_argument(
+        "--duration",
+        type=opt.number(Bound(0.0, MAX_DURATION_S, "s", lo_open=True), "duration_s"),
+        default=d["duration"],
+        help=f"measured walk after the start-up, (0, {MAX_DURATION_S:g}] s (default %(default)g)",
+    )
+    parser.add_argument(
+        "--push",
+        type=parse_push,
+        default=None,
+        metavar="N,S,T",
+        help="a push of N newtons sideways (+Y) on the trunk for S seconds, T seconds into the walk",
+    )
     opt.add_csv_option(parser, "write every recorded sample (trunk, feet, contact forces, cylinders) here")
     opt.add_html_option(parser)
-    parser.add_argument("--figure", type=Path, default=None, metavar="PNG",
-                        help="write the trunk path, attitude and cylinder forces here")
+    parser.add_argument(
+        "--figure",
+        type=Path,
+        default=None,
+        metavar="PNG",
+        help="write the trunk path, attitude and cylinder forces here",
+    )
     opt.add_json_option(parser)
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
@@ -103,8 +127,11 @@ def run(args: argparse.Namespace) -> int:
     result = simulate_walk(spec, params)
     report = walk_report(result, params)
     summary = report_summary(report)
-    require_finite(summary, "walk summary", undefined=("recovered_speed_m_s", "eta", "max_roll_deg",
-                                                       "max_pitch_deg", "height_error_m"))
+    require_finite(
+        summary,
+        "walk summary",
+        undefined=("recovered_speed_m_s", "eta", "max_roll_deg", "max_pitch_deg", "height_error_m"),
+    )
     print(json.dumps(summary, indent=2) if args.json else report_text(report))
     if args.csv is not None:
         write_csv(result, args.csv)

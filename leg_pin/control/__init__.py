@@ -24,5 +24,14 @@ _EXPORTS = {
     "TrotSchedule": "schedule",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = [
+    "ControlOutput",
+    "Gains",
+    "LegMaps",
+    "Measurement",
+    "QPSettings",
+    "StanceQP",
+    "TrotController",
+    "TrotSchedule",
+]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

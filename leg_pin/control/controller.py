@@ -44,7 +44,6 @@ from .stance_qp import QPSettings, StanceQP
 from .swing import SwingSettings, foothold, swing_target
 
 
-
 @dataclass(frozen=True)
 class Measurement:
     """What the controller reads at one instant.
@@ -231,8 +230,14 @@ class TrotController:
         if moving.size:
             _, v_cmd = self.command(m.t_s)
             mem.hold_xy_m[moving] = foothold(
-                m.trunk_position_m + hips_w[~scheduled], m.trunk_velocity_m_s, v_cmd, swing_s - since[~scheduled],
-                self.schedule.stance_s, rot @ self.body.com_m, self.swing, self._com_error_m,
+                m.trunk_position_m + hips_w[~scheduled],
+                m.trunk_velocity_m_s,
+                v_cmd,
+                swing_s - since[~scheduled],
+                self.schedule.stance_s,
+                rot @ self.body.com_m,
+                self.swing,
+                self._com_error_m,
             )
         target = swing_target(
             mem.start_m[legs], mem.hold_xy_m[legs], FOOT_RADIUS_M, self.trot.lift_m, since, swing_s, self.swing
@@ -293,6 +298,3 @@ class TrotController:
         self.saturation_count += int(saturated.sum())
         self.steps += 1
         return ControlOutput(limited, stance, solved, saturated, world)
-
-
-

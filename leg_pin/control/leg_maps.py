@@ -123,8 +123,8 @@ class LegMaps:
         p, v, a = (np.einsum("kij,kj->ki", MIRRORS, x) for x in (foot_m, velocity_m_s, acceleration_m_s2))
         f = np.zeros((4, 4, 3))
         f[:, 1:, :] = UNIT_FORCE_N * np.eye(3)
-        rep = (lambda x: np.repeat(x, 4, axis=0))
-        result = inverse_dynamics(rep(p), rep(v), rep(a), f.reshape(16, 3), params=self.params)
+        p, v, a = (np.repeat(x, 4, axis=0) for x in (p, v, a))
+        result = inverse_dynamics(p, v, a, f.reshape(16, 3), params=self.params)
         tau = result.tau.reshape(4, 4, 3)
         tau0 = tau[:, 0, :]
         per_unit = (tau[:, 1:, :] - tau0[:, None, :]).transpose(0, 2, 1) / UNIT_FORCE_N  # d tau / d f_leg

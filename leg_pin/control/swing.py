@@ -3,8 +3,9 @@
 Foothold (world, horizontal): the hip's position at touchdown, predicted with the trunk's measured
 velocity, plus half the stance's travel v_cmd T_stance / 2 (so that the stance is centred under the
 hip), plus k (v - v_cmd) (Raibert's velocity feedback: a trunk that runs ahead steps further out),
-plus a shift with the centre of mass's position error across, plus the offset of the robot's centre of mass from the trunk centre (so that each diagonal's
-support line passes under it), v in the world frame.
+plus a shift with the centre of mass's position error, plus the offset of the robot's centre of
+mass from the trunk centre (so that each diagonal's support line passes under it), v in the world
+frame.
 
 Path (world): from the lift-off point to the foothold with the paper's profiles: horizontal eq. 105
 (at rest in the world at lift-off and at touchdown: no tangential impact), vertical eq. 106 (lift H
@@ -44,7 +45,6 @@ class SwingSettings:
     foothold_limit_m: tuple[float, float] = (0.45, 0.12)
     touchdown_depth_m: float = 0.02
     descend_m_s: float = 0.3
-
 
 
 @dataclass(frozen=True)

@@ -112,3 +112,38 @@ def test_three_second_straight_walk_meets_speed_attitude_and_slip_targets(tmp_pa
     header = csv.read_text().splitlines()[0].split(",")
     for column in ("t", "trunk_x", "trunk_roll", "foot_rh_z", "contact_lf_fz", "tau_rh_swing", "power_lf_upper"):
         assert column in header
+
+
+class TickClock:
+    """Consecutive start/stop readings ``durations[k]`` apart."""
+
+    def __init__(self, durations):
+        self.durations, self.now, self.running = list(durations), 0.0, False
+
+    def __call__(self):
+        if self.running:
+            self.now += self.durations.pop(0)
+        self.running = not self.running
+        return self.now
+
+
+def test_walk_benchmark_arithmetic_with_known_ticks():
+    from types import SimpleNamespace
+
+    from leg_pin.analysis.walk.bench import measure
+    from leg_pin.bench import best_of
+
+    walked = []
+
+    def fake_walk():
+        walked.append(True)
+        return SimpleNamespace(control_s=1.5, control_steps=1200)
+
+    wall = TickClock([0.004, 0.003, 0.005, 12.0])  # three repeats of 5 control steps, then the walk
+    cpu = TickClock([0.0035, 0.0029, 0.0001, 11.0])
+    m = measure(lambda job, n: best_of(job, n, wall, cpu), 3, simulate=fake_walk, states=5)
+    assert wall.durations == [] and cpu.durations == [] and walked == [True]
+    assert m["walk_control_step_us"] == pytest.approx(1e6 * 0.003 / 5)  # the fastest repeat, per step
+    assert m["walk_control_step_cpu_us"] == pytest.approx(1e6 * 0.0029 / 5)  # CPU of that same repeat
+    assert m["walk_10s_s"] == pytest.approx(12.0) and m["walk_10s_cpu_s"] == pytest.approx(11.0)
+    assert m["walk_10s_control_us"] == pytest.approx(1250.0)

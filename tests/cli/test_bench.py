@@ -13,7 +13,22 @@ def main(argv):
 
 
 def test_bench_json_has_the_promised_keys(capsys):
-    assert main(["--samples", "51", "--repeats", "1", "--no-crosscheck", "--no-design", "--no-simulate", "--json"]) == 0
+    assert (
+        main(
+            [
+                "--samples",
+                "51",
+                "--repeats",
+                "1",
+                "--no-crosscheck",
+                "--no-design",
+                "--no-simulate",
+                "--no-walk",
+                "--json",
+            ]
+        )
+        == 0
+    )
     m = json.loads(capsys.readouterr().out)
     assert m["samples"] == 51
     for key in ("hand_samples_per_s", "pinocchio_samples_per_s", "rnea_us", "pinocchio_over_rnea"):
@@ -30,6 +45,6 @@ def test_bench_runs_the_design_benchmark_unless_told_not_to(capsys, monkeypatch)
         return lambda: {"design_evals_per_s": 123.0}
 
     monkeypatch.setattr(bench, "default_design_measure", fake_default)
-    assert main(["--samples", "21", "--repeats", "6", "--no-crosscheck", "--no-simulate", "--json"]) == 0
+    assert main(["--samples", "21", "--repeats", "6", "--no-crosscheck", "--no-simulate", "--no-walk", "--json"]) == 0
     m = json.loads(capsys.readouterr().out)
     assert asked == [2] and m["design_evals_per_s"] == 123.0  # repeats // 3 repeats per design timing

@@ -158,7 +158,18 @@ def test_energy_json_keeps_its_keys(capsys):
 def test_bench_json_keeps_its_keys_and_uses_the_error_wrapper(capsys):
     assert (
         main(
-            ["bench", "--samples", "21", "--repeats", "1", "--no-crosscheck", "--no-design", "--no-simulate", "--json"]
+            [
+                "bench",
+                "--samples",
+                "21",
+                "--repeats",
+                "1",
+                "--no-crosscheck",
+                "--no-design",
+                "--no-simulate",
+                "--no-walk",
+                "--json",
+            ]
         )
         == 0
     )

@@ -24,5 +24,15 @@ _EXPORTS = {
     "walk_report": "report",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = [
+    "Push",
+    "WalkMetrics",
+    "WalkReport",
+    "WalkResult",
+    "WalkSpec",
+    "report_text",
+    "simulate_walk",
+    "walk_metrics",
+    "walk_report",
+]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

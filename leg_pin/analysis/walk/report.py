@@ -60,14 +60,22 @@ class WalkReport:
         k = slice(None, None, every)
         peaks = self.peak_quasi_static_n if self.peak_quasi_static_n is not None else np.full((4, 3), np.nan)
         return TrotResult(
-            trot=r.spec.trot, t=r.t[k], trunk_position_m=r.trunk_position_m[k], trunk_rpy_rad=r.trunk_rpy_rad[k],
-            foot_position_m=r.foot_position_m[k], contact_force_n=r.contact_force_n[k], stance=r.stance[k],
-            tau=r.tau_n[k], qpos=r.qpos[k], peak_inverse_dynamics_n=peaks, wall_s=r.wall_s,
+            trot=r.spec.trot,
+            t=r.t[k],
+            trunk_position_m=r.trunk_position_m[k],
+            trunk_rpy_rad=r.trunk_rpy_rad[k],
+            foot_position_m=r.foot_position_m[k],
+            contact_force_n=r.contact_force_n[k],
+            stance=r.stance[k],
+            tau=r.tau_n[k],
+            qpos=r.qpos[k],
+            peak_inverse_dynamics_n=peaks,
+            wall_s=r.wall_s,
         )
 
 
 def energy_index(result: WalkResult, weight_n: float) -> float:
-    """eta = PE / (m g L1) of the measured walk (NaN if it travelled nothing).
+    """Energy index eta = PE / (m g L1) of the measured walk (NaN if it travelled nothing).
 
     Args:
         result: The simulated walk.
@@ -110,11 +118,21 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
     r, m = report.result, report.metrics
     s = r.spec
     out: dict[str, Any] = {
-        "trot": {"direction": s.trot.direction, "step_m": s.trot.step_m, "lift_m": s.trot.lift_m,
-                 "period_s": s.trot.period_s},
+        "trot": {
+            "direction": s.trot.direction,
+            "step_m": s.trot.step_m,
+            "lift_m": s.trot.lift_m,
+            "period_s": s.trot.period_s,
+        },
         "duration_s": s.duration_s,
-        "push": None if s.push is None else {"force_n": s.push.force_n, "duration_s": s.push.duration_s,
-                                             "start_s": s.push.start_s, "impulse_n_s": s.push.impulse_n_s},
+        "push": None
+        if s.push is None
+        else {
+            "force_n": s.push.force_n,
+            "duration_s": s.push.duration_s,
+            "start_s": s.push.start_s,
+            "impulse_n_s": s.push.impulse_n_s,
+        },
         "fell_at_s": r.fell_at_s,
         "fall_reason": r.fall_reason,
         "measured_s": m.duration_s,
@@ -126,8 +144,9 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "height_error_m": m.height_error_m,
         "max_slip_m": m.max_slip_m,
         "max_foot_travel_m": m.max_foot_travel_m,
-        "peak_tau_n": {leg: dict(zip(CYLINDER_NAMES, m.peak_tau_n[k].tolist(), strict=True))
-                       for k, leg in enumerate(LEG_NAMES)},
+        "peak_tau_n": {
+            leg: dict(zip(CYLINDER_NAMES, m.peak_tau_n[k].tolist(), strict=True)) for k, leg in enumerate(LEG_NAMES)
+        },
         "saturated_fraction": m.saturated_fraction,
         "recovered_speed_m_s": m.recovered_speed_m_s,
         "qp_solves": r.qp_solves,
@@ -155,8 +174,10 @@ def report_text(report: WalkReport) -> str:
         f"{s.trot.period_s:g} s; start-up {START_S:g} s, then {m.duration_s:.2f} s measured (wall {r.wall_s:.1f} s)",
     ]
     if s.push is not None:
-        lines.append(f"  push: {s.push.force_n:g} N sideways for {s.push.duration_s:g} s at {s.push.start_s:g} s "
-                     f"({s.push.impulse_n_s:g} N s)")
+        lines.append(
+            f"  push: {s.push.force_n:g} N sideways for {s.push.duration_s:g} s at {s.push.start_s:g} s "
+            f"({s.push.impulse_n_s:g} N s)"
+        )
     if r.fell_at_s is not None:
         lines.append(f"  FELL at t = {r.fell_at_s:.3f} s: {r.fall_reason}")
     lines += [
@@ -174,8 +195,10 @@ def report_text(report: WalkReport) -> str:
         f"  control step {1e6 * r.control_s / max(r.control_steps, 1):.0f} us (mean of {r.control_steps})",
     ]
     if m.recovered_speed_m_s is not None:
-        lines.append(f"  speed over the period ending 2 s after the push: {m.recovered_speed_m_s:.4f} m/s: "
-                     f"{mark[checks['push recovery']]}")
+        lines.append(
+            f"  speed over the period ending 2 s after the push: {m.recovered_speed_m_s:.4f} m/s: "
+            f"{mark[checks['push recovery']]}"
+        )
     qs = report.peak_quasi_static_n
     lines.append("  peak |tau| [N], walk vs quasi-static whole-robot inverse dynamics of the same trot:")
     for k, leg in enumerate(LEG_NAMES):
@@ -192,10 +215,28 @@ def report_text(report: WalkReport) -> str:
 
 def csv_text(result: WalkResult) -> str:
     """The recorded walk as CSV (SI units; contact forces as MuJoCo computed them, for the record)."""
-    cols = ["t", "trunk_x", "trunk_y", "trunk_z", "trunk_roll", "trunk_pitch", "trunk_yaw",
-            "trunk_vx", "trunk_vy", "trunk_vz", "trunk_wx", "trunk_wy", "trunk_wz"]
-    parts = [result.t[:, None], result.trunk_position_m, result.trunk_rpy_rad, result.trunk_velocity_m_s,
-             result.trunk_angular_velocity_rad_s]
+    cols = [
+        "t",
+        "trunk_x",
+        "trunk_y",
+        "trunk_z",
+        "trunk_roll",
+        "trunk_pitch",
+        "trunk_yaw",
+        "trunk_vx",
+        "trunk_vy",
+        "trunk_vz",
+        "trunk_wx",
+        "trunk_wy",
+        "trunk_wz",
+    ]
+    parts = [
+        result.t[:, None],
+        result.trunk_position_m,
+        result.trunk_rpy_rad,
+        result.trunk_velocity_m_s,
+        result.trunk_angular_velocity_rad_s,
+    ]
     for k, leg in enumerate(LEG_NAMES):
         cols += [f"foot_{leg}_{a}" for a in "xyz"] + [f"contact_{leg}_f{a}" for a in "xyz"] + [f"stance_{leg}"]
         parts += [result.foot_position_m[:, k], result.contact_force_n[:, k], result.stance[:, k, None].astype(float)]

@@ -189,7 +189,22 @@ def simulate_walk(
     steps = round((START_S + spec.duration_s) * CONTROL_HZ)
     trunk_body = m.body("trunk").id
     push = spec.push
-    keys = ("t", "pos", "rpy", "vel", "omega", "feet", "foot_v", "foot_w", "contact", "stance", "l", "ld", "tau", "qpos")
+    keys = (
+        "t",
+        "pos",
+        "rpy",
+        "vel",
+        "omega",
+        "feet",
+        "foot_v",
+        "foot_w",
+        "contact",
+        "stance",
+        "l",
+        "ld",
+        "tau",
+        "qpos",
+    )
     rec: dict[str, list] = {k: [] for k in keys}
     mujoco.mj_forward(m, d)
     began, control_s, saturated = time.perf_counter(), 0.0, 0
@@ -208,10 +223,25 @@ def simulate_walk(
         d.ctrl[walk.force.ravel()] = out.tau_n.ravel()
         angles = rpy(meas.trunk_rotation)
         if i % per_record == 0:
-            for key, value in zip(keys, (t, meas.trunk_position_m, angles, meas.trunk_velocity_m_s,
-                                         meas.trunk_angular_velocity_rad_s, d.xpos[walk.feet_body].copy(),
-                                         *walk.foot_twists(d), walk.contact_forces(d), out.stance, meas.lengths_m, meas.rates_m_s,
-                                         out.tau_n, d.qpos.copy()), strict=True):
+            for key, value in zip(
+                keys,
+                (
+                    t,
+                    meas.trunk_position_m,
+                    angles,
+                    meas.trunk_velocity_m_s,
+                    meas.trunk_angular_velocity_rad_s,
+                    d.xpos[walk.feet_body].copy(),
+                    *walk.foot_twists(d),
+                    walk.contact_forces(d),
+                    out.stance,
+                    meas.lengths_m,
+                    meas.rates_m_s,
+                    out.tau_n,
+                    d.qpos.copy(),
+                ),
+                strict=True,
+            ):
                 rec[key].append(value)
         reason = _fall(walk, d, meas.trunk_position_m, angles, robot) if i % per_record == 0 else ""
         if reason:
@@ -225,11 +255,27 @@ def simulate_walk(
         mujoco.mj_step(m, d, nstep=substeps)
     arr = {k: np.array(v) for k, v in rec.items()}
     return WalkResult(
-        spec=spec, t=arr["t"], trunk_position_m=arr["pos"], trunk_rpy_rad=arr["rpy"], trunk_velocity_m_s=arr["vel"],
-        trunk_angular_velocity_rad_s=arr["omega"], foot_position_m=arr["feet"], foot_velocity_m_s=arr["foot_v"],
-        foot_angular_velocity_rad_s=arr["foot_w"], contact_force_n=arr["contact"],
-        stance=arr["stance"], lengths_m=arr["l"], rates_m_s=arr["ld"], tau_n=arr["tau"], qpos=arr["qpos"],
+        spec=spec,
+        t=arr["t"],
+        trunk_position_m=arr["pos"],
+        trunk_rpy_rad=arr["rpy"],
+        trunk_velocity_m_s=arr["vel"],
+        trunk_angular_velocity_rad_s=arr["omega"],
+        foot_position_m=arr["feet"],
+        foot_velocity_m_s=arr["foot_v"],
+        foot_angular_velocity_rad_s=arr["foot_w"],
+        contact_force_n=arr["contact"],
+        stance=arr["stance"],
+        lengths_m=arr["l"],
+        rates_m_s=arr["ld"],
+        tau_n=arr["tau"],
+        qpos=arr["qpos"],
         saturated_fraction=saturated / (12.0 * ctl.steps) if ctl.steps else 0.0,
-        qp_solves=ctl.qp.solves, qp_fallbacks=ctl.qp.fallbacks, fell_at_s=fell_at, fall_reason=reason,
-        control_s=control_s, control_steps=ctl.steps, wall_s=time.perf_counter() - began,
+        qp_solves=ctl.qp.solves,
+        qp_fallbacks=ctl.qp.fallbacks,
+        fell_at_s=fell_at,
+        fall_reason=reason,
+        control_s=control_s,
+        control_steps=ctl.steps,
+        wall_s=time.perf_counter() - began,
     )
