@@ -12,8 +12,9 @@ One control step (:meth:`TrotController.step`):
    velocities through the closed-loop foot Jacobian, and one call of the hand-derived inverse
    dynamics giving each leg's cylinder forces as an affine function of its ground force;
 3. stance (:mod:`.stance_qp`): a trunk wrench from pose and twist feedback (PD on the centre of
-   mass's position and velocity, PD on the orientation and angular velocity, gravity compensated
-   with the total robot mass), spread over the stance feet by the QP, and mapped to cylinder forces
+   mass's position and velocity, PD on the orientation and angular velocity, gravity and the
+   commanded acceleration of the speed ramp compensated with the total robot mass), spread over
+   the stance feet by the QP, and mapped to cylinder forces
    through each leg's statics plus its own gravity and dynamics;
 4. swing (:mod:`.swing`): Raibert's foothold and the paper's foot path, tracked in cylinder space
    (PD on the lengths and rates that the inverse kinematics of the path gives) with the leg's own
@@ -201,7 +202,9 @@ class TrotController:
             np.asarray(g.position) * (frame @ (target - com_m))
             + np.asarray(g.velocity) * (frame @ (v_cmd - m.trunk_velocity_m_s))
         )
-        force = self.body.mass_kg * (acc + np.array([0.0, 0.0, self.params.leg.gravity]))
+        u = m.t_s - self.schedule.start_s
+        ramp = self.axis * self.speed_m_s / self.ramp_s if 0.0 < u < self.ramp_s else np.zeros(3)  # feed-forward
+        force = self.body.mass_kg * (acc + ramp + np.array([0.0, 0.0, self.params.leg.gravity]))
         alpha = np.asarray(g.orientation) * _rotation_error(m.trunk_rotation) - np.asarray(g.angular_velocity) * omega_w
         inertia_w = m.trunk_rotation @ self.body.inertia_kg_m2 @ m.trunk_rotation.T
         return np.concatenate([force, inertia_w @ alpha])
