@@ -541,7 +541,8 @@ class BodyTable:
             (self._to_hip(np.stack([self.wbx, zero, self.wbz])), g_b),
             (self._to_hip(np.stack([zero, -self.z, zero])), g_p),
         )
-        gc = sum(np.moveaxis(w, 0, -1)[..., :, None] * grad_d[:, None, :] for w, grad_d in columns)
+        terms = [np.moveaxis(w, 0, -1)[..., :, None] * grad_d[:, None, :] for w, grad_d in columns]
+        gc: np.ndarray = terms[0] + terms[1] + terms[2]  # (12, N, 3, 3): the three drivers' contributions
         out = {name: (g[i], gc[i]) for i, name in enumerate(PLANE_BODIES)}
         for i, name in enumerate(ROLL_BODIES):
             rate = self.roll_k[i][:, None] * g_p
