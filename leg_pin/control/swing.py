@@ -29,9 +29,11 @@ class SwingSettings:
 
     Attributes:
         raibert_gain_s: k of the velocity feedback k (v - v_cmd) along world x and y [s]. Across the
-            diagonal support line a foothold shifted by dy changes the lateral velocity by about
+            diagonal support line a foothold shifted by dy changes the sideways velocity by about
             (g / h) (2 / sqrt(5)) dy T_stance over a stance (the inverted pendulum about the line), so
-            k_y ~ 0.18 s would cancel a lateral velocity in one stance; k_y = 0.15 s stays below it.
+            k_y ~ 0.2 s cancels a sideways velocity in about one stance; measured on 6 s walks,
+            k_y = 0.25 s gave the least sway and slip (0.08 s let the sway grow until a foot left
+            the hip-roll range, 0.15 s left more sway and twice the slip).
         position_gain: Foothold shift per metre of centre-of-mass position error, world x and y [m/m]
             (a trunk right of its course steps right to be pushed back left).
         foothold_limit_m: Largest |x|, |y| of a foothold from its hip [m] (the workspace at the nominal
