@@ -21,6 +21,8 @@ from ...model.quadruped_description import LEG_NAMES
 def servos_off(model: Any) -> None:
     """Switch every cylinder's position servo off (gain and bias zero): the force actuators alone act.
 
+    The walk's one place for this: a force-only actuation of the loader can take its place.
+
     Args:
         model: The quadruped's ``mujoco.MjModel`` (changed in place).
     """
