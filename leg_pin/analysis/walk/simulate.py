@@ -162,6 +162,61 @@ def _fall(walk: WalkModel, data, position: np.ndarray, angles: np.ndarray, robot
     return ""
 
 
+#: Recorded quantities, in the order :func:`_record` appends them.
+_KEYS = ("t", "pos", "rpy", "vel", "omega", "feet", "foot_v", "foot_w", "contact", "stance", "l", "ld", "tau", "qpos")
+
+
+def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarray, out) -> None:
+    """Append one sample: the measurement, the record-only MuJoCo quantities, the controller's output."""
+    values = (
+        meas.t_s,
+        meas.trunk_position_m,
+        angles,
+        meas.trunk_velocity_m_s,
+        meas.trunk_angular_velocity_rad_s,
+        data.xpos[walk.feet_body].copy(),
+        *walk.foot_twists(data),
+        walk.contact_forces(data),
+        out.stance,
+        meas.lengths_m,
+        meas.rates_m_s,
+        out.tau_n,
+        data.qpos.copy(),
+    )
+    for key, value in zip(_KEYS, values, strict=True):
+        rec[key].append(value)
+
+
+def _result(spec: WalkSpec, rec: dict[str, list], ctl: TrotController, run: dict, wall_s: float) -> WalkResult:
+    """The :class:`WalkResult` of the recorded samples and the run's counters."""
+    arr = {k: np.array(v) for k, v in rec.items()}
+    return WalkResult(
+        spec=spec,
+        t=arr["t"],
+        trunk_position_m=arr["pos"],
+        trunk_rpy_rad=arr["rpy"],
+        trunk_velocity_m_s=arr["vel"],
+        trunk_angular_velocity_rad_s=arr["omega"],
+        foot_position_m=arr["feet"],
+        foot_velocity_m_s=arr["foot_v"],
+        foot_angular_velocity_rad_s=arr["foot_w"],
+        contact_force_n=arr["contact"],
+        stance=arr["stance"],
+        lengths_m=arr["l"],
+        rates_m_s=arr["ld"],
+        tau_n=arr["tau"],
+        qpos=arr["qpos"],
+        saturated_fraction=run["saturated"] / (12.0 * ctl.steps) if ctl.steps else 0.0,
+        qp_solves=ctl.qp.solves,
+        qp_fallbacks=ctl.qp.fallbacks,
+        fell_at_s=run["fell_at_s"],
+        fall_reason=run["fall_reason"],
+        control_s=run["control_s"],
+        control_steps=ctl.steps,
+        wall_s=wall_s,
+    )
+
+
 def simulate_walk(
     spec: WalkSpec, params: QuadrupedParameters | None = None, controller: TrotController | None = None
 ) -> WalkResult:
@@ -189,23 +244,7 @@ def simulate_walk(
     steps = round((START_S + spec.duration_s) * CONTROL_HZ)
     trunk_body = m.body("trunk").id
     push = spec.push
-    keys = (
-        "t",
-        "pos",
-        "rpy",
-        "vel",
-        "omega",
-        "feet",
-        "foot_v",
-        "foot_w",
-        "contact",
-        "stance",
-        "l",
-        "ld",
-        "tau",
-        "qpos",
-    )
-    rec: dict[str, list] = {k: [] for k in keys}
+    rec: dict[str, list] = {k: [] for k in _KEYS}
     mujoco.mj_forward(m, d)
     began, control_s, saturated = time.perf_counter(), 0.0, 0
     fell_at, reason = None, ""
@@ -223,26 +262,7 @@ def simulate_walk(
         d.ctrl[walk.force.ravel()] = out.tau_n.ravel()
         angles = rpy(meas.trunk_rotation)
         if i % per_record == 0:
-            for key, value in zip(
-                keys,
-                (
-                    t,
-                    meas.trunk_position_m,
-                    angles,
-                    meas.trunk_velocity_m_s,
-                    meas.trunk_angular_velocity_rad_s,
-                    d.xpos[walk.feet_body].copy(),
-                    *walk.foot_twists(d),
-                    walk.contact_forces(d),
-                    out.stance,
-                    meas.lengths_m,
-                    meas.rates_m_s,
-                    out.tau_n,
-                    d.qpos.copy(),
-                ),
-                strict=True,
-            ):
-                rec[key].append(value)
+            _record(rec, walk, d, meas, angles, out)
         reason = _fall(walk, d, meas.trunk_position_m, angles, robot) if i % per_record == 0 else ""
         if reason:
             fell_at = t
@@ -253,29 +273,5 @@ def simulate_walk(
         if push is not None and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s:
             d.xfrc_applied[trunk_body, 1] = push.force_n
         mujoco.mj_step(m, d, nstep=substeps)
-    arr = {k: np.array(v) for k, v in rec.items()}
-    return WalkResult(
-        spec=spec,
-        t=arr["t"],
-        trunk_position_m=arr["pos"],
-        trunk_rpy_rad=arr["rpy"],
-        trunk_velocity_m_s=arr["vel"],
-        trunk_angular_velocity_rad_s=arr["omega"],
-        foot_position_m=arr["feet"],
-        foot_velocity_m_s=arr["foot_v"],
-        foot_angular_velocity_rad_s=arr["foot_w"],
-        contact_force_n=arr["contact"],
-        stance=arr["stance"],
-        lengths_m=arr["l"],
-        rates_m_s=arr["ld"],
-        tau_n=arr["tau"],
-        qpos=arr["qpos"],
-        saturated_fraction=saturated / (12.0 * ctl.steps) if ctl.steps else 0.0,
-        qp_solves=ctl.qp.solves,
-        qp_fallbacks=ctl.qp.fallbacks,
-        fell_at_s=fell_at,
-        fall_reason=reason,
-        control_s=control_s,
-        control_steps=ctl.steps,
-        wall_s=time.perf_counter() - began,
-    )
+    run = {"fell_at_s": fell_at, "fall_reason": reason, "control_s": control_s, "saturated": saturated}
+    return _result(spec, rec, ctl, run, time.perf_counter() - began)
