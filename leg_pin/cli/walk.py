@@ -14,13 +14,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from pathlib import Path
 
 from ..motion._bounds import Bound
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TROT_BOUNDS
 from . import _options as opt
-from ._paths import output_file
+from ._paths import check_outputs, file_path
 
 #: Defaults of the walk: straight, step 0.3 m (0.6 m/s), lift 0.15 m, period 1 s, 10 s measured.
 WALK_DEFAULTS = {"direction": "straight", "step": 0.3, "lift": 0.15, "period": 1.0, "duration": 10.0}
@@ -70,7 +69,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
             f"--{option}",
             type=opt.number(bound, field),
             default=d[option],
-            help=f"{text}, in {opt._range(bound)} (default {d[option]:g})",
+            help=f"{text}, in {opt.bound_range(bound)} (default {d[option]:g})",
         )
     parser.add_argument(
         "--duration",
@@ -89,7 +88,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_html_option(parser)
     parser.add_argument(
         "--figure",
-        type=Path,
+        type=file_path,
         default=None,
         metavar="PNG",
         help="write the trunk path, attitude and cylinder forces here",
@@ -110,16 +109,11 @@ def run(args: argparse.Namespace) -> int:
     """
     from ..analysis.walk.report import report_summary, report_text, walk_report, write_csv, write_figure
     from ..analysis.walk.simulate import Push, WalkSpec, simulate_walk
-    from ..model.quadruped_description import load_quadruped_parameters
     from ..motion.trot import TrotSpec
     from ._finite import require_finite
 
-    params = load_quadruped_parameters(args.quadruped_params, leg=opt.leg_parameters(args))
-    inputs = opt.input_files(args)
-    for option in ("csv", "html", "figure"):
-        path = getattr(args, option)
-        if path is not None:
-            output_file(path, f"--{option}", inputs)
+    params = opt.quadruped_parameters(args, opt.leg_parameters(args))
+    check_outputs({"--csv": args.csv, "--html": args.html, "--figure": args.figure}, opt.input_files(args))
     trot = TrotSpec(args.direction, args.step, args.lift, args.period, height_m=params.leg.nominal_height)
     push = None if args.push is None else Push(*args.push)
     spec = WalkSpec(trot, args.duration, push)

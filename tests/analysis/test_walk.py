@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from helpers import assert_close
 
-from leg_pin.analysis.walk._mujoco import WalkModel, quat_to_matrix, rpy, servos_off
+from leg_pin.analysis.walk._mujoco import WalkModel, quat_to_matrix, rpy
 from leg_pin.analysis.walk.metrics import contact_slip_m, stance_slip_m
 from leg_pin.cli import main as leg_pin_main
 from leg_pin.loaders.mujoco import load_mujoco
@@ -41,8 +41,7 @@ class Recorder:
 
 @pytest.fixture(scope="module")
 def walking_model():
-    robot = load_mujoco("quadruped")
-    servos_off(robot.model)
+    robot = load_mujoco("quadruped", actuation="force")  # the walk's model: servos off
     mujoco.mj_step(robot.model, robot.data, nstep=20)  # 1 ms: the feet press into the ground
     return robot, WalkModel(robot.model)
 
@@ -97,7 +96,7 @@ def test_rolling_foot_does_not_slip_but_a_sliding_one_does():
 
 
 @pytest.mark.slow
-def test_three_second_straight_walk_meets_speed_attitude_and_height_targets(tmp_path, capsys):
+def test_three_second_straight_walk_meets_speed_attitude_height_and_slip_targets(tmp_path, capsys):
     """2 s of start-up and 1 s measured at step 0.3 m (0.6 m/s), through the command line."""
     csv = tmp_path / "walk.csv"
     code = leg_pin_main(["walk", "--step", "0.3", "--lift", "0.15", "--duration", "1", "--json", "--csv", str(csv)])
@@ -106,9 +105,7 @@ def test_three_second_straight_walk_meets_speed_attitude_and_height_targets(tmp_
     assert summary["speed_error"] <= 0.05
     assert max(summary["max_roll_deg"], summary["max_pitch_deg"]) <= 1.0
     assert summary["height_error_m"] <= 0.010
-    # the issue's slip target is 5 mm; MuJoCo's friction creep under the trot's sideways balance force
-    # leaves 5.4 mm over this first second (6.7 mm over 10 s, README "Walking"): the walk misses it
-    assert summary["max_slip_m"] <= 0.006
+    assert summary["max_slip_m"] <= 0.005
     assert summary["saturated_fraction"] <= 0.01 and summary["qp_fallbacks"] == 0
     assert code == (0 if summary["met"] else 1)
     header = csv.read_text().splitlines()[0].split(",")

@@ -1,4 +1,4 @@
-"""The MuJoCo side of the walk: the quadruped's indices, force-only actuation, the sensors, the record.
+"""The MuJoCo side of the walk: the quadruped's indices, the sensors, the record.
 
 The controller's :class:`~leg_pin.control.controller.Measurement` is built from ``qpos`` and ``qvel``
 (free joint: trunk position, orientation, velocities; the twelve cylinder joints: lengths and rates)
@@ -13,24 +13,10 @@ from typing import Any
 
 import numpy as np
 
+from ..._mujoco import import_mujoco
 from ...control.controller import Measurement
 from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES
-
-
-def servos_off(model: Any) -> None:
-    """Switch every cylinder's position servo off (gain and bias zero): the force actuators alone act.
-
-    The walk's one place for this: a force-only actuation of the loader can take its place.
-
-    Args:
-        model: The quadruped's ``mujoco.MjModel`` (changed in place).
-    """
-    for leg in LEG_NAMES:
-        for c in ACTUATED_JOINTS:
-            i = model.actuator(f"{leg}_{c}_servo").id
-            model.actuator_gainprm[i, :] = 0.0
-            model.actuator_biasprm[i, :] = 0.0
 
 
 def quat_to_matrix(quat_wxyz: np.ndarray) -> np.ndarray:
@@ -101,7 +87,7 @@ class WalkModel:
 
     def foot_twists(self, data: Any) -> tuple[np.ndarray, np.ndarray]:
         """For the record only: each foot sphere's centre velocity and angular velocity, world axes, (4, 3) each."""
-        import mujoco
+        mujoco = import_mujoco()
 
         linear, angular = np.zeros((4, 3)), np.zeros((4, 3))
         twist = np.zeros(6)
@@ -112,7 +98,7 @@ class WalkModel:
 
     def contact_forces(self, data: Any) -> np.ndarray:
         """For the record only: the world force of the ground on each foot, (4, 3) [N]."""
-        import mujoco
+        mujoco = import_mujoco()
 
         out = np.zeros((4, 3))
         wrench = np.zeros(6)

@@ -19,13 +19,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..._mujoco import import_mujoco
 from ...control.controller import TrotController
 from ...dynamics.mujoco_model import MAX_LOOP_GAP_M
 from ...errors import LegPinError, LegPinValueError
 from ...loaders.mujoco import mujoco_from_parameters
 from ...model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
 from ...motion.trot import TrotSpec
-from ._mujoco import WalkModel, rpy, servos_off
+from ._mujoco import WalkModel, rpy
 
 #: Control rate [Hz] (zero-order hold between control steps).
 CONTROL_HZ = 1000.0
@@ -231,12 +232,11 @@ def simulate_walk(
     Returns:
         The :class:`WalkResult` (up to the fall if the robot fell).
     """
-    import mujoco
+    mujoco = import_mujoco()
 
     params = params or load_quadruped_parameters()
-    robot = mujoco_from_parameters(quadruped=params, robot="quadruped")
+    robot = mujoco_from_parameters(quadruped=params, robot="quadruped", actuation="force")  # servos off
     m, d = robot.model, robot.data
-    servos_off(m)
     walk = WalkModel(m)
     ctl = controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S)
     substeps = max(1, round(1.0 / (CONTROL_HZ * m.opt.timestep)))
