@@ -62,7 +62,7 @@ TRUNK_TOLERANCE_M = 1e-9
 #: Default smallest allowed distance between the centre lines of two legs' links [m].
 LEG_GAP_M = 0.056
 #: Most collisions listed in an error message.
-MAX_LISTED = 8
+MAX_LISTED = 2
 
 
 @dataclass(frozen=True)
