@@ -12,7 +12,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 
 
-@pytest.mark.slow  # about 7 s without mypy's cache (a fresh checkout), well under 1 s with it
+@pytest.mark.slow  # about 30 s without mypy's cache (a fresh checkout), a few seconds with it
 def test_mypy_passes():
     run = subprocess.run([sys.executable, "-m", "mypy"], cwd=REPO, capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stdout + run.stderr

@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -231,3 +232,27 @@ def load_mujoco_urdf(robot: str = "leg") -> tuple[Any, Any]:
     for a, b in loops:
         spec.add_equality(type=mujoco.mjtEq.mjEQ_CONNECT, objtype=mujoco.mjtObj.mjOBJ_SITE, name1=a, name2=b)
     return spec.compile(), spec
+
+
+def geom_contact_forces(model: Any, data: Any, geoms: Sequence[int] | np.ndarray) -> np.ndarray:
+    """World force that the rest of the scene exerts on each of ``geoms`` through its contacts.
+
+    Args:
+        model: The ``mujoco.MjModel``.
+        data: Its ``mujoco.MjData`` after a step (or ``mj_forward``).
+        geoms: Geometry ids, e.g. the four foot spheres.
+
+    Returns:
+        (len(geoms), 3) forces [N], world axes, summed over each geom's active contacts.
+    """
+    mujoco = import_mujoco()
+    out = np.zeros((len(geoms), 3))
+    wrench = np.zeros(6)
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        for k, geom in enumerate(geoms):
+            if geom in (contact.geom1, contact.geom2):
+                mujoco.mj_contactForce(model, data, i, wrench)
+                force = contact.frame.reshape(3, 3).T @ wrench[:3]  # on geom2, along the normal 1 -> 2
+                out[k] += force if contact.geom2 == geom else -force
+    return out

@@ -27,7 +27,7 @@ import numpy as np
 from .._mujoco import import_mujoco
 from ..dynamics.mujoco_model import MAX_LOOP_GAP_M
 from ..errors import SimulationError, TrotError
-from ..loaders.mujoco import MujocoRobot, load_mujoco, mujoco_from_parameters
+from ..loaders.mujoco import MujocoRobot, geom_contact_forces, load_mujoco, mujoco_from_parameters
 from ..model.description import ACTUATED_JOINTS, joint_values
 from ..model.kinematics import inverse_kinematics
 from ..model.quadruped import ClosedLoopQuadruped, load_quadruped, quadruped_from_parameters
@@ -115,19 +115,7 @@ class _Quadruped:
 
     def contact_forces(self) -> np.ndarray:
         """World force of the ground on each foot, (4, 3) [N]."""
-        mujoco = import_mujoco()
-
-        m, d = self.robot.model, self.robot.data
-        out = np.zeros((4, 3))
-        wrench = np.zeros(6)
-        for i in range(d.ncon):
-            contact = d.contact[i]
-            for k, geom in enumerate(self.feet_geom):
-                if geom in (contact.geom1, contact.geom2):
-                    mujoco.mj_contactForce(m, d, i, wrench)
-                    force = contact.frame.reshape(3, 3).T @ wrench[:3]  # on geom2, along the normal 1 -> 2
-                    out[k] += force if contact.geom2 == geom else -force
-        return out
+        return geom_contact_forces(self.robot.model, self.robot.data, self.feet_geom)
 
     def check(self, t_s: float) -> None:
         d = self.robot.data

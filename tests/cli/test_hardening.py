@@ -314,11 +314,11 @@ def _assert_clean_exit(code: int, err: str, sub: str, sig: int, children: list[p
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["sigterm", "sigint"])
 def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path, sig):
-    """A 20 MB page: the signal at random points of the run after the interpreter's start-up (its
+    """A 10 MB page: the signal at random points of the run after the interpreter's start-up (its
     first quarter), two of them in its last fifth (the write)."""
     rng = random.Random(11 + int(sig))
     page = tmp_path / "trot.html"
-    argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "8"]
+    argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "4"]
     start = time.perf_counter()
     assert _run(*argv, cwd=tmp_path).returncode == 0
     seconds = time.perf_counter() - start

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..._mujoco import import_mujoco
 from ...control.controller import Measurement
+from ...loaders.mujoco import geom_contact_forces
 from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES
 
@@ -98,15 +99,4 @@ class WalkModel:
 
     def contact_forces(self, data: Any) -> np.ndarray:
         """For the record only: the world force of the ground on each foot, (4, 3) [N]."""
-        mujoco = import_mujoco()
-
-        out = np.zeros((4, 3))
-        wrench = np.zeros(6)
-        for i in range(data.ncon):
-            contact = data.contact[i]
-            for k, geom in enumerate(self.feet_geom):
-                if geom in (contact.geom1, contact.geom2):
-                    mujoco.mj_contactForce(self.model, data, i, wrench)
-                    force = contact.frame.reshape(3, 3).T @ wrench[:3]  # on geom2, along the normal 1 -> 2
-                    out[k] += force if contact.geom2 == geom else -force
-        return out
+        return geom_contact_forces(self.model, data, self.feet_geom)
