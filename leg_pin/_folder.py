@@ -34,7 +34,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from ._atomic import CLEANUP_SIGNALS, redeliver
+from ._atomic import CLEANUP_SIGNALS, _fsync_folder, redeliver
 from .errors import OutputPathError
 
 #: Suffix of staging folders (``.NAME.XXXX.stage``) and name pattern of lock files (``.NAME.lock``).
@@ -81,19 +81,6 @@ def _folder_mode() -> int:
     umask = os.umask(0)
     os.umask(umask)
     return 0o777 & ~umask
-
-
-def _fsync_folder(folder: Path) -> None:
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
 
 
 def _swap(stage: Path, target: Path, owns: Callable[[str], bool]) -> None:

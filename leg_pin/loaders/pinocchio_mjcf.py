@@ -21,13 +21,13 @@ the sidecar's loops (tests/loaders/test_pinocchio_mjcf.py, to 1e-12).
 
 from __future__ import annotations
 
-import xml.parsers.expat
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from .._text import read_text_file
+from .._xml import parse_xml
 from ..errors import ModelFileError
 from ..model.loader import ClosedLoopModel
 from ..model.urdf_check import check_model_inertias
@@ -54,18 +54,7 @@ def _mjcf_loops_and_motors(text: str, where: str) -> tuple[list[tuple[str, str]]
                 "(a scene file): load the robot file it includes"
             )
 
-    def refuse_dtd(*args: Any) -> None:
-        raise ModelFileError(f"{where}: has a DOCTYPE: DTDs and entities are not allowed in an MJCF file")
-
-    parser = xml.parsers.expat.ParserCreate()
-    parser.StartElementHandler = start
-    parser.StartDoctypeDeclHandler = refuse_dtd
-    parser.EntityDeclHandler = refuse_dtd
-    parser.SetParamEntityParsing(xml.parsers.expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    try:
-        parser.Parse(text, True)
-    except xml.parsers.expat.ExpatError as exc:
-        raise ModelFileError(f"{where}: malformed XML: {exc}") from exc
+    parse_xml(text, where, "an MJCF file", start)
     return loops, motors
 
 

@@ -17,13 +17,13 @@ that gap:
 from __future__ import annotations
 
 import math
-import xml.parsers.expat
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from .._text import shorten
+from .._xml import parse_xml
 from ..errors import ModelFileError
 
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
@@ -133,19 +133,7 @@ def read_urdf_inertials(text: str | bytes, where: str) -> list[LinkInertial]:
     def end(tag: str) -> None:
         stack.pop()
 
-    def refuse_dtd(*args: Any) -> None:
-        raise ModelFileError(f"{where}: has a DOCTYPE: DTDs and entities are not allowed in a URDF")
-
-    parser = xml.parsers.expat.ParserCreate()
-    parser.StartElementHandler = start
-    parser.EndElementHandler = end
-    parser.StartDoctypeDeclHandler = refuse_dtd
-    parser.EntityDeclHandler = refuse_dtd
-    parser.SetParamEntityParsing(xml.parsers.expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    try:
-        parser.Parse(text, True)
-    except xml.parsers.expat.ExpatError as exc:
-        raise ModelFileError(f"{where}: not well-formed XML: {exc}") from None
+    parse_xml(text, where, "a URDF", start, end)
     out = []
     for entry in found:
         name = f"{where}: link {shorten(str(entry['link']))}"
