@@ -1,4 +1,5 @@
-"""Shared fixtures, and the ``browser`` marker's rule: skip without chromium, fail under ``CI=true``.
+"""Shared fixtures, the ``browser`` marker's rule (skip without chromium, fail under ``CI=true``), and
+the order of the run: ``slow`` tests first.
 
 Helpers (``assert_close``, seeded reachable samples, ...) live in ``helpers.py``.
 """
@@ -12,6 +13,15 @@ from leg_pin.model.loader import load_leg
 from leg_pin.model.params import default_parameters
 from leg_pin.model.quadruped import load_quadruped
 from leg_pin.model.quadruped_description import load_quadruped_parameters
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Run the ``slow`` tests first, each group in its collected order.
+
+    With ``-n auto`` pytest-xdist hands tests out in this order; the long ones started first overlap
+    the many short ones, instead of one of them starting last and running on one core alone.
+    """
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 
 @pytest.hookimpl(tryfirst=True)

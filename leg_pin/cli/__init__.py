@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import signal
 import sys
 import warnings
@@ -130,6 +131,9 @@ def console_main(argv: Sequence[str] | None = None) -> NoReturn:
     Args:
         argv: The arguments after the program name (default ``sys.argv[1:]``), the subcommand first.
     """
+    # No command renders with MuJoCo (the viewer is meshcat's): without OpenGL its import skips the
+    # window toolkit, whose version probe starts a second interpreter (about 0.15 s per command).
+    os.environ.setdefault("MUJOCO_GL", "disable")
     code = main(argv)
     for sig in SIGNALS:
         signal.signal(sig, signal.SIG_IGN)

@@ -9,8 +9,6 @@ its traceback.
 
 from __future__ import annotations
 
-from importlib import metadata
-
 #: Top-level import name -> (distribution on PyPI, extra of leg_pin that brings it, or None).
 PROVIDERS: dict[str, tuple[str, str | None]] = {
     "pinocchio": ("pin", None),
@@ -34,6 +32,8 @@ PROVIDERS: dict[str, tuple[str, str | None]] = {
 
 def _requirement(distribution: str) -> str:
     """leg_pin's requirement string for ``distribution`` (e.g. ``pin>=4.1,<5``), or its bare name."""
+    from importlib import metadata  # here, not at import: it costs every command ~0.1 s of start-up
+
     try:
         requires = metadata.requires("leg_pin") or []
     except metadata.PackageNotFoundError:

@@ -324,13 +324,16 @@ def test_the_installed_wheel_works_from_any_directory(tmp_path):
     assert build.returncode == 0, build.stderr
     (wheel,) = wheels.glob("leg_pin-*.whl")
     venv = tmp_path / "venv"
-    made = subprocess.run([sys.executable, "-m", "venv", str(venv)], capture_output=True, text=True, timeout=300)
+    # no pip of its own (ensurepip costs seconds): the running pip installs into it (--python)
+    made = subprocess.run(
+        [sys.executable, "-m", "venv", "--without-pip", str(venv)], capture_output=True, text=True, timeout=300
+    )
     assert made.returncode == 0, made.stderr
     bindir = venv / ("Scripts" if os.name == "nt" else "bin")
     python = bindir / "python"
     _see_the_running_dependencies(python)
     install = subprocess.run(
-        [str(python), "-m", "pip", "install", "--no-deps", "--no-index", "-q", str(wheel)],
+        [sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index", "-q", str(wheel)],
         capture_output=True,
         text=True,
         timeout=300,

@@ -1,9 +1,11 @@
 """The commands under bad input: every bad input gets one clear line and exit 2, no file is half-written
 or wrongly replaced, nothing is left running.
 
-One test (or a few) per class on the real commands (``python -m leg_pin ...`` in a subprocess):
-numbers at the edges, bounds on work, empty results, output paths, signals; a hypothesis property
-over the gait, trot and viewer options (in process, through the same wrapper ``main``).
+One test (or a few) per class: numbers at the edges, bounds on work, empty results, output paths
+(in process, through the wrapper ``main`` that the ``leg-pin`` command calls, in the test's folder),
+signals (on the real command, ``python -m leg_pin ...`` in a subprocess); a hypothesis property over
+the gait, trot and viewer options (in process). :func:`test_a_refusal_through_the_real_command_is_one_line`
+shows that the real command prints what ``main`` does.
 """
 
 from __future__ import annotations
@@ -47,7 +49,8 @@ def _env() -> dict[str, str]:
     return env
 
 
-def _run(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
+def _run_process(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
+    """``python -m leg_pin ARGV`` in ``cwd``, the checkout first on the path."""
     return subprocess.run(
         [sys.executable, "-m", "leg_pin", *argv],
         cwd=cwd,
@@ -56,6 +59,19 @@ def _run(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
         text=True,
         timeout=RUN_TIMEOUT_S,
     )
+
+
+def _run(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
+    """``leg_pin.cli.main(ARGV)`` run in ``cwd`` (relative paths as the command sees them), its output captured."""
+    out, err = StringIO(), StringIO()
+    before = Path.cwd()
+    os.chdir(cwd)
+    try:
+        with redirect_stdout(out), redirect_stderr(err):
+            code = main(list(argv))
+    finally:
+        os.chdir(before)
+    return subprocess.CompletedProcess(["leg-pin", *argv], code, out.getvalue(), err.getvalue())
 
 
 def _one_error(proc: subprocess.CompletedProcess, sub: str) -> str:
@@ -91,6 +107,18 @@ def test_numbers_at_the_edges_are_refused_with_the_limit(tmp_path, argv, words):
     line = _one_error(_run(*argv, cwd=tmp_path), argv[0])
     for word in words:
         assert word in line
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "argv", [["gait", "--swing", "1e-300"], ["view-quadruped", "--html", "o.html", "--periods", "1000000"]]
+)
+def test_a_refusal_through_the_real_command_is_one_line(tmp_path, argv):
+    """The real command (a fresh interpreter) prints exactly what ``main`` does: one line, exit 2."""
+    proc = _run_process(*argv, cwd=tmp_path)
+    same = _run(*argv, cwd=tmp_path)
+    assert (proc.returncode, proc.stdout, proc.stderr) == (same.returncode, same.stdout, same.stderr)
+    _one_error(proc, argv[0])
     assert list(tmp_path.iterdir()) == []
 
 
@@ -180,6 +208,7 @@ def test_an_empty_workspace_is_a_clear_message(tmp_path):
 
 
 # ------------------------------------------------------------------------------ 4. output paths
+@pytest.mark.slow
 def test_output_paths_are_checked_before_computing(tmp_path):
     (tmp_path / "folder.png").mkdir()
     (tmp_path / "plain").write_text("a file\n")
@@ -208,6 +237,7 @@ def test_output_paths_are_checked_before_computing(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["folder.png", "plain", "readonly.csv"]
 
 
+@pytest.mark.slow
 def test_view_motion_refuses_to_overwrite_its_own_input(tmp_path):
     csv_path = tmp_path / "gait.csv"
     assert _run("gait", "--instants", "101", "--csv", str(csv_path), cwd=tmp_path).returncode == 0
@@ -312,6 +342,7 @@ def _assert_clean_exit(code: int, err: str, sub: str, sig: int, children: list[p
     assert not alive, f"left running after {sig!r}: {[p.pid for p in alive]}"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["sigterm", "sigint"])
 def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path, sig):
     """A 10 MB page: the signal at random points of the run after the interpreter's start-up (its
@@ -320,7 +351,7 @@ def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path
     page = tmp_path / "trot.html"
     argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "4"]
     start = time.perf_counter()
-    assert _run(*argv, cwd=tmp_path).returncode == 0
+    assert _run_process(*argv, cwd=tmp_path).returncode == 0
     seconds = time.perf_counter() - start
     previous = page.read_bytes()
     interrupted = 0
@@ -335,6 +366,7 @@ def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path
     assert interrupted >= 1
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["sigterm", "sigint"])
 def test_a_signal_during_the_study_stops_its_workers(tmp_path, sig):
     rng = random.Random(7 + int(sig))
@@ -416,6 +448,7 @@ _TROT = {"step": _mostly(0.01, 0.8), "lift": _mostly(0.0, 0.2), "period": _mostl
          "load": _mostly(1.0, 5000.0), "height": _mostly(0.6, 0.9)}  # fmt: skip
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_property_gait_and_trot_options(tmp_path_factory, data):
@@ -432,6 +465,7 @@ def test_property_gait_and_trot_options(tmp_path_factory, data):
 _fps = st.one_of(st.floats(1.0, 60.0), st.floats(1.0, 60.0), st.sampled_from([0.0, 1e-9, 240.0, 241.0, 1e9, math.nan]))
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_property_viewer_options(tmp_path_factory, data):

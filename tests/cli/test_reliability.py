@@ -40,6 +40,7 @@ def _error(capsys) -> str:
 
 
 # ------------------------------------------------------------------------------ 1. a user's own leg is viewed
+@pytest.mark.slow
 def test_the_viewers_draw_the_parameter_files_given(tmp_path, capsys):
     leg_copy = tmp_path / "my_leg.yaml"
     shutil.copy(DATA / "hybrid_leg.yaml", leg_copy)
@@ -180,6 +181,7 @@ def _design(out: Path, *more: str) -> int:
     return main([*argv, "--out", str(out), *more])
 
 
+@pytest.mark.slow
 def test_a_design_folder_is_replaced_as_one_unit(tmp_path, capsys, monkeypatch):
     import errno
 
