@@ -5,6 +5,10 @@ The short public surface is re-exported here; the code lives in subpackages by l
 ``analysis``, ``viewer`` <- ``cli``; see the README's "Architecture"). The re-exports are
 resolved on first use, so importing a light module (e.g. the figure renderer) does not load
 Pinocchio.
+
+A model in a tool (Pinocchio, MuJoCo, PyBullet, Drake, yourdfpy) comes from :mod:`leg_pin.loaders`,
+e.g. ``leg_pin.loaders.load_pinocchio("leg")``. ``leg_pin.load_leg`` and ``leg_pin.leg_from_parameters``
+still work but are deprecated: each call warns (``DeprecationWarning``) and names its replacement.
 """
 
 from __future__ import annotations
@@ -17,7 +21,9 @@ if TYPE_CHECKING:
     from .errors import LegPinError, ModelFileError, ParameterError, SingularityError, WorkspaceError
     from .model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
     from .model.kinematics import LegPose, forward_kinematics, inverse_kinematics, reachable
-    from .model.loader import ClosedLoopLeg, diagnose, leg_from_parameters, load_leg
+    from .model.loader import ClosedLoopLeg, diagnose
+    from .model.loader import leg_from_parameters as leg_from_parameters  # deprecated
+    from .model.loader import load_leg as load_leg  # deprecated
     from .model.params import LegParameters, default_parameters, load_parameters
     from .model.quadruped import load_quadruped
     from .motion.gait import GaitSpec, gait_trajectory
@@ -38,8 +44,8 @@ _EXPORTS = {
     "reachable": "model.kinematics",
     "ClosedLoopLeg": "model.loader",
     "diagnose": "model.loader",
-    "leg_from_parameters": "model.loader",
-    "load_leg": "model.loader",
+    "leg_from_parameters": "model.loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg", params)
+    "load_leg": "model.loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg")
     "LegParameters": "model.params",
     "default_parameters": "model.params",
     "load_parameters": "model.params",
@@ -66,8 +72,6 @@ __all__ = [
     "forward_kinematics",
     "gait_trajectory",
     "inverse_kinematics",
-    "leg_from_parameters",
-    "load_leg",
     "load_parameters",
     "load_quadruped",
     "reachable",

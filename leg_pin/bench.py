@@ -37,7 +37,7 @@ from .dynamics import lagrangian
 from .dynamics.pinocchio_model import LegDynamics
 from .dynamics.registry import available_models, get_model
 from .errors import LegPinError
-from .model.loader import leg_from_parameters, load_leg
+from .loaders import load_pinocchio
 from .model.params import LegParameters
 from .motion.gait import FootTrajectory, GaitSpec, gait_trajectory
 
@@ -250,7 +250,7 @@ def run(
     """
     traj = gait_trajectory(GaitSpec(), samples)
     p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
-    leg = load_leg() if params is None else leg_from_parameters(params)
+    leg = load_pinocchio("leg", params)
     dyn = LegDynamics(leg, params)
     lagrangian.inverse_dynamics(p, v, a, f, params)  # warm-up (imports, caches)
     result = dyn.inverse_dynamics(p, v, a, f)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import pytest
 from helpers import require_browser
 
-from leg_pin.model.loader import load_leg
+from leg_pin.loaders import load_pinocchio
 from leg_pin.model.params import default_parameters
 from leg_pin.model.quadruped import load_quadruped
 from leg_pin.model.quadruped_description import load_quadruped_parameters
@@ -38,7 +38,7 @@ def params():
 
 @pytest.fixture(scope="session")
 def leg():
-    return load_leg()
+    return load_pinocchio("leg")
 
 
 @pytest.fixture(scope="session")

@@ -41,8 +41,10 @@ from leg_pin.errors import (
     ParameterFileError,
     TrajectoryFileError,
 )
+from leg_pin.loaders import load_pinocchio
 from leg_pin.model import loader
-from leg_pin.model.loader import build_closed_loop_model, leg_from_parameters, load_leg, read_sidecar, urdf_dir
+from leg_pin.model._loader import build_closed_loop_model, leg_from_parameters
+from leg_pin.model.loader import read_sidecar, urdf_dir
 from leg_pin.model.params import LegParameters, default_parameters, load_parameters
 from leg_pin.model.quadruped_description import load_quadruped_parameters
 from leg_pin.model.urdf_check import check_model_inertias
@@ -480,14 +482,14 @@ def _mutated_leg(tmp_path: Path, link: str, mass: str | None = None, inertia: st
 def test_non_physical_inertials_are_refused_naming_the_link(tmp_path, mass, inertia, message):
     path = _mutated_leg(tmp_path, "leg_frame", mass, inertia)
     with pytest.raises(ModelFileError) as info:
-        load_leg(path)
+        load_pinocchio("leg", urdf_path=path)
     assert message in _one_line(info.value)
 
 
 def test_massless_frame_is_accepted(tmp_path):
     zero = '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>'
     path = _mutated_leg(tmp_path, "foot", "0.0", zero)
-    leg = load_leg(path)
+    leg = load_pinocchio("leg", urdf_path=path)
     assert math.isclose(sum(i.mass for i in leg.model.inertias), 16.75 - 0.8, rel_tol=1e-12)
 
 
@@ -516,7 +518,7 @@ def test_xml_entities_stay_inert(tmp_path):
         shutil.copy(LEG_SIDECAR, tmp_path / "hybrid_leg.loops.yaml")
         started = time.perf_counter()
         with pytest.raises(ModelFileError, match="DTDs and entities are not allowed"):
-            load_leg(path)
+            load_pinocchio("leg", urdf_path=path)
         assert time.perf_counter() - started < 5.0
 
 

@@ -18,7 +18,8 @@ import numpy as np
 from ..dynamics import lagrangian
 from ..dynamics.lagrangian import HandDynamics
 from ..dynamics.pinocchio_model import InverseDynamicsResult, LegDynamics
-from ..model.loader import ClosedLoopLeg, load_leg
+from ..loaders import load_pinocchio
+from ..model.loader import ClosedLoopLeg
 from ..model.params import LegParameters, default_parameters
 from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
 from ..motion.trajectory_csv import write_csv
@@ -118,7 +119,7 @@ def run_case(
         WorkspaceError: The gait leaves the workspace (when and where), before any computation.
     """
     params = params or default_parameters()
-    leg = leg or load_leg()
+    leg = leg or load_pinocchio("leg")
     traj = gait_trajectory(spec, samples)
     check_workspace(traj, params)
     p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground

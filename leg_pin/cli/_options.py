@@ -164,9 +164,9 @@ def closed_loop_leg(args: argparse.Namespace, params: LegParameters) -> ClosedLo
         args: Parsed arguments with ``params``.
         params: The parameters of ``--params`` (:func:`leg_parameters`).
     """
-    from ..model.loader import leg_from_parameters, load_leg
+    from ..loaders import load_pinocchio
 
-    return load_leg() if args.params is None else leg_from_parameters(params)
+    return load_pinocchio("leg", None if args.params is None else params)
 
 
 def quadruped_parameters(args: argparse.Namespace, params: LegParameters) -> QuadrupedParameters:

@@ -2,7 +2,7 @@
 
 Given a foot trajectory (p, v, a) in the hip frame and the force of the ground on the foot, this
 module builds constraint-consistent joint trajectories of the closed-loop model of
-:func:`~leg_pin.model.loader.load_leg` and solves for the three cylinder forces. Everything is batched
+:func:`~leg_pin.loaders.load_pinocchio` and solves for the three cylinder forces. Everything is batched
 over samples: arrays are (N, ...), SI units, hip frame unless stated otherwise.
 
 Position level
@@ -99,10 +99,11 @@ import pinocchio as pin
 
 from .._samples import sample_array
 from ..errors import LegPinError, ModelFileError, ParameterError, SingularityError
+from ..loaders import load_pinocchio
 from ..model.configuration import configuration_from_pose
 from ..model.description import reference_angles
 from ..model.kinematics import LegPose, inverse_kinematics
-from ..model.loader import ClosedLoopLeg, load_leg
+from ..model.loader import ClosedLoopLeg
 from ..model.params import LegParameters, default_parameters
 from ._block_triangular import condition_estimate, inverse_small
 from ._constraint_index import STRUCTURAL_ZERO_RTOL, body_sums, entry_index, foot_map_index, kept_loop_rows
@@ -329,7 +330,7 @@ class LegDynamics:
     loop rows and the block structure of the foot-coordinate map.
 
     Args:
-        leg: The loaded model (default: :func:`~leg_pin.model.loader.load_leg`).
+        leg: The loaded model (default: :func:`~leg_pin.loaders.load_pinocchio`).
         params: The parameters the model was generated from (default: the packaged ones).
         num_threads: Threads of ``pin.rneaInParallel`` (default 1: on a 2-core machine the
             threading overhead outweighs the gain for this small model).
@@ -348,7 +349,7 @@ class LegDynamics:
         chunk_samples: int = CHUNK_SAMPLES,
     ) -> None:
         """Set the model up (see the class docstring)."""
-        self.leg = leg or load_leg()
+        self.leg = leg or load_pinocchio("leg")
         self.params = params or default_parameters()
         self._reference_angles = reference_angles(self.params)  # the tree's zero pose, kept for every call
         self.num_threads = int(num_threads)
@@ -870,11 +871,9 @@ class PinocchioModel:
 
     def __init__(self, params: LegParameters | None = None, leg: ClosedLoopLeg | None = None) -> None:
         """Build the model (see the class docstring)."""
-        from ..model.loader import leg_from_parameters
-
         self.params = params or default_parameters()
         if leg is None:
-            leg = load_leg() if params is None else leg_from_parameters(params)
+            leg = load_pinocchio("leg", params)
         self.dynamics = LegDynamics(leg, self.params)
 
     @property

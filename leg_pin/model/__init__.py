@@ -1,7 +1,9 @@
 """The robot models of the leg and of the quadruped.
 
 Parameters, analytic kinematics, the URDF descriptions of the leg and the quadruped, their
-closed-loop Pinocchio loaders, configurations and the workspace.
+closed-loop Pinocchio models, configurations and the workspace. Load a model in a tool with
+:mod:`leg_pin.loaders` (``load_pinocchio("leg")``); ``load_leg`` and ``leg_from_parameters``
+still resolve here, deprecated (a ``DeprecationWarning`` names the replacement).
 """
 
 from __future__ import annotations
@@ -13,7 +15,9 @@ from .._lazy import lazy_exports
 if TYPE_CHECKING:
     from .configuration import close_loops, configuration_from_foot, configuration_from_lengths
     from .kinematics import LegPose, forward_kinematics, inverse_kinematics, reachable
-    from .loader import ClosedLoopLeg, ClosedLoopModel, diagnose, leg_from_parameters, load_leg, urdf_dir
+    from .loader import ClosedLoopLeg, ClosedLoopModel, diagnose, urdf_dir
+    from .loader import leg_from_parameters as leg_from_parameters  # deprecated
+    from .loader import load_leg as load_leg  # deprecated
     from .params import LegParameters, default_parameters, load_parameters
     from .quadruped import ClosedLoopQuadruped, load_quadruped, quadruped_configuration
     from .quadruped_description import QuadrupedParameters, load_quadruped_parameters
@@ -33,8 +37,8 @@ _EXPORTS = {
     "diagnose": "loader",
     "forward_kinematics": "kinematics",
     "inverse_kinematics": "kinematics",
-    "leg_from_parameters": "loader",
-    "load_leg": "loader",
+    "leg_from_parameters": "loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg", params)
+    "load_leg": "loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg")
     "load_parameters": "params",
     "load_quadruped": "quadruped",
     "load_quadruped_parameters": "quadruped_description",
@@ -57,8 +61,6 @@ __all__ = [
     "diagnose",
     "forward_kinematics",
     "inverse_kinematics",
-    "leg_from_parameters",
-    "load_leg",
     "load_parameters",
     "load_quadruped",
     "load_quadruped_parameters",

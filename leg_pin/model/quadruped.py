@@ -9,9 +9,10 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import LegPinError, ModelFileError
+from ._loader import assemble_closed_loop_model, build_closed_loop_model
 from .description import FOOT_FRAME, POINT_FRAMES, ROOT_LINK, joint_values
 from .kinematics import inverse_kinematics
-from .loader import ClosedLoopModel, LoopSidecar, assemble_closed_loop_model, build_closed_loop_model, urdf_dir
+from .loader import ClosedLoopModel, LoopSidecar, urdf_dir
 from .quadruped_description import (
     LEG_NAMES,
     MIRROR_Y,

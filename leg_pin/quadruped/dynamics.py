@@ -58,8 +58,8 @@ import pinocchio as pin
 from ..dynamics._block_triangular import condition_estimate, inverse_small
 from ..dynamics.pinocchio_model import SINGULAR_CONDITION, LegDynamics, rnea_batch
 from ..errors import LegPinError, QuadrupedMotionError, SingularityError
+from ..loaders import load_pinocchio
 from ..model.kinematics import CYLINDERS
-from ..model.loader import leg_from_parameters
 from ..model.quadruped import ClosedLoopQuadruped, load_quadruped
 from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, check_leg_name, is_mirrored
 from ..motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
@@ -171,7 +171,7 @@ class QuadrupedDynamics:
         self.robot = robot or load_quadruped()
         self.params = self.robot.params
         check_clearance(self.params)
-        self.legdyn = LegDynamics(leg_from_parameters(self.params.leg), self.params.leg)
+        self.legdyn = LegDynamics(load_pinocchio("leg", self.params.leg), self.params.leg)
         model = pin.Model(self.robot.model)
         model.gravity = pin.Motion(np.array([0.0, 0.0, -self.params.leg.gravity]), np.zeros(3))
         self.model = model

@@ -22,7 +22,7 @@ Scene layout (meshcat paths, world frame = the model's root frame, Z up):
 
 Typical use for the leg::
 
-    leg = load_leg()
+    leg = load_pinocchio("leg")
     rec = record_foot_motion(leg, t_s, foot_m, ground_force_n=f_n, foot_path_m=path_m, ground_z_m=-0.8)
     rec.write_html("gait.html")
 """

@@ -51,3 +51,37 @@ def test_bad_robot_and_params_are_named(params, quadruped_params):
         load_pinocchio("quadruped", params)
     with pytest.raises(LegPinValueError, match="params for robot 'leg' must be LegParameters"):
         load_pinocchio("leg", quadruped_params)
+
+
+def test_files_or_parameters_not_both(params, tmp_path):
+    with pytest.raises(LegPinValueError, match="give the URDF files or the parameters, not both"):
+        load_pinocchio("leg", params, urdf_path=tmp_path / "hybrid_leg.urdf")
+
+
+def test_own_files_are_read(tmp_path):
+    """A copied URDF + sidecar load the same quadruped from their new place (the path is kept)."""
+    from leg_pin.loaders import robot_files
+
+    urdf, sidecar = robot_files("quadruped")
+    copy, copy_sidecar = tmp_path / "robot.urdf", tmp_path / "robot_loops.yaml"
+    copy.write_text(urdf.read_text())
+    copy_sidecar.write_text(sidecar.read_text())
+    loaded = load_pinocchio("quadruped", urdf_path=copy, sidecar_path=copy_sidecar)
+    assert loaded.urdf_path == copy and loaded.model.nv == 66 and len(loaded.constraint_models) == 24
+
+
+@pytest.mark.parametrize("where", ["leg_pin", "leg_pin.model", "leg_pin.model.loader"])
+def test_deprecated_leg_loaders_warn_and_name_the_replacement(where, params):
+    """``load_leg`` / ``leg_from_parameters`` still load the same leg, with a warning naming load_pinocchio."""
+    import importlib
+
+    module = importlib.import_module(where)
+    with pytest.warns(DeprecationWarning, match=r'use leg_pin\.loaders\.load_pinocchio\("leg"\)') as caught:
+        old = module.load_leg()
+    assert caught[0].filename == __file__  # the warning points at the caller's line
+    with pytest.warns(DeprecationWarning, match=r'use leg_pin\.loaders\.load_pinocchio\("leg", params\)'):
+        old_varied = module.leg_from_parameters(params)
+    new = load_pinocchio("leg")
+    assert old.urdf_path == new.urdf_path and old.loop_frames == new.loop_frames
+    assert old_varied.urdf_text == load_pinocchio("leg", params).urdf_text
+    assert "load_leg" not in getattr(module, "__all__", ())  # resolvable, no longer advertised

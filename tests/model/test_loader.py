@@ -6,9 +6,10 @@ import pytest
 from helpers import assert_close, random_reachable_feet
 
 from leg_pin.errors import ModelFileError, SingularityError, WorkspaceError
+from leg_pin.loaders import load_pinocchio
 from leg_pin.model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
 from leg_pin.model.kinematics import inverse_kinematics
-from leg_pin.model.loader import diagnose, load_leg, loop_residuals, urdf_dir
+from leg_pin.model.loader import diagnose, loop_residuals, urdf_dir
 
 FEET = random_reachable_feet(100, seed=11)
 
@@ -133,26 +134,24 @@ def test_sidecar_errors(tmp_path):
     bad.write_text(urdf.read_text())
     (tmp_path / "hybrid_leg.loops.yaml").write_text(sidecar.read_text().replace("G_on_rod_fgj", "G_on_nowhere"))
     with pytest.raises(ModelFileError, match="frame 'G_on_nowhere' is not in the URDF"):
-        load_leg(bad)
+        load_pinocchio("leg", urdf_path=bad)
     (tmp_path / "hybrid_leg.loops.yaml").write_text(sidecar.read_text().replace("cylinder_swing", "cylinder_x"))
     with pytest.raises(ModelFileError, match="actuated joint 'cylinder_x' is not in the URDF"):
-        load_leg(bad)
+        load_pinocchio("leg", urdf_path=bad)
     (tmp_path / "hybrid_leg.loops.yaml").write_text("closed_loop: []\ntype: []\n")
     with pytest.raises(ModelFileError, match="missing key 'name_mot'"):
-        load_leg(bad)
+        load_pinocchio("leg", urdf_path=bad)
     (tmp_path / "hybrid_leg.loops.yaml").write_text(sidecar.read_text().replace("- 3d", "- 4d", 1))
     with pytest.raises(ModelFileError, match="unknown loop type '4d'"):
-        load_leg(bad)
+        load_pinocchio("leg", urdf_path=bad)
     with pytest.raises(ModelFileError, match="does not exist"):
-        load_leg(tmp_path / "nothing.urdf")
+        load_pinocchio("leg", urdf_path=tmp_path / "nothing.urdf")
 
 
 def test_leg_from_varied_parameters_matches_its_kinematics(params):
     """The in-memory model of varied parameters follows the analytic model of the same parameters."""
-    from leg_pin.model.loader import leg_from_parameters
-
     varied = params.replace(geometry__l7=0.12, geometry__l10=0.28, nominal_height=0.75).with_mass_scale(2.0)
-    leg = leg_from_parameters(varied)
+    leg = load_pinocchio("leg", varied)
     data = leg.create_data()
     feet = random_reachable_feet(10, seed=4, params=varied)
     pose = inverse_kinematics(feet, varied)
