@@ -5,7 +5,10 @@ ones, each with its meaning. Everything else (the URDF, the analytic model) is d
 :class:`LegParameters` instance, so a study that varies a parameter varies it everywhere.
 
 Lengths are in metres, masses in kilograms, inertias in kg m^2. The file gives angles in
-degrees (keys ending in ``_deg``); the dataclasses hold radians.
+degrees (keys ending in ``_deg``); the dataclasses hold radians. The file's keys, units and
+per-value checks are defined once, in :mod:`leg_pin.model.schema`: the reader here
+(:func:`load_parameters`, :func:`parameters_from_dict`), the writer (:func:`parameters_yaml`,
+re-exported from there) and the design variables follow it.
 """
 
 from __future__ import annotations
@@ -18,9 +21,25 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .._text import short_repr, shorten
+from .._text import short_repr
 from .._yaml import load_strict_yaml, parse_strict_yaml
 from ..errors import ParameterError, ParameterFileError
+from .schema import (
+    BODIES,
+    GEOMETRY,
+    LIMITS,
+    TOP,
+    TOP_KEYS,
+    _check_keys,
+    _number,
+    check_values,
+    read_section,
+    replace_key,
+    replace_paths,
+    sections,
+)
+from .schema import parameters_dict as parameters_dict  # the writer, re-exported
+from .schema import parameters_yaml as parameters_yaml
 
 DEFAULT_PARAMETERS_FILE = "hybrid_leg.yaml"
 
@@ -189,21 +208,7 @@ class LegParameters:
             ParameterError: An unknown field (named, with the known ones), a value of the wrong
                 type, or parameters that fail :func:`validate`.
         """
-        tree: dict[str, Any] = {}
-        for key, value in changes.items():
-            parts = key.split("__")
-            node = tree
-            for part in parts[:-1]:
-                child = node.setdefault(part, {})
-                if not isinstance(child, dict):
-                    raise ParameterError(
-                        f"parameter {shorten('.'.join(parts))}: {part} is given both whole and by field"
-                    )
-                node = child
-            if isinstance(node.get(parts[-1]), dict):
-                raise ParameterError(f"parameter {shorten('.'.join(parts))}: given both whole and by field")
-            node[parts[-1]] = value
-        new = _replace_fields(self, tree, "")
+        new = replace_paths(self, changes)
         validate(new)
         return new
 
@@ -227,177 +232,53 @@ class LegParameters:
         ):
             raise ParameterError(f"mass scale factor must be finite and > 0, got {short_repr(factor)}")
 
-        def scale(body: AxialBody | FrameBody) -> AxialBody | FrameBody:
-            if isinstance(body, FrameBody):
-                return dataclasses.replace(
-                    body,
-                    mass=body.mass * factor,
-                    inertia_diag=(
-                        body.inertia_diag[0] * factor,
-                        body.inertia_diag[1] * factor,
-                        body.inertia_diag[2] * factor,
-                    ),
-                )
-            return dataclasses.replace(
-                body, mass=body.mass * factor, i_axial=body.i_axial * factor, i_t=body.i_t * factor
-            )
-
-        inertia = Inertia(**{f.name: scale(getattr(self.inertia, f.name)) for f in dataclasses.fields(Inertia)})
-        new = dataclasses.replace(self, inertia=inertia)
+        changes: dict[str, Any] = {}
+        for section, fields in sections():
+            node: Any = self
+            for part in filter(None, section.split(".")):
+                node = getattr(node, part)
+            for f in fields:
+                if f.unit in ("kg", "kg m^2"):
+                    value = getattr(node, f.name)
+                    scaled = tuple(v * factor for v in value) if f.size == 3 else value * factor
+                    changes[replace_key(section, f)] = scaled
+        new = replace_paths(self, changes)
         validate(new, f"mass scale factor {factor!r}")
         return new
 
 
-def _replace_fields(obj: Any, changes: dict[str, Any], where: str) -> Any:
-    """``dataclasses.replace`` applied along a tree of field names; leaves must be known fields."""
-    names = [f.name for f in dataclasses.fields(obj)]
-    updates: dict[str, Any] = {}
-    for name, value in changes.items():
-        path = f"{where}.{name}" if where else name
-        if name not in names:
-            raise ParameterError(f"unknown parameter {shorten(path)} (known here: {', '.join(names)})")
-        current = getattr(obj, name)
-        if isinstance(value, dict):
-            if not dataclasses.is_dataclass(current):
-                raise ParameterError(
-                    f"unknown parameter {shorten(path + '.' + next(iter(value)))}: {path} has no fields"
-                )
-            updates[name] = _replace_fields(current, value, path)
-        else:
-            updates[name] = value
-    return dataclasses.replace(obj, **updates)
-
-
 # --------------------------------------------------------------------------------------------
-# Loading and validation
-
-_GEOMETRY_KEYS = {
-    "l_m": "l",
-    "l1_m": "l1",
-    "l5_m": "l5",
-    "l3_m": "l3",
-    "l6_m": "l6",
-    "theta3_deg": "theta3",
-    "gamma_deg": "gamma",
-    "gamma_prime_deg": "gamma_prime",
-    "l7_m": "l7",
-    "l9_m": "l9",
-    "l10_m": "l10",
-    "x_m_m": "x_m",
-}
-_LIMIT_KEYS = {
-    "theta_min_deg": "theta_min",
-    "theta_max_deg": "theta_max",
-    "phi_min_deg": "phi_min",
-    "phi_max_deg": "phi_max",
-    "stroke_min_m": "stroke_min",
-    "stroke_max_m": "stroke_max",
-}
-_AXIAL_KEYS = {"mass_kg": "mass", "i_axial_kg_m2": "i_axial", "i_t_kg_m2": "i_t", "com_m": "com"}
-# Bodies whose centre of mass is placed by a parameter (the others: fixed by the design).
-_BODIES_WITH_COM = {"barrel", "piston_rod", "crank"}
-_FRAME_KEYS = {"mass_kg": "mass", "com_xyz_m": "com_xyz", "inertia_diag_kg_m2": "inertia_diag"}
-_TOP_KEYS = {"geometry", "limits", "inertia", "gravity_m_s2", "nominal_height_m"}
-
-
-#: Most unknown or missing keys one message lists (the rest are counted).
-MAX_KEYS_LISTED = 5
-
-
-def _key_list(keys: list[Any]) -> str:
-    """At most :data:`MAX_KEYS_LISTED` key names, each shortened, and how many more there are."""
-    shown = ", ".join(shorten(str(k), 40) for k in keys[:MAX_KEYS_LISTED])
-    return shown + (f" and {len(keys) - MAX_KEYS_LISTED} more" if len(keys) > MAX_KEYS_LISTED else "")
-
-
-def _check_keys(where: str, mapping: Any, expected: set[str]) -> None:
-    """Raise :class:`ParameterError` unless ``mapping`` is a mapping with exactly the ``expected`` keys."""
-    if not isinstance(mapping, dict):
-        raise ParameterError(f"{where}: expected a mapping, got {type(mapping).__name__}")
-    missing = sorted(expected - set(mapping))
-    unknown = sorted(set(mapping) - expected, key=str)
-    if missing:
-        raise ParameterError(f"{where}: missing key(s) {_key_list(missing)}")
-    if unknown:
-        raise ParameterError(f"{where}: unknown key(s) {_key_list(unknown)}")
-
-
-def _number(where: str, value: Any) -> float:
-    """``value`` as a finite float, or :class:`ParameterError` naming ``where`` and the (shortened) value."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ParameterError(f"{where} = {short_repr(value)}: expected a number")
-    try:
-        number = float(value)
-    except OverflowError:  # an integer beyond the float range
-        raise ParameterError(
-            f"{where} = {short_repr(value)}: beyond the range of a float (|x| < {1.7976931348623157e308:g})"
-        ) from None
-    if not math.isfinite(number):
-        raise ParameterError(f"{where} = {number!r}: must be finite")
-    return number
-
-
-def _convert(where: str, key: str, value: Any) -> float:
-    number = _number(f"{where}.{key}", value)
-    return math.radians(number) if key.endswith("_deg") else number
-
-
-def _triple(where: str, value: Any) -> tuple[float, float, float]:
-    if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise ParameterError(f"{where} = {short_repr(value)}: expected a list of 3 numbers")
-    return (_number(f"{where}[0]", value[0]), _number(f"{where}[1]", value[1]), _number(f"{where}[2]", value[2]))
+# Reading (the keys, units and per-value checks are the schema's: :mod:`leg_pin.model.schema`)
 
 
 def parameters_from_dict(raw: Any, source: str = "parameters") -> LegParameters:
     """Build and validate :class:`LegParameters` from the YAML file's structure.
 
     Args:
-        raw: Mapping as read from the YAML file (keys with units, angles in degrees).
+        raw: Mapping as read from the YAML file (keys with units: lengths in m, angles in deg,
+            masses in kg, inertias in kg m^2, gravity in m/s^2).
         source: Name used in error messages (e.g. the file path).
+
+    Returns:
+        The validated parameters (SI units, radians).
 
     Raises:
         ParameterError: Missing or unknown key, non-numeric, non-finite or non-physical value.
     """
-    _check_keys(source, raw, _TOP_KEYS)
-    _check_keys(f"{source}: geometry", raw["geometry"], set(_GEOMETRY_KEYS))
-    geometry = Geometry(
-        **{name: _convert(f"{source}: geometry", key, raw["geometry"][key]) for key, name in _GEOMETRY_KEYS.items()}
-    )
-    _check_keys(f"{source}: limits", raw["limits"], set(_LIMIT_KEYS))
-    limits = Limits(
-        **{name: _convert(f"{source}: limits", key, raw["limits"][key]) for key, name in _LIMIT_KEYS.items()}
-    )
-    inertia_raw = raw["inertia"]
-    _check_keys(f"{source}: inertia", inertia_raw, {f.name for f in dataclasses.fields(Inertia)})
-    bodies: dict[str, Any] = {}
-    for body in (f.name for f in dataclasses.fields(Inertia)):
-        where = f"{source}: inertia.{body}"
-        entry = inertia_raw[body]
-        if body == "leg_frame":
-            _check_keys(where, entry, set(_FRAME_KEYS))
-            bodies[body] = FrameBody(
-                mass=_number(f"{where}.mass_kg", entry["mass_kg"]),
-                com_xyz=_triple(f"{where}.com_xyz_m", entry["com_xyz_m"]),
-                inertia_diag=_triple(f"{where}.inertia_diag_kg_m2", entry["inertia_diag_kg_m2"]),
-            )
-            continue
-        keys = set(_AXIAL_KEYS) if body in _BODIES_WITH_COM else set(_AXIAL_KEYS) - {"com_m"}
-        _check_keys(where, entry, keys)
-        bodies[body] = AxialBody(**{_AXIAL_KEYS[k]: _number(f"{where}.{k}", entry[k]) for k in keys})
-    params = LegParameters(
-        geometry=geometry,
-        limits=limits,
-        inertia=Inertia(**bodies),
-        gravity=_number(f"{source}: gravity_m_s2", raw["gravity_m_s2"]),
-        nominal_height=_number(f"{source}: nominal_height_m", raw["nominal_height_m"]),
-    )
+    _check_keys(source, raw, set(TOP_KEYS))
+    geometry = Geometry(**read_section(source, "geometry", raw["geometry"], GEOMETRY))
+    limits = Limits(**read_section(source, "limits", raw["limits"], LIMITS))
+    _check_keys(f"{source}: inertia", raw["inertia"], set(BODIES))
+    bodies: dict[str, Any] = {
+        body: (FrameBody if body == "leg_frame" else AxialBody)(
+            **read_section(source, f"inertia.{body}", raw["inertia"][body], fields)
+        )
+        for body, fields in BODIES.items()
+    }
+    top = read_section(source, "", raw, TOP)
+    params = LegParameters(geometry=geometry, limits=limits, inertia=Inertia(**bodies), **top)
     validate(params, source)
     return params
-
-
-def _positive(where: str, value: float) -> None:
-    if not (math.isfinite(value) and value > 0.0):
-        raise ParameterError(f"{where} = {value!r}: must be finite and > 0")
 
 
 #: Dataclass of each section field (the rest are numbers, triples or ``com`` = number or None).
@@ -467,13 +348,8 @@ def validate(params: LegParameters, source: str = "parameters") -> None:
         ParameterError: naming the offending parameter, its value and the violated limit.
     """
     _check_structure(params, LegParameters, source)
+    check_values(params, source)
     g, lim = params.geometry, params.limits
-    for name in ("l", "l1", "l5", "l3", "l6", "l7", "l9", "l10"):
-        _positive(f"{source}: geometry.{name}", getattr(g, name))
-    for name in ("theta3", "gamma", "gamma_prime", "x_m"):
-        value = getattr(g, name)
-        if not math.isfinite(value):
-            raise ParameterError(f"{source}: geometry.{name} = {value!r}: must be finite")
     if not 0.0 < lim.theta_min < lim.theta_max < math.pi / 2:
         raise ParameterError(
             f"{source}: limits theta_min = {math.degrees(lim.theta_min):g} deg, theta_max = "
@@ -484,7 +360,6 @@ def validate(params: LegParameters, source: str = "parameters") -> None:
             f"{source}: limits phi_min = {math.degrees(lim.phi_min):g} deg, phi_max = "
             f"{math.degrees(lim.phi_max):g} deg: need -90 < phi_min < phi_max < 90 deg"
         )
-    _positive(f"{source}: limits.stroke_min", lim.stroke_min)
     if not lim.stroke_min < lim.stroke_max:
         raise ParameterError(
             f"{source}: limits stroke_min = {lim.stroke_min!r} m, stroke_max = {lim.stroke_max!r} m: "
@@ -493,26 +368,18 @@ def validate(params: LegParameters, source: str = "parameters") -> None:
     for body in dataclasses.fields(Inertia):
         entry = getattr(params.inertia, body.name)
         where = f"{source}: inertia.{body.name}"
-        _positive(f"{where}.mass", entry.mass)
         if isinstance(entry, FrameBody):
-            for i, value in enumerate(entry.inertia_diag):
-                _positive(f"{where}.inertia_diag[{i}]", value)
             a, b, c = entry.inertia_diag
             if a > b + c or b > a + c or c > a + b:
                 raise ParameterError(
                     f"{where}.inertia_diag = {entry.inertia_diag!r}: violates the triangle "
                     "inequality of principal moments (each <= sum of the other two)"
                 )
-            continue
-        _positive(f"{where}.i_axial", entry.i_axial)
-        _positive(f"{where}.i_t", entry.i_t)
-        if entry.i_axial > 2.0 * entry.i_t:
+        elif entry.i_axial > 2.0 * entry.i_t:
             raise ParameterError(
                 f"{where}: i_axial = {entry.i_axial!r} > 2 i_t = {2 * entry.i_t!r}: not a physical "
                 "axisymmetric body (triangle inequality)"
             )
-        if entry.com is not None:
-            _positive(f"{where}.com", entry.com)
     for name in ("barrel", "piston_rod"):
         com = getattr(params.inertia, name).com
         if com >= lim.stroke_max:
@@ -521,8 +388,6 @@ def validate(params: LegParameters, source: str = "parameters") -> None:
                 f"cylinder length stroke_max = {lim.stroke_max!r} m"
             )
     _check_body_extents(params, source)
-    _positive(f"{source}: gravity", params.gravity)
-    _positive(f"{source}: nominal_height", params.nominal_height)
     reach = 4.0 * g.l
     if not 4 * g.l * math.cos(lim.theta_max) < params.nominal_height < reach * math.cos(lim.theta_min):
         raise ParameterError(
@@ -553,11 +418,27 @@ def load_parameters(path: str | Path | None = None) -> LegParameters:
 
 
 def default_parameters() -> LegParameters:
-    """The packaged defaults (cached: the dataclasses are immutable)."""
+    """The packaged defaults (cached: the dataclasses are immutable).
+
+    Returns:
+        The paper's leg (its values plus the project's assumed ones), SI units and radians.
+    """
     global _DEFAULT
     if _DEFAULT is None:
         _DEFAULT = load_parameters()
     return _DEFAULT
+
+
+def resolve_parameters(params: LegParameters | None) -> LegParameters:
+    """``params``, or the packaged defaults when ``None`` (the one home of every function's default).
+
+    Args:
+        params: The leg's parameters, or ``None`` for :func:`default_parameters`.
+
+    Returns:
+        The parameters to use.
+    """
+    return default_parameters() if params is None else params
 
 
 _DEFAULT: LegParameters | None = None

@@ -33,7 +33,8 @@ from .description import (
     mirror_tree,
     prefix_tree,
 )
-from .params import LegParameters, _check_keys, _number, _positive, _triple, default_parameters
+from .params import LegParameters, default_parameters
+from .schema import _check_keys, _number, _positive, _triple
 
 #: Leg names: left front, right front, left hind, right hind.
 LEG_NAMES = ("lf", "rf", "lh", "rh")

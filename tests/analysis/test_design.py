@@ -17,7 +17,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from leg_pin.analysis.design import bench as design_bench
-from leg_pin.analysis.design._params_yaml import parameters_yaml
 from leg_pin.analysis.design.backends import (
     CHUNKS_PER_WORKER,
     BatchInterrupted,
@@ -37,7 +36,7 @@ from leg_pin.analysis.design.problem import (
 from leg_pin.cli import main as cli_main
 from leg_pin.errors import DesignError
 from leg_pin.model.kinematics import forward_kinematics
-from leg_pin.model.params import default_parameters, load_parameters
+from leg_pin.model.params import default_parameters, load_parameters, parameters_yaml
 
 #: Budget and seed of the small runs (a few seconds; seed 3 finds feasible designs within 96 evaluations).
 BUDGET, SEED = 96, 3

@@ -25,8 +25,8 @@ import numpy as np
 from ..._atomic import save_figure, write_atomic
 from ...dynamics.registry import get_model
 from ...errors import OutputPathError
+from ...model.params import parameters_yaml
 from ...model.urdf import SIDECAR_NAME, URDF_NAME, build_sidecar, build_urdf
-from ._params_yaml import parameters_yaml
 from .evaluate import DesignEvaluation, _template, evaluate_design
 from .optimise import DesignRun
 from .problem import CONSTRAINT_NAMES, DesignProblem

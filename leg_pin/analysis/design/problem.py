@@ -22,7 +22,8 @@ import numpy as np
 from ..._text import short_repr, shorten
 from ..._yaml import load_strict_yaml, parse_strict_yaml
 from ...errors import DesignError, ParameterError
-from ...model.params import LegParameters, default_parameters
+from ...model.params import LegParameters, resolve_parameters
+from ...model.schema import DESIGN_VARIABLES
 from ...model.workspace import MAX_GRID
 from ...motion._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S
 from ...motion.gait import MAX_INSTANTS
@@ -30,21 +31,6 @@ from ...motion.quadrature import MAX_NODES
 from ..hydraulics import CylinderSpec
 
 DEFAULT_PROBLEM_FILE = "design_problem.yaml"
-#: Parameter-file keys (geometry section, or top level) a variable may name, -> LegParameters field.
-_GEOMETRY_FIELDS = {
-    "l3_m": "l3",
-    "theta3_deg": "theta3",
-    "l6_m": "l6",
-    "l1_m": "l1",
-    "l5_m": "l5",
-    "gamma_deg": "gamma",
-    "gamma_prime_deg": "gamma_prime",
-    "l7_m": "l7",
-    "l9_m": "l9",
-    "l10_m": "l10",
-    "x_m_m": "x_m",
-}
-_TOP_FIELDS = {"nominal_height_m": "nominal_height"}
 _TOP_KEYS = {"variables", "peak_force_gaits", "energy_trots", "constraints", "cylinder", "optimiser"}
 _DIRECTIONS = ("straight", "lateral")
 #: Most gaits per direction of the peak-force set, and most trots of the energy objective.
@@ -75,25 +61,30 @@ class Variable:
     @property
     def key(self) -> str:
         """The parameter-file key (``"l3_m"``, ``"nominal_height_m"``)."""
-        return self.name.split(".", 1)[-1]
+        return DESIGN_VARIABLES[self.name].field.key
+
+    @property
+    def unit(self) -> str:
+        """The file's unit of the bounds and of a design vector's entry (``"m"``, ``"deg"``)."""
+        return DESIGN_VARIABLES[self.name].field.unit
 
     @property
     def replace_key(self) -> str:
         """The :meth:`LegParameters.replace` keyword of this variable."""
-        if self.name.startswith("geometry."):
-            return f"geometry__{_GEOMETRY_FIELDS[self.key]}"
-        return _TOP_FIELDS[self.key]
+        return DESIGN_VARIABLES[self.name].replace_key
 
     @property
     def degrees(self) -> bool:
         """True if the file's unit is degrees (the parameters hold radians)."""
-        return self.key.endswith("_deg")
+        return DESIGN_VARIABLES[self.name].field.degrees
 
     def value_of(self, params: LegParameters) -> float:
         """This variable's value in ``params``, in the file's unit."""
-        section, _, field = self.replace_key.rpartition("__")
-        value = getattr(getattr(params, section), field) if section else getattr(params, field)
-        return math.degrees(value) if self.degrees else float(value)
+        return DESIGN_VARIABLES[self.name].value_of(params)
+
+    def held(self, value: float) -> float:
+        """A value in the file's unit as :class:`LegParameters` holds it (SI, radians)."""
+        return DESIGN_VARIABLES[self.name].field.from_file(value)
 
 
 @dataclass(frozen=True)
@@ -237,10 +228,7 @@ class DesignProblem:
         if not np.isfinite(x).all():
             i = int(np.flatnonzero(~np.isfinite(x))[0])
             raise DesignError(f"design variable {self.variables[i].name} = {x[i]!r}: must be finite")
-        changes = {
-            v.replace_key: math.radians(value) if v.degrees else float(value)
-            for v, value in zip(self.variables, x, strict=True)
-        }
+        changes = {v.replace_key: v.held(value) for v, value in zip(self.variables, x, strict=True)}
         return self.base.replace(**changes)
 
 
@@ -295,11 +283,9 @@ def _variables(where: str, raw: Any, base: LegParameters) -> tuple[Variable, ...
         raise DesignError(f"{where}: expected a non-empty mapping name -> [lower, upper]")
     out = []
     for name, bounds in raw.items():
-        section, _, key = str(name).rpartition(".")
-        known = _GEOMETRY_FIELDS if section == "geometry" else _TOP_FIELDS if section == "" else {}
-        if key not in known:
-            allowed = [f"geometry.{k}" for k in _GEOMETRY_FIELDS] + list(_TOP_FIELDS)
-            raise DesignError(f"{where}: unknown design variable {short_repr(name)}; allowed: {', '.join(allowed)}")
+        if name not in DESIGN_VARIABLES:
+            allowed = ", ".join(DESIGN_VARIABLES)
+            raise DesignError(f"{where}: unknown design variable {short_repr(name)}; allowed: {allowed}")
         if not isinstance(bounds, list) or len(bounds) != 2:
             raise DesignError(f"{where}.{name} = {short_repr(bounds)}: expected [lower, upper]")
         lower = _number(f"{where}.{name}[0] (lower bound)", bounds[0])
@@ -308,35 +294,23 @@ def _variables(where: str, raw: Any, base: LegParameters) -> tuple[Variable, ...
             raise DesignError(f"{where}.{name}: bounds cross: lower = {lower!r} must be < upper = {upper!r}")
         variable = Variable(str(name), lower, upper)
         try:
-            base.replace(**{variable.replace_key: math.radians(lower) if variable.degrees else lower})
-            base.replace(**{variable.replace_key: math.radians(upper) if variable.degrees else upper})
+            for bound in (lower, upper):
+                base.replace(**{variable.replace_key: variable.held(bound)})
         except ParameterError as exc:
             raise DesignError(f"{where}.{name}: bounds [{lower!r}, {upper!r}] leave the physical leg: {exc}") from exc
         out.append(variable)
     return tuple(out)
 
 
-def problem_from_dict(raw: Any, source: str = "design problem", base: LegParameters | None = None) -> DesignProblem:
-    """Build and validate a :class:`DesignProblem` from the problem file's structure.
+_DURATION = (f"{MIN_DURATION_S:g} <= s <= {MAX_DURATION_S:g} s", lambda v: MIN_DURATION_S <= v <= MAX_DURATION_S)
+_LOAD = (f"0 < N <= {MAX_LOAD_N:g} N", lambda v: 0 < v <= MAX_LOAD_N)
 
-    Args:
-        raw: Mapping as read from the YAML file.
-        source: Name used in error messages (e.g. the file path).
-        base: Parameters every design starts from (default: the packaged ones).
 
-    Raises:
-        DesignError: Missing or unknown key, a non-numeric or out-of-range value, crossing bounds.
-    """
-    base = base or default_parameters()
-    _mapping(source, raw, _TOP_KEYS)
-    variables = _variables(f"{source}: variables", raw["variables"], base)
-
-    where = f"{source}: peak_force_gaits"
-    g = _mapping(where, raw["peak_force_gaits"], {"swing_s", "stance_s", "load_n", "samples", "straight", "lateral"})
-    duration = (f"{MIN_DURATION_S:g} <= s <= {MAX_DURATION_S:g} s", lambda v: MIN_DURATION_S <= v <= MAX_DURATION_S)
-    load = (f"0 < N <= {MAX_LOAD_N:g} N", lambda v: 0 < v <= MAX_LOAD_N)
-    swing = _number(f"{where}.swing_s", g["swing_s"], *duration)
-    stance = _number(f"{where}.stance_s", g["stance_s"], *duration)
+def _peak_gaits(where: str, raw: Any) -> PeakForceGaits:
+    """``peak_force_gaits:`` (durations [s], load [N], lifts and steps [m])."""
+    g = _mapping(where, raw, {"swing_s", "stance_s", "load_n", "samples", "straight", "lateral"})
+    swing = _number(f"{where}.swing_s", g["swing_s"], *_DURATION)
+    stance = _number(f"{where}.stance_s", g["stance_s"], *_DURATION)
     samples = _integer(f"{where}.samples", g["samples"], f"in [3, {MAX_INSTANTS}]", lambda n: 3 <= n <= MAX_INSTANTS)
     k = (samples - 1) * swing / (swing + stance)
     if abs(k - round(k)) > 1e-9:
@@ -351,10 +325,10 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
             _number(f"{where}.{direction}.lift_m", entry["lift_m"], *_LENGTH),
             _steps(f"{where}.{direction}.steps_m", entry["steps_m"]),
         )
-    peak = PeakForceGaits(
+    return PeakForceGaits(
         swing_s=swing,
         stance_s=stance,
-        load_n=_number(f"{where}.load_n", g["load_n"], *load),
+        load_n=_number(f"{where}.load_n", g["load_n"], *_LOAD),
         samples=samples,
         straight_lift_m=sweeps["straight"][0],
         straight_steps_m=sweeps["straight"][1],
@@ -362,8 +336,10 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
         lateral_steps_m=sweeps["lateral"][1],
     )
 
-    where = f"{source}: energy_trots"
-    t = _mapping(where, raw["energy_trots"], {"period_s", "load_n", "samples", "cases"})
+
+def _energy_trots(where: str, raw: Any) -> EnergyTrots:
+    """``energy_trots:`` (period [s], load [N], quadrature nodes, the trots' steps and lifts [m])."""
+    t = _mapping(where, raw, {"period_s", "load_n", "samples", "cases"})
     if not isinstance(t["cases"], list) or not 1 <= len(t["cases"]) <= MAX_TROTS:
         raise DesignError(f"{where}.cases: expected a list of 1 to {MAX_TROTS} trots")
     cases = []
@@ -373,46 +349,35 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
             raise DesignError(
                 f"{where}.cases[{i}].direction = {short_repr(c['direction'])}: must be one of {_DIRECTIONS}"
             )
-        cases.append(
-            (
-                c["direction"],
-                _number(f"{where}.cases[{i}].step_m", c["step_m"], *_STEP),
-                _number(f"{where}.cases[{i}].lift_m", c["lift_m"], *_LENGTH),
-            )
-        )
-    trots = EnergyTrots(
-        period_s=_number(
-            f"{where}.period_s",
-            t["period_s"],
-            f"{2 * MIN_DURATION_S:g} <= s <= {2 * MAX_DURATION_S:g} s",
-            lambda v: 2 * MIN_DURATION_S <= v <= 2 * MAX_DURATION_S,
-        ),
-        load_n=_number(f"{where}.load_n", t["load_n"], *load),
-        samples=_integer(
-            f"{where}.samples",
-            t["samples"],
-            f"in [8, {MAX_NODES}] and a multiple of 8",
-            lambda n: 8 <= n <= MAX_NODES and n % 8 == 0,
-        ),
+        step = _number(f"{where}.cases[{i}].step_m", c["step_m"], *_STEP)
+        cases.append((c["direction"], step, _number(f"{where}.cases[{i}].lift_m", c["lift_m"], *_LENGTH)))
+    period = (
+        f"{2 * MIN_DURATION_S:g} <= s <= {2 * MAX_DURATION_S:g} s",
+        lambda v: 2 * MIN_DURATION_S <= v <= 2 * MAX_DURATION_S,
+    )
+    nodes = (f"in [8, {MAX_NODES}] and a multiple of 8", lambda n: 8 <= n <= MAX_NODES and n % 8 == 0)
+    return EnergyTrots(
+        period_s=_number(f"{where}.period_s", t["period_s"], *period),
+        load_n=_number(f"{where}.load_n", t["load_n"], *_LOAD),
+        samples=_integer(f"{where}.samples", t["samples"], *nodes),
         cases=tuple(cases),
     )
 
-    where = f"{source}: constraints"
-    c = _mapping(where, raw["constraints"], {f for f in Constraints.__dataclass_fields__})
-    constraints = Constraints(
-        stroke_margin_m=_number(f"{where}.stroke_margin_m", c["stroke_margin_m"], ">= 0 m", lambda v: v >= 0),
+
+def _constraints(where: str, raw: Any) -> Constraints:
+    """``constraints:`` (margins [m], angle [deg], extents [m], grid, hydraulic margin [-])."""
+    c = _mapping(where, raw, set(Constraints.__dataclass_fields__))
+    at_least_0 = (">= 0 m", lambda v: v >= 0)
+    return Constraints(
+        stroke_margin_m=_number(f"{where}.stroke_margin_m", c["stroke_margin_m"], *at_least_0),
         min_transmission_angle_deg=_number(
             f"{where}.min_transmission_angle_deg",
             c["min_transmission_angle_deg"],
             "0 < angle < 90 deg",
             lambda v: 0 < v < 90,
         ),
-        workspace_x_extent_m=_number(
-            f"{where}.workspace_x_extent_m", c["workspace_x_extent_m"], ">= 0 m", lambda v: v >= 0
-        ),
-        workspace_z_extent_m=_number(
-            f"{where}.workspace_z_extent_m", c["workspace_z_extent_m"], ">= 0 m", lambda v: v >= 0
-        ),
+        workspace_x_extent_m=_number(f"{where}.workspace_x_extent_m", c["workspace_x_extent_m"], *at_least_0),
+        workspace_z_extent_m=_number(f"{where}.workspace_z_extent_m", c["workspace_z_extent_m"], *at_least_0),
         workspace_grid=_integer(
             f"{where}.workspace_grid", c["workspace_grid"], f"in [2, {MAX_GRID}]", lambda n: 2 <= n <= MAX_GRID
         ),
@@ -421,6 +386,27 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
         ),
     )
 
+
+def problem_from_dict(raw: Any, source: str = "design problem", base: LegParameters | None = None) -> DesignProblem:
+    """Build and validate a :class:`DesignProblem` from the problem file's structure.
+
+    Args:
+        raw: Mapping as read from the YAML file.
+        source: Name used in error messages (e.g. the file path).
+        base: Parameters every design starts from (default: the packaged ones).
+
+    Returns:
+        The validated problem.
+
+    Raises:
+        DesignError: Missing or unknown key, a non-numeric or out-of-range value, crossing bounds.
+    """
+    base = resolve_parameters(base)
+    _mapping(source, raw, _TOP_KEYS)
+    variables = _variables(f"{source}: variables", raw["variables"], base)
+    peak = _peak_gaits(f"{source}: peak_force_gaits", raw["peak_force_gaits"])
+    trots = _energy_trots(f"{source}: energy_trots", raw["energy_trots"])
+    constraints = _constraints(f"{source}: constraints", raw["constraints"])
     where = f"{source}: cylinder"
     cyl = _mapping(where, raw["cylinder"], {"bore_m", "rod_m", "supply_pa", "return_pa"})
     try:
