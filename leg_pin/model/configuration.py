@@ -15,7 +15,7 @@ from ..errors import SingularityError, WorkspaceError
 from .description import joint_values
 from .kinematics import LegPose, forward_kinematics, inverse_kinematics
 from .loader import ClosedLoopLeg, constraint_jacobian, loop_residuals
-from .params import LegParameters, default_parameters
+from .params import LegParameters, resolve_parameters
 
 
 def configuration_from_pose(
@@ -36,7 +36,7 @@ def configuration_from_pose(
     Returns:
         q of shape (N, nq).
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     values = joint_values(pose, params, reference)
     model = leg.model
     q = np.zeros((len(pose), model.nq))

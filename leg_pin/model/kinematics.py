@@ -24,7 +24,7 @@ import numpy.typing as npt
 
 from .._samples import sample_array
 from ..errors import WorkspaceError
-from .params import LegParameters, default_parameters
+from .params import LegParameters, resolve_parameters
 
 #: Names of the mechanism points, as used in :attr:`LegPose.points` and in the URDF frames.
 POINT_NAMES = ("O", "A", "B", "C", "D", "E", "F", "G", "H", "I", "J", "K", "M", "N")
@@ -171,7 +171,7 @@ def pose_from_angles(
     Returns:
         The :class:`LegPose` of the N samples.
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     theta, psi, phi = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (theta, psi, phi)))
     stacked = np.stack([theta, psi, phi], axis=-1)
     sample_array(stacked, 3, "leg angles (theta, psi, phi)")
@@ -245,7 +245,7 @@ def inverse_kinematics(foot: npt.ArrayLike, params: LegParameters | None = None,
     Returns:
         The :class:`LegPose` (always with a leading sample dimension).
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     p = sample_array(foot, 3, "foot point")
     reach = 4.0 * params.geometry.l
     r = np.linalg.norm(p, axis=1)
@@ -268,7 +268,7 @@ def inverse_kinematics(foot: npt.ArrayLike, params: LegParameters | None = None,
 
 def reachable(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.NDArray[np.bool_]:
     """Boolean mask (N,) of the foot points inside the workspace (every limit, both modes)."""
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     p = sample_array(foot, 3, "foot point")
     r = np.linalg.norm(p, axis=1)
     ok = (r < 4.0 * params.geometry.l) & (p[:, 2] < 0.0)
@@ -294,7 +294,7 @@ def forward_kinematics(lengths: npt.ArrayLike, params: LegParameters | None = No
         WorkspaceError: A length outside the stroke, or a resulting theta or phi outside its
             limits (naming the sample, the value and the limit).
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     g, lim = params.geometry, params.limits
     lengths = sample_array(lengths, 3, "cylinder lengths (l2, l4, l8)")
     for j, symbol in enumerate(("l2", "l4", "l8")):
@@ -342,7 +342,7 @@ def forward_kinematics(lengths: npt.ArrayLike, params: LegParameters | None = No
 
 def within_limits(pose: LegPose, params: LegParameters | None = None) -> npt.NDArray[np.bool_]:
     """Boolean mask (N,) of the samples of ``pose`` that respect every limit and mode."""
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     b = frame_points_in_plane(params)["B"]
     ok = np.ones(len(pose), dtype=bool)
     for mask, _ in _violations(params, pose, float(np.arctan2(b[1], b[0]))):

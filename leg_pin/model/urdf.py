@@ -41,7 +41,7 @@ from .description import (
     Visual,
     build_tree,
 )
-from .params import LegParameters, default_parameters
+from .params import LegParameters, resolve_parameters
 from .quadruped_description import (
     QUADRUPED_SIDECAR_NAME,
     QUADRUPED_URDF_NAME,
@@ -218,7 +218,7 @@ def _robot_urdf(name: str, links: list[Link], joints: list[Joint], comment: str,
 
 def build_urdf(params: LegParameters | None = None) -> str:
     """The single leg's URDF text (the spanning tree; loops are in the sidecar)."""
-    links, joints = build_tree(params or default_parameters())
+    links, joints = build_tree(resolve_parameters(params))
     comment = (
         f"Spanning tree of the hybrid leg; loop closures in {SIDECAR_NAME}. Hip frame: X forward, Z up, Y left, "
         "origin at the crank pivot O."
@@ -260,7 +260,7 @@ def generated_files(
         params: Leg parameters (default: the packaged ones).
         quadruped: Quadruped parameters (default: the packaged ones, with ``params`` as legs).
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     quadruped = quadruped or load_quadruped_parameters(leg=params)
     return {
         URDF_NAME: build_urdf(params),

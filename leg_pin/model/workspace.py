@@ -10,7 +10,7 @@ import numpy as np
 from .._atomic import save_figure
 from ..errors import WorkspaceError
 from .kinematics import forward_kinematics, reachable, within_limits
-from .params import LegParameters, default_parameters
+from .params import LegParameters, resolve_parameters
 
 #: Most samples per cylinder stroke of :func:`sample_workspace` (MAX_GRID^3 = 1e6 poses, about 1 s
 #: and 0.8 GB): bounds its time and memory.
@@ -68,7 +68,7 @@ def sample_workspace(grid_size: int = 40, params: LegParameters | None = None) -
     """
     if isinstance(grid_size, bool) or not isinstance(grid_size, int) or not 2 <= grid_size <= MAX_GRID:
         raise WorkspaceError(f"grid_size must be an integer in [2, {MAX_GRID}], got {grid_size!r}")
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     lim = params.limits
     axis = np.linspace(lim.stroke_min, lim.stroke_max, grid_size)
     lengths = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), axis=-1).reshape(-1, 3)
@@ -91,7 +91,7 @@ def plot_workspace(workspace: Workspace, path: Path, params: LegParameters | Non
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     fig = plt.figure(figsize=(12, 5.5))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     pts = workspace.foot

@@ -45,7 +45,7 @@ import numpy as np
 
 from ..errors import GaitError, WorkspaceError
 from ..model.kinematics import inverse_kinematics, reachable
-from ..model.params import LegParameters, default_parameters
+from ..model.params import LegParameters, resolve_parameters
 from ._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S, Bound, checked_number
 
 #: Walking directions and the index of their moving coordinate in the hip frame (X = 0, Y = 1).
@@ -308,7 +308,7 @@ def check_workspace(traj: FootTrajectory, params: LegParameters | None = None) -
             exception carries ``time_s``, ``foot_m`` and ``sample`` attributes for callers
             that report per point.
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     ok = reachable(traj.p, params)
     if ok.all():
         return

@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 from ..._children import process_pool
 from ...errors import WorkerError
-from ...model.params import LegParameters, default_parameters
+from ...model.params import LegParameters, resolve_parameters
 from ._format import mm_text as _mm
 from ._progress import Progress
 from .claims import ClaimVerdict, judge_claims
@@ -40,7 +40,7 @@ def sensitivity_variants(params: LegParameters | None = None) -> list[tuple[str,
     l7, l9, l10 x0.9 and x1.1; every mass and inertia x0.5 and x2; nominal height 0.70, 0.75,
     0.85, 0.90 m.
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     g = params.geometry
     out = [("baseline", params)]
     for name in ("l7", "l9", "l10"):

@@ -16,7 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ...model.params import LegParameters, default_parameters
+from ...model.params import LegParameters, resolve_parameters
 from ...motion.gait import FootTrajectory, GaitSpec, foot_trajectory, sample_times
 from ...motion.quadrature import MAX_NODES
 from ..energy import PointFailure, TrotSpec, batched_dynamics, dynamics_function, quadrature
@@ -277,7 +277,7 @@ def run_study(
         keep_series: Keep per-sample series of the Fig. 5 gaits (for figures).
     """
     start = time.perf_counter()
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     settings = settings or StudySettings()
     dynamics = dynamics_function(model, params)
     per_point = model != "hand"
