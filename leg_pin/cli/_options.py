@@ -5,7 +5,8 @@
 * gait: ``--direction --step --lift --swing --stance --load --height`` (one leg's gait cycle);
 * trot: ``--direction --step --lift --period --load --height`` (the four-leg trot);
 * counts: ``--instants`` (equally spaced instants per gait period), ``--nodes`` (quadrature nodes per
-  period), each keeping the command's former ``--samples`` spelling as an alias;
+  period); the command's former spelling (``--samples``, ``--energy-samples``) still works, deprecated:
+  it prints one ``warning:`` line naming the option it means (:mod:`leg_pin.cli._values`);
 * output: ``--out DIR``, ``--csv PATH``, ``--html PATH``, ``--png PATH``, ``--json``.
 
 ``--height`` defaults to the parameter file's nominal stance height in both the gait and the trot.
@@ -15,23 +16,26 @@ This module stays light (no Pinocchio): ``leg-pin --help`` imports it.
 from __future__ import annotations
 
 import argparse
-import math
-from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..dynamics.registry import available_models
-from ..motion._bounds import Bound
 from ..motion.gait import DIRECTIONS, GAIT_BOUNDS, MAX_INSTANTS, GaitSpec
 from ..motion.quadrature import DEFAULT_NODES, MAX_NODES
 from ..motion.trot import PERIOD_S, STANCE_LOAD_N, TROT_BOUNDS, TrotSpec
+from ._inputs import closed_loop_leg as closed_loop_leg  # re-exported: opt.closed_loop_leg(...)
+from ._inputs import leg_parameters as leg_parameters
+from ._inputs import quadruped_parameters as quadruped_parameters
+from ._inputs import quadruped_robot as quadruped_robot
 from ._paths import file_path
+from ._values import Parser
+from ._values import add_deprecated_spelling as add_deprecated_spelling
+from ._values import bound_range as bound_range
+from ._values import count as count
+from ._values import number as number
 
 if TYPE_CHECKING:
-    from ..model.loader import ClosedLoopLeg
     from ..model.params import LegParameters
-    from ..model.quadruped import ClosedLoopQuadruped
-    from ..model.quadruped_description import QuadrupedParameters
 
 #: Gait option -> GaitSpec field.
 GAIT_OPTIONS = {
@@ -48,65 +52,6 @@ DEFAULT_INSTANTS = 2001
 #: The trot every trot subcommand (energy, quadruped, view-quadruped) runs by default: straight,
 #: the paper's Fig. 6b step lambda = 0.6 m, lift H = 0.10 m, period 1 s, 1200 N per stance leg.
 TROT_DEFAULTS = {"direction": "straight", "step": 0.6, "lift": 0.10, "period": PERIOD_S, "load": STANCE_LOAD_N}
-
-Parser = argparse.ArgumentParser | argparse._ArgumentGroup
-
-
-# ------------------------------------------------------------------------------ bounded values
-def count(lo: int, hi: int, multiple: int = 1) -> Callable[[str], int]:
-    """An argparse ``type``: an integer in [lo, hi] (and a multiple of ``multiple``), else a usage error.
-
-    Args:
-        lo: Smallest accepted value.
-        hi: Largest accepted value (the documented bound on the work a command does).
-        multiple: Accepted values are multiples of this.
-
-    Returns:
-        The parser of one option value; argparse names the option in its error.
-    """
-
-    def parse(text: str) -> int:
-        value = int(text)  # a ValueError reads "invalid int value: '...'" (argparse uses this function's name)
-        if not lo <= value <= hi or value % multiple:
-            of = f", a multiple of {multiple}" if multiple > 1 else ""
-            raise argparse.ArgumentTypeError(f"{value} breaks the limit {lo} <= N <= {hi}{of}")
-        return value
-
-    parse.__name__ = "int"
-    return parse
-
-
-def number(bound: Bound, symbol: str) -> Callable[[str], float]:
-    """An argparse ``type``: a finite float inside ``bound``, else a usage error naming the limit.
-
-    Args:
-        bound: The documented range (and unit).
-        symbol: The quantity's name in the message (the library field, e.g. ``swing_s``).
-
-    Returns:
-        The parser of one option value.
-    """
-
-    def parse(text: str) -> float:
-        value = float(text)  # a ValueError reads "invalid float value: '...'"
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f"{text!r} is not finite (limit {bound.text(symbol)})")
-        if not bound.holds(value):
-            raise argparse.ArgumentTypeError(f"{value!r} breaks the limit {bound.text(symbol)}")
-        return value
-
-    parse.__name__ = "float"
-    return parse
-
-
-def bound_range(bound: Bound) -> str:
-    """A bound as an interval for a help text, e.g. ``(0, 10]``.
-
-    Args:
-        bound: The documented range.
-    """
-    return f"{'(' if bound.lo_open else '['}{bound.lo:g}, {bound.hi:g}]"
-
 
 #: Options that name a file a command reads (argparse dest -> option), on whichever command has them.
 INPUT_OPTIONS = {"params": "--params", "quadruped_params": "--quadruped-params", "problem": "--problem"}
@@ -142,75 +87,6 @@ def add_params_option(parser: Parser) -> None:
     )
 
 
-def leg_parameters(args: argparse.Namespace) -> LegParameters:
-    """The leg parameters of ``--params`` (the packaged ones when not given), validated.
-
-    Args:
-        args: Parsed arguments with ``params`` (a path or ``None``).
-
-    Raises:
-        ParameterError: A missing, unknown or non-physical value (named with the key).
-        ParameterFileError: The file is missing or is not valid YAML.
-    """
-    from ..model.params import default_parameters, load_parameters
-
-    return default_parameters() if args.params is None else load_parameters(args.params)
-
-
-def closed_loop_leg(args: argparse.Namespace, params: LegParameters) -> ClosedLoopLeg:
-    """The leg's closed-loop Pinocchio model: the packaged files, or built in memory from ``--params``.
-
-    Args:
-        args: Parsed arguments with ``params``.
-        params: The parameters of ``--params`` (:func:`leg_parameters`).
-    """
-    from ..loaders import load_pinocchio
-
-    return load_pinocchio("leg", None if args.params is None else params)
-
-
-def quadruped_parameters(args: argparse.Namespace, params: LegParameters) -> QuadrupedParameters:
-    """The quadruped parameters of ``--quadruped-params`` (the packaged ones when not given), checked.
-
-    Beyond the file's own checks, the legs must clear the trunk and each other at the nominal
-    stance (:func:`~leg_pin.quadruped.clearance.check_clearance`), so every command refuses a
-    robot whose legs collide, whether it simulates, records or only writes it.
-
-    Args:
-        args: Parsed arguments with (optionally) ``quadruped_params``.
-        params: The leg parameters of ``--params``.
-
-    Raises:
-        ParameterError: A missing, unknown or non-physical value (named with the key).
-        ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
-    """
-    from ..model.quadruped_description import load_quadruped_parameters
-    from ..quadruped.clearance import check_clearance
-
-    quadruped = load_quadruped_parameters(getattr(args, "quadruped_params", None), leg=params)
-    check_clearance(quadruped)
-    return quadruped
-
-
-def quadruped_robot(args: argparse.Namespace, params: LegParameters) -> ClosedLoopQuadruped:
-    """The quadruped: the packaged files, or built in memory when ``--params`` or ``--quadruped-params`` is given.
-
-    Args:
-        args: Parsed arguments with ``params`` and (optionally) ``quadruped_params``.
-        params: The leg parameters of ``--params``.
-
-    Raises:
-        ParameterError: See :func:`quadruped_parameters`.
-        ClearanceError: See :func:`quadruped_parameters`.
-    """
-    from ..model.quadruped import load_quadruped, quadruped_from_parameters
-
-    quadruped_path = getattr(args, "quadruped_params", None)
-    if args.params is None and quadruped_path is None:
-        return load_quadruped()
-    return quadruped_from_parameters(quadruped_parameters(args, params))
-
-
 def add_quadruped_params_option(parser: Parser) -> None:
     """Add ``--quadruped-params PATH``: trunk size, robot weight and hip positions.
 
@@ -244,44 +120,50 @@ def add_model_option(parser: Parser, default: str = "hand", timed: bool = True) 
 
 
 # ------------------------------------------------------------------------------ counts
-def add_instants_option(parser: Parser, help_text: str, default: int | None = DEFAULT_INSTANTS) -> None:
-    """Add ``--instants N`` (alias ``--samples``): equally spaced instants per gait period.
+def add_instants_option(
+    parser: Parser, help_text: str, default: int | None = DEFAULT_INSTANTS, *, deprecated: str | None = "--samples"
+) -> None:
+    """Add ``--instants N``: equally spaced instants per gait period.
 
     Args:
         parser: An ``argparse`` parser or argument group.
         help_text: What the instants are used for (the default is appended).
         default: Default count (``None``: unset, the command decides).
+        deprecated: The command's former spelling, kept working with a warning (``None``: none).
     """
     shown = DEFAULT_INSTANTS if default is None else default
+    kind = count(2, MAX_INSTANTS)
     parser.add_argument(
         "--instants",
-        "--samples",
         dest="instants",
-        type=count(2, MAX_INSTANTS),
+        type=kind,
         default=default,
         metavar="N",
-        help=f"{help_text}, 2..{MAX_INSTANTS} (default {shown}; --samples is the same option)",
+        help=f"{help_text}, 2..{MAX_INSTANTS} (default {shown})",
     )
+    if deprecated:
+        add_deprecated_spelling(parser, deprecated, "--instants", "instants", kind)
 
 
-def add_nodes_option(parser: Parser, *aliases: str, default: int = DEFAULT_NODES) -> None:
+def add_nodes_option(parser: Parser, *deprecated: str, default: int = DEFAULT_NODES) -> None:
     """Add ``--nodes N``: Gauss quadrature nodes per trot period, a multiple of 8.
 
     Args:
         parser: An ``argparse`` parser or argument group.
-        *aliases: The command's former spellings kept working (e.g. ``"--samples"``).
+        *deprecated: The command's former spellings (e.g. ``"--samples"``), kept working with a warning.
         default: Default node count.
     """
-    same = f"; {', '.join(aliases)} {'is' if len(aliases) == 1 else 'are'} the same option" if aliases else ""
+    kind = count(8, MAX_NODES, multiple=8)
     parser.add_argument(
         "--nodes",
-        *aliases,
         dest="nodes",
-        type=count(8, MAX_NODES, multiple=8),
+        type=kind,
         default=default,
         metavar="N",
-        help=f"quadrature nodes per period, a multiple of 8 in 8..{MAX_NODES} (default {default}{same})",
+        help=f"quadrature nodes per period, a multiple of 8 in 8..{MAX_NODES} (default {default})",
     )
+    for spelling in deprecated:
+        add_deprecated_spelling(parser, spelling, "--nodes", "nodes", kind)
 
 
 # ------------------------------------------------------------------------------ gait
@@ -357,13 +239,19 @@ def gait_spec(args: argparse.Namespace, params: LegParameters) -> GaitSpec:
 
 
 # ------------------------------------------------------------------------------ trot
-def add_trot_options(parser: Parser) -> None:
-    """Add ``--direction --step --lift --period --load --height`` (the four-leg trot), defaults :data:`TROT_DEFAULTS`.
+def add_trot_options(
+    parser: Parser, defaults: dict[str, Any] | None = None, *, load: bool = True, height: bool = True
+) -> None:
+    """Add ``--direction --step --lift --period [--load] [--height]`` (the four-leg trot).
 
     Args:
         parser: An ``argparse`` parser or argument group.
+        defaults: Option -> default (``direction``, ``step`` [m], ``lift`` [m], ``period`` [s],
+            ``load`` [N]); missing ones are :data:`TROT_DEFAULTS`' (the paper's Fig. 6b trot).
+        load: Offer ``--load`` (the vertical ground force per stance leg [N]).
+        height: Offer ``--height`` (default: the parameter file's nominal stance height [m]).
     """
-    d = TROT_DEFAULTS
+    d = {**TROT_DEFAULTS, **(defaults or {})}
     parser.add_argument(
         "--direction",
         choices=sorted(DIRECTIONS),
@@ -376,6 +264,8 @@ def add_trot_options(parser: Parser) -> None:
         ("period", "period_s", "trot period T, swing T/2 + stance T/2 [s]"),
         ("load", "load_n", "vertical ground force per stance leg [N]"),
     ):
+        if option == "load" and not load:
+            continue
         bound = TROT_BOUNDS[field][1]
         parser.add_argument(
             f"--{option}",
@@ -383,7 +273,8 @@ def add_trot_options(parser: Parser) -> None:
             default=d[option],
             help=f"{help_text}, in {bound_range(bound)} (default {d[option]:g})",
         )
-    _add_height(parser)
+    if height:
+        _add_height(parser)
 
 
 def trot_spec(args: argparse.Namespace, params: LegParameters) -> TrotSpec:

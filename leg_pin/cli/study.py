@@ -36,16 +36,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     defaults = StudySettings()
     opt.add_out_option(parser, "out/study", "figures and report.md (created)")
     opt.add_model_option(parser, timed=False)  # the sweeps evaluate scattered instants
+    peak_instants = opt.count(2, MAX_INSTANTS)
     parser.add_argument(
         "--peak-instants",
-        "--peak-samples",
         dest="peak_instants",
-        type=opt.count(2, MAX_INSTANTS),
+        type=peak_instants,
         default=defaults.peak_samples,
         metavar="N",
-        help=f"instants per Fig. 5 gait cycle, both ends included, 2..{MAX_INSTANTS} (default %(default)s; "
-        "--peak-samples is the same option)",
+        help=f"instants per Fig. 5 gait cycle, both ends included, 2..{MAX_INSTANTS} (default %(default)s)",
     )
+    opt.add_deprecated_spelling(parser, "--peak-samples", "--peak-instants", "peak_instants", peak_instants)
     opt.add_nodes_option(parser, "--energy-samples", default=defaults.energy_samples)
     parser.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity study")
     parser.add_argument("--no-convergence", action="store_true", help="skip the doubled-nodes convergence run")

@@ -16,8 +16,6 @@ import json
 import math
 
 from ..motion._bounds import Bound
-from ..motion.gait import DIRECTIONS
-from ..motion.trot import TROT_BOUNDS
 from . import _options as opt
 from ._paths import check_outputs, file_path
 
@@ -53,24 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from ..analysis.walk.simulate import MAX_DURATION_S
 
     d = WALK_DEFAULTS
-    parser.add_argument(
-        "--direction",
-        choices=sorted(DIRECTIONS),
-        default=d["direction"],
-        help="straight: step along X; lateral: along Y (default %(default)s)",
-    )
-    for option, field, text in (
-        ("step", "step_m", "step length lambda [m]"),
-        ("lift", "lift_m", "lift height H [m]"),
-        ("period", "period_s", "trot period T, swing T/2 + stance T/2 [s]"),
-    ):
-        bound = TROT_BOUNDS[field][1]
-        parser.add_argument(
-            f"--{option}",
-            type=opt.number(bound, field),
-            default=d[option],
-            help=f"{text}, in {opt.bound_range(bound)} (default {d[option]:g})",
-        )
+    opt.add_trot_options(parser, d, load=False, height=False)
     parser.add_argument(
         "--duration",
         type=opt.number(Bound(0.0, MAX_DURATION_S, "s", lo_open=True), "duration_s"),

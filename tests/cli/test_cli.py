@@ -138,14 +138,58 @@ def test_gait_script_csv_is_byte_identical_to_the_pre_refactor_one(tmp_path, cas
 def test_samples_is_the_old_spelling_of_instants_and_nodes(tmp_path, capsys):
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
     assert main(["gait", "--instants", "101", "--csv", str(a)]) == 0
+    assert "warning" not in capsys.readouterr().err
     assert main(["gait", "--samples", "101", "--csv", str(b)]) == 0
+    assert capsys.readouterr().err == (
+        "leg-pin gait: warning: --samples is deprecated and will be removed: it means --instants, use that\n"
+    )
     assert a.read_bytes() == b.read_bytes() and len(_columns(a)["t"]) == 101
-    capsys.readouterr()
     base = ["energy", "--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--json"]
     assert main([*base, "--nodes", "128"]) == 0
     nodes = json.loads(capsys.readouterr().out)
     assert main([*base, "--samples", "128"]) == 0
-    assert json.loads(capsys.readouterr().out) == nodes and nodes["samples"] == 128
+    captured = capsys.readouterr()
+    assert json.loads(captured.out) == nodes and nodes["samples"] == 128
+    assert captured.err.splitlines() == [
+        "leg-pin energy: warning: --samples is deprecated and will be removed: it means --nodes, use that"
+    ]
+
+
+#: Command -> (deprecated spelling, the option it means, its dest, a value both accept).
+DEPRECATED_SPELLINGS = [
+    ("gait", "--samples", "--instants", "instants", "11"),
+    ("simulate", "--samples", "--instants", "instants", "11"),
+    ("crosscheck", "--samples", "--instants", "instants", "11"),
+    ("view-motion", "--samples", "--instants", "instants", "11"),
+    ("bench", "--samples", "--instants", "instants", "11"),
+    ("energy", "--samples", "--nodes", "nodes", "64"),
+    ("study", "--energy-samples", "--nodes", "nodes", "64"),
+    ("study", "--peak-samples", "--peak-instants", "peak_instants", "11"),
+    ("quadruped", "--energy-samples", "--nodes", "nodes", "64"),
+    ("quadruped", "--peak-samples", "--peak-instants", "peak_instants", "12"),
+]
+
+
+@pytest.mark.parametrize(("command", "old", "new", "dest", "value"), DEPRECATED_SPELLINGS)
+def test_a_deprecated_spelling_means_its_option_warns_once_and_is_in_the_help(
+    command, old, new, dest, value, capsys, monkeypatch
+):
+    monkeypatch.setenv("COLUMNS", "200")  # help lines unwrapped (argparse breaks at hyphens)
+    parser = build_parser(command)
+    default = parser.parse_args([command])
+    assert "warning" not in capsys.readouterr().err
+    fresh = parser.parse_args([command, new, value])
+    assert getattr(fresh, dest) == int(value) != getattr(default, dest)
+    assert capsys.readouterr().err == ""
+    spelled = parser.parse_args([command, old, value, old, value])
+    assert getattr(spelled, dest) == int(value)
+    assert capsys.readouterr().err.splitlines() == [  # one line, even when given twice
+        f"leg-pin {command}: warning: {old} is deprecated and will be removed: it means {new}, use that"
+    ]
+    with pytest.raises(SystemExit):
+        parser.parse_args([command, "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert f"{old} N deprecated, will be removed: the same as {new}" in help_text
 
 
 def test_energy_json_keeps_its_keys(capsys):
@@ -177,7 +221,7 @@ def test_bench_json_keeps_its_keys_and_uses_the_error_wrapper(capsys):
     assert set(out) == BENCH_JSON_KEYS and out["samples"] == 21
     assert main(["bench", "--instants", "1", "--no-crosscheck"]) == 2
     line = _one_error_line(capsys.readouterr().err, "leg-pin bench: error: ")
-    assert "argument --instants/--samples: 1 breaks the limit 2 <= N <= 20001" in line
+    assert "argument --instants: 1 breaks the limit 2 <= N <= 20001" in line
 
 
 # ------------------------------------------------------------------------------ one error wrapper
