@@ -29,6 +29,7 @@ from ...motion._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURA
 from ...motion.gait import MAX_INSTANTS
 from ...motion.quadrature import MAX_NODES
 from ..hydraulics import CylinderSpec
+from ._problem_parts import Constraints, EnergyTrots, PeakForceGaits, Variable
 
 DEFAULT_PROBLEM_FILE = "design_problem.yaml"
 _TOP_KEYS = {"variables", "peak_force_gaits", "energy_trots", "constraints", "cylinder", "optimiser"}
@@ -42,118 +43,6 @@ MAX_POP_SIZE = 1000
 #: (the packaged problem: 8 x 101 + 2 x 256 = 1320); with the counts above, this bounds the
 #: memory and time of each evaluation (about 1 s per design at this limit, a few hundred MB).
 MAX_SAMPLES_PER_DESIGN = 200_000
-
-
-@dataclass(frozen=True)
-class Variable:
-    """One design variable.
-
-    Attributes:
-        name: Its key in the problem file, e.g. ``"geometry.l3_m"`` or ``"nominal_height_m"``.
-        lower: Lower bound, in the file's unit (m, or deg for ``_deg`` keys).
-        upper: Upper bound, same unit, > lower.
-    """
-
-    name: str
-    lower: float
-    upper: float
-
-    @property
-    def key(self) -> str:
-        """The parameter-file key (``"l3_m"``, ``"nominal_height_m"``)."""
-        return DESIGN_VARIABLES[self.name].field.key
-
-    @property
-    def unit(self) -> str:
-        """The file's unit of the bounds and of a design vector's entry (``"m"``, ``"deg"``)."""
-        return DESIGN_VARIABLES[self.name].field.unit
-
-    @property
-    def replace_key(self) -> str:
-        """The :meth:`LegParameters.replace` keyword of this variable."""
-        return DESIGN_VARIABLES[self.name].replace_key
-
-    @property
-    def degrees(self) -> bool:
-        """True if the file's unit is degrees (the parameters hold radians)."""
-        return DESIGN_VARIABLES[self.name].field.degrees
-
-    def value_of(self, params: LegParameters) -> float:
-        """This variable's value in ``params``, in the file's unit."""
-        return DESIGN_VARIABLES[self.name].value_of(params)
-
-    def held(self, value: float) -> float:
-        """A value in the file's unit as :class:`LegParameters` holds it (SI, radians)."""
-        return DESIGN_VARIABLES[self.name].field.from_file(value)
-
-
-@dataclass(frozen=True)
-class PeakForceGaits:
-    """The Fig. 5 gait set of the peak-force objective.
-
-    Attributes:
-        swing_s: Swing duration T0 [s].
-        stance_s: Stance duration Ts [s].
-        load_n: Stance load [N].
-        samples: Instants per cycle, both ends included (touchdown on the grid).
-        straight_lift_m: Lift of the straight steps [m].
-        straight_steps_m: Straight step lengths [m].
-        lateral_lift_m: Lift of the lateral steps [m].
-        lateral_steps_m: Lateral step lengths [m].
-    """
-
-    swing_s: float
-    stance_s: float
-    load_n: float
-    samples: int
-    straight_lift_m: float
-    straight_steps_m: tuple[float, ...]
-    lateral_lift_m: float
-    lateral_steps_m: tuple[float, ...]
-
-    def cases(self) -> list[tuple[str, float, float]]:
-        """(direction, step [m], lift [m]) of every gait, straight first."""
-        return [("straight", s, self.straight_lift_m) for s in self.straight_steps_m] + [
-            ("lateral", s, self.lateral_lift_m) for s in self.lateral_steps_m
-        ]
-
-
-@dataclass(frozen=True)
-class EnergyTrots:
-    """The trots of the energy objective (their mean eta).
-
-    Attributes:
-        period_s: Trot period [s].
-        load_n: Stance load per leg [N].
-        samples: Quadrature nodes per period (a positive multiple of 8).
-        cases: (direction, step [m], lift [m]) of each trot.
-    """
-
-    period_s: float
-    load_n: float
-    samples: int
-    cases: tuple[tuple[str, float, float], ...]
-
-
-@dataclass(frozen=True)
-class Constraints:
-    """Limits every feasible design meets.
-
-    Attributes:
-        stroke_margin_m: Smallest distance of every gait sample's cylinder length from a stroke end [m].
-        min_transmission_angle_deg: Smallest angle between crank arm and cylinder over each whole stroke [deg].
-        workspace_x_extent_m: Smallest workspace extent along X [m].
-        workspace_z_extent_m: Smallest workspace extent along Z (height) [m].
-        workspace_grid: Stroke-cube samples per cylinder used for the extent.
-        min_hydraulic_margin: Smallest force margin 1 - |tau| / supply force [-].
-    """
-
-    stroke_margin_m: float
-    min_transmission_angle_deg: float
-    workspace_x_extent_m: float
-    workspace_z_extent_m: float
-    workspace_grid: int
-    min_hydraulic_margin: float
 
 
 #: Constraint names, in the order of the constraint vector G (G <= 0 is feasible).
