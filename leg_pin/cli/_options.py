@@ -1,13 +1,17 @@
-"""The option groups of the ``leg-pin`` subcommands, defined once with one set of defaults.
+"""The option groups of the ``leg-pin`` subcommands, each defined once (defaults per command where they differ).
 
 * parameters: ``--params PATH`` (every subcommand);
 * model: ``--model`` (choices: the dynamics registry's models);
 * gait: ``--direction --step --lift --swing --stance --load --height`` (one leg's gait cycle);
-* trot: ``--direction --step --lift --period --load --height`` (the four-leg trot);
+* trot: ``--direction --step --lift --period --load --height`` (the four-leg trot; ``walk`` takes
+  the group with its own defaults and without ``--load`` and ``--height``);
 * counts: ``--instants`` (equally spaced instants per gait period), ``--nodes`` (quadrature nodes per
   period); the command's former spelling (``--samples``, ``--energy-samples``) still works, deprecated:
   it prints one ``warning:`` line naming the option it means (:mod:`leg_pin.cli._values`);
 * output: ``--out DIR``, ``--csv PATH``, ``--html PATH``, ``--png PATH``, ``--json``.
+
+The value parsers (:mod:`leg_pin.cli._values`) and what the input options load
+(:mod:`leg_pin.cli._inputs`) are re-exported here, so a command reads ``opt.number``, ``opt.leg_parameters``.
 
 ``--height`` defaults to the parameter file's nominal stance height in both the gait and the trot.
 This module stays light (no Pinocchio): ``leg-pin --help`` imports it.
