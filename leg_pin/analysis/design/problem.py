@@ -5,7 +5,9 @@ with its meaning; :func:`load_problem` reads it (or another file of the same for
 strict YAML loader (:mod:`leg_pin._yaml`: no aliases, no duplicate keys) and validates every
 value. A design is a vector ``x`` of the variables in the file's order (SI units, angles in
 degrees as in the file); :meth:`DesignProblem.parameters` turns it into the
-:class:`~leg_pin.model.params.LegParameters` of that leg.
+:class:`~leg_pin.model.params.LegParameters` of that leg. The parameters a variable may name,
+with their units, are the parameter file's schema's design fields
+(:data:`leg_pin.model.schema.DESIGN_VARIABLES`: the geometry but ``l_m``, and ``nominal_height_m``).
 """
 
 from __future__ import annotations
