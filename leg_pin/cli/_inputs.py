@@ -77,9 +77,8 @@ def quadruped_robot(args: argparse.Namespace, params: LegParameters) -> ClosedLo
         ParameterError: See :func:`quadruped_parameters`.
         ClearanceError: See :func:`quadruped_parameters`.
     """
-    from ..model.quadruped import load_quadruped, quadruped_from_parameters
+    from ..loaders import load_pinocchio
 
-    quadruped_path = getattr(args, "quadruped_params", None)
-    if args.params is None and quadruped_path is None:
-        return load_quadruped()
-    return quadruped_from_parameters(quadruped_parameters(args, params))
+    if args.params is None and getattr(args, "quadruped_params", None) is None:
+        return load_pinocchio("quadruped")
+    return load_pinocchio("quadruped", quadruped_parameters(args, params))
