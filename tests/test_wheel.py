@@ -42,7 +42,10 @@ def test_wheel_ships_the_urdf_files(tmp_path):
         assert needed in names
     site = tmp_path / "site"
     zipfile.ZipFile(wheel).extractall(site)
-    probe = "import leg_pin.model.loader as m; leg = m.load_leg(); print(m.urdf_dir()); print(leg.model.nq)"
+    probe = (
+        "import leg_pin.model.loader as m; from leg_pin.loaders import load_pinocchio; "
+        "leg = load_pinocchio(); print(m.urdf_dir()); print(leg.model.nq)"
+    )
     env = dict(os.environ, PYTHONPATH=str(site))
     run = subprocess.run(
         [sys.executable, "-c", probe], capture_output=True, text=True, cwd=tmp_path, env=env, timeout=120
