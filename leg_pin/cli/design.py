@@ -19,7 +19,7 @@ from pathlib import Path
 
 from .._folder import folder_unit
 from ..analysis.design.backends import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, MAX_WORKERS, DaskBackend, LocalBackend
-from ..analysis.design.optimise import MAX_BUDGET, check_budget, check_seed, optimise
+from ..analysis.design.nsga2 import MAX_BUDGET, check_budget, check_seed, optimise
 from ..analysis.design.outputs import DESIGN_FOLDER_PATTERN, FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
 from ..analysis.design.problem import load_problem
 from ..errors import DesignError

@@ -4,8 +4,11 @@
   ``leg_pin/data/design_problem.yaml``;
 * :mod:`.evaluate`: the pure evaluation of one design (objectives, constraints, measures);
 * :mod:`.backends`: this process, a local process pool, or a ``dask.distributed`` cluster;
-* :mod:`.optimise`: the seeded NSGA-II ask-and-tell loop, progress bar and Ctrl-C handling;
-* :mod:`.outputs`: Pareto CSV, front figure, parameter YAML / URDF per design, report, JSON;
+* :mod:`.nsga2`: :func:`optimise`, the seeded NSGA-II ask-and-tell loop, progress bar and Ctrl-C
+  handling (a module named apart from the function, so that importing it never rebinds
+  ``leg_pin.analysis.design.optimise`` to a module);
+* :mod:`.outputs`: Pareto CSV, front figure, parameter YAML / URDF per design, JSON;
+* :mod:`.report`: the Markdown report (every violated constraint named per cylinder);
 * :mod:`.bench`: evaluations per second and the scaling over workers.
 """
 
@@ -17,15 +20,15 @@ from ..._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from .evaluate import DesignEvaluation, evaluate_design
-    from .optimise import DesignRun, optimise
+    from .nsga2 import DesignRun, optimise
     from .problem import DesignProblem, load_problem
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
     "DesignEvaluation": "evaluate",
     "evaluate_design": "evaluate",
-    "DesignRun": "optimise",
-    "optimise": "optimise",
+    "DesignRun": "nsga2",
+    "optimise": "nsga2",
     "DesignProblem": "problem",
     "load_problem": "problem",
 }

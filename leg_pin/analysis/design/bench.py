@@ -36,7 +36,7 @@ import numpy as np
 from ...errors import DesignError
 from .backends import LocalBackend
 from .evaluate import evaluate_design
-from .optimise import optimise
+from .nsga2 import optimise
 from .problem import DesignProblem, load_problem
 
 

@@ -31,7 +31,8 @@ one scale unit"; :data:`~leg_pin.analysis.design.problem.CONSTRAINT_NAMES`):
   ends. The constraint holds the *whole stroke* (not only the gait) in
   [mu_min, 180 deg - mu_min]: G = (max |cos mu| - cos mu_min) / (1 - cos mu_min), 1 at a dead point
   on a stroke end, > 1 when the dead point lies inside the stroke. The paper's design has its
-  lower dead point exactly at l4 = stroke_min = l6 - l5 (G = 1).
+  lower dead point exactly at l4 = stroke_min = l6 - l5 (G = 1), and its upper cylinder's angle at
+  stroke_min is 10.7 deg, below the 15 deg rule too: the violations name both cylinders.
 * ``workspace_x_extent`` / ``workspace_z_extent``: extent of the reachable foot points of a
   ``workspace_grid``^3 stroke-cube grid (a lower bound of the true extent) against the paper's
   1000 mm along X and 450 mm of height: G = (required - extent) / required.
@@ -42,25 +43,49 @@ Samples outside the workspace or at a dead point cannot be given forces; the obj
 taken over the samples that can (and the design is infeasible). If no sample can, or a trot is
 incomplete, the objective takes the finite value :data:`PENALTY_FORCE_N` / :data:`PENALTY_ETA`:
 objectives and constraints are never NaN.
+
+The constraints themselves are computed in :mod:`._constraints`; every violated constraint is
+named per cylinder in :attr:`DesignEvaluation.violations`. Forces come from the dynamics registry
+(``get_model("hand", params)``).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+import numpy.typing as npt
 
-from ...dynamics.lagrangian import inverse_dynamics
+from ...dynamics import get_model
 from ...errors import LegPinError
-from ...model.kinematics import forward_kinematics, frame_points_in_plane, inverse_kinematics, within_limits
-from ...model.params import LegParameters
 from ...motion.gait import GaitSpec, foot_trajectory, sample_times
 from ...motion.quadrature import abs_integral, quadrature
 from ...motion.trot import STANCE_LEGS_TROT, TrotSpec
-from ..hydraulics import force_margin
+from ._constraints import (
+    CYLINDERS,
+    DEAD_SINE,
+    gait_kinematics,
+    hydraulic_constraint,
+    stroke_transmission,
+    transmission_constraint,
+    transmission_sines,
+    workspace_constraints,
+    workspace_extent,
+)
 from .problem import CONSTRAINT_NAMES, DesignProblem, EnergyTrots, PeakForceGaits
+
+__all__ = [
+    "DEAD_SINE",
+    "LEGS",
+    "PENALTY_ETA",
+    "PENALTY_FORCE_N",
+    "DesignEvaluation",
+    "evaluate_design",
+    "stroke_transmission",
+    "transmission_sines",
+    "workspace_extent",
+]
 
 #: Objective value of a design whose peak force cannot be evaluated at all [N].
 PENALTY_FORCE_N = 1.0e6
@@ -68,11 +93,10 @@ PENALTY_FORCE_N = 1.0e6
 PENALTY_ETA = 1.0e3
 #: Number of legs of the robot (eq. 108).
 LEGS = 4
-#: Transmission sines below this are treated as a dead point: no force is computed there [-].
-DEAD_SINE = 1e-4
 #: Height of the template trajectories; a design's foot path is shifted to its own height [m].
 _TEMPLATE_HEIGHT_M = 1.0
-_CYLINDERS = ("upper", "lower", "swing")
+#: The dynamics model of the objectives (registry name).
+_MODEL = "hand"
 
 
 @dataclass(frozen=True)
@@ -84,7 +108,8 @@ class DesignEvaluation:
         F: Objectives (peak_force_n [N], eta [-]), both finite.
         G: Constraint values (n_constraints,), <= 0 where met, finite.
         metrics: Physical measures by name (SI units; see :func:`evaluate_design`).
-        violations: One sentence per violated constraint, naming the value and the limit.
+        violations: One sentence per violated constraint and cylinder, starting with the constraint's
+            name and naming the value and the limit.
     """
 
     x: np.ndarray
@@ -147,67 +172,6 @@ def _template(peak: PeakForceGaits, trots: EnergyTrots) -> _Template:
     )
 
 
-def _cylinder_geometry(params: LegParameters) -> tuple[np.ndarray, np.ndarray]:
-    """(crank arm r, pivot-to-base distance d) of the upper, lower and swing cylinders [m]."""
-    g = params.geometry
-    bx, bz = frame_points_in_plane(params)["B"]
-    return np.array([g.l1, g.l5, g.l7]), np.array([math.hypot(bx, bz), g.l6, math.hypot(g.l9, g.l10)])
-
-
-def stroke_transmission(params: LegParameters) -> np.ndarray:
-    """The transmission cosine cos mu at both stroke ends of each cylinder, (3, 2) (rows: cylinders; columns: min, max).
-
-    Rows are the upper, lower and swing cylinders; columns stroke_min and stroke_max.
-
-    |cos mu| = 1 is a dead point; |cos mu| > 1 means the mechanism cannot assemble at that length
-    (the dead point lies inside the stroke).
-    """
-    r, d = _cylinder_geometry(params)
-    lengths = np.array([params.limits.stroke_min, params.limits.stroke_max])
-    return (r[:, None] ** 2 + lengths[None, :] ** 2 - d[:, None] ** 2) / (2.0 * r[:, None] * lengths[None, :])
-
-
-def _transmission_sines(pose) -> np.ndarray:
-    """|sin mu| of the three cylinders at each sample of a pose, (N, 3).
-
-    |sin mu| = |arm x rod| / (|arm| |rod|), written out per component (one pass over the columns,
-    no temporaries of ``np.cross`` and ``np.linalg.norm``: a third of their time on a gait set).
-    """
-    pts = pose.points
-    out = np.empty((len(pose.theta), 3))
-    for j, (pivot, crank, base) in enumerate((("O", "A", "B"), ("O", "D", "C"), ("M", "K", "N"))):
-        arm = pts[crank] - pts[pivot]
-        rod = pts[base] - pts[crank]
-        ax, ay, az = arm.T
-        rx, ry, rz = rod.T
-        cross_sq = (ay * rz - az * ry) ** 2 + (az * rx - ax * rz) ** 2 + (ax * ry - ay * rx) ** 2
-        out[:, j] = np.sqrt(cross_sq / (np.einsum("ij,ij->i", arm, arm) * np.einsum("ij,ij->i", rod, rod)))
-    return out
-
-
-def workspace_extent(params: LegParameters, grid: int) -> tuple[float, float, float]:
-    """(X extent, Z extent [m], reachable fraction) of a ``grid``^3 sampling of the stroke cube.
-
-    Lengths at which a crank cannot assemble (a dead point inside the stroke) are left out.
-    """
-    lim = params.limits
-    axis = np.linspace(lim.stroke_min, lim.stroke_max, grid)
-    lengths = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), axis=-1).reshape(-1, 3)
-    r, d = _cylinder_geometry(params)
-    # cosine of the angle at the crank pivot, |.| <= 1 where that cylinder length assembles
-    cos_pivot = (d**2 + r**2 - lengths**2) / (2.0 * r * d)
-    ok = (np.abs(cos_pivot) <= 1.0).all(axis=1)
-    if not ok.any():
-        return 0.0, 0.0, 0.0
-    pose = forward_kinematics(lengths[ok], params, check=False)
-    inside = within_limits(pose, params)
-    if not inside.any():
-        return 0.0, 0.0, 0.0
-    foot = pose.foot[inside]
-    span = foot.max(axis=0) - foot.min(axis=0)
-    return float(span[0]), float(span[2]), float(inside.sum() / len(lengths))
-
-
 def _infeasible_parameters(x: np.ndarray, message: str) -> DesignEvaluation:
     g = np.ones(len(CONSTRAINT_NAMES))
     return DesignEvaluation(
@@ -219,7 +183,41 @@ def _infeasible_parameters(x: np.ndarray, message: str) -> DesignEvaluation:
     )
 
 
-def evaluate_design(problem: DesignProblem, x) -> DesignEvaluation:
+def _objectives(
+    tpl: _Template, tau: npt.NDArray[np.float64], ldot: npt.NDArray[np.float64], ok: np.ndarray, metrics: dict
+) -> np.ndarray:
+    """The objectives (peak force [N], mean eta [-]) from the forces of the samples ``ok``.
+
+    Args:
+        tpl: The gait template.
+        tau: Cylinder forces of every sample, (N, 3) [N] (zero where not ``ok``).
+        ldot: Cylinder rates of every sample, (N, 3) [m/s].
+        ok: Samples that have forces, (N,).
+        metrics: Receives ``peak_force_n``, ``peak_force_<cylinder>_n`` [N], ``eta`` and ``eta_<i>`` [-].
+    """
+    peak_ok = ok[tpl.peak_slice]
+    if peak_ok.any():
+        peaks = np.abs(tau[tpl.peak_slice][peak_ok]).max(axis=0)
+        peak = float(peaks.max())
+    else:
+        peaks, peak = np.full(3, PENALTY_FORCE_N), PENALTY_FORCE_N
+    metrics["peak_force_n"] = peak
+    for name, value in zip(CYLINDERS, peaks, strict=True):
+        metrics[f"peak_force_{name}_n"] = float(value)
+    etas = []
+    for i, (sl, w, trot) in enumerate(zip(tpl.trot_slices, tpl.trot_weights, tpl.trot_specs, strict=True)):
+        if ok[sl].all():
+            energy = LEGS * float(abs_integral(tau[sl] * ldot[sl], w).sum())
+            eta = energy / (STANCE_LEGS_TROT * trot.load_n * trot.distance_m)
+        else:
+            eta = PENALTY_ETA
+        metrics[f"eta_{i}"] = eta
+        etas.append(eta)
+    metrics["eta"] = float(np.mean(etas))
+    return np.array([peak, metrics["eta"]])
+
+
+def evaluate_design(problem: DesignProblem, x: npt.ArrayLike) -> DesignEvaluation:
     """Objectives, constraints and measures of design ``x`` (pure: same inputs, same outputs).
 
     Args:
@@ -230,9 +228,11 @@ def evaluate_design(problem: DesignProblem, x) -> DesignEvaluation:
         The :class:`DesignEvaluation`. ``metrics`` holds: ``peak_force_n`` and
         ``peak_force_<cylinder>_n`` [N]; ``eta`` and ``eta_<i>`` per trot [-];
         ``min_hydraulic_margin`` [-]; ``min_stroke_distance_m`` [m] (negative: outside a stroke);
-        ``min_angle_distance_deg`` [deg]; ``min_transmission_angle_deg`` over the whole strokes and
+        ``min_angle_distance_deg`` [deg]; ``min_transmission_angle_deg`` and
+        ``min_transmission_angle_<cylinder>_deg`` over the whole strokes and
         ``gait_min_transmission_angle_deg`` along the gaits [deg]; ``workspace_x_extent_m``,
-        ``workspace_z_extent_m`` [m]; ``evaluated_fraction`` (samples given forces) [-].
+        ``workspace_z_extent_m`` [m], ``workspace_fraction`` [-]; ``evaluated_fraction`` (samples given
+        forces) [-].
 
     Raises:
         DesignError: ``x`` has the wrong shape or a non-finite entry. A non-physical leg is not
@@ -245,128 +245,23 @@ def evaluate_design(problem: DesignProblem, x) -> DesignEvaluation:
         if x.shape != (len(problem.variables),) or not np.isfinite(x).all():
             raise
         return _infeasible_parameters(x, " ".join(str(exc).split()))
-    c, lim = problem.constraints, params.limits
+    c = problem.constraints
     violations: list[str] = []
     metrics: dict[str, float] = {}
-
-    # Dead points over the whole stroke (closed form).
-    cos_mu = stroke_transmission(params)
-    worst_cos = float(np.abs(cos_mu).max())
-    cos_limit = math.cos(math.radians(c.min_transmission_angle_deg))
-    g_dead = (worst_cos - cos_limit) / (1.0 - cos_limit)
-    metrics["min_transmission_angle_deg"] = math.degrees(math.acos(min(worst_cos, 1.0)))
-    if g_dead > 0.0:
-        j, end = np.unravel_index(int(np.argmax(np.abs(cos_mu))), cos_mu.shape)
-        cylinder, stroke_end = _CYLINDERS[j], ("stroke_min", "stroke_max")[end]
-        if worst_cos > 1.0 + 1e-12:
-            what = (
-                f"the {cylinder} cylinder's dead point lies inside its stroke (the crank cannot reach {stroke_end}: "
-                f"|cos mu| = {worst_cos:.4f} > 1)"
-            )
-        elif worst_cos >= 1.0 - 1e-12:
-            what = f"the {cylinder} cylinder reaches its dead point at {stroke_end} (|cos mu| = {worst_cos:.6f})"
-        else:
-            angle = metrics["min_transmission_angle_deg"]
-            what = f"the {cylinder} cylinder's transmission angle at {stroke_end} is {angle:.2f} deg"
-        violations.append(
-            f"dead_point_transmission_angle: {what}; every transmission angle must be >= "
-            f"{c.min_transmission_angle_deg:g} deg"
-        )
-
-    # Kinematics of every gait sample.
+    g_dead = transmission_constraint(params, c, metrics, violations)
     tpl = _template(problem.peak_gaits, problem.trots)
     p = np.array(tpl.p)
     p[:, 2] += _TEMPLATE_HEIGHT_M - params.nominal_height
-    n = len(p)
-    in_reach = (np.linalg.norm(p, axis=1) < 4.0 * params.geometry.l) & (p[:, 2] < 0.0)
-    ok = np.zeros(n, dtype=bool)
-    if in_reach.any():
-        pose = inverse_kinematics(p[in_reach], params, check=False)
-        lengths = pose.lengths
-        stroke_dist = np.minimum(lengths - lim.stroke_min, lim.stroke_max - lengths)
-        angle_dist = np.minimum.reduce(
-            [pose.theta - lim.theta_min, lim.theta_max - pose.theta, pose.phi - lim.phi_min, lim.phi_max - pose.phi]
-        )
-        bx, bz = frame_points_in_plane(params)["B"]
-        mode = np.minimum(np.sin(pose.theta1 - math.atan2(bz, bx)), -np.sin(pose.theta5))
-        sines = _transmission_sines(pose)
-        inside = within_limits(pose, params) & (sines.min(axis=1) > DEAD_SINE)
-        ok[in_reach] = inside
-        min_stroke = float(stroke_dist.min())
-        min_angle = float(angle_dist.min())
-        min_mode = float(mode.min())
-        metrics["gait_min_transmission_angle_deg"] = math.degrees(math.asin(min(float(sines.min()), 1.0)))
-    else:
-        min_stroke, min_angle, min_mode = -lim.stroke_max, -math.pi, -1.0
-        metrics["gait_min_transmission_angle_deg"] = 0.0
-    scale = max(c.stroke_margin_m, 1e-3)
-    g_stroke = (c.stroke_margin_m - min_stroke) / scale
-    g_joint = max(-min_angle / math.radians(1.0), -min_mode)
-    if not in_reach.all():
-        g_joint = max(g_joint, 1.0)
-        violations.append(
-            f"gait_joint_limits: {int((~in_reach).sum())} gait sample(s) beyond the pantograph's reach 4 l = "
-            f"{4.0 * params.geometry.l:g} m"
-        )
-    metrics["min_stroke_distance_m"] = min_stroke
-    metrics["min_angle_distance_deg"] = math.degrees(min_angle)
-    if g_stroke > 0.0:
-        violations.append(
-            f"gait_stroke_margin: a gait sample's cylinder length is {min_stroke * 1e3:.2f} mm from a stroke end "
-            f"(< {c.stroke_margin_m * 1e3:g} mm; stroke {lim.stroke_min:g}-{lim.stroke_max:g} m)"
-        )
-    if g_joint > 0.0 and in_reach.all():
-        violations.append(
-            f"gait_joint_limits: a gait sample is {math.degrees(min_angle):.3f} deg from a theta/phi limit or in the "
-            f"wrong assembly mode (mode sine {min_mode:.4f}); both must be >= 0"
-        )
-
-    # Workspace extent.
-    x_extent, z_extent, fraction = workspace_extent(params, c.workspace_grid)
-    metrics.update(workspace_x_extent_m=x_extent, workspace_z_extent_m=z_extent, workspace_fraction=fraction)
-    g_x = (c.workspace_x_extent_m - x_extent) / max(c.workspace_x_extent_m, 1e-3)
-    g_z = (c.workspace_z_extent_m - z_extent) / max(c.workspace_z_extent_m, 1e-3)
-    if g_x > 0.0:
-        violations.append(f"workspace_x_extent: {x_extent * 1e3:.1f} mm < {c.workspace_x_extent_m * 1e3:g} mm")
-    if g_z > 0.0:
-        violations.append(f"workspace_z_extent: {z_extent * 1e3:.1f} mm < {c.workspace_z_extent_m * 1e3:g} mm")
-
+    gait = gait_kinematics(p, params, c, metrics, violations)
+    g_x, g_z = workspace_constraints(params, c, metrics, violations)
     # Dynamics on every sample that can have forces, in one call.
-    tau = np.zeros((n, 3))
-    ldot = np.zeros((n, 3))
+    ok = gait.ok
+    tau, ldot = np.zeros((len(p), 3)), np.zeros((len(p), 3))
     if ok.any():
-        result = inverse_dynamics(p[ok], tpl.v[ok], tpl.a[ok], tpl.f_ground[ok], params=params)
+        result = get_model(_MODEL, params).inverse_dynamics(p[ok], tpl.v[ok], tpl.a[ok], tpl.f_ground[ok])
         tau[ok], ldot[ok] = result.tau, result.ldot
     metrics["evaluated_fraction"] = float(ok.mean())
-    peak_ok = ok[tpl.peak_slice]
-    if peak_ok.any():
-        peaks = np.abs(tau[tpl.peak_slice][peak_ok]).max(axis=0)
-        peak = float(peaks.max())
-    else:
-        peaks, peak = np.full(3, PENALTY_FORCE_N), PENALTY_FORCE_N
-    metrics["peak_force_n"] = peak
-    for name, value in zip(_CYLINDERS, peaks, strict=True):
-        metrics[f"peak_force_{name}_n"] = float(value)
-    etas = []
-    for i, (sl, w, trot) in enumerate(zip(tpl.trot_slices, tpl.trot_weights, tpl.trot_specs, strict=True)):
-        if ok[sl].all():
-            energy = LEGS * float(abs_integral(tau[sl] * ldot[sl], w).sum())
-            eta = energy / (STANCE_LEGS_TROT * trot.load_n * trot.distance_m)
-        else:
-            eta = PENALTY_ETA
-        metrics[f"eta_{i}"] = eta
-        etas.append(eta)
-    eta_mean = float(np.mean(etas))
-    metrics["eta"] = eta_mean
-    margin = float(force_margin(tau[ok], problem.cylinder).min()) if ok.any() else -1.0
-    metrics["min_hydraulic_margin"] = margin
-    g_hyd = c.min_hydraulic_margin - margin
-    if g_hyd > 0.0:
-        violations.append(
-            f"hydraulic_margin: smallest force margin {margin:.4f} < {c.min_hydraulic_margin:g} "
-            f"(supply {problem.cylinder.supply_pa / 1e6:g} MPa, bore {problem.cylinder.bore_m * 1e3:g} mm, "
-            f"rod {problem.cylinder.rod_m * 1e3:g} mm)"
-        )
-    G = np.array([g_stroke, g_joint, g_dead, g_x, g_z, g_hyd])
-    F = np.array([peak, eta_mean])
+    F = _objectives(tpl, tau, ldot, ok, metrics)
+    g_hyd = hydraulic_constraint(tau[ok], problem.cylinder, c, metrics, violations)
+    G = np.array([gait.g_stroke, gait.g_joint, g_dead, g_x, g_z, g_hyd])
     return DesignEvaluation(x=x, F=F, G=G, metrics=metrics, violations=tuple(violations))

@@ -26,19 +26,31 @@ from ..._atomic import save_figure, write_atomic
 from ...dynamics.registry import get_model
 from ...errors import OutputPathError
 from ...model.urdf import SIDECAR_NAME, URDF_NAME, build_sidecar, build_urdf
+from ._constraints import CYLINDERS
+from ._files import CROSSCHECK_RTOL, DESIGN_FOLDER_PATTERN, FRONT_PNG, PARAMS_NAME, PARETO_CSV, REPORT_NAME
 from ._params_yaml import parameters_yaml
 from .evaluate import DesignEvaluation, _template, evaluate_design
-from .optimise import DesignRun
-from .problem import CONSTRAINT_NAMES, DesignProblem
+from .nsga2 import DesignRun
+from .problem import CONSTRAINT_NAMES, OBJECTIVE_NAMES, DesignProblem
+from .report import report_markdown
 
-PARETO_CSV = "pareto.csv"
-FRONT_PNG = "front.png"
-REPORT_NAME = "report.md"
-#: Name pattern of the per-design folders (design_00, design_01, ...; more digits past 100 designs).
-DESIGN_FOLDER_PATTERN = r"design_[0-9]+"
-PARAMS_NAME = "params.yaml"
-#: Largest relative force difference accepted between the hand and the Pinocchio model.
-CROSSCHECK_RTOL = 1e-9
+__all__ = [
+    "CROSSCHECK_RTOL",
+    "DESIGN_FOLDER_PATTERN",
+    "FRONT_PNG",
+    "PARAMS_NAME",
+    "PARETO_CSV",
+    "REPORT_NAME",
+    "CrossCheck",
+    "PrototypeCheck",
+    "chosen_designs",
+    "crosscheck",
+    "output_folder",
+    "pareto_columns",
+    "prototype_checks",
+    "report_markdown",
+    "write_outputs",
+]
 #: Instants per period of the virtual prototype's gaits in the report.
 VIRTUAL_PROTOTYPE_INSTANTS = 2001
 
@@ -163,8 +175,10 @@ def _design_summary(problem: DesignProblem, e: DesignEvaluation) -> dict:
         "eta": float(e.F[1]),
         "feasible": e.feasible,
         "violated": list(e.violated),
+        "violations": list(e.violations),
         "min_hydraulic_margin": m.get("min_hydraulic_margin"),
         "min_transmission_angle_deg": m.get("min_transmission_angle_deg"),
+        **{f"min_transmission_angle_{c}_deg": m.get(f"min_transmission_angle_{c}_deg") for c in CYLINDERS},
         "gait_min_transmission_angle_deg": m.get("gait_min_transmission_angle_deg"),
         "min_stroke_distance_m": m.get("min_stroke_distance_m"),
         "workspace_x_extent_m": m.get("workspace_x_extent_m"),
@@ -214,125 +228,92 @@ def _front_figure(run: DesignRun, baseline: DesignEvaluation, path: Path) -> Non
     plt.close(fig)
 
 
+def pareto_columns(run: DesignRun) -> list[str]:
+    """The columns of ``pareto.csv``, each once.
+
+    ``evaluation``, the design variables (the problem file's names), the objectives ``peak_force_n`` and
+    ``eta``, every other measure of :func:`~leg_pin.analysis.design.evaluate.evaluate_design` (sorted by
+    name; the objectives are measures too and are not repeated), ``params_file``.
+
+    Args:
+        run: The optimisation run.
+    """
+    front = run.pareto()
+    metrics = sorted(set(front[0].metrics) - set(OBJECTIVE_NAMES)) if front else []
+    return ["evaluation", *run.problem.names, *OBJECTIVE_NAMES, *metrics, "params_file"]
+
+
 def _pareto_csv(run: DesignRun, files: dict[int, Path], out: Path) -> str:
-    problem = run.problem
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    metric_names = sorted(run.pareto()[0].metrics) if run.pareto() else []
-    writer.writerow(["evaluation", *problem.names, "peak_force_n", "eta", *metric_names, "params_file"])
+    columns = pareto_columns(run)
+    metric_names = columns[1 + len(run.problem.names) + len(OBJECTIVE_NAMES) : -1]
+    writer.writerow(columns)
     for i in run.pareto_indices():
         e = run.evaluations[i]
         path = files.get(i)
         writer.writerow(
-            [i, *(repr(float(v)) for v in e.x), repr(float(e.F[0])), repr(float(e.F[1]))]
+            [i, *(repr(float(v)) for v in e.x), *(repr(float(f)) for f in e.F)]
             + [repr(float(e.metrics[k])) for k in metric_names]
             + ["" if path is None else str(path.relative_to(out))]
         )
     return buffer.getvalue()
 
 
-def _row(label: str, e: DesignEvaluation) -> str:
-    m = e.metrics
-    status = "yes" if e.feasible else "no (" + ", ".join(e.violated) + ")"
-    return (
-        f"| {label} | {e.F[0]:,.0f} | {m['peak_force_upper_n']:,.0f} / {m['peak_force_lower_n']:,.0f} / "
-        f"{m['peak_force_swing_n']:,.0f} | {e.F[1]:.4f} | {100 * m['min_hydraulic_margin']:.1f} % | "
-        f"{m['min_transmission_angle_deg']:.2f} deg | {m['gait_min_transmission_angle_deg']:.1f} deg | "
-        f"{1e3 * m['min_stroke_distance_m']:.1f} mm | {1e3 * m['workspace_x_extent_m']:.0f} x "
-        f"{1e3 * m['workspace_z_extent_m']:.0f} mm | {status} |"
-    )
+def _write_files(run: DesignRun, baseline: DesignEvaluation, out: Path) -> dict[int, Path]:
+    """Each Pareto design's folder, the Pareto CSV and the front figure; returns the parameter file by evaluation."""
+    front = run.pareto_indices()
+    width = max(2, len(str(len(front))))
+    files = {
+        i: _write_design(run.problem, run.evaluations[i], out / f"design_{k:0{width}d}", f"Pareto design {k}")
+        for k, i in enumerate(front)
+    }
+    write_atomic(out / PARETO_CSV, _pareto_csv(run, files, out))
+    _front_figure(run, baseline, out / FRONT_PNG)
+    return files
 
 
-def report_markdown(run: DesignRun, baseline: DesignEvaluation, chosen, checks, files, timings, prototypes=None) -> str:
-    """The Markdown report of a run (see the module docstring)."""
+def _summary(
+    run: DesignRun,
+    baseline: DesignEvaluation,
+    chosen: list[tuple[str, int]],
+    checks: list[list[CrossCheck]],
+    prototypes: list[list[PrototypeCheck]] | None,
+    files: dict[int, Path],
+    names: tuple[Path, Path],
+) -> dict:
+    """The JSON summary (``names``: the folder written into and the folder it is shown as)."""
+    out, shown = names
     problem = run.problem
-    c, pg = problem.constraints, problem.peak_gaits
-    lines = [
-        "# Design of the hybrid leg: NSGA-II on the paper's gait set",
-        "",
-        f"{len(run.evaluations)} evaluations (budget {run.budget}), seed {run.seed}, {run.generations} generations, "
-        f"population {max(2, min(problem.pop_size, run.budget))}, on {run.backend}; {run.seconds:.2f} s."
-        + (" **Interrupted (Ctrl-C): results of the evaluations that finished.**" if run.interrupted else ""),
-        f"Feasible designs: {sum(e.feasible for e in run.evaluations)}; Pareto set: {len(run.pareto_indices())}.",
-        "",
-        "Objectives (minimised): the peak |cylinder force| over the Fig. 5 gait set (straight steps "
-        f"{', '.join(f'{s:g}' for s in pg.straight_steps_m)} m at {pg.straight_lift_m:g} m "
-        f"lift, lateral steps {', '.join(f'{s:g}' for s in pg.lateral_steps_m)} m at "
-        f"{pg.lateral_lift_m:g} m lift, {pg.samples} instants per cycle, hand model) and "
-        "the mean energy index eta (|tau ldot|) of the nominal trots "
-        + ", ".join(f"{d} {s:g} m / lift {h:g} m" for d, s, h in problem.trots.cases)
-        + ".",
-        f"Constraints: stroke margin >= {1e3 * c.stroke_margin_m:g} mm along every gait; transmission angle >= "
-        f"{c.min_transmission_angle_deg:g} deg over every whole stroke (distance from the dead points); workspace >= "
-        f"{1e3 * c.workspace_x_extent_m:g} mm along X and >= {1e3 * c.workspace_z_extent_m:g} mm of height; hydraulic "
-        f"force margin >= {c.min_hydraulic_margin:g} at {problem.cylinder.supply_pa / 1e6:g} MPa, "
-        f"{1e3 * problem.cylinder.bore_m:g} mm bore / {1e3 * problem.cylinder.rod_m:g} mm rod.",
-        "",
-        "## The paper's design against the chosen Pareto designs",
-        "",
-        "| design | peak force [N] | upper / lower / swing peak [N] | eta | hydraulic margin | transmission angle "
-        "(whole stroke) | transmission angle (gaits) | stroke margin | workspace X x Z | feasible |",
-        "|---|---|---|---|---|---|---|---|---|---|",
-        _row("paper", baseline),
-    ]
-    for label, i in chosen:
-        lines.append(
-            _row(f"{label} ([{files[i].parent.name}]({files[i].parent.name}/{PARAMS_NAME}))", run.evaluations[i])
-        )
-    lines += [
-        "",
-        "## Variables",
-        "",
-        "| variable | bounds | paper | " + " | ".join(label for label, _ in chosen) + " |",
-    ]
-    lines.append("|---|---|---|" + "---|" * len(chosen))
-    for k, v in enumerate(problem.variables):
-        values = " | ".join(f"{run.evaluations[i].x[k]:.4f}" for _, i in chosen)
-        lines.append(f"| {v.name} | [{v.lower:g}, {v.upper:g}] | {baseline.x[k]:.4f} | {values} |")
-    lines += ["", "## Cross-check of each chosen design", ""]
-    lines.append(
-        f"Forces of the gait set and the trots by the hand model against the Pinocchio model built from the design's "
-        f"own generated URDF (`{URDF_NAME}` in its folder); accepted if the largest difference is <= "
-        f"{CROSSCHECK_RTOL:g} of the largest force."
-    )
-    lines += ["", "| design | model | samples | max relative difference | passed |", "|---|---|---|---|---|"]
-    for (label, _), design_checks in zip(chosen, checks, strict=True):
-        for check in design_checks:
-            lines.append(
-                f"| {label} | {check.model} | {check.samples} | {check.max_rel_error:.2e} | "
-                f"{'yes' if check.passed else 'NO'} |"
-            )
-    lines += ["", "## The MuJoCo virtual prototype (the paper's ADAMS check) of each chosen design", ""]
-    if prototypes is None:
-        lines.append("Not run (`--no-virtual-prototype`).")
-    else:
-        lines.append(
-            "Each chosen design's validation gait and straight gait (step 0.6 m, lift 0.15 m), at its own nominal "
-            "stance height, simulated in MuJoCo with servoed cylinders (`leg-pin simulate`); largest |tau_MuJoCo - "
-            "tau_hand| per cylinder away from the gait's jumps, against the 17 N target (the paper's ADAMS range "
-            "-17.31..17.74 N), and the largest foot path error (target 1 mm)."
-        )
-        lines += ["", "| design | gait | upper [N] | lower [N] | swing [N] | foot path [mm] | targets met |"]
-        lines.append("|---|---|---|---|---|---|---|")
-        for (label, _), rows in zip(chosen, prototypes, strict=True):
-            for r in rows:
-                d = r.max_force_difference_n
-                lines.append(
-                    f"| {label} | {r.gait} | {d[0]:.2f} | {d[1]:.2f} | {d[2]:.2f} | {1e3 * r.max_path_error_m:.3f} | "
-                    f"{'yes' if r.meets_targets else 'NO'} |"
-                )
-    lines += [
-        "",
-        "## Files",
-        "",
-        f"`{PARETO_CSV}` (the Pareto set), `{FRONT_PNG}` (the front, paper's design marked), ",
-    ]
-    lines[-1] += (
-        f"one folder per Pareto design with `{PARAMS_NAME}` (for `--params`), `{URDF_NAME}` and `{SIDECAR_NAME}`."
-    )
-    lines += ["", "## Timings (this machine, shared)", ""]
-    lines += [f"* {name}: {seconds:.2f} s" for name, seconds in timings.items()]
-    return "\n".join(lines) + "\n"
+    pareto = []
+    for i in run.pareto_indices():
+        entry = {"params_file": str(shown / files[i].relative_to(out)), **_design_summary(problem, run.evaluations[i])}
+        entry["chosen"] = next((label for label, j in chosen if j == i), None)
+        pareto.append(entry)
+    chosen_checks = {
+        label: [{"model": ch.model, "max_rel_error": ch.max_rel_error, "passed": ch.passed} for ch in design_checks]
+        for (label, _), design_checks in zip(chosen, checks, strict=True)
+    }
+    return {
+        "baseline": _design_summary(problem, baseline),
+        "pareto": pareto,
+        "evaluations": len(run.evaluations),
+        "feasible_evaluations": sum(e.feasible for e in run.evaluations),
+        "budget": run.budget,
+        "seed": run.seed,
+        "generations": run.generations,
+        "interrupted": run.interrupted,
+        "backend": run.backend,
+        "seconds": run.seconds,
+        "crosscheck": chosen_checks,
+        "virtual_prototype": None
+        if prototypes is None
+        else {
+            label: [dataclasses.asdict(r) for r in rows] for (label, _), rows in zip(chosen, prototypes, strict=True)
+        },
+        "report": str(shown / REPORT_NAME),
+        "constraints": list(CONSTRAINT_NAMES),
+    }
 
 
 def write_outputs(
@@ -362,19 +343,11 @@ def write_outputs(
     import time
 
     out = output_folder(out)
-    shown = out if shown_as is None else Path(shown_as)
     problem = run.problem
     timings = {"optimisation": run.seconds}
     t0 = time.perf_counter()
     baseline = evaluate_design(problem, problem.baseline_x())
-    front = run.pareto_indices()
-    width = max(2, len(str(len(front))))
-    files = {
-        i: _write_design(problem, run.evaluations[i], out / f"design_{k:0{width}d}", f"Pareto design {k}")
-        for k, i in enumerate(front)
-    }
-    write_atomic(out / PARETO_CSV, _pareto_csv(run, files, out))
-    _front_figure(run, baseline, out / FRONT_PNG)
+    files = _write_files(run, baseline, out)
     timings["files and figure"] = time.perf_counter() - t0
     chosen = chosen_designs(run)
     t0 = time.perf_counter()
@@ -385,34 +358,6 @@ def write_outputs(
         t0 = time.perf_counter()
         prototypes = [prototype_checks(problem, run.evaluations[i].x) for _, i in chosen]
         timings["virtual prototype"] = time.perf_counter() - t0
-    report = report_markdown(run, baseline, chosen, checks, files, timings, prototypes)
-    write_atomic(out / REPORT_NAME, report)
-    pareto = []
-    for i in front:
-        entry = {"params_file": str(shown / files[i].relative_to(out)), **_design_summary(problem, run.evaluations[i])}
-        entry["chosen"] = next((label for label, j in chosen if j == i), None)
-        pareto.append(entry)
-    chosen_checks = {
-        label: [{"model": ch.model, "max_rel_error": ch.max_rel_error, "passed": ch.passed} for ch in design_checks]
-        for (label, _), design_checks in zip(chosen, checks, strict=True)
-    }
-    return {
-        "baseline": _design_summary(problem, baseline),
-        "pareto": pareto,
-        "evaluations": len(run.evaluations),
-        "feasible_evaluations": sum(e.feasible for e in run.evaluations),
-        "budget": run.budget,
-        "seed": run.seed,
-        "generations": run.generations,
-        "interrupted": run.interrupted,
-        "backend": run.backend,
-        "seconds": run.seconds,
-        "crosscheck": chosen_checks,
-        "virtual_prototype": None
-        if prototypes is None
-        else {
-            label: [dataclasses.asdict(r) for r in rows] for (label, _), rows in zip(chosen, prototypes, strict=True)
-        },
-        "report": str(shown / REPORT_NAME),
-        "constraints": list(CONSTRAINT_NAMES),
-    }
+    write_atomic(out / REPORT_NAME, report_markdown(run, baseline, chosen, checks, files, timings, prototypes))
+    shown = out if shown_as is None else Path(shown_as)
+    return _summary(run, baseline, chosen, checks, prototypes, files, (out, shown))

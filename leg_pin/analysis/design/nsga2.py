@@ -12,8 +12,8 @@ workers.
 
 Initial population: Latin hypercube sampling of the bounds (pymoo's ``LHS``, same generator) with
 its first member replaced by the paper's design, so the search starts from the published leg as a
-designer would (it is infeasible only by its lower dead point, see
-:mod:`~leg_pin.analysis.design.evaluate`).
+designer would (it breaks one constraint, the transmission angle: the lower cylinder's dead point
+and the upper cylinder's 10.7 deg, see :mod:`~leg_pin.analysis.design.evaluate`).
 
 Budget: exactly ``budget`` evaluations; the last generation is truncated if the budget is not a
 multiple of the population size (pymoo accepts a partial ``tell``). The Pareto set is taken over
@@ -118,6 +118,68 @@ def check_seed(seed: Any) -> int:
     return int(seed)
 
 
+def _algorithm(problem: DesignProblem, pop_size: int, seed: int) -> tuple[Any, Any]:
+    """The pymoo problem and NSGA-II set up for ask-and-tell, its first population seeded with the paper's design.
+
+    Args:
+        problem: The design problem.
+        pop_size: Population size.
+        seed: Seed of pymoo's random generator.
+
+    Returns:
+        (the pymoo problem, the NSGA-II algorithm).
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import Problem
+    from pymoo.core.termination import NoTermination
+    from pymoo.operators.sampling.lhs import LHS
+
+    pm = Problem(
+        n_var=len(problem.variables),
+        n_obj=len(OBJECTIVE_NAMES),
+        n_ieq_constr=len(CONSTRAINT_NAMES),
+        xl=problem.lower,
+        xu=problem.upper,
+    )
+    initial = LHS().do(pm, pop_size, random_state=np.random.default_rng(seed)).get("X")
+    initial[0] = np.clip(problem.baseline_x(), problem.lower, problem.upper)
+    algorithm = NSGA2(pop_size=pop_size, sampling=initial, eliminate_duplicates=True)
+    algorithm.setup(pm, termination=NoTermination(), seed=seed, verbose=False)
+    return pm, algorithm
+
+
+def _generation(
+    problem: DesignProblem, pm: Any, algorithm: Any, backend: Any, evaluations: list[DesignEvaluation], budget: int, bar
+) -> bool:
+    """One ask, evaluate and tell of NSGA-II, appended to ``evaluations``; False if Ctrl-C stopped the batch.
+
+    Args:
+        problem: The design problem.
+        pm: pymoo's problem.
+        algorithm: The set-up NSGA-II.
+        backend: Where to evaluate.
+        evaluations: The evaluations so far (extended in place).
+        budget: The evaluations asked for (the batch is cut to what is left).
+        bar: The progress bar (tqdm).
+    """
+    from pymoo.core.evaluator import Evaluator
+    from pymoo.problems.static import StaticProblem
+
+    pop = algorithm.ask()
+    pop = pop[: budget - len(evaluations)]
+    try:
+        batch = backend.map(problem, pop.get("X"), bar.update)
+    except BatchInterrupted as stop:
+        evaluations.extend(stop.finished[i] for i in sorted(stop.finished))
+        return False
+    evaluations.extend(batch)
+    F = np.array([e.F for e in batch])
+    G = np.array([e.G for e in batch])
+    Evaluator().eval(StaticProblem(pm, F=F, G=G), pop)
+    algorithm.tell(infills=pop)
+    return True
+
+
 def optimise(
     problem: DesignProblem,
     budget: int,
@@ -140,55 +202,23 @@ def optimise(
     Raises:
         DesignError: A bad budget or seed.
     """
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.core.evaluator import Evaluator
-    from pymoo.core.problem import Problem
-    from pymoo.core.termination import NoTermination
-    from pymoo.operators.sampling.lhs import LHS
-    from pymoo.problems.static import StaticProblem
     from tqdm import tqdm
 
     budget = check_budget(budget)
     seed = check_seed(seed)
     backend = backend or LocalBackend(1)
-    pop_size = max(2, min(problem.pop_size, budget))
-    pm = Problem(
-        n_var=len(problem.variables),
-        n_obj=len(OBJECTIVE_NAMES),
-        n_ieq_constr=len(CONSTRAINT_NAMES),
-        xl=problem.lower,
-        xu=problem.upper,
-    )
-    initial = LHS().do(pm, pop_size, random_state=np.random.default_rng(seed)).get("X")
-    initial[0] = np.clip(problem.baseline_x(), problem.lower, problem.upper)
-    algorithm = NSGA2(pop_size=pop_size, sampling=initial, eliminate_duplicates=True)
-    algorithm.setup(pm, termination=NoTermination(), seed=seed, verbose=False)
-
+    pm, algorithm = _algorithm(problem, max(2, min(problem.pop_size, budget)), seed)
     show = sys.stderr.isatty() if progress is None else progress
     bar = tqdm(total=budget, unit="design", file=sys.stderr, delay=1.0, disable=not show, desc="design")
     evaluations: list[DesignEvaluation] = []
-
-    def advance(done: int) -> None:
-        bar.update(done)
-
     generations = 0
     interrupted = False
     start = time.perf_counter()
     try:
         while len(evaluations) < budget:
-            pop = algorithm.ask()
-            pop = pop[: budget - len(evaluations)]
-            try:
-                batch = backend.map(problem, pop.get("X"), advance)
-            except BatchInterrupted as stop:
-                evaluations.extend(stop.finished[i] for i in sorted(stop.finished))
+            if not _generation(problem, pm, algorithm, backend, evaluations, budget, bar):
                 interrupted = True
                 break
-            evaluations.extend(batch)
-            F = np.array([e.F for e in batch])
-            G = np.array([e.G for e in batch])
-            Evaluator().eval(StaticProblem(pm, F=F, G=G), pop)
-            algorithm.tell(infills=pop)
             generations += 1
     except KeyboardInterrupt:
         interrupted = True
