@@ -1,0 +1,32 @@
+"""The study's figures: every axis labelled with its unit, one file per figure, a failed point marked."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+
+import leg_pin.analysis.study.figures as figures
+from leg_pin.analysis.energy import PointFailure
+from leg_pin.analysis.study import FIGURES, write_figures
+
+
+def test_every_figure_is_written_with_labelled_axes(baseline, tmp_path, monkeypatch):
+    """The figures are recorded, not rendered (the PNG files themselves: tests/cli/test_study.py)."""
+    labels = []
+
+    def recording_save(fig, path):
+        for ax in fig.axes:
+            labels.append((path.name, ax.get_xlabel(), ax.get_ylabel(), len(ax.lines)))
+        path.write_bytes(b"recorded")
+
+    monkeypatch.setattr(figures, "save_figure", recording_save)
+    # a failed point in a sweep is marked, and the rest of the figure still drawn
+    sweep = baseline.energy_sweeps["6a"]
+    failure = PointFailure(2, "workspace", "outside")
+    broken = replace(baseline, energy_sweeps={**baseline.energy_sweeps, "6a": replace(
+        sweep, points=(*sweep.points[:2], failure, *sweep.points[3:]))})  # fmt: skip
+    assert write_figures(broken, tmp_path) == FIGURES
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(FIGURES.values())
+    assert {name for name, *_ in labels} == set(FIGURES.values())
+    assert all(re.search(r"\[.+\]", x) and re.search(r"\[.+\]", y) for _, x, y, _ in labels), labels
+    assert all(n > 0 for *_, n in labels)  # no empty panel
