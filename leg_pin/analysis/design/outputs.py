@@ -1,7 +1,8 @@
 """What a design run writes: Pareto CSV, front PNG, parameter YAML, URDF, report and JSON summary.
 
-The Pareto set (CSV), the front (PNG), each design's parameter YAML, URDF and loop sidecar,
-``report.md`` and the JSON summary.
+The Pareto set (CSV, columns of :func:`pareto_columns`, each once), the front (PNG), each design's
+parameter YAML, URDF and loop sidecar, ``report.md`` (its text: :mod:`.report`) and the JSON
+summary (per design its violated constraints and, per cylinder, every violation's sentence).
 
 Every file is written atomically (:func:`leg_pin._atomic.write_atomic` / ``save_figure``). The
 report compares the paper's design with two or three chosen Pareto designs (least peak force,
