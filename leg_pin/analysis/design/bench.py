@@ -35,7 +35,7 @@ import numpy as np
 
 from ...errors import DesignError
 from .backends import LocalBackend
-from .evaluate import evaluate_design
+from .evaluate import DesignEvaluation, evaluate_design
 from .nsga2 import optimise
 from .problem import DesignProblem, load_problem
 
@@ -60,7 +60,16 @@ class _CriticalPath:
         self.description = backend.description
         self.busiest_cpu_s = 0.0
 
-    def map(self, problem, xs, progress=None):
+    def map(
+        self, problem: DesignProblem, xs: np.ndarray, progress: Callable[[int], None] | None = None
+    ) -> list[DesignEvaluation]:
+        """Evaluate ``xs`` on the wrapped back-end and add the busier worker's CPU time of the batch [s].
+
+        Args:
+            problem: The design problem.
+            xs: Design vectors, (n, n_var).
+            progress: Called with the number of designs done.
+        """
         out = self.backend.map(problem, xs, progress)
         self.busiest_cpu_s += max(self.backend.last_worker_cpu_s.values(), default=0.0)
         return out

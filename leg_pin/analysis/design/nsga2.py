@@ -149,7 +149,13 @@ def _algorithm(problem: DesignProblem, pop_size: int, seed: int) -> tuple[Any, A
 
 
 def _generation(
-    problem: DesignProblem, pm: Any, algorithm: Any, backend: Any, evaluations: list[DesignEvaluation], budget: int, bar
+    problem: DesignProblem,
+    pm: Any,
+    algorithm: Any,
+    backend: Any,
+    evaluations: list[DesignEvaluation],
+    budget: int,
+    bar: Any,
 ) -> bool:
     """One ask, evaluate and tell of NSGA-II, appended to ``evaluations``; False if Ctrl-C stopped the batch.
 

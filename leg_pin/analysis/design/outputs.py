@@ -18,6 +18,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import io
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -124,7 +125,9 @@ class PrototypeCheck:
     meets_targets: bool
 
 
-def prototype_checks(problem: DesignProblem, x, instants: int = VIRTUAL_PROTOTYPE_INSTANTS) -> list[PrototypeCheck]:
+def prototype_checks(
+    problem: DesignProblem, x: Sequence[float] | np.ndarray, instants: int = VIRTUAL_PROTOTYPE_INSTANTS
+) -> list[PrototypeCheck]:
     """The paper's ADAMS check of design ``x``, redone with the MuJoCo virtual prototype.
 
     Args:

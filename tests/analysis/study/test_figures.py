@@ -12,11 +12,13 @@ from leg_pin.analysis.study import FIGURES, write_figures
 
 def test_every_figure_is_written_with_labelled_axes(baseline, tmp_path, monkeypatch):
     """The figures are recorded, not rendered (the PNG files themselves: tests/cli/test_study.py)."""
-    labels = []
+    labels, marks = [], {}
 
     def recording_save(fig, path):
         for ax in fig.axes:
             labels.append((path.name, ax.get_xlabel(), ax.get_ylabel(), len(ax.lines)))
+            red = [line.get_xdata()[0] for line in ax.lines if line.get_color() == "red" and line.get_linewidth() == 6]
+            marks.setdefault(path.name, []).extend(red)
         path.write_bytes(b"recorded")
 
     monkeypatch.setattr(figures, "save_figure", recording_save)
@@ -30,3 +32,6 @@ def test_every_figure_is_written_with_labelled_axes(baseline, tmp_path, monkeypa
     assert {name for name, *_ in labels} == set(FIGURES.values())
     assert all(re.search(r"\[.+\]", x) and re.search(r"\[.+\]", y) for _, x, y, _ in labels), labels
     assert all(n > 0 for *_, n in labels)  # no empty panel
+    # the failed point, and only it, is marked where it lies (mm)
+    assert marks[FIGURES["fig6"]] == [1e3 * sweep.values[2]]
+    assert marks[FIGURES["fig5"]] == [] and marks[FIGURES["fig7"]] == []
