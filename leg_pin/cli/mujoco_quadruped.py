@@ -15,7 +15,8 @@ from ..errors import LegPinValueError
 from ..motion._bounds import Bound
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TROT_BOUNDS
-from ..quadruped.mujoco_stand import MAX_HOLD_S, MAX_PERIODS, MAX_SETTLE_S, MAX_TROT_S
+from ..quadruped.mujoco_stand import MAX_HOLD_S, MAX_SETTLE_S
+from ..quadruped.mujoco_trot import MAX_PERIODS, MAX_TROT_S
 from . import _options as opt
 from ._paths import file_path, output_file
 
@@ -76,8 +77,10 @@ def run(args: argparse.Namespace) -> int:
         0 when the standing test meets its targets, 1 when it misses one (bad input and diverging
         simulations raise a :class:`~leg_pin.errors.LegPinError`).
     """
+    from ..analysis.quadruped import stand_report, trot_report
     from ..motion.trot import TrotSpec
-    from ..quadruped.mujoco_stand import check_trot_run, simulate_stand, simulate_trot, stand_report, trot_report
+    from ..quadruped.mujoco_stand import simulate_stand
+    from ..quadruped.mujoco_trot import check_trot_run, simulate_trot
     from ..viewer.trot import write_mujoco_trot_page
 
     if args.html is not None and args.no_trot:

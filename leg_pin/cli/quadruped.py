@@ -19,6 +19,7 @@ import argparse
 import json
 
 from .._folder import folder_unit
+from ..analysis.quadruped.report import REPORT_NAME, SUMMARY_NAME
 from ..motion.gait import MAX_INSTANTS
 from ..motion.quadrature import DEFAULT_NODES
 from ..quadruped.dynamics import PEAK_SAMPLES
@@ -26,8 +27,6 @@ from . import _options as opt
 from ._finite import require_finite
 from ._paths import FolderOutput, check_outputs
 
-REPORT_NAME = "quadruped_report.md"
-SUMMARY_NAME = "quadruped_summary.json"
 #: Most peak-search instants per period: the largest even count within the instants' limit.
 MAX_PEAK_INSTANTS = MAX_INSTANTS // 2 * 2
 
@@ -67,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
         0.
     """
     from .._atomic import write_atomic
-    from ..analysis.quadruped_report import build_report
+    from ..analysis.quadruped import build_report
 
     outputs = FolderOutput(args.out, (REPORT_NAME, SUMMARY_NAME))
     check_outputs({"--out": outputs}, opt.input_files(args))

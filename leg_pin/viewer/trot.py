@@ -15,7 +15,7 @@ from ..errors import ViewerError
 from ..model.quadruped import ClosedLoopQuadruped, load_quadruped
 from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
-from ..quadruped.mujoco_stand import TrotResult, pinocchio_configurations, trot_report
+from ..quadruped.mujoco_trot import TrotResult, pinocchio_configurations
 from ..quadruped.trot import trot_configurations, trot_motion
 from .camera import Camera
 from .extras import ForceArrow, GroundPlane, Polyline
@@ -113,7 +113,7 @@ def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuad
     """Write a trot simulated in MuJoCo as a self-contained HTML page of the project's viewer.
 
     Args:
-        result: The MuJoCo trot (:func:`leg_pin.quadruped.mujoco_stand.simulate_trot`).
+        result: The MuJoCo trot (:func:`leg_pin.quadruped.mujoco_trot.simulate_trot`).
         path: Destination HTML file.
         robot: The Pinocchio quadruped of the simulated parameters (drawn with its own trunk and
             legs); default: the packaged one.
@@ -133,6 +133,17 @@ def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuad
         extras=[GroundPlane(0.0, (float(centre[0]), float(centre[1])), (float(span[0]), float(span[1])))],
         root="quadruped",
         title=f"leg_pin: quadruped trot simulated in MuJoCo, {result.trot.direction}, step {result.trot.step_m:g} m",
-        caption=trot_report(result).splitlines()[0] + "\n" + trot_report(result).splitlines()[1],
+        caption=_mujoco_caption(result),
     )
     return recording.write_html(path)
+
+
+def _mujoco_caption(result: TrotResult) -> str:
+    """Two caption lines of a MuJoCo trot's page: the trot, and how far the trunk went against the plan."""
+    s = result.trot
+    return (
+        f"quadruped trot in MuJoCo: {s.direction}, step {s.step_m:g} m, lift {s.lift_m:g} m, period {s.period_s:g} s, "
+        f"{result.t[-1]:g} s simulated\n"
+        f"trunk travelled {result.distance_m():.4f} m along the walking direction "
+        f"(planned {result.planned_distance_m():.4f} m)"
+    )

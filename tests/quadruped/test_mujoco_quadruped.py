@@ -32,7 +32,7 @@ def test_short_trot_and_its_viewer_page(tmp_path):
     from leg_pin.model.quadruped import load_quadruped
     from leg_pin.model.quadruped_description import LEG_NAMES
     from leg_pin.motion.trot import TrotSpec
-    from leg_pin.quadruped.mujoco_stand import pinocchio_configurations, simulate_trot
+    from leg_pin.quadruped.mujoco_trot import pinocchio_configurations, simulate_trot
     from leg_pin.viewer.trot import write_mujoco_trot_page as write_trot_page
 
     result = simulate_trot(TrotSpec("straight", 0.1, 0.05, 1.0), periods=0.2, settle_s=0.1)

@@ -21,7 +21,7 @@ from ..._atomic import save_figure, write_atomic
 from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES, QuadrupedParameters, load_quadruped_parameters
 from ...motion.gait import DIRECTIONS
-from ...quadruped.mujoco_stand import TrotResult
+from ...quadruped.mujoco_trot import TrotResult
 from .metrics import WalkMetrics, walk_metrics
 from .simulate import START_S, WalkResult
 
@@ -50,7 +50,7 @@ class WalkReport:
     peak_quasi_static_n: np.ndarray | None
 
     def as_trot_result(self, fps: float = VIEWER_FPS) -> TrotResult:
-        """The walk as a MuJoCo trot of :mod:`leg_pin.quadruped.mujoco_stand` (for its viewer page), at ``fps``.
+        """The walk as a MuJoCo trot of :mod:`leg_pin.quadruped.mujoco_trot` (for its viewer page), at ``fps``.
 
         Args:
             fps: Frames per second kept [1/s].

@@ -1,0 +1,33 @@
+"""The quadruped's reports: the whole-robot trot against the single-leg analysis, and the MuJoCo runs.
+
+* :mod:`.report`: the trot report, Markdown and a JSON-ready summary (:func:`build_report`): the
+  fixed-hip single-leg analysis against the whole-robot inverse dynamics with the trunk carried,
+  the Fig. 6a / 7a sweeps, the clearance and the HyQ baseline;
+* :mod:`.mujoco_report`: what the MuJoCo standing test and trot did, as text (:func:`stand_report`,
+  :func:`trot_report`; the runs are :mod:`leg_pin.quadruped.mujoco_stand` and
+  :mod:`leg_pin.quadruped.mujoco_trot`).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from ..._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .mujoco_report import stand_report, trot_report
+    from .report import build_report
+
+#: Public name -> submodule that defines it.
+_EXPORTS = {
+    "build_report": "report",
+    "stand_report": "mujoco_report",
+    "trot_report": "mujoco_report",
+}
+
+__all__ = [
+    "build_report",
+    "stand_report",
+    "trot_report",
+]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
