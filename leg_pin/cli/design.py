@@ -18,11 +18,12 @@ import sys
 from pathlib import Path
 
 from .._folder import folder_unit
-from ..analysis.design.backends import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, MAX_WORKERS, DaskBackend, LocalBackend
+from ..analysis.design.backends.cluster import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, DaskBackend
+from ..analysis.design.backends.factory import check_backend_options, make_backend
+from ..analysis.design.backends.local import MAX_WORKERS, LocalBackend
 from ..analysis.design.optimise import MAX_BUDGET, check_budget, check_seed, optimise
 from ..analysis.design.outputs import DESIGN_FOLDER_PATTERN, FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
 from ..analysis.design.problem import load_problem
-from ..errors import DesignError
 from ..motion._bounds import Bound
 from ._options import add_params_option, input_files, leg_parameters, number
 from ._paths import FolderOutput, check_outputs
@@ -75,10 +76,7 @@ def run(args: argparse.Namespace) -> int:
     Raises:
         LegPinError: Bad input (the command line turns it into exit 2).
     """
-    if args.scheduler is not None and args.workers is not None:
-        raise DesignError("--workers applies to the local pool; with --scheduler the cluster's workers are used")
-    if args.scheduler is None and args.connect_timeout is not None:
-        raise DesignError("--connect-timeout applies to --scheduler; the local pool has no connection to time out")
+    check_backend_options(args.workers, args.scheduler, args.connect_timeout)
     check_budget(args.budget)
     check_seed(args.seed)
     outputs = FolderOutput(args.out, (PARETO_CSV, FRONT_PNG, REPORT_NAME), DESIGN_FOLDER_PATTERN)
@@ -89,11 +87,7 @@ def run(args: argparse.Namespace) -> int:
     with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage:
         backend: DaskBackend | LocalBackend | None = None
         try:
-            if args.scheduler is not None:
-                timeout = CONNECT_TIMEOUT_S if args.connect_timeout is None else args.connect_timeout
-                backend = DaskBackend(args.scheduler, timeout_s=timeout)
-            else:
-                backend = LocalBackend(args.workers)
+            backend = make_backend(args.workers, args.scheduler, args.connect_timeout)
             result = optimise(problem, args.budget, args.seed, backend, progress=None if not args.quiet else False)
         finally:
             if backend is not None:
