@@ -36,34 +36,61 @@ the loops by ~1e-6 m). Conventions:
   ``impratio`` 100 (:data:`FRICTION_CONE`, :data:`IMPRATIO`), so a stance foot does not creep.
 * Joint limits are the URDF's: the cylinders' strokes, the hip roll and the foot slide, and
   +-pi on the passive revolute joints (no stop within one turn).
+
+The numbers (timestep, solver, softness, gains, friction) are :mod:`leg_pin.model.mjcf_settings`,
+importable from here too.
 """
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
 from .._atomic import write_atomic
 from ..errors import ModelFileError, WorkspaceError
+from ._mjcf_xml import (
+    TreeWriter,
+    actuators,
+    cylinder_sensors,
+    equalities,
+    header,
+    key,
+    num,
+    quadruped_sensors,
+    quat_from_matrix,
+    servo_ctrl,
+    servo_ctrlrange_m,
+    vec,
+)
 from .description import (
     ACTUATED_JOINTS,
     FOOT_FRAME,
     FOOT_RADIUS_M,
     LOOP_CLOSURES,
-    MATERIALS,
     PULL_FORCE_N,
     PUSH_FORCE_N,
     ROOT_LINK,
-    Inertial,
-    Joint,
-    Link,
-    Visual,
     build_tree,
     joint_values,
 )
 from .kinematics import inverse_kinematics
+from .mjcf_settings import (
+    CONTACT_SOLREF,
+    FOOT_FRICTION,
+    FORCE_GROUP,
+    FRICTION_CONE,
+    IMPRATIO,
+    INTEGRATOR,
+    LOOP_SOLIMP,
+    LOOP_SOLREF,
+    SERVO_GROUP,
+    SERVO_KP_N_PER_M,
+    SERVO_KV_N_S_PER_M,
+    TIMESTEP_S,
+    TOUCH_MARGIN_M,
+    TROT_START_STEP_M,
+)
 from .params import LegParameters, default_parameters
 from .quadruped_description import (
     LEG_NAMES,
@@ -81,171 +108,6 @@ MJCF_LEG_NAME = "hybrid_leg.xml"
 MJCF_QUADRUPED_NAME = "quadruped.xml"
 #: Robot file name -> its scene file name (ground plane and light; includes the robot file).
 SCENE_NAMES = {MJCF_LEG_NAME: "scene_hybrid_leg.xml", MJCF_QUADRUPED_NAME: "scene_quadruped.xml"}
-#: Actuator groups: the force actuators and the position servos (``actuatorgroupdisable`` bits).
-FORCE_GROUP, SERVO_GROUP = 1, 2
-#: Simulation timestep [s] and integrator (semi-implicit Euler). The servos below are stable at this
-#: step with a margin of 2 in kv dt (kv = 2e6 N s/m diverged on the swing cylinder at 5e-5 s);
-#: ``implicitfast`` diverged with stiff servos at 1e-4 s and 5e-5 s.
-TIMESTEP_S = 5.0e-5
-INTEGRATOR = "Euler"
-#: Loop-connect solref (time constant [s], damping ratio): 2 timesteps, critically damped.
-LOOP_SOLREF = (2.0 * TIMESTEP_S, 1.0)
-#: Loop-connect solimp (d0, d_width, width [m], midpoint, power): d = 0.9999 everywhere.
-LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
-#: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder. The stiffness is what limits
-#: the virtual prototype's accuracy: under a force F a cylinder lags its target by F / kp (8 kN in
-#: stance: 8 um, ~0.1 mm at the foot); the loops' softness changes the forces by far less.
-SERVO_KP_N_PER_M = 1.0e9
-SERVO_KV_N_S_PER_M = 1.0e6
-#: The foot's touch-sensor site reaches this far beyond its contact sphere [m].
-TOUCH_MARGIN_M = 0.005
-#: Foot-ground friction coefficient (rubber on concrete).
-FOOT_FRICTION = 1.0
-#: Friction cone and the frictional-to-normal impedance ratio of every contact. With MuJoCo's default
-#: pyramidal cone and impratio 1 a foot's friction acts like a damper: its contact point creeps in
-#: proportion to the tangential force (18 mm/s at 120 N, measured on a force-controlled stance foot),
-#: which no rubber foot on concrete does. An elliptic cone with impratio 100 (the setting of MuJoCo
-#: Menagerie's legged robots) makes friction nearly rigid: the walk's stance-foot slip fell from
-#: 6.5 mm to 0.14 mm (straight, step 0.3 m), measured side by side.
-FRICTION_CONE = "elliptic"
-IMPRATIO = 100.0
-#: Foot-ground contact solref (time constant [s], damping ratio): MuJoCo's default 0.02 s lets a
-#: foot sink ~12 mm under its 600 N; 0.004 s, ~0.5 mm.
-CONTACT_SOLREF = (0.004, 1.0)
-#: Step of the trot whose first instant is the quadruped's ``trot_start`` keyframe [m]: the default
-#: trot's of the ``quadruped`` and ``energy`` commands (straight, the paper's Fig. 6b).
-TROT_START_STEP_M = 0.6
-
-
-#: The inertial written on a massless body (MuJoCo refuses a zero ``fullinertia``, not a zero diagonal).
-_MASSLESS = '<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>'
-
-
-def _num(value: float) -> str:
-    text = repr(float(value))
-    return "0" if text in ("-0.0", "0.0") else text
-
-
-def _vec(values) -> str:
-    return " ".join(_num(v) for v in values)
-
-
-def quat_from_matrix(rotation: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w, x, y, z) of a rotation matrix, w >= 0 (Shepperd's method)."""
-    r = np.asarray(rotation, dtype=float)
-    trace = r[0, 0] + r[1, 1] + r[2, 2]
-    if trace > 0.0:
-        s = 2.0 * math.sqrt(1.0 + trace)
-        q = np.array([0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s])
-    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
-        q = np.array([(r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s])
-    elif r[1, 1] > r[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
-        q = np.array([(r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s])
-    else:
-        s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
-        q = np.array([(r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s])
-    q /= np.linalg.norm(q)
-    return -q if q[0] < 0.0 else q
-
-
-def _axis_rotation(axis, angle: float) -> np.ndarray:
-    """Rotation by ``angle`` [rad] about the unit vector ``axis`` (Rodrigues)."""
-    a = np.asarray(axis, dtype=float)
-    a = a / np.linalg.norm(a)
-    k = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
-    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
-
-
-def _pose_attrs(pos, rotation: np.ndarray | None) -> str:
-    text = f'pos="{_vec(pos)}"'
-    if rotation is not None and not np.array_equal(rotation, np.eye(3)):
-        text += f' quat="{_vec(quat_from_matrix(rotation))}"'
-    return text
-
-
-def _geom(v: Visual) -> str:
-    common = f'material="{v.material}" contype="0" conaffinity="0" group="1"'
-    if v.shape == "cylinder_x":
-        radius, x0, x1 = v.size
-        c, s = math.cos(v.angle), math.sin(v.angle)
-        a = (v.xyz[0] + x0 * c, v.xyz[1], v.xyz[2] + x0 * s)
-        b = (v.xyz[0] + x1 * c, v.xyz[1], v.xyz[2] + x1 * s)
-        return f'<geom type="cylinder" size="{_num(radius)}" fromto="{_vec(a)} {_vec(b)}" {common}/>'
-    if v.shape == "box":
-        return f'<geom type="box" size="{_vec(0.5 * np.asarray(v.size))}" pos="{_vec(v.xyz)}" {common}/>'
-    if v.shape == "sphere":
-        return f'<geom type="sphere" size="{_num(v.size[0])}" pos="{_vec(v.xyz)}" {common}/>'
-    raise ModelFileError(f"unknown visual shape {v.shape!r}")  # pragma: no cover - guarded by the description
-
-
-def _inertial(i: Inertial) -> str:
-    tensor = i.rotation @ np.diag(i.principal) @ i.rotation.T
-    full = (tensor[0, 0], tensor[1, 1], tensor[2, 2], tensor[0, 1], tensor[0, 2], tensor[1, 2])
-    return f'<inertial pos="{_vec(i.com)}" mass="{_num(i.mass)}" fullinertia="{_vec(full)}"/>'
-
-
-def _is_frame(link: Link, joint: Joint) -> bool:
-    """A massless, geometry-free link on a fixed joint: a site of its parent body."""
-    return joint.kind == "fixed" and link.inertial is None and not link.visuals
-
-
-class _TreeWriter:
-    """Nested ``<body>`` elements of a spanning tree, the bodies placed at given joint values."""
-
-    def __init__(self, links: list[Link], joints: list[Joint], values: dict[str, float], foot_links: set[str]):
-        self.links = {link.name: link for link in links}
-        self.children: dict[str, list[Joint]] = {}
-        for joint in joints:
-            self.children.setdefault(joint.parent, []).append(joint)
-        self.values = values
-        self.foot_links = foot_links
-        #: Moving joints in the order MuJoCo numbers their qpos (the order they are written).
-        self.joint_order: list[str] = []
-
-    def body(self, link_name: str, pos, rotation, indent: str, extra: list[str] | None = None) -> list[str]:
-        link = self.links[link_name]
-        inner = indent + "  "
-        lines = [f'{indent}<body name="{link_name}" {_pose_attrs(pos, rotation)}>']
-        lines += [inner + line for line in extra or []]
-        # A massless body gets an explicit zero <inertial>: Pinocchio's MJCF parser needs one on every
-        # body when inertiafromgeom="false"; MuJoCo reads it as the massless body it is.
-        lines.append(inner + (_inertial(link.inertial) if link.inertial else _MASSLESS))
-        lines += [inner + _geom(v) for v in link.visuals]
-        if link_name in self.foot_links:
-            lines += [
-                f'{inner}<geom name="{link_name}_contact" type="sphere" size="{_num(FOOT_RADIUS_M)}" '
-                f'material="foot" contype="1" conaffinity="0" condim="3" solref="{_vec(CONTACT_SOLREF)}" '
-                f'friction="{_num(FOOT_FRICTION)} 0.005 0.0001"/>',
-                f'{inner}<site name="{link_name}_touch" type="sphere" size="{_num(FOOT_RADIUS_M + TOUCH_MARGIN_M)}" '
-                'group="4"/>',
-            ]
-        for joint in self.children.get(link_name, []):
-            child = self.links[joint.child]
-            if _is_frame(child, joint):
-                lines.append(f'{inner}<site name="{child.name}" pos="{_vec(joint.xyz)}" size="0.008" group="3"/>')
-                continue
-            lines += self._child(joint, inner)
-        lines.append(f"{indent}</body>")
-        return lines
-
-    def _child(self, joint: Joint, indent: str) -> list[str]:
-        rotation, pos = np.asarray(joint.rotation, dtype=float), np.asarray(joint.xyz, dtype=float)
-        if joint.kind == "fixed":
-            return self.body(joint.child, pos, rotation, indent)
-        value = float(self.values[joint.name])
-        axis = np.asarray(joint.axis, dtype=float)
-        if joint.kind == "revolute":
-            placed_rotation, placed_pos = rotation @ _axis_rotation(axis, value), pos
-            kind = "hinge"
-        else:
-            placed_rotation, placed_pos = rotation, pos + rotation @ (axis * value)
-            kind = "slide"
-        self.joint_order.append(joint.name)
-        limit = f'limited="true" range="{_num(joint.lower)} {_num(joint.upper)}"'
-        element = f'<joint name="{joint.name}" type="{kind}" axis="{_vec(axis)}" ref="{_num(value)}" {limit}/>'
-        return self.body(joint.child, placed_pos, placed_rotation, indent, [element])
 
 
 def stance_joint_values(params: LegParameters) -> dict[str, float]:
@@ -265,102 +127,16 @@ def stance_joint_values(params: LegParameters) -> dict[str, float]:
     return {name: float(v[0]) for name, v in joint_values(pose, params).items()}
 
 
-def _header(model: str, comment: str, gravity: float) -> list[str]:
-    lines = [
-        "<!-- Generated by scripts/generate_urdf.py from leg_pin/data/*.yaml: do not edit. -->",
-        f"<!-- {comment} -->",
-        f'<mujoco model="{model}">',
-        '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
-        f'  <option timestep="{_num(TIMESTEP_S)}" integrator="{INTEGRATOR}" gravity="0 0 {_num(-gravity)}" '
-        f'solver="Newton" iterations="100" tolerance="1e-12" cone="{FRICTION_CONE}" impratio="{_num(IMPRATIO)}"/>',
-        '  <visual><global offwidth="1280" offheight="960"/></visual>',
-        "  <default>",
-        f'    <equality solref="{_vec(LOOP_SOLREF)}" solimp="{_vec(LOOP_SOLIMP)}"/>',
-        "  </default>",
-        "  <asset>",
-    ]
-    lines += [f'    <material name="{name}" rgba="{_vec(rgba)}"/>' for name, rgba in MATERIALS.items()]
-    lines.append("  </asset>")
-    return lines
-
-
-def _equalities(loops) -> list[str]:
-    lines = [
-        "  <!-- One site-to-site connect per loop (both sites on the same physical pin). solref/solimp in <default>: "
-        "time constant 2 timesteps, impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint. -->",
-        "  <equality>",
-    ]
-    lines += [f'    <connect name="{a}__{b}" site1="{a}" site2="{b}"/>' for a, b in loops]
-    lines.append("  </equality>")
-    return lines
-
-
-def servo_ctrlrange_m(params: LegParameters, stance_length_m: float) -> tuple[float, float]:
-    """A servo's control range: the usable stroke relative to the stance length [m].
-
-    Args:
-        params: Leg parameters (the stroke limits).
-        stance_length_m: The cylinder's length at the stance [m].
-    """
-    return params.limits.stroke_min - stance_length_m, params.limits.stroke_max - stance_length_m
-
-
-def _actuators(cylinders: list[str], stance: dict[str, float], params: LegParameters) -> list[str]:
-    force = f'forcerange="{_num(-PULL_FORCE_N)} {_num(PUSH_FORCE_N)}"'
-    lines = [
-        f"  <!-- Per cylinder: <joint>_force (group {FORCE_GROUP}), ctrl = force [N]; <joint>_servo (group "
-        f"{SERVO_GROUP}), ctrl = target length - stance length [m] within the usable stroke, force = kp (ctrl + "
-        f"l_stance - l) - kv ldot, kp = {_num(SERVO_KP_N_PER_M)} N/m, kv = {_num(SERVO_KV_N_S_PER_M)} N s/m. "
-        "Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control: "
-        f'<option actuatorgroupdisable="{SERVO_GROUP}"/> switches the servos off. -->',
-        "  <actuator>",
-    ]
-    for name in cylinders:
-        lines.append(
-            f'    <motor name="{name}_force" joint="{name}" group="{FORCE_GROUP}" gear="1" '
-            f'ctrlrange="{_num(-PULL_FORCE_N)} {_num(PUSH_FORCE_N)}" {force}/>'
-        )
-    for name in cylinders:
-        l0 = stance[name]
-        lines.append(
-            f'    <general name="{name}_servo" joint="{name}" group="{SERVO_GROUP}" gaintype="fixed" biastype="affine" '
-            f'gainprm="{_num(SERVO_KP_N_PER_M)}" biasprm="{_num(SERVO_KP_N_PER_M * l0)} {_num(-SERVO_KP_N_PER_M)} '
-            f'{_num(-SERVO_KV_N_S_PER_M)}" ctrlrange="{_vec(servo_ctrlrange_m(params, l0))}" {force}/>'
-        )
-    lines.append("  </actuator>")
-    return lines
-
-
-def _cylinder_sensors(cylinders: list[str]) -> list[str]:
-    lines = []
-    for name in cylinders:
-        lines += [
-            f'    <jointpos name="{name}_jointpos" joint="{name}"/>',
-            f'    <jointvel name="{name}_jointvel" joint="{name}"/>',
-            f'    <jointactuatorfrc name="{name}_actuatorfrc" joint="{name}"/>',
-        ]
-    return lines
-
-
-def _key(name: str, qpos: list[float], ctrl: list[float]) -> str:
-    return f'    <key name="{name}" qpos="{_vec(qpos)}" ctrl="{_vec(ctrl)}"/>'
-
-
-def _servo_ctrl(cylinders: list[str], stance: dict[str, float], pose: dict[str, float]) -> list[float]:
-    """The ``ctrl`` of every actuator (force actuators first, then servos) holding ``pose``."""
-    return [0.0] * len(cylinders) + [pose[name] - stance[name] for name in cylinders]
-
-
 def build_leg_mjcf(params: LegParameters | None = None) -> str:
     """The single leg's MJCF text: hip mount fixed in the world, six loop connects, six actuators."""
     params = params or default_parameters()
     links, joints = build_tree(params)
     stance = stance_joint_values(params)
-    writer = _TreeWriter(links, joints, stance, {FOOT_FRAME})
-    lines = _header(
+    writer = TreeWriter(links, joints, stance, {FOOT_FRAME})
+    lines = header(
         "hybrid_leg",
         "Hybrid leg, hip mount fixed; loops as site connects; qpos0 = stance (foot at (0, 0, "
-        f"-{_num(params.nominal_height)}) m). Hip frame: X forward, Z up, Y left, origin at the crank pivot O. "
+        f"-{num(params.nominal_height)}) m). Hip frame: X forward, Z up, Y left, origin at the crank pivot O. "
         f"Ground and light: {SCENE_NAMES[MJCF_LEG_NAME]}.",
         params.gravity,
     )
@@ -370,17 +146,17 @@ def build_leg_mjcf(params: LegParameters | None = None) -> str:
         "  <worldbody>",
         *body,
         "  </worldbody>",
-        *_equalities(LOOP_CLOSURES),
-        *_actuators(cylinders, stance, params),
+        *equalities(LOOP_CLOSURES),
+        *actuators(cylinders, stance, params),
         "  <sensor>",
         '    <framepos name="foot_pos" objtype="site" objname="I_on_foot"/>',
         '    <framelinvel name="foot_vel" objtype="site" objname="I_on_foot"/>',
         '    <framelinacc name="foot_acc" objtype="site" objname="I_on_foot"/>',
         f'    <touch name="{FOOT_FRAME}_touch" site="{FOOT_FRAME}_touch"/>',
-        *_cylinder_sensors(cylinders),
+        *cylinder_sensors(cylinders),
         "  </sensor>",
         "  <keyframe>",
-        _key("stance", [stance[name] for name in writer.joint_order], _servo_ctrl(cylinders, stance, stance)),
+        key("stance", [stance[name] for name in writer.joint_order], servo_ctrl(cylinders, stance, stance)),
         "  </keyframe>",
         "</mujoco>",
     ]
@@ -416,30 +192,17 @@ def _quadruped_pose(params: QuadrupedParameters, feet: dict[str, tuple[float, fl
     return values
 
 
-def _quadruped_sensors(cylinders: list[str]) -> list[str]:
-    return [
-        "  <sensor>",
-        f'    <framequat name="{TRUNK_LINK}_framequat" objtype="site" objname="{TRUNK_LINK}_imu"/>',
-        f'    <gyro name="{TRUNK_LINK}_gyro" site="{TRUNK_LINK}_imu"/>',
-        f'    <accelerometer name="{TRUNK_LINK}_accelerometer" site="{TRUNK_LINK}_imu"/>',
-        f'    <velocimeter name="{TRUNK_LINK}_velocimeter" site="{TRUNK_LINK}_imu"/>',
-        *(f'    <touch name="{leg}_foot_touch" site="{leg}_foot_touch"/>' for leg in LEG_NAMES),
-        *_cylinder_sensors(cylinders),
-        "  </sensor>",
-    ]
-
-
 def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
     """The quadruped's MJCF text: free trunk (standing at qpos0), 24 loop connects, 24 actuators."""
     params = params or load_quadruped_parameters()
     links, joints = build_quadruped_tree(params)
     leg_stance = stance_joint_values(params.leg)
     stance = {f"{leg}_{name}": value for leg in LEG_NAMES for name, value in leg_stance.items()}
-    writer = _TreeWriter(links, joints, stance, {f"{leg}_foot" for leg in LEG_NAMES})
+    writer = TreeWriter(links, joints, stance, {f"{leg}_foot" for leg in LEG_NAMES})
     height = quadruped_stance_height_m(params)
     trunk = [
         '<freejoint name="trunk_free"/>',
-        f'<geom name="trunk_contact" type="box" size="{_vec(0.5 * np.asarray(params.trunk_size))}" '
+        f'<geom name="trunk_contact" type="box" size="{vec(0.5 * np.asarray(params.trunk_size))}" '
         'material="trunk" contype="1" conaffinity="0" group="2"/>',
         f'<site name="{TRUNK_LINK}_imu" pos="0 0 0" size="0.01" group="4"/>',
     ]
@@ -447,10 +210,10 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
     cylinders = quadruped_actuated_joints()
     trot = _quadruped_pose(params, trot_start_feet(params))
     base = [0.0, 0.0, height, 1.0, 0.0, 0.0, 0.0]
-    lines = _header(
+    lines = header(
         "hybrid_quadruped",
         "Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the ground z = 0 at qpos0 "
-        f"(stance: feet {_num(params.leg.nominal_height)} m below the hips). Trunk frame: X forward, Z up, Y left. "
+        f"(stance: feet {num(params.leg.nominal_height)} m below the hips). Trunk frame: X forward, Z up, Y left. "
         f"Ground and light: {SCENE_NAMES[MJCF_QUADRUPED_NAME]}.",
         params.leg.gravity,
     )
@@ -458,12 +221,12 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
         "  <worldbody>",
         *body,
         "  </worldbody>",
-        *_equalities(quadruped_loops()),
-        *_actuators(cylinders, stance, params.leg),
-        *_quadruped_sensors(cylinders),
+        *equalities(quadruped_loops()),
+        *actuators(cylinders, stance, params.leg),
+        *quadruped_sensors(cylinders),
         "  <keyframe>",
-        _key("stance", base + [stance[n] for n in writer.joint_order], _servo_ctrl(cylinders, stance, stance)),
-        _key("trot_start", base + [trot[n] for n in writer.joint_order], _servo_ctrl(cylinders, stance, trot)),
+        key("stance", base + [stance[n] for n in writer.joint_order], servo_ctrl(cylinders, stance, stance)),
+        key("trot_start", base + [trot[n] for n in writer.joint_order], servo_ctrl(cylinders, stance, trot)),
         "  </keyframe>",
         "</mujoco>",
     ]
@@ -488,7 +251,7 @@ def build_scene_mjcf(
         f"<!-- Scene: {robot_file} on a ground plane (contype 0, conaffinity 1: the robot's contact geoms touch it, "
         "never each other). View it with python -m mujoco.viewer, its mjcf option naming this file. -->",
         f'<mujoco model="{robot_file.removesuffix(".xml")} scene">',
-        f'  <statistic center="{center}" extent="{_num(extent_m)}"/>',
+        f'  <statistic center="{center}" extent="{num(extent_m)}"/>',
         "  <asset>",
         '    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" '
         'width="512" height="512"/>',
@@ -496,8 +259,8 @@ def build_scene_mjcf(
         "  </asset>",
         "  <worldbody>",
         f'    <light pos="{light_pos}" dir="{light_dir}" directional="true"/>',
-        f'    <geom name="ground" type="plane" size="0 0 0.05" pos="0 0 {_num(ground_z_m)}" material="ground" '
-        f'contype="0" conaffinity="1" solref="{_vec(CONTACT_SOLREF)}"/>',
+        f'    <geom name="ground" type="plane" size="0 0 0.05" pos="0 0 {num(ground_z_m)}" material="ground" '
+        f'contype="0" conaffinity="1" solref="{vec(CONTACT_SOLREF)}"/>',
         "  </worldbody>",
         f'  <include file="{robot_file}"/>',
         "</mujoco>",
@@ -567,3 +330,41 @@ def write_mjcf_files(
         write_atomic(out_dir / name, text)
         written.append(out_dir / name)
     return written
+
+
+#: The module's public names; the settings (:mod:`leg_pin.model.mjcf_settings`), the cylinders' force
+#: range and the foot radius (:mod:`leg_pin.model.description`) are importable from here too.
+__all__ = [
+    "CONTACT_SOLREF",
+    "FOOT_FRICTION",
+    "FOOT_RADIUS_M",
+    "FORCE_GROUP",
+    "FRICTION_CONE",
+    "IMPRATIO",
+    "INTEGRATOR",
+    "LOOP_SOLIMP",
+    "LOOP_SOLREF",
+    "MJCF_LEG_NAME",
+    "MJCF_QUADRUPED_NAME",
+    "PULL_FORCE_N",
+    "PUSH_FORCE_N",
+    "SCENE_NAMES",
+    "SERVO_GROUP",
+    "SERVO_KP_N_PER_M",
+    "SERVO_KV_N_S_PER_M",
+    "TIMESTEP_S",
+    "TOUCH_MARGIN_M",
+    "TROT_START_STEP_M",
+    "build_leg_mjcf",
+    "build_quadruped_mjcf",
+    "build_scene_mjcf",
+    "mjcf_files",
+    "quadruped_stance_height_m",
+    "quat_from_matrix",
+    "scene_files",
+    "servo_ctrlrange_m",
+    "stale_mjcf_files",
+    "stance_joint_values",
+    "trot_start_feet",
+    "write_mjcf_files",
+]

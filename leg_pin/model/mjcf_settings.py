@@ -1,0 +1,42 @@
+"""The numbers the generated MJCF simulates with: timestep, solver, loop and contact softness, servo gains.
+
+:mod:`leg_pin.model.mjcf` writes them into ``hybrid_leg.xml`` and ``quadruped.xml`` (and re-exports
+them); its module docstring says why each is what it is.
+"""
+
+from __future__ import annotations
+
+#: Actuator groups: the force actuators and the position servos (``actuatorgroupdisable`` bits).
+FORCE_GROUP, SERVO_GROUP = 1, 2
+#: Simulation timestep [s] and integrator (semi-implicit Euler). The servos below are stable at this
+#: step with a margin of 2 in kv dt (kv = 2e6 N s/m diverged on the swing cylinder at 5e-5 s);
+#: ``implicitfast`` diverged with stiff servos at 1e-4 s and 5e-5 s.
+TIMESTEP_S = 5.0e-5
+INTEGRATOR = "Euler"
+#: Loop-connect solref (time constant [s], damping ratio): 2 timesteps, critically damped.
+LOOP_SOLREF = (2.0 * TIMESTEP_S, 1.0)
+#: Loop-connect solimp (d0, d_width, width [m], midpoint, power): d = 0.9999 everywhere.
+LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+#: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder. The stiffness is what limits
+#: the virtual prototype's accuracy: under a force F a cylinder lags its target by F / kp (8 kN in
+#: stance: 8 um, ~0.1 mm at the foot); the loops' softness changes the forces by far less.
+SERVO_KP_N_PER_M = 1.0e9
+SERVO_KV_N_S_PER_M = 1.0e6
+#: The foot's touch-sensor site reaches this far beyond its contact sphere [m].
+TOUCH_MARGIN_M = 0.005
+#: Foot-ground friction coefficient (rubber on concrete).
+FOOT_FRICTION = 1.0
+#: Friction cone and the frictional-to-normal impedance ratio of every contact. With MuJoCo's default
+#: pyramidal cone and impratio 1 a foot's friction acts like a damper: its contact point creeps in
+#: proportion to the tangential force (18 mm/s at 120 N, measured on a force-controlled stance foot),
+#: which no rubber foot on concrete does. An elliptic cone with impratio 100 (the setting of MuJoCo
+#: Menagerie's legged robots) makes friction nearly rigid: the walk's stance-foot slip fell from
+#: 6.5 mm to 0.14 mm (straight, step 0.3 m), measured side by side.
+FRICTION_CONE = "elliptic"
+IMPRATIO = 100.0
+#: Foot-ground contact solref (time constant [s], damping ratio): MuJoCo's default 0.02 s lets a
+#: foot sink ~12 mm under its 600 N; 0.004 s, ~0.5 mm.
+CONTACT_SOLREF = (0.004, 1.0)
+#: Step of the trot whose first instant is the quadruped's ``trot_start`` keyframe [m]: the default
+#: trot's of the ``quadruped`` and ``energy`` commands (straight, the paper's Fig. 6b).
+TROT_START_STEP_M = 0.6
