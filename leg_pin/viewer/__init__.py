@@ -1,6 +1,7 @@
 """Off-screen meshcat recordings of the leg's and the quadruped's motion as self-contained HTML.
 
 * :mod:`.recording`: :class:`Recording`, :func:`record_motion`, :func:`record_foot_motion`;
+* :mod:`.bodies`: a robot's visual geometry (:func:`visual_model_of`) as meshcat bodies with pose tracks;
 * :mod:`.extras`: scene extras that render themselves (:class:`GroundPlane`, :class:`Polyline`,
   :class:`ForceArrow`, the :class:`SceneExtra` protocol);
 * :mod:`.camera`: :class:`Camera`, :func:`default_camera`;
@@ -14,17 +15,11 @@ from typing import TYPE_CHECKING
 from .._lazy import lazy_exports
 
 if TYPE_CHECKING:
+    from .bodies import load_visual_model, visual_model_of
     from .camera import Camera, default_camera
     from .extras import ForceArrow, GroundPlane, Polyline, SceneExtra
     from .live import LiveServer
-    from .recording import (
-        Recording,
-        check_output_path,
-        load_visual_model,
-        record_foot_motion,
-        record_motion,
-        visual_model_of,
-    )
+    from .recording import Recording, check_output_path, record_foot_motion, record_motion
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
@@ -37,10 +32,10 @@ _EXPORTS = {
     "SceneExtra": "extras",
     "check_output_path": "recording",
     "default_camera": "camera",
-    "load_visual_model": "recording",
+    "load_visual_model": "bodies",
     "record_foot_motion": "recording",
     "record_motion": "recording",
-    "visual_model_of": "recording",
+    "visual_model_of": "bodies",
 }
 
 __all__ = [

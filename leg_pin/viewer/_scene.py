@@ -1,4 +1,4 @@
-"""Building blocks of an in-process meshcat scene (private to :mod:`leg_pin.viewer.recording`).
+"""Building blocks of an in-process meshcat scene (private to :mod:`leg_pin.viewer`).
 
 meshcat's Python classes (``meshcat.geometry``, ``meshcat.commands``) describe objects and
 commands; their ``lower()`` gives the msgpack-ready dictionaries the meshcat JavaScript viewer

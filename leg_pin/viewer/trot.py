@@ -17,10 +17,11 @@ from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
 from ..quadruped.mujoco_trot import TrotResult, pinocchio_configurations
 from ..quadruped.trot import trot_configurations, trot_motion
+from .bodies import visual_model_of
 from .camera import Camera
 from .extras import ForceArrow, GroundPlane, Polyline
 from .limits import MAX_PERIODS, frame_count
-from .recording import Recording, record_motion, visual_model_of
+from .recording import Recording, record_motion
 
 #: Colours of the feet's paths, per leg.
 PATH_RGB = {"lf": (0.85, 0.05, 0.70), "rf": (0.05, 0.45, 0.85), "lh": (0.95, 0.50, 0.05), "rh": (0.10, 0.65, 0.20)}
@@ -45,7 +46,7 @@ def record_trot(
         trunk: "moving" (carried so that stance feet do not slip) or "fixed" (held still).
         periods: Number of periods recorded, in [1, MAX_PERIODS].
         fps: Frames per second [1/s], in (0, MAX_FPS]; at most MAX_FRAMES frames in all.
-        visual_model: Visual geometry (default: the robot's own, :func:`~leg_pin.viewer.recording.visual_model_of`).
+        visual_model: Visual geometry (default: the robot's own, :func:`~leg_pin.viewer.bodies.visual_model_of`).
 
     Returns:
         The :class:`~leg_pin.viewer.recording.Recording`.

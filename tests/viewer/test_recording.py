@@ -19,9 +19,10 @@ from leg_pin.errors import ViewerError
 from leg_pin.model.configuration import configuration_from_foot
 from leg_pin.motion.gait import GaitSpec, foot_trajectory, gait_trajectory, sample_times
 from leg_pin.viewer import _scene as scene
+from leg_pin.viewer.bodies import load_visual_model
 from leg_pin.viewer.extras import DEFAULT_PEAK_ARROW_M, ForceArrow, MotionContext, RenderedExtra
 from leg_pin.viewer.live import LiveServer
-from leg_pin.viewer.recording import load_visual_model, record_foot_motion, record_motion
+from leg_pin.viewer.recording import record_foot_motion, record_motion
 
 #: Software WebGL in headless chromium (--use-gl=swiftshader renders a white page).
 CHROMIUM_FLAGS = [
