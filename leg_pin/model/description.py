@@ -1,7 +1,9 @@
 """The leg's kinematic tree: bodies, joints, frames and loop closures, derived from parameters.
 
 This module is the single place that fixes how the closed-loop leg is cut into a spanning
-tree. The URDF writer serialises it; :mod:`leg_pin.model.configuration` uses it to turn an analytic
+tree: its names, types and joint coordinates here, the links and joints built at the reference
+pose by :func:`build_tree` (its parts in the private ``_leg_links``). The URDF writer serialises
+it; :mod:`leg_pin.model.configuration` uses it to turn an analytic
 :class:`~leg_pin.model.kinematics.LegPose` into joint coordinates. Both therefore agree by
 construction, and the tests check them against each other through Pinocchio.
 

@@ -148,11 +148,14 @@ def _hip_frame_ik(leg: str, p: np.ndarray, params: QuadrupedParameters) -> LegPo
     return inverse_kinematics(p @ MIRROR_Y if is_mirrored(leg) else p, params.leg)
 
 
-def _servo_controls(motion: TrotMotion, q: MujocoQuadruped, params: QuadrupedParameters) -> tuple[np.ndarray, ...]:
+def _servo_controls(
+    motion: TrotMotion, q: MujocoQuadruped, params: QuadrupedParameters
+) -> tuple[np.ndarray, np.ndarray]:
     """Cylinder lengths along the trot and the servo controls that track them, both (steps, 4, 3) [m].
 
     The control is the target offset from the stance length plus the damping term's lead
-    (kv / kp) l_dot, so that the servo's damping acts on the tracking error only.
+    (kv / kp) l_dot, so that the servo force kp (l_target - l) + kv (ldot_target - ldot) damps the
+    velocity error only.
     """
     t_steps = motion.t
     lengths = np.empty((t_steps.size, 4, 3))

@@ -28,7 +28,7 @@ REPORT_NAME = "quadruped_report.md"
 SUMMARY_NAME = "quadruped_summary.json"
 
 #: How the report's sweep rows read: a comparison, or why the trot cannot be walked.
-SweepRow = tuple[TrotSpec, "TrunkComparison | str"]
+SweepRow = tuple[TrotSpec, TrunkComparison | str]
 
 
 def sweep_trots(period_s: float = 1.0, height_m: float = 0.80) -> list[TrotSpec]:
