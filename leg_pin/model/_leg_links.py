@@ -27,7 +27,7 @@ from .description import (
     reference_pose,
     xyz_tuple,
 )
-from .params import LegParameters
+from .params import AxialBody, LegParameters
 
 
 def _rot_x(roll: float) -> np.ndarray:
@@ -200,7 +200,7 @@ def massless_frames(params: LegParameters, ref: _ReferenceFrames) -> dict[str, t
     }
 
 
-def _axial(body, x_com: float) -> Inertial:
+def _axial(body: AxialBody, x_com: float) -> Inertial:
     """Inertia of a slender body along its frame's x-axis, centre of mass at x_com [m]."""
     return Inertial(body.mass, (x_com, 0.0, 0.0), (body.i_axial, body.i_t, body.i_t))
 
@@ -212,7 +212,7 @@ def frame_links(params: LegParameters, ref: _ReferenceFrames) -> list[Link]:
     crank_aof_f = ref.local("crank_aof", pts["F"])
     crank_ode_e = ref.local("crank_ode", pts["E"])
 
-    def crank(arm_xyz) -> Inertial:
+    def crank(arm_xyz: tuple[float, float, float]) -> Inertial:
         angle = math.atan2(arm_xyz[2], arm_xyz[0])  # direction of OF (OE) in the crank frame
         u = m.crank.com_from_pivot_m / g.l
         return Inertial(

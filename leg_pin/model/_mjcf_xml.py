@@ -7,8 +7,10 @@ tree's ``<body>`` elements placed at given joint values, massless frames as site
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import ModelFileError
 from .description import FOOT_RADIUS_M, MATERIALS, PULL_FORCE_N, PUSH_FORCE_N, Inertial, Joint, Link, Visual
@@ -39,7 +41,7 @@ def num(value: float) -> str:
     return "0" if text in ("-0.0", "0.0") else text
 
 
-def vec(values) -> str:
+def vec(values: Iterable[float]) -> str:
     return " ".join(num(v) for v in values)
 
 
@@ -63,7 +65,7 @@ def quat_from_matrix(rotation: np.ndarray) -> np.ndarray:
     return -q if q[0] < 0.0 else q
 
 
-def axis_rotation(axis, angle: float) -> np.ndarray:
+def axis_rotation(axis: npt.ArrayLike, angle: float) -> np.ndarray:
     """Rotation by ``angle`` [rad] about the unit vector ``axis`` (Rodrigues)."""
     a = np.asarray(axis, dtype=float)
     a = a / np.linalg.norm(a)
@@ -71,7 +73,7 @@ def axis_rotation(axis, angle: float) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
 
 
-def pose_attrs(pos, rotation: np.ndarray | None) -> str:
+def pose_attrs(pos: Iterable[float], rotation: np.ndarray | None) -> str:
     text = f'pos="{vec(pos)}"'
     if rotation is not None and not np.array_equal(rotation, np.eye(3)):
         text += f' quat="{vec(quat_from_matrix(rotation))}"'
@@ -117,7 +119,14 @@ class TreeWriter:
         #: Moving joints in the order MuJoCo numbers their qpos (the order they are written).
         self.joint_order: list[str] = []
 
-    def body(self, link_name: str, pos, rotation, indent: str, extra: list[str] | None = None) -> list[str]:
+    def body(
+        self,
+        link_name: str,
+        pos: Iterable[float],
+        rotation: np.ndarray | None,
+        indent: str,
+        extra: list[str] | None = None,
+    ) -> list[str]:
         link = self.links[link_name]
         inner = indent + "  "
         lines = [f'{indent}<body name="{link_name}" {pose_attrs(pos, rotation)}>']
@@ -180,7 +189,7 @@ def header(model: str, comment: str, gravity: float) -> list[str]:
     return lines
 
 
-def equalities(loops) -> list[str]:
+def equalities(loops: Iterable[tuple[str, str]]) -> list[str]:
     lines = [
         "  <!-- One site-to-site connect per loop (both sites on the same physical pin). solref/solimp in <default>: "
         "time constant 2 timesteps, impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint. -->",

@@ -24,9 +24,11 @@ Frame conventions:
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
 from .kinematics import LegPose, pose_from_angles
 from .params import LegParameters
@@ -268,7 +270,7 @@ def joint_values(
 BARREL_RADIUS_M, PISTON_RADIUS_M, LINK_RADIUS_M = 0.028, 0.012, 0.012
 
 
-def xyz_tuple(v) -> tuple[float, float, float]:
+def xyz_tuple(v: Iterable[float]) -> tuple[float, float, float]:
     """A 3-vector as a tuple of three floats (the trees' coordinates) [m or unitless]."""
     x, y, z = (float(a) for a in v)
     return (x, y, z)
@@ -326,7 +328,7 @@ def mirror_tree(links: list[Link], joints: list[Joint]) -> tuple[list[Link], lis
     """
     s = _MIRROR_Y
 
-    def point(v) -> tuple[float, float, float]:
+    def point(v: npt.ArrayLike) -> tuple[float, float, float]:
         return xyz_tuple(s @ np.asarray(v, dtype=float))
 
     new_joints = []

@@ -71,7 +71,7 @@ def visual_model_of(robot: Any) -> pin.GeometryModel:
     return load_visual_model(robot.model, robot.urdf_path)
 
 
-def _primitive(geometry, name: str):
+def _primitive(geometry: Any, name: str) -> tuple[Any, np.ndarray]:
     """The meshcat geometry and intrinsic transform (geometry frame -> three.js object) of a coal shape."""
     kind = type(geometry).__name__
     if kind == "Box":

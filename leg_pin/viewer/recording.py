@@ -32,8 +32,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from .._atomic import write_atomic
@@ -43,6 +45,10 @@ from ._checks import as_array, check_times, path_name
 from .bodies import Body, record_bodies, visual_model_of
 from .camera import Camera, default_camera
 from .extras import ForceArrow, GroundPlane, MotionContext, Polyline, RenderedExtra, SceneExtra
+
+if TYPE_CHECKING:
+    from ..model.loader import ClosedLoopLeg
+    from ..model.params import LegParameters
 
 
 @dataclass
@@ -144,8 +150,8 @@ def _render_extra(extra: SceneExtra, motion: MotionContext) -> RenderedExtra:
 def record_motion(
     model: pin.Model,
     visual_model: pin.GeometryModel,
-    qs,
-    times_s,
+    qs: npt.ArrayLike,
+    times_s: npt.ArrayLike,
     *,
     extras: Sequence[SceneExtra] = (),
     camera: Camera | None = None,
@@ -207,15 +213,15 @@ def record_motion(
 
 
 def record_foot_motion(
-    leg,
-    times_s,
-    foot_m,
+    leg: ClosedLoopLeg,
+    times_s: npt.ArrayLike,
+    foot_m: npt.ArrayLike,
     *,
-    ground_force_n=None,
-    foot_path_m=None,
+    ground_force_n: np.ndarray | None = None,
+    foot_path_m: np.ndarray | None = None,
     ground_z_m: float | None = None,
     visual_model: pin.GeometryModel | None = None,
-    params=None,
+    params: LegParameters | None = None,
     title: str = "leg_pin: hybrid leg motion",
     caption: str = "",
     camera: Camera | None = None,

@@ -8,6 +8,7 @@ As :mod:`leg_pin.analysis.study.force_claims`: the sweeps of a
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -21,11 +22,11 @@ from .criteria import (
     monotonic,
     refined_minimum,
 )
-from .results import StudyResults, Sweep
+from .results import EnergyPoint, StudyResults, Sweep
 from .verdict import CLAIM_TEXT, ClaimVerdict
 
 
-def _eta(sweep: Sweep):
+def _eta(sweep: Sweep) -> tuple[np.ndarray, np.ndarray, list[EnergyPoint]]:
     x, pts = sweep.ok()
     return x, np.array([p.eta_abs for p in pts]), pts
 
@@ -35,7 +36,7 @@ def _percent_range(values: np.ndarray) -> str:
     return f"{lo} %" if lo == hi else f"{lo}-{hi} %"
 
 
-def _energy_why_straight(pts) -> str:
+def _energy_why_straight(pts: Sequence[EnergyPoint]) -> str:
     stance = np.array([p.leg_abs_stance_J.sum() / p.leg_abs_J.sum() for p in pts])
     neg = np.array([p.leg_negative_J.sum() / p.leg_abs_J.sum() for p in pts])
     net = np.array([abs(p.leg_signed_J.sum()) / p.leg_abs_J.sum() for p in pts])

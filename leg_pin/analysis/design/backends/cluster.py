@@ -182,11 +182,11 @@ class DaskBackend:
             self.client.close()
 
 
-def _bridge(dask_future) -> Future:
+def _bridge(dask_future: Any) -> Future:
     """A ``concurrent.futures.Future`` completed by a Dask future (so one waiting loop serves both)."""
     future: Future = Future()
 
-    def done(f) -> None:
+    def done(f: Any) -> None:
         try:
             future.set_result(f.result())
         except BaseException as exc:  # noqa: BLE001 - handed to the waiting thread as is
