@@ -82,23 +82,3 @@ def check_frames(n: int) -> None:
     """
     if n > MAX_FRAMES:
         raise ViewerError(f"a recording of {n} frames is over the limit of {MAX_FRAMES} frames")
-
-
-def check_live_seconds(seconds: object) -> float:
-    """``seconds`` as a float if it is a finite number in [0, :data:`MAX_LIVE_SECONDS`].
-
-    Args:
-        seconds: How long to serve live [s].
-
-    Returns:
-        The duration [s].
-
-    Raises:
-        ViewerError: Not a number, not finite or outside [0, MAX_LIVE_SECONDS] (value and limit named).
-    """
-    if isinstance(seconds, bool) or not isinstance(seconds, (int, float, np.integer, np.floating)):
-        raise ViewerError(f"live seconds must be a number, got {seconds!r}")
-    value = float(seconds)
-    if not (math.isfinite(value) and 0.0 <= value <= MAX_LIVE_SECONDS):
-        raise ViewerError(f"live seconds = {value!r} breaks the limit 0 <= seconds <= {MAX_LIVE_SECONDS:g}")
-    return value
