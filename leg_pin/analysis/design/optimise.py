@@ -12,7 +12,8 @@ workers.
 
 Initial population: Latin hypercube sampling of the bounds (pymoo's ``LHS``, same generator) with
 its first member replaced by the paper's design, so the search starts from the published leg as a
-designer would (it is infeasible only by its lower dead point, see
+designer would (it is infeasible by the transmission-angle constraint alone, which two of its
+cylinders break at their shortest: the lower at its dead point, the upper at 10.74 deg; see
 :mod:`~leg_pin.analysis.design.evaluate`).
 
 Budget: exactly ``budget`` evaluations; the last generation is truncated if the budget is not a

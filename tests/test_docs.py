@@ -1,0 +1,133 @@
+"""The documentation site (``mkdocs.yml``, ``docs/``) builds with warnings as errors, and its pages are true.
+
+* ``mkdocs build --strict`` into a temporary folder: a broken link or anchor, a page missing from the
+  navigation, or a docstring the API reference cannot render (a parameter documented that the
+  function does not have, say) fails the build.
+* Every ```python block of a page runs: the blocks of one page in order, in one fresh interpreter
+  (a tutorial's later blocks use what its earlier ones made), from a temporary folder holding a copy
+  of the repository's ``urdf/`` and ``mjcf/``; a ``# prints: TEXT`` comment is checked against the
+  output, in order.
+* Every ``leg-pin ...`` command of a page's ```bash blocks is parsed by the command line's own
+  parser: it names a real subcommand and real options with valid values.
+"""
+
+from __future__ import annotations
+
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+from helpers import REPO
+
+from leg_pin.cli import build_parser
+
+DOCS = REPO / "docs"
+PAGES = sorted(DOCS.rglob("*.md"))
+_FENCE = r"^(?P<indent>[ \t]*)```{lang}[ \t]*\n(?P<body>.*?)^(?P=indent)```[ \t]*$"
+_PRINTS = re.compile(r"#\s*prints:\s*(?P<text>.+?)\s*$", re.M)
+
+
+def blocks(page: Path, lang: str) -> list[tuple[int, str]]:
+    """The page's code blocks in ``lang``, dedented, with their first line number."""
+    text = page.read_text(encoding="utf-8")
+    fence = re.compile(_FENCE.format(lang=lang), re.M | re.S)
+    return [(text.count("\n", 0, m.start()) + 1, textwrap.dedent(m.group("body"))) for m in fence.finditer(text)]
+
+
+PYTHON_PAGES = [page for page in PAGES if blocks(page, "python")]
+
+
+def commands(page: Path) -> list[tuple[int, list[str]]]:
+    """The ``leg-pin`` command lines of the page's bash blocks (line number, words after ``leg-pin``)."""
+    found = []
+    for line, body in blocks(page, "bash"):
+        for offset, text in enumerate(body.splitlines()):
+            words = shlex.split(text, comments=True)
+            if words[:1] == ["leg-pin"]:
+                found.append((line + 1 + offset, words[1:]))
+    return found
+
+
+def test_the_site_builds_strictly(tmp_path):
+    """Warnings are errors (``strict: true`` in mkdocs.yml and --strict here); no plugin fetches anything."""
+    start = time.perf_counter()
+    run = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, f"mkdocs build --strict failed:\n{run.stdout}\n{run.stderr}"
+    assert "WARNING" not in run.stderr, run.stderr
+    api = (tmp_path / "site" / "api" / "dynamics" / "index.html").read_text(encoding="utf-8")
+    assert 'id="leg_pin.dynamics.get_model"' in api  # the reference is generated from the docstrings
+    assert time.perf_counter() - start < 120  # a generous bound: the build takes a few seconds
+
+
+def test_every_page_is_in_the_navigation():
+    nav = (REPO / "mkdocs.yml").read_text(encoding="utf-8")
+    assert [p for p in PAGES if str(p.relative_to(DOCS)) not in nav] == []
+
+
+def test_the_api_reference_covers_every_public_package():
+    """Each package of the layers (and the top level) has its page, referenced by package, not module."""
+    api = {p.stem: p.read_text(encoding="utf-8") for p in (DOCS / "api").glob("*.md")}
+    referenced = {m for text in api.values() for m in re.findall(r"^::: (\S+)$", text, flags=re.M)}
+    packages = {"leg_pin", "leg_pin.errors"} | {
+        f"leg_pin.{p.name}" for p in (REPO / "leg_pin").iterdir() if (p / "__init__.py").exists() and p.name != "cli"
+    }
+    assert packages <= referenced
+    for name in referenced:  # every reference names a package or module that has an __all__ or is errors
+        path = REPO / Path(*name.split("."))
+        assert (path / "__init__.py").exists() or path.with_suffix(".py").exists(), name
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("docs")
+    shutil.copytree(REPO / "urdf", folder / "urdf")
+    shutil.copytree(REPO / "mjcf", folder / "mjcf")
+    return folder
+
+
+@pytest.mark.parametrize("page", PYTHON_PAGES, ids=[str(p.relative_to(REPO)) for p in PYTHON_PAGES])
+def test_the_python_blocks_of_a_page_run(page, workdir):
+    found = blocks(page, "python")
+    script = workdir / f"{page.stem}.py"
+    # Each block keeps its line numbers in tracebacks: padded to start where it starts on the page.
+    source, lines = "", 0
+    for line, code in found:
+        source += "\n" * (line - lines) + code
+        lines = line + code.count("\n")
+    script.write_text(source, encoding="utf-8")
+    run = subprocess.run([sys.executable, script.name], cwd=workdir, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, f"{page.name} failed:\n{run.stdout}\n{run.stderr}"
+    printed = run.stdout.splitlines()
+    for expected in _PRINTS.findall(source):
+        assert expected in printed, f"{page.name}: expected a line {expected!r}, got {printed}"
+        printed = printed[printed.index(expected) + 1 :]  # in order
+
+
+def test_the_tutorial_runs_commands_and_code():
+    tutorial = DOCS / "tutorial.md"
+    assert len(commands(tutorial)) >= 5 and len(blocks(tutorial, "python")) >= 3
+    named = {words[0] for _, words in commands(tutorial)}
+    assert {"crosscheck", "design", "simulate", "view-motion"} <= named
+    assert all("--params" in words for _, words in commands(tutorial))
+
+
+@pytest.mark.parametrize("page", PAGES, ids=[str(p.relative_to(REPO)) for p in PAGES])
+def test_the_documented_commands_parse(page):
+    for line, words in commands(page):
+        assert words and not words[0].startswith("-"), f"{page.name}:{line}: no subcommand"
+        try:
+            build_parser(words[0]).parse_args(words)
+        except (Exception, SystemExit) as error:  # a UsageError, or argparse's own exit
+            pytest.fail(f"{page.name}:{line}: leg-pin {shlex.join(words)}: {error}")
