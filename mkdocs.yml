@@ -3,6 +3,9 @@
 site_name: leg_pin
 site_description: Pinocchio, MuJoCo, PyBullet and Drake models of a hydraulic serial-parallel hybrid quadruped leg
 docs_dir: docs
+# The griffe extension of the API reference is code, not a page.
+exclude_docs: |
+  /_griffe/
 theme:
   name: readthedocs
   navigation_depth: 3
@@ -55,6 +58,8 @@ plugins:
         python:
           paths: [.]
           options:
+            extensions:
+              - docs/_griffe/rst_roles.py:SphinxRoles
             docstring_style: google
             # Types come from the annotations (mypy checks them); a docstring need not repeat them.
             docstring_options:

@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import shlex
 import shutil
@@ -68,6 +69,8 @@ def test_the_site_builds_strictly(tmp_path):
     assert "WARNING" not in run.stderr, run.stderr
     api = (tmp_path / "site" / "api" / "dynamics" / "index.html").read_text(encoding="utf-8")
     assert 'id="leg_pin.dynamics.get_model"' in api  # the reference is generated from the docstrings
+    assert ":class:" not in api and "<code>DynamicsModel</code>" in api  # Sphinx roles shown as code
+    assert not (tmp_path / "site" / "_griffe").exists()  # the griffe extension is not a page
     assert time.perf_counter() - start < 120  # a generous bound: the build takes a few seconds
 
 
@@ -87,6 +90,15 @@ def test_the_api_reference_covers_every_public_package():
     for name in referenced:  # every reference names a package or module that has an __all__ or is errors
         path = REPO / Path(*name.split("."))
         assert (path / "__init__.py").exists() or path.with_suffix(".py").exists(), name
+
+
+def test_sphinx_roles_become_code_spans():
+    spec = importlib.util.spec_from_file_location("rst_roles", DOCS / "_griffe" / "rst_roles.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    text = ":class:`~leg_pin.dynamics.base.DynamicsModel`, :func:`get_model`, :mod:`leg_pin.model`, :data:`x <a.b>`"
+    assert module.sphinx_roles_as_code(text) == "`DynamicsModel`, `get_model`, `leg_pin.model`, `x`"
 
 
 @pytest.fixture(scope="module")
