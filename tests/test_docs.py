@@ -143,3 +143,11 @@ def test_the_documented_commands_parse(page):
             build_parser(words[0]).parse_args(words)
         except (Exception, SystemExit) as error:  # a UsageError, or argparse's own exit
             pytest.fail(f"{page.name}:{line}: leg-pin {shlex.join(words)}: {error}")
+
+
+def test_the_docs_tools_are_pinned_exactly_in_the_test_extra():
+    """The Quick start's set-up installs them; a new release arrives only through .ci/upgrade_dev_tools.py."""
+    pyproject = (REPO / "pyproject.toml").read_text(encoding="utf-8")
+    extra = pyproject[pyproject.index("\ntest = [") : pyproject.index("]", pyproject.index("\ntest = ["))]
+    for tool in ("mkdocs", "mkdocstrings", "mkdocstrings-python", "mkdocs-autorefs", "griffelib"):
+        assert f'"{tool}==' in extra, tool
