@@ -91,7 +91,7 @@ from .mjcf_settings import (
     TOUCH_MARGIN_M,
     TROT_START_STEP_M,
 )
-from .params import LegParameters, default_parameters
+from .params import LegParameters, resolve_parameters
 from .quadruped_description import (
     LEG_NAMES,
     MIRROR_Y,
@@ -129,7 +129,7 @@ def stance_joint_values(params: LegParameters) -> dict[str, float]:
 
 def build_leg_mjcf(params: LegParameters | None = None) -> str:
     """The single leg's MJCF text: hip mount fixed in the world, six loop connects, six actuators."""
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     links, joints = build_tree(params)
     stance = stance_joint_values(params)
     writer = TreeWriter(links, joints, stance, {FOOT_FRAME})
@@ -274,7 +274,7 @@ def scene_files(params: LegParameters | None = None) -> dict[str, str]:
     Args:
         params: Leg parameters (the nominal stance height; default: the packaged ones).
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     leg_ground = -(params.nominal_height + FOOT_RADIUS_M)
     return {
         SCENE_NAMES[MJCF_LEG_NAME]: build_scene_mjcf(MJCF_LEG_NAME, leg_ground, "0 -2 2", "0 1 -1", "0 0 -0.4", 1.0),
@@ -293,7 +293,7 @@ def mjcf_files(
         params: Leg parameters (default: the packaged ones).
         quadruped_params: Quadruped parameters (default: the packaged ones, with ``params`` as legs).
     """
-    params = params or default_parameters()
+    params = resolve_parameters(params)
     quadruped_params = quadruped_params or load_quadruped_parameters(leg=params)
     return {
         MJCF_LEG_NAME: build_leg_mjcf(params),

@@ -33,7 +33,7 @@ from .description import (
     mirror_tree,
     prefix_tree,
 )
-from .params import LegParameters, default_parameters
+from .params import LegParameters, resolve_parameters
 from .schema import _check_keys, _number, _positive, _triple
 
 #: Leg names: left front, right front, left hind, right hind.
@@ -127,7 +127,7 @@ def load_quadruped_parameters(path: str | Path | None = None, leg: LegParameters
         hip_x=_number(f"{source}: hips.x_m", raw["hips"]["x_m"]),
         hip_y=_number(f"{source}: hips.y_m", raw["hips"]["y_m"]),
         hip_z=_number(f"{source}: hips.z_m", raw["hips"]["z_m"]),
-        leg=leg or default_parameters(),
+        leg=resolve_parameters(leg),
     )
     validate_quadruped(params, source)
     return params
