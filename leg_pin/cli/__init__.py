@@ -41,8 +41,8 @@ from ._signals import SIGNAL_WORDS, SIGNALS, Terminated, signals_unwind
 from .commands import COMMANDS
 
 PROG = "leg-pin"
-#: Exit codes of every subcommand.
-EXIT_OK, EXIT_FAILED_CHECK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+#: Exit codes the wrapper itself returns (a subcommand returns 0 done or 1 failed check itself).
+EXIT_BAD_INPUT, EXIT_INTERRUPTED = 2, 130
 #: Exit code after SIGTERM (128 + 15, as a shell reports a process killed by it).
 EXIT_TERMINATED = 143
 
