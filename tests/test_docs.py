@@ -55,6 +55,7 @@ def commands(page: Path) -> list[tuple[int, list[str]]]:
     return found
 
 
+@pytest.mark.slow
 def test_the_site_builds_strictly(tmp_path):
     """Warnings are errors (``strict: true`` in mkdocs.yml and --strict here); no plugin fetches anything."""
     start = time.perf_counter()

@@ -42,6 +42,7 @@ def _leg_pin(cwd, *argv: str) -> subprocess.CompletedProcess:
     ],  # fmt: skip
     ids=["simulate", "mujoco-quadruped"],
 )
+@pytest.mark.slow
 def test_mujoco_commands_leave_only_their_outputs(tmp_path, argv, outputs, codes):
     run = _leg_pin(tmp_path, *argv)
     assert run.returncode in codes, run.stderr

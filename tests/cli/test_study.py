@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import re
 
+import pytest
+
 import leg_pin.analysis.study.figures as figures
 from leg_pin.analysis.study import FIGURES, REPORT_NAME
 from leg_pin.cli import main as leg_pin_main
@@ -14,6 +16,7 @@ def study_main(argv):
     return leg_pin_main(["study", *argv])
 
 
+@pytest.mark.slow
 def test_study_cli_writes_labelled_figures_and_the_report(tmp_path, monkeypatch, capsys):
     labels = []
     save = figures.save_figure

@@ -21,6 +21,7 @@ from leg_pin.quadruped.trot import trot_motion
 STRAIGHT = TrotSpec("straight", 0.6, 0.10)
 
 
+@pytest.mark.slow
 def test_clearance_geometry_against_brute_force():
     rng = np.random.default_rng(7)
     p0, p1, q0, q1 = (rng.normal(size=(60, 3)) for _ in range(4))

@@ -17,6 +17,7 @@ def test_static_loads_balance_the_robot(params):
     assert_close(tau[:, 2], np.zeros(4), atol=1e-9, what="swing cylinders standing [N]")
 
 
+@pytest.mark.slow
 def test_quadruped_stands_in_mujoco():
     result = simulate_stand(settle_s=0.5, hold_s=1.0)
     assert result.height_change_m <= 1e-3 * 1.0 / 5.0, "<= 1 mm over 5 s, scaled to the 1 s hold"

@@ -314,6 +314,7 @@ def _colour_pixels(png: bytes, rgb, tol: float = 0.035) -> int:
     return int(np.sum(np.abs(chroma - target).max(axis=1) < tol))
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_page_plays_in_a_headless_browser_with_network_blocked(
     browser_context, page_path, recording, leg, visual_model
@@ -469,6 +470,7 @@ def _listening_addresses(pid: int) -> list[str]:
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_live_server_binds_loopback_serves_the_scene_and_stops_on_error(recording, browser_context):
     with pytest.raises(RuntimeError, match="failure inside the live session"):

@@ -34,6 +34,7 @@ def _front(run):
     return np.array([e.F for e in run.pareto()]), np.array([e.x for e in run.evaluations])
 
 
+@pytest.mark.slow
 def test_same_seed_same_front_on_every_backend(problem, small_run):
     assert (small_run.budget, small_run.seed) == (BUDGET, SEED)
     f1, x1 = _front(small_run)
