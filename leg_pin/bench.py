@@ -1,8 +1,9 @@
 """Benchmarks measured side by side in one run (never asserted by tests).
 
-* the hand-derived Lagrangian inverse dynamics, vectorised over the samples of a gait;
-* Pinocchio's constrained inverse dynamics (:class:`~leg_pin.dynamics.pinocchio_model.LegDynamics`) on the
-  same samples;
+* the hand-derived Lagrangian inverse dynamics (the registry's ``"hand"`` model), vectorised over the
+  samples of a gait;
+* Pinocchio's constrained inverse dynamics (the registry's ``"pinocchio"`` model,
+  :class:`~leg_pin.dynamics.pinocchio.LegDynamics` behind it) on the same samples;
 * one bare ``pin.rnea`` call on the same model, the unit the constrained pipeline is priced in;
 * optionally the main job, the installed ``crosscheck`` command, end to end in a fresh interpreter
   (imports included), writing into a temporary folder;
@@ -30,14 +31,13 @@ import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import cast
 
 import pinocchio as pin
 
-from .dynamics import lagrangian
-from .dynamics.pinocchio_model import LegDynamics
+from .dynamics.pinocchio import PinocchioModel
 from .dynamics.registry import available_models, get_model
 from .errors import LegPinError
-from .model.loader import leg_from_parameters, load_leg
 from .model.params import LegParameters
 from .motion.gait import FootTrajectory, GaitSpec, gait_trajectory
 
@@ -250,13 +250,14 @@ def run(
     """
     traj = gait_trajectory(GaitSpec(), samples)
     p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
-    leg = load_leg() if params is None else leg_from_parameters(params)
-    dyn = LegDynamics(leg, params)
-    lagrangian.inverse_dynamics(p, v, a, f, params)  # warm-up (imports, caches)
-    result = dyn.inverse_dynamics(p, v, a, f)
-    hand = best_of(lambda: lagrangian.inverse_dynamics(p, v, a, f, params), repeats, clock, cpu_clock)
-    pinocchio = best_of(lambda: dyn.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
+    hand_model = get_model("hand", params)
+    pin_model = cast(PinocchioModel, get_model("pinocchio", params))
+    hand_model.inverse_dynamics(p, v, a, f)  # warm-up (imports, caches)
+    result = pin_model.inverse_dynamics(p, v, a, f).details
+    hand = best_of(lambda: hand_model.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
+    pinocchio = best_of(lambda: pin_model.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
 
+    leg = pin_model.leg
     model, data = leg.model, leg.create_data()
     q, qd, qdd = result.q, result.qdot, result.qddot
 

@@ -14,7 +14,7 @@ import pytest
 from helpers import assert_close
 
 from leg_pin import bench
-from leg_pin.dynamics import lagrangian, registry
+from leg_pin.dynamics import hand, registry
 from leg_pin.errors import DesignError
 from leg_pin.motion.gait import GaitSpec, gait_trajectory
 
@@ -195,7 +195,7 @@ class FakeSimulation:
 
     def inverse_dynamics(self, p, v, a, f_ground=None, *, t=None):
         self.instants.append(t)
-        return lagrangian.HandModel(self.params).inverse_dynamics(p, v, a, f_ground)
+        return hand.HandModel(self.params).inverse_dynamics(p, v, a, f_ground)
 
 
 def test_simulation_of_the_validation_gait_is_timed_when_mujoco_is_registered(monkeypatch):

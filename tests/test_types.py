@@ -20,7 +20,7 @@ def test_mypy_passes():
 
 
 def _public_array_api():
-    from leg_pin.dynamics import base, lagrangian, mujoco_model, pinocchio_model
+    from leg_pin.dynamics import base, hand, mujoco, pinocchio
     from leg_pin.model import kinematics
 
     functions = [
@@ -28,7 +28,7 @@ def _public_array_api():
         for name in ("inverse_kinematics", "forward_kinematics", "pose_from_angles", "reachable", "within_limits")
     ]
     functions += [
-        getattr(lagrangian, name)
+        getattr(hand, name)
         for name in (
             "velocity_model",
             "body_accelerations",
@@ -40,12 +40,13 @@ def _public_array_api():
             "inverse_dynamics",
         )
     ]
-    legdyn = pinocchio_model.LegDynamics
+    legdyn = pinocchio.LegDynamics
     functions += [
         getattr(legdyn, name) for name in dir(legdyn) if not name.startswith("_") and callable(getattr(legdyn, name))
     ]
-    functions.append(pinocchio_model.rnea_batch)
-    for cls in (lagrangian.HandModel, pinocchio_model.PinocchioModel, mujoco_model.MujocoModel, base.DynamicsModel):
+    functions.append(pinocchio.rnea_batch)
+    functions.append(pinocchio.actuation_forces)
+    for cls in (hand.HandModel, pinocchio.PinocchioModel, mujoco.MujocoModel, base.DynamicsModel):
         functions.append(cls.inverse_dynamics)
     return functions
 

@@ -1,7 +1,10 @@
-"""The paper's analyses of the leg and of the quadruped.
+"""The paper's analyses of the leg and of the quadruped, grouped by what a user asks.
 
-The cross-check of both models, the energy index, the hydraulic view and the study of Fig. 5-7
-with its claims and sensitivity.
+* :mod:`.validation`: are the models right? The crosscheck of the hand-derived model against
+  Pinocchio, the MuJoCo virtual prototype, and the one comparison module both use;
+* :mod:`.energy`: what does the leg cost to run? The energy index and the hydraulic view;
+* :mod:`.study` (Fig. 5-7, claims, sensitivity), :mod:`.design` (design optimisation),
+  :mod:`.quadruped` (the whole robot's trot), :mod:`.walk` (the controlled walk).
 """
 
 from __future__ import annotations

@@ -25,16 +25,9 @@ from ..model.quadruped_description import LEG_NAMES
 from ..motion.quadrature import DEFAULT_NODES
 from ..motion.trot import TrotSpec
 from ..quadruped.clearance import LEG_GAP_M, leg_clearance
-from ..quadruped.dynamics import (
-    CYLINDERS,
-    PEAK_SAMPLES,
-    QuadrupedDynamics,
-    TrotDynamics,
-    TrunkComparison,
-    compare_trunk_motion,
-    relative_change,
-)
+from ..quadruped.dynamics import CYLINDERS, PEAK_SAMPLES, QuadrupedDynamics
 from ..quadruped.trot import trot_motion
+from .quadruped.trunk import TrotDynamics, TrunkComparison, compare_trunk_motion, relative_change
 
 REPORT_NAME = "quadruped_report.md"
 SUMMARY_NAME = "quadruped_summary.json"

@@ -18,7 +18,7 @@ from . import _options as opt
 from ._paths import FolderOutput, check_outputs
 
 #: Files written into --out (Fig. 4 and both models' CSVs of both default gaits,
-#: ``leg_pin.analysis.crosscheck.DEFAULT_CASES``; not imported here, it loads Pinocchio).
+#: ``leg_pin.analysis.validation.crosscheck.DEFAULT_CASES``; not imported here, it loads Pinocchio).
 OUTPUT_NAMES = (
     "fig4_cylinder_forces.png",
     *(f"{case}_{model}.csv" for case in ("validation_lateral", "straight") for model in ("hand", "pinocchio")),
@@ -48,14 +48,14 @@ def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     outputs = FolderOutput(args.out, OUTPUT_NAMES)
     check_outputs({"--out": outputs}, opt.input_files(args))
-    from ..analysis.fig4 import FigureWorker
+    from ..analysis.validation.fig4 import FigureWorker
 
     # The figure is drawn by a helper process that imports matplotlib while this one imports
     # Pinocchio and the models (hence the imports here, after the helper has started) and runs them.
     # The folder is locked and its files replaced as one unit (leg_pin._folder); the helper is
     # stopped before the staging folder is swapped in or removed.
     with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage, FigureWorker() as worker:
-        from ..analysis.crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
+        from ..analysis.validation.crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
 
         params = opt.leg_parameters(args)
         leg = opt.closed_loop_leg(args, params)

@@ -38,13 +38,13 @@ def energy_summary(result: Any, cylinder: Any) -> dict[str, Any]:
 
     Args:
         result: An :class:`~leg_pin.analysis.energy.EnergyResult`.
-        cylinder: The :class:`~leg_pin.analysis.hydraulics.CylinderSpec` of every cylinder.
+        cylinder: The :class:`~leg_pin.analysis.energy.hydraulics.CylinderSpec` of every cylinder.
 
     Returns:
         ``result.as_dict()`` plus hydraulic energy [J], eta_hydraulic, peak pressures [MPa], force
         margins, whether the supply can deliver, and the cylinder.
     """
-    from ..analysis.hydraulics import summarize
+    from ..analysis.energy.hydraulics import summarize
 
     out = result.as_dict()
     cycle = result.cycle
@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         0.
     """
     from ..analysis.energy import trot_energy
-    from ..analysis.hydraulics import CylinderSpec
+    from ..analysis.energy.hydraulics import CylinderSpec
 
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)

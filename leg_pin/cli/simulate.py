@@ -49,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 every target met, 1 a target missed.
     """
-    from ..analysis.virtual_prototype import plot_checks, report, run_check, standard_checks
+    from ..analysis.validation.virtual_prototype import plot_checks, report, run_check, standard_checks
     from ..motion.gait import FootTrajectory
     from ..motion.trajectory_csv import write_csv
 

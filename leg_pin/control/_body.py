@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dynamics.lagrangian import velocity_model
+from ..dynamics.hand import velocity_model
 from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, QuadrupedParameters, is_mirrored
 
 

@@ -1,7 +1,7 @@
 """The four legs' closed-loop maps: foot position from the cylinder lengths, foot Jacobian, statics and dynamics.
 
 Every map is leg_pin's hand-derived model of the single leg (:mod:`leg_pin.model.kinematics`,
-:mod:`leg_pin.dynamics.lagrangian`), evaluated in the leg's hip frame (parallel to the trunk frame).
+:mod:`leg_pin.dynamics.hand`), evaluated in the leg's hip frame (parallel to the trunk frame).
 A right leg is the single leg mirrored in the trunk's XZ plane, S = diag(1, -1, 1): its foot point,
 velocity and forces in its hip frame are S times the single leg's, its cylinder lengths and forces
 are the single leg's.
@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dynamics.lagrangian import inverse_dynamics
+from ..dynamics import get_model
 from ..model.kinematics import forward_kinematics
 from ..model.mjcf import PULL_FORCE_N, PUSH_FORCE_N
 from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, QuadrupedParameters, is_mirrored
@@ -124,7 +124,7 @@ class LegMaps:
         f = np.zeros((4, 4, 3))
         f[:, 1:, :] = UNIT_FORCE_N * np.eye(3)
         p, v, a = (np.repeat(x, 4, axis=0) for x in (p, v, a))
-        result = inverse_dynamics(p, v, a, f.reshape(16, 3), params=self.params)
+        result = get_model("hand", self.params).inverse_dynamics(p, v, a, f.reshape(16, 3))
         tau = result.tau.reshape(4, 4, 3)
         tau0 = tau[:, 0, :]
         per_unit = (tau[:, 1:, :] - tau0[:, None, :]).transpose(0, 2, 1) / UNIT_FORCE_N  # d tau / d f_leg

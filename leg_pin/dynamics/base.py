@@ -4,7 +4,8 @@ A dynamics model turns a foot motion (positions, velocities, accelerations and t
 on the foot, in the hip frame) into the three cylinder forces and the cylinder motion. The
 hand-derived Lagrangian model, the Pinocchio constrained model and the MuJoCo virtual prototype
 (a forward simulation) implement :class:`DynamicsModel`; :mod:`leg_pin.dynamics.registry` finds them by
-name.
+name. The algebraic models (hand, Pinocchio) also give the leg's foot-coordinate maps and energies,
+:class:`FootCoordinateModel`, which the validation analyses compare beyond the forces.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import numpy.typing as npt
 from ..model.kinematics import CYLINDERS
 from ..model.params import LegParameters
 
-__all__ = ["CYLINDERS", "DynamicsModel", "DynamicsResult"]
+__all__ = ["CYLINDERS", "DynamicsModel", "DynamicsResult", "FootCoordinateModel"]
 
 
 @dataclass(frozen=True)
@@ -31,8 +32,8 @@ class DynamicsResult:
         lengths: Cylinder lengths (l2, l4, l8), (N, 3) [m].
         ldot: Cylinder rates, (N, 3) [m/s].
         lddot: Cylinder accelerations, (N, 3) [m/s^2].
-        details: The model's own, richer result (e.g. :class:`~leg_pin.dynamics.lagrangian.HandDynamics`
-            or :class:`~leg_pin.dynamics.pinocchio_model.InverseDynamicsResult`).
+        details: The model's own, richer result (e.g. :class:`~leg_pin.dynamics.hand.HandDynamics`
+            or :class:`~leg_pin.dynamics.pinocchio.InverseDynamicsResult`).
     """
 
     model: str
@@ -79,5 +80,48 @@ class DynamicsModel(Protocol):
 
         Returns:
             The :class:`DynamicsResult` of the N samples.
+        """
+        ...
+
+
+@runtime_checkable
+class FootCoordinateModel(Protocol):
+    """The optional part of a dynamics model: the leg's maps and energies in foot coordinates.
+
+    The hand-derived and the Pinocchio models implement it (``isinstance(model, FootCoordinateModel)``
+    tells); :mod:`leg_pin.analysis.validation.compare` compares two such models beyond the forces.
+    Every method takes N samples in the hip frame, SI units.
+    """
+
+    def velocity_map(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """GV = d l / d p, l_dot = GV v, (N, 3, 3) [m/m].
+
+        Args:
+            p: Foot positions, (N, 3) [m].
+        """
+        ...
+
+    def foot_mass_matrix(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """D, the mass matrix in foot coordinates (T = 1/2 v^T D v), (N, 3, 3) [kg].
+
+        Args:
+            p: Foot positions, (N, 3) [m].
+        """
+        ...
+
+    def kinetic_energy(self, p: npt.ArrayLike, v: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Kinetic energy of the leg, (N,) [J].
+
+        Args:
+            p: Foot positions, (N, 3) [m].
+            v: Foot velocities, (N, 3) [m/s].
+        """
+        ...
+
+    def potential_energy(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Potential energy of the leg, zero at the hip height, (N,) [J].
+
+        Args:
+            p: Foot positions, (N, 3) [m].
         """
         ...

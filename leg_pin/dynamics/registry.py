@@ -26,9 +26,9 @@ ModelFactory = Callable[[LegParameters | None], DynamicsModel]
 
 #: Built-in models: name -> "module:factory" (imported on first use).
 _BUILTIN: dict[str, str] = {
-    "hand": "leg_pin.dynamics.lagrangian:HandModel",
-    "pinocchio": "leg_pin.dynamics.pinocchio_model:PinocchioModel",
-    "mujoco": "leg_pin.dynamics.mujoco_model:MujocoModel",
+    "hand": "leg_pin.dynamics.hand:HandModel",
+    "pinocchio": "leg_pin.dynamics.pinocchio:PinocchioModel",
+    "mujoco": "leg_pin.dynamics.mujoco:MujocoModel",
 }
 _FACTORIES: dict[str, ModelFactory | str] = dict(_BUILTIN)
 #: Models that simulate in time: their ``inverse_dynamics`` needs the sample instants ``t``.

@@ -31,7 +31,7 @@ from .params import LegParameters
 
 #: Actuated joints, in the order (upper = AB, lower = CD, swing = KN).
 ACTUATED_JOINTS = ("cylinder_upper", "cylinder_lower", "cylinder_swing")
-#: Hydraulic cylinder: bore, rod diameter [m], supply pressure [Pa] (leg_pin.analysis.hydraulics).
+#: Hydraulic cylinder: bore, rod diameter [m], supply pressure [Pa] (leg_pin.analysis.energy.hydraulics).
 BORE_M, ROD_M, SUPPLY_PA = 0.032, 0.020, 21.0e6
 #: Largest push (cap side) and pull (annulus side) force of a cylinder [N].
 PUSH_FORCE_N = SUPPLY_PA * 0.25 * math.pi * BORE_M**2

@@ -1,4 +1,8 @@
-"""The quadruped in motion: the trot of the whole robot, its inverse dynamics and the leg clearance."""
+"""The quadruped in motion: the trot of the whole robot, its inverse dynamics and the leg clearance.
+
+Analyses of the trot (peak forces and energy with the trunk carried or at rest) are in
+:mod:`leg_pin.analysis.quadruped`.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +12,7 @@ from .._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from .clearance import check_clearance
-    from .dynamics import QuadrupedDynamics, trot_dynamics
+    from .dynamics import QuadrupedDynamics, peak_forces
     from .trot import TrotMotion, trot_motion
 
 #: Public name -> submodule that defines it.
@@ -16,7 +20,7 @@ _EXPORTS = {
     "QuadrupedDynamics": "dynamics",
     "TrotMotion": "trot",
     "check_clearance": "clearance",
-    "trot_dynamics": "dynamics",
+    "peak_forces": "dynamics",
     "trot_motion": "trot",
 }
 
@@ -24,7 +28,7 @@ __all__ = [
     "QuadrupedDynamics",
     "TrotMotion",
     "check_clearance",
-    "trot_dynamics",
+    "peak_forces",
     "trot_motion",
 ]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

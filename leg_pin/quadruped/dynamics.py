@@ -8,7 +8,7 @@ and the force of the ground on each foot, (0, 0, load) world in stance and 0 in 
 per-leg load).
 
 Joint trajectory. Each leg's joint coordinates, rates and accelerations come from the single leg's
-constraint-consistent joint trajectory (:meth:`leg_pin.dynamics.pinocchio_model.LegDynamics.joint_trajectory`) of
+constraint-consistent joint trajectory (:meth:`leg_pin.dynamics.pinocchio.LegDynamics.joint_trajectory`) of
 its hip-frame foot motion, mirrored for the right legs (S = diag(1, -1, 1): a right leg's joints take
 the single leg's values of the mirrored point S p). With the trunk level (no rotation), the
 free-flyer coordinates are the trunk position and the identity quaternion, its velocity and
@@ -29,49 +29,41 @@ not involve the free-flyer columns (both frames of a loop are carried by the sam
   dL_com/dt - sum (p_foot - c) x F (moment about the centre of mass c, shifted to the trunk
   origin); W = 0 only for a physically consistent trot;
 * the fifteen rows of leg i are balanced by its cylinder forces and loop forces alone:
-  S^T tau_i + J_c,i^T lambda_i = b_i. As in :mod:`leg_pin.dynamics.pinocchio_model`, projecting on the loop
+  S^T tau_i + J_c,i^T lambda_i = b_i. As in :mod:`leg_pin.dynamics.pinocchio`, projecting on the loop
   null space Z_i (qdot_i = Z_i v_foot, J_c,i Z_i = 0) gives GV_i^T tau_i = Z_i^T b_i with
-  GV_i = S Z_i (l_dot = GV v), so tau_i = GV_i^-T Z_i^T b_i. These rows depend only on the trunk's
+  GV_i = S Z_i (l_dot = GV v), so tau_i = GV_i^-T Z_i^T b_i, the leg's actuation solve
+  :func:`leg_pin.dynamics.actuation_forces`. These rows depend only on the trunk's
   motion and leg i's own motion (a tree: a joint carries the bodies beyond it).
 
 With the trunk at rest, leg i's rows are exactly the single leg's with the hip fixed, so the
-cylinder forces equal :mod:`leg_pin.dynamics.pinocchio_model`'s (mirrored path for the right legs). A trunk
+cylinder forces equal :mod:`leg_pin.dynamics.pinocchio`'s (mirrored path for the right legs). A trunk
 that only translates acts on the legs like a change of gravity, g -> g - a_trunk (the tests check
 this), which is how the trunk's stop-and-go acceleration changes the peak forces and eta.
 
-Energy. PE = sum over the four legs and three cylinders of int_0^T |tau l_dot| dt over one period
-with the quadrature of :func:`leg_pin.motion.quadrature.quadrature` and the kink-aware
-:func:`leg_pin.motion.quadrature.abs_integral` (the same rule and nodes as the single-leg energy index: its
-segment edges, the touchdowns and mid-stances, are where the trunk's acceleration jumps too).
-eta = PE / (m g L1) with m g = ``trot.weight`` and L1 = lambda (the single-leg bookkeeping of
-:mod:`leg_pin.analysis.energy`); ``eta_travelled`` divides by the distance the trunk really covers per period
-(2 lambda when it moves, see :mod:`leg_pin.quadruped.trot`).
+The peak forces, energy index and base-wrench statistics of a trot with the trunk carried or at
+rest are analyses on this model: :mod:`leg_pin.analysis.quadruped.trunk`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 import pinocchio as pin
 
-from ..dynamics._block_triangular import condition_estimate, inverse_small
-from ..dynamics.pinocchio_model import SINGULAR_CONDITION, LegDynamics, rnea_batch
-from ..errors import LegPinError, QuadrupedMotionError, SingularityError
+from ..dynamics import actuation_forces, get_model
+from ..dynamics.pinocchio import JointTrajectory, LegDynamics, PinocchioModel, rnea_batch
+from ..errors import LegPinError, QuadrupedMotionError
 from ..model.kinematics import CYLINDERS
-from ..model.loader import leg_from_parameters
 from ..model.quadruped import ClosedLoopQuadruped, load_quadruped
 from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, check_leg_name, is_mirrored
-from ..motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
 from ..motion.trot import TrotSpec
 from .clearance import check_clearance
 from .trot import TrotMotion, check_leg_workspace, mirrored_trajectory, peak_instants, trot_motion
 
 #: Default instants per period of the peak search (:func:`leg_pin.quadruped.trot.peak_instants`).
 PEAK_SAMPLES = 2000
-#: Peak forces below this fraction of the largest peak are round-off (e.g. the swing cylinder in
-#: straight walking, ~1e-14 N): their relative change is not reported.
-NEGLIGIBLE_FORCE_RTOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -153,7 +145,8 @@ class QuadrupedDynamics:
 
     Build once and reuse: construction checks the legs' clearance at the nominal stance, copies the
     model (gravity from the leg parameters), allocates a model pool for ``pin.rneaInParallel`` and
-    the single leg's :class:`~leg_pin.dynamics.pinocchio_model.LegDynamics` (built from the same parameters),
+    the single leg's :class:`~leg_pin.dynamics.pinocchio.LegDynamics` (of the registry's
+    ``"pinocchio"`` model, built from the same parameters),
     and maps every leg's joints to the single leg's.
     """
 
@@ -171,7 +164,8 @@ class QuadrupedDynamics:
         self.robot = robot or load_quadruped()
         self.params = self.robot.params
         check_clearance(self.params)
-        self.legdyn = LegDynamics(leg_from_parameters(self.params.leg), self.params.leg)
+        single_leg = cast(PinocchioModel, get_model("pinocchio", self.params.leg))
+        self.legdyn: LegDynamics = single_leg.dynamics  # the registry model's joint-level dynamics
         model = pin.Model(self.robot.model)
         model.gravity = pin.Motion(np.array([0.0, 0.0, -self.params.leg.gravity]), np.zeros(3))
         self.model = model
@@ -224,7 +218,6 @@ class QuadrupedDynamics:
         """
         check_motion(motion)
         n = len(motion.t)
-        model = self.model
         if check_workspace:
             for leg in LEG_NAMES:
                 check_leg_workspace(leg, motion.feet[leg], self.params)
@@ -233,9 +226,34 @@ class QuadrupedDynamics:
             np.concatenate([s.p for s in single]), np.concatenate([s.v for s in single]),
             np.concatenate([s.a for s in single]),
         )  # fmt: skip
-        q = np.zeros((n, model.nq))
-        v = np.zeros((n, model.nv))
-        a = np.zeros((n, model.nv))
+        q, v, a = self._robot_motion(motion, traj)
+        b0 = self.rnea(q, v, a)
+        forces = np.stack([motion.feet[leg].f_ground for leg in LEG_NAMES], axis=1)  # (N, 4, 3) world
+        b = b0 - self._foot_forces(motion, traj, forces)
+        tau = np.empty((n, 4, 3))
+        ldot = np.empty((n, 4, 3))
+        for k, leg in enumerate(LEG_NAMES):
+            rows = slice(k * n, (k + 1) * n)
+            feet = motion.feet[leg].p
+
+            def where(i: int, leg: str = leg, feet: np.ndarray = feet) -> str:
+                return f"{leg} leg, sample {i} (t = {motion.t[i]:.6g} s), foot point {np.round(feet[i], 6).tolist()} m"
+
+            # qdot_leg = Z v_foot (single-leg hip axes); tau = GV^-T Z^T b on the leg's rows
+            tau[:, k] = actuation_forces(
+                traj.z_map[rows], b[:, self.leg_idx_v[leg]], self.cylinder_idx_v, feet, describe=where
+            )
+            ldot[:, k] = traj.qdot[rows][:, self.cylinder_idx_v]
+        return QuadrupedDynamicsResult(
+            motion=motion, q=q, v=v, a=a, tau=tau, ldot=ldot, base_wrench=b[:, :6].copy(), ground_force=forces, rnea=b0
+        )
+
+    def _robot_motion(self, motion: TrotMotion, traj: JointTrajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Whole-robot q (N, 67), v and a (N, 66) of the level trunk and the legs' joint trajectories."""
+        n = len(motion.t)
+        q = np.zeros((n, self.model.nq))
+        v = np.zeros((n, self.model.nv))
+        a = np.zeros((n, self.model.nv))
         q[:, :3] = motion.trunk_position_m
         q[:, 6] = 1.0  # identity quaternion (x, y, z, w): level trunk
         v[:, :3] = motion.trunk_velocity_m_s
@@ -245,13 +263,18 @@ class QuadrupedDynamics:
             q[:, self.leg_idx_q[leg]] = traj.q[rows]
             v[:, self.leg_idx_v[leg]] = traj.qdot[rows]
             a[:, self.leg_idx_v[leg]] = traj.qddot[rows]
-        b0 = self.rnea(q, v, a)
-        # sum_feet J_foot^T F. A foot's world position is trunk + hip + S p(q_leg), S = MIRROR_Y for a
-        # right leg (else I), so its Jacobian is [I, -[r]x] on the free-flyer columns (level trunk,
-        # r = foot - trunk origin) and S J_leg on its leg's columns (J_leg: the single leg's foot
-        # Jacobian in hip axes); J^T F = (F, r x F) on the base rows and (S F) J_leg on the leg's.
-        forces = np.stack([motion.feet[leg].f_ground for leg in LEG_NAMES], axis=1)  # (N, 4, 3) world
-        jt_f = np.zeros((n, model.nv))
+        return q, v, a
+
+    def _foot_forces(self, motion: TrotMotion, traj: JointTrajectory, forces: np.ndarray) -> np.ndarray:
+        """sum_feet J_foot^T F, (N, 66) [N or N m], for the ground forces (N, 4, 3) world [N].
+
+        A foot's world position is trunk + hip + S p(q_leg), S = MIRROR_Y for a right leg (else I),
+        so its Jacobian is [I, -[r]x] on the free-flyer columns (level trunk, r = foot - trunk
+        origin) and S J_leg on its leg's columns (J_leg: the single leg's foot Jacobian in hip
+        axes); J^T F = (F, r x F) on the base rows and (S F) J_leg on the leg's.
+        """
+        n = len(motion.t)
+        jt_f = np.zeros((n, self.model.nv))
         for k, leg in enumerate(LEG_NAMES):
             rows = slice(k * n, (k + 1) * n)
             f = forces[:, k]
@@ -260,255 +283,33 @@ class QuadrupedDynamics:
             jt_f[:, 3:6] += np.cross(r, f)
             f_single = f @ MIRROR_Y if is_mirrored(leg) else f
             jt_f[:, self.leg_idx_v[leg]] += (f_single[:, None, :] @ traj.foot_jacobian[rows])[:, 0]
-        b = b0 - jt_f
-        tau = np.empty((n, 4, 3))
-        ldot = np.empty((n, 4, 3))
-        for k, leg in enumerate(LEG_NAMES):
-            rows = slice(k * n, (k + 1) * n)
-            z = traj.z_map[rows]  # (N, 15, 3): qdot_leg = Z v_foot (single-leg hip axes)
-            gv = z[:, self.cylinder_idx_v]  # l_dot = GV v_foot
-            gv_inv = inverse_small(gv)
-            cond = condition_estimate(gv, gv_inv)  # the single leg's estimate and threshold
-            bad = ~(cond <= SINGULAR_CONDITION)
-            if bad.any():
-                i = int(np.flatnonzero(bad)[0])
-                raise SingularityError(
-                    f"{leg} leg, sample {i} (t = {motion.t[i]:.6g} s), foot point "
-                    f"{np.round(motion.feet[leg].p[i], 6).tolist()} m: the actuation map GV = d l / d p is singular "
-                    f"(condition estimate max|GV| max|GV^-1| = {cond[i]:.3e} > {SINGULAR_CONDITION:g})"
-                )
-            zb = (b[:, self.leg_idx_v[leg]][:, None, :] @ z)[:, 0]  # (Z^T b)^T, (N, 3)
-            tau[:, k] = (zb[:, None, :] @ gv_inv)[:, 0]  # GV^T tau = Z^T b, so tau^T = (Z^T b)^T GV^-1
-            ldot[:, k] = traj.qdot[rows][:, self.cylinder_idx_v]
-        return QuadrupedDynamicsResult(
-            motion=motion,
-            q=q,
-            v=v,
-            a=a,
-            tau=tau,
-            ldot=ldot,
-            base_wrench=b[:, :6].copy(),
-            ground_force=forces,
-            rnea=b0,
-        )
+        return jt_f
 
 
-@dataclass(frozen=True)
-class TrotDynamics:
-    """Peak forces, energy index and unbalanced base wrench of one trot with one trunk mode.
+def peak_forces(
+    trot: TrotSpec, dynamics: QuadrupedDynamics | None = None, trunk: str = "moving", peak_samples: int = PEAK_SAMPLES
+) -> np.ndarray:
+    """Max |tau| per leg and cylinder of a trot over :func:`leg_pin.quadruped.trot.peak_instants`, (4, 3) [N].
 
-    Attributes:
-        trot: The trot.
-        trunk: "moving" or "fixed".
-        peak_tau_n: max |tau| per leg and cylinder over the peak instants, (4, 3) [N].
-        peak_time_s: Instant of each peak (robot time in [0, T]), (4, 3) [s].
-        peak_cycle_time_s: The leg's own cycle time at the peak (swing from 0 to T/2, touchdown at
-            T/2, lift-off at T), (4, 3) [s].
-        peak_phase: Where each peak falls: "touchdown", "lift-off", "stance" or "swing", (4, 3).
-        leg_abs_J: int |tau l_dot| dt per leg and cylinder over one period, (4, 3) [J].
-        leg_signed_J: int tau l_dot dt per leg and cylinder over one period, (4, 3) [J].
-        distance_per_period_m: Distance the trunk travels per period [m].
-        base_wrench_peak: max over the period of |W| per component, (6,) [N, N m].
-        base_force_peak_n: max over the period of the norm of W's force [N].
-        base_moment_peak_nm: max over the period of the norm of W's moment about the trunk origin [N m].
-        base_force_rms_n: RMS over the period of that norm [N].
-        base_moment_rms_nm: RMS over the period of that norm [N m].
-        base_wrench_mean: Mean of W over the period, (6,) [N, N m].
-        energy_samples: Quadrature nodes per period.
-        peak_samples: Instants of the peak search and of the wrench statistics.
-    """
-
-    trot: TrotSpec
-    trunk: str
-    peak_tau_n: np.ndarray
-    peak_time_s: np.ndarray
-    peak_cycle_time_s: np.ndarray
-    peak_phase: np.ndarray
-    leg_abs_J: np.ndarray
-    leg_signed_J: np.ndarray
-    distance_per_period_m: float
-    base_wrench_peak: np.ndarray
-    base_force_peak_n: float
-    base_moment_peak_nm: float
-    base_force_rms_n: float
-    base_moment_rms_nm: float
-    base_wrench_mean: np.ndarray
-    energy_samples: int
-    peak_samples: int
-
-    @property
-    def energy_abs_J(self) -> float:
-        """PE with |tau l_dot|, four legs, one period [J] (eq. 108, no recovery)."""
-        return float(self.leg_abs_J.sum())
-
-    @property
-    def energy_signed_J(self) -> float:
-        """PE with tau l_dot, four legs, one period [J]."""
-        return float(self.leg_signed_J.sum())
-
-    @property
-    def eta(self) -> float:
-        """Energy index eta = PE / (m g lambda) [-].
-
-        The single-leg bookkeeping of :mod:`leg_pin.analysis.energy` (L1 = lambda).
-        """
-        return self.energy_abs_J / (self.trot.weight * self.trot.step_m)
-
-    @property
-    def eta_travelled(self) -> float | None:
-        """Energy index eta = PE / (m g x distance the trunk travels per period) [-].
-
-        ``None`` if the trunk does not move.
-        """
-        if self.distance_per_period_m <= 0.0:
-            return None
-        return self.energy_abs_J / (self.trot.weight * self.distance_per_period_m)
-
-    @property
-    def peak_cylinder_n(self) -> np.ndarray:
-        """Largest |tau| per cylinder over the four legs, (3,) [N]."""
-        return self.peak_tau_n.max(axis=0)
-
-
-def _phase_name(cycle_time: float, half: float, period: float, stance: bool) -> str:
-    if stance and cycle_time == half:
-        return "touchdown"
-    if stance and cycle_time == period:
-        return "lift-off"
-    return "stance" if stance else "swing"
-
-
-def trot_dynamics(
-    trot: TrotSpec,
-    dynamics: QuadrupedDynamics | None = None,
-    trunk: str = "moving",
-    energy_samples: int = DEFAULT_NODES,
-    peak_samples: int = PEAK_SAMPLES,
-) -> TrotDynamics:
-    """Peak cylinder forces, energy index and unbalanced base wrench of a trot.
-
-    Peaks: over :func:`leg_pin.quadruped.trot.peak_instants` (a uniform grid of ``peak_samples`` instants per
-    period plus the one-sided states at the switch instants, so every leg's touchdown and lift-off
-    are sampled exactly). Energy: on the ``energy_samples`` nodes of :func:`leg_pin.motion.quadrature.quadrature`.
-    Wrench statistics: on the uniform grid (one consistent state per instant).
+    The instants are a uniform grid of ``peak_samples`` per period plus the one-sided states at
+    the switch instants, so every leg's touchdown and lift-off are sampled exactly (the peak
+    search of :func:`leg_pin.analysis.quadruped.trunk.trot_dynamics`).
 
     Args:
         trot: The trot.
         dynamics: A :class:`QuadrupedDynamics` to reuse (default: a new one on the packaged model).
         trunk: "moving" or "fixed".
-        energy_samples: Quadrature nodes per period (multiple of 8).
-        peak_samples: Uniform instants per period of the peak search (even).
+        peak_samples: Uniform instants per period (even).
 
     Raises:
-        TrotError, EnergyError: Bad trunk mode or sample counts.
+        TrotError: Bad trunk mode or sample count.
         WorkspaceError: A foot path outside its leg's workspace.
         SingularityError: A singular sample.
     """
     dynamics = dynamics or QuadrupedDynamics()
-    params = dynamics.params
-    t_nodes, weights = quadrature(trot.gait(), energy_samples)
     t_peak, left = peak_instants(trot, peak_samples)
-    t_all = np.concatenate([t_nodes, t_peak])
-    left_all = np.concatenate([np.zeros(t_nodes.shape, dtype=bool), left])
-    # trot_motion checks clearance and workspaces (leg, time, limit); no second check
-    result = dynamics.inverse_dynamics(trot_motion(trot, t_all, params, trunk, left_all), check_workspace=False)
-    n_e = t_nodes.shape[0]
-    power = result.power[:n_e]
-    leg_abs = abs_integral(power.reshape(n_e, 12), weights).reshape(4, 3)
-    leg_signed = np.einsum("n,nlc->lc", weights, power)
-    tau_peak = np.abs(result.tau[n_e:])
-    idx = tau_peak.argmax(axis=0)  # (4, 3)
-    motion = result.motion
-    half, period = 0.5 * trot.period_s, trot.period_s
-    peak_time = np.empty((4, 3))
-    cycle_time = np.empty((4, 3))
-    phase = np.empty((4, 3), dtype=object)
-    for k, leg in enumerate(LEG_NAMES):
-        for c in range(3):
-            i = n_e + int(idx[k, c])
-            peak_time[k, c] = motion.t[i]
-            cycle_time[k, c] = motion.feet[leg].t[i]
-            phase[k, c] = _phase_name(cycle_time[k, c], half, period, bool(motion.feet[leg].stance[i]))
-    grid = slice(n_e, n_e + peak_samples)
-    wrench = result.base_wrench[grid]
-    force_norm = np.linalg.norm(wrench[:, :3], axis=1)
-    moment_norm = np.linalg.norm(wrench[:, 3:], axis=1)
-    return TrotDynamics(
-        trot=trot,
-        trunk=trunk,
-        peak_tau_n=tau_peak.max(axis=0),
-        peak_time_s=peak_time,
-        peak_cycle_time_s=cycle_time,
-        peak_phase=phase,
-        leg_abs_J=leg_abs,
-        leg_signed_J=leg_signed,
-        distance_per_period_m=motion.distance_per_period_m,
-        base_wrench_peak=np.abs(wrench).max(axis=0),
-        base_force_peak_n=float(force_norm.max()),
-        base_moment_peak_nm=float(moment_norm.max()),
-        base_force_rms_n=float(np.sqrt(np.mean(force_norm**2))),
-        base_moment_rms_nm=float(np.sqrt(np.mean(moment_norm**2))),
-        base_wrench_mean=wrench.mean(axis=0),
-        energy_samples=int(energy_samples),
-        peak_samples=int(peak_samples),
-    )
-
-
-def relative_change(value: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """Relative change value / reference - 1 per entry [-].
-
-    Args:
-        value: The changed values.
-        reference: The reference values, same shape and unit as ``value``.
-
-    Returns:
-        The relative change; nan where the reference is below :data:`NEGLIGIBLE_FORCE_RTOL` x its
-        largest entry (round-off) [-].
-    """
-    value, reference = np.asarray(value, dtype=float), np.asarray(reference, dtype=float)
-    significant = reference > NEGLIGIBLE_FORCE_RTOL * np.abs(reference).max()
-    return np.where(significant, value / np.where(significant, reference, 1.0) - 1.0, np.nan)
-
-
-@dataclass(frozen=True)
-class TrunkComparison:
-    """The same trot with the trunk at rest (the fixed-hip single-leg analysis) and carried.
-
-    Attributes:
-        fixed: Trunk at rest.
-        moving: Trunk carried so that the stance feet do not slip.
-    """
-
-    fixed: TrotDynamics
-    moving: TrotDynamics
-
-    @property
-    def peak_change(self) -> np.ndarray:
-        """Relative change of the peak force per cylinder (max over legs), moving vs fixed, (3,) [-].
-
-        nan where the fixed peak is round-off (:func:`relative_change`).
-        """
-        f, m = self.fixed.peak_cylinder_n, self.moving.peak_cylinder_n
-        return relative_change(m, f)
-
-    @property
-    def eta_change(self) -> float:
-        """Relative change of eta (same L1 = lambda), moving vs fixed [-]."""
-        return self.moving.eta / self.fixed.eta - 1.0
-
-
-def compare_trunk_motion(
-    trot: TrotSpec,
-    dynamics: QuadrupedDynamics | None = None,
-    energy_samples: int = DEFAULT_NODES,
-    peak_samples: int = PEAK_SAMPLES,
-) -> TrunkComparison:
-    """:func:`trot_dynamics` with the trunk fixed and moving."""
-    dynamics = dynamics or QuadrupedDynamics()
-    return TrunkComparison(
-        fixed=trot_dynamics(trot, dynamics, "fixed", energy_samples, peak_samples),
-        moving=trot_dynamics(trot, dynamics, "moving", energy_samples, peak_samples),
-    )
+    motion = trot_motion(trot, t_peak, dynamics.params, trunk, left)  # checks clearance and workspaces
+    return np.abs(dynamics.inverse_dynamics(motion, check_workspace=False).tau).max(axis=0)
 
 
 __all__ = [
@@ -517,10 +318,6 @@ __all__ = [
     "QuadrupedDynamics",
     "QuadrupedDynamicsResult",
     "QuadrupedMotionError",
-    "TrotDynamics",
-    "TrunkComparison",
     "check_motion",
-    "compare_trunk_motion",
-    "relative_change",
-    "trot_dynamics",
+    "peak_forces",
 ]

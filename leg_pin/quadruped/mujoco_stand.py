@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._mujoco import import_mujoco
-from ..dynamics.mujoco_model import MAX_LOOP_GAP_M
+from ..dynamics.mujoco import MAX_LOOP_GAP_M
 from ..errors import SimulationError, TrotError
 from ..loaders.mujoco import MujocoRobot, geom_contact_forces, load_mujoco, mujoco_from_parameters
 from ..model.description import ACTUATED_JOINTS, joint_values
@@ -40,7 +40,7 @@ from ..model.quadruped_description import (
 )
 from ..motion.gait import FootTrajectory, GaitSpec
 from ..motion.trot import TrotSpec
-from .dynamics import QuadrupedDynamics, trot_dynamics
+from .dynamics import QuadrupedDynamics, peak_forces
 from .trot import TrotMotion, trot_motion
 
 #: Interval between recorded samples [s].
@@ -430,7 +430,7 @@ def simulate_trot(
     wall = time.perf_counter() - began
     samples = np.arange(n) * per_sample
     stance = np.stack([motion.feet[leg].stance[samples] for leg in LEG_NAMES], axis=1)
-    peaks = trot_dynamics(trot, QuadrupedDynamics(quadruped_from_parameters(params))).peak_tau_n
+    peaks = peak_forces(trot, QuadrupedDynamics(quadruped_from_parameters(params)))
     return TrotResult(
         trot=trot,
         t=np.arange(n) * SAMPLE_S,

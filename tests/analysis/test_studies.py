@@ -11,7 +11,7 @@ import pytest
 from helpers import assert_close
 
 import leg_pin.analysis.study.figures as figures
-from leg_pin.analysis.energy import PointFailure, TrotSpec, dynamics_function
+from leg_pin.analysis.energy import PointFailure, TrotSpec
 from leg_pin.analysis.study import (
     FIGURES,
     REPORT_NAME,
@@ -45,6 +45,7 @@ from leg_pin.analysis.study.criteria import (
 )
 from leg_pin.analysis.study.tables import claims_table, failure_lines
 from leg_pin.cli import main as leg_pin_main
+from leg_pin.dynamics import get_model
 from leg_pin.motion.gait import GaitSpec
 
 
@@ -77,7 +78,7 @@ def baseline(params):
 
 def test_out_of_workspace_points_are_reported_per_point_and_the_sweep_completes(params):
     settings = replace(SMALL, fig6a_steps_m=(0.3, 1.6, 0.6), fig7a_steps_m=(0.05, 0.6, 0.10))
-    sweeps = energy_sweeps(params, settings, dynamics_function("hand", params))
+    sweeps = energy_sweeps(params, settings, get_model("hand", params))
     # 1.6 m straight: beyond the leg's reach 4 l; 0.6 m lateral: hip roll beyond its 15 deg limit.
     for name, bad_index, limit in (("6a", 1, "< 4 l = 1.04 m"), ("7a", 1, "violates phi >= phi_min = -15 deg")):
         points = sweeps[name].points
@@ -96,8 +97,8 @@ def test_out_of_workspace_points_are_reported_per_point_and_the_sweep_completes(
 
 def test_sweeps_agree_between_hand_and_pinocchio_models(params):
     settings = replace(SMALL, fig6a_steps_m=(0.5,), fig6b_lifts_m=(0.2,), fig7a_steps_m=(0.15,), fig7b_lifts_m=(0.15,))
-    hand = energy_sweeps(params, settings, dynamics_function("hand", params))
-    pin = energy_sweeps(params, settings, dynamics_function("pinocchio", params), per_point=True)
+    hand = energy_sweeps(params, settings, get_model("hand", params))
+    pin = energy_sweeps(params, settings, get_model("pinocchio", params), per_point=True)
     for name in ("6a", "6b", "7a", "7b"):
         (a,), (b,) = hand[name].points, pin[name].points
         assert_close(b.eta_abs, a.eta_abs, rtol=1e-6, what=f"eta {name}")
@@ -120,7 +121,7 @@ def test_lift_height_only_changes_the_swing_phase(baseline):
 
 
 def test_peak_points_are_consistent_with_the_samples(params):
-    dyn = dynamics_function("hand", params)
+    dyn = get_model("hand", params)
     sweeps = peak_sweeps(params, replace(SMALL, fig5_straight_steps_m=(0.5,), fig5_lateral_steps_m=(0.2,)), dyn)
     for name in ("fig5_straight", "fig5_lateral"):
         (point,) = sweeps[name].points

@@ -312,7 +312,7 @@ def test_actuator_summary_by_hand():
 
 
 def test_compare_with_hybrid(lf):
-    from leg_pin.dynamics.lagrangian import inverse_dynamics as hybrid_id
+    from leg_pin.dynamics.hand import inverse_dynamics as hybrid_id
 
     specs = [
         hyq.trot_spec("straight", 0.3, 0.10),

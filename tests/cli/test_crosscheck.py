@@ -4,9 +4,9 @@ import struct
 
 from helpers import assert_close
 
-from leg_pin.analysis import crosscheck
+from leg_pin.analysis.validation import crosscheck
 from leg_pin.cli import main as leg_pin_main
-from leg_pin.dynamics import lagrangian
+from leg_pin.dynamics.hand import lagrangian
 from leg_pin.motion.trajectory_csv import read_csv
 
 

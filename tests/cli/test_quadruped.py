@@ -9,11 +9,9 @@ import pytest
 from helpers import assert_close
 
 from leg_pin.analysis.energy import TrotSpec
+from leg_pin.analysis.quadruped.trunk import compare_trunk_motion
 from leg_pin.cli import main as leg_pin_main
-from leg_pin.quadruped.dynamics import (
-    QuadrupedDynamics,
-    compare_trunk_motion,
-)
+from leg_pin.quadruped.dynamics import QuadrupedDynamics
 
 
 def quadruped_main(argv):

@@ -7,7 +7,7 @@ import pytest
 from helpers import assert_close
 
 from leg_pin.control.leg_maps import MIRRORS, LegMaps
-from leg_pin.dynamics.lagrangian import velocity_model
+from leg_pin.dynamics.hand import velocity_model
 from leg_pin.loaders.mujoco import load_mujoco
 from leg_pin.model.description import joint_values
 from leg_pin.model.kinematics import forward_kinematics

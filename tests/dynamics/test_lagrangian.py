@@ -1,4 +1,4 @@
-"""Hand-derived velocity model and Lagrangian dynamics (leg_pin.dynamics.lagrangian).
+"""Hand-derived velocity model and Lagrangian dynamics (leg_pin.dynamics.hand).
 
 The references here are built from the mechanism points of the position kinematics only (body
 axes, plane normal and centres of mass from point differences), then differentiated by central
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from helpers import assert_close, random_reachable_feet, random_reachable_lengths
 
-from leg_pin.dynamics.lagrangian import (
+from leg_pin.dynamics.hand import (
     BODY_NAMES,
     SINGULARITY_TOLERANCE,
     body_accelerations,

@@ -14,7 +14,7 @@ from leg_pin.motion.trajectory_csv import read_csv
 
 pytest.importorskip("mujoco")
 
-from leg_pin.analysis.virtual_prototype import (  # noqa: E402
+from leg_pin.analysis.validation.virtual_prototype import (  # noqa: E402
     TARGET_FORCE_N,
     TARGET_PATH_M,
     away_from_jumps,
@@ -29,7 +29,7 @@ def simulate_main(argv):
     return leg_pin_main(["simulate", *argv])
 
 
-from leg_pin.dynamics.mujoco_model import MujocoModel, path_error  # noqa: E402
+from leg_pin.dynamics.mujoco import MujocoModel, path_error  # noqa: E402
 from leg_pin.loaders.mujoco import load_mujoco, mujoco_from_parameters  # noqa: E402
 
 

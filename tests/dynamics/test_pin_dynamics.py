@@ -9,9 +9,10 @@ import pinocchio as pin
 import pytest
 from helpers import assert_close, random_reachable_feet
 
-from leg_pin.dynamics import lagrangian
-from leg_pin.dynamics._block_triangular import BlockTriangular, condition_estimate
-from leg_pin.dynamics.pinocchio_model import LegDynamics
+from leg_pin.dynamics import hand as lagrangian
+from leg_pin.dynamics.pinocchio import LegDynamics
+from leg_pin.dynamics.pinocchio._block_triangular import BlockTriangular, condition_estimate
+from leg_pin.dynamics.pinocchio.actuation import check_singular
 from leg_pin.errors import LegPinError, SingularityError, WorkspaceError
 from leg_pin.model.configuration import configuration_from_pose
 from leg_pin.model.kinematics import forward_kinematics, inverse_kinematics, reachable
@@ -297,7 +298,7 @@ def test_velocity_map_against_finite_differences(dyn):
     ids=["validation", "straight"],
 )
 def test_agrees_with_the_hand_derived_model(dyn, spec):
-    """GV, D, T, U and tau against leg_pin.dynamics.lagrangian along whole gaits, <= 1e-9 relative to the
+    """GV, D, T, U and tau against leg_pin.dynamics.hand along whole gaits, <= 1e-9 relative to the
     largest |value| of each quantity."""
     traj = gait_trajectory(spec, samples=101)
     res = dyn.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
@@ -365,7 +366,7 @@ def test_singular_configuration_is_reported(dyn, params):
     cond = condition_estimate(t, dyn._foot_index.blocks.inverse(t))
     assert cond[0] == 1.0 and not np.isfinite(cond[1])
     with pytest.raises(SingularityError, match="sample 1"):
-        dyn._check_singular(cond, "test map", np.zeros((2, 3)))
+        check_singular(cond, "test map", np.zeros((2, 3)))
 
 
 def test_results_do_not_depend_on_the_chunk_size(leg, params, case):
@@ -392,7 +393,7 @@ def test_results_do_not_depend_on_the_chunk_size(leg, params, case):
 def test_solver_comparison_solves_the_same_systems():
     """The benchmark of the block-triangular inverse against batched numpy.linalg.solve compares
     like with like: both give the same Z columns, solves and singularity estimates."""
-    from leg_pin.dynamics._solver_comparison import compare
+    from leg_pin.dynamics.pinocchio._solver_comparison import compare
 
     m = compare(samples=40, repeats=1)
     assert m["max_rel_difference"] <= 1e-13

@@ -11,7 +11,7 @@ import pytest
 from helpers import assert_close, random_reachable_feet
 
 from leg_pin.dynamics import DynamicsModel, DynamicsResult, available_models, get_model, register_model, registry
-from leg_pin.dynamics.lagrangian import HandModel
+from leg_pin.dynamics.hand import HandModel
 from leg_pin.errors import DynamicsModelError, LegPinError
 
 #: Relative agreement of the two models through the interface (relative to each quantity's largest |value|).
@@ -79,7 +79,7 @@ def test_register_rejects_duplicates_unless_replace(isolated_registry):
     register_model("doubled", HandModel, replace=True)
     assert_close(get_model("doubled").inverse_dynamics(p, v, a, f).tau, base, rtol=1e-15, what="replaced")
     # A "module:attribute" factory is imported on first use.
-    register_model("by_path", "leg_pin.dynamics.lagrangian:HandModel")
+    register_model("by_path", "leg_pin.dynamics.hand:HandModel")
     assert isinstance(get_model("by_path"), HandModel)
 
 
@@ -90,7 +90,7 @@ def test_isolated_registrations_are_undone():
     with pytest.MonkeyPatch.context() as monkeypatch:
         _isolate_registry(monkeypatch)
         register_model("leaky", HandModel, timed=True)
-        register_model("hand", "leg_pin.dynamics.lagrangian:HandModel", replace=True, timed=True)
+        register_model("hand", "leg_pin.dynamics.hand:HandModel", replace=True, timed=True)
         assert "leaky" in available_models() and isinstance(get_model("leaky"), HandModel)
         assert not {"leaky", "hand"} & set(available_models(timed=False))
     assert (registry._FACTORIES, registry._TIMED) == before

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from helpers import assert_close
 
-from leg_pin.dynamics.lagrangian import HandModel
+from leg_pin.dynamics.hand import HandModel
 from leg_pin.errors import LegPinError, LegPinValueError
 from leg_pin.model.description import ACTUATED_JOINTS, PUSH_FORCE_N
 from leg_pin.model.mjcf import SERVO_KP_N_PER_M, SERVO_KV_N_S_PER_M, quadruped_stance_height_m, stance_joint_values

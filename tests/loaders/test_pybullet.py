@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from helpers import assert_close
 
-from leg_pin.dynamics.lagrangian import HandModel
+from leg_pin.dynamics.hand import HandModel
 from leg_pin.errors import LegPinValueError
 from leg_pin.model.description import ACTUATED_JOINTS, joint_values
 from leg_pin.model.kinematics import inverse_kinematics

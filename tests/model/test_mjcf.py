@@ -10,7 +10,7 @@ import pytest
 from helpers import assert_close, random_reachable_feet
 
 from leg_pin.cli import main as leg_pin_main
-from leg_pin.dynamics.lagrangian import HandModel
+from leg_pin.dynamics.hand import HandModel
 from leg_pin.model.configuration import configuration_from_foot
 from leg_pin.model.description import ACTUATED_JOINTS, LOOP_CLOSURES
 from leg_pin.model.mjcf import (
@@ -101,7 +101,7 @@ def test_every_generated_file_is_well_formed_xml():
 
 
 def test_hydraulic_force_range_is_the_hydraulics_view():
-    from leg_pin.analysis.hydraulics import BORE_M, ROD_M, SUPPLY_PA
+    from leg_pin.analysis.energy.hydraulics import BORE_M, ROD_M, SUPPLY_PA
 
     assert_close(PUSH_FORCE_N, SUPPLY_PA * math.pi * BORE_M**2 / 4, rtol=1e-15, what="push force [N]")
     assert_close(PULL_FORCE_N, SUPPLY_PA * math.pi * (BORE_M**2 - ROD_M**2) / 4, rtol=1e-15, what="pull force [N]")

@@ -12,17 +12,14 @@ import pytest
 from helpers import assert_close
 
 from leg_pin.analysis.energy import TrotSpec, quadrature, trot_energy
-from leg_pin.dynamics.pinocchio_model import LegDynamics
+from leg_pin.analysis.quadruped.trunk import trot_dynamics
+from leg_pin.dynamics.pinocchio import LegDynamics
 from leg_pin.errors import LegPinError, TrotError, WorkspaceError
 from leg_pin.model.quadruped import quadruped_from_parameters
 from leg_pin.model.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, load_quadruped_parameters
 from leg_pin.motion.gait import foot_trajectory
 from leg_pin.quadruped.clearance import ClearanceError
-from leg_pin.quadruped.dynamics import (
-    QuadrupedDynamics,
-    QuadrupedMotionError,
-    trot_dynamics,
-)
+from leg_pin.quadruped.dynamics import QuadrupedDynamics, QuadrupedMotionError, peak_forces
 from leg_pin.quadruped.trot import mirrored_trajectory, peak_instants, trot_motion
 
 STRAIGHT = TrotSpec("straight", 0.6, 0.10)
@@ -73,6 +70,12 @@ def test_fixed_trunk_energy_index_equals_the_single_leg_analysis(dyn, trot):
     assert_close(quad.energy_abs_J, ref.energy_abs_J, rtol=1e-6, what="PE")
     for k, leg in enumerate(LEG_NAMES):  # mirrored legs too (see the lateral test below for why)
         assert_close(quad.leg_abs_J[k], ref.leg_abs_J, rtol=1e-6, what=f"{leg} energy per cylinder")
+
+
+def test_peak_forces_are_the_trot_analysis_peaks(dyn):
+    """The robot-level peak search (for the MuJoCo trot) finds the analysis' peaks on the same instants."""
+    quad = trot_dynamics(STRAIGHT, dyn, "moving", energy_samples=64, peak_samples=40)
+    assert_close(peak_forces(STRAIGHT, dyn, "moving", 40), quad.peak_tau_n, rtol=1e-12, what="peak |tau| per leg")
 
 
 def test_mirrored_leg_in_lateral_walking_is_the_left_leg_run_backwards(dyn, single):

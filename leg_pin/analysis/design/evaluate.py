@@ -36,7 +36,7 @@ one scale unit"; :data:`~leg_pin.analysis.design.problem.CONSTRAINT_NAMES`):
   ``workspace_grid``^3 stroke-cube grid (a lower bound of the true extent) against the paper's
   1000 mm along X and 450 mm of height: G = (required - extent) / required.
 * ``hydraulic_margin``: the supply can deliver every force of the gait set and the trots:
-  G = min_hydraulic_margin - (smallest force margin of :func:`leg_pin.analysis.hydraulics.force_margin`).
+  G = min_hydraulic_margin - (smallest force margin of :func:`leg_pin.analysis.energy.hydraulics.force_margin`).
 
 Samples outside the workspace or at a dead point cannot be given forces; the objectives are then
 taken over the samples that can (and the design is infeasible). If no sample can, or a trot is
@@ -52,14 +52,14 @@ from functools import lru_cache
 
 import numpy as np
 
-from ...dynamics.lagrangian import inverse_dynamics
+from ...dynamics import get_model
 from ...errors import LegPinError
 from ...model.kinematics import forward_kinematics, frame_points_in_plane, inverse_kinematics, within_limits
 from ...model.params import LegParameters
 from ...motion.gait import GaitSpec, foot_trajectory, sample_times
 from ...motion.quadrature import abs_integral, quadrature
 from ...motion.trot import STANCE_LEGS_TROT, TrotSpec
-from ..hydraulics import force_margin
+from ..energy.hydraulics import force_margin
 from .problem import CONSTRAINT_NAMES, DesignProblem, EnergyTrots, PeakForceGaits
 
 #: Objective value of a design whose peak force cannot be evaluated at all [N].
@@ -335,7 +335,7 @@ def evaluate_design(problem: DesignProblem, x) -> DesignEvaluation:
     tau = np.zeros((n, 3))
     ldot = np.zeros((n, 3))
     if ok.any():
-        result = inverse_dynamics(p[ok], tpl.v[ok], tpl.a[ok], tpl.f_ground[ok], params=params)
+        result = get_model("hand", params).inverse_dynamics(p[ok], tpl.v[ok], tpl.a[ok], tpl.f_ground[ok])
         tau[ok], ldot[ok] = result.tau, result.ldot
     metrics["evaluated_fraction"] = float(ok.mean())
     peak_ok = ok[tpl.peak_slice]

@@ -23,9 +23,9 @@ from pathlib import Path
 import numpy as np
 
 from ..._atomic import save_figure, write_atomic
-from ...dynamics.registry import get_model
 from ...errors import OutputPathError
 from ...model.urdf import SIDECAR_NAME, URDF_NAME, build_sidecar, build_urdf
+from ..validation.compare import compare_models
 from ._params_yaml import parameters_yaml
 from .evaluate import DesignEvaluation, _template, evaluate_design
 from .optimise import DesignRun
@@ -88,9 +88,7 @@ def crosscheck(problem: DesignProblem, x, model: str = "pinocchio") -> CrossChec
     tpl = _template(problem.peak_gaits, problem.trots)
     p = np.array(tpl.p)
     p[:, 2] += 1.0 - params.nominal_height
-    hand = get_model("hand", params).inverse_dynamics(p, tpl.v, tpl.a, tpl.f_ground).tau
-    other = get_model(model, params).inverse_dynamics(p, tpl.v, tpl.a, tpl.f_ground).tau
-    err = float(np.abs(np.asarray(other) - hand).max() / np.abs(hand).max())
+    err = compare_models(p, tpl.v, tpl.a, tpl.f_ground, params=params, other=model).relative_force_difference
     return CrossCheck(model, len(p), err, err <= CROSSCHECK_RTOL)
 
 
@@ -119,9 +117,9 @@ def prototype_checks(problem: DesignProblem, x, instants: int = VIRTUAL_PROTOTYP
         x: A design whose gaits are inside the workspace.
         instants: Instants per gait period of the simulated gaits.
     """
-    from ...dynamics.mujoco_model import MujocoModel
+    from ...dynamics.mujoco import MujocoModel
     from ...motion.gait import GaitSpec
-    from ..virtual_prototype import STRAIGHT_GAIT, run_check
+    from ..validation.virtual_prototype import STRAIGHT_GAIT, run_check
 
     params = problem.parameters(x)
     model = MujocoModel(params)

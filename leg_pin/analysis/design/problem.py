@@ -27,7 +27,7 @@ from ...model.workspace import MAX_GRID
 from ...motion._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S
 from ...motion.gait import MAX_INSTANTS
 from ...motion.quadrature import MAX_NODES
-from ..hydraulics import CylinderSpec
+from ..energy.hydraulics import CylinderSpec
 
 DEFAULT_PROBLEM_FILE = "design_problem.yaml"
 #: Parameter-file keys (geometry section, or top level) a variable may name, -> LegParameters field.

@@ -6,7 +6,7 @@ import numpy as np
 
 from ...motion.gait import FootTrajectory, GaitSpec
 from ..energy import LEG_COUNT, TrotSpec, abs_integral
-from ..hydraulics import CylinderSpec, summarize, supply_energy, supply_flow
+from ..energy.hydraulics import CylinderSpec, summarize, supply_energy, supply_flow
 from .results import EnergyPoint, PeakPoint
 
 

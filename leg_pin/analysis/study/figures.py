@@ -14,7 +14,7 @@ import numpy as np
 from ..._atomic import save_figure
 from ...dynamics.base import CYLINDERS
 from ..energy import PointFailure
-from ..hydraulics import chamber_pressure
+from ..energy.hydraulics import chamber_pressure
 from ._format import CYLINDER_LABELS as _LABELS
 from ._format import mm_value as _mm
 from .results import StudyResults

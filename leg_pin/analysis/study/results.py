@@ -9,7 +9,7 @@ import numpy as np
 from ...model.params import LegParameters
 from ...motion.gait import GaitSpec
 from ..energy import PointFailure, TrotSpec
-from ..hydraulics import HydraulicSummary
+from ..energy.hydraulics import HydraulicSummary
 from .criteria import TOUCHDOWN_RTOL, ZERO_FORCE_RTOL
 from .settings import StudySettings
 

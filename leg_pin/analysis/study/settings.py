@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass, field
 
 from ..energy import DEFAULT_NODES, EnergyError
-from ..hydraulics import CylinderSpec
+from ..energy.hydraulics import CylinderSpec
 
 
 def _grid(start: float, stop: float, step: float) -> tuple[float, ...]:

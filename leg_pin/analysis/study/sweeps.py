@@ -16,10 +16,11 @@ from dataclasses import replace
 
 import numpy as np
 
+from ...dynamics.registry import get_model
 from ...model.params import LegParameters, default_parameters
 from ...motion.gait import FootTrajectory, GaitSpec, foot_trajectory, sample_times
 from ...motion.quadrature import MAX_NODES
-from ..energy import PointFailure, TrotSpec, batched_dynamics, dynamics_function, quadrature
+from ..energy import PointFailure, TrotSpec, batched_dynamics, quadrature
 from ._points import energy_point, peak_point
 from ._progress import Progress
 from .results import EnergyPoint, PeakPoint, StudyResults, Sweep
@@ -109,7 +110,7 @@ def peak_sweeps(
     Args:
         params: Leg parameters; the gaits are centred on (0, 0, -params.nominal_height).
         settings: Sweeps and resolution.
-        dynamics: A :func:`~leg_pin.analysis.energy.dynamics_function`.
+        dynamics: A model of the registry (:func:`leg_pin.dynamics.get_model`).
         progress: Progress display (units: gaits).
         per_point: One dynamics call per gait (for slow models) instead of batches.
         keep_series: Keep the per-sample (t, tau, ldot) of each point (for figures).
@@ -150,7 +151,7 @@ def energy_sweeps(
     Args:
         params: Leg parameters; the trots are centred on (0, 0, -params.nominal_height).
         settings: Sweeps and resolution.
-        dynamics: A :func:`~leg_pin.analysis.energy.dynamics_function`.
+        dynamics: A model of the registry (:func:`leg_pin.dynamics.get_model`).
         samples: Quadrature nodes per period (default: settings.energy_samples).
         progress: Progress display (units: trots).
         per_point: One dynamics call per trot instead of batches.
@@ -189,7 +190,7 @@ def static_levers(params: LegParameters, points: dict[str, np.ndarray]) -> dict[
     Returns:
         By name, (3,) [N/N] (upper, lower, swing); points outside the workspace are left out.
     """
-    from ...dynamics.lagrangian import velocity_model
+    from ...dynamics.hand import velocity_model
     from ...errors import LegPinError
 
     out = {}
@@ -279,7 +280,7 @@ def run_study(
     start = time.perf_counter()
     params = params or default_parameters()
     settings = settings or StudySettings()
-    dynamics = dynamics_function(model, params)
+    dynamics = get_model(model, params)
     per_point = model != "hand"
     n_peak = sum(len(v[2]) for v in _peak_specs(settings).values())
     n_energy = sum(len(v[2]) for v in _energy_specs(settings).values())
@@ -320,7 +321,7 @@ def model_crosscheck(results: StudyResults, other_model: str = "pinocchio") -> d
         By sweep: (swept value [m], eta of the run, eta of ``other_model``); sweeps whose middle
         point could not be evaluated are left out.
     """
-    dynamics = dynamics_function(other_model, results.params)
+    dynamics = get_model(other_model, results.params)
     out = {}
     for name, sweep in results.energy_sweeps.items():
         k = len(sweep.values) // 2
@@ -330,7 +331,7 @@ def model_crosscheck(results: StudyResults, other_model: str = "pinocchio") -> d
         trot = point.trot
         t, w = quadrature(trot.gait(), point.samples)
         traj = foot_trajectory(trot.gait(), t)
-        tau, ldot = dynamics(traj.p, traj.v, traj.a, traj.f_ground)
-        other = energy_point(trot, traj, w, tau, ldot, results.settings.cylinder, point.samples)
+        forces = dynamics.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
+        other = energy_point(trot, traj, w, forces.tau, forces.ldot, results.settings.cylinder, point.samples)
         out[name] = (float(sweep.values[k]), point.eta_abs, other.eta_abs)
     return out

@@ -4,7 +4,7 @@ Energy index (paper eq. 107-108) of the simulated walk: PE = sum over the twelve
 integral of |tau l_dot| over the measured walk (hydraulic cylinders do not recover energy),
 eta = PE / (m g L1) with L1 the distance the trunk actually travelled over the same time (per period:
 both scale alike). Beside it, the quasi-static whole-robot inverse dynamics of the same trot
-(:func:`leg_pin.quadruped.dynamics.trot_dynamics`, trunk carried without slipping, L1 = 2 lambda
+(:func:`leg_pin.analysis.quadruped.trunk.trot_dynamics`, trunk carried without slipping, L1 = 2 lambda
 per period, the distance that trot travels) — the numbers ``leg-pin quadruped`` reports.
 """
 
@@ -104,7 +104,8 @@ def walk_report(result: WalkResult, params: QuadrupedParameters | None = None, q
     eta_qs, peak_qs = None, None
     if quasi_static:
         from ...model.quadruped import quadruped_from_parameters
-        from ...quadruped.dynamics import QuadrupedDynamics, trot_dynamics
+        from ...quadruped.dynamics import QuadrupedDynamics
+        from ..quadruped.trunk import trot_dynamics
 
         qs = trot_dynamics(result.spec.trot, QuadrupedDynamics(quadruped_from_parameters(params)))
         eta_qs = float(qs.leg_abs_J.sum() / (params.robot_weight * qs.distance_per_period_m))

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..._mujoco import import_mujoco
 from ...control.controller import TrotController
-from ...dynamics.mujoco_model import MAX_LOOP_GAP_M
+from ...dynamics.mujoco import MAX_LOOP_GAP_M
 from ...errors import LegPinError, LegPinValueError
 from ...loaders.mujoco import mujoco_from_parameters
 from ...model.quadruped_description import QuadrupedParameters, load_quadruped_parameters

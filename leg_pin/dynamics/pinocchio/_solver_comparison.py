@@ -1,13 +1,13 @@
 """Side-by-side timing of the two ways to solve the foot-coordinate systems A of the Pinocchio model.
 
-Run ``python -m leg_pin.dynamics._solver_comparison [--samples N] [--repeats R]``. Both ways get the
+Run ``python -m leg_pin.dynamics.pinocchio._solver_comparison [--samples N] [--repeats R]``. Both ways get the
 same (N, 15, 15) systems, at N feet on a closed path like the validation gait's (a lateral step of
 0.10 m and a lift of 0.10 m around the nominal foot point), and produce what
-:class:`~leg_pin.dynamics.pinocchio_model.LegDynamics` needs per sample: Z's three columns
+:class:`~leg_pin.dynamics.pinocchio.LegDynamics` needs per sample: Z's three columns
 A^-1[:, foot rows], one solve A^-1 r (the joint accelerations), one transposed solve A^-T r (the
 loop forces) and the singularity estimate max|A| max|A^-1|:
 
-* ``block``: :class:`~leg_pin.dynamics._block_triangular.BlockTriangular` inverse (block forward
+* ``block``: :class:`~leg_pin.dynamics.pinocchio._block_triangular.BlockTriangular` inverse (block forward
   substitution; the model's choice), then three batched products;
 * ``dense_solve``: three batched ``numpy.linalg.solve`` calls on the stacked systems (3, 1 and 1
   right-hand sides) and ``numpy.linalg.inv`` for the estimate (which needs A^-1 anyway); the three
@@ -25,7 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .pinocchio_model import LegDynamics
+from .leg_dynamics import LegDynamics
 
 
 def compare(samples: int = 2001, repeats: int = 15) -> dict[str, float]:

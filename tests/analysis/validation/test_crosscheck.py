@@ -4,7 +4,7 @@ workspace refused.
 
 import pytest
 
-from leg_pin.analysis import crosscheck
+from leg_pin.analysis.validation import crosscheck
 from leg_pin.errors import WorkspaceError
 from leg_pin.motion.gait import GaitSpec
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from helpers import process_running
 
-from leg_pin.analysis import crosscheck
-from leg_pin.analysis.fig4 import FigureWorker
+from leg_pin.analysis.validation import crosscheck
+from leg_pin.analysis.validation.fig4 import FigureWorker
 
 
 def test_figure_worker_never_outlives_its_caller():

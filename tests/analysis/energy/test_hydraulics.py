@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from helpers import assert_close
 
-from leg_pin.analysis.hydraulics import (
+from leg_pin.analysis.energy.hydraulics import (
     CylinderSpec,
     HydraulicsError,
     chamber_pressure,

@@ -1,7 +1,7 @@
 """Batched inverses of the leg's small, sparse foot-coordinate maps (private helper of the Pinocchio model).
 
 The foot-coordinate map A = [J_loops; R_leg^T J_foot] of
-:class:`~leg_pin.dynamics.pinocchio_model.LegDynamics` is a 15 x 15 matrix per sample whose rows
+:class:`~leg_pin.dynamics.pinocchio.LegDynamics` is a 15 x 15 matrix per sample whose rows
 and columns can be permuted into block lower-triangular form (blocks of size 1, 2, 8, 2, 2: the hip
 roll, the planar cylinder loops, the pantograph with the foot). :class:`BlockTriangular` finds that
 form once from the sparsity pattern and then inverts N samples block by block.
@@ -15,7 +15,7 @@ inverted again with ``numpy.linalg.inv``.
 Why not one batched ``numpy.linalg.solve`` on the stacked (N, 15, 15) systems? The model needs
 A^-1 for three foot columns (the map Z), for one acceleration right-hand side and, transposed, for
 the loop forces, plus max|A^-1| for the singularity check. Measured side by side on the 2001
-foot points (``python -m leg_pin.dynamics._solver_comparison``), the block
+foot points (``python -m leg_pin.dynamics.pinocchio._solver_comparison``), the block
 inverse with its three products costs a small fraction of the three dense batched solves plus the
 inverse the condition estimate needs, and less than the three solves alone, so the block form is kept.
 """
@@ -26,7 +26,7 @@ import itertools
 
 import numpy as np
 
-from ..errors import ModelFileError
+from ...errors import ModelFileError
 
 #: Largest diagonal block inverted by a closed form (adjugate over determinant).
 CLOSED_FORM_MAX = 3

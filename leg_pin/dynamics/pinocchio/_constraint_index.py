@@ -1,6 +1,6 @@
 """Index bookkeeping of the Pinocchio leg model's loop and foot Jacobians (private helper).
 
-:class:`~leg_pin.dynamics.pinocchio_model.LegDynamics` never builds the dense (18 + 3) x 15
+:class:`~leg_pin.dynamics.pinocchio.LegDynamics` never builds the dense (18 + 3) x 15
 Jacobians of the loops and the foot sample by sample: it computes only their structurally non-zero
 entries, (3, N, E) arrays, and scatters them where they are needed. This module holds the integer
 indices that do that, worked out once from the model's topology (:func:`entry_index`), from the
@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ModelFileError
+from ...errors import ModelFileError
 from ._block_triangular import BlockTriangular
 
 #: Entries of the loop/foot Jacobians below this fraction of the largest one are structural
@@ -86,7 +86,7 @@ class FootMapIndex:
     A = [J_c[kept_rows]; R_leg^T J_foot] (15 x 15); T = A[blocks.rows][:, blocks.cols].
 
     Attributes:
-        blocks: The :class:`~leg_pin.dynamics._block_triangular.BlockTriangular` form of A.
+        blocks: The :class:`~leg_pin.dynamics.pinocchio._block_triangular.BlockTriangular` form of A.
         t_src: Flat entries (leg-frame axes) that go into T.
         t_dst: Their flat indices in an (nv, nv) T.
         roundoff_src: The other flat entries (plane-normal rows, round-off), checked to be ~0.

@@ -3,7 +3,7 @@
 The figure also shows the difference of the two models, one column per gait.
 
 Drawing needs matplotlib, whose import alone costs about a second. :class:`FigureWorker` starts a
-helper process (``python -m leg_pin.analysis.fig4``) that imports it while the caller computes, then draws
+helper process (``python -m leg_pin.analysis.validation.fig4``) that imports it while the caller computes, then draws
 the figure while the caller writes its other files, so the two cores of a small machine overlap
 the work. The helper imports only numpy, matplotlib and this module; it reads the cases as one
 ``.npz`` on its standard input and is always ended by the caller.
@@ -20,9 +20,9 @@ from typing import Any, cast
 
 import numpy as np
 
-from .._atomic import save_figure
-from ..errors import LegPinError
-from ..model.kinematics import CYLINDERS
+from ..._atomic import save_figure
+from ...errors import LegPinError
+from ...model.kinematics import CYLINDERS
 
 #: How long the caller waits for the helper to finish drawing [s].
 WORKER_TIMEOUT_S = 120.0
@@ -124,13 +124,13 @@ class FigureWorker:
         self._process: subprocess.Popen | None = None
 
     def __enter__(self) -> FigureWorker:
-        """Start the helper process (``python -m leg_pin.analysis.fig4``).
+        """Start the helper process (``python -m leg_pin.analysis.validation.fig4``).
 
         Returns:
             This worker.
         """
         self._process = subprocess.Popen(
-            [sys.executable, "-m", "leg_pin.analysis.fig4", str(os.getpid())],
+            [sys.executable, "-m", "leg_pin.analysis.validation.fig4", str(os.getpid())],
             stdin=subprocess.PIPE,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE,
@@ -184,7 +184,7 @@ class FigureWorker:
 
 
 def _main() -> int:
-    from .._children import die_with_parent
+    from ..._children import die_with_parent
 
     if len(sys.argv) > 1:  # the parent's pid: this helper ends (cleaning up) when the parent dies
         die_with_parent(int(sys.argv[1]))

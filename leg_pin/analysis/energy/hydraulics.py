@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import HydraulicsError
+from ...errors import HydraulicsError
 
 #: Cylinder bore (piston diameter) [m].
 BORE_M = 0.032
@@ -206,7 +206,7 @@ def supply_energy(ldot, weights, cylinder: CylinderSpec | None = None) -> np.nda
         (3,) [J]. Q = A ldot is linear on each side of ldot = 0, so its kinks are mild; the rule's
         accuracy is that of :func:`leg_pin.motion.quadrature.abs_integral`.
     """
-    from ..motion.quadrature import abs_integral
+    from ...motion.quadrature import abs_integral
 
     c = cylinder or CylinderSpec()
     ldot = _array(ldot, "cylinder rate ldot")

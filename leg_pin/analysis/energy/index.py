@@ -23,7 +23,7 @@ Trot bookkeeping (the paper gives only "walking period 1 s"):
   diagonal pairs half a period apart. The power of every leg is then the same T-periodic
   function of time, shifted by 0 or T/2, and the integral of a T-periodic function over any
   window of length T is the same. So each leg contributes the same integral and PE is 4 times
-  the integral of one leg over [0, T] (``tests/analysis/test_energy.py`` checks this by evaluating the
+  the integral of one leg over [0, T] (``tests/analysis/energy/test_index.py`` checks this by evaluating the
   legs at phase-shifted instants). A real robot's right legs are mirror images of the left
   ones; in lateral walking they would run the mirrored path, which this index does not model.
 * By default the integrand is |tau ldot| per cylinder: a valve-controlled hydraulic cylinder
@@ -45,51 +45,31 @@ kink's panel from O(h^2) to O(h^3). ``samples`` = 8 x panels per segment
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..dynamics.registry import get_model
-from ..errors import EnergyError, LegPinError, SingularityError, WorkspaceError
-from ..model.kinematics import CYLINDERS
-from ..model.params import LegParameters
-from ..model.quadruped_description import LEG_NAMES
-from ..motion.gait import FootTrajectory, check_workspace, foot_trajectory
-from ..motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
-from ..motion.trot import PERIOD_S, STANCE_LEGS_TROT, STANCE_LOAD_N, TrotSpec
+from ...dynamics.base import DynamicsModel
+from ...dynamics.registry import get_model
+from ...errors import EnergyError, LegPinError, SingularityError, WorkspaceError
+from ...model.kinematics import CYLINDERS
+from ...model.params import LegParameters
+from ...model.quadruped_description import LEG_NAMES
+from ...motion.gait import FootTrajectory, check_workspace, foot_trajectory
+from ...motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
+from ...motion.trot import PERIOD_S, STANCE_LEGS_TROT, STANCE_LOAD_N, TrotSpec
 
 #: Number of legs of the robot (paper eq. 108 sums over i = 1..4).
 LEG_COUNT = len(LEG_NAMES)
 
 
-#: A dynamics function: (p, v, a, f_ground), each (N, 3) in SI units -> (tau [N], ldot [m/s]), each (N, 3).
-DynamicsFunction = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
-
-
-def dynamics_function(model: str = "hand", params: LegParameters | None = None) -> DynamicsFunction:
-    """The cylinder forces and rates along foot samples, with a model of the registry.
-
-    Args:
-        model: A registered dynamics model (:func:`leg_pin.dynamics.available_models`): "hand"
-            (hand-derived Lagrangian model) or "pinocchio" (constrained inverse dynamics; the
-            packaged URDF for the default parameters, else the model built in memory from
-            ``params``).
-        params: Leg parameters (default: the packaged ones).
-
-    Returns:
-        f(p, v, a, f_ground) -> (tau [N], ldot [m/s]), all arrays (N, 3).
-
-    Raises:
-        DynamicsModelError: Unknown model name.
-    """
-    dynamics = get_model(model, params)
-
-    def run(p, v, a, f_ground):
-        result = dynamics.inverse_dynamics(p, v, a, f_ground)
-        return np.asarray(result.tau), np.asarray(result.ldot)
-
-    return run
+def _forces(
+    dynamics: DynamicsModel, p: np.ndarray, v: np.ndarray, a: np.ndarray, f_ground: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Cylinder forces [N] and rates [m/s], each (N, 3), of a registry model along foot samples."""
+    result = dynamics.inverse_dynamics(p, v, a, f_ground)
+    return np.asarray(result.tau), np.asarray(result.ldot)
 
 
 @dataclass(frozen=True)
@@ -219,7 +199,7 @@ def leg_cycle(
     params: LegParameters | None = None,
     model: str = "hand",
     samples: int = DEFAULT_NODES,
-    dynamics: DynamicsFunction | None = None,
+    dynamics: DynamicsModel | None = None,
     phase_s: float = 0.0,
 ) -> LegCycle:
     """One leg's forces and rates at the quadrature nodes, optionally phase-shifted.
@@ -229,7 +209,8 @@ def leg_cycle(
         params: Leg parameters (default: the packaged ones).
         model: Dynamics model, used when ``dynamics`` is None.
         samples: Quadrature nodes per period (multiple of 8).
-        dynamics: A :func:`dynamics_function` to reuse (e.g. one Pinocchio model for a sweep).
+        dynamics: A model of the registry to reuse (``get_model(model, params)``, e.g. one Pinocchio
+            model for a sweep).
         phase_s: Time shift of this leg's cycle [s]: the leg is evaluated at t + phase_s (a
             diagonal pair half a period later uses phase_s = T/2).
 
@@ -240,8 +221,8 @@ def leg_cycle(
     t, w = quadrature(spec, samples)
     traj = foot_trajectory(spec, t + float(phase_s))
     check_workspace(traj, params)
-    dynamics = dynamics or dynamics_function(model, params)
-    tau, ldot = dynamics(traj.p, traj.v, traj.a, traj.f_ground)
+    dynamics = dynamics or get_model(model, params)
+    tau, ldot = _forces(dynamics, traj.p, traj.v, traj.a, traj.f_ground)
     return LegCycle(traj=traj, weights=w, tau=tau, ldot=ldot)
 
 
@@ -264,7 +245,7 @@ def trot_energy(
     model: str = "hand",
     samples: int = DEFAULT_NODES,
     signed: bool = False,
-    dynamics: DynamicsFunction | None = None,
+    dynamics: DynamicsModel | None = None,
 ) -> EnergyResult:
     """Energy index eta = PE / (m g L1) of one trot (eq. 107-108).
 
@@ -274,7 +255,7 @@ def trot_energy(
         model: "hand" or "pinocchio" (ignored if ``dynamics`` is given).
         samples: Quadrature nodes per period (multiple of 8).
         signed: Integrate tau ldot instead of |tau ldot|.
-        dynamics: A :func:`dynamics_function` to reuse.
+        dynamics: A model of the registry to reuse (``get_model(model, params)``).
 
     Raises:
         WorkspaceError: The foot path leaves the workspace.
@@ -330,7 +311,7 @@ class PointFailure:
 
 
 def batched_dynamics(
-    trajectories: Sequence[FootTrajectory], params: LegParameters | None, dynamics: DynamicsFunction
+    trajectories: Sequence[FootTrajectory], params: LegParameters | None, dynamics: DynamicsModel
 ) -> list[tuple[np.ndarray, np.ndarray] | PointFailure]:
     """Forces and rates of many trajectories in one dynamics call, failures reported per trajectory.
 
@@ -341,7 +322,7 @@ def batched_dynamics(
     Args:
         trajectories: Foot trajectories (hip frame).
         params: Leg parameters (default: the packaged ones).
-        dynamics: A :func:`dynamics_function`.
+        dynamics: A model of the registry (``get_model(model, params)``).
 
     Returns:
         Per trajectory, (tau, ldot) each (N_k, 3), or a :class:`PointFailure`.
@@ -359,12 +340,12 @@ def batched_dynamics(
         return out
     cat = [np.concatenate([getattr(trajectories[k], name) for k in valid]) for name in ("p", "v", "a", "f_ground")]
     try:
-        tau, ldot = dynamics(*cat)
+        tau, ldot = _forces(dynamics, *cat)
     except SingularityError:
         for k in valid:
             traj = trajectories[k]
             try:
-                out[k] = dynamics(traj.p, traj.v, traj.a, traj.f_ground)
+                out[k] = _forces(dynamics, traj.p, traj.v, traj.a, traj.f_ground)
             except SingularityError as exc:
                 out[k] = PointFailure.from_error(k, exc)
         return out
@@ -380,7 +361,7 @@ def trot_energies(
     model: str = "hand",
     samples: int = DEFAULT_NODES,
     signed: bool = False,
-    dynamics: DynamicsFunction | None = None,
+    dynamics: DynamicsModel | None = None,
 ) -> list[EnergyResult | PointFailure]:
     """:func:`trot_energy` of many trots with one batched dynamics call (a sweep).
 
@@ -388,7 +369,7 @@ def trot_energies(
         Per trot, its :class:`EnergyResult` or a :class:`PointFailure` (foot path outside the
         workspace, or a singular sample), so that the rest of the sweep still completes.
     """
-    dynamics = dynamics or dynamics_function(model, params)
+    dynamics = dynamics or get_model(model, params)
     trajs, weights = [], []
     for trot in trots:
         spec = trot.gait()
@@ -419,7 +400,6 @@ __all__ = [
     "TrotSpec",
     "abs_integral",
     "batched_dynamics",
-    "dynamics_function",
     "leg_cycle",
     "quadrature",
     "trot_energies",

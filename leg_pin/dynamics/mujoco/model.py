@@ -27,15 +27,15 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .._mujoco import import_mujoco
-from .._samples import sample_array
-from ..errors import DynamicsModelError, SimulationError
-from ..loaders.mujoco import MujocoRobot, mujoco_from_parameters
-from ..model.description import ACTUATED_JOINTS, joint_values
-from ..model.kinematics import inverse_kinematics
-from ..model.mjcf import TIMESTEP_S
-from ..model.params import LegParameters, default_parameters
-from .base import DynamicsResult
+from ..._mujoco import import_mujoco
+from ..._samples import sample_array
+from ...errors import DynamicsModelError, SimulationError
+from ...loaders.mujoco import MujocoRobot, mujoco_from_parameters
+from ...model.description import ACTUATED_JOINTS, joint_values
+from ...model.kinematics import inverse_kinematics
+from ...model.mjcf import TIMESTEP_S
+from ...model.params import LegParameters, default_parameters
+from ..base import DynamicsResult
 
 #: Largest loop gap tolerated during a simulation before it is declared diverged [m].
 MAX_LOOP_GAP_M = 1e-3
@@ -100,6 +100,23 @@ def _hermite(t: np.ndarray, p: np.ndarray, v: np.ndarray, tq: np.ndarray) -> np.
 def _as_samples(name: str, value, n: int) -> np.ndarray:
     """A finite (n, 3) sample array (see :func:`leg_pin._samples.sample_array`), else a model error."""
     return sample_array(value, 3, name, n, error=DynamicsModelError)
+
+
+@dataclass(frozen=True)
+class _ServoPlan:
+    """The sub-step grid of a simulation and the servo controls on it (internal).
+
+    Attributes: t: sample instants (N,) [s]; counts: steps per interval (N - 1,); step_s: the
+    steps (S,) [s]; lengths_m: target cylinder lengths on the grid (S + 1, 3) [m]; ctrl: servo
+    controls on the grid (S + 1, 3) [m]; sample_step: grid index of each sample (N,).
+    """
+
+    t: npt.NDArray[np.float64]
+    counts: npt.NDArray[np.int_]
+    step_s: npt.NDArray[np.float64]
+    lengths_m: npt.NDArray[np.float64]
+    ctrl: npt.NDArray[np.float64]
+    sample_step: npt.NDArray[np.int_]
 
 
 class MujocoModel:
@@ -187,7 +204,9 @@ class MujocoModel:
             )
 
     # ------------------------------------------------------------------ simulation
-    def simulate(self, t, p, v, f_ground=None) -> SimulationResult:
+    def simulate(
+        self, t: npt.ArrayLike, p: npt.ArrayLike, v: npt.ArrayLike, f_ground: npt.ArrayLike | None = None
+    ) -> SimulationResult:
         """Servo the cylinders along the foot path (t, p, v) with the ground force and record the leg.
 
         Args:
@@ -204,28 +223,50 @@ class MujocoModel:
             DynamicsModelError: Bad shapes or times, or settling asked for a non-periodic sequence.
             SimulationError: The simulation diverged (non-finite state, a loop open beyond 1 mm).
         """
-        mujoco = import_mujoco()
+        t_s, p_m, v_m_s, f_n = self._checked_inputs(t, p, v, f_ground)
+        plan = self._servo_plan(t_s, p_m, v_m_s)
+        began = time.perf_counter()
+        rec, gap, total = self._run(plan, p_m[0], v_m_s[0], f_n)
+        if not np.isfinite(rec["tau"]).all():
+            raise SimulationError("MuJoCo simulation produced non-finite servo forces")
+        return SimulationResult(
+            t=t_s.copy(),
+            **rec,
+            target_lengths=plan.lengths_m[plan.sample_step],
+            loop_gap_m=gap,
+            timestep_s=float(plan.step_s.max()),
+            settle_cycles=self.settle_cycles,
+            steps=total,
+            wall_s=time.perf_counter() - began,
+        )
 
-        t = np.asarray(t, dtype=float)
-        if t.ndim != 1 or t.size < 2 or not np.isfinite(t).all() or (np.diff(t) <= 0).any():
+    def _checked_inputs(
+        self, t: npt.ArrayLike, p: npt.ArrayLike, v: npt.ArrayLike, f_ground: npt.ArrayLike | None
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """The arguments of :meth:`simulate` as checked arrays t (N,) [s], p, v, f (N, 3) [m, m/s, N]."""
+        t_s = np.asarray(t, dtype=float)
+        if t_s.ndim != 1 or t_s.size < 2 or not np.isfinite(t_s).all() or (np.diff(t_s) <= 0).any():
             raise DynamicsModelError("t: the MuJoCo model needs >= 2 finite, strictly increasing sample instants [s]")
-        n = t.size
-        p, v = _as_samples("p", p, n), _as_samples("v", v, n)
-        f = np.zeros((n, 3)) if f_ground is None else _as_samples("f_ground", f_ground, n)
-        inverse_kinematics(p, self.params)  # WorkspaceError names the first sample outside the workspace
-        periodic = np.abs(p[-1] - p[0]).max() <= PERIODIC_ATOL and np.abs(v[-1] - v[0]).max() <= PERIODIC_ATOL
-        if self.settle_cycles and not periodic:
+        n = t_s.size
+        p_m, v_m_s = _as_samples("p", p, n), _as_samples("v", v, n)
+        f_n = np.zeros((n, 3)) if f_ground is None else _as_samples("f_ground", f_ground, n)
+        inverse_kinematics(p_m, self.params)  # WorkspaceError names the first sample outside the workspace
+        dp, dv = np.abs(p_m[-1] - p_m[0]).max(), np.abs(v_m_s[-1] - v_m_s[0]).max()
+        if self.settle_cycles and not (dp <= PERIODIC_ATOL and dv <= PERIODIC_ATOL):
             raise DynamicsModelError(
                 "settling needs a periodic sample sequence (one full gait cycle: first and last sample equal in p "
-                f"and v within {PERIODIC_ATOL:g}); got |dp| = {np.abs(p[-1] - p[0]).max():.3e} m, |dv| = "
-                f"{np.abs(v[-1] - v[0]).max():.3e} m/s: use settle_cycles=0"
+                f"and v within {PERIODIC_ATOL:g}); got |dp| = {dp:.3e} m, |dv| = {dv:.3e} m/s: use settle_cycles=0"
             )
-        m, d = self.robot.model, self.robot.data
-        servo, qadr, dadr = self._indices()
-        foot_body = m.body("foot").id
+        return t_s, p_m, v_m_s, f_n
+
+    def _servo_plan(
+        self, t: npt.NDArray[np.float64], p: npt.NDArray[np.float64], v: npt.NDArray[np.float64]
+    ) -> _ServoPlan:
+        """The sub-step grid (each interval split into equal steps <= max_timestep_s) and the servo controls on it."""
+        m = self.robot.model
+        servo, _, dadr = self._indices()
         kp, kv = m.actuator_gainprm[servo, 0], m.dof_damping[dadr] - m.actuator_biasprm[servo, 2]
         l_stance = m.actuator_biasprm[servo, 0] / kp
-        # sub-step grid: each interval split into equal steps <= max_timestep_s
         counts = np.ceil(np.diff(t) / self.max_timestep_s - 1e-9).astype(int)
         steps = int(counts.sum()) * (1 + self.settle_cycles)
         if steps > MAX_STEPS:
@@ -235,26 +276,40 @@ class MujocoModel:
                 f"({MAX_STEPS * self.max_timestep_s:g} s of simulated time)"
             )
         steps_h = np.repeat(np.diff(t) / counts, counts)
-        start = np.repeat(np.arange(n - 1), counts)
+        start = np.repeat(np.arange(t.size - 1), counts)
         offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
         tq = np.append(t[start] + offset * steps_h, t[-1])
         lengths_q = inverse_kinematics(_hermite(t, p, v, tq), self.params).lengths
         ldot_q = np.gradient(lengths_q, tq, axis=0, edge_order=2)
         ctrl_q = (lengths_q - l_stance) + (kv / kp) * ldot_q
         sample_step = np.append(np.cumsum(counts) - counts, counts.sum())  # grid index of each sample
+        return _ServoPlan(t, counts, steps_h, lengths_q, ctrl_q, sample_step)
 
+    def _run(
+        self, plan: _ServoPlan, p0: npt.NDArray[np.float64], v0: npt.NDArray[np.float64], f: npt.NDArray[np.float64]
+    ) -> tuple[dict[str, npt.NDArray[np.float64]], npt.NDArray[np.float64], int]:
+        """Step MuJoCo along the plan (settling cycles, then the recorded pass).
+
+        Returns:
+            The recorded arrays (p, v, a, tau, lengths, ldot, lddot; each (N, 3)), the loop gap per
+            sample (N,) [m] and the number of steps taken.
+        """
+        mujoco = import_mujoco()
+        m, d = self.robot.model, self.robot.data
+        servo, qadr, dadr = self._indices()
+        foot_body = m.body("foot").id
+        t, counts, n = plan.t, plan.counts, plan.t.size
         mujoco.mj_resetData(m, d)
-        d.qpos[:], d.qvel[:] = self._joint_state(p[0], v[0])
+        d.qpos[:], d.qvel[:] = self._joint_state(p0, v0)
         d.ctrl[:] = 0.0  # the force actuators stay at zero: the servos alone carry the leg
         rec = {k: np.empty((n, 3)) for k in ("p", "v", "a", "tau", "lengths", "ldot", "lddot")}
         gap = np.empty(n)
-        began = time.perf_counter()
         total = 0
         for cycle in range(self.settle_cycles + 1):
             record = cycle == self.settle_cycles
             for k in range(n):
-                g = sample_step[k]
-                d.ctrl[servo] = ctrl_q[g]
+                g = plan.sample_step[k]
+                d.ctrl[servo] = plan.ctrl[g]
                 d.xfrc_applied[foot_body, :3] = f[k]
                 if record:
                     mujoco.mj_forward(m, d)
@@ -272,22 +327,11 @@ class MujocoModel:
                 if k == n - 1:
                     break
                 for j in range(counts[k]):
-                    m.opt.timestep = steps_h[g + j]
-                    d.ctrl[servo] = ctrl_q[g + j]
+                    m.opt.timestep = plan.step_s[g + j]
+                    d.ctrl[servo] = plan.ctrl[g + j]
                     mujoco.mj_step(m, d)
                 total += counts[k]
-        if not np.isfinite(rec["tau"]).all():
-            raise SimulationError("MuJoCo simulation produced non-finite servo forces")
-        return SimulationResult(
-            t=t.copy(),
-            **rec,
-            target_lengths=lengths_q[sample_step],
-            loop_gap_m=gap,
-            timestep_s=float(steps_h.max()),
-            settle_cycles=self.settle_cycles,
-            steps=total,
-            wall_s=time.perf_counter() - began,
-        )
+        return rec, gap, total
 
     def inverse_dynamics(
         self,

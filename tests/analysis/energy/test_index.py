@@ -15,11 +15,11 @@ from leg_pin.analysis.energy import (
     LEG_COUNT,
     TrotSpec,
     abs_integral,
-    dynamics_function,
     leg_cycle,
     quadrature,
     trot_energy,
 )
+from leg_pin.dynamics import get_model
 from leg_pin.errors import TrotError
 from leg_pin.model.quadruped_description import LEG_NAMES
 from leg_pin.motion.gait import foot_trajectory, sample_times
@@ -36,12 +36,12 @@ SWEEP_CASES = {
 
 @pytest.fixture(scope="module")
 def hand():
-    return dynamics_function("hand")
+    return get_model("hand")
 
 
 @pytest.fixture(scope="module")
 def pinocchio():
-    return dynamics_function("pinocchio")
+    return get_model("pinocchio")
 
 
 # ------------------------------------------------------------------------------------- trot spec
@@ -110,7 +110,8 @@ def test_signed_energy_equals_minus_the_ground_work(direction, hand):
     f[:, 2] *= 1.0 + 0.3 * np.sin(7.0 * t)  # a varying vertical force does no work on a level path
     f[:, k] = np.where(traj.stance, horizontal_n, 0.0)
     traj = _with_ground_force(traj, f)
-    tau, ldot = hand(traj.p, traj.v, traj.a, traj.f_ground)
+    forces = hand.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
+    tau, ldot = forces.tau, forces.ldot
     signed = float((w @ (tau * ldot)).sum())
     # In stance the moving coordinate goes from +lambda/2 to -lambda/2: the ground force does -F lambda.
     ground_work = -horizontal_n * trot.step_m
@@ -148,7 +149,8 @@ def test_every_leg_contributes_the_same_integral(hand):
     gait = trot.gait()
     tt = s + sample_times(gait, 8001)
     traj = foot_trajectory(gait, tt)
-    tau, ldot = hand(traj.p, traj.v, traj.a, traj.f_ground)
+    forces = hand.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
+    tau, ldot = forces.tau, forces.ldot
     trapezoid = np.trapezoid(np.abs(tau * ldot), tt, axis=0)
     assert_close(trapezoid, base.energy_abs_J(), rtol=1e-5, what="window shifted by 0.37 T")
 

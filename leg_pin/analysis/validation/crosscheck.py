@@ -5,23 +5,23 @@ every level the paper's method produces: the velocity map GV, the generalised in
 kinetic and potential energies, the cylinder forces tau, and, in the forward direction, the
 foot acceleration that ``pin.constraintDynamics`` returns when driven by the *hand model's*
 forces. The paper's own check (theory against an ADAMS prototype) agreed within
--17.31 ... 17.74 N.
+-17.31 ... 17.74 N. Both models come from the registry; the comparison is :mod:`.compare`'s.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
-import numpy as np
-
-from ..dynamics import lagrangian
-from ..dynamics.lagrangian import HandDynamics
-from ..dynamics.pinocchio_model import InverseDynamicsResult, LegDynamics
-from ..model.loader import ClosedLoopLeg, load_leg
-from ..model.params import LegParameters, default_parameters
-from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
-from ..motion.trajectory_csv import write_csv
+from ...dynamics import get_model
+from ...dynamics.hand import HandDynamics
+from ...dynamics.pinocchio import InverseDynamicsResult, PinocchioModel
+from ...model.loader import ClosedLoopLeg
+from ...model.params import LegParameters
+from ...motion.gait import FootTrajectory, GaitSpec
+from ...motion.trajectory_csv import write_csv
+from .compare import QuantityCheck, check_quantity, compare_on_gait, foot_coordinate_checks
 from .fig4 import FigureWorker, force_case, plot_cylinder_forces
 
 #: Relative tolerance (to the largest |value| of the case) for every static quantity and tau.
@@ -38,35 +38,6 @@ DEFAULT_CASES = {
 }
 
 
-@dataclass(frozen=True)
-class QuantityCheck:
-    """Agreement of one quantity between the two models over one case.
-
-    Attributes:
-        quantity: Name (with its symbol).
-        unit: SI unit of the quantity.
-        max_abs: Largest |hand - pinocchio| over the case.
-        scale: Largest |pinocchio| over the case (the scale of the relative error).
-        tolerance_rel: Allowed max_abs / scale.
-    """
-
-    quantity: str
-    unit: str
-    max_abs: float
-    scale: float
-    tolerance_rel: float
-
-    @property
-    def max_rel(self) -> float:
-        """Largest difference relative to the case's scale."""
-        return self.max_abs / self.scale if self.scale > 0 else self.max_abs
-
-    @property
-    def passed(self) -> bool:
-        """Whether the difference is within tolerance."""
-        return bool(np.isfinite(self.max_abs) and self.max_rel <= self.tolerance_rel)
-
-
 @dataclass
 class CaseResult:
     """Both models along one gait, and their comparison.
@@ -74,8 +45,8 @@ class CaseResult:
     Attributes:
         name: Case name.
         trajectory: The foot trajectory.
-        hand: Hand model result (:class:`leg_pin.dynamics.lagrangian.HandDynamics`).
-        pinocchio: Pinocchio result (:class:`leg_pin.dynamics.pinocchio_model.InverseDynamicsResult`).
+        hand: Hand model result (:class:`leg_pin.dynamics.hand.HandDynamics`).
+        pinocchio: Pinocchio result (:class:`leg_pin.dynamics.pinocchio.InverseDynamicsResult`).
         checks: One :class:`QuantityCheck` per compared quantity.
     """
 
@@ -89,13 +60,6 @@ class CaseResult:
     def passed(self) -> bool:
         """Whether every quantity agrees within its tolerance."""
         return all(c.passed for c in self.checks)
-
-
-def _check(quantity: str, unit: str, hand: np.ndarray, pin_value: np.ndarray, tol: float) -> QuantityCheck:
-    hand, pin_value = np.asarray(hand, dtype=float), np.asarray(pin_value, dtype=float)
-    diff = np.abs(hand - pin_value)
-    max_abs = float(diff.max()) if np.isfinite(diff).all() else float("inf")
-    return QuantityCheck(quantity, unit, max_abs, float(np.abs(pin_value).max()), tol)
 
 
 def run_case(
@@ -117,42 +81,20 @@ def run_case(
     Raises:
         WorkspaceError: The gait leaves the workspace (when and where), before any computation.
     """
-    params = params or default_parameters()
-    leg = leg or load_leg()
-    traj = gait_trajectory(spec, samples)
-    check_workspace(traj, params)
-    p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
-    hand = lagrangian.inverse_dynamics(p, v, a, f, params)
-    dyn = LegDynamics(leg, params)
-    pin_result = dyn.inverse_dynamics(p, v, a, f)
-    z = pin_result.trajectory.z_map  # foot velocity -> qdot, (N, 15, 3)
-    gv_pin = z[:, leg.actuated_idx_v, :]
-    d_pin = np.swapaxes(z, -1, -2) @ dyn.mass_matrix(pin_result.q) @ z
-    forward = dyn.forward_dynamics(pin_result.q, pin_result.qdot, hand.tau, f)
+    hand_model = get_model("hand", params)
+    other = cast(PinocchioModel, get_model("pinocchio", params)) if leg is None else PinocchioModel(params, leg)
+    both = compare_on_gait(spec, samples, params, other=other, reference=hand_model)
+    traj = both.trajectory
+    hand, pin_result = both.reference.details, both.other.details
+    forward = other.dynamics.forward_dynamics(pin_result.q, pin_result.qdot, hand.tau, traj.f_ground)
     checks = [
-        _check("GV (l_dot = GV v)", "m/m", lagrangian.velocity_model(p, params).GV, gv_pin, TOLERANCE_REL),
-        _check("D (foot-coordinate inertia)", "kg", lagrangian.mass_matrix(p, params), d_pin, TOLERANCE_REL),
-        _check(
-            "T (kinetic energy)",
-            "J",
-            lagrangian.kinetic_energy(p, v, params),
-            dyn.kinetic_energy(pin_result.q, pin_result.qdot),
-            TOLERANCE_REL,
-        ),
-        _check(
-            "U (potential energy)",
-            "J",
-            lagrangian.potential_energy(p, params),
-            dyn.potential_energy(pin_result.q),
-            TOLERANCE_REL,
-        ),
-        _check("l_dot (cylinder rates)", "m/s", hand.ldot, pin_result.ldot, TOLERANCE_REL),
-        _check("tau (cylinder forces)", "N", hand.tau, pin_result.tau, TOLERANCE_REL),
-        _check(
+        *foot_coordinate_checks(hand_model, other, traj.p, traj.v, TOLERANCE_REL),
+        *both.checks(TOLERANCE_REL),
+        check_quantity(
             "foot accel. from constraintDynamics(tau_hand)",
             "m/s^2",
             forward.foot_acceleration,
-            a,
+            traj.a,
             FORWARD_TOLERANCE_REL,
         ),
     ]
@@ -178,7 +120,7 @@ def format_table(results: list[CaseResult]) -> str:
 
 
 def force_cases(results: list[CaseResult]) -> list[dict]:
-    """The Fig. 4 columns (:func:`leg_pin.analysis.fig4.force_case`) of the results."""
+    """The Fig. 4 columns (:func:`leg_pin.analysis.validation.fig4.force_case`) of the results."""
     cases = []
     for r in results:
         spec = r.trajectory.spec
@@ -196,7 +138,7 @@ def write_outputs(results: list[CaseResult], out_dir: Path, worker: FigureWorker
     Args:
         results: The compared cases.
         out_dir: Output folder (created).
-        worker: A running :class:`~leg_pin.analysis.fig4.FigureWorker` to draw the figure while the CSVs
+        worker: A running :class:`~leg_pin.analysis.validation.fig4.FigureWorker` to draw the figure while the CSVs
             are written; ``None`` draws it in this process.
     """
     out_dir = Path(out_dir)

@@ -1,7 +1,7 @@
 """The paper's ADAMS check redone with the MuJoCo virtual prototype.
 
 The paper compared its theoretical cylinder forces with an ADAMS virtual prototype and found them
-within -17.31 .. 17.74 N. Here the MuJoCo prototype (:mod:`leg_pin.dynamics.mujoco_model`: the
+within -17.31 .. 17.74 N. Here the MuJoCo prototype (:mod:`leg_pin.dynamics.mujoco`: the
 cylinders position-servoed along the gait, the stance load on the foot) plays ADAMS, and the
 hand-derived Lagrangian model plays the theory. The comparison leaves out 20 ms after each jump of
 the gait (lift-off, mid-swing, touchdown, mid-stance), where the gait's acceleration or load jumps
@@ -18,11 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..dynamics.base import CYLINDERS, DynamicsResult
-from ..dynamics.mujoco_model import MujocoModel, SimulationResult, path_error
-from ..dynamics.registry import get_model
-from ..model.params import LegParameters, default_parameters
-from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, gait_trajectory
+from ...dynamics.base import CYLINDERS, DynamicsModel, DynamicsResult
+from ...dynamics.mujoco import SimulationResult, path_error
+from ...dynamics.registry import get_model
+from ...model.params import LegParameters
+from ...motion.gait import FootTrajectory, GaitSpec
+from .compare import ModelComparison, compare_on_gait
 from .fig4 import force_case, plot_cylinder_forces
 
 #: The paper's ADAMS-vs-theory force difference range [N].
@@ -85,7 +86,7 @@ class VirtualPrototypeCheck:
     @property
     def max_force_difference_n(self) -> np.ndarray:
         """Per cylinder, largest |tau_MuJoCo - tau_hand| away from the jumps, (3,) [N]."""
-        return np.abs(self.mujoco.tau - self.hand.tau)[self.away].max(axis=0)
+        return ModelComparison(self.hand, self.mujoco).max_force_difference_n(self.away)
 
     @property
     def max_path_error_m(self) -> float:
@@ -108,7 +109,7 @@ def run_check(
     spec: GaitSpec,
     samples: int = 2001,
     params: LegParameters | None = None,
-    model: MujocoModel | None = None,
+    model: DynamicsModel | None = None,
 ) -> VirtualPrototypeCheck:
     """Simulate one gait in MuJoCo and compare its servo forces with the hand-derived model's.
 
@@ -123,18 +124,15 @@ def run_check(
         WorkspaceError: The gait leaves the workspace or the strokes.
         SimulationError: The simulation diverged.
     """
-    params = params or default_parameters()
-    traj = gait_trajectory(spec, samples)
-    check_workspace(traj, params)
-    model = model or MujocoModel(params)
-    mujoco = model.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t)
-    hand = get_model("hand", params).inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
-    return VirtualPrototypeCheck(name, spec, traj, mujoco, hand, away_from_jumps(traj.t, spec))
+    both = compare_on_gait(spec, samples, params, other=model or "mujoco")
+    return VirtualPrototypeCheck(
+        name, spec, both.trajectory, both.other, both.reference, away_from_jumps(both.trajectory.t, spec)
+    )
 
 
 def standard_checks(samples: int = 2001, params: LegParameters | None = None) -> list[VirtualPrototypeCheck]:
     """The validation gait and the straight gait (step 0.6 m, lift 0.15 m)."""
-    model = MujocoModel(params)
+    model = get_model("mujoco", params)
     return [
         run_check("validation", GaitSpec(), samples, params, model),
         run_check("straight", STRAIGHT_GAIT, samples, params, model),

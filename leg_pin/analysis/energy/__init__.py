@@ -1,0 +1,81 @@
+"""What the leg costs to run: the paper's energy index and the hydraulic view of the cylinder forces.
+
+* :mod:`.index`: the energy index eta = PE / (m g L1) of a trotting quadruped (paper eq. 107-108),
+  the ``energy`` command (:func:`trot_energy`, :func:`trot_energies`);
+* :mod:`.hydraulics`: chamber pressures, force margins, flow and the supply-energy index of the
+  cylinders (:class:`CylinderSpec`).
+
+The names of :mod:`.index` are re-exported here (``from leg_pin.analysis.energy import trot_energy``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from ..._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .hydraulics import CylinderSpec
+    from .index import (
+        CYLINDERS,
+        DEFAULT_NODES,
+        LEG_COUNT,
+        PERIOD_S,
+        STANCE_LEGS_TROT,
+        STANCE_LOAD_N,
+        EnergyError,
+        EnergyResult,
+        LegCycle,
+        PointFailure,
+        TrotSpec,
+        abs_integral,
+        batched_dynamics,
+        leg_cycle,
+        quadrature,
+        trot_energies,
+        trot_energy,
+    )
+
+_INDEX = (
+    "CYLINDERS",
+    "DEFAULT_NODES",
+    "LEG_COUNT",
+    "PERIOD_S",
+    "STANCE_LEGS_TROT",
+    "STANCE_LOAD_N",
+    "EnergyError",
+    "EnergyResult",
+    "LegCycle",
+    "PointFailure",
+    "TrotSpec",
+    "abs_integral",
+    "batched_dynamics",
+    "leg_cycle",
+    "quadrature",
+    "trot_energies",
+    "trot_energy",
+)
+#: Public name -> submodule that defines it.
+_EXPORTS = {"CylinderSpec": "hydraulics", **dict.fromkeys(_INDEX, "index")}
+
+__all__ = [
+    "CYLINDERS",
+    "DEFAULT_NODES",
+    "LEG_COUNT",
+    "PERIOD_S",
+    "STANCE_LEGS_TROT",
+    "STANCE_LOAD_N",
+    "CylinderSpec",
+    "EnergyError",
+    "EnergyResult",
+    "LegCycle",
+    "PointFailure",
+    "TrotSpec",
+    "abs_integral",
+    "batched_dynamics",
+    "leg_cycle",
+    "quadrature",
+    "trot_energies",
+    "trot_energy",
+]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

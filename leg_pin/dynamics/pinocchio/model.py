@@ -1,0 +1,105 @@
+"""The Pinocchio constrained model behind the one dynamics interface (registry name ``"pinocchio"``)."""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from ..._samples import sample_array
+from ...model.loader import ClosedLoopLeg, leg_from_parameters, load_leg
+from ...model.params import LegParameters, default_parameters
+from ..base import DynamicsResult
+from .leg_dynamics import LegDynamics
+
+__all__ = ["PinocchioModel"]
+
+
+class PinocchioModel:
+    """The Pinocchio constrained model behind the one dynamics interface (registry name ``"pinocchio"``).
+
+    It implements :class:`~leg_pin.dynamics.base.DynamicsModel` and
+    :class:`~leg_pin.dynamics.base.FootCoordinateModel`; ``dynamics`` is the
+    :class:`~leg_pin.dynamics.pinocchio.LegDynamics` behind it (joint trajectories, loop forces,
+    forward dynamics).
+
+    Args:
+        params: Leg parameters (``None``: the packaged ones and the packaged URDF; otherwise the
+            closed-loop model is built in memory from ``params``).
+        leg: An already loaded model to use instead (must match ``params``).
+    """
+
+    name = "pinocchio"
+
+    def __init__(self, params: LegParameters | None = None, leg: ClosedLoopLeg | None = None) -> None:
+        """Build the model (see the class docstring)."""
+        self.params = params or default_parameters()
+        if leg is None:
+            leg = load_leg() if params is None else leg_from_parameters(params)
+        self.dynamics = LegDynamics(leg, self.params)
+
+    @property
+    def leg(self) -> ClosedLoopLeg:
+        """The closed-loop Pinocchio model."""
+        return self.dynamics.leg
+
+    def inverse_dynamics(
+        self,
+        p: npt.ArrayLike,
+        v: npt.ArrayLike,
+        a: npt.ArrayLike,
+        f_ground: npt.ArrayLike | None = None,
+        *,
+        t: npt.ArrayLike | None = None,
+    ) -> DynamicsResult:
+        """Cylinder forces along a foot motion; see :meth:`~leg_pin.dynamics.pinocchio.LegDynamics.inverse_dynamics`.
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+            v: Foot velocities, (N, 3) [m/s].
+            a: Foot accelerations, (N, 3) [m/s^2].
+            f_ground: Force of the ground on the foot, (N, 3) [N] (``None``: zero).
+            t: Sample instants [s] (unused: the model is algebraic in p, v, a).
+
+        Returns:
+            The :class:`~leg_pin.dynamics.base.DynamicsResult`; ``details`` is the
+            :class:`~leg_pin.dynamics.pinocchio.results.InverseDynamicsResult`.
+        """
+        result = self.dynamics.inverse_dynamics(p, v, a, f_ground)
+        lddot = result.qddot[:, self.dynamics.idx_v]
+        return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, lddot, result)
+
+    def velocity_map(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """GV_pin = S Z, l_dot = GV v, (N, 3, 3) [m/m].
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+        """
+        return self.dynamics.velocity_map(p)
+
+    def foot_mass_matrix(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """D_pin = Z^T M Z, the mass matrix in foot coordinates, (N, 3, 3) [kg].
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+        """
+        return self.dynamics.foot_mass_matrix(p)
+
+    def kinetic_energy(self, p: npt.ArrayLike, v: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """T = 1/2 qdot^T M qdot with qdot = Z v (pin.computeKineticEnergy), (N,) [J].
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+            v: Foot velocities, (N, 3) [m/s].
+        """
+        z, q = self.dynamics.foot_maps(p)
+        v = sample_array(v, 3, "foot velocity v", q.shape[0])
+        return self.dynamics.kinetic_energy(q, (z @ v[:, :, None])[:, :, 0])
+
+    def potential_energy(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """U = g sum m_i z_Ci (pin.computePotentialEnergy), zero at the hip height, (N,) [J].
+
+        Args:
+            p: Foot positions, (N, 3) [m], hip frame.
+        """
+        _, q = self.dynamics.foot_maps(p)
+        return self.dynamics.potential_energy(q)
