@@ -88,7 +88,7 @@ def actuation_forces(
         SingularityError: A sample whose GV has a condition estimate above :data:`SINGULAR_CONDITION`
             (a cylinder at its dead point).
     """
-    gv = z_map[:, actuated_idx_v]  # l_dot = GV v
+    gv = z_map[:, np.asarray(actuated_idx_v, dtype=np.intp)]  # l_dot = GV v
     gv_inv = inverse_small(gv)
     check_singular(condition_estimate(gv, gv_inv), "the actuation map GV = d l / d p", foot_m, describe)
     return ((joint_force[:, None, :] @ z_map) @ gv_inv)[:, 0]  # (GV^-T Z^T b)^T = b^T Z GV^-1
