@@ -209,6 +209,38 @@ def simulate_validation(
     return {"simulate_validation_s": timing.wall_s, "simulate_validation_cpu_s": timing.cpu_s}
 
 
+def _time_models(
+    traj: FootTrajectory, params: LegParameters | None, repeats: int, clock: Clock, cpu_clock: Clock
+) -> tuple[Timing, Timing, Timing]:
+    """Best-of timings of the registry's hand and Pinocchio models along ``traj``, and of bare rnea calls.
+
+    Args:
+        traj: The foot trajectory (N samples).
+        params: Leg parameters of the models (``None``: the packaged leg and its files).
+        repeats: Repeats per timing (the best is kept).
+        clock: Wall clock [s].
+        cpu_clock: CPU clock [s].
+
+    Returns:
+        The hand model's, the Pinocchio model's and N bare ``pin.rnea`` calls' timings.
+    """
+    p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
+    hand_model = get_model("hand", params)
+    pin_model = cast(PinocchioModel, get_model("pinocchio", params))
+    hand_model.inverse_dynamics(p, v, a, f)  # warm-up (imports, caches)
+    result = pin_model.inverse_dynamics(p, v, a, f).details
+    hand = best_of(lambda: hand_model.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
+    pinocchio = best_of(lambda: pin_model.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
+    model, data = pin_model.leg.model, pin_model.leg.create_data()
+    q, qd, qdd = result.q, result.qdot, result.qddot
+
+    def bare_rnea() -> None:
+        for i in range(len(p)):
+            pin.rnea(model, data, q[i], qd[i], qdd[i])
+
+    return hand, pinocchio, best_of(bare_rnea, repeats, clock, cpu_clock)
+
+
 def run(
     samples: int = 2001,
     repeats: int = 7,
@@ -249,24 +281,7 @@ def run(
         the ``walk_*`` figures or ``walk_error``.
     """
     traj = gait_trajectory(GaitSpec(), samples)
-    p, v, a, f = traj.p, traj.v, traj.a, traj.f_ground
-    hand_model = get_model("hand", params)
-    pin_model = cast(PinocchioModel, get_model("pinocchio", params))
-    hand_model.inverse_dynamics(p, v, a, f)  # warm-up (imports, caches)
-    result = pin_model.inverse_dynamics(p, v, a, f).details
-    hand = best_of(lambda: hand_model.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
-    pinocchio = best_of(lambda: pin_model.inverse_dynamics(p, v, a, f), repeats, clock, cpu_clock)
-
-    leg = pin_model.leg
-    model, data = leg.model, leg.create_data()
-    q, qd, qdd = result.q, result.qdot, result.qddot
-
-    def bare_rnea() -> None:
-        for i in range(samples):
-            pin.rnea(model, data, q[i], qd[i], qdd[i])
-
-    rnea = best_of(bare_rnea, repeats, clock, cpu_clock)
-    out: dict[str, float | str] = dict(figures(samples, hand, pinocchio, rnea))
+    out: dict[str, float | str] = dict(figures(samples, *_time_models(traj, params, repeats, clock, cpu_clock)))
     if crosscheck:
         with tempfile.TemporaryDirectory(prefix="leg_pin_bench_") as tmp:
             argv = crosscheck_command(tmp)

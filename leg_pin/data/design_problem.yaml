@@ -52,7 +52,7 @@ constraints:
   workspace_grid: 11                 # stroke-cube samples per cylinder for the extent (coarse: a lower bound)
   min_hydraulic_margin: 0.0          # 1 - |tau| / supply force over the Fig. 5 set and the trots
 
-cylinder:                            # leg_pin.analysis.hydraulics
+cylinder:                            # leg_pin.analysis.energy.hydraulics
   bore_m: 0.032
   rod_m: 0.020
   supply_pa: 21000000.0  # 21 MPa

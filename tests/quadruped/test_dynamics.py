@@ -11,8 +11,7 @@ import pinocchio as pin
 import pytest
 from helpers import assert_close
 
-from leg_pin.analysis.energy import TrotSpec, quadrature, trot_energy
-from leg_pin.analysis.quadruped.trunk import trot_dynamics
+from leg_pin.analysis.energy import TrotSpec, quadrature
 from leg_pin.dynamics.pinocchio import LegDynamics
 from leg_pin.errors import LegPinError, TrotError, WorkspaceError
 from leg_pin.model.quadruped import quadruped_from_parameters
@@ -60,22 +59,6 @@ def test_fixed_trunk_reproduces_the_single_leg(dyn, single, trot):
         expected = single.inverse_dynamics(ref.p, ref.v, ref.a, ref.f_ground)
         assert_close(result.tau[:, k], expected.tau, rtol=1e-9, what=f"{leg} cylinder forces, trunk fixed")
         assert_close(result.ldot[:, k], expected.ldot, rtol=1e-9, what=f"{leg} cylinder rates, trunk fixed")
-
-
-@pytest.mark.parametrize("trot", [STRAIGHT, LATERAL], ids=["straight", "lateral"])
-def test_fixed_trunk_energy_index_equals_the_single_leg_analysis(dyn, trot):
-    quad = trot_dynamics(trot, dyn, "fixed", energy_samples=512, peak_samples=200)
-    ref = trot_energy(trot, model="pinocchio", samples=512)
-    assert_close(quad.eta, ref.eta, rtol=1e-6, what="eta, trunk fixed vs leg_pin.analysis.energy")
-    assert_close(quad.energy_abs_J, ref.energy_abs_J, rtol=1e-6, what="PE")
-    for k, leg in enumerate(LEG_NAMES):  # mirrored legs too (see the lateral test below for why)
-        assert_close(quad.leg_abs_J[k], ref.leg_abs_J, rtol=1e-6, what=f"{leg} energy per cylinder")
-
-
-def test_peak_forces_are_the_trot_analysis_peaks(dyn):
-    """The robot-level peak search (for the MuJoCo trot) finds the analysis' peaks on the same instants."""
-    quad = trot_dynamics(STRAIGHT, dyn, "moving", energy_samples=64, peak_samples=40)
-    assert_close(peak_forces(STRAIGHT, dyn, "moving", 40), quad.peak_tau_n, rtol=1e-12, what="peak |tau| per leg")
 
 
 def test_mirrored_leg_in_lateral_walking_is_the_left_leg_run_backwards(dyn, single):
@@ -244,7 +227,7 @@ def test_bad_input(dyn):
     with pytest.raises(TrotError, match=r"walking period T \(period_s\) must be finite"):
         TrotSpec("straight", 0.3, 0.1, period_s=float("inf"))
     with pytest.raises(WorkspaceError, match=r"^lf leg: gait trajectory leaves the workspace"):
-        trot_dynamics(TrotSpec("straight", 2.0, 0.1), dyn, energy_samples=64, peak_samples=20)
+        peak_forces(TrotSpec("straight", 2.0, 0.1), dyn, peak_samples=20)
     params = load_quadruped_parameters()
     crowded = dataclasses.replace(params, hip_x=0.15)
     with pytest.raises(ClearanceError, match=r"hips at \(\+-0.15, \+-0.25, 0\) m: lf leg_frame and lh leg_frame"):

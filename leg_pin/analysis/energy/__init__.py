@@ -2,6 +2,8 @@
 
 * :mod:`.index`: the energy index eta = PE / (m g L1) of a trotting quadruped (paper eq. 107-108),
   the ``energy`` command (:func:`trot_energy`, :func:`trot_energies`);
+* :mod:`.batch`: many trajectories through one model, failures reported per trajectory
+  (:func:`batched_dynamics`, :class:`PointFailure`), for the sweeps;
 * :mod:`.hydraulics`: chamber pressures, force margins, flow and the supply-energy index of the
   cylinders (:class:`CylinderSpec`).
 
@@ -15,6 +17,7 @@ from typing import TYPE_CHECKING
 from ..._lazy import lazy_exports
 
 if TYPE_CHECKING:
+    from .batch import PointFailure, batched_dynamics
     from .hydraulics import CylinderSpec
     from .index import (
         CYLINDERS,
@@ -26,10 +29,8 @@ if TYPE_CHECKING:
         EnergyError,
         EnergyResult,
         LegCycle,
-        PointFailure,
         TrotSpec,
         abs_integral,
-        batched_dynamics,
         leg_cycle,
         quadrature,
         trot_energies,
@@ -46,17 +47,20 @@ _INDEX = (
     "EnergyError",
     "EnergyResult",
     "LegCycle",
-    "PointFailure",
     "TrotSpec",
     "abs_integral",
-    "batched_dynamics",
     "leg_cycle",
     "quadrature",
     "trot_energies",
     "trot_energy",
 )
 #: Public name -> submodule that defines it.
-_EXPORTS = {"CylinderSpec": "hydraulics", **dict.fromkeys(_INDEX, "index")}
+_EXPORTS = {
+    "CylinderSpec": "hydraulics",
+    "PointFailure": "batch",
+    "batched_dynamics": "batch",
+    **dict.fromkeys(_INDEX, "index"),
+}
 
 __all__ = [
     "CYLINDERS",

@@ -52,24 +52,17 @@ import numpy as np
 
 from ...dynamics.base import DynamicsModel
 from ...dynamics.registry import get_model
-from ...errors import EnergyError, LegPinError, SingularityError, WorkspaceError
+from ...errors import EnergyError
 from ...model.kinematics import CYLINDERS
 from ...model.params import LegParameters
 from ...model.quadruped_description import LEG_NAMES
 from ...motion.gait import FootTrajectory, check_workspace, foot_trajectory
 from ...motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
 from ...motion.trot import PERIOD_S, STANCE_LEGS_TROT, STANCE_LOAD_N, TrotSpec
+from .batch import PointFailure, batched_dynamics, foot_forces
 
 #: Number of legs of the robot (paper eq. 108 sums over i = 1..4).
 LEG_COUNT = len(LEG_NAMES)
-
-
-def _forces(
-    dynamics: DynamicsModel, p: np.ndarray, v: np.ndarray, a: np.ndarray, f_ground: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Cylinder forces [N] and rates [m/s], each (N, 3), of a registry model along foot samples."""
-    result = dynamics.inverse_dynamics(p, v, a, f_ground)
-    return np.asarray(result.tau), np.asarray(result.ldot)
 
 
 @dataclass(frozen=True)
@@ -222,7 +215,7 @@ def leg_cycle(
     traj = foot_trajectory(spec, t + float(phase_s))
     check_workspace(traj, params)
     dynamics = dynamics or get_model(model, params)
-    tau, ldot = _forces(dynamics, traj.p, traj.v, traj.a, traj.f_ground)
+    tau, ldot = foot_forces(dynamics, traj.p, traj.v, traj.a, traj.f_ground)
     return LegCycle(traj=traj, weights=w, tau=tau, ldot=ldot)
 
 
@@ -263,96 +256,6 @@ def trot_energy(
     """
     cycle = leg_cycle(trot, params, model, samples, dynamics)
     return _result(trot, cycle, model, samples, signed)
-
-
-@dataclass(frozen=True)
-class PointFailure:
-    """A sweep point that could not be evaluated.
-
-    Attributes:
-        index: Position of the point in the sweep.
-        reason: "workspace" or "singular".
-        message: The error's message (which sample, when, where, which limit).
-        time_s: Instant of the first bad sample [s] (None if unknown).
-        foot_m: Foot point of the first bad sample [m] (None if unknown).
-    """
-
-    index: int
-    reason: str
-    message: str
-    time_s: float | None = None
-    foot_m: tuple[float, float, float] | None = None
-
-    @staticmethod
-    def from_error(index: int, exc: LegPinError) -> PointFailure:
-        """Record why the sweep point ``index`` failed.
-
-        Args:
-            index: Position of the point in the sweep.
-            exc: The error the point raised (a :class:`SingularityError` or a workspace error that may
-                carry ``time_s`` [s] and ``foot_m`` [m] of its first bad sample).
-
-        Returns:
-            The :class:`PointFailure` with the error's one-line message.
-        """
-        reason = "singular" if isinstance(exc, SingularityError) else "workspace"
-        foot = getattr(exc, "foot_m", None)
-        foot_m = None
-        if foot is not None:
-            x, y, z = (float(c) for c in foot)
-            foot_m = (x, y, z)
-        return PointFailure(
-            index=index,
-            reason=reason,
-            message=" ".join(str(exc).split()),
-            time_s=getattr(exc, "time_s", None),
-            foot_m=foot_m,
-        )
-
-
-def batched_dynamics(
-    trajectories: Sequence[FootTrajectory], params: LegParameters | None, dynamics: DynamicsModel
-) -> list[tuple[np.ndarray, np.ndarray] | PointFailure]:
-    """Forces and rates of many trajectories in one dynamics call, failures reported per trajectory.
-
-    Each trajectory is first checked against the workspace; the valid ones are concatenated and
-    evaluated in a single call. If that call meets a singular sample, the valid trajectories are
-    evaluated one by one so that only the offending ones are reported.
-
-    Args:
-        trajectories: Foot trajectories (hip frame).
-        params: Leg parameters (default: the packaged ones).
-        dynamics: A model of the registry (``get_model(model, params)``).
-
-    Returns:
-        Per trajectory, (tau, ldot) each (N_k, 3), or a :class:`PointFailure`.
-    """
-    out: list = [None] * len(trajectories)
-    valid = []
-    for k, traj in enumerate(trajectories):
-        try:
-            check_workspace(traj, params)
-        except WorkspaceError as exc:
-            out[k] = PointFailure.from_error(k, exc)
-            continue
-        valid.append(k)
-    if not valid:
-        return out
-    cat = [np.concatenate([getattr(trajectories[k], name) for k in valid]) for name in ("p", "v", "a", "f_ground")]
-    try:
-        tau, ldot = _forces(dynamics, *cat)
-    except SingularityError:
-        for k in valid:
-            traj = trajectories[k]
-            try:
-                out[k] = _forces(dynamics, traj.p, traj.v, traj.a, traj.f_ground)
-            except SingularityError as exc:
-                out[k] = PointFailure.from_error(k, exc)
-        return out
-    bounds = np.cumsum([0] + [len(trajectories[k]) for k in valid])
-    for k, lo, hi in zip(valid, bounds[:-1], bounds[1:], strict=True):
-        out[k] = (tau[lo:hi], ldot[lo:hi])
-    return out
 
 
 def trot_energies(
@@ -396,10 +299,8 @@ __all__ = [
     "EnergyError",
     "EnergyResult",
     "LegCycle",
-    "PointFailure",
     "TrotSpec",
     "abs_integral",
-    "batched_dynamics",
     "leg_cycle",
     "quadrature",
     "trot_energies",

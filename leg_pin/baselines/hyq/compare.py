@@ -27,7 +27,7 @@ from .gait import (
 )
 from .leg import HyQLeg, load_hyq_leg
 
-#: Names of the hybrid leg's actuators, in the order of ``leg_pin.dynamics.lagrangian`` (upper AB, lower CD, swing KN).
+#: Names of the hybrid leg's actuators, in the order of ``leg_pin.dynamics.CYLINDERS`` (upper AB, lower CD, swing KN).
 ACTUATORS_HYBRID = ("cylinder_upper", "cylinder_lower", "cylinder_swing")
 
 
