@@ -83,7 +83,7 @@ class SimulationResult:
     wall_s: float
 
 
-def path_error(result: SimulationResult, p: np.ndarray) -> np.ndarray:
+def path_error(result: SimulationResult, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Distance between the simulated and the commanded foot position at each sample, (N,) [m]."""
     return np.linalg.norm(result.p - np.asarray(p, dtype=float), axis=1)
 
@@ -97,7 +97,7 @@ def _hermite(t: np.ndarray, p: np.ndarray, v: np.ndarray, tq: np.ndarray) -> np.
     return h00 * p[k] + h10 * h * v[k] + h01 * p[k + 1] + h11 * h * v[k + 1]
 
 
-def _as_samples(name: str, value, n: int) -> np.ndarray:
+def _as_samples(name: str, value: npt.ArrayLike, n: int) -> npt.NDArray[np.float64]:
     """A finite (n, 3) sample array (see :func:`leg_pin._samples.sample_array`), else a model error."""
     return sample_array(value, 3, name, n, error=DynamicsModelError)
 
@@ -150,7 +150,7 @@ class MujocoModel:
         self.robot: MujocoRobot = mujoco_from_parameters(self.params)
 
     # ------------------------------------------------------------------ set-up
-    def _indices(self):
+    def _indices(self) -> tuple[npt.NDArray[np.int_], npt.NDArray[np.int_], npt.NDArray[np.int_]]:
         m = self.robot.model
         servo = np.array([m.actuator(f"{name}_servo").id for name in ACTUATED_JOINTS])
         qadr = np.array([m.joint(name).qposadr[0] for name in ACTUATED_JOINTS])
