@@ -36,6 +36,9 @@ class PinocchioModel:
         if leg is None:
             leg = load_leg() if params is None else leg_from_parameters(params)
         self.dynamics = LegDynamics(leg, self.params)
+        #: The foot maps (Z, q) of the last foot points asked for, keyed by their bytes: the four
+        #: foot-coordinate methods on the same samples (as the crosscheck calls them) share one pass.
+        self._last_foot_maps: tuple[bytes, npt.NDArray[np.float64], npt.NDArray[np.float64]] | None = None
 
     @property
     def leg(self) -> ClosedLoopLeg:
@@ -68,13 +71,21 @@ class PinocchioModel:
         lddot = result.qddot[:, self.dynamics.idx_v]
         return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, lddot, result)
 
+    def _foot_maps(self, p: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """Z (N, 15, 3) and q (N, 15) at foot points p (N, 3) [m] (never handed out: callers get new arrays)."""
+        p = sample_array(p, 3, "foot position p")
+        key = p.tobytes()
+        if self._last_foot_maps is None or self._last_foot_maps[0] != key:
+            self._last_foot_maps = (key, *self.dynamics.foot_maps(p))
+        return self._last_foot_maps[1], self._last_foot_maps[2]
+
     def velocity_map(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """GV_pin = S Z, l_dot = GV v, (N, 3, 3) [m/m].
 
         Args:
             p: Foot positions, (N, 3) [m], hip frame.
         """
-        return self.dynamics.velocity_map(p)
+        return self._foot_maps(p)[0][:, self.dynamics.idx_v]
 
     def foot_mass_matrix(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """D_pin = Z^T M Z, the mass matrix in foot coordinates, (N, 3, 3) [kg].
@@ -82,7 +93,8 @@ class PinocchioModel:
         Args:
             p: Foot positions, (N, 3) [m], hip frame.
         """
-        return self.dynamics.foot_mass_matrix(p)
+        z, q = self._foot_maps(p)
+        return np.swapaxes(z, -1, -2) @ self.dynamics.mass_matrix(q) @ z
 
     def kinetic_energy(self, p: npt.ArrayLike, v: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """T = 1/2 qdot^T M qdot with qdot = Z v (pin.computeKineticEnergy), (N,) [J].
@@ -91,7 +103,7 @@ class PinocchioModel:
             p: Foot positions, (N, 3) [m], hip frame.
             v: Foot velocities, (N, 3) [m/s].
         """
-        z, q = self.dynamics.foot_maps(p)
+        z, q = self._foot_maps(p)
         v = sample_array(v, 3, "foot velocity v", q.shape[0])
         return self.dynamics.kinetic_energy(q, (z @ v[:, :, None])[:, :, 0])
 
@@ -101,5 +113,4 @@ class PinocchioModel:
         Args:
             p: Foot positions, (N, 3) [m], hip frame.
         """
-        _, q = self.dynamics.foot_maps(p)
-        return self.dynamics.potential_energy(q)
+        return self.dynamics.potential_energy(self._foot_maps(p)[1])
