@@ -78,7 +78,7 @@ Dynamics
     [S^T, J_sel^T] is square and regular away from singularities, so tau and the 12 in-plane loop
     forces are unique; the six plane-normal components of lam multiply zero rows of J_c and are
     undetermined (returned as 0). Projecting on Z (J_c Z = 0): ``GV^T tau = Z^T b`` with
-    ``GV = S Z`` (l_dot = GV v), so ``tau = GV^-T Z^T b``; the loop forces solve
+    ``GV = S Z`` (l_dot = GV v), so ``tau = GV^-T Z^T b`` (:func:`actuation_forces`); the loop forces solve
     ``A^T [lam_sel; 0] = b - S^T tau``. tau > 0 pushes the cylinder apart (it is the generalised
     force on the prismatic coordinate = cylinder length). lam_k is the force on the body of the
     loop's first frame from the body of its second frame, leg-frame axes [N].
