@@ -1,5 +1,6 @@
-"""Hand-derived explicit velocity model and Lagrangian dynamics of the leg (paper eq. 11-104).
+"""Hand-derived Lagrangian dynamics of the leg (paper eq. 87-104) on its explicit velocity model.
 
+The velocity model itself (GV, G_i, GC_i, eq. 31-86) is :mod:`leg_pin.dynamics.hand.velocity`.
 Generalised coordinates are the foot point p = I in the hip frame (paper section 2). Every
 Jacobian is a closed-form expression of the configuration (see :mod:`leg_pin.dynamics.hand._mechanism`
 for the derivation); no finite differences or automatic differentiation are used.
