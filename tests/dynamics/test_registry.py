@@ -143,8 +143,9 @@ def test_looking_up_the_hand_model_does_not_import_pinocchio():
         "from leg_pin.dynamics import get_model\n"
         "model = get_model('hand')\n"
         "r = model.inverse_dynamics(np.array([[0.0, 0.0, -0.8]]), np.zeros((1, 3)), np.zeros((1, 3)))\n"
+        "model.velocity_map(np.array([[0.0, 0.0, -0.8]]))\n"
         "assert np.isfinite(r.tau).all()\n"
-        "print('pinocchio' in sys.modules)\n"
+        "print('pinocchio' in sys.modules, 'mujoco' in sys.modules)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "False", out.stdout + out.stderr
+    assert out.stdout.strip() == "False False", out.stdout + out.stderr
