@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..dynamics.mujoco_model import MAX_LOOP_GAP_M
+from ..dynamics.mujoco import MAX_LOOP_GAP_M
 from ..errors import SimulationError
 from ..loaders.mujoco import MujocoRobot, geom_contact_forces
 from ..model.description import ACTUATED_JOINTS

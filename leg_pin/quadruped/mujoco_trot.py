@@ -31,7 +31,7 @@ from ..model.quadruped_description import (
 )
 from ..motion.trot import TrotSpec
 from ._mujoco_robot import SAMPLE_S, MujocoQuadruped, check_span
-from .dynamics import QuadrupedDynamics, trot_dynamics
+from .dynamics import QuadrupedDynamics, peak_forces
 from .mujoco_stand import MAX_SETTLE_S
 from .trot import TrotMotion, trot_motion
 
@@ -238,7 +238,7 @@ def simulate_trot(
     wall = time.perf_counter() - began
     samples = np.arange(n) * per_sample
     stance = np.stack([motion.feet[leg].stance[samples] for leg in LEG_NAMES], axis=1)
-    peaks = trot_dynamics(trot, QuadrupedDynamics(quadruped_from_parameters(params))).peak_tau_n
+    peaks = peak_forces(trot, QuadrupedDynamics(quadruped_from_parameters(params)))
     return TrotResult(
         trot=trot,
         t=np.arange(n) * SAMPLE_S,

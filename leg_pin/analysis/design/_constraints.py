@@ -16,7 +16,7 @@ import numpy.typing as npt
 
 from ...model.kinematics import LegPose, forward_kinematics, frame_points_in_plane, inverse_kinematics, within_limits
 from ...model.params import LegParameters
-from ..hydraulics import CylinderSpec, force_margin
+from ..energy.hydraulics import CylinderSpec, force_margin
 from .problem import Constraints
 
 #: The cylinders in the order of tau's columns.

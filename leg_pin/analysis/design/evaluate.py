@@ -37,7 +37,7 @@ one scale unit"; :data:`~leg_pin.analysis.design.problem.CONSTRAINT_NAMES`):
   ``workspace_grid``^3 stroke-cube grid (a lower bound of the true extent) against the paper's
   1000 mm along X and 450 mm of height: G = (required - extent) / required.
 * ``hydraulic_margin``: the supply can deliver every force of the gait set and the trots:
-  G = min_hydraulic_margin - (smallest force margin of :func:`leg_pin.analysis.hydraulics.force_margin`).
+  G = min_hydraulic_margin - (smallest force margin of :func:`leg_pin.analysis.energy.hydraulics.force_margin`).
 
 Samples outside the workspace or at a dead point cannot be given forces; the objectives are then
 taken over the samples that can (and the design is infeasible). If no sample can, or a trot is

@@ -16,8 +16,9 @@ from ...model.description import BARREL_RADIUS_M
 from ...model.quadruped_description import LEG_NAMES
 from ...motion.trot import TrotSpec
 from ...quadruped.clearance import LEG_GAP_M, leg_clearance
-from ...quadruped.dynamics import CYLINDERS, QuadrupedDynamics, TrotDynamics, TrunkComparison, relative_change
+from ...quadruped.dynamics import CYLINDERS, QuadrupedDynamics
 from ...quadruped.trot import trot_motion
+from .trunk import TrotDynamics, TrunkComparison, relative_change
 
 
 def pct(value: float) -> str:

@@ -21,8 +21,9 @@ from ...model.quadruped import ClosedLoopQuadruped
 from ...model.quadruped_description import QuadrupedParameters
 from ...motion.quadrature import DEFAULT_NODES
 from ...motion.trot import TrotSpec
-from ...quadruped.dynamics import PEAK_SAMPLES, QuadrupedDynamics, TrunkComparison, compare_trunk_motion
+from ...quadruped.dynamics import PEAK_SAMPLES, QuadrupedDynamics
 from ._sections import case, clearance_markdown, main_case_markdown, summary_dict, sweep_markdown
+from .trunk import TrunkComparison, compare_trunk_motion
 
 REPORT_NAME = "quadruped_report.md"
 SUMMARY_NAME = "quadruped_summary.json"

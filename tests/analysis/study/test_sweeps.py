@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from helpers import assert_close
 
-from leg_pin.analysis.energy import PointFailure, dynamics_function
+from leg_pin.analysis.energy import PointFailure
 from leg_pin.analysis.study import energy_sweeps, model_crosscheck, peak_sweeps, run_study
 from leg_pin.analysis.study.sweeps import convergence_nodes, lever_feet, node_convergence, static_levers
 from leg_pin.analysis.study.tables import failure_lines
@@ -19,7 +19,7 @@ from leg_pin.motion.quadrature import MAX_NODES
 
 def test_out_of_workspace_points_are_reported_per_point_and_the_sweep_completes(params, small):
     settings = replace(small, fig6a_steps_m=(0.3, 1.6, 0.6), fig7a_steps_m=(0.05, 0.6, 0.10))
-    sweeps = energy_sweeps(params, settings, dynamics_function("hand", params))
+    sweeps = energy_sweeps(params, settings, get_model("hand", params))
     # 1.6 m straight: beyond the leg's reach 4 l; 0.6 m lateral: hip roll beyond its 15 deg limit.
     for name, bad_index, limit in (("6a", 1, "< 4 l = 1.04 m"), ("7a", 1, "violates phi >= phi_min = -15 deg")):
         points = sweeps[name].points
@@ -38,8 +38,8 @@ def test_out_of_workspace_points_are_reported_per_point_and_the_sweep_completes(
 
 def test_sweeps_agree_between_hand_and_pinocchio_models(params, small):
     settings = replace(small, fig6a_steps_m=(0.5,), fig6b_lifts_m=(0.2,), fig7a_steps_m=(0.15,), fig7b_lifts_m=(0.15,))
-    hand = energy_sweeps(params, settings, dynamics_function("hand", params))
-    pin = energy_sweeps(params, settings, dynamics_function("pinocchio", params), per_point=True)
+    hand = energy_sweeps(params, settings, get_model("hand", params))
+    pin = energy_sweeps(params, settings, get_model("pinocchio", params), per_point=True)
     for name in ("6a", "6b", "7a", "7b"):
         (a,), (b,) = hand[name].points, pin[name].points
         assert_close(b.eta_abs, a.eta_abs, rtol=1e-6, what=f"eta {name}")
@@ -62,7 +62,7 @@ def test_lift_height_only_changes_the_swing_phase(baseline, small):
 
 
 def test_peak_points_are_consistent_with_the_samples(params, small):
-    dyn = dynamics_function("hand", params)
+    dyn = get_model("hand", params)
     sweeps = peak_sweeps(params, replace(small, fig5_straight_steps_m=(0.5,), fig5_lateral_steps_m=(0.2,)), dyn)
     for name in ("fig5_straight", "fig5_lateral"):
         (point,) = sweeps[name].points
@@ -101,7 +101,7 @@ def test_convergence_nodes_double_within_the_limit_or_halve(nodes, expected):
 
 
 def test_node_convergence_is_the_largest_relative_change(baseline, params, small):
-    fine = energy_sweeps(params, small, dynamics_function("hand", params), samples=2 * small.energy_samples)
+    fine = energy_sweeps(params, small, get_model("hand", params), samples=2 * small.energy_samples)
     conv = node_convergence(baseline.energy_sweeps, fine)
     assert set(conv) == set(baseline.energy_sweeps)
     for name, value in conv.items():

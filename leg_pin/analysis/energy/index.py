@@ -23,7 +23,7 @@ Trot bookkeeping (the paper gives only "walking period 1 s"):
   diagonal pairs half a period apart. The power of every leg is then the same T-periodic
   function of time, shifted by 0 or T/2, and the integral of a T-periodic function over any
   window of length T is the same. So each leg contributes the same integral and PE is 4 times
-  the integral of one leg over [0, T] (``tests/analysis/test_energy.py`` checks this by evaluating the
+  the integral of one leg over [0, T] (``tests/analysis/energy/test_index.py`` checks this by evaluating the
   legs at phase-shifted instants). A real robot's right legs are mirror images of the left
   ones; in lateral walking they would run the mirrored path, which this index does not model.
 * By default the integrand is |tau ldot| per cylinder: a valve-controlled hydraulic cylinder
@@ -45,51 +45,24 @@ kink's panel from O(h^2) to O(h^3). ``samples`` = 8 x panels per segment
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..dynamics.registry import get_model
-from ..errors import EnergyError, LegPinError, SingularityError, WorkspaceError
-from ..model.kinematics import CYLINDERS
-from ..model.params import LegParameters
-from ..model.quadruped_description import LEG_NAMES
-from ..motion.gait import FootTrajectory, check_workspace, foot_trajectory
-from ..motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
-from ..motion.trot import PERIOD_S, STANCE_LEGS_TROT, STANCE_LOAD_N, TrotSpec
+from ...dynamics.base import DynamicsModel
+from ...dynamics.registry import get_model
+from ...errors import EnergyError
+from ...model.kinematics import CYLINDERS
+from ...model.params import LegParameters
+from ...model.quadruped_description import LEG_NAMES
+from ...motion.gait import FootTrajectory, check_workspace, foot_trajectory
+from ...motion.quadrature import DEFAULT_NODES, abs_integral, quadrature
+from ...motion.trot import PERIOD_S, STANCE_LEGS_TROT, STANCE_LOAD_N, TrotSpec
+from .batch import PointFailure, batched_dynamics, foot_forces
 
 #: Number of legs of the robot (paper eq. 108 sums over i = 1..4).
 LEG_COUNT = len(LEG_NAMES)
-
-
-#: A dynamics function: (p, v, a, f_ground), each (N, 3) in SI units -> (tau [N], ldot [m/s]), each (N, 3).
-DynamicsFunction = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
-
-
-def dynamics_function(model: str = "hand", params: LegParameters | None = None) -> DynamicsFunction:
-    """The cylinder forces and rates along foot samples, with a model of the registry.
-
-    Args:
-        model: A registered dynamics model (:func:`leg_pin.dynamics.available_models`): "hand"
-            (hand-derived Lagrangian model) or "pinocchio" (constrained inverse dynamics; the
-            packaged URDF for the default parameters, else the model built in memory from
-            ``params``).
-        params: Leg parameters (default: the packaged ones).
-
-    Returns:
-        f(p, v, a, f_ground) -> (tau [N], ldot [m/s]), all arrays (N, 3).
-
-    Raises:
-        DynamicsModelError: Unknown model name.
-    """
-    dynamics = get_model(model, params)
-
-    def run(p, v, a, f_ground):
-        result = dynamics.inverse_dynamics(p, v, a, f_ground)
-        return np.asarray(result.tau), np.asarray(result.ldot)
-
-    return run
 
 
 @dataclass(frozen=True)
@@ -219,7 +192,7 @@ def leg_cycle(
     params: LegParameters | None = None,
     model: str = "hand",
     samples: int = DEFAULT_NODES,
-    dynamics: DynamicsFunction | None = None,
+    dynamics: DynamicsModel | None = None,
     phase_s: float = 0.0,
 ) -> LegCycle:
     """One leg's forces and rates at the quadrature nodes, optionally phase-shifted.
@@ -229,7 +202,8 @@ def leg_cycle(
         params: Leg parameters (default: the packaged ones).
         model: Dynamics model, used when ``dynamics`` is None.
         samples: Quadrature nodes per period (multiple of 8).
-        dynamics: A :func:`dynamics_function` to reuse (e.g. one Pinocchio model for a sweep).
+        dynamics: A model of the registry to reuse (``get_model(model, params)``, e.g. one Pinocchio
+            model for a sweep).
         phase_s: Time shift of this leg's cycle [s]: the leg is evaluated at t + phase_s (a
             diagonal pair half a period later uses phase_s = T/2).
 
@@ -240,8 +214,8 @@ def leg_cycle(
     t, w = quadrature(spec, samples)
     traj = foot_trajectory(spec, t + float(phase_s))
     check_workspace(traj, params)
-    dynamics = dynamics or dynamics_function(model, params)
-    tau, ldot = dynamics(traj.p, traj.v, traj.a, traj.f_ground)
+    dynamics = dynamics or get_model(model, params)
+    tau, ldot = foot_forces(dynamics, traj.p, traj.v, traj.a, traj.f_ground)
     return LegCycle(traj=traj, weights=w, tau=tau, ldot=ldot)
 
 
@@ -264,7 +238,7 @@ def trot_energy(
     model: str = "hand",
     samples: int = DEFAULT_NODES,
     signed: bool = False,
-    dynamics: DynamicsFunction | None = None,
+    dynamics: DynamicsModel | None = None,
 ) -> EnergyResult:
     """Energy index eta = PE / (m g L1) of one trot (eq. 107-108).
 
@@ -274,7 +248,7 @@ def trot_energy(
         model: "hand" or "pinocchio" (ignored if ``dynamics`` is given).
         samples: Quadrature nodes per period (multiple of 8).
         signed: Integrate tau ldot instead of |tau ldot|.
-        dynamics: A :func:`dynamics_function` to reuse.
+        dynamics: A model of the registry to reuse (``get_model(model, params)``).
 
     Raises:
         WorkspaceError: The foot path leaves the workspace.
@@ -284,103 +258,13 @@ def trot_energy(
     return _result(trot, cycle, model, samples, signed)
 
 
-@dataclass(frozen=True)
-class PointFailure:
-    """A sweep point that could not be evaluated.
-
-    Attributes:
-        index: Position of the point in the sweep.
-        reason: "workspace" or "singular".
-        message: The error's message (which sample, when, where, which limit).
-        time_s: Instant of the first bad sample [s] (None if unknown).
-        foot_m: Foot point of the first bad sample [m] (None if unknown).
-    """
-
-    index: int
-    reason: str
-    message: str
-    time_s: float | None = None
-    foot_m: tuple[float, float, float] | None = None
-
-    @staticmethod
-    def from_error(index: int, exc: LegPinError) -> PointFailure:
-        """Record why the sweep point ``index`` failed.
-
-        Args:
-            index: Position of the point in the sweep.
-            exc: The error the point raised (a :class:`SingularityError` or a workspace error that may
-                carry ``time_s`` [s] and ``foot_m`` [m] of its first bad sample).
-
-        Returns:
-            The :class:`PointFailure` with the error's one-line message.
-        """
-        reason = "singular" if isinstance(exc, SingularityError) else "workspace"
-        foot = getattr(exc, "foot_m", None)
-        foot_m = None
-        if foot is not None:
-            x, y, z = (float(c) for c in foot)
-            foot_m = (x, y, z)
-        return PointFailure(
-            index=index,
-            reason=reason,
-            message=" ".join(str(exc).split()),
-            time_s=getattr(exc, "time_s", None),
-            foot_m=foot_m,
-        )
-
-
-def batched_dynamics(
-    trajectories: Sequence[FootTrajectory], params: LegParameters | None, dynamics: DynamicsFunction
-) -> list[tuple[np.ndarray, np.ndarray] | PointFailure]:
-    """Forces and rates of many trajectories in one dynamics call, failures reported per trajectory.
-
-    Each trajectory is first checked against the workspace; the valid ones are concatenated and
-    evaluated in a single call. If that call meets a singular sample, the valid trajectories are
-    evaluated one by one so that only the offending ones are reported.
-
-    Args:
-        trajectories: Foot trajectories (hip frame).
-        params: Leg parameters (default: the packaged ones).
-        dynamics: A :func:`dynamics_function`.
-
-    Returns:
-        Per trajectory, (tau, ldot) each (N_k, 3), or a :class:`PointFailure`.
-    """
-    out: list = [None] * len(trajectories)
-    valid = []
-    for k, traj in enumerate(trajectories):
-        try:
-            check_workspace(traj, params)
-        except WorkspaceError as exc:
-            out[k] = PointFailure.from_error(k, exc)
-            continue
-        valid.append(k)
-    if not valid:
-        return out
-    cat = [np.concatenate([getattr(trajectories[k], name) for k in valid]) for name in ("p", "v", "a", "f_ground")]
-    try:
-        tau, ldot = dynamics(*cat)
-    except SingularityError:
-        for k in valid:
-            traj = trajectories[k]
-            try:
-                out[k] = dynamics(traj.p, traj.v, traj.a, traj.f_ground)
-            except SingularityError as exc:
-                out[k] = PointFailure.from_error(k, exc)
-        return out
-    bounds = np.cumsum([0] + [len(trajectories[k]) for k in valid])
-    for k, lo, hi in zip(valid, bounds[:-1], bounds[1:], strict=True):
-        out[k] = (tau[lo:hi], ldot[lo:hi])
-    return out
-
-
 def trot_energies(
     trots: Sequence[TrotSpec],
     params: LegParameters | None = None,
     model: str = "hand",
     samples: int = DEFAULT_NODES,
     signed: bool = False,
-    dynamics: DynamicsFunction | None = None,
+    dynamics: DynamicsModel | None = None,
 ) -> list[EnergyResult | PointFailure]:
     """:func:`trot_energy` of many trots with one batched dynamics call (a sweep).
 
@@ -388,7 +272,7 @@ def trot_energies(
         Per trot, its :class:`EnergyResult` or a :class:`PointFailure` (foot path outside the
         workspace, or a singular sample), so that the rest of the sweep still completes.
     """
-    dynamics = dynamics or dynamics_function(model, params)
+    dynamics = dynamics or get_model(model, params)
     trajs, weights = [], []
     for trot in trots:
         spec = trot.gait()
@@ -415,11 +299,8 @@ __all__ = [
     "EnergyError",
     "EnergyResult",
     "LegCycle",
-    "PointFailure",
     "TrotSpec",
     "abs_integral",
-    "batched_dynamics",
-    "dynamics_function",
     "leg_cycle",
     "quadrature",
     "trot_energies",
