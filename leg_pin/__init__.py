@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from .model.loader import leg_from_parameters as leg_from_parameters  # deprecated
     from .model.loader import load_leg as load_leg  # deprecated
     from .model.params import LegParameters, default_parameters, load_parameters
-    from .model.quadruped import load_quadruped
+    from .model.quadruped import load_quadruped as load_quadruped  # deprecated
     from .motion.gait import GaitSpec, gait_trajectory
 
 #: Public name -> module that defines it.
@@ -51,7 +51,7 @@ _EXPORTS = {
     "load_parameters": "model.params",
     "GaitSpec": "motion.gait",
     "gait_trajectory": "motion.gait",
-    "load_quadruped": "model.quadruped",
+    "load_quadruped": "model.quadruped",  # deprecated: leg_pin.loaders.load_pinocchio("quadruped")
 }
 
 __all__ = [
@@ -73,7 +73,6 @@ __all__ = [
     "gait_trajectory",
     "inverse_kinematics",
     "load_parameters",
-    "load_quadruped",
     "reachable",
 ]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

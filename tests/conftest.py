@@ -11,7 +11,6 @@ from helpers import require_browser
 
 from leg_pin.loaders import load_pinocchio
 from leg_pin.model.params import default_parameters
-from leg_pin.model.quadruped import load_quadruped
 from leg_pin.model.quadruped_description import load_quadruped_parameters
 
 
@@ -44,7 +43,7 @@ def leg():
 @pytest.fixture(scope="session")
 def robot():
     """The quadruped (free-flyer base, 24 loops)."""
-    return load_quadruped()
+    return load_pinocchio("quadruped")
 
 
 @pytest.fixture(scope="session")

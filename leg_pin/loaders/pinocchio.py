@@ -14,7 +14,7 @@ from ..errors import LegPinValueError
 from ..model._loader import leg_from_files, leg_from_parameters
 from ..model.loader import ClosedLoopLeg
 from ..model.params import LegParameters
-from ..model.quadruped import ClosedLoopQuadruped, load_quadruped, quadruped_from_parameters
+from ..model.quadruped import ClosedLoopQuadruped, quadruped_from_files, quadruped_from_parameters
 from ..model.quadruped_description import QuadrupedParameters
 from ._files import check_robot
 
@@ -97,7 +97,7 @@ def load_pinocchio(
         expected = "LegParameters"
     else:
         if params is None:
-            return load_quadruped(urdf_path, sidecar_path)
+            return quadruped_from_files(urdf_path, sidecar_path)
         if isinstance(params, QuadrupedParameters):
             return quadruped_from_parameters(params)
         expected = "QuadrupedParameters"

@@ -19,7 +19,8 @@ if TYPE_CHECKING:
     from .loader import leg_from_parameters as leg_from_parameters  # deprecated
     from .loader import load_leg as load_leg  # deprecated
     from .params import LegParameters, default_parameters, load_parameters
-    from .quadruped import ClosedLoopQuadruped, load_quadruped, quadruped_configuration
+    from .quadruped import ClosedLoopQuadruped, quadruped_configuration
+    from .quadruped import load_quadruped as load_quadruped  # deprecated
     from .quadruped_description import QuadrupedParameters, load_quadruped_parameters
 
 #: Public name -> submodule that defines it.
@@ -40,7 +41,7 @@ _EXPORTS = {
     "leg_from_parameters": "loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg", params)
     "load_leg": "loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg")
     "load_parameters": "params",
-    "load_quadruped": "quadruped",
+    "load_quadruped": "quadruped",  # deprecated: leg_pin.loaders.load_pinocchio("quadruped")
     "load_quadruped_parameters": "quadruped_description",
     "quadruped_configuration": "quadruped",
     "reachable": "kinematics",
@@ -62,7 +63,6 @@ __all__ = [
     "forward_kinematics",
     "inverse_kinematics",
     "load_parameters",
-    "load_quadruped",
     "load_quadruped_parameters",
     "quadruped_configuration",
     "reachable",

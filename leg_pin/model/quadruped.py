@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -56,12 +57,14 @@ class ClosedLoopQuadruped(ClosedLoopModel):
         return self.model.getFrameId(f"{leg}_{POINT_FRAMES[point]}")
 
 
-def load_quadruped(
+def quadruped_from_files(
     urdf_path: str | Path | None = None,
     sidecar_path: str | Path | None = None,
     params: QuadrupedParameters | None = None,
 ) -> ClosedLoopQuadruped:
     """Load the quadruped with a free-flyer base and the loop closures of all four legs.
+
+    The builder behind :func:`leg_pin.loaders.load_pinocchio` (``"quadruped"``), the public way.
 
     Args:
         urdf_path: URDF file (default: the packaged ``quadruped.urdf``).
@@ -72,6 +75,29 @@ def load_quadruped(
     sidecar_path = Path(sidecar_path) if sidecar_path is not None else urdf_path.with_name(QUADRUPED_SIDECAR_NAME)
     built = build_closed_loop_model(urdf_path, sidecar_path, pin.JointModelFreeFlyer())
     return _quadruped_from_built(built, params or load_quadruped_parameters(), urdf_path)
+
+
+def load_quadruped(
+    urdf_path: str | Path | None = None,
+    sidecar_path: str | Path | None = None,
+    params: QuadrupedParameters | None = None,
+) -> ClosedLoopQuadruped:
+    """Deprecated: use ``leg_pin.loaders.load_pinocchio("quadruped", urdf_path=..., sidecar_path=...)``.
+
+    Args:
+        urdf_path: URDF file (default: the packaged ``quadruped.urdf``).
+        sidecar_path: Loop sidecar (default: ``quadruped.loops.yaml`` next to the URDF).
+        params: Parameters the files were generated from (default: the packaged ones).
+
+    Returns:
+        The quadruped, as :func:`leg_pin.loaders.load_pinocchio` loads it.
+    """
+    warnings.warn(
+        'load_quadruped() is deprecated and will be removed: use leg_pin.loaders.load_pinocchio("quadruped")',
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    return quadruped_from_files(urdf_path, sidecar_path, params)
 
 
 def _quadruped_from_built(

@@ -5,7 +5,7 @@ Left legs are the single leg, right legs the single leg mirrored in the trunk's 
 Parameters come from ``leg_pin/data/quadruped.yaml`` (trunk, hips) plus the leg's own file. The
 trunk mass is what makes the robot's total weight equal ``robot_weight_n`` (m g of the energy
 index). Joint and frame names are the single leg's, prefixed per leg (``lf_``, ``rf_``, ``lh_``,
-``rh_``). The URDF has no floating joint; :func:`leg_pin.model.quadruped.load_quadruped` adds
+``rh_``). The URDF has no floating joint; :func:`leg_pin.loaders.load_pinocchio` adds
 Pinocchio's free flyer.
 """
 

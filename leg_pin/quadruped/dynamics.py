@@ -55,8 +55,9 @@ import pinocchio as pin
 from ..dynamics import actuation_forces, get_model
 from ..dynamics.pinocchio import JointTrajectory, LegDynamics, PinocchioModel, rnea_batch
 from ..errors import LegPinError, QuadrupedMotionError
+from ..loaders import load_pinocchio
 from ..model.kinematics import CYLINDERS
-from ..model.quadruped import ClosedLoopQuadruped, load_quadruped
+from ..model.quadruped import ClosedLoopQuadruped
 from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, check_leg_name, is_mirrored
 from ..motion.trot import TrotSpec
 from .clearance import check_clearance
@@ -154,14 +155,14 @@ class QuadrupedDynamics:
         """Check the clearance, copy the model and build the pool, the single leg and the index maps.
 
         Args:
-            robot: The quadruped (default: :func:`~leg_pin.model.quadruped.load_quadruped`).
+            robot: The quadruped (default: :func:`leg_pin.loaders.load_pinocchio`).
             num_threads: Threads of ``pin.rneaInParallel``.
 
         Raises:
             ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
             LegPinError: A leg joint of the quadruped or the single leg without exactly one coordinate.
         """
-        self.robot = robot or load_quadruped()
+        self.robot = robot or load_pinocchio("quadruped")
         self.params = self.robot.params
         check_clearance(self.params)
         single_leg = cast(PinocchioModel, get_model("pinocchio", self.params.leg))

@@ -18,10 +18,11 @@ import numpy as np
 
 from .._mujoco import import_mujoco
 from ..errors import SimulationError, TrotError
+from ..loaders import load_pinocchio
 from ..loaders.mujoco import load_mujoco, mujoco_from_parameters
 from ..model.description import joint_values
 from ..model.kinematics import LegPose, inverse_kinematics
-from ..model.quadruped import ClosedLoopQuadruped, load_quadruped, quadruped_from_parameters
+from ..model.quadruped import ClosedLoopQuadruped, quadruped_from_parameters
 from ..model.quadruped_description import (
     LEG_NAMES,
     MIRROR_Y,
@@ -259,12 +260,12 @@ def pinocchio_configurations(result: TrotResult, robot: ClosedLoopQuadruped | No
 
     Args:
         result: The MuJoCo trot.
-        robot: The Pinocchio quadruped (default: :func:`~leg_pin.model.quadruped.load_quadruped`).
+        robot: The Pinocchio quadruped (default: :func:`leg_pin.loaders.load_pinocchio`).
 
     Returns:
         q, (N, 67).
     """
-    robot = robot or load_quadruped()
+    robot = robot or load_pinocchio("quadruped")
     mj = load_mujoco("quadruped").model
     model = robot.model
     q = np.zeros((result.qpos.shape[0], model.nq))

@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ViewerError
-from ..model.quadruped import ClosedLoopQuadruped, load_quadruped
+from ..loaders import load_pinocchio
+from ..model.quadruped import ClosedLoopQuadruped
 from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
 from ..quadruped.mujoco_trot import TrotResult, pinocchio_configurations
@@ -122,7 +123,7 @@ def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuad
     Returns:
         The path written.
     """
-    robot = robot or load_quadruped()
+    robot = robot or load_pinocchio("quadruped")
     qs = pinocchio_configurations(result, robot)
     centre = qs[:, :2].mean(axis=0)
     span = np.ptp(qs[:, :2], axis=0) + 2.5

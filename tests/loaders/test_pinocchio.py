@@ -85,3 +85,17 @@ def test_deprecated_leg_loaders_warn_and_name_the_replacement(where, params):
     assert old.urdf_path == new.urdf_path and old.loop_frames == new.loop_frames
     assert old_varied.urdf_text == load_pinocchio("leg", params).urdf_text
     assert "load_leg" not in getattr(module, "__all__", ())  # resolvable, no longer advertised
+
+
+@pytest.mark.parametrize("where", ["leg_pin", "leg_pin.model", "leg_pin.model.quadruped"])
+def test_the_deprecated_quadruped_loader_warns_and_names_the_replacement(where, robot):
+    """``load_quadruped`` still loads the same robot, with a warning naming load_pinocchio."""
+    import importlib
+
+    module = importlib.import_module(where)
+    with pytest.warns(DeprecationWarning, match=r'use leg_pin\.loaders\.load_pinocchio\("quadruped"\)') as caught:
+        old = module.load_quadruped()
+    assert caught[0].filename == __file__  # the warning points at the caller's line
+    assert old.urdf_path == robot.urdf_path and old.model.nq == robot.model.nq == 67
+    assert old.loop_frames == robot.loop_frames
+    assert "load_quadruped" not in getattr(module, "__all__", ())  # resolvable, no longer advertised

@@ -30,7 +30,7 @@ def test_short_trot_and_its_viewer_page(tmp_path):
     """A fifth of a trot period: the replay's Pinocchio configurations put the feet where MuJoCo had them."""
     import pinocchio as pin
 
-    from leg_pin.model.quadruped import load_quadruped
+    from leg_pin.loaders import load_pinocchio
     from leg_pin.model.quadruped_description import LEG_NAMES
     from leg_pin.motion.trot import TrotSpec
     from leg_pin.quadruped.mujoco_trot import pinocchio_configurations, simulate_trot
@@ -38,7 +38,7 @@ def test_short_trot_and_its_viewer_page(tmp_path):
 
     result = simulate_trot(TrotSpec("straight", 0.1, 0.05, 1.0), periods=0.2, settle_s=0.1)
     assert result.t.size == 41 and np.isfinite(result.tau).all()
-    robot = load_quadruped()
+    robot = load_pinocchio("quadruped")
     qs = pinocchio_configurations(result, robot)
     data = robot.model.createData()
     for i in (0, 20, 40):
