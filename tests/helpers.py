@@ -1,4 +1,5 @@
-"""Helpers shared by the tests: the one tolerance helper, seeded reachable samples, process and browser probes.
+"""Helpers shared by the tests: the one tolerance helper, seeded reachable samples, process and browser probes,
+and the bad-input helpers (packaged input files as text, one-line messages, mutated parameter files).
 
 Imported as ``from helpers import ...`` (``tests/`` is on pytest's ``pythonpath``). Fixtures live in
 ``conftest.py``; nothing is imported from there.
@@ -7,11 +8,15 @@ Imported as ``from helpers import ...`` (``tests/`` is on pytest's ``pythonpath`
 from __future__ import annotations
 
 import os
+import re
+import signal
 import time
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import strategies as st
 
 from leg_pin.model.kinematics import forward_kinematics, within_limits
 from leg_pin.model.params import LegParameters, default_parameters
@@ -163,7 +168,88 @@ def default_signals() -> None:
     a background job SIGHUP or SIGINT and SIGQUIT are ignored, and a command keeps an inherited
     ignored signal ignored.
     """
-    import signal
 
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT):
         signal.signal(sig, signal.SIG_DFL)
+
+
+# ------------------------------------------------------------------------------ bad input files
+#: Every packaged input file, as text.
+PARAMS_TEXT = resources.files("leg_pin").joinpath("data", "hybrid_leg.yaml").read_text()
+QUADRUPED_TEXT = resources.files("leg_pin").joinpath("data", "quadruped.yaml").read_text()
+DESIGN_PROBLEM_TEXT = resources.files("leg_pin").joinpath("data", "design_problem.yaml").read_text()
+
+#: Longest message a refused input may produce [characters].
+MAX_MESSAGE_CHARS = 400
+
+
+def one_line(exc: BaseException) -> str:
+    """The message of a refused input, checked to be one line of at most MAX_MESSAGE_CHARS characters."""
+    text = str(exc)
+    assert "\n" not in text, f"message spans lines: {text!r}"
+    assert len(text) <= MAX_MESSAGE_CHARS, f"message of {len(text)} characters"
+    return text
+
+
+def temporary_files(folder: Path) -> list[str]:
+    """Names of the temporary files (``*.tmp``) a writer left in ``folder``."""
+    return sorted(name for name in os.listdir(folder) if name.endswith(".tmp"))
+
+
+#: Values a mutated parameter file puts in place of a value: edges of YAML, numbers and types.
+NASTY = [
+    "9" * 400,
+    "-" + "9" * 5000,
+    ".nan",
+    "-.inf",
+    "1e400",
+    "0",
+    "-1",
+    "true",
+    "null",
+    "~",
+    "'text'",
+    "[1, 2, 3]",
+    "{a: 1}",
+    "&anchor 1",
+    "*alias",
+    "<<: {x: 1}",
+    "!!python/name:os.system",
+    "!!binary aGVsbG8=",
+    "!!set {a, b}",
+    "2001-12-14",
+    "[" * 40,
+    "'" + "x" * 10_000 + "'",
+    "\t",
+    "- - -",
+]
+
+
+@st.composite
+def mutated_parameter_text(draw, source: str = PARAMS_TEXT):
+    lines = source.splitlines()
+    for _ in range(draw(st.integers(1, 3))):
+        kind = draw(st.sampled_from(["value", "delete", "duplicate", "insert", "indent"]))
+        value_lines = [i for i, line in enumerate(lines) if re.match(r"\s*\w+:\s*[^\s#]", line)]
+        if kind == "value" and value_lines:
+            i = draw(st.sampled_from(value_lines))
+            key, _, _ = lines[i].partition(":")
+            lines[i] = f"{key}: {draw(st.sampled_from(NASTY) | st.text(max_size=20))}"
+            continue
+        i = draw(st.integers(0, len(lines) - 1))
+        if kind == "delete":
+            del lines[i]
+        elif kind == "duplicate":
+            lines.insert(i, lines[i])
+        elif kind == "insert":
+            lines.insert(i, draw(st.sampled_from(NASTY) | st.text(max_size=40)))
+        else:
+            lines[i] = " " * draw(st.integers(1, 4)) + lines[i]
+        if not lines:
+            break
+    text = "\n".join(lines) + "\n"
+    data = text.encode("utf-8", "surrogatepass")
+    if draw(st.booleans()):
+        cut = draw(st.integers(0, len(data)))
+        data = data[:cut] + draw(st.binary(max_size=16)) + data[cut:]
+    return data

@@ -1,15 +1,27 @@
 """The Pinocchio model with its loop closures against the analytic kinematics."""
 
+import dataclasses
+
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import assert_close, random_reachable_feet
+from helpers import (
+    assert_close,
+    random_reachable_feet,
+)
 
-from leg_pin.errors import ModelFileError, SingularityError, WorkspaceError
+from leg_pin.errors import (
+    ModelFileError,
+    ParameterError,
+    SingularityError,
+    WorkspaceError,
+)
 from leg_pin.loaders import load_pinocchio
+from leg_pin.model._loader import leg_from_parameters
 from leg_pin.model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
 from leg_pin.model.kinematics import inverse_kinematics
 from leg_pin.model.loader import diagnose, loop_residuals, urdf_dir
+from leg_pin.model.params import default_parameters
 
 FEET = random_reachable_feet(100, seed=11)
 
@@ -160,3 +172,15 @@ def test_leg_from_varied_parameters_matches_its_kinematics(params):
         for name, fid in leg.point_frame_ids.items():
             assert_close(data.oMf[fid].translation, pose.points[name][k], atol=1e-12, what=f"point {name}")
     assert_close(pin.computeTotalMass(leg.model), 2 * 16.75, atol=1e-12, what="scaled mass")
+
+
+def test_leg_from_parameters_validates():
+    with pytest.raises(ParameterError, match="expected LegParameters, got dict"):
+        leg_from_parameters({})  # type: ignore[arg-type]
+    p = default_parameters()
+    broken = dataclasses.replace(
+        p, inertia=dataclasses.replace(p.inertia, foot=dataclasses.replace(p.inertia.foot, mass=-1.0))
+    )
+    with pytest.raises(ParameterError, match=r"leg_from_parameters: inertia\.foot\.mass = -1.0"):
+        leg_from_parameters(broken)
+    assert isinstance(leg_from_parameters(p).model, pin.Model)

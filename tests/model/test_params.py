@@ -1,13 +1,24 @@
 """The parameter file: loading, validation, derived quantities."""
 
+import dataclasses
 import math
+import tempfile
+import time
 from importlib import resources as _resources
+from pathlib import Path
 
 import pytest
 import yaml
+from helpers import PARAMS_TEXT, QUADRUPED_TEXT, mutated_parameter_text, one_line
+from hypothesis import HealthCheck, given, settings
 
-from leg_pin.errors import ParameterError, ParameterFileError
-from leg_pin.model.params import default_parameters, load_parameters, parameters_from_dict
+from leg_pin.errors import (
+    ParameterError,
+    ParameterFileError,
+)
+from leg_pin.model import loader
+from leg_pin.model.params import LegParameters, default_parameters, load_parameters, parameters_from_dict
+from leg_pin.model.quadruped_description import load_quadruped_parameters
 
 
 def _raw():
@@ -102,3 +113,58 @@ def test_com_from_pivot_is_the_com_of_the_bodies_that_have_one():
     for name in ("cross_rod", "end_rod", "foot", "collar"):
         with pytest.raises(ParameterError, match="has no com"):
             _ = getattr(inertia, name).com_from_pivot_m
+
+
+# ------------------------------------------------------------------------------ class 11: API gaps
+def test_replace_with_a_bad_field_names_it():
+    p = default_parameters()
+    with pytest.raises(ParameterError, match=r"unknown parameter gravty \(known here: geometry, limits"):
+        p.replace(gravty=9.8)
+    with pytest.raises(ParameterError, match=r"unknown parameter inertia\.foot\.masss \(known here: mass"):
+        p.replace(inertia__foot__masss=1.0)
+    with pytest.raises(ParameterError, match=r"unknown parameter gravity\.x: gravity has no fields"):
+        p.replace(gravity__x=1.0)
+    with pytest.raises(ParameterError, match=r"geometry\.l = 'long': expected a number"):
+        p.replace(geometry__l="long")
+    with pytest.raises(ParameterError, match=r"geometry = 5: expected Geometry"):
+        p.replace(geometry=5)
+    q = p.replace(inertia__foot__mass=0.9)
+    assert q.inertia.foot.mass == 0.9 and math.isclose(q.inertia.total_mass(), 16.85, rel_tol=1e-12)
+
+
+def test_mass_scale_must_give_finite_masses():
+    p = default_parameters()
+    with pytest.raises(ParameterError, match=r"mass scale factor 1e\+308: .* must be finite"):
+        p.with_mass_scale(1e308)
+    with pytest.raises(ParameterError, match="mass scale factor 1e-320"):
+        p.with_mass_scale(1e-320)
+    with pytest.raises(ParameterError, match="mass scale factor must be finite and > 0, got True"):
+        p.with_mass_scale(True)  # type: ignore[arg-type]
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=mutated_parameter_text())
+def test_mutated_parameter_files_load_or_fail_with_one_line(data):
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "mutated.yaml"
+        path.write_bytes(data)
+        started = time.perf_counter()
+        try:
+            params = load_parameters(path)
+        except (ParameterError, ParameterFileError) as exc:
+            text = one_line(exc)
+            assert text.strip(), "empty message"
+        else:
+            assert isinstance(params, LegParameters)
+            values = [v for f in dataclasses.fields(params.geometry) for v in [getattr(params.geometry, f.name)]]
+            assert all(math.isfinite(v) for v in values) and math.isfinite(params.inertia.total_mass())
+            assert 0 < params.inertia.crank.com <= params.geometry.l  # the centre of mass on the crank's arm
+        assert time.perf_counter() - started < 5.0
+
+
+def test_default_loaders_still_agree_with_the_packaged_files():
+    raw = yaml.safe_load(PARAMS_TEXT)
+    assert load_parameters() == default_parameters()
+    assert raw["geometry"]["l_m"] == default_parameters().geometry.l
+    assert load_quadruped_parameters().robot_weight == yaml.safe_load(QUADRUPED_TEXT)["trunk"]["robot_weight_n"]
+    assert loader.MAX_URDF_BYTES > (loader.urdf_dir() / "hybrid_leg.urdf").stat().st_size

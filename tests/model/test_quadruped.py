@@ -1,11 +1,25 @@
 """The quadruped model: four legs (right ones mirrored) on a trunk, every loop closed."""
 
+import math
+import tempfile
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import assert_close, random_reachable_feet
+from helpers import (
+    QUADRUPED_TEXT,
+    assert_close,
+    mutated_parameter_text,
+    one_line,
+    random_reachable_feet,
+)
+from hypothesis import HealthCheck, given, settings
 
-from leg_pin.errors import LegPinError, ParameterError
+from leg_pin.errors import (
+    LegPinError,
+    ParameterError,
+)
 from leg_pin.model.kinematics import inverse_kinematics
 from leg_pin.model.loader import diagnose, loop_residuals
 from leg_pin.model.quadruped import quadruped_configuration
@@ -69,3 +83,49 @@ def test_bad_leg_names_and_parameters(robot, tmp_path):
     path.write_text("trunk: {size_m: [1.2, 0.5], robot_weight_n: 2400.0}\nhips: {x_m: 0.5, y_m: 0.25, z_m: 0.0}\n")
     with pytest.raises(ParameterError, match="expected a list of 3 numbers"):
         load_quadruped_parameters(path)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=mutated_parameter_text(QUADRUPED_TEXT))
+def test_mutated_quadruped_files_load_clear_of_collisions_or_fail_with_one_line(data):
+    from leg_pin.errors import LegPinError
+    from leg_pin.quadruped.clearance import check_clearance
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "mutated.yaml"
+        path.write_bytes(data)
+        try:
+            params = load_quadruped_parameters(path)
+            check_clearance(params)  # what every command checks after loading (legs clear at the stance)
+        except LegPinError as exc:
+            text = one_line(exc)
+            assert text.strip() and "\n" not in text
+        else:
+            assert math.isfinite(params.robot_weight) and params.robot_weight > 0
+            assert all(math.isfinite(v) and v > 0 for v in params.trunk_size)
+
+
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        (
+            "robot_weight_n: ",
+            "robot_weight_n: " + "9" * 400 + " #",
+            "trunk.robot_weight_n = <integer of about 400 digits>",
+        ),
+        ("size_m: ", "size_m: [1.0e+200, 0.4, 0.2] #", "the trunk's inertia overflows the float range"),
+        ("x_m: ", "x_m: .nan #", "hips.x_m = nan: must be finite"),
+    ],
+)
+def test_quadruped_file_values_at_the_edges_name_the_key(tmp_path, old, new, message):
+    lines = QUADRUPED_TEXT.splitlines()
+    i = next(k for k, line in enumerate(lines) if line.strip().startswith(old))
+    indent = lines[i][: len(lines[i]) - len(lines[i].lstrip())]
+    lines[i] = indent + new
+    path = tmp_path / "q.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ParameterError) as info:
+        load_quadruped_parameters(path)
+    assert message in one_line(info.value)
+    with pytest.raises(ParameterError, match="expected LegParameters, got str"):
+        load_quadruped_parameters(None, leg="leg")  # type: ignore[arg-type]

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import dataclasses
+from pathlib import Path
+
 import numpy as np
 import pytest
-from helpers import assert_close
+from helpers import assert_close, one_line, temporary_files
 
+from leg_pin.errors import TrajectoryFileError
+from leg_pin.motion import trajectory_csv
 from leg_pin.motion.gait import GaitSpec, foot_trajectory, gait_trajectory
-from leg_pin.motion.trajectory_csv import COLUMNS, TrajectoryFileError, read_csv, write_csv
+from leg_pin.motion.trajectory_csv import COLUMNS, read_csv, write_csv
 
 # ------------------------------------------------------------------------------------------
 # CSV
@@ -119,3 +124,70 @@ def test_csv_reader_rejects_bad_files(tmp_path):
         read_csv(tmp_path / "empty.csv")
     with pytest.raises(TrajectoryFileError, match="does not exist"):
         read_csv(tmp_path / "nothing.csv")
+
+
+# ------------------------------------------------------------------------------ class 9: CSV details
+def _write_gait_csv(path: Path, n: int = 5, dt: float = 0.01, bom: bool = False, times=None) -> None:
+    rows = [",".join(COLUMNS)]
+    for t in times if times is not None else [i * dt for i in range(n)]:
+        rows.append(",".join([repr(t)] + [repr(0.1 * (j + 1)) for j in range(len(COLUMNS) - 1)]))
+    data = ("\n".join(rows) + "\n").encode()
+    path.write_bytes((b"\xef\xbb\xbf" if bom else b"") + data)
+
+
+def test_csv_with_utf8_bom_reads_like_without(tmp_path):
+    plain, marked = tmp_path / "plain.csv", tmp_path / "bom.csv"
+    _write_gait_csv(plain)
+    _write_gait_csv(marked, bom=True)
+    a, b = read_csv(plain), read_csv(marked)
+    for name, column in a.columns().items():
+        assert np.array_equal(column, b.columns()[name])
+
+
+def test_csv_huge_field_is_a_clear_error(tmp_path):
+    path = tmp_path / "huge.csv"
+    _write_gait_csv(path, n=2)
+    with path.open("a") as handle:
+        handle.write('"' + "9" * 200_000 + '"' + ",0" * (len(COLUMNS) - 1) + "\n")
+    with pytest.raises(TrajectoryFileError, match=r"line 4: field larger than field limit") as info:
+        read_csv(path)
+    one_line(info.value)
+    wide = tmp_path / "wide.csv"
+    _write_gait_csv(wide, n=2)
+    with wide.open("a") as handle:
+        handle.write("x" * 100_000 + ",0" * (len(COLUMNS) - 1) + "\n")
+    with pytest.raises(TrajectoryFileError, match=r"line 4, column 't': 'xxxx.*' is not a number") as info:
+        read_csv(wide)
+    one_line(info.value)
+
+
+def test_csv_rows_and_time_span_are_bounded(tmp_path, monkeypatch):
+    span = tmp_path / "span.csv"
+    _write_gait_csv(span, n=3, dt=2000.0)  # 4000 s
+    with pytest.raises(TrajectoryFileError, match="time spans 4000 s .* more than the limit of 3600 s"):
+        read_csv(span)
+    overflow = tmp_path / "overflow.csv"
+    _write_gait_csv(overflow, times=[-1.5e308, 1.5e308])  # the difference overflows
+    with pytest.raises(TrajectoryFileError, match="time spans inf s"):
+        read_csv(overflow)
+    monkeypatch.setattr(trajectory_csv, "MAX_ROWS", 10)
+    ok, rows = tmp_path / "ok.csv", tmp_path / "rows.csv"
+    _write_gait_csv(ok, n=10)
+    assert len(read_csv(ok)) == 10
+    _write_gait_csv(rows, n=11)
+    with pytest.raises(TrajectoryFileError, match="more than the limit of 10 samples"):
+        read_csv(rows)
+
+
+def test_csv_writer_refuses_what_the_reader_would(tmp_path):
+    from leg_pin.motion.gait import FootTrajectory
+
+    n = 3
+    t = np.array([0.0, 2000.0, 4000.0])
+    zeros = np.zeros((n, 3))
+    fields = {f.name for f in dataclasses.fields(FootTrajectory)}
+    traj = FootTrajectory(**{name: (t if name == "t" else zeros) for name in fields})
+    path = tmp_path / "g.csv"
+    with pytest.raises(TrajectoryFileError, match="more than the limit of 3600 s"):
+        trajectory_csv.write_csv(path, traj, zeros, zeros, zeros)
+    assert not path.exists() and temporary_files(tmp_path) == []

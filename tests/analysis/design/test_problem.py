@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 import math
+import tempfile
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import DESIGN_PROBLEM_TEXT, mutated_parameter_text, one_line
+from hypothesis import HealthCheck, given, settings
 
 from leg_pin.analysis.design.problem import (
     CONSTRAINT_NAMES,
@@ -14,7 +19,10 @@ from leg_pin.analysis.design.problem import (
     load_problem,
     problem_from_dict,
 )
-from leg_pin.errors import DesignError, LegPinError
+from leg_pin.errors import (
+    DesignError,
+    LegPinError,
+)
 from leg_pin.model.params import default_parameters, load_parameters, parameters_yaml
 
 
@@ -109,3 +117,27 @@ def test_a_design_leg_round_trips_exactly_through_its_parameter_file(tmp_path, p
     path = tmp_path / "design.yaml"
     path.write_text(parameters_yaml(leg, exact, "design"))
     assert load_parameters(path) == leg
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=mutated_parameter_text(DESIGN_PROBLEM_TEXT))
+def test_mutated_design_problem_files_load_with_bounded_work_or_fail_with_one_line(data):
+    from leg_pin.analysis.design.problem import MAX_POP_SIZE, MAX_SAMPLES_PER_DESIGN, load_problem
+    from leg_pin.errors import LegPinError
+    from leg_pin.model.workspace import MAX_GRID
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "mutated.yaml"
+        path.write_bytes(data)
+        started = time.perf_counter()
+        try:
+            problem = load_problem(path)
+        except LegPinError as exc:
+            assert one_line(exc).strip()
+        else:
+            gaits = problem.peak_gaits
+            per_design = (len(gaits.straight_steps_m) + len(gaits.lateral_steps_m)) * gaits.samples
+            per_design += len(problem.trots.cases) * problem.trots.samples
+            assert per_design <= MAX_SAMPLES_PER_DESIGN
+            assert 2 <= problem.constraints.workspace_grid <= MAX_GRID and 4 <= problem.pop_size <= MAX_POP_SIZE
+        assert time.perf_counter() - started < 5.0
