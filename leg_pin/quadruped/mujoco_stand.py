@@ -11,7 +11,7 @@ cylinder's servo force against leg_pin's whole-robot static forces
 (:func:`whole_robot_static_forces`, the free-flyer inverse dynamics of
 :mod:`leg_pin.quadruped.dynamics` with the front and hind foot loads that balance the robot).
 The trot is :mod:`leg_pin.quadruped.mujoco_trot`; the text reports are
-:mod:`leg_pin.analysis.quadruped.mujoco`.
+:mod:`leg_pin.analysis.quadruped.mujoco_report`.
 """
 
 from __future__ import annotations

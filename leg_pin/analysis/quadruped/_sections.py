@@ -1,6 +1,6 @@
 """The Markdown sections and the JSON summary of the quadruped's trot report (:mod:`.report`).
 
-One comparison (trunk fixed against trunk moving, :class:`~leg_pin.quadruped.dynamics.TrunkComparison`)
+One comparison (trunk fixed against trunk moving, :class:`~leg_pin.analysis.quadruped.trunk.TrunkComparison`)
 as JSON-ready numbers and as per-leg tables; the sweep as one row per trot; the clearance at the
 nominal stance and along the main case.
 """
