@@ -197,7 +197,7 @@ def _write_design(problem: DesignProblem, e: DesignEvaluation, folder: Path, lab
     header = (
         f"leg_pin design: {label}\n"
         f"peak force {e.F[0]:.1f} N, eta {e.F[1]:.5f} (problem {problem.source})\n"
-        "Parameter file for --params (the paper's masses and strokes, this geometry)."
+        "Parameter file for --params (the starting leg's masses and strokes, this geometry)."
     )
     write_atomic(folder / PARAMS_NAME, parameters_yaml(params, exact, header))
     write_atomic(folder / URDF_NAME, build_urdf(params))
@@ -219,7 +219,13 @@ def _front_figure(run: DesignRun, baseline: DesignEvaluation, path: Path) -> Non
     if len(front):
         ax.plot(front[:, 0] / 1e3, front[:, 1], "o-", c="tab:blue", ms=5, label="Pareto front")
     status = "feasible" if baseline.feasible else "infeasible: " + ", ".join(baseline.violated)
-    ax.plot(baseline.F[0] / 1e3, baseline.F[1], "r*", ms=14, label=f"paper's design ({status})")
+    ax.plot(
+        baseline.F[0] / 1e3,
+        baseline.F[1],
+        "r*",
+        ms=14,
+        label=f"{run.problem.starting_design.removeprefix('the ')} ({status})",
+    )
     ax.set_xlabel("peak cylinder force over the Fig. 5 gait set [kN]")
     ax.set_ylabel("eta, mean of the nominal trots [-]")
     ax.set_title(f"NSGA-II, {len(run.evaluations)} evaluations, seed {run.seed}")

@@ -24,7 +24,7 @@ import numpy as np
 from ..._text import short_repr, shorten
 from ..._yaml import load_strict_yaml, parse_strict_yaml
 from ...errors import DesignError, ParameterError
-from ...model.params import LegParameters, resolve_parameters
+from ...model.params import LegParameters, default_parameters, resolve_parameters
 from ...model.schema import DESIGN_VARIABLES
 from ...model.workspace import MAX_GRID
 from ...motion._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S
@@ -83,6 +83,15 @@ class DesignProblem:
     pop_size: int
     base: LegParameters
     source: str = DEFAULT_PROBLEM_FILE
+
+    @property
+    def starting_design(self) -> str:
+        """What the designs start from, as the reports name it.
+
+        "the paper's design" when ``base`` is the packaged leg, else "the starting design (your --params leg)".
+        """
+        paper = self.base == default_parameters()
+        return "the paper's design" if paper else "the starting design (your --params leg)"
 
     @property
     def names(self) -> tuple[str, ...]:

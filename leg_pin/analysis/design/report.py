@@ -65,23 +65,29 @@ def _setup_section(run: DesignRun) -> list[str]:
 def _comparison_section(
     run: DesignRun, baseline: DesignEvaluation, chosen: Sequence[tuple[str, int]], files: Mapping[int, Path]
 ) -> list[str]:
-    """The paper's design against the chosen designs, what the paper's design breaks, and the variables."""
+    """The starting design against the chosen designs, what the starting design breaks, and the variables.
+
+    The starting design is the paper's when the problem starts from the packaged leg, else the
+    user's own leg (``--params``), and the text says which.
+    """
+    start = run.problem.starting_design
+    name, label = start[0].upper() + start[1:], ("paper" if "paper" in start else "start")
     lines = [
-        "## The paper's design against the chosen Pareto designs",
+        f"## {name} against the chosen Pareto designs",
         "",
         "| design | peak force [N] | upper / lower / swing peak [N] | eta | hydraulic margin | transmission angle "
         "upper / lower / swing (whole stroke) | transmission angle (gaits) | stroke margin | workspace X x Z | "
         "feasible |",
         "|---|---|---|---|---|---|---|---|---|---|",
-        _row("paper", baseline),
+        _row(label, baseline),
     ]
     for label, i in chosen:
         folder = files[i].parent.name
         lines.append(_row(f"{label} ([{folder}]({folder}/{PARAMS_NAME}))", run.evaluations[i]))
-    lines += ["", "The paper's design " + ("meets every constraint." if baseline.feasible else "breaks:"), ""]
+    lines += ["", f"{name} " + ("meets every constraint." if baseline.feasible else "breaks:"), ""]
     lines += [f"* {text}" for text in baseline.violations]
     chosen_cols = " | ".join(label for label, _ in chosen)
-    lines += ["", "## Variables", "", f"| variable | bounds | paper | {chosen_cols} |"]
+    lines += ["", "## Variables", "", f"| variable | bounds | {label} | {chosen_cols} |"]
     lines.append("|---|---|---|" + "---|" * len(chosen))
     for k, v in enumerate(run.problem.variables):
         values = " | ".join(f"{run.evaluations[i].x[k]:.4f}" for _, i in chosen)
@@ -143,8 +149,8 @@ def _files_section(timings: Mapping[str, float]) -> list[str]:
         "",
         "## Files",
         "",
-        f"`{PARETO_CSV}` (the Pareto set), `{FRONT_PNG}` (the front, paper's design marked), one folder per Pareto "
-        f"design with `{PARAMS_NAME}` (for `--params`), `{URDF_NAME}` and `{SIDECAR_NAME}`.",
+        f"`{PARETO_CSV}` (the Pareto set), `{FRONT_PNG}` (the front, the starting design marked), one folder per "
+        f"Pareto design with `{PARAMS_NAME}` (for `--params`), `{URDF_NAME}` and `{SIDECAR_NAME}`.",
         "",
         "## Timings (this machine, shared)",
         "",

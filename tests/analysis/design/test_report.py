@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 
 from leg_pin.analysis.design.outputs import REPORT_NAME, chosen_designs
@@ -57,3 +58,13 @@ def test_report_of_a_feasible_baseline_says_so(small_run):
     text = report_markdown(small_run, best, [], [], {}, {"optimisation": 1.0})
     assert "The paper's design meets every constraint." in text and text.endswith("\n")
     assert "* optimisation: 1.00 s" in text
+
+
+def test_a_run_from_the_users_own_leg_does_not_call_it_the_paper(small_run, params):
+    """With ``--params`` the starting leg is the user's: the report names it so, never "paper"."""
+    other = params.replace(geometry__l6=params.geometry.l6 - 0.005)
+    run = dataclasses.replace(small_run, problem=dataclasses.replace(small_run.problem, base=other))
+    text = report_markdown(run, small_run.pareto()[0], [], [], {}, {"optimisation": 1.0})
+    assert "## The starting design (your --params leg) against the chosen Pareto designs" in text
+    assert "The starting design (your --params leg) meets every constraint." in text
+    assert "| variable | bounds | start |" in text and "paper's design" not in text
