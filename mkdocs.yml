@@ -61,9 +61,6 @@ plugins:
             extensions:
               - docs/_griffe/rst_roles.py:SphinxRoles
             docstring_style: google
-            # Types come from the annotations (mypy checks them); a docstring need not repeat them.
-            docstring_options:
-              warn_missing_types: false
             show_root_heading: true
             show_root_full_path: true
             show_source: false

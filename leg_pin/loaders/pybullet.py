@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import LegPinError, ModelFileError
 from ..model.loader import read_sidecar
@@ -128,7 +129,7 @@ def load_pybullet(
     robot: str = "leg",
     client: int | None = None,
     urdf_path: str | Path | None = None,
-    base_position_m=(0.0, 0.0, 0.0),
+    base_position_m: npt.ArrayLike = (0.0, 0.0, 0.0),
 ) -> PyBulletRobot:
     """Load the leg (hip fixed) or the quadruped (free trunk) into PyBullet and close its loops.
 

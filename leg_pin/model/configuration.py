@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from ..errors import SingularityError, WorkspaceError
@@ -46,7 +47,7 @@ def configuration_from_pose(
     return q
 
 
-def configuration_from_foot(leg: ClosedLoopLeg, foot, params: LegParameters | None = None) -> np.ndarray:
+def configuration_from_foot(leg: ClosedLoopLeg, foot: npt.ArrayLike, params: LegParameters | None = None) -> np.ndarray:
     """Joint coordinates q of foot point(s) in the hip frame.
 
     Args:

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from .._atomic import check_output_writable, write_atomic
 from .._text import short_repr
@@ -147,7 +148,9 @@ def _check_table(table: np.ndarray, what: str, label) -> None:
         )
 
 
-def write_csv(path: str | Path, traj: FootTrajectory, lengths, ldot, tau) -> Path:
+def write_csv(
+    path: str | Path, traj: FootTrajectory, lengths: npt.ArrayLike, ldot: npt.ArrayLike, tau: npt.ArrayLike
+) -> Path:
     """Write the gait CSV atomically.
 
     Args:

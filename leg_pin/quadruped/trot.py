@@ -47,6 +47,7 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import TrotError, WorkspaceError
 from ..model.quadruped_description import (
@@ -163,10 +164,10 @@ def check_leg_workspace(leg: str, traj: FootTrajectory, params: QuadrupedParamet
 
 def trot_motion(
     trot: TrotSpec,
-    t,
+    t: npt.ArrayLike,
     params: QuadrupedParameters | None = None,
     trunk: str = "moving",
-    left_limit=False,
+    left_limit: npt.ArrayLike = False,
     check: bool = True,
 ) -> TrotMotion:
     """The trot's trunk and foot motion at instants ``t``.

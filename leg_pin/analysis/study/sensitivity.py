@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from concurrent.futures import as_completed
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, replace
+from typing import TextIO
 
 from ..._children import process_pool
 from ...errors import WorkerError
@@ -92,7 +93,7 @@ def sensitivity_study(
     settings: StudySettings | None = None,
     model: str = "hand",
     jobs: int = 1,
-    stream=sys.stderr,
+    stream: TextIO | None = sys.stderr,
     variants: list[tuple[str, LegParameters]] | None = None,
 ) -> list[SensitivityRow]:
     """Verdicts of every claim for each variant of :func:`sensitivity_variants`.

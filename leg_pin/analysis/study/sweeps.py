@@ -13,9 +13,11 @@ import sys
 import time
 from collections.abc import Sequence
 from dataclasses import replace
+from typing import TextIO
 
 import numpy as np
 
+from ...dynamics.base import DynamicsModel
 from ...dynamics.registry import get_model
 from ...model.params import LegParameters, resolve_parameters
 from ...motion.gait import FootTrajectory, GaitSpec, foot_trajectory, sample_times
@@ -100,7 +102,7 @@ def _sweeps(specs: dict[str, tuple[str, str, tuple, float]], points: dict[str, l
 def peak_sweeps(
     params: LegParameters,
     settings: StudySettings,
-    dynamics,
+    dynamics: DynamicsModel,
     progress: Progress | None = None,
     per_point: bool = False,
     keep_series: bool = True,
@@ -141,7 +143,7 @@ def peak_sweeps(
 def energy_sweeps(
     params: LegParameters,
     settings: StudySettings,
-    dynamics,
+    dynamics: DynamicsModel,
     samples: int | None = None,
     progress: Progress | None = None,
     per_point: bool = False,
@@ -264,7 +266,7 @@ def run_study(
     settings: StudySettings | None = None,
     model: str = "hand",
     label: str = "baseline",
-    stream=sys.stderr,
+    stream: TextIO | None = sys.stderr,
     keep_series: bool = True,
 ) -> StudyResults:
     """Run every sweep of the study for one parameter set.

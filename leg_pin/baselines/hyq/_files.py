@@ -24,6 +24,7 @@ from __future__ import annotations
 import os
 import site
 import sys
+from collections.abc import Iterable
 from importlib import metadata
 from pathlib import Path
 
@@ -74,7 +75,9 @@ def _default_roots() -> list[Path]:
     return out
 
 
-def find_hyq_urdf(path: str | os.PathLike | None = None, search_roots=None) -> Path:
+def find_hyq_urdf(
+    path: str | os.PathLike | None = None, search_roots: Iterable[str | os.PathLike] | None = None
+) -> Path:
     """Path of HyQ's ``hyq_no_sensors.urdf``.
 
     Args:

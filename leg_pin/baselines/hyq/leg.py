@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+import os
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -88,7 +89,12 @@ class HyQLeg:
         return self.geometry.reach_m
 
 
-def load_hyq_leg(leg: str = "lf", urdf_path=None, knee_flexion_rad: float | None = None, search_roots=None) -> HyQLeg:
+def load_hyq_leg(
+    leg: str = "lf",
+    urdf_path: str | os.PathLike | None = None,
+    knee_flexion_rad: float | None = None,
+    search_roots: Iterable[str | os.PathLike] | None = None,
+) -> HyQLeg:
     """Load one HyQ leg with the trunk fixed (no geometry: meshes are not needed).
 
     Args:
