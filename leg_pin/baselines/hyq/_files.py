@@ -1,4 +1,4 @@
-"""Locate HyQ's URDF (``hyq_no_sensors.urdf``) inside the installed ``example-robot-data`` package.
+"""Find HyQ's URDF (``hyq_no_sensors.urdf``) in the installed ``example-robot-data``, and load one leg of it.
 
 ``example-robot-data`` 6.x is a cmeel wheel without a Python loader: its robot descriptions are
 installed under ``<site-packages>/cmeel.prefix/share/example-robot-data/robots/``. The file is
@@ -27,6 +27,8 @@ import sys
 from collections.abc import Iterable
 from importlib import metadata
 from pathlib import Path
+
+import pinocchio as pin
 
 from ...errors import ModelFileError
 
@@ -141,3 +143,32 @@ def hyq_package_dir(urdf_path: str | os.PathLike) -> Path:
         The ``share`` folder (parent of ``example-robot-data``).
     """
     return Path(urdf_path).resolve().parents[4]
+
+
+def reduced_leg_model(path: Path, joint_names: tuple[str, str, str], foot_frame: str) -> pin.Model:
+    """HyQ's URDF at ``path`` reduced to one leg's three joints (the others locked at neutral).
+
+    Args:
+        path: HyQ's ``hyq_no_sensors.urdf``.
+        joint_names: The leg's HAA, HFE and KFE joint names.
+        foot_frame: The leg's foot frame name.
+
+    Returns:
+        The reduced Pinocchio model (nq = nv = 3), trunk fixed.
+
+    Raises:
+        ModelFileError: The URDF unreadable, or without the joints, the foot frame or the trunk.
+    """
+    try:
+        full = pin.buildModelFromUrdf(str(path))
+    except (RuntimeError, ValueError) as exc:
+        raise ModelFileError(f"cannot load HyQ's URDF {path}: {exc}") from exc
+    missing = [n for n in joint_names if not full.existJointName(n)]
+    if missing or not full.existFrame(foot_frame) or not full.existFrame("trunk"):
+        raise ModelFileError(f"HyQ URDF {path} lacks {missing or ''} {foot_frame!r} or 'trunk' (expected HyQ's names)")
+    lock = [j for j in range(1, full.njoints) if full.names[j] not in joint_names]
+    model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
+    if model.nq != 3 or model.nv != 3:
+        leg = joint_names[0].split("_")[0]
+        raise ModelFileError(f"HyQ leg {leg}: reduced model has nq = {model.nq}, nv = {model.nv}, expected 3")
+    return model

@@ -17,10 +17,10 @@ import numpy as np
 import pinocchio as pin
 
 from ..._samples import sample_array
-from ...errors import LegPinError, ModelFileError, ParameterError, SingularityError, WorkspaceError
+from ...errors import LegPinError, ParameterError, SingularityError, WorkspaceError
 from ...model.quadruped_description import LEG_NAMES
 from . import _kinematics as _kin
-from ._files import find_hyq_urdf
+from ._files import find_hyq_urdf, reduced_leg_model
 
 #: Knee flexion [rad] of HyQ's ``standing`` posture in the package's SRDF (an alternative nominal; the default
 #: nominal knee flexion is the middle of the KFE range).
@@ -117,19 +117,9 @@ def load_hyq_leg(
     if not isinstance(leg, str) or leg not in LEG_NAMES:
         raise LegPinError(f"unknown HyQ leg {leg!r}; expected one of {list(LEG_NAMES)}")
     path = find_hyq_urdf(urdf_path, search_roots=search_roots)
-    try:
-        full = pin.buildModelFromUrdf(str(path))
-    except (RuntimeError, ValueError) as exc:
-        raise ModelFileError(f"cannot load HyQ's URDF {path}: {exc}") from exc
     joint_names = (f"{leg}_haa_joint", f"{leg}_hfe_joint", f"{leg}_kfe_joint")
     foot_frame = f"{leg}_foot"
-    missing = [n for n in joint_names if not full.existJointName(n)]
-    if missing or not full.existFrame(foot_frame) or not full.existFrame("trunk"):
-        raise ModelFileError(f"HyQ URDF {path} lacks {missing or ''} {foot_frame!r} or 'trunk' (expected HyQ's names)")
-    lock = [j for j in range(1, full.njoints) if full.names[j] not in joint_names]
-    model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
-    if model.nq != 3 or model.nv != 3:
-        raise ModelFileError(f"HyQ leg {leg}: reduced model has nq = {model.nq}, nv = {model.nv}, expected 3")
+    model = reduced_leg_model(path, joint_names, foot_frame)
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     ids = [model.getJointId(n) for n in joint_names]
