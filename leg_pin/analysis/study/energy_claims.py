@@ -16,14 +16,13 @@ from ._format import mm_text as _mm
 from .criteria import (
     FLAT_RATIO,
     MINIMUM_WINDOW_M,
-    UNTESTED,
     combine,
     flattening_ratio,
     monotonic,
     refined_minimum,
 )
 from .results import EnergyPoint, StudyResults, Sweep
-from .verdict import CLAIM_TEXT, ClaimVerdict
+from .verdict import CLAIM_TEXT, ClaimVerdict, too_few_points
 
 
 def _eta(sweep: Sweep) -> tuple[np.ndarray, np.ndarray, list[EnergyPoint]]:
@@ -59,7 +58,7 @@ def claim_4a(r: StudyResults) -> ClaimVerdict:
     """
     x, eta, pts = _eta(r.energy_sweeps["6a"])
     if len(pts) < 3:
-        return ClaimVerdict("4a", CLAIM_TEXT["4a"], f"only {len(pts)} points evaluated", UNTESTED, "", {})
+        return too_few_points("4a", len(pts))
     dec = monotonic(eta, False)
     ratio = flattening_ratio(x, eta, 0.7, 0.9)
     flat = None if ratio is None else abs(ratio) < FLAT_RATIO
@@ -93,7 +92,7 @@ def lift_claim(r: StudyResults, claim: str, sweep_name: str) -> ClaimVerdict:
     """
     x, eta, pts = _eta(r.energy_sweeps[sweep_name])
     if len(pts) < 3:
-        return ClaimVerdict(claim, CLAIM_TEXT[claim], f"only {len(pts)} points evaluated", UNTESTED, "", {})
+        return too_few_points(claim, len(pts))
     inc = monotonic(eta, True)
     parts = {"eta increases with the lift": inc}
     swing = np.array([p.leg_abs_J.sum() - p.leg_abs_stance_J.sum() for p in pts]) * 4
@@ -122,7 +121,7 @@ def claim_4c(r: StudyResults) -> ClaimVerdict:
     """
     x, eta, pts = _eta(r.energy_sweeps["7a"])
     if len(pts) < 3:
-        return ClaimVerdict("4c", CLAIM_TEXT["4c"], f"only {len(pts)} points evaluated", UNTESTED, "", {})
+        return too_few_points("4c", len(pts))
     k = int(np.argmin(eta))
     interior = 0 < k < len(eta) - 1
     x_min = refined_minimum(x, eta) if interior else float(x[k])

@@ -20,7 +20,6 @@ from .criteria import (
     NEGLIGIBLE_RTOL,
     PARTLY,
     TOUCHDOWN_RTOL,
-    UNTESTED,
     ZERO_FORCE_RTOL,
     combine,
     flattening_ratio,
@@ -28,7 +27,7 @@ from .criteria import (
     monotonic,
 )
 from .results import StudyResults
-from .verdict import CLAIM_TEXT, ClaimVerdict
+from .verdict import CLAIM_TEXT, ClaimVerdict, too_few_points
 
 
 def _touchdown_tally(r: StudyResults) -> tuple[int, int, list[str]]:
@@ -150,7 +149,7 @@ def claim_2(r: StudyResults) -> ClaimVerdict:
     sweep = r.peak_sweeps["fig5_straight"]
     x, pts = sweep.ok()
     if len(pts) < 3:
-        return ClaimVerdict("2", CLAIM_TEXT["2"], f"only {len(pts)} points evaluated", UNTESTED, "", {})
+        return too_few_points("2", len(pts))
     peaks = np.array([p.peak_n for p in pts])
     swing_zero = bool(np.all(peaks[:, 2] <= NEGLIGIBLE_RTOL * peaks[:, :2].max(axis=1)))
     inc = [monotonic(peaks[:, j], True) for j in (0, 1)]
@@ -213,7 +212,7 @@ def claim_3(r: StudyResults) -> ClaimVerdict:
     sweep = r.peak_sweeps["fig5_lateral"]
     x, pts = sweep.ok()
     if len(pts) < 3:
-        return ClaimVerdict("3", CLAIM_TEXT["3"], f"only {len(pts)} points evaluated", UNTESTED, "", {})
+        return too_few_points("3", len(pts))
     peaks = np.array([p.peak_n for p in pts])
     r2 = linear_r2(x, peaks[:, 2])
     linear = monotonic(peaks[:, 2], True) and r2 >= LINEAR_R2

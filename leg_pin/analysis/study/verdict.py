@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from .criteria import UNTESTED
+
 
 @dataclass(frozen=True)
 class ClaimVerdict:
@@ -40,3 +42,16 @@ CLAIM_TEXT = {
     "4c": "Fig. 7a, lateral, lift 50 mm, step 50-250 mm: eta falls to a minimum near 100 mm, then rises.",
     "4d": "Fig. 7b, lateral, fixed step (100 mm here), lift 50-250 mm: eta increases with the lift.",
 }
+
+
+def too_few_points(claim: str, evaluated: int) -> ClaimVerdict:
+    """The verdict on a claim whose sweep has fewer points evaluated than its test needs: UNTESTED.
+
+    Args:
+        claim: Identifier of the claim (a key of :data:`CLAIM_TEXT`).
+        evaluated: Points of the sweep that were evaluated.
+
+    Returns:
+        The UNTESTED verdict, saying how many points there were.
+    """
+    return ClaimVerdict(claim, CLAIM_TEXT[claim], f"only {evaluated} points evaluated", UNTESTED, "", {})
