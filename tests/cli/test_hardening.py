@@ -4,7 +4,7 @@ or wrongly replaced, nothing is left running.
 One test (or a few) per class: numbers at the edges, bounds on work, empty results, output paths
 (in process, through the wrapper ``main`` that the ``leg-pin`` command calls, in the test's folder),
 signals (on the real command, ``python -m leg_pin ...`` in a subprocess); a hypothesis property over
-the gait, trot and viewer options (in process). :func:`test_a_refusal_through_the_real_command_is_one_line`
+the gait, trot and viewer options (in process too). :func:`test_a_refusal_through_the_real_command_is_one_line`
 shows that the real command prints what ``main`` does.
 """
 
@@ -404,14 +404,6 @@ _node_counts = st.one_of(st.integers(1, 200).map(lambda k: 8 * k), st.sampled_fr
 _TOKEN = re.compile(r"\b(nan|inf|infinity)\b", re.IGNORECASE)
 
 
-def _in_process(argv: list[str]) -> tuple[int, str, str, float]:
-    out, err = StringIO(), StringIO()
-    start = time.perf_counter()
-    with redirect_stdout(out), redirect_stderr(err):
-        code = main(argv)
-    return code, out.getvalue(), err.getvalue(), time.perf_counter() - start
-
-
 def _options(draw, names: dict[str, st.SearchStrategy]) -> list[str]:
     argv: list[str] = []
     for name, strategy in names.items():
@@ -421,7 +413,10 @@ def _options(draw, names: dict[str, st.SearchStrategy]) -> list[str]:
 
 
 def _check_run(folder: Path, sub: str, argv: list[str], output: Path | None) -> None:
-    code, out, err, seconds = _in_process(argv)
+    start = time.perf_counter()
+    run = _run(*argv, cwd=folder)
+    seconds = time.perf_counter() - start
+    code, out, err = run.returncode, run.stdout, run.stderr
     event(f"{sub} exit {code}")  # pytest --hypothesis-show-statistics: both outcomes are exercised
     assert seconds < RUN_TIMEOUT_S
     assert code in (0, 2), (argv, code, err)
