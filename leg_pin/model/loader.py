@@ -10,7 +10,6 @@ Jacobian is rank deficient by design: :func:`diagnose` reports its rank and the 
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -18,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from .._deprecation import deprecated
 from .._text import short_repr
 from .._yaml import load_strict_yaml
 from ..errors import ModelFileError
@@ -161,7 +161,7 @@ def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | Non
     """
     from ._loader import leg_from_files
 
-    _deprecated("load_leg()", 'load_pinocchio("leg")')
+    deprecated("load_leg()", 'load_pinocchio("leg")')
     return leg_from_files(urdf_path, sidecar_path)
 
 
@@ -179,14 +179,8 @@ def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
     """
     from ._loader import leg_from_parameters as build
 
-    _deprecated("leg_from_parameters(params)", 'load_pinocchio("leg", params)')
+    deprecated("leg_from_parameters(params)", 'load_pinocchio("leg", params)')
     return build(params)
-
-
-def _deprecated(old: str, new: str) -> None:
-    warnings.warn(
-        f"{old} is deprecated and will be removed: use leg_pin.loaders.{new}", DeprecationWarning, stacklevel=3
-    )
 
 
 def loop_residuals(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:

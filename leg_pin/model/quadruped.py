@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
+from .._deprecation import deprecated
 from ..errors import LegPinError, ModelFileError
 from ._loader import assemble_closed_loop_model, build_closed_loop_model
 from .description import FOOT_FRAME, POINT_FRAMES, ROOT_LINK, joint_values
@@ -92,11 +92,7 @@ def load_quadruped(
     Returns:
         The quadruped, as :func:`leg_pin.loaders.load_pinocchio` loads it.
     """
-    warnings.warn(
-        'load_quadruped() is deprecated and will be removed: use leg_pin.loaders.load_pinocchio("quadruped")',
-        DeprecationWarning,
-        stacklevel=2,
-    )
+    deprecated("load_quadruped()", 'load_pinocchio("quadruped")')
     return quadruped_from_files(urdf_path, sidecar_path, params)
 
 
