@@ -85,13 +85,17 @@ class DesignProblem:
     source: str = DEFAULT_PROBLEM_FILE
 
     @property
+    def starts_from_paper(self) -> bool:
+        """Whether the designs start from the paper's leg (``base`` is the packaged one)."""
+        return self.base == default_parameters()
+
+    @property
     def starting_design(self) -> str:
         """What the designs start from, as the reports name it.
 
-        "the paper's design" when ``base`` is the packaged leg, else "the starting design (your --params leg)".
+        "the paper's design" when they start from the paper's leg, else "the starting design (your --params leg)".
         """
-        paper = self.base == default_parameters()
-        return "the paper's design" if paper else "the starting design (your --params leg)"
+        return "the paper's design" if self.starts_from_paper else "the starting design (your --params leg)"
 
     @property
     def names(self) -> tuple[str, ...]:

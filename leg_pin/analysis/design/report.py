@@ -71,7 +71,7 @@ def _comparison_section(
     user's own leg (``--params``), and the text says which.
     """
     start = run.problem.starting_design
-    name, label = start[0].upper() + start[1:], ("paper" if "paper" in start else "start")
+    name, label = start[0].upper() + start[1:], ("paper" if run.problem.starts_from_paper else "start")
     lines = [
         f"## {name} against the chosen Pareto designs",
         "",
