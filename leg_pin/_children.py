@@ -82,20 +82,34 @@ def pool_executor(
     )
 
 
-def terminate_pool(pool: ProcessPoolExecutor) -> None:
+def terminate_pool(pool: ProcessPoolExecutor, timeout_s: float = 5.0) -> None:
     """Stop a pool's workers now (running tasks abandoned) and wait until they are gone.
+
+    A worker stopped while it sends a result leaves half a message in the result pipe, and the
+    pool's manager thread, reading it, would wait for the rest for ever (this process holds the
+    pipe's write end too, so no end of file comes): ``shutdown`` would never return, nor would the
+    interpreter's exit, which joins that thread. So once the workers are gone this process closes
+    its write end: the read then ends (end of file), the pool counts as broken and shuts down.
 
     Args:
         pool: The executor.
+        timeout_s: Seconds each worker is given to end after SIGTERM before SIGKILL [s].
     """
     known = getattr(pool, "_processes", None)  # CPython's pid -> Process map (None once shut down)
     processes = list(known.values()) if isinstance(known, dict) else []
     for process in processes:
         if process.is_alive():
             process.terminate()
-    pool.shutdown(wait=True, cancel_futures=True)
     for process in processes:
-        process.join(timeout=5.0)
+        process.join(timeout=timeout_s)
+        if process.is_alive():
+            process.kill()
+            process.join()
+    result_queue = getattr(pool, "_result_queue", None)  # CPython's SimpleQueue of the workers' results
+    writer = getattr(result_queue, "_writer", None)
+    if writer is not None:
+        writer.close()
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 @contextmanager

@@ -20,7 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
-from ...._children import pool_executor
+from ...._children import pool_executor, terminate_pool
 from ....errors import DesignError
 from ..evaluate import DesignEvaluation, evaluate_design
 from ..problem import DesignProblem
@@ -176,6 +176,6 @@ class LocalBackend:
     def close(self) -> None:
         """Stop the worker processes (running chunks are abandoned)."""
         if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
+            terminate_pool(self._pool)  # not shutdown(): it would wait for the running chunks
             self._pool = None
             self._pool_problem = None
