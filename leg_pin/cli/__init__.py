@@ -37,12 +37,12 @@ from typing import NoReturn
 
 from ..errors import LegPinError, LegPinValueError, MujocoWarning
 from ._dependencies import missing_dependency_message
-from ._signals import SIGNAL_WORDS, SIGNALS, Terminated, signals_unwind
+from ._signals import SIGNAL_WORDS, SIGNALS, CaughtSignal, Terminated, signals_unwind
 from .commands import COMMANDS
 
 PROG = "leg-pin"
 #: Exit codes the wrapper itself returns (a subcommand returns 0 done or 1 failed check itself).
-EXIT_BAD_INPUT, EXIT_INTERRUPTED = 2, 130
+EXIT_BAD_INPUT = 2
 #: Exit code after SIGTERM (128 + 15, as a shell reports a process killed by it).
 EXIT_TERMINATED = 143
 
@@ -152,26 +152,45 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     name = _selected(argv)
     prog = PROG if name is None else f"{PROG} {name}"
+    caught = CaughtSignal()
     try:
-        with signals_unwind(), warnings.catch_warnings():
+        with signals_unwind(caught), warnings.catch_warnings():
             warnings.showwarning = _warning_printer(prog)
             parser = build_parser(name)
             args = parser.parse_args(argv)
             if args.command is None:
                 raise UsageError(f"give a subcommand: {', '.join(COMMANDS)} (see leg-pin --help)")
-            return int(_module(args.command).run(args))
-    except KeyboardInterrupt:
-        print(f"{prog}: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except Terminated as stop:
-        print(f"{prog}: {SIGNAL_WORDS.get(stop.signum, 'terminated')}", file=sys.stderr)
-        return 128 + stop.signum
-    except (LegPinError, OSError) as exc:
-        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except ModuleNotFoundError as exc:
-        message = missing_dependency_message(exc)
+            code = int(_module(args.command).run(args))
+    except BaseException as exc:
+        # a signal first: C code it landed in may have replaced its exception (an ImportError)
+        signum = caught.signum if caught.signum is not None else _signal_of(exc)
+        if signum is not None:
+            return _signal_exit(prog, signum)
+        message = _bad_input_message(exc)
         if message is None:
-            raise
+            raise  # a bug (its traceback), or argparse's SystemExit
         print(f"{prog}: error: {message}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    if caught.signum is not None:  # its exception was swallowed on the way (an import's except ImportError)
+        return _signal_exit(prog, caught.signum)
+    return code
+
+
+def _signal_of(exc: BaseException) -> int | None:
+    if isinstance(exc, KeyboardInterrupt):
+        return int(signal.SIGINT)
+    return exc.signum if isinstance(exc, Terminated) else None
+
+
+def _signal_exit(prog: str, signum: int) -> int:
+    print(f"{prog}: {SIGNAL_WORDS.get(signum, 'terminated')}", file=sys.stderr)
+    return 128 + signum
+
+
+def _bad_input_message(exc: BaseException) -> str | None:
+    """The one line of an error that is the user's (bad input, a missing dependency), else None."""
+    if isinstance(exc, (LegPinError, OSError)):
+        return _one_line(exc)
+    if isinstance(exc, ModuleNotFoundError):
+        return missing_dependency_message(exc)
+    return None

@@ -8,6 +8,11 @@ first signal all of them are ignored until the block ends, so a second Ctrl-C ca
 clean-up. A process forked meanwhile (a pool worker) that receives one of the signals before
 installing its own handlers exits at once with 128 + the signal's number.
 
+The signal that arrived is also recorded (:class:`CaughtSignal`): the exception the handler raises
+may reach the command line as another one, or not at all, when it lands inside C code that
+replaces or swallows it (numpy's import, say, turns it into an ``ImportError``); the command line
+reports the recorded signal whatever unwound.
+
 A signal the process inherited as ignored stays ignored, as a well-kept Unix command does: under
 ``nohup`` SIGHUP is ignored, and a background job of a non-interactive shell (``leg-pin ... &``)
 ignores SIGINT and SIGQUIT, so that Ctrl-C in the terminal or closing it does not stop the job.
@@ -20,6 +25,7 @@ import signal
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 
 SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGQUIT)
 #: What the command line prints for each signal (``leg-pin SUB: <word>``).
@@ -58,11 +64,25 @@ class Terminated(BaseException):  # noqa: N818 (named like KeyboardInterrupt, wh
         self.signum = signum
 
 
+@dataclass
+class CaughtSignal:
+    """The first signal :func:`signals_unwind` turned into an exception.
+
+    Attributes:
+        signum: Its number (None: none arrived).
+    """
+
+    signum: int | None = None
+
+
 @contextmanager
-def signals_unwind() -> Iterator[None]:
+def signals_unwind(caught: CaughtSignal | None = None) -> Iterator[None]:
     """Turn SIGINT into ``KeyboardInterrupt`` and the other :data:`SIGNALS` into :class:`Terminated`.
 
     Main thread only; a signal ignored on entry is left ignored.
+
+    Args:
+        caught: Where the first signal's number is recorded (before its exception is raised).
 
     Yields:
         Nothing; the previous handlers are restored on exit.
@@ -77,6 +97,8 @@ def signals_unwind() -> Iterator[None]:
             os._exit(128 + signum)
         for sig in SIGNALS:
             signal.signal(sig, signal.SIG_IGN)
+        if caught is not None:
+            caught.signum = signum
         if signum == signal.SIGINT:
             raise Interrupted
         raise Terminated(signum)

@@ -342,6 +342,25 @@ def _assert_clean_exit(code: int, err: str, sub: str, sig: int, children: list[p
     assert not alive, f"left running after {sig!r}: {[p.pid for p in alive]}"
 
 
+@pytest.mark.parametrize("swallowed", [False, True], ids=["replaced", "swallowed"])
+def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_signal(monkeypatch, capsys, swallowed):
+    """SIGTERM landing in an import's C code (numpy's) surfaces as an ImportError, or not at all."""
+    import leg_pin.cli.gait as gait_command
+
+    def run(args) -> int:
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5.0)  # the handler raises here
+        except BaseException:
+            if not swallowed:
+                raise ImportError('PyCapsule_Import could not import module "datetime"') from None
+        return 0
+
+    monkeypatch.setattr(gait_command, "run", run)
+    assert main(["gait"]) == 143
+    assert capsys.readouterr().err == "leg-pin gait: terminated\n"
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["sigterm", "sigint"])
 def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path, sig):
