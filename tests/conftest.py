@@ -17,8 +17,9 @@ from leg_pin.model.quadruped_description import load_quadruped_parameters
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """Run the ``slow`` tests first, each group in its collected order.
 
-    With ``-n auto`` pytest-xdist hands tests out in this order; the long ones started first overlap
-    the many short ones, instead of one of them starting last and running on one core alone.
+    With ``-n auto`` pytest-xdist splits the tests in this order and a worker that runs out takes
+    half of another's queue (``--dist=worksteal`` in pyproject.toml): the long ones started first
+    overlap the many short ones, instead of one of them starting last and running on one core alone.
     """
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
