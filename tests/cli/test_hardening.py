@@ -364,18 +364,18 @@ def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_sign
 @pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["sigterm", "sigint"])
 def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path, sig):
-    """A 10 MB page: the signal at random points of the run after the interpreter's start-up (its
-    first quarter), two of them in its last fifth (the write)."""
+    """A 5 MB page: the signal at random points of the run after the interpreter's start-up (its
+    first quarter), two of them in its last 15 % (the write: 0.28 s of 1.6 s on an idle machine)."""
     rng = random.Random(11 + int(sig))
     page = tmp_path / "trot.html"
-    argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "4"]
+    argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "2"]
     start = time.perf_counter()
     assert _run_process(*argv, cwd=tmp_path).returncode == 0
     seconds = time.perf_counter() - start
     previous = page.read_bytes()
     interrupted = 0
     # counted from the moment leg_pin's handlers are in place: the first point lands inside the run
-    for fraction in (rng.uniform(0.25, 0.6), rng.uniform(0.8, 1.0), rng.uniform(0.8, 1.0)):
+    for fraction in (rng.uniform(0.25, 0.6), rng.uniform(0.85, 1.0), rng.uniform(0.85, 1.0)):
         code, err, children = _signal_during(argv, tmp_path, sig, 0, fraction * seconds)
         _assert_clean_exit(code, err, "view-quadruped", sig, children)
         interrupted += code != 0
