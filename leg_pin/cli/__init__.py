@@ -16,8 +16,10 @@ step, say) are printed as one ``leg-pin SUB: warning: MuJoCo: ...`` line each, n
 ``MUJOCO_LOG.TXT``.
 
 On these signals the command unwinds (:mod:`leg_pin.cli._signals`): temporary files are
-removed, worker processes and servers stopped, and an existing output is left as it was. A signal
-the command inherited as ignored (``nohup``, a background job) stays ignored.
+removed, worker processes and servers stopped, and each output is left as it was, or whole if
+the signal came after it was written. The exit code is the signal's whatever exception unwound (C
+code may replace or swallow the one the handler raised). A signal the command inherited as ignored
+(``nohup``, a background job) stays ignored.
 
 An unexpected exception (a bug) still shows its traceback. The subcommands are listed in
 :mod:`leg_pin.cli.commands`.

@@ -403,7 +403,9 @@ def test_a_signal_during_the_study_stops_its_workers(tmp_path, sig):
         interrupted += code != 0
         assert _tmp_files(tmp_path) == []
         report = (out / "report.md").read_text()
-        assert report == "previous report\n" or (code == 0 and report.startswith("#"))
+        # as it was, or the new one (whole: written to a temporary file, then renamed); a signal
+        # after the rename ends the run with the new report in place
+        assert report == "previous report\n" or (report.startswith("# ") and "claim" in report), report
     assert interrupted >= 1
 
 

@@ -19,6 +19,8 @@ import psutil
 import pytest
 from helpers import default_signals
 
+from leg_pin.motion.trajectory_csv import read_csv
+
 REPO = Path(__file__).resolve().parents[2]
 
 
@@ -77,7 +79,9 @@ def test_hangup_and_quit_unwind_like_sigterm(tmp_path, sig, code, word):
         if proc.returncode == code:
             interrupted += 1
             assert err.strip() in (f"leg-pin gait: {word}", f"leg-pin: {word}")  # the latter: before the imports
-            assert csv.read_text() == "previous\n"
+        # as it was, or whole: a signal that comes after the rename (the run's last ~30 ms) ends the
+        # run with the new file already in place
+        assert csv.read_text() == "previous\n" or len(read_csv(csv).t) == 20001
         assert _temporaries(tmp_path) == [] and not list(tmp_path.glob("core*"))
     assert interrupted >= 1
 
