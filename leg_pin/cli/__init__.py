@@ -18,8 +18,9 @@ step, say) are printed as one ``leg-pin SUB: warning: MuJoCo: ...`` line each, n
 On these signals the command unwinds (:mod:`leg_pin.cli._signals`): temporary files are
 removed, worker processes and servers stopped, and each output is left as it was, or whole if
 the signal came after it was written. The exit code is the signal's whatever exception unwound (C
-code may replace or swallow the one the handler raised). A signal the command inherited as ignored
-(``nohup``, a background job) stays ignored.
+code may replace the one the handler raised, or swallow it: then SIGTERM, SIGHUP and SIGQUIT still
+set the exit code; Ctrl-C is left to the commands that stop on it by design). A signal the command
+inherited as ignored (``nohup``, a background job) stays ignored.
 
 An unexpected exception (a bug) still shows its traceback. The subcommands are listed in
 :mod:`leg_pin.cli.commands`.
@@ -173,7 +174,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise  # a bug (its traceback), or argparse's SystemExit
         print(f"{prog}: error: {message}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    if caught.signum is not None:  # its exception was swallowed on the way (an import's except ImportError)
+    if caught.signum not in (None, signal.SIGINT) and code != 128 + caught.signum:
+        # SIGTERM, SIGHUP or SIGQUIT whose exception was swallowed on the way (no command catches
+        # them). Not Ctrl-C: a command may stop on it by design (view-motion --live exits 0, design
+        # returns 130 with the results so far and its own line).
         return _signal_exit(prog, caught.signum)
     return code
 

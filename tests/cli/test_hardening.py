@@ -294,6 +294,19 @@ def _catches_sigterm(pid: int) -> bool:
     return bool(mask & (1 << (signal.SIGTERM - 1)))
 
 
+def _timed_run(argv: list[str], cwd: Path) -> tuple[str, float]:
+    """Run ``leg-pin argv`` to its end; (stdout, seconds from leg_pin's handlers in place to its exit)."""
+    popen = subprocess.Popen(
+        [sys.executable, "-m", "leg_pin", *argv], cwd=cwd, env=_env(), stdout=subprocess.PIPE, text=True
+    )
+    while popen.poll() is None and not _catches_sigterm(popen.pid):
+        time.sleep(0.002)
+    start = time.monotonic()
+    out, _ = popen.communicate(timeout=RUN_TIMEOUT_S)
+    assert popen.returncode == 0
+    return out, time.monotonic() - start
+
+
 def _signal_during(argv: list[str], cwd: Path, sig: int, wait_for_children: int, delay_s: float):
     """Start ``leg-pin argv``, wait until its signal handlers are installed and it has
     ``wait_for_children`` descendants (0: none needed), then ``delay_s`` more, send ``sig``; return
@@ -342,14 +355,26 @@ def _assert_clean_exit(code: int, err: str, sub: str, sig: int, children: list[p
     assert not alive, f"left running after {sig!r}: {[p.pid for p in alive]}"
 
 
-@pytest.mark.parametrize("swallowed", [False, True], ids=["replaced", "swallowed"])
-def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_signal(monkeypatch, capsys, swallowed):
-    """SIGTERM landing in an import's C code (numpy's) surfaces as an ImportError, or not at all."""
+@pytest.mark.parametrize(
+    "sig, swallowed, code, line",
+    [
+        (signal.SIGTERM, False, 143, "leg-pin gait: terminated\n"),
+        (signal.SIGTERM, True, 143, "leg-pin gait: terminated\n"),
+        (signal.SIGHUP, True, 129, "leg-pin gait: hung up\n"),
+        (signal.SIGINT, False, 130, "leg-pin gait: interrupted\n"),
+        (signal.SIGINT, True, 0, ""),  # Ctrl-C handled by the command: its own exit code stands
+    ],
+    ids=["sigterm-replaced", "sigterm-swallowed", "sighup-swallowed", "sigint-replaced", "sigint-handled"],
+)
+def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_signal(
+    monkeypatch, capsys, sig, swallowed, code, line
+):
+    """A signal landing in an import's C code (numpy's) surfaces as an ImportError, or not at all."""
     import leg_pin.cli.gait as gait_command
 
     def run(args) -> int:
         try:
-            os.kill(os.getpid(), signal.SIGTERM)
+            os.kill(os.getpid(), sig)
             time.sleep(5.0)  # the handler raises here
         except BaseException:
             if not swallowed:
@@ -357,26 +382,44 @@ def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_sign
         return 0
 
     monkeypatch.setattr(gait_command, "run", run)
-    assert main(["gait"]) == 143
-    assert capsys.readouterr().err == "leg-pin gait: terminated\n"
+    assert main(["gait"]) == code
+    assert capsys.readouterr().err == line
+
+
+def test_a_command_that_reports_its_own_interruption_prints_one_line(monkeypatch, capsys):
+    """design catches Ctrl-C, writes what finished, prints its own line and returns 130: no second line."""
+    import leg_pin.cli.gait as gait_command
+
+    def run(args) -> int:
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5.0)
+        except KeyboardInterrupt:
+            print("leg-pin gait: interrupted: wrote the results that finished", file=sys.stderr)
+        return 130
+
+    monkeypatch.setattr(gait_command, "run", run)
+    assert main(["gait"]) == 130
+    assert capsys.readouterr().err == "leg-pin gait: interrupted: wrote the results that finished\n"
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["sigterm", "sigint"])
 def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path, sig):
-    """A 5 MB page: the signal at random points of the run after the interpreter's start-up (its
-    first quarter), two of them in its last 15 % (the write: 0.28 s of 1.6 s on an idle machine)."""
+    """A 5 MB page: the signal at random points after leg_pin's handlers are in place, one in the
+    recording and two in the page's packing and write, as the reference run measured them."""
     rng = random.Random(11 + int(sig))
     page = tmp_path / "trot.html"
     argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "2"]
-    start = time.perf_counter()
-    assert _run_process(*argv, cwd=tmp_path).returncode == 0
-    seconds = time.perf_counter() - start
+    out, after_handlers_s = _timed_run(argv, tmp_path)
+    # "recorded ... in R s; wrote PAGE (5.15 MB) in W s": the page is packed and written in the last W s
+    write_s = float(re.search(r"; wrote .* in ([0-9.]+) s", out).group(1))
+    write_start_s = after_handlers_s - write_s
     previous = page.read_bytes()
     interrupted = 0
-    # counted from the moment leg_pin's handlers are in place: the first point lands inside the run
-    for fraction in (rng.uniform(0.25, 0.6), rng.uniform(0.85, 1.0), rng.uniform(0.85, 1.0)):
-        code, err, children = _signal_during(argv, tmp_path, sig, 0, fraction * seconds)
+    delays = (rng.uniform(0.25, 0.6) * write_start_s, *(write_start_s + rng.uniform(0.0, 0.8) * write_s for _ in "ab"))
+    for delay in delays:
+        code, err, children = _signal_during(argv, tmp_path, sig, 0, delay)
         _assert_clean_exit(code, err, "view-quadruped", sig, children)
         interrupted += code != 0
         assert _tmp_files(tmp_path) == []

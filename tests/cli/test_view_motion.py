@@ -137,19 +137,20 @@ def test_cli_rejects_contradictory_options(tmp_path, capsys):
 
 
 def test_cli_live_stops_its_server(capsys):
-    assert main(["--live", "--live-seconds", "0.2", "--samples", "101"]) == 0
+    assert main(["--live", "--live-seconds", "0.2", "--instants", "101"]) == 0
     printed = capsys.readouterr().out
     pid = int(re.search(r"meshcat server pid (\d+), 127\.0\.0\.1 only", printed).group(1))
     assert "live: server stopped" in printed
     assert not process_running(pid)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL], ids=["sigterm", "sigkill"])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL], ids=["sigint", "sigterm", "sigkill"])
 def test_no_server_outlives_a_killed_cli(sig):
-    """SIGTERM: the CLI stops its server on the way out. SIGKILL (no clean-up possible): the server
-    notices that its parent is gone and exits by itself."""
+    """Ctrl-C, the normal way to stop --live: exit 0. SIGTERM: the CLI stops its server on the way
+    out (exit 143). SIGKILL (no clean-up possible): the server notices that its parent is gone and
+    exits by itself."""
     proc = subprocess.Popen(
-        [sys.executable, str(REPO / "scripts" / "view_motion.py"), "--live", "--samples", "101", "--fps", "10"],
+        [sys.executable, str(REPO / "scripts" / "view_motion.py"), "--live", "--instants", "101", "--fps", "10"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -165,8 +166,11 @@ def test_no_server_outlives_a_killed_cli(sig):
         assert pid is not None, proc.stderr.read()
         assert process_running(pid)
         proc.send_signal(sig)
-        assert proc.wait(timeout=10) == (128 + sig if sig == signal.SIGTERM else -sig)
+        expected = {signal.SIGINT: 0, signal.SIGTERM: 143, signal.SIGKILL: -signal.SIGKILL}[sig]
+        assert proc.wait(timeout=10) == expected, proc.stderr.read()
         assert wait_gone(pid, 5.0), f"meshcat server {pid} outlived the CLI ({sig.name})"
+        if sig == signal.SIGINT:
+            assert "live: server stopped" in proc.stdout.read() and proc.stderr.read() == ""
     finally:
         if proc.poll() is None:
             proc.kill()
