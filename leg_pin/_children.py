@@ -16,6 +16,7 @@ import multiprocessing
 import os
 import signal
 import sys
+import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
@@ -72,7 +73,8 @@ def pool_executor(
         initargs: Arguments of ``initializer``.
 
     Returns:
-        The executor; stop it with :func:`terminate_pool` on errors, ``shutdown`` otherwise.
+        The executor; stop it with :func:`terminate_pool` to abandon running tasks (an error, a
+        signal), ``shutdown`` to let them finish.
     """
     return ProcessPoolExecutor(
         workers,
@@ -90,19 +92,23 @@ def terminate_pool(pool: ProcessPoolExecutor, timeout_s: float = 5.0) -> None:
     pipe's write end too, so no end of file comes): ``shutdown`` would never return, nor would the
     interpreter's exit, which joins that thread. So once the workers are gone this process closes
     its write end: the read then ends (end of file), the pool counts as broken and shuts down.
+    Results already whole in the pipe are still read. (A process forked from this one while the
+    pool ran holds a copy of that write end too; leg_pin forks no such process.)
 
     Args:
         pool: The executor.
-        timeout_s: Seconds each worker is given to end after SIGTERM before SIGKILL [s].
+        timeout_s: Seconds the workers are given, together, to end after SIGTERM before SIGKILL [s].
     """
     known = getattr(pool, "_processes", None)  # CPython's pid -> Process map (None once shut down)
     processes = list(known.values()) if isinstance(known, dict) else []
     for process in processes:
         if process.is_alive():
             process.terminate()
+    deadline = time.monotonic() + timeout_s
     for process in processes:
-        process.join(timeout=timeout_s)
-        if process.is_alive():
+        process.join(timeout=max(0.0, deadline - time.monotonic()))
+    for process in processes:
+        if process.is_alive():  # e.g. spawned while SIGTERM was ignored, before its set-up ran
             process.kill()
             process.join()
     result_queue = getattr(pool, "_result_queue", None)  # CPython's SimpleQueue of the workers' results
