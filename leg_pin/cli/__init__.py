@@ -17,10 +17,11 @@ step, say) are printed as one ``leg-pin SUB: warning: MuJoCo: ...`` line each, n
 
 On these signals the command unwinds (:mod:`leg_pin.cli._signals`): temporary files are
 removed, worker processes and servers stopped, and each output is left as it was, or whole if
-the signal came after it was written. The exit code is the signal's whatever exception unwound (C
-code may replace the one the handler raised, or swallow it: then SIGTERM, SIGHUP and SIGQUIT still
-set the exit code; Ctrl-C is left to the commands that stop on it by design). A signal the command
-inherited as ignored (``nohup``, a background job) stays ignored.
+the signal came after it was written. The exit code is the signal's also when C code replaced the
+exception the handler raised, or swallowed it (then for SIGTERM, SIGHUP and SIGQUIT: Ctrl-C is left
+to the commands that stop on it by design); an error of bad input raised after the signal is
+reported as that error. A signal the command inherited as ignored (``nohup``, a background job)
+stays ignored.
 
 An unexpected exception (a bug) still shows its traceback. The subcommands are listed in
 :mod:`leg_pin.cli.commands`.
@@ -165,8 +166,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise UsageError(f"give a subcommand: {', '.join(COMMANDS)} (see leg-pin --help)")
             code = int(_module(args.command).run(args))
     except BaseException as exc:
-        # a signal first: C code it landed in may have replaced its exception (an ImportError)
-        signum = caught.signum if caught.signum is not None else _signal_of(exc)
+        signum = _signal_of(exc)
+        if signum is None and not isinstance(exc, (LegPinError, OSError)):
+            signum = caught.signum  # C code the signal landed in replaced its exception (an ImportError)
         if signum is not None:
             return _signal_exit(prog, signum)
         message = _bad_input_message(exc)

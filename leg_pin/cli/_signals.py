@@ -11,7 +11,7 @@ installing its own handlers exits at once with 128 + the signal's number.
 The signal that arrived is also recorded (:class:`CaughtSignal`): the exception the handler raises
 may reach the command line as another one, or not at all, when it lands inside C code that
 replaces or swallows it (numpy's import, say, turns it into an ``ImportError``); the command line
-reports the recorded signal whatever unwound.
+(:func:`leg_pin.cli.main`) reports the recorded signal then.
 
 A signal the process inherited as ignored stays ignored, as a well-kept Unix command does: under
 ``nohup`` SIGHUP is ignored, and a background job of a non-interactive shell (``leg-pin ... &``)

@@ -386,6 +386,23 @@ def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_sign
     assert capsys.readouterr().err == line
 
 
+def test_an_error_after_a_handled_ctrl_c_is_reported_as_that_error(monkeypatch, capsys):
+    """design writes what finished after Ctrl-C: if that write fails, the user sees why."""
+    import leg_pin.cli.gait as gait_command
+
+    def run(args) -> int:
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5.0)
+        except KeyboardInterrupt:
+            raise OSError(28, "No space left on device") from None
+        return 130
+
+    monkeypatch.setattr(gait_command, "run", run)
+    assert main(["gait"]) == 2
+    assert capsys.readouterr().err == "leg-pin gait: error: [Errno 28] No space left on device\n"
+
+
 def test_a_command_that_reports_its_own_interruption_prints_one_line(monkeypatch, capsys):
     """design catches Ctrl-C, writes what finished, prints its own line and returns 130: no second line."""
     import leg_pin.cli.gait as gait_command
