@@ -222,6 +222,25 @@ def test_scene_shows_leg_colours_hip_mount_ground_path_and_frames_the_motion(leg
     assert np.degrees(np.arccos(abs(axis[1]))) > 30.0  # the view direction is 36 deg from -Y toward +X
 
 
+def test_packed_commands_are_the_bytes_meshcat_itself_would_send(recording):
+    """pack() uses msgpack's C encoder; meshcat's client encodes with umsgpack: the same bytes, so
+    the page's viewer decodes exactly what a live meshcat server would have been sent."""
+    import umsgpack
+
+    def typed_arrays(obj) -> int:  # meshcat's numpy arrays (umsgpack.Ext) among the values
+        if isinstance(obj, umsgpack.Ext):
+            return 1
+        values = obj.values() if isinstance(obj, dict) else obj if isinstance(obj, (list, tuple)) else ()
+        return sum(typed_arrays(v) for v in values)
+
+    commands = recording.commands()
+    assert typed_arrays(commands) > 0
+    for command in commands:
+        assert scene.pack(command) == umsgpack.packb(command), command["type"]
+    with pytest.raises(TypeError, match="cannot encode object in a meshcat command"):
+        scene.pack({"type": "set_property", "value": object()})
+
+
 def test_page_loads_nothing_from_urls(page_path):
     html = page_path.read_text(encoding="utf-8")
     assert re.search(r"<(script|img|iframe)[^>]*\bsrc\s*=", html, re.I) is None
