@@ -355,6 +355,20 @@ def _assert_clean_exit(code: int, err: str, sub: str, sig: int, children: list[p
     assert not alive, f"left running after {sig!r}: {[p.pid for p in alive]}"
 
 
+@pytest.fixture
+def signals_not_ignored():
+    """The in-process signal tests need leg_pin's handlers in place, whatever pytest inherited:
+    under ``nohup`` SIGHUP is ignored, in a background job SIGINT and SIGQUIT, and the command line
+    leaves an ignored signal ignored. An ignored one gets a do-nothing handler for the test."""
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT)}
+    for sig, old in previous.items():
+        if old is signal.SIG_IGN:
+            signal.signal(sig, lambda signum, frame: None)
+    yield
+    for sig, old in previous.items():
+        signal.signal(sig, old)
+
+
 @pytest.mark.parametrize(
     "sig, swallowed, code, line",
     [
@@ -367,7 +381,7 @@ def _assert_clean_exit(code: int, err: str, sub: str, sig: int, children: list[p
     ids=["sigterm-replaced", "sigterm-swallowed", "sighup-swallowed", "sigint-replaced", "sigint-handled"],
 )
 def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_signal(
-    monkeypatch, capsys, sig, swallowed, code, line
+    monkeypatch, capsys, signals_not_ignored, sig, swallowed, code, line
 ):
     """A signal landing in an import's C code (numpy's) surfaces as an ImportError, or not at all."""
     import leg_pin.cli.gait as gait_command
@@ -386,7 +400,7 @@ def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_sign
     assert capsys.readouterr().err == line
 
 
-def test_an_error_after_a_handled_ctrl_c_is_reported_as_that_error(monkeypatch, capsys):
+def test_an_error_after_a_handled_ctrl_c_is_reported_as_that_error(monkeypatch, capsys, signals_not_ignored):
     """design writes what finished after Ctrl-C: if that write fails, the user sees why."""
     import leg_pin.cli.gait as gait_command
 
@@ -403,7 +417,7 @@ def test_an_error_after_a_handled_ctrl_c_is_reported_as_that_error(monkeypatch, 
     assert capsys.readouterr().err == "leg-pin gait: error: [Errno 28] No space left on device\n"
 
 
-def test_a_command_that_reports_its_own_interruption_prints_one_line(monkeypatch, capsys):
+def test_a_command_that_reports_its_own_interruption_prints_one_line(monkeypatch, capsys, signals_not_ignored):
     """design catches Ctrl-C, writes what finished, prints its own line and returns 130: no second line."""
     import leg_pin.cli.gait as gait_command
 
