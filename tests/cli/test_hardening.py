@@ -400,8 +400,19 @@ def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_sign
     assert capsys.readouterr().err == line
 
 
-def test_an_error_after_a_handled_ctrl_c_is_reported_as_that_error(monkeypatch, capsys, signals_not_ignored):
-    """design writes what finished after Ctrl-C: if that write fails, the user sees why."""
+@pytest.mark.parametrize(
+    "write_fails, code, line",
+    [
+        (False, 130, "leg-pin gait: interrupted: wrote the results that finished\n"),
+        (True, 2, "leg-pin gait: error: [Errno 28] No space left on device\n"),
+    ],
+    ids=["own-line", "then-an-error"],
+)
+def test_a_command_that_handles_ctrl_c_has_the_last_word(
+    monkeypatch, capsys, signals_not_ignored, write_fails, code, line
+):
+    """design catches Ctrl-C and writes what finished: its own one line and 130 (no second line from
+    the command line), or, if that write fails, the error's line and 2."""
     import leg_pin.cli.gait as gait_command
 
     def run(args) -> int:
@@ -409,29 +420,14 @@ def test_an_error_after_a_handled_ctrl_c_is_reported_as_that_error(monkeypatch, 
             os.kill(os.getpid(), signal.SIGINT)
             time.sleep(5.0)
         except KeyboardInterrupt:
-            raise OSError(28, "No space left on device") from None
-        return 130
-
-    monkeypatch.setattr(gait_command, "run", run)
-    assert main(["gait"]) == 2
-    assert capsys.readouterr().err == "leg-pin gait: error: [Errno 28] No space left on device\n"
-
-
-def test_a_command_that_reports_its_own_interruption_prints_one_line(monkeypatch, capsys, signals_not_ignored):
-    """design catches Ctrl-C, writes what finished, prints its own line and returns 130: no second line."""
-    import leg_pin.cli.gait as gait_command
-
-    def run(args) -> int:
-        try:
-            os.kill(os.getpid(), signal.SIGINT)
-            time.sleep(5.0)
-        except KeyboardInterrupt:
+            if write_fails:
+                raise OSError(28, "No space left on device") from None
             print("leg-pin gait: interrupted: wrote the results that finished", file=sys.stderr)
         return 130
 
     monkeypatch.setattr(gait_command, "run", run)
-    assert main(["gait"]) == 130
-    assert capsys.readouterr().err == "leg-pin gait: interrupted: wrote the results that finished\n"
+    assert main(["gait"]) == code
+    assert capsys.readouterr().err == line
 
 
 @pytest.mark.slow
