@@ -137,7 +137,7 @@ def check_output_writable(path: str | Path) -> Path:
     return Path(path)
 
 
-class _Interrupted(BaseException):
+class WriteInterrupted(BaseException):
     """Raised inside a write by a cleanup signal; turned back into that signal after cleanup."""
 
     def __init__(self, signum: int) -> None:
@@ -164,7 +164,7 @@ def _cleanup_on_signals() -> Iterator[list[str]]:
     def handler(signum: int, frame: FrameType | None) -> None:
         received.append(signum)
         if len(received) == 1 and interrupting[0]:
-            raise _Interrupted(signum)
+            raise WriteInterrupted(signum)
 
     try:
         if threading.current_thread() is threading.main_thread():
@@ -175,7 +175,7 @@ def _cleanup_on_signals() -> Iterator[list[str]]:
                 previous[signum] = old
                 signal.signal(signum, handler)
         yield registry
-    except _Interrupted:
+    except WriteInterrupted:
         pass  # re-delivered below, once the temporary files are gone and the handlers restored
     finally:
         interrupting[0] = False

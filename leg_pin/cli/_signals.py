@@ -20,12 +20,18 @@ ignores SIGINT and SIGQUIT, so that Ctrl-C in the terminal or closing it does no
 
 from __future__ import annotations
 
+import _thread
 import os
 import signal
+import sys
 import threading
-from collections.abc import Iterator
+import time
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
+from typing import Any
+
+from .._atomic import WriteInterrupted
 
 SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGQUIT)
 #: What the command line prints for each signal (``leg-pin SUB: <word>``).
@@ -75,17 +81,49 @@ class CaughtSignal:
     signum: int | None = None
 
 
+def _send_later(pid: int, signum: int) -> None:
+    """Send ``signum`` to ``pid`` a moment from now (run in a helper thread)."""
+    time.sleep(0.001)  # the main thread leaves the callback the first delivery interrupted
+    os.kill(pid, signum)
+
+
+def _unraisable_hook(owner: int, handler: Callable[[int, object], None], fallback: Callable[[Any], object]):
+    """A ``sys.unraisablehook`` for the signals' exceptions that landed where nothing can raise.
+
+    Python runs a signal handler between any two bytecodes of the main thread, also inside a weakref
+    callback or a ``__del__`` (the import system's module-lock callback, say). The exception raised
+    there cannot leave it: Python would print it as "Exception ignored in ..." with a traceback and
+    carry on as if no signal had come. Instead the hook prints nothing and delivers the signal again
+    from a helper thread, so that it is raised where the main thread is once the callback returned.
+    A write's interruption (:mod:`leg_pin._atomic`) needs no second delivery: the write hands its
+    signal on when it ends. Anything else goes to ``fallback``, the hook in place before.
+    """
+
+    def hook(info: Any) -> None:
+        exc = info.exc_value
+        if isinstance(exc, (Interrupted, Terminated)) and os.getpid() == owner:
+            signum = int(signal.SIGINT) if isinstance(exc, Interrupted) else exc.signum
+            signal.signal(signum, handler)  # the first delivery had set every signal to SIG_IGN
+            _thread.start_new_thread(_send_later, (owner, signum))
+            return
+        if not isinstance(exc, WriteInterrupted):
+            fallback(info)
+
+    return hook
+
+
 @contextmanager
 def signals_unwind(caught: CaughtSignal | None = None) -> Iterator[None]:
     """Turn SIGINT into ``KeyboardInterrupt`` and the other :data:`SIGNALS` into :class:`Terminated`.
 
-    Main thread only; a signal ignored on entry is left ignored.
+    Main thread only; a signal ignored on entry is left ignored. A signal whose exception landed in
+    a callback that cannot raise is delivered again (:func:`_unraisable_hook`).
 
     Args:
         caught: Where the first signal's number is recorded (before its exception is raised).
 
     Yields:
-        Nothing; the previous handlers are restored on exit.
+        Nothing; the previous handlers (and ``sys.unraisablehook``) are restored on exit.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
@@ -103,9 +141,12 @@ def signals_unwind(caught: CaughtSignal | None = None) -> Iterator[None]:
             raise Interrupted
         raise Terminated(signum)
 
+    previous_hook = sys.unraisablehook
+    sys.unraisablehook = _unraisable_hook(owner, handler, previous_hook)
     previous = {sig: signal.signal(sig, handler) for sig in SIGNALS if signal.getsignal(sig) is not signal.SIG_IGN}
     try:
         yield
     finally:
         for sig, old in previous.items():
             signal.signal(sig, old)
+        sys.unraisablehook = previous_hook

@@ -400,6 +400,34 @@ def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_sign
     assert capsys.readouterr().err == line
 
 
+@pytest.mark.parametrize("sig, code, word", [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130, "interrupted")])
+def test_a_signal_inside_a_callback_that_cannot_raise_is_delivered_again(
+    monkeypatch, capsys, signals_not_ignored, sig, code, word
+):
+    """The handler can run inside a weakref callback (the import system's module-lock one): its
+    exception cannot leave it. No "Exception ignored ... Traceback" is printed, and the signal,
+    delivered again, stops the command where it is (here a 5 s sleep), not at its end."""
+    import weakref
+
+    import leg_pin.cli.gait as gait_command
+
+    class Lock:
+        pass
+
+    def run(args) -> int:
+        lock = Lock()
+        ref = weakref.ref(lock, lambda _: os.kill(os.getpid(), sig))  # noqa: F841 (kept alive until del)
+        del lock  # the callback runs here and the handler raises inside it
+        time.sleep(5.0)
+        return 0
+
+    monkeypatch.setattr(gait_command, "run", run)
+    start = time.monotonic()
+    assert main(["gait"]) == code
+    assert time.monotonic() - start < 4.0  # stopped in the sleep
+    assert capsys.readouterr().err == f"leg-pin gait: {word}\n"
+
+
 @pytest.mark.parametrize(
     "write_fails, code, line",
     [
