@@ -1,5 +1,6 @@
 """Helpers shared by the tests: the one tolerance helper, seeded reachable samples, process and browser probes,
-and the bad-input helpers (packaged input files as text, one-line messages, mutated parameter files).
+the documented snippets' runner (README and docs pages), and the bad-input helpers (packaged input
+files as text, one-line messages, mutated parameter files).
 
 Imported as ``from helpers import ...`` (``tests/`` is on pytest's ``pythonpath``). Fixtures live in
 ``conftest.py``; nothing is imported from there.
@@ -9,7 +10,11 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import signal
+import subprocess
+import sys
+import textwrap
 import time
 from importlib import resources
 from pathlib import Path
@@ -171,6 +176,41 @@ def default_signals() -> None:
 
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT):
         signal.signal(sig, signal.SIG_DFL)
+
+
+# ------------------------------------------------------------------------------ documented snippets
+_FENCE = r"^(?P<indent>[ \t]*)```{lang}[ \t]*\n(?P<body>.*?)^(?P=indent)```[ \t]*$"
+_PRINTS = re.compile(r"#\s*prints:\s*(?P<text>.+?)\s*$", re.M)
+
+
+def code_blocks(page: Path, lang: str) -> list[tuple[int, str]]:
+    """The Markdown page's fenced code blocks in ``lang``, dedented, with their first line number."""
+    text = page.read_text(encoding="utf-8")
+    fence = re.compile(_FENCE.format(lang=lang), re.M | re.S)
+    return [(text.count("\n", 0, m.start()) + 1, textwrap.dedent(m.group("body"))) for m in fence.finditer(text)]
+
+
+def printed_lines(code: str) -> list[str]:
+    """The ``# prints: TEXT`` comments of a snippet, in order."""
+    return _PRINTS.findall(code)
+
+
+def snippet_folder(folder: Path) -> Path:
+    """``folder`` with a copy of the repository's ``urdf/`` and ``mjcf/``: where the snippets run."""
+    shutil.copytree(REPO / "urdf", folder / "urdf")
+    shutil.copytree(REPO / "mjcf", folder / "mjcf")
+    return folder
+
+
+def run_snippet(script: Path, where: str) -> None:
+    """Run ``script`` in its folder in a fresh interpreter: it exits 0 and prints each of its
+    ``# prints:`` lines, in order (``where`` names it in the messages)."""
+    run = subprocess.run([sys.executable, script.name], cwd=script.parent, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, f"{where} failed:\n{run.stdout}\n{run.stderr}"
+    printed = run.stdout.splitlines()
+    for expected in printed_lines(script.read_text(encoding="utf-8")):
+        assert expected in printed, f"{where}: expected a line {expected!r}, got {printed}"
+        printed = printed[printed.index(expected) + 1 :]  # in order
 
 
 # ------------------------------------------------------------------------------ bad input files

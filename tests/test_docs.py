@@ -16,38 +16,25 @@ from __future__ import annotations
 import importlib.util
 import re
 import shlex
-import shutil
 import subprocess
 import sys
-import textwrap
 import time
 from pathlib import Path
 
 import pytest
-from helpers import REPO
+from helpers import REPO, code_blocks, run_snippet, snippet_folder
 
 from leg_pin.cli import build_parser
 
 DOCS = REPO / "docs"
 PAGES = sorted(DOCS.rglob("*.md"))
-_FENCE = r"^(?P<indent>[ \t]*)```{lang}[ \t]*\n(?P<body>.*?)^(?P=indent)```[ \t]*$"
-_PRINTS = re.compile(r"#\s*prints:\s*(?P<text>.+?)\s*$", re.M)
-
-
-def blocks(page: Path, lang: str) -> list[tuple[int, str]]:
-    """The page's code blocks in ``lang``, dedented, with their first line number."""
-    text = page.read_text(encoding="utf-8")
-    fence = re.compile(_FENCE.format(lang=lang), re.M | re.S)
-    return [(text.count("\n", 0, m.start()) + 1, textwrap.dedent(m.group("body"))) for m in fence.finditer(text)]
-
-
-PYTHON_PAGES = [page for page in PAGES if blocks(page, "python")]
+PYTHON_PAGES = [page for page in PAGES if code_blocks(page, "python")]
 
 
 def commands(page: Path) -> list[tuple[int, list[str]]]:
     """The ``leg-pin`` command lines of the page's bash blocks (line number, words after ``leg-pin``)."""
     found = []
-    for line, body in blocks(page, "bash"):
+    for line, body in code_blocks(page, "bash"):
         for offset, text in enumerate(body.splitlines()):
             words = shlex.split(text, comments=True)
             if words[:1] == ["leg-pin"]:
@@ -104,15 +91,12 @@ def test_sphinx_roles_become_code_spans():
 
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("docs")
-    shutil.copytree(REPO / "urdf", folder / "urdf")
-    shutil.copytree(REPO / "mjcf", folder / "mjcf")
-    return folder
+    return snippet_folder(tmp_path_factory.mktemp("docs"))
 
 
 @pytest.mark.parametrize("page", PYTHON_PAGES, ids=[str(p.relative_to(REPO)) for p in PYTHON_PAGES])
 def test_the_python_blocks_of_a_page_run(page, workdir):
-    found = blocks(page, "python")
+    found = code_blocks(page, "python")
     script = workdir / f"{page.stem}.py"
     # Each block keeps its line numbers in tracebacks: padded to start where it starts on the page.
     source, lines = "", 0
@@ -120,17 +104,12 @@ def test_the_python_blocks_of_a_page_run(page, workdir):
         source += "\n" * (line - lines) + code
         lines = line + code.count("\n")
     script.write_text(source, encoding="utf-8")
-    run = subprocess.run([sys.executable, script.name], cwd=workdir, capture_output=True, text=True, timeout=300)
-    assert run.returncode == 0, f"{page.name} failed:\n{run.stdout}\n{run.stderr}"
-    printed = run.stdout.splitlines()
-    for expected in _PRINTS.findall(source):
-        assert expected in printed, f"{page.name}: expected a line {expected!r}, got {printed}"
-        printed = printed[printed.index(expected) + 1 :]  # in order
+    run_snippet(script, page.name)
 
 
 def test_the_tutorial_runs_commands_and_code():
     tutorial = DOCS / "tutorial.md"
-    assert len(commands(tutorial)) >= 5 and len(blocks(tutorial, "python")) >= 3
+    assert len(commands(tutorial)) >= 5 and len(code_blocks(tutorial, "python")) >= 3
     named = {words[0] for _, words in commands(tutorial)}
     assert {"crosscheck", "design", "simulate", "view-motion"} <= named
     assert all("--params" in words for _, words in commands(tutorial))

@@ -10,28 +10,15 @@ whose pages tests/test_docs.py builds and runs.
 from __future__ import annotations
 
 import re
-import shutil
-import subprocess
-import sys
-import textwrap
 
 import pytest
-from helpers import REPO
-
-_FENCE = re.compile(r"^(?P<indent>[ \t]*)```python[ \t]*\n(?P<body>.*?)^(?P=indent)```[ \t]*$", re.M | re.S)
-_PRINTS = re.compile(r"#\s*prints:\s*(?P<text>.+?)\s*$", re.M)
+from helpers import REPO, code_blocks, printed_lines, run_snippet, snippet_folder
 
 #: Appended to a block that does not mention leg_pin: fails if it imported leg_pin anyway.
 _NO_LEG_PIN = "\nimport sys as _sys\nassert 'leg_pin' not in _sys.modules, 'this snippet must not need leg_pin'\n"
 
 
-def readme_blocks() -> list[tuple[int, str]]:
-    """The README's python code blocks, dedented, with their first line number."""
-    text = (REPO / "README.md").read_text(encoding="utf-8")
-    return [(text.count("\n", 0, m.start()) + 1, textwrap.dedent(m.group("body"))) for m in _FENCE.finditer(text)]
-
-
-BLOCKS = readme_blocks()
+BLOCKS = code_blocks(REPO / "README.md", "python")
 README = (REPO / "README.md").read_text(encoding="utf-8")
 
 
@@ -70,24 +57,16 @@ def test_the_loading_snippets_are_there():
     assert any("scene_quadruped.xml" in c and "leg_pin" not in c for c in codes)
     assert any("JOINT_POINT2POINT" in c and "leg_pin" not in c for c in codes)
     assert any("AddBallConstraint" in c and "leg_pin" not in c for c in codes)
-    assert all(_PRINTS.search(c) for c in codes if "leg_pin" not in c)
+    assert all(printed_lines(c) for c in codes if "leg_pin" not in c)
 
 
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("readme")
-    shutil.copytree(REPO / "urdf", folder / "urdf")
-    shutil.copytree(REPO / "mjcf", folder / "mjcf")
-    return folder
+    return snippet_folder(tmp_path_factory.mktemp("readme"))
 
 
 @pytest.mark.parametrize(("line", "code"), BLOCKS, ids=[f"README.md:{line}" for line, _ in BLOCKS])
 def test_readme_block_runs(line, code, workdir):
     script = workdir / f"block_{line}.py"
     script.write_text(code + ("" if "leg_pin" in code else _NO_LEG_PIN), encoding="utf-8")
-    run = subprocess.run([sys.executable, script.name], cwd=workdir, capture_output=True, text=True, timeout=300)
-    assert run.returncode == 0, f"README.md:{line} failed:\n{run.stdout}\n{run.stderr}"
-    printed = run.stdout.splitlines()
-    for expected in _PRINTS.findall(code):
-        assert expected in printed, f"README.md:{line}: expected a line {expected!r}, got {printed}"
-        printed = printed[printed.index(expected) + 1 :]  # in order
+    run_snippet(script, f"README.md:{line}")
