@@ -178,6 +178,18 @@ def default_signals() -> None:
         signal.signal(sig, signal.SIG_DFL)
 
 
+def caught_signals(pid: int) -> set[int]:
+    """The signals process ``pid`` catches (has a handler for), from the kernel's ``SigCgt`` mask;
+    empty once it is gone. CPython itself catches only SIGINT at start-up, so leg_pin's handlers
+    in place mark the end of the interpreter's start-up."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return set()
+    mask = next((int(line.split()[1], 16) for line in status.splitlines() if line.startswith("SigCgt:")), 0)
+    return {sig for sig in range(1, 65) if mask & (1 << (sig - 1))}
+
+
 # ------------------------------------------------------------------------------ documented snippets
 _FENCE = r"^(?P<indent>[ \t]*)```{lang}[ \t]*\n(?P<body>.*?)^(?P=indent)```[ \t]*$"
 _PRINTS = re.compile(r"#\s*prints:\s*(?P<text>.+?)\s*$", re.M)

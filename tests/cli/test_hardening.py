@@ -25,7 +25,7 @@ from pathlib import Path
 
 import psutil
 import pytest
-from helpers import default_signals
+from helpers import caught_signals, default_signals
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
@@ -281,37 +281,14 @@ def _descendants(proc: psutil.Process) -> list[psutil.Process]:
 
 
 def _catches_sigterm(pid: int) -> bool:
-    """The kernel's caught-signals mask of ``pid`` has SIGTERM: leg_pin's handlers are installed.
-
-    CPython itself catches only SIGINT at start-up, so this marks the end of the interpreter's
-    start-up (the ~20 ms before any project code runs, where no program can answer a signal).
-    """
-    try:
-        status = Path(f"/proc/{pid}/status").read_text()
-    except OSError:
-        return False
-    mask = next((int(line.split()[1], 16) for line in status.splitlines() if line.startswith("SigCgt:")), 0)
-    return bool(mask & (1 << (signal.SIGTERM - 1)))
+    """leg_pin's handlers are installed (SIGTERM caught): the interpreter's start-up is over (the
+    ~20 ms before any project code runs, where no program can answer a signal)."""
+    return signal.SIGTERM in caught_signals(pid)
 
 
-def _timed_run(argv: list[str], cwd: Path) -> tuple[str, float]:
-    """Run ``leg-pin argv`` to its end; (stdout, seconds from leg_pin's handlers in place to its exit)."""
-    popen = subprocess.Popen(
-        [sys.executable, "-m", "leg_pin", *argv], cwd=cwd, env=_env(), stdout=subprocess.PIPE, text=True
-    )
-    while popen.poll() is None and not _catches_sigterm(popen.pid):
-        time.sleep(0.002)
-    start = time.monotonic()
-    out, _ = popen.communicate(timeout=RUN_TIMEOUT_S)
-    assert popen.returncode == 0
-    return out, time.monotonic() - start
-
-
-def _signal_during(argv: list[str], cwd: Path, sig: int, wait_for_children: int, delay_s: float):
-    """Start ``leg-pin argv``, wait until its signal handlers are installed and it has
-    ``wait_for_children`` descendants (0: none needed), then ``delay_s`` more, send ``sig``; return
-    (exit code, stderr, every descendant seen)."""
-    popen = subprocess.Popen(
+def _start(argv: list[str], cwd: Path) -> subprocess.Popen:
+    """``python -m leg_pin argv`` in ``cwd``, output piped, with the default signal dispositions."""
+    return subprocess.Popen(
         [sys.executable, "-m", "leg_pin", *argv],
         cwd=cwd,
         env=_env(),
@@ -319,6 +296,24 @@ def _signal_during(argv: list[str], cwd: Path, sig: int, wait_for_children: int,
         stderr=subprocess.PIPE,
         preexec_fn=default_signals,  # whatever pytest inherited (nohup, a background job)
     )
+
+
+def _timed_run(argv: list[str], cwd: Path) -> tuple[str, float]:
+    """Run ``leg-pin argv`` to its end; (stdout, seconds from leg_pin's handlers in place to its exit)."""
+    popen = _start(argv, cwd)
+    while popen.poll() is None and not _catches_sigterm(popen.pid):
+        time.sleep(0.002)
+    start = time.monotonic()
+    out, err = popen.communicate(timeout=RUN_TIMEOUT_S)
+    assert popen.returncode == 0, err.decode()
+    return out.decode(), time.monotonic() - start
+
+
+def _signal_during(argv: list[str], cwd: Path, sig: int, wait_for_children: int, delay_s: float):
+    """Start ``leg-pin argv``, wait until its signal handlers are installed and it has
+    ``wait_for_children`` descendants (0: none needed), then ``delay_s`` more, send ``sig``; return
+    (exit code, stderr, every descendant seen)."""
+    popen = _start(argv, cwd)
     seen: dict[int, psutil.Process] = {}
     try:
         parent = psutil.Process(popen.pid)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import psutil
 import pytest
-from helpers import default_signals
+from helpers import caught_signals, default_signals
 
 from leg_pin.motion.trajectory_csv import read_csv
 
@@ -39,12 +39,7 @@ def _start(argv: list[str], cwd: Path) -> subprocess.Popen:
 
 def _handlers_installed(pid: int) -> bool:
     """leg_pin's handlers are in place (all four signals caught: the interpreter's start-up is over)."""
-    try:
-        status = Path(f"/proc/{pid}/status").read_text()
-    except OSError:
-        return False
-    mask = next((int(line.split()[1], 16) for line in status.splitlines() if line.startswith("SigCgt:")), 0)
-    return all(mask & (1 << (sig - 1)) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT))
+    return {signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT} <= caught_signals(pid)
 
 
 def _wait_for(condition, seconds: float = 60.0) -> None:
