@@ -1,4 +1,7 @@
-"""The layer contract (import-linter, configured in pyproject.toml) holds, and catches an upward import."""
+"""The import contracts (import-linter, configured in pyproject.toml) hold.
+
+The layers contract catches an upward import, the acyclic one a new import cycle (on a copy of the package).
+"""
 
 from __future__ import annotations
 
@@ -30,15 +33,26 @@ def _lint_imports(root: Path) -> subprocess.CompletedProcess:
     )
 
 
-def test_layer_contract_is_kept():
+#: The contracts' names, as pyproject.toml gives them and import-linter reports them.
+LAYERS = "Layers: every import points down"
+ACYCLIC = "No import cycles: in every package, siblings import one way"
+
+
+def _copy_package(root: Path) -> None:
+    """The package and its import-linter configuration, copied into ``root`` (to edit one module)."""
+    shutil.copytree(REPO / "leg_pin", root / "leg_pin", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(REPO / "pyproject.toml", root / "pyproject.toml")
+
+
+def test_the_layer_and_acyclic_contracts_are_kept():
     run = _lint_imports(REPO)
     assert run.returncode == 0, run.stdout + run.stderr
-    assert "Layers: every import points down KEPT" in run.stdout
+    assert f"{LAYERS} KEPT" in run.stdout
+    assert f"{ACYCLIC} KEPT" in run.stdout
 
 
 def test_an_upward_import_breaks_the_contract(tmp_path):
-    shutil.copytree(REPO / "leg_pin", tmp_path / "leg_pin", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copy(REPO / "pyproject.toml", tmp_path / "pyproject.toml")
+    _copy_package(tmp_path)
     module = tmp_path / "leg_pin" / "model" / "kinematics.py"
     text = module.read_text()
     anchor = "from __future__ import annotations\n"
@@ -48,5 +62,24 @@ def test_an_upward_import_breaks_the_contract(tmp_path):
     )
     run = _lint_imports(tmp_path)
     assert run.returncode == 1, run.stdout + run.stderr
-    assert "Layers: every import points down BROKEN" in run.stdout
+    assert f"{LAYERS} BROKEN" in run.stdout
     assert "leg_pin.model.kinematics -> leg_pin.analysis.energy" in run.stdout, run.stdout
+
+
+def test_an_import_cycle_breaks_the_acyclic_contract(tmp_path):
+    """workspace imports kinematics; kinematics importing workspace back, even inside a function, is a cycle."""
+    _copy_package(tmp_path)
+    module = tmp_path / "leg_pin" / "model" / "kinematics.py"
+    text = module.read_text()
+    assert "from .kinematics import" in (tmp_path / "leg_pin" / "model" / "workspace.py").read_text()
+    module.write_text(text + "\n\ndef _cycle():\n    from . import workspace  # noqa: F401  (deliberately cyclic)\n")
+    run = _lint_imports(tmp_path)
+    assert run.returncode == 1, run.stdout + run.stderr
+    assert f"{ACYCLIC} BROKEN" in run.stdout
+    assert f"{LAYERS} KEPT" in run.stdout  # one layer: only the cycle is wrong
+    assert "No cycles are allowed in leg_pin.model." in run.stdout, run.stdout
+    # the contract names one import that would untie the circle: either of the two (its heuristic's choice)
+    assert any(
+        f"- .{a} -> .{b} (1 import)" in run.stdout
+        for a, b in (("kinematics", "workspace"), ("workspace", "kinematics"))
+    )

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .description import (
+from ._tree import (
     BARREL_RADIUS_M,
     FOOT_RADIUS_M,
     LINK_RADIUS_M,

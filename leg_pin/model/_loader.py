@@ -15,8 +15,8 @@ import pinocchio as pin
 
 from .._text import read_text_file, short_repr
 from ..errors import ModelFileError, ParameterError
+from ._closed_loop import MAX_URDF_BYTES, ClosedLoopLeg, ClosedLoopModel, LoopSidecar, read_sidecar, urdf_dir
 from .description import ACTUATED_JOINTS, FOOT_FRAME, LOOP_CLOSURES, POINT_FRAMES
-from .loader import MAX_URDF_BYTES, ClosedLoopLeg, ClosedLoopModel, LoopSidecar, read_sidecar, urdf_dir
 from .params import LegParameters, validate
 from .urdf import URDF_NAME, build_urdf
 from .urdf_check import check_model_inertias, read_urdf_inertials

@@ -3,7 +3,9 @@
 The structure, the per-value checks of the schema, the limits' order, inertias within the
 triangle inequality, centres of mass inside their bodies, a reachable stance. Every reader,
 ``replace`` and ``with_mass_scale`` call it through :func:`leg_pin.model.params.validate`; each
-message names the parameter, its value and the broken limit.
+message names the parameter, its value and the broken limit. The class check is ``validate``'s
+own: :class:`~leg_pin.model.params.LegParameters` sits above this module (its methods call it),
+which reads it by its shape (:class:`~leg_pin.model._parameter_sections.LegParametersLike`).
 """
 
 from __future__ import annotations
@@ -14,8 +16,12 @@ from typing import Any
 
 from .._text import short_repr
 from ..errors import ParameterError
-from .params import FRAME_COM_MARGIN_M, AxialBody, FrameBody, Geometry, Inertia, LegParameters, Limits
+from ._parameter_sections import AxialBody, FrameBody, Geometry, Inertia, LegParametersLike, Limits
 from .schema import _number, check_values
+
+#: How far the leg frame's centre of mass may lie outside the box of its pivots O, C, B, M, K [m]
+#: (plates and bosses around the pivots).
+FRAME_COM_MARGIN_M = 0.05
 
 #: Dataclass of each section field (the rest are numbers, triples or ``com`` = number or None).
 _SECTIONS: dict[str, type] = {
@@ -27,15 +33,29 @@ _SECTIONS: dict[str, type] = {
 }
 
 
-def _check_structure(obj: Any, cls: type, where: str) -> None:
-    """Every section is its dataclass and every value a real number (not a bool), any depth."""
+def _check_structure(params: Any, source: str) -> None:
+    """Every section is its dataclass and every value a real number (not a bool), any depth.
+
+    ``params`` is a ``LegParameters`` (:func:`~leg_pin.model.params.validate` checks its class):
+    its sections (geometry, limits, inertia) and its numbers (gravity, nominal height).
+    """
+    for f in dataclasses.fields(params):
+        path = f"{source}: {f.name}"
+        if f.name in _SECTIONS:
+            _check_section(getattr(params, f.name), _SECTIONS[f.name], path)
+        else:
+            _number(path, getattr(params, f.name))
+
+
+def _check_section(obj: Any, cls: type, where: str) -> None:
+    """A section is its dataclass and every value a real number (not a bool); the inertia's bodies too."""
     if not isinstance(obj, cls):
         raise ParameterError(f"{where} = {short_repr(obj)}: expected {cls.__name__}")
     for f in dataclasses.fields(cls):
         value = getattr(obj, f.name)
-        path = f"{where}.{f.name}" if cls is not LegParameters else f"{where}: {f.name}"
-        if f.name in _SECTIONS and cls in (LegParameters, Inertia):
-            _check_structure(value, _SECTIONS[f.name], path)
+        path = f"{where}.{f.name}"
+        if cls is Inertia:
+            _check_section(value, _SECTIONS[f.name], path)
         elif f.name in ("com_xyz", "inertia_diag"):
             if not isinstance(value, tuple) or len(value) != 3:
                 raise ParameterError(f"{path} = {short_repr(value)}: expected a tuple of 3 numbers")
@@ -45,7 +65,7 @@ def _check_structure(obj: Any, cls: type, where: str) -> None:
             _number(path, value)
 
 
-def _check_body_extents(params: LegParameters, source: str) -> None:
+def _check_body_extents(params: LegParametersLike, source: str) -> None:
     """Each centre of mass lies within its body: a crank's on its arm, the leg frame's near its pivots."""
     g = params.geometry
     crank = params.inertia.crank
@@ -68,17 +88,18 @@ def _check_body_extents(params: LegParameters, source: str) -> None:
             )
 
 
-def check_parameters(params: LegParameters, source: str = "parameters") -> None:
+def check_parameters(params: LegParametersLike, source: str = "parameters") -> None:
     """Check that the parameters describe a physical, assemblable leg.
 
     Args:
-        params: The parameters to check.
+        params: The parameters to check, a ``LegParameters`` (:func:`~leg_pin.model.params.validate`
+            checks the class, then calls this).
         source: Name used in error messages (e.g. the file path).
 
     Raises:
         ParameterError: naming the offending parameter, its value and the violated limit.
     """
-    _check_structure(params, LegParameters, source)
+    _check_structure(params, source)
     check_values(params, source)
     g, lim = params.geometry, params.limits
     if not 0.0 < lim.theta_min < lim.theta_max < math.pi / 2:

@@ -1,8 +1,9 @@
 """The leg's kinematic tree: bodies, joints, frames and loop closures, derived from parameters.
 
 This module is the single place that fixes how the closed-loop leg is cut into a spanning
-tree: its names, types and joint coordinates here, the links and joints built at the reference
-pose by :func:`build_tree` (its parts in the private ``_leg_links``). The URDF writer serialises
+tree: its names and joint coordinates here, its records and the reference pose in the private
+``_tree`` (re-exported here), the links and joints built at the reference pose by
+:func:`build_tree` (its parts in the private ``_leg_links``). The URDF writer serialises
 it; :mod:`leg_pin.model.configuration` uses it to turn an analytic
 :class:`~leg_pin.model.kinematics.LegPose` into joint coordinates. Both therefore agree by
 construction, and the tests check them against each other through Pinocchio.
@@ -24,13 +25,26 @@ Frame conventions:
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
-from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
-from .kinematics import LegPose, pose_from_angles
+from ._leg_links import (
+    cylinder_links,
+    frame_links,
+    massless_frames,
+    pantograph_links,
+    prismatic_joints,
+    reference_frames,
+    revolute_joints,
+)
+from ._tree import BARREL_RADIUS_M as BARREL_RADIUS_M  # the tree's records, re-exported
+from ._tree import FOOT_RADIUS_M as FOOT_RADIUS_M
+from ._tree import LINK_RADIUS_M as LINK_RADIUS_M
+from ._tree import PISTON_RADIUS_M as PISTON_RADIUS_M
+from ._tree import PLANAR_JOINTS, Inertial, Joint, Link, Visual, body_angles, reference_pose, xyz_tuple
+from ._tree import in_plane_rotation as in_plane_rotation
+from .kinematics import LegPose
 from .params import LegParameters
 
 #: Actuated joints, in the order (upper = AB, lower = CD, swing = KN).
@@ -40,8 +54,6 @@ BORE_M, ROD_M, SUPPLY_PA = 0.032, 0.020, 21.0e6
 #: Largest push (cap side) and pull (annulus side) force of a cylinder [N].
 PUSH_FORCE_N = SUPPLY_PA * 0.25 * math.pi * BORE_M**2
 PULL_FORCE_N = SUPPLY_PA * 0.25 * math.pi * (BORE_M**2 - ROD_M**2)
-#: Radius of the foot's contact sphere at the foot point I [m] (the foot's visual sphere).
-FOOT_RADIUS_M = 0.035
 ROOT_LINK = "hip_mount"
 FOOT_FRAME = "foot"
 
@@ -74,64 +86,6 @@ LOOP_CLOSURES = (
 )
 
 
-@dataclass(frozen=True)
-class Joint:
-    """One joint of the spanning tree.
-
-    Attributes:
-        name: Joint name.
-        kind: ``revolute``, ``prismatic`` or ``fixed``.
-        parent: Parent link.
-        child: Child link.
-        xyz: Origin of the child frame in the parent frame at zero joint value [m].
-        rotation: Orientation of that origin (3x3 rotation matrix, parent <- joint frame).
-        axis: Joint axis in the joint frame.
-        lower: Lower limit [rad or m] (moving joints).
-        upper: Upper limit [rad or m].
-    """
-
-    name: str
-    kind: str
-    parent: str
-    child: str
-    xyz: tuple[float, float, float]
-    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
-    axis: tuple[float, float, float] = (0.0, -1.0, 0.0)
-    lower: float = 0.0
-    upper: float = 0.0
-
-
-@dataclass(frozen=True)
-class Visual:
-    """Primitive visual geometry in a link frame (cylinder along local x, box, sphere)."""
-
-    shape: str  # "cylinder_x" | "box" | "sphere"
-    size: tuple[float, ...]  # cylinder_x: (radius, x0, x1); box: (sx, sy, sz); sphere: (radius,)
-    xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    material: str = "frame"
-    angle: float = 0.0  # cylinder_x: direction in the local (x, z) plane, from +x toward +z [rad]
-
-
-@dataclass(frozen=True)
-class Inertial:
-    """Mass, centre of mass and principal inertia of a link, in its frame."""
-
-    mass: float
-    com: tuple[float, float, float]
-    principal: tuple[float, float, float]
-    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
-
-
-@dataclass(frozen=True)
-class Link:
-    """One link: inertial data (None for massless frames), visuals and contact geometry (collisions)."""
-
-    name: str
-    inertial: Inertial | None = None
-    visuals: tuple[Visual, ...] = ()
-    collisions: tuple[Visual, ...] = ()
-
-
 #: RGBA of each material.
 MATERIALS = {
     "frame": (0.55, 0.57, 0.60, 1.0),
@@ -145,73 +99,6 @@ MATERIALS = {
     "foot": (0.10, 0.10, 0.10, 1.0),
     "trunk": (0.75, 0.72, 0.62, 1.0),
 }
-
-
-def reference_pose(params: LegParameters) -> LegPose:
-    """The pose at which every revolute joint angle is zero: theta midway, psi = phi = 0."""
-    lim = params.limits
-    return pose_from_angles(0.5 * (lim.theta_min + lim.theta_max), 0.0, 0.0, params, check=True)
-
-
-def _rot_y(pitch: float) -> np.ndarray:
-    c, s = math.cos(pitch), math.sin(pitch)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def in_plane_rotation(angle: float) -> np.ndarray:
-    """Rotation about -y by ``angle``: takes +x toward +z (the paper's in-plane angles)."""
-    return _rot_y(-angle)
-
-
-def body_angles(pose: LegPose) -> dict[str, np.ndarray]:
-    """Absolute angle of each body for every sample [rad].
-
-    Each planar body's x-axis is measured in the leg plane, from the leg frame's +x toward its +z;
-    the swing barrel's in the lateral plane, from +Y toward +Z about +X.
-
-    Args:
-        pose: Analytic pose of N samples.
-
-    Returns:
-        Body name -> its angle, (N,) [rad].
-    """
-    p = pose.points
-    upper = p["A"] - p["B"]
-    lower = p["D"] - p["C"]
-    swing = p["K"] - p["N"]
-    # Planar vectors expressed in the rolled leg plane: in-plane z = (y, z) . (-sin phi, cos phi).
-    s, c = np.sin(pose.phi), np.cos(pose.phi)
-
-    def plane_angle(v: np.ndarray) -> np.ndarray:
-        return np.arctan2(-v[:, 1] * s + v[:, 2] * c, v[:, 0])
-
-    return {
-        "crank_aof": pose.theta1,
-        "crank_ode": pose.theta5,
-        "barrel_upper": plane_angle(upper),
-        "barrel_lower": plane_angle(lower),
-        "rod_fgj": pose.alpha,  # FGJ is parallel to OE (rhombus OFGE)
-        "rod_egh": pose.beta,  # EGH is parallel to OF
-        "rod_hi": pose.alpha,  # HI is parallel to OE (rhombus GHIJ)
-        "rod_ji": pose.beta,
-        "guide_collar": 1.5 * np.pi - pose.psi,  # along the leg axis OI
-        "barrel_swing": np.arctan2(swing[:, 2], swing[:, 1]),
-    }
-
-
-#: Revolute joints of the tree: (joint name, parent body, child body); parent "leg_frame" is
-#: the in-plane angle 0; the swing barrel's parent is the hip mount.
-PLANAR_JOINTS = (
-    ("crank_aof_joint", "leg_frame", "crank_aof"),
-    ("crank_ode_joint", "leg_frame", "crank_ode"),
-    ("barrel_upper_joint", "leg_frame", "barrel_upper"),
-    ("barrel_lower_joint", "leg_frame", "barrel_lower"),
-    ("rod_fgj_joint", "crank_aof", "rod_fgj"),
-    ("rod_egh_joint", "crank_ode", "rod_egh"),
-    ("rod_hi_joint", "rod_egh", "rod_hi"),
-    ("rod_ji_joint", "rod_fgj", "rod_ji"),
-    ("guide_collar_joint", "rod_fgj", "guide_collar"),
-)
 
 
 def relative_angles(pose: LegPose) -> dict[str, np.ndarray]:
@@ -266,16 +153,6 @@ def joint_values(
     return values
 
 
-#: Radii of the drawn barrels, piston rods and links [m] (visuals only).
-BARREL_RADIUS_M, PISTON_RADIUS_M, LINK_RADIUS_M = 0.028, 0.012, 0.012
-
-
-def xyz_tuple(v: Iterable[float]) -> tuple[float, float, float]:
-    """A 3-vector as a tuple of three floats (the trees' coordinates) [m or unitless]."""
-    x, y, z = (float(a) for a in v)
-    return (x, y, z)
-
-
 def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
     """Links and joints of the leg's spanning tree (root: the hip mount).
 
@@ -286,17 +163,6 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
         (links, joints): the frame links, cylinders and pantograph, then the massless frames;
         the revolute joints, the prismatic ones, then the fixed joints of the massless frames.
     """
-    # the builders use this module's types, so they are imported on first use (no import cycle)
-    from ._leg_links import (
-        cylinder_links,
-        frame_links,
-        massless_frames,
-        pantograph_links,
-        prismatic_joints,
-        reference_frames,
-        revolute_joints,
-    )
-
     ref = reference_frames(params)
     frames = massless_frames(params, ref)
     joints = [

@@ -6,11 +6,14 @@ tree; the sidecar YAML names the loop closures (pairs of frames on the two bodie
 and the actuated joints. Each loop becomes one ``pin.RigidConstraintModel``. Planar loops closed
 by 3-D point constraints have one redundant (out-of-plane) row each, so the stacked constraint
 Jacobian is rank deficient by design: :func:`diagnose` reports its rank and the mechanism's mobility.
+
+The records and the sidecar's reader are defined in the private ``_closed_loop``, below both this
+module and the private builders (``_loader``) that use them, and re-exported here.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -18,132 +21,18 @@ import numpy as np
 import pinocchio as pin
 
 from .._deprecation import deprecated
-from .._text import short_repr
-from .._yaml import load_strict_yaml
-from ..errors import ModelFileError
-from ._files import generated_dir
-from .urdf import URDF_NAME
+from . import _loader
+from ._closed_loop import MAX_URDF_BYTES as MAX_URDF_BYTES  # the records and the sidecar, re-exported
+from ._closed_loop import ClosedLoopLeg, ClosedLoopModel
+from ._closed_loop import LoopSidecar as LoopSidecar
+from ._closed_loop import read_sidecar as read_sidecar
+from ._closed_loop import urdf_dir as urdf_dir
 
 if TYPE_CHECKING:
     from .params import LegParameters
 
 #: Relative singular-value threshold used to count the constraint Jacobian's rank.
 RANK_RTOL = 1e-9
-#: Largest URDF file a loader reads [bytes] (the packaged quadruped's is about 0.2 MB).
-MAX_URDF_BYTES = 32 * 1024 * 1024
-
-
-def urdf_dir() -> Path:
-    """Folder holding the generated URDF files.
-
-    In an installed wheel the files ship inside the package (``leg_pin/urdf``); in a source
-    checkout (editable install) they are the repository's ``urdf/`` folder.
-    """
-    return generated_dir("urdf", URDF_NAME)
-
-
-@dataclass
-class LoopSidecar:
-    """Contents of a loop-closure sidecar.
-
-    Attributes:
-        closed_loop: Pairs of frame names, one pair per loop.
-        types: ``"3d"`` (point contact) or ``"6d"`` (weld) per pair.
-        name_mot: Names of the actuated joints.
-    """
-
-    closed_loop: list[tuple[str, str]]
-    types: list[str]
-    name_mot: list[str]
-
-
-def read_sidecar(path: str | Path) -> LoopSidecar:
-    """Read and check the structure of a loop-closure sidecar (strict YAML, see :mod:`leg_pin._yaml`).
-
-    Args:
-        path: The sidecar file.
-
-    Returns:
-        The loop pairs, their types and the actuated joints.
-
-    Raises:
-        ModelFileError: Missing, unreadable, binary or oversized file, invalid or non-strict YAML
-            (anchors, aliases, merge keys, duplicate keys), missing or malformed keys.
-    """
-    path = Path(path)
-    raw = load_strict_yaml(path, "loop sidecar", ModelFileError)
-    if not isinstance(raw, dict):
-        raise ModelFileError(f"loop sidecar {path}: expected a mapping at top level")
-    for key in ("closed_loop", "type", "name_mot"):
-        if key not in raw:
-            raise ModelFileError(f"loop sidecar {path}: missing key {key!r}")
-    pairs = raw["closed_loop"]
-    if not isinstance(pairs, list) or not all(
-        isinstance(p, list) and len(p) == 2 and all(isinstance(name, str) for name in p) for p in pairs
-    ):
-        raise ModelFileError(f"loop sidecar {path}: closed_loop must be a list of [frame, frame] pairs of names")
-    types = raw["type"]
-    if not isinstance(types, list) or len(types) != len(pairs):
-        raise ModelFileError(
-            f"loop sidecar {path}: type must list one entry per closed_loop pair ({len(pairs)}), "
-            f"got {short_repr(types)}"
-        )
-    kinds = [t.lower() if isinstance(t, str) else t for t in types]
-    for t in kinds:
-        if t not in ("3d", "6d"):
-            raise ModelFileError(f"loop sidecar {path}: unknown loop type {short_repr(t)} (expected 3d or 6d)")
-    motors = raw["name_mot"]
-    if not isinstance(motors, list) or not all(isinstance(m, str) for m in motors):
-        raise ModelFileError(f"loop sidecar {path}: name_mot must be a list of joint names")
-    return LoopSidecar([(a, b) for a, b in pairs], kinds, motors)
-
-
-@dataclass
-class ClosedLoopModel:
-    """A spanning-tree Pinocchio model with its loop closures and actuation.
-
-    Attributes:
-        model: The spanning-tree model.
-        constraint_models: One ``pin.RigidConstraintModel`` per loop.
-        loop_frames: The frame-name pair of each loop.
-        actuated_joints: Names of the actuated (cylinder) joints, in sidecar order.
-        actuated_idx_q: Their indices in q.
-        actuated_idx_v: Their indices in v.
-    """
-
-    model: pin.Model
-    constraint_models: list
-    loop_frames: list[tuple[str, str]]
-    actuated_joints: list[str]
-    actuated_idx_q: np.ndarray
-    actuated_idx_v: np.ndarray
-
-    def create_data(self) -> pin.Data:
-        """A fresh ``pin.Data`` for the model."""
-        return self.model.createData()
-
-    @property
-    def constraint_size(self) -> int:
-        """Number of stacked constraint rows (3 per point loop, 6 per weld)."""
-        return int(sum(cm.residualSize() for cm in self.constraint_models))
-
-
-@dataclass
-class ClosedLoopLeg(ClosedLoopModel):
-    """The single leg (fixed base at the hip mount) with its loops and actuation.
-
-    Attributes:
-        foot_frame_id: Id of the foot frame (its origin is the foot point I).
-        point_frame_ids: Mechanism point name -> frame id.
-        urdf_path: File the model was built from (``<generated>``: built in memory).
-        urdf_text: The URDF text of a model built in memory (its visuals are read from it); empty
-            when the model was read from ``urdf_path``.
-    """
-
-    foot_frame_id: int
-    point_frame_ids: dict[str, int]
-    urdf_path: Path
-    urdf_text: str = field(default="", repr=False)
 
 
 def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None) -> ClosedLoopLeg:
@@ -159,10 +48,8 @@ def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | Non
     Raises:
         ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
     """
-    from ._loader import leg_from_files
-
     deprecated("load_leg()", 'load_pinocchio("leg")')
-    return leg_from_files(urdf_path, sidecar_path)
+    return _loader.leg_from_files(urdf_path, sidecar_path)
 
 
 def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
@@ -177,10 +64,8 @@ def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
     Raises:
         ParameterError: ``params`` is not a :class:`~leg_pin.model.params.LegParameters` or fails validation.
     """
-    from ._loader import leg_from_parameters as build
-
     deprecated("leg_from_parameters(params)", 'load_pinocchio("leg", params)')
-    return build(params)
+    return _loader.leg_from_parameters(params)
 
 
 def loop_residuals(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:

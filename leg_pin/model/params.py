@@ -8,7 +8,9 @@ Lengths are in metres, masses in kilograms, inertias in kg m^2. The file gives a
 degrees (keys ending in ``_deg``); the dataclasses hold radians. The file's keys, units and
 per-value checks are defined once, in :mod:`leg_pin.model.schema`: the reader here
 (:func:`load_parameters`, :func:`parameters_from_dict`), the writer (:func:`parameters_yaml`,
-re-exported from there) and the design variables follow it.
+re-exported from there) and the design variables follow it. The sections' dataclasses
+(:class:`Geometry`, :class:`Limits`, :class:`Inertia`, ...) are defined below the schema, in the
+private ``_parameter_sections``, and re-exported here.
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ from typing import Any
 from .._text import short_repr
 from .._yaml import load_strict_yaml, parse_strict_yaml
 from ..errors import ParameterError, ParameterFileError
+from ._parameter_sections import AxialBody, FrameBody, Geometry, Inertia, Limits  # re-exported too
+from ._validate import FRAME_COM_MARGIN_M as FRAME_COM_MARGIN_M  # re-exported
+from ._validate import check_parameters
 from .schema import (
     BODIES,
     GEOMETRY,
@@ -39,136 +44,6 @@ from .schema import parameters_dict as parameters_dict  # the writer, re-exporte
 from .schema import parameters_yaml as parameters_yaml
 
 DEFAULT_PARAMETERS_FILE = "hybrid_leg.yaml"
-
-
-@dataclass(frozen=True)
-class Geometry:
-    """Link lengths and fixed angles (paper symbols kept as names).
-
-    Attributes:
-        l: Pantograph side |OF| = |OE| = |FG| = |GJ| = |EG| = |GH| = |HI| = |JI| [m].
-        l1: Crank arm |OA| [m].
-        l5: Crank arm |OD| [m].
-        l3: Frame segment |BC| [m].
-        l6: Frame segment |OC| along +X [m].
-        theta3: Angle of BC [rad]; B = C + l3 (-cos theta3, 0, sin theta3) in the leg plane.
-        gamma: Angle DOE of crank ODE [rad].
-        gamma_prime: Angle AOF of crank AOF [rad].
-        l7: Lateral crank |MK| [m] (assumed).
-        l9: Height of the swing-cylinder base N above the hip axis [m] (assumed).
-        l10: Lateral offset of N from the hip axis [m] (assumed).
-        x_m: X coordinate of M, the lateral four-bar's plane [m] (assumed).
-    """
-
-    l: float
-    l1: float
-    l5: float
-    l3: float
-    l6: float
-    theta3: float
-    gamma: float
-    gamma_prime: float
-    l7: float
-    l9: float
-    l10: float
-    x_m: float
-
-
-@dataclass(frozen=True)
-class Limits:
-    """Joint-space limits of the leg.
-
-    Attributes:
-        theta_min: Smallest pantograph half-angle [rad] (leg stretched).
-        theta_max: Largest pantograph half-angle [rad] (leg folded).
-        phi_min: Smallest hip roll [rad].
-        phi_max: Largest hip roll [rad].
-        stroke_min: Shortest cylinder length, pivot to pivot [m].
-        stroke_max: Longest cylinder length, pivot to pivot [m].
-    """
-
-    theta_min: float
-    theta_max: float
-    phi_min: float
-    phi_max: float
-    stroke_min: float
-    stroke_max: float
-
-
-@dataclass(frozen=True)
-class AxialBody:
-    """Inertial data of an axisymmetric body.
-
-    Attributes:
-        mass: Mass [kg].
-        i_axial: Moment of inertia about the body's axis, at its centre of mass [kg m^2].
-        i_t: Moment of inertia about a transverse axis, at its centre of mass [kg m^2].
-        com: Distance of the centre of mass along the axis from the body's reference pivot
-            [m] (barrel: from its base pivot; piston rod: from its rod-end pivot; crank: from
-            O). ``None`` where the centre of mass is fixed by the design (G, mid-point, I).
-    """
-
-    mass: float
-    i_axial: float
-    i_t: float
-    com: float | None = None
-
-    @property
-    def com_from_pivot_m(self) -> float:
-        """The ``com`` of a body that has one (barrel, piston rod, crank) [m].
-
-        Returns:
-            Distance of the centre of mass along the axis from the body's reference pivot [m].
-
-        Raises:
-            ParameterError: The body has no ``com`` (its centre of mass is fixed by the design).
-        """
-        if self.com is None:
-            raise ParameterError("this body has no com: its centre of mass is fixed by the design")
-        return self.com
-
-
-@dataclass(frozen=True)
-class FrameBody:
-    """Inertial data of the leg frame, given in hip axes.
-
-    Attributes:
-        mass: Mass [kg].
-        com_xyz: Centre of mass in the hip frame at phi = 0 [m].
-        inertia_diag: Principal moments about the centre of mass, hip axes [kg m^2].
-    """
-
-    mass: float
-    com_xyz: tuple[float, float, float]
-    inertia_diag: tuple[float, float, float]
-
-
-@dataclass(frozen=True)
-class Inertia:
-    """Inertial data of every body type of the leg (see the YAML file for each meaning)."""
-
-    barrel: AxialBody
-    piston_rod: AxialBody
-    crank: AxialBody
-    cross_rod: AxialBody
-    end_rod: AxialBody
-    foot: AxialBody
-    collar: AxialBody
-    leg_frame: FrameBody
-
-    def total_mass(self) -> float:
-        """Mass of the whole leg [kg].
-
-        Returns:
-            3 barrels, 3 rods, 2 cranks, 2 + 2 rods, foot, collar and leg frame together [kg].
-        """
-        return (
-            3 * (self.barrel.mass + self.piston_rod.mass)
-            + 2 * (self.crank.mass + self.cross_rod.mass + self.end_rod.mass)
-            + self.foot.mass
-            + self.collar.mass
-            + self.leg_frame.mass
-        )
 
 
 @dataclass(frozen=True)
@@ -278,11 +153,6 @@ def parameters_from_dict(raw: Any, source: str = "parameters") -> LegParameters:
     return params
 
 
-#: How far the leg frame's centre of mass may lie outside the box of its pivots O, C, B, M, K [m]
-#: (plates and bosses around the pivots).
-FRAME_COM_MARGIN_M = 0.05
-
-
 def validate(params: LegParameters, source: str = "parameters") -> None:
     """Check that the parameters describe a physical, assemblable leg.
 
@@ -293,8 +163,8 @@ def validate(params: LegParameters, source: str = "parameters") -> None:
     Raises:
         ParameterError: naming the offending parameter, its value and the violated limit.
     """
-    from ._validate import check_parameters
-
+    if not isinstance(params, LegParameters):
+        raise ParameterError(f"{source} = {short_repr(params)}: expected LegParameters")
     check_parameters(params, source)
 
 

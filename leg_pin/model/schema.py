@@ -16,13 +16,11 @@ import math
 import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from .._text import short_repr, shorten
 from ..errors import ParameterError
-
-if TYPE_CHECKING:
-    from .params import LegParameters
+from ._parameter_sections import LegParametersLike
 
 #: The check of a value (beyond a finite number): ``POSITIVE`` = finite and > 0.
 POSITIVE = "> 0"
@@ -144,7 +142,7 @@ class DesignField:
     field: Field
     replace_key: str
 
-    def value_of(self, params: LegParameters) -> float:
+    def value_of(self, params: LegParametersLike) -> float:
         """This parameter's value in ``params``, in the file's unit (m, deg)."""
         node: Any = params
         for part in self.replace_key.split("__"):
@@ -238,7 +236,7 @@ def read_section(source: str, section: str, raw: Any, fields: tuple[Field, ...])
     return out
 
 
-def check_values(params: LegParameters, source: str) -> None:
+def check_values(params: LegParametersLike, source: str) -> None:
     """The per-value checks of the schema (each :data:`POSITIVE` value finite and > 0), in file order.
 
     Args:
@@ -315,7 +313,7 @@ def _replace_fields(obj: Any, changes: dict[str, Any], where: str) -> Any:
 # Writer
 
 
-def parameters_dict(params: LegParameters, exact: Mapping[str, float] | None = None) -> dict[str, Any]:
+def parameters_dict(params: LegParametersLike, exact: Mapping[str, float] | None = None) -> dict[str, Any]:
     """The parameter file's structure of ``params`` (lengths in m, angles in deg), every schema key.
 
     Args:
@@ -347,7 +345,7 @@ def parameters_dict(params: LegParameters, exact: Mapping[str, float] | None = N
     return out
 
 
-def parameters_yaml(params: LegParameters, exact: Mapping[str, float] | None = None, header: str = "") -> str:
+def parameters_yaml(params: LegParametersLike, exact: Mapping[str, float] | None = None, header: str = "") -> str:
     """YAML text of :func:`parameters_dict` (a file ``--params`` and ``load_parameters`` read).
 
     Args:

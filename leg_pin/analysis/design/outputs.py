@@ -19,7 +19,6 @@ import csv
 import dataclasses
 import io
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +28,7 @@ from ...errors import OutputPathError
 from ...model.params import parameters_yaml
 from ...model.urdf import SIDECAR_NAME, URDF_NAME, build_sidecar, build_urdf
 from ..validation.compare import compare_models
+from ._checks import CrossCheck, PrototypeCheck
 from ._constraints import CYLINDERS
 from ._files import CROSSCHECK_RTOL, DESIGN_FOLDER_PATTERN, FRONT_PNG, PARAMS_NAME, PARETO_CSV, REPORT_NAME
 from .evaluate import DesignEvaluation, _template, evaluate_design
@@ -55,23 +55,6 @@ __all__ = [
 ]
 #: Instants per period of the virtual prototype's gaits in the report.
 VIRTUAL_PROTOTYPE_INSTANTS = 2001
-
-
-@dataclass(frozen=True)
-class CrossCheck:
-    """Forces of one design by the hand model and another model on the same samples.
-
-    Attributes:
-        model: The other model's registry name.
-        samples: Samples compared.
-        max_rel_error: max |tau_other - tau_hand| / max |tau_hand| [-].
-        passed: Whether it is <= :data:`CROSSCHECK_RTOL`.
-    """
-
-    model: str
-    samples: int
-    max_rel_error: float
-    passed: bool
 
 
 def output_folder(path: Path) -> Path:
@@ -104,23 +87,6 @@ def crosscheck(problem: DesignProblem, x, model: str = "pinocchio") -> CrossChec
     p[:, 2] += 1.0 - params.nominal_height
     err = compare_models(p, tpl.v, tpl.a, tpl.f_ground, params=params, other=model).relative_force_difference
     return CrossCheck(model, len(p), err, err <= CROSSCHECK_RTOL)
-
-
-@dataclass(frozen=True)
-class PrototypeCheck:
-    """A chosen design's validation and straight gaits through the MuJoCo virtual prototype.
-
-    Attributes:
-        gait: "validation" or "straight" (at the design's own nominal stance height).
-        max_force_difference_n: Per cylinder, largest |tau_MuJoCo - tau_hand| away from the jumps, (3,) [N].
-        max_path_error_m: Largest distance of the simulated foot from its path [m].
-        meets_targets: Within 17 N per cylinder and 1 mm.
-    """
-
-    gait: str
-    max_force_difference_n: tuple[float, float, float]
-    max_path_error_m: float
-    meets_targets: bool
 
 
 def prototype_checks(

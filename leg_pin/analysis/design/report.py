@@ -10,15 +10,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from ...model.urdf import SIDECAR_NAME, URDF_NAME
+from ._checks import CrossCheck, PrototypeCheck
 from ._files import CROSSCHECK_RTOL, FRONT_PNG, PARAMS_NAME, PARETO_CSV
 from .evaluate import DesignEvaluation
 from .nsga2 import DesignRun
-
-if TYPE_CHECKING:
-    from .outputs import CrossCheck, PrototypeCheck
 
 
 def _row(label: str, e: DesignEvaluation) -> str:
