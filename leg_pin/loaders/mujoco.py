@@ -11,7 +11,8 @@
   (``model.opt.disableactuator``, MuJoCo's ``actuatorgroupdisable``), so only the force actuators
   act, ctrl = cylinder force [N].
 * :func:`load_mujoco_urdf` goes the other way a user without the MJCF would: the URDF through
-  ``MjSpec``, a free joint for the quadruped, a site at every loop frame and one connect per loop.
+  ``MjSpec``, a free joint for the quadruped, a site at every loop frame and one connect per loop,
+  with the generated MJCF's timestep, solver options and connect ``solref``/``solimp``.
 """
 
 from __future__ import annotations
@@ -36,6 +37,16 @@ from ..model.mjcf import (
     build_leg_mjcf,
     build_quadruped_mjcf,
     scene_files,
+)
+from ..model.mjcf_settings import (
+    FRICTION_CONE,
+    IMPRATIO,
+    INTEGRATOR,
+    LOOP_SOLIMP,
+    SOLVER,
+    SOLVER_ITERATIONS,
+    SOLVER_TOLERANCE,
+    TIMESTEP_S,
 )
 from ..model.params import LegParameters
 from ..model.quadruped_description import QuadrupedParameters
@@ -196,7 +207,39 @@ def mujoco_from_parameters(
     return _assemble(_compile(scene_xml, source, {name: xml.encode()}), source, actuation)
 
 
-def load_mujoco_urdf(robot: str = "leg") -> tuple[Any, Any]:
+def _simulation_settings(spec: Any, timestep_s: float) -> None:
+    """Give ``spec`` the generated MJCF's ``<option>``: step [s], integrator, solver, friction cone."""
+    mujoco = import_mujoco()
+
+    if not (isinstance(timestep_s, int | float) and np.isfinite(timestep_s) and timestep_s > 0):
+        raise LegPinValueError(f"timestep_s {timestep_s!r} is not a positive number of seconds")
+    spec.option.timestep = float(timestep_s)
+    spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{INTEGRATOR.upper()}")
+    spec.option.solver = getattr(mujoco.mjtSolver, f"mjSOL_{SOLVER.upper()}")
+    spec.option.iterations = SOLVER_ITERATIONS
+    spec.option.tolerance = SOLVER_TOLERANCE
+    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{FRICTION_CONE.upper()}")
+    spec.option.impratio = IMPRATIO
+
+
+def _numbers(values: Sequence[float], count: int, name: str) -> list[float]:
+    """``values`` as ``count`` finite floats, or a :class:`LegPinValueError` naming ``name``."""
+    try:
+        out = [float(v) for v in values]
+    except (TypeError, ValueError):
+        out = []
+    if len(out) != count or not np.isfinite(out).all():
+        raise LegPinValueError(f"{name} = {values!r}: expected {count} finite numbers")
+    return out
+
+
+def load_mujoco_urdf(
+    robot: str = "leg",
+    *,
+    timestep_s: float = TIMESTEP_S,
+    loop_solref: Sequence[float] | None = None,
+    loop_solimp: Sequence[float] = LOOP_SOLIMP,
+) -> tuple[Any, Any]:
     """Load a robot into MuJoCo from its URDF and loop sidecar (the README's snippet).
 
     MuJoCo welds a URDF's root link to the world and merges the massless loop-frame links (fixed
@@ -207,14 +250,28 @@ def load_mujoco_urdf(robot: str = "leg") -> tuple[Any, Any]:
     16.75 kg; the quadruped: 24 equalities, 244.648 kg. Hinge and slide joints carry the URDF's
     names; a slide (cylinder) coordinate is the cylinder's length [m].
 
+    The model simulates with the generated MJCF's settings (:mod:`leg_pin.model.mjcf_settings`):
+    step 5e-5 s, semi-implicit Euler, Newton solver (100 iterations, tolerance 1e-12), elliptic
+    friction cone, impratio 100, and on every connect ``solref`` (1e-4 s, 1) and ``solimp`` d =
+    0.9999. The connects' softness is what matters: hanging under gravity for 1 s (hip fixed, no
+    actuation) the leg's loops open up to 5.3e-3 m with MuJoCo's defaults (step 2e-3 s, ``solref``
+    (0.02 s, 1), ``solimp`` d = 0.9..0.95; 4.7e-3 m at the 5e-5 s step alone), 1.2e-7 m with these.
+
     Args:
         robot: ``"leg"`` or ``"quadruped"``.
+        timestep_s: Simulation step [s] (default: the MJCF's, 5e-5 s).
+        loop_solref: Every connect's ``solref`` (time constant [s], damping ratio); default
+            ``None``: (2 ``timestep_s``, 1), MuJoCo's stiffest (it raises a time constant below two
+            steps to two steps).
+        loop_solimp: Every connect's ``solimp`` (d0, d_width, width [m], midpoint, power); default
+            the MJCF's, d = 0.9999 (MuJoCo's cap).
 
     Returns:
         ``(model, spec)``: the compiled ``MjModel`` and the ``MjSpec`` it was compiled from.
 
     Raises:
-        LegPinValueError: Unknown robot name.
+        LegPinValueError: Unknown robot name, a timestep that is not a positive number, or a
+            ``solref`` / ``solimp`` of the wrong length.
         ModelFileError: The sidecar is missing or malformed.
     """
     mujoco = import_mujoco()
@@ -222,6 +279,9 @@ def load_mujoco_urdf(robot: str = "leg") -> tuple[Any, Any]:
 
     urdf_path, sidecar_path = robot_files(robot)
     spec = mujoco.MjSpec.from_file(str(urdf_path))
+    _simulation_settings(spec, timestep_s)
+    solref = [2.0 * float(timestep_s), 1.0] if loop_solref is None else _numbers(loop_solref, 2, "loop_solref")
+    solimp = _numbers(loop_solimp, 5, "loop_solimp")
     if robot == "quadruped":
         spec.worldbody.first_body().add_freejoint()
     urdf = yourdfpy.URDF.load(str(urdf_path), load_meshes=False, build_scene_graph=False)
@@ -230,7 +290,14 @@ def load_mujoco_urdf(robot: str = "leg") -> tuple[Any, Any]:
         joint = urdf.joint_map[f"{frame}_fixed"]
         spec.body(joint.parent).add_site(name=frame, pos=joint.origin[:3, 3])
     for a, b in loops:
-        spec.add_equality(type=mujoco.mjtEq.mjEQ_CONNECT, objtype=mujoco.mjtObj.mjOBJ_SITE, name1=a, name2=b)
+        spec.add_equality(
+            type=mujoco.mjtEq.mjEQ_CONNECT,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            name1=a,
+            name2=b,
+            solref=solref,
+            solimp=solimp,
+        )
     return spec.compile(), spec
 
 

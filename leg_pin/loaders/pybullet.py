@@ -15,7 +15,16 @@ lie within 1e-7 m of Pinocchio's and the loops read up to 1e-7 m open (unmerged:
 (35 links) is loaded unmerged.
 
 The default velocity motors PyBullet puts on every joint are switched off, so the model moves
-under gravity and the forces the caller applies (``TORQUE_CONTROL``) only.
+under gravity and the forces the caller applies (``TORQUE_CONTROL``) only, or the position servos
+of :meth:`PyBulletRobot.hold_joint_positions` (``POSITION_CONTROL``, force up to the URDF's effort
+limit). Measured: the leg (1 ms step) holds its stance under the hand model's static forces (foot
+9.3e-6 m in 1 s, loops within 1.4e-5 m); the quadruped stands on its feet on a plane for 1 s with
+the twelve cylinders servoed at their stance lengths at a 5e-4 s step, 100 solver iterations and
+``erp`` 1 (trunk 3.5 mm low, loops within 2.7e-4 m). The servos and the small step are both
+needed: at PyBullet's defaults (1/240 s, 50 iterations) the servoed quadruped collapses (trunk
+from 0.835 m to 0.125 m in 1 s, loops open up to 85 mm), at 1 ms and 50 iterations it stands
+57 mm low with its loops up to 7.3 mm open, and unactuated it collapses (trunk at 0.19 m after
+1 s at 1 ms).
 """
 
 from __future__ import annotations
@@ -95,6 +104,32 @@ class PyBulletRobot:
         for name, value in forces.items():
             p.setJointMotorControl2(
                 self.body_id, self.joint_index[name], p.TORQUE_CONTROL, force=float(value), physicsClientId=self.client
+            )
+
+    def hold_joint_positions(self, positions: dict[str, float], max_force_n: float | None = None) -> None:
+        """Servo joints to target coordinates [rad or m] with PyBullet's ``POSITION_CONTROL``.
+
+        Args:
+            positions: Joint name -> target coordinate [rad or m].
+            max_force_n: Largest servo force [N or N m]; default each joint's URDF effort limit (a
+                cylinder: its 16.89 kN push, applied both ways).
+        """
+        import pybullet as p
+
+        for name, value in positions.items():
+            index = self.joint_index[name]
+            force = (
+                p.getJointInfo(self.body_id, index, physicsClientId=self.client)[10]
+                if max_force_n is None
+                else max_force_n
+            )
+            p.setJointMotorControl2(
+                self.body_id,
+                index,
+                p.POSITION_CONTROL,
+                targetPosition=float(value),
+                force=float(force),
+                physicsClientId=self.client,
             )
 
     def link_position(self, link: str) -> np.ndarray:

@@ -17,6 +17,8 @@ INTEGRATOR = "Euler"
 LOOP_SOLREF = (2.0 * TIMESTEP_S, 1.0)
 #: Loop-connect solimp (d0, d_width, width [m], midpoint, power): d = 0.9999 everywhere.
 LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+#: Constraint solver, its iteration limit and tolerance: the loop forces converge to the loops' accuracy.
+SOLVER, SOLVER_ITERATIONS, SOLVER_TOLERANCE = "Newton", 100, 1e-12
 #: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder. The stiffness is what limits
 #: the virtual prototype's accuracy: under a force F a cylinder lags its target by F / kp (8 kN in
 #: stance: 8 um, ~0.1 mm at the foot); the loops' softness changes the forces by far less.

@@ -9,8 +9,9 @@ import pytest
 from helpers import assert_close, random_reachable_feet
 
 from leg_pin.errors import LegPinValueError
-from leg_pin.loaders import load_mujoco_urdf
+from leg_pin.loaders import load_mujoco, load_mujoco_urdf
 from leg_pin.model.configuration import configuration_from_foot
+from leg_pin.model.mjcf import stance_joint_values
 from leg_pin.model.quadruped import quadruped_configuration
 from leg_pin.model.quadruped_description import LEG_NAMES
 
@@ -86,3 +87,63 @@ def test_quadruped_loops_are_closed_with_the_trunk_anywhere(robot):
 def test_unknown_robot():
     with pytest.raises(LegPinValueError, match="robot 'Leg' is not one of"):
         load_mujoco_urdf("Leg")
+
+
+def _hanging_loop_gap(mj: mujoco.MjModel, params, seconds: float) -> float:
+    """Largest loop gap [m] over ``seconds`` of the robot hanging unactuated from the stance pose.
+
+    The leg hangs from its fixed hip; the quadruped's trunk is welded where it is (at the origin).
+    """
+    stance = stance_joint_values(params)
+    data = mujoco.MjData(mj)
+    for j in range(mj.njnt):
+        if mj.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE:  # the free joint's qpos0: at the origin, upright
+            name = mj.joint(j).name
+            data.qpos[mj.jnt_qposadr[j]] = stance[name if name in stance else name.split("_", 1)[1]]
+    loops = mj.eq_type == mujoco.mjtEq.mjEQ_CONNECT
+    one, two = mj.eq_obj1id[loops], mj.eq_obj2id[loops]
+    worst, fastest = 0.0, 0.0
+    for _ in range(round(seconds / mj.opt.timestep)):
+        mujoco.mj_step(mj, data)
+        worst = max(worst, float(np.linalg.norm(data.site_xpos[one] - data.site_xpos[two], axis=1).max()))
+        fastest = max(fastest, float(np.abs(data.qvel).max()))
+    assert 0.1 < fastest < 100, f"the robot swings under gravity, and stays finite (fastest joint {fastest:.3g})"
+    return worst
+
+
+def test_the_urdf_model_simulates_with_the_mjcf_settings():
+    mj, _ = load_mujoco_urdf("leg")
+    generated = load_mujoco("leg").model
+    for name in ("timestep", "integrator", "solver", "iterations", "tolerance", "cone", "impratio", "gravity"):
+        assert_close(getattr(mj.opt, name), getattr(generated.opt, name), atol=0.0, what=f"opt.{name}")
+    assert_close(mj.eq_solref, generated.eq_solref, atol=0.0, what="connect solref")
+    assert_close(mj.eq_solimp, generated.eq_solimp, atol=0.0, what="connect solimp")
+
+
+def test_the_hanging_leg_keeps_its_loops_closed(params):
+    mj, _ = load_mujoco_urdf("leg")
+    # measured over 1 s: 1.2e-7 m (MuJoCo's defaults: 5.3e-3 m, below)
+    assert _hanging_loop_gap(mj, params, 1.0) <= 1e-6
+    defaults, _ = load_mujoco_urdf(
+        "leg", timestep_s=2e-3, loop_solref=(0.02, 1.0), loop_solimp=(0.9, 0.95, 0.001, 0.5, 2)
+    )
+    assert _hanging_loop_gap(defaults, params, 1.0) > 1e-3, "MuJoCo's default softness opens the loops by mm"
+
+
+def test_the_hanging_quadruped_keeps_its_loops_closed(params):
+    _, spec = load_mujoco_urdf("quadruped")
+    trunk = spec.worldbody.first_body()
+    spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY, name1=trunk.name, name2="world")
+    # measured over 0.5 s: 1.3e-7 m (1 s: 1.3e-7 m; MuJoCo's defaults: 5.3e-3 m)
+    assert _hanging_loop_gap(spec.compile(), params, 0.5) <= 1e-6
+
+
+def test_a_timestep_that_is_not_positive_and_a_short_solref_are_refused():
+    with pytest.raises(LegPinValueError, match="timestep_s"):
+        load_mujoco_urdf("leg", timestep_s=0.0)
+    with pytest.raises(LegPinValueError, match="loop_solref"):
+        load_mujoco_urdf("leg", loop_solref=(1e-4,))
+    with pytest.raises(LegPinValueError, match=r"loop_solimp = .*expected 5 finite numbers"):
+        load_mujoco_urdf("leg", loop_solimp=(0.9, "x", 0.001, 0.5, 2))
+    with pytest.raises(LegPinValueError, match="loop_solref"):
+        load_mujoco_urdf("leg", loop_solref=(float("nan"), 1.0))

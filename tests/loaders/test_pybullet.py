@@ -104,7 +104,9 @@ def test_quadruped_state_is_readable_and_its_feet_stand_on_the_ground(quadruped_
     robot = load_pybullet("quadruped", base_position_m=(0.0, 0.0, quadruped_stance_height_m(quadruped_params)))
     try:
         client = robot.client
-        ground = pybullet.createMultiBody(0, pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=client))
+        ground = pybullet.createMultiBody(
+            0, pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=client), physicsClientId=client
+        )
         stance = stance_joint_values(quadruped_params.leg)
         robot.set_joint_positions({f"{leg}_{name}": v for leg in LEG_NAMES for name, v in stance.items()})
         assert robot.loop_gaps().max() <= 1e-6, "stance loops closed (merged links: ~1e-8 m of PyBullet precision)"
@@ -120,3 +122,42 @@ def test_quadruped_state_is_readable_and_its_feet_stand_on_the_ground(quadruped_
     finally:
         robot.disconnect()
     assert "merge" not in capfd.readouterr().out, "PyBullet's merge log is silenced"
+
+
+@pytest.mark.slow
+def test_quadruped_stands_on_position_servos(quadruped_params):
+    """Servoed at the stance lengths on a plane, at a 5e-4 s step with 100 solver iterations and erp 1,
+    the quadruped stands for 1 s. Measured: trunk 3.5 mm below its start, loops within 2.7e-4 m,
+    cylinders within 0.5 mm of their targets (PyBullet's default 1/240 s and 50 iterations: it
+    collapses to 0.125 m with its loops 85 mm open; about 6 s)."""
+    from leg_pin.model.mjcf import quadruped_stance_height_m, stance_joint_values
+    from leg_pin.model.quadruped_description import LEG_NAMES
+
+    height = quadruped_stance_height_m(quadruped_params)
+    robot = load_pybullet("quadruped", base_position_m=(0.0, 0.0, height))
+    try:
+        client = robot.client
+        pybullet.createMultiBody(
+            0, pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=client), physicsClientId=client
+        )
+        stance = stance_joint_values(quadruped_params.leg)
+        values = {f"{leg}_{name}": v for leg in LEG_NAMES for name, v in stance.items()}
+        robot.set_joint_positions(values)
+        robot.hold_joint_positions({name: values[name] for name in robot.actuated_joints})
+        pybullet.setGravity(0.0, 0.0, -9.81, physicsClientId=client)
+        pybullet.setPhysicsEngineParameter(fixedTimeStep=5e-4, numSolverIterations=100, erp=1.0, physicsClientId=client)
+        worst = 0.0
+        for k in range(2000):  # 1 s
+            pybullet.stepSimulation(physicsClientId=client)
+            if k % 20 == 19:
+                worst = max(worst, float(robot.loop_gaps().max()))
+        drop = height - robot.link_position("trunk")[2]
+        assert 0.0 < drop <= 0.01, f"the trunk sank {drop:.4f} m in 1 s"
+        assert worst <= 1e-3, f"loops opened by {worst:.3e} m"
+        lengths = [
+            pybullet.getJointState(robot.body_id, robot.joint_index[j], physicsClientId=client)[0]
+            for j in robot.actuated_joints
+        ]
+        assert_close(lengths, [values[j] for j in robot.actuated_joints], atol=2e-3, what="cylinder lengths [m]")
+    finally:
+        robot.disconnect()
