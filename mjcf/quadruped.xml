@@ -2,68 +2,70 @@
 <!-- Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the ground z = 0 at qpos0 (stance: feet 0.8 m below the hips). Trunk frame: X forward, Z up, Y left. Ground and light: scene_quadruped.xml. -->
 <mujoco model="hybrid_quadruped">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="5e-05" integrator="Euler" gravity="0 0 -9.81" solver="Newton" iterations="100" tolerance="1e-12" cone="elliptic" impratio="100.0"/>
+  <option timestep="5e-05" integrator="Euler" gravity="0 0 -9.81" solver="Newton" iterations="100" tolerance="1e-12" cone="elliptic" impratio="100" actuatorgroupdisable="1"/>
   <visual><global offwidth="1280" offheight="960"/></visual>
   <default>
-    <equality solref="0.0001 1.0" solimp="0.9999 0.9999 0.001 0.5 2.0"/>
+    <equality solref="0.0001 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
+    <default class="visual"><geom contype="0" conaffinity="0" group="2"/></default>
+    <default class="collision"><geom contype="1" conaffinity="0" group="3"/></default>
   </default>
   <asset>
-    <material name="frame" rgba="0.55 0.57 0.6 1.0"/>
-    <material name="mount" rgba="0.3 0.3 0.33 1.0"/>
-    <material name="crank" rgba="0.95 0.55 0.1 1.0"/>
-    <material name="barrel" rgba="0.15 0.35 0.8 1.0"/>
-    <material name="piston" rgba="0.85 0.85 0.88 1.0"/>
-    <material name="rod_a" rgba="0.1 0.65 0.3 1.0"/>
-    <material name="rod_b" rgba="0.8 0.15 0.2 1.0"/>
-    <material name="collar" rgba="0.55 0.25 0.7 1.0"/>
-    <material name="foot" rgba="0.1 0.1 0.1 1.0"/>
-    <material name="trunk" rgba="0.75 0.72 0.62 1.0"/>
+    <material name="frame" rgba="0.55 0.57 0.6 1"/>
+    <material name="mount" rgba="0.3 0.3 0.33 1"/>
+    <material name="crank" rgba="0.95 0.55 0.1 1"/>
+    <material name="barrel" rgba="0.15 0.35 0.8 1"/>
+    <material name="piston" rgba="0.85 0.85 0.88 1"/>
+    <material name="rod_a" rgba="0.1 0.65 0.3 1"/>
+    <material name="rod_b" rgba="0.8 0.15 0.2 1"/>
+    <material name="collar" rgba="0.55 0.25 0.7 1"/>
+    <material name="foot" rgba="0.1 0.1 0.1 1"/>
+    <material name="trunk" rgba="0.75 0.72 0.62 1"/>
   </asset>
   <worldbody>
-    <body name="trunk" pos="0 0 0.8350000000000001">
+    <body name="trunk" pos="0 0 0.835">
       <freejoint name="trunk_free"/>
-      <geom name="trunk_contact" type="box" size="0.6 0.25 0.125" material="trunk" contype="1" conaffinity="0" group="2"/>
+      <geom name="trunk_contact" class="collision" type="box" size="0.6 0.25 0.125" material="trunk"/>
       <site name="trunk_imu" pos="0 0 0" size="0.01" group="4"/>
-      <inertial pos="0 0 0" mass="177.64831804281346" fullinertia="4.626258282364934 22.2430498216106 25.018804791029563 0 0 0"/>
-      <geom type="box" size="0.6 0.25 0.125" pos="0 0 0" material="trunk" contype="0" conaffinity="0" group="1"/>
+      <inertial pos="0 0 0" mass="177.6483180428" fullinertia="4.626258282365 22.24304982161 25.01880479103 0 0 0"/>
+      <geom type="box" size="0.6 0.25 0.125" pos="0 0 0" class="visual" material="trunk"/>
       <body name="lf_hip_mount" pos="0.5 0.25 0">
         <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>
-        <geom type="box" size="0.04 0.04 0.04" pos="0 0 0" material="mount" contype="0" conaffinity="0" group="1"/>
-        <geom type="box" size="0.02 0.02 0.095" pos="-0.1 0.2975 0.075" material="mount" contype="0" conaffinity="0" group="1"/>
-        <geom type="box" size="0.07 0.02 0.02" pos="-0.05 0.2975 0" material="mount" contype="0" conaffinity="0" group="1"/>
+        <geom type="box" size="0.04 0.04 0.04" pos="0 0 0" class="visual" material="mount"/>
+        <geom type="box" size="0.02 0.02 0.095" pos="-0.1 0.2975 0.075" class="visual" material="mount"/>
+        <geom type="box" size="0.07 0.02 0.02" pos="-0.05 0.2975 0" class="visual" material="mount"/>
         <body name="lf_leg_frame" pos="0 0 0">
-          <joint name="lf_hip_roll" type="hinge" axis="1.0 0 0" ref="0" limited="true" range="-0.2617993877991494 0.2617993877991494"/>
-          <inertial pos="0.15 0 0" mass="4.0" fullinertia="0.03 0.05 0.05 0 0 0"/>
-          <geom type="cylinder" size="0.02" fromto="-0.1 0 0 0.305 0 0" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="sphere" size="0.03" pos="0.305 0 0" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="sphere" size="0.03" pos="0.2648830480091093 0 0.14971850307480558" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="cylinder" size="0.015" fromto="-0.1 0 0 -0.09999999999999999 0 0.15" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="cylinder" size="0.015" fromto="0.305 0 0 0.2648830480091093 0 0.14971850307480558" material="frame" contype="0" conaffinity="0" group="1"/>
-          <body name="lf_crank_aof" pos="0 0 0" quat="0.6737553268055414 0 -0.7389545044190191 0">
-            <joint name="lf_crank_aof_joint" type="hinge" axis="0 -1.0 0" ref="0.09223825582069445" limited="true" range="-3.141592653589793 3.141592653589793"/>
-            <inertial pos="-0.0565685424949238 0 0.05656854249492382" mass="1.0" fullinertia="0.0021000000000000003 0.004 0.0021 0 0.0019 0"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" material="crank" contype="0" conaffinity="0" group="1"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 -0.18384776310850234 0 0.18384776310850237" material="crank" contype="0" conaffinity="0" group="1"/>
-            <body name="lf_rod_fgj" pos="-0.18384776310850234 0 0.1838477631085024" quat="0.2959604190437655 0 0.9552002043338552 0">
-              <joint name="lf_rod_fgj_joint" type="hinge" axis="0 -1.0 0" ref="-0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <joint name="lf_hip_roll" type="hinge" axis="1 0 0" ref="0" limited="true" range="-0.2617993877991 0.2617993877991"/>
+          <inertial pos="0.15 0 0" mass="4" fullinertia="0.03 0.05 0.05 0 0 0"/>
+          <geom type="cylinder" size="0.02" fromto="-0.1 0 0 0.305 0 0" class="visual" material="frame"/>
+          <geom type="sphere" size="0.03" pos="0.305 0 0" class="visual" material="frame"/>
+          <geom type="sphere" size="0.03" pos="0.2648830480091 0 0.1497185030748" class="visual" material="frame"/>
+          <geom type="cylinder" size="0.015" fromto="-0.1 0 0 -0.1 0 0.15" class="visual" material="frame"/>
+          <geom type="cylinder" size="0.015" fromto="0.305 0 0 0.2648830480091 0 0.1497185030748" class="visual" material="frame"/>
+          <body name="lf_crank_aof" pos="0 0 0" quat="0.6737553268055 0 -0.738954504419 0">
+            <joint name="lf_crank_aof_joint" type="hinge" axis="0 -1 0" ref="0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
+            <inertial pos="-0.0565685424949 0 0.0565685424949" mass="1" fullinertia="0.0021 0.004 0.0021 0 0.0019 0"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" class="visual" material="crank"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 -0.1838477631085 0 0.1838477631085" class="visual" material="crank"/>
+            <body name="lf_rod_fgj" pos="-0.1838477631085 0 0.1838477631085" quat="0.2959604190438 0 0.9552002043339 0">
+              <joint name="lf_rod_fgj_joint" type="hinge" axis="0 -1 0" ref="-0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
               <inertial pos="0.26 0 0" mass="1.2" fullinertia="0.0002 0.02704 0.02704 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.52 0.02 0" material="rod_a" contype="0" conaffinity="0" group="1"/>
-              <body name="lf_rod_ji" pos="0.52 0 5.184020211134801e-17" quat="0.7692307692307693 0 0.6389710663783135 0">
-                <joint name="lf_rod_ji_joint" type="hinge" axis="0 -1.0 0" ref="0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.52 0.02 0" class="visual" material="rod_a"/>
+              <body name="lf_rod_ji" pos="0.52 0 0" quat="0.7692307692308 0 0.6389710663783 0">
+                <joint name="lf_rod_ji_joint" type="hinge" axis="0 -1 0" ref="0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0.13 0 0" mass="0.6" fullinertia="0.0001 0.00338 0.00338 0 0 0"/>
-                <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.26 -0.02 0" material="rod_b" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.26 -0.02 0" class="visual" material="rod_b"/>
                 <site name="lf_I_on_rod_ji" pos="0.26 0 0" size="0.008" group="3"/>
               </body>
-              <body name="lf_guide_collar" pos="0.26 0 6.293945322126822e-18" quat="0.9405399431259603 0 0.3396831102433788 0">
-                <joint name="lf_guide_collar_joint" type="hinge" axis="0 -1.0 0" ref="0.09223825582069445" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <body name="lf_guide_collar" pos="0.26 0 0" quat="0.940539943126 0 0.3396831102434 0">
+                <joint name="lf_guide_collar_joint" type="hinge" axis="0 -1 0" ref="0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0 0 0" mass="0.05" fullinertia="1e-05 2e-05 2e-05 0 0 0"/>
-                <geom type="cylinder" size="0.022" fromto="-0.03 0 0 0.03 0 0" material="collar" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.022" fromto="-0.03 0 0 0.03 0 0" class="visual" material="collar"/>
                 <body name="lf_foot" pos="0.4 0 0">
-                  <joint name="lf_foot_slide" type="slide" axis="1.0 0 0" ref="0.4" limited="true" range="0.13458590345331078 0.5022814296703155"/>
+                  <joint name="lf_foot_slide" type="slide" axis="1 0 0" ref="0.4" limited="true" range="0.1345859034533 0.5022814296703"/>
                   <inertial pos="0 0 0" mass="0.8" fullinertia="0.0004 0.002 0.002 0 0 0"/>
-                  <geom type="cylinder" size="0.01" fromto="-0.13458590345331078 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
-                  <geom type="sphere" size="0.035" pos="0 0 0" material="foot" contype="0" conaffinity="0" group="1"/>
-                  <geom name="lf_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" solref="0.004 1.0" friction="1.0 0.005 0.0001"/>
+                  <geom type="cylinder" size="0.01" fromto="-0.1345859034533 0 0 0 0 0" class="visual" material="piston"/>
+                  <geom type="sphere" size="0.035" pos="0 0 0" class="visual" material="foot"/>
+                  <geom name="lf_foot_contact" class="collision" type="sphere" size="0.035" material="foot" condim="3" solref="0.004 1" friction="1 0.005 0.0001"/>
                   <site name="lf_foot_touch" type="sphere" size="0.04" group="4"/>
                   <site name="lf_I_on_foot" pos="0 0 0" size="0.008" group="3"/>
                 </body>
@@ -71,66 +73,66 @@
               <site name="lf_G_on_rod_fgj" pos="0.26 0 0" size="0.008" group="3"/>
               <site name="lf_point_J" pos="0.52 0 0" size="0.008" group="3"/>
             </body>
-            <site name="lf_A_on_crank_aof" pos="0.05 0 1.5879488629882514e-35" size="0.008" group="3"/>
-            <site name="lf_point_F" pos="-0.18384776310850234 0 0.1838477631085024" size="0.008" group="3"/>
+            <site name="lf_A_on_crank_aof" pos="0.05 0 0" size="0.008" group="3"/>
+            <site name="lf_point_F" pos="-0.1838477631085 0 0.1838477631085" size="0.008" group="3"/>
           </body>
-          <body name="lf_crank_ode" pos="0 0 0" quat="0.8420531699692407 0 0.539394529954423 0">
-            <joint name="lf_crank_ode_joint" type="hinge" axis="0 -1.0 0" ref="-0.09223825582069622" limited="true" range="-3.141592653589793 3.141592653589793"/>
-            <inertial pos="0.07727406610312551 0 0.020705523608201548" mass="1.0" fullinertia="0.0004545517328095638 0.004 0.003745448267190436 0 -0.0009499999999999951 0"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" material="crank" contype="0" conaffinity="0" group="1"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.2511407148351579 0 0.06729295172665503" material="crank" contype="0" conaffinity="0" group="1"/>
-            <body name="lf_rod_egh" pos="0.2511407148351579 0 0.06729295172665503" quat="0.8460523535976168 0 0.5330998170811293 0">
-              <joint name="lf_rod_egh_joint" type="hinge" axis="0 -1.0 0" ref="0.18447651164139067" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="lf_crank_ode" pos="0 0 0" quat="0.8420531699692 0 0.5393945299544 0">
+            <joint name="lf_crank_ode_joint" type="hinge" axis="0 -1 0" ref="-0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
+            <inertial pos="0.0772740661031 0 0.0207055236082" mass="1" fullinertia="0.0004545517328 0.004 0.0037454482672 0 -0.00095 0"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" class="visual" material="crank"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.2511407148352 0 0.0672929517267" class="visual" material="crank"/>
+            <body name="lf_rod_egh" pos="0.2511407148352 0 0.0672929517267" quat="0.8460523535976 0 0.5330998170811 0">
+              <joint name="lf_rod_egh_joint" type="hinge" axis="0 -1 0" ref="0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
               <inertial pos="0.26 0 0" mass="1.2" fullinertia="0.0002 0.02704 0.02704 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.52 -0.02 0" material="rod_b" contype="0" conaffinity="0" group="1"/>
-              <body name="lf_rod_hi" pos="0.5200000000000001 0 1.5115858434728626e-17" quat="0.7692307692307693 0 -0.6389710663783135 0">
-                <joint name="lf_rod_hi_joint" type="hinge" axis="0 -1.0 0" ref="-0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.52 -0.02 0" class="visual" material="rod_b"/>
+              <body name="lf_rod_hi" pos="0.52 0 0" quat="0.7692307692308 0 -0.6389710663783 0">
+                <joint name="lf_rod_hi_joint" type="hinge" axis="0 -1 0" ref="-0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0.13 0 0" mass="0.6" fullinertia="0.0001 0.00338 0.00338 0 0 0"/>
-                <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.26 0.02 0" material="rod_a" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.26 0.02 0" class="visual" material="rod_a"/>
                 <site name="lf_I_on_rod_hi" pos="0.26 0 0" size="0.008" group="3"/>
               </body>
               <site name="lf_G_on_rod_egh" pos="0.26 0 0" size="0.008" group="3"/>
               <site name="lf_point_H" pos="0.52 0 0" size="0.008" group="3"/>
             </body>
-            <site name="lf_D_on_crank_ode" pos="0.05 0 4.98190167761531e-19" size="0.008" group="3"/>
-            <site name="lf_point_E" pos="0.2511407148351579 0 0.06729295172665503" size="0.008" group="3"/>
+            <site name="lf_D_on_crank_ode" pos="0.05 0 0" size="0.008" group="3"/>
+            <site name="lf_point_E" pos="0.2511407148352 0 0.0672929517267" size="0.008" group="3"/>
           </body>
-          <body name="lf_barrel_upper" pos="0.2648830480091093 0 0.14971850307480558" quat="0.17661806700875704 0 0.9842794615382819 0">
-            <joint name="lf_barrel_upper_joint" type="hinge" axis="0 -1.0 0" ref="-0.00495326800681628" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="lf_barrel_upper" pos="0.2648830480091 0 0.1497185030748" quat="0.1766180670088 0 0.9842794615383 0">
+            <joint name="lf_barrel_upper_joint" type="hinge" axis="0 -1 0" ref="-0.0049532680068" limited="true" range="-3.141592653589793 3.141592653589793"/>
             <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
-            <body name="lf_rod_upper" pos="0.28741994598519904 0 0">
-              <joint name="lf_cylinder_upper" type="slide" axis="1.0 0 0" ref="0.28741994598519904" limited="true" range="0.255 0.34"/>
+            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
+            <body name="lf_rod_upper" pos="0.2874199459852 0 0">
+              <joint name="lf_cylinder_upper" type="slide" axis="1 0 0" ref="0.2874199459852" limited="true" range="0.255 0.34"/>
               <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
               <site name="lf_A_on_rod_upper" pos="0 0 0" size="0.008" group="3"/>
             </body>
           </body>
-          <body name="lf_barrel_lower" pos="0.305 0 0" quat="0.07918414557724965 0 0.9968600057626953 0">
-            <joint name="lf_barrel_lower_joint" type="hinge" axis="0 -1.0 0" ref="0.005102310226524853" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="lf_barrel_lower" pos="0.305 0 0" quat="0.0791841455772 0 0.9968600057627 0">
+            <joint name="lf_barrel_lower_joint" type="hinge" axis="0 -1 0" ref="0.0051023102265" limited="true" range="-3.141592653589793 3.141592653589793"/>
             <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
-            <body name="lf_rod_lower" pos="0.2877025095400281 0 0">
-              <joint name="lf_cylinder_lower" type="slide" axis="1.0 0 0" ref="0.2877025095400281" limited="true" range="0.255 0.34"/>
+            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
+            <body name="lf_rod_lower" pos="0.28770250954 0 0">
+              <joint name="lf_cylinder_lower" type="slide" axis="1 0 0" ref="0.28770250954" limited="true" range="0.255 0.34"/>
               <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
               <site name="lf_D_on_rod_lower" pos="0 0 0" size="0.008" group="3"/>
             </body>
           </body>
           <site name="lf_point_O" pos="0 0 0" size="0.008" group="3"/>
-          <site name="lf_point_B" pos="0.2648830480091093 0 0.14971850307480558" size="0.008" group="3"/>
+          <site name="lf_point_B" pos="0.2648830480091 0 0.1497185030748" size="0.008" group="3"/>
           <site name="lf_point_C" pos="0.305 0 0" size="0.008" group="3"/>
           <site name="lf_point_M" pos="-0.1 0 0" size="0.008" group="3"/>
           <site name="lf_K_on_leg_frame" pos="-0.1 0 0.15" size="0.008" group="3"/>
         </body>
-        <body name="lf_barrel_swing" pos="-0.1 0.2975 0.15" quat="4.3297802811774664e-17 0.7071067811865476 -0.7071067811865475 4.3297802811774664e-17">
-          <joint name="lf_barrel_swing_joint" type="hinge" axis="0 -1.0 0" ref="0" limited="true" range="-3.141592653589793 3.141592653589793"/>
+        <body name="lf_barrel_swing" pos="-0.1 0.2975 0.15" quat="0 0.7071067811865 -0.7071067811865 0">
+          <joint name="lf_barrel_swing_joint" type="hinge" axis="0 -1 0" ref="0" limited="true" range="-3.141592653589793 3.141592653589793"/>
           <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-          <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
+          <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
           <body name="lf_rod_swing" pos="0.2975 0 0">
-            <joint name="lf_cylinder_swing" type="slide" axis="1.0 0 0" ref="0.2975" limited="true" range="0.255 0.34"/>
+            <joint name="lf_cylinder_swing" type="slide" axis="1 0 0" ref="0.2975" limited="true" range="0.255 0.34"/>
             <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-            <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+            <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
             <site name="lf_K_on_rod_swing" pos="0 0 0" size="0.008" group="3"/>
           </body>
         </body>
@@ -138,42 +140,42 @@
       </body>
       <body name="rf_hip_mount" pos="0.5 -0.25 0">
         <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>
-        <geom type="box" size="0.04 0.04 0.04" pos="0 0 0" material="mount" contype="0" conaffinity="0" group="1"/>
-        <geom type="box" size="0.02 0.02 0.095" pos="-0.1 -0.2975 0.075" material="mount" contype="0" conaffinity="0" group="1"/>
-        <geom type="box" size="0.07 0.02 0.02" pos="-0.05 -0.2975 0" material="mount" contype="0" conaffinity="0" group="1"/>
+        <geom type="box" size="0.04 0.04 0.04" pos="0 0 0" class="visual" material="mount"/>
+        <geom type="box" size="0.02 0.02 0.095" pos="-0.1 -0.2975 0.075" class="visual" material="mount"/>
+        <geom type="box" size="0.07 0.02 0.02" pos="-0.05 -0.2975 0" class="visual" material="mount"/>
         <body name="rf_leg_frame" pos="0 0 0">
-          <joint name="rf_hip_roll" type="hinge" axis="-1.0 0 0" ref="0" limited="true" range="-0.2617993877991494 0.2617993877991494"/>
-          <inertial pos="0.15 0 0" mass="4.0" fullinertia="0.03 0.05 0.05 0 0 0"/>
-          <geom type="cylinder" size="0.02" fromto="-0.1 0 0 0.305 0 0" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="sphere" size="0.03" pos="0.305 0 0" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="sphere" size="0.03" pos="0.2648830480091093 0 0.14971850307480558" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="cylinder" size="0.015" fromto="-0.1 0 0 -0.09999999999999999 0 0.15" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="cylinder" size="0.015" fromto="0.305 0 0 0.2648830480091093 0 0.14971850307480558" material="frame" contype="0" conaffinity="0" group="1"/>
-          <body name="rf_crank_aof" pos="0 0 0" quat="0.6737553268055414 0 -0.7389545044190191 0">
-            <joint name="rf_crank_aof_joint" type="hinge" axis="0 -1.0 0" ref="0.09223825582069445" limited="true" range="-3.141592653589793 3.141592653589793"/>
-            <inertial pos="-0.0565685424949238 0 0.05656854249492382" mass="1.0" fullinertia="0.0021000000000000003 0.004 0.0021 0 0.0019 0"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" material="crank" contype="0" conaffinity="0" group="1"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 -0.18384776310850234 0 0.18384776310850237" material="crank" contype="0" conaffinity="0" group="1"/>
-            <body name="rf_rod_fgj" pos="-0.18384776310850234 0 0.1838477631085024" quat="0.2959604190437655 0 0.9552002043338552 0">
-              <joint name="rf_rod_fgj_joint" type="hinge" axis="0 -1.0 0" ref="-0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <joint name="rf_hip_roll" type="hinge" axis="-1 0 0" ref="0" limited="true" range="-0.2617993877991 0.2617993877991"/>
+          <inertial pos="0.15 0 0" mass="4" fullinertia="0.03 0.05 0.05 0 0 0"/>
+          <geom type="cylinder" size="0.02" fromto="-0.1 0 0 0.305 0 0" class="visual" material="frame"/>
+          <geom type="sphere" size="0.03" pos="0.305 0 0" class="visual" material="frame"/>
+          <geom type="sphere" size="0.03" pos="0.2648830480091 0 0.1497185030748" class="visual" material="frame"/>
+          <geom type="cylinder" size="0.015" fromto="-0.1 0 0 -0.1 0 0.15" class="visual" material="frame"/>
+          <geom type="cylinder" size="0.015" fromto="0.305 0 0 0.2648830480091 0 0.1497185030748" class="visual" material="frame"/>
+          <body name="rf_crank_aof" pos="0 0 0" quat="0.6737553268055 0 -0.738954504419 0">
+            <joint name="rf_crank_aof_joint" type="hinge" axis="0 -1 0" ref="0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
+            <inertial pos="-0.0565685424949 0 0.0565685424949" mass="1" fullinertia="0.0021 0.004 0.0021 0 0.0019 0"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" class="visual" material="crank"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 -0.1838477631085 0 0.1838477631085" class="visual" material="crank"/>
+            <body name="rf_rod_fgj" pos="-0.1838477631085 0 0.1838477631085" quat="0.2959604190438 0 0.9552002043339 0">
+              <joint name="rf_rod_fgj_joint" type="hinge" axis="0 -1 0" ref="-0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
               <inertial pos="0.26 0 0" mass="1.2" fullinertia="0.0002 0.02704 0.02704 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.52 -0.02 0" material="rod_a" contype="0" conaffinity="0" group="1"/>
-              <body name="rf_rod_ji" pos="0.52 0 5.184020211134801e-17" quat="0.7692307692307693 0 0.6389710663783135 0">
-                <joint name="rf_rod_ji_joint" type="hinge" axis="0 -1.0 0" ref="0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.52 -0.02 0" class="visual" material="rod_a"/>
+              <body name="rf_rod_ji" pos="0.52 0 0" quat="0.7692307692308 0 0.6389710663783 0">
+                <joint name="rf_rod_ji_joint" type="hinge" axis="0 -1 0" ref="0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0.13 0 0" mass="0.6" fullinertia="0.0001 0.00338 0.00338 0 0 0"/>
-                <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.26 0.02 0" material="rod_b" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.26 0.02 0" class="visual" material="rod_b"/>
                 <site name="rf_I_on_rod_ji" pos="0.26 0 0" size="0.008" group="3"/>
               </body>
-              <body name="rf_guide_collar" pos="0.26 0 6.293945322126822e-18" quat="0.9405399431259603 0 0.3396831102433788 0">
-                <joint name="rf_guide_collar_joint" type="hinge" axis="0 -1.0 0" ref="0.09223825582069445" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <body name="rf_guide_collar" pos="0.26 0 0" quat="0.940539943126 0 0.3396831102434 0">
+                <joint name="rf_guide_collar_joint" type="hinge" axis="0 -1 0" ref="0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0 0 0" mass="0.05" fullinertia="1e-05 2e-05 2e-05 0 0 0"/>
-                <geom type="cylinder" size="0.022" fromto="-0.03 0 0 0.03 0 0" material="collar" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.022" fromto="-0.03 0 0 0.03 0 0" class="visual" material="collar"/>
                 <body name="rf_foot" pos="0.4 0 0">
-                  <joint name="rf_foot_slide" type="slide" axis="1.0 0 0" ref="0.4" limited="true" range="0.13458590345331078 0.5022814296703155"/>
+                  <joint name="rf_foot_slide" type="slide" axis="1 0 0" ref="0.4" limited="true" range="0.1345859034533 0.5022814296703"/>
                   <inertial pos="0 0 0" mass="0.8" fullinertia="0.0004 0.002 0.002 0 0 0"/>
-                  <geom type="cylinder" size="0.01" fromto="-0.13458590345331078 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
-                  <geom type="sphere" size="0.035" pos="0 0 0" material="foot" contype="0" conaffinity="0" group="1"/>
-                  <geom name="rf_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" solref="0.004 1.0" friction="1.0 0.005 0.0001"/>
+                  <geom type="cylinder" size="0.01" fromto="-0.1345859034533 0 0 0 0 0" class="visual" material="piston"/>
+                  <geom type="sphere" size="0.035" pos="0 0 0" class="visual" material="foot"/>
+                  <geom name="rf_foot_contact" class="collision" type="sphere" size="0.035" material="foot" condim="3" solref="0.004 1" friction="1 0.005 0.0001"/>
                   <site name="rf_foot_touch" type="sphere" size="0.04" group="4"/>
                   <site name="rf_I_on_foot" pos="0 0 0" size="0.008" group="3"/>
                 </body>
@@ -181,66 +183,66 @@
               <site name="rf_G_on_rod_fgj" pos="0.26 0 0" size="0.008" group="3"/>
               <site name="rf_point_J" pos="0.52 0 0" size="0.008" group="3"/>
             </body>
-            <site name="rf_A_on_crank_aof" pos="0.05 0 1.5879488629882514e-35" size="0.008" group="3"/>
-            <site name="rf_point_F" pos="-0.18384776310850234 0 0.1838477631085024" size="0.008" group="3"/>
+            <site name="rf_A_on_crank_aof" pos="0.05 0 0" size="0.008" group="3"/>
+            <site name="rf_point_F" pos="-0.1838477631085 0 0.1838477631085" size="0.008" group="3"/>
           </body>
-          <body name="rf_crank_ode" pos="0 0 0" quat="0.8420531699692407 0 0.539394529954423 0">
-            <joint name="rf_crank_ode_joint" type="hinge" axis="0 -1.0 0" ref="-0.09223825582069622" limited="true" range="-3.141592653589793 3.141592653589793"/>
-            <inertial pos="0.07727406610312551 0 0.020705523608201548" mass="1.0" fullinertia="0.0004545517328095638 0.004 0.003745448267190436 0 -0.0009499999999999951 0"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" material="crank" contype="0" conaffinity="0" group="1"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.2511407148351579 0 0.06729295172665503" material="crank" contype="0" conaffinity="0" group="1"/>
-            <body name="rf_rod_egh" pos="0.2511407148351579 0 0.06729295172665503" quat="0.8460523535976168 0 0.5330998170811293 0">
-              <joint name="rf_rod_egh_joint" type="hinge" axis="0 -1.0 0" ref="0.18447651164139067" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="rf_crank_ode" pos="0 0 0" quat="0.8420531699692 0 0.5393945299544 0">
+            <joint name="rf_crank_ode_joint" type="hinge" axis="0 -1 0" ref="-0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
+            <inertial pos="0.0772740661031 0 0.0207055236082" mass="1" fullinertia="0.0004545517328 0.004 0.0037454482672 0 -0.00095 0"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" class="visual" material="crank"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.2511407148352 0 0.0672929517267" class="visual" material="crank"/>
+            <body name="rf_rod_egh" pos="0.2511407148352 0 0.0672929517267" quat="0.8460523535976 0 0.5330998170811 0">
+              <joint name="rf_rod_egh_joint" type="hinge" axis="0 -1 0" ref="0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
               <inertial pos="0.26 0 0" mass="1.2" fullinertia="0.0002 0.02704 0.02704 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.52 0.02 0" material="rod_b" contype="0" conaffinity="0" group="1"/>
-              <body name="rf_rod_hi" pos="0.5200000000000001 0 1.5115858434728626e-17" quat="0.7692307692307693 0 -0.6389710663783135 0">
-                <joint name="rf_rod_hi_joint" type="hinge" axis="0 -1.0 0" ref="-0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.52 0.02 0" class="visual" material="rod_b"/>
+              <body name="rf_rod_hi" pos="0.52 0 0" quat="0.7692307692308 0 -0.6389710663783 0">
+                <joint name="rf_rod_hi_joint" type="hinge" axis="0 -1 0" ref="-0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0.13 0 0" mass="0.6" fullinertia="0.0001 0.00338 0.00338 0 0 0"/>
-                <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.26 -0.02 0" material="rod_a" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.26 -0.02 0" class="visual" material="rod_a"/>
                 <site name="rf_I_on_rod_hi" pos="0.26 0 0" size="0.008" group="3"/>
               </body>
               <site name="rf_G_on_rod_egh" pos="0.26 0 0" size="0.008" group="3"/>
               <site name="rf_point_H" pos="0.52 0 0" size="0.008" group="3"/>
             </body>
-            <site name="rf_D_on_crank_ode" pos="0.05 0 4.98190167761531e-19" size="0.008" group="3"/>
-            <site name="rf_point_E" pos="0.2511407148351579 0 0.06729295172665503" size="0.008" group="3"/>
+            <site name="rf_D_on_crank_ode" pos="0.05 0 0" size="0.008" group="3"/>
+            <site name="rf_point_E" pos="0.2511407148352 0 0.0672929517267" size="0.008" group="3"/>
           </body>
-          <body name="rf_barrel_upper" pos="0.2648830480091093 0 0.14971850307480558" quat="0.17661806700875704 0 0.9842794615382819 0">
-            <joint name="rf_barrel_upper_joint" type="hinge" axis="0 -1.0 0" ref="-0.00495326800681628" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="rf_barrel_upper" pos="0.2648830480091 0 0.1497185030748" quat="0.1766180670088 0 0.9842794615383 0">
+            <joint name="rf_barrel_upper_joint" type="hinge" axis="0 -1 0" ref="-0.0049532680068" limited="true" range="-3.141592653589793 3.141592653589793"/>
             <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
-            <body name="rf_rod_upper" pos="0.28741994598519904 0 0">
-              <joint name="rf_cylinder_upper" type="slide" axis="1.0 0 0" ref="0.28741994598519904" limited="true" range="0.255 0.34"/>
+            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
+            <body name="rf_rod_upper" pos="0.2874199459852 0 0">
+              <joint name="rf_cylinder_upper" type="slide" axis="1 0 0" ref="0.2874199459852" limited="true" range="0.255 0.34"/>
               <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
               <site name="rf_A_on_rod_upper" pos="0 0 0" size="0.008" group="3"/>
             </body>
           </body>
-          <body name="rf_barrel_lower" pos="0.305 0 0" quat="0.07918414557724965 0 0.9968600057626953 0">
-            <joint name="rf_barrel_lower_joint" type="hinge" axis="0 -1.0 0" ref="0.005102310226524853" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="rf_barrel_lower" pos="0.305 0 0" quat="0.0791841455772 0 0.9968600057627 0">
+            <joint name="rf_barrel_lower_joint" type="hinge" axis="0 -1 0" ref="0.0051023102265" limited="true" range="-3.141592653589793 3.141592653589793"/>
             <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
-            <body name="rf_rod_lower" pos="0.2877025095400281 0 0">
-              <joint name="rf_cylinder_lower" type="slide" axis="1.0 0 0" ref="0.2877025095400281" limited="true" range="0.255 0.34"/>
+            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
+            <body name="rf_rod_lower" pos="0.28770250954 0 0">
+              <joint name="rf_cylinder_lower" type="slide" axis="1 0 0" ref="0.28770250954" limited="true" range="0.255 0.34"/>
               <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
               <site name="rf_D_on_rod_lower" pos="0 0 0" size="0.008" group="3"/>
             </body>
           </body>
           <site name="rf_point_O" pos="0 0 0" size="0.008" group="3"/>
-          <site name="rf_point_B" pos="0.2648830480091093 0 0.14971850307480558" size="0.008" group="3"/>
+          <site name="rf_point_B" pos="0.2648830480091 0 0.1497185030748" size="0.008" group="3"/>
           <site name="rf_point_C" pos="0.305 0 0" size="0.008" group="3"/>
           <site name="rf_point_M" pos="-0.1 0 0" size="0.008" group="3"/>
           <site name="rf_K_on_leg_frame" pos="-0.1 0 0.15" size="0.008" group="3"/>
         </body>
-        <body name="rf_barrel_swing" pos="-0.1 -0.2975 0.15" quat="4.3297802811774664e-17 -0.7071067811865476 -0.7071067811865475 -4.3297802811774664e-17">
-          <joint name="rf_barrel_swing_joint" type="hinge" axis="0 -1.0 0" ref="0" limited="true" range="-3.141592653589793 3.141592653589793"/>
+        <body name="rf_barrel_swing" pos="-0.1 -0.2975 0.15" quat="0 0.7071067811865 0.7071067811865 0">
+          <joint name="rf_barrel_swing_joint" type="hinge" axis="0 -1 0" ref="0" limited="true" range="-3.141592653589793 3.141592653589793"/>
           <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-          <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
+          <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
           <body name="rf_rod_swing" pos="0.2975 0 0">
-            <joint name="rf_cylinder_swing" type="slide" axis="1.0 0 0" ref="0.2975" limited="true" range="0.255 0.34"/>
+            <joint name="rf_cylinder_swing" type="slide" axis="1 0 0" ref="0.2975" limited="true" range="0.255 0.34"/>
             <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-            <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+            <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
             <site name="rf_K_on_rod_swing" pos="0 0 0" size="0.008" group="3"/>
           </body>
         </body>
@@ -248,42 +250,42 @@
       </body>
       <body name="lh_hip_mount" pos="-0.5 0.25 0">
         <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>
-        <geom type="box" size="0.04 0.04 0.04" pos="0 0 0" material="mount" contype="0" conaffinity="0" group="1"/>
-        <geom type="box" size="0.02 0.02 0.095" pos="-0.1 0.2975 0.075" material="mount" contype="0" conaffinity="0" group="1"/>
-        <geom type="box" size="0.07 0.02 0.02" pos="-0.05 0.2975 0" material="mount" contype="0" conaffinity="0" group="1"/>
+        <geom type="box" size="0.04 0.04 0.04" pos="0 0 0" class="visual" material="mount"/>
+        <geom type="box" size="0.02 0.02 0.095" pos="-0.1 0.2975 0.075" class="visual" material="mount"/>
+        <geom type="box" size="0.07 0.02 0.02" pos="-0.05 0.2975 0" class="visual" material="mount"/>
         <body name="lh_leg_frame" pos="0 0 0">
-          <joint name="lh_hip_roll" type="hinge" axis="1.0 0 0" ref="0" limited="true" range="-0.2617993877991494 0.2617993877991494"/>
-          <inertial pos="0.15 0 0" mass="4.0" fullinertia="0.03 0.05 0.05 0 0 0"/>
-          <geom type="cylinder" size="0.02" fromto="-0.1 0 0 0.305 0 0" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="sphere" size="0.03" pos="0.305 0 0" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="sphere" size="0.03" pos="0.2648830480091093 0 0.14971850307480558" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="cylinder" size="0.015" fromto="-0.1 0 0 -0.09999999999999999 0 0.15" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="cylinder" size="0.015" fromto="0.305 0 0 0.2648830480091093 0 0.14971850307480558" material="frame" contype="0" conaffinity="0" group="1"/>
-          <body name="lh_crank_aof" pos="0 0 0" quat="0.6737553268055414 0 -0.7389545044190191 0">
-            <joint name="lh_crank_aof_joint" type="hinge" axis="0 -1.0 0" ref="0.09223825582069445" limited="true" range="-3.141592653589793 3.141592653589793"/>
-            <inertial pos="-0.0565685424949238 0 0.05656854249492382" mass="1.0" fullinertia="0.0021000000000000003 0.004 0.0021 0 0.0019 0"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" material="crank" contype="0" conaffinity="0" group="1"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 -0.18384776310850234 0 0.18384776310850237" material="crank" contype="0" conaffinity="0" group="1"/>
-            <body name="lh_rod_fgj" pos="-0.18384776310850234 0 0.1838477631085024" quat="0.2959604190437655 0 0.9552002043338552 0">
-              <joint name="lh_rod_fgj_joint" type="hinge" axis="0 -1.0 0" ref="-0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <joint name="lh_hip_roll" type="hinge" axis="1 0 0" ref="0" limited="true" range="-0.2617993877991 0.2617993877991"/>
+          <inertial pos="0.15 0 0" mass="4" fullinertia="0.03 0.05 0.05 0 0 0"/>
+          <geom type="cylinder" size="0.02" fromto="-0.1 0 0 0.305 0 0" class="visual" material="frame"/>
+          <geom type="sphere" size="0.03" pos="0.305 0 0" class="visual" material="frame"/>
+          <geom type="sphere" size="0.03" pos="0.2648830480091 0 0.1497185030748" class="visual" material="frame"/>
+          <geom type="cylinder" size="0.015" fromto="-0.1 0 0 -0.1 0 0.15" class="visual" material="frame"/>
+          <geom type="cylinder" size="0.015" fromto="0.305 0 0 0.2648830480091 0 0.1497185030748" class="visual" material="frame"/>
+          <body name="lh_crank_aof" pos="0 0 0" quat="0.6737553268055 0 -0.738954504419 0">
+            <joint name="lh_crank_aof_joint" type="hinge" axis="0 -1 0" ref="0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
+            <inertial pos="-0.0565685424949 0 0.0565685424949" mass="1" fullinertia="0.0021 0.004 0.0021 0 0.0019 0"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" class="visual" material="crank"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 -0.1838477631085 0 0.1838477631085" class="visual" material="crank"/>
+            <body name="lh_rod_fgj" pos="-0.1838477631085 0 0.1838477631085" quat="0.2959604190438 0 0.9552002043339 0">
+              <joint name="lh_rod_fgj_joint" type="hinge" axis="0 -1 0" ref="-0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
               <inertial pos="0.26 0 0" mass="1.2" fullinertia="0.0002 0.02704 0.02704 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.52 0.02 0" material="rod_a" contype="0" conaffinity="0" group="1"/>
-              <body name="lh_rod_ji" pos="0.52 0 5.184020211134801e-17" quat="0.7692307692307693 0 0.6389710663783135 0">
-                <joint name="lh_rod_ji_joint" type="hinge" axis="0 -1.0 0" ref="0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.52 0.02 0" class="visual" material="rod_a"/>
+              <body name="lh_rod_ji" pos="0.52 0 0" quat="0.7692307692308 0 0.6389710663783 0">
+                <joint name="lh_rod_ji_joint" type="hinge" axis="0 -1 0" ref="0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0.13 0 0" mass="0.6" fullinertia="0.0001 0.00338 0.00338 0 0 0"/>
-                <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.26 -0.02 0" material="rod_b" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.26 -0.02 0" class="visual" material="rod_b"/>
                 <site name="lh_I_on_rod_ji" pos="0.26 0 0" size="0.008" group="3"/>
               </body>
-              <body name="lh_guide_collar" pos="0.26 0 6.293945322126822e-18" quat="0.9405399431259603 0 0.3396831102433788 0">
-                <joint name="lh_guide_collar_joint" type="hinge" axis="0 -1.0 0" ref="0.09223825582069445" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <body name="lh_guide_collar" pos="0.26 0 0" quat="0.940539943126 0 0.3396831102434 0">
+                <joint name="lh_guide_collar_joint" type="hinge" axis="0 -1 0" ref="0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0 0 0" mass="0.05" fullinertia="1e-05 2e-05 2e-05 0 0 0"/>
-                <geom type="cylinder" size="0.022" fromto="-0.03 0 0 0.03 0 0" material="collar" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.022" fromto="-0.03 0 0 0.03 0 0" class="visual" material="collar"/>
                 <body name="lh_foot" pos="0.4 0 0">
-                  <joint name="lh_foot_slide" type="slide" axis="1.0 0 0" ref="0.4" limited="true" range="0.13458590345331078 0.5022814296703155"/>
+                  <joint name="lh_foot_slide" type="slide" axis="1 0 0" ref="0.4" limited="true" range="0.1345859034533 0.5022814296703"/>
                   <inertial pos="0 0 0" mass="0.8" fullinertia="0.0004 0.002 0.002 0 0 0"/>
-                  <geom type="cylinder" size="0.01" fromto="-0.13458590345331078 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
-                  <geom type="sphere" size="0.035" pos="0 0 0" material="foot" contype="0" conaffinity="0" group="1"/>
-                  <geom name="lh_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" solref="0.004 1.0" friction="1.0 0.005 0.0001"/>
+                  <geom type="cylinder" size="0.01" fromto="-0.1345859034533 0 0 0 0 0" class="visual" material="piston"/>
+                  <geom type="sphere" size="0.035" pos="0 0 0" class="visual" material="foot"/>
+                  <geom name="lh_foot_contact" class="collision" type="sphere" size="0.035" material="foot" condim="3" solref="0.004 1" friction="1 0.005 0.0001"/>
                   <site name="lh_foot_touch" type="sphere" size="0.04" group="4"/>
                   <site name="lh_I_on_foot" pos="0 0 0" size="0.008" group="3"/>
                 </body>
@@ -291,66 +293,66 @@
               <site name="lh_G_on_rod_fgj" pos="0.26 0 0" size="0.008" group="3"/>
               <site name="lh_point_J" pos="0.52 0 0" size="0.008" group="3"/>
             </body>
-            <site name="lh_A_on_crank_aof" pos="0.05 0 1.5879488629882514e-35" size="0.008" group="3"/>
-            <site name="lh_point_F" pos="-0.18384776310850234 0 0.1838477631085024" size="0.008" group="3"/>
+            <site name="lh_A_on_crank_aof" pos="0.05 0 0" size="0.008" group="3"/>
+            <site name="lh_point_F" pos="-0.1838477631085 0 0.1838477631085" size="0.008" group="3"/>
           </body>
-          <body name="lh_crank_ode" pos="0 0 0" quat="0.8420531699692407 0 0.539394529954423 0">
-            <joint name="lh_crank_ode_joint" type="hinge" axis="0 -1.0 0" ref="-0.09223825582069622" limited="true" range="-3.141592653589793 3.141592653589793"/>
-            <inertial pos="0.07727406610312551 0 0.020705523608201548" mass="1.0" fullinertia="0.0004545517328095638 0.004 0.003745448267190436 0 -0.0009499999999999951 0"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" material="crank" contype="0" conaffinity="0" group="1"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.2511407148351579 0 0.06729295172665503" material="crank" contype="0" conaffinity="0" group="1"/>
-            <body name="lh_rod_egh" pos="0.2511407148351579 0 0.06729295172665503" quat="0.8460523535976168 0 0.5330998170811293 0">
-              <joint name="lh_rod_egh_joint" type="hinge" axis="0 -1.0 0" ref="0.18447651164139067" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="lh_crank_ode" pos="0 0 0" quat="0.8420531699692 0 0.5393945299544 0">
+            <joint name="lh_crank_ode_joint" type="hinge" axis="0 -1 0" ref="-0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
+            <inertial pos="0.0772740661031 0 0.0207055236082" mass="1" fullinertia="0.0004545517328 0.004 0.0037454482672 0 -0.00095 0"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" class="visual" material="crank"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.2511407148352 0 0.0672929517267" class="visual" material="crank"/>
+            <body name="lh_rod_egh" pos="0.2511407148352 0 0.0672929517267" quat="0.8460523535976 0 0.5330998170811 0">
+              <joint name="lh_rod_egh_joint" type="hinge" axis="0 -1 0" ref="0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
               <inertial pos="0.26 0 0" mass="1.2" fullinertia="0.0002 0.02704 0.02704 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.52 -0.02 0" material="rod_b" contype="0" conaffinity="0" group="1"/>
-              <body name="lh_rod_hi" pos="0.5200000000000001 0 1.5115858434728626e-17" quat="0.7692307692307693 0 -0.6389710663783135 0">
-                <joint name="lh_rod_hi_joint" type="hinge" axis="0 -1.0 0" ref="-0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.52 -0.02 0" class="visual" material="rod_b"/>
+              <body name="lh_rod_hi" pos="0.52 0 0" quat="0.7692307692308 0 -0.6389710663783 0">
+                <joint name="lh_rod_hi_joint" type="hinge" axis="0 -1 0" ref="-0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0.13 0 0" mass="0.6" fullinertia="0.0001 0.00338 0.00338 0 0 0"/>
-                <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.26 0.02 0" material="rod_a" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.26 0.02 0" class="visual" material="rod_a"/>
                 <site name="lh_I_on_rod_hi" pos="0.26 0 0" size="0.008" group="3"/>
               </body>
               <site name="lh_G_on_rod_egh" pos="0.26 0 0" size="0.008" group="3"/>
               <site name="lh_point_H" pos="0.52 0 0" size="0.008" group="3"/>
             </body>
-            <site name="lh_D_on_crank_ode" pos="0.05 0 4.98190167761531e-19" size="0.008" group="3"/>
-            <site name="lh_point_E" pos="0.2511407148351579 0 0.06729295172665503" size="0.008" group="3"/>
+            <site name="lh_D_on_crank_ode" pos="0.05 0 0" size="0.008" group="3"/>
+            <site name="lh_point_E" pos="0.2511407148352 0 0.0672929517267" size="0.008" group="3"/>
           </body>
-          <body name="lh_barrel_upper" pos="0.2648830480091093 0 0.14971850307480558" quat="0.17661806700875704 0 0.9842794615382819 0">
-            <joint name="lh_barrel_upper_joint" type="hinge" axis="0 -1.0 0" ref="-0.00495326800681628" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="lh_barrel_upper" pos="0.2648830480091 0 0.1497185030748" quat="0.1766180670088 0 0.9842794615383 0">
+            <joint name="lh_barrel_upper_joint" type="hinge" axis="0 -1 0" ref="-0.0049532680068" limited="true" range="-3.141592653589793 3.141592653589793"/>
             <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
-            <body name="lh_rod_upper" pos="0.28741994598519904 0 0">
-              <joint name="lh_cylinder_upper" type="slide" axis="1.0 0 0" ref="0.28741994598519904" limited="true" range="0.255 0.34"/>
+            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
+            <body name="lh_rod_upper" pos="0.2874199459852 0 0">
+              <joint name="lh_cylinder_upper" type="slide" axis="1 0 0" ref="0.2874199459852" limited="true" range="0.255 0.34"/>
               <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
               <site name="lh_A_on_rod_upper" pos="0 0 0" size="0.008" group="3"/>
             </body>
           </body>
-          <body name="lh_barrel_lower" pos="0.305 0 0" quat="0.07918414557724965 0 0.9968600057626953 0">
-            <joint name="lh_barrel_lower_joint" type="hinge" axis="0 -1.0 0" ref="0.005102310226524853" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="lh_barrel_lower" pos="0.305 0 0" quat="0.0791841455772 0 0.9968600057627 0">
+            <joint name="lh_barrel_lower_joint" type="hinge" axis="0 -1 0" ref="0.0051023102265" limited="true" range="-3.141592653589793 3.141592653589793"/>
             <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
-            <body name="lh_rod_lower" pos="0.2877025095400281 0 0">
-              <joint name="lh_cylinder_lower" type="slide" axis="1.0 0 0" ref="0.2877025095400281" limited="true" range="0.255 0.34"/>
+            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
+            <body name="lh_rod_lower" pos="0.28770250954 0 0">
+              <joint name="lh_cylinder_lower" type="slide" axis="1 0 0" ref="0.28770250954" limited="true" range="0.255 0.34"/>
               <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
               <site name="lh_D_on_rod_lower" pos="0 0 0" size="0.008" group="3"/>
             </body>
           </body>
           <site name="lh_point_O" pos="0 0 0" size="0.008" group="3"/>
-          <site name="lh_point_B" pos="0.2648830480091093 0 0.14971850307480558" size="0.008" group="3"/>
+          <site name="lh_point_B" pos="0.2648830480091 0 0.1497185030748" size="0.008" group="3"/>
           <site name="lh_point_C" pos="0.305 0 0" size="0.008" group="3"/>
           <site name="lh_point_M" pos="-0.1 0 0" size="0.008" group="3"/>
           <site name="lh_K_on_leg_frame" pos="-0.1 0 0.15" size="0.008" group="3"/>
         </body>
-        <body name="lh_barrel_swing" pos="-0.1 0.2975 0.15" quat="4.3297802811774664e-17 0.7071067811865476 -0.7071067811865475 4.3297802811774664e-17">
-          <joint name="lh_barrel_swing_joint" type="hinge" axis="0 -1.0 0" ref="0" limited="true" range="-3.141592653589793 3.141592653589793"/>
+        <body name="lh_barrel_swing" pos="-0.1 0.2975 0.15" quat="0 0.7071067811865 -0.7071067811865 0">
+          <joint name="lh_barrel_swing_joint" type="hinge" axis="0 -1 0" ref="0" limited="true" range="-3.141592653589793 3.141592653589793"/>
           <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-          <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
+          <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
           <body name="lh_rod_swing" pos="0.2975 0 0">
-            <joint name="lh_cylinder_swing" type="slide" axis="1.0 0 0" ref="0.2975" limited="true" range="0.255 0.34"/>
+            <joint name="lh_cylinder_swing" type="slide" axis="1 0 0" ref="0.2975" limited="true" range="0.255 0.34"/>
             <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-            <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+            <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
             <site name="lh_K_on_rod_swing" pos="0 0 0" size="0.008" group="3"/>
           </body>
         </body>
@@ -358,42 +360,42 @@
       </body>
       <body name="rh_hip_mount" pos="-0.5 -0.25 0">
         <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>
-        <geom type="box" size="0.04 0.04 0.04" pos="0 0 0" material="mount" contype="0" conaffinity="0" group="1"/>
-        <geom type="box" size="0.02 0.02 0.095" pos="-0.1 -0.2975 0.075" material="mount" contype="0" conaffinity="0" group="1"/>
-        <geom type="box" size="0.07 0.02 0.02" pos="-0.05 -0.2975 0" material="mount" contype="0" conaffinity="0" group="1"/>
+        <geom type="box" size="0.04 0.04 0.04" pos="0 0 0" class="visual" material="mount"/>
+        <geom type="box" size="0.02 0.02 0.095" pos="-0.1 -0.2975 0.075" class="visual" material="mount"/>
+        <geom type="box" size="0.07 0.02 0.02" pos="-0.05 -0.2975 0" class="visual" material="mount"/>
         <body name="rh_leg_frame" pos="0 0 0">
-          <joint name="rh_hip_roll" type="hinge" axis="-1.0 0 0" ref="0" limited="true" range="-0.2617993877991494 0.2617993877991494"/>
-          <inertial pos="0.15 0 0" mass="4.0" fullinertia="0.03 0.05 0.05 0 0 0"/>
-          <geom type="cylinder" size="0.02" fromto="-0.1 0 0 0.305 0 0" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="sphere" size="0.03" pos="0.305 0 0" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="sphere" size="0.03" pos="0.2648830480091093 0 0.14971850307480558" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="cylinder" size="0.015" fromto="-0.1 0 0 -0.09999999999999999 0 0.15" material="frame" contype="0" conaffinity="0" group="1"/>
-          <geom type="cylinder" size="0.015" fromto="0.305 0 0 0.2648830480091093 0 0.14971850307480558" material="frame" contype="0" conaffinity="0" group="1"/>
-          <body name="rh_crank_aof" pos="0 0 0" quat="0.6737553268055414 0 -0.7389545044190191 0">
-            <joint name="rh_crank_aof_joint" type="hinge" axis="0 -1.0 0" ref="0.09223825582069445" limited="true" range="-3.141592653589793 3.141592653589793"/>
-            <inertial pos="-0.0565685424949238 0 0.05656854249492382" mass="1.0" fullinertia="0.0021000000000000003 0.004 0.0021 0 0.0019 0"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" material="crank" contype="0" conaffinity="0" group="1"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 -0.18384776310850234 0 0.18384776310850237" material="crank" contype="0" conaffinity="0" group="1"/>
-            <body name="rh_rod_fgj" pos="-0.18384776310850234 0 0.1838477631085024" quat="0.2959604190437655 0 0.9552002043338552 0">
-              <joint name="rh_rod_fgj_joint" type="hinge" axis="0 -1.0 0" ref="-0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <joint name="rh_hip_roll" type="hinge" axis="-1 0 0" ref="0" limited="true" range="-0.2617993877991 0.2617993877991"/>
+          <inertial pos="0.15 0 0" mass="4" fullinertia="0.03 0.05 0.05 0 0 0"/>
+          <geom type="cylinder" size="0.02" fromto="-0.1 0 0 0.305 0 0" class="visual" material="frame"/>
+          <geom type="sphere" size="0.03" pos="0.305 0 0" class="visual" material="frame"/>
+          <geom type="sphere" size="0.03" pos="0.2648830480091 0 0.1497185030748" class="visual" material="frame"/>
+          <geom type="cylinder" size="0.015" fromto="-0.1 0 0 -0.1 0 0.15" class="visual" material="frame"/>
+          <geom type="cylinder" size="0.015" fromto="0.305 0 0 0.2648830480091 0 0.1497185030748" class="visual" material="frame"/>
+          <body name="rh_crank_aof" pos="0 0 0" quat="0.6737553268055 0 -0.738954504419 0">
+            <joint name="rh_crank_aof_joint" type="hinge" axis="0 -1 0" ref="0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
+            <inertial pos="-0.0565685424949 0 0.0565685424949" mass="1" fullinertia="0.0021 0.004 0.0021 0 0.0019 0"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" class="visual" material="crank"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 -0.1838477631085 0 0.1838477631085" class="visual" material="crank"/>
+            <body name="rh_rod_fgj" pos="-0.1838477631085 0 0.1838477631085" quat="0.2959604190438 0 0.9552002043339 0">
+              <joint name="rh_rod_fgj_joint" type="hinge" axis="0 -1 0" ref="-0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
               <inertial pos="0.26 0 0" mass="1.2" fullinertia="0.0002 0.02704 0.02704 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.52 -0.02 0" material="rod_a" contype="0" conaffinity="0" group="1"/>
-              <body name="rh_rod_ji" pos="0.52 0 5.184020211134801e-17" quat="0.7692307692307693 0 0.6389710663783135 0">
-                <joint name="rh_rod_ji_joint" type="hinge" axis="0 -1.0 0" ref="0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.52 -0.02 0" class="visual" material="rod_a"/>
+              <body name="rh_rod_ji" pos="0.52 0 0" quat="0.7692307692308 0 0.6389710663783 0">
+                <joint name="rh_rod_ji_joint" type="hinge" axis="0 -1 0" ref="0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0.13 0 0" mass="0.6" fullinertia="0.0001 0.00338 0.00338 0 0 0"/>
-                <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.26 0.02 0" material="rod_b" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.26 0.02 0" class="visual" material="rod_b"/>
                 <site name="rh_I_on_rod_ji" pos="0.26 0 0" size="0.008" group="3"/>
               </body>
-              <body name="rh_guide_collar" pos="0.26 0 6.293945322126822e-18" quat="0.9405399431259603 0 0.3396831102433788 0">
-                <joint name="rh_guide_collar_joint" type="hinge" axis="0 -1.0 0" ref="0.09223825582069445" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <body name="rh_guide_collar" pos="0.26 0 0" quat="0.940539943126 0 0.3396831102434 0">
+                <joint name="rh_guide_collar_joint" type="hinge" axis="0 -1 0" ref="0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0 0 0" mass="0.05" fullinertia="1e-05 2e-05 2e-05 0 0 0"/>
-                <geom type="cylinder" size="0.022" fromto="-0.03 0 0 0.03 0 0" material="collar" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.022" fromto="-0.03 0 0 0.03 0 0" class="visual" material="collar"/>
                 <body name="rh_foot" pos="0.4 0 0">
-                  <joint name="rh_foot_slide" type="slide" axis="1.0 0 0" ref="0.4" limited="true" range="0.13458590345331078 0.5022814296703155"/>
+                  <joint name="rh_foot_slide" type="slide" axis="1 0 0" ref="0.4" limited="true" range="0.1345859034533 0.5022814296703"/>
                   <inertial pos="0 0 0" mass="0.8" fullinertia="0.0004 0.002 0.002 0 0 0"/>
-                  <geom type="cylinder" size="0.01" fromto="-0.13458590345331078 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
-                  <geom type="sphere" size="0.035" pos="0 0 0" material="foot" contype="0" conaffinity="0" group="1"/>
-                  <geom name="rh_foot_contact" type="sphere" size="0.035" material="foot" contype="1" conaffinity="0" condim="3" solref="0.004 1.0" friction="1.0 0.005 0.0001"/>
+                  <geom type="cylinder" size="0.01" fromto="-0.1345859034533 0 0 0 0 0" class="visual" material="piston"/>
+                  <geom type="sphere" size="0.035" pos="0 0 0" class="visual" material="foot"/>
+                  <geom name="rh_foot_contact" class="collision" type="sphere" size="0.035" material="foot" condim="3" solref="0.004 1" friction="1 0.005 0.0001"/>
                   <site name="rh_foot_touch" type="sphere" size="0.04" group="4"/>
                   <site name="rh_I_on_foot" pos="0 0 0" size="0.008" group="3"/>
                 </body>
@@ -401,66 +403,66 @@
               <site name="rh_G_on_rod_fgj" pos="0.26 0 0" size="0.008" group="3"/>
               <site name="rh_point_J" pos="0.52 0 0" size="0.008" group="3"/>
             </body>
-            <site name="rh_A_on_crank_aof" pos="0.05 0 1.5879488629882514e-35" size="0.008" group="3"/>
-            <site name="rh_point_F" pos="-0.18384776310850234 0 0.1838477631085024" size="0.008" group="3"/>
+            <site name="rh_A_on_crank_aof" pos="0.05 0 0" size="0.008" group="3"/>
+            <site name="rh_point_F" pos="-0.1838477631085 0 0.1838477631085" size="0.008" group="3"/>
           </body>
-          <body name="rh_crank_ode" pos="0 0 0" quat="0.8420531699692407 0 0.539394529954423 0">
-            <joint name="rh_crank_ode_joint" type="hinge" axis="0 -1.0 0" ref="-0.09223825582069622" limited="true" range="-3.141592653589793 3.141592653589793"/>
-            <inertial pos="0.07727406610312551 0 0.020705523608201548" mass="1.0" fullinertia="0.0004545517328095638 0.004 0.003745448267190436 0 -0.0009499999999999951 0"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" material="crank" contype="0" conaffinity="0" group="1"/>
-            <geom type="cylinder" size="0.012" fromto="0 0 0 0.2511407148351579 0 0.06729295172665503" material="crank" contype="0" conaffinity="0" group="1"/>
-            <body name="rh_rod_egh" pos="0.2511407148351579 0 0.06729295172665503" quat="0.8460523535976168 0 0.5330998170811293 0">
-              <joint name="rh_rod_egh_joint" type="hinge" axis="0 -1.0 0" ref="0.18447651164139067" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="rh_crank_ode" pos="0 0 0" quat="0.8420531699692 0 0.5393945299544 0">
+            <joint name="rh_crank_ode_joint" type="hinge" axis="0 -1 0" ref="-0.0922382558207" limited="true" range="-3.141592653589793 3.141592653589793"/>
+            <inertial pos="0.0772740661031 0 0.0207055236082" mass="1" fullinertia="0.0004545517328 0.004 0.0037454482672 0 -0.00095 0"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.05 0 0" class="visual" material="crank"/>
+            <geom type="cylinder" size="0.012" fromto="0 0 0 0.2511407148352 0 0.0672929517267" class="visual" material="crank"/>
+            <body name="rh_rod_egh" pos="0.2511407148352 0 0.0672929517267" quat="0.8460523535976 0 0.5330998170811 0">
+              <joint name="rh_rod_egh_joint" type="hinge" axis="0 -1 0" ref="0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
               <inertial pos="0.26 0 0" mass="1.2" fullinertia="0.0002 0.02704 0.02704 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.52 0.02 0" material="rod_b" contype="0" conaffinity="0" group="1"/>
-              <body name="rh_rod_hi" pos="0.5200000000000001 0 1.5115858434728626e-17" quat="0.7692307692307693 0 -0.6389710663783135 0">
-                <joint name="rh_rod_hi_joint" type="hinge" axis="0 -1.0 0" ref="-0.1844765116413889" limited="true" range="-3.141592653589793 3.141592653589793"/>
+              <geom type="cylinder" size="0.012" fromto="0 0.02 0 0.52 0.02 0" class="visual" material="rod_b"/>
+              <body name="rh_rod_hi" pos="0.52 0 0" quat="0.7692307692308 0 -0.6389710663783 0">
+                <joint name="rh_rod_hi_joint" type="hinge" axis="0 -1 0" ref="-0.1844765116414" limited="true" range="-3.141592653589793 3.141592653589793"/>
                 <inertial pos="0.13 0 0" mass="0.6" fullinertia="0.0001 0.00338 0.00338 0 0 0"/>
-                <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.26 -0.02 0" material="rod_a" contype="0" conaffinity="0" group="1"/>
+                <geom type="cylinder" size="0.012" fromto="0 -0.02 0 0.26 -0.02 0" class="visual" material="rod_a"/>
                 <site name="rh_I_on_rod_hi" pos="0.26 0 0" size="0.008" group="3"/>
               </body>
               <site name="rh_G_on_rod_egh" pos="0.26 0 0" size="0.008" group="3"/>
               <site name="rh_point_H" pos="0.52 0 0" size="0.008" group="3"/>
             </body>
-            <site name="rh_D_on_crank_ode" pos="0.05 0 4.98190167761531e-19" size="0.008" group="3"/>
-            <site name="rh_point_E" pos="0.2511407148351579 0 0.06729295172665503" size="0.008" group="3"/>
+            <site name="rh_D_on_crank_ode" pos="0.05 0 0" size="0.008" group="3"/>
+            <site name="rh_point_E" pos="0.2511407148352 0 0.0672929517267" size="0.008" group="3"/>
           </body>
-          <body name="rh_barrel_upper" pos="0.2648830480091093 0 0.14971850307480558" quat="0.17661806700875704 0 0.9842794615382819 0">
-            <joint name="rh_barrel_upper_joint" type="hinge" axis="0 -1.0 0" ref="-0.00495326800681628" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="rh_barrel_upper" pos="0.2648830480091 0 0.1497185030748" quat="0.1766180670088 0 0.9842794615383 0">
+            <joint name="rh_barrel_upper_joint" type="hinge" axis="0 -1 0" ref="-0.0049532680068" limited="true" range="-3.141592653589793 3.141592653589793"/>
             <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
-            <body name="rh_rod_upper" pos="0.28741994598519904 0 0">
-              <joint name="rh_cylinder_upper" type="slide" axis="1.0 0 0" ref="0.28741994598519904" limited="true" range="0.255 0.34"/>
+            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
+            <body name="rh_rod_upper" pos="0.2874199459852 0 0">
+              <joint name="rh_cylinder_upper" type="slide" axis="1 0 0" ref="0.2874199459852" limited="true" range="0.255 0.34"/>
               <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
               <site name="rh_A_on_rod_upper" pos="0 0 0" size="0.008" group="3"/>
             </body>
           </body>
-          <body name="rh_barrel_lower" pos="0.305 0 0" quat="0.07918414557724965 0 0.9968600057626953 0">
-            <joint name="rh_barrel_lower_joint" type="hinge" axis="0 -1.0 0" ref="0.005102310226524853" limited="true" range="-3.141592653589793 3.141592653589793"/>
+          <body name="rh_barrel_lower" pos="0.305 0 0" quat="0.0791841455772 0 0.9968600057627 0">
+            <joint name="rh_barrel_lower_joint" type="hinge" axis="0 -1 0" ref="0.0051023102265" limited="true" range="-3.141592653589793 3.141592653589793"/>
             <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
-            <body name="rh_rod_lower" pos="0.2877025095400281 0 0">
-              <joint name="rh_cylinder_lower" type="slide" axis="1.0 0 0" ref="0.2877025095400281" limited="true" range="0.255 0.34"/>
+            <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
+            <body name="rh_rod_lower" pos="0.28770250954 0 0">
+              <joint name="rh_cylinder_lower" type="slide" axis="1 0 0" ref="0.28770250954" limited="true" range="0.255 0.34"/>
               <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+              <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
               <site name="rh_D_on_rod_lower" pos="0 0 0" size="0.008" group="3"/>
             </body>
           </body>
           <site name="rh_point_O" pos="0 0 0" size="0.008" group="3"/>
-          <site name="rh_point_B" pos="0.2648830480091093 0 0.14971850307480558" size="0.008" group="3"/>
+          <site name="rh_point_B" pos="0.2648830480091 0 0.1497185030748" size="0.008" group="3"/>
           <site name="rh_point_C" pos="0.305 0 0" size="0.008" group="3"/>
           <site name="rh_point_M" pos="-0.1 0 0" size="0.008" group="3"/>
           <site name="rh_K_on_leg_frame" pos="-0.1 0 0.15" size="0.008" group="3"/>
         </body>
-        <body name="rh_barrel_swing" pos="-0.1 -0.2975 0.15" quat="4.3297802811774664e-17 -0.7071067811865476 -0.7071067811865475 -4.3297802811774664e-17">
-          <joint name="rh_barrel_swing_joint" type="hinge" axis="0 -1.0 0" ref="0" limited="true" range="-3.141592653589793 3.141592653589793"/>
+        <body name="rh_barrel_swing" pos="-0.1 -0.2975 0.15" quat="0 0.7071067811865 0.7071067811865 0">
+          <joint name="rh_barrel_swing_joint" type="hinge" axis="0 -1 0" ref="0" limited="true" range="-3.141592653589793 3.141592653589793"/>
           <inertial pos="0.1 0 0" mass="1.5" fullinertia="0.0005 0.006 0.006 0 0 0"/>
-          <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" material="barrel" contype="0" conaffinity="0" group="1"/>
+          <geom type="cylinder" size="0.028" fromto="0 0 0 0.2295 0 0" class="visual" material="barrel"/>
           <body name="rh_rod_swing" pos="0.2975 0 0">
-            <joint name="rh_cylinder_swing" type="slide" axis="1.0 0 0" ref="0.2975" limited="true" range="0.255 0.34"/>
+            <joint name="rh_cylinder_swing" type="slide" axis="1 0 0" ref="0.2975" limited="true" range="0.255 0.34"/>
             <inertial pos="-0.13 0 0" mass="0.6" fullinertia="2e-05 0.0035 0.0035 0 0 0"/>
-            <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" material="piston" contype="0" conaffinity="0" group="1"/>
+            <geom type="cylinder" size="0.012" fromto="-0.2295 0 0 0 0 0" class="visual" material="piston"/>
             <site name="rh_K_on_rod_swing" pos="0 0 0" size="0.008" group="3"/>
           </body>
         </body>
@@ -495,32 +497,32 @@
     <connect name="rh_I_on_rod_hi__rh_I_on_rod_ji" site1="rh_I_on_rod_hi" site2="rh_I_on_rod_ji"/>
     <connect name="rh_I_on_foot__rh_I_on_rod_hi" site1="rh_I_on_foot" site2="rh_I_on_rod_hi"/>
   </equality>
-  <!-- Per cylinder: <joint>_force (group 1), ctrl = force [N]; <joint>_servo (group 2), ctrl = target length - stance length [m] within the usable stroke, force = kp (ctrl + l_stance - l) - kv ldot, kp = 1000000000.0 N/m, kv = 1000000.0 N s/m. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control: <option actuatorgroupdisable="2"/> switches the servos off. -->
+  <!-- Per cylinder: <joint>_servo (group 2, on by default), ctrl = target length [m] within the usable stroke, force = kp (ctrl - l) - kv ldot, kp = 1000000000 N/m, kv = 1000000 N s/m; <joint>_force (group 1, off by default), ctrl = force [N]. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control instead: <option actuatorgroupdisable="2"/> (model.opt.disableactuator = 1 << 2). -->
   <actuator>
-    <motor name="lf_cylinder_upper_force" joint="lf_cylinder_upper" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="lf_cylinder_lower_force" joint="lf_cylinder_lower" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="lf_cylinder_swing_force" joint="lf_cylinder_swing" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="rf_cylinder_upper_force" joint="rf_cylinder_upper" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="rf_cylinder_lower_force" joint="rf_cylinder_lower" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="rf_cylinder_swing_force" joint="rf_cylinder_swing" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="lh_cylinder_upper_force" joint="lh_cylinder_upper" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="lh_cylinder_lower_force" joint="lh_cylinder_lower" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="lh_cylinder_swing_force" joint="lh_cylinder_swing" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="rh_cylinder_upper_force" joint="rh_cylinder_upper" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="rh_cylinder_lower_force" joint="rh_cylinder_lower" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <motor name="rh_cylinder_swing_force" joint="rh_cylinder_swing" group="1" gear="1" ctrlrange="-10291.857533160162 16889.20210569873" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lf_cylinder_upper_servo" joint="lf_cylinder_upper" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.03241994598519904 0.05258005401480098" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lf_cylinder_lower_servo" joint="lf_cylinder_lower" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.03270250954002807 0.05229749045997195" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lf_cylinder_swing_servo" joint="lf_cylinder_swing" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.04249999999999998 0.04250000000000004" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rf_cylinder_upper_servo" joint="rf_cylinder_upper" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.03241994598519904 0.05258005401480098" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rf_cylinder_lower_servo" joint="rf_cylinder_lower" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.03270250954002807 0.05229749045997195" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rf_cylinder_swing_servo" joint="rf_cylinder_swing" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.04249999999999998 0.04250000000000004" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lh_cylinder_upper_servo" joint="lh_cylinder_upper" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.03241994598519904 0.05258005401480098" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lh_cylinder_lower_servo" joint="lh_cylinder_lower" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.03270250954002807 0.05229749045997195" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="lh_cylinder_swing_servo" joint="lh_cylinder_swing" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.04249999999999998 0.04250000000000004" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rh_cylinder_upper_servo" joint="rh_cylinder_upper" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287419945.98519903 -1000000000.0 -1000000.0" ctrlrange="-0.03241994598519904 0.05258005401480098" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rh_cylinder_lower_servo" joint="rh_cylinder_lower" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="287702509.5400281 -1000000000.0 -1000000.0" ctrlrange="-0.03270250954002807 0.05229749045997195" forcerange="-10291.857533160162 16889.20210569873"/>
-    <general name="rh_cylinder_swing_servo" joint="rh_cylinder_swing" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000.0" biasprm="297500000.0 -1000000000.0 -1000000.0" ctrlrange="-0.04249999999999998 0.04250000000000004" forcerange="-10291.857533160162 16889.20210569873"/>
+    <motor name="lf_cylinder_upper_force" joint="lf_cylinder_upper" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="lf_cylinder_lower_force" joint="lf_cylinder_lower" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="lf_cylinder_swing_force" joint="lf_cylinder_swing" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="rf_cylinder_upper_force" joint="rf_cylinder_upper" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="rf_cylinder_lower_force" joint="rf_cylinder_lower" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="rf_cylinder_swing_force" joint="rf_cylinder_swing" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="lh_cylinder_upper_force" joint="lh_cylinder_upper" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="lh_cylinder_lower_force" joint="lh_cylinder_lower" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="lh_cylinder_swing_force" joint="lh_cylinder_swing" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="rh_cylinder_upper_force" joint="rh_cylinder_upper" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="rh_cylinder_lower_force" joint="rh_cylinder_lower" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <motor name="rh_cylinder_swing_force" joint="rh_cylinder_swing" group="1" gear="1" ctrlrange="-10291.85753316 16889.2021057" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="lf_cylinder_upper_servo" joint="lf_cylinder_upper" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="lf_cylinder_lower_servo" joint="lf_cylinder_lower" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="lf_cylinder_swing_servo" joint="lf_cylinder_swing" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="rf_cylinder_upper_servo" joint="rf_cylinder_upper" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="rf_cylinder_lower_servo" joint="rf_cylinder_lower" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="rf_cylinder_swing_servo" joint="rf_cylinder_swing" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="lh_cylinder_upper_servo" joint="lh_cylinder_upper" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="lh_cylinder_lower_servo" joint="lh_cylinder_lower" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="lh_cylinder_swing_servo" joint="lh_cylinder_swing" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="rh_cylinder_upper_servo" joint="rh_cylinder_upper" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="rh_cylinder_lower_servo" joint="rh_cylinder_lower" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
+    <general name="rh_cylinder_swing_servo" joint="rh_cylinder_swing" group="2" gaintype="fixed" biastype="affine" gainprm="1000000000" biasprm="0 -1000000000 -1000000" ctrlrange="0.255 0.34" forcerange="-10291.85753316 16889.2021057"/>
   </actuator>
   <sensor>
     <framequat name="trunk_framequat" objtype="site" objname="trunk_imu"/>
@@ -569,7 +571,8 @@
     <jointactuatorfrc name="rh_cylinder_swing_actuatorfrc" joint="rh_cylinder_swing"/>
   </sensor>
   <keyframe>
-    <key name="stance" qpos="0 0 0.8350000000000001 1.0 0 0 0 0 0.09223825582069445 -0.1844765116413889 0.1844765116413889 0.09223825582069445 0.4 -0.09223825582069622 0.18447651164139067 -0.1844765116413889 -0.00495326800681628 0.28741994598519904 0.005102310226524853 0.2877025095400281 0 0.2975 0 0.09223825582069445 -0.1844765116413889 0.1844765116413889 0.09223825582069445 0.4 -0.09223825582069622 0.18447651164139067 -0.1844765116413889 -0.00495326800681628 0.28741994598519904 0.005102310226524853 0.2877025095400281 0 0.2975 0 0.09223825582069445 -0.1844765116413889 0.1844765116413889 0.09223825582069445 0.4 -0.09223825582069622 0.18447651164139067 -0.1844765116413889 -0.00495326800681628 0.28741994598519904 0.005102310226524853 0.2877025095400281 0 0.2975 0 0.09223825582069445 -0.1844765116413889 0.1844765116413889 0.09223825582069445 0.4 -0.09223825582069622 0.18447651164139067 -0.1844765116413889 -0.00495326800681628 0.28741994598519904 0.005102310226524853 0.2877025095400281 0 0.2975" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0"/>
-    <key name="trot_start" qpos="0 0 0.8350000000000001 1.0 0 0 0 0 -0.18006407477460584 -0.3574131909919327 0.35741319099193314 0.17870659549596635 0.4272001872658766 -0.5374772657665394 0.3574131909919336 -0.35741319099193314 0.01422591082849145 0.27496365370170617 0.008679418290135299 0.3097551942448185 0 0.2975 0 0.5374772657665385 -0.3574131909919327 0.3574131909919327 0.17870659549596635 0.42720018726587655 0.18006407477460584 0.3574131909919327 -0.3574131909919327 -0.007823309526260758 0.30948187058716875 -0.014505174742091231 0.2753017375751791 0 0.2975 0 0.5374772657665385 -0.3574131909919327 0.3574131909919327 0.17870659549596635 0.42720018726587655 0.18006407477460584 0.3574131909919327 -0.3574131909919327 -0.007823309526260758 0.30948187058716875 -0.014505174742091231 0.2753017375751791 0 0.2975 0 -0.18006407477460584 -0.3574131909919327 0.35741319099193314 0.17870659549596635 0.4272001872658766 -0.5374772657665394 0.3574131909919336 -0.35741319099193314 0.01422591082849145 0.27496365370170617 0.008679418290135299 0.3097551942448185 0 0.2975" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 -0.012456292283492876 0.022052684704790437 0 0.022061924601969707 -0.012400771964848956 0 0.022061924601969707 -0.012400771964848956 0 -0.012456292283492876 0.022052684704790437 0"/>
+    <key name="home" qpos="0 0 0.835 1 0 0 0 0 0.0922382558207 -0.1844765116414 0.1844765116414 0.0922382558207 0.4 -0.0922382558207 0.1844765116414 -0.1844765116414 -0.0049532680068 0.2874199459852 0.0051023102265 0.28770250954 0 0.2975 0 0.0922382558207 -0.1844765116414 0.1844765116414 0.0922382558207 0.4 -0.0922382558207 0.1844765116414 -0.1844765116414 -0.0049532680068 0.2874199459852 0.0051023102265 0.28770250954 0 0.2975 0 0.0922382558207 -0.1844765116414 0.1844765116414 0.0922382558207 0.4 -0.0922382558207 0.1844765116414 -0.1844765116414 -0.0049532680068 0.2874199459852 0.0051023102265 0.28770250954 0 0.2975 0 0.0922382558207 -0.1844765116414 0.1844765116414 0.0922382558207 0.4 -0.0922382558207 0.1844765116414 -0.1844765116414 -0.0049532680068 0.2874199459852 0.0051023102265 0.28770250954 0 0.2975" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 0.2874199459852 0.28770250954 0.2975 0.2874199459852 0.28770250954 0.2975 0.2874199459852 0.28770250954 0.2975 0.2874199459852 0.28770250954 0.2975"/>
+    <key name="stance" qpos="0 0 0.835 1 0 0 0 0 0.0922382558207 -0.1844765116414 0.1844765116414 0.0922382558207 0.4 -0.0922382558207 0.1844765116414 -0.1844765116414 -0.0049532680068 0.2874199459852 0.0051023102265 0.28770250954 0 0.2975 0 0.0922382558207 -0.1844765116414 0.1844765116414 0.0922382558207 0.4 -0.0922382558207 0.1844765116414 -0.1844765116414 -0.0049532680068 0.2874199459852 0.0051023102265 0.28770250954 0 0.2975 0 0.0922382558207 -0.1844765116414 0.1844765116414 0.0922382558207 0.4 -0.0922382558207 0.1844765116414 -0.1844765116414 -0.0049532680068 0.2874199459852 0.0051023102265 0.28770250954 0 0.2975 0 0.0922382558207 -0.1844765116414 0.1844765116414 0.0922382558207 0.4 -0.0922382558207 0.1844765116414 -0.1844765116414 -0.0049532680068 0.2874199459852 0.0051023102265 0.28770250954 0 0.2975" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 0.2874199459852 0.28770250954 0.2975 0.2874199459852 0.28770250954 0.2975 0.2874199459852 0.28770250954 0.2975 0.2874199459852 0.28770250954 0.2975"/>
+    <key name="trot_start" qpos="0 0 0.835 1 0 0 0 0 -0.1800640747746 -0.3574131909919 0.3574131909919 0.178706595496 0.4272001872659 -0.5374772657665 0.3574131909919 -0.3574131909919 0.0142259108285 0.2749636537017 0.0086794182901 0.3097551942448 0 0.2975 0 0.5374772657665 -0.3574131909919 0.3574131909919 0.178706595496 0.4272001872659 0.1800640747746 0.3574131909919 -0.3574131909919 -0.0078233095263 0.3094818705872 -0.0145051747421 0.2753017375752 0 0.2975 0 0.5374772657665 -0.3574131909919 0.3574131909919 0.178706595496 0.4272001872659 0.1800640747746 0.3574131909919 -0.3574131909919 -0.0078233095263 0.3094818705872 -0.0145051747421 0.2753017375752 0 0.2975 0 -0.1800640747746 -0.3574131909919 0.3574131909919 0.178706595496 0.4272001872659 -0.5374772657665 0.3574131909919 -0.3574131909919 0.0142259108285 0.2749636537017 0.0086794182901 0.3097551942448 0 0.2975" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 0.2749636537017 0.3097551942448 0.2975 0.3094818705872 0.2753017375752 0.2975 0.3094818705872 0.2753017375752 0.2975 0.2749636537017 0.3097551942448 0.2975"/>
   </keyframe>
 </mujoco>

@@ -3,12 +3,13 @@
 <mujoco model="quadruped scene">
   <statistic center="0 0 0.45" extent="1.5"/>
   <asset>
+    <texture type="skybox" builtin="gradient" rgb1="0.3 0.5 0.7" rgb2="0 0 0" width="512" height="3072"/>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" width="512" height="512"/>
     <material name="ground" texture="grid" texrepeat="8 8" reflectance="0.1"/>
   </asset>
   <worldbody>
     <light pos="0 -3 4" dir="0 1 -1.2" directional="true"/>
-    <geom name="ground" type="plane" size="0 0 0.05" pos="0 0 0" material="ground" contype="0" conaffinity="1" solref="0.004 1.0"/>
+    <geom name="ground" type="plane" size="0 0 0.05" pos="0 0 0" material="ground" contype="0" conaffinity="1" solref="0.004 1"/>
   </worldbody>
   <include file="quadruped.xml"/>
 </mujoco>

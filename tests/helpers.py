@@ -29,6 +29,12 @@ from leg_pin.model.params import LegParameters, default_parameters
 #: The repository root (tests/ sits directly below it).
 REPO = Path(__file__).resolve().parents[1]
 
+#: How closely the exact geometry (the analytic model, from the parameters) and a model read from the
+#: committed files agree: the files hold 13 significant digits, no digit below 1e-13 (m, rad), so their
+#: loops close to ~6e-13 m and a length or a Jacobian entry differs by up to ~1e-13 (relative) from the
+#: parameters'. Comparisons of the two allow :data:`FILE_GEOMETRY_RTOL` of each quantity's scale.
+FILE_GEOMETRY_RTOL = 2e-12
+
 #: Environment variable naming the chromium executable of the browser tests.
 CHROMIUM_ENV = "LEG_PIN_CHROMIUM"
 #: Where Debian's chromium lives (what ``.ci/install_browser.sh`` installs).

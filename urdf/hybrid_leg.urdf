@@ -3,621 +3,622 @@
 <!-- Spanning tree of the hybrid leg; loop closures in hybrid_leg.loops.yaml. Hip frame: X forward, Z up, Y left, origin at the crank pivot O. -->
 <robot name="hybrid_leg">
   <material name="frame">
-    <color rgba="0.55 0.57 0.6 1.0"/>
+    <color rgba="0.55 0.57 0.6 1"/>
   </material>
   <material name="mount">
-    <color rgba="0.3 0.3 0.33 1.0"/>
+    <color rgba="0.3 0.3 0.33 1"/>
   </material>
   <material name="crank">
-    <color rgba="0.95 0.55 0.1 1.0"/>
+    <color rgba="0.95 0.55 0.1 1"/>
   </material>
   <material name="barrel">
-    <color rgba="0.15 0.35 0.8 1.0"/>
+    <color rgba="0.15 0.35 0.8 1"/>
   </material>
   <material name="piston">
-    <color rgba="0.85 0.85 0.88 1.0"/>
+    <color rgba="0.85 0.85 0.88 1"/>
   </material>
   <material name="rod_a">
-    <color rgba="0.1 0.65 0.3 1.0"/>
+    <color rgba="0.1 0.65 0.3 1"/>
   </material>
   <material name="rod_b">
-    <color rgba="0.8 0.15 0.2 1.0"/>
+    <color rgba="0.8 0.15 0.2 1"/>
   </material>
   <material name="collar">
-    <color rgba="0.55 0.25 0.7 1.0"/>
+    <color rgba="0.55 0.25 0.7 1"/>
   </material>
   <material name="foot">
-    <color rgba="0.1 0.1 0.1 1.0"/>
+    <color rgba="0.1 0.1 0.1 1"/>
   </material>
   <material name="trunk">
-    <color rgba="0.75 0.72 0.62 1.0"/>
+    <color rgba="0.75 0.72 0.62 1"/>
   </material>
   <link name="hip_mount">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.08 0.08 0.08"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 0.2975 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 0.2975 0.075" rpy="0 0 0"/>
       <geometry><box size="0.04 0.04 0.19"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.05 0.2975 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.05 0.2975 0" rpy="0 0 0"/>
       <geometry><box size="0.14 0.04 0.04"/></geometry>
       <material name="mount"/>
     </visual>
   </link>
   <link name="leg_frame">
     <inertial>
-      <origin xyz="0.15 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="4.0"/>
-      <inertia ixx="0.03" ixy="0.0" ixz="0.0" iyy="0.05" iyz="0.0" izz="0.05"/>
+      <origin xyz="0.15 0 0" rpy="0 0 0"/>
+      <mass value="4"/>
+      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/>
     </inertial>
     <visual>
-      <origin xyz="0.1025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.1025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.02" length="0.405"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.305 -0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.305 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.2648830480091093 -0.0 0.14971850307480558" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 0.0 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 0 0.075" rpy="0 0 0"/>
       <geometry><cylinder radius="0.015" length="0.15"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.28494152400455464 -0.0 0.07485925153740279" rpy="0.0 -0.26179938779914935 0.0"/>
+      <origin xyz="0.2849415240046 0 0.0748592515374" rpy="0 -0.2617993877991 0"/>
       <geometry><cylinder radius="0.015" length="0.155"/></geometry>
       <material name="frame"/>
     </visual>
   </link>
   <link name="crank_aof">
     <inertial>
-      <origin xyz="-0.0565685424949238 0.0 0.05656854249492382" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0021000000000000003" ixy="0.0" ixz="0.0019" iyy="0.004" iyz="0.0" izz="0.0021"/>
+      <origin xyz="-0.0565685424949 0 0.0565685424949" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0021" ixy="0" ixz="0.0019" iyy="0.004" iyz="0" izz="0.0021"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="-0.09192388155425117 0.0 0.09192388155425119" rpy="0.0 -0.7853981633974483 0.0"/>
+      <origin xyz="-0.0919238815543 0 0.0919238815543" rpy="0 -0.7853981633974 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="crank_ode">
     <inertial>
-      <origin xyz="0.07727406610312551 0.0 0.020705523608201548" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0004545517328095638" ixy="0.0" ixz="-0.0009499999999999951" iyy="0.004" iyz="0.0" izz="0.003745448267190436"/>
+      <origin xyz="0.0772740661031 0 0.0207055236082" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0004545517328" ixy="0" ixz="-0.00095" iyy="0.004" iyz="0" izz="0.0037454482672"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="0.12557035741757894 0.0 0.033646475863327516" rpy="0.0 1.3089969389957485 0.0"/>
+      <origin xyz="0.1255703574176 0 0.0336464758633" rpy="0 1.308996938996 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="barrel_upper">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rod_upper">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="barrel_lower">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rod_lower">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="barrel_swing">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rod_swing">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="rod_fgj">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="rod_egh">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="rod_hi">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="rod_ji">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="guide_collar">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="1e-05" ixy="0.0" ixz="0.0" iyy="2e-05" iyz="0.0" izz="2e-05"/>
+      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="2e-05" iyz="0" izz="2e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.022" length="0.06"/></geometry>
       <material name="collar"/>
     </visual>
   </link>
   <link name="foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.0004" ixy="0.0" ixz="0.0" iyy="0.002" iyz="0.0" izz="0.002"/>
+      <inertia ixx="0.0004" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/>
     </inertial>
     <visual>
-      <origin xyz="-0.06729295172665539 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
-      <geometry><cylinder radius="0.01" length="0.13458590345331078"/></geometry>
+      <origin xyz="-0.0672929517267 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.01" length="0.1345859034533"/></geometry>
       <material name="piston"/>
     </visual>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
     </collision>
   </link>
   <link name="point_O">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="point_B">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="point_C">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="point_M">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="K_on_leg_frame">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="point_N">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="A_on_crank_aof">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="point_F">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="D_on_crank_ode">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="point_E">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="A_on_rod_upper">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="D_on_rod_lower">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="K_on_rod_swing">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="G_on_rod_fgj">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="point_J">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="G_on_rod_egh">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="point_H">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="I_on_rod_hi">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="I_on_rod_ji">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="I_on_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <joint name="hip_roll" type="revolute">
     <parent link="hip_mount"/>
     <child link="leg_frame"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.2617993877991494" upper="0.2617993877991494" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.2617993877991" upper="0.2617993877991" effort="0" velocity="10"/>
   </joint>
   <joint name="crank_aof_joint" type="revolute">
     <parent link="leg_frame"/>
     <child link="crank_aof"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="crank_ode_joint" type="revolute">
     <parent link="leg_frame"/>
     <child link="crank_ode"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 1.0471975511965965 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 1.047197551197 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="barrel_upper_joint" type="revolute">
     <parent link="leg_frame"/>
     <child link="barrel_upper"/>
-    <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="3.141592653589793 0.3600521413573877 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 2.781540512232 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="barrel_lower_joint" type="revolute">
     <parent link="leg_frame"/>
     <child link="barrel_lower"/>
-    <origin xyz="0.305 0.0 0.0" rpy="3.141592653589793 0.15343194790803474 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.305 0 0" rpy="0 2.988160705682 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rod_fgj_joint" type="revolute">
     <parent link="crank_aof"/>
     <child link="rod_fgj"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="3.141592653589793 0.7853981633974482 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 2.356194490192 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rod_egh_joint" type="revolute">
     <parent link="crank_ode"/>
     <child link="rod_egh"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 1.3089969389957485 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 1.308996938996 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rod_hi_joint" type="revolute">
     <parent link="rod_egh"/>
     <child link="rod_hi"/>
-    <origin xyz="0.5200000000000001 0.0 1.5115858434728626e-17" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rod_ji_joint" type="revolute">
     <parent link="rod_fgj"/>
     <child link="rod_ji"/>
-    <origin xyz="0.52 0.0 5.184020211134801e-17" rpy="0.0 1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="guide_collar_joint" type="revolute">
     <parent link="rod_fgj"/>
     <child link="guide_collar"/>
-    <origin xyz="0.26 0.0 6.293945322126822e-18" rpy="0.0 0.7853981633974482 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.26 0 0" rpy="0 0.7853981633974 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="barrel_swing_joint" type="revolute">
     <parent link="hip_mount"/>
     <child link="barrel_swing"/>
-    <origin xyz="-0.1 0.2975 0.15" rpy="3.141592653589793 -1.2246467991473532e-16 -1.5707963267948966"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1 0.2975 0.15" rpy="3.141592653589793 0 -1.5707963267948966"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="cylinder_upper" type="prismatic">
     <parent link="barrel_upper"/>
     <child link="rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="cylinder_lower" type="prismatic">
     <parent link="barrel_lower"/>
     <child link="rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="cylinder_swing" type="prismatic">
     <parent link="barrel_swing"/>
     <child link="rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="foot_slide" type="prismatic">
     <parent link="guide_collar"/>
     <child link="foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.13458590345331078" upper="0.5022814296703155" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.1345859034533" upper="0.5022814296703" effort="0" velocity="10"/>
   </joint>
   <joint name="point_O_fixed" type="fixed">
     <parent link="leg_frame"/>
     <child link="point_O"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="point_B_fixed" type="fixed">
     <parent link="leg_frame"/>
     <child link="point_B"/>
-    <origin xyz="0.2648830480091093 -0.0 0.14971850307480558" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
   </joint>
   <joint name="point_C_fixed" type="fixed">
     <parent link="leg_frame"/>
     <child link="point_C"/>
-    <origin xyz="0.305 -0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.305 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="point_M_fixed" type="fixed">
     <parent link="leg_frame"/>
     <child link="point_M"/>
-    <origin xyz="-0.1 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="K_on_leg_frame_fixed" type="fixed">
     <parent link="leg_frame"/>
     <child link="K_on_leg_frame"/>
-    <origin xyz="-0.1 -0.0 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="point_N_fixed" type="fixed">
     <parent link="hip_mount"/>
     <child link="point_N"/>
-    <origin xyz="-0.1 0.2975 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0.2975 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="A_on_crank_aof_fixed" type="fixed">
     <parent link="crank_aof"/>
     <child link="A_on_crank_aof"/>
-    <origin xyz="0.05 0.0 1.5879488629882514e-35" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="point_F_fixed" type="fixed">
     <parent link="crank_aof"/>
     <child link="point_F"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 0 0"/>
   </joint>
   <joint name="D_on_crank_ode_fixed" type="fixed">
     <parent link="crank_ode"/>
     <child link="D_on_crank_ode"/>
-    <origin xyz="0.05 0.0 4.98190167761531e-19" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="point_E_fixed" type="fixed">
     <parent link="crank_ode"/>
     <child link="point_E"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 0 0"/>
   </joint>
   <joint name="A_on_rod_upper_fixed" type="fixed">
     <parent link="rod_upper"/>
     <child link="A_on_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="D_on_rod_lower_fixed" type="fixed">
     <parent link="rod_lower"/>
     <child link="D_on_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="K_on_rod_swing_fixed" type="fixed">
     <parent link="rod_swing"/>
     <child link="K_on_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="G_on_rod_fgj_fixed" type="fixed">
     <parent link="rod_fgj"/>
     <child link="G_on_rod_fgj"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="point_J_fixed" type="fixed">
     <parent link="rod_fgj"/>
     <child link="point_J"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="G_on_rod_egh_fixed" type="fixed">
     <parent link="rod_egh"/>
     <child link="G_on_rod_egh"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="point_H_fixed" type="fixed">
     <parent link="rod_egh"/>
     <child link="point_H"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="I_on_rod_hi_fixed" type="fixed">
     <parent link="rod_hi"/>
     <child link="I_on_rod_hi"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="I_on_rod_ji_fixed" type="fixed">
     <parent link="rod_ji"/>
     <child link="I_on_rod_ji"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="I_on_foot_fixed" type="fixed">
     <parent link="foot"/>
     <child link="I_on_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
+  <!-- ROS 1 / Drake transmissions (Drake's parser makes each a joint actuator); ros2_control ignores these and reads the ones inside <ros2_control>. -->
   <transmission name="cylinder_upper_transmission">
     <type>transmission_interface/SimpleTransmission</type>
     <joint name="cylinder_upper">
@@ -648,37 +649,76 @@
       <mechanicalReduction>1</mechanicalReduction>
     </actuator>
   </transmission>
-  <!-- The hydraulic force range: push 16889.20210569873 N, pull 10291.857533160162 N (a <limit> effort is symmetric: it carries the push). -->
+  <!-- ros2_control: the hydraulic force range, push 16889.2021057 N, pull 10291.85753316 N (a <limit> effort is symmetric: it carries the push); each cylinder starts at its stance length; the ROS 2 transmissions are inside this block. -->
   <ros2_control name="hybrid_leg" type="system">
     <hardware>
       <plugin>mock_components/GenericSystem</plugin>
     </hardware>
     <joint name="cylinder_upper">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2874199459852</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="cylinder_lower">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.28770250954</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="cylinder_swing">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2975</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
+    <transmission name="cylinder_upper_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="cylinder_upper_actuator" role="actuator1"/>
+      <joint name="cylinder_upper" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="cylinder_lower_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="cylinder_lower_actuator" role="actuator1"/>
+      <joint name="cylinder_lower" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="cylinder_swing_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="cylinder_swing_actuator" role="actuator1"/>
+      <joint name="cylinder_swing" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
   </ros2_control>
 </robot>

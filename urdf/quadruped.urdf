@@ -3,2415 +3,2416 @@
 <!-- Spanning tree of the quadruped; loop closures in quadruped.loops.yaml. Trunk frame: X forward, Z up, Y left; right legs are the left leg mirrored in the XZ plane. Load with a free-flyer root joint. -->
 <robot name="hybrid_quadruped">
   <material name="frame">
-    <color rgba="0.55 0.57 0.6 1.0"/>
+    <color rgba="0.55 0.57 0.6 1"/>
   </material>
   <material name="mount">
-    <color rgba="0.3 0.3 0.33 1.0"/>
+    <color rgba="0.3 0.3 0.33 1"/>
   </material>
   <material name="crank">
-    <color rgba="0.95 0.55 0.1 1.0"/>
+    <color rgba="0.95 0.55 0.1 1"/>
   </material>
   <material name="barrel">
-    <color rgba="0.15 0.35 0.8 1.0"/>
+    <color rgba="0.15 0.35 0.8 1"/>
   </material>
   <material name="piston">
-    <color rgba="0.85 0.85 0.88 1.0"/>
+    <color rgba="0.85 0.85 0.88 1"/>
   </material>
   <material name="rod_a">
-    <color rgba="0.1 0.65 0.3 1.0"/>
+    <color rgba="0.1 0.65 0.3 1"/>
   </material>
   <material name="rod_b">
-    <color rgba="0.8 0.15 0.2 1.0"/>
+    <color rgba="0.8 0.15 0.2 1"/>
   </material>
   <material name="collar">
-    <color rgba="0.55 0.25 0.7 1.0"/>
+    <color rgba="0.55 0.25 0.7 1"/>
   </material>
   <material name="foot">
-    <color rgba="0.1 0.1 0.1 1.0"/>
+    <color rgba="0.1 0.1 0.1 1"/>
   </material>
   <material name="trunk">
-    <color rgba="0.75 0.72 0.62 1.0"/>
+    <color rgba="0.75 0.72 0.62 1"/>
   </material>
   <link name="trunk">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="177.64831804281346"/>
-      <inertia ixx="4.626258282364934" ixy="0.0" ixz="0.0" iyy="22.2430498216106" iyz="0.0" izz="25.018804791029563"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="177.6483180428"/>
+      <inertia ixx="4.626258282365" ixy="0" ixz="0" iyy="22.24304982161" iyz="0" izz="25.01880479103"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="1.2 0.5 0.25"/></geometry>
       <material name="trunk"/>
     </visual>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="1.2 0.5 0.25"/></geometry>
     </collision>
   </link>
   <link name="lf_hip_mount">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.08 0.08 0.08"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 0.2975 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 0.2975 0.075" rpy="0 0 0"/>
       <geometry><box size="0.04 0.04 0.19"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.05 0.2975 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.05 0.2975 0" rpy="0 0 0"/>
       <geometry><box size="0.14 0.04 0.04"/></geometry>
       <material name="mount"/>
     </visual>
   </link>
   <link name="lf_leg_frame">
     <inertial>
-      <origin xyz="0.15 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="4.0"/>
-      <inertia ixx="0.03" ixy="0.0" ixz="0.0" iyy="0.05" iyz="0.0" izz="0.05"/>
+      <origin xyz="0.15 0 0" rpy="0 0 0"/>
+      <mass value="4"/>
+      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/>
     </inertial>
     <visual>
-      <origin xyz="0.1025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.1025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.02" length="0.405"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.305 -0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.305 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.2648830480091093 -0.0 0.14971850307480558" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 0.0 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 0 0.075" rpy="0 0 0"/>
       <geometry><cylinder radius="0.015" length="0.15"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.28494152400455464 -0.0 0.07485925153740279" rpy="0.0 -0.26179938779914935 0.0"/>
+      <origin xyz="0.2849415240046 0 0.0748592515374" rpy="0 -0.2617993877991 0"/>
       <geometry><cylinder radius="0.015" length="0.155"/></geometry>
       <material name="frame"/>
     </visual>
   </link>
   <link name="lf_crank_aof">
     <inertial>
-      <origin xyz="-0.0565685424949238 0.0 0.05656854249492382" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0021000000000000003" ixy="0.0" ixz="0.0019" iyy="0.004" iyz="0.0" izz="0.0021"/>
+      <origin xyz="-0.0565685424949 0 0.0565685424949" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0021" ixy="0" ixz="0.0019" iyy="0.004" iyz="0" izz="0.0021"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="-0.09192388155425117 0.0 0.09192388155425119" rpy="0.0 -0.7853981633974483 0.0"/>
+      <origin xyz="-0.0919238815543 0 0.0919238815543" rpy="0 -0.7853981633974 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="lf_crank_ode">
     <inertial>
-      <origin xyz="0.07727406610312551 0.0 0.020705523608201548" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0004545517328095638" ixy="0.0" ixz="-0.0009499999999999951" iyy="0.004" iyz="0.0" izz="0.003745448267190436"/>
+      <origin xyz="0.0772740661031 0 0.0207055236082" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0004545517328" ixy="0" ixz="-0.00095" iyy="0.004" iyz="0" izz="0.0037454482672"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="0.12557035741757894 0.0 0.033646475863327516" rpy="0.0 1.3089969389957485 0.0"/>
+      <origin xyz="0.1255703574176 0 0.0336464758633" rpy="0 1.308996938996 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="lf_barrel_upper">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="lf_rod_upper">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="lf_barrel_lower">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="lf_rod_lower">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="lf_barrel_swing">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="lf_rod_swing">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="lf_rod_fgj">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="lf_rod_egh">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="lf_rod_hi">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="lf_rod_ji">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="lf_guide_collar">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="1e-05" ixy="0.0" ixz="0.0" iyy="2e-05" iyz="0.0" izz="2e-05"/>
+      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="2e-05" iyz="0" izz="2e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.022" length="0.06"/></geometry>
       <material name="collar"/>
     </visual>
   </link>
   <link name="lf_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.0004" ixy="0.0" ixz="0.0" iyy="0.002" iyz="0.0" izz="0.002"/>
+      <inertia ixx="0.0004" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/>
     </inertial>
     <visual>
-      <origin xyz="-0.06729295172665539 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
-      <geometry><cylinder radius="0.01" length="0.13458590345331078"/></geometry>
+      <origin xyz="-0.0672929517267 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.01" length="0.1345859034533"/></geometry>
       <material name="piston"/>
     </visual>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
     </collision>
   </link>
   <link name="lf_point_O">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_point_B">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_point_C">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_point_M">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_K_on_leg_frame">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_point_N">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_A_on_crank_aof">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_point_F">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_D_on_crank_ode">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_point_E">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_A_on_rod_upper">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_D_on_rod_lower">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_K_on_rod_swing">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_G_on_rod_fgj">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_point_J">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_G_on_rod_egh">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_point_H">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_I_on_rod_hi">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_I_on_rod_ji">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lf_I_on_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_hip_mount">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.08 0.08 0.08"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 -0.2975 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 -0.2975 0.075" rpy="0 0 0"/>
       <geometry><box size="0.04 0.04 0.19"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.05 -0.2975 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.05 -0.2975 0" rpy="0 0 0"/>
       <geometry><box size="0.14 0.04 0.04"/></geometry>
       <material name="mount"/>
     </visual>
   </link>
   <link name="rf_leg_frame">
     <inertial>
-      <origin xyz="0.15 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="4.0"/>
-      <inertia ixx="0.03" ixy="0.0" ixz="0.0" iyy="0.05" iyz="0.0" izz="0.05"/>
+      <origin xyz="0.15 0 0" rpy="0 0 0"/>
+      <mass value="4"/>
+      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/>
     </inertial>
     <visual>
-      <origin xyz="0.1025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.1025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.02" length="0.405"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.305 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.305 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 0.0 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 0 0.075" rpy="0 0 0"/>
       <geometry><cylinder radius="0.015" length="0.15"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.28494152400455464 0.0 0.07485925153740279" rpy="0.0 -0.26179938779914935 0.0"/>
+      <origin xyz="0.2849415240046 0 0.0748592515374" rpy="0 -0.2617993877991 0"/>
       <geometry><cylinder radius="0.015" length="0.155"/></geometry>
       <material name="frame"/>
     </visual>
   </link>
   <link name="rf_crank_aof">
     <inertial>
-      <origin xyz="-0.0565685424949238 0.0 0.05656854249492382" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0021000000000000003" ixy="0.0" ixz="0.0019" iyy="0.004" iyz="0.0" izz="0.0021"/>
+      <origin xyz="-0.0565685424949 0 0.0565685424949" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0021" ixy="0" ixz="0.0019" iyy="0.004" iyz="0" izz="0.0021"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="-0.09192388155425117 0.0 0.09192388155425119" rpy="0.0 -0.7853981633974483 0.0"/>
+      <origin xyz="-0.0919238815543 0 0.0919238815543" rpy="0 -0.7853981633974 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="rf_crank_ode">
     <inertial>
-      <origin xyz="0.07727406610312551 0.0 0.020705523608201548" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0004545517328095638" ixy="0.0" ixz="-0.0009499999999999951" iyy="0.004" iyz="0.0" izz="0.003745448267190436"/>
+      <origin xyz="0.0772740661031 0 0.0207055236082" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0004545517328" ixy="0" ixz="-0.00095" iyy="0.004" iyz="0" izz="0.0037454482672"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="0.12557035741757894 0.0 0.033646475863327516" rpy="0.0 1.3089969389957485 0.0"/>
+      <origin xyz="0.1255703574176 0 0.0336464758633" rpy="0 1.308996938996 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="rf_barrel_upper">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rf_rod_upper">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="rf_barrel_lower">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rf_rod_lower">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="rf_barrel_swing">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rf_rod_swing">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="rf_rod_fgj">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="rf_rod_egh">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="rf_rod_hi">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="rf_rod_ji">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="rf_guide_collar">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="1e-05" ixy="0.0" ixz="0.0" iyy="2e-05" iyz="0.0" izz="2e-05"/>
+      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="2e-05" iyz="0" izz="2e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.022" length="0.06"/></geometry>
       <material name="collar"/>
     </visual>
   </link>
   <link name="rf_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.0004" ixy="0.0" ixz="0.0" iyy="0.002" iyz="0.0" izz="0.002"/>
+      <inertia ixx="0.0004" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/>
     </inertial>
     <visual>
-      <origin xyz="-0.06729295172665539 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
-      <geometry><cylinder radius="0.01" length="0.13458590345331078"/></geometry>
+      <origin xyz="-0.0672929517267 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.01" length="0.1345859034533"/></geometry>
       <material name="piston"/>
     </visual>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
     </collision>
   </link>
   <link name="rf_point_O">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_point_B">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_point_C">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_point_M">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_K_on_leg_frame">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_point_N">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_A_on_crank_aof">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_point_F">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_D_on_crank_ode">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_point_E">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_A_on_rod_upper">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_D_on_rod_lower">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_K_on_rod_swing">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_G_on_rod_fgj">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_point_J">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_G_on_rod_egh">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_point_H">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_I_on_rod_hi">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_I_on_rod_ji">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rf_I_on_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_hip_mount">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.08 0.08 0.08"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 0.2975 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 0.2975 0.075" rpy="0 0 0"/>
       <geometry><box size="0.04 0.04 0.19"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.05 0.2975 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.05 0.2975 0" rpy="0 0 0"/>
       <geometry><box size="0.14 0.04 0.04"/></geometry>
       <material name="mount"/>
     </visual>
   </link>
   <link name="lh_leg_frame">
     <inertial>
-      <origin xyz="0.15 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="4.0"/>
-      <inertia ixx="0.03" ixy="0.0" ixz="0.0" iyy="0.05" iyz="0.0" izz="0.05"/>
+      <origin xyz="0.15 0 0" rpy="0 0 0"/>
+      <mass value="4"/>
+      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/>
     </inertial>
     <visual>
-      <origin xyz="0.1025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.1025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.02" length="0.405"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.305 -0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.305 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.2648830480091093 -0.0 0.14971850307480558" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 0.0 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 0 0.075" rpy="0 0 0"/>
       <geometry><cylinder radius="0.015" length="0.15"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.28494152400455464 -0.0 0.07485925153740279" rpy="0.0 -0.26179938779914935 0.0"/>
+      <origin xyz="0.2849415240046 0 0.0748592515374" rpy="0 -0.2617993877991 0"/>
       <geometry><cylinder radius="0.015" length="0.155"/></geometry>
       <material name="frame"/>
     </visual>
   </link>
   <link name="lh_crank_aof">
     <inertial>
-      <origin xyz="-0.0565685424949238 0.0 0.05656854249492382" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0021000000000000003" ixy="0.0" ixz="0.0019" iyy="0.004" iyz="0.0" izz="0.0021"/>
+      <origin xyz="-0.0565685424949 0 0.0565685424949" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0021" ixy="0" ixz="0.0019" iyy="0.004" iyz="0" izz="0.0021"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="-0.09192388155425117 0.0 0.09192388155425119" rpy="0.0 -0.7853981633974483 0.0"/>
+      <origin xyz="-0.0919238815543 0 0.0919238815543" rpy="0 -0.7853981633974 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="lh_crank_ode">
     <inertial>
-      <origin xyz="0.07727406610312551 0.0 0.020705523608201548" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0004545517328095638" ixy="0.0" ixz="-0.0009499999999999951" iyy="0.004" iyz="0.0" izz="0.003745448267190436"/>
+      <origin xyz="0.0772740661031 0 0.0207055236082" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0004545517328" ixy="0" ixz="-0.00095" iyy="0.004" iyz="0" izz="0.0037454482672"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="0.12557035741757894 0.0 0.033646475863327516" rpy="0.0 1.3089969389957485 0.0"/>
+      <origin xyz="0.1255703574176 0 0.0336464758633" rpy="0 1.308996938996 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="lh_barrel_upper">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="lh_rod_upper">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="lh_barrel_lower">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="lh_rod_lower">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="lh_barrel_swing">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="lh_rod_swing">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="lh_rod_fgj">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="lh_rod_egh">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="lh_rod_hi">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="lh_rod_ji">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="lh_guide_collar">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="1e-05" ixy="0.0" ixz="0.0" iyy="2e-05" iyz="0.0" izz="2e-05"/>
+      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="2e-05" iyz="0" izz="2e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.022" length="0.06"/></geometry>
       <material name="collar"/>
     </visual>
   </link>
   <link name="lh_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.0004" ixy="0.0" ixz="0.0" iyy="0.002" iyz="0.0" izz="0.002"/>
+      <inertia ixx="0.0004" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/>
     </inertial>
     <visual>
-      <origin xyz="-0.06729295172665539 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
-      <geometry><cylinder radius="0.01" length="0.13458590345331078"/></geometry>
+      <origin xyz="-0.0672929517267 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.01" length="0.1345859034533"/></geometry>
       <material name="piston"/>
     </visual>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
     </collision>
   </link>
   <link name="lh_point_O">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_point_B">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_point_C">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_point_M">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_K_on_leg_frame">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_point_N">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_A_on_crank_aof">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_point_F">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_D_on_crank_ode">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_point_E">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_A_on_rod_upper">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_D_on_rod_lower">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_K_on_rod_swing">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_G_on_rod_fgj">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_point_J">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_G_on_rod_egh">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_point_H">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_I_on_rod_hi">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_I_on_rod_ji">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="lh_I_on_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_hip_mount">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.08 0.08 0.08"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 -0.2975 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 -0.2975 0.075" rpy="0 0 0"/>
       <geometry><box size="0.04 0.04 0.19"/></geometry>
       <material name="mount"/>
     </visual>
     <visual>
-      <origin xyz="-0.05 -0.2975 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.05 -0.2975 0" rpy="0 0 0"/>
       <geometry><box size="0.14 0.04 0.04"/></geometry>
       <material name="mount"/>
     </visual>
   </link>
   <link name="rh_leg_frame">
     <inertial>
-      <origin xyz="0.15 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="4.0"/>
-      <inertia ixx="0.03" ixy="0.0" ixz="0.0" iyy="0.05" iyz="0.0" izz="0.05"/>
+      <origin xyz="0.15 0 0" rpy="0 0 0"/>
+      <mass value="4"/>
+      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/>
     </inertial>
     <visual>
-      <origin xyz="0.1025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.1025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.02" length="0.405"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.305 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.305 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="-0.1 0.0 0.075" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.1 0 0.075" rpy="0 0 0"/>
       <geometry><cylinder radius="0.015" length="0.15"/></geometry>
       <material name="frame"/>
     </visual>
     <visual>
-      <origin xyz="0.28494152400455464 0.0 0.07485925153740279" rpy="0.0 -0.26179938779914935 0.0"/>
+      <origin xyz="0.2849415240046 0 0.0748592515374" rpy="0 -0.2617993877991 0"/>
       <geometry><cylinder radius="0.015" length="0.155"/></geometry>
       <material name="frame"/>
     </visual>
   </link>
   <link name="rh_crank_aof">
     <inertial>
-      <origin xyz="-0.0565685424949238 0.0 0.05656854249492382" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0021000000000000003" ixy="0.0" ixz="0.0019" iyy="0.004" iyz="0.0" izz="0.0021"/>
+      <origin xyz="-0.0565685424949 0 0.0565685424949" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0021" ixy="0" ixz="0.0019" iyy="0.004" iyz="0" izz="0.0021"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="-0.09192388155425117 0.0 0.09192388155425119" rpy="0.0 -0.7853981633974483 0.0"/>
+      <origin xyz="-0.0919238815543 0 0.0919238815543" rpy="0 -0.7853981633974 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="rh_crank_ode">
     <inertial>
-      <origin xyz="0.07727406610312551 0.0 0.020705523608201548" rpy="0.0 0.0 0.0"/>
-      <mass value="1.0"/>
-      <inertia ixx="0.0004545517328095638" ixy="0.0" ixz="-0.0009499999999999951" iyy="0.004" iyz="0.0" izz="0.003745448267190436"/>
+      <origin xyz="0.0772740661031 0 0.0207055236082" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.0004545517328" ixy="0" ixz="-0.00095" iyy="0.004" iyz="0" izz="0.0037454482672"/>
     </inertial>
     <visual>
-      <origin xyz="0.025 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.025 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.05"/></geometry>
       <material name="crank"/>
     </visual>
     <visual>
-      <origin xyz="0.12557035741757894 0.0 0.033646475863327516" rpy="0.0 1.3089969389957485 0.0"/>
+      <origin xyz="0.1255703574176 0 0.0336464758633" rpy="0 1.308996938996 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="crank"/>
     </visual>
   </link>
   <link name="rh_barrel_upper">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rh_rod_upper">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="rh_barrel_lower">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rh_rod_lower">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="rh_barrel_swing">
     <inertial>
-      <origin xyz="0.1 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0005" ixy="0.0" ixz="0.0" iyy="0.006" iyz="0.0" izz="0.006"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.006" iyz="0" izz="0.006"/>
     </inertial>
     <visual>
-      <origin xyz="0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.028" length="0.2295"/></geometry>
       <material name="barrel"/>
     </visual>
   </link>
   <link name="rh_rod_swing">
     <inertial>
-      <origin xyz="-0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="-0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="2e-05" ixy="0.0" ixz="0.0" iyy="0.0035" iyz="0.0" izz="0.0035"/>
+      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="0.0035" iyz="0" izz="0.0035"/>
     </inertial>
     <visual>
-      <origin xyz="-0.11475 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="-0.11475 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.2295"/></geometry>
       <material name="piston"/>
     </visual>
   </link>
   <link name="rh_rod_fgj">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="rh_rod_egh">
     <inertial>
-      <origin xyz="0.26 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.26 0 0" rpy="0 0 0"/>
       <mass value="1.2"/>
-      <inertia ixx="0.0002" ixy="0.0" ixz="0.0" iyy="0.02704" iyz="0.0" izz="0.02704"/>
+      <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.02704" iyz="0" izz="0.02704"/>
     </inertial>
     <visual>
-      <origin xyz="0.26 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.26 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.52"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="rh_rod_hi">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 -0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 -0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_a"/>
     </visual>
   </link>
   <link name="rh_rod_ji">
     <inertial>
-      <origin xyz="0.13 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0.13 0 0" rpy="0 0 0"/>
       <mass value="0.6"/>
-      <inertia ixx="0.0001" ixy="0.0" ixz="0.0" iyy="0.00338" iyz="0.0" izz="0.00338"/>
+      <inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.00338" iyz="0" izz="0.00338"/>
     </inertial>
     <visual>
-      <origin xyz="0.13 0.02 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0.13 0.02 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.012" length="0.26"/></geometry>
       <material name="rod_b"/>
     </visual>
   </link>
   <link name="rh_guide_collar">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="1e-05" ixy="0.0" ixz="0.0" iyy="2e-05" iyz="0.0" izz="2e-05"/>
+      <inertia ixx="1e-05" ixy="0" ixz="0" iyy="2e-05" iyz="0" izz="2e-05"/>
     </inertial>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.022" length="0.06"/></geometry>
       <material name="collar"/>
     </visual>
   </link>
   <link name="rh_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
-      <inertia ixx="0.0004" ixy="0.0" ixz="0.0" iyy="0.002" iyz="0.0" izz="0.002"/>
+      <inertia ixx="0.0004" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/>
     </inertial>
     <visual>
-      <origin xyz="-0.06729295172665539 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
-      <geometry><cylinder radius="0.01" length="0.13458590345331078"/></geometry>
+      <origin xyz="-0.0672929517267 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.01" length="0.1345859034533"/></geometry>
       <material name="piston"/>
     </visual>
     <visual>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
       <material name="foot"/>
     </visual>
     <collision>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.035"/></geometry>
     </collision>
   </link>
   <link name="rh_point_O">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_point_B">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_point_C">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_point_M">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_K_on_leg_frame">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_point_N">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_A_on_crank_aof">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_point_F">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_D_on_crank_ode">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_point_E">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_A_on_rod_upper">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_D_on_rod_lower">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_K_on_rod_swing">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_G_on_rod_fgj">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_point_J">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_G_on_rod_egh">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_point_H">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_I_on_rod_hi">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_I_on_rod_ji">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <link name="rh_I_on_foot">
     <inertial>
-      <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.0" iyz="0.0" izz="0.0"/>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
   <joint name="lf_hip_mount_fixed" type="fixed">
     <parent link="trunk"/>
     <child link="lf_hip_mount"/>
-    <origin xyz="0.5 0.25 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.5 0.25 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_hip_roll" type="revolute">
     <parent link="lf_hip_mount"/>
     <child link="lf_leg_frame"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.2617993877991494" upper="0.2617993877991494" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.2617993877991" upper="0.2617993877991" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_crank_aof_joint" type="revolute">
     <parent link="lf_leg_frame"/>
     <child link="lf_crank_aof"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_crank_ode_joint" type="revolute">
     <parent link="lf_leg_frame"/>
     <child link="lf_crank_ode"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 1.0471975511965965 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 1.047197551197 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_barrel_upper_joint" type="revolute">
     <parent link="lf_leg_frame"/>
     <child link="lf_barrel_upper"/>
-    <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="3.141592653589793 0.3600521413573877 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 2.781540512232 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_barrel_lower_joint" type="revolute">
     <parent link="lf_leg_frame"/>
     <child link="lf_barrel_lower"/>
-    <origin xyz="0.305 0.0 0.0" rpy="3.141592653589793 0.15343194790803474 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.305 0 0" rpy="0 2.988160705682 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_rod_fgj_joint" type="revolute">
     <parent link="lf_crank_aof"/>
     <child link="lf_rod_fgj"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="3.141592653589793 0.7853981633974482 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 2.356194490192 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_rod_egh_joint" type="revolute">
     <parent link="lf_crank_ode"/>
     <child link="lf_rod_egh"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 1.3089969389957485 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 1.308996938996 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_rod_hi_joint" type="revolute">
     <parent link="lf_rod_egh"/>
     <child link="lf_rod_hi"/>
-    <origin xyz="0.5200000000000001 0.0 1.5115858434728626e-17" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_rod_ji_joint" type="revolute">
     <parent link="lf_rod_fgj"/>
     <child link="lf_rod_ji"/>
-    <origin xyz="0.52 0.0 5.184020211134801e-17" rpy="0.0 1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_guide_collar_joint" type="revolute">
     <parent link="lf_rod_fgj"/>
     <child link="lf_guide_collar"/>
-    <origin xyz="0.26 0.0 6.293945322126822e-18" rpy="0.0 0.7853981633974482 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.26 0 0" rpy="0 0.7853981633974 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_barrel_swing_joint" type="revolute">
     <parent link="lf_hip_mount"/>
     <child link="lf_barrel_swing"/>
-    <origin xyz="-0.1 0.2975 0.15" rpy="3.141592653589793 -1.2246467991473532e-16 -1.5707963267948966"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1 0.2975 0.15" rpy="3.141592653589793 0 -1.5707963267948966"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_cylinder_upper" type="prismatic">
     <parent link="lf_barrel_upper"/>
     <child link="lf_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="lf_cylinder_lower" type="prismatic">
     <parent link="lf_barrel_lower"/>
     <child link="lf_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="lf_cylinder_swing" type="prismatic">
     <parent link="lf_barrel_swing"/>
     <child link="lf_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="lf_foot_slide" type="prismatic">
     <parent link="lf_guide_collar"/>
     <child link="lf_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.13458590345331078" upper="0.5022814296703155" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.1345859034533" upper="0.5022814296703" effort="0" velocity="10"/>
   </joint>
   <joint name="lf_point_O_fixed" type="fixed">
     <parent link="lf_leg_frame"/>
     <child link="lf_point_O"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_point_B_fixed" type="fixed">
     <parent link="lf_leg_frame"/>
     <child link="lf_point_B"/>
-    <origin xyz="0.2648830480091093 -0.0 0.14971850307480558" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
   </joint>
   <joint name="lf_point_C_fixed" type="fixed">
     <parent link="lf_leg_frame"/>
     <child link="lf_point_C"/>
-    <origin xyz="0.305 -0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.305 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_point_M_fixed" type="fixed">
     <parent link="lf_leg_frame"/>
     <child link="lf_point_M"/>
-    <origin xyz="-0.1 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_K_on_leg_frame_fixed" type="fixed">
     <parent link="lf_leg_frame"/>
     <child link="lf_K_on_leg_frame"/>
-    <origin xyz="-0.1 -0.0 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="lf_point_N_fixed" type="fixed">
     <parent link="lf_hip_mount"/>
     <child link="lf_point_N"/>
-    <origin xyz="-0.1 0.2975 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0.2975 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="lf_A_on_crank_aof_fixed" type="fixed">
     <parent link="lf_crank_aof"/>
     <child link="lf_A_on_crank_aof"/>
-    <origin xyz="0.05 0.0 1.5879488629882514e-35" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_point_F_fixed" type="fixed">
     <parent link="lf_crank_aof"/>
     <child link="lf_point_F"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 0 0"/>
   </joint>
   <joint name="lf_D_on_crank_ode_fixed" type="fixed">
     <parent link="lf_crank_ode"/>
     <child link="lf_D_on_crank_ode"/>
-    <origin xyz="0.05 0.0 4.98190167761531e-19" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_point_E_fixed" type="fixed">
     <parent link="lf_crank_ode"/>
     <child link="lf_point_E"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 0 0"/>
   </joint>
   <joint name="lf_A_on_rod_upper_fixed" type="fixed">
     <parent link="lf_rod_upper"/>
     <child link="lf_A_on_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_D_on_rod_lower_fixed" type="fixed">
     <parent link="lf_rod_lower"/>
     <child link="lf_D_on_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_K_on_rod_swing_fixed" type="fixed">
     <parent link="lf_rod_swing"/>
     <child link="lf_K_on_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_G_on_rod_fgj_fixed" type="fixed">
     <parent link="lf_rod_fgj"/>
     <child link="lf_G_on_rod_fgj"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_point_J_fixed" type="fixed">
     <parent link="lf_rod_fgj"/>
     <child link="lf_point_J"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_G_on_rod_egh_fixed" type="fixed">
     <parent link="lf_rod_egh"/>
     <child link="lf_G_on_rod_egh"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_point_H_fixed" type="fixed">
     <parent link="lf_rod_egh"/>
     <child link="lf_point_H"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_I_on_rod_hi_fixed" type="fixed">
     <parent link="lf_rod_hi"/>
     <child link="lf_I_on_rod_hi"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_I_on_rod_ji_fixed" type="fixed">
     <parent link="lf_rod_ji"/>
     <child link="lf_I_on_rod_ji"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lf_I_on_foot_fixed" type="fixed">
     <parent link="lf_foot"/>
     <child link="lf_I_on_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_hip_mount_fixed" type="fixed">
     <parent link="trunk"/>
     <child link="rf_hip_mount"/>
-    <origin xyz="0.5 -0.25 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.5 -0.25 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_hip_roll" type="revolute">
     <parent link="rf_hip_mount"/>
     <child link="rf_leg_frame"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="-1.0 0.0 0.0"/>
-    <limit lower="-0.2617993877991494" upper="0.2617993877991494" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="-1 0 0"/>
+    <limit lower="-0.2617993877991" upper="0.2617993877991" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_crank_aof_joint" type="revolute">
     <parent link="rf_leg_frame"/>
     <child link="rf_crank_aof"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_crank_ode_joint" type="revolute">
     <parent link="rf_leg_frame"/>
     <child link="rf_crank_ode"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 1.0471975511965965 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 1.047197551197 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_barrel_upper_joint" type="revolute">
     <parent link="rf_leg_frame"/>
     <child link="rf_barrel_upper"/>
-    <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="3.141592653589793 0.3600521413573877 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 2.781540512232 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_barrel_lower_joint" type="revolute">
     <parent link="rf_leg_frame"/>
     <child link="rf_barrel_lower"/>
-    <origin xyz="0.305 0.0 0.0" rpy="3.141592653589793 0.15343194790803474 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.305 0 0" rpy="0 2.988160705682 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_rod_fgj_joint" type="revolute">
     <parent link="rf_crank_aof"/>
     <child link="rf_rod_fgj"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="3.141592653589793 0.7853981633974482 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 2.356194490192 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_rod_egh_joint" type="revolute">
     <parent link="rf_crank_ode"/>
     <child link="rf_rod_egh"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 1.3089969389957485 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 1.308996938996 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_rod_hi_joint" type="revolute">
     <parent link="rf_rod_egh"/>
     <child link="rf_rod_hi"/>
-    <origin xyz="0.5200000000000001 0.0 1.5115858434728626e-17" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_rod_ji_joint" type="revolute">
     <parent link="rf_rod_fgj"/>
     <child link="rf_rod_ji"/>
-    <origin xyz="0.52 0.0 5.184020211134801e-17" rpy="0.0 1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_guide_collar_joint" type="revolute">
     <parent link="rf_rod_fgj"/>
     <child link="rf_guide_collar"/>
-    <origin xyz="0.26 0.0 6.293945322126822e-18" rpy="0.0 0.7853981633974482 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.26 0 0" rpy="0 0.7853981633974 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_barrel_swing_joint" type="revolute">
     <parent link="rf_hip_mount"/>
     <child link="rf_barrel_swing"/>
-    <origin xyz="-0.1 -0.2975 0.15" rpy="-3.141592653589793 -1.2246467991473532e-16 1.5707963267948966"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1 -0.2975 0.15" rpy="3.141592653589793 0 1.5707963267948966"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_cylinder_upper" type="prismatic">
     <parent link="rf_barrel_upper"/>
     <child link="rf_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="rf_cylinder_lower" type="prismatic">
     <parent link="rf_barrel_lower"/>
     <child link="rf_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="rf_cylinder_swing" type="prismatic">
     <parent link="rf_barrel_swing"/>
     <child link="rf_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="rf_foot_slide" type="prismatic">
     <parent link="rf_guide_collar"/>
     <child link="rf_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.13458590345331078" upper="0.5022814296703155" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.1345859034533" upper="0.5022814296703" effort="0" velocity="10"/>
   </joint>
   <joint name="rf_point_O_fixed" type="fixed">
     <parent link="rf_leg_frame"/>
     <child link="rf_point_O"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_point_B_fixed" type="fixed">
     <parent link="rf_leg_frame"/>
     <child link="rf_point_B"/>
-    <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
   </joint>
   <joint name="rf_point_C_fixed" type="fixed">
     <parent link="rf_leg_frame"/>
     <child link="rf_point_C"/>
-    <origin xyz="0.305 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.305 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_point_M_fixed" type="fixed">
     <parent link="rf_leg_frame"/>
     <child link="rf_point_M"/>
-    <origin xyz="-0.1 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_K_on_leg_frame_fixed" type="fixed">
     <parent link="rf_leg_frame"/>
     <child link="rf_K_on_leg_frame"/>
-    <origin xyz="-0.1 0.0 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="rf_point_N_fixed" type="fixed">
     <parent link="rf_hip_mount"/>
     <child link="rf_point_N"/>
-    <origin xyz="-0.1 -0.2975 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 -0.2975 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="rf_A_on_crank_aof_fixed" type="fixed">
     <parent link="rf_crank_aof"/>
     <child link="rf_A_on_crank_aof"/>
-    <origin xyz="0.05 0.0 1.5879488629882514e-35" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_point_F_fixed" type="fixed">
     <parent link="rf_crank_aof"/>
     <child link="rf_point_F"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 0 0"/>
   </joint>
   <joint name="rf_D_on_crank_ode_fixed" type="fixed">
     <parent link="rf_crank_ode"/>
     <child link="rf_D_on_crank_ode"/>
-    <origin xyz="0.05 0.0 4.98190167761531e-19" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_point_E_fixed" type="fixed">
     <parent link="rf_crank_ode"/>
     <child link="rf_point_E"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 0 0"/>
   </joint>
   <joint name="rf_A_on_rod_upper_fixed" type="fixed">
     <parent link="rf_rod_upper"/>
     <child link="rf_A_on_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_D_on_rod_lower_fixed" type="fixed">
     <parent link="rf_rod_lower"/>
     <child link="rf_D_on_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_K_on_rod_swing_fixed" type="fixed">
     <parent link="rf_rod_swing"/>
     <child link="rf_K_on_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_G_on_rod_fgj_fixed" type="fixed">
     <parent link="rf_rod_fgj"/>
     <child link="rf_G_on_rod_fgj"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_point_J_fixed" type="fixed">
     <parent link="rf_rod_fgj"/>
     <child link="rf_point_J"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_G_on_rod_egh_fixed" type="fixed">
     <parent link="rf_rod_egh"/>
     <child link="rf_G_on_rod_egh"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_point_H_fixed" type="fixed">
     <parent link="rf_rod_egh"/>
     <child link="rf_point_H"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_I_on_rod_hi_fixed" type="fixed">
     <parent link="rf_rod_hi"/>
     <child link="rf_I_on_rod_hi"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_I_on_rod_ji_fixed" type="fixed">
     <parent link="rf_rod_ji"/>
     <child link="rf_I_on_rod_ji"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rf_I_on_foot_fixed" type="fixed">
     <parent link="rf_foot"/>
     <child link="rf_I_on_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_hip_mount_fixed" type="fixed">
     <parent link="trunk"/>
     <child link="lh_hip_mount"/>
-    <origin xyz="-0.5 0.25 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.5 0.25 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_hip_roll" type="revolute">
     <parent link="lh_hip_mount"/>
     <child link="lh_leg_frame"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="-0.2617993877991494" upper="0.2617993877991494" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.2617993877991" upper="0.2617993877991" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_crank_aof_joint" type="revolute">
     <parent link="lh_leg_frame"/>
     <child link="lh_crank_aof"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_crank_ode_joint" type="revolute">
     <parent link="lh_leg_frame"/>
     <child link="lh_crank_ode"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 1.0471975511965965 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 1.047197551197 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_barrel_upper_joint" type="revolute">
     <parent link="lh_leg_frame"/>
     <child link="lh_barrel_upper"/>
-    <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="3.141592653589793 0.3600521413573877 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 2.781540512232 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_barrel_lower_joint" type="revolute">
     <parent link="lh_leg_frame"/>
     <child link="lh_barrel_lower"/>
-    <origin xyz="0.305 0.0 0.0" rpy="3.141592653589793 0.15343194790803474 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.305 0 0" rpy="0 2.988160705682 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_rod_fgj_joint" type="revolute">
     <parent link="lh_crank_aof"/>
     <child link="lh_rod_fgj"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="3.141592653589793 0.7853981633974482 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 2.356194490192 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_rod_egh_joint" type="revolute">
     <parent link="lh_crank_ode"/>
     <child link="lh_rod_egh"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 1.3089969389957485 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 1.308996938996 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_rod_hi_joint" type="revolute">
     <parent link="lh_rod_egh"/>
     <child link="lh_rod_hi"/>
-    <origin xyz="0.5200000000000001 0.0 1.5115858434728626e-17" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_rod_ji_joint" type="revolute">
     <parent link="lh_rod_fgj"/>
     <child link="lh_rod_ji"/>
-    <origin xyz="0.52 0.0 5.184020211134801e-17" rpy="0.0 1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_guide_collar_joint" type="revolute">
     <parent link="lh_rod_fgj"/>
     <child link="lh_guide_collar"/>
-    <origin xyz="0.26 0.0 6.293945322126822e-18" rpy="0.0 0.7853981633974482 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.26 0 0" rpy="0 0.7853981633974 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_barrel_swing_joint" type="revolute">
     <parent link="lh_hip_mount"/>
     <child link="lh_barrel_swing"/>
-    <origin xyz="-0.1 0.2975 0.15" rpy="3.141592653589793 -1.2246467991473532e-16 -1.5707963267948966"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1 0.2975 0.15" rpy="3.141592653589793 0 -1.5707963267948966"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_cylinder_upper" type="prismatic">
     <parent link="lh_barrel_upper"/>
     <child link="lh_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="lh_cylinder_lower" type="prismatic">
     <parent link="lh_barrel_lower"/>
     <child link="lh_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="lh_cylinder_swing" type="prismatic">
     <parent link="lh_barrel_swing"/>
     <child link="lh_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="lh_foot_slide" type="prismatic">
     <parent link="lh_guide_collar"/>
     <child link="lh_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.13458590345331078" upper="0.5022814296703155" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.1345859034533" upper="0.5022814296703" effort="0" velocity="10"/>
   </joint>
   <joint name="lh_point_O_fixed" type="fixed">
     <parent link="lh_leg_frame"/>
     <child link="lh_point_O"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_point_B_fixed" type="fixed">
     <parent link="lh_leg_frame"/>
     <child link="lh_point_B"/>
-    <origin xyz="0.2648830480091093 -0.0 0.14971850307480558" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
   </joint>
   <joint name="lh_point_C_fixed" type="fixed">
     <parent link="lh_leg_frame"/>
     <child link="lh_point_C"/>
-    <origin xyz="0.305 -0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.305 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_point_M_fixed" type="fixed">
     <parent link="lh_leg_frame"/>
     <child link="lh_point_M"/>
-    <origin xyz="-0.1 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_K_on_leg_frame_fixed" type="fixed">
     <parent link="lh_leg_frame"/>
     <child link="lh_K_on_leg_frame"/>
-    <origin xyz="-0.1 -0.0 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="lh_point_N_fixed" type="fixed">
     <parent link="lh_hip_mount"/>
     <child link="lh_point_N"/>
-    <origin xyz="-0.1 0.2975 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0.2975 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="lh_A_on_crank_aof_fixed" type="fixed">
     <parent link="lh_crank_aof"/>
     <child link="lh_A_on_crank_aof"/>
-    <origin xyz="0.05 0.0 1.5879488629882514e-35" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_point_F_fixed" type="fixed">
     <parent link="lh_crank_aof"/>
     <child link="lh_point_F"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 0 0"/>
   </joint>
   <joint name="lh_D_on_crank_ode_fixed" type="fixed">
     <parent link="lh_crank_ode"/>
     <child link="lh_D_on_crank_ode"/>
-    <origin xyz="0.05 0.0 4.98190167761531e-19" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_point_E_fixed" type="fixed">
     <parent link="lh_crank_ode"/>
     <child link="lh_point_E"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 0 0"/>
   </joint>
   <joint name="lh_A_on_rod_upper_fixed" type="fixed">
     <parent link="lh_rod_upper"/>
     <child link="lh_A_on_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_D_on_rod_lower_fixed" type="fixed">
     <parent link="lh_rod_lower"/>
     <child link="lh_D_on_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_K_on_rod_swing_fixed" type="fixed">
     <parent link="lh_rod_swing"/>
     <child link="lh_K_on_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_G_on_rod_fgj_fixed" type="fixed">
     <parent link="lh_rod_fgj"/>
     <child link="lh_G_on_rod_fgj"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_point_J_fixed" type="fixed">
     <parent link="lh_rod_fgj"/>
     <child link="lh_point_J"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_G_on_rod_egh_fixed" type="fixed">
     <parent link="lh_rod_egh"/>
     <child link="lh_G_on_rod_egh"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_point_H_fixed" type="fixed">
     <parent link="lh_rod_egh"/>
     <child link="lh_point_H"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_I_on_rod_hi_fixed" type="fixed">
     <parent link="lh_rod_hi"/>
     <child link="lh_I_on_rod_hi"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_I_on_rod_ji_fixed" type="fixed">
     <parent link="lh_rod_ji"/>
     <child link="lh_I_on_rod_ji"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="lh_I_on_foot_fixed" type="fixed">
     <parent link="lh_foot"/>
     <child link="lh_I_on_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_hip_mount_fixed" type="fixed">
     <parent link="trunk"/>
     <child link="rh_hip_mount"/>
-    <origin xyz="-0.5 -0.25 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.5 -0.25 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_hip_roll" type="revolute">
     <parent link="rh_hip_mount"/>
     <child link="rh_leg_frame"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="-1.0 0.0 0.0"/>
-    <limit lower="-0.2617993877991494" upper="0.2617993877991494" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="-1 0 0"/>
+    <limit lower="-0.2617993877991" upper="0.2617993877991" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_crank_aof_joint" type="revolute">
     <parent link="rh_leg_frame"/>
     <child link="rh_crank_aof"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_crank_ode_joint" type="revolute">
     <parent link="rh_leg_frame"/>
     <child link="rh_crank_ode"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 1.0471975511965965 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 1.047197551197 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_barrel_upper_joint" type="revolute">
     <parent link="rh_leg_frame"/>
     <child link="rh_barrel_upper"/>
-    <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="3.141592653589793 0.3600521413573877 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 2.781540512232 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_barrel_lower_joint" type="revolute">
     <parent link="rh_leg_frame"/>
     <child link="rh_barrel_lower"/>
-    <origin xyz="0.305 0.0 0.0" rpy="3.141592653589793 0.15343194790803474 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.305 0 0" rpy="0 2.988160705682 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_rod_fgj_joint" type="revolute">
     <parent link="rh_crank_aof"/>
     <child link="rh_rod_fgj"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="3.141592653589793 0.7853981633974482 3.141592653589793"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 2.356194490192 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_rod_egh_joint" type="revolute">
     <parent link="rh_crank_ode"/>
     <child link="rh_rod_egh"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 1.3089969389957485 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 1.308996938996 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_rod_hi_joint" type="revolute">
     <parent link="rh_rod_egh"/>
     <child link="rh_rod_hi"/>
-    <origin xyz="0.5200000000000001 0.0 1.5115858434728626e-17" rpy="0.0 -1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 -1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_rod_ji_joint" type="revolute">
     <parent link="rh_rod_fgj"/>
     <child link="rh_rod_ji"/>
-    <origin xyz="0.52 0.0 5.184020211134801e-17" rpy="0.0 1.5707963267948966 -0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.52 0 0" rpy="0 1.5707963267948966 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_guide_collar_joint" type="revolute">
     <parent link="rh_rod_fgj"/>
     <child link="rh_guide_collar"/>
-    <origin xyz="0.26 0.0 6.293945322126822e-18" rpy="0.0 0.7853981633974482 0.0"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="0.26 0 0" rpy="0 0.7853981633974 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_barrel_swing_joint" type="revolute">
     <parent link="rh_hip_mount"/>
     <child link="rh_barrel_swing"/>
-    <origin xyz="-0.1 -0.2975 0.15" rpy="-3.141592653589793 -1.2246467991473532e-16 1.5707963267948966"/>
-    <axis xyz="0.0 -1.0 0.0"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0.0" velocity="10"/>
+    <origin xyz="-0.1 -0.2975 0.15" rpy="3.141592653589793 0 1.5707963267948966"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_cylinder_upper" type="prismatic">
     <parent link="rh_barrel_upper"/>
     <child link="rh_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="rh_cylinder_lower" type="prismatic">
     <parent link="rh_barrel_lower"/>
     <child link="rh_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="rh_cylinder_swing" type="prismatic">
     <parent link="rh_barrel_swing"/>
     <child link="rh_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.255" upper="0.34" effort="16889.20210569873" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.255" upper="0.34" effort="16889.2021057" velocity="10"/>
   </joint>
   <joint name="rh_foot_slide" type="prismatic">
     <parent link="rh_guide_collar"/>
     <child link="rh_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
-    <axis xyz="1.0 0.0 0.0"/>
-    <limit lower="0.13458590345331078" upper="0.5022814296703155" effort="0.0" velocity="10"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0.1345859034533" upper="0.5022814296703" effort="0" velocity="10"/>
   </joint>
   <joint name="rh_point_O_fixed" type="fixed">
     <parent link="rh_leg_frame"/>
     <child link="rh_point_O"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_point_B_fixed" type="fixed">
     <parent link="rh_leg_frame"/>
     <child link="rh_point_B"/>
-    <origin xyz="0.2648830480091093 0.0 0.14971850307480558" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 0 0"/>
   </joint>
   <joint name="rh_point_C_fixed" type="fixed">
     <parent link="rh_leg_frame"/>
     <child link="rh_point_C"/>
-    <origin xyz="0.305 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.305 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_point_M_fixed" type="fixed">
     <parent link="rh_leg_frame"/>
     <child link="rh_point_M"/>
-    <origin xyz="-0.1 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_K_on_leg_frame_fixed" type="fixed">
     <parent link="rh_leg_frame"/>
     <child link="rh_K_on_leg_frame"/>
-    <origin xyz="-0.1 0.0 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 0 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="rh_point_N_fixed" type="fixed">
     <parent link="rh_hip_mount"/>
     <child link="rh_point_N"/>
-    <origin xyz="-0.1 -0.2975 0.15" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1 -0.2975 0.15" rpy="0 0 0"/>
   </joint>
   <joint name="rh_A_on_crank_aof_fixed" type="fixed">
     <parent link="rh_crank_aof"/>
     <child link="rh_A_on_crank_aof"/>
-    <origin xyz="0.05 0.0 1.5879488629882514e-35" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_point_F_fixed" type="fixed">
     <parent link="rh_crank_aof"/>
     <child link="rh_point_F"/>
-    <origin xyz="-0.18384776310850234 0.0 0.1838477631085024" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="-0.1838477631085 0 0.1838477631085" rpy="0 0 0"/>
   </joint>
   <joint name="rh_D_on_crank_ode_fixed" type="fixed">
     <parent link="rh_crank_ode"/>
     <child link="rh_D_on_crank_ode"/>
-    <origin xyz="0.05 0.0 4.98190167761531e-19" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_point_E_fixed" type="fixed">
     <parent link="rh_crank_ode"/>
     <child link="rh_point_E"/>
-    <origin xyz="0.2511407148351579 0.0 0.06729295172665503" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.2511407148352 0 0.0672929517267" rpy="0 0 0"/>
   </joint>
   <joint name="rh_A_on_rod_upper_fixed" type="fixed">
     <parent link="rh_rod_upper"/>
     <child link="rh_A_on_rod_upper"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_D_on_rod_lower_fixed" type="fixed">
     <parent link="rh_rod_lower"/>
     <child link="rh_D_on_rod_lower"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_K_on_rod_swing_fixed" type="fixed">
     <parent link="rh_rod_swing"/>
     <child link="rh_K_on_rod_swing"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_G_on_rod_fgj_fixed" type="fixed">
     <parent link="rh_rod_fgj"/>
     <child link="rh_G_on_rod_fgj"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_point_J_fixed" type="fixed">
     <parent link="rh_rod_fgj"/>
     <child link="rh_point_J"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_G_on_rod_egh_fixed" type="fixed">
     <parent link="rh_rod_egh"/>
     <child link="rh_G_on_rod_egh"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_point_H_fixed" type="fixed">
     <parent link="rh_rod_egh"/>
     <child link="rh_point_H"/>
-    <origin xyz="0.52 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.52 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_I_on_rod_hi_fixed" type="fixed">
     <parent link="rh_rod_hi"/>
     <child link="rh_I_on_rod_hi"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_I_on_rod_ji_fixed" type="fixed">
     <parent link="rh_rod_ji"/>
     <child link="rh_I_on_rod_ji"/>
-    <origin xyz="0.26 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0.26 0 0" rpy="0 0 0"/>
   </joint>
   <joint name="rh_I_on_foot_fixed" type="fixed">
     <parent link="rh_foot"/>
     <child link="rh_I_on_foot"/>
-    <origin xyz="0.0 0.0 0.0" rpy="0.0 -0.0 0.0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
+  <!-- ROS 1 / Drake transmissions (Drake's parser makes each a joint actuator); ros2_control ignores these and reads the ones inside <ros2_control>. -->
   <transmission name="lf_cylinder_upper_transmission">
     <type>transmission_interface/SimpleTransmission</type>
     <joint name="lf_cylinder_upper">
@@ -2532,118 +2533,274 @@
       <mechanicalReduction>1</mechanicalReduction>
     </actuator>
   </transmission>
-  <!-- The hydraulic force range: push 16889.20210569873 N, pull 10291.857533160162 N (a <limit> effort is symmetric: it carries the push). -->
+  <!-- ros2_control: the hydraulic force range, push 16889.2021057 N, pull 10291.85753316 N (a <limit> effort is symmetric: it carries the push); each cylinder starts at its stance length; the ROS 2 transmissions are inside this block. -->
   <ros2_control name="hybrid_quadruped" type="system">
     <hardware>
       <plugin>mock_components/GenericSystem</plugin>
     </hardware>
     <joint name="lf_cylinder_upper">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2874199459852</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="lf_cylinder_lower">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.28770250954</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="lf_cylinder_swing">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2975</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="rf_cylinder_upper">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2874199459852</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="rf_cylinder_lower">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.28770250954</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="rf_cylinder_swing">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2975</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="lh_cylinder_upper">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2874199459852</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="lh_cylinder_lower">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.28770250954</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="lh_cylinder_swing">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2975</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="rh_cylinder_upper">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2874199459852</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="rh_cylinder_lower">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.28770250954</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
     <joint name="rh_cylinder_swing">
       <command_interface name="effort">
-        <param name="min">-10291.857533160162</param>
-        <param name="max">16889.20210569873</param>
+        <param name="min">-10291.85753316</param>
+        <param name="max">16889.2021057</param>
       </command_interface>
-      <state_interface name="position"/>
-      <state_interface name="velocity"/>
-      <state_interface name="effort"/>
+      <state_interface name="position">
+        <param name="initial_value">0.2975</param>
+      </state_interface>
+      <state_interface name="velocity">
+        <param name="initial_value">0</param>
+      </state_interface>
+      <state_interface name="effort">
+        <param name="initial_value">0</param>
+      </state_interface>
     </joint>
+    <transmission name="lf_cylinder_upper_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="lf_cylinder_upper_actuator" role="actuator1"/>
+      <joint name="lf_cylinder_upper" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="lf_cylinder_lower_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="lf_cylinder_lower_actuator" role="actuator1"/>
+      <joint name="lf_cylinder_lower" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="lf_cylinder_swing_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="lf_cylinder_swing_actuator" role="actuator1"/>
+      <joint name="lf_cylinder_swing" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="rf_cylinder_upper_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="rf_cylinder_upper_actuator" role="actuator1"/>
+      <joint name="rf_cylinder_upper" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="rf_cylinder_lower_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="rf_cylinder_lower_actuator" role="actuator1"/>
+      <joint name="rf_cylinder_lower" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="rf_cylinder_swing_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="rf_cylinder_swing_actuator" role="actuator1"/>
+      <joint name="rf_cylinder_swing" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="lh_cylinder_upper_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="lh_cylinder_upper_actuator" role="actuator1"/>
+      <joint name="lh_cylinder_upper" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="lh_cylinder_lower_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="lh_cylinder_lower_actuator" role="actuator1"/>
+      <joint name="lh_cylinder_lower" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="lh_cylinder_swing_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="lh_cylinder_swing_actuator" role="actuator1"/>
+      <joint name="lh_cylinder_swing" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="rh_cylinder_upper_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="rh_cylinder_upper_actuator" role="actuator1"/>
+      <joint name="rh_cylinder_upper" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="rh_cylinder_lower_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="rh_cylinder_lower_actuator" role="actuator1"/>
+      <joint name="rh_cylinder_lower" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
+    <transmission name="rh_cylinder_swing_ros2_transmission">
+      <plugin>transmission_interface/SimpleTransmission</plugin>
+      <actuator name="rh_cylinder_swing_actuator" role="actuator1"/>
+      <joint name="rh_cylinder_swing" role="joint1">
+        <mechanical_reduction>1</mechanical_reduction>
+      </joint>
+    </transmission>
   </ros2_control>
 </robot>

@@ -5,11 +5,10 @@
   parameters; both check that the loops are closed at ``qpos0`` (the stance pose) and raise a
   leg_pin error if MuJoCo cannot assemble the leg. The quadruped comes in its scene (the robot
   file included by ``scene_quadruped.xml``: ground plane and light), the leg alone (hip fixed in
-  the air; ``scene=True`` adds its ground). ``actuation="servo"`` (default) leaves both actuator
-  groups on: the position servos hold their targets and the force actuators add their ctrl (0 by
-  default) as a feed-forward force; ``actuation="force"`` disables the servo group
-  (``model.opt.disableactuator``, MuJoCo's ``actuatorgroupdisable``), so only the force actuators
-  act, ctrl = cylinder force [N].
+  the air; ``scene=True`` adds its ground). ``actuation="servo"`` (default) is the files' own
+  setting: the position servos act (ctrl = target length [m]) and the force actuators' group is
+  disabled; ``actuation="force"`` turns it round (``model.opt.disableactuator``, MuJoCo's
+  ``actuatorgroupdisable``), so only the force actuators act, ctrl = cylinder force [N].
 * :func:`load_mujoco_urdf` goes the other way a user without the MJCF would: the URDF through
   ``MjSpec``, a free joint for the quadruped, a site at every loop frame and one connect per loop,
   with the generated MJCF's timestep, solver options and connect ``solref``/``solimp``.
@@ -30,6 +29,7 @@ from ..errors import LegPinValueError, ModelFileError, WorkspaceError
 from ..model._files import generated_dir
 from ..model.loader import read_sidecar
 from ..model.mjcf import (
+    FORCE_GROUP,
     MJCF_LEG_NAME,
     MJCF_QUADRUPED_NAME,
     SCENE_NAMES,
@@ -58,7 +58,7 @@ MJCF_ROBOTS = {"leg": MJCF_LEG_NAME, "quadruped": MJCF_QUADRUPED_NAME}
 MAX_MJCF_BYTES = 32 * 1024 * 1024
 #: Largest loop gap accepted at ``qpos0`` [m].
 ASSEMBLY_TOLERANCE_M = 1e-9
-#: Actuation modes: ``"servo"`` both actuator groups on; ``"force"`` the servo group disabled.
+#: Actuation modes: ``"servo"`` the servos act (the files' default); ``"force"`` the force actuators act.
 ACTUATIONS = ("servo", "force")
 
 
@@ -118,8 +118,8 @@ def _compile(xml: str, source: str, assets: dict[str, bytes] | None = None, path
 def _assemble(model: Any, source: str, actuation: str) -> MujocoRobot:
     mujoco = import_mujoco()
 
-    if actuation == "force":
-        model.opt.disableactuator |= 1 << SERVO_GROUP
+    if actuation == "force":  # the files' default is the other way round: servos on, forces off
+        model.opt.disableactuator = (model.opt.disableactuator & ~(1 << FORCE_GROUP)) | (1 << SERVO_GROUP)
     robot = MujocoRobot(model, mujoco.MjData(model), source)
     gaps = robot.loop_gaps()
     if gaps.size and not gaps.max() <= ASSEMBLY_TOLERANCE_M:
@@ -146,9 +146,9 @@ def load_mujoco(
         robot: ``"leg"`` or ``"quadruped"``.
         path: MJCF file (default: the committed/packaged file of ``robot``, or its scene); files it
             includes are read from its folder.
-        actuation: ``"servo"`` (both actuator groups on: servos hold their targets, force actuators
-            add their ctrl [N]) or ``"force"`` (the servo group disabled: ctrl of ``<joint>_force`` =
-            cylinder force [N], the servos apply nothing).
+        actuation: ``"servo"`` (the files' default: the servos act, ctrl of ``<joint>_servo`` = target
+            length [m]; the force actuators' group disabled) or ``"force"`` (the servo group disabled:
+            ctrl of ``<joint>_force`` = cylinder force [N], the servos apply nothing).
         scene: Load the robot's scene file (ground plane, light) instead of the robot file; default
             ``None``: the quadruped in its scene, the leg alone. Ignored with ``path``.
 

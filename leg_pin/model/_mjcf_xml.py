@@ -1,7 +1,7 @@
 """The XML pieces of the generated MJCF (:mod:`leg_pin.model.mjcf`): numbers, poses, bodies, actuators, sensors.
 
-Every number is written as Python's ``repr`` (:func:`num`); :class:`TreeWriter` nests a spanning
-tree's ``<body>`` elements placed at given joint values, massless frames as sites.
+Every number is written in one canonical form (:func:`~leg_pin.model._numbers.num`); :class:`TreeWriter`
+nests a spanning tree's ``<body>`` elements placed at given joint values, massless frames as sites.
 """
 
 from __future__ import annotations
@@ -13,8 +13,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import ModelFileError
+from ._numbers import ZERO_BELOW, num, vec
 from .description import FOOT_RADIUS_M, MATERIALS, PULL_FORCE_N, PUSH_FORCE_N, Inertial, Joint, Link, Visual
 from .mjcf_settings import (
+    COLLISION_GROUP,
     CONTACT_SOLREF,
     FOOT_FRICTION,
     FORCE_GROUP,
@@ -26,8 +28,12 @@ from .mjcf_settings import (
     SERVO_GROUP,
     SERVO_KP_N_PER_M,
     SERVO_KV_N_S_PER_M,
+    SOLVER,
+    SOLVER_ITERATIONS,
+    SOLVER_TOLERANCE,
     TIMESTEP_S,
     TOUCH_MARGIN_M,
+    VISUAL_GROUP,
 )
 from .params import LegParameters
 from .quadruped_description import LEG_NAMES, TRUNK_LINK
@@ -36,17 +42,8 @@ from .quadruped_description import LEG_NAMES, TRUNK_LINK
 _MASSLESS = '<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>'
 
 
-def num(value: float) -> str:
-    text = repr(float(value))
-    return "0" if text in ("-0.0", "0.0") else text
-
-
-def vec(values: Iterable[float]) -> str:
-    return " ".join(num(v) for v in values)
-
-
 def quat_from_matrix(rotation: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w, x, y, z) of a rotation matrix, w >= 0 (Shepperd's method)."""
+    """Unit quaternion (w, x, y, z) of a rotation matrix, its first component over 1e-12 positive (Shepperd)."""
     r = np.asarray(rotation, dtype=float)
     trace = r[0, 0] + r[1, 1] + r[2, 2]
     if trace > 0.0:
@@ -62,7 +59,10 @@ def quat_from_matrix(rotation: np.ndarray) -> np.ndarray:
         s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
         q = np.array([(r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s])
     q /= np.linalg.norm(q)
-    return -q if q[0] < 0.0 else q
+    # q and -q are the same rotation: the first component that is not a residue is made positive (a
+    # half-turn has w = 0 up to a residue whose sign differs between machines).
+    lead = next((c for c in q if abs(c) >= ZERO_BELOW), 1.0)
+    return -q if lead < 0.0 else q
 
 
 def axis_rotation(axis: npt.ArrayLike, angle: float) -> np.ndarray:
@@ -81,7 +81,7 @@ def pose_attrs(pos: Iterable[float], rotation: np.ndarray | None) -> str:
 
 
 def geom(v: Visual) -> str:
-    common = f'material="{v.material}" contype="0" conaffinity="0" group="1"'
+    common = f'class="visual" material="{v.material}"'
     if v.shape == "cylinder_x":
         radius, x0, x1 = v.size
         c, s = math.cos(v.angle), math.sin(v.angle)
@@ -137,8 +137,8 @@ class TreeWriter:
         lines += [inner + geom(v) for v in link.visuals]
         if link_name in self.foot_links:
             lines += [
-                f'{inner}<geom name="{link_name}_contact" type="sphere" size="{num(FOOT_RADIUS_M)}" '
-                f'material="foot" contype="1" conaffinity="0" condim="3" solref="{vec(CONTACT_SOLREF)}" '
+                f'{inner}<geom name="{link_name}_contact" class="collision" type="sphere" size="{num(FOOT_RADIUS_M)}" '
+                f'material="foot" condim="3" solref="{vec(CONTACT_SOLREF)}" '
                 f'friction="{num(FOOT_FRICTION)} 0.005 0.0001"/>',
                 f'{inner}<site name="{link_name}_touch" type="sphere" size="{num(FOOT_RADIUS_M + TOUCH_MARGIN_M)}" '
                 'group="4"/>',
@@ -177,10 +177,14 @@ def header(model: str, comment: str, gravity: float) -> list[str]:
         f'<mujoco model="{model}">',
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
         f'  <option timestep="{num(TIMESTEP_S)}" integrator="{INTEGRATOR}" gravity="0 0 {num(-gravity)}" '
-        f'solver="Newton" iterations="100" tolerance="1e-12" cone="{FRICTION_CONE}" impratio="{num(IMPRATIO)}"/>',
+        f'solver="{SOLVER}" iterations="{SOLVER_ITERATIONS}" tolerance="{num(SOLVER_TOLERANCE)}" '
+        f'cone="{FRICTION_CONE}" impratio="{num(IMPRATIO)}" '
+        f'actuatorgroupdisable="{FORCE_GROUP}"/>',
         '  <visual><global offwidth="1280" offheight="960"/></visual>',
         "  <default>",
         f'    <equality solref="{vec(LOOP_SOLREF)}" solimp="{vec(LOOP_SOLIMP)}"/>',
+        f'    <default class="visual"><geom contype="0" conaffinity="0" group="{VISUAL_GROUP}"/></default>',
+        f'    <default class="collision"><geom contype="1" conaffinity="0" group="{COLLISION_GROUP}"/></default>',
         "  </default>",
         "  <asset>",
     ]
@@ -200,24 +204,23 @@ def equalities(loops: Iterable[tuple[str, str]]) -> list[str]:
     return lines
 
 
-def servo_ctrlrange_m(params: LegParameters, stance_length_m: float) -> tuple[float, float]:
-    """A servo's control range: the usable stroke relative to the stance length [m].
+def servo_ctrlrange_m(params: LegParameters) -> tuple[float, float]:
+    """A servo's control range: the usable stroke, ``(stroke_min, stroke_max)`` [m] (ctrl = target length).
 
     Args:
         params: Leg parameters (the stroke limits).
-        stance_length_m: The cylinder's length at the stance [m].
     """
-    return params.limits.stroke_min - stance_length_m, params.limits.stroke_max - stance_length_m
+    return params.limits.stroke_min, params.limits.stroke_max
 
 
-def actuators(cylinders: list[str], stance: dict[str, float], params: LegParameters) -> list[str]:
+def actuators(cylinders: list[str], params: LegParameters) -> list[str]:
     force = f'forcerange="{num(-PULL_FORCE_N)} {num(PUSH_FORCE_N)}"'
     lines = [
-        f"  <!-- Per cylinder: <joint>_force (group {FORCE_GROUP}), ctrl = force [N]; <joint>_servo (group "
-        f"{SERVO_GROUP}), ctrl = target length - stance length [m] within the usable stroke, force = kp (ctrl + "
-        f"l_stance - l) - kv ldot, kp = {num(SERVO_KP_N_PER_M)} N/m, kv = {num(SERVO_KV_N_S_PER_M)} N s/m. "
-        "Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control: "
-        f'<option actuatorgroupdisable="{SERVO_GROUP}"/> switches the servos off. -->',
+        f"  <!-- Per cylinder: <joint>_servo (group {SERVO_GROUP}, on by default), ctrl = target length [m] within "
+        f"the usable stroke, force = kp (ctrl - l) - kv ldot, kp = {num(SERVO_KP_N_PER_M)} N/m, "
+        f"kv = {num(SERVO_KV_N_S_PER_M)} N s/m; <joint>_force (group {FORCE_GROUP}, off by default), ctrl = force "
+        "[N]. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control instead: "
+        f'<option actuatorgroupdisable="{SERVO_GROUP}"/> (model.opt.disableactuator = 1 << {SERVO_GROUP}). -->',
         "  <actuator>",
     ]
     for name in cylinders:
@@ -226,11 +229,10 @@ def actuators(cylinders: list[str], stance: dict[str, float], params: LegParamet
             f'ctrlrange="{num(-PULL_FORCE_N)} {num(PUSH_FORCE_N)}" {force}/>'
         )
     for name in cylinders:
-        l0 = stance[name]
         lines.append(
             f'    <general name="{name}_servo" joint="{name}" group="{SERVO_GROUP}" gaintype="fixed" biastype="affine" '
-            f'gainprm="{num(SERVO_KP_N_PER_M)}" biasprm="{num(SERVO_KP_N_PER_M * l0)} {num(-SERVO_KP_N_PER_M)} '
-            f'{num(-SERVO_KV_N_S_PER_M)}" ctrlrange="{vec(servo_ctrlrange_m(params, l0))}" {force}/>'
+            f'gainprm="{num(SERVO_KP_N_PER_M)}" biasprm="0 {num(-SERVO_KP_N_PER_M)} {num(-SERVO_KV_N_S_PER_M)}" '
+            f'ctrlrange="{vec(servo_ctrlrange_m(params))}" {force}/>'
         )
     lines.append("  </actuator>")
     return lines
@@ -251,9 +253,9 @@ def key(name: str, qpos: list[float], ctrl: list[float]) -> str:
     return f'    <key name="{name}" qpos="{vec(qpos)}" ctrl="{vec(ctrl)}"/>'
 
 
-def servo_ctrl(cylinders: list[str], stance: dict[str, float], pose: dict[str, float]) -> list[float]:
-    """The ``ctrl`` of every actuator (force actuators first, then servos) holding ``pose``."""
-    return [0.0] * len(cylinders) + [pose[name] - stance[name] for name in cylinders]
+def servo_ctrl(cylinders: list[str], pose: dict[str, float]) -> list[float]:
+    """The ``ctrl`` of every actuator holding ``pose``: the force actuators' 0 [N], then the servos' lengths [m]."""
+    return [0.0] * len(cylinders) + [pose[name] for name in cylinders]
 
 
 def quadruped_sensors(cylinders: list[str]) -> list[str]:

@@ -1,8 +1,9 @@
 """Serialise the leg's and the quadruped's description as MuJoCo MJCF, loops closed by site connects.
 
 The MJCF is written from the same :mod:`leg_pin.model.description` objects as the URDF, with
-every number as Python's ``repr`` (MuJoCo's own writers keep 6 significant digits, which opens
-the loops by ~1e-6 m). Conventions:
+every number in one canonical form, 12 significant digits and residues below 1e-12 as 0, the same
+bytes on any machine (:mod:`leg_pin.model._numbers`; MuJoCo's own writers keep 6 significant digits,
+which opens the loops by ~1e-6 m). Conventions:
 
 * Joint names are the URDF's; joint coordinates are the URDF's (and Pinocchio's) too: revolute
   angles from the reference pose, prismatic coordinates as lengths. Each joint's ``ref`` is its
@@ -14,24 +15,26 @@ the loops by ~1e-6 m). Conventions:
   Menagerie; ``scene_hybrid_leg.xml`` / ``scene_quadruped.xml`` include it and add the ground plane
   and a light. Every body carries an explicit ``<inertial>`` (massless ones mass 0), so
   Pinocchio's MJCF parser reads the files too.
-* ``<keyframe>``: ``stance`` (= ``qpos0``, every servo ctrl 0) and, on the quadruped,
-  ``trot_start`` (the default trot's first instant, every foot on the ground, servos holding it).
+* ``<keyframe>``: ``home`` and ``stance`` (both = ``qpos0``, each servo's ctrl its stance length)
+  and, on the quadruped, ``trot_start`` (the default trot's first instant, every foot on the ground,
+  servos holding it). Each key gives ``qpos`` and ``ctrl``, as in MuJoCo Menagerie.
 * ``solref``/``solimp`` of the loops: time constant 2 timesteps (the smallest MuJoCo allows) and
   impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint MuJoCo offers. The loops
   still yield by (1 - d) of the constraint force's share: this is what limits the accuracy of
   forces simulated in MuJoCo (see the README).
-* Each cylinder joint has two actuators: ``<joint>_force``, a force actuator (ctrl = force [N])
-  within the hydraulic force range (32 mm bore, 20 mm rod, 21 MPa: pull 10.3 kN, push 16.9 kN),
-  and ``<joint>_servo``, a stiff position servo with ctrl = target length minus the stance length
-  [m] (so ctrl = 0 holds the stance), force = kp (ctrl + l_stance - l) - kv ldot, same force range,
-  ``ctrlrange`` = the usable stroke (stroke_min - l_stance .. stroke_max - l_stance). The force
-  actuators are actuator group :data:`FORCE_GROUP`, the servos :data:`SERVO_GROUP`: MuJoCo's
-  ``<option actuatorgroupdisable="2"/>`` (``model.opt.disableactuator = 1 << SERVO_GROUP``;
-  ``leg_pin.loaders.mujoco.load_mujoco(..., actuation="force")``) switches the servos off.
-* Only the feet (a sphere at each foot point I) and the quadruped's trunk touch the ground
-  plane; the other links never collide with each other or the ground (visual geoms have
-  contype = conaffinity = 0; contact geoms contype 1, conaffinity 0, the ground contype 0,
-  conaffinity 1, so robot geoms never collide with each other). Foot contacts: friction 1,
+* Each cylinder joint has two actuators: ``<joint>_servo``, a stiff position servo with ctrl = the
+  target length [m] (as a Menagerie position actuator), force = kp (ctrl - l) - kv ldot within the
+  hydraulic force range (32 mm bore, 20 mm rod, 21 MPa: pull 10.3 kN, push 16.9 kN), ``ctrlrange``
+  = the usable stroke; and ``<joint>_force``, a force actuator (ctrl = force [N]) in the same range.
+  One set acts at a time: the servos are actuator group :data:`SERVO_GROUP`, on by default; the force
+  actuators group :data:`FORCE_GROUP`, which the files' ``<option actuatorgroupdisable="1"/>``
+  switches off. Pure force control is the other way round: ``model.opt.disableactuator = 1 <<
+  SERVO_GROUP`` (``leg_pin.loaders.mujoco.load_mujoco(..., actuation="force")``).
+* Geoms are of two default classes, as in MuJoCo Menagerie: ``visual`` (geom group
+  :data:`VISUAL_GROUP` = 2, contype = conaffinity = 0) and ``collision`` (group
+  :data:`COLLISION_GROUP` = 3, hidden in the viewer by default; contype 1, conaffinity 0). Only the
+  feet (a sphere at each foot point I) and the quadruped's trunk box are collision geoms; with the
+  ground's contype 0, conaffinity 1 they touch the ground and never each other. Foot contacts: friction 1,
   ``solref`` = (0.004 s, 1), so a standing foot sinks ~0.5 mm; elliptic friction cones with
   ``impratio`` 100 (:data:`FRICTION_CONE`, :data:`IMPRATIO`), so a stance foot does not creep.
 * Joint limits are the URDF's: the cylinders' strokes, the hip roll and the foot slide, and
@@ -56,13 +59,12 @@ from ._mjcf_xml import (
     equalities,
     header,
     key,
-    num,
     quadruped_sensors,
     quat_from_matrix,
     servo_ctrl,
     servo_ctrlrange_m,
-    vec,
 )
+from ._numbers import num, same_meaning, vec
 from .description import (
     ACTUATED_JOINTS,
     FOOT_FRAME,
@@ -76,6 +78,7 @@ from .description import (
 )
 from .kinematics import inverse_kinematics
 from .mjcf_settings import (
+    COLLISION_GROUP,
     CONTACT_SOLREF,
     FOOT_FRICTION,
     FORCE_GROUP,
@@ -90,6 +93,7 @@ from .mjcf_settings import (
     TIMESTEP_S,
     TOUCH_MARGIN_M,
     TROT_START_STEP_M,
+    VISUAL_GROUP,
 )
 from .params import LegParameters, resolve_parameters
 from .quadruped_description import (
@@ -106,6 +110,9 @@ from .quadruped_description import (
 
 MJCF_LEG_NAME = "hybrid_leg.xml"
 MJCF_QUADRUPED_NAME = "quadruped.xml"
+#: The keyframes of the stance, every loop closed and the servos holding it: ``home`` (MuJoCo Menagerie's
+#: name for the pose a model starts from) and ``stance`` (the name the project's code and docs use).
+HOME_KEYS = ("home", "stance")
 #: Robot file name -> its scene file name (ground plane and light; includes the robot file).
 SCENE_NAMES = {MJCF_LEG_NAME: "scene_hybrid_leg.xml", MJCF_QUADRUPED_NAME: "scene_quadruped.xml"}
 
@@ -147,7 +154,7 @@ def build_leg_mjcf(params: LegParameters | None = None) -> str:
         *body,
         "  </worldbody>",
         *equalities(LOOP_CLOSURES),
-        *actuators(cylinders, stance, params),
+        *actuators(cylinders, params),
         "  <sensor>",
         '    <framepos name="foot_pos" objtype="site" objname="I_on_foot"/>',
         '    <framelinvel name="foot_vel" objtype="site" objname="I_on_foot"/>',
@@ -156,7 +163,7 @@ def build_leg_mjcf(params: LegParameters | None = None) -> str:
         *cylinder_sensors(cylinders),
         "  </sensor>",
         "  <keyframe>",
-        key("stance", [stance[name] for name in writer.joint_order], servo_ctrl(cylinders, stance, stance)),
+        *(key(name, [stance[n] for n in writer.joint_order], servo_ctrl(cylinders, stance)) for name in HOME_KEYS),
         "  </keyframe>",
         "</mujoco>",
     ]
@@ -202,8 +209,8 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
     height = quadruped_stance_height_m(params)
     trunk = [
         '<freejoint name="trunk_free"/>',
-        f'<geom name="trunk_contact" type="box" size="{vec(0.5 * np.asarray(params.trunk_size))}" '
-        'material="trunk" contype="1" conaffinity="0" group="2"/>',
+        f'<geom name="trunk_contact" class="collision" type="box" size="{vec(0.5 * np.asarray(params.trunk_size))}" '
+        'material="trunk"/>',
         f'<site name="{TRUNK_LINK}_imu" pos="0 0 0" size="0.01" group="4"/>',
     ]
     body = writer.body(TRUNK_LINK, (0.0, 0.0, height), None, "    ", trunk)
@@ -222,11 +229,14 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
         *body,
         "  </worldbody>",
         *equalities(quadruped_loops()),
-        *actuators(cylinders, stance, params.leg),
+        *actuators(cylinders, params.leg),
         *quadruped_sensors(cylinders),
         "  <keyframe>",
-        key("stance", base + [stance[n] for n in writer.joint_order], servo_ctrl(cylinders, stance, stance)),
-        key("trot_start", base + [trot[n] for n in writer.joint_order], servo_ctrl(cylinders, stance, trot)),
+        *(
+            key(name, base + [stance[n] for n in writer.joint_order], servo_ctrl(cylinders, stance))
+            for name in HOME_KEYS
+        ),
+        key("trot_start", base + [trot[n] for n in writer.joint_order], servo_ctrl(cylinders, trot)),
         "  </keyframe>",
         "</mujoco>",
     ]
@@ -253,6 +263,7 @@ def build_scene_mjcf(
         f'<mujoco model="{robot_file.removesuffix(".xml")} scene">',
         f'  <statistic center="{center}" extent="{num(extent_m)}"/>',
         "  <asset>",
+        '    <texture type="skybox" builtin="gradient" rgb1="0.3 0.5 0.7" rgb2="0 0 0" width="512" height="3072"/>',
         '    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.72 0.74 0.76" '
         'width="512" height="512"/>',
         '    <material name="ground" texture="grid" texrepeat="8 8" reflectance="0.1"/>',
@@ -310,7 +321,7 @@ def stale_mjcf_files(
     return [
         name
         for name, text in mjcf_files(params, quadruped_params).items()
-        if not (out_dir / name).is_file() or (out_dir / name).read_text() != text
+        if not (out_dir / name).is_file() or not same_meaning((out_dir / name).read_text(), text)
     ]
 
 
@@ -335,11 +346,13 @@ def write_mjcf_files(
 #: The module's public names; the settings (:mod:`leg_pin.model.mjcf_settings`), the cylinders' force
 #: range and the foot radius (:mod:`leg_pin.model.description`) are importable from here too.
 __all__ = [
+    "COLLISION_GROUP",
     "CONTACT_SOLREF",
     "FOOT_FRICTION",
     "FOOT_RADIUS_M",
     "FORCE_GROUP",
     "FRICTION_CONE",
+    "HOME_KEYS",
     "IMPRATIO",
     "INTEGRATOR",
     "LOOP_SOLIMP",
@@ -355,6 +368,7 @@ __all__ = [
     "TIMESTEP_S",
     "TOUCH_MARGIN_M",
     "TROT_START_STEP_M",
+    "VISUAL_GROUP",
     "build_leg_mjcf",
     "build_quadruped_mjcf",
     "build_scene_mjcf",

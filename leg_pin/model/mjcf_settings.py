@@ -6,19 +6,23 @@ them); its module docstring says why each is what it is.
 
 from __future__ import annotations
 
-#: Actuator groups: the force actuators and the position servos (``actuatorgroupdisable`` bits).
+#: Actuator groups: the force actuators and the position servos (``actuatorgroupdisable`` bits). The
+#: files disable the force group: a model opened in MuJoCo's viewer stands on its servos.
 FORCE_GROUP, SERVO_GROUP = 1, 2
+#: Geom groups of the ``visual`` and ``collision`` default classes (MuJoCo Menagerie's: the viewer shows
+#: groups 0-2, so collision geoms are hidden unless asked for).
+VISUAL_GROUP, COLLISION_GROUP = 2, 3
 #: Simulation timestep [s] and integrator (semi-implicit Euler). The servos below are stable at this
 #: step with a margin of 2 in kv dt (kv = 2e6 N s/m diverged on the swing cylinder at 5e-5 s);
 #: ``implicitfast`` diverged with stiff servos at 1e-4 s and 5e-5 s.
 TIMESTEP_S = 5.0e-5
 INTEGRATOR = "Euler"
+#: Constraint solver, its iteration limit and tolerance: the loop forces converge to the loops' accuracy.
+SOLVER, SOLVER_ITERATIONS, SOLVER_TOLERANCE = "Newton", 100, 1e-12
 #: Loop-connect solref (time constant [s], damping ratio): 2 timesteps, critically damped.
 LOOP_SOLREF = (2.0 * TIMESTEP_S, 1.0)
 #: Loop-connect solimp (d0, d_width, width [m], midpoint, power): d = 0.9999 everywhere.
 LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
-#: Constraint solver, its iteration limit and tolerance: the loop forces converge to the loops' accuracy.
-SOLVER, SOLVER_ITERATIONS, SOLVER_TOLERANCE = "Newton", 100, 1e-12
 #: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder. The stiffness is what limits
 #: the virtual prototype's accuracy: under a force F a cylinder lags its target by F / kp (8 kN in
 #: stance: 8 um, ~0.1 mm at the foot); the loops' softness changes the forces by far less.

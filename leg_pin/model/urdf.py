@@ -10,12 +10,27 @@ What ROS, Drake and PyBullet users expect beside the tree:
   links share pins, so their shapes overlap by construction, and never reach each other otherwise).
 * effort limits: a cylinder's ``effort`` is its largest force, the push of 16.89 kN (21 MPa on the
   32 mm bore); the pull is only 10.29 kN (annulus side, 20 mm rod), which a URDF ``<limit>`` cannot
-  say: the ``<ros2_control>`` block's effort command interface carries min -10.29 kN / max +16.89 kN.
-  Passive joints have effort 0.
-* one ``<transmission>`` per cylinder joint (``transmission_interface/SimpleTransmission``,
-  ``EffortJointInterface``, reduction 1): what Drake turns into a joint actuator, and the ROS 1 /
-  Gazebo convention; plus a ``<ros2_control>`` system (``mock_components/GenericSystem``) with an
-  effort command interface and position / velocity / effort state interfaces per cylinder.
+  say: the ``<ros2_control>`` block's effort command interface carries min -10.29 kN / max +16.89 kN
+  (ros2_control's current parser, which builds joint limits from these, keeps the smaller magnitude:
+  a symmetric 10.29 kN). Passive joints have effort 0.
+* a ``<ros2_control>`` system (``mock_components/GenericSystem``), in the form ros2_control's
+  URDF parser (``hardware_interface``'s ``component_parser.cpp``) reads: per cylinder an effort
+  command interface and position / velocity / effort state interfaces, each state with its
+  ``initial_value`` (the position: the cylinder's length at the stance pose, the foot at
+  (0, 0, -nominal_height) in the hip frame, so the mock system starts inside the stroke; velocity
+  and effort 0), and one ROS 2 ``<transmission>`` per cylinder inside the block
+  (``<plugin>transmission_interface/SimpleTransmission</plugin>``, an actuator and the joint with
+  ``<mechanical_reduction>`` 1). A stroke end is not repeated on the position state: ros2_control
+  takes a joint's position limits from its URDF ``<limit>`` and its command interfaces only.
+* one top-level ``<transmission>`` per cylinder joint in the ROS 1 format (``<type>``,
+  ``hardware_interface/EffortJointInterface``, ``<mechanicalReduction>`` 1), which ros2_control
+  ignores: it is what Drake's URDF parser turns into a joint actuator (Drake reads only these), and
+  what ROS 1 and Gazebo Classic read.
+
+A closed-loop robot's ``robot_state_publisher`` needs every joint's position, not only the
+cylinders' that ros2_control reports: :mod:`leg_pin.model.joint_states` gives them from the
+cylinder lengths (``leg-pin joint-states``).
+
 Files are written atomically (temporary file, then rename) and the ``--check`` mode of
 ``scripts/generate_urdf.py`` compares the committed files with a fresh generation.
 """
@@ -29,6 +44,7 @@ import numpy as np
 
 from .._atomic import write_atomic
 from ..errors import OutputPathError
+from ._numbers import ZERO_BELOW, num, same_meaning, vec
 from .description import (
     ACTUATED_JOINTS,
     LOOP_CLOSURES,
@@ -41,6 +57,7 @@ from .description import (
     Visual,
     build_tree,
 )
+from .kinematics import inverse_kinematics
 from .params import LegParameters, resolve_parameters
 from .quadruped_description import (
     QUADRUPED_SIDECAR_NAME,
@@ -59,18 +76,19 @@ URDF_NAME = "hybrid_leg.urdf"
 SIDECAR_NAME = "hybrid_leg.loops.yaml"
 
 
-def _num(value: float) -> str:
-    text = repr(float(value))
-    return "0" if text in ("-0", "0") else text
-
-
-def _vec(values) -> str:
-    return " ".join(_num(v) for v in values)
-
-
 def rpy_from_matrix(rotation: np.ndarray) -> tuple[float, float, float]:
-    """URDF roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation matrix [rad]."""
+    """URDF roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation matrix [rad].
+
+    Two choices keep a planar chain exactly planar once the numbers are rounded to the files' 13
+    digits: a rotation about Y alone is written as a pitch alone, of any size (a pitch beyond
+    +-pi/2 would otherwise come out as roll = yaw = pi, and a rounded pi tilts the body out of its
+    plane by 2e-13 rad); and an angle within 1e-12 of a multiple of pi/2 is that multiple exactly
+    (:func:`~leg_pin.model._numbers.num` writes those in full), so a half-turn is +pi on every
+    machine, whichever sign a residue gave atan2.
+    """
     r = np.asarray(rotation)
+    if max(abs(r[0, 1]), abs(r[1, 0]), abs(r[1, 2]), abs(r[2, 1])) < ZERO_BELOW:  # about Y alone
+        return 0.0, _snapped(math.atan2(r[0, 2], r[0, 0])), 0.0
     pitch = math.asin(max(-1.0, min(1.0, -r[2, 0])))
     if abs(r[2, 0]) < 1.0 - 1e-12:
         roll = math.atan2(r[2, 1], r[2, 2])
@@ -78,12 +96,21 @@ def rpy_from_matrix(rotation: np.ndarray) -> tuple[float, float, float]:
     else:  # gimbal lock: put everything in yaw
         roll = 0.0
         yaw = math.atan2(-r[0, 1], r[1, 1])
-    return roll, pitch, yaw
+    return _snapped(roll), _snapped(pitch), _snapped(yaw)
+
+
+def _snapped(angle: float) -> float:
+    """An angle in (-pi, pi], exactly a multiple of pi/2 if it is one to 1e-12 [rad]."""
+    quarter = round(angle / (0.5 * math.pi))
+    if abs(angle - quarter * 0.5 * math.pi) < ZERO_BELOW:
+        quarter = 2 if quarter == -2 else quarter  # a half-turn is +pi
+        return quarter * (0.5 * math.pi)
+    return angle
 
 
 def _origin(xyz, rotation=None, indent: str = "    ") -> str:
     rpy = (0.0, 0.0, 0.0) if rotation is None else rpy_from_matrix(rotation)
-    return f'{indent}<origin xyz="{_vec(xyz)}" rpy="{_vec(rpy)}"/>'
+    return f'{indent}<origin xyz="{vec(xyz)}" rpy="{vec(rpy)}"/>'
 
 
 def _visual(v: Visual, element: str = "visual") -> list[str]:
@@ -93,20 +120,20 @@ def _visual(v: Visual, element: str = "visual") -> list[str]:
         c, s = math.cos(v.angle), math.sin(v.angle)
         xyz = (v.xyz[0] + mid * c, v.xyz[1], v.xyz[2] + mid * s)
         # URDF cylinders lie along local z; pitch pi/2 - angle turns z onto the direction (c, 0, s).
-        geometry = f'<cylinder radius="{_num(radius)}" length="{_num(abs(x1 - x0))}"/>'
+        geometry = f'<cylinder radius="{num(radius)}" length="{num(abs(x1 - x0))}"/>'
         rpy = (0.0, 0.5 * math.pi - v.angle, 0.0)
     elif v.shape == "box":
         xyz, rpy = v.xyz, (0.0, 0.0, 0.0)
-        geometry = f'<box size="{_vec(v.size)}"/>'
+        geometry = f'<box size="{vec(v.size)}"/>'
     elif v.shape == "sphere":
         xyz, rpy = v.xyz, (0.0, 0.0, 0.0)
-        geometry = f'<sphere radius="{_num(v.size[0])}"/>'
+        geometry = f'<sphere radius="{num(v.size[0])}"/>'
     else:  # pragma: no cover - guarded by the description module
         raise ValueError(f"unknown visual shape {v.shape!r}")
     material = [f'      <material name="{v.material}"/>'] if element == "visual" else []
     return [
         f"    <{element}>",
-        f'      <origin xyz="{_vec(xyz)}" rpy="{_vec(rpy)}"/>',
+        f'      <origin xyz="{vec(xyz)}" rpy="{vec(rpy)}"/>',
         f"      <geometry>{geometry}</geometry>",
         *material,
         f"    </{element}>",
@@ -123,9 +150,9 @@ def _link(link: Link) -> list[str]:
     lines += [
         "    <inertial>",
         _origin(i.com, None, "      "),
-        f'      <mass value="{_num(i.mass)}"/>',
-        f'      <inertia ixx="{_num(tensor[0, 0])}" ixy="{_num(tensor[0, 1])}" ixz="{_num(tensor[0, 2])}" '
-        f'iyy="{_num(tensor[1, 1])}" iyz="{_num(tensor[1, 2])}" izz="{_num(tensor[2, 2])}"/>',
+        f'      <mass value="{num(i.mass)}"/>',
+        f'      <inertia ixx="{num(tensor[0, 0])}" ixy="{num(tensor[0, 1])}" ixz="{num(tensor[0, 2])}" '
+        f'iyy="{num(tensor[1, 1])}" iyz="{num(tensor[1, 2])}" izz="{num(tensor[2, 2])}"/>',
         "    </inertial>",
     ]
     for visual in link.visuals:
@@ -146,16 +173,18 @@ def _joint(joint: Joint, cylinders: set[str]) -> list[str]:
     if joint.kind != "fixed":
         effort = PUSH_FORCE_N if joint.name in cylinders else 0.0
         lines += [
-            f'    <axis xyz="{_vec(joint.axis)}"/>',
-            f'    <limit lower="{_num(joint.lower)}" upper="{_num(joint.upper)}" '
-            f'effort="{_num(effort)}" velocity="10"/>',
+            f'    <axis xyz="{vec(joint.axis)}"/>',
+            f'    <limit lower="{num(joint.lower)}" upper="{num(joint.upper)}" effort="{num(effort)}" velocity="10"/>',
         ]
     lines.append("  </joint>")
     return lines
 
 
 def _transmissions(cylinders: list[str]) -> list[str]:
-    lines = []
+    lines = [
+        "  <!-- ROS 1 / Drake transmissions (Drake's parser makes each a joint actuator); ros2_control ignores "
+        "these and reads the ones inside <ros2_control>. -->"
+    ]
     for name in cylinders:
         lines += [
             f'  <transmission name="{name}_transmission">',
@@ -172,32 +201,106 @@ def _transmissions(cylinders: list[str]) -> list[str]:
     return lines
 
 
-def _ros2_control(name: str, cylinders: list[str]) -> list[str]:
+def _stance_initial_lengths(params: LegParameters) -> tuple[dict[str, float], str]:
+    """Each cylinder's ros2_control initial length: its length at the stance pose, within the stroke [m].
+
+    The stance pose puts the foot at (0, 0, -nominal_height) in the hip frame. A leg whose stance
+    needs a length outside the stroke (a varied design, say) starts that cylinder at the nearer
+    stroke end instead, and the file says so (the returned note goes into its comment); the
+    packaged leg's stance lies inside the stroke.
+
+    Args:
+        params: Leg parameters.
+
+    Returns:
+        Cylinder joint name (``cylinder_upper``, ``cylinder_lower``, ``cylinder_swing``) -> length [m],
+        and a note naming every cylinder moved to a stroke end (empty if none).
+    """
+    lim = params.limits
+    pose = inverse_kinematics((0.0, 0.0, -params.nominal_height), params, check=False)
+    needed = pose.lengths[0]
+    lengths = np.clip(needed, lim.stroke_min, lim.stroke_max)
+    moved = [
+        f"{name} needs {num(want)} m, beyond the stroke {num(lim.stroke_min)}..{num(lim.stroke_max)} m, and starts "
+        f"at {num(have)} m"
+        for name, want, have in zip(ACTUATED_JOINTS, needed, lengths, strict=True)
+        if want != have
+    ]
+    note = f" (at the stance {'; '.join(moved)})" if moved else ""
+    return {name: float(length) for name, length in zip(ACTUATED_JOINTS, lengths, strict=True)}, note
+
+
+def _ros2_joint(joint: str, initial_length: float) -> list[str]:
+    return [
+        f'    <joint name="{joint}">',
+        '      <command_interface name="effort">',
+        f'        <param name="min">{num(-PULL_FORCE_N)}</param>',
+        f'        <param name="max">{num(PUSH_FORCE_N)}</param>',
+        "      </command_interface>",
+        '      <state_interface name="position">',
+        f'        <param name="initial_value">{num(initial_length)}</param>',
+        "      </state_interface>",
+        '      <state_interface name="velocity">',
+        '        <param name="initial_value">0</param>',
+        "      </state_interface>",
+        '      <state_interface name="effort">',
+        '        <param name="initial_value">0</param>',
+        "      </state_interface>",
+        "    </joint>",
+    ]
+
+
+def _ros2_transmission(joint: str) -> list[str]:
+    return [
+        f'    <transmission name="{joint}_ros2_transmission">',
+        "      <plugin>transmission_interface/SimpleTransmission</plugin>",
+        f'      <actuator name="{joint}_actuator" role="actuator1"/>',
+        f'      <joint name="{joint}" role="joint1">',
+        "        <mechanical_reduction>1</mechanical_reduction>",
+        "      </joint>",
+        "    </transmission>",
+    ]
+
+
+def _ros2_control(name: str, initial_lengths: dict[str, float], note: str) -> list[str]:
+    """The ``<ros2_control>`` block: one joint and one ROS 2 transmission per cylinder.
+
+    Args:
+        name: The system's name (the robot's).
+        initial_lengths: Cylinder joint name -> its initial length [m], in the URDF's cylinder order.
+        note: Said after "each cylinder starts at its stance length" (a cylinder moved to a stroke end).
+    """
     lines = [
-        f"  <!-- The hydraulic force range: push {_num(PUSH_FORCE_N)} N, pull {_num(PULL_FORCE_N)} N (a <limit> effort "
-        "is symmetric: it carries the push). -->",
+        f"  <!-- ros2_control: the hydraulic force range, push {num(PUSH_FORCE_N)} N, pull {num(PULL_FORCE_N)} N (a "
+        f"<limit> effort is symmetric: it carries the push); each cylinder starts at its stance length{note}; the "
+        "ROS 2 transmissions are inside this block. -->",
         f'  <ros2_control name="{name}" type="system">',
         "    <hardware>",
         "      <plugin>mock_components/GenericSystem</plugin>",
         "    </hardware>",
     ]
-    for joint in cylinders:
-        lines += [
-            f'    <joint name="{joint}">',
-            '      <command_interface name="effort">',
-            f'        <param name="min">{_num(-PULL_FORCE_N)}</param>',
-            f'        <param name="max">{_num(PUSH_FORCE_N)}</param>',
-            "      </command_interface>",
-            '      <state_interface name="position"/>',
-            '      <state_interface name="velocity"/>',
-            '      <state_interface name="effort"/>',
-            "    </joint>",
-        ]
+    for joint, length in initial_lengths.items():
+        lines += _ros2_joint(joint, length)
+    for joint in initial_lengths:
+        lines += _ros2_transmission(joint)
     lines.append("  </ros2_control>")
     return lines
 
 
-def _robot_urdf(name: str, links: list[Link], joints: list[Joint], comment: str, cylinders: list[str]) -> str:
+def _robot_urdf(
+    name: str, links: list[Link], joints: list[Joint], comment: str, initial: tuple[dict[str, float], str]
+) -> str:
+    """The URDF text of a tree.
+
+    Args:
+        name: The robot's name.
+        links: Its links.
+        joints: Its joints.
+        comment: The file's description comment.
+        initial: Cylinder joint name -> its ros2_control initial length [m], in the URDF's cylinder
+            order (the actuated joints), and the note of :func:`_stance_initial_lengths`.
+    """
+    cylinders = list(initial[0])
     lines = [
         '<?xml version="1.0"?>',
         "<!-- Generated by scripts/generate_urdf.py from leg_pin/data/*.yaml: do not edit. -->",
@@ -205,35 +308,39 @@ def _robot_urdf(name: str, links: list[Link], joints: list[Joint], comment: str,
         f'<robot name="{name}">',
     ]
     for material, rgba in MATERIALS.items():
-        lines += [f'  <material name="{material}">', f'    <color rgba="{_vec(rgba)}"/>', "  </material>"]
+        lines += [f'  <material name="{material}">', f'    <color rgba="{vec(rgba)}"/>', "  </material>"]
     for link in links:
         lines += _link(link)
     for joint in joints:
         lines += _joint(joint, set(cylinders))
     lines += _transmissions(cylinders)
-    lines += _ros2_control(name, cylinders)
+    lines += _ros2_control(name, *initial)
     lines.append("</robot>")
     return "\n".join(lines) + "\n"
 
 
 def build_urdf(params: LegParameters | None = None) -> str:
     """The single leg's URDF text (the spanning tree; loops are in the sidecar)."""
-    links, joints = build_tree(resolve_parameters(params))
+    params = resolve_parameters(params)
+    links, joints = build_tree(params)
     comment = (
         f"Spanning tree of the hybrid leg; loop closures in {SIDECAR_NAME}. Hip frame: X forward, Z up, Y left, "
         "origin at the crank pivot O."
     )
-    return _robot_urdf("hybrid_leg", links, joints, comment, list(ACTUATED_JOINTS))
+    return _robot_urdf("hybrid_leg", links, joints, comment, _stance_initial_lengths(params))
 
 
 def build_quadruped_urdf(params: QuadrupedParameters | None = None) -> str:
     """The quadruped's URDF text (trunk + four legs; loops in its sidecar; no floating joint)."""
-    links, joints = build_quadruped_tree(params or load_quadruped_parameters())
+    params = params or load_quadruped_parameters()
+    links, joints = build_quadruped_tree(params)
     comment = (
         f"Spanning tree of the quadruped; loop closures in {QUADRUPED_SIDECAR_NAME}. Trunk frame: X forward, Z up, "
         "Y left; right legs are the left leg mirrored in the XZ plane. Load with a free-flyer root joint."
     )
-    return _robot_urdf("hybrid_quadruped", links, joints, comment, quadruped_actuated_joints())
+    stance, note = _stance_initial_lengths(params.leg)  # a right leg is the left one mirrored: the same lengths
+    initial = {joint: stance[joint.split("_", 1)[1]] for joint in quadruped_actuated_joints()}
+    return _robot_urdf("hybrid_quadruped", links, joints, comment, (initial, note))
 
 
 def build_sidecar(loops=LOOP_CLOSURES, motors=ACTUATED_JOINTS, urdf_name: str = URDF_NAME) -> str:
@@ -284,7 +391,7 @@ def stale_files(
     stale = []
     for name, text in generated_files(params, quadruped).items():
         path = out_dir / name
-        if not path.is_file() or path.read_text() != text:
+        if not path.is_file() or not same_meaning(path.read_text(), text):
             stale.append(name)
     return stale
 

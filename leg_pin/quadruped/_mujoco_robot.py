@@ -32,7 +32,7 @@ class MujocoQuadruped:
         self.feet_body = np.array([m.body(f"{leg}_foot").id for leg in LEG_NAMES])
         self.kp = m.actuator_gainprm[self.servo, 0]
         self.kv = -m.actuator_biasprm[self.servo, 2]
-        self.l_stance = m.actuator_biasprm[self.servo, 0] / self.kp
+        self.l_stance = m.qpos0[self.qadr]  # qpos0 is the stance
         self.weight_n = float(m.body_mass.sum() * -m.opt.gravity[2])
 
     def contact_forces(self) -> np.ndarray:

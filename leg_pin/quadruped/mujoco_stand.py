@@ -5,7 +5,7 @@ site connects, a sphere contact at each foot point, friction 1). The twelve cyli
 ``*_servo`` actuators (kp = 1e9 N/m, kv = 1e6 N s/m); nothing from leg_pin's dynamics is fed
 forward.
 
-:func:`simulate_stand`: targets at the nominal stance (ctrl = 0), a settling time, then a hold:
+:func:`simulate_stand`: targets at the nominal stance (ctrl = the stance lengths), a settling time, then a hold:
 the trunk height change, the sum of the four vertical contact forces against m g, and each
 cylinder's servo force against leg_pin's whole-robot static forces
 (:func:`whole_robot_static_forces`, the free-flyer inverse dynamics of
@@ -170,7 +170,8 @@ def simulate_stand(
     q = MujocoQuadruped(robot)
     m, d = robot.model, robot.data
     mujoco.mj_resetData(m, d)
-    d.ctrl[:] = 0.0  # servo targets = the stance lengths; force actuators off
+    d.ctrl[:] = 0.0  # force actuators off (their group is disabled too)
+    d.ctrl[q.servo] = q.l_stance  # servo targets = the stance lengths
     began = time.perf_counter()
     per_sample = max(1, round(SAMPLE_S / m.opt.timestep))
     n_settle, n_hold = round(settle_s / SAMPLE_S), round(hold_s / SAMPLE_S) + 1

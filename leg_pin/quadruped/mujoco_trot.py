@@ -154,7 +154,7 @@ def _servo_controls(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Cylinder lengths along the trot and the servo controls that track them, both (steps, 4, 3) [m].
 
-    The control is the target offset from the stance length plus the damping term's lead
+    The control is the target length plus the damping term's lead
     (kv / kp) l_dot, so that the servo force kp (l_target - l) + kv (ldot_target - ldot) damps the
     velocity error only.
     """
@@ -163,7 +163,7 @@ def _servo_controls(
     for k, leg in enumerate(LEG_NAMES):
         lengths[:, k] = _hip_frame_ik(leg, motion.feet[leg].p, params).lengths
     ldot = np.gradient(lengths, t_steps, axis=0, edge_order=2)
-    return lengths, (lengths - q.l_stance) + (q.kv / q.kp) * ldot
+    return lengths, lengths + (q.kv / q.kp) * ldot
 
 
 def _start_pose(q: MujocoQuadruped, motion: TrotMotion, params: QuadrupedParameters) -> None:
@@ -231,7 +231,7 @@ def simulate_trot(
     mujoco.mj_resetData(m, d)
     _start_pose(q, motion, params)
     d.ctrl[:] = 0.0
-    d.ctrl[q.servo] = lengths[0] - q.l_stance
+    d.ctrl[q.servo] = lengths[0]
     began = time.perf_counter()
     mujoco.mj_step(m, d, nstep=round(settle_s / dt))
     q.check(0.0)

@@ -9,6 +9,7 @@ from helpers import assert_close
 
 from leg_pin.dynamics.hand import HandModel
 from leg_pin.errors import LegPinError, LegPinValueError
+from leg_pin.model._numbers import num
 from leg_pin.model.description import ACTUATED_JOINTS, PUSH_FORCE_N
 from leg_pin.model.mjcf import SERVO_KP_N_PER_M, SERVO_KV_N_S_PER_M, quadruped_stance_height_m, stance_joint_values
 from leg_pin.model.quadruped_description import LEG_NAMES
@@ -32,7 +33,7 @@ def test_masses_loops_and_actuators(robot, mass_kg, nq, nv, loops, cylinders):
     assert len(loaded.actuated_joints) == plant.num_actuators() == cylinders
     assert all(name.endswith(ACTUATED_JOINTS) for name in loaded.actuated_joints)
     limits = [plant.get_joint_actuator(i).effort_limit() for i in plant.GetJointActuatorIndices()]
-    assert_close(limits, [PUSH_FORCE_N] * cylinders, atol=0.0, what="effort limits [N]")
+    assert_close(limits, [float(num(PUSH_FORCE_N))] * cylinders, atol=0.0, what="effort limits [N]")  # as written
 
 
 def _hold(params, scale: float) -> tuple[float, float]:

@@ -18,6 +18,9 @@ from leg_pin.model.quadruped_description import LEG_NAMES, quadruped_loops
 
 SAMPLES = 10
 TOL = 1e-12
+#: Relative to each quantity's largest entry: the URDF and the MJCF are two independent roundings of the
+#: model to 13 significant digits, so masses and forces computed from them agree to about 1e-13 of scale.
+FILE_RTOL = 1e-12
 
 
 def _index_maps(urdf: pin.Model, mjcf: pin.Model) -> tuple[np.ndarray, np.ndarray]:
@@ -88,10 +91,10 @@ def test_pinocchio_from_mjcf_equals_pinocchio_from_urdf(models, name, loops):
         q_m, v_m = q_u[iq], v_u[iv]
         m_u, m_m = pin.crba(urdf.model, du, q_u), pin.crba(mjcf.model, dm, q_m)
         m_u, m_m = np.triu(m_u) + np.triu(m_u, 1).T, np.triu(m_m) + np.triu(m_m, 1).T
-        assert_close(m_m, m_u[np.ix_(iv, iv)], atol=TOL, what=f"{robot} mass matrix [kg, kg m, kg m^2]")
+        assert_close(m_m, m_u[np.ix_(iv, iv)], rtol=FILE_RTOL, what=f"{robot} mass matrix [kg, kg m, kg m^2]")
         b_u = pin.rnea(urdf.model, du, q_u, v_u, np.zeros(urdf.model.nv))
         b_m = pin.rnea(mjcf.model, dm, q_m, v_m, np.zeros(mjcf.model.nv))
-        assert_close(b_m, b_u[iv], atol=TOL, what=f"{robot} bias forces [N, N m]")
+        assert_close(b_m, b_u[iv], rtol=FILE_RTOL, what=f"{robot} bias forces [N, N m]")
         points_u, jac_u = _constraints(urdf.model, urdf.constraint_models, q_u)
         points_m, jac_m = _constraints(mjcf.model, mjcf.constraint_models, q_m)
         assert_close(points_m, points_u, atol=TOL, what=f"{robot} loop points [m]")

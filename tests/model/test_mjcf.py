@@ -68,7 +68,7 @@ def test_check_mode_detects_mjcf_drift(tmp_path, params, capsys):
     assert stale_mjcf_files(mjcf) == []
     assert generate_main(["--check", "--out", str(urdf)]) == 0
     leg = mjcf / MJCF_LEG_NAME
-    leg.write_text(leg.read_text().replace('mass="4.0"', 'mass="4.5"', 1))
+    leg.write_text(leg.read_text().replace('mass="4"', 'mass="4.5"', 1))
     assert generate_main(["--check", "--out", str(urdf)]) == 1
     assert MJCF_LEG_NAME in capsys.readouterr().err
     assert mjcf_files(params.replace(geometry__l7=0.12))[MJCF_LEG_NAME] != mjcf_files(params)[MJCF_LEG_NAME]
@@ -88,7 +88,8 @@ def test_both_load_with_their_masses_loops_and_actuators(name, mass_kg, loops, c
     assert all(model.eq_objtype[k] == mujoco.mjtObj.mjOBJ_SITE for k in range(model.neq))
     assert model.nu == 2 * cylinders  # a force actuator and a position servo on each cylinder
     for k in range(model.nu):
-        assert_close(model.actuator_forcerange[k], [-PULL_FORCE_N, PUSH_FORCE_N], rtol=1e-15, what="force range [N]")
+        range_n = model.actuator_forcerange[k]  # the files' 13 significant digits
+        assert_close(range_n, [-PULL_FORCE_N, PUSH_FORCE_N], rtol=1e-12, what="force range [N]")
 
 
 def test_every_generated_file_is_well_formed_xml():
@@ -107,10 +108,12 @@ def test_hydraulic_force_range_is_the_hydraulics_view():
     assert_close(PULL_FORCE_N, SUPPLY_PA * math.pi * (BORE_M**2 - ROD_M**2) / 4, rtol=1e-15, what="pull force [N]")
 
 
-def test_numbers_are_written_in_full_precision():
+def test_numbers_keep_13_significant_digits():
     text = (MJCF / MJCF_LEG_NAME).read_text()
-    digits = [len(m.group(1).replace(".", "").lstrip("0")) for m in re.finditer(r"(-?\d+\.\d+)(?:e-?\d+)?", text)]
-    assert max(digits) >= 15, "MJCF numbers must carry repr(float) precision, not MuJoCo's 6 digits"
+    numbers = [m.group(1) for m in re.finditer(r"-?(\d+\.\d+)(?:e-?\d+)?", text)]
+    digits = [len(n.replace(".", "").lstrip("0")) for n in numbers if abs(float(n) / (math.pi / 2) % 1) > 1e-9]
+    assert max(digits) == 13, "MJCF numbers carry 13 significant digits (canonical), not MuJoCo's 6"
+    assert "3.141592653589793" in text  # a multiple of pi/2 is written in full
 
 
 def test_names_are_the_urdfs(leg):
@@ -223,16 +226,18 @@ def test_scene_includes_the_robot_with_the_ground_first(robot):
 def test_keyframes_close_the_loops_and_hold_with_the_servos(robot):
     model, data = _load(robot)
     names = [model.key(k).name for k in range(model.nkey)]
-    assert names == (["stance"] if robot == MJCF_LEG_NAME else ["stance", "trot_start"])
-    assert_close(model.key("stance").qpos, model.qpos0, atol=0.0, what="stance keyframe = qpos0")
+    assert names == (["home", "stance"] if robot == MJCF_LEG_NAME else ["home", "stance", "trot_start"])
+    for name in ("home", "stance"):
+        assert_close(model.key(name).qpos, model.qpos0, atol=0.0, what=f"{name} keyframe = qpos0")
     for name in names:
         mujoco.mj_resetDataKeyframe(model, data, model.key(name).id)
         assert _loop_gaps(model, data).max() <= 1e-12, f"{name}: loops open"
-        # the keyframe's servo targets are its cylinder lengths: no servo force beyond gravity's share
+        # the keyframe's servo ctrl is its cylinder lengths (a Menagerie position actuator's target)
         servo = [k for k in range(model.nu) if model.actuator(k).name.endswith("_servo")]
         joints = model.actuator_trnid[servo, 0]
-        target = data.ctrl[servo] + model.actuator_biasprm[servo, 0] / model.actuator_gainprm[servo, 0]
-        assert_close(target, data.qpos[model.jnt_qposadr[joints]], atol=1e-15, what=f"{name} servo targets [m]")
+        assert_close(data.ctrl[servo], data.qpos[model.jnt_qposadr[joints]], atol=0.0, what=f"{name} servo targets [m]")
+        low, high = model.actuator_ctrlrange[servo].T
+        assert np.all((low <= data.ctrl[servo]) & (data.ctrl[servo] <= high)), f"{name}: ctrl outside the stroke"
 
 
 def test_trot_start_keyframe_is_the_trots_first_instant():
@@ -276,6 +281,7 @@ def test_quadruped_sensors_are_named_after_the_urdf():
 
 def test_standing_quadruped_sensors_read_the_state():
     model, data = _load(SCENE_NAMES[MJCF_QUADRUPED_NAME])
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)  # the servos' ctrl: the stance lengths
     for _ in range(200):
         mujoco.mj_step(model, data)
     mujoco.mj_forward(model, data)  # sensors of the current state (mj_step evaluates them before integrating)
@@ -335,3 +341,44 @@ def test_mjcf_joint_limits_are_the_urdfs():
             jnt = model.joint(joint.name)
             assert jnt.limited[0], joint.name
             assert_close(jnt.range, [joint.limit.lower, joint.limit.upper], atol=0.0, what=f"{joint.name} range")
+
+
+@pytest.mark.parametrize("robot", [MJCF_LEG_NAME, MJCF_QUADRUPED_NAME])
+def test_menagerie_conventions(robot, params):
+    """Classes, geom groups, one actuator set on, servo ctrl = target length within the stroke, ``home``."""
+    from leg_pin.model.mjcf import COLLISION_GROUP, VISUAL_GROUP
+
+    model, data = _load(SCENE_NAMES[robot])  # the scene, as a user opens it
+    assert (VISUAL_GROUP, COLLISION_GROUP) == (2, 3)
+    text = (MJCF / robot).read_text()
+    assert '<default class="visual">' in text and '<default class="collision">' in text
+    robot_geoms = [k for k in range(model.ngeom) if model.geom(k).name != "ground"]
+    collision = [k for k in robot_geoms if model.geom_contype[k]]
+    assert sorted(model.geom(k).name for k in collision) == sorted(
+        ["foot_contact"] if robot == MJCF_LEG_NAME else ["trunk_contact", *(f"{leg}_foot_contact" for leg in LEG)]
+    )
+    for k in robot_geoms:
+        expected = COLLISION_GROUP if k in collision else VISUAL_GROUP
+        assert model.geom_group[k] == expected, model.geom(k).name
+        assert model.geom_conaffinity[k] == 0 and (model.geom_contype[k] == 0) == (k not in collision)
+    # one actuator set acts by default: the servos; the force group is disabled
+    assert model.opt.disableactuator == 1 << FORCE_GROUP
+    servo = [k for k in range(model.nu) if model.actuator(k).name.endswith("_servo")]
+    assert set(model.actuator_group[servo]) == {SERVO_GROUP}
+    assert_close(
+        model.actuator_ctrlrange[servo],
+        [[params.limits.stroke_min, params.limits.stroke_max]] * len(servo),
+        atol=0.0,
+        what="servo ctrlrange = the stroke [m]",
+    )
+    # home holds the stance: a servo's force is kp (ctrl - l) - kv ldot, no offset
+    assert np.all(model.actuator_biasprm[servo, 0] == 0.0)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    assert _loop_gaps(model, data).max() <= 1e-12
+    for _ in range(2000):  # 0.1 s on the servos
+        mujoco.mj_step(model, data)
+    assert _loop_gaps(model, data).max() <= 1e-6
+    assert np.linalg.norm(data.qvel) < 0.05, "home is a held pose"
+
+
+LEG = ("lf", "rf", "lh", "rh")

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from helpers import REPO, assert_close
 
+from leg_pin.model._numbers import num
 from leg_pin.model.description import ACTUATED_JOINTS, PULL_FORCE_N, PUSH_FORCE_N
 
 MJCF_SCENES = {
@@ -62,9 +63,9 @@ def test_cylinders_carry_transmissions_and_the_hydraulic_limits(name, cylinders)
         if joint.get("type") == "fixed":
             continue
         effort = float(joint.find("limit").get("effort"))
-        assert effort == (PUSH_FORCE_N if joint_name in actuated else 0.0), joint_name
+        assert effort == (float(num(PUSH_FORCE_N)) if joint_name in actuated else 0.0), joint_name
     ros2 = root.find("ros2_control")
     assert [j.get("name") for j in ros2.findall("joint")] == actuated
     for joint in ros2.findall("joint"):
         params = {p.get("name"): float(p.text) for p in joint.find("command_interface").findall("param")}
-        assert params == {"min": -PULL_FORCE_N, "max": PUSH_FORCE_N}
+        assert params == {"min": float(num(-PULL_FORCE_N)), "max": float(num(PUSH_FORCE_N))}

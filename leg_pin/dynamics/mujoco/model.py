@@ -266,7 +266,6 @@ class MujocoModel:
         m = self.robot.model
         servo, _, dadr = self._indices()
         kp, kv = m.actuator_gainprm[servo, 0], m.dof_damping[dadr] - m.actuator_biasprm[servo, 2]
-        l_stance = m.actuator_biasprm[servo, 0] / kp
         counts = np.ceil(np.diff(t) / self.max_timestep_s - 1e-9).astype(int)
         steps = int(counts.sum()) * (1 + self.settle_cycles)
         if steps > MAX_STEPS:
@@ -281,7 +280,7 @@ class MujocoModel:
         tq = np.append(t[start] + offset * steps_h, t[-1])
         lengths_q = inverse_kinematics(_hermite(t, p, v, tq), self.params).lengths
         ldot_q = np.gradient(lengths_q, tq, axis=0, edge_order=2)
-        ctrl_q = (lengths_q - l_stance) + (kv / kp) * ldot_q
+        ctrl_q = lengths_q + (kv / kp) * ldot_q
         sample_step = np.append(np.cumsum(counts) - counts, counts.sum())  # grid index of each sample
         return _ServoPlan(t, counts, steps_h, lengths_q, ctrl_q, sample_step)
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers import assert_close, random_reachable_feet
+from helpers import FILE_GEOMETRY_RTOL, assert_close, random_reachable_feet
 
 from leg_pin.dynamics import hand as lagrangian
 from leg_pin.dynamics.pinocchio import LegDynamics
@@ -89,10 +89,12 @@ def test_loops_closed_at_position_velocity_and_acceleration_level(dyn, case):
         worst["jc_qdot"] = max(worst["jc_qdot"], float(np.abs(jc @ res.qdot[i]).max()))
     v_scale, a_scale = np.abs(v).max(), np.abs(a).max()
     assert worst["pos"] <= 1e-12, worst
-    assert worst["vel"] <= 1e-13 * v_scale and worst["jc_qdot"] <= 1e-13 * v_scale, worst
-    assert worst["acc"] <= 1e-12 * a_scale, worst
-    assert_close(foot_v, v, atol=1e-13 * v_scale, what="foot velocity from (q, qdot)")
-    assert_close(foot_a, a, atol=1e-12 * a_scale, what="foot acceleration from (q, qdot, qddot)")
+    # (q, qdot, qddot) come from the exact geometry, the model from the 13-digit file: they agree to its resolution
+    tol_v, tol_a = FILE_GEOMETRY_RTOL * v_scale, 10 * FILE_GEOMETRY_RTOL * a_scale
+    assert worst["vel"] <= tol_v and worst["jc_qdot"] <= tol_v, worst
+    assert worst["acc"] <= tol_a, worst
+    assert_close(foot_v, v, atol=tol_v, what="foot velocity from (q, qdot)")
+    assert_close(foot_a, a, atol=tol_a, what="foot acceleration from (q, qdot, qddot)")
     assert_close(res.lengths, inverse_kinematics(p).lengths, atol=0.0, what="lengths = actuated q")
 
 
@@ -121,11 +123,15 @@ def test_jacobians_and_time_variation_match_pinocchio(dyn):
         r_leg = data.oMi[model.getJointId("hip_roll")].rotation
         for k, cm in enumerate(cmodels):
             r1 = (data.oMi[cm.joint1_id] * cm.joint1_placement).rotation
-            assert_close(r1.T @ r_leg @ jc[i, 3 * k : 3 * k + 3], jc_pin[3 * k : 3 * k + 3], atol=1e-14, what="J_c")
-        assert_close(jfoot[i], pin.getFrameJacobian(model, data, dyn.leg.foot_frame_id, LWA)[:3], atol=1e-14)
+            # the analytic J_c (exact geometry) against Pinocchio's (the 13-digit file): entries ~1 m
+            jc_k = r1.T @ r_leg @ jc[i, 3 * k : 3 * k + 3]
+            assert_close(jc_k, jc_pin[3 * k : 3 * k + 3], atol=FILE_GEOMETRY_RTOL, what="J_c")
+        jfoot_pin = pin.getFrameJacobian(model, data, dyn.leg.foot_frame_id, LWA)[:3]
+        assert_close(jfoot[i], jfoot_pin, atol=FILE_GEOMETRY_RTOL, what="J_foot")
         # The rows along the plane normals vanish, in leg-frame axes and in Pinocchio's LOCAL frames alike.
         assert float(np.abs(jc[i, normal]).max()) <= 1e-15
-        assert float(np.abs(jc_pin[normal]).max()) <= 1e-15
+        # (Pinocchio's: up to the file model's loop gap, ~1e-13 m, which a hip roll rate turns into a normal velocity)
+        assert float(np.abs(jc_pin[normal]).max()) <= FILE_GEOMETRY_RTOL
         assert np.linalg.matrix_rank(np.vstack([jc[i, dyn.kept_rows], jfoot[i]])) == 15
         pin.computeJointJacobiansTimeVariation(model, data, q[i], qdot[i])
         assert_close(dj[:, i], data.dJ, atol=1e-14, what="dJ/dt")
