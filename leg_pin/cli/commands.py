@@ -20,6 +20,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "view-motion": ("leg_pin.cli.view_motion", "record one leg's gait into a self-contained HTML page"),
     "view-quadruped": ("leg_pin.cli.view_quadruped", "record the quadruped's trot into a self-contained HTML page"),
     "generate-urdf": ("leg_pin.cli.generate_urdf", "write (or --check) the URDFs and loop sidecars"),
+    "joint-states": (
+        "leg_pin.cli.joint_states",
+        "every joint position from the cylinder lengths (what a closed-loop robot_state_publisher needs)",
+    ),
     "simulate": (
         "leg_pin.cli.simulate",
         "the MuJoCo virtual prototype: a gait with servoed cylinders vs the hand model (the ADAMS check)",

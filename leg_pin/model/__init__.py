@@ -1,7 +1,8 @@
 """The robot models of the leg and of the quadruped.
 
 Parameters, analytic kinematics, the URDF descriptions of the leg and the quadruped, their
-closed-loop Pinocchio models, configurations and the workspace. Load a model in a tool with
+closed-loop Pinocchio models, configurations, the joint positions of given cylinder lengths (what a
+closed-loop robot's ``robot_state_publisher`` needs) and the workspace. Load a model in a tool with
 :mod:`leg_pin.loaders` (``load_pinocchio("leg")``); ``load_leg`` and ``leg_from_parameters``
 still resolve here, deprecated (a ``DeprecationWarning`` names the replacement).
 """
@@ -13,9 +14,15 @@ from typing import TYPE_CHECKING
 from .._lazy import lazy_exports
 
 if TYPE_CHECKING:
+    from ._closed_loop import ClosedLoopLeg, ClosedLoopModel, urdf_dir
     from .configuration import close_loops, configuration_from_foot, configuration_from_lengths
+    from .joint_states import (
+        joint_positions_from_cylinders,
+        quadruped_joint_positions_from_cylinders,
+        stance_cylinder_lengths,
+    )
     from .kinematics import LegPose, forward_kinematics, inverse_kinematics, reachable
-    from .loader import ClosedLoopLeg, ClosedLoopModel, diagnose, urdf_dir
+    from .loader import diagnose
     from .loader import leg_from_parameters as leg_from_parameters  # deprecated
     from .loader import load_leg as load_leg  # deprecated
     from .params import LegParameters, default_parameters, load_parameters
@@ -25,8 +32,8 @@ if TYPE_CHECKING:
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
-    "ClosedLoopLeg": "loader",
-    "ClosedLoopModel": "loader",
+    "ClosedLoopLeg": "_closed_loop",
+    "ClosedLoopModel": "_closed_loop",
     "ClosedLoopQuadruped": "quadruped",
     "LegParameters": "params",
     "LegPose": "kinematics",
@@ -38,14 +45,17 @@ _EXPORTS = {
     "diagnose": "loader",
     "forward_kinematics": "kinematics",
     "inverse_kinematics": "kinematics",
+    "joint_positions_from_cylinders": "joint_states",
     "leg_from_parameters": "loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg", params)
     "load_leg": "loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg")
     "load_parameters": "params",
     "load_quadruped": "quadruped",  # deprecated: leg_pin.loaders.load_pinocchio("quadruped")
     "load_quadruped_parameters": "quadruped_description",
     "quadruped_configuration": "quadruped",
+    "quadruped_joint_positions_from_cylinders": "joint_states",
     "reachable": "kinematics",
-    "urdf_dir": "loader",
+    "stance_cylinder_lengths": "joint_states",
+    "urdf_dir": "_closed_loop",
 }
 
 __all__ = [
@@ -62,10 +72,13 @@ __all__ = [
     "diagnose",
     "forward_kinematics",
     "inverse_kinematics",
+    "joint_positions_from_cylinders",
     "load_parameters",
     "load_quadruped_parameters",
     "quadruped_configuration",
+    "quadruped_joint_positions_from_cylinders",
     "reachable",
+    "stance_cylinder_lengths",
     "urdf_dir",
 ]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
