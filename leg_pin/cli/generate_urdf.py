@@ -5,8 +5,9 @@ leg and of the quadruped into --out (default ./urdf, which from the repository r
 committed folder) and their MJCF files into --mjcf-out (default: mjcf/ beside --out), generated
 from the parameter files (--params, --quadruped-params; default: the packaged ones). --check
 writes nothing and exits 1 if any file there differs from what the generator writes. Before
-writing, MuJoCo compiles every generated scene: a model it refuses (e.g. a mass below its
-minimum) is a one-line error, exit 2, and nothing is written.
+writing, MuJoCo, Pinocchio and yourdfpy load every generated model: a model one of them refuses
+(e.g. a mass below MuJoCo's minimum) is a one-line error naming the tool, exit 2, and nothing is
+written.
 """
 
 from __future__ import annotations
@@ -50,8 +51,7 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 written or up to date; 1 with --check if a file is out of date.
     """
-    from ..loaders import ROBOTS
-    from ..loaders.mujoco import mujoco_from_parameters
+    from ..loaders._generated import check_generated_models
     from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, SCENE_NAMES, stale_mjcf_files, write_mjcf_files
     from ..model.quadruped_description import QUADRUPED_SIDECAR_NAME, QUADRUPED_URDF_NAME
     from ..model.urdf import SIDECAR_NAME, URDF_NAME, stale_files, write_files
@@ -78,9 +78,9 @@ def run(args: argparse.Namespace) -> int:
     for folder, option in ((args.out, "--out"), (args.mjcf_out, "--mjcf-out")):
         if folder is not None and not folder.is_dir():
             raise OutputPathError(f"cannot write {option} {folder}: output folder {folder} does not exist")
-    # Nothing is written unless MuJoCo builds what would be (a mass it refuses is one line, exit 2).
-    for robot in ROBOTS:
-        mujoco_from_parameters(params, quadruped, robot, scene=True)
+    # Nothing is written unless MuJoCo, Pinocchio and yourdfpy load what would be (a mass MuJoCo
+    # refuses is one line naming MuJoCo, exit 2).
+    check_generated_models(params, quadruped)
     mjcf_out.mkdir(exist_ok=True)
     written = write_files(args.out, params, quadruped)
     for path in [*written, *write_mjcf_files(mjcf_out, params, quadruped)]:

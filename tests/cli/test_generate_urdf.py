@@ -1,5 +1,6 @@
 """The generate-urdf command: the committed files match the generator, and --check detects drift."""
 
+import pytest
 from helpers import REPO
 
 from leg_pin.cli import main as leg_pin_main
@@ -20,7 +21,7 @@ def test_check_mode_detects_drift(tmp_path, params, capsys):
     assert generate_main(["--out", str(tmp_path)]) == 0
     assert generate_main(["--check", "--out", str(tmp_path)]) == 0
     urdf = tmp_path / "hybrid_leg.urdf"
-    urdf.write_text(urdf.read_text().replace('value="4.0"', 'value="4.5"'))
+    urdf.write_text(urdf.read_text().replace('value="4"', 'value="4.5"'))
     assert generate_main(["--check", "--out", str(tmp_path)]) == 1
     assert "hybrid_leg.urdf" in capsys.readouterr().err
     # a changed parameter changes the generated URDF
@@ -41,4 +42,30 @@ def test_a_model_mujoco_refuses_is_one_line_and_nothing_is_written(tmp_path, cap
     assert generate_main(["--params", str(params), "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "MuJoCo cannot compile" in err and "mass" in err, err
+    assert list(out.iterdir()) == [] and not (tmp_path / "mjcf").exists()
+
+
+@pytest.mark.parametrize(
+    ("tool", "module", "attribute"),
+    [("Pinocchio", "leg_pin.loaders.pinocchio", "load_pinocchio"), ("yourdfpy", "yourdfpy.URDF", "load")],
+)
+def test_a_model_another_tool_refuses_is_one_line_naming_it(tool, module, attribute, tmp_path, capsys, monkeypatch):
+    """Pinocchio and yourdfpy load every generated model before anything is written."""
+    import importlib
+
+    def refuse(*args, **kwargs):
+        raise ValueError("inertia of body crank_aof is not positive definite\n(second line)")
+
+    if module == "yourdfpy.URDF":
+        import yourdfpy
+
+        monkeypatch.setattr(yourdfpy.URDF, attribute, staticmethod(refuse))
+    else:
+        monkeypatch.setattr(importlib.import_module(module), attribute, refuse)
+    out = tmp_path / "urdf"
+    out.mkdir()
+    assert generate_main(["--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    assert f"{tool} cannot load the generated leg: inertia of body crank_aof is not positive definite" in err
     assert list(out.iterdir()) == [] and not (tmp_path / "mjcf").exists()
