@@ -5,7 +5,8 @@
 * :mod:`.extras`: scene extras that render themselves (:class:`GroundPlane`, :class:`Polyline`,
   :class:`ForceArrow`, the :class:`SceneExtra` protocol);
 * :mod:`.camera`: :class:`Camera`, :func:`default_camera`;
-* :mod:`.live`: :class:`LiveServer`, the scene served live on 127.0.0.1.
+* :mod:`.live`: :class:`LiveServer`, the scene served live on 127.0.0.1;
+* :mod:`.picture`: :func:`render_model_png`, a model as MuJoCo draws it (the model files' picture).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ if TYPE_CHECKING:
     from .camera import Camera, default_camera
     from .extras import ForceArrow, GroundPlane, Polyline, SceneExtra
     from .live import LiveServer
+    from .picture import render_model_png
     from .recording import Recording, check_output_path, record_foot_motion, record_motion
 
 #: Public name -> submodule that defines it.
@@ -35,6 +37,7 @@ _EXPORTS = {
     "load_visual_model": "bodies",
     "record_foot_motion": "recording",
     "record_motion": "recording",
+    "render_model_png": "picture",
     "visual_model_of": "bodies",
 }
 
@@ -51,6 +54,7 @@ __all__ = [
     "load_visual_model",
     "record_foot_motion",
     "record_motion",
+    "render_model_png",
     "visual_model_of",
 ]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
