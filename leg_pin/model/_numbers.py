@@ -14,9 +14,10 @@ absolute below 1: 1e-13 m or rad, three orders of magnitude above the noise, fin
 loops of the parsed files close to 5e-14 m (12 digits opened them by 1.3e-12 m; the tests measure
 it). A number whose exact value sits within the noise of a rounding boundary can still round either
 way; the tests perturb every parameter by 1 and 2 ulps in 30 seeded draws and find the same bytes
-(at 4 ulps, 3 angles of the packaged leg flip their last digit). :func:`same_meaning` compares two
-texts as their numbers mean: the same words, numbers equal to one unit of the last place written,
-which is what ``generate-urdf --check`` asks, so a flipped last digit is not drift.
+(at 4 ulps two angles flip their last digit: pi/12 and pi/4 lie 11 and 15 ulps from a boundary).
+:func:`same_meaning` compares two texts as their numbers mean: the same words, numbers equal to one
+unit of the last place written, which is what ``generate-urdf --check`` asks, so a flipped last
+digit is not drift.
 """
 
 from __future__ import annotations
