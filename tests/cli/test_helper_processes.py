@@ -147,7 +147,7 @@ def test_concurrent_designs_into_one_folder_and_signals_leave_one_whole_result(t
     assert any(code == 0 for code, _ in results)
     assert all("in use by another leg-pin run" in err for code, err in results if code == 2), results
     previous = _consistent_design_folder(out)
-    assert _temporaries(tmp_path) == [] and not list(tmp_path.glob(".*.lock"))
+    assert _temporaries(tmp_path) == [] and not list(tmp_path.rglob("*.lock"))  # the lock: inside D
     # SIGTERM and Ctrl-C at random points, the virtual-prototype stage included: old or new folder, whole
     rng = random.Random(5)
     for sig in (signal.SIGTERM, signal.SIGINT):
@@ -159,4 +159,4 @@ def test_concurrent_designs_into_one_folder_and_signals_leave_one_whole_result(t
         assert proc.returncode in (0, 130, 143), err
         report = _consistent_design_folder(out)
         assert report == previous or "seed 4" in report
-        assert _temporaries(tmp_path) == [] and not list(tmp_path.glob(".*.lock"))
+        assert _temporaries(tmp_path) == [] and not list(tmp_path.rglob("*.lock"))  # the lock: inside D
