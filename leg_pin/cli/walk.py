@@ -4,9 +4,11 @@ A start-up (standing, then the speed ramped up) and ``--duration`` seconds of tr
 the targets: mean speed against the commanded 2 lambda / T, attitude, trunk height, stance-foot
 slip, cylinder forces; a ``--push`` sideways on the trunk; the peak forces and the energy index beside
 the quasi-static whole-robot inverse dynamics of the same trot. The gait is checked (its limits and
-its planned foot paths inside the legs' workspace) before anything is simulated. Exit 0 when the
-walk met its targets, 1 when it fell or missed one (the report says which, and a ``--csv`` holds
-every sample up to a fall), 2 on bad input.
+its planned foot paths inside the legs' workspace) and a ``--push`` whose recovery the walk could not
+measure is refused, before anything is simulated. Exit 0 when the walk met its targets, 1 when it
+fell (at whatever instant, start-up included) or missed one or could not measure one (the report
+says which, "not measured" where the record cannot give a figure, and a ``--csv`` holds every
+sample up to a fall), 2 on bad input.
 """
 
 from __future__ import annotations
@@ -14,10 +16,14 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from typing import TYPE_CHECKING
 
 from ..motion._bounds import Bound
 from . import _options as opt
 from ._paths import check_outputs, file_path
+
+if TYPE_CHECKING:
+    from ..analysis.walk.simulate import Push
 
 #: Defaults of the walk: straight, step 0.3 m (0.6 m/s), lift 0.15 m, period 1 s, 10 s measured.
 WALK_DEFAULTS = {"direction": "straight", "step": 0.3, "lift": 0.15, "period": 1.0, "duration": 10.0}
@@ -48,7 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
-    from ..analysis.walk.simulate import MAX_DURATION_S
+    from ..analysis.walk.simulate import MAX_DURATION_S, PUSH_RECOVERY_S
 
     d = WALK_DEFAULTS
     opt.add_trot_options(parser, d, load=False, height=False)
@@ -63,7 +69,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=parse_push,
         default=None,
         metavar="N,S,T",
-        help="a push of N newtons sideways (+Y) on the trunk for S seconds, T seconds into the walk",
+        help=f"a push of N newtons sideways (+Y) on the trunk for S seconds, T seconds into the measured walk; "
+        f"its recovery is the speed over the period ending {PUSH_RECOVERY_S:g} s after the push, so "
+        f"T + S + {PUSH_RECOVERY_S:g} <= --duration and T + S + {PUSH_RECOVERY_S:g} >= --period",
     )
     opt.add_csv_option(parser, "write every recorded sample (trunk, feet, contact forces, cylinders) here")
     opt.add_html_option(parser)
@@ -86,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
         args: Parsed arguments of :func:`add_arguments`.
 
     Returns:
-        0 when the walk met every target, 1 when it fell or missed one.
+        0 when the walk met every target, 1 when it fell, missed one or could not measure one.
     """
     from ..analysis.walk.report import report_summary, report_text, walk_report, write_csv, write_figure
     from ..analysis.walk.simulate import Push, WalkSpec, simulate_walk
@@ -97,16 +105,14 @@ def run(args: argparse.Namespace) -> int:
     check_outputs({"--csv": args.csv, "--html": args.html, "--figure": args.figure}, opt.input_files(args))
     trot = TrotSpec(args.direction, args.step, args.lift, args.period, height_m=params.leg.nominal_height)
     push = None if args.push is None else Push(*args.push)
+    if push is not None:
+        check_push(push, args.period, args.duration)
     spec = WalkSpec(trot, args.duration, push)
     check_gait(spec, params)
     result = simulate_walk(spec, params)
     report = walk_report(result, params)
     summary = report_summary(report)
-    require_finite(
-        summary,
-        "walk summary",
-        undefined=("recovered_speed_m_s", "eta", "max_roll_deg", "max_pitch_deg", "height_error_m"),
-    )
+    require_finite(summary, "walk summary")  # a figure the walk could not measure is None, never NaN
     print(json.dumps(summary, indent=2) if args.json else report_text(report))
     if args.csv is not None:
         write_csv(result, args.csv)
@@ -117,6 +123,39 @@ def run(args: argparse.Namespace) -> int:
 
         write_mujoco_trot_page(report.as_trot_result(), args.html)
     return 0 if report.metrics.met else 1
+
+
+def check_push(push: Push, period_s: float, duration_s: float) -> None:
+    """Refuse a ``--push`` whose recovery the walk cannot measure (before simulating).
+
+    The recovery is the mean speed over the period T ending PUSH_RECOVERY_S after the push ends; that
+    period must lie inside the measured walk (:meth:`~leg_pin.analysis.walk.simulate.Push.recovery_window_s`,
+    the rule :class:`~leg_pin.analysis.walk.simulate.WalkSpec` enforces too), said here with the options' names.
+
+    Args:
+        push: The push.
+        period_s: ``--period`` [s].
+        duration_s: ``--duration`` [s].
+
+    Raises:
+        LegPinValueError: The walk ends before the recovery is measured, or the period begins in the start-up.
+    """
+    from ..analysis.walk.simulate import PUSH_RECOVERY_S
+    from ..errors import LegPinValueError
+
+    first, last = push.recovery_window_s(period_s)
+    at = f"--push at {push.start_s:g} s for {push.duration_s:g} s"
+    if last > duration_s + 1e-9:
+        raise LegPinValueError(
+            f"{at} needs --duration >= {last:g} s to measure the recovery {PUSH_RECOVERY_S:g} s after it "
+            f"(--duration is {duration_s:g} s)"
+        )
+    if first < -1e-9:
+        raise LegPinValueError(
+            f"{at}: the recovery is the speed over the period ({period_s:g} s) ending {PUSH_RECOVERY_S:g} s after "
+            f"the push, which would begin in the start-up; the push must end >= {period_s - PUSH_RECOVERY_S:g} s "
+            "into the walk"
+        )
 
 
 def check_gait(spec, params) -> None:

@@ -146,3 +146,129 @@ def test_walk_benchmark_arithmetic_with_known_ticks():
     assert m["walk_control_step_cpu_us"] == pytest.approx(1e6 * 0.0029 / 5)  # CPU of that same repeat
     assert m["walk_10s_s"] == pytest.approx(12.0) and m["walk_10s_cpu_s"] == pytest.approx(11.0)
     assert m["walk_10s_control_us"] == pytest.approx(1250.0)
+
+
+# ------------------------------------------------------------------------------ a figure the record cannot give
+def _record(t: np.ndarray, spec, fell_at_s=None, height_m: float = 0.837, speed_m_s: float = 0.6):
+    """A synthetic walk record at the instants ``t``: the trunk moving at ``speed_m_s``, legs alternating stance."""
+    from leg_pin.analysis.walk.simulate import WalkResult
+
+    n = t.size
+    pos = np.zeros((n, 3))
+    pos[:, 0], pos[:, 2] = speed_m_s * t, height_m
+    stance = np.zeros((n, 4), dtype=bool)
+    stance[:, [0, 3]] = ((t % 1.0) >= 0.5)[:, None]
+    stance[:, [1, 2]] = ((t % 1.0) < 0.5)[:, None]
+    zeros = np.zeros((n, 4, 3))
+    return WalkResult(
+        spec=spec,
+        t=t,
+        trunk_position_m=pos,
+        trunk_rpy_rad=np.zeros((n, 3)),
+        trunk_velocity_m_s=np.zeros((n, 3)),
+        trunk_angular_velocity_rad_s=np.zeros((n, 3)),
+        foot_position_m=zeros,
+        foot_velocity_m_s=zeros,
+        foot_angular_velocity_rad_s=zeros,
+        contact_force_n=zeros,
+        stance=stance,
+        lengths_m=zeros + 0.28,
+        rates_m_s=zeros,
+        tau_n=zeros + 1000.0,
+        qpos=np.zeros((n, 67)),
+        saturated_fraction=None if fell_at_s is not None and fell_at_s < 2.0 else 0.0,
+        qp_solves=n,
+        qp_fallbacks=0,
+        fell_at_s=fell_at_s,
+        fall_reason="" if fell_at_s is None else "trunk height 0.4 m below 0.5 m",
+        control_s=0.001,
+        control_steps=n,
+        wall_s=1.0,
+    )
+
+
+def _report(result):
+    from leg_pin.analysis.walk.metrics import walk_metrics
+    from leg_pin.analysis.walk.report import WalkReport, energy_index
+
+    return WalkReport(result, walk_metrics(result), energy_index(result, 2400.0), 0.8, np.full((4, 3), 1e4))
+
+
+def _spec(duration_s: float = 0.1, push=None):
+    from leg_pin.analysis.walk.simulate import WalkSpec
+    from leg_pin.motion.trot import TrotSpec
+
+    return WalkSpec(TrotSpec("straight", 0.3, 0.15, 1.0, height_m=0.8), duration_s, push)
+
+
+@pytest.mark.parametrize("samples", [0, 1, 304])  # nothing at all, the first instant only, up to 1.515 s
+def test_a_fall_in_the_start_up_is_reported_not_measured_never_nan(samples):
+    from leg_pin.analysis.walk.report import report_summary, report_text
+    from leg_pin.cli._finite import require_finite
+
+    report = _report(_record(np.arange(samples) / 200.0, _spec(), fell_at_s=samples / 200.0))
+    m = report.metrics
+    assert m.duration_s == 0.0 and m.fell and not m.met
+    for figure in ("mean_speed_m_s", "max_roll_deg", "max_pitch_deg", "height_error_m", "max_slip_m"):
+        assert getattr(m, figure) is None, figure
+    assert m.peak_tau_n is None and m.saturated_fraction is None and m.speed_error is None and report.eta is None
+    assert m.checks() == {"no fall": False, **dict.fromkeys(("speed", "attitude", "height", "slip", "forces"))}
+    assert m.missed == ["no fall"] and m.not_measured == ["speed", "attitude", "height", "slip", "forces"]
+    summary = report_summary(report)
+    require_finite(summary, "walk summary")  # no value is NaN: the guard needs no exception for the walk
+    assert summary["fell_during_start_up"] is True and summary["peak_tau_n"] is None and summary["eta"] is None
+    assert json.loads(json.dumps(summary, allow_nan=False))["mean_speed_m_s"] is None
+    text = report_text(report)
+    assert "nan" not in text.lower() and "MISSED" not in text
+    assert f"FELL at t = {samples / 200:.3f} s, during the start-up" in text
+    assert "  mean speed: not measured" in text and "  cylinder forces: not measured" in text
+    assert text.endswith("targets: missed: no fall; not measured: speed, attitude, height, slip, forces")
+
+
+def test_a_walk_too_short_for_a_figure_leaves_only_that_figure_not_measured():
+    from leg_pin.analysis.walk.report import report_text
+
+    # 3 ms measured: one sample after the start-up, no speed and no stance begun in it; no fall
+    m = _report(_record(np.arange(401) / 200.0, _spec(0.003))).metrics
+    assert m.mean_speed_m_s is None and m.max_slip_m is None and m.max_roll_deg == 0.0
+    assert m.checks()["speed"] is None and m.checks()["height"] is True and not m.met
+    # 1 s measured: every figure
+    report = _report(_record(np.arange(601) / 200.0, _spec(1.0)))
+    assert report.metrics.mean_speed_m_s == pytest.approx(0.6) and report.metrics.max_slip_m == 0.0
+    assert report.metrics.met and report_text(report).endswith("targets: all met")
+
+
+def test_the_push_recovery_is_not_measured_when_the_walk_falls_before_its_period_ends():
+    from leg_pin.analysis.walk.report import report_text
+    from leg_pin.analysis.walk.simulate import Push
+
+    spec = _spec(3.0, Push(100.0, 0.1, 0.5))  # recovery: the speed over t = 3.6 .. 4.6 s
+    fell = _report(_record(np.arange(801) / 200.0, spec, fell_at_s=4.0))
+    assert fell.metrics.recovered_speed_m_s is None and fell.metrics.checks()["push recovery"] is None
+    assert "push: not measured (target <= 5 % off)" in report_text(fell)
+    walked = _report(_record(np.arange(1001) / 200.0, spec)).metrics
+    assert walked.recovered_speed_m_s == pytest.approx(0.6) and walked.checks()["push recovery"] is True
+
+
+@pytest.mark.parametrize(
+    ("push", "duration", "period", "message"),
+    [
+        ((100.0, 0.1, 0.5), 1.0, 1.0, "needs a walk of >= 2.6 s to measure the recovery 2 s after it"),
+        ((100.0, 0.1, 0.5), 10.0, 5.0, "would begin in the start-up; it must end at >= 3 s"),
+    ],
+)
+def test_a_walk_that_cannot_measure_its_push_recovery_is_refused(push, duration, period, message):
+    from leg_pin.analysis.walk.simulate import Push, WalkSpec
+    from leg_pin.errors import LegPinValueError
+    from leg_pin.motion.trot import TrotSpec
+
+    with pytest.raises(LegPinValueError, match=message):
+        WalkSpec(TrotSpec("straight", 0.3, 0.15, period, height_m=0.8), duration, Push(*push))
+    WalkSpec(TrotSpec("straight", 0.3, 0.15, 1.0, height_m=0.8), 2.6, Push(*push))  # exactly long enough
+
+
+def test_no_stance_no_slip():
+    stance = np.zeros((10, 1), dtype=bool)
+    t = np.arange(10) / 200.0
+    assert stance_slip_m(t, np.zeros((10, 1, 3)), stance, 0.0) is None
+    assert contact_slip_m(t[:0], np.zeros((0, 1, 3)), np.zeros((0, 1, 3)), stance[:0], 0.0) is None

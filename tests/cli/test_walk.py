@@ -1,6 +1,12 @@
-"""``leg-pin walk``: bad input is refused before anything is simulated, with one line and exit 2."""
+"""``leg-pin walk``: bad input is refused before anything is simulated, with one line and exit 2; a
+walk that fails, at whatever instant, is a result (exit 1, the report, the CSV up to the fall).
+"""
 
 from __future__ import annotations
+
+import csv
+import json
+import math
 
 import pytest
 
@@ -16,7 +22,14 @@ from leg_pin.cli import main as leg_pin_main
         (["--push", "1000,0.1"], "is not N,S,T"),
         (["--push", "1000,x,1"], "is not N,S,T"),
         (["--push", "1000,-0.1,1"], "must be >= 0 s"),
-        (["--push", "1000,0.1,20", "--duration", "5"], "push start = 20.0"),
+        (["--push", "1000,0.1,20", "--duration", "5"], "--push at 20 s for 0.1 s needs --duration >= 22.1 s"),
+        (
+            ["--push", "100,0.1,0.5", "--duration", "1"],
+            "--push at 0.5 s for 0.1 s needs --duration >= 2.6 s to measure the recovery 2 s after it",
+        ),
+        (["--push", "100,0,0", "--duration", "1.999"], "needs --duration >= 2 s"),
+        (["--push", "100,0.1,0.5", "--period", "5", "--duration", "10"], "the push must end >= 3 s into the walk"),
+        (["--push", "1e6,0.1,0.5", "--duration", "5"], "push force = 1000000.0"),
         (["--duration", "100"], "--duration: 100.0 breaks the limit 0 < duration_s <= 60 s"),
         (["--duration", "nan"], "--duration"),
         (["--step", "2"], "leaves the workspace"),
@@ -34,3 +47,101 @@ def test_unwritable_output_is_refused_before_simulating(tmp_path, capsys):
     folder.mkdir()
     assert leg_pin_main(["walk", "--csv", str(folder)]) == 2
     assert "--csv" in capsys.readouterr().err
+
+
+def _stop_the_controller_at(monkeypatch, t_s: float) -> None:
+    """The controller refuses every measurement from ``t_s`` on, as it does a foot outside the workspace."""
+    from leg_pin.control.controller import TrotController
+    from leg_pin.errors import WorkspaceError
+
+    step = TrotController.step
+
+    def failing(self, measurement):
+        if measurement.t_s >= t_s - 1e-12:
+            raise WorkspaceError("foot point outside the workspace (the test's)")
+        return step(self, measurement)
+
+    monkeypatch.setattr(TrotController, "step", failing)
+
+
+def _rows(path):
+    with path.open(newline="") as f:
+        rows = list(csv.reader(f))
+    assert all(math.isfinite(float(x)) for row in rows[1:] for x in row)  # no NaN is ever written
+    return rows
+
+
+@pytest.mark.parametrize("t_s", [0.0, 0.05])  # before the first sample, and 10 samples in
+def test_a_fall_in_the_start_up_is_a_result_not_bad_input(t_s, monkeypatch, tmp_path, capsys):
+    _stop_the_controller_at(monkeypatch, t_s)
+    table, figure = tmp_path / "w.csv", tmp_path / "w.png"
+    argv = ["walk", "--duration", "0.1", "--csv", str(table), "--figure", str(figure)]
+    assert leg_pin_main([*argv, "--json"]) == 1
+    out, err = capsys.readouterr()
+    assert err == ""
+    summary = json.loads(out)  # strict JSON: NaN would be refused below
+    json.dumps(summary, allow_nan=False)
+    assert summary["fell_at_s"] == pytest.approx(t_s) and summary["fell_during_start_up"] is True
+    assert "the controller stopped: foot point outside the workspace" in summary["fall_reason"]
+    assert summary["measured_s"] == 0.0 and summary["met"] is False
+    for key in ("mean_speed_m_s", "speed_error", "max_roll_deg", "height_error_m", "max_slip_m", "peak_tau_n", "eta"):
+        assert summary[key] is None, key
+    assert summary["checks"]["no fall"] is False and summary["checks"]["speed"] is None
+    assert summary["not_measured"] == ["speed", "attitude", "height", "slip", "forces"]
+    rows = _rows(table)
+    assert len(rows) == 1 + round(t_s * 200) and figure.stat().st_size > 0  # every sample up to the fall
+    assert leg_pin_main(argv) == 1
+    text = capsys.readouterr().out
+    assert f"FELL at t = {t_s:.3f} s, during the start-up" in text and "nan" not in text.lower()
+    assert "mean speed: not measured" in text and "MISSED" not in text
+
+
+def test_a_diverged_simulation_is_a_fall_and_no_nan_is_recorded(monkeypatch, tmp_path, capsys):
+    import numpy as np
+
+    from leg_pin._mujoco import import_mujoco
+    from leg_pin.analysis.walk import simulate
+
+    mujoco = import_mujoco()
+
+    class Diverging:
+        """MuJoCo, whose state turns NaN after 62 ms."""
+
+        def __getattr__(self, name):
+            return getattr(mujoco, name)
+
+        @staticmethod
+        def mj_step(m, d, nstep=1):
+            mujoco.mj_step(m, d, nstep=nstep)
+            if d.time > 0.062:
+                d.qvel[0] = np.nan
+
+    monkeypatch.setattr(simulate, "import_mujoco", Diverging)
+    table = tmp_path / "w.csv"
+    assert leg_pin_main(["walk", "--duration", "0.1", "--csv", str(table), "--json"]) == 1
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["fall_reason"] == "the simulation diverged (non-finite state)"
+    assert summary["fell_at_s"] < 0.07 and summary["fell_during_start_up"] is True
+    assert float(_rows(table)[-1][0]) <= summary["fell_at_s"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("period", ["50", "0.004"])
+def test_a_trot_that_fails_in_the_start_up_reports_it(period, tmp_path, capsys):
+    """The audit's runs: --period 50 stops the controller at 1.52 s, --period 0.004 falls at 0.25 s."""
+    table = tmp_path / "w.csv"
+    assert leg_pin_main(["walk", "--period", period, "--duration", "0.1", "--csv", str(table)]) == 1
+    text = capsys.readouterr().out
+    assert "during the start-up" in text and "not measured" in text and "nan" not in text.lower()
+    assert text.splitlines()[-1] == "  targets: missed: no fall; not measured: speed, attitude, height, slip, forces"
+    rows = _rows(table)
+    assert 1.0 < float(rows[-1][0]) < 2.0 if period == "50" else 0.2 < float(rows[-1][0]) < 0.3
+
+
+@pytest.mark.slow
+def test_a_push_is_measured_two_seconds_after_it_ends(capsys):
+    """The shortest walk --push 100,0.1,0.5 allows (2.6 s): the recovery is measured, met or missed."""
+    code = leg_pin_main(["walk", "--duration", "2.6", "--push", "100,0.1,0.5", "--json"])
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["fell_at_s"] is None and math.isfinite(summary["recovered_speed_m_s"])
+    assert summary["checks"]["push recovery"] in (True, False) and code == (0 if summary["met"] else 1)

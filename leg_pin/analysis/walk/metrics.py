@@ -11,12 +11,18 @@ Every figure is measured over the walk after the start-up (t >= START_S), on the
   sliding of the foot's contact point over the middle 80 % of the stance (:func:`contact_slip_m`;
   the foot sphere's centre also rolls, reported beside it);
 * forces: the largest |tau| and the fraction of control steps x cylinders limited to the hydraulic range;
-* a push: no fall, and the mean speed over the period that ends 2 s after the push ends within 5 %.
+* a push: no fall, and the mean speed over the period that ends 2 s after the push ends within 5 %
+  (:class:`~.simulate.WalkSpec` refuses a push whose period is not inside the measured walk).
+
+A figure the record cannot give is None, "not measured", never NaN or a stand-in number: after a
+fall in the start-up nothing is recorded after it (every figure), a walk shorter than one recorded
+interval has no speed, one in which no stance begins after the start-up no slip, a fall before the
+push's recovery period ends no recovery. Its target is then neither met nor missed (None in
+:meth:`WalkMetrics.checks`), and the walk has not met its targets (:attr:`WalkMetrics.met`).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,76 +30,107 @@ import numpy as np
 from ...model.mjcf import FOOT_RADIUS_M, quadruped_stance_height_m
 from ...model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
 from ...motion.gait import DIRECTIONS
+from .simulate import PUSH_RECOVERY_S as PUSH_RECOVERY_S  # re-exported: the targets are here
 from .simulate import START_S, WalkResult
 
 #: Targets per gait class: (speed tolerance, attitude [deg], height [m], slip [m], saturated fraction).
 TARGETS = {"nominal": (0.05, 1.0, 0.010, 0.005, 0.01), "fast": (0.10, 3.0, 0.040, 0.010, 0.01)}
 #: Steps from which a walk is judged against the "fast" row (the energy study's 0.6 m step).
 FAST_STEP_M = 0.6
-#: Push recovery: speed within this fraction, this long after the push ends [s].
+#: Push recovery: speed within this fraction, PUSH_RECOVERY_S after the push ends.
 PUSH_SPEED_TOLERANCE = 0.05
-PUSH_RECOVERY_S = 2.0
+
+
+def _within(value: float | None, limit: float) -> bool | None:
+    """Whether value <= limit; None when the value was not measured."""
+    return None if value is None else value <= limit
 
 
 @dataclass(frozen=True)
 class WalkMetrics:
-    """The measured walk against its targets.
+    """The measured walk against its targets (None: not measured, see the module docstring).
 
     Attributes:
-        duration_s: Time measured (after the start-up; up to a fall) [s].
+        duration_s: Time measured (after the start-up; up to a fall; 0 after a fall in the start-up) [s].
         mean_speed_m_s: Mean speed along the walking direction [m/s]. commanded_speed_m_s: 2 lambda / T.
         max_roll_deg, max_pitch_deg: Largest |roll|, |pitch| [deg].
         height_error_m: Largest |trunk height - nominal| [m].
         max_slip_m: Largest stance-foot slip: sliding of the contact point (middle 80 % of a stance) [m].
         max_foot_travel_m: Largest travel of a stance foot's sphere centre, rolling included [m].
         peak_tau_n: Largest |tau| per leg and cylinder, (4, 3) [N].
-        saturated_fraction: Fraction of control steps x cylinders at the hydraulic limit.
-        recovered_speed_m_s: Mean speed over the period ending PUSH_RECOVERY_S after the push (None: no push).
+        saturated_fraction: Fraction of the measured control steps x cylinders at the hydraulic limit.
+        recovered_speed_m_s: Mean speed over the period ending PUSH_RECOVERY_S after the push [m/s]
+            (None: no push, or not measured).
         fell: Whether the robot fell. targets: The row judged against (speed tol, deg, m, m, fraction).
+        pushed: Whether the walk had a push (its recovery is a target, measured or not).
     """
 
     duration_s: float
-    mean_speed_m_s: float
+    mean_speed_m_s: float | None
     commanded_speed_m_s: float
-    max_roll_deg: float
-    max_pitch_deg: float
-    height_error_m: float
-    max_slip_m: float
-    max_foot_travel_m: float
-    peak_tau_n: np.ndarray
-    saturated_fraction: float
+    max_roll_deg: float | None
+    max_pitch_deg: float | None
+    height_error_m: float | None
+    max_slip_m: float | None
+    max_foot_travel_m: float | None
+    peak_tau_n: np.ndarray | None
+    saturated_fraction: float | None
     recovered_speed_m_s: float | None
     fell: bool
     targets: tuple[float, float, float, float, float]
+    pushed: bool = False
 
     @property
-    def speed_error(self) -> float:
-        """|mean speed / commanded - 1|."""
-        return abs(self.mean_speed_m_s / self.commanded_speed_m_s - 1.0)
+    def speed_error(self) -> float | None:
+        """|mean speed / commanded - 1| (None: not measured)."""
+        return None if self.mean_speed_m_s is None else abs(self.mean_speed_m_s / self.commanded_speed_m_s - 1.0)
 
-    def checks(self) -> dict[str, bool]:
-        """Target name -> met."""
+    @property
+    def recovery_error(self) -> float | None:
+        """|recovered speed / commanded - 1| (None: no push, or not measured)."""
+        r = self.recovered_speed_m_s
+        return None if r is None else abs(r / self.commanded_speed_m_s - 1.0)
+
+    def checks(self) -> dict[str, bool | None]:
+        """Target name -> met (True), missed (False) or not measured (None)."""
         speed, tilt, height, slip, saturation = self.targets
+        tilted = (
+            None
+            if self.max_roll_deg is None or self.max_pitch_deg is None
+            else max(self.max_roll_deg, self.max_pitch_deg)
+        )
         out = {
             "no fall": not self.fell,
-            "speed": self.speed_error <= speed,
-            "attitude": max(self.max_roll_deg, self.max_pitch_deg) <= tilt,
-            "height": self.height_error_m <= height,
-            "slip": self.max_slip_m <= slip,
-            "forces": self.saturated_fraction <= saturation,
+            "speed": _within(self.speed_error, speed),
+            "attitude": _within(tilted, tilt),
+            "height": _within(self.height_error_m, height),
+            "slip": _within(self.max_slip_m, slip),
+            "forces": _within(self.saturated_fraction, saturation),
         }
-        if self.recovered_speed_m_s is not None:
-            out["push recovery"] = abs(self.recovered_speed_m_s / self.commanded_speed_m_s - 1) <= PUSH_SPEED_TOLERANCE
+        if self.pushed or self.recovered_speed_m_s is not None:
+            out["push recovery"] = _within(self.recovery_error, PUSH_SPEED_TOLERANCE)
         return out
 
     @property
+    def missed(self) -> list[str]:
+        """The targets missed."""
+        return [k for k, v in self.checks().items() if v is False]
+
+    @property
+    def not_measured(self) -> list[str]:
+        """The targets not measured."""
+        return [k for k, v in self.checks().items() if v is None]
+
+    @property
     def met(self) -> bool:
-        """Every target met."""
-        return all(self.checks().values())
+        """Every target measured and met."""
+        return all(v is True for v in self.checks().values())
 
 
-def stance_slip_m(t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_s: float) -> float:
+def stance_slip_m(t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_s: float) -> float | None:
     """Largest horizontal foot travel over the middle 80 % of any stance that begins at or after t_from_s [m].
+
+    None when no such stance was recorded (none began at or after t_from_s with three samples or more).
 
     Args:
         t: Instants, (N,) [s].
@@ -101,7 +138,7 @@ def stance_slip_m(t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_
         stance: Stance flags, (N, 4).
         t_from_s: First instant considered [s].
     """
-    worst = 0.0
+    worst = None
     for k in range(feet_m.shape[1]):
         edges = np.flatnonzero(np.diff(np.concatenate([[0], stance[:, k].astype(int), [0]])))
         for a, b in zip(edges[::2], edges[1::2], strict=True):
@@ -110,14 +147,17 @@ def stance_slip_m(t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_
             margin = max(1, round(0.1 * (b - a)))
             seg = feet_m[a + margin : b - margin, k, :2]
             if len(seg) > 1:
-                worst = max(worst, float(np.linalg.norm(seg - seg[0], axis=1).max()))
+                travel = float(np.linalg.norm(seg - seg[0], axis=1).max())
+                worst = travel if worst is None else max(worst, travel)
     return worst
 
 
 def contact_slip_m(
     t: np.ndarray, velocity_m_s: np.ndarray, omega_rad_s: np.ndarray, stance: np.ndarray, t_from_s: float
-) -> float:
+) -> float | None:
     """Largest sliding of a foot's contact point over the middle 80 % of a stance beginning at or after t_from_s [m].
+
+    None when no such stance was recorded (as :func:`stance_slip_m`).
 
     The foot is a sphere of radius r fixed to the foot body, which turns with the leg's axis (the
     foot points along OI): over a stance it rolls, so its centre travels r times the leg's swing
@@ -131,14 +171,36 @@ def contact_slip_m(
         stance: Stance flags, (N, 4).
         t_from_s: First instant considered [s].
     """
+    if t.size < 2:
+        return None
     contact = velocity_m_s + np.cross(omega_rad_s, np.array([0.0, 0.0, -FOOT_RADIUS_M]))
     steps = 0.5 * (contact[1:] + contact[:-1]) * np.diff(t)[:, None, None]
     travel = np.concatenate([np.zeros((1,) + contact.shape[1:]), np.cumsum(steps, axis=0)])
     return stance_slip_m(t, travel, stance, t_from_s)
 
 
+def recovered_speed_m_s(result: WalkResult) -> float | None:
+    """Mean speed along the walking direction over the period ending PUSH_RECOVERY_S after the push ends [m/s].
+
+    Args:
+        result: The simulated walk.
+
+    Returns:
+        The speed; None without a push, or when the record ends before that period does (a fall).
+    """
+    push, trot = result.spec.push, result.spec.trot
+    if push is None:
+        return None
+    first, last = (START_S + x for x in push.recovery_window_s(trot.period_s))
+    if result.t.size == 0 or result.t[-1] < last - 1e-6:
+        return None
+    win = (result.t >= first - 1e-9) & (result.t <= last + 1e-9)
+    tt, pp = result.t[win], result.trunk_position_m[win, DIRECTIONS[trot.direction]]
+    return float((pp[-1] - pp[0]) / (tt[-1] - tt[0])) if tt.size > 1 and tt[-1] > tt[0] else None
+
+
 def walk_metrics(result: WalkResult, params: QuadrupedParameters | None = None) -> WalkMetrics:
-    """Measure a walk against the targets of its gait class.
+    """Measure a walk against the targets of its gait class (None where the record cannot give a figure).
 
     Args:
         result: The simulated walk.
@@ -148,34 +210,26 @@ def walk_metrics(result: WalkResult, params: QuadrupedParameters | None = None) 
     spec = result.spec
     axis = DIRECTIONS[spec.trot.direction]
     w = result.t >= START_S - 1e-9
+    measured = bool(w.any())  # False: a fall in the start-up
     t, pos = result.t[w], result.trunk_position_m[w]
     duration = float(t[-1] - t[0]) if t.size > 1 else 0.0
-    speed = float((pos[-1, axis] - pos[0, axis]) / duration) if duration > 0 else 0.0
     rpy = np.degrees(np.abs(result.trunk_rpy_rad[w]))
-    recovered = None
-    if spec.push is not None:
-        end = START_S + spec.push.start_s + spec.push.duration_s + PUSH_RECOVERY_S
-        win = (result.t >= end - spec.trot.period_s - 1e-9) & (result.t <= end + 1e-9)
-        if result.fell_at_s is None and win.sum() > 1 and result.t[-1] >= end - 1e-9:
-            tt, pp = result.t[win], result.trunk_position_m[win, axis]
-            recovered = float((pp[-1] - pp[0]) / (tt[-1] - tt[0]))
-        else:
-            recovered = math.nan
     row = "fast" if spec.trot.step_m >= FAST_STEP_M - 1e-12 else "nominal"
     return WalkMetrics(
         duration_s=duration,
-        mean_speed_m_s=speed,
+        mean_speed_m_s=float((pos[-1, axis] - pos[0, axis]) / duration) if duration > 0 else None,
         commanded_speed_m_s=spec.commanded_speed_m_s,
-        max_roll_deg=float(rpy[:, 0].max()) if rpy.size else math.nan,
-        max_pitch_deg=float(rpy[:, 1].max()) if rpy.size else math.nan,
-        height_error_m=float(np.abs(pos[:, 2] - quadruped_stance_height_m(params)).max()) if pos.size else math.nan,
+        max_roll_deg=float(rpy[:, 0].max()) if measured else None,
+        max_pitch_deg=float(rpy[:, 1].max()) if measured else None,
+        height_error_m=float(np.abs(pos[:, 2] - quadruped_stance_height_m(params)).max()) if measured else None,
         max_slip_m=contact_slip_m(
             result.t, result.foot_velocity_m_s, result.foot_angular_velocity_rad_s, result.stance, START_S
         ),
         max_foot_travel_m=stance_slip_m(result.t, result.foot_position_m, result.stance, START_S),
-        peak_tau_n=np.abs(result.tau_n[w]).max(axis=0) if w.any() else np.full((4, 3), math.nan),
+        peak_tau_n=np.abs(result.tau_n[w]).max(axis=0) if measured else None,
         saturated_fraction=result.saturated_fraction,
-        recovered_speed_m_s=recovered,
+        recovered_speed_m_s=recovered_speed_m_s(result),
         fell=result.fell_at_s is not None,
         targets=TARGETS[row],
+        pushed=spec.push is not None,
     )

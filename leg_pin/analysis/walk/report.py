@@ -6,11 +6,13 @@ eta = PE / (m g L1) with L1 the distance the trunk actually travelled over the s
 both scale alike). Beside it, the quasi-static whole-robot inverse dynamics of the same trot
 (:func:`leg_pin.analysis.quadruped.trunk.trot_dynamics`, trunk carried without slipping, L1 = 2 lambda
 per period, the distance that trot travels) — the numbers ``leg-pin quadruped`` reports.
+
+A figure the record cannot give (:mod:`.metrics`: a fall in the start-up, a walk too short for it)
+is None in the summary and "not measured" in the text, never NaN; its target is neither met nor missed.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -22,13 +24,17 @@ from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES, QuadrupedParameters, load_quadruped_parameters
 from ...motion.gait import DIRECTIONS
 from ...quadruped.mujoco_trot import TrotResult
-from .metrics import WalkMetrics, walk_metrics
-from .simulate import START_S, WalkResult
+from .metrics import PUSH_SPEED_TOLERANCE, WalkMetrics, walk_metrics
+from .simulate import PUSH_RECOVERY_S, RECORD_HZ, START_S, WalkResult
 
 #: Frames per second of the viewer page.
 VIEWER_FPS = 25.0
 #: Cylinder names of the CSV columns.
 CYLINDER_NAMES = tuple(c.split("_")[-1] for c in ACTUATED_JOINTS)
+#: What the text says for a figure the record cannot give.
+NOT_MEASURED = "not measured"
+#: The text's word for a target met, missed, not measured.
+VERDICT = {True: "met", False: "MISSED", None: NOT_MEASURED}
 
 
 @dataclass(frozen=True)
@@ -38,14 +44,14 @@ class WalkReport:
     Attributes:
         result: The simulated walk.
         metrics: Its targets.
-        eta: Energy index of the walk (|tau l_dot|, L1 travelled).
+        eta: Energy index of the walk (|tau l_dot|, L1 travelled; None: not measured).
         eta_quasi_static: The quasi-static trot's (None when not computed).
         peak_quasi_static_n: Its peak |tau| per leg and cylinder, (4, 3) [N] (None when not computed).
     """
 
     result: WalkResult
     metrics: WalkMetrics
-    eta: float
+    eta: float | None
     eta_quasi_static: float | None
     peak_quasi_static_n: np.ndarray | None
 
@@ -56,7 +62,8 @@ class WalkReport:
             fps: Frames per second kept [1/s].
         """
         r = self.result
-        every = max(1, round(1.0 / (fps * float(np.median(np.diff(r.t))))))
+        dt = float(np.median(np.diff(r.t))) if r.t.size > 1 else 1.0 / RECORD_HZ
+        every = max(1, round(1.0 / (fps * dt)))
         k = slice(None, None, every)
         peaks = self.peak_quasi_static_n if self.peak_quasi_static_n is not None else np.full((4, 3), np.nan)
         return TrotResult(
@@ -74,22 +81,25 @@ class WalkReport:
         )
 
 
-def energy_index(result: WalkResult, weight_n: float) -> float:
-    """Energy index eta = PE / (m g L1) of the measured walk (NaN if it travelled nothing).
+def energy_index(result: WalkResult, weight_n: float) -> float | None:
+    """Energy index eta = PE / (m g L1) of the measured walk.
 
     Args:
         result: The simulated walk.
         weight_n: m g [N].
+
+    Returns:
+        eta; None when not measured: fewer than two samples after the start-up, or no distance travelled.
     """
     w = result.t >= START_S - 1e-9
     t = result.t[w]
     if t.size < 2:
-        return math.nan
+        return None
     power = np.abs(result.tau_n[w] * result.rates_m_s[w]).sum(axis=(1, 2))
     pe = float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(t)))
     axis = DIRECTIONS[result.spec.trot.direction]
     distance = float(abs(result.trunk_position_m[w][-1, axis] - result.trunk_position_m[w][0, axis]))
-    return pe / (weight_n * distance) if distance > 0 else math.nan
+    return pe / (weight_n * distance) if distance > 0 else None
 
 
 def walk_report(result: WalkResult, params: QuadrupedParameters | None = None, quasi_static: bool = True) -> WalkReport:
@@ -115,10 +125,11 @@ def walk_report(result: WalkResult, params: QuadrupedParameters | None = None, q
 
 
 def report_summary(report: WalkReport) -> dict[str, Any]:
-    """The report as a JSON-ready dictionary (SI units)."""
+    """The report as a JSON-ready dictionary (SI units; None: not measured, see the module docstring)."""
     r, m = report.result, report.metrics
     s = r.spec
-    out: dict[str, Any] = {
+    peaks = m.peak_tau_n
+    return {
         "trot": {
             "direction": s.trot.direction,
             "step_m": s.trot.step_m,
@@ -126,6 +137,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
             "period_s": s.trot.period_s,
         },
         "duration_s": s.duration_s,
+        "start_up_s": START_S,
         "push": None
         if s.push is None
         else {
@@ -135,6 +147,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
             "impulse_n_s": s.push.impulse_n_s,
         },
         "fell_at_s": r.fell_at_s,
+        "fell_during_start_up": None if r.fell_at_s is None else r.fell_at_s < START_S,
         "fall_reason": r.fall_reason,
         "measured_s": m.duration_s,
         "mean_speed_m_s": m.mean_speed_m_s,
@@ -145,9 +158,9 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "height_error_m": m.height_error_m,
         "max_slip_m": m.max_slip_m,
         "max_foot_travel_m": m.max_foot_travel_m,
-        "peak_tau_n": {
-            leg: dict(zip(CYLINDER_NAMES, m.peak_tau_n[k].tolist(), strict=True)) for k, leg in enumerate(LEG_NAMES)
-        },
+        "peak_tau_n": None
+        if peaks is None
+        else {leg: dict(zip(CYLINDER_NAMES, peaks[k].tolist(), strict=True)) for k, leg in enumerate(LEG_NAMES)},
         "saturated_fraction": m.saturated_fraction,
         "recovered_speed_m_s": m.recovered_speed_m_s,
         "qp_solves": r.qp_solves,
@@ -158,18 +171,102 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "control_step_us": 1e6 * r.control_s / max(r.control_steps, 1),
         "wall_s": r.wall_s,
         "checks": m.checks(),
+        "not_measured": m.not_measured,
         "met": m.met,
     }
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()}
+
+
+def _fall_line(result: WalkResult) -> list[str]:
+    """The fall, when and why (in the start-up or how far into the measured walk)."""
+    t = result.fell_at_s
+    if t is None:
+        return []
+    if t < START_S:
+        when = f"during the start-up (the measured walk begins at {START_S:g} s: nothing measured)"
+    else:
+        when = f"{t - START_S:.3f} s into the measured walk"
+    return [f"  FELL at t = {t:.3f} s, {when}: {result.fall_reason}"]
+
+
+def _target_line(label: str, figure: str | None, target: str, verdict: bool | None) -> str:
+    """``label: figure (target ...): verdict``, or ``label: not measured (target ...)`` without a figure."""
+    if figure is None:
+        return f"  {label}: {NOT_MEASURED} (target {target})"
+    return f"  {label}: {figure} (target {target}): {VERDICT[verdict]}"
+
+
+def _mm(value_m: float | None) -> str | None:
+    """A length in mm as text (None: not measured)."""
+    return None if value_m is None else f"{1e3 * value_m:.2f} mm"
+
+
+def _figures(m: WalkMetrics) -> dict[str, str | None]:
+    """Target name -> its measured figure as text (None: not measured)."""
+    out: dict[str, str | None] = dict.fromkeys(m.checks())
+    if m.mean_speed_m_s is not None and m.speed_error is not None:
+        out["speed"] = (
+            f"{m.mean_speed_m_s:.4f} m/s vs commanded {m.commanded_speed_m_s:.4f} m/s, {100 * m.speed_error:.2f} % off"
+        )
+    if m.max_roll_deg is not None and m.max_pitch_deg is not None:
+        out["attitude"] = f"|roll| <= {m.max_roll_deg:.3f} deg, |pitch| <= {m.max_pitch_deg:.3f} deg"
+    if m.height_error_m is not None:
+        out["height"] = f"within {_mm(m.height_error_m)} of nominal"
+    if m.max_slip_m is not None:
+        out["slip"] = f"<= {_mm(m.max_slip_m)}"
+    if m.saturated_fraction is not None:
+        peak = NOT_MEASURED if m.peak_tau_n is None else f"{m.peak_tau_n.max():.0f} N"
+        out["forces"] = f"at the hydraulic limit {100 * m.saturated_fraction:.3f} % of the time, peak {peak}"
+    if m.recovered_speed_m_s is not None and m.recovery_error is not None:
+        out["push recovery"] = f"{m.recovered_speed_m_s:.4f} m/s, {100 * m.recovery_error:.2f} % off"
+    return out
+
+
+def _target_lines(m: WalkMetrics) -> list[str]:
+    """One line per target of the gait class: the figure (or "not measured"), the target, the verdict."""
+    speed, tilt, height, slip, sat = m.targets
+    rows = {
+        "speed": ("mean speed", f"<= {100 * speed:g} %"),
+        "attitude": ("attitude", f"<= {tilt:g} deg"),
+        "height": ("trunk height", f"{1e3 * height:g} mm"),
+        "slip": ("stance-foot slip (contact point, middle 80 %)", f"{1e3 * slip:g} mm"),
+        "forces": ("cylinder forces", f"<= {100 * sat:g} % of the time at the limit"),
+        "push recovery": (
+            f"speed over the period ending {PUSH_RECOVERY_S:g} s after the push",
+            f"<= {100 * PUSH_SPEED_TOLERANCE:g} % off",
+        ),
+    }
+    figures, checks = _figures(m), m.checks()
+    lines = []
+    for name, (label, target) in rows.items():
+        if name in checks:
+            lines.append(_target_line(label, figures[name], target, checks[name]))
+        if name == "slip":
+            lines[-1] += f"; foot centre travel, rolling included: {_mm(m.max_foot_travel_m) or NOT_MEASURED}"
+    return lines
+
+
+def _force_lines(report: WalkReport) -> list[str]:
+    """Peak |tau| per leg and cylinder and eta, beside the quasi-static trot's."""
+    m, qs = report.metrics, report.peak_quasi_static_n
+    lines = ["  peak |tau| [N], walk vs quasi-static whole-robot inverse dynamics of the same trot:"]
+    for k, leg in enumerate(LEG_NAMES):
+        cells = ", ".join(
+            c
+            + (f" {NOT_MEASURED:>8}" if m.peak_tau_n is None else f" {m.peak_tau_n[k, j]:8.1f}")
+            + ("" if qs is None else f" vs {qs[k, j]:8.1f}")
+            for j, c in enumerate(CYLINDER_NAMES)
+        )
+        lines.append(f"    {leg}: {cells}")
+    eta = NOT_MEASURED if report.eta is None else f"{report.eta:.4f}"
+    eta_qs = "" if report.eta_quasi_static is None else f" vs quasi-static {report.eta_quasi_static:.4f}"
+    lines.append(f"  energy index eta (|tau l_dot|, L1 travelled) {eta}{eta_qs}")
+    return lines
 
 
 def report_text(report: WalkReport) -> str:
-    """The report as text: targets (met or missed), forces and energy beside the quasi-static trot."""
+    """The report as text: targets (met, missed or not measured), forces and energy beside the quasi-static trot."""
     r, m = report.result, report.metrics
     s = r.spec
-    speed, tilt, height, slip, sat = m.targets
-    checks = m.checks()
-    mark = {True: "met", False: "MISSED"}
     lines = [
         f"walk in MuJoCo: {s.trot.direction}, step {s.trot.step_m:g} m, lift {s.trot.lift_m:g} m, period "
         f"{s.trot.period_s:g} s; start-up {START_S:g} s, then {m.duration_s:.2f} s measured (wall {r.wall_s:.1f} s)",
@@ -179,38 +276,18 @@ def report_text(report: WalkReport) -> str:
             f"  push: {s.push.force_n:g} N sideways for {s.push.duration_s:g} s at {s.push.start_s:g} s "
             f"({s.push.impulse_n_s:g} N s)"
         )
-    if r.fell_at_s is not None:
-        lines.append(f"  FELL at t = {r.fell_at_s:.3f} s: {r.fall_reason}")
+    lines += _fall_line(r) + _target_lines(m)
     lines += [
-        f"  mean speed {m.mean_speed_m_s:.4f} m/s vs commanded {m.commanded_speed_m_s:.4f} m/s "
-        f"({100 * m.speed_error:.2f} %, target <= {100 * speed:g} %): {mark[checks['speed']]}",
-        f"  |roll| <= {m.max_roll_deg:.3f} deg, |pitch| <= {m.max_pitch_deg:.3f} deg (target <= {tilt:g} deg): "
-        f"{mark[checks['attitude']]}",
-        f"  trunk height within {1e3 * m.height_error_m:.2f} mm of nominal (target {1e3 * height:g} mm): "
-        f"{mark[checks['height']]}",
-        f"  stance-foot slip (contact point, middle 80 %) <= {1e3 * m.max_slip_m:.2f} mm (target {1e3 * slip:g} mm): "
-        f"{mark[checks['slip']]}; foot centre travel, rolling included: {1e3 * m.max_foot_travel_m:.2f} mm",
-        f"  cylinder forces: peak {m.peak_tau_n.max():.0f} N, at the hydraulic limit {100 * m.saturated_fraction:.3f} "
-        f"% of the time (target <= {100 * sat:g} %): {mark[checks['forces']]}",
         f"  QP: {r.qp_solves} solved by ProxQP, {r.qp_fallbacks} fallbacks (static share)",
         f"  control step {1e6 * r.control_s / max(r.control_steps, 1):.0f} us (mean of {r.control_steps})",
     ]
-    if m.recovered_speed_m_s is not None:
-        lines.append(
-            f"  speed over the period ending 2 s after the push: {m.recovered_speed_m_s:.4f} m/s: "
-            f"{mark[checks['push recovery']]}"
-        )
-    qs = report.peak_quasi_static_n
-    lines.append("  peak |tau| [N], walk vs quasi-static whole-robot inverse dynamics of the same trot:")
-    for k, leg in enumerate(LEG_NAMES):
-        cells = ", ".join(
-            f"{c} {m.peak_tau_n[k, j]:8.1f}" + ("" if qs is None else f" vs {qs[k, j]:8.1f}")
-            for j, c in enumerate(CYLINDER_NAMES)
-        )
-        lines.append(f"    {leg}: {cells}")
-    eta_qs = "" if report.eta_quasi_static is None else f" vs quasi-static {report.eta_quasi_static:.4f}"
-    lines.append(f"  energy index eta (|tau l_dot|, L1 travelled) {report.eta:.4f}{eta_qs}")
-    lines.append(f"  targets: {'all met' if m.met else 'missed: ' + ', '.join(k for k, v in checks.items() if not v)}")
+    lines += _force_lines(report)
+    verdict = "all met" if m.met else ""
+    if m.missed:
+        verdict = "missed: " + ", ".join(m.missed)
+    if m.not_measured:
+        verdict += ("; " if verdict else "") + "not measured: " + ", ".join(m.not_measured)
+    lines.append(f"  targets: {verdict}")
     return "\n".join(lines)
 
 

@@ -7,15 +7,19 @@ one control period (zero-order hold at :data:`CONTROL_HZ`). The controller reads
 binary foot contacts) and nothing else; MuJoCo's contact forces are recorded for the report only.
 
 A start-up of :data:`START_S` (standing, then the speed ramp) precedes the measured walk. The walk
-stops early when the robot falls (:data:`FALL_HEIGHT_M`, :data:`FALL_TILT_RAD`) or the simulation
-diverges (non-finite state, loops open beyond 1 mm): the result keeps every sample up to then.
+stops early when the robot falls (:data:`FALL_HEIGHT_M`, :data:`FALL_TILT_RAD`), the controller
+stops (a measured foot outside its leg's workspace) or the simulation diverges (non-finite state,
+loops open beyond 1 mm), at whatever instant, start-up included: the result keeps every sample up
+to then (a non-finite state is never recorded), possibly none after the start-up.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -39,6 +43,8 @@ TROT_START_S = 0.3
 RAMP_S = 1.5
 #: Longest measured walk [s] (the quadruped simulates at roughly 1/3 to 1/2 of real time).
 MAX_DURATION_S = 60.0
+#: A push's recovery is measured this long after the push ends [s] (the walk must last until then).
+PUSH_RECOVERY_S = 2.0
 #: A fall: trunk centre below this height [m], or roll or pitch beyond this angle [rad].
 FALL_HEIGHT_M = 0.5
 FALL_TILT_RAD = math.radians(30.0)
@@ -63,6 +69,23 @@ class Push:
         """Impulse |F| S [N s]."""
         return abs(self.force_n) * self.duration_s
 
+    @property
+    def end_s(self) -> float:
+        """Instant it ends, from the start of the measured walk [s]."""
+        return self.start_s + self.duration_s
+
+    def recovery_window_s(self, period_s: float) -> tuple[float, float]:
+        """The period over which its recovery is measured: the one ending PUSH_RECOVERY_S after it ends [s].
+
+        From the start of the measured walk; :class:`WalkSpec` refuses a push whose window is not
+        inside the measured walk (it would begin in the start-up or end after the walk).
+
+        Args:
+            period_s: The trot's period T [s].
+        """
+        end = self.end_s + PUSH_RECOVERY_S
+        return end - period_s, end
+
 
 @dataclass(frozen=True)
 class WalkSpec:
@@ -71,7 +94,8 @@ class WalkSpec:
     Attributes:
         trot: The trot (direction, step lambda, lift H, period T).
         duration_s: Measured walk after the start-up [s], in (0, MAX_DURATION_S].
-        push: Optional sideways push.
+        push: Optional sideways push; its recovery window (:meth:`Push.recovery_window_s`) must lie
+            inside the measured walk.
     """
 
     trot: TrotSpec
@@ -82,7 +106,8 @@ class WalkSpec:
         """Check the duration and the push.
 
         Raises:
-            LegPinValueError: A duration or a push outside its range.
+            LegPinValueError: A duration or a push outside its range, or a push whose recovery the walk
+                ends before.
         """
         d = self.duration_s
         if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d) and 0 < d <= MAX_DURATION_S):
@@ -96,6 +121,19 @@ class WalkSpec:
             ):
                 if not (math.isfinite(value) and lo <= value <= hi):
                     raise LegPinValueError(f"{what} = {value!r}: must be a finite number in [{lo:g}, {hi:g}]")
+            first, last = p.recovery_window_s(self.trot.period_s)
+            if last > d + 1e-9:
+                raise LegPinValueError(
+                    f"a push ending at {p.end_s:g} s needs a walk of >= {last:g} s to measure the recovery "
+                    f"{PUSH_RECOVERY_S:g} s after it (duration_s = {d:g} s)"
+                )
+            if first < -1e-9:
+                period = self.trot.period_s
+                raise LegPinValueError(
+                    f"a push ending at {p.end_s:g} s: its recovery, the speed over the period ({period:g} s) ending "
+                    f"{PUSH_RECOVERY_S:g} s after it, would begin in the start-up; it must end at >= "
+                    f"{period - PUSH_RECOVERY_S:g} s"
+                )
 
     @property
     def commanded_speed_m_s(self) -> float:
@@ -119,7 +157,8 @@ class WalkResult:
         stance: Legs under force control, (N, 4).
         lengths_m, rates_m_s, tau_n: Cylinder lengths [m], rates [m/s], forces [N], each (N, 4, 3).
         qpos: MuJoCo qpos per sample, (N, nq).
-        saturated_fraction: Fraction of control steps x cylinders at the hydraulic limit.
+        saturated_fraction: Fraction of the measured walk's control steps (t >= START_S) x cylinders at the
+            hydraulic limit (None: no control step after the start-up, a fall in it).
         qp_solves, qp_fallbacks: QPs solved and fallbacks taken.
         fell_at_s: Instant of a fall (None: no fall). fall_reason: Why ("" without fall).
         control_s: Wall time in the controller [s]. control_steps: Steps taken. wall_s: Wall time [s].
@@ -140,7 +179,7 @@ class WalkResult:
     rates_m_s: np.ndarray
     tau_n: np.ndarray
     qpos: np.ndarray
-    saturated_fraction: float
+    saturated_fraction: float | None
     qp_solves: int
     qp_fallbacks: int
     fell_at_s: float | None
@@ -150,9 +189,13 @@ class WalkResult:
     wall_s: float
 
 
-def _fall(walk: WalkModel, data, position: np.ndarray, angles: np.ndarray, robot) -> str:
-    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
-        return "the simulation diverged (non-finite state)"
+def _diverged(data) -> bool:
+    """Whether MuJoCo's state holds a non-finite number (such a state is never measured nor recorded)."""
+    return not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all())
+
+
+def _fall(position: np.ndarray, angles: np.ndarray, robot) -> str:
+    """Why the robot has fallen at this sample ("" when it stands): trunk too low or tilted, loops opened."""
     if position[2] < FALL_HEIGHT_M:
         return f"trunk height {position[2]:.3f} m below {FALL_HEIGHT_M:g} m"
     if max(abs(angles[0]), abs(angles[1])) > FALL_TILT_RAD:
@@ -165,6 +208,16 @@ def _fall(walk: WalkModel, data, position: np.ndarray, angles: np.ndarray, robot
 
 #: Recorded quantities, in the order :func:`_record` appends them.
 _KEYS = ("t", "pos", "rpy", "vel", "omega", "feet", "foot_v", "foot_w", "contact", "stance", "l", "ld", "tau", "qpos")
+#: Shape of one sample of each (``qpos``: (nq,)), for the arrays of a walk that recorded none.
+_SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
+    "t": (),
+    "pos": (3,),
+    "rpy": (3,),
+    "vel": (3,),
+    "omega": (3,),
+    "stance": (4,),
+    **{k: (4, 3) for k in ("feet", "foot_v", "foot_w", "contact", "l", "ld", "tau")},
+}
 
 
 def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarray, out) -> None:
@@ -188,9 +241,27 @@ def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarra
         rec[key].append(value)
 
 
-def _result(spec: WalkSpec, rec: dict[str, list], ctl: TrotController, run: dict, wall_s: float) -> WalkResult:
+def _arrays(rec: Mapping[str, list], nq: int) -> dict[str, np.ndarray]:
+    """The recorded samples as arrays, of the right shapes also when none was recorded.
+
+    Args:
+        rec: Samples per key of :data:`_KEYS`.
+        nq: MuJoCo's ``nq`` (the width of ``qpos``).
+    """
+    out = {}
+    for key, values in rec.items():
+        if values:
+            out[key] = np.array(values)
+        else:
+            shape = (0, *_SAMPLE_SHAPES.get(key, (nq,)))
+            out[key] = np.zeros(shape, dtype=bool if key == "stance" else float)
+    return out
+
+
+def _result(
+    spec: WalkSpec, arr: dict[str, np.ndarray], ctl: TrotController, run: dict[str, Any], wall_s: float
+) -> WalkResult:
     """The :class:`WalkResult` of the recorded samples and the run's counters."""
-    arr = {k: np.array(v) for k, v in rec.items()}
     return WalkResult(
         spec=spec,
         t=arr["t"],
@@ -207,7 +278,7 @@ def _result(spec: WalkSpec, rec: dict[str, list], ctl: TrotController, run: dict
         rates_m_s=arr["ld"],
         tau_n=arr["tau"],
         qpos=arr["qpos"],
-        saturated_fraction=run["saturated"] / (12.0 * ctl.steps) if ctl.steps else 0.0,
+        saturated_fraction=run["saturated"] / (12.0 * run["measured_steps"]) if run["measured_steps"] else None,
         qp_solves=ctl.qp.solves,
         qp_fallbacks=ctl.qp.fallbacks,
         fell_at_s=run["fell_at_s"],
@@ -241,37 +312,42 @@ def simulate_walk(
     ctl = controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S)
     substeps = max(1, round(1.0 / (CONTROL_HZ * m.opt.timestep)))
     per_record = max(1, round(CONTROL_HZ / RECORD_HZ))
-    steps = round((START_S + spec.duration_s) * CONTROL_HZ)
+    steps = math.ceil((START_S + spec.duration_s) * CONTROL_HZ - 1e-6)  # at least the duration asked for
+    measured_from = round(START_S * CONTROL_HZ)
     trunk_body = m.body("trunk").id
     push = spec.push
     rec: dict[str, list] = {k: [] for k in _KEYS}
     mujoco.mj_forward(m, d)
-    began, control_s, saturated = time.perf_counter(), 0.0, 0
-    fell_at, reason = None, ""
+    began = time.perf_counter()
+    run: dict[str, Any] = {"fell_at_s": None, "fall_reason": "", "control_s": 0.0, "saturated": 0, "measured_steps": 0}
     for i in range(steps + 1):
         t = i / CONTROL_HZ
+        if _diverged(d):
+            run.update(fell_at_s=t, fall_reason="the simulation diverged (non-finite state)")
+            break
         meas = walk.measure(d, t)
         tic = time.perf_counter()
         try:
             out = ctl.step(meas)
         except LegPinError as exc:  # e.g. a measured foot outside its leg's workspace: the walk has failed
-            fell_at, reason = t, f"the controller stopped: {exc}"
+            run.update(fell_at_s=t, fall_reason=f"the controller stopped: {exc}")
             break
-        control_s += time.perf_counter() - tic
-        saturated += int(out.saturated.sum())
+        run["control_s"] += time.perf_counter() - tic
+        if i >= measured_from:
+            run["measured_steps"] += 1
+            run["saturated"] += int(out.saturated.sum())
         d.ctrl[walk.force.ravel()] = out.tau_n.ravel()
-        angles = rpy(meas.trunk_rotation)
-        if i % per_record == 0:
+        if i % per_record == 0 or i == steps:  # the last instant too: the walk is recorded to its end
+            angles = rpy(meas.trunk_rotation)
             _record(rec, walk, d, meas, angles, out)
-        reason = _fall(walk, d, meas.trunk_position_m, angles, robot) if i % per_record == 0 else ""
-        if reason:
-            fell_at = t
-            break
+            reason = _fall(meas.trunk_position_m, angles, robot)
+            if reason:
+                run.update(fell_at_s=t, fall_reason=reason)
+                break
         if i == steps:
             break
         d.xfrc_applied[trunk_body, :] = 0.0
         if push is not None and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s:
             d.xfrc_applied[trunk_body, 1] = push.force_n
         mujoco.mj_step(m, d, nstep=substeps)
-    run = {"fell_at_s": fell_at, "fall_reason": reason, "control_s": control_s, "saturated": saturated}
-    return _result(spec, rec, ctl, run, time.perf_counter() - began)
+    return _result(spec, _arrays(rec, m.nq), ctl, run, time.perf_counter() - began)
