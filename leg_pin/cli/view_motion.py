@@ -182,7 +182,8 @@ def run(args: argparse.Namespace) -> int:
     caption += (
         f"\n{frames} frames at {args.fps:g} fps over {duration:g} s, looping; hip frame axes X red, Y green, Z blue"
     )
-    recording = record_foot_motion(leg, title=f"leg_pin: {caption.splitlines()[0]}", caption=caption, **motion)
+    title = f"leg_pin: {caption.splitlines()[0]}"
+    recording = record_foot_motion(leg, params=params, title=title, caption=caption, **motion)
     recorded = time.perf_counter()
     summary = (
         f"recorded {recording.frame_count} frames ({len(recording.moving_bodies)} moving bodies) "

@@ -110,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
     spec = WalkSpec(trot, args.duration, push)
     check_gait(spec, params)
     result = simulate_walk(spec, params)
-    report = walk_report(result, params)
+    report = walk_report(result)
     summary = report_summary(report)
     require_finite(summary, "walk summary")  # a figure the walk could not measure is None, never NaN
     print(json.dumps(summary, indent=2) if args.json else report_text(report))
@@ -121,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
     if args.html is not None:
         from ..viewer.trot import write_mujoco_trot_page
 
-        write_mujoco_trot_page(report.as_trot_result(), args.html)
+        write_mujoco_trot_page(report.as_trot_result(), args.html, opt.quadruped_robot(args, params.leg))
     return 0 if report.metrics.met else 1
 
 

@@ -155,7 +155,9 @@ class QuadrupedDynamics:
         """Check the clearance, copy the model and build the pool, the single leg and the index maps.
 
         Args:
-            robot: The quadruped (default: :func:`leg_pin.loaders.load_pinocchio`).
+            robot: The quadruped (library default, when omitted: the packaged one,
+                ``load_pinocchio("quadruped")``; a robot of your own must be passed, e.g.
+                ``load_pinocchio("quadruped", params)``).
             num_threads: Threads of ``pin.rneaInParallel``.
 
         Raises:
@@ -298,7 +300,8 @@ def peak_forces(
 
     Args:
         trot: The trot.
-        dynamics: A :class:`QuadrupedDynamics` to reuse (default: a new one on the packaged model).
+        dynamics: A :class:`QuadrupedDynamics` of the robot (library default, when omitted: a new one
+            on the packaged quadruped; a robot of your own must be passed).
         trunk: "moving" or "fixed".
         peak_samples: Uniform instants per period (even).
 

@@ -73,6 +73,10 @@ def whole_robot_static_forces(params: QuadrupedParameters | None = None) -> tupl
     :class:`~leg_pin.quadruped.dynamics.QuadrupedDynamics`: vertical force and pitch moment zero).
     The legs' own centres of mass lie off their hips, so front and hind loads differ from m g / 4.
 
+    Args:
+        params: Quadruped parameters, legs included (library default, when omitted: the packaged
+            ``quadruped.yaml`` with the packaged leg; a robot of your own must be passed).
+
     Returns:
         (tau, loads): cylinder forces, (4, 3) [N] (legs in LEG_NAMES order; upper, lower, swing), and
         the vertical foot loads, (4,) [N].
@@ -156,7 +160,8 @@ def simulate_stand(
     Args:
         settle_s: Settling time before the recorded hold [s].
         hold_s: Recorded hold [s].
-        params: Quadruped parameters (default: the packaged ones).
+        params: Quadruped parameters, legs included (library default, when omitted: the packaged
+            ``quadruped.yaml`` with the packaged leg; a robot of your own must be passed).
 
     Raises:
         SimulationError: The simulation diverged (non-finite state, loops open beyond 1 mm).
@@ -166,7 +171,7 @@ def simulate_stand(
     settle_s = check_span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
     hold_s = check_span(hold_s, 0.0, MAX_HOLD_S, "hold time hold_s", "s", lo_open=True)
     params = params or load_quadruped_parameters()
-    robot = mujoco_from_parameters(quadruped=params, robot="quadruped")
+    robot = mujoco_from_parameters(params.leg, params, robot="quadruped")
     q = MujocoQuadruped(robot)
     m, d = robot.model, robot.data
     mujoco.mj_resetData(m, d)

@@ -5,8 +5,8 @@ fed forward). :func:`simulate_trot`: targets along each leg's trot foot path in 
 (:func:`leg_pin.quadruped.trot.trot_motion`, trunk moving), contacts doing the rest; the result
 (:class:`TrotResult`) holds how far the trunk goes, how much the stance feet slip, how much the
 trunk tips, and the peak servo forces against the whole-robot inverse dynamics.
-:func:`pinocchio_configurations` turns its samples into the Pinocchio quadruped's configurations
-(for a replay).
+:func:`pinocchio_configurations` turns its samples into the configurations of the Pinocchio model of
+the simulated robot (for a replay; a robot whose feet are not where MuJoCo had them is refused).
 """
 
 from __future__ import annotations
@@ -15,11 +15,11 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from .._mujoco import import_mujoco
-from ..errors import SimulationError, TrotError
-from ..loaders import load_pinocchio
-from ..loaders.mujoco import load_mujoco, mujoco_from_parameters
+from ..errors import QuadrupedMotionError, SimulationError, TrotError
+from ..loaders.mujoco import mujoco_from_parameters
 from ..model.description import joint_values
 from ..model.kinematics import LegPose, inverse_kinematics
 from ..model.quadruped import ClosedLoopQuadruped, quadruped_from_parameters
@@ -43,6 +43,11 @@ MAX_PERIODS = 20.0
 MAX_TROT_S = 60.0
 #: Instants per period of the up-front workspace check of a trot's foot paths.
 CHECK_INSTANTS = 401
+#: Farthest a replayed foot may lie from where MuJoCo had it [m]. The feet hang on the kinematic
+#: tree, so the Pinocchio model of the simulated robot puts them there to round-off, or within one
+#: time step's travel (~1e-4 m) for a record whose feet are the kinematics before the step's qpos;
+#: a robot with other hips or legs puts them centimetres away.
+SAME_ROBOT_TOL_M = 1e-3
 
 
 @dataclass(frozen=True)
@@ -120,7 +125,8 @@ def check_trot_run(trot: TrotSpec, periods: float, params: QuadrupedParameters |
     Args:
         trot: The trot.
         periods: Periods to simulate, in (0, :data:`MAX_PERIODS`].
-        params: Quadruped parameters (default: the packaged ones).
+        params: Quadruped parameters, legs included (library default, when omitted: the packaged
+            ``quadruped.yaml`` with the packaged leg; a robot of your own must be passed).
 
     Returns:
         ``periods`` as a float.
@@ -209,7 +215,12 @@ def simulate_trot(
         trot: The trot (its load and weight are what the contacts give: they are not applied).
         periods: Periods to simulate after settling.
         settle_s: Standing time at the first sample's leg configurations before the trot starts [s].
-        params: Quadruped parameters (default: the packaged ones).
+        params: Quadruped parameters, legs included (library default, when omitted: the packaged
+            ``quadruped.yaml`` with the packaged leg; a robot of your own must be passed).
+
+    Returns:
+        The :class:`TrotResult`; its replay (:func:`pinocchio_configurations`) needs the Pinocchio
+        model of the same ``params``.
 
     Raises:
         WorkspaceError: A foot path outside its leg's workspace.
@@ -220,7 +231,7 @@ def simulate_trot(
     params = params or load_quadruped_parameters()
     periods = check_trot_run(trot, periods, params)
     settle_s = check_span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
-    q = MujocoQuadruped(mujoco_from_parameters(quadruped=params, robot="quadruped"))
+    q = MujocoQuadruped(mujoco_from_parameters(params.leg, params, robot="quadruped"))
     m, d = q.robot.model, q.robot.data
     dt = m.opt.timestep
     per_sample = max(1, round(SAMPLE_S / dt))
@@ -255,22 +266,56 @@ def simulate_trot(
     )
 
 
-def pinocchio_configurations(result: TrotResult, robot: ClosedLoopQuadruped | None = None) -> np.ndarray:
+def pinocchio_configurations(result: TrotResult, robot: ClosedLoopQuadruped) -> np.ndarray:
     """The MuJoCo trot's qpos as the Pinocchio quadruped's q (free flyer xyz + quaternion xyzw, joints by name).
 
+    There is no default robot: the result holds no parameters, and a replay on another robot
+    (e.g. the packaged one for a trot of your own) would draw what was not simulated.
+
     Args:
-        result: The MuJoCo trot.
-        robot: The Pinocchio quadruped (default: :func:`leg_pin.loaders.load_pinocchio`).
+        result: The MuJoCo trot (:func:`simulate_trot`, or a walk's
+            :meth:`~leg_pin.analysis.walk.report.WalkReport.as_trot_result`).
+        robot: The Pinocchio model of the simulated robot (``load_pinocchio("quadruped", params)`` of
+            the parameters simulated); its MuJoCo model (built from ``robot.params``) gives each
+            joint's qpos address.
 
     Returns:
         q, (N, 67).
+
+    Raises:
+        QuadrupedMotionError: qpos of another size than the robot's MuJoCo model, or ``robot`` is not
+            the simulated robot (a foot farther than :data:`SAME_ROBOT_TOL_M` from where MuJoCo had it).
     """
-    robot = robot or load_pinocchio("quadruped")
-    mj = load_mujoco("quadruped").model
+    mj = mujoco_from_parameters(robot.params.leg, robot.params, robot="quadruped", scene=False).model
+    if result.qpos.ndim != 2 or result.qpos.shape[1] != mj.nq:
+        raise QuadrupedMotionError(f"trot qpos of shape {result.qpos.shape}: the robot's MuJoCo model has nq {mj.nq}")
     model = robot.model
     q = np.zeros((result.qpos.shape[0], model.nq))
     q[:, :3] = result.qpos[:, :3]
     q[:, 3:6], q[:, 6] = result.qpos[:, 4:7], result.qpos[:, 3]  # (w, x, y, z) -> (x, y, z, w)
     for j in range(2, model.njoints):
         q[:, model.joints[j].idx_q] = result.qpos[:, mj.joint(model.names[j]).qposadr[0]]
+    _check_same_robot(result, robot, q)
     return q
+
+
+def _check_same_robot(result: TrotResult, robot: ClosedLoopQuadruped, q: np.ndarray) -> None:
+    """Raise unless ``robot`` at ``q`` puts every foot where MuJoCo had it (first, middle and last sample).
+
+    Args:
+        result: The MuJoCo trot (its feet, (N, 4, 3) [m]).
+        robot: The Pinocchio quadruped of the replay.
+        q: Its configurations, (N, nq).
+    """
+    data = robot.model.createData()
+    n = q.shape[0]
+    for i in sorted({0, n // 2, n - 1}):
+        pin.framesForwardKinematics(robot.model, data, q[i])
+        for k, leg in enumerate(LEG_NAMES):
+            gap = float(np.linalg.norm(data.oMf[robot.foot_frame_ids[leg]].translation - result.foot_position_m[i, k]))
+            if not gap <= SAME_ROBOT_TOL_M:
+                raise QuadrupedMotionError(
+                    f"the robot given is not the simulated one: at t = {result.t[i]:g} s its {leg} foot is "
+                    f"{gap:.4g} m from where MuJoCo had it (limit {SAME_ROBOT_TOL_M:g} m); pass the Pinocchio "
+                    "model of the simulated parameters"
+                )

@@ -176,7 +176,8 @@ def trot_motion(
         trot: The trot (period, step, lift, load, height).
         t: Instants, scalar or (N,) [s] (any real values; the motion is periodic apart from the
             trunk's advance).
-        params: Quadruped parameters (default: the packaged ones).
+        params: Quadruped parameters, legs included (library default, when omitted: the packaged
+            ``quadruped.yaml`` with the packaged leg; a robot of your own must be passed).
         trunk: "moving" (carried so that stance feet do not slip) or "fixed" (at rest).
         left_limit: Bool or (N,) bools: take the state just before the instant instead of just after
             (matters only at switch instants t = k T/2).

@@ -62,7 +62,8 @@ def render_model_png(
     """Render a robot's MJCF scene at a keyframe into a PNG file (written atomically).
 
     Args:
-        robot: ``"leg"`` or ``"quadruped"``.
+        robot: ``"leg"`` or ``"quadruped"``: the packaged model of that name, its committed scene
+            file (the picture of the model files; a robot of your own parameters is not drawn here).
         path: The PNG file to write.
         width_px: Picture width [px], 16..1280.
         height_px: Picture height [px], 16..960.

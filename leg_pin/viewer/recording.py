@@ -22,8 +22,9 @@ Scene layout (meshcat paths, world frame = the model's root frame, Z up):
 
 Typical use for the leg::
 
-    leg = load_pinocchio("leg")
-    rec = record_foot_motion(leg, t_s, foot_m, ground_force_n=f_n, foot_path_m=path_m, ground_z_m=-0.8)
+    params = load_parameters("my_leg.yaml")  # or default_parameters(), the packaged leg
+    leg = load_pinocchio("leg", params)  # the leg of those parameters
+    rec = record_foot_motion(leg, t_s, foot_m, params=params, ground_force_n=f_n, ground_z_m=-params.nominal_height)
     rec.write_html("gait.html")
 """
 
@@ -217,11 +218,11 @@ def record_foot_motion(
     times_s: npt.ArrayLike,
     foot_m: npt.ArrayLike,
     *,
+    params: LegParameters,
     ground_force_n: np.ndarray | None = None,
     foot_path_m: np.ndarray | None = None,
     ground_z_m: float | None = None,
     visual_model: pin.GeometryModel | None = None,
-    params: LegParameters | None = None,
     title: str = "leg_pin: hybrid leg motion",
     caption: str = "",
     camera: Camera | None = None,
@@ -232,19 +233,21 @@ def record_foot_motion(
         leg: The loaded :class:`~leg_pin.model.loader.ClosedLoopLeg`.
         times_s: Frame instants, (N,) [s], strictly increasing.
         foot_m: Foot point I in the hip frame at each frame, (N, 3) [m].
+        params: The leg parameters ``leg`` was built from (its inverse kinematics gives the joint
+            coordinates). No default: the model does not carry them, and another leg's (e.g. the
+            packaged one for a leg of your own) would draw joints that do not fit the links.
         ground_force_n: Force of the ground on the foot at each frame, (N, 3) [N] (drawn as an
             arrow from the foot where non-zero); None: no arrow.
         foot_path_m: Points of the foot path to draw as a line, (M, 3) [m]; None: the frames' feet.
         ground_z_m: Height of the ground plane [m] (the stance height, e.g. ``-height``); None: none.
-        visual_model: Visual geometry (default: built from ``leg.urdf_path``).
-        params: Leg parameters the model was generated from (default: the packaged ones).
+        visual_model: Visual geometry (default: the leg's own, :func:`~leg_pin.viewer.bodies.visual_model_of`).
         title: Page title.
         caption: Text over the view.
         camera: Camera (default: :func:`default_camera`).
 
     Raises:
         WorkspaceError: A foot point outside the workspace (naming the instant and the limit).
-        ViewerError: Bad shapes or values.
+        ViewerError: Bad shapes or values, or ``params`` are not the leg's (its loops do not close).
     """
     from ..model.configuration import configuration_from_foot
     from ..model.kinematics import reachable
@@ -264,6 +267,7 @@ def record_foot_motion(
             f"foot point {np.round(foot[i], 6).tolist()} m: {reason}"
         )
     qs = configuration_from_foot(leg, foot, params)
+    _check_params_of(leg, qs[0])
     visual_model = visual_model or visual_model_of(leg)
     extras: list[SceneExtra] = []
     if ground_z_m is not None:
@@ -283,3 +287,25 @@ def record_foot_motion(
     return record_motion(
         leg.model, visual_model, qs, times, extras=extras, camera=camera, root="leg", title=title, caption=caption
     )
+
+
+#: Largest loop gap [m] of a recorded leg configuration: the exact configurations of the leg's own
+#: parameters close every loop to round-off (~1e-12 m with the packaged files), another leg's do not.
+PARAMS_LOOP_TOL_M = 1e-6
+
+
+def _check_params_of(leg: ClosedLoopLeg, q: np.ndarray) -> None:
+    """Raise :class:`ViewerError` unless the configuration ``q`` (nq,) of the given parameters closes the leg's loops.
+
+    Args:
+        leg: The leg model.
+        q: A configuration computed from the parameters passed with it, (nq,).
+    """
+    from ..model.loader import loop_residuals
+
+    gap = float(np.linalg.norm(loop_residuals(leg, leg.model.createData(), q), axis=1).max())
+    if not gap <= PARAMS_LOOP_TOL_M:
+        raise ViewerError(
+            f"the leg parameters given are not those the leg model was built from: its loops open by {gap:.3g} m "
+            f"at the first frame (limit {PARAMS_LOOP_TOL_M:g} m); pass the parameters of the leg drawn"
+        )

@@ -12,7 +12,6 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ViewerError
-from ..loaders import load_pinocchio
 from ..model.quadruped import ClosedLoopQuadruped
 from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
@@ -111,19 +110,24 @@ def record_trot(
     )
 
 
-def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuadruped | None = None) -> Path:
+def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuadruped) -> Path:
     """Write a trot simulated in MuJoCo as a self-contained HTML page of the project's viewer.
 
     Args:
-        result: The MuJoCo trot (:func:`leg_pin.quadruped.mujoco_trot.simulate_trot`).
+        result: The MuJoCo trot (:func:`leg_pin.quadruped.mujoco_trot.simulate_trot`, or a walk's
+            :meth:`~leg_pin.analysis.walk.report.WalkReport.as_trot_result`).
         path: Destination HTML file.
-        robot: The Pinocchio quadruped of the simulated parameters (drawn with its own trunk and
-            legs); default: the packaged one.
+        robot: The Pinocchio model of the simulated robot, ``load_pinocchio("quadruped", params)``
+            of the parameters simulated (drawn with its own trunk and legs). No default: the result
+            holds no parameters, and the packaged robot would draw what was not simulated.
 
     Returns:
         The path written.
+
+    Raises:
+        QuadrupedMotionError: ``robot`` is not the simulated robot (its feet are not where MuJoCo
+            had them, :func:`~leg_pin.quadruped.mujoco_trot.pinocchio_configurations`).
     """
-    robot = robot or load_pinocchio("quadruped")
     qs = pinocchio_configurations(result, robot)
     centre = qs[:, :2].mean(axis=0)
     span = np.ptp(qs[:, :2], axis=0) + 2.5

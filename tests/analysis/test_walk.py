@@ -14,6 +14,7 @@ from leg_pin.analysis.walk.metrics import contact_slip_m, stance_slip_m
 from leg_pin.cli import main as leg_pin_main
 from leg_pin.loaders.mujoco import load_mujoco
 from leg_pin.model.mjcf import FOOT_RADIUS_M
+from leg_pin.model.quadruped_description import load_quadruped_parameters
 
 
 class Recorder:
@@ -184,6 +185,7 @@ def _record(t: np.ndarray, spec, fell_at_s=None, height_m: float = 0.837, speed_
         control_s=0.001,
         control_steps=n,
         wall_s=1.0,
+        params=load_quadruped_parameters(),
     )
 
 

@@ -1,8 +1,12 @@
 """The quadruped in MuJoCo: standing on its four feet (a shortened hold) and leg_pin's static forces."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from helpers import assert_close
+
+from leg_pin.errors import QuadrupedMotionError
 
 pytest.importorskip("mujoco")
 
@@ -47,5 +51,10 @@ def test_short_trot_and_its_viewer_page(tmp_path):
             foot = data.oMf[robot.foot_frame_ids[leg]].translation
             mj_foot = result.foot_position_m[i, k]
             assert_close(foot, mj_foot, atol=1e-9, what=f"{leg} foot at sample {i} [m]")
-    page = write_trot_page(result, tmp_path / "trot.html")
+    page = write_trot_page(result, tmp_path / "trot.html", robot)
     assert page.stat().st_size > 10_000 and "MuJoCo" in page.read_text()[:20_000]
+    # another robot (2 m trunk, hips 0.9 m apart from the middle) is refused, not drawn
+    other = load_pinocchio("quadruped", replace(robot.params, trunk_size=(2.0, 0.5, 0.25), hip_x=0.9))
+    with pytest.raises(QuadrupedMotionError, match="not the simulated one"):
+        write_trot_page(result, tmp_path / "other.html", other)
+    assert not (tmp_path / "other.html").exists()

@@ -62,12 +62,13 @@ def validation_gait():
 
 
 @pytest.fixture(scope="module")
-def recording(leg, visual_model, validation_gait):
+def recording(leg, params, visual_model, validation_gait):
     spec, frames = validation_gait
     return record_foot_motion(
         leg,
         frames.t,
         frames.p,
+        params=params,
         ground_force_n=frames.f_ground,
         foot_path_m=gait_trajectory(spec, 401).p,
         ground_z_m=-spec.height_m,
@@ -424,6 +425,16 @@ def test_record_motion_rejects_bad_configurations(leg, visual_model, validation_
         record_motion(leg.model, visual_model, qs, times, extras=[ForceArrow("f", np.ones((4, 3)), frame="foot")])
     with pytest.raises(ViewerError, match="unknown scene extra 'ground'"):
         record_motion(leg.model, visual_model, qs, times, extras=["ground"])
+
+
+@pytest.mark.parametrize("edit", [{"geometry__l": 0.27}, {"geometry__l7": 0.13}], ids=["pantograph-side", "crank"])
+def test_the_leg_is_drawn_with_its_own_parameters_only(leg, params, visual_model, validation_gait, edit):
+    """Another leg's parameters (a pantograph side or lateral crank of a user's leg) would pose the
+    packaged links with joints that do not fit: refused, its loops named."""
+    _, frames = validation_gait
+    other = params.replace(**edit)
+    with pytest.raises(ViewerError, match="not those the leg model was built from: its loops open by"):
+        record_foot_motion(leg, frames.t[:5], frames.p[:5], params=other, visual_model=visual_model)
 
 
 def test_a_new_kind_of_extra_renders_itself_into_the_recording(leg, visual_model, validation_gait):

@@ -14,9 +14,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 from ...errors import LegPinError
+from ...model.params import LegParameters
 from ...model.quadruped import ClosedLoopQuadruped
 from ...model.quadruped_description import QuadrupedParameters
 from ...motion.quadrature import DEFAULT_NODES
@@ -149,14 +151,27 @@ def _run_sweep(
     return rows, summaries
 
 
-def _hyq_markdown(say: Callable[[str], object]) -> str:
-    """The HyQ serial-leg baseline section (unavailable, with the reason, if it cannot be run)."""
+def _hyq_markdown(say: Callable[[str], object], leg: LegParameters) -> str:
+    """The HyQ baseline section against this report's hybrid leg (unavailable, with the reason, if it cannot run).
+
+    Args:
+        say: Progress callback (one line).
+        leg: The report's hybrid leg: its own actuators and nominal height, not the packaged leg's.
+    """
     head = "## Serial-leg baseline: HyQ (fixed hip) against the hybrid leg (fixed hip)\n\n"
     try:
-        from ...baselines.hyq import compare_with_hybrid, comparison_markdown
+        from ...baselines.hyq import compare_with_hybrid, comparison_markdown, energy_sweep_specs
+        from ...dynamics import get_model
 
+        hand = get_model("hand", leg)
+
+        def actuators(traj):  # the report's leg, on the sweeps at its own nominal height
+            result = hand.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
+            return result.tau, result.ldot
+
+        specs = [replace(s, height_m=leg.nominal_height) for sweep in energy_sweep_specs().values() for s in sweep]
         hyq_start = time.perf_counter()
-        text = comparison_markdown(compare_with_hybrid())
+        text = comparison_markdown(compare_with_hybrid(specs, hybrid=actuators))
         say(f"HyQ baseline in {time.perf_counter() - hyq_start:.1f} s")
     except (LegPinError, ImportError) as exc:
         text = f"HyQ baseline not available: {' '.join(str(exc).split())}\n"
@@ -215,7 +230,7 @@ def build_report(
         parts.append(_sweep_markdown(sweep_rows))
     parts.append(_WRENCH_MARKDOWN)
     if hyq:
-        parts.append(_hyq_markdown(say))
+        parts.append(_hyq_markdown(say, dynamics.params.leg))
     parts.append(
         f"Numerics: energies on {energy_samples} Gauss nodes per period "
         "(leg_pin.motion.quadrature); peaks on "

@@ -28,7 +28,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...model.mjcf import FOOT_RADIUS_M, quadruped_stance_height_m
-from ...model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
 from ...motion.gait import DIRECTIONS
 from .simulate import PUSH_RECOVERY_S as PUSH_RECOVERY_S  # re-exported: the targets are here
 from .simulate import START_S, WalkResult
@@ -199,14 +198,13 @@ def recovered_speed_m_s(result: WalkResult) -> float | None:
     return float((pp[-1] - pp[0]) / (tt[-1] - tt[0])) if tt.size > 1 and tt[-1] > tt[0] else None
 
 
-def walk_metrics(result: WalkResult, params: QuadrupedParameters | None = None) -> WalkMetrics:
+def walk_metrics(result: WalkResult) -> WalkMetrics:
     """Measure a walk against the targets of its gait class (None where the record cannot give a figure).
 
     Args:
         result: The simulated walk.
-        params: Quadruped parameters (its nominal height; default: the packaged ones).
     """
-    params = params or load_quadruped_parameters()
+    params = result.params  # the robot that walked (its nominal height)
     spec = result.spec
     axis = DIRECTIONS[spec.trot.direction]
     w = result.t >= START_S - 1e-9

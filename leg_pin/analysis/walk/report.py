@@ -21,7 +21,7 @@ import numpy as np
 
 from ..._atomic import save_figure, write_atomic
 from ...model.description import ACTUATED_JOINTS
-from ...model.quadruped_description import LEG_NAMES, QuadrupedParameters, load_quadruped_parameters
+from ...model.quadruped_description import LEG_NAMES
 from ...motion.gait import DIRECTIONS
 from ...quadruped.mujoco_trot import TrotResult
 from .metrics import PUSH_SPEED_TOLERANCE, WalkMetrics, walk_metrics
@@ -102,15 +102,14 @@ def energy_index(result: WalkResult, weight_n: float) -> float | None:
     return pe / (weight_n * distance) if distance > 0 else None
 
 
-def walk_report(result: WalkResult, params: QuadrupedParameters | None = None, quasi_static: bool = True) -> WalkReport:
+def walk_report(result: WalkResult, quasi_static: bool = True) -> WalkReport:
     """Measure the walk and run the quasi-static trot beside it.
 
     Args:
         result: The simulated walk.
-        params: Quadruped parameters (default: the packaged ones).
         quasi_static: Also run the whole-robot inverse dynamics of the same trot.
     """
-    params = params or load_quadruped_parameters()
+    params = result.params  # the robot that walked
     eta_qs, peak_qs = None, None
     if quasi_static:
         from ...model.quadruped import quadruped_from_parameters
@@ -121,7 +120,7 @@ def walk_report(result: WalkResult, params: QuadrupedParameters | None = None, q
         eta_qs = float(qs.leg_abs_J.sum() / (params.robot_weight * qs.distance_per_period_m))
         peak_qs = np.asarray(qs.peak_tau_n)
     weight = params.total_mass * params.leg.gravity
-    return WalkReport(result, walk_metrics(result, params), energy_index(result, weight), eta_qs, peak_qs)
+    return WalkReport(result, walk_metrics(result), energy_index(result, weight), eta_qs, peak_qs)
 
 
 def report_summary(report: WalkReport) -> dict[str, Any]:

@@ -162,6 +162,7 @@ class WalkResult:
         qp_solves, qp_fallbacks: QPs solved and fallbacks taken.
         fell_at_s: Instant of a fall (None: no fall). fall_reason: Why ("" without fall).
         control_s: Wall time in the controller [s]. control_steps: Steps taken. wall_s: Wall time [s].
+        params: The robot that walked (its metrics and report are that robot's).
     """
 
     spec: WalkSpec
@@ -187,6 +188,7 @@ class WalkResult:
     control_s: float
     control_steps: int
     wall_s: float
+    params: QuadrupedParameters
 
 
 def _diverged(data) -> bool:
@@ -259,7 +261,12 @@ def _arrays(rec: Mapping[str, list], nq: int) -> dict[str, np.ndarray]:
 
 
 def _result(
-    spec: WalkSpec, arr: dict[str, np.ndarray], ctl: TrotController, run: dict[str, Any], wall_s: float
+    spec: WalkSpec,
+    arr: dict[str, np.ndarray],
+    ctl: TrotController,
+    run: dict[str, Any],
+    wall_s: float,
+    params: QuadrupedParameters,
 ) -> WalkResult:
     """The :class:`WalkResult` of the recorded samples and the run's counters."""
     return WalkResult(
@@ -286,6 +293,7 @@ def _result(
         control_s=run["control_s"],
         control_steps=ctl.steps,
         wall_s=wall_s,
+        params=params,
     )
 
 
@@ -306,7 +314,7 @@ def simulate_walk(
     mujoco = import_mujoco()
 
     params = params or load_quadruped_parameters()
-    robot = mujoco_from_parameters(quadruped=params, robot="quadruped", actuation="force")  # servos off
+    robot = mujoco_from_parameters(params.leg, params, "quadruped", actuation="force")  # servos off
     m, d = robot.model, robot.data
     walk = WalkModel(m)
     ctl = controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S)
@@ -350,4 +358,4 @@ def simulate_walk(
         if push is not None and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s:
             d.xfrc_applied[trunk_body, 1] = push.force_n
         mujoco.mj_step(m, d, nstep=substeps)
-    return _result(spec, _arrays(rec, m.nq), ctl, run, time.perf_counter() - began)
+    return _result(spec, _arrays(rec, m.nq), ctl, run, time.perf_counter() - began, params)
