@@ -11,6 +11,7 @@ from pathlib import Path
 from ..._atomic import write_atomic
 from ...dynamics.base import CYLINDERS
 from ...errors import LegPinError
+from ...model.params import Geometry, default_parameters
 from ._format import CYLINDER_LABELS as _LABELS
 from ._format import mm_value as _mm
 from ._format import table as _table
@@ -36,6 +37,19 @@ from .tables import (
 REPORT_NAME = "report.md"
 
 
+#: The geometry the paper publishes (the rest of the parameter file is assumed).
+_PUBLISHED = ("l", "l1", "l5", "l3", "l6", "theta3", "gamma", "gamma_prime")
+
+
+def _geometry_origin(geometry: Geometry) -> str:
+    """ "the paper's published geometry otherwise", or which published lengths and angles this leg changes."""
+    paper = default_parameters().geometry
+    changed = [name for name in _PUBLISHED if getattr(geometry, name) != getattr(paper, name)]
+    if not changed:
+        return "the paper's published geometry otherwise"
+    return f"the paper's published geometry otherwise, except {', '.join(changed)} (your parameter file's)"
+
+
 def _setup_section(results: StudyResults) -> list[str]:
     """Title, leg parameters and how the sweeps are computed."""
     s, p = results.settings, results.params
@@ -45,7 +59,7 @@ def _setup_section(results: StudyResults) -> list[str]:
         "",
         f"Model: **{results.model}**. Leg parameters: l7 = {_mm(g.l7)} mm, l9 = {_mm(g.l9)} mm, "
         f"l10 = {1000 * g.l10:.1f} mm (assumed), total leg mass {p.inertia.total_mass():.2f} kg (assumed), nominal "
-        f"stance height {p.nominal_height:.2f} m (assumed); the paper's published geometry otherwise.",
+        f"stance height {p.nominal_height:.2f} m (assumed); {_geometry_origin(g)}.",
         "",
         f"* Fig. 5 gaits: swing {s.swing_s:g} s, stance {s.stance_s:g} s, stance load {s.load_n:g} N (the validation "
         f"case's timing); {s.peak_samples} equally spaced instants per cycle, touchdown on the grid.",
