@@ -42,7 +42,7 @@ _PUBLISHED = ("l", "l1", "l5", "l3", "l6", "theta3", "gamma", "gamma_prime")
 
 
 def _geometry_origin(geometry: Geometry) -> str:
-    """ "the paper's published geometry otherwise", or which published lengths and angles this leg changes."""
+    """The header's words on the geometry: the paper's, or which published lengths and angles this leg changes."""
     paper = default_parameters().geometry
     changed = [name for name in _PUBLISHED if getattr(geometry, name) != getattr(paper, name)]
     if not changed:
