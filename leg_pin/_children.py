@@ -16,6 +16,7 @@ import multiprocessing
 import os
 import signal
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
@@ -87,20 +88,35 @@ def pool_executor(
 def terminate_pool(pool: ProcessPoolExecutor, timeout_s: float = 5.0) -> None:
     """Stop a pool's workers now (running tasks abandoned) and wait until they are gone.
 
+    Killing the workers breaks the pool: its manager thread fails every task still in its table
+    (``BrokenProcessPool``). On CPython before 3.12 that thread raises ``InvalidStateError`` (a
+    traceback on stderr) on a future the caller cancelled whose task still waits in the table
+    (CPython gh-107219): ``cancel()`` marks the future only, and the thread drops the task when it
+    next fills the call queue, which, with every worker busy, it had not. So the thread is first
+    asked to cancel and drop the waiting tasks itself (``shutdown(cancel_futures=True)`` without
+    waiting, which leaves the running tasks), and the workers are stopped once it has, or after
+    :data:`DRAIN_TIMEOUT_S`.
+
     A worker stopped while it sends a result leaves half a message in the result pipe, and the
-    pool's manager thread, reading it, would wait for the rest for ever (this process holds the
-    pipe's write end too, so no end of file comes): ``shutdown`` would never return, nor would the
-    interpreter's exit, which joins that thread. So once the workers are gone this process closes
-    its write end: the read then ends (end of file), the pool counts as broken and shuts down.
-    Results already whole in the pipe are still read. (A process forked from this one while the
-    pool ran holds a copy of that write end too; leg_pin forks no such process.)
+    manager thread, reading it, would wait for the rest for ever (this process holds the pipe's
+    write end too, so no end of file comes): neither this function nor the interpreter's exit,
+    which joins that thread, would return. So once the workers are gone this process closes its
+    write end: the read then ends (end of file), the pool counts as broken and shuts down. Results
+    already whole in the pipe are still read. (A process forked from this one while the pool ran
+    holds a copy of that write end too; leg_pin forks no such process.)
 
     Args:
         pool: The executor.
         timeout_s: Seconds the workers are given, together, to end after SIGTERM before SIGKILL [s].
     """
-    known = getattr(pool, "_processes", None)  # CPython's pid -> Process map (None once shut down)
+    # CPython's internals, read before shutdown() drops them: pid -> Process map, results queue, manager thread
+    known = getattr(pool, "_processes", None)
     processes = list(known.values()) if isinstance(known, dict) else []
+    result_queue = getattr(pool, "_result_queue", None)  # a SimpleQueue
+    writer = getattr(result_queue, "_writer", None)
+    manager = getattr(pool, "_executor_manager_thread", None)
+    pool.shutdown(wait=False, cancel_futures=True)
+    _wait_tasks_dropped(pool, manager)
     for process in processes:
         if process.is_alive():
             process.terminate()
@@ -111,11 +127,34 @@ def terminate_pool(pool: ProcessPoolExecutor, timeout_s: float = 5.0) -> None:
         if process.is_alive():  # e.g. spawned while SIGTERM was ignored, before its set-up ran
             process.kill()
             process.join()
-    result_queue = getattr(pool, "_result_queue", None)  # CPython's SimpleQueue of the workers' results
-    writer = getattr(result_queue, "_writer", None)
     if writer is not None:
         writer.close()
-    pool.shutdown(wait=True, cancel_futures=True)
+    if isinstance(manager, threading.Thread) and manager is not threading.current_thread():
+        manager.join()
+    if result_queue is not None:
+        result_queue.close()  # what shutdown(wait=True) would close (its pipe's file descriptors)
+
+
+#: Seconds :func:`terminate_pool` waits for the manager thread to drop the waiting tasks [s] (it
+#: takes well under a millisecond, unless the thread is stuck reading a half-sent result).
+DRAIN_TIMEOUT_S = 1.0
+
+
+def _wait_tasks_dropped(pool: ProcessPoolExecutor, manager: object) -> None:
+    """Wait until the manager thread has cancelled and dropped the waiting tasks (or ended).
+
+    ``shutdown(cancel_futures=True)`` sets the executor's ``_cancel_pending_futures``, and the
+    thread clears it once its table holds only running tasks; a thread that has ended holds none.
+
+    Args:
+        pool: The executor, just shut down without waiting.
+        manager: Its manager thread (None: it never started, no task was submitted).
+    """
+    if not isinstance(manager, threading.Thread):
+        return
+    deadline = time.monotonic() + DRAIN_TIMEOUT_S
+    while manager.is_alive() and getattr(pool, "_cancel_pending_futures", False) and time.monotonic() < deadline:
+        time.sleep(0.0005)
 
 
 @contextmanager
