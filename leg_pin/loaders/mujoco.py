@@ -51,6 +51,8 @@ from ..model.mjcf_settings import (
 from ..model.params import LegParameters
 from ..model.quadruped_description import QuadrupedParameters
 from ._files import check_robot, robot_files
+from ._mjcf_compile import compile_in_child
+from ._mjcf_limits import check_mjcf
 
 #: Robot name -> MJCF file name.
 MJCF_ROBOTS = {"leg": MJCF_LEG_NAME, "quadruped": MJCF_QUADRUPED_NAME}
@@ -145,7 +147,11 @@ def load_mujoco(
     Args:
         robot: ``"leg"`` or ``"quadruped"``.
         path: MJCF file (default: the committed/packaged file of ``robot``, or its scene); files it
-            includes are read from its folder.
+            includes are read from its folder. What it and its includes expand to is bounded
+            before MuJoCo reads them (:mod:`leg_pin.loaders._mjcf_limits`: replicate counts,
+            bodies, geoms, elements, include depth, bytes), and MuJoCo compiles it in a child
+            process stopped after ``COMPILE_TIMEOUT_S`` (:mod:`leg_pin.loaders._mjcf_compile`;
+            about 0.4 s more); the packaged files compile in this process.
         actuation: ``"servo"`` (the files' default: the servos act, ctrl of ``<joint>_servo`` = target
             length [m]; the force actuators' group disabled) or ``"force"`` (the servo group disabled:
             ctrl of ``<joint>_force`` = cylinder force [N], the servos apply nothing).
@@ -154,7 +160,8 @@ def load_mujoco(
 
     Raises:
         LegPinValueError: Unknown robot name, actuation or scene value.
-        ModelFileError: A missing file, one MuJoCo cannot compile, or loops open at ``qpos0``.
+        ModelFileError: A missing file, one that expands beyond a limit, one MuJoCo cannot compile
+            (or not within the time limit), or loops open at ``qpos0``.
     """
     check_robot(robot)
     _check_actuation(actuation)
@@ -163,8 +170,11 @@ def load_mujoco(
     else:
         name = MJCF_ROBOTS[robot]
         file = mjcf_dir() / (SCENE_NAMES[name] if _with_scene(robot, scene) else name)
-    read_text_file(file, "MJCF file", ModelFileError, MAX_MJCF_BYTES)  # exists, is text, is not huge
-    return _assemble(_compile("", str(file), path=file), str(file), actuation)
+    text = read_text_file(file, "MJCF file", ModelFileError, MAX_MJCF_BYTES)  # exists, is text, is not huge
+    check_mjcf(file, text, MAX_MJCF_BYTES)  # what it and its includes expand to
+    if path is None:  # the committed/packaged file: generated, compiled by the tests in milliseconds
+        return _assemble(_compile("", str(file), path=file), str(file), actuation)
+    return _assemble(compile_in_child(file, str(file)), str(file), actuation)
 
 
 def mujoco_from_parameters(

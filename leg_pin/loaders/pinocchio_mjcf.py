@@ -32,6 +32,7 @@ from ..errors import ModelFileError
 from ..model.loader import ClosedLoopModel
 from ..model.urdf_check import check_model_inertias
 from ._files import check_robot
+from ._mjcf_limits import check_mjcf
 from .mujoco import MAX_MJCF_BYTES, MJCF_ROBOTS, mjcf_dir
 
 #: A constraint model's anchor and its site frame's origin agree to this [m] (both are the file's numbers).
@@ -112,7 +113,9 @@ def load_pinocchio_mjcf(robot: str = "leg", path: str | Path | None = None) -> C
 
     Raises:
         LegPinValueError: Unknown robot name.
-        ModelFileError: A missing or malformed file, one Pinocchio's parser refuses (the message
+        ModelFileError: A missing or malformed file, one that expands beyond a limit of
+            :mod:`leg_pin.loaders._mjcf_limits` (bodies, nesting, elements: Pinocchio's parser
+            takes 19 s on a chain of 600 bodies), one Pinocchio's parser refuses (the message
             names Pinocchio and its reason), or a body inertia that is not physical.
     """
     import pinocchio as pin
@@ -120,6 +123,7 @@ def load_pinocchio_mjcf(robot: str = "leg", path: str | Path | None = None) -> C
     check_robot(robot)
     file = Path(path) if path is not None else mjcf_dir() / MJCF_ROBOTS[robot]
     text = read_text_file(file, "MJCF file", ModelFileError, MAX_MJCF_BYTES)
+    check_mjcf(file, text, MAX_MJCF_BYTES, follow_includes=False)  # bodies, nesting, ...: Pinocchio's work
     loops, motors = _mjcf_loops_and_motors(text, str(file))
     try:
         model, constraint_models = pin.buildModelAndLegacyConstraintsFromMJCF(str(file))[:2]
