@@ -7,8 +7,7 @@ resolved on first use, so importing a light module (e.g. the figure renderer) do
 Pinocchio.
 
 A model in a tool (Pinocchio, MuJoCo, PyBullet, Drake, yourdfpy) comes from :mod:`leg_pin.loaders`,
-e.g. ``leg_pin.loaders.load_pinocchio("leg")``. ``leg_pin.load_leg`` and ``leg_pin.leg_from_parameters``
-still work but are deprecated: each call warns (``DeprecationWarning``) and names its replacement.
+e.g. ``leg_pin.loaders.load_pinocchio("leg")``.
 """
 
 from __future__ import annotations
@@ -22,10 +21,7 @@ if TYPE_CHECKING:
     from .model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
     from .model.kinematics import LegPose, forward_kinematics, inverse_kinematics, reachable
     from .model.loader import ClosedLoopLeg, diagnose
-    from .model.loader import leg_from_parameters as leg_from_parameters  # deprecated
-    from .model.loader import load_leg as load_leg  # deprecated
     from .model.params import LegParameters, default_parameters, load_parameters
-    from .model.quadruped import load_quadruped as load_quadruped  # deprecated
     from .motion.gait import GaitSpec, gait_trajectory
 
 #: Public name -> module that defines it.
@@ -44,14 +40,11 @@ _EXPORTS = {
     "reachable": "model.kinematics",
     "ClosedLoopLeg": "model.loader",
     "diagnose": "model.loader",
-    "leg_from_parameters": "model.loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg", params)
-    "load_leg": "model.loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg")
     "LegParameters": "model.params",
     "default_parameters": "model.params",
     "load_parameters": "model.params",
     "GaitSpec": "motion.gait",
     "gait_trajectory": "motion.gait",
-    "load_quadruped": "model.quadruped",  # deprecated: leg_pin.loaders.load_pinocchio("quadruped")
 }
 
 __all__ = [

@@ -6,8 +6,7 @@
 * trot: ``--direction --step --lift --period --load --height`` (the four-leg trot; ``walk`` takes
   the group with its own defaults and without ``--load`` and ``--height``);
 * counts: ``--instants`` (equally spaced instants per gait period), ``--nodes`` (quadrature nodes per
-  period); the command's former spelling (``--samples``, ``--energy-samples``) still works, deprecated:
-  it prints one ``warning:`` line naming the option it means (:mod:`leg_pin.cli._values`);
+  period);
 * output: ``--out DIR``, ``--csv PATH``, ``--html PATH``, ``--png PATH``, ``--json``.
 
 The value parsers (:mod:`leg_pin.cli._values`) and what the input options load
@@ -33,7 +32,6 @@ from ._inputs import quadruped_parameters as quadruped_parameters
 from ._inputs import quadruped_robot as quadruped_robot
 from ._paths import file_path
 from ._values import Parser
-from ._values import add_deprecated_spelling as add_deprecated_spelling
 from ._values import bound_range as bound_range
 from ._values import count as count
 from ._values import number as number
@@ -124,50 +122,40 @@ def add_model_option(parser: Parser, default: str = "hand", timed: bool = True) 
 
 
 # ------------------------------------------------------------------------------ counts
-def add_instants_option(
-    parser: Parser, help_text: str, default: int | None = DEFAULT_INSTANTS, *, deprecated: str | None = "--samples"
-) -> None:
+def add_instants_option(parser: Parser, help_text: str, default: int | None = DEFAULT_INSTANTS) -> None:
     """Add ``--instants N``: equally spaced instants per gait period.
 
     Args:
         parser: An ``argparse`` parser or argument group.
         help_text: What the instants are used for (the default is appended).
         default: Default count (``None``: unset, the command decides).
-        deprecated: The command's former spelling, kept working with a warning (``None``: none).
     """
     shown = DEFAULT_INSTANTS if default is None else default
-    kind = count(2, MAX_INSTANTS)
     parser.add_argument(
         "--instants",
         dest="instants",
-        type=kind,
+        type=count(2, MAX_INSTANTS),
         default=default,
         metavar="N",
         help=f"{help_text}, 2..{MAX_INSTANTS} (default {shown})",
     )
-    if deprecated:
-        add_deprecated_spelling(parser, deprecated, "--instants", "instants", kind)
 
 
-def add_nodes_option(parser: Parser, *deprecated: str, default: int = DEFAULT_NODES) -> None:
+def add_nodes_option(parser: Parser, default: int = DEFAULT_NODES) -> None:
     """Add ``--nodes N``: Gauss quadrature nodes per trot period, a multiple of 8.
 
     Args:
         parser: An ``argparse`` parser or argument group.
-        *deprecated: The command's former spellings (e.g. ``"--samples"``), kept working with a warning.
         default: Default node count.
     """
-    kind = count(8, MAX_NODES, multiple=8)
     parser.add_argument(
         "--nodes",
         dest="nodes",
-        type=kind,
+        type=count(8, MAX_NODES, multiple=8),
         default=default,
         metavar="N",
         help=f"quadrature nodes per period, a multiple of 8 in 8..{MAX_NODES} (default {default})",
     )
-    for spelling in deprecated:
-        add_deprecated_spelling(parser, spelling, "--nodes", "nodes", kind)
 
 
 # ------------------------------------------------------------------------------ gait

@@ -28,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_trot_options(parser)
     parser.add_argument("--signed", action="store_true", help="integrate tau ldot instead of |tau ldot|")
     opt.add_model_option(parser, timed=False)  # the energy quadrature evaluates scattered nodes
-    opt.add_nodes_option(parser, "--samples")
+    opt.add_nodes_option(parser)
     opt.add_params_option(parser)
     opt.add_json_option(parser)
 

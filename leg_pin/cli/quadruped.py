@@ -39,7 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     opt.add_out_option(parser, "quadruped_out", f"{REPORT_NAME} and {SUMMARY_NAME} (created)")
     opt.add_trot_options(parser)
-    opt.add_nodes_option(parser, "--energy-samples", default=DEFAULT_NODES)
+    opt.add_nodes_option(parser, default=DEFAULT_NODES)
     peak_instants = opt.count(2, MAX_PEAK_INSTANTS, multiple=2)
     parser.add_argument(
         "--peak-instants",
@@ -50,7 +50,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="peak-search instants per period, an even number (the switch at T/2 on the grid) in "
         f"2..{MAX_PEAK_INSTANTS} (default %(default)d)",
     )
-    opt.add_deprecated_spelling(parser, "--peak-samples", "--peak-instants", "peak_instants", peak_instants)
     parser.add_argument("--no-sweep", action="store_true", help="skip the Fig. 6a / 7a sweeps")
     parser.add_argument("--no-hyq", action="store_true", help="skip the HyQ baseline")
     opt.add_params_option(parser)

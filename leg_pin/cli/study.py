@@ -45,8 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help=f"instants per Fig. 5 gait cycle, both ends included, 2..{MAX_INSTANTS} (default %(default)s)",
     )
-    opt.add_deprecated_spelling(parser, "--peak-samples", "--peak-instants", "peak_instants", peak_instants)
-    opt.add_nodes_option(parser, "--energy-samples", default=defaults.energy_samples)
+    opt.add_nodes_option(parser, default=defaults.energy_samples)
     parser.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity study")
     parser.add_argument("--no-convergence", action="store_true", help="skip the doubled-nodes convergence run")
     parser.add_argument(

@@ -6,7 +6,7 @@ is served live from a meshcat server on 127.0.0.1 (--live).
 The motion is the gait of leg-pin gait (same options and defaults: the paper's validation case)
 or a gait CSV written by it (--csv). Frames are sampled at --fps over one cycle (both ends
 included, so the loop is seamless); every frame is an exact closed-loop configuration of the foot
-point. --instants (--samples: deprecated) is the number of gait instants of the drawn foot path and of
+point. --instants is the number of gait instants of the drawn foot path and of
 the workspace check (default 2001, as leg-pin gait). --params: your own leg, built in memory.
 Prints the page size and the time taken to record and to write it.
 """

@@ -3,8 +3,7 @@
 Parameters, analytic kinematics, the URDF descriptions of the leg and the quadruped, their
 closed-loop Pinocchio models, configurations, the joint positions of given cylinder lengths (what a
 closed-loop robot's ``robot_state_publisher`` needs) and the workspace. Load a model in a tool with
-:mod:`leg_pin.loaders` (``load_pinocchio("leg")``); ``load_leg`` and ``leg_from_parameters``
-still resolve here, deprecated (a ``DeprecationWarning`` names the replacement).
+:mod:`leg_pin.loaders` (``load_pinocchio("leg")``).
 """
 
 from __future__ import annotations
@@ -23,11 +22,8 @@ if TYPE_CHECKING:
     )
     from .kinematics import LegPose, forward_kinematics, inverse_kinematics, reachable
     from .loader import diagnose
-    from .loader import leg_from_parameters as leg_from_parameters  # deprecated
-    from .loader import load_leg as load_leg  # deprecated
     from .params import LegParameters, default_parameters, load_parameters
     from .quadruped import ClosedLoopQuadruped, quadruped_configuration
-    from .quadruped import load_quadruped as load_quadruped  # deprecated
     from .quadruped_description import QuadrupedParameters, load_quadruped_parameters
 
 #: Public name -> submodule that defines it.
@@ -46,10 +42,7 @@ _EXPORTS = {
     "forward_kinematics": "kinematics",
     "inverse_kinematics": "kinematics",
     "joint_positions_from_cylinders": "joint_states",
-    "leg_from_parameters": "loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg", params)
-    "load_leg": "loader",  # deprecated: leg_pin.loaders.load_pinocchio("leg")
     "load_parameters": "params",
-    "load_quadruped": "quadruped",  # deprecated: leg_pin.loaders.load_pinocchio("quadruped")
     "load_quadruped_parameters": "quadruped_description",
     "quadruped_configuration": "quadruped",
     "quadruped_joint_positions_from_cylinders": "joint_states",

@@ -14,58 +14,19 @@ module and the private builders (``_loader``) that use them, and re-exported her
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
-from .._deprecation import deprecated
-from . import _loader
 from ._closed_loop import MAX_URDF_BYTES as MAX_URDF_BYTES  # the records and the sidecar, re-exported
-from ._closed_loop import ClosedLoopLeg, ClosedLoopModel
+from ._closed_loop import ClosedLoopLeg as ClosedLoopLeg
+from ._closed_loop import ClosedLoopModel
 from ._closed_loop import LoopSidecar as LoopSidecar
 from ._closed_loop import read_sidecar as read_sidecar
 from ._closed_loop import urdf_dir as urdf_dir
 
-if TYPE_CHECKING:
-    from .params import LegParameters
-
 #: Relative singular-value threshold used to count the constraint Jacobian's rank.
 RANK_RTOL = 1e-9
-
-
-def load_leg(urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None) -> ClosedLoopLeg:
-    """Deprecated: use ``leg_pin.loaders.load_pinocchio("leg", urdf_path=..., sidecar_path=...)``.
-
-    Args:
-        urdf_path: URDF file (default: the packaged ``hybrid_leg.urdf``).
-        sidecar_path: Loop sidecar (default: ``<urdf stem>.loops.yaml`` next to the URDF).
-
-    Returns:
-        The leg, as :func:`leg_pin.loaders.load_pinocchio` loads it.
-
-    Raises:
-        ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
-    """
-    deprecated("load_leg()", 'load_pinocchio("leg")')
-    return _loader.leg_from_files(urdf_path, sidecar_path)
-
-
-def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
-    """Deprecated: use ``leg_pin.loaders.load_pinocchio("leg", params)``.
-
-    Args:
-        params: The leg's parameters (SI units, radians).
-
-    Returns:
-        The leg built in memory, as :func:`leg_pin.loaders.load_pinocchio` builds it.
-
-    Raises:
-        ParameterError: ``params`` is not a :class:`~leg_pin.model.params.LegParameters` or fails validation.
-    """
-    deprecated("leg_from_parameters(params)", 'load_pinocchio("leg", params)')
-    return _loader.leg_from_parameters(params)
 
 
 def loop_residuals(leg: ClosedLoopModel, data: pin.Data, q: np.ndarray) -> np.ndarray:

@@ -8,7 +8,6 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .._deprecation import deprecated
 from ..errors import LegPinError, ModelFileError
 from ._loader import assemble_closed_loop_model, build_closed_loop_model
 from .description import FOOT_FRAME, POINT_FRAMES, ROOT_LINK, joint_values
@@ -75,25 +74,6 @@ def quadruped_from_files(
     sidecar_path = Path(sidecar_path) if sidecar_path is not None else urdf_path.with_name(QUADRUPED_SIDECAR_NAME)
     built = build_closed_loop_model(urdf_path, sidecar_path, pin.JointModelFreeFlyer())
     return _quadruped_from_built(built, params or load_quadruped_parameters(), urdf_path)
-
-
-def load_quadruped(
-    urdf_path: str | Path | None = None,
-    sidecar_path: str | Path | None = None,
-    params: QuadrupedParameters | None = None,
-) -> ClosedLoopQuadruped:
-    """Deprecated: use ``leg_pin.loaders.load_pinocchio("quadruped", urdf_path=..., sidecar_path=...)``.
-
-    Args:
-        urdf_path: URDF file (default: the packaged ``quadruped.urdf``).
-        sidecar_path: Loop sidecar (default: ``quadruped.loops.yaml`` next to the URDF).
-        params: Parameters the files were generated from (default: the packaged ones).
-
-    Returns:
-        The quadruped, as :func:`leg_pin.loaders.load_pinocchio` loads it.
-    """
-    deprecated("load_quadruped()", 'load_pinocchio("quadruped")')
-    return quadruped_from_files(urdf_path, sidecar_path, params)
 
 
 def _quadruped_from_built(

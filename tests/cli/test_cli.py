@@ -171,61 +171,31 @@ def test_gait_script_csv_is_byte_identical_to_the_pre_refactor_one(tmp_path, cas
             assert_close(got, want, rtol=1e-9, atol=1e-12, what=f"{case} gait CSV column {column}: sum of |value|")
 
 
-def test_samples_is_the_old_spelling_of_instants_and_nodes(tmp_path, capsys):
-    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
-    assert main(["gait", "--instants", "101", "--csv", str(a)]) == 0
-    assert "warning" not in capsys.readouterr().err
-    assert main(["gait", "--samples", "101", "--csv", str(b)]) == 0
-    assert capsys.readouterr().err == (
-        "leg-pin gait: warning: --samples is deprecated and will be removed: it means --instants, use that\n"
-    )
-    assert a.read_bytes() == b.read_bytes() and len(_columns(a)["t"]) == 101
-    base = ["energy", "--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--json"]
-    assert main([*base, "--nodes", "128"]) == 0
-    nodes = json.loads(capsys.readouterr().out)
-    assert main([*base, "--samples", "128"]) == 0
-    captured = capsys.readouterr()
-    assert json.loads(captured.out) == nodes and nodes["samples"] == 128
-    assert captured.err.splitlines() == [
-        "leg-pin energy: warning: --samples is deprecated and will be removed: it means --nodes, use that"
-    ]
-
-
-#: Command -> (deprecated spelling, the option it means, its dest, a value both accept).
-DEPRECATED_SPELLINGS = [
-    ("gait", "--samples", "--instants", "instants", "11"),
-    ("simulate", "--samples", "--instants", "instants", "11"),
-    ("crosscheck", "--samples", "--instants", "instants", "11"),
-    ("view-motion", "--samples", "--instants", "instants", "11"),
-    ("bench", "--samples", "--instants", "instants", "11"),
-    ("energy", "--samples", "--nodes", "nodes", "64"),
-    ("study", "--energy-samples", "--nodes", "nodes", "64"),
-    ("study", "--peak-samples", "--peak-instants", "peak_instants", "11"),
-    ("quadruped", "--energy-samples", "--nodes", "nodes", "64"),
-    ("quadruped", "--peak-samples", "--peak-instants", "peak_instants", "12"),
+#: Command -> a former spelling of a count option (removed before any release) and a value its option accepts.
+FORMER_SPELLINGS = [
+    ("gait", "--samples", "11"),
+    ("simulate", "--samples", "11"),
+    ("crosscheck", "--samples", "11"),
+    ("view-motion", "--samples", "11"),
+    ("bench", "--samples", "11"),
+    ("energy", "--samples", "64"),
+    ("study", "--energy-samples", "64"),
+    ("study", "--peak-samples", "11"),
+    ("quadruped", "--energy-samples", "64"),
+    ("quadruped", "--peak-samples", "12"),
 ]
 
 
-@pytest.mark.parametrize(("command", "old", "new", "dest", "value"), DEPRECATED_SPELLINGS)
-def test_a_deprecated_spelling_means_its_option_warns_once_and_is_in_the_help(
-    command, old, new, dest, value, capsys, monkeypatch
-):
+@pytest.mark.parametrize(("command", "old", "value"), FORMER_SPELLINGS)
+def test_a_former_spelling_is_a_usage_error_and_not_in_the_help(command, old, value, capsys, monkeypatch):
+    assert main([command, old, value]) == 2
+    line = _one_error_line(capsys.readouterr().err, f"leg-pin {command}: error: ")
+    assert line == f"leg-pin {command}: error: unrecognized arguments: {old} {value}"
     monkeypatch.setenv("COLUMNS", "200")  # help lines unwrapped (argparse breaks at hyphens)
-    parser = build_parser(command)
-    default = parser.parse_args([command])
-    assert "warning" not in capsys.readouterr().err
-    fresh = parser.parse_args([command, new, value])
-    assert getattr(fresh, dest) == int(value) != getattr(default, dest)
-    assert capsys.readouterr().err == ""
-    spelled = parser.parse_args([command, old, value, old, value])
-    assert getattr(spelled, dest) == int(value)
-    assert capsys.readouterr().err.splitlines() == [  # one line, even when given twice
-        f"leg-pin {command}: warning: {old} is deprecated and will be removed: it means {new}, use that"
-    ]
     with pytest.raises(SystemExit):
-        parser.parse_args([command, "--help"])
-    help_text = " ".join(capsys.readouterr().out.split())
-    assert f"{old} N deprecated, will be removed: the same as {new}" in help_text
+        build_parser(command).parse_args([command, "--help"])
+    help_text = capsys.readouterr().out
+    assert old not in help_text and "deprecated" not in help_text
 
 
 def test_energy_json_keeps_its_keys(capsys):
@@ -240,7 +210,7 @@ def test_bench_json_keeps_its_keys_and_uses_the_error_wrapper(capsys):
         main(
             [
                 "bench",
-                "--samples",
+                "--instants",
                 "21",
                 "--repeats",
                 "1",

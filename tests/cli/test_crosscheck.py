@@ -17,7 +17,7 @@ def main(argv):
 
 def test_main_job_writes_figure_and_csvs(tmp_path, capsys):
     out = tmp_path / "cc"
-    assert main(["--out", str(out), "--samples", "101"]) == 0
+    assert main(["--out", str(out), "--instants", "101"]) == 0
     text = capsys.readouterr().out
     assert "models agree" in text
     png = (out / "fig4_cylinder_forces.png").read_bytes()
@@ -40,5 +40,5 @@ def test_disagreement_exits_one(tmp_path, monkeypatch, capsys):
         return result
 
     monkeypatch.setattr(lagrangian, "inverse_dynamics", off_by_a_newton)
-    assert main(["--out", str(tmp_path), "--samples", "51"]) == 1
+    assert main(["--out", str(tmp_path), "--instants", "51"]) == 1
     assert "MODELS DISAGREE" in capsys.readouterr().out

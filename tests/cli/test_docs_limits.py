@@ -91,8 +91,8 @@ def command_limits() -> dict[tuple[str, str], Limit]:
     found: dict[tuple[str, str], Limit] = {}
     for name in COMMANDS:
         for action in _subparser(name)._actions:
-            if not action.option_strings or "deprecated" in (action.help or ""):
-                continue  # a deprecated spelling shares its option's parser and points to it
+            if not action.option_strings:
+                continue
             option = max(action.option_strings, key=len)
             held, printed = _from_type(action), _from_help(action.help or "")
             if held is not None:

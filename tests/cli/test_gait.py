@@ -22,7 +22,7 @@ def gait_main(argv):
         (["--swing", "0"], ["swing_s", "0.001 <= swing_s"]),
         (["--step", "-0.1"], ["step_m", "0 <= step_m"]),
         (["--lift", "nan"], ["lift_m", "finite"]),
-        (["--samples", "1"], ["samples", "2 <= N"]),
+        (["--instants", "1"], ["instants", "2 <= N"]),
         (["--direction", "lateral", "--step", "0.8"], ["leaves the workspace", "t = ", "foot point"]),
     ],
 )

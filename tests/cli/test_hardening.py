@@ -153,7 +153,6 @@ def test_the_extreme_accepted_gait_gives_finite_forces(tmp_path):
     "argv, words",
     [
         (["gait", "--instants", str(MAX_INSTANTS + 1)], [f"2 <= N <= {MAX_INSTANTS}", "--instants"]),
-        (["gait", "--samples", "1000000000"], [f"2 <= N <= {MAX_INSTANTS}"]),
         (["energy", "--nodes", str(MAX_NODES + 8)], [f"8 <= N <= {MAX_NODES}", "multiple of 8"]),
         (["workspace", "--grid", "100000"], [f"2 <= N <= {MAX_GRID}", "--grid"]),
         (["view-motion", "--html", "o.html", "--fps", "1e9"], [f"0 < fps <= {MAX_FPS:g}"]),

@@ -29,7 +29,7 @@ def dyn():
 
 def test_moving_trunk_changes_peaks_and_eta_as_the_report_shows(dyn, tmp_path):
     out = tmp_path / "report"
-    args = ["--out", str(out), "--no-sweep", "--no-hyq", "--energy-samples", "256", "--peak-samples", "400"]
+    args = ["--out", str(out), "--no-sweep", "--no-hyq", "--nodes", "256", "--peak-instants", "400"]
     assert quadruped_main(args) == 0
     summary = json.loads((out / "quadruped_summary.json").read_text())["main"]
     text = (out / "quadruped_report.md").read_text()

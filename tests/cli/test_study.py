@@ -28,14 +28,14 @@ def test_study_cli_writes_labelled_figures_and_the_report(tmp_path, monkeypatch,
 
     monkeypatch.setattr(figures, "save_figure", recording_save)
     out = tmp_path / "study"
-    args = ["--out", str(out), "--no-sensitivity", "--no-convergence", "--peak-samples", "101"]
-    assert study_main([*args, "--energy-samples", "64", "--quiet"]) == 0
+    args = ["--out", str(out), "--no-sensitivity", "--no-convergence", "--peak-instants", "101"]
+    assert study_main([*args, "--nodes", "64", "--quiet"]) == 0
     names = sorted(p.name for p in out.iterdir())
     assert names == sorted([*FIGURES.values(), REPORT_NAME])
     assert labels and all(re.search(r"\[.+\]", x) and re.search(r"\[.+\]", y) for _, x, y in labels), labels
     assert "claim 4a:" in capsys.readouterr().out
     # Bad input: clear error, nothing written.
     bad = tmp_path / "bad"
-    assert study_main(["--out", str(bad), "--energy-samples", "60", "--quiet"]) == 2
+    assert study_main(["--out", str(bad), "--nodes", "60", "--quiet"]) == 2
     assert "multiple of 8" in capsys.readouterr().err
     assert not bad.exists()

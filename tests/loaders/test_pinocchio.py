@@ -70,32 +70,33 @@ def test_own_files_are_read(tmp_path):
     assert loaded.urdf_path == copy and loaded.model.nv == 66 and len(loaded.constraint_models) == 24
 
 
-@pytest.mark.parametrize("where", ["leg_pin", "leg_pin.model", "leg_pin.model.loader"])
-def test_deprecated_leg_loaders_warn_and_name_the_replacement(where, params):
-    """``load_leg`` / ``leg_from_parameters`` still load the same leg, with a warning naming load_pinocchio."""
+@pytest.mark.parametrize(
+    ("where", "name"),
+    [
+        (where, name)
+        for where, names in (
+            ("leg_pin", ("load_leg", "leg_from_parameters", "load_quadruped")),
+            ("leg_pin.model", ("load_leg", "leg_from_parameters", "load_quadruped")),
+            ("leg_pin.model.loader", ("load_leg", "leg_from_parameters")),
+            ("leg_pin.model.quadruped", ("load_quadruped",)),
+        )
+        for name in names
+    ],
+)
+def test_the_former_loaders_are_gone(where, name):
+    """``load_leg``, ``leg_from_parameters`` and ``load_quadruped`` (never released) are removed: load_pinocchio."""
     import importlib
 
     module = importlib.import_module(where)
-    with pytest.warns(DeprecationWarning, match=r'use leg_pin\.loaders\.load_pinocchio\("leg"\)') as caught:
-        old = module.load_leg()
-    assert caught[0].filename == __file__  # the warning points at the caller's line
-    with pytest.warns(DeprecationWarning, match=r'use leg_pin\.loaders\.load_pinocchio\("leg", params\)'):
-        old_varied = module.leg_from_parameters(params)
-    new = load_pinocchio("leg")
-    assert old.urdf_path == new.urdf_path and old.loop_frames == new.loop_frames
-    assert old_varied.urdf_text == load_pinocchio("leg", params).urdf_text
-    assert "load_leg" not in getattr(module, "__all__", ())  # resolvable, no longer advertised
+    assert name not in dir(module) and name not in getattr(module, "__all__", ())
+    with pytest.raises(AttributeError, match=name):
+        getattr(module, name)
 
 
-@pytest.mark.parametrize("where", ["leg_pin", "leg_pin.model", "leg_pin.model.quadruped"])
-def test_the_deprecated_quadruped_loader_warns_and_names_the_replacement(where, robot):
-    """``load_quadruped`` still loads the same robot, with a warning naming load_pinocchio."""
-    import importlib
-
-    module = importlib.import_module(where)
-    with pytest.warns(DeprecationWarning, match=r'use leg_pin\.loaders\.load_pinocchio\("quadruped"\)') as caught:
-        old = module.load_quadruped()
-    assert caught[0].filename == __file__  # the warning points at the caller's line
-    assert old.urdf_path == robot.urdf_path and old.model.nq == robot.model.nq == 67
-    assert old.loop_frames == robot.loop_frames
-    assert "load_quadruped" not in getattr(module, "__all__", ())  # resolvable, no longer advertised
+def test_importing_a_former_loader_or_the_deprecation_helper_fails():
+    with pytest.raises(ImportError, match="load_leg"):
+        from leg_pin.model import load_leg  # noqa: F401
+    with pytest.raises(ImportError, match="load_quadruped"):
+        from leg_pin import load_quadruped  # noqa: F401
+    with pytest.raises(ModuleNotFoundError, match="leg_pin._deprecation"):
+        import leg_pin._deprecation  # noqa: F401

@@ -130,7 +130,7 @@ def test_loaders_read_the_committed_files():
 
 def test_simulate_cli_writes_the_gait_csv(tmp_path, capsys):
     out = tmp_path / "sim.csv"
-    code = simulate_main(["--swing", "0.3", "--stance", "0.3", "--samples", "121", "--csv", str(out)])
+    code = simulate_main(["--swing", "0.3", "--stance", "0.3", "--instants", "121", "--csv", str(out)])
     assert code == 0
     table = read_csv(out)
     spec = GaitSpec(swing_s=0.3, stance_s=0.3)
