@@ -9,6 +9,8 @@ naming the file, the problem and its line and column.
 
 from __future__ import annotations
 
+import re
+import sys
 from collections.abc import Hashable
 from pathlib import Path
 from typing import Any
@@ -68,15 +70,27 @@ class _StrictLoader(yaml.SafeLoader):
     def construct_yaml_int(self, node: ScalarNode) -> int:
         try:
             return super().construct_yaml_int(node)
-        except ValueError as exc:
+        except ValueError:
             # more digits than Python converts (4300), or a malformed one (``!!int 1_0x``)
             problem = (
-                "integer with too many digits" if "digits" in str(exc) else f"not an integer: {short_repr(node.value)}"
+                "integer with too many digits"
+                if _too_many_digits(node.value)
+                else f"not an integer: {short_repr(node.value)}"
             )
             raise ConstructorError(None, None, problem, node.start_mark) from None
 
 
 _StrictLoader.add_constructor("tag:yaml.org,2002:int", _StrictLoader.construct_yaml_int)
+
+
+def _too_many_digits(text: str) -> bool:
+    """Whether ``text`` holds a run of more decimal digits than ``int()`` converts (``sys.get_int_max_str_digits``).
+
+    The condition itself, so that the error need not be told by its message; 0 (or a Python
+    without the limit) means no limit.
+    """
+    limit = getattr(sys, "get_int_max_str_digits", lambda: 0)()
+    return bool(limit) and re.search(rf"\d{{{limit + 1},}}", text.replace("_", "")) is not None
 
 
 def _one_line(exc: yaml.YAMLError) -> str:

@@ -29,20 +29,177 @@ class ParameterError(LegPinValueError):
 class WorkspaceError(LegPinValueError):
     """A foot point, cylinder length or joint angle lies outside the leg's limits.
 
-    Raisers that check a sampled trajectory fill in where it first fails; each attribute stays
-    ``None`` when the raiser does not know it.
+    Raisers that check a sampled trajectory pass where it first fails as keyword arguments; each
+    attribute stays ``None`` when the raiser does not know it.
 
-    Attributes:
+    Args:
+        message: The error's text.
         sample: Index of the first sample outside the limits.
         time_s: Instant of that sample [s].
         foot_m: Foot point of that sample, shape (3,) [m] (hip frame).
         limit: Name of the limit that sample breaks (e.g. ``"KFE limit"``).
+
+    Attributes:
+        sample, time_s, foot_m, limit: As given.
     """
 
-    sample: int | None = None
-    time_s: float | None = None
-    foot_m: np.ndarray | None = None
-    limit: str | None = None
+    def __init__(
+        self,
+        message: str,
+        *,
+        sample: int | None = None,
+        time_s: float | None = None,
+        foot_m: np.ndarray | None = None,
+        limit: str | None = None,
+    ) -> None:
+        """Keep the message and the fields."""
+        super().__init__(message)
+        self.sample = sample
+        self.time_s = time_s
+        self.foot_m = foot_m
+        self.limit = limit
+
+
+class PoseWorkspaceError(WorkspaceError):
+    """One sample of a batch of foot points, leg angles or cylinder lengths breaks a limit (the kinematics).
+
+    The message reads ``"<what>: <where>, <detail>"``, e.g. ``"foot point outside the workspace: sample
+    3, foot point [...] m (theta = ..., lengths = [...] m), violates theta <= theta_max = 120 deg"``.
+
+    Args:
+        what: What is outside, e.g. ``"foot point outside the workspace"``.
+        where: Which sample, e.g. ``"sample 3"``.
+        detail: The pose and the limit it breaks (the message after ``where``).
+        sample: Index of the sample outside the limits, as for :class:`WorkspaceError`.
+        foot_m: Its foot point, shape (3,) [m] (hip frame), as for :class:`WorkspaceError`.
+        limit: The limit it breaks, as for :class:`WorkspaceError`.
+
+    Attributes:
+        what, where, detail: As given; ``detail`` says the point and its limit without the sample.
+    """
+
+    def __init__(
+        self,
+        what: str,
+        where: str,
+        detail: str,
+        *,
+        sample: int | None = None,
+        foot_m: np.ndarray | None = None,
+        limit: str | None = None,
+    ) -> None:
+        """Compose the message from the fields."""
+        super().__init__(f"{what}: {where}, {detail}", sample=sample, foot_m=foot_m, limit=limit)
+        self.what = what
+        self.where = where
+        self.detail = detail
+
+    def __reduce__(self):
+        """Pickle by the fields (a helper process's error comes back whole)."""
+        fields = {"sample": self.sample, "foot_m": self.foot_m, "limit": self.limit}
+        return _rebuild, (type(self), (self.what, self.where, self.detail), fields)
+
+
+class GaitWorkspaceError(WorkspaceError):
+    """A sampled gait trajectory leaves the leg's workspace (:func:`leg_pin.motion.gait.check_workspace`).
+
+    The message reads ``"gait trajectory leaves the workspace at t = <time_s> s (<phase> phase, sample
+    <sample> of <samples>): <where>; <outside> of <samples> samples are outside, between t = <time_s> s
+    and t = <last_time_s> s"``.
+
+    Args:
+        sample: Index of the first sample outside the workspace.
+        samples: Number of samples of the trajectory.
+        time_s: Instant of the first sample outside [s].
+        last_time_s: Instant of the last sample outside [s].
+        outside: Number of samples outside.
+        stance: Whether the first sample outside is in the stance phase (else the swing phase).
+        where: Where that sample is and the limit it breaks, e.g. ``"foot point [...] m (...), violates
+            <limit>"``.
+        foot_m: Foot point of the first sample outside, (3,) [m] (hip frame).
+        limit: The limit it breaks, when known.
+
+    Attributes:
+        samples, last_time_s, outside, stance, where: As given; ``sample``, ``time_s``, ``foot_m`` and
+            ``limit`` as for :class:`WorkspaceError`.
+    """
+
+    def __init__(
+        self,
+        *,
+        sample: int,
+        samples: int,
+        time_s: float,
+        last_time_s: float,
+        outside: int,
+        stance: bool,
+        where: str,
+        foot_m: np.ndarray,
+        limit: str | None = None,
+    ) -> None:
+        """Compose the message from the fields."""
+        phase = "stance" if stance else "swing"
+        super().__init__(
+            f"gait trajectory leaves the workspace at t = {time_s:.6g} s ({phase} phase, sample {sample} of "
+            f"{samples}): {where}; {outside} of {samples} samples are outside, between "
+            f"t = {time_s:.6g} s and t = {last_time_s:.6g} s",
+            sample=sample,
+            time_s=time_s,
+            foot_m=foot_m,
+            limit=limit,
+        )
+        self.samples = samples
+        self.last_time_s = last_time_s
+        self.outside = outside
+        self.stance = stance
+        self.where = where
+
+    def __reduce__(self):
+        """Pickle by the fields (a helper process's error comes back whole)."""
+        fields = {
+            "sample": self.sample,
+            "samples": self.samples,
+            "time_s": self.time_s,
+            "last_time_s": self.last_time_s,
+            "outside": self.outside,
+            "stance": self.stance,
+            "where": self.where,
+            "foot_m": self.foot_m,
+            "limit": self.limit,
+        }
+        return _rebuild, (type(self), (), fields)
+
+
+class MujocoAssemblyError(WorkspaceError):
+    """MuJoCo cannot assemble a leg: a pose its model is built at lies outside the workspace.
+
+    The message reads ``"cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -h) m):
+    <reason>"`` when the stance pose is the one outside (``stance_height_m`` = h), else ``"cannot
+    assemble the leg for MuJoCo: <reason>"``.
+
+    Args:
+        reason: Why (the underlying workspace error's text).
+        stance_height_m: The leg's nominal stance height h [m] when its stance pose is the one outside.
+
+    Attributes:
+        reason, stance_height_m: As given.
+    """
+
+    def __init__(self, reason: str, stance_height_m: float | None = None) -> None:
+        """Compose the message from the fields."""
+        at = "" if stance_height_m is None else f" at its stance pose (foot at (0, 0, {-stance_height_m!r}) m)"
+        super().__init__(f"cannot assemble the leg for MuJoCo{at}: {reason}")
+        self.reason = reason
+        self.stance_height_m = stance_height_m
+
+    def __reduce__(self):
+        """Pickle by the fields (a helper process's error comes back whole)."""
+        return _rebuild, (type(self), (self.reason, self.stance_height_m), {})
+
+
+def _rebuild(cls: type, args: tuple, kwargs: dict) -> BaseException:
+    """Unpickle an error whose constructor takes its fields (:meth:`GaitWorkspaceError.__reduce__`)."""
+    return cls(*args, **kwargs)
 
 
 class SingularityError(LegPinValueError):

@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     # The folder is locked and its files replaced as one unit (leg_pin._folder); the helper is
     # stopped before the staging folder is swapped in or removed.
     with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage, FigureWorker() as worker:
-        from ..analysis.validation.crosscheck import DEFAULT_CASES, format_table, run_case, write_outputs
+        from ..analysis.validation.crosscheck import DEFAULT_CASES, format_table, run_case, write_crosscheck_outputs
 
         params = opt.leg_parameters(args)
         leg = opt.closed_loop_leg(args, params)
@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         }
         results = [run_case(name, spec, args.instants, leg=leg, params=params) for name, spec in cases.items()]
         print(format_table(results))
-        written = write_outputs(results, stage, worker)
+        written = write_crosscheck_outputs(results, stage, worker)
     print(f"wrote {len(written)} files into {args.out}/ (fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)")
     ok = all(r.passed for r in results)
     print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s)")

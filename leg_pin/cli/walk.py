@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 when the walk met every target, 1 when it fell, missed one or could not measure one.
     """
-    from ..analysis.walk.report import report_summary, report_text, walk_report, write_csv, write_figure
+    from ..analysis.walk.report import report_summary, report_text, walk_report, write_figure, write_walk_csv
     from ..analysis.walk.simulate import Push, WalkSpec, simulate_walk
     from ..motion.trot import TrotSpec
     from ._finite import require_finite
@@ -107,15 +107,13 @@ def run(args: argparse.Namespace) -> int:
     push = None if args.push is None else Push(*args.push)
     if push is not None:
         check_push(push, args.period, args.duration)
-    spec = WalkSpec(trot, args.duration, push)
-    check_gait(spec, params)
-    result = simulate_walk(spec, params)
+    result = simulate_walk(WalkSpec(trot, args.duration, push), params)  # checks the gait before simulating
     report = walk_report(result)
     summary = report_summary(report)
     require_finite(summary, "walk summary")  # a figure the walk could not measure is None, never NaN
     print(json.dumps(summary, indent=2) if args.json else report_text(report))
     if args.csv is not None:
-        write_csv(result, args.csv)
+        write_walk_csv(result, args.csv)
     if args.figure is not None:
         write_figure(report, args.figure)
     if args.html is not None:
@@ -156,20 +154,3 @@ def check_push(push: Push, period_s: float, duration_s: float) -> None:
             f"the push, which would begin in the start-up; the push must end >= {period_s - PUSH_RECOVERY_S:g} s "
             "into the walk"
         )
-
-
-def check_gait(spec, params) -> None:
-    """Refuse a trot whose planned foot paths leave a leg's workspace (before simulating).
-
-    Args:
-        spec: The walk.
-        params: Quadruped parameters.
-
-    Raises:
-        WorkspaceError: A planned foot path outside its leg's workspace (``leg-pin quadruped``'s check).
-    """
-    import numpy as np
-
-    from ..quadruped.trot import trot_motion
-
-    trot_motion(spec.trot, np.linspace(0.0, spec.trot.period_s, 201), params, trunk="moving")

@@ -52,7 +52,7 @@ class LegState:
 
 
 @dataclass(frozen=True)
-class LegDynamics:
+class AffineCylinderForces:
     """The cylinder forces of the four legs as affine functions of their ground forces.
 
     tau_k = tau0_n[k] + statics[k] @ f_k, with f_k the force of the ground on foot k in its hip frame.
@@ -106,7 +106,9 @@ class LegMaps:
         velocity = np.einsum("kij,kj->ki", jacobian, rates_m_s)
         return LegState(foot, velocity, jacobian)
 
-    def evaluate(self, foot_m: np.ndarray, velocity_m_s: np.ndarray, acceleration_m_s2: np.ndarray) -> LegDynamics:
+    def evaluate(
+        self, foot_m: np.ndarray, velocity_m_s: np.ndarray, acceleration_m_s2: np.ndarray
+    ) -> AffineCylinderForces:
         """Cylinder forces of the legs along given foot motions, affine in their ground forces.
 
         Args:
@@ -115,7 +117,7 @@ class LegMaps:
             acceleration_m_s2: Foot accelerations relative to the hips, (4, 3) [m/s^2].
 
         Returns:
-            The :class:`LegDynamics` (hand-derived Lagrangian model, hips at rest, gravity along -Z).
+            The :class:`AffineCylinderForces` (hand-derived Lagrangian model, hips at rest, gravity along -Z).
 
         Raises:
             WorkspaceError: A foot outside its leg's workspace.
@@ -130,4 +132,4 @@ class LegMaps:
         tau0 = tau[:, 0, :]
         per_unit = (tau[:, 1:, :] - tau0[:, None, :]).transpose(0, 2, 1) / UNIT_FORCE_N  # d tau / d f_leg
         statics = per_unit @ MIRRORS  # f_leg = S f_hip
-        return LegDynamics(tau0, statics, result.lengths[::4].copy(), result.ldot[::4].copy())
+        return AffineCylinderForces(tau0, statics, result.lengths[::4].copy(), result.ldot[::4].copy())

@@ -25,7 +25,7 @@ import numpy as np
 
 from .._mujoco import import_mujoco
 from .._text import read_text_file
-from ..errors import LegPinValueError, ModelFileError, WorkspaceError
+from ..errors import LegPinValueError, ModelFileError, MujocoAssemblyError, WorkspaceError
 from ..model._files import generated_dir
 from ..model.loader import read_sidecar
 from ..model.mjcf import (
@@ -197,7 +197,8 @@ def mujoco_from_parameters(
 
     Raises:
         LegPinValueError: Unknown robot name, actuation or scene value.
-        WorkspaceError: The stance pose is outside the leg's workspace (the leg cannot be assembled).
+        MujocoAssemblyError: A pose the model is built at (the stance pose, with its height in the error) is
+            outside the leg's workspace: the leg cannot be assembled (a :class:`~leg_pin.errors.WorkspaceError`).
         ModelFileError: MuJoCo cannot compile the model, or its loops are open at ``qpos0``.
     """
     check_robot(robot)
@@ -205,10 +206,10 @@ def mujoco_from_parameters(
     with_scene = _with_scene(robot, scene)
     try:
         xml = build_leg_mjcf(params) if robot == "leg" else build_quadruped_mjcf(quadruped)
-    except WorkspaceError as exc:
-        if "cannot assemble" in str(exc):
-            raise
-        raise WorkspaceError(f"cannot assemble the leg for MuJoCo: {exc}") from exc
+    except MujocoAssemblyError:  # the stance pose: the error says so already
+        raise
+    except WorkspaceError as exc:  # another pose the model is built at (the reference pose, the trot's start)
+        raise MujocoAssemblyError(str(exc)) from exc
     source = f"<generated {robot}>"
     if not with_scene:
         return _assemble(_compile(xml, source), source, actuation)

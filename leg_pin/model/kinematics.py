@@ -23,7 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .._samples import sample_array
-from ..errors import WorkspaceError
+from ..errors import PoseWorkspaceError, WorkspaceError
 from .params import LegParameters, resolve_parameters
 
 #: Names of the mechanism points, as used in :attr:`LegPose.points` and in the URDF frames.
@@ -149,7 +149,14 @@ def _raise_first(params: LegParameters, pose: LegPose, what: str, labels: Callab
         if mask.any():
             i = int(np.flatnonzero(mask)[0])
             where = f"sample {i}" if labels is None else labels(i)
-            raise WorkspaceError(f"{what}: {where}, {_describe(pose, i)}, violates {limit}")
+            raise PoseWorkspaceError(
+                what,
+                where,
+                f"{_describe(pose, i)}, violates {limit}",
+                sample=i,
+                foot_m=pose.foot[i].copy(),
+                limit=limit,
+            )
 
 
 def pose_from_angles(
@@ -253,9 +260,14 @@ def inverse_kinematics(foot: npt.ArrayLike, params: LegParameters | None = None,
     bad = (r >= reach) | (rho <= 0.0) | (p[:, 2] >= 0.0)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise WorkspaceError(
-            f"foot point outside the workspace: sample {i}, foot point {p[i].tolist()} m, needs "
-            f"0 < |p| < 4 l = {reach:g} m and the foot below the hip (p_z < 0)"
+        limit = f"0 < |p| < 4 l = {reach:g} m and the foot below the hip (p_z < 0)"
+        raise PoseWorkspaceError(
+            "foot point outside the workspace",
+            f"sample {i}",
+            f"foot point {p[i].tolist()} m, needs {limit}",
+            sample=i,
+            foot_m=p[i].copy(),
+            limit=limit,
         )
     theta = np.arccos(r / reach)
     phi = np.arctan2(p[:, 1], -p[:, 2])

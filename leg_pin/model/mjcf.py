@@ -51,7 +51,7 @@ from pathlib import Path
 import numpy as np
 
 from .._atomic import write_atomic
-from ..errors import ModelFileError, WorkspaceError
+from ..errors import ModelFileError, MujocoAssemblyError, WorkspaceError
 from ._mjcf_xml import (
     TreeWriter,
     actuators,
@@ -121,16 +121,14 @@ def stance_joint_values(params: LegParameters) -> dict[str, float]:
     """Every moving joint's coordinate with the foot at the stance point (0, 0, -nominal_height) [rad or m].
 
     Raises:
-        WorkspaceError: The stance point is outside the leg's workspace: MuJoCo cannot assemble the leg there.
+        MujocoAssemblyError: The stance point is outside the leg's workspace: MuJoCo cannot assemble the leg there
+            (a :class:`~leg_pin.errors.WorkspaceError`).
     """
     foot = np.array([[0.0, 0.0, -params.nominal_height]])
     try:
         pose = inverse_kinematics(foot, params)
     except WorkspaceError as exc:
-        raise WorkspaceError(
-            f"cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, {-params.nominal_height!r}) m): "
-            f"{exc}"
-        ) from exc
+        raise MujocoAssemblyError(str(exc), params.nominal_height) from exc
     return {name: float(v[0]) for name, v in joint_values(pose, params).items()}
 
 

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import GaitError, WorkspaceError
+from ..errors import GaitError, GaitWorkspaceError, PoseWorkspaceError, WorkspaceError
 from ..model.kinematics import inverse_kinematics, reachable
 from ..model.params import LegParameters, resolve_parameters
 from ._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S, Bound, checked_number
@@ -303,10 +303,10 @@ def check_workspace(traj: FootTrajectory, params: LegParameters | None = None) -
         params: Leg parameters (default: the packaged ones).
 
     Raises:
-        WorkspaceError: Naming when (time, phase, sample) and where (foot point) the trajectory
-            first leaves the workspace, the limit it breaks, and how long it stays out. The
-            exception carries ``time_s``, ``foot_m`` and ``sample`` attributes for callers
-            that report per point.
+        GaitWorkspaceError: Naming when (time, phase, sample) and where (foot point) the trajectory
+            first leaves the workspace, the limit it breaks, and how long it stays out; a
+            :class:`~leg_pin.errors.WorkspaceError` whose ``time_s``, ``foot_m``, ``sample`` and
+            ``limit`` (and ``outside``, ``last_time_s``, ...) are there for callers that report per point.
     """
     params = resolve_parameters(params)
     ok = reachable(traj.p, params)
@@ -315,20 +315,21 @@ def check_workspace(traj: FootTrajectory, params: LegParameters | None = None) -
     outside = np.flatnonzero(~ok)
     i = int(outside[0])
     where = f"foot point {np.round(traj.p[i], 6).tolist()} m outside the workspace"
+    limit = None
     try:
         inverse_kinematics(traj.p[i], params, check=True)
+    except PoseWorkspaceError as exc:  # "foot point [...] m (angles, lengths), violates <limit>"
+        where, limit = exc.detail, exc.limit
     except WorkspaceError as exc:
-        # For this single point the kinematics message reads "foot point outside the workspace:
-        # sample 0, foot point [...] m (angles, lengths), violates <limit>"; keep what follows "sample 0, ".
-        text = str(exc)
-        where = text.split("sample 0, ", 1)[1] if "sample 0, " in text else f"{where}: {text}"
-    phase = "stance" if traj.stance[i] else "swing"
-    err = WorkspaceError(
-        f"gait trajectory leaves the workspace at t = {traj.t[i]:.6g} s ({phase} phase, sample {i} of "
-        f"{len(traj)}): {where}; {len(outside)} of {len(traj)} samples are outside, between "
-        f"t = {traj.t[i]:.6g} s and t = {traj.t[int(outside[-1])]:.6g} s"
+        where = f"{where}: {exc}"
+    raise GaitWorkspaceError(
+        sample=i,
+        samples=len(traj),
+        time_s=float(traj.t[i]),
+        last_time_s=float(traj.t[int(outside[-1])]),
+        outside=len(outside),
+        stance=bool(traj.stance[i]),
+        where=where,
+        foot_m=traj.p[i].copy(),
+        limit=limit,
     )
-    err.time_s = float(traj.t[i])
-    err.foot_m = traj.p[i].copy()
-    err.sample = i
-    raise err

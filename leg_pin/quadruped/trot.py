@@ -155,11 +155,9 @@ def check_leg_workspace(leg: str, traj: FootTrajectory, params: QuadrupedParamet
     try:
         check_workspace(mirrored_trajectory(leg, traj), params.leg)
     except WorkspaceError as exc:
-        err = WorkspaceError(f"{leg} leg: {exc}")
-        for name in ("time_s", "foot_m", "sample"):
-            if hasattr(exc, name):
-                setattr(err, name, getattr(exc, name))
-        raise err from exc
+        raise WorkspaceError(
+            f"{leg} leg: {exc}", sample=exc.sample, time_s=exc.time_s, foot_m=exc.foot_m, limit=exc.limit
+        ) from exc
 
 
 def trot_motion(

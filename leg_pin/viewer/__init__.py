@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from .extras import ForceArrow, GroundPlane, Polyline, SceneExtra
     from .live import LiveServer
     from .picture import render_model_png
-    from .recording import Recording, check_output_path, record_foot_motion, record_motion
+    from .recording import Recording, record_foot_motion, record_motion
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
@@ -32,7 +32,6 @@ _EXPORTS = {
     "Polyline": "extras",
     "Recording": "recording",
     "SceneExtra": "extras",
-    "check_output_path": "recording",
     "default_camera": "camera",
     "load_visual_model": "bodies",
     "record_foot_motion": "recording",
@@ -49,7 +48,6 @@ __all__ = [
     "Polyline",
     "Recording",
     "SceneExtra",
-    "check_output_path",
     "default_camera",
     "load_visual_model",
     "record_foot_motion",

@@ -39,8 +39,8 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from .._atomic import write_atomic
-from ..errors import ViewerError, WorkspaceError
+from .._atomic import check_output_writable, write_atomic
+from ..errors import OutputPathError, ViewerError, WorkspaceError
 from . import _scene as scene
 from ._checks import as_array, check_times, path_name
 from .bodies import Body, record_bodies, visual_model_of
@@ -115,26 +115,23 @@ class Recording:
             The path written.
 
         Raises:
-            ViewerError: Missing output folder, path is a folder, or the write failed (the
-                previous file, if any, is left untouched and no temporary file remains).
+            ViewerError: The path cannot be written, checked before the page is built
+                (:func:`leg_pin._atomic.check_output_writable`: a missing or read-only folder, a
+                folder, a read-only or special file), or the write failed (the previous file, if
+                any, is left untouched and no temporary file remains).
         """
-        path = check_output_path(path)
+        try:
+            path = check_output_writable(path)
+        except OutputPathError as exc:
+            raise ViewerError(str(exc)) from exc
         data = self.html().encode("utf-8")
         try:
             write_atomic(path, data)
+        except OutputPathError as exc:  # its message names the path and why
+            raise ViewerError(str(exc)) from exc
         except OSError as exc:
             raise ViewerError(f"cannot write {path}: {exc.strerror or exc}") from exc
         return path
-
-
-def check_output_path(path: str | Path) -> Path:
-    """``path`` as a Path if a file can be created there, else :class:`ViewerError`."""
-    path = Path(path)
-    if not path.parent.is_dir():
-        raise ViewerError(f"cannot write {path}: output folder {path.parent} does not exist")
-    if path.is_dir():
-        raise ViewerError(f"cannot write {path}: it is a folder")
-    return path
 
 
 def _render_extra(extra: SceneExtra, motion: MotionContext) -> RenderedExtra:

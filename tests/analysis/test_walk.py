@@ -14,7 +14,7 @@ from leg_pin.analysis.walk.metrics import contact_slip_m, stance_slip_m
 from leg_pin.cli import main as leg_pin_main
 from leg_pin.loaders.mujoco import load_mujoco
 from leg_pin.model.mjcf import FOOT_RADIUS_M
-from leg_pin.model.quadruped_description import load_quadruped_parameters
+from leg_pin.model.quadruped_description import LEG_NAMES, load_quadruped_parameters
 
 
 class Recorder:
@@ -130,7 +130,7 @@ class TickClock:
 def test_walk_benchmark_arithmetic_with_known_ticks():
     from types import SimpleNamespace
 
-    from leg_pin.analysis.walk.bench import measure
+    from leg_pin.analysis.walk.bench import measure_walk_benchmark
     from leg_pin.bench import best_of
 
     walked = []
@@ -141,7 +141,7 @@ def test_walk_benchmark_arithmetic_with_known_ticks():
 
     wall = TickClock([0.004, 0.003, 0.005, 12.0])  # three repeats of 5 control steps, then the walk
     cpu = TickClock([0.0035, 0.0029, 0.0001, 11.0])
-    m = measure(lambda job, n: best_of(job, n, wall, cpu), 3, simulate=fake_walk, states=5)
+    m = measure_walk_benchmark(lambda job, n: best_of(job, n, wall, cpu), 3, simulate=fake_walk, states=5)
     assert wall.durations == [] and cpu.durations == [] and walked == [True]
     assert m["walk_control_step_us"] == pytest.approx(1e6 * 0.003 / 5)  # the fastest repeat, per step
     assert m["walk_control_step_cpu_us"] == pytest.approx(1e6 * 0.0029 / 5)  # CPU of that same repeat
@@ -274,3 +274,49 @@ def test_no_stance_no_slip():
     t = np.arange(10) / 200.0
     assert stance_slip_m(t, np.zeros((10, 1, 3)), stance, 0.0) is None
     assert contact_slip_m(t[:0], np.zeros((0, 1, 3)), np.zeros((0, 1, 3)), stance[:0], 0.0) is None
+
+
+class _NoMujoco:
+    """Stands in for MuJoCo and for the model builder: any use fails the test (nothing may be simulated)."""
+
+    def __call__(self, *args, **kwargs):
+        raise AssertionError("MuJoCo was used for a gait outside the workspace")
+
+    def __getattr__(self, name):
+        raise AssertionError(f"MuJoCo was used for a gait outside the workspace (mujoco.{name})")
+
+
+@pytest.mark.parametrize(
+    ("direction", "step_m"),
+    [("straight", 2.0), ("lateral", 0.5)],  # the steps `leg-pin walk` refuses (tests/cli/test_walk.py)
+)
+def test_simulate_walk_refuses_a_gait_outside_the_workspace_before_mujoco(direction, step_m, monkeypatch):
+    import time
+
+    from leg_pin.analysis.walk import simulate
+    from leg_pin.errors import WorkspaceError
+    from leg_pin.motion.trot import TrotSpec
+
+    params = load_quadruped_parameters()
+    monkeypatch.setattr(simulate, "import_mujoco", _NoMujoco())
+    monkeypatch.setattr(simulate, "mujoco_from_parameters", _NoMujoco())
+    spec = simulate.WalkSpec(TrotSpec(direction, step_m, 0.15, 1.0, height_m=params.leg.nominal_height), 10.0)
+    began = time.perf_counter()
+    with pytest.raises(WorkspaceError, match="leaves the workspace") as info:
+        simulate.simulate_walk(spec, params)  # from Python, no CLI in between
+    assert time.perf_counter() - began < 1.0  # refused by the check, not after a 10 s walk
+    err = info.value
+    assert str(err).split(" leg: ", 1)[0] in LEG_NAMES  # names the leg ...
+    assert err.sample is not None and err.time_s is not None and err.foot_m.shape == (3,)  # ... and where
+    assert err.limit is not None and err.limit in str(err)
+
+
+def test_check_gait_accepts_the_default_walk():
+    from leg_pin.analysis.walk.simulate import WalkSpec, check_gait
+    from leg_pin.cli.walk import WALK_DEFAULTS
+    from leg_pin.motion.trot import TrotSpec
+
+    params = load_quadruped_parameters()
+    d = WALK_DEFAULTS
+    trot = TrotSpec(d["direction"], d["step"], d["lift"], d["period"], height_m=params.leg.nominal_height)
+    assert check_gait(WalkSpec(trot, d["duration"]), params) is None

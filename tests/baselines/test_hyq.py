@@ -12,6 +12,7 @@ from helpers import assert_close
 from leg_pin.baselines import hyq
 from leg_pin.errors import LegPinError, ModelFileError, ParameterError, WorkspaceError
 from leg_pin.motion.gait import foot_trajectory, gait_trajectory
+from leg_pin.motion.trot import TrotSpec
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +96,7 @@ def test_model_structure(lf):
     assert_close(lf.knee_flexion_rad, flex, atol=1e-11, what="nominal knee flexion [rad]")
     expected = 0.08 + np.sqrt(0.35**2 + 0.346**2 + 2 * 0.35 * 0.346 * np.cos(flex))
     assert_close(lf.nominal_height_m, expected, atol=1e-10, what="nominal depth [m]")
-    q = hyq.inverse_kinematics(lf, lf.nominal_foot_m)[0]
+    q = hyq.hyq_inverse_kinematics(lf, lf.nominal_foot_m)[0]
     assert_close(abs(q[2]), flex, atol=1e-9, what="knee at the nominal point [rad]")
 
 
@@ -115,7 +116,7 @@ def test_ik_round_trip_every_leg(name):
     leg = hyq.load_hyq_leg(name)
     q = random_configurations(leg, 200, seed=11)
     foot = hyq.foot_position(leg, q)  # Pinocchio's forward kinematics
-    q_ik = hyq.inverse_kinematics(leg, foot)
+    q_ik = hyq.hyq_inverse_kinematics(leg, foot)
     assert_close(hyq.foot_position(leg, q_ik), foot, atol=1e-10, what=f"{name} foot after IK [m]")
     # Inside the joint limits the solution is unique: the IK recovers the configuration.
     assert_close(q_ik, q, atol=1e-8, what=f"{name} joint angles [rad]")
@@ -131,16 +132,16 @@ def test_closed_form_forward_matches_pinocchio(lf):
 
 def test_out_of_reach_names_the_limit(lf):
     with pytest.raises(WorkspaceError, match=r"KFE limits .* allow \[0.238\d*, 0.685\d*\] m") as info:
-        hyq.inverse_kinematics(lf, [[0.0, 0.0, -0.6], [0.0, 0.0, -0.77], [0.0, 0.0, -0.9]])
+        hyq.hyq_inverse_kinematics(lf, [[0.0, 0.0, -0.6], [0.0, 0.0, -0.77], [0.0, 0.0, -0.9]])
     assert info.value.sample == 1 and info.value.limit == "KFE limit" and "2 of 3 samples" in str(info.value)
     with pytest.raises(WorkspaceError, match=r"outside the links' reach \[0.004, 0.696\] m"):
-        hyq.inverse_kinematics(lf, [0.0, 0.0, -0.9])
-    spec = hyq.hyq_spec(lf, hyq.trot_spec("straight", 0.9, 0.10))
+        hyq.hyq_inverse_kinematics(lf, [0.0, 0.0, -0.9])
+    spec = hyq.hyq_spec(lf, TrotSpec("straight", 0.9, 0.10).gait())
     with pytest.raises(
         WorkspaceError, match=r"straight gait, step 0.9 m.* at t = 0 s \(swing phase, sample 0 of 401\)"
     ):
         hyq.gait_dynamics(lf, spec, 401)
-    spec = hyq.hyq_spec(lf, hyq.trot_spec("straight", 0.85, 0.10))
+    spec = hyq.hyq_spec(lf, TrotSpec("straight", 0.85, 0.10).gait())
     with pytest.raises(
         WorkspaceError, match=r"t = .* s \(swing phase.*HFE = .* outside \[-0.872665, 1.22173\] rad"
     ) as info:
@@ -155,7 +156,7 @@ def test_out_of_reach_names_the_limit(lf):
 
 def test_non_finite_input_is_rejected(lf):
     with pytest.raises(LegPinError, match="not finite"):
-        hyq.inverse_kinematics(lf, [0.0, np.nan, -0.6])
+        hyq.hyq_inverse_kinematics(lf, [0.0, np.nan, -0.6])
 
 
 GAITS = [("straight", 0.6, 0.10), ("lateral", 0.2, 0.05)]
@@ -172,7 +173,7 @@ def interior_instants(spec, n, seed, gap=2e-3):
 
 @pytest.mark.parametrize("direction,step,lift", GAITS)
 def test_joint_motion_reproduces_foot_motion(lf, direction, step, lift):
-    spec = hyq.hyq_spec(lf, hyq.trot_spec(direction, step, lift))
+    spec = hyq.hyq_spec(lf, TrotSpec(direction, step, lift).gait())
     traj = gait_trajectory(spec, 201)
     motion = hyq.joint_motion(lf, traj.p, traj.v, traj.a)
     assert_close(hyq.foot_position(lf, motion.q), traj.p, atol=1e-10, what="foot position [m]")
@@ -187,7 +188,7 @@ def test_joint_motion_reproduces_foot_motion(lf, direction, step, lift):
     # Time derivatives of q(t) itself (central differences, h = 1e-5 s, away from the gait's acceleration jumps).
     t = interior_instants(spec, 20, seed=5)
     h = 1e-5
-    q = [hyq.inverse_kinematics(lf, foot_trajectory(spec, t + s * h).p) for s in (-1, 0, 1)]
+    q = [hyq.hyq_inverse_kinematics(lf, foot_trajectory(spec, t + s * h).p) for s in (-1, 0, 1)]
     here = foot_trajectory(spec, t)
     motion = hyq.joint_motion(lf, here.p, here.v, here.a)
     assert_close((q[2] - q[0]) / (2 * h), motion.qd, rtol=1e-7, what="q_dot vs dq/dt [rad/s]")
@@ -226,14 +227,14 @@ def test_rnea_torques_equal_independent_inverse_dynamics(lf):
         free[i] = M @ qdd[i] + C @ qd[i] + g
         # -J^T F through the external-force input of the RNEA (another code path than the Jacobian).
         contact[i] = pin.rnea(model, data, q[i], np.zeros(3), np.zeros(3), ground_force_as_fext(lf, q[i], f[i])) - g
-    tau_free = hyq.inverse_dynamics(lf, q, qd, qdd)
-    tau = hyq.inverse_dynamics(lf, q, qd, qdd, f)
+    tau_free = hyq.hyq_inverse_dynamics(lf, q, qd, qdd)
+    tau = hyq.hyq_inverse_dynamics(lf, q, qd, qdd, f)
     assert_close(tau_free, free, rtol=1e-9, what="rnea vs M q_ddot + C q_dot + g [N m]")
     assert_close(tau, free + contact, rtol=1e-9, what="rnea - J^T F vs independent [N m]")
 
 
 def test_gait_torques_match_independent_dynamics(lf):
-    spec = hyq.hyq_spec(lf, hyq.trot_spec("straight", 0.6, 0.10))
+    spec = hyq.hyq_spec(lf, TrotSpec("straight", 0.6, 0.10).gait())
     run = hyq.gait_dynamics(lf, spec, 101)
     m = run.motion
     ref = np.empty_like(run.tau)
@@ -260,7 +261,7 @@ def mechanical_energy(leg, q, qd):
 @pytest.mark.parametrize("direction,step,lift", GAITS)
 def test_power_balance_along_gait(lf, direction, step, lift):
     """sum_j tau_j q_dot_j + F . v = d(T + U)/dt (T, U from Pinocchio's energy functions, not the RNEA)."""
-    spec = hyq.hyq_spec(lf, hyq.trot_spec(direction, step, lift))
+    spec = hyq.hyq_spec(lf, TrotSpec(direction, step, lift).gait())
     t = interior_instants(spec, 40, seed=8)
     here = hyq.gait_dynamics(lf, foot_trajectory(spec, t))
     h = 1e-5
@@ -280,7 +281,7 @@ def test_power_balance_along_gait(lf, direction, step, lift):
 def test_signed_energy_of_a_cycle_vanishes(lf):
     """Over a period the actuators' net work equals the ground's (0 for a vertical force on a level stance path);
     the trapezoidal rule sees the acceleration jumps at mid-swing/mid-stance, so the residual is O(dt)."""
-    spec = hyq.hyq_spec(lf, hyq.trot_spec("straight", 0.6, 0.10))
+    spec = hyq.hyq_spec(lf, TrotSpec("straight", 0.6, 0.10).gait())
     net, gross = [], []
     for samples in (1001, 2001):
         run = hyq.gait_dynamics(lf, spec, samples)
@@ -315,9 +316,9 @@ def test_compare_with_hybrid(lf):
     from leg_pin.dynamics.hand import inverse_dynamics as hybrid_id
 
     specs = [
-        hyq.trot_spec("straight", 0.3, 0.10),
-        hyq.trot_spec("straight", 0.9, 0.10),
-        hyq.trot_spec("lateral", 0.1, 0.05),
+        TrotSpec("straight", 0.3, 0.10).gait(),
+        TrotSpec("straight", 0.9, 0.10).gait(),
+        TrotSpec("lateral", 0.1, 0.05).gait(),
     ]
     rows = hyq.compare_with_hybrid(specs, samples=401, hyq=lf)
     assert [r.spec for r in rows] == specs
@@ -346,7 +347,7 @@ def test_compare_with_hybrid(lf):
 
 def test_mirrored_leg_gives_the_same_figures(lf):
     rf = hyq.load_hyq_leg("rf")
-    spec = hyq.trot_spec("lateral", 0.2, 0.05)
+    spec = TrotSpec("lateral", 0.2, 0.05).gait()
     left = hyq.compare_with_hybrid([spec], samples=201, hyq=lf)[0].hyq
     # Mirror the left leg's gait in the trunk's XZ plane for the right leg.
     traj = foot_trajectory(hyq.hyq_spec(rf, spec), np.linspace(0.0, 1.0, 201))

@@ -145,3 +145,18 @@ def test_a_push_is_measured_two_seconds_after_it_ends(capsys):
     summary = json.loads(capsys.readouterr().out)
     assert summary["fell_at_s"] is None and math.isfinite(summary["recovered_speed_m_s"])
     assert summary["checks"]["push recovery"] in (True, False) and code == (0 if summary["met"] else 1)
+
+
+def test_the_gait_check_is_the_library_s_and_runs_before_mujoco(monkeypatch, capsys):
+    """The CLI has no workspace check of its own: simulate_walk's refuses the gait, MuJoCo untouched."""
+    from leg_pin.analysis.walk import simulate
+    from leg_pin.cli import walk
+
+    def no_mujoco(*args, **kwargs):
+        raise AssertionError("MuJoCo was loaded for a gait outside the workspace")
+
+    monkeypatch.setattr(simulate, "mujoco_from_parameters", no_mujoco)
+    assert not hasattr(walk, "check_gait")
+    assert leg_pin_main(["walk", "--step", "2"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("leg-pin walk: error: ") and "leaves the workspace" in err

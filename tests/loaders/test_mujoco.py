@@ -8,8 +8,9 @@ import pinocchio as pin
 import pytest
 from helpers import assert_close, random_reachable_feet
 
-from leg_pin.errors import LegPinValueError
+from leg_pin.errors import LegPinValueError, MujocoAssemblyError, WorkspaceError
 from leg_pin.loaders import load_mujoco, load_mujoco_urdf
+from leg_pin.loaders.mujoco import mujoco_from_parameters
 from leg_pin.model.configuration import configuration_from_foot
 from leg_pin.model.mjcf import stance_joint_values
 from leg_pin.model.quadruped import quadruped_configuration
@@ -147,3 +148,28 @@ def test_a_timestep_that_is_not_positive_and_a_short_solref_are_refused():
         load_mujoco_urdf("leg", loop_solimp=(0.9, "x", 0.001, 0.5, 2))
     with pytest.raises(LegPinValueError, match="loop_solref"):
         load_mujoco_urdf("leg", loop_solref=(float("nan"), 1.0))
+
+
+def test_a_stance_outside_the_workspace_is_one_assembly_error_with_its_height(params):
+    """The stance pose's error passes through as it is (typed, not told by its text), never wrapped twice."""
+    with pytest.raises(MujocoAssemblyError) as info:
+        # stretched far down, the upper cylinder needs 0.301 m; the links' reference pose (knee at mid range) 0.283 m
+        mujoco_from_parameters(params.replace(nominal_height=0.95, limits__stroke_max=0.30))
+    err = info.value
+    assert isinstance(err, WorkspaceError) and err.stance_height_m == 0.95
+    text = str(err)
+    assert text.startswith("cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -0.95) m): ")
+    assert "violates l2 (upper cylinder) <= stroke_max = 0.3 m" in text
+    assert text.count("cannot assemble") == 1 and text.endswith(err.reason)
+    assert err.reason.startswith("foot point outside the workspace: sample 0, ")
+
+
+def test_another_pose_outside_the_workspace_is_an_assembly_error_without_a_height(params):
+    """A pose other than the stance (here the reference pose of the links) is wrapped once, typed."""
+    with pytest.raises(MujocoAssemblyError) as info:
+        mujoco_from_parameters(params.replace(geometry__l1=0.5))
+    err = info.value
+    assert err.stance_height_m is None
+    assert str(err) == f"cannot assemble the leg for MuJoCo: {err.reason}"
+    assert err.reason.startswith("leg angles outside the workspace: sample 0, ")
+    assert isinstance(err.__cause__, WorkspaceError) and str(err.__cause__) == err.reason

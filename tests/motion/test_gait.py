@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from helpers import assert_close
 
-from leg_pin.errors import LegPinError, WorkspaceError
+from leg_pin.errors import GaitWorkspaceError, LegPinError, PoseWorkspaceError, WorkspaceError
 from leg_pin.model.kinematics import reachable
 from leg_pin.motion.gait import GaitError, GaitSpec, check_workspace, foot_trajectory, gait_trajectory, sample_times
 
@@ -256,3 +256,49 @@ def test_leaving_the_workspace_says_when_and_where(params, spec, limit):
     assert f"t = {traj.t[first]:.6g} s" in text and "foot point" in text and limit in text
     assert ("stance phase" if traj.stance[first] else "swing phase") in text
     assert "sample 0," not in text
+    assert err.limit is not None and err.limit.startswith(limit) and f"violates {err.limit}" in text
+
+
+def test_the_gait_workspace_error_is_built_from_its_fields(params):
+    import pickle
+
+    traj = gait_trajectory(GaitSpec(direction="lateral", step_m=0.8), 401)
+    ok = reachable(traj.p, params)
+    outside = np.flatnonzero(~ok)
+    with pytest.raises(GaitWorkspaceError) as info:
+        check_workspace(traj, params)
+    err = info.value
+    assert isinstance(err, WorkspaceError) and isinstance(err, LegPinError) and isinstance(err, ValueError)
+    assert err.sample == outside[0] and err.samples == len(traj) and err.outside == len(outside)
+    assert err.time_s == traj.t[outside[0]] and err.last_time_s == traj.t[outside[-1]]
+    assert err.stance == bool(traj.stance[outside[0]])
+    with pytest.raises(PoseWorkspaceError) as single:  # what the kinematics say of that one point
+        from leg_pin.model.kinematics import inverse_kinematics
+
+        inverse_kinematics(traj.p[err.sample], params)
+    assert err.where == single.value.detail and err.limit == single.value.limit
+    fields = {k: getattr(err, k) for k in ("sample", "samples", "time_s", "last_time_s", "outside", "stance", "where")}
+    rebuilt = GaitWorkspaceError(**fields, foot_m=err.foot_m, limit=err.limit)
+    assert str(rebuilt) == str(err)  # the message is the fields'
+    copy = pickle.loads(pickle.dumps(err))  # a helper process's error comes back whole
+    assert type(copy) is GaitWorkspaceError and str(copy) == str(err) and copy.limit == err.limit
+    assert_close(copy.foot_m, err.foot_m, atol=0.0, what="foot point after pickling")
+
+
+def test_the_gait_workspace_message_reads_as_before():
+    err = GaitWorkspaceError(
+        sample=3,
+        samples=401,
+        time_s=0.015,
+        last_time_s=0.5,
+        outside=98,
+        stance=False,
+        where="foot point [0.0, 0.4, -0.8] m (...), violates phi >= phi_min = -30 deg",
+        foot_m=np.array([0.0, 0.4, -0.8]),
+        limit="phi >= phi_min = -30 deg",
+    )
+    assert str(err) == (
+        "gait trajectory leaves the workspace at t = 0.015 s (swing phase, sample 3 of 401): foot point "
+        "[0.0, 0.4, -0.8] m (...), violates phi >= phi_min = -30 deg; 98 of 401 samples are outside, between "
+        "t = 0.015 s and t = 0.5 s"
+    )

@@ -399,10 +399,28 @@ def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):
             raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(os, "fdopen", lambda fd, mode: DiskFull(real_fdopen(fd, mode)))
-    with pytest.raises(ViewerError, match="cannot write .*No space left on device"):
-        recording.write_html(out)
+    with pytest.raises(ViewerError, match=f"^cannot write {re.escape(str(out))}: No space left on device$"):
+        recording.write_html(out)  # the atomic writer's message, once
     assert out.read_text() == "previous page"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["page.html"]
+
+
+def test_write_html_refuses_an_unwritable_path_before_building_the_page(recording, tmp_path, monkeypatch):
+    """The atomic writer's own check (``leg_pin._atomic.check_output_writable``), raised as a ViewerError."""
+    monkeypatch.setattr(recording, "html", lambda: pytest.fail("the page was built for a path it cannot write"))
+    read_only = tmp_path / "read-only.html"
+    read_only.write_text("previous page")
+    read_only.chmod(0o444)
+    missing = tmp_path / "missing" / "page.html"
+    for path, message in (
+        (missing, f"cannot write {missing}: output folder {missing.parent} does not exist"),
+        (tmp_path, f"cannot write {tmp_path}: it is a folder"),
+        (read_only, f"cannot write {read_only}: it is read-only (mode 0444)"),
+    ):
+        with pytest.raises(ViewerError, match=f"^{re.escape(message)}"):
+            recording.write_html(path)
+    assert read_only.read_text() == "previous page"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["read-only.html"]
 
 
 def test_record_motion_rejects_bad_configurations(leg, visual_model, validation_gait):

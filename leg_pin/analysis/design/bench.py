@@ -82,7 +82,7 @@ def _optimise_cpu(problem: DesignProblem, budget: int, backend: LocalBackend) ->
     return wall, main_cpu if backend.workers == 1 else main_cpu + path.busiest_cpu_s
 
 
-def measure(
+def measure_design_benchmark(
     designs: int = 400, budgets: tuple[int, int] = (120, 480), repeats: int = 3, problem: DesignProblem | None = None
 ) -> dict[str, float]:
     """Measure every design benchmark once, side by side.
@@ -155,4 +155,4 @@ def measure(
 if __name__ == "__main__":  # pragma: no cover - manual run
     import json
 
-    print(json.dumps(measure(), indent=2))
+    print(json.dumps(measure_design_benchmark(), indent=2))

@@ -34,7 +34,7 @@ from ._files import CROSSCHECK_RTOL, DESIGN_FOLDER_PATTERN, FRONT_PNG, PARAMS_NA
 from .evaluate import DesignEvaluation, _template, evaluate_design
 from .nsga2 import DesignRun
 from .problem import CONSTRAINT_NAMES, OBJECTIVE_NAMES, DesignProblem
-from .report import report_markdown
+from .report import design_report_markdown
 
 __all__ = [
     "CROSSCHECK_RTOL",
@@ -47,17 +47,17 @@ __all__ = [
     "PrototypeCheck",
     "chosen_designs",
     "crosscheck",
-    "output_folder",
+    "design_report_markdown",
+    "make_output_folder",
     "pareto_columns",
     "prototype_checks",
-    "report_markdown",
     "write_outputs",
 ]
 #: Instants per period of the virtual prototype's gaits in the report.
 VIRTUAL_PROTOTYPE_INSTANTS = 2001
 
 
-def output_folder(path: Path) -> Path:
+def make_output_folder(path: Path) -> Path:
     """Create (if needed) and return the output folder.
 
     Raises:
@@ -316,7 +316,7 @@ def write_outputs(
     """
     import time
 
-    out = output_folder(out)
+    out = make_output_folder(out)
     problem = run.problem
     timings = {"optimisation": run.seconds}
     t0 = time.perf_counter()
@@ -332,6 +332,6 @@ def write_outputs(
         t0 = time.perf_counter()
         prototypes = [prototype_checks(problem, run.evaluations[i].x) for _, i in chosen]
         timings["virtual prototype"] = time.perf_counter() - t0
-    write_atomic(out / REPORT_NAME, report_markdown(run, baseline, chosen, checks, files, timings, prototypes))
+    write_atomic(out / REPORT_NAME, design_report_markdown(run, baseline, chosen, checks, files, timings, prototypes))
     shown = out if shown_as is None else Path(shown_as)
     return _summary(run, baseline, chosen, checks, prototypes, files, (out, shown))

@@ -155,7 +155,7 @@ def _files_section(timings: Mapping[str, float]) -> list[str]:
     ]
 
 
-def report_markdown(
+def design_report_markdown(
     run: DesignRun,
     baseline: DesignEvaluation,
     chosen: Sequence[tuple[str, int]],

@@ -132,7 +132,9 @@ def force_cases(results: list[CaseResult]) -> list[dict]:
     return cases
 
 
-def write_outputs(results: list[CaseResult], out_dir: Path, worker: FigureWorker | None = None) -> list[Path]:
+def write_crosscheck_outputs(
+    results: list[CaseResult], out_dir: Path, worker: FigureWorker | None = None
+) -> list[Path]:
     """Write Fig. 4 (``fig4_cylinder_forces.png``) and both models' gait CSVs into ``out_dir``.
 
     Args:

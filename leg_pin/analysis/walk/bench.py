@@ -70,7 +70,7 @@ def trot_measurements(states: int = STEP_STATES) -> tuple[Any, list[Any]]:
     return controller, out
 
 
-def measure(
+def measure_walk_benchmark(
     time_it: Callable[[Callable[[], object], int], Any],
     repeats: int,
     simulate: Callable[[], Any] | None = None,

@@ -327,8 +327,8 @@ def csv_text(result: WalkResult) -> str:
     return "\n".join(rows) + "\n"
 
 
-def write_csv(result: WalkResult, path: Path) -> Path:
-    """Write :func:`csv_text` atomically; returns the path."""
+def write_walk_csv(result: WalkResult, path: Path) -> Path:
+    """Write :func:`csv_text` (the walk's time series, not a gait CSV) atomically; returns the path."""
     write_atomic(path, csv_text(result))
     return path
 

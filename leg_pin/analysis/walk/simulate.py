@@ -30,6 +30,7 @@ from ...errors import LegPinError, LegPinValueError
 from ...loaders.mujoco import mujoco_from_parameters
 from ...model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
 from ...motion.trot import TrotSpec
+from ...quadruped.trot import trot_motion
 from ._mujoco import WalkModel, rpy
 
 #: Control rate [Hz] (zero-order hold between control steps).
@@ -297,10 +298,35 @@ def _result(
     )
 
 
+#: Instants over one trot period at which :func:`check_gait` checks the planned foot paths.
+GAIT_CHECK_SAMPLES = 201
+
+
+def check_gait(spec: WalkSpec, params: QuadrupedParameters) -> None:
+    """Refuse a trot whose planned foot paths leave a leg's workspace (:func:`simulate_walk` does, first).
+
+    The check of ``leg-pin quadruped``: every leg's foot path over one period (:data:`GAIT_CHECK_SAMPLES`
+    instants, the trunk moving) inside its leg's workspace, and the legs clear of each other and of
+    the trunk at the nominal stance. It needs the robot, which :class:`WalkSpec` does not hold.
+
+    Args:
+        spec: The walk.
+        params: Quadruped parameters.
+
+    Raises:
+        WorkspaceError: A planned foot path outside its leg's workspace (leg, time, point, limit).
+        ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
+    """
+    trot_motion(spec.trot, np.linspace(0.0, spec.trot.period_s, GAIT_CHECK_SAMPLES), params, trunk="moving")
+
+
 def simulate_walk(
     spec: WalkSpec, params: QuadrupedParameters | None = None, controller: TrotController | None = None
 ) -> WalkResult:
     """Walk the quadruped in MuJoCo: START_S of start-up, then ``spec.duration_s`` measured.
+
+    The trot is checked against the robot first (:func:`check_gait`): a gait outside the workspace is
+    refused before MuJoCo is loaded.
 
     Args:
         spec: The walk.
@@ -310,10 +336,15 @@ def simulate_walk(
 
     Returns:
         The :class:`WalkResult` (up to the fall if the robot fell).
+
+    Raises:
+        WorkspaceError: A planned foot path outside its leg's workspace (nothing is simulated).
+        ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
     """
+    params = params or load_quadruped_parameters()
+    check_gait(spec, params)
     mujoco = import_mujoco()
 
-    params = params or load_quadruped_parameters()
     robot = mujoco_from_parameters(params.leg, params, "quadruped", actuation="force")  # servos off
     m, d = robot.model, robot.data
     walk = WalkModel(m)

@@ -46,9 +46,9 @@ trapezoidal rule on the uniform gait grid is used for both legs (peaks need the 
 touchdown instant); with 2001 samples per period eta changes by < 1e-5 relative when doubled.
 
 Modules: :mod:`.leg` (the model, inverse kinematics, joint motion, inverse dynamics), :mod:`.gait`
-(a gait's dynamics, the longest step, actuator figures, the trot), :mod:`.compare` (the comparison
-with the hybrid leg and its Markdown table); ``_files`` locates the URDF, ``_kinematics`` is the
-closed-form position kinematics.
+(a gait's dynamics, the longest step, actuator figures, the energy-index sweeps), :mod:`.compare`
+(the comparison with the hybrid leg and its Markdown table); ``_files`` locates the URDF,
+``_kinematics`` is the closed-form position kinematics.
 """
 
 from __future__ import annotations
@@ -63,7 +63,6 @@ from .gait import (
     gait_dynamics,
     hyq_spec,
     max_step,
-    trot_spec,
 )
 from .leg import (
     LEG_NAMES,
@@ -71,8 +70,8 @@ from .leg import (
     HyQLeg,
     JointMotion,
     foot_position,
-    inverse_dynamics,
-    inverse_kinematics,
+    hyq_inverse_dynamics,
+    hyq_inverse_kinematics,
     joint_motion,
     load_hyq_leg,
 )
@@ -96,12 +95,11 @@ __all__ = [
     "foot_position",
     "gait_dynamics",
     "hybrid_actuators",
+    "hyq_inverse_dynamics",
+    "hyq_inverse_kinematics",
     "hyq_package_dir",
     "hyq_spec",
-    "inverse_dynamics",
-    "inverse_kinematics",
     "joint_motion",
     "load_hyq_leg",
     "max_step",
-    "trot_spec",
 ]

@@ -1,4 +1,4 @@
-"""HyQ's leg on a gait: its dynamics along the cycle, its longest step, actuator figures and the paper's trot."""
+"""HyQ's leg on a gait: its dynamics along the cycle, its longest step, actuator figures and the energy-index sweeps."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ import numpy as np
 from ..._samples import sample_array
 from ...errors import LegPinError, WorkspaceError
 from ...motion.gait import FootTrajectory, GaitSpec, gait_trajectory
+from ...motion.trot import TrotSpec
 from . import _kinematics as _kin
 from .leg import HyQLeg, JointMotion, _failure_text, _joint_motion, _raise_unreachable, _torques, _world_vectors
 
@@ -76,10 +77,13 @@ def gait_dynamics(leg: HyQLeg, gait: GaitSpec | FootTrajectory, samples: int = 2
     try:
         motion, J = _joint_motion(leg, traj.p, traj.v, traj.a, where)
     except WorkspaceError as exc:
-        err = WorkspaceError(f"HyQ {leg.leg} leg cannot follow the {_describe_gait(spec)}: {exc}")
-        err.sample, err.foot_m, err.limit = exc.sample, exc.foot_m, exc.limit
-        err.time_s = float(traj.t[exc.sample])
-        raise err from None
+        raise WorkspaceError(
+            f"HyQ {leg.leg} leg cannot follow the {_describe_gait(spec)}: {exc}",
+            sample=exc.sample,
+            time_s=None if exc.sample is None else float(traj.t[exc.sample]),
+            foot_m=exc.foot_m,
+            limit=exc.limit,
+        ) from None
     f = _world_vectors(
         leg, sample_array(traj.f_ground, 3, "ground force", len(traj), broadcast=True, error=LegPinError)
     )
@@ -250,29 +254,20 @@ def actuator_summary(
     )
 
 
-def trot_spec(direction: str, step_m: float, lift_m: float, height_m: float | None = None) -> GaitSpec:
-    """The paper's energy-index trot for one leg: 1 s period (swing 0.5 s, stance 0.5 s), 1200 N stance load.
-
-    Args:
-        direction: "straight" or "lateral".
-        step_m: Step length lambda [m] (= L1, the body advancing one step per period).
-        lift_m: Lift height H [m].
-        height_m: Nominal stance height [m]; None for the hybrid leg's (``default_parameters().nominal_height``).
-    """
-    if height_m is None:
-        from ...model.params import default_parameters
-
-        height_m = default_parameters().nominal_height
-    return GaitSpec(direction, step_m, lift_m, 0.5, 0.5, 1200.0, height_m)
-
-
 def energy_sweep_specs() -> dict[str, list[GaitSpec]]:
-    """The energy-index sweeps of Fig. 6a and 7a (hybrid leg's nominal height).
+    """The energy-index sweeps of Fig. 6a and 7a: one leg's cycle of the paper's trot at each step.
+
+    Each is :meth:`TrotSpec(direction, step, lift).gait() <leg_pin.motion.trot.TrotSpec.gait>` (1 s
+    period: swing 0.5 s, stance 0.5 s; 1200 N stance load) at the hybrid leg's nominal height
+    (``default_parameters().nominal_height``).
 
     Returns:
         {"straight": lift 0.10 m, steps 0.1-0.9 m by 0.1; "lateral": lift 0.05 m, steps 0.05-0.25 m by 0.05}.
     """
+    from ...model.params import default_parameters
+
+    height_m = default_parameters().nominal_height
     return {
-        "straight": [trot_spec("straight", round(0.1 * k, 10), 0.10) for k in range(1, 10)],
-        "lateral": [trot_spec("lateral", round(0.05 * k, 10), 0.05) for k in range(1, 6)],
+        "straight": [TrotSpec("straight", round(0.1 * k, 10), 0.10, height_m=height_m).gait() for k in range(1, 10)],
+        "lateral": [TrotSpec("lateral", round(0.05 * k, 10), 0.05, height_m=height_m).gait() for k in range(1, 6)],
     }

@@ -221,12 +221,13 @@ def _raise_unreachable(leg: HyQLeg, sol: _kin.Solution, foot: np.ndarray, prefix
     i = int(bad[0])
     limit, text = _failure_text(leg, sol, i, q)
     at = where(i) if where is not None else f"sample {i} of {len(foot)}"
-    err = WorkspaceError(
+    raise WorkspaceError(
         f"{prefix}: foot point {np.round(foot[i], 6).tolist()} m (hip frame) at {at} is out of reach of HyQ's "
-        f"{leg.leg} leg: {text}; {len(bad)} of {len(foot)} samples are out of reach"
+        f"{leg.leg} leg: {text}; {len(bad)} of {len(foot)} samples are out of reach",
+        sample=i,
+        foot_m=foot[i].copy(),
+        limit=limit,
     )
-    err.sample, err.foot_m, err.limit = i, foot[i].copy(), limit
-    raise err
 
 
 def _foot_jacobians(leg: HyQLeg, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -255,7 +256,7 @@ def _polish(leg: HyQLeg, q: np.ndarray, target_world: np.ndarray) -> tuple[np.nd
     return q, J
 
 
-def inverse_kinematics(leg: HyQLeg, foot_hip_m, *, where: Callable[[int], str] | None = None) -> np.ndarray:
+def hyq_inverse_kinematics(leg: HyQLeg, foot_hip_m, *, where: Callable[[int], str] | None = None) -> np.ndarray:
     """Joint angles placing the foot on the given points, within the URDF's joint limits.
 
     Args:
@@ -276,7 +277,7 @@ def inverse_kinematics(leg: HyQLeg, foot_hip_m, *, where: Callable[[int], str] |
 
 
 def _ik(leg: HyQLeg, foot_hip_m, where=None) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`inverse_kinematics`, also returning the foot Jacobians at the solution, (N, 3, 3)."""
+    """:func:`hyq_inverse_kinematics`, also returning the foot Jacobians at the solution, (N, 3, 3)."""
     foot = sample_array(foot_hip_m, 3, "foot points", error=LegPinError)
     sol = _kin.solve(leg.geometry, foot)
     if (sol.code != _kin.OK).any():
@@ -330,7 +331,7 @@ def joint_motion(leg: HyQLeg, foot_hip_m, v_hip, a_hip, *, where: Callable[[int]
         The :class:`JointMotion`.
 
     Raises:
-        WorkspaceError: Out of reach (see :func:`inverse_kinematics`).
+        WorkspaceError: Out of reach (see :func:`hyq_inverse_kinematics`).
         SingularityError: Singular foot Jacobian.
         LegPinError: Non-finite or mis-shaped input.
     """
@@ -356,7 +357,7 @@ def _joint_motion(leg: HyQLeg, foot_hip_m, v_hip, a_hip, where=None) -> tuple[Jo
     return JointMotion(q=q, qd=qd, qdd=qdd), J
 
 
-def inverse_dynamics(leg: HyQLeg, q, qd, qdd, f_ground_hip=None) -> np.ndarray:
+def hyq_inverse_dynamics(leg: HyQLeg, q, qd, qdd, f_ground_hip=None) -> np.ndarray:
     """Joint torques tau = rnea(q, q_dot, q_ddot) - J_foot^T F_ground.
 
     Args:

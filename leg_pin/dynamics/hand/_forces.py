@@ -129,7 +129,7 @@ def generalized_force(geo: MechanismState, tm: TrackMotion, gravity: float) -> n
     return np.stack([f[d] + zero for d in DRIVERS])
 
 
-def gravity_force(geo: MechanismState, gravity: float) -> np.ndarray:
+def gravity_force_u(geo: MechanismState, gravity: float) -> np.ndarray:
     """Gravity's generalised force on (alpha, beta, phi), dU/du, (3, N) [N m]."""
     k = geo.constants
     c, s = geo.cos_phi, geo.sin_phi
@@ -147,7 +147,7 @@ def gravity_force(geo: MechanismState, gravity: float) -> np.ndarray:
     return np.stack([f[d] + zero for d in DRIVERS])
 
 
-def potential_energy(geo: MechanismState, gravity: float) -> np.ndarray:
+def potential_energy_u(geo: MechanismState, gravity: float) -> np.ndarray:
     """U = g sum_i m_i z_Ci (hip frame), (N,) [J]."""
     k = geo.constants
     c, s = geo.cos_phi, geo.sin_phi

@@ -49,9 +49,7 @@ from ...model.kinematics import LegPose
 from ...model.params import LegParameters
 from ._bodies import BodyTable
 from ._coordinates import SINGULARITY_TOLERANCE, FootCoordinates, foot_jacobian
-from ._forces import generalized_force, track_motion
-from ._forces import gravity_force as _gravity_u
-from ._forces import potential_energy as _potential_u
+from ._forces import generalized_force, gravity_force_u, potential_energy_u, track_motion
 from ._mechanism import BODY_NAMES
 
 __all__ = [
@@ -154,7 +152,7 @@ def gravity_force(foot: npt.ArrayLike, params: LegParameters | None = None) -> n
         Wg, (N, 3) [N].
     """
     model = FootCoordinates(foot, params, "gravity force")
-    return model.foot_force(_gravity_u(model.geo, model.params.gravity), model.driver_jacobian())
+    return model.foot_force(gravity_force_u(model.geo, model.params.gravity), model.driver_jacobian())
 
 
 def kinetic_energy(
@@ -189,7 +187,7 @@ def potential_energy(foot: npt.ArrayLike, params: LegParameters | None = None) -
         U, (N,) [J].
     """
     model = FootCoordinates(foot, params, "potential energy")
-    return _potential_u(model.geo, model.params.gravity)
+    return potential_energy_u(model.geo, model.params.gravity)
 
 
 def inverse_dynamics(
@@ -250,7 +248,7 @@ def inverse_dynamics(
         ldot=np.stack([k[0] * u_dot[1], k[1] * u_dot[0], k[2] * u_dot[2]], axis=-1),
         lddot=tm.l_ddot.T.copy(),
         f=model.foot_force(f_u, ju),
-        Wg=model.foot_force(_gravity_u(model.geo, model.params.gravity), ju),
+        Wg=model.foot_force(gravity_force_u(model.geo, model.params.gravity), ju),
         f_ground=np.array(f_ground),
         pose=model.pose,
     )

@@ -116,14 +116,15 @@ def condition_estimate(a: np.ndarray, a_inv: np.ndarray) -> np.ndarray:
         The estimates, (N,) [1]; nan where a sample is singular.
     """
     with np.errstate(invalid="ignore"):
-        return abs_max(a) * abs_max(a_inv)
+        return matrix_abs_max(a) * matrix_abs_max(a_inv)
 
 
-def abs_max(x: np.ndarray) -> np.ndarray:
-    """Largest |x_ij| of each matrix of a batch.
+def matrix_abs_max(x: np.ndarray) -> np.ndarray:
+    """Largest |x_ij| of each matrix of a batch (``_batch.abs_max`` does rows, without a temporary).
 
     One |x| temporary and one reduction per sample: a per-sample reduction over a short row costs
-    about as much as an elementwise pass over the whole batch, so this beats max(max x, -min x).
+    about as much as an elementwise pass over the whole batch, so for matrices this beats the two
+    reductions of max(max x, -min x) that ``_batch.abs_max`` makes for rows.
 
     Args:
         x: Matrices, (N, a, b) (or rows, (N, a)).
@@ -217,7 +218,9 @@ class BlockTriangular:
                     if bordered is None:
                         x[:, o : o + k, o : o + k] = _dense_inverse(d)
                     else:
-                        bordered.inverse(d, abs_max(d) if scale is None else scale, out=x[:, o : o + k, o : o + k])
+                        bordered.inverse(
+                            d, matrix_abs_max(d) if scale is None else scale, out=x[:, o : o + k, o : o + k]
+                        )
             for (o, k), dep in zip(self.blocks, self.couplings, strict=True):
                 if dep.size:  # the rows dep of X vanish right of column o (earlier blocks)
                     d_inv = x[:, o : o + k, o : o + k]
@@ -326,7 +329,7 @@ class _Bordered:
             np.matmul(x, s_inv, out=out[:, :m, m:])
             np.negative(out[:, :m, m:], out=out[:, :m, m:])
             np.negative(out[:, m:, :m], out=out[:, m:, :m])
-            growth = abs_max(p_inv) * scale
+            growth = matrix_abs_max(p_inv) * scale
         redo = ~(growth <= PIVOT_CONDITION_LIMIT)
         if redo.any():
             out[redo] = _dense_inverse(d[redo])

@@ -14,7 +14,7 @@ from leg_pin.errors import DesignError
 
 def test_design_benchmark_figures_are_consistent(problem):
     """The figures' arithmetic on a tiny run (the timings themselves are never asserted)."""
-    m = design_bench.measure(designs=6, budgets=(6, 12), repeats=1, problem=problem)
+    m = design_bench.measure_design_benchmark(designs=6, budgets=(6, 12), repeats=1, problem=problem)
     assert all(isinstance(v, float) and math.isfinite(v) and v > 0 for v in m.values()), m
     assert_close(m["design_evals_per_s"], 6 / m["design_batch_1_worker_s"], rtol=1e-12, what="evaluations/s")
     assert_close(
@@ -36,7 +36,7 @@ def test_design_benchmark_figures_are_consistent(problem):
     )
     for bad in ({"designs": 1}, {"repeats": 0}, {"budgets": (12, 6)}):
         with pytest.raises(DesignError, match="design benchmark needs"):
-            design_bench.measure(problem=problem, **bad)
+            design_bench.measure_design_benchmark(problem=problem, **bad)
 
 
 def test_the_benchmark_batch_is_seeded_and_inside_the_bounds(problem):

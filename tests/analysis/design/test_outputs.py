@@ -16,7 +16,7 @@ from leg_pin.analysis.design.outputs import (
     PARETO_CSV,
     chosen_designs,
     crosscheck,
-    output_folder,
+    make_output_folder,
     pareto_columns,
     write_outputs,
 )
@@ -116,14 +116,14 @@ def test_chosen_designs_pass_the_virtual_prototype(small_run, tmp_path):
     assert "## The MuJoCo virtual prototype" in report and "| NO |" not in report
 
 
-def test_output_folder_refuses_a_file(tmp_path):
+def test_make_output_folder_refuses_a_file(tmp_path):
     path = tmp_path / "a_file"
     path.write_text("x")
     with pytest.raises(OutputPathError, match="exists and is not a folder"):
-        output_folder(path)
+        make_output_folder(path)
     with pytest.raises(OutputPathError, match="cannot create output folder"):
-        output_folder(path / "below")
-    assert output_folder(tmp_path / "new").is_dir()
+        make_output_folder(path / "below")
+    assert make_output_folder(tmp_path / "new").is_dir()
 
 
 def test_no_pareto_design_writes_a_header_only_csv(tmp_path, small_run):

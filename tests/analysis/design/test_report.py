@@ -6,7 +6,7 @@ import dataclasses
 import re
 
 from leg_pin.analysis.design.outputs import REPORT_NAME, chosen_designs
-from leg_pin.analysis.design.report import report_markdown
+from leg_pin.analysis.design.report import design_report_markdown
 
 
 def _report(written):
@@ -55,7 +55,7 @@ def test_report_sections_and_cross_check_rows(written, small_run):
 
 def test_report_of_a_feasible_baseline_says_so(small_run):
     best = small_run.pareto()[0]
-    text = report_markdown(small_run, best, [], [], {}, {"optimisation": 1.0})
+    text = design_report_markdown(small_run, best, [], [], {}, {"optimisation": 1.0})
     assert "The paper's design meets every constraint." in text and text.endswith("\n")
     assert "* optimisation: 1.00 s" in text
 
@@ -64,7 +64,7 @@ def test_a_run_from_the_users_own_leg_does_not_call_it_the_paper(small_run, para
     """With ``--params`` the starting leg is the user's: the report names it so, never "paper"."""
     other = params.replace(geometry__l6=params.geometry.l6 - 0.005)
     run = dataclasses.replace(small_run, problem=dataclasses.replace(small_run.problem, base=other))
-    text = report_markdown(run, small_run.pareto()[0], [], [], {}, {"optimisation": 1.0})
+    text = design_report_markdown(run, small_run.pareto()[0], [], [], {}, {"optimisation": 1.0})
     assert "## The starting design (your --params leg) against the chosen Pareto designs" in text
     assert "The starting design (your --params leg) meets every constraint." in text
     assert "| variable | bounds | start |" in text and "paper's design" not in text
