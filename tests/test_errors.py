@@ -238,7 +238,7 @@ def attributes_set_on_exceptions(source: str) -> list[int]:
 
 
 BAD_TEXT = [
-    # the patterns this scan was written against (loaders/mujoco.py, motion/gait.py, _yaml.py before)
+    # the patterns this scan was written against (loaders/mujoco.py, motion/gait.py, _util/yaml.py before)
     """
     try:
         build()
@@ -327,21 +327,19 @@ def _findings(scan) -> dict[tuple[str, str], int]:
     return found
 
 
-def test_no_module_decides_by_an_exception_s_text():
-    found = _findings(text_matches)
-    unexplained = {k: v for k, v in found.items() if k not in TEXT_MATCH_EXEMPTIONS}
-    assert not unexplained, "tell the error by its type or a field: " + "; ".join(
+@pytest.mark.parametrize(
+    ("scan", "exemptions", "advice"),
+    [
+        (text_matches, TEXT_MATCH_EXEMPTIONS, "tell the error by its type or a field"),
+        (attributes_set_on_exceptions, ATTRIBUTE_EXEMPTIONS, "build the error with its fields"),
+    ],
+    ids=["no decision by an exception's text", "no attribute set on a built exception"],
+)
+def test_no_module_breaks_the_error_rules(scan, exemptions, advice):
+    found = _findings(scan)
+    unexplained = {k: v for k, v in found.items() if k not in exemptions}
+    assert not unexplained, f"{advice}: " + "; ".join(
         f"{path}:{line}: {text}" for (path, text), line in unexplained.items()
     )
-    stale = set(TEXT_MATCH_EXEMPTIONS) - set(found)
-    assert not stale, f"exemptions that no longer match anything: {sorted(stale)}"
-
-
-def test_no_module_sets_an_attribute_on_an_exception_after_building_it():
-    found = _findings(attributes_set_on_exceptions)
-    unexplained = {k: v for k, v in found.items() if k not in ATTRIBUTE_EXEMPTIONS}
-    assert not unexplained, "build the error with its fields: " + "; ".join(
-        f"{path}:{line}: {text}" for (path, text), line in unexplained.items()
-    )
-    stale = set(ATTRIBUTE_EXEMPTIONS) - set(found)
+    stale = set(exemptions) - set(found)
     assert not stale, f"exemptions that no longer match anything: {sorted(stale)}"
