@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from ._lazy import lazy_exports
+from ._util.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from .errors import LegPinError, ModelFileError, ParameterError, SingularityError, WorkspaceError

@@ -1,4 +1,4 @@
-"""leg_pin._atomic under abuse: what it refuses to replace, how it writes in place, signals during a write.
+"""leg_pin._util.atomic under abuse: what it refuses to replace, how it writes in place, signals during a write.
 
 Replacing files: devices, FIFOs, redirected stdout, read-only and linked targets, concurrent writers
 (one complete file); signals: a signal during a long write leaves the old output and no temporary
@@ -21,7 +21,7 @@ import time
 import pytest
 from helpers import temporary_files
 
-from leg_pin._atomic import check_output_writable, write_atomic
+from leg_pin._util.atomic import check_output_writable, write_atomic
 from leg_pin.errors import (
     OutputPathError,
     TrajectoryFileError,
@@ -56,7 +56,7 @@ def test_fifo_is_written_in_place(tmp_path):
 
 def test_dev_stdout_redirected_to_a_file_is_appended_not_replaced(tmp_path):
     out = tmp_path / "out.txt"
-    code = "import sys; from leg_pin._atomic import write_atomic; print('before', flush=True); "
+    code = "import sys; from leg_pin._util.atomic import write_atomic; print('before', flush=True); "
     code += "write_atomic('/dev/stdout', 'payload\\n')"
     with out.open("w") as handle:
         inode = os.fstat(handle.fileno()).st_ino
@@ -142,7 +142,7 @@ def test_gait_csv_output_check_refuses_a_read_only_file(tmp_path):
 _WRITER = textwrap.dedent(
     """
     import signal, sys
-    from leg_pin._atomic import write_atomic
+    from leg_pin._util.atomic import write_atomic
     # this test's dispositions, whatever the child inherited (nohup, a background job: SIGINT ignored)
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
@@ -219,7 +219,7 @@ def test_previous_python_handler_gets_the_signal_caught_mid_write(tmp_path):
     script = textwrap.dedent(
         """
         import os, signal, sys
-        from leg_pin import _atomic
+        from leg_pin._util import atomic as _atomic
         seen = []
         signal.signal(signal.SIGTERM, lambda s, f: seen.append(s))
         real = os.replace

@@ -18,7 +18,7 @@ SCENARIO = textwrap.dedent(
     from concurrent.futures.process import BrokenProcessPool
     from pathlib import Path
 
-    from leg_pin._children import pool_executor, terminate_pool
+    from leg_pin._util.children import pool_executor, terminate_pool
 
     def send_half_a_result(marker):
         # In the worker: the first 100 bytes of a 1 MB message into the result pipe (the pool's

@@ -72,8 +72,10 @@ def test_the_api_reference_covers_every_public_package():
     api = {p.stem: p.read_text(encoding="utf-8") for p in (DOCS / "api").glob("*.md")}
     referenced = {m for text in api.values() for m in re.findall(r"^::: (\S+)$", text, flags=re.M)}
     packages = {"leg_pin", "leg_pin.errors"} | {
-        f"leg_pin.{p.name}" for p in (REPO / "leg_pin").iterdir() if (p / "__init__.py").exists() and p.name != "cli"
-    }
+        f"leg_pin.{p.name}"
+        for p in (REPO / "leg_pin").iterdir()
+        if (p / "__init__.py").exists() and p.name not in ("cli", "_util")
+    }  # not the command line (its page is Commands), nor the private helper folder
     assert packages <= referenced
     for name in referenced:  # every reference names a package or module that has an __all__ or is errors
         path = REPO / Path(*name.split("."))

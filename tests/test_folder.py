@@ -1,4 +1,4 @@
-"""A folder of outputs needs nothing beside it (``leg_pin._folder.folder_unit``): its lock and staging
+"""A folder of outputs needs nothing beside it (``leg_pin._util.folder.folder_unit``): its lock and staging
 folder live inside it, so ``--out`` may be a mount point (another file system than its parent) or a
 folder whose parent is read-only, and a run that could not put its outputs in place is refused
 before computing. Each case on ``folder_unit`` directly and on the cheapest folder command
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from leg_pin._folder import LOCK_NAME, folder_unit, reserved
+from leg_pin._util.folder import LOCK_NAME, folder_unit, reserved
 from leg_pin.cli import main
 from leg_pin.errors import OutputPathError
 
@@ -118,7 +118,7 @@ def test_folder_unit_and_a_command_under_a_read_only_parent(read_only_parent):
     user = read_only_parent
     script = """
         import os
-        from leg_pin._folder import folder_unit
+        from leg_pin._util.folder import folder_unit
         try:
             open("../probe", "w")
         except PermissionError:

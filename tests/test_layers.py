@@ -1,6 +1,7 @@
 """The import contracts (import-linter, configured in pyproject.toml) hold.
 
-The layers contract catches an upward import, the acyclic one a new import cycle (on a copy of the package).
+The layers contract catches an upward import, the acyclic one a new import cycle, the private one an
+import of another package's private module (on a copy of the package).
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ def _lint_imports(root: Path) -> subprocess.CompletedProcess:
 #: The contracts' names, as pyproject.toml gives them and import-linter reports them.
 LAYERS = "Layers: every import points down"
 ACYCLIC = "No import cycles: in every package, siblings import one way"
+PRIVATE = "Private modules: imported only from within their parent package"
 
 
 def _copy_package(root: Path) -> None:
@@ -49,6 +51,7 @@ def test_the_layer_and_acyclic_contracts_are_kept():
     assert run.returncode == 0, run.stdout + run.stderr
     assert f"{LAYERS} KEPT" in run.stdout
     assert f"{ACYCLIC} KEPT" in run.stdout
+    assert f"{PRIVATE} KEPT" in run.stdout
 
 
 def test_an_upward_import_breaks_the_contract(tmp_path):
@@ -83,3 +86,26 @@ def test_an_import_cycle_breaks_the_acyclic_contract(tmp_path):
         f"- .{a} -> .{b} (1 import)" in run.stdout
         for a, b in (("kinematics", "workspace"), ("workspace", "kinematics"))
     )
+
+
+def test_importing_another_packages_private_module_breaks_the_private_contract(tmp_path):
+    """motion may import model (downward), but not model's private ``_numbers``; the root's ``_util`` is open to all."""
+    _copy_package(tmp_path)
+    module = tmp_path / "leg_pin" / "motion" / "trot.py"
+    text = module.read_text()
+    anchor = "from __future__ import annotations\n"
+    assert anchor in text
+    module.write_text(
+        text.replace(
+            anchor,
+            anchor + "\nfrom .._util import text as _text  # noqa: F401  (shared: allowed)\n"
+            "from ..model import _numbers  # noqa: F401  (deliberately private)\n",
+            1,
+        )
+    )
+    run = _lint_imports(tmp_path)
+    assert run.returncode == 1, run.stdout + run.stderr
+    assert f"{PRIVATE} BROKEN" in run.stdout
+    assert f"{LAYERS} KEPT" in run.stdout and f"{ACYCLIC} KEPT" in run.stdout  # only the privacy is wrong
+    assert "- leg_pin.motion.trot -> leg_pin.model._numbers" in run.stdout, run.stdout
+    assert "leg_pin.motion.trot -> leg_pin._util" not in run.stdout, run.stdout

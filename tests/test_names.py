@@ -3,7 +3,7 @@
 A name defined (``def`` or ``class`` at module level, not imported) in two modules means two things to
 a reader, to a search and to the API reference: ``LegDynamics`` was both the Pinocchio dynamics class
 and the controller's affine cylinder forces, ``check_output_path`` both the viewer's weaker copy of
-:func:`leg_pin._atomic.check_output_writable` and the gait CSV's wrapper of it. The scan reads the
+:func:`leg_pin._util.atomic.check_output_writable` and the gait CSV's wrapper of it. The scan reads the
 source (nothing is imported): every module of the package, private ones included, since a private
 module's public names are what its siblings import. Several definitions of a name in one module
 (``typing.overload``) are one definition. A re-export (``from .x import name``) is not a definition.

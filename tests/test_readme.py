@@ -37,7 +37,8 @@ def test_the_commands_table_lists_every_subcommand():
 
 def test_the_architecture_names_every_package():
     packages = [p.name for p in (REPO / "leg_pin").iterdir() if (p / "__init__.py").exists()]
-    assert [p for p in packages if f"leg_pin.{p} " not in README] == []
+    # the layers by name; the private helper folder (leg_pin/_util/) in the sentence beside them
+    assert [p for p in packages if f"leg_pin.{p} " not in README and f"leg_pin/{p}/" not in README] == []
 
 
 def test_the_links_point_at_pages_that_exist():

@@ -1,4 +1,4 @@
-"""The readers of input files under abuse (leg_pin._yaml, the one YAML reader, and the text checks before it).
+"""The readers of input files under abuse (leg_pin._util.yaml, the one YAML reader, and the text checks before it).
 
 Files that are not text (binary, not UTF-8) for every reader; YAML constructs the parameter files
 do not need (anchors, aliases, merge keys, duplicate keys, deep nesting, huge integers, tags), size
@@ -20,7 +20,7 @@ from leg_pin.errors import (
     ParameterFileError,
     TrajectoryFileError,
 )
-from leg_pin.model._loader import build_closed_loop_model
+from leg_pin.model.builders import build_closed_loop_model
 from leg_pin.model.loader import read_sidecar, urdf_dir
 from leg_pin.model.params import load_parameters
 from leg_pin.model.quadruped_description import load_quadruped_parameters

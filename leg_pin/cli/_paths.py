@@ -8,12 +8,12 @@ One rule for every command (:func:`check_outputs`), given all of its outputs and
   refused as a file (:func:`file_path`, the argparse type of every file option);
 * an output folder must be a writable folder or be creatable under its nearest existing parent
   (a symbolic-link loop or a file on the way is refused); that is all a folder command needs, since
-  its lock and staging folder live inside the folder (:mod:`leg_pin._folder`): a mount point, a
+  its lock and staging folder live inside the folder (:mod:`leg_pin._util.folder`): a mount point, a
   folder on another file system than its parent or ``--out .`` under a read-only parent is fine;
 * two outputs never share a file: two file outputs are different files, a file output does not lie
   in what a folder output writes, and two folder outputs write different entries;
 * no input is an output or lies in what a folder output writes (the run replaces those entries
-  as a whole, :mod:`leg_pin._folder`), so a run never overwrites the files it reads.
+  as a whole, :mod:`leg_pin._util.folder`), so a run never overwrites the files it reads.
 
 A new command calls :func:`check_outputs` with its output options (``--csv``, ``--html``,
 ``--figure``, ``--out``, ...) and :func:`leg_pin.cli._options.input_files`.
@@ -30,7 +30,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._folder import reserved
+from .._util.folder import reserved
 from ..errors import OutputPathError
 
 #: Option name -> input file path (or None when not given).
@@ -55,7 +55,7 @@ class FolderOutput:
     def owns(self, name: str) -> bool:
         """Whether the entry ``name`` of the folder is one a run writes or removes.
 
-        The lock and staging folders of :func:`leg_pin._folder.folder_unit` never are, whatever the
+        The lock and staging folders of :func:`leg_pin._util.folder.folder_unit` never are, whatever the
         pattern.
 
         Args:

@@ -31,7 +31,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
-from .._atomic import WriteInterrupted
+from .._util.atomic import WriteInterrupted
 
 SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGQUIT)
 #: What the command line prints for each signal (``leg-pin SUB: <word>``).
@@ -95,7 +95,7 @@ def _unraisable_hook(owner: int, handler: Callable[[int, object], None], fallbac
     there cannot leave it: Python would print it as "Exception ignored in ..." with a traceback and
     carry on as if no signal had come. Instead the hook prints nothing and delivers the signal again
     from a helper thread, so that it is raised where the main thread is once the callback returned.
-    A write's interruption (:mod:`leg_pin._atomic`) needs no second delivery: the write hands its
+    A write's interruption (:mod:`leg_pin._util.atomic`) needs no second delivery: the write hands its
     signal on when it ends. Anything else goes to ``fallback``, the hook in place before.
     """
 

@@ -6,7 +6,7 @@ import argparse
 import math
 from collections.abc import Callable
 
-from ..motion._bounds import Bound
+from ..motion.bounds import Bound
 
 Parser = argparse.ArgumentParser | argparse._ArgumentGroup
 

@@ -13,7 +13,7 @@ import argparse
 import dataclasses
 import time
 
-from .._folder import folder_unit
+from .._util.folder import folder_unit
 from . import _options as opt
 from ._paths import FolderOutput, check_outputs
 
@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
 
     # The figure is drawn by a helper process that imports matplotlib while this one imports
     # Pinocchio and the models (hence the imports here, after the helper has started) and runs them.
-    # The folder is locked and its files replaced as one unit (leg_pin._folder); the helper is
+    # The folder is locked and its files replaced as one unit (leg_pin._util.folder); the helper is
     # stopped before the staging folder is swapped in or removed.
     with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage, FigureWorker() as worker:
         from ..analysis.validation.crosscheck import DEFAULT_CASES, format_table, run_case, write_crosscheck_outputs

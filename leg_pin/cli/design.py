@@ -17,14 +17,14 @@ import json
 import sys
 from pathlib import Path
 
-from .._folder import folder_unit
+from .._util.folder import folder_unit
 from ..analysis.design.backends.cluster import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, DaskBackend
 from ..analysis.design.backends.factory import check_backend_options, make_backend
 from ..analysis.design.backends.local import MAX_WORKERS, LocalBackend
 from ..analysis.design.nsga2 import MAX_BUDGET, check_budget, check_seed, optimise
 from ..analysis.design.outputs import DESIGN_FOLDER_PATTERN, FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
 from ..analysis.design.problem import load_problem
-from ..motion._bounds import Bound
+from ..motion.bounds import Bound
 from ._options import add_params_option, input_files, leg_parameters, number
 from ._paths import FolderOutput, check_outputs
 
@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     check_outputs({"--out": outputs}, input_files(args))
     base = leg_parameters(args) if args.params is not None else None
     problem = load_problem(args.problem, base)
-    # the folder is locked from here on and replaced as a whole at the end (leg_pin._folder)
+    # the folder is locked from here on and replaced as a whole at the end (leg_pin._util.folder)
     with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage:
         backend: DaskBackend | LocalBackend | None = None
         try:

@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 written or up to date; 1 with --check if a file is out of date.
     """
-    from ..loaders._generated import check_generated_models
+    from ..loaders.generated import check_generated_models
     from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, SCENE_NAMES, stale_mjcf_files, write_mjcf_files
     from ..model.quadruped_description import QUADRUPED_SIDECAR_NAME, QUADRUPED_URDF_NAME
     from ..model.urdf import SIDECAR_NAME, URDF_NAME, stale_files, write_files

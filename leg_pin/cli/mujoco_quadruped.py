@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 
 from ..errors import LegPinValueError
-from ..motion._bounds import Bound
+from ..motion.bounds import Bound
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TROT_BOUNDS
 from ..quadruped.mujoco_stand import MAX_HOLD_S, MAX_SETTLE_S

@@ -18,7 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from .._folder import folder_unit
+from .._util.folder import folder_unit
 from ..analysis.quadruped.report import REPORT_NAME, SUMMARY_NAME
 from ..motion.gait import MAX_INSTANTS
 from ..motion.quadrature import DEFAULT_NODES
@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0.
     """
-    from .._atomic import write_atomic
+    from .._util.atomic import write_atomic
     from ..analysis.quadruped import build_report
 
     outputs = FolderOutput(args.out, (REPORT_NAME, SUMMARY_NAME))

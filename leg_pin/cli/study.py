@@ -16,7 +16,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TextIO
 
-from .._folder import folder_unit
+from .._util.folder import folder_unit
 from ..analysis.study import StudySettings
 from ..model.params import LegParameters
 from ..motion.gait import MAX_INSTANTS

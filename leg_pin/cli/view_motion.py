@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import LegPinValueError, ViewerError
 from ..model.params import LegParameters
-from ..motion._bounds import Bound
+from ..motion.bounds import Bound
 from ..motion.gait import MAX_INSTANTS, check_workspace, foot_trajectory, gait_trajectory, sample_times
 from ..motion.trajectory_csv import read_csv
 from ..viewer.limits import MAX_FPS, MAX_FRAMES, MAX_LIVE_SECONDS, frame_count

@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from ..motion._bounds import Bound
+from ..motion.bounds import Bound
 from ..quadruped.trot import TRUNK_MODES
 from ..viewer.limits import MAX_FPS, MAX_FRAMES, MAX_PERIODS, frame_count
 from . import _options as opt

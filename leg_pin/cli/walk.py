@@ -18,7 +18,7 @@ import json
 import math
 from typing import TYPE_CHECKING
 
-from ..motion._bounds import Bound
+from ..motion.bounds import Bound
 from . import _options as opt
 from ._paths import check_outputs, file_path
 

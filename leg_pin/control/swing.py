@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..motion.gait import _cycloid_lift, _parabolic
+from ..motion.gait import cycloid_lift, parabolic
 
 
 @dataclass(frozen=True)
@@ -116,8 +116,8 @@ def swing_target(
     """
     since = np.asarray(since_s, dtype=float)
     u = np.clip(since, 0.0, swing_s)
-    s, sd, sdd = _parabolic(u, swing_s, 1.0)
-    z, zd, zdd = _cycloid_lift(u, swing_s, lift_m)
+    s, sd, sdd = parabolic(u, swing_s, 1.0)
+    z, zd, zdd = cycloid_lift(u, swing_s, lift_m)
     end = np.column_stack([end_xy_m, np.full(len(u), ground_z_m - settings.touchdown_depth_m)])
     span = end - start_m
     position = start_m + span * s[:, None]

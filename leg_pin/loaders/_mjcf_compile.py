@@ -25,7 +25,7 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from .._mujoco import import_mujoco
+from .._util.mujoco import import_mujoco
 from ..errors import ModelFileError, MujocoWarning
 
 #: Longest MuJoCo compile of a user's MJCF file [s] (the quadruped's scene takes 0.02 s).
@@ -45,10 +45,10 @@ result = os.fdopen(os.dup(1), "wb")
 os.dup2(2, 1)
 limit = int(sys.argv[2])
 resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-from leg_pin._children import die_with_parent
+from leg_pin._util.children import die_with_parent
 die_with_parent(int(sys.argv[3]), signal.SIGKILL)
 import warnings
-from leg_pin._mujoco import import_mujoco
+from leg_pin._util.mujoco import import_mujoco
 mujoco = import_mujoco()
 with warnings.catch_warnings(record=True) as said:
     warnings.simplefilter("always")

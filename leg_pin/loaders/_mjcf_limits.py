@@ -4,7 +4,7 @@ MuJoCo's compile is C code that cannot be interrupted from Python, and a small f
 for unbounded work: a 16 kB file with ``<replicate count="200000000">`` kept it compiling for
 over 240 s. :func:`check_mjcf` reads the file (and, for MuJoCo, every file it ``<include>``-s,
 as MuJoCo resolves them: relative to the main file's folder, each at most once) with the safe
-XML reader (:mod:`leg_pin._xml`: no DOCTYPE, no entities, no network) and counts what the
+XML reader (:mod:`leg_pin._util.xml`: no DOCTYPE, no entities, no network) and counts what the
 compile would build, each element weighted by the product of the ``<replicate>`` counts around
 it. It refuses, with one line naming the limit and the value, a file that goes over any of:
 
@@ -31,8 +31,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .._text import read_text_file, shorten
-from .._xml import parse_xml
+from .._util.text import read_text_file, shorten
+from .._util.xml import parse_xml
 from ..errors import ModelFileError
 
 #: Deepest chain of ``<include>`` below the main file.

@@ -23,10 +23,10 @@ from typing import Any
 
 import numpy as np
 
-from .._mujoco import import_mujoco
-from .._text import read_text_file
+from .._util.mujoco import import_mujoco
+from .._util.text import read_text_file
 from ..errors import LegPinValueError, ModelFileError, MujocoAssemblyError, WorkspaceError
-from ..model._files import generated_dir
+from ..model.files import generated_dir
 from ..model.loader import read_sidecar
 from ..model.mjcf import (
     FORCE_GROUP,

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Literal, overload
 
 from ..errors import LegPinValueError
-from ..model._loader import leg_from_files, leg_from_parameters
+from ..model.builders import leg_from_files, leg_from_parameters
 from ..model.loader import ClosedLoopLeg
 from ..model.params import LegParameters
 from ..model.quadruped import ClosedLoopQuadruped, quadruped_from_files, quadruped_from_parameters

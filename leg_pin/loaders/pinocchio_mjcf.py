@@ -26,8 +26,8 @@ from typing import Any
 
 import numpy as np
 
-from .._text import read_text_file
-from .._xml import parse_xml
+from .._util.text import read_text_file
+from .._util.xml import parse_xml
 from ..errors import ModelFileError
 from ..model.loader import ClosedLoopModel
 from ..model.urdf_check import check_model_inertias

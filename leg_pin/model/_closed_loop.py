@@ -1,6 +1,6 @@
 """The closed-loop model's records and its loop sidecar, below the loader and the builders that share them.
 
-:mod:`leg_pin.model.loader` (which re-exports every name here) and the private ``_loader`` (which
+:mod:`leg_pin.model.loader` (which re-exports every name here) and ``builders`` (which
 builds the models) both use these: the :class:`ClosedLoopModel` / :class:`ClosedLoopLeg` records,
 the sidecar's :class:`LoopSidecar` and its reader :func:`read_sidecar`, the URDF folder
 (:func:`urdf_dir`) and the largest URDF file a loader reads (:data:`MAX_URDF_BYTES`, bytes).
@@ -14,10 +14,10 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .._text import short_repr
-from .._yaml import load_strict_yaml
+from .._util.text import short_repr
+from .._util.yaml import load_strict_yaml
 from ..errors import ModelFileError
-from ._files import generated_dir
+from .files import generated_dir
 from .urdf import URDF_NAME
 
 #: Largest URDF file a loader reads [bytes] (the packaged quadruped's is about 0.2 MB).
@@ -49,7 +49,7 @@ class LoopSidecar:
 
 
 def read_sidecar(path: str | Path) -> LoopSidecar:
-    """Read and check the structure of a loop-closure sidecar (strict YAML, see :mod:`leg_pin._yaml`).
+    """Read and check the structure of a loop-closure sidecar (strict YAML, see :mod:`leg_pin._util.yaml`).
 
     Args:
         path: The sidecar file.

@@ -14,7 +14,7 @@ import dataclasses
 import math
 from typing import Any
 
-from .._text import short_repr
+from .._util.text import short_repr
 from ..errors import ParameterError
 from ._parameter_sections import AxialBody, FrameBody, Geometry, Inertia, LegParametersLike, Limits
 from .schema import _number, check_values

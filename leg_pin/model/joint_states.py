@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .._samples import sample_array
+from .._util.samples import sample_array
 from ..errors import WorkspaceError
 from .description import ACTUATED_JOINTS, joint_values
 from .kinematics import forward_kinematics, inverse_kinematics

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .._samples import sample_array
+from .._util.samples import sample_array
 from ..errors import PoseWorkspaceError, WorkspaceError
 from .params import LegParameters, resolve_parameters
 

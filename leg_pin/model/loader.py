@@ -8,7 +8,7 @@ by 3-D point constraints have one redundant (out-of-plane) row each, so the stac
 Jacobian is rank deficient by design: :func:`diagnose` reports its rank and the mechanism's mobility.
 
 The records and the sidecar's reader are defined in the private ``_closed_loop``, below both this
-module and the private builders (``_loader``) that use them, and re-exported here.
+module and the builders (``builders``) that use them, and re-exported here.
 """
 
 from __future__ import annotations

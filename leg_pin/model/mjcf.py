@@ -50,7 +50,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._atomic import write_atomic
+from .._util.atomic import write_atomic
 from ..errors import ModelFileError, MujocoAssemblyError, WorkspaceError
 from ._mjcf_xml import (
     TreeWriter,

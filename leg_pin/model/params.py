@@ -22,8 +22,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .._text import short_repr
-from .._yaml import load_strict_yaml, parse_strict_yaml
+from .._util.text import short_repr
+from .._util.yaml import load_strict_yaml, parse_strict_yaml
 from ..errors import ParameterError, ParameterFileError
 from ._parameter_sections import AxialBody, FrameBody, Geometry, Inertia, Limits  # re-exported too
 from ._validate import FRAME_COM_MARGIN_M as FRAME_COM_MARGIN_M  # re-exported

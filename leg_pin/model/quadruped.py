@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import LegPinError, ModelFileError
-from ._loader import assemble_closed_loop_model, build_closed_loop_model
+from .builders import assemble_closed_loop_model, build_closed_loop_model
 from .description import FOOT_FRAME, POINT_FRAMES, ROOT_LINK, joint_values
 from .kinematics import inverse_kinematics
 from .loader import ClosedLoopModel, LoopSidecar, urdf_dir

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .._text import short_repr
-from .._yaml import load_strict_yaml, parse_strict_yaml
+from .._util.text import short_repr
+from .._util.yaml import load_strict_yaml, parse_strict_yaml
 from ..errors import LegPinError, ParameterError, ParameterFileError
 from .description import (
     ACTUATED_JOINTS,
@@ -105,7 +105,7 @@ def load_quadruped_parameters(path: str | Path | None = None, leg: LegParameters
 
     Raises:
         ParameterFileError: The file is missing, unreadable, too large, binary or not UTF-8, or not
-            valid strict YAML (see :mod:`leg_pin._yaml`).
+            valid strict YAML (see :mod:`leg_pin._util.yaml`).
         ParameterError: Missing/unknown key, non-physical value, or a trunk lighter than zero.
     """
     if leg is not None and not isinstance(leg, LegParameters):

@@ -18,7 +18,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .._text import short_repr, shorten
+from .._util.text import short_repr, shorten
 from ..errors import ParameterError
 from ._parameter_sections import LegParametersLike
 

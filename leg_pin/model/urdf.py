@@ -42,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._atomic import write_atomic
+from .._util.atomic import write_atomic
 from ..errors import OutputPathError
 from ._numbers import ZERO_BELOW, num, same_meaning, vec
 from .description import (

@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from .._text import shorten
-from .._xml import parse_xml
+from .._util.text import shorten
+from .._util.xml import parse_xml
 from ..errors import ModelFileError
 
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")

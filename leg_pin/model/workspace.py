@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._atomic import save_figure
+from .._util.atomic import save_figure
 from ..errors import WorkspaceError
 from .kinematics import forward_kinematics, reachable, within_limits
 from .params import LegParameters, resolve_parameters

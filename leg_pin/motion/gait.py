@@ -17,7 +17,7 @@ Swing (paper eq. 105, 106; T0 = swing duration, lambda = step, H = lift):
         z_lift(t) =  H/(2 pi) sin(2 pi (2 t - T0)/T0) - 2 H t/T0 + 2 H                     t >  T0/2
 
 Eq. 106 is read with sin(4 pi t/T0) in the first half (the printed sin(2 pi t/T0) does not meet
-the second half with continuous velocity). Checked joins (derivation in :func:`_cycloid_lift`):
+the second half with continuous velocity). Checked joins (derivation in :func:`cycloid_lift`):
 z_lift(0) = 0, z_lift(T0/2) = H (apex), z_lift(T0) = 0, and dz_lift/dt = 0 at all three instants;
 the vertical acceleration 8 pi H/T0^2 sin(4 pi t/T0) also vanishes there, so the lift is C2.
 The printed second half needs no correction: since sin(2 pi (2t - T0)/T0) = sin(4 pi t/T0), it
@@ -46,14 +46,14 @@ import numpy as np
 from ..errors import GaitError, GaitWorkspaceError, PoseWorkspaceError, WorkspaceError
 from ..model.kinematics import inverse_kinematics, reachable
 from ..model.params import LegParameters, resolve_parameters
-from ._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S, Bound, checked_number
+from .bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S, Bound, checked_number
 
 #: Walking directions and the index of their moving coordinate in the hip frame (X = 0, Y = 1).
 DIRECTIONS = {"straight": 0, "lateral": 1}
 #: Most instants of one sampled gait cycle (ten times the default 2001: 0.1 ms apart over the
 #: validation case's 2 s); bounds the time and memory of every command that samples a gait.
 MAX_INSTANTS = 20_001
-#: GaitSpec field -> (what it is, its documented range); see :mod:`leg_pin.motion._bounds`.
+#: GaitSpec field -> (what it is, its documented range); see :mod:`leg_pin.motion.bounds`.
 GAIT_BOUNDS = {
     "step_m": ("step length lambda", Bound(0.0, MAX_LENGTH_M, "m")),
     "lift_m": ("lift height H", Bound(0.0, MAX_LENGTH_M, "m")),
@@ -144,7 +144,7 @@ class FootTrajectory:
         return self.t.shape[0]
 
 
-def _parabolic(u: np.ndarray, duration: float, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def parabolic(u: np.ndarray, duration: float, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper eq. 105: x(u) from 0 to step over [0, duration], at rest at both ends.
 
     Constant acceleration +4 step/duration^2 in the first half, -4 step/duration^2 in the second;
@@ -167,7 +167,7 @@ def _parabolic(u: np.ndarray, duration: float, step: float) -> tuple[np.ndarray,
     return x, xd, xdd
 
 
-def _cycloid_lift(u: np.ndarray, duration: float, lift: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def cycloid_lift(u: np.ndarray, duration: float, lift: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper eq. 106 (first half read with sin(4 pi t/T0)): lift z(u) over the swing [0, duration].
 
     With T = duration, H = lift, omega = 4 pi / T:
@@ -247,13 +247,13 @@ def foot_trajectory(spec: GaitSpec, t) -> FootTrajectory:
 
     # Swing: s = -lambda/2 + x_T0(tau); stance: s = lambda/2 - x_Ts(tau - T0). Each profile is
     # evaluated on its own phase only (clipped times elsewhere, discarded by np.where).
-    x_sw, xd_sw, xdd_sw = _parabolic(np.minimum(tau, t0), t0, step)
-    x_st, xd_st, xdd_st = _parabolic(np.clip(tau - t0, 0.0, ts), ts, step)
+    x_sw, xd_sw, xdd_sw = parabolic(np.minimum(tau, t0), t0, step)
+    x_st, xd_st, xdd_st = parabolic(np.clip(tau - t0, 0.0, ts), ts, step)
     s = np.where(swing, -0.5 * step + x_sw, 0.5 * step - x_st)
     sd = np.where(swing, xd_sw, -xd_st)
     sdd = np.where(swing, xdd_sw, -xdd_st)
 
-    z, zd, zdd = _cycloid_lift(np.minimum(tau, t0), t0, spec.lift_m)
+    z, zd, zdd = cycloid_lift(np.minimum(tau, t0), t0, spec.lift_m)
     z = np.where(swing, z, 0.0) - spec.height_m
     zd = np.where(swing, zd, 0.0)
     zdd = np.where(swing, zdd, 0.0)

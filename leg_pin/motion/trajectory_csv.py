@@ -30,8 +30,8 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from .._atomic import check_output_writable, write_atomic
-from .._text import short_repr
+from .._util.atomic import check_output_writable, write_atomic
+from .._util.text import short_repr
 from ..errors import OutputPathError, TrajectoryFileError
 from ..model.kinematics import CYLINDERS
 from .gait import FootTrajectory
@@ -106,7 +106,7 @@ def check_output_path(path: str | Path) -> Path:
 
     Raises:
         TrajectoryFileError: The folder is missing or not writable, the path is a folder, a
-            read-only file or a special file (see :func:`leg_pin._atomic.check_output_writable`).
+            read-only file or a special file (see :func:`leg_pin._util.atomic.check_output_writable`).
     """
     try:
         return check_output_writable(path)

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._mujoco import import_mujoco
+from .._util.mujoco import import_mujoco
 from ..loaders.mujoco import mujoco_from_parameters
 from ..model.quadruped import quadruped_from_parameters
 from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters, load_quadruped_parameters

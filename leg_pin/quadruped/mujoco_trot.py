@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .._mujoco import import_mujoco
+from .._util.mujoco import import_mujoco
 from ..errors import QuadrupedMotionError, SimulationError, TrotError
 from ..loaders.mujoco import mujoco_from_parameters
 from ..model.description import joint_values

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._atomic import write_atomic
+from .._util.atomic import write_atomic
 from ..errors import LegPinValueError, OutputPathError
 
 #: Largest picture side [px] (MuJoCo's offscreen buffer in the generated files is 1280 x 960).

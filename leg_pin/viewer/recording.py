@@ -39,7 +39,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from .._atomic import check_output_writable, write_atomic
+from .._util.atomic import check_output_writable, write_atomic
 from ..errors import OutputPathError, ViewerError, WorkspaceError
 from . import _scene as scene
 from ._checks import as_array, check_times, path_name
@@ -116,7 +116,7 @@ class Recording:
 
         Raises:
             ViewerError: The path cannot be written, checked before the page is built
-                (:func:`leg_pin._atomic.check_output_writable`: a missing or read-only folder, a
+                (:func:`leg_pin._util.atomic.check_output_writable`: a missing or read-only folder, a
                 folder, a read-only or special file), or the write failed (the previous file, if
                 any, is left untouched and no temporary file remains).
         """

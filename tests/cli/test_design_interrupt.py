@@ -3,7 +3,7 @@
 The pool's workers ignore SIGINT (the parent handles it), and stopping the pool after Ctrl-C had
 cancelled the waiting chunks printed a traceback from the pool's manager thread before the last
 line on CPython before 3.12 (``InvalidStateError: CANCELLED``, CPython gh-107219); see
-``leg_pin._children.terminate_pool``. The signal comes at a random moment once the evaluations
+``leg_pin._util.children.terminate_pool``. The signal comes at a random moment once the evaluations
 run: the run's staging folder exists and both spawned workers have used CPU time.
 """
 

@@ -1,7 +1,7 @@
 """The MuJoCo commands leave nothing in the current directory but the outputs their --help names.
 
 MuJoCo's own warning handler appends to ``MUJOCO_LOG.TXT`` in the current directory; leg_pin
-routes its warnings to Python's ``warnings`` (``leg_pin._mujoco``) and the command line prints
+routes its warnings to Python's ``warnings`` (``leg_pin._util.mujoco``) and the command line prints
 them as one line.
 """
 
@@ -55,7 +55,7 @@ import warnings
 from pathlib import Path
 import numpy as np
 from leg_pin.loaders.mujoco import load_mujoco
-from leg_pin._mujoco import import_mujoco
+from leg_pin._util.mujoco import import_mujoco
 mujoco = import_mujoco()
 robot = load_mujoco("leg")
 robot.data.qvel[:] = 1e300  # a state MuJoCo reports as unstable
@@ -93,8 +93,10 @@ def test_every_module_imports_mujoco_through_the_warning_router():
     direct = [
         f"{path.relative_to(package)}:{n}"
         for path in sorted(package.rglob("*.py"))
-        if path.name != "_mujoco.py"
+        if path.relative_to(package) != Path("_util", "mujoco.py")
         for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
         if line.strip() in ("import mujoco", "from mujoco import *") or line.strip().startswith("import mujoco.")
     ]
-    assert direct == [], "import MuJoCo with leg_pin._mujoco.import_mujoco() (no MUJOCO_LOG.TXT): " + ", ".join(direct)
+    assert direct == [], "import MuJoCo with leg_pin._util.mujoco.import_mujoco() (no MUJOCO_LOG.TXT): " + ", ".join(
+        direct
+    )

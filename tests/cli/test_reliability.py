@@ -185,8 +185,8 @@ def _design(out: Path, *more: str) -> int:
 def test_a_design_folder_is_replaced_as_one_unit(tmp_path, capsys, monkeypatch):
     import errno
 
-    from leg_pin import _atomic
-    from leg_pin._folder import folder_unit
+    from leg_pin._util import atomic as _atomic
+    from leg_pin._util.folder import folder_unit
 
     out = tmp_path / "D"
     for k in range(6):  # a previous run with a larger front, and a file of the user's

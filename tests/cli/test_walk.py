@@ -99,7 +99,7 @@ def test_a_fall_in_the_start_up_is_a_result_not_bad_input(t_s, monkeypatch, tmp_
 def test_a_diverged_simulation_is_a_fall_and_no_nan_is_recorded(monkeypatch, tmp_path, capsys):
     import numpy as np
 
-    from leg_pin._mujoco import import_mujoco
+    from leg_pin._util.mujoco import import_mujoco
     from leg_pin.analysis.walk import simulate
 
     mujoco = import_mujoco()

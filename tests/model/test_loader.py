@@ -17,7 +17,7 @@ from leg_pin.errors import (
     WorkspaceError,
 )
 from leg_pin.loaders import load_pinocchio
-from leg_pin.model._loader import leg_from_parameters
+from leg_pin.model.builders import leg_from_parameters
 from leg_pin.model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
 from leg_pin.model.kinematics import inverse_kinematics
 from leg_pin.model.loader import diagnose, loop_residuals, urdf_dir

@@ -406,7 +406,7 @@ def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):
 
 
 def test_write_html_refuses_an_unwritable_path_before_building_the_page(recording, tmp_path, monkeypatch):
-    """The atomic writer's own check (``leg_pin._atomic.check_output_writable``), raised as a ViewerError."""
+    """The atomic writer's own check (``leg_pin._util.atomic.check_output_writable``), raised as a ViewerError."""
     monkeypatch.setattr(recording, "html", lambda: pytest.fail("the page was built for a path it cannot write"))
     read_only = tmp_path / "read-only.html"
     read_only.write_text("previous page")

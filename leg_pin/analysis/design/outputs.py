@@ -4,7 +4,7 @@ The Pareto set (CSV, columns of :func:`pareto_columns`, each once), the front (P
 parameter YAML, URDF and loop sidecar, ``report.md`` (its text: :mod:`.report`) and the JSON
 summary (per design its violated constraints and, per cylinder, every violation's sentence).
 
-Every file is written atomically (:func:`leg_pin._atomic.write_atomic` / ``save_figure``). The
+Every file is written atomically (:func:`leg_pin._util.atomic.write_atomic` / ``save_figure``). The
 report compares the paper's design with two or three chosen Pareto designs (least peak force,
 least eta, and the compromise closest to the ideal point of the normalised front) and cross-checks
 each chosen design's forces with the Pinocchio model built from its own generated URDF
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..._atomic import save_figure, write_atomic
+from ..._util.atomic import save_figure, write_atomic
 from ...errors import OutputPathError
 from ...model.params import parameters_yaml
 from ...model.urdf import SIDECAR_NAME, URDF_NAME, build_sidecar, build_urdf
@@ -300,7 +300,7 @@ def write_outputs(
     """Write every output of a run into ``out`` and return the JSON summary.
 
     To replace a previous run's folder as a whole (no stale ``design_NN``, nothing half-written),
-    write into the staging folder of :func:`leg_pin._folder.folder_unit` and name the final
+    write into the staging folder of :func:`leg_pin._util.folder.folder_unit` and name the final
     folder as ``shown_as``.
 
     Args:

@@ -2,7 +2,7 @@
 
 The packaged file ``leg_pin/data/design_problem.yaml`` holds the default problem, each entry
 with its meaning; :func:`load_problem` reads it (or another file of the same form) with the
-strict YAML loader (:mod:`leg_pin._yaml`: no aliases, no duplicate keys) and validates every
+strict YAML loader (:mod:`leg_pin._util.yaml`: no aliases, no duplicate keys) and validates every
 value. A design is a vector ``x`` of the variables in the file's order (SI units, angles in
 degrees as in the file); :meth:`DesignProblem.parameters` turns it into the
 :class:`~leg_pin.model.params.LegParameters` of that leg. The parameters a variable may name,
@@ -21,13 +21,13 @@ from typing import Any
 
 import numpy as np
 
-from ..._text import short_repr, shorten
-from ..._yaml import load_strict_yaml, parse_strict_yaml
+from ..._util.text import short_repr, shorten
+from ..._util.yaml import load_strict_yaml, parse_strict_yaml
 from ...errors import DesignError, ParameterError
 from ...model.params import LegParameters, default_parameters, resolve_parameters
 from ...model.schema import DESIGN_VARIABLES
 from ...model.workspace import MAX_GRID
-from ...motion._bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S
+from ...motion.bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S
 from ...motion.gait import MAX_INSTANTS
 from ...motion.quadrature import MAX_NODES
 from ..energy.hydraulics import CylinderSpec

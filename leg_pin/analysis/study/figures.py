@@ -1,6 +1,6 @@
 """The study's figures: Fig. 5 (peak forces), Fig. 6 and 7 (energy index) and the hydraulic view.
 
-Each figure is saved atomically (:func:`leg_pin._atomic.save_figure`); matplotlib is imported on first use
+Each figure is saved atomically (:func:`leg_pin._util.atomic.save_figure`); matplotlib is imported on first use
 with the Agg backend.
 """
 
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..._atomic import save_figure
+from ..._util.atomic import save_figure
 from ...dynamics.base import CYLINDERS
 from ..energy import PointFailure
 from ..energy.hydraulics import chamber_pressure

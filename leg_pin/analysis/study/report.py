@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..._atomic import write_atomic
+from ..._util.atomic import write_atomic
 from ...dynamics.base import CYLINDERS
 from ...errors import LegPinError
 from ...model.params import Geometry, default_parameters

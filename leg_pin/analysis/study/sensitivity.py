@@ -13,7 +13,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, replace
 from typing import TextIO
 
-from ..._children import process_pool
+from ..._util.children import process_pool
 from ...errors import WorkerError
 from ...model.params import LegParameters, resolve_parameters
 from ._format import mm_text as _mm

@@ -20,7 +20,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from ..._atomic import save_figure
+from ..._util.atomic import save_figure
 from ...errors import LegPinError
 from ...model.kinematics import CYLINDERS
 
@@ -184,7 +184,7 @@ class FigureWorker:
 
 
 def _main() -> int:
-    from ..._children import die_with_parent
+    from ..._util.children import die_with_parent
 
     if len(sys.argv) > 1:  # the parent's pid: this helper ends (cleaning up) when the parent dies
         die_with_parent(int(sys.argv[1]))

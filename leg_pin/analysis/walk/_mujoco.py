@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ..._mujoco import import_mujoco
+from ..._util.mujoco import import_mujoco
 from ...control.controller import Measurement
 from ...loaders.mujoco import geom_contact_forces
 from ...model.description import ACTUATED_JOINTS

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..._atomic import save_figure, write_atomic
+from ..._util.atomic import save_figure, write_atomic
 from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES
 from ...motion.gait import DIRECTIONS

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..._mujoco import import_mujoco
+from ..._util.mujoco import import_mujoco
 from ...control.controller import TrotController
 from ...dynamics.mujoco import MAX_LOOP_GAP_M
 from ...errors import LegPinError, LegPinValueError

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..._samples import sample_array
+from ..._util.samples import sample_array
 from ...errors import LegPinError, WorkspaceError
 from ...motion.gait import FootTrajectory, GaitSpec, gait_trajectory
 from ...motion.trot import TrotSpec

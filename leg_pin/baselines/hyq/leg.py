@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ..._samples import sample_array
+from ..._util.samples import sample_array
 from ...errors import LegPinError, ParameterError, SingularityError, WorkspaceError
 from ...model.quadruped_description import LEG_NAMES
 from . import _kinematics as _kin

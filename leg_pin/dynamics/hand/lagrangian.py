@@ -43,7 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ..._samples import sample_array
+from ..._util.samples import sample_array
 from ...errors import LegPinError
 from ...model.kinematics import LegPose
 from ...model.params import LegParameters

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ..._mujoco import import_mujoco
-from ..._samples import sample_array
+from ..._util.mujoco import import_mujoco
+from ..._util.samples import sample_array
 from ...errors import DynamicsModelError, SimulationError
 from ...loaders.mujoco import MujocoRobot, mujoco_from_parameters
 from ...model.description import ACTUATED_JOINTS, joint_values
@@ -98,7 +98,7 @@ def _hermite(t: np.ndarray, p: np.ndarray, v: np.ndarray, tq: np.ndarray) -> np.
 
 
 def _as_samples(name: str, value: npt.ArrayLike, n: int) -> npt.NDArray[np.float64]:
-    """A finite (n, 3) sample array (see :func:`leg_pin._samples.sample_array`), else a model error."""
+    """A finite (n, 3) sample array (see :func:`leg_pin._util.samples.sample_array`), else a model error."""
     return sample_array(value, 3, name, n, error=DynamicsModelError)
 
 

@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from ..._samples import sample_array
+from ..._util.samples import sample_array
 from ...errors import LegPinError, ModelFileError, ParameterError, SingularityError
 from ...loaders import load_pinocchio
 from ...model.configuration import configuration_from_pose

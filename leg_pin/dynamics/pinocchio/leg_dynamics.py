@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from ..._samples import sample_array
+from ..._util.samples import sample_array
 from ...errors import SingularityError
 from ...model.loader import ClosedLoopLeg
 from ...model.params import LegParameters

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ..._samples import sample_array
+from ..._util.samples import sample_array
 from ...loaders import load_pinocchio
 from ...model.loader import ClosedLoopLeg
 from ...model.params import LegParameters, resolve_parameters

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from ...._lazy import lazy_exports
+from ...._util.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from .chunks import CHUNKS_PER_WORKER, BatchInterrupted, chunk_bounds, evaluate_chunk

@@ -20,7 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
-from ...._children import pool_executor, terminate_pool
+from ...._util.children import pool_executor, terminate_pool
 from ....errors import DesignError
 from ..evaluate import DesignEvaluation, evaluate_design
 from ..problem import DesignProblem

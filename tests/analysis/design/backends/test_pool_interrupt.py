@@ -11,7 +11,7 @@ from __future__ import annotations
 import threading
 import time
 
-from leg_pin._children import pool_executor, terminate_pool
+from leg_pin._util.children import pool_executor, terminate_pool
 
 
 def test_cancelled_waiting_tasks_leave_no_traceback_when_the_pool_is_stopped(monkeypatch):

@@ -1,7 +1,7 @@
 """Build the closed-loop Pinocchio models: a URDF tree plus one loop constraint per sidecar pair.
 
-The building blocks of :func:`leg_pin.loaders.load_pinocchio` (the public way to load a model),
-private to :mod:`leg_pin.model`: the leg from its files or built in memory from parameters, and
+The building blocks of :func:`leg_pin.loaders.load_pinocchio` (the public way to load a model,
+which uses these): the leg from its files or built in memory from parameters, and
 the tree-plus-sidecar assembly the quadruped's loader shares. Each loop becomes one
 ``pin.RigidConstraintModel`` (CONTACT_3D for a point, CONTACT_6D for a weld).
 """
@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .._text import read_text_file, short_repr
+from .._util.text import read_text_file, short_repr
 from ..errors import ModelFileError, ParameterError
 from ._closed_loop import MAX_URDF_BYTES, ClosedLoopLeg, ClosedLoopModel, LoopSidecar, read_sidecar, urdf_dir
 from .description import ACTUATED_JOINTS, FOOT_FRAME, LOOP_CLOSURES, POINT_FRAMES

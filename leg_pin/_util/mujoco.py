@@ -11,7 +11,7 @@ from __future__ import annotations
 import warnings
 from types import ModuleType
 
-from .errors import MujocoWarning
+from ..errors import MujocoWarning
 
 _installed = False
 

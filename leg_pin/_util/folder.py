@@ -47,8 +47,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from ._atomic import CLEANUP_SIGNALS, _fsync_folder, redeliver
-from .errors import OutputPathError
+from ..errors import OutputPathError
+from .atomic import CLEANUP_SIGNALS, _fsync_folder, redeliver
 
 #: The lock file inside the output folder.
 LOCK_NAME = ".leg-pin.lock"

@@ -10,7 +10,7 @@ from __future__ import annotations
 import reprlib
 from pathlib import Path
 
-from .errors import LegPinFileError
+from ..errors import LegPinFileError
 
 #: Longest text :func:`short_repr` returns [characters].
 SHORT_REPR_CHARS = 60

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .errors import LegPinError, WorkspaceError
+from ..errors import LegPinError, WorkspaceError
 
 
 def sample_array(

@@ -35,7 +35,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
-from .errors import OutputPathError
+from ..errors import OutputPathError
 
 #: Signals that abort a write cleanly (the temporary file is removed before they take effect): Ctrl-C,
 #: a termination request, the terminal closing, Ctrl-backslash.

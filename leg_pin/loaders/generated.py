@@ -1,4 +1,4 @@
-"""Every generated model loads in each tool before ``generate-urdf`` writes it (private helper).
+"""Every generated model loads in each tool before ``generate-urdf`` writes it (used by that command).
 
 ``leg-pin generate-urdf --params PATH`` writes what other people's stacks read: a parameter file
 that passes its own checks can still give a model one tool refuses (MuJoCo refuses a body mass

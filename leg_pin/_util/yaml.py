@@ -20,8 +20,8 @@ from yaml.constructor import ConstructorError
 from yaml.events import AliasEvent, CollectionStartEvent, ScalarEvent
 from yaml.nodes import MappingNode, Node, ScalarNode
 
-from ._text import read_text_file, short_repr
-from .errors import LegPinFileError
+from ..errors import LegPinFileError
+from .text import read_text_file, short_repr
 
 #: Largest YAML file read [bytes] (the packaged parameter file has about 4 kB).
 MAX_BYTES = 256 * 1024

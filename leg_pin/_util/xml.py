@@ -11,7 +11,7 @@ import xml.parsers.expat
 from collections.abc import Callable
 from typing import Any
 
-from .errors import ModelFileError
+from ..errors import ModelFileError
 
 
 def parse_xml(
