@@ -46,8 +46,10 @@ nav:
       - leg_pin.quadruped: api/quadruped.md
       - leg_pin.control: api/control.md
       - leg_pin.baselines: api/baselines.md
+      - leg_pin.sim: api/sim.md
       - leg_pin.analysis: api/analysis.md
       - leg_pin.viewer: api/viewer.md
+      - leg_pin.design: api/design.md
       - leg_pin.errors: api/errors.md
   - Development: development.md
 plugins:

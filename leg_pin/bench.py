@@ -7,10 +7,10 @@
 * one bare ``pin.rnea`` call on the same model, the unit the constrained pipeline is priced in;
 * optionally the main job, the installed ``crosscheck`` command, end to end in a fresh interpreter
   (imports included), writing into a temporary folder;
-* optionally the design optimisation (:func:`leg_pin.analysis.design.bench.measure_design_benchmark`):
+* optionally the design optimisation (:func:`leg_pin.design.bench.measure_design_benchmark`):
   evaluations per second on one worker, the scaling over two workers (wall clock and CPU time), the
   cost of two budgets (``design_*`` keys; ``design_error`` says why if it could not run);
-* optionally the walk (:mod:`leg_pin.analysis.walk.bench`): one control step of the trot controller
+* optionally the walk (:mod:`leg_pin.sim.bench`): one control step of the trot controller
   (``walk_control_step_us``, target <= 1 ms) and 10 s of walking simulated in MuJoCo (``walk_10s_s``,
   target <= 60 s); ``walk_error`` says why if it could not run;
 * optionally the MuJoCo virtual prototype's simulation of the validation gait
@@ -153,12 +153,12 @@ def default_design_measure(repeats: int, params: LegParameters | None = None) ->
         params: Base leg of the design problem (default: the packaged leg).
 
     Returns:
-        A call of :func:`leg_pin.analysis.design.bench.measure_design_benchmark`.
+        A call of :func:`leg_pin.design.bench.measure_design_benchmark`.
     """
 
     def measure() -> dict[str, float]:
-        from .analysis.design.bench import measure_design_benchmark
-        from .analysis.design.problem import load_problem
+        from .design.bench import measure_design_benchmark
+        from .design.problem import load_problem
 
         return measure_design_benchmark(repeats=repeats, problem=load_problem(base=params))
 
@@ -166,14 +166,14 @@ def default_design_measure(repeats: int, params: LegParameters | None = None) ->
 
 
 def default_walk_measure(repeats: int, clock: Clock, cpu_clock: Clock) -> dict[str, float]:
-    """The walk benchmark of :func:`run`: :func:`leg_pin.analysis.walk.bench.measure_walk_benchmark`.
+    """The walk benchmark of :func:`run`: :func:`leg_pin.sim.bench.measure_walk_benchmark`.
 
     Args:
         repeats: Repeats of the control-step timing (the best is kept).
         clock: Wall clock [s].
         cpu_clock: CPU clock [s].
     """
-    from .analysis.walk.bench import measure_walk_benchmark
+    from .sim.bench import measure_walk_benchmark
 
     return measure_walk_benchmark(lambda job, n: best_of(job, n, clock, cpu_clock), repeats)
 
@@ -270,7 +270,7 @@ def run(
             ``max(1, repeats // 3)`` repeats); it times itself, side by side, with its own clocks.
         walk: Also run the walk benchmark (``walk_measure``).
         walk_measure: The walk benchmark, called with (repeats, clock, cpu_clock) (default:
-            :func:`leg_pin.analysis.walk.bench.measure_walk_benchmark`).
+            :func:`leg_pin.sim.bench.measure_walk_benchmark`).
         clock: Wall clock [s] (default ``time.perf_counter``).
         cpu_clock: CPU clock [s] (default ``time.process_time``).
 
@@ -357,7 +357,7 @@ def format_report(m: dict[str, float | str]) -> str:
 
 
 def _design_lines(m: dict[str, float | str]) -> list[str]:
-    """Report lines of the ``design_*`` figures (see :func:`leg_pin.analysis.design.bench.measure_design_benchmark`)."""
+    """Report lines of the ``design_*`` figures (see :func:`leg_pin.design.bench.measure_design_benchmark`)."""
     small, large = int(m["design_budget_small"]), int(m["design_budget_large"])
     return [
         f"design optimisation, batches of {int(m['design_batch'])} designs (load average "

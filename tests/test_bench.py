@@ -112,7 +112,7 @@ def test_a_crosscheck_job_that_cannot_run_is_reported(monkeypatch):
     assert "crosscheck command end to end    not measured: crosscheck job did not run" in bench.format_report(m)
 
 
-#: What a design measure returns (the keys of leg_pin.analysis.design.bench.measure_design_benchmark), round values.
+#: What a design measure returns (the keys of leg_pin.design.bench.measure_design_benchmark), round values.
 DESIGN = {
     "design_batch": 400.0,
     "design_evals_per_s": 250.0,

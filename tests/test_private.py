@@ -105,7 +105,7 @@ def test_the_rule_tells_private_from_shared():
     assert _violation("leg_pin.cli.walk", "leg_pin._util.atomic._fsync_folder")  # private inside _util
     # within one top-level subpackage, however deep; the shared helper folder; public names
     assert not _violation("leg_pin.baselines.hyq.gait", "leg_pin.baselines.hyq.leg._foot")
-    assert not _violation("leg_pin.analysis.design.outputs", "leg_pin.analysis.design._files.FRONT_PNG")
+    assert not _violation("leg_pin.design.outputs", "leg_pin.design._files.FRONT_PNG")
     assert not _violation("leg_pin.cli.design", "leg_pin._util.folder.folder_unit")
     assert not _violation("leg_pin._util.folder", "leg_pin._util.atomic._fsync_folder")
     assert not _violation("leg_pin.cli.walk", "leg_pin.motion.bounds.Bound")

@@ -3,8 +3,11 @@
 * :mod:`.validation`: are the models right? The crosscheck of the hand-derived model against
   Pinocchio, the MuJoCo virtual prototype, and the one comparison module both use;
 * :mod:`.energy`: what does the leg cost to run? The energy index and the hydraulic view;
-* :mod:`.study` (Fig. 5-7, claims, sensitivity), :mod:`.design` (design optimisation),
-  :mod:`.quadruped` (the whole robot's trot), :mod:`.walk` (the controlled walk).
+* :mod:`.study` (Fig. 5-7, claims, sensitivity), :mod:`.quadruped` (the whole robot's trot),
+  :mod:`.walk` (the controlled walk's targets and report).
+
+The MuJoCo simulations these read are in :mod:`leg_pin.sim`; the design optimiser, which uses the
+validation and the hydraulics, is :mod:`leg_pin.design`.
 """
 
 from __future__ import annotations

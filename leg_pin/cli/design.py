@@ -18,12 +18,12 @@ import sys
 from pathlib import Path
 
 from .._util.folder import folder_unit
-from ..analysis.design.backends.cluster import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, DaskBackend
-from ..analysis.design.backends.factory import check_backend_options, make_backend
-from ..analysis.design.backends.local import MAX_WORKERS, LocalBackend
-from ..analysis.design.nsga2 import MAX_BUDGET, check_budget, check_seed, optimise
-from ..analysis.design.outputs import DESIGN_FOLDER_PATTERN, FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
-from ..analysis.design.problem import load_problem
+from ..design.backends.cluster import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, DaskBackend
+from ..design.backends.factory import check_backend_options, make_backend
+from ..design.backends.local import MAX_WORKERS, LocalBackend
+from ..design.nsga2 import MAX_BUDGET, check_budget, check_seed, optimise
+from ..design.outputs import DESIGN_FOLDER_PATTERN, FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
+from ..design.problem import load_problem
 from ..motion.bounds import Bound
 from ._options import add_params_option, input_files, leg_parameters, number
 from ._paths import FolderOutput, check_outputs

@@ -15,8 +15,8 @@ from ..errors import LegPinValueError
 from ..motion.bounds import Bound
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TROT_BOUNDS
-from ..quadruped.mujoco_stand import MAX_HOLD_S, MAX_SETTLE_S
-from ..quadruped.mujoco_trot import MAX_PERIODS, MAX_TROT_S
+from ..sim.servo_trot import MAX_PERIODS, MAX_TROT_S
+from ..sim.stand import MAX_HOLD_S, MAX_SETTLE_S
 from . import _options as opt
 from ._paths import file_path, output_file
 
@@ -79,8 +79,8 @@ def run(args: argparse.Namespace) -> int:
     """
     from ..analysis.quadruped import stand_report, trot_report
     from ..motion.trot import TrotSpec
-    from ..quadruped.mujoco_stand import simulate_stand
-    from ..quadruped.mujoco_trot import check_trot_run, simulate_trot
+    from ..sim.servo_trot import check_trot_run, simulate_trot
+    from ..sim.stand import simulate_stand
     from ..viewer.trot import write_mujoco_trot_page
 
     if args.html is not None and args.no_trot:

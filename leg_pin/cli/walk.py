@@ -23,7 +23,7 @@ from . import _options as opt
 from ._paths import check_outputs, file_path
 
 if TYPE_CHECKING:
-    from ..analysis.walk.simulate import Push
+    from ..sim.walk import Push
 
 #: Defaults of the walk: straight, step 0.3 m (0.6 m/s), lift 0.15 m, period 1 s, 10 s measured.
 WALK_DEFAULTS = {"direction": "straight", "step": 0.3, "lift": 0.15, "period": 1.0, "duration": 10.0}
@@ -54,7 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
-    from ..analysis.walk.simulate import MAX_DURATION_S, PUSH_RECOVERY_S
+    from ..sim.walk import MAX_DURATION_S, PUSH_RECOVERY_S
 
     d = WALK_DEFAULTS
     opt.add_trot_options(parser, d, load=False, height=False)
@@ -97,8 +97,8 @@ def run(args: argparse.Namespace) -> int:
         0 when the walk met every target, 1 when it fell, missed one or could not measure one.
     """
     from ..analysis.walk.report import report_summary, report_text, walk_report, write_figure, write_walk_csv
-    from ..analysis.walk.simulate import Push, WalkSpec, simulate_walk
     from ..motion.trot import TrotSpec
+    from ..sim.walk import Push, WalkSpec, simulate_walk
     from ._finite import require_finite
 
     params = opt.quadruped_parameters(args, opt.leg_parameters(args))
@@ -127,8 +127,8 @@ def check_push(push: Push, period_s: float, duration_s: float) -> None:
     """Refuse a ``--push`` whose recovery the walk cannot measure (before simulating).
 
     The recovery is the mean speed over the period T ending PUSH_RECOVERY_S after the push ends; that
-    period must lie inside the measured walk (:meth:`~leg_pin.analysis.walk.simulate.Push.recovery_window_s`,
-    the rule :class:`~leg_pin.analysis.walk.simulate.WalkSpec` enforces too), said here with the options' names.
+    period must lie inside the measured walk (:meth:`~leg_pin.sim.walk.Push.recovery_window_s`,
+    the rule :class:`~leg_pin.sim.walk.WalkSpec` enforces too), said here with the options' names.
 
     Args:
         push: The push.
@@ -138,8 +138,8 @@ def check_push(push: Push, period_s: float, duration_s: float) -> None:
     Raises:
         LegPinValueError: The walk ends before the recovery is measured, or the period begins in the start-up.
     """
-    from ..analysis.walk.simulate import PUSH_RECOVERY_S
     from ..errors import LegPinValueError
+    from ..sim.walk import PUSH_RECOVERY_S
 
     first, last = push.recovery_window_s(period_s)
     at = f"--push at {push.start_s:g} s for {push.duration_s:g} s"

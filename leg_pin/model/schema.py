@@ -2,7 +2,7 @@
 
 The reader (:func:`leg_pin.model.params.parameters_from_dict`), the writer (:func:`parameters_dict`,
 :func:`parameters_yaml`), the per-value checks of :func:`leg_pin.model.params.validate` and the
-design variables (:data:`DESIGN_VARIABLES`, read by :mod:`leg_pin.analysis.design.problem`) all
+design variables (:data:`DESIGN_VARIABLES`, read by :mod:`leg_pin.design.problem`) all
 walk these tables; a key added here is read, written, checked and (if flagged) designable.
 
 A file key ends in its unit (``_m``, ``_deg``, ``_kg``, ``_kg_m2``, ``_m_s2``); the dataclasses

@@ -1,7 +1,7 @@
 """The quadruped in motion: the trot of the whole robot, its inverse dynamics and the leg clearance.
 
 Analyses of the trot (peak forces and energy with the trunk carried or at rest) are in
-:mod:`leg_pin.analysis.quadruped`.
+:mod:`leg_pin.analysis.quadruped`; the trot simulated in MuJoCo is :mod:`leg_pin.sim`.
 """
 
 from __future__ import annotations

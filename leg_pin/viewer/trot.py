@@ -15,8 +15,8 @@ from ..errors import ViewerError
 from ..model.quadruped import ClosedLoopQuadruped
 from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
-from ..quadruped.mujoco_trot import TrotResult, pinocchio_configurations
 from ..quadruped.trot import trot_configurations, trot_motion
+from ..sim.servo_trot import TrotResult, pinocchio_configurations
 from .bodies import visual_model_of
 from .camera import Camera
 from .extras import ForceArrow, GroundPlane, Polyline
@@ -114,7 +114,7 @@ def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuad
     """Write a trot simulated in MuJoCo as a self-contained HTML page of the project's viewer.
 
     Args:
-        result: The MuJoCo trot (:func:`leg_pin.quadruped.mujoco_trot.simulate_trot`, or a walk's
+        result: The MuJoCo trot (:func:`leg_pin.sim.servo_trot.simulate_trot`, or a walk's
             :meth:`~leg_pin.analysis.walk.report.WalkReport.as_trot_result`).
         path: Destination HTML file.
         robot: The Pinocchio model of the simulated robot, ``load_pinocchio("quadruped", params)``
@@ -126,7 +126,7 @@ def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuad
 
     Raises:
         QuadrupedMotionError: ``robot`` is not the simulated robot (its feet are not where MuJoCo
-            had them, :func:`~leg_pin.quadruped.mujoco_trot.pinocchio_configurations`).
+            had them, :func:`~leg_pin.sim.servo_trot.pinocchio_configurations`).
     """
     qs = pinocchio_configurations(result, robot)
     centre = qs[:, :2].mean(axis=0)

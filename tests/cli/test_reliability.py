@@ -82,7 +82,7 @@ def test_mujoco_quadruped_refuses_before_simulating(argv, words, capsys):
 
 
 def test_a_design_problem_that_sizes_too_much_work_is_refused_by_name():
-    from leg_pin.analysis.design.problem import default_problem_dict, problem_from_dict
+    from leg_pin.design.problem import default_problem_dict, problem_from_dict
     from leg_pin.errors import DesignError
 
     for section, key, value, words in [

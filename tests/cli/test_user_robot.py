@@ -313,7 +313,7 @@ def _quadruped(run: Run) -> None:
 
 
 def _mujoco_quadruped(run: Run) -> None:
-    from leg_pin.quadruped.mujoco_stand import whole_robot_static_forces
+    from leg_pin.sim.stand import whole_robot_static_forces
 
     page = run.path("mujoco.html")
     # no settling: the standing test may miss its targets (exit 1); its report and the page are written
@@ -359,8 +359,8 @@ def _study(run: Run) -> None:
 
 
 def _design(run: Run) -> None:
-    from leg_pin.analysis.design.evaluate import evaluate_design
-    from leg_pin.analysis.design.problem import load_problem
+    from leg_pin.design.evaluate import evaluate_design
+    from leg_pin.design.problem import load_problem
 
     out = run.path("design")
     summary = json.loads(run("--out", str(out), "--budget", "2", "--workers", "1", "--quiet", "--no-virtual-prototype",

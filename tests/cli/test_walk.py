@@ -100,7 +100,7 @@ def test_a_diverged_simulation_is_a_fall_and_no_nan_is_recorded(monkeypatch, tmp
     import numpy as np
 
     from leg_pin._util.mujoco import import_mujoco
-    from leg_pin.analysis.walk import simulate
+    from leg_pin.sim import walk as simulate
 
     mujoco = import_mujoco()
 
@@ -149,8 +149,8 @@ def test_a_push_is_measured_two_seconds_after_it_ends(capsys):
 
 def test_the_gait_check_is_the_library_s_and_runs_before_mujoco(monkeypatch, capsys):
     """The CLI has no workspace check of its own: simulate_walk's refuses the gait, MuJoCo untouched."""
-    from leg_pin.analysis.walk import simulate
     from leg_pin.cli import walk
+    from leg_pin.sim import walk as simulate
 
     def no_mujoco(*args, **kwargs):
         raise AssertionError("MuJoCo was loaded for a gait outside the workspace")

@@ -8,8 +8,8 @@
   fixed-hip single-leg analysis against the whole-robot inverse dynamics with the trunk carried,
   the Fig. 6a / 7a sweeps, the clearance and the HyQ baseline;
 * :mod:`.mujoco_report`: what the MuJoCo standing test and trot did, as text (:func:`stand_report`,
-  :func:`trot_report`; the runs are :mod:`leg_pin.quadruped.mujoco_stand` and
-  :mod:`leg_pin.quadruped.mujoco_trot`).
+  :func:`trot_report`; the runs are :mod:`leg_pin.sim.stand` and
+  :mod:`leg_pin.sim.servo_trot`).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """What the quadruped did in MuJoCo, as text: the standing test against its targets, the trot.
 
-The runs and their numbers are :mod:`leg_pin.quadruped.mujoco_stand` (:class:`StandResult`) and
-:mod:`leg_pin.quadruped.mujoco_trot` (:class:`TrotResult`); these functions only write them out.
+The runs and their numbers are :mod:`leg_pin.sim.stand` (:class:`StandResult`) and
+:mod:`leg_pin.sim.servo_trot` (:class:`TrotResult`); these functions only write them out.
 """
 
 from __future__ import annotations
@@ -10,15 +10,15 @@ import numpy as np
 
 from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES
-from ...quadruped.mujoco_stand import StandResult
-from ...quadruped.mujoco_trot import TrotResult
+from ...sim.servo_trot import TrotResult
+from ...sim.stand import StandResult
 
 
 def stand_report(result: StandResult) -> str:
     """The standing test's numbers against its targets.
 
     Args:
-        result: The standing test (:func:`leg_pin.quadruped.mujoco_stand.simulate_stand`).
+        result: The standing test (:func:`leg_pin.sim.stand.simulate_stand`).
 
     Returns:
         Lines of text (no trailing newline): the hold, height change, contact and cylinder forces.
@@ -52,7 +52,7 @@ def trot_report(result: TrotResult) -> str:
     """What the MuJoCo trot did: distance, slip, tipping, peak forces against the inverse dynamics.
 
     Args:
-        result: The trot (:func:`leg_pin.quadruped.mujoco_trot.simulate_trot`).
+        result: The trot (:func:`leg_pin.sim.servo_trot.simulate_trot`).
 
     Returns:
         Lines of text (no trailing newline); the first two name the trot and how far the trunk went.

@@ -7,7 +7,7 @@ The one place for "the hand model and model X on the same samples", used by
   and U (:func:`foot_coordinate_checks`);
 * the virtual prototype (:mod:`.virtual_prototype`, X = MuJoCo): the force difference per cylinder
   away from the gait's jumps (:meth:`ModelComparison.max_force_difference_n` with a mask);
-* the design report (:func:`leg_pin.analysis.design.outputs.crosscheck`, X = any algebraic model):
+* the design report (:func:`leg_pin.design.outputs.crosscheck`, X = any algebraic model):
   the largest force difference relative to the hand model's largest force
   (:attr:`ModelComparison.relative_force_difference`).
 

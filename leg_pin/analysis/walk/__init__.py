@@ -1,4 +1,8 @@
-"""The quadruped walking in MuJoCo under the trot controller: simulation, targets, report."""
+"""The quadruped's controlled walk measured: its targets (speed, attitude, height, slip) and its report.
+
+The walk itself is simulated by :func:`leg_pin.sim.walk.simulate_walk`; these modules read its
+:class:`~leg_pin.sim.walk.WalkResult`.
+"""
 
 from __future__ import annotations
 
@@ -9,29 +13,20 @@ from ..._util.lazy import lazy_exports
 if TYPE_CHECKING:
     from .metrics import WalkMetrics, walk_metrics
     from .report import WalkReport, report_text, walk_report
-    from .simulate import Push, WalkResult, WalkSpec, simulate_walk
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
-    "Push": "simulate",
     "WalkMetrics": "metrics",
     "WalkReport": "report",
-    "WalkResult": "simulate",
-    "WalkSpec": "simulate",
     "report_text": "report",
-    "simulate_walk": "simulate",
     "walk_metrics": "metrics",
     "walk_report": "report",
 }
 
 __all__ = [
-    "Push",
     "WalkMetrics",
     "WalkReport",
-    "WalkResult",
-    "WalkSpec",
     "report_text",
-    "simulate_walk",
     "walk_metrics",
     "walk_report",
 ]

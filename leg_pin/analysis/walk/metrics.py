@@ -29,8 +29,8 @@ import numpy as np
 
 from ...model.mjcf import FOOT_RADIUS_M, quadruped_stance_height_m
 from ...motion.gait import DIRECTIONS
-from .simulate import PUSH_RECOVERY_S as PUSH_RECOVERY_S  # re-exported: the targets are here
-from .simulate import START_S, WalkResult
+from ...sim.walk import PUSH_RECOVERY_S as PUSH_RECOVERY_S  # re-exported: the targets are here
+from ...sim.walk import START_S, WalkResult
 
 #: Targets per gait class: (speed tolerance, attitude [deg], height [m], slip [m], saturated fraction).
 TARGETS = {"nominal": (0.05, 1.0, 0.010, 0.005, 0.01), "fast": (0.10, 3.0, 0.040, 0.010, 0.01)}

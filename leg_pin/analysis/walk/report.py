@@ -23,9 +23,9 @@ from ..._util.atomic import save_figure, write_atomic
 from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES
 from ...motion.gait import DIRECTIONS
-from ...quadruped.mujoco_trot import TrotResult
+from ...sim.servo_trot import TrotResult
+from ...sim.walk import PUSH_RECOVERY_S, RECORD_HZ, START_S, WalkResult
 from .metrics import PUSH_SPEED_TOLERANCE, WalkMetrics, walk_metrics
-from .simulate import PUSH_RECOVERY_S, RECORD_HZ, START_S, WalkResult
 
 #: Frames per second of the viewer page.
 VIEWER_FPS = 25.0
@@ -56,7 +56,7 @@ class WalkReport:
     peak_quasi_static_n: np.ndarray | None
 
     def as_trot_result(self, fps: float = VIEWER_FPS) -> TrotResult:
-        """The walk as a MuJoCo trot of :mod:`leg_pin.quadruped.mujoco_trot` (for its viewer page), at ``fps``.
+        """The walk as a MuJoCo trot of :mod:`leg_pin.sim.servo_trot` (for its viewer page), at ``fps``.
 
         Args:
             fps: Frames per second kept [1/s].

@@ -6,8 +6,8 @@ import numpy as np
 
 from leg_pin.analysis.quadruped import stand_report, trot_report
 from leg_pin.motion.trot import TrotSpec
-from leg_pin.quadruped.mujoco_stand import StandResult
-from leg_pin.quadruped.mujoco_trot import TrotResult
+from leg_pin.sim.servo_trot import TrotResult
+from leg_pin.sim.stand import StandResult
 
 
 def _stand(error: float) -> StandResult:

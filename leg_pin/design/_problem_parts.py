@@ -1,0 +1,124 @@
+"""The parts of a design problem: a design variable, the gait set and trots of the objectives, the limits.
+
+Immutable and picklable (they travel to every worker); :mod:`leg_pin.design.problem`
+reads them from the problem file and holds them in a :class:`~leg_pin.design.problem.DesignProblem`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..model.params import LegParameters
+from ..model.schema import DESIGN_VARIABLES
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One design variable.
+
+    Attributes:
+        name: Its key in the problem file, e.g. ``"geometry.l3_m"`` or ``"nominal_height_m"``.
+        lower: Lower bound, in the file's unit (m, or deg for ``_deg`` keys).
+        upper: Upper bound, same unit, > lower.
+    """
+
+    name: str
+    lower: float
+    upper: float
+
+    @property
+    def key(self) -> str:
+        """The parameter-file key (``"l3_m"``, ``"nominal_height_m"``)."""
+        return DESIGN_VARIABLES[self.name].field.key
+
+    @property
+    def unit(self) -> str:
+        """The file's unit of the bounds and of a design vector's entry (``"m"``, ``"deg"``)."""
+        return DESIGN_VARIABLES[self.name].field.unit
+
+    @property
+    def replace_key(self) -> str:
+        """The :meth:`LegParameters.replace` keyword of this variable."""
+        return DESIGN_VARIABLES[self.name].replace_key
+
+    @property
+    def degrees(self) -> bool:
+        """True if the file's unit is degrees (the parameters hold radians)."""
+        return DESIGN_VARIABLES[self.name].field.degrees
+
+    def value_of(self, params: LegParameters) -> float:
+        """This variable's value in ``params``, in the file's unit."""
+        return DESIGN_VARIABLES[self.name].value_of(params)
+
+    def held(self, value: float) -> float:
+        """A value in the file's unit as :class:`LegParameters` holds it (SI, radians)."""
+        return DESIGN_VARIABLES[self.name].field.from_file(value)
+
+
+@dataclass(frozen=True)
+class PeakForceGaits:
+    """The Fig. 5 gait set of the peak-force objective.
+
+    Attributes:
+        swing_s: Swing duration T0 [s].
+        stance_s: Stance duration Ts [s].
+        load_n: Stance load [N].
+        samples: Instants per cycle, both ends included (touchdown on the grid).
+        straight_lift_m: Lift of the straight steps [m].
+        straight_steps_m: Straight step lengths [m].
+        lateral_lift_m: Lift of the lateral steps [m].
+        lateral_steps_m: Lateral step lengths [m].
+    """
+
+    swing_s: float
+    stance_s: float
+    load_n: float
+    samples: int
+    straight_lift_m: float
+    straight_steps_m: tuple[float, ...]
+    lateral_lift_m: float
+    lateral_steps_m: tuple[float, ...]
+
+    def cases(self) -> list[tuple[str, float, float]]:
+        """(direction, step [m], lift [m]) of every gait, straight first."""
+        return [("straight", s, self.straight_lift_m) for s in self.straight_steps_m] + [
+            ("lateral", s, self.lateral_lift_m) for s in self.lateral_steps_m
+        ]
+
+
+@dataclass(frozen=True)
+class EnergyTrots:
+    """The trots of the energy objective (their mean eta).
+
+    Attributes:
+        period_s: Trot period [s].
+        load_n: Stance load per leg [N].
+        samples: Quadrature nodes per period (a positive multiple of 8).
+        cases: (direction, step [m], lift [m]) of each trot.
+    """
+
+    period_s: float
+    load_n: float
+    samples: int
+    cases: tuple[tuple[str, float, float], ...]
+
+
+@dataclass(frozen=True)
+class Constraints:
+    """Limits every feasible design meets.
+
+    Attributes:
+        stroke_margin_m: Smallest distance of every gait sample's cylinder length from a stroke end [m].
+        min_transmission_angle_deg: Smallest angle between crank arm and cylinder over each whole stroke [deg].
+        workspace_x_extent_m: Smallest workspace extent along X [m].
+        workspace_z_extent_m: Smallest workspace extent along Z (height) [m].
+        workspace_grid: Stroke-cube samples per cylinder used for the extent.
+        min_hydraulic_margin: Smallest force margin 1 - |tau| / supply force [-].
+    """
+
+    stroke_margin_m: float
+    min_transmission_angle_deg: float
+    workspace_x_extent_m: float
+    workspace_z_extent_m: float
+    workspace_grid: int
+    min_hydraulic_margin: float

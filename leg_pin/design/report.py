@@ -1,0 +1,188 @@
+"""The Markdown report of a design run: one function per section, every number from the run.
+
+The paper's design against two or three chosen Pareto designs (a table, and every constraint the
+paper's design breaks named per cylinder), the variables, the cross-check of each chosen design
+with the Pinocchio model of its own URDF, the MuJoCo virtual prototype's check, the files and the
+timings.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+from ..model.urdf import SIDECAR_NAME, URDF_NAME
+from ._checks import CrossCheck, PrototypeCheck
+from ._files import CROSSCHECK_RTOL, FRONT_PNG, PARAMS_NAME, PARETO_CSV
+from .evaluate import DesignEvaluation
+from .nsga2 import DesignRun
+
+
+def _row(label: str, e: DesignEvaluation) -> str:
+    m = e.metrics
+    status = "yes" if e.feasible else "no (" + ", ".join(e.violated) + ")"
+    return (
+        f"| {label} | {e.F[0]:,.0f} | {m['peak_force_upper_n']:,.0f} / {m['peak_force_lower_n']:,.0f} / "
+        f"{m['peak_force_swing_n']:,.0f} | {e.F[1]:.4f} | {100 * m['min_hydraulic_margin']:.1f} % | "
+        f"{m['min_transmission_angle_upper_deg']:.2f} / {m['min_transmission_angle_lower_deg']:.2f} / "
+        f"{m['min_transmission_angle_swing_deg']:.2f} deg | {m['gait_min_transmission_angle_deg']:.1f} deg | "
+        f"{1e3 * m['min_stroke_distance_m']:.1f} mm | {1e3 * m['workspace_x_extent_m']:.0f} x "
+        f"{1e3 * m['workspace_z_extent_m']:.0f} mm | {status} |"
+    )
+
+
+def _setup_section(run: DesignRun) -> list[str]:
+    """Title, the run, the objectives and the constraints."""
+    problem = run.problem
+    c, pg = problem.constraints, problem.peak_gaits
+    return [
+        "# Design of the hybrid leg: NSGA-II on the paper's gait set",
+        "",
+        f"{len(run.evaluations)} evaluations (budget {run.budget}), seed {run.seed}, {run.generations} generations, "
+        f"population {max(2, min(problem.pop_size, run.budget))}, on {run.backend}; {run.seconds:.2f} s."
+        + (" **Interrupted (Ctrl-C): results of the evaluations that finished.**" if run.interrupted else ""),
+        f"Feasible designs: {sum(e.feasible for e in run.evaluations)}; Pareto set: {len(run.pareto_indices())}.",
+        "",
+        "Objectives (minimised): the peak |cylinder force| over the Fig. 5 gait set (straight steps "
+        f"{', '.join(f'{s:g}' for s in pg.straight_steps_m)} m at {pg.straight_lift_m:g} m "
+        f"lift, lateral steps {', '.join(f'{s:g}' for s in pg.lateral_steps_m)} m at "
+        f"{pg.lateral_lift_m:g} m lift, {pg.samples} instants per cycle, hand model) and "
+        "the mean energy index eta (|tau ldot|) of the nominal trots "
+        + ", ".join(f"{d} {s:g} m / lift {h:g} m" for d, s, h in problem.trots.cases)
+        + ".",
+        f"Constraints: stroke margin >= {1e3 * c.stroke_margin_m:g} mm along every gait; transmission angle >= "
+        f"{c.min_transmission_angle_deg:g} deg over every whole stroke (distance from the dead points); workspace >= "
+        f"{1e3 * c.workspace_x_extent_m:g} mm along X and >= {1e3 * c.workspace_z_extent_m:g} mm of height; hydraulic "
+        f"force margin >= {c.min_hydraulic_margin:g} at {problem.cylinder.supply_pa / 1e6:g} MPa, "
+        f"{1e3 * problem.cylinder.bore_m:g} mm bore / {1e3 * problem.cylinder.rod_m:g} mm rod.",
+        "",
+    ]
+
+
+def _comparison_section(
+    run: DesignRun, baseline: DesignEvaluation, chosen: Sequence[tuple[str, int]], files: Mapping[int, Path]
+) -> list[str]:
+    """The starting design against the chosen designs, what the starting design breaks, and the variables.
+
+    The starting design is the paper's when the problem starts from the packaged leg, else the
+    user's own leg (``--params``), and the text says which.
+    """
+    start = run.problem.starting_design
+    name, label = start[0].upper() + start[1:], ("paper" if run.problem.starts_from_paper else "start")
+    lines = [
+        f"## {name} against the chosen Pareto designs",
+        "",
+        "| design | peak force [N] | upper / lower / swing peak [N] | eta | hydraulic margin | transmission angle "
+        "upper / lower / swing (whole stroke) | transmission angle (gaits) | stroke margin | workspace X x Z | "
+        "feasible |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+        _row(label, baseline),
+    ]
+    for label, i in chosen:
+        folder = files[i].parent.name
+        lines.append(_row(f"{label} ([{folder}]({folder}/{PARAMS_NAME}))", run.evaluations[i]))
+    lines += ["", f"{name} " + ("meets every constraint." if baseline.feasible else "breaks:"), ""]
+    lines += [f"* {text}" for text in baseline.violations]
+    chosen_cols = " | ".join(label for label, _ in chosen)
+    lines += ["", "## Variables", "", f"| variable | bounds | {label} | {chosen_cols} |"]
+    lines.append("|---|---|---|" + "---|" * len(chosen))
+    for k, v in enumerate(run.problem.variables):
+        values = " | ".join(f"{run.evaluations[i].x[k]:.4f}" for _, i in chosen)
+        lines.append(f"| {v.name} | [{v.lower:g}, {v.upper:g}] | {baseline.x[k]:.4f} | {values} |")
+    return lines
+
+
+def _crosscheck_section(chosen: Sequence[tuple[str, int]], checks: Sequence[Sequence[CrossCheck]]) -> list[str]:
+    """Each chosen design's forces by the hand model against the models of its own URDF."""
+    lines = [
+        "",
+        "## Cross-check of each chosen design",
+        "",
+        f"Forces of the gait set and the trots by the hand model against the Pinocchio model built from the design's "
+        f"own generated URDF (`{URDF_NAME}` in its folder); accepted if the largest difference is <= "
+        f"{CROSSCHECK_RTOL:g} of the largest force.",
+        "",
+        "| design | model | samples | max relative difference | passed |",
+        "|---|---|---|---|---|",
+    ]
+    for (label, _), design_checks in zip(chosen, checks, strict=True):
+        for check in design_checks:
+            lines.append(
+                f"| {label} | {check.model} | {check.samples} | {check.max_rel_error:.2e} | "
+                f"{'yes' if check.passed else 'NO'} |"
+            )
+    return lines
+
+
+def _prototype_section(
+    chosen: Sequence[tuple[str, int]], prototypes: Sequence[Sequence[PrototypeCheck]] | None
+) -> list[str]:
+    """Each chosen design's validation and straight gaits through the MuJoCo virtual prototype."""
+    lines = ["", "## The MuJoCo virtual prototype (the paper's ADAMS check) of each chosen design", ""]
+    if prototypes is None:
+        return [*lines, "Not run (`--no-virtual-prototype`)."]
+    lines += [
+        "Each chosen design's validation gait and straight gait (step 0.6 m, lift 0.15 m), at its own nominal "
+        "stance height, simulated in MuJoCo with servoed cylinders (`leg-pin simulate`); largest |tau_MuJoCo - "
+        "tau_hand| per cylinder away from the gait's jumps, against the 17 N target (the paper's ADAMS range "
+        "-17.31..17.74 N), and the largest foot path error (target 1 mm).",
+        "",
+        "| design | gait | upper [N] | lower [N] | swing [N] | foot path [mm] | targets met |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for (label, _), rows in zip(chosen, prototypes, strict=True):
+        for r in rows:
+            d = r.max_force_difference_n
+            lines.append(
+                f"| {label} | {r.gait} | {d[0]:.2f} | {d[1]:.2f} | {d[2]:.2f} | {1e3 * r.max_path_error_m:.3f} | "
+                f"{'yes' if r.meets_targets else 'NO'} |"
+            )
+    return lines
+
+
+def _files_section(timings: Mapping[str, float]) -> list[str]:
+    """The files of the output folder and the measured timings."""
+    return [
+        "",
+        "## Files",
+        "",
+        f"`{PARETO_CSV}` (the Pareto set), `{FRONT_PNG}` (the front, the starting design marked), one folder per "
+        f"Pareto design with `{PARAMS_NAME}` (for `--params`), `{URDF_NAME}` and `{SIDECAR_NAME}`.",
+        "",
+        "## Timings (this machine, shared)",
+        "",
+        *(f"* {name}: {seconds:.2f} s" for name, seconds in timings.items()),
+    ]
+
+
+def design_report_markdown(
+    run: DesignRun,
+    baseline: DesignEvaluation,
+    chosen: Sequence[tuple[str, int]],
+    checks: Sequence[Sequence[CrossCheck]],
+    files: Mapping[int, Path],
+    timings: Mapping[str, float],
+    prototypes: Sequence[Sequence[PrototypeCheck]] | None = None,
+) -> str:
+    """The Markdown report of a run (see the module docstring).
+
+    Args:
+        run: The optimisation run.
+        baseline: The evaluation of the paper's design.
+        chosen: (label, index into ``run.evaluations``) of the chosen designs.
+        checks: Per chosen design, its cross-checks.
+        files: By evaluation index, the design's parameter file (in its folder).
+        timings: Stage -> wall time [s], as measured.
+        prototypes: Per chosen design, its virtual prototype checks (None: not run).
+
+    Returns:
+        The report, ending with a newline.
+    """
+    lines = [
+        *_setup_section(run),
+        *_comparison_section(run, baseline, chosen, files),
+        *_crosscheck_section(chosen, checks),
+        *_prototype_section(chosen, prototypes),
+        *_files_section(timings),
+    ]
+    return "\n".join(lines) + "\n"

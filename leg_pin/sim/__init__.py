@@ -1,0 +1,53 @@
+"""The quadruped simulated in MuJoCo: standing and trotting with servoed cylinders, walking under control.
+
+* :mod:`.stand`: :func:`simulate_stand`, the robot standing with its cylinders position-servoed,
+  against leg_pin's whole-robot static forces (:func:`whole_robot_static_forces`);
+* :mod:`.servo_trot`: :func:`simulate_trot`, every leg's cylinders servoed along its trot foot path
+  (:class:`TrotResult`; :func:`pinocchio_configurations` for a replay);
+* :mod:`.walk`: :func:`simulate_walk`, the force-controlled walk under the trot controller of
+  :mod:`leg_pin.control`, the twelve force actuators alone acting (:class:`WalkSpec`, :class:`Push`,
+  :class:`WalkResult`);
+* :mod:`.bench`: the walk's benchmarks (one control step, 10 s of walking).
+
+What the runs mean (reports, the walk's targets and metrics) is in :mod:`leg_pin.analysis.quadruped`
+and :mod:`leg_pin.analysis.walk`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from .._util.lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .servo_trot import TrotResult, pinocchio_configurations, simulate_trot
+    from .stand import StandResult, simulate_stand, whole_robot_static_forces
+    from .walk import Push, WalkResult, WalkSpec, simulate_walk
+
+#: Public name -> submodule that defines it.
+_EXPORTS = {
+    "Push": "walk",
+    "StandResult": "stand",
+    "TrotResult": "servo_trot",
+    "WalkResult": "walk",
+    "WalkSpec": "walk",
+    "pinocchio_configurations": "servo_trot",
+    "simulate_stand": "stand",
+    "simulate_trot": "servo_trot",
+    "simulate_walk": "walk",
+    "whole_robot_static_forces": "stand",
+}
+
+__all__ = [
+    "Push",
+    "StandResult",
+    "TrotResult",
+    "WalkResult",
+    "WalkSpec",
+    "pinocchio_configurations",
+    "simulate_stand",
+    "simulate_trot",
+    "simulate_walk",
+    "whole_robot_static_forces",
+]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

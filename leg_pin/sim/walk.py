@@ -1,0 +1,392 @@
+"""The quadruped walking in MuJoCo under the trot controller of :mod:`leg_pin.control`.
+
+Model: ``mjcf/quadruped.xml`` as generated (or built from the given parameters), with the position
+servos switched off: the twelve force actuators alone act, their forces the controller's, held for
+one control period (zero-order hold at :data:`CONTROL_HZ`). The controller reads the
+:class:`~leg_pin.control.controller.Measurement` of :class:`~._walk_model.WalkModel` (``qpos``, ``qvel``,
+binary foot contacts) and nothing else; MuJoCo's contact forces are recorded for the report only.
+
+A start-up of :data:`START_S` (standing, then the speed ramp) precedes the measured walk. The walk
+stops early when the robot falls (:data:`FALL_HEIGHT_M`, :data:`FALL_TILT_RAD`), the controller
+stops (a measured foot outside its leg's workspace) or the simulation diverges (non-finite state,
+loops open beyond 1 mm), at whatever instant, start-up included: the result keeps every sample up
+to then (a non-finite state is never recorded), possibly none after the start-up.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._util.mujoco import import_mujoco
+from ..control.controller import TrotController
+from ..dynamics.mujoco import MAX_LOOP_GAP_M
+from ..errors import LegPinError, LegPinValueError
+from ..loaders.mujoco import mujoco_from_parameters
+from ..model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
+from ..motion.trot import TrotSpec
+from ..quadruped.trot import trot_motion
+from ._walk_model import WalkModel, rpy
+
+#: Control rate [Hz] (zero-order hold between control steps).
+CONTROL_HZ = 1000.0
+#: Recorded samples per second [Hz].
+RECORD_HZ = 200.0
+#: Start-up before the measured walk [s]: standing until TROT_START_S, then the trot with its
+#: commanded speed ramped up over RAMP_S.
+START_S = 2.0
+TROT_START_S = 0.3
+RAMP_S = 1.5
+#: Longest measured walk [s] (the quadruped simulates at roughly 1/3 to 1/2 of real time).
+MAX_DURATION_S = 60.0
+#: A push's recovery is measured this long after the push ends [s] (the walk must last until then).
+PUSH_RECOVERY_S = 2.0
+#: A fall: trunk centre below this height [m], or roll or pitch beyond this angle [rad].
+FALL_HEIGHT_M = 0.5
+FALL_TILT_RAD = math.radians(30.0)
+
+
+@dataclass(frozen=True)
+class Push:
+    """A sideways push on the trunk: ``force_n`` along +Y (world) for ``duration_s`` from ``start_s``.
+
+    Attributes:
+        force_n: Force [N] (its sign: +Y, the robot's left).
+        duration_s: Duration [s].
+        start_s: Instant it begins, from the start of the measured walk [s].
+    """
+
+    force_n: float
+    duration_s: float
+    start_s: float
+
+    @property
+    def impulse_n_s(self) -> float:
+        """Impulse |F| S [N s]."""
+        return abs(self.force_n) * self.duration_s
+
+    @property
+    def end_s(self) -> float:
+        """Instant it ends, from the start of the measured walk [s]."""
+        return self.start_s + self.duration_s
+
+    def recovery_window_s(self, period_s: float) -> tuple[float, float]:
+        """The period over which its recovery is measured: the one ending PUSH_RECOVERY_S after it ends [s].
+
+        From the start of the measured walk; :class:`WalkSpec` refuses a push whose window is not
+        inside the measured walk (it would begin in the start-up or end after the walk).
+
+        Args:
+            period_s: The trot's period T [s].
+        """
+        end = self.end_s + PUSH_RECOVERY_S
+        return end - period_s, end
+
+
+@dataclass(frozen=True)
+class WalkSpec:
+    """A walk: the trot, how long it is measured, an optional push.
+
+    Attributes:
+        trot: The trot (direction, step lambda, lift H, period T).
+        duration_s: Measured walk after the start-up [s], in (0, MAX_DURATION_S].
+        push: Optional sideways push; its recovery window (:meth:`Push.recovery_window_s`) must lie
+            inside the measured walk.
+    """
+
+    trot: TrotSpec
+    duration_s: float = 10.0
+    push: Push | None = None
+
+    def __post_init__(self) -> None:
+        """Check the duration and the push.
+
+        Raises:
+            LegPinValueError: A duration or a push outside its range, or a push whose recovery the walk
+                ends before.
+        """
+        d = self.duration_s
+        if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d) and 0 < d <= MAX_DURATION_S):
+            raise LegPinValueError(f"walk duration = {d!r} s: must be a number in (0, {MAX_DURATION_S:g}] s")
+        p = self.push
+        if p is not None:
+            for value, what, lo, hi in (
+                (p.force_n, "push force", -1e5, 1e5),
+                (p.duration_s, "push duration", 0.0, d),
+                (p.start_s, "push start", 0.0, d),
+            ):
+                if not (math.isfinite(value) and lo <= value <= hi):
+                    raise LegPinValueError(f"{what} = {value!r}: must be a finite number in [{lo:g}, {hi:g}]")
+            first, last = p.recovery_window_s(self.trot.period_s)
+            if last > d + 1e-9:
+                raise LegPinValueError(
+                    f"a push ending at {p.end_s:g} s needs a walk of >= {last:g} s to measure the recovery "
+                    f"{PUSH_RECOVERY_S:g} s after it (duration_s = {d:g} s)"
+                )
+            if first < -1e-9:
+                period = self.trot.period_s
+                raise LegPinValueError(
+                    f"a push ending at {p.end_s:g} s: its recovery, the speed over the period ({period:g} s) ending "
+                    f"{PUSH_RECOVERY_S:g} s after it, would begin in the start-up; it must end at >= "
+                    f"{period - PUSH_RECOVERY_S:g} s"
+                )
+
+    @property
+    def commanded_speed_m_s(self) -> float:
+        """2 lambda / T [m/s]."""
+        return 2.0 * self.trot.step_m / self.trot.period_s
+
+
+@dataclass(frozen=True)
+class WalkResult:
+    """The simulated walk, sampled at RECORD_HZ from t = 0 (start-up included).
+
+    Attributes:
+        spec: The walk.
+        t: Instants, (N,) [s].
+        trunk_position_m: (N, 3) [m]. trunk_rpy_rad: roll, pitch, yaw, (N, 3) [rad].
+        trunk_velocity_m_s: (N, 3) [m/s] (world). trunk_angular_velocity_rad_s: (N, 3) [rad/s] (trunk axes).
+        foot_position_m: Foot points (the contact spheres' centres), world, (N, 4, 3) [m].
+        foot_velocity_m_s, foot_angular_velocity_rad_s: The foot spheres' velocity and angular velocity,
+            world axes, (N, 4, 3) [m/s, rad/s] (record only: the slip of the contact point).
+        contact_force_n: Ground force on each foot as MuJoCo computed it (record only), (N, 4, 3) [N].
+        stance: Legs under force control, (N, 4).
+        lengths_m, rates_m_s, tau_n: Cylinder lengths [m], rates [m/s], forces [N], each (N, 4, 3).
+        qpos: MuJoCo qpos per sample, (N, nq).
+        saturated_fraction: Fraction of the measured walk's control steps (t >= START_S) x cylinders at the
+            hydraulic limit (None: no control step after the start-up, a fall in it).
+        qp_solves, qp_fallbacks: QPs solved and fallbacks taken.
+        fell_at_s: Instant of a fall (None: no fall). fall_reason: Why ("" without fall).
+        control_s: Wall time in the controller [s]. control_steps: Steps taken. wall_s: Wall time [s].
+        params: The robot that walked (its metrics and report are that robot's).
+    """
+
+    spec: WalkSpec
+    t: np.ndarray
+    trunk_position_m: np.ndarray
+    trunk_rpy_rad: np.ndarray
+    trunk_velocity_m_s: np.ndarray
+    trunk_angular_velocity_rad_s: np.ndarray
+    foot_position_m: np.ndarray
+    foot_velocity_m_s: np.ndarray
+    foot_angular_velocity_rad_s: np.ndarray
+    contact_force_n: np.ndarray
+    stance: np.ndarray
+    lengths_m: np.ndarray
+    rates_m_s: np.ndarray
+    tau_n: np.ndarray
+    qpos: np.ndarray
+    saturated_fraction: float | None
+    qp_solves: int
+    qp_fallbacks: int
+    fell_at_s: float | None
+    fall_reason: str
+    control_s: float
+    control_steps: int
+    wall_s: float
+    params: QuadrupedParameters
+
+
+def _diverged(data) -> bool:
+    """Whether MuJoCo's state holds a non-finite number (such a state is never measured nor recorded)."""
+    return not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all())
+
+
+def _fall(position: np.ndarray, angles: np.ndarray, robot) -> str:
+    """Why the robot has fallen at this sample ("" when it stands): trunk too low or tilted, loops opened."""
+    if position[2] < FALL_HEIGHT_M:
+        return f"trunk height {position[2]:.3f} m below {FALL_HEIGHT_M:g} m"
+    if max(abs(angles[0]), abs(angles[1])) > FALL_TILT_RAD:
+        return f"trunk tilted: roll {math.degrees(angles[0]):+.1f} deg, pitch {math.degrees(angles[1]):+.1f} deg"
+    gap = float(robot.loop_gaps().max())
+    if gap > MAX_LOOP_GAP_M:
+        return f"loops opened by {gap:.3e} m (limit {MAX_LOOP_GAP_M:g} m)"
+    return ""
+
+
+#: Recorded quantities, in the order :func:`_record` appends them.
+_KEYS = ("t", "pos", "rpy", "vel", "omega", "feet", "foot_v", "foot_w", "contact", "stance", "l", "ld", "tau", "qpos")
+#: Shape of one sample of each (``qpos``: (nq,)), for the arrays of a walk that recorded none.
+_SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
+    "t": (),
+    "pos": (3,),
+    "rpy": (3,),
+    "vel": (3,),
+    "omega": (3,),
+    "stance": (4,),
+    **{k: (4, 3) for k in ("feet", "foot_v", "foot_w", "contact", "l", "ld", "tau")},
+}
+
+
+def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarray, out) -> None:
+    """Append one sample: the measurement, the record-only MuJoCo quantities, the controller's output."""
+    values = (
+        meas.t_s,
+        meas.trunk_position_m,
+        angles,
+        meas.trunk_velocity_m_s,
+        meas.trunk_angular_velocity_rad_s,
+        data.xpos[walk.feet_body].copy(),
+        *walk.foot_twists(data),
+        walk.contact_forces(data),
+        out.stance,
+        meas.lengths_m,
+        meas.rates_m_s,
+        out.tau_n,
+        data.qpos.copy(),
+    )
+    for key, value in zip(_KEYS, values, strict=True):
+        rec[key].append(value)
+
+
+def _arrays(rec: Mapping[str, list], nq: int) -> dict[str, np.ndarray]:
+    """The recorded samples as arrays, of the right shapes also when none was recorded.
+
+    Args:
+        rec: Samples per key of :data:`_KEYS`.
+        nq: MuJoCo's ``nq`` (the width of ``qpos``).
+    """
+    out = {}
+    for key, values in rec.items():
+        if values:
+            out[key] = np.array(values)
+        else:
+            shape = (0, *_SAMPLE_SHAPES.get(key, (nq,)))
+            out[key] = np.zeros(shape, dtype=bool if key == "stance" else float)
+    return out
+
+
+def _result(
+    spec: WalkSpec,
+    arr: dict[str, np.ndarray],
+    ctl: TrotController,
+    run: dict[str, Any],
+    wall_s: float,
+    params: QuadrupedParameters,
+) -> WalkResult:
+    """The :class:`WalkResult` of the recorded samples and the run's counters."""
+    return WalkResult(
+        spec=spec,
+        t=arr["t"],
+        trunk_position_m=arr["pos"],
+        trunk_rpy_rad=arr["rpy"],
+        trunk_velocity_m_s=arr["vel"],
+        trunk_angular_velocity_rad_s=arr["omega"],
+        foot_position_m=arr["feet"],
+        foot_velocity_m_s=arr["foot_v"],
+        foot_angular_velocity_rad_s=arr["foot_w"],
+        contact_force_n=arr["contact"],
+        stance=arr["stance"],
+        lengths_m=arr["l"],
+        rates_m_s=arr["ld"],
+        tau_n=arr["tau"],
+        qpos=arr["qpos"],
+        saturated_fraction=run["saturated"] / (12.0 * run["measured_steps"]) if run["measured_steps"] else None,
+        qp_solves=ctl.qp.solves,
+        qp_fallbacks=ctl.qp.fallbacks,
+        fell_at_s=run["fell_at_s"],
+        fall_reason=run["fall_reason"],
+        control_s=run["control_s"],
+        control_steps=ctl.steps,
+        wall_s=wall_s,
+        params=params,
+    )
+
+
+#: Instants over one trot period at which :func:`check_gait` checks the planned foot paths.
+GAIT_CHECK_SAMPLES = 201
+
+
+def check_gait(spec: WalkSpec, params: QuadrupedParameters) -> None:
+    """Refuse a trot whose planned foot paths leave a leg's workspace (:func:`simulate_walk` does, first).
+
+    The check of ``leg-pin quadruped``: every leg's foot path over one period (:data:`GAIT_CHECK_SAMPLES`
+    instants, the trunk moving) inside its leg's workspace, and the legs clear of each other and of
+    the trunk at the nominal stance. It needs the robot, which :class:`WalkSpec` does not hold.
+
+    Args:
+        spec: The walk.
+        params: Quadruped parameters.
+
+    Raises:
+        WorkspaceError: A planned foot path outside its leg's workspace (leg, time, point, limit).
+        ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
+    """
+    trot_motion(spec.trot, np.linspace(0.0, spec.trot.period_s, GAIT_CHECK_SAMPLES), params, trunk="moving")
+
+
+def simulate_walk(
+    spec: WalkSpec, params: QuadrupedParameters | None = None, controller: TrotController | None = None
+) -> WalkResult:
+    """Walk the quadruped in MuJoCo: START_S of start-up, then ``spec.duration_s`` measured.
+
+    The trot is checked against the robot first (:func:`check_gait`): a gait outside the workspace is
+    refused before MuJoCo is loaded.
+
+    Args:
+        spec: The walk.
+        params: Quadruped parameters (default: the packaged ones; the MuJoCo model is built from them).
+        controller: The controller (default: :class:`~leg_pin.control.controller.TrotController` with its
+            default gains, trot starting at TROT_START_S, speed ramp RAMP_S).
+
+    Returns:
+        The :class:`WalkResult` (up to the fall if the robot fell).
+
+    Raises:
+        WorkspaceError: A planned foot path outside its leg's workspace (nothing is simulated).
+        ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
+    """
+    params = params or load_quadruped_parameters()
+    check_gait(spec, params)
+    mujoco = import_mujoco()
+
+    robot = mujoco_from_parameters(params.leg, params, "quadruped", actuation="force")  # servos off
+    m, d = robot.model, robot.data
+    walk = WalkModel(m)
+    ctl = controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S)
+    substeps = max(1, round(1.0 / (CONTROL_HZ * m.opt.timestep)))
+    per_record = max(1, round(CONTROL_HZ / RECORD_HZ))
+    steps = math.ceil((START_S + spec.duration_s) * CONTROL_HZ - 1e-6)  # at least the duration asked for
+    measured_from = round(START_S * CONTROL_HZ)
+    trunk_body = m.body("trunk").id
+    push = spec.push
+    rec: dict[str, list] = {k: [] for k in _KEYS}
+    mujoco.mj_forward(m, d)
+    began = time.perf_counter()
+    run: dict[str, Any] = {"fell_at_s": None, "fall_reason": "", "control_s": 0.0, "saturated": 0, "measured_steps": 0}
+    for i in range(steps + 1):
+        t = i / CONTROL_HZ
+        if _diverged(d):
+            run.update(fell_at_s=t, fall_reason="the simulation diverged (non-finite state)")
+            break
+        meas = walk.measure(d, t)
+        tic = time.perf_counter()
+        try:
+            out = ctl.step(meas)
+        except LegPinError as exc:  # e.g. a measured foot outside its leg's workspace: the walk has failed
+            run.update(fell_at_s=t, fall_reason=f"the controller stopped: {exc}")
+            break
+        run["control_s"] += time.perf_counter() - tic
+        if i >= measured_from:
+            run["measured_steps"] += 1
+            run["saturated"] += int(out.saturated.sum())
+        d.ctrl[walk.force.ravel()] = out.tau_n.ravel()
+        if i % per_record == 0 or i == steps:  # the last instant too: the walk is recorded to its end
+            angles = rpy(meas.trunk_rotation)
+            _record(rec, walk, d, meas, angles, out)
+            reason = _fall(meas.trunk_position_m, angles, robot)
+            if reason:
+                run.update(fell_at_s=t, fall_reason=reason)
+                break
+        if i == steps:
+            break
+        d.xfrc_applied[trunk_body, :] = 0.0
+        if push is not None and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s:
+            d.xfrc_applied[trunk_body, 1] = push.force_n
+        mujoco.mj_step(m, d, nstep=substeps)
+    return _result(spec, _arrays(rec, m.nq), ctl, run, time.perf_counter() - began, params)
