@@ -1,18 +1,12 @@
-"""The design package's short public surface: every name of ``__all__`` resolves lazily to its defining module."""
+"""The design package's short public surface: never shadowed by a submodule, cheap to import.
+
+That its names agree and resolve to their modules is tests/test_exports.py's (every package).
+"""
 
 from __future__ import annotations
 
 import subprocess
 import sys
-
-import leg_pin.design as design
-
-
-def test_every_public_name_resolves_to_its_module():
-    for name in design.__all__:
-        obj = getattr(design, name)
-        assert obj.__module__ == f"leg_pin.design.{design._EXPORTS[name]}", name
-    assert set(design.__all__) == set(design._EXPORTS) and set(design.__all__) <= set(dir(design))
 
 
 def test_a_public_name_is_never_shadowed_by_a_submodule():
