@@ -17,14 +17,8 @@ lie within 1e-7 m of Pinocchio's and the loops read up to 1e-7 m open (unmerged:
 The default velocity motors PyBullet puts on every joint are switched off, so the model moves
 under gravity and the forces the caller applies (``TORQUE_CONTROL``) only, or the position servos
 of :meth:`PyBulletRobot.hold_joint_positions` (``POSITION_CONTROL``, force up to the URDF's effort
-limit). Measured: the leg (1 ms step) holds its stance under the hand model's static forces (foot
-9.3e-6 m in 1 s, loops within 1.4e-5 m); the quadruped stands on its feet on a plane for 1 s with
-the twelve cylinders servoed at their stance lengths at a 5e-4 s step, 100 solver iterations and
-``erp`` 1 (trunk 3.5 mm low, loops within 2.7e-4 m). The servos and the small step are both
-needed: at PyBullet's defaults (1/240 s, 50 iterations) the servoed quadruped collapses (trunk
-from 0.835 m to 0.125 m in 1 s, loops open up to 85 mm), at 1 ms and 50 iterations it stands
-57 mm low with its loops up to 7.3 mm open, and unactuated it collapses (trunk at 0.19 m after
-1 s at 1 ms).
+limit). The quadruped needs both the servos and a small step (5e-4 s, 100 solver iterations,
+``erp`` 1) to stand. Tuning: docs/results.md#pybullets-step-solver-iterations-and-servos.
 """
 
 from __future__ import annotations

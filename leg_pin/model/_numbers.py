@@ -11,10 +11,8 @@ but no digit below the :data:`DECIMALS` (13th) decimal place, and every magnitud
 :data:`ZERO_BELOW` as ``0`` (never ``-0``). The noise is absolute (a few 1e-16 of the O(1) lengths
 a result is computed from, amplified where an angle comes from a short arm), so the resolution is
 absolute below 1: 1e-13 m or rad, three orders of magnitude above the noise, fine enough that the
-loops of the parsed files close to 5e-14 m (12 digits opened them by 1.3e-12 m; the tests measure
-it). A number whose exact value sits within the noise of a rounding boundary can still round either
-way; the tests perturb every parameter by 1 and 2 ulps in 30 seeded draws and find the same bytes
-(at 4 ulps two angles flip their last digit: pi/12 and pi/4 lie 11 and 15 ulps from a boundary).
+loops of the parsed files close (measurements: docs/results.md#rounding-of-the-model-files-numbers).
+A number whose exact value sits within the noise of a rounding boundary can still round either way.
 :func:`same_meaning` compares two texts as their numbers mean: the same words, numbers equal to one
 unit of the last place written, which is what ``generate-urdf --check`` asks, so a flipped last
 digit is not drift.

@@ -12,9 +12,8 @@ FORCE_GROUP, SERVO_GROUP = 1, 2
 #: Geom groups of the ``visual`` and ``collision`` default classes (MuJoCo Menagerie's: the viewer shows
 #: groups 0-2, so collision geoms are hidden unless asked for).
 VISUAL_GROUP, COLLISION_GROUP = 2, 3
-#: Simulation timestep [s] and integrator (semi-implicit Euler). The servos below are stable at this
-#: step with a margin of 2 in kv dt (kv = 2e6 N s/m diverged on the swing cylinder at 5e-5 s);
-#: ``implicitfast`` diverged with stiff servos at 1e-4 s and 5e-5 s.
+#: Simulation timestep [s] and integrator (semi-implicit Euler): the largest step at which the stiff
+#: servos below stay stable. Tuning: docs/results.md#mjcf-timestep-and-integrator.
 TIMESTEP_S = 5.0e-5
 INTEGRATOR = "Euler"
 #: Constraint solver, its iteration limit and tolerance: the loop forces converge to the loops' accuracy.
@@ -32,16 +31,13 @@ SERVO_KV_N_S_PER_M = 1.0e6
 TOUCH_MARGIN_M = 0.005
 #: Foot-ground friction coefficient (rubber on concrete).
 FOOT_FRICTION = 1.0
-#: Friction cone and the frictional-to-normal impedance ratio of every contact. With MuJoCo's default
-#: pyramidal cone and impratio 1 a foot's friction acts like a damper: its contact point creeps in
-#: proportion to the tangential force (18 mm/s at 120 N, measured on a force-controlled stance foot),
-#: which no rubber foot on concrete does. An elliptic cone with impratio 100 (the setting of MuJoCo
-#: Menagerie's legged robots) makes friction nearly rigid: the walk's stance-foot slip fell from
-#: 6.5 mm to 0.14 mm (straight, step 0.3 m), measured side by side.
+#: Friction cone and the frictional-to-normal impedance ratio of every contact: an elliptic cone with
+#: impratio 100 (MuJoCo Menagerie's legged robots) makes friction nearly rigid, so a stance foot does
+#: not creep. Tuning: docs/results.md#mjcf-friction-cone-and-impratio.
 FRICTION_CONE = "elliptic"
 IMPRATIO = 100.0
-#: Foot-ground contact solref (time constant [s], damping ratio): MuJoCo's default 0.02 s lets a
-#: foot sink ~12 mm under its 600 N; 0.004 s, ~0.5 mm.
+#: Foot-ground contact solref (time constant [s], damping ratio): stiff enough that a standing foot
+#: sinks ~0.5 mm. Tuning: docs/results.md#mjcf-foot-contact-solref.
 CONTACT_SOLREF = (0.004, 1.0)
 #: Step of the trot whose first instant is the quadruped's ``trot_start`` keyframe [m]: the default
 #: trot's of the ``quadruped`` and ``energy`` commands (straight, the paper's Fig. 6b).

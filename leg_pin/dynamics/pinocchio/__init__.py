@@ -54,11 +54,8 @@ Acceleration level
     loop, the pantograph, and each planar cylinder loop form separate blocks), found once at
     construction from its sparsity (:mod:`._block_triangular`); A^-1 is then built
     block by block (one 8x8 block, inverted through a 2x2 border around three 2x2 rhombus blocks;
-    the rest 1x1 and 2x2). Measured side by side on the same
-    samples (``python -m leg_pin.dynamics.pinocchio._solver_comparison``), this costs about a third of the
-    batched ``numpy.linalg.solve`` calls on the stacked (N, 15, 15) systems the model would need
-    instead (three solves and the inverse for the singularity estimate) and less than the three
-    solves alone, so the block form is kept. Entries outside that structure are exact zeros or
+    the rest 1x1 and 2x2), cheaper than batched dense solves
+    (docs/results.md#the-block-inverse-of-the-foot-coordinate-map). Entries outside that structure are exact zeros or
     round-off (|x| <= 1e-12 of the largest entry, checked on every call). Which entries of the
     Jacobians are computed and where they go is worked out once, at construction
     (:mod:`._constraint_index`).

@@ -12,12 +12,10 @@ rhombi). :class:`_Bordered` finds such a border once and inverts the block throu
 complement, with 2 x 2 closed forms only; a sample whose interior pivots are poorly conditioned is
 inverted again with ``numpy.linalg.inv``.
 
-Why not one batched ``numpy.linalg.solve`` on the stacked (N, 15, 15) systems? The model needs
-A^-1 for three foot columns (the map Z), for one acceleration right-hand side and, transposed, for
-the loop forces, plus max|A^-1| for the singularity check. Measured side by side on the 2001
-foot points (``python -m leg_pin.dynamics.pinocchio._solver_comparison``), the block
-inverse with its three products costs a small fraction of the three dense batched solves plus the
-inverse the condition estimate needs, and less than the three solves alone, so the block form is kept.
+The model needs A^-1 for three foot columns (the map Z), for one acceleration right-hand side and,
+transposed, for the loop forces, plus max|A^-1| for the singularity check; the block form does that
+for less than one batched dense ``numpy.linalg.solve``.
+Measured: docs/results.md#the-block-inverse-of-the-foot-coordinate-map.
 """
 
 from __future__ import annotations

@@ -26,12 +26,9 @@ __all__ = ["LegDynamics"]
 
 #: pin.constraintDynamics proximal settings. Its absolute residual includes the undetermined
 #: plane-normal rows and never vanishes, so convergence is judged by the change of the loop forces
-#: between iterations [N]. PROX_MU is the proximal regularisation added to the Delassus matrix. The
-#: model files close their loops to ~6e-13 m, not to round-off (13 digits), and at a rolling hip that
-#: gap makes the redundant plane-normal rows inconsistent by ~1e-12: the loop forces then drift along
-#: them by that / mu per iteration, which mu = 1e-6 turned into a step of 1.04e-6 N that never fell
-#: below the limit. With mu = 1e-4 the step is 1e-8 N after at most 4 iterations and qddot is unchanged
-#: (9.6e-11 of its size from the inverse dynamics' either way; measured on the tests' 30 sinusoid samples).
+#: between iterations [N]. PROX_MU is the proximal regularisation added to the Delassus matrix, large
+#: enough that the loop forces converge despite the files' ~6e-13 m loop gaps. Tuning:
+#: docs/results.md#pinocchios-proximal-regularisation.
 PROX_ABSOLUTE_ACCURACY = 1e-14
 PROX_LAMBDA_STEP_N = 1e-6
 PROX_MU = 1e-4
