@@ -39,9 +39,9 @@ from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TrotSpec
 from ._body import robot_body
-from .leg_maps import MIRRORS, TAU_MAX_N, TAU_MIN_N, LegMaps
-from .schedule import TrotSchedule
-from .stance_qp import QPSettings, StanceQP
+from .leg_maps import MIRRORS, TAU_MAX_N, TAU_MIN_N, AffineCylinderForces, LegMaps, LegState
+from .schedule import LegPhase, TrotSchedule
+from .stance_qp import QPSettings, StanceQP, StanceSolution
 from .swing import SwingSettings, foothold, swing_target
 
 
@@ -102,6 +102,7 @@ class ControlOutput:
         qp_solved: False when the QP fell back to the static share (True with no stance foot).
         saturated: Cylinders whose force was limited to the hydraulic range, (4, 3).
         foot_targets_m: Swing legs' desired foot points in the world, (4, 3) [m] (NaN for stance legs).
+        stance_qp: The stance QP's :class:`~.stance_qp.StanceSolution` (None with no stance foot).
     """
 
     tau_n: np.ndarray
@@ -109,6 +110,75 @@ class ControlOutput:
     qp_solved: bool
     saturated: np.ndarray
     foot_targets_m: np.ndarray
+    stance_qp: StanceSolution | None = None
+
+
+@dataclass(frozen=True)
+class Sensed:
+    """What one step derives from its measurement and the schedule (stage :meth:`TrotController.sense`).
+
+    Attributes:
+        omega_w: Trunk angular velocity, world axes, (3,) [rad/s].
+        legs: The legs' measured foot points and velocities in their hip frames (:class:`~.leg_maps.LegState`).
+        feet_w: Foot points in the world, (4, 3) [m].
+        stance: Legs the schedule puts in stance that have contact, (4,).
+        com_m: Centre of mass in the world, (3,) [m].
+    """
+
+    omega_w: np.ndarray
+    legs: LegState
+    feet_w: np.ndarray
+    stance: np.ndarray
+    com_m: np.ndarray
+
+    @property
+    def swing(self) -> np.ndarray:
+        """Legs controlled as swing legs (not :attr:`stance`), (4,)."""
+        return ~self.stance
+
+
+@dataclass(frozen=True)
+class SwingTargets:
+    """Desired hip-frame motion of the swing legs (stage :meth:`TrotController.swing_targets`); NaN elsewhere.
+
+    Attributes:
+        position_m: Foot point, hip frame, (4, 3) [m].
+        velocity_m_s: Its velocity, (4, 3) [m/s].
+        acceleration_m_s2: Its acceleration, (4, 3) [m/s^2].
+        world_m: Foot point in the world, (4, 3) [m].
+    """
+
+    position_m: np.ndarray
+    velocity_m_s: np.ndarray
+    acceleration_m_s2: np.ndarray
+    world_m: np.ndarray
+
+
+@dataclass(frozen=True)
+class LegForceTargets:
+    """The legs' affine cylinder-force maps along their targets (stage :meth:`TrotController.leg_dynamics`).
+
+    Attributes:
+        maps: Per-leg cylinder forces, affine in the ground force (:class:`~.leg_maps.AffineCylinderForces`).
+        foot_targets_m: Swing legs' desired foot points in the world, (4, 3) [m] (NaN for stance legs;
+            a target outside its leg's workspace replaced by where the foot is).
+    """
+
+    maps: AffineCylinderForces
+    foot_targets_m: np.ndarray
+
+
+@dataclass(frozen=True)
+class StanceForces:
+    """Stance legs' cylinder forces (stage :meth:`TrotController.stance_forces`).
+
+    Attributes:
+        tau_n: Cylinder forces of the stance legs, (n, 3) [N] (n stance legs, in leg order).
+        solution: The stance QP's :class:`~.stance_qp.StanceSolution` (None with no stance foot).
+    """
+
+    tau_n: np.ndarray
+    solution: StanceSolution | None
 
 
 def _rotation_error(rotation: np.ndarray) -> np.ndarray:
@@ -209,19 +279,45 @@ class TrotController:
         inertia_w = m.trunk_rotation @ self.body.inertia_kg_m2 @ m.trunk_rotation.T
         return np.concatenate([force, inertia_w @ alpha])
 
-    def _swing_targets(self, m: Measurement, feet_w: np.ndarray, phase, swing: np.ndarray, omega_w: np.ndarray):
-        """Desired hip-frame motion of the swing legs, (4, 3, 3) (position, velocity, acceleration), and world points.
+    def sense(self, m: Measurement, phase: LegPhase) -> Sensed:
+        """Stage 1: the measured legs and feet, and which legs stand.
+
+        Args:
+            m: The :class:`Measurement`.
+            phase: The schedule's :class:`~.schedule.LegPhase` at ``m.t_s``.
+
+        Returns:
+            The :class:`Sensed`.
+        """
+        rot = m.trunk_rotation
+        omega_w = rot @ m.trunk_angular_velocity_rad_s
+        legs = self.maps.feet(m.lengths_m, m.rates_m_s, self._jacobian)
+        feet_w = m.trunk_position_m + (rot @ (self.hips_m + legs.foot_m).T).T
+        contact = np.asarray(m.contact, dtype=bool)
+        stance = phase.stance & contact
+        com = m.trunk_position_m + rot @ self.body.com_m
+        return Sensed(omega_w, legs, feet_w, stance, com)
+
+    def swing_targets(self, m: Measurement, sensed: Sensed, phase: LegPhase) -> SwingTargets:
+        """Stage 2: desired hip-frame motion of the swing legs, and their world points.
 
         A leg the schedule swings follows its path to the foothold; one the schedule puts in stance
         without contact keeps descending: at the end of its path (late touchdown) or where it is
         (contact lost in stance).
+
+        Args:
+            m: The :class:`Measurement`.
+            sensed: Stage 1's :class:`Sensed`.
+            phase: The schedule's :class:`~.schedule.LegPhase`.
+
+        Returns:
+            The :class:`SwingTargets`.
         """
-        rot, mem, swing_s = m.trunk_rotation, self._memory, self.schedule.swing_s
-        targets = np.full((4, 3, 3), np.nan)
-        world = np.full((4, 3), np.nan)
-        legs = np.flatnonzero(swing)
+        rot, mem, swing_s, feet_w = m.trunk_rotation, self._memory, self.schedule.swing_s, sensed.feet_w
+        pos, vel, acc, world = (np.full((4, 3), np.nan) for _ in range(4))
+        legs = np.flatnonzero(sensed.swing)
         if legs.size == 0:
-            return targets, world
+            return SwingTargets(pos, vel, acc, world)
         lifted = mem.was_stance[legs]
         mem.start_m[legs[lifted]] = feet_w[legs[lifted]]
         mem.hold_xy_m[legs[lifted]] = feet_w[legs[lifted], :2]
@@ -245,15 +341,105 @@ class TrotController:
         target = swing_target(
             mem.start_m[legs], mem.hold_xy_m[legs], FOOT_RADIUS_M, self.trot.lift_m, since, swing_s, self.swing
         )
-        hip_velocity = m.trunk_velocity_m_s + np.cross(omega_w, hips_w)
-        targets[legs, 0] = (target.position_m - m.trunk_position_m - hips_w) @ rot
-        targets[legs, 1] = (target.velocity_m_s - hip_velocity) @ rot
-        targets[legs, 2] = target.acceleration_m_s2 @ rot
+        hip_velocity = m.trunk_velocity_m_s + np.cross(sensed.omega_w, hips_w)
+        pos[legs] = (target.position_m - m.trunk_position_m - hips_w) @ rot
+        vel[legs] = (target.velocity_m_s - hip_velocity) @ rot
+        acc[legs] = target.acceleration_m_s2 @ rot
         world[legs] = target.position_m
-        return targets, world
+        return SwingTargets(pos, vel, acc, world)
+
+    def leg_dynamics(self, sensed: Sensed, targets: SwingTargets) -> LegForceTargets:
+        """Stage 3: each leg's cylinder forces, affine in its ground force, along its target.
+
+        Stance legs where they are (at rest), swing legs along their targets; a swing target outside
+        its leg's workspace: that leg holds where it is (counted in ``workspace_holds``).
+
+        Args:
+            sensed: Stage 1's :class:`Sensed`.
+            targets: Stage 2's :class:`SwingTargets`.
+
+        Returns:
+            The :class:`LegForceTargets`.
+        """
+        swing, legs, world = sensed.swing, sensed.legs, targets.world_m.copy()
+        p = np.where(swing[:, None], targets.position_m, legs.foot_m)
+        v = np.where(swing[:, None], targets.velocity_m_s, legs.foot_velocity_m_s)
+        a = np.where(swing[:, None], targets.acceleration_m_s2, 0.0)
+        try:
+            dyn = self.maps.evaluate(p, v, a)
+        except LegPinValueError:  # a swing target outside its leg's workspace: those legs hold where they are
+            out = swing & ~reachable(np.einsum("kij,kj->ki", MIRRORS, p), self.params.leg)
+            self.workspace_holds += int(out.sum())
+            p, v, a = (np.where(out[:, None], x, y) for x, y in ((legs.foot_m, p), (0 * v, v), (0 * a, a)))
+            world[out] = sensed.feet_w[out]
+            dyn = self.maps.evaluate(p, v, a)
+        self._jacobian = np.where(sensed.stance[:, None, None], dyn.jacobian, self._jacobian)
+        return LegForceTargets(dyn, world)
+
+    def stance_forces(self, m: Measurement, sensed: Sensed, dyn: AffineCylinderForces) -> StanceForces:
+        """Stage 4: the trunk wrench spread over the stance feet by the QP, as cylinder forces.
+
+        Args:
+            m: The :class:`Measurement`.
+            sensed: Stage 1's :class:`Sensed`.
+            dyn: Stage 3's affine maps.
+
+        Returns:
+            The :class:`StanceForces`.
+        """
+        stance = sensed.stance
+        if not stance.any():
+            return StanceForces(dyn.tau0_n[stance], None)
+        statics_w = dyn.statics[stance] @ m.trunk_rotation.T
+        problem = self.qp.build(
+            sensed.feet_w[stance] - sensed.com_m,
+            self._wrench(m, sensed.com_m, sensed.omega_w),
+            dyn.tau0_n[stance],
+            statics_w,
+        )
+        solution = self.qp.solve_problem(problem)
+        return StanceForces(dyn.tau0_n[stance] + np.einsum("kij,kj->ki", statics_w, solution.forces_n), solution)
+
+    def swing_forces(self, m: Measurement, sensed: Sensed, dyn: AffineCylinderForces) -> np.ndarray:
+        """Stage 5: swing legs' cylinder forces: inverse dynamics plus PD on lengths and rates, (k, 3) [N].
+
+        Args:
+            m: The :class:`Measurement`.
+            sensed: Stage 1's :class:`Sensed`.
+            dyn: Stage 3's affine maps (their lengths and rates the targets').
+        """
+        g, swing = self.gains, sensed.swing
+        feedback = g.swing_kp_n_m * (dyn.lengths_m[swing] - m.lengths_m[swing]) + g.swing_kd_n_s_m * (
+            dyn.rates_m_s[swing] - m.rates_m_s[swing]
+        )
+        return dyn.tau0_n[swing] + feedback
+
+    def assemble(
+        self, sensed: Sensed, legs: LegForceTargets, stance: StanceForces, swing_n: np.ndarray
+    ) -> ControlOutput:
+        """Stage 6: every leg's forces, limited to the hydraulic range (limits counted).
+
+        Args:
+            sensed: Stage 1's :class:`Sensed`.
+            legs: Stage 3's :class:`LegForceTargets`.
+            stance: Stage 4's :class:`StanceForces`.
+            swing_n: Stage 5's swing-leg cylinder forces, (k, 3) [N].
+
+        Returns:
+            The :class:`ControlOutput`.
+        """
+        tau = legs.maps.tau0_n.copy()
+        tau[sensed.stance] = stance.tau_n
+        tau[sensed.swing] = swing_n
+        limited = np.clip(tau, TAU_MIN_N, TAU_MAX_N)
+        saturated = limited != tau
+        self.saturation_count += int(saturated.sum())
+        self.steps += 1
+        solved = stance.solution is None or stance.solution.solved
+        return ControlOutput(limited, sensed.stance, solved, saturated, legs.foot_targets_m, stance.solution)
 
     def step(self, m: Measurement) -> ControlOutput:
-        """Cylinder forces for one measurement.
+        """Cylinder forces for one measurement: the stages in order (see the module docstring).
 
         Args:
             m: The :class:`Measurement`.
@@ -261,43 +447,12 @@ class TrotController:
         Returns:
             The :class:`ControlOutput`.
         """
-        rot = m.trunk_rotation
-        omega_w = rot @ m.trunk_angular_velocity_rad_s
         phase = self.schedule.phase(m.t_s)
-        legs = self.maps.feet(m.lengths_m, m.rates_m_s, self._jacobian)
-        feet_w = m.trunk_position_m + (rot @ (self.hips_m + legs.foot_m).T).T
-        contact = np.asarray(m.contact, dtype=bool)
-        stance = phase.stance & contact
-        swing = ~stance
-        com = m.trunk_position_m + rot @ self.body.com_m
-        self._track(m, com)
-        targets, world = self._swing_targets(m, feet_w, phase, swing, omega_w)
-        self._memory.was_stance = stance.copy()
-        p = np.where(swing[:, None], targets[:, 0], legs.foot_m)
-        v = np.where(swing[:, None], targets[:, 1], legs.foot_velocity_m_s)
-        a = np.where(swing[:, None], targets[:, 2], 0.0)
-        try:
-            dyn = self.maps.evaluate(p, v, a)
-        except LegPinValueError:  # a swing target outside its leg's workspace: those legs hold where they are
-            out = swing & ~reachable(np.einsum("kij,kj->ki", MIRRORS, p), self.params.leg)
-            self.workspace_holds += int(out.sum())
-            p, v, a = (np.where(out[:, None], x, y) for x, y in ((legs.foot_m, p), (0 * v, v), (0 * a, a)))
-            world[out] = feet_w[out]
-            dyn = self.maps.evaluate(p, v, a)
-        self._jacobian = np.where(stance[:, None, None], dyn.jacobian, self._jacobian)
-        tau = dyn.tau0_n.copy()
-        solved = True
-        if stance.any():
-            statics_w = dyn.statics[stance] @ rot.T
-            result = self.qp.solve(feet_w[stance] - com, self._wrench(m, com, omega_w), dyn.tau0_n[stance], statics_w)
-            tau[stance] += np.einsum("kij,kj->ki", statics_w, result.forces_n)
-            solved = result.solved
-        g = self.gains
-        tau[swing] += g.swing_kp_n_m * (dyn.lengths_m[swing] - m.lengths_m[swing]) + g.swing_kd_n_s_m * (
-            dyn.rates_m_s[swing] - m.rates_m_s[swing]
-        )
-        limited = np.clip(tau, TAU_MIN_N, TAU_MAX_N)
-        saturated = limited != tau
-        self.saturation_count += int(saturated.sum())
-        self.steps += 1
-        return ControlOutput(limited, stance, solved, saturated, world)
+        sensed = self.sense(m, phase)
+        self._track(m, sensed.com_m)
+        targets = self.swing_targets(m, sensed, phase)
+        self._memory.was_stance = sensed.stance.copy()
+        legs = self.leg_dynamics(sensed, targets)
+        stance = self.stance_forces(m, sensed, legs.maps)
+        swing_n = self.swing_forces(m, sensed, legs.maps)
+        return self.assemble(sensed, legs, stance, swing_n)

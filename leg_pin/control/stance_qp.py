@@ -18,6 +18,9 @@ Solved by ProxQP (proxsuite, dense back-end). If the solver does not report the 
 (infeasible constraints, e.g. a leg whose own dynamics already need more than a cylinder gives, or
 the iteration limit), the **fallback** is the static share: every stance foot carries m g / n
 vertically, no tangential force. Every fallback is counted (:attr:`StanceQP.fallbacks`).
+
+Built apart from solved: :func:`build_stance_qp` gives the :class:`StanceProblem`,
+:func:`solve_stance_qp` its :class:`StanceSolution` (forces, solver status, iterations, fallback).
 """
 
 from __future__ import annotations
@@ -58,18 +61,61 @@ class QPSettings:
 
 
 @dataclass(frozen=True)
-class QPResult:
-    """The ground forces chosen for the stance feet.
+class StanceProblem:
+    """The force-distribution QP of one control step, built (:func:`build_stance_qp`) but not solved.
+
+    minimise 1/2 f^T H f + g^T f subject to l <= C f <= u, f the stacked ground forces (3 n,) [N].
+
+    Attributes:
+        wrench_matrix: A, wrench of the stacked forces, (6, 3 n) [-, m].
+        hessian: H, (3 n, 3 n) [1/N^2].
+        gradient: g, (3 n,) [1/N].
+        constraints: C, (8 n, 3 n) [-, N/N] (friction pyramids, normal force, cylinder limits).
+        lower: l, (8 n,) [N].
+        upper: u, (8 n,) [N].
+        weight_n: The robot's weight m g [N] (the fallback's static share, the feasibility scale).
+    """
+
+    wrench_matrix: np.ndarray
+    hessian: np.ndarray
+    gradient: np.ndarray
+    constraints: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    weight_n: float
+
+    @property
+    def feet(self) -> int:
+        """n, the number of stance feet."""
+        return self.wrench_matrix.shape[1] // 3
+
+
+@dataclass(frozen=True)
+class StanceSolution:
+    """The ground forces chosen for the stance feet, and how the solver got them.
 
     Attributes:
         forces_n: Ground force on each stance foot, world frame, (n, 3) [N].
-        solved: True when ProxQP solved the QP, False when the fallback was used.
+        status: ProxQP's status name (e.g. ``"PROXQP_SOLVED"``).
+        iterations: ProxQP's iterations.
+        fallback: True when the static share was used (solver status, non-finite or infeasible result).
         wrench: The wrench the forces produce, (6,) [N, N m].
     """
 
     forces_n: np.ndarray
-    solved: bool
+    status: str
+    iterations: int
+    fallback: bool
     wrench: np.ndarray
+
+    @property
+    def solved(self) -> bool:
+        """True when ProxQP solved the QP (no fallback)."""
+        return not self.fallback
+
+
+#: The former name of :class:`StanceSolution`.
+QPResult = StanceSolution
 
 
 def wrench_matrix(feet_from_com_m: np.ndarray) -> np.ndarray:
@@ -90,6 +136,111 @@ def wrench_matrix(feet_from_com_m: np.ndarray) -> np.ndarray:
     return a.reshape(6, 3 * n)
 
 
+def constraints(
+    tau0_n: np.ndarray, statics_world: np.ndarray, settings: QPSettings
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """C, l, u of l <= C f <= u: friction pyramids, normal force, cylinder limits (8 rows per foot).
+
+    Args:
+        tau0_n: Cylinder forces at zero ground force of each stance leg, (n, 3) [N].
+        statics_world: d(tau)/d(f) of each stance leg, world-frame force, (n, 3, 3) [N/N].
+        settings: Bounds of the QP.
+
+    Returns:
+        C (8 n, 3 n) [-, N/N], l and u (8 n,) [N].
+    """
+    s, n = settings, tau0_n.shape[0]
+    blocks = np.zeros((n, 8, 3))
+    mu = s.friction
+    blocks[:, :4] = [[1.0, 0.0, -mu], [-1.0, 0.0, -mu], [0.0, 1.0, -mu], [0.0, -1.0, -mu]]
+    blocks[:, 4, 2] = 1.0
+    blocks[:, 5:] = statics_world
+    c = np.zeros((n, 8, n, 3))
+    c[np.arange(n), :, np.arange(n), :] = blocks
+    lo = np.empty((n, 8))
+    hi = np.empty((n, 8))
+    lo[:, :4], hi[:, :4] = -np.inf, 0.0
+    lo[:, 4], hi[:, 4] = s.fz_min_n, s.fz_max_n
+    lo[:, 5:] = s.tau_margin * TAU_MIN_N - tau0_n
+    hi[:, 5:] = s.tau_margin * TAU_MAX_N - tau0_n
+    return c.reshape(8 * n, 3 * n), lo.ravel(), hi.ravel()
+
+
+def build_stance_qp(
+    feet_from_com_m: np.ndarray,
+    wrench: np.ndarray,
+    tau0_n: np.ndarray,
+    statics_world: np.ndarray,
+    weight_n: float,
+    settings: QPSettings,
+) -> StanceProblem:
+    """The force-distribution QP for a desired wrench (see the module docstring), not solved.
+
+    Args:
+        feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
+        wrench: Desired wrench from the ground (force [N], moment about the centre of mass [N m]), (6,).
+        tau0_n: Cylinder forces of each stance leg at zero ground force, (n, 3) [N].
+        statics_world: d(tau)/d(f) of each stance leg for a world-frame ground force, (n, 3, 3) [N/N].
+        weight_n: The robot's weight m g [N].
+        settings: Weights and bounds.
+
+    Returns:
+        The :class:`StanceProblem`.
+    """
+    s, n = settings, feet_from_com_m.shape[0]
+    a = wrench_matrix(feet_from_com_m)
+    w = np.array([s.force_weight] * 3 + [s.moment_weight] * 3)
+    h = a.T @ (w[:, None] * a) + s.regularisation * np.eye(3 * n)
+    g = -a.T @ (w * wrench)
+    c, lo, hi = constraints(tau0_n, statics_world, s)
+    return StanceProblem(a, h, g, c, lo, hi, float(weight_n))
+
+
+def solve_stance_qp(
+    problem: StanceProblem, settings: QPSettings, solvers: dict[int, Any] | None = None
+) -> StanceSolution:
+    """Solve a :class:`StanceProblem` with ProxQP, or fall back to the static share.
+
+    Args:
+        problem: The QP.
+        settings: The solver's tolerance and iteration limit.
+        solvers: ProxQP solvers per number of feet, reused (warm-started from their previous result)
+            and filled in; None: a fresh solver.
+
+    Returns:
+        The :class:`StanceSolution` (``fallback`` True: every foot carries m g / n vertically).
+    """
+    import proxsuite
+
+    s, n, p = settings, problem.feet, problem
+    solvers = {} if solvers is None else solvers
+    qp = solvers.get(n)
+    if qp is None:
+        qp = proxsuite.proxqp.dense.QP(3 * n, 0, 8 * n)
+        qp.settings.eps_abs = s.eps_abs
+        qp.settings.eps_rel = 0.0
+        qp.settings.max_iter = s.max_iter
+        qp.settings.verbose = False
+        qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        qp.init(p.hessian, p.gradient, None, None, p.constraints, p.lower, p.upper)
+        solvers[n] = qp
+    else:
+        qp.update(p.hessian, p.gradient, None, None, p.constraints, p.lower, p.upper)
+    qp.solve()
+    x = np.asarray(qp.results.x)
+    status = qp.results.info.status
+    solved = status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED and bool(np.isfinite(x).all())
+    if solved:
+        c = p.constraints
+        slack = max(float(np.max(c @ x - p.upper)), float(np.max(p.lower - c @ x)))
+        solved = slack <= 1e-6 * max(1.0, p.weight_n)
+    if not solved:
+        x = np.zeros(3 * n)
+        x[2::3] = p.weight_n / n
+    forces = x.reshape(n, 3)
+    return StanceSolution(forces, str(status.name), int(qp.results.info.iter), not solved, p.wrench_matrix @ x)
+
+
 class StanceQP:
     """ProxQP force distribution (see the module docstring); one solver per number of stance feet.
 
@@ -107,32 +258,38 @@ class StanceQP:
         self._solvers: dict[int, Any] = {}
 
     def constraints(self, tau0_n: np.ndarray, statics_world: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """C, l, u of l <= C f <= u: friction pyramids, normal force, cylinder limits (8 rows per foot).
+        """C, l, u of l <= C f <= u with these settings (:func:`constraints`).
 
         Args:
             tau0_n: Cylinder forces at zero ground force of each stance leg, (n, 3) [N].
             statics_world: d(tau)/d(f) of each stance leg, world-frame force, (n, 3, 3) [N/N].
         """
-        s, n = self.settings, tau0_n.shape[0]
-        blocks = np.zeros((n, 8, 3))
-        mu = s.friction
-        blocks[:, :4] = [[1.0, 0.0, -mu], [-1.0, 0.0, -mu], [0.0, 1.0, -mu], [0.0, -1.0, -mu]]
-        blocks[:, 4, 2] = 1.0
-        blocks[:, 5:] = statics_world
-        c = np.zeros((n, 8, n, 3))
-        c[np.arange(n), :, np.arange(n), :] = blocks
-        lo = np.empty((n, 8))
-        hi = np.empty((n, 8))
-        lo[:, :4], hi[:, :4] = -np.inf, 0.0
-        lo[:, 4], hi[:, 4] = s.fz_min_n, s.fz_max_n
-        lo[:, 5:] = s.tau_margin * TAU_MIN_N - tau0_n
-        hi[:, 5:] = s.tau_margin * TAU_MAX_N - tau0_n
-        return c.reshape(8 * n, 3 * n), lo.ravel(), hi.ravel()
+        return constraints(tau0_n, statics_world, self.settings)
+
+    def build(
+        self, feet_from_com_m: np.ndarray, wrench: np.ndarray, tau0_n: np.ndarray, statics_world: np.ndarray
+    ) -> StanceProblem:
+        """The QP with these settings and weight (:func:`build_stance_qp`; same arguments, same units)."""
+        return build_stance_qp(feet_from_com_m, wrench, tau0_n, statics_world, self.weight_n, self.settings)
+
+    def solve_problem(self, problem: StanceProblem) -> StanceSolution:
+        """Solve a built QP with this object's warm-started solvers, counting solves and fallbacks.
+
+        Args:
+            problem: The QP (:meth:`build`).
+
+        Returns:
+            The :class:`StanceSolution`.
+        """
+        solution = solve_stance_qp(problem, self.settings, self._solvers)
+        self.solves += 1
+        self.fallbacks += int(solution.fallback)
+        return solution
 
     def solve(
         self, feet_from_com_m: np.ndarray, wrench: np.ndarray, tau0_n: np.ndarray, statics_world: np.ndarray
-    ) -> QPResult:
-        """Ground forces of the stance feet for a desired wrench.
+    ) -> StanceSolution:
+        """Ground forces of the stance feet for a desired wrench (:meth:`build` then :meth:`solve_problem`).
 
         Args:
             feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
@@ -141,38 +298,6 @@ class StanceQP:
             statics_world: d(tau)/d(f) of each stance leg for a world-frame ground force, (n, 3, 3) [N/N].
 
         Returns:
-            The :class:`QPResult` (the fallback's when the QP is not solved: counted in ``fallbacks``).
+            The :class:`StanceSolution` (the fallback's when the QP is not solved: counted in ``fallbacks``).
         """
-        import proxsuite
-
-        s, n = self.settings, feet_from_com_m.shape[0]
-        a = wrench_matrix(feet_from_com_m)
-        w = np.array([s.force_weight] * 3 + [s.moment_weight] * 3)
-        h = a.T @ (w[:, None] * a) + s.regularisation * np.eye(3 * n)
-        g = -a.T @ (w * wrench)
-        c, lo, hi = self.constraints(tau0_n, statics_world)
-        qp = self._solvers.get(n)
-        if qp is None:
-            qp = proxsuite.proxqp.dense.QP(3 * n, 0, 8 * n)
-            qp.settings.eps_abs = s.eps_abs
-            qp.settings.eps_rel = 0.0
-            qp.settings.max_iter = s.max_iter
-            qp.settings.verbose = False
-            qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-            qp.init(h, g, None, None, c, lo, hi)
-            self._solvers[n] = qp
-        else:
-            qp.update(h, g, None, None, c, lo, hi)
-        qp.solve()
-        self.solves += 1
-        x = np.asarray(qp.results.x)
-        solved = qp.results.info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED and bool(np.isfinite(x).all())
-        if solved:
-            slack = max(float(np.max(c @ x - hi)), float(np.max(lo - c @ x)))
-            solved = slack <= 1e-6 * max(1.0, self.weight_n)
-        if not solved:
-            self.fallbacks += 1
-            x = np.zeros(3 * n)
-            x[2::3] = self.weight_n / n
-        forces = x.reshape(n, 3)
-        return QPResult(forces, solved, a @ x)
+        return self.solve_problem(self.build(feet_from_com_m, wrench, tau0_n, statics_world))

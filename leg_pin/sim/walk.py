@@ -19,12 +19,11 @@ import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from .._util.mujoco import import_mujoco
-from ..control.controller import TrotController
+from ..control.controller import ControlOutput, Measurement, TrotController
 from ..dynamics.mujoco import MAX_LOOP_GAP_M
 from ..errors import LegPinError, LegPinValueError
 from ..loaders.mujoco import mujoco_from_parameters
@@ -192,6 +191,34 @@ class WalkResult:
     params: QuadrupedParameters
 
 
+@dataclass
+class RunCounters:
+    """The run's counters, filled in as the walk is simulated.
+
+    Attributes:
+        fell_at_s: Instant of a fall or a stop (None: none) [s].
+        fall_reason: Why ("" without fall).
+        control_s: Wall time in the controller [s].
+        saturated: Cylinder forces at the hydraulic limit over the measured walk's control steps.
+        measured_steps: Control steps of the measured walk (t >= START_S).
+    """
+
+    fell_at_s: float | None = None
+    fall_reason: str = ""
+    control_s: float = 0.0
+    saturated: int = 0
+    measured_steps: int = 0
+
+    def stop(self, t_s: float, reason: str) -> None:
+        """Record that the walk ended early at ``t_s`` [s] for ``reason``."""
+        self.fell_at_s, self.fall_reason = t_s, reason
+
+    @property
+    def saturated_fraction(self) -> float | None:
+        """Fraction of the measured steps x cylinders at the limit (None: no measured step)."""
+        return self.saturated / (12.0 * self.measured_steps) if self.measured_steps else None
+
+
 def _diverged(data) -> bool:
     """Whether MuJoCo's state holds a non-finite number (such a state is never measured nor recorded)."""
     return not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all())
@@ -265,7 +292,7 @@ def _result(
     spec: WalkSpec,
     arr: dict[str, np.ndarray],
     ctl: TrotController,
-    run: dict[str, Any],
+    run: RunCounters,
     wall_s: float,
     params: QuadrupedParameters,
 ) -> WalkResult:
@@ -286,12 +313,12 @@ def _result(
         rates_m_s=arr["ld"],
         tau_n=arr["tau"],
         qpos=arr["qpos"],
-        saturated_fraction=run["saturated"] / (12.0 * run["measured_steps"]) if run["measured_steps"] else None,
+        saturated_fraction=run.saturated_fraction,
         qp_solves=ctl.qp.solves,
         qp_fallbacks=ctl.qp.fallbacks,
-        fell_at_s=run["fell_at_s"],
-        fall_reason=run["fall_reason"],
-        control_s=run["control_s"],
+        fell_at_s=run.fell_at_s,
+        fall_reason=run.fall_reason,
+        control_s=run.control_s,
         control_steps=ctl.steps,
         wall_s=wall_s,
         params=params,
@@ -344,49 +371,111 @@ def simulate_walk(
     params = params or load_quadruped_parameters()
     check_gait(spec, params)
     mujoco = import_mujoco()
-
     robot = mujoco_from_parameters(params.leg, params, "quadruped", actuation="force")  # servos off
-    m, d = robot.model, robot.data
-    walk = WalkModel(m)
-    ctl = controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S)
-    substeps = max(1, round(1.0 / (CONTROL_HZ * m.opt.timestep)))
-    per_record = max(1, round(CONTROL_HZ / RECORD_HZ))
-    steps = math.ceil((START_S + spec.duration_s) * CONTROL_HZ - 1e-6)  # at least the duration asked for
-    measured_from = round(START_S * CONTROL_HZ)
-    trunk_body = m.body("trunk").id
-    push = spec.push
+    sim = _Simulation(
+        mujoco, spec, robot, controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S)
+    )
     rec: dict[str, list] = {k: [] for k in _KEYS}
-    mujoco.mj_forward(m, d)
+    sim.mujoco.mj_forward(sim.model, sim.data)
     began = time.perf_counter()
-    run: dict[str, Any] = {"fell_at_s": None, "fall_reason": "", "control_s": 0.0, "saturated": 0, "measured_steps": 0}
-    for i in range(steps + 1):
-        t = i / CONTROL_HZ
-        if _diverged(d):
-            run.update(fell_at_s=t, fall_reason="the simulation diverged (non-finite state)")
+    run = RunCounters()
+    for i in range(sim.steps + 1):
+        if not sim.advance(i, rec, run):
             break
-        meas = walk.measure(d, t)
+    return _result(spec, _arrays(rec, sim.model.nq), sim.ctl, run, time.perf_counter() - began, params)
+
+
+class _Simulation:
+    """The MuJoCo side of one walk: its model and data, the controller, the control and record rates.
+
+    Args:
+        mujoco: The ``mujoco`` module.
+        spec: The walk.
+        robot: The force-actuated MuJoCo quadruped (``mujoco_from_parameters(..., actuation="force")``).
+        ctl: The controller.
+    """
+
+    def __init__(self, mujoco, spec: WalkSpec, robot, ctl: TrotController) -> None:
+        """Set up the rates and the step counts (see the class docstring)."""
+        self.mujoco = mujoco
+        self.spec, self.robot, self.ctl = spec, robot, ctl
+        self.model, self.data = robot.model, robot.data
+        self.walk = WalkModel(self.model)
+        self.substeps = max(1, round(1.0 / (CONTROL_HZ * self.model.opt.timestep)))
+        self.per_record = max(1, round(CONTROL_HZ / RECORD_HZ))
+        self.steps = math.ceil((START_S + spec.duration_s) * CONTROL_HZ - 1e-6)  # at least the duration asked for
+        self.measured_from = round(START_S * CONTROL_HZ)
+        self.trunk_body = self.model.body("trunk").id
+
+    def control(self, i: int, t: float, run: RunCounters) -> tuple[Measurement, ControlOutput] | None:
+        """Stage 1: measure, run the controller, apply its forces (None: diverged or stopped, in ``run``).
+
+        Args:
+            i: Control step.
+            t: Its instant [s].
+            run: The run's counters (controller time, saturation, an early end).
+        """
+        d = self.data
+        if _diverged(d):
+            run.stop(t, "the simulation diverged (non-finite state)")
+            return None
+        meas = self.walk.measure(d, t)
         tic = time.perf_counter()
         try:
-            out = ctl.step(meas)
+            out = self.ctl.step(meas)
         except LegPinError as exc:  # e.g. a measured foot outside its leg's workspace: the walk has failed
-            run.update(fell_at_s=t, fall_reason=f"the controller stopped: {exc}")
-            break
-        run["control_s"] += time.perf_counter() - tic
-        if i >= measured_from:
-            run["measured_steps"] += 1
-            run["saturated"] += int(out.saturated.sum())
-        d.ctrl[walk.force.ravel()] = out.tau_n.ravel()
-        if i % per_record == 0 or i == steps:  # the last instant too: the walk is recorded to its end
-            angles = rpy(meas.trunk_rotation)
-            _record(rec, walk, d, meas, angles, out)
-            reason = _fall(meas.trunk_position_m, angles, robot)
-            if reason:
-                run.update(fell_at_s=t, fall_reason=reason)
-                break
-        if i == steps:
-            break
-        d.xfrc_applied[trunk_body, :] = 0.0
+            run.stop(t, f"the controller stopped: {exc}")
+            return None
+        run.control_s += time.perf_counter() - tic
+        if i >= self.measured_from:
+            run.measured_steps += 1
+            run.saturated += int(out.saturated.sum())
+        d.ctrl[self.walk.force.ravel()] = out.tau_n.ravel()
+        return meas, out
+
+    def record(self, t: float, rec: dict[str, list], meas: Measurement, out: ControlOutput, run: RunCounters) -> bool:
+        """Stage 2: record one sample; False when the robot has fallen (in ``run``).
+
+        Args:
+            t: The instant [s].
+            rec: Samples per key of :data:`_KEYS`.
+            meas: The step's measurement.
+            out: The controller's output.
+            run: The run's counters.
+        """
+        angles = rpy(meas.trunk_rotation)
+        _record(rec, self.walk, self.data, meas, angles, out)
+        reason = _fall(meas.trunk_position_m, angles, self.robot)
+        if reason:
+            run.stop(t, reason)
+        return not reason
+
+    def integrate(self, t: float) -> None:
+        """Stage 3: the push (if it acts at ``t`` [s]) and one control period of MuJoCo steps."""
+        d, push, body = self.data, self.spec.push, self.trunk_body
+        d.xfrc_applied[body, :] = 0.0
         if push is not None and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s:
-            d.xfrc_applied[trunk_body, 1] = push.force_n
-        mujoco.mj_step(m, d, nstep=substeps)
-    return _result(spec, _arrays(rec, m.nq), ctl, run, time.perf_counter() - began, params)
+            d.xfrc_applied[body, 1] = push.force_n
+        self.mujoco.mj_step(self.model, d, nstep=self.substeps)
+
+    def advance(self, i: int, rec: dict[str, list], run: RunCounters) -> bool:
+        """One control step ``i``: control, record (every ``per_record`` and the last), integrate.
+
+        Args:
+            i: Control step.
+            rec: Samples per key of :data:`_KEYS`.
+            run: The run's counters.
+
+        Returns:
+            False when the walk ends at this step (fall, stop, divergence or its last step).
+        """
+        t = i / CONTROL_HZ
+        step = self.control(i, t, run)
+        if step is None:
+            return False
+        if (i % self.per_record == 0 or i == self.steps) and not self.record(t, rec, *step, run):
+            return False  # the last instant is recorded too: the walk is recorded to its end
+        if i == self.steps:
+            return False
+        self.integrate(t)
+        return True
