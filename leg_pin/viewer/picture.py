@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .._util.atomic import write_atomic
+from .._util.mujoco import import_mujoco
 from ..errors import LegPinValueError, OutputPathError
 
 #: Largest picture side [px] (MuJoCo's offscreen buffer in the generated files is 1280 x 960).
@@ -35,7 +36,7 @@ def _pixels(robot: str, width: int, height: int, keyframe: str) -> np.ndarray:
     from ..loaders.mujoco import load_mujoco
 
     loaded = load_mujoco(robot, scene=True)
-    mujoco = __import__("mujoco")
+    mujoco = import_mujoco()
     m, d = loaded.model, loaded.data
     names = [m.key(k).name for k in range(m.nkey)]
     if keyframe not in names:
