@@ -125,11 +125,13 @@ def quadruped_joint_positions_from_cylinders(
     return dict(out)
 
 
-def stance_cylinder_lengths(params: LegParameters | None = None) -> dict[str, float]:
+def stance_cylinder_lengths(params: LegParameters | None = None, check: bool = True) -> dict[str, float]:
     """The cylinder lengths with the foot at the stance point (0, 0, -nominal_height) of the hip frame.
 
     Args:
         params: Leg parameters (default: the packaged ones).
+        check: Raise when the stance breaks a limit (a stroke end included); with ``False`` the
+            lengths are returned as computed (a point with no real solution still raises).
 
     Returns:
         Cylinder joint name (``cylinder_upper``, ``cylinder_lower``, ``cylinder_swing``) -> its
@@ -139,5 +141,5 @@ def stance_cylinder_lengths(params: LegParameters | None = None) -> dict[str, fl
         WorkspaceError: The stance point is outside the leg's workspace.
     """
     params = resolve_parameters(params)
-    pose = inverse_kinematics((0.0, 0.0, -params.nominal_height), params)
+    pose = inverse_kinematics((0.0, 0.0, -params.nominal_height), params, check=check)
     return {name: float(value) for name, value in zip(ACTUATED_JOINTS, pose.lengths[0], strict=True)}

@@ -57,7 +57,7 @@ from .description import (
     Visual,
     build_tree,
 )
-from .kinematics import inverse_kinematics
+from .joint_states import stance_cylinder_lengths
 from .params import LegParameters, resolve_parameters
 from .quadruped_description import (
     QUADRUPED_SIDECAR_NAME,
@@ -217,8 +217,7 @@ def _stance_initial_lengths(params: LegParameters) -> tuple[dict[str, float], st
         and a note naming every cylinder moved to a stroke end (empty if none).
     """
     lim = params.limits
-    pose = inverse_kinematics((0.0, 0.0, -params.nominal_height), params, check=False)
-    needed = pose.lengths[0]
+    needed = list(stance_cylinder_lengths(params, check=False).values())
     lengths = np.clip(needed, lim.stroke_min, lim.stroke_max)
     moved = [
         f"{name} needs {num(want)} m, beyond the stroke {num(lim.stroke_min)}..{num(lim.stroke_max)} m, and starts "
