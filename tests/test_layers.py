@@ -46,6 +46,17 @@ def _copy_package(root: Path) -> None:
     shutil.copy(REPO / "pyproject.toml", root / "pyproject.toml")
 
 
+def _lint_with_imports(root: Path, module: str, imports: str) -> subprocess.CompletedProcess:
+    """import-linter on a copy of the package whose ``module`` (a path below leg_pin/) gets ``imports`` at its top."""
+    _copy_package(root)
+    path = root / "leg_pin" / module
+    text = path.read_text()
+    anchor = "from __future__ import annotations\n"
+    assert anchor in text
+    path.write_text(text.replace(anchor, anchor + "\n" + imports, 1))
+    return _lint_imports(root)
+
+
 def test_the_layer_and_acyclic_contracts_are_kept():
     run = _lint_imports(REPO)
     assert run.returncode == 0, run.stdout + run.stderr
@@ -55,15 +66,9 @@ def test_the_layer_and_acyclic_contracts_are_kept():
 
 
 def test_an_upward_import_breaks_the_contract(tmp_path):
-    _copy_package(tmp_path)
-    module = tmp_path / "leg_pin" / "model" / "kinematics.py"
-    text = module.read_text()
-    anchor = "from __future__ import annotations\n"
-    assert anchor in text
-    module.write_text(
-        text.replace(anchor, anchor + "\nfrom ..analysis import energy  # noqa: F401  (deliberately upward)\n", 1)
+    run = _lint_with_imports(
+        tmp_path, "model/kinematics.py", "from ..analysis import energy  # noqa: F401  (deliberately upward)\n"
     )
-    run = _lint_imports(tmp_path)
     assert run.returncode == 1, run.stdout + run.stderr
     assert f"{LAYERS} BROKEN" in run.stdout
     assert "leg_pin.model.kinematics -> leg_pin.analysis.energy" in run.stdout, run.stdout
@@ -90,20 +95,12 @@ def test_an_import_cycle_breaks_the_acyclic_contract(tmp_path):
 
 def test_importing_another_packages_private_module_breaks_the_private_contract(tmp_path):
     """motion may import model (downward), but not model's private ``_numbers``; the root's ``_util`` is open to all."""
-    _copy_package(tmp_path)
-    module = tmp_path / "leg_pin" / "motion" / "trot.py"
-    text = module.read_text()
-    anchor = "from __future__ import annotations\n"
-    assert anchor in text
-    module.write_text(
-        text.replace(
-            anchor,
-            anchor + "\nfrom .._util import text as _text  # noqa: F401  (shared: allowed)\n"
-            "from ..model import _numbers  # noqa: F401  (deliberately private)\n",
-            1,
-        )
+    run = _lint_with_imports(
+        tmp_path,
+        "motion/trot.py",
+        "from .._util import text as _text  # noqa: F401  (shared: allowed)\n"
+        "from ..model import _numbers  # noqa: F401  (deliberately private)\n",
     )
-    run = _lint_imports(tmp_path)
     assert run.returncode == 1, run.stdout + run.stderr
     assert f"{PRIVATE} BROKEN" in run.stdout
     assert f"{LAYERS} KEPT" in run.stdout and f"{ACYCLIC} KEPT" in run.stdout  # only the privacy is wrong
