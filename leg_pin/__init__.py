@@ -17,8 +17,18 @@ from typing import TYPE_CHECKING
 from ._util.lazy import lazy_exports
 
 if TYPE_CHECKING:
-    from .errors import LegPinError, ModelFileError, ParameterError, SingularityError, WorkspaceError
-    from .model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
+    from .errors import (
+        LegPinError,
+        ModelFileError,
+        ParameterError,
+        SingularityError,
+        WorkspaceError,
+    )
+    from .model.configuration import (
+        close_loops,
+        configuration_from_foot,
+        configuration_from_lengths,
+    )
     from .model.kinematics import LegPose, forward_kinematics, inverse_kinematics, reachable
     from .model.loader import ClosedLoopLeg, diagnose
     from .model.params import LegParameters, default_parameters, load_parameters

@@ -1,7 +1,7 @@
 """Benchmarks measured side by side in one run (never asserted by tests).
 
-* the hand-derived Lagrangian inverse dynamics (the registry's ``"hand"`` model), vectorised over the
-  samples of a gait;
+* the hand-derived Lagrangian inverse dynamics (the registry's ``"hand"`` model), vectorised over
+  the samples of a gait;
 * Pinocchio's constrained inverse dynamics (the registry's ``"pinocchio"`` model,
   :class:`~leg_pin.dynamics.pinocchio.LegDynamics` behind it) on the same samples;
 * one bare ``pin.rnea`` call on the same model, the unit the constrained pipeline is priced in;
@@ -11,16 +11,17 @@
   evaluations per second on one worker, the scaling over two workers (wall clock and CPU time), the
   cost of two budgets (``design_*`` keys; ``design_error`` says why if it could not run);
 * optionally the walk (:mod:`leg_pin.sim.bench`): one control step of the trot controller
-  (``walk_control_step_us``, target <= 1 ms) and 10 s of walking simulated in MuJoCo (``walk_10s_s``,
-  target <= 60 s); ``walk_error`` says why if it could not run;
+  (``walk_control_step_us``, target <= 1 ms) and 10 s of walking simulated in MuJoCo
+  (``walk_10s_s``, target <= 60 s); ``walk_error`` says why if it could not run;
 * optionally the MuJoCo virtual prototype's simulation of the validation gait
   (``simulate_validation_s``), when a ``"mujoco"`` model is registered in
-  :mod:`leg_pin.dynamics.registry`; otherwise ``simulate_validation_error`` says why it was not measured.
+  :mod:`leg_pin.dynamics.registry`; otherwise ``simulate_validation_error`` says why it was not
+  measured.
 
 Each timing is the best of several repeats of the wall clock (``time.perf_counter``); the CPU time
 (``time.process_time``) of the same best run is reported beside it, since a loaded machine inflates
-wall time. Both clocks are arguments of :func:`run`, so the arithmetic of the reported figures can be
-checked against a clock with known ticks.
+wall time. Both clocks are arguments of :func:`run`, so the arithmetic of the reported figures can
+be checked against a clock with known ticks.
 """
 
 from __future__ import annotations
@@ -202,10 +203,15 @@ def simulate_validation(
     try:
         model = get_model(SIMULATION_MODEL, params)
         timing = best_of(
-            lambda: model.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t), repeats, clock, cpu_clock
+            lambda: model.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t),
+            repeats,
+            clock,
+            cpu_clock,
         )
     except (LegPinError, ImportError, OSError) as exc:
-        return {"simulate_validation_error": f"the {SIMULATION_MODEL!r} model failed: {' '.join(str(exc).split())}"}
+        return {
+            "simulate_validation_error": f"the {SIMULATION_MODEL!r} model failed: {' '.join(str(exc).split())}"
+        }
     return {"simulate_validation_s": timing.wall_s, "simulate_validation_cpu_s": timing.cpu_s}
 
 
@@ -281,14 +287,18 @@ def run(
         the ``walk_*`` figures or ``walk_error``.
     """
     traj = gait_trajectory(GaitSpec(), samples)
-    out: dict[str, float | str] = dict(figures(samples, *_time_models(traj, params, repeats, clock, cpu_clock)))
+    out: dict[str, float | str] = dict(
+        figures(samples, *_time_models(traj, params, repeats, clock, cpu_clock))
+    )
     if crosscheck:
         with tempfile.TemporaryDirectory(prefix="leg_pin_bench_") as tmp:
             argv = crosscheck_command(tmp)
             try:
                 job = best_of(lambda: _run_job(argv), max(1, repeats // 3), clock, cpu_clock)
             except _JobFailed as exc:
-                out["crosscheck_error"] = f"crosscheck job did not run ({' '.join(argv[1:3])} ...): {exc}"
+                out["crosscheck_error"] = (
+                    f"crosscheck job did not run ({' '.join(argv[1:3])} ...): {exc}"
+                )
             else:
                 out["crosscheck_s"] = job.wall_s
     if simulate:
@@ -298,12 +308,16 @@ def run(
         try:
             out.update(measure())
         except (LegPinError, OSError, RuntimeError) as exc:  # RuntimeError: a broken process pool
-            out["design_error"] = f"design benchmark did not run: {' '.join(str(exc).split()) or type(exc).__name__}"
+            out["design_error"] = (
+                f"design benchmark did not run: {' '.join(str(exc).split()) or type(exc).__name__}"
+            )
     if walk:
         try:
             out.update((walk_measure or default_walk_measure)(repeats, clock, cpu_clock))
         except (LegPinError, ImportError, OSError) as exc:
-            out["walk_error"] = f"walk benchmark did not run: {' '.join(str(exc).split()) or type(exc).__name__}"
+            out["walk_error"] = (
+                f"walk benchmark did not run: {' '.join(str(exc).split()) or type(exc).__name__}"
+            )
     return out
 
 
@@ -339,7 +353,9 @@ def format_report(m: dict[str, float | str]) -> str:
             f"(CPU {m['simulate_validation_cpu_s']:.3f} s)"
         )
     if "simulate_validation_error" in m:
-        lines.append(f"MuJoCo simulation, validation gait not measured: {m['simulate_validation_error']}")
+        lines.append(
+            f"MuJoCo simulation, validation gait not measured: {m['simulate_validation_error']}"
+        )
     if "walk_control_step_us" in m:
         lines += [
             f"walk: one control step           {m['walk_control_step_us']:12.1f} us        "

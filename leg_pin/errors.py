@@ -63,8 +63,8 @@ class WorkspaceError(LegPinValueError):
 class PoseWorkspaceError(WorkspaceError):
     """One sample of a batch of foot points, leg angles or cylinder lengths breaks a limit (the kinematics).
 
-    The message reads ``"<what>: <where>, <detail>"``, e.g. ``"foot point outside the workspace: sample
-    3, foot point [...] m (theta = ..., lengths = [...] m), violates theta <= theta_max = 120 deg"``.
+    The message reads ``"<what>: <where>, <detail>"``, e.g.
+    ``"foot point outside the workspace: sample 3, foot point [...] m (theta = ..., lengths = [...] m), violates theta <= theta_max = 120 deg"``.
 
     Args:
         what: What is outside, e.g. ``"foot point outside the workspace"``.
@@ -103,9 +103,8 @@ class PoseWorkspaceError(WorkspaceError):
 class GaitWorkspaceError(WorkspaceError):
     """A sampled gait trajectory leaves the leg's workspace (:func:`leg_pin.motion.gait.check_workspace`).
 
-    The message reads ``"gait trajectory leaves the workspace at t = <time_s> s (<phase> phase, sample
-    <sample> of <samples>): <where>; <outside> of <samples> samples are outside, between t = <time_s> s
-    and t = <last_time_s> s"``.
+    The message reads
+    ``"gait trajectory leaves the workspace at t = <time_s> s (<phase> phase, sample <sample> of <samples>): <where>; <outside> of <samples> samples are outside, between t = <time_s> s and t = <last_time_s> s"``.
 
     Args:
         sample: Index of the first sample outside the workspace.
@@ -114,14 +113,14 @@ class GaitWorkspaceError(WorkspaceError):
         last_time_s: Instant of the last sample outside [s].
         outside: Number of samples outside.
         stance: Whether the first sample outside is in the stance phase (else the swing phase).
-        where: Where that sample is and the limit it breaks, e.g. ``"foot point [...] m (...), violates
-            <limit>"``.
+        where: Where that sample is and the limit it breaks, e.g.
+            ``"foot point [...] m (...), violates <limit>"``.
         foot_m: Foot point of the first sample outside, (3,) [m] (hip frame).
         limit: The limit it breaks, when known.
 
     Attributes:
-        samples, last_time_s, outside, stance, where: As given; ``sample``, ``time_s``, ``foot_m`` and
-            ``limit`` as for :class:`WorkspaceError`.
+        samples, last_time_s, outside, stance, where: As given; ``sample``, ``time_s``, ``foot_m``
+            and ``limit`` as for :class:`WorkspaceError`.
     """
 
     def __init__(
@@ -173,13 +172,15 @@ class GaitWorkspaceError(WorkspaceError):
 class MujocoAssemblyError(WorkspaceError):
     """MuJoCo cannot assemble a leg: a pose its model is built at lies outside the workspace.
 
-    The message reads ``"cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -h) m):
-    <reason>"`` when the stance pose is the one outside (``stance_height_m`` = h), else ``"cannot
+    The message reads
+    ``"cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -h) m): <reason>"``
+    when the stance pose is the one outside (``stance_height_m`` = h), else ``"cannot
     assemble the leg for MuJoCo: <reason>"``.
 
     Args:
         reason: Why (the underlying workspace error's text).
-        stance_height_m: The leg's nominal stance height h [m] when its stance pose is the one outside.
+        stance_height_m: The leg's nominal stance height h [m] when its stance pose is the one
+            outside.
 
     Attributes:
         reason, stance_height_m: As given.
@@ -187,7 +188,11 @@ class MujocoAssemblyError(WorkspaceError):
 
     def __init__(self, reason: str, stance_height_m: float | None = None) -> None:
         """Compose the message from the fields."""
-        at = "" if stance_height_m is None else f" at its stance pose (foot at (0, 0, {-stance_height_m!r}) m)"
+        at = (
+            ""
+            if stance_height_m is None
+            else f" at its stance pose (foot at (0, 0, {-stance_height_m!r}) m)"
+        )
         super().__init__(f"cannot assemble the leg for MuJoCo{at}: {reason}")
         self.reason = reason
         self.stance_height_m = stance_height_m

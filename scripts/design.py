@@ -7,5 +7,7 @@ import sys
 
 from leg_pin.cli import console_main
 
-if __name__ == "__main__":  # a spawned worker process re-imports this file: it must not run the command
+if (
+    __name__ == "__main__"
+):  # a spawned worker process re-imports this file: it must not run the command
     console_main(["design", *sys.argv[1:]])

@@ -1,6 +1,7 @@
 """Generate urdf/hybrid_leg.urdf and its loop sidecar from the parameters (--check: verify only).
 
-The same as ``leg-pin generate-urdf`` (``python -m leg_pin generate-urdf``); ``--help`` lists the options.
+The same as ``leg-pin generate-urdf`` (``python -m leg_pin generate-urdf``); ``--help`` lists the
+options.
 """
 
 import sys

@@ -1,6 +1,7 @@
 """Print every joint position of the leg (or the quadruped) from its cylinder lengths (ROS joint states).
 
-The same as ``leg-pin joint-states`` (``python -m leg_pin joint-states``); ``--help`` lists the options.
+The same as ``leg-pin joint-states`` (``python -m leg_pin joint-states``); ``--help`` lists the
+options.
 """
 
 import sys

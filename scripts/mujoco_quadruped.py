@@ -1,6 +1,7 @@
 """The quadruped in MuJoCo: standing on its four feet, then a servoed trot.
 
-The same as ``leg-pin mujoco-quadruped`` (``python -m leg_pin mujoco-quadruped``); ``--help`` lists the options.
+The same as ``leg-pin mujoco-quadruped`` (``python -m leg_pin mujoco-quadruped``); ``--help`` lists
+the options.
 """
 
 import sys

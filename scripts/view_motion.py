@@ -1,6 +1,7 @@
 """Record a leg gait off-screen into one self-contained HTML page, or serve it live (see --help).
 
-The same as ``leg-pin view-motion`` (``python -m leg_pin view-motion``); ``--help`` lists the options.
+The same as ``leg-pin view-motion`` (``python -m leg_pin view-motion``); ``--help`` lists the
+options.
 """
 
 import sys

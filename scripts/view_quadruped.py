@@ -1,6 +1,7 @@
 """Record the quadruped trotting off-screen into one self-contained HTML page (see --help).
 
-The same as ``leg-pin view-quadruped`` (``python -m leg_pin view-quadruped``); ``--help`` lists the options.
+The same as ``leg-pin view-quadruped`` (``python -m leg_pin view-quadruped``); ``--help`` lists the
+options.
 """
 
 import sys

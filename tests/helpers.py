@@ -29,10 +29,12 @@ from leg_pin.model.params import LegParameters, default_parameters
 #: The repository root (tests/ sits directly below it).
 REPO = Path(__file__).resolve().parents[1]
 
-#: How closely the exact geometry (the analytic model, from the parameters) and a model read from the
-#: committed files agree: the files hold 13 significant digits, no digit below 1e-13 (m, rad), so their
-#: loops close to ~6e-13 m and a length or a Jacobian entry differs by up to ~1e-13 (relative) from the
-#: parameters'. Comparisons of the two allow :data:`FILE_GEOMETRY_RTOL` of each quantity's scale.
+#: How closely the exact geometry (the analytic model, from the parameters) and a model read from
+#: the
+#: committed files agree: the files hold 13 significant digits, no digit below 1e-13 (m, rad), so
+#: their loops close to ~6e-13 m and a length or a Jacobian entry differs by up to ~1e-13 (relative)
+#: from the parameters'. Comparisons of the two allow :data:`FILE_GEOMETRY_RTOL` of each quantity's
+#: scale.
 FILE_GEOMETRY_RTOL = 2e-12
 
 #: Environment variable naming the chromium executable of the browser tests.
@@ -41,7 +43,9 @@ CHROMIUM_ENV = "LEG_PIN_CHROMIUM"
 DEFAULT_CHROMIUM = "/usr/bin/chromium"
 
 
-def assert_close(actual, expected, *, atol: float = 0.0, rtol: float = 0.0, what: str = "value") -> None:
+def assert_close(
+    actual, expected, *, atol: float = 0.0, rtol: float = 0.0, what: str = "value"
+) -> None:
     """Assert ``|actual - expected| <= atol + rtol * scale`` elementwise.
 
     The scale is the largest ``|expected|``, so relative tolerances are relative to the case's
@@ -55,7 +59,8 @@ def assert_close(actual, expected, *, atol: float = 0.0, rtol: float = 0.0, what
         what: Name of the quantity, for the message.
 
     Raises:
-        AssertionError: If the shapes differ, an entry is not finite, or the error exceeds the tolerance.
+        AssertionError: If the shapes differ, an entry is not finite, or the error exceeds the
+            tolerance.
     """
     actual = np.asarray(actual, dtype=float)
     expected = np.asarray(expected, dtype=float)
@@ -192,7 +197,9 @@ def caught_signals(pid: int) -> set[int]:
         status = Path(f"/proc/{pid}/status").read_text()
     except OSError:
         return set()
-    mask = next((int(line.split()[1], 16) for line in status.splitlines() if line.startswith("SigCgt:")), 0)
+    mask = next(
+        (int(line.split()[1], 16) for line in status.splitlines() if line.startswith("SigCgt:")), 0
+    )
     return {sig for sig in range(1, 65) if mask & (1 << (sig - 1))}
 
 
@@ -205,7 +212,10 @@ def code_blocks(page: Path, lang: str) -> list[tuple[int, str]]:
     """The Markdown page's fenced code blocks in ``lang``, dedented, with their first line number."""
     text = page.read_text(encoding="utf-8")
     fence = re.compile(_FENCE.format(lang=lang), re.M | re.S)
-    return [(text.count("\n", 0, m.start()) + 1, textwrap.dedent(m.group("body"))) for m in fence.finditer(text)]
+    return [
+        (text.count("\n", 0, m.start()) + 1, textwrap.dedent(m.group("body")))
+        for m in fence.finditer(text)
+    ]
 
 
 def printed_lines(code: str) -> list[str]:
@@ -223,7 +233,13 @@ def snippet_folder(folder: Path) -> Path:
 def run_snippet(script: Path, where: str) -> None:
     """Run ``script`` in its folder in a fresh interpreter: it exits 0 and prints each of its
     ``# prints:`` lines, in order (``where`` names it in the messages)."""
-    run = subprocess.run([sys.executable, script.name], cwd=script.parent, capture_output=True, text=True, timeout=300)
+    run = subprocess.run(
+        [sys.executable, script.name],
+        cwd=script.parent,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert run.returncode == 0, f"{where} failed:\n{run.stdout}\n{run.stderr}"
     printed = run.stdout.splitlines()
     for expected in printed_lines(script.read_text(encoding="utf-8")):

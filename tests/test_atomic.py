@@ -37,7 +37,10 @@ def test_devices_and_links_to_them_are_written_not_replaced(tmp_path):
     link.symlink_to("/dev/null")
     write_atomic(link, b"bytes")
     after = os.stat("/dev/null")
-    assert stat.S_ISCHR(after.st_mode) and (after.st_ino, after.st_rdev) == (before.st_ino, before.st_rdev)
+    assert stat.S_ISCHR(after.st_mode) and (after.st_ino, after.st_rdev) == (
+        before.st_ino,
+        before.st_rdev,
+    )
     assert link.is_symlink() and os.readlink(link) == "/dev/null"
     assert temporary_files(tmp_path) == []
 
@@ -56,7 +59,9 @@ def test_fifo_is_written_in_place(tmp_path):
 
 def test_dev_stdout_redirected_to_a_file_is_appended_not_replaced(tmp_path):
     out = tmp_path / "out.txt"
-    code = "import sys; from leg_pin._util.atomic import write_atomic; print('before', flush=True); "
+    code = (
+        "import sys; from leg_pin._util.atomic import write_atomic; print('before', flush=True); "
+    )
     code += "write_atomic('/dev/stdout', 'payload\\n')"
     with out.open("w") as handle:
         inode = os.fstat(handle.fileno()).st_ino
@@ -143,7 +148,8 @@ _WRITER = textwrap.dedent(
     """
     import signal, sys
     from leg_pin._util.atomic import write_atomic
-    # this test's dispositions, whatever the child inherited (nohup, a background job: SIGINT ignored)
+    # this test's dispositions, whatever the child inherited (nohup, a background job: SIGINT
+    # ignored)
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGHUP, signal.SIG_DFL)
@@ -159,7 +165,9 @@ def test_two_concurrent_writers_leave_one_complete_file(tmp_path):
     path = tmp_path / "shared.bin"
     sizes = (3_000_000, 5_000_000)
     procs = [
-        subprocess.Popen([sys.executable, "-c", _WRITER, str(path), str(n), "8"], stdout=subprocess.DEVNULL)
+        subprocess.Popen(
+            [sys.executable, "-c", _WRITER, str(path), str(n), "8"], stdout=subprocess.DEVNULL
+        )
         for n in sizes
     ]
     for proc in procs:
@@ -177,14 +185,16 @@ def test_signal_during_a_long_write_leaves_no_temporary_file_and_the_old_output(
     size = 40_000_000
     rng = random.Random(11 + signum)
     for _ in range(4):
-        proc = subprocess.Popen([sys.executable, "-c", _WRITER, str(path), str(size), "1000"], stdout=subprocess.PIPE)
+        proc = subprocess.Popen(
+            [sys.executable, "-c", _WRITER, str(path), str(size), "1000"], stdout=subprocess.PIPE
+        )
         assert proc.stdout is not None and proc.stdout.readline() == b"ready\n"
         time.sleep(rng.uniform(0.0, 0.5))
         proc.send_signal(signum)
         code = proc.wait(timeout=60)
         proc.stdout.close()
-        # SIGTERM, SIGHUP: the default action, delivered after the cleanup; SIGINT: KeyboardInterrupt
-        # reached the top and Python exits by SIGINT
+        # SIGTERM, SIGHUP: the default action, delivered after the cleanup; SIGINT:
+        # KeyboardInterrupt reached the top and Python exits by SIGINT
         assert code == -signum
         assert temporary_files(tmp_path) == []
         data = path.read_bytes()
@@ -233,7 +243,9 @@ def test_previous_python_handler_gets_the_signal_caught_mid_write(tmp_path):
     )
     path = tmp_path / "out.txt"
     path.write_text("old")
-    result = subprocess.run([sys.executable, "-c", script, str(path)], capture_output=True, text=True, timeout=60)
+    result = subprocess.run(
+        [sys.executable, "-c", script, str(path)], capture_output=True, text=True, timeout=60
+    )
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == f"[{int(signal.SIGTERM)}] ['out.txt']"
     assert path.read_text() == "old"  # the write was abandoned, the previous output kept

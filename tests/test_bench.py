@@ -34,9 +34,18 @@ class TickClock:
         return self.now_s
 
 
-#: Wall and CPU durations [s] of the three timed jobs, three repeats each, in the order run() times them.
-WALL = {"hand": [0.004, 0.002, 0.003], "pinocchio": [0.050, 0.040, 0.060], "rnea": [0.010, 0.020, 0.008]}
-CPU = {"hand": [0.0041, 0.0019, 0.0001], "pinocchio": [0.030, 0.036, 0.001], "rnea": [0.002, 0.001, 0.009]}
+#: Wall and CPU durations [s] of the three timed jobs, three repeats each, in the order run() times
+#: them.
+WALL = {
+    "hand": [0.004, 0.002, 0.003],
+    "pinocchio": [0.050, 0.040, 0.060],
+    "rnea": [0.010, 0.020, 0.008],
+}
+CPU = {
+    "hand": [0.0041, 0.0019, 0.0001],
+    "pinocchio": [0.030, 0.036, 0.001],
+    "rnea": [0.002, 0.001, 0.009],
+}
 SAMPLES = 51
 
 
@@ -44,13 +53,22 @@ SAMPLES = 51
 def measured():
     wall = TickClock([d for job in ("hand", "pinocchio", "rnea") for d in WALL[job]])
     cpu = TickClock([d for job in ("hand", "pinocchio", "rnea") for d in CPU[job]])
-    m = bench.run(SAMPLES, repeats=3, crosscheck=False, design=False, simulate=False, clock=wall, cpu_clock=cpu)
+    m = bench.run(
+        SAMPLES,
+        repeats=3,
+        crosscheck=False,
+        design=False,
+        simulate=False,
+        clock=wall,
+        cpu_clock=cpu,
+    )
     assert wall.durations == [] and cpu.durations == [], "every job timed exactly `repeats` times"
     return m
 
 
 def test_figures_come_from_the_fastest_wall_clock_repeat(measured):
-    # fastest wall repeats: hand 2 ms (2nd), Pinocchio 40 ms (2nd), rnea 8 ms (3rd); CPU of those same repeats
+    # fastest wall repeats: hand 2 ms (2nd), Pinocchio 40 ms (2nd), rnea 8 ms (3rd); CPU of those
+    # same repeats
     expected = {
         "samples": 51.0,
         "hand_s": 0.002,
@@ -74,7 +92,9 @@ def test_figures_come_from_the_fastest_wall_clock_repeat(measured):
 def test_report_prints_the_figures(measured):
     report = bench.format_report(measured)
     assert "51 samples per call" in report
-    assert "25,500 samples/s" in report and "(39.22 us/sample; target >= 200,000 samples/s)" in report
+    assert (
+        "25,500 samples/s" in report and "(39.22 us/sample; target >= 200,000 samples/s)" in report
+    )
     assert "1,275 samples/s" in report and "(784.31 us/sample)" in report
     assert "156.86 us        (CPU 176.47 us)" in report
     assert "5.00 x         (CPU 4.00 x; target <= 5 x)" in report
@@ -96,7 +116,11 @@ def test_crosscheck_job_runs_the_command_into_a_temporary_folder(tmp_path, monke
     m = bench.run(21, repeats=1, crosscheck=True, design=False, simulate=False)
     assert "crosscheck_error" not in m, m.get("crosscheck_error")
     assert m["crosscheck_s"] > 0
-    assert len(written) == 1 and "fig4_cylinder_forces.png" in written[0] and "straight_hand.csv" in written[0]
+    assert (
+        len(written) == 1
+        and "fig4_cylinder_forces.png" in written[0]
+        and "straight_hand.csv" in written[0]
+    )
     assert list(tmp_path.iterdir()) == []  # nothing written into the current directory
     argv = bench.crosscheck_command("OUT")
     assert argv[0] == sys.executable and argv[-2:] == ["--out", "OUT"]
@@ -104,15 +128,23 @@ def test_crosscheck_job_runs_the_command_into_a_temporary_folder(tmp_path, monke
 
 
 def test_a_crosscheck_job_that_cannot_run_is_reported(monkeypatch):
-    failing = [sys.executable, "-c", "import sys; sys.exit('leg-pin crosscheck: error: no model files here')"]
+    failing = [
+        sys.executable,
+        "-c",
+        "import sys; sys.exit('leg-pin crosscheck: error: no model files here')",
+    ]
     monkeypatch.setattr(bench, "crosscheck_command", lambda out_dir: failing)
     m = bench.run(21, repeats=1, crosscheck=True, design=False, simulate=False)
     assert "crosscheck_s" not in m
     assert "exit code 1: leg-pin crosscheck: error: no model files here" in m["crosscheck_error"]
-    assert "crosscheck command end to end    not measured: crosscheck job did not run" in bench.format_report(m)
+    assert (
+        "crosscheck command end to end    not measured: crosscheck job did not run"
+        in bench.format_report(m)
+    )
 
 
-#: What a design measure returns (the keys of leg_pin.design.bench.measure_design_benchmark), round values.
+#: What a design measure returns (the keys of leg_pin.design.bench.measure_design_benchmark), round
+#: values.
 DESIGN = {
     "design_batch": 400.0,
     "design_evals_per_s": 250.0,
@@ -137,8 +169,12 @@ DESIGN = {
 
 
 def _three_jobs_clocks(extra_wall=(), extra_cpu=()):
-    wall = TickClock([d for job in ("hand", "pinocchio", "rnea") for d in WALL[job]] + list(extra_wall))
-    cpu = TickClock([d for job in ("hand", "pinocchio", "rnea") for d in CPU[job]] + list(extra_cpu))
+    wall = TickClock(
+        [d for job in ("hand", "pinocchio", "rnea") for d in WALL[job]] + list(extra_wall)
+    )
+    cpu = TickClock(
+        [d for job in ("hand", "pinocchio", "rnea") for d in CPU[job]] + list(extra_cpu)
+    )
     return wall, cpu
 
 
@@ -151,7 +187,13 @@ def test_design_figures_join_the_run_and_the_report():
 
     wall, cpu = _three_jobs_clocks()
     m = bench.run(
-        SAMPLES, repeats=3, crosscheck=False, simulate=False, design_measure=fake_measure, clock=wall, cpu_clock=cpu
+        SAMPLES,
+        repeats=3,
+        crosscheck=False,
+        simulate=False,
+        design_measure=fake_measure,
+        clock=wall,
+        cpu_clock=cpu,
     )
     assert calls == [1] and wall.durations == []
     assert {k: m[k] for k in DESIGN} == DESIGN and "design_error" not in m
@@ -161,7 +203,10 @@ def test_design_figures_join_the_run_and_the_report():
     assert "1.60 x         (CPU 1.88 x; target >= 1.7 x)" in report
     assert "NSGA-II run, 2 workers / 1               1.60 x" in report
     assert "1.60 x         (CPU 1.75 x; budget 480: 2.40 s vs 1.50 s)" in report
-    assert "1.00 x         (budget 480: 2.40 s over budget 120: 0.60 s, per evaluation; linear: 1)" in report
+    assert (
+        "1.00 x         (budget 480: 2.40 s over budget 120: 0.60 s, per evaluation; linear: 1)"
+        in report
+    )
     assert "design pool start (2 workers)            0.50 s" in report
 
 
@@ -171,16 +216,36 @@ def test_a_design_benchmark_that_cannot_run_is_reported():
 
     wall, cpu = _three_jobs_clocks()
     m = bench.run(
-        SAMPLES, repeats=3, crosscheck=False, simulate=False, design_measure=failing, clock=wall, cpu_clock=cpu
+        SAMPLES,
+        repeats=3,
+        crosscheck=False,
+        simulate=False,
+        design_measure=failing,
+        clock=wall,
+        cpu_clock=cpu,
     )
     assert not any(k.startswith("design_") and k != "design_error" for k in m)
-    assert m["design_error"] == "design benchmark did not run: only 1 of 2 design workers started within 120 s"
-    assert "design optimisation              not measured: design benchmark did not run" in bench.format_report(m)
+    assert (
+        m["design_error"]
+        == "design benchmark did not run: only 1 of 2 design workers started within 120 s"
+    )
+    assert (
+        "design optimisation              not measured: design benchmark did not run"
+        in bench.format_report(m)
+    )
 
 
 def test_design_can_be_skipped():
     wall, cpu = _three_jobs_clocks()
-    m = bench.run(SAMPLES, repeats=3, crosscheck=False, simulate=False, design=False, clock=wall, cpu_clock=cpu)
+    m = bench.run(
+        SAMPLES,
+        repeats=3,
+        crosscheck=False,
+        simulate=False,
+        design=False,
+        clock=wall,
+        cpu_clock=cpu,
+    )
     assert not any(k.startswith("design") for k in m) and "design" not in bench.format_report(m)
 
 
@@ -213,8 +278,13 @@ def test_simulation_of_the_validation_gait_is_timed_when_mujoco_is_registered(mo
     assert_close(m["simulate_validation_s"], 0.75, rtol=1e-12, what="simulation wall time")
     assert_close(m["simulate_validation_cpu_s"], 0.70, rtol=1e-12, what="simulation CPU time")
     assert len(built) == 1 and len(built[0].instants) == 1
-    assert_close(built[0].instants[0], gait_trajectory(GaitSpec(), SAMPLES).t, atol=0.0, what="instants t")
-    assert "MuJoCo simulation, validation gait       0.750 s         (CPU 0.700 s)" in bench.format_report(m)
+    assert_close(
+        built[0].instants[0], gait_trajectory(GaitSpec(), SAMPLES).t, atol=0.0, what="instants t"
+    )
+    assert (
+        "MuJoCo simulation, validation gait       0.750 s         (CPU 0.700 s)"
+        in bench.format_report(m)
+    )
 
 
 def test_simulation_without_mujoco_is_reported_not_measured(monkeypatch):
@@ -223,9 +293,15 @@ def test_simulation_without_mujoco_is_reported_not_measured(monkeypatch):
     wall, cpu = _three_jobs_clocks()
     m = bench.run(SAMPLES, repeats=3, crosscheck=False, design=False, clock=wall, cpu_clock=cpu)
     assert "simulate_validation_s" not in m
-    assert m["simulate_validation_error"] == "no 'mujoco' dynamics model is registered (available: hand, pinocchio)"
+    assert (
+        m["simulate_validation_error"]
+        == "no 'mujoco' dynamics model is registered (available: hand, pinocchio)"
+    )
     report = bench.format_report(m)
-    assert "MuJoCo simulation, validation gait not measured: no 'mujoco' dynamics model is registered" in report
+    assert (
+        "MuJoCo simulation, validation gait not measured: no 'mujoco' dynamics model is registered"
+        in report
+    )
 
 
 def test_walk_figures_are_the_walk_measures_and_reported(monkeypatch):
@@ -255,7 +331,10 @@ def test_walk_figures_are_the_walk_measures_and_reported(monkeypatch):
     )
     assert calls == [3] and m["walk_10s_s"] == 31.0
     report = bench.format_report(m)
-    assert "walk: one control step                  612.5 us        (CPU 600.0 us; target <= 1000 us)" in report
+    assert (
+        "walk: one control step                  612.5 us        (CPU 600.0 us; target <= 1000 us)"
+        in report
+    )
     assert "walk: 10 s of walking simulated          31.0 s" in report
 
 
@@ -263,6 +342,16 @@ def test_a_walk_benchmark_that_cannot_run_is_reported():
     def failing(repeats, clock, cpu_clock):
         raise DesignError("no MuJoCo here")
 
-    m = bench.run(21, repeats=1, crosscheck=False, design=False, simulate=False, walk=True, walk_measure=failing)
+    m = bench.run(
+        21,
+        repeats=1,
+        crosscheck=False,
+        design=False,
+        simulate=False,
+        walk=True,
+        walk_measure=failing,
+    )
     assert m["walk_error"] == "walk benchmark did not run: no MuJoCo here"
-    assert "walk: not measured: walk benchmark did not run: no MuJoCo here" in bench.format_report(m)
+    assert "walk: not measured: walk benchmark did not run: no MuJoCo here" in bench.format_report(
+        m
+    )

@@ -57,8 +57,13 @@ def test_a_worker_stopped_while_it_sends_its_result_does_not_hang_the_pool(tmp_p
     script = tmp_path / "scenario.py"
     script.write_text(SCENARIO)
     run = subprocess.run(
-        [sys.executable, str(script), str(tmp_path / "half-sent")], capture_output=True, text=True, timeout=120
+        [sys.executable, str(script), str(tmp_path / "half-sent")],
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert run.returncode == 0, (run.stdout, run.stderr)
     assert run.stdout.startswith("broken:"), run.stdout  # the pool is broken, not hung
-    assert "got end of file during message" in run.stdout  # the read the fix ends: the case under test
+    assert (
+        "got end of file during message" in run.stdout
+    )  # the read the fix ends: the case under test

@@ -36,12 +36,18 @@ def test_ci_runs_the_quick_start_in_a_fresh_venv_with_the_browser_before_the_tes
     order = ['mapfile -t steps < <(python .ci/quickstart.py)', 'eval "${steps[0]}"', 'eval "${steps[1]}"',
              "bash .ci/install_browser.sh", 'eval "${steps[2]}"']  # fmt: skip
     assert [ci.index(line) for line in order] == sorted(ci.index(line) for line in order)
-    assert not [line for line in ci if "pip install" in line or "pytest" in line]  # only the README's commands
+    assert not [
+        line for line in ci if "pip install" in line or "pytest" in line
+    ]  # only the README's commands
 
 
 @pytest.mark.parametrize(
     "text",
-    ["# leg_pin\n", "## Quick start\n\n```bash\npython -m pytest -q\n```\n", "## Quick start\n\nno block\n"],
+    [
+        "# leg_pin\n",
+        "## Quick start\n\n```bash\npython -m pytest -q\n```\n",
+        "## Quick start\n\nno block\n",
+    ],
     ids=["no section", "one command", "no block"],
 )
 def test_a_readme_of_another_shape_is_refused(text):
@@ -58,7 +64,12 @@ def test_the_upgrade_command_moves_only_the_exact_pins_of_the_test_extra():
     )
     new, moved = upgrade.upgrade(text, {"ruff": "0.2.0", "mypy": "2.5.0"}.__getitem__)
     assert moved == [("ruff", "0.1.0", "0.2.0")]
-    assert '"ruff==0.2.0"' in new and '"mypy==2.5.0"' in new and '"numpy==1.0"' in new and '"pytest>=8"' in new
+    assert (
+        '"ruff==0.2.0"' in new
+        and '"mypy==2.5.0"' in new
+        and '"numpy==1.0"' in new
+        and '"pytest>=8"' in new
+    )
 
 
 def test_every_checker_of_the_suite_is_pinned_exactly():

@@ -1,7 +1,7 @@
 """The documentation site (``mkdocs.yml``, ``docs/``) builds with warnings as errors, and its pages are true.
 
-* ``mkdocs build --strict`` into a temporary folder: a broken link or anchor, a page missing from the
-  navigation, or a docstring the API reference cannot render (a parameter documented that the
+* ``mkdocs build --strict`` into a temporary folder: a broken link or anchor, a page missing from
+  the navigation, or a docstring the API reference cannot render (a parameter documented that the
   function does not have, say) fails the build.
 * Every ```python block of a page runs: the blocks of one page in order, in one fresh interpreter
   (a tutorial's later blocks use what its earlier ones made), from a temporary folder holding a copy
@@ -56,8 +56,12 @@ def test_the_site_builds_strictly(tmp_path):
     assert run.returncode == 0, f"mkdocs build --strict failed:\n{run.stdout}\n{run.stderr}"
     assert "WARNING" not in run.stderr, run.stderr
     api = (tmp_path / "site" / "api" / "dynamics" / "index.html").read_text(encoding="utf-8")
-    assert 'id="leg_pin.dynamics.get_model"' in api  # the reference is generated from the docstrings
-    assert ":class:" not in api and "<code>DynamicsModel</code>" in api  # Sphinx roles shown as code
+    assert (
+        'id="leg_pin.dynamics.get_model"' in api
+    )  # the reference is generated from the docstrings
+    assert (
+        ":class:" not in api and "<code>DynamicsModel</code>" in api
+    )  # Sphinx roles shown as code
     assert not (tmp_path / "site" / "_griffe").exists()  # the griffe extension is not a page
     assert time.perf_counter() - start < 120  # a generous bound: the build takes a few seconds
 
@@ -77,7 +81,9 @@ def test_the_api_reference_covers_every_public_package():
         if (p / "__init__.py").exists() and p.name not in ("cli", "_util")
     }  # not the command line (its page is Commands), nor the private helper folder
     assert packages <= referenced
-    for name in referenced:  # every reference names a package or module that has an __all__ or is errors
+    for (
+        name
+    ) in referenced:  # every reference names a package or module that has an __all__ or is errors
         path = REPO / Path(*name.split("."))
         assert (path / "__init__.py").exists() or path.with_suffix(".py").exists(), name
 
@@ -130,6 +136,8 @@ def test_the_documented_commands_parse(page):
 def test_the_docs_tools_are_pinned_exactly_in_the_test_extra():
     """The Quick start's set-up installs them; a new release arrives only through .ci/upgrade_dev_tools.py."""
     pyproject = (REPO / "pyproject.toml").read_text(encoding="utf-8")
-    extra = pyproject[pyproject.index("\ntest = [") : pyproject.index("]", pyproject.index("\ntest = ["))]
+    extra = pyproject[
+        pyproject.index("\ntest = [") : pyproject.index("]", pyproject.index("\ntest = ["))
+    ]
     for tool in ("mkdocs", "mkdocstrings", "mkdocstrings-python", "mkdocs-autorefs", "griffelib"):
         assert f'"{tool}==' in extra, tool

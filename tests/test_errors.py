@@ -5,8 +5,8 @@
   fields, compose the message the tests elsewhere assert, and survive pickling (a helper process's
   error comes back whole).
 * No module of leg_pin decides by matching an exception's text (``"..." in str(exc)``,
-  ``str(exc).startswith(...)``, ``re.search(..., str(exc))``, a name holding ``str(exc)`` tested so),
-  nor sets an attribute on an exception after building it (``err.sample = ...``,
+  ``str(exc).startswith(...)``, ``re.search(..., str(exc))``, a name holding ``str(exc)`` tested
+  so), nor sets an attribute on an exception after building it (``err.sample = ...``,
   ``setattr(err, ...)``): an AST scan of every module, with the exemptions below and their reasons.
 """
 
@@ -34,8 +34,8 @@ from leg_pin.errors import (
 
 PACKAGE = Path(errors.__file__).resolve().parent
 
-#: (module path relative to leg_pin, line text) -> why it may match an exception's text. None remain:
-#: an entry added here must say why the exception cannot be told by its type or a field.
+#: (module path relative to leg_pin, line text) -> why it may match an exception's text. None
+#: remain: an entry added here must say why the exception cannot be told by its type or a field.
 TEXT_MATCH_EXEMPTIONS: dict[tuple[str, str], str] = {}
 #: Likewise for attributes set on an exception after it is built. None remain.
 ATTRIBUTE_EXEMPTIONS: dict[tuple[str, str], str] = {}
@@ -43,13 +43,19 @@ ATTRIBUTE_EXEMPTIONS: dict[tuple[str, str], str] = {}
 
 # ------------------------------------------------------------------------------ the hierarchy
 def test_every_exception_class_of_errors_is_a_leg_pin_error():
-    classes = [c for _, c in inspect.getmembers(errors, inspect.isclass) if c.__module__ == errors.__name__]
+    classes = [
+        c for _, c in inspect.getmembers(errors, inspect.isclass) if c.__module__ == errors.__name__
+    ]
     exceptions = [c for c in classes if issubclass(c, BaseException) and not issubclass(c, Warning)]
     assert {PoseWorkspaceError, GaitWorkspaceError, MujocoAssemblyError} <= set(exceptions)
     outside = [c for c in exceptions if not issubclass(c, LegPinError)]
     assert not outside, outside
     for cls in (PoseWorkspaceError, GaitWorkspaceError, MujocoAssemblyError):
-        assert issubclass(cls, WorkspaceError) and issubclass(cls, LegPinValueError) and issubclass(cls, ValueError)
+        assert (
+            issubclass(cls, WorkspaceError)
+            and issubclass(cls, LegPinValueError)
+            and issubclass(cls, ValueError)
+        )
 
 
 # ------------------------------------------------------------------------------ structured errors
@@ -62,7 +68,9 @@ def _round_trip(err: BaseException) -> BaseException:
 def test_a_workspace_error_takes_its_fields_as_keywords():
     bare = WorkspaceError("outside")
     assert (bare.sample, bare.time_s, bare.foot_m, bare.limit) == (None, None, None, None)
-    err = WorkspaceError("outside", sample=4, time_s=0.25, foot_m=np.array([0.0, 0.1, -0.8]), limit="KFE limit")
+    err = WorkspaceError(
+        "outside", sample=4, time_s=0.25, foot_m=np.array([0.0, 0.1, -0.8]), limit="KFE limit"
+    )
     assert str(err) == "outside" and err.args == ("outside",)
     assert err.sample == 4 and err.time_s == 0.25 and err.limit == "KFE limit"
     copy = _round_trip(err)
@@ -75,20 +83,31 @@ def test_a_workspace_error_takes_its_fields_as_keywords():
 def test_the_kinematics_raise_a_pose_error_with_its_fields(params):
     from leg_pin.model.kinematics import inverse_kinematics
 
-    feet = np.array([[0.0, 0.0, -0.8], [0.0, 0.0, -0.8], [0.0, 0.0, 0.5]])  # the third above the hip
+    feet = np.array(
+        [[0.0, 0.0, -0.8], [0.0, 0.0, -0.8], [0.0, 0.0, 0.5]]
+    )  # the third above the hip
     with pytest.raises(PoseWorkspaceError) as info:
         inverse_kinematics(feet, params)
     err = info.value
-    assert err.sample == 2 and err.where == "sample 2" and err.what == "foot point outside the workspace"
+    assert (
+        err.sample == 2
+        and err.where == "sample 2"
+        and err.what == "foot point outside the workspace"
+    )
     assert_close(err.foot_m, feet[2], atol=0.0, what="foot point")
     assert err.limit == "0 < |p| < 4 l = 1.04 m and the foot below the hip (p_z < 0)"
-    assert str(err) == f"foot point outside the workspace: sample 2, foot point [0.0, 0.0, 0.5] m, needs {err.limit}"
+    assert (
+        str(err)
+        == f"foot point outside the workspace: sample 2, foot point [0.0, 0.0, 0.5] m, needs {err.limit}"
+    )
     assert err.detail == f"foot point [0.0, 0.0, 0.5] m, needs {err.limit}"
     with pytest.raises(PoseWorkspaceError) as info:
         inverse_kinematics([[0.0, 0.0, -0.8], [0.0, 0.6, -0.7]], params)  # rolled beyond phi_max
     err = info.value
     assert err.sample == 1 and err.limit.startswith("phi <= phi_max")
-    assert str(err) == f"{err.what}: {err.where}, {err.detail}" and err.detail.endswith(f", violates {err.limit}")
+    assert str(err) == f"{err.what}: {err.where}, {err.detail}" and err.detail.endswith(
+        f", violates {err.limit}"
+    )
     copy = _round_trip(err)
     assert (copy.what, copy.where, copy.detail, copy.sample, copy.limit) == (
         err.what,
@@ -101,10 +120,17 @@ def test_the_kinematics_raise_a_pose_error_with_its_fields(params):
 
 def test_the_mujoco_assembly_error_composes_both_messages():
     stance = MujocoAssemblyError("the reason", 0.8)
-    assert str(stance) == "cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -0.8) m): the reason"
+    assert (
+        str(stance)
+        == "cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -0.8) m): the reason"
+    )
     other = MujocoAssemblyError("the reason")
     assert str(other) == "cannot assemble the leg for MuJoCo: the reason"
-    assert (stance.reason, stance.stance_height_m, other.stance_height_m) == ("the reason", 0.8, None)
+    assert (stance.reason, stance.stance_height_m, other.stance_height_m) == (
+        "the reason",
+        0.8,
+        None,
+    )
     assert _round_trip(stance).stance_height_m == 0.8 and _round_trip(other).reason == "the reason"
 
 
@@ -113,7 +139,9 @@ def test_a_leg_s_workspace_error_keeps_the_gait_s_fields(quadruped_params):
     from leg_pin.quadruped.trot import trot_motion
 
     with pytest.raises(WorkspaceError) as info:
-        trot_motion(TrotSpec("straight", 2.0, 0.15, 1.0), np.linspace(0.0, 1.0, 21), quadruped_params)
+        trot_motion(
+            TrotSpec("straight", 2.0, 0.15, 1.0), np.linspace(0.0, 1.0, 21), quadruped_params
+        )
     err, cause = info.value, info.value.__cause__
     assert isinstance(cause, GaitWorkspaceError) and str(err) == f"lf leg: {cause}"
     assert (err.sample, err.time_s, err.limit) == (cause.sample, cause.time_s, cause.limit)
@@ -121,7 +149,17 @@ def test_a_leg_s_workspace_error_keeps_the_gait_s_fields(quadruped_params):
 
 
 # ------------------------------------------------------------------------------ the AST scans
-_TEXT_METHODS = {"startswith", "endswith", "find", "rfind", "index", "rindex", "count", "partition", "rpartition"}
+_TEXT_METHODS = {
+    "startswith",
+    "endswith",
+    "find",
+    "rfind",
+    "index",
+    "rindex",
+    "count",
+    "partition",
+    "rpartition",
+}
 _REGEX = {"search", "match", "fullmatch", "findall", "finditer", "split", "sub", "subn"}
 
 
@@ -146,7 +184,13 @@ def _called(node: ast.AST) -> str:
     """The name a call's function ends with (``f`` of ``f(...)`` or ``a.b.f(...)``), else ''."""
     if isinstance(node, ast.Call):
         func = node.func
-        return func.id if isinstance(func, ast.Name) else func.attr if isinstance(func, ast.Attribute) else ""
+        return (
+            func.id
+            if isinstance(func, ast.Name)
+            else func.attr
+            if isinstance(func, ast.Attribute)
+            else ""
+        )
     return ""
 
 
@@ -190,7 +234,10 @@ def text_matches(source: str) -> list[int]:
         texts: set[str] = set()
         nodes = list(_own_nodes(scope))
         for node in nodes:  # names holding the text: text = str(exc)
-            if isinstance(node, (ast.Assign, ast.AnnAssign, ast.NamedExpr)) and node.value is not None:
+            if (
+                isinstance(node, (ast.Assign, ast.AnnAssign, ast.NamedExpr))
+                and node.value is not None
+            ):
                 if _mentions_text(node.value, errs, set()):
                     targets = node.targets if isinstance(node, ast.Assign) else [node.target]
                     texts.update(t.id for t in targets if isinstance(t, ast.Name))
@@ -200,7 +247,9 @@ def text_matches(source: str) -> list[int]:
                 for op, right in zip(node.ops, node.comparators, strict=True):
                     if isinstance(op, (ast.In, ast.NotIn)) and _mentions_text(right, errs, texts):
                         lines.add(node.lineno)
-                    if isinstance(op, (ast.Eq, ast.NotEq)) and any(_mentions_text(o, errs, texts) for o in operands):
+                    if isinstance(op, (ast.Eq, ast.NotEq)) and any(
+                        _mentions_text(o, errs, texts) for o in operands
+                    ):
                         lines.add(node.lineno)
             elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
                 method, receiver = node.func.attr, node.func.value
@@ -225,20 +274,39 @@ def attributes_set_on_exceptions(source: str) -> list[int]:
                 targets = list(node.targets)
             elif isinstance(node, (ast.AugAssign, ast.AnnAssign)):
                 targets = [node.target]
-            flat = [e for t in targets for e in (t.elts if isinstance(t, (ast.Tuple, ast.List)) else [t])]
+            flat = [
+                e
+                for t in targets
+                for e in (t.elts if isinstance(t, (ast.Tuple, ast.List)) else [t])
+            ]
             for t in flat:
-                if isinstance(t, ast.Attribute) and isinstance(t.value, ast.Name) and t.value.id in errs:
-                    if not t.attr.startswith("__"):  # __cause__, __traceback__: Python's own chaining
+                if (
+                    isinstance(t, ast.Attribute)
+                    and isinstance(t.value, ast.Name)
+                    and t.value.id in errs
+                ):
+                    if not t.attr.startswith(
+                        "__"
+                    ):  # __cause__, __traceback__: Python's own chaining
                         lines.add(node.lineno)
-            if isinstance(node, ast.Call) and _called(node) in ("setattr", "__setattr__") and node.args:
-                first = node.args[1] if _called(node) == "__setattr__" and len(node.args) > 1 else node.args[0]
+            if (
+                isinstance(node, ast.Call)
+                and _called(node) in ("setattr", "__setattr__")
+                and node.args
+            ):
+                first = (
+                    node.args[1]
+                    if _called(node) == "__setattr__" and len(node.args) > 1
+                    else node.args[0]
+                )
                 if isinstance(first, ast.Name) and first.id in errs:
                     lines.add(node.lineno)
     return sorted(lines)
 
 
 BAD_TEXT = [
-    # the patterns this scan was written against (loaders/mujoco.py, motion/gait.py, _util/yaml.py before)
+    # the patterns this scan was written against (loaders/mujoco.py, motion/gait.py, _util/yaml.py
+    # before)
     """
     try:
         build()

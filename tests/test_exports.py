@@ -23,14 +23,17 @@ from types import ModuleType
 import pytest
 from helpers import REPO
 
-#: Packages with no public names to list: the private helper folder, the command line (its entry point
-#: is ``leg_pin.cli:console_main``; its subcommands are in ``leg_pin.cli.commands``).
+#: Packages with no public names to list: the private helper folder, the command line (its entry
+#: point is ``leg_pin.cli:console_main``; its subcommands are in ``leg_pin.cli.commands``).
 NO_ALL = {"leg_pin._util", "leg_pin.cli"}
 
 
 def _packages() -> dict[str, Path]:
     root = REPO / "leg_pin"
-    return {".".join(init.parent.relative_to(REPO).parts): init for init in sorted(root.rglob("__init__.py"))}
+    return {
+        ".".join(init.parent.relative_to(REPO).parts): init
+        for init in sorted(root.rglob("__init__.py"))
+    }
 
 
 PACKAGES = _packages()
@@ -45,7 +48,11 @@ def _relative_imports(init: Path, *, type_checking: bool) -> dict[str, str]:
     tree = ast.parse(init.read_text(encoding="utf-8"))
     statements: list[ast.stmt] = []
     for node in tree.body:
-        if isinstance(node, ast.If) and isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING":
+        if (
+            isinstance(node, ast.If)
+            and isinstance(node.test, ast.Name)
+            and node.test.id == "TYPE_CHECKING"
+        ):
             if type_checking:
                 statements.extend(node.body)
         elif not type_checking:
@@ -64,10 +71,18 @@ def _ruff_order(name: str) -> tuple[int, str]:
 
 
 def test_every_package_is_walked():
-    assert {"leg_pin", "leg_pin.model", "leg_pin.loaders", "leg_pin.sim", "leg_pin.analysis.study"} <= set(LISTED)
+    assert {
+        "leg_pin",
+        "leg_pin.model",
+        "leg_pin.loaders",
+        "leg_pin.sim",
+        "leg_pin.analysis.study",
+    } <= set(LISTED)
     assert NO_ALL <= set(PACKAGES)  # an exemption names a package that exists
     for name in NO_ALL:
-        assert not hasattr(importlib.import_module(name), "__all__"), f"{name} has an __all__: test it"
+        assert not hasattr(importlib.import_module(name), "__all__"), (
+            f"{name} has an __all__: test it"
+        )
 
 
 @pytest.mark.parametrize("name", LISTED)
@@ -75,7 +90,9 @@ def test_the_public_names_agree_and_resolve(name):
     package = importlib.import_module(name)
     init = PACKAGES[name]
     public = getattr(package, "__all__", None)
-    assert isinstance(public, list), f"{name} has no __all__ list (exempt it in NO_ALL if it has no public names)"
+    assert isinstance(public, list), (
+        f"{name} has no __all__ list (exempt it in NO_ALL if it has no public names)"
+    )
     assert len(public) == len(set(public)), f"{name}.__all__ repeats a name"
     assert public == sorted(public, key=_ruff_order), f"{name}.__all__ is not in isort-style order"
 
@@ -94,7 +111,9 @@ def test_the_public_names_agree_and_resolve(name):
         set(type_checking) ^ set(exports),
         set(exports) ^ set(public),
     )
-    assert type_checking == exports, f"{name}: a TYPE_CHECKING import and _EXPORTS name different submodules"
+    assert type_checking == exports, (
+        f"{name}: a TYPE_CHECKING import and _EXPORTS name different submodules"
+    )
     listed = set(dir(package))
     for public_name, module_name in exports.items():
         assert importlib.util.find_spec(f"{name}.{module_name}") is not None, (name, module_name)

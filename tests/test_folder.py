@@ -41,7 +41,9 @@ def mount(tmp_path):
 
     def make(point: Path) -> Path:
         point.mkdir(parents=True, exist_ok=True)
-        done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64m", "tmpfs", str(point)], capture_output=True)
+        done = subprocess.run(
+            ["mount", "-t", "tmpfs", "-o", "size=64m", "tmpfs", str(point)], capture_output=True
+        )
         if done.returncode != 0:
             pytest.skip(f"mounting a tmpfs is not permitted here: {done.stderr.decode().strip()}")
         points.append(point)
@@ -66,7 +68,12 @@ def _run_unprivileged(cwd: Path, *argv: str) -> subprocess.CompletedProcess[str]
     env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     try:
         return subprocess.run(
-            [sys.executable, *argv], cwd=cwd, env=env, preexec_fn=_unprivileged, capture_output=True, text=True
+            [sys.executable, *argv],
+            cwd=cwd,
+            env=env,
+            preexec_fn=_unprivileged,
+            capture_output=True,
+            text=True,
         )
     except subprocess.SubprocessError as exc:  # prctl refused (no CAP_SETPCAP)
         pytest.skip(f"cannot drop root's permission capabilities: {exc}")
@@ -177,4 +184,8 @@ def test_a_failed_run_leaves_the_old_state(tmp_path):
             with folder_unit(out, _owns) as stage:
                 _write(stage)
                 raise RuntimeError("a failure mid-run")
-    assert _names(tmp_path) == ["old"] and _names(old) == ["a.txt"] and (old / "a.txt").read_text() == "old\n"
+    assert (
+        _names(tmp_path) == ["old"]
+        and _names(old) == ["a.txt"]
+        and (old / "a.txt").read_text() == "old\n"
+    )

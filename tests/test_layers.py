@@ -42,7 +42,9 @@ PRIVATE = "Private modules: imported only from within their parent package"
 
 def _copy_package(root: Path) -> None:
     """The package and its import-linter configuration, copied into ``root`` (to edit one module)."""
-    shutil.copytree(REPO / "leg_pin", root / "leg_pin", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(
+        REPO / "leg_pin", root / "leg_pin", ignore=shutil.ignore_patterns("__pycache__")
+    )
     shutil.copy(REPO / "pyproject.toml", root / "pyproject.toml")
 
 
@@ -67,7 +69,9 @@ def test_the_layer_and_acyclic_contracts_are_kept():
 
 def test_an_upward_import_breaks_the_contract(tmp_path):
     run = _lint_with_imports(
-        tmp_path, "model/kinematics.py", "from ..analysis import energy  # noqa: F401  (deliberately upward)\n"
+        tmp_path,
+        "model/kinematics.py",
+        "from ..analysis import energy  # noqa: F401  (deliberately upward)\n",
     )
     assert run.returncode == 1, run.stdout + run.stderr
     assert f"{LAYERS} BROKEN" in run.stdout
@@ -79,14 +83,20 @@ def test_an_import_cycle_breaks_the_acyclic_contract(tmp_path):
     _copy_package(tmp_path)
     module = tmp_path / "leg_pin" / "model" / "kinematics.py"
     text = module.read_text()
-    assert "from .kinematics import" in (tmp_path / "leg_pin" / "model" / "workspace.py").read_text()
-    module.write_text(text + "\n\ndef _cycle():\n    from . import workspace  # noqa: F401  (deliberately cyclic)\n")
+    assert (
+        "from .kinematics import" in (tmp_path / "leg_pin" / "model" / "workspace.py").read_text()
+    )
+    module.write_text(
+        text
+        + "\n\ndef _cycle():\n    from . import workspace  # noqa: F401  (deliberately cyclic)\n"
+    )
     run = _lint_imports(tmp_path)
     assert run.returncode == 1, run.stdout + run.stderr
     assert f"{ACYCLIC} BROKEN" in run.stdout
     assert f"{LAYERS} KEPT" in run.stdout  # one layer: only the cycle is wrong
     assert "No cycles are allowed in leg_pin.model." in run.stdout, run.stdout
-    # the contract names one import that would untie the circle: either of the two (its heuristic's choice)
+    # the contract names one import that would untie the circle: either of the two (its heuristic's
+    # choice)
     assert any(
         f"- .{a} -> .{b} (1 import)" in run.stdout
         for a, b in (("kinematics", "workspace"), ("workspace", "kinematics"))
@@ -103,6 +113,8 @@ def test_importing_another_packages_private_module_breaks_the_private_contract(t
     )
     assert run.returncode == 1, run.stdout + run.stderr
     assert f"{PRIVATE} BROKEN" in run.stdout
-    assert f"{LAYERS} KEPT" in run.stdout and f"{ACYCLIC} KEPT" in run.stdout  # only the privacy is wrong
+    assert (
+        f"{LAYERS} KEPT" in run.stdout and f"{ACYCLIC} KEPT" in run.stdout
+    )  # only the privacy is wrong
     assert "- leg_pin.motion.trot -> leg_pin.model._numbers" in run.stdout, run.stdout
     assert "leg_pin.motion.trot -> leg_pin._util" not in run.stdout, run.stdout

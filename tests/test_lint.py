@@ -10,7 +10,11 @@ PATHS = ["leg_pin", "scripts", "tests", ".ci"]
 
 def _ruff(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "ruff", *args, *PATHS], cwd=REPO, capture_output=True, text=True, timeout=120
+        [sys.executable, "-m", "ruff", *args, *PATHS],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
 
 

@@ -10,12 +10,16 @@ from helpers import REPO, code_blocks, printed_lines, run_snippet, snippet_folde
 
 FOLDERS = ("urdf", "mjcf")
 BLOCKS = [
-    (folder, line, code) for folder in FOLDERS for line, code in code_blocks(REPO / folder / "README.md", "python")
+    (folder, line, code)
+    for folder in FOLDERS
+    for line, code in code_blocks(REPO / folder / "README.md", "python")
 ]
 
 
 def test_the_licence_is_the_packages():
-    declared = re.search(r'^license = \{ text = "([^"]+)" \}$', (REPO / "pyproject.toml").read_text(), re.M).group(1)
+    declared = re.search(
+        r'^license = \{ text = "([^"]+)" \}$', (REPO / "pyproject.toml").read_text(), re.M
+    ).group(1)
     licence = (REPO / "LICENSE").read_text()
     assert declared == "BSD-3-Clause" and licence.startswith("BSD 3-Clause License\n")
     assert "Redistribution and use in source and binary forms" in licence
@@ -41,7 +45,9 @@ def workdir(tmp_path_factory):
     return snippet_folder(tmp_path_factory.mktemp("cards"))
 
 
-@pytest.mark.parametrize(("folder", "line", "code"), BLOCKS, ids=[f"{f}/README.md:{n}" for f, n, _ in BLOCKS])
+@pytest.mark.parametrize(
+    ("folder", "line", "code"), BLOCKS, ids=[f"{f}/README.md:{n}" for f, n, _ in BLOCKS]
+)
 def test_card_block_runs_from_its_folder(folder, line, code, workdir):
     script = workdir / folder / f"block_{line}.py"
     script.write_text(code, encoding="utf-8")

@@ -1,9 +1,12 @@
 """One name per concept: no public top-level function or class name is defined in two modules of leg_pin.
 
-A name defined (``def`` or ``class`` at module level, not imported) in two modules means two things to
-a reader, to a search and to the API reference: ``LegDynamics`` was both the Pinocchio dynamics class
+A name defined (``def`` or ``class`` at module level, not imported) in two modules means two things
+to
+a reader, to a search and to the API reference: ``LegDynamics`` was both the Pinocchio dynamics
+    class
 and the controller's affine cylinder forces, ``check_output_path`` both the viewer's weaker copy of
-:func:`leg_pin._util.atomic.check_output_writable` and the gait CSV's wrapper of it. The scan reads the
+:func:`leg_pin._util.atomic.check_output_writable` and the gait CSV's wrapper of it. The scan reads
+the
 source (nothing is imported): every module of the package, private ones included, since a private
 module's public names are what its siblings import. Several definitions of a name in one module
 (``typing.overload``) are one definition. A re-export (``from .x import name``) is not a definition.
@@ -32,7 +35,9 @@ def module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def top_level_definitions(body: list[ast.stmt]) -> Iterator[ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef]:
+def top_level_definitions(
+    body: list[ast.stmt],
+) -> Iterator[ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef]:
     """The def and class statements of a module body, also under a module-level if/try/with (never inside a def)."""
     for node in body:
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
@@ -78,11 +83,13 @@ COMMAND_MODULES = frozenset(module for module, _ in COMMANDS.values())
 PROTOCOL: dict[str, frozenset[str]] = {
     # The subcommand plugin protocol (leg_pin/cli/commands.py): every subcommand module defines
     # add_arguments(parser) and run(args) -> int, and the command line imports the one module named
-    # in COMMANDS and calls both by these names. (leg_pin.bench.run, not a subcommand, still counts.)
+    # in COMMANDS and calls both by these names. (leg_pin.bench.run, not a subcommand, still
+    # counts.)
     "add_arguments": COMMAND_MODULES,
     "run": COMMAND_MODULES,
     # A program's entry point: main(argv) -> exit code in each module run with `python -m` (its
-    # `if __name__ == "__main__":` block calls it), and leg_pin.cli.main behind the `leg-pin` script.
+    # `if __name__ == "__main__":` block calls it), and leg_pin.cli.main behind the `leg-pin`
+    # script.
     "main": frozenset(PROGRAMS | {"leg_pin.cli"}),
 }
 
@@ -104,9 +111,13 @@ def duplicates() -> dict[str, set[str]]:
 
 def test_the_scan_reads_the_whole_package():
     assert len({m for modules in DEFINED.values() for m in modules}) > 100
-    assert DEFINED["LegDynamics"] == {"leg_pin.dynamics.pinocchio.leg_dynamics"}  # the Pinocchio class only
+    assert DEFINED["LegDynamics"] == {
+        "leg_pin.dynamics.pinocchio.leg_dynamics"
+    }  # the Pinocchio class only
     assert DEFINED["AffineCylinderForces"] == {"leg_pin.control.leg_maps"}
-    assert DEFINED["load_pinocchio"] == {"leg_pin.loaders.pinocchio"}  # its typing.overload stubs are one
+    assert DEFINED["load_pinocchio"] == {
+        "leg_pin.loaders.pinocchio"
+    }  # its typing.overload stubs are one
     assert "leg_pin.viewer._server" in PROGRAMS and "leg_pin.cli.walk" not in PROGRAMS
 
 
@@ -123,11 +134,15 @@ def test_pending_duplicates_are_still_exactly_those_listed():
     found = duplicates()
     for name, (modules, decision) in PENDING.items():
         assert decision
-        assert found.get(name) == modules, f"{name}: PENDING lists {sorted(modules)}, the package has {found.get(name)}"
+        assert found.get(name) == modules, (
+            f"{name}: PENDING lists {sorted(modules)}, the package has {found.get(name)}"
+        )
 
 
 def test_every_subcommand_module_keeps_the_protocol():
     """The exemption of add_arguments and run is the plugin protocol: every subcommand module has both."""
     for name in ("add_arguments", "run"):
         assert COMMAND_MODULES <= DEFINED[name], sorted(COMMAND_MODULES - DEFINED[name])
-    assert DEFINED["run"] - COMMAND_MODULES == {"leg_pin.bench"}  # the benchmark's run is a function, once
+    assert DEFINED["run"] - COMMAND_MODULES == {
+        "leg_pin.bench"
+    }  # the benchmark's run is a function, once

@@ -25,7 +25,9 @@ EXEMPT: set[tuple[str, str]] = set()
 
 
 def _is_private(component: str) -> bool:
-    return component.startswith("_") and not (component.startswith("__") and component.endswith("__"))
+    return component.startswith("_") and not (
+        component.startswith("__") and component.endswith("__")
+    )
 
 
 def _module_name(path: Path, base: Path) -> tuple[str, str]:
@@ -56,7 +58,9 @@ def _imported(tree: ast.AST, package: str) -> list[tuple[str, int]]:
             else:
                 target = node.module or ""
             names += [(f"{target}.{alias.name}", node.lineno) for alias in node.names]
-    return [(name, line) for name, line in names if name == "leg_pin" or name.startswith("leg_pin.")]
+    return [
+        (name, line) for name, line in names if name == "leg_pin" or name.startswith("leg_pin.")
+    ]
 
 
 def _violation(importer: str, name: str) -> bool:
@@ -90,7 +94,9 @@ def private_imports(base: Path = REPO) -> list[str]:
 
 def test_no_package_imports_another_packages_private_module_or_name():
     found = private_imports()
-    assert found == [], "make it public where it lives, or keep it inside its package:\n" + "\n".join(found)
+    assert found == [], (
+        "make it public where it lives, or keep it inside its package:\n" + "\n".join(found)
+    )
 
 
 def test_the_exemption_list_is_empty():
@@ -101,8 +107,12 @@ def test_the_rule_tells_private_from_shared():
     # another package's private module, and another package's private name
     assert _violation("leg_pin.cli.walk", "leg_pin.motion._bounds.Bound")
     assert _violation("leg_pin.control.swing", "leg_pin.motion.gait._cycloid_lift")
-    assert _violation("leg_pin.analysis.walk", "leg_pin._deprecated.helper")  # a root helper outside _util
-    assert _violation("leg_pin.cli.walk", "leg_pin._util.atomic._fsync_folder")  # private inside _util
+    assert _violation(
+        "leg_pin.analysis.walk", "leg_pin._deprecated.helper"
+    )  # a root helper outside _util
+    assert _violation(
+        "leg_pin.cli.walk", "leg_pin._util.atomic._fsync_folder"
+    )  # private inside _util
     # within one top-level subpackage, however deep; the shared helper folder; public names
     assert not _violation("leg_pin.baselines.hyq.gait", "leg_pin.baselines.hyq.leg._foot")
     assert not _violation("leg_pin.design.outputs", "leg_pin.design._files.FRONT_PNG")
@@ -117,9 +127,15 @@ def test_the_scan_finds_a_private_import_from_another_package(tmp_path):
     (package / "cli").mkdir(parents=True)
     (package / "motion").mkdir()
     (package / "cli" / "walk.py").write_text(
-        "def f():\n    from ..motion.gait import _lift\n\n\nfrom leg_pin.motion import _bounds\n", encoding="utf-8"
+        "def f():\n    from ..motion.gait import _lift\n\n\nfrom leg_pin.motion import _bounds\n",
+        encoding="utf-8",
     )
-    (package / "motion" / "gait.py").write_text("from ._bounds import Bound\nfrom . import _bounds\n", encoding="utf-8")
+    (package / "motion" / "gait.py").write_text(
+        "from ._bounds import Bound\nfrom . import _bounds\n", encoding="utf-8"
+    )
 
     found = private_imports(tmp_path)
-    assert found == ["leg_pin.cli.walk:2 -> leg_pin.motion.gait._lift", "leg_pin.cli.walk:5 -> leg_pin.motion._bounds"]
+    assert found == [
+        "leg_pin.cli.walk:2 -> leg_pin.motion.gait._lift",
+        "leg_pin.cli.walk:5 -> leg_pin.motion._bounds",
+    ]

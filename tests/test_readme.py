@@ -1,10 +1,11 @@
 """Every ```python block of README.md runs, in a fresh interpreter, from a temporary folder holding a
-copy of the repository's ``urdf/`` and ``mjcf/``; a ``# prints: TEXT`` comment is checked against the output.
+copy of the repository's ``urdf/`` and ``mjcf/``; a ``# prints: TEXT`` comment is checked against
+the output.
 
 A block that does not mention leg_pin must run without importing it (the plain-Pinocchio snippet
 needs only pinocchio and pyyaml). The README stays a front page (at most 250 lines: what it is,
-Quick start, the commands, loading in other tools, architecture, links); the rest lives in ``docs/``,
-whose pages tests/test_docs.py builds and runs.
+Quick start, the commands, loading in other tools, architecture, links); the rest lives in
+``docs/``, whose pages tests/test_docs.py builds and runs.
 """
 
 from __future__ import annotations
@@ -25,20 +26,30 @@ README = (REPO / "README.md").read_text(encoding="utf-8")
 def test_the_readme_is_a_front_page():
     assert len(README.splitlines()) <= 250
     headings = [line[3:] for line in README.splitlines() if line.startswith("## ")]
-    assert headings == ["Quick start", "Commands", "Load it in your tool", "Architecture", "Documentation"]
+    assert headings == [
+        "Quick start",
+        "Commands",
+        "Load it in your tool",
+        "Architecture",
+        "Documentation",
+    ]
 
 
 def test_the_commands_table_lists_every_subcommand():
     from leg_pin.cli.commands import COMMANDS
 
     rows = [line for line in README.splitlines() if line.startswith("| `")]
-    assert [name for name in COMMANDS if not any(row.startswith(f"| `{name}") for row in rows)] == []
+    assert [
+        name for name in COMMANDS if not any(row.startswith(f"| `{name}") for row in rows)
+    ] == []
 
 
 def test_the_architecture_names_every_package():
     packages = [p.name for p in (REPO / "leg_pin").iterdir() if (p / "__init__.py").exists()]
     # the layers by name; the private helper folder (leg_pin/_util/) in the sentence beside them
-    assert [p for p in packages if f"leg_pin.{p} " not in README and f"leg_pin/{p}/" not in README] == []
+    assert [
+        p for p in packages if f"leg_pin.{p} " not in README and f"leg_pin/{p}/" not in README
+    ] == []
 
 
 def test_the_links_point_at_pages_that_exist():
@@ -49,7 +60,9 @@ def test_the_links_point_at_pages_that_exist():
 def test_the_loading_snippets_are_there():
     """The extraction finds the documented loaders (a broken fence would otherwise test nothing)."""
     codes = [code for _, code in BLOCKS]
-    assert any("load_mujoco_urdf" in c and "load_pinocchio" in c and "load_yourdfpy" in c for c in codes)
+    assert any(
+        "load_mujoco_urdf" in c and "load_pinocchio" in c and "load_yourdfpy" in c for c in codes
+    )
     assert any("buildModelFromUrdf" in c and "leg_pin" not in c for c in codes)
     assert any("MjSpec.from_file" in c and "leg_pin" not in c for c in codes)
     assert any("yourdfpy.URDF.load" in c and "leg_pin" not in c for c in codes)

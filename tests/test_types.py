@@ -14,7 +14,9 @@ REPO = Path(__file__).resolve().parents[1]
 
 @pytest.mark.slow  # about 30 s without mypy's cache (a fresh checkout), a few seconds with it
 def test_mypy_passes():
-    run = subprocess.run([sys.executable, "-m", "mypy"], cwd=REPO, capture_output=True, text=True, timeout=600)
+    run = subprocess.run(
+        [sys.executable, "-m", "mypy"], cwd=REPO, capture_output=True, text=True, timeout=600
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     assert "Success: no issues found" in run.stdout, run.stdout
 
@@ -25,7 +27,13 @@ def _public_array_api():
 
     functions = [
         getattr(kinematics, name)
-        for name in ("inverse_kinematics", "forward_kinematics", "pose_from_angles", "reachable", "within_limits")
+        for name in (
+            "inverse_kinematics",
+            "forward_kinematics",
+            "pose_from_angles",
+            "reachable",
+            "within_limits",
+        )
     ]
     functions += [
         getattr(hand, name)
@@ -42,7 +50,9 @@ def _public_array_api():
     ]
     legdyn = pinocchio.LegDynamics
     functions += [
-        getattr(legdyn, name) for name in dir(legdyn) if not name.startswith("_") and callable(getattr(legdyn, name))
+        getattr(legdyn, name)
+        for name in dir(legdyn)
+        if not name.startswith("_") and callable(getattr(legdyn, name))
     ]
     functions.append(pinocchio.rnea_batch)
     functions.append(pinocchio.actuation_forces)
@@ -64,15 +74,26 @@ def test_public_array_api_is_annotated_with_numpy_typing():
     for function in functions:
         signature = inspect.signature(function)
         where = f"{function.__module__}.{function.__qualname__}"
-        assert signature.return_annotation is not inspect.Signature.empty, f"{where}: return not annotated"
+        assert signature.return_annotation is not inspect.Signature.empty, (
+            f"{where}: return not annotated"
+        )
         for name, parameter in signature.parameters.items():
             if name == "self":
                 continue
-            assert parameter.annotation is not inspect.Parameter.empty, f"{where}: parameter {name} not annotated"
-            assert "np.ndarray" not in str(parameter.annotation), f"{where}: {name} is a bare np.ndarray"
-        assert "np.ndarray" not in str(signature.return_annotation), f"{where}: returns a bare np.ndarray"
+            assert parameter.annotation is not inspect.Parameter.empty, (
+                f"{where}: parameter {name} not annotated"
+            )
+            assert "np.ndarray" not in str(parameter.annotation), (
+                f"{where}: {name} is a bare np.ndarray"
+            )
+        assert "np.ndarray" not in str(signature.return_annotation), (
+            f"{where}: returns a bare np.ndarray"
+        )
     for cls in (LegPose, DynamicsResult):
         arrays = [f for f in dataclasses.fields(cls) if "NDArray" in str(f.type)]
         assert {f.name for f in arrays} >= {"lengths"}, cls
-        assert all(str(f.type).startswith(("npt.NDArray[np.float64]", "dict[str, npt.NDArray")) for f in arrays)
+        assert all(
+            str(f.type).startswith(("npt.NDArray[np.float64]", "dict[str, npt.NDArray"))
+            for f in arrays
+        )
         assert not [f.name for f in dataclasses.fields(cls) if "np.ndarray" in str(f.type)], cls

@@ -48,7 +48,12 @@ def test_wheel_ships_the_urdf_files(tmp_path):
     )
     env = dict(os.environ, PYTHONPATH=str(site))
     run = subprocess.run(
-        [sys.executable, "-c", probe], capture_output=True, text=True, cwd=tmp_path, env=env, timeout=120
+        [sys.executable, "-c", probe],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=env,
+        timeout=120,
     )
     assert run.returncode == 0, run.stderr
     found, nq = run.stdout.split()

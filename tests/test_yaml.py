@@ -107,7 +107,9 @@ def test_size_cap_and_many_unknown_keys(tmp_path):
     raw.update({f"unknown_{i}": i for i in range(10_000)})
     many = tmp_path / "many.yaml"
     many.write_text(yaml.safe_dump(raw))
-    with pytest.raises(ParameterError, match=r"unknown key\(s\) unknown_0, unknown_1, .* and 9995 more") as info:
+    with pytest.raises(
+        ParameterError, match=r"unknown key\(s\) unknown_0, unknown_1, .* and 9995 more"
+    ) as info:
         load_parameters(many)
     one_line(info.value)
 
@@ -115,7 +117,9 @@ def test_size_cap_and_many_unknown_keys(tmp_path):
 def test_integer_beyond_float_range_names_the_key(tmp_path):
     path = tmp_path / "p.yaml"
     path.write_text(re.sub(r"l7_m: [^\s#]+", "l7_m: " + "9" * 400, PARAMS_TEXT))
-    with pytest.raises(ParameterError, match=r"geometry\.l7_m = <integer of about 400 digits>: beyond the range"):
+    with pytest.raises(
+        ParameterError, match=r"geometry\.l7_m = <integer of about 400 digits>: beyond the range"
+    ):
         load_parameters(path)
 
 
@@ -125,7 +129,11 @@ def test_huge_values_are_not_repeated_in_messages(tmp_path):
     raw["inertia"]["leg_frame"]["com_xyz_m"] = "x" * 50_000
     path = tmp_path / "p.yaml"
     path.write_text(yaml.safe_dump(raw, width=1_000_000))
-    assert path.stat().st_size < 256 * 1024  # under the size cap: the values themselves reach the checks
-    with pytest.raises(ParameterError, match=r"geometry\.l_m = \[0, 1, 2, 3, \.\.\.\]: expected a number") as info:
+    assert (
+        path.stat().st_size < 256 * 1024
+    )  # under the size cap: the values themselves reach the checks
+    with pytest.raises(
+        ParameterError, match=r"geometry\.l_m = \[0, 1, 2, 3, \.\.\.\]: expected a number"
+    ) as info:
         load_parameters(path)
     one_line(info.value)

@@ -13,9 +13,10 @@ file (or nothing) behind. Around that:
 * an existing file keeps its permission bits; a new one gets the umask's default (0666 & ~umask);
 * the new content is flushed to disk (``fsync``) before the rename, and the folder after it, as
   SQLite and Git do, so a crash or power loss leaves either the old file or the new one;
-* SIGINT, SIGTERM, SIGHUP or SIGQUIT during the write removes the temporary file, restores the previous handler and
-  then delivers the signal to it (default action: the process ends by that signal); a signal that
-  arrives while the temporary file is being removed is delivered after, the same way.
+* SIGINT, SIGTERM, SIGHUP or SIGQUIT during the write removes the temporary file, restores the
+  previous handler and then delivers the signal to it (default action: the process ends by that
+  signal); a signal that arrives while the temporary file is being removed is delivered after, the
+  same way.
 
 :func:`check_output_writable` runs the same checks up front, so a command can refuse a bad output
 path before it computes anything.
@@ -37,8 +38,8 @@ from typing import Any
 
 from ..errors import OutputPathError
 
-#: Signals that abort a write cleanly (the temporary file is removed before they take effect): Ctrl-C,
-#: a termination request, the terminal closing, Ctrl-backslash.
+#: Signals that abort a write cleanly (the temporary file is removed before they take effect):
+#: Ctrl-C, a termination request, the terminal closing, Ctrl-backslash.
 CLEANUP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT)
 
 
@@ -51,7 +52,9 @@ def _file_mode() -> int:
 
 def _is_read_only(st: os.stat_result, target: Path) -> bool:
     """No write bit at all in the mode (root too), or the process may not write the file."""
-    return not (st.st_mode & (stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH)) or not os.access(target, os.W_OK)
+    return not (st.st_mode & (stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH)) or not os.access(
+        target, os.W_OK
+    )
 
 
 def _reaches_proc(path: Path) -> bool:
@@ -95,7 +98,13 @@ def _classify(path: str | Path) -> tuple[Path, str, os.stat_result | None]:
         if stat.S_ISDIR(mode):
             raise OutputPathError(f"cannot write {path}: it is a folder")
         if not (stat.S_ISREG(mode) or stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)):
-            kind = "block device" if stat.S_ISBLK(mode) else "socket" if stat.S_ISSOCK(mode) else "special file"
+            kind = (
+                "block device"
+                if stat.S_ISBLK(mode)
+                else "socket"
+                if stat.S_ISSOCK(mode)
+                else "special file"
+            )
             raise OutputPathError(f"cannot write {path}: it is a {kind}, not a regular file")
         if _is_read_only(st, path):
             raise OutputPathError(
@@ -115,7 +124,9 @@ def _classify(path: str | Path) -> tuple[Path, str, os.stat_result | None]:
     if not folder.is_dir():
         raise OutputPathError(f"cannot write {shown}: {folder} is not a folder")
     folder_mode = folder.stat().st_mode
-    if not (folder_mode & (stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH)) or not os.access(folder, os.W_OK | os.X_OK):
+    if not (folder_mode & (stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH)) or not os.access(
+        folder, os.W_OK | os.X_OK
+    ):
         raise OutputPathError(f"cannot write {shown}: output folder {folder} is not writable")
     return target, "replace", st
 
@@ -159,7 +170,9 @@ def _cleanup_on_signals() -> Iterator[list[str]]:
     registry: list[str] = []
     received: list[int] = []
     previous: dict[int, Any] = {}
-    interrupting = [True]  # False once the block has ended: a signal during clean-up is only recorded
+    interrupting = [
+        True
+    ]  # False once the block has ended: a signal during clean-up is only recorded
 
     def handler(signum: int, frame: FrameType | None) -> None:
         received.append(signum)
@@ -170,7 +183,9 @@ def _cleanup_on_signals() -> Iterator[list[str]]:
         if threading.current_thread() is threading.main_thread():
             for signum in CLEANUP_SIGNALS:
                 old = signal.getsignal(signum)
-                if old is signal.SIG_IGN or old is None:  # ignored, or installed outside Python: leave it
+                if (
+                    old is signal.SIG_IGN or old is None
+                ):  # ignored, or installed outside Python: leave it
                     continue
                 previous[signum] = old
                 signal.signal(signum, handler)
@@ -253,7 +268,9 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
             # signals held back while the file is created, so its name is registered before one acts
             blocked = signal.pthread_sigmask(signal.SIG_BLOCK, CLEANUP_SIGNALS)
             try:
-                fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+                fd, tmp = tempfile.mkstemp(
+                    prefix=f".{target.name}.", suffix=".tmp", dir=target.parent
+                )
                 registry.append(tmp)
                 handle = os.fdopen(fd, "wb")
             finally:

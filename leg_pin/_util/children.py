@@ -53,7 +53,9 @@ def die_with_parent(parent_pid: int, signum: int = signal.SIGTERM) -> bool:
     return True
 
 
-def _init_worker(parent_pid: int, initializer: Callable[..., object] | None, initargs: tuple) -> None:
+def _init_worker(
+    parent_pid: int, initializer: Callable[..., object] | None, initargs: tuple
+) -> None:
     """A pool worker's set-up: default SIGTERM, Ctrl-C left to the parent, death with the parent."""
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -63,7 +65,10 @@ def _init_worker(parent_pid: int, initializer: Callable[..., object] | None, ini
 
 
 def pool_executor(
-    workers: int, start_method: str = "spawn", initializer: Callable[..., object] | None = None, initargs: tuple = ()
+    workers: int,
+    start_method: str = "spawn",
+    initializer: Callable[..., object] | None = None,
+    initargs: tuple = (),
 ) -> ProcessPoolExecutor:
     """A process pool whose workers ignore Ctrl-C (the parent handles it) and die with the parent.
 
@@ -109,7 +114,8 @@ def terminate_pool(pool: ProcessPoolExecutor, timeout_s: float = 5.0) -> None:
         pool: The executor.
         timeout_s: Seconds the workers are given, together, to end after SIGTERM before SIGKILL [s].
     """
-    # CPython's internals, read before shutdown() drops them: pid -> Process map, results queue, manager thread
+    # CPython's internals, read before shutdown() drops them: pid -> Process map, results queue,
+    # manager thread
     known = getattr(pool, "_processes", None)
     processes = list(known.values()) if isinstance(known, dict) else []
     result_queue = getattr(pool, "_result_queue", None)  # a SimpleQueue
@@ -153,12 +159,18 @@ def _wait_tasks_dropped(pool: ProcessPoolExecutor, manager: object) -> None:
     if not isinstance(manager, threading.Thread):
         return
     deadline = time.monotonic() + DRAIN_TIMEOUT_S
-    while manager.is_alive() and getattr(pool, "_cancel_pending_futures", False) and time.monotonic() < deadline:
+    while (
+        manager.is_alive()
+        and getattr(pool, "_cancel_pending_futures", False)
+        and time.monotonic() < deadline
+    ):
         time.sleep(0.0005)
 
 
 @contextmanager
-def process_pool(workers: int, start_method: str = "spawn", **kwargs: Any) -> Iterator[ProcessPoolExecutor]:
+def process_pool(
+    workers: int, start_method: str = "spawn", **kwargs: Any
+) -> Iterator[ProcessPoolExecutor]:
     """:func:`pool_executor` as a context: shut down on success, terminated on any exception.
 
     Args:

@@ -100,11 +100,15 @@ def _open_lock(lock_path: Path, shown: str) -> int | None:
         return None  # the folder was removed by a run that had created it and failed
     except OSError as exc:
         if exc.errno in (errno.ELOOP, errno.EISDIR):
-            raise _refuse(shown, f"{lock_path} is not a leg-pin lock; rename it (leg-pin uses that name)") from None
+            raise _refuse(
+                shown, f"{lock_path} is not a leg-pin lock; rename it (leg-pin uses that name)"
+            ) from None
         raise _refuse(shown, f"cannot create the lock {lock_path} ({_why(exc)})") from None
     if not stat.S_ISREG(os.fstat(fd).st_mode):
         os.close(fd)
-        raise _refuse(shown, f"{lock_path} is not a leg-pin lock; rename it (leg-pin uses that name)")
+        raise _refuse(
+            shown, f"{lock_path} is not a leg-pin lock; rename it (leg-pin uses that name)"
+        )
     return fd
 
 
@@ -124,7 +128,10 @@ def _acquire(target: Path, shown: str) -> tuple[int, bool]:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
-            holder = os.pread(fd, 64, 0).removeprefix(_LOCK_MARK).decode(errors="replace").strip() or "unknown"
+            holder = (
+                os.pread(fd, 64, 0).removeprefix(_LOCK_MARK).decode(errors="replace").strip()
+                or "unknown"
+            )
             os.close(fd)
             if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
                 raise _refuse(
@@ -134,9 +141,13 @@ def _acquire(target: Path, shown: str) -> tuple[int, bool]:
                 ) from None
             raise _refuse(shown, f"cannot lock {lock_path} ({_why(exc)})") from None
         content = os.pread(fd, 64, 0)
-        if content and not content.startswith(_LOCK_MARK):  # a file of the user's: not ours to truncate
+        if content and not content.startswith(
+            _LOCK_MARK
+        ):  # a file of the user's: not ours to truncate
             os.close(fd)
-            raise _refuse(shown, f"{lock_path} is not a leg-pin lock; rename it (leg-pin uses that name)")
+            raise _refuse(
+                shown, f"{lock_path} is not a leg-pin lock; rename it (leg-pin uses that name)"
+            )
         try:
             same = os.fstat(fd).st_ino == os.stat(lock_path, follow_symlinks=False).st_ino
         except FileNotFoundError:
@@ -159,11 +170,17 @@ def _check_swappable(target: Path, owns: Callable[[str], bool], shown: str) -> N
         entry = target / name
         st = os.lstat(entry)
         if st.st_dev != folder.st_dev:
-            raise _refuse(shown, f"{name} is a mount point (another file system); it cannot be replaced")
+            raise _refuse(
+                shown, f"{name} is a mount point (another file system); it cannot be replaced"
+            )
         if stat.S_ISDIR(st.st_mode) and not os.access(entry, os.W_OK):
-            raise _refuse(shown, f"{name}/ is a read-only folder; it cannot be replaced (make it writable)")
+            raise _refuse(
+                shown, f"{name}/ is a read-only folder; it cannot be replaced (make it writable)"
+            )
         if sticky and os.geteuid() not in (0, folder.st_uid, st.st_uid):
-            raise _refuse(shown, f"{name} belongs to another user in a sticky folder; it cannot be replaced")
+            raise _refuse(
+                shown, f"{name} belongs to another user in a sticky folder; it cannot be replaced"
+            )
 
 
 def _new_stage(target: Path, shown: str) -> Path:

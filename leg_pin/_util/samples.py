@@ -32,7 +32,11 @@ def sample_array(
     """
     array = np.asarray(values, dtype=float)
     if array.ndim == 1:
-        array = np.broadcast_to(array, (n, array.shape[0])) if broadcast and n is not None else array[None, :]
+        array = (
+            np.broadcast_to(array, (n, array.shape[0]))
+            if broadcast and n is not None
+            else array[None, :]
+        )
     if array.ndim != 2 or array.shape[1] != width or (n is not None and array.shape[0] != n):
         if n is None:
             want = f"({width},) or (N, {width})"

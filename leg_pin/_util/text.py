@@ -55,7 +55,9 @@ def shorten(text: str, limit: int = SHORT_REPR_CHARS) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def read_text_file(path: str | Path, what: str, error: type[LegPinFileError], max_bytes: int) -> str:
+def read_text_file(
+    path: str | Path, what: str, error: type[LegPinFileError], max_bytes: int
+) -> str:
     """Read a UTF-8 text file of at most ``max_bytes`` bytes.
 
     Args:
@@ -86,4 +88,6 @@ def read_text_file(path: str | Path, what: str, error: type[LegPinFileError], ma
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise error(f"{what} {path} is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})") from None
+        raise error(
+            f"{what} {path} is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})"
+        ) from None

@@ -58,12 +58,18 @@ class _StrictLoader(yaml.SafeLoader):
         mapping: dict[Hashable, Any] = {}
         for key_node, value_node in node.value:
             if key_node.tag == _MERGE_TAG:
-                raise ConstructorError(None, None, "merge keys (<<) are not allowed", key_node.start_mark)
+                raise ConstructorError(
+                    None, None, "merge keys (<<) are not allowed", key_node.start_mark
+                )
             key = self.construct_object(key_node, deep=deep)
             if not isinstance(key, str):
-                raise ConstructorError(None, None, f"key {short_repr(key)} is not a string", key_node.start_mark)
+                raise ConstructorError(
+                    None, None, f"key {short_repr(key)} is not a string", key_node.start_mark
+                )
             if key in mapping:
-                raise ConstructorError(None, None, f"duplicate key {short_repr(key)}", key_node.start_mark)
+                raise ConstructorError(
+                    None, None, f"duplicate key {short_repr(key)}", key_node.start_mark
+                )
             mapping[key] = self.construct_object(value_node, deep=deep)
         return mapping
 
@@ -118,7 +124,8 @@ def parse_strict_yaml(text: str, source: str, error: type[LegPinFileError]) -> A
         The document: mappings, lists, strings, numbers, booleans, ``None``.
 
     Raises:
-        LegPinFileError: (of class ``error``) one line ``<source>: not valid YAML: <problem> (line L, column C)``.
+        LegPinFileError: (of class ``error``) one line
+            ``<source>: not valid YAML: <problem> (line L, column C)``.
     """
     loader = None
     try:
@@ -130,7 +137,9 @@ def parse_strict_yaml(text: str, source: str, error: type[LegPinFileError]) -> A
         raise error(f"{source}: not valid YAML: nesting too deep") from None
     except (ValueError, TypeError, OverflowError) as exc:
         # a scalar PyYAML's safe constructors cannot convert (``2001-02-30``, ``!!float abc``)
-        raise error(f"{source}: not valid YAML: a value cannot be read ({short_repr(str(exc))})") from None
+        raise error(
+            f"{source}: not valid YAML: a value cannot be read ({short_repr(str(exc))})"
+        ) from None
     finally:
         if loader is not None:
             loader.dispose()

@@ -100,7 +100,10 @@ def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
         if name == selected:
             module = _module(name)
             child = sub.add_parser(
-                name, help=summary, description=module.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+                name,
+                help=summary,
+                description=module.__doc__,
+                formatter_class=argparse.RawDescriptionHelpFormatter,
             )
             module.add_arguments(child)
         else:
@@ -129,7 +132,8 @@ def console_main(argv: Sequence[str] | None = None) -> NoReturn:
     """Entry point of the ``leg-pin`` command, ``python -m leg_pin`` and ``scripts/*.py``: run, then exit.
 
     Once the subcommand has returned (its outputs complete, its clean-up done), SIGINT and SIGTERM
-    are ignored while the interpreter shuts down: Python's finalisation would otherwise restore their
+    are ignored while the interpreter shuts down: Python's finalisation would otherwise restore
+        their
     default action, and a late signal would turn a finished run into a death by that signal.
 
     Args:
@@ -151,7 +155,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         argv: The arguments after the program name (default ``sys.argv[1:]``), the subcommand first.
 
     Returns:
-        The exit code: 0 done, 1 failed check or disagreement, 2 bad input, 130 interrupted, 143 terminated.
+        The exit code: 0 done, 1 failed check or disagreement, 2 bad input, 130 interrupted, 143
+            terminated.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     name = _selected(argv)
@@ -168,7 +173,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BaseException as exc:
         signum = _signal_of(exc)
         if signum is None and not isinstance(exc, (LegPinError, OSError)):
-            signum = caught.signum  # C code the signal landed in replaced its exception (an ImportError)
+            signum = (
+                caught.signum
+            )  # C code the signal landed in replaced its exception (an ImportError)
         if signum is not None:
             return _signal_exit(prog, signum)
         message = _bad_input_message(exc)

@@ -15,10 +15,14 @@ class NonFiniteResultError(LegPinValueError):
     """A computed result is NaN or infinite (the inputs reached the edge of floating point)."""
 
 
-def _first_bad(value: Any, where: str, undefined: frozenset[str], nan_ok: bool = False) -> str | None:
+def _first_bad(
+    value: Any, where: str, undefined: frozenset[str], nan_ok: bool = False
+) -> str | None:
     if isinstance(value, Mapping):
         for key, item in value.items():
-            bad = _first_bad(item, f"{where}.{key}" if where else str(key), undefined, nan_ok or key in undefined)
+            bad = _first_bad(
+                item, f"{where}.{key}" if where else str(key), undefined, nan_ok or key in undefined
+            )
             if bad is not None:
                 return bad
         return None
@@ -29,7 +33,9 @@ def _first_bad(value: Any, where: str, undefined: frozenset[str], nan_ok: bool =
                 return bad
         return None
     if isinstance(value, np.ndarray):
-        mask = ~np.isfinite(value) & ~(np.isnan(value) & nan_ok) if value.dtype.kind in "fc" else None
+        mask = (
+            ~np.isfinite(value) & ~(np.isnan(value) & nan_ok) if value.dtype.kind in "fc" else None
+        )
         if mask is not None and mask.any():
             index = tuple(int(i) for i in np.argwhere(mask)[0])
             return f"{where}{list(index)} = {value[index]!r}"

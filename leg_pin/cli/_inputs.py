@@ -1,7 +1,8 @@
 """What the input options name: the leg's parameters, its Pinocchio model, the quadruped.
 
-Each is read, checked and built the one way the library offers (:func:`leg_pin.model.params.load_parameters`,
-:func:`leg_pin.loaders.load_pinocchio`), so a command adds no loading logic of its own.
+Each is read, checked and built the one way the library offers
+(:func:`leg_pin.model.params.load_parameters`, :func:`leg_pin.loaders.load_pinocchio`), so a command
+adds no loading logic of its own.
 """
 
 from __future__ import annotations

@@ -5,12 +5,13 @@
 * gait: ``--direction --step --lift --swing --stance --load --height`` (one leg's gait cycle);
 * trot: ``--direction --step --lift --period --load --height`` (the four-leg trot; ``walk`` takes
   the group with its own defaults and without ``--load`` and ``--height``);
-* counts: ``--instants`` (equally spaced instants per gait period), ``--nodes`` (quadrature nodes per
-  period);
+* counts: ``--instants`` (equally spaced instants per gait period), ``--nodes`` (quadrature nodes
+  per period);
 * output: ``--out DIR``, ``--csv PATH``, ``--html PATH``, ``--png PATH``, ``--json``.
 
 The value parsers (:mod:`leg_pin.cli._values`) and what the input options load
-(:mod:`leg_pin.cli._inputs`) are re-exported here, so a command reads ``opt.number``, ``opt.leg_parameters``.
+(:mod:`leg_pin.cli._inputs`) are re-exported here, so a command reads ``opt.number``,
+``opt.leg_parameters``.
 
 ``--height`` defaults to the parameter file's nominal stance height in both the gait and the trot.
 This module stays light (no Pinocchio): ``leg-pin --help`` imports it.
@@ -53,10 +54,21 @@ GAIT_OPTIONS = {
 DEFAULT_INSTANTS = 2001
 #: The trot every trot subcommand (energy, quadruped, view-quadruped) runs by default: straight,
 #: the paper's Fig. 6b step lambda = 0.6 m, lift H = 0.10 m, period 1 s, 1200 N per stance leg.
-TROT_DEFAULTS = {"direction": "straight", "step": 0.6, "lift": 0.10, "period": PERIOD_S, "load": STANCE_LOAD_N}
+TROT_DEFAULTS = {
+    "direction": "straight",
+    "step": 0.6,
+    "lift": 0.10,
+    "period": PERIOD_S,
+    "load": STANCE_LOAD_N,
+}
 
-#: Options that name a file a command reads (argparse dest -> option), on whichever command has them.
-INPUT_OPTIONS = {"params": "--params", "quadruped_params": "--quadruped-params", "problem": "--problem"}
+#: Options that name a file a command reads (argparse dest -> option), on whichever command has
+#: them.
+INPUT_OPTIONS = {
+    "params": "--params",
+    "quadruped_params": "--quadruped-params",
+    "problem": "--problem",
+}
 
 
 def input_files(args: argparse.Namespace, **more: Path | None) -> dict[str, Path | None]:
@@ -68,7 +80,9 @@ def input_files(args: argparse.Namespace, **more: Path | None) -> dict[str, Path
         args: Parsed arguments; every option of :data:`INPUT_OPTIONS` the command has is included.
         **more: Further inputs of this command, option name without dashes (``csv=args.csv``).
     """
-    found = {option: getattr(args, dest) for dest, option in INPUT_OPTIONS.items() if hasattr(args, dest)}
+    found = {
+        option: getattr(args, dest) for dest, option in INPUT_OPTIONS.items() if hasattr(args, dest)
+    }
     found.update({f"--{name.replace('_', '-')}": path for name, path in more.items()})
     return found
 
@@ -122,7 +136,9 @@ def add_model_option(parser: Parser, default: str = "hand", timed: bool = True) 
 
 
 # ------------------------------------------------------------------------------ counts
-def add_instants_option(parser: Parser, help_text: str, default: int | None = DEFAULT_INSTANTS) -> None:
+def add_instants_option(
+    parser: Parser, help_text: str, default: int | None = DEFAULT_INSTANTS
+) -> None:
     """Add ``--instants N``: equally spaced instants per gait period.
 
     Args:
@@ -213,7 +229,11 @@ def given_gait_options(args: argparse.Namespace) -> dict[str, Any]:
     Args:
         args: Parsed arguments of :func:`add_gait_options`.
     """
-    return {field: getattr(args, opt) for opt, field in GAIT_OPTIONS.items() if getattr(args, opt) is not None}
+    return {
+        field: getattr(args, opt)
+        for opt, field in GAIT_OPTIONS.items()
+        if getattr(args, opt) is not None
+    }
 
 
 def gait_spec(args: argparse.Namespace, params: LegParameters) -> GaitSpec:
@@ -232,7 +252,11 @@ def gait_spec(args: argparse.Namespace, params: LegParameters) -> GaitSpec:
 
 # ------------------------------------------------------------------------------ trot
 def add_trot_options(
-    parser: Parser, defaults: dict[str, Any] | None = None, *, load: bool = True, height: bool = True
+    parser: Parser,
+    defaults: dict[str, Any] | None = None,
+    *,
+    load: bool = True,
+    height: bool = True,
 ) -> None:
     """Add ``--direction --step --lift --period [--load] [--height]`` (the four-leg trot).
 
@@ -293,10 +317,16 @@ def add_out_option(parser: Parser, default: str | None, what: str) -> None:
         what: What goes into it.
     """
     if default is None:
-        parser.add_argument("--out", type=Path, required=True, metavar="DIR", help=f"output folder: {what}")
+        parser.add_argument(
+            "--out", type=Path, required=True, metavar="DIR", help=f"output folder: {what}"
+        )
     else:
         parser.add_argument(
-            "--out", type=Path, default=Path(default), metavar="DIR", help=f"output folder: {what} (default {default})"
+            "--out",
+            type=Path,
+            default=Path(default),
+            metavar="DIR",
+            help=f"output folder: {what} (default {default})",
         )
 
 
@@ -333,7 +363,9 @@ def add_png_option(parser: Parser) -> None:
     Args:
         parser: An ``argparse`` parser or argument group.
     """
-    parser.add_argument("--png", type=file_path, default=None, metavar="PATH", help="write the figure here")
+    parser.add_argument(
+        "--png", type=file_path, default=None, metavar="PATH", help="write the figure here"
+    )
 
 
 def add_json_option(parser: Parser) -> None:

@@ -55,15 +55,17 @@ class FolderOutput:
     def owns(self, name: str) -> bool:
         """Whether the entry ``name`` of the folder is one a run writes or removes.
 
-        The lock and staging folders of :func:`leg_pin._util.folder.folder_unit` never are, whatever the
-        pattern.
+        The lock and staging folders of :func:`leg_pin._util.folder.folder_unit` never are, whatever
+        the pattern.
 
         Args:
             name: An entry name in the folder (no separator).
         """
         if reserved(name):
             return False
-        return name in self.names or (self.pattern is not None and re.fullmatch(self.pattern, name) is not None)
+        return name in self.names or (
+            self.pattern is not None and re.fullmatch(self.pattern, name) is not None
+        )
 
 
 def file_path(text: str) -> Path:
@@ -81,7 +83,9 @@ def file_path(text: str) -> Path:
     if not text:
         raise argparse.ArgumentTypeError("an empty path: give a file path")
     if text.endswith(("/", os.sep)) or Path(text).name in ("", ".", ".."):
-        raise argparse.ArgumentTypeError(f"{text!r} names a folder (it ends in '/'): give a file path")
+        raise argparse.ArgumentTypeError(
+            f"{text!r} names a folder (it ends in '/'): give a file path"
+        )
     return Path(text)
 
 
@@ -97,7 +101,9 @@ def _probe(folder: Path, option: str, path: Path) -> None:
     try:
         fd, probe = tempfile.mkstemp(prefix=".leg-pin-probe.", suffix=".tmp", dir=folder)
     except OSError as exc:
-        raise _refuse(option, path, f"cannot create files in {folder} ({exc.strerror or exc})") from None
+        raise _refuse(
+            option, path, f"cannot create files in {folder} ({exc.strerror or exc})"
+        ) from None
     os.close(fd)
     os.unlink(probe)
 
@@ -157,7 +163,11 @@ def _check_file(path: Path, option: str) -> None:
     if path.exists():
         mode = os.stat(path).st_mode
         if not stat.S_ISREG(mode):
-            raise _refuse(option, path, "it is not a regular file (a device, pipe or socket); refusing to replace it")
+            raise _refuse(
+                option,
+                path,
+                "it is not a regular file (a device, pipe or socket); refusing to replace it",
+            )
         if not mode & stat.S_IWUSR or not os.access(path, os.W_OK):
             raise _refuse(option, path, "the file is read-only; refusing to replace it")
     folder = path.parent
@@ -168,7 +178,9 @@ def _check_file(path: Path, option: str) -> None:
     _probe(folder, option, path)
 
 
-def output_folder(path: Path, option: str, files: Iterable[str] = (), inputs: Inputs | None = None) -> Path:
+def output_folder(
+    path: Path, option: str, files: Iterable[str] = (), inputs: Inputs | None = None
+) -> Path:
     """Check that ``path`` is (or can be created as) a folder where the named files can be written.
 
     Nothing is created: the command creates the folder when it writes.
@@ -230,29 +242,50 @@ def _check_shared(outputs: Mapping[str, Path | FolderOutput]) -> None:
         for option_b, b in items[k + 1 :]:
             if isinstance(a, Path) and isinstance(b, Path):
                 if _same(a, b):
-                    raise _refuse(option_b, b, f"{option_a} {a} is the same file; give each output its own path")
+                    raise _refuse(
+                        option_b,
+                        b,
+                        f"{option_a} {a} is the same file; give each output its own path",
+                    )
                 continue
             if isinstance(a, FolderOutput) and isinstance(b, FolderOutput):
                 if _same(a.path, b.path):
-                    shared = sorted(name for name in (*a.names, *b.names) if a.owns(name) and b.owns(name))
+                    shared = sorted(
+                        name for name in (*a.names, *b.names) if a.owns(name) and b.owns(name)
+                    )
                     if shared:
-                        raise _refuse(option_b, b.path, f"{option_a} writes {shared[0]} into the same folder")
+                        raise _refuse(
+                            option_b, b.path, f"{option_a} writes {shared[0]} into the same folder"
+                        )
                     continue
-                for (opt_x, x), (_opt_y, y) in (((option_a, a), (option_b, b)), ((option_b, b), (option_a, a))):
+                for (opt_x, x), (_opt_y, y) in (
+                    ((option_a, a), (option_b, b)),
+                    ((option_b, b), (option_a, a)),
+                ):
                     entry = _owned_entry(x, y.path)
                     if entry is not None:
-                        raise _refuse(opt_x, x.path, f"it would replace {entry}, which holds {_opt_y} {y.path}")
+                        raise _refuse(
+                            opt_x,
+                            x.path,
+                            f"it would replace {entry}, which holds {_opt_y} {y.path}",
+                        )
                 continue
             (file_option, file), (folder_option, folder) = (
-                ((option_a, a), (option_b, b)) if isinstance(a, Path) else ((option_b, b), (option_a, a))
+                ((option_a, a), (option_b, b))
+                if isinstance(a, Path)
+                else ((option_b, b), (option_a, a))
             )
             assert isinstance(file, Path) and isinstance(folder, FolderOutput)
             entry = _owned_entry(folder, file)
             if entry is not None or _same(file, folder.path):
-                raise _refuse(file_option, file, f"{folder_option} {folder.path} writes {entry or 'there'}")
+                raise _refuse(
+                    file_option, file, f"{folder_option} {folder.path} writes {entry or 'there'}"
+                )
 
 
-def check_outputs(outputs: Mapping[str, Path | FolderOutput | None], inputs: Inputs | None = None) -> None:
+def check_outputs(
+    outputs: Mapping[str, Path | FolderOutput | None], inputs: Inputs | None = None
+) -> None:
     """Check every output of a command together, before any computing; the one rule of this module.
 
     Args:
@@ -281,7 +314,9 @@ def check_outputs(outputs: Mapping[str, Path | FolderOutput | None], inputs: Inp
             if isinstance(value, FolderOutput):
                 entry = _owned_entry(value, source)
                 if entry is not None and _same(value.path / entry, source):
-                    raise _refuse(option, value.path, f"it would overwrite {entry}, the input {name} {source}")
+                    raise _refuse(
+                        option, value.path, f"it would overwrite {entry}, the input {name} {source}"
+                    )
                 if entry is not None:
                     raise _refuse(
                         option,
@@ -289,4 +324,8 @@ def check_outputs(outputs: Mapping[str, Path | FolderOutput | None], inputs: Inp
                         f"the input {name} {source} lies in {entry}, which this run replaces; copy it elsewhere first",
                     )
             elif _same(Path(value), source):
-                raise _refuse(option, Path(value), f"it is the input {name} {source}; refusing to overwrite an input")
+                raise _refuse(
+                    option,
+                    Path(value),
+                    f"it is the input {name} {source}; refusing to overwrite an input",
+                )

@@ -87,7 +87,9 @@ def _send_later(pid: int, signum: int) -> None:
     os.kill(pid, signum)
 
 
-def _unraisable_hook(owner: int, handler: Callable[[int, object], None], fallback: Callable[[Any], object]):
+def _unraisable_hook(
+    owner: int, handler: Callable[[int, object], None], fallback: Callable[[Any], object]
+):
     """A ``sys.unraisablehook`` for the signals' exceptions that landed where nothing can raise.
 
     Python runs a signal handler between any two bytecodes of the main thread, also inside a weakref
@@ -95,8 +97,8 @@ def _unraisable_hook(owner: int, handler: Callable[[int, object], None], fallbac
     there cannot leave it: Python would print it as "Exception ignored in ..." with a traceback and
     carry on as if no signal had come. Instead the hook prints nothing and delivers the signal again
     from a helper thread, so that it is raised where the main thread is once the callback returned.
-    A write's interruption (:mod:`leg_pin._util.atomic`) needs no second delivery: the write hands its
-    signal on when it ends. Anything else goes to ``fallback``, the hook in place before.
+    A write's interruption (:mod:`leg_pin._util.atomic`) needs no second delivery: the write hands
+    its signal on when it ends. Anything else goes to ``fallback``, the hook in place before.
     """
 
     def hook(info: Any) -> None:
@@ -143,7 +145,11 @@ def signals_unwind(caught: CaughtSignal | None = None) -> Iterator[None]:
 
     previous_hook = sys.unraisablehook
     sys.unraisablehook = _unraisable_hook(owner, handler, previous_hook)
-    previous = {sig: signal.signal(sig, handler) for sig in SIGNALS if signal.getsignal(sig) is not signal.SIG_IGN}
+    previous = {
+        sig: signal.signal(sig, handler)
+        for sig in SIGNALS
+        if signal.getsignal(sig) is not signal.SIG_IGN
+    }
     try:
         yield
     finally:

@@ -24,7 +24,9 @@ def count(lo: int, hi: int, multiple: int = 1) -> Callable[[str], int]:
     """
 
     def parse(text: str) -> int:
-        value = int(text)  # a ValueError reads "invalid int value: '...'" (argparse uses this function's name)
+        value = int(
+            text
+        )  # a ValueError reads "invalid int value: '...'" (argparse uses this function's name)
         if not lo <= value <= hi or value % multiple:
             of = f", a multiple of {multiple}" if multiple > 1 else ""
             raise argparse.ArgumentTypeError(f"{value} breaks the limit {lo} <= N <= {hi}{of}")

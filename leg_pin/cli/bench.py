@@ -1,9 +1,9 @@
 """Benchmarks measured side by side in one run, printed as ratios (--json: one JSON object).
 
-The hand model, Pinocchio's constrained inverse dynamics and one bare rnea call on the same gait, the main
-job (leg-pin crosscheck) end to end in a fresh interpreter, the MuJoCo simulation of the same gait
-(once that model is registered), the walk (one control step, 10 s of walking) and the design
-optimisation (evaluations per second, scaling over two workers, two budgets).
+The hand model, Pinocchio's constrained inverse dynamics and one bare rnea call on the same gait,
+the main job (leg-pin crosscheck) end to end in a fresh interpreter, the MuJoCo simulation of the
+same gait (once that model is registered), the walk (one control step, 10 s of walking) and the
+design optimisation (evaluations per second, scaling over two workers, two budgets).
 """
 
 from __future__ import annotations
@@ -31,12 +31,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=7,
         help=f"repeats per timing, best kept, 1..{MAX_REPEATS} (default %(default)s)",
     )
-    parser.add_argument("--no-crosscheck", action="store_true", help="skip timing leg-pin crosscheck end to end")
     parser.add_argument(
-        "--no-design", action="store_true", help="skip the design optimisation benchmark (evaluations/s, scaling)"
+        "--no-crosscheck", action="store_true", help="skip timing leg-pin crosscheck end to end"
     )
     parser.add_argument(
-        "--no-simulate", action="store_true", help="skip timing the MuJoCo simulation of the validation gait"
+        "--no-design",
+        action="store_true",
+        help="skip the design optimisation benchmark (evaluations/s, scaling)",
+    )
+    parser.add_argument(
+        "--no-simulate",
+        action="store_true",
+        help="skip timing the MuJoCo simulation of the validation gait",
     )
     parser.add_argument(
         "--no-walk",

@@ -21,7 +21,11 @@ from ._paths import FolderOutput, check_outputs
 #: ``leg_pin.analysis.validation.crosscheck.DEFAULT_CASES``; not imported here, it loads Pinocchio).
 OUTPUT_NAMES = (
     "fig4_cylinder_forces.png",
-    *(f"{case}_{model}.csv" for case in ("validation_lateral", "straight") for model in ("hand", "pinocchio")),
+    *(
+        f"{case}_{model}.csv"
+        for case in ("validation_lateral", "straight")
+        for model in ("hand", "pinocchio")
+    ),
 )
 
 
@@ -54,18 +58,32 @@ def run(args: argparse.Namespace) -> int:
     # Pinocchio and the models (hence the imports here, after the helper has started) and runs them.
     # The folder is locked and its files replaced as one unit (leg_pin._util.folder); the helper is
     # stopped before the staging folder is swapped in or removed.
-    with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage, FigureWorker() as worker:
-        from ..analysis.validation.crosscheck import DEFAULT_CASES, format_table, run_case, write_crosscheck_outputs
+    with (
+        folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage,
+        FigureWorker() as worker,
+    ):
+        from ..analysis.validation.crosscheck import (
+            DEFAULT_CASES,
+            format_table,
+            run_case,
+            write_crosscheck_outputs,
+        )
 
         params = opt.leg_parameters(args)
         leg = opt.closed_loop_leg(args, params)
         cases = {
-            name: dataclasses.replace(spec, height_m=params.nominal_height) for name, spec in DEFAULT_CASES.items()
+            name: dataclasses.replace(spec, height_m=params.nominal_height)
+            for name, spec in DEFAULT_CASES.items()
         }
-        results = [run_case(name, spec, args.instants, leg=leg, params=params) for name, spec in cases.items()]
+        results = [
+            run_case(name, spec, args.instants, leg=leg, params=params)
+            for name, spec in cases.items()
+        ]
         print(format_table(results))
         written = write_crosscheck_outputs(results, stage, worker)
-    print(f"wrote {len(written)} files into {args.out}/ (fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)")
+    print(
+        f"wrote {len(written)} files into {args.out}/ (fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)"
+    )
     ok = all(r.passed for r in results)
     print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s)")
     return 0 if ok else 1

@@ -22,7 +22,13 @@ from ..design.backends.cluster import CONNECT_TIMEOUT_S, MAX_CONNECT_TIMEOUT_S, 
 from ..design.backends.factory import check_backend_options, make_backend
 from ..design.backends.local import MAX_WORKERS, LocalBackend
 from ..design.nsga2 import MAX_BUDGET, check_budget, check_seed, optimise
-from ..design.outputs import DESIGN_FOLDER_PATTERN, FRONT_PNG, PARETO_CSV, REPORT_NAME, write_outputs
+from ..design.outputs import (
+    DESIGN_FOLDER_PATTERN,
+    FRONT_PNG,
+    PARETO_CSV,
+    REPORT_NAME,
+    write_outputs,
+)
 from ..design.problem import load_problem
 from ..motion.bounds import Bound
 from ._options import add_params_option, input_files, leg_parameters, number
@@ -36,14 +42,25 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         parser: The parser to extend.
     """
     parser.add_argument(
-        "--budget", type=int, default=480, help=f"design evaluations, 1..{MAX_BUDGET} (default %(default)s)"
+        "--budget",
+        type=int,
+        default=480,
+        help=f"design evaluations, 1..{MAX_BUDGET} (default %(default)s)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the optimiser, >= 0 (default %(default)s)")
     parser.add_argument(
-        "--workers", type=int, default=None, help=f"local worker processes, 1..{MAX_WORKERS} (default: every core)"
+        "--seed", type=int, default=0, help="seed of the optimiser, >= 0 (default %(default)s)"
     )
     parser.add_argument(
-        "--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address (tcp://host:8786) instead of local"
+        "--workers",
+        type=int,
+        default=None,
+        help=f"local worker processes, 1..{MAX_WORKERS} (default: every core)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="Dask scheduler address (tcp://host:8786) instead of local",
     )
     parser.add_argument(
         "--connect-timeout",
@@ -52,8 +69,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help=f"with --scheduler: seconds allowed to reach the scheduler and complete its handshake, "
         f"(0, {MAX_CONNECT_TIMEOUT_S:g}] (default {CONNECT_TIMEOUT_S:g})",
     )
-    parser.add_argument("--out", type=Path, default=Path("out/design"), help="output folder (default %(default)s)")
-    parser.add_argument("--problem", type=Path, default=None, help="design problem YAML (default: the packaged one)")
+    parser.add_argument(
+        "--out", type=Path, default=Path("out/design"), help="output folder (default %(default)s)"
+    )
+    parser.add_argument(
+        "--problem", type=Path, default=None, help="design problem YAML (default: the packaged one)"
+    )
     add_params_option(parser)
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -88,11 +109,15 @@ def run(args: argparse.Namespace) -> int:
         backend: DaskBackend | LocalBackend | None = None
         try:
             backend = make_backend(args.workers, args.scheduler, args.connect_timeout)
-            result = optimise(problem, args.budget, args.seed, backend, progress=None if not args.quiet else False)
+            result = optimise(
+                problem, args.budget, args.seed, backend, progress=None if not args.quiet else False
+            )
         finally:
             if backend is not None:
                 backend.close()
-        summary = write_outputs(result, stage, virtual_prototype=not args.no_virtual_prototype, shown_as=args.out)
+        summary = write_outputs(
+            result, stage, virtual_prototype=not args.no_virtual_prototype, shown_as=args.out
+        )
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -104,9 +129,14 @@ def run(args: argparse.Namespace) -> int:
         )
         for entry in summary["pareto"]:
             mark = f"  <- {entry['chosen']}" if entry["chosen"] else ""
-            print(f"  {entry['peak_force_n']:10,.0f} N  eta {entry['eta']:.4f}  {entry['params_file']}{mark}")
+            print(
+                f"  {entry['peak_force_n']:10,.0f} N  eta {entry['eta']:.4f}  {entry['params_file']}{mark}"
+            )
         print(f"wrote {summary['report']}")
     if result.interrupted:
-        print("leg-pin design: interrupted: wrote the results of the evaluations that finished", file=sys.stderr)
+        print(
+            "leg-pin design: interrupted: wrote the results of the evaluations that finished",
+            file=sys.stderr,
+        )
         return 130
     return 0

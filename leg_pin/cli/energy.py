@@ -26,7 +26,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         parser: The subcommand's parser.
     """
     opt.add_trot_options(parser)
-    parser.add_argument("--signed", action="store_true", help="integrate tau ldot instead of |tau ldot|")
+    parser.add_argument(
+        "--signed", action="store_true", help="integrate tau ldot instead of |tau ldot|"
+    )
     opt.add_model_option(parser, timed=False)  # the energy quadrature evaluates scattered nodes
     opt.add_nodes_option(parser)
     opt.add_params_option(parser)
@@ -49,14 +51,18 @@ def energy_summary(result: Any, cylinder: Any) -> dict[str, Any]:
     out = result.as_dict()
     cycle = result.cycle
     hyd = summarize(cycle.traj.t, cycle.tau, cycle.ldot, cylinder, cycle.weights)
-    assert hyd.supply_energy_J is not None  # given the quadrature weights, summarize integrates the supply energy
+    assert (
+        hyd.supply_energy_J is not None
+    )  # given the quadrature weights, summarize integrates the supply energy
     supply_leg = float(hyd.supply_energy_J.sum())
     trot = result.trot
     out.update(
         {
             "hydraulic_energy_J": 4.0 * supply_leg,
             "eta_hydraulic": 4.0 * supply_leg / (trot.weight * trot.distance_m),
-            "peak_pressure_MPa": dict(zip(CYLINDERS, (float(p) / 1e6 for p in hyd.peak_pressure_pa), strict=True)),
+            "peak_pressure_MPa": dict(
+                zip(CYLINDERS, (float(p) / 1e6 for p in hyd.peak_pressure_pa), strict=True)
+            ),
             "min_force_margin": dict(zip(CYLINDERS, map(float, hyd.min_margin), strict=True)),
             "supply_can_deliver": hyd.supply_can_deliver,
             "cylinder": {
@@ -97,7 +103,9 @@ def run(args: argparse.Namespace) -> int:
         f"{trot.direction} trot: step {trot.step_m:g} m, lift {trot.lift_m:g} m, period {trot.period_s:g} s, "
         f"m g = {trot.weight:g} N, model {args.model}, {args.nodes} nodes per period"
     )
-    print(f"eta = {summary['eta']:.6g} ({kind}); PE = {summary['energy_J']:.6g} J over one period, four legs")
+    print(
+        f"eta = {summary['eta']:.6g} ({kind}); PE = {summary['energy_J']:.6g} J over one period, four legs"
+    )
     print(
         "one leg, |tau ldot| per cylinder [J]: "
         + ", ".join(f"{k} {v:.4g}" for k, v in summary["leg_energy_abs_J"].items())

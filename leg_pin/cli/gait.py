@@ -49,7 +49,9 @@ def run_dynamics(model: str, traj: FootTrajectory, params: LegParameters) -> Dyn
     Returns:
         The :class:`~leg_pin.dynamics.base.DynamicsResult` (tau, lengths, ldot, each (N, 3)).
     """
-    return get_model(model, params).inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t)
+    return get_model(model, params).inverse_dynamics(
+        traj.p, traj.v, traj.a, traj.f_ground, t=traj.t
+    )
 
 
 def summary(spec: GaitSpec, traj: FootTrajectory, result: DynamicsResult, model: str) -> str:
@@ -94,7 +96,10 @@ def run(args: argparse.Namespace) -> int:
     traj = gait_trajectory(spec, args.instants)
     check_workspace(traj, params)
     result = run_dynamics(args.model, traj, params)
-    require_finite({name: np.asarray(getattr(result, name)) for name in ("tau", "lengths", "ldot")}, "gait result")
+    require_finite(
+        {name: np.asarray(getattr(result, name)) for name in ("tau", "lengths", "ldot")},
+        "gait result",
+    )
     if args.csv is not None:
         write_csv(args.csv, traj, result.lengths, result.ldot, result.tau)
         print(f"wrote {args.csv} ({len(traj)} samples, model {args.model})")

@@ -38,7 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="folder of the MJCF files (default: mjcf/ beside --out, i.e. ./mjcf)",
     )
     parser.add_argument(
-        "--check", action="store_true", help="write nothing; exit 1 if the files in --out differ from the generator"
+        "--check",
+        action="store_true",
+        help="write nothing; exit 1 if the files in --out differ from the generator",
     )
 
 
@@ -52,7 +54,13 @@ def run(args: argparse.Namespace) -> int:
         0 written or up to date; 1 with --check if a file is out of date.
     """
     from ..loaders.generated import check_generated_models
-    from ..model.mjcf import MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, SCENE_NAMES, stale_mjcf_files, write_mjcf_files
+    from ..model.mjcf import (
+        MJCF_LEG_NAME,
+        MJCF_QUADRUPED_NAME,
+        SCENE_NAMES,
+        stale_mjcf_files,
+        write_mjcf_files,
+    )
     from ..model.quadruped_description import QUADRUPED_SIDECAR_NAME, QUADRUPED_URDF_NAME
     from ..model.urdf import SIDECAR_NAME, URDF_NAME, stale_files, write_files
 
@@ -72,12 +80,16 @@ def run(args: argparse.Namespace) -> int:
     urdf_names = (URDF_NAME, SIDECAR_NAME, QUADRUPED_URDF_NAME, QUADRUPED_SIDECAR_NAME)
     outputs = {
         "--out": FolderOutput(args.out, urdf_names),
-        "--mjcf-out": FolderOutput(mjcf_out, (MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, *SCENE_NAMES.values())),
+        "--mjcf-out": FolderOutput(
+            mjcf_out, (MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, *SCENE_NAMES.values())
+        ),
     }
     check_outputs(outputs, opt.input_files(args))
     for folder, option in ((args.out, "--out"), (args.mjcf_out, "--mjcf-out")):
         if folder is not None and not folder.is_dir():
-            raise OutputPathError(f"cannot write {option} {folder}: output folder {folder} does not exist")
+            raise OutputPathError(
+                f"cannot write {option} {folder}: output folder {folder} does not exist"
+            )
     # Nothing is written unless MuJoCo, Pinocchio and yourdfpy load what would be (a mass MuJoCo
     # refuses is one line naming MuJoCo, exit 2).
     check_generated_models(params, quadruped)

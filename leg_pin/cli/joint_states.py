@@ -35,7 +35,9 @@ def parse_lengths(text: str) -> tuple[float, ...]:
     except ValueError:
         values = ()
     if not values or not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"{text!r} is not L1,L2,... (comma-separated finite lengths in metres)")
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not L1,L2,... (comma-separated finite lengths in metres)"
+        )
     return values
 
 
@@ -54,10 +56,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "cylinder order); default: the stance lengths",
     )
     parser.add_argument(
-        "--robot", choices=ROBOTS, default="leg", help="the single leg or the quadruped (default %(default)s)"
+        "--robot",
+        choices=ROBOTS,
+        default="leg",
+        help="the single leg or the quadruped (default %(default)s)",
     )
     opt.add_params_option(parser)
-    parser.add_argument("--json", action="store_true", help="print one JSON object, joint name -> position")
+    parser.add_argument(
+        "--json", action="store_true", help="print one JSON object, joint name -> position"
+    )
 
 
 def _lengths(args: argparse.Namespace, stance: tuple[float, ...]) -> tuple[float, ...]:
@@ -72,7 +79,9 @@ def _lengths(args: argparse.Namespace, stance: tuple[float, ...]) -> tuple[float
     wanted = (3,) if args.robot == "leg" else (3, 12)
     if len(lengths) not in wanted:
         counts = " or ".join(map(str, wanted))
-        raise LegPinValueError(f"--lengths: the {args.robot} takes {counts} cylinder lengths, got {len(lengths)}")
+        raise LegPinValueError(
+            f"--lengths: the {args.robot} takes {counts} cylinder lengths, got {len(lengths)}"
+        )
     return lengths * 4 if args.robot == "quadruped" and len(lengths) == 3 else lengths
 
 

@@ -39,7 +39,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=5.0,
         help=f"standing: recorded hold, (0, {MAX_HOLD_S:g}] s (default %(default)g)",
     )
-    parser.add_argument("--direction", choices=sorted(DIRECTIONS), default="straight", help="trot direction")
+    parser.add_argument(
+        "--direction", choices=sorted(DIRECTIONS), default="straight", help="trot direction"
+    )
     for option, field, default, what in (
         ("step", "step_m", 0.1, "trot step lambda [m]"),
         ("lift", "lift_m", 0.05, "trot lift H [m]"),
@@ -61,7 +63,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--no-trot", action="store_true", help="only the standing test")
     parser.add_argument(
-        "--html", type=file_path, default=None, metavar="PATH", help="write the MuJoCo trot as a viewer page here"
+        "--html",
+        type=file_path,
+        default=None,
+        metavar="PATH",
+        help="write the MuJoCo trot as a viewer page here",
     )
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
@@ -91,7 +97,9 @@ def run(args: argparse.Namespace) -> int:
     params = opt.quadruped_parameters(args, leg)
     trot = None
     if not args.no_trot:  # every check before the standing test
-        trot = TrotSpec(args.direction, args.step, args.lift, args.period, height_m=leg.nominal_height)
+        trot = TrotSpec(
+            args.direction, args.step, args.lift, args.period, height_m=leg.nominal_height
+        )
         check_trot_run(trot, args.periods, params)
     stand = simulate_stand(args.settle, args.hold, params)
     print(stand_report(stand))

@@ -84,7 +84,8 @@ def run(args: argparse.Namespace) -> int:
             hyq=not args.no_hyq,
             progress=lambda text: print(text, flush=True),
         )
-        # peak_change is nan by definition where a fixed-trunk peak is round-off (TrunkComparison.peak_change)
+        # peak_change is nan by definition where a fixed-trunk peak is round-off
+        # (TrunkComparison.peak_change)
         require_finite(summary, "quadruped summary", undefined=("peak_change",))
         write_atomic(stage / REPORT_NAME, report)
         write_atomic(stage / SUMMARY_NAME, json.dumps(summary, indent=2) + "\n")

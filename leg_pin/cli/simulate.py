@@ -33,10 +33,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_params_option(parser)
     opt.add_csv_option(parser, "write the simulated cycle to this CSV file")
     parser.add_argument(
-        "--figure", type=file_path, default=None, metavar="PNG", help="draw the forces like the paper's Fig. 4 (PNG)"
+        "--figure",
+        type=file_path,
+        default=None,
+        metavar="PNG",
+        help="draw the forces like the paper's Fig. 4 (PNG)",
     )
     parser.add_argument(
-        "--adams-check", action="store_true", help="run the validation and the straight gait (ignores gait options)"
+        "--adams-check",
+        action="store_true",
+        help="run the validation and the straight gait (ignores gait options)",
     )
 
 
@@ -49,7 +55,12 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 every target met, 1 a target missed.
     """
-    from ..analysis.validation.virtual_prototype import plot_checks, report, run_check, standard_checks
+    from ..analysis.validation.virtual_prototype import (
+        plot_checks,
+        report,
+        run_check,
+        standard_checks,
+    )
     from ..motion.gait import FootTrajectory
     from ..motion.trajectory_csv import write_csv
 
@@ -64,7 +75,9 @@ def run(args: argparse.Namespace) -> int:
     if args.csv is not None:
         c, sim = checks[0], checks[0].simulation
         traj = c.trajectory
-        simulated = FootTrajectory(traj.t, sim.p, sim.v, sim.a, traj.f_ground, traj.stance, traj.spec)
+        simulated = FootTrajectory(
+            traj.t, sim.p, sim.v, sim.a, traj.f_ground, traj.stance, traj.spec
+        )
         write_csv(args.csv, simulated, sim.lengths, sim.ldot, sim.tau)
     if args.figure is not None:
         plot_checks(checks, args.figure)

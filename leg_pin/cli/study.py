@@ -47,7 +47,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     opt.add_nodes_option(parser, default=defaults.energy_samples)
     parser.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity study")
-    parser.add_argument("--no-convergence", action="store_true", help="skip the doubled-nodes convergence run")
+    parser.add_argument(
+        "--no-convergence", action="store_true", help="skip the doubled-nodes convergence run"
+    )
     parser.add_argument(
         "--jobs",
         type=opt.count(1, MAX_JOBS),
@@ -80,13 +82,17 @@ def run(args: argparse.Namespace) -> int:
     outputs = FolderOutput(args.out, (REPORT_NAME, *FIGURES.values()))
     check_outputs({"--out": outputs}, opt.input_files(args))
     params = opt.leg_parameters(args)
-    with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage:  # locked, replaced as one unit
+    with folder_unit(
+        args.out, outputs.owns, f"--out {args.out}"
+    ) as stage:  # locked, replaced as one unit
         verdicts, failures = _run(args, params, settings, stream, start, stage)
     for v in verdicts:
         print(f"claim {v.claim:>2}: {v.verdict:<13} {v.model}")
     if failures:
         print(f"{len(failures)} sweep point(s) not evaluated (see the report)")
-    print(f"wrote {args.out / REPORT_NAME} and {len(FIGURES)} figures in {time.perf_counter() - start:.2f} s")
+    print(
+        f"wrote {args.out / REPORT_NAME} and {len(FIGURES)} figures in {time.perf_counter() - start:.2f} s"
+    )
     return 0
 
 
@@ -117,7 +123,9 @@ def _run(
     sensitivity = None
     if not args.no_sensitivity:
         t0 = time.perf_counter()
-        sensitivity = sensitivity_study(params, light_settings(settings), args.model, args.jobs, stream)
+        sensitivity = sensitivity_study(
+            params, light_settings(settings), args.model, args.jobs, stream
+        )
         timings["sensitivity"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     crosscheck = model_crosscheck(results, "pinocchio" if args.model == "hand" else "hand")
@@ -126,5 +134,8 @@ def _run(
     figures = write_figures(results, out)
     timings["figures"] = time.perf_counter() - t0
     timings["total before writing the report"] = time.perf_counter() - start
-    write_report(out / REPORT_NAME, report_markdown(results, verdicts, sensitivity, figures, timings, crosscheck))
+    write_report(
+        out / REPORT_NAME,
+        report_markdown(results, verdicts, sensitivity, figures, timings, crosscheck),
+    )
     return list(verdicts), list(results.failures())

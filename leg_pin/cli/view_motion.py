@@ -23,7 +23,13 @@ import numpy as np
 from ..errors import LegPinValueError, ViewerError
 from ..model.params import LegParameters
 from ..motion.bounds import Bound
-from ..motion.gait import MAX_INSTANTS, check_workspace, foot_trajectory, gait_trajectory, sample_times
+from ..motion.gait import (
+    MAX_INSTANTS,
+    check_workspace,
+    foot_trajectory,
+    gait_trajectory,
+    sample_times,
+)
 from ..motion.trajectory_csv import read_csv
 from ..viewer.limits import MAX_FPS, MAX_FRAMES, MAX_LIVE_SECONDS, frame_count
 from . import _options as opt
@@ -60,7 +66,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     gait = parser.add_argument_group("gait (as leg-pin gait; not with --csv)")
     opt.add_gait_options(gait, with_defaults=False)
-    opt.add_instants_option(gait, "gait instants of the drawn foot path and of the workspace check", default=None)
+    opt.add_instants_option(
+        gait, "gait instants of the drawn foot path and of the workspace check", default=None
+    )
     opt.add_csv_option(parser, "record the motion of this gait CSV (written by leg-pin gait)")
     opt.add_html_option(parser)
     parser.add_argument(
@@ -70,7 +78,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help=f"recorded frames per second, in (0, {MAX_FPS:g}]; at most {MAX_FRAMES} frames over the cycle "
         "(default %(default)g)",
     )
-    parser.add_argument("--live", action="store_true", help="serve the scene from a meshcat server on 127.0.0.1")
+    parser.add_argument(
+        "--live", action="store_true", help="serve the scene from a meshcat server on 127.0.0.1"
+    )
     parser.add_argument(
         "--live-seconds",
         type=opt.number(Bound(0.0, MAX_LIVE_SECONDS, "s"), "seconds"),
@@ -137,7 +147,10 @@ def _serve(recording: Any, seconds: float | None) -> None:
             started = True
             server.show(recording)
             until = "Ctrl-C to stop" if seconds is None else f"stopping after {seconds:g} s"
-            print(f"live: {server.web_url} (meshcat server pid {server.pid}, 127.0.0.1 only); {until}", flush=True)
+            print(
+                f"live: {server.web_url} (meshcat server pid {server.pid}, 127.0.0.1 only); {until}",
+                flush=True,
+            )
             if seconds is None:
                 while True:
                     time.sleep(3600.0)
@@ -166,7 +179,11 @@ def run(args: argparse.Namespace) -> int:
     if args.html is None and not args.live:
         raise LegPinValueError("nothing to do: give --html PATH and/or --live")
     if args.csv is not None:
-        clash = [f"--{option}" for option in [*opt.GAIT_OPTIONS, "instants"] if getattr(args, option) is not None]
+        clash = [
+            f"--{option}"
+            for option in [*opt.GAIT_OPTIONS, "instants"]
+            if getattr(args, option) is not None
+        ]
         if clash:
             raise LegPinValueError(f"--csv replaces the gait options; drop {', '.join(clash)}")
     if args.live_seconds is not None and not args.live:
@@ -179,9 +196,7 @@ def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     frames = len(motion["times_s"])
     duration = motion["times_s"][-1] - motion["times_s"][0]
-    caption += (
-        f"\n{frames} frames at {args.fps:g} fps over {duration:g} s, looping; hip frame axes X red, Y green, Z blue"
-    )
+    caption += f"\n{frames} frames at {args.fps:g} fps over {duration:g} s, looping; hip frame axes X red, Y green, Z blue"
     title = f"leg_pin: {caption.splitlines()[0]}"
     recording = record_foot_motion(leg, params=params, title=title, caption=caption, **motion)
     recorded = time.perf_counter()

@@ -1,6 +1,7 @@
 """Record the quadruped's trot, off-screen, into one self-contained HTML page.
 
-The Pinocchio model drawn with meshcat, played in a loop: the trunk and four legs, the ground (z = 0),
+The Pinocchio model drawn with meshcat, played in a loop: the trunk and four legs, the ground (z =
+    0),
 every foot's path in the world and the ground force on each stance foot.
 
 The trot is :mod:`leg_pin.quadruped.trot`'s (trot options as leg-pin energy's; default: straight,
@@ -31,7 +32,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     opt.add_html_option(parser, required=True)
     opt.add_trot_options(parser)
-    parser.add_argument("--trunk", choices=TRUNK_MODES, default="moving", help="default %(default)s")
+    parser.add_argument(
+        "--trunk", choices=TRUNK_MODES, default="moving", help="default %(default)s"
+    )
     parser.add_argument(
         "--periods",
         type=opt.count(1, MAX_PERIODS),
@@ -63,7 +66,9 @@ def run(args: argparse.Namespace) -> int:
     output_file(args.html, "--html", inputs)
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)
-    frame_count(args.periods * trot.period_s, args.fps)  # refuse too many frames before loading the robot
+    frame_count(
+        args.periods * trot.period_s, args.fps
+    )  # refuse too many frames before loading the robot
     start = time.perf_counter()
     robot = opt.quadruped_robot(args, params)
     recording = record_trot(robot, trot, trunk=args.trunk, periods=args.periods, fps=args.fps)

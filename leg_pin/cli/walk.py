@@ -2,13 +2,13 @@
 
 A start-up (standing, then the speed ramped up) and ``--duration`` seconds of trot measured against
 the targets: mean speed against the commanded 2 lambda / T, attitude, trunk height, stance-foot
-slip, cylinder forces; a ``--push`` sideways on the trunk; the peak forces and the energy index beside
-the quasi-static whole-robot inverse dynamics of the same trot. The gait is checked (its limits and
-its planned foot paths inside the legs' workspace) and a ``--push`` whose recovery the walk could not
-measure is refused, before anything is simulated. Exit 0 when the walk met its targets, 1 when it
-fell (at whatever instant, start-up included) or missed one or could not measure one (the report
-says which, "not measured" where the record cannot give a figure, and a ``--csv`` holds every
-sample up to a fall), 2 on bad input.
+slip, cylinder forces; a ``--push`` sideways on the trunk; the peak forces and the energy index
+beside the quasi-static whole-robot inverse dynamics of the same trot. The gait is checked (its
+limits and its planned foot paths inside the legs' workspace) and a ``--push`` whose recovery the
+walk could not measure is refused, before anything is simulated. Exit 0 when the walk met its
+targets, 1 when it fell (at whatever instant, start-up included) or missed one or could not measure
+one (the report says which, "not measured" where the record cannot give a figure, and a ``--csv``
+holds every sample up to a fall), 2 on bad input.
 """
 
 from __future__ import annotations
@@ -26,7 +26,13 @@ if TYPE_CHECKING:
     from ..sim.walk import Push
 
 #: Defaults of the walk: straight, step 0.3 m (0.6 m/s), lift 0.15 m, period 1 s, 10 s measured.
-WALK_DEFAULTS = {"direction": "straight", "step": 0.3, "lift": 0.15, "period": 1.0, "duration": 10.0}
+WALK_DEFAULTS = {
+    "direction": "straight",
+    "step": 0.3,
+    "lift": 0.15,
+    "period": 1.0,
+    "duration": 10.0,
+}
 
 
 def parse_push(text: str) -> tuple[float, float, float]:
@@ -41,10 +47,14 @@ def parse_push(text: str) -> tuple[float, float, float]:
     except ValueError:
         values = ()
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"{text!r} is not N,S,T (three finite numbers: newtons, seconds, seconds)")
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not N,S,T (three finite numbers: newtons, seconds, seconds)"
+        )
     force, duration, start = values
     if duration < 0 or start < 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: the push's duration S and start T must be >= 0 s")
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: the push's duration S and start T must be >= 0 s"
+        )
     return force, duration, start
 
 
@@ -73,7 +83,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         f"its recovery is the speed over the period ending {PUSH_RECOVERY_S:g} s after the push, so "
         f"T + S + {PUSH_RECOVERY_S:g} <= --duration and T + S + {PUSH_RECOVERY_S:g} >= --period",
     )
-    opt.add_csv_option(parser, "write every recorded sample (trunk, feet, contact forces, cylinders) here")
+    opt.add_csv_option(
+        parser, "write every recorded sample (trunk, feet, contact forces, cylinders) here"
+    )
     opt.add_html_option(parser)
     parser.add_argument(
         "--figure",
@@ -96,21 +108,35 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0 when the walk met every target, 1 when it fell, missed one or could not measure one.
     """
-    from ..analysis.walk.report import report_summary, report_text, walk_report, write_figure, write_walk_csv
+    from ..analysis.walk.report import (
+        report_summary,
+        report_text,
+        walk_report,
+        write_figure,
+        write_walk_csv,
+    )
     from ..motion.trot import TrotSpec
     from ..sim.walk import Push, WalkSpec, simulate_walk
     from ._finite import require_finite
 
     params = opt.quadruped_parameters(args, opt.leg_parameters(args))
-    check_outputs({"--csv": args.csv, "--html": args.html, "--figure": args.figure}, opt.input_files(args))
-    trot = TrotSpec(args.direction, args.step, args.lift, args.period, height_m=params.leg.nominal_height)
+    check_outputs(
+        {"--csv": args.csv, "--html": args.html, "--figure": args.figure}, opt.input_files(args)
+    )
+    trot = TrotSpec(
+        args.direction, args.step, args.lift, args.period, height_m=params.leg.nominal_height
+    )
     push = None if args.push is None else Push(*args.push)
     if push is not None:
         check_push(push, args.period, args.duration)
-    result = simulate_walk(WalkSpec(trot, args.duration, push), params)  # checks the gait before simulating
+    result = simulate_walk(
+        WalkSpec(trot, args.duration, push), params
+    )  # checks the gait before simulating
     report = walk_report(result)
     summary = report_summary(report)
-    require_finite(summary, "walk summary")  # a figure the walk could not measure is None, never NaN
+    require_finite(
+        summary, "walk summary"
+    )  # a figure the walk could not measure is None, never NaN
     print(json.dumps(summary, indent=2) if args.json else report_text(report))
     if args.csv is not None:
         write_walk_csv(result, args.csv)
@@ -119,15 +145,17 @@ def run(args: argparse.Namespace) -> int:
     if args.html is not None:
         from ..viewer.trot import write_mujoco_trot_page
 
-        write_mujoco_trot_page(report.as_trot_result(), args.html, opt.quadruped_robot(args, params.leg))
+        write_mujoco_trot_page(
+            report.as_trot_result(), args.html, opt.quadruped_robot(args, params.leg)
+        )
     return 0 if report.metrics.met else 1
 
 
 def check_push(push: Push, period_s: float, duration_s: float) -> None:
     """Refuse a ``--push`` whose recovery the walk cannot measure (before simulating).
 
-    The recovery is the mean speed over the period T ending PUSH_RECOVERY_S after the push ends; that
-    period must lie inside the measured walk (:meth:`~leg_pin.sim.walk.Push.recovery_window_s`,
+    The recovery is the mean speed over the period T ending PUSH_RECOVERY_S after the push ends;
+    that period must lie inside the measured walk (:meth:`~leg_pin.sim.walk.Push.recovery_window_s`,
     the rule :class:`~leg_pin.sim.walk.WalkSpec` enforces too), said here with the options' names.
 
     Args:
@@ -136,7 +164,8 @@ def check_push(push: Push, period_s: float, duration_s: float) -> None:
         duration_s: ``--duration`` [s].
 
     Raises:
-        LegPinValueError: The walk ends before the recovery is measured, or the period begins in the start-up.
+        LegPinValueError: The walk ends before the recovery is measured, or the period begins in the
+            start-up.
     """
     from ..errors import LegPinValueError
     from ..sim.walk import PUSH_RECOVERY_S

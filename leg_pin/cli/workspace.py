@@ -65,8 +65,12 @@ def run(args: argparse.Namespace) -> int:
         f"({100 * ws.fraction_reachable:.1f} % of the stroke cube)"
     )
     for axis, (lo, hi) in extent.items():
-        paper = f"   (paper: about {PAPER_EXTENT_MM[axis]:.0f} mm)" if axis in PAPER_EXTENT_MM else ""
-        print(f"  {axis.upper()}: {1000 * lo:8.1f} .. {1000 * hi:8.1f} mm, span {span_mm[axis]:7.1f} mm{paper}")
+        paper = (
+            f"   (paper: about {PAPER_EXTENT_MM[axis]:.0f} mm)" if axis in PAPER_EXTENT_MM else ""
+        )
+        print(
+            f"  {axis.upper()}: {1000 * lo:8.1f} .. {1000 * hi:8.1f} mm, span {span_mm[axis]:7.1f} mm{paper}"
+        )
     if args.png is not None:
         print(f"wrote {args.png}")
     return 0

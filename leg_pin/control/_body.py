@@ -46,7 +46,11 @@ def robot_body(params: QuadrupedParameters) -> RigidBody:
         The :class:`RigidBody`.
     """
     model = velocity_model(np.array([0.0, 0.0, -params.leg.nominal_height]), params.leg)
-    masses, coms, inertias = [params.trunk_mass], [np.zeros(3)], [_box_inertia(params.trunk_mass, params.trunk_size)]
+    masses, coms, inertias = (
+        [params.trunk_mass],
+        [np.zeros(3)],
+        [_box_inertia(params.trunk_mass, params.trunk_size)],
+    )
     for leg in LEG_NAMES:
         s = MIRROR_Y if is_mirrored(leg) else np.eye(3)
         hip = params.hip_position(leg)
@@ -58,5 +62,7 @@ def robot_body(params: QuadrupedParameters) -> RigidBody:
     c = np.array(coms)
     com = (m[:, None] * c).sum(axis=0) / m.sum()
     r = c - com
-    steiner = m[:, None, None] * ((r * r).sum(axis=1)[:, None, None] * np.eye(3) - r[:, :, None] * r[:, None, :])
+    steiner = m[:, None, None] * (
+        (r * r).sum(axis=1)[:, None, None] * np.eye(3) - r[:, :, None] * r[:, None, :]
+    )
     return RigidBody(float(m.sum()), com, np.sum(inertias, axis=0) + steiner.sum(axis=0))

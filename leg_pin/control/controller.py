@@ -54,7 +54,8 @@ class Measurement:
         trunk_position_m: Trunk centre in the world, (3,) [m].
         trunk_rotation: World-from-trunk rotation matrix, (3, 3).
         trunk_velocity_m_s: Trunk centre's velocity, world axes, (3,) [m/s].
-        trunk_angular_velocity_rad_s: Trunk angular velocity, trunk axes (a gyroscope), (3,) [rad/s].
+        trunk_angular_velocity_rad_s: Trunk angular velocity, trunk axes (a gyroscope), (3,)
+            [rad/s].
         lengths_m: Cylinder lengths, (4, 3) [m] (legs in LEG_NAMES order; upper, lower, swing).
         rates_m_s: Cylinder rates, (4, 3) [m/s].
         contact: Binary contact of each foot, (4,).
@@ -75,8 +76,8 @@ class Gains:
     """Feedback gains.
 
     Attributes:
-        position: Centre-of-mass position gains along the walking direction, across it, vertical [1/s^2]
-            (times the mass: N/m).
+        position: Centre-of-mass position gains along the walking direction, across it, vertical
+            [1/s^2] (times the mass: N/m).
         velocity: Its velocity gains, same axes [1/s].
         orientation: Orientation gains (roll, pitch, yaw) [1/s^2] (times the inertia: N m/rad).
         angular_velocity: Angular-velocity gains [1/s].
@@ -101,7 +102,8 @@ class ControlOutput:
         stance: Legs controlled as stance legs (force distribution), (4,).
         qp_solved: False when the QP fell back to the static share (True with no stance foot).
         saturated: Cylinders whose force was limited to the hydraulic range, (4, 3).
-        foot_targets_m: Swing legs' desired foot points in the world, (4, 3) [m] (NaN for stance legs).
+        foot_targets_m: Swing legs' desired foot points in the world, (4, 3) [m] (NaN for stance
+            legs).
         stance_qp: The stance QP's :class:`~.stance_qp.StanceSolution` (None with no stance foot).
     """
 
@@ -119,7 +121,8 @@ class Sensed:
 
     Attributes:
         omega_w: Trunk angular velocity, world axes, (3,) [rad/s].
-        legs: The legs' measured foot points and velocities in their hip frames (:class:`~.leg_maps.LegState`).
+        legs: The legs' measured foot points and velocities in their hip frames
+            (:class:`~.leg_maps.LegState`).
         feet_w: Foot points in the world, (4, 3) [m].
         stance: Legs the schedule puts in stance that have contact, (4,).
         com_m: Centre of mass in the world, (3,) [m].
@@ -159,9 +162,10 @@ class LegForceTargets:
     """The legs' affine cylinder-force maps along their targets (stage :meth:`TrotController.leg_dynamics`).
 
     Attributes:
-        maps: Per-leg cylinder forces, affine in the ground force (:class:`~.leg_maps.AffineCylinderForces`).
-        foot_targets_m: Swing legs' desired foot points in the world, (4, 3) [m] (NaN for stance legs;
-            a target outside its leg's workspace replaced by where the foot is).
+        maps: Per-leg cylinder forces, affine in the ground force
+            (:class:`~.leg_maps.AffineCylinderForces`).
+        foot_targets_m: Swing legs' desired foot points in the world, (4, 3) [m] (NaN for stance
+            legs; a target outside its leg's workspace replaced by where the foot is).
     """
 
     maps: AffineCylinderForces
@@ -186,7 +190,11 @@ def _rotation_error(rotation: np.ndarray) -> np.ndarray:
     cos = np.clip(0.5 * (np.trace(rotation) - 1.0), -1.0, 1.0)
     angle = float(np.arccos(cos))
     axis = 0.5 * np.array(
-        [rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]]
+        [
+            rotation[2, 1] - rotation[1, 2],
+            rotation[0, 2] - rotation[2, 0],
+            rotation[1, 0] - rotation[0, 1],
+        ]
     )
     scale = 1.0 if angle < 1e-9 else angle / np.sin(angle)
     return -scale * axis
@@ -235,7 +243,9 @@ class TrotController:
         self.speed_m_s = 2.0 * trot.step_m / trot.period_s
         self.axis = np.eye(3)[DIRECTIONS[trot.direction]]
         #: Rows: along the walking direction, across it (horizontal), vertical (world axes).
-        self.walk_frame = np.stack([self.axis, np.cross([0.0, 0.0, 1.0], self.axis), [0.0, 0.0, 1.0]])
+        self.walk_frame = np.stack(
+            [self.axis, np.cross([0.0, 0.0, 1.0], self.axis), [0.0, 0.0, 1.0]]
+        )
         stance = np.tile([0.0, 0.0, -params.leg.nominal_height], (4, 1))
         self._jacobian = self.maps.evaluate(stance, 0 * stance, 0 * stance).jacobian
         self._memory = _SwingMemory()
@@ -252,7 +262,9 @@ class TrotController:
         if u <= 0.0:
             return np.zeros(3), np.zeros(3)
         if u < r:
-            return self.axis * self.speed_m_s * u * u / (2.0 * r), self.axis * self.speed_m_s * u / r
+            return self.axis * self.speed_m_s * u * u / (
+                2.0 * r
+            ), self.axis * self.speed_m_s * u / r
         return self.axis * self.speed_m_s * (u - 0.5 * r), self.axis * self.speed_m_s
 
     def _track(self, m: Measurement, com_m: np.ndarray) -> None:
@@ -273,9 +285,14 @@ class TrotController:
             + np.asarray(g.velocity) * (frame @ (v_cmd - m.trunk_velocity_m_s))
         )
         u = m.t_s - self.schedule.start_s
-        ramp = self.axis * self.speed_m_s / self.ramp_s if 0.0 < u < self.ramp_s else np.zeros(3)  # feed-forward
+        ramp = (
+            self.axis * self.speed_m_s / self.ramp_s if 0.0 < u < self.ramp_s else np.zeros(3)
+        )  # feed-forward
         force = self.body.mass_kg * (acc + ramp + np.array([0.0, 0.0, self.params.leg.gravity]))
-        alpha = np.asarray(g.orientation) * _rotation_error(m.trunk_rotation) - np.asarray(g.angular_velocity) * omega_w
+        alpha = (
+            np.asarray(g.orientation) * _rotation_error(m.trunk_rotation)
+            - np.asarray(g.angular_velocity) * omega_w
+        )
         inertia_w = m.trunk_rotation @ self.body.inertia_kg_m2 @ m.trunk_rotation.T
         return np.concatenate([force, inertia_w @ alpha])
 
@@ -313,7 +330,12 @@ class TrotController:
         Returns:
             The :class:`SwingTargets`.
         """
-        rot, mem, swing_s, feet_w = m.trunk_rotation, self._memory, self.schedule.swing_s, sensed.feet_w
+        rot, mem, swing_s, feet_w = (
+            m.trunk_rotation,
+            self._memory,
+            self.schedule.swing_s,
+            sensed.feet_w,
+        )
         pos, vel, acc, world = (np.full((4, 3), np.nan) for _ in range(4))
         legs = np.flatnonzero(sensed.swing)
         if legs.size == 0:
@@ -324,7 +346,9 @@ class TrotController:
         hips_w = (rot @ self.hips_m[legs].T).T
         scheduled = phase.stance[legs]
         timed = np.where(np.isfinite(phase.phase_duration_s[legs]), phase.phase_time_s[legs], 0.0)
-        since = np.where(scheduled, swing_s + np.where(lifted, 0.0, timed), phase.phase_time_s[legs])
+        since = np.where(
+            scheduled, swing_s + np.where(lifted, 0.0, timed), phase.phase_time_s[legs]
+        )
         moving = legs[~scheduled]
         if moving.size:
             _, v_cmd = self.command(m.t_s)
@@ -339,7 +363,13 @@ class TrotController:
                 self._com_error_m,
             )
         target = swing_target(
-            mem.start_m[legs], mem.hold_xy_m[legs], FOOT_RADIUS_M, self.trot.lift_m, since, swing_s, self.swing
+            mem.start_m[legs],
+            mem.hold_xy_m[legs],
+            FOOT_RADIUS_M,
+            self.trot.lift_m,
+            since,
+            swing_s,
+            self.swing,
         )
         hip_velocity = m.trunk_velocity_m_s + np.cross(sensed.omega_w, hips_w)
         pos[legs] = (target.position_m - m.trunk_position_m - hips_w) @ rot
@@ -367,16 +397,22 @@ class TrotController:
         a = np.where(swing[:, None], targets.acceleration_m_s2, 0.0)
         try:
             dyn = self.maps.evaluate(p, v, a)
-        except LegPinValueError:  # a swing target outside its leg's workspace: those legs hold where they are
+        except (
+            LegPinValueError
+        ):  # a swing target outside its leg's workspace: those legs hold where they are
             out = swing & ~reachable(np.einsum("kij,kj->ki", MIRRORS, p), self.params.leg)
             self.workspace_holds += int(out.sum())
-            p, v, a = (np.where(out[:, None], x, y) for x, y in ((legs.foot_m, p), (0 * v, v), (0 * a, a)))
+            p, v, a = (
+                np.where(out[:, None], x, y) for x, y in ((legs.foot_m, p), (0 * v, v), (0 * a, a))
+            )
             world[out] = sensed.feet_w[out]
             dyn = self.maps.evaluate(p, v, a)
         self._jacobian = np.where(sensed.stance[:, None, None], dyn.jacobian, self._jacobian)
         return LegForceTargets(dyn, world)
 
-    def stance_forces(self, m: Measurement, sensed: Sensed, dyn: AffineCylinderForces) -> StanceForces:
+    def stance_forces(
+        self, m: Measurement, sensed: Sensed, dyn: AffineCylinderForces
+    ) -> StanceForces:
         """Stage 4: the trunk wrench spread over the stance feet by the QP, as cylinder forces.
 
         Args:
@@ -398,7 +434,9 @@ class TrotController:
             statics_w,
         )
         solution = self.qp.solve_problem(problem)
-        return StanceForces(dyn.tau0_n[stance] + np.einsum("kij,kj->ki", statics_w, solution.forces_n), solution)
+        return StanceForces(
+            dyn.tau0_n[stance] + np.einsum("kij,kj->ki", statics_w, solution.forces_n), solution
+        )
 
     def swing_forces(self, m: Measurement, sensed: Sensed, dyn: AffineCylinderForces) -> np.ndarray:
         """Stage 5: swing legs' cylinder forces: inverse dynamics plus PD on lengths and rates, (k, 3) [N].
@@ -409,9 +447,9 @@ class TrotController:
             dyn: Stage 3's affine maps (their lengths and rates the targets').
         """
         g, swing = self.gains, sensed.swing
-        feedback = g.swing_kp_n_m * (dyn.lengths_m[swing] - m.lengths_m[swing]) + g.swing_kd_n_s_m * (
-            dyn.rates_m_s[swing] - m.rates_m_s[swing]
-        )
+        feedback = g.swing_kp_n_m * (
+            dyn.lengths_m[swing] - m.lengths_m[swing]
+        ) + g.swing_kd_n_s_m * (dyn.rates_m_s[swing] - m.rates_m_s[swing])
         return dyn.tau0_n[swing] + feedback
 
     def assemble(
@@ -436,7 +474,9 @@ class TrotController:
         self.saturation_count += int(saturated.sum())
         self.steps += 1
         solved = stance.solution is None or stance.solution.solved
-        return ControlOutput(limited, sensed.stance, solved, saturated, legs.foot_targets_m, stance.solution)
+        return ControlOutput(
+            limited, sensed.stance, solved, saturated, legs.foot_targets_m, stance.solution
+        )
 
     def step(self, m: Measurement) -> ControlOutput:
         """Cylinder forces for one measurement: the stages in order (see the module docstring).

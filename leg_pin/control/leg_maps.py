@@ -7,11 +7,11 @@ velocity and forces in its hip frame are S times the single leg's, its cylinder 
 are the single leg's.
 
 One evaluation (:meth:`LegMaps.evaluate`) makes two vectorised calls whatever the number of legs:
-the forward kinematics of the measured lengths, and one inverse-dynamics call of 16 samples (per leg:
-its motion with no ground force, and the same motion with a unit ground force along each hip-frame
-axis). The model is affine in the ground force, tau = tau_0 - GV^-T f_ground (GV: l_dot = GV v), so
-the differences give the exact statics map GV^-T and with it the foot Jacobian GV^-1 (no finite
-differences).
+the forward kinematics of the measured lengths, and one inverse-dynamics call of 16 samples (per
+leg: its motion with no ground force, and the same motion with a unit ground force along each
+hip-frame axis). The model is affine in the ground force, tau = tau_0 - GV^-T f_ground (GV: l_dot =
+GV v), so the differences give the exact statics map GV^-T and with it the foot Jacobian GV^-1 (no
+finite differences).
 """
 
 from __future__ import annotations
@@ -32,7 +32,8 @@ TAU_MAX_N = PUSH_FORCE_N
 #: Unit ground force of the statics samples [N] (the model is affine in it: any size is exact;
 #: 1 kN keeps the differences well above the round-off of forces of a few kN).
 UNIT_FORCE_N = 1000.0
-#: Mirror of each leg (LEG_NAMES order): S for the right legs, identity for the left ones, (4, 3, 3).
+#: Mirror of each leg (LEG_NAMES order): S for the right legs, identity for the left ones, (4, 3,
+#: 3).
 MIRRORS = np.stack([MIRROR_Y if is_mirrored(leg) else np.eye(3) for leg in LEG_NAMES])
 
 
@@ -55,10 +56,12 @@ class LegState:
 class AffineCylinderForces:
     """The cylinder forces of the four legs as affine functions of their ground forces.
 
-    tau_k = tau0_n[k] + statics[k] @ f_k, with f_k the force of the ground on foot k in its hip frame.
+    tau_k = tau0_n[k] + statics[k] @ f_k, with f_k the force of the ground on foot k in its hip
+    frame.
 
     Attributes:
-        tau0_n: Cylinder forces the leg's own motion and gravity need with no ground force, (4, 3) [N].
+        tau0_n: Cylinder forces the leg's own motion and gravity need with no ground force, (4, 3)
+            [N].
         statics: d(tau)/d(f_ground) in the hip frame, (4, 3, 3) [N/N] (= -GV^-T, mirrored).
         lengths_m: Cylinder lengths of the evaluated foot points, (4, 3) [m].
         rates_m_s: Cylinder rates of the evaluated foot velocities, (4, 3) [m/s].
@@ -85,7 +88,9 @@ class LegMaps:
     def __init__(self, params: QuadrupedParameters) -> None:
         """Keep the leg parameters (see the class docstring)."""
         self.params = params.leg
-        self.model = get_model("hand", self.params)  # built once: evaluate() runs every control step
+        self.model = get_model(
+            "hand", self.params
+        )  # built once: evaluate() runs every control step
 
     def feet(self, lengths_m: np.ndarray, rates_m_s: np.ndarray, jacobian: np.ndarray) -> LegState:
         """Foot points from the cylinder lengths (forward kinematics), velocities through a Jacobian.
@@ -93,7 +98,8 @@ class LegMaps:
         Args:
             lengths_m: Cylinder lengths, (4, 3) [m].
             rates_m_s: Cylinder rates, (4, 3) [m/s].
-            jacobian: Foot Jacobian to map the rates with (e.g. the last :meth:`evaluate`'s), (4, 3, 3) [m/m].
+            jacobian: Foot Jacobian to map the rates with (e.g. the last :meth:`evaluate`'s), (4, 3,
+                3) [m/m].
 
         Returns:
             The :class:`LegState`.
@@ -117,19 +123,26 @@ class LegMaps:
             acceleration_m_s2: Foot accelerations relative to the hips, (4, 3) [m/s^2].
 
         Returns:
-            The :class:`AffineCylinderForces` (hand-derived Lagrangian model, hips at rest, gravity along -Z).
+            The :class:`AffineCylinderForces` (hand-derived Lagrangian model, hips at rest, gravity
+            along -Z).
 
         Raises:
             WorkspaceError: A foot outside its leg's workspace.
             SingularityError: A singular configuration.
         """
-        p, v, a = (np.einsum("kij,kj->ki", MIRRORS, x) for x in (foot_m, velocity_m_s, acceleration_m_s2))
+        p, v, a = (
+            np.einsum("kij,kj->ki", MIRRORS, x) for x in (foot_m, velocity_m_s, acceleration_m_s2)
+        )
         f = np.zeros((4, 4, 3))
         f[:, 1:, :] = UNIT_FORCE_N * np.eye(3)
         p, v, a = (np.repeat(x, 4, axis=0) for x in (p, v, a))
         result = self.model.inverse_dynamics(p, v, a, f.reshape(16, 3))
         tau = result.tau.reshape(4, 4, 3)
         tau0 = tau[:, 0, :]
-        per_unit = (tau[:, 1:, :] - tau0[:, None, :]).transpose(0, 2, 1) / UNIT_FORCE_N  # d tau / d f_leg
+        per_unit = (tau[:, 1:, :] - tau0[:, None, :]).transpose(
+            0, 2, 1
+        ) / UNIT_FORCE_N  # d tau / d f_leg
         statics = per_unit @ MIRRORS  # f_leg = S f_hip
-        return AffineCylinderForces(tau0, statics, result.lengths[::4].copy(), result.ldot[::4].copy())
+        return AffineCylinderForces(
+            tau0, statics, result.lengths[::4].copy(), result.ldot[::4].copy()
+        )

@@ -17,7 +17,8 @@ from ..model.quadruped_description import LEG_NAMES
 
 #: Diagonal pairs (the trot of leg_pin.quadruped.trot): pair 0 swings first.
 PAIRS = (("lf", "rh"), ("rf", "lh"))
-#: Cycle offset of each leg in LEG_NAMES order, as a fraction of the period: 0 for pair 0, 1/2 for pair 1.
+#: Cycle offset of each leg in LEG_NAMES order, as a fraction of the period: 0 for pair 0, 1/2 for
+#: pair 1.
 LEG_OFFSET = np.array([0.0 if leg in PAIRS[0] else 0.5 for leg in LEG_NAMES])
 
 
@@ -55,9 +56,13 @@ class TrotSchedule:
             LegPinValueError: A period that is not a positive finite number, or a negative start.
         """
         if not (np.isfinite(self.period_s) and self.period_s > 0.0):
-            raise LegPinValueError(f"trot period = {self.period_s!r} s: must be a finite number > 0 s")
+            raise LegPinValueError(
+                f"trot period = {self.period_s!r} s: must be a finite number > 0 s"
+            )
         if not (np.isfinite(self.start_s) and self.start_s >= 0.0):
-            raise LegPinValueError(f"trot start = {self.start_s!r} s: must be a finite number >= 0 s")
+            raise LegPinValueError(
+                f"trot start = {self.start_s!r} s: must be a finite number >= 0 s"
+            )
 
     @property
     def swing_s(self) -> float:
@@ -79,7 +84,9 @@ class TrotSchedule:
             The :class:`LegPhase`. Before ``start_s`` every leg stands (stance, infinite duration);
             a leg of pair 1 stands until its own first lift-off, half a period later.
         """
-        cycle = (t_s - self.start_s) / self.period_s - LEG_OFFSET  # cycles since each leg's first lift-off
+        cycle = (
+            t_s - self.start_s
+        ) / self.period_s - LEG_OFFSET  # cycles since each leg's first lift-off
         standing = cycle < 0.0
         u = np.mod(cycle, 1.0) * self.period_s
         swing = (~standing) & (u < self.swing_s)

@@ -98,7 +98,8 @@ class StanceSolution:
         forces_n: Ground force on each stance foot, world frame, (n, 3) [N].
         status: ProxQP's status name (e.g. ``"PROXQP_SOLVED"``).
         iterations: ProxQP's iterations.
-        fallback: True when the static share was used (solver status, non-finite or infeasible result).
+        fallback: True when the static share was used (solver status, non-finite or infeasible
+            result).
         wrench: The wrench the forces produce, (6,) [N, N m].
     """
 
@@ -178,9 +179,11 @@ def build_stance_qp(
 
     Args:
         feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
-        wrench: Desired wrench from the ground (force [N], moment about the centre of mass [N m]), (6,).
+        wrench: Desired wrench from the ground (force [N], moment about the centre of mass [N m]),
+            (6,).
         tau0_n: Cylinder forces of each stance leg at zero ground force, (n, 3) [N].
-        statics_world: d(tau)/d(f) of each stance leg for a world-frame ground force, (n, 3, 3) [N/N].
+        statics_world: d(tau)/d(f) of each stance leg for a world-frame ground force, (n, 3, 3)
+            [N/N].
         weight_n: The robot's weight m g [N].
         settings: Weights and bounds.
 
@@ -238,7 +241,9 @@ def solve_stance_qp(
         x = np.zeros(3 * n)
         x[2::3] = p.weight_n / n
     forces = x.reshape(n, 3)
-    return StanceSolution(forces, str(status.name), int(qp.results.info.iter), not solved, p.wrench_matrix @ x)
+    return StanceSolution(
+        forces, str(status.name), int(qp.results.info.iter), not solved, p.wrench_matrix @ x
+    )
 
 
 class StanceQP:
@@ -257,7 +262,9 @@ class StanceQP:
         self.fallbacks = 0
         self._solvers: dict[int, Any] = {}
 
-    def constraints(self, tau0_n: np.ndarray, statics_world: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def constraints(
+        self, tau0_n: np.ndarray, statics_world: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """C, l, u of l <= C f <= u with these settings (:func:`constraints`).
 
         Args:
@@ -267,10 +274,16 @@ class StanceQP:
         return constraints(tau0_n, statics_world, self.settings)
 
     def build(
-        self, feet_from_com_m: np.ndarray, wrench: np.ndarray, tau0_n: np.ndarray, statics_world: np.ndarray
+        self,
+        feet_from_com_m: np.ndarray,
+        wrench: np.ndarray,
+        tau0_n: np.ndarray,
+        statics_world: np.ndarray,
     ) -> StanceProblem:
         """The QP with these settings and weight (:func:`build_stance_qp`; same arguments, same units)."""
-        return build_stance_qp(feet_from_com_m, wrench, tau0_n, statics_world, self.weight_n, self.settings)
+        return build_stance_qp(
+            feet_from_com_m, wrench, tau0_n, statics_world, self.weight_n, self.settings
+        )
 
     def solve_problem(self, problem: StanceProblem) -> StanceSolution:
         """Solve a built QP with this object's warm-started solvers, counting solves and fallbacks.
@@ -287,17 +300,24 @@ class StanceQP:
         return solution
 
     def solve(
-        self, feet_from_com_m: np.ndarray, wrench: np.ndarray, tau0_n: np.ndarray, statics_world: np.ndarray
+        self,
+        feet_from_com_m: np.ndarray,
+        wrench: np.ndarray,
+        tau0_n: np.ndarray,
+        statics_world: np.ndarray,
     ) -> StanceSolution:
         """Ground forces of the stance feet for a desired wrench (:meth:`build` then :meth:`solve_problem`).
 
         Args:
             feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
-            wrench: Desired wrench from the ground (force [N], moment about the centre of mass [N m]), (6,).
+            wrench: Desired wrench from the ground (force [N], moment about the centre of mass [N
+                m]), (6,).
             tau0_n: Cylinder forces of each stance leg at zero ground force, (n, 3) [N].
-            statics_world: d(tau)/d(f) of each stance leg for a world-frame ground force, (n, 3, 3) [N/N].
+            statics_world: d(tau)/d(f) of each stance leg for a world-frame ground force, (n, 3, 3)
+                [N/N].
 
         Returns:
-            The :class:`StanceSolution` (the fallback's when the QP is not solved: counted in ``fallbacks``).
+            The :class:`StanceSolution` (the fallback's when the QP is not solved: counted in
+            ``fallbacks``).
         """
         return self.solve_problem(self.build(feet_from_com_m, wrench, tau0_n, statics_world))

@@ -30,14 +30,14 @@ class SwingSettings:
     Attributes:
         raibert_gain_s: k of the velocity feedback k (v - v_cmd) along world x and y [s]. Across the
             diagonal support line a foothold shifted by dy changes the sideways velocity by about
-            (g / h) (2 / sqrt(5)) dy T_stance over a stance (the inverted pendulum about the line), so
-            k_y ~ 0.2 s cancels a sideways velocity in about one stance; measured on 6 s walks,
+            (g / h) (2 / sqrt(5)) dy T_stance over a stance (the inverted pendulum about the line),
+            so k_y ~ 0.2 s cancels a sideways velocity in about one stance; measured on 6 s walks,
             k_y = 0.25 s gave the least sway and slip (0.08 s let the sway grow until a foot left
             the hip-roll range, 0.15 s left more sway and twice the slip).
-        position_gain: Foothold shift per metre of centre-of-mass position error, world x and y [m/m]
-            (a trunk right of its course steps right to be pushed back left).
-        foothold_limit_m: Largest |x|, |y| of a foothold from its hip [m] (the workspace at the nominal
-            height: |x| < 0.61 m, |y| < 0.21 m, the hip roll limit of 15 deg).
+        position_gain: Foothold shift per metre of centre-of-mass position error, world x and y
+            [m/m] (a trunk right of its course steps right to be pushed back left).
+        foothold_limit_m: Largest |x|, |y| of a foothold from its hip [m] (the workspace at the
+            nominal height: |x| < 0.61 m, |y| < 0.21 m, the hip roll limit of 15 deg).
         touchdown_depth_m: Touchdown target below the ground contact height [m].
         descend_m_s: Descent speed of a foot the schedule puts in stance before it touches [m/s].
     """
@@ -110,7 +110,8 @@ def swing_target(
         end_xy_m: Footholds, world (x, y), (k, 2) [m].
         ground_z_m: Height of the foot point when it touches the ground [m].
         lift_m: Lift height H [m].
-        since_s: Time since lift-off, (k,) [s] (beyond ``swing_s``: late touchdown, the foot keeps descending).
+        since_s: Time since lift-off, (k,) [s] (beyond ``swing_s``: late touchdown, the foot keeps
+            descending).
         swing_s: Swing duration [s].
         settings: Touchdown depth and descent speed.
     """

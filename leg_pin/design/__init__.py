@@ -33,5 +33,12 @@ _EXPORTS = {
     "load_problem": "problem",
 }
 
-__all__ = ["DesignEvaluation", "DesignProblem", "DesignRun", "evaluate_design", "load_problem", "optimise"]
+__all__ = [
+    "DesignEvaluation",
+    "DesignProblem",
+    "DesignRun",
+    "evaluate_design",
+    "load_problem",
+    "optimise",
+]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -31,7 +31,8 @@ class PrototypeCheck:
 
     Attributes:
         gait: "validation" or "straight" (at the design's own nominal stance height).
-        max_force_difference_n: Per cylinder, largest |tau_MuJoCo - tau_hand| away from the jumps, (3,) [N].
+        max_force_difference_n: Per cylinder, largest |tau_MuJoCo - tau_hand| away from the jumps,
+            (3,) [N].
         max_path_error_m: Largest distance of the simulated foot from its path [m].
         meets_targets: Within 17 N per cylinder and 1 mm.
     """

@@ -15,7 +15,13 @@ import numpy as np
 import numpy.typing as npt
 
 from ..analysis.energy.hydraulics import CylinderSpec, force_margin
-from ..model.kinematics import LegPose, forward_kinematics, frame_points_in_plane, inverse_kinematics, within_limits
+from ..model.kinematics import (
+    LegPose,
+    forward_kinematics,
+    frame_points_in_plane,
+    inverse_kinematics,
+    within_limits,
+)
 from ..model.params import LegParameters
 from .problem import Constraints
 
@@ -31,7 +37,9 @@ def _cylinder_geometry(params: LegParameters) -> tuple[np.ndarray, np.ndarray]:
     """(crank arm r, pivot-to-base distance d) of the upper, lower and swing cylinders [m]."""
     g = params.geometry
     bx, bz = frame_points_in_plane(params)["B"]
-    return np.array([g.l1, g.l5, g.l7]), np.array([math.hypot(bx, bz), g.l6, math.hypot(g.l9, g.l10)])
+    return np.array([g.l1, g.l5, g.l7]), np.array(
+        [math.hypot(bx, bz), g.l6, math.hypot(g.l9, g.l10)]
+    )
 
 
 def stroke_transmission(params: LegParameters) -> np.ndarray:
@@ -46,7 +54,9 @@ def stroke_transmission(params: LegParameters) -> np.ndarray:
     """
     r, d = _cylinder_geometry(params)
     lengths = np.array([params.limits.stroke_min, params.limits.stroke_max])
-    return (r[:, None] ** 2 + lengths[None, :] ** 2 - d[:, None] ** 2) / (2.0 * r[:, None] * lengths[None, :])
+    return (r[:, None] ** 2 + lengths[None, :] ** 2 - d[:, None] ** 2) / (
+        2.0 * r[:, None] * lengths[None, :]
+    )
 
 
 def transmission_sines(pose: LegPose) -> np.ndarray:
@@ -66,7 +76,9 @@ def transmission_sines(pose: LegPose) -> np.ndarray:
         ax, ay, az = arm.T
         rx, ry, rz = rod.T
         cross_sq = (ay * rz - az * ry) ** 2 + (az * rx - ax * rz) ** 2 + (ax * ry - ay * rx) ** 2
-        out[:, j] = np.sqrt(cross_sq / (np.einsum("ij,ij->i", arm, arm) * np.einsum("ij,ij->i", rod, rod)))
+        out[:, j] = np.sqrt(
+            cross_sq / (np.einsum("ij,ij->i", arm, arm) * np.einsum("ij,ij->i", rod, rod))
+        )
     return out
 
 
@@ -116,8 +128,9 @@ def transmission_constraint(
     Args:
         params: The design's leg.
         c: The constraints (``min_transmission_angle_deg`` [deg]).
-        metrics: Receives ``min_transmission_angle_deg`` and ``min_transmission_angle_<cylinder>_deg`` [deg]
-            (0 where the dead point lies inside the stroke).
+        metrics: Receives ``min_transmission_angle_deg`` and
+            ``min_transmission_angle_<cylinder>_deg`` [deg] (0 where the dead point lies inside the
+            stroke).
         violations: Receives one sentence per cylinder below the limit (its worst stroke end named).
 
     Returns:
@@ -131,7 +144,9 @@ def transmission_constraint(
         metrics[f"min_transmission_angle_{cylinder}_deg"] = float(angles[j].min())
         end = int(np.argmax(abs_cos[j]))
         if abs_cos[j, end] > cos_limit:
-            what = _dead_point_text(cylinder, _STROKE_ENDS[end], float(abs_cos[j, end]), float(angles[j, end]))
+            what = _dead_point_text(
+                cylinder, _STROKE_ENDS[end], float(abs_cos[j, end]), float(angles[j, end])
+            )
             violations.append(
                 f"dead_point_transmission_angle: {what}; every transmission angle must be >= "
                 f"{c.min_transmission_angle_deg:g} deg"
@@ -144,7 +159,8 @@ class GaitKinematics:
     """The gait samples' kinematics against the limits of one design.
 
     Attributes:
-        ok: Samples that can be given forces (in reach, inside the limits, off the dead points), (N,).
+        ok: Samples that can be given forces (in reach, inside the limits, off the dead points),
+            (N,).
         g_stroke: ``gait_stroke_margin`` G [-].
         g_joint: ``gait_joint_limits`` G [-].
     """
@@ -169,7 +185,8 @@ def gait_kinematics(
         c: The constraints (``stroke_margin_m`` [m]).
         metrics: Receives ``min_stroke_distance_m`` [m], ``min_angle_distance_deg`` and
             ``gait_min_transmission_angle_deg`` [deg].
-        violations: Receives one sentence per cylinder inside the stroke margin, and one for the joint limits.
+        violations: Receives one sentence per cylinder inside the stroke margin, and one for the
+            joint limits.
     """
     lim = params.limits
     in_reach = (np.linalg.norm(p, axis=1) < 4.0 * params.geometry.l) & (p[:, 2] < 0.0)
@@ -178,14 +195,23 @@ def gait_kinematics(
     min_angle, min_mode, min_sine = -math.pi, -1.0, 0.0
     if in_reach.any():
         pose = inverse_kinematics(p[in_reach], params, check=False)
-        stroke = np.minimum(pose.lengths - lim.stroke_min, lim.stroke_max - pose.lengths).min(axis=0)
+        stroke = np.minimum(pose.lengths - lim.stroke_min, lim.stroke_max - pose.lengths).min(
+            axis=0
+        )
         min_angle = float(
             np.minimum.reduce(
-                [pose.theta - lim.theta_min, lim.theta_max - pose.theta, pose.phi - lim.phi_min, lim.phi_max - pose.phi]
+                [
+                    pose.theta - lim.theta_min,
+                    lim.theta_max - pose.theta,
+                    pose.phi - lim.phi_min,
+                    lim.phi_max - pose.phi,
+                ]
             ).min()
         )
         bx, bz = frame_points_in_plane(params)["B"]
-        min_mode = float(np.minimum(np.sin(pose.theta1 - math.atan2(bz, bx)), -np.sin(pose.theta5)).min())
+        min_mode = float(
+            np.minimum(np.sin(pose.theta1 - math.atan2(bz, bx)), -np.sin(pose.theta5)).min()
+        )
         sines = transmission_sines(pose)
         ok[in_reach] = within_limits(pose, params) & (sines.min(axis=1) > DEAD_SINE)
         min_sine = min(float(sines.min()), 1.0)
@@ -194,7 +220,11 @@ def gait_kinematics(
     metrics["min_angle_distance_deg"] = math.degrees(min_angle)
     for cylinder, distance in zip(CYLINDERS, stroke, strict=True):
         if distance < c.stroke_margin_m:
-            where = f"{distance * 1e3:.2f} mm from" if distance >= 0.0 else f"{-distance * 1e3:.2f} mm beyond"
+            where = (
+                f"{distance * 1e3:.2f} mm from"
+                if distance >= 0.0
+                else f"{-distance * 1e3:.2f} mm beyond"
+            )
             violations.append(
                 f"gait_stroke_margin: the {cylinder} cylinder's length at a gait sample is {where} a stroke end "
                 f"(margin >= {c.stroke_margin_m * 1e3:g} mm inside the stroke {lim.stroke_min:g}-{lim.stroke_max:g} m)"
@@ -223,20 +253,27 @@ def workspace_constraints(
     Args:
         params: The design's leg.
         c: The constraints (required extents [m], ``workspace_grid``).
-        metrics: Receives ``workspace_x_extent_m``, ``workspace_z_extent_m`` [m] and ``workspace_fraction`` [-].
+        metrics: Receives ``workspace_x_extent_m``, ``workspace_z_extent_m`` [m] and
+            ``workspace_fraction`` [-].
         violations: Receives one sentence per extent below its requirement.
 
     Returns:
         (G of X, G of Z) = (required - extent) / required [-].
     """
     x_extent, z_extent, fraction = workspace_extent(params, c.workspace_grid)
-    metrics.update(workspace_x_extent_m=x_extent, workspace_z_extent_m=z_extent, workspace_fraction=fraction)
+    metrics.update(
+        workspace_x_extent_m=x_extent, workspace_z_extent_m=z_extent, workspace_fraction=fraction
+    )
     g_x = (c.workspace_x_extent_m - x_extent) / max(c.workspace_x_extent_m, 1e-3)
     g_z = (c.workspace_z_extent_m - z_extent) / max(c.workspace_z_extent_m, 1e-3)
     if g_x > 0.0:
-        violations.append(f"workspace_x_extent: {x_extent * 1e3:.1f} mm < {c.workspace_x_extent_m * 1e3:g} mm")
+        violations.append(
+            f"workspace_x_extent: {x_extent * 1e3:.1f} mm < {c.workspace_x_extent_m * 1e3:g} mm"
+        )
     if g_z > 0.0:
-        violations.append(f"workspace_z_extent: {z_extent * 1e3:.1f} mm < {c.workspace_z_extent_m * 1e3:g} mm")
+        violations.append(
+            f"workspace_z_extent: {z_extent * 1e3:.1f} mm < {c.workspace_z_extent_m * 1e3:g} mm"
+        )
     return g_x, g_z
 
 
@@ -259,12 +296,12 @@ def hydraulic_constraint(
     Returns:
         G = min_hydraulic_margin - smallest force margin [-].
     """
-    supply = (
-        f"supply {cylinder.supply_pa / 1e6:g} MPa, bore {cylinder.bore_m * 1e3:g} mm, rod {cylinder.rod_m * 1e3:g} mm"
-    )
+    supply = f"supply {cylinder.supply_pa / 1e6:g} MPa, bore {cylinder.bore_m * 1e3:g} mm, rod {cylinder.rod_m * 1e3:g} mm"
     if not len(tau):
         metrics["min_hydraulic_margin"] = -1.0
-        violations.append(f"hydraulic_margin: no gait sample can be given forces (margin taken as -1; {supply})")
+        violations.append(
+            f"hydraulic_margin: no gait sample can be given forces (margin taken as -1; {supply})"
+        )
         return c.min_hydraulic_margin + 1.0
     margins = force_margin(tau, cylinder).min(axis=0)
     margin = float(margins.min())

@@ -108,8 +108,10 @@ class Constraints:
     """Limits every feasible design meets.
 
     Attributes:
-        stroke_margin_m: Smallest distance of every gait sample's cylinder length from a stroke end [m].
-        min_transmission_angle_deg: Smallest angle between crank arm and cylinder over each whole stroke [deg].
+        stroke_margin_m: Smallest distance of every gait sample's cylinder length from a stroke end
+            [m].
+        min_transmission_angle_deg: Smallest angle between crank arm and cylinder over each whole
+            stroke [deg].
         workspace_x_extent_m: Smallest workspace extent along X [m].
         workspace_z_extent_m: Smallest workspace extent along Z (height) [m].
         workspace_grid: Stroke-cube samples per cylinder used for the extent.

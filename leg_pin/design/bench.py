@@ -19,8 +19,9 @@
   worker's CPU time), the wall ratio a machine with a free core per process would show;
 * ``design_pool_start_s``: starting and warming a two-worker pool (kept out of the other timings);
 * ``design_budget_small_s`` / ``design_budget_large_s``: a whole seeded NSGA-II run in one process
-  of ``design_budget_small`` / ``design_budget_large`` evaluations, and ``design_budget_cost_ratio`` =
-  (time per evaluation at the larger budget) / (at the smaller): 1 for a cost linear in the budget;
+  of ``design_budget_small`` / ``design_budget_large`` evaluations, and ``design_budget_cost_ratio``
+  = (time per evaluation at the larger budget) / (at the smaller): 1 for a cost linear in the
+  budget;
 * ``design_load_avg_1min``: the machine's one-minute load average at the end (``os.getloadavg``;
   above the core count, other work competed for the cores).
 """
@@ -75,7 +76,9 @@ class _CriticalPath:
         return out
 
 
-def _optimise_cpu(problem: DesignProblem, budget: int, backend: LocalBackend) -> tuple[float, float]:
+def _optimise_cpu(
+    problem: DesignProblem, budget: int, backend: LocalBackend
+) -> tuple[float, float]:
     """Wall time [s] and critical-path CPU time [s] of one seeded NSGA-II run on ``backend``."""
     path = _CriticalPath(backend)
     wall, main_cpu = _timed(lambda: optimise(problem, budget, seed=0, backend=path, progress=False))  # type: ignore[arg-type]
@@ -83,7 +86,10 @@ def _optimise_cpu(problem: DesignProblem, budget: int, backend: LocalBackend) ->
 
 
 def measure_design_benchmark(
-    designs: int = 400, budgets: tuple[int, int] = (120, 480), repeats: int = 3, problem: DesignProblem | None = None
+    designs: int = 400,
+    budgets: tuple[int, int] = (120, 480),
+    repeats: int = 3,
+    problem: DesignProblem | None = None,
 ) -> dict[str, float]:
     """Measure every design benchmark once, side by side.
 
@@ -142,7 +148,9 @@ def measure_design_benchmark(
         "design_optimise_scaling_2_workers": opt_one / opt_two,
         "design_optimise_scaling_2_workers_cpu": opt_one_cpu / opt_two_cpu,
     }
-    t_small = min(_timed(lambda: optimise(problem, small, seed=0, progress=False))[0] for _ in range(repeats))
+    t_small = min(
+        _timed(lambda: optimise(problem, small, seed=0, progress=False))[0] for _ in range(repeats)
+    )
     out["design_budget_small"] = float(small)
     out["design_budget_small_s"] = t_small
     out["design_budget_large"] = float(large)

@@ -37,7 +37,8 @@ one scale unit"; :data:`~leg_pin.design.problem.CONSTRAINT_NAMES`):
   ``workspace_grid``^3 stroke-cube grid (a lower bound of the true extent) against the paper's
   1000 mm along X and 450 mm of height: G = (required - extent) / required.
 * ``hydraulic_margin``: the supply can deliver every force of the gait set and the trots:
-  G = min_hydraulic_margin - (smallest force margin of :func:`leg_pin.analysis.energy.hydraulics.force_margin`).
+  G = min_hydraulic_margin - (smallest force margin of
+  :func:`leg_pin.analysis.energy.hydraulics.force_margin`).
 
 Samples outside the workspace or at a dead point cannot be given forces; the objectives are then
 taken over the samples that can (and the design is infeasible). If no sample can, or a trot is
@@ -108,8 +109,8 @@ class DesignEvaluation:
         F: Objectives (peak_force_n [N], eta [-]), both finite.
         G: Constraint values (n_constraints,), <= 0 where met, finite.
         metrics: Physical measures by name (SI units; see :func:`evaluate_design`).
-        violations: One sentence per violated constraint and cylinder, starting with the constraint's
-            name and naming the value and the limit.
+        violations: One sentence per violated constraint and cylinder, starting with the
+            constraint's name and naming the value and the limit.
     """
 
     x: np.ndarray
@@ -147,7 +148,9 @@ class _Template:
 def _template(peak: PeakForceGaits, trots: EnergyTrots) -> _Template:
     parts = []
     for direction, step, lift in peak.cases():
-        spec = GaitSpec(direction, step, lift, peak.swing_s, peak.stance_s, peak.load_n, _TEMPLATE_HEIGHT_M)
+        spec = GaitSpec(
+            direction, step, lift, peak.swing_s, peak.stance_s, peak.load_n, _TEMPLATE_HEIGHT_M
+        )
         parts.append(foot_trajectory(spec, sample_times(spec, peak.samples)))
     n_peak = sum(len(t) for t in parts)
     slices, weights, specs = [], [], []
@@ -160,7 +163,10 @@ def _template(peak: PeakForceGaits, trots: EnergyTrots) -> _Template:
         weights.append(w)
         specs.append(trot)
         start += len(t)
-    cat = {name: np.concatenate([getattr(t, name) for t in parts]) for name in ("p", "v", "a", "f_ground")}
+    cat = {
+        name: np.concatenate([getattr(t, name) for t in parts])
+        for name in ("p", "v", "a", "f_ground")
+    }
     for array in cat.values():
         array.setflags(write=False)
     return _Template(
@@ -184,7 +190,11 @@ def _infeasible_parameters(x: np.ndarray, message: str) -> DesignEvaluation:
 
 
 def _objectives(
-    tpl: _Template, tau: npt.NDArray[np.float64], ldot: npt.NDArray[np.float64], ok: np.ndarray, metrics: dict
+    tpl: _Template,
+    tau: npt.NDArray[np.float64],
+    ldot: npt.NDArray[np.float64],
+    ok: np.ndarray,
+    metrics: dict,
 ) -> np.ndarray:
     """The objectives (peak force [N], mean eta [-]) from the forces of the samples ``ok``.
 
@@ -193,7 +203,8 @@ def _objectives(
         tau: Cylinder forces of every sample, (N, 3) [N] (zero where not ``ok``).
         ldot: Cylinder rates of every sample, (N, 3) [m/s].
         ok: Samples that have forces, (N,).
-        metrics: Receives ``peak_force_n``, ``peak_force_<cylinder>_n`` [N], ``eta`` and ``eta_<i>`` [-].
+        metrics: Receives ``peak_force_n``, ``peak_force_<cylinder>_n`` [N], ``eta`` and ``eta_<i>``
+            [-].
     """
     peak_ok = ok[tpl.peak_slice]
     if peak_ok.any():
@@ -205,7 +216,9 @@ def _objectives(
     for name, value in zip(CYLINDERS, peaks, strict=True):
         metrics[f"peak_force_{name}_n"] = float(value)
     etas = []
-    for i, (sl, w, trot) in enumerate(zip(tpl.trot_slices, tpl.trot_weights, tpl.trot_specs, strict=True)):
+    for i, (sl, w, trot) in enumerate(
+        zip(tpl.trot_slices, tpl.trot_weights, tpl.trot_specs, strict=True)
+    ):
         if ok[sl].all():
             energy = LEGS * float(abs_integral(tau[sl] * ldot[sl], w).sum())
             eta = energy / (STANCE_LEGS_TROT * trot.load_n * trot.distance_m)
@@ -231,8 +244,8 @@ def evaluate_design(problem: DesignProblem, x: npt.ArrayLike) -> DesignEvaluatio
         ``min_angle_distance_deg`` [deg]; ``min_transmission_angle_deg`` and
         ``min_transmission_angle_<cylinder>_deg`` over the whole strokes and
         ``gait_min_transmission_angle_deg`` along the gaits [deg]; ``workspace_x_extent_m``,
-        ``workspace_z_extent_m`` [m], ``workspace_fraction`` [-]; ``evaluated_fraction`` (samples given
-        forces) [-].
+        ``workspace_z_extent_m`` [m], ``workspace_fraction`` [-]; ``evaluated_fraction`` (samples
+        given forces) [-].
 
     Raises:
         DesignError: ``x`` has the wrong shape or a non-finite entry. A non-physical leg is not
@@ -258,7 +271,9 @@ def evaluate_design(problem: DesignProblem, x: npt.ArrayLike) -> DesignEvaluatio
     ok = gait.ok
     tau, ldot = np.zeros((len(p), 3)), np.zeros((len(p), 3))
     if ok.any():
-        result = get_model(_MODEL, params).inverse_dynamics(p[ok], tpl.v[ok], tpl.a[ok], tpl.f_ground[ok])
+        result = get_model(_MODEL, params).inverse_dynamics(
+            p[ok], tpl.v[ok], tpl.a[ok], tpl.f_ground[ok]
+        )
         tau[ok], ldot[ok] = result.tau, result.ldot
     metrics["evaluated_fraction"] = float(ok.mean())
     F = _objectives(tpl, tau, ldot, ok, metrics)

@@ -104,7 +104,9 @@ def check_budget(budget: Any) -> int:
     if budget < 1:
         raise DesignError(f"budget = {budget} breaks the limit budget >= 1 (evaluations)")
     if budget > MAX_BUDGET:
-        raise DesignError(f"budget = {budget} breaks the limit budget <= {MAX_BUDGET} (evaluations)")
+        raise DesignError(
+            f"budget = {budget} breaks the limit budget <= {MAX_BUDGET} (evaluations)"
+        )
     return int(budget)
 
 
@@ -114,7 +116,11 @@ def check_seed(seed: Any) -> int:
     Args:
         seed: Seed of the optimiser.
     """
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed <= MAX_SEED:
+    if (
+        isinstance(seed, bool)
+        or not isinstance(seed, (int, np.integer))
+        or not 0 <= seed <= MAX_SEED
+    ):
         raise DesignError(f"seed must be an integer in [0, {MAX_SEED}], got {seed!r}")
     return int(seed)
 
@@ -201,7 +207,8 @@ def optimise(
         budget: Number of design evaluations, >= 1.
         seed: Seed of pymoo's random generator, >= 0.
         backend: Where to evaluate (default: this process).
-        progress: Show a tqdm bar on stderr (runs over a second only); None: if stderr is a terminal.
+        progress: Show a tqdm bar on stderr (runs over a second only); None: if stderr is a
+            terminal.
 
     Returns:
         The :class:`DesignRun`; on Ctrl-C it holds what had finished (``interrupted=True``).
@@ -216,7 +223,9 @@ def optimise(
     backend = backend or LocalBackend(1)
     pm, algorithm = _algorithm(problem, max(2, min(problem.pop_size, budget)), seed)
     show = sys.stderr.isatty() if progress is None else progress
-    bar = tqdm(total=budget, unit="design", file=sys.stderr, delay=1.0, disable=not show, desc="design")
+    bar = tqdm(
+        total=budget, unit="design", file=sys.stderr, delay=1.0, disable=not show, desc="design"
+    )
     evaluations: list[DesignEvaluation] = []
     generations = 0
     interrupted = False

@@ -30,7 +30,14 @@ from ..model.params import parameters_yaml
 from ..model.urdf import SIDECAR_NAME, URDF_NAME, build_sidecar, build_urdf
 from ._checks import CrossCheck, PrototypeCheck
 from ._constraints import CYLINDERS
-from ._files import CROSSCHECK_RTOL, DESIGN_FOLDER_PATTERN, FRONT_PNG, PARAMS_NAME, PARETO_CSV, REPORT_NAME
+from ._files import (
+    CROSSCHECK_RTOL,
+    DESIGN_FOLDER_PATTERN,
+    FRONT_PNG,
+    PARAMS_NAME,
+    PARETO_CSV,
+    REPORT_NAME,
+)
 from .evaluate import DesignEvaluation, _template, evaluate_design
 from .nsga2 import DesignRun
 from .problem import CONSTRAINT_NAMES, OBJECTIVE_NAMES, DesignProblem
@@ -85,12 +92,16 @@ def crosscheck(problem: DesignProblem, x, model: str = "pinocchio") -> CrossChec
     tpl = _template(problem.peak_gaits, problem.trots)
     p = np.array(tpl.p)
     p[:, 2] += 1.0 - params.nominal_height
-    err = compare_models(p, tpl.v, tpl.a, tpl.f_ground, params=params, other=model).relative_force_difference
+    err = compare_models(
+        p, tpl.v, tpl.a, tpl.f_ground, params=params, other=model
+    ).relative_force_difference
     return CrossCheck(model, len(p), err, err <= CROSSCHECK_RTOL)
 
 
 def prototype_checks(
-    problem: DesignProblem, x: Sequence[float] | np.ndarray, instants: int = VIRTUAL_PROTOTYPE_INSTANTS
+    problem: DesignProblem,
+    x: Sequence[float] | np.ndarray,
+    instants: int = VIRTUAL_PROTOTYPE_INSTANTS,
 ) -> list[PrototypeCheck]:
     """The paper's ADAMS check of design ``x``, redone with the MuJoCo virtual prototype.
 
@@ -107,11 +118,16 @@ def prototype_checks(
     model = MujocoModel(params)
     out = []
     for name, spec in (("validation", GaitSpec()), ("straight", STRAIGHT_GAIT)):
-        check = run_check(name, dataclasses.replace(spec, height_m=params.nominal_height), instants, params, model)
+        check = run_check(
+            name, dataclasses.replace(spec, height_m=params.nominal_height), instants, params, model
+        )
         diff = check.max_force_difference_n
         out.append(
             PrototypeCheck(
-                name, (float(diff[0]), float(diff[1]), float(diff[2])), check.max_path_error_m, check.meets_targets
+                name,
+                (float(diff[0]), float(diff[1]), float(diff[2])),
+                check.max_path_error_m,
+                check.meets_targets,
             )
         )
     return out
@@ -146,7 +162,10 @@ def _design_summary(problem: DesignProblem, e: DesignEvaluation) -> dict:
         "violations": list(e.violations),
         "min_hydraulic_margin": m.get("min_hydraulic_margin"),
         "min_transmission_angle_deg": m.get("min_transmission_angle_deg"),
-        **{f"min_transmission_angle_{c}_deg": m.get(f"min_transmission_angle_{c}_deg") for c in CYLINDERS},
+        **{
+            f"min_transmission_angle_{c}_deg": m.get(f"min_transmission_angle_{c}_deg")
+            for c in CYLINDERS
+        },
         "gait_min_transmission_angle_deg": m.get("gait_min_transmission_angle_deg"),
         "min_stroke_distance_m": m.get("min_stroke_distance_m"),
         "workspace_x_extent_m": m.get("workspace_x_extent_m"),
@@ -205,8 +224,8 @@ def _front_figure(run: DesignRun, baseline: DesignEvaluation, path: Path) -> Non
 def pareto_columns(run: DesignRun) -> list[str]:
     """The columns of ``pareto.csv``, each once.
 
-    ``evaluation``, the design variables (the problem file's names), the objectives ``peak_force_n`` and
-    ``eta``, every other measure of :func:`~leg_pin.design.evaluate.evaluate_design` (sorted by
+    ``evaluation``, the design variables (the problem file's names), the objectives ``peak_force_n``
+    and ``eta``, every other measure of :func:`~leg_pin.design.evaluate.evaluate_design` (sorted by
     name; the objectives are measures too and are not repeated), ``params_file``.
 
     Args:
@@ -239,7 +258,9 @@ def _write_files(run: DesignRun, baseline: DesignEvaluation, out: Path) -> dict[
     front = run.pareto_indices()
     width = max(2, len(str(len(front))))
     files = {
-        i: _write_design(run.problem, run.evaluations[i], out / f"design_{k:0{width}d}", f"Pareto design {k}")
+        i: _write_design(
+            run.problem, run.evaluations[i], out / f"design_{k:0{width}d}", f"Pareto design {k}"
+        )
         for k, i in enumerate(front)
     }
     write_atomic(out / PARETO_CSV, _pareto_csv(run, files, out))
@@ -261,11 +282,17 @@ def _summary(
     problem = run.problem
     pareto = []
     for i in run.pareto_indices():
-        entry = {"params_file": str(shown / files[i].relative_to(out)), **_design_summary(problem, run.evaluations[i])}
+        entry = {
+            "params_file": str(shown / files[i].relative_to(out)),
+            **_design_summary(problem, run.evaluations[i]),
+        }
         entry["chosen"] = next((label for label, j in chosen if j == i), None)
         pareto.append(entry)
     chosen_checks = {
-        label: [{"model": ch.model, "max_rel_error": ch.max_rel_error, "passed": ch.passed} for ch in design_checks]
+        label: [
+            {"model": ch.model, "max_rel_error": ch.max_rel_error, "passed": ch.passed}
+            for ch in design_checks
+        ]
         for (label, _), design_checks in zip(chosen, checks, strict=True)
     }
     return {
@@ -283,7 +310,8 @@ def _summary(
         "virtual_prototype": None
         if prototypes is None
         else {
-            label: [dataclasses.asdict(r) for r in rows] for (label, _), rows in zip(chosen, prototypes, strict=True)
+            label: [dataclasses.asdict(r) for r in rows]
+            for (label, _), rows in zip(chosen, prototypes, strict=True)
         },
         "report": str(shown / REPORT_NAME),
         "constraints": list(CONSTRAINT_NAMES),
@@ -325,13 +353,18 @@ def write_outputs(
     timings["files and figure"] = time.perf_counter() - t0
     chosen = chosen_designs(run)
     t0 = time.perf_counter()
-    checks = [[crosscheck(problem, run.evaluations[i].x, m) for m in crosscheck_models] for _, i in chosen]
+    checks = [
+        [crosscheck(problem, run.evaluations[i].x, m) for m in crosscheck_models] for _, i in chosen
+    ]
     timings["cross-checks"] = time.perf_counter() - t0
     prototypes = None
     if virtual_prototype:
         t0 = time.perf_counter()
         prototypes = [prototype_checks(problem, run.evaluations[i].x) for _, i in chosen]
         timings["virtual prototype"] = time.perf_counter() - t0
-    write_atomic(out / REPORT_NAME, design_report_markdown(run, baseline, chosen, checks, files, timings, prototypes))
+    write_atomic(
+        out / REPORT_NAME,
+        design_report_markdown(run, baseline, chosen, checks, files, timings, prototypes),
+    )
     shown = out if shown_as is None else Path(shown_as)
     return _summary(run, baseline, chosen, checks, prototypes, files, (out, shown))

@@ -34,7 +34,14 @@ from ..motion.quadrature import MAX_NODES
 from ._problem_parts import Constraints, EnergyTrots, PeakForceGaits, Variable
 
 DEFAULT_PROBLEM_FILE = "design_problem.yaml"
-_TOP_KEYS = {"variables", "peak_force_gaits", "energy_trots", "constraints", "cylinder", "optimiser"}
+_TOP_KEYS = {
+    "variables",
+    "peak_force_gaits",
+    "energy_trots",
+    "constraints",
+    "cylinder",
+    "optimiser",
+}
 _DIRECTIONS = ("straight", "lateral")
 #: Most gaits per direction of the peak-force set, and most trots of the energy objective.
 MAX_GAITS = 32
@@ -93,9 +100,14 @@ class DesignProblem:
     def starting_design(self) -> str:
         """What the designs start from, as the reports name it.
 
-        "the paper's design" when they start from the paper's leg, else "the starting design (your --params leg)".
+        "the paper's design" when they start from the paper's leg, else "the starting design (your
+        --params leg)".
         """
-        return "the paper's design" if self.starts_from_paper else "the starting design (your --params leg)"
+        return (
+            "the paper's design"
+            if self.starts_from_paper
+            else "the starting design (your --params leg)"
+        )
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -124,14 +136,19 @@ class DesignProblem:
 
         Raises:
             DesignError: Wrong length or a non-finite entry.
-            ParameterError: The resulting leg is not physical (see :func:`leg_pin.model.params.validate`).
+            ParameterError: The resulting leg is not physical (see
+                :func:`leg_pin.model.params.validate`).
         """
         x = np.asarray(x, dtype=float)
         if x.shape != (len(self.variables),):
-            raise DesignError(f"design vector must have shape ({len(self.variables)},), got {x.shape}")
+            raise DesignError(
+                f"design vector must have shape ({len(self.variables)},), got {x.shape}"
+            )
         if not np.isfinite(x).all():
             i = int(np.flatnonzero(~np.isfinite(x))[0])
-            raise DesignError(f"design variable {self.variables[i].name} = {x[i]!r}: must be finite")
+            raise DesignError(
+                f"design variable {self.variables[i].name} = {x[i]!r}: must be finite"
+            )
         changes = {v.replace_key: v.held(value) for v, value in zip(self.variables, x, strict=True)}
         return self.base.replace(**changes)
 
@@ -178,7 +195,9 @@ _STEP = (f"0 < m <= {MAX_LENGTH_M:g} m", lambda v: 0 < v <= MAX_LENGTH_M)
 
 def _steps(where: str, value: Any) -> tuple[float, ...]:
     if not isinstance(value, list) or not 1 <= len(value) <= MAX_GAITS:
-        raise DesignError(f"{where}: expected a list of 1 to {MAX_GAITS} step lengths [m], got {short_repr(value)}")
+        raise DesignError(
+            f"{where}: expected a list of 1 to {MAX_GAITS} step lengths [m], got {short_repr(value)}"
+        )
     return tuple(_number(f"{where}[{i}]", v, *_STEP) for i, v in enumerate(value))
 
 
@@ -189,24 +208,33 @@ def _variables(where: str, raw: Any, base: LegParameters) -> tuple[Variable, ...
     for name, bounds in raw.items():
         if name not in DESIGN_VARIABLES:
             allowed = ", ".join(DESIGN_VARIABLES)
-            raise DesignError(f"{where}: unknown design variable {short_repr(name)}; allowed: {allowed}")
+            raise DesignError(
+                f"{where}: unknown design variable {short_repr(name)}; allowed: {allowed}"
+            )
         if not isinstance(bounds, list) or len(bounds) != 2:
             raise DesignError(f"{where}.{name} = {short_repr(bounds)}: expected [lower, upper]")
         lower = _number(f"{where}.{name}[0] (lower bound)", bounds[0])
         upper = _number(f"{where}.{name}[1] (upper bound)", bounds[1])
         if not lower < upper:
-            raise DesignError(f"{where}.{name}: bounds cross: lower = {lower!r} must be < upper = {upper!r}")
+            raise DesignError(
+                f"{where}.{name}: bounds cross: lower = {lower!r} must be < upper = {upper!r}"
+            )
         variable = Variable(str(name), lower, upper)
         try:
             for bound in (lower, upper):
                 base.replace(**{variable.replace_key: variable.held(bound)})
         except ParameterError as exc:
-            raise DesignError(f"{where}.{name}: bounds [{lower!r}, {upper!r}] leave the physical leg: {exc}") from exc
+            raise DesignError(
+                f"{where}.{name}: bounds [{lower!r}, {upper!r}] leave the physical leg: {exc}"
+            ) from exc
         out.append(variable)
     return tuple(out)
 
 
-_DURATION = (f"{MIN_DURATION_S:g} <= s <= {MAX_DURATION_S:g} s", lambda v: MIN_DURATION_S <= v <= MAX_DURATION_S)
+_DURATION = (
+    f"{MIN_DURATION_S:g} <= s <= {MAX_DURATION_S:g} s",
+    lambda v: MIN_DURATION_S <= v <= MAX_DURATION_S,
+)
 _LOAD = (f"0 < N <= {MAX_LOAD_N:g} N", lambda v: 0 < v <= MAX_LOAD_N)
 
 
@@ -215,7 +243,12 @@ def _peak_gaits(where: str, raw: Any) -> PeakForceGaits:
     g = _mapping(where, raw, {"swing_s", "stance_s", "load_n", "samples", "straight", "lateral"})
     swing = _number(f"{where}.swing_s", g["swing_s"], *_DURATION)
     stance = _number(f"{where}.stance_s", g["stance_s"], *_DURATION)
-    samples = _integer(f"{where}.samples", g["samples"], f"in [3, {MAX_INSTANTS}]", lambda n: 3 <= n <= MAX_INSTANTS)
+    samples = _integer(
+        f"{where}.samples",
+        g["samples"],
+        f"in [3, {MAX_INSTANTS}]",
+        lambda n: 3 <= n <= MAX_INSTANTS,
+    )
     k = (samples - 1) * swing / (swing + stance)
     if abs(k - round(k)) > 1e-9:
         raise DesignError(
@@ -254,12 +287,17 @@ def _energy_trots(where: str, raw: Any) -> EnergyTrots:
                 f"{where}.cases[{i}].direction = {short_repr(c['direction'])}: must be one of {_DIRECTIONS}"
             )
         step = _number(f"{where}.cases[{i}].step_m", c["step_m"], *_STEP)
-        cases.append((c["direction"], step, _number(f"{where}.cases[{i}].lift_m", c["lift_m"], *_LENGTH)))
+        cases.append(
+            (c["direction"], step, _number(f"{where}.cases[{i}].lift_m", c["lift_m"], *_LENGTH))
+        )
     period = (
         f"{2 * MIN_DURATION_S:g} <= s <= {2 * MAX_DURATION_S:g} s",
         lambda v: 2 * MIN_DURATION_S <= v <= 2 * MAX_DURATION_S,
     )
-    nodes = (f"in [8, {MAX_NODES}] and a multiple of 8", lambda n: 8 <= n <= MAX_NODES and n % 8 == 0)
+    nodes = (
+        f"in [8, {MAX_NODES}] and a multiple of 8",
+        lambda n: 8 <= n <= MAX_NODES and n % 8 == 0,
+    )
     return EnergyTrots(
         period_s=_number(f"{where}.period_s", t["period_s"], *period),
         load_n=_number(f"{where}.load_n", t["load_n"], *_LOAD),
@@ -280,10 +318,17 @@ def _constraints(where: str, raw: Any) -> Constraints:
             "0 < angle < 90 deg",
             lambda v: 0 < v < 90,
         ),
-        workspace_x_extent_m=_number(f"{where}.workspace_x_extent_m", c["workspace_x_extent_m"], *at_least_0),
-        workspace_z_extent_m=_number(f"{where}.workspace_z_extent_m", c["workspace_z_extent_m"], *at_least_0),
+        workspace_x_extent_m=_number(
+            f"{where}.workspace_x_extent_m", c["workspace_x_extent_m"], *at_least_0
+        ),
+        workspace_z_extent_m=_number(
+            f"{where}.workspace_z_extent_m", c["workspace_z_extent_m"], *at_least_0
+        ),
         workspace_grid=_integer(
-            f"{where}.workspace_grid", c["workspace_grid"], f"in [2, {MAX_GRID}]", lambda n: 2 <= n <= MAX_GRID
+            f"{where}.workspace_grid",
+            c["workspace_grid"],
+            f"in [2, {MAX_GRID}]",
+            lambda n: 2 <= n <= MAX_GRID,
         ),
         min_hydraulic_margin=_number(
             f"{where}.min_hydraulic_margin", c["min_hydraulic_margin"], "< 1", lambda v: v < 1
@@ -291,7 +336,9 @@ def _constraints(where: str, raw: Any) -> Constraints:
     )
 
 
-def problem_from_dict(raw: Any, source: str = "design problem", base: LegParameters | None = None) -> DesignProblem:
+def problem_from_dict(
+    raw: Any, source: str = "design problem", base: LegParameters | None = None
+) -> DesignProblem:
     """Build and validate a :class:`DesignProblem` from the problem file's structure.
 
     Args:
@@ -319,7 +366,10 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
         raise DesignError(f"{where}: {shorten(str(exc))}") from exc
     opt = _mapping(f"{source}: optimiser", raw["optimiser"], {"pop_size"})
     pop_size = _integer(
-        f"{source}: optimiser.pop_size", opt["pop_size"], f"in [4, {MAX_POP_SIZE}]", lambda n: 4 <= n <= MAX_POP_SIZE
+        f"{source}: optimiser.pop_size",
+        opt["pop_size"],
+        f"in [4, {MAX_POP_SIZE}]",
+        lambda n: 4 <= n <= MAX_POP_SIZE,
     )
     gaits = len(peak.straight_steps_m) + len(peak.lateral_steps_m)
     per_design = gaits * peak.samples + len(trots.cases) * trots.samples
@@ -331,7 +381,9 @@ def problem_from_dict(raw: Any, source: str = "design problem", base: LegParamet
     return DesignProblem(variables, peak, trots, constraints, cylinder, pop_size, base, source)
 
 
-def load_problem(path: str | Path | None = None, base: LegParameters | None = None) -> DesignProblem:
+def load_problem(
+    path: str | Path | None = None, base: LegParameters | None = None
+) -> DesignProblem:
     """Load and validate a design problem.
 
     Args:
@@ -345,9 +397,13 @@ def load_problem(path: str | Path | None = None, base: LegParameters | None = No
     from ..errors import ParameterFileError
 
     if path is None:
-        text = resources.files("leg_pin").joinpath("data").joinpath(DEFAULT_PROBLEM_FILE).read_text()
+        text = (
+            resources.files("leg_pin").joinpath("data").joinpath(DEFAULT_PROBLEM_FILE).read_text()
+        )
         return problem_from_dict(
-            parse_strict_yaml(text, DEFAULT_PROBLEM_FILE, ParameterFileError), DEFAULT_PROBLEM_FILE, base
+            parse_strict_yaml(text, DEFAULT_PROBLEM_FILE, ParameterFileError),
+            DEFAULT_PROBLEM_FILE,
+            base,
         )
     raw = load_strict_yaml(path, "design problem file", ParameterFileError)
     return problem_from_dict(raw, str(path), base)

@@ -40,7 +40,11 @@ def _setup_section(run: DesignRun) -> list[str]:
         "",
         f"{len(run.evaluations)} evaluations (budget {run.budget}), seed {run.seed}, {run.generations} generations, "
         f"population {max(2, min(problem.pop_size, run.budget))}, on {run.backend}; {run.seconds:.2f} s."
-        + (" **Interrupted (Ctrl-C): results of the evaluations that finished.**" if run.interrupted else ""),
+        + (
+            " **Interrupted (Ctrl-C): results of the evaluations that finished.**"
+            if run.interrupted
+            else ""
+        ),
         f"Feasible designs: {sum(e.feasible for e in run.evaluations)}; Pareto set: {len(run.pareto_indices())}.",
         "",
         "Objectives (minimised): the peak |cylinder force| over the Fig. 5 gait set (straight steps "
@@ -60,7 +64,10 @@ def _setup_section(run: DesignRun) -> list[str]:
 
 
 def _comparison_section(
-    run: DesignRun, baseline: DesignEvaluation, chosen: Sequence[tuple[str, int]], files: Mapping[int, Path]
+    run: DesignRun,
+    baseline: DesignEvaluation,
+    chosen: Sequence[tuple[str, int]],
+    files: Mapping[int, Path],
 ) -> list[str]:
     """The starting design against the chosen designs, what the starting design breaks, and the variables.
 
@@ -68,7 +75,10 @@ def _comparison_section(
     user's own leg (``--params``), and the text says which.
     """
     start = run.problem.starting_design
-    name, label = start[0].upper() + start[1:], ("paper" if run.problem.starts_from_paper else "start")
+    name, label = (
+        start[0].upper() + start[1:],
+        ("paper" if run.problem.starts_from_paper else "start"),
+    )
     lines = [
         f"## {name} against the chosen Pareto designs",
         "",
@@ -92,7 +102,9 @@ def _comparison_section(
     return lines
 
 
-def _crosscheck_section(chosen: Sequence[tuple[str, int]], checks: Sequence[Sequence[CrossCheck]]) -> list[str]:
+def _crosscheck_section(
+    chosen: Sequence[tuple[str, int]], checks: Sequence[Sequence[CrossCheck]]
+) -> list[str]:
     """Each chosen design's forces by the hand model against the models of its own URDF."""
     lines = [
         "",
@@ -118,7 +130,11 @@ def _prototype_section(
     chosen: Sequence[tuple[str, int]], prototypes: Sequence[Sequence[PrototypeCheck]] | None
 ) -> list[str]:
     """Each chosen design's validation and straight gaits through the MuJoCo virtual prototype."""
-    lines = ["", "## The MuJoCo virtual prototype (the paper's ADAMS check) of each chosen design", ""]
+    lines = [
+        "",
+        "## The MuJoCo virtual prototype (the paper's ADAMS check) of each chosen design",
+        "",
+    ]
     if prototypes is None:
         return [*lines, "Not run (`--no-virtual-prototype`)."]
     lines += [

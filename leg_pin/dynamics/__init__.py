@@ -5,10 +5,10 @@
 * :func:`get_model`, :func:`register_model`, :func:`available_models`: the registry;
 * :class:`~leg_pin.dynamics.base.FootCoordinateModel`: the optional part of the interface, the
   foot-coordinate maps GV and D and the energies T and U (the hand and Pinocchio models have it);
-* one model per subpackage: ``"hand"``, the hand-derived Lagrangian model (:mod:`leg_pin.dynamics.hand`,
-  the paper's method); ``"pinocchio"``, the constrained model on the URDF (:mod:`leg_pin.dynamics.pinocchio`);
-  ``"mujoco"``, the virtual prototype, a forward simulation with servoed cylinders
-  (:mod:`leg_pin.dynamics.mujoco`);
+* one model per subpackage: ``"hand"``, the hand-derived Lagrangian model
+  (:mod:`leg_pin.dynamics.hand`, the paper's method); ``"pinocchio"``, the constrained model on the
+  URDF (:mod:`leg_pin.dynamics.pinocchio`); ``"mujoco"``, the virtual prototype, a forward
+  simulation with servoed cylinders (:mod:`leg_pin.dynamics.mujoco`);
 * :func:`actuation_forces`: the leg's actuation solve tau = GV^-T Z^T b on the loop null space
   (numpy only), shared by the Pinocchio model and the whole quadruped.
 
@@ -26,8 +26,9 @@ Adding a model
        :class:`~leg_pin.dynamics.base.FootCoordinateModel`, so that the crosscheck can compare it
        beyond the forces. Put the model in its own subpackage of this package (as
        ``leg_pin/dynamics/mujoco/``, with a lazy ``__init__``); it may import only from
-       :mod:`leg_pin.model`, :mod:`leg_pin.loaders` and :mod:`leg_pin.dynamics` (the layer contract),
-       and no other model's subpackage (the independence contract, also in ``pyproject.toml``).
+       :mod:`leg_pin.model`, :mod:`leg_pin.loaders` and :mod:`leg_pin.dynamics` (the layer
+       contract), and no other model's subpackage (the independence contract, also in
+       ``pyproject.toml``).
     2. A built-in model adds one line to ``registry._BUILTIN``, as
        ``"mujoco": "leg_pin.dynamics.mujoco:MujocoModel"`` does: the module is imported on the
        first ``get_model("mujoco")``, so looking up another model never imports MuJoCo. A model
@@ -38,7 +39,8 @@ Adding a model
 
        Names are lower-case identifiers; registering a taken name raises
        :class:`~leg_pin.errors.DynamicsModelError` unless ``replace=True``.
-    3. Test it against ``"hand"`` through the interface, as ``tests/dynamics/test_registry.py`` does for
+    3. Test it against ``"hand"`` through the interface, as ``tests/dynamics/test_registry.py`` does
+        for
        ``"pinocchio"`` (same tau, lengths, ldot, lddot on random reachable motions; a varied leg);
        :func:`leg_pin.analysis.validation.compare_on_gait` runs a gait through both.
 """

@@ -3,9 +3,9 @@
 A dynamics model turns a foot motion (positions, velocities, accelerations and the ground's force
 on the foot, in the hip frame) into the three cylinder forces and the cylinder motion. The
 hand-derived Lagrangian model, the Pinocchio constrained model and the MuJoCo virtual prototype
-(a forward simulation) implement :class:`DynamicsModel`; :mod:`leg_pin.dynamics.registry` finds them by
-name. The algebraic models (hand, Pinocchio) also give the leg's foot-coordinate maps and energies,
-:class:`FootCoordinateModel`, which the validation analyses compare beyond the forces.
+(a forward simulation) implement :class:`DynamicsModel`; :mod:`leg_pin.dynamics.registry` finds them
+by name. The algebraic models (hand, Pinocchio) also give the leg's foot-coordinate maps and
+energies, :class:`FootCoordinateModel`, which the validation analyses compare beyond the forces.
 """
 
 from __future__ import annotations
@@ -28,7 +28,8 @@ class DynamicsResult:
 
     Attributes:
         model: Registry name of the model that produced the result.
-        tau: Cylinder forces (upper AB, lower CD, swing KN), (N, 3) [N]; > 0 pushes a cylinder apart.
+        tau: Cylinder forces (upper AB, lower CD, swing KN), (N, 3) [N]; > 0 pushes a cylinder
+            apart.
         lengths: Cylinder lengths (l2, l4, l8), (N, 3) [m].
         ldot: Cylinder rates, (N, 3) [m/s].
         lddot: Cylinder accelerations, (N, 3) [m/s^2].
@@ -88,9 +89,10 @@ class DynamicsModel(Protocol):
 class FootCoordinateModel(Protocol):
     """The optional part of a dynamics model: the leg's maps and energies in foot coordinates.
 
-    The hand-derived and the Pinocchio models implement it (``isinstance(model, FootCoordinateModel)``
-    tells); :mod:`leg_pin.analysis.validation.compare` compares two such models beyond the forces.
-    Every method takes N samples in the hip frame, SI units.
+    The hand-derived and the Pinocchio models implement it
+    (``isinstance(model, FootCoordinateModel)`` tells); :mod:`leg_pin.analysis.validation.compare`
+    compares two such models beyond the forces. Every method takes N samples in the hip frame, SI
+    units.
     """
 
     def velocity_map(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:

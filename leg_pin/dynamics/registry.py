@@ -35,7 +35,9 @@ _FACTORIES: dict[str, ModelFactory | str] = dict(_BUILTIN)
 _TIMED: set[str] = {"mujoco"}
 
 
-def register_model(name: str, factory: ModelFactory | str, *, replace: bool = False, timed: bool = False) -> None:
+def register_model(
+    name: str, factory: ModelFactory | str, *, replace: bool = False, timed: bool = False
+) -> None:
     """Register a dynamics model under ``name``.
 
     Args:
@@ -55,10 +57,18 @@ def register_model(name: str, factory: ModelFactory | str, *, replace: bool = Fa
         raise DynamicsModelError(f"a dynamics model named {name!r} is already registered")
     if isinstance(factory, str):
         module, colon, attribute = factory.partition(":")
-        if not (colon and all(part.isidentifier() for part in module.split(".")) and attribute.isidentifier()):
-            raise DynamicsModelError(f"model factory must be 'package.module:attribute', got {factory!r}")
+        if not (
+            colon
+            and all(part.isidentifier() for part in module.split("."))
+            and attribute.isidentifier()
+        ):
+            raise DynamicsModelError(
+                f"model factory must be 'package.module:attribute', got {factory!r}"
+            )
     elif not callable(factory):
-        raise DynamicsModelError(f"model factory must be callable or 'package.module:attribute', got {factory!r}")
+        raise DynamicsModelError(
+            f"model factory must be callable or 'package.module:attribute', got {factory!r}"
+        )
     _FACTORIES[name] = factory
     if timed:
         _TIMED.add(name)
@@ -104,5 +114,7 @@ def get_model(name: str, params: LegParameters | None = None) -> DynamicsModel:
         DynamicsModelError: Unknown model name.
     """
     if name not in _FACTORIES:
-        raise DynamicsModelError(f"dynamics model must be one of {', '.join(available_models())}; got {name!r}")
+        raise DynamicsModelError(
+            f"dynamics model must be one of {', '.join(available_models())}; got {name!r}"
+        )
     return _resolve(name)(params)

@@ -36,7 +36,8 @@ COMPILE_MEMORY_BYTES = 8 * 2**30
 _REFUSED = 3
 #: Marks a line of the child's stderr that is a warning of the compile, issued again here.
 _WARNING = "leg_pin compile warning: "
-#: What the child runs: argv = [file, memory limit, parent pid, JSON of the parent's sys.path, warning mark].
+#: What the child runs: argv = [file, memory limit, parent pid, JSON of the parent's sys.path,
+#: warning mark].
 _CHILD = """
 import json, os, resource, signal, sys
 signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -84,19 +85,27 @@ def compile_in_child(path: Path, source: str, timeout_s: float | None = None) ->
     """
     mujoco = import_mujoco()
     limit_s = COMPILE_TIMEOUT_S if timeout_s is None else timeout_s
-    paths = [p for p in sys.path if p]  # no "" (the working folder): a stray mujoco.py there is not imported
+    paths = [
+        p for p in sys.path if p
+    ]  # no "" (the working folder): a stray mujoco.py there is not imported
     limits = [str(COMPILE_MEMORY_BYTES), str(os.getpid()), json.dumps(paths), _WARNING]
     argv = [sys.executable, "-c", _CHILD, str(path), *limits]
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")  # numpy's import reserves less memory
+    env = dict(
+        os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1"
+    )  # numpy's import reserves less memory
     try:
-        run = subprocess.run(argv, capture_output=True, timeout=limit_s, env=env, stdin=subprocess.DEVNULL)
+        run = subprocess.run(
+            argv, capture_output=True, timeout=limit_s, env=env, stdin=subprocess.DEVNULL
+        )
     except subprocess.TimeoutExpired:  # subprocess.run has killed the child
         raise ModelFileError(
             f"MuJoCo cannot compile {source}: the compile took longer than the limit of {limit_s:g} s"
         ) from None
     said = run.stderr.decode(errors="replace").strip().splitlines()
     if run.returncode == _REFUSED:
-        raise ModelFileError(f"MuJoCo cannot compile {source}: {said[-1] if said else 'no reason given'}")
+        raise ModelFileError(
+            f"MuJoCo cannot compile {source}: {said[-1] if said else 'no reason given'}"
+        )
     if run.returncode != 0 or not run.stdout:
         how = f"signal {-run.returncode}" if run.returncode < 0 else f"exit code {run.returncode}"
         reason = " ".join(said[-1].split())[:200] if said else "nothing said"
@@ -104,7 +113,9 @@ def compile_in_child(path: Path, source: str, timeout_s: float | None = None) ->
             f"MuJoCo cannot compile {source}: its compiling process ended with {how} "
             f"(memory limit {COMPILE_MEMORY_BYTES / 2**30:g} GiB): {reason}"
         )
-    for line in said:  # what MuJoCo warned about while compiling, as it would here (a MujocoWarning)
+    for (
+        line
+    ) in said:  # what MuJoCo warned about while compiling, as it would here (a MujocoWarning)
         if line.startswith(_WARNING):
             warnings.warn(line[len(_WARNING) :], MujocoWarning, stacklevel=2)
     return mujoco.MjModel.from_binary_path("model.mjb", {"model.mjb": run.stdout})

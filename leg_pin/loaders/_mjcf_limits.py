@@ -41,7 +41,8 @@ MAX_INCLUDE_DEPTH = 8
 MAX_MJCF_FILES = 64
 #: Deepest element nesting, through includes.
 MAX_NESTING = 100
-#: Largest product of the counts of nested ``<replicate>`` elements (copies of the innermost content).
+#: Largest product of the counts of nested ``<replicate>`` elements (copies of the innermost
+#: content).
 MAX_REPLICATE = 2_000
 #: Most elements once replicates and generated grids are expanded (the quadruped's scene: 514).
 MAX_ELEMENTS = 50_000
@@ -109,7 +110,9 @@ def _memory_bytes(where: str, text: str) -> float:
     """``<size memory>`` in bytes (a number with an optional K, M, G, T, P or E suffix)."""
     match = _MEMORY.fullmatch(text)
     if not match:
-        raise ModelFileError(f"{where}: <size memory={shorten(text)!r}> is not a number of bytes (K, M, G, ...)")
+        raise ModelFileError(
+            f"{where}: <size memory={shorten(text)!r}> is not a number of bytes (K, M, G, ...)"
+        )
     return float(match[1]) * _MEMORY_UNITS[match[2].upper()]
 
 
@@ -129,9 +132,13 @@ def _check_cells(where: str, tag: str, attrs: dict[str, str]) -> None:
     if tag == "texture":
         width = _whole(where, tag, "width", attrs.get("width", "0"))
         height = _whole(where, tag, "height", attrs.get("height", "0"))
-        cells = max(width * height, 6 * width * width if attrs.get("type") in ("cube", "skybox") else 0)
+        cells = max(
+            width * height, 6 * width * width if attrs.get("type") in ("cube", "skybox") else 0
+        )
     else:
-        cells = _whole(where, tag, "nrow", attrs.get("nrow", "0")) * _whole(where, tag, "ncol", attrs.get("ncol", "0"))
+        cells = _whole(where, tag, "nrow", attrs.get("nrow", "0")) * _whole(
+            where, tag, "ncol", attrs.get("ncol", "0")
+        )
     if cells > MAX_CELLS:
         raise _refuse(where, f"a <{tag}> of {cells} cells", MAX_CELLS)
 
@@ -152,7 +159,11 @@ class _Walk:
         tally.files += 1
         tally.bytes += len(text.encode())
         if tally.bytes > self.max_bytes:
-            raise _refuse(where, f"the MJCF files hold {tally.bytes} bytes together", f"{self.max_bytes} bytes")
+            raise _refuse(
+                where,
+                f"the MJCF files hold {tally.bytes} bytes together",
+                f"{self.max_bytes} bytes",
+            )
         tally.seen.add(path.resolve())
         stack: list[tuple[str, int]] = []  # (tag, copies) of the open elements
 
@@ -160,12 +171,16 @@ class _Walk:
             copies = stack[-1][1] if stack else factor
             parent = stack[-1][0] if stack else ""
             if nesting + len(stack) > MAX_NESTING:
-                raise _refuse(where, f"<{tag}> is nested {nesting + len(stack)} elements deep", MAX_NESTING)
+                raise _refuse(
+                    where, f"<{tag}> is nested {nesting + len(stack)} elements deep", MAX_NESTING
+                )
             self.element(where, tag, parent, attrs, copies)
             if tag == "replicate":
                 copies *= _whole(where, tag, "count", attrs.get("count", "1"))
                 if copies > MAX_REPLICATE:
-                    raise _refuse(where, f"<replicate> counts multiply to {copies} copies", MAX_REPLICATE)
+                    raise _refuse(
+                        where, f"<replicate> counts multiply to {copies} copies", MAX_REPLICATE
+                    )
             stack.append((tag, copies))
             if tag == "include" and self.follow:
                 self.include(where, attrs.get("file"), depth + 1, copies, nesting + len(stack) - 1)
@@ -175,10 +190,16 @@ class _Walk:
 
         parse_xml(text, where, "an MJCF file", start, end)
 
-    def element(self, where: str, tag: str, parent: str, attrs: dict[str, str], copies: int) -> None:
+    def element(
+        self, where: str, tag: str, parent: str, attrs: dict[str, str], copies: int
+    ) -> None:
         """Count one element (``copies`` times) and check what it asks MuJoCo to build."""
         tally = self.tally
-        grid = _product(where, tag, "count", attrs.get("count", "1")) if tag in ("composite", "flexcomp") else 0
+        grid = (
+            _product(where, tag, "count", attrs.get("count", "1"))
+            if tag in ("composite", "flexcomp")
+            else 0
+        )
         tally.elements += copies * (1 + grid)
         tally.bodies += copies * ((tag == "body") + grid)
         tally.geoms += copies * ((tag == "geom") + grid)
@@ -207,9 +228,15 @@ class _Walk:
             raise _refuse(where, f"includes {shorten(name)!r} at depth {depth}", MAX_INCLUDE_DEPTH)
         path = self.folder / name
         if path.resolve() in self.tally.seen:
-            raise ModelFileError(f"{where}: includes {shorten(name)!r} again (MuJoCo includes a file once)")
+            raise ModelFileError(
+                f"{where}: includes {shorten(name)!r} again (MuJoCo includes a file once)"
+            )
         if self.tally.files + 1 > MAX_MJCF_FILES:
-            raise _refuse(where, f"includes {shorten(name)!r}, MJCF file number {self.tally.files + 1}", MAX_MJCF_FILES)
+            raise _refuse(
+                where,
+                f"includes {shorten(name)!r}, MJCF file number {self.tally.files + 1}",
+                MAX_MJCF_FILES,
+            )
         text = read_text_file(path, "included MJCF file", ModelFileError, self.max_bytes)
         self.file(path, text, depth, copies, nesting)
 

@@ -56,7 +56,9 @@ def import_pydrake() -> Any:
     try:
         import pydrake.all as drake
     except ImportError as exc:
-        raise DrakeMissingError(f"Drake is not installed (no module pydrake): {INSTALL_HINT}") from exc
+        raise DrakeMissingError(
+            f"Drake is not installed (no module pydrake): {INSTALL_HINT}"
+        ) from exc
     return drake
 
 
@@ -88,7 +90,12 @@ class DrakeRobot:
         """Sum of every body's mass [kg]."""
         plant = self.plant
         drake = import_pydrake()
-        return float(sum(plant.get_body(drake.BodyIndex(i)).default_mass() for i in range(1, plant.num_bodies())))
+        return float(
+            sum(
+                plant.get_body(drake.BodyIndex(i)).default_mass()
+                for i in range(1, plant.num_bodies())
+            )
+        )
 
     def set_joint_positions(self, positions: dict[str, float]) -> None:
         """Set one-coordinate joints by URDF name [rad or m]; the others keep their values.
@@ -99,15 +106,24 @@ class DrakeRobot:
         """
         q = self.plant.GetPositions(self.plant_context)
         for name, value in positions.items():
-            if not self.plant.HasJointNamed(name) or self.plant.GetJointByName(name).num_positions() != 1:
-                raise LegPinValueError(f"joint {name!r} is not a one-coordinate joint of this Drake plant")
-            q[self.plant.GetJointByName(name).position_start()] = _finite_vector(value, 1, f"joint {name}")[0]
+            if (
+                not self.plant.HasJointNamed(name)
+                or self.plant.GetJointByName(name).num_positions() != 1
+            ):
+                raise LegPinValueError(
+                    f"joint {name!r} is not a one-coordinate joint of this Drake plant"
+                )
+            q[self.plant.GetJointByName(name).position_start()] = _finite_vector(
+                value, 1, f"joint {name}"
+            )[0]
         self.plant.SetPositions(self.plant_context, q)
 
     def set_base_pose(self, position_m, quaternion_wxyz=(1.0, 0.0, 0.0, 0.0)) -> None:
         """Place the quadruped's trunk in the world (position [m], unit quaternion w, x, y, z)."""
         drake = import_pydrake()
-        pose = drake.RigidTransform(drake.Quaternion(np.asarray(quaternion_wxyz, dtype=float)), position_m)
+        pose = drake.RigidTransform(
+            drake.Quaternion(np.asarray(quaternion_wxyz, dtype=float)), position_m
+        )
         self.plant.SetFreeBodyPose(self.plant_context, self.plant.GetBodyByName(TRUNK_LINK), pose)
 
     def set_cylinder_forces(self, forces_n) -> None:
@@ -132,18 +148,28 @@ class DrakeRobot:
             )
         n = len(self.actuated_joints)
         lengths = _finite_vector(lengths_m, n, "servo target lengths [m]")
-        rates = np.zeros(n) if rates_m_s is None else _finite_vector(rates_m_s, n, "servo target rates [m/s]")
-        instance = self.plant.get_joint_actuator(self.plant.GetJointActuatorIndices()[0]).model_instance()
+        rates = (
+            np.zeros(n)
+            if rates_m_s is None
+            else _finite_vector(rates_m_s, n, "servo target rates [m/s]")
+        )
+        instance = self.plant.get_joint_actuator(
+            self.plant.GetJointActuatorIndices()[0]
+        ).model_instance()
         port = self.plant.get_desired_state_input_port(instance)
         port.FixValue(self.plant_context, np.concatenate([lengths, rates]))
 
     def body_position(self, body: str) -> np.ndarray:
         """World position of a body's (URDF link's) origin [m]."""
-        return np.array(self.plant.GetBodyByName(body).EvalPoseInWorld(self.plant_context).translation())
+        return np.array(
+            self.plant.GetBodyByName(body).EvalPoseInWorld(self.plant_context).translation()
+        )
 
     def loop_gaps(self) -> np.ndarray:
         """Distance between the two frames of every loop [m]."""
-        return np.array([np.linalg.norm(self.body_position(a) - self.body_position(b)) for a, b in self.loops])
+        return np.array(
+            [np.linalg.norm(self.body_position(a) - self.body_position(b)) for a, b in self.loops]
+        )
 
     def simulate(self, seconds: float) -> None:
         """Advance the state by ``seconds`` [s] (``Simulator`` on :attr:`context`)."""
@@ -184,9 +210,13 @@ def _check_gains(servo_gains: Any) -> tuple[float, float] | None:
     try:
         kp, kv = (float(g) for g in servo_gains)
     except (TypeError, ValueError):
-        raise LegPinValueError(f"servo_gains = {servo_gains!r}: must be None or (kp [N/m], kv [N s/m])") from None
+        raise LegPinValueError(
+            f"servo_gains = {servo_gains!r}: must be None or (kp [N/m], kv [N s/m])"
+        ) from None
     if not (np.isfinite([kp, kv]).all() and kp >= 0.0 and kv >= 0.0):
-        raise LegPinValueError(f"servo_gains = ({kp!r}, {kv!r}): kp and kv must be finite numbers >= 0")
+        raise LegPinValueError(
+            f"servo_gains = ({kp!r}, {kv!r}): kp and kv must be finite numbers >= 0"
+        )
     return kp, kv
 
 
@@ -195,7 +225,10 @@ def _actuator_order(plant: Any) -> list[str]:
 
 
 def load_drake(
-    robot: str = "leg", time_step_s: float = TIME_STEP_S, *, servo_gains: tuple[float, float] | None = None
+    robot: str = "leg",
+    time_step_s: float = TIME_STEP_S,
+    *,
+    servo_gains: tuple[float, float] | None = None,
 ) -> DrakeRobot:
     """Build the leg (hip welded) or the quadruped (floating, on the ground) as a Drake plant with its loops.
 
@@ -250,17 +283,28 @@ def _build(robot: str, time_step_s: float, servo_gains: tuple[float, float] | No
             )
         plant.set_discrete_contact_approximation(drake.DiscreteContactApproximation.kSap)
         for a, b in loops:
-            plant.AddBallConstraint(plant.GetBodyByName(a), np.zeros(3), plant.GetBodyByName(b), np.zeros(3))
+            plant.AddBallConstraint(
+                plant.GetBodyByName(a), np.zeros(3), plant.GetBodyByName(b), np.zeros(3)
+            )
         if servo_gains is not None:
             kp, kv = servo_gains
             for index in plant.GetJointActuatorIndices():
-                plant.get_joint_actuator(index).set_controller_gains(drake.PdControllerGains(p=kp, d=kv))
+                plant.get_joint_actuator(index).set_controller_gains(
+                    drake.PdControllerGains(p=kp, d=kv)
+                )
         plant.Finalize()
     except RuntimeError as exc:
-        raise LegPinError(f"Drake cannot build the {robot} from {urdf_path}: {' '.join(str(exc).split())}") from exc
+        raise LegPinError(
+            f"Drake cannot build the {robot} from {urdf_path}: {' '.join(str(exc).split())}"
+        ) from exc
     diagram = builder.Build()
     robot_ = DrakeRobot(
-        diagram, plant, diagram.CreateDefaultContext(), _actuator_order(plant), list(loops), servo_gains is not None
+        diagram,
+        plant,
+        diagram.CreateDefaultContext(),
+        _actuator_order(plant),
+        list(loops),
+        servo_gains is not None,
     )
     robot_.set_cylinder_forces(np.zeros(plant.num_actuators()))
     if robot_.servo:

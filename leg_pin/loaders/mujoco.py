@@ -60,7 +60,8 @@ MJCF_ROBOTS = {"leg": MJCF_LEG_NAME, "quadruped": MJCF_QUADRUPED_NAME}
 MAX_MJCF_BYTES = 32 * 1024 * 1024
 #: Largest loop gap accepted at ``qpos0`` [m].
 ASSEMBLY_TOLERANCE_M = 1e-9
-#: Actuation modes: ``"servo"`` the servos act (the files' default); ``"force"`` the force actuators act.
+#: Actuation modes: ``"servo"`` the servos act (the files' default); ``"force"`` the force actuators
+#: act.
 ACTUATIONS = ("servo", "force")
 
 
@@ -106,7 +107,9 @@ def _check_actuation(actuation: object) -> str:
     return actuation
 
 
-def _compile(xml: str, source: str, assets: dict[str, bytes] | None = None, path: Path | None = None) -> Any:
+def _compile(
+    xml: str, source: str, assets: dict[str, bytes] | None = None, path: Path | None = None
+) -> Any:
     mujoco = import_mujoco()
 
     try:
@@ -114,14 +117,18 @@ def _compile(xml: str, source: str, assets: dict[str, bytes] | None = None, path
             return mujoco.MjModel.from_xml_path(str(path))
         return mujoco.MjModel.from_xml_string(xml, assets or {})
     except ValueError as exc:
-        raise ModelFileError(f"MuJoCo cannot compile {source}: {' '.join(str(exc).split())}") from exc
+        raise ModelFileError(
+            f"MuJoCo cannot compile {source}: {' '.join(str(exc).split())}"
+        ) from exc
 
 
 def _assemble(model: Any, source: str, actuation: str) -> MujocoRobot:
     mujoco = import_mujoco()
 
     if actuation == "force":  # the files' default is the other way round: servos on, forces off
-        model.opt.disableactuator = (model.opt.disableactuator & ~(1 << FORCE_GROUP)) | (1 << SERVO_GROUP)
+        model.opt.disableactuator = (model.opt.disableactuator & ~(1 << FORCE_GROUP)) | (
+            1 << SERVO_GROUP
+        )
     robot = MujocoRobot(model, mujoco.MjData(model), source)
     gaps = robot.loop_gaps()
     if gaps.size and not gaps.max() <= ASSEMBLY_TOLERANCE_M:
@@ -140,7 +147,11 @@ def _with_scene(robot: str, scene: bool | None) -> bool:
 
 
 def load_mujoco(
-    robot: str = "leg", path: str | Path | None = None, *, actuation: str = "servo", scene: bool | None = None
+    robot: str = "leg",
+    path: str | Path | None = None,
+    *,
+    actuation: str = "servo",
+    scene: bool | None = None,
 ) -> MujocoRobot:
     """Load the leg (hip fixed) or the quadruped (free trunk on a ground plane) from its MJCF.
 
@@ -152,9 +163,9 @@ def load_mujoco(
             bodies, geoms, elements, include depth, bytes), and MuJoCo compiles it in a child
             process stopped after ``COMPILE_TIMEOUT_S`` (:mod:`leg_pin.loaders._mjcf_compile`;
             about 0.4 s more); the packaged files compile in this process.
-        actuation: ``"servo"`` (the files' default: the servos act, ctrl of ``<joint>_servo`` = target
-            length [m]; the force actuators' group disabled) or ``"force"`` (the servo group disabled:
-            ctrl of ``<joint>_force`` = cylinder force [N], the servos apply nothing).
+        actuation: ``"servo"`` (the files' default: the servos act, ctrl of ``<joint>_servo`` =
+            target length [m]; the force actuators' group disabled) or ``"force"`` (the servo group
+            disabled: ctrl of ``<joint>_force`` = cylinder force [N], the servos apply nothing).
         scene: Load the robot's scene file (ground plane, light) instead of the robot file; default
             ``None``: the quadruped in its scene, the leg alone. Ignored with ``path``.
 
@@ -170,9 +181,13 @@ def load_mujoco(
     else:
         name = MJCF_ROBOTS[robot]
         file = mjcf_dir() / (SCENE_NAMES[name] if _with_scene(robot, scene) else name)
-    text = read_text_file(file, "MJCF file", ModelFileError, MAX_MJCF_BYTES)  # exists, is text, is not huge
+    text = read_text_file(
+        file, "MJCF file", ModelFileError, MAX_MJCF_BYTES
+    )  # exists, is text, is not huge
     check_mjcf(file, text, MAX_MJCF_BYTES)  # what it and its includes expand to
-    if path is None:  # the committed/packaged file: generated, compiled by the tests in milliseconds
+    if (
+        path is None
+    ):  # the committed/packaged file: generated, compiled by the tests in milliseconds
         return _assemble(_compile("", str(file), path=file), str(file), actuation)
     return _assemble(compile_in_child(file, str(file)), str(file), actuation)
 
@@ -189,7 +204,8 @@ def mujoco_from_parameters(
 
     Args:
         params: Leg parameters (default: the packaged ones); used for ``robot="leg"``.
-        quadruped: Quadruped parameters (default: the packaged ones); used for ``robot="quadruped"``.
+        quadruped: Quadruped parameters (default: the packaged ones); used for
+            ``robot="quadruped"``.
         robot: ``"leg"`` or ``"quadruped"``.
         actuation: ``"servo"`` or ``"force"``, as in :func:`load_mujoco`.
         scene: With the robot's ground plane and light, as in :func:`load_mujoco` (default: the
@@ -197,8 +213,9 @@ def mujoco_from_parameters(
 
     Raises:
         LegPinValueError: Unknown robot name, actuation or scene value.
-        MujocoAssemblyError: A pose the model is built at (the stance pose, with its height in the error) is
-            outside the leg's workspace: the leg cannot be assembled (a :class:`~leg_pin.errors.WorkspaceError`).
+        MujocoAssemblyError: A pose the model is built at (the stance pose, with its height in the
+            error) is outside the leg's workspace: the leg cannot be assembled (a
+            :class:`~leg_pin.errors.WorkspaceError`).
         ModelFileError: MuJoCo cannot compile the model, or its loops are open at ``qpos0``.
     """
     check_robot(robot)
@@ -208,7 +225,9 @@ def mujoco_from_parameters(
         xml = build_leg_mjcf(params) if robot == "leg" else build_quadruped_mjcf(quadruped)
     except MujocoAssemblyError:  # the stance pose: the error says so already
         raise
-    except WorkspaceError as exc:  # another pose the model is built at (the reference pose, the trot's start)
+    except (
+        WorkspaceError
+    ) as exc:  # another pose the model is built at (the reference pose, the trot's start)
         raise MujocoAssemblyError(str(exc)) from exc
     source = f"<generated {robot}>"
     if not with_scene:
@@ -291,7 +310,11 @@ def load_mujoco_urdf(
     urdf_path, sidecar_path = robot_files(robot)
     spec = mujoco.MjSpec.from_file(str(urdf_path))
     _simulation_settings(spec, timestep_s)
-    solref = [2.0 * float(timestep_s), 1.0] if loop_solref is None else _numbers(loop_solref, 2, "loop_solref")
+    solref = (
+        [2.0 * float(timestep_s), 1.0]
+        if loop_solref is None
+        else _numbers(loop_solref, 2, "loop_solref")
+    )
     solimp = _numbers(loop_solimp, 5, "loop_solimp")
     if robot == "quadruped":
         spec.worldbody.first_body().add_freejoint()
@@ -331,6 +354,8 @@ def geom_contact_forces(model: Any, data: Any, geoms: Sequence[int] | np.ndarray
         for k, geom in enumerate(geoms):
             if geom in (contact.geom1, contact.geom2):
                 mujoco.mj_contactForce(model, data, i, wrench)
-                force = contact.frame.reshape(3, 3).T @ wrench[:3]  # on geom2, along the normal 1 -> 2
+                force = (
+                    contact.frame.reshape(3, 3).T @ wrench[:3]
+                )  # on geom2, along the normal 1 -> 2
                 out[k] += force if contact.geom2 == geom else -force
     return out

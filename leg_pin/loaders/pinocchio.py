@@ -68,14 +68,16 @@ def load_pinocchio(
     Args:
         robot: ``"leg"`` or ``"quadruped"``.
         params: ``None`` reads the URDF files; :class:`~leg_pin.model.params.LegParameters` (leg,
-            SI units and radians) or :class:`~leg_pin.model.quadruped_description.QuadrupedParameters`
-            (quadruped) builds the model in memory from those parameters (``urdf_path`` is then
-            ``<generated>`` and ``urdf_text`` the generated URDF).
+            SI units and radians) or
+            :class:`~leg_pin.model.quadruped_description.QuadrupedParameters` (quadruped) builds the
+            model in memory from those parameters (``urdf_path`` is then ``<generated>`` and
+            ``urdf_text`` the generated URDF).
         urdf_path: URDF file (default: the packaged ``hybrid_leg.urdf`` / ``quadruped.urdf``).
         sidecar_path: Loop sidecar YAML (default: the one next to the URDF, ``<stem>.loops.yaml``).
 
     Returns:
-        :class:`~leg_pin.model.loader.ClosedLoopLeg` or :class:`~leg_pin.model.quadruped.ClosedLoopQuadruped`.
+        :class:`~leg_pin.model.loader.ClosedLoopLeg` or
+        :class:`~leg_pin.model.quadruped.ClosedLoopQuadruped`.
 
     Raises:
         LegPinValueError: Unknown robot, parameters of the wrong kind for it, or both files and
@@ -101,4 +103,6 @@ def load_pinocchio(
         if isinstance(params, QuadrupedParameters):
             return quadruped_from_parameters(params)
         expected = "QuadrupedParameters"
-    raise LegPinValueError(f"params for robot {robot!r} must be {expected} or None, got {type(params).__name__}")
+    raise LegPinValueError(
+        f"params for robot {robot!r} must be {expected} or None, got {type(params).__name__}"
+    )

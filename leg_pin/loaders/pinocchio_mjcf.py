@@ -35,7 +35,8 @@ from ._files import check_robot
 from ._mjcf_limits import check_mjcf
 from .mujoco import MAX_MJCF_BYTES, MJCF_ROBOTS, mjcf_dir
 
-#: A constraint model's anchor and its site frame's origin agree to this [m] (both are the file's numbers).
+#: A constraint model's anchor and its site frame's origin agree to this [m] (both are the file's
+#: numbers).
 SITE_MATCH_M = 1e-12
 
 
@@ -70,7 +71,9 @@ def _restore_limits(model: Any) -> None:
     model.lowerPositionLimit, model.upperPositionLimit = lower, upper
 
 
-def _in_file_order(model: Any, constraint_models: list, loops: list[tuple[str, str]], where: str) -> list:
+def _in_file_order(
+    model: Any, constraint_models: list, loops: list[tuple[str, str]], where: str
+) -> list:
     """The constraint models reordered as the file's connects (Pinocchio 4.1's parser reorders them).
 
     Each connect's two sites are frames of the model; a constraint model is that connect's when its
@@ -82,17 +85,23 @@ def _in_file_order(model: Any, constraint_models: list, loops: list[tuple[str, s
     ordered = []
     for a, b in loops:
         if not (model.existFrame(a) and model.existFrame(b)):
-            raise ModelFileError(f"{where}: connect {a}__{b}: its sites are not frames of Pinocchio's model")
+            raise ModelFileError(
+                f"{where}: connect {a}__{b}: its sites are not frames of Pinocchio's model"
+            )
         fa, fb = model.frames[model.getFrameId(a)], model.frames[model.getFrameId(b)]
         match = [
             cm
             for cm in constraint_models
             if (cm.joint1_id, cm.joint2_id) == (fa.parentJoint, fb.parentJoint)
-            and np.abs(cm.joint1_placement.translation - fa.placement.translation).max() <= SITE_MATCH_M
-            and np.abs(cm.joint2_placement.translation - fb.placement.translation).max() <= SITE_MATCH_M
+            and np.abs(cm.joint1_placement.translation - fa.placement.translation).max()
+            <= SITE_MATCH_M
+            and np.abs(cm.joint2_placement.translation - fb.placement.translation).max()
+            <= SITE_MATCH_M
         ]
         if len(match) != 1:
-            raise ModelFileError(f"{where}: connect {a}__{b}: {len(match)} matching constraint models in Pinocchio's")
+            raise ModelFileError(
+                f"{where}: connect {a}__{b}: {len(match)} matching constraint models in Pinocchio's"
+            )
         ordered.append(match[0])
     return ordered
 
@@ -123,7 +132,9 @@ def load_pinocchio_mjcf(robot: str = "leg", path: str | Path | None = None) -> C
     check_robot(robot)
     file = Path(path) if path is not None else mjcf_dir() / MJCF_ROBOTS[robot]
     text = read_text_file(file, "MJCF file", ModelFileError, MAX_MJCF_BYTES)
-    check_mjcf(file, text, MAX_MJCF_BYTES, follow_includes=False)  # bodies, nesting, ...: Pinocchio's work
+    check_mjcf(
+        file, text, MAX_MJCF_BYTES, follow_includes=False
+    )  # bodies, nesting, ...: Pinocchio's work
     loops, motors = _mjcf_loops_and_motors(text, str(file))
     try:
         model, constraint_models = pin.buildModelAndLegacyConstraintsFromMJCF(str(file))[:2]
@@ -139,7 +150,9 @@ def load_pinocchio_mjcf(robot: str = "leg", path: str | Path | None = None) -> C
     constraint_models = _in_file_order(model, list(constraint_models), loops, str(file))
     missing = [name for name in motors if not model.existJointName(name)]
     if missing:
-        raise ModelFileError(f"{file}: actuated joint(s) {missing} are not joints of Pinocchio's model")
+        raise ModelFileError(
+            f"{file}: actuated joint(s) {missing} are not joints of Pinocchio's model"
+        )
     ids = [model.getJointId(name) for name in motors]
     return ClosedLoopModel(
         model,

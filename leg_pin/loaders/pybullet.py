@@ -82,14 +82,21 @@ class PyBulletRobot:
         import pybullet as p
 
         n = p.getNumJoints(self.body_id, physicsClientId=self.client)
-        return float(sum(p.getDynamicsInfo(self.body_id, k, physicsClientId=self.client)[0] for k in range(-1, n)))
+        return float(
+            sum(
+                p.getDynamicsInfo(self.body_id, k, physicsClientId=self.client)[0]
+                for k in range(-1, n)
+            )
+        )
 
     def set_joint_positions(self, positions: dict[str, float]) -> None:
         """Reset joints to the given coordinates [rad or m] with zero velocity."""
         import pybullet as p
 
         for name, value in positions.items():
-            p.resetJointState(self.body_id, self.joint_index[name], float(value), 0.0, physicsClientId=self.client)
+            p.resetJointState(
+                self.body_id, self.joint_index[name], float(value), 0.0, physicsClientId=self.client
+            )
 
     def apply_joint_forces(self, forces: dict[str, float]) -> None:
         """Apply generalised forces [N or N m] on joints for the next step (``TORQUE_CONTROL``)."""
@@ -97,10 +104,16 @@ class PyBulletRobot:
 
         for name, value in forces.items():
             p.setJointMotorControl2(
-                self.body_id, self.joint_index[name], p.TORQUE_CONTROL, force=float(value), physicsClientId=self.client
+                self.body_id,
+                self.joint_index[name],
+                p.TORQUE_CONTROL,
+                force=float(value),
+                physicsClientId=self.client,
             )
 
-    def hold_joint_positions(self, positions: dict[str, float], max_force_n: float | None = None) -> None:
+    def hold_joint_positions(
+        self, positions: dict[str, float], max_force_n: float | None = None
+    ) -> None:
         """Servo joints to target coordinates [rad or m] with PyBullet's ``POSITION_CONTROL``.
 
         Args:
@@ -133,18 +146,29 @@ class PyBulletRobot:
         index = self.link_index[link]
         offset = self.frame_offsets.get(link, np.zeros(3))
         if index < 0:  # the base: PyBullet gives its inertial frame's pose
-            com, com_quat = p.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
-            local, local_quat = p.getDynamicsInfo(self.body_id, -1, physicsClientId=self.client)[3:5]
+            com, com_quat = p.getBasePositionAndOrientation(
+                self.body_id, physicsClientId=self.client
+            )
+            local, local_quat = p.getDynamicsInfo(self.body_id, -1, physicsClientId=self.client)[
+                3:5
+            ]
             pos, quat = p.multiplyTransforms(com, com_quat, *p.invertTransform(local, local_quat))
         else:
-            state = p.getLinkState(self.body_id, index, computeForwardKinematics=True, physicsClientId=self.client)
+            state = p.getLinkState(
+                self.body_id, index, computeForwardKinematics=True, physicsClientId=self.client
+            )
             pos, quat = state[4], state[5]
         rotation = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
         return np.asarray(pos) + rotation @ offset
 
     def loop_gaps(self) -> np.ndarray:
         """Distance between the two frames of every loop [m]."""
-        return np.array([np.linalg.norm(self.link_position(a) - self.link_position(b)) for a, b in self.loop_frames])
+        return np.array(
+            [
+                np.linalg.norm(self.link_position(a) - self.link_position(b))
+                for a, b in self.loop_frames
+            ]
+        )
 
     def disconnect(self) -> None:
         """Disconnect the client if :func:`load_pybullet` created it."""
@@ -180,7 +204,9 @@ def load_pybullet(
     try:
         import pybullet as p
     except ImportError as exc:
-        raise LegPinError(f"PyBullet is not installed ({exc}): pip install 'leg_pin[pybullet]'") from None
+        raise LegPinError(
+            f"PyBullet is not installed ({exc}): pip install 'leg_pin[pybullet]'"
+        ) from None
 
     check_robot(robot)
     path = Path(urdf_path) if urdf_path is not None else robot_files(robot)[0]
@@ -227,7 +253,10 @@ def _frames_in_moving_links(path: Path) -> dict[str, tuple[str | None, np.ndarra
     except (RuntimeError, ValueError) as exc:
         raise ModelFileError(f"Pinocchio cannot read {path}: {' '.join(str(exc).split())}") from exc
     return {
-        frame.name: (model.names[frame.parentJoint] if frame.parentJoint > 0 else None, frame.placement.translation)
+        frame.name: (
+            model.names[frame.parentJoint] if frame.parentJoint > 0 else None,
+            frame.placement.translation,
+        )
         for frame in model.frames
         if frame.type == pin.FrameType.BODY
     }
@@ -236,10 +265,16 @@ def _frames_in_moving_links(path: Path) -> dict[str, tuple[str | None, np.ndarra
 def _com_point(p, client: int, body: int, index: int, point_m: np.ndarray) -> list[float]:
     """A point given in a PyBullet link's frame, in that link's inertial frame (constraint pivots) [m]."""
     local, local_quat = p.getDynamicsInfo(body, index, physicsClientId=client)[3:5]
-    return list(p.multiplyTransforms(*p.invertTransform(local, local_quat), point_m.tolist(), [0, 0, 0, 1])[0])
+    return list(
+        p.multiplyTransforms(*p.invertTransform(local, local_quat), point_m.tolist(), [0, 0, 0, 1])[
+            0
+        ]
+    )
 
 
-def _load(p, client: int, owns: bool, robot: str, path: Path, sidecar, base_position_m) -> PyBulletRobot:
+def _load(
+    p, client: int, owns: bool, robot: str, path: Path, sidecar, base_position_m
+) -> PyBulletRobot:
     """Load the URDF into ``client`` (fixed links merged if it has too many), switch off the motors, close the loops."""
     frames = _frames_in_moving_links(path)
     merge = len(frames) - 1 > MAX_PYBULLET_LINKS
@@ -264,16 +299,22 @@ def _load(p, client: int, owns: bool, robot: str, path: Path, sidecar, base_posi
             p.setJointMotorControl2(body, k, p.VELOCITY_CONTROL, force=0.0, physicsClientId=client)
     offsets = {name: np.zeros(3) for name in link_index}
     if merge:
-        link_index = {name: -1 if joint is None else joint_index[joint] for name, (joint, _) in frames.items()}
+        link_index = {
+            name: -1 if joint is None else joint_index[joint] for name, (joint, _) in frames.items()
+        }
         offsets = {name: np.array(origin) for name, (_, origin) in frames.items()}
     for name in sidecar.name_mot:
         if name not in joint_index:
-            raise ModelFileError(f"loop sidecar of {path}: actuated joint {name!r} is not in the URDF")
+            raise ModelFileError(
+                f"loop sidecar of {path}: actuated joint {name!r} is not in the URDF"
+            )
     constraints = []
     for a, b in sidecar.closed_loop:
         for frame in (a, b):
             if frame not in link_index:
-                raise ModelFileError(f"loop sidecar of {path}: frame {frame!r} is not a link of the URDF")
+                raise ModelFileError(
+                    f"loop sidecar of {path}: frame {frame!r} is not a link of the URDF"
+                )
         cid = p.createConstraint(
             body,
             link_index[a],

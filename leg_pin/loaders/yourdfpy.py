@@ -16,7 +16,8 @@ def load_yourdfpy(robot: str = "leg") -> yourdfpy.URDF:
     The tree's root link is ``hip_mount`` (leg, the paper's OXYZ) or ``trunk`` (quadruped, fixed:
     yourdfpy has no floating base). Actuated joints: 15 (leg) resp. 60 (quadruped), named as in
     Pinocchio; transforms in metres. The loop closures are absent, so a configuration only
-    respects them if it comes from leg_pin (e.g. :func:`~leg_pin.model.configuration.configuration_from_foot`).
+    respects them if it comes from leg_pin (e.g.
+    :func:`~leg_pin.model.configuration.configuration_from_foot`).
 
     Args:
         robot: ``"leg"`` or ``"quadruped"``.

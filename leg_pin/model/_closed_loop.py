@@ -70,9 +70,12 @@ def read_sidecar(path: str | Path) -> LoopSidecar:
             raise ModelFileError(f"loop sidecar {path}: missing key {key!r}")
     pairs = raw["closed_loop"]
     if not isinstance(pairs, list) or not all(
-        isinstance(p, list) and len(p) == 2 and all(isinstance(name, str) for name in p) for p in pairs
+        isinstance(p, list) and len(p) == 2 and all(isinstance(name, str) for name in p)
+        for p in pairs
     ):
-        raise ModelFileError(f"loop sidecar {path}: closed_loop must be a list of [frame, frame] pairs of names")
+        raise ModelFileError(
+            f"loop sidecar {path}: closed_loop must be a list of [frame, frame] pairs of names"
+        )
     types = raw["type"]
     if not isinstance(types, list) or len(types) != len(pairs):
         raise ModelFileError(
@@ -82,7 +85,9 @@ def read_sidecar(path: str | Path) -> LoopSidecar:
     kinds = [t.lower() if isinstance(t, str) else t for t in types]
     for t in kinds:
         if t not in ("3d", "6d"):
-            raise ModelFileError(f"loop sidecar {path}: unknown loop type {short_repr(t)} (expected 3d or 6d)")
+            raise ModelFileError(
+                f"loop sidecar {path}: unknown loop type {short_repr(t)} (expected 3d or 6d)"
+            )
     motors = raw["name_mot"]
     if not isinstance(motors, list) or not all(isinstance(m, str) for m in motors):
         raise ModelFileError(f"loop sidecar {path}: name_mot must be a list of joint names")

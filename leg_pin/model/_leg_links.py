@@ -55,7 +55,8 @@ class _ReferenceFrames:
     """The reference pose seen from the planar bodies' frames.
 
     Attributes:
-        points: Mechanism point -> its position at the reference pose, hip frame = leg frame, (3,) [m].
+        points: Mechanism point -> its position at the reference pose, hip frame = leg frame, (3,)
+            [m].
         angles: Planar body -> its in-plane angle at the reference pose [rad] (leg frame: 0).
         origins: Planar body -> its frame origin (its joint's pin), (3,) [m].
     """
@@ -126,7 +127,9 @@ def revolute_joints(params: LegParameters, ref: _ReferenceFrames) -> list[Joint]
                 upper=math.pi,
             )
         )
-    swing_rotation = _rot_x(ref.angles["barrel_swing"]) @ _rot_z(0.5 * math.pi)  # x along N->K, -y along +X
+    swing_rotation = _rot_x(ref.angles["barrel_swing"]) @ _rot_z(
+        0.5 * math.pi
+    )  # x along N->K, -y along +X
     joints.append(
         Joint(
             "barrel_swing_joint",
@@ -173,7 +176,9 @@ def prismatic_joints(params: LegParameters) -> list[Joint]:
     return joints
 
 
-def massless_frames(params: LegParameters, ref: _ReferenceFrames) -> dict[str, tuple[str, tuple[float, float, float]]]:
+def massless_frames(
+    params: LegParameters, ref: _ReferenceFrames
+) -> dict[str, tuple[str, tuple[float, float, float]]]:
     """Massless frames on fixed joints, loop ends and named mechanism points: name -> (parent link, origin [m])."""
     g, pts, local = params.geometry, ref.points, ref.local
     return {
@@ -241,8 +246,16 @@ def frame_links(params: LegParameters, ref: _ReferenceFrames) -> list[Link]:
                 Visual("cylinder_x", (0.02, g.x_m, g.l6), (0.0, 0.0, 0.0), "frame"),
                 Visual("sphere", (0.03,), xyz_tuple(pts["C"]), "frame"),
                 Visual("sphere", (0.03,), xyz_tuple(pts["B"]), "frame"),
-                Visual("cylinder_x", (0.015, 0.0, g.l7), xyz_tuple(pts["M"]), "frame", 0.5 * math.pi),
-                Visual("cylinder_x", (0.015, 0.0, g.l3), xyz_tuple(pts["C"]), "frame", math.pi - g.theta3),
+                Visual(
+                    "cylinder_x", (0.015, 0.0, g.l7), xyz_tuple(pts["M"]), "frame", 0.5 * math.pi
+                ),
+                Visual(
+                    "cylinder_x",
+                    (0.015, 0.0, g.l3),
+                    xyz_tuple(pts["C"]),
+                    "frame",
+                    math.pi - g.theta3,
+                ),
             ),
         ),
         Link(
@@ -251,7 +264,10 @@ def frame_links(params: LegParameters, ref: _ReferenceFrames) -> list[Link]:
             (
                 Visual("cylinder_x", (r_link, 0.0, g.l1), material="crank"),
                 Visual(
-                    "cylinder_x", (r_link, 0.0, g.l), material="crank", angle=math.atan2(crank_aof_f[2], crank_aof_f[0])
+                    "cylinder_x",
+                    (r_link, 0.0, g.l),
+                    material="crank",
+                    angle=math.atan2(crank_aof_f[2], crank_aof_f[0]),
                 ),
             ),
         ),
@@ -261,7 +277,10 @@ def frame_links(params: LegParameters, ref: _ReferenceFrames) -> list[Link]:
             (
                 Visual("cylinder_x", (r_link, 0.0, g.l5), material="crank"),
                 Visual(
-                    "cylinder_x", (r_link, 0.0, g.l), material="crank", angle=math.atan2(crank_ode_e[2], crank_ode_e[0])
+                    "cylinder_x",
+                    (r_link, 0.0, g.l),
+                    material="crank",
+                    angle=math.atan2(crank_ode_e[2], crank_ode_e[0]),
                 ),
             ),
         ),
@@ -317,16 +336,23 @@ def pantograph_links(params: LegParameters) -> list[Link]:
             _axial(m.end_rod, 0.5 * g.l),
             (Visual("cylinder_x", (r_link, 0.0, g.l), (0.0, -0.02, 0.0), "rod_b"),),
         ),
-        Link("guide_collar", _axial(m.collar, 0.0), (Visual("cylinder_x", (0.022, -0.03, 0.03), material="collar"),)),
+        Link(
+            "guide_collar",
+            _axial(m.collar, 0.0),
+            (Visual("cylinder_x", (0.022, -0.03, 0.03), material="collar"),),
+        ),
         Link(
             "foot",
             _axial(m.foot, 0.0),
             (
-                Visual("cylinder_x", (0.01, -2 * g.l * math.cos(lim.theta_max), 0.0), material="piston"),
+                Visual(
+                    "cylinder_x", (0.01, -2 * g.l * math.cos(lim.theta_max), 0.0), material="piston"
+                ),
                 Visual("sphere", (FOOT_RADIUS_M,), material="foot"),
             ),
             # The foot is the only link of the leg that touches anything: the mechanism's own links
-            # never reach each other outside the assembly mode, and would collide at every shared pin.
+            # never reach each other outside the assembly mode, and would collide at every shared
+            # pin.
             (Visual("sphere", (FOOT_RADIUS_M,), material="foot"),),
         ),
     ]

@@ -1,7 +1,8 @@
 """The XML pieces of the generated MJCF (:mod:`leg_pin.model.mjcf`): numbers, poses, bodies, actuators, sensors.
 
-Every number is written in one canonical form (:func:`~leg_pin.model._numbers.num`); :class:`TreeWriter`
-nests a spanning tree's ``<body>`` elements placed at given joint values, massless frames as sites.
+Every number is written in one canonical form (:func:`~leg_pin.model._numbers.num`);
+:class:`TreeWriter` nests a spanning tree's ``<body>`` elements placed at given joint values,
+massless frames as sites.
 """
 
 from __future__ import annotations
@@ -14,7 +15,16 @@ import numpy.typing as npt
 
 from ..errors import ModelFileError
 from ._numbers import ZERO_BELOW, num, vec
-from .description import FOOT_RADIUS_M, MATERIALS, PULL_FORCE_N, PUSH_FORCE_N, Inertial, Joint, Link, Visual
+from .description import (
+    FOOT_RADIUS_M,
+    MATERIALS,
+    PULL_FORCE_N,
+    PUSH_FORCE_N,
+    Inertial,
+    Joint,
+    Link,
+    Visual,
+)
 from .mjcf_settings import (
     COLLISION_GROUP,
     CONTACT_SOLREF,
@@ -38,7 +48,8 @@ from .mjcf_settings import (
 from .params import LegParameters
 from .quadruped_description import LEG_NAMES, TRUNK_LINK
 
-#: The inertial written on a massless body (MuJoCo refuses a zero ``fullinertia``, not a zero diagonal).
+#: The inertial written on a massless body (MuJoCo refuses a zero ``fullinertia``, not a zero
+#: diagonal).
 _MASSLESS = '<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>'
 
 
@@ -48,16 +59,24 @@ def quat_from_matrix(rotation: np.ndarray) -> np.ndarray:
     trace = r[0, 0] + r[1, 1] + r[2, 2]
     if trace > 0.0:
         s = 2.0 * math.sqrt(1.0 + trace)
-        q = np.array([0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s])
+        q = np.array(
+            [0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s]
+        )
     elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
         s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
-        q = np.array([(r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s])
+        q = np.array(
+            [(r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s]
+        )
     elif r[1, 1] > r[2, 2]:
         s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
-        q = np.array([(r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s])
+        q = np.array(
+            [(r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s]
+        )
     else:
         s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
-        q = np.array([(r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s])
+        q = np.array(
+            [(r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s]
+        )
     q /= np.linalg.norm(q)
     # q and -q are the same rotation: the first component that is not a residue is made positive (a
     # half-turn has w = 0 up to a residue whose sign differs between machines).
@@ -89,10 +108,14 @@ def geom(v: Visual) -> str:
         b = (v.xyz[0] + x1 * c, v.xyz[1], v.xyz[2] + x1 * s)
         return f'<geom type="cylinder" size="{num(radius)}" fromto="{vec(a)} {vec(b)}" {common}/>'
     if v.shape == "box":
-        return f'<geom type="box" size="{vec(0.5 * np.asarray(v.size))}" pos="{vec(v.xyz)}" {common}/>'
+        return (
+            f'<geom type="box" size="{vec(0.5 * np.asarray(v.size))}" pos="{vec(v.xyz)}" {common}/>'
+        )
     if v.shape == "sphere":
         return f'<geom type="sphere" size="{num(v.size[0])}" pos="{vec(v.xyz)}" {common}/>'
-    raise ModelFileError(f"unknown visual shape {v.shape!r}")  # pragma: no cover - guarded by the description
+    raise ModelFileError(
+        f"unknown visual shape {v.shape!r}"
+    )  # pragma: no cover - guarded by the description
 
 
 def inertial(i: Inertial) -> str:
@@ -109,7 +132,9 @@ def is_frame(link: Link, joint: Joint) -> bool:
 class TreeWriter:
     """Nested ``<body>`` elements of a spanning tree, the bodies placed at given joint values."""
 
-    def __init__(self, links: list[Link], joints: list[Joint], values: dict[str, float], foot_links: set[str]):
+    def __init__(
+        self, links: list[Link], joints: list[Joint], values: dict[str, float], foot_links: set[str]
+    ):
         self.links = {link.name: link for link in links}
         self.children: dict[str, list[Joint]] = {}
         for joint in joints:
@@ -131,8 +156,8 @@ class TreeWriter:
         inner = indent + "  "
         lines = [f'{indent}<body name="{link_name}" {pose_attrs(pos, rotation)}>']
         lines += [inner + line for line in extra or []]
-        # A massless body gets an explicit zero <inertial>: Pinocchio's MJCF parser needs one on every
-        # body when inertiafromgeom="false"; MuJoCo reads it as the massless body it is.
+        # A massless body gets an explicit zero <inertial>: Pinocchio's MJCF parser needs one on
+        # every body when inertiafromgeom="false"; MuJoCo reads it as the massless body it is.
         lines.append(inner + (inertial(link.inertial) if link.inertial else _MASSLESS))
         lines += [inner + geom(v) for v in link.visuals]
         if link_name in self.foot_links:
@@ -146,7 +171,9 @@ class TreeWriter:
         for joint in self.children.get(link_name, []):
             child = self.links[joint.child]
             if is_frame(child, joint):
-                lines.append(f'{inner}<site name="{child.name}" pos="{vec(joint.xyz)}" size="0.008" group="3"/>')
+                lines.append(
+                    f'{inner}<site name="{child.name}" pos="{vec(joint.xyz)}" size="0.008" group="3"/>'
+                )
                 continue
             lines += self._child(joint, inner)
         lines.append(f"{indent}</body>")
@@ -188,7 +215,9 @@ def header(model: str, comment: str, gravity: float) -> list[str]:
         "  </default>",
         "  <asset>",
     ]
-    lines += [f'    <material name="{name}" rgba="{vec(rgba)}"/>' for name, rgba in MATERIALS.items()]
+    lines += [
+        f'    <material name="{name}" rgba="{vec(rgba)}"/>' for name, rgba in MATERIALS.items()
+    ]
     lines.append("  </asset>")
     return lines
 

@@ -3,8 +3,8 @@
 The files are computed in floating point, and the last bits of a result depend on the platform: a
 matrix product goes through the CPU's BLAS kernel (fused multiply-adds or not, another summation
 order) and ``sin`` / ``atan2`` through the libm's build. A body that sits on the hip's axis is
-``z = 5.18e-17`` m on one machine, ``5.55e-17`` or ``0.0`` on another; ``repr`` wrote all three, so a
-regenerated file differed from the committed one by noise.
+``z = 5.18e-17`` m on one machine, ``5.55e-17`` or ``0.0`` on another; ``repr`` wrote all three, so
+a regenerated file differed from the committed one by noise.
 
 Rounding removes that noise. :func:`num` writes :data:`SIGNIFICANT_DIGITS` (13) significant digits
 but no digit below the :data:`DECIMALS` (13th) decimal place, and every magnitude below
@@ -33,8 +33,9 @@ DECIMALS = 13
 #: Magnitudes below this are written as 0.
 ZERO_BELOW = 1e-12
 
-#: The multiples of pi/2 up to a full turn, as floats: angles snapped to them are written in full, so a
-#: rotation by a half or a quarter turn is exact after parsing (rounded, pi would tilt a body by 2e-13 rad).
+#: The multiples of pi/2 up to a full turn, as floats: angles snapped to them are written in full,
+#: so a rotation by a half or a quarter turn is exact after parsing (rounded, pi would tilt a body
+#: by 2e-13 rad).
 _RIGHT_ANGLES = frozenset(k * (0.5 * math.pi) for k in range(-4, 5) if k)
 
 #: A decimal number standing alone: not part of a name (``rod_ji2``) or a version (``3.11.7``).
@@ -105,4 +106,6 @@ def same_meaning(a: str, b: str) -> bool:
     """
     words_a, numbers_a = _split(a)
     words_b, numbers_b = _split(b)
-    return words_a == words_b and all(_close(x, y) for x, y in zip(numbers_a, numbers_b, strict=True))
+    return words_a == words_b and all(
+        _close(x, y) for x, y in zip(numbers_a, numbers_b, strict=True)
+    )

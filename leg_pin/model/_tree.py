@@ -4,7 +4,8 @@ The link and joint records (:class:`Joint`, :class:`Link`, :class:`Inertial`, :c
 revolute joints of the leg plane (:data:`PLANAR_JOINTS`), each body's angle in a pose
 (:func:`body_angles`), the reference pose (:func:`reference_pose`) and the drawn radii [m]. Both
 :mod:`leg_pin.model.description` (which re-exports every name here) and the part builders of the
-private ``_leg_links`` use them, so they sit below both; the frame conventions are the description's.
+private ``_leg_links`` use them, so they sit below both; the frame conventions are the
+description's.
 """
 
 from __future__ import annotations

@@ -75,9 +75,16 @@ def _check_body_extents(params: LegParametersLike, source: str) -> None:
             f"l = {g.l!r} m long (need 0 < com <= l)"
         )
     b = (g.l6 - g.l3 * math.cos(g.theta3), g.l3 * math.sin(g.theta3))
-    xs, zs = (0.0, g.l6, b[0], g.x_m, g.x_m), (0.0, 0.0, b[1], 0.0, g.l7)  # O, C, B, M, K at phi = 0
+    xs, zs = (
+        (0.0, g.l6, b[0], g.x_m, g.x_m),
+        (0.0, 0.0, b[1], 0.0, g.l7),
+    )  # O, C, B, M, K at phi = 0
     margin = FRAME_COM_MARGIN_M
-    box = ((min(xs) - margin, max(xs) + margin), (-margin, margin), (min(zs) - margin, max(zs) + margin))
+    box = (
+        (min(xs) - margin, max(xs) + margin),
+        (-margin, margin),
+        (min(zs) - margin, max(zs) + margin),
+    )
     com = params.inertia.leg_frame.com_xyz
     for axis, value, (lo, hi) in zip("xyz", com, box, strict=True):
         if not lo <= value <= hi:
@@ -141,7 +148,11 @@ def check_parameters(params: LegParametersLike, source: str = "parameters") -> N
             )
     _check_body_extents(params, source)
     reach = 4.0 * g.l
-    if not 4 * g.l * math.cos(lim.theta_max) < params.nominal_height < reach * math.cos(lim.theta_min):
+    if (
+        not 4 * g.l * math.cos(lim.theta_max)
+        < params.nominal_height
+        < reach * math.cos(lim.theta_min)
+    ):
         raise ParameterError(
             f"{source}: nominal_height = {params.nominal_height!r} m: outside the leg's length range "
             f"4 l cos(theta) = [{reach * math.cos(lim.theta_max):.4f}, {reach * math.cos(lim.theta_min):.4f}] m"

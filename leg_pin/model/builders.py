@@ -15,7 +15,14 @@ import pinocchio as pin
 
 from .._util.text import read_text_file, short_repr
 from ..errors import ModelFileError, ParameterError
-from ._closed_loop import MAX_URDF_BYTES, ClosedLoopLeg, ClosedLoopModel, LoopSidecar, read_sidecar, urdf_dir
+from ._closed_loop import (
+    MAX_URDF_BYTES,
+    ClosedLoopLeg,
+    ClosedLoopModel,
+    LoopSidecar,
+    read_sidecar,
+    urdf_dir,
+)
 from .description import ACTUATED_JOINTS, FOOT_FRAME, LOOP_CLOSURES, POINT_FRAMES
 from .params import LegParameters, validate
 from .urdf import URDF_NAME, build_urdf
@@ -51,14 +58,22 @@ def build_closed_loop_model(
     file_mass_kg = sum(inertial.mass for inertial in read_urdf_inertials(text, where))
     sidecar = read_sidecar(sidecar_path)
     try:
-        model = pin.buildModelFromXML(text) if root_joint is None else pin.buildModelFromXML(text, root_joint)
+        model = (
+            pin.buildModelFromXML(text)
+            if root_joint is None
+            else pin.buildModelFromXML(text, root_joint)
+        )
     except (RuntimeError, ValueError) as exc:
-        raise ModelFileError(f"{where}: Pinocchio cannot build a model: {' '.join(str(exc).split())[:200]}") from None
+        raise ModelFileError(
+            f"{where}: Pinocchio cannot build a model: {' '.join(str(exc).split())[:200]}"
+        ) from None
     check_model_inertias(model, where, file_mass_kg)
     return assemble_closed_loop_model(model, sidecar, f"loop sidecar {sidecar_path}")
 
 
-def assemble_closed_loop_model(model: pin.Model, sidecar: LoopSidecar, where: str = "loop sidecar") -> ClosedLoopModel:
+def assemble_closed_loop_model(
+    model: pin.Model, sidecar: LoopSidecar, where: str = "loop sidecar"
+) -> ClosedLoopModel:
     """Attach a sidecar's loop constraints and actuation to a tree model.
 
     Raises:
@@ -70,7 +85,13 @@ def assemble_closed_loop_model(model: pin.Model, sidecar: LoopSidecar, where: st
         f2 = model.frames[_frame_id(model, name2, where)]
         contact = pin.ContactType.CONTACT_3D if kind == "3d" else pin.ContactType.CONTACT_6D
         cm = pin.RigidConstraintModel(
-            contact, model, f1.parentJoint, f1.placement, f2.parentJoint, f2.placement, pin.ReferenceFrame.LOCAL
+            contact,
+            model,
+            f1.parentJoint,
+            f1.placement,
+            f2.parentJoint,
+            f2.placement,
+            pin.ReferenceFrame.LOCAL,
         )
         cm.name = f"{name1}__{name2}"
         constraint_models.append(cm)
@@ -80,7 +101,9 @@ def assemble_closed_loop_model(model: pin.Model, sidecar: LoopSidecar, where: st
             raise ModelFileError(f"{where}: actuated joint {name!r} is not in the URDF")
         joint = model.joints[model.getJointId(name)]
         if joint.nq != 1 or joint.nv != 1:
-            raise ModelFileError(f"actuated joint {name!r} must have one coordinate, has nq = {joint.nq}")
+            raise ModelFileError(
+                f"actuated joint {name!r} must have one coordinate, has nq = {joint.nq}"
+            )
         idx_q.append(joint.idx_q)
         idx_v.append(joint.idx_v)
     return ClosedLoopModel(
@@ -119,7 +142,9 @@ def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
             :func:`~leg_pin.model.params.validate`.
     """
     if not isinstance(params, LegParameters):
-        raise ParameterError(f"leg_from_parameters: expected LegParameters, got {type(params).__name__}")
+        raise ParameterError(
+            f"leg_from_parameters: expected LegParameters, got {type(params).__name__}"
+        )
     validate(params, "leg_from_parameters")
     text = build_urdf(params)
     model = pin.buildModelFromXML(text)
@@ -129,7 +154,9 @@ def leg_from_parameters(params: LegParameters) -> ClosedLoopLeg:
     return _leg_from_built(built, Path("<generated>"), text)
 
 
-def leg_from_files(urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None) -> ClosedLoopLeg:
+def leg_from_files(
+    urdf_path: str | Path | None = None, sidecar_path: str | Path | None = None
+) -> ClosedLoopLeg:
     """Load the leg from its URDF and loop sidecar.
 
     Args:
@@ -140,5 +167,7 @@ def leg_from_files(urdf_path: str | Path | None = None, sidecar_path: str | Path
         ModelFileError: A missing file, or a sidecar naming a frame or joint the URDF lacks.
     """
     urdf_path = Path(urdf_path) if urdf_path is not None else urdf_dir() / URDF_NAME
-    sidecar_path = Path(sidecar_path) if sidecar_path is not None else urdf_path.with_suffix(".loops.yaml")
+    sidecar_path = (
+        Path(sidecar_path) if sidecar_path is not None else urdf_path.with_suffix(".loops.yaml")
+    )
     return _leg_from_built(build_closed_loop_model(urdf_path, sidecar_path), urdf_path)

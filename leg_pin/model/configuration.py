@@ -47,7 +47,9 @@ def configuration_from_pose(
     return q
 
 
-def configuration_from_foot(leg: ClosedLoopLeg, foot: npt.ArrayLike, params: LegParameters | None = None) -> np.ndarray:
+def configuration_from_foot(
+    leg: ClosedLoopLeg, foot: npt.ArrayLike, params: LegParameters | None = None
+) -> np.ndarray:
     """Joint coordinates q of foot point(s) in the hip frame.
 
     Args:
@@ -66,7 +68,9 @@ def configuration_from_foot(leg: ClosedLoopLeg, foot: npt.ArrayLike, params: Leg
     return q[0] if single else q
 
 
-def configuration_from_lengths(leg: ClosedLoopLeg, lengths, params: LegParameters | None = None) -> np.ndarray:
+def configuration_from_lengths(
+    leg: ClosedLoopLeg, lengths, params: LegParameters | None = None
+) -> np.ndarray:
     """Joint coordinates q of cylinder lengths (l2, l4, l8) [m], shape (3,) or (N, 3)."""
     single = np.ndim(lengths) == 1
     q = configuration_from_pose(leg, forward_kinematics(lengths, params), params)
@@ -102,7 +106,9 @@ def close_loops(
     """
     q = np.array(q0, dtype=float)
     if q.shape != (leg.model.nq,) or not np.isfinite(q).all():
-        raise WorkspaceError(f"q0 must be a finite vector of size nq = {leg.model.nq}, got shape {q.shape}")
+        raise WorkspaceError(
+            f"q0 must be a finite vector of size nq = {leg.model.nq}, got shape {q.shape}"
+        )
     data = data or leg.create_data()
     columns = np.arange(leg.model.nv)
     if hold_actuated:
@@ -128,7 +134,11 @@ def close_loops(
         error = float(np.abs(r).max())
     if error < tol:
         return q
-    held = f" with the cylinder lengths held at {q[leg.actuated_idx_q].tolist()} m" if hold_actuated else ""
+    held = (
+        f" with the cylinder lengths held at {q[leg.actuated_idx_q].tolist()} m"
+        if hold_actuated
+        else ""
+    )
     raise SingularityError(
         f"loop closure did not converge in {max_iterations} Newton steps{held}: largest loop residual "
         f"{error:.3e} m > tolerance {tol:g} m (start too far from a closed configuration, lengths that cannot "

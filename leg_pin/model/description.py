@@ -42,14 +42,24 @@ from ._tree import BARREL_RADIUS_M as BARREL_RADIUS_M  # the tree's records, re-
 from ._tree import FOOT_RADIUS_M as FOOT_RADIUS_M
 from ._tree import LINK_RADIUS_M as LINK_RADIUS_M
 from ._tree import PISTON_RADIUS_M as PISTON_RADIUS_M
-from ._tree import PLANAR_JOINTS, Inertial, Joint, Link, Visual, body_angles, reference_pose, xyz_tuple
+from ._tree import (
+    PLANAR_JOINTS,
+    Inertial,
+    Joint,
+    Link,
+    Visual,
+    body_angles,
+    reference_pose,
+    xyz_tuple,
+)
 from ._tree import in_plane_rotation as in_plane_rotation
 from .kinematics import LegPose
 from .params import LegParameters
 
 #: Actuated joints, in the order (upper = AB, lower = CD, swing = KN).
 ACTUATED_JOINTS = ("cylinder_upper", "cylinder_lower", "cylinder_swing")
-#: Hydraulic cylinder: bore, rod diameter [m], supply pressure [Pa] (leg_pin.analysis.energy.hydraulics).
+#: Hydraulic cylinder: bore, rod diameter [m], supply pressure [Pa]
+#: (leg_pin.analysis.energy.hydraulics).
 BORE_M, ROD_M, SUPPLY_PA = 0.032, 0.020, 21.0e6
 #: Largest push (cap side) and pull (annulus side) force of a cylinder [N].
 PUSH_FORCE_N = SUPPLY_PA * 0.25 * math.pi * BORE_M**2
@@ -125,7 +135,9 @@ def reference_angles(params: LegParameters) -> dict[str, float]:
     Args:
         params: Leg parameters.
     """
-    return {name: float(value[0]) for name, value in relative_angles(reference_pose(params)).items()}
+    return {
+        name: float(value[0]) for name, value in relative_angles(reference_pose(params)).items()
+    }
 
 
 def joint_values(
@@ -168,7 +180,10 @@ def build_tree(params: LegParameters) -> tuple[list[Link], list[Joint]]:
     joints = [
         *revolute_joints(params, ref),
         *prismatic_joints(params),
-        *(Joint(f"{frame}_fixed", "fixed", parent, frame, xyz) for frame, (parent, xyz) in frames.items()),
+        *(
+            Joint(f"{frame}_fixed", "fixed", parent, frame, xyz)
+            for frame, (parent, xyz) in frames.items()
+        ),
     ]
     links = [
         *frame_links(params, ref),
@@ -220,17 +235,35 @@ def mirror_tree(links: list[Link], joints: list[Joint]) -> tuple[list[Link], lis
         if link.inertial is not None:
             i = link.inertial
             inertial = Inertial(i.mass, point(i.com), i.principal, s @ i.rotation @ s)
-        visuals = tuple(Visual(v.shape, v.size, point(v.xyz), v.material, v.angle) for v in link.visuals)
-        collisions = tuple(Visual(v.shape, v.size, point(v.xyz), v.material, v.angle) for v in link.collisions)
+        visuals = tuple(
+            Visual(v.shape, v.size, point(v.xyz), v.material, v.angle) for v in link.visuals
+        )
+        collisions = tuple(
+            Visual(v.shape, v.size, point(v.xyz), v.material, v.angle) for v in link.collisions
+        )
         new_links.append(Link(link.name, inertial, visuals, collisions))
     return new_links, new_joints
 
 
-def prefix_tree(links: list[Link], joints: list[Joint], prefix: str) -> tuple[list[Link], list[Joint]]:
+def prefix_tree(
+    links: list[Link], joints: list[Joint], prefix: str
+) -> tuple[list[Link], list[Joint]]:
     """Prefix every link and joint name with ``prefix`` (e.g. ``"lf_"``)."""
-    new_links = [Link(prefix + link.name, link.inertial, link.visuals, link.collisions) for link in links]
+    new_links = [
+        Link(prefix + link.name, link.inertial, link.visuals, link.collisions) for link in links
+    ]
     new_joints = [
-        Joint(prefix + j.name, j.kind, prefix + j.parent, prefix + j.child, j.xyz, j.rotation, j.axis, j.lower, j.upper)
+        Joint(
+            prefix + j.name,
+            j.kind,
+            prefix + j.parent,
+            prefix + j.child,
+            j.xyz,
+            j.rotation,
+            j.axis,
+            j.lower,
+            j.upper,
+        )
         for j in joints
     ]
     return new_links, new_joints

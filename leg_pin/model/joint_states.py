@@ -34,7 +34,9 @@ from .params import LegParameters, resolve_parameters
 from .quadruped_description import LEG_NAMES, QuadrupedParameters, quadruped_actuated_joints
 
 #: What the quadruped's length vector holds, for error messages.
-_QUADRUPED_LENGTHS = f"quadruped cylinder lengths (upper, lower, swing of {', '.join(LEG_NAMES)}) [m]"
+_QUADRUPED_LENGTHS = (
+    f"quadruped cylinder lengths (upper, lower, swing of {', '.join(LEG_NAMES)}) [m]"
+)
 #: Joint name -> position: a float each for one sample, an (N,) array each for N samples [m or rad].
 JointPositions = dict[str, float | npt.NDArray[np.float64]]
 
@@ -44,11 +46,16 @@ def _single(lengths: npt.ArrayLike) -> bool:
     return np.ndim(lengths) == 1
 
 
-def _leg_positions(lengths: np.ndarray, params: LegParameters, check: bool) -> dict[str, npt.NDArray[np.float64]]:
+def _leg_positions(
+    lengths: np.ndarray, params: LegParameters, check: bool
+) -> dict[str, npt.NDArray[np.float64]]:
     """The leg's joint positions, (N,) each, of (N, 3) validated lengths [m or rad]."""
     pose = forward_kinematics(lengths, params, check=check)
-    values = {name: np.asarray(value, dtype=float) for name, value in joint_values(pose, params).items()}
-    # the cylinders' positions are the lengths given, not their round-off through the mechanism points
+    values = {
+        name: np.asarray(value, dtype=float) for name, value in joint_values(pose, params).items()
+    }
+    # the cylinders' positions are the lengths given, not their round-off through the mechanism
+    # points
     values.update({name: lengths[:, j].copy() for j, name in enumerate(ACTUATED_JOINTS)})
     return values
 
@@ -88,7 +95,9 @@ def joint_positions_from_cylinders(
 
 
 def quadruped_joint_positions_from_cylinders(
-    lengths: npt.ArrayLike, params: QuadrupedParameters | LegParameters | None = None, check: bool = True
+    lengths: npt.ArrayLike,
+    params: QuadrupedParameters | LegParameters | None = None,
+    check: bool = True,
 ) -> JointPositions:
     """The position of each of the quadruped's 60 moving joints from its twelve cylinder lengths.
 
@@ -111,7 +120,9 @@ def quadruped_joint_positions_from_cylinders(
         WorkspaceError: Lengths of the wrong shape or not finite, or a leg's lengths refused as in
             :func:`joint_positions_from_cylinders` (the message names the leg).
     """
-    leg_params = resolve_parameters(params.leg if isinstance(params, QuadrupedParameters) else params)
+    leg_params = resolve_parameters(
+        params.leg if isinstance(params, QuadrupedParameters) else params
+    )
     array = sample_array(lengths, len(quadruped_actuated_joints()), _QUADRUPED_LENGTHS)
     out: dict[str, npt.NDArray[np.float64]] = {}
     for k, leg in enumerate(LEG_NAMES):
@@ -125,7 +136,9 @@ def quadruped_joint_positions_from_cylinders(
     return dict(out)
 
 
-def stance_cylinder_lengths(params: LegParameters | None = None, check: bool = True) -> dict[str, float]:
+def stance_cylinder_lengths(
+    params: LegParameters | None = None, check: bool = True
+) -> dict[str, float]:
     """The cylinder lengths with the foot at the stance point (0, 0, -nominal_height) of the hip frame.
 
     Args:
@@ -142,4 +155,6 @@ def stance_cylinder_lengths(params: LegParameters | None = None, check: bool = T
     """
     params = resolve_parameters(params)
     pose = inverse_kinematics((0.0, 0.0, -params.nominal_height), params, check=check)
-    return {name: float(value) for name, value in zip(ACTUATED_JOINTS, pose.lengths[0], strict=True)}
+    return {
+        name: float(value) for name, value in zip(ACTUATED_JOINTS, pose.lengths[0], strict=True)
+    }

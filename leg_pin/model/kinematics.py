@@ -109,7 +109,9 @@ def _plane_to_hip(
     return np.stack([x, -z * np.sin(phi), z * np.cos(phi)], axis=-1)
 
 
-def _violations(params: LegParameters, pose: LegPose, b_angle: float) -> list[tuple[npt.NDArray[np.bool_], str]]:
+def _violations(
+    params: LegParameters, pose: LegPose, b_angle: float
+) -> list[tuple[npt.NDArray[np.bool_], str]]:
     """Boolean masks (True = violated) with a description of each limit."""
     lim = params.limits
     deg = np.degrees
@@ -122,15 +124,27 @@ def _violations(params: LegParameters, pose: LegPose, b_angle: float) -> list[tu
     ]
     for j, (name, symbol) in enumerate(zip(CYLINDERS, ("l2", "l4", "l8"), strict=True)):
         length = pose.lengths[:, j]
-        out.append((length < lim.stroke_min - t, f"{symbol} ({name} cylinder) >= stroke_min = {lim.stroke_min:g} m"))
-        out.append((length > lim.stroke_max + t, f"{symbol} ({name} cylinder) <= stroke_max = {lim.stroke_max:g} m"))
+        out.append(
+            (
+                length < lim.stroke_min - t,
+                f"{symbol} ({name} cylinder) >= stroke_min = {lim.stroke_min:g} m",
+            )
+        )
+        out.append(
+            (
+                length > lim.stroke_max + t,
+                f"{symbol} ({name} cylinder) <= stroke_max = {lim.stroke_max:g} m",
+            )
+        )
     out.append(
         (
             np.sin(pose.theta1 - b_angle) <= 0.0,
             "crank point A on the design side of OB (cylinder AB past its dead point)",
         )
     )
-    out.append((np.sin(pose.theta5) >= 0.0, "crank point D below OC (cylinder CD past its dead point)"))
+    out.append(
+        (np.sin(pose.theta5) >= 0.0, "crank point D below OC (cylinder CD past its dead point)")
+    )
     return out
 
 
@@ -143,7 +157,9 @@ def _describe(pose: LegPose, i: int) -> str:
     )
 
 
-def _raise_first(params: LegParameters, pose: LegPose, what: str, labels: Callable[[int], str] | None = None) -> None:
+def _raise_first(
+    params: LegParameters, pose: LegPose, what: str, labels: Callable[[int], str] | None = None
+) -> None:
     b = frame_points_in_plane(params)["B"]
     for mask, limit in _violations(params, pose, float(np.arctan2(b[1], b[0]))):
         if mask.any():
@@ -179,7 +195,9 @@ def pose_from_angles(
         The :class:`LegPose` of the N samples.
     """
     params = resolve_parameters(params)
-    theta, psi, phi = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (theta, psi, phi)))
+    theta, psi, phi = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(a, dtype=float)) for a in (theta, psi, phi))
+    )
     stacked = np.stack([theta, psi, phi], axis=-1)
     sample_array(stacked, 3, "leg angles (theta, psi, phi)")
     g = params.geometry
@@ -238,7 +256,9 @@ def pose_from_angles(
     return pose
 
 
-def inverse_kinematics(foot: npt.ArrayLike, params: LegParameters | None = None, check: bool = True) -> LegPose:
+def inverse_kinematics(
+    foot: npt.ArrayLike, params: LegParameters | None = None, check: bool = True
+) -> LegPose:
     """Foot point(s) -> leg angles, every mechanism point and the cylinder lengths (eq. 2-10).
 
     Args:
@@ -290,7 +310,9 @@ def reachable(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.N
     return out
 
 
-def forward_kinematics(lengths: npt.ArrayLike, params: LegParameters | None = None, check: bool = True) -> LegPose:
+def forward_kinematics(
+    lengths: npt.ArrayLike, params: LegParameters | None = None, check: bool = True
+) -> LegPose:
     """Cylinder lengths (l2, l4, l8) -> foot point and the whole pose.
 
     Solves the lateral four-bar (eq. 10) for phi and the two crank circles (eq. 7-8) for
@@ -338,7 +360,9 @@ def forward_kinematics(lengths: npt.ArrayLike, params: LegParameters | None = No
         bad = np.abs(values) > 1.0
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            raise WorkspaceError(f"cylinder lengths {lengths[i].tolist()} m (sample {i}) cannot assemble the {what}")
+            raise WorkspaceError(
+                f"cylinder lengths {lengths[i].tolist()} m (sample {i}) cannot assemble the {what}"
+            )
     phi = delta + np.arcsin(s)
     theta1 = np.arctan2(bz, bx) + np.arccos(c1)
     theta5 = -np.arccos(c5)

@@ -5,7 +5,8 @@ built in memory from :class:`~leg_pin.model.params.LegParameters`). The URDF hol
 tree; the sidecar YAML names the loop closures (pairs of frames on the two bodies sharing a pin)
 and the actuated joints. Each loop becomes one ``pin.RigidConstraintModel``. Planar loops closed
 by 3-D point constraints have one redundant (out-of-plane) row each, so the stacked constraint
-Jacobian is rank deficient by design: :func:`diagnose` reports its rank and the mechanism's mobility.
+Jacobian is rank deficient by design: :func:`diagnose` reports its rank and the mechanism's
+    mobility.
 
 The records and the sidecar's reader are defined in the private ``_closed_loop``, below both this
 module and the builders (``builders``) that use them, and re-exported here.
@@ -18,7 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ._closed_loop import MAX_URDF_BYTES as MAX_URDF_BYTES  # the records and the sidecar, re-exported
+from ._closed_loop import (
+    MAX_URDF_BYTES as MAX_URDF_BYTES,
+)  # the records and the sidecar, re-exported
 from ._closed_loop import ClosedLoopLeg as ClosedLoopLeg
 from ._closed_loop import ClosedLoopModel
 from ._closed_loop import LoopSidecar as LoopSidecar
@@ -103,7 +106,9 @@ def diagnose(leg: ClosedLoopModel, q: np.ndarray, data: pin.Data | None = None) 
     sv = np.linalg.svd(jac, compute_uv=False)
     rank = int(np.sum(sv > RANK_RTOL * sv[0]))
     # Passive joints: neither actuated nor the free-flyer base (whose motion no loop constrains).
-    base = np.arange(6) if leg.model.joints[1].shortname() == "JointModelFreeFlyer" else np.arange(0)
+    base = (
+        np.arange(6) if leg.model.joints[1].shortname() == "JointModelFreeFlyer" else np.arange(0)
+    )
     passive = np.setdiff1d(np.arange(leg.model.nv), np.concatenate([leg.actuated_idx_v, base]))
     sv_p = np.linalg.svd(jac[:, passive], compute_uv=False)
     rank_p = int(np.sum(sv_p > RANK_RTOL * sv[0]))

@@ -26,7 +26,8 @@ which opens the loops by ~1e-6 m). Conventions:
   target length [m] (as a Menagerie position actuator), force = kp (ctrl - l) - kv ldot within the
   hydraulic force range (32 mm bore, 20 mm rod, 21 MPa: pull 10.3 kN, push 16.9 kN), ``ctrlrange``
   = the usable stroke; and ``<joint>_force``, a force actuator (ctrl = force [N]) in the same range.
-  One set acts at a time: the servos are actuator group :data:`SERVO_GROUP`, on by default; the force
+  One set acts at a time: the servos are actuator group :data:`SERVO_GROUP`, on by default; the
+      force
   actuators group :data:`FORCE_GROUP`, which the files' ``<option actuatorgroupdisable="1"/>``
   switches off. Pure force control is the other way round: ``model.opt.disableactuator = 1 <<
   SERVO_GROUP`` (``leg_pin.loaders.mujoco.load_mujoco(..., actuation="force")``).
@@ -34,9 +35,9 @@ which opens the loops by ~1e-6 m). Conventions:
   :data:`VISUAL_GROUP` = 2, contype = conaffinity = 0) and ``collision`` (group
   :data:`COLLISION_GROUP` = 3, hidden in the viewer by default; contype 1, conaffinity 0). Only the
   feet (a sphere at each foot point I) and the quadruped's trunk box are collision geoms; with the
-  ground's contype 0, conaffinity 1 they touch the ground and never each other. Foot contacts: friction 1,
-  ``solref`` = (0.004 s, 1), so a standing foot sinks ~0.5 mm; elliptic friction cones with
-  ``impratio`` 100 (:data:`FRICTION_CONE`, :data:`IMPRATIO`), so a stance foot does not creep.
+  ground's contype 0, conaffinity 1 they touch the ground and never each other. Foot contacts:
+  friction 1, ``solref`` = (0.004 s, 1), so a standing foot sinks ~0.5 mm; elliptic friction cones
+  with ``impratio`` 100 (:data:`FRICTION_CONE`, :data:`IMPRATIO`), so a stance foot does not creep.
 * Joint limits are the URDF's: the cylinders' strokes, the hip roll and the foot slide, and
   +-pi on the passive revolute joints (no stop within one turn).
 
@@ -110,8 +111,9 @@ from .quadruped_description import (
 
 MJCF_LEG_NAME = "hybrid_leg.xml"
 MJCF_QUADRUPED_NAME = "quadruped.xml"
-#: The keyframes of the stance, every loop closed and the servos holding it: ``home`` (MuJoCo Menagerie's
-#: name for the pose a model starts from) and ``stance`` (the name the project's code and docs use).
+#: The keyframes of the stance, every loop closed and the servos holding it: ``home`` (MuJoCo
+#: Menagerie's name for the pose a model starts from) and ``stance`` (the name the project's code
+#: and docs use).
 HOME_KEYS = ("home", "stance")
 #: Robot file name -> its scene file name (ground plane and light; includes the robot file).
 SCENE_NAMES = {MJCF_LEG_NAME: "scene_hybrid_leg.xml", MJCF_QUADRUPED_NAME: "scene_quadruped.xml"}
@@ -121,8 +123,8 @@ def stance_joint_values(params: LegParameters) -> dict[str, float]:
     """Every moving joint's coordinate with the foot at the stance point (0, 0, -nominal_height) [rad or m].
 
     Raises:
-        MujocoAssemblyError: The stance point is outside the leg's workspace: MuJoCo cannot assemble the leg there
-            (a :class:`~leg_pin.errors.WorkspaceError`).
+        MujocoAssemblyError: The stance point is outside the leg's workspace: MuJoCo cannot assemble
+            the leg there (a :class:`~leg_pin.errors.WorkspaceError`).
     """
     foot = np.array([[0.0, 0.0, -params.nominal_height]])
     try:
@@ -161,7 +163,10 @@ def build_leg_mjcf(params: LegParameters | None = None) -> str:
         *cylinder_sensors(cylinders),
         "  </sensor>",
         "  <keyframe>",
-        *(key(name, [stance[n] for n in writer.joint_order], servo_ctrl(cylinders, stance)) for name in HOME_KEYS),
+        *(
+            key(name, [stance[n] for n in writer.joint_order], servo_ctrl(cylinders, stance))
+            for name in HOME_KEYS
+        ),
         "  </keyframe>",
         "</mujoco>",
     ]
@@ -185,7 +190,9 @@ def trot_start_feet(params: QuadrupedParameters) -> dict[str, tuple[float, float
     return {leg: ((-half if leg in ("lf", "rh") else half), 0.0, z) for leg in LEG_NAMES}
 
 
-def _quadruped_pose(params: QuadrupedParameters, feet: dict[str, tuple[float, float, float]]) -> dict[str, float]:
+def _quadruped_pose(
+    params: QuadrupedParameters, feet: dict[str, tuple[float, float, float]]
+) -> dict[str, float]:
     """Every leg joint's coordinate with each foot at ``feet[leg]`` in its hip frame [rad or m]."""
     values = {}
     for leg in LEG_NAMES:
@@ -193,7 +200,9 @@ def _quadruped_pose(params: QuadrupedParameters, feet: dict[str, tuple[float, fl
         if is_mirrored(leg):
             foot = foot @ MIRROR_Y  # a right leg is the mirrored single leg
         pose = inverse_kinematics(foot, params.leg)
-        values.update({f"{leg}_{name}": float(v[0]) for name, v in joint_values(pose, params.leg).items()})
+        values.update(
+            {f"{leg}_{name}": float(v[0]) for name, v in joint_values(pose, params.leg).items()}
+        )
     return values
 
 
@@ -234,7 +243,9 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
             key(name, base + [stance[n] for n in writer.joint_order], servo_ctrl(cylinders, stance))
             for name in HOME_KEYS
         ),
-        key("trot_start", base + [trot[n] for n in writer.joint_order], servo_ctrl(cylinders, trot)),
+        key(
+            "trot_start", base + [trot[n] for n in writer.joint_order], servo_ctrl(cylinders, trot)
+        ),
         "  </keyframe>",
         "</mujoco>",
     ]
@@ -286,7 +297,9 @@ def scene_files(params: LegParameters | None = None) -> dict[str, str]:
     params = resolve_parameters(params)
     leg_ground = -(params.nominal_height + FOOT_RADIUS_M)
     return {
-        SCENE_NAMES[MJCF_LEG_NAME]: build_scene_mjcf(MJCF_LEG_NAME, leg_ground, "0 -2 2", "0 1 -1", "0 0 -0.4", 1.0),
+        SCENE_NAMES[MJCF_LEG_NAME]: build_scene_mjcf(
+            MJCF_LEG_NAME, leg_ground, "0 -2 2", "0 1 -1", "0 0 -0.4", 1.0
+        ),
         SCENE_NAMES[MJCF_QUADRUPED_NAME]: build_scene_mjcf(
             MJCF_QUADRUPED_NAME, 0.0, "0 -3 4", "0 1 -1.2", "0 0 0.45", 1.5
         ),
@@ -300,7 +313,8 @@ def mjcf_files(
 
     Args:
         params: Leg parameters (default: the packaged ones).
-        quadruped_params: Quadruped parameters (default: the packaged ones, with ``params`` as legs).
+        quadruped_params: Quadruped parameters (default: the packaged ones, with ``params`` as
+            legs).
     """
     params = resolve_parameters(params)
     quadruped_params = quadruped_params or load_quadruped_parameters(leg=params)
@@ -312,7 +326,9 @@ def mjcf_files(
 
 
 def stale_mjcf_files(
-    out_dir: str | Path, params: LegParameters | None = None, quadruped_params: QuadrupedParameters | None = None
+    out_dir: str | Path,
+    params: LegParameters | None = None,
+    quadruped_params: QuadrupedParameters | None = None,
 ) -> list[str]:
     """Names of the MJCF files in ``out_dir`` that are missing or differ from a fresh generation."""
     out_dir = Path(out_dir)
@@ -324,7 +340,9 @@ def stale_mjcf_files(
 
 
 def write_mjcf_files(
-    out_dir: str | Path, params: LegParameters | None = None, quadruped_params: QuadrupedParameters | None = None
+    out_dir: str | Path,
+    params: LegParameters | None = None,
+    quadruped_params: QuadrupedParameters | None = None,
 ) -> list[Path]:
     """Generate the MJCF files into ``out_dir`` (which must exist), each written atomically.
 
@@ -341,8 +359,8 @@ def write_mjcf_files(
     return written
 
 
-#: The module's public names; the settings (:mod:`leg_pin.model.mjcf_settings`), the cylinders' force
-#: range and the foot radius (:mod:`leg_pin.model.description`) are importable from here too.
+#: The module's public names; the settings (:mod:`leg_pin.model.mjcf_settings`), the cylinders'
+#: force range and the foot radius (:mod:`leg_pin.model.description`) are importable from here too.
 __all__ = [
     "COLLISION_GROUP",
     "CONTACT_SOLREF",

@@ -67,7 +67,8 @@ class LegParameters:
     def replace(self, **changes: Any) -> LegParameters:
         """Copy with fields changed at any depth (``section__field``), then re-validated.
 
-        Example: ``params.replace(geometry__l7=0.12, nominal_height=0.75, inertia__foot__mass=0.9)``.
+        Example:
+            ``params.replace(geometry__l7=0.12, nominal_height=0.75, inertia__foot__mass=0.9)``.
 
         Args:
             **changes: Field path (parts joined by ``__``) -> new value (numbers in SI units and
@@ -102,7 +103,9 @@ class LegParameters:
             or not isinstance(factor, numbers.Real)
             or not (math.isfinite(factor) and factor > 0.0)
         ):
-            raise ParameterError(f"mass scale factor must be finite and > 0, got {short_repr(factor)}")
+            raise ParameterError(
+                f"mass scale factor must be finite and > 0, got {short_repr(factor)}"
+            )
 
         changes: dict[str, Any] = {}
         for section, fields in sections():
@@ -182,7 +185,12 @@ def load_parameters(path: str | Path | None = None) -> LegParameters:
         ParameterError: A missing or unknown key, or a value that fails validation (named).
     """
     if path is None:
-        text = resources.files("leg_pin").joinpath("data").joinpath(DEFAULT_PARAMETERS_FILE).read_text()
+        text = (
+            resources.files("leg_pin")
+            .joinpath("data")
+            .joinpath(DEFAULT_PARAMETERS_FILE)
+            .read_text()
+        )
         raw = parse_strict_yaml(text, DEFAULT_PARAMETERS_FILE, ParameterFileError)
         return parameters_from_dict(raw, DEFAULT_PARAMETERS_FILE)
     raw = load_strict_yaml(path, "parameter file", ParameterFileError)

@@ -71,7 +71,11 @@ def quadruped_from_files(
         params: Parameters the files were generated from (default: the packaged ones).
     """
     urdf_path = Path(urdf_path) if urdf_path is not None else urdf_dir() / QUADRUPED_URDF_NAME
-    sidecar_path = Path(sidecar_path) if sidecar_path is not None else urdf_path.with_name(QUADRUPED_SIDECAR_NAME)
+    sidecar_path = (
+        Path(sidecar_path)
+        if sidecar_path is not None
+        else urdf_path.with_name(QUADRUPED_SIDECAR_NAME)
+    )
     built = build_closed_loop_model(urdf_path, sidecar_path, pin.JointModelFreeFlyer())
     return _quadruped_from_built(built, params or load_quadruped_parameters(), urdf_path)
 
@@ -97,7 +101,9 @@ def _quadruped_from_built(
 
 
 def quadruped_configuration(
-    robot: ClosedLoopQuadruped, feet_in_hips: dict[str, np.ndarray], base_pose: pin.SE3 | None = None
+    robot: ClosedLoopQuadruped,
+    feet_in_hips: dict[str, np.ndarray],
+    base_pose: pin.SE3 | None = None,
 ) -> np.ndarray:
     """Joint coordinates q of the quadruped with each foot at a point of its own hip frame, every loop closed.
 
@@ -113,7 +119,9 @@ def quadruped_configuration(
     unknown = sorted(set(feet_in_hips) - set(LEG_NAMES))
     missing = sorted(set(LEG_NAMES) - set(feet_in_hips))
     if unknown or missing:
-        raise LegPinError(f"feet_in_hips: unknown leg(s) {unknown}, missing leg(s) {missing}; expected {LEG_NAMES}")
+        raise LegPinError(
+            f"feet_in_hips: unknown leg(s) {unknown}, missing leg(s) {missing}; expected {LEG_NAMES}"
+        )
     arrays = {leg: np.asarray(p, dtype=float) for leg, p in feet_in_hips.items()}
     single = arrays["lf"].ndim == 1
     n = 1 if single else arrays["lf"].shape[0]

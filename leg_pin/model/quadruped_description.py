@@ -80,7 +80,11 @@ class QuadrupedParameters:
         """Origin of a leg's hip frame in the trunk frame [m]."""
         check_leg_name(leg)
         return np.array(
-            [self.hip_x if leg[1] == "f" else -self.hip_x, self.hip_y if leg[0] == "l" else -self.hip_y, self.hip_z]
+            [
+                self.hip_x if leg[1] == "f" else -self.hip_x,
+                self.hip_y if leg[0] == "l" else -self.hip_y,
+                self.hip_z,
+            ]
         )
 
 
@@ -96,7 +100,9 @@ def is_mirrored(leg: str) -> bool:
     return leg[0] == "r"
 
 
-def load_quadruped_parameters(path: str | Path | None = None, leg: LegParameters | None = None) -> QuadrupedParameters:
+def load_quadruped_parameters(
+    path: str | Path | None = None, leg: LegParameters | None = None
+) -> QuadrupedParameters:
     """Load and validate the quadruped's parameters.
 
     Args:
@@ -113,7 +119,9 @@ def load_quadruped_parameters(path: str | Path | None = None, leg: LegParameters
     if path is None:
         source = "quadruped.yaml"
         raw = parse_strict_yaml(
-            resources.files("leg_pin").joinpath("data").joinpath(source).read_text(), source, ParameterFileError
+            resources.files("leg_pin").joinpath("data").joinpath(source).read_text(),
+            source,
+            ParameterFileError,
         )
     else:
         source = str(path)
@@ -146,7 +154,9 @@ def validate_quadruped(params: QuadrupedParameters, source: str = "quadruped par
     if not isinstance(params.leg, LegParameters):
         raise ParameterError(f"{source}: leg = {short_repr(params.leg)}: expected LegParameters")
     if not isinstance(params.trunk_size, tuple) or len(params.trunk_size) != 3:
-        raise ParameterError(f"{source}: trunk.size_m = {short_repr(params.trunk_size)}: expected 3 numbers")
+        raise ParameterError(
+            f"{source}: trunk.size_m = {short_repr(params.trunk_size)}: expected 3 numbers"
+        )
     for i, value in enumerate(params.trunk_size):
         _number(f"{source}: trunk.size_m[{i}]", value)
     for name, value in (
@@ -171,7 +181,9 @@ def validate_quadruped(params: QuadrupedParameters, source: str = "quadruped par
         )
     sx, sy, sz = params.trunk_size
     largest = max(sx, sy, sz)
-    if not math.isfinite(params.trunk_mass * largest * largest):  # float ** would raise OverflowError
+    if not math.isfinite(
+        params.trunk_mass * largest * largest
+    ):  # float ** would raise OverflowError
         raise ParameterError(
             f"{source}: trunk.size_m = {params.trunk_size!r} m with a trunk mass of {params.trunk_mass:g} kg: "
             "the trunk's inertia overflows the float range"
@@ -184,7 +196,11 @@ def build_quadruped_tree(params: QuadrupedParameters) -> tuple[list[Link], list[
     m = params.trunk_mass
     trunk = Link(
         TRUNK_LINK,
-        Inertial(m, (0.0, 0.0, 0.0), (m * (sy**2 + sz**2) / 12, m * (sx**2 + sz**2) / 12, m * (sx**2 + sy**2) / 12)),
+        Inertial(
+            m,
+            (0.0, 0.0, 0.0),
+            (m * (sy**2 + sz**2) / 12, m * (sx**2 + sz**2) / 12, m * (sx**2 + sy**2) / 12),
+        ),
         (Visual("box", (sx, sy, sz), material="trunk"),),
         (Visual("box", (sx, sy, sz), material="trunk"),),
     )
@@ -196,7 +212,13 @@ def build_quadruped_tree(params: QuadrupedParameters) -> tuple[list[Link], list[
         links += prefixed_links
         hip_x_m, hip_y_m, hip_z_m = (float(v) for v in params.hip_position(leg))
         joints.append(
-            Joint(f"{leg}_{ROOT_LINK}_fixed", "fixed", TRUNK_LINK, f"{leg}_{ROOT_LINK}", (hip_x_m, hip_y_m, hip_z_m))
+            Joint(
+                f"{leg}_{ROOT_LINK}_fixed",
+                "fixed",
+                TRUNK_LINK,
+                f"{leg}_{ROOT_LINK}",
+                (hip_x_m, hip_y_m, hip_z_m),
+            )
         )
         joints += prefixed_joints
     return links, joints

@@ -61,7 +61,9 @@ class Field:
         return math.radians(value) if self.degrees else float(value)
 
 
-def _geometry(key: str, name: str, unit: str = "m", check: str = POSITIVE, design: bool = True) -> Field:
+def _geometry(
+    key: str, name: str, unit: str = "m", check: str = POSITIVE, design: bool = True
+) -> Field:
     return Field(key, name, unit, check, design=design)
 
 
@@ -113,7 +115,10 @@ BODIES: dict[str, tuple[Field, ...]] = {
     "leg_frame": FRAME,
 }
 #: Top-level values.
-TOP = (Field("gravity_m_s2", "gravity", "m/s^2"), Field("nominal_height_m", "nominal_height", "m", design=True))
+TOP = (
+    Field("gravity_m_s2", "gravity", "m/s^2"),
+    Field("nominal_height_m", "nominal_height", "m", design=True),
+)
 #: Top-level keys of the file.
 TOP_KEYS = ("geometry", "limits", "inertia", *(f.key for f in TOP))
 
@@ -125,7 +130,12 @@ def replace_key(section: str, field: Field) -> str:
 
 def sections() -> list[tuple[str, tuple[Field, ...]]]:
     """Every section of numbers as (dotted path, fields): ``geometry``, ``limits``, ``inertia.<body>``, ``""``."""
-    return [("geometry", GEOMETRY), ("limits", LIMITS), *((f"inertia.{b}", fs) for b, fs in BODIES.items()), ("", TOP)]
+    return [
+        ("geometry", GEOMETRY),
+        ("limits", LIMITS),
+        *((f"inertia.{b}", fs) for b, fs in BODIES.items()),
+        ("", TOP),
+    ]
 
 
 @dataclass(frozen=True)
@@ -135,7 +145,8 @@ class DesignField:
     Attributes:
         name: Its name in a design problem file, ``"<section>.<key>"`` or a top-level key.
         field: The schema field (unit, conversion).
-        replace_key: Its :meth:`~leg_pin.model.params.LegParameters.replace` keyword (``geometry__l3``).
+        replace_key: Its :meth:`~leg_pin.model.params.LegParameters.replace` keyword
+            (``geometry__l3``).
     """
 
     name: str
@@ -150,9 +161,12 @@ class DesignField:
         return self.field.to_file(node)
 
 
-#: Design variable name -> its field, in the file's order (the geometry but l, and the stance height).
+#: Design variable name -> its field, in the file's order (the geometry but l, and the stance
+#: height).
 DESIGN_VARIABLES: dict[str, DesignField] = {
-    (name := f"{section}.{f.key}" if section else f.key): DesignField(name, f, replace_key(section, f))
+    (name := f"{section}.{f.key}" if section else f.key): DesignField(
+        name, f, replace_key(section, f)
+    )
     for section, fields in (("geometry", GEOMETRY), ("", TOP))
     for f in fields
     if f.design
@@ -169,7 +183,9 @@ MAX_KEYS_LISTED = 5
 def _key_list(keys: list[Any]) -> str:
     """At most :data:`MAX_KEYS_LISTED` key names, each shortened, and how many more there are."""
     shown = ", ".join(shorten(str(k), 40) for k in keys[:MAX_KEYS_LISTED])
-    return shown + (f" and {len(keys) - MAX_KEYS_LISTED} more" if len(keys) > MAX_KEYS_LISTED else "")
+    return shown + (
+        f" and {len(keys) - MAX_KEYS_LISTED} more" if len(keys) > MAX_KEYS_LISTED else ""
+    )
 
 
 def _check_keys(where: str, mapping: Any, expected: set[str]) -> None:
@@ -202,7 +218,11 @@ def _number(where: str, value: Any) -> float:
 def _triple(where: str, value: Any) -> tuple[float, float, float]:
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise ParameterError(f"{where} = {short_repr(value)}: expected a list of 3 numbers")
-    return (_number(f"{where}[0]", value[0]), _number(f"{where}[1]", value[1]), _number(f"{where}[2]", value[2]))
+    return (
+        _number(f"{where}[0]", value[0]),
+        _number(f"{where}[1]", value[1]),
+        _number(f"{where}[2]", value[2]),
+    )
 
 
 def _positive(where: str, value: float) -> None:
@@ -227,12 +247,18 @@ def read_section(source: str, section: str, raw: Any, fields: tuple[Field, ...])
     Raises:
         ParameterError: A missing or unknown key, or a value that is not a finite number (named).
     """
-    where, at = (f"{source}: {section}", f"{source}: {section}.") if section else (source, f"{source}: ")
+    where, at = (
+        (f"{source}: {section}", f"{source}: {section}.") if section else (source, f"{source}: ")
+    )
     _check_keys(where, raw, set(TOP_KEYS) if not section else {f.key for f in fields})
     out: dict[str, Any] = {}
     for f in fields:
         value = raw[f.key]
-        out[f.name] = _triple(f"{at}{f.key}", value) if f.size == 3 else f.from_file(_number(f"{at}{f.key}", value))
+        out[f.name] = (
+            _triple(f"{at}{f.key}", value)
+            if f.size == 3
+            else f.from_file(_number(f"{at}{f.key}", value))
+        )
     return out
 
 
@@ -281,10 +307,14 @@ def replace_paths(obj: Any, changes: Mapping[str, Any]) -> Any:
         for part in parts[:-1]:
             child = node.setdefault(part, {})
             if not isinstance(child, dict):
-                raise ParameterError(f"parameter {shorten('.'.join(parts))}: {part} is given both whole and by field")
+                raise ParameterError(
+                    f"parameter {shorten('.'.join(parts))}: {part} is given both whole and by field"
+                )
             node = child
         if isinstance(node.get(parts[-1]), dict):
-            raise ParameterError(f"parameter {shorten('.'.join(parts))}: given both whole and by field")
+            raise ParameterError(
+                f"parameter {shorten('.'.join(parts))}: given both whole and by field"
+            )
         node[parts[-1]] = value
     return _replace_fields(obj, tree, "")
 
@@ -296,7 +326,9 @@ def _replace_fields(obj: Any, changes: dict[str, Any], where: str) -> Any:
     for name, value in changes.items():
         path = f"{where}.{name}" if where else name
         if name not in names:
-            raise ParameterError(f"unknown parameter {shorten(path)} (known here: {', '.join(names)})")
+            raise ParameterError(
+                f"unknown parameter {shorten(path)} (known here: {', '.join(names)})"
+            )
         current = getattr(obj, name)
         if isinstance(value, dict):
             if not dataclasses.is_dataclass(current):
@@ -313,14 +345,17 @@ def _replace_fields(obj: Any, changes: dict[str, Any], where: str) -> Any:
 # Writer
 
 
-def parameters_dict(params: LegParametersLike, exact: Mapping[str, float] | None = None) -> dict[str, Any]:
+def parameters_dict(
+    params: LegParametersLike, exact: Mapping[str, float] | None = None
+) -> dict[str, Any]:
     """The parameter file's structure of ``params`` (lengths in m, angles in deg), every schema key.
 
     Args:
         params: The leg.
         exact: File key -> value to write as given, for the keys of the geometry and limits
             sections and the top level (unique there), e.g. a design's angles in degrees, so that
-            reading the file back gives bit-identical radians (``"theta3_deg"``, ``"nominal_height_m"``).
+            reading the file back gives bit-identical radians (``"theta3_deg"``,
+            ``"nominal_height_m"``).
 
     Returns:
         The mapping :func:`leg_pin.model.params.parameters_from_dict` reads back to ``params``.
@@ -345,7 +380,9 @@ def parameters_dict(params: LegParametersLike, exact: Mapping[str, float] | None
     return out
 
 
-def parameters_yaml(params: LegParametersLike, exact: Mapping[str, float] | None = None, header: str = "") -> str:
+def parameters_yaml(
+    params: LegParametersLike, exact: Mapping[str, float] | None = None, header: str = ""
+) -> str:
     """YAML text of :func:`parameters_dict` (a file ``--params`` and ``load_parameters`` read).
 
     Args:
@@ -359,4 +396,6 @@ def parameters_yaml(params: LegParametersLike, exact: Mapping[str, float] | None
     import yaml
 
     lines = "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
-    return lines + yaml.safe_dump(parameters_dict(params, exact), sort_keys=False, default_flow_style=None)
+    return lines + yaml.safe_dump(
+        parameters_dict(params, exact), sort_keys=False, default_flow_style=None
+    )

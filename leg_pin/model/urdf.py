@@ -142,9 +142,9 @@ def _visual(v: Visual, element: str = "visual") -> list[str]:
 
 def _link(link: Link) -> list[str]:
     lines = [f'  <link name="{link.name}">']
-    # Every link carries an explicit <inertial>: a massless frame gets mass 0 and zero inertia, which
-    # Pinocchio, MuJoCo, yourdfpy and check_urdf read as massless, and which keeps PyBullet from giving
-    # it its default of 1 kg and unit inertia.
+    # Every link carries an explicit <inertial>: a massless frame gets mass 0 and zero inertia,
+    # which Pinocchio, MuJoCo, yourdfpy and check_urdf read as massless, and which keeps PyBullet
+    # from giving it its default of 1 kg and unit inertia.
     i = link.inertial if link.inertial is not None else _MASSLESS
     tensor = i.rotation @ np.diag(i.principal) @ i.rotation.T
     lines += [
@@ -213,8 +213,8 @@ def _stance_initial_lengths(params: LegParameters) -> tuple[dict[str, float], st
         params: Leg parameters.
 
     Returns:
-        Cylinder joint name (``cylinder_upper``, ``cylinder_lower``, ``cylinder_swing``) -> length [m],
-        and a note naming every cylinder moved to a stroke end (empty if none).
+        Cylinder joint name (``cylinder_upper``, ``cylinder_lower``, ``cylinder_swing``) -> length
+        [m], and a note naming every cylinder moved to a stroke end (empty if none).
     """
     lim = params.limits
     needed = list(stance_cylinder_lengths(params, check=False).values())
@@ -226,7 +226,9 @@ def _stance_initial_lengths(params: LegParameters) -> tuple[dict[str, float], st
         if want != have
     ]
     note = f" (at the stance {'; '.join(moved)})" if moved else ""
-    return {name: float(length) for name, length in zip(ACTUATED_JOINTS, lengths, strict=True)}, note
+    return {
+        name: float(length) for name, length in zip(ACTUATED_JOINTS, lengths, strict=True)
+    }, note
 
 
 def _ros2_joint(joint: str, initial_length: float) -> list[str]:
@@ -266,8 +268,10 @@ def _ros2_control(name: str, initial_lengths: dict[str, float], note: str) -> li
 
     Args:
         name: The system's name (the robot's).
-        initial_lengths: Cylinder joint name -> its initial length [m], in the URDF's cylinder order.
-        note: Said after "each cylinder starts at its stance length" (a cylinder moved to a stroke end).
+        initial_lengths: Cylinder joint name -> its initial length [m], in the URDF's cylinder
+            order.
+        note: Said after "each cylinder starts at its stance length" (a cylinder moved to a stroke
+            end).
     """
     lines = [
         f"  <!-- ros2_control: the hydraulic force range, push {num(PUSH_FORCE_N)} N, pull {num(PULL_FORCE_N)} N (a "
@@ -287,7 +291,11 @@ def _ros2_control(name: str, initial_lengths: dict[str, float], note: str) -> li
 
 
 def _robot_urdf(
-    name: str, links: list[Link], joints: list[Joint], comment: str, initial: tuple[dict[str, float], str]
+    name: str,
+    links: list[Link],
+    joints: list[Joint],
+    comment: str,
+    initial: tuple[dict[str, float], str],
 ) -> str:
     """The URDF text of a tree.
 
@@ -307,7 +315,11 @@ def _robot_urdf(
         f'<robot name="{name}">',
     ]
     for material, rgba in MATERIALS.items():
-        lines += [f'  <material name="{material}">', f'    <color rgba="{vec(rgba)}"/>', "  </material>"]
+        lines += [
+            f'  <material name="{material}">',
+            f'    <color rgba="{vec(rgba)}"/>',
+            "  </material>",
+        ]
     for link in links:
         lines += _link(link)
     for joint in joints:
@@ -337,7 +349,9 @@ def build_quadruped_urdf(params: QuadrupedParameters | None = None) -> str:
         f"Spanning tree of the quadruped; loop closures in {QUADRUPED_SIDECAR_NAME}. Trunk frame: X forward, Z up, "
         "Y left; right legs are the left leg mirrored in the XZ plane. Load with a free-flyer root joint."
     )
-    stance, note = _stance_initial_lengths(params.leg)  # a right leg is the left one mirrored: the same lengths
+    stance, note = _stance_initial_lengths(
+        params.leg
+    )  # a right leg is the left one mirrored: the same lengths
     initial = {joint: stance[joint.split("_", 1)[1]] for joint in quadruped_actuated_joints()}
     return _robot_urdf("hybrid_quadruped", links, joints, comment, (initial, note))
 
@@ -372,7 +386,9 @@ def generated_files(
         URDF_NAME: build_urdf(params),
         SIDECAR_NAME: build_sidecar(),
         QUADRUPED_URDF_NAME: build_quadruped_urdf(quadruped),
-        QUADRUPED_SIDECAR_NAME: build_sidecar(quadruped_loops(), quadruped_actuated_joints(), QUADRUPED_URDF_NAME),
+        QUADRUPED_SIDECAR_NAME: build_sidecar(
+            quadruped_loops(), quadruped_actuated_joints(), QUADRUPED_URDF_NAME
+        ),
     }
 
 

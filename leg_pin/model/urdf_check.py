@@ -27,7 +27,8 @@ from .._util.xml import parse_xml
 from ..errors import ModelFileError
 
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
-#: Relative slack of the positive-definiteness and triangle-inequality tests (rounding of written values).
+#: Relative slack of the positive-definiteness and triangle-inequality tests (rounding of written
+#: values).
 INERTIA_RTOL = 1e-9
 #: Largest relative difference between the file's and the model's total mass.
 MASS_RTOL = 1e-9
@@ -79,7 +80,9 @@ def check_inertia(where: str, mass: float, inertia: np.ndarray) -> None:
         raise ModelFileError(f"{where}: mass {mass!r} kg must be finite and >= 0")
     inertia = np.asarray(inertia, dtype=float)
     if not np.isfinite(inertia).all():
-        raise ModelFileError(f"{where}: inertia is not finite: {np.array2string(inertia.ravel(), precision=4)}")
+        raise ModelFileError(
+            f"{where}: inertia is not finite: {np.array2string(inertia.ravel(), precision=4)}"
+        )
     scale = float(np.abs(inertia).max())
     if mass == 0.0:
         if scale != 0.0:
@@ -93,7 +96,9 @@ def check_inertia(where: str, mass: float, inertia: np.ndarray) -> None:
     moments = np.linalg.eigvalsh(0.5 * (inertia + inertia.T))
     shown = ", ".join(f"{m:.6g}" for m in moments)
     if moments[0] <= INERTIA_RTOL * scale:
-        raise ModelFileError(f"{where}: inertia is not positive definite (principal moments {shown} kg m^2)")
+        raise ModelFileError(
+            f"{where}: inertia is not positive definite (principal moments {shown} kg m^2)"
+        )
     if moments[2] > moments[0] + moments[1] + INERTIA_RTOL * scale:
         raise ModelFileError(
             f"{where}: principal moments {shown} kg m^2 violate the triangle inequality "
@@ -125,9 +130,15 @@ def read_urdf_inertials(text: str | bytes, where: str) -> list[LinkInertial]:
             link[0] = attrs.get("name", "?")
         elif stack == ["robot", "link", "inertial"]:
             if found and found[-1]["link"] == link[0]:
-                raise ModelFileError(f"{where}: link {shorten(link[0])} has more than one <inertial>")
+                raise ModelFileError(
+                    f"{where}: link {shorten(link[0])} has more than one <inertial>"
+                )
             found.append({"link": link[0]})
-        elif stack[:3] == ["robot", "link", "inertial"] and len(stack) == 4 and tag in ("mass", "inertia", "origin"):
+        elif (
+            stack[:3] == ["robot", "link", "inertial"]
+            and len(stack) == 4
+            and tag in ("mass", "inertia", "origin")
+        ):
             found[-1][tag] = dict(attrs)
 
     def end(tag: str) -> None:
@@ -142,7 +153,9 @@ def read_urdf_inertials(text: str | bytes, where: str) -> list[LinkInertial]:
         mass = _float(f"{name}: <mass value>", entry["mass"].get("value"))
         if "inertia" not in entry:
             raise ModelFileError(f"{name}: <inertial> has no <inertia>")
-        values = {k: _float(f"{name}: <inertia {k}>", entry["inertia"].get(k)) for k in _INERTIA_KEYS}
+        values = {
+            k: _float(f"{name}: <inertia {k}>", entry["inertia"].get(k)) for k in _INERTIA_KEYS
+        }
         matrix = np.array(
             [
                 [values["ixx"], values["ixy"], values["ixz"]],
@@ -155,12 +168,16 @@ def read_urdf_inertials(text: str | bytes, where: str) -> list[LinkInertial]:
         if "xyz" in origin:
             parts = origin["xyz"].split()
             if len(parts) != 3:
-                raise ModelFileError(f"{name}: <origin xyz> = {shorten(repr(origin['xyz']))} needs 3 numbers")
+                raise ModelFileError(
+                    f"{name}: <origin xyz> = {shorten(repr(origin['xyz']))} needs 3 numbers"
+                )
             com = np.array([_float(f"{name}: <origin xyz>", p) for p in parts])
         if "rpy" in origin:
             parts = origin["rpy"].split()
             if len(parts) != 3:
-                raise ModelFileError(f"{name}: <origin rpy> = {shorten(repr(origin['rpy']))} needs 3 numbers")
+                raise ModelFileError(
+                    f"{name}: <origin rpy> = {shorten(repr(origin['rpy']))} needs 3 numbers"
+                )
             for p in parts:
                 _float(f"{name}: <origin rpy>", p)
         check_inertia(name, mass, matrix)
@@ -189,7 +206,9 @@ def check_model_inertias(model: Any, where: str, expected_mass_kg: float | None 
             raise ModelFileError(f"{where}: body of joint {joint}: centre of mass is not finite")
         check_inertia(f"{where}: body of joint {joint}", mass, np.asarray(inertia.inertia))
         total += mass
-    if expected_mass_kg is not None and abs(total - expected_mass_kg) > MASS_RTOL * max(abs(expected_mass_kg), 1.0):
+    if expected_mass_kg is not None and abs(total - expected_mass_kg) > MASS_RTOL * max(
+        abs(expected_mass_kg), 1.0
+    ):
         raise ModelFileError(
             f"{where}: the loaded model weighs {total:.6g} kg but the file's links total {expected_mass_kg:.6g} kg: "
             "the URDF parser dropped an <inertial> (see its messages above)"

@@ -66,7 +66,11 @@ def sample_workspace(grid_size: int = 40, params: LegParameters | None = None) -
     Raises:
         WorkspaceError: ``grid_size`` is not an integer in [2, :data:`MAX_GRID`].
     """
-    if isinstance(grid_size, bool) or not isinstance(grid_size, int) or not 2 <= grid_size <= MAX_GRID:
+    if (
+        isinstance(grid_size, bool)
+        or not isinstance(grid_size, int)
+        or not 2 <= grid_size <= MAX_GRID
+    ):
         raise WorkspaceError(f"grid_size must be an integer in [2, {MAX_GRID}], got {grid_size!r}")
     params = resolve_parameters(params)
     lim = params.limits
@@ -77,7 +81,9 @@ def sample_workspace(grid_size: int = 40, params: LegParameters | None = None) -
     return Workspace(pose.foot[ok], lengths[ok], grid_size, float(ok.mean()))
 
 
-def plane_slice(x_m: np.ndarray, z_m: np.ndarray, y_m: float = 0.0, params: LegParameters | None = None) -> np.ndarray:
+def plane_slice(
+    x_m: np.ndarray, z_m: np.ndarray, y_m: float = 0.0, params: LegParameters | None = None
+) -> np.ndarray:
     """Reachability on a grid of the plane y = y_m: boolean (len(x_m), len(z_m))."""
     x, z = np.meshgrid(np.asarray(x_m, float), np.asarray(z_m, float), indexing="ij")
     points = np.stack([x.ravel(), np.full(x.size, float(y_m)), z.ravel()], axis=-1)
@@ -96,7 +102,9 @@ def plot_workspace(workspace: Workspace, path: Path, params: LegParameters | Non
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     pts = workspace.foot
     step = max(1, len(pts) // 6000)
-    ax.scatter(pts[::step, 0], pts[::step, 1], pts[::step, 2], s=1, c=pts[::step, 2], cmap="viridis")
+    ax.scatter(
+        pts[::step, 0], pts[::step, 1], pts[::step, 2], s=1, c=pts[::step, 2], cmap="viridis"
+    )
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     ax.set_zlabel("Z [m]")

@@ -63,7 +63,9 @@ class Bound:
         return above and value <= self.hi
 
 
-def checked_number(value: object, field: str, what: str, bound: Bound, error: type[Exception]) -> float:
+def checked_number(
+    value: object, field: str, what: str, bound: Bound, error: type[Exception]
+) -> float:
     """``value`` as a float if it is a finite number inside ``bound``; else raise ``error`` naming it.
 
     Args:
@@ -77,7 +79,8 @@ def checked_number(value: object, field: str, what: str, bound: Bound, error: ty
         The value as a float.
 
     Raises:
-        Exception: Of class ``error``: not a number, not finite or outside the range (value and limit named).
+        Exception: Of class ``error``: not a number, not finite or outside the range (value and
+            limit named).
     """
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise error(f"{what} ({field}) must be a number, got {value!r}")

@@ -75,7 +75,8 @@ class GaitSpec:
         swing_s: Swing duration T0 [s], in [1e-3, 1e3] (paper's symbol T0).
         stance_s: Stance duration Ts [s], in [1e-3, 1e3].
         load_n: Vertical force of the ground on the foot during stance [N], in [0, 1e6].
-        height_m: Nominal stance height [m], in (0, 10]; the foot path is centred on (0, 0, -height_m).
+        height_m: Nominal stance height [m], in (0, 10]; the foot path is centred on (0, 0,
+            -height_m).
 
     Raises:
         GaitError: A field that is not a finite number inside its range (:data:`GAIT_BOUNDS`), named
@@ -97,9 +98,13 @@ class GaitSpec:
             GaitError: A field outside its documented range.
         """
         if not isinstance(self.direction, str) or self.direction not in DIRECTIONS:
-            raise GaitError(f"gait direction must be one of {sorted(DIRECTIONS)}, got {self.direction!r}")
+            raise GaitError(
+                f"gait direction must be one of {sorted(DIRECTIONS)}, got {self.direction!r}"
+            )
         for field, (what, bound) in GAIT_BOUNDS.items():
-            object.__setattr__(self, field, checked_number(getattr(self, field), field, what, bound, GaitError))
+            object.__setattr__(
+                self, field, checked_number(getattr(self, field), field, what, bound, GaitError)
+            )
 
     @property
     def period_s(self) -> float:
@@ -144,7 +149,9 @@ class FootTrajectory:
         return self.t.shape[0]
 
 
-def parabolic(u: np.ndarray, duration: float, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def parabolic(
+    u: np.ndarray, duration: float, step: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper eq. 105: x(u) from 0 to step over [0, duration], at rest at both ends.
 
     Constant acceleration +4 step/duration^2 in the first half, -4 step/duration^2 in the second;
@@ -167,7 +174,9 @@ def parabolic(u: np.ndarray, duration: float, step: float) -> tuple[np.ndarray, 
     return x, xd, xdd
 
 
-def cycloid_lift(u: np.ndarray, duration: float, lift: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def cycloid_lift(
+    u: np.ndarray, duration: float, lift: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper eq. 106 (first half read with sin(4 pi t/T0)): lift z(u) over the swing [0, duration].
 
     With T = duration, H = lift, omega = 4 pi / T:
@@ -176,7 +185,8 @@ def cycloid_lift(u: np.ndarray, duration: float, lift: float) -> tuple[np.ndarra
         second half z  =  H/(2 pi) sin(2 pi (2u - T)/T) - 2 H u/T + 2 H,
                     z'  = (2H/T)(cos(2 pi (2u - T)/T) - 1),  z'' = -(8 pi H/T^2) sin(2 pi (2u - T)/T).
     Joins: z(0) = 0, z'(0) = 0; at u = T/2 both halves give z = H, z' = 0, z'' = 0; z(T) = 0,
-    z'(T) = 0, z''(T) = 0. The printed second half is consistent as is (it is z(T - u) of the first).
+    z'(T) = 0, z''(T) = 0. The printed second half is consistent as is (it is z(T - u) of the
+    first).
 
     Args:
         u: Time since lift-off, (N,) in [0, duration] [s].
@@ -188,7 +198,8 @@ def cycloid_lift(u: np.ndarray, duration: float, lift: float) -> tuple[np.ndarra
     """
     first = u <= 0.5 * duration
     omega = 4.0 * np.pi / duration
-    # Phase of each half's sine: 4 pi u/T in the first half, 2 pi (2u - T)/T in the second (paper's form).
+    # Phase of each half's sine: 4 pi u/T in the first half, 2 pi (2u - T)/T in the second (paper's
+    # form).
     angle = np.where(first, omega * u, 2.0 * np.pi * (2.0 * u - duration) / duration)
     sin, cos = np.sin(angle), np.cos(angle)
     rate = 2.0 * lift / duration
@@ -284,8 +295,14 @@ def sample_times(spec: GaitSpec, samples: int) -> np.ndarray:
     Raises:
         GaitError: ``samples`` is not an integer in [2, :data:`MAX_INSTANTS`].
     """
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not 2 <= samples <= MAX_INSTANTS:
-        raise GaitError(f"number of samples must be an integer in [2, {MAX_INSTANTS}], got {samples!r}")
+    if (
+        isinstance(samples, bool)
+        or not isinstance(samples, (int, np.integer))
+        or not 2 <= samples <= MAX_INSTANTS
+    ):
+        raise GaitError(
+            f"number of samples must be an integer in [2, {MAX_INSTANTS}], got {samples!r}"
+        )
     return np.arange(samples, dtype=float) * spec.period_s / (samples - 1)
 
 
@@ -306,7 +323,8 @@ def check_workspace(traj: FootTrajectory, params: LegParameters | None = None) -
         GaitWorkspaceError: Naming when (time, phase, sample) and where (foot point) the trajectory
             first leaves the workspace, the limit it breaks, and how long it stays out; a
             :class:`~leg_pin.errors.WorkspaceError` whose ``time_s``, ``foot_m``, ``sample`` and
-            ``limit`` (and ``outside``, ``last_time_s``, ...) are there for callers that report per point.
+            ``limit`` (and ``outside``, ``last_time_s``, ...) are there for callers that report per
+            point.
     """
     params = resolve_parameters(params)
     ok = reachable(traj.p, params)

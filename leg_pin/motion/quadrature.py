@@ -53,7 +53,8 @@ def quadrature(spec: GaitSpec, samples: int = DEFAULT_NODES) -> tuple[np.ndarray
         samples: Total number of nodes, a positive multiple of 8 up to :data:`MAX_NODES`.
 
     Returns:
-        (t, w): nodes (samples,) [s] strictly inside the segments, increasing; weights (samples,) [s],
+        (t, w): nodes (samples,) [s] strictly inside the segments, increasing; weights (samples,)
+            [s],
         summing to the period.
     """
     samples = _check_samples(samples)

@@ -106,7 +106,8 @@ def check_output_path(path: str | Path) -> Path:
 
     Raises:
         TrajectoryFileError: The folder is missing or not writable, the path is a folder, a
-            read-only file or a special file (see :func:`leg_pin._util.atomic.check_output_writable`).
+            read-only file or a special file (see
+            :func:`leg_pin._util.atomic.check_output_writable`).
     """
     try:
         return check_output_writable(path)
@@ -117,7 +118,9 @@ def check_output_path(path: str | Path) -> Path:
 def _group(name: str, values, n: int) -> np.ndarray:
     array = np.asarray(values, dtype=float)
     if array.shape != (n, 3):
-        raise TrajectoryFileError(f"{name}: expected shape ({n}, 3) (one row per sample), got {array.shape}")
+        raise TrajectoryFileError(
+            f"{name}: expected shape ({n}, 3) (one row per sample), got {array.shape}"
+        )
     return array
 
 
@@ -126,12 +129,16 @@ def _check_table(table: np.ndarray, what: str, label) -> None:
     if table.shape[0] == 0:
         raise TrajectoryFileError(f"{what}: no samples")
     if table.shape[0] > MAX_ROWS:
-        raise TrajectoryFileError(f"{what}: {table.shape[0]} samples, more than the limit of {MAX_ROWS}")
+        raise TrajectoryFileError(
+            f"{what}: {table.shape[0]} samples, more than the limit of {MAX_ROWS}"
+        )
     bad = ~np.isfinite(table)
     if bad.any():
         i, j = (int(k) for k in np.argwhere(bad)[0])
         at = f"t = {table[i, 0]!r} s" if np.isfinite(table[i, 0]) else "time not finite"
-        raise TrajectoryFileError(f"{what}: column {COLUMNS[j]!r} is not finite at {label(i)} ({at}): {table[i, j]!r}")
+        raise TrajectoryFileError(
+            f"{what}: column {COLUMNS[j]!r} is not finite at {label(i)} ({at}): {table[i, j]!r}"
+        )
     with np.errstate(over="ignore"):  # a difference beyond the float range is inf: refused below
         steps = np.diff(table[:, 0])
     if (steps <= 0.0).any():
@@ -149,7 +156,11 @@ def _check_table(table: np.ndarray, what: str, label) -> None:
 
 
 def write_csv(
-    path: str | Path, traj: FootTrajectory, lengths: npt.ArrayLike, ldot: npt.ArrayLike, tau: npt.ArrayLike
+    path: str | Path,
+    traj: FootTrajectory,
+    lengths: npt.ArrayLike,
+    ldot: npt.ArrayLike,
+    tau: npt.ArrayLike,
 ) -> Path:
     """Write the gait CSV atomically.
 
@@ -199,7 +210,9 @@ def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
     """
     first = next(reader, None)
     if first is None:
-        raise TrajectoryFileError(f"{path}: empty file (expected a header row: {','.join(COLUMNS)})")
+        raise TrajectoryFileError(
+            f"{path}: empty file (expected a header row: {','.join(COLUMNS)})"
+        )
     header = [name.strip() for name in first]
     duplicated = sorted({name for name in header if header.count(name) > 1})
     if duplicated:
@@ -212,12 +225,16 @@ def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
         )
     index = [header.index(name) for name in COLUMNS]
     values = array("d")
-    blank: tuple[list[str], int] | None = None  # first blank row since the last data row, and its line
+    blank: tuple[list[str], int] | None = (
+        None  # first blank row since the last data row, and its line
+    )
     line = 1  # 1-based line number in the file (one row per line)
 
     def parse(row: list[str], line: int) -> None:
         if len(row) != len(header):
-            raise TrajectoryFileError(f"{path}: line {line} has {len(row)} fields, the header has {len(header)}")
+            raise TrajectoryFileError(
+                f"{path}: line {line} has {len(row)} fields, the header has {len(header)}"
+            )
         for j, k in enumerate(index):
             try:
                 values.append(float(row[k]))
@@ -234,7 +251,9 @@ def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
         if blank is not None:  # a blank row inside the data: refused as that row
             parse(*blank)
         if len(values) >= MAX_ROWS * len(COLUMNS):
-            raise TrajectoryFileError(f"{path}: more than the limit of {MAX_ROWS} samples (line {line})")
+            raise TrajectoryFileError(
+                f"{path}: more than the limit of {MAX_ROWS} samples (line {line})"
+            )
         parse(row, line)
     return np.frombuffer(values, dtype=float).reshape(-1, len(COLUMNS)).copy()
 
@@ -268,9 +287,13 @@ def read_csv(path: str | Path) -> GaitTable:
     except OSError as exc:
         raise TrajectoryFileError(f"cannot read gait CSV {path}: {exc.strerror or exc}") from exc
     if size > MAX_CSV_BYTES:
-        raise TrajectoryFileError(f"gait CSV {path} has {size} bytes, more than the limit of {MAX_CSV_BYTES}")
+        raise TrajectoryFileError(
+            f"gait CSV {path} has {size} bytes, more than the limit of {MAX_CSV_BYTES}"
+        )
     if b"\0" in head:
-        raise TrajectoryFileError(f"gait CSV {path} is binary, not text (NUL byte at offset {head.index(0)})")
+        raise TrajectoryFileError(
+            f"gait CSV {path} is binary, not text (NUL byte at offset {head.index(0)})"
+        )
     reader = None
     try:
         with path.open(newline="", encoding="utf-8-sig") as handle:

@@ -40,12 +40,15 @@ class TrotSpec:
 
     Attributes:
         direction: "straight" (step along X) or "lateral" (step along Y).
-        step_m: Step length lambda [m], in (0, 10] (the body advances lambda per period; paper's lambda).
+        step_m: Step length lambda [m], in (0, 10] (the body advances lambda per period; paper's
+            lambda).
         lift_m: Lift height H of the swing foot [m], in [0, 10] (paper's H).
         period_s: Leg cycle period T [s], in [2e-3, 2e3] (swing T/2, stance T/2).
         load_n: Vertical ground force on a stance foot [N], in (0, 1e6].
-        height_m: Nominal stance height [m], in (0, 10] (the foot path is centred on (0, 0, -height)).
-        weight_n: Weight m g of robot and payload [N], in (0, 4e6]; None for STANCE_LEGS_TROT x load_n.
+        height_m: Nominal stance height [m], in (0, 10] (the foot path is centred on (0, 0,
+            -height)).
+        weight_n: Weight m g of robot and payload [N], in (0, 4e6]; None for STANCE_LEGS_TROT x
+            load_n.
 
     Raises:
         TrotError: A field that is not a finite number inside its range (:data:`TROT_BOUNDS`), named
@@ -67,12 +70,16 @@ class TrotSpec:
             TrotError: A field outside its documented range.
         """
         if not isinstance(self.direction, str) or self.direction not in DIRECTIONS:
-            raise TrotError(f"trot direction must be one of {sorted(DIRECTIONS)}, got {self.direction!r}")
+            raise TrotError(
+                f"trot direction must be one of {sorted(DIRECTIONS)}, got {self.direction!r}"
+            )
         bounds = dict(TROT_BOUNDS)
         if self.weight_n is not None:
             bounds["weight_n"] = ("weight m g", Bound(0.0, MAX_WEIGHT_N, "N", lo_open=True))
         for name, (what, bound) in bounds.items():
-            object.__setattr__(self, name, checked_number(getattr(self, name), name, what, bound, TrotError))
+            object.__setattr__(
+                self, name, checked_number(getattr(self, name), name, what, bound, TrotError)
+            )
         if not self.weight * self.distance_m > 0.0:  # both > 0, but their product can underflow
             raise TrotError(
                 f"weight m g = {self.weight!r} N times step length lambda = {self.distance_m!r} m underflows to 0: "

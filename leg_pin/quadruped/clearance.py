@@ -187,20 +187,26 @@ def segment_distance(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndar
     tiny = 1e-18
     denom = a * e - b * b
     with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.where(denom > tiny * np.maximum(a * e, tiny), np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0)
+        s = np.where(
+            denom > tiny * np.maximum(a * e, tiny), np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0
+        )
         s = np.where(a > tiny, s, 0.0)
         t = np.where(e > tiny, (b * s + f) / e, 0.0)
         # t outside [0, 1]: clamp it and recompute s for the clamped t
         t_clamped = np.clip(t, 0.0, 1.0)
         s = np.where(
-            (t != t_clamped) & (a > tiny), np.clip((b * t_clamped - c) / np.where(a > tiny, a, 1.0), 0.0, 1.0), s
+            (t != t_clamped) & (a > tiny),
+            np.clip((b * t_clamped - c) / np.where(a > tiny, a, 1.0), 0.0, 1.0),
+            s,
         )
         t = t_clamped
     gap = (p0 + s[..., None] * d1) - (q0 + t[..., None] * d2)
     return np.sqrt(np.einsum("...i,...i->...", gap, gap))
 
 
-def leg_segments(params: QuadrupedParameters, leg: str, foot_hip_m: np.ndarray) -> dict[str, np.ndarray]:
+def leg_segments(
+    params: QuadrupedParameters, leg: str, foot_hip_m: np.ndarray
+) -> dict[str, np.ndarray]:
     """Centre-line segments of one leg's parts in the trunk frame.
 
     Args:
@@ -232,7 +238,9 @@ def leg_segments(params: QuadrupedParameters, leg: str, foot_hip_m: np.ndarray) 
         for part, segs in LEG_PARTS.items()
     }
     low, to_hip = np.tile(mount_low, (n, 1)), np.tile(mount_hip, (n, 1))
-    out[HIP_MOUNT] = np.stack([np.stack([pts["N"], low], axis=1), np.stack([low, to_hip], axis=1)], axis=1)
+    out[HIP_MOUNT] = np.stack(
+        [np.stack([pts["N"], low], axis=1), np.stack([low, to_hip], axis=1)], axis=1
+    )
     return out
 
 
@@ -266,7 +274,9 @@ def leg_clearance(
     unknown = sorted(set(feet_in_hips) - set(LEG_NAMES))
     missing = sorted(set(LEG_NAMES) - set(feet_in_hips))
     if unknown or missing:
-        raise ClearanceError(f"feet_in_hips: unknown leg(s) {unknown}, missing leg(s) {missing}; expected {LEG_NAMES}")
+        raise ClearanceError(
+            f"feet_in_hips: unknown leg(s) {unknown}, missing leg(s) {missing}; expected {LEG_NAMES}"
+        )
     segments = {leg: leg_segments(params, leg, feet_in_hips[leg]) for leg in LEG_NAMES}
     half = 0.5 * np.asarray(params.trunk_size, dtype=float)
     found: list[Interference] = []
@@ -294,7 +304,9 @@ def leg_clearance(
         )
     for leg_a, leg_b in itertools.combinations(LEG_NAMES, 2):
         (sa, pa, names_a), (sb, pb, names_b) = stacked[leg_a], stacked[leg_b]
-        dist = segment_distance(sa[:, :, None, 0], sa[:, :, None, 1], sb[:, None, :, 0], sb[:, None, :, 1])
+        dist = segment_distance(
+            sa[:, :, None, 0], sa[:, :, None, 1], sb[:, None, :, 0], sb[:, None, :, 1]
+        )
         worst_sample = dist.argmin(axis=0)  # (Sa, Sb)
         closest = dist.min(axis=0)
         best = (math.inf, "", "")
@@ -306,8 +318,12 @@ def leg_clearance(
                 if value < best[0]:
                     best = (value, part_a, part_b)
                 if value < limit:
-                    sample = int(worst_sample[np.flatnonzero(pa == ka)[i], np.flatnonzero(pb == kb)[j]])
-                    leg_found.append(Interference(leg_a, part_a, f"{leg_b} {part_b}", value, sample))
+                    sample = int(
+                        worst_sample[np.flatnonzero(pa == ka)[i], np.flatnonzero(pb == kb)[j]]
+                    )
+                    leg_found.append(
+                        Interference(leg_a, part_a, f"{leg_b} {part_b}", value, sample)
+                    )
         leg_distance[leg_a, leg_b] = best
     found.sort(key=lambda i: -i.amount_m)
     leg_found.sort(key=lambda i: i.amount_m)

@@ -3,18 +3,18 @@
 It gives the cylinder forces, the energy index and the base wrench the prescribed foot forces leave
 unbalanced.
 
-Prescribed. The trunk's motion and every foot's motion relative to its hip (:mod:`leg_pin.quadruped.trot`),
-and the force of the ground on each foot, (0, 0, load) world in stance and 0 in swing (the paper's
-per-leg load).
+Prescribed. The trunk's motion and every foot's motion relative to its hip
+(:mod:`leg_pin.quadruped.trot`), and the force of the ground on each foot, (0, 0, load) world in
+stance and 0 in swing (the paper's per-leg load).
 
 Joint trajectory. Each leg's joint coordinates, rates and accelerations come from the single leg's
-constraint-consistent joint trajectory (:meth:`leg_pin.dynamics.pinocchio.LegDynamics.joint_trajectory`) of
-its hip-frame foot motion, mirrored for the right legs (S = diag(1, -1, 1): a right leg's joints take
-the single leg's values of the mirrored point S p). With the trunk level (no rotation), the
-free-flyer coordinates are the trunk position and the identity quaternion, its velocity and
-acceleration the trunk's linear velocity and acceleration (local = world axes). Together they give
-the whole robot's q (67), v (66), a (66), every loop closed at position, velocity and
-acceleration level.
+constraint-consistent joint trajectory
+(:meth:`leg_pin.dynamics.pinocchio.LegDynamics.joint_trajectory`) of its hip-frame foot motion,
+mirrored for the right legs (S = diag(1, -1, 1): a right leg's joints take the single leg's values
+of the mirrored point S p). With the trunk level (no rotation), the free-flyer coordinates are the
+trunk position and the identity quaternion, its velocity and acceleration the trunk's linear
+velocity and acceleration (local = world axes). Together they give the whole robot's q (67), v (66),
+a (66), every loop closed at position, velocity and acceleration level.
 
 Dynamics. One ``pin.rneaInParallel`` call gives b0 = rnea(q, v, a) of the whole free-flyer model
 (gravity -g Z); with the feet's Jacobians (the single leg's foot Jacobian, mirrored for the right
@@ -29,16 +29,16 @@ not involve the free-flyer columns (both frames of a loop are carried by the sam
   dL_com/dt - sum (p_foot - c) x F (moment about the centre of mass c, shifted to the trunk
   origin); W = 0 only for a physically consistent trot;
 * the fifteen rows of leg i are balanced by its cylinder forces and loop forces alone:
-  S^T tau_i + J_c,i^T lambda_i = b_i. As in :mod:`leg_pin.dynamics.pinocchio`, projecting on the loop
-  null space Z_i (qdot_i = Z_i v_foot, J_c,i Z_i = 0) gives GV_i^T tau_i = Z_i^T b_i with
-  GV_i = S Z_i (l_dot = GV v), so tau_i = GV_i^-T Z_i^T b_i, the leg's actuation solve
-  :func:`leg_pin.dynamics.actuation_forces`. These rows depend only on the trunk's
-  motion and leg i's own motion (a tree: a joint carries the bodies beyond it).
+  S^T tau_i + J_c,i^T lambda_i = b_i. As in :mod:`leg_pin.dynamics.pinocchio`, projecting on the
+  loop null space Z_i (qdot_i = Z_i v_foot, J_c,i Z_i = 0) gives GV_i^T tau_i = Z_i^T b_i with GV_i
+  = S Z_i (l_dot = GV v), so tau_i = GV_i^-T Z_i^T b_i, the leg's actuation solve
+  :func:`leg_pin.dynamics.actuation_forces`. These rows depend only on the trunk's motion and leg
+  i's own motion (a tree: a joint carries the bodies beyond it).
 
 With the trunk at rest, leg i's rows are exactly the single leg's with the hip fixed, so the
-cylinder forces equal :mod:`leg_pin.dynamics.pinocchio`'s (mirrored path for the right legs). A trunk
-that only translates acts on the legs like a change of gravity, g -> g - a_trunk (the tests check
-this), which is how the trunk's stop-and-go acceleration changes the peak forces and eta.
+cylinder forces equal :mod:`leg_pin.dynamics.pinocchio`'s (mirrored path for the right legs). A
+trunk that only translates acts on the legs like a change of gravity, g -> g - a_trunk (the tests
+check this), which is how the trunk's stop-and-go acceleration changes the peak forces and eta.
 
 The peak forces, energy index and base-wrench statistics of a trot with the trunk carried or at
 rest are analyses on this model: :mod:`leg_pin.analysis.quadruped.trunk`.
@@ -76,7 +76,8 @@ class QuadrupedDynamicsResult:
         q: Whole-robot configurations, (N, 67).
         v: Velocities, (N, 66) (free-flyer part in trunk axes).
         a: Accelerations, (N, 66).
-        tau: Cylinder forces (upper AB, lower CD, swing KN) per leg, (N, 4, 3) [N]; > 0 pushes apart.
+        tau: Cylinder forces (upper AB, lower CD, swing KN) per leg, (N, 4, 3) [N]; > 0 pushes
+            apart.
         ldot: Cylinder rates, (N, 4, 3) [m/s].
         base_wrench: Unbalanced base wrench, the free-flyer rows of rnea - sum J_foot^T F,
             (N, 6): force [N], then moment about the trunk origin [N m], trunk (= world) axes.
@@ -123,8 +124,9 @@ def check_motion(motion: TrotMotion) -> None:
         motion: The trunk and feet motion of N samples.
 
     Raises:
-        QuadrupedMotionError: An array of the wrong shape or with a non-finite value (naming the field,
-            e.g. the trunk velocity, and the first bad sample), or feet of unknown or missing legs.
+        QuadrupedMotionError: An array of the wrong shape or with a non-finite value (naming the
+            field, e.g. the trunk velocity, and the first bad sample), or feet of unknown or missing
+            legs.
     """
     n = len(motion.t)
     _check_array(motion.t, (n,), "instants t [s]")
@@ -134,7 +136,9 @@ def check_motion(motion: TrotMotion) -> None:
     missing = sorted(set(LEG_NAMES) - set(motion.feet))
     unknown = sorted(set(motion.feet) - set(LEG_NAMES))
     if missing or unknown:
-        raise QuadrupedMotionError(f"feet: unknown leg(s) {unknown}, missing leg(s) {missing}; expected {LEG_NAMES}")
+        raise QuadrupedMotionError(
+            f"feet: unknown leg(s) {unknown}, missing leg(s) {missing}; expected {LEG_NAMES}"
+        )
     for leg in LEG_NAMES:
         traj = motion.feet[leg]
         for name, unit in (("p", "m"), ("v", "m/s"), ("a", "m/s^2"), ("f_ground", "N")):
@@ -162,7 +166,8 @@ class QuadrupedDynamics:
 
         Raises:
             ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
-            LegPinError: A leg joint of the quadruped or the single leg without exactly one coordinate.
+            LegPinError: A leg joint of the quadruped or the single leg without exactly one
+                coordinate.
         """
         self.robot = robot or load_pinocchio("quadruped")
         self.params = self.robot.params
@@ -176,7 +181,8 @@ class QuadrupedDynamics:
         self.num_threads = int(num_threads)
         self.pool = pin.ModelPool(model, self.num_threads)
         single = self.legdyn.model
-        # leg -> quadruped v index of each single-leg v index (same for q: every leg joint has nq = nv = 1)
+        # leg -> quadruped v index of each single-leg v index (same for q: every leg joint has nq =
+        # nv = 1)
         self.leg_idx_v: dict[str, np.ndarray] = {}
         self.leg_idx_q: dict[str, np.ndarray] = {}
         for leg in LEG_NAMES:
@@ -191,7 +197,9 @@ class QuadrupedDynamics:
                 idx_q[sj.idx_q] = qj.idx_q
             self.leg_idx_v[leg] = idx_v
             self.leg_idx_q[leg] = idx_q
-        self.cylinder_idx_v = np.asarray(self.legdyn.idx_v)  # single-leg v indices of (upper, lower, swing)
+        self.cylinder_idx_v = np.asarray(
+            self.legdyn.idx_v
+        )  # single-leg v indices of (upper, lower, swing)
 
     def rnea(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """Joint forces of the whole model (recursive Newton-Euler) at every sample, in one parallel call.
@@ -206,11 +214,14 @@ class QuadrupedDynamics:
         """
         return rnea_batch(self.pool, q, v, a, self.num_threads)
 
-    def inverse_dynamics(self, motion: TrotMotion, check_workspace: bool = True) -> QuadrupedDynamicsResult:
+    def inverse_dynamics(
+        self, motion: TrotMotion, check_workspace: bool = True
+    ) -> QuadrupedDynamicsResult:
         """Cylinder forces of all legs and the unbalanced base wrench along a prescribed motion.
 
         Args:
-            motion: Trunk and feet motion (e.g. :func:`leg_pin.quadruped.trot.trot_motion`); the trunk is level.
+            motion: Trunk and feet motion (e.g. :func:`leg_pin.quadruped.trot.trot_motion`); the
+                trunk is level.
             check_workspace: Check every foot path against its leg's workspace first (clear
                 messages naming the leg, time and limit).
 
@@ -231,7 +242,9 @@ class QuadrupedDynamics:
         )  # fmt: skip
         q, v, a = self._robot_motion(motion, traj)
         b0 = self.rnea(q, v, a)
-        forces = np.stack([motion.feet[leg].f_ground for leg in LEG_NAMES], axis=1)  # (N, 4, 3) world
+        forces = np.stack(
+            [motion.feet[leg].f_ground for leg in LEG_NAMES], axis=1
+        )  # (N, 4, 3) world
         b = b0 - self._foot_forces(motion, traj, forces)
         tau = np.empty((n, 4, 3))
         ldot = np.empty((n, 4, 3))
@@ -244,14 +257,28 @@ class QuadrupedDynamics:
 
             # qdot_leg = Z v_foot (single-leg hip axes); tau = GV^-T Z^T b on the leg's rows
             tau[:, k] = actuation_forces(
-                traj.z_map[rows], b[:, self.leg_idx_v[leg]], self.cylinder_idx_v, feet, describe=where
+                traj.z_map[rows],
+                b[:, self.leg_idx_v[leg]],
+                self.cylinder_idx_v,
+                feet,
+                describe=where,
             )
             ldot[:, k] = traj.qdot[rows][:, self.cylinder_idx_v]
         return QuadrupedDynamicsResult(
-            motion=motion, q=q, v=v, a=a, tau=tau, ldot=ldot, base_wrench=b[:, :6].copy(), ground_force=forces, rnea=b0
+            motion=motion,
+            q=q,
+            v=v,
+            a=a,
+            tau=tau,
+            ldot=ldot,
+            base_wrench=b[:, :6].copy(),
+            ground_force=forces,
+            rnea=b0,
         )
 
-    def _robot_motion(self, motion: TrotMotion, traj: JointTrajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _robot_motion(
+        self, motion: TrotMotion, traj: JointTrajectory
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Whole-robot q (N, 67), v and a (N, 66) of the level trunk and the legs' joint trajectories."""
         n = len(motion.t)
         q = np.zeros((n, self.model.nq))
@@ -268,7 +295,9 @@ class QuadrupedDynamics:
             a[:, self.leg_idx_v[leg]] = traj.qddot[rows]
         return q, v, a
 
-    def _foot_forces(self, motion: TrotMotion, traj: JointTrajectory, forces: np.ndarray) -> np.ndarray:
+    def _foot_forces(
+        self, motion: TrotMotion, traj: JointTrajectory, forces: np.ndarray
+    ) -> np.ndarray:
         """sum_feet J_foot^T F, (N, 66) [N or N m], for the ground forces (N, 4, 3) world [N].
 
         A foot's world position is trunk + hip + S p(q_leg), S = MIRROR_Y for a right leg (else I),
@@ -290,7 +319,10 @@ class QuadrupedDynamics:
 
 
 def peak_forces(
-    trot: TrotSpec, dynamics: QuadrupedDynamics | None = None, trunk: str = "moving", peak_samples: int = PEAK_SAMPLES
+    trot: TrotSpec,
+    dynamics: QuadrupedDynamics | None = None,
+    trunk: str = "moving",
+    peak_samples: int = PEAK_SAMPLES,
 ) -> np.ndarray:
     """Max |tau| per leg and cylinder of a trot over :func:`leg_pin.quadruped.trot.peak_instants`, (4, 3) [N].
 
@@ -300,8 +332,8 @@ def peak_forces(
 
     Args:
         trot: The trot.
-        dynamics: A :class:`QuadrupedDynamics` of the robot (library default, when omitted: a new one
-            on the packaged quadruped; a robot of your own must be passed).
+        dynamics: A :class:`QuadrupedDynamics` of the robot (library default, when omitted: a new
+            one on the packaged quadruped; a robot of your own must be passed).
         trunk: "moving" or "fixed".
         peak_samples: Uniform instants per period (even).
 
@@ -312,7 +344,9 @@ def peak_forces(
     """
     dynamics = dynamics or QuadrupedDynamics()
     t_peak, left = peak_instants(trot, peak_samples)
-    motion = trot_motion(trot, t_peak, dynamics.params, trunk, left)  # checks clearance and workspaces
+    motion = trot_motion(
+        trot, t_peak, dynamics.params, trunk, left
+    )  # checks clearance and workspaces
     return np.abs(dynamics.inverse_dynamics(motion, check_workspace=False).tau).max(axis=0)
 
 

@@ -1,13 +1,13 @@
 """Trot of the quadruped: the four feet on the leg gait, the trunk carried so that stance feet do not slip.
 
-Gait. The trot is an :class:`~leg_pin.motion.trot.TrotSpec` (period T, swing T/2 then stance T/2, step
-lambda, lift H, stance load, nominal height): the leg cycle of :func:`leg_pin.motion.gait.foot_trajectory`
-(paper eq. 105-106; stance: the foot goes back by lambda relative to the hip with the same parabolic
-profile). The diagonal pairs alternate: lf + rh run the cycle from t = 0, rf + lh half a period
-later (their cycle time is t + T/2), so at every instant exactly one pair is in stance. Every foot
-follows the same path in its own hip frame (the hip frames are parallel to the trunk frame; a
-right leg is the mirror image of the single leg, so it realises the path p with the single leg's
-joint values for the mirrored point S p, S = diag(1, -1, 1)).
+Gait. The trot is an :class:`~leg_pin.motion.trot.TrotSpec` (period T, swing T/2 then stance T/2,
+step lambda, lift H, stance load, nominal height): the leg cycle of
+:func:`leg_pin.motion.gait.foot_trajectory` (paper eq. 105-106; stance: the foot goes back by lambda
+relative to the hip with the same parabolic profile). The diagonal pairs alternate: lf + rh run the
+cycle from t = 0, rf + lh half a period later (their cycle time is t + T/2), so at every instant
+exactly one pair is in stance. Every foot follows the same path in its own hip frame (the hip frames
+are parallel to the trunk frame; a right leg is the mirror image of the single leg, so it realises
+the path p with the single leg's joint values for the mirrored point S p, S = diag(1, -1, 1)).
 
 Trunk. Level (no rotation), at constant height, the hips' plane at ``height_m - hip_z`` above the
 ground z = 0 (so stance feet touch z = 0), moving along the walking direction (+X straight, +Y
@@ -124,7 +124,9 @@ class TrotMotion:
 def _instants(t) -> np.ndarray:
     t = np.atleast_1d(np.asarray(t, dtype=float))
     if t.ndim != 1 or t.shape[0] == 0:
-        raise TrotError(f"trot instants must be a scalar or a non-empty 1-D array, got shape {t.shape}")
+        raise TrotError(
+            f"trot instants must be a scalar or a non-empty 1-D array, got shape {t.shape}"
+        )
     bad = ~np.isfinite(t)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
@@ -146,7 +148,11 @@ def mirrored_trajectory(leg: str, traj: FootTrajectory) -> FootTrajectory:
     if not is_mirrored(leg):
         return traj
     return dataclasses.replace(
-        traj, p=traj.p @ MIRROR_Y, v=traj.v @ MIRROR_Y, a=traj.a @ MIRROR_Y, f_ground=traj.f_ground @ MIRROR_Y
+        traj,
+        p=traj.p @ MIRROR_Y,
+        v=traj.v @ MIRROR_Y,
+        a=traj.a @ MIRROR_Y,
+        f_ground=traj.f_ground @ MIRROR_Y,
     )
 
 
@@ -156,7 +162,11 @@ def check_leg_workspace(leg: str, traj: FootTrajectory, params: QuadrupedParamet
         check_workspace(mirrored_trajectory(leg, traj), params.leg)
     except WorkspaceError as exc:
         raise WorkspaceError(
-            f"{leg} leg: {exc}", sample=exc.sample, time_s=exc.time_s, foot_m=exc.foot_m, limit=exc.limit
+            f"{leg} leg: {exc}",
+            sample=exc.sample,
+            time_s=exc.time_s,
+            foot_m=exc.foot_m,
+            limit=exc.limit,
         ) from exc
 
 
@@ -208,13 +218,15 @@ def trot_motion(
     tau0 = np.where(left, period - np.mod(-t, period), np.mod(t, period))
     cycles = np.rint((t - tau0) / period)
     stance0 = np.where(left, tau0 > half, tau0 >= half)
-    tau1 = np.where(stance0, tau0 - half, tau0 + half)  # pair 1 is in stance exactly when pair 0 is not
+    tau1 = np.where(
+        stance0, tau0 - half, tau0 + half
+    )  # pair 1 is in stance exactly when pair 0 is not
     feet = {}
     for leg in LEG_NAMES:
         tau = tau0 if LEG_PAIR[leg] == 0 else tau1
         traj = foot_trajectory(spec, tau)
-        # Left limit at tau = T0: the end of the swing. Its p, v, a equal the stance start's (T0 = Ts,
-        # see leg_pin.motion.gait); only the load and the phase differ.
+        # Left limit at tau = T0: the end of the swing. Its p, v, a equal the stance start's (T0 =
+        # Ts, see leg_pin.motion.gait); only the load and the phase differ.
         swing_end = left & (tau == half)
         if swing_end.any():
             f = traj.f_ground.copy()
@@ -231,10 +243,14 @@ def trot_motion(
     if trunk == "moving":
         lead = feet[PAIRS[0][0]]
         other = feet[PAIRS[1][0]]
-        stance_foot = {name: np.where(stance0[:, None], getattr(lead, name), getattr(other, name)) for name in "pva"}
+        stance_foot = {
+            name: np.where(stance0[:, None], getattr(lead, name), getattr(other, name))
+            for name in "pva"
+        }
         velocity = -stance_foot["v"]
         acceleration = -stance_foot["a"]
-        # Stances completed before this one: 2 per cycle, plus pair 0's if it is the stance pair now.
+        # Stances completed before this one: 2 per cycle, plus pair 0's if it is the stance pair
+        # now.
         stances = 2.0 * cycles + stance0
         axis = spec.axis
         position[:, axis] = stances * trot.step_m + 0.5 * trot.step_m - stance_foot["p"][:, axis]
@@ -259,7 +275,12 @@ def peak_instants(trot: TrotSpec, samples: int = 2000) -> tuple[np.ndarray, np.n
     Raises:
         TrotError: ``samples`` is not an even integer >= 2.
     """
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2 or samples % 2:
+    if (
+        isinstance(samples, bool)
+        or not isinstance(samples, (int, np.integer))
+        or samples < 2
+        or samples % 2
+    ):
         raise TrotError(f"peak samples per period must be an even integer >= 2, got {samples!r}")
     period = trot.period_s
     grid = np.arange(samples) * (period / samples)

@@ -26,8 +26,12 @@ class MujocoQuadruped:
     def __init__(self, robot: MujocoRobot) -> None:
         m = robot.model
         self.robot = robot
-        self.servo = np.array([[m.actuator(f"{leg}_{c}_servo").id for c in ACTUATED_JOINTS] for leg in LEG_NAMES])
-        self.qadr = np.array([[m.joint(f"{leg}_{c}").qposadr[0] for c in ACTUATED_JOINTS] for leg in LEG_NAMES])
+        self.servo = np.array(
+            [[m.actuator(f"{leg}_{c}_servo").id for c in ACTUATED_JOINTS] for leg in LEG_NAMES]
+        )
+        self.qadr = np.array(
+            [[m.joint(f"{leg}_{c}").qposadr[0] for c in ACTUATED_JOINTS] for leg in LEG_NAMES]
+        )
         self.feet_geom = np.array([m.geom(f"{leg}_foot_contact").id for leg in LEG_NAMES])
         self.feet_body = np.array([m.body(f"{leg}_foot").id for leg in LEG_NAMES])
         self.kp = m.actuator_gainprm[self.servo, 0]
@@ -50,7 +54,9 @@ class MujocoQuadruped:
             )
 
 
-def check_span(value: float, lo: float, hi: float, what: str, unit: str, lo_open: bool = False) -> float:
+def check_span(
+    value: float, lo: float, hi: float, what: str, unit: str, lo_open: bool = False
+) -> float:
     """Check one simulated span; a bad value raises naming the value and its range.
 
     Args:
@@ -69,5 +75,7 @@ def check_span(value: float, lo: float, hi: float, what: str, unit: str, lo_open
         ok = (lo < value if lo_open else lo <= value) and value <= hi
     if not ok:
         left = "(" if lo_open else "["
-        raise SimulationError(f"{what} = {value!r} {unit}: must be a finite number in {left}{lo:g}, {hi:g}] {unit}")
+        raise SimulationError(
+            f"{what} = {value!r} {unit}: must be a finite number in {left}{lo:g}, {hi:g}] {unit}"
+        )
     return float(value)

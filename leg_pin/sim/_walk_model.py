@@ -1,9 +1,9 @@
 """The MuJoCo side of the walk: the quadruped's indices, the sensors, the record.
 
-The controller's :class:`~leg_pin.control.controller.Measurement` is built from ``qpos`` and ``qvel``
-(free joint: trunk position, orientation, velocities; the twelve cylinder joints: lengths and rates)
-and one binary flag per foot (whether any active contact involves the foot's sphere: the geometry
-ids of ``contact``, never its forces). MuJoCo's contact forces are read only for the record
+The controller's :class:`~leg_pin.control.controller.Measurement` is built from ``qpos`` and
+``qvel`` (free joint: trunk position, orientation, velocities; the twelve cylinder joints: lengths
+and rates) and one binary flag per foot (whether any active contact involves the foot's sphere: the
+geometry ids of ``contact``, never its forces). MuJoCo's contact forces are read only for the record
 (:meth:`WalkModel.contact_forces`).
 """
 
@@ -80,7 +80,9 @@ class WalkModel:
             trunk_position_m=np.array(qpos[q : q + 3]),
             trunk_rotation=rotation,
             trunk_velocity_m_s=np.array(qvel[v : v + 3]),  # free joint: world-frame linear velocity
-            trunk_angular_velocity_rad_s=np.array(qvel[v + 3 : v + 6]),  # and body-frame angular velocity
+            trunk_angular_velocity_rad_s=np.array(
+                qvel[v + 3 : v + 6]
+            ),  # and body-frame angular velocity
             lengths_m=np.asarray(qpos)[self.qadr],
             rates_m_s=np.asarray(qvel)[self.dofadr],
             contact=contact,
@@ -93,7 +95,9 @@ class WalkModel:
         linear, angular = np.zeros((4, 3)), np.zeros((4, 3))
         twist = np.zeros(6)
         for k, body in enumerate(self.feet_body):
-            mujoco.mj_objectVelocity(self.model, data, mujoco.mjtObj.mjOBJ_BODY, int(body), twist, 0)
+            mujoco.mj_objectVelocity(
+                self.model, data, mujoco.mjtObj.mjOBJ_BODY, int(body), twist, 0
+            )
             angular[k], linear[k] = twist[:3], twist[3:]
         return linear, angular
 

@@ -1,9 +1,10 @@
 """Benchmarks of the walk: one control step of the trot controller, and 10 s of walking simulated.
 
 * ``walk_control_step_us``: one :meth:`~leg_pin.control.controller.TrotController.step` (schedule,
-  leg maps, QP, swing legs) on the planned trot's states (:func:`leg_pin.quadruped.trot.trot_motion`:
-  two legs in stance, two swinging, at STEP_STATES instants over one period, lengths from the inverse
-  kinematics), best of the repeats, divided by the number of steps; target <= 1000 us (1 kHz).
+  leg maps, QP, swing legs) on the planned trot's states
+  (:func:`leg_pin.quadruped.trot.trot_motion`: two legs in stance, two swinging, at STEP_STATES
+  instants over one period, lengths from the inverse kinematics), best of the repeats, divided by
+  the number of steps; target <= 1000 us (1 kHz).
 * ``walk_10s_s``: wall time of :func:`~leg_pin.sim.walk.simulate_walk` of the straight
   trot at step 0.3 m, 10 s measured (plus the start-up); target <= 60 s. ``walk_10s_control_us`` is
   the mean control step inside that run.
@@ -18,7 +19,8 @@ import numpy as np
 
 #: Planned-trot instants timed per repeat of the control step.
 STEP_STATES = 200
-#: The benchmarked walk: straight, step 0.3 m [m], lift 0.15 m [m], period 1 s [s]; 10 s measured [s].
+#: The benchmarked walk: straight, step 0.3 m [m], lift 0.15 m [m], period 1 s [s]; 10 s measured
+#: [s].
 WALK_TROT = ("straight", 0.3, 0.15, 1.0)
 WALK_DURATION_S = 10.0
 
@@ -35,7 +37,12 @@ def trot_measurements(states: int = STEP_STATES) -> tuple[Any, list[Any]]:
     from ..control.controller import Measurement, TrotController
     from ..model.kinematics import inverse_kinematics
     from ..model.mjcf import quadruped_stance_height_m
-    from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, load_quadruped_parameters
+    from ..model.quadruped_description import (
+        LEG_NAMES,
+        MIRROR_Y,
+        is_mirrored,
+        load_quadruped_parameters,
+    )
     from ..motion.trot import TrotSpec
     from ..quadruped.trot import trot_motion
 
@@ -46,7 +53,9 @@ def trot_measurements(states: int = STEP_STATES) -> tuple[Any, list[Any]]:
     motion = trot_motion(trot, t, params, trunk="moving")
     lengths = np.stack(
         [
-            inverse_kinematics(motion.feet[leg].p @ (MIRROR_Y if is_mirrored(leg) else np.eye(3)), params.leg).lengths
+            inverse_kinematics(
+                motion.feet[leg].p @ (MIRROR_Y if is_mirrored(leg) else np.eye(3)), params.leg
+            ).lengths
             for leg in LEG_NAMES
         ],
         axis=1,

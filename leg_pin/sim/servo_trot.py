@@ -64,7 +64,8 @@ class TrotResult:
         stance: Commanded stance of each leg, (N, 4).
         tau: Servo forces, (N, 4, 3) [N].
         qpos: MuJoCo qpos of every sample, (N, nq) (for a replay).
-        peak_inverse_dynamics_n: Peak |tau| of the whole-robot inverse dynamics of the trot, (4, 3) [N].
+        peak_inverse_dynamics_n: Peak |tau| of the whole-robot inverse dynamics of the trot, (4, 3)
+            [N].
         wall_s: Wall-clock time [s].
     """
 
@@ -116,7 +117,9 @@ def _rpy(quat_wxyz: np.ndarray) -> np.ndarray:
     return np.array([roll, pitch, yaw])
 
 
-def check_trot_run(trot: TrotSpec, periods: float, params: QuadrupedParameters | None = None) -> float:
+def check_trot_run(
+    trot: TrotSpec, periods: float, params: QuadrupedParameters | None = None
+) -> float:
     """Check a trot run before any simulation: the periods, the simulated time, the feet's paths.
 
     Cheap (one period of foot paths at :data:`CHECK_INSTANTS` instants), so a command calls it
@@ -146,7 +149,9 @@ def check_trot_run(trot: TrotSpec, periods: float, params: QuadrupedParameters |
             f"trot of {periods:g} periods x {trot.period_s:g} s = {simulated:g} s simulated: the limit is "
             f"{MAX_TROT_S:g} s (fewer --periods or a shorter --period)"
         )
-    trot_motion(trot, np.linspace(0.0, trot.period_s, CHECK_INSTANTS), params or load_quadruped_parameters())
+    trot_motion(
+        trot, np.linspace(0.0, trot.period_s, CHECK_INSTANTS), params or load_quadruped_parameters()
+    )
     return periods
 
 
@@ -207,7 +212,10 @@ def _record(q: MujocoQuadruped, ctrl: np.ndarray, n: int, per_sample: int) -> di
 
 
 def simulate_trot(
-    trot: TrotSpec, periods: float = 3.0, settle_s: float = 0.5, params: QuadrupedParameters | None = None
+    trot: TrotSpec,
+    periods: float = 3.0,
+    settle_s: float = 0.5,
+    params: QuadrupedParameters | None = None,
 ) -> TrotResult:
     """Run a trot in MuJoCo: every leg's servos follow its trot foot path in its hip frame.
 
@@ -275,20 +283,25 @@ def pinocchio_configurations(result: TrotResult, robot: ClosedLoopQuadruped) -> 
     Args:
         result: The MuJoCo trot (:func:`simulate_trot`, or a walk's
             :meth:`~leg_pin.analysis.walk.report.WalkReport.as_trot_result`).
-        robot: The Pinocchio model of the simulated robot (``load_pinocchio("quadruped", params)`` of
-            the parameters simulated); its MuJoCo model (built from ``robot.params``) gives each
+        robot: The Pinocchio model of the simulated robot (``load_pinocchio("quadruped", params)``
+            of the parameters simulated); its MuJoCo model (built from ``robot.params``) gives each
             joint's qpos address.
 
     Returns:
         q, (N, 67).
 
     Raises:
-        QuadrupedMotionError: qpos of another size than the robot's MuJoCo model, or ``robot`` is not
-            the simulated robot (a foot farther than :data:`SAME_ROBOT_TOL_M` from where MuJoCo had it).
+        QuadrupedMotionError: qpos of another size than the robot's MuJoCo model, or ``robot`` is
+            not the simulated robot (a foot farther than :data:`SAME_ROBOT_TOL_M` from where MuJoCo
+            had it).
     """
-    mj = mujoco_from_parameters(robot.params.leg, robot.params, robot="quadruped", scene=False).model
+    mj = mujoco_from_parameters(
+        robot.params.leg, robot.params, robot="quadruped", scene=False
+    ).model
     if result.qpos.ndim != 2 or result.qpos.shape[1] != mj.nq:
-        raise QuadrupedMotionError(f"trot qpos of shape {result.qpos.shape}: the robot's MuJoCo model has nq {mj.nq}")
+        raise QuadrupedMotionError(
+            f"trot qpos of shape {result.qpos.shape}: the robot's MuJoCo model has nq {mj.nq}"
+        )
     model = robot.model
     q = np.zeros((result.qpos.shape[0], model.nq))
     q[:, :3] = result.qpos[:, :3]
@@ -312,7 +325,11 @@ def _check_same_robot(result: TrotResult, robot: ClosedLoopQuadruped, q: np.ndar
     for i in sorted({0, n // 2, n - 1}):
         pin.framesForwardKinematics(robot.model, data, q[i])
         for k, leg in enumerate(LEG_NAMES):
-            gap = float(np.linalg.norm(data.oMf[robot.foot_frame_ids[leg]].translation - result.foot_position_m[i, k]))
+            gap = float(
+                np.linalg.norm(
+                    data.oMf[robot.foot_frame_ids[leg]].translation - result.foot_position_m[i, k]
+                )
+            )
             if not gap <= SAME_ROBOT_TOL_M:
                 raise QuadrupedMotionError(
                     f"the robot given is not the simulated one: at t = {result.t[i]:g} s its {leg} foot is "

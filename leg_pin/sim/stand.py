@@ -1,16 +1,17 @@
 """The quadruped standing in MuJoCo on its four feet, with the cylinders servoed, and leg_pin's static forces.
 
-Model: ``mjcf/scene_quadruped.xml`` (``mjcf/quadruped.xml`` on its ground plane: free trunk, loops as
-site connects, a sphere contact at each foot point, friction 1). The twelve cylinders are position-servoed by the MJCF's
-``*_servo`` actuators (kp = 1e9 N/m, kv = 1e6 N s/m); nothing from leg_pin's dynamics is fed
-forward.
+Model: ``mjcf/scene_quadruped.xml`` (``mjcf/quadruped.xml`` on its ground plane: free trunk, loops
+    as
+site connects, a sphere contact at each foot point, friction 1). The twelve cylinders are
+position-servoed by the MJCF's ``*_servo`` actuators (kp = 1e9 N/m, kv = 1e6 N s/m); nothing from
+leg_pin's dynamics is fed forward.
 
-:func:`simulate_stand`: targets at the nominal stance (ctrl = the stance lengths), a settling time, then a hold:
-the trunk height change, the sum of the four vertical contact forces against m g, and each
-cylinder's servo force against leg_pin's whole-robot static forces
+:func:`simulate_stand`: targets at the nominal stance (ctrl = the stance lengths), a settling time,
+then a hold: the trunk height change, the sum of the four vertical contact forces against m g, and
+each cylinder's servo force against leg_pin's whole-robot static forces
 (:func:`whole_robot_static_forces`, the free-flyer inverse dynamics of
-:mod:`leg_pin.quadruped.dynamics` with the front and hind foot loads that balance the robot).
-The trot is :mod:`leg_pin.sim.servo_trot`; the text reports are
+:mod:`leg_pin.quadruped.dynamics` with the front and hind foot loads that balance the robot). The
+trot is :mod:`leg_pin.sim.servo_trot`; the text reports are
 :mod:`leg_pin.analysis.quadruped.mujoco_report`.
 """
 
@@ -35,7 +36,8 @@ from ._mujoco_quadruped import SAMPLE_S, MujocoQuadruped, check_span
 #: simulated second on the development machine, so these keep a run within minutes).
 MAX_SETTLE_S = 10.0
 MAX_HOLD_S = 30.0
-#: Targets of the standing test: trunk height change [m], vertical force error, cylinder force error.
+#: Targets of the standing test: trunk height change [m], vertical force error, cylinder force
+#: error.
 STAND_TARGETS = (1e-3, 5e-3, 1e-2)
 
 
@@ -50,7 +52,9 @@ def _static_motion(params: QuadrupedParameters, loads_n: np.ndarray) -> TrotMoti
         f = np.zeros((n, 3))
         f[:, 2] = loads_n[:, k]
         foot = np.tile([0.0, 0.0, -h], (n, 1))
-        feet[leg] = FootTrajectory(t, foot, np.zeros((n, 3)), np.zeros((n, 3)), f, np.ones(n, dtype=bool), spec)
+        feet[leg] = FootTrajectory(
+            t, foot, np.zeros((n, 3)), np.zeros((n, 3)), f, np.ones(n, dtype=bool), spec
+        )
     position = np.tile([0.0, 0.0, h - params.hip_z], (n, 1))
     return TrotMotion(
         t=t,
@@ -65,7 +69,9 @@ def _static_motion(params: QuadrupedParameters, loads_n: np.ndarray) -> TrotMoti
     )
 
 
-def whole_robot_static_forces(params: QuadrupedParameters | None = None) -> tuple[np.ndarray, np.ndarray]:
+def whole_robot_static_forces(
+    params: QuadrupedParameters | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """leg_pin's cylinder forces of the quadruped standing still on its four feet (stance points).
 
     The foot loads are the statically consistent ones: left and right feet alike (mirror symmetry),
@@ -78,16 +84,23 @@ def whole_robot_static_forces(params: QuadrupedParameters | None = None) -> tupl
             ``quadruped.yaml`` with the packaged leg; a robot of your own must be passed).
 
     Returns:
-        (tau, loads): cylinder forces, (4, 3) [N] (legs in LEG_NAMES order; upper, lower, swing), and
+        (tau, loads): cylinder forces, (4, 3) [N] (legs in LEG_NAMES order; upper, lower, swing),
+            and
         the vertical foot loads, (4,) [N].
     """
     params = params or load_quadruped_parameters()
     dynamics = QuadrupedDynamics(quadruped_from_parameters(params))
     front = np.array([leg[1] == "f" for leg in LEG_NAMES], dtype=float)
     quarter = params.robot_weight / 4
-    trial = np.array([np.full(4, quarter), np.full(4, quarter) + front, np.full(4, quarter) + (1 - front)])
-    wrench = dynamics.inverse_dynamics(_static_motion(params, trial)).base_wrench[:, [2, 4]]  # force z, moment y
-    slope = np.stack([wrench[1] - wrench[0], wrench[2] - wrench[0]], axis=1)  # d W / d (front, hind load)
+    trial = np.array(
+        [np.full(4, quarter), np.full(4, quarter) + front, np.full(4, quarter) + (1 - front)]
+    )
+    wrench = dynamics.inverse_dynamics(_static_motion(params, trial)).base_wrench[
+        :, [2, 4]
+    ]  # force z, moment y
+    slope = np.stack(
+        [wrench[1] - wrench[0], wrench[2] - wrench[0]], axis=1
+    )  # d W / d (front, hind load)
     front_load, hind_load = quarter + np.linalg.solve(slope, -wrench[0])
     loads = np.where(front > 0, front_load, hind_load)
     result = dynamics.inverse_dynamics(_static_motion(params, loads[None, :]))
@@ -136,7 +149,8 @@ class StandResult:
         """Per leg and cylinder, the force error over the hold relative to the leg's largest force, (4, 3).
 
         Largest |tau_MuJoCo - tau_static| over the hold divided by the leg's largest |tau_static|
-        (the swing cylinders carry ~0 N standing, so a per-cylinder ratio would divide by round-off).
+        (the swing cylinders carry ~0 N standing, so a per-cylinder ratio would divide by
+        round-off).
         """
         scale = np.abs(self.static_tau).max(axis=1, keepdims=True)
         return np.abs(self.tau - self.static_tau).max(axis=0) / scale

@@ -3,8 +3,9 @@
 Model: ``mjcf/quadruped.xml`` as generated (or built from the given parameters), with the position
 servos switched off: the twelve force actuators alone act, their forces the controller's, held for
 one control period (zero-order hold at :data:`CONTROL_HZ`). The controller reads the
-:class:`~leg_pin.control.controller.Measurement` of :class:`~._walk_model.WalkModel` (``qpos``, ``qvel``,
-binary foot contacts) and nothing else; MuJoCo's contact forces are recorded for the report only.
+:class:`~leg_pin.control.controller.Measurement` of :class:`~._walk_model.WalkModel` (``qpos``,
+``qvel``, binary foot contacts) and nothing else; MuJoCo's contact forces are recorded for the
+report only.
 
 A start-up of :data:`START_S` (standing, then the speed ramp) precedes the measured walk. The walk
 stops early when the robot falls (:data:`FALL_HEIGHT_M`, :data:`FALL_TILT_RAD`), the controller
@@ -106,12 +107,18 @@ class WalkSpec:
         """Check the duration and the push.
 
         Raises:
-            LegPinValueError: A duration or a push outside its range, or a push whose recovery the walk
-                ends before.
+            LegPinValueError: A duration or a push outside its range, or a push whose recovery the
+                walk ends before.
         """
         d = self.duration_s
-        if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d) and 0 < d <= MAX_DURATION_S):
-            raise LegPinValueError(f"walk duration = {d!r} s: must be a number in (0, {MAX_DURATION_S:g}] s")
+        if (
+            isinstance(d, bool)
+            or not isinstance(d, (int, float))
+            or not (math.isfinite(d) and 0 < d <= MAX_DURATION_S)
+        ):
+            raise LegPinValueError(
+                f"walk duration = {d!r} s: must be a number in (0, {MAX_DURATION_S:g}] s"
+            )
         p = self.push
         if p is not None:
             for value, what, lo, hi in (
@@ -120,7 +127,9 @@ class WalkSpec:
                 (p.start_s, "push start", 0.0, d),
             ):
                 if not (math.isfinite(value) and lo <= value <= hi):
-                    raise LegPinValueError(f"{what} = {value!r}: must be a finite number in [{lo:g}, {hi:g}]")
+                    raise LegPinValueError(
+                        f"{what} = {value!r}: must be a finite number in [{lo:g}, {hi:g}]"
+                    )
             first, last = p.recovery_window_s(self.trot.period_s)
             if last > d + 1e-9:
                 raise LegPinValueError(
@@ -149,19 +158,23 @@ class WalkResult:
         spec: The walk.
         t: Instants, (N,) [s].
         trunk_position_m: (N, 3) [m]. trunk_rpy_rad: roll, pitch, yaw, (N, 3) [rad].
-        trunk_velocity_m_s: (N, 3) [m/s] (world). trunk_angular_velocity_rad_s: (N, 3) [rad/s] (trunk axes).
+        trunk_velocity_m_s: (N, 3) [m/s] (world). trunk_angular_velocity_rad_s: (N, 3) [rad/s]
+            (trunk axes).
         foot_position_m: Foot points (the contact spheres' centres), world, (N, 4, 3) [m].
-        foot_velocity_m_s, foot_angular_velocity_rad_s: The foot spheres' velocity and angular velocity,
-            world axes, (N, 4, 3) [m/s, rad/s] (record only: the slip of the contact point).
-        contact_force_n: Ground force on each foot as MuJoCo computed it (record only), (N, 4, 3) [N].
+        foot_velocity_m_s, foot_angular_velocity_rad_s: The foot spheres' velocity and angular
+            velocity, world axes, (N, 4, 3) [m/s, rad/s] (record only: the slip of the contact
+            point).
+        contact_force_n: Ground force on each foot as MuJoCo computed it (record only), (N, 4, 3)
+            [N].
         stance: Legs under force control, (N, 4).
         lengths_m, rates_m_s, tau_n: Cylinder lengths [m], rates [m/s], forces [N], each (N, 4, 3).
         qpos: MuJoCo qpos per sample, (N, nq).
-        saturated_fraction: Fraction of the measured walk's control steps (t >= START_S) x cylinders at the
-            hydraulic limit (None: no control step after the start-up, a fall in it).
+        saturated_fraction: Fraction of the measured walk's control steps (t >= START_S) x cylinders
+            at the hydraulic limit (None: no control step after the start-up, a fall in it).
         qp_solves, qp_fallbacks: QPs solved and fallbacks taken.
         fell_at_s: Instant of a fall (None: no fall). fall_reason: Why ("" without fall).
-        control_s: Wall time in the controller [s]. control_steps: Steps taken. wall_s: Wall time [s].
+        control_s: Wall time in the controller [s]. control_steps: Steps taken. wall_s: Wall time
+            [s].
         params: The robot that walked (its metrics and report are that robot's).
     """
 
@@ -237,7 +250,22 @@ def _fall(position: np.ndarray, angles: np.ndarray, robot) -> str:
 
 
 #: Recorded quantities, in the order :func:`_record` appends them.
-_KEYS = ("t", "pos", "rpy", "vel", "omega", "feet", "foot_v", "foot_w", "contact", "stance", "l", "ld", "tau", "qpos")
+_KEYS = (
+    "t",
+    "pos",
+    "rpy",
+    "vel",
+    "omega",
+    "feet",
+    "foot_v",
+    "foot_w",
+    "contact",
+    "stance",
+    "l",
+    "ld",
+    "tau",
+    "qpos",
+)
 #: Shape of one sample of each (``qpos``: (nq,)), for the arrays of a walk that recorded none.
 _SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
     "t": (),
@@ -332,9 +360,10 @@ GAIT_CHECK_SAMPLES = 201
 def check_gait(spec: WalkSpec, params: QuadrupedParameters) -> None:
     """Refuse a trot whose planned foot paths leave a leg's workspace (:func:`simulate_walk` does, first).
 
-    The check of ``leg-pin quadruped``: every leg's foot path over one period (:data:`GAIT_CHECK_SAMPLES`
-    instants, the trunk moving) inside its leg's workspace, and the legs clear of each other and of
-    the trunk at the nominal stance. It needs the robot, which :class:`WalkSpec` does not hold.
+    The check of ``leg-pin quadruped``: every leg's foot path over one period
+    (:data:`GAIT_CHECK_SAMPLES` instants, the trunk moving) inside its leg's workspace, and the legs
+    clear of each other and of the trunk at the nominal stance. It needs the robot, which
+    :class:`WalkSpec` does not hold.
 
     Args:
         spec: The walk.
@@ -344,22 +373,28 @@ def check_gait(spec: WalkSpec, params: QuadrupedParameters) -> None:
         WorkspaceError: A planned foot path outside its leg's workspace (leg, time, point, limit).
         ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
     """
-    trot_motion(spec.trot, np.linspace(0.0, spec.trot.period_s, GAIT_CHECK_SAMPLES), params, trunk="moving")
+    trot_motion(
+        spec.trot, np.linspace(0.0, spec.trot.period_s, GAIT_CHECK_SAMPLES), params, trunk="moving"
+    )
 
 
 def simulate_walk(
-    spec: WalkSpec, params: QuadrupedParameters | None = None, controller: TrotController | None = None
+    spec: WalkSpec,
+    params: QuadrupedParameters | None = None,
+    controller: TrotController | None = None,
 ) -> WalkResult:
     """Walk the quadruped in MuJoCo: START_S of start-up, then ``spec.duration_s`` measured.
 
-    The trot is checked against the robot first (:func:`check_gait`): a gait outside the workspace is
+    The trot is checked against the robot first (:func:`check_gait`): a gait outside the workspace
+        is
     refused before MuJoCo is loaded.
 
     Args:
         spec: The walk.
-        params: Quadruped parameters (default: the packaged ones; the MuJoCo model is built from them).
-        controller: The controller (default: :class:`~leg_pin.control.controller.TrotController` with its
-            default gains, trot starting at TROT_START_S, speed ramp RAMP_S).
+        params: Quadruped parameters (default: the packaged ones; the MuJoCo model is built from
+            them).
+        controller: The controller (default: :class:`~leg_pin.control.controller.TrotController`
+            with its default gains, trot starting at TROT_START_S, speed ramp RAMP_S).
 
     Returns:
         The :class:`WalkResult` (up to the fall if the robot fell).
@@ -373,7 +408,10 @@ def simulate_walk(
     mujoco = import_mujoco()
     robot = mujoco_from_parameters(params.leg, params, "quadruped", actuation="force")  # servos off
     sim = _Simulation(
-        mujoco, spec, robot, controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S)
+        mujoco,
+        spec,
+        robot,
+        controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S),
     )
     rec: dict[str, list] = {k: [] for k in _KEYS}
     sim.mujoco.mj_forward(sim.model, sim.data)
@@ -382,7 +420,9 @@ def simulate_walk(
     for i in range(sim.steps + 1):
         if not sim.advance(i, rec, run):
             break
-    return _result(spec, _arrays(rec, sim.model.nq), sim.ctl, run, time.perf_counter() - began, params)
+    return _result(
+        spec, _arrays(rec, sim.model.nq), sim.ctl, run, time.perf_counter() - began, params
+    )
 
 
 class _Simulation:
@@ -391,7 +431,8 @@ class _Simulation:
     Args:
         mujoco: The ``mujoco`` module.
         spec: The walk.
-        robot: The force-actuated MuJoCo quadruped (``mujoco_from_parameters(..., actuation="force")``).
+        robot: The force-actuated MuJoCo quadruped
+            (``mujoco_from_parameters(..., actuation="force")``).
         ctl: The controller.
     """
 
@@ -403,11 +444,15 @@ class _Simulation:
         self.walk = WalkModel(self.model)
         self.substeps = max(1, round(1.0 / (CONTROL_HZ * self.model.opt.timestep)))
         self.per_record = max(1, round(CONTROL_HZ / RECORD_HZ))
-        self.steps = math.ceil((START_S + spec.duration_s) * CONTROL_HZ - 1e-6)  # at least the duration asked for
+        self.steps = math.ceil(
+            (START_S + spec.duration_s) * CONTROL_HZ - 1e-6
+        )  # at least the duration asked for
         self.measured_from = round(START_S * CONTROL_HZ)
         self.trunk_body = self.model.body("trunk").id
 
-    def control(self, i: int, t: float, run: RunCounters) -> tuple[Measurement, ControlOutput] | None:
+    def control(
+        self, i: int, t: float, run: RunCounters
+    ) -> tuple[Measurement, ControlOutput] | None:
         """Stage 1: measure, run the controller, apply its forces (None: diverged or stopped, in ``run``).
 
         Args:
@@ -423,7 +468,9 @@ class _Simulation:
         tic = time.perf_counter()
         try:
             out = self.ctl.step(meas)
-        except LegPinError as exc:  # e.g. a measured foot outside its leg's workspace: the walk has failed
+        except (
+            LegPinError
+        ) as exc:  # e.g. a measured foot outside its leg's workspace: the walk has failed
             run.stop(t, f"the controller stopped: {exc}")
             return None
         run.control_s += time.perf_counter() - tic
@@ -433,7 +480,14 @@ class _Simulation:
         d.ctrl[self.walk.force.ravel()] = out.tau_n.ravel()
         return meas, out
 
-    def record(self, t: float, rec: dict[str, list], meas: Measurement, out: ControlOutput, run: RunCounters) -> bool:
+    def record(
+        self,
+        t: float,
+        rec: dict[str, list],
+        meas: Measurement,
+        out: ControlOutput,
+        run: RunCounters,
+    ) -> bool:
         """Stage 2: record one sample; False when the robot has fallen (in ``run``).
 
         Args:
@@ -454,7 +508,10 @@ class _Simulation:
         """Stage 3: the push (if it acts at ``t`` [s]) and one control period of MuJoCo steps."""
         d, push, body = self.data, self.spec.push, self.trunk_body
         d.xfrc_applied[body, :] = 0.0
-        if push is not None and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s:
+        if (
+            push is not None
+            and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s
+        ):
             d.xfrc_applied[body, 1] = push.force_n
         self.mujoco.mj_step(self.model, d, nstep=self.substeps)
 

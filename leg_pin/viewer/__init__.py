@@ -1,7 +1,8 @@
 """Off-screen meshcat recordings of the leg's and the quadruped's motion as self-contained HTML.
 
 * :mod:`.recording`: :class:`Recording`, :func:`record_motion`, :func:`record_foot_motion`;
-* :mod:`.bodies`: a robot's visual geometry (:func:`visual_model_of`) as meshcat bodies with pose tracks;
+* :mod:`.bodies`: a robot's visual geometry (:func:`visual_model_of`) as meshcat bodies with pose
+  tracks;
 * :mod:`.extras`: scene extras that render themselves (:class:`GroundPlane`, :class:`Polyline`,
   :class:`ForceArrow`, the :class:`SceneExtra` protocol);
 * :mod:`.camera`: :class:`Camera`, :func:`default_camera`;

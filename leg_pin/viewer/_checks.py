@@ -14,7 +14,11 @@ def as_array(values, shape_tail: tuple[int, ...], what: str, n: int | None = Non
     except (TypeError, ValueError) as exc:
         raise ViewerError(f"{what}: not a numeric array ({exc})") from None
     expected = ("N" if n is None else str(n),) + tuple(str(s) for s in shape_tail)
-    if array.ndim != 1 + len(shape_tail) or array.shape[1:] != shape_tail or (n is not None and array.shape[0] != n):
+    if (
+        array.ndim != 1 + len(shape_tail)
+        or array.shape[1:] != shape_tail
+        or (n is not None and array.shape[0] != n)
+    ):
         raise ViewerError(f"{what}: expected shape ({', '.join(expected)}), got {array.shape}")
     bad = ~np.isfinite(array.reshape(array.shape[0], -1)).all(axis=1)
     if bad.any():
@@ -25,7 +29,9 @@ def as_array(values, shape_tail: tuple[int, ...], what: str, n: int | None = Non
 
 def path_name(name: str, what: str) -> str:
     if not name or "/" in name or name.startswith("<"):
-        raise ViewerError(f"{what} {name!r} cannot be a meshcat path element (empty, contains '/' or starts with '<')")
+        raise ViewerError(
+            f"{what} {name!r} cannot be a meshcat path element (empty, contains '/' or starts with '<')"
+        )
     return name
 
 

@@ -33,7 +33,8 @@ import msgpack
 import numpy as np
 import umsgpack
 
-#: Namespace of the deterministic uuids given to scene elements (the same scene gives the same page).
+#: Namespace of the deterministic uuids given to scene elements (the same scene gives the same
+#: page).
 _UUID_NAMESPACE = uuid.UUID("6f1c2a52-5b0e-4d57-9a55-8f0f3b7f1e21")
 
 #: Rotation taking three.js's cylinder axis (local y) onto the URDF / coal cylinder axis (local z).
@@ -44,7 +45,9 @@ def bundle_path() -> Path:
     """The meshcat viewer's JavaScript bundle shipped inside the meshcat Python package."""
     path = Path(meshcat.__file__).resolve().parent / "viewer" / "dist" / "main.min.js"
     if not path.is_file():
-        raise FileNotFoundError(f"meshcat JavaScript bundle not found at {path} (broken meshcat installation?)")
+        raise FileNotFoundError(
+            f"meshcat JavaScript bundle not found at {path} (broken meshcat installation?)"
+        )
     return path
 
 
@@ -102,7 +105,9 @@ class PlacedMesh(mg.Mesh):
 
 def phong(name: str, rgba, shininess: float = 30.0) -> mg.MeshPhongMaterial:
     """Phong material of an RGBA colour (components in [0, 1]); opacity < 1 makes it transparent."""
-    material = mg.MeshPhongMaterial(color=rgb_int(rgba), opacity=float(rgba[3]) if len(rgba) > 3 else 1.0)
+    material = mg.MeshPhongMaterial(
+        color=rgb_int(rgba), opacity=float(rgba[3]) if len(rgba) > 3 else 1.0
+    )
     material.properties["shininess"] = shininess
     material.uuid = stable_uuid(name, "material")
     return material
@@ -114,7 +119,9 @@ def with_uuid(element, *parts: str):
     return element
 
 
-def tube(points: np.ndarray, radius: float, max_points: int, sides: int = 8) -> tuple[np.ndarray, np.ndarray]:
+def tube(
+    points: np.ndarray, radius: float, max_points: int, sides: int = 8
+) -> tuple[np.ndarray, np.ndarray]:
     """Triangle mesh of a tube of ``radius`` along a polyline (open ends; normals left to three.js).
 
     The cross-section frame is parallel-transported along the line, so the tube does not twist.
@@ -156,7 +163,9 @@ def tube(points: np.ndarray, radius: float, max_points: int, sides: int = 8) -> 
             norm = np.linalg.norm(normal)
         normal /= norm
         binormal = np.cross(t, normal)
-        rings[k] = point + radius * (np.cos(angles)[:, None] * normal + np.sin(angles)[:, None] * binormal)
+        rings[k] = point + radius * (
+            np.cos(angles)[:, None] * normal + np.sin(angles)[:, None] * binormal
+        )
     ring = np.arange(sides)
     nxt = (ring + 1) % sides
     faces = []
@@ -221,7 +230,11 @@ class Track:
     values: np.ndarray
 
     def lower(self) -> dict:
-        values = self.values.tolist() if self.kind == "boolean" else np.asarray(self.values, float).ravel().tolist()
+        values = (
+            self.values.tolist()
+            if self.kind == "boolean"
+            else np.asarray(self.values, float).ravel().tolist()
+        )
         return {
             "name": "." + self.prop,
             "type": self.kind,
@@ -230,7 +243,9 @@ class Track:
         }
 
 
-def pose_tracks(times_s: np.ndarray, poses: np.ndarray, with_scale: np.ndarray | None = None) -> list[Track]:
+def pose_tracks(
+    times_s: np.ndarray, poses: np.ndarray, with_scale: np.ndarray | None = None
+) -> list[Track]:
     """Position and quaternion tracks of (N, 4, 4) rigid poses (optional (N, 3) scale track)."""
     quats = quaternions_xyzw(poses[:, :3, :3])
     tracks = [
@@ -258,16 +273,36 @@ def quaternions_xyzw(rotations: np.ndarray) -> np.ndarray:
         p = pivots[k]
         if p == 0:
             s = 2.0 * math.sqrt(max(0.0, 1.0 + trace[k]))
-            q[k] = ((m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s)
+            q[k] = (
+                (m[2, 1] - m[1, 2]) / s,
+                (m[0, 2] - m[2, 0]) / s,
+                (m[1, 0] - m[0, 1]) / s,
+                0.25 * s,
+            )
         elif p == 1:
             s = 2.0 * math.sqrt(max(0.0, 1.0 + m[0, 0] - m[1, 1] - m[2, 2]))
-            q[k] = (0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s)
+            q[k] = (
+                0.25 * s,
+                (m[0, 1] + m[1, 0]) / s,
+                (m[0, 2] + m[2, 0]) / s,
+                (m[2, 1] - m[1, 2]) / s,
+            )
         elif p == 2:
             s = 2.0 * math.sqrt(max(0.0, 1.0 - m[0, 0] + m[1, 1] - m[2, 2]))
-            q[k] = ((m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s)
+            q[k] = (
+                (m[0, 1] + m[1, 0]) / s,
+                0.25 * s,
+                (m[1, 2] + m[2, 1]) / s,
+                (m[0, 2] - m[2, 0]) / s,
+            )
         else:
             s = 2.0 * math.sqrt(max(0.0, 1.0 - m[0, 0] - m[1, 1] + m[2, 2]))
-            q[k] = ((m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s)
+            q[k] = (
+                (m[0, 2] + m[2, 0]) / s,
+                (m[1, 2] + m[2, 1]) / s,
+                0.25 * s,
+                (m[1, 0] - m[0, 1]) / s,
+            )
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     for k in range(1, n):  # same hemisphere as the previous key: interpolation takes the short way
         if np.dot(q[k], q[k - 1]) < 0.0:
@@ -297,7 +332,10 @@ def set_animation(clips: dict[str, list[Track]], loop: bool = True) -> dict:
     return {
         "type": "set_animation",
         "animations": [
-            {"path": path, "clip": {"fps": 1.0, "name": "default", "tracks": [t.lower() for t in tracks]}}
+            {
+                "path": path,
+                "clip": {"fps": 1.0, "name": "default", "tracks": [t.lower() for t in tracks]},
+            }
             for path, tracks in clips.items()
         ],
         "options": {"play": True, "repetitions": math.inf if loop else 1},
@@ -385,7 +423,9 @@ def page(commands: list[dict], target_three: list[float], title: str, caption: s
         caption: Text shown over the top-left corner of the view.
     """
     bundle = bundle_path().read_text(encoding="utf-8")
-    if "</script" in bundle.lower():  # cannot happen with meshcat 0.3.2's bundle; keep the page well-formed
+    if (
+        "</script" in bundle.lower()
+    ):  # cannot happen with meshcat 0.3.2's bundle; keep the page well-formed
         raise ValueError("the meshcat bundle contains '</script' and cannot be inlined")
     blobs = [base64.b64encode(pack(c)).decode("ascii") for c in commands]
     return _PAGE.format(

@@ -41,7 +41,9 @@ class LoopbackBridge(ZMQWebSocketBridge):
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--parent-pid", type=int, default=None, help="exit when this process is gone")
+    parser.add_argument(
+        "--parent-pid", type=int, default=None, help="exit when this process is gone"
+    )
     args = parser.parse_args(argv)
     bridge = LoopbackBridge()
     print(f"zmq_url={bridge.zmq_url}", flush=True)

@@ -29,7 +29,8 @@ class Body:
         name: Frame (link) name.
         path: Its meshcat path.
         frame_id: Pinocchio frame id.
-        moving: True if attached to a joint (it gets an animation track); False if fixed to the world.
+        moving: True if attached to a joint (it gets an animation track); False if fixed to the
+            world.
         poses: World pose of the frame at each recorded frame, (N, 4, 4) (``data.oMf``).
         geometry_offsets: Visual geometry name -> its placement in the frame, 4x4
             (``oMf^-1 oMg``); the geometry's meshcat path is ``path + "/" + name``.
@@ -75,13 +76,17 @@ def _primitive(geometry: Any, name: str) -> tuple[Any, np.ndarray]:
     """The meshcat geometry and intrinsic transform (geometry frame -> three.js object) of a coal shape."""
     kind = type(geometry).__name__
     if kind == "Box":
-        return scene.with_uuid(mg.Box([float(2.0 * h) for h in geometry.halfSide]), name, "geometry"), np.eye(4)
+        return scene.with_uuid(
+            mg.Box([float(2.0 * h) for h in geometry.halfSide]), name, "geometry"
+        ), np.eye(4)
     if kind == "Sphere":
         return scene.with_uuid(mg.Sphere(float(geometry.radius)), name, "geometry"), np.eye(4)
     if kind == "Cylinder":
         cyl = mg.Cylinder(float(2.0 * geometry.halfLength), float(geometry.radius))
         return scene.with_uuid(cyl, name, "geometry"), scene.homogeneous(scene.ROT_Y_TO_Z)
-    raise ViewerError(f"visual geometry {name!r} is a {kind}: only Box, Sphere and Cylinder primitives can be recorded")
+    raise ViewerError(
+        f"visual geometry {name!r} is a {kind}: only Box, Sphere and Cylinder primitives can be recorded"
+    )
 
 
 @dataclass
@@ -102,7 +107,11 @@ class RecordedBodies:
 
 
 def record_bodies(
-    model: pin.Model, visual_model: pin.GeometryModel, q_all: np.ndarray, times: np.ndarray, root: str
+    model: pin.Model,
+    visual_model: pin.GeometryModel,
+    q_all: np.ndarray,
+    times: np.ndarray,
+    root: str,
 ) -> RecordedBodies:
     """The link frames that carry visuals, in visual-model order: their primitives, poses and tracks.
 
@@ -118,7 +127,8 @@ def record_bodies(
         and the geometry origins along the motion as view points.
 
     Raises:
-        ViewerError: Unsupported geometry, names unusable as meshcat paths, geometry off its frame's joint.
+        ViewerError: Unsupported geometry, names unusable as meshcat paths, geometry off its frame's
+            joint.
     """
     n = q_all.shape[0]
     data = model.createData()
@@ -146,7 +156,9 @@ def record_bodies(
         for geom in geoms:
             gname = path_name(geom.name, "geometry name")
             if int(geom.parentJoint) != int(frame.parentJoint):
-                raise ViewerError(f"visual geometry {gname!r} is not on the joint of its frame {name!r}")
+                raise ViewerError(
+                    f"visual geometry {gname!r} is not on the joint of its frame {name!r}"
+                )
             offset = (frame.placement.inverse() * geom.placement).homogeneous
             body.geometry_offsets[gname] = offset
             shape, intrinsic = _primitive(geom.geometry, f"{path}/{gname}")

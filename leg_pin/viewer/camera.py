@@ -26,7 +26,9 @@ class Camera:
     fov_deg: float = DEFAULT_FOV_DEG
 
 
-def default_camera(points_m: np.ndarray, motion_xy_m: tuple[float, float], fov_deg: float = DEFAULT_FOV_DEG) -> Camera:
+def default_camera(
+    points_m: np.ndarray, motion_xy_m: tuple[float, float], fov_deg: float = DEFAULT_FOV_DEG
+) -> Camera:
     """A camera that frames ``points_m`` from the side of the motion.
 
     Looks from the -Y side (X forward to the right of the screen, Z up), 15 deg above the
@@ -46,7 +48,11 @@ def default_camera(points_m: np.ndarray, motion_xy_m: tuple[float, float], fov_d
     azimuth = math.radians(20.0 + 25.0 * lateral)
     elevation = math.radians(15.0)
     direction = np.array(
-        [math.sin(azimuth) * math.cos(elevation), -math.cos(azimuth) * math.cos(elevation), math.sin(elevation)]
+        [
+            math.sin(azimuth) * math.cos(elevation),
+            -math.cos(azimuth) * math.cos(elevation),
+            math.sin(elevation),
+        ]
     )
     distance = radius / math.sin(math.radians(0.5 * fov_deg))
     return Camera(_point(target + distance * direction), _point(target), float(fov_deg))
@@ -65,7 +71,9 @@ def live_camera(camera: Camera) -> Camera:
     distance = float(np.linalg.norm(offset)) + float(np.linalg.norm(target)) / math.sin(
         math.radians(0.5 * camera.fov_deg)
     )
-    return Camera(_point(offset / np.linalg.norm(offset) * distance), (0.0, 0.0, 0.0), camera.fov_deg)
+    return Camera(
+        _point(offset / np.linalg.norm(offset) * distance), (0.0, 0.0, 0.0), camera.fov_deg
+    )
 
 
 def _point(values) -> tuple[float, float, float]:

@@ -1,10 +1,11 @@
 """Scene extras beside the model's bodies: a ground plane, polylines (e.g. a foot path), force arrows.
 
-Each extra renders itself (:class:`SceneExtra`): given the recorded motion (:class:`MotionContext`) it
-returns its meshcat commands, its animation tracks, its caption line and the points the camera should
-keep in view (:class:`RenderedExtra`). :func:`~leg_pin.viewer.recording.record_motion` only collects
-them, so a new kind of extra is a new class with a ``render`` method, not a change of the recorder.
-Extras live under ``/meshcat/extras/<name>``.
+Each extra renders itself (:class:`SceneExtra`): given the recorded motion (:class:`MotionContext`)
+    it
+returns its meshcat commands, its animation tracks, its caption line and the points the camera
+should keep in view (:class:`RenderedExtra`). :func:`~leg_pin.viewer.recording.record_motion` only
+collects them, so a new kind of extra is a new class with a ``render`` method, not a change of the
+recorder. Extras live under ``/meshcat/extras/<name>``.
 """
 
 from __future__ import annotations
@@ -150,16 +151,24 @@ class GroundPlane:
             )
         path = f"/meshcat/extras/{name}"
         box = scene.with_uuid(mg.Box([sx, sy, GROUND_THICKNESS_M]), path, "geometry")
-        mesh = scene.PlacedMesh(box, scene.phong(path, self.rgba, 5.0), np.eye(4), scene.stable_uuid(path))
+        mesh = scene.PlacedMesh(
+            box, scene.phong(path, self.rgba, 5.0), np.eye(4), scene.stable_uuid(path)
+        )
         commands = [
             scene.set_object(path, mesh),
-            scene.set_transform(path, scene.homogeneous(translation=(cx, cy, z - 0.5 * GROUND_THICKNESS_M))),
+            scene.set_transform(
+                path, scene.homogeneous(translation=(cx, cy, z - 0.5 * GROUND_THICKNESS_M))
+            ),
             scene.set_property("/Grid", "visible", False),  # meshcat's grid lies at z = 0
         ]
         if step > 0.0:
             segments = scene.grid_segments(cx, cy, sx, sy, step, z + 5e-4)
-            geometry = scene.with_uuid(mg.PointsGeometry(segments.T.astype(np.float32)), path, "grid", "geometry")
-            material = scene.with_uuid(mg.LineBasicMaterial(color=0x8A8F96), path, "grid", "material")
+            geometry = scene.with_uuid(
+                mg.PointsGeometry(segments.T.astype(np.float32)), path, "grid", "geometry"
+            )
+            material = scene.with_uuid(
+                mg.LineBasicMaterial(color=0x8A8F96), path, "grid", "material"
+            )
             grid = scene.with_uuid(mg.LineSegments(geometry, material), path, "grid")
             commands.append(scene.set_object(f"{path}_grid", grid))
         return RenderedExtra(commands=commands)
@@ -201,7 +210,9 @@ class Polyline:
             raise ViewerError(f"polyline {name!r} needs at least 2 points, got {len(points)}")
         radius = float(self.radius_m)
         if not (math.isfinite(radius) and radius >= 0.0):
-            raise ViewerError(f"polyline {name!r}: radius must be a finite number >= 0 m, got {self.radius_m!r}")
+            raise ViewerError(
+                f"polyline {name!r}: radius must be a finite number >= 0 m, got {self.radius_m!r}"
+            )
         path = f"/meshcat/extras/{name}"
         obj: mg.Object
         if radius > 0.0:
@@ -210,8 +221,12 @@ class Polyline:
             material = scene.phong(path, (*self.rgb, 1.0))
             obj = scene.PlacedMesh(geometry, material, np.eye(4), scene.stable_uuid(path))
         else:
-            geometry = scene.with_uuid(mg.PointsGeometry(points.T.astype(np.float32)), path, "geometry")
-            line_material = scene.with_uuid(mg.LineBasicMaterial(color=scene.rgb_int(self.rgb)), path, "material")
+            geometry = scene.with_uuid(
+                mg.PointsGeometry(points.T.astype(np.float32)), path, "geometry"
+            )
+            line_material = scene.with_uuid(
+                mg.LineBasicMaterial(color=scene.rgb_int(self.rgb)), path, "material"
+            )
             obj = scene.with_uuid(mg.Line(geometry, line_material), path)
         return RenderedExtra(commands=[scene.set_object(path, obj)], view_points=[points])
 
@@ -281,7 +296,9 @@ class ForceArrow:
             return DEFAULT_PEAK_ARROW_M / peak if peak > 0.0 else 0.0
         scale = float(self.scale_m_per_n)
         if not (math.isfinite(scale) and scale > 0.0):
-            raise ViewerError(f"force arrow {name!r}: scale must be a finite number > 0 m/N, got {scale!r}")
+            raise ViewerError(
+                f"force arrow {name!r}: scale must be a finite number > 0 m/N, got {scale!r}"
+            )
         return scale
 
 
@@ -303,11 +320,15 @@ def _fill_inactive(values: np.ndarray, active: np.ndarray, default: np.ndarray) 
     idx = np.flatnonzero(active)
     if idx.size == 0:
         return np.broadcast_to(default, values.shape).copy()
-    nearest = np.searchsorted(idx, np.arange(len(values)), side="right") - 1  # last active row <= i, or -1
+    nearest = (
+        np.searchsorted(idx, np.arange(len(values)), side="right") - 1
+    )  # last active row <= i, or -1
     return values[idx[np.clip(nearest, 0, None)]]
 
 
-def _arrow(arrow: ForceArrow, times: np.ndarray, origins: np.ndarray, scale: float) -> tuple[list[dict], dict, str]:
+def _arrow(
+    arrow: ForceArrow, times: np.ndarray, origins: np.ndarray, scale: float
+) -> tuple[list[dict], dict, str]:
     """Commands, animation clips and caption line of a force arrow."""
     n = len(times)
     force = arrow.force_n
@@ -329,14 +350,20 @@ def _arrow(arrow: ForceArrow, times: np.ndarray, origins: np.ndarray, scale: flo
     )
     head = scene.PlacedMesh(
         scene.with_uuid(
-            mg.Cylinder(arrow.head_length_m, radiusTop=0.0, radiusBottom=arrow.head_radius_m), base, "head", "geometry"
+            mg.Cylinder(arrow.head_length_m, radiusTop=0.0, radiusBottom=arrow.head_radius_m),
+            base,
+            "head",
+            "geometry",
         ),
         material,
         scene.homogeneous(translation=(0.0, 0.5 * arrow.head_length_m, 0.0)),
         scene.stable_uuid(base, "head"),
     )
     shaft_poses = np.array(
-        [scene.homogeneous(r, o, (1.0, l_, 1.0)) for r, o, l_ in zip(rotations, origins, length, strict=True)]
+        [
+            scene.homogeneous(r, o, (1.0, l_, 1.0))
+            for r, o, l_ in zip(rotations, origins, length, strict=True)
+        ]
     )
     head_poses = np.array(
         [

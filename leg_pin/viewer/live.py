@@ -87,7 +87,14 @@ class LiveServer:
         env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
         stderr = tempfile.TemporaryFile()
         self._proc = subprocess.Popen(
-            [sys.executable, "-u", "-m", "leg_pin.viewer._server", "--parent-pid", str(os.getpid())],
+            [
+                sys.executable,
+                "-u",
+                "-m",
+                "leg_pin.viewer._server",
+                "--parent-pid",
+                str(os.getpid()),
+            ],
             stdin=subprocess.DEVNULL,
             stdout=subprocess.PIPE,
             stderr=stderr,
@@ -109,7 +116,9 @@ class LiveServer:
                 try:
                     line = lines.get(timeout=self.startup_timeout_s)
                 except queue.Empty:
-                    raise ViewerError(f"meshcat server did not start within {self.startup_timeout_s:g} s") from None
+                    raise ViewerError(
+                        f"meshcat server did not start within {self.startup_timeout_s:g} s"
+                    ) from None
                 if line is None:
                     stderr.seek(0)
                     tail = " ".join(stderr.read().decode("utf-8", "replace").split()[-30:])
@@ -141,11 +150,17 @@ class LiveServer:
             raise ViewerError("the live server is not running")
         try:
             self._socket.send_multipart(
-                [command["type"].encode("utf-8"), command["path"].encode("utf-8"), scene.pack(command)]
+                [
+                    command["type"].encode("utf-8"),
+                    command["path"].encode("utf-8"),
+                    scene.pack(command),
+                ]
             )
             reply = self._socket.recv()
         except zmq.Again:
-            raise ViewerError(f"meshcat server did not answer within {self.reply_timeout_s:g} s") from None
+            raise ViewerError(
+                f"meshcat server did not answer within {self.reply_timeout_s:g} s"
+            ) from None
         if reply != b"ok":
             raise ViewerError(f"meshcat server refused a {command['type']} command: {reply!r}")
 

@@ -40,12 +40,19 @@ def _pixels(robot: str, width: int, height: int, keyframe: str) -> np.ndarray:
     m, d = loaded.model, loaded.data
     names = [m.key(k).name for k in range(m.nkey)]
     if keyframe not in names:
-        raise LegPinValueError(f"keyframe {keyframe!r} is not one of the {robot}'s keyframes {names}")
+        raise LegPinValueError(
+            f"keyframe {keyframe!r} is not one of the {robot}'s keyframes {names}"
+        )
     mujoco.mj_resetDataKeyframe(m, d, m.key(keyframe).id)
     mujoco.mj_forward(m, d)
     azimuth, elevation, distance, lookat = CAMERAS[robot]
     camera = mujoco.MjvCamera()
-    camera.azimuth, camera.elevation, camera.distance, camera.lookat[:] = azimuth, elevation, distance, lookat
+    camera.azimuth, camera.elevation, camera.distance, camera.lookat[:] = (
+        azimuth,
+        elevation,
+        distance,
+        lookat,
+    )
     try:
         with mujoco.Renderer(m, height, width) as renderer:
             renderer.update_scene(d, camera)
@@ -58,7 +65,12 @@ def _pixels(robot: str, width: int, height: int, keyframe: str) -> np.ndarray:
 
 
 def render_model_png(
-    robot: str, path: str | Path, *, width_px: int = 640, height_px: int = 480, keyframe: str = "home"
+    robot: str,
+    path: str | Path,
+    *,
+    width_px: int = 640,
+    height_px: int = 480,
+    keyframe: str = "home",
 ) -> Path:
     """Render a robot's MJCF scene at a keyframe into a PNG file (written atomically).
 
@@ -79,9 +91,14 @@ def render_model_png(
     """
     from PIL import Image  # matplotlib's own dependency
 
-    for name, value, top in (("width_px", width_px, MAX_SIDE_PX[0]), ("height_px", height_px, MAX_SIDE_PX[1])):
+    for name, value, top in (
+        ("width_px", width_px, MAX_SIDE_PX[0]),
+        ("height_px", height_px, MAX_SIDE_PX[1]),
+    ):
         if not isinstance(value, int) or isinstance(value, bool) or not 16 <= value <= top:
-            raise LegPinValueError(f"{name} = {value!r}: expected a whole number of pixels in [16, {top}]")
+            raise LegPinValueError(
+                f"{name} = {value!r}: expected a whole number of pixels in [16, {top}]"
+            )
     if robot not in CAMERAS:
         raise LegPinValueError(f"robot {robot!r} is not one of {sorted(CAMERAS)}")
     image = Image.fromarray(_pixels(robot, width_px, height_px, keyframe))

@@ -24,8 +24,8 @@ Typical use for the leg::
 
     params = load_parameters("my_leg.yaml")  # or default_parameters(), the packaged leg
     leg = load_pinocchio("leg", params)  # the leg of those parameters
-    rec = record_foot_motion(leg, t_s, foot_m, params=params, ground_force_n=f_n, ground_z_m=-params.nominal_height)
-    rec.write_html("gait.html")
+    rec = record_foot_motion(leg, t_s, foot_m, params=params, ground_force_n=f_n,
+    ground_z_m=-params.nominal_height) rec.write_html("gait.html")
 """
 
 from __future__ import annotations
@@ -103,7 +103,9 @@ class Recording:
 
     def html(self) -> str:
         """The self-contained HTML page (meshcat viewer + scene + animation) as text."""
-        return scene.page(self.commands(), scene.three_position(self.camera.target_m), self.title, self.caption)
+        return scene.page(
+            self.commands(), scene.three_position(self.camera.target_m), self.title, self.caption
+        )
 
     def write_html(self, path: str | Path) -> Path:
         """Write :meth:`html` to ``path`` atomically (temporary file in the same folder, then rename).
@@ -116,8 +118,8 @@ class Recording:
 
         Raises:
             ViewerError: The path cannot be written, checked before the page is built
-                (:func:`leg_pin._util.atomic.check_output_writable`: a missing or read-only folder, a
-                folder, a read-only or special file), or the write failed (the previous file, if
+                (:func:`leg_pin._util.atomic.check_output_writable`: a missing or read-only folder,
+                a folder, a read-only or special file), or the write failed (the previous file, if
                 any, is left untouched and no temporary file remains).
         """
         try:
@@ -162,12 +164,14 @@ def record_motion(
 
     Args:
         model: The kinematic model.
-        visual_model: Its visual geometry (primitives only), e.g. from :func:`~leg_pin.viewer.bodies.load_visual_model`.
+        visual_model: Its visual geometry (primitives only), e.g. from
+            :func:`~leg_pin.viewer.bodies.load_visual_model`.
         qs: Configurations, (N, nq), N >= 2.
         times_s: Their instants, (N,) [s], strictly increasing; the animation plays in real time.
-        extras: Scene extras, each rendering itself (:class:`~leg_pin.viewer.extras.SceneExtra`): ground
-            plane, polylines, force arrows (one force row per frame).
-        camera: Camera; default :func:`~leg_pin.viewer.camera.default_camera` over everything recorded.
+        extras: Scene extras, each rendering itself (:class:`~leg_pin.viewer.extras.SceneExtra`):
+            ground plane, polylines, force arrows (one force row per frame).
+        camera: Camera; default :func:`~leg_pin.viewer.camera.default_camera` over everything
+            recorded.
         root: Scene name of the model under ``/meshcat``.
         title: Page title.
         caption: First lines of the text shown over the view (arrow scales are appended).
@@ -236,8 +240,10 @@ def record_foot_motion(
         ground_force_n: Force of the ground on the foot at each frame, (N, 3) [N] (drawn as an
             arrow from the foot where non-zero); None: no arrow.
         foot_path_m: Points of the foot path to draw as a line, (M, 3) [m]; None: the frames' feet.
-        ground_z_m: Height of the ground plane [m] (the stance height, e.g. ``-height``); None: none.
-        visual_model: Visual geometry (default: the leg's own, :func:`~leg_pin.viewer.bodies.visual_model_of`).
+        ground_z_m: Height of the ground plane [m] (the stance height, e.g. ``-height``); None:
+            none.
+        visual_model: Visual geometry (default: the leg's own,
+            :func:`~leg_pin.viewer.bodies.visual_model_of`).
         title: Page title.
         caption: Text over the view.
         camera: Camera (default: :func:`default_camera`).
@@ -268,10 +274,18 @@ def record_foot_motion(
     visual_model = visual_model or visual_model_of(leg)
     extras: list[SceneExtra] = []
     if ground_z_m is not None:
-        path_xy = foot[:, :2] if foot_path_m is None else as_array(foot_path_m, (3,), "foot path [m]")[:, :2]
+        path_xy = (
+            foot[:, :2]
+            if foot_path_m is None
+            else as_array(foot_path_m, (3,), "foot path [m]")[:, :2]
+        )
         centre = 0.5 * (path_xy.min(axis=0) + path_xy.max(axis=0))
-        extras.append(GroundPlane(float(ground_z_m), (float(centre[0]), float(centre[1])), (1.0, 1.0)))
-    extras.append(Polyline("foot_path", foot if foot_path_m is None else foot_path_m, radius_m=0.004))
+        extras.append(
+            GroundPlane(float(ground_z_m), (float(centre[0]), float(centre[1])), (1.0, 1.0))
+        )
+    extras.append(
+        Polyline("foot_path", foot if foot_path_m is None else foot_path_m, radius_m=0.004)
+    )
     if ground_force_n is not None:
         extras.append(
             ForceArrow(
@@ -282,12 +296,21 @@ def record_foot_motion(
             )
         )
     return record_motion(
-        leg.model, visual_model, qs, times, extras=extras, camera=camera, root="leg", title=title, caption=caption
+        leg.model,
+        visual_model,
+        qs,
+        times,
+        extras=extras,
+        camera=camera,
+        root="leg",
+        title=title,
+        caption=caption,
     )
 
 
 #: Largest loop gap [m] of a recorded leg configuration: the exact configurations of the leg's own
-#: parameters close every loop to round-off (~1e-12 m with the packaged files), another leg's do not.
+#: parameters close every loop to round-off (~1e-12 m with the packaged files), another leg's do
+#: not.
 PARAMS_LOOP_TOL_M = 1e-6
 
 

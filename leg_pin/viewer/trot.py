@@ -24,7 +24,12 @@ from .limits import MAX_PERIODS, frame_count
 from .recording import Recording, record_motion
 
 #: Colours of the feet's paths, per leg.
-PATH_RGB = {"lf": (0.85, 0.05, 0.70), "rf": (0.05, 0.45, 0.85), "lh": (0.95, 0.50, 0.05), "rh": (0.10, 0.65, 0.20)}
+PATH_RGB = {
+    "lf": (0.85, 0.05, 0.70),
+    "rf": (0.05, 0.45, 0.85),
+    "lh": (0.95, 0.50, 0.05),
+    "rh": (0.10, 0.65, 0.20),
+}
 #: Samples per period of the drawn foot paths.
 PATH_SAMPLES = 200
 
@@ -46,17 +51,21 @@ def record_trot(
         trunk: "moving" (carried so that stance feet do not slip) or "fixed" (held still).
         periods: Number of periods recorded, in [1, MAX_PERIODS].
         fps: Frames per second [1/s], in (0, MAX_FPS]; at most MAX_FRAMES frames in all.
-        visual_model: Visual geometry (default: the robot's own, :func:`~leg_pin.viewer.bodies.visual_model_of`).
+        visual_model: Visual geometry (default: the robot's own,
+            :func:`~leg_pin.viewer.bodies.visual_model_of`).
 
     Returns:
         The :class:`~leg_pin.viewer.recording.Recording`.
 
     Raises:
-        ViewerError: Bad periods or frames per second, or too many frames (:mod:`leg_pin.viewer.limits`).
+        ViewerError: Bad periods or frames per second, or too many frames
+            (:mod:`leg_pin.viewer.limits`).
         LegPinError: Feet outside the workspace, legs interfering.
     """
     if isinstance(periods, bool) or not isinstance(periods, int) or not 1 <= periods <= MAX_PERIODS:
-        raise ViewerError(f"number of periods must be an integer in [1, {MAX_PERIODS}], got {periods!r}")
+        raise ViewerError(
+            f"number of periods must be an integer in [1, {MAX_PERIODS}], got {periods!r}"
+        )
     duration = periods * trot.period_s
     frames = frame_count(duration, fps)
     t = np.linspace(0.0, duration, frames)
@@ -65,13 +74,19 @@ def record_trot(
     path_t = np.linspace(0.0, duration, periods * PATH_SAMPLES + 1)
     path = trot_motion(trot, path_t, robot.params, trunk, check=False)
     feet_world = {leg: motion.foot_world_m(leg) for leg in LEG_NAMES}
-    everything = np.concatenate([path.foot_world_m(leg) for leg in LEG_NAMES] + [motion.trunk_position_m])
+    everything = np.concatenate(
+        [path.foot_world_m(leg) for leg in LEG_NAMES] + [motion.trunk_position_m]
+    )
     lo, hi = everything.min(axis=0), everything.max(axis=0)
     centre = 0.5 * (lo + hi)
     size = (float(hi[0] - lo[0]) + 1.6, float(hi[1] - lo[1]) + 1.2)
-    extras: list[GroundPlane | Polyline | ForceArrow] = [GroundPlane(0.0, (float(centre[0]), float(centre[1])), size)]
+    extras: list[GroundPlane | Polyline | ForceArrow] = [
+        GroundPlane(0.0, (float(centre[0]), float(centre[1])), size)
+    ]
     for leg in LEG_NAMES:
-        extras.append(Polyline(f"{leg}_foot_path", path.foot_world_m(leg), rgb=PATH_RGB[leg], radius_m=0.006))
+        extras.append(
+            Polyline(f"{leg}_foot_path", path.foot_world_m(leg), rgb=PATH_RGB[leg], radius_m=0.006)
+        )
     for leg in LEG_NAMES:
         extras.append(
             ForceArrow(
@@ -86,7 +101,8 @@ def record_trot(
     reach = float(np.linalg.norm(hi - lo)) + 1.5
     eye = target + reach * np.array([0.45, -0.85, 0.35])
     camera = Camera(
-        (float(eye[0]), float(eye[1]), float(eye[2])), (float(target[0]), float(target[1]), float(target[2]))
+        (float(eye[0]), float(eye[1]), float(eye[2])),
+        (float(target[0]), float(target[1]), float(target[2])),
     )
     visual_model = visual_model or visual_model_of(robot)
     speed = motion.distance_per_period_m / trot.period_s
@@ -136,7 +152,9 @@ def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuad
         visual_model_of(robot),
         qs,
         result.t,
-        extras=[GroundPlane(0.0, (float(centre[0]), float(centre[1])), (float(span[0]), float(span[1])))],
+        extras=[
+            GroundPlane(0.0, (float(centre[0]), float(centre[1])), (float(span[0]), float(span[1])))
+        ],
         root="quadruped",
         title=f"leg_pin: quadruped trot simulated in MuJoCo, {result.trot.direction}, step {result.trot.step_m:g} m",
         caption=_mujoco_caption(result),

@@ -18,10 +18,16 @@ def test_rolling_foot_does_not_slip_but_a_sliding_one_does():
     stance[:, 0] = True
     omega = np.zeros((101, 1, 3))
     omega[:, 0, 1] = 0.8  # turning about +y at 0.8 rad/s
-    rolling = -np.cross(omega, [0.0, 0.0, -FOOT_RADIUS_M])  # centre velocity of rolling without slip
+    rolling = -np.cross(
+        omega, [0.0, 0.0, -FOOT_RADIUS_M]
+    )  # centre velocity of rolling without slip
     assert contact_slip_m(t, rolling, omega, stance, 0.0) == pytest.approx(0.0, abs=1e-15)
-    centre = np.cumsum(np.r_[[[0.0, 0.0, 0.0]], rolling[1:, 0] * np.diff(t)[:, None]], axis=0)[:, None, :]
-    assert stance_slip_m(t, centre, stance, 0.0) == pytest.approx(FOOT_RADIUS_M * 0.8 * 0.4, rel=0.03)
+    centre = np.cumsum(np.r_[[[0.0, 0.0, 0.0]], rolling[1:, 0] * np.diff(t)[:, None]], axis=0)[
+        :, None, :
+    ]
+    assert stance_slip_m(t, centre, stance, 0.0) == pytest.approx(
+        FOOT_RADIUS_M * 0.8 * 0.4, rel=0.03
+    )
     sliding = np.zeros((101, 1, 3))
     sliding[:, 0, 0] = 0.01  # 10 mm/s
     assert contact_slip_m(t, sliding, 0 * omega, stance, 0.0) == pytest.approx(0.01 * 0.4, rel=0.03)
@@ -71,7 +77,9 @@ def _report(result):
     from leg_pin.analysis.walk.metrics import walk_metrics
     from leg_pin.analysis.walk.report import WalkReport, energy_index
 
-    return WalkReport(result, walk_metrics(result), energy_index(result, 2400.0), 0.8, np.full((4, 3), 1e4))
+    return WalkReport(
+        result, walk_metrics(result), energy_index(result, 2400.0), 0.8, np.full((4, 3), 1e4)
+    )
 
 
 def _spec(duration_s: float = 0.1, push=None):
@@ -81,7 +89,9 @@ def _spec(duration_s: float = 0.1, push=None):
     return WalkSpec(TrotSpec("straight", 0.3, 0.15, 1.0, height_m=0.8), duration_s, push)
 
 
-@pytest.mark.parametrize("samples", [0, 1, 304])  # nothing at all, the first instant only, up to 1.515 s
+@pytest.mark.parametrize(
+    "samples", [0, 1, 304]
+)  # nothing at all, the first instant only, up to 1.515 s
 def test_a_fall_in_the_start_up_is_reported_not_measured_never_nan(samples):
     from leg_pin.analysis.walk.report import report_summary, report_text
     from leg_pin.cli._finite import require_finite
@@ -89,20 +99,48 @@ def test_a_fall_in_the_start_up_is_reported_not_measured_never_nan(samples):
     report = _report(_record(np.arange(samples) / 200.0, _spec(), fell_at_s=samples / 200.0))
     m = report.metrics
     assert m.duration_s == 0.0 and m.fell and not m.met
-    for figure in ("mean_speed_m_s", "max_roll_deg", "max_pitch_deg", "height_error_m", "max_slip_m"):
+    for figure in (
+        "mean_speed_m_s",
+        "max_roll_deg",
+        "max_pitch_deg",
+        "height_error_m",
+        "max_slip_m",
+    ):
         assert getattr(m, figure) is None, figure
-    assert m.peak_tau_n is None and m.saturated_fraction is None and m.speed_error is None and report.eta is None
-    assert m.checks() == {"no fall": False, **dict.fromkeys(("speed", "attitude", "height", "slip", "forces"))}
-    assert m.missed == ["no fall"] and m.not_measured == ["speed", "attitude", "height", "slip", "forces"]
+    assert (
+        m.peak_tau_n is None
+        and m.saturated_fraction is None
+        and m.speed_error is None
+        and report.eta is None
+    )
+    assert m.checks() == {
+        "no fall": False,
+        **dict.fromkeys(("speed", "attitude", "height", "slip", "forces")),
+    }
+    assert m.missed == ["no fall"] and m.not_measured == [
+        "speed",
+        "attitude",
+        "height",
+        "slip",
+        "forces",
+    ]
     summary = report_summary(report)
-    require_finite(summary, "walk summary")  # no value is NaN: the guard needs no exception for the walk
-    assert summary["fell_during_start_up"] is True and summary["peak_tau_n"] is None and summary["eta"] is None
+    require_finite(
+        summary, "walk summary"
+    )  # no value is NaN: the guard needs no exception for the walk
+    assert (
+        summary["fell_during_start_up"] is True
+        and summary["peak_tau_n"] is None
+        and summary["eta"] is None
+    )
     assert json.loads(json.dumps(summary, allow_nan=False))["mean_speed_m_s"] is None
     text = report_text(report)
     assert "nan" not in text.lower() and "MISSED" not in text
     assert f"FELL at t = {samples / 200:.3f} s, during the start-up" in text
     assert "  mean speed: not measured" in text and "  cylinder forces: not measured" in text
-    assert text.endswith("targets: missed: no fall; not measured: speed, attitude, height, slip, forces")
+    assert text.endswith(
+        "targets: missed: no fall; not measured: speed, attitude, height, slip, forces"
+    )
 
 
 def test_a_walk_too_short_for_a_figure_leaves_only_that_figure_not_measured():
@@ -124,10 +162,15 @@ def test_the_push_recovery_is_not_measured_when_the_walk_falls_before_its_period
 
     spec = _spec(3.0, Push(100.0, 0.1, 0.5))  # recovery: the speed over t = 3.6 .. 4.6 s
     fell = _report(_record(np.arange(801) / 200.0, spec, fell_at_s=4.0))
-    assert fell.metrics.recovered_speed_m_s is None and fell.metrics.checks()["push recovery"] is None
+    assert (
+        fell.metrics.recovered_speed_m_s is None and fell.metrics.checks()["push recovery"] is None
+    )
     assert "push: not measured (target <= 5 % off)" in report_text(fell)
     walked = _report(_record(np.arange(1001) / 200.0, spec)).metrics
-    assert walked.recovered_speed_m_s == pytest.approx(0.6) and walked.checks()["push recovery"] is True
+    assert (
+        walked.recovered_speed_m_s == pytest.approx(0.6)
+        and walked.checks()["push recovery"] is True
+    )
 
 
 def test_no_stance_no_slip():

@@ -45,6 +45,22 @@ def test_bench_runs_the_design_benchmark_unless_told_not_to(capsys, monkeypatch)
         return lambda: {"design_evals_per_s": 123.0}
 
     monkeypatch.setattr(bench, "default_design_measure", fake_default)
-    assert main(["--instants", "21", "--repeats", "6", "--no-crosscheck", "--no-simulate", "--no-walk", "--json"]) == 0
+    assert (
+        main(
+            [
+                "--instants",
+                "21",
+                "--repeats",
+                "6",
+                "--no-crosscheck",
+                "--no-simulate",
+                "--no-walk",
+                "--json",
+            ]
+        )
+        == 0
+    )
     m = json.loads(capsys.readouterr().out)
-    assert asked == [2] and m["design_evals_per_s"] == 123.0  # repeats // 3 repeats per design timing
+    assert (
+        asked == [2] and m["design_evals_per_s"] == 123.0
+    )  # repeats // 3 repeats per design timing

@@ -37,9 +37,10 @@ TEN_SUBCOMMANDS = {
     "bench",
 }
 
-#: sha256 of the CSVs scripts/gait.py writes (the scripts' public contract): the hand model's are the
-#: pre-refactor script's, byte for byte; the Pinocchio one was re-recorded when the pantograph block's
-#: inverse changed its last bits (<= 1.3e-15 relative per column against the pre-refactor CSV).
+#: sha256 of the CSVs scripts/gait.py writes (the scripts' public contract): the hand model's are
+#: the pre-refactor script's, byte for byte; the Pinocchio one was re-recorded when the pantograph
+#: block's inverse changed its last bits (<= 1.3e-15 relative per column against the pre-refactor
+#: CSV).
 GAIT_CSV_SHA256 = {
     "validation": ([], "ccac6d535f3b55e07e076f79c999db6ed10d26241934ef66678d8e27a71b0730"),
     "straight": (
@@ -47,9 +48,9 @@ GAIT_CSV_SHA256 = {
         "57c51238f6b5eb474484df6b70b1d917435501f5fca3b75a4bc4543555729682",
     ),
 }
-#: The Pinocchio gait's CSV, per column the sum of |value| over its rows. Pinocchio's last bits differ
-#: between CPUs (Eigen's SIMD paths; on an AVX-512 machine the tau columns differ by 7e-13 relative),
-#: so this case compares its numbers to 1e-9, not its bytes.
+#: The Pinocchio gait's CSV, per column the sum of |value| over its rows. Pinocchio's last bits
+#: differ between CPUs (Eigen's SIMD paths; on an AVX-512 machine the tau columns differ by 7e-13
+#: relative), so this case compares its numbers to 1e-9, not its bytes.
 GAIT_CSV_ABS_SUMS = {
     "pinocchio": (
         ["--model", "pinocchio"],
@@ -86,7 +87,8 @@ ENERGY_JSON_KEYS = {
     "leg_energy_signed_J", "legs", "lift_m", "load_n", "min_force_margin", "model", "peak_pressure_MPa", "period_s",
     "samples", "signed", "stance_s", "step_m", "supply_can_deliver", "swing_s", "weight_n",
 }  # fmt: skip
-#: The keys scripts/bench.py --json --no-crosscheck printed before the refactor (crosscheck_s comes on top).
+#: The keys scripts/bench.py --json --no-crosscheck printed before the refactor (crosscheck_s comes
+#: on top).
 BENCH_JSON_KEYS = {
     "hand_cpu_s", "hand_over_pinocchio_speedup", "hand_s", "hand_samples_per_s", "pinocchio_cpu_s",
     "pinocchio_over_rnea", "pinocchio_over_rnea_cpu", "pinocchio_s", "pinocchio_samples_per_s",
@@ -123,7 +125,11 @@ def _one_error_line(err: str, prefix: str) -> str:
 # ------------------------------------------------------------------------------ one command
 def test_help_lists_every_subcommand_with_a_summary():
     run = subprocess.run(
-        [sys.executable, "-m", "leg_pin", "--help"], capture_output=True, text=True, cwd=REPO, timeout=60
+        [sys.executable, "-m", "leg_pin", "--help"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=60,
     )
     assert run.returncode == 0, run.stderr
     assert set(COMMANDS) >= TEN_SUBCOMMANDS
@@ -144,7 +150,11 @@ def test_every_subcommand_has_help_and_takes_params(capsys):
 def test_trot_options_have_one_set_of_defaults():
     """energy, quadruped and view-quadruped: the same trot unless told otherwise."""
     seen = set()
-    for name, extra in (("energy", []), ("quadruped", []), ("view-quadruped", ["--html", "x.html"])):
+    for name, extra in (
+        ("energy", []),
+        ("quadruped", []),
+        ("view-quadruped", ["--html", "x.html"]),
+    ):
         args = build_parser(name).parse_args([name, *extra])
         seen.add((args.direction, args.step, args.lift, args.period, args.load, args.height))
     assert seen == {("straight", 0.6, 0.10, 1.0, 1200.0, None)}  # height None: the parameter file's
@@ -167,11 +177,20 @@ def test_gait_script_csv_is_byte_identical_to_the_pre_refactor_one(tmp_path, cas
         assert _sha256(out) == expected
     else:
         sums = np.abs(np.loadtxt(out, delimiter=",", skiprows=1)).sum(axis=0)
-        for column, (got, want) in enumerate(zip(sums, expected, strict=True)):  # each to 1e-9 of itself
-            assert_close(got, want, rtol=1e-9, atol=1e-12, what=f"{case} gait CSV column {column}: sum of |value|")
+        for column, (got, want) in enumerate(
+            zip(sums, expected, strict=True)
+        ):  # each to 1e-9 of itself
+            assert_close(
+                got,
+                want,
+                rtol=1e-9,
+                atol=1e-12,
+                what=f"{case} gait CSV column {column}: sum of |value|",
+            )
 
 
-#: Command -> a former spelling of a count option (removed before any release) and a value its option accepts.
+#: Command -> a former spelling of a count option (removed before any release) and a value its
+#: option accepts.
 FORMER_SPELLINGS = [
     ("gait", "--samples", "11"),
     ("simulate", "--samples", "11"),
@@ -187,7 +206,9 @@ FORMER_SPELLINGS = [
 
 
 @pytest.mark.parametrize(("command", "old", "value"), FORMER_SPELLINGS)
-def test_a_former_spelling_is_a_usage_error_and_not_in_the_help(command, old, value, capsys, monkeypatch):
+def test_a_former_spelling_is_a_usage_error_and_not_in_the_help(
+    command, old, value, capsys, monkeypatch
+):
     assert main([command, old, value]) == 2
     line = _one_error_line(capsys.readouterr().err, f"leg-pin {command}: error: ")
     assert line == f"leg-pin {command}: error: unrecognized arguments: {old} {value}"
@@ -199,10 +220,28 @@ def test_a_former_spelling_is_a_usage_error_and_not_in_the_help(command, old, va
 
 
 def test_energy_json_keeps_its_keys(capsys):
-    assert main(["energy", "--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--nodes", "64", "--json"]) == 0
+    assert (
+        main(
+            [
+                "energy",
+                "--direction",
+                "lateral",
+                "--step",
+                "0.1",
+                "--lift",
+                "0.05",
+                "--nodes",
+                "64",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert set(out) == ENERGY_JSON_KEYS
-    assert_close(out["eta"], out["energy_J"] / (out["weight_n"] * out["step_m"]), rtol=1e-14, what="eta")
+    assert_close(
+        out["eta"], out["energy_J"] / (out["weight_n"] * out["step_m"]), rtol=1e-14, what="eta"
+    )
 
 
 def test_bench_json_keeps_its_keys_and_uses_the_error_wrapper(capsys):
@@ -237,9 +276,13 @@ def test_usage_errors_exit_2_with_one_line(capsys):
         capsys.readouterr().err, "leg-pin gait: error:"
     )
     assert main(["gait", "--step", "long"]) == 2
-    assert "--step: invalid float value: 'long'" in _one_error_line(capsys.readouterr().err, "leg-pin gait: error:")
+    assert "--step: invalid float value: 'long'" in _one_error_line(
+        capsys.readouterr().err, "leg-pin gait: error:"
+    )
     assert main(["no-such-command"]) == 2
-    assert "invalid choice: 'no-such-command'" in _one_error_line(capsys.readouterr().err, "leg-pin: error:")
+    assert "invalid choice: 'no-such-command'" in _one_error_line(
+        capsys.readouterr().err, "leg-pin: error:"
+    )
     assert main([]) == 2
     assert "give a subcommand" in _one_error_line(capsys.readouterr().err, "leg-pin: error:")
 
@@ -283,17 +326,36 @@ def test_a_changed_leg_gives_other_forces_and_both_models_still_agree(tmp_path, 
     paths = {k: tmp_path / f"{k}.csv" for k in ("packaged", "hand", "pinocchio")}
     assert main(["gait", "--instants", "201", "--csv", str(paths["packaged"])]) == 0
     for model in ("hand", "pinocchio"):
-        argv = ["gait", "--params", str(mine), "--model", model, "--instants", "201", "--csv", str(paths[model])]
+        argv = [
+            "gait",
+            "--params",
+            str(mine),
+            "--model",
+            model,
+            "--instants",
+            "201",
+            "--csv",
+            str(paths[model]),
+        ]
         assert main(argv) == 0
     packaged, hand, pin_ = (_columns(paths[k]) for k in ("packaged", "hand", "pinocchio"))
     for name in ("t", "px", "py", "pz", "vx", "ay", "fz_ground"):
-        assert_close(hand[name], packaged[name], atol=0.0, what=f"{name}: the gait does not depend on the leg")
+        assert_close(
+            hand[name],
+            packaged[name],
+            atol=0.0,
+            what=f"{name}: the gait does not depend on the leg",
+        )
     tau = [f"tau_{c}" for c in ("upper", "lower", "swing")]
     change = max(np.abs(hand[c] - packaged[c]).max() for c in tau)
     assert change > 10.0, f"forces changed by only {change:g} N"
-    assert np.abs(hand["l_swing"] - packaged["l_swing"]).max() > 1e-3  # l7 moves the swing cylinder's stroke
+    assert (
+        np.abs(hand["l_swing"] - packaged["l_swing"]).max() > 1e-3
+    )  # l7 moves the swing cylinder's stroke
     for c in [*tau, "l_upper", "l_swing", "ldot_swing"]:
-        assert_close(pin_[c], hand[c], rtol=1e-9, what=f"{c}: Pinocchio vs hand model on the user's leg")
+        assert_close(
+            pin_[c], hand[c], rtol=1e-9, what=f"{c}: Pinocchio vs hand model on the user's leg"
+        )
 
 
 @pytest.mark.parametrize(
@@ -311,7 +373,12 @@ def test_a_bad_parameter_file_exits_2_naming_the_key(tmp_path, capsys, name, edi
         "view-motion": ["--html", str(tmp_path / "x.html")],
         "view-quadruped": ["--html", str(tmp_path / "x.html")],
     }
-    extra.update({k: ["--out", str(tmp_path / "out")] for k in ("crosscheck", "study", "quadruped", "generate-urdf")})
+    extra.update(
+        {
+            k: ["--out", str(tmp_path / "out")]
+            for k in ("crosscheck", "study", "quadruped", "generate-urdf")
+        }
+    )
     extra["design"] = ["--out", str(tmp_path / "out"), "--quiet", "--no-virtual-prototype"]
     assert main([name, "--params", str(bad), *extra.get(name, [])]) == 2
     line = _one_error_line(capsys.readouterr().err, f"leg-pin {name}: error: ")
@@ -366,7 +433,18 @@ def _see_the_running_dependencies(python: Path) -> None:
 def test_the_installed_wheel_works_from_any_directory(tmp_path):
     wheels = tmp_path / "wheels"
     build = subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(wheels), str(REPO)],
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "-q",
+            "-w",
+            str(wheels),
+            str(REPO),
+        ],
         capture_output=True,
         text=True,
         timeout=300,
@@ -376,14 +454,28 @@ def test_the_installed_wheel_works_from_any_directory(tmp_path):
     venv = tmp_path / "venv"
     # no pip of its own (ensurepip costs seconds): the running pip installs into it (--python)
     made = subprocess.run(
-        [sys.executable, "-m", "venv", "--without-pip", str(venv)], capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "venv", "--without-pip", str(venv)],
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert made.returncode == 0, made.stderr
     bindir = venv / ("Scripts" if os.name == "nt" else "bin")
     python = bindir / "python"
     _see_the_running_dependencies(python)
     install = subprocess.run(
-        [sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index", "-q", str(wheel)],
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "--python",
+            str(python),
+            "install",
+            "--no-deps",
+            "--no-index",
+            "-q",
+            str(wheel),
+        ],
         capture_output=True,
         text=True,
         timeout=300,
@@ -401,11 +493,20 @@ def test_the_installed_wheel_works_from_any_directory(tmp_path):
         timeout=60,
     )
     assert where.returncode == 0, where.stderr
-    assert Path(where.stdout.strip()).is_relative_to(venv), where.stdout  # the wheel's copy, not the checkout
+    assert Path(where.stdout.strip()).is_relative_to(venv), (
+        where.stdout
+    )  # the wheel's copy, not the checkout
     leg_pin_exe = bindir / "leg-pin"
 
     def run(*argv: str) -> subprocess.CompletedProcess:
-        return subprocess.run([str(leg_pin_exe), *argv], capture_output=True, text=True, cwd=work, env=env, timeout=300)
+        return subprocess.run(
+            [str(leg_pin_exe), *argv],
+            capture_output=True,
+            text=True,
+            cwd=work,
+            env=env,
+            timeout=300,
+        )
 
     cross = run("crosscheck", "--out", "X", "--instants", "201")
     assert cross.returncode == 0, cross.stderr

@@ -25,10 +25,15 @@ def test_main_job_writes_figure_and_csvs(tmp_path, capsys):
     width, height = struct.unpack(">II", png[16:24])
     assert width > 800 and height > 800
     for case in crosscheck.DEFAULT_CASES:
-        hand, pin_table = read_csv(out / f"{case}_hand.csv"), read_csv(out / f"{case}_pinocchio.csv")
+        hand, pin_table = (
+            read_csv(out / f"{case}_hand.csv"),
+            read_csv(out / f"{case}_pinocchio.csv"),
+        )
         assert len(hand.t) == 101
         assert_close(hand.tau, pin_table.tau, rtol=1e-9, what=f"{case} tau in the CSVs")
-    assert oct((out / "straight_hand.csv").stat().st_mode & 0o777) != "0o600"  # not mkstemp's private mode
+    assert (
+        oct((out / "straight_hand.csv").stat().st_mode & 0o777) != "0o600"
+    )  # not mkstemp's private mode
 
 
 def test_disagreement_exits_one(tmp_path, monkeypatch, capsys):

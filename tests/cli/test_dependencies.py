@@ -10,7 +10,8 @@ import pytest
 
 from leg_pin.cli._dependencies import missing_dependency_message
 
-# Hides one top-level module from the import system (as if it were not installed), then runs the CLI.
+# Hides one top-level module from the import system (as if it were not installed), then runs the
+# CLI.
 _HIDDEN = """
 import sys
 class _Hide:
@@ -27,7 +28,11 @@ console_main({argv!r})
 @pytest.mark.parametrize(
     ("module", "argv", "install"),
     [
-        ("pinocchio", ["crosscheck", "--out", "X", "--instants", "51"], 'python -m pip install "pin'),
+        (
+            "pinocchio",
+            ["crosscheck", "--out", "X", "--instants", "51"],
+            'python -m pip install "pin',
+        ),
         ("mujoco", ["simulate", "--instants", "51"], 'python -m pip install "mujoco'),
     ],
     ids=["pinocchio", "mujoco"],
@@ -36,7 +41,12 @@ def test_a_hidden_dependency_is_one_line_and_exit_2(tmp_path, module, argv, inst
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     code = _HIDDEN.format(module=module, argv=argv)
     run = subprocess.run(
-        [sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120
+        [sys.executable, "-c", code],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert run.returncode == 2, run.stderr
     lines = run.stderr.splitlines()
@@ -48,11 +58,16 @@ def test_a_hidden_dependency_is_one_line_and_exit_2(tmp_path, module, argv, inst
 
 def test_a_missing_module_that_no_dependency_provides_is_not_disguised():
     assert (
-        missing_dependency_message(ModuleNotFoundError("No module named 'leg_pin.nope'", name="leg_pin.nope")) is None
+        missing_dependency_message(
+            ModuleNotFoundError("No module named 'leg_pin.nope'", name="leg_pin.nope")
+        )
+        is None
     )
     assert missing_dependency_message(ModuleNotFoundError("No module named 'x'", name=None)) is None
 
 
 def test_an_extra_names_the_extra():
-    message = missing_dependency_message(ModuleNotFoundError("No module named 'pybullet'", name="pybullet"))
+    message = missing_dependency_message(
+        ModuleNotFoundError("No module named 'pybullet'", name="pybullet")
+    )
     assert message is not None and 'python -m pip install "leg_pin[pybullet]"' in message

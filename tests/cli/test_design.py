@@ -24,7 +24,18 @@ def test_cli_bad_input_is_a_clear_error(tmp_path, capsys):
 
 
 def test_cli_json(tmp_path, capsys):
-    argv = ["--budget", "24", "--seed", "1", "--workers", "1", "--out", str(tmp_path), "--json", "--quiet"]
+    argv = [
+        "--budget",
+        "24",
+        "--seed",
+        "1",
+        "--workers",
+        "1",
+        "--out",
+        str(tmp_path),
+        "--json",
+        "--quiet",
+    ]
     assert main([*argv, "--no-virtual-prototype"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["evaluations"] == 24 and "peak_force_n" in summary["baseline"]

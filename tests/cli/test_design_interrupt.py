@@ -60,7 +60,9 @@ def _wait_evaluating(popen: subprocess.Popen, out: Path) -> list[psutil.Process]
     raise AssertionError(f"the run never started evaluating (exit {popen.poll()})")
 
 
-def interrupt_design(tmp_path: Path, delay_s: float) -> tuple[int | None, str, list[psutil.Process]]:
+def interrupt_design(
+    tmp_path: Path, delay_s: float
+) -> tuple[int | None, str, list[psutil.Process]]:
     """Run ``python -m leg_pin design --workers 2``, send SIGINT ``delay_s`` after it evaluates.
 
     Args:

@@ -33,7 +33,9 @@ _KIND = r"(?:(?P<kind>an even number|a multiple of (?P<mult>\d+)) in )?"
 _ALT = rf"{_KIND}{_RANGE}(?: [A-Za-z/]+)?(?: \((?P<qual>[^)]*)\))?"
 _OPT = r"`(--[a-z][a-z-]*)`"
 _ALTS = re.sub(r"\?P<\w+>", "?:", _ALT)  # the same without its named groups, to repeat it
-_ENTRY = re.compile(rf"{_OPT}(?P<more>(?:(?:, | and )`--[a-z][a-z-]*`)*) (?P<alts>{_ALTS}(?: or {_ALTS})*)")
+_ENTRY = re.compile(
+    rf"{_OPT}(?P<more>(?:(?:, | and )`--[a-z][a-z-]*`)*) (?P<alts>{_ALTS}(?: or {_ALTS})*)"
+)
 
 
 @dataclass(frozen=True)
@@ -76,7 +78,9 @@ def _from_type(action: argparse.Action) -> Limit | None:
 
 
 def _from_help(text: str) -> Limit | None:
-    match = re.search(rf"(?:(?P<kind>an even number|a multiple of (?P<mult>\d+)).*?)?{_RANGE}", text)
+    match = re.search(
+        rf"(?:(?P<kind>an even number|a multiple of (?P<mult>\d+)).*?)?{_RANGE}", text
+    )
     if match is None:
         return None
     return _limit(match, 2 if match["kind"] == "an even number" else int(match["mult"] or 1))
@@ -96,7 +100,9 @@ def command_limits() -> dict[tuple[str, str], Limit]:
             option = max(action.option_strings, key=len)
             held, printed = _from_type(action), _from_help(action.help or "")
             if held is not None:
-                assert printed == held, f"{name} {option}: --help prints {printed}, the parser takes {held}"
+                assert printed == held, (
+                    f"{name} {option}: --help prints {printed}, the parser takes {held}"
+                )
             if held or printed:
                 found[(name, option)] = held or printed  # type: ignore[assignment]
     return found
@@ -110,7 +116,9 @@ def documented_limits(text: str) -> list[tuple[str, Limit, frozenset[str]]]:
         options = [entry[1], *re.findall(_OPT, entry["more"])]
         for alt in re.finditer(_ALT, entry["alts"]):
             multiple = 2 if alt["kind"] == "an even number" else int(alt["mult"] or 1)
-            bound_to = frozenset(c for c in re.findall(r"`([a-z-]+)`", alt["qual"] or "") if c in COMMANDS)
+            bound_to = frozenset(
+                c for c in re.findall(r"`([a-z-]+)`", alt["qual"] or "") if c in COMMANDS
+            )
             out.extend((option, _limit(alt, multiple), bound_to) for option in options)
     return out
 
@@ -124,7 +132,9 @@ def test_the_parsers_ranges_are_found(limits):
     assert limits[("quadruped", "--peak-instants")] == Limit(2, 20000, False, 2)
     assert limits[("study", "--peak-instants")] == Limit(2, 20001)
     assert limits[("gait", "--height")] == Limit(0, 10, True)
-    assert limits[("design", "--budget")] == Limit(1, 100000)  # from its help: checked after parsing
+    assert limits[("design", "--budget")] == Limit(
+        1, 100000
+    )  # from its help: checked after parsing
     assert len(limits) >= 60
 
 
@@ -134,13 +144,21 @@ def test_every_documented_range_is_the_commands_range(limits):
     by_option: dict[str, set[Limit]] = {}
     for option, limit, bound_to in documented:
         takes = {c: lim for (c, o), lim in limits.items() if o == option}
-        assert takes, f"docs/commands.md documents {option} {limit}, but no command has a ranged {option}"
+        assert takes, (
+            f"docs/commands.md documents {option} {limit}, but no command has a ranged {option}"
+        )
         for command in bound_to:
-            assert takes.get(command) == limit, f"docs: {command} {option} {limit}; --help: {takes.get(command)}"
+            assert takes.get(command) == limit, (
+                f"docs: {command} {option} {limit}; --help: {takes.get(command)}"
+            )
         by_option.setdefault(option, set()).add(limit)
     for option, documented_set in sorted(by_option.items()):
         taken = {lim for (c, o), lim in limits.items() if o == option}
-        wrong = {f"{c}: {lim}" for (c, o), lim in limits.items() if o == option and lim not in documented_set}
+        wrong = {
+            f"{c}: {lim}"
+            for (c, o), lim in limits.items()
+            if o == option and lim not in documented_set
+        }
         assert documented_set == taken, (
             f"{option}: docs/commands.md says {sorted(map(str, documented_set))}, the commands take "
             f"{sorted(map(str, taken))} (undocumented: {sorted(wrong)})"

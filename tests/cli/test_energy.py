@@ -19,21 +19,42 @@ def energy_main(argv):
 
 
 def test_energy_cli_json(capsys):
-    assert energy_main(["--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--nodes", "256", "--json"]) == 0
+    assert (
+        energy_main(
+            [
+                "--direction",
+                "lateral",
+                "--step",
+                "0.1",
+                "--lift",
+                "0.05",
+                "--nodes",
+                "256",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert {"eta", "energy_J", "eta_hydraulic"} <= set(out)
     legs = sum(out["leg_energy_abs_J"].values())
     assert_close(out["energy_J"], 4 * legs, rtol=1e-14, what="energy_J = 4 legs")
-    assert_close(out["eta"], out["energy_J"] / (2 * 1200.0 * 0.1), rtol=1e-14, what="eta = PE / (m g L1)")
+    assert_close(
+        out["eta"], out["energy_J"] / (2 * 1200.0 * 0.1), rtol=1e-14, what="eta = PE / (m g L1)"
+    )
     assert energy_main(["--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--nodes", "256", "--signed",
                         "--json"]) == 0  # fmt: skip
     signed = json.loads(capsys.readouterr().out)
     assert signed["signed"] is True and abs(signed["eta"]) < 1e-9 * out["eta"]
 
 
-@pytest.mark.parametrize(("flag", "value", "name"), [("--period", "0", "period_s"), ("--load", "-1", "load_n")])
+@pytest.mark.parametrize(
+    ("flag", "value", "name"), [("--period", "0", "period_s"), ("--load", "-1", "load_n")]
+)
 def test_energy_cli_bad_input(flag, value, name, capsys):
-    code = energy_main(["--direction", "straight", "--step", "0.4", "--lift", "0.1", flag, value, "--json"])
+    code = energy_main(
+        ["--direction", "straight", "--step", "0.4", "--lift", "0.1", flag, value, "--json"]
+    )
     captured = capsys.readouterr()
     assert code == 2 and captured.out == ""
     assert name in captured.err and "breaks the limit" in captured.err

@@ -23,7 +23,10 @@ def gait_main(argv):
         (["--step", "-0.1"], ["step_m", "0 <= step_m"]),
         (["--lift", "nan"], ["lift_m", "finite"]),
         (["--instants", "1"], ["instants", "2 <= N"]),
-        (["--direction", "lateral", "--step", "0.8"], ["leaves the workspace", "t = ", "foot point"]),
+        (
+            ["--direction", "lateral", "--step", "0.8"],
+            ["leaves the workspace", "t = ", "foot point"],
+        ),
     ],
 )
 def test_gait_command_bad_input_exits_2_without_output(tmp_path, capsys, argv, words):

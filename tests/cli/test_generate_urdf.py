@@ -47,9 +47,14 @@ def test_a_model_mujoco_refuses_is_one_line_and_nothing_is_written(tmp_path, cap
 
 @pytest.mark.parametrize(
     ("tool", "module", "attribute"),
-    [("Pinocchio", "leg_pin.loaders.pinocchio", "load_pinocchio"), ("yourdfpy", "yourdfpy.URDF", "load")],
+    [
+        ("Pinocchio", "leg_pin.loaders.pinocchio", "load_pinocchio"),
+        ("yourdfpy", "yourdfpy.URDF", "load"),
+    ],
 )
-def test_a_model_another_tool_refuses_is_one_line_naming_it(tool, module, attribute, tmp_path, capsys, monkeypatch):
+def test_a_model_another_tool_refuses_is_one_line_naming_it(
+    tool, module, attribute, tmp_path, capsys, monkeypatch
+):
     """Pinocchio and yourdfpy load every generated model before anything is written."""
     import importlib
 
@@ -67,5 +72,8 @@ def test_a_model_another_tool_refuses_is_one_line_naming_it(tool, module, attrib
     assert generate_main(["--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1, err
-    assert f"{tool} cannot load the generated leg: inertia of body crank_aof is not positive definite" in err
+    assert (
+        f"{tool} cannot load the generated leg: inertia of body crank_aof is not positive definite"
+        in err
+    )
     assert list(out.iterdir()) == [] and not (tmp_path / "mjcf").exists()

@@ -4,8 +4,9 @@ or wrongly replaced, nothing is left running.
 One test (or a few) per class: numbers at the edges, bounds on work, empty results, output paths
 (in process, through the wrapper ``main`` that the ``leg-pin`` command calls, in the test's folder),
 signals (on the real command, ``python -m leg_pin ...`` in a subprocess); a hypothesis property over
-the gait, trot and viewer options (in process too). :func:`test_a_refusal_through_the_real_command_is_one_line`
-shows that the real command prints what ``main`` does.
+the gait, trot and viewer options (in process too).
+:func:`test_a_refusal_through_the_real_command_is_one_line` shows that the real command prints what
+``main`` does.
 """
 
 from __future__ import annotations
@@ -96,11 +97,17 @@ def _tmp_files(folder: Path) -> list[Path]:
         (["gait", "--stance", "1e300"], ["--stance", "0.001 <= stance_s <= 1000 s"]),
         (["energy", "--period", "1e300"], ["--period", "0.002 <= period_s <= 2000 s"]),
         (["energy", "--period", "1e-300"], ["--period", "0.002 <= period_s"]),
-        (["quadruped", "--no-sweep", "--no-hyq", "--period", "1e300"], ["--period", "period_s <= 2000 s"]),
+        (
+            ["quadruped", "--no-sweep", "--no-hyq", "--period", "1e300"],
+            ["--period", "period_s <= 2000 s"],
+        ),
         (["gait", "--load", "1e308"], ["--load", "0 <= load_n <= 1e+06 N"]),
         (["energy", "--load", "1e308"], ["--load", "0 < load_n <= 1e+06 N"]),
         (["gait", "--step", "1e300"], ["--step", "0 <= step_m <= 10 m"]),
-        (["view-motion", "--live", "--live-seconds", "1e19"], ["--live-seconds", "0 <= seconds <= 86400 s"]),
+        (
+            ["view-motion", "--live", "--live-seconds", "1e19"],
+            ["--live-seconds", "0 <= seconds <= 86400 s"],
+        ),
     ],
 )
 def test_numbers_at_the_edges_are_refused_with_the_limit(tmp_path, argv, words):
@@ -111,13 +118,18 @@ def test_numbers_at_the_edges_are_refused_with_the_limit(tmp_path, argv, words):
 
 
 @pytest.mark.parametrize(
-    "argv", [["gait", "--swing", "1e-300"], ["view-quadruped", "--html", "o.html", "--periods", "1000000"]]
+    "argv",
+    [["gait", "--swing", "1e-300"], ["view-quadruped", "--html", "o.html", "--periods", "1000000"]],
 )
 def test_a_refusal_through_the_real_command_is_one_line(tmp_path, argv):
     """The real command (a fresh interpreter) prints exactly what ``main`` does: one line, exit 2."""
     proc = _run_process(*argv, cwd=tmp_path)
     same = _run(*argv, cwd=tmp_path)
-    assert (proc.returncode, proc.stdout, proc.stderr) == (same.returncode, same.stdout, same.stderr)
+    assert (proc.returncode, proc.stdout, proc.stderr) == (
+        same.returncode,
+        same.stdout,
+        same.stderr,
+    )
     _one_error(proc, argv[0])
     assert list(tmp_path.iterdir()) == []
 
@@ -152,13 +164,25 @@ def test_the_extreme_accepted_gait_gives_finite_forces(tmp_path):
 @pytest.mark.parametrize(
     "argv, words",
     [
-        (["gait", "--instants", str(MAX_INSTANTS + 1)], [f"2 <= N <= {MAX_INSTANTS}", "--instants"]),
+        (
+            ["gait", "--instants", str(MAX_INSTANTS + 1)],
+            [f"2 <= N <= {MAX_INSTANTS}", "--instants"],
+        ),
         (["energy", "--nodes", str(MAX_NODES + 8)], [f"8 <= N <= {MAX_NODES}", "multiple of 8"]),
         (["workspace", "--grid", "100000"], [f"2 <= N <= {MAX_GRID}", "--grid"]),
         (["view-motion", "--html", "o.html", "--fps", "1e9"], [f"0 < fps <= {MAX_FPS:g}"]),
-        (["view-motion", "--html", "o.html", "--swing", "1000", "--stance", "1000"], [f"limit of {MAX_FRAMES} frames"]),
-        (["view-quadruped", "--html", "o.html", "--periods", "1000000"], ["--periods", "1 <= N <= 100"]),
-        (["view-quadruped", "--html", "o.html", "--fps", "240", "--periods", "100"], [f"limit of {MAX_FRAMES} frames"]),
+        (
+            ["view-motion", "--html", "o.html", "--swing", "1000", "--stance", "1000"],
+            [f"limit of {MAX_FRAMES} frames"],
+        ),
+        (
+            ["view-quadruped", "--html", "o.html", "--periods", "1000000"],
+            ["--periods", "1 <= N <= 100"],
+        ),
+        (
+            ["view-quadruped", "--html", "o.html", "--fps", "240", "--periods", "100"],
+            [f"limit of {MAX_FRAMES} frames"],
+        ),
         (["study", "--peak-instants", "1000000000"], ["--peak-instants", f"N <= {MAX_INSTANTS}"]),
         (["study", "--jobs", "100000"], ["--jobs", "1 <= N <= 64"]),
         (["bench", "--repeats", "1000000"], ["--repeats", "1 <= N <= 100"]),
@@ -177,7 +201,9 @@ def test_a_csv_time_span_beyond_the_frame_limit_is_refused(tmp_path):
     csv_path = tmp_path / "slow.csv"
     assert _run("gait", "--swing", "500", "--stance", "500", "--step", "0.1", "--instants", "11", "--csv",
                 str(csv_path), cwd=tmp_path).returncode == 0  # fmt: skip
-    line = _one_error(_run("view-motion", "--csv", str(csv_path), "--html", "o.html", cwd=tmp_path), "view-motion")
+    line = _one_error(
+        _run("view-motion", "--csv", str(csv_path), "--html", "o.html", cwd=tmp_path), "view-motion"
+    )
     assert "1000 s at 50 fps" in line and f"limit of {MAX_FRAMES} frames" in line
     assert sorted(p.name for p in tmp_path.iterdir()) == ["slow.csv"]
 
@@ -199,7 +225,9 @@ def test_the_library_bounds_match_the_command_line():
 
 # ------------------------------------------------------------------------------ 3. empty results
 def test_an_empty_workspace_is_a_clear_message(tmp_path):
-    line = _one_error(_run("workspace", "--grid", "2", "--png", "ws.png", "--json", cwd=tmp_path), "workspace")
+    line = _one_error(
+        _run("workspace", "--grid", "2", "--png", "ws.png", "--json", cwd=tmp_path), "workspace"
+    )
     assert "no reachable foot point on the 2^3 stroke grid" in line
     assert list(tmp_path.iterdir()) == []
     with pytest.raises(WorkspaceError, match="no reachable foot point"):
@@ -225,7 +253,10 @@ def test_output_paths_are_checked_before_computing(tmp_path):
         (["crosscheck", "--out", "plain"], "exists and is not a folder"),
         (["generate-urdf", "--out", "plain/urdf"], "plain is a file, not a folder"),
         (["view-quadruped", "--html", "folder.png"], "it is a folder"),
-        (["workspace", "--png", "/proc/ws.png"], "cannot create files in /proc"),  # unwritable even for root
+        (
+            ["workspace", "--png", "/proc/ws.png"],
+            "cannot create files in /proc",
+        ),  # unwritable even for root
     ]
     for argv, words in cases:
         proc = _run(*argv, cwd=tmp_path)
@@ -245,10 +276,14 @@ def test_view_motion_refuses_to_overwrite_its_own_input(tmp_path):
     link = tmp_path / "link.csv"
     link.symlink_to(csv_path)
     for html in ["gait.csv", "./sub/../gait.csv", str(csv_path), "link.csv"]:
-        line = _one_error(_run("view-motion", "--csv", "gait.csv", "--html", html, cwd=tmp_path), "view-motion")
+        line = _one_error(
+            _run("view-motion", "--csv", "gait.csv", "--html", html, cwd=tmp_path), "view-motion"
+        )
         assert "it is the input --csv gait.csv; refusing to overwrite an input" in line
     assert csv_path.read_bytes() == before
-    line = _one_error(_run("gait", "--params", "gait.csv", "--csv", "gait.csv", cwd=tmp_path), "gait")
+    line = _one_error(
+        _run("gait", "--params", "gait.csv", "--csv", "gait.csv", cwd=tmp_path), "gait"
+    )
     assert "it is the input --params" in line
     assert csv_path.read_bytes() == before
 
@@ -263,7 +298,11 @@ def test_an_oserror_at_write_time_is_one_line(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(trajectory_csv, "write_atomic", full)
     assert main(["gait", "--instants", "101", "--csv", str(tmp_path / "g.csv")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("leg-pin gait: error: ") and "No space left on device" in err
+    assert (
+        err.count("\n") == 1
+        and err.startswith("leg-pin gait: error: ")
+        and "No space left on device" in err
+    )
     assert list(tmp_path.iterdir()) == []
 
 
@@ -317,7 +356,9 @@ def _signal_during(argv: list[str], cwd: Path, sig: int, wait_for_children: int,
     try:
         parent = psutil.Process(popen.pid)
         deadline = time.monotonic() + 60.0
-        while time.monotonic() < deadline and popen.poll() is None and not _catches_sigterm(popen.pid):
+        while (
+            time.monotonic() < deadline and popen.poll() is None and not _catches_sigterm(popen.pid)
+        ):
             time.sleep(0.002)
         while time.monotonic() < deadline and popen.poll() is None:
             for child in _descendants(parent):
@@ -340,7 +381,9 @@ def _signal_during(argv: list[str], cwd: Path, sig: int, wait_for_children: int,
     return popen.returncode, err.decode(), list(seen.values())
 
 
-def _assert_clean_exit(code: int, err: str, sub: str, sig: int, children: list[psutil.Process]) -> None:
+def _assert_clean_exit(
+    code: int, err: str, sub: str, sig: int, children: list[psutil.Process]
+) -> None:
     expected = {signal.SIGTERM: (143, "terminated"), signal.SIGINT: (130, "interrupted")}[sig]
     assert "Traceback" not in err, err
     if code != 0:  # the run may have finished before the signal came
@@ -354,7 +397,10 @@ def signals_not_ignored():
     """The in-process signal tests need leg_pin's handlers in place, whatever pytest inherited:
     under ``nohup`` SIGHUP is ignored, in a background job SIGINT and SIGQUIT, and the command line
     leaves an ignored signal ignored. An ignored one gets a do-nothing handler for the test."""
-    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT)}
+    previous = {
+        sig: signal.getsignal(sig)
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT)
+    }
     for sig, old in previous.items():
         if old is signal.SIG_IGN:
             signal.signal(sig, lambda signum, frame: None)
@@ -372,7 +418,13 @@ def signals_not_ignored():
         (signal.SIGINT, False, 130, "leg-pin gait: interrupted\n"),
         (signal.SIGINT, True, 0, ""),  # Ctrl-C handled by the command: its own exit code stands
     ],
-    ids=["sigterm-replaced", "sigterm-swallowed", "sighup-swallowed", "sigint-replaced", "sigint-handled"],
+    ids=[
+        "sigterm-replaced",
+        "sigterm-swallowed",
+        "sighup-swallowed",
+        "sigint-replaced",
+        "sigint-handled",
+    ],
 )
 def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_signal(
     monkeypatch, capsys, signals_not_ignored, sig, swallowed, code, line
@@ -394,7 +446,9 @@ def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_sign
     assert capsys.readouterr().err == line
 
 
-@pytest.mark.parametrize("sig, code, word", [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130, "interrupted")])
+@pytest.mark.parametrize(
+    "sig, code, word", [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130, "interrupted")]
+)
 def test_a_signal_inside_a_callback_that_cannot_raise_is_delivered_again(
     monkeypatch, capsys, signals_not_ignored, sig, code, word
 ):
@@ -461,12 +515,16 @@ def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path
     page = tmp_path / "trot.html"
     argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "2"]
     out, after_handlers_s = _timed_run(argv, tmp_path)
-    # "recorded ... in R s; wrote PAGE (5.15 MB) in W s": the page is packed and written in the last W s
+    # "recorded ... in R s; wrote PAGE (5.15 MB) in W s": the page is packed and written in the last
+    # W s
     write_s = float(re.search(r"; wrote .* in ([0-9.]+) s", out).group(1))
     write_start_s = after_handlers_s - write_s
     previous = page.read_bytes()
     interrupted = 0
-    delays = (rng.uniform(0.25, 0.6) * write_start_s, *(write_start_s + rng.uniform(0.0, 0.8) * write_s for _ in "ab"))
+    delays = (
+        rng.uniform(0.25, 0.6) * write_start_s,
+        *(write_start_s + rng.uniform(0.0, 0.8) * write_s for _ in "ab"),
+    )
     for delay in delays:
         code, err, children = _signal_during(argv, tmp_path, sig, 0, delay)
         _assert_clean_exit(code, err, "view-quadruped", sig, children)
@@ -497,12 +555,29 @@ def test_a_signal_during_the_study_stops_its_workers(tmp_path, sig):
         report = (out / "report.md").read_text()
         # as it was, or the new one (whole: written to a temporary file, then renamed); a signal
         # after the rename ends the run with the new report in place
-        assert report == "previous report\n" or (report.startswith("# ") and "claim" in report), report
+        assert report == "previous report\n" or (report.startswith("# ") and "claim" in report), (
+            report
+        )
     assert interrupted >= 1
 
 
 # ------------------------------------------------------------------------------ property: every option
-_EDGES = [0.0, -1.0, 1e-300, 1e-3, 5e-4, 0.002, 1e3, 2e3, 1e6, 1e300, 1e308, math.nan, math.inf, -math.inf]
+_EDGES = [
+    0.0,
+    -1.0,
+    1e-300,
+    1e-3,
+    5e-4,
+    0.002,
+    1e3,
+    2e3,
+    1e6,
+    1e300,
+    1e308,
+    math.nan,
+    math.inf,
+    -math.inf,
+]
 _edge = st.sampled_from(_EDGES)
 
 
@@ -512,8 +587,12 @@ def _mostly(lo: float, hi: float) -> st.SearchStrategy[float]:
     return st.one_of(usable, usable, usable, _edge)
 
 
-_counts = st.one_of(st.integers(2, 3000), st.sampled_from([-1, 0, 1, 2, 8, 101, 16384, 20001, 20002, 10**9]))
-_node_counts = st.one_of(st.integers(1, 200).map(lambda k: 8 * k), st.sampled_from([-8, 0, 7, 16392, 10**9]))
+_counts = st.one_of(
+    st.integers(2, 3000), st.sampled_from([-1, 0, 1, 2, 8, 101, 16384, 20001, 20002, 10**9])
+)
+_node_counts = st.one_of(
+    st.integers(1, 200).map(lambda k: 8 * k), st.sampled_from([-8, 0, 7, 16392, 10**9])
+)
 _TOKEN = re.compile(r"\b(nan|inf|infinity)\b", re.IGNORECASE)
 
 
@@ -557,24 +636,39 @@ _TROT = {"step": _mostly(0.01, 0.8), "lift": _mostly(0.0, 0.2), "period": _mostl
 
 
 @pytest.mark.slow
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 @given(data=st.data())
 def test_property_gait_and_trot_options(tmp_path_factory, data):
     folder = tmp_path_factory.mktemp("prop")
     if data.draw(st.booleans()):
         csv_path = folder / "gait.csv"
-        argv = ["gait", *_options(data.draw, _GAIT), "--direction", data.draw(st.sampled_from(["straight", "lateral"]))]
+        argv = [
+            "gait",
+            *_options(data.draw, _GAIT),
+            "--direction",
+            data.draw(st.sampled_from(["straight", "lateral"])),
+        ]
         _check_run(folder, "gait", [*argv, "--csv", str(csv_path)], csv_path)
     else:
         nodes = ["--nodes", str(data.draw(_node_counts))] if data.draw(st.booleans()) else []
-        _check_run(folder, "energy", ["energy", *_options(data.draw, _TROT), *nodes, "--json"], None)
+        _check_run(
+            folder, "energy", ["energy", *_options(data.draw, _TROT), *nodes, "--json"], None
+        )
 
 
-_fps = st.one_of(st.floats(1.0, 60.0), st.floats(1.0, 60.0), st.sampled_from([0.0, 1e-9, 240.0, 241.0, 1e9, math.nan]))
+_fps = st.one_of(
+    st.floats(1.0, 60.0),
+    st.floats(1.0, 60.0),
+    st.sampled_from([0.0, 1e-9, 240.0, 241.0, 1e9, math.nan]),
+)
 
 
 @pytest.mark.slow
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 @given(data=st.data())
 def test_property_viewer_options(tmp_path_factory, data):
     folder = tmp_path_factory.mktemp("view")
@@ -587,7 +681,12 @@ def test_property_viewer_options(tmp_path_factory, data):
         periods = str(data.draw(st.sampled_from([0, 1, 1, 2, 101])))
         trot = {"step": _TROT["step"], "period": _TROT["period"]}
         argv = ["view-quadruped", *_options(data.draw, trot), "--periods", periods]
-        _check_run(folder, "view-quadruped", [*argv, "--fps", repr(data.draw(_fps)), "--html", str(page)], page)
+        _check_run(
+            folder,
+            "view-quadruped",
+            [*argv, "--fps", repr(data.draw(_fps)), "--html", str(page)],
+            page,
+        )
 
 
 def test_json_outputs_are_strict_json(tmp_path):

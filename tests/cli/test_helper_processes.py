@@ -58,14 +58,18 @@ def _temporaries(folder: Path) -> list[Path]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("sig, code, word", [(signal.SIGHUP, 129, "hung up"), (signal.SIGQUIT, 131, "quit")])
+@pytest.mark.parametrize(
+    "sig, code, word", [(signal.SIGHUP, 129, "hung up"), (signal.SIGQUIT, 131, "quit")]
+)
 def test_hangup_and_quit_unwind_like_sigterm(tmp_path, sig, code, word):
     csv = tmp_path / "gait.csv"
     csv.write_text("previous\n")
     rng = random.Random(int(sig))
     interrupted = 0
     for delay in (rng.uniform(0.0, 0.3), rng.uniform(0.3, 0.8)):
-        proc = _start(["gait", "--csv", str(csv), "--model", "pinocchio", "--instants", "20001"], tmp_path)
+        proc = _start(
+            ["gait", "--csv", str(csv), "--model", "pinocchio", "--instants", "20001"], tmp_path
+        )
         _wait_started(proc)
         time.sleep(delay)
         proc.send_signal(sig)
@@ -73,7 +77,10 @@ def test_hangup_and_quit_unwind_like_sigterm(tmp_path, sig, code, word):
         assert proc.returncode in (0, code), err
         if proc.returncode == code:
             interrupted += 1
-            assert err.strip() in (f"leg-pin gait: {word}", f"leg-pin: {word}")  # the latter: before the imports
+            assert err.strip() in (
+                f"leg-pin gait: {word}",
+                f"leg-pin: {word}",
+            )  # the latter: before the imports
         # as it was, or whole: a signal that comes after the rename (the run's last ~30 ms) ends the
         # run with the new file already in place
         assert csv.read_text() == "previous\n" or len(read_csv(csv).t) == 20001
@@ -100,7 +107,10 @@ def test_sigterm_during_crosscheck_leaves_no_figure_temporaries(tmp_path):
 
 @pytest.mark.slow
 def test_design_workers_die_with_a_killed_main_process(tmp_path):
-    proc = _start(["design", "--budget", "2400", "--workers", "2", "--out", str(tmp_path / "d"), "--quiet"], tmp_path)
+    proc = _start(
+        ["design", "--budget", "2400", "--workers", "2", "--out", str(tmp_path / "d"), "--quiet"],
+        tmp_path,
+    )
     parent = psutil.Process(proc.pid)
     _wait_for(lambda: proc.poll() is not None or len(parent.children()) >= 2)
     workers = parent.children(recursive=True)
@@ -113,14 +123,25 @@ def test_design_workers_die_with_a_killed_main_process(tmp_path):
 
 @pytest.mark.slow
 def test_a_killed_study_worker_is_an_error_not_a_hang(tmp_path):
-    argv = ["study", "--out", str(tmp_path / "s"), "--no-convergence", "--peak-instants", "101", "--nodes", "64"]
+    argv = [
+        "study",
+        "--out",
+        str(tmp_path / "s"),
+        "--no-convergence",
+        "--peak-instants",
+        "101",
+        "--nodes",
+        "64",
+    ]
     proc = _start([*argv, "--jobs", "2", "--quiet"], tmp_path)
     parent = psutil.Process(proc.pid)
     _wait_for(lambda: proc.poll() is not None or len(parent.children()) >= 2)
     workers = parent.children()
     assert len(workers) >= 2, proc.communicate()
     os.kill(workers[0].pid, signal.SIGKILL)
-    _, err = proc.communicate(timeout=60)  # before: the pool lost the task and the study waited forever
+    _, err = proc.communicate(
+        timeout=60
+    )  # before: the pool lost the task and the study waited forever
     assert proc.returncode == 2, err
     assert err.strip().startswith("leg-pin study: error: a sensitivity-study worker process died")
     assert not (tmp_path / "s" / "report.md").exists()
@@ -141,14 +162,20 @@ def _consistent_design_folder(out: Path) -> str:
 def test_concurrent_designs_into_one_folder_and_signals_leave_one_whole_result(tmp_path):
     out = tmp_path / "D"
     argv = ["design", "--budget", "72", "--workers", "1", "--out", str(out), "--quiet"]
-    procs = [_start([*argv, "--seed", str(seed), "--no-virtual-prototype"], tmp_path) for seed in (1, 2, 3, 4)]
+    procs = [
+        _start([*argv, "--seed", str(seed), "--no-virtual-prototype"], tmp_path)
+        for seed in (1, 2, 3, 4)
+    ]
     results = [(p.wait(timeout=120), p.communicate()[1]) for p in procs]
     assert all(code in (0, 2) for code, _ in results), results
     assert any(code == 0 for code, _ in results)
-    assert all("in use by another leg-pin run" in err for code, err in results if code == 2), results
+    assert all("in use by another leg-pin run" in err for code, err in results if code == 2), (
+        results
+    )
     previous = _consistent_design_folder(out)
     assert _temporaries(tmp_path) == [] and not list(tmp_path.rglob("*.lock"))  # the lock: inside D
-    # SIGTERM and Ctrl-C at random points, the virtual-prototype stage included: old or new folder, whole
+    # SIGTERM and Ctrl-C at random points, the virtual-prototype stage included: old or new folder,
+    # whole
     rng = random.Random(5)
     for sig in (signal.SIGTERM, signal.SIGINT):
         proc = _start([*argv, "--seed", "4"], tmp_path)
@@ -159,4 +186,6 @@ def test_concurrent_designs_into_one_folder_and_signals_leave_one_whole_result(t
         assert proc.returncode in (0, 130, 143), err
         report = _consistent_design_folder(out)
         assert report == previous or "seed 4" in report
-        assert _temporaries(tmp_path) == [] and not list(tmp_path.rglob("*.lock"))  # the lock: inside D
+        assert _temporaries(tmp_path) == [] and not list(
+            tmp_path.rglob("*.lock")
+        )  # the lock: inside D

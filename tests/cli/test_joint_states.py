@@ -33,15 +33,23 @@ def test_the_default_is_the_stance(capsys):
     assert main(["joint-states", "--json"]) == 0
     printed = json.loads(capsys.readouterr().out)
     assert printed == joint_positions_from_cylinders(list(stance_cylinder_lengths().values()))
-    assert printed["foot_slide"] == pytest.approx(0.4, abs=1e-12)  # |GI| = 2 l cos(theta) = h / 2 at psi = 0
+    assert printed["foot_slide"] == pytest.approx(
+        0.4, abs=1e-12
+    )  # |GI| = 2 l cos(theta) = h / 2 at psi = 0
 
 
 def test_the_quadruped_takes_three_lengths_for_every_leg_or_twelve(capsys):
-    assert main(["joint-states", "--robot", "quadruped", "--lengths", "0.3,0.29,0.31", "--json"]) == 0
+    assert (
+        main(["joint-states", "--robot", "quadruped", "--lengths", "0.3,0.29,0.31", "--json"]) == 0
+    )
     same = json.loads(capsys.readouterr().out)
-    assert same == quadruped_joint_positions_from_cylinders([0.3, 0.29, 0.31] * 4) and len(same) == 60
+    assert (
+        same == quadruped_joint_positions_from_cylinders([0.3, 0.29, 0.31] * 4) and len(same) == 60
+    )
     twelve = [0.3, 0.29, 0.31, 0.28, 0.3, 0.3, 0.31, 0.3, 0.29, 0.3, 0.3, 0.3]
-    assert main(["joint-states", "--robot", "quadruped", "--lengths", ",".join(map(str, twelve))]) == 0
+    assert (
+        main(["joint-states", "--robot", "quadruped", "--lengths", ",".join(map(str, twelve))]) == 0
+    )
     assert _printed(capsys.readouterr().out) == quadruped_joint_positions_from_cylinders(twelve)
 
 
@@ -52,7 +60,10 @@ def test_the_quadruped_takes_three_lengths_for_every_leg_or_twelve(capsys):
         (["--lengths", "0.3,0.3"], ["the leg takes 3 cylinder lengths, got 2"]),
         (["--robot", "quadruped", "--lengths", "0.3,0.3,0.3,0.3"], ["takes 3 or 12", "got 4"]),
         (["--lengths", "0.3,nan,0.3"], ["--lengths", "not L1,L2"]),
-        (["--robot", "quadruped", "--lengths", ",".join(["0.3"] * 11 + ["0.35"])], ["rh leg", "stroke_max = 0.34 m"]),
+        (
+            ["--robot", "quadruped", "--lengths", ",".join(["0.3"] * 11 + ["0.35"])],
+            ["rh leg", "stroke_max = 0.34 m"],
+        ),
     ],
     ids=["below-stroke", "two", "four", "nan", "rh-above-stroke"],
 )

@@ -22,7 +22,12 @@ from leg_pin.errors import MujocoWarning
 def _leg_pin(cwd, *argv: str) -> subprocess.CompletedProcess:
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     return subprocess.run(
-        [sys.executable, "-m", "leg_pin", *argv], cwd=cwd, env=env, capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "leg_pin", *argv],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
 
 
@@ -30,12 +35,32 @@ def _leg_pin(cwd, *argv: str) -> subprocess.CompletedProcess:
     ("argv", "outputs", "codes"),
     [
         (
-            ["simulate", "--swing", "0.2", "--stance", "0.2", "--instants", "101", "--csv", "cycle.csv"],
+            [
+                "simulate",
+                "--swing",
+                "0.2",
+                "--stance",
+                "0.2",
+                "--instants",
+                "101",
+                "--csv",
+                "cycle.csv",
+            ],
             ["cycle.csv"],
             (0, 1),
         ),
         (
-            ["mujoco-quadruped", "--settle", "0.05", "--hold", "0.05", "--periods", "0.25", "--period", "0.5"],
+            [
+                "mujoco-quadruped",
+                "--settle",
+                "0.05",
+                "--hold",
+                "0.05",
+                "--periods",
+                "0.25",
+                "--period",
+                "0.5",
+            ],
             [],
             (0, 1),
         ),
@@ -66,7 +91,12 @@ print([type(w.message).__name__ + ": " + str(w.message) for w in caught])
 """
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     run = subprocess.run(
-        [sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120
+        [sys.executable, "-c", code],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert run.returncode == 0, run.stderr
     assert "MujocoWarning: MuJoCo: Nan, Inf or huge value" in run.stdout
@@ -79,7 +109,9 @@ def test_the_command_line_prints_a_mujoco_warning_as_one_line(capsys):
         warnings.showwarning = show
         warnings.simplefilter("always")
         warnings.warn(
-            "MuJoCo: Nan, Inf or huge value in QACC at DOF 1.\nThe simulation is unstable.", MujocoWarning, stacklevel=1
+            "MuJoCo: Nan, Inf or huge value in QACC at DOF 1.\nThe simulation is unstable.",
+            MujocoWarning,
+            stacklevel=1,
         )
     err = capsys.readouterr().err
     assert (
@@ -95,8 +127,10 @@ def test_every_module_imports_mujoco_through_the_warning_router():
         for path in sorted(package.rglob("*.py"))
         if path.relative_to(package) != Path("_util", "mujoco.py")
         for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
-        if line.strip() in ("import mujoco", "from mujoco import *") or line.strip().startswith("import mujoco.")
+        if line.strip() in ("import mujoco", "from mujoco import *")
+        or line.strip().startswith("import mujoco.")
     ]
-    assert direct == [], "import MuJoCo with leg_pin._util.mujoco.import_mujoco() (no MUJOCO_LOG.TXT): " + ", ".join(
-        direct
+    assert direct == [], (
+        "import MuJoCo with leg_pin._util.mujoco.import_mujoco() (no MUJOCO_LOG.TXT): "
+        + ", ".join(direct)
     )

@@ -37,13 +37,26 @@ def test_moving_trunk_changes_peaks_and_eta_as_the_report_shows(dyn, tmp_path):
     # the report's numbers are the computation's
     assert_close(summary["fixed"]["eta"], c.fixed.eta, rtol=1e-12, what="reported eta, fixed")
     assert_close(summary["moving"]["eta"], c.moving.eta, rtol=1e-12, what="reported eta, moving")
-    assert_close(summary["moving"]["base_force_peak_n"], c.moving.base_force_peak_n, rtol=1e-12, what="wrench")
-    assert_close(summary["peak_change"][:2], c.peak_change[:2], rtol=1e-12, what="reported peak change")
+    assert_close(
+        summary["moving"]["base_force_peak_n"],
+        c.moving.base_force_peak_n,
+        rtol=1e-12,
+        what="wrench",
+    )
+    assert_close(
+        summary["peak_change"][:2], c.peak_change[:2], rtol=1e-12, what="reported peak change"
+    )
     assert f"fixed {c.fixed.eta:.4f}, moving {c.moving.eta:.4f}" in text
     assert f"{c.moving.peak_tau_n[0, 0]:.0f}" in text and f"{c.fixed.peak_tau_n[0, 0]:.0f}" in text
     # ... and they differ: the trunk's stop-and-go acceleration changes peaks and eta
     assert np.abs(c.peak_change[:2]).min() > 0.01
     assert c.eta_change > 0.01
-    # the unbalanced horizontal force is about the trunk's mass x its acceleration 4 lambda / (T/2)^2
+    # the unbalanced horizontal force is about the trunk's mass x its acceleration 4 lambda /
+    # (T/2)^2
     m = dyn.params.total_mass
-    assert_close(c.moving.base_wrench_peak[0], m * 4 * 0.6 / 0.25, rtol=0.01, what="unbalanced Fx ~ m a_trunk")
+    assert_close(
+        c.moving.base_wrench_peak[0],
+        m * 4 * 0.6 / 0.25,
+        rtol=0.01,
+        what="unbalanced Fx ~ m a_trunk",
+    )

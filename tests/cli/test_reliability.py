@@ -26,7 +26,9 @@ DATA = Path(__file__).resolve().parents[2] / "leg_pin" / "data"
 def _trunk_boxes(page: Path) -> list[tuple[float, float, float]]:
     boxes = []
     for command in scene.embedded_commands(page.read_text(encoding="utf-8")):
-        if command["type"] == "set_object" and command["path"].startswith("/meshcat/quadruped/trunk/"):
+        if command["type"] == "set_object" and command["path"].startswith(
+            "/meshcat/quadruped/trunk/"
+        ):
             for geometry in command["object"].get("geometries", []):
                 if geometry.get("type") == "BoxGeometry":
                     boxes.append((geometry["width"], geometry["height"], geometry["depth"]))
@@ -46,18 +48,31 @@ def test_the_viewers_draw_the_parameter_files_given(tmp_path, capsys):
     shutil.copy(DATA / "hybrid_leg.yaml", leg_copy)
     page = tmp_path / "leg.html"
     assert main(["view-motion", "--params", str(leg_copy), "--html", str(page), "--fps", "5"]) == 0
-    assert any(c["path"].startswith("/meshcat/leg/") for c in scene.embedded_commands(page.read_text()))
+    assert any(
+        c["path"].startswith("/meshcat/leg/") for c in scene.embedded_commands(page.read_text())
+    )
     quadruped = yaml.safe_load((DATA / "quadruped.yaml").read_text())
     quadruped["trunk"]["size_m"] = [1.5, 0.5, 0.4]
     trunk_file = tmp_path / "my_quadruped.yaml"
     trunk_file.write_text(yaml.safe_dump(quadruped))
     page = tmp_path / "trot.html"
-    argv = ["view-quadruped", "--quadruped-params", str(trunk_file), "--html", str(page), "--periods", "1"]
+    argv = [
+        "view-quadruped",
+        "--quadruped-params",
+        str(trunk_file),
+        "--html",
+        str(page),
+        "--periods",
+        "1",
+    ]
     assert main([*argv, "--fps", "4", "--params", str(leg_copy)]) == 0
-    assert _trunk_boxes(page) == [(1.5, 0.5, 0.4)]  # the file's trunk, not the packaged 1.2 x 0.5 x 0.25 m
+    assert _trunk_boxes(page) == [
+        (1.5, 0.5, 0.4)
+    ]  # the file's trunk, not the packaged 1.2 x 0.5 x 0.25 m
     page = tmp_path / "mujoco_trot.html"
     argv = ["mujoco-quadruped", "--quadruped-params", str(trunk_file), "--html", str(page)]
-    # no settling: the standing test may miss its targets (exit 1); the trot's page is written either way
+    # no settling: the standing test may miss its targets (exit 1); the trot's page is written
+    # either way
     assert main([*argv, "--settle", "0", "--hold", "0.05", "--periods", "0.05"]) in (0, 1)
     assert _trunk_boxes(page) == [(1.5, 0.5, 0.4)]
     capsys.readouterr()
@@ -86,7 +101,12 @@ def test_a_design_problem_that_sizes_too_much_work_is_refused_by_name():
     from leg_pin.errors import DesignError
 
     for section, key, value, words in [
-        ("constraints", "workspace_grid", 10**6, "workspace_grid = 1000000: must be an integer in [2, 100]"),
+        (
+            "constraints",
+            "workspace_grid",
+            10**6,
+            "workspace_grid = 1000000: must be an integer in [2, 100]",
+        ),
         ("energy_trots", "samples", 2**40, "energy_trots.samples"),
         ("optimiser", "pop_size", 10**9, "pop_size"),
         ("peak_force_gaits", "swing_s", 1e300, "swing_s"),
@@ -156,7 +176,10 @@ def test_impossible_but_finite_parameters_are_refused_by_name(tmp_path, capsys):
     leg["inertia"]["leg_frame"]["com_xyz_m"] = [0.15, 0.0, -3.0]
     bad_leg.write_text(yaml.safe_dump(leg))
     assert main(["energy", "--params", str(bad_leg)]) == 2
-    assert "inertia.leg_frame.com_xyz_m" in (line := _error(capsys)) and "z = -3.0 m lies outside" in line
+    assert (
+        "inertia.leg_frame.com_xyz_m" in (line := _error(capsys))
+        and "z = -3.0 m lies outside" in line
+    )
     quadruped = yaml.safe_load((DATA / "quadruped.yaml").read_text())
     quadruped["hips"].update(x_m=0.01, y_m=0.01)
     hips = tmp_path / "hips.yaml"
@@ -173,11 +196,23 @@ def test_impossible_but_finite_parameters_are_refused_by_name(tmp_path, capsys):
 
 # ------------------------------------------------------------------------------ 2. a folder of outputs is one unit
 def _snapshot(folder: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+    return {
+        str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()
+    }
 
 
 def _design(out: Path, *more: str) -> int:
-    argv = ["design", "--budget", "72", "--seed", "4", "--workers", "1", "--no-virtual-prototype", "--quiet"]
+    argv = [
+        "design",
+        "--budget",
+        "72",
+        "--seed",
+        "4",
+        "--workers",
+        "1",
+        "--no-virtual-prototype",
+        "--quiet",
+    ]
     return main([*argv, "--out", str(out), *more])
 
 
@@ -220,7 +255,8 @@ def test_a_design_folder_is_replaced_as_one_unit(tmp_path, capsys, monkeypatch):
         assert _design(out) == 2
         assert time.perf_counter() - start < 1.0
     assert "the folder is in use by another leg-pin run" in _error(capsys)
-    # a complete run: its own files only, the previous run's extra design folders gone, the user's file kept
+    # a complete run: its own files only, the previous run's extra design folders gone, the user's
+    # file kept
     assert _design(out) == 0
     capsys.readouterr()
     rows = (out / "pareto.csv").read_text().splitlines()[1:]

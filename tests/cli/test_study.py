@@ -32,7 +32,9 @@ def test_study_cli_writes_labelled_figures_and_the_report(tmp_path, monkeypatch,
     assert study_main([*args, "--nodes", "64", "--quiet"]) == 0
     names = sorted(p.name for p in out.iterdir())
     assert names == sorted([*FIGURES.values(), REPORT_NAME])
-    assert labels and all(re.search(r"\[.+\]", x) and re.search(r"\[.+\]", y) for _, x, y in labels), labels
+    assert labels and all(
+        re.search(r"\[.+\]", x) and re.search(r"\[.+\]", y) for _, x, y in labels
+    ), labels
     assert "claim 4a:" in capsys.readouterr().out
     # Bad input: clear error, nothing written.
     bad = tmp_path / "bad"

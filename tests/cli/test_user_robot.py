@@ -1,17 +1,19 @@
 """Every command that takes a robot (``--params``, ``--quadruped-params``) describes the robot given, never the
 packaged one.
 
-The user's robot is visibly different: a pantograph side l of 0.27 m (packaged 0.26 m: every link, force
-and cylinder length changes) and a 2 m trunk with the hips 0.9 m from its middle (packaged 1.2 m and
-0.5 m). Each command runs once, with the smallest options that still write its outputs, and each output
-is checked against that robot: a page's scene data (the trunk box, the cross rods' length 2 l, the hips'
+The user's robot is visibly different: a pantograph side l of 0.27 m (packaged 0.26 m: every link,
+force and cylinder length changes) and a 2 m trunk with the hips 0.9 m from its middle (packaged 1.2
+m and 0.5 m). Each command runs once, with the smallest options that still write its outputs, and
+each output
+is checked against that robot: a page's scene data (the trunk box, the cross rods' length 2 l, the
+    hips'
 placement, a foot's track), a CSV's robot-dependent columns (cylinder lengths against the inverse
-kinematics of the user's leg, feet under the user's hips), a report's numbers (against the library run
-on the user's robot), and each time that the packaged robot would have given something else.
+kinematics of the user's leg, feet under the user's hips), a report's numbers (against the library
+run on the user's robot), and each time that the packaged robot would have given something else.
 
 The commands are enumerated from :data:`leg_pin.cli.commands.COMMANDS` and their parsers: a new
-command that takes a robot fails :func:`test_every_command_that_takes_a_robot_is_checked_here` until it
-has a check below.
+command that takes a robot fails :func:`test_every_command_that_takes_a_robot_is_checked_here` until
+it has a check below.
 """
 
 from __future__ import annotations
@@ -33,7 +35,11 @@ from leg_pin.cli import main
 from leg_pin.cli.commands import COMMANDS
 from leg_pin.model.kinematics import CYLINDERS, inverse_kinematics
 from leg_pin.model.params import LegParameters, default_parameters, load_parameters
-from leg_pin.model.quadruped_description import LEG_NAMES, QuadrupedParameters, load_quadruped_parameters
+from leg_pin.model.quadruped_description import (
+    LEG_NAMES,
+    QuadrupedParameters,
+    load_quadruped_parameters,
+)
 from leg_pin.viewer import _scene as scene
 
 #: The user's leg: the packaged file with the pantograph side l = 0.27 m (packaged: 0.26 m).
@@ -68,7 +74,9 @@ def robots(tmp_path_factory) -> Robots:
     folder = tmp_path_factory.mktemp("my_robot")
     leg_file, quadruped_file = folder / "my_leg.yaml", folder / "my_quadruped.yaml"
     leg_file.write_text(_edited(PARAMS_TEXT, r"^  l_m: 0\.260", f"  l_m: {USER_L_M}"))
-    text = _edited(QUADRUPED_TEXT, r"size_m: \[1\.2, 0\.5, 0\.25\]", f"size_m: {list(USER_TRUNK_M)}")
+    text = _edited(
+        QUADRUPED_TEXT, r"size_m: \[1\.2, 0\.5, 0\.25\]", f"size_m: {list(USER_TRUNK_M)}"
+    )
     quadruped_file.write_text(_edited(text, r"^  x_m: 0\.50", f"  x_m: {USER_HIP_X_M}"))
     leg = load_parameters(leg_file)
     return Robots(
@@ -131,7 +139,12 @@ def _lengths(columns: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
 def _assert_lengths_are_the_users(path: Path, robots: Robots, atol: float = 1e-9) -> None:
     """A gait CSV's cylinder lengths are the user's leg's at its foot points, not the packaged leg's."""
     foot, lengths = _lengths(_columns(path))
-    assert_close(lengths, inverse_kinematics(foot, robots.leg).lengths, atol=atol, what=f"{path.name}: lengths [m]")
+    assert_close(
+        lengths,
+        inverse_kinematics(foot, robots.leg).lengths,
+        atol=atol,
+        what=f"{path.name}: lengths [m]",
+    )
     packaged = inverse_kinematics(foot, robots.packaged_leg, check=False).lengths
     assert np.abs(lengths - packaged).max() > 1e-3, f"{path.name}: the packaged leg's lengths"
 
@@ -142,7 +155,11 @@ def _page(path: Path) -> list[dict]:
 
 def _geometry(commands: list[dict], suffix: str) -> list[dict]:
     """The geometries of the objects whose meshcat path ends with ``suffix``."""
-    return [c["object"]["geometries"][0] for c in commands if c["type"] == "set_object" and c["path"].endswith(suffix)]
+    return [
+        c["object"]["geometries"][0]
+        for c in commands
+        if c["type"] == "set_object" and c["path"].endswith(suffix)
+    ]
 
 
 def _first_poses(commands: list[dict]) -> dict[str, np.ndarray]:
@@ -173,14 +190,21 @@ def _assert_draws_the_users_leg(commands: list[dict], robots: Robots, legs: int)
 def _assert_draws_the_users_trunk(commands: list[dict], robots: Robots) -> None:
     """The trunk box is the user's, and every hip sits where the user's file puts it (trunk axes)."""
     (box,) = _geometry(commands, "/quadruped/trunk/trunk_0")
-    assert (box["width"], box["height"], box["depth"]) == pytest.approx(robots.quadruped.trunk_size, abs=1e-12)
+    assert (box["width"], box["height"], box["depth"]) == pytest.approx(
+        robots.quadruped.trunk_size, abs=1e-12
+    )
     assert robots.quadruped.trunk_size != robots.packaged_quadruped.trunk_size
     poses = _first_poses(commands)
     trunk = poses["/meshcat/quadruped/trunk"]
     for leg in LEG_NAMES:
         hip = poses[f"/meshcat/quadruped/{leg}_hip_mount"]
         in_trunk = trunk[:3, :3].T @ (hip[:3, 3] - trunk[:3, 3])
-        assert_close(in_trunk, robots.quadruped.hip_position(leg), atol=1e-6, what=f"{leg} hip in the trunk [m]")
+        assert_close(
+            in_trunk,
+            robots.quadruped.hip_position(leg),
+            atol=1e-6,
+            what=f"{leg} hip in the trunk [m]",
+        )
 
 
 def _assert_draws_the_users_quadruped(path: Path, robots: Robots) -> list[dict]:
@@ -205,7 +229,9 @@ def _simulate(run: Run) -> None:
 def _crosscheck(run: Run) -> None:
     run("--instants", "21", "--out", str(run.path("crosscheck")))
     for model in ("hand", "pinocchio"):
-        _assert_lengths_are_the_users(run.path("crosscheck") / f"validation_lateral_{model}.csv", run.robots)
+        _assert_lengths_are_the_users(
+            run.path("crosscheck") / f"validation_lateral_{model}.csv", run.robots
+        )
 
 
 def _energy(run: Run) -> None:
@@ -225,7 +251,9 @@ def _workspace(run: Run) -> None:
     from leg_pin.model.workspace import sample_workspace
 
     extent = json.loads(run("--grid", "6", "--json"))["extent_m"]
-    mine, packaged = (sample_workspace(6, p).extent() for p in (run.robots.leg, run.robots.packaged_leg))
+    mine, packaged = (
+        sample_workspace(6, p).extent() for p in (run.robots.leg, run.robots.packaged_leg)
+    )
     for axis in "xyz":
         assert extent[axis] == pytest.approx(list(mine[axis]), abs=1e-12), axis
     assert max(abs(mine["z"][k] - packaged["z"][k]) for k in (0, 1)) > 1e-2
@@ -236,7 +264,10 @@ def _joint_states(run: Run) -> None:
 
     lengths = (0.29, 0.29, 0.30)
     printed = json.loads(run("--lengths", ",".join(map(str, lengths)), "--json"))
-    mine, packaged = (joint_positions_from_cylinders(lengths, p) for p in (run.robots.leg, run.robots.packaged_leg))
+    mine, packaged = (
+        joint_positions_from_cylinders(lengths, p)
+        for p in (run.robots.leg, run.robots.packaged_leg)
+    )
     assert printed == pytest.approx({k: float(v) for k, v in mine.items()}, abs=1e-12)
     assert max(abs(float(mine[k]) - float(packaged[k])) for k in mine) > 1e-3
 
@@ -251,14 +282,23 @@ def _generate_urdf(run: Run) -> None:
     run("--out", str(urdf))
     robot = load_pinocchio("quadruped", urdf_path=urdf / "quadruped.urdf")
     trunk = [g for g in visual_model_of(robot).geometryObjects if g.name.startswith("trunk")]
-    assert [tuple(2.0 * g.geometry.halfSide) for g in trunk] == [pytest.approx(USER_TRUNK_M, abs=1e-12)]
+    assert [tuple(2.0 * g.geometry.halfSide) for g in trunk] == [
+        pytest.approx(USER_TRUNK_M, abs=1e-12)
+    ]
     lf_hip = robot.model.frames[robot.model.getFrameId("lf_hip_mount")].placement.translation
     assert_close(lf_hip, [USER_HIP_X_M, 0.25, 0.0], atol=1e-12, what="lf hip in the URDF [m]")
-    rods = [g for g in visual_model_of(load_pinocchio("leg", urdf_path=urdf / "hybrid_leg.urdf")).geometryObjects]
+    rods = [
+        g
+        for g in visual_model_of(
+            load_pinocchio("leg", urdf_path=urdf / "hybrid_leg.urdf")
+        ).geometryObjects
+    ]
     (rod,) = [g for g in rods if g.name.startswith("rod_fgj")]
     assert 2.0 * rod.geometry.halfLength == pytest.approx(2.0 * USER_L_M, abs=1e-12)
     model = load_mujoco("quadruped", mjcf / "quadruped.xml").model
-    assert model.geom("trunk_contact").size == pytest.approx(0.5 * np.asarray(USER_TRUNK_M), abs=1e-12)
+    assert model.geom("trunk_contact").size == pytest.approx(
+        0.5 * np.asarray(USER_TRUNK_M), abs=1e-12
+    )
 
 
 def _view_motion(run: Run) -> None:
@@ -305,7 +345,9 @@ def _quadruped(run: Run) -> None:
     moving = json.loads((out / "quadruped_summary.json").read_text())["main"]["moving"]
     trot = TrotSpec("straight", 0.6, 0.10, height_m=run.robots.leg.nominal_height)
     etas = [
-        compare_trunk_motion(trot, QuadrupedDynamics(load_pinocchio("quadruped", q)), 8, 2).moving.eta
+        compare_trunk_motion(
+            trot, QuadrupedDynamics(load_pinocchio("quadruped", q)), 8, 2
+        ).moving.eta
         for q in (run.robots.quadruped, run.robots.packaged_quadruped)
     ]
     assert moving["eta"] == pytest.approx(etas[0], rel=1e-12)
@@ -316,11 +358,17 @@ def _mujoco_quadruped(run: Run) -> None:
     from leg_pin.sim.stand import whole_robot_static_forces
 
     page = run.path("mujoco.html")
-    # no settling: the standing test may miss its targets (exit 1); its report and the page are written
-    printed = run("--settle", "0", "--hold", "0.005", "--periods", "0.02", "--html", str(page), codes=(0, 1))
+    # no settling: the standing test may miss its targets (exit 1); its report and the page are
+    # written
+    printed = run(
+        "--settle", "0", "--hold", "0.005", "--periods", "0.02", "--html", str(page), codes=(0, 1)
+    )
     (line,) = [s for s in printed.splitlines() if "vertical foot loads" in s]
     loads = {leg: float(v) for leg, v in re.findall(r"(\w\w) [-\d.]+ vs ([-\d.]+)", line)}
-    mine, packaged = (whole_robot_static_forces(q)[1] for q in (run.robots.quadruped, run.robots.packaged_quadruped))
+    mine, packaged = (
+        whole_robot_static_forces(q)[1]
+        for q in (run.robots.quadruped, run.robots.packaged_quadruped)
+    )
     assert [loads[leg] for leg in LEG_NAMES] == pytest.approx(mine, abs=0.01)
     assert np.abs(mine - packaged).max() > 1.0
     _assert_draws_the_users_quadruped(page, run.robots)
@@ -330,7 +378,8 @@ def _walk(run: Run) -> None:
     from leg_pin.model.joint_states import stance_cylinder_lengths
 
     page, table = run.path("walk.html"), run.path("walk.csv")
-    # the shortest walk: a measured 0.01 s cannot give every figure (exit 1); its outputs are written
+    # the shortest walk: a measured 0.01 s cannot give every figure (exit 1); its outputs are
+    # written
     run("--duration", "0.01", "--html", str(page), "--csv", str(table), codes=(0, 1))
     _assert_draws_the_users_quadruped(page, run.robots)
     columns = _columns(table)
@@ -340,7 +389,9 @@ def _walk(run: Run) -> None:
         feet = [columns[f"foot_{leg}_{axis}"][0] - columns[f"trunk_{axis}"][0] for axis in "xy"]
         assert_close(feet, hip[:2], atol=1e-3, what=f"{leg} foot under its hip at t = 0 [m]")
         for c in CYLINDERS:
-            assert columns[f"length_{leg}_{c}"][0] == pytest.approx(stance[f"cylinder_{c}"], abs=1e-6), (leg, c)
+            assert columns[f"length_{leg}_{c}"][0] == pytest.approx(
+                stance[f"cylinder_{c}"], abs=1e-6
+            ), (leg, c)
 
 
 def _study(run: Run) -> None:
@@ -348,7 +399,17 @@ def _study(run: Run) -> None:
     from leg_pin.motion.trot import TrotSpec
 
     out = run.path("study")
-    run("--out", str(out), "--no-sensitivity", "--no-convergence", "--peak-instants", "11", "--nodes", "8", "--quiet")
+    run(
+        "--out",
+        str(out),
+        "--no-sensitivity",
+        "--no-convergence",
+        "--peak-instants",
+        "11",
+        "--nodes",
+        "8",
+        "--quiet",
+    )
     report = (out / "report.md").read_text()
     etas = [
         trot_energy(TrotSpec("straight", 0.6, 0.05, height_m=p.nominal_height), p, "hand", 8).eta
@@ -374,7 +435,8 @@ def _design(run: Run) -> None:
 
 def _bench(run: Run) -> None:
     """bench prints timings, which describe no robot: it is run with the user's leg to see that it takes
-    it, and nothing more can be checked. (Its crosscheck job and walk benchmark, left out here, time the
+    it, and nothing more can be checked. (Its crosscheck job and walk benchmark, left out here, time
+    the
     packaged robot whatever --params says.)"""
     measured = json.loads(
         run("--instants", "2", "--repeats", "1", "--no-crosscheck", "--no-design", "--no-simulate", "--no-walk",
@@ -415,6 +477,8 @@ def test_every_command_that_takes_a_robot_is_checked_here():
     }
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in sorted(CHECKS)])
+@pytest.mark.parametrize(
+    "name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in sorted(CHECKS)]
+)
 def test_the_output_describes_the_users_robot(name, robots, tmp_path, capsys):
     CHECKS[name](Run(name, robots, tmp_path, capsys))

@@ -42,7 +42,9 @@ def _folder_listing(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir())
 
 
-def _write_gait_csv(path: Path, spec: GaitSpec, samples: int = 201, foot_offset_m=(0.0, 0.0, 0.0)) -> None:
+def _write_gait_csv(
+    path: Path, spec: GaitSpec, samples: int = 201, foot_offset_m=(0.0, 0.0, 0.0)
+) -> None:
     """A gait CSV in scripts/gait.py's format, foot path shifted by ``foot_offset_m``. The viewer
     reads t, p and f_ground only: the cylinder columns hold zeros."""
     traj = gait_trajectory(spec, samples)
@@ -71,8 +73,11 @@ def test_cli_records_a_gait_csv(tmp_path, capsys, leg):
     times = np.array(clips["/meshcat/leg/foot"][".position"]["times"])
     assert_close(times, np.arange(51) / 25, atol=1e-12, what="frame times [s]")
     foot = np.array(clips["/meshcat/leg/foot"][".position"]["values"]).reshape(-1, 3)
-    # 25 fps frames fall on the CSV's 5 ms grid: the recorded foot is the CSV's (the gait's) foot point.
-    assert_close(foot, foot_trajectory(spec, times).p, atol=1e-12, what="foot point I from the CSV [m]")
+    # 25 fps frames fall on the CSV's 5 ms grid: the recorded foot is the CSV's (the gait's) foot
+    # point.
+    assert_close(
+        foot, foot_trajectory(spec, times).p, atol=1e-12, what="foot point I from the CSV [m]"
+    )
 
 
 def _drop_fz_column(text: str) -> str:
@@ -89,7 +94,10 @@ def _nan_on_second_row(text: str) -> str:
 
 @pytest.mark.parametrize(
     ("damage", "message"),
-    [(_drop_fz_column, "missing column(s) fz_ground"), (_nan_on_second_row, "column 'px' is not finite at line 3")],
+    [
+        (_drop_fz_column, "missing column(s) fz_ground"),
+        (_nan_on_second_row, "column 'px' is not finite at line 3"),
+    ],
     ids=["missing-column", "nan"],
 )
 def test_cli_rejects_a_bad_csv_and_writes_nothing(tmp_path, capsys, damage, message):
@@ -99,7 +107,9 @@ def test_cli_rejects_a_bad_csv_and_writes_nothing(tmp_path, capsys, damage, mess
     out = tmp_path / "out.html"
     assert main(["--csv", str(csv_path), "--html", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("leg-pin view-motion: error: ") and message in err
+    assert (
+        err.count("\n") == 1 and err.startswith("leg-pin view-motion: error: ") and message in err
+    )
     assert _folder_listing(tmp_path) == ["gait.csv"]
 
 
@@ -109,7 +119,9 @@ def test_cli_rejects_a_motion_outside_the_workspace(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "leaves the workspace" in err and "4 l = 1.04 m" in err
     csv_path = tmp_path / "far.csv"
-    _write_gait_csv(csv_path, GaitSpec(), foot_offset_m=(0.0, 0.0, -0.3))  # foot 1.1 m below the hip
+    _write_gait_csv(
+        csv_path, GaitSpec(), foot_offset_m=(0.0, 0.0, -0.3)
+    )  # foot 1.1 m below the hip
     assert main(["--csv", str(csv_path), "--html", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "motion leaves the workspace at t = 0 s" in err
@@ -120,20 +132,30 @@ def test_cli_rejects_an_output_folder_that_does_not_exist(tmp_path, capsys):
     out = tmp_path / "missing" / "out.html"
     assert main(["--html", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err == f"leg-pin view-motion: error: cannot write --html {out}: output folder {out.parent} does not exist\n"
+    assert (
+        err
+        == f"leg-pin view-motion: error: cannot write --html {out}: output folder {out.parent} does not exist\n"
+    )
     assert _folder_listing(tmp_path) == []
 
 
 def test_cli_rejects_contradictory_options(tmp_path, capsys):
     for argv, message in [
-        (["--csv", "x.csv", "--step", "0.2", "--html", "o.html"], "--csv replaces the gait options; drop --step"),
+        (
+            ["--csv", "x.csv", "--step", "0.2", "--html", "o.html"],
+            "--csv replaces the gait options; drop --step",
+        ),
         ([], "nothing to do"),
         (["--html", "o.html", "--fps", "0"], "argument --fps: 0.0 breaks the limit 0 < fps <= 240"),
         (["--html", "o.html", "--live-seconds", "1"], "--live-seconds needs --live"),
     ]:
         assert main(argv) == 2
         err = capsys.readouterr().err
-        assert err.count("\n") == 1 and err.startswith("leg-pin view-motion: error: ") and message in err
+        assert (
+            err.count("\n") == 1
+            and err.startswith("leg-pin view-motion: error: ")
+            and message in err
+        )
 
 
 def test_cli_live_stops_its_server(capsys):
@@ -144,13 +166,23 @@ def test_cli_live_stops_its_server(capsys):
     assert not process_running(pid)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL], ids=["sigint", "sigterm", "sigkill"])
+@pytest.mark.parametrize(
+    "sig", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL], ids=["sigint", "sigterm", "sigkill"]
+)
 def test_no_server_outlives_a_killed_cli(sig):
     """Ctrl-C, the normal way to stop --live: exit 0. SIGTERM: the CLI stops its server on the way
     out (exit 143). SIGKILL (no clean-up possible): the server notices that its parent is gone and
     exits by itself."""
     proc = subprocess.Popen(
-        [sys.executable, str(REPO / "scripts" / "view_motion.py"), "--live", "--instants", "101", "--fps", "10"],
+        [
+            sys.executable,
+            str(REPO / "scripts" / "view_motion.py"),
+            "--live",
+            "--instants",
+            "101",
+            "--fps",
+            "10",
+        ],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

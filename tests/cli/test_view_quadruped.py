@@ -25,7 +25,9 @@ def test_recording_of_the_trot(robot, tmp_path):
         assert any(name.startswith(f"{leg}_") for name in moving), leg
     assert "trunk" in moving  # the free-flyer trunk moves
     motion = trot_motion(TrotSpec("straight", 0.3, 0.1), np.linspace(0.0, 1.0, 11))
-    assert_close(rec.qs, trot_configurations(robot, motion), atol=0.0, what="recorded configurations")
+    assert_close(
+        rec.qs, trot_configurations(robot, motion), atol=0.0, what="recorded configurations"
+    )
     page = tmp_path / "trot.html"
     assert view_main(["--html", str(page), "--periods", "1", "--fps", "10"]) == 0
     paths = {str(c.get("path")) for c in rec.scene_commands if isinstance(c, dict)}

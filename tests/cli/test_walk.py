@@ -22,13 +22,19 @@ from leg_pin.cli import main as leg_pin_main
         (["--push", "1000,0.1"], "is not N,S,T"),
         (["--push", "1000,x,1"], "is not N,S,T"),
         (["--push", "1000,-0.1,1"], "must be >= 0 s"),
-        (["--push", "1000,0.1,20", "--duration", "5"], "--push at 20 s for 0.1 s needs --duration >= 22.1 s"),
+        (
+            ["--push", "1000,0.1,20", "--duration", "5"],
+            "--push at 20 s for 0.1 s needs --duration >= 22.1 s",
+        ),
         (
             ["--push", "100,0.1,0.5", "--duration", "1"],
             "--push at 0.5 s for 0.1 s needs --duration >= 2.6 s to measure the recovery 2 s after it",
         ),
         (["--push", "100,0,0", "--duration", "1.999"], "needs --duration >= 2 s"),
-        (["--push", "100,0.1,0.5", "--period", "5", "--duration", "10"], "the push must end >= 3 s into the walk"),
+        (
+            ["--push", "100,0.1,0.5", "--period", "5", "--duration", "10"],
+            "the push must end >= 3 s into the walk",
+        ),
         (["--push", "1e6,0.1,0.5", "--duration", "5"], "push force = 1000000.0"),
         (["--duration", "100"], "--duration: 100.0 breaks the limit 0 < duration_s <= 60 s"),
         (["--duration", "nan"], "--duration"),
@@ -84,12 +90,22 @@ def test_a_fall_in_the_start_up_is_a_result_not_bad_input(t_s, monkeypatch, tmp_
     assert summary["fell_at_s"] == pytest.approx(t_s) and summary["fell_during_start_up"] is True
     assert "the controller stopped: foot point outside the workspace" in summary["fall_reason"]
     assert summary["measured_s"] == 0.0 and summary["met"] is False
-    for key in ("mean_speed_m_s", "speed_error", "max_roll_deg", "height_error_m", "max_slip_m", "peak_tau_n", "eta"):
+    for key in (
+        "mean_speed_m_s",
+        "speed_error",
+        "max_roll_deg",
+        "height_error_m",
+        "max_slip_m",
+        "peak_tau_n",
+        "eta",
+    ):
         assert summary[key] is None, key
     assert summary["checks"]["no fall"] is False and summary["checks"]["speed"] is None
     assert summary["not_measured"] == ["speed", "attitude", "height", "slip", "forces"]
     rows = _rows(table)
-    assert len(rows) == 1 + round(t_s * 200) and figure.stat().st_size > 0  # every sample up to the fall
+    assert (
+        len(rows) == 1 + round(t_s * 200) and figure.stat().st_size > 0
+    )  # every sample up to the fall
     assert leg_pin_main(argv) == 1
     text = capsys.readouterr().out
     assert f"FELL at t = {t_s:.3f} s, during the start-up" in text and "nan" not in text.lower()
@@ -133,7 +149,10 @@ def test_a_trot_that_fails_in_the_start_up_reports_it(period, tmp_path, capsys):
     assert leg_pin_main(["walk", "--period", period, "--duration", "0.1", "--csv", str(table)]) == 1
     text = capsys.readouterr().out
     assert "during the start-up" in text and "not measured" in text and "nan" not in text.lower()
-    assert text.splitlines()[-1] == "  targets: missed: no fall; not measured: speed, attitude, height, slip, forces"
+    assert (
+        text.splitlines()[-1]
+        == "  targets: missed: no fall; not measured: speed, attitude, height, slip, forces"
+    )
     rows = _rows(table)
     assert 1.0 < float(rows[-1][0]) < 2.0 if period == "50" else 0.2 < float(rows[-1][0]) < 0.3
 
@@ -144,7 +163,9 @@ def test_a_push_is_measured_two_seconds_after_it_ends(capsys):
     code = leg_pin_main(["walk", "--duration", "2.6", "--push", "100,0.1,0.5", "--json"])
     summary = json.loads(capsys.readouterr().out)
     assert summary["fell_at_s"] is None and math.isfinite(summary["recovered_speed_m_s"])
-    assert summary["checks"]["push recovery"] in (True, False) and code == (0 if summary["met"] else 1)
+    assert summary["checks"]["push recovery"] in (True, False) and code == (
+        0 if summary["met"] else 1
+    )
 
 
 def test_the_gait_check_is_the_library_s_and_runs_before_mujoco(monkeypatch, capsys):
@@ -159,4 +180,8 @@ def test_the_gait_check_is_the_library_s_and_runs_before_mujoco(monkeypatch, cap
     assert not hasattr(walk, "check_gait")
     assert leg_pin_main(["walk", "--step", "2"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("leg-pin walk: error: ") and "leaves the workspace" in err
+    assert (
+        err.count("\n") == 1
+        and err.startswith("leg-pin walk: error: ")
+        and "leaves the workspace" in err
+    )

@@ -36,14 +36,18 @@ def test_control_package_imports_no_mujoco():
         "c = TrotController(load_quadruped_parameters(), TrotSpec('straight', 0.3, 0.15))\n"
         "print(sorted(m for m in sys.modules if 'mujoco' in m))\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
     assert out.strip() == "[]"
 
 
 def _standing(params, t):
     from leg_pin.model.kinematics import inverse_kinematics
 
-    lengths = inverse_kinematics(np.array([0.0, 0.0, -params.leg.nominal_height]), params.leg).lengths[0]
+    lengths = inverse_kinematics(
+        np.array([0.0, 0.0, -params.leg.nominal_height]), params.leg
+    ).lengths[0]
     return Measurement(
         t_s=t,
         trunk_position_m=np.array([0.0, 0.0, quadruped_stance_height_m(params)]),
@@ -63,7 +67,8 @@ def test_standing_step_carries_the_weight_with_the_static_forces():
     assert out.stance.all() and out.qp_solved
     assert np.isfinite(out.tau_n).all()
     assert np.all((TAU_MIN_N <= out.tau_n) & (out.tau_n <= TAU_MAX_N))
-    # standing still with a level trunk: about a quarter of the weight per leg, front/back symmetric sides
+    # standing still with a level trunk: about a quarter of the weight per leg, front/back symmetric
+    # sides
     assert np.allclose(out.tau_n[0], out.tau_n[1], rtol=1e-9, atol=1e-5)
     assert np.allclose(out.tau_n[2], out.tau_n[3], rtol=1e-9, atol=1e-5)
     # after the start, the first pair (lf, rh) swings even though its feet still touch

@@ -53,18 +53,30 @@ def test_foot_jacobian_equals_mujoco_finite_differences(mj, leg):
             plus = _mujoco_foot_hip(mj, params, leg, lengths + e)
             minus = _mujoco_foot_hip(mj, params, leg, lengths - e)
             columns.append((plus - minus) / (2 * STEP_M))
-        assert_close(jacobian, np.stack(columns, axis=1), rtol=1e-6, what=f"{leg} foot Jacobian at {lengths}")
+        assert_close(
+            jacobian, np.stack(columns, axis=1), rtol=1e-6, what=f"{leg} foot Jacobian at {lengths}"
+        )
         # and the forward kinematics of the controller puts the foot where MuJoCo does
         state = maps.feet(np.tile(lengths, (4, 1)), np.zeros((4, 3)), np.tile(jacobian, (4, 1, 1)))
-        assert_close(state.foot_m[k], _mujoco_foot_hip(mj, params, leg, lengths), atol=1e-9, what="foot point")
+        assert_close(
+            state.foot_m[k],
+            _mujoco_foot_hip(mj, params, leg, lengths),
+            atol=1e-9,
+            what="foot point",
+        )
 
 
 def test_statics_map_is_the_virtual_work_of_the_velocity_model():
     params = load_quadruped_parameters()
     maps = LegMaps(params)
-    feet = np.array([[0.1, 0.02, -0.8], [0.0, -0.03, -0.78], [-0.1, 0.0, -0.82], [0.05, -0.01, -0.8]])
+    feet = np.array(
+        [[0.1, 0.02, -0.8], [0.0, -0.03, -0.78], [-0.1, 0.0, -0.82], [0.05, -0.01, -0.8]]
+    )
     dyn = maps.evaluate(feet, 0 * feet, 0 * feet)
-    # virtual work: tau . l_dot + f . v = 0 for a static foot, l_dot = GV v, so d tau / d f = -GV^-T (mirrored)
+    # virtual work: tau . l_dot + f . v = 0 for a static foot, l_dot = GV v, so d tau / d f = -GV^-T
+    # (mirrored)
     for k in range(4):
         gv = velocity_model(MIRRORS[k] @ feet[k], params.leg).GV[0]
-        assert_close(dyn.statics[k], -np.linalg.inv(gv).T @ MIRRORS[k], rtol=1e-10, what="d tau / d f")
+        assert_close(
+            dyn.statics[k], -np.linalg.inv(gv).T @ MIRRORS[k], rtol=1e-10, what="d tau / d f"
+        )

@@ -17,11 +17,17 @@ def test_pairs_alternate_with_half_period_swings():
     assert s.phase(0.1).stance.all()  # standing before the start
     for t in np.linspace(0.31, 3.29, 200):
         p = s.phase(t)
-        assert p.stance[first].all() != p.stance[second].all() or t < 0.8  # one pair stands, the other swings
-        assert (p.stance[first] == p.stance[first][0]).all() and (p.stance[second] == p.stance[second][0]).all()
+        assert (
+            p.stance[first].all() != p.stance[second].all() or t < 0.8
+        )  # one pair stands, the other swings
+        assert (p.stance[first] == p.stance[first][0]).all() and (
+            p.stance[second] == p.stance[second][0]
+        ).all()
     u = s.phase(0.3 + 0.2)
     assert not u.stance[first].any() and u.stance[second].all()
-    assert u.phase_time_s[first] == pytest.approx(0.2) and u.phase_duration_s[first] == pytest.approx(0.5)
+    assert u.phase_time_s[first] == pytest.approx(0.2) and u.phase_duration_s[
+        first
+    ] == pytest.approx(0.5)
     v = s.phase(0.3 + 1.0 + 0.7)  # pair 0: stance since 0.2 s; pair 1: swing since 0.2 s
     assert v.stance[first].all() and not v.stance[second].any()
     assert v.phase_time_s == pytest.approx(np.full(4, 0.2))

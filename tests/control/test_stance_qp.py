@@ -12,7 +12,9 @@ from leg_pin.model.quadruped_description import load_quadruped_parameters
 
 WEIGHT_N = 2400.0
 #: Four stance feet relative to the centre of mass (world) [m], and the diagonal pair lf + rh.
-FEET = np.array([[0.5, 0.25, -0.85], [0.5, -0.25, -0.85], [-0.5, 0.25, -0.85], [-0.5, -0.25, -0.85]])
+FEET = np.array(
+    [[0.5, 0.25, -0.85], [0.5, -0.25, -0.85], [-0.5, 0.25, -0.85], [-0.5, -0.25, -0.85]]
+)
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +35,9 @@ def test_feasible_wrench_is_reproduced_inside_the_pyramids(legs, feet):
     n = len(r)
     # a wrench made by known forces well inside every constraint
     rng = np.random.default_rng(3)
-    truth = np.column_stack([rng.uniform(-80, 80, n), rng.uniform(-80, 80, n), rng.uniform(900, 1300, n)])
+    truth = np.column_stack(
+        [rng.uniform(-80, 80, n), rng.uniform(-80, 80, n), rng.uniform(900, 1300, n)]
+    )
     if n == 2:  # no internal force along the pair's line: the minimum-norm solution is unique
         a = wrench_matrix(r)
         truth = (np.linalg.pinv(a) @ (a @ truth.ravel())).reshape(n, 3)
@@ -59,19 +63,27 @@ def test_tangential_demand_beyond_friction_stays_in_the_pyramids(legs):
 
 def test_cylinder_limits_bound_the_forces(legs):
     qp = StanceQP(WEIGHT_N, QPSettings(fz_max_n=1e5))
-    wrench = np.array([0.0, 0.0, 40 * WEIGHT_N, 0.0, 0.0, 0.0])  # far beyond what the cylinders push
+    wrench = np.array(
+        [0.0, 0.0, 40 * WEIGHT_N, 0.0, 0.0, 0.0]
+    )  # far beyond what the cylinders push
     result = qp.solve(FEET, wrench, legs.tau0_n, legs.statics)
     assert result.solved
     tau = legs.tau0_n + np.einsum("kij,kj->ki", legs.statics, result.forces_n)
     assert tau.max() <= qp.settings.tau_margin * TAU_MAX_N + 1e-3
-    assert tau.max() >= 0.99 * qp.settings.tau_margin * TAU_MAX_N  # the binding limit is the cylinder's
+    assert (
+        tau.max() >= 0.99 * qp.settings.tau_margin * TAU_MAX_N
+    )  # the binding limit is the cylinder's
 
 
 def test_infeasible_qp_falls_back_to_the_static_share_and_counts(legs):
     qp = StanceQP(WEIGHT_N)
     tau0 = legs.tau0_n.copy()
-    tau0[1, 0] = 2.0 * TAU_MAX_N  # a leg whose own dynamics already need twice what its upper cylinder gives
+    tau0[1, 0] = (
+        2.0 * TAU_MAX_N
+    )  # a leg whose own dynamics already need twice what its upper cylinder gives
     result = qp.solve(FEET, np.array([0.0, 0.0, WEIGHT_N, 0.0, 0.0, 0.0]), tau0, legs.statics)
     assert not result.solved
     assert qp.fallbacks == 1 and qp.solves == 1
-    assert_close(result.forces_n, np.tile([0.0, 0.0, WEIGHT_N / 4], (4, 1)), atol=0.0, what="fallback forces")
+    assert_close(
+        result.forces_n, np.tile([0.0, 0.0, WEIGHT_N / 4], (4, 1)), atol=0.0, what="fallback forces"
+    )

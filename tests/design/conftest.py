@@ -8,7 +8,8 @@ from leg_pin.design.evaluate import evaluate_design
 from leg_pin.design.nsga2 import optimise
 from leg_pin.design.problem import load_problem
 
-#: Budget and seed of the small run (a few seconds; seed 3 finds feasible designs within 96 evaluations).
+#: Budget and seed of the small run (a few seconds; seed 3 finds feasible designs within 96
+#: evaluations).
 BUDGET, SEED = 96, 3
 
 

@@ -14,11 +14,17 @@ from leg_pin.errors import DesignError
 
 def test_design_benchmark_figures_are_consistent(problem):
     """The figures' arithmetic on a tiny run (the timings themselves are never asserted)."""
-    m = design_bench.measure_design_benchmark(designs=6, budgets=(6, 12), repeats=1, problem=problem)
+    m = design_bench.measure_design_benchmark(
+        designs=6, budgets=(6, 12), repeats=1, problem=problem
+    )
     assert all(isinstance(v, float) and math.isfinite(v) and v > 0 for v in m.values()), m
-    assert_close(m["design_evals_per_s"], 6 / m["design_batch_1_worker_s"], rtol=1e-12, what="evaluations/s")
     assert_close(
-        m["design_scaling_2_workers"], m["design_batch_1_worker_s"] / m["design_batch_2_workers_s"], rtol=1e-12
+        m["design_evals_per_s"], 6 / m["design_batch_1_worker_s"], rtol=1e-12, what="evaluations/s"
+    )
+    assert_close(
+        m["design_scaling_2_workers"],
+        m["design_batch_1_worker_s"] / m["design_batch_2_workers_s"],
+        rtol=1e-12,
     )
     assert_close(
         m["design_scaling_2_workers_cpu"],
@@ -32,7 +38,9 @@ def test_design_benchmark_figures_are_consistent(problem):
     )
     assert (m["design_budget_small"], m["design_budget_large"]) == (6.0, 12.0)
     assert_close(
-        m["design_budget_cost_ratio"], (m["design_budget_large_s"] / 12) / (m["design_budget_small_s"] / 6), rtol=1e-12
+        m["design_budget_cost_ratio"],
+        (m["design_budget_large_s"] / 12) / (m["design_budget_small_s"] / 6),
+        rtol=1e-12,
     )
     for bad in ({"designs": 1}, {"repeats": 0}, {"budgets": (12, 6)}):
         with pytest.raises(DesignError, match="design benchmark needs"):

@@ -25,7 +25,9 @@ def test_transmission_angle_is_worst_at_a_stroke_end(params):
     lengths = np.stack([l2, np.full_like(l2, 0.30), np.full_like(l2, 0.2975)], axis=-1)
     sines = transmission_sines(forward_kinematics(lengths, params, check=False))[:, 0]
     ends = np.sqrt(1.0 - stroke_transmission(params)[0] ** 2)
-    assert_close(sines[[0, -1]], ends, atol=1e-12, what="upper transmission sine at the stroke ends")
+    assert_close(
+        sines[[0, -1]], ends, atol=1e-12, what="upper transmission sine at the stroke ends"
+    )
     assert sines[1:-1].min() >= ends.min() - 1e-12
 
 
@@ -41,7 +43,9 @@ def test_transmission_sines_match_the_cross_product(params):
         expected = np.linalg.norm(np.cross(arm, rod), axis=1) / (
             np.linalg.norm(arm, axis=1) * np.linalg.norm(rod, axis=1)
         )
-        assert_close(transmission_sines(pose)[:, j], expected, atol=1e-13, what=f"sine of cylinder {j}")
+        assert_close(
+            transmission_sines(pose)[:, j], expected, atol=1e-13, what=f"sine of cylinder {j}"
+        )
 
 
 def test_the_constraint_value_is_zero_at_the_limit_angle(problem, params):
@@ -49,13 +53,17 @@ def test_the_constraint_value_is_zero_at_the_limit_angle(problem, params):
     side of it the sign flips, the worst cylinder alone named."""
     c = problem.constraints
     metrics: dict = {}
-    assert_close(transmission_constraint(params, c, metrics, []), 1.0, atol=1e-9, what="G at a dead point")
+    assert_close(
+        transmission_constraint(params, c, metrics, []), 1.0, atol=1e-9, what="G at a dead point"
+    )
     # d - r < stroke_min and d + r > stroke_max: both lower dead points move off the stroke
     leg = params.replace(geometry__l6=params.geometry.l6 - 0.0075)
     m: dict = {}
     transmission_constraint(leg, c, m, [])
     worst = m["min_transmission_angle_deg"]
-    cylinder = min(("upper", "lower", "swing"), key=lambda name: m[f"min_transmission_angle_{name}_deg"])
+    cylinder = min(
+        ("upper", "lower", "swing"), key=lambda name: m[f"min_transmission_angle_{name}_deg"]
+    )
     assert worst == m[f"min_transmission_angle_{cylinder}_deg"] and 0.0 < worst < 90.0
     for delta, sign in ((0.0, 0), (-0.01, -1), (0.01, 1)):
         violations: list = []
@@ -66,7 +74,9 @@ def test_the_constraint_value_is_zero_at_the_limit_angle(problem, params):
             assert_close(g, 0.0, atol=1e-9, what="G with the limit at the worst angle")
         else:
             assert np.sign(g) == sign
-            assert len(violations) == (sign > 0) and all(f"the {cylinder} cylinder" in v for v in violations)
+            assert len(violations) == (sign > 0) and all(
+                f"the {cylinder} cylinder" in v for v in violations
+            )
 
 
 def test_workspace_extent_grows_with_a_nested_grid(params):
@@ -86,17 +96,30 @@ def test_workspace_extent_of_a_leg_that_cannot_assemble_is_zero(params):
 
 def test_hydraulic_constraint_names_only_the_cylinder_beyond_the_supply(problem):
     cyl, c = problem.cylinder, problem.constraints
-    tau = np.array([[0.5 * cyl.max_extend_force_n, 1.5 * cyl.max_extend_force_n, -0.25 * cyl.max_retract_force_n]])
+    tau = np.array(
+        [
+            [
+                0.5 * cyl.max_extend_force_n,
+                1.5 * cyl.max_extend_force_n,
+                -0.25 * cyl.max_retract_force_n,
+            ]
+        ]
+    )
     metrics, violations = {}, []
     g = hydraulic_constraint(tau, cyl, c, metrics, violations)
     assert_close(metrics["min_hydraulic_margin"], -0.5, rtol=1e-12, what="lower cylinder's margin")
     assert_close(g, c.min_hydraulic_margin + 0.5, rtol=1e-12)
-    assert len(violations) == 1 and "the lower cylinder's smallest force margin is -0.5000" in violations[0]
+    assert (
+        len(violations) == 1
+        and "the lower cylinder's smallest force margin is -0.5000" in violations[0]
+    )
 
 
 def test_hydraulic_constraint_without_forces_is_violated_and_says_why(problem):
     metrics, violations = {}, []
-    g = hydraulic_constraint(np.zeros((0, 3)), problem.cylinder, problem.constraints, metrics, violations)
+    g = hydraulic_constraint(
+        np.zeros((0, 3)), problem.cylinder, problem.constraints, metrics, violations
+    )
     assert g > 0 and metrics["min_hydraulic_margin"] == -1.0
     assert violations == [violations[0]] and "no gait sample can be given forces" in violations[0]
 

@@ -9,7 +9,12 @@ import pytest
 from helpers import assert_close
 
 from leg_pin.design import bench as design_bench
-from leg_pin.design.evaluate import PENALTY_ETA, PENALTY_FORCE_N, evaluate_design, stroke_transmission
+from leg_pin.design.evaluate import (
+    PENALTY_ETA,
+    PENALTY_FORCE_N,
+    evaluate_design,
+    stroke_transmission,
+)
 from leg_pin.design.problem import CONSTRAINT_NAMES
 from leg_pin.dynamics import get_model
 from leg_pin.errors import DesignError
@@ -17,13 +22,18 @@ from leg_pin.motion.gait import GaitSpec, foot_trajectory, sample_times
 
 
 def test_paper_design_measures(paper):
-    # the paper's leg: peak 12.5 kN, 26 % hydraulic margin at the 0.9 m step (measured before the optimiser existed)
+    # the paper's leg: peak 12.5 kN, 26 % hydraulic margin at the 0.9 m step (measured before the
+    # optimiser existed)
     assert_close(paper.metrics["peak_force_n"], 12500.0, rtol=0.01, what="paper's peak force")
-    assert_close(paper.metrics["min_hydraulic_margin"], 0.26, atol=0.01, what="paper's hydraulic margin")
+    assert_close(
+        paper.metrics["min_hydraulic_margin"], 0.26, atol=0.01, what="paper's hydraulic margin"
+    )
     assert paper.metrics["evaluated_fraction"] == 1.0
     assert np.isfinite(paper.F).all() and np.isfinite(paper.G).all()
     assert paper.F[0] == paper.metrics["peak_force_n"] and paper.F[1] == paper.metrics["eta"]
-    assert_close(paper.metrics["eta"], np.mean([paper.metrics["eta_0"], paper.metrics["eta_1"]]), rtol=1e-15)
+    assert_close(
+        paper.metrics["eta"], np.mean([paper.metrics["eta_0"], paper.metrics["eta_1"]]), rtol=1e-15
+    )
 
 
 def test_paper_design_breaks_the_transmission_rule_on_two_cylinders(paper, params):
@@ -40,7 +50,9 @@ def test_paper_design_breaks_the_transmission_rule_on_two_cylinders(paper, param
     assert_close(paper.G[CONSTRAINT_NAMES.index("dead_point_transmission_angle")], 1.0, atol=1e-9)
     assert len(paper.violations) == 2
     upper, lower = paper.violations
-    assert upper.startswith("dead_point_transmission_angle: the upper cylinder's transmission angle at stroke_min")
+    assert upper.startswith(
+        "dead_point_transmission_angle: the upper cylinder's transmission angle at stroke_min"
+    )
     assert "10.74 deg" in upper and ">= 15 deg" in upper
     assert "lower cylinder reaches its dead point at stroke_min" in lower
 
@@ -57,7 +69,8 @@ def test_gait_outside_the_strokes_names_each_cylinder(problem, with_values):
 
 
 def test_dead_point_inside_the_stroke(problem, with_values):
-    # l6 = 0.36 m, l5 = 0.05 m: l6 - l5 = 0.31 m > stroke_min, the crank cannot reach the short lengths
+    # l6 = 0.36 m, l5 = 0.05 m: l6 - l5 = 0.31 m > stroke_min, the crank cannot reach the short
+    # lengths
     e = evaluate_design(problem, with_values(geometry__l6_m=0.36))
     assert e.G[CONSTRAINT_NAMES.index("dead_point_transmission_angle")] > 1.0
     assert any("lower cylinder's dead point lies inside its stroke" in v for v in e.violations)
@@ -79,7 +92,10 @@ def test_violations_name_exactly_the_violated_constraints(random_designs, paper)
             continue
         assert named == set(e.violated), (named, e.violated)
         for v in e.violations:
-            if v.startswith(("dead_point", "gait_stroke", "hydraulic")) and "no gait sample" not in v:
+            if (
+                v.startswith(("dead_point", "gait_stroke", "hydraulic"))
+                and "no gait sample" not in v
+            ):
                 assert re_named_cylinder(v), v
 
 
@@ -106,12 +122,16 @@ def test_peak_force_is_the_registry_hand_model_on_the_gait_set(problem, paper, p
     pg = problem.peak_gaits
     peaks = np.zeros(3)
     for direction, step, lift in pg.cases():
-        spec = GaitSpec(direction, step, lift, pg.swing_s, pg.stance_s, pg.load_n, params.nominal_height)
+        spec = GaitSpec(
+            direction, step, lift, pg.swing_s, pg.stance_s, pg.load_n, params.nominal_height
+        )
         traj = foot_trajectory(spec, sample_times(spec, pg.samples))
         tau = get_model("hand", params).inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground).tau
         peaks = np.maximum(peaks, np.abs(tau).max(axis=0))
     for name, value in zip(("upper", "lower", "swing"), peaks, strict=True):
-        assert_close(paper.metrics[f"peak_force_{name}_n"], value, rtol=1e-9, what=f"{name} peak force")
+        assert_close(
+            paper.metrics[f"peak_force_{name}_n"], value, rtol=1e-9, what=f"{name} peak force"
+        )
 
 
 def test_non_physical_leg_is_infeasible_not_an_error(problem, with_values):

@@ -18,12 +18,16 @@ def test_a_public_name_is_never_shadowed_by_a_submodule():
         "print(all(callable(f) and not hasattr(f, '__path__') and f.__module__ != f.__name__ for f in "
         "(optimise, evaluate_design, load_problem)), type(optimise).__name__)"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True
+    )
     assert out.stdout.split() == ["True", "function"], out.stdout
 
 
 def test_importing_the_package_imports_no_optimiser():
     """The package is cheap to import: pymoo and Dask come with the optimiser and the back-ends only."""
     code = "import sys, leg_pin.design; print(sorted(m for m in ('pymoo', 'distributed') if m in sys.modules))"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True
+    )
     assert out.stdout.strip() == "[]"

@@ -18,7 +18,8 @@ def test_small_run_finds_feasible_designs_that_beat_the_paper(small_run, paper):
     assert front[0].F[0] < paper.F[0]
     # the first member of the initial population is the paper's design
     assert np.array_equal(
-        small_run.evaluations[0].x, np.clip(paper.x, small_run.problem.lower, small_run.problem.upper)
+        small_run.evaluations[0].x,
+        np.clip(paper.x, small_run.problem.lower, small_run.problem.upper),
     )
 
 

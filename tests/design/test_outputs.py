@@ -37,7 +37,9 @@ def test_pareto_csv_columns_are_unique_and_documented(written, small_run):
     assert header == pareto_columns(small_run)
     assert header[0] == "evaluation" and header[-1] == "params_file"
     names = list(small_run.problem.names)
-    assert header[1 : 1 + len(names)] == names and header[1 + len(names) : 3 + len(names)] == list(OBJECTIVE_NAMES)
+    assert header[1 : 1 + len(names)] == names and header[1 + len(names) : 3 + len(names)] == list(
+        OBJECTIVE_NAMES
+    )
     # every measure of an evaluation is a column, once
     assert set(small_run.pareto()[0].metrics) <= set(header)
     assert len(rows) == len(small_run.pareto_indices())
@@ -50,7 +52,9 @@ def test_pareto_csv_values_are_the_evaluations(written, small_run):
         e = small_run.evaluations[i]
         values = dict(zip(header, row, strict=True))
         assert int(values["evaluation"]) == i
-        assert [float(values[n]) for n in small_run.problem.names] == list(e.x)  # repr: exact round trip
+        assert [float(values[n]) for n in small_run.problem.names] == list(
+            e.x
+        )  # repr: exact round trip
         assert float(values["peak_force_n"]) == e.F[0] == e.metrics["peak_force_n"]
         assert float(values["eta"]) == e.F[1] == e.metrics["eta"]
         assert (out / values["params_file"]).is_file()
@@ -61,11 +65,18 @@ def test_written_yaml_reproduces_its_design(written, small_run):
     json.dumps(summary)  # JSON-ready (no NaN, no numpy types)
     best = small_run.pareto()[0]
     first = summary["pareto"][0]
-    assert first["peak_force_n"] == best.F[0] and summary["evaluations"] == len(small_run.evaluations)
+    assert first["peak_force_n"] == best.F[0] and summary["evaluations"] == len(
+        small_run.evaluations
+    )
     loaded = load_parameters(first["params_file"])
     assert loaded == small_run.problem.parameters(best.x)
     again = load_problem(base=loaded)
-    assert_close(evaluate_design(again, again.baseline_x()).F, best.F, rtol=1e-12, what="objectives from the YAML")
+    assert_close(
+        evaluate_design(again, again.baseline_x()).F,
+        best.F,
+        rtol=1e-12,
+        what="objectives from the YAML",
+    )
     assert (out / "front.png").stat().st_size > 0
 
 
@@ -74,7 +85,9 @@ def test_summary_names_every_violation_of_the_paper(written, paper):
     base = summary["baseline"]
     assert base["violated"] == ["dead_point_transmission_angle"]
     assert base["violations"] == list(paper.violations) and len(base["violations"]) == 2
-    assert_close(base["min_transmission_angle_upper_deg"], 10.74, atol=0.005, what="upper angle in the JSON")
+    assert_close(
+        base["min_transmission_angle_upper_deg"], 10.74, atol=0.005, what="upper angle in the JSON"
+    )
     assert all(math.isfinite(p["peak_force_n"]) and p["params_file"] for p in summary["pareto"])
 
 
@@ -86,7 +99,9 @@ def test_crosscheck_of_every_chosen_design_passes(written):
 
 
 def test_crosscheck_measures_the_difference(problem, paper):
-    check = crosscheck(problem, paper.x, "hand")  # the hand model against itself: no difference at all
+    check = crosscheck(
+        problem, paper.x, "hand"
+    )  # the hand model against itself: no difference at all
     assert check.max_rel_error == 0.0 and check.passed and check.samples > 0
 
 
@@ -98,7 +113,9 @@ def test_chosen_designs_are_distinct_pareto_designs(small_run):
     assert len(set(indices)) == len(indices) and set(indices) <= set(front)
     labels = dict(chosen)
     if "least eta" in labels:
-        assert small_run.evaluations[labels["least eta"]].F[1] == min(small_run.evaluations[i].F[1] for i in front)
+        assert small_run.evaluations[labels["least eta"]].F[1] == min(
+            small_run.evaluations[i].F[1] for i in front
+        )
 
 
 @pytest.mark.slow
@@ -111,7 +128,9 @@ def test_chosen_designs_pass_the_virtual_prototype(small_run, tmp_path):
         for check in checks:
             # the prototype's servo forces follow the hand model within the paper's ADAMS band
             assert check["meets_targets"], (label, check)
-            assert max(check["max_force_difference_n"]) <= 17.0 and check["max_path_error_m"] <= 1e-3
+            assert (
+                max(check["max_force_difference_n"]) <= 17.0 and check["max_path_error_m"] <= 1e-3
+            )
     report = (tmp_path / "out" / "report.md").read_text()
     assert "## The MuJoCo virtual prototype" in report and "| NO |" not in report
 

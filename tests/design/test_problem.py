@@ -33,7 +33,10 @@ def test_the_paper_design_is_the_baseline_and_lies_inside_every_box(problem, par
     assert (problem.lower <= x).all() and (x <= problem.upper).all()
     # the leg of the baseline vector is the paper's leg itself (degrees in the file, radians inside)
     assert problem.parameters(x) == params
-    assert OBJECTIVE_NAMES == ("peak_force_n", "eta") and len(CONSTRAINT_NAMES) == len(set(CONSTRAINT_NAMES)) == 6
+    assert (
+        OBJECTIVE_NAMES == ("peak_force_n", "eta")
+        and len(CONSTRAINT_NAMES) == len(set(CONSTRAINT_NAMES)) == 6
+    )
 
 
 def test_a_design_vector_changes_exactly_its_variable(problem):
@@ -63,14 +66,18 @@ def test_every_variable_reads_back_from_its_leg_in_the_file_units(problem):
 
 @pytest.mark.parametrize("x", [np.zeros(3), np.full(100, 0.3)])
 def test_wrong_length_design_vector_is_a_design_error(problem, x):
-    with pytest.raises(DesignError, match=rf"design vector must have shape \({len(problem.variables)},\)"):
+    with pytest.raises(
+        DesignError, match=rf"design vector must have shape \({len(problem.variables)},\)"
+    ):
         problem.parameters(x)
 
 
 def test_non_finite_variable_is_named(problem):
     x = problem.baseline_x()
     x[2] = math.nan
-    with pytest.raises(DesignError, match=rf"design variable {problem.names[2]} = .*nan.*: must be finite"):
+    with pytest.raises(
+        DesignError, match=rf"design variable {problem.names[2]} = .*nan.*: must be finite"
+    ):
         problem.parameters(x)
 
 
@@ -84,7 +91,9 @@ def test_non_physical_leg_is_a_parameter_error(problem):
 def test_bad_bounds_are_named():
     raw = default_problem_dict()
     raw["variables"]["geometry.l3_m"] = [0.2, 0.1]
-    with pytest.raises(DesignError, match=r"geometry.l3_m: bounds cross: lower = 0.2 must be < upper = 0.1"):
+    with pytest.raises(
+        DesignError, match=r"geometry.l3_m: bounds cross: lower = 0.2 must be < upper = 0.1"
+    ):
         problem_from_dict(raw)
     raw = default_problem_dict()
     raw["variables"]["nominal_height_m"] = [0.7, 1.2]
@@ -139,5 +148,8 @@ def test_mutated_design_problem_files_load_with_bounded_work_or_fail_with_one_li
             per_design = (len(gaits.straight_steps_m) + len(gaits.lateral_steps_m)) * gaits.samples
             per_design += len(problem.trots.cases) * problem.trots.samples
             assert per_design <= MAX_SAMPLES_PER_DESIGN
-            assert 2 <= problem.constraints.workspace_grid <= MAX_GRID and 4 <= problem.pop_size <= MAX_POP_SIZE
+            assert (
+                2 <= problem.constraints.workspace_grid <= MAX_GRID
+                and 4 <= problem.pop_size <= MAX_POP_SIZE
+            )
         assert time.perf_counter() - started < 5.0

@@ -17,7 +17,9 @@ def _report(written):
 def test_report_names_both_cylinders_that_break_the_paper_design(written, paper):
     text = _report(written)
     assert "The paper's design breaks:" in text
-    listed = [line[2:] for line in text.splitlines() if line.startswith("* dead_point_transmission_angle")]
+    listed = [
+        line[2:] for line in text.splitlines() if line.startswith("* dead_point_transmission_angle")
+    ]
     assert listed == list(paper.violations)
     assert any("upper cylinder" in line and "10.74 deg" in line for line in listed)
     assert any("lower cylinder reaches its dead point at stroke_min" in line for line in listed)
@@ -25,7 +27,9 @@ def test_report_names_both_cylinders_that_break_the_paper_design(written, paper)
 
 def test_report_table_has_the_paper_and_each_chosen_design(written, small_run):
     text = _report(written)
-    rows = [line for line in text.splitlines() if line.startswith("| paper |") or "([design_" in line]
+    rows = [
+        line for line in text.splitlines() if line.startswith("| paper |") or "([design_" in line
+    ]
     chosen = chosen_designs(small_run)
     assert len(rows) == 1 + len(chosen)
     # per-cylinder transmission angles of the paper: upper 10.74, lower 0.00 (its dead point), swing
@@ -48,8 +52,14 @@ def test_report_sections_and_cross_check_rows(written, small_run):
         assert heading in text
     assert "Not run (`--no-virtual-prototype`)." in text
     checks = [line for line in text.splitlines() if re.match(r"\| .+ \| pinocchio \| \d+ \|", line)]
-    assert len(checks) == len(chosen_designs(small_run)) and all(line.endswith("| yes |") for line in checks)
-    variables = [line for line in text.splitlines() if line.startswith("| geometry.") or line.startswith("| nominal")]
+    assert len(checks) == len(chosen_designs(small_run)) and all(
+        line.endswith("| yes |") for line in checks
+    )
+    variables = [
+        line
+        for line in text.splitlines()
+        if line.startswith("| geometry.") or line.startswith("| nominal")
+    ]
     assert len(variables) == len(small_run.problem.variables)
 
 

@@ -10,11 +10,19 @@ import numpy as np
 import pytest
 from helpers import assert_close, random_reachable_feet
 
-from leg_pin.dynamics import DynamicsModel, DynamicsResult, available_models, get_model, register_model, registry
+from leg_pin.dynamics import (
+    DynamicsModel,
+    DynamicsResult,
+    available_models,
+    get_model,
+    register_model,
+    registry,
+)
 from leg_pin.dynamics.hand import HandModel
 from leg_pin.errors import DynamicsModelError, LegPinError
 
-#: Relative agreement of the two models through the interface (relative to each quantity's largest |value|).
+#: Relative agreement of the two models through the interface (relative to each quantity's largest
+#: |value|).
 AGREEMENT_RTOL = 1e-9
 FIELDS = ("tau", "lengths", "ldot", "lddot")
 
@@ -75,9 +83,16 @@ def test_register_rejects_duplicates_unless_replace(isolated_registry):
         register_model("doubled", HandModel)
     p, v, a, f = random_motion(5, seed=1)
     base = get_model("hand").inverse_dynamics(p, v, a, f).tau
-    assert_close(get_model("doubled").inverse_dynamics(p, v, a, f).tau, 2.0 * base, rtol=1e-15, what="doubled")
+    assert_close(
+        get_model("doubled").inverse_dynamics(p, v, a, f).tau,
+        2.0 * base,
+        rtol=1e-15,
+        what="doubled",
+    )
     register_model("doubled", HandModel, replace=True)
-    assert_close(get_model("doubled").inverse_dynamics(p, v, a, f).tau, base, rtol=1e-15, what="replaced")
+    assert_close(
+        get_model("doubled").inverse_dynamics(p, v, a, f).tau, base, rtol=1e-15, what="replaced"
+    )
     # A "module:attribute" factory is imported on first use.
     register_model("by_path", "leg_pin.dynamics.hand:HandModel")
     assert isinstance(get_model("by_path"), HandModel)
@@ -110,13 +125,22 @@ def test_hand_and_pinocchio_agree_through_the_interface(params):
     p, v, a, f = random_motion(40, seed=2024, params=params)
     hand = get_model("hand", params).inverse_dynamics(p, v, a, f)
     pin_result = get_model("pinocchio", params).inverse_dynamics(p, v, a, f)
-    assert (hand.model, pin_result.model, len(hand), len(pin_result)) == ("hand", "pinocchio", 40, 40)
+    assert (hand.model, pin_result.model, len(hand), len(pin_result)) == (
+        "hand",
+        "pinocchio",
+        40,
+        40,
+    )
     for field in FIELDS:
-        assert_close(getattr(pin_result, field), getattr(hand, field), rtol=AGREEMENT_RTOL, what=field)
+        assert_close(
+            getattr(pin_result, field), getattr(hand, field), rtol=AGREEMENT_RTOL, what=field
+        )
     # Swing (no ground force) through the same interface.
     swing_hand = get_model("hand", params).inverse_dynamics(p, v, a)
     swing_pin = get_model("pinocchio", params).inverse_dynamics(p, v, a)
-    assert_close(swing_pin.tau, swing_hand.tau, rtol=AGREEMENT_RTOL, what="tau without ground force")
+    assert_close(
+        swing_pin.tau, swing_hand.tau, rtol=AGREEMENT_RTOL, what="tau without ground force"
+    )
     assert np.abs(swing_hand.tau - hand.tau).max() > 1.0  # the ground force matters
 
 
@@ -133,7 +157,12 @@ def test_a_varied_leg_changes_the_forces_and_both_models_still_agree(params):
     assert np.abs(hand.tau[:, 2] - base.tau[:, 2]).max() > 1e-3 * np.abs(base.tau[:, 2]).max()
     assert np.abs(hand.lengths - base.lengths).max() > 1e-4
     for field in FIELDS:
-        assert_close(getattr(pin_result, field), getattr(hand, field), rtol=AGREEMENT_RTOL, what=f"varied {field}")
+        assert_close(
+            getattr(pin_result, field),
+            getattr(hand, field),
+            rtol=AGREEMENT_RTOL,
+            what=f"varied {field}",
+        )
 
 
 def test_looking_up_the_hand_model_does_not_import_pinocchio():

@@ -11,7 +11,12 @@ from leg_pin.dynamics.hand import HandModel
 from leg_pin.errors import LegPinError, LegPinValueError
 from leg_pin.model._numbers import num
 from leg_pin.model.description import ACTUATED_JOINTS, PUSH_FORCE_N
-from leg_pin.model.mjcf import SERVO_KP_N_PER_M, SERVO_KV_N_S_PER_M, quadruped_stance_height_m, stance_joint_values
+from leg_pin.model.mjcf import (
+    SERVO_KP_N_PER_M,
+    SERVO_KV_N_S_PER_M,
+    quadruped_stance_height_m,
+    stance_joint_values,
+)
 from leg_pin.model.quadruped_description import LEG_NAMES
 
 pytest.importorskip("pydrake")
@@ -29,11 +34,17 @@ def test_masses_loops_and_actuators(robot, mass_kg, nq, nv, loops, cylinders):
     loaded = load_drake(robot)
     plant = loaded.plant
     assert_close(loaded.total_mass(), mass_kg, atol=1e-9, what=f"{robot} mass [kg]")
-    assert (plant.num_positions(), plant.num_velocities(), plant.num_constraints()) == (nq, nv, loops)
+    assert (plant.num_positions(), plant.num_velocities(), plant.num_constraints()) == (
+        nq,
+        nv,
+        loops,
+    )
     assert len(loaded.actuated_joints) == plant.num_actuators() == cylinders
     assert all(name.endswith(ACTUATED_JOINTS) for name in loaded.actuated_joints)
     limits = [plant.get_joint_actuator(i).effort_limit() for i in plant.GetJointActuatorIndices()]
-    assert_close(limits, [float(num(PUSH_FORCE_N))] * cylinders, atol=0.0, what="effort limits [N]")  # as written
+    assert_close(
+        limits, [float(num(PUSH_FORCE_N))] * cylinders, atol=0.0, what="effort limits [N]"
+    )  # as written
 
 
 def _hold(params, scale: float) -> tuple[float, float]:
@@ -62,12 +73,20 @@ def test_quadruped_stands_on_the_ground(quadruped_params):
 
     robot = load_drake("quadruped", servo_gains=(SERVO_KP_N_PER_M, SERVO_KV_N_S_PER_M))
     stance = stance_joint_values(quadruped_params.leg)
-    robot.set_joint_positions({f"{leg}_{name}": v for leg in LEG_NAMES for name, v in stance.items()})
+    robot.set_joint_positions(
+        {f"{leg}_{name}": v for leg in LEG_NAMES for name, v in stance.items()}
+    )
     robot.set_base_pose([0.0, 0.0, quadruped_stance_height_m(quadruped_params)])
     feet = [robot.body_position(f"{leg}_foot")[2] for leg in LEG_NAMES]
-    assert_close(feet, [0.035] * 4, atol=1e-12, what="foot sphere centres at the radius above the ground [m]")
+    assert_close(
+        feet, [0.035] * 4, atol=1e-12, what="foot sphere centres at the radius above the ground [m]"
+    )
     tau, _ = whole_robot_static_forces(quadruped_params)
-    forces = {f"{leg}_{c}": tau[i, j] for i, leg in enumerate(LEG_NAMES) for j, c in enumerate(ACTUATED_JOINTS)}
+    forces = {
+        f"{leg}_{c}": tau[i, j]
+        for i, leg in enumerate(LEG_NAMES)
+        for j, c in enumerate(ACTUATED_JOINTS)
+    }
     robot.set_cylinder_forces([forces[name] for name in robot.actuated_joints])
     robot.set_servo_targets([stance[name.split("_", 1)[1]] for name in robot.actuated_joints])
     robot.simulate(0.5)  # settle into the compliant ground
@@ -77,7 +96,9 @@ def test_quadruped_stands_on_the_ground(quadruped_params):
     instance = plant.GetModelInstanceByName("hybrid_quadruped")
     contact = plant.get_generalized_contact_forces_output_port(instance).Eval(robot.plant_context)
     weight = robot.total_mass() * 9.81
-    assert abs(robot.body_position("trunk")[2] - height) <= 1e-3, "trunk height held within 1 mm over 0.5 s"
+    assert abs(robot.body_position("trunk")[2] - height) <= 1e-3, (
+        "trunk height held within 1 mm over 0.5 s"
+    )
     assert_close(contact[5], weight, rtol=5e-3, what="vertical ground force on the trunk's dof [N]")
     assert robot.loop_gaps().max() <= 1e-5
 
@@ -105,4 +126,7 @@ def test_bad_values_and_missing_drake_are_one_line_errors(monkeypatch):
     with pytest.raises(DrakeMissingError) as info:
         load_drake("leg")
     assert isinstance(info.value, LegPinError)
-    assert str(info.value) == 'Drake is not installed (no module pydrake): pip install "leg_pin[drake]"'
+    assert (
+        str(info.value)
+        == 'Drake is not installed (no module pydrake): pip install "leg_pin[drake]"'
+    )

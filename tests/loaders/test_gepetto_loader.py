@@ -50,7 +50,11 @@ class Robot:
 ROBOTS = {
     "leg": Robot("hybrid_leg.urdf", "hybrid_leg.loops.yaml", False, 6, CYLINDERS),
     "quadruped": Robot(
-        "quadruped.urdf", "quadruped.loops.yaml", True, 24, tuple(f"{leg}_{c}" for leg in LEG_NAMES for c in CYLINDERS)
+        "quadruped.urdf",
+        "quadruped.loops.yaml",
+        True,
+        24,
+        tuple(f"{leg}_{c}" for leg in LEG_NAMES for c in CYLINDERS),
     ),
 }
 
@@ -62,8 +66,8 @@ def _import_toolbox() -> types.ModuleType:
     qpsolvers, which 1.2.0 does not declare (it requires only pin) and PyPI's pin wheel lacks. Then
     the three modules the loader's steps use are imported on their own, the package registered
     without running its ``__init__``; constraints.py imports casadi at its top but uses it only for
-    casadi expressions (``pinspace=pinocchio.casadi``), so without casadi it gets an empty module for
-    the length of its import.
+    casadi expressions (``pinspace=pinocchio.casadi``), so without casadi it gets an empty module
+    for the length of its import.
     """
     try:
         import toolbox_parallel_robots
@@ -79,8 +83,12 @@ def _import_toolbox() -> types.ModuleType:
     if placeholder:
         sys.modules["casadi"] = types.ModuleType("casadi")
     try:
-        package.ActuationModel = importlib.import_module(f"{spec.name}.actuation_model").ActuationModel
-        package.constraintsResidual = importlib.import_module(f"{spec.name}.constraints").constraintsResidual
+        package.ActuationModel = importlib.import_module(
+            f"{spec.name}.actuation_model"
+        ).ActuationModel
+        package.constraintsResidual = importlib.import_module(
+            f"{spec.name}.constraints"
+        ).constraintsResidual
         package.freezeJoints = importlib.import_module(f"{spec.name}.freeze_joints").freezeJoints
     finally:
         if placeholder:
@@ -105,21 +113,30 @@ def _read_like_complete_robot_loader(path: str, robot: Robot, toolbox: types.Mod
     Build the URDF's tree (a free-flyer root if asked), read the sidecar with SafeLoader, make one
     RigidConstraintModel per ``closed_loop`` pair (CONTACT_3D for type 3D/3d, else 6D) between the
     two frames' parent joints at the frames' placements, in LOCAL, and the ActuationModel of
-    ``name_mot``; then what simplifyModel does with our files (see :func:`_simplify_like_simplify_model`).
-    The loader also rebuilds the model joint by joint, changing only the joints of an optional
-    ``joint_name`` key, which our sidecars do not have (asserted here), so the rebuilt model is the
-    URDF's tree.
+    ``name_mot``; then what simplifyModel does with our files (see
+    :func:`_simplify_like_simplify_model`). The loader also rebuilds the model joint by joint,
+    changing only the joints of an optional ``joint_name`` key, which our sidecars do not have
+    (asserted here), so the rebuilt model is the URDF's tree.
     """
     root = {"root_joint": pin.JointModelFreeFlyer()} if robot.freeflyer else {}
     wrapper = RobotWrapper.BuildFromURDF(path + "/" + robot.name_urdf, path, **root)
     model = wrapper.model
     with open(path + "/" + robot.name_yaml) as f:
         yaml_content = yaml.load(f, Loader=yaml.SafeLoader)
-    assert "joint_name" not in yaml_content, "the sidecar changes joints: mirror the loader's joint rebuild"
+    assert "joint_name" not in yaml_content, (
+        "the sidecar changes joints: mirror the loader's joint rebuild"
+    )
     constraint_models = []
-    for (name1, name2), ctype in zip(yaml_content["closed_loop"], yaml_content["type"], strict=True):
-        frame1, frame2 = model.frames[model.getFrameId(name1)], model.frames[model.getFrameId(name2)]
-        contact = pin.ContactType.CONTACT_3D if ctype in ("3D", "3d") else pin.ContactType.CONTACT_6D
+    for (name1, name2), ctype in zip(
+        yaml_content["closed_loop"], yaml_content["type"], strict=True
+    ):
+        frame1, frame2 = (
+            model.frames[model.getFrameId(name1)],
+            model.frames[model.getFrameId(name2)],
+        )
+        contact = (
+            pin.ContactType.CONTACT_3D if ctype in ("3D", "3d") else pin.ContactType.CONTACT_6D
+        )
         constraint = pin.RigidConstraintModel(
             contact,
             model,
@@ -136,7 +153,9 @@ def _read_like_complete_robot_loader(path: str, robot: Robot, toolbox: types.Mod
     return Loaded(model, yaml_content, constraint_models, actuation_model, simplified)
 
 
-def _simplify_like_simplify_model(wrapper: RobotWrapper, constraint_models, actuation_model, toolbox) -> tuple:
+def _simplify_like_simplify_model(
+    wrapper: RobotWrapper, constraint_models, actuation_model, toolbox
+) -> tuple:
     """example_parallel_robots.loader_tools.simplifyModel (commit 52e64b3) on our models.
 
     simplifyModel turns three revolute joints in a row (consecutive ids, RX/RY/RZ) into one
@@ -148,16 +167,26 @@ def _simplify_like_simplify_model(wrapper: RobotWrapper, constraint_models, actu
     """
     model = wrapper.model
     lightest = min(model.inertias[j].mass for j in range(1, model.njoints))
-    assert lightest > 1e-5, f"a joint body of {lightest} kg: simplifyModel may merge joints into a spherical one"
+    assert lightest > 1e-5, (
+        f"a joint body of {lightest} kg: simplifyModel may merge joints into a spherical one"
+    )
     reduced = toolbox.freezeJoints(
-        model, constraint_models, actuation_model, wrapper.visual_model, wrapper.collision_model, [], pin.neutral(model)
+        model,
+        constraint_models,
+        actuation_model,
+        wrapper.visual_model,
+        wrapper.collision_model,
+        [],
+        pin.neutral(model),
     )
     return reduced[:3]
 
 
 @pytest.fixture(scope="module", params=sorted(ROBOTS))
 def loaded(request) -> tuple[str, Loaded]:
-    return request.param, _read_like_complete_robot_loader(str(urdf_dir()), ROBOTS[request.param], _import_toolbox())
+    return request.param, _read_like_complete_robot_loader(
+        str(urdf_dir()), ROBOTS[request.param], _import_toolbox()
+    )
 
 
 def _q_by_joint_name(source: pin.Model, q_source: np.ndarray, target: pin.Model) -> np.ndarray:
@@ -186,7 +215,10 @@ def _max_residual_m(model: pin.Model, constraint_models: list, qs: np.ndarray) -
     """The largest |component| of toolbox_parallel_robots.constraintsResidual over the configurations [m]."""
     toolbox = _import_toolbox()
     data, datas = model.createData(), [cm.createData() for cm in constraint_models]
-    return max(float(np.abs(toolbox.constraintsResidual(model, data, constraint_models, datas, q)).max()) for q in qs)
+    return max(
+        float(np.abs(toolbox.constraintsResidual(model, data, constraint_models, datas, q)).max())
+        for q in qs
+    )
 
 
 def test_every_loop_frame_resolves_to_one_3d_constraint(loaded):
@@ -201,7 +233,10 @@ def test_every_loop_frame_resolves_to_one_3d_constraint(loaded):
     pairs = zip(content["closed_loop"], got.constraint_models, got.simplified[1], strict=True)
     for (name1, name2), before, after in pairs:
         joints = tuple(model.frames[model.getFrameId(name)].parentJoint for name in (name1, name2))
-        assert joints[0] != joints[1], (name1, name2)  # freezeJoints drops a constraint within one joint
+        assert joints[0] != joints[1], (
+            name1,
+            name2,
+        )  # freezeJoints drops a constraint within one joint
         assert (before.joint1_id, before.joint2_id) == (after.joint1_id, after.joint2_id) == joints
         assert before.joint1_placement.isApprox(after.joint1_placement, 1e-15), name1
         assert before.joint2_placement.isApprox(after.joint2_placement, 1e-15), name2
@@ -211,7 +246,9 @@ def test_actuation_model_is_the_cylinders(loaded):
     robot, got = loaded
     model = got.model
     cylinders = [model.joints[model.getJointId(name)] for name in ROBOTS[robot].cylinders]
-    assert all(joint.shortname() == "JointModelPX" for joint in cylinders)  # prismatic: q is the length
+    assert all(
+        joint.shortname() == "JointModelPX" for joint in cylinders
+    )  # prismatic: q is the length
     expected = sorted(joint.idx_q for joint in cylinders)
     for actuation in (got.actuation_model, got.simplified[2]):
         assert actuation.mot_ids_q.tolist() == expected
@@ -226,6 +263,8 @@ def test_constraints_close_where_leg_pin_closes_the_loops(loaded):
     qs = _q_by_joint_name(source, q_closed, got.model)
     for model, constraints in ((got.model, got.constraint_models), got.simplified[:2]):
         closed = _max_residual_m(model, constraints, qs)
-        assert closed < 1e-9, f"{robot}: loops open by {closed:.3g} m at leg_pin's closed configurations"
+        assert closed < 1e-9, (
+            f"{robot}: loops open by {closed:.3g} m at leg_pin's closed configurations"
+        )
         neutral = _max_residual_m(model, constraints, pin.neutral(model)[None])
         assert neutral > 1e-3, f"{robot}: loops open by only {neutral:.3g} m at neutral"

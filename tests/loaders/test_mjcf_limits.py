@@ -43,7 +43,9 @@ def _one_line_refusal(call, *words: str) -> str:
 
 def _replicate_bomb(folder: Path) -> Path:
     """The audit's file: 16 kB, one replicate of 2e8 copies (padded with comments as a real file is)."""
-    padding = "\n".join(f"<!-- padding line {i:05d} of an ordinary looking model file -->" for i in range(250))
+    padding = "\n".join(
+        f"<!-- padding line {i:05d} of an ordinary looking model file -->" for i in range(250)
+    )
     path = _mjcf(
         folder,
         "bomb.xml",
@@ -73,22 +75,38 @@ def test_nested_replicates_multiply_also_through_an_include(tmp_path):
 
 
 def test_bodies_geoms_and_elements_are_counted_once_expanded(tmp_path):
-    many = _mjcf(tmp_path, "many.xml", f'<worldbody><replicate count="2001">{BODY}</replicate></worldbody>')
+    many = _mjcf(
+        tmp_path, "many.xml", f'<worldbody><replicate count="2001">{BODY}</replicate></worldbody>'
+    )
     _one_line_refusal(lambda: load_mujoco("leg", many), "2001 copies")
-    bodies = _mjcf(tmp_path, "bodies.xml", f'<worldbody><replicate count="1001">{BODY * 2}</replicate></worldbody>')
+    bodies = _mjcf(
+        tmp_path,
+        "bodies.xml",
+        f'<worldbody><replicate count="1001">{BODY * 2}</replicate></worldbody>',
+    )
     _one_line_refusal(lambda: load_mujoco("leg", bodies), "expands to 2002 bodies", "limit of 2000")
-    grid = _mjcf(tmp_path, "grid.xml", '<worldbody><flexcomp name="f" type="grid" count="100 100 1"/></worldbody>')
+    grid = _mjcf(
+        tmp_path,
+        "grid.xml",
+        '<worldbody><flexcomp name="f" type="grid" count="100 100 1"/></worldbody>',
+    )
     _one_line_refusal(lambda: load_mujoco("leg", grid), "bodies", "limit of 2000")
     sites = "".join(f'<site name="s{i}"/>' for i in range(_mjcf_limits.MAX_ELEMENTS))
     wide = _mjcf(tmp_path, "sites.xml", f"<worldbody>{sites}</worldbody>")
-    _one_line_refusal(lambda: load_pinocchio_mjcf("leg", wide), "elements", f"limit of {_mjcf_limits.MAX_ELEMENTS}")
+    _one_line_refusal(
+        lambda: load_pinocchio_mjcf("leg", wide),
+        "elements",
+        f"limit of {_mjcf_limits.MAX_ELEMENTS}",
+    )
 
 
 def test_deep_nesting_is_refused_before_pinocchio_parses_it(tmp_path):
     # Pinocchio's parser takes 19 s on a chain of 600 bodies (MuJoCo's XML reader stops at 500)
     chain = '<body><geom size="0.01"/>' * 600 + "</body>" * 600
     deep = _mjcf(tmp_path, "deep.xml", f"<worldbody>{chain}</worldbody>")
-    _one_line_refusal(lambda: load_pinocchio_mjcf("leg", deep), "nested 101 elements deep", "limit of 100")
+    _one_line_refusal(
+        lambda: load_pinocchio_mjcf("leg", deep), "nested 101 elements deep", "limit of 100"
+    )
     _one_line_refusal(lambda: load_mujoco("leg", deep), "nested 101 elements deep")
 
 
@@ -96,10 +114,14 @@ def test_includes_are_bounded_in_depth_bytes_and_repetition(tmp_path):
     # a chain of includes one deeper than the limit, each file including the next
     depth = _mjcf_limits.MAX_INCLUDE_DEPTH + 1
     for k in range(1, depth + 1):
-        below = f'<include file="level{k + 1}.xml"/>' if k < depth else f"<worldbody>{BODY}</worldbody>"
+        below = (
+            f'<include file="level{k + 1}.xml"/>' if k < depth else f"<worldbody>{BODY}</worldbody>"
+        )
         _mjcf(tmp_path, f"level{k}.xml", below)
     main = _mjcf(tmp_path, "main.xml", '<include file="level1.xml"/>')
-    _one_line_refusal(lambda: load_mujoco("leg", main), f"at depth {depth}", f"limit of {depth - 1}")
+    _one_line_refusal(
+        lambda: load_mujoco("leg", main), f"at depth {depth}", f"limit of {depth - 1}"
+    )
     # the limit itself loads
     chain = _mjcf(tmp_path, "chain.xml", '<include file="level2.xml"/>')
     assert load_mujoco("leg", chain).model.nbody == 2
@@ -107,7 +129,12 @@ def test_includes_are_bounded_in_depth_bytes_and_repetition(tmp_path):
     (tmp_path / "big.xml").write_text("<mujoco>" + " " * (MAX_MJCF_BYTES - 300) + "</mujoco>")
     _mjcf(tmp_path, "big2.xml", "<!--" + " " * 400 + "-->")
     two = _mjcf(tmp_path, "two.xml", '<include file="big.xml"/><include file="big2.xml"/>')
-    _one_line_refusal(lambda: load_mujoco("leg", two), "big2.xml", "bytes together", f"limit of {MAX_MJCF_BYTES} bytes")
+    _one_line_refusal(
+        lambda: load_mujoco("leg", two),
+        "big2.xml",
+        "bytes together",
+        f"limit of {MAX_MJCF_BYTES} bytes",
+    )
     # a file included twice (MuJoCo refuses it too), itself, or a missing one
     twice = _mjcf(tmp_path, "twice.xml", '<include file="level9.xml"/><include file="level9.xml"/>')
     _one_line_refusal(lambda: load_mujoco("leg", twice), "level9.xml", "again")
@@ -132,9 +159,18 @@ def test_an_included_file_is_read_safely(tmp_path):
         ('<size nuserdata="1000000000"/>', ["nuserdata", "limit of 1048576"]),
         ('<size memory="64G"/>', ["memory='64G'", "limit of 1073741824"]),
         ('<size nuser_geom="5000"/>', ["nuser_geom", "limit of 1000"]),
-        ('<asset><texture name="t" builtin="flat" width="100000" height="100000"/></asset>', ["10000000000 cells"]),
-        ('<asset><hfield name="h" nrow="100000" ncol="100000" size="1 1 1 1"/></asset>', ["<hfield>"]),
-        ('<worldbody><replicate count="1e9">' + BODY + "</replicate></worldbody>", ["'1e9'", "whole number"]),
+        (
+            '<asset><texture name="t" builtin="flat" width="100000" height="100000"/></asset>',
+            ["10000000000 cells"],
+        ),
+        (
+            '<asset><hfield name="h" nrow="100000" ncol="100000" size="1 1 1 1"/></asset>',
+            ["<hfield>"],
+        ),
+        (
+            '<worldbody><replicate count="1e9">' + BODY + "</replicate></worldbody>",
+            ["'1e9'", "whole number"],
+        ),
     ],
 )
 def test_other_counts_are_bounded(tmp_path, element, words):
@@ -158,11 +194,18 @@ def test_a_compile_that_runs_too_long_ends_with_one_line(tmp_path, monkeypatch):
     with pytest.raises(ModelFileError) as info:
         load_mujoco("leg", slow)
     assert time.monotonic() - start < 2.0 + 10.0  # the child started, compiled for 2 s, was killed
-    assert str(info.value) == f"MuJoCo cannot compile {slow}: the compile took longer than the limit of 2 s"
+    assert (
+        str(info.value)
+        == f"MuJoCo cannot compile {slow}: the compile took longer than the limit of 2 s"
+    )
 
 
 def test_mujocos_own_refusal_is_still_one_line_naming_mujoco(tmp_path):
-    bad = _mjcf(tmp_path, "bad.xml", '<worldbody><body><geom type="sphere"/><joint type="warp"/></body></worldbody>')
+    bad = _mjcf(
+        tmp_path,
+        "bad.xml",
+        '<worldbody><body><geom type="sphere"/><joint type="warp"/></body></worldbody>',
+    )
     with pytest.raises(ModelFileError, match=r"^MuJoCo cannot compile .*bad\.xml: .*warp") as info:
         load_mujoco("leg", bad)
     assert "\n" not in str(info.value)
@@ -178,5 +221,8 @@ def test_the_committed_files_still_load_by_default_and_given_as_a_path(robot):
     assert given.model.geom(0).name == "ground" and given.loop_gaps().max() <= 1e-9
     for path in mjcf_dir().glob("*.xml"):  # every committed file is well within the limits
         tally = _mjcf_limits.check_mjcf(path, path.read_text(), MAX_MJCF_BYTES)
-        assert tally.bodies <= _mjcf_limits.MAX_BODIES // 20 and tally.elements <= _mjcf_limits.MAX_ELEMENTS // 50
+        assert (
+            tally.bodies <= _mjcf_limits.MAX_BODIES // 20
+            and tally.elements <= _mjcf_limits.MAX_ELEMENTS // 50
+        )
     assert load_pinocchio_mjcf(robot).model.njoints > 1

@@ -38,7 +38,9 @@ def _gaps_and_sites(mj: mujoco.MjModel, qpos: np.ndarray):
     data = mujoco.MjData(mj)
     data.qpos[:] = qpos
     mujoco.mj_kinematics(mj, data)
-    gaps = np.array([data.site_xpos[mj.eq_obj1id[e]] - data.site_xpos[mj.eq_obj2id[e]] for e in range(mj.neq)])
+    gaps = np.array(
+        [data.site_xpos[mj.eq_obj1id[e]] - data.site_xpos[mj.eq_obj2id[e]] for e in range(mj.neq)]
+    )
     return gaps, {mj.site(s).name: data.site_xpos[s].copy() for s in range(mj.nsite)}
 
 
@@ -82,7 +84,11 @@ def test_quadruped_loops_are_closed_with_the_trunk_anywhere(robot):
     base = pin.SE3(pin.rpy.rpyToMatrix(-0.2, 0.1, 0.7), np.array([1.0, 0.3, 0.85]))
     for seed in (41, 42):
         feet = random_reachable_feet(4, seed=seed)
-        _check(mj, robot, quadruped_configuration(robot, dict(zip(LEG_NAMES, feet, strict=True)), base_pose=base))
+        _check(
+            mj,
+            robot,
+            quadruped_configuration(robot, dict(zip(LEG_NAMES, feet, strict=True)), base_pose=base),
+        )
 
 
 def test_unknown_robot():
@@ -98,7 +104,9 @@ def _hanging_loop_gap(mj: mujoco.MjModel, params, seconds: float) -> float:
     stance = stance_joint_values(params)
     data = mujoco.MjData(mj)
     for j in range(mj.njnt):
-        if mj.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE:  # the free joint's qpos0: at the origin, upright
+        if (
+            mj.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE
+        ):  # the free joint's qpos0: at the origin, upright
             name = mj.joint(j).name
             data.qpos[mj.jnt_qposadr[j]] = stance[name if name in stance else name.split("_", 1)[1]]
     loops = mj.eq_type == mujoco.mjtEq.mjEQ_CONNECT
@@ -106,17 +114,32 @@ def _hanging_loop_gap(mj: mujoco.MjModel, params, seconds: float) -> float:
     worst, fastest = 0.0, 0.0
     for _ in range(round(seconds / mj.opt.timestep)):
         mujoco.mj_step(mj, data)
-        worst = max(worst, float(np.linalg.norm(data.site_xpos[one] - data.site_xpos[two], axis=1).max()))
+        worst = max(
+            worst, float(np.linalg.norm(data.site_xpos[one] - data.site_xpos[two], axis=1).max())
+        )
         fastest = max(fastest, float(np.abs(data.qvel).max()))
-    assert 0.1 < fastest < 100, f"the robot swings under gravity, and stays finite (fastest joint {fastest:.3g})"
+    assert 0.1 < fastest < 100, (
+        f"the robot swings under gravity, and stays finite (fastest joint {fastest:.3g})"
+    )
     return worst
 
 
 def test_the_urdf_model_simulates_with_the_mjcf_settings():
     mj, _ = load_mujoco_urdf("leg")
     generated = load_mujoco("leg").model
-    for name in ("timestep", "integrator", "solver", "iterations", "tolerance", "cone", "impratio", "gravity"):
-        assert_close(getattr(mj.opt, name), getattr(generated.opt, name), atol=0.0, what=f"opt.{name}")
+    for name in (
+        "timestep",
+        "integrator",
+        "solver",
+        "iterations",
+        "tolerance",
+        "cone",
+        "impratio",
+        "gravity",
+    ):
+        assert_close(
+            getattr(mj.opt, name), getattr(generated.opt, name), atol=0.0, what=f"opt.{name}"
+        )
     assert_close(mj.eq_solref, generated.eq_solref, atol=0.0, what="connect solref")
     assert_close(mj.eq_solimp, generated.eq_solimp, atol=0.0, what="connect solimp")
 
@@ -128,13 +151,20 @@ def test_the_hanging_leg_keeps_its_loops_closed(params):
     defaults, _ = load_mujoco_urdf(
         "leg", timestep_s=2e-3, loop_solref=(0.02, 1.0), loop_solimp=(0.9, 0.95, 0.001, 0.5, 2)
     )
-    assert _hanging_loop_gap(defaults, params, 1.0) > 1e-3, "MuJoCo's default softness opens the loops by mm"
+    assert _hanging_loop_gap(defaults, params, 1.0) > 1e-3, (
+        "MuJoCo's default softness opens the loops by mm"
+    )
 
 
 def test_the_hanging_quadruped_keeps_its_loops_closed(params):
     _, spec = load_mujoco_urdf("quadruped")
     trunk = spec.worldbody.first_body()
-    spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY, name1=trunk.name, name2="world")
+    spec.add_equality(
+        type=mujoco.mjtEq.mjEQ_WELD,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+        name1=trunk.name,
+        name2="world",
+    )
     # measured over 0.5 s: 1.3e-7 m (1 s: 1.3e-7 m; MuJoCo's defaults: 5.3e-3 m)
     assert _hanging_loop_gap(spec.compile(), params, 0.5) <= 1e-6
 
@@ -153,12 +183,15 @@ def test_a_timestep_that_is_not_positive_and_a_short_solref_are_refused():
 def test_a_stance_outside_the_workspace_is_one_assembly_error_with_its_height(params):
     """The stance pose's error passes through as it is (typed, not told by its text), never wrapped twice."""
     with pytest.raises(MujocoAssemblyError) as info:
-        # stretched far down, the upper cylinder needs 0.301 m; the links' reference pose (knee at mid range) 0.283 m
+        # stretched far down, the upper cylinder needs 0.301 m; the links' reference pose (knee at
+        # mid range) 0.283 m
         mujoco_from_parameters(params.replace(nominal_height=0.95, limits__stroke_max=0.30))
     err = info.value
     assert isinstance(err, WorkspaceError) and err.stance_height_m == 0.95
     text = str(err)
-    assert text.startswith("cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -0.95) m): ")
+    assert text.startswith(
+        "cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -0.95) m): "
+    )
     assert "violates l2 (upper cylinder) <= stroke_max = 0.3 m" in text
     assert text.count("cannot assemble") == 1 and text.endswith(err.reason)
     assert err.reason.startswith("foot point outside the workspace: sample 0, ")

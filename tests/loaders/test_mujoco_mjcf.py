@@ -33,16 +33,26 @@ def _cylinder_forces(robot, servo_offset_m: float, ctrl_force: float) -> np.ndar
 
 def test_force_mode_switches_the_servos_off():
     servo, force = load_mujoco("leg"), load_mujoco("leg", actuation="force")
-    assert servo.model.opt.disableactuator == 1 << FORCE_GROUP and force.model.opt.disableactuator == 1 << SERVO_GROUP
-    # servo mode: a target 1 um beyond the length gives kp * 1e-6 = 1000 N; the force actuators apply nothing
-    assert_close(_cylinder_forces(servo, 1e-6, 100.0), [1000.0] * 3, rtol=1e-6, what="servo mode [N]")
+    assert (
+        servo.model.opt.disableactuator == 1 << FORCE_GROUP
+        and force.model.opt.disableactuator == 1 << SERVO_GROUP
+    )
+    # servo mode: a target 1 um beyond the length gives kp * 1e-6 = 1000 N; the force actuators
+    # apply nothing
+    assert_close(
+        _cylinder_forces(servo, 1e-6, 100.0), [1000.0] * 3, rtol=1e-6, what="servo mode [N]"
+    )
     # force mode: only the force actuators act, whatever the servos' ctrl
-    assert_close(_cylinder_forces(force, 1e-6, 100.0), [100.0] * 3, atol=1e-9, what="force mode [N]")
+    assert_close(
+        _cylinder_forces(force, 1e-6, 100.0), [100.0] * 3, atol=1e-9, what="force mode [N]"
+    )
     quadruped = mujoco_from_parameters(robot="quadruped", actuation="force")
     assert quadruped.model.opt.disableactuator == 1 << SERVO_GROUP
 
 
-@pytest.mark.parametrize(("kwargs", "word"), [({"actuation": "torque"}, "actuation"), ({"scene": "yes"}, "scene")])
+@pytest.mark.parametrize(
+    ("kwargs", "word"), [({"actuation": "torque"}, "actuation"), ({"scene": "yes"}, "scene")]
+)
 def test_bad_switch_values_are_one_line_errors(kwargs, word):
     with pytest.raises(LegPinValueError, match=word):
         load_mujoco("leg", **kwargs)

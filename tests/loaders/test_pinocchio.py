@@ -31,9 +31,19 @@ def test_packaged_and_in_memory_leg_are_the_same_model(params):
     packaged, generated = load_pinocchio("leg"), load_pinocchio("leg", params)
     q = configuration_from_foot(packaged, [0.1, 0.05, -0.8])
     for leg in (packaged, generated):
-        assert_close(loop_residuals(leg, leg.create_data(), q), np.zeros((6, 3)), atol=1e-12, what="loop gaps [m]")
+        assert_close(
+            loop_residuals(leg, leg.create_data(), q),
+            np.zeros((6, 3)),
+            atol=1e-12,
+            what="loop gaps [m]",
+        )
     assert str(generated.urdf_path) == "<generated>"
-    assert_close(pin.computeTotalMass(generated.model), pin.computeTotalMass(packaged.model), rtol=1e-15, what="mass")
+    assert_close(
+        pin.computeTotalMass(generated.model),
+        pin.computeTotalMass(packaged.model),
+        rtol=1e-15,
+        what="mass",
+    )
 
 
 def test_quadruped_configuration_closes_every_loop(robot):
@@ -45,9 +55,13 @@ def test_quadruped_configuration_closes_every_loop(robot):
 
 
 def test_bad_robot_and_params_are_named(params, quadruped_params):
-    with pytest.raises(LegPinValueError, match=r"robot 'hexapod' is not one of \['leg', 'quadruped'\]"):
+    with pytest.raises(
+        LegPinValueError, match=r"robot 'hexapod' is not one of \['leg', 'quadruped'\]"
+    ):
         load_pinocchio("hexapod")
-    with pytest.raises(LegPinValueError, match="params for robot 'quadruped' must be QuadrupedParameters"):
+    with pytest.raises(
+        LegPinValueError, match="params for robot 'quadruped' must be QuadrupedParameters"
+    ):
         load_pinocchio("quadruped", params)
     with pytest.raises(LegPinValueError, match="params for robot 'leg' must be LegParameters"):
         load_pinocchio("leg", quadruped_params)
@@ -67,7 +81,9 @@ def test_own_files_are_read(tmp_path):
     copy.write_text(urdf.read_text())
     copy_sidecar.write_text(sidecar.read_text())
     loaded = load_pinocchio("quadruped", urdf_path=copy, sidecar_path=copy_sidecar)
-    assert loaded.urdf_path == copy and loaded.model.nv == 66 and len(loaded.constraint_models) == 24
+    assert (
+        loaded.urdf_path == copy and loaded.model.nv == 66 and len(loaded.constraint_models) == 24
+    )
 
 
 @pytest.mark.parametrize(

@@ -1,5 +1,6 @@
 """Joint positions from cylinder lengths close every loop of the Pinocchio models and put the foot where the
-forward kinematics does; the URDFs' ros2_control block is the ROS 2 form (transmissions inside it, each
+forward kinematics does; the URDFs' ros2_control block is the ROS 2 form (transmissions inside it,
+each
 cylinder starting at its stance length); bad lengths are refused naming the value and the limit."""
 
 from __future__ import annotations
@@ -20,7 +21,12 @@ from leg_pin.model import (
 from leg_pin.model.description import ACTUATED_JOINTS, PULL_FORCE_N, PUSH_FORCE_N, ROOT_LINK
 from leg_pin.model.kinematics import forward_kinematics
 from leg_pin.model.loader import loop_residuals
-from leg_pin.model.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, quadruped_actuated_joints
+from leg_pin.model.quadruped_description import (
+    LEG_NAMES,
+    MIRROR_Y,
+    is_mirrored,
+    quadruped_actuated_joints,
+)
 from leg_pin.model.urdf import build_urdf
 
 #: Loops closed and foot placed to round-off: the positions are exact, not a Newton projection.
@@ -71,7 +77,9 @@ def test_one_sample_gives_floats_equal_to_the_vectorised_call(params):
         one = joint_positions_from_cylinders(row, params)
         assert list(one) == list(many)
         assert all(type(v) is float for v in one.values())
-        assert_close([one[n] for n in one], [many[n][k] for n in many], atol=0.0, what=f"sample {k}")
+        assert_close(
+            [one[n] for n in one], [many[n][k] for n in many], atol=0.0, what=f"sample {k}"
+        )
 
 
 def test_the_stance_lengths_give_the_stance_foot(params):
@@ -86,7 +94,9 @@ def test_the_stance_lengths_give_the_stance_foot(params):
 # ------------------------------------------------------------------------------ the quadruped
 def test_the_quadrupeds_positions_close_every_loop_and_place_each_foot(robot, params):
     n = 40
-    per_leg = [random_reachable_lengths(n, seed=100 + k, params=params) for k in range(len(LEG_NAMES))]
+    per_leg = [
+        random_reachable_lengths(n, seed=100 + k, params=params) for k in range(len(LEG_NAMES))
+    ]
     lengths = np.hstack(per_leg)  # (n, 12), the URDF's cylinder order
     positions = quadruped_joint_positions_from_cylinders(lengths, params)
     assert len(positions) == 60
@@ -97,13 +107,17 @@ def test_the_quadrupeds_positions_close_every_loop_and_place_each_foot(robot, pa
     data = robot.create_data()
     for k, leg in enumerate(LEG_NAMES):
         foot = forward_kinematics(per_leg[k], params).foot
-        expected = foot @ MIRROR_Y if is_mirrored(leg) else foot  # S is symmetric: row @ S = (S row)
+        expected = (
+            foot @ MIRROR_Y if is_mirrored(leg) else foot
+        )  # S is symmetric: row @ S = (S row)
         hip, point = (robot.model.getFrameId(f"{leg}_{name}") for name in (ROOT_LINK, FOOT_POINT))
         placed = []
         for qi in q:
             pin.framesForwardKinematics(robot.model, data, qi)
             placed.append(data.oMf[hip].actInv(data.oMf[point]).translation.copy())
-        assert_close(np.array(placed), expected, atol=TOLERANCE_M, what=f"{leg} foot in its hip frame [m]")
+        assert_close(
+            np.array(placed), expected, atol=TOLERANCE_M, what=f"{leg} foot in its hip frame [m]"
+        )
 
 
 def test_a_right_leg_has_the_left_legs_positions_for_the_same_lengths(params):
@@ -141,7 +155,9 @@ def test_bad_quadruped_lengths_name_the_leg(params):
         quadruped_joint_positions_from_cylinders([0.3, 0.3, 0.3], params)
     bad = np.full(12, 0.3)
     bad[len(quadruped_actuated_joints()) - 1] = 0.4  # rh_cylinder_swing
-    with pytest.raises(WorkspaceError, match=r"^rh leg \(lengths 9\.\.11\): .*l8 \(swing cylinder\) = 0\.4 m"):
+    with pytest.raises(
+        WorkspaceError, match=r"^rh leg \(lengths 9\.\.11\): .*l8 \(swing cylinder\) = 0\.4 m"
+    ):
         quadruped_joint_positions_from_cylinders(bad, params)
 
 
@@ -159,7 +175,8 @@ def test_check_false_returns_a_pose_beyond_the_angle_limits(params):
 
 
 # ------------------------------------------------------------------------------ the URDFs' ros2_control
-#: The children ros2_control's URDF parser (hardware_interface's component_parser.cpp) accepts in a block.
+#: The children ros2_control's URDF parser (hardware_interface's component_parser.cpp) accepts in a
+#: block.
 ROS2_CONTROL_CHILDREN = {"hardware", "joint", "sensor", "gpio", "transmission"}
 
 
@@ -173,21 +190,27 @@ def test_ros2_control_starts_each_cylinder_at_its_stance_length(name, cylinders,
     (block,) = root.findall("ros2_control")
     assert {child.tag for child in block} <= ROS2_CONTROL_CHILDREN
     assert block.find("hardware/plugin").text == "mock_components/GenericSystem"
-    limits = {j.get("name"): j.find("limit") for j in root.findall("joint") if j.get("type") != "fixed"}
+    limits = {
+        j.get("name"): j.find("limit") for j in root.findall("joint") if j.get("type") != "fixed"
+    }
     stance = stance_cylinder_lengths(params)
     joints = block.findall("joint")
     assert len(joints) == cylinders
     for joint in joints:
         cylinder = joint.get("name")
         command = _params(joint.find("command_interface"))
-        assert command == pytest.approx({"min": -PULL_FORCE_N, "max": PUSH_FORCE_N}, rel=1e-12)  # written to 13 digits
+        assert command == pytest.approx(
+            {"min": -PULL_FORCE_N, "max": PUSH_FORCE_N}, rel=1e-12
+        )  # written to 13 digits
         states = {s.get("name"): _params(s) for s in joint.findall("state_interface")}
         assert list(states) == ["position", "velocity", "effort"]
         position = states["position"]["initial_value"]
         lo, hi = (float(limits[cylinder].get(k)) for k in ("lower", "upper"))
         assert (lo, hi) == (params.limits.stroke_min, params.limits.stroke_max)
         assert lo <= position <= hi, cylinder
-        own = cylinder if cylinder in stance else cylinder.split("_", 1)[1]  # lf_cylinder_upper: cylinder_upper
+        own = (
+            cylinder if cylinder in stance else cylinder.split("_", 1)[1]
+        )  # lf_cylinder_upper: cylinder_upper
         assert_close(position, stance[own], atol=TOLERANCE_M, what=f"{cylinder} initial length [m]")
         assert states["velocity"] == {"initial_value": 0.0}
         assert states["effort"] == {"initial_value": 0.0}
@@ -200,7 +223,9 @@ def test_ros2_control_holds_one_ros2_transmission_per_cylinder(name, cylinders):
     block = root.find("ros2_control")
     declared = [j.get("name") for j in block.findall("joint")]
     transmissions = block.findall("transmission")
-    assert len(transmissions) == cylinders and len({t.get("name") for t in transmissions}) == cylinders
+    assert (
+        len(transmissions) == cylinders and len({t.get("name") for t in transmissions}) == cylinders
+    )
     driven = []
     for transmission in transmissions:
         assert transmission.find("plugin").text == "transmission_interface/SimpleTransmission"
@@ -210,7 +235,8 @@ def test_ros2_control_holds_one_ros2_transmission_per_cylinder(name, cylinders):
         assert float(joint.find("mechanical_reduction").text) == 1.0
         driven.append(joint.get("name"))
     assert driven == declared  # the parser refuses a transmission joint the block does not declare
-    # the top-level ones stay, in the ROS 1 format Drake reads: one per cylinder, <type> not <plugin>
+    # the top-level ones stay, in the ROS 1 format Drake reads: one per cylinder, <type> not
+    # <plugin>
     top = root.findall("transmission")
     assert [t.find("joint").get("name") for t in top] == declared
     assert all(t.find("plugin") is None and t.find("type") is not None for t in top)
@@ -224,6 +250,8 @@ def test_a_leg_whose_stance_leaves_the_stroke_starts_at_the_stroke_end(params):
         j.get("name"): _params(j.find("state_interface[@name='position']"))["initial_value"]
         for j in root.find("ros2_control").findall("joint")
     }
-    assert initial == pytest.approx({"cylinder_upper": 0.28, "cylinder_lower": 0.28, "cylinder_swing": 0.2975})
+    assert initial == pytest.approx(
+        {"cylinder_upper": 0.28, "cylinder_lower": 0.28, "cylinder_swing": 0.2975}
+    )
     with pytest.raises(WorkspaceError, match="stroke_min = 0.28 m"):
         stance_cylinder_lengths(varied)

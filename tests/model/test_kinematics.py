@@ -7,7 +7,12 @@ import pytest
 from helpers import assert_close, random_reachable_feet, random_reachable_lengths
 
 from leg_pin.errors import WorkspaceError
-from leg_pin.model.kinematics import forward_kinematics, inverse_kinematics, pose_from_angles, reachable
+from leg_pin.model.kinematics import (
+    forward_kinematics,
+    inverse_kinematics,
+    pose_from_angles,
+    reachable,
+)
 from leg_pin.model.workspace import sample_workspace
 
 
@@ -15,7 +20,9 @@ def test_nominal_pose(params):
     pose = inverse_kinematics([0.0, 0.0, -params.nominal_height])
     assert_close(pose.psi, [0.0], atol=1e-15, what="psi")
     assert_close(pose.phi, [0.0], atol=1e-15, what="phi")
-    assert_close(4 * params.geometry.l * np.cos(pose.theta), [params.nominal_height], atol=1e-15, what="|OI|")
+    assert_close(
+        4 * params.geometry.l * np.cos(pose.theta), [params.nominal_height], atol=1e-15, what="|OI|"
+    )
     # the swing cylinder is at l10 by construction of the assumed lateral geometry
     assert_close(pose.lengths[0, 2], params.geometry.l10, atol=1e-15, what="l8 at phi = 0")
 
@@ -26,7 +33,12 @@ def test_fk_of_ik_is_identity(params):
     back = forward_kinematics(pose.lengths)
     assert_close(back.foot, feet, atol=1e-12, what="FK(IK(p))")
     lengths = random_reachable_lengths(500, seed=2)
-    assert_close(inverse_kinematics(forward_kinematics(lengths).foot).lengths, lengths, atol=1e-12, what="IK(FK(l))")
+    assert_close(
+        inverse_kinematics(forward_kinematics(lengths).foot).lengths,
+        lengths,
+        atol=1e-12,
+        what="IK(FK(l))",
+    )
 
 
 def test_mechanism_geometry_holds(params):
@@ -60,11 +72,21 @@ def test_mechanism_geometry_holds(params):
     assert_close(cos_aof, np.full(len(pose), math.cos(g.gamma_prime)), atol=1e-13, what="angle AOF")
     cos_doe = np.einsum("ij,ij->i", p["D"], p["E"]) / (g.l5 * g.l)
     assert_close(cos_doe, np.full(len(pose), math.cos(g.gamma)), atol=1e-13, what="angle DOE")
-    assert_close(np.linalg.norm(p["I"], axis=1), 4 * g.l * np.cos(pose.theta), atol=1e-13, what="|OI| = 4 l cos")
+    assert_close(
+        np.linalg.norm(p["I"], axis=1),
+        4 * g.l * np.cos(pose.theta),
+        atol=1e-13,
+        what="|OI| = 4 l cos",
+    )
     # every planar point lies in the leg plane, whose normal is R_x(phi) Y
     normal = np.stack([0 * pose.phi, np.cos(pose.phi), np.sin(pose.phi)], axis=1)
     for name in "OABCDEFGHIJ":
-        assert_close(np.einsum("ij,ij->i", p[name], normal), np.zeros(len(pose)), atol=1e-13, what=f"{name} in plane")
+        assert_close(
+            np.einsum("ij,ij->i", p[name], normal),
+            np.zeros(len(pose)),
+            atol=1e-13,
+            what=f"{name} in plane",
+        )
     assert_close(pose.theta6, pose.phi + np.pi / 2, atol=0, what="theta6 = phi + pi/2 (eq. 9)")
 
 
@@ -72,7 +94,9 @@ def test_foot_formula_eq1(params):
     theta, psi, phi = np.radians([40.0, 20.0, 23.0][:1]), np.radians([-12.0]), np.radians([9.0])
     pose = pose_from_angles(theta, psi, phi, check=False)
     r = 4 * params.geometry.l * np.cos(theta)
-    expected = np.stack([-r * np.sin(psi), r * np.cos(psi) * np.sin(phi), -r * np.cos(psi) * np.cos(phi)], axis=1)
+    expected = np.stack(
+        [-r * np.sin(psi), r * np.cos(psi) * np.sin(phi), -r * np.cos(psi) * np.cos(phi)], axis=1
+    )
     assert_close(pose.foot, expected, atol=1e-15, what="eq. 1")
 
 
@@ -110,12 +134,16 @@ def test_ik_bad_input_names_the_limit(foot, message):
 
 
 def test_fk_bad_input():
-    with pytest.raises(WorkspaceError, match=r"l4 \(lower cylinder\) = 0.35 m breaks stroke_max = 0.34 m"):
+    with pytest.raises(
+        WorkspaceError, match=r"l4 \(lower cylinder\) = 0.35 m breaks stroke_max = 0.34 m"
+    ):
         forward_kinematics([0.3, 0.35, 0.3])
     with pytest.raises(WorkspaceError, match="sample 1"):
         forward_kinematics([[0.3, 0.3, 0.3], [0.2, 0.3, 0.3]])
     with pytest.raises(WorkspaceError, match="theta >= theta_min"):
-        forward_kinematics([0.306564, 0.317007, 0.301208])  # a stroke-valid triple with theta = 11.6 deg
+        forward_kinematics(
+            [0.306564, 0.317007, 0.301208]
+        )  # a stroke-valid triple with theta = 11.6 deg
     with pytest.raises(WorkspaceError, match=r"expected shape \(3,\) or \(N, 3\)"):
         forward_kinematics([0.3, 0.3])
 

@@ -18,7 +18,11 @@ from leg_pin.errors import (
 )
 from leg_pin.loaders import load_pinocchio
 from leg_pin.model.builders import leg_from_parameters
-from leg_pin.model.configuration import close_loops, configuration_from_foot, configuration_from_lengths
+from leg_pin.model.configuration import (
+    close_loops,
+    configuration_from_foot,
+    configuration_from_lengths,
+)
 from leg_pin.model.kinematics import inverse_kinematics
 from leg_pin.model.loader import diagnose, loop_residuals, urdf_dir
 from leg_pin.model.params import default_parameters
@@ -45,8 +49,12 @@ def test_frames_match_analytic_points(leg, params):
         residual = loop_residuals(leg, data, q)  # also runs the frame kinematics
         worst_loop = max(worst_loop, float(np.abs(residual).max()))
         for name, fid in leg.point_frame_ids.items():
-            worst_point = max(worst_point, float(np.abs(data.oMf[fid].translation - pose.points[name][k]).max()))
-        assert_close(data.oMf[leg.foot_frame_id].translation, FEET[k], atol=1e-12, what="foot frame")
+            worst_point = max(
+                worst_point, float(np.abs(data.oMf[fid].translation - pose.points[name][k]).max())
+            )
+        assert_close(
+            data.oMf[leg.foot_frame_id].translation, FEET[k], atol=1e-12, what="foot frame"
+        )
         # joint coordinates of the cylinders are the pivot-to-pivot lengths
         assert_close(q[leg.actuated_idx_q], pose.lengths[k], atol=0.0, what="actuated q = lengths")
     assert worst_point <= 1e-12, f"largest point error {worst_point:.3e} m"
@@ -125,16 +133,22 @@ def test_newton_projection_closes_loops(leg):
         q0 = q + 0.02 * rng.standard_normal(q.shape)
         closed = close_loops(leg, q0)
         assert np.abs(loop_residuals(leg, data, closed)).max() <= 1e-12
-        q0[leg.actuated_idx_q] = q[leg.actuated_idx_q] + 0.002 * rng.standard_normal(3)  # stay assemblable
+        q0[leg.actuated_idx_q] = q[leg.actuated_idx_q] + 0.002 * rng.standard_normal(
+            3
+        )  # stay assemblable
         held = close_loops(leg, q0, hold_actuated=True)
         assert np.abs(loop_residuals(leg, data, held)).max() <= 1e-12
-        assert_close(held[leg.actuated_idx_q], q0[leg.actuated_idx_q], atol=0.0, what="held cylinder lengths")
+        assert_close(
+            held[leg.actuated_idx_q], q0[leg.actuated_idx_q], atol=0.0, what="held cylinder lengths"
+        )
     with pytest.raises(WorkspaceError, match="finite vector of size nq = 15"):
         close_loops(leg, np.full(15, np.nan))
     with pytest.raises(SingularityError, match="did not converge"):
         close_loops(leg, np.full(15, 3.0), max_iterations=3)
     q_bad = configuration_from_foot(leg, FEET[0])
-    q_bad[leg.actuated_idx_q[1]] = 0.20  # shorter than l6 - l5: the lower cylinder cannot reach its crank
+    q_bad[leg.actuated_idx_q[1]] = (
+        0.20  # shorter than l6 - l5: the lower cylinder cannot reach its crank
+    )
     with pytest.raises(SingularityError, match=r"cylinder lengths held at \[.*0.2"):
         close_loops(leg, q_bad, hold_actuated=True)
 
@@ -144,10 +158,14 @@ def test_sidecar_errors(tmp_path):
     sidecar = urdf_dir() / "hybrid_leg.loops.yaml"
     bad = tmp_path / "hybrid_leg.urdf"
     bad.write_text(urdf.read_text())
-    (tmp_path / "hybrid_leg.loops.yaml").write_text(sidecar.read_text().replace("G_on_rod_fgj", "G_on_nowhere"))
+    (tmp_path / "hybrid_leg.loops.yaml").write_text(
+        sidecar.read_text().replace("G_on_rod_fgj", "G_on_nowhere")
+    )
     with pytest.raises(ModelFileError, match="frame 'G_on_nowhere' is not in the URDF"):
         load_pinocchio("leg", urdf_path=bad)
-    (tmp_path / "hybrid_leg.loops.yaml").write_text(sidecar.read_text().replace("cylinder_swing", "cylinder_x"))
+    (tmp_path / "hybrid_leg.loops.yaml").write_text(
+        sidecar.read_text().replace("cylinder_swing", "cylinder_x")
+    )
     with pytest.raises(ModelFileError, match="actuated joint 'cylinder_x' is not in the URDF"):
         load_pinocchio("leg", urdf_path=bad)
     (tmp_path / "hybrid_leg.loops.yaml").write_text("closed_loop: []\ntype: []\n")
@@ -162,7 +180,9 @@ def test_sidecar_errors(tmp_path):
 
 def test_leg_from_varied_parameters_matches_its_kinematics(params):
     """The in-memory model of varied parameters follows the analytic model of the same parameters."""
-    varied = params.replace(geometry__l7=0.12, geometry__l10=0.28, nominal_height=0.75).with_mass_scale(2.0)
+    varied = params.replace(
+        geometry__l7=0.12, geometry__l10=0.28, nominal_height=0.75
+    ).with_mass_scale(2.0)
     leg = load_pinocchio("leg", varied)
     data = leg.create_data()
     feet = random_reachable_feet(10, seed=4, params=varied)
@@ -170,7 +190,9 @@ def test_leg_from_varied_parameters_matches_its_kinematics(params):
     for k, q in enumerate(configuration_from_foot(leg, feet, varied)):
         assert np.abs(loop_residuals(leg, data, q)).max() <= 1e-12
         for name, fid in leg.point_frame_ids.items():
-            assert_close(data.oMf[fid].translation, pose.points[name][k], atol=1e-12, what=f"point {name}")
+            assert_close(
+                data.oMf[fid].translation, pose.points[name][k], atol=1e-12, what=f"point {name}"
+            )
     assert_close(pin.computeTotalMass(leg.model), 2 * 16.75, atol=1e-12, what="scaled mass")
 
 
@@ -179,7 +201,8 @@ def test_leg_from_parameters_validates():
         leg_from_parameters({})  # type: ignore[arg-type]
     p = default_parameters()
     broken = dataclasses.replace(
-        p, inertia=dataclasses.replace(p.inertia, foot=dataclasses.replace(p.inertia.foot, mass=-1.0))
+        p,
+        inertia=dataclasses.replace(p.inertia, foot=dataclasses.replace(p.inertia.foot, mass=-1.0)),
     )
     with pytest.raises(ParameterError, match=r"leg_from_parameters: inertia\.foot\.mass = -1.0"):
         leg_from_parameters(broken)

@@ -71,7 +71,10 @@ def test_check_mode_detects_mjcf_drift(tmp_path, params, capsys):
     leg.write_text(leg.read_text().replace('mass="4"', 'mass="4.5"', 1))
     assert generate_main(["--check", "--out", str(urdf)]) == 1
     assert MJCF_LEG_NAME in capsys.readouterr().err
-    assert mjcf_files(params.replace(geometry__l7=0.12))[MJCF_LEG_NAME] != mjcf_files(params)[MJCF_LEG_NAME]
+    assert (
+        mjcf_files(params.replace(geometry__l7=0.12))[MJCF_LEG_NAME]
+        != mjcf_files(params)[MJCF_LEG_NAME]
+    )
     assert generate_main(["--out", str(urdf), "--mjcf-out", str(tmp_path / "missing")]) == 2
     assert not list(mjcf.glob(".*.tmp"))
 
@@ -104,14 +107,25 @@ def test_every_generated_file_is_well_formed_xml():
 def test_hydraulic_force_range_is_the_hydraulics_view():
     from leg_pin.analysis.energy.hydraulics import BORE_M, ROD_M, SUPPLY_PA
 
-    assert_close(PUSH_FORCE_N, SUPPLY_PA * math.pi * BORE_M**2 / 4, rtol=1e-15, what="push force [N]")
-    assert_close(PULL_FORCE_N, SUPPLY_PA * math.pi * (BORE_M**2 - ROD_M**2) / 4, rtol=1e-15, what="pull force [N]")
+    assert_close(
+        PUSH_FORCE_N, SUPPLY_PA * math.pi * BORE_M**2 / 4, rtol=1e-15, what="push force [N]"
+    )
+    assert_close(
+        PULL_FORCE_N,
+        SUPPLY_PA * math.pi * (BORE_M**2 - ROD_M**2) / 4,
+        rtol=1e-15,
+        what="pull force [N]",
+    )
 
 
 def test_numbers_keep_13_significant_digits():
     text = (MJCF / MJCF_LEG_NAME).read_text()
     numbers = [m.group(1) for m in re.finditer(r"-?(\d+\.\d+)(?:e-?\d+)?", text)]
-    digits = [len(n.replace(".", "").lstrip("0")) for n in numbers if abs(float(n) / (math.pi / 2) % 1) > 1e-9]
+    digits = [
+        len(n.replace(".", "").lstrip("0"))
+        for n in numbers
+        if abs(float(n) / (math.pi / 2) % 1) > 1e-9
+    ]
     assert max(digits) == 13, "MJCF numbers carry 13 significant digits (canonical), not MuJoCo's 6"
     assert "3.141592653589793" in text  # a multiple of pi/2 is written in full
 
@@ -138,7 +152,10 @@ def test_loops_closed_at_stance_and_at_the_projects_configurations(leg, params):
     assert _loop_gaps(model, data).max() <= 1e-9, "qpos0 is the stance pose with every loop closed"
     mujoco.mj_kinematics(model, data)
     assert_close(
-        data.xpos[model.body("foot").id], [0.0, 0.0, -params.nominal_height], atol=1e-12, what="stance foot [m]"
+        data.xpos[model.body("foot").id],
+        [0.0, 0.0, -params.nominal_height],
+        atol=1e-12,
+        what="stance foot [m]",
     )
     feet = random_reachable_feet(10, seed=5)
     for foot, q in zip(feet, configuration_from_foot(leg, feet), strict=True):
@@ -151,21 +168,35 @@ def test_loops_closed_at_stance_and_at_the_projects_configurations(leg, params):
 def test_quadruped_loops_closed_and_feet_on_the_ground():
     model, data = _load(MJCF_QUADRUPED_NAME)
     assert _loop_gaps(model, data).max() <= 1e-9
-    names = [(model.site(model.eq_obj1id[k]).name, model.site(model.eq_obj2id[k]).name) for k in range(model.neq)]
+    names = [
+        (model.site(model.eq_obj1id[k]).name, model.site(model.eq_obj2id[k]).name)
+        for k in range(model.neq)
+    ]
     assert names == quadruped_loops()
     assert model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
     for leg in ("lf", "rf", "lh", "rh"):
         geom = model.geom(f"{leg}_foot_contact")
         mujoco.mj_kinematics(model, data)
-        assert_close(data.geom_xpos[geom.id][2] - geom.size[0], 0.0, atol=1e-12, what=f"{leg} foot sphere bottom [m]")
+        assert_close(
+            data.geom_xpos[geom.id][2] - geom.size[0],
+            0.0,
+            atol=1e-12,
+            what=f"{leg} foot sphere bottom [m]",
+        )
 
 
 def test_no_collision_between_the_legs_own_links():
     model, _ = _load(SCENE_NAMES[MJCF_QUADRUPED_NAME])
-    colliding = [k for k in range(model.ngeom) if model.geom_contype[k] or model.geom_conaffinity[k]]
+    colliding = [
+        k for k in range(model.ngeom) if model.geom_contype[k] or model.geom_conaffinity[k]
+    ]
     names = sorted(model.geom(k).name for k in colliding)
-    assert names == sorted(["ground", "trunk_contact"] + [f"{leg}_foot_contact" for leg in ("lf", "rf", "lh", "rh")])
-    for k in colliding:  # bodies collide with the ground only (contype & conaffinity never both on a body geom)
+    assert names == sorted(
+        ["ground", "trunk_contact"] + [f"{leg}_foot_contact" for leg in ("lf", "rf", "lh", "rh")]
+    )
+    for k in (
+        colliding
+    ):  # bodies collide with the ground only (contype & conaffinity never both on a body geom)
         if model.geom(k).name != "ground":
             assert model.geom_conaffinity[k] == 0
 
@@ -198,7 +229,9 @@ def test_quaternion_round_trip():
         rotation = np.zeros(9)
         mujoco.mju_quat2Mat(rotation, q)
         expected = q if q[0] >= 0 else -q
-        assert_close(quat_from_matrix(rotation.reshape(3, 3)), expected, atol=1e-15, what="quaternion")
+        assert_close(
+            quat_from_matrix(rotation.reshape(3, 3)), expected, atol=1e-15, what="quaternion"
+        )
 
 
 @pytest.mark.parametrize("robot", [MJCF_LEG_NAME, MJCF_QUADRUPED_NAME])
@@ -213,20 +246,29 @@ def test_scene_includes_the_robot_with_the_ground_first(robot):
         alone.neq,
         alone.nkey,
     )
-    assert model.geom(0).name == "ground" and "ground" not in {alone.geom(k).name for k in range(alone.ngeom)}
+    assert model.geom(0).name == "ground" and "ground" not in {
+        alone.geom(k).name for k in range(alone.ngeom)
+    }
     assert model.nlight == 1
     mujoco.mj_kinematics(model, data)
     foot = "foot_contact" if robot == MJCF_LEG_NAME else "lf_foot_contact"
     geom = model.geom(foot)
     ground_z = model.geom_pos[0][2]
-    assert_close(data.geom_xpos[geom.id][2] - geom.size[0], ground_z, atol=1e-12, what="foot sphere on the ground [m]")
+    assert_close(
+        data.geom_xpos[geom.id][2] - geom.size[0],
+        ground_z,
+        atol=1e-12,
+        what="foot sphere on the ground [m]",
+    )
 
 
 @pytest.mark.parametrize("robot", [MJCF_LEG_NAME, MJCF_QUADRUPED_NAME])
 def test_keyframes_close_the_loops_and_hold_with_the_servos(robot):
     model, data = _load(robot)
     names = [model.key(k).name for k in range(model.nkey)]
-    assert names == (["home", "stance"] if robot == MJCF_LEG_NAME else ["home", "stance", "trot_start"])
+    assert names == (
+        ["home", "stance"] if robot == MJCF_LEG_NAME else ["home", "stance", "trot_start"]
+    )
     for name in ("home", "stance"):
         assert_close(model.key(name).qpos, model.qpos0, atol=0.0, what=f"{name} keyframe = qpos0")
     for name in names:
@@ -235,9 +277,16 @@ def test_keyframes_close_the_loops_and_hold_with_the_servos(robot):
         # the keyframe's servo ctrl is its cylinder lengths (a Menagerie position actuator's target)
         servo = [k for k in range(model.nu) if model.actuator(k).name.endswith("_servo")]
         joints = model.actuator_trnid[servo, 0]
-        assert_close(data.ctrl[servo], data.qpos[model.jnt_qposadr[joints]], atol=0.0, what=f"{name} servo targets [m]")
+        assert_close(
+            data.ctrl[servo],
+            data.qpos[model.jnt_qposadr[joints]],
+            atol=0.0,
+            what=f"{name} servo targets [m]",
+        )
         low, high = model.actuator_ctrlrange[servo].T
-        assert np.all((low <= data.ctrl[servo]) & (data.ctrl[servo] <= high)), f"{name}: ctrl outside the stroke"
+        assert np.all((low <= data.ctrl[servo]) & (data.ctrl[servo] <= high)), (
+            f"{name}: ctrl outside the stroke"
+        )
 
 
 def test_trot_start_keyframe_is_the_trots_first_instant():
@@ -253,7 +302,12 @@ def test_trot_start_keyframe_is_the_trots_first_instant():
         foot = data.site_xpos[model.site(f"{leg}_I_on_foot").id] - trunk
         expected = motion.hips_m[leg] + motion.feet[leg].p[0]
         assert_close(foot, expected, atol=1e-12, what=f"{leg} foot at trot start [m]")
-        assert_close(trunk[2] + expected[2] - FOOT_RADIUS_M, 0.0, atol=1e-12, what=f"{leg} foot on the ground [m]")
+        assert_close(
+            trunk[2] + expected[2] - FOOT_RADIUS_M,
+            0.0,
+            atol=1e-12,
+            what=f"{leg} foot on the ground [m]",
+        )
 
 
 def test_quadruped_sensors_are_named_after_the_urdf():
@@ -281,10 +335,14 @@ def test_quadruped_sensors_are_named_after_the_urdf():
 
 def test_standing_quadruped_sensors_read_the_state():
     model, data = _load(SCENE_NAMES[MJCF_QUADRUPED_NAME])
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)  # the servos' ctrl: the stance lengths
+    mujoco.mj_resetDataKeyframe(
+        model, data, model.key("home").id
+    )  # the servos' ctrl: the stance lengths
     for _ in range(200):
         mujoco.mj_step(model, data)
-    mujoco.mj_forward(model, data)  # sensors of the current state (mj_step evaluates them before integrating)
+    mujoco.mj_forward(
+        model, data
+    )  # sensors of the current state (mj_step evaluates them before integrating)
 
     def read(name):
         return data.sensor(name).data
@@ -292,8 +350,12 @@ def test_standing_quadruped_sensors_read_the_state():
     site = model.site("trunk_imu").id
     rotation = data.site_xmat[site].reshape(3, 3)
     assert_close(read("trunk_framequat"), data.qpos[3:7], atol=1e-15, what="trunk quaternion")
-    assert_close(rotation @ read("trunk_velocimeter"), data.qvel[:3], atol=1e-12, what="trunk velocity [m/s]")
-    assert_close(read("trunk_gyro"), data.qvel[3:6], atol=1e-12, what="trunk angular velocity [rad/s]")
+    assert_close(
+        rotation @ read("trunk_velocimeter"), data.qvel[:3], atol=1e-12, what="trunk velocity [m/s]"
+    )
+    assert_close(
+        read("trunk_gyro"), data.qvel[3:6], atol=1e-12, what="trunk angular velocity [rad/s]"
+    )
     for leg in ("lf", "rf", "lh", "rh"):  # touch = the normal force of the foot's contacts
         geom, normal, wrench = model.geom(f"{leg}_foot_contact").id, 0.0, np.zeros(6)
         for i in range(data.ncon):
@@ -308,10 +370,20 @@ def test_standing_quadruped_sensors_read_the_state():
     v0 = data.qvel[:3].copy()
     mujoco.mj_step(model, data)
     finite_difference = (data.qvel[:3] - v0) / model.opt.timestep
-    assert_close(accelerometer_world, finite_difference - model.opt.gravity, atol=1e-6, what="accelerometer [m/s^2]")
+    assert_close(
+        accelerometer_world,
+        finite_difference - model.opt.gravity,
+        atol=1e-6,
+        what="accelerometer [m/s^2]",
+    )
     mujoco.mj_forward(model, data)
     name = "lf_cylinder_upper"
-    assert_close(read(f"{name}_jointpos")[0], data.qpos[model.joint(name).qposadr[0]], atol=0, what="jointpos")
+    assert_close(
+        read(f"{name}_jointpos")[0],
+        data.qpos[model.joint(name).qposadr[0]],
+        atol=0,
+        what="jointpos",
+    )
     frc = (
         data.actuator_force[model.actuator(f"{name}_servo").id]
         + data.actuator_force[model.actuator(f"{name}_force").id]
@@ -325,22 +397,37 @@ def test_servo_ctrlrange_is_the_usable_stroke_and_groups_are_separate(params):
         servo, force = model.actuator(f"{name}_servo"), model.actuator(f"{name}_force")
         l_stance = servo.biasprm[0] / servo.gainprm[0]
         lim = params.limits
-        assert_close(servo.ctrlrange, [lim.stroke_min - l_stance, lim.stroke_max - l_stance], atol=1e-15, what=name)
+        assert_close(
+            servo.ctrlrange,
+            [lim.stroke_min - l_stance, lim.stroke_max - l_stance],
+            atol=1e-15,
+            what=name,
+        )
         assert (int(force.group[0]), int(servo.group[0])) == (FORCE_GROUP, SERVO_GROUP)
 
 
 def test_mjcf_joint_limits_are_the_urdfs():
     import yourdfpy
 
-    for urdf_name, mjcf_name in (("hybrid_leg.urdf", MJCF_LEG_NAME), ("quadruped.urdf", MJCF_QUADRUPED_NAME)):
-        urdf = yourdfpy.URDF.load(str(REPO / "urdf" / urdf_name), load_meshes=False, build_scene_graph=False)
+    for urdf_name, mjcf_name in (
+        ("hybrid_leg.urdf", MJCF_LEG_NAME),
+        ("quadruped.urdf", MJCF_QUADRUPED_NAME),
+    ):
+        urdf = yourdfpy.URDF.load(
+            str(REPO / "urdf" / urdf_name), load_meshes=False, build_scene_graph=False
+        )
         model, _ = _load(mjcf_name)
         for joint in urdf.robot.joints:
             if joint.type == "fixed":
                 continue
             jnt = model.joint(joint.name)
             assert jnt.limited[0], joint.name
-            assert_close(jnt.range, [joint.limit.lower, joint.limit.upper], atol=0.0, what=f"{joint.name} range")
+            assert_close(
+                jnt.range,
+                [joint.limit.lower, joint.limit.upper],
+                atol=0.0,
+                what=f"{joint.name} range",
+            )
 
 
 @pytest.mark.parametrize("robot", [MJCF_LEG_NAME, MJCF_QUADRUPED_NAME])
@@ -355,12 +442,16 @@ def test_menagerie_conventions(robot, params):
     robot_geoms = [k for k in range(model.ngeom) if model.geom(k).name != "ground"]
     collision = [k for k in robot_geoms if model.geom_contype[k]]
     assert sorted(model.geom(k).name for k in collision) == sorted(
-        ["foot_contact"] if robot == MJCF_LEG_NAME else ["trunk_contact", *(f"{leg}_foot_contact" for leg in LEG)]
+        ["foot_contact"]
+        if robot == MJCF_LEG_NAME
+        else ["trunk_contact", *(f"{leg}_foot_contact" for leg in LEG)]
     )
     for k in robot_geoms:
         expected = COLLISION_GROUP if k in collision else VISUAL_GROUP
         assert model.geom_group[k] == expected, model.geom(k).name
-        assert model.geom_conaffinity[k] == 0 and (model.geom_contype[k] == 0) == (k not in collision)
+        assert model.geom_conaffinity[k] == 0 and (model.geom_contype[k] == 0) == (
+            k not in collision
+        )
     # one actuator set acts by default: the servos; the force group is disabled
     assert model.opt.disableactuator == 1 << FORCE_GROUP
     servo = [k for k in range(model.nu) if model.actuator(k).name.endswith("_servo")]

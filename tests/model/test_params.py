@@ -17,7 +17,12 @@ from leg_pin.errors import (
     ParameterFileError,
 )
 from leg_pin.model import loader
-from leg_pin.model.params import LegParameters, default_parameters, load_parameters, parameters_from_dict
+from leg_pin.model.params import (
+    LegParameters,
+    default_parameters,
+    load_parameters,
+    parameters_from_dict,
+)
 from leg_pin.model.quadruped_description import load_quadruped_parameters
 
 
@@ -30,10 +35,14 @@ def test_paper_values_in_si():
     p = default_parameters()
     g, lim = p.geometry, p.limits
     assert (g.l, g.l1, g.l5, g.l3, g.l6) == (0.26, 0.05, 0.05, 0.155, 0.305)
-    assert math.isclose(g.gamma, math.radians(15.0)) and math.isclose(g.gamma_prime, math.radians(135.0))
+    assert math.isclose(g.gamma, math.radians(15.0)) and math.isclose(
+        g.gamma_prime, math.radians(135.0)
+    )
     assert math.isclose(g.theta3, math.radians(75.0))
     assert (lim.stroke_min, lim.stroke_max) == (0.255, 0.34)
-    assert math.isclose(lim.theta_min, math.radians(15)) and math.isclose(lim.phi_max, math.radians(15))
+    assert math.isclose(lim.theta_min, math.radians(15)) and math.isclose(
+        lim.phi_max, math.radians(15)
+    )
     assert math.isclose(p.inertia.total_mass(), 16.75, rel_tol=0, abs_tol=1e-12)
 
 
@@ -53,12 +62,24 @@ def test_file_round_trip(tmp_path):
         (lambda r: r["inertia"]["foot"].update(mass_kg=-0.8), "inertia.foot.mass = -0.8"),
         (lambda r: r["inertia"]["barrel"].update(mass_kg=0.0), "inertia.barrel.mass = 0.0"),
         (lambda r: r["geometry"].update(l1_m=float("nan")), "geometry.l1_m = nan: must be finite"),
-        (lambda r: r["geometry"].update(l1_m="short"), "geometry.l1_m = 'short': expected a number"),
+        (
+            lambda r: r["geometry"].update(l1_m="short"),
+            "geometry.l1_m = 'short': expected a number",
+        ),
         (lambda r: r["limits"].update(stroke_min_m=0.4), "need stroke_min < stroke_max"),
-        (lambda r: r["limits"].update(theta_max_deg=95.0), "need 0 < theta_min < theta_max < 90 deg"),
+        (
+            lambda r: r["limits"].update(theta_max_deg=95.0),
+            "need 0 < theta_min < theta_max < 90 deg",
+        ),
         (lambda r: r["inertia"]["crank"].update(i_axial_kg_m2=1.0), "triangle inequality"),
-        (lambda r: r["inertia"]["leg_frame"].update(com_xyz_m=[0.1, 0.0]), "expected a list of 3 numbers"),
-        (lambda r: r.update(nominal_height_m=1.2), "nominal_height = 1.2 m: outside the leg's length range"),
+        (
+            lambda r: r["inertia"]["leg_frame"].update(com_xyz_m=[0.1, 0.0]),
+            "expected a list of 3 numbers",
+        ),
+        (
+            lambda r: r.update(nominal_height_m=1.2),
+            "nominal_height = 1.2 m: outside the leg's length range",
+        ),
     ],
 )
 def test_bad_parameter_files_name_the_key(tmp_path, mutate, message):
@@ -73,7 +94,9 @@ def test_bad_parameter_files_name_the_key(tmp_path, mutate, message):
 
 def test_unreadable_and_invalid_yaml(tmp_path):
     # file problems are OSErrors of leg_pin's hierarchy, never ValueErrors
-    assert issubclass(ParameterFileError, OSError) and not issubclass(ParameterFileError, ValueError)
+    assert issubclass(ParameterFileError, OSError) and not issubclass(
+        ParameterFileError, ValueError
+    )
     with pytest.raises(ParameterFileError, match="cannot read parameter file"):
         load_parameters(tmp_path / "missing.yaml")
     bad = tmp_path / "bad.yaml"
@@ -81,7 +104,9 @@ def test_unreadable_and_invalid_yaml(tmp_path):
     with pytest.raises(ParameterFileError, match="not valid YAML"):
         load_parameters(bad)
     bad.write_text("!!python/object/apply:os.system ['true']\n")
-    with pytest.raises(ParameterFileError, match="not valid YAML"):  # safe_load refuses arbitrary objects
+    with pytest.raises(
+        ParameterFileError, match="not valid YAML"
+    ):  # safe_load refuses arbitrary objects
         load_parameters(bad)
 
 
@@ -118,11 +143,17 @@ def test_com_from_pivot_is_the_com_of_the_bodies_that_have_one():
 # ------------------------------------------------------------------------------ class 11: API gaps
 def test_replace_with_a_bad_field_names_it():
     p = default_parameters()
-    with pytest.raises(ParameterError, match=r"unknown parameter gravty \(known here: geometry, limits"):
+    with pytest.raises(
+        ParameterError, match=r"unknown parameter gravty \(known here: geometry, limits"
+    ):
         p.replace(gravty=9.8)
-    with pytest.raises(ParameterError, match=r"unknown parameter inertia\.foot\.masss \(known here: mass"):
+    with pytest.raises(
+        ParameterError, match=r"unknown parameter inertia\.foot\.masss \(known here: mass"
+    ):
         p.replace(inertia__foot__masss=1.0)
-    with pytest.raises(ParameterError, match=r"unknown parameter gravity\.x: gravity has no fields"):
+    with pytest.raises(
+        ParameterError, match=r"unknown parameter gravity\.x: gravity has no fields"
+    ):
         p.replace(gravity__x=1.0)
     with pytest.raises(ParameterError, match=r"geometry\.l = 'long': expected a number"):
         p.replace(geometry__l="long")
@@ -156,9 +187,17 @@ def test_mutated_parameter_files_load_or_fail_with_one_line(data):
             assert text.strip(), "empty message"
         else:
             assert isinstance(params, LegParameters)
-            values = [v for f in dataclasses.fields(params.geometry) for v in [getattr(params.geometry, f.name)]]
-            assert all(math.isfinite(v) for v in values) and math.isfinite(params.inertia.total_mass())
-            assert 0 < params.inertia.crank.com <= params.geometry.l  # the centre of mass on the crank's arm
+            values = [
+                v
+                for f in dataclasses.fields(params.geometry)
+                for v in [getattr(params.geometry, f.name)]
+            ]
+            assert all(math.isfinite(v) for v in values) and math.isfinite(
+                params.inertia.total_mass()
+            )
+            assert (
+                0 < params.inertia.crank.com <= params.geometry.l
+            )  # the centre of mass on the crank's arm
         assert time.perf_counter() - started < 5.0
 
 
@@ -166,5 +205,8 @@ def test_default_loaders_still_agree_with_the_packaged_files():
     raw = yaml.safe_load(PARAMS_TEXT)
     assert load_parameters() == default_parameters()
     assert raw["geometry"]["l_m"] == default_parameters().geometry.l
-    assert load_quadruped_parameters().robot_weight == yaml.safe_load(QUADRUPED_TEXT)["trunk"]["robot_weight_n"]
+    assert (
+        load_quadruped_parameters().robot_weight
+        == yaml.safe_load(QUADRUPED_TEXT)["trunk"]["robot_weight_n"]
+    )
     assert loader.MAX_URDF_BYTES > (loader.urdf_dir() / "hybrid_leg.urdf").stat().st_size

@@ -16,7 +16,14 @@ from helpers import REPO
 
 from leg_pin.cli import main as leg_pin_main
 from leg_pin.errors import ModelFileError
-from leg_pin.model._numbers import _NUMBER, DECIMALS, SIGNIFICANT_DIGITS, ZERO_BELOW, num, same_meaning
+from leg_pin.model._numbers import (
+    _NUMBER,
+    DECIMALS,
+    SIGNIFICANT_DIGITS,
+    ZERO_BELOW,
+    num,
+    same_meaning,
+)
 from leg_pin.model.mjcf import mjcf_files
 from leg_pin.model.params import default_parameters
 from leg_pin.model.urdf import generated_files
@@ -41,7 +48,11 @@ def _perturbed(obj, rng: np.random.Generator, ulps: int):
     if isinstance(obj, tuple):
         return tuple(_perturbed(v, rng, ulps) for v in obj)
     if dataclasses.is_dataclass(obj):
-        fields = {f.name: _perturbed(getattr(obj, f.name), rng, ulps) for f in dataclasses.fields(obj) if f.init}
+        fields = {
+            f.name: _perturbed(getattr(obj, f.name), rng, ulps)
+            for f in dataclasses.fields(obj)
+            if f.init
+        }
         return dataclasses.replace(obj, **fields)
     return obj
 
@@ -75,9 +86,15 @@ def test_every_number_written_is_canonical(name):
 
 
 def test_canonical_numbers():
-    assert [num(x) for x in (0.0, -0.0, 5.184020211134801e-17, -1.5879488629882514e-35)] == ["0"] * 4
+    assert [num(x) for x in (0.0, -0.0, 5.184020211134801e-17, -1.5879488629882514e-35)] == [
+        "0"
+    ] * 4
     assert num(0.5200000000000001) == "0.52" and num(4.0) == "4" and num(-1.0) == "-1"
-    assert num(1e9) == "1000000000" and num(5e-05) == "5e-05" and num(0.0004545517328095638) == "0.0004545517328"
+    assert (
+        num(1e9) == "1000000000"
+        and num(5e-05) == "5e-05"
+        and num(0.0004545517328095638) == "0.0004545517328"
+    )
     assert num(287419945.98519904) == "287419945.9852"  # 13 significant digits
     assert num(0.09223825582069445) == "0.0922382558207"  # no digit below the 13th decimal place
     assert (SIGNIFICANT_DIGITS, DECIMALS, ZERO_BELOW) == (13, 13, 1e-12)
@@ -89,8 +106,12 @@ def test_canonical_numbers():
 def test_same_meaning_accepts_a_flipped_last_digit_and_nothing_more():
     text = '<origin xyz="0.2648830480091 0 0.1497185030748" rpy="0 1.308996938996 0"/> 32 mm'
     assert same_meaning(text, text)
-    assert same_meaning(text, text.replace("0.2648830480091", "0.2648830480092"))  # one unit of the last place
-    assert same_meaning(text, text.replace('xyz="0.2648830480091 0', 'xyz="0.2648830480091 0.0'))  # 0 and 0.0
+    assert same_meaning(
+        text, text.replace("0.2648830480091", "0.2648830480092")
+    )  # one unit of the last place
+    assert same_meaning(
+        text, text.replace('xyz="0.2648830480091 0', 'xyz="0.2648830480091 0.0')
+    )  # 0 and 0.0
     assert not same_meaning(text, text.replace("0.2648830480091", "0.2648830480093"))
     assert not same_meaning(text, text.replace("1.308996938996", "1.308996938999"))
     assert not same_meaning(text, text.replace("32 mm", "32 cm"))

@@ -27,7 +27,11 @@ def _leaves(tree, prefix=""):
 
 
 def _schema_keys():
-    return {f"{section}.{f.key}" if section else f.key for section, fields in schema.sections() for f in fields}
+    return {
+        f"{section}.{f.key}" if section else f.key
+        for section, fields in schema.sections()
+        for f in fields
+    }
 
 
 def _perturbed(params):
@@ -40,7 +44,9 @@ def _perturbed(params):
         for f in fields:
             value = getattr(node, f.name)
             if f.size == 3:
-                changes[schema.replace_key(section, f)] = tuple(v * 1.03 + (1e-3 if v == 0 else 0) for v in value)
+                changes[schema.replace_key(section, f)] = tuple(
+                    v * 1.03 + (1e-3 if v == 0 else 0) for v in value
+                )
             elif f.degrees:
                 changes[schema.replace_key(section, f)] = value + math.radians(0.5)
             else:
@@ -55,7 +61,9 @@ def test_write_then_read_gives_the_same_parameters(which, params, tmp_path):
         assert all(  # every leaf moved, so a field the writer or reader dropped would show
             a != b
             for a, b in zip(
-                _leaves(parameters_dict(leg)).values(), _leaves(parameters_dict(params)).values(), strict=True
+                _leaves(parameters_dict(leg)).values(),
+                _leaves(parameters_dict(params)).values(),
+                strict=True,
             )
         )
     path = tmp_path / "leg.yaml"
@@ -96,7 +104,9 @@ def test_each_value_is_converted_by_its_unit(params):
     assert units == {"m", "deg", "kg", "kg m^2", "m/s^2"}
     for _, fields in schema.sections():
         for f in fields:
-            suffix = {"m": "_m", "deg": "_deg", "kg": "_kg", "kg m^2": "_kg_m2", "m/s^2": "_m_s2"}[f.unit]
+            suffix = {"m": "_m", "deg": "_deg", "kg": "_kg", "kg m^2": "_kg_m2", "m/s^2": "_m_s2"}[
+                f.unit
+            ]
             assert f.key.endswith(suffix), f.key  # the key names its unit
 
 
@@ -104,7 +114,11 @@ def test_each_value_is_converted_by_its_unit(params):
     ("path", "value", "message"),
     [
         ("geometry.l7_m", -0.1, r"t\.yaml: geometry\.l7 = -0\.1: must be finite and > 0"),
-        ("inertia.leg_frame.inertia_diag_kg_m2", [0.03, 0.0, 0.05], r"inertia\.leg_frame\.inertia_diag\[1\] = 0\.0"),
+        (
+            "inertia.leg_frame.inertia_diag_kg_m2",
+            [0.03, 0.0, 0.05],
+            r"inertia\.leg_frame\.inertia_diag\[1\] = 0\.0",
+        ),
         ("gravity_m_s2", 0.0, r"t\.yaml: gravity = 0\.0: must be finite and > 0"),
         ("inertia.crank.com_m", -0.01, r"t\.yaml: inertia\.crank\.com = -0\.01"),
     ],
@@ -122,7 +136,9 @@ def test_the_positive_checks_come_from_the_table(params, path, value, message):
 
 def test_design_variables_are_the_geometry_but_l_and_the_stance_height(params):
     names = list(schema.DESIGN_VARIABLES)
-    assert names == [f"geometry.{f.key}" for f in schema.GEOMETRY if f.key != "l_m"] + ["nominal_height_m"]
+    assert names == [f"geometry.{f.key}" for f in schema.GEOMETRY if f.key != "l_m"] + [
+        "nominal_height_m"
+    ]
     theta3 = schema.DESIGN_VARIABLES["geometry.theta3_deg"]
     assert theta3.field.unit == "deg" and theta3.replace_key == "geometry__theta3"
     assert theta3.value_of(params) == pytest.approx(75.0, abs=1e-12)
@@ -137,7 +153,9 @@ def test_mass_scale_scales_every_kg_value_of_the_table(params):
         expected = [v * 2.5 for v in value] if isinstance(value, list) and is_mass else value
         expected = value * 2.5 if is_mass and not isinstance(value, list) else expected
         assert after[path] == pytest.approx(expected, rel=1e-15), path
-    assert scaled.inertia.total_mass() == pytest.approx(2.5 * params.inertia.total_mass(), rel=1e-14)
+    assert scaled.inertia.total_mass() == pytest.approx(
+        2.5 * params.inertia.total_mass(), rel=1e-14
+    )
 
 
 def test_resolve_parameters_is_the_default_only_for_none(params):

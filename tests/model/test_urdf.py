@@ -29,22 +29,36 @@ def _urdf(name: str):
     return ET.parse(REPO / "urdf" / name).getroot()
 
 
-@pytest.mark.parametrize(("name", "colliding"), [("hybrid_leg.urdf", ["foot"]), ("quadruped.urdf", COLLIDING)])
+@pytest.mark.parametrize(
+    ("name", "colliding"), [("hybrid_leg.urdf", ["foot"]), ("quadruped.urdf", COLLIDING)]
+)
 def test_collisions_are_the_mjcf_contact_geometry(name, colliding):
     import mujoco
 
     root = _urdf(name)
     links = {link.get("name"): link for link in root.findall("link")}
-    assert sorted(n for n, link in links.items() if link.find("collision") is not None) == sorted(colliding)
+    assert sorted(n for n, link in links.items() if link.find("collision") is not None) == sorted(
+        colliding
+    )
     scene = mujoco.MjModel.from_xml_path(str(MJCF_SCENES[name]))
     for link_name in colliding:
         (geometry,) = links[link_name].find("collision").find("geometry")
         origin = links[link_name].find("collision").find("origin").get("xyz")
         geom = scene.geom(f"{link_name}_contact")
         assert geom.bodyid[0] == scene.body(link_name).id
-        assert_close([float(x) for x in origin.split()], geom.pos, atol=1e-15, what=f"{link_name} contact position")
+        assert_close(
+            [float(x) for x in origin.split()],
+            geom.pos,
+            atol=1e-15,
+            what=f"{link_name} contact position",
+        )
         if geometry.tag == "sphere":
-            assert_close(float(geometry.get("radius")), geom.size[0], atol=0.0, what=f"{link_name} radius [m]")
+            assert_close(
+                float(geometry.get("radius")),
+                geom.size[0],
+                atol=0.0,
+                what=f"{link_name} radius [m]",
+            )
         else:
             size = [0.5 * float(x) for x in geometry.get("size").split()]
             assert_close(size, geom.size, atol=1e-15, what=f"{link_name} half sizes [m]")
@@ -67,5 +81,7 @@ def test_cylinders_carry_transmissions_and_the_hydraulic_limits(name, cylinders)
     ros2 = root.find("ros2_control")
     assert [j.get("name") for j in ros2.findall("joint")] == actuated
     for joint in ros2.findall("joint"):
-        params = {p.get("name"): float(p.text) for p in joint.find("command_interface").findall("param")}
+        params = {
+            p.get("name"): float(p.text) for p in joint.find("command_interface").findall("param")
+        }
         assert params == {"min": float(num(-PULL_FORCE_N)), "max": float(num(PUSH_FORCE_N))}

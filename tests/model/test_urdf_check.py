@@ -24,7 +24,9 @@ LEG_SIDECAR = urdf_dir() / "hybrid_leg.loops.yaml"
 
 
 # ------------------------------------------------------------------------------ class 10: physics of loaded URDFs
-def _mutated_leg(tmp_path: Path, link: str, mass: str | None = None, inertia: str | None = None) -> Path:
+def _mutated_leg(
+    tmp_path: Path, link: str, mass: str | None = None, inertia: str | None = None
+) -> Path:
     text = LEG_URDF.read_text()
     block = re.search(rf'<link name="{link}">.*?</inertial>', text, re.S)
     assert block is not None, link
@@ -46,10 +48,26 @@ def _mutated_leg(tmp_path: Path, link: str, mass: str | None = None, inertia: st
         ("nan", None, "link leg_frame: <mass value> = 'nan' is not finite"),
         ("heavy", None, "link leg_frame: <mass value> = 'heavy' is not a number"),
         ("1e999", None, "is not finite"),
-        (None, '<inertia ixx="-0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>', "not positive definite"),
-        (None, '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.1"/>', "triangle inequality"),
-        (None, '<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="inf"/>', "<inertia izz> = 'inf'"),
-        (None, '<inertia ixx="0.1" ixy="0" iyy="0.1" iyz="0" izz="0.1"/>', "<inertia ixz> is missing"),
+        (
+            None,
+            '<inertia ixx="-0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>',
+            "not positive definite",
+        ),
+        (
+            None,
+            '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.1"/>',
+            "triangle inequality",
+        ),
+        (
+            None,
+            '<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="inf"/>',
+            "<inertia izz> = 'inf'",
+        ),
+        (
+            None,
+            '<inertia ixx="0.1" ixy="0" iyy="0.1" iyz="0" izz="0.1"/>',
+            "<inertia ixz> is missing",
+        ),
         ("0", None, "mass 0 with a non-zero inertia"),
     ],
 )
@@ -84,7 +102,9 @@ def test_packaged_models_pass_the_check(leg, robot):
 
 def test_xml_entities_stay_inert(tmp_path):
     text = LEG_URDF.read_text()
-    declared = text.replace("<robot", '<!DOCTYPE robot [<!ENTITY x SYSTEM "file:///etc/passwd">]>\n<robot', 1)
+    declared = text.replace(
+        "<robot", '<!DOCTYPE robot [<!ENTITY x SYSTEM "file:///etc/passwd">]>\n<robot', 1
+    )
     bomb = '<!DOCTYPE r [<!ENTITY a "aaaaaaaaaa"><!ENTITY b "&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;">]>'
     for doc in (declared, text.replace("<robot", bomb + "\n<robot", 1)):
         path = tmp_path / "hybrid_leg.urdf"

@@ -8,15 +8,31 @@ from helpers import assert_close
 
 from leg_pin.errors import GaitWorkspaceError, LegPinError, PoseWorkspaceError, WorkspaceError
 from leg_pin.model.kinematics import reachable
-from leg_pin.motion.gait import GaitError, GaitSpec, check_workspace, foot_trajectory, gait_trajectory, sample_times
+from leg_pin.motion.gait import (
+    GaitError,
+    GaitSpec,
+    check_workspace,
+    foot_trajectory,
+    gait_trajectory,
+    sample_times,
+)
 
-#: Gaits used by most tests: the validation case, a straight gait with T0 != Ts, and a seeded random one.
+#: Gaits used by most tests: the validation case, a straight gait with T0 != Ts, and a seeded random
+#: one.
 _rng = np.random.default_rng(1234)
 
 
 SPECS = [
     GaitSpec(),
-    GaitSpec(direction="straight", step_m=0.6, lift_m=0.1, swing_s=0.7, stance_s=1.3, load_n=800.0, height_m=0.75),
+    GaitSpec(
+        direction="straight",
+        step_m=0.6,
+        lift_m=0.1,
+        swing_s=0.7,
+        stance_s=1.3,
+        load_n=800.0,
+        height_m=0.75,
+    ),
     GaitSpec(
         direction="lateral",
         step_m=float(_rng.uniform(0.02, 0.2)),
@@ -40,7 +56,9 @@ def _switches(spec: GaitSpec) -> list[float]:
 
 def _dense(spec: GaitSpec):
     """Trajectory on 4001 sample instants plus mid-swing and touchdown (which need not be on the grid)."""
-    return foot_trajectory(spec, np.union1d(sample_times(spec, 4001), [0.5 * spec.swing_s, spec.swing_s]))
+    return foot_trajectory(
+        spec, np.union1d(sample_times(spec, 4001), [0.5 * spec.swing_s, spec.swing_s])
+    )
 
 
 def _one_sided(spec: GaitSpec, t: float, eps: float = 1e-9):
@@ -57,7 +75,8 @@ def _one_sided(spec: GaitSpec, t: float, eps: float = 1e-9):
 def test_v_and_a_are_time_derivatives_of_p(spec):
     """Central differences (h = 1e-5 s) on a fine grid, excluding 1e-4 s around each branch switch.
 
-    Measured errors on these gaits: <= 1.6e-9 m/s for v, <= 2.8e-8 m/s^2 for a (truncation h^2/6 |p'''|).
+    Measured errors on these gaits: <= 1.6e-9 m/s for v, <= 2.8e-8 m/s^2 for a (truncation h^2/6
+        |p'''|).
     """
     h = 1e-5
     t = np.linspace(-0.3, spec.period_s + 0.3, 4001)  # also crosses the period wrap on both sides
@@ -68,8 +87,12 @@ def test_v_and_a_are_time_derivatives_of_p(spec):
         keep &= np.abs(tau - s - spec.period_s) > 1e-4
     t = t[keep]
     mid, plus, minus = (foot_trajectory(spec, t + d) for d in (0.0, h, -h))
-    assert_close(mid.v, (plus.p - minus.p) / (2 * h), atol=1e-8, what="v vs central difference of p")
-    assert_close(mid.a, (plus.v - minus.v) / (2 * h), atol=2e-7, what="a vs central difference of v")
+    assert_close(
+        mid.v, (plus.p - minus.p) / (2 * h), atol=1e-8, what="v vs central difference of p"
+    )
+    assert_close(
+        mid.a, (plus.v - minus.v) / (2 * h), atol=2e-7, what="a vs central difference of v"
+    )
     assert len(t) > 3500
 
 
@@ -82,7 +105,8 @@ def test_position_and_velocity_are_continuous_at_every_switch(spec):
         # |p(s+eps) - p(s-eps)| <= 2 eps |v| and |v(s+eps) - v(s-eps)| <= 2 eps |a| if continuous.
         assert_close(after.p, before.p, atol=1e-12 + 2 * eps * 2.0, what=f"p across t = {s}")
         assert_close(after.v, before.v, atol=1e-12 + 2 * eps * 100.0, what=f"v across t = {s}")
-    # The foot is at rest at lift-off and touchdown (parabolic profile and lift both start/end at rest).
+    # The foot is at rest at lift-off and touchdown (parabolic profile and lift both start/end at
+    # rest).
     for s in (0.0, spec.swing_s, spec.period_s):
         assert_close(foot_trajectory(spec, s).v, np.zeros((1, 3)), atol=1e-15, what=f"v at t = {s}")
 
@@ -131,7 +155,9 @@ def test_moving_coordinate_spans_the_step(spec):
     swing, stance = ~traj.stance, traj.stance
     assert (np.diff(s[swing]) >= 0).all() and (np.diff(s[stance]) <= 0).all()
     other = 1 - k
-    assert_close(traj.p[:, other], np.zeros(len(traj)), atol=0.0, what="the other horizontal coordinate")
+    assert_close(
+        traj.p[:, other], np.zeros(len(traj)), atol=0.0, what="the other horizontal coordinate"
+    )
     assert_close(traj.v[:, other], np.zeros(len(traj)), atol=0.0, what="its velocity")
 
 
@@ -141,16 +167,22 @@ def test_apex_at_mid_swing_and_foot_on_the_ground_in_stance(spec):
     apex = foot_trajectory(spec, 0.5 * spec.swing_s)
     assert_close(apex.p[0, 2], -spec.height_m + spec.lift_m, atol=1e-15, what="foot z at T0/2")
     assert_close(apex.v[0, 2], 0.0, atol=1e-15, what="vertical speed at the apex")
-    assert_close(traj.p[:, 2].max(), -spec.height_m + spec.lift_m, atol=1e-15, what="highest foot point")
+    assert_close(
+        traj.p[:, 2].max(), -spec.height_m + spec.lift_m, atol=1e-15, what="highest foot point"
+    )
     assert (traj.p[~traj.stance, 2] >= -spec.height_m - 1e-15).all(), "swing foot below the ground"
     assert_close(apex.p[0, spec.axis], 0.0, atol=1e-15, what="moving coordinate at the apex")
     st = traj.stance
-    assert_close(traj.p[st, 2], np.full(st.sum(), -spec.height_m), atol=0.0, what="stance foot height")
+    assert_close(
+        traj.p[st, 2], np.full(st.sum(), -spec.height_m), atol=0.0, what="stance foot height"
+    )
     assert_close(traj.v[st, 2], np.zeros(st.sum()), atol=0.0, what="stance vertical speed")
     load = np.zeros((st.sum(), 3))
     load[:, 2] = spec.load_n
     assert_close(traj.f_ground[st], load, atol=0.0, what="stance ground force")
-    assert_close(traj.f_ground[~st], np.zeros(((~st).sum(), 3)), atol=0.0, what="swing ground force")
+    assert_close(
+        traj.f_ground[~st], np.zeros(((~st).sum(), 3)), atol=0.0, what="swing ground force"
+    )
 
 
 def test_touchdown_instant_belongs_to_stance_and_period_end_too():
@@ -166,7 +198,12 @@ def test_touchdown_instant_belongs_to_stance_and_period_end_too():
         shifted = foot_trajectory(spec, base_t + periods * spec.period_s)
         assert shifted.stance.tolist() == base.stance.tolist()
         for name in ("p", "v", "a", "f_ground"):
-            assert_close(getattr(shifted, name), getattr(base, name), atol=1e-12, what=f"{name} {periods} periods away")
+            assert_close(
+                getattr(shifted, name),
+                getattr(base, name),
+                atol=1e-12,
+                what=f"{name} {periods} periods away",
+            )
 
 
 def test_straight_moves_x_and_lateral_moves_y():
@@ -237,8 +274,14 @@ def test_non_finite_instant_raises():
 @pytest.mark.parametrize(
     "spec, limit",
     [
-        (GaitSpec(direction="lateral", step_m=0.8), "phi >= phi_min"),  # rolls too far at the step ends
-        (GaitSpec(direction="straight", step_m=0.3, lift_m=0.6), "theta <= theta_max"),  # folds too far mid-swing
+        (
+            GaitSpec(direction="lateral", step_m=0.8),
+            "phi >= phi_min",
+        ),  # rolls too far at the step ends
+        (
+            GaitSpec(direction="straight", step_m=0.3, lift_m=0.6),
+            "theta <= theta_max",
+        ),  # folds too far mid-swing
     ],
     ids=["lateral_step_too_long", "lift_too_high"],
 )
@@ -268,7 +311,11 @@ def test_the_gait_workspace_error_is_built_from_its_fields(params):
     with pytest.raises(GaitWorkspaceError) as info:
         check_workspace(traj, params)
     err = info.value
-    assert isinstance(err, WorkspaceError) and isinstance(err, LegPinError) and isinstance(err, ValueError)
+    assert (
+        isinstance(err, WorkspaceError)
+        and isinstance(err, LegPinError)
+        and isinstance(err, ValueError)
+    )
     assert err.sample == outside[0] and err.samples == len(traj) and err.outside == len(outside)
     assert err.time_s == traj.t[outside[0]] and err.last_time_s == traj.t[outside[-1]]
     assert err.stance == bool(traj.stance[outside[0]])
@@ -277,7 +324,10 @@ def test_the_gait_workspace_error_is_built_from_its_fields(params):
 
         inverse_kinematics(traj.p[err.sample], params)
     assert err.where == single.value.detail and err.limit == single.value.limit
-    fields = {k: getattr(err, k) for k in ("sample", "samples", "time_s", "last_time_s", "outside", "stance", "where")}
+    fields = {
+        k: getattr(err, k)
+        for k in ("sample", "samples", "time_s", "last_time_s", "outside", "stance", "where")
+    }
     rebuilt = GaitWorkspaceError(**fields, foot_m=err.foot_m, limit=err.limit)
     assert str(rebuilt) == str(err)  # the message is the fields'
     copy = pickle.loads(pickle.dumps(err))  # a helper process's error comes back whole

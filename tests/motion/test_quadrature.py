@@ -37,7 +37,9 @@ def test_abs_integral_exact_for_a_line_crossing_zero_and_equal_to_gauss_otherwis
     exact = 0.5 * c**2 + 0.5 * (1.0 - c) ** 2  # int_0^1 |t - c| dt
     assert_close(abs_integral(t - c, w), exact, rtol=1e-13, what="int |t - c|")
     positive = 2.0 + np.sin(t)
-    assert_close(abs_integral(positive, w), w @ positive, rtol=1e-15, what="no sign change: plain Gauss")
+    assert_close(
+        abs_integral(positive, w), w @ positive, rtol=1e-15, what="no sign change: plain Gauss"
+    )
     two = np.stack([t - c, -(t - c)], axis=-1)
     assert_close(abs_integral(two, w), [exact, exact], rtol=1e-13, what="column-wise")
 

@@ -58,7 +58,9 @@ def test_csv_reader_accepts_reordered_and_extra_columns(tmp_path):
     cols = table.columns()
     order = list(reversed(COLUMNS))
     text = ",".join(order + ["note"]) + "\n"
-    text += "".join(",".join(repr(float(cols[c][i])) for c in order) + ",x\n" for i in range(len(traj)))
+    text += "".join(
+        ",".join(repr(float(cols[c][i])) for c in order) + ",x\n" for i in range(len(traj))
+    )
     (tmp_path / "b.csv").write_text(text)
     again = read_csv(tmp_path / "b.csv")
     assert_close(again.tau, tau, atol=0.0, what="tau from the reordered file")
@@ -100,7 +102,11 @@ def test_csv_reader_rejects_bad_files(tmp_path):
     with pytest.raises(TrajectoryFileError, match="missing column\\(s\\) tau_swing"):
         read_csv(_write_text_csv(tmp_path, header[:-1], [good_row[:-1]]))
     with pytest.raises(TrajectoryFileError, match="missing column\\(s\\) py, l_lower"):
-        read_csv(_write_text_csv(tmp_path, [c for c in header if c not in ("py", "l_lower")], [good_row[:-2]]))
+        read_csv(
+            _write_text_csv(
+                tmp_path, [c for c in header if c not in ("py", "l_lower")], [good_row[:-2]]
+            )
+        )
     with pytest.raises(TrajectoryFileError, match="duplicated column"):
         read_csv(_write_text_csv(tmp_path, header + ["t"], [good_row + ["0"]]))
     nan_row = list(row2)
@@ -127,7 +133,9 @@ def test_csv_reader_rejects_bad_files(tmp_path):
 
 
 # ------------------------------------------------------------------------------ class 9: CSV details
-def _write_gait_csv(path: Path, n: int = 5, dt: float = 0.01, bom: bool = False, times=None) -> None:
+def _write_gait_csv(
+    path: Path, n: int = 5, dt: float = 0.01, bom: bool = False, times=None
+) -> None:
     rows = [",".join(COLUMNS)]
     for t in times if times is not None else [i * dt for i in range(n)]:
         rows.append(",".join([repr(t)] + [repr(0.1 * (j + 1)) for j in range(len(COLUMNS) - 1)]))
@@ -156,7 +164,9 @@ def test_csv_huge_field_is_a_clear_error(tmp_path):
     _write_gait_csv(wide, n=2)
     with wide.open("a") as handle:
         handle.write("x" * 100_000 + ",0" * (len(COLUMNS) - 1) + "\n")
-    with pytest.raises(TrajectoryFileError, match=r"line 4, column 't': 'xxxx.*' is not a number") as info:
+    with pytest.raises(
+        TrajectoryFileError, match=r"line 4, column 't': 'xxxx.*' is not a number"
+    ) as info:
         read_csv(wide)
     one_line(info.value)
 
@@ -164,7 +174,9 @@ def test_csv_huge_field_is_a_clear_error(tmp_path):
 def test_csv_rows_and_time_span_are_bounded(tmp_path, monkeypatch):
     span = tmp_path / "span.csv"
     _write_gait_csv(span, n=3, dt=2000.0)  # 4000 s
-    with pytest.raises(TrajectoryFileError, match="time spans 4000 s .* more than the limit of 3600 s"):
+    with pytest.raises(
+        TrajectoryFileError, match="time spans 4000 s .* more than the limit of 3600 s"
+    ):
         read_csv(span)
     overflow = tmp_path / "overflow.csv"
     _write_gait_csv(overflow, times=[-1.5e308, 1.5e308])  # the difference overflows

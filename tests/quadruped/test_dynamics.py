@@ -15,7 +15,12 @@ from leg_pin.analysis.energy import TrotSpec, quadrature
 from leg_pin.dynamics.pinocchio import LegDynamics
 from leg_pin.errors import LegPinError, TrotError, WorkspaceError
 from leg_pin.model.quadruped import quadruped_from_parameters
-from leg_pin.model.quadruped_description import LEG_NAMES, MIRROR_Y, is_mirrored, load_quadruped_parameters
+from leg_pin.model.quadruped_description import (
+    LEG_NAMES,
+    MIRROR_Y,
+    is_mirrored,
+    load_quadruped_parameters,
+)
 from leg_pin.motion.gait import foot_trajectory
 from leg_pin.quadruped.clearance import ClearanceError
 from leg_pin.quadruped.dynamics import QuadrupedDynamics, QuadrupedMotionError, peak_forces
@@ -57,8 +62,12 @@ def test_fixed_trunk_reproduces_the_single_leg(dyn, single, trot):
         # a right leg is the single leg on the mirrored path S p (S v, S a, S F)
         ref = mirrored_trajectory(leg, motion.feet[leg])
         expected = single.inverse_dynamics(ref.p, ref.v, ref.a, ref.f_ground)
-        assert_close(result.tau[:, k], expected.tau, rtol=1e-9, what=f"{leg} cylinder forces, trunk fixed")
-        assert_close(result.ldot[:, k], expected.ldot, rtol=1e-9, what=f"{leg} cylinder rates, trunk fixed")
+        assert_close(
+            result.tau[:, k], expected.tau, rtol=1e-9, what=f"{leg} cylinder forces, trunk fixed"
+        )
+        assert_close(
+            result.ldot[:, k], expected.ldot, rtol=1e-9, what=f"{leg} cylinder rates, trunk fixed"
+        )
 
 
 def test_mirrored_leg_in_lateral_walking_is_the_left_leg_run_backwards(dyn, single):
@@ -68,7 +77,9 @@ def test_mirrored_leg_in_lateral_walking_is_the_left_leg_run_backwards(dyn, sing
     trot = LATERAL
     spec = trot.gait()
     t0, period = spec.swing_s, spec.period_s
-    tau = np.concatenate([np.linspace(0.01, t0 - 0.01, 30), np.linspace(t0 + 0.01, period - 0.01, 30)])
+    tau = np.concatenate(
+        [np.linspace(0.01, t0 - 0.01, 30), np.linspace(t0 + 0.01, period - 0.01, 30)]
+    )
     motion = trot_motion(trot, tau, trunk="fixed")  # pair 0 (lf, rh) cycle time = tau
     result = dyn.inverse_dynamics(motion)
     reversed_tau = np.where(tau < t0, t0 - tau, 2 * t0 + spec.stance_s - tau)
@@ -76,12 +87,24 @@ def test_mirrored_leg_in_lateral_walking_is_the_left_leg_run_backwards(dyn, sing
     assert_close(back.p, motion.feet["rh"].p @ MIRROR_Y, atol=1e-12, what="S p(tau) = p(tau')")
     expected = single.inverse_dynamics(back.p, back.v, back.a, back.f_ground)
     rh = result.leg("rh")
-    assert_close(result.tau[:, rh], expected.tau, rtol=1e-9, what="rh forces = single leg at the reversed instant")
-    assert_close(result.ldot[:, rh], -expected.ldot, rtol=1e-9, what="rh rates = minus the reversed instant's")
+    assert_close(
+        result.tau[:, rh],
+        expected.tau,
+        rtol=1e-9,
+        what="rh forces = single leg at the reversed instant",
+    )
+    assert_close(
+        result.ldot[:, rh],
+        -expected.ldot,
+        rtol=1e-9,
+        what="rh rates = minus the reversed instant's",
+    )
     same_instant = single.inverse_dynamics(motion.feet["rh"].p, motion.feet["rh"].v, motion.feet["rh"].a,
                                            motion.feet["rh"].f_ground)  # fmt: skip
     swing_diff = np.abs(result.tau[:, rh, 2] - same_instant.tau[:, 2]).max()
-    assert swing_diff > 0.05 * np.abs(same_instant.tau[:, 2]).max(), "the mirror changes the swing force"
+    assert swing_diff > 0.05 * np.abs(same_instant.tau[:, 2]).max(), (
+        "the mirror changes the swing force"
+    )
 
 
 def test_trunk_translation_acts_on_the_legs_as_changed_gravity(dyn, single):
@@ -106,14 +129,20 @@ def test_trunk_translation_acts_on_the_legs_as_changed_gravity(dyn, single):
         s = MIRROR_Y if is_mirrored(leg) else np.eye(3)
         model.gravity = pin.Motion(s @ (g - a0), np.zeros(3))
         data = model.createData()
-        b = np.array([pin.rnea(model, data, traj.q[i], traj.qdot[i], traj.qddot[i]) for i in range(n)])
+        b = np.array(
+            [pin.rnea(model, data, traj.q[i], traj.qdot[i], traj.qddot[i]) for i in range(n)]
+        )
         b -= (ref.f_ground[:, None, :] @ traj.foot_jacobian)[:, 0]
         gv = traj.z_map[:, single.idx_v]
         zb = (b[:, None, :] @ traj.z_map)[:, 0]
         expected = np.linalg.solve(np.swapaxes(gv, 1, 2), zb[:, :, None])[:, :, 0]
-        assert_close(result.tau[:, k], expected, rtol=1e-9, what=f"{leg} forces under gravity g - a_trunk")
+        assert_close(
+            result.tau[:, k], expected, rtol=1e-9, what=f"{leg} forces under gravity g - a_trunk"
+        )
     fixed = dyn.inverse_dynamics(base)
-    assert np.abs(result.tau - fixed.tau).max() > 10.0, "the trunk's acceleration must change the forces"
+    assert np.abs(result.tau - fixed.tau).max() > 10.0, (
+        "the trunk's acceleration must change the forces"
+    )
 
 
 @pytest.mark.parametrize("trunk", ["moving", "fixed"])
@@ -128,7 +157,8 @@ def test_power_balance_of_the_whole_robot(dyn, trunk):
     def energy(result):
         return np.array(
             [
-                pin.computeKineticEnergy(model, data, q, v) + pin.computePotentialEnergy(model, data, q)
+                pin.computeKineticEnergy(model, data, q, v)
+                + pin.computePotentialEnergy(model, data, q)
                 for q, v in zip(result.q, result.v, strict=True)
             ]
         )
@@ -140,7 +170,9 @@ def test_power_balance_of_the_whole_robot(dyn, trunk):
     for i in range(len(t)):
         pin.forwardKinematics(model, data, res.q[i], res.v[i])
         for k, leg in enumerate(LEG_NAMES):
-            feet[i, k] = pin.getFrameVelocity(model, data, dyn.robot.foot_frame_ids[leg], _LWA).linear
+            feet[i, k] = pin.getFrameVelocity(
+                model, data, dyn.robot.foot_frame_ids[leg], _LWA
+            ).linear
     power = (
         res.power.sum(axis=(1, 2))
         + np.einsum("ni,ni->n", res.base_wrench[:, :3], res.v[:, :3])
@@ -166,15 +198,29 @@ def test_base_wrench_is_the_newton_euler_imbalance(dyn):
         force = mass * data.acom[0] - mass * g - f.sum(axis=0)
         moment_com = data.dhg.angular - np.cross(feet - com, f).sum(axis=0)
         moment_origin = moment_com + np.cross(com - q[:3], force)
-        assert_close(res.base_wrench[i, :3], force, atol=1e-8, rtol=1e-10, what=f"unbalanced force, sample {i}")
-        assert_close(res.base_wrench[i, 3:], moment_origin, atol=1e-8, rtol=1e-10, what=f"unbalanced moment {i}")
+        assert_close(
+            res.base_wrench[i, :3],
+            force,
+            atol=1e-8,
+            rtol=1e-10,
+            what=f"unbalanced force, sample {i}",
+        )
+        assert_close(
+            res.base_wrench[i, 3:],
+            moment_origin,
+            atol=1e-8,
+            rtol=1e-10,
+            what=f"unbalanced moment {i}",
+        )
         # the foot-force term uses the single leg's Jacobians; Pinocchio's whole-model ones agree
         pin.computeJointJacobians(model, data, q)
         jt_f = sum(
             f[k] @ pin.getFrameJacobian(model, data, dyn.robot.foot_frame_ids[leg], _LWA)[:3]
             for k, leg in enumerate(LEG_NAMES)
         )
-        assert_close(res.base_wrench[i], (res.rnea[i] - jt_f)[:6], rtol=1e-12, what="free-flyer rows")
+        assert_close(
+            res.base_wrench[i], (res.rnea[i] - jt_f)[:6], rtol=1e-12, what="free-flyer rows"
+        )
 
 
 @pytest.mark.parametrize("trot", [STRAIGHT, LATERAL], ids=["straight", "lateral"])
@@ -190,7 +236,12 @@ def test_whole_robot_trajectory_closes_every_loop_and_stance_feet_do_not_slip(dy
         pin.updateFramePlacements(model, data)
         for fa, fb in pairs:
             what = f"loop {model.frames[fa].name}, sample {i}"
-            assert_close(data.oMf[fa].translation, data.oMf[fb].translation, atol=1e-12, what=what + " position")
+            assert_close(
+                data.oMf[fa].translation,
+                data.oMf[fb].translation,
+                atol=1e-12,
+                what=what + " position",
+            )
             va = pin.getFrameVelocity(model, data, fa, _LWA).linear
             vb = pin.getFrameVelocity(model, data, fb, _LWA).linear
             assert_close(va, vb, atol=1e-11, what=what + " velocity")
@@ -201,8 +252,15 @@ def test_whole_robot_trajectory_closes_every_loop_and_stance_feet_do_not_slip(dy
             fid = dyn.robot.foot_frame_ids[leg]
             if stance[i, k]:
                 foot_v = pin.getFrameVelocity(model, data, fid, _LWA).linear
-                assert_close(foot_v, np.zeros(3), atol=1e-12, what=f"{leg} stance foot velocity, sample {i}")
-                assert_close(data.oMf[fid].translation[2], 0.0, atol=1e-12, what=f"{leg} stance foot on the ground")
+                assert_close(
+                    foot_v, np.zeros(3), atol=1e-12, what=f"{leg} stance foot velocity, sample {i}"
+                )
+                assert_close(
+                    data.oMf[fid].translation[2],
+                    0.0,
+                    atol=1e-12,
+                    what=f"{leg} stance foot on the ground",
+                )
 
 
 def test_bad_input(dyn):
@@ -210,7 +268,9 @@ def test_bad_input(dyn):
     motion = trot_motion(trot, np.linspace(0.1, 0.4, 4))
     velocity = motion.trunk_velocity_m_s.copy()
     velocity[2, 0] = np.nan
-    with pytest.raises(QuadrupedMotionError, match=r"trunk velocity \[m/s\]: sample 2 is not finite"):
+    with pytest.raises(
+        QuadrupedMotionError, match=r"trunk velocity \[m/s\]: sample 2 is not finite"
+    ):
         dyn.inverse_dynamics(dataclasses.replace(motion, trunk_velocity_m_s=velocity))
     accel = motion.trunk_acceleration_m_s2.copy()
     accel[1, 2] = np.inf
@@ -218,7 +278,9 @@ def test_bad_input(dyn):
         dyn.inverse_dynamics(dataclasses.replace(motion, trunk_acceleration_m_s2=accel))
     feet = dict(motion.feet)
     feet["xx"] = feet.pop("rh")
-    with pytest.raises(QuadrupedMotionError, match=r"unknown leg\(s\) \['xx'\], missing leg\(s\) \['rh'\]"):
+    with pytest.raises(
+        QuadrupedMotionError, match=r"unknown leg\(s\) \['xx'\], missing leg\(s\) \['rh'\]"
+    ):
         dyn.inverse_dynamics(dataclasses.replace(motion, feet=feet))
     with pytest.raises(LegPinError, match="unknown leg name 'xx'"):
         dyn.inverse_dynamics(motion).leg("xx")
@@ -230,7 +292,9 @@ def test_bad_input(dyn):
         peak_forces(TrotSpec("straight", 2.0, 0.1), dyn, peak_samples=20)
     params = load_quadruped_parameters()
     crowded = dataclasses.replace(params, hip_x=0.15)
-    with pytest.raises(ClearanceError, match=r"hips at \(\+-0.15, \+-0.25, 0\) m: lf leg_frame and lh leg_frame"):
+    with pytest.raises(
+        ClearanceError, match=r"hips at \(\+-0.15, \+-0.25, 0\) m: lf leg_frame and lh leg_frame"
+    ):
         QuadrupedDynamics(quadruped_from_parameters(crowded))
     wide = dataclasses.replace(params, trunk_size=(1.2, 0.6, 0.25))
     with pytest.raises(ClearanceError, match=r"lf leg_frame enters the trunk by 0.0500 m"):

@@ -17,7 +17,9 @@ def test_static_loads_balance_the_robot(params):
     tau, loads = whole_robot_static_forces()
     assert_close(loads.sum(), 2400.0, rtol=1e-12, what="sum of foot loads [N]")
     assert_close(loads[[0, 2]], loads[[1, 3]], rtol=1e-12, what="left vs right loads")
-    assert loads[0] > loads[2], "the legs' centres of mass lie ahead of the hips: the front feet carry more"
+    assert loads[0] > loads[2], (
+        "the legs' centres of mass lie ahead of the hips: the front feet carry more"
+    )
     assert_close(tau[:, 2], np.zeros(4), atol=1e-9, what="swing cylinders standing [N]")
 
 
@@ -27,7 +29,9 @@ def test_quadruped_stands_in_mujoco():
     assert result.height_change_m <= 1e-3 * 1.0 / 5.0, "<= 1 mm over 5 s, scaled to the 1 s hold"
     assert result.vertical_force_error <= 5e-3
     assert result.cylinder_force_error.max() <= 1e-2
-    assert_close(result.contact_force_n[-1, :, 2], result.static_loads_n, rtol=5e-3, what="foot loads [N]")
+    assert_close(
+        result.contact_force_n[-1, :, 2], result.static_loads_n, rtol=5e-3, what="foot loads [N]"
+    )
 
 
 def test_short_trot_and_its_viewer_page(tmp_path):
@@ -54,7 +58,9 @@ def test_short_trot_and_its_viewer_page(tmp_path):
     page = write_trot_page(result, tmp_path / "trot.html", robot)
     assert page.stat().st_size > 10_000 and "MuJoCo" in page.read_text()[:20_000]
     # another robot (2 m trunk, hips 0.9 m apart from the middle) is refused, not drawn
-    other = load_pinocchio("quadruped", replace(robot.params, trunk_size=(2.0, 0.5, 0.25), hip_x=0.9))
+    other = load_pinocchio(
+        "quadruped", replace(robot.params, trunk_size=(2.0, 0.5, 0.25), hip_x=0.9)
+    )
     with pytest.raises(QuadrupedMotionError, match="not the simulated one"):
         write_trot_page(result, tmp_path / "other.html", other)
     assert not (tmp_path / "other.html").exists()

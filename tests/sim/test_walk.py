@@ -60,13 +60,20 @@ def test_measurement_reads_only_joint_state_and_contact_geometry(walking_model):
 def test_servos_are_off_and_force_actuators_act(walking_model):
     robot, walk = walking_model
     m, d = robot.model, robot.data
-    servo = np.array([m.actuator(f"lf_{c}_servo").id for c in ("cylinder_upper", "cylinder_lower", "cylinder_swing")])
+    servo = np.array(
+        [
+            m.actuator(f"lf_{c}_servo").id
+            for c in ("cylinder_upper", "cylinder_lower", "cylinder_swing")
+        ]
+    )
     d.ctrl[:] = 0.0
     d.ctrl[servo] = 0.05  # a servo target 5 cm off: would be 5e7 N with the servo on
     d.ctrl[walk.force[1]] = (1000.0, -500.0, 250.0)
     mujoco.mj_forward(m, d)
     assert np.all(d.actuator_force[servo] == 0.0)
-    assert_close(d.actuator_force[walk.force[1]], [1000.0, -500.0, 250.0], atol=1e-9, what="force actuators")
+    assert_close(
+        d.actuator_force[walk.force[1]], [1000.0, -500.0, 250.0], atol=1e-9, what="force actuators"
+    )
     d.ctrl[:] = 0.0
 
 
@@ -75,15 +82,21 @@ def test_quaternion_and_rpy_conventions():
     q = np.array([np.cos(angle / 2), np.sin(angle / 2), 0.0, 0.0])  # roll about x
     assert_close(rpy(quat_to_matrix(q)), [angle, 0.0, 0.0], atol=1e-12, what="roll")
     mat = np.zeros(9)
-    mujoco.mju_quat2Mat(mat, np.array([0.9, 0.1, -0.3, 0.2]) / np.linalg.norm([0.9, 0.1, -0.3, 0.2]))
-    assert_close(quat_to_matrix([0.9, 0.1, -0.3, 0.2]), mat.reshape(3, 3), atol=1e-12, what="rotation")
+    mujoco.mju_quat2Mat(
+        mat, np.array([0.9, 0.1, -0.3, 0.2]) / np.linalg.norm([0.9, 0.1, -0.3, 0.2])
+    )
+    assert_close(
+        quat_to_matrix([0.9, 0.1, -0.3, 0.2]), mat.reshape(3, 3), atol=1e-12, what="rotation"
+    )
 
 
 @pytest.mark.slow
 def test_three_second_straight_walk_meets_speed_attitude_height_and_slip_targets(tmp_path, capsys):
     """2 s of start-up and 1 s measured at step 0.3 m (0.6 m/s), through the command line."""
     csv = tmp_path / "walk.csv"
-    code = leg_pin_main(["walk", "--step", "0.3", "--lift", "0.15", "--duration", "1", "--json", "--csv", str(csv)])
+    code = leg_pin_main(
+        ["walk", "--step", "0.3", "--lift", "0.15", "--duration", "1", "--json", "--csv", str(csv)]
+    )
     summary = json.loads(capsys.readouterr().out)
     assert summary["fell_at_s"] is None
     assert summary["speed_error"] <= 0.05
@@ -93,7 +106,15 @@ def test_three_second_straight_walk_meets_speed_attitude_height_and_slip_targets
     assert summary["saturated_fraction"] <= 0.01 and summary["qp_fallbacks"] == 0
     assert code == (0 if summary["met"] else 1)
     header = csv.read_text().splitlines()[0].split(",")
-    for column in ("t", "trunk_x", "trunk_roll", "foot_rh_z", "contact_lf_fz", "tau_rh_swing", "power_lf_upper"):
+    for column in (
+        "t",
+        "trunk_x",
+        "trunk_roll",
+        "foot_rh_z",
+        "contact_lf_fz",
+        "tau_rh_swing",
+        "power_lf_upper",
+    ):
         assert column in header
 
 
@@ -124,10 +145,16 @@ def test_walk_benchmark_arithmetic_with_known_ticks():
 
     wall = TickClock([0.004, 0.003, 0.005, 12.0])  # three repeats of 5 control steps, then the walk
     cpu = TickClock([0.0035, 0.0029, 0.0001, 11.0])
-    m = measure_walk_benchmark(lambda job, n: best_of(job, n, wall, cpu), 3, simulate=fake_walk, states=5)
+    m = measure_walk_benchmark(
+        lambda job, n: best_of(job, n, wall, cpu), 3, simulate=fake_walk, states=5
+    )
     assert wall.durations == [] and cpu.durations == [] and walked == [True]
-    assert m["walk_control_step_us"] == pytest.approx(1e6 * 0.003 / 5)  # the fastest repeat, per step
-    assert m["walk_control_step_cpu_us"] == pytest.approx(1e6 * 0.0029 / 5)  # CPU of that same repeat
+    assert m["walk_control_step_us"] == pytest.approx(
+        1e6 * 0.003 / 5
+    )  # the fastest repeat, per step
+    assert m["walk_control_step_cpu_us"] == pytest.approx(
+        1e6 * 0.0029 / 5
+    )  # CPU of that same repeat
     assert m["walk_10s_s"] == pytest.approx(12.0) and m["walk_10s_cpu_s"] == pytest.approx(11.0)
     assert m["walk_10s_control_us"] == pytest.approx(1250.0)
 
@@ -135,7 +162,12 @@ def test_walk_benchmark_arithmetic_with_known_ticks():
 @pytest.mark.parametrize(
     ("push", "duration", "period", "message"),
     [
-        ((100.0, 0.1, 0.5), 1.0, 1.0, "needs a walk of >= 2.6 s to measure the recovery 2 s after it"),
+        (
+            (100.0, 0.1, 0.5),
+            1.0,
+            1.0,
+            "needs a walk of >= 2.6 s to measure the recovery 2 s after it",
+        ),
         ((100.0, 0.1, 0.5), 10.0, 5.0, "would begin in the start-up; it must end at >= 3 s"),
     ],
 )
@@ -146,7 +178,9 @@ def test_a_walk_that_cannot_measure_its_push_recovery_is_refused(push, duration,
 
     with pytest.raises(LegPinValueError, match=message):
         WalkSpec(TrotSpec("straight", 0.3, 0.15, period, height_m=0.8), duration, Push(*push))
-    WalkSpec(TrotSpec("straight", 0.3, 0.15, 1.0, height_m=0.8), 2.6, Push(*push))  # exactly long enough
+    WalkSpec(
+        TrotSpec("straight", 0.3, 0.15, 1.0, height_m=0.8), 2.6, Push(*push)
+    )  # exactly long enough
 
 
 class _NoMujoco:
@@ -161,9 +195,14 @@ class _NoMujoco:
 
 @pytest.mark.parametrize(
     ("direction", "step_m"),
-    [("straight", 2.0), ("lateral", 0.5)],  # the steps `leg-pin walk` refuses (tests/cli/test_walk.py)
+    [
+        ("straight", 2.0),
+        ("lateral", 0.5),
+    ],  # the steps `leg-pin walk` refuses (tests/cli/test_walk.py)
 )
-def test_simulate_walk_refuses_a_gait_outside_the_workspace_before_mujoco(direction, step_m, monkeypatch):
+def test_simulate_walk_refuses_a_gait_outside_the_workspace_before_mujoco(
+    direction, step_m, monkeypatch
+):
     import time
 
     from leg_pin.errors import WorkspaceError
@@ -173,14 +212,18 @@ def test_simulate_walk_refuses_a_gait_outside_the_workspace_before_mujoco(direct
     params = load_quadruped_parameters()
     monkeypatch.setattr(simulate, "import_mujoco", _NoMujoco())
     monkeypatch.setattr(simulate, "mujoco_from_parameters", _NoMujoco())
-    spec = simulate.WalkSpec(TrotSpec(direction, step_m, 0.15, 1.0, height_m=params.leg.nominal_height), 10.0)
+    spec = simulate.WalkSpec(
+        TrotSpec(direction, step_m, 0.15, 1.0, height_m=params.leg.nominal_height), 10.0
+    )
     began = time.perf_counter()
     with pytest.raises(WorkspaceError, match="leaves the workspace") as info:
         simulate.simulate_walk(spec, params)  # from Python, no CLI in between
     assert time.perf_counter() - began < 1.0  # refused by the check, not after a 10 s walk
     err = info.value
     assert str(err).split(" leg: ", 1)[0] in LEG_NAMES  # names the leg ...
-    assert err.sample is not None and err.time_s is not None and err.foot_m.shape == (3,)  # ... and where
+    assert (
+        err.sample is not None and err.time_s is not None and err.foot_m.shape == (3,)
+    )  # ... and where
     assert err.limit is not None and err.limit in str(err)
 
 
@@ -191,5 +234,7 @@ def test_check_gait_accepts_the_default_walk():
 
     params = load_quadruped_parameters()
     d = WALK_DEFAULTS
-    trot = TrotSpec(d["direction"], d["step"], d["lift"], d["period"], height_m=params.leg.nominal_height)
+    trot = TrotSpec(
+        d["direction"], d["step"], d["lift"], d["period"], height_m=params.leg.nominal_height
+    )
     assert check_gait(WalkSpec(trot, d["duration"]), params) is None

@@ -24,10 +24,17 @@ print(pixels.shape, len(np.unique(pixels.reshape(-1, 3), axis=0)))
 def test_a_model_renders_off_screen(robot, tmp_path):
     # A child interpreter: MuJoCo picks its OpenGL back-end (EGL here) when first imported.
     path = tmp_path / f"{robot}.png"
-    run = subprocess.run([sys.executable, "-c", _RENDER, robot, str(path)], capture_output=True, text=True, timeout=120)
+    run = subprocess.run(
+        [sys.executable, "-c", _RENDER, robot, str(path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert run.returncode == 0, run.stderr
     shape, colours = run.stdout.split(")")
-    assert shape.strip() == "(64, 96, 3" and int(colours) > 50, run.stdout  # a drawn scene, not a blank frame
+    assert shape.strip() == "(64, 96, 3" and int(colours) > 50, (
+        run.stdout
+    )  # a drawn scene, not a blank frame
     assert not list(tmp_path.glob(".*.tmp"))
 
 

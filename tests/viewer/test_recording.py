@@ -94,14 +94,20 @@ def _transforms(commands: list[dict]) -> dict[str, np.ndarray]:
     out = {}
     for c in commands:
         if c["type"] == "set_transform":
-            out[c["path"]] = np.array(c["matrix"], dtype=float).reshape(4, 4).T  # column-major on the wire
+            out[c["path"]] = (
+                np.array(c["matrix"], dtype=float).reshape(4, 4).T
+            )  # column-major on the wire
     return out
 
 
 def _moving_body_paths(leg, visual_model) -> set[str]:
     model = leg.model
     frames = {int(g.parentFrame) for g in visual_model.geometryObjects}
-    return {f"/meshcat/leg/{model.frames[f].name}" for f in frames if int(model.frames[f].parentJoint) != 0}
+    return {
+        f"/meshcat/leg/{model.frames[f].name}"
+        for f in frames
+        if int(model.frames[f].parentJoint) != 0
+    }
 
 
 # --------------------------------------------------------------------------------------------
@@ -120,10 +126,15 @@ def test_embedded_animation_has_a_track_for_every_moving_body(leg, visual_model,
         assert_close(times, np.arange(101) / FPS, atol=1e-12, what=f"{path} key times [s]")
         assert len(clips[path][".position"]["values"]) == 3 * 101
         assert len(clips[path][".quaternion"]["values"]) == 4 * 101
-    assert set(clips) - bodies == {"/meshcat/extras/ground_force/shaft", "/meshcat/extras/ground_force/head"}
+    assert set(clips) - bodies == {
+        "/meshcat/extras/ground_force/shaft",
+        "/meshcat/extras/ground_force/head",
+    }
 
 
-def test_recorded_poses_equal_pinocchio_geometry_placements(leg, visual_model, page_path, validation_gait):
+def test_recorded_poses_equal_pinocchio_geometry_placements(
+    leg, visual_model, page_path, validation_gait
+):
     """Rebuild every primitive's world pose from the page's data (body track x its offset) and
     compare with pin.updateGeometryPlacements at the configuration of the gait at that instant."""
     spec, _ = validation_gait
@@ -142,13 +153,25 @@ def test_recorded_poses_equal_pinocchio_geometry_placements(leg, visual_model, p
                 track = clips[body_path]
                 body = np.eye(4)
                 body[:3, 3] = track[".position"]["values"][3 * k : 3 * k + 3]
-                body[:3, :3] = scene.rotation_from_xyzw(track[".quaternion"]["values"][4 * k : 4 * k + 4])
+                body[:3, :3] = scene.rotation_from_xyzw(
+                    track[".quaternion"]["values"][4 * k : 4 * k + 4]
+                )
             else:
                 body = transforms[body_path]
             recorded = body @ transforms[f"{body_path}/{geom.name}"]
             expected = geom_data.oMg[i].homogeneous
-            assert_close(recorded[:3, 3], expected[:3, 3], atol=1e-12, what=f"{geom.name} position at frame {k} [m]")
-            assert_close(recorded[:3, :3], expected[:3, :3], atol=1e-12, what=f"{geom.name} rotation at frame {k}")
+            assert_close(
+                recorded[:3, 3],
+                expected[:3, 3],
+                atol=1e-12,
+                what=f"{geom.name} position at frame {k} [m]",
+            )
+            assert_close(
+                recorded[:3, :3],
+                expected[:3, :3],
+                atol=1e-12,
+                what=f"{geom.name} rotation at frame {k}",
+            )
         foot_track = clips["/meshcat/leg/foot"][".position"]["values"][3 * k : 3 * k + 3]
         assert_close(foot_track, foot, atol=1e-12, what=f"foot point I at t = {t_k} s [m]")
 
@@ -166,12 +189,23 @@ def test_force_arrow_follows_the_ground_force(page_path, validation_gait):
     length_m = DEFAULT_PEAK_ARROW_M * np.linalg.norm(frames.f_ground[visible], axis=1) / peak
     assert_close(scale[visible, 1], length_m, atol=1e-12, what="arrow length [m]")
     assert_close(tail[visible], frames.p[visible], atol=1e-12, what="arrow tail = foot point [m]")
-    head = np.array(clips["/meshcat/extras/ground_force/head"][".position"]["values"]).reshape(-1, 3)
-    direction = frames.f_ground[visible] / np.linalg.norm(frames.f_ground[visible], axis=1, keepdims=True)
-    assert_close(head[visible], frames.p[visible] + length_m[:, None] * direction, atol=1e-12, what="arrow head [m]")
+    head = np.array(clips["/meshcat/extras/ground_force/head"][".position"]["values"]).reshape(
+        -1, 3
+    )
+    direction = frames.f_ground[visible] / np.linalg.norm(
+        frames.f_ground[visible], axis=1, keepdims=True
+    )
+    assert_close(
+        head[visible],
+        frames.p[visible] + length_m[:, None] * direction,
+        atol=1e-12,
+        what="arrow head [m]",
+    )
 
 
-def test_scene_shows_leg_colours_hip_mount_ground_path_and_frames_the_motion(leg, visual_model, page_path, recording):
+def test_scene_shows_leg_colours_hip_mount_ground_path_and_frames_the_motion(
+    leg, visual_model, page_path, recording
+):
     from leg_pin.model.description import MATERIALS
 
     commands = _commands(page_path)
@@ -187,19 +221,26 @@ def test_scene_shows_leg_colours_hip_mount_ground_path_and_frames_the_motion(leg
     for geom in visual_model.geometryObjects:
         obj = objects[f"/meshcat/leg/{leg.model.frames[geom.parentFrame].name}/{geom.name}"]
         used.append(rgb(obj["materials"][0]["color"]))
-        assert_close(used[-1], geom.meshColor[:3], atol=0.5 / 255 + 1e-6, what=f"colour of {geom.name}")
+        assert_close(
+            used[-1], geom.meshColor[:3], atol=0.5 / 255 + 1e-6, what=f"colour of {geom.name}"
+        )
     referenced = set(re.findall(r'<material name="([^"]+)"/>', leg.urdf_path.read_text()))
     assert len(referenced) == 9
     for material in referenced:
         gap = np.abs(np.array(used) - np.array(MATERIALS[material][:3])).max(axis=1).min()
         assert gap <= 0.5 / 255 + 1e-6, f"no primitive in the {material} colour"
     # The hip mount (static, three boxes).
-    assert [objects[f"/meshcat/leg/hip_mount/hip_mount_{i}"]["geometries"][0]["type"] for i in range(3)] == [
-        "BoxGeometry"
-    ] * 3
+    assert [
+        objects[f"/meshcat/leg/hip_mount/hip_mount_{i}"]["geometries"][0]["type"] for i in range(3)
+    ] == ["BoxGeometry"] * 3
     # Ground tile: top face at the stance height z = -0.8 m.
     ground = objects["/meshcat/extras/ground"]["geometries"][0]
-    assert_close(transforms["/meshcat/extras/ground"][2, 3] + 0.5 * ground["depth"], -0.8, atol=1e-12, what="ground")
+    assert_close(
+        transforms["/meshcat/extras/ground"][2, 3] + 0.5 * ground["depth"],
+        -0.8,
+        atol=1e-12,
+        what="ground",
+    )
     # Foot path tube: rings of 8 vertices, 4 mm around points of the gait's foot path.
     tube = objects["/meshcat/extras/foot_path"]["geometries"][0]["data"]["attributes"]["position"]
     rings = np.frombuffer(tube["array"].data, dtype=np.float32).astype(float).reshape(-1, 8, 3)
@@ -207,7 +248,9 @@ def test_scene_shows_leg_colours_hip_mount_ground_path_and_frames_the_motion(leg
     path = gait_trajectory(GaitSpec(), 401).p
     nearest = np.min(np.linalg.norm(centres[:, None, :] - path[None, :, :], axis=2), axis=1)
     assert len(rings) >= 150
-    assert_close(nearest, np.zeros(len(centres)), atol=1e-6, what="tube centre off the foot path [m]")
+    assert_close(
+        nearest, np.zeros(len(centres)), atol=1e-6, what="tube centre off the foot path [m]"
+    )
     radius = np.linalg.norm(rings - centres[:, None, :], axis=2)
     assert_close(radius, np.full(radius.shape, 0.004), atol=1e-6, what="tube radius [m]")
     # Camera: every primitive at every frame inside the vertical field of view, and the lateral
@@ -220,7 +263,9 @@ def test_scene_shows_leg_colours_hip_mount_ground_path_and_frames_the_motion(leg
             rays = (body.poses @ offset)[:, :3, 3] - eye
             angle = np.degrees(np.arccos(rays @ axis / np.linalg.norm(rays, axis=1)))
             assert angle.max() < 0.5 * camera.fov_deg
-    assert np.degrees(np.arccos(abs(axis[1]))) > 30.0  # the view direction is 36 deg from -Y toward +X
+    assert (
+        np.degrees(np.arccos(abs(axis[1]))) > 30.0
+    )  # the view direction is 36 deg from -Y toward +X
 
 
 def test_packed_commands_are_the_bytes_meshcat_itself_would_send(recording):
@@ -231,7 +276,9 @@ def test_packed_commands_are_the_bytes_meshcat_itself_would_send(recording):
     def typed_arrays(obj) -> int:  # meshcat's numpy arrays (umsgpack.Ext) among the values
         if isinstance(obj, umsgpack.Ext):
             return 1
-        values = obj.values() if isinstance(obj, dict) else obj if isinstance(obj, (list, tuple)) else ()
+        values = (
+            obj.values() if isinstance(obj, dict) else obj if isinstance(obj, (list, tuple)) else ()
+        )
         return sum(typed_arrays(v) for v in values)
 
     commands = recording.commands()
@@ -246,7 +293,9 @@ def test_page_loads_nothing_from_urls(page_path):
     html = page_path.read_text(encoding="utf-8")
     assert re.search(r"<(script|img|iframe)[^>]*\bsrc\s*=", html, re.I) is None
     assert re.search(r"<link\b", html, re.I) is None
-    assert "default-src 'none'" in html  # Content-Security-Policy: no fetch, script or font from any URL
+    assert (
+        "default-src 'none'" in html
+    )  # Content-Security-Policy: no fetch, script or font from any URL
     assert html.count("<script") == 4  # commands (json), view (json), meshcat bundle, start-up
     assert page_path.stat().st_size <= 2e6
 
@@ -279,7 +328,10 @@ def _open(context, url: str, allowed_prefixes: tuple[str, ...]):
     page = context.new_page()
     log = {"errors": [], "blocked": [], "requests": []}
     page.on("pageerror", lambda exc: log["errors"].append(f"pageerror: {exc}"))
-    page.on("console", lambda msg: log["errors"].append(f"console: {msg.text}") if msg.type == "error" else None)
+    page.on(
+        "console",
+        lambda msg: log["errors"].append(f"console: {msg.text}") if msg.type == "error" else None,
+    )
 
     def route(r):
         log["requests"].append(r.request.url)
@@ -348,8 +400,12 @@ def test_page_plays_in_a_headless_browser_with_network_blocked(
         page.wait_for_timeout(300)  # a few animation frames
         state = page.evaluate(ANIMATION_STATE)
         paths = [recording.bodies[name].path for name in recording.moving_bodies]
-        poses = page.evaluate(BROWSER_POSES, [paths, [float(recording.times_s[k]) for k in CHECK_FRAMES]])
-        page.evaluate("() => { viewer.animator.seek(1.5); viewer.render(); }")  # mid-stance: arrow shown
+        poses = page.evaluate(
+            BROWSER_POSES, [paths, [float(recording.times_s[k]) for k in CHECK_FRAMES]]
+        )
+        page.evaluate(
+            "() => { viewer.animator.seek(1.5); viewer.render(); }"
+        )  # mid-stance: arrow shown
         png = page.screenshot()
         page.close()
     finally:
@@ -365,18 +421,27 @@ def test_page_plays_in_a_headless_browser_with_network_blocked(
     for path in expected:
         s = by_path[path]
         assert s["tracks"] == {".position": 101, ".quaternion": 101}
-        assert s["loop"] == 2201 and s["repetitions"] == float("inf") and not s["paused"]  # THREE.LoopRepeat
+        assert (
+            s["loop"] == 2201 and s["repetitions"] == float("inf") and not s["paused"]
+        )  # THREE.LoopRepeat
 
     for row, k in zip(poses, CHECK_FRAMES, strict=True):
         for name in recording.moving_bodies:
             body = recording.bodies[name]
             matrix = np.array(row[body.path]).reshape(4, 4).T
-            assert_close(matrix, body.poses[k], atol=FLOAT32_POSE_TOL, what=f"browser pose of {name} at frame {k}")
+            assert_close(
+                matrix,
+                body.poses[k],
+                atol=FLOAT32_POSE_TOL,
+                what=f"browser pose of {name} at frame {k}",
+            )
 
     for material in ("crank", "barrel", "rod_a", "rod_b"):
         count = _colour_pixels(png, MATERIALS[material][:3])
         assert count >= 200, f"screenshot shows only {count} pixels of the {material} colour"
-    assert _colour_pixels(png, (1.0, 0.80, 0.0)) >= 100, "ground-force arrow not visible in mid-stance"
+    assert _colour_pixels(png, (1.0, 0.80, 0.0)) >= 100, (
+        "ground-force arrow not visible in mid-stance"
+    )
 
 
 def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):
@@ -395,19 +460,27 @@ def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):
             self.handle.close()
 
         def write(self, data):
-            self.handle.write(data[: len(data) // 2])  # half the page reaches the disk, then the disk is full
+            self.handle.write(
+                data[: len(data) // 2]
+            )  # half the page reaches the disk, then the disk is full
             raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(os, "fdopen", lambda fd, mode: DiskFull(real_fdopen(fd, mode)))
-    with pytest.raises(ViewerError, match=f"^cannot write {re.escape(str(out))}: No space left on device$"):
+    with pytest.raises(
+        ViewerError, match=f"^cannot write {re.escape(str(out))}: No space left on device$"
+    ):
         recording.write_html(out)  # the atomic writer's message, once
     assert out.read_text() == "previous page"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["page.html"]
 
 
-def test_write_html_refuses_an_unwritable_path_before_building_the_page(recording, tmp_path, monkeypatch):
+def test_write_html_refuses_an_unwritable_path_before_building_the_page(
+    recording, tmp_path, monkeypatch
+):
     """The atomic writer's own check (``leg_pin._util.atomic.check_output_writable``), raised as a ViewerError."""
-    monkeypatch.setattr(recording, "html", lambda: pytest.fail("the page was built for a path it cannot write"))
+    monkeypatch.setattr(
+        recording, "html", lambda: pytest.fail("the page was built for a path it cannot write")
+    )
     read_only = tmp_path / "read-only.html"
     read_only.write_text("previous page")
     read_only.chmod(0o444)
@@ -437,21 +510,37 @@ def test_record_motion_rejects_bad_configurations(leg, visual_model, validation_
         record_motion(leg.model, visual_model, qs, times[[0, 2, 1, 3, 4]])
     with pytest.raises(ViewerError, match="frame 'no_such_frame' is not in the model"):
         record_motion(
-            leg.model, visual_model, qs, times, extras=[ForceArrow("f", np.ones((5, 3)), frame="no_such_frame")]
+            leg.model,
+            visual_model,
+            qs,
+            times,
+            extras=[ForceArrow("f", np.ones((5, 3)), frame="no_such_frame")],
         )
     with pytest.raises(ViewerError, match=r"expected shape \(5, 3\), got \(4, 3\)"):
-        record_motion(leg.model, visual_model, qs, times, extras=[ForceArrow("f", np.ones((4, 3)), frame="foot")])
+        record_motion(
+            leg.model,
+            visual_model,
+            qs,
+            times,
+            extras=[ForceArrow("f", np.ones((4, 3)), frame="foot")],
+        )
     with pytest.raises(ViewerError, match="unknown scene extra 'ground'"):
         record_motion(leg.model, visual_model, qs, times, extras=["ground"])
 
 
-@pytest.mark.parametrize("edit", [{"geometry__l": 0.27}, {"geometry__l7": 0.13}], ids=["pantograph-side", "crank"])
-def test_the_leg_is_drawn_with_its_own_parameters_only(leg, params, visual_model, validation_gait, edit):
+@pytest.mark.parametrize(
+    "edit", [{"geometry__l": 0.27}, {"geometry__l7": 0.13}], ids=["pantograph-side", "crank"]
+)
+def test_the_leg_is_drawn_with_its_own_parameters_only(
+    leg, params, visual_model, validation_gait, edit
+):
     """Another leg's parameters (a pantograph side or lateral crank of a user's leg) would pose the
     packaged links with joints that do not fit: refused, its loops named."""
     _, frames = validation_gait
     other = params.replace(**edit)
-    with pytest.raises(ViewerError, match="not those the leg model was built from: its loops open by"):
+    with pytest.raises(
+        ViewerError, match="not those the leg model was built from: its loops open by"
+    ):
         record_foot_motion(leg, frames.t[:5], frames.p[:5], params=other, visual_model=visual_model)
 
 
@@ -482,7 +571,9 @@ def test_a_new_kind_of_extra_renders_itself_into_the_recording(leg, visual_model
     assert marked.scene_commands[:-2] == plain.scene_commands[:-1]
     assert marked.scene_commands[-2]["path"] == "/meshcat/extras/marker"
     animation = marked.scene_commands[-1]
-    assert animation["type"] == "set_animation" and plain.scene_commands[-1]["type"] == "set_animation"
+    assert (
+        animation["type"] == "set_animation" and plain.scene_commands[-1]["type"] == "set_animation"
+    )
     # The track follows the foot: its positions are those of the foot frame at each instant.
     (clip,) = [a["clip"] for a in animation["animations"] if a["path"] == "/meshcat/extras/marker"]
     (position,) = [track for track in clip["tracks"] if track["name"] == ".position"]
@@ -491,8 +582,12 @@ def test_a_new_kind_of_extra_renders_itself_into_the_recording(leg, visual_model
     for q in qs:
         pin.framesForwardKinematics(leg.model, data, q)
         foot.append(data.oMf[leg.model.getFrameId("foot")].translation.copy())
-    assert_close(np.reshape(position["values"], (-1, 3)), np.array(foot), atol=1e-12, what="marker track")
-    assert_close(marked.scene_commands[-2]["matrix"][12:15], foot[0], atol=1e-12, what="marker initial pose")
+    assert_close(
+        np.reshape(position["values"], (-1, 3)), np.array(foot), atol=1e-12, what="marker track"
+    )
+    assert_close(
+        marked.scene_commands[-2]["matrix"][12:15], foot[0], atol=1e-12, what="marker initial pose"
+    )
 
 
 def _listening_addresses(pid: int) -> list[str]:
@@ -525,15 +620,21 @@ def test_live_server_binds_loopback_serves_the_scene_and_stops_on_error(recordin
         with LiveServer() as server:
             pid = server.pid
             addresses = _listening_addresses(pid)
-            assert len(addresses) >= 2 and set(addresses) == {"127.0.0.1"}, addresses  # zmq + web server
+            assert len(addresses) >= 2 and set(addresses) == {"127.0.0.1"}, (
+                addresses
+            )  # zmq + web server
             server.show(recording)
             with urllib.request.urlopen(server.web_url, timeout=10) as response:
                 assert response.status == 200 and b"MeshCat" in response.read()
             page, log = _open(browser_context, server.web_url, ("http://127.0.0.1:",))
-            page.wait_for_function("window.viewer && viewer.animator.actions.length >= 17", timeout=30000)
+            page.wait_for_function(
+                "window.viewer && viewer.animator.actions.length >= 17", timeout=30000
+            )
             state = page.evaluate(ANIMATION_STATE)
             page.close()
-            assert {recording.bodies[name].path for name in recording.moving_bodies} <= {s["path"] for s in state}
+            assert {recording.bodies[name].path for name in recording.moving_bodies} <= {
+                s["path"] for s in state
+            }
             assert all(s["tracks"][".position"] == recording.frame_count for s in state)
             assert log["blocked"] == [] and log["errors"] == []
             raise RuntimeError("failure inside the live session")

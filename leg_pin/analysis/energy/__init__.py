@@ -7,7 +7,8 @@
 * :mod:`.hydraulics`: chamber pressures, force margins, flow and the supply-energy index of the
   cylinders (:class:`CylinderSpec`).
 
-The names of :mod:`.index` are re-exported here (``from leg_pin.analysis.energy import trot_energy``).
+The names of :mod:`.index` are re-exported here
+(``from leg_pin.analysis.energy import trot_energy``).
 """
 
 from __future__ import annotations

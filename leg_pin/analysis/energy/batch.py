@@ -60,8 +60,8 @@ class PointFailure:
 
         Args:
             index: Position of the point in the sweep.
-            exc: The error the point raised (a :class:`SingularityError` or a workspace error that may
-                carry ``time_s`` [s] and ``foot_m`` [m] of its first bad sample).
+            exc: The error the point raised (a :class:`SingularityError` or a workspace error that
+                may carry ``time_s`` [s] and ``foot_m`` [m] of its first bad sample).
 
         Returns:
             The :class:`PointFailure` with the error's one-line message.
@@ -109,7 +109,10 @@ def batched_dynamics(
         valid.append(k)
     if not valid:
         return out
-    cat = [np.concatenate([getattr(trajectories[k], name) for k in valid]) for name in ("p", "v", "a", "f_ground")]
+    cat = [
+        np.concatenate([getattr(trajectories[k], name) for k in valid])
+        for name in ("p", "v", "a", "f_ground")
+    ]
     try:
         tau, ldot = foot_forces(dynamics, *cat)
     except SingularityError:

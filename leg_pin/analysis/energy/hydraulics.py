@@ -65,12 +65,14 @@ class CylinderSpec:
         """Convert the fields to float and check their limits.
 
         Raises:
-            HydraulicsError: A field is not a finite number or breaks its limit (named with the limit),
-                or the supply gives no pulling force.
+            HydraulicsError: A field is not a finite number or breaks its limit (named with the
+                limit), or the supply gives no pulling force.
         """
         for name in ("bore_m", "rod_m", "supply_pa", "return_pa"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            if isinstance(value, bool) or not isinstance(
+                value, (int, float, np.integer, np.floating)
+            ):
                 raise HydraulicsError(f"{name} must be a number, got {value!r}")
             if not math.isfinite(float(value)):
                 raise HydraulicsError(f"{name} must be finite, got {value!r}")
@@ -78,9 +80,13 @@ class CylinderSpec:
         if self.bore_m <= 0.0:
             raise HydraulicsError(f"bore_m = {self.bore_m!r} breaks the limit bore_m > 0 m")
         if not 0.0 < self.rod_m < self.bore_m:
-            raise HydraulicsError(f"rod_m = {self.rod_m!r} breaks the limit 0 < rod_m < bore_m = {self.bore_m!r} m")
+            raise HydraulicsError(
+                f"rod_m = {self.rod_m!r} breaks the limit 0 < rod_m < bore_m = {self.bore_m!r} m"
+            )
         if self.return_pa < 0.0:
-            raise HydraulicsError(f"return_pa = {self.return_pa!r} breaks the limit return_pa >= 0 Pa")
+            raise HydraulicsError(
+                f"return_pa = {self.return_pa!r} breaks the limit return_pa >= 0 Pa"
+            )
         if not self.supply_pa > self.return_pa:
             raise HydraulicsError(
                 f"supply_pa = {self.supply_pa!r} breaks the limit supply_pa > return_pa = {self.return_pa!r} Pa"
@@ -211,7 +217,8 @@ def supply_energy(ldot, weights, cylinder: CylinderSpec | None = None) -> np.nda
     c = cylinder or CylinderSpec()
     ldot = _array(ldot, "cylinder rate ldot")
     w = _array(weights, "quadrature weights")
-    # Q = A_cap max(ldot, 0) + A_ann max(-ldot, 0) = (A_cap + A_ann)/2 |ldot| + (A_cap - A_ann)/2 ldot.
+    # Q = A_cap max(ldot, 0) + A_ann max(-ldot, 0) = (A_cap + A_ann)/2 |ldot| + (A_cap - A_ann)/2
+    # ldot.
     mean_area = 0.5 * (c.cap_area_m2 + c.annulus_area_m2)
     diff_area = 0.5 * (c.cap_area_m2 - c.annulus_area_m2)
     volume = mean_area * abs_integral(ldot, w) + diff_area * (w @ ldot)
@@ -233,7 +240,9 @@ def summarize(t, tau, ldot, cylinder: CylinderSpec | None = None, weights=None) 
     tau = _array(tau, "cylinder force tau")
     ldot = _array(ldot, "cylinder rate ldot")
     if tau.ndim != 2 or tau.shape[1] != 3 or tau.shape != ldot.shape or t.shape != (tau.shape[0],):
-        raise HydraulicsError(f"need t (N,), tau and ldot (N, 3); got {t.shape}, {tau.shape}, {ldot.shape}")
+        raise HydraulicsError(
+            f"need t (N,), tau and ldot (N, 3); got {t.shape}, {tau.shape}, {ldot.shape}"
+        )
     pressure, cap = chamber_pressure(tau, c)
     margin = force_margin(tau, c)
     flow = supply_flow(ldot, c)

@@ -23,9 +23,9 @@ Trot bookkeeping (the paper gives only "walking period 1 s"):
   diagonal pairs half a period apart. The power of every leg is then the same T-periodic
   function of time, shifted by 0 or T/2, and the integral of a T-periodic function over any
   window of length T is the same. So each leg contributes the same integral and PE is 4 times
-  the integral of one leg over [0, T] (``tests/analysis/energy/test_index.py`` checks this by evaluating the
-  legs at phase-shifted instants). A real robot's right legs are mirror images of the left
-  ones; in lateral walking they would run the mirrored path, which this index does not model.
+  the integral of one leg over [0, T] (``tests/analysis/energy/test_index.py`` checks this by
+  evaluating the legs at phase-shifted instants). A real robot's right legs are mirror images of the
+  left ones; in lateral walking they would run the mirrored path, which this index does not model.
 * By default the integrand is |tau ldot| per cylinder: a valve-controlled hydraulic cylinder
   that is driven backwards (negative power) throttles the oil to tank and recovers nothing.
   ``signed=True`` integrates tau ldot instead; over a periodic cycle that equals minus the work
@@ -280,7 +280,9 @@ def trot_energies(
         trajs.append(foot_trajectory(spec, t))
         weights.append(w)
     results: list[EnergyResult | PointFailure] = []
-    for trot, traj, w, out in zip(trots, trajs, weights, batched_dynamics(trajs, params, dynamics), strict=True):
+    for trot, traj, w, out in zip(
+        trots, trajs, weights, batched_dynamics(trajs, params, dynamics), strict=True
+    ):
         if isinstance(out, PointFailure):
             results.append(out)
             continue

@@ -1,8 +1,8 @@
 """The Markdown sections and the JSON summary of the quadruped's trot report (:mod:`.report`).
 
-One comparison (trunk fixed against trunk moving, :class:`~leg_pin.analysis.quadruped.trunk.TrunkComparison`)
-as JSON-ready numbers and as per-leg tables; the sweep as one row per trot; the clearance at the
-nominal stance and along the main case.
+One comparison (trunk fixed against trunk moving,
+:class:`~leg_pin.analysis.quadruped.trunk.TrunkComparison`) as JSON-ready numbers and as per-leg
+tables; the sweep as one row per trot; the clearance at the nominal stance and along the main case.
 """
 
 from __future__ import annotations
@@ -105,7 +105,9 @@ def main_case_markdown(c: TrunkComparison) -> str:
         "|---|---|---|",
     ]
     for k, leg in enumerate(LEG_NAMES):
-        lines.append(f"| {leg} | {triple(f.leg_abs_J[k], '{:.2f}')} | {triple(m.leg_abs_J[k], '{:.2f}')} |")
+        lines.append(
+            f"| {leg} | {triple(f.leg_abs_J[k], '{:.2f}')} | {triple(m.leg_abs_J[k], '{:.2f}')} |"
+        )
     lines += [
         "",
         f"* PE (four legs, |tau l_dot|): fixed {f.energy_abs_J:.2f} J, moving {m.energy_abs_J:.2f} J "
@@ -154,7 +156,9 @@ def clearance_markdown(dynamics: QuadrupedDynamics, trot: TrotSpec) -> str:
     motion = trot_motion(trot, t, params, check=False)
     along = leg_clearance(params, {leg: motion.feet[leg].p for leg in LEG_NAMES})
     thick = leg_clearance(params, link_radius_m=BARREL_RADIUS_M)
-    pairs = ", ".join(f"{a}-{b} {d:.3f} m ({pa} / {pb})" for (a, b), (d, pa, pb) in nominal.leg_distance_m.items())
+    pairs = ", ".join(
+        f"{a}-{b} {d:.3f} m ({pa} / {pb})" for (a, b), (d, pa, pb) in nominal.leg_distance_m.items()
+    )
     lines = [
         "Link centre lines (segments between mechanism points) against the trunk box and between legs "
         f"(leg_pin.quadruped.clearance; legs must stay {LEG_GAP_M:g} m apart, nothing may enter the trunk box):",

@@ -73,7 +73,8 @@ def trot_report(result: TrotResult) -> str:
     peaks, inv = result.peak_tau_n(), result.peak_inverse_dynamics_n
     for k, leg in enumerate(LEG_NAMES):
         cells = ", ".join(
-            f"{c.split('_')[1]} {peaks[k, j]:8.1f} vs {inv[k, j]:8.1f}" for j, c in enumerate(ACTUATED_JOINTS)
+            f"{c.split('_')[1]} {peaks[k, j]:8.1f} vs {inv[k, j]:8.1f}"
+            for j, c in enumerate(ACTUATED_JOINTS)
         )
         lines.append(f"    {leg}: {cells}")
     return "\n".join(lines)

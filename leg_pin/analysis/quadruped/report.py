@@ -41,13 +41,20 @@ def sweep_trots(period_s: float = 1.0, height_m: float = 0.80) -> list[TrotSpec]
 
     Args:
         period_s: Period of every trot [s].
-        height_m: Nominal stance height of every trot [m] (the foot path is centred on (0, 0, -height)).
+        height_m: Nominal stance height of every trot [m] (the foot path is centred on (0, 0,
+            -height)).
 
     Returns:
         The 9 straight trots, then the 5 lateral ones.
     """
-    straight = [TrotSpec("straight", round(0.1 * k, 10), 0.10, period_s, height_m=height_m) for k in range(1, 10)]
-    lateral = [TrotSpec("lateral", round(0.05 * k, 10), 0.05, period_s, height_m=height_m) for k in range(1, 6)]
+    straight = [
+        TrotSpec("straight", round(0.1 * k, 10), 0.10, period_s, height_m=height_m)
+        for k in range(1, 10)
+    ]
+    lateral = [
+        TrotSpec("lateral", round(0.05 * k, 10), 0.05, period_s, height_m=height_m)
+        for k in range(1, 6)
+    ]
     return straight + lateral
 
 
@@ -169,7 +176,11 @@ def _hyq_markdown(say: Callable[[str], object], leg: LegParameters) -> str:
             result = hand.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
             return result.tau, result.ldot
 
-        specs = [replace(s, height_m=leg.nominal_height) for sweep in energy_sweep_specs().values() for s in sweep]
+        specs = [
+            replace(s, height_m=leg.nominal_height)
+            for sweep in energy_sweep_specs().values()
+            for s in sweep
+        ]
         hyq_start = time.perf_counter()
         text = comparison_markdown(compare_with_hybrid(specs, hybrid=actuators))
         say(f"HyQ baseline in {time.perf_counter() - hyq_start:.1f} s")
@@ -195,15 +206,18 @@ def build_report(
         main_trot: The main case's trot (step [m], lift [m], period [s], load [N], height [m]).
         nodes: Gauss quadrature nodes per period of the energies (multiple of 8).
         peak_instants: Equally spaced instants per period of the peak search and wrench statistics.
-        sweep: Run the Fig. 6a / 7a energy sweeps (a trot that cannot be walked is reported in its row).
+        sweep: Run the Fig. 6a / 7a energy sweeps (a trot that cannot be walked is reported in its
+            row).
         hyq: Run the HyQ serial-leg baseline (reported as unavailable if it cannot be loaded).
         progress: Called with one line of progress per finished stage (``None``: silent).
 
     Returns:
-        (Markdown report, JSON-ready summary: ``main``, ``sweep``, ``energy_samples``, ``peak_samples``).
+        (Markdown report, JSON-ready summary: ``main``, ``sweep``, ``energy_samples``,
+        ``peak_samples``).
 
     Raises:
-        LegPinError: The main case cannot be run (outside the workspace, legs interfering, bad trot).
+        LegPinError: The main case cannot be run (outside the workspace, legs interfering, bad
+            trot).
     """
     say = progress or (lambda text: None)
     energy_samples, peak_samples = nodes, peak_instants
@@ -215,7 +229,9 @@ def build_report(
                "peak_samples": peak_samples}  # fmt: skip
     sweep_rows: list[SweepRow] = []
     if sweep:
-        sweep_rows, summary["sweep"] = _run_sweep(main_trot, dynamics, energy_samples, peak_samples, say, start)
+        sweep_rows, summary["sweep"] = _run_sweep(
+            main_trot, dynamics, energy_samples, peak_samples, say, start
+        )
     parts = [
         _robot_markdown(robot, dynamics.params),
         _trot_markdown(main_trot, main.moving.distance_per_period_m),

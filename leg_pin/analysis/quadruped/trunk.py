@@ -1,15 +1,16 @@
 """The trot with the trunk carried or at rest: peak cylinder forces, energy index, unbalanced base wrench.
 
-An analysis on the whole-robot inverse dynamics of :class:`leg_pin.quadruped.dynamics.QuadrupedDynamics`
-(the robot's model), for the ``quadruped`` report.
+An analysis on the whole-robot inverse dynamics of
+:class:`leg_pin.quadruped.dynamics.QuadrupedDynamics` (the robot's model), for the ``quadruped``
+report.
 
 Energy. PE = sum over the four legs and three cylinders of int_0^T |tau l_dot| dt over one period
 with the quadrature of :func:`leg_pin.motion.quadrature.quadrature` and the kink-aware
-:func:`leg_pin.motion.quadrature.abs_integral` (the same rule and nodes as the single-leg energy index: its
-segment edges, the touchdowns and mid-stances, are where the trunk's acceleration jumps too).
-eta = PE / (m g L1) with m g = ``trot.weight`` and L1 = lambda (the single-leg bookkeeping of
-:mod:`leg_pin.analysis.energy`); ``eta_travelled`` divides by the distance the trunk really covers per period
-(2 lambda when it moves, see :mod:`leg_pin.quadruped.trot`).
+:func:`leg_pin.motion.quadrature.abs_integral` (the same rule and nodes as the single-leg energy
+index: its segment edges, the touchdowns and mid-stances, are where the trunk's acceleration jumps
+too). eta = PE / (m g L1) with m g = ``trot.weight`` and L1 = lambda (the single-leg bookkeeping of
+:mod:`leg_pin.analysis.energy`); ``eta_travelled`` divides by the distance the trunk really covers
+per period (2 lambda when it moves, see :mod:`leg_pin.quadruped.trot`).
 """
 
 from __future__ import annotations
@@ -55,7 +56,8 @@ class TrotDynamics:
         distance_per_period_m: Distance the trunk travels per period [m].
         base_wrench_peak: max over the period of |W| per component, (6,) [N, N m].
         base_force_peak_n: max over the period of the norm of W's force [N].
-        base_moment_peak_nm: max over the period of the norm of W's moment about the trunk origin [N m].
+        base_moment_peak_nm: max over the period of the norm of W's moment about the trunk origin [N
+            m].
         base_force_rms_n: RMS over the period of that norm [N].
         base_moment_rms_nm: RMS over the period of that norm [N m].
         base_wrench_mean: Mean of W over the period, (6,) [N, N m].
@@ -132,9 +134,11 @@ def trot_dynamics(
 ) -> TrotDynamics:
     """Peak cylinder forces, energy index and unbalanced base wrench of a trot.
 
-    Peaks: over :func:`leg_pin.quadruped.trot.peak_instants` (a uniform grid of ``peak_samples`` instants per
+    Peaks: over :func:`leg_pin.quadruped.trot.peak_instants` (a uniform grid of ``peak_samples``
+        instants per
     period plus the one-sided states at the switch instants, so every leg's touchdown and lift-off
-    are sampled exactly). Energy: on the ``energy_samples`` nodes of :func:`leg_pin.motion.quadrature.quadrature`.
+    are sampled exactly). Energy: on the ``energy_samples`` nodes of
+    :func:`leg_pin.motion.quadrature.quadrature`.
     Wrench statistics: on the uniform grid (one consistent state per instant).
 
     Args:
@@ -156,7 +160,9 @@ def trot_dynamics(
     t_all = np.concatenate([t_nodes, t_peak])
     left_all = np.concatenate([np.zeros(t_nodes.shape, dtype=bool), left])
     # trot_motion checks clearance and workspaces (leg, time, limit); no second check
-    result = dynamics.inverse_dynamics(trot_motion(trot, t_all, params, trunk, left_all), check_workspace=False)
+    result = dynamics.inverse_dynamics(
+        trot_motion(trot, t_all, params, trunk, left_all), check_workspace=False
+    )
     n_e = t_nodes.shape[0]
     power = result.power[:n_e]
     leg_abs = abs_integral(power.reshape(n_e, 12), weights).reshape(4, 3)
@@ -173,7 +179,9 @@ def trot_dynamics(
             i = n_e + int(idx[k, c])
             peak_time[k, c] = motion.t[i]
             cycle_time[k, c] = motion.feet[leg].t[i]
-            phase[k, c] = _phase_name(cycle_time[k, c], half, period, bool(motion.feet[leg].stance[i]))
+            phase[k, c] = _phase_name(
+                cycle_time[k, c], half, period, bool(motion.feet[leg].stance[i])
+            )
     grid = slice(n_e, n_e + peak_samples)
     wrench = result.base_wrench[grid]
     force_norm = np.linalg.norm(wrench[:, :3], axis=1)

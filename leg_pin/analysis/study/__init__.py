@@ -6,7 +6,8 @@
   :class:`EnergyPoint`);
 * :mod:`.criteria`: the verdict criteria, pure functions of sampled curves;
 * :mod:`.claims`: the verdicts (:func:`judge_claims`, one :class:`ClaimVerdict` per claim), from
-  :mod:`.force_claims` (claims 1-3) and :mod:`.energy_claims` (4a-4d); :mod:`.verdict`: the verdict type;
+  :mod:`.force_claims` (claims 1-3) and :mod:`.energy_claims` (4a-4d); :mod:`.verdict`: the verdict
+  type;
 * :mod:`.sensitivity`: the study again with the unpublished data varied (:func:`sensitivity_study`);
 * :mod:`.report`, :mod:`.tables`, :mod:`.figures`: the Markdown report and the figures.
 """

@@ -10,7 +10,9 @@ from ..energy.hydraulics import CylinderSpec, summarize, supply_energy, supply_f
 from .results import EnergyPoint, PeakPoint
 
 
-def peak_point(spec: GaitSpec, traj: FootTrajectory, tau, ldot, cylinder, keep_series: bool) -> PeakPoint:
+def peak_point(
+    spec: GaitSpec, traj: FootTrajectory, tau, ldot, cylinder, keep_series: bool
+) -> PeakPoint:
     mag = np.abs(tau)
     cols = np.arange(3)
     i = np.argmax(mag, axis=0)
@@ -32,7 +34,9 @@ def peak_point(spec: GaitSpec, traj: FootTrajectory, tau, ldot, cylinder, keep_s
     )
 
 
-def energy_point(trot: TrotSpec, traj: FootTrajectory, w, tau, ldot, cylinder: CylinderSpec, samples) -> EnergyPoint:
+def energy_point(
+    trot: TrotSpec, traj: FootTrajectory, w, tau, ldot, cylinder: CylinderSpec, samples
+) -> EnergyPoint:
     power = tau * ldot
     leg_abs = abs_integral(power, w)
     stance_power = np.where(traj.stance[:, None], power, 0.0)

@@ -18,7 +18,14 @@ class Progress:
         interval_s: Smallest time between two lines [s].
     """
 
-    def __init__(self, label: str, total: int, stream=sys.stderr, delay_s: float = 1.0, interval_s: float = 0.5):
+    def __init__(
+        self,
+        label: str,
+        total: int,
+        stream=sys.stderr,
+        delay_s: float = 1.0,
+        interval_s: float = 0.5,
+    ):
         self.label, self.total, self.stream = label, max(int(total), 1), stream
         self.delay_s, self.interval_s = delay_s, interval_s
         self.start = time.perf_counter()
@@ -37,9 +44,17 @@ class Progress:
         self.last = now
         self.shown = True
         extra = f" ({note})" if note else ""
-        print(f"{self.label}: {self.done}/{self.total}{extra}, {elapsed:.1f} s", file=self.stream, flush=True)
+        print(
+            f"{self.label}: {self.done}/{self.total}{extra}, {elapsed:.1f} s",
+            file=self.stream,
+            flush=True,
+        )
 
     def finish(self) -> None:
         if self.stream is not None and self.shown and self.done < self.total:
             self.done = self.total
-            print(f"{self.label}: done, {time.perf_counter() - self.start:.1f} s", file=self.stream, flush=True)
+            print(
+                f"{self.label}: done, {time.perf_counter() - self.start:.1f} s",
+                file=self.stream,
+                flush=True,
+            )

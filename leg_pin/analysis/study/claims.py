@@ -13,7 +13,16 @@ from .force_claims import claim_1, claim_2, claim_3
 from .results import StudyResults
 from .verdict import ClaimVerdict
 
-__all__ = ["ClaimVerdict", "claim_1", "claim_2", "claim_3", "claim_4a", "claim_4c", "judge_claims", "lift_claim"]
+__all__ = [
+    "ClaimVerdict",
+    "claim_1",
+    "claim_2",
+    "claim_3",
+    "claim_4a",
+    "claim_4c",
+    "judge_claims",
+    "lift_claim",
+]
 
 
 def judge_claims(results: StudyResults) -> list[ClaimVerdict]:

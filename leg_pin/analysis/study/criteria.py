@@ -3,10 +3,12 @@
 * at touchdown: |tau| at the touchdown instant >= (1 - TOUCHDOWN_RTOL) x the cycle's peak;
 * a force "is 0": its peak is below NEGLIGIBLE_RTOL x the largest cylinder's peak;
 * independent of the lift: the peak varies by <= LIFT_RTOL (relative) over the lifts tested;
-* increases / decreases (:func:`monotonic`): every step of the sweep changes the quantity in that direction;
-* flattens at 700-900 mm (:func:`flattening_ratio`): |slope over 0.7-0.9 m| < FLAT_RATIO x |mean slope
-  over the sweep|;
-* almost linear (:func:`linear_r2`): coefficient of determination of a straight-line fit >= LINEAR_R2;
+* increases / decreases (:func:`monotonic`): every step of the sweep changes the quantity in that
+  direction;
+* flattens at 700-900 mm (:func:`flattening_ratio`): |slope over 0.7-0.9 m| < FLAT_RATIO x |mean
+  slope over the sweep|;
+* almost linear (:func:`linear_r2`): coefficient of determination of a straight-line fit >=
+  LINEAR_R2;
 * minimum near 100 mm (:func:`refined_minimum`): an interior minimum whose location (vertex of the
   parabola through the smallest sample and its neighbours) is within MINIMUM_WINDOW_M = 25 mm of
   0.10 m, i.e. the minimum the paper's 50 mm grid would have shown at 100 mm;
@@ -40,7 +42,8 @@ FLAT_RATIO = 0.5
 LINEAR_R2 = 0.99
 
 
-#: "Minimum near 100 mm": the refined minimum within this distance of 0.10 m [m] (half the paper's 50 mm grid).
+#: "Minimum near 100 mm": the refined minimum within this distance of 0.10 m [m] (half the paper's
+#: 50 mm grid).
 MINIMUM_WINDOW_M = 0.025
 
 
@@ -72,7 +75,11 @@ def combine(parts: Mapping[str, bool | None]) -> str:
     if not tested:
         return UNTESTED
     verdict = HOLDS if all(tested) else PARTLY if any(tested) else FAILS
-    return verdict if len(tested) == len(parts) else f"{verdict} ({len(parts) - len(tested)} part not evaluated)"
+    return (
+        verdict
+        if len(tested) == len(parts)
+        else f"{verdict} ({len(parts) - len(tested)} part not evaluated)"
+    )
 
 
 def monotonic(y: np.ndarray, increasing: bool) -> bool:

@@ -72,7 +72,8 @@ def claim_4a(r: StudyResults) -> ClaimVerdict:
     growth, span = pe[-1] / pe[0], x[-1] / x[0]
     why = (
         f"PE grows {growth:.2f}x ({pe[0]:.0f} J -> {pe[-1]:.0f} J) while the step grows {span:.0f}x, so "
-        f"PE/(m g lambda) {'falls' if growth < span else 'does not fall'}; " + _energy_why_straight(pts)
+        f"PE/(m g lambda) {'falls' if growth < span else 'does not fall'}; "
+        + _energy_why_straight(pts)
     )
     if flat is False:
         why += "; PE's growth does not level off enough for eta to flatten at the end of the sweep"
@@ -106,7 +107,9 @@ def lift_claim(r: StudyResults, claim: str, sweep_name: str) -> ClaimVerdict:
         f"{swing[-1]:.1f} J (raising and lowering the leg, both counted since nothing is recovered)"
     )
     if sweep_name == "6b":
-        why += f", beside a lift-independent stance part of {4 * pts[0].leg_abs_stance_J.sum():.0f} J"
+        why += (
+            f", beside a lift-independent stance part of {4 * pts[0].leg_abs_stance_J.sum():.0f} J"
+        )
     return ClaimVerdict(claim, CLAIM_TEXT[claim], model, combine(parts), why, parts)
 
 
@@ -131,7 +134,11 @@ def claim_4c(r: StudyResults) -> ClaimVerdict:
     a, b, c = np.polyfit(x, pe, 2)[::-1]
     model = (
         f"eta = {eta[0]:.4f} at {_mm(x[0])}, smallest sample {eta[k]:.4f} at {_mm(x[k])}"
-        + (f" (parabola through its neighbours: minimum at {_mm(x_min)})" if interior else " (sweep end)")
+        + (
+            f" (parabola through its neighbours: minimum at {_mm(x_min)})"
+            if interior
+            else " (sweep end)"
+        )
         + f", {eta[-1]:.4f} at {_mm(x[-1])}"
     )
     cyl = np.array([p.leg_abs_J for p in pts])

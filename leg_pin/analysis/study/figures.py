@@ -1,7 +1,7 @@
 """The study's figures: Fig. 5 (peak forces), Fig. 6 and 7 (energy index) and the hydraulic view.
 
-Each figure is saved atomically (:func:`leg_pin._util.atomic.save_figure`); matplotlib is imported on first use
-with the Agg backend.
+Each figure is saved atomically (:func:`leg_pin._util.atomic.save_figure`); matplotlib is imported
+on first use with the Agg backend.
 """
 
 from __future__ import annotations
@@ -61,7 +61,9 @@ def _peak_axes(ax, results: StudyResults, name: str, title: str) -> None:
         td = np.array([p.at_touchdown[j] for p in pts])
         ax.plot(1e3 * x, y, "-o", color=_COLOURS[cyl], label=f"{_LABELS[cyl]} peak", markersize=4)
         if td.any():
-            ax.plot(1e3 * x[td], y[td], "s", color=_COLOURS[cyl], markerfacecolor="none", markersize=9)
+            ax.plot(
+                1e3 * x[td], y[td], "s", color=_COLOURS[cyl], markerfacecolor="none", markersize=9
+            )
         sw = np.array([p.swing_peak_n[j] for p in pts]) / 1e3
         ax.plot(1e3 * x, sw, ":", color=_COLOURS[cyl], label=f"{_LABELS[cyl]} swing-phase peak")
     for value, _ in sweep.failures():
@@ -87,7 +89,13 @@ def _lift_axes(ax, results: StudyResults, direction: str) -> None:
                     label=f"{_LABELS[cyl]}, step {_mm(sweep.fixed)} mm")  # fmt: skip
         if pts:
             swing = np.array([p.swing_peak_n.max() for p in pts]) / 1e3
-            ax.plot(1e3 * x, swing, styles[k % 3], color="grey", label=f"swing-phase peak, step {_mm(sweep.fixed)} mm")
+            ax.plot(
+                1e3 * x,
+                swing,
+                styles[k % 3],
+                color="grey",
+                label=f"swing-phase peak, step {_mm(sweep.fixed)} mm",
+            )
         k += 1
     ax.set_xlabel("lift height H [mm]")
     ax.set_ylabel("peak |cylinder force| [kN]")
@@ -101,10 +109,24 @@ def figure5(results: StudyResults, path: Path) -> None:
     plt = _pyplot()
     s = results.settings
     fig, axes = plt.subplots(2, 2, figsize=(13, 9))
-    _peak_axes(axes[0, 0], results, "fig5_straight", f"(a) straight walking, lift {_mm(s.fig5_straight_lift_m)} mm")
-    _peak_axes(axes[0, 1], results, "fig5_lateral", f"(b) lateral walking, lift {_mm(s.fig5_lateral_lift_m)} mm")
-    axes[0, 0].legend(fontsize=7, title="open squares: peak at touchdown", title_fontsize=7, loc="center right")
-    axes[0, 1].legend(fontsize=7, title="open squares: peak at touchdown", title_fontsize=7, loc="center right")
+    _peak_axes(
+        axes[0, 0],
+        results,
+        "fig5_straight",
+        f"(a) straight walking, lift {_mm(s.fig5_straight_lift_m)} mm",
+    )
+    _peak_axes(
+        axes[0, 1],
+        results,
+        "fig5_lateral",
+        f"(b) lateral walking, lift {_mm(s.fig5_lateral_lift_m)} mm",
+    )
+    axes[0, 0].legend(
+        fontsize=7, title="open squares: peak at touchdown", title_fontsize=7, loc="center right"
+    )
+    axes[0, 1].legend(
+        fontsize=7, title="open squares: peak at touchdown", title_fontsize=7, loc="center right"
+    )
     _lift_axes(axes[1, 0], results, "straight")
     _lift_axes(axes[1, 1], results, "lateral")
     axes[1, 0].set_title("(c) " + axes[1, 0].get_title())
@@ -128,7 +150,9 @@ def _energy_axes(ax, results: StudyResults, name: str, title: str) -> None:
         for j, cyl in enumerate(CYLINDERS):
             part = np.array([4 * p.leg_abs_J[j] / (weight * p.trot.distance_m) for p in pts])
             if part.max() > 0:
-                ax.plot(1e3 * x, part, "--", color=_COLOURS[cyl], label=f"{_LABELS[cyl]} contribution")
+                ax.plot(
+                    1e3 * x, part, "--", color=_COLOURS[cyl], label=f"{_LABELS[cyl]} contribution"
+                )
         signed = np.array([p.eta_signed for p in pts])
         ax.plot(1e3 * x, signed, ":", color="grey", label="eta with signed tau ldot")
     for value, _ in sweep.failures():
@@ -140,14 +164,18 @@ def _energy_axes(ax, results: StudyResults, name: str, title: str) -> None:
     ax.legend(fontsize=7, loc="center right")
 
 
-def _energy_figure(results: StudyResults, path: Path, panels: tuple[tuple[str, str], tuple[str, str]]) -> None:
+def _energy_figure(
+    results: StudyResults, path: Path, panels: tuple[tuple[str, str], tuple[str, str]]
+) -> None:
     """Two energy-index panels (sweep name, title) side by side, as in the paper's Fig. 6 and 7."""
     plt = _pyplot()
     s = results.settings
     fig, axes = plt.subplots(1, 2, figsize=(13, 5))
     for ax, (name, title) in zip(axes, panels, strict=True):
         _energy_axes(ax, results, name, title)
-    fig.suptitle(f"Energy index, trot with period {s.period_s:g} s, m g = {2 * s.load_n:g} N (model {results.model})")
+    fig.suptitle(
+        f"Energy index, trot with period {s.period_s:g} s, m g = {2 * s.load_n:g} N (model {results.model})"
+    )
     _layout(fig, rows=1)
     save_figure(fig, path)
     plt.close(fig)
@@ -192,7 +220,9 @@ def _pressure_axes(ax, results: StudyResults, name: str, value: float, title: st
                     ax.plot(t, pressure[:, j] / 1e6, color=_COLOURS[cyl], label=f"{_LABELS[cyl]}")
             ax.axvline(p.spec.swing_s, color="grey", linestyle=":", label="touchdown")
             break
-    ax.axhline(c.supply_pa / 1e6, color="red", linestyle="--", label=f"supply {c.supply_pa / 1e6:g} MPa")
+    ax.axhline(
+        c.supply_pa / 1e6, color="red", linestyle="--", label=f"supply {c.supply_pa / 1e6:g} MPa"
+    )
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("working-chamber pressure needed [MPa]")
     ax.set_title(title)
@@ -213,8 +243,20 @@ def _index_axes(ax, results: StudyResults, names: tuple[str, str], xlabel: str) 
         x, pts = results.energy_sweeps[name].ok()
         if not pts:
             continue
-        ax.plot(1e3 * x, [p.eta_hydraulic for p in pts], "-o", color=colour, label=f"Fig. {name}: eta_hyd")
-        ax.plot(1e3 * x, [p.eta_abs for p in pts], "--", color=colour, label=f"Fig. {name}: eta (mechanical)")
+        ax.plot(
+            1e3 * x,
+            [p.eta_hydraulic for p in pts],
+            "-o",
+            color=colour,
+            label=f"Fig. {name}: eta_hyd",
+        )
+        ax.plot(
+            1e3 * x,
+            [p.eta_abs for p in pts],
+            "--",
+            color=colour,
+            label=f"Fig. {name}: eta (mechanical)",
+        )
     ax.set_yscale("log")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("energy index [-] (log scale)")
@@ -227,7 +269,11 @@ def figure_hydraulics(results: StudyResults, path: Path) -> None:
     plt = _pyplot()
     s = results.settings
     fig, axes = plt.subplots(2, 2, figsize=(13, 9))
-    step_lat = 0.10 if any(math.isclose(v, 0.10) for v in s.fig5_lateral_steps_m) else s.fig5_lateral_steps_m[0]
+    step_lat = (
+        0.10
+        if any(math.isclose(v, 0.10) for v in s.fig5_lateral_steps_m)
+        else s.fig5_lateral_steps_m[0]
+    )
     step_str = max(s.fig5_straight_steps_m)
     _pressure_axes(axes[0, 0], results, "fig5_lateral", step_lat,
                    f"(a) lateral, step {_mm(step_lat)} mm, lift {_mm(s.fig5_lateral_lift_m)} mm")  # fmt: skip

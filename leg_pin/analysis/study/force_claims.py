@@ -1,8 +1,9 @@
 """The paper's claims on the peak cylinder forces (1-3, Fig. 5 and the lift sweeps), judged on a study run.
 
-Each claim function reads the sweeps it needs from a :class:`~leg_pin.analysis.study.results.StudyResults`,
-applies the criteria of :mod:`leg_pin.analysis.study.criteria` and explains the verdict with the
-computed quantities (no verdict is written by hand).
+Each claim function reads the sweeps it needs from a
+:class:`~leg_pin.analysis.study.results.StudyResults`, applies the criteria of
+:mod:`leg_pin.analysis.study.criteria` and explains the verdict with the computed quantities (no
+verdict is written by hand).
 """
 
 from __future__ import annotations
@@ -34,7 +35,8 @@ def _touchdown_tally(r: StudyResults) -> tuple[int, int, list[str]]:
     """Claim 1's first part over the Fig. 5 sweeps: force-carrying (cylinder, step) cases peaking at touchdown.
 
     Returns:
-        (cases at touchdown, cases, one line per sweep and cylinder naming where its peak samples lie).
+        (cases at touchdown, cases, one line per sweep and cylinder naming where its peak samples
+        lie).
     """
     events, at_td, total = [], 0, 0
     for name in ("fig5_straight", "fig5_lateral"):
@@ -49,7 +51,9 @@ def _touchdown_tally(r: StudyResults) -> tuple[int, int, list[str]]:
                 at_td += int(p.at_touchdown[j])
                 kinds[p.peak_event(j)] = kinds.get(p.peak_event(j), 0) + 1
             if kinds:
-                where = ", ".join(f"{k} {n}/{sum(kinds.values())}" for k, n in sorted(kinds.items()))
+                where = ", ".join(
+                    f"{k} {n}/{sum(kinds.values())}" for k, n in sorted(kinds.items())
+                )
                 events.append(f"{sweep.direction} {cyl} {where}")
     return at_td, total, events
 
@@ -58,8 +62,8 @@ def _lift_spread(r: StudyResults) -> tuple[float | None, list[float]]:
     """Claim 1's second part over the lift sweeps: how much the peaks vary with the lift.
 
     Returns:
-        (largest relative spread of a force-carrying cylinder's peak, None without a sweep of 2 points;
-        per sweep, the largest swing-phase peak relative to the cycle peak).
+        (largest relative spread of a force-carrying cylinder's peak, None without a sweep of 2
+        points; per sweep, the largest swing-phase peak relative to the cycle peak).
     """
     spread, swing_ratio = [], []
     for name, sweep in r.peak_sweeps.items():
@@ -71,8 +75,14 @@ def _lift_spread(r: StudyResults) -> tuple[float | None, list[float]]:
         peaks = np.array([p.peak_n for p in pts])
         scale = peaks.max(axis=0)
         force = scale > ZERO_FORCE_RTOL * r.settings.load_n
-        spread.append(np.where(force, (peaks.max(axis=0) - peaks.min(axis=0)) / np.where(force, scale, 1.0), 0.0))
-        swing_ratio.append(max(float((p.swing_peak_n / np.where(force, p.peak_n, 1.0))[force].max()) for p in pts))
+        spread.append(
+            np.where(
+                force, (peaks.max(axis=0) - peaks.min(axis=0)) / np.where(force, scale, 1.0), 0.0
+            )
+        )
+        swing_ratio.append(
+            max(float((p.swing_peak_n / np.where(force, p.peak_n, 1.0))[force].max()) for p in pts)
+        )
     return (float(np.max(spread)) if spread else None), swing_ratio
 
 

@@ -1,6 +1,7 @@
 """The study's Markdown report: one function per section, every table generated from the runs.
 
-Nothing in the report is written by hand; the file is written atomically (temporary file, then rename).
+Nothing in the report is written by hand; the file is written atomically (temporary file, then
+rename).
 """
 
 from __future__ import annotations
@@ -74,7 +75,9 @@ def _setup_section(results: StudyResults) -> list[str]:
 
 
 def _measured_section(
-    results: StudyResults, timings: dict[str, float] | None, crosscheck: dict[str, tuple[float, float, float]] | None
+    results: StudyResults,
+    timings: dict[str, float] | None,
+    crosscheck: dict[str, tuple[float, float, float]] | None,
 ) -> list[str]:
     """Measured convergence, model cross-check and wall times (bullets; empty if none given)."""
     s = results.settings
@@ -96,7 +99,11 @@ def _measured_section(
             + " relative."
         )
     if timings:
-        lines.append("* Wall time, measured: " + ", ".join(f"{k} {v:.2f} s" for k, v in timings.items()) + ".")
+        lines.append(
+            "* Wall time, measured: "
+            + ", ".join(f"{k} {v:.2f} s" for k, v in timings.items())
+            + "."
+        )
     return lines
 
 
@@ -140,7 +147,8 @@ def _peak_section(results: StudyResults) -> list[str]:
         f"Lateral walking, lift {_mm(s.fig5_lateral_lift_m)} mm.",
         "",
         *_table(
-            ["step [mm]", *(_LABELS[c] for c in CYLINDERS), "swing-phase peak [N]"], peak_rows(results, "fig5_lateral")
+            ["step [mm]", *(_LABELS[c] for c in CYLINDERS), "swing-phase peak [N]"],
+            peak_rows(results, "fig5_lateral"),
         ),
         "",
         "Lift-height independence: range of each cylinder's peak over the lifts (relative spread), and of the "
@@ -206,7 +214,13 @@ def _hydraulic_section(results: StudyResults) -> list[str]:
         "is an upper bound. Worst case over each Fig. 5 sweep:",
         "",
         *_table(
-            ["walking", "cylinder", "highest chamber pressure needed", "least force margin", "peak flow [L/min]"],
+            [
+                "walking",
+                "cylinder",
+                "highest chamber pressure needed",
+                "least force margin",
+                "peak flow [L/min]",
+            ],
             hydraulic_rows(results),
         ),
         "",
@@ -255,7 +269,10 @@ def _sensitivity_section(sensitivity: Sequence[SensitivityRow]) -> list[str]:
     lines += [*sensitivity_changes(sensitivity), ""]
     out_rows = [row for row in sensitivity if row.results.failures()]
     if out_rows:
-        lines += ["Points not evaluated in the sensitivity runs (per sweep: the values, and the limit broken):", ""]
+        lines += [
+            "Points not evaluated in the sensitivity runs (per sweep: the values, and the limit broken):",
+            "",
+        ]
         for row in out_rows:
             lines += [f"* {row.label}: {text}" for text in grouped_failures(row.results)]
         lines.append("")
@@ -275,10 +292,12 @@ def report_markdown(
     Args:
         results: The baseline study.
         verdicts: :func:`~leg_pin.analysis.study.claims.judge_claims` of ``results``.
-        sensitivity: Rows of :func:`~leg_pin.analysis.study.sensitivity.sensitivity_study` (None: no section).
+        sensitivity: Rows of :func:`~leg_pin.analysis.study.sensitivity.sensitivity_study` (None: no
+            section).
         figures: Figure key -> file name (relative to the report), to be linked.
         timings: Stage -> wall time [s], reported as measured.
-        crosscheck: :func:`~leg_pin.analysis.study.sweeps.model_crosscheck` of ``results`` (None: no line).
+        crosscheck: :func:`~leg_pin.analysis.study.sweeps.model_crosscheck` of ``results`` (None: no
+            line).
 
     Returns:
         The Markdown text, sections separated by blank lines.

@@ -23,7 +23,8 @@ class PeakPoint:
         peak_n: Peak |tau| over the cycle, (3,) [N].
         peak_time_s: When it occurs, (3,) [s].
         peak_in_stance: Whether that instant is in stance, (3,).
-        peak_stance_fraction: (t - T0)/Ts of the peak (0 = touchdown, 1 = lift-off; < 0 in swing), (3,).
+        peak_stance_fraction: (t - T0)/Ts of the peak (0 = touchdown, 1 = lift-off; < 0 in swing),
+            (3,).
         touchdown_n: |tau| at the touchdown instant (stance side), (3,) [N].
         liftoff_n: |tau| at the end of stance, (3,) [N].
         swing_peak_n: Peak |tau| in the swing phase, (3,) [N].
@@ -88,12 +89,20 @@ class Sweep:
 
     def ok(self):
         """(values, points) of the points that could be evaluated."""
-        pairs = [(v, p) for v, p in zip(self.values, self.points, strict=True) if not isinstance(p, PointFailure)]
+        pairs = [
+            (v, p)
+            for v, p in zip(self.values, self.points, strict=True)
+            if not isinstance(p, PointFailure)
+        ]
         return np.array([v for v, _ in pairs]), [p for _, p in pairs]
 
     def failures(self) -> list[tuple[float, PointFailure]]:
         """(value, failure) of the points that could not be evaluated."""
-        return [(v, p) for v, p in zip(self.values, self.points, strict=True) if isinstance(p, PointFailure)]
+        return [
+            (v, p)
+            for v, p in zip(self.values, self.points, strict=True)
+            if isinstance(p, PointFailure)
+        ]
 
 
 @dataclass(frozen=True)
@@ -172,7 +181,10 @@ class StudyResults:
         """A copy without the per-sample series (small to pass between processes)."""
         sweeps = {
             name: replace(
-                s, points=tuple(p if isinstance(p, PointFailure) else replace(p, series=None) for p in s.points)
+                s,
+                points=tuple(
+                    p if isinstance(p, PointFailure) else replace(p, series=None) for p in s.points
+                ),
             )
             for name, s in self.peak_sweeps.items()
         }

@@ -47,7 +47,9 @@ def sensitivity_variants(params: LegParameters | None = None) -> list[tuple[str,
     for name in ("l7", "l9", "l10"):
         for f in GEOMETRY_FACTORS:
             value = getattr(g, name) * f
-            out.append((f"{name} x{f:g} ({_mm(value)})", params.replace(**{f"geometry__{name}": value})))
+            out.append(
+                (f"{name} x{f:g} ({_mm(value)})", params.replace(**{f"geometry__{name}": value}))
+            )
     for f in MASS_FACTORS:
         out.append((f"masses x{f:g}", params.with_mass_scale(f)))
     for h in HEIGHTS_M:
@@ -82,7 +84,8 @@ def light_settings(settings: StudySettings | None = None) -> StudySettings:
         settings: The full-resolution settings (default: :class:`StudySettings`).
 
     Returns:
-        The same sweeps with 401 instants per Fig. 5 cycle, 256 nodes per trot, no convergence re-run.
+        The same sweeps with 401 instants per Fig. 5 cycle, 256 nodes per trot, no convergence
+        re-run.
     """
     settings = settings or StudySettings()
     return replace(settings, peak_samples=401, energy_samples=256, convergence=False)
@@ -116,7 +119,9 @@ def sensitivity_study(
         # by the command line) terminates the workers; they die with this process too, and a worker
         # that dies fails the study at once (concurrent.futures' broken pool) instead of hanging it.
         with process_pool(min(jobs, len(tasks)), "fork") as pool:
-            futures = {pool.submit(_indexed_variant_job, item): item[0] for item in enumerate(tasks)}
+            futures = {
+                pool.submit(_indexed_variant_job, item): item[0] for item in enumerate(tasks)
+            }
             try:
                 for future in as_completed(futures):
                     k, row = future.result()

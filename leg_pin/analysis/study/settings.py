@@ -28,7 +28,8 @@ class StudySettings:
         fig5_straight_lift_m, fig5_straight_steps_m: Straight peak-force sweep [m].
         fig5_lateral_lift_m, fig5_lateral_steps_m: Lateral peak-force sweep [m].
         lift_test_lifts_m: Lifts of the lift-independence test [m].
-        lift_test_straight_steps_m, lift_test_lateral_steps_m: Steps at which the lift is varied [m].
+        lift_test_straight_steps_m, lift_test_lateral_steps_m: Steps at which the lift is varied
+            [m].
         fig6a_lift_m, fig6a_steps_m: Straight energy sweep over the step [m].
         fig6b_step_m, fig6b_lifts_m: Straight energy sweep over the lift [m].
         fig7a_lift_m, fig7a_steps_m: Lateral energy sweep over the step [m].
@@ -77,5 +78,11 @@ class StudySettings:
                 f"peak_samples = {n}: touchdown t = {self.swing_s:g} s is not on the grid of {n} instants over "
                 f"{self.swing_s + self.stance_s:g} s (need (peak_samples - 1) x swing / period to be an integer)"
             )
-        if isinstance(self.energy_samples, bool) or self.energy_samples % 8 or self.energy_samples < 8:
-            raise EnergyError(f"energy_samples must be a positive multiple of 8, got {self.energy_samples!r}")
+        if (
+            isinstance(self.energy_samples, bool)
+            or self.energy_samples % 8
+            or self.energy_samples < 8
+        ):
+            raise EnergyError(
+                f"energy_samples must be a positive multiple of 8, got {self.energy_samples!r}"
+            )

@@ -1,9 +1,9 @@
 """Running the study's sweeps: Fig. 5 peak forces, Fig. 6-7 energy index, static levers, one whole run.
 
 Sweep points whose foot path leaves the workspace (or meets a singular sample) are kept as
-:class:`~leg_pin.analysis.energy.PointFailure` entries naming the point and the limit; the rest of the sweep
-completes. All trajectories of a sweep stage go through the dynamics model in as few calls as
-possible (batched over samples).
+:class:`~leg_pin.analysis.energy.PointFailure` entries naming the point and the limit; the rest of
+the sweep completes. All trajectories of a sweep stage go through the dynamics model in as few calls
+as possible (batched over samples).
 """
 
 from __future__ import annotations
@@ -32,7 +32,9 @@ from .settings import StudySettings
 CHUNK_SAMPLES = 65536
 
 
-def _evaluate(trajs: Sequence[FootTrajectory], params, dynamics, progress: Progress | None, per_point: bool):
+def _evaluate(
+    trajs: Sequence[FootTrajectory], params, dynamics, progress: Progress | None, per_point: bool
+):
     """batched_dynamics over chunks of trajectories (one chunk per point with ``per_point``)."""
     out: list = []
     chunk: list = []
@@ -82,7 +84,9 @@ def _step_lift(variable: str, value: float, fixed: float) -> tuple[float, float]
     return (value, fixed) if variable == "step_m" else (fixed, value)
 
 
-def _sweeps(specs: dict[str, tuple[str, str, tuple, float]], points: dict[str, list]) -> dict[str, Sweep]:
+def _sweeps(
+    specs: dict[str, tuple[str, str, tuple, float]], points: dict[str, list]
+) -> dict[str, Sweep]:
     """Sweeps from their specs and their evaluated points, each failure numbered by its place in its sweep.
 
     Args:
@@ -94,7 +98,10 @@ def _sweeps(specs: dict[str, tuple[str, str, tuple, float]], points: dict[str, l
     """
     sweeps = {}
     for name, (direction, variable, values, fixed) in specs.items():
-        pts = [replace(p, index=k) if isinstance(p, PointFailure) else p for k, p in enumerate(points[name])]
+        pts = [
+            replace(p, index=k) if isinstance(p, PointFailure) else p
+            for k, p in enumerate(points[name])
+        ]
         sweeps[name] = Sweep(name, direction, variable, tuple(values), fixed, tuple(pts))
     return sweeps
 
@@ -123,7 +130,13 @@ def peak_sweeps(
             step, lift = _step_lift(variable, value, fixed)
             specs.append(
                 GaitSpec(
-                    direction, step, lift, settings.swing_s, settings.stance_s, settings.load_n, params.nominal_height
+                    direction,
+                    step,
+                    lift,
+                    settings.swing_s,
+                    settings.stance_s,
+                    settings.load_n,
+                    params.nominal_height,
                 )
             )
             index.append(name)
@@ -163,7 +176,11 @@ def energy_sweeps(
     for name, (direction, variable, values, fixed) in _energy_specs(settings).items():
         for value in values:
             step, lift = _step_lift(variable, value, fixed)
-            trots.append(TrotSpec(direction, step, lift, settings.period_s, settings.load_n, params.nominal_height))
+            trots.append(
+                TrotSpec(
+                    direction, step, lift, settings.period_s, settings.load_n, params.nominal_height
+                )
+            )
             index.append(name)
     nodes = [quadrature(trot.gait(), samples) for trot in trots]
     trajs = [foot_trajectory(trot.gait(), t) for trot, (t, _) in zip(trots, nodes, strict=True)]
@@ -235,7 +252,10 @@ def node_convergence(base: dict[str, Sweep], fine: dict[str, Sweep]) -> dict[str
     for name, sweep in base.items():
         _, coarse = sweep.ok()
         _, refined = fine[name].ok()
-        changes = [abs(b.eta_abs - f.eta_abs) / abs(f.eta_abs) for b, f in zip(coarse, refined, strict=True)]
+        changes = [
+            abs(b.eta_abs - f.eta_abs) / abs(f.eta_abs)
+            for b, f in zip(coarse, refined, strict=True)
+        ]
         convergence[name] = max(changes) if changes else math.nan
     return convergence
 
@@ -248,7 +268,8 @@ def lever_feet(params: LegParameters, settings: StudySettings) -> dict[str, np.n
         settings: The Fig. 5 sweeps (their largest steps).
 
     Returns:
-        By name ("nominal", "straight_front", "straight_rear", "lateral_side"), the foot point (3,) [m].
+        By name ("nominal", "straight_front", "straight_rear", "lateral_side"), the foot point (3,)
+        [m].
     """
     h = params.nominal_height
     half_lat = 0.5 * max(settings.fig5_lateral_steps_m)
@@ -295,7 +316,9 @@ def run_study(
         nodes = convergence_nodes(settings.energy_samples)
         other = energy_sweeps(params, settings, dynamics, nodes, progress, per_point)
         convergence = (
-            node_convergence(energies, other) if nodes > settings.energy_samples else node_convergence(other, energies)
+            node_convergence(energies, other)
+            if nodes > settings.energy_samples
+            else node_convergence(other, energies)
         )
     progress.finish()
     levers = static_levers(params, lever_feet(params, settings))
@@ -312,7 +335,9 @@ def run_study(
     )
 
 
-def model_crosscheck(results: StudyResults, other_model: str = "pinocchio") -> dict[str, tuple[float, float, float]]:
+def model_crosscheck(
+    results: StudyResults, other_model: str = "pinocchio"
+) -> dict[str, tuple[float, float, float]]:
     """The eta of the middle point of every energy sweep recomputed with another dynamics model.
 
     Args:
@@ -334,6 +359,8 @@ def model_crosscheck(results: StudyResults, other_model: str = "pinocchio") -> d
         t, w = quadrature(trot.gait(), point.samples)
         traj = foot_trajectory(trot.gait(), t)
         forces = dynamics.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
-        other = energy_point(trot, traj, w, forces.tau, forces.ldot, results.settings.cylinder, point.samples)
+        other = energy_point(
+            trot, traj, w, forces.tau, forces.ldot, results.settings.cylinder, point.samples
+        )
         out[name] = (float(sweep.values[k]), point.eta_abs, other.eta_abs)
     return out

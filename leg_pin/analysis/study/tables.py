@@ -40,7 +40,13 @@ def peak_rows(results: StudyResults, name: str) -> list[list[str]]:
     for value, point in zip(sweep.values, sweep.points, strict=True):
         if isinstance(point, PointFailure):
             rows.append(
-                [_mm(value), "outside the workspace" if point.reason == "workspace" else "singular", "", "", ""]
+                [
+                    _mm(value),
+                    "outside the workspace" if point.reason == "workspace" else "singular",
+                    "",
+                    "",
+                    "",
+                ]
             )
             continue
         cells = [_mm(value)]
@@ -102,9 +108,14 @@ def energy_rows(results: StudyResults, name: str) -> list[list[str]]:
     rows = []
     for value, point in zip(sweep.values, sweep.points, strict=True):
         if isinstance(point, PointFailure):
-            rows.append([_mm(value), "outside the workspace" if point.reason == "workspace" else "singular"] + [""] * 6)
+            rows.append(
+                [_mm(value), "outside the workspace" if point.reason == "workspace" else "singular"]
+                + [""] * 6
+            )
             continue
-        share = point.leg_abs_J / point.leg_abs_J.sum() if point.leg_abs_J.sum() > 0 else np.zeros(3)
+        share = (
+            point.leg_abs_J / point.leg_abs_J.sum() if point.leg_abs_J.sum() > 0 else np.zeros(3)
+        )
         rows.append(
             [
                 _mm(value),
@@ -165,8 +176,12 @@ def failure_lines(results: StudyResults) -> list[str]:
     """
     lines = []
     for sweep_name, value, failure in results.failures():
-        lines.append(f"* {sweep_name}, value {_mm(value)} mm (point {failure.index}): {failure.message}")
-    return lines or ["* none: every sweep point stays inside the workspace and away from singular configurations."]
+        lines.append(
+            f"* {sweep_name}, value {_mm(value)} mm (point {failure.index}): {failure.message}"
+        )
+    return lines or [
+        "* none: every sweep point stays inside the workspace and away from singular configurations."
+    ]
 
 
 def limit_broken(failure: PointFailure) -> str:
@@ -193,7 +208,9 @@ def grouped_failures(results: StudyResults) -> list[str]:
         limits = sorted({limit_broken(f) for _, f in items})
         first = items[0][1]
         where = f"first at t = {first.time_s:.4g} s" if first.time_s is not None else ""
-        out.append(f"{sweep_name}, values {values} mm ({len(items)} points): {'; '.join(limits)} ({where})")
+        out.append(
+            f"{sweep_name}, values {values} mm ({len(items)} points): {'; '.join(limits)} ({where})"
+        )
     return out
 
 
@@ -212,10 +229,14 @@ def sensitivity_changes(rows: Sequence[SensitivityRow]) -> list[str]:
                 for name, value in v.parts.items()
                 if ref.parts.get(name) != value
             ]
-            changes.append(f"{row.label} -> {v.verdict}" + (f" ({'; '.join(parts)})" if parts else ""))
+            changes.append(
+                f"{row.label} -> {v.verdict}" + (f" ({'; '.join(parts)})" if parts else "")
+            )
         if changes:
             lines.append(f"* claim {claim} ({rows[0].label}: {ref.verdict}): " + ", ".join(changes))
-    return ["Verdict changes against the first row:", "", *lines] if lines else ["No verdict changes."]
+    return (
+        ["Verdict changes against the first row:", "", *lines] if lines else ["No verdict changes."]
+    )
 
 
 def sensitivity_table(rows: Sequence[SensitivityRow]) -> list[str]:
@@ -224,7 +245,9 @@ def sensitivity_table(rows: Sequence[SensitivityRow]) -> list[str]:
     body = []
     for row in rows:
         verdicts = {v.claim: v.verdict for v in row.verdicts}
-        body.append([row.label] + [verdicts[c] for c in claims] + [str(len(row.results.failures()))])
+        body.append(
+            [row.label] + [verdicts[c] for c in claims] + [str(len(row.results.failures()))]
+        )
     return _table(["Parameter set"] + [f"claim {c}" for c in claims] + ["points outside"], body)
 
 

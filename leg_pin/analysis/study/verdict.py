@@ -54,4 +54,6 @@ def too_few_points(claim: str, evaluated: int) -> ClaimVerdict:
     Returns:
         The UNTESTED verdict, saying how many points there were.
     """
-    return ClaimVerdict(claim, CLAIM_TEXT[claim], f"only {evaluated} points evaluated", UNTESTED, "", {})
+    return ClaimVerdict(
+        claim, CLAIM_TEXT[claim], f"only {evaluated} points evaluated", UNTESTED, "", {}
+    )

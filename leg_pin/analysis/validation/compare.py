@@ -11,7 +11,8 @@ The one place for "the hand model and model X on the same samples", used by
   the largest force difference relative to the hand model's largest force
   (:attr:`ModelComparison.relative_force_difference`).
 
-Both models come from the registry (:func:`leg_pin.dynamics.get_model`) unless built ones are passed.
+Both models come from the registry (:func:`leg_pin.dynamics.get_model`) unless built ones are
+passed.
 """
 
 from __future__ import annotations
@@ -114,7 +115,9 @@ class ModelComparison:
     @property
     def relative_force_difference(self) -> float:
         """Max |tau_other - tau_reference| / max |tau_reference| over every sample and cylinder [-]."""
-        return float(np.abs(self.other.tau - self.reference.tau).max() / np.abs(self.reference.tau).max())
+        return float(
+            np.abs(self.other.tau - self.reference.tau).max() / np.abs(self.reference.tau).max()
+        )
 
     def checks(self, tolerance_rel: float) -> list[QuantityCheck]:
         """The cylinder rates and forces as :class:`QuantityCheck` (scale: the other model's values).
@@ -123,8 +126,12 @@ class ModelComparison:
             tolerance_rel: Allowed largest difference relative to the scale [-].
         """
         return [
-            check_quantity("l_dot (cylinder rates)", "m/s", self.reference.ldot, self.other.ldot, tolerance_rel),
-            check_quantity("tau (cylinder forces)", "N", self.reference.tau, self.other.tau, tolerance_rel),
+            check_quantity(
+                "l_dot (cylinder rates)", "m/s", self.reference.ldot, self.other.ldot, tolerance_rel
+            ),
+            check_quantity(
+                "tau (cylinder forces)", "N", self.reference.tau, self.other.tau, tolerance_rel
+            ),
         ]
 
 
@@ -197,7 +204,14 @@ def compare_on_gait(
     traj = gait_trajectory(spec, samples)
     check_workspace(traj, resolve_parameters(params))
     both = compare_models(
-        traj.p, traj.v, traj.a, traj.f_ground, params=params, other=other, reference=reference, t=traj.t
+        traj.p,
+        traj.v,
+        traj.a,
+        traj.f_ground,
+        params=params,
+        other=other,
+        reference=reference,
+        t=traj.t,
     )
     return GaitComparison(both.reference, both.other, traj)
 
@@ -212,7 +226,11 @@ def _foot_coordinates(model: DynamicsModel) -> FootCoordinateModel:
 
 
 def foot_coordinate_checks(
-    reference: DynamicsModel, other: DynamicsModel, p: npt.ArrayLike, v: npt.ArrayLike, tolerance_rel: float
+    reference: DynamicsModel,
+    other: DynamicsModel,
+    p: npt.ArrayLike,
+    v: npt.ArrayLike,
+    tolerance_rel: float,
 ) -> list[QuantityCheck]:
     """GV, D, T and U of two models with foot-coordinate maps, compared on the same samples.
 
@@ -228,10 +246,28 @@ def foot_coordinate_checks(
     """
     ref, oth = _foot_coordinates(reference), _foot_coordinates(other)
     return [
-        check_quantity("GV (l_dot = GV v)", "m/m", ref.velocity_map(p), oth.velocity_map(p), tolerance_rel),
         check_quantity(
-            "D (foot-coordinate inertia)", "kg", ref.foot_mass_matrix(p), oth.foot_mass_matrix(p), tolerance_rel
+            "GV (l_dot = GV v)", "m/m", ref.velocity_map(p), oth.velocity_map(p), tolerance_rel
         ),
-        check_quantity("T (kinetic energy)", "J", ref.kinetic_energy(p, v), oth.kinetic_energy(p, v), tolerance_rel),
-        check_quantity("U (potential energy)", "J", ref.potential_energy(p), oth.potential_energy(p), tolerance_rel),
+        check_quantity(
+            "D (foot-coordinate inertia)",
+            "kg",
+            ref.foot_mass_matrix(p),
+            oth.foot_mass_matrix(p),
+            tolerance_rel,
+        ),
+        check_quantity(
+            "T (kinetic energy)",
+            "J",
+            ref.kinetic_energy(p, v),
+            oth.kinetic_energy(p, v),
+            tolerance_rel,
+        ),
+        check_quantity(
+            "U (potential energy)",
+            "J",
+            ref.potential_energy(p),
+            oth.potential_energy(p),
+            tolerance_rel,
+        ),
     ]

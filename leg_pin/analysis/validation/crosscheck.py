@@ -82,11 +82,17 @@ def run_case(
         WorkspaceError: The gait leaves the workspace (when and where), before any computation.
     """
     hand_model = get_model("hand", params)
-    other = cast(PinocchioModel, get_model("pinocchio", params)) if leg is None else PinocchioModel(params, leg)
+    other = (
+        cast(PinocchioModel, get_model("pinocchio", params))
+        if leg is None
+        else PinocchioModel(params, leg)
+    )
     both = compare_on_gait(spec, samples, params, other=other, reference=hand_model)
     traj = both.trajectory
     hand, pin_result = both.reference.details, both.other.details
-    forward = other.dynamics.forward_dynamics(pin_result.q, pin_result.qdot, hand.tau, traj.f_ground)
+    forward = other.dynamics.forward_dynamics(
+        pin_result.q, pin_result.qdot, hand.tau, traj.f_ground
+    )
     checks = [
         *foot_coordinate_checks(hand_model, other, traj.p, traj.v, TOLERANCE_REL),
         *both.checks(TOLERANCE_REL),
@@ -128,7 +134,11 @@ def force_cases(results: list[CaseResult]) -> list[dict]:
             f"{spec.direction}, step {spec.step_m:g} m, lift {spec.lift_m:g} m\n"
             f"(shaded: stance, {spec.load_n:g} N ground force on the foot)"
         )
-        cases.append(force_case(r.name, title, r.trajectory.t, r.trajectory.stance, r.pinocchio.tau, r.hand.tau))
+        cases.append(
+            force_case(
+                r.name, title, r.trajectory.t, r.trajectory.stance, r.pinocchio.tau, r.hand.tau
+            )
+        )
     return cases
 
 
@@ -140,8 +150,8 @@ def write_crosscheck_outputs(
     Args:
         results: The compared cases.
         out_dir: Output folder (created).
-        worker: A running :class:`~leg_pin.analysis.validation.fig4.FigureWorker` to draw the figure while the CSVs
-            are written; ``None`` draws it in this process.
+        worker: A running :class:`~leg_pin.analysis.validation.fig4.FigureWorker` to draw the figure
+            while the CSVs are written; ``None`` draws it in this process.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

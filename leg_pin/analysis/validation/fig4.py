@@ -3,10 +3,10 @@
 The figure also shows the difference of the two models, one column per gait.
 
 Drawing needs matplotlib, whose import alone costs about a second. :class:`FigureWorker` starts a
-helper process (``python -m leg_pin.analysis.validation.fig4``) that imports it while the caller computes, then draws
-the figure while the caller writes its other files, so the two cores of a small machine overlap
-the work. The helper imports only numpy, matplotlib and this module; it reads the cases as one
-``.npz`` on its standard input and is always ended by the caller.
+helper process (``python -m leg_pin.analysis.validation.fig4``) that imports it while the caller
+computes, then draws the figure while the caller writes its other files, so the two cores of a small
+machine overlap the work. The helper imports only numpy, matplotlib and this module; it reads the
+cases as one ``.npz`` on its standard input and is always ended by the caller.
 """
 
 from __future__ import annotations
@@ -46,7 +46,8 @@ def force_case(
         stance: Stance mask, (N,).
         tau_pinocchio: Cylinder forces of the Pinocchio model, (N, 3) [N].
         tau_hand: Cylinder forces of the hand-derived model, (N, 3) [N].
-        label: Legend label of the model behind ``tau_pinocchio`` (e.g. the MuJoCo virtual prototype).
+        label: Legend label of the model behind ``tau_pinocchio`` (e.g. the MuJoCo virtual
+            prototype).
     """
     return {
         "name": name,
@@ -72,14 +73,23 @@ def plot_cylinder_forces(cases: list[dict], path: str | Path) -> None:
         for j, name in enumerate(CYLINDERS):
             ax = axes[j, col]
             ax.plot(t, case["tau_pinocchio"][:, j], lw=2.5, color="tab:blue", label=label)
-            ax.plot(t, case["tau_hand"][:, j], lw=1.0, ls="--", color="tab:orange", label="hand-derived Lagrangian")
+            ax.plot(
+                t,
+                case["tau_hand"][:, j],
+                lw=1.0,
+                ls="--",
+                color="tab:orange",
+                label="hand-derived Lagrangian",
+            )
             if stance.any():
                 ax.axvspan(t[stance][0], t[stance][-1], color="0.9", zorder=0)
             ax.set_ylabel(f"tau_{name} [N]")
             ax.grid(True, alpha=0.3)
         axes[0, col].set_title(f"{case['name']}: {case['title']}", fontsize=10)
         for j, name in enumerate(CYLINDERS):
-            axes[3, col].plot(t, case["tau_hand"][:, j] - case["tau_pinocchio"][:, j], lw=0.8, label=name)
+            axes[3, col].plot(
+                t, case["tau_hand"][:, j] - case["tau_pinocchio"][:, j], lw=0.8, label=name
+            )
         axes[3, col].set_ylabel(f"hand - {short} [N]")
         axes[3, col].set_xlabel("t [s]")
         axes[3, col].grid(True, alpha=0.3)
@@ -141,7 +151,10 @@ class FigureWorker:
         """Hand the cases to the helper, which starts drawing; returns at once."""
         if self._process is None or self._process.stdin is None:
             raise LegPinError("figure worker is not running (use it as a context manager)")
-        stdin, self._process.stdin = self._process.stdin, None  # communicate() must not touch it again
+        stdin, self._process.stdin = (
+            self._process.stdin,
+            None,
+        )  # communicate() must not touch it again
         try:
             stdin.write(_pack(cases, Path(path).resolve()))
             stdin.close()
@@ -161,10 +174,14 @@ class FigureWorker:
             _, err = process.communicate(timeout=WORKER_TIMEOUT_S)
         except subprocess.TimeoutExpired:
             process.kill()
-            raise LegPinError(f"figure worker did not finish within {WORKER_TIMEOUT_S:g} s") from None
+            raise LegPinError(
+                f"figure worker did not finish within {WORKER_TIMEOUT_S:g} s"
+            ) from None
         if process.returncode != 0:
             lines = err.decode(errors="replace").strip().splitlines()
-            raise LegPinError(f"figure worker failed: {lines[-1] if lines else f'exit code {process.returncode}'}")
+            raise LegPinError(
+                f"figure worker failed: {lines[-1] if lines else f'exit code {process.returncode}'}"
+            )
 
     def __exit__(self, *exc: object) -> None:
         """End the helper process if it still runs (whatever happened in the ``with`` block).

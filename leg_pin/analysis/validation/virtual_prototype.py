@@ -96,7 +96,10 @@ class VirtualPrototypeCheck:
     @property
     def meets_targets(self) -> bool:
         """Forces within 17 N per cylinder and foot within 1 mm of its path."""
-        return bool(self.max_force_difference_n.max() <= TARGET_FORCE_N and self.max_path_error_m <= TARGET_PATH_M)
+        return bool(
+            self.max_force_difference_n.max() <= TARGET_FORCE_N
+            and self.max_path_error_m <= TARGET_PATH_M
+        )
 
     def title(self) -> str:
         """The gait in one line."""
@@ -126,11 +129,18 @@ def run_check(
     """
     both = compare_on_gait(spec, samples, params, other=model or "mujoco")
     return VirtualPrototypeCheck(
-        name, spec, both.trajectory, both.other, both.reference, away_from_jumps(both.trajectory.t, spec)
+        name,
+        spec,
+        both.trajectory,
+        both.other,
+        both.reference,
+        away_from_jumps(both.trajectory.t, spec),
     )
 
 
-def standard_checks(samples: int = 2001, params: LegParameters | None = None) -> list[VirtualPrototypeCheck]:
+def standard_checks(
+    samples: int = 2001, params: LegParameters | None = None
+) -> list[VirtualPrototypeCheck]:
     """The validation gait and the straight gait (step 0.6 m, lift 0.15 m)."""
     model = get_model("mujoco", params)
     return [

@@ -10,7 +10,8 @@ Every figure is measured over the walk after the start-up (t >= START_S), on the
 * slip: per stance (a run of samples in which the leg is force-controlled), the largest horizontal
   sliding of the foot's contact point over the middle 80 % of the stance (:func:`contact_slip_m`;
   the foot sphere's centre also rolls, reported beside it);
-* forces: the largest |tau| and the fraction of control steps x cylinders limited to the hydraulic range;
+* forces: the largest |tau| and the fraction of control steps x cylinders limited to the hydraulic
+  range;
 * a push: no fall, and the mean speed over the period that ends 2 s after the push ends within 5 %
   (:class:`~.simulate.WalkSpec` refuses a push whose period is not inside the measured walk).
 
@@ -32,7 +33,8 @@ from ...motion.gait import DIRECTIONS
 from ...sim.walk import PUSH_RECOVERY_S as PUSH_RECOVERY_S  # re-exported: the targets are here
 from ...sim.walk import START_S, WalkResult
 
-#: Targets per gait class: (speed tolerance, attitude [deg], height [m], slip [m], saturated fraction).
+#: Targets per gait class: (speed tolerance, attitude [deg], height [m], slip [m], saturated
+#: fraction).
 TARGETS = {"nominal": (0.05, 1.0, 0.010, 0.005, 0.01), "fast": (0.10, 3.0, 0.040, 0.010, 0.01)}
 #: Steps from which a walk is judged against the "fast" row (the energy study's 0.6 m step).
 FAST_STEP_M = 0.6
@@ -50,17 +52,22 @@ class WalkMetrics:
     """The measured walk against its targets (None: not measured, see the module docstring).
 
     Attributes:
-        duration_s: Time measured (after the start-up; up to a fall; 0 after a fall in the start-up) [s].
-        mean_speed_m_s: Mean speed along the walking direction [m/s]. commanded_speed_m_s: 2 lambda / T.
+        duration_s: Time measured (after the start-up; up to a fall; 0 after a fall in the start-up)
+            [s].
+        mean_speed_m_s: Mean speed along the walking direction [m/s]. commanded_speed_m_s: 2 lambda
+            / T.
         max_roll_deg, max_pitch_deg: Largest |roll|, |pitch| [deg].
         height_error_m: Largest |trunk height - nominal| [m].
-        max_slip_m: Largest stance-foot slip: sliding of the contact point (middle 80 % of a stance) [m].
+        max_slip_m: Largest stance-foot slip: sliding of the contact point (middle 80 % of a stance)
+            [m].
         max_foot_travel_m: Largest travel of a stance foot's sphere centre, rolling included [m].
         peak_tau_n: Largest |tau| per leg and cylinder, (4, 3) [N].
-        saturated_fraction: Fraction of the measured control steps x cylinders at the hydraulic limit.
+        saturated_fraction: Fraction of the measured control steps x cylinders at the hydraulic
+            limit.
         recovered_speed_m_s: Mean speed over the period ending PUSH_RECOVERY_S after the push [m/s]
             (None: no push, or not measured).
-        fell: Whether the robot fell. targets: The row judged against (speed tol, deg, m, m, fraction).
+        fell: Whether the robot fell. targets: The row judged against (speed tol, deg, m, m,
+            fraction).
         pushed: Whether the walk had a push (its recovery is a target, measured or not).
     """
 
@@ -82,7 +89,11 @@ class WalkMetrics:
     @property
     def speed_error(self) -> float | None:
         """|mean speed / commanded - 1| (None: not measured)."""
-        return None if self.mean_speed_m_s is None else abs(self.mean_speed_m_s / self.commanded_speed_m_s - 1.0)
+        return (
+            None
+            if self.mean_speed_m_s is None
+            else abs(self.mean_speed_m_s / self.commanded_speed_m_s - 1.0)
+        )
 
     @property
     def recovery_error(self) -> float | None:
@@ -126,10 +137,13 @@ class WalkMetrics:
         return all(v is True for v in self.checks().values())
 
 
-def stance_slip_m(t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_s: float) -> float | None:
+def stance_slip_m(
+    t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_s: float
+) -> float | None:
     """Largest horizontal foot travel over the middle 80 % of any stance that begins at or after t_from_s [m].
 
-    None when no such stance was recorded (none began at or after t_from_s with three samples or more).
+    None when no such stance was recorded (none began at or after t_from_s with three samples or
+    more).
 
     Args:
         t: Instants, (N,) [s].
@@ -152,7 +166,11 @@ def stance_slip_m(t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_
 
 
 def contact_slip_m(
-    t: np.ndarray, velocity_m_s: np.ndarray, omega_rad_s: np.ndarray, stance: np.ndarray, t_from_s: float
+    t: np.ndarray,
+    velocity_m_s: np.ndarray,
+    omega_rad_s: np.ndarray,
+    stance: np.ndarray,
+    t_from_s: float,
 ) -> float | None:
     """Largest sliding of a foot's contact point over the middle 80 % of a stance beginning at or after t_from_s [m].
 
@@ -219,9 +237,15 @@ def walk_metrics(result: WalkResult) -> WalkMetrics:
         commanded_speed_m_s=spec.commanded_speed_m_s,
         max_roll_deg=float(rpy[:, 0].max()) if measured else None,
         max_pitch_deg=float(rpy[:, 1].max()) if measured else None,
-        height_error_m=float(np.abs(pos[:, 2] - quadruped_stance_height_m(params)).max()) if measured else None,
+        height_error_m=float(np.abs(pos[:, 2] - quadruped_stance_height_m(params)).max())
+        if measured
+        else None,
         max_slip_m=contact_slip_m(
-            result.t, result.foot_velocity_m_s, result.foot_angular_velocity_rad_s, result.stance, START_S
+            result.t,
+            result.foot_velocity_m_s,
+            result.foot_angular_velocity_rad_s,
+            result.stance,
+            START_S,
         ),
         max_foot_travel_m=stance_slip_m(result.t, result.foot_position_m, result.stance, START_S),
         peak_tau_n=np.abs(result.tau_n[w]).max(axis=0) if measured else None,

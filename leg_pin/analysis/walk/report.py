@@ -2,13 +2,14 @@
 
 Energy index (paper eq. 107-108) of the simulated walk: PE = sum over the twelve cylinders of the
 integral of |tau l_dot| over the measured walk (hydraulic cylinders do not recover energy),
-eta = PE / (m g L1) with L1 the distance the trunk actually travelled over the same time (per period:
-both scale alike). Beside it, the quasi-static whole-robot inverse dynamics of the same trot
-(:func:`leg_pin.analysis.quadruped.trunk.trot_dynamics`, trunk carried without slipping, L1 = 2 lambda
-per period, the distance that trot travels) — the numbers ``leg-pin quadruped`` reports.
+eta = PE / (m g L1) with L1 the distance the trunk actually travelled over the same time (per
+period: both scale alike). Beside it, the quasi-static whole-robot inverse dynamics of the same trot
+(:func:`leg_pin.analysis.quadruped.trunk.trot_dynamics`, trunk carried without slipping, L1 = 2
+lambda per period, the distance that trot travels) — the numbers ``leg-pin quadruped`` reports.
 
 A figure the record cannot give (:mod:`.metrics`: a fall in the start-up, a walk too short for it)
-is None in the summary and "not measured" in the text, never NaN; its target is neither met nor missed.
+is None in the summary and "not measured" in the text, never NaN; its target is neither met nor
+missed.
 """
 
 from __future__ import annotations
@@ -46,7 +47,8 @@ class WalkReport:
         metrics: Its targets.
         eta: Energy index of the walk (|tau l_dot|, L1 travelled; None: not measured).
         eta_quasi_static: The quasi-static trot's (None when not computed).
-        peak_quasi_static_n: Its peak |tau| per leg and cylinder, (4, 3) [N] (None when not computed).
+        peak_quasi_static_n: Its peak |tau| per leg and cylinder, (4, 3) [N] (None when not
+            computed).
     """
 
     result: WalkResult
@@ -65,7 +67,11 @@ class WalkReport:
         dt = float(np.median(np.diff(r.t))) if r.t.size > 1 else 1.0 / RECORD_HZ
         every = max(1, round(1.0 / (fps * dt)))
         k = slice(None, None, every)
-        peaks = self.peak_quasi_static_n if self.peak_quasi_static_n is not None else np.full((4, 3), np.nan)
+        peaks = (
+            self.peak_quasi_static_n
+            if self.peak_quasi_static_n is not None
+            else np.full((4, 3), np.nan)
+        )
         return TrotResult(
             trot=r.spec.trot,
             t=r.t[k],
@@ -89,7 +95,8 @@ def energy_index(result: WalkResult, weight_n: float) -> float | None:
         weight_n: m g [N].
 
     Returns:
-        eta; None when not measured: fewer than two samples after the start-up, or no distance travelled.
+        eta; None when not measured: fewer than two samples after the start-up, or no distance
+        travelled.
     """
     w = result.t >= START_S - 1e-9
     t = result.t[w]
@@ -98,7 +105,9 @@ def energy_index(result: WalkResult, weight_n: float) -> float | None:
     power = np.abs(result.tau_n[w] * result.rates_m_s[w]).sum(axis=(1, 2))
     pe = float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(t)))
     axis = DIRECTIONS[result.spec.trot.direction]
-    distance = float(abs(result.trunk_position_m[w][-1, axis] - result.trunk_position_m[w][0, axis]))
+    distance = float(
+        abs(result.trunk_position_m[w][-1, axis] - result.trunk_position_m[w][0, axis])
+    )
     return pe / (weight_n * distance) if distance > 0 else None
 
 
@@ -159,14 +168,19 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "max_foot_travel_m": m.max_foot_travel_m,
         "peak_tau_n": None
         if peaks is None
-        else {leg: dict(zip(CYLINDER_NAMES, peaks[k].tolist(), strict=True)) for k, leg in enumerate(LEG_NAMES)},
+        else {
+            leg: dict(zip(CYLINDER_NAMES, peaks[k].tolist(), strict=True))
+            for k, leg in enumerate(LEG_NAMES)
+        },
         "saturated_fraction": m.saturated_fraction,
         "recovered_speed_m_s": m.recovered_speed_m_s,
         "qp_solves": r.qp_solves,
         "qp_fallbacks": r.qp_fallbacks,
         "eta": report.eta,
         "eta_quasi_static": report.eta_quasi_static,
-        "peak_quasi_static_n": None if report.peak_quasi_static_n is None else float(report.peak_quasi_static_n.max()),
+        "peak_quasi_static_n": None
+        if report.peak_quasi_static_n is None
+        else float(report.peak_quasi_static_n.max()),
         "control_step_us": 1e6 * r.control_s / max(r.control_steps, 1),
         "wall_s": r.wall_s,
         "checks": m.checks(),
@@ -207,16 +221,22 @@ def _figures(m: WalkMetrics) -> dict[str, str | None]:
             f"{m.mean_speed_m_s:.4f} m/s vs commanded {m.commanded_speed_m_s:.4f} m/s, {100 * m.speed_error:.2f} % off"
         )
     if m.max_roll_deg is not None and m.max_pitch_deg is not None:
-        out["attitude"] = f"|roll| <= {m.max_roll_deg:.3f} deg, |pitch| <= {m.max_pitch_deg:.3f} deg"
+        out["attitude"] = (
+            f"|roll| <= {m.max_roll_deg:.3f} deg, |pitch| <= {m.max_pitch_deg:.3f} deg"
+        )
     if m.height_error_m is not None:
         out["height"] = f"within {_mm(m.height_error_m)} of nominal"
     if m.max_slip_m is not None:
         out["slip"] = f"<= {_mm(m.max_slip_m)}"
     if m.saturated_fraction is not None:
         peak = NOT_MEASURED if m.peak_tau_n is None else f"{m.peak_tau_n.max():.0f} N"
-        out["forces"] = f"at the hydraulic limit {100 * m.saturated_fraction:.3f} % of the time, peak {peak}"
+        out["forces"] = (
+            f"at the hydraulic limit {100 * m.saturated_fraction:.3f} % of the time, peak {peak}"
+        )
     if m.recovered_speed_m_s is not None and m.recovery_error is not None:
-        out["push recovery"] = f"{m.recovered_speed_m_s:.4f} m/s, {100 * m.recovery_error:.2f} % off"
+        out["push recovery"] = (
+            f"{m.recovered_speed_m_s:.4f} m/s, {100 * m.recovery_error:.2f} % off"
+        )
     return out
 
 
@@ -240,14 +260,18 @@ def _target_lines(m: WalkMetrics) -> list[str]:
         if name in checks:
             lines.append(_target_line(label, figures[name], target, checks[name]))
         if name == "slip":
-            lines[-1] += f"; foot centre travel, rolling included: {_mm(m.max_foot_travel_m) or NOT_MEASURED}"
+            lines[-1] += (
+                f"; foot centre travel, rolling included: {_mm(m.max_foot_travel_m) or NOT_MEASURED}"
+            )
     return lines
 
 
 def _force_lines(report: WalkReport) -> list[str]:
     """Peak |tau| per leg and cylinder and eta, beside the quasi-static trot's."""
     m, qs = report.metrics, report.peak_quasi_static_n
-    lines = ["  peak |tau| [N], walk vs quasi-static whole-robot inverse dynamics of the same trot:"]
+    lines = [
+        "  peak |tau| [N], walk vs quasi-static whole-robot inverse dynamics of the same trot:"
+    ]
     for k, leg in enumerate(LEG_NAMES):
         cells = ", ".join(
             c
@@ -257,7 +281,9 @@ def _force_lines(report: WalkReport) -> list[str]:
         )
         lines.append(f"    {leg}: {cells}")
     eta = NOT_MEASURED if report.eta is None else f"{report.eta:.4f}"
-    eta_qs = "" if report.eta_quasi_static is None else f" vs quasi-static {report.eta_quasi_static:.4f}"
+    eta_qs = (
+        "" if report.eta_quasi_static is None else f" vs quasi-static {report.eta_quasi_static:.4f}"
+    )
     lines.append(f"  energy index eta (|tau l_dot|, L1 travelled) {eta}{eta_qs}")
     return lines
 
@@ -315,8 +341,16 @@ def csv_text(result: WalkResult) -> str:
         result.trunk_angular_velocity_rad_s,
     ]
     for k, leg in enumerate(LEG_NAMES):
-        cols += [f"foot_{leg}_{a}" for a in "xyz"] + [f"contact_{leg}_f{a}" for a in "xyz"] + [f"stance_{leg}"]
-        parts += [result.foot_position_m[:, k], result.contact_force_n[:, k], result.stance[:, k, None].astype(float)]
+        cols += (
+            [f"foot_{leg}_{a}" for a in "xyz"]
+            + [f"contact_{leg}_f{a}" for a in "xyz"]
+            + [f"stance_{leg}"]
+        )
+        parts += [
+            result.foot_position_m[:, k],
+            result.contact_force_n[:, k],
+            result.stance[:, k, None].astype(float),
+        ]
     for k, leg in enumerate(LEG_NAMES):
         for j, c in enumerate(CYLINDER_NAMES):
             cols += [f"length_{leg}_{c}", f"rate_{leg}_{c}", f"tau_{leg}_{c}", f"power_{leg}_{c}"]
@@ -343,7 +377,13 @@ def write_figure(report: WalkReport, path: Path) -> Path:
     ax_path.plot(r.trunk_position_m[:, 0], r.trunk_position_m[:, 1], label="trunk")
     for k, leg in enumerate(LEG_NAMES):
         st = r.stance[:, k]
-        ax_path.plot(r.foot_position_m[st, k, 0], r.foot_position_m[st, k, 1], ".", ms=1, label=f"{leg} stance")
+        ax_path.plot(
+            r.foot_position_m[st, k, 0],
+            r.foot_position_m[st, k, 1],
+            ".",
+            ms=1,
+            label=f"{leg} stance",
+        )
     ax_path.set(xlabel="x [m]", ylabel="y [m]", title="trunk path and stance feet (world)")
     ax_path.legend(fontsize=7, ncol=5)
     for i, name in enumerate(("roll", "pitch", "yaw")):

@@ -35,7 +35,9 @@ from ...errors import ModelFileError
 #: File name of HyQ's description without sensor links.
 HYQ_URDF_NAME = "hyq_no_sensors.urdf"
 #: Path of the file relative to a cmeel prefix.
-HYQ_RELATIVE_PATH = Path("share", "example-robot-data", "robots", "hyq_description", "robots", HYQ_URDF_NAME)
+HYQ_RELATIVE_PATH = Path(
+    "share", "example-robot-data", "robots", "hyq_description", "robots", HYQ_URDF_NAME
+)
 #: Environment variable that overrides the search (a URDF file or a folder containing it).
 HYQ_URDF_ENV = "LEG_PIN_HYQ_URDF"
 #: Distribution that ships the file.
@@ -55,7 +57,9 @@ def _distribution_candidates() -> tuple[list[Path], str]:
         return [], f"distribution {DISTRIBUTION!r} (not installed)"
     files = dist.files or []
     suffix = "/".join(HYQ_RELATIVE_PATH.parts[-4:])
-    found = [Path(str(dist.locate_file(f))) for f in files if str(f).replace("\\", "/").endswith(suffix)]
+    found = [
+        Path(str(dist.locate_file(f))) for f in files if str(f).replace("\\", "/").endswith(suffix)
+    ]
     where = f"files recorded for distribution {DISTRIBUTION!r} {dist.version} (entries ending with {suffix})"
     return found, where
 
@@ -165,10 +169,14 @@ def reduced_leg_model(path: Path, joint_names: tuple[str, str, str], foot_frame:
         raise ModelFileError(f"cannot load HyQ's URDF {path}: {exc}") from exc
     missing = [n for n in joint_names if not full.existJointName(n)]
     if missing or not full.existFrame(foot_frame) or not full.existFrame("trunk"):
-        raise ModelFileError(f"HyQ URDF {path} lacks {missing or ''} {foot_frame!r} or 'trunk' (expected HyQ's names)")
+        raise ModelFileError(
+            f"HyQ URDF {path} lacks {missing or ''} {foot_frame!r} or 'trunk' (expected HyQ's names)"
+        )
     lock = [j for j in range(1, full.njoints) if full.names[j] not in joint_names]
     model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
     if model.nq != 3 or model.nv != 3:
         leg = joint_names[0].split("_")[0]
-        raise ModelFileError(f"HyQ leg {leg}: reduced model has nq = {model.nq}, nv = {model.nv}, expected 3")
+        raise ModelFileError(
+            f"HyQ leg {leg}: reduced model has nq = {model.nq}, nv = {model.nv}, expected 3"
+        )
     return model

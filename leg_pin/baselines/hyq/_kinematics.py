@@ -30,7 +30,8 @@ import pinocchio as pin
 
 from ...errors import ModelFileError
 
-#: Tolerance [m or dimensionless] on the structural checks of the model (axis directions, planarity).
+#: Tolerance [m or dimensionless] on the structural checks of the model (axis directions,
+#: planarity).
 STRUCTURE_TOL = 1e-9
 
 #: Failure codes of :func:`solve`, in the order they are tested.
@@ -75,7 +76,8 @@ class LegGeometry:
         return float(
             np.abs(
                 self.thigh_m
-                + np.exp(1j * (flexion_rad + np.angle(self.thigh_m) - np.angle(self.shank_m))) * self.shank_m
+                + np.exp(1j * (flexion_rad + np.angle(self.thigh_m) - np.angle(self.shank_m)))
+                * self.shank_m
             )
         )
 
@@ -83,11 +85,15 @@ class LegGeometry:
 def _unit_sign(axis: np.ndarray, reference: np.ndarray, what: str) -> float:
     dot = float(axis @ reference)
     if abs(abs(dot) - 1.0) > STRUCTURE_TOL:
-        raise ModelFileError(f"HyQ leg model: the {what} axis {axis.tolist()} is not along {reference.tolist()}")
+        raise ModelFileError(
+            f"HyQ leg model: the {what} axis {axis.tolist()} is not along {reference.tolist()}"
+        )
     return 1.0 if dot > 0 else -1.0
 
 
-def extract_geometry(model: pin.Model, joint_ids, foot_frame_id: int, hip_placement: pin.SE3) -> LegGeometry:
+def extract_geometry(
+    model: pin.Model, joint_ids, foot_frame_id: int, hip_placement: pin.SE3
+) -> LegGeometry:
     """Read a 3-joint leg's geometry from a Pinocchio model at q = 0 and check its structure.
 
     Args:
@@ -100,13 +106,16 @@ def extract_geometry(model: pin.Model, joint_ids, foot_frame_id: int, hip_placem
         The :class:`LegGeometry`.
 
     Raises:
-        ModelFileError: The leg is not a roll joint followed by two parallel pitch joints in one plane.
+        ModelFileError: The leg is not a roll joint followed by two parallel pitch joints in one
+            plane.
     """
     data = model.createData()
     q = pin.neutral(model)
     pin.framesForwardKinematics(model, data, q)
     inv = hip_placement.inverse()
-    pos = [(inv * data.oMi[j]).translation for j in joint_ids] + [(inv * data.oMf[foot_frame_id]).translation]
+    pos = [(inv * data.oMi[j]).translation for j in joint_ids] + [
+        (inv * data.oMf[foot_frame_id]).translation
+    ]
     axes = []
     for j in joint_ids:
         joint = model.joints[j]
@@ -119,23 +128,33 @@ def extract_geometry(model: pin.Model, joint_ids, foot_frame_id: int, hip_placem
         if local is None and sub == "JointModelRevoluteUnaligned":
             local = np.asarray(joint.extract().axis)
         if local is None:
-            raise ModelFileError(f"HyQ leg model: joint {model.names[j]} is {sub}, expected a revolute joint")
+            raise ModelFileError(
+                f"HyQ leg model: joint {model.names[j]} is {sub}, expected a revolute joint"
+            )
         axes.append(inv.rotation @ data.oMi[j].rotation @ np.asarray(local, dtype=float))
     ex, ey = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
     s0 = _unit_sign(axes[0], ex, "HAA")
     s1 = _unit_sign(axes[1], ey, "HFE")
     s2 = _unit_sign(axes[2], ey, "KFE")
     if np.linalg.norm(pos[0]) > STRUCTURE_TOL:
-        raise ModelFileError(f"HyQ leg model: the HAA joint is not at the hip frame origin ({pos[0].tolist()})")
+        raise ModelFileError(
+            f"HyQ leg model: the HAA joint is not at the hip frame origin ({pos[0].tolist()})"
+        )
     d = pos[1][1]
     if max(abs(pos[2][1] - d), abs(pos[3][1] - d)) > STRUCTURE_TOL:
-        raise ModelFileError("HyQ leg model: HFE origin, knee and foot are not in one plane normal to the HFE axis")
+        raise ModelFileError(
+            "HyQ leg model: HFE origin, knee and foot are not in one plane normal to the HFE axis"
+        )
 
     def zeta(p):
         return complex(p[2], p[0])
 
-    lower = np.asarray(model.lowerPositionLimit, dtype=float)[[model.joints[j].idx_q for j in joint_ids]]
-    upper = np.asarray(model.upperPositionLimit, dtype=float)[[model.joints[j].idx_q for j in joint_ids]]
+    lower = np.asarray(model.lowerPositionLimit, dtype=float)[
+        [model.joints[j].idx_q for j in joint_ids]
+    ]
+    upper = np.asarray(model.upperPositionLimit, dtype=float)[
+        [model.joints[j].idx_q for j in joint_ids]
+    ]
     return LegGeometry(
         haa_sign=s0,
         hfe_sign=s1,
@@ -193,18 +212,23 @@ def solve(geo: LegGeometry, foot: np.ndarray) -> Solution:
     eta = foot[:, 1] + 1j * foot[:, 2]
     rho2 = np.abs(eta) ** 2 - d * d
     on_axis = rho2 <= 0.0
-    # Two roll branches: foot below the HAA axis in the leg plane (z < 0, the walking one) or above it
-    # (a folded leg). The first one inside every limit is kept; if neither is, the lower one is reported.
+    # Two roll branches: foot below the HAA axis in the leg plane (z < 0, the walking one) or above
+    # it (a folded leg). The first one inside every limit is kept; if neither is, the lower one is
+    # reported.
     below = _solve_branch(geo, foot, eta, -np.sqrt(np.maximum(rho2, 0.0)))
     above = _solve_branch(geo, foot, eta, np.sqrt(np.maximum(rho2, 0.0)))
     use_above = (below.code != OK) & (above.code == OK)
     q = np.where(use_above[:, None], above.q, below.q)
     code = np.where(use_above, above.code, below.code)
     code[on_axis] = ON_AXIS
-    return Solution(q=q, code=code, distance_m=np.where(use_above, above.distance_m, below.distance_m))
+    return Solution(
+        q=q, code=code, distance_m=np.where(use_above, above.distance_m, below.distance_m)
+    )
 
 
-def _solve_branch(geo: LegGeometry, foot: np.ndarray, eta: np.ndarray, z_leg: np.ndarray) -> Solution:
+def _solve_branch(
+    geo: LegGeometry, foot: np.ndarray, eta: np.ndarray, z_leg: np.ndarray
+) -> Solution:
     """:func:`solve` for one roll branch: ``z_leg`` is the foot's z in the leg plane, (N,) [m]."""
     n = foot.shape[0]
     code = np.full(n, OK)
@@ -220,7 +244,8 @@ def _solve_branch(geo: LegGeometry, foot: np.ndarray, eta: np.ndarray, z_leg: np
     code[(np.abs(cos_b) > 1.0) & (code == OK)] = REACH
     b = np.arccos(np.clip(cos_b, -1.0, 1.0))
     delta = np.angle(geo.shank_m) - np.angle(geo.thigh_m)
-    # The two knee branches; keep the one inside the KFE limits (the one nearer the range centre if both are).
+    # The two knee branches; keep the one inside the KFE limits (the one nearer the range centre if
+    # both are).
     cands = geo.kfe_sign * _wrap(np.stack([b - delta, -b - delta], axis=-1))
     inside = (cands >= lo[2]) & (cands <= hi[2])
     centre = 0.5 * (lo[2] + hi[2])

@@ -27,7 +27,8 @@ from .gait import (
 )
 from .leg import HyQLeg, load_hyq_leg
 
-#: Names of the hybrid leg's actuators, in the order of ``leg_pin.dynamics.CYLINDERS`` (upper AB, lower CD, swing KN).
+#: Names of the hybrid leg's actuators, in the order of ``leg_pin.dynamics.CYLINDERS`` (upper AB,
+#: lower CD, swing KN).
 ACTUATORS_HYBRID = ("cylinder_upper", "cylinder_lower", "cylinder_swing")
 
 
@@ -55,7 +56,8 @@ class ComparisonRow:
         hybrid_error: Why not (the limit it breaks), else None.
         hyq: HyQ's summary (joint torques [N m]), or None if out of reach.
         hyq_error: Why not (time, point and limit), else None.
-        hyq_max_step_m: HyQ's longest step with this gait's lift and height [m] (when out of reach), else None.
+        hyq_max_step_m: HyQ's longest step with this gait's lift and height [m] (when out of reach),
+            else None.
     """
 
     spec: GaitSpec
@@ -91,8 +93,8 @@ def compare_with_hybrid(
         samples: Samples per period (both ends included).
         hyq: The HyQ leg (default: ``load_hyq_leg()``, the left front leg).
         hybrid: The hybrid leg's actuators: a function of the foot trajectory returning (tau [N],
-            l_dot [m/s]) (default :func:`hybrid_actuators`), or a sequence of such pairs, one per spec,
-            sampled on ``gait_trajectory(spec, samples)``.
+            l_dot [m/s]) (default :func:`hybrid_actuators`), or a sequence of such pairs, one per
+            spec, sampled on ``gait_trajectory(spec, samples)``.
         legs: Number of identical legs in PE.
         weight_n: m g [N].
         signed: Signed integrand for PE instead of |effort x rate|.
@@ -108,15 +110,27 @@ def compare_with_hybrid(
     if hybrid is None:
         hybrid = hybrid_actuators
     if not callable(hybrid) and len(hybrid) != len(specs):
-        raise LegPinError(f"compare_with_hybrid: {len(hybrid)} hybrid results for {len(specs)} gaits")
+        raise LegPinError(
+            f"compare_with_hybrid: {len(hybrid)} hybrid results for {len(specs)} gaits"
+        )
     common = {"legs": legs, "weight_n": weight_n, "signed": signed}
     rows = []
     for k, spec in enumerate(specs):
         traj = gait_trajectory(spec, samples)
-        hybrid_summary, hybrid_error = _hybrid_case(spec, traj, hybrid if callable(hybrid) else hybrid[k], common)
+        hybrid_summary, hybrid_error = _hybrid_case(
+            spec, traj, hybrid if callable(hybrid) else hybrid[k], common
+        )
         hyq_summary, hyq_error, reach = _hyq_case(hyq, spec, samples, common)
         rows.append(
-            ComparisonRow(spec, hyq.nominal_height_m, hybrid_summary, hybrid_error, hyq_summary, hyq_error, reach)
+            ComparisonRow(
+                spec,
+                hyq.nominal_height_m,
+                hybrid_summary,
+                hybrid_error,
+                hyq_summary,
+                hyq_error,
+                reach,
+            )
         )
     return rows
 
@@ -124,7 +138,8 @@ def compare_with_hybrid(
 def _hybrid_case(
     spec: GaitSpec,
     traj: FootTrajectory,
-    hybrid: Callable[[FootTrajectory], tuple[np.ndarray, np.ndarray]] | tuple[np.ndarray, np.ndarray],
+    hybrid: Callable[[FootTrajectory], tuple[np.ndarray, np.ndarray]]
+    | tuple[np.ndarray, np.ndarray],
     common: dict,
 ) -> tuple[ActuatorSummary | None, str | None]:
     """The hybrid leg on one gait: its actuator summary, or why it cannot walk it.
@@ -167,7 +182,8 @@ def _hyq_case(
         common: legs, weight_n and signed of :func:`actuator_summary`.
 
     Returns:
-        (summary, None, None), or (None, "ErrorType: message", longest step [m] if out of reach else None).
+        (summary, None, None), or (None, "ErrorType: message", longest step [m] if out of reach else
+        None).
     """
     try:
         run = gait_dynamics(hyq, hyq_spec(hyq, spec), samples)
@@ -224,7 +240,9 @@ def comparison_markdown(rows: Sequence[ComparisonRow]) -> str:
                 f"{b.eta:.4f}",
             )
         else:
-            b_force = b_power = b_eta = "not walkable: " + (row.hybrid_error or "").split(": ", 1)[-1][:120]
+            b_force = b_power = b_eta = (
+                "not walkable: " + (row.hybrid_error or "").split(": ", 1)[-1][:120]
+            )
         if h is not None:
             marks = [
                 f"{v:.0f}" + ("*" if h.effort_limit is not None and v > h.effort_limit[j] else "")
@@ -237,7 +255,11 @@ def comparison_markdown(rows: Sequence[ComparisonRow]) -> str:
                 f"{h.eta:.4f}",
             )
         else:
-            limit = f" (HyQ's longest step here: {row.hyq_max_step_m:.3f} m)" if row.hyq_max_step_m is not None else ""
+            limit = (
+                f" (HyQ's longest step here: {row.hyq_max_step_m:.3f} m)"
+                if row.hyq_max_step_m is not None
+                else ""
+            )
             h_torque = h_power = h_eta = "out of reach" + limit
         energy = f"{b.energy_j:.1f}" if b is not None else "-"
         energy += " / " + (f"{h.energy_j:.1f}" if h is not None else "-")
@@ -260,5 +282,7 @@ def comparison_markdown(rows: Sequence[ComparisonRow]) -> str:
             f"{first.hyq_height_m:.3f} m below its HAA joint; stance load {first.spec.load_n:g} N on both."
         )
     if over_limit:
-        notes.append("* above the URDF effort limit of HyQ's joint (150 N m): the load exceeds what HyQ is rated for.")
+        notes.append(
+            "* above the URDF effort limit of HyQ's joint (150 N m): the load exceeds what HyQ is rated for."
+        )
     return head + "\n".join(lines) + "\n" + "\n".join(notes) + "\n"

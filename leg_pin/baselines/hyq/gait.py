@@ -14,7 +14,15 @@ from ...errors import LegPinError, WorkspaceError
 from ...motion.gait import FootTrajectory, GaitSpec, gait_trajectory
 from ...motion.trot import TrotSpec
 from . import _kinematics as _kin
-from .leg import HyQLeg, JointMotion, _failure_text, _joint_motion, _raise_unreachable, _torques, _world_vectors
+from .leg import (
+    HyQLeg,
+    JointMotion,
+    _failure_text,
+    _joint_motion,
+    _raise_unreachable,
+    _torques,
+    _world_vectors,
+)
 
 #: Energy-index defaults of the paper's trot (section 3.3): weight m g [N] and number of legs.
 TROT_WEIGHT_N = 2400.0
@@ -57,14 +65,16 @@ def gait_dynamics(leg: HyQLeg, gait: GaitSpec | FootTrajectory, samples: int = 2
 
     Args:
         leg: The HyQ leg.
-        gait: A gait (sampled by :func:`leg_pin.motion.gait.gait_trajectory`) or a foot trajectory in the hip frame.
+        gait: A gait (sampled by :func:`leg_pin.motion.gait.gait_trajectory`) or a foot trajectory
+            in the hip frame.
         samples: Number of samples over one period when ``gait`` is a GaitSpec.
 
     Returns:
         The :class:`HyQGait`.
 
     Raises:
-        WorkspaceError: The gait leaves HyQ's reach or joint limits (time, phase, point and limit named).
+        WorkspaceError: The gait leaves HyQ's reach or joint limits (time, phase, point and limit
+            named).
         SingularityError: Singular foot Jacobian along the gait.
     """
     traj = gait_trajectory(gait, samples) if isinstance(gait, GaitSpec) else gait
@@ -85,13 +95,18 @@ def gait_dynamics(leg: HyQLeg, gait: GaitSpec | FootTrajectory, samples: int = 2
             limit=exc.limit,
         ) from None
     f = _world_vectors(
-        leg, sample_array(traj.f_ground, 3, "ground force", len(traj), broadcast=True, error=LegPinError)
+        leg,
+        sample_array(
+            traj.f_ground, 3, "ground force", len(traj), broadcast=True, error=LegPinError
+        ),
     )
     tau = _torques(leg, motion.q, motion.qd, motion.qdd, f, J)
     return HyQGait(trajectory=traj, motion=motion, tau=tau, power_w=tau * motion.qd)
 
 
-def max_step(leg: HyQLeg, spec: GaitSpec, samples: int = 401, tol_m: float = 1e-5) -> tuple[float, str]:
+def max_step(
+    leg: HyQLeg, spec: GaitSpec, samples: int = 401, tol_m: float = 1e-5
+) -> tuple[float, str]:
     """Longest step HyQ's leg can walk with the other settings of ``spec`` (closed-form kinematics).
 
     Bisection on the step from 0 (the set of reachable steps is taken to be an interval from 0).
@@ -119,7 +134,9 @@ def max_step(leg: HyQLeg, spec: GaitSpec, samples: int = 401, tol_m: float = 1e-
     first = failure(0.0)
     if first is not None:
         sol, traj, bad = first
-        _raise_unreachable(leg, sol, traj.p, f"max_step ({_describe_gait(dataclasses.replace(spec, step_m=0.0))})")
+        _raise_unreachable(
+            leg, sol, traj.p, f"max_step ({_describe_gait(dataclasses.replace(spec, step_m=0.0))})"
+        )
     lo, hi = 0.0, 10.0
     if failure(hi) is None:
         return hi, ""
@@ -143,8 +160,8 @@ class ActuatorSummary:
         peak_rate: max |rate| per actuator, (3,) [rate_unit].
         peak_power_w: max |effort rate| per actuator, (3,) [W].
         peak_total_power_w: max over time of sum_j |effort_j rate_j| [W].
-        energy_j: PE = legs x integral of sum_j |effort_j rate_j| dt over the samples (signed integrand
-            if ``signed``) [J].
+        energy_j: PE = legs x integral of sum_j |effort_j rate_j| dt over the samples (signed
+            integrand if ``signed``) [J].
         eta: Energy index PE / (weight distance) (paper eq. 107) [-].
         legs: Number of identical legs counted in PE.
         weight_n: m g [N].
@@ -216,7 +233,12 @@ def actuator_summary(
     """
     t = np.asarray(t_s, dtype=float)
     effort, rate = np.asarray(effort, dtype=float), np.asarray(rate, dtype=float)
-    if t.ndim != 1 or t.shape[0] < 2 or effort.shape != (t.shape[0], 3) or rate.shape != effort.shape:
+    if (
+        t.ndim != 1
+        or t.shape[0] < 2
+        or effort.shape != (t.shape[0], 3)
+        or rate.shape != effort.shape
+    ):
         raise LegPinError(
             f"actuator summary: need t (N,), effort and rate (N, 3); got {t.shape}, {effort.shape}, {rate.shape}"
         )
@@ -262,12 +284,19 @@ def energy_sweep_specs() -> dict[str, list[GaitSpec]]:
     (``default_parameters().nominal_height``).
 
     Returns:
-        {"straight": lift 0.10 m, steps 0.1-0.9 m by 0.1; "lateral": lift 0.05 m, steps 0.05-0.25 m by 0.05}.
+        {"straight": lift 0.10 m, steps 0.1-0.9 m by 0.1; "lateral": lift 0.05 m, steps 0.05-0.25 m
+        by 0.05}.
     """
     from ...model.params import default_parameters
 
     height_m = default_parameters().nominal_height
     return {
-        "straight": [TrotSpec("straight", round(0.1 * k, 10), 0.10, height_m=height_m).gait() for k in range(1, 10)],
-        "lateral": [TrotSpec("lateral", round(0.05 * k, 10), 0.05, height_m=height_m).gait() for k in range(1, 6)],
+        "straight": [
+            TrotSpec("straight", round(0.1 * k, 10), 0.10, height_m=height_m).gait()
+            for k in range(1, 10)
+        ],
+        "lateral": [
+            TrotSpec("lateral", round(0.05 * k, 10), 0.05, height_m=height_m).gait()
+            for k in range(1, 6)
+        ],
     }

@@ -22,12 +22,13 @@ from ...model.quadruped_description import LEG_NAMES
 from . import _kinematics as _kin
 from ._files import find_hyq_urdf, reduced_leg_model
 
-#: Knee flexion [rad] of HyQ's ``standing`` posture in the package's SRDF (an alternative nominal; the default
-#: nominal knee flexion is the middle of the KFE range).
+#: Knee flexion [rad] of HyQ's ``standing`` posture in the package's SRDF (an alternative nominal;
+#: the default nominal knee flexion is the middle of the KFE range).
 SRDF_STANDING_KNEE_FLEXION_RAD = 1.5
 
 
-#: Relative conditioning threshold: a foot Jacobian whose singular values have a ratio below it is singular.
+#: Relative conditioning threshold: a foot Jacobian whose singular values have a ratio below it is
+#: singular.
 SINGULARITY_RTOL = 1e-8
 
 
@@ -41,7 +42,8 @@ class HyQLeg:
 
     Attributes:
         leg: Leg prefix ("lf", "rf", "lh", "rh").
-        model: Reduced model: joints HAA, HFE, KFE of the leg, the rest of the robot welded to the world.
+        model: Reduced model: joints HAA, HFE, KFE of the leg, the rest of the robot welded to the
+            world.
         data: Its data (scratch space of every computation; not thread-safe).
         joint_names: (HAA, HFE, KFE) joint names.
         foot_frame: Name of the foot frame.
@@ -101,8 +103,9 @@ def load_hyq_leg(
         leg: Leg prefix, one of :data:`LEG_NAMES`.
         urdf_path: Location of ``hyq_no_sensors.urdf`` (file or folder); None to search (environment
             variable ``LEG_PIN_HYQ_URDF``, then the installed ``example-robot-data``).
-        knee_flexion_rad: Knee flexion of the nominal stance [rad] (angle between the thigh's and the
-            shank's directions), inside the KFE range; None for the middle of the KFE range (1.396 rad).
+        knee_flexion_rad: Knee flexion of the nominal stance [rad] (angle between the thigh's and
+            the shank's directions), inside the KFE range; None for the middle of the KFE range
+            (1.396 rad).
         search_roots: Passed to :func:`find_hyq_urdf` (folders holding a ``cmeel.prefix``).
 
     Returns:
@@ -110,8 +113,8 @@ def load_hyq_leg(
 
     Raises:
         LegPinError: Unknown leg name.
-        ModelFileError: URDF missing (the message names every place looked at), unreadable, or without
-            the expected joints and foot frame.
+        ModelFileError: URDF missing (the message names every place looked at), unreadable, or
+            without the expected joints and foot frame.
         ParameterError: Knee flexion outside the KFE range.
     """
     if not isinstance(leg, str) or leg not in LEG_NAMES:
@@ -190,7 +193,9 @@ def foot_position(leg: HyQLeg, q) -> np.ndarray:
     return out
 
 
-def _failure_text(leg: HyQLeg, sol: _kin.Solution, i: int, q: np.ndarray | None = None) -> tuple[str, str]:
+def _failure_text(
+    leg: HyQLeg, sol: _kin.Solution, i: int, q: np.ndarray | None = None
+) -> tuple[str, str]:
     """(limit name, sentence) for the failed sample i."""
     geo, lo, hi = leg.geometry, leg.lower_rad, leg.upper_rad
     code = int(sol.code[i])
@@ -213,10 +218,15 @@ def _failure_text(leg: HyQLeg, sol: _kin.Solution, i: int, q: np.ndarray | None 
     k = {_kin.HAA_LIMIT: 0, _kin.HFE_LIMIT: 1}.get(code)
     if k is None:  # a limit broken after the Newton polish
         k = int(np.argmax(np.maximum(lo - qi, qi - hi)))
-    return f"{names[k]} limit", f"it needs {names[k]} = {qi[k]:.6g} rad, outside [{lo[k]:.6g}, {hi[k]:.6g}] rad"
+    return (
+        f"{names[k]} limit",
+        f"it needs {names[k]} = {qi[k]:.6g} rad, outside [{lo[k]:.6g}, {hi[k]:.6g}] rad",
+    )
 
 
-def _raise_unreachable(leg: HyQLeg, sol: _kin.Solution, foot: np.ndarray, prefix: str, where=None, q=None):
+def _raise_unreachable(
+    leg: HyQLeg, sol: _kin.Solution, foot: np.ndarray, prefix: str, where=None, q=None
+):
     bad = np.flatnonzero(sol.code != _kin.OK)
     i = int(bad[0])
     limit, text = _failure_text(leg, sol, i, q)
@@ -256,7 +266,9 @@ def _polish(leg: HyQLeg, q: np.ndarray, target_world: np.ndarray) -> tuple[np.nd
     return q, J
 
 
-def hyq_inverse_kinematics(leg: HyQLeg, foot_hip_m, *, where: Callable[[int], str] | None = None) -> np.ndarray:
+def hyq_inverse_kinematics(
+    leg: HyQLeg, foot_hip_m, *, where: Callable[[int], str] | None = None
+) -> np.ndarray:
     """Joint angles placing the foot on the given points, within the URDF's joint limits.
 
     Args:
@@ -265,12 +277,13 @@ def hyq_inverse_kinematics(leg: HyQLeg, foot_hip_m, *, where: Callable[[int], st
         where: Optional function describing sample i in error messages (e.g. its time and phase).
 
     Returns:
-        q (HAA, HFE, KFE), (N, 3) [rad]; the foot is on the point to Pinocchio's precision (<= 1e-13 m).
+        q (HAA, HFE, KFE), (N, 3) [rad]; the foot is on the point to Pinocchio's precision (<= 1e-13
+        m).
 
     Raises:
-        WorkspaceError: A point out of reach (geometric reach, KFE limits) or needing a HAA/HFE angle
-            outside its limits; names the first such sample, the limit, and how many samples fail.
-            Carries ``sample``, ``foot_m`` and ``limit`` attributes.
+        WorkspaceError: A point out of reach (geometric reach, KFE limits) or needing a HAA/HFE
+            angle outside its limits; names the first such sample, the limit, and how many samples
+            fail. Carries ``sample``, ``foot_m`` and ``limit`` attributes.
         LegPinError: Non-finite or mis-shaped input.
     """
     return _ik(leg, foot_hip_m, where)[0]
@@ -287,7 +300,9 @@ def _ik(leg: HyQLeg, foot_hip_m, where=None) -> tuple[np.ndarray, np.ndarray]:
     if out.any():  # the polish moved a sample that sat on a limit to just beyond it
         code = sol.code.copy()
         code[out.any(axis=1)] = _kin.HFE_LIMIT + 1
-        _raise_unreachable(leg, dataclasses.replace(sol, code=code), foot, "inverse kinematics", where, q)
+        _raise_unreachable(
+            leg, dataclasses.replace(sol, code=code), foot, "inverse kinematics", where, q
+        )
     return q, J
 
 
@@ -317,7 +332,9 @@ def _check_conditioning(leg: HyQLeg, q: np.ndarray, J: np.ndarray) -> None:
         )
 
 
-def joint_motion(leg: HyQLeg, foot_hip_m, v_hip, a_hip, *, where: Callable[[int], str] | None = None) -> JointMotion:
+def joint_motion(
+    leg: HyQLeg, foot_hip_m, v_hip, a_hip, *, where: Callable[[int], str] | None = None
+) -> JointMotion:
     """Joint motion of a foot motion: q = IK(p), q_dot = J^-1 v, q_ddot = J^-1 (a - J_dot q_dot).
 
     Args:
@@ -338,12 +355,18 @@ def joint_motion(leg: HyQLeg, foot_hip_m, v_hip, a_hip, *, where: Callable[[int]
     return _joint_motion(leg, foot_hip_m, v_hip, a_hip, where)[0]
 
 
-def _joint_motion(leg: HyQLeg, foot_hip_m, v_hip, a_hip, where=None) -> tuple[JointMotion, np.ndarray]:
+def _joint_motion(
+    leg: HyQLeg, foot_hip_m, v_hip, a_hip, where=None
+) -> tuple[JointMotion, np.ndarray]:
     """:func:`joint_motion`, also returning the foot Jacobians, (N, 3, 3)."""
     q, J = _ik(leg, foot_hip_m, where)
     n = q.shape[0]
-    v = _world_vectors(leg, sample_array(v_hip, 3, "foot velocity", n, broadcast=True, error=LegPinError))
-    a = _world_vectors(leg, sample_array(a_hip, 3, "foot acceleration", n, broadcast=True, error=LegPinError))
+    v = _world_vectors(
+        leg, sample_array(v_hip, 3, "foot velocity", n, broadcast=True, error=LegPinError)
+    )
+    a = _world_vectors(
+        leg, sample_array(a_hip, 3, "foot acceleration", n, broadcast=True, error=LegPinError)
+    )
     _check_conditioning(leg, q, J)
     qd = np.linalg.solve(J, v[..., None])[..., 0]
     drift = np.empty_like(q)  # J_dot q_dot: classical acceleration of the foot at q_ddot = 0
@@ -365,7 +388,8 @@ def hyq_inverse_dynamics(leg: HyQLeg, q, qd, qdd, f_ground_hip=None) -> np.ndarr
         q: Joint angles, (3,) or (N, 3) [rad].
         qd: Joint rates, (3,) or (N, 3) [rad/s].
         qdd: Joint accelerations, (3,) or (N, 3) [rad/s^2].
-        f_ground_hip: Force of the ground on the foot (hip frame axes), (3,) or (N, 3) [N]; None for 0.
+        f_ground_hip: Force of the ground on the foot (hip frame axes), (3,) or (N, 3) [N]; None for
+            0.
 
     Returns:
         Joint torques (HAA, HFE, KFE), (N, 3) [N m]; > 0 along each joint's URDF axis.
@@ -379,7 +403,9 @@ def hyq_inverse_dynamics(leg: HyQLeg, q, qd, qdd, f_ground_hip=None) -> np.ndarr
     f = (
         np.zeros((n, 3))
         if f_ground_hip is None
-        else _world_vectors(leg, sample_array(f_ground_hip, 3, "ground force", n, broadcast=True, error=LegPinError))
+        else _world_vectors(
+            leg, sample_array(f_ground_hip, 3, "ground force", n, broadcast=True, error=LegPinError)
+        )
     )
     return _torques(leg, q, qd, qdd, f, _foot_jacobians(leg, q)[0])
 

@@ -26,7 +26,8 @@ import numpy as np
 from ..evaluate import DesignEvaluation, evaluate_design
 from ..problem import DesignProblem
 
-#: Guided-scheduling divisor: each chunk takes 1 / (CHUNKS_PER_WORKER * workers) of the designs left.
+#: Guided-scheduling divisor: each chunk takes 1 / (CHUNKS_PER_WORKER * workers) of the designs
+#: left.
 CHUNKS_PER_WORKER = 2
 
 #: Called with the number of designs just finished.
@@ -57,7 +58,8 @@ def evaluate_chunk(problem: DesignProblem, xs: np.ndarray) -> list[DesignEvaluat
 
 #: A worker: (process id, thread id) of the thread that evaluated a chunk.
 WorkerId = tuple[int, int]
-#: What a task sends back: the chunk's evaluations, the worker that evaluated them, its CPU time on the chunk [s].
+#: What a task sends back: the chunk's evaluations, the worker that evaluated them, its CPU time on
+#: the chunk [s].
 ChunkResult = tuple[list[DesignEvaluation], WorkerId, float]
 
 

@@ -36,7 +36,9 @@ def check_scheduler_address(address: str) -> str:
     from distributed.comm.registry import backends
 
     if not isinstance(address, str) or not address.strip():
-        raise DesignError(f"scheduler address must be a non-empty string like tcp://host:8786, got {address!r}")
+        raise DesignError(
+            f"scheduler address must be a non-empty string like tcp://host:8786, got {address!r}"
+        )
     address = address.strip()
     text = address if "://" in address else f"tcp://{address}"
     try:
@@ -53,7 +55,8 @@ def check_scheduler_address(address: str) -> str:
     return text
 
 
-#: The websocket upgrade request of :func:`probe_scheduler` (RFC 6455; the key is the RFC's example).
+#: The websocket upgrade request of :func:`probe_scheduler` (RFC 6455; the key is the RFC's
+#: example).
 _WS_UPGRADE = (
     "GET / HTTP/1.1\r\nHost: {host}:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
     "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n"
@@ -110,22 +113,28 @@ def probe_scheduler(address: str, timeout_s: float) -> None:
         ) from None
     if not first or first.startswith(b"HTTP/"):
         what = "closed the connection" if not first else "is an HTTP server"
-        raise DesignError(f"no Dask scheduler at {address}: the listener {what} instead of a Dask handshake")
+        raise DesignError(
+            f"no Dask scheduler at {address}: the listener {what} instead of a Dask handshake"
+        )
 
 
 class DaskBackend:
     """A ``dask.distributed`` scheduler (an address, or a client already connected).
 
     Args:
-        address: Scheduler address (``tcp://host:8786``; ``host:port`` means tcp), or None with ``client``.
-        client: An existing ``distributed.Client`` (e.g. of a ``LocalCluster``); not closed by :meth:`close`.
+        address: Scheduler address (``tcp://host:8786``; ``host:port`` means tcp), or None with
+            ``client``.
+        client: An existing ``distributed.Client`` (e.g. of a ``LocalCluster``); not closed by
+            :meth:`close`.
         timeout_s: Seconds allowed to connect [s].
 
     Raises:
         DesignError: A malformed address, or no scheduler answering there within ``timeout_s``.
     """
 
-    def __init__(self, address: str | None = None, client: Any = None, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+    def __init__(
+        self, address: str | None = None, client: Any = None, timeout_s: float = CONNECT_TIMEOUT_S
+    ) -> None:
         """Connect to the scheduler (see the class docstring)."""
         if (
             isinstance(timeout_s, bool)
@@ -169,11 +178,17 @@ class DaskBackend:
             self._problem = (problem, self.client.scatter(problem, broadcast=True))
         shared = self._problem[1]
         bounds = chunk_bounds(len(xs), self.workers)
-        dask_futures = [self.client.submit(timed_chunk, shared, xs[lo:hi], pure=False) for lo, hi in bounds]
+        dask_futures = [
+            self.client.submit(timed_chunk, shared, xs[lo:hi], pure=False) for lo, hi in bounds
+        ]
         bridged = {_bridge(f): b for f, b in zip(dask_futures, bounds, strict=True)}
         self.last_worker_cpu_s = {}
         return collect_chunks(
-            bridged, len(xs), progress, lambda _: self.client.cancel(dask_futures), self.last_worker_cpu_s
+            bridged,
+            len(xs),
+            progress,
+            lambda _: self.client.cancel(dask_futures),
+            self.last_worker_cpu_s,
         )
 
     def close(self) -> None:

@@ -15,16 +15,20 @@ def check_backend_options(
     Args:
         workers: Local worker processes (``--workers``); only without ``scheduler``.
         scheduler: Dask scheduler address (``--scheduler``).
-        connect_timeout_s: Seconds allowed to reach the scheduler (``--connect-timeout``) [s]; only with
-            ``scheduler``.
+        connect_timeout_s: Seconds allowed to reach the scheduler (``--connect-timeout``) [s]; only
+            with ``scheduler``.
 
     Raises:
         DesignError: ``workers`` with a scheduler, or ``connect_timeout_s`` without one.
     """
     if scheduler is not None and workers is not None:
-        raise DesignError("--workers applies to the local pool; with --scheduler the cluster's workers are used")
+        raise DesignError(
+            "--workers applies to the local pool; with --scheduler the cluster's workers are used"
+        )
     if scheduler is None and connect_timeout_s is not None:
-        raise DesignError("--connect-timeout applies to --scheduler; the local pool has no connection to time out")
+        raise DesignError(
+            "--connect-timeout applies to --scheduler; the local pool has no connection to time out"
+        )
 
 
 def make_backend(
@@ -35,7 +39,8 @@ def make_backend(
     Args:
         workers: Local worker processes, 1..MAX_WORKERS (default: every core).
         scheduler: Dask scheduler address (``tcp://host:8786``); None: the local pool.
-        connect_timeout_s: Seconds allowed to reach the scheduler [s] (default :data:`CONNECT_TIMEOUT_S`).
+        connect_timeout_s: Seconds allowed to reach the scheduler [s] (default
+            :data:`CONNECT_TIMEOUT_S`).
 
     Returns:
         The back-end; the caller closes it.
@@ -46,5 +51,8 @@ def make_backend(
     """
     check_backend_options(workers, scheduler, connect_timeout_s)
     if scheduler is not None:
-        return DaskBackend(scheduler, timeout_s=CONNECT_TIMEOUT_S if connect_timeout_s is None else connect_timeout_s)
+        return DaskBackend(
+            scheduler,
+            timeout_s=CONNECT_TIMEOUT_S if connect_timeout_s is None else connect_timeout_s,
+        )
     return LocalBackend(workers)

@@ -24,7 +24,15 @@ from ..._util.children import pool_executor, terminate_pool
 from ...errors import DesignError
 from ..evaluate import DesignEvaluation, evaluate_design
 from ..problem import DesignProblem
-from .chunks import BatchInterrupted, ChunkResult, ProgressCallback, WorkerId, chunk_bounds, collect_chunks, timed_chunk
+from .chunks import (
+    BatchInterrupted,
+    ChunkResult,
+    ProgressCallback,
+    WorkerId,
+    chunk_bounds,
+    collect_chunks,
+    timed_chunk,
+)
 
 #: Seconds allowed for every worker of a local pool to start and warm up.
 START_TIMEOUT_S = 120.0
@@ -78,8 +86,14 @@ class LocalBackend:
         """Check the number of workers; the pool starts on first use (see the class docstring)."""
         if workers is None:
             workers = os.cpu_count() or 1
-        if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
-            raise DesignError(f"workers = {workers!r} breaks the limit 1 <= workers <= {MAX_WORKERS} (an integer)")
+        if (
+            isinstance(workers, bool)
+            or not isinstance(workers, int)
+            or not 1 <= workers <= MAX_WORKERS
+        ):
+            raise DesignError(
+                f"workers = {workers!r} breaks the limit 1 <= workers <= {MAX_WORKERS} (an integer)"
+            )
         self.workers = workers
         self.last_worker_cpu_s: dict[WorkerId, float] = {}
         self._pool: ProcessPoolExecutor | None = None
@@ -88,14 +102,18 @@ class LocalBackend:
     @property
     def description(self) -> str:
         """What runs the evaluations."""
-        return "this process" if self.workers == 1 else f"local process pool, {self.workers} workers"
+        return (
+            "this process" if self.workers == 1 else f"local process pool, {self.workers} workers"
+        )
 
     def _executor(self, problem: DesignProblem) -> ProcessPoolExecutor:
         if self._pool is not None and self._pool_problem is not problem:
             self.close()
         if self._pool is None:
             # workers ignore Ctrl-C (the parent handles it) and die with the parent, even by kill -9
-            self._pool = pool_executor(self.workers, "spawn", initializer=_init_worker, initargs=(problem,))
+            self._pool = pool_executor(
+                self.workers, "spawn", initializer=_init_worker, initargs=(problem,)
+            )
             self._pool_problem = problem
         return self._pool
 
@@ -126,7 +144,9 @@ class LocalBackend:
         while len(seen) < self.workers:  # a worker answers only after its initializer has finished
             left = deadline - time.monotonic()
             if left <= 0:
-                raise DesignError(f"only {len(seen)} of {self.workers} design workers started within {timeout_s:g} s")
+                raise DesignError(
+                    f"only {len(seen)} of {self.workers} design workers started within {timeout_s:g} s"
+                )
             futures = [pool.submit(_worker_pid, 0.02) for _ in range(self.workers)]
             done, _ = wait(futures, timeout=left)
             seen.update(f.result() for f in done)
@@ -160,14 +180,23 @@ class LocalBackend:
             except KeyboardInterrupt:
                 raise BatchInterrupted(out) from None
             finally:
-                self.last_worker_cpu_s = {(os.getpid(), threading.get_ident()): time.thread_time() - start}
+                self.last_worker_cpu_s = {
+                    (os.getpid(), threading.get_ident()): time.thread_time() - start
+                }
             return [out[i] for i in range(len(xs))]
         pool = self._executor(problem)
         self.last_worker_cpu_s = {}
         try:
-            futures = {pool.submit(_pool_chunk, xs[lo:hi]): (lo, hi) for lo, hi in chunk_bounds(len(xs), self.workers)}
+            futures = {
+                pool.submit(_pool_chunk, xs[lo:hi]): (lo, hi)
+                for lo, hi in chunk_bounds(len(xs), self.workers)
+            }
             return collect_chunks(
-                futures, len(xs), progress, lambda fs: [f.cancel() for f in fs], self.last_worker_cpu_s
+                futures,
+                len(xs),
+                progress,
+                lambda fs: [f.cancel() for f in fs],
+                self.last_worker_cpu_s,
             )
         except BrokenProcessPool:
             self.close()

@@ -2,7 +2,8 @@
 
 * :class:`HandModel`: the model behind :class:`~leg_pin.dynamics.base.DynamicsModel` (and the
   foot-coordinate maps and energies of :class:`~leg_pin.dynamics.base.FootCoordinateModel`);
-* :mod:`.velocity`: the explicit velocity model GV, G_i, GC_i (eq. 31-86) and the body accelerations;
+* :mod:`.velocity`: the explicit velocity model GV, G_i, GC_i (eq. 31-86) and the body
+  accelerations;
 * :mod:`.lagrangian`: D, H v, Wg, T, U and the inverse dynamics tau = GV^-T (f - f_ground).
 
 Private helpers: ``_mechanism`` (position level), ``_forces`` (Kane's lumped fast path),

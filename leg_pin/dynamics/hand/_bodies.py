@@ -18,9 +18,9 @@ class BodyTable:
 
     Leg-plane group (rows in :data:`PLANE_BODIES` order, arrays (12, N)): in-plane CoM x, z [m];
     CoM velocity per unit alpha_dot (wax, waz) and beta_dot (wbx, wbz) [m/rad]; in-plane angle rate
-    per unit alpha_dot, beta_dot (k_alpha, k_beta); symmetry axis (ux, uz); mass, i_t, i_diff (12, 1).
-    Roll group (rows in :data:`ROLL_BODIES` order, (3, N)): CoM roll_y, roll_z (roll_x (3, 1)) [m],
-    its velocity per unit phi_dot roll_wy, roll_wz [m/rad], angle rate per unit phi_dot roll_k.
+    per unit alpha_dot, beta_dot (k_alpha, k_beta); symmetry axis (ux, uz); mass, i_t, i_diff (12,
+    1). Roll group (rows in :data:`ROLL_BODIES` order, (3, N)): CoM roll_y, roll_z (roll_x (3, 1))
+    [m], its velocity per unit phi_dot roll_wy, roll_wz [m/rad], angle rate per unit phi_dot roll_k.
 
     Args:
         geo: Position-level data.
@@ -89,7 +89,9 @@ class BodyTable:
             (self._to_hip(np.stack([zero, -self.z, zero])), g_p),
         )
         terms = [np.moveaxis(w, 0, -1)[..., :, None] * grad_d[:, None, :] for w, grad_d in columns]
-        gc: np.ndarray = terms[0] + terms[1] + terms[2]  # (12, N, 3, 3): the three drivers' contributions
+        gc: np.ndarray = (
+            terms[0] + terms[1] + terms[2]
+        )  # (12, N, 3, 3): the three drivers' contributions
         out = {name: (g[i], gc[i]) for i, name in enumerate(PLANE_BODIES)}
         for i, name in enumerate(ROLL_BODIES):
             rate = self.roll_k[i][:, None] * g_p
@@ -102,7 +104,9 @@ class BodyTable:
         plane = self._to_hip(np.stack([self.x, 0.0 * self.x, self.z]))
         out = {name: plane[:, i].T for i, name in enumerate(PLANE_BODIES)}
         for i, name in enumerate(ROLL_BODIES):
-            out[name] = np.stack([self.roll_x[i] + 0.0 * self.roll_y[i], self.roll_y[i], self.roll_z[i]], axis=-1)
+            out[name] = np.stack(
+                [self.roll_x[i] + 0.0 * self.roll_y[i], self.roll_y[i], self.roll_z[i]], axis=-1
+            )
         return {name: out[name] for name in BODY_NAMES}
 
     def body_inertia(self) -> dict:
@@ -112,15 +116,28 @@ class BodyTable:
         out = {}
         for i, name in enumerate(PLANE_BODIES):
             u = axis[:, i].T
-            out[name] = self.i_t[i, 0] * np.eye(3) + self.i_diff[i, 0] * u[:, :, None] * u[:, None, :]
+            out[name] = (
+                self.i_t[i, 0] * np.eye(3) + self.i_diff[i, 0] * u[:, :, None] * u[:, None, :]
+            )
         uy, uz = geo.track["u_swing"]
         u = np.stack([0.0 * uy, uy, uz], axis=-1)  # lateral plane
         for name, body in (("barrel_swing", m.barrel), ("rod_swing", m.piston_rod)):
-            out[name] = body.i_t * np.eye(3) + (body.i_axial - body.i_t) * u[:, :, None] * u[:, None, :]
+            out[name] = (
+                body.i_t * np.eye(3) + (body.i_axial - body.i_t) * u[:, :, None] * u[:, None, :]
+            )
         c, s = geo.cos_phi, geo.sin_phi
         zero, one = 0.0 * c, 1.0 + 0.0 * c
-        rot = np.stack([np.stack([one, zero, zero], -1), np.stack([zero, c, s], -1), np.stack([zero, -s, c], -1)], -1)
-        out["leg_frame"] = rot @ np.diag(m.leg_frame.inertia_diag) @ np.swapaxes(rot, 1, 2)  # R_x(phi) diag R_x^T
+        rot = np.stack(
+            [
+                np.stack([one, zero, zero], -1),
+                np.stack([zero, c, s], -1),
+                np.stack([zero, -s, c], -1),
+            ],
+            -1,
+        )
+        out["leg_frame"] = (
+            rot @ np.diag(m.leg_frame.inertia_diag) @ np.swapaxes(rot, 1, 2)
+        )  # R_x(phi) diag R_x^T
         return {name: out[name] for name in BODY_NAMES}
 
     def body_mass(self) -> dict:
@@ -134,8 +151,9 @@ class BodyTable:
 
         With W_i, V_i the Jacobians of omega_i and v_Ci w.r.t. u_dot (leg-frame axes): leg-plane
         body, omega = (phi_dot, -a_dot, 0) and I = i_t 1 + mu u u^T with u in the plane, so
-        omega . I omega = i_t (phi_dot^2 + a_dot^2) + mu ux^2 phi_dot^2; |v_C|^2 = |w_alpha alpha_dot +
-        w_beta beta_dot|^2 + z^2 phi_dot^2. Roll body: I_xx k^2 phi_dot^2 + m |w|^2 phi_dot^2. Hence
+        omega . I omega = i_t (phi_dot^2 + a_dot^2) + mu ux^2 phi_dot^2; |v_C|^2 = |w_alpha
+        alpha_dot + w_beta beta_dot|^2 + z^2 phi_dot^2. Roll body: I_xx k^2 phi_dot^2 + m |w|^2
+        phi_dot^2. Hence
         D_u is block diagonal: no alpha_dot phi_dot or beta_dot phi_dot terms.
 
         Returns:
@@ -144,7 +162,9 @@ class BodyTable:
         m, i_t = self.mass, self.i_t
         d_aa = (i_t * self.k_alpha**2 + m * (self.wax**2 + self.waz**2)).sum(axis=0)
         d_bb = (i_t * self.k_beta**2 + m * (self.wbx**2 + self.wbz**2)).sum(axis=0)
-        d_ab = (i_t * self.k_alpha * self.k_beta + m * (self.wax * self.wbx + self.waz * self.wbz)).sum(axis=0)
+        d_ab = (
+            i_t * self.k_alpha * self.k_beta + m * (self.wax * self.wbx + self.waz * self.wbz)
+        ).sum(axis=0)
         roll = self.roll_ixx * self.roll_k**2 + self.roll_mass * (self.roll_wy**2 + self.roll_wz**2)
         d_pp = (i_t + self.i_diff * self.ux**2 + m * self.z**2).sum(axis=0) + roll.sum(axis=0)
         return d_aa, d_ab, d_bb, d_pp
@@ -178,9 +198,15 @@ class BodyTable:
             (cb * uay, cb * uaz),
             (kay - cr * uay, kaz - cr * uaz),
         )
-        rates = ((ph_d, ph_dd), (tm.rate["swing"], tm.acc["swing"]), (tm.rate["swing"], tm.acc["swing"]))
+        rates = (
+            (ph_d, ph_dd),
+            (tm.rate["swing"], tm.acc["swing"]),
+            (tm.rate["swing"], tm.acc["swing"]),
+        )
         z = np.zeros(self.n)
-        for name, (vy, vz_), (ay, az_), (w, w_dot) in zip(ROLL_BODIES, vel, acc, rates, strict=True):
+        for name, (vy, vz_), (ay, az_), (w, w_dot) in zip(
+            ROLL_BODIES, vel, acc, rates, strict=True
+        ):
             out[name] = (
                 np.stack([w, z, z], axis=-1),
                 np.stack([w_dot, z, z], axis=-1),

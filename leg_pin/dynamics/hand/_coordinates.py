@@ -25,7 +25,9 @@ from ._mechanism import MechanismState
 SINGULARITY_TOLERANCE = 1e-6
 
 
-def angle_jacobian(foot: npt.NDArray[np.float64], pose: LegPose, l: float) -> npt.NDArray[np.float64]:
+def angle_jacobian(
+    foot: npt.NDArray[np.float64], pose: LegPose, l: float
+) -> npt.NDArray[np.float64]:
     """d(theta, psi, phi)/dp in closed form, (3, N, 3): [angle, sample, foot component] [rad/m].
 
     |p| = 4 l cos(theta) gives theta_dot = -(p . v) / (|p| 4 l sin(theta)) (the radial rate; no
@@ -43,15 +45,19 @@ def angle_jacobian(foot: npt.NDArray[np.float64], pose: LegPose, l: float) -> np
 
 
 def angle_rates(
-    foot: npt.NDArray[np.float64], v: npt.NDArray[np.float64], a: npt.NDArray[np.float64], pose: LegPose, l: float
+    foot: npt.NDArray[np.float64],
+    v: npt.NDArray[np.float64],
+    a: npt.NDArray[np.float64],
+    pose: LegPose,
+    l: float,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Rates and accelerations of (theta, psi, phi), each (3, N), from the foot's p, v, a.
 
     With r = |p|: r_dot = p.v/r, r_ddot = (v.v + p.a - r_dot^2)/r, and r = 4 l cos(theta) gives
-    theta_dot = -r_dot / (4 l sin(theta)), theta_ddot = -(r_ddot + r theta_dot^2) / (4 l sin(theta));
-    with rho = |(p_y, p_z)|: phi_dot = (p_y v_z - p_z v_y)/rho^2,
-    phi_ddot = (p_y a_z - p_z a_y)/rho^2 - 2 rho_dot phi_dot/rho; psi_dot = (p_x rho_dot - rho v_x)/r^2,
-    psi_ddot = (p_x rho_ddot - rho a_x)/r^2 - 2 r_dot psi_dot/r.
+    theta_dot = -r_dot / (4 l sin(theta)), theta_ddot = -(r_ddot + r theta_dot^2) / (4 l
+    sin(theta)); with rho = |(p_y, p_z)|: phi_dot = (p_y v_z - p_z v_y)/rho^2, phi_ddot = (p_y a_z -
+    p_z a_y)/rho^2 - 2 rho_dot phi_dot/rho; psi_dot = (p_x rho_dot - rho v_x)/r^2, psi_ddot = (p_x
+    rho_ddot - rho a_x)/r^2 - 2 r_dot psi_dot/r.
     """
     px, py, pz = foot.T
     vx, vy, vz = v.T
@@ -91,7 +97,9 @@ def to_drivers(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     return np.stack([x[0] - x[1], -x[0] - x[1], x[2]])
 
 
-def raise_if_singular(pose: LegPose, checks: Iterable[tuple[npt.NDArray[np.float64], str]], what: str) -> None:
+def raise_if_singular(
+    pose: LegPose, checks: Iterable[tuple[npt.NDArray[np.float64], str]], what: str
+) -> None:
     for values, reason in checks:
         bad = np.abs(values) < SINGULARITY_TOLERANCE
         if bad.any():
@@ -130,7 +138,8 @@ class FootCoordinates:
         t = self.geo.transmission
         names = ("upper (AB)", "lower (CD)", "swing (KN)")
         checks = tuple(
-            (t[:, j], f"{name} cylinder at its dead point, transmission sine") for j, name in enumerate(names)
+            (t[:, j], f"{name} cylinder at its dead point, transmission sine")
+            for j, name in enumerate(names)
         )
         raise_if_singular(self.pose, checks, self.what)
 
@@ -140,11 +149,18 @@ class FootCoordinates:
 
     def speeds(
         self, v: npt.NDArray[np.float64], a: npt.NDArray[np.float64]
-    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    ) -> tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+    ]:
         """Generalised speeds (alpha_dot, beta_dot, phi_dot) and their rates, each (3, N)."""
         q_dot, q_ddot = angle_rates(self.foot, v, a, self.pose, self.l)
         return q_dot, q_ddot, to_drivers(q_dot), to_drivers(q_ddot)
 
-    def foot_force(self, f_u: npt.NDArray[np.float64], ju: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    def foot_force(
+        self, f_u: npt.NDArray[np.float64], ju: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]:
         """Generalised force on the foot coordinates, f = (du/dp)^T f_u, (N, 3) [N]."""
         return ju[0] * f_u[0][:, None] + ju[1] * f_u[1][:, None] + ju[2] * f_u[2][:, None]

@@ -46,9 +46,18 @@ def track_motion(geo: MechanismState, u_dot: np.ndarray, u_ddot: np.ndarray) -> 
     """
     rate = dict(zip(DRIVERS, u_dot, strict=True))
     acc = dict(zip(DRIVERS, u_ddot, strict=True))
-    rate["axis"], acc["axis"] = 0.5 * (rate["alpha"] + rate["beta"]), 0.5 * (acc["alpha"] + acc["beta"])
+    rate["axis"], acc["axis"] = (
+        0.5 * (rate["alpha"] + rate["beta"]),
+        0.5 * (acc["alpha"] + acc["beta"]),
+    )
     vel, accel = {}, {}
-    for name in ("A", "D", "E", "F", "K"):  # rotating points r e(a): P_perp a_dot, P_perp a_ddot - P a_dot^2
+    for name in (
+        "A",
+        "D",
+        "E",
+        "F",
+        "K",
+    ):  # rotating points r e(a): P_perp a_dot, P_perp a_ddot - P a_dot^2
         driver, (qx, qz) = geo.driver[name]
         px, pz = geo.track[name]
         r, r2, a = rate[driver], rate[driver] ** 2, acc[driver]
@@ -67,7 +76,8 @@ def track_motion(geo: MechanismState, u_dot: np.ndarray, u_ddot: np.ndarray) -> 
 def generalized_force(geo: MechanismState, tm: TrackMotion, gravity: float) -> np.ndarray:
     """Kane's generalised force on (alpha, beta, phi), (3, N) [N m] (the fast path).
 
-    f_u = sum_i (d omega_i/d u_dot)^T (I_i omega_dot_i + omega_i x I_i omega_i) + (d v_Ci/d u_dot)^T m_i (a_Ci + g Z),
+    f_u = sum_i (d omega_i/d u_dot)^T (I_i omega_dot_i + omega_i x I_i omega_i) + (d v_Ci/d u_dot)^T
+    m_i (a_Ci + g Z),
 
     the generalised force the actuators and the ground must supply. The translational sum is
     taken over tracks, sum_t J_t^T F_t with F_t = sum_t' M_tt' a_t' + mu_t g Z; the rotational
@@ -83,12 +93,17 @@ def generalized_force(geo: MechanismState, tm: TrackMotion, gravity: float) -> n
     ph_d, ph_dd = tm.rate["phi"], tm.acc["phi"]
     ph_d2 = ph_d**2
     f = {"alpha": 0.0, "beta": 0.0, "phi": 0.0}
-    # Leg-plane tracks: acceleration in leg-frame axes (x_ddot, -2 phi_dot z_dot - phi_ddot z, z_ddot - phi_dot^2 z).
+    # Leg-plane tracks: acceleration in leg-frame axes (x_ddot, -2 phi_dot z_dot - phi_ddot z,
+    # z_ddot - phi_dot^2 z).
     a3 = {}
     for t in PLANE_TRACKS:
         z = geo.track[t][1]
         if t in tm.vel:
-            a3[t] = (tm.accel[t][0], -2.0 * ph_d * tm.vel[t][1] - ph_dd * z, tm.accel[t][1] - ph_d2 * z)
+            a3[t] = (
+                tm.accel[t][0],
+                -2.0 * ph_d * tm.vel[t][1] - ph_dd * z,
+                tm.accel[t][1] - ph_d2 * z,
+            )
         else:  # fixed in the leg frame
             a3[t] = (0.0, -ph_dd * z, -ph_d2 * z)
     for t in PLANE_TRACKS:
@@ -104,7 +119,8 @@ def generalized_force(geo: MechanismState, tm: TrackMotion, gravity: float) -> n
             driver, (dx, dz) = geo.driver[t]
             f[driver] = f[driver] + dx * fx + dz * fz
     # Leg-plane rotations: I = i_t 1 + mu u u^T, u = (ux, 0, uz), omega = (phi_dot, -a_dot, 0):
-    # tau_x = (i_t + mu ux^2) phi_ddot - 2 mu ux uz a_dot phi_dot, tau_y = -i_t a_ddot - mu ux uz phi_dot^2.
+    # tau_x = (i_t + mu ux^2) phi_ddot - 2 mu ux uz a_dot phi_dot, tau_y = -i_t a_ddot - mu ux uz
+    # phi_dot^2.
     for angle, axis, i_t, mu in k.groups:
         ux, uz = geo.unit[axis]
         muxz = mu * ux * uz

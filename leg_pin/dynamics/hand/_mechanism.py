@@ -102,16 +102,46 @@ def _plane_recipes(params: LegParameters):
     m, l = params.inertia, params.geometry.l
     cb, cr, cc = m.barrel.com_from_pivot_m, m.piston_rod.com_from_pivot_m, m.crank.com_from_pivot_m
     return {
-        "crank_aof": ((("F", cc / l),), "e_beta", "beta", m.crank),  # CoM on OF, axis OF, turns with theta1
-        "crank_ode": ((("E", cc / l),), "e_alpha", "alpha", m.crank),  # CoM on OE, axis OE, turns with theta5
+        "crank_aof": (
+            (("F", cc / l),),
+            "e_beta",
+            "beta",
+            m.crank,
+        ),  # CoM on OF, axis OF, turns with theta1
+        "crank_ode": (
+            (("E", cc / l),),
+            "e_alpha",
+            "alpha",
+            m.crank,
+        ),  # CoM on OE, axis OE, turns with theta5
         "barrel_upper": ((("B", 1.0), ("u_upper", cb)), "u_upper", "upper", m.barrel),
         "rod_upper": ((("A", 1.0), ("u_upper", -cr)), "u_upper", "upper", m.piston_rod),
         "barrel_lower": ((("C", 1.0), ("u_lower", cb)), "u_lower", "lower", m.barrel),
         "rod_lower": ((("D", 1.0), ("u_lower", -cr)), "u_lower", "lower", m.piston_rod),
-        "rod_fgj": ((("E", 1.0), ("F", 1.0)), "e_alpha", "alpha", m.cross_rod),  # CoM at G, parallel to OE
-        "rod_egh": ((("E", 1.0), ("F", 1.0)), "e_beta", "beta", m.cross_rod),  # CoM at G, parallel to OF
-        "rod_hi": ((("E", 1.5), ("F", 2.0)), "e_alpha", "alpha", m.end_rod),  # mid-point of H = E + 2F and I
-        "rod_ji": ((("E", 2.0), ("F", 1.5)), "e_beta", "beta", m.end_rod),  # mid-point of J = 2E + F and I
+        "rod_fgj": (
+            (("E", 1.0), ("F", 1.0)),
+            "e_alpha",
+            "alpha",
+            m.cross_rod,
+        ),  # CoM at G, parallel to OE
+        "rod_egh": (
+            (("E", 1.0), ("F", 1.0)),
+            "e_beta",
+            "beta",
+            m.cross_rod,
+        ),  # CoM at G, parallel to OF
+        "rod_hi": (
+            (("E", 1.5), ("F", 2.0)),
+            "e_alpha",
+            "alpha",
+            m.end_rod,
+        ),  # mid-point of H = E + 2F and I
+        "rod_ji": (
+            (("E", 2.0), ("F", 1.5)),
+            "e_beta",
+            "beta",
+            m.end_rod,
+        ),  # mid-point of J = 2E + F and I
         "guide_collar": ((("E", 1.0), ("F", 1.0)), "e_axis", "axis", m.collar),  # at G, along OI
         "foot": ((("E", 2.0), ("F", 2.0)), "e_axis", "axis", m.foot),  # at I = 2(E + F), along OI
     }
@@ -181,7 +211,10 @@ def _constants(params: LegParameters) -> _Constants:
     plane_mass, plane_weight = _lumped((r[3].mass, r[0]) for r in recipes)
     cb, cr = m.barrel.com_from_pivot_m, m.piston_rod.com_from_pivot_m
     lateral_mass, lateral_weight = _lumped(
-        ((m.barrel.mass, (("N", 1.0), ("u_swing", cb))), (m.piston_rod.mass, (("K", 1.0), ("u_swing", -cr))))
+        (
+            (m.barrel.mass, (("N", 1.0), ("u_swing", cb))),
+            (m.piston_rod.mass, (("K", 1.0), ("u_swing", -cr))),
+        )
     )
     lf = m.leg_frame
     _, y0, z0 = lf.com_xyz
@@ -277,7 +310,8 @@ class MechanismState:
         driver: Moving track -> (its generalised speed, its velocity per unit speed d_t) [m/rad].
         unit: Axis unit vectors e_alpha, e_beta, e_axis, u_upper, u_lower (2-tuples).
         cylinder: "upper" (AB), "lower" (CD), "swing" (NK) -> :class:`Cylinder`.
-        crank_gain: (N, 3) [m/rad]: l2_dot = k2 beta_dot, l4_dot = k4 alpha_dot, l8_dot = k8 phi_dot.
+        crank_gain: (N, 3) [m/rad]: l2_dot = k2 beta_dot, l4_dot = k4 alpha_dot, l8_dot = k8
+            phi_dot.
         transmission: (N, 3) transmission sines k / (l1, l5, l7), zero at a cylinder's dead point.
 
     Args:
@@ -299,7 +333,16 @@ class MechanismState:
         a_pt, d_pt, e_pt, f_pt = (in_plane(name) for name in ("A", "D", "E", "F"))
         k_pt = (pts["K"][:, 1], pts["K"][:, 2])  # lateral (y, z) = l7 e(phi + pi/2)
         b_pt, c_pt, n_pt = frame_points_in_plane(params)["B"], (g.l6, 0.0), (g.l10, g.l9)
-        self.track = {"B": b_pt, "C": c_pt, "N": n_pt, "A": a_pt, "D": d_pt, "E": e_pt, "F": f_pt, "K": k_pt}
+        self.track = {
+            "B": b_pt,
+            "C": c_pt,
+            "N": n_pt,
+            "A": a_pt,
+            "D": d_pt,
+            "E": e_pt,
+            "F": f_pt,
+            "K": k_pt,
+        }
         self.driver = {
             "A": ("beta", _perp(a_pt)),
             "D": ("alpha", _perp(d_pt)),
@@ -313,7 +356,10 @@ class MechanismState:
             cyl = Cylinder(end, driver, (p[0] - base[0], p[1] - base[1]), d_end)
             self.cylinder[name] = cyl
             self.track[f"u_{name}"] = cyl.u
-            self.driver[f"u_{name}"] = (driver, (cyl.kappa * cyl.u_perp[0], cyl.kappa * cyl.u_perp[1]))
+            self.driver[f"u_{name}"] = (
+                driver,
+                (cyl.kappa * cyl.u_perp[0], cyl.kappa * cyl.u_perp[1]),
+            )
         cylinders = self.cylinder
         g_len = 2.0 * g.l * np.cos(pose.theta)  # |OG|
         self.unit = {
@@ -323,5 +369,7 @@ class MechanismState:
             "u_upper": cylinders["upper"].u,
             "u_lower": cylinders["lower"].u,
         }
-        self.crank_gain = np.stack([cylinders["upper"].k, cylinders["lower"].k, cylinders["swing"].k], axis=-1)
+        self.crank_gain = np.stack(
+            [cylinders["upper"].k, cylinders["lower"].k, cylinders["swing"].k], axis=-1
+        )
         self.transmission = self.crank_gain / np.array([g.l1, g.l5, g.l7])

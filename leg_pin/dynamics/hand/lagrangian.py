@@ -2,8 +2,9 @@
 
 The velocity model itself (GV, G_i, GC_i, eq. 31-86) is :mod:`leg_pin.dynamics.hand.velocity`.
 Generalised coordinates are the foot point p = I in the hip frame (paper section 2). Every
-Jacobian is a closed-form expression of the configuration (see :mod:`leg_pin.dynamics.hand._mechanism`
-for the derivation); no finite differences or automatic differentiation are used.
+Jacobian is a closed-form expression of the configuration (see
+:mod:`leg_pin.dynamics.hand._mechanism` for the derivation); no finite differences or automatic
+differentiation are used.
 
 Symbols kept from the paper:
 
@@ -90,7 +91,9 @@ class HandDynamics:
     pose: LegPose
 
 
-def mass_matrix(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.NDArray[np.float64]:
+def mass_matrix(
+    foot: npt.ArrayLike, params: LegParameters | None = None
+) -> npt.NDArray[np.float64]:
     """Generalised inertia matrix D(p) = sum_i G_i^T I_i G_i + m_i GC_i^T GC_i (eq. 90).
 
     Assembled on the crank speeds u = (alpha, beta, phi) (where it is block diagonal) and mapped
@@ -123,8 +126,9 @@ def velocity_product(
 ) -> npt.NDArray[np.float64]:
     """Velocity-product force H(p, v) v = D_dot v - dT/dp (eq. 92-101), in closed form.
 
-    Computed by Kane's method as sum_i G_i^T (I_i G_i_dot v + omega_i x I_i omega_i) + m_i GC_i^T GC_i_dot v
-    with the analytic second-order kinematics (equal to the Lagrangian form for holonomic coordinates).
+    Computed by Kane's method as sum_i G_i^T (I_i G_i_dot v + omega_i x I_i omega_i) + m_i GC_i^T
+    GC_i_dot v with the analytic second-order kinematics (equal to the Lagrangian form for holonomic
+    coordinates).
 
     Args:
         foot: Foot point, (3,) or (N, 3) [m].
@@ -141,7 +145,9 @@ def velocity_product(
     return model.foot_force(generalized_force(model.geo, tm, gravity=0.0), model.driver_jacobian())
 
 
-def gravity_force(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.NDArray[np.float64]:
+def gravity_force(
+    foot: npt.ArrayLike, params: LegParameters | None = None
+) -> npt.NDArray[np.float64]:
     """Gravity force Wg(p) = dU/dp = g sum_i m_i (row z of GC_i) (eq. 91, gravity along -Z).
 
     Args:
@@ -152,7 +158,9 @@ def gravity_force(foot: npt.ArrayLike, params: LegParameters | None = None) -> n
         Wg, (N, 3) [N].
     """
     model = FootCoordinates(foot, params, "gravity force")
-    return model.foot_force(gravity_force_u(model.geo, model.params.gravity), model.driver_jacobian())
+    return model.foot_force(
+        gravity_force_u(model.geo, model.params.gravity), model.driver_jacobian()
+    )
 
 
 def kinetic_energy(
@@ -176,7 +184,9 @@ def kinetic_energy(
     return 0.5 * (d_aa * al_d**2 + 2.0 * d_ab * al_d * be_d + d_bb * be_d**2 + d_pp * ph_d**2)
 
 
-def potential_energy(foot: npt.ArrayLike, params: LegParameters | None = None) -> npt.NDArray[np.float64]:
+def potential_energy(
+    foot: npt.ArrayLike, params: LegParameters | None = None
+) -> npt.NDArray[np.float64]:
     """Potential energy U = g sum_i m_i z_Ci (eq. 91), zero at the hip height.
 
     Args:
@@ -200,11 +210,11 @@ def inverse_dynamics(
     """Cylinder forces along a foot motion: tau = GV^{-T} (f - f_ground), f = D a + H v + Wg (eq. 102-104).
 
     f is evaluated by Kane's method on the crank speeds u = (alpha, beta, phi),
-    f_u = sum_i (d omega_i/d u_dot)^T (I_i omega_dot_i + omega_i x I_i omega_i) + (d v_Ci/d u_dot)^T m_i (a_Ci + g Z),
-    which equals (dp/du)^T (D a + H v + Wg) without forming D; f = (du/dp)^T f_u. Since
-    GV = diag(k) d(beta, alpha, phi)/dp, the virtual work GV^T tau = f - f_ground reads
-    tau_upper = g_beta / k2, tau_lower = g_alpha / k4, tau_swing = g_phi / k8 with
-    g_u = f_u - (dp/du)^T f_ground.
+    f_u = sum_i (d omega_i/d u_dot)^T (I_i omega_dot_i + omega_i x I_i omega_i) + (d v_Ci/d u_dot)^T
+    m_i (a_Ci + g Z), which equals (dp/du)^T (D a + H v + Wg) without forming D; f = (du/dp)^T f_u.
+    Since GV = diag(k) d(beta, alpha, phi)/dp, the virtual work GV^T tau = f - f_ground reads
+    tau_upper = g_beta / k2, tau_lower = g_alpha / k4, tau_swing = g_phi / k8 with g_u = f_u -
+    (dp/du)^T f_ground.
 
     Args:
         foot: Foot point I, (3,) or (N, 3) [m].
@@ -231,12 +241,15 @@ def inverse_dynamics(
     f_ground = (
         np.zeros((n, 3))
         if f_ground is None
-        else sample_array(f_ground, 3, "ground force f_ground", n, broadcast=True, error=LegPinError)
+        else sample_array(
+            f_ground, 3, "ground force f_ground", n, broadcast=True, error=LegPinError
+        )
     )
     _, _, u_dot, u_ddot = model.speeds(v, a)
     tm = track_motion(model.geo, u_dot, u_ddot)
     f_u = generalized_force(model.geo, tm, model.params.gravity)
-    # dp/du from dp/dq: theta = (alpha - beta)/2, psi = 3pi/2 - (alpha + beta)/2, (driver, N, component).
+    # dp/du from dp/dq: theta = (alpha - beta)/2, psi = 3pi/2 - (alpha + beta)/2, (driver, N,
+    # component).
     pq = foot_jacobian(model.pose, model.l)
     pu = np.stack([0.5 * (pq[0] - pq[1]), -0.5 * (pq[0] + pq[1]), pq[2]])
     g_u = f_u - (pu * f_ground).sum(axis=-1)

@@ -52,7 +52,9 @@ class HandModel:
             :class:`~leg_pin.dynamics.hand.lagrangian.HandDynamics`.
         """
         result = lagrangian.inverse_dynamics(p, v, a, f_ground, params=self.params)
-        return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, result.lddot, result)
+        return DynamicsResult(
+            self.name, result.tau, result.lengths, result.ldot, result.lddot, result
+        )
 
     def velocity_map(self, p: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """GV = d l / d p (eq. 31), l_dot = GV v, (N, 3, 3) [m/m].

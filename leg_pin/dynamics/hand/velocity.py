@@ -129,7 +129,8 @@ def body_accelerations(
         params: Leg parameters (default: the packaged ones).
 
     Returns:
-        The :class:`AccelerationModel`; with a = 0 its omega_dot and a_com are G_i_dot v and GC_i_dot v.
+        The :class:`AccelerationModel`; with a = 0 its omega_dot and a_com are G_i_dot v and
+        GC_i_dot v.
     """
     model = FootCoordinates(foot, params, "acceleration model")
     v = sample_array(v, 3, "foot velocity v", model.n, broadcast=True, error=LegPinError)

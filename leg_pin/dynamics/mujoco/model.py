@@ -9,13 +9,14 @@ leg_pin's dynamics models is fed forward: the recorded cylinder forces are the s
 needs to make the leg follow the path. The stance load is an external force on the foot body (at
 the foot point I, its centre of mass).
 
-Set-up (documented numbers, see :mod:`leg_pin.model.mjcf`): timestep <= :data:`~leg_pin.model.mjcf.TIMESTEP_S`
-= 5e-5 s (each sample interval split into equal steps no longer than that), semi-implicit Euler, Newton solver at
-tolerance 1e-12, loop ``solref`` = (1e-4 s, 1) (two timesteps), ``solimp`` d = 0.9999. Targets between samples:
-cubic Hermite interpolation of the foot path (p, v), then the analytic inverse kinematics. The
-initial state is the closed configuration of the first sample with its joint velocities. With
-``settle_cycles`` = 1 (default) a periodic sample sequence (one full gait cycle) is run once to
-settle the servos before the recorded pass.
+Set-up (documented numbers, see :mod:`leg_pin.model.mjcf`): timestep <=
+:data:`~leg_pin.model.mjcf.TIMESTEP_S` = 5e-5 s (each sample interval split into equal steps no
+longer than that), semi-implicit Euler, Newton solver at
+tolerance 1e-12, loop ``solref`` = (1e-4 s, 1) (two timesteps), ``solimp`` d = 0.9999. Targets
+between samples: cubic Hermite interpolation of the foot path (p, v), then the analytic inverse
+kinematics. The initial state is the closed configuration of the first sample with its joint
+velocities. With ``settle_cycles`` = 1 (default) a periodic sample sequence (one full gait cycle) is
+run once to settle the servos before the recorded pass.
 """
 
 from __future__ import annotations
@@ -93,7 +94,12 @@ def _hermite(t: np.ndarray, p: np.ndarray, v: np.ndarray, tq: np.ndarray) -> np.
     k = np.clip(np.searchsorted(t, tq, side="right") - 1, 0, len(t) - 2)
     h = (t[k + 1] - t[k])[:, None]
     s = ((tq - t[k]) / (t[k + 1] - t[k]))[:, None]
-    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    h00, h10, h01, h11 = (
+        2 * s**3 - 3 * s**2 + 1,
+        s**3 - 2 * s**2 + s,
+        -2 * s**3 + 3 * s**2,
+        s**3 - s**2,
+    )
     return h00 * p[k] + h10 * h * v[k] + h01 * p[k + 1] + h11 * h * v[k + 1]
 
 
@@ -123,7 +129,8 @@ class MujocoModel:
     """The MuJoCo virtual prototype behind the :class:`~leg_pin.dynamics.base.DynamicsModel` interface.
 
     Args:
-        params: Leg parameters (``None``: the packaged ones); the MJCF is generated in memory from them.
+        params: Leg parameters (``None``: the packaged ones); the MJCF is generated in memory from
+            them.
         settle_cycles: Passes of a periodic sample sequence run before the recorded one.
         max_timestep_s: Largest simulation step [s].
     """
@@ -131,7 +138,10 @@ class MujocoModel:
     name = "mujoco"
 
     def __init__(
-        self, params: LegParameters | None = None, settle_cycles: int = 1, max_timestep_s: float = TIMESTEP_S
+        self,
+        params: LegParameters | None = None,
+        settle_cycles: int = 1,
+        max_timestep_s: float = TIMESTEP_S,
     ) -> None:
         """Build the MuJoCo model of the leg (see the class for the arguments).
 
@@ -139,7 +149,9 @@ class MujocoModel:
             DynamicsModelError: A negative or non-integer ``settle_cycles``, or a bad timestep.
         """
         if not (isinstance(settle_cycles, int) and settle_cycles >= 0):
-            raise DynamicsModelError(f"settle_cycles must be an integer >= 0, got {settle_cycles!r}")
+            raise DynamicsModelError(
+                f"settle_cycles must be an integer >= 0, got {settle_cycles!r}"
+            )
         if not (math.isfinite(max_timestep_s) and 0.0 < max_timestep_s <= 1e-3):
             raise DynamicsModelError(
                 f"max_timestep_s = {max_timestep_s!r} breaks the limit 0 < max_timestep_s <= 1e-3 s"
@@ -167,14 +179,20 @@ class MujocoModel:
         for name, value in values.items():
             joint = m.joint(name)
             qpos[joint.qposadr[0]] = value[0]
-            delta = (value[1] - value[2] + np.pi) % (2 * np.pi) - np.pi if joint.type[0] == 3 else value[1] - value[2]
+            delta = (
+                (value[1] - value[2] + np.pi) % (2 * np.pi) - np.pi
+                if joint.type[0] == 3
+                else value[1] - value[2]
+            )
             qvel[joint.dofadr[0]] = delta / (2 * h)
         return qpos, qvel
 
     def _gap(self) -> float:
         """Largest loop gap at the positions of the last kinematics pass [m]."""
         m, d = self.robot.model, self.robot.data
-        return float(np.linalg.norm(d.site_xpos[m.eq_obj1id] - d.site_xpos[m.eq_obj2id], axis=1).max())
+        return float(
+            np.linalg.norm(d.site_xpos[m.eq_obj1id] - d.site_xpos[m.eq_obj2id], axis=1).max()
+        )
 
     def _check(self, t_s: float, record: bool, servo: np.ndarray) -> None:
         """Raise :class:`SimulationError` if the simulation is no longer trustworthy.
@@ -188,7 +206,9 @@ class MujocoModel:
         phase = "" if record else " of the settling cycle"
         worst = self._gap()
         bad = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0
-        if bad or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all() and worst <= MAX_LOOP_GAP_M):
+        if bad or not (
+            np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all() and worst <= MAX_LOOP_GAP_M
+        ):
             raise SimulationError(
                 f"MuJoCo simulation diverged by t = {t_s:.6g} s{phase}: largest loop gap {worst:.3e} m "
                 f"(limit {MAX_LOOP_GAP_M:g} m), MuJoCo's bad-acceleration warning {'on' if bad else 'off'}"
@@ -205,7 +225,11 @@ class MujocoModel:
 
     # ------------------------------------------------------------------ simulation
     def simulate(
-        self, t: npt.ArrayLike, p: npt.ArrayLike, v: npt.ArrayLike, f_ground: npt.ArrayLike | None = None
+        self,
+        t: npt.ArrayLike,
+        p: npt.ArrayLike,
+        v: npt.ArrayLike,
+        f_ground: npt.ArrayLike | None = None,
     ) -> SimulationResult:
         """Servo the cylinders along the foot path (t, p, v) with the ground force and record the leg.
 
@@ -213,13 +237,15 @@ class MujocoModel:
             t: Sample instants, (N,) [s], strictly increasing, N >= 2.
             p: Foot positions in the hip frame, (N, 3) [m].
             v: Foot velocities, (N, 3) [m/s].
-            f_ground: Force of the ground on the foot, (N, 3) [N] (``None``: zero), held over each interval.
+            f_ground: Force of the ground on the foot, (N, 3) [N] (``None``: zero), held over each
+                interval.
 
         Returns:
             The :class:`SimulationResult` of the recorded pass.
 
         Raises:
-            WorkspaceError: A sample (or an interpolated target) leaves the workspace or the strokes.
+            WorkspaceError: A sample (or an interpolated target) leaves the workspace or the
+                strokes.
             DynamicsModelError: Bad shapes or times, or settling asked for a non-periodic sequence.
             SimulationError: The simulation diverged (non-finite state, a loop open beyond 1 mm).
         """
@@ -242,15 +268,24 @@ class MujocoModel:
 
     def _checked_inputs(
         self, t: npt.ArrayLike, p: npt.ArrayLike, v: npt.ArrayLike, f_ground: npt.ArrayLike | None
-    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    ) -> tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+    ]:
         """The arguments of :meth:`simulate` as checked arrays t (N,) [s], p, v, f (N, 3) [m, m/s, N]."""
         t_s = np.asarray(t, dtype=float)
         if t_s.ndim != 1 or t_s.size < 2 or not np.isfinite(t_s).all() or (np.diff(t_s) <= 0).any():
-            raise DynamicsModelError("t: the MuJoCo model needs >= 2 finite, strictly increasing sample instants [s]")
+            raise DynamicsModelError(
+                "t: the MuJoCo model needs >= 2 finite, strictly increasing sample instants [s]"
+            )
         n = t_s.size
         p_m, v_m_s = _as_samples("p", p, n), _as_samples("v", v, n)
         f_n = np.zeros((n, 3)) if f_ground is None else _as_samples("f_ground", f_ground, n)
-        inverse_kinematics(p_m, self.params)  # WorkspaceError names the first sample outside the workspace
+        inverse_kinematics(
+            p_m, self.params
+        )  # WorkspaceError names the first sample outside the workspace
         dp, dv = np.abs(p_m[-1] - p_m[0]).max(), np.abs(v_m_s[-1] - v_m_s[0]).max()
         if self.settle_cycles and not (dp <= PERIODIC_ATOL and dv <= PERIODIC_ATOL):
             raise DynamicsModelError(
@@ -281,11 +316,17 @@ class MujocoModel:
         lengths_q = inverse_kinematics(_hermite(t, p, v, tq), self.params).lengths
         ldot_q = np.gradient(lengths_q, tq, axis=0, edge_order=2)
         ctrl_q = lengths_q + (kv / kp) * ldot_q
-        sample_step = np.append(np.cumsum(counts) - counts, counts.sum())  # grid index of each sample
+        sample_step = np.append(
+            np.cumsum(counts) - counts, counts.sum()
+        )  # grid index of each sample
         return _ServoPlan(t, counts, steps_h, lengths_q, ctrl_q, sample_step)
 
     def _run(
-        self, plan: _ServoPlan, p0: npt.NDArray[np.float64], v0: npt.NDArray[np.float64], f: npt.NDArray[np.float64]
+        self,
+        plan: _ServoPlan,
+        p0: npt.NDArray[np.float64],
+        v0: npt.NDArray[np.float64],
+        f: npt.NDArray[np.float64],
     ) -> tuple[dict[str, npt.NDArray[np.float64]], npt.NDArray[np.float64], int]:
         """Step MuJoCo along the plan (settling cycles, then the recorded pass).
 
@@ -316,7 +357,8 @@ class MujocoModel:
                 if record:
                     rec["p"][k] = d.sensor("foot_pos").data
                     rec["v"][k] = d.sensor("foot_vel").data
-                    # framelinacc reads the acceleration relative to a frame falling freely (gravity included)
+                    # framelinacc reads the acceleration relative to a frame falling freely (gravity
+                    # included)
                     rec["a"][k] = d.sensor("foot_acc").data + m.opt.gravity
                     rec["tau"][k] = d.actuator_force[servo] + d.qfrc_damper[dadr]
                     rec["lengths"][k] = d.qpos[qadr]
@@ -351,14 +393,19 @@ class MujocoModel:
             t: Sample instants, (N,) [s]: required (the model simulates in time).
 
         Returns:
-            The :class:`~leg_pin.dynamics.base.DynamicsResult`; ``details`` is the :class:`SimulationResult`.
+            The :class:`~leg_pin.dynamics.base.DynamicsResult`; ``details`` is the
+            :class:`SimulationResult`.
 
         Raises:
             DynamicsModelError: ``t`` missing; see :meth:`simulate` for the others.
         """
         if t is None:
-            raise DynamicsModelError("the mujoco model simulates in time: pass the sample instants t [s]")
+            raise DynamicsModelError(
+                "the mujoco model simulates in time: pass the sample instants t [s]"
+            )
         n = np.asarray(t).size
         _as_samples("a", a, n)
         result = self.simulate(t, p, v, f_ground)
-        return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, result.lddot, result)
+        return DynamicsResult(
+            self.name, result.tau, result.lengths, result.ldot, result.lddot, result
+        )

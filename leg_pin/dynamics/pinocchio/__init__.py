@@ -2,7 +2,8 @@
 
 Given a foot trajectory (p, v, a) in the hip frame and the force of the ground on the foot, this
 package builds constraint-consistent joint trajectories of the closed-loop model of
-:func:`~leg_pin.loaders.load_pinocchio` and solves for the three cylinder forces. Everything is batched
+:func:`~leg_pin.loaders.load_pinocchio` and solves for the three cylinder forces. Everything is
+batched
 over samples: arrays are (N, ...), SI units, hip frame unless stated otherwise.
 
 Modules: :mod:`.kinematics` (:class:`LegKinematics`: position, velocity and acceleration levels),
@@ -55,9 +56,9 @@ Acceleration level
     construction from its sparsity (:mod:`._block_triangular`); A^-1 is then built
     block by block (one 8x8 block, inverted through a 2x2 border around three 2x2 rhombus blocks;
     the rest 1x1 and 2x2), cheaper than batched dense solves
-    (docs/results.md#the-block-inverse-of-the-foot-coordinate-map). Entries outside that structure are exact zeros or
-    round-off (|x| <= 1e-12 of the largest entry, checked on every call). Which entries of the
-    Jacobians are computed and where they go is worked out once, at construction
+    (docs/results.md#the-block-inverse-of-the-foot-coordinate-map). Entries outside that structure
+    are exact zeros or round-off (|x| <= 1e-12 of the largest entry, checked on every call). Which
+    entries of the Jacobians are computed and where they go is worked out once, at construction
     (:mod:`._constraint_index`).
 
 Batching
@@ -75,10 +76,10 @@ Dynamics
     [S^T, J_sel^T] is square and regular away from singularities, so tau and the 12 in-plane loop
     forces are unique; the six plane-normal components of lam multiply zero rows of J_c and are
     undetermined (returned as 0). Projecting on Z (J_c Z = 0): ``GV^T tau = Z^T b`` with
-    ``GV = S Z`` (l_dot = GV v), so ``tau = GV^-T Z^T b`` (:func:`actuation_forces`); the loop forces solve
-    ``A^T [lam_sel; 0] = b - S^T tau``. tau > 0 pushes the cylinder apart (it is the generalised
-    force on the prismatic coordinate = cylinder length). lam_k is the force on the body of the
-    loop's first frame from the body of its second frame, leg-frame axes [N].
+    ``GV = S Z`` (l_dot = GV v), so ``tau = GV^-T Z^T b`` (:func:`actuation_forces`); the loop
+    forces solve ``A^T [lam_sel; 0] = b - S^T tau``. tau > 0 pushes the cylinder apart (it is the
+    generalised force on the prismatic coordinate = cylinder length). lam_k is the force on the body
+    of the loop's first frame from the body of its second frame, leg-frame axes [N].
 
 Forward direction
     :meth:`LegDynamics.forward_dynamics` feeds ``S^T tau + J_foot^T F_ground`` to

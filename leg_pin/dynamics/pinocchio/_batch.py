@@ -16,7 +16,9 @@ def abs_max(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
 
 
 def cross(
-    a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], out: npt.NDArray[np.float64] | None = None
+    a: npt.NDArray[np.float64],
+    b: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64] | None = None,
 ) -> npt.NDArray[np.float64]:
     """Cross product of component-major vectors (3, ...), broadcasting over the rest.
 
@@ -86,6 +88,11 @@ def rnea_batch(
     """
     out = np.empty((qdot.shape[1], q.shape[0]), order="F")
     pin.rneaInParallel(
-        num_threads, pool, np.asfortranarray(q.T), np.asfortranarray(qdot.T), np.asfortranarray(qddot.T), out
+        num_threads,
+        pool,
+        np.asfortranarray(q.T),
+        np.asfortranarray(qdot.T),
+        np.asfortranarray(qddot.T),
+        out,
     )
     return out.T

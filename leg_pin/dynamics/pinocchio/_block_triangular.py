@@ -30,9 +30,9 @@ from ...errors import ModelFileError
 CLOSED_FORM_MAX = 3
 #: Largest border tried around a diagonal block too large for a closed form.
 MAX_BORDER = 3
-#: Pivot condition estimate max|D| max|P^-1| of a bordered inverse above which the sample is inverted
-#: again with numpy.linalg.inv, since the Schur complement can lose up to about log10 of it in
-#: digits. Over the workspace the pantograph's interior pivots give at most ~7.
+#: Pivot condition estimate max|D| max|P^-1| of a bordered inverse above which the sample is
+#: inverted again with numpy.linalg.inv, since the Schur complement can lose up to about log10 of it
+#: in digits. Over the workspace the pantograph's interior pivots give at most ~7.
 PIVOT_CONDITION_LIMIT = 1e3
 
 
@@ -46,7 +46,8 @@ def inverse_small(m: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         out: Array to write into, of m's shape or a view of it (``None``: a new one).
 
     Returns:
-        Their inverses, (..., k, k) [inverse unit]; exactly singular samples give inf or nan entries.
+        Their inverses, (..., k, k) [inverse unit]; exactly singular samples give inf or nan
+        entries.
     """
     if m.shape[-1] > CLOSED_FORM_MAX:
         if out is None:
@@ -153,7 +154,8 @@ class BlockTriangular:
         blocks: (offset, size) of each diagonal block of T, in solving order.
         pattern: (n, n) pattern of T (the permuted input pattern).
         couplings: Per block, the earlier columns of T its rows involve.
-        bordered: Per block, its :class:`_Bordered` form, or ``None`` (closed form or dense inverse).
+        bordered: Per block, its :class:`_Bordered` form, or ``None`` (closed form or dense
+            inverse).
 
     Raises:
         ModelFileError: The pattern is structurally singular.
@@ -173,16 +175,26 @@ class BlockTriangular:
         self.blocks = [(int(o), int(k)) for o, k in zip(offsets, sizes, strict=True)]
         self.bordered: list[_Bordered | None] = []
         for o, k in self.blocks:
-            found = _Bordered.find(pattern[self.rows[o : o + k]][:, self.cols[o : o + k]]) if border else None
-            if found is not None:  # order the block's rows and columns as the border form wants them
+            found = (
+                _Bordered.find(pattern[self.rows[o : o + k]][:, self.cols[o : o + k]])
+                if border
+                else None
+            )
+            if (
+                found is not None
+            ):  # order the block's rows and columns as the border form wants them
                 self.rows[o : o + k] = self.rows[o : o + k][found.row_order]
                 self.cols[o : o + k] = self.cols[o : o + k][found.col_order]
             self.bordered.append(found)
         self.pattern = pattern[self.rows][:, self.cols]
         for o, k in self.blocks:
             if self.pattern[o : o + k, o + k :].any():
-                raise AssertionError("block decomposition is not triangular")  # cannot happen (Tarjan order)
-        self.couplings = [np.flatnonzero(self.pattern[o : o + k, :o].any(axis=0)) for o, k in self.blocks]
+                raise AssertionError(
+                    "block decomposition is not triangular"
+                )  # cannot happen (Tarjan order)
+        self.couplings = [
+            np.flatnonzero(self.pattern[o : o + k, :o].any(axis=0)) for o, k in self.blocks
+        ]
         # The small diagonal blocks of each size are inverted together: gather indices (rows
         # (blocks, k, 1), cols (blocks, 1, k)) that broadcast to the (blocks, k, k) diagonal blocks.
         self._small: list[tuple[np.ndarray, np.ndarray]] = []
@@ -190,7 +202,9 @@ class BlockTriangular:
             offsets_k = np.array([o for o, k in self.blocks if k == size], dtype=int)
             if offsets_k.size:
                 local = np.arange(size)
-                self._small.append((offsets_k[:, None, None] + local[:, None], offsets_k[:, None, None] + local))
+                self._small.append(
+                    (offsets_k[:, None, None] + local[:, None], offsets_k[:, None, None] + local)
+                )
 
     def inverse(self, t: np.ndarray, scale: np.ndarray | None = None) -> np.ndarray:
         """Inverses of a batch of permuted matrices with T's pattern, by block forward substitution.
@@ -217,7 +231,9 @@ class BlockTriangular:
                         x[:, o : o + k, o : o + k] = _dense_inverse(d)
                     else:
                         bordered.inverse(
-                            d, matrix_abs_max(d) if scale is None else scale, out=x[:, o : o + k, o : o + k]
+                            d,
+                            matrix_abs_max(d) if scale is None else scale,
+                            out=x[:, o : o + k, o : o + k],
                         )
             for (o, k), dep in zip(self.blocks, self.couplings, strict=True):
                 if dep.size:  # the rows dep of X vanish right of column o (earlier blocks)
@@ -244,12 +260,16 @@ class _Bordered:
     ``numpy.linalg.inv`` (partial pivoting), so the result is accurate wherever D is regular.
 
     Args:
-        interior: Block-triangular form of the interior, in the order of ``row_order``/``col_order``.
+        interior: Block-triangular form of the interior, in the order of
+            ``row_order``/``col_order``.
         row_order: The block's rows in the order [interior (permuted by ``interior.rows``), border].
-        col_order: The block's columns in the order [interior (permuted by ``interior.cols``), border].
+        col_order: The block's columns in the order [interior (permuted by ``interior.cols``),
+            border].
     """
 
-    def __init__(self, interior: BlockTriangular, row_order: np.ndarray, col_order: np.ndarray) -> None:
+    def __init__(
+        self, interior: BlockTriangular, row_order: np.ndarray, col_order: np.ndarray
+    ) -> None:
         """Store the form (see the class docstring)."""
         self.interior = interior
         self.row_order = row_order
@@ -298,7 +318,9 @@ class _Bordered:
                 return cls(interior, row_order, col_order)
         return None
 
-    def inverse(self, d: np.ndarray, scale: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    def inverse(
+        self, d: np.ndarray, scale: np.ndarray, out: np.ndarray | None = None
+    ) -> np.ndarray:
         """Inverses of a batch of blocks, rows and columns in ``row_order`` and ``col_order``.
 
         Args:
@@ -320,7 +342,9 @@ class _Bordered:
             y = r @ p_inv
             schur = r @ x
             np.subtract(w, schur, out=schur)
-            s_inv = _closed_form_inverse(schur, out=out[:, m:, m:])  # border size <= MAX_BORDER = CLOSED_FORM_MAX
+            s_inv = _closed_form_inverse(
+                schur, out=out[:, m:, m:]
+            )  # border size <= MAX_BORDER = CLOSED_FORM_MAX
             np.matmul(s_inv, y, out=out[:, m:, :m])  # S^-1 Y
             np.matmul(x, out[:, m:, :m], out=out[:, :m, :m])
             out[:, :m, :m] += p_inv
@@ -354,7 +378,9 @@ def _maximum_matching(pattern: np.ndarray) -> np.ndarray:
 
     for r in range(n):
         if not augment(r, np.zeros(n, dtype=bool)):
-            raise ModelFileError(f"the foot-coordinate map has a structurally singular pattern (row {r})")
+            raise ModelFileError(
+                f"the foot-coordinate map has a structurally singular pattern (row {r})"
+            )
     return row_of_col
 
 

@@ -39,7 +39,8 @@ class EntryIndex:
         nv: Number of joint velocities.
         support: (njoints, nv), 1 where column c moves body j.
         parent_of_column: (nv,), parent body of the joint of each column.
-        tree: Per joint j = 1 .. njoints-1 in Pinocchio's order (parents first): (j, parent, idx_v, nv_j).
+        tree: Per joint j = 1 .. njoints-1 in Pinocchio's order (parents first): (j, parent, idx_v,
+            nv_j).
         frame_joints: (F,), body (joint id) carrying each tracked frame.
         entry_frame: (E,), loop index (0 .. L-1) or L for the foot.
         entry_col: (E,), joint column of each entry.
@@ -51,7 +52,8 @@ class EntryIndex:
         jc_dst: Their flat indices in a (3 L, nv) matrix.
         jc_rows: Their rows among the 3 L loop rows.
         jc_by_column: Loop entries (indices into ``jc_src``) sorted by their joint column.
-        jc_column_starts: Start of each column's run in ``jc_by_column`` (for ``numpy.add.reduceat``).
+        jc_column_starts: Start of each column's run in ``jc_by_column`` (for
+            ``numpy.add.reduceat``).
         jc_columns: The joint column of each run.
         jfoot_src: Flat entries belonging to the foot rows.
         jfoot_dst: Their flat indices in a (3, nv) matrix.
@@ -86,7 +88,8 @@ class FootMapIndex:
     A = [J_c[kept_rows]; R_leg^T J_foot] (15 x 15); T = A[blocks.rows][:, blocks.cols].
 
     Attributes:
-        blocks: The :class:`~leg_pin.dynamics.pinocchio._block_triangular.BlockTriangular` form of A.
+        blocks: The :class:`~leg_pin.dynamics.pinocchio._block_triangular.BlockTriangular` form of
+            A.
         t_src: Flat entries (leg-frame axes) that go into T.
         t_dst: Their flat indices in an (nv, nv) T.
         roundoff_src: The other flat entries (plane-normal rows, round-off), checked to be ~0.
@@ -129,7 +132,9 @@ def body_sums(index: EntryIndex, x: np.ndarray) -> np.ndarray:
     Returns:
         The per-body sums, (njoints, 6, N); body 0 (the universe) is zero.
     """
-    columns = np.ascontiguousarray(np.moveaxis(x, -1, 0))  # (nv, 6, N): one contiguous slab per column
+    columns = np.ascontiguousarray(
+        np.moveaxis(x, -1, 0)
+    )  # (nv, 6, N): one contiguous slab per column
     out = np.empty((len(index.tree) + 1,) + x.shape[:-1])
     out[0] = 0.0
     for j, parent, idx_v, nv_j in index.tree:
@@ -159,11 +164,14 @@ def entry_index(model: pin.Model, constraint_models: Sequence, foot_joint: int) 
     nv, n_loops = model.nv, len(constraint_models)
     support, parent_of_column = _support(model)
     frame_joints = np.array(
-        [cm.joint1_id for cm in constraint_models] + [cm.joint2_id for cm in constraint_models] + [foot_joint]
+        [cm.joint1_id for cm in constraint_models]
+        + [cm.joint2_id for cm in constraint_models]
+        + [foot_joint]
     )
     # Point Jacobians needed: each loop (mask = support difference of its two bodies), the foot.
     masks = np.vstack(
-        [support[frame_joints[:n_loops]] - support[frame_joints[n_loops:-1]]] + [support[foot_joint][None]]
+        [support[frame_joints[:n_loops]] - support[frame_joints[n_loops:-1]]]
+        + [support[foot_joint][None]]
     )
     entry_frame, entry_col = np.nonzero(masks)
     n_entries = len(entry_col)
@@ -235,7 +243,9 @@ def kept_loop_rows(jc: np.ndarray, jfoot: np.ndarray, loop_names: Sequence[str])
     kept_rows = np.array(kept)
     sv = np.linalg.svd(np.concatenate([jc[:, kept_rows], jfoot], axis=1), compute_uv=False)
     if (sv[:, -1] <= 1e-6 * sv[:, 0]).any():
-        raise ModelFileError("the independent loop rows and the foot Jacobian do not form a regular system")
+        raise ModelFileError(
+            "the independent loop rows and the foot Jacobian do not form a regular system"
+        )
     return kept_rows
 
 

@@ -8,8 +8,9 @@ forces: ``Z^T S^T tau = Z^T b``, and with ``GV = S Z`` (l_dot = GV v)
     tau = GV^-T Z^T b.
 
 :func:`actuation_forces` does this for N samples, with the singularity check of the actuation
-map GV (a cylinder at its dead point). The single leg (:class:`~leg_pin.dynamics.pinocchio.LegDynamics`)
-and every leg of the whole quadruped (:mod:`leg_pin.quadruped.dynamics`) use it. It needs numpy only.
+map GV (a cylinder at its dead point). The single leg
+(:class:`~leg_pin.dynamics.pinocchio.LegDynamics`) and every leg of the whole quadruped
+(:mod:`leg_pin.quadruped.dynamics`) use it. It needs numpy only.
 """
 
 from __future__ import annotations
@@ -85,10 +86,12 @@ def actuation_forces(
         tau, (N, 3) [N]; > 0 pushes a cylinder apart.
 
     Raises:
-        SingularityError: A sample whose GV has a condition estimate above :data:`SINGULAR_CONDITION`
-            (a cylinder at its dead point).
+        SingularityError: A sample whose GV has a condition estimate above
+            :data:`SINGULAR_CONDITION` (a cylinder at its dead point).
     """
     gv = z_map[:, np.asarray(actuated_idx_v, dtype=np.intp)]  # l_dot = GV v
     gv_inv = inverse_small(gv)
-    check_singular(condition_estimate(gv, gv_inv), "the actuation map GV = d l / d p", foot_m, describe)
+    check_singular(
+        condition_estimate(gv, gv_inv), "the actuation map GV = d l / d p", foot_m, describe
+    )
     return ((joint_force[:, None, :] @ z_map) @ gv_inv)[:, 0]  # (GV^-T Z^T b)^T = b^T Z GV^-1

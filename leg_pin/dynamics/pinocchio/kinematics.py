@@ -1,7 +1,8 @@
 """Joint motion of the closed-loop leg from a foot motion: position, velocity and acceleration levels.
 
 The Jacobian assembly, the foot-coordinate map A = [J_loops; R_leg^T J_foot] with its block
-inverse, and the drift terms of the acceleration level, as derived in :mod:`leg_pin.dynamics.pinocchio`.
+inverse, and the drift terms of the acceleration level, as derived in
+:mod:`leg_pin.dynamics.pinocchio`.
 """
 
 from __future__ import annotations
@@ -23,14 +24,21 @@ from ...model.kinematics import LegPose, inverse_kinematics
 from ...model.loader import ClosedLoopLeg
 from ...model.params import LegParameters, resolve_parameters
 from ._batch import abs_max, cross, to_leg_axes
-from ._constraint_index import STRUCTURAL_ZERO_RTOL, body_sums, entry_index, foot_map_index, kept_loop_rows
+from ._constraint_index import (
+    STRUCTURAL_ZERO_RTOL,
+    body_sums,
+    entry_index,
+    foot_map_index,
+    kept_loop_rows,
+)
 from .actuation import check_singular
 from .results import JointTrajectory, merge_trajectories
 
 __all__ = ["CHUNK_SAMPLES", "LegKinematics"]
 
 #: Samples per pass of the batched pipeline: small enough that the (chunk, 15, 15) temporaries stay
-#: in cache, large enough that the per-pass Python overhead is small (measured on the validation gait).
+#: in cache, large enough that the per-pass Python overhead is small (measured on the validation
+#: gait).
 CHUNK_SAMPLES = 512
 
 _T = TypeVar("_T")
@@ -66,8 +74,8 @@ class LegKinematics:
     Jacobian assembly, the foot-coordinate map A and its block inverse);
     :class:`~leg_pin.dynamics.pinocchio.LegDynamics` adds the dynamics on top. Build once and reuse:
     construction copies the model (gravity set from the parameters), allocates Pinocchio data and a
-    model pool for ``pin.rneaInParallel``, locates the redundant loop rows and the block structure of
-    the foot-coordinate map.
+    model pool for ``pin.rneaInParallel``, locates the redundant loop rows and the block structure
+    of the foot-coordinate map.
 
     Args:
         leg: The loaded model (default: :func:`~leg_pin.loaders.load_pinocchio`).
@@ -91,7 +99,9 @@ class LegKinematics:
         """Set the model up (see the class docstring)."""
         self.leg = leg or load_pinocchio("leg")
         self.params = resolve_parameters(params)
-        self._reference_angles = reference_angles(self.params)  # the tree's zero pose, kept for every call
+        self._reference_angles = reference_angles(
+            self.params
+        )  # the tree's zero pose, kept for every call
         self.num_threads = int(num_threads)
         self.chunk_samples = int(chunk_samples)
         if self.chunk_samples < 1:
@@ -112,8 +122,12 @@ class LegKinematics:
         pose, qs = self._reference()
         jw = self.joint_jacobians(qs)
         phi = qs[:, self.hip_idx_q]
-        vals_hip, flat_leg = self._entry_values(jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi))
-        self.kept_rows = kept_loop_rows(*self._scatter_jacobians(vals_hip, flat_leg), [cm.name for cm in cms])
+        vals_hip, flat_leg = self._entry_values(
+            jw, self._point_stack(pose.points), np.cos(phi), np.sin(phi)
+        )
+        self.kept_rows = kept_loop_rows(
+            *self._scatter_jacobians(vals_hip, flat_leg), [cm.name for cm in cms]
+        )
         self._foot_index = foot_map_index(self._index, self.kept_rows, flat_leg)
 
     # ----------------------------------------------------------------------------------- set-up
@@ -140,7 +154,9 @@ class LegKinematics:
         model, data = self.model, self.data
         cms = self.leg.constraint_models
         foot = model.frames[self.leg.foot_frame_id]
-        pairs = [(cm.joint1_id, cm.joint1_placement, cm.joint2_id, cm.joint2_placement) for cm in cms]
+        pairs = [
+            (cm.joint1_id, cm.joint1_placement, cm.joint2_id, cm.joint2_placement) for cm in cms
+        ]
         pairs.append((foot.parentJoint, foot.placement, foot.parentJoint, foot.placement))
         positions = np.empty((len(pairs), 2, len(qs), 3))
         for k, q in enumerate(qs):
@@ -150,7 +166,9 @@ class LegKinematics:
                 positions[f, 1, k] = (data.oMi[j2] * m2).translation
         names = []
         for f in range(len(pairs)):
-            found = [n for n, pts in pose.points.items() if np.abs(positions[f] - pts[None]).max() < 1e-9]
+            found = [
+                n for n, pts in pose.points.items() if np.abs(positions[f] - pts[None]).max() < 1e-9
+            ]
             if not found:
                 raise ModelFileError(
                     f"frame pair {f} of the loops/foot sits on no analytic mechanism point: "
@@ -171,7 +189,9 @@ class LegKinematics:
         """
         model, data = self.model, self.data
         out = np.empty((6, q.shape[0], model.nv))
-        for i, q_i in enumerate(list(q)):  # iterating a list of row views is cheaper than indexing q
+        for i, q_i in enumerate(
+            list(q)
+        ):  # iterating a list of row views is cheaper than indexing q
             out[:, i] = pin.computeJointJacobians(model, data, q_i)
         return out
 
@@ -198,8 +218,8 @@ class LegKinematics:
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Spatial velocity and drift acceleration of the bodies carrying the tracked frames.
 
-        Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k qdot_k);
-        the sums over each body's supporting columns walk the tree (:func:`body_sums`).
+        Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k
+        qdot_k); the sums over each body's supporting columns walk the tree (:func:`body_sums`).
 
         Args:
             jw: Joint Jacobians, (6, N, nv).
@@ -277,7 +297,9 @@ class LegKinematics:
         jc = np.zeros((n, 3 * self.n_loops * nv))
         jc[:, self._index.jc_dst] = flat_leg[:, self._index.jc_src]
         jfoot = np.zeros((n, 3 * nv))
-        jfoot[:, self._index.jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jfoot_src]
+        jfoot[:, self._index.jfoot_dst] = vals_hip.transpose(1, 0, 2).reshape(n, -1)[
+            :, self._index.jfoot_src
+        ]
         return jc.reshape(n, 3 * self.n_loops, nv), jfoot.reshape(n, 3, nv)
 
     def _foot_map(self, p: npt.NDArray[np.float64]) -> _FootMap:
@@ -311,22 +333,32 @@ class LegKinematics:
         rot_t[:, 0, 0] = 1.0
         rot_t[:, 1, 1], rot_t[:, 1, 2], rot_t[:, 2, 1], rot_t[:, 2, 2] = c, s, -s, c
         z = np.empty((n, nv, 3))
-        z[:, self._foot_index.blocks.cols] = t_inv[:, :, self._foot_index.foot_t_rows]  # A^-1[:, foot rows]
+        z[:, self._foot_index.blocks.cols] = t_inv[
+            :, :, self._foot_index.foot_t_rows
+        ]  # A^-1[:, foot rows]
         return _FootMap(q, t, t_inv, jw, pts, vals_hip, flat, c, s, z @ rot_t)
 
     def _solve(self, fm: _FootMap, rhs: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """A^-1 rhs for rhs (N, 15)."""
         x = np.empty_like(rhs)
-        x[:, self._foot_index.blocks.cols] = (fm.t_inv @ rhs[:, self._foot_index.blocks.rows, None])[:, :, 0]
+        x[:, self._foot_index.blocks.cols] = (
+            fm.t_inv @ rhs[:, self._foot_index.blocks.rows, None]
+        )[:, :, 0]
         return x
 
-    def _solve_transposed(self, fm: _FootMap, rhs: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    def _solve_transposed(
+        self, fm: _FootMap, rhs: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]:
         """A^-T rhs for rhs (N, 15)."""
         y = np.empty_like(rhs)
-        y[:, self._foot_index.blocks.rows] = (rhs[:, None, self._foot_index.blocks.cols] @ fm.t_inv)[:, 0]
+        y[:, self._foot_index.blocks.rows] = (
+            rhs[:, None, self._foot_index.blocks.cols] @ fm.t_inv
+        )[:, 0]
         return y
 
-    def joint_trajectory(self, p: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> JointTrajectory:
+    def joint_trajectory(
+        self, p: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike
+    ) -> JointTrajectory:
         """Constraint-consistent q, qdot, qddot of a foot trajectory.
 
         Args:
@@ -341,8 +373,13 @@ class LegKinematics:
         """
         p = sample_array(p, 3, "foot position p")
         n = p.shape[0]
-        v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
-        return merge_trajectories(self._in_chunks(lambda sl: self._joint_trajectory(p[sl], v[sl], a[sl])[0], n))
+        v, a = (
+            sample_array(v, 3, "foot velocity v", n),
+            sample_array(a, 3, "foot acceleration a", n),
+        )
+        return merge_trajectories(
+            self._in_chunks(lambda sl: self._joint_trajectory(p[sl], v[sl], a[sl])[0], n)
+        )
 
     def _in_chunks(self, step: Callable[[slice], _T], n: int) -> list[_T]:
         """``step`` over consecutive slices of at most ``chunk_samples`` of N samples.
@@ -351,7 +388,10 @@ class LegKinematics:
         independent, so the results are those of one call on all N samples, bit for bit. If a chunk
         raises, the whole input is run once more so that the error names the sample's index in it.
         """
-        slices = [slice(i, min(i + self.chunk_samples, n)) for i in range(0, max(n, 1), self.chunk_samples)]
+        slices = [
+            slice(i, min(i + self.chunk_samples, n))
+            for i in range(0, max(n, 1), self.chunk_samples)
+        ]
         try:
             return [step(sl) for sl in slices]
         except LegPinError:
@@ -367,13 +407,21 @@ class LegKinematics:
         qdot = (fm.z @ v[:, :, None])[:, :, 0]
         vb, ab = self._tracked_motion(fm.jw, qdot)
         v_pt = vb[:3] + cross(vb[3:], fm.pts)
-        gamma = ab[:3] + cross(ab[3:], fm.pts) + cross(vb[3:], v_pt)  # drift of the tracked frames, (3, N, F)
-        g_loops = to_leg_axes(gamma[:, :, :nl] - gamma[:, :, nl : 2 * nl], fm.c[:, None], fm.s[:, None])
+        gamma = (
+            ab[:3] + cross(ab[3:], fm.pts) + cross(vb[3:], v_pt)
+        )  # drift of the tracked frames, (3, N, F)
+        g_loops = to_leg_axes(
+            gamma[:, :, :nl] - gamma[:, :, nl : 2 * nl], fm.c[:, None], fm.s[:, None]
+        )
         g_loops = g_loops.transpose(1, 2, 0).reshape(n, 3 * nl)
         foot_rhs = to_leg_axes(a.T - gamma[:, :, -1], fm.c, fm.s).T  # R_leg^T (a - gamma_foot)
         qddot = self._solve(fm, np.concatenate([-g_loops[:, self.kept_rows], foot_rhs], axis=1))
         jfoot = np.zeros((n, 3 * self.model.nv))
-        jfoot[:, self._index.jfoot_dst] = fm.vals_hip.transpose(1, 0, 2).reshape(n, -1)[:, self._index.jfoot_src]
+        jfoot[:, self._index.jfoot_dst] = fm.vals_hip.transpose(1, 0, 2).reshape(n, -1)[
+            :, self._index.jfoot_src
+        ]
         loop_entries = fm.flat_leg[:, self._index.jc_src]
-        traj = JointTrajectory(fm.q, qdot, qddot, fm.z, jfoot.reshape(n, 3, -1), loop_entries, self._index.jc_dst)
+        traj = JointTrajectory(
+            fm.q, qdot, qddot, fm.z, jfoot.reshape(n, 3, -1), loop_entries, self._index.jc_dst
+        )
         return traj, fm

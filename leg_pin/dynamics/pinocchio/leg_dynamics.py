@@ -26,8 +26,8 @@ __all__ = ["LegDynamics"]
 
 #: pin.constraintDynamics proximal settings. Its absolute residual includes the undetermined
 #: plane-normal rows and never vanishes, so convergence is judged by the change of the loop forces
-#: between iterations [N]. PROX_MU is the proximal regularisation added to the Delassus matrix, large
-#: enough that the loop forces converge despite the files' ~6e-13 m loop gaps. Tuning:
+#: between iterations [N]. PROX_MU is the proximal regularisation added to the Delassus matrix,
+#: large enough that the loop forces converge despite the files' ~6e-13 m loop gaps. Tuning:
 #: docs/results.md#pinocchios-proximal-regularisation.
 PROX_ABSOLUTE_ACCURACY = 1e-14
 PROX_LAMBDA_STEP_N = 1e-6
@@ -76,7 +76,10 @@ class LegDynamics(LegKinematics):
 
     # ------------------------------------------------------------------------------- dynamics
     def rnea(
-        self, q: npt.NDArray[np.float64], qdot: npt.NDArray[np.float64], qddot: npt.NDArray[np.float64]
+        self,
+        q: npt.NDArray[np.float64],
+        qdot: npt.NDArray[np.float64],
+        qddot: npt.NDArray[np.float64],
     ) -> npt.NDArray[np.float64]:
         """Unconstrained inverse dynamics of every sample in one pin.rneaInParallel call, (N, nv) [N or N m].
 
@@ -88,7 +91,11 @@ class LegDynamics(LegKinematics):
         return rnea_batch(self.pool, q, qdot, qddot, self.num_threads)
 
     def inverse_dynamics(
-        self, p: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike, f_ground: npt.ArrayLike | None = None
+        self,
+        p: npt.ArrayLike,
+        v: npt.ArrayLike,
+        a: npt.ArrayLike,
+        f_ground: npt.ArrayLike | None = None,
     ) -> InverseDynamicsResult:
         """Cylinder forces along a foot trajectory.
 
@@ -108,14 +115,22 @@ class LegDynamics(LegKinematics):
         """
         p = sample_array(p, 3, "foot position p")
         n = p.shape[0]
-        v, a = sample_array(v, 3, "foot velocity v", n), sample_array(a, 3, "foot acceleration a", n)
-        f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
+        v, a = (
+            sample_array(v, 3, "foot velocity v", n),
+            sample_array(a, 3, "foot acceleration a", n),
+        )
+        f = (
+            np.zeros((n, 3))
+            if f_ground is None
+            else sample_array(f_ground, 3, "ground force f_ground", n)
+        )
         parts = self._in_chunks(lambda sl: self._inverse_dynamics(p[sl], v[sl], a[sl], f[sl]), n)
         if len(parts) == 1:
             return parts[0]
         traj = merge_trajectories([r.trajectory for r in parts])
         merged = {
-            name: np.concatenate([getattr(r, name) for r in parts]) for name in ("tau", "lam", "residual", "rnea")
+            name: np.concatenate([getattr(r, name) for r in parts])
+            for name in ("tau", "lam", "residual", "rnea")
         }
         return InverseDynamicsResult(
             **merged,
@@ -148,7 +163,9 @@ class LegDynamics(LegKinematics):
         lam[:, self.kept_rows] = y[:, : len(self.kept_rows)]
         residual = s_tau - b
         residual[:, idx.jc_columns] += np.add.reduceat(  # J_c^T lam, column by column
-            (traj.loop_entries * lam[:, idx.jc_rows])[:, idx.jc_by_column], idx.jc_column_starts, axis=1
+            (traj.loop_entries * lam[:, idx.jc_rows])[:, idx.jc_by_column],
+            idx.jc_column_starts,
+            axis=1,
         )
         return InverseDynamicsResult(
             tau=tau,
@@ -164,7 +181,11 @@ class LegDynamics(LegKinematics):
         )
 
     def forward_dynamics(
-        self, q: npt.ArrayLike, qdot: npt.ArrayLike, tau: npt.ArrayLike, f_ground: npt.ArrayLike | None = None
+        self,
+        q: npt.ArrayLike,
+        qdot: npt.ArrayLike,
+        tau: npt.ArrayLike,
+        f_ground: npt.ArrayLike | None = None,
     ) -> ForwardDynamicsResult:
         """``pin.constraintDynamics`` driven by cylinder forces and the ground force.
 
@@ -188,7 +209,11 @@ class LegDynamics(LegKinematics):
         n = q.shape[0]
         qdot = sample_array(qdot, model.nv, "qdot", n)
         tau = sample_array(tau, 3, "cylinder forces tau", n)
-        f = np.zeros((n, 3)) if f_ground is None else sample_array(f_ground, 3, "ground force f_ground", n)
+        f = (
+            np.zeros((n, 3))
+            if f_ground is None
+            else sample_array(f_ground, 3, "ground force f_ground", n)
+        )
         fid = self.leg.foot_frame_id
         qddot = np.empty((n, model.nv))
         acc = np.empty((n, 3))
@@ -197,11 +222,15 @@ class LegDynamics(LegKinematics):
             pin.computeJointJacobians(model, data, q[i])
             tau_full = pin.getFrameJacobian(model, data, fid, _LWA)[:3].T @ f[i]
             tau_full[self.idx_v] += tau[i]
-            settings = pin.ProximalSettings(PROX_ABSOLUTE_ACCURACY, PROX_LAMBDA_STEP_N, PROX_MU, PROX_MAX_ITER)
+            settings = pin.ProximalSettings(
+                PROX_ABSOLUTE_ACCURACY, PROX_LAMBDA_STEP_N, PROX_MU, PROX_MAX_ITER
+            )
             qddot[i] = pin.constraintDynamics(
                 model, data, q[i], qdot[i], tau_full, self._cmodels, self._cdatas, settings
             )
-            if not (np.isfinite(qddot[i]).all() and settings.relative_residual <= PROX_LAMBDA_STEP_N):
+            if not (
+                np.isfinite(qddot[i]).all() and settings.relative_residual <= PROX_LAMBDA_STEP_N
+            ):
                 raise SingularityError(
                     f"sample {i}: pin.constraintDynamics did not converge in {settings.iter} proximal iterations "
                     f"(loop-force step {settings.relative_residual:.3e} N > {PROX_LAMBDA_STEP_N:g} N)"
@@ -222,7 +251,9 @@ class LegDynamics(LegKinematics):
         q = sample_array(q, self.model.nq, "q")
         qdot = sample_array(qdot, self.model.nv, "qdot", q.shape[0])
         model, data = self.model, self.data
-        return np.array([pin.computeKineticEnergy(model, data, qi, vi) for qi, vi in zip(q, qdot, strict=True)])
+        return np.array(
+            [pin.computeKineticEnergy(model, data, qi, vi) for qi, vi in zip(q, qdot, strict=True)]
+        )
 
     def potential_energy(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """U = g sum m_i z_Ci per sample (pin.computePotentialEnergy), (N,) [J], zero at z = 0.
@@ -233,7 +264,9 @@ class LegDynamics(LegKinematics):
         q = sample_array(q, self.model.nq, "q")
         return np.array([pin.computePotentialEnergy(self.model, self.data, qi) for qi in q])
 
-    def foot_maps(self, foot: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def foot_maps(
+        self, foot: npt.ArrayLike
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Z (foot velocity, hip axes -> qdot), (N, 15, 3), and q, (N, 15), at foot points.
 
         Args:
@@ -259,7 +292,9 @@ class LegDynamics(LegKinematics):
             q: Joint coordinates, (N, 15).
         """
         q = sample_array(q, self.model.nq, "q")
-        upper = np.array([pin.crba(self.model, self.data, qi) for qi in q])  # crba fills the upper triangle
+        upper = np.array(
+            [pin.crba(self.model, self.data, qi) for qi in q]
+        )  # crba fills the upper triangle
         strict = np.triu(np.ones((self.model.nv, self.model.nv), dtype=bool), 1)
         return np.where(strict.T, np.swapaxes(upper, -1, -2), upper)
 

@@ -31,15 +31,20 @@ class PinocchioModel:
 
     name = "pinocchio"
 
-    def __init__(self, params: LegParameters | None = None, leg: ClosedLoopLeg | None = None) -> None:
+    def __init__(
+        self, params: LegParameters | None = None, leg: ClosedLoopLeg | None = None
+    ) -> None:
         """Build the model (see the class docstring)."""
         self.params = resolve_parameters(params)
         if leg is None:
             leg = load_pinocchio("leg", params)
         self.dynamics = LegDynamics(leg, self.params)
         #: The foot maps (Z, q) of the last foot points asked for, keyed by their bytes: the four
-        #: foot-coordinate methods on the same samples (as the crosscheck calls them) share one pass.
-        self._last_foot_maps: tuple[bytes, npt.NDArray[np.float64], npt.NDArray[np.float64]] | None = None
+        #: foot-coordinate methods on the same samples (as the crosscheck calls them) share one
+        #: pass.
+        self._last_foot_maps: (
+            tuple[bytes, npt.NDArray[np.float64], npt.NDArray[np.float64]] | None
+        ) = None
 
     @property
     def leg(self) -> ClosedLoopLeg:
@@ -72,7 +77,9 @@ class PinocchioModel:
         lddot = result.qddot[:, self.dynamics.idx_v]
         return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, lddot, result)
 
-    def _foot_maps(self, p: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def _foot_maps(
+        self, p: npt.ArrayLike
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Z (N, 15, 3) and q (N, 15) at foot points p (N, 3) [m] (never handed out: callers get new arrays)."""
         p = sample_array(p, 3, "foot position p")
         key = p.tobytes()

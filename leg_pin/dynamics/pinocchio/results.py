@@ -8,7 +8,12 @@ from functools import cached_property
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["ForwardDynamicsResult", "InverseDynamicsResult", "JointTrajectory", "merge_trajectories"]
+__all__ = [
+    "ForwardDynamicsResult",
+    "InverseDynamicsResult",
+    "JointTrajectory",
+    "merge_trajectories",
+]
 
 
 @dataclass(frozen=True)

@@ -113,19 +113,30 @@ def test_signed_energy_equals_minus_the_ground_work(direction, hand):
     forces = hand.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
     tau, ldot = forces.tau, forces.ldot
     signed = float((w @ (tau * ldot)).sum())
-    # In stance the moving coordinate goes from +lambda/2 to -lambda/2: the ground force does -F lambda.
+    # In stance the moving coordinate goes from +lambda/2 to -lambda/2: the ground force does -F
+    # lambda.
     ground_work = -horizontal_n * trot.step_m
     absolute = float(abs_integral(tau * ldot, w).sum())
     assert absolute > abs(ground_work)  # the cylinders spend more than the net work
     assert_close(signed, -ground_work, atol=1e-9 * absolute, what="signed PE vs minus ground work")
-    assert_close(w @ np.einsum("ni,ni->n", traj.f_ground, traj.v), ground_work, rtol=1e-12, what="quadrature of F.v")
+    assert_close(
+        w @ np.einsum("ni,ni->n", traj.f_ground, traj.v),
+        ground_work,
+        rtol=1e-12,
+        what="quadrature of F.v",
+    )
 
 
 def test_signed_energy_of_the_paper_gait_is_zero(hand):
     for direction, step, lift in SWEEP_CASES.values():
         result = trot_energy(TrotSpec(direction, step, lift), samples=512, dynamics=hand)
         assert result.ground_work_J == 0.0
-        assert_close(result.energy_signed_J, 0.0, atol=1e-9 * result.energy_abs_J, what="signed PE, vertical load")
+        assert_close(
+            result.energy_signed_J,
+            0.0,
+            atol=1e-9 * result.energy_abs_J,
+            what="signed PE, vertical load",
+        )
 
 
 def test_every_leg_contributes_the_same_integral(hand):
@@ -135,16 +146,25 @@ def test_every_leg_contributes_the_same_integral(hand):
     base = leg_cycle(trot, samples=512, dynamics=hand)
     shifted = leg_cycle(trot, samples=512, dynamics=hand, phase_s=0.5 * period)
     assert not np.allclose(shifted.traj.p, base.traj.p)  # really a different instant per node
-    assert_close(shifted.energy_abs_J(), base.energy_abs_J(), rtol=1e-12, what="leg half a period later")
-    # The robot's legs, each at its phase in the quadruped's trot (diagonal pair k runs k T/2 later), summed
+    assert_close(
+        shifted.energy_abs_J(), base.energy_abs_J(), rtol=1e-12, what="leg half a period later"
+    )
+    # The robot's legs, each at its phase in the quadruped's trot (diagonal pair k runs k T/2
+    # later), summed
     # explicitly give PE: the energy counts every leg of the robot once (eq. 108).
     phases = {leg: 0.5 * k for k, pair in enumerate(TROT_PAIRS) for leg in pair}
     assert sorted(phases) == sorted(LEG_NAMES) and LEG_COUNT == len(phases)
-    legs = [leg_cycle(trot, samples=512, dynamics=hand, phase_s=phases[leg] * period) for leg in LEG_NAMES]
+    legs = [
+        leg_cycle(trot, samples=512, dynamics=hand, phase_s=phases[leg] * period)
+        for leg in LEG_NAMES
+    ]
     total = sum(float(leg.energy_abs_J().sum()) for leg in legs)
     result = trot_energy(trot, samples=512, dynamics=hand)
-    assert_close(total, result.energy_abs_J, rtol=1e-12, what="sum over the robot's phase-shifted legs")
-    # An arbitrary phase, integrated independently (trapezoid on a fine uniform grid over [s, s + T]).
+    assert_close(
+        total, result.energy_abs_J, rtol=1e-12, what="sum over the robot's phase-shifted legs"
+    )
+    # An arbitrary phase, integrated independently (trapezoid on a fine uniform grid over [s, s +
+    # T]).
     s = 0.37 * period
     gait = trot.gait()
     tt = s + sample_times(gait, 8001)
@@ -175,9 +195,17 @@ def test_out_of_workspace_trot_is_reported(hand):
 def test_trot_energies_batches_a_sweep_and_reports_bad_points(hand):
     from leg_pin.analysis.energy import PointFailure, trot_energies
 
-    trots = [TrotSpec("straight", 0.3, 0.1), TrotSpec("straight", 1.6, 0.1), TrotSpec("lateral", 0.1, 0.05)]
+    trots = [
+        TrotSpec("straight", 0.3, 0.1),
+        TrotSpec("straight", 1.6, 0.1),
+        TrotSpec("lateral", 0.1, 0.05),
+    ]
     results = trot_energies(trots, samples=128, dynamics=hand)
-    assert isinstance(results[1], PointFailure) and results[1].index == 1 and "4 l" in results[1].message
+    assert (
+        isinstance(results[1], PointFailure)
+        and results[1].index == 1
+        and "4 l" in results[1].message
+    )
     for k in (0, 2):
         single = trot_energy(trots[k], samples=128, dynamics=hand)
         assert_close(results[k].eta, single.eta, rtol=1e-13, what=f"batched eta {k}")

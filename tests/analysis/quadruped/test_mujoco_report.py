@@ -61,6 +61,11 @@ def test_trot_report_prints_distance_against_the_plan_and_peaks():
         wall_s=2.0,
     )
     lines = trot_report(result).splitlines()
-    assert lines[0].startswith("quadruped trot in MuJoCo: straight, step 0.1 m, lift 0.05 m, period 1 s, 1 s simulated")
+    assert lines[0].startswith(
+        "quadruped trot in MuJoCo: straight, step 0.1 m, lift 0.05 m, period 1 s, 1 s simulated"
+    )
     assert "trunk travelled 0.1500 m along the walking direction (planned 0.2000 m)" in lines[1]
-    assert lines[-1] == "    rh: upper   1234.5 vs   1000.0, lower      0.0 vs   1000.0, swing      0.0 vs   1000.0"
+    assert (
+        lines[-1]
+        == "    rh: upper   1234.5 vs   1000.0, lower      0.0 vs   1000.0, swing      0.0 vs   1000.0"
+    )

@@ -34,13 +34,20 @@ def test_fixed_trunk_energy_index_equals_the_single_leg_analysis(dyn, trot):
 def test_peak_forces_are_the_trot_analysis_peaks(dyn):
     """The robot-level peak search (for the MuJoCo trot) finds the analysis' peaks on the same instants."""
     quad = trot_dynamics(STRAIGHT, dyn, "moving", energy_samples=64, peak_samples=40)
-    assert_close(peak_forces(STRAIGHT, dyn, "moving", 40), quad.peak_tau_n, rtol=1e-12, what="peak |tau| per leg")
+    assert_close(
+        peak_forces(STRAIGHT, dyn, "moving", 40),
+        quad.peak_tau_n,
+        rtol=1e-12,
+        what="peak |tau| per leg",
+    )
 
 
 def test_relative_change_leaves_round_off_references_out():
     change = relative_change([2.0, 1.0, 5.0], [1.0, 1e-14, 4.0])
     assert change[0] == pytest.approx(1.0) and change[2] == pytest.approx(0.25)
-    assert change[1] != change[1]  # nan: a reference below NEGLIGIBLE_FORCE_RTOL x the largest is round-off
+    assert (
+        change[1] != change[1]
+    )  # nan: a reference below NEGLIGIBLE_FORCE_RTOL x the largest is round-off
 
 
 def test_a_trot_outside_the_workspace_names_the_leg(dyn):

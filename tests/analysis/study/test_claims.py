@@ -9,9 +9,24 @@ import pytest
 from helpers import assert_close
 
 from leg_pin.analysis.energy import TrotSpec
-from leg_pin.analysis.study import EnergyPoint, PeakPoint, StudyResults, StudySettings, Sweep, judge_claims, run_study
+from leg_pin.analysis.study import (
+    EnergyPoint,
+    PeakPoint,
+    StudyResults,
+    StudySettings,
+    Sweep,
+    judge_claims,
+    run_study,
+)
 from leg_pin.analysis.study.claims import claim_3, claim_4a, claim_4c, lift_claim
-from leg_pin.analysis.study.criteria import FAILS, FLAT_RATIO, HOLDS, PARTLY, flattening_ratio, refined_minimum
+from leg_pin.analysis.study.criteria import (
+    FAILS,
+    FLAT_RATIO,
+    HOLDS,
+    PARTLY,
+    flattening_ratio,
+    refined_minimum,
+)
 from leg_pin.analysis.study.tables import claims_table
 from leg_pin.motion.gait import GaitSpec
 
@@ -38,7 +53,8 @@ def test_claims_table_is_computed_from_the_runs(params, baseline, small):
     assert _row(judge_claims(narrow), "4c").verdict == FAILS
 
 
-#: The grid of Fig. 7a (lateral steps 50-250 mm every 25 mm) and of Fig. 6a (100-900 mm every 100 mm) [m].
+#: The grid of Fig. 7a (lateral steps 50-250 mm every 25 mm) and of Fig. 6a (100-900 mm every 100
+#: mm) [m].
 STEPS_7A = np.round(np.arange(0.05, 0.2501, 0.025), 6)
 STEPS_6A = np.round(np.arange(0.1, 0.9001, 0.1), 6)
 
@@ -66,7 +82,9 @@ def _energy_results(params, name: str, x, eta) -> StudyResults:
     )
     variable = "lift_m" if name in ("6b", "7b") else "step_m"
     sweep = Sweep(name, direction, variable, tuple(float(v) for v in x), 0.1, points)
-    return StudyResults("synthetic", params, StudySettings(), "hand", {}, {name: sweep}, None, {}, 0.0)
+    return StudyResults(
+        "synthetic", params, StudySettings(), "hand", {}, {name: sweep}, None, {}, 0.0
+    )
 
 
 def _lateral_peak_results(params, x, swing_n, planar_n: float) -> StudyResults:
@@ -88,8 +106,12 @@ def _lateral_peak_results(params, x, swing_n, planar_n: float) -> StudyResults:
                 hydraulics=None,
             )
         )
-    sweep = Sweep("fig5_lateral", "lateral", "step_m", tuple(float(v) for v in x), 0.2, tuple(points))
-    return StudyResults("synthetic", params, StudySettings(), "hand", {"fig5_lateral": sweep}, {}, None, {}, 0.0)
+    sweep = Sweep(
+        "fig5_lateral", "lateral", "step_m", tuple(float(v) for v in x), 0.2, tuple(points)
+    )
+    return StudyResults(
+        "synthetic", params, StudySettings(), "hand", {"fig5_lateral": sweep}, {}, None, {}, 0.0
+    )
 
 
 @pytest.mark.parametrize(
@@ -99,7 +121,9 @@ def _lateral_peak_results(params, x, swing_n, planar_n: float) -> StudyResults:
 def test_claim_4c_on_parabolas_with_a_known_minimum(params, minimum_m, verdict, near):
     """eta = 0.2 + 3 (lambda - lambda*)^2: the refined minimum is lambda* exactly; near: within 25 mm of 100 mm."""
     eta = 0.2 + 3.0 * (STEPS_7A - minimum_m) ** 2
-    assert_close(refined_minimum(STEPS_7A, eta), minimum_m, atol=1e-12, what="vertex of the parabola")
+    assert_close(
+        refined_minimum(STEPS_7A, eta), minimum_m, atol=1e-12, what="vertex of the parabola"
+    )
     result = claim_4c(_energy_results(params, "7a", STEPS_7A, eta))
     assert result.verdict == verdict
     assert result.parts == {"interior minimum": True, "minimum near 100 mm": near}
@@ -109,7 +133,10 @@ def test_claim_4c_on_parabolas_with_a_known_minimum(params, minimum_m, verdict, 
 def test_claim_4c_fails_without_an_interior_minimum(params, eta):
     """A rising curve, and a parabola whose smallest sample is the first one (vertex at 55 mm, grid 50, 75 mm)."""
     result = claim_4c(_energy_results(params, "7a", STEPS_7A, eta))
-    assert result.verdict == FAILS and result.parts == {"interior minimum": False, "minimum near 100 mm": False}
+    assert result.verdict == FAILS and result.parts == {
+        "interior minimum": False,
+        "minimum near 100 mm": False,
+    }
 
 
 @pytest.mark.parametrize(

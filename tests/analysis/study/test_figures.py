@@ -17,7 +17,11 @@ def test_every_figure_is_written_with_labelled_axes(baseline, tmp_path, monkeypa
     def recording_save(fig, path):
         for ax in fig.axes:
             labels.append((path.name, ax.get_xlabel(), ax.get_ylabel(), len(ax.lines)))
-            red = [line.get_xdata()[0] for line in ax.lines if line.get_color() == "red" and line.get_linewidth() == 6]
+            red = [
+                line.get_xdata()[0]
+                for line in ax.lines
+                if line.get_color() == "red" and line.get_linewidth() == 6
+            ]
             marks.setdefault(path.name, []).extend(red)
         path.write_bytes(b"recorded")
 

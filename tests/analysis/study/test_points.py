@@ -22,7 +22,11 @@ def test_peak_point_reads_the_peaks_and_the_touchdown_off_the_samples(params):
     itd = int(np.argmin(np.abs(t - 1.0)))
     assert_close(point.touchdown_n, np.abs(tau[itd]), atol=0.0, what="touchdown")
     assert_close(point.liftoff_n, np.abs(tau[-1]), atol=0.0, what="lift-off")
-    assert point.peak_event(0) == "swing" and point.peak_event(1) == "lift-off" and point.peak_event(2) == "no force"
+    assert (
+        point.peak_event(0) == "swing"
+        and point.peak_event(1) == "lift-off"
+        and point.peak_event(2) == "no force"
+    )
     assert point.series is not None and point.series[0] is t
 
 
@@ -36,6 +40,10 @@ def test_energy_point_of_a_constant_power(params):
     point = energy_point(trot, traj, w, tau, ldot, CylinderSpec(), 64)
     assert_close(point.leg_abs_J, power * trot.period_s, rtol=1e-12, what="one leg's energy")
     assert_close(point.leg_signed_J, point.leg_abs_J, rtol=1e-12, what="signed = absolute")
-    assert_close(point.eta_abs, 4 * power.sum() * trot.period_s / (trot.weight * trot.distance_m), rtol=1e-12)
-    assert_close(point.leg_abs_stance_J, 0.5 * point.leg_abs_J, rtol=1e-9, what="half the period in stance")
+    assert_close(
+        point.eta_abs, 4 * power.sum() * trot.period_s / (trot.weight * trot.distance_m), rtol=1e-12
+    )
+    assert_close(
+        point.leg_abs_stance_J, 0.5 * point.leg_abs_J, rtol=1e-9, what="half the period in stance"
+    )
     assert point.eta_hydraulic > 0 and point.robot_peak_flow_m3_s > 0 and point.samples == 64

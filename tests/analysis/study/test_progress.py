@@ -37,4 +37,8 @@ def test_interval_limits_the_lines_but_the_last_unit_is_always_shown():
     for _ in range(100):
         p.advance()
     lines = shown.getvalue().splitlines()
-    assert len(lines) == 2 and lines[0].startswith("many: 1/100") and lines[-1].startswith("many: 100/100")
+    assert (
+        len(lines) == 2
+        and lines[0].startswith("many: 1/100")
+        and lines[-1].startswith("many: 100/100")
+    )

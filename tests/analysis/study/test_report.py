@@ -12,7 +12,9 @@ from leg_pin.errors import LegPinError
 
 @pytest.fixture(scope="module")
 def text(baseline, sensitivity_rows):
-    return report_markdown(baseline, judge_claims(baseline), sensitivity_rows, FIGURES, {"all": 1.0})
+    return report_markdown(
+        baseline, judge_claims(baseline), sensitivity_rows, FIGURES, {"all": 1.0}
+    )
 
 
 def test_report_has_one_row_per_claim_and_the_sensitivity(text):

@@ -16,7 +16,9 @@ def test_ok_and_failures_partition_a_sweep(baseline):
     failure = PointFailure(1, "workspace", "outside")
     mixed = replace(sweep, points=(sweep.points[0], failure, *sweep.points[2:]))
     values, points = mixed.ok()
-    assert list(values) == [v for k, v in enumerate(sweep.values) if k != 1] and len(points) == len(values)
+    assert list(values) == [v for k, v in enumerate(sweep.values) if k != 1] and len(points) == len(
+        values
+    )
     assert mixed.failures() == [(sweep.values[1], failure)]
     assert not any(isinstance(p, PointFailure) for p in points)
 
@@ -29,7 +31,9 @@ def test_peak_events_match_the_peak_times(baseline):
                 if event == "touchdown":
                     assert np.isclose(point.peak_time_s[j], point.spec.swing_s)
                 elif event == "lift-off":
-                    assert np.isclose(point.peak_time_s[j], point.spec.swing_s + point.spec.stance_s)
+                    assert np.isclose(
+                        point.peak_time_s[j], point.spec.swing_s + point.spec.stance_s
+                    )
                 elif event == "swing":
                     assert point.peak_time_s[j] < point.spec.swing_s and not point.peak_in_stance[j]
                 elif event == "no force":
@@ -39,7 +43,9 @@ def test_peak_events_match_the_peak_times(baseline):
 def test_the_swing_cylinder_carries_no_force_in_straight_walking(baseline):
     """Straight walking keeps the foot in the leg's plane: the lateral four-bar's cylinder carries nothing."""
     for point in baseline.peak_sweeps["fig5_straight"].ok()[1]:
-        assert list(point.carries_force) == [True, True, False] and point.peak_event(2) == "no force"
+        assert (
+            list(point.carries_force) == [True, True, False] and point.peak_event(2) == "no force"
+        )
 
 
 def test_negative_work_is_between_zero_and_the_absolute_work(baseline):
@@ -47,7 +53,9 @@ def test_negative_work_is_between_zero_and_the_absolute_work(baseline):
         for point in sweep.ok()[1]:
             neg = point.leg_negative_J
             assert (neg >= -1e-12).all() and (neg <= point.leg_abs_J + 1e-12).all()
-            np.testing.assert_allclose(point.leg_abs_J - 2.0 * neg, point.leg_signed_J, rtol=0, atol=1e-9)
+            np.testing.assert_allclose(
+                point.leg_abs_J - 2.0 * neg, point.leg_signed_J, rtol=0, atol=1e-9
+            )
 
 
 def test_light_results_drop_only_the_series(baseline):
@@ -56,7 +64,9 @@ def test_light_results_drop_only_the_series(baseline):
     assert any(p.series is not None for s in baseline.peak_sweeps.values() for p in s.ok()[1])
     for name, sweep in light.peak_sweeps.items():
         for a, b in zip(sweep.ok()[1], baseline.peak_sweeps[name].ok()[1], strict=True):
-            assert np.array_equal(a.peak_n, b.peak_n) and np.array_equal(a.touchdown_n, b.touchdown_n)
+            assert np.array_equal(a.peak_n, b.peak_n) and np.array_equal(
+                a.touchdown_n, b.touchdown_n
+            )
     assert light.energy_sweeps is baseline.energy_sweeps
     assert len(pickle.dumps(light)) < len(pickle.dumps(baseline)) / 2
 
@@ -66,5 +76,7 @@ def test_failures_list_every_sweep(baseline):
     sweep = baseline.peak_sweeps["fig5_lateral"]
     broken = replace(baseline, peak_sweeps={**baseline.peak_sweeps, "fig5_lateral": replace(
         sweep, points=(bad, *sweep.points[1:]))})  # fmt: skip
-    assert broken.failures() == [("fig5_lateral", sweep.values[0], bad)] and baseline.failures() == []
+    assert (
+        broken.failures() == [("fig5_lateral", sweep.values[0], bad)] and baseline.failures() == []
+    )
     assert isinstance(sweep, Sweep)

@@ -11,7 +11,11 @@ from leg_pin.analysis.study import StudySettings
 def test_defaults_are_the_paper_grids():
     s = StudySettings()
     assert s.fig5_straight_steps_m == (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
-    assert s.fig5_lateral_steps_m[0] == 0.05 and s.fig5_lateral_steps_m[-1] == 0.25 and len(s.fig5_lateral_steps_m) == 9
+    assert (
+        s.fig5_lateral_steps_m[0] == 0.05
+        and s.fig5_lateral_steps_m[-1] == 0.25
+        and len(s.fig5_lateral_steps_m) == 9
+    )
     assert s.fig6b_lifts_m == (0.05, 0.1, 0.15, 0.2, 0.25, 0.3)
     # touchdown on the grid: (1001 - 1) x 1 s / 2 s = 500 is an integer
     assert (s.peak_samples - 1) * s.swing_s / (s.swing_s + s.stance_s) == 500

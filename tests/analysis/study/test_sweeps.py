@@ -11,7 +11,12 @@ from helpers import assert_close
 
 from leg_pin.analysis.energy import PointFailure
 from leg_pin.analysis.study import energy_sweeps, model_crosscheck, peak_sweeps, run_study
-from leg_pin.analysis.study.sweeps import convergence_nodes, lever_feet, node_convergence, static_levers
+from leg_pin.analysis.study.sweeps import (
+    convergence_nodes,
+    lever_feet,
+    node_convergence,
+    static_levers,
+)
 from leg_pin.analysis.study.tables import failure_lines
 from leg_pin.dynamics import get_model
 from leg_pin.motion.quadrature import MAX_NODES
@@ -21,7 +26,10 @@ def test_out_of_workspace_points_are_reported_per_point_and_the_sweep_completes(
     settings = replace(small, fig6a_steps_m=(0.3, 1.6, 0.6), fig7a_steps_m=(0.05, 0.6, 0.10))
     sweeps = energy_sweeps(params, settings, get_model("hand", params))
     # 1.6 m straight: beyond the leg's reach 4 l; 0.6 m lateral: hip roll beyond its 15 deg limit.
-    for name, bad_index, limit in (("6a", 1, "< 4 l = 1.04 m"), ("7a", 1, "violates phi >= phi_min = -15 deg")):
+    for name, bad_index, limit in (
+        ("6a", 1, "< 4 l = 1.04 m"),
+        ("7a", 1, "violates phi >= phi_min = -15 deg"),
+    ):
         points = sweeps[name].points
         failure = points[bad_index]
         assert isinstance(failure, PointFailure)
@@ -30,14 +38,26 @@ def test_out_of_workspace_points_are_reported_per_point_and_the_sweep_completes(
         assert failure.time_s is not None and failure.foot_m is not None
         assert [isinstance(p, PointFailure) for p in points] == [i == bad_index for i in range(3)]
         assert all(p.eta_abs > 0 for p in points if not isinstance(p, PointFailure))
-    listed = run_study(params, replace(settings, fig5_lateral_steps_m=(0.05, 0.9, 0.25)), stream=None).failures()
-    assert {(name, value) for name, value, _ in listed} == {("fig5_lateral", 0.9), ("6a", 1.6), ("7a", 0.6)}
+    listed = run_study(
+        params, replace(settings, fig5_lateral_steps_m=(0.05, 0.9, 0.25)), stream=None
+    ).failures()
+    assert {(name, value) for name, value, _ in listed} == {
+        ("fig5_lateral", 0.9),
+        ("6a", 1.6),
+        ("7a", 0.6),
+    }
     text = "\n".join(failure_lines(run_study(params, settings, stream=None)))
     assert "6a, value 1600 mm (point 1)" in text and "7a, value 600 mm (point 1)" in text
 
 
 def test_sweeps_agree_between_hand_and_pinocchio_models(params, small):
-    settings = replace(small, fig6a_steps_m=(0.5,), fig6b_lifts_m=(0.2,), fig7a_steps_m=(0.15,), fig7b_lifts_m=(0.15,))
+    settings = replace(
+        small,
+        fig6a_steps_m=(0.5,),
+        fig6b_lifts_m=(0.2,),
+        fig7a_steps_m=(0.15,),
+        fig7b_lifts_m=(0.15,),
+    )
     hand = energy_sweeps(params, settings, get_model("hand", params))
     pin = energy_sweeps(params, settings, get_model("pinocchio", params), per_point=True)
     for name in ("6a", "6b", "7a", "7b"):
@@ -54,16 +74,24 @@ def test_lift_height_only_changes_the_swing_phase(baseline, small):
         _, points = sweep.ok()
         assert len(points) == len(small.lift_test_lifts_m)
         for p in points[1:]:
-            assert_close(p.touchdown_n, points[0].touchdown_n, rtol=1e-12, what=f"{name} touchdown force")
-            assert_close(p.liftoff_n, points[0].liftoff_n, rtol=1e-12, what=f"{name} lift-off force")
-            assert_close(p.stance_min_n, points[0].stance_min_n, rtol=1e-12, what=f"{name} stance minimum")
+            assert_close(
+                p.touchdown_n, points[0].touchdown_n, rtol=1e-12, what=f"{name} touchdown force"
+            )
+            assert_close(
+                p.liftoff_n, points[0].liftoff_n, rtol=1e-12, what=f"{name} lift-off force"
+            )
+            assert_close(
+                p.stance_min_n, points[0].stance_min_n, rtol=1e-12, what=f"{name} stance minimum"
+            )
         swing = [p.swing_peak_n.max() for p in points]
         assert swing[-1] > swing[0]  # but the swing phase does feel the lift
 
 
 def test_peak_points_are_consistent_with_the_samples(params, small):
     dyn = get_model("hand", params)
-    sweeps = peak_sweeps(params, replace(small, fig5_straight_steps_m=(0.5,), fig5_lateral_steps_m=(0.2,)), dyn)
+    sweeps = peak_sweeps(
+        params, replace(small, fig5_straight_steps_m=(0.5,), fig5_lateral_steps_m=(0.2,)), dyn
+    )
     for name in ("fig5_straight", "fig5_lateral"):
         (point,) = sweeps[name].points
         t, tau, _ = point.series
@@ -85,15 +113,21 @@ def test_static_levers_are_the_force_per_newton_of_foot_load(params, baseline):
         p, zero = foot[None, :], np.zeros((1, 3))
         loaded = model.inverse_dynamics(p, zero, zero, np.array([[0.0, 0.0, 1.0]])).tau[0]
         free = model.inverse_dynamics(p, zero, zero, zero).tau[0]
-        assert_close(baseline.levers[name], loaded - free, rtol=1e-9, atol=1e-12, what=f"lever at {name}")
+        assert_close(
+            baseline.levers[name], loaded - free, rtol=1e-9, atol=1e-12, what=f"lever at {name}"
+        )
 
 
 def test_static_levers_leave_out_points_outside_the_workspace(params):
-    levers = static_levers(params, {"far": np.array([5.0, 0.0, -0.8]), "nominal": np.array([0.0, 0.0, -0.8])})
+    levers = static_levers(
+        params, {"far": np.array([5.0, 0.0, -0.8]), "nominal": np.array([0.0, 0.0, -0.8])}
+    )
     assert set(levers) == {"nominal"}
 
 
-@pytest.mark.parametrize(("nodes", "expected"), [(8, 16), (256, 512), (MAX_NODES // 2, MAX_NODES), (MAX_NODES, None)])
+@pytest.mark.parametrize(
+    ("nodes", "expected"), [(8, 16), (256, 512), (MAX_NODES // 2, MAX_NODES), (MAX_NODES, None)]
+)
 def test_convergence_nodes_double_within_the_limit_or_halve(nodes, expected):
     n = convergence_nodes(nodes)
     assert n % 8 == 0 and 8 <= n <= MAX_NODES and n != nodes
@@ -129,6 +163,7 @@ def test_run_study_counts_every_point_once(baseline, small):
         small.lift_test_lifts_m
     )
     assert all(
-        len(s.points) == len(s.values) for s in [*baseline.peak_sweeps.values(), *baseline.energy_sweeps.values()]
+        len(s.points) == len(s.values)
+        for s in [*baseline.peak_sweeps.values(), *baseline.energy_sweeps.values()]
     )
     assert baseline.convergence is None and baseline.model == "hand" and baseline.seconds > 0

@@ -26,16 +26,22 @@ def test_claims_table_has_a_header_and_a_row_per_claim(baseline):
 
 
 def test_rows_follow_the_sweeps(baseline):
-    assert len(peak_rows(baseline, "fig5_straight")) == len(baseline.peak_sweeps["fig5_straight"].values)
+    assert len(peak_rows(baseline, "fig5_straight")) == len(
+        baseline.peak_sweeps["fig5_straight"].values
+    )
     rows = energy_rows(baseline, "7a")
     assert [r[0] for r in rows] == [f"{1000 * v:.0f}" for v in baseline.energy_sweeps["7a"].values]
 
 
 def _with_failure(baseline):
-    failure = PointFailure(1, "workspace", "foot at t = 0.5 s violates phi >= phi_min = -15 deg; more", 0.5)
+    failure = PointFailure(
+        1, "workspace", "foot at t = 0.5 s violates phi >= phi_min = -15 deg; more", 0.5
+    )
     sweep = baseline.energy_sweeps["7a"]
     points = (sweep.points[0], failure, *sweep.points[2:])
-    return replace(baseline, energy_sweeps={**baseline.energy_sweeps, "7a": replace(sweep, points=points)}), failure
+    return replace(
+        baseline, energy_sweeps={**baseline.energy_sweeps, "7a": replace(sweep, points=points)}
+    ), failure
 
 
 def test_failures_are_named_with_their_value_and_limit(baseline):
@@ -47,7 +53,9 @@ def test_failures_are_named_with_their_value_and_limit(baseline):
     assert limit_broken(failure) == "phi >= phi_min = -15 deg"
     assert limit_broken(PointFailure(0, "singular", "no limit here")) == "no limit here"
     (grouped,) = grouped_failures(broken)
-    assert grouped.startswith(f"7a, values {1000 * value:.0f} mm (1 points): phi >= phi_min = -15 deg")
+    assert grouped.startswith(
+        f"7a, values {1000 * value:.0f} mm (1 points): phi >= phi_min = -15 deg"
+    )
     row = peak_rows(baseline, "fig5_lateral")[0]
     assert len(row) == 5
 

@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 from helpers import assert_close
 
-from leg_pin.analysis.validation.compare import compare_models, compare_on_gait, foot_coordinate_checks
+from leg_pin.analysis.validation.compare import (
+    compare_models,
+    compare_on_gait,
+    foot_coordinate_checks,
+)
 from leg_pin.dynamics import DynamicsResult, get_model
 from leg_pin.errors import DynamicsModelError, WorkspaceError
 from leg_pin.motion.gait import GaitSpec, gait_trajectory
@@ -39,15 +43,24 @@ def test_hand_and_pinocchio_agree_on_forces_maps_and_energies(gait):
     both = compare_models(gait.p, gait.v, gait.a, gait.f_ground, other="pinocchio")
     assert both.reference.model == "hand" and both.other.model == "pinocchio"
     assert both.relative_force_difference < 1e-9
-    checks = both.checks(1e-9) + foot_coordinate_checks(get_model("hand"), get_model("pinocchio"), gait.p, gait.v, 1e-9)
+    checks = both.checks(1e-9) + foot_coordinate_checks(
+        get_model("hand"), get_model("pinocchio"), gait.p, gait.v, 1e-9
+    )
     assert [c.quantity.split()[0] for c in checks] == ["l_dot", "tau", "GV", "D", "T", "U"]
     assert all(c.passed for c in checks), [(c.quantity, c.max_rel) for c in checks]
 
 
 def test_a_known_force_offset_is_measured(gait):
     both = compare_models(gait.p, gait.v, gait.a, gait.f_ground, other=OffsetModel())
-    assert_close(both.force_difference_n, np.broadcast_to(OFFSET_N, gait.p.shape), rtol=1e-9, what="tau difference")
-    assert_close(both.max_force_difference_n(gait.stance), np.abs(OFFSET_N), rtol=1e-9, what="stance maxima")
+    assert_close(
+        both.force_difference_n,
+        np.broadcast_to(OFFSET_N, gait.p.shape),
+        rtol=1e-9,
+        what="tau difference",
+    )
+    assert_close(
+        both.max_force_difference_n(gait.stance), np.abs(OFFSET_N), rtol=1e-9, what="stance maxima"
+    )
     expected = np.abs(OFFSET_N).max() / np.abs(both.reference.tau).max()
     assert_close(both.relative_force_difference, expected, rtol=1e-6, what="relative difference")
     tau_check = both.checks(1e-6)[1]

@@ -28,7 +28,9 @@ def test_figure_worker_never_outlives_its_caller():
 
 
 def test_figure_worker_reports_its_error(tmp_path):
-    case = crosscheck.force_case("x", "y", np.linspace(0, 1, 5), np.zeros(5, bool), np.zeros((5, 3)), np.zeros((5, 3)))
+    case = crosscheck.force_case(
+        "x", "y", np.linspace(0, 1, 5), np.zeros(5, bool), np.zeros((5, 3)), np.zeros((5, 3))
+    )
     with FigureWorker() as worker:
         worker.submit([case], tmp_path / "missing" / "f.png")
         with pytest.raises(Exception, match="output folder .*missing does not exist"):

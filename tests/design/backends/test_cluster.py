@@ -33,7 +33,9 @@ def test_same_seed_same_front_on_every_backend(problem, small_run):
     from distributed import Client, LocalCluster
 
     with (
-        LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster,
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
         Client(cluster) as client,
     ):
         f3, x3 = _front(optimise(problem, BUDGET, SEED, DaskBackend(client=client), progress=False))
@@ -61,20 +63,29 @@ def test_a_silent_listener_or_an_http_server_is_no_scheduler_within_the_timeout(
     import socket
     import threading
 
-    silent = socket.create_server(("127.0.0.1", 0))  # accepts (the kernel's backlog) and never writes
-    http_server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.BaseHTTPRequestHandler)
+    silent = socket.create_server(
+        ("127.0.0.1", 0)
+    )  # accepts (the kernel's backlog) and never writes
+    http_server = http.server.ThreadingHTTPServer(
+        ("127.0.0.1", 0), http.server.BaseHTTPRequestHandler
+    )
     threading.Thread(target=http_server.serve_forever, daemon=True).start()
     try:
         cases = [
             (f"tcp://127.0.0.1:{silent.getsockname()[1]}", "no Dask scheduler answered"),
             (f"tcp://127.0.0.1:{http_server.server_port}", "no Dask scheduler answered"),
-            (f"ws://127.0.0.1:{http_server.server_port}", "an HTTP server, not a Dask websocket endpoint"),
+            (
+                f"ws://127.0.0.1:{http_server.server_port}",
+                "an HTTP server, not a Dask websocket endpoint",
+            ),
         ]
         for address, message in cases:
             start = time.perf_counter()
             with pytest.raises(DesignError, match=message):
                 DaskBackend(address, timeout_s=0.3)
-            assert time.perf_counter() - start < 2.0  # before: no limit of its own (45 s until killed)
+            assert (
+                time.perf_counter() - start < 2.0
+            )  # before: no limit of its own (45 s until killed)
     finally:
         http_server.shutdown()
         http_server.server_close()
@@ -85,7 +96,11 @@ def test_a_real_scheduler_passes_the_handshake_probe():
     from distributed import LocalCluster
 
     with LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None, protocol="tcp://"
+        n_workers=1,
+        threads_per_worker=1,
+        processes=False,
+        dashboard_address=None,
+        protocol="tcp://",
     ) as cluster:
         backend = DaskBackend(cluster.scheduler_address, timeout_s=5.0)
         try:

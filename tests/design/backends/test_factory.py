@@ -22,7 +22,10 @@ def test_without_a_scheduler_it_is_the_local_pool_of_the_given_workers():
         ({"workers": 2, "scheduler": "tcp://127.0.0.1:1"}, "--workers applies to the local pool"),
         ({"connect_timeout_s": 1.0}, "--connect-timeout applies to --scheduler"),
         ({"workers": 0}, "workers = 0 breaks the limit 1 <= workers <= 64"),
-        ({"scheduler": "tcp://127.0.0.1:8786", "connect_timeout_s": 0.0}, "connect timeout = 0.0 s breaks the limit"),
+        (
+            {"scheduler": "tcp://127.0.0.1:8786", "connect_timeout_s": 0.0},
+            "connect timeout = 0.0 s breaks the limit",
+        ),
     ],
 )
 def test_options_of_the_other_back_end_or_out_of_range_are_refused(options, words):

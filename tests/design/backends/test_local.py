@@ -42,7 +42,9 @@ def _same(a, b):
 
 def test_warm_pool_matches_this_process_and_restarts_for_another_problem(problem):
     xs = design_bench._batch(problem, 12, 5)
-    stricter = dataclasses.replace(problem, constraints=dataclasses.replace(problem.constraints, stroke_margin_m=0.020))
+    stricter = dataclasses.replace(
+        problem, constraints=dataclasses.replace(problem.constraints, stroke_margin_m=0.020)
+    )
     serial = [evaluate_design(problem, x) for x in xs]
     serial_stricter = [evaluate_design(stricter, x) for x in xs]
     stroke = CONSTRAINT_NAMES.index("gait_stroke_margin")
@@ -51,7 +53,9 @@ def test_warm_pool_matches_this_process_and_restarts_for_another_problem(problem
     try:
         pool.start(problem)
         assert _same(pool.map(problem, xs), serial)
-        assert 1 <= len(pool.last_worker_cpu_s) <= 2 and all(c > 0 for c in pool.last_worker_cpu_s.values())
+        assert 1 <= len(pool.last_worker_cpu_s) <= 2 and all(
+            c > 0 for c in pool.last_worker_cpu_s.values()
+        )
         # another problem: the workers keep their problem, so the pool must restart with the new one
         assert _same(pool.map(stricter, xs), serial_stricter)
     finally:
@@ -62,7 +66,11 @@ def _run_script(code: str, tmp_path, timeout_s: float = 120.0) -> subprocess.Com
     script = tmp_path / "run_design.py"
     script.write_text(textwrap.dedent(code))
     return subprocess.run(
-        [sys.executable, str(script)], capture_output=True, text=True, timeout=timeout_s, cwd=tmp_path
+        [sys.executable, str(script)],
+        capture_output=True,
+        text=True,
+        timeout=timeout_s,
+        cwd=tmp_path,
     )
 
 

@@ -24,7 +24,12 @@ from leg_pin.dynamics.hand import (
     velocity_product,
 )
 from leg_pin.errors import LegPinError, SingularityError, WorkspaceError
-from leg_pin.model.kinematics import forward_kinematics, inverse_kinematics, pose_from_angles, within_limits
+from leg_pin.model.kinematics import (
+    forward_kinematics,
+    inverse_kinematics,
+    pose_from_angles,
+    within_limits,
+)
 
 H_POS = 1e-6  # finite-difference step in the foot position [m]
 NOMINAL = np.array([0.0, 0.0, -0.80])
@@ -44,7 +49,9 @@ def reference_bodies(foot, params):
     pt = inverse_kinematics(foot, params, check=False).points
     n = len(foot)
     x_hip = np.broadcast_to([1.0, 0.0, 0.0], (n, 3))
-    normal = _unit(np.cross(pt["C"] - pt["O"], pt["B"] - pt["O"]))  # leg-plane normal, fixed in the leg frame
+    normal = _unit(
+        np.cross(pt["C"] - pt["O"], pt["B"] - pt["O"])
+    )  # leg-plane normal, fixed in the leg frame
     m = params.inertia
     axes = {
         "leg_frame": (x_hip, normal),
@@ -102,7 +109,9 @@ def reference_bodies(foot, params):
     inertia, mass = {}, {}
     for name, body in kind.items():
         u = axes[name][0]
-        inertia[name] = body.i_t * np.eye(3) + (body.i_axial - body.i_t) * u[:, :, None] * u[:, None, :]
+        inertia[name] = (
+            body.i_t * np.eye(3) + (body.i_axial - body.i_t) * u[:, :, None] * u[:, None, :]
+        )
         mass[name] = body.mass
     r = rot["leg_frame"]
     inertia["leg_frame"] = r @ np.diag(lf.inertia_diag) @ np.swapaxes(r, 1, 2)
@@ -195,7 +204,9 @@ def test_angle_and_cylinder_jacobians_match_finite_differences(configurations, p
         return np.stack([pose.theta, pose.psi, pose.phi], axis=-1)
 
     fd = fd_jacobian(angles, feet)
-    for k, (name, g) in enumerate((("G_theta", vm.G_theta), ("G_psi", vm.G_psi), ("G_phi", vm.G_phi))):
+    for k, (name, g) in enumerate(
+        (("G_theta", vm.G_theta), ("G_psi", vm.G_psi), ("G_phi", vm.G_phi))
+    ):
         assert_close(g, fd[:, k], atol=1e-8, rtol=1e-8, what=f"{name} ({case})")
     fd_gv = fd_jacobian(lambda p: inverse_kinematics(p, params, check=False).lengths, feet)
     assert_close(vm.GV, fd_gv, atol=1e-9, rtol=1e-8, what=f"GV ({case})")
@@ -209,13 +220,17 @@ def test_body_jacobians_match_finite_differences(configurations, params, case):
     assert tuple(vm.G) == BODY_NAMES and tuple(vm.GC) == BODY_NAMES
     for name in BODY_NAMES:
         assert_close(vm.com[name], com[name], atol=1e-14, what=f"centre of mass of {name}")
-        assert_close(vm.inertia[name], inertia[name], atol=1e-17, rtol=1e-13, what=f"inertia of {name}")
+        assert_close(
+            vm.inertia[name], inertia[name], atol=1e-17, rtol=1e-13, what=f"inertia of {name}"
+        )
         assert vm.mass[name] == mass[name]
         fd_gc = fd_jacobian(lambda p, name=name: reference_bodies(p, params)[1][name], feet)
         assert_close(vm.GC[name], fd_gc, atol=1e-9, rtol=1e-8, what=f"GC[{name}] ({case})")
         fd_g = fd_angular_jacobian(feet, params, name)
         assert_close(vm.G[name], fd_g, atol=1e-8, rtol=1e-8, what=f"G[{name}] ({case})")
-    assert_close(vm.GC["foot"], np.broadcast_to(np.eye(3), (len(feet), 3, 3)), atol=1e-14, what="GC[foot]")
+    assert_close(
+        vm.GC["foot"], np.broadcast_to(np.eye(3), (len(feet), 3, 3)), atol=1e-14, what="GC[foot]"
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -240,14 +255,26 @@ def test_second_order_kinematics_match_finite_differences(configurations, params
 
     expected_q = along(lambda m: np.stack([m.G_theta, m.G_psi, m.G_phi], axis=1))[..., 0]
     assert_close(acc.q_ddot, expected_q, atol=1e-7, rtol=1e-8, what=f"q_ddot ({case})")
-    assert_close(acc.lddot, along(lambda m: m.GV)[..., 0], atol=1e-8, rtol=1e-8, what=f"l_ddot ({case})")
-    assert_close(acc.ldot, (vm.GV @ v[:, :, None])[..., 0], atol=1e-14, rtol=1e-13, what="ldot = GV v")
+    assert_close(
+        acc.lddot, along(lambda m: m.GV)[..., 0], atol=1e-8, rtol=1e-8, what=f"l_ddot ({case})"
+    )
+    assert_close(
+        acc.ldot, (vm.GV @ v[:, :, None])[..., 0], atol=1e-14, rtol=1e-13, what="ldot = GV v"
+    )
     for name in BODY_NAMES:
         exp_w = along(lambda m, name=name: m.G[name])[..., 0]
         exp_a = along(lambda m, name=name: m.GC[name])[..., 0]
-        assert_close(acc.omega_dot[name], exp_w, atol=1e-7, rtol=1e-8, what=f"omega_dot[{name}] ({case})")
+        assert_close(
+            acc.omega_dot[name], exp_w, atol=1e-7, rtol=1e-8, what=f"omega_dot[{name}] ({case})"
+        )
         assert_close(acc.a_com[name], exp_a, atol=1e-7, rtol=1e-8, what=f"a_com[{name}] ({case})")
-        assert_close(acc.omega[name], (vm.G[name] @ v[:, :, None])[..., 0], atol=1e-14, rtol=1e-13, what="omega")
+        assert_close(
+            acc.omega[name],
+            (vm.G[name] @ v[:, :, None])[..., 0],
+            atol=1e-14,
+            rtol=1e-13,
+            what="omega",
+        )
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -259,7 +286,9 @@ def test_velocity_product_is_lagrangian(configurations, params, case):
     d_dot = (mass_matrix(feet + h * v, params) - mass_matrix(feet - h * v, params)) / (2 * h)
     dt_dp = fd_jacobian(lambda p: kinetic_energy(p, v, params)[:, None], feet)[:, 0]
     expected = (d_dot @ v[:, :, None])[..., 0] - dt_dp
-    assert_close(velocity_product(feet, v, params), expected, atol=1e-7, rtol=1e-7, what=f"H v ({case})")
+    assert_close(
+        velocity_product(feet, v, params), expected, atol=1e-7, rtol=1e-7, what=f"H v ({case})"
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -286,7 +315,9 @@ def test_kinetic_energy_body_by_body(configurations, params, case):
     for name in BODY_NAMES:
         w = omega_from_rotations(rot_p[name], rot_m[name], rot_0[name], h)
         vc = (com_p[name] - com_m[name]) / (2 * h)
-        expected += 0.5 * (np.einsum("ni,nij,nj->n", w, inertia[name], w) + mass[name] * (vc * vc).sum(axis=1))
+        expected += 0.5 * (
+            np.einsum("ni,nij,nj->n", w, inertia[name], w) + mass[name] * (vc * vc).sum(axis=1)
+        )
     t = kinetic_energy(feet, v, params)
     assert_close(t, expected, rtol=1e-9, what=f"kinetic energy vs bodies ({case})")
     d = mass_matrix(feet, params)
@@ -315,7 +346,11 @@ def test_inverse_dynamics_is_consistent(configurations, params, case):
     f_ground = np.array([80.0, -40.0, 1200.0])
     dyn = inverse_dynamics(feet, v, a, f_ground, params)
     d = mass_matrix(feet, params)
-    expected_f = (d @ a[:, :, None])[..., 0] + velocity_product(feet, v, params) + gravity_force(feet, params)
+    expected_f = (
+        (d @ a[:, :, None])[..., 0]
+        + velocity_product(feet, v, params)
+        + gravity_force(feet, params)
+    )
     assert_close(dyn.f, expected_f, rtol=1e-12, what=f"f = D a + H v + Wg ({case})")
     assert_close(dyn.Wg, gravity_force(feet, params), rtol=1e-15, what="Wg")
     gv = velocity_model(feet, params).GV
@@ -347,7 +382,9 @@ def test_power_balance_along_a_trajectory(params):
         p, v, _ = path(t)
         return kinetic_energy(p, v, params) + potential_energy(p, params)
 
-    d_energy = (8 * (energy(t + dt) - energy(t - dt)) - (energy(t + 2 * dt) - energy(t - 2 * dt))) / (12 * dt)
+    d_energy = (
+        8 * (energy(t + dt) - energy(t - dt)) - (energy(t + 2 * dt) - energy(t - 2 * dt))
+    ) / (12 * dt)
     assert np.abs(dyn.tau * dyn.ldot).sum(axis=1).max() > 500.0  # the cylinders do real work
     assert_close(power, d_energy, rtol=1e-10, what="power balance")
 
@@ -355,10 +392,14 @@ def test_power_balance_along_a_trajectory(params):
 def test_single_sample_and_broadcast_inputs(params):
     dyn = inverse_dynamics(NOMINAL, [0.1, 0.0, 0.2], [0.0, 1.0, 0.0], [0.0, 0.0, 1200.0], params)
     assert dyn.tau.shape == (1, 3)
-    many = inverse_dynamics(np.tile(NOMINAL, (4, 1)), [0.1, 0.0, 0.2], [0.0, 1.0, 0.0], None, params)
+    many = inverse_dynamics(
+        np.tile(NOMINAL, (4, 1)), [0.1, 0.0, 0.2], [0.0, 1.0, 0.0], None, params
+    )
     static = inverse_dynamics(np.tile(NOMINAL, (4, 1)), np.zeros(3), np.zeros(3), None, params)
     assert many.tau.shape == (4, 3)
-    assert_close(static.f, np.tile(gravity_force(NOMINAL, params), (4, 1)), rtol=1e-15, what="static f = Wg")
+    assert_close(
+        static.f, np.tile(gravity_force(NOMINAL, params), (4, 1)), rtol=1e-15, what="static f = Wg"
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -410,12 +451,17 @@ def test_cylinder_dead_point_is_singular_for_forces_only(params):
     theta, eps = np.radians(50.0), 1e-9
     psi = theta - g.gamma - 0.5 * np.pi + eps  # theta5 = -eps
     feet = np.concatenate(
-        [random_reachable_feet(2, seed=4, params=params), pose_from_angles(theta, psi, 0.0, wide).foot]
+        [
+            random_reachable_feet(2, seed=4, params=params),
+            pose_from_angles(theta, psi, 0.0, wide).foot,
+        ]
     )
     vm = velocity_model(feet, wide)  # the velocity model itself is regular there
     assert abs(vm.transmission[2, 1]) < SINGULARITY_TOLERANCE
     assert np.abs(vm.GV[2, 1]).max() < 1e-8  # l4_dot = 0 whatever the foot velocity
-    with pytest.raises(SingularityError, match=r"sample 2.*lower \(CD\) cylinder at its dead point"):
+    with pytest.raises(
+        SingularityError, match=r"sample 2.*lower \(CD\) cylinder at its dead point"
+    ):
         inverse_dynamics(feet, np.zeros(3), np.zeros(3), None, wide)
 
 

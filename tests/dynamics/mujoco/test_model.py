@@ -60,7 +60,9 @@ def test_shortened_run_follows_the_path_and_matches_the_hand_model(short_run):
     assert path_error(sim, p).max() <= TARGET_PATH_M
     assert_close(sim.v[settled], v[settled], atol=1e-3, what="foot velocity [m/s]")
     assert_close(sim.a[settled], a[settled], atol=0.05, what="foot acceleration [m/s^2]")
-    assert_close(result.tau[settled], hand.tau[settled], atol=TARGET_FORCE_N, what="servo vs hand forces [N]")
+    assert_close(
+        result.tau[settled], hand.tau[settled], atol=TARGET_FORCE_N, what="servo vs hand forces [N]"
+    )
     assert_close(result.lengths, hand.lengths, atol=2e-5, what="cylinder lengths [m]")
     assert sim.loop_gap_m.max() <= 1e-6
     assert sim.steps == round(0.4 / 5e-5)
@@ -109,7 +111,9 @@ def test_gait_outside_the_strokes_and_non_periodic_settling_are_refused():
 
 
 def test_a_diverging_simulation_raises_naming_when():
-    model = MujocoModel(settle_cycles=0, max_timestep_s=1e-3)  # 20x the stable step: the stiff servos chatter
+    model = MujocoModel(
+        settle_cycles=0, max_timestep_s=1e-3
+    )  # 20x the stable step: the stiff servos chatter
     traj = gait_trajectory(GaitSpec(), 201)
     with pytest.raises(SimulationError, match=r"reached the hydraulic limit .* by t = [0-9.]+ s"):
         model.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, t=traj.t)
@@ -130,7 +134,9 @@ def test_loaders_read_the_committed_files():
 
 def test_simulate_cli_writes_the_gait_csv(tmp_path, capsys):
     out = tmp_path / "sim.csv"
-    code = simulate_main(["--swing", "0.3", "--stance", "0.3", "--instants", "121", "--csv", str(out)])
+    code = simulate_main(
+        ["--swing", "0.3", "--stance", "0.3", "--instants", "121", "--csv", str(out)]
+    )
     assert code == 0
     table = read_csv(out)
     spec = GaitSpec(swing_s=0.3, stance_s=0.3)
@@ -150,10 +156,15 @@ def test_simulate_cli_bad_gait_writes_no_csv(tmp_path, capsys):
 def test_loops_opening_beyond_a_millimetre_stop_the_simulation():
     model = MujocoModel(settle_cycles=0)
     m = model.robot.model
-    m.eq_solref[:, 0], m.eq_solimp[:, :2] = 1.0, 0.1  # very soft loop connects: gravity pulls them open
+    m.eq_solref[:, 0], m.eq_solimp[:, :2] = (
+        1.0,
+        0.1,
+    )  # very soft loop connects: gravity pulls them open
     servo = [m.actuator(f"{name}_servo").id for name in ACTUATED_JOINTS]
     m.actuator_gainprm[servo, 0] *= 1e-4  # soft servos, so that they do not saturate first
     m.actuator_biasprm[servo, :3] *= 1e-4
     traj = gait_trajectory(GaitSpec(), 2001)
     with pytest.raises(SimulationError, match=r"diverged by t = [0-9.]+ s: largest loop gap"):
-        model.inverse_dynamics(traj.p[:500], traj.v[:500], traj.a[:500], traj.f_ground[:500], t=traj.t[:500])
+        model.inverse_dynamics(
+            traj.p[:500], traj.v[:500], traj.a[:500], traj.f_ground[:500], t=traj.t[:500]
+        )

@@ -26,7 +26,9 @@ def test_virtual_work_with_a_finite_difference_actuation_map(pin_model):
     joint motion qdot = Z v; the finite differences share no code with the Jacobians behind Z.
     """
     z, _ = pin_model.dynamics.foot_maps(FEET)
-    b = np.random.default_rng(7).normal(scale=100.0, size=(len(FEET), z.shape[1]))  # any joint force [N, N m]
+    b = np.random.default_rng(7).normal(
+        scale=100.0, size=(len(FEET), z.shape[1])
+    )  # any joint force [N, N m]
     tau = actuation_forces(z, b, pin_model.dynamics.idx_v, FEET)
     h = 1e-6  # [m]
     gv_fd = np.empty((len(FEET), 3, 3))
@@ -48,15 +50,30 @@ def test_it_is_the_pinocchio_models_force_solve(pin_model):
     res = pin_model.inverse_dynamics(FEET, v, a, f).details
     b = res.rnea - np.einsum("nj,njq->nq", f, res.trajectory.foot_jacobian)
     tau = actuation_forces(res.trajectory.z_map, b, pin_model.dynamics.idx_v, FEET)
-    assert_close(tau, res.tau, rtol=1e-12, what="actuation_forces against PinocchioModel.inverse_dynamics")
+    assert_close(
+        tau, res.tau, rtol=1e-12, what="actuation_forces against PinocchioModel.inverse_dynamics"
+    )
 
 
 def test_a_singular_actuation_map_names_the_sample():
     z = np.random.default_rng(1).normal(size=(3, 6, 3))
-    z[2, [0, 2, 4]] = [[1.0, 2.0, 0.0], [2.0, 4.0, 0.0], [0.0, 0.0, 1.0]]  # GV of sample 2 has rank 2
+    z[2, [0, 2, 4]] = [
+        [1.0, 2.0, 0.0],
+        [2.0, 4.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ]  # GV of sample 2 has rank 2
     b = np.ones((3, 6))
-    with pytest.raises(SingularityError, match=r"front leg, sample 2: the actuation map GV = d l / d p is singular"):
-        actuation_forces(z, b, [0, 2, 4], np.zeros((3, 3)), describe=lambda i: f"front leg, sample {i}")
+    with pytest.raises(
+        SingularityError, match=r"front leg, sample 2: the actuation map GV = d l / d p is singular"
+    ):
+        actuation_forces(
+            z, b, [0, 2, 4], np.zeros((3, 3)), describe=lambda i: f"front leg, sample {i}"
+        )
     tau = actuation_forces(z[:2], b[:2], [0, 2, 4], np.zeros((2, 3)))  # the regular samples alone
     gv = z[:2][:, [0, 2, 4]]
-    assert_close(np.einsum("nij,ni->nj", gv, tau), np.einsum("nqj,nq->nj", z[:2], b[:2]), rtol=1e-12, what="GV^T tau")
+    assert_close(
+        np.einsum("nij,ni->nj", gv, tau),
+        np.einsum("nqj,nq->nj", z[:2], b[:2]),
+        rtol=1e-12,
+        what="GV^T tau",
+    )

@@ -68,11 +68,16 @@ def test_loops_closed_at_position_velocity_and_acceleration_level(dyn, case):
     cmodels = dyn.leg.constraint_models
     cdatas = [cm.createData() for cm in cmodels]
     for i in range(len(p)):
-        worst["pos"] = max(worst["pos"], float(np.abs(loop_residuals(dyn.leg, data, res.q[i])).max()))
+        worst["pos"] = max(
+            worst["pos"], float(np.abs(loop_residuals(dyn.leg, data, res.q[i])).max())
+        )
         pin.forwardKinematics(model, data, res.q[i], res.qdot[i], res.qddot[i])
         pin.updateFramePlacements(model, data)
         for fa, fb in _frame_ids(dyn.leg):
-            dv = pin.getFrameVelocity(model, data, fa, LWA).linear - pin.getFrameVelocity(model, data, fb, LWA).linear
+            dv = (
+                pin.getFrameVelocity(model, data, fa, LWA).linear
+                - pin.getFrameVelocity(model, data, fb, LWA).linear
+            )
             da = (
                 pin.getFrameClassicalAcceleration(model, data, fa, LWA).linear
                 - pin.getFrameClassicalAcceleration(model, data, fb, LWA).linear
@@ -89,7 +94,8 @@ def test_loops_closed_at_position_velocity_and_acceleration_level(dyn, case):
         worst["jc_qdot"] = max(worst["jc_qdot"], float(np.abs(jc @ res.qdot[i]).max()))
     v_scale, a_scale = np.abs(v).max(), np.abs(a).max()
     assert worst["pos"] <= 1e-12, worst
-    # (q, qdot, qddot) come from the exact geometry, the model from the 13-digit file: they agree to its resolution
+    # (q, qdot, qddot) come from the exact geometry, the model from the 13-digit file: they agree to
+    # its resolution
     tol_v, tol_a = FILE_GEOMETRY_RTOL * v_scale, 10 * FILE_GEOMETRY_RTOL * a_scale
     assert worst["vel"] <= tol_v and worst["jc_qdot"] <= tol_v, worst
     assert worst["acc"] <= tol_a, worst
@@ -119,18 +125,23 @@ def test_jacobians_and_time_variation_match_pinocchio(dyn):
         pin.updateFramePlacements(model, data)
         for cm, cd in zip(cmodels, cdatas, strict=True):
             cm.calc(model, data, cd)
-        jc_pin = pin.getConstraintsJacobian(model, data, cmodels, cdatas)  # rows in each loop's LOCAL frame 1
+        jc_pin = pin.getConstraintsJacobian(
+            model, data, cmodels, cdatas
+        )  # rows in each loop's LOCAL frame 1
         r_leg = data.oMi[model.getJointId("hip_roll")].rotation
         for k, cm in enumerate(cmodels):
             r1 = (data.oMi[cm.joint1_id] * cm.joint1_placement).rotation
-            # the analytic J_c (exact geometry) against Pinocchio's (the 13-digit file): entries ~1 m
+            # the analytic J_c (exact geometry) against Pinocchio's (the 13-digit file): entries ~1
+            # m
             jc_k = r1.T @ r_leg @ jc[i, 3 * k : 3 * k + 3]
             assert_close(jc_k, jc_pin[3 * k : 3 * k + 3], atol=FILE_GEOMETRY_RTOL, what="J_c")
         jfoot_pin = pin.getFrameJacobian(model, data, dyn.leg.foot_frame_id, LWA)[:3]
         assert_close(jfoot[i], jfoot_pin, atol=FILE_GEOMETRY_RTOL, what="J_foot")
-        # The rows along the plane normals vanish, in leg-frame axes and in Pinocchio's LOCAL frames alike.
+        # The rows along the plane normals vanish, in leg-frame axes and in Pinocchio's LOCAL frames
+        # alike.
         assert float(np.abs(jc[i, normal]).max()) <= 1e-15
-        # (Pinocchio's: up to the file model's loop gap, ~1e-13 m, which a hip roll rate turns into a normal velocity)
+        # (Pinocchio's: up to the file model's loop gap, ~1e-13 m, which a hip roll rate turns into
+        # a normal velocity)
         assert float(np.abs(jc_pin[normal]).max()) <= FILE_GEOMETRY_RTOL
         assert np.linalg.matrix_rank(np.vstack([jc[i, dyn.kept_rows], jfoot[i]])) == 15
         pin.computeJointJacobiansTimeVariation(model, data, q[i], qdot[i])
@@ -140,7 +151,13 @@ def test_jacobians_and_time_variation_match_pinocchio(dyn):
 def test_block_triangular_inverse_matches_dense(dyn):
     fm = dyn._foot_map(random_reachable_feet(10, seed=8))
     assert_close(fm.t_inv, np.linalg.inv(fm.t), rtol=1e-12, what="block inverse of the foot map")
-    assert sorted(k for _, k in dyn._foot_index.blocks.blocks) == [1, 2, 2, 2, 8]  # hip roll, 3 loops of 2, pantograph
+    assert sorted(k for _, k in dyn._foot_index.blocks.blocks) == [
+        1,
+        2,
+        2,
+        2,
+        8,
+    ]  # hip roll, 3 loops of 2, pantograph
     # A random matrix with hidden dense diagonal blocks (sizes 1, 3, 2, 1, 2), scrambled.
     rng = np.random.default_rng(7)
     sizes = [1, 3, 2, 1, 2]
@@ -157,7 +174,9 @@ def test_block_triangular_inverse_matches_dense(dyn):
     assert sorted(k for _, k in blocks.blocks) == sorted(sizes)
     for o, k in blocks.blocks:
         assert not t[:, o : o + k, o + k :].any(), "permuted matrix is block lower-triangular"
-    assert_close(blocks.inverse(t), np.linalg.inv(t), rtol=1e-12, what="block inverse, random pattern")
+    assert_close(
+        blocks.inverse(t), np.linalg.inv(t), rtol=1e-12, what="block inverse, random pattern"
+    )
     with pytest.raises(LegPinError, match="structurally singular"):
         BlockTriangular(np.array([[True, True], [False, False]]))
 
@@ -177,11 +196,19 @@ def test_bordered_pantograph_block_matches_dense(dyn):
     rng = np.random.default_rng(11)
     d = np.where(pattern, rng.normal(size=(6, k, k)), 0.0)
     first = bordered.interior.blocks[0][0]
-    d[5, first : first + 2, first : first + 2] = [[1.0, 2.0], [1.0, 2.0 + 1e-9]]  # interior pivot cond ~1e10
+    d[5, first : first + 2, first : first + 2] = [
+        [1.0, 2.0],
+        [1.0, 2.0 + 1e-9],
+    ]  # interior pivot cond ~1e10
     assert np.linalg.cond(d[5]) < 1e12, "the block itself stays regular"
     scale = np.abs(d).reshape(6, -1).max(axis=1)
     assert_close(bordered.inverse(d, scale), np.linalg.inv(d), rtol=1e-10, what="bordered inverse")
-    assert_close(bordered.inverse(d[:5], scale[:5]), np.linalg.inv(d[:5]), rtol=1e-12, what="bordered, good pivots")
+    assert_close(
+        bordered.inverse(d[:5], scale[:5]),
+        np.linalg.inv(d[:5]),
+        rtol=1e-12,
+        what="bordered, good pivots",
+    )
 
 
 def test_tau_is_unique_and_the_constrained_equation_holds(dyn, case):
@@ -191,11 +218,14 @@ def test_tau_is_unique_and_the_constrained_equation_holds(dyn, case):
     cmodels = dyn.leg.constraint_models
     cdatas = [cm.createData() for cm in cmodels]
     scale = np.abs(res.tau).max()
-    assert_close(res.residual, np.zeros_like(res.residual), atol=1e-11 * scale, what="residual of the result")
+    assert_close(
+        res.residual, np.zeros_like(res.residual), atol=1e-11 * scale, what="residual of the result"
+    )
     rng = np.random.default_rng(9)
     worst_tau_null, worst_residual = 0.0, 0.0
     for i in range(len(p)):
-        # Everything from Pinocchio alone: rnea, the foot frame Jacobian, the LOCAL constraint Jacobian.
+        # Everything from Pinocchio alone: rnea, the foot frame Jacobian, the LOCAL constraint
+        # Jacobian.
         b = pin.rnea(model, data, res.q[i], res.qdot[i], res.qddot[i])
         pin.computeJointJacobians(model, data, res.q[i])
         pin.updateFramePlacements(model, data)
@@ -206,7 +236,9 @@ def test_tau_is_unique_and_the_constrained_equation_holds(dyn, case):
         r_leg = data.oMi[model.getJointId("hip_roll")].rotation
         lam_local = np.concatenate(
             [
-                (data.oMi[cm.joint1_id] * cm.joint1_placement).rotation.T @ r_leg @ res.lam[i, 3 * k : 3 * k + 3]
+                (data.oMi[cm.joint1_id] * cm.joint1_placement).rotation.T
+                @ r_leg
+                @ res.lam[i, 3 * k : 3 * k + 3]
                 for k, cm in enumerate(cmodels)
             ]
         )
@@ -221,7 +253,9 @@ def test_tau_is_unique_and_the_constrained_equation_holds(dyn, case):
         null = vt[15:].T
         assert null.shape[1] == 6
         worst_tau_null = max(worst_tau_null, float(np.abs(null[:3]).max()))
-        other = x + null @ rng.normal(scale=1000.0, size=6)  # another loop-force solution, > 100 N away
+        other = x + null @ rng.normal(
+            scale=1000.0, size=6
+        )  # another loop-force solution, > 100 N away
         assert float(np.abs(other[3:] - lam_local).max()) > 100.0
         assert_close(kkt @ other, b, atol=1e-9 * scale, what="equation with the other loop forces")
         assert_close(other[:3], res.tau[i], atol=1e-9 * scale, what="tau of the other solution")
@@ -235,7 +269,9 @@ def test_tau_is_unique_and_the_constrained_equation_holds(dyn, case):
 def test_constraint_dynamics_returns_the_foot_acceleration(dyn, case):
     (p, v, a, f), res = case
     fwd = dyn.forward_dynamics(res.q, res.qdot, res.tau, f)
-    assert_close(fwd.foot_acceleration, a, rtol=1e-8, what="pin.constraintDynamics foot acceleration")
+    assert_close(
+        fwd.foot_acceleration, a, rtol=1e-8, what="pin.constraintDynamics foot acceleration"
+    )
     assert_close(fwd.qddot, res.qddot, rtol=1e-8, what="pin.constraintDynamics qddot")
     assert (fwd.iterations <= 10).all()
     # rneaInParallel with two threads gives the same forces.
@@ -248,7 +284,8 @@ def test_constraint_dynamics_returns_the_foot_acceleration(dyn, case):
 
 def test_power_balance(dyn):
     """sum tau_j ldot_j + F_ground . v = d(T + U)/dt, T and U from Pinocchio, d/dt by central
-    differences of step h = 1e-5 s (truncation h^2/6 |E'''| ~ 1e-7 W, round-off ~ 1e-16 |E| / h ~ 1e-10 W)
+    differences of step h = 1e-5 s (truncation h^2/6 |E'''| ~ 1e-7 W, round-off ~ 1e-16 |E| / h ~
+    1e-10 W)
     against powers of ~1e3 W that cancel to |dE/dt| ~ 20 W."""
     t = T_SAMPLES[::3]
     h = 1e-5
@@ -274,7 +311,12 @@ def test_energies_and_foot_mass_matrix(dyn, case):
     assert (np.linalg.eigvalsh(d) > 0).all()
     assert_close(0.5 * np.einsum("ni,nij,nj->n", v, d, v), kin, rtol=1e-12, what="T = 1/2 v^T D v")
     m = dyn.mass_matrix(res.q)
-    assert_close(0.5 * np.einsum("ni,nij,nj->n", res.qdot, m, res.qdot), kin, rtol=1e-12, what="T = 1/2 qd^T M qd")
+    assert_close(
+        0.5 * np.einsum("ni,nij,nj->n", res.qdot, m, res.qdot),
+        kin,
+        rtol=1e-12,
+        what="T = 1/2 qd^T M qd",
+    )
     # U = g sum m_i z_Ci: total mass 16.75 kg, every centre of mass below the hip.
     u = dyn.potential_energy(res.q)
     assert (u < 0).all() and (u > -16.75 * dyn.params.gravity * 4 * dyn.params.geometry.l).all()
@@ -294,13 +336,20 @@ def test_velocity_map_against_finite_differences(dyn):
     for j in range(3):
         step = np.zeros(3)
         step[j] = h
-        fd[:, :, j] = (inverse_kinematics(feet + step).lengths - inverse_kinematics(feet - step).lengths) / (2 * h)
+        fd[:, :, j] = (
+            inverse_kinematics(feet + step).lengths - inverse_kinematics(feet - step).lengths
+        ) / (2 * h)
     assert_close(gv, fd, atol=1e-8, what="GV_pin vs central differences of the analytic lengths")
 
 
 @pytest.mark.parametrize(
     "spec",
-    [GaitSpec(), GaitSpec(direction="straight", step_m=0.6, lift_m=0.15, swing_s=0.7, stance_s=1.3, load_n=800.0)],
+    [
+        GaitSpec(),
+        GaitSpec(
+            direction="straight", step_m=0.6, lift_m=0.15, swing_s=0.7, stance_s=1.3, load_n=800.0
+        ),
+    ],
     ids=["validation", "straight"],
 )
 def test_agrees_with_the_hand_derived_model(dyn, spec):
@@ -311,12 +360,30 @@ def test_agrees_with_the_hand_derived_model(dyn, spec):
     hand = lagrangian.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground, dyn.params)
     assert_close(res.tau, hand.tau, rtol=1e-9, what="tau")
     assert_close(res.ldot, hand.ldot, rtol=1e-9, what="l_dot")
-    assert_close(dyn.velocity_map(traj.p), lagrangian.velocity_model(traj.p, dyn.params).GV, rtol=1e-9, what="GV")
-    assert_close(dyn.foot_mass_matrix(traj.p), lagrangian.mass_matrix(traj.p, dyn.params), rtol=1e-9, what="D")
     assert_close(
-        dyn.kinetic_energy(res.q, res.qdot), lagrangian.kinetic_energy(traj.p, traj.v, dyn.params), rtol=1e-9, what="T"
+        dyn.velocity_map(traj.p),
+        lagrangian.velocity_model(traj.p, dyn.params).GV,
+        rtol=1e-9,
+        what="GV",
     )
-    assert_close(dyn.potential_energy(res.q), lagrangian.potential_energy(traj.p, dyn.params), rtol=1e-9, what="U")
+    assert_close(
+        dyn.foot_mass_matrix(traj.p),
+        lagrangian.mass_matrix(traj.p, dyn.params),
+        rtol=1e-9,
+        what="D",
+    )
+    assert_close(
+        dyn.kinetic_energy(res.q, res.qdot),
+        lagrangian.kinetic_energy(traj.p, traj.v, dyn.params),
+        rtol=1e-9,
+        what="T",
+    )
+    assert_close(
+        dyn.potential_energy(res.q),
+        lagrangian.potential_energy(traj.p, dyn.params),
+        rtol=1e-9,
+        what="U",
+    )
 
 
 def test_bad_input_names_the_sample(dyn, case):
@@ -327,7 +394,12 @@ def test_bad_input_names_the_sample(dyn, case):
         ("foot acceleration a", (p, v, a, f)),
         ("ground force f_ground", (p, v, a, f)),
     ):
-        k = ("foot position p", "foot velocity v", "foot acceleration a", "ground force f_ground").index(name)
+        k = (
+            "foot position p",
+            "foot velocity v",
+            "foot acceleration a",
+            "ground force f_ground",
+        ).index(name)
         bad = [x.copy() for x in arrays]
         bad[k][7, 1] = np.nan
         with pytest.raises(WorkspaceError, match=r"sample 7\b") as err:
@@ -355,8 +427,12 @@ def test_singular_configuration_is_reported(dyn, params):
     """Near the lower cylinder's dead point (l4 -> l6 - l5 = stroke_min: O, D, C aligned) the
     actuation map GV degenerates: reported as a SingularityError naming the sample, like the
     hand-derived model does, instead of huge forces. 1e-12 m from it both models still answer."""
-    lengths = np.array([[0.30, 0.30, 0.30], [0.30, 0.255 + 1e-12, 0.30], [0.32, 0.255 + 1e-15, 0.28]])
-    assert params.geometry.l6 - params.geometry.l5 == pytest.approx(params.limits.stroke_min, abs=1e-15)
+    lengths = np.array(
+        [[0.30, 0.30, 0.30], [0.30, 0.255 + 1e-12, 0.30], [0.32, 0.255 + 1e-15, 0.28]]
+    )
+    assert params.geometry.l6 - params.geometry.l5 == pytest.approx(
+        params.limits.stroke_min, abs=1e-15
+    )
     feet = forward_kinematics(lengths, params).foot
     zero = np.zeros_like(feet)
     ok = dyn.inverse_dynamics(feet[:2], zero[:2], zero[:2])
