@@ -31,4 +31,6 @@ def quickstart_commands(text: str) -> list[str]:
 
 
 if __name__ == "__main__":
-    sys.stdout.write("".join(c + "\n" for c in quickstart_commands(README.read_text(encoding="utf-8"))))
+    sys.stdout.write(
+        "".join(c + "\n" for c in quickstart_commands(README.read_text(encoding="utf-8")))
+    )

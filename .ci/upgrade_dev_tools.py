@@ -34,11 +34,16 @@ def _test_extra(text: str) -> tuple[int, int]:
 def newest_version(name: str) -> str:
     """The newest release of ``name`` on the configured index (``pip index versions``)."""
     out = subprocess.run(
-        [sys.executable, "-m", "pip", "index", "versions", name], capture_output=True, text=True, check=True
+        [sys.executable, "-m", "pip", "index", "versions", name],
+        capture_output=True,
+        text=True,
+        check=True,
     ).stdout
     match = re.match(rf"{re.escape(name)} \(([^)]+)\)", out.strip(), flags=re.IGNORECASE)
     if match is None:
-        raise SystemExit(f"upgrade_dev_tools: cannot read the newest version of {name} from pip: {out!r}")
+        raise SystemExit(
+            f"upgrade_dev_tools: cannot read the newest version of {name} from pip: {out!r}"
+        )
     return match.group(1)
 
 
@@ -68,7 +73,9 @@ def upgrade(text: str, newest: Callable[[str], str]) -> tuple[str, list[tuple[st
 def main() -> int:
     """Upgrade the pins in place (or, with ``--dry-run``, only print what would move)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--dry-run", action="store_true", help="print the moves, do not rewrite pyproject.toml")
+    parser.add_argument(
+        "--dry-run", action="store_true", help="print the moves, do not rewrite pyproject.toml"
+    )
     args = parser.parse_args()
     text, moved = upgrade(PYPROJECT.read_text(encoding="utf-8"), newest_version)
     for name, old, new in moved:
