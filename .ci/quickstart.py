@@ -25,8 +25,8 @@ def quickstart_commands(text: str) -> list[str]:
     commands = [re.split(r"\s{2,}#", line)[0].strip() for line in block.group(1).splitlines()]
     commands = [c for c in commands if c and not c.startswith("#")]
     if len(commands) != len(STEPS):
-        raise SystemExit(f"quickstart.py: the Quick start must hold {len(STEPS)} commands ({', '.join(STEPS)}), "
-                         f"found {len(commands)}")  # fmt: skip
+        raise SystemExit(f"quickstart.py: the Quick start must hold {len(STEPS)} commands "
+                         f"({', '.join(STEPS)}), found {len(commands)}")  # fmt: skip
     return commands
 
 

@@ -210,7 +210,9 @@ def simulate_validation(
         )
     except (LegPinError, ImportError, OSError) as exc:
         return {
-            "simulate_validation_error": f"the {SIMULATION_MODEL!r} model failed: {' '.join(str(exc).split())}"
+            "simulate_validation_error": (
+                f"the {SIMULATION_MODEL!r} model failed: {' '.join(str(exc).split())}"
+            )
         }
     return {"simulate_validation_s": timing.wall_s, "simulate_validation_cpu_s": timing.cpu_s}
 
@@ -218,7 +220,7 @@ def simulate_validation(
 def _time_models(
     traj: FootTrajectory, params: LegParameters | None, repeats: int, clock: Clock, cpu_clock: Clock
 ) -> tuple[Timing, Timing, Timing]:
-    """Best-of timings of the registry's hand and Pinocchio models along ``traj``, and of bare rnea calls.
+    """Best-of times of the registry's hand and Pinocchio models on ``traj`` and of bare rnea calls.
 
     Args:
         traj: The foot trajectory (N samples).
@@ -331,19 +333,23 @@ def format_report(m: dict[str, float | str]) -> str:
         The report, one line per figure.
     """
     lines = [
-        f"validation gait, {int(m['samples'])} samples per call, best of several runs (wall clock; CPU in brackets)",
+        f"validation gait, {int(m['samples'])} samples per call, best of several runs "
+        "(wall clock; CPU in brackets)",
         f"hand model (vectorised)          {m['hand_samples_per_s']:12,.0f} samples/s   "
-        f"({1e6 * float(m['hand_s']) / float(m['samples']):.2f} us/sample; target >= 200,000 samples/s)",
+        f"({1e6 * float(m['hand_s']) / float(m['samples']):.2f} us/sample; "
+        "target >= 200,000 samples/s)",
         f"Pinocchio constrained inv. dyn.  {m['pinocchio_samples_per_s']:12,.0f} samples/s   "
         f"({m['pinocchio_us_per_sample']:.2f} us/sample)",
-        f"bare pin.rnea call               {m['rnea_us']:12.2f} us        (CPU {m['rnea_cpu_us']:.2f} us)",
+        f"bare pin.rnea call               {m['rnea_us']:12.2f} us        "
+        f"(CPU {m['rnea_cpu_us']:.2f} us)",
         f"Pinocchio inv. dyn. / bare rnea  {m['pinocchio_over_rnea']:12.2f} x         "
         f"(CPU {m['pinocchio_over_rnea_cpu']:.2f} x; target <= 5 x)",
         f"hand model / Pinocchio speed-up  {m['hand_over_pinocchio_speedup']:12.1f} x",
     ]
     if "crosscheck_s" in m:
         lines.append(
-            f"crosscheck command end to end    {m['crosscheck_s']:12.2f} s         (imports included; target <= 2 s)"
+            f"crosscheck command end to end    {m['crosscheck_s']:12.2f} s         "
+            "(imports included; target <= 2 s)"
         )
     if "crosscheck_error" in m:
         lines.append(f"crosscheck command end to end    not measured: {m['crosscheck_error']}")
@@ -361,7 +367,8 @@ def format_report(m: dict[str, float | str]) -> str:
             f"walk: one control step           {m['walk_control_step_us']:12.1f} us        "
             f"(CPU {m['walk_control_step_cpu_us']:.1f} us; target <= 1000 us)",
             f"walk: 10 s of walking simulated  {m['walk_10s_s']:12.1f} s         "
-            f"(CPU {m['walk_10s_cpu_s']:.1f} s; target <= 60 s; control step in it {m['walk_10s_control_us']:.0f} us)",
+            f"(CPU {m['walk_10s_cpu_s']:.1f} s; target <= 60 s; "
+            f"control step in it {m['walk_10s_control_us']:.0f} us)",
         ]
     if "walk_error" in m:
         lines.append(f"walk: not measured: {m['walk_error']}")
@@ -373,15 +380,20 @@ def format_report(m: dict[str, float | str]) -> str:
 
 
 def _design_lines(m: dict[str, float | str]) -> list[str]:
-    """Report lines of the ``design_*`` figures (see :func:`leg_pin.design.bench.measure_design_benchmark`)."""
+    """Report lines of the ``design_*`` figures.
+
+    See :func:`leg_pin.design.bench.measure_design_benchmark`.
+    """
     small, large = int(m["design_budget_small"]), int(m["design_budget_large"])
     return [
         f"design optimisation, batches of {int(m['design_batch'])} designs (load average "
         f"{m['design_load_avg_1min']:.2f} on this machine)",
-        f"design evaluations, one worker   {m['design_evals_per_s']:12,.0f} designs/s   (target >= 100 per core)",
+        f"design evaluations, one worker   {m['design_evals_per_s']:12,.0f} designs/s   "
+        "(target >= 100 per core)",
         f"design batch, 2 workers / 1      {m['design_scaling_2_workers']:12.2f} x         "
         f"(CPU {m['design_scaling_2_workers_cpu']:.2f} x; target >= 1.7 x)",
-        f"NSGA-II run, 2 workers / 1       {m['design_optimise_scaling_2_workers']:12.2f} x         "
+        f"NSGA-II run, 2 workers / 1       "
+        f"{m['design_optimise_scaling_2_workers']:12.2f} x         "
         f"(CPU {m['design_optimise_scaling_2_workers_cpu']:.2f} x; budget {large}: "
         f"{m['design_optimise_1_worker_s']:.2f} s vs {m['design_optimise_2_workers_s']:.2f} s)",
         f"design pool start (2 workers)    {m['design_pool_start_s']:12.2f} s",

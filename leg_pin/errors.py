@@ -61,10 +61,13 @@ class WorkspaceError(LegPinValueError):
 
 
 class PoseWorkspaceError(WorkspaceError):
-    """One sample of a batch of foot points, leg angles or cylinder lengths breaks a limit (the kinematics).
+    """One sample of a batch of foot points, leg angles or cylinder lengths breaks a limit.
+
+    Raised by the kinematics.
 
     The message reads ``"<what>: <where>, <detail>"``, e.g.
-    ``"foot point outside the workspace: sample 3, foot point [...] m (theta = ..., lengths = [...] m), violates theta <= theta_max = 120 deg"``.
+    ``"foot point outside the workspace: sample 3, foot point [...] m (theta = ...,
+    lengths = [...] m), violates theta <= theta_max = 120 deg"``.
 
     Args:
         what: What is outside, e.g. ``"foot point outside the workspace"``.
@@ -101,10 +104,14 @@ class PoseWorkspaceError(WorkspaceError):
 
 
 class GaitWorkspaceError(WorkspaceError):
-    """A sampled gait trajectory leaves the leg's workspace (:func:`leg_pin.motion.gait.check_workspace`).
+    """A sampled gait trajectory leaves the leg's workspace.
+
+    Raised by :func:`leg_pin.motion.gait.check_workspace`.
 
     The message reads
-    ``"gait trajectory leaves the workspace at t = <time_s> s (<phase> phase, sample <sample> of <samples>): <where>; <outside> of <samples> samples are outside, between t = <time_s> s and t = <last_time_s> s"``.
+    ``"gait trajectory leaves the workspace at t = <time_s> s (<phase> phase, sample <sample>
+    of <samples>): <where>; <outside> of <samples> samples are outside, between t = <time_s> s
+    and t = <last_time_s> s"``.
 
     Args:
         sample: Index of the first sample outside the workspace.
@@ -139,9 +146,9 @@ class GaitWorkspaceError(WorkspaceError):
         """Compose the message from the fields."""
         phase = "stance" if stance else "swing"
         super().__init__(
-            f"gait trajectory leaves the workspace at t = {time_s:.6g} s ({phase} phase, sample {sample} of "
-            f"{samples}): {where}; {outside} of {samples} samples are outside, between "
-            f"t = {time_s:.6g} s and t = {last_time_s:.6g} s",
+            f"gait trajectory leaves the workspace at t = {time_s:.6g} s ({phase} phase, "
+            f"sample {sample} of {samples}): {where}; {outside} of {samples} samples are "
+            f"outside, between t = {time_s:.6g} s and t = {last_time_s:.6g} s",
             sample=sample,
             time_s=time_s,
             foot_m=foot_m,
@@ -203,7 +210,10 @@ class MujocoAssemblyError(WorkspaceError):
 
 
 def _rebuild(cls: type, args: tuple, kwargs: dict) -> BaseException:
-    """Unpickle an error whose constructor takes its fields (:meth:`GaitWorkspaceError.__reduce__`)."""
+    """Unpickle an error whose constructor takes its fields.
+
+    See :meth:`GaitWorkspaceError.__reduce__`.
+    """
     return cls(*args, **kwargs)
 
 
@@ -244,7 +254,10 @@ class DynamicsModelError(LegPinValueError):
 
 
 class DesignError(LegPinValueError):
-    """A design-optimisation request is invalid (budget, bounds, scheduler address, problem file)."""
+    """A design-optimisation request is invalid.
+
+    The budget, the bounds, the scheduler address or the problem file is wrong.
+    """
 
 
 class WorkerError(LegPinError):
@@ -273,7 +286,7 @@ class TrajectoryFileError(LegPinFileError):
 
 
 class OutputPathError(LegPinFileError):
-    """An output path cannot be written (missing folder, a folder given as a file, no permission)."""
+    """An output path cannot be written (missing folder, folder given as a file, no permission)."""
 
 
 class MujocoWarning(UserWarning):

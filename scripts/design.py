@@ -1,4 +1,6 @@
-"""Multi-objective design of the leg (NSGA-II) on this machine or a Dask cluster: Pareto set, front, report.
+"""Multi-objective design of the leg (NSGA-II) on this machine or a Dask cluster.
+
+It gives the Pareto set, its front and a report.
 
 The same as ``leg-pin design`` (``python -m leg_pin design``); ``--help`` lists the options.
 """

@@ -1,4 +1,4 @@
-"""Print every joint position of the leg (or the quadruped) from its cylinder lengths (ROS joint states).
+"""Print every joint position of the leg or quadruped from its cylinder lengths (ROS joint states).
 
 The same as ``leg-pin joint-states`` (``python -m leg_pin joint-states``); ``--help`` lists the
 options.

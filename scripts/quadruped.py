@@ -1,4 +1,4 @@
-"""Whole-quadruped trot: forces, energy index, base wrench and the HyQ baseline into a Markdown report (see --help).
+"""Whole-quadruped trot: forces, energy index, base wrench and HyQ baseline in a Markdown report.
 
 The same as ``leg-pin quadruped`` (``python -m leg_pin quadruped``); ``--help`` lists the options.
 """

@@ -1,4 +1,4 @@
-"""One leg's gait cycle simulated in MuJoCo (virtual prototype): servo forces vs the hand-derived model.
+"""One leg's gait cycle in the MuJoCo virtual prototype: servo forces vs the hand-derived model.
 
 The same as ``leg-pin simulate`` (``python -m leg_pin simulate``); ``--help`` lists the options.
 """

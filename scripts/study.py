@@ -1,4 +1,4 @@
-"""The paper's analyses (Fig. 5-7) reproduced and judged: figures and a Markdown report in out/study/.
+"""The paper's analyses (Fig. 5-7) reproduced and judged: figures and Markdown report in out/study/.
 
 The same as ``leg-pin study`` (``python -m leg_pin study``); ``--help`` lists the options.
 """

@@ -1,5 +1,5 @@
-"""Shared fixtures, the ``browser`` marker's rule (skip without chromium, fail under ``CI=true``), and
-the order of the run: ``slow`` tests first.
+"""Shared fixtures, the ``browser`` marker's rule (skip without chromium, fail under ``CI=true``),
+and the order of the run: ``slow`` tests first.
 
 Helpers (``assert_close``, seeded reachable samples, ...) live in ``helpers.py``.
 """

@@ -1,6 +1,6 @@
-"""Helpers shared by the tests: the one tolerance helper, seeded reachable samples, process and browser probes,
-the documented snippets' runner (README and docs pages), and the bad-input helpers (packaged input
-files as text, one-line messages, mutated parameter files).
+"""Helpers shared by the tests: the one tolerance helper, seeded reachable samples, process and
+browser probes, the documented snippets' runner (README and docs pages), and the bad-input helpers
+(packaged input files as text, one-line messages, mutated parameter files).
 
 Imported as ``from helpers import ...`` (``tests/`` is on pytest's ``pythonpath``). Fixtures live in
 ``conftest.py``; nothing is imported from there.
@@ -30,11 +30,10 @@ from leg_pin.model.params import LegParameters, default_parameters
 REPO = Path(__file__).resolve().parents[1]
 
 #: How closely the exact geometry (the analytic model, from the parameters) and a model read from
-#: the
-#: committed files agree: the files hold 13 significant digits, no digit below 1e-13 (m, rad), so
-#: their loops close to ~6e-13 m and a length or a Jacobian entry differs by up to ~1e-13 (relative)
-#: from the parameters'. Comparisons of the two allow :data:`FILE_GEOMETRY_RTOL` of each quantity's
-#: scale.
+#: the committed files agree: the files hold 13 significant digits, no digit below 1e-13 (m, rad),
+#: so their loops close to ~6e-13 m and a length or a Jacobian entry differs by up to ~1e-13
+#: (relative) from the parameters'. Comparisons of the two allow :data:`FILE_GEOMETRY_RTOL` of each
+#: quantity's scale.
 FILE_GEOMETRY_RTOL = 2e-12
 
 #: Environment variable naming the chromium executable of the browser tests.
@@ -73,7 +72,8 @@ def assert_close(
     if worst > tol:
         idx = np.unravel_index(int(np.argmax(err)), err.shape)
         raise AssertionError(
-            f"{what}: largest error {worst:.3e} at {idx} (actual {actual[idx]!r}, expected {expected[idx]!r}) "
+            f"{what}: largest error {worst:.3e} at {idx} "
+            f"(actual {actual[idx]!r}, expected {expected[idx]!r}) "
             f"> tolerance {tol:.3e} (atol {atol:g}, rtol {rtol:g} x scale {scale:.3e})"
         )
 
@@ -155,20 +155,26 @@ def wait_gone(pid: int, seconds: float) -> bool:
 
 
 def chromium_path() -> str:
-    """The chromium executable of the browser tests: ``$LEG_PIN_CHROMIUM``, default ``/usr/bin/chromium``."""
+    """The chromium executable of the browser tests: ``$LEG_PIN_CHROMIUM``, default
+    ``/usr/bin/chromium``."""
     return os.environ.get(CHROMIUM_ENV, DEFAULT_CHROMIUM)
 
 
 def missing_browser_message() -> str | None:
-    """One line saying the browser tests' chromium is missing and how to install it, or None if present."""
+    """One line saying the browser tests' chromium is missing and how to install it, or None if
+    present."""
     path = chromium_path()
     if os.path.isfile(path) and os.access(path, os.X_OK):
         return None
-    return f"chromium not found at {path} (${CHROMIUM_ENV}): install it with `bash .ci/install_browser.sh`"
+    return (
+        f"chromium not found at {path} (${CHROMIUM_ENV}): "
+        "install it with `bash .ci/install_browser.sh`"
+    )
 
 
 def require_browser() -> None:
-    """Skip the current test if chromium is missing, or fail it when the environment has ``CI=true``."""
+    """Skip the current test if chromium is missing, or fail it when the environment has
+    ``CI=true``."""
     message = missing_browser_message()
     if message is None:
         return
@@ -209,7 +215,8 @@ _PRINTS = re.compile(r"#\s*prints:\s*(?P<text>.+?)\s*$", re.M)
 
 
 def code_blocks(page: Path, lang: str) -> list[tuple[int, str]]:
-    """The Markdown page's fenced code blocks in ``lang``, dedented, with their first line number."""
+    """The Markdown page's fenced code blocks in ``lang``, dedented, with their first line
+    number."""
     text = page.read_text(encoding="utf-8")
     fence = re.compile(_FENCE.format(lang=lang), re.M | re.S)
     return [
@@ -224,7 +231,8 @@ def printed_lines(code: str) -> list[str]:
 
 
 def snippet_folder(folder: Path) -> Path:
-    """``folder`` with a copy of the repository's ``urdf/`` and ``mjcf/``: where the snippets run."""
+    """``folder`` with a copy of the repository's ``urdf/`` and ``mjcf/``: where the snippets
+    run."""
     shutil.copytree(REPO / "urdf", folder / "urdf")
     shutil.copytree(REPO / "mjcf", folder / "mjcf")
     return folder
@@ -258,7 +266,8 @@ MAX_MESSAGE_CHARS = 400
 
 
 def one_line(exc: BaseException) -> str:
-    """The message of a refused input, checked to be one line of at most MAX_MESSAGE_CHARS characters."""
+    """The message of a refused input, checked to be one line of at most MAX_MESSAGE_CHARS
+    characters."""
     text = str(exc)
     assert "\n" not in text, f"message spans lines: {text!r}"
     assert len(text) <= MAX_MESSAGE_CHARS, f"message of {len(text)} characters"

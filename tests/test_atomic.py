@@ -1,4 +1,5 @@
-"""leg_pin._util.atomic under abuse: what it refuses to replace, how it writes in place, signals during a write.
+"""leg_pin._util.atomic under abuse: what it refuses to replace, how it writes in place, signals
+during a write.
 
 Replacing files: devices, FIFOs, redirected stdout, read-only and linked targets, concurrent writers
 (one complete file); signals: a signal during a long write leaves the old output and no temporary
@@ -29,7 +30,7 @@ from leg_pin.errors import (
 from leg_pin.motion import trajectory_csv
 
 
-# ------------------------------------------------------------------------------ class 5: replacing files
+# ------------------------------------------------------------------------- class 5: replacing files
 def test_devices_and_links_to_them_are_written_not_replaced(tmp_path):
     before = os.stat("/dev/null")
     write_atomic("/dev/null", "x" * 1000)
@@ -177,7 +178,7 @@ def test_two_concurrent_writers_leave_one_complete_file(tmp_path):
     assert temporary_files(tmp_path) == []
 
 
-# ------------------------------------------------------------------------------ class 6: signals
+# ------------------------------------------------------------------------- class 6: signals
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP])
 def test_signal_during_a_long_write_leaves_no_temporary_file_and_the_old_output(tmp_path, signum):
     path = tmp_path / "out.bin"

@@ -1,5 +1,6 @@
-"""The benchmark's arithmetic, checked against clocks with known ticks, its crosscheck job, the design
-figures (a small fake measure) and the MuJoCo simulation hook (a fake model registered as "mujoco").
+"""The benchmark's arithmetic, checked against clocks with known ticks, its crosscheck job, the
+design figures (a small fake measure) and the MuJoCo simulation hook (a fake model registered as
+"mujoco").
 
 Timings of the machine are never asserted: the clocks are injected, so every reported figure
 (samples/s, us per sample, ratios, the CPU time of the best wall-clock run) has a known value.

@@ -1,4 +1,5 @@
-"""CI runs the README's Quick start as written (``.ci/quickstart.py``); dev-tool pins move only by command."""
+"""CI runs the README's Quick start as written (``.ci/quickstart.py``); dev-tool pins move only by
+command."""
 
 from __future__ import annotations
 
@@ -33,8 +34,8 @@ def test_ci_runs_the_quick_start_in_a_fresh_venv_with_the_browser_before_the_tes
     ci = [line.strip() for line in (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()]
     assert "export CI=true" in ci
     assert 'python3 -m venv "$workdir/venv"' in ci and '. "$workdir/venv/bin/activate"' in ci
-    order = ['mapfile -t steps < <(python .ci/quickstart.py)', 'eval "${steps[0]}"', 'eval "${steps[1]}"',
-             "bash .ci/install_browser.sh", 'eval "${steps[2]}"']  # fmt: skip
+    order = ['mapfile -t steps < <(python .ci/quickstart.py)', 'eval "${steps[0]}"',
+             'eval "${steps[1]}"', "bash .ci/install_browser.sh", 'eval "${steps[2]}"']  # fmt: skip
     assert [ci.index(line) for line in order] == sorted(ci.index(line) for line in order)
     assert not [
         line for line in ci if "pip install" in line or "pytest" in line

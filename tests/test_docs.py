@@ -1,4 +1,5 @@
-"""The documentation site (``mkdocs.yml``, ``docs/``) builds with warnings as errors, and its pages are true.
+"""The documentation site (``mkdocs.yml``, ``docs/``) builds with warnings as errors, and its pages
+are true.
 
 * ``mkdocs build --strict`` into a temporary folder: a broken link or anchor, a page missing from
   the navigation, or a docstring the API reference cannot render (a parameter documented that the
@@ -32,7 +33,8 @@ PYTHON_PAGES = [page for page in PAGES if code_blocks(page, "python")]
 
 
 def commands(page: Path) -> list[tuple[int, list[str]]]:
-    """The ``leg-pin`` command lines of the page's bash blocks (line number, words after ``leg-pin``)."""
+    """The ``leg-pin`` command lines of the page's bash blocks (line number, words after
+    ``leg-pin``)."""
     found = []
     for line, body in code_blocks(page, "bash"):
         for offset, text in enumerate(body.splitlines()):
@@ -44,7 +46,8 @@ def commands(page: Path) -> list[tuple[int, list[str]]]:
 
 @pytest.mark.slow
 def test_the_site_builds_strictly(tmp_path):
-    """Warnings are errors (``strict: true`` in mkdocs.yml and --strict here); no plugin fetches anything."""
+    """Warnings are errors (``strict: true`` in mkdocs.yml and --strict here); no plugin fetches
+    anything."""
     start = time.perf_counter()
     run = subprocess.run(
         [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
@@ -72,7 +75,8 @@ def test_every_page_is_in_the_navigation():
 
 
 def test_the_api_reference_covers_every_public_package():
-    """Each package of the layers (and the top level) has its page, referenced by package, not module."""
+    """Each package of the layers (and the top level) has its page, referenced by package, not
+    module."""
     api = {p.stem: p.read_text(encoding="utf-8") for p in (DOCS / "api").glob("*.md")}
     referenced = {m for text in api.values() for m in re.findall(r"^::: (\S+)$", text, flags=re.M)}
     packages = {"leg_pin", "leg_pin.errors"} | {
@@ -93,7 +97,10 @@ def test_sphinx_roles_become_code_spans():
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    text = ":class:`~leg_pin.dynamics.base.DynamicsModel`, :func:`get_model`, :mod:`leg_pin.model`, :data:`x <a.b>`"
+    text = (
+        ":class:`~leg_pin.dynamics.base.DynamicsModel`, :func:`get_model`, :mod:`leg_pin.model`, "
+        ":data:`x <a.b>`"
+    )
     assert module.sphinx_roles_as_code(text) == "`DynamicsModel`, `get_model`, `leg_pin.model`, `x`"
 
 
@@ -134,7 +141,8 @@ def test_the_documented_commands_parse(page):
 
 
 def test_the_docs_tools_are_pinned_exactly_in_the_test_extra():
-    """The Quick start's set-up installs them; a new release arrives only through .ci/upgrade_dev_tools.py."""
+    """The Quick start's set-up installs them; a new release arrives only through
+    .ci/upgrade_dev_tools.py."""
     pyproject = (REPO / "pyproject.toml").read_text(encoding="utf-8")
     extra = pyproject[
         pyproject.index("\ntest = [") : pyproject.index("]", pyproject.index("\ntest = ["))

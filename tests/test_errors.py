@@ -96,9 +96,9 @@ def test_the_kinematics_raise_a_pose_error_with_its_fields(params):
     )
     assert_close(err.foot_m, feet[2], atol=0.0, what="foot point")
     assert err.limit == "0 < |p| < 4 l = 1.04 m and the foot below the hip (p_z < 0)"
-    assert (
-        str(err)
-        == f"foot point outside the workspace: sample 2, foot point [0.0, 0.0, 0.5] m, needs {err.limit}"
+    assert str(err) == (
+        "foot point outside the workspace: sample 2, "
+        f"foot point [0.0, 0.0, 0.5] m, needs {err.limit}"
     )
     assert err.detail == f"foot point [0.0, 0.0, 0.5] m, needs {err.limit}"
     with pytest.raises(PoseWorkspaceError) as info:
@@ -120,9 +120,8 @@ def test_the_kinematics_raise_a_pose_error_with_its_fields(params):
 
 def test_the_mujoco_assembly_error_composes_both_messages():
     stance = MujocoAssemblyError("the reason", 0.8)
-    assert (
-        str(stance)
-        == "cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -0.8) m): the reason"
+    assert str(stance) == (
+        "cannot assemble the leg for MuJoCo at its stance pose (foot at (0, 0, -0.8) m): the reason"
     )
     other = MujocoAssemblyError("the reason")
     assert str(other) == "cannot assemble the leg for MuJoCo: the reason"
@@ -199,7 +198,8 @@ def _is_error_class_name(name: str) -> bool:
 
 
 def _exception_names(scope: ast.AST) -> set[str]:
-    """Names bound to an exception in the scope: ``except ... as name`` and ``name = SomeError(...)``."""
+    """Names bound to an exception in the scope: ``except ... as name`` and
+    ``name = SomeError(...)``."""
     names = set()
     for node in _own_nodes(scope):
         if isinstance(node, ast.ExceptHandler) and node.name:
@@ -210,7 +210,8 @@ def _exception_names(scope: ast.AST) -> set[str]:
 
 
 def _mentions_text(node: ast.AST, errs: set[str], texts: set[str]) -> bool:
-    """Whether ``node`` holds an exception's text: ``str(e)``, ``repr(e)``, ``e.args``, or a name holding one."""
+    """Whether ``node`` holds an exception's text: ``str(e)``, ``repr(e)``, ``e.args``, or a name
+    holding one."""
     for sub in ast.walk(node):
         if isinstance(sub, ast.Name) and sub.id in texts:
             return True

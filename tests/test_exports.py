@@ -1,4 +1,5 @@
-"""Every package's public names agree wherever they are listed, and each resolves to what its table says.
+"""Every package's public names agree wherever they are listed, and each resolves to what its table
+says.
 
 A lazy package (:func:`leg_pin._util.lazy.lazy_exports`) lists each public name three times: a
 ``TYPE_CHECKING`` import (for type checkers and IDEs), ``_EXPORTS`` (name -> defining submodule,
@@ -41,7 +42,8 @@ LISTED = sorted(name for name in PACKAGES if name not in NO_ALL)
 
 
 def _relative_imports(init: Path, *, type_checking: bool) -> dict[str, str]:
-    """Public name -> module (relative to the package) of the ``from .x import`` statements at top level.
+    """Public name -> module (relative to the package) of the ``from .x import`` statements at top
+    level.
 
     With ``type_checking`` those inside ``if TYPE_CHECKING:``, otherwise those outside it.
     """

@@ -1,7 +1,7 @@
-"""A folder of outputs needs nothing beside it (``leg_pin._util.folder.folder_unit``): its lock and staging
-folder live inside it, so ``--out`` may be a mount point (another file system than its parent) or a
-folder whose parent is read-only, and a run that could not put its outputs in place is refused
-before computing. Each case on ``folder_unit`` directly and on the cheapest folder command
+"""A folder of outputs needs nothing beside it (``leg_pin._util.folder.folder_unit``): its lock and
+staging folder live inside it, so ``--out`` may be a mount point (another file system than its
+parent) or a folder whose parent is read-only, and a run that could not put its outputs in place is
+refused before computing. Each case on ``folder_unit`` directly and on the cheapest folder command
 (``quadruped --no-sweep --no-hyq``, under a second).
 
 A read-only parent is tested in a child process that is root without CAP_DAC_OVERRIDE,
@@ -36,7 +36,8 @@ def _names(folder: Path) -> list[str]:
 
 @pytest.fixture
 def mount(tmp_path):
-    """Mount a 64 MiB tmpfs on a new folder; unmounted at teardown (skips where mounting is refused)."""
+    """Mount a 64 MiB tmpfs on a new folder; unmounted at teardown (skips where mounting is
+    refused)."""
     points: list[Path] = []
 
     def make(point: Path) -> Path:
@@ -81,7 +82,8 @@ def _run_unprivileged(cwd: Path, *argv: str) -> subprocess.CompletedProcess[str]
 
 @pytest.fixture
 def read_only_parent(tmp_path):
-    """``home/user``: a folder of the user's in a folder the user cannot write (``cd ~`` with ``/home`` root's)."""
+    """``home/user``: a folder of the user's in a folder the user cannot write (``cd ~`` with
+    ``/home`` root's)."""
     user = tmp_path / "home" / "user"
     user.mkdir(parents=True)
     (user / "notes.txt").write_text("mine\n")

@@ -41,7 +41,8 @@ PRIVATE = "Private modules: imported only from within their parent package"
 
 
 def _copy_package(root: Path) -> None:
-    """The package and its import-linter configuration, copied into ``root`` (to edit one module)."""
+    """The package and its import-linter configuration, copied into ``root`` (to edit one
+    module)."""
     shutil.copytree(
         REPO / "leg_pin", root / "leg_pin", ignore=shutil.ignore_patterns("__pycache__")
     )
@@ -49,7 +50,8 @@ def _copy_package(root: Path) -> None:
 
 
 def _lint_with_imports(root: Path, module: str, imports: str) -> subprocess.CompletedProcess:
-    """import-linter on a copy of the package whose ``module`` (a path below leg_pin/) gets ``imports`` at its top."""
+    """import-linter on a copy of the package whose ``module`` (a path below leg_pin/) gets
+    ``imports`` at its top."""
     _copy_package(root)
     path = root / "leg_pin" / module
     text = path.read_text()
@@ -79,7 +81,8 @@ def test_an_upward_import_breaks_the_contract(tmp_path):
 
 
 def test_an_import_cycle_breaks_the_acyclic_contract(tmp_path):
-    """workspace imports kinematics; kinematics importing workspace back, even inside a function, is a cycle."""
+    """workspace imports kinematics; kinematics importing workspace back, even inside a function, is
+    a cycle."""
     _copy_package(tmp_path)
     module = tmp_path / "leg_pin" / "model" / "kinematics.py"
     text = module.read_text()
@@ -104,7 +107,8 @@ def test_an_import_cycle_breaks_the_acyclic_contract(tmp_path):
 
 
 def test_importing_another_packages_private_module_breaks_the_private_contract(tmp_path):
-    """motion may import model (downward), but not model's private ``_numbers``; the root's ``_util`` is open to all."""
+    """motion may import model (downward), but not model's private ``_numbers``; the root's
+    ``_util`` is open to all."""
     run = _lint_with_imports(
         tmp_path,
         "motion/trot.py",

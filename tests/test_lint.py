@@ -1,4 +1,5 @@
-"""The code base stays ruff-clean (lint with docstrings, format), so CI enforces it with the tests."""
+"""The code base stays ruff-clean (lint with docstrings, format), so CI enforces it with the
+tests."""
 
 import subprocess
 import sys

@@ -1,15 +1,14 @@
-"""One name per concept: no public top-level function or class name is defined in two modules of leg_pin.
+"""One name per concept: no public top-level function or class name is defined in two modules of
+leg_pin.
 
 A name defined (``def`` or ``class`` at module level, not imported) in two modules means two things
-to
-a reader, to a search and to the API reference: ``LegDynamics`` was both the Pinocchio dynamics
-    class
-and the controller's affine cylinder forces, ``check_output_path`` both the viewer's weaker copy of
-:func:`leg_pin._util.atomic.check_output_writable` and the gait CSV's wrapper of it. The scan reads
-the
-source (nothing is imported): every module of the package, private ones included, since a private
-module's public names are what its siblings import. Several definitions of a name in one module
-(``typing.overload``) are one definition. A re-export (``from .x import name``) is not a definition.
+to a reader, to a search and to the API reference: ``LegDynamics`` was both the Pinocchio dynamics
+class and the controller's affine cylinder forces, ``check_output_path`` both the viewer's weaker
+copy of :func:`leg_pin._util.atomic.check_output_writable` and the gait CSV's wrapper of it. The
+scan reads the source (nothing is imported): every module of the package, private ones included,
+since a private module's public names are what its siblings import. Several definitions of a name in
+one module (``typing.overload``) are one definition. A re-export (``from .x import name``) is not a
+definition.
 
 Only the exemptions below may repeat, each with its reason: :data:`PROTOCOL` for names a protocol
 fixes, :data:`PENDING` for known duplicates that still need their decision carried out.
@@ -38,7 +37,8 @@ def module_name(path: Path) -> str:
 def top_level_definitions(
     body: list[ast.stmt],
 ) -> Iterator[ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef]:
-    """The def and class statements of a module body, also under a module-level if/try/with (never inside a def)."""
+    """The def and class statements of a module body, also under a module-level if/try/with (never
+    inside a def)."""
     for node in body:
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
             yield node
@@ -100,7 +100,8 @@ PENDING: dict[str, tuple[frozenset[str], str]] = {}
 
 
 def duplicates() -> dict[str, set[str]]:
-    """Name -> its defining modules, for every name defined in two or more modules outside its protocol."""
+    """Name -> its defining modules, for every name defined in two or more modules outside its
+    protocol."""
     out = {}
     for name, modules in DEFINED.items():
         counted = modules - PROTOCOL.get(name, frozenset())
@@ -124,13 +125,14 @@ def test_the_scan_reads_the_whole_package():
 def test_no_public_name_is_defined_twice():
     found = {name: modules for name, modules in duplicates().items() if name not in PENDING}
     assert found == {}, (
-        "public names defined in more than one module of leg_pin (rename, merge or delete one; or, for a "
-        f"protocol, add it to PROTOCOL with the reason): {found}"
+        "public names defined in more than one module of leg_pin (rename, merge or delete one; "
+        f"or, for a protocol, add it to PROTOCOL with the reason): {found}"
     )
 
 
 def test_pending_duplicates_are_still_exactly_those_listed():
-    """A fixed entry is removed from PENDING; a third module defining the name is not let through."""
+    """A fixed entry is removed from PENDING; a third module defining the name is not let
+    through."""
     found = duplicates()
     for name, (modules, decision) in PENDING.items():
         assert decision
@@ -140,7 +142,8 @@ def test_pending_duplicates_are_still_exactly_those_listed():
 
 
 def test_every_subcommand_module_keeps_the_protocol():
-    """The exemption of add_arguments and run is the plugin protocol: every subcommand module has both."""
+    """The exemption of add_arguments and run is the plugin protocol: every subcommand module has
+    both."""
     for name in ("add_arguments", "run"):
         assert COMMAND_MODULES <= DEFINED[name], sorted(COMMAND_MODULES - DEFINED[name])
     assert DEFINED["run"] - COMMAND_MODULES == {

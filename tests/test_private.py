@@ -1,4 +1,5 @@
-"""A leading underscore means private: no package imports another package's ``_module`` or ``_name``.
+"""A leading underscore means private: no package imports another package's ``_module`` or
+``_name``.
 
 A private module or name belongs to the top-level subpackage of leg_pin that defines it
 (``leg_pin.cli._options`` to ``leg_pin.cli``, ``leg_pin.motion.gait._helper`` to
@@ -31,7 +32,8 @@ def _is_private(component: str) -> bool:
 
 
 def _module_name(path: Path, base: Path) -> tuple[str, str]:
-    """(the module's dotted name, the package its relative imports start from), ``path`` inside ``base``."""
+    """(the module's dotted name, the package its relative imports start from), ``path`` inside
+    ``base``."""
     parts = path.relative_to(base).with_suffix("").parts
     if parts[-1] == "__init__":
         name = ".".join(parts[:-1])
@@ -40,13 +42,15 @@ def _module_name(path: Path, base: Path) -> tuple[str, str]:
 
 
 def _owner(module: str) -> str:
-    """The top-level part a module belongs to: its subpackage of leg_pin, or the root's own module."""
+    """The top-level part a module belongs to: its subpackage of leg_pin, or the root's own
+    module."""
     parts = module.split(".")
     return parts[1] if len(parts) > 1 else ""
 
 
 def _imported(tree: ast.AST, package: str) -> list[tuple[str, int]]:
-    """Every dotted name inside leg_pin that a module imports (``from X import y`` gives ``X.y``)."""
+    """Every dotted name inside leg_pin that a module imports (``from X import y`` gives
+    ``X.y``)."""
     names = []
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -64,7 +68,8 @@ def _imported(tree: ast.AST, package: str) -> list[tuple[str, int]]:
 
 
 def _violation(importer: str, name: str) -> bool:
-    """Whether ``importer`` may not import ``name``: it has a private part owned by another package."""
+    """Whether ``importer`` may not import ``name``: it has a private part owned by another
+    package."""
     parts = name.split(".")
     for i in range(1, len(parts)):
         if not _is_private(parts[i]):

@@ -1,5 +1,5 @@
-"""Every ```python block of README.md runs, in a fresh interpreter, from a temporary folder holding a
-copy of the repository's ``urdf/`` and ``mjcf/``; a ``# prints: TEXT`` comment is checked against
+"""Every ```python block of README.md runs, in a fresh interpreter, from a temporary folder holding
+a copy of the repository's ``urdf/`` and ``mjcf/``; a ``# prints: TEXT`` comment is checked against
 the output.
 
 A block that does not mention leg_pin must run without importing it (the plain-Pinocchio snippet
@@ -16,7 +16,10 @@ import pytest
 from helpers import REPO, code_blocks, printed_lines, run_snippet, snippet_folder
 
 #: Appended to a block that does not mention leg_pin: fails if it imported leg_pin anyway.
-_NO_LEG_PIN = "\nimport sys as _sys\nassert 'leg_pin' not in _sys.modules, 'this snippet must not need leg_pin'\n"
+_NO_LEG_PIN = (
+    "\nimport sys as _sys\n"
+    "assert 'leg_pin' not in _sys.modules, 'this snippet must not need leg_pin'\n"
+)
 
 
 BLOCKS = code_blocks(REPO / "README.md", "python")

@@ -62,7 +62,8 @@ def _public_array_api():
 
 
 def test_public_array_api_is_annotated_with_numpy_typing():
-    """Every parameter and return of the core array API is annotated, arrays as npt.ArrayLike / npt.NDArray[...]."""
+    """Every parameter and return of the core array API is annotated, arrays as npt.ArrayLike /
+    npt.NDArray[...]."""
     import dataclasses
     import inspect
 

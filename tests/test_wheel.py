@@ -1,4 +1,5 @@
-"""A plain (non-editable) wheel carries the URDF and parameter files and finds them when installed."""
+"""A plain (non-editable) wheel carries the URDF and parameter files and finds them when
+installed."""
 
 import os
 import subprocess

@@ -1,4 +1,5 @@
-"""The readers of input files under abuse (leg_pin._util.yaml, the one YAML reader, and the text checks before it).
+"""The readers of input files under abuse (leg_pin._util.yaml, the one YAML reader, and the text
+checks before it).
 
 Files that are not text (binary, not UTF-8) for every reader; YAML constructs the parameter files
 do not need (anchors, aliases, merge keys, duplicate keys, deep nesting, huge integers, tags), size
@@ -30,7 +31,7 @@ LEG_URDF = urdf_dir() / "hybrid_leg.urdf"
 LEG_SIDECAR = urdf_dir() / "hybrid_leg.loops.yaml"
 
 
-# ------------------------------------------------------------------------------ class 7: files that are not text
+# ----------------------------------------------------------------- class 7: files that are not text
 BINARY = bytes(range(256)) * 4
 
 
@@ -59,7 +60,7 @@ def test_binary_and_non_utf8_input_files_give_clear_errors(tmp_path):
         build_closed_loop_model(urdf, LEG_SIDECAR)
 
 
-# ------------------------------------------------------------------------------ class 8: YAML abuse
+# ----------------------------------------------------------------- class 8: YAML abuse
 @pytest.mark.parametrize(
     "text, message",
     [

@@ -14,7 +14,9 @@ from typing import Any
 import griffe
 
 #: ``:role:`target``` (optionally ``~target`` or ``text <target>``).
-_ROLE = re.compile(r":(?:py:)?(?:class|func|meth|mod|data|attr|exc|obj|const|type):`(?P<target>[^`]+)`")
+_ROLE = re.compile(
+    r":(?:py:)?(?:class|func|meth|mod|data|attr|exc|obj|const|type):`(?P<target>[^`]+)`"
+)
 
 
 def _shown(match: re.Match[str]) -> str:

@@ -219,7 +219,10 @@ def redeliver(signum: int, old: Any) -> None:
 
 
 def _fsync_folder(folder: Path) -> None:
-    """Flush a folder's entries to disk (after a rename into it); a no-op where folders cannot be opened."""
+    """Flush a folder's entries to disk (after a rename into it).
+
+    A no-op where folders cannot be opened.
+    """
     try:
         fd = os.open(folder, os.O_RDONLY)
     except OSError:

@@ -28,7 +28,9 @@ PR_SET_PDEATHSIG = 1
 
 
 def die_with_parent(parent_pid: int, signum: int = signal.SIGTERM) -> bool:
-    """Have this process receive ``signum`` when its parent dies (Linux); exit now if it already has.
+    """Have this process receive ``signum`` when its parent dies (Linux).
+
+    Exit now if the parent has already died.
 
     Args:
         parent_pid: Process id of the parent that started this process (checked after the call,

@@ -113,7 +113,9 @@ def _open_lock(lock_path: Path, shown: str) -> int | None:
 
 
 def _acquire(target: Path, shown: str) -> tuple[int, bool]:
-    """Create the folder if needed and ``flock`` its lock file; an "in use" error if another run holds it.
+    """Create the folder if needed and ``flock`` its lock file.
+
+    An "in use" error if another run holds it.
 
     Returns:
         (lock file descriptor, whether this run created the folder).
@@ -136,7 +138,8 @@ def _acquire(target: Path, shown: str) -> tuple[int, bool]:
             if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
                 raise _refuse(
                     shown,
-                    f"the folder is in use by another leg-pin run (pid {holder}, lock {lock_path}); "
+                    f"the folder is in use by another leg-pin run (pid {holder}, "
+                    f"lock {lock_path}); "
                     "wait for it to finish or give another folder",
                 ) from None
             raise _refuse(shown, f"cannot lock {lock_path} ({_why(exc)})") from None

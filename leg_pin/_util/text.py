@@ -24,7 +24,7 @@ _REPR.maxlevel = 2
 
 
 def short_repr(value: object, limit: int = SHORT_REPR_CHARS) -> str:
-    """``repr(value)`` cut to about ``limit`` characters, computed without walking all of a large value.
+    """``repr(value)`` cut to about ``limit`` characters, without walking all of a large value.
 
     Args:
         value: Any value (a huge integer, a deep list, a long string, ...).

@@ -31,7 +31,7 @@ _MERGE_TAG = "tag:yaml.org,2002:merge"
 
 
 class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader without anchors, aliases, merge keys, duplicate or non-string keys, deep nesting."""
+    """SafeLoader without anchors, aliases, merge keys, duplicate/non-string keys, deep nesting."""
 
     def __init__(self, stream: str) -> None:
         super().__init__(stream)
@@ -90,7 +90,9 @@ _StrictLoader.add_constructor("tag:yaml.org,2002:int", _StrictLoader.construct_y
 
 
 def _too_many_digits(text: str) -> bool:
-    """Whether ``text`` holds a run of more decimal digits than ``int()`` converts (``sys.get_int_max_str_digits``).
+    """Whether ``text`` holds a run of more decimal digits than ``int()`` converts.
+
+    The limit is ``sys.get_int_max_str_digits``.
 
     The condition itself, so that the error need not be told by its message; 0 (or a Python
     without the limit) means no limit.

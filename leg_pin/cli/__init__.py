@@ -80,7 +80,9 @@ def _module(name: str) -> ModuleType:
 
 
 def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
-    """The ``leg-pin`` parser; only the ``selected`` subcommand's options are added (and its module imported).
+    """The ``leg-pin`` parser; only the ``selected`` subcommand's options are added.
+
+    Only that subcommand's module is imported.
 
     Args:
         selected: Subcommand whose options to add; ``None`` adds none (enough for ``--help``).
@@ -91,7 +93,8 @@ def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
         description="Models and analyses of the hydraulic serial-parallel hybrid quadruped leg.",
-        epilog="exit codes: 0 done, 1 failed check or models disagree, 2 bad input, 130 interrupted, 143 "
+        epilog="exit codes: 0 done, 1 failed check or models disagree, 2 bad input, "
+        "130 interrupted, 143 "
         "terminated. "
         "'leg-pin SUBCOMMAND --help' shows a subcommand's options.",
     )
@@ -116,7 +119,7 @@ def _one_line(exc: BaseException) -> str:
 
 
 def _warning_printer(prog: str):
-    """A ``warnings.showwarning`` that prints MuJoCo's warnings as one line (others as Python does)."""
+    """A ``warnings.showwarning`` printing MuJoCo's warnings as one line (others as Python does)."""
     default = warnings.showwarning
 
     def show(message, category, filename, lineno, file=None, line=None):
@@ -129,12 +132,11 @@ def _warning_printer(prog: str):
 
 
 def console_main(argv: Sequence[str] | None = None) -> NoReturn:
-    """Entry point of the ``leg-pin`` command, ``python -m leg_pin`` and ``scripts/*.py``: run, then exit.
+    """Entry point of ``leg-pin``, ``python -m leg_pin`` and ``scripts/*.py``: run, then exit.
 
     Once the subcommand has returned (its outputs complete, its clean-up done), SIGINT and SIGTERM
     are ignored while the interpreter shuts down: Python's finalisation would otherwise restore
-        their
-    default action, and a late signal would turn a finished run into a death by that signal.
+    their default action, and a late signal would turn a finished run into a death by that signal.
 
     Args:
         argv: The arguments after the program name (default ``sys.argv[1:]``), the subcommand first.

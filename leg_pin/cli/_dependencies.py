@@ -31,7 +31,7 @@ PROVIDERS: dict[str, tuple[str, str | None]] = {
 
 
 def _requirement(distribution: str) -> str:
-    """leg_pin's requirement string for ``distribution`` (e.g. ``pin>=4.1,<5``), or its bare name."""
+    """leg_pin's requirement for ``distribution`` (e.g. ``pin>=4.1,<5``), or its bare name."""
     from importlib import metadata  # here, not at import: it costs every command ~0.1 s of start-up
 
     try:

@@ -1,4 +1,4 @@
-"""No non-finite number ever leaves a command: results are checked before they are printed or written."""
+"""No non-finite number leaves a command: results are checked before being printed or written."""
 
 from __future__ import annotations
 
@@ -62,5 +62,6 @@ def require_finite(value: Any, what: str, undefined: tuple[str, ...] = ()) -> No
     bad = _first_bad(value, "", frozenset(undefined))
     if bad is not None:
         raise NonFiniteResultError(
-            f"{what} is not finite ({bad.lstrip('.')}): the inputs are beyond what floating point can represent"
+            f"{what} is not finite ({bad.lstrip('.')}): "
+            "the inputs are beyond what floating point can represent"
         )

@@ -33,7 +33,7 @@ def leg_parameters(args: argparse.Namespace) -> LegParameters:
 
 
 def closed_loop_leg(args: argparse.Namespace, params: LegParameters) -> ClosedLoopLeg:
-    """The leg's closed-loop Pinocchio model: the packaged files, or built in memory from ``--params``.
+    """The leg's closed-loop Pinocchio model: packaged files, or built in memory from ``--params``.
 
     Args:
         args: Parsed arguments with ``params``.
@@ -45,7 +45,7 @@ def closed_loop_leg(args: argparse.Namespace, params: LegParameters) -> ClosedLo
 
 
 def quadruped_parameters(args: argparse.Namespace, params: LegParameters) -> QuadrupedParameters:
-    """The quadruped parameters of ``--quadruped-params`` (the packaged ones when not given), checked.
+    """The quadruped parameters of ``--quadruped-params`` (packaged ones when not given), checked.
 
     Beyond the file's own checks, the legs must clear the trunk and each other at the nominal
     stance (:func:`~leg_pin.quadruped.clearance.check_clearance`), so every command refuses a
@@ -68,7 +68,7 @@ def quadruped_parameters(args: argparse.Namespace, params: LegParameters) -> Qua
 
 
 def quadruped_robot(args: argparse.Namespace, params: LegParameters) -> ClosedLoopQuadruped:
-    """The quadruped: the packaged files, or built in memory when ``--params`` or ``--quadruped-params`` is given.
+    """The quadruped: packaged files, or built in memory for ``--params`` or ``--quadruped-params``.
 
     Args:
         args: Parsed arguments with ``params`` and (optionally) ``quadruped_params``.

@@ -1,4 +1,6 @@
-"""The option groups of the ``leg-pin`` subcommands, each defined once (defaults per command where they differ).
+"""The option groups of the ``leg-pin`` subcommands, each defined once.
+
+Defaults are per command where they differ.
 
 * parameters: ``--params PATH`` (every subcommand);
 * model: ``--model`` (choices: the dynamics registry's models);
@@ -99,7 +101,8 @@ def add_params_option(parser: Parser) -> None:
         type=Path,
         default=None,
         metavar="PATH",
-        help="leg parameter YAML (a copy of leg_pin/data/hybrid_leg.yaml; default: the packaged one)",
+        help="leg parameter YAML (a copy of leg_pin/data/hybrid_leg.yaml; "
+        "default: the packaged one)",
     )
 
 
@@ -114,7 +117,8 @@ def add_quadruped_params_option(parser: Parser) -> None:
         type=Path,
         default=None,
         metavar="PATH",
-        help="quadruped YAML (trunk, weight, hips; default: the packaged leg_pin/data/quadruped.yaml)",
+        help="quadruped YAML (trunk, weight, hips; "
+        "default: the packaged leg_pin/data/quadruped.yaml)",
     )
 
 
@@ -218,7 +222,8 @@ def _add_height(parser: Parser) -> None:
         "--height",
         type=number(bound, "height_m"),
         default=None,
-        help=f"nominal stance height: path centred on (0, 0, -height) [m], in {bound_range(bound)} (default: the "
+        help="nominal stance height: path centred on (0, 0, -height) [m], "
+        f"in {bound_range(bound)} (default: the "
         "parameter file's nominal_height_m)",
     )
 

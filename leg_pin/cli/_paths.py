@@ -122,7 +122,7 @@ def _same(a: Path, b: Path) -> bool:
 
 
 def _stat_on_the_way(path: Path, option: str) -> None:
-    """Refuse a path whose existing part cannot be followed (a symbolic-link loop, no permission)."""
+    """Refuse a path whose existing part cannot be followed (symbolic-link loop, no permission)."""
     current = Path(os.path.abspath(path))
     for part in [*reversed(current.parents), current]:
         try:
@@ -321,7 +321,8 @@ def check_outputs(
                     raise _refuse(
                         option,
                         value.path,
-                        f"the input {name} {source} lies in {entry}, which this run replaces; copy it elsewhere first",
+                        f"the input {name} {source} lies in {entry}, which this run replaces; "
+                        "copy it elsewhere first",
                     )
             elif _same(Path(value), source):
                 raise _refuse(

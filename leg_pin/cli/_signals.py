@@ -1,4 +1,4 @@
-"""SIGINT, SIGTERM, SIGHUP and SIGQUIT during a subcommand: unwind through every ``finally`` and ``with``.
+"""SIGINT, SIGTERM, SIGHUP, SIGQUIT in a subcommand: unwind through every ``finally`` and ``with``.
 
 While :func:`signals_unwind` is active, SIGINT raises ``KeyboardInterrupt`` and SIGTERM, SIGHUP
 (the terminal closed) and SIGQUIT (Ctrl-backslash) raise :class:`Terminated` in the main thread, so
@@ -54,7 +54,9 @@ class Interrupted(KeyboardInterrupt):
 
 
 class Terminated(BaseException):  # noqa: N818 (named like KeyboardInterrupt, which it mirrors)
-    """SIGTERM, SIGHUP or SIGQUIT arrived (a BaseException like KeyboardInterrupt: ``except Exception`` lets it by).
+    """SIGTERM, SIGHUP or SIGQUIT arrived.
+
+    A BaseException like KeyboardInterrupt: ``except Exception`` lets it by.
 
     Attributes:
         signum: The signal's number.
@@ -116,7 +118,7 @@ def _unraisable_hook(
 
 @contextmanager
 def signals_unwind(caught: CaughtSignal | None = None) -> Iterator[None]:
-    """Turn SIGINT into ``KeyboardInterrupt`` and the other :data:`SIGNALS` into :class:`Terminated`.
+    """Turn SIGINT into ``KeyboardInterrupt``, the other :data:`SIGNALS` into :class:`Terminated`.
 
     Main thread only; a signal ignored on entry is left ignored. A signal whose exception landed in
     a callback that cannot raise is delivered again (:func:`_unraisable_hook`).

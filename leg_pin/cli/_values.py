@@ -12,7 +12,7 @@ Parser = argparse.ArgumentParser | argparse._ArgumentGroup
 
 
 def count(lo: int, hi: int, multiple: int = 1) -> Callable[[str], int]:
-    """An argparse ``type``: an integer in [lo, hi] (and a multiple of ``multiple``), else a usage error.
+    """An argparse ``type``: an integer in [lo, hi], multiple of ``multiple``, else a usage error.
 
     Args:
         lo: Smallest accepted value.

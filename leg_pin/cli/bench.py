@@ -47,7 +47,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--no-walk",
         action="store_true",
-        help="skip the walk benchmark (one control step of the trot controller, 10 s of walking in MuJoCo)",
+        help="skip the walk benchmark (one control step of the trot controller, "
+        "10 s of walking in MuJoCo)",
     )
     opt.add_params_option(parser)
     opt.add_json_option(parser)
@@ -67,7 +68,8 @@ def run(args: argparse.Namespace) -> int:
     """
     if args.instants < 2 or args.repeats < 1:
         raise LegPinValueError(
-            f"need --instants >= 2 and --repeats >= 1, got --instants {args.instants} and --repeats {args.repeats}"
+            f"need --instants >= 2 and --repeats >= 1, got --instants {args.instants} "
+            f"and --repeats {args.repeats}"
         )
     from ..bench import format_report
     from ..bench import run as measure

@@ -44,11 +44,13 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "joint-states": (
         "leg_pin.cli.joint_states",
-        "every joint position from the cylinder lengths (what a closed-loop robot_state_publisher needs)",
+        "every joint position from the cylinder lengths "
+        "(what a closed-loop robot_state_publisher needs)",
     ),
     "simulate": (
         "leg_pin.cli.simulate",
-        "the MuJoCo virtual prototype: a gait with servoed cylinders vs the hand model (the ADAMS check)",
+        "the MuJoCo virtual prototype: a gait with servoed cylinders vs the hand model "
+        "(the ADAMS check)",
     ),
     "mujoco-quadruped": (
         "leg_pin.cli.mujoco_quadruped",

@@ -82,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
         print(format_table(results))
         written = write_crosscheck_outputs(results, stage, worker)
     print(
-        f"wrote {len(written)} files into {args.out}/ (fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)"
+        f"wrote {len(written)} files into {args.out}/ "
+        "(fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)"
     )
     ok = all(r.passed for r in results)
     print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s)")

@@ -1,4 +1,6 @@
-"""``leg-pin design`` (``scripts/design.py``): multi-objective design of the leg (NSGA-II), locally or on Dask.
+"""``leg-pin design`` (``scripts/design.py``): multi-objective design of the leg (NSGA-II).
+
+Runs locally or on Dask.
 
 Searches the geometry of the design problem (``leg_pin/data/design_problem.yaml``, or
 ``--problem``) for the designs that minimise the peak cylinder force over the paper's Fig. 5 gait
@@ -66,7 +68,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--connect-timeout",
         type=number(Bound(0.0, MAX_CONNECT_TIMEOUT_S, "s", lo_open=True), "connect_timeout"),
         default=None,
-        help=f"with --scheduler: seconds allowed to reach the scheduler and complete its handshake, "
+        help="with --scheduler: seconds allowed to reach the scheduler "
+        "and complete its handshake, "
         f"(0, {MAX_CONNECT_TIMEOUT_S:g}] (default {CONNECT_TIMEOUT_S:g})",
     )
     parser.add_argument(
@@ -81,7 +84,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--no-virtual-prototype",
         action="store_true",
-        help="skip the MuJoCo virtual prototype of the chosen designs in the report (about 5 s per design)",
+        help="skip the MuJoCo virtual prototype of the chosen designs in the report "
+        "(about 5 s per design)",
     )
 
 
@@ -130,7 +134,8 @@ def run(args: argparse.Namespace) -> int:
         for entry in summary["pareto"]:
             mark = f"  <- {entry['chosen']}" if entry["chosen"] else ""
             print(
-                f"  {entry['peak_force_n']:10,.0f} N  eta {entry['eta']:.4f}  {entry['params_file']}{mark}"
+                f"  {entry['peak_force_n']:10,.0f} N  eta {entry['eta']:.4f}  "
+                f"{entry['params_file']}{mark}"
             )
         print(f"wrote {summary['report']}")
     if result.interrupted:

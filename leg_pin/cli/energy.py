@@ -100,11 +100,13 @@ def run(args: argparse.Namespace) -> int:
         return 0
     kind = "signed tau ldot" if args.signed else "|tau ldot|"
     print(
-        f"{trot.direction} trot: step {trot.step_m:g} m, lift {trot.lift_m:g} m, period {trot.period_s:g} s, "
+        f"{trot.direction} trot: step {trot.step_m:g} m, lift {trot.lift_m:g} m, "
+        f"period {trot.period_s:g} s, "
         f"m g = {trot.weight:g} N, model {args.model}, {args.nodes} nodes per period"
     )
     print(
-        f"eta = {summary['eta']:.6g} ({kind}); PE = {summary['energy_J']:.6g} J over one period, four legs"
+        f"eta = {summary['eta']:.6g} ({kind}); "
+        f"PE = {summary['energy_J']:.6g} J over one period, four legs"
     )
     print(
         "one leg, |tau ldot| per cylinder [J]: "

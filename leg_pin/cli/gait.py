@@ -65,17 +65,20 @@ def summary(spec: GaitSpec, traj: FootTrajectory, result: DynamicsResult, model:
     """
     tau, lengths, ldot = (np.asarray(getattr(result, name)) for name in ("tau", "lengths", "ldot"))
     lines = [
-        f"{spec.direction} gait: step {spec.step_m:g} m, lift {spec.lift_m:g} m, swing {spec.swing_s:g} s, "
+        f"{spec.direction} gait: step {spec.step_m:g} m, lift {spec.lift_m:g} m, "
+        f"swing {spec.swing_s:g} s, "
         f"stance {spec.stance_s:g} s, load {spec.load_n:g} N, height {spec.height_m:g} m; "
         f"{len(traj)} samples, model {model}",
-        f"{'cylinder':<9} {'peak |tau| [N]':>14} {'at t [s]':>9} {'phase':>7} {'stroke [m]':>19} {'ldot [m/s]':>19}",
+        f"{'cylinder':<9} {'peak |tau| [N]':>14} {'at t [s]':>9} {'phase':>7} "
+        f"{'stroke [m]':>19} {'ldot [m/s]':>19}",
     ]
     for j, name in enumerate(CYLINDERS):
         i = int(np.argmax(np.abs(tau[:, j])))
         phase = "stance" if traj.stance[i] else "swing"
         lines.append(
             f"{name:<9} {abs(tau[i, j]):14.2f} {traj.t[i]:9.4f} {phase:>7} "
-            f"{lengths[:, j].min():9.5f}..{lengths[:, j].max():.5f} {ldot[:, j].min():+9.5f}..{ldot[:, j].max():+.5f}"
+            f"{lengths[:, j].min():9.5f}..{lengths[:, j].max():.5f} "
+            f"{ldot[:, j].min():+9.5f}..{ldot[:, j].max():+.5f}"
         )
     return "\n".join(lines)
 

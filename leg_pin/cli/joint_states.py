@@ -25,7 +25,9 @@ ROBOTS = ("leg", "quadruped")
 
 
 def parse_lengths(text: str) -> tuple[float, ...]:
-    """An argparse ``type``: comma-separated finite cylinder lengths [m] (the count is checked in :func:`run`).
+    """An argparse ``type``: comma-separated finite cylinder lengths [m].
+
+    The count is checked in :func:`run`.
 
     Args:
         text: The option's value, e.g. ``0.29,0.29,0.2975``.
@@ -52,7 +54,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=parse_lengths,
         default=None,
         metavar="L1,L2,L3",
-        help="cylinder lengths upper,lower,swing [m] (quadruped: 3, the same on every leg, or 12 in the URDF's "
+        help="cylinder lengths upper,lower,swing [m] (quadruped: 3, the same on every leg, "
+        "or 12 in the URDF's "
         "cylinder order); default: the stance lengths",
     )
     parser.add_argument(

@@ -58,7 +58,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--periods",
         type=opt.number(Bound(0.0, MAX_PERIODS, "periods", lo_open=True), "periods"),
         default=3.0,
-        help=f"trot periods simulated, (0, {MAX_PERIODS:g}], at most {MAX_TROT_S:g} s simulated in all "
+        help=f"trot periods simulated, (0, {MAX_PERIODS:g}], "
+        f"at most {MAX_TROT_S:g} s simulated in all "
         "(periods x period; default %(default)g)",
     )
     parser.add_argument("--no-trot", action="store_true", help="only the standing test")

@@ -91,7 +91,8 @@ def run(args: argparse.Namespace) -> int:
         write_atomic(stage / SUMMARY_NAME, json.dumps(summary, indent=2) + "\n")
     m = summary["main"]
     print(
-        f"eta fixed {m['fixed']['eta']:.4f}, moving {m['moving']['eta']:.4f} ({100 * m['eta_change']:+.2f} %); "
+        f"eta fixed {m['fixed']['eta']:.4f}, moving {m['moving']['eta']:.4f} "
+        f"({100 * m['eta_change']:+.2f} %); "
         f"peak unbalanced base force {m['moving']['base_force_peak_n']:.0f} N, moment "
         f"{m['moving']['base_moment_peak_nm']:.0f} N m"
     )

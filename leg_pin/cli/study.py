@@ -43,7 +43,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=peak_instants,
         default=defaults.peak_samples,
         metavar="N",
-        help=f"instants per Fig. 5 gait cycle, both ends included, 2..{MAX_INSTANTS} (default %(default)s)",
+        help=f"instants per Fig. 5 gait cycle, both ends included, 2..{MAX_INSTANTS} "
+        "(default %(default)s)",
     )
     opt.add_nodes_option(parser, default=defaults.energy_samples)
     parser.add_argument("--no-sensitivity", action="store_true", help="skip the sensitivity study")
@@ -91,7 +92,8 @@ def run(args: argparse.Namespace) -> int:
     if failures:
         print(f"{len(failures)} sweep point(s) not evaluated (see the report)")
     print(
-        f"wrote {args.out / REPORT_NAME} and {len(FIGURES)} figures in {time.perf_counter() - start:.2f} s"
+        f"wrote {args.out / REPORT_NAME} and {len(FIGURES)} figures "
+        f"in {time.perf_counter() - start:.2f} s"
     )
     return 0
 

@@ -75,7 +75,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--fps",
         type=opt.number(Bound(0.0, MAX_FPS, "1/s", lo_open=True), "fps"),
         default=50.0,
-        help=f"recorded frames per second, in (0, {MAX_FPS:g}]; at most {MAX_FRAMES} frames over the cycle "
+        help=f"recorded frames per second, in (0, {MAX_FPS:g}]; "
+        f"at most {MAX_FRAMES} frames over the cycle "
         "(default %(default)g)",
     )
     parser.add_argument(
@@ -84,7 +85,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--live-seconds",
         type=opt.number(Bound(0.0, MAX_LIVE_SECONDS, "s"), "seconds"),
-        help=f"with --live: stop the server after this many seconds, in [0, {MAX_LIVE_SECONDS:g}] (default: Ctrl-C)",
+        help="with --live: stop the server after this many seconds, "
+        f"in [0, {MAX_LIVE_SECONDS:g}] (default: Ctrl-C)",
     )
     opt.add_params_option(parser)
 
@@ -97,7 +99,8 @@ def _gait_motion(args: argparse.Namespace, params: LegParameters) -> tuple[dict,
     frames = foot_trajectory(spec, sample_times(spec, frame_count(spec.period_s, args.fps)))
     check_workspace(frames, params)
     caption = (
-        f"hybrid leg, {spec.direction} gait: step {spec.step_m:g} m, lift {spec.lift_m:g} m, swing {spec.swing_s:g} s, "
+        f"hybrid leg, {spec.direction} gait: step {spec.step_m:g} m, lift {spec.lift_m:g} m, "
+        f"swing {spec.swing_s:g} s, "
         f"stance {spec.stance_s:g} s, load {spec.load_n:g} N, height {spec.height_m:g} m"
     )
     motion = {
@@ -122,7 +125,10 @@ def _csv_motion(args: argparse.Namespace) -> tuple[dict, str]:
     force = np.column_stack([np.interp(times, table.t, table.f_ground[:, j]) for j in range(3)])
     stance = np.linalg.norm(table.f_ground, axis=1) > 0.0
     ground_z = float(np.median(table.p[stance, 2])) if stance.any() else float(table.p[:, 2].min())
-    caption = f"hybrid leg, gait CSV {args.csv.name}: {len(table)} samples over {table.t[-1] - table.t[0]:g} s"
+    caption = (
+        f"hybrid leg, gait CSV {args.csv.name}: {len(table)} samples "
+        f"over {table.t[-1] - table.t[0]:g} s"
+    )
     motion = {
         "times_s": times,
         "foot_m": foot,
@@ -134,7 +140,9 @@ def _csv_motion(args: argparse.Namespace) -> tuple[dict, str]:
 
 
 def _serve(recording: Any, seconds: float | None) -> None:
-    """Serve ``recording`` live until Ctrl-C, SIGTERM or ``seconds`` elapse; the server is always stopped.
+    """Serve ``recording`` live until Ctrl-C, SIGTERM or ``seconds`` elapse.
+
+    The server is always stopped.
 
     SIGTERM unwinds through the ``with`` block like Ctrl-C (the command line's handler,
     :mod:`leg_pin.cli._signals`), so the server is stopped either way.
@@ -148,7 +156,8 @@ def _serve(recording: Any, seconds: float | None) -> None:
             server.show(recording)
             until = "Ctrl-C to stop" if seconds is None else f"stopping after {seconds:g} s"
             print(
-                f"live: {server.web_url} (meshcat server pid {server.pid}, 127.0.0.1 only); {until}",
+                f"live: {server.web_url} (meshcat server pid {server.pid}, 127.0.0.1 only); "
+                f"{until}",
                 flush=True,
             )
             if seconds is None:
@@ -196,7 +205,10 @@ def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     frames = len(motion["times_s"])
     duration = motion["times_s"][-1] - motion["times_s"][0]
-    caption += f"\n{frames} frames at {args.fps:g} fps over {duration:g} s, looping; hip frame axes X red, Y green, Z blue"
+    caption += (
+        f"\n{frames} frames at {args.fps:g} fps over {duration:g} s, looping; "
+        "hip frame axes X red, Y green, Z blue"
+    )
     title = f"leg_pin: {caption.splitlines()[0]}"
     recording = record_foot_motion(leg, params=params, title=title, caption=caption, **motion)
     recorded = time.perf_counter()

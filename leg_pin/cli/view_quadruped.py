@@ -1,8 +1,7 @@
 """Record the quadruped's trot, off-screen, into one self-contained HTML page.
 
 The Pinocchio model drawn with meshcat, played in a loop: the trunk and four legs, the ground (z =
-    0),
-every foot's path in the world and the ground force on each stance foot.
+0), every foot's path in the world and the ground force on each stance foot.
 
 The trot is :mod:`leg_pin.quadruped.trot`'s (trot options as leg-pin energy's; default: straight,
 step 0.6 m, lift 0.10 m, period 1 s, the parameter file's nominal height). With --trunk moving
@@ -45,7 +44,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--fps",
         type=opt.number(Bound(0.0, MAX_FPS, "1/s", lo_open=True), "fps"),
         default=25.0,
-        help=f"frames per second, in (0, {MAX_FPS:g}]; at most {MAX_FRAMES} frames in all (default %(default)g)",
+        help=f"frames per second, in (0, {MAX_FPS:g}]; "
+        f"at most {MAX_FRAMES} frames in all (default %(default)g)",
     )
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
@@ -77,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
     written = time.perf_counter()
     size = args.html.stat().st_size
     print(
-        f"recorded {recording.frame_count} frames ({len(recording.moving_bodies)} moving bodies) in "
-        f"{recorded - start:.3f} s; wrote {args.html} ({size / 1e6:.2f} MB) in {written - recorded:.3f} s"
+        f"recorded {recording.frame_count} frames ({len(recording.moving_bodies)} moving bodies) "
+        f"in {recorded - start:.3f} s; wrote {args.html} ({size / 1e6:.2f} MB) "
+        f"in {written - recorded:.3f} s"
     )
     return 0

@@ -36,7 +36,9 @@ WALK_DEFAULTS = {
 
 
 def parse_push(text: str) -> tuple[float, float, float]:
-    """An argparse ``type``: ``N,S,T`` = force [N], duration [s], start [s] (three finite numbers, S and T >= 0).
+    """An argparse ``type``: ``N,S,T`` = force [N], duration [s], start [s].
+
+    Three finite numbers, S and T >= 0.
 
     Args:
         text: The option's value.
@@ -79,8 +81,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=parse_push,
         default=None,
         metavar="N,S,T",
-        help=f"a push of N newtons sideways (+Y) on the trunk for S seconds, T seconds into the measured walk; "
-        f"its recovery is the speed over the period ending {PUSH_RECOVERY_S:g} s after the push, so "
+        help="a push of N newtons sideways (+Y) on the trunk for S seconds, "
+        "T seconds into the measured walk; "
+        f"its recovery is the speed over the period ending {PUSH_RECOVERY_S:g} s "
+        "after the push, so "
         f"T + S + {PUSH_RECOVERY_S:g} <= --duration and T + S + {PUSH_RECOVERY_S:g} >= --period",
     )
     opt.add_csv_option(
@@ -174,12 +178,14 @@ def check_push(push: Push, period_s: float, duration_s: float) -> None:
     at = f"--push at {push.start_s:g} s for {push.duration_s:g} s"
     if last > duration_s + 1e-9:
         raise LegPinValueError(
-            f"{at} needs --duration >= {last:g} s to measure the recovery {PUSH_RECOVERY_S:g} s after it "
+            f"{at} needs --duration >= {last:g} s to measure the recovery "
+            f"{PUSH_RECOVERY_S:g} s after it "
             f"(--duration is {duration_s:g} s)"
         )
     if first < -1e-9:
         raise LegPinValueError(
-            f"{at}: the recovery is the speed over the period ({period_s:g} s) ending {PUSH_RECOVERY_S:g} s after "
-            f"the push, which would begin in the start-up; the push must end >= {period_s - PUSH_RECOVERY_S:g} s "
+            f"{at}: the recovery is the speed over the period ({period_s:g} s) "
+            f"ending {PUSH_RECOVERY_S:g} s after the push, which would begin in the start-up; "
+            f"the push must end >= {period_s - PUSH_RECOVERY_S:g} s "
             "into the walk"
         )

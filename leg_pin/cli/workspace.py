@@ -69,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
             f"   (paper: about {PAPER_EXTENT_MM[axis]:.0f} mm)" if axis in PAPER_EXTENT_MM else ""
         )
         print(
-            f"  {axis.upper()}: {1000 * lo:8.1f} .. {1000 * hi:8.1f} mm, span {span_mm[axis]:7.1f} mm{paper}"
+            f"  {axis.upper()}: {1000 * lo:8.1f} .. {1000 * hi:8.1f} mm, "
+            f"span {span_mm[axis]:7.1f} mm{paper}"
         )
     if args.png is not None:
         print(f"wrote {args.png}")

@@ -1,4 +1,7 @@
-"""Balance control of the quadruped's trot: schedule, leg maps, stance-force QP, swing legs (no MuJoCo here)."""
+"""Balance control of the quadruped's trot: schedule, leg maps, stance-force QP, swing legs.
+
+No MuJoCo here.
+"""
 
 from __future__ import annotations
 

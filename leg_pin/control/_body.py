@@ -1,4 +1,4 @@
-"""The whole robot as one rigid body at the nominal stance: mass, centre of mass, rotational inertia.
+"""The whole robot as a rigid body at the nominal stance: mass, centre of mass, rotational inertia.
 
 The trunk is a uniform box of the trunk mass (the quadruped parameters); every leg body adds its
 mass, centre of mass and inertia from the hand-derived model at the stance foot point (0, 0, -h),

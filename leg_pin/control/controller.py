@@ -1,4 +1,6 @@
-"""The trot controller: gait schedule, trunk wrench, stance-force QP, swing legs, all in cylinder forces.
+"""The trot controller: gait schedule, trunk wrench, stance-force QP, swing legs.
+
+All in cylinder forces.
 
 Sensing (:class:`Measurement`): what the robot measures, nothing else: the trunk's position,
 orientation, linear velocity (world) and angular velocity (trunk frame) — read directly, state
@@ -117,7 +119,7 @@ class ControlOutput:
 
 @dataclass(frozen=True)
 class Sensed:
-    """What one step derives from its measurement and the schedule (stage :meth:`TrotController.sense`).
+    """What one step derives from its measurement and schedule (stage :meth:`TrotController.sense`).
 
     Attributes:
         omega_w: Trunk angular velocity, world axes, (3,) [rad/s].
@@ -142,7 +144,9 @@ class Sensed:
 
 @dataclass(frozen=True)
 class SwingTargets:
-    """Desired hip-frame motion of the swing legs (stage :meth:`TrotController.swing_targets`); NaN elsewhere.
+    """Desired hip-frame motion of the swing legs (stage :meth:`TrotController.swing_targets`).
+
+    NaN elsewhere.
 
     Attributes:
         position_m: Foot point, hip frame, (4, 3) [m].
@@ -159,7 +163,9 @@ class SwingTargets:
 
 @dataclass(frozen=True)
 class LegForceTargets:
-    """The legs' affine cylinder-force maps along their targets (stage :meth:`TrotController.leg_dynamics`).
+    """The legs' affine cylinder-force maps along their targets.
+
+    Stage :meth:`TrotController.leg_dynamics`.
 
     Attributes:
         maps: Per-leg cylinder forces, affine in the ground force
@@ -256,7 +262,10 @@ class TrotController:
         self.steps = 0
 
     def command(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
-        """Commanded centre-of-mass displacement since the start [m] and velocity [m/s], world, each (3,)."""
+        """Commanded centre-of-mass displacement since the start [m] and velocity [m/s].
+
+        In world axes, each (3,).
+        """
         u = t_s - self.schedule.start_s
         r = self.ramp_s
         if u <= 0.0:
@@ -268,14 +277,20 @@ class TrotController:
         return self.axis * self.speed_m_s * (u - 0.5 * r), self.axis * self.speed_m_s
 
     def _track(self, m: Measurement, com_m: np.ndarray) -> None:
-        """Commanded centre-of-mass position (from where it stood at the first step) and its error."""
+        """Commanded centre-of-mass position and its error.
+
+        The position is counted from where the centre of mass stood at the first step.
+        """
         if self._origin_m is None:
             self._origin_m = com_m.copy()
         offset, _ = self.command(m.t_s)
         self._com_error_m = com_m - (self._origin_m + offset)
 
     def _wrench(self, m: Measurement, com_m: np.ndarray, omega_w: np.ndarray) -> np.ndarray:
-        """Desired ground wrench on the robot (force [N], moment about the centre of mass [N m]), world."""
+        """Desired ground wrench on the robot, world.
+
+        Force [N], moment about the centre of mass [N m].
+        """
         g = self.gains
         _, v_cmd = self.command(m.t_s)
         target = com_m - self._com_error_m
@@ -439,7 +454,9 @@ class TrotController:
         )
 
     def swing_forces(self, m: Measurement, sensed: Sensed, dyn: AffineCylinderForces) -> np.ndarray:
-        """Stage 5: swing legs' cylinder forces: inverse dynamics plus PD on lengths and rates, (k, 3) [N].
+        """Stage 5: swing legs' cylinder forces, (k, 3) [N].
+
+        Inverse dynamics plus PD on lengths and rates.
 
         Args:
             m: The :class:`Measurement`.

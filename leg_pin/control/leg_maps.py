@@ -1,4 +1,4 @@
-"""The four legs' closed-loop maps: foot position from the cylinder lengths, foot Jacobian, statics and dynamics.
+"""The four legs' closed-loop maps: forward kinematics, foot Jacobian, statics and dynamics.
 
 Every map is leg_pin's hand-derived model of the single leg (:mod:`leg_pin.model.kinematics`,
 :mod:`leg_pin.dynamics.hand`), evaluated in the leg's hip frame (parallel to the trunk frame).
@@ -74,7 +74,7 @@ class AffineCylinderForces:
 
     @property
     def jacobian(self) -> np.ndarray:
-        """Foot Jacobian d(foot)/d(lengths) in the hip frame at the evaluated points, (4, 3, 3) [m/m]."""
+        """Foot Jacobian d(foot)/d(lengths), hip frame, at the evaluated points, (4, 3, 3) [m/m]."""
         return -np.transpose(self.statics, (0, 2, 1))
 
 
@@ -93,7 +93,7 @@ class LegMaps:
         )  # built once: evaluate() runs every control step
 
     def feet(self, lengths_m: np.ndarray, rates_m_s: np.ndarray, jacobian: np.ndarray) -> LegState:
-        """Foot points from the cylinder lengths (forward kinematics), velocities through a Jacobian.
+        """Foot points from the cylinder lengths (forward kinematics), velocities via a Jacobian.
 
         Args:
             lengths_m: Cylinder lengths, (4, 3) [m].

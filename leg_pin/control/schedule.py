@@ -1,4 +1,4 @@
-"""Gait schedule of the trot: diagonal pairs, period T, swing T/2 then stance T/2 (paper section 3.3).
+"""Trot gait schedule: diagonal pairs, period T, swing T/2 then stance T/2 (paper section 3.3).
 
 The pairs of :data:`leg_pin.quadruped.trot.PAIRS` alternate: lf + rh start their cycle (a swing of
 T/2, then a stance of T/2) at the trot's start, rf + lh half a period later, so exactly one pair is

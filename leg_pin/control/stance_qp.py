@@ -1,4 +1,6 @@
-"""Force distribution over the stance feet: a quadratic programme (MIT Cheetah 3's balance controller).
+"""Force distribution over the stance feet: a quadratic programme.
+
+As in MIT Cheetah 3's balance controller.
 
 Given the trunk wrench w = (force, moment about the centre of mass) the controller wants from the
 ground, find the ground forces f_i on the n stance feet (world frame) that
@@ -62,7 +64,7 @@ class QPSettings:
 
 @dataclass(frozen=True)
 class StanceProblem:
-    """The force-distribution QP of one control step, built (:func:`build_stance_qp`) but not solved.
+    """The force-distribution QP of a control step, built (:func:`build_stance_qp`) but not solved.
 
     minimise 1/2 f^T H f + g^T f subject to l <= C f <= u, f the stacked ground forces (3 n,) [N].
 
@@ -280,7 +282,10 @@ class StanceQP:
         tau0_n: np.ndarray,
         statics_world: np.ndarray,
     ) -> StanceProblem:
-        """The QP with these settings and weight (:func:`build_stance_qp`; same arguments, same units)."""
+        """The QP with these settings and weight (:func:`build_stance_qp`).
+
+        Same arguments, same units.
+        """
         return build_stance_qp(
             feet_from_com_m, wrench, tau0_n, statics_world, self.weight_n, self.settings
         )
@@ -306,7 +311,9 @@ class StanceQP:
         tau0_n: np.ndarray,
         statics_world: np.ndarray,
     ) -> StanceSolution:
-        """Ground forces of the stance feet for a desired wrench (:meth:`build` then :meth:`solve_problem`).
+        """Ground forces of the stance feet for a desired wrench.
+
+        Runs :meth:`build` then :meth:`solve_problem`.
 
         Args:
             feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].

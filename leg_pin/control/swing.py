@@ -103,7 +103,7 @@ def swing_target(
     swing_s: float,
     settings: SwingSettings,
 ) -> FootTarget:
-    """The feet's desired motion ``since_s`` after lift-off (eq. 105 horizontally, eq. 106 vertically).
+    """The feet's desired motion ``since_s`` after lift-off (eq. 105 horizontal, eq. 106 vertical).
 
     Args:
         start_m: Feet at lift-off, world, (k, 3) [m].

@@ -1,4 +1,4 @@
-"""The checks of a chosen design: what the writer (:mod:`.outputs`) runs and the report (:mod:`.report`) shows.
+"""The checks of a chosen design: what :mod:`.outputs` (the writer) runs and :mod:`.report` shows.
 
 Both modules use these records, so they live below both; :mod:`.outputs` re-exports them.
 """

@@ -43,7 +43,7 @@ def _cylinder_geometry(params: LegParameters) -> tuple[np.ndarray, np.ndarray]:
 
 
 def stroke_transmission(params: LegParameters) -> np.ndarray:
-    """The transmission cosine cos mu at both stroke ends of each cylinder, (3, 2) (rows: cylinders; columns: min, max).
+    """The transmission cosine cos mu at both stroke ends of each cylinder, (3, 2).
 
     Rows are the upper, lower and swing cylinders; columns stroke_min and stroke_max.
     |cos mu| = 1 is a dead point; |cos mu| > 1 means the mechanism cannot assemble at that length
@@ -112,7 +112,8 @@ def workspace_extent(params: LegParameters, grid: int) -> tuple[float, float, fl
 def _dead_point_text(cylinder: str, end: str, abs_cos: float, angle_deg: float) -> str:
     if abs_cos > 1.0 + 1e-12:
         return (
-            f"the {cylinder} cylinder's dead point lies inside its stroke (the crank cannot reach {end}: "
+            f"the {cylinder} cylinder's dead point lies inside its stroke "
+            f"(the crank cannot reach {end}: "
             f"|cos mu| = {abs_cos:.4f} > 1)"
         )
     if abs_cos >= 1.0 - 1e-12:
@@ -177,7 +178,9 @@ def gait_kinematics(
     metrics: dict[str, float],
     violations: list[str],
 ) -> GaitKinematics:
-    """``gait_stroke_margin`` and ``gait_joint_limits`` of every gait sample, and which samples can have forces.
+    """``gait_stroke_margin`` and ``gait_joint_limits`` of every gait sample.
+
+    It also tells which samples can have forces.
 
     Args:
         p: Foot points of every gait sample, (N, 3) [m], hip frame.
@@ -226,20 +229,22 @@ def gait_kinematics(
                 else f"{-distance * 1e3:.2f} mm beyond"
             )
             violations.append(
-                f"gait_stroke_margin: the {cylinder} cylinder's length at a gait sample is {where} a stroke end "
-                f"(margin >= {c.stroke_margin_m * 1e3:g} mm inside the stroke {lim.stroke_min:g}-{lim.stroke_max:g} m)"
+                f"gait_stroke_margin: the {cylinder} cylinder's length at a gait sample is {where} "
+                f"a stroke end (margin >= {c.stroke_margin_m * 1e3:g} mm inside the stroke "
+                f"{lim.stroke_min:g}-{lim.stroke_max:g} m)"
             )
     g_joint = max(-min_angle / math.radians(1.0), -min_mode)
     if not in_reach.all():
         g_joint = max(g_joint, 1.0)
         violations.append(
-            f"gait_joint_limits: {int((~in_reach).sum())} gait sample(s) beyond the pantograph's reach 4 l = "
-            f"{4.0 * params.geometry.l:g} m"
+            f"gait_joint_limits: {int((~in_reach).sum())} gait sample(s) "
+            f"beyond the pantograph's reach 4 l = {4.0 * params.geometry.l:g} m"
         )
     elif g_joint > 0.0:
         violations.append(
-            f"gait_joint_limits: a gait sample is {math.degrees(min_angle):.3f} deg from a theta/phi limit or in the "
-            f"wrong assembly mode (mode sine {min_mode:.4f}); both must be >= 0"
+            f"gait_joint_limits: a gait sample is {math.degrees(min_angle):.3f} deg "
+            f"from a theta/phi limit or in the wrong assembly mode (mode sine {min_mode:.4f}); "
+            "both must be >= 0"
         )
     g_stroke = (c.stroke_margin_m - float(stroke.min())) / max(c.stroke_margin_m, 1e-3)
     return GaitKinematics(ok, g_stroke, g_joint)
@@ -296,7 +301,10 @@ def hydraulic_constraint(
     Returns:
         G = min_hydraulic_margin - smallest force margin [-].
     """
-    supply = f"supply {cylinder.supply_pa / 1e6:g} MPa, bore {cylinder.bore_m * 1e3:g} mm, rod {cylinder.rod_m * 1e3:g} mm"
+    supply = (
+        f"supply {cylinder.supply_pa / 1e6:g} MPa, bore {cylinder.bore_m * 1e3:g} mm, "
+        f"rod {cylinder.rod_m * 1e3:g} mm"
+    )
     if not len(tau):
         metrics["min_hydraulic_margin"] = -1.0
         violations.append(

@@ -1,4 +1,7 @@
-"""Names of the files a design run writes and the cross-check's tolerance (shared by the writer and the report)."""
+"""Names of the files a design run writes and the cross-check's tolerance.
+
+Shared by the writer and the report.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The parts of a design problem: a design variable, the gait set and trots of the objectives, the limits.
+"""Parts of a design problem: a design variable, the objectives' gait set and trots, the limits.
 
 Immutable and picklable (they travel to every worker); :mod:`leg_pin.design.problem`
 reads them from the problem file and holds them in a :class:`~leg_pin.design.problem.DesignProblem`.

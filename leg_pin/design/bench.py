@@ -1,4 +1,4 @@
-"""Benchmarks of the design optimisation, measured side by side in one run (never asserted by tests).
+"""Design optimisation benchmarks, measured side by side in one run (never asserted by tests).
 
 * ``design_evals_per_s``: evaluations per second of :func:`~leg_pin.design.evaluate.evaluate_design`
   in one process (one worker), the full default gait set, on a uniform random batch of designs;
@@ -64,7 +64,9 @@ class _CriticalPath:
     def map(
         self, problem: DesignProblem, xs: np.ndarray, progress: Callable[[int], None] | None = None
     ) -> list[DesignEvaluation]:
-        """Evaluate ``xs`` on the wrapped back-end and add the busier worker's CPU time of the batch [s].
+        """Evaluate ``xs`` on the wrapped back-end.
+
+        Adds the busier worker's CPU time of the batch [s].
 
         Args:
             problem: The design problem.
@@ -104,8 +106,8 @@ def measure_design_benchmark(
     """
     if designs < 2 or repeats < 1 or not 1 <= budgets[0] < budgets[1]:
         raise DesignError(
-            f"design benchmark needs designs >= 2, repeats >= 1 and budgets 1 <= small < large; got designs "
-            f"{designs}, repeats {repeats}, budgets {budgets}"
+            "design benchmark needs designs >= 2, repeats >= 1 and budgets 1 <= small < large; "
+            f"got designs {designs}, repeats {repeats}, budgets {budgets}"
         )
     problem = problem or load_problem()
     xs = _batch(problem, designs, 0)

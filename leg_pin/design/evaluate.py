@@ -1,4 +1,4 @@
-"""The evaluation of one design: a pure function, parameters in, objectives and constraint values out.
+"""Evaluation of one design: a pure function, parameters in, objectives and constraint values out.
 
 :func:`evaluate_design` (problem, x) -> :class:`DesignEvaluation` depends on nothing but its
 arguments (no global state, no randomness), so any back-end (a process pool, a Dask cluster)

@@ -62,7 +62,7 @@ class DesignRun:
     seconds: float
 
     def pareto_indices(self) -> list[int]:
-        """Indices into ``evaluations`` of the feasible non-dominated designs, by increasing peak force.
+        """Indices in ``evaluations`` of feasible non-dominated designs, by increasing peak force.
 
         Equal objective vectors are kept once (the first evaluated).
         """
@@ -126,7 +126,9 @@ def check_seed(seed: Any) -> int:
 
 
 def _algorithm(problem: DesignProblem, pop_size: int, seed: int) -> tuple[Any, Any]:
-    """The pymoo problem and NSGA-II set up for ask-and-tell, its first population seeded with the paper's design.
+    """The pymoo problem and NSGA-II set up for ask-and-tell.
+
+    Its first population is seeded with the paper's design.
 
     Args:
         problem: The design problem.
@@ -164,7 +166,9 @@ def _generation(
     budget: int,
     bar: Any,
 ) -> bool:
-    """One ask, evaluate and tell of NSGA-II, appended to ``evaluations``; False if Ctrl-C stopped the batch.
+    """One ask, evaluate and tell of NSGA-II, appended to ``evaluations``.
+
+    Returns False if Ctrl-C stopped the batch.
 
     Args:
         problem: The design problem.

@@ -254,7 +254,10 @@ def _pareto_csv(run: DesignRun, files: dict[int, Path], out: Path) -> str:
 
 
 def _write_files(run: DesignRun, baseline: DesignEvaluation, out: Path) -> dict[int, Path]:
-    """Each Pareto design's folder, the Pareto CSV and the front figure; returns the parameter file by evaluation."""
+    """Each Pareto design's folder, the Pareto CSV and the front figure.
+
+    Returns the parameter file by evaluation.
+    """
     front = run.pareto_indices()
     width = max(2, len(str(len(front))))
     files = {
@@ -340,7 +343,8 @@ def write_outputs(
         shown_as: The folder the summary names as holding the files (default ``out``).
 
     Returns:
-        ``{"baseline": {...}, "pareto": [{"params_file": ..., "peak_force_n": ..., ...}], "evaluations": N, ...}``.
+        ``{"baseline": {...}, "pareto": [{"params_file": ..., "peak_force_n": ..., ...}],
+        "evaluations": N, ...}``.
     """
     import time
 

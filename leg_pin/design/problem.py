@@ -196,7 +196,8 @@ _STEP = (f"0 < m <= {MAX_LENGTH_M:g} m", lambda v: 0 < v <= MAX_LENGTH_M)
 def _steps(where: str, value: Any) -> tuple[float, ...]:
     if not isinstance(value, list) or not 1 <= len(value) <= MAX_GAITS:
         raise DesignError(
-            f"{where}: expected a list of 1 to {MAX_GAITS} step lengths [m], got {short_repr(value)}"
+            f"{where}: expected a list of 1 to {MAX_GAITS} step lengths [m], "
+            f"got {short_repr(value)}"
         )
     return tuple(_number(f"{where}[{i}]", v, *_STEP) for i, v in enumerate(value))
 
@@ -252,7 +253,8 @@ def _peak_gaits(where: str, raw: Any) -> PeakForceGaits:
     k = (samples - 1) * swing / (swing + stance)
     if abs(k - round(k)) > 1e-9:
         raise DesignError(
-            f"{where}.samples = {samples}: touchdown t = {swing:g} s is not on the grid (need (samples - 1) x "
+            f"{where}.samples = {samples}: touchdown t = {swing:g} s is not on the grid "
+            "(need (samples - 1) x "
             "swing_s / (swing_s + stance_s) to be an integer)"
         )
     sweeps = {}
@@ -275,7 +277,7 @@ def _peak_gaits(where: str, raw: Any) -> PeakForceGaits:
 
 
 def _energy_trots(where: str, raw: Any) -> EnergyTrots:
-    """``energy_trots:`` (period [s], load [N], quadrature nodes, the trots' steps and lifts [m])."""
+    """``energy_trots:`` (period [s], load [N], quadrature nodes, trots' steps and lifts [m])."""
     t = _mapping(where, raw, {"period_s", "load_n", "samples", "cases"})
     if not isinstance(t["cases"], list) or not 1 <= len(t["cases"]) <= MAX_TROTS:
         raise DesignError(f"{where}.cases: expected a list of 1 to {MAX_TROTS} trots")
@@ -284,7 +286,8 @@ def _energy_trots(where: str, raw: Any) -> EnergyTrots:
         c = _mapping(f"{where}.cases[{i}]", case, {"direction", "step_m", "lift_m"})
         if c["direction"] not in _DIRECTIONS:
             raise DesignError(
-                f"{where}.cases[{i}].direction = {short_repr(c['direction'])}: must be one of {_DIRECTIONS}"
+                f"{where}.cases[{i}].direction = {short_repr(c['direction'])}: "
+                f"must be one of {_DIRECTIONS}"
             )
         step = _number(f"{where}.cases[{i}].step_m", c["step_m"], *_STEP)
         cases.append(
@@ -375,7 +378,8 @@ def problem_from_dict(
     per_design = gaits * peak.samples + len(trots.cases) * trots.samples
     if per_design > MAX_SAMPLES_PER_DESIGN:
         raise DesignError(
-            f"{source}: {gaits} gaits x {peak.samples} samples + {len(trots.cases)} trots x {trots.samples} samples "
+            f"{source}: {gaits} gaits x {peak.samples} samples + "
+            f"{len(trots.cases)} trots x {trots.samples} samples "
             f"= {per_design} samples per design breaks the limit {MAX_SAMPLES_PER_DESIGN}"
         )
     return DesignProblem(variables, peak, trots, constraints, cylinder, pop_size, base, source)
@@ -410,7 +414,7 @@ def load_problem(
 
 
 def default_problem_dict() -> dict:
-    """The packaged problem file's content as a mapping (to vary in code, then :func:`problem_from_dict`)."""
+    """The packaged problem file as a mapping (to vary in code, then :func:`problem_from_dict`)."""
     from ..errors import ParameterFileError
 
     text = resources.files("leg_pin").joinpath("data").joinpath(DEFAULT_PROBLEM_FILE).read_text()

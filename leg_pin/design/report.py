@@ -22,10 +22,13 @@ def _row(label: str, e: DesignEvaluation) -> str:
     m = e.metrics
     status = "yes" if e.feasible else "no (" + ", ".join(e.violated) + ")"
     return (
-        f"| {label} | {e.F[0]:,.0f} | {m['peak_force_upper_n']:,.0f} / {m['peak_force_lower_n']:,.0f} / "
-        f"{m['peak_force_swing_n']:,.0f} | {e.F[1]:.4f} | {100 * m['min_hydraulic_margin']:.1f} % | "
-        f"{m['min_transmission_angle_upper_deg']:.2f} / {m['min_transmission_angle_lower_deg']:.2f} / "
-        f"{m['min_transmission_angle_swing_deg']:.2f} deg | {m['gait_min_transmission_angle_deg']:.1f} deg | "
+        f"| {label} | {e.F[0]:,.0f} | {m['peak_force_upper_n']:,.0f} / "
+        f"{m['peak_force_lower_n']:,.0f} / {m['peak_force_swing_n']:,.0f} | {e.F[1]:.4f} | "
+        f"{100 * m['min_hydraulic_margin']:.1f} % | "
+        f"{m['min_transmission_angle_upper_deg']:.2f} / "
+        f"{m['min_transmission_angle_lower_deg']:.2f} / "
+        f"{m['min_transmission_angle_swing_deg']:.2f} deg | "
+        f"{m['gait_min_transmission_angle_deg']:.1f} deg | "
         f"{1e3 * m['min_stroke_distance_m']:.1f} mm | {1e3 * m['workspace_x_extent_m']:.0f} x "
         f"{1e3 * m['workspace_z_extent_m']:.0f} mm | {status} |"
     )
@@ -38,25 +41,30 @@ def _setup_section(run: DesignRun) -> list[str]:
     return [
         "# Design of the hybrid leg: NSGA-II on the paper's gait set",
         "",
-        f"{len(run.evaluations)} evaluations (budget {run.budget}), seed {run.seed}, {run.generations} generations, "
-        f"population {max(2, min(problem.pop_size, run.budget))}, on {run.backend}; {run.seconds:.2f} s."
+        f"{len(run.evaluations)} evaluations (budget {run.budget}), seed {run.seed}, "
+        f"{run.generations} generations, "
+        f"population {max(2, min(problem.pop_size, run.budget))}, on {run.backend}; "
+        f"{run.seconds:.2f} s."
         + (
             " **Interrupted (Ctrl-C): results of the evaluations that finished.**"
             if run.interrupted
             else ""
         ),
-        f"Feasible designs: {sum(e.feasible for e in run.evaluations)}; Pareto set: {len(run.pareto_indices())}.",
+        f"Feasible designs: {sum(e.feasible for e in run.evaluations)}; "
+        f"Pareto set: {len(run.pareto_indices())}.",
         "",
-        "Objectives (minimised): the peak |cylinder force| over the Fig. 5 gait set (straight steps "
+        "Objectives (minimised): the peak |cylinder force| over the Fig. 5 gait set "
+        "(straight steps "
         f"{', '.join(f'{s:g}' for s in pg.straight_steps_m)} m at {pg.straight_lift_m:g} m "
         f"lift, lateral steps {', '.join(f'{s:g}' for s in pg.lateral_steps_m)} m at "
         f"{pg.lateral_lift_m:g} m lift, {pg.samples} instants per cycle, hand model) and "
         "the mean energy index eta (|tau ldot|) of the nominal trots "
         + ", ".join(f"{d} {s:g} m / lift {h:g} m" for d, s, h in problem.trots.cases)
         + ".",
-        f"Constraints: stroke margin >= {1e3 * c.stroke_margin_m:g} mm along every gait; transmission angle >= "
-        f"{c.min_transmission_angle_deg:g} deg over every whole stroke (distance from the dead points); workspace >= "
-        f"{1e3 * c.workspace_x_extent_m:g} mm along X and >= {1e3 * c.workspace_z_extent_m:g} mm of height; hydraulic "
+        f"Constraints: stroke margin >= {1e3 * c.stroke_margin_m:g} mm along every gait; "
+        f"transmission angle >= {c.min_transmission_angle_deg:g} deg over every whole stroke "
+        f"(distance from the dead points); workspace >= {1e3 * c.workspace_x_extent_m:g} mm "
+        f"along X and >= {1e3 * c.workspace_z_extent_m:g} mm of height; hydraulic "
         f"force margin >= {c.min_hydraulic_margin:g} at {problem.cylinder.supply_pa / 1e6:g} MPa, "
         f"{1e3 * problem.cylinder.bore_m:g} mm bore / {1e3 * problem.cylinder.rod_m:g} mm rod.",
         "",
@@ -69,7 +77,7 @@ def _comparison_section(
     chosen: Sequence[tuple[str, int]],
     files: Mapping[int, Path],
 ) -> list[str]:
-    """The starting design against the chosen designs, what the starting design breaks, and the variables.
+    """The starting design against the chosen designs, what it breaks, and the variables.
 
     The starting design is the paper's when the problem starts from the packaged leg, else the
     user's own leg (``--params``), and the text says which.
@@ -82,8 +90,9 @@ def _comparison_section(
     lines = [
         f"## {name} against the chosen Pareto designs",
         "",
-        "| design | peak force [N] | upper / lower / swing peak [N] | eta | hydraulic margin | transmission angle "
-        "upper / lower / swing (whole stroke) | transmission angle (gaits) | stroke margin | workspace X x Z | "
+        "| design | peak force [N] | upper / lower / swing peak [N] | eta | hydraulic margin "
+        "| transmission angle upper / lower / swing (whole stroke) "
+        "| transmission angle (gaits) | stroke margin | workspace X x Z | "
         "feasible |",
         "|---|---|---|---|---|---|---|---|---|---|",
         _row(label, baseline),
@@ -110,8 +119,9 @@ def _crosscheck_section(
         "",
         "## Cross-check of each chosen design",
         "",
-        f"Forces of the gait set and the trots by the hand model against the Pinocchio model built from the design's "
-        f"own generated URDF (`{URDF_NAME}` in its folder); accepted if the largest difference is <= "
+        "Forces of the gait set and the trots by the hand model against the Pinocchio model "
+        f"built from the design's own generated URDF (`{URDF_NAME}` in its folder); "
+        "accepted if the largest difference is <= "
         f"{CROSSCHECK_RTOL:g} of the largest force.",
         "",
         "| design | model | samples | max relative difference | passed |",
@@ -138,9 +148,10 @@ def _prototype_section(
     if prototypes is None:
         return [*lines, "Not run (`--no-virtual-prototype`)."]
     lines += [
-        "Each chosen design's validation gait and straight gait (step 0.6 m, lift 0.15 m), at its own nominal "
-        "stance height, simulated in MuJoCo with servoed cylinders (`leg-pin simulate`); largest |tau_MuJoCo - "
-        "tau_hand| per cylinder away from the gait's jumps, against the 17 N target (the paper's ADAMS range "
+        "Each chosen design's validation gait and straight gait (step 0.6 m, lift 0.15 m), "
+        "at its own nominal stance height, simulated in MuJoCo with servoed cylinders "
+        "(`leg-pin simulate`); largest |tau_MuJoCo - tau_hand| per cylinder away from the "
+        "gait's jumps, against the 17 N target (the paper's ADAMS range "
         "-17.31..17.74 N), and the largest foot path error (target 1 mm).",
         "",
         "| design | gait | upper [N] | lower [N] | swing [N] | foot path [mm] | targets met |",
@@ -150,7 +161,8 @@ def _prototype_section(
         for r in rows:
             d = r.max_force_difference_n
             lines.append(
-                f"| {label} | {r.gait} | {d[0]:.2f} | {d[1]:.2f} | {d[2]:.2f} | {1e3 * r.max_path_error_m:.3f} | "
+                f"| {label} | {r.gait} | {d[0]:.2f} | {d[1]:.2f} | {d[2]:.2f} | "
+                f"{1e3 * r.max_path_error_m:.3f} | "
                 f"{'yes' if r.meets_targets else 'NO'} |"
             )
     return lines
@@ -162,7 +174,8 @@ def _files_section(timings: Mapping[str, float]) -> list[str]:
         "",
         "## Files",
         "",
-        f"`{PARETO_CSV}` (the Pareto set), `{FRONT_PNG}` (the front, the starting design marked), one folder per "
+        f"`{PARETO_CSV}` (the Pareto set), `{FRONT_PNG}` (the front, the starting design marked), "
+        "one folder per "
         f"Pareto design with `{PARAMS_NAME}` (for `--params`), `{URDF_NAME}` and `{SIDECAR_NAME}`.",
         "",
         "## Timings (this machine, shared)",

@@ -40,9 +40,8 @@ Adding a model
        Names are lower-case identifiers; registering a taken name raises
        :class:`~leg_pin.errors.DynamicsModelError` unless ``replace=True``.
     3. Test it against ``"hand"`` through the interface, as ``tests/dynamics/test_registry.py`` does
-        for
-       ``"pinocchio"`` (same tau, lengths, ldot, lddot on random reachable motions; a varied leg);
-       :func:`leg_pin.analysis.validation.compare_on_gait` runs a gait through both.
+       for ``"pinocchio"`` (same tau, lengths, ldot, lddot on random reachable motions; a varied
+       leg); :func:`leg_pin.analysis.validation.compare_on_gait` runs a gait through both.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""One loader per consumer of the robot models: Pinocchio (URDF or MJCF), yourdfpy, MuJoCo, PyBullet, Drake.
+"""One loader per consumer of the models: Pinocchio (URDF/MJCF), yourdfpy, MuJoCo, PyBullet, Drake.
 
 Every loader takes ``robot = "leg"`` (the single leg, hip fixed: frame ``hip_mount`` = the
 paper's OXYZ, X forward, Z up) or ``"quadruped"`` (the trunk on a free joint / free flyer;

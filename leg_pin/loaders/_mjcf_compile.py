@@ -1,4 +1,6 @@
-"""MuJoCo's compile of a user's MJCF file in a child process, with time and memory limits (private helper).
+"""MuJoCo's compile of a user's MJCF file in a child process, with time and memory limits.
+
+A private helper.
 
 :mod:`leg_pin.loaders._mjcf_limits` bounds what a file expands to, but not every cost of
 MuJoCo's compile can be read off the XML: decoding a mesh or PNG file, a builtin mesh's
@@ -99,7 +101,8 @@ def compile_in_child(path: Path, source: str, timeout_s: float | None = None) ->
         )
     except subprocess.TimeoutExpired:  # subprocess.run has killed the child
         raise ModelFileError(
-            f"MuJoCo cannot compile {source}: the compile took longer than the limit of {limit_s:g} s"
+            f"MuJoCo cannot compile {source}: the compile took longer than the limit "
+            f"of {limit_s:g} s"
         ) from None
     said = run.stderr.decode(errors="replace").strip().splitlines()
     if run.returncode == _REFUSED:

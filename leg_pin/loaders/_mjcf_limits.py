@@ -153,7 +153,10 @@ class _Walk:
         self.tally = MjcfTally()
 
     def file(self, path: Path, text: str, depth: int, factor: int, nesting: int) -> None:
-        """Count one file's elements; ``factor``: copies of it, ``nesting``: depth of its root element."""
+        """Count one file's elements.
+
+        ``factor``: copies of it, ``nesting``: depth of its root element.
+        """
         where = str(path)
         tally = self.tally
         tally.files += 1
@@ -216,7 +219,8 @@ class _Walk:
             _check_size(where, attrs)
         elif tag == "model" and parent == "asset":
             raise ModelFileError(
-                f"{where}: has a <model> asset ({shorten(attrs.get('file', '?'))!r}): leg_pin does not load models "
+                f"{where}: has a <model> asset ({shorten(attrs.get('file', '?'))!r}): "
+                "leg_pin does not load models "
                 "that <attach> other MJCF files: merge them into one file or <include> it"
             )
 

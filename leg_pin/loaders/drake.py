@@ -136,7 +136,9 @@ class DrakeRobot:
         self.plant.get_actuation_input_port().FixValue(self.plant_context, forces)
 
     def set_servo_targets(self, lengths_m, rates_m_s=None) -> None:
-        """Fix the servos' desired state: cylinder lengths [m] and rates [m/s] (default 0), actuator order.
+        """Fix the servos' desired state: cylinder lengths [m] and rates [m/s] (default 0).
+
+        In actuator order.
 
         Raises:
             LegPinValueError: The plant was built without servos (``servo_gains=None``), or not one
@@ -144,7 +146,8 @@ class DrakeRobot:
         """
         if not self.servo:
             raise LegPinValueError(
-                "this Drake plant has no servos: build it with load_drake(..., servo_gains=(kp, kv))"
+                "this Drake plant has no servos: "
+                "build it with load_drake(..., servo_gains=(kp, kv))"
             )
         n = len(self.actuated_joints)
         lengths = _finite_vector(lengths_m, n, "servo target lengths [m]")
@@ -230,7 +233,9 @@ def load_drake(
     *,
     servo_gains: tuple[float, float] | None = None,
 ) -> DrakeRobot:
-    """Build the leg (hip welded) or the quadruped (floating, on the ground) as a Drake plant with its loops.
+    """Build the leg (hip welded) or the quadruped (floating, on the ground) as a Drake plant.
+
+    The plant includes the robot's loops.
 
     Args:
         robot: ``"leg"`` or ``"quadruped"``.

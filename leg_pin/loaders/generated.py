@@ -1,4 +1,6 @@
-"""Every generated model loads in each tool before ``generate-urdf`` writes it (used by that command).
+"""Every generated model loads in each tool before ``generate-urdf`` writes it.
+
+Used by that command.
 
 ``leg-pin generate-urdf --params PATH`` writes what other people's stacks read: a parameter file
 that passes its own checks can still give a model one tool refuses (MuJoCo refuses a body mass
@@ -63,7 +65,9 @@ TOOLS: dict[str, Callable[[LegParameters, QuadrupedParameters, str], None]] = {
 
 
 def check_generated_models(params: LegParameters, quadruped: QuadrupedParameters) -> None:
-    """Build the generated leg and quadruped in every tool of :data:`TOOLS`; raise at the first refusal.
+    """Build the generated leg and quadruped in every tool of :data:`TOOLS`.
+
+    Raise at the first refusal.
 
     Args:
         params: Leg parameters (SI units, radians).

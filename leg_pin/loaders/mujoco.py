@@ -66,7 +66,7 @@ ACTUATIONS = ("servo", "force")
 
 
 def mjcf_dir() -> Path:
-    """Folder holding the generated MJCF files (``leg_pin/mjcf`` in a wheel, ``mjcf/`` in a checkout).
+    """Folder of the generated MJCF files (``leg_pin/mjcf`` in a wheel, ``mjcf/`` in a checkout).
 
     Raises:
         ModelFileError: Neither folder holds the files.
@@ -134,8 +134,8 @@ def _assemble(model: Any, source: str, actuation: str) -> MujocoRobot:
     if gaps.size and not gaps.max() <= ASSEMBLY_TOLERANCE_M:
         k = int(np.nanargmax(gaps))
         raise ModelFileError(
-            f"{source}: MuJoCo cannot assemble the leg: loop {model.eq(k).name} is open by {gaps[k]:.3e} m at qpos0 "
-            f"(limit {ASSEMBLY_TOLERANCE_M:g} m)"
+            f"{source}: MuJoCo cannot assemble the leg: loop {model.eq(k).name} is open by "
+            f"{gaps[k]:.3e} m at qpos0 (limit {ASSEMBLY_TOLERANCE_M:g} m)"
         )
     return robot
 
@@ -238,7 +238,10 @@ def mujoco_from_parameters(
 
 
 def _simulation_settings(spec: Any, timestep_s: float) -> None:
-    """Give ``spec`` the generated MJCF's ``<option>``: step [s], integrator, solver, friction cone."""
+    """Give ``spec`` the generated MJCF's ``<option>``.
+
+    Its step [s], integrator, solver and friction cone.
+    """
     mujoco = import_mujoco()
 
     if not (isinstance(timestep_s, int | float) and np.isfinite(timestep_s) and timestep_s > 0):

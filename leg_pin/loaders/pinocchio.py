@@ -67,11 +67,10 @@ def load_pinocchio(
 
     Args:
         robot: ``"leg"`` or ``"quadruped"``.
-        params: ``None`` reads the URDF files; :class:`~leg_pin.model.params.LegParameters` (leg,
-            SI units and radians) or
-            :class:`~leg_pin.model.quadruped_description.QuadrupedParameters` (quadruped) builds the
-            model in memory from those parameters (``urdf_path`` is then ``<generated>`` and
-            ``urdf_text`` the generated URDF).
+        params: ``None`` reads the URDF files; :class:`~leg_pin.model.params.LegParameters` (leg, SI
+            units and radians) or :class:`~leg_pin.model.quadruped_description.QuadrupedParameters`
+            (quadruped) builds the model in memory from those parameters (``urdf_path`` is then
+            ``<generated>`` and ``urdf_text`` the generated URDF).
         urdf_path: URDF file (default: the packaged ``hybrid_leg.urdf`` / ``quadruped.urdf``).
         sidecar_path: Loop sidecar YAML (default: the one next to the URDF, ``<stem>.loops.yaml``).
 

@@ -41,7 +41,10 @@ SITE_MATCH_M = 1e-12
 
 
 def _mjcf_loops_and_motors(text: str, where: str) -> tuple[list[tuple[str, str]], list[str]]:
-    """The (site1, site2) pair of every ``<connect>`` and the joint of every ``*_force`` motor, in file order."""
+    """The (site1, site2) pair of every ``<connect>`` and the joint of every ``*_force`` motor.
+
+    Both in file order.
+    """
     loops: list[tuple[str, str]] = []
     motors: list[str] = []
 
@@ -52,7 +55,8 @@ def _mjcf_loops_and_motors(text: str, where: str) -> tuple[list[tuple[str, str]]
             motors.append(attrs["joint"])
         elif tag == "include":
             raise ModelFileError(
-                f"{where}: includes {attrs.get('file', '?')!r}, which Pinocchio's MJCF parser does not follow "
+                f"{where}: includes {attrs.get('file', '?')!r}, "
+                "which Pinocchio's MJCF parser does not follow "
                 "(a scene file): load the robot file it includes"
             )
 
@@ -61,7 +65,10 @@ def _mjcf_loops_and_motors(text: str, where: str) -> tuple[list[tuple[str, str]]
 
 
 def _restore_limits(model: Any) -> None:
-    """Position limits = the MJCF's ranges (Pinocchio 4.1 stores range - ref) on one-coordinate joints."""
+    """Position limits = the MJCF's ranges on one-coordinate joints.
+
+    Pinocchio 4.1 stores range - ref.
+    """
     qpos0 = np.asarray(model.referenceConfigurations["qpos0"])
     lower, upper = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
     for joint in model.joints[1:]:
@@ -74,7 +81,7 @@ def _restore_limits(model: Any) -> None:
 def _in_file_order(
     model: Any, constraint_models: list, loops: list[tuple[str, str]], where: str
 ) -> list:
-    """The constraint models reordered as the file's connects (Pinocchio 4.1's parser reorders them).
+    """Constraint models reordered as the file's connects (Pinocchio 4.1's parser reorders them).
 
     Each connect's two sites are frames of the model; a constraint model is that connect's when its
     two joints and anchor points are those of the two site frames.
@@ -143,7 +150,8 @@ def load_pinocchio_mjcf(robot: str = "leg", path: str | Path | None = None) -> C
         raise ModelFileError(f"Pinocchio cannot build a model from {file}: {reason}") from exc
     if len(constraint_models) != len(loops):
         raise ModelFileError(
-            f"{file}: Pinocchio read {len(constraint_models)} loop constraints, the file has {len(loops)} connects"
+            f"{file}: Pinocchio read {len(constraint_models)} loop constraints, "
+            f"the file has {len(loops)} connects"
         )
     check_model_inertias(model, str(file))
     _restore_limits(model)

@@ -140,7 +140,10 @@ class PyBulletRobot:
             )
 
     def link_position(self, link: str) -> np.ndarray:
-        """World position of a URDF link's frame origin [m] (for the massless frames: the frame point)."""
+        """World position of a URDF link's frame origin [m].
+
+        For the massless frames: the frame point.
+        """
         import pybullet as p
 
         index = self.link_index[link]
@@ -216,7 +219,8 @@ def load_pybullet(
     for (a, b), kind in zip(sidecar.closed_loop, sidecar.types, strict=True):
         if kind != "3d":
             raise ModelFileError(
-                f"loop sidecar of {path}: loop {a} -- {b} is of type {kind!r}; PyBullet's point-to-point "
+                f"loop sidecar of {path}: loop {a} -- {b} is of type {kind!r}; "
+                "PyBullet's point-to-point "
                 "constraint closes 3d (point) loops only"
             )
     owns = client is None
@@ -232,7 +236,10 @@ def load_pybullet(
 
 @contextmanager
 def _quiet_stdout() -> Iterator[None]:
-    """Silence the process's standard output (file descriptor 1): PyBullet's C++ prints every merge."""
+    """Silence the process's standard output (file descriptor 1).
+
+    PyBullet's C++ prints every merge.
+    """
     sys.stdout.flush()
     saved = os.dup(1)
     try:
@@ -245,7 +252,7 @@ def _quiet_stdout() -> Iterator[None]:
 
 
 def _frames_in_moving_links(path: Path) -> dict[str, tuple[str | None, np.ndarray]]:
-    """URDF link -> (its moving joint, None for the root; its origin in that joint's link frame [m])."""
+    """URDF link -> (moving joint, None for the root; its origin in that joint's link frame [m])."""
     import pinocchio as pin
 
     try:
@@ -263,7 +270,10 @@ def _frames_in_moving_links(path: Path) -> dict[str, tuple[str | None, np.ndarra
 
 
 def _com_point(p, client: int, body: int, index: int, point_m: np.ndarray) -> list[float]:
-    """A point given in a PyBullet link's frame, in that link's inertial frame (constraint pivots) [m]."""
+    """A point given in a PyBullet link's frame, in that link's inertial frame [m].
+
+    For the constraint pivots.
+    """
     local, local_quat = p.getDynamicsInfo(body, index, physicsClientId=client)[3:5]
     return list(
         p.multiplyTransforms(*p.invertTransform(local, local_quat), point_m.tolist(), [0, 0, 0, 1])[
@@ -275,7 +285,10 @@ def _com_point(p, client: int, body: int, index: int, point_m: np.ndarray) -> li
 def _load(
     p, client: int, owns: bool, robot: str, path: Path, sidecar, base_position_m
 ) -> PyBulletRobot:
-    """Load the URDF into ``client`` (fixed links merged if it has too many), switch off the motors, close the loops."""
+    """Load the URDF into ``client``, switch off the motors, close the loops.
+
+    Fixed links are merged if it has too many.
+    """
     frames = _frames_in_moving_links(path)
     merge = len(frames) - 1 > MAX_PYBULLET_LINKS
     flags = p.URDF_USE_INERTIA_FROM_FILE | (p.URDF_MERGE_FIXED_LINKS if merge else 0)

@@ -1,4 +1,6 @@
-"""The closed-loop model's records and its loop sidecar, below the loader and the builders that share them.
+"""The closed-loop model's records and its loop sidecar.
+
+They sit below the loader and the builders that share them.
 
 :mod:`leg_pin.model.loader` (which re-exports every name here) and ``builders`` (which
 builds the models) both use these: the :class:`ClosedLoopModel` / :class:`ClosedLoopLeg` records,
@@ -49,7 +51,9 @@ class LoopSidecar:
 
 
 def read_sidecar(path: str | Path) -> LoopSidecar:
-    """Read and check the structure of a loop-closure sidecar (strict YAML, see :mod:`leg_pin._util.yaml`).
+    """Read and check the structure of a loop-closure sidecar.
+
+    Strict YAML, see :mod:`leg_pin._util.yaml`.
 
     Args:
         path: The sidecar file.

@@ -1,4 +1,6 @@
-"""The parts of the leg's spanning tree, built at the reference pose (:func:`~leg_pin.model.description.build_tree`).
+"""The parts of the leg's spanning tree, built at the reference pose.
+
+See :func:`~leg_pin.model.description.build_tree`.
 
 The reference pose seen from each planar body's frame, the revolute and prismatic joints, the
 massless frames on the mechanism points, and the links with their inertia and visuals: the frame
@@ -146,7 +148,10 @@ def revolute_joints(params: LegParameters, ref: _ReferenceFrames) -> list[Joint]
 
 
 def prismatic_joints(params: LegParameters) -> list[Joint]:
-    """The three cylinders (barrel -> rod, coordinate = pivot-to-pivot length) and the foot's slide."""
+    """The three cylinders and the foot's slide.
+
+    Cylinders: barrel -> rod, coordinate = pivot-to-pivot length.
+    """
     g, lim = params.geometry, params.limits
     joints = [
         Joint(
@@ -179,7 +184,10 @@ def prismatic_joints(params: LegParameters) -> list[Joint]:
 def massless_frames(
     params: LegParameters, ref: _ReferenceFrames
 ) -> dict[str, tuple[str, tuple[float, float, float]]]:
-    """Massless frames on fixed joints, loop ends and named mechanism points: name -> (parent link, origin [m])."""
+    """Massless frames on fixed joints, loop ends and named mechanism points.
+
+    name -> (parent link, origin [m]).
+    """
     g, pts, local = params.geometry, ref.points, ref.local
     return {
         "point_O": ("leg_frame", (0.0, 0.0, 0.0)),

@@ -1,4 +1,6 @@
-"""The XML pieces of the generated MJCF (:mod:`leg_pin.model.mjcf`): numbers, poses, bodies, actuators, sensors.
+"""The XML pieces of the generated MJCF: numbers, poses, bodies, actuators, sensors.
+
+The MJCF is the one :mod:`leg_pin.model.mjcf` writes.
 
 Every number is written in one canonical form (:func:`~leg_pin.model._numbers.num`);
 :class:`TreeWriter` nests a spanning tree's ``<body>`` elements placed at given joint values,
@@ -54,7 +56,10 @@ _MASSLESS = '<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>'
 
 
 def quat_from_matrix(rotation: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w, x, y, z) of a rotation matrix, its first component over 1e-12 positive (Shepperd)."""
+    """Unit quaternion (w, x, y, z) of a rotation matrix (Shepperd).
+
+    Its first component over 1e-12 is positive.
+    """
     r = np.asarray(rotation, dtype=float)
     trace = r[0, 0] + r[1, 1] + r[2, 2]
     if trace > 0.0:
@@ -162,17 +167,19 @@ class TreeWriter:
         lines += [inner + geom(v) for v in link.visuals]
         if link_name in self.foot_links:
             lines += [
-                f'{inner}<geom name="{link_name}_contact" class="collision" type="sphere" size="{num(FOOT_RADIUS_M)}" '
+                f'{inner}<geom name="{link_name}_contact" class="collision" type="sphere" '
+                f'size="{num(FOOT_RADIUS_M)}" '
                 f'material="foot" condim="3" solref="{vec(CONTACT_SOLREF)}" '
                 f'friction="{num(FOOT_FRICTION)} 0.005 0.0001"/>',
-                f'{inner}<site name="{link_name}_touch" type="sphere" size="{num(FOOT_RADIUS_M + TOUCH_MARGIN_M)}" '
-                'group="4"/>',
+                f'{inner}<site name="{link_name}_touch" type="sphere" '
+                f'size="{num(FOOT_RADIUS_M + TOUCH_MARGIN_M)}" group="4"/>',
             ]
         for joint in self.children.get(link_name, []):
             child = self.links[joint.child]
             if is_frame(child, joint):
                 lines.append(
-                    f'{inner}<site name="{child.name}" pos="{vec(joint.xyz)}" size="0.008" group="3"/>'
+                    f'{inner}<site name="{child.name}" pos="{vec(joint.xyz)}" '
+                    'size="0.008" group="3"/>'
                 )
                 continue
             lines += self._child(joint, inner)
@@ -193,7 +200,10 @@ class TreeWriter:
             kind = "slide"
         self.joint_order.append(joint.name)
         limit = f'limited="true" range="{num(joint.lower)} {num(joint.upper)}"'
-        element = f'<joint name="{joint.name}" type="{kind}" axis="{vec(axis)}" ref="{num(value)}" {limit}/>'
+        element = (
+            f'<joint name="{joint.name}" type="{kind}" axis="{vec(axis)}" '
+            f'ref="{num(value)}" {limit}/>'
+        )
         return self.body(joint.child, placed_pos, placed_rotation, indent, [element])
 
 
@@ -203,15 +213,18 @@ def header(model: str, comment: str, gravity: float) -> list[str]:
         f"<!-- {comment} -->",
         f'<mujoco model="{model}">',
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
-        f'  <option timestep="{num(TIMESTEP_S)}" integrator="{INTEGRATOR}" gravity="0 0 {num(-gravity)}" '
+        f'  <option timestep="{num(TIMESTEP_S)}" integrator="{INTEGRATOR}" '
+        f'gravity="0 0 {num(-gravity)}" '
         f'solver="{SOLVER}" iterations="{SOLVER_ITERATIONS}" tolerance="{num(SOLVER_TOLERANCE)}" '
         f'cone="{FRICTION_CONE}" impratio="{num(IMPRATIO)}" '
         f'actuatorgroupdisable="{FORCE_GROUP}"/>',
         '  <visual><global offwidth="1280" offheight="960"/></visual>',
         "  <default>",
         f'    <equality solref="{vec(LOOP_SOLREF)}" solimp="{vec(LOOP_SOLIMP)}"/>',
-        f'    <default class="visual"><geom contype="0" conaffinity="0" group="{VISUAL_GROUP}"/></default>',
-        f'    <default class="collision"><geom contype="1" conaffinity="0" group="{COLLISION_GROUP}"/></default>',
+        '    <default class="visual"><geom contype="0" conaffinity="0" '
+        f'group="{VISUAL_GROUP}"/></default>',
+        '    <default class="collision"><geom contype="1" conaffinity="0" '
+        f'group="{COLLISION_GROUP}"/></default>',
         "  </default>",
         "  <asset>",
     ]
@@ -224,8 +237,9 @@ def header(model: str, comment: str, gravity: float) -> list[str]:
 
 def equalities(loops: Iterable[tuple[str, str]]) -> list[str]:
     lines = [
-        "  <!-- One site-to-site connect per loop (both sites on the same physical pin). solref/solimp in <default>: "
-        "time constant 2 timesteps, impedance d = 0.9999 (MuJoCo's cap): the stiffest soft constraint. -->",
+        "  <!-- One site-to-site connect per loop (both sites on the same physical pin). "
+        "solref/solimp in <default>: time constant 2 timesteps, impedance d = 0.9999 "
+        "(MuJoCo's cap): the stiffest soft constraint. -->",
         "  <equality>",
     ]
     lines += [f'    <connect name="{a}__{b}" site1="{a}" site2="{b}"/>' for a, b in loops]
@@ -234,7 +248,9 @@ def equalities(loops: Iterable[tuple[str, str]]) -> list[str]:
 
 
 def servo_ctrlrange_m(params: LegParameters) -> tuple[float, float]:
-    """A servo's control range: the usable stroke, ``(stroke_min, stroke_max)`` [m] (ctrl = target length).
+    """A servo's control range: the usable stroke, ``(stroke_min, stroke_max)`` [m].
+
+    ctrl = target length.
 
     Args:
         params: Leg parameters (the stroke limits).
@@ -245,11 +261,13 @@ def servo_ctrlrange_m(params: LegParameters) -> tuple[float, float]:
 def actuators(cylinders: list[str], params: LegParameters) -> list[str]:
     force = f'forcerange="{num(-PULL_FORCE_N)} {num(PUSH_FORCE_N)}"'
     lines = [
-        f"  <!-- Per cylinder: <joint>_servo (group {SERVO_GROUP}, on by default), ctrl = target length [m] within "
-        f"the usable stroke, force = kp (ctrl - l) - kv ldot, kp = {num(SERVO_KP_N_PER_M)} N/m, "
-        f"kv = {num(SERVO_KV_N_S_PER_M)} N s/m; <joint>_force (group {FORCE_GROUP}, off by default), ctrl = force "
-        "[N]. Force range: the hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control instead: "
-        f'<option actuatorgroupdisable="{SERVO_GROUP}"/> (model.opt.disableactuator = 1 << {SERVO_GROUP}). -->',
+        f"  <!-- Per cylinder: <joint>_servo (group {SERVO_GROUP}, on by default), ctrl = target "
+        "length [m] within the usable stroke, force = kp (ctrl - l) - kv ldot, "
+        f"kp = {num(SERVO_KP_N_PER_M)} N/m, kv = {num(SERVO_KV_N_S_PER_M)} N s/m; "
+        f"<joint>_force (group {FORCE_GROUP}, off by default), ctrl = force [N]. Force range: the "
+        "hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control instead: "
+        f'<option actuatorgroupdisable="{SERVO_GROUP}"/> '
+        f"(model.opt.disableactuator = 1 << {SERVO_GROUP}). -->",
         "  <actuator>",
     ]
     for name in cylinders:
@@ -259,8 +277,9 @@ def actuators(cylinders: list[str], params: LegParameters) -> list[str]:
         )
     for name in cylinders:
         lines.append(
-            f'    <general name="{name}_servo" joint="{name}" group="{SERVO_GROUP}" gaintype="fixed" biastype="affine" '
-            f'gainprm="{num(SERVO_KP_N_PER_M)}" biasprm="0 {num(-SERVO_KP_N_PER_M)} {num(-SERVO_KV_N_S_PER_M)}" '
+            f'    <general name="{name}_servo" joint="{name}" group="{SERVO_GROUP}" '
+            f'gaintype="fixed" biastype="affine" gainprm="{num(SERVO_KP_N_PER_M)}" '
+            f'biasprm="0 {num(-SERVO_KP_N_PER_M)} {num(-SERVO_KV_N_S_PER_M)}" '
             f'ctrlrange="{vec(servo_ctrlrange_m(params))}" {force}/>'
         )
     lines.append("  </actuator>")
@@ -283,7 +302,10 @@ def key(name: str, qpos: list[float], ctrl: list[float]) -> str:
 
 
 def servo_ctrl(cylinders: list[str], pose: dict[str, float]) -> list[float]:
-    """The ``ctrl`` of every actuator holding ``pose``: the force actuators' 0 [N], then the servos' lengths [m]."""
+    """The ``ctrl`` of every actuator holding ``pose``.
+
+    The force actuators' 0 [N], then the servos' lengths [m].
+    """
     return [0.0] * len(cylinders) + [pose[name] for name in cylinders]
 
 

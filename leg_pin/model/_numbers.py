@@ -1,4 +1,6 @@
-"""One canonical text for every number the generated model files hold, so they are the same bytes on any machine.
+"""One canonical text for every number the generated model files hold.
+
+This keeps the files the same bytes on any machine.
 
 The files are computed in floating point, and the last bits of a result depend on the platform: a
 matrix product goes through the CPU's BLAS kernel (fused multiply-adds or not, another summation
@@ -43,12 +45,17 @@ _NUMBER = re.compile(r"(?<![\w.\-])-?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![\w.
 
 
 def _decimals(x: float) -> int:
-    """The decimal places :func:`num` keeps of a number ``|x| >= ZERO_BELOW`` (negative: tens, hundreds, ...)."""
+    """The decimal places :func:`num` keeps of a number ``|x| >= ZERO_BELOW``.
+
+    Negative values round to tens, hundreds, ...
+    """
     return min(SIGNIFICANT_DIGITS - 1 - math.floor(math.log10(abs(x))), DECIMALS)
 
 
 def num(value: float) -> str:
-    """The canonical text of a number: 13 significant digits, none below 1e-13, 0 below 1e-12, no ``-0``.
+    """The canonical text of a number.
+
+    13 significant digits, none below 1e-13, 0 below 1e-12, no ``-0``.
 
     A multiple of pi/2 (exactly: an angle the writers snapped to it) is written in full. Any other
     number is rounded to its decimal places as Python rounds (correctly, the same on every
@@ -87,7 +94,10 @@ def _split(text: str) -> tuple[list[str], list[float]]:
 
 
 def _close(a: float, b: float) -> bool:
-    """Equal to one unit of the last place :func:`num` writes (both below :data:`ZERO_BELOW`: equal)."""
+    """Equal to one unit of the last place :func:`num` writes.
+
+    Both below :data:`ZERO_BELOW`: equal.
+    """
     largest = max(abs(a), abs(b))
     if largest < ZERO_BELOW:
         return True
@@ -95,7 +105,9 @@ def _close(a: float, b: float) -> bool:
 
 
 def same_meaning(a: str, b: str) -> bool:
-    """Whether two generated texts mean the same: the same words, their numbers equal to the last digit written.
+    """Whether two generated texts mean the same.
+
+    The same words, their numbers equal to the last digit written.
 
     A number that sits at a rounding boundary of the 12th digit can round either way on two
     machines; this comparison accepts that, and nothing larger.

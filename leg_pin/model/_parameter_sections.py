@@ -147,7 +147,9 @@ class Inertia:
 
 
 class LegParametersLike(Protocol):
-    """What the schema and the checks read of a leg's parameters: a :class:`~leg_pin.model.params.LegParameters`.
+    """What the schema and the checks read of a leg's parameters.
+
+    In practice a :class:`~leg_pin.model.params.LegParameters`.
 
     That class is defined above the modules that read it (its methods call them), so they name it
     by this shape; a type checker accepts a ``LegParameters`` wherever this is asked for.

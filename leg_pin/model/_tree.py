@@ -73,7 +73,7 @@ class Inertial:
 
 @dataclass(frozen=True)
 class Link:
-    """One link: inertial data (None for massless frames), visuals and contact geometry (collisions)."""
+    """A link: inertial data (None for massless frames), visuals, contact geometry (collisions)."""
 
     name: str
     inertial: Inertial | None = None

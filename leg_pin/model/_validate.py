@@ -48,7 +48,10 @@ def _check_structure(params: Any, source: str) -> None:
 
 
 def _check_section(obj: Any, cls: type, where: str) -> None:
-    """A section is its dataclass and every value a real number (not a bool); the inertia's bodies too."""
+    """A section is its dataclass and every value a real number (not a bool).
+
+    The same holds for the inertia's bodies.
+    """
     if not isinstance(obj, cls):
         raise ParameterError(f"{where} = {short_repr(obj)}: expected {cls.__name__}")
     for f in dataclasses.fields(cls):
@@ -66,13 +69,16 @@ def _check_section(obj: Any, cls: type, where: str) -> None:
 
 
 def _check_body_extents(params: LegParametersLike, source: str) -> None:
-    """Each centre of mass lies within its body: a crank's on its arm, the leg frame's near its pivots."""
+    """Each centre of mass lies within its body.
+
+    A crank's on its arm, the leg frame's near its pivots.
+    """
     g = params.geometry
     crank = params.inertia.crank
     if crank.com is not None and crank.com > g.l:
         raise ParameterError(
-            f"{source}: inertia.crank.com = {crank.com!r} m: outside the crank, whose arm OF (OE) is "
-            f"l = {g.l!r} m long (need 0 < com <= l)"
+            f"{source}: inertia.crank.com = {crank.com!r} m: outside the crank, "
+            f"whose arm OF (OE) is l = {g.l!r} m long (need 0 < com <= l)"
         )
     b = (g.l6 - g.l3 * math.cos(g.theta3), g.l3 * math.sin(g.theta3))
     xs, zs = (
@@ -89,8 +95,9 @@ def _check_body_extents(params: LegParametersLike, source: str) -> None:
     for axis, value, (lo, hi) in zip("xyz", com, box, strict=True):
         if not lo <= value <= hi:
             raise ParameterError(
-                f"{source}: inertia.leg_frame.com_xyz_m = {list(com)!r} m: {axis} = {value!r} m lies outside the leg "
-                f"frame, whose pivots O, C, B, M, K span {axis} in [{lo + margin:.4g}, {hi - margin:.4g}] m "
+                f"{source}: inertia.leg_frame.com_xyz_m = {list(com)!r} m: {axis} = {value!r} m "
+                f"lies outside the leg frame, whose pivots O, C, B, M, K span {axis} in "
+                f"[{lo + margin:.4g}, {hi - margin:.4g}] m "
                 f"(limit: within {margin:g} m of that range)"
             )
 
@@ -121,7 +128,8 @@ def check_parameters(params: LegParametersLike, source: str = "parameters") -> N
         )
     if not lim.stroke_min < lim.stroke_max:
         raise ParameterError(
-            f"{source}: limits stroke_min = {lim.stroke_min!r} m, stroke_max = {lim.stroke_max!r} m: "
+            f"{source}: limits stroke_min = {lim.stroke_min!r} m, "
+            f"stroke_max = {lim.stroke_max!r} m: "
             "need stroke_min < stroke_max"
         )
     for body in dataclasses.fields(Inertia):
@@ -154,6 +162,7 @@ def check_parameters(params: LegParametersLike, source: str = "parameters") -> N
         < reach * math.cos(lim.theta_min)
     ):
         raise ParameterError(
-            f"{source}: nominal_height = {params.nominal_height!r} m: outside the leg's length range "
-            f"4 l cos(theta) = [{reach * math.cos(lim.theta_max):.4f}, {reach * math.cos(lim.theta_min):.4f}] m"
+            f"{source}: nominal_height = {params.nominal_height!r} m: "
+            "outside the leg's length range 4 l cos(theta) = "
+            f"[{reach * math.cos(lim.theta_max):.4f}, {reach * math.cos(lim.theta_min):.4f}] m"
         )

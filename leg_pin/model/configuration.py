@@ -140,7 +140,8 @@ def close_loops(
         else ""
     )
     raise SingularityError(
-        f"loop closure did not converge in {max_iterations} Newton steps{held}: largest loop residual "
-        f"{error:.3e} m > tolerance {tol:g} m (start too far from a closed configuration, lengths that cannot "
+        f"loop closure did not converge in {max_iterations} Newton steps{held}: "
+        f"largest loop residual {error:.3e} m > tolerance {tol:g} m "
+        "(start too far from a closed configuration, lengths that cannot "
         "assemble the mechanism, or a singularity)"
     )

@@ -112,7 +112,7 @@ MATERIALS = {
 
 
 def relative_angles(pose: LegPose) -> dict[str, np.ndarray]:
-    """Child-minus-parent angle of every revolute joint of the leg plane and of the swing barrel [rad].
+    """Child-minus-parent angle of every revolute joint of the leg plane and the swing barrel [rad].
 
     The angles are not yet offset by the reference pose.
 
@@ -130,7 +130,9 @@ def relative_angles(pose: LegPose) -> dict[str, np.ndarray]:
 
 
 def reference_angles(params: LegParameters) -> dict[str, float]:
-    """The relative angle of every revolute joint at the reference pose (where its coordinate is 0) [rad].
+    """The relative angle of every revolute joint at the reference pose [rad].
+
+    The reference pose is where each joint's coordinate is 0.
 
     Args:
         params: Leg parameters.

@@ -1,4 +1,6 @@
-"""Every joint position of the closed-loop leg or quadruped from its cylinder lengths (ROS joint states).
+"""Every joint position of the closed-loop leg or quadruped from its cylinder lengths.
+
+These are the ROS joint states.
 
 A URDF holds the spanning tree of a closed-loop robot, so ``robot_state_publisher`` needs the
 position of every moving joint of the tree (15 per leg, 60 for the quadruped) to place its links,
@@ -139,7 +141,7 @@ def quadruped_joint_positions_from_cylinders(
 def stance_cylinder_lengths(
     params: LegParameters | None = None, check: bool = True
 ) -> dict[str, float]:
-    """The cylinder lengths with the foot at the stance point (0, 0, -nominal_height) of the hip frame.
+    """Cylinder lengths with the foot at the stance point (0, 0, -nominal_height) of the hip frame.
 
     Args:
         params: Leg parameters (default: the packaged ones).

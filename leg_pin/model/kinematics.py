@@ -339,11 +339,12 @@ def forward_kinematics(
             if mask.any():
                 i = int(np.flatnonzero(mask)[0])
                 raise WorkspaceError(
-                    f"cylinder length outside its stroke: sample {i}, {symbol} ({CYLINDERS[j]} cylinder) = "
-                    f"{float(lengths[i, j])!r} m breaks {limit}"
+                    f"cylinder length outside its stroke: sample {i}, {symbol} "
+                    f"({CYLINDERS[j]} cylinder) = {float(lengths[i, j])!r} m breaks {limit}"
                 )
     l2, l4, l8 = lengths.T
-    # Lateral four-bar: |N - K(phi)| = l8  <=>  2 l7 (l10 sin(phi) - l9 cos(phi)) = l8^2 - l7^2 - l9^2 - l10^2.
+    # Lateral four-bar: |N - K(phi)| = l8
+    #   <=>  2 l7 (l10 sin(phi) - l9 cos(phi)) = l8^2 - l7^2 - l9^2 - l10^2.
     rho_n = np.hypot(g.l10, g.l9)
     delta = np.arctan2(g.l9, g.l10)
     s = (l8**2 - g.l7**2 - g.l9**2 - g.l10**2) / (2.0 * g.l7 * rho_n)

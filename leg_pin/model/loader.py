@@ -90,9 +90,10 @@ class Diagnosis:
     actuated_full_rank: bool
 
     def __str__(self) -> str:
-        """One line: rows, rank, mobility, largest residual and whether the actuation is singular."""
+        """One line: rows, rank, mobility, largest residual, whether the actuation is singular."""
         return (
-            f"constraint rows {self.rows}, rank {self.rank} ({self.redundant_rows} redundant), tree dof {self.nv}, "
+            f"constraint rows {self.rows}, rank {self.rank} ({self.redundant_rows} redundant), "
+            f"tree dof {self.nv}, "
             f"mobility {self.mobility}, largest loop residual {self.max_residual_m:.3e} m, "
             f"actuation {'non-singular' if self.actuated_full_rank else 'SINGULAR'}"
         )

@@ -1,4 +1,6 @@
-"""The numbers the generated MJCF simulates with: timestep, solver, loop and contact softness, servo gains.
+"""The numbers the generated MJCF simulates with.
+
+Timestep, solver, loop and contact softness, servo gains.
 
 :mod:`leg_pin.model.mjcf` writes them into ``hybrid_leg.xml`` and ``quadruped.xml`` (and re-exports
 them); its module docstring says why each is what it is.
@@ -25,8 +27,7 @@ LOOP_SOLREF = (2.0 * TIMESTEP_S, 1.0)
 LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 #: Position-servo stiffness [N/m] and damping [N s/m] of every cylinder. The stiffness is what
 #: limits the virtual prototype's accuracy: under a force F a cylinder lags its target by F / kp (8
-#: kN in
-#: stance: 8 um, ~0.1 mm at the foot); the loops' softness changes the forces by far less.
+#: kN in stance: 8 um, ~0.1 mm at the foot); the loops' softness changes the forces by far less.
 SERVO_KP_N_PER_M = 1.0e9
 SERVO_KV_N_S_PER_M = 1.0e6
 #: The foot's touch-sensor site reaches this far beyond its contact sphere [m].

@@ -210,7 +210,9 @@ def default_parameters() -> LegParameters:
 
 
 def resolve_parameters(params: LegParameters | None) -> LegParameters:
-    """``params``, or the packaged defaults when ``None`` (the one home of every function's default).
+    """``params``, or the packaged defaults when ``None``.
+
+    The one home of every function's default.
 
     Args:
         params: The leg's parameters, or ``None`` for :func:`default_parameters`.

@@ -1,4 +1,4 @@
-"""The whole quadruped as a closed-loop Pinocchio model (free-flyer base), and its configurations."""
+"""The whole quadruped as a closed-loop Pinocchio model (free-flyer base) and its configurations."""
 
 from __future__ import annotations
 
@@ -105,7 +105,9 @@ def quadruped_configuration(
     feet_in_hips: dict[str, np.ndarray],
     base_pose: pin.SE3 | None = None,
 ) -> np.ndarray:
-    """Joint coordinates q of the quadruped with each foot at a point of its own hip frame, every loop closed.
+    """Joint coordinates q of the quadruped with each foot at a point of its own hip frame.
+
+    Every loop is closed.
 
     Args:
         robot: The loaded quadruped.
@@ -120,7 +122,8 @@ def quadruped_configuration(
     missing = sorted(set(LEG_NAMES) - set(feet_in_hips))
     if unknown or missing:
         raise LegPinError(
-            f"feet_in_hips: unknown leg(s) {unknown}, missing leg(s) {missing}; expected {LEG_NAMES}"
+            f"feet_in_hips: unknown leg(s) {unknown}, missing leg(s) {missing}; "
+            f"expected {LEG_NAMES}"
         )
     arrays = {leg: np.asarray(p, dtype=float) for leg, p in feet_in_hips.items()}
     single = arrays["lf"].ndim == 1
@@ -142,7 +145,7 @@ def quadruped_configuration(
 
 
 def quadruped_from_parameters(params: QuadrupedParameters) -> ClosedLoopQuadruped:
-    """Build the quadruped's closed-loop model (free-flyer base) in memory, without touching the disk.
+    """Build the quadruped's closed-loop model (free-flyer base) in memory, not touching the disk.
 
     The parameters may be varied ones; the model's ``urdf_path`` is ``Path("<generated>")`` and
     ``urdf_text`` the generated URDF (the viewer reads the visuals from it).

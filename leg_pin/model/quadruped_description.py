@@ -185,7 +185,8 @@ def validate_quadruped(params: QuadrupedParameters, source: str = "quadruped par
         params.trunk_mass * largest * largest
     ):  # float ** would raise OverflowError
         raise ParameterError(
-            f"{source}: trunk.size_m = {params.trunk_size!r} m with a trunk mass of {params.trunk_mass:g} kg: "
+            f"{source}: trunk.size_m = {params.trunk_size!r} m "
+            f"with a trunk mass of {params.trunk_mass:g} kg: "
             "the trunk's inertia overflows the float range"
         )
 

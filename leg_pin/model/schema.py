@@ -124,12 +124,18 @@ TOP_KEYS = ("geometry", "limits", "inertia", *(f.key for f in TOP))
 
 
 def replace_key(section: str, field: Field) -> str:
-    """The :meth:`~leg_pin.model.params.LegParameters.replace` keyword of a field (``geometry__l3``)."""
+    """The :meth:`~leg_pin.model.params.LegParameters.replace` keyword of a field.
+
+    For example ``geometry__l3``.
+    """
     return f"{section.replace('.', '__')}__{field.name}" if section else field.name
 
 
 def sections() -> list[tuple[str, tuple[Field, ...]]]:
-    """Every section of numbers as (dotted path, fields): ``geometry``, ``limits``, ``inertia.<body>``, ``""``."""
+    """Every section of numbers as (dotted path, fields).
+
+    The paths are ``geometry``, ``limits``, ``inertia.<body>``, ``""``.
+    """
     return [
         ("geometry", GEOMETRY),
         ("limits", LIMITS),
@@ -189,7 +195,10 @@ def _key_list(keys: list[Any]) -> str:
 
 
 def _check_keys(where: str, mapping: Any, expected: set[str]) -> None:
-    """Raise :class:`ParameterError` unless ``mapping`` is a mapping with exactly the ``expected`` keys."""
+    """Raise :class:`ParameterError` unless ``mapping`` is a mapping.
+
+    Its keys must be exactly the ``expected`` keys.
+    """
     if not isinstance(mapping, dict):
         raise ParameterError(f"{where}: expected a mapping, got {type(mapping).__name__}")
     missing = sorted(expected - set(mapping))
@@ -201,14 +210,18 @@ def _check_keys(where: str, mapping: Any, expected: set[str]) -> None:
 
 
 def _number(where: str, value: Any) -> float:
-    """``value`` as a finite float, or :class:`ParameterError` naming ``where`` and the (shortened) value."""
+    """``value`` as a finite float, or :class:`ParameterError`.
+
+    The error names ``where`` and the (shortened) value.
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterError(f"{where} = {short_repr(value)}: expected a number")
     try:
         number = float(value)
     except OverflowError:  # an integer beyond the float range
         raise ParameterError(
-            f"{where} = {short_repr(value)}: beyond the range of a float (|x| < {1.7976931348623157e308:g})"
+            f"{where} = {short_repr(value)}: "
+            f"beyond the range of a float (|x| < {1.7976931348623157e308:g})"
         ) from None
     if not math.isfinite(number):
         raise ParameterError(f"{where} = {number!r}: must be finite")
@@ -263,7 +276,7 @@ def read_section(source: str, section: str, raw: Any, fields: tuple[Field, ...])
 
 
 def check_values(params: LegParametersLike, source: str) -> None:
-    """The per-value checks of the schema (each :data:`POSITIVE` value finite and > 0), in file order.
+    """Per-value checks of the schema (each :data:`POSITIVE` value finite and > 0), in file order.
 
     Args:
         params: The parameters (structure already checked: every value a finite number).
@@ -287,7 +300,9 @@ def check_values(params: LegParametersLike, source: str) -> None:
 
 
 def replace_paths(obj: Any, changes: Mapping[str, Any]) -> Any:
-    """``dataclasses.replace`` along field paths (parts joined by ``__``), at any depth; not validated.
+    """``dataclasses.replace`` along field paths (parts joined by ``__``), at any depth.
+
+    The result is not validated.
 
     Args:
         obj: A dataclass tree (e.g. :class:`~leg_pin.model.params.LegParameters`).
@@ -333,7 +348,8 @@ def _replace_fields(obj: Any, changes: dict[str, Any], where: str) -> Any:
         if isinstance(value, dict):
             if not dataclasses.is_dataclass(current):
                 raise ParameterError(
-                    f"unknown parameter {shorten(path + '.' + next(iter(value)))}: {path} has no fields"
+                    f"unknown parameter {shorten(path + '.' + next(iter(value)))}: "
+                    f"{path} has no fields"
                 )
             updates[name] = _replace_fields(current, value, path)
         else:

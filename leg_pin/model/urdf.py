@@ -151,8 +151,9 @@ def _link(link: Link) -> list[str]:
         "    <inertial>",
         _origin(i.com, None, "      "),
         f'      <mass value="{num(i.mass)}"/>',
-        f'      <inertia ixx="{num(tensor[0, 0])}" ixy="{num(tensor[0, 1])}" ixz="{num(tensor[0, 2])}" '
-        f'iyy="{num(tensor[1, 1])}" iyz="{num(tensor[1, 2])}" izz="{num(tensor[2, 2])}"/>',
+        f'      <inertia ixx="{num(tensor[0, 0])}" ixy="{num(tensor[0, 1])}" '
+        f'ixz="{num(tensor[0, 2])}" iyy="{num(tensor[1, 1])}" iyz="{num(tensor[1, 2])}" '
+        f'izz="{num(tensor[2, 2])}"/>',
         "    </inertial>",
     ]
     for visual in link.visuals:
@@ -174,7 +175,8 @@ def _joint(joint: Joint, cylinders: set[str]) -> list[str]:
         effort = PUSH_FORCE_N if joint.name in cylinders else 0.0
         lines += [
             f'    <axis xyz="{vec(joint.axis)}"/>',
-            f'    <limit lower="{num(joint.lower)}" upper="{num(joint.upper)}" effort="{num(effort)}" velocity="10"/>',
+            f'    <limit lower="{num(joint.lower)}" upper="{num(joint.upper)}" '
+            f'effort="{num(effort)}" velocity="10"/>',
         ]
     lines.append("  </joint>")
     return lines
@@ -182,8 +184,8 @@ def _joint(joint: Joint, cylinders: set[str]) -> list[str]:
 
 def _transmissions(cylinders: list[str]) -> list[str]:
     lines = [
-        "  <!-- ROS 1 / Drake transmissions (Drake's parser makes each a joint actuator); ros2_control ignores "
-        "these and reads the ones inside <ros2_control>. -->"
+        "  <!-- ROS 1 / Drake transmissions (Drake's parser makes each a joint actuator); "
+        "ros2_control ignores these and reads the ones inside <ros2_control>. -->"
     ]
     for name in cylinders:
         lines += [
@@ -202,7 +204,9 @@ def _transmissions(cylinders: list[str]) -> list[str]:
 
 
 def _stance_initial_lengths(params: LegParameters) -> tuple[dict[str, float], str]:
-    """Each cylinder's ros2_control initial length: its length at the stance pose, within the stroke [m].
+    """Each cylinder's ros2_control initial length [m].
+
+    Its length at the stance pose, within the stroke.
 
     The stance pose puts the foot at (0, 0, -nominal_height) in the hip frame. A leg whose stance
     needs a length outside the stroke (a varied design, say) starts that cylinder at the nearer
@@ -220,8 +224,8 @@ def _stance_initial_lengths(params: LegParameters) -> tuple[dict[str, float], st
     needed = list(stance_cylinder_lengths(params, check=False).values())
     lengths = np.clip(needed, lim.stroke_min, lim.stroke_max)
     moved = [
-        f"{name} needs {num(want)} m, beyond the stroke {num(lim.stroke_min)}..{num(lim.stroke_max)} m, and starts "
-        f"at {num(have)} m"
+        f"{name} needs {num(want)} m, beyond the stroke "
+        f"{num(lim.stroke_min)}..{num(lim.stroke_max)} m, and starts at {num(have)} m"
         for name, want, have in zip(ACTUATED_JOINTS, needed, lengths, strict=True)
         if want != have
     ]
@@ -274,9 +278,10 @@ def _ros2_control(name: str, initial_lengths: dict[str, float], note: str) -> li
             end).
     """
     lines = [
-        f"  <!-- ros2_control: the hydraulic force range, push {num(PUSH_FORCE_N)} N, pull {num(PULL_FORCE_N)} N (a "
-        f"<limit> effort is symmetric: it carries the push); each cylinder starts at its stance length{note}; the "
-        "ROS 2 transmissions are inside this block. -->",
+        f"  <!-- ros2_control: the hydraulic force range, push {num(PUSH_FORCE_N)} N, "
+        f"pull {num(PULL_FORCE_N)} N (a <limit> effort is symmetric: it carries the push); "
+        f"each cylinder starts at its stance length{note}; "
+        "the ROS 2 transmissions are inside this block. -->",
         f'  <ros2_control name="{name}" type="system">',
         "    <hardware>",
         "      <plugin>mock_components/GenericSystem</plugin>",
@@ -335,8 +340,8 @@ def build_urdf(params: LegParameters | None = None) -> str:
     params = resolve_parameters(params)
     links, joints = build_tree(params)
     comment = (
-        f"Spanning tree of the hybrid leg; loop closures in {SIDECAR_NAME}. Hip frame: X forward, Z up, Y left, "
-        "origin at the crank pivot O."
+        f"Spanning tree of the hybrid leg; loop closures in {SIDECAR_NAME}. "
+        "Hip frame: X forward, Z up, Y left, origin at the crank pivot O."
     )
     return _robot_urdf("hybrid_leg", links, joints, comment, _stance_initial_lengths(params))
 
@@ -346,8 +351,9 @@ def build_quadruped_urdf(params: QuadrupedParameters | None = None) -> str:
     params = params or load_quadruped_parameters()
     links, joints = build_quadruped_tree(params)
     comment = (
-        f"Spanning tree of the quadruped; loop closures in {QUADRUPED_SIDECAR_NAME}. Trunk frame: X forward, Z up, "
-        "Y left; right legs are the left leg mirrored in the XZ plane. Load with a free-flyer root joint."
+        f"Spanning tree of the quadruped; loop closures in {QUADRUPED_SIDECAR_NAME}. "
+        "Trunk frame: X forward, Z up, Y left; "
+        "right legs are the left leg mirrored in the XZ plane. Load with a free-flyer root joint."
     )
     stance, note = _stance_initial_lengths(
         params.leg
@@ -360,7 +366,8 @@ def build_sidecar(loops=LOOP_CLOSURES, motors=ACTUATED_JOINTS, urdf_name: str = 
     """A loop-closure sidecar text (example-parallel-robots convention)."""
     lines = [
         f"# Loop closures of {urdf_name} (generated by scripts/generate_urdf.py: do not edit).",
-        "# Each pair names two frames on two bodies that share one physical pin; 3d = point contact.",
+        "# Each pair names two frames on two bodies that share one physical pin; "
+        "3d = point contact.",
         "closed_loop:",
     ]
     lines += [f"  - [{a}, {b}]" for a, b in loops]
@@ -395,7 +402,7 @@ def generated_files(
 def stale_files(
     out_dir: Path, params: LegParameters | None = None, quadruped: QuadrupedParameters | None = None
 ) -> list[str]:
-    """Names of the generated files in ``out_dir`` that are missing or differ from a fresh generation.
+    """Names of generated files in ``out_dir`` that are missing or differ from a fresh generation.
 
     Args:
         out_dir: Folder holding the files.

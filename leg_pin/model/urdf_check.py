@@ -87,8 +87,8 @@ def check_inertia(where: str, mass: float, inertia: np.ndarray) -> None:
     if mass == 0.0:
         if scale != 0.0:
             raise ModelFileError(
-                f"{where}: mass 0 with a non-zero inertia (largest entry {scale:g} kg m^2): a massless frame needs "
-                "inertia 0, a body a positive mass"
+                f"{where}: mass 0 with a non-zero inertia (largest entry {scale:g} kg m^2): "
+                "a massless frame needs inertia 0, a body a positive mass"
             )
         return
     if not np.allclose(inertia, inertia.T, rtol=0.0, atol=INERTIA_RTOL * scale):
@@ -210,6 +210,7 @@ def check_model_inertias(model: Any, where: str, expected_mass_kg: float | None 
         abs(expected_mass_kg), 1.0
     ):
         raise ModelFileError(
-            f"{where}: the loaded model weighs {total:.6g} kg but the file's links total {expected_mass_kg:.6g} kg: "
+            f"{where}: the loaded model weighs {total:.6g} kg "
+            f"but the file's links total {expected_mass_kg:.6g} kg: "
             "the URDF parser dropped an <inertial> (see its messages above)"
         )

@@ -44,15 +44,17 @@ class Workspace:
         """
         if len(self.foot) == 0:
             raise WorkspaceError(
-                f"no reachable foot point on the {self.grid_size}^3 stroke grid: every pose breaks a joint limit "
-                "(use a finer grid)"
+                f"no reachable foot point on the {self.grid_size}^3 stroke grid: "
+                "every pose breaks a joint limit (use a finer grid)"
             )
         lo, hi = self.foot.min(axis=0), self.foot.max(axis=0)
         return {axis: (float(lo[i]), float(hi[i])) for i, axis in enumerate("xyz")}
 
 
 def sample_workspace(grid_size: int = 40, params: LegParameters | None = None) -> Workspace:
-    """Sample the stroke cube [stroke_min, stroke_max]^3 on a regular grid; keep the reachable poses.
+    """Sample the stroke cube [stroke_min, stroke_max]^3 on a regular grid.
+
+    Keep the reachable poses.
 
     A pose is kept if it respects every limit (theta, phi, both assembly modes).
 

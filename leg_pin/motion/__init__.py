@@ -1,4 +1,4 @@
-"""Motions of one leg: the paper's gait (eq. 105-106), the trot bookkeeping and the gait CSV format."""
+"""Motions of one leg: the paper's gait (eq. 105-106), trot bookkeeping and the gait CSV format."""
 
 from __future__ import annotations
 

@@ -66,7 +66,9 @@ class Bound:
 def checked_number(
     value: object, field: str, what: str, bound: Bound, error: type[Exception]
 ) -> float:
-    """``value`` as a float if it is a finite number inside ``bound``; else raise ``error`` naming it.
+    """``value`` as a float if it is a finite number inside ``bound``.
+
+    Else raise ``error`` naming it.
 
     Args:
         value: The given value (in the field's unit).
@@ -89,7 +91,8 @@ def checked_number(
     except OverflowError:  # an integer beyond the float range
         digits = int(int(value).bit_length() * math.log10(2.0)) + 1
         raise error(
-            f"{what} ({field}) = an integer of about {digits} digits breaks the limit {bound.text(field)}"
+            f"{what} ({field}) = an integer of about {digits} digits breaks the limit "
+            f"{bound.text(field)}"
         ) from None
     if not math.isfinite(number):
         raise error(f"{what} ({field}) must be finite, got {number!r}")

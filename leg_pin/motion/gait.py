@@ -183,7 +183,8 @@ def cycloid_lift(
         first half  z  = -H/(2 pi) sin(omega u) + 2 H u/T,       z'  = (2H/T)(1 - cos(omega u)),
                     z'' = (8 pi H/T^2) sin(omega u);
         second half z  =  H/(2 pi) sin(2 pi (2u - T)/T) - 2 H u/T + 2 H,
-                    z'  = (2H/T)(cos(2 pi (2u - T)/T) - 1),  z'' = -(8 pi H/T^2) sin(2 pi (2u - T)/T).
+                    z'  = (2H/T)(cos(2 pi (2u - T)/T) - 1),
+                    z'' = -(8 pi H/T^2) sin(2 pi (2u - T)/T).
     Joins: z(0) = 0, z'(0) = 0; at u = T/2 both halves give z = H, z' = 0, z'' = 0; z(T) = 0,
     z'(T) = 0, z''(T) = 0. The printed second half is consistent as is (it is z(T - u) of the
     first).

@@ -36,8 +36,8 @@ def _check_samples(samples) -> int:
         or samples % 8
     ):
         raise EnergyError(
-            f"number of quadrature samples must be a positive multiple of 8 (4 segments x panels x 2 "
-            f"Gauss nodes) up to {MAX_NODES}, got {samples!r}"
+            "number of quadrature samples must be a positive multiple of 8 (4 segments x panels x "
+            f"2 Gauss nodes) up to {MAX_NODES}, got {samples!r}"
         )
     return int(samples)
 
@@ -54,8 +54,7 @@ def quadrature(spec: GaitSpec, samples: int = DEFAULT_NODES) -> tuple[np.ndarray
 
     Returns:
         (t, w): nodes (samples,) [s] strictly inside the segments, increasing; weights (samples,)
-            [s],
-        summing to the period.
+            [s], summing to the period.
     """
     samples = _check_samples(samples)
     panels = samples // 8

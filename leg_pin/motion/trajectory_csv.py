@@ -144,14 +144,14 @@ def _check_table(table: np.ndarray, what: str, label) -> None:
     if (steps <= 0.0).any():
         i = int(np.flatnonzero(steps <= 0.0)[0])
         raise TrajectoryFileError(
-            f"{what}: time must increase strictly, but {label(i + 1)} has t = {table[i + 1, 0]!r} s "
-            f"after t = {table[i, 0]!r} s"
+            f"{what}: time must increase strictly, but {label(i + 1)} has t = "
+            f"{table[i + 1, 0]!r} s after t = {table[i, 0]!r} s"
         )
     span = float(table[-1, 0]) - float(table[0, 0])
     if not span <= MAX_TIME_SPAN_S:  # also catches an overflowing difference (inf)
         raise TrajectoryFileError(
-            f"{what}: time spans {span:g} s (t = {table[0, 0]!r} ... {table[-1, 0]!r} s), more than the limit "
-            f"of {MAX_TIME_SPAN_S:g} s"
+            f"{what}: time spans {span:g} s (t = {table[0, 0]!r} ... {table[-1, 0]!r} s), more "
+            f"than the limit of {MAX_TIME_SPAN_S:g} s"
         )
 
 
@@ -203,7 +203,7 @@ def write_csv(
 
 
 def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
-    """Header check, then every data row parsed straight into floats: an (N, 22) table in file order.
+    """Header check, then every data row parsed straight to floats: an (N, 22) table in file order.
 
     Rows are converted as they are read (8 bytes per value held, not the text), blank rows are
     tolerated at the end only, and reading stops past :data:`MAX_ROWS` data rows.
@@ -221,7 +221,8 @@ def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
     missing = [name for name in COLUMNS if name not in header]
     if missing:
         raise TrajectoryFileError(
-            f"{path}: missing column(s) {', '.join(missing)} in the header (expected {','.join(COLUMNS)})"
+            f"{path}: missing column(s) {', '.join(missing)} in the header (expected "
+            f"{','.join(COLUMNS)})"
         )
     index = [header.index(name) for name in COLUMNS]
     values = array("d")
@@ -240,7 +241,8 @@ def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
                 values.append(float(row[k]))
             except ValueError:
                 raise TrajectoryFileError(
-                    f"{path}: line {line}, column {COLUMNS[j]!r}: {short_repr(row[k])} is not a number"
+                    f"{path}: line {line}, column {COLUMNS[j]!r}: {short_repr(row[k])} is not a "
+                    "number"
                 ) from None
 
     for row in reader:
@@ -304,7 +306,8 @@ def read_csv(path: str | Path) -> GaitTable:
     except UnicodeDecodeError as exc:
         line = reader.line_num + 1 if reader is not None else 1
         raise TrajectoryFileError(
-            f"gait CSV {path} is not UTF-8 text (byte 0x{exc.object[exc.start]:02x} near line {line})"
+            f"gait CSV {path} is not UTF-8 text (byte 0x{exc.object[exc.start]:02x} near line "
+            f"{line})"
         ) from None
     except csv.Error as exc:
         line = reader.line_num if reader is not None else 1

@@ -82,8 +82,9 @@ class TrotSpec:
             )
         if not self.weight * self.distance_m > 0.0:  # both > 0, but their product can underflow
             raise TrotError(
-                f"weight m g = {self.weight!r} N times step length lambda = {self.distance_m!r} m underflows to 0: "
-                "the energy index divides by it (use values that are not both tiny)"
+                f"weight m g = {self.weight!r} N times step length lambda = {self.distance_m!r} m "
+                "underflows to 0: the energy index divides by it (use values that are not both "
+                "tiny)"
             )
 
     @property

@@ -275,7 +275,8 @@ def leg_clearance(
     missing = sorted(set(LEG_NAMES) - set(feet_in_hips))
     if unknown or missing:
         raise ClearanceError(
-            f"feet_in_hips: unknown leg(s) {unknown}, missing leg(s) {missing}; expected {LEG_NAMES}"
+            f"feet_in_hips: unknown leg(s) {unknown}, missing leg(s) {missing}; expected "
+            f"{LEG_NAMES}"
         )
     segments = {leg: leg_segments(params, leg, feet_in_hips[leg]) for leg in LEG_NAMES}
     half = 0.5 * np.asarray(params.trunk_size, dtype=float)
@@ -354,7 +355,8 @@ def check_clearance(
         return report
     if where is None:
         where = (
-            f"at the nominal stance (feet at (0, 0, -{params.leg.nominal_height:g}) m in their hip frames)"
+            f"at the nominal stance (feet at (0, 0, -{params.leg.nominal_height:g}) m in their hip "
+            "frames)"
             if feet_in_hips is None
             else "at the given foot points"
         )
@@ -365,7 +367,7 @@ def check_clearance(
     leg_limit = 2 * report.link_radius_m + report.min_gap_m
     raise ClearanceError(
         f"legs collide {where} with trunk size ({sx:g}, {sy:g}, {sz:g}) m and hips at "
-        f"(+-{params.hip_x:g}, +-{params.hip_y:g}, {params.hip_z:g}) m: {listed}{more} "
-        f"(limits: no centre line inside the trunk box beyond {TRUNK_TOLERANCE_M:g} m with link radius "
+        f"(+-{params.hip_x:g}, +-{params.hip_y:g}, {params.hip_z:g}) m: {listed}{more} (limits: no "
+        f"centre line inside the trunk box beyond {TRUNK_TOLERANCE_M:g} m with link radius "
         f"{report.link_radius_m:g} m; centre lines of two legs at least {leg_limit:g} m apart)"
     )

@@ -156,7 +156,7 @@ class QuadrupedDynamics:
     """
 
     def __init__(self, robot: ClosedLoopQuadruped | None = None, num_threads: int = 1) -> None:
-        """Check the clearance, copy the model and build the pool, the single leg and the index maps.
+        """Check the clearance, copy the model, build the pool, the single leg and the index maps.
 
         Args:
             robot: The quadruped (library default, when omitted: the packaged one,
@@ -202,7 +202,9 @@ class QuadrupedDynamics:
         )  # single-leg v indices of (upper, lower, swing)
 
     def rnea(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """Joint forces of the whole model (recursive Newton-Euler) at every sample, in one parallel call.
+        """Joint forces of the whole model (recursive Newton-Euler) at every sample.
+
+        Computed in one parallel call.
 
         Args:
             q: Configurations, (N, 67).
@@ -253,7 +255,10 @@ class QuadrupedDynamics:
             feet = motion.feet[leg].p
 
             def where(i: int, leg: str = leg, feet: np.ndarray = feet) -> str:
-                return f"{leg} leg, sample {i} (t = {motion.t[i]:.6g} s), foot point {np.round(feet[i], 6).tolist()} m"
+                return (
+                    f"{leg} leg, sample {i} (t = {motion.t[i]:.6g} s), foot point "
+                    f"{np.round(feet[i], 6).tolist()} m"
+                )
 
             # qdot_leg = Z v_foot (single-leg hip axes); tau = GV^-T Z^T b on the leg's rows
             tau[:, k] = actuation_forces(
@@ -279,7 +284,7 @@ class QuadrupedDynamics:
     def _robot_motion(
         self, motion: TrotMotion, traj: JointTrajectory
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Whole-robot q (N, 67), v and a (N, 66) of the level trunk and the legs' joint trajectories."""
+        """Whole-robot q (N, 67), v, a (N, 66): the level trunk and the legs' joint trajectories."""
         n = len(motion.t)
         q = np.zeros((n, self.model.nq))
         v = np.zeros((n, self.model.nv))
@@ -324,7 +329,9 @@ def peak_forces(
     trunk: str = "moving",
     peak_samples: int = PEAK_SAMPLES,
 ) -> np.ndarray:
-    """Max |tau| per leg and cylinder of a trot over :func:`leg_pin.quadruped.trot.peak_instants`, (4, 3) [N].
+    """Max |tau| per leg and cylinder of a trot over its peak instants, (4, 3) [N].
+
+    The peak instants are those of :func:`leg_pin.quadruped.trot.peak_instants`.
 
     The instants are a uniform grid of ``peak_samples`` per period plus the one-sided states at
     the switch instants, so every leg's touchdown and lift-off are sampled exactly (the peak

@@ -1,4 +1,4 @@
-"""Trot of the quadruped: the four feet on the leg gait, the trunk carried so that stance feet do not slip.
+"""Quadruped trot: the four feet on the leg gait, the trunk carried so that stance feet do not slip.
 
 Gait. The trot is an :class:`~leg_pin.motion.trot.TrotSpec` (period T, swing T/2 then stance T/2,
 step lambda, lift H, stance load, nominal height): the leg cycle of
@@ -113,7 +113,10 @@ class TrotMotion:
         return self.trunk_position_m + self.hips_m[leg] + self.feet[leg].p
 
     def foot_world_velocity_m_s(self, leg: str) -> np.ndarray:
-        """Foot velocity in the world, (N, 3) [m/s] (level trunk: trunk velocity + hip-frame velocity)."""
+        """Foot velocity in the world, (N, 3) [m/s].
+
+        Level trunk: trunk velocity + hip-frame velocity.
+        """
         return self.trunk_velocity_m_s + self.feet[leg].v
 
     def stance(self) -> np.ndarray:
@@ -157,7 +160,7 @@ def mirrored_trajectory(leg: str, traj: FootTrajectory) -> FootTrajectory:
 
 
 def check_leg_workspace(leg: str, traj: FootTrajectory, params: QuadrupedParameters) -> None:
-    """Raise :class:`WorkspaceError` (naming the leg) if the leg cannot follow ``traj`` (hip frame)."""
+    """Raise :class:`WorkspaceError` naming the leg if it cannot follow ``traj`` (hip frame)."""
     try:
         check_workspace(mirrored_trajectory(leg, traj), params.leg)
     except WorkspaceError as exc:
@@ -210,7 +213,10 @@ def trot_motion(
         check_clearance(
             params,
             {leg: nominal for leg in LEG_NAMES},
-            where=f"at the trot's nominal stance (feet at (0, 0, -{trot.height_m:g}) m in their hip frames)",
+            where=(
+                f"at the trot's nominal stance (feet at (0, 0, -{trot.height_m:g}) m in their "
+                "hip frames)"
+            ),
         )
     spec = trot.gait()
     period, half = trot.period_s, spec.swing_s  # swing = stance = T/2

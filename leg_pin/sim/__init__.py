@@ -1,4 +1,4 @@
-"""The quadruped simulated in MuJoCo: standing and trotting with servoed cylinders, walking under control.
+"""The quadruped in MuJoCo: standing and trotting with servoed cylinders, walking under control.
 
 * :mod:`.stand`: :func:`simulate_stand`, the robot standing with its cylinders position-servoed,
   against leg_pin's whole-robot static forces (:func:`whole_robot_static_forces`);

@@ -44,12 +44,16 @@ class MujocoQuadruped:
         return geom_contact_forces(self.robot.model, self.robot.data, self.feet_geom)
 
     def check(self, t_s: float) -> None:
-        """Raise if the simulation has diverged by ``t_s`` [s] (non-finite state, loops open beyond the limit)."""
+        """Raise if the simulation has diverged by ``t_s`` [s].
+
+        A diverged simulation has a non-finite state, or loops open beyond the limit.
+        """
         d = self.robot.data
         gaps = self.robot.loop_gaps()
         if not (np.isfinite(d.qpos).all() and gaps.max() <= MAX_LOOP_GAP_M):
             raise SimulationError(
-                f"MuJoCo quadruped diverged by t = {t_s:.4g} s: largest loop gap {gaps.max():.3e} m "
+                f"MuJoCo quadruped diverged by t = {t_s:.4g} s: "
+                f"largest loop gap {gaps.max():.3e} m "
                 f"(limit {MAX_LOOP_GAP_M:g} m)"
             )
 

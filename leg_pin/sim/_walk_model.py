@@ -63,7 +63,9 @@ class WalkModel:
         self.free_q, self.free_v = int(free.qposadr[0]), int(free.dofadr[0])
 
     def measure(self, data: Any, t_s: float) -> Measurement:
-        """The controller's measurement: reads ``qpos``, ``qvel``, ``ncon`` and the geometry ids of ``contact``.
+        """The controller's measurement.
+
+        It reads ``qpos``, ``qvel``, ``ncon`` and the geometry ids of ``contact``.
 
         Args:
             data: ``mujoco.MjData``.
@@ -89,7 +91,10 @@ class WalkModel:
         )
 
     def foot_twists(self, data: Any) -> tuple[np.ndarray, np.ndarray]:
-        """For the record only: each foot sphere's centre velocity and angular velocity, world axes, (4, 3) each."""
+        """For the record only: each foot sphere's centre velocity and angular velocity.
+
+        World axes, (4, 3) each.
+        """
         mujoco = import_mujoco()
 
         linear, angular = np.zeros((4, 3)), np.zeros((4, 3))

@@ -146,8 +146,8 @@ def check_trot_run(
     simulated = periods * trot.period_s
     if simulated > MAX_TROT_S:
         raise SimulationError(
-            f"trot of {periods:g} periods x {trot.period_s:g} s = {simulated:g} s simulated: the limit is "
-            f"{MAX_TROT_S:g} s (fewer --periods or a shorter --period)"
+            f"trot of {periods:g} periods x {trot.period_s:g} s = {simulated:g} s simulated: "
+            f"the limit is {MAX_TROT_S:g} s (fewer --periods or a shorter --period)"
         )
     trot_motion(
         trot, np.linspace(0.0, trot.period_s, CHECK_INSTANTS), params or load_quadruped_parameters()
@@ -156,14 +156,14 @@ def check_trot_run(
 
 
 def _hip_frame_ik(leg: str, p: np.ndarray, params: QuadrupedParameters) -> LegPose:
-    """Inverse kinematics of one leg's foot points in its hip frame (a right leg through the mirror)."""
+    """Inverse kinematics of one leg's hip-frame foot points (a right leg through the mirror)."""
     return inverse_kinematics(p @ MIRROR_Y if is_mirrored(leg) else p, params.leg)
 
 
 def _servo_controls(
     motion: TrotMotion, q: MujocoQuadruped, params: QuadrupedParameters
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Cylinder lengths along the trot and the servo controls that track them, both (steps, 4, 3) [m].
+    """Cylinder lengths along the trot and the servo controls tracking them, both (steps, 4, 3) [m].
 
     The control is the target length plus the damping term's lead
     (kv / kp) l_dot, so that the servo force kp (l_target - l) + kv (ldot_target - ldot) damps the
@@ -178,7 +178,7 @@ def _servo_controls(
 
 
 def _start_pose(q: MujocoQuadruped, motion: TrotMotion, params: QuadrupedParameters) -> None:
-    """Every leg's joints at its first trot sample (the trunk above, as the model's reset left it)."""
+    """Every leg's joints at its first trot sample (trunk above, as the model's reset left it)."""
     m, d = q.robot.model, q.robot.data
     for leg in LEG_NAMES:
         pose = _hip_frame_ik(leg, motion.feet[leg].p[:1], params)
@@ -187,7 +187,10 @@ def _start_pose(q: MujocoQuadruped, motion: TrotMotion, params: QuadrupedParamet
 
 
 def _record(q: MujocoQuadruped, ctrl: np.ndarray, n: int, per_sample: int) -> dict[str, np.ndarray]:
-    """Step the servoed trot, recording n samples every per_sample steps (positions relative to the start)."""
+    """Step the servoed trot, recording n samples every per_sample steps.
+
+    Positions are relative to the start.
+    """
     mujoco = import_mujoco()
     m, d = q.robot.model, q.robot.data
     start_xy = d.qpos[:2].copy()
@@ -275,7 +278,9 @@ def simulate_trot(
 
 
 def pinocchio_configurations(result: TrotResult, robot: ClosedLoopQuadruped) -> np.ndarray:
-    """The MuJoCo trot's qpos as the Pinocchio quadruped's q (free flyer xyz + quaternion xyzw, joints by name).
+    """The MuJoCo trot's qpos as the Pinocchio quadruped's q.
+
+    Free flyer xyz + quaternion xyzw, joints by name.
 
     There is no default robot: the result holds no parameters, and a replay on another robot
     (e.g. the packaged one for a trot of your own) would draw what was not simulated.
@@ -313,7 +318,9 @@ def pinocchio_configurations(result: TrotResult, robot: ClosedLoopQuadruped) -> 
 
 
 def _check_same_robot(result: TrotResult, robot: ClosedLoopQuadruped, q: np.ndarray) -> None:
-    """Raise unless ``robot`` at ``q`` puts every foot where MuJoCo had it (first, middle and last sample).
+    """Raise unless ``robot`` at ``q`` puts every foot where MuJoCo had it.
+
+    Checked at the first, middle and last sample.
 
     Args:
         result: The MuJoCo trot (its feet, (N, 4, 3) [m]).
@@ -332,7 +339,8 @@ def _check_same_robot(result: TrotResult, robot: ClosedLoopQuadruped, q: np.ndar
             )
             if not gap <= SAME_ROBOT_TOL_M:
                 raise QuadrupedMotionError(
-                    f"the robot given is not the simulated one: at t = {result.t[i]:g} s its {leg} foot is "
-                    f"{gap:.4g} m from where MuJoCo had it (limit {SAME_ROBOT_TOL_M:g} m); pass the Pinocchio "
+                    f"the robot given is not the simulated one: at t = {result.t[i]:g} s "
+                    f"its {leg} foot is {gap:.4g} m from where MuJoCo had it "
+                    f"(limit {SAME_ROBOT_TOL_M:g} m); pass the Pinocchio "
                     "model of the simulated parameters"
                 )

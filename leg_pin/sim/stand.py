@@ -1,8 +1,7 @@
-"""The quadruped standing in MuJoCo on its four feet, with the cylinders servoed, and leg_pin's static forces.
+"""The quadruped standing in MuJoCo on four feet, cylinders servoed, and leg_pin's static forces.
 
 Model: ``mjcf/scene_quadruped.xml`` (``mjcf/quadruped.xml`` on its ground plane: free trunk, loops
-    as
-site connects, a sphere contact at each foot point, friction 1). The twelve cylinders are
+as site connects, a sphere contact at each foot point, friction 1). The twelve cylinders are
 position-servoed by the MJCF's ``*_servo`` actuators (kp = 1e9 N/m, kv = 1e6 N s/m); nothing from
 leg_pin's dynamics is fed forward.
 
@@ -42,7 +41,10 @@ STAND_TARGETS = (1e-3, 5e-3, 1e-2)
 
 
 def _static_motion(params: QuadrupedParameters, loads_n: np.ndarray) -> TrotMotion:
-    """The robot standing still, every foot at its stance point, foot k carrying loads_n[:, k] [N] (N samples)."""
+    """The robot standing still, every foot at its stance point, for N samples.
+
+    Foot k carries loads_n[:, k] [N].
+    """
     h = params.leg.nominal_height
     n = loads_n.shape[0]
     t = np.arange(n, dtype=float)
@@ -85,8 +87,7 @@ def whole_robot_static_forces(
 
     Returns:
         (tau, loads): cylinder forces, (4, 3) [N] (legs in LEG_NAMES order; upper, lower, swing),
-            and
-        the vertical foot loads, (4,) [N].
+        and the vertical foot loads, (4,) [N].
     """
     params = params or load_quadruped_parameters()
     dynamics = QuadrupedDynamics(quadruped_from_parameters(params))
@@ -146,7 +147,7 @@ class StandResult:
 
     @property
     def cylinder_force_error(self) -> np.ndarray:
-        """Per leg and cylinder, the force error over the hold relative to the leg's largest force, (4, 3).
+        """Per leg and cylinder, the hold's force error relative to the leg's largest force, (4, 3).
 
         Largest |tau_MuJoCo - tau_static| over the hold divided by the leg's largest |tau_static|
         (the swing cylinders carry ~0 N standing, so a per-cylinder ratio would divide by

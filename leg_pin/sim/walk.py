@@ -53,7 +53,7 @@ FALL_TILT_RAD = math.radians(30.0)
 
 @dataclass(frozen=True)
 class Push:
-    """A sideways push on the trunk: ``force_n`` along +Y (world) for ``duration_s`` from ``start_s``.
+    """A sideways trunk push: ``force_n`` along +Y (world) for ``duration_s`` from ``start_s``.
 
     Attributes:
         force_n: Force [N] (its sign: +Y, the robot's left).
@@ -76,7 +76,9 @@ class Push:
         return self.start_s + self.duration_s
 
     def recovery_window_s(self, period_s: float) -> tuple[float, float]:
-        """The period over which its recovery is measured: the one ending PUSH_RECOVERY_S after it ends [s].
+        """The period over which its recovery is measured [s].
+
+        It is the one ending PUSH_RECOVERY_S after the push ends.
 
         From the start of the measured walk; :class:`WalkSpec` refuses a push whose window is not
         inside the measured walk (it would begin in the start-up or end after the walk).
@@ -133,14 +135,16 @@ class WalkSpec:
             first, last = p.recovery_window_s(self.trot.period_s)
             if last > d + 1e-9:
                 raise LegPinValueError(
-                    f"a push ending at {p.end_s:g} s needs a walk of >= {last:g} s to measure the recovery "
+                    f"a push ending at {p.end_s:g} s needs a walk of >= {last:g} s "
+                    "to measure the recovery "
                     f"{PUSH_RECOVERY_S:g} s after it (duration_s = {d:g} s)"
                 )
             if first < -1e-9:
                 period = self.trot.period_s
                 raise LegPinValueError(
-                    f"a push ending at {p.end_s:g} s: its recovery, the speed over the period ({period:g} s) ending "
-                    f"{PUSH_RECOVERY_S:g} s after it, would begin in the start-up; it must end at >= "
+                    f"a push ending at {p.end_s:g} s: its recovery, the speed over the period "
+                    f"({period:g} s) ending {PUSH_RECOVERY_S:g} s after it, "
+                    "would begin in the start-up; it must end at >= "
                     f"{period - PUSH_RECOVERY_S:g} s"
                 )
 
@@ -233,16 +237,25 @@ class RunCounters:
 
 
 def _diverged(data) -> bool:
-    """Whether MuJoCo's state holds a non-finite number (such a state is never measured nor recorded)."""
+    """Whether MuJoCo's state holds a non-finite number.
+
+    Such a state is never measured nor recorded.
+    """
     return not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all())
 
 
 def _fall(position: np.ndarray, angles: np.ndarray, robot) -> str:
-    """Why the robot has fallen at this sample ("" when it stands): trunk too low or tilted, loops opened."""
+    """Why the robot has fallen at this sample ("" when it stands).
+
+    Trunk too low or tilted, loops opened.
+    """
     if position[2] < FALL_HEIGHT_M:
         return f"trunk height {position[2]:.3f} m below {FALL_HEIGHT_M:g} m"
     if max(abs(angles[0]), abs(angles[1])) > FALL_TILT_RAD:
-        return f"trunk tilted: roll {math.degrees(angles[0]):+.1f} deg, pitch {math.degrees(angles[1]):+.1f} deg"
+        return (
+            f"trunk tilted: roll {math.degrees(angles[0]):+.1f} deg, "
+            f"pitch {math.degrees(angles[1]):+.1f} deg"
+        )
     gap = float(robot.loop_gaps().max())
     if gap > MAX_LOOP_GAP_M:
         return f"loops opened by {gap:.3e} m (limit {MAX_LOOP_GAP_M:g} m)"
@@ -279,7 +292,7 @@ _SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
 
 
 def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarray, out) -> None:
-    """Append one sample: the measurement, the record-only MuJoCo quantities, the controller's output."""
+    """Append one sample: the measurement, record-only MuJoCo quantities, the controller output."""
     values = (
         meas.t_s,
         meas.trunk_position_m,
@@ -358,7 +371,9 @@ GAIT_CHECK_SAMPLES = 201
 
 
 def check_gait(spec: WalkSpec, params: QuadrupedParameters) -> None:
-    """Refuse a trot whose planned foot paths leave a leg's workspace (:func:`simulate_walk` does, first).
+    """Refuse a trot whose planned foot paths leave a leg's workspace.
+
+    :func:`simulate_walk` runs this check first.
 
     The check of ``leg-pin quadruped``: every leg's foot path over one period
     (:data:`GAIT_CHECK_SAMPLES` instants, the trunk moving) inside its leg's workspace, and the legs
@@ -386,8 +401,7 @@ def simulate_walk(
     """Walk the quadruped in MuJoCo: START_S of start-up, then ``spec.duration_s`` measured.
 
     The trot is checked against the robot first (:func:`check_gait`): a gait outside the workspace
-        is
-    refused before MuJoCo is loaded.
+    is refused before MuJoCo is loaded.
 
     Args:
         spec: The walk.
@@ -426,7 +440,7 @@ def simulate_walk(
 
 
 class _Simulation:
-    """The MuJoCo side of one walk: its model and data, the controller, the control and record rates.
+    """The MuJoCo side of a walk: its model and data, the controller, the control and record rates.
 
     Args:
         mujoco: The ``mujoco`` module.
@@ -453,7 +467,9 @@ class _Simulation:
     def control(
         self, i: int, t: float, run: RunCounters
     ) -> tuple[Measurement, ControlOutput] | None:
-        """Stage 1: measure, run the controller, apply its forces (None: diverged or stopped, in ``run``).
+        """Stage 1: measure, run the controller, apply its forces.
+
+        None if the walk diverged or stopped (the reason in ``run``).
 
         Args:
             i: Control step.

@@ -1,4 +1,4 @@
-"""Validation of the viewer's inputs: numeric arrays of a given shape, meshcat path elements, frame times."""
+"""Viewer input validation: numeric arrays of a given shape, meshcat path elements, frame times."""
 
 from __future__ import annotations
 
@@ -30,7 +30,8 @@ def as_array(values, shape_tail: tuple[int, ...], what: str, n: int | None = Non
 def path_name(name: str, what: str) -> str:
     if not name or "/" in name or name.startswith("<"):
         raise ViewerError(
-            f"{what} {name!r} cannot be a meshcat path element (empty, contains '/' or starts with '<')"
+            f"{what} {name!r} cannot be a meshcat path element "
+            "(empty, contains '/' or starts with '<')"
         )
     return name
 
@@ -44,7 +45,7 @@ def check_times(times_s, n: int) -> np.ndarray:
     if (steps <= 0.0).any():
         i = int(np.flatnonzero(steps <= 0.0)[0])
         raise ViewerError(
-            f"frame times must increase strictly: frame {i + 1} at t = {float(times[i + 1])!r} s follows "
-            f"t = {float(times[i])!r} s"
+            f"frame times must increase strictly: frame {i + 1} at t = {float(times[i + 1])!r} s "
+            f"follows t = {float(times[i])!r} s"
         )
     return times

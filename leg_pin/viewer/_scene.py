@@ -344,7 +344,10 @@ def set_animation(clips: dict[str, list[Track]], loop: bool = True) -> dict:
 
 
 def _ext(obj: object) -> msgpack.ExtType:
-    """A typed array of meshcat's (``umsgpack.Ext``, from ``meshcat.geometry.pack_numpy``) for msgpack."""
+    """A typed array of meshcat's, for msgpack.
+
+    Meshcat's typed arrays are ``umsgpack.Ext`` objects, from ``meshcat.geometry.pack_numpy``.
+    """
     if isinstance(obj, umsgpack.Ext):
         return msgpack.ExtType(obj.type, obj.data)
     raise TypeError(f"cannot encode {type(obj).__name__} in a meshcat command")
@@ -368,8 +371,8 @@ _PAGE = """<!DOCTYPE html>
 <html>
 <head>
 <meta charset="utf-8">
-<meta http-equiv="Content-Security-Policy" content="default-src 'none'; script-src 'unsafe-inline'; \
-style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:">
+<meta http-equiv="Content-Security-Policy" content="default-src 'none'; \
+script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:">
 <title>{title}</title>
 <style>
 body {{ margin: 0; }}

@@ -73,7 +73,10 @@ def visual_model_of(robot: Any) -> pin.GeometryModel:
 
 
 def _primitive(geometry: Any, name: str) -> tuple[Any, np.ndarray]:
-    """The meshcat geometry and intrinsic transform (geometry frame -> three.js object) of a coal shape."""
+    """The meshcat geometry and intrinsic transform of a coal shape.
+
+    The transform maps the geometry frame to the three.js object.
+    """
     kind = type(geometry).__name__
     if kind == "Box":
         return scene.with_uuid(
@@ -85,7 +88,8 @@ def _primitive(geometry: Any, name: str) -> tuple[Any, np.ndarray]:
         cyl = mg.Cylinder(float(2.0 * geometry.halfLength), float(geometry.radius))
         return scene.with_uuid(cyl, name, "geometry"), scene.homogeneous(scene.ROT_Y_TO_Z)
     raise ViewerError(
-        f"visual geometry {name!r} is a {kind}: only Box, Sphere and Cylinder primitives can be recorded"
+        f"visual geometry {name!r} is a {kind}: "
+        "only Box, Sphere and Cylinder primitives can be recorded"
     )
 
 
@@ -113,7 +117,7 @@ def record_bodies(
     times: np.ndarray,
     root: str,
 ) -> RecordedBodies:
-    """The link frames that carry visuals, in visual-model order: their primitives, poses and tracks.
+    """The link frames carrying visuals, in visual-model order: their primitives, poses and tracks.
 
     Args:
         model: The kinematic model.

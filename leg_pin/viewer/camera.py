@@ -1,4 +1,4 @@
-"""The camera of a recorded page: a framing of the recorded scene, and its counterpart for the live view."""
+"""A recorded page's camera: a framing of the scene, and its counterpart for the live view."""
 
 from __future__ import annotations
 

@@ -1,8 +1,7 @@
-"""Scene extras beside the model's bodies: a ground plane, polylines (e.g. a foot path), force arrows.
+"""Scene extras beside the bodies: a ground plane, polylines (e.g. a foot path), force arrows.
 
 Each extra renders itself (:class:`SceneExtra`): given the recorded motion (:class:`MotionContext`)
-    it
-returns its meshcat commands, its animation tracks, its caption line and the points the camera
+it returns its meshcat commands, its animation tracks, its caption line and the points the camera
 should keep in view (:class:`RenderedExtra`). :func:`~leg_pin.viewer.recording.record_motion` only
 collects them, so a new kind of extra is a new class with a ``render`` method, not a change of the
 recorder. Extras live under ``/meshcat/extras/<name>``.
@@ -146,7 +145,8 @@ class GroundPlane:
         z, cx, cy, sx, sy, step = as_array([values], (6,), f"ground plane {name!r}")[0]
         if sx <= 0.0 or sy <= 0.0 or step < 0.0:
             raise ViewerError(
-                f"ground plane {name!r}: size must be > 0 m and grid step >= 0 m, got size {self.size_xy_m}, "
+                f"ground plane {name!r}: size must be > 0 m and grid step >= 0 m, "
+                f"got size {self.size_xy_m}, "
                 f"grid step {self.grid_step_m}"
             )
         path = f"/meshcat/extras/{name}"
@@ -193,7 +193,7 @@ class Polyline:
     radius_m: float = 0.0
 
     def render(self, motion: MotionContext) -> RenderedExtra:
-        """The tube (or line) through the points, kept in the camera's view (the motion is not used).
+        """The tube (or line) through the points, kept in the camera's view (motion is not used).
 
         Args:
             motion: The recorded motion.
@@ -263,7 +263,7 @@ class ForceArrow:
     label: str | None = None
 
     def render(self, motion: MotionContext) -> RenderedExtra:
-        """The arrow's shaft and head, their pose, length and visibility tracks, and its scale caption.
+        """The arrow's shaft and head, their pose, length and visibility tracks, its scale caption.
 
         Args:
             motion: The recorded motion (one force row per frame; the tail follows ``frame``).
@@ -290,7 +290,10 @@ class ForceArrow:
         return RenderedExtra(commands, clips, [line], [origins + force * scale])
 
     def _scale(self, force: np.ndarray, name: str) -> float:
-        """Arrow length per newton [m/N]: the given one, or the largest force drawn DEFAULT_PEAK_ARROW_M long."""
+        """Arrow length per newton [m/N].
+
+        The given one, or the largest force drawn DEFAULT_PEAK_ARROW_M long.
+        """
         peak = float(np.linalg.norm(force, axis=1).max())
         if self.scale_m_per_n is None:
             return DEFAULT_PEAK_ARROW_M / peak if peak > 0.0 else 0.0

@@ -1,4 +1,4 @@
-"""Documented limits of a recording, so that every accepted request finishes in bounded time and memory.
+"""Documented limits of a recording, so every accepted request finishes in bounded time and memory.
 
 A page stores every moving body's pose at every frame: about 2.4 kB per frame for the leg and
 11 kB for the quadruped (measured), so :data:`MAX_FRAMES` frames make at most ~5 MB (leg) or
@@ -45,7 +45,9 @@ def check_fps(fps: object) -> float:
 
 
 def frame_count(duration_s: float, fps: float) -> int:
-    """Frames of a recording of ``duration_s`` at ``fps``, both ends included; refused above :data:`MAX_FRAMES`.
+    """Frames of a recording of ``duration_s`` at ``fps``, both ends included.
+
+    Refused above :data:`MAX_FRAMES`.
 
     Args:
         duration_s: Recorded time span [s], finite and >= 0.
@@ -65,8 +67,10 @@ def frame_count(duration_s: float, fps: float) -> int:
     frames = span * rate + 1.0
     if frames > MAX_FRAMES + 0.5:
         raise ViewerError(
-            f"{span:g} s at {rate:g} fps is {frames:.6g} frames, over the limit of {MAX_FRAMES} frames per "
-            f"recording (lower --fps to at most {max(MAX_FRAMES - 1, 1) / span:.4g} or record a shorter span)"
+            f"{span:g} s at {rate:g} fps is {frames:.6g} frames, "
+            f"over the limit of {MAX_FRAMES} frames per recording "
+            f"(lower --fps to at most {max(MAX_FRAMES - 1, 1) / span:.4g} "
+            "or record a shorter span)"
         )
     return max(2, round(span * rate) + 1)
 

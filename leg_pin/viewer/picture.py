@@ -1,4 +1,4 @@
-"""A picture of a model as MuJoCo draws it: the PNG beside the model files (their model card's picture).
+"""A model as MuJoCo draws it: the PNG beside the model files (their model card's picture).
 
 :func:`render_model_png` loads the generated MJCF scene (``mjcf/scene_*.xml``), resets it to a
 keyframe (``home``: the stance, every loop closed) and renders it off-screen with MuJoCo's own
@@ -59,7 +59,8 @@ def _pixels(robot: str, width: int, height: int, keyframe: str) -> np.ndarray:
             return np.asarray(renderer.render())
     except Exception as exc:  # no OpenGL context: mujoco.FatalError, PyOpenGL's errors, ...
         raise OutputPathError(
-            f"MuJoCo cannot render off-screen here ({' '.join(str(exc).split())[:200]}): it needs EGL "
+            f"MuJoCo cannot render off-screen here ({' '.join(str(exc).split())[:200]}): "
+            "it needs EGL "
             "(Debian's libegl-mesa0) and MUJOCO_GL=egl set before mujoco is first imported"
         ) from exc
 

@@ -108,7 +108,7 @@ class Recording:
         )
 
     def write_html(self, path: str | Path) -> Path:
-        """Write :meth:`html` to ``path`` atomically (temporary file in the same folder, then rename).
+        """Write :meth:`html` to ``path`` atomically (a temporary file beside it, then rename).
 
         Args:
             path: Output file; its folder must exist.
@@ -141,7 +141,8 @@ def _render_extra(extra: SceneExtra, motion: MotionContext) -> RenderedExtra:
     render = getattr(extra, "render", None)
     if not callable(render):
         raise ViewerError(
-            f"unknown scene extra {extra!r} (expected an object with a render(motion) method: GroundPlane, "
+            f"unknown scene extra {extra!r} "
+            "(expected an object with a render(motion) method: GroundPlane, "
             "Polyline, ForceArrow or another SceneExtra)"
         )
     return render(motion)
@@ -315,7 +316,9 @@ PARAMS_LOOP_TOL_M = 1e-6
 
 
 def _check_params_of(leg: ClosedLoopLeg, q: np.ndarray) -> None:
-    """Raise :class:`ViewerError` unless the configuration ``q`` (nq,) of the given parameters closes the leg's loops.
+    """Raise :class:`ViewerError` unless the configuration ``q`` closes the leg's loops.
+
+    ``q``, (nq,), is a configuration of the given parameters.
 
     Args:
         leg: The leg model.
@@ -326,6 +329,7 @@ def _check_params_of(leg: ClosedLoopLeg, q: np.ndarray) -> None:
     gap = float(np.linalg.norm(loop_residuals(leg, leg.model.createData(), q), axis=1).max())
     if not gap <= PARAMS_LOOP_TOL_M:
         raise ViewerError(
-            f"the leg parameters given are not those the leg model was built from: its loops open by {gap:.3g} m "
-            f"at the first frame (limit {PARAMS_LOOP_TOL_M:g} m); pass the parameters of the leg drawn"
+            "the leg parameters given are not those the leg model was built from: "
+            f"its loops open by {gap:.3g} m at the first frame (limit {PARAMS_LOOP_TOL_M:g} m); "
+            "pass the parameters of the leg drawn"
         )

@@ -107,11 +107,13 @@ def record_trot(
     visual_model = visual_model or visual_model_of(robot)
     speed = motion.distance_per_period_m / trot.period_s
     caption = (
-        f"hybrid quadruped trot ({trunk} trunk): {trot.direction}, step {trot.step_m:g} m, lift {trot.lift_m:g} m, "
-        f"period {trot.period_s:g} s (swing {trot.period_s / 2:g} s, stance {trot.period_s / 2:g} s), diagonal pairs "
-        f"lf+rh / rf+lh; mean trunk speed {speed:g} m/s (stop-and-go)\n"
-        f"{len(t)} frames at {fps:g} fps over {duration:g} s, looping; foot paths: lf magenta, rf blue, lh orange, "
-        "rh green"
+        f"hybrid quadruped trot ({trunk} trunk): {trot.direction}, step {trot.step_m:g} m, "
+        f"lift {trot.lift_m:g} m, "
+        f"period {trot.period_s:g} s "
+        f"(swing {trot.period_s / 2:g} s, stance {trot.period_s / 2:g} s), "
+        f"diagonal pairs lf+rh / rf+lh; mean trunk speed {speed:g} m/s (stop-and-go)\n"
+        f"{len(t)} frames at {fps:g} fps over {duration:g} s, looping; "
+        "foot paths: lf magenta, rf blue, lh orange, rh green"
     )
     return record_motion(
         robot.model,
@@ -156,17 +158,24 @@ def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuad
             GroundPlane(0.0, (float(centre[0]), float(centre[1])), (float(span[0]), float(span[1])))
         ],
         root="quadruped",
-        title=f"leg_pin: quadruped trot simulated in MuJoCo, {result.trot.direction}, step {result.trot.step_m:g} m",
+        title=(
+            f"leg_pin: quadruped trot simulated in MuJoCo, {result.trot.direction}, "
+            f"step {result.trot.step_m:g} m"
+        ),
         caption=_mujoco_caption(result),
     )
     return recording.write_html(path)
 
 
 def _mujoco_caption(result: TrotResult) -> str:
-    """Two caption lines of a MuJoCo trot's page: the trot, and how far the trunk went against the plan."""
+    """Two caption lines of a MuJoCo trot's page.
+
+    The trot, and how far the trunk went against the plan.
+    """
     s = result.trot
     return (
-        f"quadruped trot in MuJoCo: {s.direction}, step {s.step_m:g} m, lift {s.lift_m:g} m, period {s.period_s:g} s, "
+        f"quadruped trot in MuJoCo: {s.direction}, step {s.step_m:g} m, lift {s.lift_m:g} m, "
+        f"period {s.period_s:g} s, "
         f"{result.t[-1]:g} s simulated\n"
         f"trunk travelled {result.distance_m():.4f} m along the walking direction "
         f"(planned {result.planned_distance_m():.4f} m)"

@@ -1,4 +1,5 @@
-"""The walk measured: the slip measures, and the report of a synthetic record (falls, short walks, the push)."""
+"""The walk measured: the slip measures, and the report of a synthetic record (falls, short walks,
+the push)."""
 
 from __future__ import annotations
 
@@ -33,9 +34,10 @@ def test_rolling_foot_does_not_slip_but_a_sliding_one_does():
     assert contact_slip_m(t, sliding, 0 * omega, stance, 0.0) == pytest.approx(0.01 * 0.4, rel=0.03)
 
 
-# ------------------------------------------------------------------------------ a figure the record cannot give
+# ------------------------------------------------------------------ a figure the record cannot give
 def _record(t: np.ndarray, spec, fell_at_s=None, height_m: float = 0.837, speed_m_s: float = 0.6):
-    """A synthetic walk record at the instants ``t``: the trunk moving at ``speed_m_s``, legs alternating stance."""
+    """A synthetic walk record at the instants ``t``: the trunk moving at ``speed_m_s``, legs
+    alternating stance."""
     from leg_pin.sim.walk import WalkResult
 
     n = t.size

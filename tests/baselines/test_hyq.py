@@ -181,7 +181,8 @@ GAITS = [("straight", 0.6, 0.10), ("lateral", 0.2, 0.05)]
 
 
 def interior_instants(spec, n, seed, gap=2e-3):
-    """Seeded instants of one period at least ``gap`` s away from the gait's phase joins (acceleration jumps)."""
+    """Seeded instants of one period at least ``gap`` s away from the gait's phase joins
+    (acceleration jumps)."""
     rng = np.random.default_rng(seed)
     joins = np.array([0.0, 0.5, 1.0, 1.5, 2.0]) * spec.swing_s  # T0 = Ts here
     t = rng.uniform(0.0, spec.period_s, 4 * n)
@@ -299,7 +300,8 @@ def mechanical_energy(leg, q, qd):
 
 @pytest.mark.parametrize("direction,step,lift", GAITS)
 def test_power_balance_along_gait(lf, direction, step, lift):
-    """sum_j tau_j q_dot_j + F . v = d(T + U)/dt (T, U from Pinocchio's energy functions, not the RNEA)."""
+    """sum_j tau_j q_dot_j + F . v = d(T + U)/dt (T, U from Pinocchio's energy functions, not the
+    RNEA)."""
     spec = hyq.hyq_spec(lf, TrotSpec(direction, step, lift).gait())
     t = interior_instants(spec, 40, seed=8)
     here = hyq.gait_dynamics(lf, foot_trajectory(spec, t))
@@ -320,8 +322,9 @@ def test_power_balance_along_gait(lf, direction, step, lift):
 
 
 def test_signed_energy_of_a_cycle_vanishes(lf):
-    """Over a period the actuators' net work equals the ground's (0 for a vertical force on a level stance path);
-    the trapezoidal rule sees the acceleration jumps at mid-swing/mid-stance, so the residual is O(dt)."""
+    """Over a period the actuators' net work equals the ground's (0 for a vertical force on a level
+    stance path); the trapezoidal rule sees the acceleration jumps at mid-swing/mid-stance, so the
+    residual is O(dt)."""
     spec = hyq.hyq_spec(lf, TrotSpec("straight", 0.6, 0.10).gait())
     net, gross = [], []
     for samples in (1001, 2001):

@@ -1,5 +1,6 @@
 """The ``leg-pin`` command line: one command, one error wrapper, --params on every subcommand, the
-scripts' public contract (byte-identical gait CSVs, --json keys, exit codes) and the installed wheel."""
+scripts' public contract (byte-identical gait CSVs, --json keys, exit codes) and the installed
+wheel."""
 
 from __future__ import annotations
 
@@ -82,10 +83,11 @@ GAIT_CSV_ABS_SUMS = {
 }
 #: The keys scripts/energy.py --json printed before the refactor.
 ENERGY_JSON_KEYS = {
-    "cylinder", "direction", "distance_m", "energy_J", "energy_abs_J", "energy_signed_J", "eta", "eta_abs",
-    "eta_hydraulic", "eta_signed", "ground_work_per_leg_J", "height_m", "hydraulic_energy_J", "leg_energy_abs_J",
-    "leg_energy_signed_J", "legs", "lift_m", "load_n", "min_force_margin", "model", "peak_pressure_MPa", "period_s",
-    "samples", "signed", "stance_s", "step_m", "supply_can_deliver", "swing_s", "weight_n",
+    "cylinder", "direction", "distance_m", "energy_J", "energy_abs_J", "energy_signed_J", "eta",
+    "eta_abs", "eta_hydraulic", "eta_signed", "ground_work_per_leg_J", "height_m",
+    "hydraulic_energy_J", "leg_energy_abs_J", "leg_energy_signed_J", "legs", "lift_m", "load_n",
+    "min_force_margin", "model", "peak_pressure_MPa", "period_s", "samples", "signed", "stance_s",
+    "step_m", "supply_can_deliver", "swing_s", "weight_n",
 }  # fmt: skip
 #: The keys scripts/bench.py --json --no-crosscheck printed before the refactor (crosscheck_s comes
 #: on top).
@@ -122,7 +124,7 @@ def _one_error_line(err: str, prefix: str) -> str:
     return lines[0]
 
 
-# ------------------------------------------------------------------------------ one command
+# ---------------------------------------------------------------------------- one command
 def test_help_lists_every_subcommand_with_a_summary():
     run = subprocess.run(
         [sys.executable, "-m", "leg_pin", "--help"],
@@ -160,7 +162,7 @@ def test_trot_options_have_one_set_of_defaults():
     assert seen == {("straight", 0.6, 0.10, 1.0, 1200.0, None)}  # height None: the parameter file's
 
 
-# ------------------------------------------------------------------------------ the scripts' contract
+# ---------------------------------------------------------------------------- the scripts' contract
 @pytest.mark.parametrize("case", sorted(GAIT_CSV_SHA256) + sorted(GAIT_CSV_ABS_SUMS))
 def test_gait_script_csv_is_byte_identical_to_the_pre_refactor_one(tmp_path, case):
     argv, expected = GAIT_CSV_SHA256.get(case) or GAIT_CSV_ABS_SUMS[case]
@@ -269,7 +271,7 @@ def test_bench_json_keeps_its_keys_and_uses_the_error_wrapper(capsys):
     assert "argument --instants: 1 breaks the limit 2 <= N <= 20001" in line
 
 
-# ------------------------------------------------------------------------------ one error wrapper
+# ---------------------------------------------------------------------------- one error wrapper
 def test_usage_errors_exit_2_with_one_line(capsys):
     assert main(["gait", "--no-such-option"]) == 2
     assert "unrecognized arguments: --no-such-option" in _one_error_line(
@@ -313,10 +315,11 @@ def test_an_unexpected_exception_keeps_its_traceback(monkeypatch):
         main(["gait"])
 
 
-# ------------------------------------------------------------------------------ --params
+# ---------------------------------------------------------------------------- --params
 def test_a_changed_leg_gives_other_forces_and_both_models_still_agree(tmp_path, capsys):
     """A heavier foot and a shorter lateral crank l7 (a user's own leg): the kinematic columns stay,
-    the forces change, and the hand model and Pinocchio (built in memory from the file) agree on it."""
+    the forces change, and the hand model and Pinocchio (built in memory from the file) agree on
+    it."""
 
     def edit(raw):
         raw["geometry"]["l7_m"] = 0.13
@@ -397,7 +400,7 @@ def test_generate_urdf_writes_the_users_leg(tmp_path, capsys):
     assert "hybrid_leg.urdf" in capsys.readouterr().err
 
 
-# ------------------------------------------------------------------------------ installed as a wheel
+# ---------------------------------------------------------------------------- installed as a wheel
 _DEPENDENCY_PATHS = """\
 import os, site, sys
 for d in {dirs!r}:

@@ -1,4 +1,5 @@
-"""``leg-pin design`` (leg_pin/cli/design.py): JSON summary, bad input as one line and exit 2, the script on a pool."""
+"""``leg-pin design`` (leg_pin/cli/design.py): JSON summary, bad input as one line and exit 2, the
+script on a pool."""
 
 from __future__ import annotations
 

@@ -30,7 +30,8 @@ WORKER_CPU_S = 0.3
 
 
 def _workers(parent: psutil.Process) -> list[psutil.Process]:
-    """The pool's spawned workers (multiprocessing's resource tracker is a child too, and no worker)."""
+    """The pool's spawned workers (multiprocessing's resource tracker is a child too, and no
+    worker)."""
     found = []
     for child in parent.children(recursive=True):
         try:

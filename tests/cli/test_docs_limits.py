@@ -109,7 +109,8 @@ def command_limits() -> dict[tuple[str, str], Limit]:
 
 
 def documented_limits(text: str) -> list[tuple[str, Limit, frozenset[str]]]:
-    """(option, range, commands it is bound to, empty: not bound) of every range the page documents."""
+    """(option, range, commands it is bound to, empty: not bound) of every range the page
+    documents."""
     flat = " ".join(text.split())
     out = []
     for entry in _ENTRY.finditer(flat):
@@ -160,8 +161,8 @@ def test_every_documented_range_is_the_commands_range(limits):
             if o == option and lim not in documented_set
         }
         assert documented_set == taken, (
-            f"{option}: docs/commands.md says {sorted(map(str, documented_set))}, the commands take "
-            f"{sorted(map(str, taken))} (undocumented: {sorted(wrong)})"
+            f"{option}: docs/commands.md says {sorted(map(str, documented_set))}, "
+            f"the commands take {sorted(map(str, taken))} (undocumented: {sorted(wrong)})"
         )
 
 

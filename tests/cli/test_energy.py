@@ -1,4 +1,5 @@
-"""The energy command: its JSON figures are the energy index's definition, and bad input exits 2 naming the value."""
+"""The energy command: its JSON figures are the energy index's definition, and bad input exits 2
+naming the value."""
 
 from __future__ import annotations
 
@@ -42,8 +43,8 @@ def test_energy_cli_json(capsys):
     assert_close(
         out["eta"], out["energy_J"] / (2 * 1200.0 * 0.1), rtol=1e-14, what="eta = PE / (m g L1)"
     )
-    assert energy_main(["--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--nodes", "256", "--signed",
-                        "--json"]) == 0  # fmt: skip
+    assert energy_main(["--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--nodes",
+                        "256", "--signed", "--json"]) == 0  # fmt: skip
     signed = json.loads(capsys.readouterr().out)
     assert signed["signed"] is True and abs(signed["eta"]) < 1e-9 * out["eta"]
 

@@ -8,7 +8,8 @@ from leg_pin.model.urdf import generated_files, stale_files
 
 
 def generate_main(argv):
-    """``leg-pin generate-urdf ARGV``: the subcommand through the command line's one error wrapper."""
+    """``leg-pin generate-urdf ARGV``: the subcommand through the command line's one error
+    wrapper."""
     return leg_pin_main(["generate-urdf", *argv])
 
 

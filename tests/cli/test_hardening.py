@@ -1,5 +1,5 @@
-"""The commands under bad input: every bad input gets one clear line and exit 2, no file is half-written
-or wrongly replaced, nothing is left running.
+"""The commands under bad input: every bad input gets one clear line and exit 2, no file is
+half-written or wrongly replaced, nothing is left running.
 
 One test (or a few) per class: numbers at the edges, bounds on work, empty results, output paths
 (in process, through the wrapper ``main`` that the ``leg-pin`` command calls, in the test's folder),
@@ -63,7 +63,8 @@ def _run_process(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
 
 
 def _run(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
-    """``leg_pin.cli.main(ARGV)`` run in ``cwd`` (relative paths as the command sees them), its output captured."""
+    """``leg_pin.cli.main(ARGV)`` run in ``cwd`` (relative paths as the command sees them), its
+    output captured."""
     out, err = StringIO(), StringIO()
     before = Path.cwd()
     os.chdir(cwd)
@@ -89,7 +90,7 @@ def _tmp_files(folder: Path) -> list[Path]:
     return [p for p in folder.rglob(".*") if p.name.endswith(".tmp")]
 
 
-# ------------------------------------------------------------------------------ 1. numbers at the edges
+# -------------------------------------------------------------------------- 1. numbers at the edges
 @pytest.mark.parametrize(
     "argv, words",
     [
@@ -122,7 +123,8 @@ def test_numbers_at_the_edges_are_refused_with_the_limit(tmp_path, argv, words):
     [["gait", "--swing", "1e-300"], ["view-quadruped", "--html", "o.html", "--periods", "1000000"]],
 )
 def test_a_refusal_through_the_real_command_is_one_line(tmp_path, argv):
-    """The real command (a fresh interpreter) prints exactly what ``main`` does: one line, exit 2."""
+    """The real command (a fresh interpreter) prints exactly what ``main`` does: one line,
+    exit 2."""
     proc = _run_process(*argv, cwd=tmp_path)
     same = _run(*argv, cwd=tmp_path)
     assert (proc.returncode, proc.stdout, proc.stderr) == (
@@ -151,16 +153,17 @@ def test_the_library_refuses_the_same_edges():
 
 
 def test_the_extreme_accepted_gait_gives_finite_forces(tmp_path):
-    """The shortest swing and stance with the largest load, a standing foot: exit 0, every CSV value finite."""
+    """The shortest swing and stance with the largest load, a standing foot: exit 0, every CSV value
+    finite."""
     out = tmp_path / "edge.csv"
-    proc = _run("gait", "--swing", "1e-3", "--stance", "1e-3", "--load", "1e6", "--step", "0", "--lift", "0",
-                "--instants", "101", "--csv", str(out), cwd=tmp_path)  # fmt: skip
+    proc = _run("gait", "--swing", "1e-3", "--stance", "1e-3", "--load", "1e6", "--step", "0",
+                "--lift", "0", "--instants", "101", "--csv", str(out), cwd=tmp_path)  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     table = read_csv(out)  # refuses non-finite values
     assert len(table) == 101 and table.tau.max() < 1e9
 
 
-# ------------------------------------------------------------------------------ 2. bounds on work
+# -------------------------------------------------------------------------- 2. bounds on work
 @pytest.mark.parametrize(
     "argv, words",
     [
@@ -199,8 +202,8 @@ def test_unbounded_work_is_refused_with_the_limit(tmp_path, argv, words):
 
 def test_a_csv_time_span_beyond_the_frame_limit_is_refused(tmp_path):
     csv_path = tmp_path / "slow.csv"
-    assert _run("gait", "--swing", "500", "--stance", "500", "--step", "0.1", "--instants", "11", "--csv",
-                str(csv_path), cwd=tmp_path).returncode == 0  # fmt: skip
+    assert _run("gait", "--swing", "500", "--stance", "500", "--step", "0.1", "--instants", "11",
+                "--csv", str(csv_path), cwd=tmp_path).returncode == 0  # fmt: skip
     line = _one_error(
         _run("view-motion", "--csv", str(csv_path), "--html", "o.html", cwd=tmp_path), "view-motion"
     )
@@ -223,7 +226,7 @@ def test_the_library_bounds_match_the_command_line():
         frame_count(MAX_FRAMES / 50.0, 50.0)
 
 
-# ------------------------------------------------------------------------------ 3. empty results
+# -------------------------------------------------------------------------- 3. empty results
 def test_an_empty_workspace_is_a_clear_message(tmp_path):
     line = _one_error(
         _run("workspace", "--grid", "2", "--png", "ws.png", "--json", cwd=tmp_path), "workspace"
@@ -234,7 +237,7 @@ def test_an_empty_workspace_is_a_clear_message(tmp_path):
         sample_workspace(2).extent()
 
 
-# ------------------------------------------------------------------------------ 4. output paths
+# -------------------------------------------------------------------------- 4. output paths
 @pytest.mark.slow
 def test_output_paths_are_checked_before_computing(tmp_path):
     (tmp_path / "folder.png").mkdir()
@@ -289,7 +292,8 @@ def test_view_motion_refuses_to_overwrite_its_own_input(tmp_path):
 
 
 def test_an_oserror_at_write_time_is_one_line(tmp_path, capsys, monkeypatch):
-    """A disk that fills up after the up-front check: exit 2, one line, no traceback, nothing left."""
+    """A disk that fills up after the up-front check: exit 2, one line, no traceback, nothing
+    left."""
     import leg_pin.motion.trajectory_csv as trajectory_csv
 
     def full(*args, **kwargs):
@@ -310,7 +314,7 @@ def test_output_path_errors_are_file_errors():
     assert issubclass(OutputPathError, OSError)
 
 
-# ------------------------------------------------------------------------------ 5. signals
+# -------------------------------------------------------------------------- 5. signals
 def _descendants(proc: psutil.Process) -> list[psutil.Process]:
     try:
         return proc.children(recursive=True)
@@ -337,7 +341,8 @@ def _start(argv: list[str], cwd: Path) -> subprocess.Popen:
 
 
 def _timed_run(argv: list[str], cwd: Path) -> tuple[str, float]:
-    """Run ``leg-pin argv`` to its end; (stdout, seconds from leg_pin's handlers in place to its exit)."""
+    """Run ``leg-pin argv`` to its end; (stdout, seconds from leg_pin's handlers in place to its
+    exit)."""
     popen = _start(argv, cwd)
     while popen.poll() is None and not _catches_sigterm(popen.pid):
         time.sleep(0.002)
@@ -429,7 +434,8 @@ def signals_not_ignored():
 def test_a_signal_whose_exception_c_code_replaced_or_swallowed_is_still_the_signal(
     monkeypatch, capsys, signals_not_ignored, sig, swallowed, code, line
 ):
-    """A signal landing in an import's C code (numpy's) surfaces as an ImportError, or not at all."""
+    """A signal landing in an import's C code (numpy's) surfaces as an ImportError, or not at
+    all."""
     import leg_pin.cli.gait as gait_command
 
     def run(args) -> int:
@@ -542,8 +548,8 @@ def test_a_signal_during_the_study_stops_its_workers(tmp_path, sig):
     out = tmp_path / "study"
     out.mkdir()
     (out / "report.md").write_text("previous report\n")
-    argv = ["study", "--out", str(out), "--no-convergence", "--peak-instants", "101", "--nodes", "64", "--jobs", "2",
-            "--quiet"]  # fmt: skip
+    argv = ["study", "--out", str(out), "--no-convergence", "--peak-instants", "101", "--nodes",
+            "64", "--jobs", "2", "--quiet"]  # fmt: skip
     interrupted = 0
     for delay in (rng.uniform(0.0, 0.5), rng.uniform(0.5, 1.5)):
         # wait for the pool's two workers, then a random moment
@@ -561,7 +567,7 @@ def test_a_signal_during_the_study_stops_its_workers(tmp_path, sig):
     assert interrupted >= 1
 
 
-# ------------------------------------------------------------------------------ property: every option
+# -------------------------------------------------------------------------- property: every option
 _EDGES = [
     0.0,
     -1.0,

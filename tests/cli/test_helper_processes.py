@@ -38,7 +38,8 @@ def _start(argv: list[str], cwd: Path) -> subprocess.Popen:
 
 
 def _handlers_installed(pid: int) -> bool:
-    """leg_pin's handlers are in place (all four signals caught: the interpreter's start-up is over)."""
+    """leg_pin's handlers are in place (all four signals caught: the interpreter's start-up is
+    over)."""
     return {signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT} <= caught_signals(pid)
 
 
@@ -150,7 +151,8 @@ def test_a_killed_study_worker_is_an_error_not_a_hang(tmp_path):
 
 
 def _consistent_design_folder(out: Path) -> str:
-    """The folder is one run's whole result: its report names its seed, its CSV lists its design folders."""
+    """The folder is one run's whole result: its report names its seed, its CSV lists its design
+    folders."""
     report = (out / "report.md").read_text()
     rows = (out / "pareto.csv").read_text().splitlines()[1:]
     assert len(rows) == len(list(out.glob("design_*"))), (rows, list(out.iterdir()))

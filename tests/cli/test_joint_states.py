@@ -1,5 +1,5 @@
-"""``leg-pin joint-states``: the library's joint positions printed one per line or as JSON; bad lengths exit 2
-with one line naming the value and the limit."""
+"""``leg-pin joint-states``: the library's joint positions printed one per line or as JSON; bad
+lengths exit 2 with one line naming the value and the limit."""
 
 from __future__ import annotations
 

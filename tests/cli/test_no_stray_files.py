@@ -115,8 +115,8 @@ def test_the_command_line_prints_a_mujoco_warning_as_one_line(capsys):
         )
     err = capsys.readouterr().err
     assert (
-        err
-        == "leg-pin simulate: warning: MuJoCo: Nan, Inf or huge value in QACC at DOF 1. The simulation is unstable.\n"
+        err == "leg-pin simulate: warning: MuJoCo: Nan, Inf or huge value in QACC at DOF 1. "
+        "The simulation is unstable.\n"
     )
 
 

@@ -1,4 +1,5 @@
-"""The quadruped command's report: its numbers are the computation's, and the moving trunk changes them."""
+"""The quadruped command's report: its numbers are the computation's, and the moving trunk changes
+them."""
 
 from __future__ import annotations
 

@@ -41,7 +41,7 @@ def _error(capsys) -> str:
     return lines[0]
 
 
-# ------------------------------------------------------------------------------ 1. a user's own leg is viewed
+# --------------------------------------------------------------- 1. a user's own leg is viewed
 @pytest.mark.slow
 def test_the_viewers_draw_the_parameter_files_given(tmp_path, capsys):
     leg_copy = tmp_path / "my_leg.yaml"
@@ -78,7 +78,7 @@ def test_the_viewers_draw_the_parameter_files_given(tmp_path, capsys):
     capsys.readouterr()
 
 
-# ------------------------------------------------------------------------------ 4. work bounded before it starts
+# --------------------------------------------------------------- 4. work bounded before it starts
 @pytest.mark.parametrize(
     "argv, words",
     [
@@ -122,7 +122,7 @@ def test_a_design_problem_that_sizes_too_much_work_is_refused_by_name():
         problem_from_dict(raw)
 
 
-# ------------------------------------------------------------------------------ 5. limits as documented
+# --------------------------------------------------------------- 5. limits as documented
 def test_the_documented_maxima_are_accepted_and_the_help_matches(capsys):
     from leg_pin.analysis.study.sweeps import convergence_nodes
     from leg_pin.motion.quadrature import MAX_NODES, quadrature
@@ -143,7 +143,7 @@ def test_the_documented_maxima_are_accepted_and_the_help_matches(capsys):
     assert "--connect-timeout applies to --scheduler" in _error(capsys)
 
 
-# ------------------------------------------------------------------------------ 6. paths
+# --------------------------------------------------------------- 6. paths
 def test_one_rule_for_what_outputs_and_inputs_may_share(tmp_path, capsys):
     (tmp_path / "DIR").mkdir()
     assert main(["gait", "--csv", f"{tmp_path}/DIR/missing/"]) == 2
@@ -164,7 +164,7 @@ def test_one_rule_for_what_outputs_and_inputs_may_share(tmp_path, capsys):
     assert sidecar.read_text() == (DATA / "quadruped.yaml").read_text()
 
 
-# ------------------------------------------------------------------------------ 7. physically plausible parameters
+# --------------------------------------------------------------- 7. physically plausible parameters
 def test_impossible_but_finite_parameters_are_refused_by_name(tmp_path, capsys):
     leg = yaml.safe_load((DATA / "hybrid_leg.yaml").read_text())
     leg["inertia"]["crank"]["com_m"] = 5.0
@@ -194,7 +194,7 @@ def test_impossible_but_finite_parameters_are_refused_by_name(tmp_path, capsys):
     assert list((tmp_path / "urdf").iterdir()) == [] and not (tmp_path / "q.html").exists()
 
 
-# ------------------------------------------------------------------------------ 2. a folder of outputs is one unit
+# --------------------------------------------------------------- 2. a folder of outputs is one unit
 def _snapshot(folder: Path) -> dict[str, bytes]:
     return {
         str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()

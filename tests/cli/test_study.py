@@ -1,4 +1,5 @@
-"""``leg-pin study`` (leg_pin/cli/study.py): figures and report written; bad input is one line, exit 2, no file."""
+"""``leg-pin study`` (leg_pin/cli/study.py): figures and report written; bad input is one line,
+exit 2, no file."""
 
 from __future__ import annotations
 

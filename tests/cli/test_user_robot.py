@@ -1,15 +1,14 @@
-"""Every command that takes a robot (``--params``, ``--quadruped-params``) describes the robot given, never the
-packaged one.
+"""Every command that takes a robot (``--params``, ``--quadruped-params``) describes the robot
+given, never the packaged one.
 
 The user's robot is visibly different: a pantograph side l of 0.27 m (packaged 0.26 m: every link,
 force and cylinder length changes) and a 2 m trunk with the hips 0.9 m from its middle (packaged 1.2
 m and 0.5 m). Each command runs once, with the smallest options that still write its outputs, and
-each output
-is checked against that robot: a page's scene data (the trunk box, the cross rods' length 2 l, the
-    hips'
-placement, a foot's track), a CSV's robot-dependent columns (cylinder lengths against the inverse
-kinematics of the user's leg, feet under the user's hips), a report's numbers (against the library
-run on the user's robot), and each time that the packaged robot would have given something else.
+each output is checked against that robot: a page's scene data (the trunk box, the cross rods'
+length 2 l, the hips' placement, a foot's track), a CSV's robot-dependent columns (cylinder lengths
+against the inverse kinematics of the user's leg, feet under the user's hips), a report's numbers
+(against the library run on the user's robot), and each time that the packaged robot would have
+given something else.
 
 The commands are enumerated from :data:`leg_pin.cli.commands.COMMANDS` and their parsers: a new
 command that takes a robot fails :func:`test_every_command_that_takes_a_robot_is_checked_here` until
@@ -99,7 +98,8 @@ class Run:
     capsys: pytest.CaptureFixture[str]
 
     def __call__(self, *argv: str, codes: tuple[int, ...] = (0,)) -> str:
-        """Run ``leg-pin NAME ARGV --params ... [--quadruped-params ...]``; its stdout (exit code in ``codes``)."""
+        """Run ``leg-pin NAME ARGV --params ... [--quadruped-params ...]``; its stdout (exit code in
+        ``codes``)."""
         robot = ["--params", str(self.robots.leg_file)]
         if "--quadruped-params" in robot_options(self.name):
             robot += ["--quadruped-params", str(self.robots.quadruped_file)]
@@ -115,14 +115,15 @@ class Run:
 
 
 def robot_options(name: str) -> set[str]:
-    """The robot options (``--params``, ``--quadruped-params``) of a subcommand, read from its parser."""
+    """The robot options (``--params``, ``--quadruped-params``) of a subcommand, read from its
+    parser."""
     parser = argparse.ArgumentParser(prog=name)
     import_module(COMMANDS[name][0]).add_arguments(parser)
     text = parser.format_help()
     return {option for option in ("--params", "--quadruped-params") if f"{option} PATH" in text}
 
 
-# ------------------------------------------------------------------------------ reading the outputs
+# ---------------------------------------------------------------------------- reading the outputs
 def _columns(path: Path) -> dict[str, np.ndarray]:
     with path.open() as handle:
         rows = list(csv.reader(line for line in handle if not line.startswith("#")))
@@ -137,7 +138,8 @@ def _lengths(columns: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _assert_lengths_are_the_users(path: Path, robots: Robots, atol: float = 1e-9) -> None:
-    """A gait CSV's cylinder lengths are the user's leg's at its foot points, not the packaged leg's."""
+    """A gait CSV's cylinder lengths are the user's leg's at its foot points, not the packaged
+    leg's."""
     foot, lengths = _lengths(_columns(path))
     assert_close(
         lengths,
@@ -188,7 +190,8 @@ def _assert_draws_the_users_leg(commands: list[dict], robots: Robots, legs: int)
 
 
 def _assert_draws_the_users_trunk(commands: list[dict], robots: Robots) -> None:
-    """The trunk box is the user's, and every hip sits where the user's file puts it (trunk axes)."""
+    """The trunk box is the user's, and every hip sits where the user's file puts it (trunk
+    axes)."""
     (box,) = _geometry(commands, "/quadruped/trunk/trunk_0")
     assert (box["width"], box["height"], box["depth"]) == pytest.approx(
         robots.quadruped.trunk_size, abs=1e-12
@@ -214,7 +217,7 @@ def _assert_draws_the_users_quadruped(path: Path, robots: Robots) -> list[dict]:
     return commands
 
 
-# ------------------------------------------------------------------------------ one check per command
+# ---------------------------------------------------------------------------- one check per command
 def _gait(run: Run) -> None:
     run("--instants", "21", "--csv", str(run.path("gait.csv")))
     _assert_lengths_are_the_users(run.path("gait.csv"), run.robots)
@@ -424,8 +427,8 @@ def _design(run: Run) -> None:
     from leg_pin.design.problem import load_problem
 
     out = run.path("design")
-    summary = json.loads(run("--out", str(out), "--budget", "2", "--workers", "1", "--quiet", "--no-virtual-prototype",
-                             "--json"))  # fmt: skip
+    summary = json.loads(run("--out", str(out), "--budget", "2", "--workers", "1", "--quiet",
+                             "--no-virtual-prototype", "--json"))  # fmt: skip
     base = [load_problem(base=p) for p in (run.robots.leg, run.robots.packaged_leg)]
     mine, packaged = (evaluate_design(problem, problem.baseline_x()).metrics for problem in base)
     assert summary["baseline"]["peak_force_n"] == pytest.approx(mine["peak_force_n"], rel=1e-12)
@@ -434,13 +437,12 @@ def _design(run: Run) -> None:
 
 
 def _bench(run: Run) -> None:
-    """bench prints timings, which describe no robot: it is run with the user's leg to see that it takes
-    it, and nothing more can be checked. (Its crosscheck job and walk benchmark, left out here, time
-    the
-    packaged robot whatever --params says.)"""
+    """bench prints timings, which describe no robot: it is run with the user's leg to see that it
+    takes it, and nothing more can be checked. (Its crosscheck job and walk benchmark, left out
+    here, time the packaged robot whatever --params says.)"""
     measured = json.loads(
-        run("--instants", "2", "--repeats", "1", "--no-crosscheck", "--no-design", "--no-simulate", "--no-walk",
-            "--json")
+        run("--instants", "2", "--repeats", "1", "--no-crosscheck", "--no-design", "--no-simulate",
+            "--no-walk", "--json")
     )  # fmt: skip
     assert measured["samples"] == 2.0 and measured["hand_s"] > 0.0
 

@@ -133,8 +133,8 @@ def test_cli_rejects_an_output_folder_that_does_not_exist(tmp_path, capsys):
     assert main(["--html", str(out)]) == 2
     err = capsys.readouterr().err
     assert (
-        err
-        == f"leg-pin view-motion: error: cannot write --html {out}: output folder {out.parent} does not exist\n"
+        err == f"leg-pin view-motion: error: cannot write --html {out}: "
+        f"output folder {out.parent} does not exist\n"
     )
     assert _folder_listing(tmp_path) == []
 

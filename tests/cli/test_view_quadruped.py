@@ -1,4 +1,5 @@
-"""The view-quadruped command: the recorded trot is the trot's configurations, with every leg's extras."""
+"""The view-quadruped command: the recorded trot is the trot's configurations, with every leg's
+extras."""
 
 from __future__ import annotations
 
@@ -13,7 +14,8 @@ from leg_pin.viewer.trot import record_trot
 
 
 def view_main(argv):
-    """``leg-pin view-quadruped ARGV``: the subcommand through the command line's one error wrapper."""
+    """``leg-pin view-quadruped ARGV``: the subcommand through the command line's one error
+    wrapper."""
     return leg_pin_main(["view-quadruped", *argv])
 
 

@@ -28,7 +28,8 @@ from leg_pin.cli import main as leg_pin_main
         ),
         (
             ["--push", "100,0.1,0.5", "--duration", "1"],
-            "--push at 0.5 s for 0.1 s needs --duration >= 2.6 s to measure the recovery 2 s after it",
+            "--push at 0.5 s for 0.1 s needs --duration >= 2.6 s "
+            "to measure the recovery 2 s after it",
         ),
         (["--push", "100,0,0", "--duration", "1.999"], "needs --duration >= 2 s"),
         (
@@ -56,7 +57,8 @@ def test_unwritable_output_is_refused_before_simulating(tmp_path, capsys):
 
 
 def _stop_the_controller_at(monkeypatch, t_s: float) -> None:
-    """The controller refuses every measurement from ``t_s`` on, as it does a foot outside the workspace."""
+    """The controller refuses every measurement from ``t_s`` on, as it does a foot outside the
+    workspace."""
     from leg_pin.control.controller import TrotController
     from leg_pin.errors import WorkspaceError
 
@@ -144,7 +146,8 @@ def test_a_diverged_simulation_is_a_fall_and_no_nan_is_recorded(monkeypatch, tmp
 @pytest.mark.slow
 @pytest.mark.parametrize("period", ["50", "0.004"])
 def test_a_trot_that_fails_in_the_start_up_reports_it(period, tmp_path, capsys):
-    """The audit's runs: --period 50 stops the controller at 1.52 s, --period 0.004 falls at 0.25 s."""
+    """The audit's runs: --period 50 stops the controller at 1.52 s, --period 0.004 falls at
+    0.25 s."""
     table = tmp_path / "w.csv"
     assert leg_pin_main(["walk", "--period", period, "--duration", "0.1", "--csv", str(table)]) == 1
     text = capsys.readouterr().out
@@ -159,7 +162,8 @@ def test_a_trot_that_fails_in_the_start_up_reports_it(period, tmp_path, capsys):
 
 @pytest.mark.slow
 def test_a_push_is_measured_two_seconds_after_it_ends(capsys):
-    """The shortest walk --push 100,0.1,0.5 allows (2.6 s): the recovery is measured, met or missed."""
+    """The shortest walk --push 100,0.1,0.5 allows (2.6 s): the recovery is measured, met or
+    missed."""
     code = leg_pin_main(["walk", "--duration", "2.6", "--push", "100,0.1,0.5", "--json"])
     summary = json.loads(capsys.readouterr().out)
     assert summary["fell_at_s"] is None and math.isfinite(summary["recovered_speed_m_s"])
@@ -169,7 +173,8 @@ def test_a_push_is_measured_two_seconds_after_it_ends(capsys):
 
 
 def test_the_gait_check_is_the_library_s_and_runs_before_mujoco(monkeypatch, capsys):
-    """The CLI has no workspace check of its own: simulate_walk's refuses the gait, MuJoCo untouched."""
+    """The CLI has no workspace check of its own: simulate_walk's refuses the gait, MuJoCo
+    untouched."""
     from leg_pin.cli import walk
     from leg_pin.sim import walk as simulate
 

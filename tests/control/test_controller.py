@@ -1,4 +1,5 @@
-"""The controller reads only its measurement: the package never imports MuJoCo, and a step gives finite forces."""
+"""The controller reads only its measurement: the package never imports MuJoCo, and a step gives
+finite forces."""
 
 from __future__ import annotations
 

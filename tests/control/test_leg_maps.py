@@ -1,4 +1,5 @@
-"""The controller's foot Jacobians (leg_pin's closed-loop model) against MuJoCo's, by finite differences."""
+"""The controller's foot Jacobians (leg_pin's closed-loop model) against MuJoCo's, by finite
+differences."""
 
 from __future__ import annotations
 
@@ -25,7 +26,8 @@ def mj():
 
 
 def _mujoco_foot_hip(mj, params, leg: str, lengths: np.ndarray) -> np.ndarray:
-    """MuJoCo's foot point of ``leg`` in its hip frame, the leg set to leg_pin's closed-loop configuration."""
+    """MuJoCo's foot point of ``leg`` in its hip frame, the leg set to leg_pin's closed-loop
+    configuration."""
     m, d = mj.model, mj.data
     d.qpos[:] = m.qpos0
     pose = forward_kinematics(lengths, params.leg)

@@ -1,4 +1,5 @@
-"""The gait schedule: diagonal pairs alternating, swing T/2 then stance T/2, every leg standing before the start."""
+"""The gait schedule: diagonal pairs alternating, swing T/2 then stance T/2, every leg standing
+before the start."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The stance QP: forces inside the friction pyramids, a feasible wrench reproduced, an infeasible QP's fallback."""
+"""The stance QP: forces inside the friction pyramids, a feasible wrench reproduced, an infeasible
+QP's fallback."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Fixtures shared by the design tests: the packaged problem, the paper's design evaluated, one small run."""
+"""Fixtures shared by the design tests: the packaged problem, the paper's design evaluated, one
+small run."""
 
 from __future__ import annotations
 
@@ -40,7 +41,8 @@ def written(small_run, tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def with_values(problem):
-    """A function: the paper's design vector with some variables changed (``geometry__l6_m`` for ``geometry.l6_m``)."""
+    """A function: the paper's design vector with some variables changed (``geometry__l6_m`` for
+    ``geometry.l6_m``)."""
 
     def vector(**values):
         x = problem.baseline_x()

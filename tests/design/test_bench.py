@@ -1,4 +1,5 @@
-"""The design benchmarks' figures: their arithmetic on a tiny run (the timings themselves are never asserted)."""
+"""The design benchmarks' figures: their arithmetic on a tiny run (the timings themselves are never
+asserted)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The design constraints one by one: transmission angles in closed form, workspace extent, hydraulic margin."""
+"""The design constraints one by one: transmission angles in closed form, workspace extent,
+hydraulic margin."""
 
 from __future__ import annotations
 
@@ -19,7 +20,8 @@ from leg_pin.model.kinematics import forward_kinematics, within_limits
 
 
 def test_transmission_angle_is_worst_at_a_stroke_end(params):
-    """Law-of-cosines value at the stroke ends = the pose's own sine; inside the stroke it is larger."""
+    """Law-of-cosines value at the stroke ends = the pose's own sine; inside the stroke it is
+    larger."""
     lim = params.limits
     l2 = np.linspace(lim.stroke_min, lim.stroke_max, 41)
     lengths = np.stack([l2, np.full_like(l2, 0.30), np.full_like(l2, 0.2975)], axis=-1)
@@ -49,8 +51,8 @@ def test_transmission_sines_match_the_cross_product(params):
 
 
 def test_the_constraint_value_is_zero_at_the_limit_angle(problem, params):
-    """G = 1 at a dead point on a stroke end; with the limit at a leg's own worst angle, G = 0 and a hair either
-    side of it the sign flips, the worst cylinder alone named."""
+    """G = 1 at a dead point on a stroke end; with the limit at a leg's own worst angle, G = 0 and a
+    hair either side of it the sign flips, the worst cylinder alone named."""
     c = problem.constraints
     metrics: dict = {}
     assert_close(
@@ -80,7 +82,8 @@ def test_the_constraint_value_is_zero_at_the_limit_angle(problem, params):
 
 
 def test_workspace_extent_grows_with_a_nested_grid(params):
-    """The 21^3 grid holds the 11^3 one, so its extents are at least as large; every point is a real pose."""
+    """The 21^3 grid holds the 11^3 one, so its extents are at least as large; every point is a real
+    pose."""
     x11, z11, f11 = workspace_extent(params, 11)
     x21, z21, f21 = workspace_extent(params, 21)
     assert 0.0 < f11 <= 1.0 and 0.0 < f21 <= 1.0

@@ -1,4 +1,5 @@
-"""The pure evaluation of one design: the paper's design measured, each constraint named per cylinder, bad input."""
+"""The pure evaluation of one design: the paper's design measured, each constraint named per
+cylinder, bad input."""
 
 from __future__ import annotations
 
@@ -37,8 +38,9 @@ def test_paper_design_measures(paper):
 
 
 def test_paper_design_breaks_the_transmission_rule_on_two_cylinders(paper, params):
-    """The lower cylinder's dead point sits on stroke_min (l6 - l5 = stroke_min) AND the upper cylinder's
-    transmission angle at stroke_min is 10.74 deg < 15 deg: one constraint, both cylinders named."""
+    """The lower cylinder's dead point sits on stroke_min (l6 - l5 = stroke_min) AND the upper
+    cylinder's transmission angle at stroke_min is 10.74 deg < 15 deg: one constraint, both
+    cylinders named."""
     cos_mu = stroke_transmission(params)
     assert_close(cos_mu[1, 0], -1.0, atol=1e-12, what="lower cos mu at stroke_min")
     upper_deg = math.degrees(math.acos(abs(cos_mu[0, 0])))
@@ -84,7 +86,8 @@ def random_designs(problem):
 
 
 def test_violations_name_exactly_the_violated_constraints(random_designs, paper):
-    """Every sentence starts with a constraint's name, and the names are those with G > 0 (no more, no fewer)."""
+    """Every sentence starts with a constraint's name, and the names are those with G > 0 (no more,
+    no fewer)."""
     for e in [paper, *random_designs]:
         named = {v.split(":", 1)[0] for v in e.violations}
         if "parameters" in named:  # a non-physical leg: every constraint is set violated
@@ -118,7 +121,8 @@ def test_evaluation_is_pure(problem):
 
 
 def test_peak_force_is_the_registry_hand_model_on_the_gait_set(problem, paper, params):
-    """An independent recomputation: the Fig. 5 gait set through get_model("hand") at the leg's own height."""
+    """An independent recomputation: the Fig. 5 gait set through get_model("hand") at the leg's own
+    height."""
     pg = problem.peak_gaits
     peaks = np.zeros(3)
     for direction, step, lift in pg.cases():

@@ -1,4 +1,5 @@
-"""NSGA-II: the exact budget, the Pareto set, Ctrl-C, seeds and budgets refused with their limits."""
+"""NSGA-II: the exact budget, the Pareto set, Ctrl-C, seeds and budgets refused with their
+limits."""
 
 from __future__ import annotations
 
@@ -24,8 +25,8 @@ def test_small_run_finds_feasible_designs_that_beat_the_paper(small_run, paper):
 
 
 def test_pareto_set_is_the_feasible_non_dominated_set(small_run):
-    """By brute force over every evaluation: nothing feasible dominates a Pareto design, and every feasible design
-    left out is dominated by (or equal to) one in the set."""
+    """By brute force over every evaluation: nothing feasible dominates a Pareto design, and every
+    feasible design left out is dominated by (or equal to) one in the set."""
     feasible = [e for e in small_run.evaluations if e.feasible]
     front = small_run.pareto()
     F = np.array([e.F for e in feasible])

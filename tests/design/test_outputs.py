@@ -1,4 +1,5 @@
-"""What a design run writes: Pareto CSV (unique columns), the designs' YAML that reproduces them, JSON, checks."""
+"""What a design run writes: Pareto CSV (unique columns), the designs' YAML that reproduces them,
+JSON, checks."""
 
 from __future__ import annotations
 
@@ -120,7 +121,8 @@ def test_chosen_designs_are_distinct_pareto_designs(small_run):
 
 @pytest.mark.slow
 def test_chosen_designs_pass_the_virtual_prototype(small_run, tmp_path):
-    """Each chosen design's validation and straight gaits through MuJoCo: the report's table and the JSON agree."""
+    """Each chosen design's validation and straight gaits through MuJoCo: the report's table and the
+    JSON agree."""
     summary = write_outputs(small_run, tmp_path / "out", virtual_prototype=True)
     rows = summary["virtual_prototype"]
     assert rows and all(len(r) == 2 for r in rows.values())

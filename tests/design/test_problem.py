@@ -1,4 +1,5 @@
-"""The design problem: the packaged file's variables and bounds, the leg of a design vector, bad input."""
+"""The design problem: the packaged file's variables and bounds, the leg of a design vector, bad
+input."""
 
 from __future__ import annotations
 
@@ -49,7 +50,8 @@ def test_a_design_vector_changes_exactly_its_variable(problem):
 
 
 def test_every_variable_reads_back_from_its_leg_in_the_file_units(problem):
-    """value_of(parameters(x)) = x for random designs: degrees in the file, radians in the leg, both ways."""
+    """value_of(parameters(x)) = x for random designs: degrees in the file, radians in the leg, both
+    ways."""
     rng = np.random.default_rng(4)
     checked = 0
     for _ in range(8):

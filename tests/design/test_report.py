@@ -1,4 +1,5 @@
-"""The design report: the paper against the chosen designs, every violated constraint named per cylinder."""
+"""The design report: the paper against the chosen designs, every violated constraint named per
+cylinder."""
 
 from __future__ import annotations
 

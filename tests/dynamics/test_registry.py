@@ -1,5 +1,6 @@
 """The dynamics registry and the one model interface: names, registration, and the two built-in
-models agreeing through the interface on random reachable motions, for the packaged and a varied leg."""
+models agreeing through the interface on random reachable motions, for the packaged and a varied
+leg."""
 
 from __future__ import annotations
 
@@ -28,7 +29,8 @@ FIELDS = ("tau", "lengths", "ldot", "lddot")
 
 
 def _isolate_registry(monkeypatch):
-    """Give the registry private copies of its tables; ``monkeypatch`` puts the originals back on undo."""
+    """Give the registry private copies of its tables; ``monkeypatch`` puts the originals back on
+    undo."""
     monkeypatch.setattr(registry, "_FACTORIES", dict(registry._FACTORIES))
     monkeypatch.setattr(registry, "_TIMED", set(registry._TIMED))
     return registry._FACTORIES
@@ -41,7 +43,8 @@ def isolated_registry(monkeypatch):
 
 
 def random_motion(n: int, seed: int, params=None):
-    """Seeded random reachable feet (N, 3) [m] with random v [m/s], a [m/s^2] and ground force [N]."""
+    """Seeded random reachable feet (N, 3) [m] with random v [m/s], a [m/s^2] and ground force
+    [N]."""
     rng = np.random.default_rng(seed)
     p = random_reachable_feet(n, seed, params)
     v = rng.normal(scale=0.5, size=(n, 3))
@@ -99,8 +102,8 @@ def test_register_rejects_duplicates_unless_replace(isolated_registry):
 
 
 def test_isolated_registrations_are_undone():
-    """What the isolated_registry fixture does, in one test: a registration (new or replacing, timed or not)
-    is visible inside and gone afterwards, the tables exactly as before."""
+    """What the isolated_registry fixture does, in one test: a registration (new or replacing, timed
+    or not) is visible inside and gone afterwards, the tables exactly as before."""
     before = (dict(registry._FACTORIES), set(registry._TIMED))
     with pytest.MonkeyPatch.context() as monkeypatch:
         _isolate_registry(monkeypatch)
@@ -171,7 +174,8 @@ def test_looking_up_the_hand_model_does_not_import_pinocchio():
         "import numpy as np\n"
         "from leg_pin.dynamics import get_model\n"
         "model = get_model('hand')\n"
-        "r = model.inverse_dynamics(np.array([[0.0, 0.0, -0.8]]), np.zeros((1, 3)), np.zeros((1, 3)))\n"
+        "r = model.inverse_dynamics("
+        "np.array([[0.0, 0.0, -0.8]]), np.zeros((1, 3)), np.zeros((1, 3)))\n"
         "model.velocity_map(np.array([[0.0, 0.0, -0.8]]))\n"
         "assert np.isfinite(r.tau).all()\n"
         "print('pinocchio' in sys.modules, 'mujoco' in sys.modules)\n"

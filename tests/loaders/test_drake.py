@@ -1,5 +1,6 @@
-"""Drake (leg_pin.loaders.drake): the URDF's masses, the sidecar's loops as ball constraints, the cylinders
-as actuators; the project's static forces hold the leg, none drop it; the quadruped stands on the ground."""
+"""Drake (leg_pin.loaders.drake): the URDF's masses, the sidecar's loops as ball constraints, the
+cylinders as actuators; the project's static forces hold the leg, none drop it; the quadruped stands
+on the ground."""
 
 import sys
 
@@ -68,7 +69,8 @@ def test_static_forces_hold_the_foot_and_zero_force_drops_it(params):
 
 
 def test_quadruped_stands_on_the_ground(quadruped_params):
-    """Servos (the MJCF's gains) at the stance lengths plus leg_pin's whole-robot static forces as feed-forward."""
+    """Servos (the MJCF's gains) at the stance lengths plus leg_pin's whole-robot static forces as
+    feed-forward."""
     from leg_pin.sim.stand import whole_robot_static_forces
 
     robot = load_drake("quadruped", servo_gains=(SERVO_KP_N_PER_M, SERVO_KV_N_S_PER_M))

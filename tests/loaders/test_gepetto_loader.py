@@ -1,4 +1,5 @@
-"""Gepetto's example-parallel-robots loader (``completeRobotLoader``) reads the URDF and the loop sidecar.
+"""Gepetto's example-parallel-robots loader (``completeRobotLoader``) reads the URDF and the loop
+sidecar.
 
 example-parallel-robots is not on PyPI, so this test does its reading steps itself, with Pinocchio,
 PyYAML's SafeLoader and the ActuationModel, constraintsResidual and freezeJoints of its companion
@@ -108,7 +109,8 @@ class Loaded:
 
 
 def _read_like_complete_robot_loader(path: str, robot: Robot, toolbox: types.ModuleType) -> Loaded:
-    """The reading steps of example_parallel_robots.loader_tools.completeRobotLoader (commit 52e64b3).
+    """The reading steps of example_parallel_robots.loader_tools.completeRobotLoader
+    (commit 52e64b3).
 
     Build the URDF's tree (a free-flyer root if asked), read the sidecar with SafeLoader, make one
     RigidConstraintModel per ``closed_loop`` pair (CONTACT_3D for type 3D/3d, else 6D) between the
@@ -190,7 +192,8 @@ def loaded(request) -> tuple[str, Loaded]:
 
 
 def _q_by_joint_name(source: pin.Model, q_source: np.ndarray, target: pin.Model) -> np.ndarray:
-    """Configurations (N, source.nq) of ``source`` as (N, target.nq) of ``target``, joint by joint by name."""
+    """Configurations (N, source.nq) of ``source`` as (N, target.nq) of ``target``, joint by joint
+    by name."""
     q = np.tile(pin.neutral(target), (len(q_source), 1))
     for j in range(1, target.njoints):
         name = target.names[j]
@@ -212,7 +215,8 @@ def _closed_configurations(robot: str) -> tuple[pin.Model, np.ndarray]:
 
 
 def _max_residual_m(model: pin.Model, constraint_models: list, qs: np.ndarray) -> float:
-    """The largest |component| of toolbox_parallel_robots.constraintsResidual over the configurations [m]."""
+    """The largest |component| of toolbox_parallel_robots.constraintsResidual over the
+    configurations [m]."""
     toolbox = _import_toolbox()
     data, datas = model.createData(), [cm.createData() for cm in constraint_models]
     return max(

@@ -42,14 +42,16 @@ def _one_line_refusal(call, *words: str) -> str:
 
 
 def _replicate_bomb(folder: Path) -> Path:
-    """The audit's file: 16 kB, one replicate of 2e8 copies (padded with comments as a real file is)."""
+    """The audit's file: 16 kB, one replicate of 2e8 copies (padded with comments as a real file
+    is)."""
     padding = "\n".join(
         f"<!-- padding line {i:05d} of an ordinary looking model file -->" for i in range(250)
     )
     path = _mjcf(
         folder,
         "bomb.xml",
-        f'{padding}\n<worldbody><replicate count="200000000" offset="0.01 0 0">{BODY}</replicate></worldbody>',
+        f'{padding}\n<worldbody><replicate count="200000000" offset="0.01 0 0">{BODY}'
+        "</replicate></worldbody>",
     )
     assert 15_000 < path.stat().st_size < 17_000
     return path
@@ -64,8 +66,8 @@ def test_the_replicate_bomb_is_refused_at_once_by_mujoco_and_pinocchio(tmp_path)
 
 def test_nested_replicates_multiply_also_through_an_include(tmp_path):
     _mjcf(tmp_path, "row.xml", f'<replicate count="50" offset="0.01 0 0">{BODY}</replicate>')
-    main = _mjcf(tmp_path, "grid.xml", '<worldbody><replicate count="50" offset="0 0.01 0"><include file="row.xml"/>'
-                 "</replicate></worldbody>")  # fmt: skip
+    main = _mjcf(tmp_path, "grid.xml", '<worldbody><replicate count="50" offset="0 0.01 0">'
+                 '<include file="row.xml"/></replicate></worldbody>')  # fmt: skip
     _one_line_refusal(lambda: load_mujoco("leg", main), "row.xml", "2500 copies", "limit of 2000")
     # within the limit it loads: 40 x 40 bodies
     _mjcf(tmp_path, "row40.xml", f'<replicate count="40" offset="0.01 0 0">{BODY}</replicate>')
@@ -179,12 +181,14 @@ def test_other_counts_are_bounded(tmp_path, element, words):
 
 
 def test_a_compile_that_runs_too_long_ends_with_one_line(tmp_path, monkeypatch):
-    """Within every count, MuJoCo would simulate 1e5 s (1e10 steps) to find an actuator's length range."""
+    """Within every count, MuJoCo would simulate 1e5 s (1e10 steps) to find an actuator's length
+    range."""
     slow = _mjcf(
         tmp_path,
         "slow.xml",
         '<compiler><lengthrange mode="all" useexisting="false" inttotal="100000" interval="100000" '
-        'timestep="0.00001"/></compiler><worldbody><site name="w" pos="0 0 1"/><body><joint type="slide"/>'
+        'timestep="0.00001"/></compiler><worldbody><site name="w" pos="0 0 1"/>'
+        '<body><joint type="slide"/>'
         '<geom size="0.1" mass="1"/><site name="s"/></body></worldbody>'
         '<tendon><spatial name="t"><site site="w"/><site site="s"/></spatial></tendon>'
         '<actuator><general tendon="t"/></actuator>',

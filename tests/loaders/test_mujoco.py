@@ -181,7 +181,8 @@ def test_a_timestep_that_is_not_positive_and_a_short_solref_are_refused():
 
 
 def test_a_stance_outside_the_workspace_is_one_assembly_error_with_its_height(params):
-    """The stance pose's error passes through as it is (typed, not told by its text), never wrapped twice."""
+    """The stance pose's error passes through as it is (typed, not told by its text), never wrapped
+    twice."""
     with pytest.raises(MujocoAssemblyError) as info:
         # stretched far down, the upper cylinder needs 0.301 m; the links' reference pose (knee at
         # mid range) 0.283 m
@@ -198,7 +199,8 @@ def test_a_stance_outside_the_workspace_is_one_assembly_error_with_its_height(pa
 
 
 def test_another_pose_outside_the_workspace_is_an_assembly_error_without_a_height(params):
-    """A pose other than the stance (here the reference pose of the links) is wrapped once, typed."""
+    """A pose other than the stance (here the reference pose of the links) is wrapped once,
+    typed."""
     with pytest.raises(MujocoAssemblyError) as info:
         mujoco_from_parameters(params.replace(geometry__l1=0.5))
     err = info.value

@@ -1,5 +1,6 @@
 """leg_pin.loaders.load_mujoco / mujoco_from_parameters: the scene by default for the quadruped, the
-actuation switch (the files' servos by default, the force actuators in "force" mode), bad values refused."""
+actuation switch (the files' servos by default, the force actuators in "force" mode), bad values
+refused."""
 
 import mujoco
 import numpy as np
@@ -22,7 +23,8 @@ def test_quadruped_comes_with_its_ground_the_leg_alone():
 
 
 def _cylinder_forces(robot, servo_offset_m: float, ctrl_force: float) -> np.ndarray:
-    """Each cylinder's actuator force with its servo's target ``servo_offset_m`` beyond its length [N]."""
+    """Each cylinder's actuator force with its servo's target ``servo_offset_m`` beyond its length
+    [N]."""
     m, d = robot.model, robot.data
     for name in ACTUATED_JOINTS:
         d.ctrl[m.actuator(f"{name}_servo").id] = d.qpos[m.joint(name).qposadr[0]] + servo_offset_m

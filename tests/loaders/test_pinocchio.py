@@ -100,7 +100,8 @@ def test_own_files_are_read(tmp_path):
     ],
 )
 def test_the_former_loaders_are_gone(where, name):
-    """``load_leg``, ``leg_from_parameters`` and ``load_quadruped`` (never released) are removed: load_pinocchio."""
+    """``load_leg``, ``leg_from_parameters`` and ``load_quadruped`` (never released) are removed:
+    load_pinocchio."""
     import importlib
 
     module = importlib.import_module(where)

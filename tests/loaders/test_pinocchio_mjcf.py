@@ -1,7 +1,8 @@
 """Pinocchio from the MJCF (Pinocchio's own MJCF parser, loops from the site connects) is the same
 multibody system as Pinocchio from the URDF with the loop sidecar: at 10 random closed
 configurations, mapped joint by joint by name, the mass matrices, the bias forces (rnea with a
-random velocity), the constraint points, residuals and Jacobians agree to 1e-12, leg and quadruped."""
+random velocity), the constraint points, residuals and Jacobians agree to 1e-12, leg and
+quadruped."""
 
 import numpy as np
 import pinocchio as pin
@@ -25,7 +26,8 @@ FILE_RTOL = 1e-12
 
 
 def _index_maps(urdf: pin.Model, mjcf: pin.Model) -> tuple[np.ndarray, np.ndarray]:
-    """For each MJCF-model q / v index, the URDF-model index of the same coordinate (joints by name)."""
+    """For each MJCF-model q / v index, the URDF-model index of the same coordinate (joints by
+    name)."""
     iq, iv = np.zeros(mjcf.nq, dtype=int), np.zeros(mjcf.nv, dtype=int)
     for joint_id in range(1, mjcf.njoints):
         name = mjcf.names[joint_id]

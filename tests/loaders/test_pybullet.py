@@ -1,4 +1,5 @@
-"""PyBullet sees the model's masses and closes its loops: static forces hold the leg, none drop it."""
+"""PyBullet sees the model's masses and closes its loops: static forces hold the leg, none drop
+it."""
 
 import shutil
 import subprocess
@@ -42,7 +43,8 @@ def test_total_mass_and_loop_constraints(robot, mass_kg, loops):
 
 
 def _hold(params, force_scale: float, seconds: float = 1.0, dt_s: float = 1e-3):
-    """Foot displacement and largest loop gap after holding the nominal pose with scaled static forces."""
+    """Foot displacement and largest loop gap after holding the nominal pose with scaled static
+    forces."""
     values = {
         k: float(v[0]) for k, v in joint_values(inverse_kinematics(FOOT_M, params), params).items()
     }
@@ -118,8 +120,8 @@ def test_check_urdf_parses_the_massless_inertials(name):
 
 
 def test_quadruped_state_is_readable_and_its_feet_stand_on_the_ground(quadruped_params, capfd):
-    """144 links are more than PyBullet reports a state of: the loader merges the frame links (quietly);
-    the URDF's foot spheres then stop the falling robot on a ground plane."""
+    """144 links are more than PyBullet reports a state of: the loader merges the frame links
+    (quietly); the URDF's foot spheres then stop the falling robot on a ground plane."""
     from leg_pin.model.mjcf import quadruped_stance_height_m, stance_joint_values
     from leg_pin.model.quadruped_description import LEG_NAMES
 
@@ -170,10 +172,10 @@ def test_quadruped_state_is_readable_and_its_feet_stand_on_the_ground(quadruped_
 
 @pytest.mark.slow
 def test_quadruped_stands_on_position_servos(quadruped_params):
-    """Servoed at the stance lengths on a plane, at a 5e-4 s step with 100 solver iterations and erp 1,
-    the quadruped stands for 1 s. Measured: trunk 3.5 mm below its start, loops within 2.7e-4 m,
-    cylinders within 0.5 mm of their targets (PyBullet's default 1/240 s and 50 iterations: it
-    collapses to 0.125 m with its loops 85 mm open; about 6 s)."""
+    """Servoed at the stance lengths on a plane, at a 5e-4 s step with 100 solver iterations and
+    erp 1, the quadruped stands for 1 s. Measured: trunk 3.5 mm below its start, loops within
+    2.7e-4 m, cylinders within 0.5 mm of their targets (PyBullet's default 1/240 s and 50
+    iterations: it collapses to 0.125 m with its loops 85 mm open; about 6 s)."""
     from leg_pin.model.mjcf import quadruped_stance_height_m, stance_joint_values
     from leg_pin.model.quadruped_description import LEG_NAMES
 

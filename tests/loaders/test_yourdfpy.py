@@ -1,4 +1,5 @@
-"""leg_pin.loaders.load_yourdfpy: the tree, and its transforms equal Pinocchio's at closed-loop q."""
+"""leg_pin.loaders.load_yourdfpy: the tree, and its transforms equal Pinocchio's at closed-loop
+q."""
 
 import numpy as np
 import pinocchio as pin
@@ -13,7 +14,8 @@ from leg_pin.model.quadruped_description import LEG_NAMES
 
 
 def _tree_cfg(model: pin.Model, q) -> dict[str, float]:
-    """Joint name -> coordinate (every joint of these trees has one coordinate, after a free flyer)."""
+    """Joint name -> coordinate (every joint of these trees has one coordinate, after a free
+    flyer)."""
     return {
         model.names[j]: float(q[model.joints[j].idx_q])
         for j in range(1, model.njoints)

@@ -1,7 +1,7 @@
-"""Joint positions from cylinder lengths close every loop of the Pinocchio models and put the foot where the
-forward kinematics does; the URDFs' ros2_control block is the ROS 2 form (transmissions inside it,
-each
-cylinder starting at its stance length); bad lengths are refused naming the value and the limit."""
+"""Joint positions from cylinder lengths close every loop of the Pinocchio models and put the foot
+where the forward kinematics does; the URDFs' ros2_control block is the ROS 2 form (transmissions
+inside it, each cylinder starting at its stance length); bad lengths are refused naming the value
+and the limit."""
 
 from __future__ import annotations
 
@@ -35,7 +35,8 @@ FOOT_POINT = "I_on_foot"
 
 
 def _q(model: pin.Model, positions: dict, n: int, base: np.ndarray | None = None) -> np.ndarray:
-    """(n, nq) configurations from joint name -> (n,) positions (and the free flyer's base, if any)."""
+    """(n, nq) configurations from joint name -> (n,) positions (and the free flyer's base, if
+    any)."""
     q = np.zeros((n, model.nq))
     if base is not None:
         q[:, :7] = base
@@ -51,7 +52,7 @@ def _worst(leg, q: np.ndarray) -> float:
     return max(float(np.abs(loop_residuals(leg, data, qi)).max()) for qi in q)
 
 
-# ------------------------------------------------------------------------------ the leg
+# -------------------------------------------------------------------------- the leg
 def test_the_legs_positions_close_every_loop_and_place_the_foot(leg, params):
     lengths = random_reachable_lengths(200, seed=20240611, params=params)
     positions = joint_positions_from_cylinders(lengths, params)
@@ -91,7 +92,7 @@ def test_the_stance_lengths_give_the_stance_foot(params):
     assert_close(foot, [0.0, 0.0, -params.nominal_height], atol=TOLERANCE_M, what="stance foot [m]")
 
 
-# ------------------------------------------------------------------------------ the quadruped
+# -------------------------------------------------------------------------- the quadruped
 def test_the_quadrupeds_positions_close_every_loop_and_place_each_foot(robot, params):
     n = 40
     per_leg = [
@@ -129,7 +130,7 @@ def test_a_right_leg_has_the_left_legs_positions_for_the_same_lengths(params):
     assert list(positions)[:15] == [f"lf_{name}" for name in single]
 
 
-# ------------------------------------------------------------------------------ bad input
+# -------------------------------------------------------------------------- bad input
 @pytest.mark.parametrize(
     ("lengths", "words"),
     [
@@ -162,7 +163,8 @@ def test_bad_quadruped_lengths_name_the_leg(params):
 
 
 def test_check_false_returns_a_pose_beyond_the_angle_limits(params):
-    """Lengths inside the stroke whose pantograph angle breaks its limit: refused, or returned with check=False."""
+    """Lengths inside the stroke whose pantograph angle breaks its limit: refused, or returned with
+    check=False."""
     lim = params.limits
     grid = np.linspace(lim.stroke_min + 1e-3, lim.stroke_max - 1e-3, 8)
     lengths = np.array(np.meshgrid(grid, grid, [0.2975])).reshape(3, -1).T
@@ -174,7 +176,7 @@ def test_check_false_returns_a_pose_beyond_the_angle_limits(params):
     assert len(joint_positions_from_cylinders(outside[0], params, check=False)) == 15
 
 
-# ------------------------------------------------------------------------------ the URDFs' ros2_control
+# -------------------------------------------------------------------------- the URDFs' ros2_control
 #: The children ros2_control's URDF parser (hardware_interface's component_parser.cpp) accepts in a
 #: block.
 ROS2_CONTROL_CHILDREN = {"hardware", "joint", "sensor", "gpio", "transmission"}

@@ -158,7 +158,8 @@ def test_pose_from_angles_checks_limits():
 
 
 def test_lower_cylinder_dead_point_is_excluded(params):
-    """l4 = l6 - l5 puts D on OC: a true singularity of the mechanism, rejected as outside the modes."""
+    """l4 = l6 - l5 puts D on OC: a true singularity of the mechanism, rejected as outside the
+    modes."""
     g = params.geometry
     with pytest.raises(WorkspaceError, match="below OC"):
         forward_kinematics([0.30, g.l6 - g.l5, 0.30])

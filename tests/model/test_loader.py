@@ -179,7 +179,8 @@ def test_sidecar_errors(tmp_path):
 
 
 def test_leg_from_varied_parameters_matches_its_kinematics(params):
-    """The in-memory model of varied parameters follows the analytic model of the same parameters."""
+    """The in-memory model of varied parameters follows the analytic model of the same
+    parameters."""
     varied = params.replace(
         geometry__l7=0.12, geometry__l10=0.28, nominal_height=0.75
     ).with_mass_scale(2.0)

@@ -33,7 +33,8 @@ mujoco = pytest.importorskip("mujoco")
 
 
 def generate_main(argv):
-    """``leg-pin generate-urdf ARGV``: the subcommand through the command line's one error wrapper."""
+    """``leg-pin generate-urdf ARGV``: the subcommand through the command line's one error
+    wrapper."""
     return leg_pin_main(["generate-urdf", *argv])
 
 
@@ -96,7 +97,8 @@ def test_both_load_with_their_masses_loops_and_actuators(name, mass_kg, loops, c
 
 
 def test_every_generated_file_is_well_formed_xml():
-    """MuJoCo's parser tolerates what XML forbids (a "--" inside a comment); other tools' parsers do not."""
+    """MuJoCo's parser tolerates what XML forbids (a "--" inside a comment); other tools' parsers do
+    not."""
     import xml.etree.ElementTree as ET
 
     for name, text in mjcf_files().items():
@@ -202,8 +204,8 @@ def test_no_collision_between_the_legs_own_links():
 
 
 def test_static_forces_hold_the_leg(params):
-    """Actuators silenced, leg_pin's static cylinder forces on the cylinder dofs: max |qacc| <= 1e-3 of
-    the unheld value (MuJoCo's soft loops leave a small residual, see the README)."""
+    """Actuators silenced, leg_pin's static cylinder forces on the cylinder dofs: max |qacc| <= 1e-3
+    of the unheld value (MuJoCo's soft loops leave a small residual, see the README)."""
     model, data = _load(MJCF_LEG_NAME)
     model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_ACTUATION
     foot = np.array([[0.0, 0.0, -params.nominal_height]])
@@ -236,7 +238,8 @@ def test_quaternion_round_trip():
 
 @pytest.mark.parametrize("robot", [MJCF_LEG_NAME, MJCF_QUADRUPED_NAME])
 def test_scene_includes_the_robot_with_the_ground_first(robot):
-    """What ``python -m mujoco.viewer --mjcf mjcf/scene_*.xml`` loads: the robot file plus ground and light."""
+    """What ``python -m mujoco.viewer --mjcf mjcf/scene_*.xml`` loads: the robot file plus ground
+    and light."""
     alone, _ = _load(robot)
     model, data = _load(SCENE_NAMES[robot])
     assert (model.nq, model.nv, model.nu, model.neq, model.nkey) == (
@@ -432,7 +435,8 @@ def test_mjcf_joint_limits_are_the_urdfs():
 
 @pytest.mark.parametrize("robot", [MJCF_LEG_NAME, MJCF_QUADRUPED_NAME])
 def test_menagerie_conventions(robot, params):
-    """Classes, geom groups, one actuator set on, servo ctrl = target length within the stroke, ``home``."""
+    """Classes, geom groups, one actuator set on, servo ctrl = target length within the stroke,
+    ``home``."""
     from leg_pin.model.mjcf import COLLISION_GROUP, VISUAL_GROUP
 
     model, data = _load(SCENE_NAMES[robot])  # the scene, as a user opens it

@@ -94,12 +94,14 @@ def test_bad_leg_names_and_parameters(robot, tmp_path):
         robot.params.hip_position("front")
     path = tmp_path / "q.yaml"
     path.write_text(
-        "trunk: {size_m: [1.2, 0.5, 0.25], robot_weight_n: 500.0}\nhips: {x_m: 0.5, y_m: 0.25, z_m: 0.0}\n"
+        "trunk: {size_m: [1.2, 0.5, 0.25], robot_weight_n: 500.0}\n"
+        "hips: {x_m: 0.5, y_m: 0.25, z_m: 0.0}\n"
     )
     with pytest.raises(ParameterError, match="robot_weight_n = 500.0 N gives a trunk mass of"):
         load_quadruped_parameters(path)
     path.write_text(
-        "trunk: {size_m: [1.2, 0.5], robot_weight_n: 2400.0}\nhips: {x_m: 0.5, y_m: 0.25, z_m: 0.0}\n"
+        "trunk: {size_m: [1.2, 0.5], robot_weight_n: 2400.0}\n"
+        "hips: {x_m: 0.5, y_m: 0.25, z_m: 0.0}\n"
     )
     with pytest.raises(ParameterError, match="expected a list of 3 numbers"):
         load_quadruped_parameters(path)

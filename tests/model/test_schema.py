@@ -35,7 +35,8 @@ def _schema_keys():
 
 
 def _perturbed(params):
-    """Every value of the leg changed a little (lengths +1 %, angles +0.5 deg, masses +3 %), still physical."""
+    """Every value of the leg changed a little (lengths +1 %, angles +0.5 deg, masses +3 %), still
+    physical."""
     changes = {}
     for section, fields in schema.sections():
         node = params

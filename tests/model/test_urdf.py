@@ -1,5 +1,5 @@
-"""The generated URDF: every moving link carries a positive inertial; the feet and the trunk collide as in
-the MJCF; the cylinders carry transmissions and the hydraulic force range."""
+"""The generated URDF: every moving link carries a positive inertial; the feet and the trunk collide
+as in the MJCF; the cylinders carry transmissions and the hydraulic force range."""
 
 import numpy as np
 import pytest

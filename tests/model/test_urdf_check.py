@@ -1,4 +1,5 @@
-"""leg_pin.model.urdf_check: the inertials of a loaded URDF are physical, checked twice (the file, the model)."""
+"""leg_pin.model.urdf_check: the inertials of a loaded URDF are physical, checked twice (the file,
+the model)."""
 
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ LEG_URDF = urdf_dir() / "hybrid_leg.urdf"
 LEG_SIDECAR = urdf_dir() / "hybrid_leg.loops.yaml"
 
 
-# ------------------------------------------------------------------------------ class 10: physics of loaded URDFs
+# ---------------------------------------------------------------- class 10: physics of loaded URDFs
 def _mutated_leg(
     tmp_path: Path, link: str, mass: str | None = None, inertia: str | None = None
 ) -> Path:

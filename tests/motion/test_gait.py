@@ -1,4 +1,5 @@
-"""Gait (paper eq. 105-106 plus the stance phase): derivatives, continuity, phases, and its workspace check."""
+"""Gait (paper eq. 105-106 plus the stance phase): derivatives, continuity, phases, and its
+workspace check."""
 
 from __future__ import annotations
 
@@ -55,7 +56,8 @@ def _switches(spec: GaitSpec) -> list[float]:
 
 
 def _dense(spec: GaitSpec):
-    """Trajectory on 4001 sample instants plus mid-swing and touchdown (which need not be on the grid)."""
+    """Trajectory on 4001 sample instants plus mid-swing and touchdown (which need not be on the
+    grid)."""
     return foot_trajectory(
         spec, np.union1d(sample_times(spec, 4001), [0.5 * spec.swing_s, spec.swing_s])
     )
@@ -348,7 +350,7 @@ def test_the_gait_workspace_message_reads_as_before():
         limit="phi >= phi_min = -30 deg",
     )
     assert str(err) == (
-        "gait trajectory leaves the workspace at t = 0.015 s (swing phase, sample 3 of 401): foot point "
-        "[0.0, 0.4, -0.8] m (...), violates phi >= phi_min = -30 deg; 98 of 401 samples are outside, between "
-        "t = 0.015 s and t = 0.5 s"
+        "gait trajectory leaves the workspace at t = 0.015 s (swing phase, sample 3 of 401): "
+        "foot point [0.0, 0.4, -0.8] m (...), violates phi >= phi_min = -30 deg; "
+        "98 of 401 samples are outside, between t = 0.015 s and t = 0.5 s"
     )

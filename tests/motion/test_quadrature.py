@@ -1,5 +1,5 @@
-"""Quadrature over one gait period: exact for cubics on each smooth segment, the kink-aware |f| rule,
-bad node counts.
+"""Quadrature over one gait period: exact for cubics on each smooth segment, the kink-aware |f|
+rule, bad node counts.
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""The gait CSV format: exact round trip, tolerant reader, atomic writer, clear errors on bad files."""
+"""The gait CSV format: exact round trip, tolerant reader, atomic writer, clear errors on bad
+files."""
 
 from __future__ import annotations
 
@@ -19,7 +20,8 @@ from leg_pin.motion.trajectory_csv import COLUMNS, read_csv, write_csv
 
 
 def _dynamics_like(n: int, seed: int):
-    """Seeded arbitrary (N, 3) arrays standing for lengths, rates and forces (the CSV does not care)."""
+    """Seeded arbitrary (N, 3) arrays standing for lengths, rates and forces (the CSV does not
+    care)."""
     rng = np.random.default_rng(seed)
     return rng.uniform(0.25, 0.4, (n, 3)), rng.normal(0, 0.1, (n, 3)), rng.normal(0, 3000.0, (n, 3))
 
@@ -132,7 +134,7 @@ def test_csv_reader_rejects_bad_files(tmp_path):
         read_csv(tmp_path / "nothing.csv")
 
 
-# ------------------------------------------------------------------------------ class 9: CSV details
+# ----------------------------------------------------------------------------- class 9: CSV details
 def _write_gait_csv(
     path: Path, n: int = 5, dt: float = 0.01, bom: bool = False, times=None
 ) -> None:

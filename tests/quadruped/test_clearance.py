@@ -1,4 +1,5 @@
-"""Leg-trunk and leg-leg clearance: the geometry against brute force, the packaged robot, colliding parameters."""
+"""Leg-trunk and leg-leg clearance: the geometry against brute force, the packaged robot, colliding
+parameters."""
 
 from __future__ import annotations
 

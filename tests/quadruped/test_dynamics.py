@@ -1,5 +1,5 @@
-"""Whole-robot inverse dynamics of the trotting quadruped: the fixed trunk reproduces the single leg,
-the moving trunk acts as changed gravity, power and momentum balances, loops closed.
+"""Whole-robot inverse dynamics of the trotting quadruped: the fixed trunk reproduces the single
+leg, the moving trunk acts as changed gravity, power and momentum balances, loops closed.
 """
 
 from __future__ import annotations
@@ -42,7 +42,8 @@ def dyn():
 
 @pytest.fixture(scope="module")
 def single():
-    """The single leg's analysis model, loaded from its own URDF (independent of the quadruped's)."""
+    """The single leg's analysis model, loaded from its own URDF (independent of the
+    quadruped's)."""
     return LegDynamics()
 
 
@@ -99,8 +100,8 @@ def test_mirrored_leg_in_lateral_walking_is_the_left_leg_run_backwards(dyn, sing
         rtol=1e-9,
         what="rh rates = minus the reversed instant's",
     )
-    same_instant = single.inverse_dynamics(motion.feet["rh"].p, motion.feet["rh"].v, motion.feet["rh"].a,
-                                           motion.feet["rh"].f_ground)  # fmt: skip
+    rh_foot = motion.feet["rh"]
+    same_instant = single.inverse_dynamics(rh_foot.p, rh_foot.v, rh_foot.a, rh_foot.f_ground)
     swing_diff = np.abs(result.tau[:, rh, 2] - same_instant.tau[:, 2]).max()
     assert swing_diff > 0.05 * np.abs(same_instant.tau[:, 2]).max(), (
         "the mirror changes the swing force"
@@ -164,8 +165,9 @@ def test_power_balance_of_the_whole_robot(dyn, trunk):
         )
 
     res = dyn.inverse_dynamics(trot_motion(trot, t, trunk=trunk))
-    de_dt = (energy(dyn.inverse_dynamics(trot_motion(trot, t + h, trunk=trunk)))
-             - energy(dyn.inverse_dynamics(trot_motion(trot, t - h, trunk=trunk)))) / (2 * h)  # fmt: skip
+    e_plus = energy(dyn.inverse_dynamics(trot_motion(trot, t + h, trunk=trunk)))
+    e_minus = energy(dyn.inverse_dynamics(trot_motion(trot, t - h, trunk=trunk)))
+    de_dt = (e_plus - e_minus) / (2 * h)
     feet = np.empty((len(t), 4, 3))
     for i in range(len(t)):
         pin.forwardKinematics(model, data, res.q[i], res.v[i])

@@ -1,4 +1,5 @@
-"""The quadruped in MuJoCo: standing on its four feet (a shortened hold) and leg_pin's static forces."""
+"""The quadruped in MuJoCo: standing on its four feet (a shortened hold) and leg_pin's static
+forces."""
 
 from dataclasses import replace
 
@@ -35,7 +36,8 @@ def test_quadruped_stands_in_mujoco():
 
 
 def test_short_trot_and_its_viewer_page(tmp_path):
-    """A fifth of a trot period: the replay's Pinocchio configurations put the feet where MuJoCo had them."""
+    """A fifth of a trot period: the replay's Pinocchio configurations put the feet where MuJoCo had
+    them."""
     import pinocchio as pin
 
     from leg_pin.loaders import load_pinocchio

@@ -1,4 +1,5 @@
-"""The MuJoCo side of the walk: what the controller is given, servos off, one short walk, checks, benchmark."""
+"""The MuJoCo side of the walk: what the controller is given, servos off, one short walk, checks,
+benchmark."""
 
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ from leg_pin.sim._walk_model import WalkModel, quat_to_matrix, rpy
 
 
 class Recorder:
-    """A proxy that records every attribute read through it (and through the objects it hands out)."""
+    """A proxy that records every attribute read through it (and through the objects it hands
+    out)."""
 
     def __init__(self, target, log, prefix=""):
         object.__setattr__(self, "_target", target)
@@ -184,7 +186,8 @@ def test_a_walk_that_cannot_measure_its_push_recovery_is_refused(push, duration,
 
 
 class _NoMujoco:
-    """Stands in for MuJoCo and for the model builder: any use fails the test (nothing may be simulated)."""
+    """Stands in for MuJoCo and for the model builder: any use fails the test (nothing may be
+    simulated)."""
 
     def __call__(self, *args, **kwargs):
         raise AssertionError("MuJoCo was used for a gait outside the workspace")

@@ -1,5 +1,5 @@
-"""Off-screen meshcat recording: the page in a real headless browser (network blocked), recorded poses
-against Pinocchio's forward kinematics, the live server's lifetime, and bad input.
+"""Off-screen meshcat recording: the page in a real headless browser (network blocked), recorded
+poses against Pinocchio's forward kinematics, the live server's lifetime, and bad input.
 """
 
 from __future__ import annotations
@@ -347,7 +347,8 @@ def _open(context, url: str, allowed_prefixes: tuple[str, ...]):
 
 
 ANIMATION_STATE = """() => {
-    const path = (o) => { const names = []; for (; o && o !== viewer.scene; o = o.parent) names.unshift(o.name);
+    const path = (o) => { const names = [];
+                          for (; o && o !== viewer.scene; o = o.parent) names.unshift(o.name);
                           return "/" + names.join("/"); };
     return viewer.animator.actions.map(a => ({
         path: path(a.getRoot()), loop: a.loop, repetitions: a.repetitions, paused: a.paused,
@@ -477,7 +478,8 @@ def test_failed_write_leaves_no_partial_file(recording, tmp_path, monkeypatch):
 def test_write_html_refuses_an_unwritable_path_before_building_the_page(
     recording, tmp_path, monkeypatch
 ):
-    """The atomic writer's own check (``leg_pin._util.atomic.check_output_writable``), raised as a ViewerError."""
+    """The atomic writer's own check (``leg_pin._util.atomic.check_output_writable``), raised as a
+    ViewerError."""
     monkeypatch.setattr(
         recording, "html", lambda: pytest.fail("the page was built for a path it cannot write")
     )
@@ -545,7 +547,8 @@ def test_the_leg_is_drawn_with_its_own_parameters_only(
 
 
 def test_a_new_kind_of_extra_renders_itself_into_the_recording(leg, visual_model, validation_gait):
-    """record_motion only collects what each extra renders: a class with a render method is enough."""
+    """record_motion only collects what each extra renders: a class with a render method is
+    enough."""
     _, frames = validation_gait
     qs = configuration_from_foot(leg, frames.p[:5])
     times = frames.t[:5]

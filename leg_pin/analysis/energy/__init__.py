@@ -1,4 +1,4 @@
-"""What the leg costs to run: the paper's energy index and the hydraulic view of the cylinder forces.
+"""What the leg costs to run: the paper's energy index and the hydraulic view of cylinder forces.
 
 * :mod:`.index`: the energy index eta = PE / (m g L1) of a trotting quadruped (paper eq. 107-108),
   the ``energy`` command (:func:`trot_energy`, :func:`trot_energies`);

@@ -33,7 +33,10 @@ def triple(values: Iterable[float], fmt: str = "{:.0f}") -> str:
 
 def case(trot: TrotSpec) -> str:
     """One line naming a trot: direction, step, lift, period."""
-    return f"{trot.direction}, step {trot.step_m:g} m, lift {trot.lift_m:g} m, period {trot.period_s:g} s"
+    return (
+        f"{trot.direction}, step {trot.step_m:g} m, lift {trot.lift_m:g} m, "
+        f"period {trot.period_s:g} s"
+    )
 
 
 def summary_dict(comparison: TrunkComparison) -> dict:
@@ -41,12 +44,18 @@ def summary_dict(comparison: TrunkComparison) -> dict:
 
     def one(d: TrotDynamics) -> dict:
         return {
-            "peak_tau_n": {leg: dict(zip(CYLINDERS, map(float, d.peak_tau_n[k]), strict=True)) for k, leg in
-                           enumerate(LEG_NAMES)},
-            "peak_phase": {leg: dict(zip(CYLINDERS, map(str, d.peak_phase[k]), strict=True)) for k, leg in
-                           enumerate(LEG_NAMES)},
-            "leg_energy_abs_J": {leg: dict(zip(CYLINDERS, map(float, d.leg_abs_J[k]), strict=True)) for k, leg in
-                                 enumerate(LEG_NAMES)},
+            "peak_tau_n": {
+                leg: dict(zip(CYLINDERS, map(float, d.peak_tau_n[k]), strict=True))
+                for k, leg in enumerate(LEG_NAMES)
+            },
+            "peak_phase": {
+                leg: dict(zip(CYLINDERS, map(str, d.peak_phase[k]), strict=True))
+                for k, leg in enumerate(LEG_NAMES)
+            },
+            "leg_energy_abs_J": {
+                leg: dict(zip(CYLINDERS, map(float, d.leg_abs_J[k]), strict=True))
+                for k, leg in enumerate(LEG_NAMES)
+            },
             "energy_abs_J": d.energy_abs_J,
             "energy_signed_J": d.energy_signed_J,
             "eta": d.eta,
@@ -58,7 +67,7 @@ def summary_dict(comparison: TrunkComparison) -> dict:
             "base_moment_rms_nm": d.base_moment_rms_nm,
             "base_wrench_peak": [float(x) for x in d.base_wrench_peak],
             "base_wrench_mean": [float(x) for x in d.base_wrench_mean],
-        }  # fmt: skip
+        }
 
     t = comparison.fixed.trot
     return {
@@ -82,8 +91,8 @@ def main_case_markdown(c: TrunkComparison) -> str:
     lines = [
         f"### Main case: {case(f.trot)}",
         "",
-        "Peak |cylinder force| per leg over one period [N] (upper AB / lower CD / swing KN), and where in the "
-        "leg's own cycle it occurs:",
+        "Peak |cylinder force| per leg over one period [N] (upper AB / lower CD / swing KN), and "
+        "where in the leg's own cycle it occurs:",
         "",
         "| leg | trunk fixed (hips fixed) | at | trunk moving | at | change |",
         "|---|---|---|---|---|---|",
@@ -110,16 +119,17 @@ def main_case_markdown(c: TrunkComparison) -> str:
         )
     lines += [
         "",
-        f"* PE (four legs, |tau l_dot|): fixed {f.energy_abs_J:.2f} J, moving {m.energy_abs_J:.2f} J "
-        f"({pct(m.energy_abs_J / f.energy_abs_J - 1.0)}); signed: fixed {f.energy_signed_J:.3f} J, moving "
-        f"{m.energy_signed_J:.3f} J.",
-        f"* eta = PE / (m g lambda), m g = {f.trot.weight:g} N: fixed {f.eta:.4f}, moving {m.eta:.4f} "
-        f"({pct(c.eta_change)}). Per distance the trunk really travels ({m.distance_per_period_m:g} m per "
-        f"period = 2 lambda): eta = {m.eta_travelled:.4f}.",
-        f"* Unbalanced base wrench over the period (trunk moving): peak |force| {m.base_force_peak_n:.1f} N "
-        f"(RMS {m.base_force_rms_n:.1f} N), peak |moment about the trunk origin| {m.base_moment_peak_nm:.1f} N m "
-        f"(RMS {m.base_moment_rms_nm:.1f} N m); peak per component (Fx, Fy, Fz [N]; Mx, My, Mz [N m]) "
-        f"{triple(m.base_wrench_peak, '{:.1f}')}; mean {triple(m.base_wrench_mean, '{:.2f}')}.",
+        f"* PE (four legs, |tau l_dot|): fixed {f.energy_abs_J:.2f} J, moving "
+        f"{m.energy_abs_J:.2f} J ({pct(m.energy_abs_J / f.energy_abs_J - 1.0)}); signed: fixed "
+        f"{f.energy_signed_J:.3f} J, moving {m.energy_signed_J:.3f} J.",
+        f"* eta = PE / (m g lambda), m g = {f.trot.weight:g} N: fixed {f.eta:.4f}, moving "
+        f"{m.eta:.4f} ({pct(c.eta_change)}). Per distance the trunk really travels "
+        f"({m.distance_per_period_m:g} m per period = 2 lambda): eta = {m.eta_travelled:.4f}.",
+        "* Unbalanced base wrench over the period (trunk moving): peak |force| "
+        f"{m.base_force_peak_n:.1f} N (RMS {m.base_force_rms_n:.1f} N), peak |moment about the "
+        f"trunk origin| {m.base_moment_peak_nm:.1f} N m (RMS {m.base_moment_rms_nm:.1f} N m); peak "
+        f"per component (Fx, Fy, Fz [N]; Mx, My, Mz [N m]) {triple(m.base_wrench_peak, '{:.1f}')}; "
+        f"mean {triple(m.base_wrench_mean, '{:.2f}')}.",
         f"* With the trunk held still: peak |force| {f.base_force_peak_n:.1f} N, peak |moment| "
         f"{f.base_moment_peak_nm:.1f} N m (per component {triple(f.base_wrench_peak, '{:.1f}')}).",
     ]
@@ -129,8 +139,8 @@ def main_case_markdown(c: TrunkComparison) -> str:
 def sweep_markdown(rows: list[tuple[TrotSpec, TrunkComparison | str]]) -> str:
     """One row per trot: peaks and eta with the trunk fixed and moving, and the base wrench."""
     lines = [
-        "| gait | step [m] | lift [m] | peak force fixed [N] | peak force moving [N] | change "
-        "| eta fixed | eta moving | change | eta per distance travelled | peak unbalanced force [N] "
+        "| gait | step [m] | lift [m] | peak force fixed [N] | peak force moving [N] | change | "
+        "eta fixed | eta moving | change | eta per distance travelled | peak unbalanced force [N] "
         "| peak unbalanced moment [N m] |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -142,8 +152,9 @@ def sweep_markdown(rows: list[tuple[TrotSpec, TrunkComparison | str]]) -> str:
         f, m = c.fixed, c.moving
         lines.append(
             head + f"| {triple(f.peak_cylinder_n)} | {triple(m.peak_cylinder_n)} "
-            f"| {' / '.join(pct(x) for x in c.peak_change)} | {f.eta:.4f} | {m.eta:.4f} | {pct(c.eta_change)} "
-            f"| {m.eta_travelled:.4f} | {m.base_force_peak_n:.0f} | {m.base_moment_peak_nm:.0f} |"
+            f"| {' / '.join(pct(x) for x in c.peak_change)} | {f.eta:.4f} | {m.eta:.4f} | "
+            f"{pct(c.eta_change)} | {m.eta_travelled:.4f} | {m.base_force_peak_n:.0f} | "
+            f"{m.base_moment_peak_nm:.0f} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -160,18 +171,21 @@ def clearance_markdown(dynamics: QuadrupedDynamics, trot: TrotSpec) -> str:
         f"{a}-{b} {d:.3f} m ({pa} / {pb})" for (a, b), (d, pa, pb) in nominal.leg_distance_m.items()
     )
     lines = [
-        "Link centre lines (segments between mechanism points) against the trunk box and between legs "
-        f"(leg_pin.quadruped.clearance; legs must stay {LEG_GAP_M:g} m apart, nothing may enter the trunk box):",
+        "Link centre lines (segments between mechanism points) against the trunk box and between "
+        f"legs (leg_pin.quadruped.clearance; legs must stay {LEG_GAP_M:g} m apart, nothing may "
+        "enter the trunk box):",
         "",
-        f"* nominal stance: {'clear' if nominal.clear else 'INTERFERENCE'}; deepest part in the trunk "
-        f"{nominal.max_trunk_depth_m:.4f} m (0 = lying in a face); closest legs: {pairs}.",
-        f"* along one period of the main case (101 instants): {'clear' if along.clear else 'INTERFERENCE'}; "
-        f"deepest {along.max_trunk_depth_m:.4f} m, closest legs {along.min_leg_distance_m:.3f} m"
+        f"* nominal stance: {'clear' if nominal.clear else 'INTERFERENCE'}; deepest part in the "
+        f"trunk {nominal.max_trunk_depth_m:.4f} m (0 = lying in a face); closest legs: {pairs}.",
+        "* along one period of the main case (101 instants): "
+        f"{'clear' if along.clear else 'INTERFERENCE'}; deepest {along.max_trunk_depth_m:.4f} m, "
+        f"closest legs {along.min_leg_distance_m:.3f} m"
         + ("" if along.clear else ": " + "; ".join(i.describe() for i in along.interferences[:4]))
         + ".",
-        f"* the hips sit on the trunk's side faces (hip y {params.hip_y:g} m = half the trunk width "
-        f"{params.trunk_size[1] / 2:g} m), so each leg plane lies in a side face: with links {BARREL_RADIUS_M:g} m "
-        f"thick in radius (the barrels) {len(thick.interferences)} part/trunk contacts are reported at the nominal "
-        "stance. The check treats centre lines; a real build needs the hips moved out by a link radius.",
+        f"* the hips sit on the trunk's side faces (hip y {params.hip_y:g} m = half the trunk "
+        f"width {params.trunk_size[1] / 2:g} m), so each leg plane lies in a side face: with links "
+        f"{BARREL_RADIUS_M:g} m thick in radius (the barrels) {len(thick.interferences)} "
+        "part/trunk contacts are reported at the nominal stance. The check treats centre lines; a "
+        "real build needs the hips moved out by a link radius.",
     ]
     return "\n".join(lines) + "\n"

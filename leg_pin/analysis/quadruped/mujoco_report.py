@@ -27,7 +27,8 @@ def stand_report(result: StandResult) -> str:
     lines = [
         f"quadruped standing in MuJoCo: settle {result.settle_s:g} s, hold {result.t[-1]:g} s, "
         f"wall {result.wall_s:.1f} s",
-        f"  trunk height change over the hold: {1e3 * result.height_change_m:.3e} mm (target <= 1 mm)",
+        f"  trunk height change over the hold: {1e3 * result.height_change_m:.3e} mm (target <= "
+        "1 mm)",
         f"  sum of vertical contact forces vs m g = {result.weight_n:.2f} N: largest error "
         f"{100 * result.vertical_force_error:.4f} % (target <= 0.5 %)",
         "  vertical foot loads (MuJoCo vs leg_pin's static balance) [N]: "
@@ -35,7 +36,8 @@ def stand_report(result: StandResult) -> str:
             f"{leg} {result.contact_force_n[-1, k, 2]:.2f} vs {result.static_loads_n[k]:.2f}"
             for k, leg in enumerate(LEG_NAMES)
         ),
-        "  cylinder forces vs leg_pin's whole-robot static forces (error / leg's largest static force):",
+        "  cylinder forces vs leg_pin's whole-robot static forces (error / leg's largest static "
+        "force):",
     ]
     for k, leg in enumerate(LEG_NAMES):
         cells = ", ".join(
@@ -60,14 +62,16 @@ def trot_report(result: TrotResult) -> str:
     rpy = np.degrees(result.trunk_rpy_rad)
     s = result.trot
     lines = [
-        f"quadruped trot in MuJoCo: {s.direction}, step {s.step_m:g} m, lift {s.lift_m:g} m, period {s.period_s:g} s, "
-        f"{result.t[-1]:g} s simulated, wall {result.wall_s:.1f} s",
-        f"  trunk travelled {result.distance_m():.4f} m along the walking direction "
-        f"(planned {result.planned_distance_m():.4f} m); "
-        f"height {result.trunk_position_m[:, 2].min():.4f}..{result.trunk_position_m[:, 2].max():.4f} m",
-        f"  trunk roll {rpy[:, 0].min():+.3f}..{rpy[:, 0].max():+.3f} deg, pitch {rpy[:, 1].min():+.3f}.."
-        f"{rpy[:, 1].max():+.3f} deg, yaw {rpy[:, 2].min():+.3f}..{rpy[:, 2].max():+.3f} deg",
-        f"  largest stance-foot slip (middle 80 % of each stance): {1e3 * result.stance_slip_m():.3f} mm",
+        f"quadruped trot in MuJoCo: {s.direction}, step {s.step_m:g} m, lift {s.lift_m:g} m, "
+        f"period {s.period_s:g} s, {result.t[-1]:g} s simulated, wall {result.wall_s:.1f} s",
+        f"  trunk travelled {result.distance_m():.4f} m along the walking direction (planned "
+        f"{result.planned_distance_m():.4f} m); height "
+        f"{result.trunk_position_m[:, 2].min():.4f}..{result.trunk_position_m[:, 2].max():.4f} m",
+        f"  trunk roll {rpy[:, 0].min():+.3f}..{rpy[:, 0].max():+.3f} deg, pitch "
+        f"{rpy[:, 1].min():+.3f}..{rpy[:, 1].max():+.3f} deg, yaw "
+        f"{rpy[:, 2].min():+.3f}..{rpy[:, 2].max():+.3f} deg",
+        "  largest stance-foot slip (middle 80 % of each stance): "
+        f"{1e3 * result.stance_slip_m():.3f} mm",
         "  peak |servo force| vs peak |tau| of the whole-robot inverse dynamics [N]:",
     ]
     peaks, inv = result.peak_tau_n(), result.peak_inverse_dynamics_n

@@ -69,40 +69,43 @@ def _robot_markdown(robot: ClosedLoopQuadruped, params: QuadrupedParameters) -> 
     sx, sy, sz = params.trunk_size
     return (
         "# Quadruped trot: whole-robot cylinder forces, energy index and base wrench\n\n"
-        f"Robot: trunk box {sx:g} x {sy:g} x {sz:g} m, robot + payload weight m g = {params.robot_weight:g} N "
-        f"(trunk {params.trunk_mass:.2f} kg, each leg {params.leg.inertia.total_mass():.2f} kg), hips at "
-        f"(+-{params.hip_x:g}, +-{params.hip_y:g}, {params.hip_z:g}) m; right legs mirrored. Model: "
+        f"Robot: trunk box {sx:g} x {sy:g} x {sz:g} m, robot + payload weight m g = "
+        f"{params.robot_weight:g} N (trunk {params.trunk_mass:.2f} kg, each leg "
+        f"{params.leg.inertia.total_mass():.2f} kg), hips at (+-{params.hip_x:g}, "
+        f"+-{params.hip_y:g}, {params.hip_z:g}) m; right legs mirrored. Model: "
         f"{_model_source(robot)} with a free-flyer base and the 24 loop closures.\n"
     )
 
 
 def _trot_markdown(trot: TrotSpec, distance_per_period_m: float) -> str:
-    """What the trot is: the schedule, the trunk's stop-and-go, the two trunk cases, the mirrored legs."""
+    """What the trot is: schedule, trunk stop-and-go, the two trunk cases, the mirrored legs."""
     half = trot.period_s / 2
     lines = [
         "## The trot",
         "",
-        f"* Period {trot.period_s:g} s: each leg swings for {half:g} s then stands for "
-        f"{half:g} s; the diagonal pairs lf + rh and rf + lh alternate half a period apart, so "
-        "exactly one pair is on the ground at every instant. Every foot follows the leg gait (eq. 105-106, "
-        f"parabolic stance back by lambda) in its own hip frame; each stance foot carries (0, 0, "
+        f"* Period {trot.period_s:g} s: each leg swings for {half:g} s then stands for {half:g} s; "
+        "the diagonal pairs lf + rh and rf + lh alternate half a period apart, so exactly one pair "
+        "is on the ground at every instant. Every foot follows the leg gait (eq. 105-106, "
+        "parabolic stance back by lambda) in its own hip frame; each stance foot carries (0, 0, "
         f"{trot.load_n:g}) N in the world (m g = {trot.weight:g} N shared by the two stance feet).",
-        "* Trunk level at constant height, carried so that the stance feet do not slip: its velocity is minus the "
-        "stance foot's velocity relative to the hip. With the paper's parabolic stance profile (at rest at "
-        "touchdown and lift-off) the trunk advances **stop-and-go**: it stops at every touchdown, reaches "
-        f"2 lambda / (T/2) at mid-stance ({4 * trot.step_m / trot.period_s:g} m/s in the main case) and "
-        f"accelerates at +-4 lambda / (T/2)^2 ({16 * trot.step_m / trot.period_s**2:g} m/s^2).",
-        f"* The trunk travels 2 lambda per period (two stances of lambda each), {distance_per_period_m:g} m in the "
-        "main case. The single-leg energy index (leg_pin.analysis.energy) divides by L1 = lambda per period; "
-        "both are shown.",
-        "* Trunk fixed = the paper's analysis: the hips held still, each leg the single leg on the gait (the feet "
-        "slide back in stance); the whole-robot model then reproduces the single-leg forces and eta (tested to "
-        "<= 1e-6 relative). Trunk moving = the same foot paths relative to the hips with the trunk carried; a trunk "
-        "that only translates acts on the legs as gravity g - a_trunk.",
-        "* Right legs are mirror images: a right leg walking path p has the single leg's forces on the mirrored "
-        "path S p. In straight walking S p = p. In lateral walking the mirrored path of this gait is the original "
-        "run backwards in time, so a right leg's forces are a left leg's at the time-reversed instant (rates "
-        "reversed): the same peaks and the same energy.",
+        "* Trunk level at constant height, carried so that the stance feet do not slip: its "
+        "velocity is minus the stance foot's velocity relative to the hip. With the paper's "
+        "parabolic stance profile (at rest at touchdown and lift-off) the trunk advances "
+        "**stop-and-go**: it stops at every touchdown, reaches 2 lambda / (T/2) at mid-stance "
+        f"({4 * trot.step_m / trot.period_s:g} m/s in the main case) and accelerates at +-4 lambda "
+        f"/ (T/2)^2 ({16 * trot.step_m / trot.period_s**2:g} m/s^2).",
+        "* The trunk travels 2 lambda per period (two stances of lambda each), "
+        f"{distance_per_period_m:g} m in the main case. The single-leg energy index "
+        "(leg_pin.analysis.energy) divides by L1 = lambda per period; both are shown.",
+        "* Trunk fixed = the paper's analysis: the hips held still, each leg the single leg on the "
+        "gait (the feet slide back in stance); the whole-robot model then reproduces the "
+        "single-leg forces and eta (tested to <= 1e-6 relative). Trunk moving = the same foot "
+        "paths relative to the hips with the trunk carried; a trunk that only translates acts on "
+        "the legs as gravity g - a_trunk.",
+        "* Right legs are mirror images: a right leg walking path p has the single leg's forces on "
+        "the mirrored path S p. In straight walking S p = p. In lateral walking the mirrored path "
+        "of this gait is the original run backwards in time, so a right leg's forces are a left "
+        "leg's at the time-reversed instant (rates reversed): the same peaks and the same energy.",
         "",
     ]
     return "\n".join(lines)
@@ -111,14 +114,16 @@ def _trot_markdown(trot: TrotSpec, distance_per_period_m: float) -> str:
 #: Why the prescribed trot leaves a base wrench unbalanced (the section after the sweeps).
 _WRENCH_MARKDOWN = (
     "## The base wrench the per-leg load leaves unbalanced\n\n"
-    "The free-flyer rows of the whole-robot inverse dynamics, rnea(q, v, a) - sum_feet J_foot^T F, are the "
-    "wrench an external agent would have to apply to the trunk for it to follow the prescribed motion with the "
-    "prescribed foot forces: W = m a_com - m g - sum F (force) and the matching moment. Vertically the two "
-    "stance feet carry exactly m g, so only the legs' own vertical accelerations remain; horizontally nothing "
-    "balances the trunk's stop-and-go acceleration (about m x 4 lambda / (T/2)^2); and the two vertical forces "
-    "at the diagonal feet, displaced by the stance foot's position along the walking direction, leave a pitch "
-    "(straight) or roll (lateral) moment. A physically consistent trot needs horizontal ground forces and "
-    "unequal vertical ones; the paper's (0, 0, 1200) N per stance leg is that far from it.\n"
+    "The free-flyer rows of the whole-robot inverse dynamics, rnea(q, v, a) - sum_feet J_foot^T F, "
+    "are the wrench an external agent would have to apply to the trunk for it to follow the "
+    "prescribed motion with the prescribed foot forces: W = m a_com - m g - sum F (force) and the "
+    "matching moment. Vertically the two stance feet carry exactly m g, so only the legs' own "
+    "vertical accelerations remain; horizontally nothing balances the trunk's stop-and-go "
+    "acceleration (about m x 4 lambda / (T/2)^2); and the two vertical forces at the diagonal "
+    "feet, displaced by the stance foot's position along the walking direction, leave a pitch "
+    "(straight) or roll (lateral) moment. A physically consistent trot needs horizontal ground "
+    "forces and unequal vertical ones; the paper's (0, 0, 1200) N per stance leg is that far from "
+    "it.\n"
 )
 
 
@@ -126,8 +131,9 @@ def _sweep_markdown(rows: list[SweepRow]) -> str:
     """The sweep section: how to read it, then its table."""
     return (
         "### Energy sweeps (Fig. 6a straight, lift 0.10 m; Fig. 7a lateral, lift 0.05 m)\n\n"
-        "Peak forces: max over the four legs per cylinder (upper / lower / swing). eta = PE / (m g lambda) "
-        "(L1 = lambda, as the single-leg analysis); 'per distance travelled' divides by the trunk's 2 lambda. "
+        "Peak forces: max over the four legs per cylinder (upper / lower / swing). eta = PE / (m g "
+        "lambda) (L1 = lambda, as the single-leg analysis); 'per distance travelled' divides by "
+        "the trunk's 2 lambda. "
         "Unbalanced wrench: with the trunk moving, peak over the period.\n\n" + sweep_markdown(rows)
     )
 
@@ -140,7 +146,10 @@ def _run_sweep(
     say: Callable[[str], object],
     start: float,
 ) -> tuple[list[SweepRow], list[dict[str, Any]]]:
-    """Compare the trunk cases on every sweep trot; a trot that cannot be walked gets its reason instead."""
+    """Compare the trunk cases on every sweep trot.
+
+    A trot that cannot be walked gets its reason instead.
+    """
     rows: list[SweepRow] = []
     summaries: list[dict[str, Any]] = []
     trots = sweep_trots(main_trot.period_s, main_trot.height_m)
@@ -152,14 +161,22 @@ def _run_sweep(
         except LegPinError as exc:
             reason = " ".join(str(exc).split())
             rows.append((trot, f"{type(exc).__name__}: {reason[:200]}"))
-            summaries.append({"direction": trot.direction, "step_m": trot.step_m, "lift_m": trot.lift_m,
-                              "error": reason})  # fmt: skip
+            summaries.append(
+                {
+                    "direction": trot.direction,
+                    "step_m": trot.step_m,
+                    "lift_m": trot.lift_m,
+                    "error": reason,
+                }
+            )
         say(f"sweep {k + 1}/{len(trots)}: {case(trot)} ({time.perf_counter() - start:.1f} s)")
     return rows, summaries
 
 
 def _hyq_markdown(say: Callable[[str], object], leg: LegParameters) -> str:
-    """The HyQ baseline section against this report's hybrid leg (unavailable, with the reason, if it cannot run).
+    """The HyQ baseline section against this report's hybrid leg.
+
+    Unavailable, with the reason, if it cannot run.
 
     Args:
         say: Progress callback (one line).
@@ -225,8 +242,12 @@ def build_report(
     start = time.perf_counter()
     main = compare_trunk_motion(main_trot, dynamics, energy_samples, peak_samples)
     say(f"main case ({case(main_trot)}) in {time.perf_counter() - start:.1f} s")
-    summary: dict[str, Any] = {"main": summary_dict(main), "sweep": [], "energy_samples": energy_samples,
-               "peak_samples": peak_samples}  # fmt: skip
+    summary: dict[str, Any] = {
+        "main": summary_dict(main),
+        "sweep": [],
+        "energy_samples": energy_samples,
+        "peak_samples": peak_samples,
+    }
     sweep_rows: list[SweepRow] = []
     if sweep:
         sweep_rows, summary["sweep"] = _run_sweep(
@@ -249,8 +270,8 @@ def build_report(
         parts.append(_hyq_markdown(say, dynamics.params.leg))
     parts.append(
         f"Numerics: energies on {energy_samples} Gauss nodes per period "
-        "(leg_pin.motion.quadrature); peaks on "
-        f"{peak_samples} instants per period plus both one-sided states at the switch instants; wrench "
-        f"statistics on the {peak_samples} instants.\n"
+        f"(leg_pin.motion.quadrature); peaks on {peak_samples} instants per period plus both "
+        f"one-sided states at the switch instants; wrench statistics on the {peak_samples} "
+        "instants.\n"
     )
     return "\n".join(parts), summary

@@ -1,4 +1,4 @@
-"""The trot with the trunk carried or at rest: peak cylinder forces, energy index, unbalanced base wrench.
+"""Trot, trunk carried or at rest: peak cylinder forces, energy index, unbalanced base wrench.
 
 An analysis on the whole-robot inverse dynamics of
 :class:`leg_pin.quadruped.dynamics.QuadrupedDynamics` (the robot's model), for the ``quadruped``
@@ -135,9 +135,8 @@ def trot_dynamics(
     """Peak cylinder forces, energy index and unbalanced base wrench of a trot.
 
     Peaks: over :func:`leg_pin.quadruped.trot.peak_instants` (a uniform grid of ``peak_samples``
-        instants per
-    period plus the one-sided states at the switch instants, so every leg's touchdown and lift-off
-    are sampled exactly). Energy: on the ``energy_samples`` nodes of
+    instants per period plus the one-sided states at the switch instants, so every leg's touchdown
+    and lift-off are sampled exactly). Energy: on the ``energy_samples`` nodes of
     :func:`leg_pin.motion.quadrature.quadrature`.
     Wrench statistics: on the uniform grid (one consistent state per instant).
 
@@ -237,7 +236,7 @@ class TrunkComparison:
 
     @property
     def peak_change(self) -> np.ndarray:
-        """Relative change of the peak force per cylinder (max over legs), moving vs fixed, (3,) [-].
+        """Relative peak-force change per cylinder (max over legs), moving vs fixed, (3,) [-].
 
         nan where the fixed peak is round-off (:func:`relative_change`).
         """

@@ -1,4 +1,4 @@
-"""The study of the paper's section 3 (Fig. 5-7): sweeps, verdicts on the claims, sensitivity, report, figures.
+"""The paper's section 3 study (Fig. 5-7): sweeps, claim verdicts, sensitivity, report, figures.
 
 * :mod:`.settings`: the sweeps and resolutions (:class:`StudySettings`);
 * :mod:`.sweeps`: running them (:func:`run_study`, :func:`peak_sweeps`, :func:`energy_sweeps`);

@@ -1,4 +1,4 @@
-"""Text formatting shared by the study's verdicts, report and figures: millimetres, Markdown tables, labels."""
+"""Formatting for the study's verdicts, report and figures: millimetres, Markdown tables, labels."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""One gait's or one trot's sampled forces reduced to a :class:`PeakPoint` or an :class:`EnergyPoint`."""
+"""A gait's or trot's sampled forces reduced to a :class:`PeakPoint` or an :class:`EnergyPoint`."""
 
 from __future__ import annotations
 

@@ -97,7 +97,10 @@ def monotonic(y: np.ndarray, increasing: bool) -> bool:
 
 
 def flattening_ratio(x: np.ndarray, y: np.ndarray, start: float, end: float) -> float | None:
-    """Slope over [start, end] divided by the mean slope over the whole sweep (None if not computable)."""
+    """Slope over [start, end] divided by the mean slope over the whole sweep.
+
+    None if not computable.
+    """
     x, y = np.asarray(x, float), np.asarray(y, float)
     ia = np.flatnonzero(np.isclose(x, start))
     ib = np.flatnonzero(np.isclose(x, end))

@@ -40,10 +40,10 @@ def _energy_why_straight(pts: Sequence[EnergyPoint]) -> str:
     neg = np.array([p.leg_negative_J.sum() / p.leg_abs_J.sum() for p in pts])
     net = np.array([abs(p.leg_signed_J.sum()) / p.leg_abs_J.sum() for p in pts])
     return (
-        f"{_percent_range(stance)} of PE is spent in stance, where the foot moves level under a vertical load "
-        f"(net cylinder work {net.max():.1e} of |PE|) while the two planar cylinders work against each other: "
-        f"{_percent_range(neg)} of |PE| is work absorbed by a cylinder driven backwards, which |tau ldot| counts "
-        "as spent"
+        f"{_percent_range(stance)} of PE is spent in stance, where the foot moves level under a "
+        f"vertical load (net cylinder work {net.max():.1e} of |PE|) while the two planar cylinders "
+        f"work against each other: {_percent_range(neg)} of |PE| is work absorbed by a cylinder "
+        "driven backwards, which |tau ldot| counts as spent"
     )
 
 
@@ -66,13 +66,13 @@ def claim_4a(r: StudyResults) -> ClaimVerdict:
     pe = np.array([4 * p.leg_abs_J.sum() for p in pts])
     model = (
         f"eta = {eta[0]:.3f} at {_mm(x[0])} -> {eta[-1]:.3f} at {_mm(x[-1])} "
-        f"({'decreasing at every step' if dec else 'not monotonic'}); slope over 700-900 mm / mean slope = "
-        + ("n/a" if ratio is None else f"{ratio:.2f}")
+        f"({'decreasing at every step' if dec else 'not monotonic'}); slope over 700-900 mm / mean "
+        "slope = " + ("n/a" if ratio is None else f"{ratio:.2f}")
     )
     growth, span = pe[-1] / pe[0], x[-1] / x[0]
     why = (
-        f"PE grows {growth:.2f}x ({pe[0]:.0f} J -> {pe[-1]:.0f} J) while the step grows {span:.0f}x, so "
-        f"PE/(m g lambda) {'falls' if growth < span else 'does not fall'}; "
+        f"PE grows {growth:.2f}x ({pe[0]:.0f} J -> {pe[-1]:.0f} J) while the step grows "
+        f"{span:.0f}x, so PE/(m g lambda) {'falls' if growth < span else 'does not fall'}; "
         + _energy_why_straight(pts)
     )
     if flat is False:
@@ -103,8 +103,9 @@ def lift_claim(r: StudyResults, claim: str, sweep_name: str) -> ClaimVerdict:
         f"{'increasing at every step' if inc else 'not monotonic'})"
     )
     why = (
-        f"only the swing phase depends on the lift: its share of PE (4 legs) goes {swing[0]:.1f} J -> "
-        f"{swing[-1]:.1f} J (raising and lowering the leg, both counted since nothing is recovered)"
+        f"only the swing phase depends on the lift: its share of PE (4 legs) goes {swing[0]:.1f} J "
+        f"-> {swing[-1]:.1f} J (raising and lowering the leg, both counted since nothing is "
+        "recovered)"
     )
     if sweep_name == "6b":
         why += (
@@ -145,11 +146,13 @@ def claim_4c(r: StudyResults) -> ClaimVerdict:
     swing_share = cyl[:, 2] / cyl.sum(axis=1)
     star = math.sqrt(a / c) if a > 0 and c > 0 else None
     why = (
-        f"a quadratic fit PE = A + B lambda + C lambda^2 (A = {a:.2f} J, B = {b:.1f} J/m, C = {c:.0f} J/m^2) puts the "
-        "minimum of PE/lambda at "
+        f"a quadratic fit PE = A + B lambda + C lambda^2 (A = {a:.2f} J, B = {b:.1f} J/m, C = "
+        f"{c:.0f} J/m^2) puts the minimum of PE/lambda at "
         + ("no positive step (A or C <= 0)" if star is None else f"sqrt(A/C) = {_mm(star)}")
-        + f": the balance of the step-independent cost A (lifting the leg {_mm(r.settings.fig7a_lift_m)} and "
-        "lowering it, set by the leg's masses) against the lateral cost growing as lambda^2 (the swing cylinder's "
-        f"share of PE goes {100 * swing_share[0]:.0f} % -> {100 * swing_share[-1]:.0f} %) fixes where the minimum falls"
+        + ": the balance of the step-independent cost A (lifting the leg "
+        f"{_mm(r.settings.fig7a_lift_m)} and lowering it, set by the leg's masses) against the "
+        "lateral cost growing as lambda^2 (the swing cylinder's share of PE goes "
+        f"{100 * swing_share[0]:.0f} % -> {100 * swing_share[-1]:.0f} %) fixes where the minimum "
+        "falls"
     )
     return ClaimVerdict("4c", CLAIM_TEXT["4c"], model, combine(parts), why, parts)

@@ -132,8 +132,8 @@ def figure5(results: StudyResults, path: Path) -> None:
     axes[1, 0].set_title("(c) " + axes[1, 0].get_title())
     axes[1, 1].set_title("(d) " + axes[1, 1].get_title())
     fig.suptitle(
-        f"Peak cylinder forces (swing {s.swing_s:g} s, stance {s.stance_s:g} s, load {s.load_n:g} N, model "
-        f"{results.model})"
+        f"Peak cylinder forces (swing {s.swing_s:g} s, stance {s.stance_s:g} s, load "
+        f"{s.load_n:g} N, model {results.model})"
     )
     _layout(fig, rows=2)
     save_figure(fig, path)
@@ -174,7 +174,8 @@ def _energy_figure(
     for ax, (name, title) in zip(axes, panels, strict=True):
         _energy_axes(ax, results, name, title)
     fig.suptitle(
-        f"Energy index, trot with period {s.period_s:g} s, m g = {2 * s.load_n:g} N (model {results.model})"
+        f"Energy index, trot with period {s.period_s:g} s, m g = {2 * s.load_n:g} N (model "
+        f"{results.model})"
     )
     _layout(fig, rows=1)
     save_figure(fig, path)
@@ -275,18 +276,28 @@ def figure_hydraulics(results: StudyResults, path: Path) -> None:
         else s.fig5_lateral_steps_m[0]
     )
     step_str = max(s.fig5_straight_steps_m)
-    _pressure_axes(axes[0, 0], results, "fig5_lateral", step_lat,
-                   f"(a) lateral, step {_mm(step_lat)} mm, lift {_mm(s.fig5_lateral_lift_m)} mm")  # fmt: skip
-    _pressure_axes(axes[0, 1], results, "fig5_straight", step_str,
-                   f"(b) straight, step {_mm(step_str)} mm, lift {_mm(s.fig5_straight_lift_m)} mm")  # fmt: skip
+    _pressure_axes(
+        axes[0, 0],
+        results,
+        "fig5_lateral",
+        step_lat,
+        f"(a) lateral, step {_mm(step_lat)} mm, lift {_mm(s.fig5_lateral_lift_m)} mm",
+    )
+    _pressure_axes(
+        axes[0, 1],
+        results,
+        "fig5_straight",
+        step_str,
+        f"(b) straight, step {_mm(step_str)} mm, lift {_mm(s.fig5_straight_lift_m)} mm",
+    )
     _index_axes(axes[1, 0], results, ("6a", "7a"), "step length lambda [mm]")
     _index_axes(axes[1, 1], results, ("6b", "7b"), "lift height H [mm]")
     axes[1, 0].set_title("(c) supply-power index p_s Q vs mechanical, over the step")
     axes[1, 1].set_title("(d) supply-power index p_s Q vs mechanical, over the lift")
     c = s.cylinder
     fig.suptitle(
-        f"Hydraulic view: bore {1000 * c.bore_m:g} mm, rod {1000 * c.rod_m:g} mm, supply {c.supply_pa / 1e6:g} MPa "
-        f"(model {results.model})"
+        f"Hydraulic view: bore {1000 * c.bore_m:g} mm, rod {1000 * c.rod_m:g} mm, supply "
+        f"{c.supply_pa / 1e6:g} MPa (model {results.model})"
     )
     _layout(fig, rows=2)
     save_figure(fig, path)

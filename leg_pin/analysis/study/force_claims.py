@@ -1,4 +1,4 @@
-"""The paper's claims on the peak cylinder forces (1-3, Fig. 5 and the lift sweeps), judged on a study run.
+"""The paper's claims 1-3 on peak cylinder forces (Fig. 5, the lift sweeps), judged on a study run.
 
 Each claim function reads the sweeps it needs from a
 :class:`~leg_pin.analysis.study.results.StudyResults`, applies the criteria of
@@ -32,7 +32,9 @@ from .verdict import CLAIM_TEXT, ClaimVerdict, too_few_points
 
 
 def _touchdown_tally(r: StudyResults) -> tuple[int, int, list[str]]:
-    """Claim 1's first part over the Fig. 5 sweeps: force-carrying (cylinder, step) cases peaking at touchdown.
+    """Claim 1's first part over the Fig. 5 sweeps: the cases peaking at touchdown.
+
+    A case is a force-carrying (cylinder, step) pair.
 
     Returns:
         (cases at touchdown, cases, one line per sweep and cylinder naming where its peak samples
@@ -87,28 +89,35 @@ def _lift_spread(r: StudyResults) -> tuple[float | None, list[float]]:
 
 
 def _claim_1_why(r: StudyResults, lift_ok: bool | None) -> str:
-    """Why the peaks sit where they do: the load's lever ratios along the stance path, and the lift's role."""
+    """Why the peaks sit where they do: the load's lever ratios along the stance path.
+
+    It also states the lift's role.
+    """
     lev = r.levers
     why = (
-        "the stance load dominates every force and the stance path is level, so each peak sits where the "
-        "load's lever ratio is largest along the stance path, which is a pose property, not the touchdown event"
+        "the stance load dominates every force and the stance path is level, so each peak sits "
+        "where the load's lever ratio is largest along the stance path, which is a pose property, "
+        "not the touchdown event"
     )
     if "straight_front" in lev and "straight_rear" in lev:
         why += (
-            f": in straight walking the lower cylinder's lever (force per N of load) is {lev['straight_front'][1]:.2f} "
-            f"at the front end (touchdown) vs {lev['straight_rear'][1]:.2f} at the rear (lift-off), the upper "
-            f"cylinder's {lev['straight_front'][0]:.2f} vs {lev['straight_rear'][0]:.2f}"
+            ": in straight walking the lower cylinder's lever (force per N of load) is "
+            f"{lev['straight_front'][1]:.2f} at the front end (touchdown) vs "
+            f"{lev['straight_rear'][1]:.2f} at the rear (lift-off), the upper cylinder's "
+            f"{lev['straight_front'][0]:.2f} vs {lev['straight_rear'][0]:.2f}"
         )
     if "nominal" in lev and "lateral_side" in lev:
         why += (
-            f"; in lateral walking the planar levers are {lev['nominal'][0]:.2f}/{lev['nominal'][1]:.2f} under the "
-            f"hip (mid-stance) vs {lev['lateral_side'][0]:.2f}/{lev['lateral_side'][1]:.2f} at the stance ends, and "
-            f"the swing cylinder's lever grows with |y| (0 at mid-stance, {abs(lev['lateral_side'][2]):.3f} at "
-            f"y = {_mm(0.5 * max(r.settings.fig5_lateral_steps_m))}), equal at touchdown and lift-off"
+            "; in lateral walking the planar levers are "
+            f"{lev['nominal'][0]:.2f}/{lev['nominal'][1]:.2f} under the hip (mid-stance) vs "
+            f"{lev['lateral_side'][0]:.2f}/{lev['lateral_side'][1]:.2f} at the stance ends, and "
+            "the swing cylinder's lever grows with |y| (0 at mid-stance, "
+            f"{abs(lev['lateral_side'][2]):.3f} at y = "
+            f"{_mm(0.5 * max(r.settings.fig5_lateral_steps_m))}), equal at touchdown and lift-off"
         )
     return why + (
-        ". The lift only shapes the unloaded swing phase, whose forces (leg inertia and weight) stay below the "
-        "stance forces, so the peaks do not depend on it"
+        ". The lift only shapes the unloaded swing phase, whose forces (leg inertia and weight) "
+        "stay below the stance forces, so the peaks do not depend on it"
         if lift_ok
         else ". The peaks change with the lift, so the swing phase matters"
     )
@@ -133,11 +142,12 @@ def claim_1(r: StudyResults) -> ClaimVerdict:
     if verdict == FAILS and part_td:
         verdict = PARTLY
     model = (
-        f"touchdown force within {100 * TOUCHDOWN_RTOL:g} % of the cycle's peak in {at_td} of {total} (cylinder, "
-        "step) cases of the Fig. 5 sweeps; instant of the peak sample: "
+        f"touchdown force within {100 * TOUCHDOWN_RTOL:g} % of the cycle's peak in {at_td} of "
+        f"{total} (cylinder, step) cases of the Fig. 5 sweeps; instant of the peak sample: "
         + "; ".join(events)
         + (
-            f". Over lifts {_mm(min(r.settings.lift_test_lifts_m))}-{_mm(max(r.settings.lift_test_lifts_m))} "
+            ". Over lifts "
+            f"{_mm(min(r.settings.lift_test_lifts_m))}-{_mm(max(r.settings.lift_test_lifts_m))} "
             f"the peaks vary by at most {100 * max_spread:.3g} %; the swing-phase peak is at most "
             f"{100 * max(swing_ratio):.3g} % of the cycle peak"
             if max_spread is not None
@@ -172,17 +182,19 @@ def claim_2(r: StudyResults) -> ClaimVerdict:
     }
     fr = ["n/a" if f is None else f"{f:.2f}" for f in flat]
     model = (
-        f"max |tau_swing| = {peaks[:, 2].max():.3g} N ({100 * (peaks[:, 2] / peaks[:, :2].max(axis=1)).max():.2g} % of "
-        f"the planar peak); upper peak {peaks[0, 0]:.0f} -> {peaks[-1, 0]:.0f} N, lower "
-        f"{peaks[0, 1]:.0f} -> {peaks[-1, 1]:.0f} N over {_mm(x[0])}-{_mm(x[-1])} "
-        f"({'increasing' if inc[0] else 'not monotonic'} / {'increasing' if inc[1] else 'not monotonic'}); "
-        f"slope over 700-900 mm / mean slope: upper {fr[0]}, lower {fr[1]}"
+        f"max |tau_swing| = {peaks[:, 2].max():.3g} N "
+        f"({100 * (peaks[:, 2] / peaks[:, :2].max(axis=1)).max():.2g} % of the planar peak); upper "
+        f"peak {peaks[0, 0]:.0f} -> {peaks[-1, 0]:.0f} N, lower {peaks[0, 1]:.0f} -> "
+        f"{peaks[-1, 1]:.0f} N over {_mm(x[0])}-{_mm(x[-1])} "
+        f"({'increasing' if inc[0] else 'not monotonic'} / "
+        f"{'increasing' if inc[1] else 'not monotonic'}); slope over 700-900 mm / mean slope: "
+        f"upper {fr[0]}, lower {fr[1]}"
     )
     lower_flat = flat[1] is not None and abs(flat[1]) < FLAT_RATIO
     if swing_zero:
         why = (
-            "with phi = 0 the load acts in the leg plane through the hip axis, so the swing cylinder carries "
-            f"(almost) nothing (at most {peaks[:, 2].max():.2g} N)"
+            "with phi = 0 the load acts in the leg plane through the hip axis, so the swing "
+            f"cylinder carries (almost) nothing (at most {peaks[:, 2].max():.2g} N)"
         )
     else:
         why = f"the swing cylinder carries up to {peaks[:, 2].max():.0f} N"
@@ -194,15 +206,18 @@ def claim_2(r: StudyResults) -> ClaimVerdict:
         why += (
             f"; at the largest step ({_mm(x[-1])}) the "
             + " and the ".join(
-                f"{CYLINDERS[j]} peak lies {100 * last.peak_stance_fraction[j]:.0f} % into the stance (foot at "
-                f"x = {_mm(xp)})"
+                f"{CYLINDERS[j]} peak lies {100 * last.peak_stance_fraction[j]:.0f} % into the "
+                f"stance (foot at x = {_mm(xp)})"
                 for j, xp in zip(inside, x_peak, strict=True)
             )
-            + ": the load's lever ratio along the level stance path has its maximum there, so longer steps add "
-            "little to the peak"
+            + ": the load's lever ratio along the level stance path has its maximum there, so "
+            "longer steps add little to the peak"
         )
     else:
-        why += "; the planar peaks sit at the stance ends, where the load's lever ratio grows with the foot's offset"
+        why += (
+            "; the planar peaks sit at the stance ends, where the load's lever ratio grows with "
+            "the foot's offset"
+        )
     if upper_flat and lower_flat:
         why += "; both planar cylinders flatten alike (the paper singles out the upper one)"
     elif upper_flat is False:
@@ -231,18 +246,22 @@ def claim_3(r: StudyResults) -> ClaimVerdict:
     parts = {"swing peak almost linear in the step": linear, "swing force the largest": largest}
     ratio = planar / peaks[:, 2]
     model = (
-        f"swing peak {peaks[0, 2]:.0f} -> {peaks[-1, 2]:.0f} N over {_mm(x[0])}-{_mm(x[-1])} (R^2 of a line "
-        f"{r2:.5f}); planar peaks {planar.min():.0f}-{planar.max():.0f} N, {ratio.min():.1f}-{ratio.max():.1f} "
-        "times the swing peak"
+        f"swing peak {peaks[0, 2]:.0f} -> {peaks[-1, 2]:.0f} N over {_mm(x[0])}-{_mm(x[-1])} "
+        f"(R^2 of a line {r2:.5f}); planar peaks {planar.min():.0f}-{planar.max():.0f} N, "
+        f"{ratio.min():.1f}-{ratio.max():.1f} times the swing peak"
     )
     lev = r.levers
-    why = "the swing cylinder only balances the lateral moment of the load about the hip axis, which grows with |y|"
+    why = (
+        "the swing cylinder only balances the lateral moment of the load about the hip axis, "
+        "which grows with |y|"
+    )
     if "nominal" in lev and "lateral_side" in lev:
         why += (
-            f" (lever {abs(lev['lateral_side'][2]):.3f} N/N at y = {_mm(0.5 * max(r.settings.fig5_lateral_steps_m))}, "
-            f"from the crank l7 = {_mm(r.params.geometry.l7)})"
-            f", while the planar cylinders carry the full vertical load through the stroke amplifier, "
-            f"whose force lever is {lev['nominal'][0]:.2f} (upper) and {lev['nominal'][1]:.2f} (lower) N/N under the "
-            "hip: the amplifier that multiplies the cylinder stroke divides its force"
+            f" (lever {abs(lev['lateral_side'][2]):.3f} N/N at y = "
+            f"{_mm(0.5 * max(r.settings.fig5_lateral_steps_m))}, from the crank l7 = "
+            f"{_mm(r.params.geometry.l7)}), while the planar cylinders carry the full vertical "
+            f"load through the stroke amplifier, whose force lever is {lev['nominal'][0]:.2f} "
+            f"(upper) and {lev['nominal'][1]:.2f} (lower) N/N under the hip: the amplifier that "
+            "multiplies the cylinder stroke divides its force"
         )
     return ClaimVerdict("3", CLAIM_TEXT["3"], model, combine(parts), why, parts)

@@ -43,12 +43,18 @@ _PUBLISHED = ("l", "l1", "l5", "l3", "l6", "theta3", "gamma", "gamma_prime")
 
 
 def _geometry_origin(geometry: Geometry) -> str:
-    """The header's words on the geometry: the paper's, or which published lengths and angles this leg changes."""
+    """The header's words on the geometry.
+
+    The paper's, or which published lengths and angles this leg changes.
+    """
     paper = default_parameters().geometry
     changed = [name for name in _PUBLISHED if getattr(geometry, name) != getattr(paper, name)]
     if not changed:
         return "the paper's published geometry otherwise"
-    return f"the paper's published geometry otherwise, except {', '.join(changed)} (your parameter file's)"
+    return (
+        f"the paper's published geometry otherwise, except {', '.join(changed)} "
+        "(your parameter file's)"
+    )
 
 
 def _setup_section(results: StudyResults) -> list[str]:
@@ -59,18 +65,22 @@ def _setup_section(results: StudyResults) -> list[str]:
         "# The paper's analyses (Fig. 5-7) reproduced and judged",
         "",
         f"Model: **{results.model}**. Leg parameters: l7 = {_mm(g.l7)} mm, l9 = {_mm(g.l9)} mm, "
-        f"l10 = {1000 * g.l10:.1f} mm (assumed), total leg mass {p.inertia.total_mass():.2f} kg (assumed), nominal "
-        f"stance height {p.nominal_height:.2f} m (assumed); {_geometry_origin(g)}.",
+        f"l10 = {1000 * g.l10:.1f} mm (assumed), total leg mass {p.inertia.total_mass():.2f} kg "
+        f"(assumed), nominal stance height {p.nominal_height:.2f} m (assumed); "
+        f"{_geometry_origin(g)}.",
         "",
-        f"* Fig. 5 gaits: swing {s.swing_s:g} s, stance {s.stance_s:g} s, stance load {s.load_n:g} N (the validation "
-        f"case's timing); {s.peak_samples} equally spaced instants per cycle, touchdown on the grid.",
-        f"* Energy index eta = PE / (m g L1) (eq. 107-108): trot of four identical legs, period {s.period_s:g} s "
-        f"(swing = stance = {s.period_s / 2:g} s), diagonal pairs half a period apart, so every leg contributes the "
-        f"same integral over a period; L1 = step (the body advances one step per period); m g = 2 x {s.load_n:g} N = "
-        f"{2 * s.load_n:g} N (two stance legs); PE = sum over 4 legs and 3 cylinders of the integral of |tau ldot| "
-        "(hydraulic cylinders recover nothing; the signed integral is shown beside it).",
-        f"* Integration: two-point Gauss-Legendre on the four smooth phase segments (no node on the acceleration "
-        f"jumps at mid-swing, touchdown, mid-stance), kink-aware for |tau ldot|; {s.energy_samples} nodes per period.",
+        f"* Fig. 5 gaits: swing {s.swing_s:g} s, stance {s.stance_s:g} s, stance load "
+        f"{s.load_n:g} N (the validation case's timing); {s.peak_samples} equally spaced instants "
+        "per cycle, touchdown on the grid.",
+        "* Energy index eta = PE / (m g L1) (eq. 107-108): trot of four identical legs, period "
+        f"{s.period_s:g} s (swing = stance = {s.period_s / 2:g} s), diagonal pairs half a period "
+        "apart, so every leg contributes the same integral over a period; L1 = step (the body "
+        f"advances one step per period); m g = 2 x {s.load_n:g} N = {2 * s.load_n:g} N (two stance "
+        "legs); PE = sum over 4 legs and 3 cylinders of the integral of |tau ldot| (hydraulic "
+        "cylinders recover nothing; the signed integral is shown beside it).",
+        "* Integration: two-point Gauss-Legendre on the four smooth phase segments (no node on the "
+        "acceleration jumps at mid-swing, touchdown, mid-stance), kink-aware for |tau ldot|; "
+        f"{s.energy_samples} nodes per period.",
     ]
 
 
@@ -85,8 +95,8 @@ def _measured_section(
     if results.convergence:
         worst = max(results.convergence.values())
         lines.append(
-            f"* Convergence, measured: {s.energy_samples} against {convergence_nodes(s.energy_samples)} nodes "
-            "per period changes eta by at most "
+            f"* Convergence, measured: {s.energy_samples} against "
+            f"{convergence_nodes(s.energy_samples)} nodes per period changes eta by at most "
             + ", ".join(f"{v:.1e} ({k})" for k, v in results.convergence.items())
             + f" relative (worst {worst:.1e})."
         )
@@ -94,7 +104,8 @@ def _measured_section(
         rel = {k: abs(b - a) / abs(a) for k, (_, a, b) in crosscheck.items()}
         other = "pinocchio" if results.model == "hand" else "hand"
         lines.append(
-            f"* Cross-check, measured: eta of the middle point of each sweep with the {other} model differs by "
+            "* Cross-check, measured: eta of the middle point of each sweep with the "
+            f"{other} model differs by "
             + ", ".join(f"{rel[k]:.1e} ({k}, {_mm(v)} mm)" for k, (v, _, _) in crosscheck.items())
             + " relative."
         )
@@ -113,14 +124,15 @@ def _claims_section(verdicts: Sequence[ClaimVerdict], figures: dict[str, str] | 
         "",
         "## Claims verdict",
         "",
-        "Criteria (named constants of `leg_pin.analysis.study.criteria`): a peak is at touchdown if the force at "
-        "touchdown is within "
-        f"{100 * TOUCHDOWN_RTOL:g} % of the cycle's peak; independent of the lift if the peak varies by at most "
-        f"{100 * LIFT_RTOL:g} % over the lifts tried; increasing/decreasing means at every step of the sweep; a curve "
-        f"flattens at 700-900 mm if its slope there is below {FLAT_RATIO:g} x its mean slope; almost linear means a "
-        f"straight-line fit with R^2 >= {LINEAR_R2:g}; a minimum is near 100 mm if the parabola through the smallest "
-        f"sample and its neighbours has its vertex within {_mm(MINIMUM_WINDOW_M)} mm of 100 mm. A claim with several "
-        "parts holds if all hold, partly if some do.",
+        "Criteria (named constants of `leg_pin.analysis.study.criteria`): a peak is at touchdown "
+        f"if the force at touchdown is within {100 * TOUCHDOWN_RTOL:g} % of the cycle's peak; "
+        f"independent of the lift if the peak varies by at most {100 * LIFT_RTOL:g} % over the "
+        "lifts tried; increasing/decreasing means at every step of the sweep; a curve flattens at "
+        f"700-900 mm if its slope there is below {FLAT_RATIO:g} x its mean slope; almost linear "
+        f"means a straight-line fit with R^2 >= {LINEAR_R2:g}; a minimum is near 100 mm if the "
+        "parabola through the smallest sample and its neighbours has its vertex within "
+        f"{_mm(MINIMUM_WINDOW_M)} mm of 100 mm. A claim with several parts holds if all hold, "
+        "partly if some do.",
         "",
         *claims_table(verdicts),
         "",
@@ -136,8 +148,9 @@ def _peak_section(results: StudyResults) -> list[str]:
     return [
         "## Peak-force study (Fig. 5)",
         "",
-        f"Straight walking, lift {_mm(s.fig5_straight_lift_m)} mm. Per cylinder: peak |tau|, when, where in the cycle, "
-        "and the force at touchdown; last column: largest |tau| of any cylinder in the swing phase [N].",
+        f"Straight walking, lift {_mm(s.fig5_straight_lift_m)} mm. Per cylinder: peak |tau|, when, "
+        "where in the cycle, and the force at touchdown; last column: largest |tau| of any "
+        "cylinder in the swing phase [N].",
         "",
         *_table(
             ["step [mm]", *(_LABELS[c] for c in CYLINDERS), "swing-phase peak [N]"],
@@ -151,8 +164,8 @@ def _peak_section(results: StudyResults) -> list[str]:
             peak_rows(results, "fig5_lateral"),
         ),
         "",
-        "Lift-height independence: range of each cylinder's peak over the lifts (relative spread), and of the "
-        "swing-phase peak.",
+        "Lift-height independence: range of each cylinder's peak over the lifts (relative spread), "
+        "and of the swing-phase peak.",
         "",
         *_table(
             [
@@ -174,10 +187,10 @@ def _energy_section(results: StudyResults) -> list[str]:
     lines = [
         "## Energy index (Fig. 6, 7)",
         "",
-        "Columns: eta from |tau ldot|; PE over one period, four legs [J]; eta from the signed tau ldot; work of the "
-        "ground force on the four feet per period [J] (the signed PE equals minus this work); share of PE per "
-        "cylinder upper / lower / swing [%]; hydraulic index eta_hyd (supply power p_s Q); peak supply flow of the "
-        "four legs in trot [L/min].",
+        "Columns: eta from |tau ldot|; PE over one period, four legs [J]; eta from the signed tau "
+        "ldot; work of the ground force on the four feet per period [J] (the signed PE equals "
+        "minus this work); share of PE per cylinder upper / lower / swing [%]; hydraulic index "
+        "eta_hyd (supply power p_s Q); peak supply flow of the four legs in trot [L/min].",
         "",
     ]
     titles = {
@@ -202,16 +215,17 @@ def _energy_section(results: StudyResults) -> list[str]:
 
 
 def _hydraulic_section(results: StudyResults) -> list[str]:
-    """Chamber pressures, force margins and flows, and the hydraulic against the mechanical index."""
+    """Chamber pressures, force margins, flows, and the hydraulic against the mechanical index."""
     c = results.settings.cylinder
     lines = [
         "## Hydraulic view (beyond the paper)",
         "",
-        f"Cylinders: bore {1000 * c.bore_m:g} mm, rod {1000 * c.rod_m:g} mm (cap area {1e6 * c.cap_area_m2:.1f} mm^2, "
-        f"annulus {1e6 * c.annulus_area_m2:.1f} mm^2), supply {c.supply_pa / 1e6:g} MPa, return {c.return_pa / 1e6:g} "
-        f"MPa: at most {c.max_extend_force_n:.0f} N pushing and {c.max_retract_force_n:.0f} N pulling. Force margin "
-        "= 1 - |tau| / (force available in that direction); the valve's pressure drop is not included, so the margin "
-        "is an upper bound. Worst case over each Fig. 5 sweep:",
+        f"Cylinders: bore {1000 * c.bore_m:g} mm, rod {1000 * c.rod_m:g} mm (cap area "
+        f"{1e6 * c.cap_area_m2:.1f} mm^2, annulus {1e6 * c.annulus_area_m2:.1f} mm^2), supply "
+        f"{c.supply_pa / 1e6:g} MPa, return {c.return_pa / 1e6:g} MPa: at most "
+        f"{c.max_extend_force_n:.0f} N pushing and {c.max_retract_force_n:.0f} N pulling. Force "
+        "margin = 1 - |tau| / (force available in that direction); the valve's pressure drop is "
+        "not included, so the margin is an upper bound. Worst case over each Fig. 5 sweep:",
         "",
         *_table(
             [
@@ -231,9 +245,9 @@ def _hydraulic_section(results: StudyResults) -> list[str]:
         ratios += [pt.eta_hydraulic / pt.eta_abs for pt in pts if pt.eta_abs > 0]
     if ratios:
         lines += [
-            f"Over the energy sweeps the hydraulic index is {min(ratios):.1f}-{max(ratios):.1f} times the mechanical "
-            "one: a constant-pressure supply delivers p_s Q whatever the force, and the valves throttle the "
-            "difference.",
+            "Over the energy sweeps the hydraulic index is "
+            f"{min(ratios):.1f}-{max(ratios):.1f} times the mechanical one: a constant-pressure "
+            "supply delivers p_s Q whatever the force, and the valves throttle the difference.",
             "",
         ]
     return lines
@@ -252,8 +266,8 @@ def _sensitivity_section(sensitivity: Sequence[SensitivityRow]) -> list[str]:
         "",
         "Each row reruns every sweep with one change (resolution of the sensitivity runs: "
         f"{sensitivity[0].results.settings.peak_samples} instants per Fig. 5 cycle, "
-        f"{sensitivity[0].results.settings.energy_samples} nodes per trot period). Points that leave the "
-        "workspace are left out of that row's verdicts (last column).",
+        f"{sensitivity[0].results.settings.energy_samples} nodes per trot period). Points that "
+        "leave the workspace are left out of that row's verdicts (last column).",
         "",
         *sensitivity_table(sensitivity),
         "",
@@ -270,7 +284,8 @@ def _sensitivity_section(sensitivity: Sequence[SensitivityRow]) -> list[str]:
     out_rows = [row for row in sensitivity if row.results.failures()]
     if out_rows:
         lines += [
-            "Points not evaluated in the sensitivity runs (per sweep: the values, and the limit broken):",
+            "Points not evaluated in the sensitivity runs (per sweep: the values, and the limit "
+            "broken):",
             "",
         ]
         for row in out_rows:

@@ -56,7 +56,10 @@ class PeakPoint:
         return self.touchdown_n >= (1.0 - TOUCHDOWN_RTOL) * self.peak_n
 
     def peak_event(self, j: int) -> str:
-        """Where cylinder j's peak sample is: "touchdown", "lift-off", "stance interior", "swing" or "no force"."""
+        """Where cylinder j's peak sample is.
+
+        One of "touchdown", "lift-off", "stance interior", "swing" or "no force".
+        """
         if not self.carries_force[j]:
             return "no force"
         fraction = self.peak_stance_fraction[j]

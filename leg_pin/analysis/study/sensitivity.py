@@ -129,7 +129,8 @@ def sensitivity_study(
                     progress.advance(1, tasks[k][0])
             except BrokenProcessPool:
                 raise WorkerError(
-                    "a sensitivity-study worker process died (killed, or out of memory); the study stopped"
+                    "a sensitivity-study worker process died (killed, or out of memory); the study "
+                    "stopped"
                 ) from None
     else:
         for k, task in enumerate(tasks):

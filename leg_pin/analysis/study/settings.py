@@ -64,7 +64,10 @@ class StudySettings:
     cylinder: CylinderSpec = field(default_factory=CylinderSpec)
 
     def __post_init__(self) -> None:
-        """Check the durations, load and resolutions (EnergyError naming the bad value and its limit)."""
+        """Check the durations, load and resolutions.
+
+        EnergyError names the bad value and its limit.
+        """
         for name in ("swing_s", "stance_s", "period_s", "load_n"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
@@ -75,8 +78,9 @@ class StudySettings:
         k = (n - 1) * self.swing_s / (self.swing_s + self.stance_s)
         if abs(k - round(k)) > 1e-9:
             raise EnergyError(
-                f"peak_samples = {n}: touchdown t = {self.swing_s:g} s is not on the grid of {n} instants over "
-                f"{self.swing_s + self.stance_s:g} s (need (peak_samples - 1) x swing / period to be an integer)"
+                f"peak_samples = {n}: touchdown t = {self.swing_s:g} s is not on the grid of {n} "
+                f"instants over {self.swing_s + self.stance_s:g} s (need (peak_samples - 1) x "
+                "swing / period to be an integer)"
             )
         if (
             isinstance(self.energy_samples, bool)

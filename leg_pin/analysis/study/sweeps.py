@@ -1,4 +1,4 @@
-"""Running the study's sweeps: Fig. 5 peak forces, Fig. 6-7 energy index, static levers, one whole run.
+"""Running the study's sweeps: Fig. 5 peaks, Fig. 6-7 energy index, static levers, one whole run.
 
 Sweep points whose foot path leaves the workspace (or meets a singular sample) are kept as
 :class:`~leg_pin.analysis.energy.PointFailure` entries naming the point and the limit; the rest of
@@ -87,7 +87,9 @@ def _step_lift(variable: str, value: float, fixed: float) -> tuple[float, float]
 def _sweeps(
     specs: dict[str, tuple[str, str, tuple, float]], points: dict[str, list]
 ) -> dict[str, Sweep]:
-    """Sweeps from their specs and their evaluated points, each failure numbered by its place in its sweep.
+    """Sweeps from their specs and their evaluated points.
+
+    Each failure is numbered by its place in its sweep.
 
     Args:
         specs: By sweep name, (direction, variable, values [m], fixed [m]).
@@ -261,7 +263,7 @@ def node_convergence(base: dict[str, Sweep], fine: dict[str, Sweep]) -> dict[str
 
 
 def lever_feet(params: LegParameters, settings: StudySettings) -> dict[str, np.ndarray]:
-    """The foot points whose static levers explain the verdicts: under the hip and at the stance ends.
+    """The foot points whose static levers explain the verdicts: under the hip, at the stance ends.
 
     Args:
         params: Leg parameters (the nominal height).

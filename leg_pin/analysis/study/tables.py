@@ -1,4 +1,7 @@
-"""The report's tables, one function per table, each a list of Markdown lines or rows computed from the runs."""
+"""The report's tables, one function per table.
+
+Each is a list of Markdown lines or rows computed from the runs.
+"""
 
 from __future__ import annotations
 
@@ -26,7 +29,9 @@ def claims_table(verdicts: Sequence[ClaimVerdict]) -> list[str]:
 
 
 def peak_rows(results: StudyResults, name: str) -> list[list[str]]:
-    """Rows of a Fig. 5 peak table: per step, each cylinder's peak, when and where, and its touchdown value.
+    """Rows of a Fig. 5 peak table: per step, each cylinder's peak.
+
+    Also when and where each peak occurs, and its touchdown value.
 
     Args:
         results: The study run.
@@ -58,8 +63,9 @@ def peak_rows(results: StudyResults, name: str) -> list[list[str]]:
             if event == "stance interior":
                 event = f"stance, {100 * point.peak_stance_fraction[j]:.0f} % in"
             cells.append(
-                f"{point.peak_n[j]:.0f} N at t = {point.peak_time_s[j]:.3f} s ({event}); at touchdown "
-                f"{point.touchdown_n[j]:.0f} N = {100 * point.touchdown_n[j] / point.peak_n[j]:.1f} %"
+                f"{point.peak_n[j]:.0f} N at t = {point.peak_time_s[j]:.3f} s ({event}); at "
+                f"touchdown {point.touchdown_n[j]:.0f} N = "
+                f"{100 * point.touchdown_n[j] / point.peak_n[j]:.1f} %"
             )
         cells.append(f"{max(point.swing_peak_n):.0f}")
         rows.append(cells)
@@ -67,7 +73,7 @@ def peak_rows(results: StudyResults, name: str) -> list[list[str]]:
 
 
 def lift_rows(results: StudyResults) -> list[list[str]]:
-    """Rows of the lift-independence table: per lift sweep, each cylinder's peak range and relative spread.
+    """Lift-independence table rows: per lift sweep, each cylinder's peak range and relative spread.
 
     Args:
         results: The study run.
@@ -95,7 +101,7 @@ def lift_rows(results: StudyResults) -> list[list[str]]:
 
 
 def energy_rows(results: StudyResults, name: str) -> list[list[str]]:
-    """Rows of an energy table: eta, PE, signed eta, ground work, shares, eta_hyd and peak flow per point.
+    """Energy table rows per point: eta, PE, signed eta, ground work, shares, eta_hyd, peak flow.
 
     Args:
         results: The study run.
@@ -132,7 +138,7 @@ def energy_rows(results: StudyResults, name: str) -> list[list[str]]:
 
 
 def hydraulic_rows(results: StudyResults) -> list[list[str]]:
-    """Rows of the hydraulic table: per Fig. 5 sweep and cylinder, the worst pressure, margin and flow.
+    """Hydraulic table rows: per Fig. 5 sweep and cylinder, the worst pressure, margin and flow.
 
     Args:
         results: The study run.
@@ -156,8 +162,9 @@ def hydraulic_rows(results: StudyResults) -> list[list[str]]:
                 [
                     sweep.direction,
                     _LABELS[cyl],
-                    f"{h.peak_pressure_pa[j] / 1e6:.2f} MPa ({'cap' if h.peak_pressure_cap_side[j] else 'annulus'}, "
-                    f"step {_mm(x[k])} mm, t = {h.peak_pressure_time_s[j]:.3f} s)",
+                    f"{h.peak_pressure_pa[j] / 1e6:.2f} MPa "
+                    f"({'cap' if h.peak_pressure_cap_side[j] else 'annulus'}, step {_mm(x[k])} mm, "
+                    f"t = {h.peak_pressure_time_s[j]:.3f} s)",
                     f"{100 * margins.min():.1f} % (step {_mm(x[int(np.argmin(margins))])} mm)",
                     f"{60e3 * flows.max():.2f}",
                 ]
@@ -180,7 +187,8 @@ def failure_lines(results: StudyResults) -> list[str]:
             f"* {sweep_name}, value {_mm(value)} mm (point {failure.index}): {failure.message}"
         )
     return lines or [
-        "* none: every sweep point stays inside the workspace and away from singular configurations."
+        "* none: every sweep point stays inside the workspace and away from singular "
+        "configurations."
     ]
 
 

@@ -1,4 +1,4 @@
-"""The verdict on one claim of the paper (:class:`ClaimVerdict`) and what the paper says (:data:`CLAIM_TEXT`)."""
+"""The verdict on one claim (:class:`ClaimVerdict`) and what the paper says (:data:`CLAIM_TEXT`)."""
 
 from __future__ import annotations
 
@@ -31,16 +31,27 @@ class ClaimVerdict:
 
 #: What the paper says, per claim (section 3, as restated in the project's paper notes).
 CLAIM_TEXT = {
-    "1": "All three cylinders reach their maximum force at the instant of touchdown, independent of the lift height "
-    "(Fig. 5).",
-    "2": "Straight walking (lift 150 mm, step up to 900 mm): swing cylinder force 0; both planar cylinders' peak "
-    "forces increase with the step; the upper one flattens at 700-900 mm.",
-    "3": "Lateral walking (lift 200 mm, step up to 250 mm): the swing cylinder's peak force grows almost linearly "
-    "with the step and is the largest of the three.",
+    "1": (
+        "All three cylinders reach their maximum force at the instant of touchdown, independent of "
+        "the lift height (Fig. 5)."
+    ),
+    "2": (
+        "Straight walking (lift 150 mm, step up to 900 mm): swing cylinder force 0; both planar "
+        "cylinders' peak forces increase with the step; the upper one flattens at 700-900 mm."
+    ),
+    "3": (
+        "Lateral walking (lift 200 mm, step up to 250 mm): the swing cylinder's peak force grows "
+        "almost linearly with the step and is the largest of the three."
+    ),
     "4a": "Fig. 6a, straight, lift 100 mm, step 100-900 mm: eta decreases, flat at 700-900 mm.",
     "4b": "Fig. 6b, straight, step 600 mm, lift 50-300 mm: eta increases with the lift.",
-    "4c": "Fig. 7a, lateral, lift 50 mm, step 50-250 mm: eta falls to a minimum near 100 mm, then rises.",
-    "4d": "Fig. 7b, lateral, fixed step (100 mm here), lift 50-250 mm: eta increases with the lift.",
+    "4c": (
+        "Fig. 7a, lateral, lift 50 mm, step 50-250 mm: eta falls to a minimum near 100 mm, "
+        "then rises."
+    ),
+    "4d": (
+        "Fig. 7b, lateral, fixed step (100 mm here), lift 50-250 mm: eta increases with the lift."
+    ),
 }
 
 

@@ -1,4 +1,4 @@
-"""Validation of the leg's models: is the hand-derived model right, and does a prototype agree with it?
+"""Validation of the leg's models: is the hand-derived model right, does a prototype agree with it?
 
 * :mod:`.compare`: run one foot motion (or gait) through the hand-derived model and another model
   of the registry and compare them (:func:`compare_models`, :func:`compare_on_gait`);

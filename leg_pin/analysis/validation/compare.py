@@ -1,4 +1,4 @@
-"""Run one foot motion through the hand-derived model and another model of the registry, and compare.
+"""Run one foot motion through the hand-derived model and another registry model, and compare.
 
 The one place for "the hand model and model X on the same samples", used by
 
@@ -114,13 +114,13 @@ class ModelComparison:
 
     @property
     def relative_force_difference(self) -> float:
-        """Max |tau_other - tau_reference| / max |tau_reference| over every sample and cylinder [-]."""
+        """Max |tau_other - tau_reference| / max |tau_reference| over samples and cylinders [-]."""
         return float(
             np.abs(self.other.tau - self.reference.tau).max() / np.abs(self.reference.tau).max()
         )
 
     def checks(self, tolerance_rel: float) -> list[QuantityCheck]:
-        """The cylinder rates and forces as :class:`QuantityCheck` (scale: the other model's values).
+        """Cylinder rates and forces as :class:`QuantityCheck` (scale: the other model's values).
 
         Args:
             tolerance_rel: Allowed largest difference relative to the scale [-].
@@ -219,8 +219,8 @@ def compare_on_gait(
 def _foot_coordinates(model: DynamicsModel) -> FootCoordinateModel:
     if not isinstance(model, FootCoordinateModel):
         raise DynamicsModelError(
-            f"dynamics model {model.name!r} has no foot-coordinate maps (velocity_map, foot_mass_matrix, "
-            "kinetic_energy, potential_energy): only its forces can be compared"
+            f"dynamics model {model.name!r} has no foot-coordinate maps (velocity_map, "
+            "foot_mass_matrix, kinetic_energy, potential_energy): only its forces can be compared"
         )
     return model
 

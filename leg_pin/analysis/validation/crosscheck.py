@@ -109,18 +109,23 @@ def run_case(
 
 def format_table(results: list[CaseResult]) -> str:
     """The comparison as a fixed-width text table, with the paper's force error for scale."""
-    header = f"{'case':<20} {'quantity':<54} {'max |diff|':>11} {'scale':>10} {'rel.':>9} {'tol.':>7}  ok"
+    header = (
+        f"{'case':<20} {'quantity':<54} {'max |diff|':>11} {'scale':>10} {'rel.':>9} "
+        f"{'tol.':>7}  ok"
+    )
     lines = [header, "-" * len(header)]
     for r in results:
         for c in r.checks:
             lines.append(
-                f"{r.name:<20} {c.quantity + ' [' + c.unit + ']':<54} {c.max_abs:11.3e} {c.scale:10.3e} "
-                f"{c.max_rel:9.2e} {c.tolerance_rel:7.0e}  {'yes' if c.passed else 'NO'}"
+                f"{r.name:<20} {c.quantity + ' [' + c.unit + ']':<54} {c.max_abs:11.3e} "
+                f"{c.scale:10.3e} {c.max_rel:9.2e} {c.tolerance_rel:7.0e}  "
+                f"{'yes' if c.passed else 'NO'}"
             )
     worst = max(next(c for c in r.checks if c.quantity.startswith("tau")).max_abs for r in results)
     lo, hi = PAPER_FORCE_ERROR_N
     lines.append(
-        f"largest cylinder-force difference {worst:.3e} N; the paper's theory vs ADAMS: {lo:+.2f} ... {hi:+.2f} N"
+        f"largest cylinder-force difference {worst:.3e} N; the paper's theory vs ADAMS: {lo:+.2f} "
+        f"... {hi:+.2f} N"
     )
     return "\n".join(lines)
 

@@ -50,7 +50,10 @@ def jump_instants(spec: GaitSpec) -> np.ndarray:
 
 
 def away_from_jumps(t, spec: GaitSpec, window_s: float = JUMP_WINDOW_S) -> np.ndarray:
-    """Mask of the instants not within ``window_s`` after a jump of the gait (times modulo the period)."""
+    """Mask of the instants not within ``window_s`` after a jump of the gait.
+
+    Times are taken modulo the period.
+    """
     u = np.mod(np.asarray(t, dtype=float), spec.period_s)
     mask = np.ones(u.shape, dtype=bool)
     for jump in jump_instants(spec):
@@ -150,28 +153,29 @@ def standard_checks(
 
 
 def report(checks: list[VirtualPrototypeCheck]) -> str:
-    """A table: per gait and cylinder, the largest force difference beside the paper's ADAMS range."""
+    """Table per gait and cylinder: the largest force difference beside the paper's ADAMS range."""
     lo, hi = PAPER_ADAMS_RANGE_N
     lines = [
-        f"MuJoCo virtual prototype vs hand-derived model (away from {1e3 * JUMP_WINDOW_S:g} ms after each jump); "
-        f"paper's ADAMS vs theory: {lo:+.2f} .. {hi:+.2f} N; targets <= {TARGET_FORCE_N:g} N, foot <= "
-        f"{1e3 * TARGET_PATH_M:g} mm",
-        f"{'gait':<11} {'cylinder':<8} {'max |dtau| [N]':>14} {'dtau range [N]':>19} {'foot error [mm]':>15} "
-        f"{'sim [s]':>8} {'ok':>4}",
+        f"MuJoCo virtual prototype vs hand-derived model (away from {1e3 * JUMP_WINDOW_S:g} ms "
+        f"after each jump); paper's ADAMS vs theory: {lo:+.2f} .. {hi:+.2f} N; targets <= "
+        f"{TARGET_FORCE_N:g} N, foot <= {1e3 * TARGET_PATH_M:g} mm",
+        f"{'gait':<11} {'cylinder':<8} {'max |dtau| [N]':>14} {'dtau range [N]':>19} "
+        f"{'foot error [mm]':>15} {'sim [s]':>8} {'ok':>4}",
     ]
     for c in checks:
         diff = (c.mujoco.tau - c.hand.tau)[c.away]
         for j, cyl in enumerate(CYLINDERS):
             lines.append(
                 f"{c.name:<11} {cyl:<8} {c.max_force_difference_n[j]:14.2f} "
-                f"{diff[:, j].min():+9.2f}..{diff[:, j].max():+.2f} {1e3 * c.max_path_error_m:15.3f} "
-                f"{c.simulation.wall_s:8.2f} {'yes' if c.meets_targets else 'NO':>4}"
+                f"{diff[:, j].min():+9.2f}..{diff[:, j].max():+.2f} "
+                f"{1e3 * c.max_path_error_m:15.3f} {c.simulation.wall_s:8.2f} "
+                f"{'yes' if c.meets_targets else 'NO':>4}"
             )
     return "\n".join(lines)
 
 
 def plot_checks(checks: list[VirtualPrototypeCheck], path: str | Path) -> None:
-    """Draw the checks like the paper's Fig. 4 (MuJoCo and hand-derived forces, their difference)."""
+    """Draw the checks like the paper's Fig. 4 (MuJoCo and hand-derived forces, the difference)."""
     cases = [
         force_case(
             c.name,

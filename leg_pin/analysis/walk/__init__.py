@@ -1,4 +1,4 @@
-"""The quadruped's controlled walk measured: its targets (speed, attitude, height, slip) and its report.
+"""The quadruped's controlled walk measured: targets (speed, attitude, height, slip) and report.
 
 The walk itself is simulated by :func:`leg_pin.sim.walk.simulate_walk`; these modules read its
 :class:`~leg_pin.sim.walk.WalkResult`.

@@ -1,4 +1,6 @@
-"""The walk's targets (issue table): speed, attitude, height, stance-foot slip, cylinder forces, push recovery.
+"""The walk's targets: speed, attitude, height, stance-foot slip, cylinder forces, push recovery.
+
+The targets are those of the issue table.
 
 Every figure is measured over the walk after the start-up (t >= START_S), on the recorded samples:
 
@@ -140,7 +142,9 @@ class WalkMetrics:
 def stance_slip_m(
     t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_s: float
 ) -> float | None:
-    """Largest horizontal foot travel over the middle 80 % of any stance that begins at or after t_from_s [m].
+    """Largest horizontal foot travel over the middle 80 % of any stance [m].
+
+    Only stances that begin at or after t_from_s count.
 
     None when no such stance was recorded (none began at or after t_from_s with three samples or
     more).
@@ -172,7 +176,9 @@ def contact_slip_m(
     stance: np.ndarray,
     t_from_s: float,
 ) -> float | None:
-    """Largest sliding of a foot's contact point over the middle 80 % of a stance beginning at or after t_from_s [m].
+    """Largest sliding of a foot's contact point over the middle 80 % of a stance [m].
+
+    Only stances beginning at or after t_from_s count.
 
     None when no such stance was recorded (as :func:`stance_slip_m`).
 
@@ -197,7 +203,9 @@ def contact_slip_m(
 
 
 def recovered_speed_m_s(result: WalkResult) -> float | None:
-    """Mean speed along the walking direction over the period ending PUSH_RECOVERY_S after the push ends [m/s].
+    """Mean speed along the walking direction after the push [m/s].
+
+    Over the period that ends PUSH_RECOVERY_S after the push ends.
 
     Args:
         result: The simulated walk.
@@ -217,7 +225,9 @@ def recovered_speed_m_s(result: WalkResult) -> float | None:
 
 
 def walk_metrics(result: WalkResult) -> WalkMetrics:
-    """Measure a walk against the targets of its gait class (None where the record cannot give a figure).
+    """Measure a walk against the targets of its gait class.
+
+    None where the record cannot give a figure.
 
     Args:
         result: The simulated walk.

@@ -1,4 +1,4 @@
-"""What the walk shows: targets, peak cylinder forces and the energy index beside the quasi-static trot.
+"""What the walk shows: targets, peak cylinder forces, energy index beside the quasi-static trot.
 
 Energy index (paper eq. 107-108) of the simulated walk: PE = sum over the twelve cylinders of the
 integral of |tau l_dot| over the measured walk (hydraulic cylinders do not recover energy),
@@ -58,7 +58,9 @@ class WalkReport:
     peak_quasi_static_n: np.ndarray | None
 
     def as_trot_result(self, fps: float = VIEWER_FPS) -> TrotResult:
-        """The walk as a MuJoCo trot of :mod:`leg_pin.sim.servo_trot` (for its viewer page), at ``fps``.
+        """The walk as a MuJoCo trot of :mod:`leg_pin.sim.servo_trot` at ``fps``.
+
+        For that module's viewer page.
 
         Args:
             fps: Frames per second kept [1/s].
@@ -133,7 +135,10 @@ def walk_report(result: WalkResult, quasi_static: bool = True) -> WalkReport:
 
 
 def report_summary(report: WalkReport) -> dict[str, Any]:
-    """The report as a JSON-ready dictionary (SI units; None: not measured, see the module docstring)."""
+    """The report as a JSON-ready dictionary (SI units).
+
+    None: not measured, see the module docstring.
+    """
     r, m = report.result, report.metrics
     s = r.spec
     peaks = m.peak_tau_n
@@ -202,7 +207,10 @@ def _fall_line(result: WalkResult) -> list[str]:
 
 
 def _target_line(label: str, figure: str | None, target: str, verdict: bool | None) -> str:
-    """``label: figure (target ...): verdict``, or ``label: not measured (target ...)`` without a figure."""
+    """``label: figure (target ...): verdict``, or ``label: not measured (target ...)``.
+
+    The second form is used without a figure.
+    """
     if figure is None:
         return f"  {label}: {NOT_MEASURED} (target {target})"
     return f"  {label}: {figure} (target {target}): {VERDICT[verdict]}"
@@ -218,7 +226,8 @@ def _figures(m: WalkMetrics) -> dict[str, str | None]:
     out: dict[str, str | None] = dict.fromkeys(m.checks())
     if m.mean_speed_m_s is not None and m.speed_error is not None:
         out["speed"] = (
-            f"{m.mean_speed_m_s:.4f} m/s vs commanded {m.commanded_speed_m_s:.4f} m/s, {100 * m.speed_error:.2f} % off"
+            f"{m.mean_speed_m_s:.4f} m/s vs commanded {m.commanded_speed_m_s:.4f} m/s, "
+            f"{100 * m.speed_error:.2f} % off"
         )
     if m.max_roll_deg is not None and m.max_pitch_deg is not None:
         out["attitude"] = (
@@ -241,7 +250,7 @@ def _figures(m: WalkMetrics) -> dict[str, str | None]:
 
 
 def _target_lines(m: WalkMetrics) -> list[str]:
-    """One line per target of the gait class: the figure (or "not measured"), the target, the verdict."""
+    """One line per target of the gait class: figure (or "not measured"), target, verdict."""
     speed, tilt, height, slip, sat = m.targets
     rows = {
         "speed": ("mean speed", f"<= {100 * speed:g} %"),
@@ -261,7 +270,8 @@ def _target_lines(m: WalkMetrics) -> list[str]:
             lines.append(_target_line(label, figures[name], target, checks[name]))
         if name == "slip":
             lines[-1] += (
-                f"; foot centre travel, rolling included: {_mm(m.max_foot_travel_m) or NOT_MEASURED}"
+                "; foot centre travel, rolling included: "
+                f"{_mm(m.max_foot_travel_m) or NOT_MEASURED}"
             )
     return lines
 
@@ -289,22 +299,27 @@ def _force_lines(report: WalkReport) -> list[str]:
 
 
 def report_text(report: WalkReport) -> str:
-    """The report as text: targets (met, missed or not measured), forces and energy beside the quasi-static trot."""
+    """The report as text: targets, forces and energy beside the quasi-static trot.
+
+    Each target is met, missed or not measured.
+    """
     r, m = report.result, report.metrics
     s = r.spec
     lines = [
-        f"walk in MuJoCo: {s.trot.direction}, step {s.trot.step_m:g} m, lift {s.trot.lift_m:g} m, period "
-        f"{s.trot.period_s:g} s; start-up {START_S:g} s, then {m.duration_s:.2f} s measured (wall {r.wall_s:.1f} s)",
+        f"walk in MuJoCo: {s.trot.direction}, step {s.trot.step_m:g} m, lift {s.trot.lift_m:g} m, "
+        f"period {s.trot.period_s:g} s; start-up {START_S:g} s, then {m.duration_s:.2f} s measured "
+        f"(wall {r.wall_s:.1f} s)",
     ]
     if s.push is not None:
         lines.append(
-            f"  push: {s.push.force_n:g} N sideways for {s.push.duration_s:g} s at {s.push.start_s:g} s "
-            f"({s.push.impulse_n_s:g} N s)"
+            f"  push: {s.push.force_n:g} N sideways for {s.push.duration_s:g} s at "
+            f"{s.push.start_s:g} s ({s.push.impulse_n_s:g} N s)"
         )
     lines += _fall_line(r) + _target_lines(m)
     lines += [
         f"  QP: {r.qp_solves} solved by ProxQP, {r.qp_fallbacks} fallbacks (static share)",
-        f"  control step {1e6 * r.control_s / max(r.control_steps, 1):.0f} us (mean of {r.control_steps})",
+        f"  control step {1e6 * r.control_s / max(r.control_steps, 1):.0f} us (mean of "
+        f"{r.control_steps})",
     ]
     lines += _force_lines(report)
     verdict = "all met" if m.met else ""
@@ -317,7 +332,10 @@ def report_text(report: WalkReport) -> str:
 
 
 def csv_text(result: WalkResult) -> str:
-    """The recorded walk as CSV (SI units; contact forces as MuJoCo computed them, for the record)."""
+    """The recorded walk as CSV (SI units).
+
+    Contact forces as MuJoCo computed them, for the record.
+    """
     cols = [
         "t",
         "trunk_x",
@@ -362,7 +380,10 @@ def csv_text(result: WalkResult) -> str:
 
 
 def write_walk_csv(result: WalkResult, path: Path) -> Path:
-    """Write :func:`csv_text` (the walk's time series, not a gait CSV) atomically; returns the path."""
+    """Write :func:`csv_text` (the walk's time series, not a gait CSV) atomically.
+
+    Returns the path.
+    """
     write_atomic(path, csv_text(result))
     return path
 

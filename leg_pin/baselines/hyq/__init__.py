@@ -1,4 +1,4 @@
-"""Serial-leg baseline: one leg of IIT's HyQ (HAA, HFE, KFE) with the hip fixed, on the hybrid leg's foot task.
+"""Serial-leg baseline: a hip-fixed leg of IIT's HyQ (HAA, HFE, KFE) on the hybrid leg's foot task.
 
 Model. ``hyq_no_sensors.urdf`` of the ``example-robot-data`` package (located by
 :func:`find_hyq_urdf`) is loaded with ``pin.buildModelFromUrdf`` (kinematics and inertia only, no
@@ -15,16 +15,15 @@ straight down below the HAA axis (HFE 0.08 m below it, thigh 0.35 m, shank 0.346
 
 Nominal foot point. The gait (:mod:`leg_pin.motion.gait`) is centred on (0, 0, -height) in the hip
 frame. For HyQ the height is the depth of the foot right below the HAA joint with the knee flexed to
-the
-middle of its URDF range (|KFE| = (0.349 + 2.443)/2 = 1.396 rad, 80 deg); it gives 0.613 m. Why:
+the middle of its URDF range (|KFE| = (0.349 + 2.443)/2 = 1.396 rad, 80 deg); it gives 0.613 m. Why:
 the hybrid leg's nominal point (0.80 m) is at 0.80 of its longest reach (1.005 m, pantograph at its
 15 deg limit) with the pantograph half-angle (39.7 deg) inside its 15-75 deg range; HyQ's mid-range
 knee puts the foot at 0.80 of its longest reach from the HAA axis (0.765 m, knee at its 0.349 rad
-limit), so both legs can lengthen and shorten by comparable fractions about their nominal point.
-The foot right below the hip mirrors the hybrid leg's path, centred below its hip O: the vertical
-load then has no lever arm about the hip pitch axis and all of it about the knee. HyQ's own
-``standing`` posture in the package's SRDF (knee 1.5 rad, 0.589 m) is close to it; pass
-``knee_flexion_rad=1.5`` to :func:`load_hyq_leg` for it, or set the gait's ``height_m`` directly.
+limit), so both legs can lengthen and shorten by comparable fractions about their nominal point. The
+foot right below the hip mirrors the hybrid leg's path, centred below its hip O: the vertical load
+then has no lever arm about the hip pitch axis and all of it about the knee. HyQ's own ``standing``
+posture in the package's SRDF (knee 1.5 rad, 0.589 m) is close to it; pass ``knee_flexion_rad=1.5``
+to :func:`load_hyq_leg` for it, or set the gait's ``height_m`` directly.
 
 Out of reach. HyQ's leg is shorter than the hybrid leg (0.696 m of links against 1.04 m); every foot
 point is checked against the URDF's joint limits and the leg's geometric reach and a gait that
@@ -39,10 +38,8 @@ the foot ((0, 0, load) in stance), the same convention as the hybrid leg's
 ``tau = GV^-T (f - f_ground)``.
 
 Comparison (:func:`compare_with_hybrid`). HyQ's efforts are joint torques [N m], the hybrid leg's
-are
-cylinder forces [N]: they are reported side by side but are not comparable. Power [W], energy [J]
-    and
-the energy index eta = PE / (m g L1) (paper eq. 107-108, PE = 4 legs x integral of
+are cylinder forces [N]: they are reported side by side but are not comparable. Power [W], energy
+[J] and the energy index eta = PE / (m g L1) (paper eq. 107-108, PE = 4 legs x integral of
 sum_j |tau_j rate_j| dt over one period, m g = 2400 N, L1 = step) are. The 1200 N stance load is
 about 2.8 times what HyQ itself (86.8 kg in this URDF) puts on each of its two stance legs in a
 trot; its knee torque then exceeds the URDF's 150 N m effort limit, which is reported, not enforced.

@@ -1,4 +1,4 @@
-"""Find HyQ's URDF (``hyq_no_sensors.urdf``) in the installed ``example-robot-data``, and load one leg of it.
+"""Find HyQ's URDF (``hyq_no_sensors.urdf``) in installed ``example-robot-data``; load one leg.
 
 ``example-robot-data`` 6.x is a cmeel wheel without a Python loader: its robot descriptions are
 installed under ``<site-packages>/cmeel.prefix/share/example-robot-data/robots/``. The file is
@@ -45,7 +45,7 @@ DISTRIBUTION = "example-robot-data"
 
 
 def _as_file(path: Path) -> Path:
-    """The URDF a user-given path designates: the path itself, or ``path / HYQ_URDF_NAME`` for a folder."""
+    """URDF a user-given path designates: the path, or ``path / HYQ_URDF_NAME`` for a folder."""
     return path / HYQ_URDF_NAME if path.is_dir() else path
 
 
@@ -60,12 +60,15 @@ def _distribution_candidates() -> tuple[list[Path], str]:
     found = [
         Path(str(dist.locate_file(f))) for f in files if str(f).replace("\\", "/").endswith(suffix)
     ]
-    where = f"files recorded for distribution {DISTRIBUTION!r} {dist.version} (entries ending with {suffix})"
+    where = (
+        f"files recorded for distribution {DISTRIBUTION!r} {dist.version} "
+        f"(entries ending with {suffix})"
+    )
     return found, where
 
 
 def _default_roots() -> list[Path]:
-    """Folders that may hold a ``cmeel.prefix``: sys.path entries and site-packages folders, in order."""
+    """Folders that may hold a ``cmeel.prefix``: sys.path entries, then site-packages folders."""
     roots: list[str] = list(sys.path)
     try:
         roots += site.getsitepackages()
@@ -111,7 +114,8 @@ def find_hyq_urdf(
         if candidate.is_file():
             return candidate.resolve()
         raise ModelFileError(
-            f"cannot find HyQ's URDF {HYQ_URDF_NAME}: {override[1]} names {candidate}, which is not a file "
+            f"cannot find HyQ's URDF {HYQ_URDF_NAME}: {override[1]} names {candidate}, "
+            "which is not a file "
             "(an explicit location is not combined with the package search)"
         )
 
@@ -137,7 +141,7 @@ def find_hyq_urdf(
 
 
 def hyq_package_dir(urdf_path: str | os.PathLike) -> Path:
-    """Folder to pass as ``package_dirs`` so that ``package://example-robot-data/...`` meshes resolve.
+    """Folder to pass as ``package_dirs`` so ``package://example-robot-data/...`` meshes resolve.
 
     Args:
         urdf_path: Path of ``hyq_no_sensors.urdf`` inside ``.../share/example-robot-data/robots/
@@ -170,7 +174,8 @@ def reduced_leg_model(path: Path, joint_names: tuple[str, str, str], foot_frame:
     missing = [n for n in joint_names if not full.existJointName(n)]
     if missing or not full.existFrame(foot_frame) or not full.existFrame("trunk"):
         raise ModelFileError(
-            f"HyQ URDF {path} lacks {missing or ''} {foot_frame!r} or 'trunk' (expected HyQ's names)"
+            f"HyQ URDF {path} lacks {missing or ''} {foot_frame!r} or 'trunk' "
+            "(expected HyQ's names)"
         )
     lock = [j for j in range(1, full.njoints) if full.names[j] not in joint_names]
     model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full

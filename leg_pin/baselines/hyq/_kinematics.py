@@ -72,7 +72,7 @@ class LegGeometry:
         return float(r.min()), float(r.max())
 
     def distance_for_flexion(self, flexion_rad: float) -> float:
-        """HFE-foot distance [m] when the shank is turned by ``flexion_rad`` from the thigh's direction."""
+        """HFE-foot distance [m] with the shank turned by ``flexion_rad`` from the thigh's line."""
         return float(
             np.abs(
                 self.thigh_m
@@ -198,7 +198,9 @@ class Solution:
 
 
 def solve(geo: LegGeometry, foot: np.ndarray) -> Solution:
-    """Closed-form inverse kinematics, every sample classified (no exception, no NaN in valid samples).
+    """Closed-form inverse kinematics, every sample classified.
+
+    No exception is raised, and valid samples hold no NaN.
 
     Args:
         geo: Leg geometry.

@@ -33,7 +33,7 @@ ACTUATORS_HYBRID = ("cylinder_upper", "cylinder_lower", "cylinder_swing")
 
 
 def hybrid_actuators(traj: FootTrajectory) -> tuple[np.ndarray, np.ndarray]:
-    """The hybrid leg's cylinder forces and rates along a foot trajectory (the registry's "hand" model).
+    """The hybrid leg's cylinder forces and rates along a foot trajectory (registry's "hand" model).
 
     Args:
         traj: Foot trajectory in the hybrid leg's hip frame.
@@ -173,7 +173,9 @@ def _hybrid_case(
 def _hyq_case(
     hyq: HyQLeg, spec: GaitSpec, samples: int, common: dict
 ) -> tuple[ActuatorSummary | None, str | None, float | None]:
-    """HyQ's leg on one gait, centred on its own nominal point: its summary, or why not and its longest step.
+    """HyQ's leg on one gait, centred on its own nominal point.
+
+    Gives its summary, or why not and its longest step.
 
     Args:
         hyq: The HyQ leg.
@@ -225,7 +227,8 @@ def comparison_markdown(rows: Sequence[ComparisonRow]) -> str:
     """
     head = (
         "| gait | step [m] | lift [m] | hybrid peak cylinder force [N] (upper / lower / swing) "
-        "| HyQ peak joint torque [N m] (HAA / HFE / KFE) | hybrid peak power [W] (per cylinder; total) "
+        "| HyQ peak joint torque [N m] (HAA / HFE / KFE) "
+        "| hybrid peak power [W] (per cylinder; total) "
         "| HyQ peak power [W] (per joint; total) | PE hybrid / HyQ [J] | eta hybrid | eta HyQ |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n"
     )
@@ -264,25 +267,30 @@ def comparison_markdown(rows: Sequence[ComparisonRow]) -> str:
         energy = f"{b.energy_j:.1f}" if b is not None else "-"
         energy += " / " + (f"{h.energy_j:.1f}" if h is not None else "-")
         lines.append(
-            f"| {s.direction} | {s.step_m:g} | {s.lift_m:g} | {b_force} | {h_torque} | {b_power} | {h_power} "
+            f"| {s.direction} | {s.step_m:g} | {s.lift_m:g} | {b_force} | {h_torque} "
+            f"| {b_power} | {h_power} "
             f"| {energy} | {b_eta} | {h_eta} |"
         )
     first = rows[0] if rows else None
     notes = [
         "",
-        "Cylinder forces [N] and joint torques [N m] are different quantities and are not compared; power [W], "
+        "Cylinder forces [N] and joint torques [N m] are different quantities and are not "
+        "compared; power [W], "
         "energy PE [J] and eta are.",
     ]
     if first is not None:
         ref = first.hyq or first.hybrid
         legs, weight = (ref.legs, ref.weight_n) if ref is not None else (TROT_LEGS, TROT_WEIGHT_N)
         notes.append(
-            f"PE = {legs} legs x integral over one period of sum_j |effort_j x rate_j| dt; eta = PE / (m g L1), "
-            f"m g = {weight:g} N, L1 = step. Hybrid leg centred {first.spec.height_m:g} m below its hip, HyQ "
-            f"{first.hyq_height_m:.3f} m below its HAA joint; stance load {first.spec.load_n:g} N on both."
+            f"PE = {legs} legs x integral over one period of sum_j |effort_j x rate_j| dt; "
+            f"eta = PE / (m g L1), m g = {weight:g} N, L1 = step. "
+            f"Hybrid leg centred {first.spec.height_m:g} m below its hip, "
+            f"HyQ {first.hyq_height_m:.3f} m below its HAA joint; "
+            f"stance load {first.spec.load_n:g} N on both."
         )
     if over_limit:
         notes.append(
-            "* above the URDF effort limit of HyQ's joint (150 N m): the load exceeds what HyQ is rated for."
+            "* above the URDF effort limit of HyQ's joint (150 N m): "
+            "the load exceeds what HyQ is rated for."
         )
     return head + "\n".join(lines) + "\n" + "\n".join(notes) + "\n"

@@ -1,4 +1,4 @@
-"""HyQ's leg on a gait: its dynamics along the cycle, its longest step, actuator figures and the energy-index sweeps."""
+"""HyQ's leg along a gait cycle: dynamics, longest step, actuator figures, energy-index sweeps."""
 
 from __future__ import annotations
 
@@ -55,13 +55,16 @@ class HyQGait:
 
 def _describe_gait(spec: GaitSpec) -> str:
     return (
-        f"{spec.direction} gait, step {spec.step_m:g} m, lift {spec.lift_m:g} m, height {spec.height_m:.6g} m, "
+        f"{spec.direction} gait, step {spec.step_m:g} m, lift {spec.lift_m:g} m, "
+        f"height {spec.height_m:.6g} m, "
         f"swing {spec.swing_s:g} s, stance {spec.stance_s:g} s"
     )
 
 
 def gait_dynamics(leg: HyQLeg, gait: GaitSpec | FootTrajectory, samples: int = 2001) -> HyQGait:
-    """Joint motion, torques and powers of HyQ's leg along a gait (taken as given: see :func:`hyq_spec`).
+    """Joint motion, torques and powers of HyQ's leg along a gait.
+
+    The gait is taken as given: see :func:`hyq_spec`.
 
     Args:
         leg: The HyQ leg.
@@ -149,7 +152,9 @@ def max_step(
 
 @dataclass(frozen=True)
 class ActuatorSummary:
-    """Peak effort, power and energy of three actuators along one gait period, and the trot's energy index.
+    """Peak effort, power and energy of three actuators over one gait period.
+
+    It also holds the trot's energy index.
 
     Attributes:
         names: Actuator names.
@@ -240,7 +245,8 @@ def actuator_summary(
         or rate.shape != effort.shape
     ):
         raise LegPinError(
-            f"actuator summary: need t (N,), effort and rate (N, 3); got {t.shape}, {effort.shape}, {rate.shape}"
+            "actuator summary: need t (N,), effort and rate (N, 3); "
+            f"got {t.shape}, {effort.shape}, {rate.shape}"
         )
     if not (np.isfinite(t).all() and np.isfinite(effort).all() and np.isfinite(rate).all()):
         raise LegPinError("actuator summary: non-finite instants, efforts or rates")

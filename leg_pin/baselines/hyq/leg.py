@@ -1,4 +1,4 @@
-"""One HyQ leg with its hip fixed: the model, foot position, inverse kinematics, joint motion, inverse dynamics.
+"""One hip-fixed HyQ leg: model, foot position, inverse kinematics, joint motion, inverse dynamics.
 
 See :mod:`leg_pin.baselines.hyq` for the model, the hip frame, the nominal foot point and the
 conventions (tau = rnea(q, q_dot, q_ddot) - J^T F, F the force of the ground on the foot).
@@ -141,7 +141,8 @@ def load_hyq_leg(
     q2 = [geometry.kfe_sign * (s * knee_flexion_rad - delta) for s in (1.0, -1.0)]
     if not math.isfinite(knee_flexion_rad) or not any(lower[2] <= x <= upper[2] for x in q2):
         raise ParameterError(
-            f"knee flexion {knee_flexion_rad!r} rad is outside HyQ's KFE range [{lower[2]:.6g}, {upper[2]:.6g}] rad"
+            f"knee flexion {knee_flexion_rad!r} rad is outside HyQ's KFE range "
+            f"[{lower[2]:.6g}, {upper[2]:.6g}] rad"
         )
     dist = geometry.distance_for_flexion(knee_flexion_rad)
     x_h, z_h = geometry.hfe_m.imag, geometry.hfe_m.real
@@ -212,8 +213,9 @@ def _failure_text(
         )
     if code == _kin.KFE_LIMIT:
         return "KFE limit", (
-            f"its distance {sol.distance_m[i]:.6g} m from the HFE axis needs a knee angle outside the KFE limits "
-            f"[{lo[2]:.6g}, {hi[2]:.6g}] rad, which allow [{leg.reach_m[0]:.6g}, {leg.reach_m[1]:.6g}] m"
+            f"its distance {sol.distance_m[i]:.6g} m from the HFE axis needs a knee angle outside "
+            f"the KFE limits [{lo[2]:.6g}, {hi[2]:.6g}] rad, "
+            f"which allow [{leg.reach_m[0]:.6g}, {leg.reach_m[1]:.6g}] m"
         )
     k = {_kin.HAA_LIMIT: 0, _kin.HFE_LIMIT: 1}.get(code)
     if k is None:  # a limit broken after the Newton polish
@@ -232,7 +234,8 @@ def _raise_unreachable(
     limit, text = _failure_text(leg, sol, i, q)
     at = where(i) if where is not None else f"sample {i} of {len(foot)}"
     raise WorkspaceError(
-        f"{prefix}: foot point {np.round(foot[i], 6).tolist()} m (hip frame) at {at} is out of reach of HyQ's "
+        f"{prefix}: foot point {np.round(foot[i], 6).tolist()} m (hip frame) at {at} "
+        "is out of reach of HyQ's "
         f"{leg.leg} leg: {text}; {len(bad)} of {len(foot)} samples are out of reach",
         sample=i,
         foot_m=foot[i].copy(),
@@ -241,7 +244,7 @@ def _raise_unreachable(
 
 
 def _foot_jacobians(leg: HyQLeg, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Foot linear Jacobians (LOCAL_WORLD_ALIGNED), (N, 3, 3), and foot points in the world, (N, 3) [m]."""
+    """Foot linear Jacobians (LOCAL_WORLD_ALIGNED), (N, 3, 3), and world foot points, (N, 3) [m]."""
     model, data, fid = leg.model, leg.data, leg.foot_frame_id
     J, pos = np.empty((q.shape[0], 3, 3)), np.empty((q.shape[0], 3))
     for i, qi in enumerate(q):
@@ -290,7 +293,7 @@ def hyq_inverse_kinematics(
 
 
 def _ik(leg: HyQLeg, foot_hip_m, where=None) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`hyq_inverse_kinematics`, also returning the foot Jacobians at the solution, (N, 3, 3)."""
+    """:func:`hyq_inverse_kinematics`, also returning the solution's foot Jacobians, (N, 3, 3)."""
     foot = sample_array(foot_hip_m, 3, "foot points", error=LegPinError)
     sol = _kin.solve(leg.geometry, foot)
     if (sol.code != _kin.OK).any():

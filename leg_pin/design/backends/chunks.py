@@ -1,4 +1,4 @@
-"""Batches cut into chunks, evaluated, and collected back in batch order: what every back-end shares.
+"""Batches cut into chunks, evaluated, collected back in batch order: what every back-end shares.
 
 Chunks (:func:`chunk_bounds`): guided self-scheduling. A batch is cut into chunks whose size
 falls with the designs still unassigned, ``ceil(remaining / (CHUNKS_PER_WORKER * workers))``:
@@ -35,7 +35,7 @@ ProgressCallback = Callable[[int], None]
 
 
 class BatchInterrupted(KeyboardInterrupt):
-    """Ctrl-C during a batch; ``finished`` maps batch index -> evaluation of the designs that completed."""
+    """Ctrl-C in a batch; ``finished`` maps batch index -> evaluation of each completed design."""
 
     def __init__(self, finished: dict[int, DesignEvaluation]):
         """Keep the finished evaluations (see the class docstring)."""

@@ -49,7 +49,8 @@ def check_scheduler_address(address: str) -> str:
             raise ValueError("no host")
     except (ValueError, TypeError) as exc:
         raise DesignError(
-            f"scheduler address {address!r} is not a Dask address ({exc}); expected scheme://host:port with scheme "
+            f"scheduler address {address!r} is not a Dask address ({exc}); "
+            "expected scheme://host:port with scheme "
             f"one of {', '.join(sorted(backends))}"
         ) from None
     return text
@@ -97,19 +98,22 @@ def probe_scheduler(address: str, timeout_s: float) -> None:
                 if not status.startswith(b"HTTP/1.1 101"):
                     shown = status.decode(errors="replace")[:60] or "nothing"
                     raise DesignError(
-                        f"no Dask scheduler at {address}: the server answered a websocket upgrade with {shown!r} "
+                        f"no Dask scheduler at {address}: the server answered a websocket upgrade "
+                        f"with {shown!r} "
                         "(an HTTP server, not a Dask websocket endpoint)"
                     )
                 return
             first = sock.recv(8)
     except TimeoutError:
         raise DesignError(
-            f"no Dask scheduler answered at {address} within {timeout_s:g} s (nothing answered the connection, or "
+            f"no Dask scheduler answered at {address} within {timeout_s:g} s "
+            "(nothing answered the connection, or "
             "the listener sent no Dask handshake)"
         ) from None
     except OSError as exc:
         raise DesignError(
-            f"cannot reach a Dask scheduler at {address} within {timeout_s:g} s: {exc.strerror or exc}"
+            f"cannot reach a Dask scheduler at {address} within {timeout_s:g} s: "
+            f"{exc.strerror or exc}"
         ) from None
     if not first or first.startswith(b"HTTP/"):
         what = "closed the connection" if not first else "is an HTTP server"
@@ -142,7 +146,8 @@ class DaskBackend:
             or not 0 < timeout_s <= MAX_CONNECT_TIMEOUT_S
         ):
             raise DesignError(
-                f"connect timeout = {timeout_s!r} s breaks the limit 0 < timeout <= {MAX_CONNECT_TIMEOUT_S:g} s"
+                f"connect timeout = {timeout_s!r} s breaks the limit "
+                f"0 < timeout <= {MAX_CONNECT_TIMEOUT_S:g} s"
             )
         from distributed import Client
 
@@ -155,7 +160,8 @@ class DaskBackend:
             except Exception as exc:  # noqa: BLE001 - any failure to connect (OSError, a websocket error, ...)
                 reason = " ".join(str(exc).split()) or type(exc).__name__
                 raise DesignError(
-                    f"cannot reach a Dask scheduler at {address} within {timeout_s:g} s: {type(exc).__name__}: "
+                    f"cannot reach a Dask scheduler at {address} within {timeout_s:g} s: "
+                    f"{type(exc).__name__}: "
                     f"{reason[:200]}"
                 ) from None
         self.client = client
@@ -198,7 +204,7 @@ class DaskBackend:
 
 
 def _bridge(dask_future: Any) -> Future:
-    """A ``concurrent.futures.Future`` completed by a Dask future (so one waiting loop serves both)."""
+    """A ``concurrent.futures.Future`` completed by a Dask future (one waiting loop serves both)."""
     future: Future = Future()
 
     def done(f: Any) -> None:

@@ -34,7 +34,7 @@ def check_backend_options(
 def make_backend(
     workers: int | None = None, scheduler: str | None = None, connect_timeout_s: float | None = None
 ) -> LocalBackend | DaskBackend:
-    """The back-end of the command line: a Dask scheduler if ``scheduler`` is given, else a local pool.
+    """The command line's back-end: a Dask scheduler if ``scheduler`` is given, else a local pool.
 
     Args:
         workers: Local worker processes, 1..MAX_WORKERS (default: every core).

@@ -38,9 +38,9 @@ from .chunks import (
 START_TIMEOUT_S = 120.0
 #: Why a pool worker may die while starting, said with the error.
 _BROKEN_POOL_HINT = (
-    "a design worker process exited abruptly (out of memory, killed, or the main script runs its command on "
-    'import: a script that starts a pool needs an `if __name__ == "__main__":` guard, since each spawned '
-    "worker imports it)"
+    "a design worker process exited abruptly (out of memory, killed, or the main script runs its "
+    'command on import: a script that starts a pool needs an `if __name__ == "__main__":` guard, '
+    "since each spawned worker imports it)"
 )
 #: Most local worker processes a pool may start.
 MAX_WORKERS = 64
@@ -50,7 +50,7 @@ _WORKER_PROBLEM: DesignProblem | None = None
 
 
 def _init_worker(problem: DesignProblem) -> None:
-    """Set up a pool worker: ignore Ctrl-C, keep the problem, warm the imports and the gait template."""
+    """Set up a pool worker: ignore Ctrl-C, keep the problem, warm the imports and gait template."""
     global _WORKER_PROBLEM
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _WORKER_PROBLEM = problem
@@ -65,7 +65,10 @@ def _pool_chunk(xs: np.ndarray) -> ChunkResult:
 
 
 def _worker_pid(hold_s: float) -> int:
-    """This worker's process id, after holding it ``hold_s`` seconds (so that the others take the next tasks)."""
+    """This worker's process id, after holding it ``hold_s`` seconds.
+
+    So that the others take the next tasks.
+    """
     time.sleep(hold_s)
     return os.getpid()
 
@@ -118,7 +121,7 @@ class LocalBackend:
         return self._pool
 
     def start(self, problem: DesignProblem, timeout_s: float = START_TIMEOUT_S) -> None:
-        """Start every worker for ``problem`` and wait until each has warmed up (no-op with one worker).
+        """Start every worker for ``problem`` and wait until each is warm (no-op with one worker).
 
         :meth:`map` starts the pool itself when needed; call this first to keep the start-up (about
         0.5 s: a fresh interpreter per worker, its imports and gait template) out of a timing.
@@ -145,7 +148,8 @@ class LocalBackend:
             left = deadline - time.monotonic()
             if left <= 0:
                 raise DesignError(
-                    f"only {len(seen)} of {self.workers} design workers started within {timeout_s:g} s"
+                    f"only {len(seen)} of {self.workers} design workers started "
+                    f"within {timeout_s:g} s"
                 )
             futures = [pool.submit(_worker_pid, 0.02) for _ in range(self.workers)]
             done, _ = wait(futures, timeout=left)

@@ -1,4 +1,6 @@
-"""The hand-derived Lagrangian model of the leg (the paper's method, eq. 11-104), registry name ``"hand"``.
+"""The hand-derived Lagrangian model of the leg, registry name ``"hand"``.
+
+The paper's method, eq. 11-104.
 
 * :class:`HandModel`: the model behind :class:`~leg_pin.dynamics.base.DynamicsModel` (and the
   foot-coordinate maps and energies of :class:`~leg_pin.dynamics.base.FootCoordinateModel`);

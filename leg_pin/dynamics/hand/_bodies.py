@@ -61,7 +61,7 @@ class BodyTable:
         return np.stack([v[0], c * v[1] - s * v[2], s * v[1] + c * v[2]])
 
     def body_jacobians(self, grad: np.ndarray) -> dict:
-        """Per body: (G, GC), the angular-velocity and CoM-velocity Jacobians w.r.t. the foot velocity.
+        """Per body: (G, GC), the angular- and CoM-velocity Jacobians w.r.t. the foot velocity.
 
         Leg-plane body: omega = phi_dot X + a_dot n with n = R_x(phi) (0, -1, 0), so
         G = X grad(phi)^T + n grad(a)^T, grad(a) = k_alpha grad(alpha) + k_beta grad(beta); its CoM
@@ -147,7 +147,9 @@ class BodyTable:
         return {name: out[name] for name in BODY_NAMES}
 
     def mass_matrix(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Generalised inertia on the crank speeds, D_u = sum_i W_i^T I_i W_i + m_i V_i^T V_i [kg m^2].
+        """Generalised inertia on the crank speeds.
+
+        D_u = sum_i W_i^T I_i W_i + m_i V_i^T V_i [kg m^2].
 
         With W_i, V_i the Jacobians of omega_i and v_Ci w.r.t. u_dot (leg-frame axes): leg-plane
         body, omega = (phi_dot, -a_dot, 0) and I = i_t 1 + mu u u^T with u in the plane, so
@@ -170,7 +172,10 @@ class BodyTable:
         return d_aa, d_ab, d_bb, d_pp
 
     def body_motion(self, tm: TrackMotion) -> dict:
-        """Per body: (omega, omega_dot, v_com, a_com) in hip axes, each (N, 3), from the track motion."""
+        """Per body: (omega, omega_dot, v_com, a_com) in hip axes, each (N, 3).
+
+        From the track motion.
+        """
         geo = self.geo
         k, m = geo.constants, geo.params.inertia
         ph_d, ph_dd = tm.rate["phi"], tm.acc["phi"]

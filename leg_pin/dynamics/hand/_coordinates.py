@@ -1,4 +1,4 @@
-"""Spherical coordinates of the foot and the input checks of the hand-derived model (private helper).
+"""Spherical coordinates of the foot and input checks of the hand-derived model (private helper).
 
 The foot point p = R_x(phi) R_y(psi) (0, 0, -4 l cos(theta)) in the hip frame, its closed-form
 derivatives with respect to (theta, psi, phi) and the crank drivers (alpha, beta, phi), and
@@ -81,7 +81,10 @@ def angle_rates(
 
 
 def foot_jacobian(pose: LegPose, l: float) -> npt.NDArray[np.float64]:
-    """dp/d(theta, psi, phi) of p = R_x(phi) R_y(psi) (0, 0, -4 l cos(theta)), (3, N, 3): [angle, sample, component]."""
+    """dp/d(theta, psi, phi) of p = R_x(phi) R_y(psi) (0, 0, -4 l cos(theta)).
+
+    Shape (3, N, 3): [angle, sample, component].
+    """
     p = pose.foot
     r = 4.0 * l * np.cos(pose.theta)
     sps, cps = np.sin(pose.psi), np.cos(pose.psi)
@@ -93,7 +96,10 @@ def foot_jacobian(pose: LegPose, l: float) -> npt.NDArray[np.float64]:
 
 
 def to_drivers(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """(theta, psi, phi) components -> (alpha, beta, phi): alpha = 3pi/2 - psi + theta, beta = 3pi/2 - psi - theta."""
+    """(theta, psi, phi) components -> (alpha, beta, phi).
+
+    alpha = 3pi/2 - psi + theta, beta = 3pi/2 - psi - theta.
+    """
     return np.stack([x[0] - x[1], -x[0] - x[1], x[2]])
 
 
@@ -107,8 +113,9 @@ def raise_if_singular(
             deg = np.degrees
             raise SingularityError(
                 f"{what}: sample {i}, foot point {np.round(pose.foot[i], 9).tolist()} m (theta = "
-                f"{deg(pose.theta[i]):.6g} deg, psi = {deg(pose.psi[i]):.6g} deg, phi = {deg(pose.phi[i]):.6g} deg) "
-                f"is singular: {reason} = {values[i]:.3e}, |.| < SINGULARITY_TOLERANCE = {SINGULARITY_TOLERANCE:g}"
+                f"{deg(pose.theta[i]):.6g} deg, psi = {deg(pose.psi[i]):.6g} deg, "
+                f"phi = {deg(pose.phi[i]):.6g} deg) is singular: {reason} = {values[i]:.3e}, "
+                f"|.| < SINGULARITY_TOLERANCE = {SINGULARITY_TOLERANCE:g}"
             )
 
 

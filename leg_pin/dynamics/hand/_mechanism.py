@@ -23,7 +23,8 @@ point (x, z) is (x, 0, z) there and (x, -z sin(phi), z cos(phi)) in the hip fram
 in-plane angle a (from +X toward the rolled +Z: a rotation about -Y) has
 
     omega = (phi_dot, -a_dot, 0),          omega_dot = (phi_ddot, -a_ddot, -a_dot phi_dot),
-    v_C   = (x_dot, -phi_dot z, z_dot),    a_C = (x_ddot, -2 phi_dot z_dot - phi_ddot z, z_ddot - phi_dot^2 z),
+    v_C   = (x_dot, -phi_dot z, z_dot),    a_C = (x_ddot, -2 phi_dot z_dot - phi_ddot z,
+                                                  z_ddot - phi_dot^2 z),
 
 and hip +Z is (0, sin(phi), cos(phi)) in these axes. The leg frame and the swing cylinder's
 barrel and rod turn about +X only (hip axes), and X is a principal axis of each, so their
@@ -94,7 +95,7 @@ _SLOPE = {"alpha": (1.0, 0.0), "beta": (0.0, 1.0), "axis": (0.5, 0.5)}
 
 
 def _plane_recipes(params: LegParameters):
-    """Per leg-plane body: (CoM as ((track, coefficient), ...), axis, rotation angle, inertial data).
+    """Per leg-plane body: (CoM as ((track, coefficient), ...), axis, rotation angle, inertia data).
 
     Axes are unit vectors: e_alpha (OE), e_beta (OF), e_axis (OI), u_upper, u_lower. Rotation
     angles: alpha, beta, axis (of OI, (alpha + beta)/2), upper and lower (the cylinder angles).
@@ -254,7 +255,9 @@ def _perp(a):
 
 
 def com_rows(com_terms: tuple, vectors: dict, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Per leg-plane body, sum of coefficient * vectors[track] over its CoM terms -> (x, z), each (12, N).
+    """Per leg-plane body, sum of coefficient * vectors[track] over its CoM terms -> (x, z).
+
+    Each of x and z is (12, N).
 
     Tracks missing from ``vectors`` count as zero (e.g. a fixed point in a velocity).
     """
@@ -290,7 +293,10 @@ class Cylinder:
         self.kappa = _dot2(self.u_perp, d_end) / self.length
 
     def rates(self, w_dot, w_ddot):
-        """(sigma_dot, sigma_ddot, L_ddot, u_dot, u_ddot) from the rod end's velocity and acceleration."""
+        """The rates (sigma_dot, sigma_ddot, L_ddot, u_dot, u_ddot).
+
+        From the rod end's velocity and acceleration.
+        """
         l_dot = _dot2(self.u, w_dot)
         sigma_dot = _dot2(self.u_perp, w_dot) / self.length
         l_ddot = _dot2(self.u, w_ddot) + self.length * sigma_dot**2

@@ -207,7 +207,9 @@ def inverse_dynamics(
     f_ground: npt.ArrayLike | None = None,
     params: LegParameters | None = None,
 ) -> HandDynamics:
-    """Cylinder forces along a foot motion: tau = GV^{-T} (f - f_ground), f = D a + H v + Wg (eq. 102-104).
+    """Cylinder forces along a foot motion (eq. 102-104).
+
+    tau = GV^{-T} (f - f_ground), f = D a + H v + Wg.
 
     f is evaluated by Kane's method on the crank speeds u = (alpha, beta, phi),
     f_u = sum_i (d omega_i/d u_dot)^T (I_i omega_dot_i + omega_i x I_i omega_i) + (d v_Ci/d u_dot)^T

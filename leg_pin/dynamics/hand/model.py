@@ -1,4 +1,7 @@
-"""The hand-derived Lagrangian model behind the one dynamics interface (registry name ``"hand"``)."""
+"""The hand-derived Lagrangian model behind the one dynamics interface.
+
+Registry name ``"hand"``.
+"""
 
 from __future__ import annotations
 
@@ -13,7 +16,9 @@ __all__ = ["HandModel"]
 
 
 class HandModel:
-    """The hand-derived Lagrangian model behind the one dynamics interface (registry name ``"hand"``).
+    """The hand-derived Lagrangian model behind the one dynamics interface.
+
+    Registry name ``"hand"``.
 
     It implements :class:`~leg_pin.dynamics.base.DynamicsModel` and
     :class:`~leg_pin.dynamics.base.FootCoordinateModel` (the foot-coordinate maps and energies the
@@ -38,7 +43,9 @@ class HandModel:
         *,
         t: npt.ArrayLike | None = None,
     ) -> DynamicsResult:
-        """Cylinder forces along a foot motion; see :func:`~leg_pin.dynamics.hand.lagrangian.inverse_dynamics`.
+        """Cylinder forces along a foot motion.
+
+        See :func:`~leg_pin.dynamics.hand.lagrangian.inverse_dynamics`.
 
         Args:
             p: Foot positions, (N, 3) [m], hip frame.

@@ -1,4 +1,6 @@
-"""Explicit velocity model and second-order kinematics of the hand-derived leg model (paper eq. 31-86).
+"""Explicit velocity model and second-order kinematics of the hand-derived leg model.
+
+Paper eq. 31-86.
 
 Every Jacobian is a closed-form expression of the configuration (derivation in
 :mod:`leg_pin.dynamics.hand._mechanism`); symbols as in :mod:`leg_pin.dynamics.hand.lagrangian`.

@@ -1,4 +1,6 @@
-"""The MuJoCo virtual prototype of the leg (registry name ``"mujoco"``): a servoed forward simulation.
+"""The MuJoCo virtual prototype of the leg (registry name ``"mujoco"``).
+
+A servoed forward simulation.
 
 * :class:`MujocoModel`: the model behind :class:`~leg_pin.dynamics.base.DynamicsModel` (it
   simulates in time: ``inverse_dynamics`` needs the sample instants ``t``), and its

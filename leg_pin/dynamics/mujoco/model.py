@@ -1,4 +1,6 @@
-"""The MuJoCo virtual prototype of the leg (registry name ``"mujoco"``): the paper's ADAMS check redone.
+"""The MuJoCo virtual prototype of the leg (registry name ``"mujoco"``).
+
+The paper's ADAMS check redone.
 
 The leg of ``mjcf/hybrid_leg.xml`` (hip fixed, loops as site connects) is simulated forward in
 time. Its three cylinders are **position-servoed** along the gait's cylinder lengths by the MJCF's
@@ -104,7 +106,10 @@ def _hermite(t: np.ndarray, p: np.ndarray, v: np.ndarray, tq: np.ndarray) -> np.
 
 
 def _as_samples(name: str, value: npt.ArrayLike, n: int) -> npt.NDArray[np.float64]:
-    """A finite (n, 3) sample array (see :func:`leg_pin._util.samples.sample_array`), else a model error."""
+    """A finite (n, 3) sample array, else a model error.
+
+    See :func:`leg_pin._util.samples.sample_array`.
+    """
     return sample_array(value, 3, name, n, error=DynamicsModelError)
 
 
@@ -126,7 +131,7 @@ class _ServoPlan:
 
 
 class MujocoModel:
-    """The MuJoCo virtual prototype behind the :class:`~leg_pin.dynamics.base.DynamicsModel` interface.
+    """MuJoCo virtual prototype behind the :class:`~leg_pin.dynamics.base.DynamicsModel` interface.
 
     Args:
         params: Leg parameters (``None``: the packaged ones); the MJCF is generated in memory from
@@ -170,7 +175,10 @@ class MujocoModel:
         return servo, qadr, dadr
 
     def _joint_state(self, p0: np.ndarray, v0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Qpos of the closed configuration at foot p0 and qvel of the foot velocity v0 (central difference)."""
+        """Qpos of the closed configuration at foot p0 and qvel of the foot velocity v0.
+
+        The qvel is a central difference.
+        """
         m = self.robot.model
         h = 1e-6  # [s]
         feet = np.stack([p0, p0 + h * v0, p0 - h * v0])
@@ -210,16 +218,18 @@ class MujocoModel:
             np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all() and worst <= MAX_LOOP_GAP_M
         ):
             raise SimulationError(
-                f"MuJoCo simulation diverged by t = {t_s:.6g} s{phase}: largest loop gap {worst:.3e} m "
-                f"(limit {MAX_LOOP_GAP_M:g} m), MuJoCo's bad-acceleration warning {'on' if bad else 'off'}"
+                f"MuJoCo simulation diverged by t = {t_s:.6g} s{phase}: "
+                f"largest loop gap {worst:.3e} m (limit {MAX_LOOP_GAP_M:g} m), "
+                f"MuJoCo's bad-acceleration warning {'on' if bad else 'off'}"
             )
         forces, limits = d.actuator_force[servo], m.actuator_forcerange[servo]
         at_limit = (forces <= limits[:, 0] * (1 - 1e-9)) | (forces >= limits[:, 1] * (1 - 1e-9))
         if at_limit.any():
             j = int(np.flatnonzero(at_limit)[0])
             raise SimulationError(
-                f"MuJoCo simulation: the {ACTUATED_JOINTS[j]} servo force {forces[j]:.1f} N reached the hydraulic "
-                f"limit [{limits[j, 0]:.1f}, {limits[j, 1]:.1f}] N by t = {t_s:.6g} s{phase} (unstable servo at "
+                f"MuJoCo simulation: the {ACTUATED_JOINTS[j]} servo force {forces[j]:.1f} N "
+                f"reached the hydraulic limit [{limits[j, 0]:.1f}, {limits[j, 1]:.1f}] N "
+                f"by t = {t_s:.6g} s{phase} (unstable servo at "
                 f"this timestep, or a gait the cylinder cannot drive)"
             )
 
@@ -231,7 +241,7 @@ class MujocoModel:
         v: npt.ArrayLike,
         f_ground: npt.ArrayLike | None = None,
     ) -> SimulationResult:
-        """Servo the cylinders along the foot path (t, p, v) with the ground force and record the leg.
+        """Servo the cylinders along the foot path (t, p, v) with the ground force, record the leg.
 
         Args:
             t: Sample instants, (N,) [s], strictly increasing, N >= 2.
@@ -274,7 +284,10 @@ class MujocoModel:
         npt.NDArray[np.float64],
         npt.NDArray[np.float64],
     ]:
-        """The arguments of :meth:`simulate` as checked arrays t (N,) [s], p, v, f (N, 3) [m, m/s, N]."""
+        """The arguments of :meth:`simulate` as checked arrays.
+
+        t (N,) [s], p, v, f (N, 3) [m, m/s, N].
+        """
         t_s = np.asarray(t, dtype=float)
         if t_s.ndim != 1 or t_s.size < 2 or not np.isfinite(t_s).all() or (np.diff(t_s) <= 0).any():
             raise DynamicsModelError(
@@ -289,15 +302,19 @@ class MujocoModel:
         dp, dv = np.abs(p_m[-1] - p_m[0]).max(), np.abs(v_m_s[-1] - v_m_s[0]).max()
         if self.settle_cycles and not (dp <= PERIODIC_ATOL and dv <= PERIODIC_ATOL):
             raise DynamicsModelError(
-                "settling needs a periodic sample sequence (one full gait cycle: first and last sample equal in p "
-                f"and v within {PERIODIC_ATOL:g}); got |dp| = {dp:.3e} m, |dv| = {dv:.3e} m/s: use settle_cycles=0"
+                "settling needs a periodic sample sequence (one full gait cycle: "
+                f"first and last sample equal in p and v within {PERIODIC_ATOL:g}); "
+                f"got |dp| = {dp:.3e} m, |dv| = {dv:.3e} m/s: use settle_cycles=0"
             )
         return t_s, p_m, v_m_s, f_n
 
     def _servo_plan(
         self, t: npt.NDArray[np.float64], p: npt.NDArray[np.float64], v: npt.NDArray[np.float64]
     ) -> _ServoPlan:
-        """The sub-step grid (each interval split into equal steps <= max_timestep_s) and the servo controls on it."""
+        """The sub-step grid and the servo controls on it.
+
+        Each interval is split into equal steps <= max_timestep_s.
+        """
         m = self.robot.model
         servo, _, dadr = self._indices()
         kp, kv = m.actuator_gainprm[servo, 0], m.dof_damping[dadr] - m.actuator_biasprm[servo, 2]
@@ -305,8 +322,9 @@ class MujocoModel:
         steps = int(counts.sum()) * (1 + self.settle_cycles)
         if steps > MAX_STEPS:
             raise DynamicsModelError(
-                f"simulating t = {t[0]:g}..{t[-1]:g} s at steps of at most {self.max_timestep_s:g} s takes {steps} "
-                f"MuJoCo steps (settling included), more than the limit MAX_STEPS = {MAX_STEPS} "
+                f"simulating t = {t[0]:g}..{t[-1]:g} s at steps of at most "
+                f"{self.max_timestep_s:g} s takes {steps} MuJoCo steps (settling included), "
+                f"more than the limit MAX_STEPS = {MAX_STEPS} "
                 f"({MAX_STEPS * self.max_timestep_s:g} s of simulated time)"
             )
         steps_h = np.repeat(np.diff(t) / counts, counts)

@@ -1,4 +1,6 @@
-"""The Pinocchio constrained model of the leg (registry name ``"pinocchio"``): inverse and forward dynamics.
+"""The Pinocchio constrained model of the leg (registry name ``"pinocchio"``).
+
+Inverse and forward dynamics.
 
 Given a foot trajectory (p, v, a) in the hip frame and the force of the ground on the foot, this
 package builds constraint-consistent joint trajectories of the closed-loop model of

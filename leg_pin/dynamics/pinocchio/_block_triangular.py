@@ -1,4 +1,6 @@
-"""Batched inverses of the leg's small, sparse foot-coordinate maps (private helper of the Pinocchio model).
+"""Batched inverses of the leg's small, sparse foot-coordinate maps.
+
+A private helper of the Pinocchio model.
 
 The foot-coordinate map A = [J_loops; R_leg^T J_foot] of
 :class:`~leg_pin.dynamics.pinocchio.LegDynamics` is a 15 x 15 matrix per sample whose rows
@@ -59,7 +61,10 @@ def inverse_small(m: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
 
 
 def _closed_form_inverse(m: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """Adjugate over determinant of a batch (..., k, k), k <= 3 (floating-point warnings not silenced)."""
+    """Adjugate over determinant of a batch (..., k, k), k <= 3.
+
+    Floating-point warnings are not silenced.
+    """
     k = m.shape[-1]
     if out is None:
         out = np.empty(m.shape)
@@ -256,8 +261,8 @@ class _Bordered:
 
     This uses P's blocks as pivots without row exchanges: a sample whose pivots are poorly
     conditioned (max|D| max|P^-1| > :data:`PIVOT_CONDITION_LIMIT`, max|D| or a bound of it given by
-    the caller) is inverted again with
-    ``numpy.linalg.inv`` (partial pivoting), so the result is accurate wherever D is regular.
+    the caller) is inverted again with ``numpy.linalg.inv`` (partial pivoting), so the result is
+    accurate wherever D is regular.
 
     Args:
         interior: Block-triangular form of the interior, in the order of
@@ -385,7 +390,10 @@ def _maximum_matching(pattern: np.ndarray) -> np.ndarray:
 
 
 def _strong_components(deps: list[np.ndarray]) -> list[list[int]]:
-    """Strongly connected components of a dependency graph (Tarjan), each after those it depends on."""
+    """Strongly connected components of a dependency graph (Tarjan).
+
+    Each comes after those it depends on.
+    """
     index: dict[int, int] = {}
     low: dict[int, int] = {}
     stack: list[int] = []

@@ -1,4 +1,4 @@
-"""Side-by-side timing of the two ways to solve the foot-coordinate systems A of the Pinocchio model.
+"""Side-by-side timing of both ways to solve the foot-coordinate systems A of the Pinocchio model.
 
 Run ``python -m leg_pin.dynamics.pinocchio._solver_comparison [--samples N] [--repeats R]``. Both
 ways get the same (N, 15, 15) systems, at N feet on a closed path like the validation gait's (a
@@ -127,11 +127,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     m = compare(args.samples, args.repeats)
     print(
-        f"{int(m['samples'])} foot-coordinate systems (15 x 15), best of {args.repeats} interleaved runs"
+        f"{int(m['samples'])} foot-coordinate systems (15 x 15), "
+        f"best of {args.repeats} interleaved runs"
     )
     print(f"block-triangular inverse + products   {m['block_ms']:8.2f} ms")
     print(
-        f"batched numpy.linalg.solve (3 calls)  {m['dense_solve_ms']:8.2f} ms   ({m['dense_over_block']:.2f} x)"
+        f"batched numpy.linalg.solve (3 calls)  {m['dense_solve_ms']:8.2f} ms   "
+        f"({m['dense_over_block']:.2f} x)"
     )
     print(f"  the three solves alone (no estimate) {m['dense_solve_only_ms']:8.2f} ms")
     print(f"largest relative difference           {m['max_rel_difference']:.2e}")

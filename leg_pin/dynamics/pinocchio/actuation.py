@@ -7,10 +7,10 @@ forces: ``Z^T S^T tau = Z^T b``, and with ``GV = S Z`` (l_dot = GV v)
 
     tau = GV^-T Z^T b.
 
-:func:`actuation_forces` does this for N samples, with the singularity check of the actuation
-map GV (a cylinder at its dead point). The single leg
-(:class:`~leg_pin.dynamics.pinocchio.LegDynamics`) and every leg of the whole quadruped
-(:mod:`leg_pin.quadruped.dynamics`) use it. It needs numpy only.
+:func:`actuation_forces` does this for N samples, with the singularity check of the actuation map GV
+(a cylinder at its dead point). The single leg (:class:`~leg_pin.dynamics.pinocchio.LegDynamics`)
+and every leg of the whole quadruped (:mod:`leg_pin.quadruped.dynamics`) use it. It needs numpy
+only.
 """
 
 from __future__ import annotations
@@ -42,7 +42,9 @@ def check_singular(
     foot_m: npt.NDArray[np.float64],
     describe: Callable[[int], str] | None = None,
 ) -> None:
-    """Raise for the first sample whose condition estimate exceeds :data:`SINGULAR_CONDITION` (or is nan).
+    """Raise for the first sample whose condition estimate exceeds :data:`SINGULAR_CONDITION`.
+
+    A nan estimate counts as exceeding it.
 
     Args:
         cond: Condition estimates per sample, (N,) [-].
@@ -58,7 +60,8 @@ def check_singular(
         i = int(np.flatnonzero(bad)[0])
         where = (describe or _foot_point(foot_m))(i)
         raise SingularityError(
-            f"{where}: {what} is singular (condition number estimate {cond[i]:.3e} > {SINGULAR_CONDITION:g})"
+            f"{where}: {what} is singular "
+            f"(condition number estimate {cond[i]:.3e} > {SINGULAR_CONDITION:g})"
         )
 
 

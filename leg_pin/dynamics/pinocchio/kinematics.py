@@ -1,4 +1,4 @@
-"""Joint motion of the closed-loop leg from a foot motion: position, velocity and acceleration levels.
+"""Joint motion of the closed-loop leg from a foot motion: position, velocity, acceleration levels.
 
 The Jacobian assembly, the foot-coordinate map A = [J_loops; R_leg^T J_foot] with its block
 inverse, and the drift terms of the acceleration level, as derived in
@@ -68,7 +68,9 @@ class _FootMap:
 
 
 class LegKinematics:
-    """Constraint-consistent joint motion of the closed-loop leg from a foot motion, batched over samples.
+    """Constraint-consistent joint motion of the closed-loop leg from a foot motion.
+
+    Batched over samples.
 
     The position, velocity and acceleration levels of :mod:`leg_pin.dynamics.pinocchio` (the
     Jacobian assembly, the foot-coordinate map A and its block inverse);
@@ -241,7 +243,7 @@ class LegKinematics:
         return v_body[frames].transpose(1, 2, 0), a_body[frames].transpose(1, 2, 0)
 
     def _point_stack(self, points: dict[str, npt.NDArray[np.float64]]) -> npt.NDArray[np.float64]:
-        """Points of the tracked frames (loops' first frames, second frames, foot), (3, N, F) [m]."""
+        """The tracked frames' points (loops' first frames, second frames, foot), (3, N, F) [m]."""
         names = self._loop_points + self._loop_points + [self._foot_point]
         return np.stack([points[name] for name in names], axis=-1).transpose(1, 0, 2)
 
@@ -292,7 +294,10 @@ class LegKinematics:
     def _scatter_jacobians(
         self, vals_hip: npt.NDArray[np.float64], flat_leg: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Dense J_c (N, 3 L, nv), leg-frame axes, and J_foot (N, 3, nv), hip axes, from their entries."""
+        """Dense J_c (N, 3 L, nv), leg-frame axes, and J_foot (N, 3, nv), hip axes.
+
+        From their entries.
+        """
         n, nv = vals_hip.shape[1], self.model.nv
         jc = np.zeros((n, 3 * self.n_loops * nv))
         jc[:, self._index.jc_dst] = flat_leg[:, self._index.jc_src]
@@ -319,8 +324,9 @@ class LegKinematics:
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             raise SingularityError(
-                f"sample {i}, foot point {np.round(p[i], 6).tolist()} m: a loop or foot Jacobian entry that is "
-                f"zero by structure (plane-normal row or decoupled joint) is {off[i]:.3e}, not round-off"
+                f"sample {i}, foot point {np.round(p[i], 6).tolist()} m: "
+                "a loop or foot Jacobian entry that is zero by structure "
+                f"(plane-normal row or decoupled joint) is {off[i]:.3e}, not round-off"
             )
         t = np.zeros((n, nv * nv))
         t[:, self._foot_index.t_dst] = flat[:, self._foot_index.t_src]

@@ -1,4 +1,6 @@
-"""Constrained inverse and forward dynamics of the closed-loop leg with Pinocchio, batched over samples.
+"""Constrained inverse and forward dynamics of the closed-loop leg with Pinocchio.
+
+Batched over samples.
 
 The dynamics level of :mod:`leg_pin.dynamics.pinocchio` on the joint motion of
 :class:`~leg_pin.dynamics.pinocchio.kinematics.LegKinematics`: rnea, the actuation solve
@@ -81,7 +83,9 @@ class LegDynamics(LegKinematics):
         qdot: npt.NDArray[np.float64],
         qddot: npt.NDArray[np.float64],
     ) -> npt.NDArray[np.float64]:
-        """Unconstrained inverse dynamics of every sample in one pin.rneaInParallel call, (N, nv) [N or N m].
+        """Unconstrained inverse dynamics of every sample, (N, nv) [N or N m].
+
+        In one pin.rneaInParallel call.
 
         Args:
             q: Joint coordinates, (N, 15).
@@ -232,8 +236,9 @@ class LegDynamics(LegKinematics):
                 np.isfinite(qddot[i]).all() and settings.relative_residual <= PROX_LAMBDA_STEP_N
             ):
                 raise SingularityError(
-                    f"sample {i}: pin.constraintDynamics did not converge in {settings.iter} proximal iterations "
-                    f"(loop-force step {settings.relative_residual:.3e} N > {PROX_LAMBDA_STEP_N:g} N)"
+                    f"sample {i}: pin.constraintDynamics did not converge in {settings.iter} "
+                    f"proximal iterations (loop-force step {settings.relative_residual:.3e} N > "
+                    f"{PROX_LAMBDA_STEP_N:g} N)"
                 )
             iterations[i] = settings.iter
             pin.forwardKinematics(model, data, q[i], qdot[i], qddot[i])

@@ -1,4 +1,7 @@
-"""The Pinocchio constrained model behind the one dynamics interface (registry name ``"pinocchio"``)."""
+"""The Pinocchio constrained model behind the one dynamics interface.
+
+Registry name ``"pinocchio"``.
+"""
 
 from __future__ import annotations
 
@@ -16,7 +19,9 @@ __all__ = ["PinocchioModel"]
 
 
 class PinocchioModel:
-    """The Pinocchio constrained model behind the one dynamics interface (registry name ``"pinocchio"``).
+    """The Pinocchio constrained model behind the one dynamics interface.
+
+    Registry name ``"pinocchio"``.
 
     It implements :class:`~leg_pin.dynamics.base.DynamicsModel` and
     :class:`~leg_pin.dynamics.base.FootCoordinateModel`; ``dynamics`` is the
@@ -60,7 +65,9 @@ class PinocchioModel:
         *,
         t: npt.ArrayLike | None = None,
     ) -> DynamicsResult:
-        """Cylinder forces along a foot motion; see :meth:`~leg_pin.dynamics.pinocchio.LegDynamics.inverse_dynamics`.
+        """Cylinder forces along a foot motion.
+
+        See :meth:`~leg_pin.dynamics.pinocchio.LegDynamics.inverse_dynamics`.
 
         Args:
             p: Foot positions, (N, 3) [m], hip frame.
@@ -80,7 +87,10 @@ class PinocchioModel:
     def _foot_maps(
         self, p: npt.ArrayLike
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Z (N, 15, 3) and q (N, 15) at foot points p (N, 3) [m] (never handed out: callers get new arrays)."""
+        """Z (N, 15, 3) and q (N, 15) at foot points p (N, 3) [m].
+
+        Never handed out: callers get new arrays.
+        """
         p = sample_array(p, 3, "foot position p")
         key = p.tobytes()
         if self._last_foot_maps is None or self._last_foot_maps[0] != key:

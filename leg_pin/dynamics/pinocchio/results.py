@@ -1,4 +1,4 @@
-"""Result types of the Pinocchio model: the joint trajectory, inverse and forward dynamics results."""
+"""Result types of the Pinocchio model: joint trajectory, inverse and forward dynamics results."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The hydraulic view of the cylinder forces: areas, chamber pressures, margins, flow and supply energy."""
+"""The hydraulic view of the cylinder forces: areas, chamber pressures, margins, flow and supply
+energy."""
 
 from __future__ import annotations
 
@@ -49,7 +50,8 @@ def test_cylinder_areas_pressures_and_margins():
         rtol=1e-12,
         what="balance",
     )
-    assert_close(supply_flow(np.array([0.1, -0.1]), c), [0.1 * c.cap_area_m2, 0.1 * c.annulus_area_m2], rtol=1e-15,
+    assert_close(supply_flow(np.array([0.1, -0.1]), c),
+                 [0.1 * c.cap_area_m2, 0.1 * c.annulus_area_m2], rtol=1e-15,
                  what="flow")  # fmt: skip
 
 

@@ -1,5 +1,5 @@
-"""Energy index (paper eq. 107-108) of a trot: the trot bookkeeping, agreement of the two models, power
-balance over a cycle, convergence, and bad input.
+"""Energy index (paper eq. 107-108) of a trot: the trot bookkeeping, agreement of the two models,
+power balance over a cycle, convergence, and bad input.
 """
 
 from __future__ import annotations
@@ -95,7 +95,8 @@ def _with_ground_force(traj, f_ground):
 
 @pytest.mark.parametrize("direction", ["straight", "lateral"])
 def test_signed_energy_equals_minus_the_ground_work(direction, hand):
-    """Power balance over a periodic cycle: int sum tau ldot dt = -int F_ground . v dt (T + U periodic).
+    """Power balance over a periodic cycle: int sum tau ldot dt = -int F_ground . v dt (T + U
+    periodic).
 
     A non-vertical, time-varying ground force makes the ground work non-zero; its value is computed
     independently, in closed form from the foot's stance displacement.
@@ -140,7 +141,8 @@ def test_signed_energy_of_the_paper_gait_is_zero(hand):
 
 
 def test_every_leg_contributes_the_same_integral(hand):
-    """Phase-shifted legs (diagonal pairs half a period apart) give the same integral over a period."""
+    """Phase-shifted legs (diagonal pairs half a period apart) give the same integral over a
+    period."""
     trot = TrotSpec("lateral", 0.15, 0.10)
     period = trot.period_s
     base = leg_cycle(trot, samples=512, dynamics=hand)

@@ -1,4 +1,5 @@
-"""The MuJoCo runs' text reports print the results' own numbers (synthetic results: no simulation)."""
+"""The MuJoCo runs' text reports print the results' own numbers (synthetic results: no
+simulation)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,8 @@ from leg_pin.sim.stand import StandResult
 
 
 def _stand(error: float) -> StandResult:
-    """A hold of 3 samples whose servo forces are off the static ones by ``error`` x the leg's largest force."""
+    """A hold of 3 samples whose servo forces are off the static ones by ``error`` x the leg's
+    largest force."""
     static_tau = np.array([[4000.0, 3900.0, 0.0]] * 2 + [[3700.0, 3750.0, 0.0]] * 2)
     tau = np.repeat(static_tau[None], 3, axis=0)
     tau[1, 2, 1] += error * 3750.0  # lh lower cylinder, at the middle sample
@@ -65,7 +67,6 @@ def test_trot_report_prints_distance_against_the_plan_and_peaks():
         "quadruped trot in MuJoCo: straight, step 0.1 m, lift 0.05 m, period 1 s, 1 s simulated"
     )
     assert "trunk travelled 0.1500 m along the walking direction (planned 0.2000 m)" in lines[1]
-    assert (
-        lines[-1]
-        == "    rh: upper   1234.5 vs   1000.0, lower      0.0 vs   1000.0, swing      0.0 vs   1000.0"
+    assert lines[-1] == (
+        "    rh: upper   1234.5 vs   1000.0, lower      0.0 vs   1000.0, swing      0.0 vs   1000.0"
     )

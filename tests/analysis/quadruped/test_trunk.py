@@ -1,4 +1,5 @@
-"""The trot with the trunk carried or at rest (leg_pin.analysis.quadruped.trunk) on the whole-robot dynamics."""
+"""The trot with the trunk carried or at rest (leg_pin.analysis.quadruped.trunk) on the whole-robot
+dynamics."""
 
 from __future__ import annotations
 
@@ -32,7 +33,8 @@ def test_fixed_trunk_energy_index_equals_the_single_leg_analysis(dyn, trot):
 
 
 def test_peak_forces_are_the_trot_analysis_peaks(dyn):
-    """The robot-level peak search (for the MuJoCo trot) finds the analysis' peaks on the same instants."""
+    """The robot-level peak search (for the MuJoCo trot) finds the analysis' peaks on the same
+    instants."""
     quad = trot_dynamics(STRAIGHT, dyn, "moving", energy_samples=64, peak_samples=40)
     assert_close(
         peak_forces(STRAIGHT, dyn, "moving", 40),

@@ -1,4 +1,5 @@
-"""Fixtures shared by the study tests: a small version of the study (coarse sweeps, few samples), run once."""
+"""Fixtures shared by the study tests: a small version of the study (coarse sweeps, few samples),
+run once."""
 
 from __future__ import annotations
 

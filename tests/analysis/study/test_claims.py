@@ -1,4 +1,5 @@
-"""The verdicts of the paper's claims: computed from the runs, and right on synthetic curves of known answer."""
+"""The verdicts of the paper's claims: computed from the runs, and right on synthetic curves of
+known answer."""
 
 from __future__ import annotations
 
@@ -60,8 +61,8 @@ STEPS_6A = np.round(np.arange(0.1, 0.9001, 0.1), 6)
 
 
 def _energy_results(params, name: str, x, eta) -> StudyResults:
-    """A study whose energy sweep ``name`` has the index ``eta`` at the values ``x`` (one leg's cylinders
-    share PE equally, a quarter of it in stance)."""
+    """A study whose energy sweep ``name`` has the index ``eta`` at the values ``x`` (one leg's
+    cylinders share PE equally, a quarter of it in stance)."""
     direction = "lateral" if name.startswith("7") else "straight"
     trot = TrotSpec(direction, 0.5, 0.1)
     points = tuple(
@@ -88,7 +89,8 @@ def _energy_results(params, name: str, x, eta) -> StudyResults:
 
 
 def _lateral_peak_results(params, x, swing_n, planar_n: float) -> StudyResults:
-    """A study whose Fig. 5 lateral sweep has swing-cylinder peaks ``swing_n`` and planar peaks ``planar_n``."""
+    """A study whose Fig. 5 lateral sweep has swing-cylinder peaks ``swing_n`` and planar peaks
+    ``planar_n``."""
     points = []
     for step, swing in zip(x, swing_n, strict=True):
         peak = np.array([planar_n, planar_n, float(swing)])
@@ -119,7 +121,8 @@ def _lateral_peak_results(params, x, swing_n, planar_n: float) -> StudyResults:
     [(0.10, HOLDS, True), (0.124, HOLDS, True), (0.126, PARTLY, False), (0.065, PARTLY, False)],
 )
 def test_claim_4c_on_parabolas_with_a_known_minimum(params, minimum_m, verdict, near):
-    """eta = 0.2 + 3 (lambda - lambda*)^2: the refined minimum is lambda* exactly; near: within 25 mm of 100 mm."""
+    """eta = 0.2 + 3 (lambda - lambda*)^2: the refined minimum is lambda* exactly; near: within
+    25 mm of 100 mm."""
     eta = 0.2 + 3.0 * (STEPS_7A - minimum_m) ** 2
     assert_close(
         refined_minimum(STEPS_7A, eta), minimum_m, atol=1e-12, what="vertex of the parabola"
@@ -131,7 +134,8 @@ def test_claim_4c_on_parabolas_with_a_known_minimum(params, minimum_m, verdict, 
 
 @pytest.mark.parametrize("eta", [0.2 + STEPS_7A, 0.2 + 3.0 * (STEPS_7A - 0.055) ** 2])
 def test_claim_4c_fails_without_an_interior_minimum(params, eta):
-    """A rising curve, and a parabola whose smallest sample is the first one (vertex at 55 mm, grid 50, 75 mm)."""
+    """A rising curve, and a parabola whose smallest sample is the first one (vertex at 55 mm, grid
+    50, 75 mm)."""
     result = claim_4c(_energy_results(params, "7a", STEPS_7A, eta))
     assert result.verdict == FAILS and result.parts == {
         "interior minimum": False,

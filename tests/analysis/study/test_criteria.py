@@ -1,4 +1,5 @@
-"""The verdict criteria: pure functions of sampled curves, checked on curves whose answer is known."""
+"""The verdict criteria: pure functions of sampled curves, checked on curves whose answer is
+known."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The study's figures: every axis labelled with its unit, one file per figure, a failed point marked."""
+"""The study's figures: every axis labelled with its unit, one file per figure, a failed point
+marked."""
 
 from __future__ import annotations
 
@@ -11,7 +12,8 @@ from leg_pin.analysis.study import FIGURES, write_figures
 
 
 def test_every_figure_is_written_with_labelled_axes(baseline, tmp_path, monkeypatch):
-    """The figures are recorded, not rendered (the PNG files themselves: tests/cli/test_study.py)."""
+    """The figures are recorded, not rendered (the PNG files themselves:
+    tests/cli/test_study.py)."""
     labels, marks = [], {}
 
     def recording_save(fig, path):

@@ -1,4 +1,5 @@
-"""Text formatting of the study: millimetres and Markdown tables whose cells cannot break the table."""
+"""Text formatting of the study: millimetres and Markdown tables whose cells cannot break the
+table."""
 
 from __future__ import annotations
 

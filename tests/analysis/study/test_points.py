@@ -1,4 +1,5 @@
-"""One gait's or trot's sampled forces reduced to a peak point or an energy point, on synthetic samples."""
+"""One gait's or trot's sampled forces reduced to a peak point or an energy point, on synthetic
+samples."""
 
 from __future__ import annotations
 
@@ -31,7 +32,8 @@ def test_peak_point_reads_the_peaks_and_the_touchdown_off_the_samples(params):
 
 
 def test_energy_point_of_a_constant_power(params):
-    """tau ldot = P > 0 in every cylinder: |.| and signed integrals agree, P x period, and eta follows eq. 107-108."""
+    """tau ldot = P > 0 in every cylinder: |.| and signed integrals agree, P x period, and eta
+    follows eq. 107-108."""
     trot = TrotSpec("straight", 0.5, 0.1, 1.0, 1200.0, params.nominal_height)
     t, w = quadrature(trot.gait(), 64)
     traj = foot_trajectory(trot.gait(), t)

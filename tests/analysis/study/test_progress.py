@@ -1,4 +1,5 @@
-"""Progress of a long stage: silent for short ones, one line per interval, a closing line when cut short."""
+"""Progress of a long stage: silent for short ones, one line per interval, a closing line when cut
+short."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The study report: every table generated from the runs, written atomically, refused without its folder."""
+"""The study report: every table generated from the runs, written atomically, refused without its
+folder."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""What a study run gives: sweeps split into evaluated points and failures, peak events, light copies."""
+"""What a study run gives: sweeps split into evaluated points and failures, peak events, light
+copies."""
 
 from __future__ import annotations
 
@@ -41,7 +42,8 @@ def test_peak_events_match_the_peak_times(baseline):
 
 
 def test_the_swing_cylinder_carries_no_force_in_straight_walking(baseline):
-    """Straight walking keeps the foot in the leg's plane: the lateral four-bar's cylinder carries nothing."""
+    """Straight walking keeps the foot in the leg's plane: the lateral four-bar's cylinder carries
+    nothing."""
     for point in baseline.peak_sweeps["fig5_straight"].ok()[1]:
         assert (
             list(point.carries_force) == [True, True, False] and point.peak_event(2) == "no force"

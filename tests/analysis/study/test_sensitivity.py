@@ -1,4 +1,5 @@
-"""The sensitivity study: the variants, the same verdicts in parallel as in one process, robust claims."""
+"""The sensitivity study: the variants, the same verdicts in parallel as in one process, robust
+claims."""
 
 from __future__ import annotations
 

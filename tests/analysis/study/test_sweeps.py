@@ -1,4 +1,5 @@
-"""Running the sweeps: per-point failures, two models agree, peaks read off the samples, levers, convergence."""
+"""Running the sweeps: per-point failures, two models agree, peaks read off the samples, levers,
+convergence."""
 
 from __future__ import annotations
 
@@ -67,7 +68,8 @@ def test_sweeps_agree_between_hand_and_pinocchio_models(params, small):
 
 
 def test_lift_height_only_changes_the_swing_phase(baseline, small):
-    """The stance path does not depend on H, so stance forces (touchdown, lift-off) must not either."""
+    """The stance path does not depend on H, so stance forces (touchdown, lift-off) must not
+    either."""
     for name, sweep in baseline.peak_sweeps.items():
         if not name.startswith("lift_"):
             continue
@@ -105,7 +107,8 @@ def test_peak_points_are_consistent_with_the_samples(params, small):
 
 
 def test_static_levers_are_the_force_per_newton_of_foot_load(params, baseline):
-    """Independent of GV: the hand model's forces at rest with 1 N of upward ground force, minus those without it."""
+    """Independent of GV: the hand model's forces at rest with 1 N of upward ground force, minus
+    those without it."""
     model = get_model("hand", params)
     feet = lever_feet(params, baseline.settings)
     assert set(baseline.levers) == set(feet)

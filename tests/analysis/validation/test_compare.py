@@ -1,4 +1,5 @@
-"""The one comparison module: two models of the registry on the same samples (leg_pin.analysis.validation.compare)."""
+"""The one comparison module: two models of the registry on the same samples
+(leg_pin.analysis.validation.compare)."""
 
 from __future__ import annotations
 

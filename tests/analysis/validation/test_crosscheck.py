@@ -1,5 +1,5 @@
-"""The main job's library: both models compared level by level along the gaits, and a gait outside the
-workspace refused.
+"""The main job's library: both models compared level by level along the gaits, and a gait outside
+the workspace refused.
 """
 
 import pytest

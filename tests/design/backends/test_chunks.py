@@ -16,8 +16,9 @@ from leg_pin.design.backends import (
 @settings(max_examples=300, deadline=None, derandomize=True)
 @given(n=st.integers(0, 5000), workers=st.integers(1, 16))
 def test_chunks_cover_the_batch_in_falling_sizes(n, workers):
-    """Properties of the guided split, not its formula: an exact ordered cover, falling sizes, no chunk over
-    a fair share, single designs at the tail, every worker busy, and O(K log n) chunks (K chunks per round)."""
+    """Properties of the guided split, not its formula: an exact ordered cover, falling sizes, no
+    chunk over a fair share, single designs at the tail, every worker busy, and O(K log n) chunks (K
+    chunks per round)."""
     bounds = chunk_bounds(n, workers)
     assert [i for lo, hi in bounds for i in range(lo, hi)] == list(
         range(n)

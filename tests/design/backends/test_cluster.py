@@ -1,4 +1,5 @@
-"""backends.cluster: Dask gives the designs of this process and of the local pool; bad schedulers fail fast."""
+"""backends.cluster: Dask gives the designs of this process and of the local pool; bad schedulers
+fail fast."""
 
 from __future__ import annotations
 

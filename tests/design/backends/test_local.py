@@ -1,4 +1,5 @@
-"""backends.local: this process and a warm local pool give the same designs; Ctrl-C; a worker that dies."""
+"""backends.local: this process and a warm local pool give the same designs; Ctrl-C; a worker that
+dies."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""A pool stopped after its caller cancelled the waiting tasks (Ctrl-C during ``design --workers K``).
+"""A pool stopped after its caller cancelled the waiting tasks (Ctrl-C during
+``design --workers K``).
 
 On CPython before 3.12 the pool's manager thread, failing the tasks of a pool whose workers were
 killed, raised ``InvalidStateError`` on a future cancelled while its task still waited in its

@@ -155,7 +155,8 @@ def psi_zero_feet(params):
 
 
 def border_feet(params, margin=1e-4, seed=11):
-    """Reachable feet within `margin` of a stroke end, of theta_min, of theta_max or of a phi limit."""
+    """Reachable feet within `margin` of a stroke end, of theta_min, of theta_max or of a phi
+    limit."""
     rng = np.random.default_rng(seed)
     lim = params.limits
     feet = []
@@ -304,7 +305,8 @@ def test_mass_matrix_symmetric_positive_definite(configurations, params, case):
 
 @pytest.mark.parametrize("case", CASES)
 def test_kinetic_energy_body_by_body(configurations, params, case):
-    """T = 1/2 v^T D v = 1/2 sum (omega . I omega + m |v_C|^2) with omega, v_C from finite differences."""
+    """T = 1/2 v^T D v = 1/2 sum (omega . I omega + m |v_C|^2) with omega, v_C from finite
+    differences."""
     feet = configurations[case]
     v, _ = _random_motion(len(feet), seed=9)
     h = 1e-6

@@ -1,4 +1,5 @@
-"""The registry's "pinocchio" model: its foot-coordinate maps (FootCoordinateModel) on changing samples."""
+"""The registry's "pinocchio" model: its foot-coordinate maps (FootCoordinateModel) on changing
+samples."""
 
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ FEET_B = np.array([[-0.08, -0.05, -0.85], [0.1, 0.0, -0.9], [0.02, 0.03, -0.7]])
 
 
 def test_foot_coordinate_maps_follow_their_samples():
-    """Alternating sample sets (the model shares one foot-map pass per set) never return another set's maps."""
+    """Alternating sample sets (the model shares one foot-map pass per set) never return another
+    set's maps."""
     model = get_model("pinocchio")
     assert isinstance(model, FootCoordinateModel)
     dyn = model.dynamics
