@@ -40,6 +40,7 @@ nav:
       - Overview: api/index.md
       - leg_pin: api/leg_pin.md
       - leg_pin.model: api/model.md
+      - leg_pin.hydraulics: api/hydraulics.md
       - leg_pin.loaders: api/loaders.md
       - leg_pin.dynamics: api/dynamics.md
       - leg_pin.motion: api/motion.md

@@ -107,7 +107,7 @@ def test_every_generated_file_is_well_formed_xml():
 
 
 def test_hydraulic_force_range_is_the_hydraulics_view():
-    from leg_pin.analysis.energy.hydraulics import BORE_M, ROD_M, SUPPLY_PA
+    from leg_pin.hydraulics.spec import BORE_M, ROD_M, SUPPLY_PA
 
     assert_close(
         PUSH_FORCE_N, SUPPLY_PA * math.pi * BORE_M**2 / 4, rtol=1e-15, what="push force [N]"

@@ -28,94 +28,12 @@ valve from a constant-pressure supply p_s, with the other chamber at the return 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ...errors import HydraulicsError
-
-#: Cylinder bore (piston diameter) [m].
-BORE_M = 0.032
-#: Piston-rod diameter [m].
-ROD_M = 0.020
-#: Supply pressure [Pa] (21 MPa).
-SUPPLY_PA = 21.0e6
-#: Return (tank) pressure [Pa], gauge.
-RETURN_PA = 0.0
-
-
-@dataclass(frozen=True)
-class CylinderSpec:
-    """A differential hydraulic cylinder and its supply (the same for all three cylinders of a leg).
-
-    Attributes:
-        bore_m: Bore (piston diameter) [m], > 0.
-        rod_m: Rod diameter [m], 0 < rod_m < bore_m.
-        supply_pa: Supply pressure p_s [Pa], > return_pa.
-        return_pa: Return pressure p_r [Pa], >= 0 (gauge).
-    """
-
-    bore_m: float = BORE_M
-    rod_m: float = ROD_M
-    supply_pa: float = SUPPLY_PA
-    return_pa: float = RETURN_PA
-
-    def __post_init__(self) -> None:
-        """Convert the fields to float and check their limits.
-
-        Raises:
-            HydraulicsError: A field is not a finite number or breaks its limit (named with the
-                limit), or the supply gives no pulling force.
-        """
-        for name in ("bore_m", "rod_m", "supply_pa", "return_pa"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(
-                value, (int, float, np.integer, np.floating)
-            ):
-                raise HydraulicsError(f"{name} must be a number, got {value!r}")
-            if not math.isfinite(float(value)):
-                raise HydraulicsError(f"{name} must be finite, got {value!r}")
-            object.__setattr__(self, name, float(value))
-        if self.bore_m <= 0.0:
-            raise HydraulicsError(f"bore_m = {self.bore_m!r} breaks the limit bore_m > 0 m")
-        if not 0.0 < self.rod_m < self.bore_m:
-            raise HydraulicsError(
-                f"rod_m = {self.rod_m!r} breaks the limit 0 < rod_m < bore_m = {self.bore_m!r} m"
-            )
-        if self.return_pa < 0.0:
-            raise HydraulicsError(
-                f"return_pa = {self.return_pa!r} breaks the limit return_pa >= 0 Pa"
-            )
-        if not self.supply_pa > self.return_pa:
-            raise HydraulicsError(
-                f"supply_pa = {self.supply_pa!r} breaks the limit supply_pa > return_pa = {self.return_pa!r} Pa"
-            )
-        if self.max_retract_force_n <= 0.0:
-            raise HydraulicsError(
-                f"supply_pa = {self.supply_pa!r} Pa with return_pa = {self.return_pa!r} Pa gives no pulling force "
-                "(need supply_pa A_ann > return_pa A_cap)"
-            )
-
-    @property
-    def cap_area_m2(self) -> float:
-        """Piston (cap side) area pi bore^2 / 4 [m^2]."""
-        return 0.25 * math.pi * self.bore_m**2
-
-    @property
-    def annulus_area_m2(self) -> float:
-        """Annulus (rod side) area pi (bore^2 - rod^2) / 4 [m^2]."""
-        return 0.25 * math.pi * (self.bore_m**2 - self.rod_m**2)
-
-    @property
-    def max_extend_force_n(self) -> float:
-        """Largest pushing force p_s A_cap - p_r A_ann [N]."""
-        return self.supply_pa * self.cap_area_m2 - self.return_pa * self.annulus_area_m2
-
-    @property
-    def max_retract_force_n(self) -> float:
-        """Largest pulling force p_s A_ann - p_r A_cap [N]."""
-        return self.supply_pa * self.annulus_area_m2 - self.return_pa * self.cap_area_m2
+from ...hydraulics.spec import CylinderSpec
 
 
 def _array(values, what: str) -> np.ndarray:

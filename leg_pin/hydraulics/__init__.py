@@ -1,0 +1,22 @@
+"""Hydraulic actuators: servo valve, compressible oil, seal friction, and their force loop.
+
+The numbers (:class:`CylinderSpec`, :class:`ValveSpec`), the actuator model
+(:class:`HydraulicActuators`, vectorised over any number of cylinders, numpy only) and the force
+loop that turns wanted cylinder forces into spool commands (:class:`ForceLoop`). A multibody
+simulation advances the actuators once per step with the lengths it produced; see
+:mod:`leg_pin.hydraulics.actuators` for the equations and the integration.
+"""
+
+from .actuators import HydraulicActuators, HydraulicState, StepFlows
+from .force_control import ForceLoop, ForceLoopGains
+from .spec import CylinderSpec, ValveSpec
+
+__all__ = [
+    "CylinderSpec",
+    "ForceLoop",
+    "ForceLoopGains",
+    "HydraulicActuators",
+    "HydraulicState",
+    "StepFlows",
+    "ValveSpec",
+]

@@ -1,0 +1,357 @@
+"""Hydraulic actuators: servo valve, compressible oil in two chambers, seal friction.
+
+Any number of identical cylinders at once (numpy arrays of shape (n,)). The state of cylinder i is
+its spool position and rate and its two chamber pressures; its inputs are the spool command and
+its length and rate, which a multibody simulation measures.
+
+Equations (Merritt, *Hydraulic Control Systems*, ch. 5; gauge pressures):
+
+* metering lands of a critical-centre four-way valve, spool x in [-1, 1] (x > 0 connects supply to
+  the cap and the annulus to return): Q = K_v x sqrt(dp) per open land
+  (:func:`~leg_pin.hydraulics.valve.signed_root`), plus the laminar leakage C dp of every land;
+* chambers: dp_cap/dt = beta_cap / V_cap (Q_cap - A_cap dl/dt) and
+  dp_ann/dt = beta_ann / V_ann (Q_ann + A_ann dl/dt), V from the length
+  (:class:`~leg_pin.hydraulics.spec.CylinderSpec`);
+* force on the mechanism: F = p_cap A_cap - p_ann A_ann - F_c tanh(v / v_s) - b v (> 0 pushes the
+  cylinder apart, the project's convention).
+
+Integration (:meth:`HydraulicActuators.step`), one multibody step at a time:
+
+1. the force of the current state acts over the multibody step (it is the force the engine
+   applies);
+2. after the step, the chamber pressures advance with the length change the engine produced,
+   dl = l_next - l, and the valve flows of the step, linearly implicit in each chamber's own
+   pressure (one Rosenbrock-Euler step: the flow's pressure slope is taken at the start).
+
+The oil volume is therefore conserved exactly by construction over any step: the flow into a
+chamber equals its volume change plus its compression (V / beta) dp, which is what
+:class:`StepFlows` records. The valve's own pressure stiffness is integrated implicitly (stable at
+any step); the oil spring coupled to the mechanism is integrated like a stiff spring in a
+symplectic Euler scheme, stable while the step is below 2 / omega_h, omega_h = sqrt(k_oil / m)
+(:meth:`HydraulicActuators.oil_stiffness_n_m`; m the mass the cylinder moves). The spool's linear
+second-order law is integrated exactly.
+
+Pressures stay in the physical range: below ``cavitation_pa`` a chamber cavitates (held there,
+the vapour volume and the event counted), above ``relief_pa`` it vents to return (counted).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import HydraulicsError
+from .spec import CylinderSpec, ValveSpec
+from .valve import signed_root, signed_root_slope, spool_step
+
+
+@dataclass
+class HydraulicState:
+    """The state of n cylinders, changed in place by each step.
+
+    Attributes:
+        spool: Spool positions x [-], in [-1, 1], (n,).
+        spool_rate: Spool rates dx/dt [1/s], (n,).
+        pressures_pa: Chamber pressures (cap, annulus) [Pa] (gauge), (2, n).
+        cavitation_events: Times each chamber began to cavitate, (2, n) int (cap, annulus).
+        relief_events: Times each chamber began to vent through its relief valve, (2, n) int.
+    """
+
+    spool: np.ndarray
+    spool_rate: np.ndarray
+    pressures_pa: np.ndarray
+    cavitation_events: np.ndarray = field(default=None)  # type: ignore[arg-type]
+    relief_events: np.ndarray = field(default=None)  # type: ignore[arg-type]
+
+    def __post_init__(self) -> None:
+        """Make float copies of the arrays and zero the event counters."""
+        self.spool = np.array(self.spool, dtype=float)
+        self.spool_rate = np.array(self.spool_rate, dtype=float)
+        self.pressures_pa = np.array(self.pressures_pa, dtype=float)
+        n = self.spool.shape[0]
+        if self.pressures_pa.shape != (2, n):
+            raise HydraulicsError(
+                f"pressures_pa has shape {self.pressures_pa.shape}, expected (2, {n})"
+            )
+        if self.cavitation_events is None:
+            self.cavitation_events = np.zeros((2, n), dtype=int)
+        if self.relief_events is None:
+            self.relief_events = np.zeros((2, n), dtype=int)
+
+    @property
+    def p_cap_pa(self) -> np.ndarray:
+        """Cap chamber pressures [Pa], (n,)."""
+        return self.pressures_pa[0]
+
+    @property
+    def p_ann_pa(self) -> np.ndarray:
+        """Annulus chamber pressures [Pa], (n,)."""
+        return self.pressures_pa[1]
+
+    def copy(self) -> HydraulicState:
+        """An independent copy."""
+        return HydraulicState(
+            self.spool.copy(),
+            self.spool_rate.copy(),
+            self.pressures_pa.copy(),
+            self.cavitation_events.copy(),
+            self.relief_events.copy(),
+        )
+
+
+@dataclass(frozen=True)
+class StepFlows:
+    """The oil that moved over one step, per cylinder (arrays of shape (n,)), rates over the step.
+
+    Volume balance of each chamber over the step (exact, by construction):
+    ``q_* dt = dV + compression + vented - cavitated``.
+
+    Attributes:
+        q_cap_m3_s: Net valve flow into the cap chamber [m^3/s].
+        q_ann_m3_s: Net valve flow into the annulus chamber [m^3/s].
+        q_supply_m3_s: Flow drawn from the supply [m^3/s] (< 0: pushed back into it).
+        q_return_m3_s: Flow sent to return [m^3/s], relief flow included.
+        compression_m3: (V / beta) dp of (cap, annulus), (2, n) [m^3].
+        vented_m3: Oil vented by the relief valves, (2, n) [m^3].
+        cavitated_m3: Vapour volume formed by cavitation, (2, n) [m^3].
+    """
+
+    q_cap_m3_s: np.ndarray
+    q_ann_m3_s: np.ndarray
+    q_supply_m3_s: np.ndarray
+    q_return_m3_s: np.ndarray
+    compression_m3: np.ndarray
+    vented_m3: np.ndarray
+    cavitated_m3: np.ndarray
+
+
+class HydraulicActuators:
+    """n identical hydraulic cylinders, each with its servo valve.
+
+    Args:
+        cylinder: The cylinder, its lines, oil and supply.
+        valve: The servo valve.
+        stroke_min_m: Shortest cylinder length (pivot to pivot) [m], per cylinder or one for all.
+        stroke_max_m: Longest cylinder length [m], > stroke_min_m.
+        count: Number of cylinders n, >= 1.
+
+    Raises:
+        HydraulicsError: count < 1, or a stroke that is not finite or not increasing.
+    """
+
+    def __init__(
+        self,
+        cylinder: CylinderSpec,
+        valve: ValveSpec,
+        stroke_min_m: float | np.ndarray,
+        stroke_max_m: float | np.ndarray,
+        count: int,
+    ) -> None:
+        """Keep the specifications and precompute the constant terms (see the class docstring)."""
+        if count < 1:
+            raise HydraulicsError(f"count = {count!r} breaks the limit count >= 1")
+        lo = np.broadcast_to(np.asarray(stroke_min_m, dtype=float), (count,)).copy()
+        hi = np.broadcast_to(np.asarray(stroke_max_m, dtype=float), (count,)).copy()
+        if not (np.isfinite(lo).all() and np.isfinite(hi).all() and (hi > lo).all()):
+            raise HydraulicsError(
+                f"stroke_min_m = {stroke_min_m!r}, stroke_max_m = {stroke_max_m!r}: "
+                "need finite strokes with stroke_max_m > stroke_min_m"
+            )
+        self.cylinder, self.valve, self.count = cylinder, valve, count
+        self.stroke_min_m, self.stroke_max_m = lo, hi
+        c = cylinder
+        self.a_cap, self.a_ann = c.cap_area_m2, c.annulus_area_m2
+        self.k_v, self.leak = valve.flow_gain, valve.leakage_m3_s_pa
+        #: Chamber volume V = volume_at_zero + signed_area * l, (2, n) and (2, 1).
+        self.volume_at_zero = np.stack(
+            (
+                c.dead_volume_cap_m3 + c.line_volume_m3 - self.a_cap * lo,
+                c.dead_volume_annulus_m3 + c.line_volume_m3 + self.a_ann * hi,
+            )
+        )
+        self.signed_area = np.array([[self.a_cap], [-self.a_ann]])
+        # Lands (supply->cap, cap->return, supply->annulus, annulus->return): the drop across land
+        # j is sign_j p[chamber_j] + offset_j, its opening max(open_sign_j x, 0).
+        self._chamber = np.array([0, 0, 1, 1], dtype=np.intp)
+        self._sign = np.array([[-1.0], [1.0], [-1.0], [1.0]])
+        self._offset = np.array([[c.supply_pa], [-c.return_pa], [c.supply_pa], [-c.return_pa]])
+        self._open_sign = np.array([[1.0], [-1.0], [-1.0], [1.0]])
+        self._inv_oil = 1.0 / c.oil_bulk_modulus_pa
+        self._line = c.line_volume_m3 / c.line_bulk_modulus_pa
+
+    # ------------------------------------------------------------------ the chambers
+    def chamber_volumes_m3(self, length_m: np.ndarray) -> np.ndarray:
+        """Oil volumes of (cap, annulus), lines included, at lengths ``length_m`` [m^3], (2, n)."""
+        return self.volume_at_zero + self.signed_area * np.asarray(length_m, dtype=float)
+
+    def stiffness_per_volume(self, volumes_m3: np.ndarray) -> np.ndarray:
+        """beta_eff / V of each chamber [Pa/m^3], volumes' shape (oil and line in series)."""
+        return 1.0 / (volumes_m3 * self._inv_oil + self._line)
+
+    def oil_stiffness_n_m(self, length_m: np.ndarray) -> np.ndarray:
+        """Stiffness of the two oil columns against the piston, sum of beta A^2 / V [N/m], (n,)."""
+        g = self.stiffness_per_volume(self.chamber_volumes_m3(length_m))
+        return g[0] * self.a_cap**2 + g[1] * self.a_ann**2
+
+    # ------------------------------------------------------------------ forces
+    def pressure_force_n(self, state: HydraulicState) -> np.ndarray:
+        """p_cap A_cap - p_ann A_ann [N], (n,): the force the chamber pressure sensors give."""
+        return state.pressures_pa[0] * self.a_cap - state.pressures_pa[1] * self.a_ann
+
+    def friction_n(self, rate_m_s: np.ndarray) -> np.ndarray:
+        """Seal friction F_c tanh(v / v_s) + b v [N] (opposes the rate ``rate_m_s`` [m/s])."""
+        c = self.cylinder
+        v = np.asarray(rate_m_s, dtype=float)
+        return (
+            c.coulomb_friction_n * np.tanh(v / c.friction_speed_m_s) + c.viscous_friction_n_s_m * v
+        )
+
+    def force_n(self, state: HydraulicState, rate_m_s: np.ndarray) -> np.ndarray:
+        """The force on the mechanism: pressure force less seal friction [N], (n,)."""
+        return self.pressure_force_n(state) - self.friction_n(rate_m_s)
+
+    # ------------------------------------------------------------------ the valve
+    def land_flows(
+        self, spool: np.ndarray, pressures_pa: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Flow through each of the four lands and its slope against the land's drop.
+
+        Args:
+            spool: Spool positions x [-], (n,).
+            pressures_pa: Chamber pressures (cap, annulus) [Pa], (2, n).
+
+        Returns:
+            (flows, slopes), each (4, n): the lands supply->cap, cap->return, supply->annulus,
+            annulus->return [m^3/s], and d(flow)/d(drop) [m^3/(s Pa)] (> 0).
+        """
+        drops = self._sign * pressures_pa[self._chamber] + self._offset  # (4, n)
+        lam = self.valve.laminar_drop_pa
+        a = np.abs(drops)
+        r = np.sqrt(np.maximum(a, lam))
+        root, slope = np.copysign(r, drops), 0.5 / r
+        if a.min() < lam:
+            laminar = a < lam
+            root = np.where(laminar, signed_root(drops, lam), root)
+            slope = np.where(laminar, signed_root_slope(drops, lam), slope)
+        ko = self.k_v * np.maximum(self._open_sign * spool, 0.0)
+        return ko * root + self.leak * drops, ko * slope + self.leak
+
+    def valve_flows(self, spool: np.ndarray, pressures_pa: np.ndarray) -> np.ndarray:
+        """Net valve flows into (cap, annulus) [m^3/s], (2, n)."""
+        land, _ = self.land_flows(spool, pressures_pa)
+        return land[0::2] - land[1::2]
+
+    # ------------------------------------------------------------------ one step
+    def step(
+        self,
+        state: HydraulicState,
+        command: np.ndarray,
+        length_m: np.ndarray,
+        length_next_m: np.ndarray,
+        dt_s: float,
+    ) -> StepFlows:
+        """Advance ``state`` in place over one multibody step that moved the lengths as given.
+
+        Args:
+            state: The state at the start of the step (changed in place).
+            command: Spool commands u [-] in [-1, 1], held over the step, (n,).
+            length_m: Cylinder lengths at the start of the step [m], (n,).
+            length_next_m: Cylinder lengths at its end [m], (n,).
+            dt_s: The step [s], > 0.
+
+        Returns:
+            The step's flows.
+        """
+        c, p = self.cylinder, state.pressures_pa
+        land, slope = self.land_flows(state.spool, p)
+        q = land[0::2] - land[1::2]  # into (cap, annulus): supply lands less return lands
+        if c.piston_leakage_m3_s_pa:
+            cross = c.piston_leakage_m3_s_pa * (p[0] - p[1])
+            q = q + np.stack((-cross, cross))
+        jac = -(slope[0::2] + slope[1::2])  # d q_chamber / d p_chamber
+        g = self.stiffness_per_volume(self.chamber_volumes_m3(length_m))
+        dv = self.signed_area * (np.asarray(length_next_m, dtype=float) - length_m)
+        dp = g * (q * dt_s - dv) / (1.0 - dt_s * g * jac)
+        q = q + jac * dp
+        # the supply lands' flows fall and the return lands' rise with the chamber pressure
+        supply, ret = land[0::2] - slope[0::2] * dp, land[1::2] + slope[1::2] * dp
+        q_supply, q_return = supply[0] + supply[1], ret[0] + ret[1]
+        new = p + dp
+        compression = dp / g
+        vented = cavitated = _NONE
+        if new.min() < c.cavitation_pa or new.max() > c.relief_pa:
+            low, high = new < c.cavitation_pa, new > c.relief_pa
+            cavitated = np.where(low, (c.cavitation_pa - new) / g, 0.0)
+            vented = np.where(high, (new - c.relief_pa) / g, 0.0)
+            state.cavitation_events += low & (p > c.cavitation_pa)
+            state.relief_events += high & (p < c.relief_pa)
+            new = np.clip(new, c.cavitation_pa, c.relief_pa)
+            compression = (new - p) / g
+            q_return = q_return + vented.sum(axis=0) / dt_s
+        state.spool, state.spool_rate = spool_step(
+            self.valve, state.spool, state.spool_rate, command, dt_s
+        )
+        state.pressures_pa = new
+        return StepFlows(q[0], q[1], q_supply, q_return, compression, vented, cavitated)
+
+    # ------------------------------------------------------------------ a state at rest
+    def rest_state(self, force_n: np.ndarray) -> HydraulicState:
+        """The state at rest that holds the pressure force ``force_n`` [N], (n,).
+
+        At rest the valve flows vanish: with leakage, each chamber settles where its lands' flows
+        balance, which sets the spool offset that holds the force (found by bisection). Without
+        leakage any pressures that give the force hold; those of the slow limit are taken (the
+        lands' drops in the ratio (A_ann / A_cap)^2 of a moving cylinder).
+
+        Args:
+            force_n: Pressure forces to hold [N], (n,) or one for all, inside the stall forces.
+
+        Returns:
+            A new state: spool at its holding offset, rate 0, the pressures.
+
+        Raises:
+            HydraulicsError: A force at or beyond a stall force.
+        """
+        c = self.cylinder
+        force = np.broadcast_to(np.asarray(force_n, dtype=float), (self.count,)).copy()
+        bad = ~((force < c.max_extend_force_n) & (force > -c.max_retract_force_n))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise HydraulicsError(
+                f"cylinder {i}: force {force[i]!r} N breaks the limit "
+                f"-{c.max_retract_force_n:.6g} N < force < {c.max_extend_force_n:.6g} N "
+                "(the stall forces)"
+            )
+        zero = np.zeros(self.count)
+        if self.leak <= 0.0:
+            r2 = (self.a_ann / self.a_cap) ** 2
+            p_cap = (force + self.a_ann * (c.return_pa + r2 * c.supply_pa)) / (
+                self.a_cap + r2 * self.a_ann
+            )
+            return HydraulicState(
+                zero, zero, np.stack((p_cap, c.return_pa + r2 * (c.supply_pa - p_cap)))
+            )
+        lo, hi = -np.ones(self.count), np.ones(self.count)
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            p = self._settled_pressures(mid)
+            push = p[0] * self.a_cap - p[1] * self.a_ann < force
+            lo, hi = np.where(push, mid, lo), np.where(push, hi, mid)
+        spool = 0.5 * (lo + hi)
+        return HydraulicState(spool, zero, self._settled_pressures(spool))
+
+    def _settled_pressures(self, spool: np.ndarray) -> np.ndarray:
+        """Chamber pressures (2, n) where each chamber's net valve flow vanishes (bisection)."""
+        c = self.cylinder
+        lo = np.full((2, self.count), c.return_pa)
+        hi = np.full((2, self.count), c.supply_pa)
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            filling = self.valve_flows(spool, mid) > 0.0  # net inflow: the pressure must rise
+            lo, hi = np.where(filling, mid, lo), np.where(filling, hi, mid)
+        return 0.5 * (lo + hi)
+
+
+#: The zero (2, 1) volume of a step with no chamber out of range.
+_NONE = np.zeros((2, 1))
