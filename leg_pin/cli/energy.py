@@ -40,7 +40,7 @@ def energy_summary(result: Any, cylinder: Any) -> dict[str, Any]:
 
     Args:
         result: An :class:`~leg_pin.analysis.energy.EnergyResult`.
-        cylinder: The :class:`~leg_pin.analysis.energy.hydraulics.CylinderSpec` of every cylinder.
+        cylinder: The :class:`~leg_pin.hydraulics.CylinderSpec` of every cylinder.
 
     Returns:
         ``result.as_dict()`` plus hydraulic energy [J], eta_hydraulic, peak pressures [MPa], force
@@ -86,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
         0.
     """
     from ..analysis.energy import trot_energy
-    from ..analysis.energy.hydraulics import CylinderSpec
+    from ..hydraulics.spec import CylinderSpec
 
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)

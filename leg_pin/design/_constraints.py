@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ..analysis.energy.hydraulics import CylinderSpec, force_margin
+from ..analysis.energy.hydraulics import force_margin
+from ..hydraulics.spec import CylinderSpec
 from ..model.kinematics import (
     LegPose,
     forward_kinematics,

@@ -23,8 +23,8 @@ import numpy as np
 
 from .._util.text import short_repr, shorten
 from .._util.yaml import load_strict_yaml, parse_strict_yaml
-from ..analysis.energy.hydraulics import CylinderSpec
 from ..errors import DesignError, ParameterError
+from ..hydraulics.spec import CylinderSpec
 from ..model.params import LegParameters, default_parameters, resolve_parameters
 from ..model.schema import DESIGN_VARIABLES
 from ..model.workspace import MAX_GRID

@@ -2,13 +2,15 @@
 
 The numbers (:class:`CylinderSpec`, :class:`ValveSpec`), the actuator model
 (:class:`HydraulicActuators`, vectorised over any number of cylinders, numpy only) and the force
-loop that turns wanted cylinder forces into spool commands (:class:`ForceLoop`). A multibody
+loop that turns wanted cylinder forces into spool commands (:class:`ForceLoop`), and a one-cylinder
+rig that pushes a mass (:func:`push_mass`, the case checked against EXUDYN). A multibody
 simulation advances the actuators once per step with the lengths it produced; see
 :mod:`leg_pin.hydraulics.actuators` for the equations and the integration.
 """
 
 from .actuators import HydraulicActuators, HydraulicState, StepFlows
 from .force_control import ForceLoop, ForceLoopGains
+from .rig import PushTrace, push_mass
 from .spec import CylinderSpec, ValveSpec
 
 __all__ = [
@@ -17,6 +19,8 @@ __all__ = [
     "ForceLoopGains",
     "HydraulicActuators",
     "HydraulicState",
+    "PushTrace",
     "StepFlows",
     "ValveSpec",
+    "push_mass",
 ]

@@ -270,9 +270,11 @@ class HydraulicActuators:
             cross = c.piston_leakage_m3_s_pa * (p[0] - p[1])
             q = q + np.stack((-cross, cross))
         jac = -(slope[0::2] + slope[1::2])  # d q_chamber / d p_chamber
-        g = self.stiffness_per_volume(self.chamber_volumes_m3(length_m))
-        dv = self.signed_area * (np.asarray(length_next_m, dtype=float) - length_m)
-        dp = g * (q * dt_s - dv) / (1.0 - dt_s * g * jac)
+        # beta / V of each chamber (inlined stiffness_per_volume of chamber_volumes_m3: hot path)
+        g = 1.0 / ((self.volume_at_zero + self.signed_area * length_m) * self._inv_oil + self._line)
+        dv = self.signed_area * (length_next_m - length_m)
+        gdt = g * dt_s
+        dp = (gdt * q - g * dv) / (1.0 - gdt * jac)
         q = q + jac * dp
         # the supply lands' flows fall and the return lands' rise with the chamber pressure
         supply, ret = land[0::2] - slope[0::2] * dp, land[1::2] + slope[1::2] * dp
@@ -291,7 +293,7 @@ class HydraulicActuators:
             q_return = q_return + vented.sum(axis=0) / dt_s
         state.spool, state.spool_rate = spool_step(
             self.valve, state.spool, state.spool_rate, command, dt_s
-        )
+        )  # exact, see leg_pin.hydraulics.valve
         state.pressures_pa = new
         return StepFlows(q[0], q[1], q_supply, q_return, compression, vented, cavitated)
 

@@ -5,7 +5,7 @@
 * :mod:`.batch`: many trajectories through one model, failures reported per trajectory
   (:func:`batched_dynamics`, :class:`PointFailure`), for the sweeps;
 * :mod:`.hydraulics`: chamber pressures, force margins, flow and the supply-energy index of the
-  cylinders (:class:`CylinderSpec`).
+  cylinders (quasi-static; the cylinder's numbers are :class:`leg_pin.hydraulics.CylinderSpec`).
 
 The names of :mod:`.index` are re-exported here
 (``from leg_pin.analysis.energy import trot_energy``).
@@ -19,7 +19,6 @@ from ..._util.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from .batch import PointFailure, batched_dynamics
-    from .hydraulics import CylinderSpec
     from .index import (
         CYLINDERS,
         DEFAULT_NODES,
@@ -57,7 +56,6 @@ _INDEX = (
 )
 #: Public name -> submodule that defines it.
 _EXPORTS = {
-    "CylinderSpec": "hydraulics",
     "PointFailure": "batch",
     "batched_dynamics": "batch",
     **dict.fromkeys(_INDEX, "index"),
@@ -70,7 +68,6 @@ __all__ = [
     "PERIOD_S",
     "STANCE_LEGS_TROT",
     "STANCE_LOAD_N",
-    "CylinderSpec",
     "EnergyError",
     "EnergyResult",
     "LegCycle",

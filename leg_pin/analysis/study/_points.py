@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...hydraulics.spec import CylinderSpec
 from ...motion.gait import FootTrajectory, GaitSpec
 from ..energy import LEG_COUNT, TrotSpec, abs_integral
-from ..energy.hydraulics import CylinderSpec, summarize, supply_energy, supply_flow
+from ..energy.hydraulics import summarize, supply_energy, supply_flow
 from .results import EnergyPoint, PeakPoint
 
 

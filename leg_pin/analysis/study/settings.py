@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ...hydraulics.spec import CylinderSpec
 from ..energy import DEFAULT_NODES, EnergyError
-from ..energy.hydraulics import CylinderSpec
 
 
 def _grid(start: float, stop: float, step: float) -> tuple[float, ...]:

@@ -7,8 +7,8 @@ import numpy as np
 from helpers import assert_close
 
 from leg_pin.analysis.energy import TrotSpec, quadrature
-from leg_pin.analysis.energy.hydraulics import CylinderSpec
 from leg_pin.analysis.study._points import energy_point, peak_point
+from leg_pin.hydraulics import CylinderSpec
 from leg_pin.motion.gait import GaitSpec, foot_trajectory, sample_times
 
 
