@@ -21,7 +21,9 @@ One control step (:meth:`TrotController.step`):
 4. swing (:mod:`.swing`): Raibert's foothold and the paper's foot path, tracked in cylinder space
    (PD on the lengths and rates that the inverse kinematics of the path gives) with the leg's own
    inverse dynamics along the path as feed-forward;
-5. every force inside the hydraulic range (a force beyond it is the cylinder's limit: counted).
+5. every force inside the hydraulic range (a force beyond it is the cylinder's limit: counted),
+   the range of the legs' cylinders (:func:`~leg_pin.model.description.cylinder_force_range_n` of
+   the parameters the controller is built with).
 
 The robot: :func:`leg_pin.control._body.robot_body` (one rigid body at the nominal stance). The
 commanded speed is 2 lambda / T along the walking direction, the speed of ``leg-pin quadruped``'s
@@ -41,7 +43,7 @@ from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TrotSpec
 from ._body import robot_body
-from .leg_maps import MIRRORS, TAU_MAX_N, TAU_MIN_N, AffineCylinderForces, LegMaps, LegState
+from .leg_maps import MIRRORS, AffineCylinderForces, LegMaps, LegState
 from .schedule import LegPhase, TrotSchedule
 from .stance_qp import QPSettings, StanceQP, StanceSolution
 from .swing import SwingSettings, foothold, swing_target
@@ -242,7 +244,7 @@ class TrotController:
         self.body = robot_body(params)
         self.weight_n = self.body.mass_kg * params.leg.gravity
         self.maps = LegMaps(params)
-        self.qp = StanceQP(self.weight_n, qp)
+        self.qp = StanceQP(self.weight_n, qp, tau_range_n=self.maps.tau_range_n)
         self.schedule = TrotSchedule(trot.period_s, start_s)
         self.ramp_s = float(ramp_s)
         self.hips_m = np.stack([params.hip_position(leg) for leg in LEG_NAMES])
@@ -486,7 +488,7 @@ class TrotController:
         tau = legs.maps.tau0_n.copy()
         tau[sensed.stance] = stance.tau_n
         tau[sensed.swing] = swing_n
-        limited = np.clip(tau, TAU_MIN_N, TAU_MAX_N)
+        limited = np.clip(tau, self.maps.tau_min_n, self.maps.tau_max_n)
         saturated = limited != tau
         self.saturation_count += int(saturated.sum())
         self.steps += 1

@@ -21,14 +21,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..dynamics import get_model
+from ..model.description import cylinder_force_range_n
 from ..model.kinematics import forward_kinematics
-from ..model.mjcf import PULL_FORCE_N, PUSH_FORCE_N
 from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, QuadrupedParameters, is_mirrored
 
-#: Hydraulic force range of every cylinder [N]: pull (annulus side), push (cap side); the MJCF's
-#: actuator force range, from the same bore, rod and supply pressure.
-TAU_MIN_N = -PULL_FORCE_N
-TAU_MAX_N = PUSH_FORCE_N
 #: Unit ground force of the statics samples [N] (the model is affine in it: any size is exact;
 #: 1 kN keeps the differences well above the round-off of forces of a few kN).
 UNIT_FORCE_N = 1000.0
@@ -83,14 +79,29 @@ class LegMaps:
 
     Args:
         params: Quadruped parameters (its legs' parameters are used).
+
+    Attributes:
+        params: The legs' parameters.
+        tau_min_n: Smallest force of every cylinder, -pull (annulus side) [N].
+        tau_max_n: Largest force of every cylinder, push (cap side) [N]: with ``tau_min_n`` the
+            hydraulic force range of the legs' cylinders
+            (:func:`~leg_pin.model.description.cylinder_force_range_n`), the MJCF's actuator force
+            range and the URDF's effort range.
     """
 
     def __init__(self, params: QuadrupedParameters) -> None:
         """Keep the leg parameters (see the class docstring)."""
         self.params = params.leg
+        pull, push = cylinder_force_range_n(self.params)
+        self.tau_min_n, self.tau_max_n = -pull, push
         self.model = get_model(
             "hand", self.params
         )  # built once: evaluate() runs every control step
+
+    @property
+    def tau_range_n(self) -> tuple[float, float]:
+        """(tau_min_n, tau_max_n): every cylinder's hydraulic force range [N]."""
+        return self.tau_min_n, self.tau_max_n
 
     def feet(self, lengths_m: np.ndarray, rates_m_s: np.ndarray, jacobian: np.ndarray) -> LegState:
         """Foot points from the cylinder lengths (forward kinematics), velocities via a Jacobian.

@@ -14,7 +14,9 @@ fixes the internal force a pair of feet could squeeze with), subject to, per foo
   simulated ground's friction coefficient (1.0) so that the feet stay off the edge of the cone;
 * the normal force f_z in [f_min, f_max];
 * the cylinder force limits: tau = tau_0 + B f inside the hydraulic range (scaled by a margin),
-  with B the leg's closed-loop statics map rotated to the world (:mod:`leg_pin.control.leg_maps`).
+  with B the leg's closed-loop statics map rotated to the world (:mod:`leg_pin.control.leg_maps`);
+  the range is the legs' (:attr:`~leg_pin.control.leg_maps.LegMaps.tau_range_n`, from their
+  parameters' ``hydraulics``), given to :class:`StanceQP` and :func:`build_stance_qp`.
 
 Solved by ProxQP (proxsuite, dense back-end). If the solver does not report the problem solved
 (infeasible constraints, e.g. a leg whose own dynamics already need more than a cylinder gives, or
@@ -31,8 +33,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-
-from .leg_maps import TAU_MAX_N, TAU_MIN_N
 
 
 @dataclass(frozen=True)
@@ -140,7 +140,10 @@ def wrench_matrix(feet_from_com_m: np.ndarray) -> np.ndarray:
 
 
 def constraints(
-    tau0_n: np.ndarray, statics_world: np.ndarray, settings: QPSettings
+    tau0_n: np.ndarray,
+    statics_world: np.ndarray,
+    settings: QPSettings,
+    tau_range_n: tuple[float, float],
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """C, l, u of l <= C f <= u: friction pyramids, normal force, cylinder limits (8 rows per foot).
 
@@ -148,6 +151,9 @@ def constraints(
         tau0_n: Cylinder forces at zero ground force of each stance leg, (n, 3) [N].
         statics_world: d(tau)/d(f) of each stance leg, world-frame force, (n, 3, 3) [N/N].
         settings: Bounds of the QP.
+        tau_range_n: Every cylinder's hydraulic force range (tau_min < 0, tau_max > 0) [N]
+            (:attr:`~leg_pin.control.leg_maps.LegMaps.tau_range_n`); the QP uses
+            ``settings.tau_margin`` of it.
 
     Returns:
         C (8 n, 3 n) [-, N/N], l and u (8 n,) [N].
@@ -164,8 +170,9 @@ def constraints(
     hi = np.empty((n, 8))
     lo[:, :4], hi[:, :4] = -np.inf, 0.0
     lo[:, 4], hi[:, 4] = s.fz_min_n, s.fz_max_n
-    lo[:, 5:] = s.tau_margin * TAU_MIN_N - tau0_n
-    hi[:, 5:] = s.tau_margin * TAU_MAX_N - tau0_n
+    tau_min_n, tau_max_n = tau_range_n
+    lo[:, 5:] = s.tau_margin * tau_min_n - tau0_n
+    hi[:, 5:] = s.tau_margin * tau_max_n - tau0_n
     return c.reshape(8 * n, 3 * n), lo.ravel(), hi.ravel()
 
 
@@ -176,6 +183,7 @@ def build_stance_qp(
     statics_world: np.ndarray,
     weight_n: float,
     settings: QPSettings,
+    tau_range_n: tuple[float, float],
 ) -> StanceProblem:
     """The force-distribution QP for a desired wrench (see the module docstring), not solved.
 
@@ -188,6 +196,8 @@ def build_stance_qp(
             [N/N].
         weight_n: The robot's weight m g [N].
         settings: Weights and bounds.
+        tau_range_n: Every cylinder's hydraulic force range (tau_min, tau_max) [N] (see
+            :func:`constraints`).
 
     Returns:
         The :class:`StanceProblem`.
@@ -197,7 +207,7 @@ def build_stance_qp(
     w = np.array([s.force_weight] * 3 + [s.moment_weight] * 3)
     h = a.T @ (w[:, None] * a) + s.regularisation * np.eye(3 * n)
     g = -a.T @ (w * wrench)
-    c, lo, hi = constraints(tau0_n, statics_world, s)
+    c, lo, hi = constraints(tau0_n, statics_world, s, tau_range_n)
     return StanceProblem(a, h, g, c, lo, hi, float(weight_n))
 
 
@@ -254,12 +264,22 @@ class StanceQP:
     Args:
         weight_n: The robot's weight m g [N] (the fallback's static share).
         settings: Weights and bounds (default :class:`QPSettings`).
+        tau_range_n: Every cylinder's hydraulic force range (tau_min, tau_max) [N], the legs'
+            (:attr:`~leg_pin.control.leg_maps.LegMaps.tau_range_n`); required, by keyword.
     """
 
-    def __init__(self, weight_n: float, settings: QPSettings | None = None) -> None:
+    def __init__(
+        self,
+        weight_n: float,
+        settings: QPSettings | None = None,
+        *,
+        tau_range_n: tuple[float, float],
+    ) -> None:
         """Keep the settings (see the class docstring)."""
         self.weight_n = float(weight_n)
         self.settings = settings or QPSettings()
+        tau_min_n, tau_max_n = (float(v) for v in tau_range_n)
+        self.tau_range_n = (tau_min_n, tau_max_n)
         self.solves = 0
         self.fallbacks = 0
         self._solvers: dict[int, Any] = {}
@@ -273,7 +293,7 @@ class StanceQP:
             tau0_n: Cylinder forces at zero ground force of each stance leg, (n, 3) [N].
             statics_world: d(tau)/d(f) of each stance leg, world-frame force, (n, 3, 3) [N/N].
         """
-        return constraints(tau0_n, statics_world, self.settings)
+        return constraints(tau0_n, statics_world, self.settings, self.tau_range_n)
 
     def build(
         self,
@@ -287,7 +307,13 @@ class StanceQP:
         Same arguments, same units.
         """
         return build_stance_qp(
-            feet_from_com_m, wrench, tau0_n, statics_world, self.weight_n, self.settings
+            feet_from_com_m,
+            wrench,
+            tau0_n,
+            statics_world,
+            self.weight_n,
+            self.settings,
+            self.tau_range_n,
         )
 
     def solve_problem(self, problem: StanceProblem) -> StanceSolution:

@@ -66,3 +66,31 @@ inertia:
     inertia_diag_kg_m2: [0.03, 0.05, 0.05]
 gravity_m_s2: 9.81        # magnitude; gravity acts along -Z
 nominal_height_m: 0.80    # assumed: stance foot point is (0, 0, -nominal_height)
+# Hydraulic actuator of each of the three cylinders (optional section: a file without it gets
+# these values). SI units, pressures gauge (return line at 0 Pa). Every key is a field of
+# leg_pin.hydraulics.CylinderSpec / ValveSpec, which check their limits. The cylinders' force
+# range (the MJCF forcerange, the URDF effort, the controller's caps) is derived from the cylinder.
+hydraulics:
+  cylinder:
+    bore_m: 0.032                   # assumed: bore (piston diameter), push = p_s pi bore^2 / 4
+    rod_m: 0.020                    # assumed: piston-rod diameter, 0 < rod < bore
+    supply_pa: 21.0e+6              # assumed: supply pressure (21 MPa), > return_pa
+    return_pa: 0.0                  # assumed: return (tank) pressure, >= 0
+    dead_volume_cap_m3: 5.0e-6      # assumed: cap chamber volume at the shortest length, > 0
+    dead_volume_annulus_m3: 5.0e-6  # assumed: annulus chamber volume at the longest length, > 0
+    line_volume_m3: 3.0e-6          # assumed: oil between the valve and each chamber, >= 0
+    oil_bulk_modulus_pa: 1.4e+9     # assumed: oil bulk modulus (mineral oil 1.4-1.6 GPa), > 0
+    line_bulk_modulus_pa: 5.0e+9    # assumed: effective bulk modulus of the line's wall, > 0
+    coulomb_friction_n: 40.0        # assumed: seal friction at speed, >= 0
+    viscous_friction_n_s_m: 300.0   # assumed: viscous friction, >= 0
+    friction_speed_m_s: 2.0e-3      # assumed: speed over which the Coulomb friction rises, > 0
+    piston_leakage_m3_s_pa: 0.0     # assumed: laminar leakage across the piston seal, >= 0
+    cavitation_pa: -0.95e+5         # assumed: lowest chamber pressure (vapour pressure, gauge)
+    relief_pa: 25.0e+6              # assumed: relief valves' opening pressure, > supply_pa
+  valve:
+    rated_flow_m3_s: 2.0e-4         # Moog Series 30 catalogue: 12 L/min at full spool, rated drop
+    rated_drop_pa: 21.0e+6          # Moog Series 30 catalogue: rated valve drop 210 bar, both lands
+    bandwidth_hz: 200.0             # assumed: spool natural frequency (90-degree phase lag)
+    damping_ratio: 0.7              # assumed: spool damping ratio, > 0
+    leakage_m3_s_pa: 2.0e-13        # assumed: laminar leakage of each metering land, >= 0
+    laminar_drop_pa: 1.0e+5         # assumed: drop below which a land's flow is laminar, > 0

@@ -20,12 +20,11 @@ from ._numbers import ZERO_BELOW, num, vec
 from .description import (
     FOOT_RADIUS_M,
     MATERIALS,
-    PULL_FORCE_N,
-    PUSH_FORCE_N,
     Inertial,
     Joint,
     Link,
     Visual,
+    cylinder_force_range_n,
 )
 from .mjcf_settings import (
     COLLISION_GROUP,
@@ -259,13 +258,20 @@ def servo_ctrlrange_m(params: LegParameters) -> tuple[float, float]:
 
 
 def actuators(cylinders: list[str], params: LegParameters) -> list[str]:
-    force = f'forcerange="{num(-PULL_FORCE_N)} {num(PUSH_FORCE_N)}"'
+    pull, push = cylinder_force_range_n(params)
+    force_range = f"{num(-pull)} {num(push)}"
+    force = f'forcerange="{force_range}"'
+    c = params.hydraulics.cylinder
+    pressures = f"{c.supply_pa / 1e6:g} MPa" + (
+        f" supply, {c.return_pa / 1e6:g} MPa return" if c.return_pa else ""
+    )
     lines = [
         f"  <!-- Per cylinder: <joint>_servo (group {SERVO_GROUP}, on by default), ctrl = target "
         "length [m] within the usable stroke, force = kp (ctrl - l) - kv ldot, "
         f"kp = {num(SERVO_KP_N_PER_M)} N/m, kv = {num(SERVO_KV_N_S_PER_M)} N s/m; "
         f"<joint>_force (group {FORCE_GROUP}, off by default), ctrl = force [N]. Force range: the "
-        "hydraulic cylinder (32 mm bore, 20 mm rod, 21 MPa). Pure force control instead: "
+        f"hydraulic cylinder ({c.bore_m * 1e3:g} mm bore, {c.rod_m * 1e3:g} mm rod, "
+        f"{pressures}). Pure force control instead: "
         f'<option actuatorgroupdisable="{SERVO_GROUP}"/> '
         f"(model.opt.disableactuator = 1 << {SERVO_GROUP}). -->",
         "  <actuator>",
@@ -273,7 +279,7 @@ def actuators(cylinders: list[str], params: LegParameters) -> list[str]:
     for name in cylinders:
         lines.append(
             f'    <motor name="{name}_force" joint="{name}" group="{FORCE_GROUP}" gear="1" '
-            f'ctrlrange="{num(-PULL_FORCE_N)} {num(PUSH_FORCE_N)}" {force}/>'
+            f'ctrlrange="{force_range}" {force}/>'
         )
     for name in cylinders:
         lines.append(

@@ -1,19 +1,21 @@
-"""The sections of the leg's parameters (geometry, limits, inertia) and the shape of the whole.
+"""The sections of the leg's parameters (geometry, limits, inertia, hydraulics) and their shape.
 
 :class:`~leg_pin.model.params.LegParameters` holds one of each section. Its methods call the
 schema (:mod:`leg_pin.model.schema`) and the checks behind :func:`~leg_pin.model.params.validate`
 (the private ``_validate``), so it sits above them and they name it by its shape,
 :class:`LegParametersLike`. The sections sit below all three; :mod:`leg_pin.model.params`
 re-exports every name here. Lengths in metres, angles in radians, masses in kilograms, inertias
-in kg m^2.
+in kg m^2. The hydraulic actuator's numbers are :mod:`leg_pin.hydraulics.spec`'s dataclasses,
+gathered here in :class:`Hydraulics`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 from ..errors import ParameterError
+from ..hydraulics.spec import CylinderSpec, ValveSpec
 
 
 @dataclass(frozen=True)
@@ -146,6 +148,25 @@ class Inertia:
         )
 
 
+@dataclass(frozen=True)
+class Hydraulics:
+    """The hydraulic actuator of every cylinder of the leg: the cylinder and its servo valve.
+
+    Each validates itself on construction (raising :class:`~leg_pin.errors.HydraulicsError`
+    naming the value and the limit it breaks). The defaults are the project's cylinder (32 mm
+    bore, 20 mm rod, 21 MPa supply) and valve; a parameter file without a ``hydraulics`` section
+    gets them.
+
+    Attributes:
+        cylinder: Bore, rod, pressures, volumes, bulk moduli, friction, leakage, cavitation and
+            relief of each of the three (identical) cylinders.
+        valve: Rated flow and drop, spool bandwidth and damping, leakage of each servo valve.
+    """
+
+    cylinder: CylinderSpec = field(default_factory=CylinderSpec)
+    valve: ValveSpec = field(default_factory=ValveSpec)
+
+
 class LegParametersLike(Protocol):
     """What the schema and the checks read of a leg's parameters.
 
@@ -178,4 +199,9 @@ class LegParametersLike(Protocol):
     @property
     def nominal_height(self) -> float:
         """Stance foot point is (0, 0, -nominal_height) in the hip frame [m]."""
+        ...
+
+    @property
+    def hydraulics(self) -> Hydraulics:
+        """The hydraulic actuator's numbers (cylinder and valve)."""
         ...

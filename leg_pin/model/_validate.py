@@ -1,11 +1,12 @@
 """What makes leg parameters physical (the implementation of ``validate``).
 
-The structure, the per-value checks of the schema, the limits' order, inertias within the
-triangle inequality, centres of mass inside their bodies, a reachable stance. Every reader,
+The structure, the per-value checks of the schema, the limits' order, inertias within the triangle
+inequality, centres of mass inside their bodies, a reachable stance, finite cylinder forces (the
+hydraulic numbers' own limits are checked by their dataclasses, on creation). Every reader,
 ``replace`` and ``with_mass_scale`` call it through :func:`leg_pin.model.params.validate`; each
-message names the parameter, its value and the broken limit. The class check is ``validate``'s
-own: :class:`~leg_pin.model.params.LegParameters` sits above this module (its methods call it),
-which reads it by its shape (:class:`~leg_pin.model._parameter_sections.LegParametersLike`).
+message names the parameter, its value and the broken limit. The class check is ``validate``'s own:
+:class:`~leg_pin.model.params.LegParameters` sits above this module (its methods call it), which
+reads it by its shape (:class:`~leg_pin.model._parameter_sections.LegParametersLike`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,16 @@ from typing import Any
 
 from .._util.text import short_repr
 from ..errors import ParameterError
-from ._parameter_sections import AxialBody, FrameBody, Geometry, Inertia, LegParametersLike, Limits
+from ..hydraulics.spec import CylinderSpec, ValveSpec
+from ._parameter_sections import (
+    AxialBody,
+    FrameBody,
+    Geometry,
+    Hydraulics,
+    Inertia,
+    LegParametersLike,
+    Limits,
+)
 from .schema import _number, check_values
 
 #: How far the leg frame's centre of mass may lie outside the box of its pivots O, C, B, M, K [m]
@@ -30,14 +40,19 @@ _SECTIONS: dict[str, type] = {
     "inertia": Inertia,
     **{f.name: AxialBody for f in dataclasses.fields(Inertia) if f.name != "leg_frame"},
     "leg_frame": FrameBody,
+    "hydraulics": Hydraulics,
+    "cylinder": CylinderSpec,
+    "valve": ValveSpec,
 }
+#: The sections made of sections.
+_NESTED = (Inertia, Hydraulics)
 
 
 def _check_structure(params: Any, source: str) -> None:
     """Every section is its dataclass and every value a real number (not a bool), any depth.
 
     ``params`` is a ``LegParameters`` (:func:`~leg_pin.model.params.validate` checks its class):
-    its sections (geometry, limits, inertia) and its numbers (gravity, nominal height).
+    its sections (geometry, limits, inertia, hydraulics) and its numbers (gravity, nominal height).
     """
     for f in dataclasses.fields(params):
         path = f"{source}: {f.name}"
@@ -50,14 +65,14 @@ def _check_structure(params: Any, source: str) -> None:
 def _check_section(obj: Any, cls: type, where: str) -> None:
     """A section is its dataclass and every value a real number (not a bool).
 
-    The same holds for the inertia's bodies.
+    The same holds for the inertia's bodies and the hydraulics' cylinder and valve.
     """
     if not isinstance(obj, cls):
         raise ParameterError(f"{where} = {short_repr(obj)}: expected {cls.__name__}")
     for f in dataclasses.fields(cls):
         value = getattr(obj, f.name)
         path = f"{where}.{f.name}"
-        if cls is Inertia:
+        if cls in _NESTED:
             _check_section(value, _SECTIONS[f.name], path)
         elif f.name in ("com_xyz", "inertia_diag"):
             if not isinstance(value, tuple) or len(value) != 3:
@@ -99,6 +114,20 @@ def _check_body_extents(params: LegParametersLike, source: str) -> None:
                 f"lies outside the leg frame, whose pivots O, C, B, M, K span {axis} in "
                 f"[{lo + margin:.4g}, {hi - margin:.4g}] m "
                 f"(limit: within {margin:g} m of that range)"
+            )
+
+
+def _check_cylinder_forces(cylinder: CylinderSpec, source: str) -> None:
+    """The cylinder's largest push and pull are finite (huge pressures or bores overflow)."""
+    for what, force in (
+        ("push", cylinder.max_extend_force_n),
+        ("pull", cylinder.max_retract_force_n),
+    ):
+        if not math.isfinite(force):
+            raise ParameterError(
+                f"{source}: hydraulics.cylinder: supply_pa = {cylinder.supply_pa!r} Pa on "
+                f"bore_m = {cylinder.bore_m!r} m gives a {what} force of {force!r} N: "
+                "must be finite"
             )
 
 
@@ -155,6 +184,7 @@ def check_parameters(params: LegParametersLike, source: str = "parameters") -> N
                 f"cylinder length stroke_max = {lim.stroke_max!r} m"
             )
     _check_body_extents(params, source)
+    _check_cylinder_forces(params.hydraulics.cylinder, source)
     reach = 4.0 * g.l
     if (
         not 4 * g.l * math.cos(lim.theta_max)

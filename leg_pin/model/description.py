@@ -24,8 +24,6 @@ Frame conventions:
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import numpy.typing as npt
 
@@ -58,12 +56,6 @@ from .params import LegParameters
 
 #: Actuated joints, in the order (upper = AB, lower = CD, swing = KN).
 ACTUATED_JOINTS = ("cylinder_upper", "cylinder_lower", "cylinder_swing")
-#: Hydraulic cylinder: bore, rod diameter [m], supply pressure [Pa]
-#: (leg_pin.analysis.energy.hydraulics).
-BORE_M, ROD_M, SUPPLY_PA = 0.032, 0.020, 21.0e6
-#: Largest push (cap side) and pull (annulus side) force of a cylinder [N].
-PUSH_FORCE_N = SUPPLY_PA * 0.25 * math.pi * BORE_M**2
-PULL_FORCE_N = SUPPLY_PA * 0.25 * math.pi * (BORE_M**2 - ROD_M**2)
 ROOT_LINK = "hip_mount"
 FOOT_FRAME = "foot"
 
@@ -109,6 +101,26 @@ MATERIALS = {
     "foot": (0.10, 0.10, 0.10, 1.0),
     "trunk": (0.75, 0.72, 0.62, 1.0),
 }
+
+
+def cylinder_force_range_n(params: LegParameters) -> tuple[float, float]:
+    """The hydraulic force range of every cylinder: its largest pull and push [N].
+
+    The one source of the cylinders' force limits: the MJCF's ``forcerange`` (and the force
+    actuators' ``ctrlrange``), the URDF's ``effort`` and ros2_control range, and the trot
+    controller's caps all come from here. Friction and the valve's drop aside (stall forces).
+
+    Args:
+        params: Leg parameters (their ``hydraulics.cylinder``: bore, rod, supply and return
+            pressure).
+
+    Returns:
+        (pull, push), both > 0: p_s A_ann - p_r A_cap (annulus side, the force is -pull) and
+        p_s A_cap - p_r A_ann (cap side, +push) [N]. For the defaults (32 mm bore, 20 mm rod,
+        21 MPa) 10.29 kN and 16.89 kN.
+    """
+    cylinder = params.hydraulics.cylinder
+    return cylinder.max_retract_force_n, cylinder.max_extend_force_n
 
 
 def relative_angles(pose: LegPose) -> dict[str, np.ndarray]:

@@ -24,8 +24,9 @@ which opens the loops by ~1e-6 m). Conventions:
   forces simulated in MuJoCo (see the README).
 * Each cylinder joint has two actuators: ``<joint>_servo``, a stiff position servo with ctrl = the
   target length [m] (as a Menagerie position actuator), force = kp (ctrl - l) - kv ldot within the
-  hydraulic force range (32 mm bore, 20 mm rod, 21 MPa: pull 10.3 kN, push 16.9 kN), ``ctrlrange``
-  = the usable stroke; and ``<joint>_force``, a force actuator (ctrl = force [N]) in the same range.
+  hydraulic force range (:func:`cylinder_force_range_n` of the parameters' ``hydraulics``; by
+  default 32 mm bore, 20 mm rod, 21 MPa: pull 10.3 kN, push 16.9 kN), ``ctrlrange`` = the usable
+  stroke; and ``<joint>_force``, a force actuator (ctrl = force [N]) in the same range.
   One set acts at a time: the servos are actuator group :data:`SERVO_GROUP`, on by default; the
   force actuators group :data:`FORCE_GROUP`, which the files' ``<option actuatorgroupdisable="1"/>``
   switches off. Pure force control is the other way round:
@@ -71,10 +72,9 @@ from .description import (
     FOOT_FRAME,
     FOOT_RADIUS_M,
     LOOP_CLOSURES,
-    PULL_FORCE_N,
-    PUSH_FORCE_N,
     ROOT_LINK,
     build_tree,
+    cylinder_force_range_n,
     joint_values,
 )
 from .kinematics import inverse_kinematics
@@ -385,8 +385,6 @@ __all__ = [
     "LOOP_SOLREF",
     "MJCF_LEG_NAME",
     "MJCF_QUADRUPED_NAME",
-    "PULL_FORCE_N",
-    "PUSH_FORCE_N",
     "SCENE_NAMES",
     "SERVO_GROUP",
     "SERVO_KP_N_PER_M",
@@ -398,6 +396,7 @@ __all__ = [
     "build_leg_mjcf",
     "build_quadruped_mjcf",
     "build_scene_mjcf",
+    "cylinder_force_range_n",
     "mjcf_files",
     "quadruped_stance_height_m",
     "quat_from_matrix",

@@ -4,20 +4,23 @@ The packaged file ``leg_pin/data/hybrid_leg.yaml`` holds the paper's values and 
 ones, each with its meaning. Everything else (the URDF, the analytic model) is derived from a
 :class:`LegParameters` instance, so a study that varies a parameter varies it everywhere.
 
-Lengths are in metres, masses in kilograms, inertias in kg m^2. The file gives angles in
-degrees (keys ending in ``_deg``); the dataclasses hold radians. The file's keys, units and
-per-value checks are defined once, in :mod:`leg_pin.model.schema`: the reader here
-(:func:`load_parameters`, :func:`parameters_from_dict`), the writer (:func:`parameters_yaml`,
-re-exported from there) and the design variables follow it. The sections' dataclasses
-(:class:`Geometry`, :class:`Limits`, :class:`Inertia`, ...) are defined below the schema, in the
-private ``_parameter_sections``, and re-exported here.
+Lengths are in metres, masses in kilograms, inertias in kg m^2, pressures in Pa (every key ends in
+its unit). The file gives angles in degrees (keys ending in ``_deg``); the dataclasses hold radians.
+The file's keys, units and per-value checks are defined once, in :mod:`leg_pin.model.schema`: the
+reader here (:func:`load_parameters`, :func:`parameters_from_dict`), the writer
+(:func:`parameters_yaml`, re-exported from there) and the design variables follow it. The sections'
+dataclasses (:class:`Geometry`, :class:`Limits`, :class:`Inertia`, ...) are defined below the
+schema, in the private ``_parameter_sections``, and re-exported here. The optional ``hydraulics``
+section holds the actuator's numbers (:class:`Hydraulics`: a
+:class:`~leg_pin.hydraulics.spec.CylinderSpec` and a :class:`~leg_pin.hydraulics.spec.ValveSpec`); a
+file without it gets their defaults.
 """
 
 from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -25,16 +28,27 @@ from typing import Any
 from .._util.text import short_repr
 from .._util.yaml import load_strict_yaml, parse_strict_yaml
 from ..errors import ParameterError, ParameterFileError
-from ._parameter_sections import AxialBody, FrameBody, Geometry, Inertia, Limits  # re-exported too
+from ._parameter_sections import (  # re-exported too
+    AxialBody,
+    FrameBody,
+    Geometry,
+    Hydraulics,
+    Inertia,
+    Limits,
+)
 from ._validate import FRAME_COM_MARGIN_M as FRAME_COM_MARGIN_M  # re-exported
 from ._validate import check_parameters
 from .schema import (
     BODIES,
     GEOMETRY,
+    HYDRAULIC_SPECS,
+    HYDRAULICS,
     LIMITS,
+    OPTIONAL_TOP_KEYS,
     TOP,
     TOP_KEYS,
     _check_keys,
+    build_spec,
     read_section,
     replace_key,
     replace_paths,
@@ -56,6 +70,8 @@ class LegParameters:
         inertia: Inertial data per body type.
         gravity: Magnitude of gravity, acting along -Z [m/s^2].
         nominal_height: Stance foot point is (0, 0, -nominal_height) in the hip frame [m].
+        hydraulics: The hydraulic actuator of each cylinder (cylinder and servo valve; default:
+            the project's, :class:`Hydraulics`'s defaults).
     """
 
     geometry: Geometry
@@ -63,12 +79,14 @@ class LegParameters:
     inertia: Inertia
     gravity: float
     nominal_height: float
+    hydraulics: Hydraulics = field(default_factory=Hydraulics)
 
     def replace(self, **changes: Any) -> LegParameters:
         """Copy with fields changed at any depth (``section__field``), then re-validated.
 
         Example:
-            ``params.replace(geometry__l7=0.12, nominal_height=0.75, inertia__foot__mass=0.9)``.
+            ``params.replace(geometry__l7=0.12, nominal_height=0.75, inertia__foot__mass=0.9)``,
+            ``params.replace(hydraulics__cylinder__bore_m=0.036)``.
 
         Args:
             **changes: Field path (parts joined by ``__``) -> new value (numbers in SI units and
@@ -86,7 +104,9 @@ class LegParameters:
         return new
 
     def with_mass_scale(self, factor: float) -> LegParameters:
-        """Copy with every mass and inertia multiplied by ``factor`` (geometry unchanged).
+        """Copy with every mass and inertia multiplied by ``factor``.
+
+        The geometry, limits and hydraulics (no value in kg or kg m^2) are unchanged.
 
         Args:
             factor: Scale of every mass and inertia [-], finite and > 0.
@@ -131,16 +151,19 @@ def parameters_from_dict(raw: Any, source: str = "parameters") -> LegParameters:
 
     Args:
         raw: Mapping as read from the YAML file (keys with units: lengths in m, angles in deg,
-            masses in kg, inertias in kg m^2, gravity in m/s^2).
+            masses in kg, inertias in kg m^2, gravity in m/s^2, the hydraulics' in SI units). The
+            ``hydraulics`` section may be left out (its defaults then).
         source: Name used in error messages (e.g. the file path).
 
     Returns:
         The validated parameters (SI units, radians).
 
     Raises:
-        ParameterError: Missing or unknown key, non-numeric, non-finite or non-physical value.
+        ParameterError: Missing or unknown key, non-numeric, non-finite or non-physical value
+            (a hydraulic one: ``<source>: hydraulics.<cylinder|valve>: <key> = <value> breaks the
+            limit <limit>``).
     """
-    _check_keys(source, raw, set(TOP_KEYS))
+    _check_keys(source, raw, set(TOP_KEYS), OPTIONAL_TOP_KEYS)
     geometry = Geometry(**read_section(source, "geometry", raw["geometry"], GEOMETRY))
     limits = Limits(**read_section(source, "limits", raw["limits"], LIMITS))
     _check_keys(f"{source}: inertia", raw["inertia"], set(BODIES))
@@ -151,9 +174,41 @@ def parameters_from_dict(raw: Any, source: str = "parameters") -> LegParameters:
         for body, fields in BODIES.items()
     }
     top = read_section(source, "", raw, TOP)
-    params = LegParameters(geometry=geometry, limits=limits, inertia=Inertia(**bodies), **top)
+    params = LegParameters(
+        geometry=geometry,
+        limits=limits,
+        inertia=Inertia(**bodies),
+        hydraulics=_read_hydraulics(source, raw),
+        **top,
+    )
     validate(params, source)
     return params
+
+
+def _read_hydraulics(source: str, raw: dict[str, Any]) -> Hydraulics:
+    """The file's ``hydraulics`` section: the defaults when absent, else exactly its keys.
+
+    Args:
+        source: Name used in error messages (e.g. the file path).
+        raw: The whole file's mapping.
+
+    Raises:
+        ParameterError: A missing or unknown key, a non-number, or a value the cylinder or the
+            valve refuses (named with the limit it breaks).
+    """
+    if "hydraulics" not in raw:
+        return Hydraulics()
+    section = raw["hydraulics"]
+    _check_keys(f"{source}: hydraulics", section, set(HYDRAULICS))
+    specs = {
+        name: build_spec(
+            HYDRAULIC_SPECS[name],
+            read_section(source, f"hydraulics.{name}", section[name], fields),
+            f"{source}: hydraulics.{name}",
+        )
+        for name, fields in HYDRAULICS.items()
+    }
+    return Hydraulics(**specs)
 
 
 def validate(params: LegParameters, source: str = "parameters") -> None:

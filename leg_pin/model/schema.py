@@ -5,8 +5,11 @@ The reader (:func:`leg_pin.model.params.parameters_from_dict`), the writer (:fun
 design variables (:data:`DESIGN_VARIABLES`, read by :mod:`leg_pin.design.problem`) all
 walk these tables; a key added here is read, written, checked and (if flagged) designable.
 
-A file key ends in its unit (``_m``, ``_deg``, ``_kg``, ``_kg_m2``, ``_m_s2``); the dataclasses
-hold SI units and radians, so only ``deg`` keys are converted (degrees in the file).
+A file key ends in its unit (``_m``, ``_deg``, ``_kg``, ``_kg_m2``, ``_m_s2``, ``_pa``, ``_m3``,
+...); the dataclasses hold SI units and radians, so only ``deg`` keys are converted (degrees in the
+file). The optional ``hydraulics`` section (:data:`HYDRAULICS`) holds the fields of
+:class:`~leg_pin.hydraulics.spec.CylinderSpec` and :class:`~leg_pin.hydraulics.spec.ValveSpec` under
+their own names, which already end in their units; those dataclasses check their own limits.
 """
 
 from __future__ import annotations
@@ -14,15 +17,17 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 from .._util.text import short_repr, shorten
-from ..errors import ParameterError
+from ..errors import HydraulicsError, ParameterError
+from ..hydraulics.spec import CylinderSpec, ValveSpec
 from ._parameter_sections import LegParametersLike
 
-#: The check of a value (beyond a finite number): ``POSITIVE`` = finite and > 0.
+#: The check of a value (beyond a finite number): ``POSITIVE`` = finite and > 0; ``FINITE``: only
+#: finite here (its limits are checked elsewhere: ``validate``, or the hydraulic dataclasses).
 POSITIVE = "> 0"
 FINITE = "finite"
 
@@ -34,7 +39,8 @@ class Field:
     Attributes:
         key: The file key, its unit as suffix (``"theta3_deg"``).
         name: The dataclass field (``"theta3"``), held in SI units and radians.
-        unit: The file's unit (``"m"``, ``"deg"``, ``"kg"``, ``"kg m^2"``, ``"m/s^2"``).
+        unit: The file's unit (``"m"``, ``"deg"``, ``"kg"``, ``"kg m^2"``, ``"m/s^2"``, ``"Pa"``,
+            ``"m^3"``, ...; ``"1"``: a ratio).
         check: :data:`POSITIVE` or :data:`FINITE` (cross-field checks are in ``validate``).
         size: 1 for a number, 3 for a list of three numbers.
         design: Offered as a design variable (geometry the optimiser may vary).
@@ -119,8 +125,51 @@ TOP = (
     Field("gravity_m_s2", "gravity", "m/s^2"),
     Field("nominal_height_m", "nominal_height", "m", design=True),
 )
-#: Top-level keys of the file.
-TOP_KEYS = ("geometry", "limits", "inertia", *(f.key for f in TOP))
+
+
+def _spec(key: str, unit: str) -> Field:
+    """A hydraulic number: its file key is its dataclass field; its limits are the spec's own."""
+    return Field(key, key, unit, FINITE)
+
+
+#: ``hydraulics.cylinder:`` the fields of :class:`~leg_pin.hydraulics.spec.CylinderSpec`, in its
+#: order.
+CYLINDER = (
+    _spec("bore_m", "m"),
+    _spec("rod_m", "m"),
+    _spec("supply_pa", "Pa"),
+    _spec("return_pa", "Pa"),
+    _spec("dead_volume_cap_m3", "m^3"),
+    _spec("dead_volume_annulus_m3", "m^3"),
+    _spec("line_volume_m3", "m^3"),
+    _spec("oil_bulk_modulus_pa", "Pa"),
+    _spec("line_bulk_modulus_pa", "Pa"),
+    _spec("coulomb_friction_n", "N"),
+    _spec("viscous_friction_n_s_m", "N s/m"),
+    _spec("friction_speed_m_s", "m/s"),
+    _spec("piston_leakage_m3_s_pa", "m^3/(s Pa)"),
+    _spec("cavitation_pa", "Pa"),
+    _spec("relief_pa", "Pa"),
+)
+#: ``hydraulics.valve:`` the fields of :class:`~leg_pin.hydraulics.spec.ValveSpec`, in its order.
+VALVE = (
+    _spec("rated_flow_m3_s", "m^3/s"),
+    _spec("rated_drop_pa", "Pa"),
+    _spec("bandwidth_hz", "Hz"),
+    _spec("damping_ratio", "1"),
+    _spec("leakage_m3_s_pa", "m^3/(s Pa)"),
+    _spec("laminar_drop_pa", "Pa"),
+)
+#: ``hydraulics:`` subsection -> its fields (the file's and the dataclass's order).
+HYDRAULICS: dict[str, tuple[Field, ...]] = {"cylinder": CYLINDER, "valve": VALVE}
+#: The dataclass of each ``hydraulics`` subsection (each checks its own limits on creation).
+HYDRAULIC_SPECS: dict[str, type[Any]] = {"cylinder": CylinderSpec, "valve": ValveSpec}
+_SPEC_TYPES = tuple(HYDRAULIC_SPECS.values())
+#: Top-level keys of the file ...
+TOP_KEYS = ("geometry", "limits", "inertia", *(f.key for f in TOP), "hydraulics")
+#: ... of which these may be left out (the dataclass defaults then: a file written before the
+#: section existed still loads).
+OPTIONAL_TOP_KEYS = ("hydraulics",)
 
 
 def replace_key(section: str, field: Field) -> str:
@@ -134,13 +183,15 @@ def replace_key(section: str, field: Field) -> str:
 def sections() -> list[tuple[str, tuple[Field, ...]]]:
     """Every section of numbers as (dotted path, fields).
 
-    The paths are ``geometry``, ``limits``, ``inertia.<body>``, ``""``.
+    The paths are ``geometry``, ``limits``, ``inertia.<body>``, ``""``, ``hydraulics.cylinder``,
+    ``hydraulics.valve``.
     """
     return [
         ("geometry", GEOMETRY),
         ("limits", LIMITS),
         *((f"inertia.{b}", fs) for b, fs in BODIES.items()),
         ("", TOP),
+        *((f"hydraulics.{name}", fs) for name, fs in HYDRAULICS.items()),
     ]
 
 
@@ -194,14 +245,14 @@ def _key_list(keys: list[Any]) -> str:
     )
 
 
-def _check_keys(where: str, mapping: Any, expected: set[str]) -> None:
+def _check_keys(where: str, mapping: Any, expected: set[str], optional: Iterable[str] = ()) -> None:
     """Raise :class:`ParameterError` unless ``mapping`` is a mapping.
 
-    Its keys must be exactly the ``expected`` keys.
+    Its keys must be exactly the ``expected`` keys; those also in ``optional`` may be absent.
     """
     if not isinstance(mapping, dict):
         raise ParameterError(f"{where}: expected a mapping, got {type(mapping).__name__}")
-    missing = sorted(expected - set(mapping))
+    missing = sorted(expected - set(optional) - set(mapping))
     unknown = sorted(set(mapping) - expected, key=str)
     if missing:
         raise ParameterError(f"{where}: missing key(s) {_key_list(missing)}")
@@ -263,7 +314,10 @@ def read_section(source: str, section: str, raw: Any, fields: tuple[Field, ...])
     where, at = (
         (f"{source}: {section}", f"{source}: {section}.") if section else (source, f"{source}: ")
     )
-    _check_keys(where, raw, set(TOP_KEYS) if not section else {f.key for f in fields})
+    if section:
+        _check_keys(where, raw, {f.key for f in fields})
+    else:
+        _check_keys(where, raw, set(TOP_KEYS), OPTIONAL_TOP_KEYS)
     out: dict[str, Any] = {}
     for f in fields:
         value = raw[f.key]
@@ -273,6 +327,33 @@ def read_section(source: str, section: str, raw: Any, fields: tuple[Field, ...])
             else f.from_file(_number(f"{at}{f.key}", value))
         )
     return out
+
+
+def build_spec(cls: type[Any], values: Mapping[str, float], where: str) -> Any:
+    """A hydraulic dataclass (``CylinderSpec``, ``ValveSpec``) built from ``values``.
+
+    Args:
+        cls: The dataclass; it checks its own limits.
+        values: Field -> value.
+        where: What the messages start with (``"my.yaml: hydraulics.cylinder"``).
+
+    Returns:
+        ``cls(**values)``.
+
+    Raises:
+        ParameterError: The dataclass refuses a value: its one-line message (the value and the
+            limit it breaks) after ``where``; or a bore so large that its square overflows the
+            float range.
+    """
+    try:
+        return cls(**values)
+    except HydraulicsError as exc:
+        raise ParameterError(f"{where}: {exc}") from None
+    except OverflowError:  # only the cylinder's squares (bore^2, rod^2 < bore^2) can overflow
+        raise ParameterError(
+            f"{where}: bore_m = {short_repr(values.get('bore_m'))}: too large, the cylinder's "
+            "areas overflow the float range"
+        ) from None
 
 
 def check_values(params: LegParametersLike, source: str) -> None:
@@ -354,6 +435,8 @@ def _replace_fields(obj: Any, changes: dict[str, Any], where: str) -> Any:
             updates[name] = _replace_fields(current, value, path)
         else:
             updates[name] = value
+    if isinstance(obj, _SPEC_TYPES):  # a hydraulic dataclass checks its own limits on creation
+        return build_spec(type(obj), {**dataclasses.asdict(obj), **updates}, f"parameters: {where}")
     return dataclasses.replace(obj, **updates)
 
 
@@ -389,7 +472,7 @@ def parameters_dict(
             value = getattr(node, f.name)
             if f.size == 3:
                 target[f.key] = [float(v) for v in value]
-            elif f.key in exact and not section.startswith("inertia"):
+            elif f.key in exact and section in ("geometry", "limits", ""):
                 target[f.key] = float(exact[f.key])
             else:
                 target[f.key] = f.to_file(value)

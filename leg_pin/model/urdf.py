@@ -8,11 +8,13 @@ What ROS, Drake and PyBullet users expect beside the tree:
 * ``<collision>``: the foot's contact sphere (radius 0.035 m at the foot point I) and the
   quadruped's trunk box, the MJCF's contact geometry; no other link collides (the mechanism's
   links share pins, so their shapes overlap by construction, and never reach each other otherwise).
-* effort limits: a cylinder's ``effort`` is its largest force, the push of 16.89 kN (21 MPa on the
-  32 mm bore); the pull is only 10.29 kN (annulus side, 20 mm rod), which a URDF ``<limit>`` cannot
-  say: the ``<ros2_control>`` block's effort command interface carries min -10.29 kN / max +16.89 kN
-  (ros2_control's current parser, which builds joint limits from these, keeps the smaller magnitude:
-  a symmetric 10.29 kN). Passive joints have effort 0.
+* effort limits: a cylinder's ``effort`` is its largest force
+  (:func:`~leg_pin.model.description.cylinder_force_range_n` of the parameters' ``hydraulics``), by
+  default the push of 16.89 kN (21 MPa on the 32 mm bore); the pull is only 10.29 kN (annulus side,
+  20 mm rod), which a URDF ``<limit>`` cannot say: the ``<ros2_control>`` block's effort command
+  interface carries min -10.29 kN / max +16.89 kN (ros2_control's current parser, which builds joint
+  limits from these, keeps the smaller magnitude: a symmetric 10.29 kN). Passive joints have effort
+  0.
 * a ``<ros2_control>`` system (``mock_components/GenericSystem``), in the form ros2_control's
   URDF parser (``hardware_interface``'s ``component_parser.cpp``) reads: per cylinder an effort
   command interface and position / velocity / effort state interfaces, each state with its
@@ -49,13 +51,12 @@ from .description import (
     ACTUATED_JOINTS,
     LOOP_CLOSURES,
     MATERIALS,
-    PULL_FORCE_N,
-    PUSH_FORCE_N,
     Inertial,
     Joint,
     Link,
     Visual,
     build_tree,
+    cylinder_force_range_n,
 )
 from .joint_states import stance_cylinder_lengths
 from .params import LegParameters, resolve_parameters
@@ -164,7 +165,7 @@ def _link(link: Link) -> list[str]:
     return lines
 
 
-def _joint(joint: Joint, cylinders: set[str]) -> list[str]:
+def _joint(joint: Joint, cylinders: set[str], push_n: float) -> list[str]:
     lines = [
         f'  <joint name="{joint.name}" type="{joint.kind}">',
         f'    <parent link="{joint.parent}"/>',
@@ -172,7 +173,7 @@ def _joint(joint: Joint, cylinders: set[str]) -> list[str]:
         _origin(joint.xyz, joint.rotation),
     ]
     if joint.kind != "fixed":
-        effort = PUSH_FORCE_N if joint.name in cylinders else 0.0
+        effort = push_n if joint.name in cylinders else 0.0
         lines += [
             f'    <axis xyz="{vec(joint.axis)}"/>',
             f'    <limit lower="{num(joint.lower)}" upper="{num(joint.upper)}" '
@@ -235,12 +236,13 @@ def _stance_initial_lengths(params: LegParameters) -> tuple[dict[str, float], st
     }, note
 
 
-def _ros2_joint(joint: str, initial_length: float) -> list[str]:
+def _ros2_joint(joint: str, initial_length: float, force_range_n: tuple[float, float]) -> list[str]:
+    pull, push = force_range_n
     return [
         f'    <joint name="{joint}">',
         '      <command_interface name="effort">',
-        f'        <param name="min">{num(-PULL_FORCE_N)}</param>',
-        f'        <param name="max">{num(PUSH_FORCE_N)}</param>',
+        f'        <param name="min">{num(-pull)}</param>',
+        f'        <param name="max">{num(push)}</param>',
         "      </command_interface>",
         '      <state_interface name="position">',
         f'        <param name="initial_value">{num(initial_length)}</param>',
@@ -267,7 +269,12 @@ def _ros2_transmission(joint: str) -> list[str]:
     ]
 
 
-def _ros2_control(name: str, initial_lengths: dict[str, float], note: str) -> list[str]:
+def _ros2_control(
+    name: str,
+    initial_lengths: dict[str, float],
+    note: str,
+    force_range_n: tuple[float, float],
+) -> list[str]:
     """The ``<ros2_control>`` block: one joint and one ROS 2 transmission per cylinder.
 
     Args:
@@ -276,10 +283,12 @@ def _ros2_control(name: str, initial_lengths: dict[str, float], note: str) -> li
             order.
         note: Said after "each cylinder starts at its stance length" (a cylinder moved to a stroke
             end).
+        force_range_n: The cylinders' (pull, push) [N] (:func:`cylinder_force_range_n`).
     """
+    pull, push = force_range_n
     lines = [
-        f"  <!-- ros2_control: the hydraulic force range, push {num(PUSH_FORCE_N)} N, "
-        f"pull {num(PULL_FORCE_N)} N (a <limit> effort is symmetric: it carries the push); "
+        f"  <!-- ros2_control: the hydraulic force range, push {num(push)} N, "
+        f"pull {num(pull)} N (a <limit> effort is symmetric: it carries the push); "
         f"each cylinder starts at its stance length{note}; "
         "the ROS 2 transmissions are inside this block. -->",
         f'  <ros2_control name="{name}" type="system">',
@@ -288,7 +297,7 @@ def _ros2_control(name: str, initial_lengths: dict[str, float], note: str) -> li
         "    </hardware>",
     ]
     for joint, length in initial_lengths.items():
-        lines += _ros2_joint(joint, length)
+        lines += _ros2_joint(joint, length, force_range_n)
     for joint in initial_lengths:
         lines += _ros2_transmission(joint)
     lines.append("  </ros2_control>")
@@ -301,6 +310,7 @@ def _robot_urdf(
     joints: list[Joint],
     comment: str,
     initial: tuple[dict[str, float], str],
+    force_range_n: tuple[float, float],
 ) -> str:
     """The URDF text of a tree.
 
@@ -311,6 +321,8 @@ def _robot_urdf(
         comment: The file's description comment.
         initial: Cylinder joint name -> its ros2_control initial length [m], in the URDF's cylinder
             order (the actuated joints), and the note of :func:`_stance_initial_lengths`.
+        force_range_n: Every cylinder's (pull, push) [N] (:func:`cylinder_force_range_n` of the
+            leg's parameters): the ``effort`` (the push) and the ros2_control range.
     """
     cylinders = list(initial[0])
     lines = [
@@ -328,9 +340,9 @@ def _robot_urdf(
     for link in links:
         lines += _link(link)
     for joint in joints:
-        lines += _joint(joint, set(cylinders))
+        lines += _joint(joint, set(cylinders), force_range_n[1])
     lines += _transmissions(cylinders)
-    lines += _ros2_control(name, *initial)
+    lines += _ros2_control(name, *initial, force_range_n)
     lines.append("</robot>")
     return "\n".join(lines) + "\n"
 
@@ -343,7 +355,14 @@ def build_urdf(params: LegParameters | None = None) -> str:
         f"Spanning tree of the hybrid leg; loop closures in {SIDECAR_NAME}. "
         "Hip frame: X forward, Z up, Y left, origin at the crank pivot O."
     )
-    return _robot_urdf("hybrid_leg", links, joints, comment, _stance_initial_lengths(params))
+    return _robot_urdf(
+        "hybrid_leg",
+        links,
+        joints,
+        comment,
+        _stance_initial_lengths(params),
+        cylinder_force_range_n(params),
+    )
 
 
 def build_quadruped_urdf(params: QuadrupedParameters | None = None) -> str:
@@ -359,7 +378,14 @@ def build_quadruped_urdf(params: QuadrupedParameters | None = None) -> str:
         params.leg
     )  # a right leg is the left one mirrored: the same lengths
     initial = {joint: stance[joint.split("_", 1)[1]] for joint in quadruped_actuated_joints()}
-    return _robot_urdf("hybrid_quadruped", links, joints, comment, (initial, note))
+    return _robot_urdf(
+        "hybrid_quadruped",
+        links,
+        joints,
+        comment,
+        (initial, note),
+        cylinder_force_range_n(params.leg),
+    )
 
 
 def build_sidecar(loops=LOOP_CLOSURES, motors=ACTUATED_JOINTS, urdf_name: str = URDF_NAME) -> str:

@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 
 from leg_pin.control.controller import Measurement, TrotController
-from leg_pin.control.leg_maps import TAU_MAX_N, TAU_MIN_N
 from leg_pin.model.mjcf import quadruped_stance_height_m
 from leg_pin.model.quadruped_description import load_quadruped_parameters
 from leg_pin.motion.trot import TrotSpec
@@ -67,7 +66,8 @@ def test_standing_step_carries_the_weight_with_the_static_forces():
     out = c.step(_standing(params, 0.0))
     assert out.stance.all() and out.qp_solved
     assert np.isfinite(out.tau_n).all()
-    assert np.all((TAU_MIN_N <= out.tau_n) & (out.tau_n <= TAU_MAX_N))
+    lo, hi = c.maps.tau_range_n
+    assert np.all((lo <= out.tau_n) & (out.tau_n <= hi))
     # standing still with a level trunk: about a quarter of the weight per leg, front/back symmetric
     # sides
     assert np.allclose(out.tau_n[0], out.tau_n[1], rtol=1e-9, atol=1e-5)

@@ -7,11 +7,16 @@ import numpy as np
 import pytest
 from helpers import assert_close
 
-from leg_pin.control.leg_maps import TAU_MAX_N, TAU_MIN_N, LegMaps
+from leg_pin.control.leg_maps import LegMaps
 from leg_pin.control.stance_qp import QPSettings, StanceQP, wrench_matrix
+from leg_pin.model.description import cylinder_force_range_n
 from leg_pin.model.quadruped_description import load_quadruped_parameters
 
 WEIGHT_N = 2400.0
+#: The packaged robot's cylinder force range [N] (tau_min = -pull, tau_max = push).
+_PULL_N, TAU_MAX_N = cylinder_force_range_n(load_quadruped_parameters().leg)
+TAU_MIN_N = -_PULL_N
+TAU_RANGE_N = (TAU_MIN_N, TAU_MAX_N)
 #: Four stance feet relative to the centre of mass (world) [m], and the diagonal pair lf + rh.
 FEET = np.array(
     [[0.5, 0.25, -0.85], [0.5, -0.25, -0.85], [-0.5, 0.25, -0.85], [-0.5, -0.25, -0.85]]
@@ -21,6 +26,7 @@ FEET = np.array(
 @pytest.fixture(scope="module")
 def legs():
     maps = LegMaps(load_quadruped_parameters())
+    assert maps.tau_range_n == TAU_RANGE_N  # the QP's range is the legs'
     hip_feet = np.tile([0.0, 0.0, -0.8], (4, 1))
     return maps.evaluate(hip_feet, 0 * hip_feet, 0 * hip_feet)
 
@@ -31,7 +37,7 @@ def _pyramid_ok(forces, mu, tol=1e-6):
 
 @pytest.mark.parametrize("feet", [slice(None), [0, 3]], ids=["four feet", "diagonal pair"])
 def test_feasible_wrench_is_reproduced_inside_the_pyramids(legs, feet):
-    qp = StanceQP(WEIGHT_N)
+    qp = StanceQP(WEIGHT_N, tau_range_n=TAU_RANGE_N)
     r = FEET[feet]
     n = len(r)
     # a wrench made by known forces well inside every constraint
@@ -53,7 +59,7 @@ def test_feasible_wrench_is_reproduced_inside_the_pyramids(legs, feet):
 
 
 def test_tangential_demand_beyond_friction_stays_in_the_pyramids(legs):
-    qp = StanceQP(WEIGHT_N)
+    qp = StanceQP(WEIGHT_N, tau_range_n=TAU_RANGE_N)
     wrench = np.array([3000.0, -2000.0, WEIGHT_N, 0.0, 0.0, 0.0])  # more than mu m g sideways
     result = qp.solve(FEET, wrench, legs.tau0_n, legs.statics)
     assert result.solved
@@ -63,7 +69,7 @@ def test_tangential_demand_beyond_friction_stays_in_the_pyramids(legs):
 
 
 def test_cylinder_limits_bound_the_forces(legs):
-    qp = StanceQP(WEIGHT_N, QPSettings(fz_max_n=1e5))
+    qp = StanceQP(WEIGHT_N, QPSettings(fz_max_n=1e5), tau_range_n=TAU_RANGE_N)
     wrench = np.array(
         [0.0, 0.0, 40 * WEIGHT_N, 0.0, 0.0, 0.0]
     )  # far beyond what the cylinders push
@@ -77,7 +83,7 @@ def test_cylinder_limits_bound_the_forces(legs):
 
 
 def test_infeasible_qp_falls_back_to_the_static_share_and_counts(legs):
-    qp = StanceQP(WEIGHT_N)
+    qp = StanceQP(WEIGHT_N, tau_range_n=TAU_RANGE_N)
     tau0 = legs.tau0_n.copy()
     tau0[1, 0] = (
         2.0 * TAU_MAX_N

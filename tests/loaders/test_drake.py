@@ -11,13 +11,14 @@ from helpers import assert_close
 from leg_pin.dynamics.hand import HandModel
 from leg_pin.errors import LegPinError, LegPinValueError
 from leg_pin.model._numbers import num
-from leg_pin.model.description import ACTUATED_JOINTS, PUSH_FORCE_N
+from leg_pin.model.description import ACTUATED_JOINTS, cylinder_force_range_n
 from leg_pin.model.mjcf import (
     SERVO_KP_N_PER_M,
     SERVO_KV_N_S_PER_M,
     quadruped_stance_height_m,
     stance_joint_values,
 )
+from leg_pin.model.params import default_parameters
 from leg_pin.model.quadruped_description import LEG_NAMES
 
 pytest.importorskip("pydrake")
@@ -25,6 +26,8 @@ pytest.importorskip("pydrake")
 from leg_pin.loaders.drake import DrakeMissingError, load_drake  # noqa: E402
 
 FOOT_M = np.array([[0.0, 0.0, -0.8]])
+#: The packaged leg's largest cylinder force [N], the URDF's effort.
+PUSH_N = cylinder_force_range_n(default_parameters())[1]
 
 
 @pytest.mark.parametrize(
@@ -44,7 +47,7 @@ def test_masses_loops_and_actuators(robot, mass_kg, nq, nv, loops, cylinders):
     assert all(name.endswith(ACTUATED_JOINTS) for name in loaded.actuated_joints)
     limits = [plant.get_joint_actuator(i).effort_limit() for i in plant.GetJointActuatorIndices()]
     assert_close(
-        limits, [float(num(PUSH_FORCE_N))] * cylinders, atol=0.0, what="effort limits [N]"
+        limits, [float(num(PUSH_N))] * cylinders, atol=0.0, what="effort limits [N]"
     )  # as written
 
 

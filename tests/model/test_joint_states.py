@@ -18,7 +18,7 @@ from leg_pin.model import (
     quadruped_joint_positions_from_cylinders,
     stance_cylinder_lengths,
 )
-from leg_pin.model.description import ACTUATED_JOINTS, PULL_FORCE_N, PUSH_FORCE_N, ROOT_LINK
+from leg_pin.model.description import ACTUATED_JOINTS, ROOT_LINK, cylinder_force_range_n
 from leg_pin.model.kinematics import forward_kinematics
 from leg_pin.model.loader import loop_residuals
 from leg_pin.model.quadruped_description import (
@@ -201,8 +201,9 @@ def test_ros2_control_starts_each_cylinder_at_its_stance_length(name, cylinders,
     for joint in joints:
         cylinder = joint.get("name")
         command = _params(joint.find("command_interface"))
+        pull_n, push_n = cylinder_force_range_n(params)
         assert command == pytest.approx(
-            {"min": -PULL_FORCE_N, "max": PUSH_FORCE_N}, rel=1e-12
+            {"min": -pull_n, "max": push_n}, rel=1e-12
         )  # written to 13 digits
         states = {s.get("name"): _params(s) for s in joint.findall("state_interface")}
         assert list(states) == ["position", "velocity", "effort"]

@@ -18,15 +18,15 @@ from leg_pin.model.mjcf import (
     FORCE_GROUP,
     MJCF_LEG_NAME,
     MJCF_QUADRUPED_NAME,
-    PULL_FORCE_N,
-    PUSH_FORCE_N,
     SCENE_NAMES,
     SERVO_GROUP,
     TROT_START_STEP_M,
+    cylinder_force_range_n,
     mjcf_files,
     quat_from_matrix,
     stale_mjcf_files,
 )
+from leg_pin.model.params import default_parameters
 from leg_pin.model.quadruped_description import quadruped_loops
 
 mujoco = pytest.importorskip("mujoco")
@@ -40,6 +40,8 @@ def generate_main(argv):
 
 REPO = Path(__file__).resolve().parents[2]
 MJCF = REPO / "mjcf"
+#: The packaged leg's cylinder force range [N], which the committed files carry.
+PULL_FORCE_N, PUSH_FORCE_N = cylinder_force_range_n(default_parameters())
 
 
 def _load(name: str):
@@ -109,6 +111,7 @@ def test_every_generated_file_is_well_formed_xml():
 def test_hydraulic_force_range_is_the_hydraulics_view():
     from leg_pin.hydraulics.spec import BORE_M, ROD_M, SUPPLY_PA
 
+    assert default_parameters().hydraulics.cylinder.bore_m == BORE_M  # the spec's defaults
     assert_close(
         PUSH_FORCE_N, SUPPLY_PA * math.pi * BORE_M**2 / 4, rtol=1e-15, what="push force [N]"
     )

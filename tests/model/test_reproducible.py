@@ -42,9 +42,12 @@ def _ulps(x: float, n: int) -> float:
 
 
 def _perturbed(obj, rng: np.random.Generator, ulps: int):
-    """Every float of a parameter tree moved by a random whole number of ulps in [-ulps, ulps]."""
+    """Every float of a parameter tree moved by a random whole number of ulps in [-ulps, ulps].
+
+    A zero stays (it is exact, no computed value, and may sit on a bound: ``return_pa >= 0``).
+    """
     if isinstance(obj, float):
-        return _ulps(obj, int(rng.integers(-ulps, ulps + 1)))
+        return obj if obj == 0.0 else _ulps(obj, int(rng.integers(-ulps, ulps + 1)))
     if isinstance(obj, tuple):
         return tuple(_perturbed(v, rng, ulps) for v in obj)
     if dataclasses.is_dataclass(obj):

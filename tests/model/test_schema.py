@@ -35,8 +35,8 @@ def _schema_keys():
 
 
 def _perturbed(params):
-    """Every value of the leg changed a little (lengths +1 %, angles +0.5 deg, masses +3 %), still
-    physical."""
+    """Every value of the leg changed a little (lengths +1 %, angles +0.5 deg, masses +3 %, a zero
+    hydraulic value to a tiny one), still physical."""
     changes = {}
     for section, fields in schema.sections():
         node = params
@@ -50,6 +50,8 @@ def _perturbed(params):
                 )
             elif f.degrees:
                 changes[schema.replace_key(section, f)] = value + math.radians(0.5)
+            elif value == 0.0:  # return_pa, piston_leakage_m3_s_pa
+                changes[schema.replace_key(section, f)] = 1e-15
             else:
                 changes[schema.replace_key(section, f)] = value * 1.01
     return params.replace(**changes)
@@ -101,14 +103,30 @@ def test_each_value_is_converted_by_its_unit(params):
     assert raw["geometry"]["theta3_deg"] == pytest.approx(75.0, abs=1e-12)
     assert params.geometry.theta3 == pytest.approx(math.radians(75.0), abs=1e-15)
     assert raw["geometry"]["l_m"] == params.geometry.l == 0.26
+    suffixes = {
+        "m": "_m",
+        "deg": "_deg",
+        "kg": "_kg",
+        "kg m^2": "_kg_m2",
+        "m/s^2": "_m_s2",
+        "Pa": "_pa",
+        "m^3": "_m3",
+        "m^3/s": "_m3_s",
+        "m^3/(s Pa)": "_m3_s_pa",
+        "N": "_n",
+        "N s/m": "_n_s_m",
+        "m/s": "_m_s",
+        "Hz": "_hz",
+        "1": "_ratio",
+    }
     units = {f.unit for _, fields in schema.sections() for f in fields}
-    assert units == {"m", "deg", "kg", "kg m^2", "m/s^2"}
-    for _, fields in schema.sections():
+    assert units == set(suffixes)
+    for section, fields in schema.sections():
         for f in fields:
-            suffix = {"m": "_m", "deg": "_deg", "kg": "_kg", "kg m^2": "_kg_m2", "m/s^2": "_m_s2"}[
-                f.unit
-            ]
-            assert f.key.endswith(suffix), f.key  # the key names its unit
+            assert f.key.endswith(suffixes[f.unit]), f.key  # the key names its unit
+            assert f.degrees == (f.unit == "deg")  # only degrees are converted
+            if section.startswith("hydraulics"):
+                assert f.name == f.key  # the dataclass field is the key
 
 
 @pytest.mark.parametrize(

@@ -6,7 +6,11 @@ import pytest
 from helpers import REPO, assert_close
 
 from leg_pin.model._numbers import num
-from leg_pin.model.description import ACTUATED_JOINTS, PULL_FORCE_N, PUSH_FORCE_N
+from leg_pin.model.description import ACTUATED_JOINTS, cylinder_force_range_n
+from leg_pin.model.params import default_parameters
+
+#: The packaged leg's cylinder force range [N], which the committed files carry.
+PULL_FORCE_N, PUSH_FORCE_N = cylinder_force_range_n(default_parameters())
 
 MJCF_SCENES = {
     "hybrid_leg.urdf": REPO / "mjcf" / "scene_hybrid_leg.xml",
