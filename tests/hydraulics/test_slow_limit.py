@@ -1,9 +1,10 @@
-"""In the slow limit the dynamic actuator gives the quasi-static module's pressures and supply power.
+"""In the slow limit the dynamic actuator gives the quasi-static pressures and supply power.
 
 A cylinder moves at a constant slow rate (the length prescribed, as a stiff mechanism would) while
 its force loop holds a constant force; once the transient has died out, the chamber pressures and
-the supply flow are compared with :func:`leg_pin.analysis.energy.hydraulics.moving_chamber_pressures`
-and :func:`~leg_pin.analysis.energy.hydraulics.supply_flow`. Leakage and friction are switched off
+the supply flow are compared with
+:func:`leg_pin.analysis.energy.hydraulics.moving_chamber_pressures` and
+:func:`~leg_pin.analysis.energy.hydraulics.supply_flow`. Leakage and friction are switched off
 (the quasi-static module has neither); the lands' laminar region is made small so that every open
 land is in its square-root law.
 """
