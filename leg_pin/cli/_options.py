@@ -380,3 +380,19 @@ def add_json_option(parser: Parser) -> None:
         parser: An ``argparse`` parser or argument group.
     """
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def add_actuation_option(parser: Parser) -> None:
+    """Add ``--actuation {ideal,hydraulic}``: how the cylinders produce their forces.
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+    """
+    parser.add_argument(
+        "--actuation",
+        choices=("ideal", "hydraulic"),
+        default="ideal",
+        help="ideal: the cylinders give the forces asked of them; hydraulic: through each "
+        "cylinder's force loop, servo valve and compressible oil from the parameter file's "
+        "hydraulics section (default %(default)s)",
+    )

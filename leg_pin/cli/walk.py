@@ -98,6 +98,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="PNG",
         help="write the trunk path, attitude and cylinder forces here",
     )
+    opt.add_actuation_option(parser)
     opt.add_json_option(parser)
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
@@ -133,9 +134,8 @@ def run(args: argparse.Namespace) -> int:
     push = None if args.push is None else Push(*args.push)
     if push is not None:
         check_push(push, args.period, args.duration)
-    result = simulate_walk(
-        WalkSpec(trot, args.duration, push), params
-    )  # checks the gait before simulating
+    spec = WalkSpec(trot, args.duration, push, actuation=args.actuation)
+    result = simulate_walk(spec, params)  # checks the gait before simulating
     report = walk_report(result)
     summary = report_summary(report)
     require_finite(

@@ -16,6 +16,7 @@ to then (a non-finite state is never recorded), possibly none after the start-up
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Mapping
@@ -32,6 +33,7 @@ from ..model.quadruped_description import QuadrupedParameters, load_quadruped_pa
 from ..motion.trot import TrotSpec
 from ..quadruped.trot import trot_motion
 from ._walk_model import WalkModel, rpy
+from .hydraulic_drive import ACTUATIONS, HydraulicDrive, HydraulicTotals
 
 #: Control rate [Hz] (zero-order hold between control steps).
 CONTROL_HZ = 1000.0
@@ -99,11 +101,15 @@ class WalkSpec:
         duration_s: Measured walk after the start-up [s], in (0, MAX_DURATION_S].
         push: Optional sideways push; its recovery window (:meth:`Push.recovery_window_s`) must lie
             inside the measured walk.
+        actuation: ``"ideal"``: MuJoCo applies the controller's cylinder forces as they are;
+            ``"hydraulic"``: through each cylinder's force loop, servo valve and oil
+            (:mod:`leg_pin.sim.hydraulic_drive`).
     """
 
     trot: TrotSpec
     duration_s: float = 10.0
     push: Push | None = None
+    actuation: str = "ideal"
 
     def __post_init__(self) -> None:
         """Check the duration and the push.
@@ -112,6 +118,10 @@ class WalkSpec:
             LegPinValueError: A duration or a push outside its range, or a push whose recovery the
                 walk ends before.
         """
+        if self.actuation not in ACTUATIONS:
+            raise LegPinValueError(
+                f"actuation = {self.actuation!r}: must be one of {', '.join(ACTUATIONS)}"
+            )
         d = self.duration_s
         if (
             isinstance(d, bool)
@@ -180,6 +190,7 @@ class WalkResult:
         control_s: Wall time in the controller [s]. control_steps: Steps taken. wall_s: Wall time
             [s].
         params: The robot that walked (its metrics and report are that robot's).
+        hydraulics: Under hydraulic actuation, the valves' and chambers' record (None: ideal).
     """
 
     spec: WalkSpec
@@ -206,6 +217,27 @@ class WalkResult:
     control_steps: int
     wall_s: float
     params: QuadrupedParameters
+    hydraulics: HydraulicWalk | None = None
+
+
+@dataclass(frozen=True)
+class HydraulicWalk:
+    """The hydraulic side of a walk, sampled with it (N samples).
+
+    Attributes:
+        pressures_pa: Chamber pressures (cap, annulus) of each cylinder, (N, 2, 4, 3) [Pa].
+        spool: Spool positions, (N, 4, 3) [-], in [-1, 1].
+        supply_flow_m3_s: Flow each valve draws from the supply, (N, 4, 3) [m^3/s].
+        force_n: The cylinder forces MuJoCo applied (pressure force less friction), (N, 4, 3)
+            [N] (``WalkResult.tau_n`` holds the controller's wanted forces).
+        totals: What the supply delivered over the measured walk (None: no measured step).
+    """
+
+    pressures_pa: np.ndarray
+    spool: np.ndarray
+    supply_flow_m3_s: np.ndarray
+    force_n: np.ndarray
+    totals: HydraulicTotals | None
 
 
 @dataclass
@@ -279,6 +311,8 @@ _KEYS = (
     "tau",
     "qpos",
 )
+#: Recorded under hydraulic actuation: pressures, spools, supply flows, applied forces.
+_HYDRAULIC_KEYS = ("hyd_p", "hyd_spool", "hyd_q", "hyd_f")
 #: Shape of one sample of each (``qpos``: (nq,)), for the arrays of a walk that recorded none.
 _SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
     "t": (),
@@ -288,6 +322,8 @@ _SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
     "omega": (3,),
     "stance": (4,),
     **{k: (4, 3) for k in ("feet", "foot_v", "foot_w", "contact", "l", "ld", "tau")},
+    "hyd_p": (2, 4, 3),
+    **{k: (4, 3) for k in ("hyd_spool", "hyd_q", "hyd_f")},
 }
 
 
@@ -427,15 +463,28 @@ def simulate_walk(
         robot,
         controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S),
     )
-    rec: dict[str, list] = {k: [] for k in _KEYS}
+    rec: dict[str, list] = {k: [] for k in _KEYS + (_HYDRAULIC_KEYS if sim.drive else ())}
     sim.mujoco.mj_forward(sim.model, sim.data)
     began = time.perf_counter()
     run = RunCounters()
     for i in range(sim.steps + 1):
         if not sim.advance(i, rec, run):
             break
-    return _result(
-        spec, _arrays(rec, sim.model.nq), sim.ctl, run, time.perf_counter() - began, params
+    arrays = _arrays(rec, sim.model.nq)
+    result = _result(spec, arrays, sim.ctl, run, time.perf_counter() - began, params)
+    if sim.drive is None:
+        return result
+    return dataclasses.replace(result, hydraulics=_hydraulic_walk(arrays, sim.drive.totals()))
+
+
+def _hydraulic_walk(arrays: dict[str, np.ndarray], totals: HydraulicTotals | None) -> HydraulicWalk:
+    """The :class:`HydraulicWalk` of the recorded hydraulic samples."""
+    return HydraulicWalk(
+        pressures_pa=arrays["hyd_p"],
+        spool=arrays["hyd_spool"],
+        supply_flow_m3_s=arrays["hyd_q"],
+        force_n=arrays["hyd_f"],
+        totals=totals,
     )
 
 
@@ -463,6 +512,21 @@ class _Simulation:
         )  # at least the duration asked for
         self.measured_from = round(START_S * CONTROL_HZ)
         self.trunk_body = self.model.body("trunk").id
+        self.drive: HydraulicDrive | None = None
+        if spec.actuation == "hydraulic":
+            leg = ctl.params.leg
+            hyd = leg.hydraulics
+            self.drive = HydraulicDrive(
+                mujoco,
+                self.model,
+                self.data,
+                self.walk.force,
+                self.walk.qadr,
+                self.walk.dofadr,
+                (leg.limits.stroke_min, leg.limits.stroke_max),
+                hyd.cylinder,
+                hyd.valve,
+            )
 
     def control(
         self, i: int, t: float, run: RunCounters
@@ -493,7 +557,13 @@ class _Simulation:
         if i >= self.measured_from:
             run.measured_steps += 1
             run.saturated += int(out.saturated.sum())
-        d.ctrl[self.walk.force.ravel()] = out.tau_n.ravel()
+        if self.drive is None:
+            d.ctrl[self.walk.force.ravel()] = out.tau_n.ravel()
+        else:
+            if i == 0:
+                self.drive.start(out.tau_n)
+            self.drive.measuring = i >= self.measured_from
+            self.drive.control(out.tau_n, 1.0 / CONTROL_HZ)
         return meas, out
 
     def record(
@@ -515,6 +585,12 @@ class _Simulation:
         """
         angles = rpy(meas.trunk_rotation)
         _record(rec, self.walk, self.data, meas, angles, out)
+        if self.drive is not None:
+            sample = self.drive.sample()
+            rec["hyd_p"].append(sample["pressures"])
+            rec["hyd_spool"].append(sample["spool"])
+            rec["hyd_q"].append(sample["q_supply"])
+            rec["hyd_f"].append(sample["force"])
         reason = _fall(meas.trunk_position_m, angles, self.robot)
         if reason:
             run.stop(t, reason)
@@ -529,7 +605,10 @@ class _Simulation:
             and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s
         ):
             d.xfrc_applied[body, 1] = push.force_n
-        self.mujoco.mj_step(self.model, d, nstep=self.substeps)
+        if self.drive is None:
+            self.mujoco.mj_step(self.model, d, nstep=self.substeps)
+        else:
+            self.drive.step(self.substeps, t)
 
     def advance(self, i: int, rec: dict[str, list], run: RunCounters) -> bool:
         """One control step ``i``: control, record (every ``per_record`` and the last), integrate.

@@ -26,6 +26,7 @@ from ...model.quadruped_description import LEG_NAMES
 from ...motion.gait import DIRECTIONS
 from ...sim.servo_trot import TrotResult
 from ...sim.walk import PUSH_RECOVERY_S, RECORD_HZ, START_S, WalkResult
+from .hydraulic_report import HydraulicFigures, hydraulic_figures
 from .metrics import PUSH_SPEED_TOLERANCE, WalkMetrics, walk_metrics
 
 #: Frames per second of the viewer page.
@@ -49,6 +50,7 @@ class WalkReport:
         eta_quasi_static: The quasi-static trot's (None when not computed).
         peak_quasi_static_n: Its peak |tau| per leg and cylinder, (4, 3) [N] (None when not
             computed).
+        hydraulics: What the supply delivered (None: ideal actuation, or nothing measured).
     """
 
     result: WalkResult
@@ -56,6 +58,7 @@ class WalkReport:
     eta: float | None
     eta_quasi_static: float | None
     peak_quasi_static_n: np.ndarray | None
+    hydraulics: HydraulicFigures | None = None
 
     def as_trot_result(self, fps: float = VIEWER_FPS) -> TrotResult:
         """The walk as a MuJoCo trot of :mod:`leg_pin.sim.servo_trot` at ``fps``.
@@ -131,7 +134,14 @@ def walk_report(result: WalkResult, quasi_static: bool = True) -> WalkReport:
         eta_qs = float(qs.leg_abs_J.sum() / (params.robot_weight * qs.distance_per_period_m))
         peak_qs = np.asarray(qs.peak_tau_n)
     weight = params.total_mass * params.leg.gravity
-    return WalkReport(result, walk_metrics(result), energy_index(result, weight), eta_qs, peak_qs)
+    return WalkReport(
+        result,
+        walk_metrics(result),
+        energy_index(result, weight),
+        eta_qs,
+        peak_qs,
+        hydraulic_figures(result, weight),
+    )
 
 
 def report_summary(report: WalkReport) -> dict[str, Any]:
@@ -150,6 +160,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
             "period_s": s.trot.period_s,
         },
         "duration_s": s.duration_s,
+        "actuation": s.actuation,
         "start_up_s": START_S,
         "push": None
         if s.push is None
@@ -186,6 +197,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "peak_quasi_static_n": None
         if report.peak_quasi_static_n is None
         else float(report.peak_quasi_static_n.max()),
+        "hydraulics": None if report.hydraulics is None else report.hydraulics.summary(),
         "control_step_us": 1e6 * r.control_s / max(r.control_steps, 1),
         "wall_s": r.wall_s,
         "checks": m.checks(),
@@ -308,7 +320,8 @@ def report_text(report: WalkReport) -> str:
     lines = [
         f"walk in MuJoCo: {s.trot.direction}, step {s.trot.step_m:g} m, lift {s.trot.lift_m:g} m, "
         f"period {s.trot.period_s:g} s; start-up {START_S:g} s, then {m.duration_s:.2f} s measured "
-        f"(wall {r.wall_s:.1f} s)",
+        f"(wall {r.wall_s:.1f} s)"
+        + ("; hydraulic actuation" if s.actuation == "hydraulic" else ""),
     ]
     if s.push is not None:
         lines.append(
@@ -322,6 +335,8 @@ def report_text(report: WalkReport) -> str:
         f"{r.control_steps})",
     ]
     lines += _force_lines(report)
+    if report.hydraulics is not None:
+        lines += report.hydraulics.lines()
     verdict = "all met" if m.met else ""
     if m.missed:
         verdict = "missed: " + ", ".join(m.missed)
@@ -374,9 +389,40 @@ def csv_text(result: WalkResult) -> str:
             cols += [f"length_{leg}_{c}", f"rate_{leg}_{c}", f"tau_{leg}_{c}", f"power_{leg}_{c}"]
             l, v, f = result.lengths_m[:, k, j], result.rates_m_s[:, k, j], result.tau_n[:, k, j]
             parts.append(np.stack([l, v, f, f * v], axis=1))
+    if result.hydraulics is not None:
+        cols, parts = _hydraulic_columns(result, cols, parts)
     table = np.concatenate(parts, axis=1)
     rows = [",".join(cols)] + [",".join(f"{x:.9g}" for x in row) for row in table]
     return "\n".join(rows) + "\n"
+
+
+def _hydraulic_columns(
+    result: WalkResult, cols: list[str], parts: list[np.ndarray]
+) -> tuple[list[str], list[np.ndarray]]:
+    """The hydraulic columns appended, per leg and cylinder.
+
+    Chamber pressures [Pa], spool [-], supply flow [m^3/s] and the force MuJoCo applied [N].
+    """
+    h = result.hydraulics
+    assert h is not None
+    for k, leg in enumerate(LEG_NAMES):
+        for j, c in enumerate(CYLINDER_NAMES):
+            cols = cols + [
+                f"p_cap_{leg}_{c}",
+                f"p_ann_{leg}_{c}",
+                f"valve_{leg}_{c}",
+                f"q_supply_{leg}_{c}",
+                f"force_{leg}_{c}",
+            ]
+            columns = (
+                h.pressures_pa[:, 0, k, j],
+                h.pressures_pa[:, 1, k, j],
+                h.spool[:, k, j],
+                h.supply_flow_m3_s[:, k, j],
+                h.force_n[:, k, j],
+            )
+            parts = parts + [np.stack(columns, axis=1)]
+    return cols, parts
 
 
 def write_walk_csv(result: WalkResult, path: Path) -> Path:
