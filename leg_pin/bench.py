@@ -174,9 +174,24 @@ def default_walk_measure(repeats: int, clock: Clock, cpu_clock: Clock) -> dict[s
         clock: Wall clock [s].
         cpu_clock: CPU clock [s].
     """
-    from .sim.bench import measure_walk_benchmark
+    from .motion.trot import TrotSpec
+    from .sim.bench import (
+        WALK_DURATION_S,
+        WALK_TROT,
+        measure_hydraulic_update,
+        measure_walk_benchmark,
+    )
+    from .sim.walk import WalkSpec, simulate_walk
 
-    return measure_walk_benchmark(lambda job, n: best_of(job, n, clock, cpu_clock), repeats)
+    def time_it(job: Callable[[], object], n: int) -> Timing:
+        return best_of(job, n, clock, cpu_clock)
+
+    hydraulic = WalkSpec(TrotSpec(*WALK_TROT), WALK_DURATION_S, actuation="hydraulic")
+    out = measure_walk_benchmark(
+        time_it, repeats, simulate_hydraulic=lambda: simulate_walk(hydraulic)
+    )
+    out.update(measure_hydraulic_update(time_it, repeats))
+    return out
 
 
 def simulate_validation(
@@ -370,6 +385,16 @@ def format_report(m: dict[str, float | str]) -> str:
             f"(CPU {m['walk_10s_cpu_s']:.1f} s; target <= 60 s; "
             f"control step in it {m['walk_10s_control_us']:.0f} us)",
         ]
+    if "walk_hydraulic_10s_s" in m:
+        lines.append(
+            f"walk: the same, hydraulic         {m['walk_hydraulic_10s_s']:12.1f} s         "
+            f"({m['walk_hydraulic_over_ideal']:.2f} x the ideal walk; target <= 1.5)"
+        )
+    if "hydraulic_update_us" in m:
+        lines.append(
+            f"walk: hydraulic update, 12 cyl.  {m['hydraulic_update_us']:12.1f} us        "
+            "(per MuJoCo step; target <= 20 us)"
+        )
     if "walk_error" in m:
         lines.append(f"walk: not measured: {m['walk_error']}")
     if "design_evals_per_s" in m:

@@ -269,6 +269,25 @@ class SimulationError(DynamicsModelError):
 
 
 # ------------------------------------------------------------------------------ file problems
+class HydraulicRangeError(SimulationError):
+    """A chamber pressure left the finite range: the simulation stops and writes nothing.
+
+    Args:
+        message: The error's text (names the cylinder, and the instant when known).
+        cylinder: Index of the first such cylinder (in the actuators' order).
+        time_s: The instant [s] (None where the raiser does not know it).
+
+    Attributes:
+        cylinder, time_s: As given.
+    """
+
+    def __init__(self, message: str, *, cylinder: int, time_s: float | None = None) -> None:
+        """Keep the message and the fields."""
+        super().__init__(message)
+        self.cylinder = cylinder
+        self.time_s = time_s
+
+
 class LegPinFileError(LegPinError, OSError):
     """A file is missing, unreadable, malformed or cannot be written."""
 

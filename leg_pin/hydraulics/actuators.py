@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import HydraulicsError
+from ..errors import HydraulicRangeError, HydraulicsError
 from .spec import CylinderSpec, ValveSpec
 from .valve import signed_root, signed_root_slope, spool_step
 
@@ -179,6 +179,11 @@ class HydraulicActuators:
         self._open_sign = np.array([[1.0], [-1.0], [-1.0], [1.0]])
         self._inv_oil = 1.0 / c.oil_bulk_modulus_pa
         self._line = c.line_volume_m3 / c.line_bulk_modulus_pa
+        # Chamber-wise view of step: the cap's opening is +x, the annulus's -x; the leakage of a
+        # chamber's two lands sums to C (p_s + p_r - 2 p); piston leakage leaves the cap.
+        self._chamber_sign = np.array([[1.0], [-1.0]])
+        self._cross_sign = np.array([[-1.0], [1.0]])
+        self._leak_sum = self.leak * (c.supply_pa + c.return_pa)
 
     # ------------------------------------------------------------------ the chambers
     def chamber_volumes_m3(self, length_m: np.ndarray) -> np.ndarray:
@@ -250,8 +255,13 @@ class HydraulicActuators:
         length_m: np.ndarray,
         length_next_m: np.ndarray,
         dt_s: float,
-    ) -> StepFlows:
+        flows: bool = True,
+    ) -> StepFlows | None:
         """Advance ``state`` in place over one multibody step that moved the lengths as given.
+
+        Chamber by chamber: the land the spool opens to it (supply when its signed opening
+        e = +x (cap), -x (annulus) is positive, return otherwise) passes K_v e sqrt(drop), every
+        land leaks C dp, so a chamber's net valve flow is K_v e sqrt(drop) + C (p_s + p_r - 2 p).
 
         Args:
             state: The state at the start of the step (changed in place).
@@ -259,30 +269,55 @@ class HydraulicActuators:
             length_m: Cylinder lengths at the start of the step [m], (n,).
             length_next_m: Cylinder lengths at its end [m], (n,).
             dt_s: The step [s], > 0.
+            flows: Return the step's flows (False: None, a little faster).
 
         Returns:
-            The step's flows.
+            The step's flows (None if not asked for).
+
+        Raises:
+            HydraulicRangeError: A pressure is no longer a finite number (the state is left as it
+                was; the error names the first such cylinder).
         """
-        c, p = self.cylinder, state.pressures_pa
-        land, slope = self.land_flows(state.spool, p)
-        q = land[0::2] - land[1::2]  # into (cap, annulus): supply lands less return lands
+        c, p, lam = self.cylinder, state.pressures_pa, self.valve.laminar_drop_pa
+        opening = self._chamber_sign * state.spool  # e, (2, n)
+        drop = np.where(opening > 0.0, c.supply_pa - p, p - c.return_pa)
+        if drop.min() >= lam:  # every open land turbulent (the usual case): the plain root
+            root = np.sqrt(drop)
+            slope = 0.5 / root
+        else:
+            root, slope = signed_root(drop, lam), signed_root_slope(drop, lam)
+        open_flow = self.k_v * opening * root
+        q = open_flow + (self._leak_sum - 2.0 * self.leak * p)
+        jac = -self.k_v * np.abs(opening) * slope - 2.0 * self.leak  # d q / d p, per chamber
         if c.piston_leakage_m3_s_pa:
             cross = c.piston_leakage_m3_s_pa * (p[0] - p[1])
-            q = q + np.stack((-cross, cross))
-        jac = -(slope[0::2] + slope[1::2])  # d q_chamber / d p_chamber
+            q = q + self._cross_sign * cross
         # beta / V of each chamber (inlined stiffness_per_volume of chamber_volumes_m3: hot path)
         g = 1.0 / ((self.volume_at_zero + self.signed_area * length_m) * self._inv_oil + self._line)
-        dv = self.signed_area * (length_next_m - length_m)
         gdt = g * dt_s
-        dp = (gdt * q - g * dv) / (1.0 - gdt * jac)
-        q = q + jac * dp
-        # the supply lands' flows fall and the return lands' rise with the chamber pressure
-        supply, ret = land[0::2] - slope[0::2] * dp, land[1::2] + slope[1::2] * dp
-        q_supply, q_return = supply[0] + supply[1], ret[0] + ret[1]
+        dp = (gdt * q - g * (self.signed_area * (length_next_m - length_m))) / (1.0 - gdt * jac)
         new = p + dp
+        limited = not (new.min() >= c.cavitation_pa and new.max() <= c.relief_pa)  # NaN: True
+        if limited and not np.isfinite(new).all():
+            bad = int(np.flatnonzero(~np.isfinite(new).all(axis=0))[0])
+            raise HydraulicRangeError(
+                f"cylinder {bad}: chamber pressure is not finite", cylinder=bad
+            )
+        if not (flows or limited):
+            state.spool, state.spool_rate = spool_step(
+                self.valve, state.spool, state.spool_rate, command, dt_s
+            )
+            state.pressures_pa = new
+            return None
+        q = q + jac * dp
+        # supply: the open lands that take from it, and the leakage of its two lands (explicit);
+        # return: whatever the supply gave that the chambers did not keep (exact balance)
+        supply = np.maximum(open_flow, 0.0)
+        q_supply = supply[0] + supply[1] + self.leak * (2.0 * c.supply_pa - p[0] - p[1])
+        q_return = q_supply - q[0] - q[1]
         compression = dp / g
         vented = cavitated = _NONE
-        if new.min() < c.cavitation_pa or new.max() > c.relief_pa:
+        if limited:
             low, high = new < c.cavitation_pa, new > c.relief_pa
             cavitated = np.where(low, (c.cavitation_pa - new) / g, 0.0)
             vented = np.where(high, (new - c.relief_pa) / g, 0.0)

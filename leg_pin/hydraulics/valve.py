@@ -44,13 +44,11 @@ def signed_root_slope(dp_pa: np.ndarray, laminar_drop_pa: float) -> np.ndarray:
 
 
 @lru_cache(maxsize=32)
-def _spool_transition(
-    omega: float, zeta: float, dt: float
-) -> tuple[float, float, float, float, float, float]:
+def _spool_transition(omega: float, zeta: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact zero-order-hold discretisation of x'' = w^2 (u - x) - 2 z w x' over ``dt``.
 
     Returns:
-        (a11, a12, a21, a22, b1, b2): x_next = a11 x + a12 v + b1 u, v_next = a21 x + a22 v + b2 u.
+        (a, b): (2, 2) and (2, 1), so that [x, x']_next = a [x, x'] + b u.
     """
     a = np.array([[0.0, 1.0], [-(omega**2), -2.0 * zeta * omega]])
     b = np.array([0.0, omega**2])
@@ -65,7 +63,7 @@ def _spool_transition(
         e = e + term
     for _ in range(squarings):
         e = e @ e
-    return e[0, 0], e[0, 1], e[1, 0], e[1, 1], e[0, 2], e[1, 2]
+    return e[:2, :2].copy(), e[:2, 2:].copy()
 
 
 def spool_step(
@@ -89,10 +87,10 @@ def spool_step(
     Returns:
         (spool, spool_rate) at the end of the step.
     """
-    a11, a12, a21, a22, b1, b2 = _spool_transition(valve.omega_rad_s, valve.damping_ratio, dt_s)
-    x = a11 * spool + a12 * spool_rate + b1 * command
-    v = a21 * spool + a22 * spool_rate + b2 * command
-    if np.abs(x).max() > 1.0:
+    a, b = _spool_transition(valve.omega_rad_s, valve.damping_ratio, dt_s)
+    xv = a @ np.stack((spool, spool_rate)) + b * command
+    x, v = xv[0], xv[1]
+    if x.max() > 1.0 or x.min() < -1.0:
         v = np.where(np.abs(x) > 1.0, 0.0, v)
         x = np.clip(x, -1.0, 1.0)
     return x, v

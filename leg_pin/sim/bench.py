@@ -8,6 +8,12 @@
 * ``walk_10s_s``: wall time of :func:`~leg_pin.sim.walk.simulate_walk` of the straight
   trot at step 0.3 m, 10 s measured (plus the start-up); target <= 60 s. ``walk_10s_control_us`` is
   the mean control step inside that run.
+* ``walk_hydraulic_10s_s``: the same walk under hydraulic actuation, run right after it, and
+  ``walk_hydraulic_over_ideal``, the ratio of the two wall times (target <= 1.5).
+* ``hydraulic_update_us``: what the hydraulic drive adds to one MuJoCo step for the twelve
+  cylinders (:meth:`~leg_pin.hydraulics.HydraulicActuators.step` and
+  :meth:`~leg_pin.hydraulics.HydraulicActuators.force_n`), best of the repeats over
+  :data:`UPDATE_STEPS` steps of a moving, loaded state; target <= 20 us.
 """
 
 from __future__ import annotations
@@ -23,6 +29,52 @@ STEP_STATES = 200
 #: [s].
 WALK_TROT = ("straight", 0.3, 0.15, 1.0)
 WALK_DURATION_S = 10.0
+#: Actuator steps per repeat of ``hydraulic_update_us``.
+UPDATE_STEPS = 2000
+
+
+def measure_hydraulic_update(
+    time_it: Callable[[Callable[[], object], int], Any], repeats: int, steps: int = UPDATE_STEPS
+) -> dict[str, float]:
+    """``hydraulic_update_us``: one actuator step plus the force, twelve cylinders [us].
+
+    The cylinders hold stance-like forces (2-8 kN) while their lengths move as in a trot
+    (amplitude 2 cm, 1 Hz), at the walk's MuJoCo step; their force loops run at the control
+    rate (every 20th step, amortised in the figure), as in the walk.
+
+    Args:
+        time_it: (job, repeats) -> the fastest repeat, with ``wall_s`` and ``cpu_s`` [s].
+        repeats: Repeats (the best is kept).
+        steps: Actuator steps per repeat.
+    """
+    from ..hydraulics import ForceLoop, HydraulicActuators
+    from ..model.params import default_parameters
+
+    leg = default_parameters()
+    hyd, lim = leg.hydraulics, leg.limits
+    act = HydraulicActuators(hyd.cylinder, hyd.valve, lim.stroke_min, lim.stroke_max, 12)
+    dt = 5e-5
+    t = np.arange(steps + 1) * dt
+    phase = np.linspace(0.0, 2.0 * np.pi, 12, endpoint=False)
+    mid = 0.5 * (lim.stroke_min + lim.stroke_max)
+    lengths = mid + 0.02 * np.sin(2.0 * np.pi * t[:, None] + phase)
+    rates = 0.04 * np.pi * np.cos(2.0 * np.pi * t[:, None] + phase)
+    forces = np.linspace(2000.0, 8000.0, 12)
+    start = act.rest_state(forces)
+
+    def run() -> None:
+        state, command, loop = start.copy(), start.spool.copy(), ForceLoop(act)
+        for k in range(steps):
+            if k % 20 == 0:
+                command = loop.command(forces, state, lengths[k], rates[k], 20 * dt)
+            act.force_n(state, rates[k])
+            act.step(state, command, lengths[k], lengths[k + 1], dt)
+
+    timing = time_it(run, repeats)
+    return {
+        "hydraulic_update_us": 1e6 * timing.wall_s / steps,
+        "hydraulic_update_cpu_us": 1e6 * timing.cpu_s / steps,
+    }
 
 
 def trot_measurements(states: int = STEP_STATES) -> tuple[Any, list[Any]]:
@@ -84,6 +136,7 @@ def measure_walk_benchmark(
     repeats: int,
     simulate: Callable[[], Any] | None = None,
     states: int = STEP_STATES,
+    simulate_hydraulic: Callable[[], Any] | None = None,
 ) -> dict[str, float]:
     """The walk's figures: control step [us] (best of ``repeats``), and one 10 s walk [s].
 
@@ -93,6 +146,8 @@ def measure_walk_benchmark(
         repeats: Repeats of the control-step timing (the best is kept).
         simulate: () -> a WalkResult, the timed walk (default: the 10 s walk of :data:`WALK_TROT`).
         states: Control steps per repeat.
+        simulate_hydraulic: () -> the same walk under hydraulic actuation, timed right after it
+            (None: not measured).
     """
     controller, measurements = trot_measurements(states)
 
@@ -113,10 +168,15 @@ def measure_walk_benchmark(
     result: list[Any] = []
     walk = time_it(lambda: result.append(simulate()), 1)
     r = result[0]
-    return {
+    out = {
         "walk_control_step_us": 1e6 * step.wall_s / states,
         "walk_control_step_cpu_us": 1e6 * step.cpu_s / states,
         "walk_10s_s": walk.wall_s,
         "walk_10s_cpu_s": walk.cpu_s,
         "walk_10s_control_us": 1e6 * r.control_s / max(r.control_steps, 1),
     }
+    if simulate_hydraulic is not None:
+        hydraulic = time_it(simulate_hydraulic, 1)
+        out["walk_hydraulic_10s_s"] = hydraulic.wall_s
+        out["walk_hydraulic_over_ideal"] = hydraulic.wall_s / walk.wall_s
+    return out

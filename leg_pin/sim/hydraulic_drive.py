@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import LegPinError
+from ..errors import HydraulicRangeError, LegPinError
 from ..hydraulics import (
     CylinderSpec,
     ForceLoop,
@@ -32,22 +32,6 @@ from ..hydraulics import (
 #: Actuation choices of the simulations: the controller's forces applied as they are, or
 #: through the valves and oil of :mod:`leg_pin.hydraulics`.
 ACTUATIONS = ("ideal", "hydraulic")
-
-
-class HydraulicRangeError(LegPinError):
-    """A chamber pressure left the finite range: the simulation is stopped, nothing is written.
-
-    Args:
-        message: The error's text (names the cylinder and the instant).
-        cylinder: Index of the cylinder (leg-major, 0..11).
-        time_s: The instant [s].
-    """
-
-    def __init__(self, message: str, *, cylinder: int, time_s: float) -> None:
-        """Keep the message and the fields."""
-        super().__init__(message)
-        self.cylinder = cylinder
-        self.time_s = time_s
 
 
 @dataclass(frozen=True)
@@ -169,24 +153,25 @@ class HydraulicDrive:
         """``nstep`` MuJoCo steps, the hydraulics advanced after each (from instant ``t_s`` [s]).
 
         Raises:
-            HydraulicRangeError: A pressure left the finite range (named cylinder and instant).
+            HydraulicRangeError: A pressure left the finite range (its cylinder and instant).
         """
         state, act, d, m = self._state(), self.actuators, self.data, self.model
         ps, pr = act.cylinder.supply_pa, act.cylinder.return_pa
-        length = d.qpos[self.qadr].copy()
+        length, measuring, step, qadr = d.qpos[self.qadr], self.measuring, act.step, self.qadr
         for k in range(nstep):
             d.ctrl[self.ids] = act.force_n(state, d.qvel[self.dofadr])
             self.mujoco.mj_step(m, d)
-            new = d.qpos[self.qadr]  # a copy (fancy indexing)
-            flows = act.step(state, self.command, length, new, self.dt)
-            if not np.isfinite(state.pressures_pa).all():
-                bad = int(np.flatnonzero(~np.isfinite(state.pressures_pa).all(axis=0))[0])
+            new = d.qpos[qadr]  # a copy (fancy indexing)
+            try:
+                flows = step(state, self.command, length, new, self.dt, flows=measuring)
+            except HydraulicRangeError as exc:
+                t = t_s + (k + 1) * self.dt
                 raise HydraulicRangeError(
-                    f"cylinder {bad}: chamber pressure not finite at t = {t_s + k * self.dt:.6f} s",
-                    cylinder=bad,
-                    time_s=t_s + k * self.dt,
-                )
-            if self.measuring:
+                    f"{exc} at t = {t:.6f} s (the walk is stopped, nothing is written)",
+                    cylinder=exc.cylinder,
+                    time_s=t,
+                ) from None
+            if measuring:
                 self._totals.add(act, state, flows, length, new, ps, pr, self.dt)
             length = new
 

@@ -184,3 +184,14 @@ def test_oil_stiffness_is_the_pressure_force_slope_of_a_sealed_cylinder():
     act.step(state, np.zeros(3), length, length + dl, 1e-9)
     k = -(act.pressure_force_n(state) - f0) / dl
     assert np.allclose(k, act.oil_stiffness_n_m(length), rtol=1e-6)
+
+
+def test_a_non_finite_pressure_is_refused_naming_the_cylinder():
+    from leg_pin.errors import HydraulicRangeError
+
+    act = _actuators(3)
+    state = act.rest_state(np.zeros(3))
+    state.pressures_pa[0, 2] = np.inf
+    length = np.full(3, 0.3)
+    with pytest.raises(HydraulicRangeError, match="cylinder 2: chamber pressure is not finite"):
+        act.step(state, state.spool, length, length, 5e-5)

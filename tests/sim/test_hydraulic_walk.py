@@ -62,3 +62,34 @@ def test_an_unknown_actuation_is_refused():
     trot = TrotSpec("straight", 0.3, 0.15, 1.0)
     with pytest.raises(LegPinValueError, match="actuation = 'pneumatic': must be one of"):
         WalkSpec(trot, actuation="pneumatic")
+
+
+def test_a_pressure_out_of_the_finite_range_stops_the_drive_naming_cylinder_and_instant():
+    import mujoco
+
+    from leg_pin.errors import HydraulicRangeError
+    from leg_pin.loaders.mujoco import mujoco_from_parameters
+    from leg_pin.sim._walk_model import WalkModel
+    from leg_pin.sim.hydraulic_drive import HydraulicDrive
+
+    params = load_quadruped_parameters()
+    robot = mujoco_from_parameters(params.leg, params, "quadruped", actuation="force")
+    walk = WalkModel(robot.model)
+    leg = params.leg
+    drive = HydraulicDrive(
+        mujoco,
+        robot.model,
+        robot.data,
+        walk.force,
+        walk.qadr,
+        walk.dofadr,
+        (leg.limits.stroke_min, leg.limits.stroke_max),
+        leg.hydraulics.cylinder,
+        leg.hydraulics.valve,
+    )
+    drive.start(np.full((4, 3), 1000.0))
+    drive.step(2, 0.0)
+    drive.state.pressures_pa[1, 7] = np.nan
+    with pytest.raises(HydraulicRangeError, match=r"cylinder 7: .* at t = 0\.000150 s") as info:
+        drive.step(2, 1e-4)
+    assert info.value.cylinder == 7 and info.value.time_s == pytest.approx(1.5e-4)
