@@ -7,14 +7,15 @@
 * :mod:`.criteria`: the verdict criteria, pure functions of sampled curves;
 * :mod:`.claims`: the verdicts (:func:`judge_claims`, one :class:`ClaimVerdict` per claim), from
   :mod:`.force_claims` (claims 1-3) and :mod:`.energy_claims` (4a-4d); :mod:`.verdict`: the verdict
-  type;
+  type; :mod:`.supply_claims`: claims 4a-4d again with the supply-power index eta_hyd
+  (:func:`judge_supply_claims`);
 * :mod:`.sensitivity`: the study again with the unpublished data varied (:func:`sensitivity_study`);
 * :mod:`.report`, :mod:`.tables`, :mod:`.figures`: the Markdown report and the figures.
 """
 
 from __future__ import annotations
 
-from .claims import ClaimVerdict, judge_claims
+from .claims import ClaimVerdict, SupplyVerdict, judge_claims, judge_supply_claims
 from .figures import FIGURES, write_figures
 from .report import REPORT_NAME, report_markdown, write_report
 from .results import EnergyPoint, PeakPoint, StudyResults, Sweep
@@ -31,9 +32,11 @@ __all__ = [
     "SensitivityRow",
     "StudyResults",
     "StudySettings",
+    "SupplyVerdict",
     "Sweep",
     "energy_sweeps",
     "judge_claims",
+    "judge_supply_claims",
     "light_settings",
     "model_crosscheck",
     "peak_sweeps",

@@ -3,7 +3,9 @@
 The peak-force claims 1-3 are :mod:`leg_pin.analysis.study.force_claims`, the energy claims 4a-4d
 :mod:`leg_pin.analysis.study.energy_claims`; each reads the sweeps it needs, applies the criteria of
 :mod:`leg_pin.analysis.study.criteria` and explains the verdict with the computed quantities (no
-verdict is written by hand). :func:`judge_claims` runs them all.
+verdict is written by hand). :func:`judge_claims` runs them all. :func:`judge_supply_claims`
+(:mod:`leg_pin.analysis.study.supply_claims`) judges the energy claims again with the supply-power
+index eta_hyd, beside them (not part of :func:`judge_claims`' list).
 """
 
 from __future__ import annotations
@@ -11,16 +13,19 @@ from __future__ import annotations
 from .energy_claims import claim_4a, claim_4c, lift_claim
 from .force_claims import claim_1, claim_2, claim_3
 from .results import StudyResults
+from .supply_claims import SupplyVerdict, judge_supply_claims
 from .verdict import ClaimVerdict
 
 __all__ = [
     "ClaimVerdict",
+    "SupplyVerdict",
     "claim_1",
     "claim_2",
     "claim_3",
     "claim_4a",
     "claim_4c",
     "judge_claims",
+    "judge_supply_claims",
     "lift_claim",
 ]
 

@@ -210,7 +210,7 @@ def figure7(results: StudyResults, path: Path) -> None:
 
 def _pressure_axes(ax, results: StudyResults, name: str, value: float, title: str) -> None:
     sweep = results.peak_sweeps[name]
-    c = results.settings.cylinder
+    c = results.settings.cylinder_for(results.params)
 
     for v, p in zip(sweep.values, sweep.points, strict=True):
         if math.isclose(v, value) and not isinstance(p, PointFailure) and p.series is not None:
@@ -294,7 +294,7 @@ def figure_hydraulics(results: StudyResults, path: Path) -> None:
     _index_axes(axes[1, 1], results, ("6b", "7b"), "lift height H [mm]")
     axes[1, 0].set_title("(c) supply-power index p_s Q vs mechanical, over the step")
     axes[1, 1].set_title("(d) supply-power index p_s Q vs mechanical, over the lift")
-    c = s.cylinder
+    c = s.cylinder_for(results.params)
     fig.suptitle(
         f"Hydraulic view: bore {1000 * c.bore_m:g} mm, rod {1000 * c.rod_m:g} mm, supply "
         f"{c.supply_pa / 1e6:g} MPa (model {results.model})"

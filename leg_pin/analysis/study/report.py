@@ -20,6 +20,7 @@ from .claims import ClaimVerdict
 from .criteria import FLAT_RATIO, LIFT_RTOL, LINEAR_R2, MINIMUM_WINDOW_M, TOUCHDOWN_RTOL
 from .results import StudyResults
 from .sensitivity import SensitivityRow, robust_claims
+from .supply_claims import judge_supply_claims
 from .sweeps import convergence_nodes
 from .tables import (
     claims_table,
@@ -32,6 +33,7 @@ from .tables import (
     peak_rows,
     sensitivity_changes,
     sensitivity_table,
+    supply_claims_table,
 )
 
 #: Report file name written by :func:`write_report`.
@@ -142,6 +144,44 @@ def _claims_section(verdicts: Sequence[ClaimVerdict], figures: dict[str, str] | 
     return lines
 
 
+def _supply_claims_section(results: StudyResults) -> list[str]:
+    """Claims 4a-4d judged again with the supply-power index eta_hyd, and why a trend can flip."""
+    c = results.settings.cylinder_for(results.params)
+    supply = judge_supply_claims(results)
+    held = [v.claim for v in supply if v.verdict == v.mechanical]
+    changed = [
+        f"{v.claim} ({v.mechanical} -> {v.verdict})" for v in supply if v.verdict != v.mechanical
+    ]
+    return [
+        "### The energy claims with supply power (beyond the paper)",
+        "",
+        "The paper's eta counts the cylinders' mechanical power |tau ldot|. A valve-controlled "
+        "cylinder fed from a constant-pressure supply draws p_s Q instead (Q = A_cap ldot "
+        "extending, A_ann |ldot| retracting) whatever its force: the flow follows the cylinder "
+        "speeds, not the forces, and the valve throttles the difference p_s Q - tau ldot. Over a "
+        "period the net stroke is 0, so the supply energy is p_s V, V = (A_cap + A_ann)/2 x the "
+        "stroke travelled, and eta_hyd = p_s V / (m g L1) tracks the stroke rates; the forces, "
+        "hence the masses, do not enter it. A lightly loaded cylinder that moves far (the swing "
+        "cylinder in lateral walking) draws as much per stroke as a loaded one, and its valve "
+        "throttles what its force does not use. A trend of eta that comes from forces growing "
+        "along the sweep (PE's lambda^2 term in lateral walking: the swing cylinder's force and "
+        "speed both grow with the step) can therefore flip. Below, the criteria of the claims "
+        "table applied to eta_hyd (4 legs' quasi-static int p_s Q dt / (m g L1); cylinders: bore "
+        f"{1000 * c.bore_m:g} mm, rod {1000 * c.rod_m:g} mm, supply {c.supply_pa / 1e6:g} MPa, "
+        "the leg parameters' `hydraulics.cylinder`); the trend sign is that of eta_hyd's change "
+        "from the sweep's first point to its last.",
+        "",
+        *supply_claims_table(supply),
+        "",
+        "With supply power, same verdict as the mechanical eta: "
+        + (", ".join(f"claim {k}" for k in held) or "none")
+        + "; changed: "
+        + (", ".join(f"claim {k}" for k in changed) or "none")
+        + ".",
+        "",
+    ]
+
+
 def _peak_section(results: StudyResults) -> list[str]:
     """Fig. 5: per-sweep peak tables and the lift-independence table."""
     s = results.settings
@@ -216,7 +256,7 @@ def _energy_section(results: StudyResults) -> list[str]:
 
 def _hydraulic_section(results: StudyResults) -> list[str]:
     """Chamber pressures, force margins, flows, and the hydraulic against the mechanical index."""
-    c = results.settings.cylinder
+    c = results.settings.cylinder_for(results.params)
     lines = [
         "## Hydraulic view (beyond the paper)",
         "",
@@ -281,6 +321,21 @@ def _sensitivity_section(sensitivity: Sequence[SensitivityRow]) -> list[str]:
         "",
     ]
     lines += [*sensitivity_changes(sensitivity), ""]
+    supply = [{v.claim: v.verdict for v in judge_supply_claims(row.results)} for row in sensitivity]
+    same = {k: all(row[k] == verdict for row in supply) for k, verdict in supply[0].items()}
+    lines += [
+        "With supply power (eta_hyd), per row: "
+        + "; ".join(
+            f"{row.label} " + ", ".join(f"{k} {v}" for k, v in verdicts.items())
+            for row, verdicts in zip(sensitivity, supply, strict=True)
+        )
+        + ". Same in every row: "
+        + (", ".join(f"claim {k}" for k, v in same.items() if v) or "none")
+        + "; dependent on unpublished data: "
+        + (", ".join(f"claim {k}" for k, v in same.items() if not v) or "none")
+        + ".",
+        "",
+    ]
     out_rows = [row for row in sensitivity if row.results.failures()]
     if out_rows:
         lines += [
@@ -321,6 +376,7 @@ def report_markdown(
         *_setup_section(results),
         *_measured_section(results, timings, crosscheck),
         *_claims_section(verdicts, figures),
+        *_supply_claims_section(results),
         *_peak_section(results),
         *_energy_section(results),
         *_hydraulic_section(results),

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from ...hydraulics.spec import CylinderSpec
+from ...model.params import LegParameters
 from ..energy import DEFAULT_NODES, EnergyError
 
 
@@ -36,7 +37,9 @@ class StudySettings:
         fig7b_step_m, fig7b_lifts_m: Lateral energy sweep over the lift [m] (the paper's fixed
             step is not legible; 0.10 m, the validation step, is used).
         convergence: Also run the energy sweeps with twice the nodes and record the change.
-        cylinder: Hydraulic cylinder and supply data.
+        cylinder: Hydraulic cylinder and supply data; None (default): the leg parameters' own,
+            ``params.hydraulics.cylinder`` (:meth:`cylinder_for`), so a parameter file with another
+            bore or supply changes eta_hyd, the pressures and the flows.
     """
 
     swing_s: float = 1.0
@@ -61,7 +64,7 @@ class StudySettings:
     fig7b_step_m: float = 0.10
     fig7b_lifts_m: tuple[float, ...] = _grid(0.05, 0.25, 0.025)
     convergence: bool = True
-    cylinder: CylinderSpec = field(default_factory=CylinderSpec)
+    cylinder: CylinderSpec | None = None
 
     def __post_init__(self) -> None:
         """Check the durations, load and resolutions.
@@ -90,3 +93,14 @@ class StudySettings:
             raise EnergyError(
                 f"energy_samples must be a positive multiple of 8, got {self.energy_samples!r}"
             )
+
+    def cylinder_for(self, params: LegParameters) -> CylinderSpec:
+        """The cylinder the study uses for a leg: :attr:`cylinder` if set, else the leg's own.
+
+        Args:
+            params: The leg parameters (their ``hydraulics.cylinder`` section).
+
+        Returns:
+            ``self.cylinder``, or ``params.hydraulics.cylinder`` when it is None.
+        """
+        return params.hydraulics.cylinder if self.cylinder is None else self.cylinder

@@ -120,7 +120,7 @@ def peak_sweeps(
 
     Args:
         params: Leg parameters; the gaits are centred on (0, 0, -params.nominal_height).
-        settings: Sweeps and resolution.
+        settings: Sweeps and resolution (its cylinder, else the parameters').
         dynamics: A model of the registry (:func:`leg_pin.dynamics.get_model`).
         progress: Progress display (units: gaits).
         per_point: One dynamics call per gait (for slow models) instead of batches.
@@ -144,13 +144,14 @@ def peak_sweeps(
             index.append(name)
     trajs = [foot_trajectory(spec, sample_times(spec, settings.peak_samples)) for spec in specs]
     outs = _evaluate(trajs, params, dynamics, progress, per_point)
+    cylinder = settings.cylinder_for(params)
     points: dict[str, list] = {}
     for name, spec, traj, out in zip(index, specs, trajs, outs, strict=True):
         point: PeakPoint | PointFailure
         if isinstance(out, PointFailure):
             point = out
         else:
-            point = peak_point(spec, traj, out[0], out[1], settings.cylinder, keep_series)
+            point = peak_point(spec, traj, out[0], out[1], cylinder, keep_series)
         points.setdefault(name, []).append(point)
     return _sweeps(_peak_specs(settings), points)
 
@@ -167,7 +168,7 @@ def energy_sweeps(
 
     Args:
         params: Leg parameters; the trots are centred on (0, 0, -params.nominal_height).
-        settings: Sweeps and resolution.
+        settings: Sweeps and resolution (its cylinder, else the parameters': the supply energy).
         dynamics: A model of the registry (:func:`leg_pin.dynamics.get_model`).
         samples: Quadrature nodes per period (default: settings.energy_samples).
         progress: Progress display (units: trots).
@@ -187,13 +188,14 @@ def energy_sweeps(
     nodes = [quadrature(trot.gait(), samples) for trot in trots]
     trajs = [foot_trajectory(trot.gait(), t) for trot, (t, _) in zip(trots, nodes, strict=True)]
     outs = _evaluate(trajs, params, dynamics, progress, per_point)
+    cylinder = settings.cylinder_for(params)
     points: dict[str, list] = {}
     for name, trot, traj, (_, w), out in zip(index, trots, trajs, nodes, outs, strict=True):
         point: EnergyPoint | PointFailure
         if isinstance(out, PointFailure):
             point = out
         else:
-            point = energy_point(trot, traj, w, out[0], out[1], settings.cylinder, samples)
+            point = energy_point(trot, traj, w, out[0], out[1], cylinder, samples)
         points.setdefault(name, []).append(point)
     return _sweeps(_energy_specs(settings), points)
 
@@ -296,7 +298,8 @@ def run_study(
 
     Args:
         params: Leg parameters (default: the packaged ones).
-        settings: Sweeps and resolutions (default: :class:`StudySettings`).
+        settings: Sweeps and resolutions (default: :class:`StudySettings`); the results' settings
+            name the cylinder used (``settings.cylinder_for(params)``).
         model: "hand" or "pinocchio" (the latter built from ``params``).
         label: Name of the parameter set.
         stream: Progress stream (None: silent).
@@ -305,6 +308,8 @@ def run_study(
     start = time.perf_counter()
     params = resolve_parameters(params)
     settings = settings or StudySettings()
+    # The run records the cylinder it used (the parameters' unless the settings name one).
+    settings = replace(settings, cylinder=settings.cylinder_for(params))
     dynamics = get_model(model, params)
     per_point = model != "hand"
     n_peak = sum(len(v[2]) for v in _peak_specs(settings).values())
@@ -362,7 +367,13 @@ def model_crosscheck(
         traj = foot_trajectory(trot.gait(), t)
         forces = dynamics.inverse_dynamics(traj.p, traj.v, traj.a, traj.f_ground)
         other = energy_point(
-            trot, traj, w, forces.tau, forces.ldot, results.settings.cylinder, point.samples
+            trot,
+            traj,
+            w,
+            forces.tau,
+            forces.ldot,
+            results.settings.cylinder_for(results.params),
+            point.samples,
         )
         out[name] = (float(sweep.values[k]), point.eta_abs, other.eta_abs)
     return out

@@ -18,6 +18,7 @@ from ._format import table as _table
 from .claims import ClaimVerdict
 from .results import StudyResults
 from .sensitivity import SensitivityRow
+from .supply_claims import SupplyVerdict
 
 
 def claims_table(verdicts: Sequence[ClaimVerdict]) -> list[str]:
@@ -25,6 +26,42 @@ def claims_table(verdicts: Sequence[ClaimVerdict]) -> list[str]:
     return _table(
         ("Claim", "The paper says", "This model gives", "Verdict", "Why"),
         [(v.claim, v.paper, v.model, f"**{v.verdict}**", v.why) for v in verdicts],
+    )
+
+
+def _trend_word(sign: int) -> str:
+    return {1: "+ (rises)", -1: "- (falls)"}.get(sign, "0 (level)")
+
+
+def supply_claims_table(supply: Sequence[SupplyVerdict]) -> list[str]:
+    """The energy claims judged with eta_hyd beside the mechanical verdict (Markdown lines).
+
+    The claim cell reads "4a (supply power)" etc., so the rows are told from the claims table's.
+    """
+    rows = []
+    for v in supply:
+        (xa, xb), (a, b) = v.ends_m, v.eta_ends
+        rows.append(
+            (
+                f"{v.claim} (supply power)",
+                v.paper,
+                f"**{v.mechanical}**; eta = {a:.4f} at {_mm(xa)} mm -> {b:.4f} at {_mm(xb)} mm, "
+                f"end to end {_trend_word(v.eta_trend)}",
+                f"end to end {_trend_word(v.trend)}: {v.model}",
+                f"**{v.verdict}**",
+                v.why,
+            )
+        )
+    return _table(
+        (
+            "Claim",
+            "The paper says",
+            "Mechanical eta (|tau ldot|)",
+            "Supply power eta_hyd (p_s Q) gives",
+            "Verdict with supply power",
+            "Why",
+        ),
+        rows,
     )
 
 
