@@ -2,12 +2,14 @@
 
 Runs locally or on Dask.
 
-Searches the geometry of the design problem (``leg_pin/data/design_problem.yaml``, or
-``--problem``) for the designs that minimise the peak cylinder force over the paper's Fig. 5 gait
-set and the energy index of the nominal trots, under the stroke, dead-point, workspace and
-hydraulic constraints. Evaluations run on a local process pool over ``--workers`` cores (default:
-all), or on the Dask scheduler at ``--scheduler ADDRESS``; the same ``--seed`` gives the same
-Pareto front on any back-end. Writes into ``--out``: pareto.csv, front.png, one folder per Pareto
+Searches the geometry (and, if the problem says so, the cylinder's bore, rod and supply pressure)
+of the design problem (``leg_pin/data/design_problem.yaml``, or ``--problem``) for the designs
+that minimise its objectives (by default the peak cylinder force over the paper's Fig. 5 gait set
+and the energy index of the nominal trots; also the robot's peak supply flow or mean hydraulic
+power over the trots), under the stroke, dead-point, workspace and hydraulic constraints.
+Evaluations run on a local process pool over ``--workers`` cores (default: all), or on the Dask
+scheduler at ``--scheduler ADDRESS``; the same ``--seed`` gives the same Pareto front on any
+back-end. Writes into ``--out``: pareto.csv, front.png, one folder per Pareto
 design (params.yaml for ``--params``, its URDF and loop sidecar) and report.md. A progress bar
 goes to stderr; Ctrl-C stops and writes what finished (exit code 130).
 """
@@ -125,18 +127,17 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
-        base_peak = summary["baseline"]["peak_force_n"]
+        specs = problem.objective_specs
+        baseline = summary["baseline"]
         print(
             f"{summary['evaluations']} evaluations, {summary['feasible_evaluations']} feasible, "
-            f"{len(summary['pareto'])} Pareto designs; paper's design {base_peak:,.0f} N, eta "
-            f"{summary['baseline']['eta']:.4f}"
+            f"{len(summary['pareto'])} Pareto designs; paper's design "
+            + ", ".join(o.cli_text(baseline[o.name]).strip() for o in specs)
         )
         for entry in summary["pareto"]:
             mark = f"  <- {entry['chosen']}" if entry["chosen"] else ""
-            print(
-                f"  {entry['peak_force_n']:10,.0f} N  eta {entry['eta']:.4f}  "
-                f"{entry['params_file']}{mark}"
-            )
+            columns = "  ".join(o.cli_text(entry[o.name]) for o in specs)
+            print(f"  {columns}  {entry['params_file']}{mark}")
         print(f"wrote {summary['report']}")
     if result.interrupted:
         print(

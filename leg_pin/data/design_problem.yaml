@@ -5,8 +5,10 @@
 # only the variables below; the pantograph side l, the stroke range 0.255-0.340 m, the joint
 # limits and every mass and inertia stay as they are (bought parts).
 #
-# variables: name -> [lower, upper] bound; the name is the LegParameters field
-# (geometry.<field> or nominal_height). The paper's design (in brackets) lies inside every box.
+# variables: name -> [lower, upper] bound; the name is the parameter file's key
+# (geometry.<key>, nominal_height_m, or the cylinder's hydraulics.cylinder.bore_m, .rod_m,
+# .supply_pa: each design's cylinder is its own parameters' hydraulics.cylinder, which the
+# hydraulic margin below uses). The paper's design (in brackets) lies inside every box.
 variables:
   geometry.l3_m: [0.100, 0.220]            # |BC|, upper-cylinder base B from C [0.155]
   geometry.theta3_deg: [50.0, 100.0]       # angle of BC [75]
@@ -21,7 +23,13 @@ variables:
   geometry.x_m_m: [-0.200, 0.000]          # x of the lateral four-bar plane [-0.100]
   nominal_height_m: [0.700, 0.900]         # stance height [0.80]
 
-# Objective 1: the peak |cylinder force| over the paper's Fig. 5 gait set (coarse sampling).
+# objectives (minimised; 2 to 4 of): peak_force_n (the peak |cylinder force| over the gait set
+# below [N]), eta (the mean energy index of the trots below [-]), peak_supply_flow_m3_s (the
+# robot's peak quasi-static supply flow over the trots [m^3/s]), mean_hydraulic_power_w (p_s times
+# the robot's mean quasi-static supply flow over the trots [W]).
+objectives: [peak_force_n, eta]
+
+# peak_force_n: the peak |cylinder force| over the paper's Fig. 5 gait set (coarse sampling).
 # Swing 1 s then stance 1 s, stance load 1200 N (the validation case's timing), foot path
 # centred on (0, 0, -nominal_height). samples = instants per cycle, both ends included; the
 # touchdown instant t = swing_s must fall on the grid.
@@ -33,9 +41,10 @@ peak_force_gaits:
   straight: {lift_m: 0.15, steps_m: [0.1, 0.3, 0.5, 0.7, 0.9]}
   lateral: {lift_m: 0.20, steps_m: [0.05, 0.15, 0.25]}
 
-# Objective 2: the energy index eta (|tau ldot|, eq. 107-108) of the two nominal trots of
+# eta: the energy index eta (|tau ldot|, eq. 107-108) of the two nominal trots of
 # Fig. 6/7 (the points shared by each figure's two sweeps: straight step 0.6 m at lift 0.1 m,
-# lateral step 0.1 m at lift 0.05 m), averaged. samples = quadrature nodes per period (x8).
+# lateral step 0.1 m at lift 0.05 m), averaged; the supply flow and power objectives take the
+# same trots. samples = quadrature nodes per period (x8).
 energy_trots:
   period_s: 1.0
   load_n: 1200.0
@@ -51,12 +60,7 @@ constraints:
   workspace_z_extent_m: 0.450        # ... and 450 mm of height
   workspace_grid: 11                 # stroke-cube samples per cylinder for the extent (coarse: a lower bound)
   min_hydraulic_margin: 0.0          # 1 - |tau| / supply force over the Fig. 5 set and the trots
-
-cylinder:                            # leg_pin.analysis.energy.hydraulics
-  bore_m: 0.032
-  rod_m: 0.020
-  supply_pa: 21000000.0  # 21 MPa
-  return_pa: 0.0
+                                     # with each design's own cylinder (its hydraulics.cylinder)
 
 optimiser:                           # pymoo NSGA-II
   pop_size: 24

@@ -1,4 +1,4 @@
-"""Multi-objective design optimisation of the leg's geometry (pymoo NSGA-II), locally or on Dask.
+"""Multi-objective design of the leg's geometry and cylinder (pymoo NSGA-II), locally or on Dask.
 
 * :mod:`.problem`: the design problem (variables, bounds, gait set, constraints) from
   ``leg_pin/data/design_problem.yaml``;

@@ -1,4 +1,4 @@
-"""Parts of a design problem: a design variable, the objectives' gait set and trots, the limits.
+"""Parts of a design problem: a design variable, an objective, the gait set and trots, the limits.
 
 Immutable and picklable (they travel to every worker); :mod:`leg_pin.design.problem`
 reads them from the problem file and holds them in a :class:`~leg_pin.design.problem.DesignProblem`.
@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..hydraulics.spec import L_PER_MIN
 from ..model.params import LegParameters
 from ..model.schema import DESIGN_VARIABLES
 
@@ -17,8 +18,9 @@ class Variable:
     """One design variable.
 
     Attributes:
-        name: Its key in the problem file, e.g. ``"geometry.l3_m"`` or ``"nominal_height_m"``.
-        lower: Lower bound, in the file's unit (m, or deg for ``_deg`` keys).
+        name: Its key in the problem file, e.g. ``"geometry.l3_m"``, ``"nominal_height_m"`` or
+            ``"hydraulics.cylinder.bore_m"``.
+        lower: Lower bound, in the file's unit (m, deg for ``_deg`` keys, Pa for ``_pa`` keys).
         upper: Upper bound, same unit, > lower.
     """
 
@@ -28,12 +30,12 @@ class Variable:
 
     @property
     def key(self) -> str:
-        """The parameter-file key (``"l3_m"``, ``"nominal_height_m"``)."""
+        """The parameter-file key (``"l3_m"``, ``"nominal_height_m"``, ``"bore_m"``)."""
         return DESIGN_VARIABLES[self.name].field.key
 
     @property
     def unit(self) -> str:
-        """The file's unit of the bounds and of a design vector's entry (``"m"``, ``"deg"``)."""
+        """The file's unit of the bounds and of a design vector's entry (``"m"``, ``"deg"``...)."""
         return DESIGN_VARIABLES[self.name].field.unit
 
     @property
@@ -53,6 +55,100 @@ class Variable:
     def held(self, value: float) -> float:
         """A value in the file's unit as :class:`LegParameters` holds it (SI, radians)."""
         return DESIGN_VARIABLES[self.name].field.from_file(value)
+
+    @property
+    def hydraulic(self) -> bool:
+        """True for a variable of the parameter file's ``hydraulics`` section (the cylinder)."""
+        return self.name.startswith("hydraulics.")
+
+
+@dataclass(frozen=True)
+class Objective:
+    """One objective a problem file may choose (minimised), and how the outputs show it.
+
+    Attributes:
+        name: Its name in the problem file's ``objectives:`` list, the Pareto CSV column and the
+            JSON key; its unit is its suffix (SI).
+        label: Short name (``"least <label>"`` labels a chosen design).
+        description: What it is, as the report's setup sentence says it (the trots are named after).
+        trots: Whether it is taken over the energy trots (the report then lists them).
+        penalty: Its value when it cannot be evaluated (finite, beyond any physical value).
+        header: Format of the value (SI) in a design's parameter-file header.
+        cli: Format of the value (SI, fixed width) in the command's table.
+        axis: Axis label of the front figure.
+        axis_divisor: The figure plots value / axis_divisor.
+    """
+
+    name: str
+    label: str
+    description: str
+    trots: bool
+    penalty: float
+    header: str
+    cli: str
+    axis: str
+    axis_divisor: float = 1.0
+
+    def header_text(self, value: float) -> str:
+        """The value as a design's parameter-file header gives it."""
+        return self.header.format(value, value / L_PER_MIN, value / 1e3)
+
+    def cli_text(self, value: float) -> str:
+        """The value as the command's table gives it (fixed width)."""
+        return self.cli.format(value, value / L_PER_MIN, value / 1e3)
+
+
+#: Every objective a problem file may choose, in the order they are offered.
+OBJECTIVES: dict[str, Objective] = {
+    o.name: o
+    for o in (
+        Objective(
+            "peak_force_n",
+            "peak force",
+            "the peak |cylinder force| over the Fig. 5 gait set",
+            False,
+            1.0e6,
+            "peak force {0:.1f} N",
+            "{0:10,.0f} N",
+            "peak cylinder force over the Fig. 5 gait set [kN]",
+            1e3,
+        ),
+        Objective(
+            "eta",
+            "eta",
+            "the mean energy index eta (|tau ldot|) of the nominal trots",
+            True,
+            1.0e3,
+            "eta {0:.5f}",
+            "eta {0:.4f}",
+            "eta, mean of the nominal trots [-]",
+        ),
+        Objective(
+            "peak_supply_flow_m3_s",
+            "peak supply flow",
+            "the robot's peak quasi-static supply flow (four legs, the diagonal pairs half a "
+            "period apart; m^3/s, shown in L/min) over the nominal trots",
+            True,
+            1.0,
+            "peak supply flow {1:.3f} L/min",
+            "flow {1:7.2f} L/min",
+            "robot's peak supply flow over the nominal trots [L/min]",
+            L_PER_MIN,
+        ),
+        Objective(
+            "mean_hydraulic_power_w",
+            "mean hydraulic power",
+            "the mean hydraulic power p_s Q of the robot (four legs, quasi-static flow at the "
+            "constant supply pressure) over the nominal trots",
+            True,
+            1.0e9,
+            "mean hydraulic power {0:.1f} W",
+            "power {2:7.3f} kW",
+            "robot's mean hydraulic power over the nominal trots [kW]",
+            1e3,
+        ),
+    )
+}
 
 
 @dataclass(frozen=True)

@@ -4,13 +4,27 @@
 arguments (no global state, no randomness), so any back-end (a process pool, a Dask cluster)
 gives bit-identical results for the same design.
 
-Objectives (minimised; :data:`~leg_pin.design.problem.OBJECTIVE_NAMES`):
+Objectives (minimised; the problem's ``objectives``, chosen from
+:data:`~leg_pin.design.problem.OBJECTIVES`, default
+:data:`~leg_pin.design.problem.OBJECTIVE_NAMES`):
 
 * ``peak_force_n``: the largest |tau| of the three cylinders over every sample of the Fig. 5 gait
   set (hand model). The grid holds the touchdown instant, where the paper's peaks sit; between
   grid instants a peak may be missed, so the value is a lower bound of the continuous peak.
 * ``eta``: the mean energy index eta = PE / (m g L1) with |tau ldot| (eq. 107-108) of the nominal
   trots, integrated with :func:`leg_pin.motion.quadrature.abs_integral`.
+* ``peak_supply_flow_m3_s``: the robot's peak quasi-static supply flow [m^3/s] over the nominal
+  trots: each cylinder draws :func:`leg_pin.analysis.energy.hydraulics.supply_flow` (A_cap ldot
+  extending, A_ann |ldot| retracting) from the cylinder rates at the trot's quadrature nodes; the
+  robot's flow at a node is 2 x (one leg's flow there + half a period later), the two diagonal
+  pairs half a period apart (the nodes of a duty-1/2 trot repeat after half a period, so the
+  later instant is a node too); its largest value over the nodes of every trot.
+* ``mean_hydraulic_power_w``: p_s times the robot's mean quasi-static supply flow [W], averaged
+  over the nominal trots: 4 x :func:`leg_pin.analysis.energy.hydraulics.supply_energy` of one leg
+  (all its cylinders) over one period / the period.
+
+Both hydraulic objectives use each design's own cylinder (its parameters'
+``hydraulics.cylinder``) and are measured only when chosen.
 
 Constraints (G <= 0 is feasible; each normalised by its own scale so that 1 means "violated by
 one scale unit"; :data:`~leg_pin.design.problem.CONSTRAINT_NAMES`):
@@ -36,14 +50,16 @@ one scale unit"; :data:`~leg_pin.design.problem.CONSTRAINT_NAMES`):
 * ``workspace_x_extent`` / ``workspace_z_extent``: extent of the reachable foot points of a
   ``workspace_grid``^3 stroke-cube grid (a lower bound of the true extent) against the paper's
   1000 mm along X and 450 mm of height: G = (required - extent) / required.
-* ``hydraulic_margin``: the supply can deliver every force of the gait set and the trots:
+* ``hydraulic_margin``: the supply can deliver every force of the gait set and the trots, with the
+  design's own cylinder (bore, rod, supply and return pressure of its ``hydraulics.cylinder``):
   G = min_hydraulic_margin - (smallest force margin of
   :func:`leg_pin.analysis.energy.hydraulics.force_margin`).
 
 Samples outside the workspace or at a dead point cannot be given forces; the objectives are then
 taken over the samples that can (and the design is infeasible). If no sample can, or a trot is
-incomplete, the objective takes the finite value :data:`PENALTY_FORCE_N` / :data:`PENALTY_ETA`:
-objectives and constraints are never NaN.
+incomplete, the objective takes the finite value :data:`PENALTY_FORCE_N` / :data:`PENALTY_ETA`
+(/ the penalties of the hydraulic objectives, :data:`PENALTY_FLOW_M3_S` and
+:data:`PENALTY_POWER_W`): objectives and constraints are never NaN.
 
 The constraints themselves are computed in :mod:`._constraints`; every violated constraint is
 named per cylinder in :attr:`DesignEvaluation.violations`. Forces come from the dynamics registry
@@ -58,8 +74,10 @@ from functools import lru_cache
 import numpy as np
 import numpy.typing as npt
 
+from ..analysis.energy.hydraulics import supply_energy, supply_flow
 from ..dynamics import get_model
 from ..errors import LegPinError
+from ..hydraulics.spec import CylinderSpec
 from ..motion.gait import GaitSpec, foot_trajectory, sample_times
 from ..motion.quadrature import abs_integral, quadrature
 from ..motion.trot import STANCE_LEGS_TROT, TrotSpec
@@ -74,13 +92,15 @@ from ._constraints import (
     workspace_constraints,
     workspace_extent,
 )
-from .problem import CONSTRAINT_NAMES, DesignProblem, EnergyTrots, PeakForceGaits
+from .problem import CONSTRAINT_NAMES, OBJECTIVES, DesignProblem, EnergyTrots, PeakForceGaits
 
 __all__ = [
     "DEAD_SINE",
     "LEGS",
     "PENALTY_ETA",
+    "PENALTY_FLOW_M3_S",
     "PENALTY_FORCE_N",
+    "PENALTY_POWER_W",
     "DesignEvaluation",
     "evaluate_design",
     "stroke_transmission",
@@ -89,9 +109,15 @@ __all__ = [
 ]
 
 #: Objective value of a design whose peak force cannot be evaluated at all [N].
-PENALTY_FORCE_N = 1.0e6
+PENALTY_FORCE_N = OBJECTIVES["peak_force_n"].penalty
 #: Objective value of a design whose trot energy cannot be evaluated [-].
-PENALTY_ETA = 1.0e3
+PENALTY_ETA = OBJECTIVES["eta"].penalty
+#: Objective value of a design whose trot supply flow cannot be evaluated [m^3/s].
+PENALTY_FLOW_M3_S = OBJECTIVES["peak_supply_flow_m3_s"].penalty
+#: Objective value of a design whose trot hydraulic power cannot be evaluated [W].
+PENALTY_POWER_W = OBJECTIVES["mean_hydraulic_power_w"].penalty
+#: The objectives measured from the supply flow (by :func:`_hydraulic_objectives`, when chosen).
+_HYDRAULIC_OBJECTIVES = frozenset({"peak_supply_flow_m3_s", "mean_hydraulic_power_w"})
 #: Number of legs of the robot (eq. 108).
 LEGS = 4
 #: Height of the template trajectories; a design's foot path is shifted to its own height [m].
@@ -106,7 +132,7 @@ class DesignEvaluation:
 
     Attributes:
         x: The design vector (n_var,), in the problem file's units.
-        F: Objectives (peak_force_n [N], eta [-]), both finite.
+        F: Objectives in the problem's order (default peak_force_n [N], eta [-]), all finite.
         G: Constraint values (n_constraints,), <= 0 where met, finite.
         metrics: Physical measures by name (SI units; see :func:`evaluate_design`).
         violations: One sentence per violated constraint and cylinder, starting with the
@@ -178,33 +204,75 @@ def _template(peak: PeakForceGaits, trots: EnergyTrots) -> _Template:
     )
 
 
-def _infeasible_parameters(x: np.ndarray, message: str) -> DesignEvaluation:
+def _infeasible_parameters(problem: DesignProblem, x: np.ndarray, message: str) -> DesignEvaluation:
     g = np.ones(len(CONSTRAINT_NAMES))
     return DesignEvaluation(
         x=x,
-        F=np.array([PENALTY_FORCE_N, PENALTY_ETA]),
+        F=np.array([o.penalty for o in problem.objective_specs]),
         G=g,
         metrics={},
         violations=(f"parameters: {message}",),
     )
 
 
+def _hydraulic_objectives(
+    tpl: _Template,
+    ldot: npt.NDArray[np.float64],
+    ok: np.ndarray,
+    cylinder: CylinderSpec,
+    metrics: dict,
+) -> None:
+    """The robot's peak supply flow and mean hydraulic power over the trots (quasi-static).
+
+    Args:
+        tpl: The gait template.
+        ldot: Cylinder rates of every sample, (N, 3) [m/s] (zero where not ``ok``).
+        ok: Samples that have forces (and rates), (N,).
+        cylinder: The design's cylinder and supply.
+        metrics: Receives ``peak_supply_flow_m3_s`` and ``peak_supply_flow_<i>_m3_s`` per trot
+            [m^3/s], ``mean_hydraulic_power_w`` and ``mean_hydraulic_power_<i>_w`` [W].
+    """
+    peaks, powers = [], []
+    for i, (sl, w, trot) in enumerate(
+        zip(tpl.trot_slices, tpl.trot_weights, tpl.trot_specs, strict=True)
+    ):
+        if ok[sl].all():
+            leg = supply_flow(ldot[sl], cylinder).sum(axis=1)
+            # legs of one diagonal pair move together, the other pair half a period later (the
+            # nodes of swing T/2 + stance T/2 repeat after len / 2 nodes)
+            robot = (LEGS // 2) * (leg + np.roll(leg, -(len(leg) // 2)))
+            peak = float(robot.max())
+            power = LEGS * float(supply_energy(ldot[sl], w, cylinder).sum()) / trot.period_s
+        else:
+            peak, power = PENALTY_FLOW_M3_S, PENALTY_POWER_W
+        metrics[f"peak_supply_flow_{i}_m3_s"] = peak
+        metrics[f"mean_hydraulic_power_{i}_w"] = power
+        peaks.append(peak)
+        powers.append(power)
+    metrics["peak_supply_flow_m3_s"] = float(max(peaks))
+    metrics["mean_hydraulic_power_w"] = float(np.mean(powers))
+
+
 def _objectives(
+    problem: DesignProblem,
     tpl: _Template,
     tau: npt.NDArray[np.float64],
     ldot: npt.NDArray[np.float64],
     ok: np.ndarray,
+    cylinder: CylinderSpec,
     metrics: dict,
 ) -> np.ndarray:
-    """The objectives (peak force [N], mean eta [-]) from the forces of the samples ``ok``.
+    """The problem's objectives from the forces and rates of the samples ``ok``.
 
     Args:
+        problem: The design problem (its ``objectives``, in F's order).
         tpl: The gait template.
         tau: Cylinder forces of every sample, (N, 3) [N] (zero where not ``ok``).
         ldot: Cylinder rates of every sample, (N, 3) [m/s].
         ok: Samples that have forces, (N,).
+        cylinder: The design's cylinder and supply (for the hydraulic objectives).
         metrics: Receives ``peak_force_n``, ``peak_force_<cylinder>_n`` [N], ``eta`` and ``eta_<i>``
-            [-].
+            [-], and those of :func:`_hydraulic_objectives` if one of them is chosen.
     """
     peak_ok = ok[tpl.peak_slice]
     if peak_ok.any():
@@ -227,7 +295,9 @@ def _objectives(
         metrics[f"eta_{i}"] = eta
         etas.append(eta)
     metrics["eta"] = float(np.mean(etas))
-    return np.array([peak, metrics["eta"]])
+    if _HYDRAULIC_OBJECTIVES.intersection(problem.objectives):
+        _hydraulic_objectives(tpl, ldot, ok, cylinder, metrics)
+    return np.array([metrics[name] for name in problem.objectives])
 
 
 def evaluate_design(problem: DesignProblem, x: npt.ArrayLike) -> DesignEvaluation:
@@ -235,11 +305,13 @@ def evaluate_design(problem: DesignProblem, x: npt.ArrayLike) -> DesignEvaluatio
 
     Args:
         problem: The design problem.
-        x: Design vector (n_var,), in the problem file's units (m, deg).
+        x: Design vector (n_var,), in the problem file's units (m, deg, Pa).
 
     Returns:
         The :class:`DesignEvaluation`. ``metrics`` holds: ``peak_force_n`` and
-        ``peak_force_<cylinder>_n`` [N]; ``eta`` and ``eta_<i>`` per trot [-];
+        ``peak_force_<cylinder>_n`` [N]; ``eta`` and ``eta_<i>`` per trot [-]; if a hydraulic
+        objective is chosen, ``peak_supply_flow_m3_s`` and ``peak_supply_flow_<i>_m3_s`` [m^3/s],
+        ``mean_hydraulic_power_w`` and ``mean_hydraulic_power_<i>_w`` [W];
         ``min_hydraulic_margin`` [-]; ``min_stroke_distance_m`` [m] (negative: outside a stroke);
         ``min_angle_distance_deg`` [deg]; ``min_transmission_angle_deg`` and
         ``min_transmission_angle_<cylinder>_deg`` over the whole strokes and
@@ -257,7 +329,7 @@ def evaluate_design(problem: DesignProblem, x: npt.ArrayLike) -> DesignEvaluatio
     except LegPinError as exc:
         if x.shape != (len(problem.variables),) or not np.isfinite(x).all():
             raise
-        return _infeasible_parameters(x, " ".join(str(exc).split()))
+        return _infeasible_parameters(problem, x, " ".join(str(exc).split()))
     c = problem.constraints
     violations: list[str] = []
     metrics: dict[str, float] = {}
@@ -276,7 +348,8 @@ def evaluate_design(problem: DesignProblem, x: npt.ArrayLike) -> DesignEvaluatio
         )
         tau[ok], ldot[ok] = result.tau, result.ldot
     metrics["evaluated_fraction"] = float(ok.mean())
-    F = _objectives(tpl, tau, ldot, ok, metrics)
-    g_hyd = hydraulic_constraint(tau[ok], problem.cylinder, c, metrics, violations)
+    cylinder = params.hydraulics.cylinder
+    F = _objectives(problem, tpl, tau, ldot, ok, cylinder, metrics)
+    g_hyd = hydraulic_constraint(tau[ok], cylinder, c, metrics, violations)
     G = np.array([gait.g_stroke, gait.g_joint, g_dead, g_x, g_z, g_hyd])
     return DesignEvaluation(x=x, F=F, G=G, metrics=metrics, violations=tuple(violations))

@@ -34,7 +34,7 @@ import numpy as np
 from ..errors import DesignError
 from .backends import BatchInterrupted, DaskBackend, LocalBackend
 from .evaluate import DesignEvaluation
-from .problem import CONSTRAINT_NAMES, OBJECTIVE_NAMES, DesignProblem
+from .problem import CONSTRAINT_NAMES, DesignProblem
 
 
 @dataclass(frozen=True)
@@ -62,9 +62,10 @@ class DesignRun:
     seconds: float
 
     def pareto_indices(self) -> list[int]:
-        """Indices in ``evaluations`` of feasible non-dominated designs, by increasing peak force.
+        """Indices in ``evaluations`` of feasible non-dominated designs, by their objectives.
 
-        Equal objective vectors are kept once (the first evaluated).
+        Sorted by the first objective (the peak force by default), ties by the next; equal
+        objective vectors are kept once (the first evaluated).
         """
         feasible = [i for i, e in enumerate(self.evaluations) if e.feasible]
         if not feasible:
@@ -81,7 +82,7 @@ class DesignRun:
         return sorted(keep, key=lambda i: tuple(self.evaluations[i].F))
 
     def pareto(self) -> list[DesignEvaluation]:
-        """The feasible non-dominated evaluations, by increasing peak force."""
+        """The feasible non-dominated evaluations, by the first objective (see above)."""
         return [self.evaluations[i] for i in self.pareto_indices()]
 
 
@@ -145,7 +146,7 @@ def _algorithm(problem: DesignProblem, pop_size: int, seed: int) -> tuple[Any, A
 
     pm = Problem(
         n_var=len(problem.variables),
-        n_obj=len(OBJECTIVE_NAMES),
+        n_obj=len(problem.objectives),
         n_ieq_constr=len(CONSTRAINT_NAMES),
         xl=problem.lower,
         xu=problem.upper,

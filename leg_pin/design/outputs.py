@@ -5,8 +5,9 @@ parameter YAML, URDF and loop sidecar, ``report.md`` (its text: :mod:`.report`) 
 summary (per design its violated constraints and, per cylinder, every violation's sentence).
 
 Every file is written atomically (:func:`leg_pin._util.atomic.write_atomic` / ``save_figure``). The
-report compares the paper's design with two or three chosen Pareto designs (least peak force,
-least eta, and the compromise closest to the ideal point of the normalised front) and cross-checks
+report compares the paper's design with a few chosen Pareto designs (the least of each objective,
+e.g. least peak force and least eta, and the compromise closest to the ideal point of the
+normalised front) and cross-checks
 each chosen design's forces with the Pinocchio model built from its own generated URDF
 (:func:`leg_pin.dynamics.get_model`, ``"pinocchio"``, to 1e-9) and, on request, runs each
 chosen design's validation and straight gaits through the MuJoCo virtual prototype
@@ -40,7 +41,7 @@ from ._files import (
 )
 from .evaluate import DesignEvaluation, _template, evaluate_design
 from .nsga2 import DesignRun
-from .problem import CONSTRAINT_NAMES, OBJECTIVE_NAMES, DesignProblem
+from .problem import CONSTRAINT_NAMES, DesignProblem
 from .report import design_report_markdown
 
 __all__ = [
@@ -134,14 +135,21 @@ def prototype_checks(
 
 
 def chosen_designs(run: DesignRun) -> list[tuple[str, int]]:
-    """(label, index into ``run.evaluations``) of up to three distinct Pareto designs."""
+    """(label, index into ``run.evaluations``) of distinct Pareto designs.
+
+    The least of each objective (``"least peak force"``, ``"least eta"``, ...) and the compromise:
+    up to one more than there are objectives.
+    """
     front = run.pareto_indices()
     if not front:
         return []
     F = np.array([run.evaluations[i].F for i in front])
     span = np.where(F.max(axis=0) > F.min(axis=0), F.max(axis=0) - F.min(axis=0), 1.0)
     knee = int(np.argmin(np.linalg.norm((F - F.min(axis=0)) / span, axis=1)))
-    picks = [("least peak force", 0), ("least eta", int(np.argmin(F[:, 1]))), ("compromise", knee)]
+    labels = [o.label for o in run.problem.objective_specs]
+    picks = [(f"least {labels[0]}", 0)]  # the front is sorted by the first objective
+    picks += [(f"least {label}", int(np.argmin(F[:, k]))) for k, label in enumerate(labels) if k]
+    picks.append(("compromise", knee))
     out: list[tuple[str, int]] = []
     taken: list[int] = []
     for label, k in picks:
@@ -155,8 +163,7 @@ def chosen_designs(run: DesignRun) -> list[tuple[str, int]]:
 def _design_summary(problem: DesignProblem, e: DesignEvaluation) -> dict:
     m = e.metrics
     out = {
-        "peak_force_n": float(e.F[0]),
-        "eta": float(e.F[1]),
+        **{name: float(value) for name, value in zip(problem.objectives, e.F, strict=True)},
         "feasible": e.feasible,
         "violated": list(e.violated),
         "violations": list(e.violations),
@@ -179,10 +186,15 @@ def _write_design(problem: DesignProblem, e: DesignEvaluation, folder: Path, lab
     folder.mkdir(exist_ok=True)
     params = problem.parameters(e.x)
     exact = {v.key: float(value) for v, value in zip(problem.variables, e.x, strict=True)}
+    values = ", ".join(
+        o.header_text(float(f)) for o, f in zip(problem.objective_specs, e.F, strict=True)
+    )
+    sized = " and cylinder" if problem.hydraulic_names else ""
     header = (
         f"leg_pin design: {label}\n"
-        f"peak force {e.F[0]:.1f} N, eta {e.F[1]:.5f} (problem {problem.source})\n"
-        "Parameter file for --params (the starting leg's masses and strokes, this geometry)."
+        f"{values} (problem {problem.source})\n"
+        "Parameter file for --params (the starting leg's masses and strokes, "
+        f"this geometry{sized})."
     )
     write_atomic(folder / PARAMS_NAME, parameters_yaml(params, exact, header))
     write_atomic(folder / URDF_NAME, build_urdf(params))
@@ -196,24 +208,30 @@ def _front_figure(run: DesignRun, baseline: DesignEvaluation, path: Path) -> Non
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    feasible = np.array([e.F for e in run.evaluations if e.feasible]).reshape(-1, 2)
-    front = np.array([e.F for e in run.pareto()]).reshape(-1, 2)
+    # the first two objectives (a front of three or four is shown as its projection: no line)
+    ox, oy = run.problem.objective_specs[:2]
+    n = len(run.problem.objectives)
+    feasible = np.array([e.F for e in run.evaluations if e.feasible]).reshape(-1, n)
+    front = np.array([e.F for e in run.pareto()]).reshape(-1, n)
+    dx, dy = ox.axis_divisor, oy.axis_divisor
     fig, ax = plt.subplots(figsize=(7, 5))
     if len(feasible):
-        ax.scatter(feasible[:, 0] / 1e3, feasible[:, 1], s=8, c="0.7", label="feasible designs")
+        ax.scatter(feasible[:, 0] / dx, feasible[:, 1] / dy, s=8, c="0.7", label="feasible designs")
     if len(front):
-        ax.plot(front[:, 0] / 1e3, front[:, 1], "o-", c="tab:blue", ms=5, label="Pareto front")
+        style = "o-" if n == 2 else "o"
+        ax.plot(front[:, 0] / dx, front[:, 1] / dy, style, c="tab:blue", ms=5, label="Pareto front")
     status = "feasible" if baseline.feasible else "infeasible: " + ", ".join(baseline.violated)
     ax.plot(
-        baseline.F[0] / 1e3,
-        baseline.F[1],
+        baseline.F[0] / dx,
+        baseline.F[1] / dy,
         "r*",
         ms=14,
         label=f"{run.problem.starting_design.removeprefix('the ')} ({status})",
     )
-    ax.set_xlabel("peak cylinder force over the Fig. 5 gait set [kN]")
-    ax.set_ylabel("eta, mean of the nominal trots [-]")
-    ax.set_title(f"NSGA-II, {len(run.evaluations)} evaluations, seed {run.seed}")
+    ax.set_xlabel(ox.axis)
+    ax.set_ylabel(oy.axis)
+    shown = f"; the first 2 of {n} objectives" if n > 2 else ""
+    ax.set_title(f"NSGA-II, {len(run.evaluations)} evaluations, seed {run.seed}{shown}")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -224,23 +242,25 @@ def _front_figure(run: DesignRun, baseline: DesignEvaluation, path: Path) -> Non
 def pareto_columns(run: DesignRun) -> list[str]:
     """The columns of ``pareto.csv``, each once.
 
-    ``evaluation``, the design variables (the problem file's names), the objectives ``peak_force_n``
-    and ``eta``, every other measure of :func:`~leg_pin.design.evaluate.evaluate_design` (sorted by
-    name; the objectives are measures too and are not repeated), ``params_file``.
+    ``evaluation``, the design variables (the problem file's names), the problem's objectives (by
+    default ``peak_force_n`` and ``eta``), every other measure of
+    :func:`~leg_pin.design.evaluate.evaluate_design` (sorted by name; the objectives are measures
+    too and are not repeated), ``params_file``.
 
     Args:
         run: The optimisation run.
     """
     front = run.pareto()
-    metrics = sorted(set(front[0].metrics) - set(OBJECTIVE_NAMES)) if front else []
-    return ["evaluation", *run.problem.names, *OBJECTIVE_NAMES, *metrics, "params_file"]
+    objectives = run.problem.objectives
+    metrics = sorted(set(front[0].metrics) - set(objectives)) if front else []
+    return ["evaluation", *run.problem.names, *objectives, *metrics, "params_file"]
 
 
 def _pareto_csv(run: DesignRun, files: dict[int, Path], out: Path) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     columns = pareto_columns(run)
-    metric_names = columns[1 + len(run.problem.names) + len(OBJECTIVE_NAMES) : -1]
+    metric_names = columns[1 + len(run.problem.names) + len(run.problem.objectives) : -1]
     writer.writerow(columns)
     for i in run.pareto_indices():
         e = run.evaluations[i]
@@ -317,6 +337,7 @@ def _summary(
             for (label, _), rows in zip(chosen, prototypes, strict=True)
         },
         "report": str(shown / REPORT_NAME),
+        "objectives": list(problem.objectives),
         "constraints": list(CONSTRAINT_NAMES),
     }
 
@@ -344,7 +365,8 @@ def write_outputs(
 
     Returns:
         ``{"baseline": {...}, "pareto": [{"params_file": ..., "peak_force_n": ..., ...}],
-        "evaluations": N, ...}``.
+        "evaluations": N, ...}`` (each design's objectives under their names, ``"objectives"``
+        lists them).
     """
     import time
 

@@ -1,4 +1,4 @@
-"""The leg's design problem: variables with bounds, the gait set of the objectives, the constraints.
+"""The leg's design problem: variables with bounds, the objectives and their gaits, the constraints.
 
 The packaged file ``leg_pin/data/design_problem.yaml`` holds the default problem, each entry
 with its meaning; :func:`load_problem` reads it (or another file of the same form) with the
@@ -7,11 +7,16 @@ value. A design is a vector ``x`` of the variables in the file's order (SI units
 degrees as in the file); :meth:`DesignProblem.parameters` turns it into the
 :class:`~leg_pin.model.params.LegParameters` of that leg. The parameters a variable may name,
 with their units, are the parameter file's schema's design fields
-(:data:`leg_pin.model.schema.DESIGN_VARIABLES`: the geometry but ``l_m``, and ``nominal_height_m``).
+(:data:`leg_pin.model.schema.DESIGN_VARIABLES`: the geometry but ``l_m``, ``nominal_height_m``, and
+the cylinder's ``hydraulics.cylinder.bore_m``, ``rod_m`` and ``supply_pa``). The cylinder of every
+design is its own parameters' ``hydraulics.cylinder`` (the starting leg's, with the variables
+changed): the problem file holds none. The objectives are chosen by name from :data:`OBJECTIVES`
+(``objectives:``; default :data:`OBJECTIVE_NAMES`).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -31,17 +36,19 @@ from ..model.workspace import MAX_GRID
 from ..motion.bounds import MAX_DURATION_S, MAX_LENGTH_M, MAX_LOAD_N, MIN_DURATION_S
 from ..motion.gait import MAX_INSTANTS
 from ..motion.quadrature import MAX_NODES
-from ._problem_parts import Constraints, EnergyTrots, PeakForceGaits, Variable
+from ._problem_parts import (
+    OBJECTIVES,
+    Constraints,
+    EnergyTrots,
+    Objective,
+    PeakForceGaits,
+    Variable,
+)
 
 DEFAULT_PROBLEM_FILE = "design_problem.yaml"
-_TOP_KEYS = {
-    "variables",
-    "peak_force_gaits",
-    "energy_trots",
-    "constraints",
-    "cylinder",
-    "optimiser",
-}
+_TOP_KEYS = {"variables", "peak_force_gaits", "energy_trots", "constraints", "optimiser"}
+#: Keys a problem file may leave out (``cylinder``: only to be refused with its own message).
+_OPTIONAL_KEYS = frozenset({"objectives", "cylinder"})
 _DIRECTIONS = ("straight", "lateral")
 #: Most gaits per direction of the peak-force set, and most trots of the energy objective.
 MAX_GAITS = 32
@@ -63,7 +70,8 @@ CONSTRAINT_NAMES = (
     "workspace_z_extent",
     "hydraulic_margin",
 )
-#: Objective names, in the order of the objective vector F (both minimised).
+#: The default objectives (a problem file without ``objectives:``), in the order of the objective
+#: vector F (minimised); a file chooses 2 to 4 distinct ones of :data:`OBJECTIVES`.
 OBJECTIVE_NAMES = ("peak_force_n", "eta")
 
 
@@ -76,20 +84,36 @@ class DesignProblem:
         peak_gaits: Gait set of the peak-force objective.
         trots: Trots of the energy objective.
         constraints: Constraint limits.
-        cylinder: Hydraulic cylinder and supply.
         pop_size: NSGA-II population size.
-        base: Parameters every design starts from (the paper's leg by default).
+        base: Parameters every design starts from (the paper's leg by default), its cylinder
+            included (``base.hydraulics.cylinder``).
         source: Where the problem came from (for messages).
+        objectives: Names of the objectives, in the order of the objective vector F.
     """
 
     variables: tuple[Variable, ...]
     peak_gaits: PeakForceGaits
     trots: EnergyTrots
     constraints: Constraints
-    cylinder: CylinderSpec
     pop_size: int
     base: LegParameters
     source: str = DEFAULT_PROBLEM_FILE
+    objectives: tuple[str, ...] = OBJECTIVE_NAMES
+
+    @property
+    def cylinder(self) -> CylinderSpec:
+        """The starting leg's cylinder and supply (each design's own is its parameters')."""
+        return self.base.hydraulics.cylinder
+
+    @property
+    def hydraulic_names(self) -> tuple[str, ...]:
+        """Names of the variables that size the cylinder (``hydraulics.cylinder.*``)."""
+        return tuple(v.name for v in self.variables if v.hydraulic)
+
+    @property
+    def objective_specs(self) -> tuple[Objective, ...]:
+        """The chosen objectives' descriptions, in F's order."""
+        return tuple(OBJECTIVES[name] for name in self.objectives)
 
     @property
     def starts_from_paper(self) -> bool:
@@ -132,7 +156,7 @@ class DesignProblem:
         """The leg of design ``x``.
 
         Args:
-            x: Design vector (n_var,), in the file's units (m, deg).
+            x: Design vector (n_var,), in the file's units (m, deg, Pa).
 
         Raises:
             DesignError: Wrong length or a non-finite entry.
@@ -221,15 +245,66 @@ def _variables(where: str, raw: Any, base: LegParameters) -> tuple[Variable, ...
                 f"{where}.{name}: bounds cross: lower = {lower!r} must be < upper = {upper!r}"
             )
         variable = Variable(str(name), lower, upper)
-        try:
-            for bound in (lower, upper):
-                base.replace(**{variable.replace_key: variable.held(bound)})
-        except ParameterError as exc:
-            raise DesignError(
-                f"{where}.{name}: bounds [{lower!r}, {upper!r}] leave the physical leg: {exc}"
-            ) from exc
+        if not variable.hydraulic:  # the cylinder's variables are checked together, below
+            try:
+                for bound in (lower, upper):
+                    base.replace(**{variable.replace_key: variable.held(bound)})
+            except ParameterError as exc:
+                raise DesignError(
+                    f"{where}.{name}: bounds [{lower!r}, {upper!r}] leave the physical leg: {exc}"
+                ) from exc
         out.append(variable)
+    _check_cylinder_box(where, [v for v in out if v.hydraulic], base)
     return tuple(out)
+
+
+def _check_cylinder_box(where: str, variables: list[Variable], base: LegParameters) -> None:
+    """Refuse bounds of the cylinder's variables inside which some design is no cylinder.
+
+    Every limit of :class:`~leg_pin.hydraulics.spec.CylinderSpec` that bore, rod and supply
+    pressure enter (rod < bore, supply below the relief pressure, a pulling force) is monotonic in
+    each of them, so the box is valid if its corners are (at most 2^3 = 8).
+
+    Raises:
+        DesignError: The rod's upper bound is not below the bore's lower bound (both named), or a
+            corner of the box breaks a limit of the cylinder (the corner and the limit named).
+    """
+    by_key = {v.key: v for v in variables}
+    bore, rod = by_key.get("bore_m"), by_key.get("rod_m")
+    if bore is not None and rod is not None and not rod.upper < bore.lower:
+        raise DesignError(
+            f"{where}: {rod.name} upper bound {rod.upper!r} m must be < {bore.name} lower bound "
+            f"{bore.lower!r} m (the designs with rod >= bore would be no cylinder)"
+        )
+    for corner in itertools.product(*((v.lower, v.upper) for v in variables)):
+        try:
+            base.replace(
+                **{v.replace_key: v.held(x) for v, x in zip(variables, corner, strict=True)}
+            )
+        except ParameterError as exc:
+            at = ", ".join(f"{v.key} = {x!r}" for v, x in zip(variables, corner, strict=True))
+            raise DesignError(
+                f"{where}: the hydraulics.cylinder bounds leave the physical cylinder at {at}: "
+                f"{exc}"
+            ) from exc
+
+
+def _objectives(where: str, raw: Any) -> tuple[str, ...]:
+    """``objectives:``: 2 to 4 distinct names of :data:`OBJECTIVES`, in F's order."""
+    if not isinstance(raw, list) or not 2 <= len(raw) <= len(OBJECTIVES):
+        raise DesignError(
+            f"{where}: expected a list of 2 to {len(OBJECTIVES)} objective names, "
+            f"got {short_repr(raw)}"
+        )
+    for i, name in enumerate(raw):
+        if not isinstance(name, str) or name not in OBJECTIVES:
+            raise DesignError(
+                f"{where}[{i}] = {short_repr(name)}: unknown objective; "
+                f"choose from {', '.join(OBJECTIVES)}"
+            )
+        if name in raw[:i]:
+            raise DesignError(f"{where}[{i}] = {name!r}: listed twice")
+    return tuple(raw)
 
 
 _DURATION = (
@@ -353,20 +428,27 @@ def problem_from_dict(
         The validated problem.
 
     Raises:
-        DesignError: Missing or unknown key, a non-numeric or out-of-range value, crossing bounds.
+        DesignError: Missing or unknown key, a non-numeric or out-of-range value, crossing bounds,
+            cylinder bounds with some design no cylinder (rod >= bore), an unknown objective, or a
+            ``cylinder:`` block (the cylinder is the parameter file's).
     """
     base = resolve_parameters(base)
-    _mapping(source, raw, _TOP_KEYS)
+    _mapping(source, raw, _TOP_KEYS, _OPTIONAL_KEYS)
+    if "cylinder" in raw:
+        raise DesignError(
+            f"{source}: cylinder: a problem file no longer holds the cylinder: each design's is "
+            "its parameter file's hydraulics.cylinder section (--params); delete this block, or "
+            "vary hydraulics.cylinder.bore_m, rod_m or supply_pa as design variables"
+        )
+    objectives = (
+        _objectives(f"{source}: objectives", raw["objectives"])
+        if "objectives" in raw
+        else OBJECTIVE_NAMES
+    )
     variables = _variables(f"{source}: variables", raw["variables"], base)
     peak = _peak_gaits(f"{source}: peak_force_gaits", raw["peak_force_gaits"])
     trots = _energy_trots(f"{source}: energy_trots", raw["energy_trots"])
     constraints = _constraints(f"{source}: constraints", raw["constraints"])
-    where = f"{source}: cylinder"
-    cyl = _mapping(where, raw["cylinder"], {"bore_m", "rod_m", "supply_pa", "return_pa"})
-    try:
-        cylinder = CylinderSpec(**cyl)
-    except (TypeError, ValueError, OverflowError) as exc:
-        raise DesignError(f"{where}: {shorten(str(exc))}") from exc
     opt = _mapping(f"{source}: optimiser", raw["optimiser"], {"pop_size"})
     pop_size = _integer(
         f"{source}: optimiser.pop_size",
@@ -382,7 +464,7 @@ def problem_from_dict(
             f"{len(trots.cases)} trots x {trots.samples} samples "
             f"= {per_design} samples per design breaks the limit {MAX_SAMPLES_PER_DESIGN}"
         )
-    return DesignProblem(variables, peak, trots, constraints, cylinder, pop_size, base, source)
+    return DesignProblem(variables, peak, trots, constraints, pop_size, base, source, objectives)
 
 
 def load_problem(

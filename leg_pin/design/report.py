@@ -1,6 +1,6 @@
 """The Markdown report of a design run: one function per section, every number from the run.
 
-The paper's design against two or three chosen Pareto designs (a table, and every constraint the
+The paper's design against a few chosen Pareto designs (a table, and every constraint the
 paper's design breaks named per cylinder), the variables, the cross-check of each chosen design
 with the Pinocchio model of its own URDF, the MuJoCo virtual prototype's check, the files and the
 timings.
@@ -11,20 +11,32 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from ..hydraulics.spec import L_PER_MIN
 from ..model.urdf import SIDECAR_NAME, URDF_NAME
 from ._checks import CrossCheck, PrototypeCheck
 from ._files import CROSSCHECK_RTOL, FRONT_PNG, PARAMS_NAME, PARETO_CSV
 from .evaluate import DesignEvaluation
 from .nsga2 import DesignRun
+from .problem import DesignProblem
 
 
-def _row(label: str, e: DesignEvaluation) -> str:
+def _hydraulic_columns(problem: DesignProblem) -> bool:
+    """Whether the table shows the supply flow and power (measured when one of them is chosen)."""
+    return bool({"peak_supply_flow_m3_s", "mean_hydraulic_power_w"} & set(problem.objectives))
+
+
+def _row(label: str, e: DesignEvaluation, hydraulic: bool = False) -> str:
     m = e.metrics
     status = "yes" if e.feasible else "no (" + ", ".join(e.violated) + ")"
+    supply = (
+        f"{m['peak_supply_flow_m3_s'] / L_PER_MIN:.2f} | {m['mean_hydraulic_power_w'] / 1e3:.3f} | "
+        if hydraulic
+        else ""
+    )
     return (
-        f"| {label} | {e.F[0]:,.0f} | {m['peak_force_upper_n']:,.0f} / "
-        f"{m['peak_force_lower_n']:,.0f} / {m['peak_force_swing_n']:,.0f} | {e.F[1]:.4f} | "
-        f"{100 * m['min_hydraulic_margin']:.1f} % | "
+        f"| {label} | {m['peak_force_n']:,.0f} | {m['peak_force_upper_n']:,.0f} / "
+        f"{m['peak_force_lower_n']:,.0f} / {m['peak_force_swing_n']:,.0f} | {m['eta']:.4f} | "
+        f"{supply}{100 * m['min_hydraulic_margin']:.1f} % | "
         f"{m['min_transmission_angle_upper_deg']:.2f} / "
         f"{m['min_transmission_angle_lower_deg']:.2f} / "
         f"{m['min_transmission_angle_swing_deg']:.2f} deg | "
@@ -34,10 +46,41 @@ def _row(label: str, e: DesignEvaluation) -> str:
     )
 
 
+def _objectives_sentence(problem: DesignProblem) -> str:
+    """The sentence "Objectives (minimised): ...", each chosen objective with its gaits."""
+    pg = problem.peak_gaits
+    trots = ", ".join(f"{d} {s:g} m / lift {h:g} m" for d, s, h in problem.trots.cases)
+    gait_set = (
+        "(straight steps "
+        f"{', '.join(f'{s:g}' for s in pg.straight_steps_m)} m at {pg.straight_lift_m:g} m "
+        f"lift, lateral steps {', '.join(f'{s:g}' for s in pg.lateral_steps_m)} m at "
+        f"{pg.lateral_lift_m:g} m lift, {pg.samples} instants per cycle, hand model)"
+    )
+    parts = [f"{o.description} {trots if o.trots else gait_set}" for o in problem.objective_specs]
+    return f"Objectives (minimised): {', '.join(parts[:-1])} and {parts[-1]}."
+
+
+def _cylinder_text(problem: DesignProblem) -> str:
+    """The cylinder of the hydraulic margin: the starting leg's, or each design's own."""
+    cyl = problem.cylinder
+    packaged = (
+        f"{cyl.supply_pa / 1e6:g} MPa, {1e3 * cyl.bore_m:g} mm bore / {1e3 * cyl.rod_m:g} mm rod"
+    )
+    if not problem.hydraulic_names:
+        return f"at {packaged}."
+    varied = ", ".join(
+        name.removeprefix("hydraulics.cylinder.") for name in problem.hydraulic_names
+    )
+    return (
+        f"with each design's own cylinder (its parameters' hydraulics.cylinder; {varied} varied, "
+        f"the starting design's {packaged})."
+    )
+
+
 def _setup_section(run: DesignRun) -> list[str]:
     """Title, the run, the objectives and the constraints."""
     problem = run.problem
-    c, pg = problem.constraints, problem.peak_gaits
+    c = problem.constraints
     return [
         "# Design of the hybrid leg: NSGA-II on the paper's gait set",
         "",
@@ -53,20 +96,12 @@ def _setup_section(run: DesignRun) -> list[str]:
         f"Feasible designs: {sum(e.feasible for e in run.evaluations)}; "
         f"Pareto set: {len(run.pareto_indices())}.",
         "",
-        "Objectives (minimised): the peak |cylinder force| over the Fig. 5 gait set "
-        "(straight steps "
-        f"{', '.join(f'{s:g}' for s in pg.straight_steps_m)} m at {pg.straight_lift_m:g} m "
-        f"lift, lateral steps {', '.join(f'{s:g}' for s in pg.lateral_steps_m)} m at "
-        f"{pg.lateral_lift_m:g} m lift, {pg.samples} instants per cycle, hand model) and "
-        "the mean energy index eta (|tau ldot|) of the nominal trots "
-        + ", ".join(f"{d} {s:g} m / lift {h:g} m" for d, s, h in problem.trots.cases)
-        + ".",
+        _objectives_sentence(problem),
         f"Constraints: stroke margin >= {1e3 * c.stroke_margin_m:g} mm along every gait; "
         f"transmission angle >= {c.min_transmission_angle_deg:g} deg over every whole stroke "
         f"(distance from the dead points); workspace >= {1e3 * c.workspace_x_extent_m:g} mm "
         f"along X and >= {1e3 * c.workspace_z_extent_m:g} mm of height; hydraulic "
-        f"force margin >= {c.min_hydraulic_margin:g} at {problem.cylinder.supply_pa / 1e6:g} MPa, "
-        f"{1e3 * problem.cylinder.bore_m:g} mm bore / {1e3 * problem.cylinder.rod_m:g} mm rod.",
+        f"force margin >= {c.min_hydraulic_margin:g} {_cylinder_text(problem)}",
         "",
     ]
 
@@ -87,27 +122,39 @@ def _comparison_section(
         start[0].upper() + start[1:],
         ("paper" if run.problem.starts_from_paper else "start"),
     )
+    hydraulic = _hydraulic_columns(run.problem)
+    supply = "peak supply flow [L/min] | mean hydraulic power [kW] | " if hydraulic else ""
     lines = [
         f"## {name} against the chosen Pareto designs",
         "",
-        "| design | peak force [N] | upper / lower / swing peak [N] | eta | hydraulic margin "
+        "| design | peak force [N] | upper / lower / swing peak [N] | eta | "
+        f"{supply}hydraulic margin "
         "| transmission angle upper / lower / swing (whole stroke) "
         "| transmission angle (gaits) | stroke margin | workspace X x Z | "
         "feasible |",
-        "|---|---|---|---|---|---|---|---|---|---|",
-        _row(label, baseline),
+        "|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if hydraulic else ""),
+        _row(label, baseline, hydraulic),
     ]
-    for label, i in chosen:
+    for chosen_label, i in chosen:  # not ``label``: the variables table heads its column with it
         folder = files[i].parent.name
-        lines.append(_row(f"{label} ([{folder}]({folder}/{PARAMS_NAME}))", run.evaluations[i]))
+        lines.append(
+            _row(
+                f"{chosen_label} ([{folder}]({folder}/{PARAMS_NAME}))",
+                run.evaluations[i],
+                hydraulic,
+            )
+        )
     lines += ["", f"{name} " + ("meets every constraint." if baseline.feasible else "breaks:"), ""]
     lines += [f"* {text}" for text in baseline.violations]
     chosen_cols = " | ".join(label for label, _ in chosen)
     lines += ["", "## Variables", "", f"| variable | bounds | {label} | {chosen_cols} |"]
     lines.append("|---|---|---|" + "---|" * len(chosen))
     for k, v in enumerate(run.problem.variables):
-        values = " | ".join(f"{run.evaluations[i].x[k]:.4f}" for _, i in chosen)
-        lines.append(f"| {v.name} | [{v.lower:g}, {v.upper:g}] | {baseline.x[k]:.4f} | {values} |")
+        fmt = ",.0f" if v.unit == "Pa" else ".4f"  # pressures in whole pascals
+        values = " | ".join(f"{run.evaluations[i].x[k]:{fmt}}" for _, i in chosen)
+        lines.append(
+            f"| {v.name} | [{v.lower:g}, {v.upper:g}] | {baseline.x[k]:{fmt}} | {values} |"
+        )
     return lines
 
 

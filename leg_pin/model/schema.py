@@ -43,7 +43,8 @@ class Field:
             ``"m^3"``, ...; ``"1"``: a ratio).
         check: :data:`POSITIVE` or :data:`FINITE` (cross-field checks are in ``validate``).
         size: 1 for a number, 3 for a list of three numbers.
-        design: Offered as a design variable (geometry the optimiser may vary).
+        design: Offered as a design variable (geometry, stance height, cylinder sizes the
+            optimiser may vary).
     """
 
     key: str
@@ -127,17 +128,17 @@ TOP = (
 )
 
 
-def _spec(key: str, unit: str) -> Field:
+def _spec(key: str, unit: str, design: bool = False) -> Field:
     """A hydraulic number: its file key is its dataclass field; its limits are the spec's own."""
-    return Field(key, key, unit, FINITE)
+    return Field(key, key, unit, FINITE, design=design)
 
 
 #: ``hydraulics.cylinder:`` the fields of :class:`~leg_pin.hydraulics.spec.CylinderSpec`, in its
-#: order.
+#: order (bore, rod and supply pressure are design variables: the cylinder a design sizes).
 CYLINDER = (
-    _spec("bore_m", "m"),
-    _spec("rod_m", "m"),
-    _spec("supply_pa", "Pa"),
+    _spec("bore_m", "m", design=True),
+    _spec("rod_m", "m", design=True),
+    _spec("supply_pa", "Pa", design=True),
     _spec("return_pa", "Pa"),
     _spec("dead_volume_cap_m3", "m^3"),
     _spec("dead_volume_annulus_m3", "m^3"),
@@ -218,13 +219,13 @@ class DesignField:
         return self.field.to_file(node)
 
 
-#: Design variable name -> its field, in the file's order (the geometry but l, and the stance
-#: height).
+#: Design variable name -> its field, in the file's order (the geometry but l, the stance height,
+#: and the cylinder's bore, rod and supply pressure: ``hydraulics.cylinder.bore_m``, ...).
 DESIGN_VARIABLES: dict[str, DesignField] = {
     (name := f"{section}.{f.key}" if section else f.key): DesignField(
         name, f, replace_key(section, f)
     )
-    for section, fields in (("geometry", GEOMETRY), ("", TOP))
+    for section, fields in (("geometry", GEOMETRY), ("", TOP), ("hydraulics.cylinder", CYLINDER))
     for f in fields
     if f.design
 }

@@ -153,10 +153,13 @@ def test_the_positive_checks_come_from_the_table(params, path, value, message):
         parameters_from_dict(raw, "t.yaml")
 
 
-def test_design_variables_are_the_geometry_but_l_and_the_stance_height(params):
+def test_design_variables_are_the_geometry_but_l_the_stance_height_and_the_cylinder(params):
     names = list(schema.DESIGN_VARIABLES)
     assert names == [f"geometry.{f.key}" for f in schema.GEOMETRY if f.key != "l_m"] + [
-        "nominal_height_m"
+        "nominal_height_m",
+        "hydraulics.cylinder.bore_m",
+        "hydraulics.cylinder.rod_m",
+        "hydraulics.cylinder.supply_pa",
     ]
     theta3 = schema.DESIGN_VARIABLES["geometry.theta3_deg"]
     assert theta3.field.unit == "deg" and theta3.replace_key == "geometry__theta3"
