@@ -70,6 +70,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="PATH",
         help="write the MuJoCo trot as a viewer page here",
     )
+    opt.add_actuation_option(parser)
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
 
@@ -102,10 +103,10 @@ def run(args: argparse.Namespace) -> int:
             args.direction, args.step, args.lift, args.period, height_m=leg.nominal_height
         )
         check_trot_run(trot, args.periods, params)
-    stand = simulate_stand(args.settle, args.hold, params)
+    stand = simulate_stand(args.settle, args.hold, params, args.actuation)
     print(stand_report(stand))
     if trot is not None:
-        result = simulate_trot(trot, args.periods, params=params)
+        result = simulate_trot(trot, args.periods, params=params, actuation=args.actuation)
         print(trot_report(result))
         if args.html is not None:
             robot = opt.quadruped_robot(args, leg)

@@ -39,6 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="PNG",
         help="draw the forces like the paper's Fig. 4 (PNG)",
     )
+    opt.add_actuation_option(parser)
     parser.add_argument(
         "--adams-check",
         action="store_true",
@@ -56,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
         0 every target met, 1 a target missed.
     """
     from ..analysis.validation.virtual_prototype import (
+        mujoco_model,
         plot_checks,
         report,
         run_check,
@@ -69,9 +71,10 @@ def run(args: argparse.Namespace) -> int:
     params = opt.leg_parameters(args)
     check_outputs({"--csv": args.csv, "--figure": args.figure}, opt.input_files(args))
     if args.adams_check:
-        checks = standard_checks(args.instants, params)
+        checks = standard_checks(args.instants, params, args.actuation)
     else:
-        checks = [run_check("gait", opt.gait_spec(args, params), args.instants, params)]
+        model = mujoco_model(params, args.actuation)
+        checks = [run_check("gait", opt.gait_spec(args, params), args.instants, params, model)]
     if args.csv is not None:
         c, sim = checks[0], checks[0].simulation
         traj = c.trajectory

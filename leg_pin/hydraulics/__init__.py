@@ -2,7 +2,8 @@
 
 The numbers (:class:`CylinderSpec`, :class:`ValveSpec`), the actuator model
 (:class:`HydraulicActuators`, vectorised over any number of cylinders, numpy only) and the force
-loop that turns wanted cylinder forces into spool commands (:class:`ForceLoop`), and a one-cylinder
+loop that turns wanted cylinder forces into spool commands (:class:`ForceLoop`), the position loop
+of a cylinder that follows a planned length (:class:`PositionLoop`), and a one-cylinder
 rig that pushes a mass (:func:`push_mass`, the case checked against EXUDYN). A multibody
 simulation advances the actuators once per step with the lengths it produced; see
 :mod:`leg_pin.hydraulics.actuators` for the equations and the integration.
@@ -10,6 +11,7 @@ simulation advances the actuators once per step with the lengths it produced; se
 
 from .actuators import HydraulicActuators, HydraulicState, StepFlows
 from .force_control import ForceLoop, ForceLoopGains
+from .position_control import PositionLoop, PositionLoopGains
 from .rig import PushTrace, push_mass
 from .spec import CylinderSpec, ValveSpec
 
@@ -19,6 +21,8 @@ __all__ = [
     "ForceLoopGains",
     "HydraulicActuators",
     "HydraulicState",
+    "PositionLoop",
+    "PositionLoopGains",
     "PushTrace",
     "StepFlows",
     "ValveSpec",

@@ -6,10 +6,13 @@ import math
 
 import numpy as np
 
+from .._util.mujoco import import_mujoco
 from ..dynamics.mujoco import MAX_LOOP_GAP_M
-from ..errors import SimulationError
+from ..dynamics.mujoco.hydraulic_servo import HydraulicServo
+from ..errors import LegPinValueError, SimulationError
 from ..loaders.mujoco import MujocoRobot, geom_contact_forces
 from ..model.description import ACTUATED_JOINTS
+from ..model.params import LegParameters
 from ..model.quadruped_description import LEG_NAMES
 
 #: Interval between recorded samples [s].
@@ -17,20 +20,35 @@ SAMPLE_S = 0.005
 
 
 class MujocoQuadruped:
-    """Index bookkeeping of the MuJoCo quadruped: servos, cylinder joints, feet, servo gains.
+    """Index bookkeeping of the MuJoCo quadruped, and how its cylinders follow their targets.
 
     Args:
-        robot: The loaded MuJoCo quadruped (``*_servo`` actuators, ``*_foot_contact`` geoms).
+        robot: The loaded MuJoCo quadruped (``*_servo`` and ``*_force`` actuators,
+            ``*_foot_contact`` geoms); under hydraulic actuation loaded with
+            ``actuation="force"``.
+        leg_params: The leg's parameters (its ``hydraulics`` section; for hydraulic actuation).
+        actuation: ``"ideal"``: the MJCF's stiff position servos; ``"hydraulic"``: valve-driven
+            cylinders as position servos (:class:`~leg_pin.dynamics.mujoco.hydraulic_servo.
+            HydraulicServo`).
     """
 
-    def __init__(self, robot: MujocoRobot) -> None:
+    def __init__(
+        self, robot: MujocoRobot, leg_params: LegParameters | None = None, actuation: str = "ideal"
+    ) -> None:
+        """Look the indices up; build the hydraulic servos if asked for."""
         m = robot.model
         self.robot = robot
         self.servo = np.array(
             [[m.actuator(f"{leg}_{c}_servo").id for c in ACTUATED_JOINTS] for leg in LEG_NAMES]
         )
+        self.force = np.array(
+            [[m.actuator(f"{leg}_{c}_force").id for c in ACTUATED_JOINTS] for leg in LEG_NAMES]
+        )
         self.qadr = np.array(
             [[m.joint(f"{leg}_{c}").qposadr[0] for c in ACTUATED_JOINTS] for leg in LEG_NAMES]
+        )
+        self.dofadr = np.array(
+            [[m.joint(f"{leg}_{c}").dofadr[0] for c in ACTUATED_JOINTS] for leg in LEG_NAMES]
         )
         self.feet_geom = np.array([m.geom(f"{leg}_foot_contact").id for leg in LEG_NAMES])
         self.feet_body = np.array([m.body(f"{leg}_foot").id for leg in LEG_NAMES])
@@ -38,6 +56,61 @@ class MujocoQuadruped:
         self.kv = -m.actuator_biasprm[self.servo, 2]
         self.l_stance = m.qpos0[self.qadr]  # qpos0 is the stance
         self.weight_n = float(m.body_mass.sum() * -m.opt.gravity[2])
+        self.hydraulic: HydraulicServo | None = None
+        if actuation == "hydraulic":
+            if leg_params is None:
+                raise LegPinValueError("hydraulic actuation needs the leg's parameters")
+            self.hydraulic = HydraulicServo(
+                leg_params, m, robot.data, self.force, self.qadr, self.dofadr
+            )
+        elif actuation != "ideal":
+            raise LegPinValueError(f"actuation = {actuation!r}: must be one of ideal, hydraulic")
+
+    def follow(
+        self,
+        nstep: int,
+        ctrl: np.ndarray,
+        length_m: np.ndarray,
+        rate_m_s: np.ndarray,
+        feedforward_n: np.ndarray,
+    ) -> None:
+        """``nstep`` MuJoCo steps towards the targets.
+
+        Args:
+            nstep: Steps.
+            ctrl: Ideal servos' controls, (nstep, 4, 3) or (4, 3) for all [m].
+            length_m: Target lengths [m], same shape (the hydraulic servos' targets).
+            rate_m_s: Target rates [m/s], same shape.
+            feedforward_n: Planned cylinder forces [N], same shape (the hydraulic impedance's
+                feed-forward).
+        """
+        mujoco = import_mujoco()
+        m, d = self.robot.model, self.robot.data
+        ctrl, length_m, rate_m_s, feedforward_n = (
+            np.asarray(a) for a in (ctrl, length_m, rate_m_s, feedforward_n)
+        )
+        if self.hydraulic is None and ctrl.ndim == 2:
+            d.ctrl[self.servo] = ctrl
+            mujoco.mj_step(m, d, nstep=nstep)
+            return
+        for j in range(nstep):
+            if self.hydraulic is None:
+                d.ctrl[self.servo] = ctrl[j]
+                mujoco.mj_step(m, d)
+            else:
+                one = length_m.ndim == 2
+                self.hydraulic.step(
+                    mujoco,
+                    length_m if one else length_m[j],
+                    rate_m_s if one else rate_m_s[j],
+                    feedforward_n if one else feedforward_n[j],
+                )
+
+    def cylinder_forces(self) -> np.ndarray:
+        """The cylinders' forces now, (4, 3) [N] (after ``mj_forward``: the servos' forces)."""
+        if self.hydraulic is None:
+            return self.robot.data.actuator_force[self.servo].copy()
+        return self.hydraulic.force_n().reshape(4, 3)
 
     def contact_forces(self) -> np.ndarray:
         """World force of the ground on each foot, (4, 3) [N]."""

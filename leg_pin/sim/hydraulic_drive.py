@@ -5,8 +5,8 @@ control step the force loop (:class:`~leg_pin.hydraulics.ForceLoop`, the pressur
 the robot's pressure sensors give them) turns them into spool commands, held over the control
 period; at every MuJoCo step the actuator model (:class:`~leg_pin.hydraulics.HydraulicActuators`)
 gives the force MuJoCo applies, and after it advances its valves and pressures with the cylinder
-lengths the step produced. The force actuators of the MJCF carry that force (their ``forcerange``
-is the stall force range, which the model's pressures respect by construction, relief aside).
+lengths the step produced. The force actuators of the MJCF carry that force unclipped (their
+``forcerange``, the stall forces, is lifted: the pressures between cavitation and relief bound it).
 
 Energy bookkeeping over the measured walk, per cylinder: the supply volume and energy
 p_s int Q_s dt, the hydraulic power into the pistons int F_p l_dot dt, the time each valve spends
@@ -126,6 +126,10 @@ class HydraulicDrive:
         self.ids = np.asarray(force_ids).ravel()
         self.qadr, self.dofadr = np.asarray(qadr).ravel(), np.asarray(dofadr).ravel()
         self.actuators = HydraulicActuators(cylinder, valve, *stroke_m, 12)
+        # MuJoCo applies the model's force as it is: its pressures, held between cavitation and
+        # relief, bound it (a forcerange at the stall force would clip a compressed chamber's).
+        model.actuator_forcelimited[self.ids] = 0
+        model.actuator_ctrllimited[self.ids] = 0
         self.loop = ForceLoop(self.actuators, gains)
         self.dt = float(model.opt.timestep)
         self.state: HydraulicState | None = None

@@ -177,6 +177,22 @@ def _servo_controls(
     return lengths, lengths + (q.kv / q.kp) * ldot
 
 
+def _planned_forces(
+    trot: TrotSpec, t_steps: np.ndarray, per_sample: int, params: QuadrupedParameters
+) -> np.ndarray:
+    """The whole-robot inverse dynamics' cylinder forces of the trot at every step, (S, 4, 3) [N].
+
+    Evaluated at the recorded samples and interpolated linearly between them (the hydraulic
+    impedance's feed-forward).
+    """
+    t_samples = t_steps[::per_sample]
+    motion = trot_motion(trot, t_samples, params, trunk="moving")
+    tau = QuadrupedDynamics(quadruped_from_parameters(params)).inverse_dynamics(motion).tau
+    flat = tau.reshape(t_samples.size, -1)
+    out = np.stack([np.interp(t_steps, t_samples, flat[:, k]) for k in range(flat.shape[1])], 1)
+    return out.reshape(t_steps.size, 4, 3)
+
+
 def _start_pose(q: MujocoQuadruped, motion: TrotMotion, params: QuadrupedParameters) -> None:
     """Every leg's joints at its first trot sample (trunk above, as the model's reset left it)."""
     m, d = q.robot.model, q.robot.data
@@ -186,20 +202,26 @@ def _start_pose(q: MujocoQuadruped, motion: TrotMotion, params: QuadrupedParamet
             d.qpos[m.joint(f"{leg}_{name}").qposadr[0]] = value[0]
 
 
-def _record(q: MujocoQuadruped, ctrl: np.ndarray, n: int, per_sample: int) -> dict[str, np.ndarray]:
+def _record(
+    q: MujocoQuadruped,
+    plan: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    n: int,
+    per_sample: int,
+) -> dict[str, np.ndarray]:
     """Step the servoed trot, recording n samples every per_sample steps.
 
-    Positions are relative to the start.
+    Positions are relative to the start. ``plan``: (servo controls, lengths, rates, planned
+    forces) per step.
     """
     mujoco = import_mujoco()
     m, d = q.robot.model, q.robot.data
     start_xy = d.qpos[:2].copy()
     rec: dict[str, list] = {name: [] for name in ("trunk", "rpy", "feet", "contact", "tau", "qpos")}
+    ctrl, lengths, rates, planned = plan
     for i in range(n):
         if i:
-            for j in range((i - 1) * per_sample, i * per_sample):
-                d.ctrl[q.servo] = ctrl[j]
-                mujoco.mj_step(m, d)
+            steps = slice((i - 1) * per_sample, i * per_sample)
+            q.follow(per_sample, ctrl[steps], lengths[steps], rates[steps], planned[steps])
         d.ctrl[q.servo] = ctrl[i * per_sample]
         mujoco.mj_forward(m, d)
         q.check(i * SAMPLE_S)
@@ -209,7 +231,7 @@ def _record(q: MujocoQuadruped, ctrl: np.ndarray, n: int, per_sample: int) -> di
         rec["rpy"].append(_rpy(d.qpos[3:7]))
         rec["feet"].append(d.xpos[q.feet_body].copy())
         rec["contact"].append(q.contact_forces())
-        rec["tau"].append(d.actuator_force[q.servo].copy())
+        rec["tau"].append(q.cylinder_forces())
         rec["qpos"].append(d.qpos.copy())
     return {name: np.array(values) for name, values in rec.items()}
 
@@ -219,6 +241,7 @@ def simulate_trot(
     periods: float = 3.0,
     settle_s: float = 0.5,
     params: QuadrupedParameters | None = None,
+    actuation: str = "ideal",
 ) -> TrotResult:
     """Run a trot in MuJoCo: every leg's servos follow its trot foot path in its hip frame.
 
@@ -228,6 +251,9 @@ def simulate_trot(
         settle_s: Standing time at the first sample's leg configurations before the trot starts [s].
         params: Quadruped parameters, legs included (library default, when omitted: the packaged
             ``quadruped.yaml`` with the packaged leg; a robot of your own must be passed).
+        actuation: ``"ideal"`` (the MJCF's position servos) or ``"hydraulic"`` (valve-driven
+            cylinders following the same lengths; see
+            :mod:`leg_pin.dynamics.mujoco.hydraulic_servo`).
 
     Returns:
         The :class:`TrotResult`; its replay (:func:`pinocchio_configurations`) needs the Pinocchio
@@ -242,22 +268,32 @@ def simulate_trot(
     params = params or load_quadruped_parameters()
     periods = check_trot_run(trot, periods, params)
     settle_s = check_span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
-    q = MujocoQuadruped(mujoco_from_parameters(params.leg, params, robot="quadruped"))
+    robot = mujoco_from_parameters(
+        params.leg,
+        params,
+        robot="quadruped",
+        actuation="servo" if actuation == "ideal" else "force",
+    )
+    q = MujocoQuadruped(robot, params.leg, actuation)
     m, d = q.robot.model, q.robot.data
     dt = m.opt.timestep
     per_sample = max(1, round(SAMPLE_S / dt))
     n = round(periods * trot.period_s / SAMPLE_S) + 1
     motion = trot_motion(trot, np.arange((n - 1) * per_sample + 1) * dt, params, trunk="moving")
     lengths, ctrl = _servo_controls(motion, q, params)
+    rates = (ctrl - lengths) * (q.kp / q.kv)  # the controls lead the lengths by (kv / kp) l_dot
+    planned = _planned_forces(trot, motion.t, per_sample, params) if q.hydraulic else ctrl * 0.0
 
     mujoco.mj_resetData(m, d)
     _start_pose(q, motion, params)
     d.ctrl[:] = 0.0
     d.ctrl[q.servo] = lengths[0]
     began = time.perf_counter()
-    mujoco.mj_step(m, d, nstep=round(settle_s / dt))
+    if q.hydraulic is not None:
+        q.hydraulic.start(planned[0])
+    q.follow(round(settle_s / dt), lengths[0], lengths[0], np.zeros_like(lengths[0]), planned[0])
     q.check(0.0)
-    rec = _record(q, ctrl, n, per_sample)
+    rec = _record(q, (ctrl, lengths, rates, planned), n, per_sample)
     wall = time.perf_counter() - began
     samples = np.arange(n) * per_sample
     stance = np.stack([motion.feet[leg].stance[samples] for leg in LEG_NAMES], axis=1)

@@ -168,7 +168,10 @@ class StandResult:
 
 
 def simulate_stand(
-    settle_s: float = 1.0, hold_s: float = 5.0, params: QuadrupedParameters | None = None
+    settle_s: float = 1.0,
+    hold_s: float = 5.0,
+    params: QuadrupedParameters | None = None,
+    actuation: str = "ideal",
 ) -> StandResult:
     """Let the quadruped stand in MuJoCo: servos at the nominal stance, settle, then hold.
 
@@ -177,6 +180,8 @@ def simulate_stand(
         hold_s: Recorded hold [s].
         params: Quadruped parameters, legs included (library default, when omitted: the packaged
             ``quadruped.yaml`` with the packaged leg; a robot of your own must be passed).
+        actuation: ``"ideal"`` (the MJCF's position servos) or ``"hydraulic"`` (valve-driven
+            cylinders holding the stance lengths, from rest pressures).
 
     Raises:
         SimulationError: The simulation diverged (non-finite state, loops open beyond 1 mm).
@@ -186,28 +191,36 @@ def simulate_stand(
     settle_s = check_span(settle_s, 0.0, MAX_SETTLE_S, "settling time settle_s", "s")
     hold_s = check_span(hold_s, 0.0, MAX_HOLD_S, "hold time hold_s", "s", lo_open=True)
     params = params or load_quadruped_parameters()
-    robot = mujoco_from_parameters(params.leg, params, robot="quadruped")
-    q = MujocoQuadruped(robot)
+    robot = mujoco_from_parameters(
+        params.leg,
+        params,
+        robot="quadruped",
+        actuation="servo" if actuation == "ideal" else "force",
+    )
     m, d = robot.model, robot.data
     mujoco.mj_resetData(m, d)
-    d.ctrl[:] = 0.0  # force actuators off (their group is disabled too)
+    q = MujocoQuadruped(robot, params.leg, actuation)
+    d.ctrl[:] = 0.0  # ideal: force actuators off (their group is disabled too)
     d.ctrl[q.servo] = q.l_stance  # servo targets = the stance lengths
+    still = np.zeros_like(q.l_stance)
+    static_tau, static_loads = whole_robot_static_forces(params)
+    if q.hydraulic is not None:  # impedance about the static forces, from rest pressures
+        q.hydraulic.start(static_tau)
     began = time.perf_counter()
     per_sample = max(1, round(SAMPLE_S / m.opt.timestep))
     n_settle, n_hold = round(settle_s / SAMPLE_S), round(hold_s / SAMPLE_S) + 1
     for k in range(n_settle):
-        mujoco.mj_step(m, d, nstep=per_sample)
+        q.follow(per_sample, q.l_stance, q.l_stance, still, static_tau)
         q.check(k * SAMPLE_S)
     heights, contacts, taus = [], [], []
     for k in range(n_hold):
         if k:
-            mujoco.mj_step(m, d, nstep=per_sample)
+            q.follow(per_sample, q.l_stance, q.l_stance, still, static_tau)
         mujoco.mj_forward(m, d)
         q.check(settle_s + k * SAMPLE_S)
         heights.append(float(d.qpos[2]))
         contacts.append(q.contact_forces())
-        taus.append(d.actuator_force[q.servo].copy())
-    static_tau, static_loads = whole_robot_static_forces(params)
+        taus.append(q.cylinder_forces())
     return StandResult(
         t=np.arange(n_hold) * SAMPLE_S,
         trunk_height_m=np.array(heights),

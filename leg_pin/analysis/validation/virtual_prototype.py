@@ -110,6 +110,20 @@ class VirtualPrototypeCheck:
         return f"{s.direction}, step {s.step_m:g} m, lift {s.lift_m:g} m, load {s.load_n:g} N"
 
 
+def mujoco_model(params: LegParameters | None, actuation: str = "ideal") -> DynamicsModel:
+    """The registry's MuJoCo model of ``params``, or its hydraulic variant.
+
+    Args:
+        params: Leg parameters (default: the packaged ones).
+        actuation: ``"ideal"`` or ``"hydraulic"``.
+    """
+    if actuation == "ideal":
+        return get_model("mujoco", params)
+    from ...dynamics.mujoco import MujocoModel
+
+    return MujocoModel(params, actuation=actuation)
+
+
 def run_check(
     name: str,
     spec: GaitSpec,
@@ -142,10 +156,17 @@ def run_check(
 
 
 def standard_checks(
-    samples: int = 2001, params: LegParameters | None = None
+    samples: int = 2001, params: LegParameters | None = None, actuation: str = "ideal"
 ) -> list[VirtualPrototypeCheck]:
-    """The validation gait and the straight gait (step 0.6 m, lift 0.15 m)."""
-    model = get_model("mujoco", params)
+    """The validation gait and the straight gait (step 0.6 m, lift 0.15 m).
+
+    Args:
+        samples: Instants over one period (both ends included).
+        params: Leg parameters (default: the packaged ones).
+        actuation: ``"ideal"`` (stiff position servos) or ``"hydraulic"`` (valve-driven
+            cylinders, :mod:`leg_pin.dynamics.mujoco.hydraulic_servo`).
+    """
+    model = mujoco_model(params, actuation)
     return [
         run_check("validation", GaitSpec(), samples, params, model),
         run_check("straight", STRAIGHT_GAIT, samples, params, model),

@@ -119,7 +119,8 @@ class _ServoPlan:
 
     Attributes: t: sample instants (N,) [s]; counts: steps per interval (N - 1,); step_s: the
     steps (S,) [s]; lengths_m: target cylinder lengths on the grid (S + 1, 3) [m]; ctrl: servo
-    controls on the grid (S + 1, 3) [m]; sample_step: grid index of each sample (N,).
+    controls on the grid (S + 1, 3) [m]; sample_step: grid index of each sample (N,); rates_m_s:
+    target cylinder rates on the grid (S + 1, 3) [m/s].
     """
 
     t: npt.NDArray[np.float64]
@@ -128,6 +129,7 @@ class _ServoPlan:
     lengths_m: npt.NDArray[np.float64]
     ctrl: npt.NDArray[np.float64]
     sample_step: npt.NDArray[np.int_]
+    rates_m_s: npt.NDArray[np.float64]
 
 
 class MujocoModel:
@@ -138,6 +140,10 @@ class MujocoModel:
             them.
         settle_cycles: Passes of a periodic sample sequence run before the recorded one.
         max_timestep_s: Largest simulation step [s].
+        actuation: ``"ideal"``: the MJCF's stiff position servos; ``"hydraulic"``: each cylinder
+            a valve-controlled position loop (:class:`~leg_pin.hydraulics.PositionLoop`) driving
+            the actuator model of the parameters' ``hydraulics`` section, its force applied
+            through the force actuators at every step.
     """
 
     name = "mujoco"
@@ -147,11 +153,13 @@ class MujocoModel:
         params: LegParameters | None = None,
         settle_cycles: int = 1,
         max_timestep_s: float = TIMESTEP_S,
+        actuation: str = "ideal",
     ) -> None:
         """Build the MuJoCo model of the leg (see the class for the arguments).
 
         Raises:
-            DynamicsModelError: A negative or non-integer ``settle_cycles``, or a bad timestep.
+            DynamicsModelError: A negative or non-integer ``settle_cycles``, a bad timestep or an
+                unknown actuation.
         """
         if not (isinstance(settle_cycles, int) and settle_cycles >= 0):
             raise DynamicsModelError(
@@ -161,15 +169,22 @@ class MujocoModel:
             raise DynamicsModelError(
                 f"max_timestep_s = {max_timestep_s!r} breaks the limit 0 < max_timestep_s <= 1e-3 s"
             )
+        if actuation not in ("ideal", "hydraulic"):
+            raise DynamicsModelError(f"actuation = {actuation!r}: must be one of ideal, hydraulic")
         self.params = resolve_parameters(params)
         self.settle_cycles = settle_cycles
         self.max_timestep_s = float(max_timestep_s)
-        self.robot: MujocoRobot = mujoco_from_parameters(self.params)
+        self.actuation = actuation
+        self.robot: MujocoRobot = mujoco_from_parameters(
+            self.params, actuation="servo" if actuation == "ideal" else "force"
+        )
 
     # ------------------------------------------------------------------ set-up
     def _indices(self) -> tuple[npt.NDArray[np.int_], npt.NDArray[np.int_], npt.NDArray[np.int_]]:
+        """(acting actuator ids, qpos addresses, dof addresses) of the three cylinders."""
         m = self.robot.model
-        servo = np.array([m.actuator(f"{name}_servo").id for name in ACTUATED_JOINTS])
+        kind = "servo" if self.actuation == "ideal" else "force"
+        servo = np.array([m.actuator(f"{name}_{kind}").id for name in ACTUATED_JOINTS])
         qadr = np.array([m.joint(name).qposadr[0] for name in ACTUATED_JOINTS])
         dadr = np.array([m.joint(name).dofadr[0] for name in ACTUATED_JOINTS])
         return servo, qadr, dadr
@@ -222,6 +237,8 @@ class MujocoModel:
                 f"largest loop gap {worst:.3e} m (limit {MAX_LOOP_GAP_M:g} m), "
                 f"MuJoCo's bad-acceleration warning {'on' if bad else 'off'}"
             )
+        if self.actuation == "hydraulic":
+            return  # the pressures, bounded by cavitation and relief, bound the force
         forces, limits = d.actuator_force[servo], m.actuator_forcerange[servo]
         at_limit = (forces <= limits[:, 0] * (1 - 1e-9)) | (forces >= limits[:, 1] * (1 - 1e-9))
         if at_limit.any():
@@ -337,7 +354,7 @@ class MujocoModel:
         sample_step = np.append(
             np.cumsum(counts) - counts, counts.sum()
         )  # grid index of each sample
-        return _ServoPlan(t, counts, steps_h, lengths_q, ctrl_q, sample_step)
+        return _ServoPlan(t, counts, steps_h, lengths_q, ctrl_q, sample_step, ldot_q)
 
     def _run(
         self,
@@ -359,7 +376,12 @@ class MujocoModel:
         t, counts, n = plan.t, plan.counts, plan.t.size
         mujoco.mj_resetData(m, d)
         d.qpos[:], d.qvel[:] = self._joint_state(p0, v0)
-        d.ctrl[:] = 0.0  # the force actuators stay at zero: the servos alone carry the leg
+        d.ctrl[:] = 0.0  # ideal: the force actuators stay at zero, the servos alone carry the leg
+        drive = None
+        if self.actuation == "hydraulic":
+            from .hydraulic_servo import HydraulicServo
+
+            drive = HydraulicServo(self.params, m, d, servo, qadr, dadr)
         rec = {k: np.empty((n, 3)) for k in ("p", "v", "a", "tau", "lengths", "ldot", "lddot")}
         gap = np.empty(n)
         total = 0
@@ -367,7 +389,7 @@ class MujocoModel:
             record = cycle == self.settle_cycles
             for k in range(n):
                 g = plan.sample_step[k]
-                d.ctrl[servo] = plan.ctrl[g]
+                d.ctrl[servo] = plan.ctrl[g] if drive is None else drive.force_n()
                 d.xfrc_applied[foot_body, :3] = f[k]
                 if record:
                     mujoco.mj_forward(m, d)
@@ -387,8 +409,11 @@ class MujocoModel:
                     break
                 for j in range(counts[k]):
                     m.opt.timestep = plan.step_s[g + j]
-                    d.ctrl[servo] = plan.ctrl[g + j]
-                    mujoco.mj_step(m, d)
+                    if drive is None:
+                        d.ctrl[servo] = plan.ctrl[g + j]
+                        mujoco.mj_step(m, d)
+                    else:
+                        drive.step(mujoco, plan.lengths_m[g + j + 1], plan.rates_m_s[g + j + 1])
                 total += counts[k]
         return rec, gap, total
 
