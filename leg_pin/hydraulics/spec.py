@@ -173,11 +173,16 @@ class ValveSpec:
     """A four-way, critical-centre servo valve: its rated flow, its spool dynamics, its leakage.
 
     The default is a valve of the size of Moog's 30 Series micro servo valves (the Type 30
-    catalogue lists the Series 30 at 12 L/min rated flow at a 210 bar valve drop, 0.19 kg): the
-    walk at step 0.3 m asks up to 6.7 L/min of one cylinder, which the HyQ-size valve (2.5 L/min
-    at 70 bar) cannot pass at the load pressures of a stance. The spool's bandwidth is an
-    assumption of this model (the catalogue text available gives none): a second-order spool
-    with its 90-degree phase lag at ``bandwidth_hz``, damping ``damping_ratio``.
+    catalogue lists the Series 30 at 12 L/min rated flow at a 210 bar valve drop, 0.19 kg). The
+    fastest flows are the swing's, not the stance's: at full travel an unloaded cylinder moves
+    at 0.318 m/s extending with this valve and 0.115 m/s with a HyQ-size one (2.5 L/min at
+    70 bar), while the walk's swing asks 0.144 m/s at step 0.3 m and 0.265 m/s at 0.6 m. The
+    HyQ-size valve carries the 0.3 m walk (its swing valves at full travel 14 % of the time) but
+    not the 0.6 m one (forces at their limit 10.6 % of the time, cavitation); this one reaches
+    full travel at 0.6 m only briefly (0.12 s in 10 s): about the smallest that carries the
+    gaits (docs/walking.md). The spool's bandwidth is an assumption of this model (the
+    catalogue text available gives none): a second-order spool with its 90-degree phase lag at
+    ``bandwidth_hz``, damping ``damping_ratio``.
 
     Flow through each metering land: Q = K_v x sqrt(dp), x the spool in [-1, 1] and dp the drop
     across the land; K_v = rated_flow / sqrt(rated_drop / 2) (the rated drop is the whole valve's,

@@ -63,7 +63,8 @@ class WalkMetrics:
         max_slip_m: Largest stance-foot slip: sliding of the contact point (middle 80 % of a stance)
             [m].
         max_foot_travel_m: Largest travel of a stance foot's sphere centre, rolling included [m].
-        peak_tau_n: Largest |tau| per leg and cylinder, (4, 3) [N].
+        peak_tau_n: Largest |tau| per leg and cylinder, (4, 3) [N] (under hydraulic actuation, of
+            the forces applied).
         saturated_fraction: Fraction of the measured control steps x cylinders at the hydraulic
             limit.
         recovered_speed_m_s: Mean speed over the period ending PUSH_RECOVERY_S after the push [m/s]
@@ -224,6 +225,14 @@ def recovered_speed_m_s(result: WalkResult) -> float | None:
     return float((pp[-1] - pp[0]) / (tt[-1] - tt[0])) if tt.size > 1 and tt[-1] > tt[0] else None
 
 
+def _acting_forces(result: WalkResult) -> np.ndarray:
+    """The cylinder forces on the robot, (N, 4, 3) [N].
+
+    The controller's under ideal actuation, the ones MuJoCo applied under hydraulic actuation.
+    """
+    return result.tau_n if result.hydraulics is None else result.hydraulics.force_n
+
+
 def walk_metrics(result: WalkResult) -> WalkMetrics:
     """Measure a walk against the targets of its gait class.
 
@@ -258,7 +267,7 @@ def walk_metrics(result: WalkResult) -> WalkMetrics:
             START_S,
         ),
         max_foot_travel_m=stance_slip_m(result.t, result.foot_position_m, result.stance, START_S),
-        peak_tau_n=np.abs(result.tau_n[w]).max(axis=0) if measured else None,
+        peak_tau_n=np.abs(_acting_forces(result)[w]).max(axis=0) if measured else None,
         saturated_fraction=result.saturated_fraction,
         recovered_speed_m_s=recovered_speed_m_s(result),
         fell=result.fell_at_s is not None,

@@ -95,6 +95,9 @@ class WalkReport:
 def energy_index(result: WalkResult, weight_n: float) -> float | None:
     """Energy index eta = PE / (m g L1) of the measured walk.
 
+    PE from the cylinder forces acting on the robot: the controller's under ideal actuation, the
+    ones MuJoCo applied under hydraulic actuation.
+
     Args:
         result: The simulated walk.
         weight_n: m g [N].
@@ -107,7 +110,9 @@ def energy_index(result: WalkResult, weight_n: float) -> float | None:
     t = result.t[w]
     if t.size < 2:
         return None
-    power = np.abs(result.tau_n[w] * result.rates_m_s[w]).sum(axis=(1, 2))
+    # under hydraulic actuation, the forces MuJoCo applied (the controller's are references)
+    tau = result.tau_n if result.hydraulics is None else result.hydraulics.force_n
+    power = np.abs(tau[w] * result.rates_m_s[w]).sum(axis=(1, 2))
     pe = float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(t)))
     axis = DIRECTIONS[result.spec.trot.direction]
     distance = float(
