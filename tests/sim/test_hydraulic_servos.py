@@ -41,3 +41,15 @@ def test_an_unknown_servo_actuation_is_refused():
 
     with pytest.raises(DynamicsModelError, match="actuation = 'pneumatic': must be one of"):
         MujocoModel(actuation="pneumatic")
+
+
+def test_the_force_loop_bandwidth_under_the_stance_load():
+    """The front-left upper cylinder of the standing robot (about 4 kN of its weight) swept.
+
+    Measured: -3 dB at 63 Hz and -10.5 deg at 10 Hz, against 78 Hz and -11.1 deg blocked.
+    """
+    from leg_pin.sim.force_response import stance_force_response
+
+    response = stance_force_response(np.array([10.0, 40.0, 80.0]), settle_s=0.5)
+    assert 40.0 < response.bandwidth_hz() < 100.0  # Hz
+    assert -20.0 < response.phase_at_deg(10.0) < -5.0  # deg

@@ -62,6 +62,7 @@ class HydraulicServo:
         self.loop = PositionLoop(self.actuators)
         self.force_loop = ForceLoop(self.actuators)
         self.stiffness_n_m, self.damping_n_s_m = stiffness_n_m, damping_n_s_m
+        self.reference_n = np.zeros(n)
         self.state = self.actuators.rest_state(np.zeros(n))
         self.model, self.data = model, data
         model.actuator_forcelimited[self.ids] = 0
@@ -81,6 +82,7 @@ class HydraulicServo:
         length_m: np.ndarray,
         rate_m_s: np.ndarray,
         feedforward_n: np.ndarray | None = None,
+        probe_n: np.ndarray | float = 0.0,
     ) -> None:
         """One MuJoCo step towards the lengths ``length_m`` [m] and rates ``rate_m_s`` [m/s].
 
@@ -89,6 +91,9 @@ class HydraulicServo:
             length_m: Target lengths at the step's end [m], (n,).
             rate_m_s: Target rates [m/s], (n,).
             feedforward_n: Planned cylinder forces [N], (n,) (None: the position loop).
+            probe_n: Force added to the impedance's reference [N], (n,) (a test signal, as
+                :func:`leg_pin.sim.force_response.stance_force_response` uses); the reference
+                is kept in ``reference_n``.
         """
         d, m, act = self.data, self.model, self.actuators
         dt = m.opt.timestep
@@ -101,7 +106,9 @@ class HydraulicServo:
                 np.ravel(feedforward_n)
                 + self.stiffness_n_m * (target - length)
                 + self.damping_n_s_m * (target_rate - rate)
+                + probe_n
             )
+            self.reference_n = wanted
             command = self.force_loop.command(wanted, self.state, length, rate, dt)
         d.ctrl[self.ids] = self.force_n()
         mujoco.mj_step(m, d)
