@@ -318,19 +318,38 @@ class HydraulicActuators:
         compression = dp / g
         vented = cavitated = _NONE
         if limited:
-            low, high = new < c.cavitation_pa, new > c.relief_pa
-            cavitated = np.where(low, (c.cavitation_pa - new) / g, 0.0)
-            vented = np.where(high, (new - c.relief_pa) / g, 0.0)
-            state.cavitation_events += low & (p > c.cavitation_pa)
-            state.relief_events += high & (p < c.relief_pa)
-            new = np.clip(new, c.cavitation_pa, c.relief_pa)
-            compression = (new - p) / g
+            new, compression, vented, cavitated = self._held_at_limits(state, p, new, g)
             q_return = q_return + vented.sum(axis=0) / dt_s
         state.spool, state.spool_rate = spool_step(
             self.valve, state.spool, state.spool_rate, command, dt_s
         )  # exact, see leg_pin.hydraulics.valve
         state.pressures_pa = new
         return StepFlows(q[0], q[1], q_supply, q_return, compression, vented, cavitated)
+
+    def _held_at_limits(
+        self, state: HydraulicState, p: np.ndarray, new: np.ndarray, g: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Chambers below cavitation or above relief held there, the events counted.
+
+        Args:
+            state: The state (its event counters are incremented).
+            p: Pressures at the step's start, (2, n) [Pa].
+            new: Pressures the step reached, (2, n) [Pa].
+            g: beta / V of each chamber, (2, n) [Pa/m^3].
+
+        Returns:
+            (pressures, compression, vented, cavitated): the held pressures [Pa], the oil's
+            compression (V / beta) dp, the oil the relief valves vented and the vapour volume
+            that formed, each (2, n) [m^3].
+        """
+        c = self.cylinder
+        low, high = new < c.cavitation_pa, new > c.relief_pa
+        cavitated = np.where(low, (c.cavitation_pa - new) / g, 0.0)
+        vented = np.where(high, (new - c.relief_pa) / g, 0.0)
+        state.cavitation_events += low & (p > c.cavitation_pa)
+        state.relief_events += high & (p < c.relief_pa)
+        held = np.clip(new, c.cavitation_pa, c.relief_pa)
+        return held, (held - p) / g, vented, cavitated
 
     # ------------------------------------------------------------------ a state at rest
     def rest_state(self, force_n: np.ndarray) -> HydraulicState:

@@ -49,6 +49,29 @@ class PushTrace:
     relief_events: int
 
 
+def _checked_rig(
+    mass_kg: float,
+    spool_command: float,
+    duration_s: float,
+    dt_s: float,
+    start_length_m: float,
+    stroke_m: tuple[float, float],
+) -> tuple[float, float]:
+    """The stroke (lo, hi) [m] once :func:`push_mass`'s numbers are checked (HydraulicsError)."""
+    values = {"mass_kg": mass_kg, "duration_s": duration_s, "dt_s": dt_s}
+    for name, value in values.items():
+        if not (math.isfinite(value) and value > 0.0):
+            raise HydraulicsError(f"{name} = {value!r} breaks the limit {name} > 0")
+    if not (math.isfinite(spool_command) and abs(spool_command) <= 1.0):
+        raise HydraulicsError(f"spool_command = {spool_command!r} breaks the limit |u| <= 1")
+    lo, hi = (float(s) for s in stroke_m)
+    if not lo < start_length_m < hi:
+        raise HydraulicsError(
+            f"start_length_m = {start_length_m!r} breaks the limit {lo!r} < l < {hi!r} m"
+        )
+    return lo, hi
+
+
 def push_mass(
     cylinder: CylinderSpec,
     valve: ValveSpec,
@@ -88,17 +111,7 @@ def push_mass(
         HydraulicsError: A number out of its range, or the mass driven out of the stroke (the rig
             has no end stops).
     """
-    values = {"mass_kg": mass_kg, "duration_s": duration_s, "dt_s": dt_s}
-    for name, value in values.items():
-        if not (math.isfinite(value) and value > 0.0):
-            raise HydraulicsError(f"{name} = {value!r} breaks the limit {name} > 0")
-    if not (math.isfinite(spool_command) and abs(spool_command) <= 1.0):
-        raise HydraulicsError(f"spool_command = {spool_command!r} breaks the limit |u| <= 1")
-    lo, hi = (float(s) for s in stroke_m)
-    if not lo < start_length_m < hi:
-        raise HydraulicsError(
-            f"start_length_m = {start_length_m!r} breaks the limit {lo!r} < l < {hi!r} m"
-        )
+    lo, hi = _checked_rig(mass_kg, spool_command, duration_s, dt_s, start_length_m, stroke_m)
     actuators = HydraulicActuators(cylinder, valve, lo, hi, 1)
     rest = actuators.rest_state(np.zeros(1))
     pressures = (
