@@ -244,6 +244,83 @@ def leg_segments(
     return out
 
 
+def _trunk_interference(
+    segments: dict[str, dict[str, np.ndarray]], half: np.ndarray, radius: float
+) -> tuple[dict[str, dict[str, float]], list[Interference]]:
+    """Deepest point in the trunk box of every leg part (HIP_MOUNT excluded), and its interferences.
+
+    Args:
+        segments: Leg -> :func:`leg_segments` of that leg.
+        half: Half sizes of the trunk box, (3,) [m].
+        radius: Link radius added to every depth [m].
+
+    Returns:
+        (leg -> part -> depth plus radius [m], the parts deeper than :data:`TRUNK_TOLERANCE_M`).
+    """
+    found: list[Interference] = []
+    trunk_depth: dict[str, dict[str, float]] = {}
+    for leg in LEG_NAMES:
+        trunk_depth[leg] = {}
+        for part, seg in segments[leg].items():
+            if part == HIP_MOUNT:
+                continue
+            depth = box_depth(seg[..., 0, :], seg[..., 1, :], half).max(axis=1) + radius  # (N,)
+            worst = int(np.argmax(depth))
+            trunk_depth[leg][part] = float(depth[worst])
+            if depth[worst] > TRUNK_TOLERANCE_M:
+                found.append(Interference(leg, part, "trunk", float(depth[worst]), worst))
+    return trunk_depth, found
+
+
+def _leg_interference(
+    segments: dict[str, dict[str, np.ndarray]], limit: float
+) -> tuple[dict[tuple[str, str], tuple[float, str, str]], list[Interference]]:
+    """Closest parts of every pair of legs, and the pairs of parts closer than ``limit``.
+
+    Args:
+        segments: Leg -> :func:`leg_segments` of that leg.
+        limit: Smallest allowed centre-line distance between two legs' parts [m].
+
+    Returns:
+        ((leg, leg) -> (smallest distance [m], part of the first leg, part of the second), the
+        interfering pairs of parts).
+    """
+    leg_distance: dict[tuple[str, str], tuple[float, str, str]] = {}
+    leg_found: list[Interference] = []
+    stacked = {}
+    for leg in LEG_NAMES:  # all segments of a leg, (N, S, 2, 3), with the part of each segment
+        parts = list(segments[leg])
+        stacked[leg] = (
+            np.concatenate([segments[leg][p] for p in parts], axis=1),
+            np.concatenate([np.full(segments[leg][p].shape[1], k) for k, p in enumerate(parts)]),
+            parts,
+        )
+    for leg_a, leg_b in itertools.combinations(LEG_NAMES, 2):
+        (sa, pa, names_a), (sb, pb, names_b) = stacked[leg_a], stacked[leg_b]
+        dist = segment_distance(
+            sa[:, :, None, 0], sa[:, :, None, 1], sb[:, None, :, 0], sb[:, None, :, 1]
+        )
+        worst_sample = dist.argmin(axis=0)  # (Sa, Sb)
+        closest = dist.min(axis=0)
+        best = (math.inf, "", "")
+        for ka, part_a in enumerate(names_a):
+            for kb, part_b in enumerate(names_b):
+                block = closest[np.ix_(pa == ka, pb == kb)]
+                i, j = np.unravel_index(int(np.argmin(block)), block.shape)
+                value = float(block[i, j])
+                if value < best[0]:
+                    best = (value, part_a, part_b)
+                if value < limit:
+                    sample = int(
+                        worst_sample[np.flatnonzero(pa == ka)[i], np.flatnonzero(pb == kb)[j]]
+                    )
+                    leg_found.append(
+                        Interference(leg_a, part_a, f"{leg_b} {part_b}", value, sample)
+                    )
+        leg_distance[leg_a, leg_b] = best
+    return leg_distance, leg_found
+
+
 def leg_clearance(
     params: QuadrupedParameters,
     feet_in_hips: dict[str, np.ndarray] | None = None,
@@ -280,52 +357,8 @@ def leg_clearance(
         )
     segments = {leg: leg_segments(params, leg, feet_in_hips[leg]) for leg in LEG_NAMES}
     half = 0.5 * np.asarray(params.trunk_size, dtype=float)
-    found: list[Interference] = []
-    trunk_depth: dict[str, dict[str, float]] = {}
-    for leg in LEG_NAMES:
-        trunk_depth[leg] = {}
-        for part, seg in segments[leg].items():
-            if part == HIP_MOUNT:
-                continue
-            depth = box_depth(seg[..., 0, :], seg[..., 1, :], half).max(axis=1) + radius  # (N,)
-            worst = int(np.argmax(depth))
-            trunk_depth[leg][part] = float(depth[worst])
-            if depth[worst] > TRUNK_TOLERANCE_M:
-                found.append(Interference(leg, part, "trunk", float(depth[worst]), worst))
-    limit = 2.0 * radius + gap
-    leg_distance: dict[tuple[str, str], tuple[float, str, str]] = {}
-    leg_found: list[Interference] = []
-    stacked = {}
-    for leg in LEG_NAMES:  # all segments of a leg, (N, S, 2, 3), with the part of each segment
-        parts = list(segments[leg])
-        stacked[leg] = (
-            np.concatenate([segments[leg][p] for p in parts], axis=1),
-            np.concatenate([np.full(segments[leg][p].shape[1], k) for k, p in enumerate(parts)]),
-            parts,
-        )
-    for leg_a, leg_b in itertools.combinations(LEG_NAMES, 2):
-        (sa, pa, names_a), (sb, pb, names_b) = stacked[leg_a], stacked[leg_b]
-        dist = segment_distance(
-            sa[:, :, None, 0], sa[:, :, None, 1], sb[:, None, :, 0], sb[:, None, :, 1]
-        )
-        worst_sample = dist.argmin(axis=0)  # (Sa, Sb)
-        closest = dist.min(axis=0)
-        best = (math.inf, "", "")
-        for ka, part_a in enumerate(names_a):
-            for kb, part_b in enumerate(names_b):
-                block = closest[np.ix_(pa == ka, pb == kb)]
-                i, j = np.unravel_index(int(np.argmin(block)), block.shape)
-                value = float(block[i, j])
-                if value < best[0]:
-                    best = (value, part_a, part_b)
-                if value < limit:
-                    sample = int(
-                        worst_sample[np.flatnonzero(pa == ka)[i], np.flatnonzero(pb == kb)[j]]
-                    )
-                    leg_found.append(
-                        Interference(leg_a, part_a, f"{leg_b} {part_b}", value, sample)
-                    )
-        leg_distance[leg_a, leg_b] = best
+    trunk_depth, found = _trunk_interference(segments, half, radius)
+    leg_distance, leg_found = _leg_interference(segments, 2.0 * radius + gap)
     found.sort(key=lambda i: -i.amount_m)
     leg_found.sort(key=lambda i: i.amount_m)
     return ClearanceReport(trunk_depth, leg_distance, radius, gap, tuple(found + leg_found))

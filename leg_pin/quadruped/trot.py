@@ -57,7 +57,7 @@ from ..model.quadruped_description import (
     is_mirrored,
     load_quadruped_parameters,
 )
-from ..motion.gait import FootTrajectory, check_workspace, foot_trajectory
+from ..motion.gait import FootTrajectory, GaitSpec, check_workspace, foot_trajectory
 from ..motion.trot import TrotSpec
 from .clearance import check_clearance
 
@@ -173,6 +173,84 @@ def check_leg_workspace(leg: str, traj: FootTrajectory, params: QuadrupedParamet
         ) from exc
 
 
+def _check_nominal_clearance(trot: TrotSpec, params: QuadrupedParameters) -> None:
+    """:func:`check_clearance` with every foot at (0, 0, -trot height) in its hip frame."""
+    nominal = np.array([[0.0, 0.0, -trot.height_m]])
+    check_clearance(
+        params,
+        {leg: nominal for leg in LEG_NAMES},
+        where=(
+            f"at the trot's nominal stance (feet at (0, 0, -{trot.height_m:g}) m in their "
+            "hip frames)"
+        ),
+    )
+
+
+def _leg_foot_trajectory(spec: GaitSpec, tau: np.ndarray, left: np.ndarray) -> FootTrajectory:
+    """One leg's foot trajectory at its cycle times ``tau`` [s], left limits where ``left``.
+
+    Args:
+        spec: The leg gait of the trot.
+        tau: The leg's cycle times, (N,) [s].
+        left: Per instant, whether it is the state just before it, (N,).
+
+    Returns:
+        :func:`~leg_pin.motion.gait.foot_trajectory`, unloaded and in swing at the left limit of
+        the touchdown.
+    """
+    traj = foot_trajectory(spec, tau)
+    # Left limit at tau = T0: the end of the swing. Its p, v, a equal the stance start's (T0 =
+    # Ts, see leg_pin.motion.gait); only the load and the phase differ.
+    swing_end = left & (tau == spec.swing_s)
+    if swing_end.any():
+        f = traj.f_ground.copy()
+        f[swing_end] = 0.0
+        traj = dataclasses.replace(traj, f_ground=f, stance=traj.stance & ~swing_end)
+    return traj
+
+
+def _trunk_motion(
+    trot: TrotSpec,
+    spec: GaitSpec,
+    feet: dict[str, FootTrajectory],
+    stance0: np.ndarray,
+    cycles: np.ndarray,
+    base_z: float,
+    moving: bool,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Trunk position, velocity and acceleration in the world, each (N, 3) [m, m/s, m/s^2].
+
+    Args:
+        trot: The trot.
+        spec: Its leg gait.
+        feet: Leg -> foot trajectory in its hip frame.
+        stance0: Per instant, whether pair 0 is the stance pair, (N,).
+        cycles: Whole periods of pair 0 completed before each instant, (N,).
+        base_z: Height of the trunk origin above the ground [m].
+        moving: Carry the trunk so that stance feet do not slip (else it stays at rest).
+    """
+    n = stance0.shape[0]
+    position = np.zeros((n, 3))
+    position[:, 2] = base_z
+    velocity = np.zeros((n, 3))
+    acceleration = np.zeros((n, 3))
+    if moving:
+        lead = feet[PAIRS[0][0]]
+        other = feet[PAIRS[1][0]]
+        stance_foot = {
+            name: np.where(stance0[:, None], getattr(lead, name), getattr(other, name))
+            for name in "pva"
+        }
+        velocity = -stance_foot["v"]
+        acceleration = -stance_foot["a"]
+        # Stances completed before this one: 2 per cycle, plus pair 0's if it is the stance pair
+        # now.
+        stances = 2.0 * cycles + stance0
+        axis = spec.axis
+        position[:, axis] = stances * trot.step_m + 0.5 * trot.step_m - stance_foot["p"][:, axis]
+    return position, velocity, acceleration
+
+
 def trot_motion(
     trot: TrotSpec,
     t: npt.ArrayLike,
@@ -209,57 +287,23 @@ def trot_motion(
     n = t.shape[0]
     left = np.broadcast_to(np.asarray(left_limit, dtype=bool), (n,)).copy()
     if check:
-        nominal = np.array([[0.0, 0.0, -trot.height_m]])
-        check_clearance(
-            params,
-            {leg: nominal for leg in LEG_NAMES},
-            where=(
-                f"at the trot's nominal stance (feet at (0, 0, -{trot.height_m:g}) m in their "
-                "hip frames)"
-            ),
-        )
+        _check_nominal_clearance(trot, params)
     spec = trot.gait()
     period, half = trot.period_s, spec.swing_s  # swing = stance = T/2
     # Cycle time of pair 0: [0, T) for right limits, (0, T] for left limits.
     tau0 = np.where(left, period - np.mod(-t, period), np.mod(t, period))
     cycles = np.rint((t - tau0) / period)
     stance0 = np.where(left, tau0 > half, tau0 >= half)
-    tau1 = np.where(
-        stance0, tau0 - half, tau0 + half
-    )  # pair 1 is in stance exactly when pair 0 is not
+    # Pair 1 is in stance exactly when pair 0 is not.
+    tau1 = np.where(stance0, tau0 - half, tau0 + half)
     feet = {}
     for leg in LEG_NAMES:
-        tau = tau0 if LEG_PAIR[leg] == 0 else tau1
-        traj = foot_trajectory(spec, tau)
-        # Left limit at tau = T0: the end of the swing. Its p, v, a equal the stance start's (T0 =
-        # Ts, see leg_pin.motion.gait); only the load and the phase differ.
-        swing_end = left & (tau == half)
-        if swing_end.any():
-            f = traj.f_ground.copy()
-            f[swing_end] = 0.0
-            traj = dataclasses.replace(traj, f_ground=f, stance=traj.stance & ~swing_end)
-        feet[leg] = traj
+        feet[leg] = _leg_foot_trajectory(spec, tau0 if LEG_PAIR[leg] == 0 else tau1, left)
         if check:
-            check_leg_workspace(leg, traj, params)
-    base_z = trot.height_m - params.hip_z
-    position = np.zeros((n, 3))
-    position[:, 2] = base_z
-    velocity = np.zeros((n, 3))
-    acceleration = np.zeros((n, 3))
-    if trunk == "moving":
-        lead = feet[PAIRS[0][0]]
-        other = feet[PAIRS[1][0]]
-        stance_foot = {
-            name: np.where(stance0[:, None], getattr(lead, name), getattr(other, name))
-            for name in "pva"
-        }
-        velocity = -stance_foot["v"]
-        acceleration = -stance_foot["a"]
-        # Stances completed before this one: 2 per cycle, plus pair 0's if it is the stance pair
-        # now.
-        stances = 2.0 * cycles + stance0
-        axis = spec.axis
-        position[:, axis] = stances * trot.step_m + 0.5 * trot.step_m - stance_foot["p"][:, axis]
+            check_leg_workspace(leg, feet[leg], params)
+    position, velocity, acceleration = _trunk_motion(
+        trot, spec, feet, stance0, cycles, trot.height_m - params.hip_z, trunk == "moving"
+    )
     hips = {leg: params.hip_position(leg) for leg in LEG_NAMES}
     return TrotMotion(t, trot, trunk, left, position, velocity, acceleration, feet, hips)
 

@@ -215,6 +215,76 @@ def record_motion(
     )
 
 
+def _check_reachable(
+    leg: ClosedLoopLeg, times: np.ndarray, foot: np.ndarray, params: LegParameters
+) -> None:
+    """Raise :class:`WorkspaceError` naming the first frame whose foot point is out of reach.
+
+    Args:
+        leg: The leg model.
+        times: Frame instants, (N,) [s].
+        foot: Foot points in the hip frame, (N, 3) [m].
+        params: The leg's parameters.
+    """
+    from ..model.configuration import configuration_from_foot
+    from ..model.kinematics import reachable
+
+    ok = reachable(foot, params)
+    if not ok.all():
+        i = int(np.flatnonzero(~ok)[0])
+        try:
+            configuration_from_foot(leg, foot[i], params)
+            reason = "outside the workspace"
+        except WorkspaceError as exc:
+            reason = " ".join(str(exc).split())
+        raise WorkspaceError(
+            f"motion leaves the workspace at t = {times[i]:.6g} s (frame {i} of {len(foot)}), "
+            f"foot point {np.round(foot[i], 6).tolist()} m: {reason}"
+        )
+
+
+def _foot_motion_extras(
+    leg: ClosedLoopLeg,
+    foot: np.ndarray,
+    ground_force_n: np.ndarray | None,
+    foot_path_m: np.ndarray | None,
+    ground_z_m: float | None,
+) -> list[SceneExtra]:
+    """Ground plane (if ``ground_z_m``), foot path and ground-force arrow (if a force is given).
+
+    Args:
+        leg: The leg model.
+        foot: Foot points of the frames, (N, 3) [m].
+        ground_force_n: As for :func:`record_foot_motion`.
+        foot_path_m: As for :func:`record_foot_motion`.
+        ground_z_m: As for :func:`record_foot_motion`.
+    """
+    extras: list[SceneExtra] = []
+    if ground_z_m is not None:
+        path_xy = (
+            foot[:, :2]
+            if foot_path_m is None
+            else as_array(foot_path_m, (3,), "foot path [m]")[:, :2]
+        )
+        centre = 0.5 * (path_xy.min(axis=0) + path_xy.max(axis=0))
+        extras.append(
+            GroundPlane(float(ground_z_m), (float(centre[0]), float(centre[1])), (1.0, 1.0))
+        )
+    extras.append(
+        Polyline("foot_path", foot if foot_path_m is None else foot_path_m, radius_m=0.004)
+    )
+    if ground_force_n is not None:
+        extras.append(
+            ForceArrow(
+                "ground_force",
+                ground_force_n,
+                frame=leg.model.frames[leg.foot_frame_id].name,
+                label="ground force on the foot",
+            )
+        )
+    return extras
+
+
 def record_foot_motion(
     leg: ClosedLoopLeg,
     times_s: npt.ArrayLike,
@@ -254,48 +324,14 @@ def record_foot_motion(
         ViewerError: Bad shapes or values, or ``params`` are not the leg's (its loops do not close).
     """
     from ..model.configuration import configuration_from_foot
-    from ..model.kinematics import reachable
 
     foot = as_array(foot_m, (3,), "foot points [m]")
     times = check_times(times_s, len(foot))
-    ok = reachable(foot, params)
-    if not ok.all():
-        i = int(np.flatnonzero(~ok)[0])
-        try:
-            configuration_from_foot(leg, foot[i], params)
-            reason = "outside the workspace"
-        except WorkspaceError as exc:
-            reason = " ".join(str(exc).split())
-        raise WorkspaceError(
-            f"motion leaves the workspace at t = {times[i]:.6g} s (frame {i} of {len(foot)}), "
-            f"foot point {np.round(foot[i], 6).tolist()} m: {reason}"
-        )
+    _check_reachable(leg, times, foot, params)
     qs = configuration_from_foot(leg, foot, params)
     _check_params_of(leg, qs[0])
     visual_model = visual_model or visual_model_of(leg)
-    extras: list[SceneExtra] = []
-    if ground_z_m is not None:
-        path_xy = (
-            foot[:, :2]
-            if foot_path_m is None
-            else as_array(foot_path_m, (3,), "foot path [m]")[:, :2]
-        )
-        centre = 0.5 * (path_xy.min(axis=0) + path_xy.max(axis=0))
-        extras.append(
-            GroundPlane(float(ground_z_m), (float(centre[0]), float(centre[1])), (1.0, 1.0))
-        )
-    extras.append(
-        Polyline("foot_path", foot if foot_path_m is None else foot_path_m, radius_m=0.004)
-    )
-    if ground_force_n is not None:
-        extras.append(
-            ForceArrow(
-                "ground_force",
-                ground_force_n,
-                frame=leg.model.frames[leg.foot_frame_id].name,
-                label="ground force on the foot",
-            )
-        )
+    extras = _foot_motion_extras(leg, foot, ground_force_n, foot_path_m, ground_z_m)
     return record_motion(
         leg.model,
         visual_model,

@@ -15,7 +15,7 @@ from ..errors import ViewerError
 from ..model.quadruped import ClosedLoopQuadruped
 from ..model.quadruped_description import LEG_NAMES
 from ..motion.trot import TrotSpec
-from ..quadruped.trot import trot_configurations, trot_motion
+from ..quadruped.trot import TrotMotion, trot_configurations, trot_motion
 from ..sim.servo_trot import TrotResult, pinocchio_configurations
 from .bodies import visual_model_of
 from .camera import Camera
@@ -73,16 +73,47 @@ def record_trot(
     qs = trot_configurations(robot, motion)
     path_t = np.linspace(0.0, duration, periods * PATH_SAMPLES + 1)
     path = trot_motion(trot, path_t, robot.params, trunk, check=False)
-    feet_world = {leg: motion.foot_world_m(leg) for leg in LEG_NAMES}
     everything = np.concatenate(
         [path.foot_world_m(leg) for leg in LEG_NAMES] + [motion.trunk_position_m]
     )
     lo, hi = everything.min(axis=0), everything.max(axis=0)
     centre = 0.5 * (lo + hi)
     size = (float(hi[0] - lo[0]) + 1.6, float(hi[1] - lo[1]) + 1.2)
-    extras: list[GroundPlane | Polyline | ForceArrow] = [
-        GroundPlane(0.0, (float(centre[0]), float(centre[1])), size)
-    ]
+    extras = _trot_extras(trot, motion, path, (float(centre[0]), float(centre[1])), size)
+    camera = _trot_camera(trot, centre, reach=float(np.linalg.norm(hi - lo)) + 1.5)
+    visual_model = visual_model or visual_model_of(robot)
+    caption = _trot_caption(motion, fps, duration)
+    return record_motion(
+        robot.model,
+        visual_model,
+        qs,
+        t,
+        extras=extras,
+        camera=camera,
+        root="quadruped",
+        title=f"leg_pin: quadruped trot, {trot.direction}, step {trot.step_m:g} m",
+        caption=caption,
+    )
+
+
+def _trot_extras(
+    trot: TrotSpec,
+    motion: TrotMotion,
+    path: TrotMotion,
+    centre_xy: tuple[float, float],
+    size: tuple[float, float],
+) -> list[GroundPlane | Polyline | ForceArrow]:
+    """The ground (z = 0), every foot's path in the world and the ground force on every foot.
+
+    Args:
+        trot: The trot.
+        motion: The trot at the recorded frames (the arrows' forces and origins).
+        path: The trot at the samples of the drawn foot paths.
+        centre_xy: Centre of the ground plane [m].
+        size: Its size along X and Y [m].
+    """
+    feet_world = {leg: motion.foot_world_m(leg) for leg in LEG_NAMES}
+    extras: list[GroundPlane | Polyline | ForceArrow] = [GroundPlane(0.0, centre_xy, size)]
     for leg in LEG_NAMES:
         extras.append(
             Polyline(f"{leg}_foot_path", path.foot_world_m(leg), rgb=PATH_RGB[leg], radius_m=0.006)
@@ -97,16 +128,30 @@ def record_trot(
                 label=f"ground force on the {leg} foot",
             )
         )
+    return extras
+
+
+def _trot_camera(trot: TrotSpec, centre: np.ndarray, reach: float) -> Camera:
+    """Camera aimed at half the trot's height above ``centre`` (3,) [m], ``reach`` [m] away."""
     target = np.array([centre[0], centre[1], 0.5 * trot.height_m])
-    reach = float(np.linalg.norm(hi - lo)) + 1.5
     eye = target + reach * np.array([0.45, -0.85, 0.35])
-    camera = Camera(
+    return Camera(
         (float(eye[0]), float(eye[1]), float(eye[2])),
         (float(target[0]), float(target[1]), float(target[2])),
     )
-    visual_model = visual_model or visual_model_of(robot)
+
+
+def _trot_caption(motion: TrotMotion, fps: float, duration: float) -> str:
+    """Two caption lines of a recorded trot's page: the trot, then the frames and foot colours.
+
+    Args:
+        motion: The trot at the recorded frames.
+        fps: Frames per second [1/s].
+        duration: Time recorded [s].
+    """
+    trot, trunk, t = motion.trot, motion.trunk, motion.t
     speed = motion.distance_per_period_m / trot.period_s
-    caption = (
+    return (
         f"hybrid quadruped trot ({trunk} trunk): {trot.direction}, step {trot.step_m:g} m, "
         f"lift {trot.lift_m:g} m, "
         f"period {trot.period_s:g} s "
@@ -114,17 +159,6 @@ def record_trot(
         f"diagonal pairs lf+rh / rf+lh; mean trunk speed {speed:g} m/s (stop-and-go)\n"
         f"{len(t)} frames at {fps:g} fps over {duration:g} s, looping; "
         "foot paths: lf magenta, rf blue, lh orange, rh green"
-    )
-    return record_motion(
-        robot.model,
-        visual_model,
-        qs,
-        t,
-        extras=extras,
-        camera=camera,
-        root="quadruped",
-        title=f"leg_pin: quadruped trot, {trot.direction}, step {trot.step_m:g} m",
-        caption=caption,
     )
 
 

@@ -194,6 +194,33 @@ class ActuatorSummary:
     rate_limit: np.ndarray | None = None
 
 
+def _check_summary_samples(t: np.ndarray, effort: np.ndarray, rate: np.ndarray) -> None:
+    """Raise :class:`LegPinError` unless t (N,), effort and rate (N, 3) are finite, t increasing."""
+    if (
+        t.ndim != 1
+        or t.shape[0] < 2
+        or effort.shape != (t.shape[0], 3)
+        or rate.shape != effort.shape
+    ):
+        raise LegPinError(
+            "actuator summary: need t (N,), effort and rate (N, 3); "
+            f"got {t.shape}, {effort.shape}, {rate.shape}"
+        )
+    if not (np.isfinite(t).all() and np.isfinite(effort).all() and np.isfinite(rate).all()):
+        raise LegPinError("actuator summary: non-finite instants, efforts or rates")
+    if not (np.diff(t) > 0).all():
+        raise LegPinError("actuator summary: sample instants must be strictly increasing")
+
+
+def _check_energy_index_inputs(distance_m: float, weight_n: float, legs: int) -> None:
+    """Raise :class:`LegPinError` unless distance [m], weight [N] > 0 and legs an integer >= 1."""
+    for what, value in (("distance L1", distance_m), ("weight m g", weight_n)):
+        if not (math.isfinite(float(value)) and float(value) > 0.0):
+            raise LegPinError(f"energy index: {what} = {value!r} must be > 0")
+    if int(legs) != legs or legs < 1:
+        raise LegPinError(f"energy index: number of legs {legs!r} must be an integer >= 1")
+
+
 def actuator_summary(
     t_s,
     effort,
@@ -238,25 +265,8 @@ def actuator_summary(
     """
     t = np.asarray(t_s, dtype=float)
     effort, rate = np.asarray(effort, dtype=float), np.asarray(rate, dtype=float)
-    if (
-        t.ndim != 1
-        or t.shape[0] < 2
-        or effort.shape != (t.shape[0], 3)
-        or rate.shape != effort.shape
-    ):
-        raise LegPinError(
-            "actuator summary: need t (N,), effort and rate (N, 3); "
-            f"got {t.shape}, {effort.shape}, {rate.shape}"
-        )
-    if not (np.isfinite(t).all() and np.isfinite(effort).all() and np.isfinite(rate).all()):
-        raise LegPinError("actuator summary: non-finite instants, efforts or rates")
-    if not (np.diff(t) > 0).all():
-        raise LegPinError("actuator summary: sample instants must be strictly increasing")
-    for what, value in (("distance L1", distance_m), ("weight m g", weight_n)):
-        if not (math.isfinite(float(value)) and float(value) > 0.0):
-            raise LegPinError(f"energy index: {what} = {value!r} must be > 0")
-    if int(legs) != legs or legs < 1:
-        raise LegPinError(f"energy index: number of legs {legs!r} must be an integer >= 1")
+    _check_summary_samples(t, effort, rate)
+    _check_energy_index_inputs(distance_m, weight_n, legs)
     power = effort * rate
     magnitude = np.abs(power)
     integrand = power.sum(axis=1) if signed else magnitude.sum(axis=1)
