@@ -6,6 +6,11 @@ stance load (two stance legs). PE sums |tau ldot| over 4 legs and 3 cylinders by
 cylinders recover nothing); ``--signed`` integrates tau ldot. The hydraulic index (supply power
 p_s Q, bore 32 mm, rod 20 mm, supply 21 MPa) is printed beside it. Default trot: straight, step
 0.6 m, lift 0.10 m, period 1 s, 1200 N, the parameter file's nominal height.
+
+Then the supply the trot asks for, quasi-static, with the parameter file's cylinder and valve
+(:func:`leg_pin.analysis.energy.trot_supply`): the four legs' supply flow (mean, peak, one
+cylinder's peak), supply power and throttling loss, chamber pressures, valve saturation,
+cavitation, the pump and its accumulator, eta_hyd beside eta (``"supply"`` in --json).
 """
 
 from __future__ import annotations
@@ -85,15 +90,16 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0.
     """
-    from ..analysis.energy import trot_energy
-    from ..hydraulics.spec import CylinderSpec
+    from ..analysis.energy import trot_energy, trot_supply
 
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)
     if trot.height_m != params.nominal_height:
         params = params.replace(nominal_height=trot.height_m)
     result = trot_energy(trot, params, args.model, args.nodes, args.signed)
-    summary = energy_summary(result, CylinderSpec())
+    summary = energy_summary(result, params.hydraulics.cylinder)
+    supply = trot_supply(result, params.hydraulics.cylinder, params.hydraulics.valve)
+    summary["supply"] = supply.summary()
     require_finite(summary, "energy summary")
     if args.json:
         print(json.dumps(summary))
@@ -113,4 +119,6 @@ def run(args: argparse.Namespace) -> int:
         + ", ".join(f"{k} {v:.4g}" for k, v in summary["leg_energy_abs_J"].items())
     )
     print(f"hydraulic index (supply power) eta_hyd = {summary['eta_hydraulic']:.6g}")
+    for line in supply.lines():
+        print(line)
     return 0

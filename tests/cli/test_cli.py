@@ -87,7 +87,7 @@ ENERGY_JSON_KEYS = {
     "eta_abs", "eta_hydraulic", "eta_signed", "ground_work_per_leg_J", "height_m",
     "hydraulic_energy_J", "leg_energy_abs_J", "leg_energy_signed_J", "legs", "lift_m", "load_n",
     "min_force_margin", "model", "peak_pressure_MPa", "period_s", "samples", "signed", "stance_s",
-    "step_m", "supply_can_deliver", "swing_s", "weight_n",
+    "step_m", "supply", "supply_can_deliver", "swing_s", "weight_n",
 }  # fmt: skip
 #: The keys scripts/bench.py --json --no-crosscheck printed before the refactor (crosscheck_s comes
 #: on top).

@@ -59,3 +59,33 @@ def test_energy_cli_bad_input(flag, value, name, capsys):
     captured = capsys.readouterr()
     assert code == 2 and captured.out == ""
     assert name in captured.err and "breaks the limit" in captured.err
+
+
+def test_energy_cli_reports_the_supply_figures(capsys):
+    """--json: the quasi-static supply figures under "supply", consistent with the hydraulic index
+    printed beside them; the text report adds them after its lines."""
+    argv = ["--direction", "lateral", "--step", "0.1", "--lift", "0.05", "--nodes", "256"]
+    assert energy_main([*argv, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    supply = out["supply"]
+    assert supply["legs"] == 4 and supply["supply_pa"] == out["cylinder"]["supply_pa"]
+    assert_close(
+        supply["mean_power_kw"] * 1e3 * out["period_s"],
+        out["hydraulic_energy_J"],
+        rtol=1e-9,
+        what="mean supply power x period = hydraulic energy",
+    )
+    assert_close(supply["eta_hyd"], out["eta_hydraulic"], rtol=1e-9, what="eta_hyd")
+    assert_close(supply["eta"], out["eta_abs"], rtol=1e-12, what="eta")
+    assert_close(
+        supply["throttling_loss_kw"],
+        supply["mean_power_kw"] - out["energy_abs_J"] / out["period_s"] / 1e3,
+        rtol=1e-9,
+        what="throttling loss",
+    )
+    assert set(supply["valve_saturated_fraction"]) == {"upper", "lower", "swing"}
+    assert energy_main(argv) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[3].startswith("hydraulic index (supply power) eta_hyd = ")
+    assert lines[4] == "supply, quasi-static (21 MPa, 4 legs):"
+    assert any(line.startswith("  pump: ") for line in lines[5:])

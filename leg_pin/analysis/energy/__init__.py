@@ -5,9 +5,12 @@
 * :mod:`.batch`: many trajectories through one model, failures reported per trajectory
   (:func:`batched_dynamics`, :class:`PointFailure`), for the sweeps;
 * :mod:`.hydraulics`: chamber pressures, force margins, flow and the supply-energy index of the
-  cylinders (quasi-static; the cylinder's numbers are :class:`leg_pin.hydraulics.CylinderSpec`).
+  cylinders (quasi-static; the cylinder's numbers are :class:`leg_pin.hydraulics.CylinderSpec`);
+* :mod:`.supply`: what a planned motion asks of its supply, quasi-static: flow, power, throttling,
+  chamber pressures, valve saturation, cavitation and the pump (:func:`supply_figures`,
+  :func:`trot_supply`, :class:`SupplyFigures`), for the ``energy`` and ``gait`` commands.
 
-The names of :mod:`.index` are re-exported here
+The names of :mod:`.index` and :mod:`.supply` are re-exported here
 (``from leg_pin.analysis.energy import trot_energy``).
 """
 
@@ -36,6 +39,7 @@ if TYPE_CHECKING:
         trot_energies,
         trot_energy,
     )
+    from .supply import SupplyFigures, supply_figures, trot_legs, trot_supply
 
 _INDEX = (
     "CYLINDERS",
@@ -59,6 +63,7 @@ _EXPORTS = {
     "PointFailure": "batch",
     "batched_dynamics": "batch",
     **dict.fromkeys(_INDEX, "index"),
+    **dict.fromkeys(("SupplyFigures", "supply_figures", "trot_legs", "trot_supply"), "supply"),
 }
 
 __all__ = [
@@ -72,12 +77,16 @@ __all__ = [
     "EnergyResult",
     "LegCycle",
     "PointFailure",
+    "SupplyFigures",
     "TrotSpec",
     "abs_integral",
     "batched_dynamics",
     "leg_cycle",
     "quadrature",
+    "supply_figures",
     "trot_energies",
     "trot_energy",
+    "trot_legs",
+    "trot_supply",
 ]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
