@@ -110,8 +110,10 @@ class StepFlows:
     Attributes:
         q_cap_m3_s: Net valve flow into the cap chamber [m^3/s].
         q_ann_m3_s: Net valve flow into the annulus chamber [m^3/s].
-        q_supply_m3_s: Flow drawn from the supply [m^3/s] (< 0: pushed back into it).
-        q_return_m3_s: Flow sent to return [m^3/s], relief flow included.
+        q_supply_m3_s: Flow drawn from the supply through the open supply lands and the leaking
+            ones [m^3/s] (< 0: pushed back into it).
+        q_return_m3_s: Flow sent to return through the return lands [m^3/s] (< 0: sucked from the
+            tank), relief flow included.
         compression_m3: (V / beta) dp of (cap, annulus), (2, n) [m^3].
         vented_m3: Oil vented by the relief valves, (2, n) [m^3].
         cavitated_m3: Vapour volume formed by cavitation, (2, n) [m^3].
@@ -310,11 +312,17 @@ class HydraulicActuators:
             state.pressures_pa = new
             return None
         q = q + jac * dp
-        # supply: the open lands that take from it, and the leakage of its two lands (explicit);
-        # return: whatever the supply gave that the chambers did not keep (exact balance)
-        supply = np.maximum(open_flow, 0.0)
-        q_supply = supply[0] + supply[1] + self.leak * (2.0 * c.supply_pa - p[0] - p[1])
-        q_return = q_supply - q[0] - q[1]
+        # Each chamber's open land is a supply land when its opening e > 0, a return land when
+        # e < 0 (signed: a reversed flow is a backflow into the supply, a suction from the tank),
+        # its flow at the step's end (the implicit step's slope applied); the leaking lands as
+        # well: supply lands pass C (p_s - p), return lands C (p - p_r). The two sum to q exactly.
+        open_end = open_flow + (jac + 2.0 * self.leak) * dp
+        to_supply = opening > 0.0
+        leak_in = self.leak * (c.supply_pa - p - dp)
+        leak_out = self.leak * (p + dp - c.return_pa)
+        supply = np.where(to_supply, open_end, 0.0) + leak_in
+        back = np.where(to_supply, 0.0, -open_end) + leak_out
+        q_supply, q_return = supply[0] + supply[1], back[0] + back[1]
         compression = dp / g
         vented = cavitated = _NONE
         if limited:
@@ -330,6 +338,10 @@ class HydraulicActuators:
         self, state: HydraulicState, p: np.ndarray, new: np.ndarray, g: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Chambers below cavitation or above relief held there, the events counted.
+
+        The vapour volume is counted, not kept as a state: a cavitated chamber recompressed later
+        stiffens at once instead of first refilling its void (no walk of the walk table
+        cavitates; a run that does should be read with that in mind).
 
         Args:
             state: The state (its event counters are incremented).

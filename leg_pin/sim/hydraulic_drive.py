@@ -162,7 +162,10 @@ class HydraulicDrive:
         state, act, d, m = self._state(), self.actuators, self.data, self.model
         ps, pr = act.cylinder.supply_pa, act.cylinder.return_pa
         length, measuring, step, qadr = d.qpos[self.qadr], self.measuring, act.step, self.qadr
+        pressure_force = None
         for k in range(nstep):
+            if measuring:  # the pressure force acting over the step, for the piston work
+                pressure_force = act.pressure_force_n(state)
             d.ctrl[self.ids] = act.force_n(state, d.qvel[self.dofadr])
             self.mujoco.mj_step(m, d)
             new = d.qpos[qadr]  # a copy (fancy indexing)
@@ -176,7 +179,7 @@ class HydraulicDrive:
                     time_s=t,
                 ) from None
             if measuring:
-                self._totals.add(act, state, flows, length, new, ps, pr, self.dt)
+                self._totals.add(state, flows, pressure_force, length, new, (act, ps, pr, self.dt))
             length = new
 
     def totals(self) -> HydraulicTotals | None:
@@ -231,7 +234,8 @@ class _Totals:
         self.last_length = np.zeros(12)
         self.act: HydraulicActuators | None = None
 
-    def add(self, act, state, flows, length, new, ps, pr, dt) -> None:
+    def add(self, state, flows, pressure_force, length, new, setup) -> None:
+        act, ps, pr, dt = setup
         if self.act is None:
             self.act, self.state, self.ps, self.pr, self.dt = act, state, ps, pr, dt
             self.events0 = (state.cavitation_events.copy(), state.relief_events.copy())
@@ -248,9 +252,7 @@ class _Totals:
         self.compression += flows.compression_m3
         if flows.vented_m3.shape[1] > 1:  # a chamber was held at a pressure limit
             self.compression += flows.vented_m3 - flows.cavitated_m3
-        self.piston += (state.pressures_pa[0] * act.a_cap - state.pressures_pa[1] * act.a_ann) * (
-            new - length
-        )
+        self.piston += pressure_force * (new - length)
         np.maximum(self.peak, q, out=self.peak)
         self.peak_robot = max(self.peak_robot, float(q.sum()))
         np.minimum(self.p_min, state.pressures_pa, out=self.p_min)

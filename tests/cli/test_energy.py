@@ -78,11 +78,19 @@ def test_energy_cli_reports_the_supply_figures(capsys):
     assert_close(supply["eta_hyd"], out["eta_hydraulic"], rtol=1e-9, what="eta_hyd")
     assert_close(supply["eta"], out["eta_abs"], rtol=1e-12, what="eta")
     assert_close(
-        supply["throttling_loss_kw"],
-        supply["mean_power_kw"] - out["energy_abs_J"] / out["period_s"] / 1e3,
+        supply["mechanical_power_kw"],
+        out["energy_abs_J"] / out["period_s"] / 1e3,
         rtol=1e-9,
+        what="|tau ldot| power",
+    )
+    assert_close(
+        supply["throttling_loss_kw"],
+        supply["mean_power_kw"] - supply["piston_power_kw"],
+        rtol=1e-12,
         what="throttling loss",
     )
+    # a periodic level trot: the pistons' net work over a period is ~0, all of p_s Q throttled
+    assert abs(supply["piston_power_kw"]) < 1e-6 * supply["mean_power_kw"]
     assert set(supply["valve_saturated_fraction"]) == {"upper", "lower", "swing"}
     assert energy_main(argv) == 0
     lines = capsys.readouterr().out.splitlines()

@@ -195,3 +195,23 @@ def test_a_non_finite_pressure_is_refused_naming_the_cylinder():
     length = np.full(3, 0.3)
     with pytest.raises(HydraulicRangeError, match="cylinder 2: chamber pressure is not finite"):
         act.step(state, state.spool, length, length, 5e-5)
+
+
+@pytest.mark.parametrize(
+    ("spool", "p_cap", "p_ann"),
+    [
+        (-0.5, -0.5e5, 8e6),  # cap open to return below tank pressure: suction from the tank
+        (0.4, 22e6, 3e6),  # cap open to supply above supply pressure: backflow into it
+        (0.3, 9e6, 4e6),  # the usual case
+    ],
+)
+def test_supply_and_return_flows_are_those_of_their_own_lands(spool, p_cap, p_ann):
+    """Over a vanishing step the booked flows are the four lands' (supply: lands 0 and 2)."""
+    act = _actuators(1)
+    state = HydraulicState(np.full(1, spool), np.zeros(1), np.array([[p_cap], [p_ann]]))
+    land, _ = act.land_flows(state.spool, state.pressures_pa)
+    length = np.full(1, 0.3)
+    flows = act.step(state, state.spool, length, length, 1e-12)
+    scale = np.abs(land).max()
+    assert flows.q_supply_m3_s[0] == pytest.approx(land[0, 0] + land[2, 0], abs=1e-9 * scale)
+    assert flows.q_return_m3_s[0] == pytest.approx(land[1, 0] + land[3, 0], abs=1e-9 * scale)

@@ -165,4 +165,5 @@ def test_a_valve_step_pushing_a_mass_agrees_with_exudyn(command, start_m):
     # a real transient: the mass travels, the pressures swing by megapascals
     assert np.ptp(theirs[1]) > 5.0e-3 and min(np.ptp(theirs[2]), np.ptp(theirs[3])) > 1.0e6
     deviations = _deviations(ours, theirs)
-    assert max(deviations.values()) < 0.01, deviations
+    # the issue asks for 1 %; measured 0.085 % at most, the rest leg_pin's first-order scheme
+    assert max(deviations.values()) < 0.0025, deviations

@@ -30,14 +30,18 @@ def test_force_steps_settle_on_a_blocked_cylinder():
     assert np.allclose(act.pressure_force_n(state), target, rtol=2e-3)
 
 
-def test_blocked_cylinder_bandwidth_and_phase():
-    """A sine sweep of the force reference on one cylinder held at its stance length."""
+@pytest.mark.parametrize("mean_force_n", [0.0, 11000.0])
+def test_blocked_cylinder_bandwidth_and_phase(mean_force_n):
+    """A sine sweep of the force reference on one cylinder held at its stance length.
+
+    Measured: -3 dB at 77.9 Hz (0 N) and 76.5 Hz (11 kN), -11.1 and -11.3 deg at 10 Hz: the
+    feedback linearisation takes the load pressure out of the loop gain.
+    """
     freqs = np.array([2.0, 5.0, 10.0, 20.0, 40.0, 60.0, 80.0, 100.0, 150.0])
-    response = blocked_force_response(freqs)
+    response = blocked_force_response(freqs, mean_force_n=mean_force_n)
     assert response.gain[0] == pytest.approx(1.0, abs=0.02)  # the integral term: no offset
-    bandwidth = response.bandwidth_hz()
-    assert 40.0 < bandwidth < 150.0  # Hz: the loop's 40 Hz corner below the 200 Hz spool's
-    assert -25.0 < response.phase_at_deg(10.0) < -5.0  # deg
+    assert 72.0 < response.bandwidth_hz() < 84.0  # Hz
+    assert -13.0 < response.phase_at_deg(10.0) < -9.5  # deg
 
 
 def test_gains_outside_their_limits_are_refused():

@@ -44,8 +44,9 @@ def test_slow_motion_pressures_are_the_four_way_steady_state():
     cylinder, state, _ = _steady_motion()
     p_cap, p_ann = moving_chamber_pressures(FORCES_N, RATES_M_S, cylinder)
     scale = cylinder.supply_pa
-    assert np.abs(state.p_cap_pa - p_cap).max() < 1e-3 * scale
-    assert np.abs(state.p_ann_pa - p_ann).max() < 1e-3 * scale
+    # the issue asks for 1e-3; measured 1.1e-6 (what is left of the settling transient)
+    assert np.abs(state.p_cap_pa - p_cap).max() < 1e-5 * scale
+    assert np.abs(state.p_ann_pa - p_ann).max() < 1e-5 * scale
 
 
 def test_slow_motion_supply_power_is_the_quasi_static_one():
@@ -53,7 +54,7 @@ def test_slow_motion_supply_power_is_the_quasi_static_one():
     expected = supply_flow(RATES_M_S, cylinder)
     assert supply is not None
     assert np.allclose(
-        cylinder.supply_pa * supply, cylinder.supply_pa * expected, rtol=1e-3, atol=0
+        cylinder.supply_pa * supply, cylinder.supply_pa * expected, rtol=1e-5, atol=0
     )
 
 

@@ -9,11 +9,14 @@ gait; no simulation), with the cylinder and valve of the leg's parameters
   A_ann |l_dot| retracting), summed over the cylinders (and the legs); mean and peak [L/min],
   and the peak of one cylinder;
 * supply power p_s Q, mean and peak [kW], and the throttling loss: the mean supply power less
-  the mean of sum |tau l_dot|. The mechanical power the valves do not pass to the pistons is
-  throttled across their lands (it heats the oil); a cylinder driven backwards
-  (tau l_dot < 0) throttles all of its supply power and recovers nothing. A negative loss means
-  forces beyond the supply's reach (the pistons would need more than p_s Q; see
-  :func:`~leg_pin.analysis.energy.hydraulics.force_margin`);
+  the net power the pistons take, the mean of sum tau l_dot (signed). In the four-way valve's
+  steady state the two open lands throttle (p_s - p_cap) A_cap l_dot + (p_ann - p_r) A_ann l_dot
+  = p_s Q - tau l_dot exactly, whatever tau's sign: a cylinder driven backwards (tau l_dot < 0)
+  throttles its supply power and the power the load pushes in as well. Over a level periodic
+  gait the net piston power is about 0, so nearly all the supply power is throttled. A negative
+  loss means forces beyond the supply's reach (see
+  :func:`~leg_pin.analysis.energy.hydraulics.force_margin`); the mean of sum |tau l_dot|, the
+  power the cylinders exchange with the mechanism (the paper's eta), is reported beside it;
 * the chamber pressures of the four-way valve's steady state
   (:func:`~leg_pin.analysis.energy.hydraulics.moving_chamber_pressures`), lowest and highest
   over the cycle, both chambers of every cylinder (outside [p_r, p_s] where the valve cannot
@@ -84,8 +87,10 @@ class SupplyFigures:
         peak_cylinder_flow_l_min: Peak supply flow of one cylinder [L/min].
         mean_power_kw: Mean supply power p_s Q [kW].
         peak_power_kw: Peak supply power p_s Q [kW].
-        mechanical_power_kw: Mean of sum |tau l_dot|, the power the pistons receive [kW].
-        throttling_loss_kw: mean_power_kw - mechanical_power_kw, throttled by the valves [kW]
+        mechanical_power_kw: Mean of sum |tau l_dot|, the power the cylinders exchange with the
+            mechanism [kW] (the paper's eta counts it).
+        piston_power_kw: Mean of sum tau l_dot (signed), the net power the pistons take [kW].
+        throttling_loss_kw: mean_power_kw - piston_power_kw, throttled by the valves [kW]
             (< 0: forces beyond the supply's reach).
         pressure_min_pa: Lowest steady-state chamber pressure, both chambers [Pa].
         pressure_max_pa: Highest steady-state chamber pressure, both chambers [Pa].
@@ -108,6 +113,7 @@ class SupplyFigures:
     mean_power_kw: float
     peak_power_kw: float
     mechanical_power_kw: float
+    piston_power_kw: float
     throttling_loss_kw: float
     pressure_min_pa: float
     pressure_max_pa: float
@@ -154,8 +160,9 @@ class SupplyFigures:
             f"  flow mean {self.mean_flow_l_min:.2f} L/min, peak {self.peak_flow_l_min:.2f} L/min "
             f"(one cylinder {self.peak_cylinder_flow_l_min:.2f} L/min)",
             f"  power p_s Q mean {self.mean_power_kw:.3f} kW, peak {self.peak_power_kw:.3f} kW; "
-            f"pistons {self.mechanical_power_kw:.3f} kW, "
             f"throttled {self.throttling_loss_kw:.3f} kW",
+            f"  pistons: net {_no_negative_zero(self.piston_power_kw, 3)} kW, |tau ldot| "
+            f"{self.mechanical_power_kw:.3f} kW",
             f"  chambers {self.pressure_min_pa / 1e6:.2f} to {self.pressure_max_pa / 1e6:.2f} MPa; "
             f"valves at full travel {100.0 * worst:.1f} % of the cycle "
             f"({self.valve_saturated_s:.3f} s{which})",
@@ -222,6 +229,12 @@ def _saturated(
     return (fill_flow > fill_capacity) | (drain_flow > drain_capacity)
 
 
+def _no_negative_zero(value: float, digits: int) -> str:
+    """``value`` with ``digits`` decimals, a value that rounds to zero written 0 (never -0)."""
+    text = f"{value:.{digits}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0.0 else text
+
+
 def _checked_motion(t, tau, ldot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """T (N,), tau and ldot (N, C) or (N, L, C) as checked arrays (HydraulicsError)."""
     t = _array(t, "sample instants t")
@@ -238,7 +251,9 @@ def _checked_motion(t, tau, ldot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _cycle_integrals(t, tau, ldot, weights, c: CylinderSpec):
-    """(period [s], weights (N,) [s], supply volume [m^3], int |tau l_dot| [J], closed t, l_dot).
+    """(period, weights, supply volume, int |tau l_dot|, int tau l_dot, closed t, closed l_dot).
+
+    Units: s, s (N,), m^3, J, J, s, m/s.
 
     With quadrature weights the nodes close into one period (the last interval wraps around to
     the first node); without, the instants' own piecewise-linear rule over both ends.
@@ -255,6 +270,7 @@ def _cycle_integrals(t, tau, ldot, weights, c: CylinderSpec):
             mean_area * abs_integral(ldot, w).sum() + diff_area * np.tensordot(w, ldot, 1).sum()
         )
         work = float(abs_integral(power, w).sum())
+        net = float(np.tensordot(w, power, 1).sum())
         # The nodes closed into one period: the last interval wraps around to the first node.
         t_closed = np.append(t, t[0] + period)
         ldot_closed = np.concatenate((ldot, ldot[:1]))
@@ -266,8 +282,11 @@ def _cycle_integrals(t, tau, ldot, weights, c: CylinderSpec):
         w[1:] += 0.5 * h
         volume = _interval_flow(ldot, h, c).sum()
         work = float(_interval_abs(power, h).sum())
+        net = float(
+            (0.5 * (power[1:] + power[:-1]) * h.reshape((-1,) + (1,) * (power.ndim - 1))).sum()
+        )
         t_closed, ldot_closed = t, ldot
-    return period, w, float(volume), work, t_closed, ldot_closed
+    return period, w, float(volume), work, net, t_closed, ldot_closed
 
 
 def _accumulator_swing(t_closed: np.ndarray, ldot_closed: np.ndarray, c: CylinderSpec) -> float:
@@ -314,7 +333,8 @@ def supply_figures(
     v = valve or ValveSpec()
     t, tau, ldot = _checked_motion(t, tau, ldot)
     legs = 1 if tau.ndim == 2 else tau.shape[1]
-    period, w, volume, work, t_closed, ldot_closed = _cycle_integrals(t, tau, ldot, weights, c)
+    cycle = _cycle_integrals(t, tau, ldot, weights, c)
+    period, w, volume, work, net, t_closed, ldot_closed = cycle
     flow = supply_flow(ldot, c)
     robot_flow = flow.reshape(flow.shape[0], -1).sum(axis=1)
     mean_flow = float(volume) / period
@@ -342,7 +362,8 @@ def supply_figures(
         mean_power_kw=mean_power / 1e3,
         peak_power_kw=c.supply_pa * float(robot_flow.max()) / 1e3,
         mechanical_power_kw=mechanical_power / 1e3,
-        throttling_loss_kw=(mean_power - mechanical_power) / 1e3,
+        piston_power_kw=net / period / 1e3,
+        throttling_loss_kw=(mean_power - net / period) / 1e3,
         pressure_min_pa=float(pressures.min()),
         pressure_max_pa=float(pressures.max()),
         valve_saturated_fraction=tuple(float(f) for f in per_cylinder),

@@ -10,7 +10,7 @@ rate):
 * chamber pressure range, time at full valve travel, cavitation and relief events;
 * the pump that carries the gait: the mean flow at the supply pressure, with an accumulator that
   swings the volume the flow's excess over the mean draws (the range of int (Q - Q_mean) dt over
-  the record);
+  the record, Q and its mean both the record's);
 * eta_hyd = p_s int Q_s dt / (m g L1) of the simulated valves beside the quasi-static
   eta_hyd of the same recorded rates (each cylinder's growing chamber filled from the supply,
   :func:`leg_pin.analysis.energy.hydraulics.supply_flow`) and the mechanical eta.
@@ -109,8 +109,11 @@ def hydraulic_figures(result: WalkResult, weight_n: float) -> HydraulicFigures |
     robot_flow = h.supply_flow_m3_s[w].sum(axis=(1, 2))
     accumulator = 0.0
     if t.size >= 2:
-        excess = 0.5 * (robot_flow[1:] + robot_flow[:-1]) - tot.mean_robot_flow_m3_s
-        swing = np.concatenate(([0.0], np.cumsum(excess * np.diff(t))))
+        # the record's own mean: the drive's exact per-step mean differs from the 200 Hz
+        # record's, and the difference would add a trend to the swing that grows with the walk
+        interval = 0.5 * (robot_flow[1:] + robot_flow[:-1]) * np.diff(t)
+        excess = interval - np.diff(t) * (interval.sum() / (t[-1] - t[0]))
+        swing = np.concatenate(([0.0], np.cumsum(excess)))
         accumulator = float(swing.max() - swing.min())
     eta = eta_qs = None
     axis = DIRECTIONS[result.spec.trot.direction]

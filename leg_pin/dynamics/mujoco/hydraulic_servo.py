@@ -10,7 +10,10 @@ pressures then advance with the lengths the step produced. Two laws set the spoo
   PositionLoop`): the cylinder integrates the flow, so a steady load leaves no length error;
 * with one (the planned forces of a model), hydraulic impedance control as HyQ's (Boaventura et
   al., T-RO 2015): the force loop (:class:`~leg_pin.hydraulics.ForceLoop`) tracks
-  F_ff + k (l_ref - l) + b (l_dot_ref - l_dot).
+  F_ff + k (l_ref - l) + b (l_dot_ref - l_dot), at the walk's control rate
+  (:data:`CONTROL_PERIOD_S`, its command held in between), as a robot's computer runs it.
+
+The position loop runs at every step (an analogue servo amplifier's rate).
 """
 
 from __future__ import annotations
@@ -19,6 +22,9 @@ import numpy as np
 
 from ...hydraulics import ForceLoop, HydraulicActuators, PositionLoop
 from ...model.params import LegParameters
+
+#: Period of the impedance's force loop [s] (1 kHz, the walk's control rate).
+CONTROL_PERIOD_S = 1.0e-3
 
 
 class HydraulicServo:
@@ -64,6 +70,8 @@ class HydraulicServo:
         self.stiffness_n_m, self.damping_n_s_m = stiffness_n_m, damping_n_s_m
         self.reference_n = np.zeros(n)
         self.state = self.actuators.rest_state(np.zeros(n))
+        self.command = self.state.spool.copy()
+        self._since_control_s = np.inf  # the first step computes a command
         self.model, self.data = model, data
         model.actuator_forcelimited[self.ids] = 0
         model.actuator_ctrllimited[self.ids] = 0
@@ -71,6 +79,8 @@ class HydraulicServo:
     def start(self, force_n: np.ndarray) -> None:
         """Set the valves and pressures at rest holding the pressure forces ``force_n`` [N]."""
         self.state = self.actuators.rest_state(np.ravel(force_n))
+        self.command = self.state.spool.copy()
+        self._since_control_s = np.inf
 
     def force_n(self) -> np.ndarray:
         """The force the cylinders apply now [N], (n,)."""
@@ -100,8 +110,9 @@ class HydraulicServo:
         length, rate = d.qpos[self.qadr], d.qvel[self.dadr]
         target, target_rate = np.ravel(length_m), np.ravel(rate_m_s)
         if feedforward_n is None:
-            command = self.loop.command(target, target_rate, self.state, length, dt)
-        else:
+            self.command = self.loop.command(target, target_rate, self.state, length, dt)
+        elif self._since_control_s >= CONTROL_PERIOD_S - 1e-12:
+            self._since_control_s = 0.0
             wanted = (
                 np.ravel(feedforward_n)
                 + self.stiffness_n_m * (target - length)
@@ -109,10 +120,14 @@ class HydraulicServo:
                 + probe_n
             )
             self.reference_n = wanted
-            command = self.force_loop.command(wanted, self.state, length, rate, dt)
+            self.command = self.force_loop.command(
+                wanted, self.state, length, rate, CONTROL_PERIOD_S
+            )
+        if feedforward_n is not None:
+            self._since_control_s += dt
         d.ctrl[self.ids] = self.force_n()
         mujoco.mj_step(m, d)
-        act.step(self.state, command, length, d.qpos[self.qadr], dt, flows=False)
+        act.step(self.state, self.command, length, d.qpos[self.qadr], dt, flows=False)
 
     def sample(self) -> dict[str, np.ndarray]:
         """Pressures (2, n) [Pa] and spool positions (n,) now."""

@@ -88,15 +88,17 @@ def test_two_cylinders_in_opposition_sum_their_flows():
 
 @pytest.mark.parametrize("force", [2500.0, -2500.0])
 def test_throttling_is_the_supply_power_the_pistons_do_not_receive(force):
-    """Constant force F: the pistons receive |F| V 2 / pi on average whatever the sign; the rest
-    of p_s Q is throttled."""
+    """Constant force F: the cylinders exchange |F| V 2 / pi with the mechanism on average, the
+    pistons' net power is F times the mean rate, 0, so all of p_s Q is throttled whatever F's
+    sign (the four-way valve's lands throttle p_s Q - F v exactly)."""
     t, w = gauss_nodes()
     v = sine(t)
     out = figures(t, np.full_like(v, force), v, w)
     mechanical = abs(force) * SPEED * 2.0 / math.pi
     supply = C.supply_pa * (A_CAP + A_ANN) * SPEED / math.pi
     assert_close(out.mechanical_power_kw * 1e3, mechanical, rtol=1e-10, what="piston power")
-    assert_close(out.throttling_loss_kw * 1e3, supply - mechanical, rtol=1e-10, what="throttled")
+    assert abs(out.piston_power_kw * 1e3) < 1e-9 * supply
+    assert_close(out.throttling_loss_kw * 1e3, supply, rtol=1e-10, what="throttled")
 
 
 def test_the_instants_rule_integrates_the_kinks_of_the_power_exactly():
