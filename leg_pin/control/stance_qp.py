@@ -21,7 +21,9 @@ fixes the internal force a pair of feet could squeeze with), subject to, per foo
 Solved by ProxQP (proxsuite, dense back-end). If the solver does not report the problem solved
 (infeasible constraints, e.g. a leg whose own dynamics already need more than a cylinder gives, or
 the iteration limit), the **fallback** is the static share: every stance foot carries m g / n
-vertically, no tangential force. Every fallback is counted (:attr:`StanceQP.fallbacks`).
+vertically, no tangential force. Every fallback is counted (:attr:`StanceQP.fallbacks`). ProxQP's
+portable build is the one loaded (:func:`_proxsuite`): the same QP gives the same bits in every
+process.
 
 Built apart from solved: :func:`build_stance_qp` gives the :class:`StanceProblem`,
 :func:`solve_stance_qp` its :class:`StanceSolution` (forces, solver status, iterations, fallback).
@@ -29,6 +31,8 @@ Built apart from solved: :func:`build_stance_qp` gives the :class:`StanceProblem
 
 from __future__ import annotations
 
+import sys
+import types
 from dataclasses import dataclass
 from typing import Any
 
@@ -211,6 +215,29 @@ def build_stance_qp(
     return StanceProblem(a, h, g, c, lo, hi, float(weight_n))
 
 
+def _proxsuite() -> Any:
+    """proxsuite, its portable build loaded if this process has not imported proxsuite yet.
+
+    On a CPU with AVX2 or AVX-512, ``import proxsuite`` picks the build vectorised for it, whose
+    dense solver rounds according to where its work buffers fall in memory (their alignment to the
+    vector width): the same QP, solved in another process or by a new solver, can come out different
+    in the last bits, and a walk then drifts apart (a different PYTHONHASHSEED alone moves the
+    heap). The portable build's vectors (SSE2, 16 bytes) are aligned wherever the heap puts the
+    buffers: same QP, same bits. proxsuite imported before keeps its build (one build per process).
+    """
+    if "proxsuite" not in sys.modules:
+        portable = types.ModuleType("proxsuite.instructionset")  # asked by proxsuite at import
+        portable.has_AVX512F = portable.has_AVX2 = lambda: False  # type: ignore[attr-defined]
+        sys.modules[portable.__name__] = portable
+        try:
+            import proxsuite  # noqa: F401
+        finally:
+            del sys.modules[portable.__name__]
+    import proxsuite
+
+    return proxsuite
+
+
 def solve_stance_qp(
     problem: StanceProblem, settings: QPSettings, solvers: dict[int, Any] | None = None
 ) -> StanceSolution:
@@ -225,8 +252,7 @@ def solve_stance_qp(
     Returns:
         The :class:`StanceSolution` (``fallback`` True: every foot carries m g / n vertically).
     """
-    import proxsuite
-
+    proxsuite = _proxsuite()
     s, n, p = settings, problem.feet, problem
     solvers = {} if solvers is None else solvers
     qp = solvers.get(n)
