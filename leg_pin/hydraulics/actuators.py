@@ -312,17 +312,7 @@ class HydraulicActuators:
             state.pressures_pa = new
             return None
         q = q + jac * dp
-        # Each chamber's open land is a supply land when its opening e > 0, a return land when
-        # e < 0 (signed: a reversed flow is a backflow into the supply, a suction from the tank),
-        # its flow at the step's end (the implicit step's slope applied); the leaking lands as
-        # well: supply lands pass C (p_s - p), return lands C (p - p_r). The two sum to q exactly.
-        open_end = open_flow + (jac + 2.0 * self.leak) * dp
-        to_supply = opening > 0.0
-        leak_in = self.leak * (c.supply_pa - p - dp)
-        leak_out = self.leak * (p + dp - c.return_pa)
-        supply = np.where(to_supply, open_end, 0.0) + leak_in
-        back = np.where(to_supply, 0.0, -open_end) + leak_out
-        q_supply, q_return = supply[0] + supply[1], back[0] + back[1]
+        q_supply, q_return = self._supply_and_return(opening, open_flow, jac, p, dp)
         compression = dp / g
         vented = cavitated = _NONE
         if limited:
@@ -333,6 +323,24 @@ class HydraulicActuators:
         )  # exact, see leg_pin.hydraulics.valve
         state.pressures_pa = new
         return StepFlows(q[0], q[1], q_supply, q_return, compression, vented, cavitated)
+
+    def _supply_and_return(
+        self, opening: np.ndarray, open_flow: np.ndarray, jac: np.ndarray, p, dp
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The step's flows from the supply and to return [m^3/s], (n,) each.
+
+        Each chamber's open land is a supply land when its opening e > 0, a return land when
+        e < 0 (signed: a reversed flow is a backflow into the supply, a suction from the tank),
+        its flow at the step's end (the implicit step's slope applied); the leaking lands as well:
+        supply lands pass C (p_s - p), return lands C (p - p_r). Their difference is the chambers'
+        net inflow exactly.
+        """
+        c = self.cylinder
+        open_end = open_flow + (jac + 2.0 * self.leak) * dp
+        to_supply = opening > 0.0
+        supply = np.where(to_supply, open_end, 0.0) + self.leak * (c.supply_pa - p - dp)
+        back = np.where(to_supply, 0.0, -open_end) + self.leak * (p + dp - c.return_pa)
+        return supply[0] + supply[1], back[0] + back[1]
 
     def _held_at_limits(
         self, state: HydraulicState, p: np.ndarray, new: np.ndarray, g: np.ndarray
