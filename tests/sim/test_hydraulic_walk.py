@@ -64,6 +64,8 @@ def test_an_unknown_actuation_is_refused():
         WalkSpec(trot, actuation="pneumatic")
 
 
+# The NaN is planted in the state, so MuJoCo sees it once (and warns) before the drive refuses it.
+@pytest.mark.filterwarnings("ignore::leg_pin.errors.MujocoWarning")
 def test_a_pressure_out_of_the_finite_range_stops_the_drive_naming_cylinder_and_instant():
     import mujoco
 
