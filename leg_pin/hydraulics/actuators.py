@@ -43,7 +43,7 @@ import numpy as np
 
 from ..errors import HydraulicRangeError, HydraulicsError
 from .spec import CylinderSpec, ValveSpec
-from .valve import signed_root, signed_root_slope, spool_step
+from .valve import signed_root, signed_root_slope, spool_step, spool_transition
 
 
 @dataclass
@@ -186,6 +186,26 @@ class HydraulicActuators:
         self._chamber_sign = np.array([[1.0], [-1.0]])
         self._cross_sign = np.array([[-1.0], [1.0]])
         self._leak_sum = self.leak * (c.supply_pa + c.return_pa)
+        # The compiled kernel's inputs and work arrays (leg_pin.hydraulics._kernel).
+        self.compiled = _numba_available()
+        self._kernel_consts = np.array(
+            [
+                self.k_v,
+                self.leak,
+                valve.laminar_drop_pa,
+                c.supply_pa,
+                c.return_pa,
+                self.a_cap,
+                self.a_ann,
+                self._inv_oil,
+                self._line,
+                c.piston_leakage_m3_s_pa,
+                c.cavitation_pa,
+                c.relief_pa,
+            ]
+        )
+        self._kernel_out = np.zeros((15, count))
+        self._kernel_events = np.zeros((2, 2, count), dtype=np.int64)
 
     # ------------------------------------------------------------------ the chambers
     def chamber_volumes_m3(self, length_m: np.ndarray) -> np.ndarray:
@@ -251,6 +271,69 @@ class HydraulicActuators:
 
     # ------------------------------------------------------------------ one step
     def step(
+        self,
+        state: HydraulicState,
+        command: np.ndarray,
+        length_m: np.ndarray,
+        length_next_m: np.ndarray,
+        dt_s: float,
+        flows: bool = True,
+    ) -> StepFlows | None:
+        """Advance ``state`` in place over one multibody step that moved the lengths as given.
+
+        The compiled kernel (:mod:`leg_pin.hydraulics._kernel`) runs it when numba is installed
+        (it is a dependency), else :meth:`step_numpy`, the same arithmetic with numpy: see there
+        for the equations, the arguments and the returns.
+
+        Raises:
+            HydraulicRangeError: A pressure is no longer a finite number.
+        """
+        if self.compiled:
+            return self._step_compiled(state, command, length_m, length_next_m, dt_s, flows)
+        return self.step_numpy(state, command, length_m, length_next_m, dt_s, flows)
+
+    def _step_compiled(self, state, command, length_m, length_next_m, dt_s, flows):
+        """:meth:`step` through the compiled kernel (the same results as :meth:`step_numpy`)."""
+        from ._kernel import step_kernel
+
+        a, b = spool_transition(self.valve, dt_s)
+        out, events = self._kernel_out, self._kernel_events
+        events[:] = 0
+        bad = step_kernel(
+            state.pressures_pa,
+            state.spool,
+            state.spool_rate,
+            np.asarray(command, dtype=float),
+            np.asarray(length_m, dtype=float),
+            np.asarray(length_next_m, dtype=float),
+            float(dt_s),
+            self._kernel_consts,
+            self.volume_at_zero,
+            np.array([a[0, 0], a[0, 1], a[1, 0], a[1, 1], b[0, 0], b[1, 0]]),
+            out,
+            events,
+        )
+        if bad >= 0:
+            raise HydraulicRangeError(
+                f"cylinder {bad}: chamber pressure is not finite", cylinder=bad
+            )
+        state.cavitation_events += events[0]
+        state.relief_events += events[1]
+        state.pressures_pa = out[0:2].copy()
+        state.spool, state.spool_rate = out[13].copy(), out[14].copy()
+        if not flows:
+            return None
+        return StepFlows(
+            out[3].copy(),
+            out[4].copy(),
+            out[5].copy(),
+            out[6].copy(),
+            out[7:9].copy(),
+            out[9:11].copy(),
+            out[11:13].copy(),
+        )
+
+    def step_numpy(
         self,
         state: HydraulicState,
         command: np.ndarray,
@@ -427,6 +510,15 @@ class HydraulicActuators:
             filling = self.valve_flows(spool, mid) > 0.0  # net inflow: the pressure must rise
             lo, hi = np.where(filling, mid, lo), np.where(filling, hi, mid)
         return 0.5 * (lo + hi)
+
+
+def _numba_available() -> bool:
+    """Whether numba imports (the compiled step is used then)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 #: The zero (2, 1) volume of a step with no chamber out of range.

@@ -66,6 +66,11 @@ def _spool_transition(omega: float, zeta: float, dt: float) -> tuple[np.ndarray,
     return e[:2, :2].copy(), e[:2, 2:].copy()
 
 
+def spool_transition(valve: ValveSpec, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """(a (2, 2), b (2, 1)) of the spool's exact step over ``dt_s``: [x, x']' = a [x, x'] + b u."""
+    return _spool_transition(valve.omega_rad_s, valve.damping_ratio, dt_s)
+
+
 def spool_step(
     valve: ValveSpec,
     spool: np.ndarray,
