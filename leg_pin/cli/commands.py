@@ -42,6 +42,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "leg_pin.cli.generate_urdf",
         "write (or --check) the URDFs and loop sidecars",
     ),
+    "params": (
+        "leg_pin.cli.params",
+        "write the packaged parameter file (--init PATH) to edit and pass to --params",
+    ),
     "joint-states": (
         "leg_pin.cli.joint_states",
         "every joint position from the cylinder lengths "

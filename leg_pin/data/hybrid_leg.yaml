@@ -1,7 +1,7 @@
 # leg_pin: the one source of truth for the hybrid leg's parameters.
 #
 # Every length in metres, mass in kilograms, inertia in kg m^2, angle in degrees (keys end
-# in _deg; converted to radians on load). Symbols are the paper's (see README, "Parameters").
+# in _deg; converted to radians on load). Symbols are the paper's (see docs/conventions.md).
 # "paper" = published in the source paper (section 1.3); "assumed" = not in the paper, fixed
 # here as a named default.
 #

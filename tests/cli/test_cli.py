@@ -38,6 +38,9 @@ TEN_SUBCOMMANDS = {
     "bench",
 }
 
+#: Subcommands that take no robot (no ``--params``): ``params`` writes the file the others read.
+NO_ROBOT = {"params"}
+
 #: sha256 of the CSVs scripts/gait.py writes (the scripts' public contract): the hand model's are
 #: the pre-refactor script's, byte for byte; the Pinocchio one was re-recorded when the pantograph
 #: block's inverse changed its last bits (<= 1.3e-15 relative per column against the pre-refactor
@@ -146,7 +149,7 @@ def test_every_subcommand_has_help_and_takes_params(capsys):
         with pytest.raises(SystemExit) as done:
             main([name, "--help"])
         assert done.value.code == 0
-        assert "--params PATH" in capsys.readouterr().out, name
+        assert ("--params PATH" in capsys.readouterr().out) == (name not in NO_ROBOT), name
 
 
 def test_trot_options_have_one_set_of_defaults():
@@ -369,7 +372,7 @@ def test_a_changed_leg_gives_other_forces_and_both_models_still_agree(tmp_path, 
     ],
     ids=["unknown-key", "negative-mass"],
 )
-@pytest.mark.parametrize("name", sorted(COMMANDS))
+@pytest.mark.parametrize("name", sorted(set(COMMANDS) - NO_ROBOT))
 def test_a_bad_parameter_file_exits_2_naming_the_key(tmp_path, capsys, name, edit, words):
     bad = _leg_file(tmp_path, "bad_leg.yaml", edit)
     extra = {
