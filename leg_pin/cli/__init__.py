@@ -5,7 +5,8 @@ One error wrapper for every subcommand (:func:`main`):
 * exit 0: done;
 * exit 1: a failed check or a disagreement (the subcommand says which);
 * exit 2: bad input (a :class:`~leg_pin.errors.LegPinError`, an unusable file, a usage error): one
-  line ``leg-pin SUB: error: <message>`` on stderr, no traceback;
+  line ``leg-pin SUB: error: <message>`` on stderr, no traceback; a mistyped subcommand or option
+  is named with the closest ones (``unknown subcommand 'wlak' (did you mean walk?)``);
 * exit 130: interrupted (Ctrl-C, SIGINT): one line ``leg-pin SUB: interrupted``;
 * exit 143: terminated (SIGTERM): one line ``leg-pin SUB: terminated``; likewise 129 ``hung up``
   (SIGHUP, the terminal closed) and 131 ``quit`` (SIGQUIT).
@@ -30,7 +31,9 @@ An unexpected exception (a bug) still shows its traceback. The subcommands are l
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
+import importlib.metadata
 import os
 import signal
 import sys
@@ -49,6 +52,12 @@ PROG = "leg-pin"
 EXIT_BAD_INPUT = 2
 #: Exit code after SIGTERM (128 + 15, as a shell reports a process killed by it).
 EXIT_TERMINATED = 143
+#: Least :func:`difflib.get_close_matches` ratio of a suggested subcommand.
+COMMAND_CUTOFF = 0.6
+#: Least ratio of a suggested option, its name compared without the leading ``--`` (which every
+#: option shares). Above 0.64, so a former spelling (``--peak-samples``) is not answered with its
+#: replacement (``--peak-instants``) but a typo (``--stpe``, ``--lfit``: 0.75) is.
+OPTION_CUTOFF = 0.7
 
 
 class UsageError(LegPinValueError):
@@ -65,6 +74,25 @@ class _Parser(argparse.ArgumentParser):
             message: argparse's description of the problem.
         """
         raise UsageError(message)
+
+
+def version() -> str:
+    """The installed ``leg_pin`` distribution's version (else ``leg_pin.__version__``, if any)."""
+    try:
+        return importlib.metadata.version("leg_pin")
+    except importlib.metadata.PackageNotFoundError:
+        return str(getattr(importlib.import_module("leg_pin"), "__version__", "unknown"))
+
+
+class _Version(argparse.Action):
+    """``--version``: print ``leg-pin <version>`` and exit 0 (the version looked up only then)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        print(f"{PROG} {version()}")
+        parser.exit()
 
 
 def _selected(argv: Sequence[str]) -> str | None:
@@ -98,6 +126,7 @@ def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
         "terminated. "
         "'leg-pin SUBCOMMAND --help' shows a subcommand's options.",
     )
+    parser.add_argument("--version", action=_Version, help="print leg-pin's version and exit")
     sub = parser.add_subparsers(dest="command", metavar="SUBCOMMAND", parser_class=_Parser)
     for name, (_, summary) in COMMANDS.items():
         if name == selected:
@@ -112,6 +141,65 @@ def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
         else:
             sub.add_parser(name, help=summary, add_help=False)
     return parser
+
+
+def _did_you_mean(word: str, candidates: Sequence[str], cutoff: float) -> str:
+    """`` (did you mean X or Y?)`` naming the candidates closest to ``word``, or ``""``."""
+    matches = difflib.get_close_matches(word, candidates, n=3, cutoff=cutoff)
+    return f" (did you mean {' or '.join(matches)}?)" if matches else ""
+
+
+def _visible_options(parser: argparse.ArgumentParser, name: str | None) -> list[str]:
+    """The ``--long`` options of the top level and of subcommand ``name`` shown in their help."""
+    parsers = [parser]
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction) and name in action.choices:
+            parsers.append(action.choices[name])
+    return [
+        option
+        for each in parsers
+        for action in each._actions
+        if action.help is not argparse.SUPPRESS
+        for option in action.option_strings
+        if option.startswith("--")
+    ]
+
+
+def _option_suggestions(extras: Sequence[str], options: Sequence[str]) -> str:
+    """The suggestions for the unknown ``--options`` among ``extras`` (argparse's leftovers)."""
+    names = {option[2:]: option for option in options}
+    unknown = [word.split("=", 1)[0] for word in extras if word.startswith("--") and word != "--"]
+    found: dict[str, str] = {}
+    for word in unknown:
+        matches = difflib.get_close_matches(word[2:], list(names), n=3, cutoff=OPTION_CUTOFF)
+        if matches:
+            found[word] = " or ".join(names[match] for match in matches)
+    if len(unknown) == 1 and found:
+        return f" (did you mean {found[unknown[0]]}?)"
+    parts = [f"{word}: did you mean {match}?" for word, match in found.items()]
+    return f" ({'; '.join(parts)})" if parts else ""
+
+
+def _parse(parser: argparse.ArgumentParser, argv: Sequence[str], name: str | None):
+    """``parser.parse_args(argv)``, a mistyped subcommand or option named with the closest ones.
+
+    Raises:
+        UsageError: argparse's message (the suggestion appended to ``unrecognized arguments``), or
+            ``unknown subcommand 'WORD' (did you mean ...?)`` when one is close.
+    """
+    try:
+        args, extras = parser.parse_known_args(argv)
+    except UsageError:
+        word = next((w for w in argv if not w.startswith("-")), None)
+        if name is None and word is not None:
+            suggestion = _did_you_mean(word, list(COMMANDS), COMMAND_CUTOFF)
+            if suggestion:
+                raise UsageError(f"unknown subcommand {word!r}{suggestion}") from None
+        raise
+    if extras:
+        suggestion = _option_suggestions(extras, _visible_options(parser, name))
+        raise UsageError(f"unrecognized arguments: {' '.join(extras)}{suggestion}")
+    return args
 
 
 def _one_line(exc: BaseException) -> str:
@@ -168,7 +256,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         with signals_unwind(caught), warnings.catch_warnings():
             warnings.showwarning = _warning_printer(prog)
             parser = build_parser(name)
-            args = parser.parse_args(argv)
+            args = _parse(parser, argv, name)
             if args.command is None:
                 raise UsageError(f"give a subcommand: {', '.join(COMMANDS)} (see leg-pin --help)")
             code = int(_module(args.command).run(args))

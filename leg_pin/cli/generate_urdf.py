@@ -1,13 +1,12 @@
 """Write (or --check) the generated description files of the leg and the quadruped.
 
-The URDFs and loop sidecars of the single
-leg and of the quadruped into --out (default ./urdf, which from the repository root is the
-committed folder) and their MJCF files into --mjcf-out (default: mjcf/ beside --out), generated
-from the parameter files (--params, --quadruped-params; default: the packaged ones). --check
-writes nothing and exits 1 if any file there differs from what the generator writes. Before
-writing, MuJoCo, Pinocchio and yourdfpy load every generated model: a model one of them refuses
-(e.g. a mass below MuJoCo's minimum) is a one-line error naming the tool, exit 2, and nothing is
-written.
+The URDFs and loop sidecars of the single leg and of the quadruped into --out (default ./urdf,
+which from the repository root is the committed folder; created when missing) and their MJCF files
+into --mjcf-out (default: mjcf/ beside --out), generated from the parameter files (--params,
+--quadruped-params; default: the packaged ones). --check writes nothing and exits 1 if any file
+there differs from what the generator writes. Before writing, MuJoCo, Pinocchio and yourdfpy load
+every generated model: a model one of them refuses (e.g. a mass below MuJoCo's minimum) is a
+one-line error naming the tool, exit 2, and nothing is written.
 """
 
 from __future__ import annotations
@@ -29,13 +28,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
-    opt.add_out_option(parser, "urdf", "the URDFs and loop sidecars")
+    opt.add_out_option(parser, "urdf", "the URDFs and loop sidecars (created)")
     parser.add_argument(
         "--mjcf-out",
         type=Path,
         default=None,
         metavar="DIR",
-        help="folder of the MJCF files (default: mjcf/ beside --out, i.e. ./mjcf)",
+        help="folder of the MJCF files, which must exist (default: mjcf/ beside --out, i.e. "
+        "./mjcf, created)",
     )
     parser.add_argument(
         "--check",
@@ -75,8 +75,8 @@ def run(args: argparse.Namespace) -> int:
             return 1
         print(f"{args.out}, {mjcf_out}: up to date")
         return 0
-    # --out and an explicit --mjcf-out must exist (the generator never guesses a repository's
-    # layout); the default mjcf/ beside --out is created when missing.
+    # --out (and its parents) and the default mjcf/ beside it are created when missing; an explicit
+    # --mjcf-out must exist. A file at --out, or in the way of creating it, is refused here.
     urdf_names = (URDF_NAME, SIDECAR_NAME, QUADRUPED_URDF_NAME, QUADRUPED_SIDECAR_NAME)
     outputs = {
         "--out": FolderOutput(args.out, urdf_names),
@@ -85,15 +85,15 @@ def run(args: argparse.Namespace) -> int:
         ),
     }
     check_outputs(outputs, opt.input_files(args))
-    for folder, option in ((args.out, "--out"), (args.mjcf_out, "--mjcf-out")):
-        if folder is not None and not folder.is_dir():
-            raise OutputPathError(
-                f"cannot write {option} {folder}: output folder {folder} does not exist"
-            )
+    if args.mjcf_out is not None and not args.mjcf_out.is_dir():
+        raise OutputPathError(
+            f"cannot write --mjcf-out {args.mjcf_out}: output folder {args.mjcf_out} does not exist"
+        )
     # Nothing is written unless MuJoCo, Pinocchio and yourdfpy load what would be (a mass MuJoCo
     # refuses is one line naming MuJoCo, exit 2).
     check_generated_models(params, quadruped)
-    mjcf_out.mkdir(exist_ok=True)
+    args.out.mkdir(parents=True, exist_ok=True)
+    mjcf_out.mkdir(parents=True, exist_ok=True)
     written = write_files(args.out, params, quadruped)
     for path in [*written, *write_mjcf_files(mjcf_out, params, quadruped)]:
         print(f"wrote {path}")

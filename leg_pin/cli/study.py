@@ -25,6 +25,20 @@ from ._paths import FolderOutput, check_outputs
 
 #: Most worker processes of the sensitivity study.
 MAX_JOBS = 64
+#: The value of ``--workers``: a count in 1..MAX_JOBS.
+_WORKERS = opt.count(1, MAX_JOBS)
+
+
+def _former_jobs(text: str) -> int:
+    """The value of ``--jobs``, the hidden former name of ``--workers``: parsed as ``--workers``.
+
+    (A function of its own: the range is the one ``--workers`` documents in its help; this hidden
+    alias has no help to print it in.)
+    """
+    return _WORKERS(text)
+
+
+_former_jobs.__name__ = "int"  # argparse's "invalid int value: 'x'"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -52,10 +66,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--no-convergence", action="store_true", help="skip the doubled-nodes convergence run"
     )
     parser.add_argument(
-        "--jobs",
-        type=opt.count(1, MAX_JOBS),
+        "--workers",
+        type=_WORKERS,
         default=min(2, os.cpu_count() or 1),
+        metavar="N",
         help=f"worker processes for the sensitivity study, 1..{MAX_JOBS} (default %(default)s)",
+    )
+    # The former name, still accepted (hidden): the same value as --workers, named in its errors.
+    parser.add_argument(
+        "--jobs",
+        dest="workers",
+        type=_former_jobs,
+        default=argparse.SUPPRESS,
+        help=argparse.SUPPRESS,
     )
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     opt.add_params_option(parser)
@@ -126,7 +149,7 @@ def _run(
     if not args.no_sensitivity:
         t0 = time.perf_counter()
         sensitivity = sensitivity_study(
-            params, light_settings(settings), args.model, args.jobs, stream
+            params, light_settings(settings), args.model, args.workers, stream
         )
         timings["sensitivity"] = time.perf_counter() - t0
     t0 = time.perf_counter()

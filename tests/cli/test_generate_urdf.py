@@ -30,7 +30,9 @@ def test_check_mode_detects_drift(tmp_path, params, capsys):
         generated_files(params.replace(geometry__l7=0.12))["hybrid_leg.urdf"]
         != generated_files(params)["hybrid_leg.urdf"]
     )
-    assert generate_main(["--out", str(tmp_path / "missing")]) == 2
+    (tmp_path / "plain").write_text("a file\n")  # a missing --out is created, a file is refused
+    assert generate_main(["--out", str(tmp_path / "plain")]) == 2
+    assert "cannot write --out" in (err := capsys.readouterr().err) and "is not a folder" in err
     assert not list(tmp_path.glob(".*.tmp"))
 
 
