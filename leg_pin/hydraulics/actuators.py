@@ -31,6 +31,9 @@ symplectic Euler scheme, stable while the step is below 2 / omega_h, omega_h = s
 (:meth:`HydraulicActuators.oil_stiffness_n_m`; m the mass the cylinder moves). The spool's linear
 second-order law is integrated exactly.
 
+The step runs compiled (:mod:`leg_pin.hydraulics._kernel`, numba) with the same arithmetic as
+:meth:`HydraulicActuators.step_numpy`, which states it.
+
 Pressures stay in the physical range: below ``cavitation_pa`` a chamber cavitates (held there,
 the vapour volume and the event counted), above ``relief_pa`` it vents to return (counted).
 """
