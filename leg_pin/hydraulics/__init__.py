@@ -14,6 +14,7 @@ from .force_control import ForceLoop, ForceLoopGains
 from .position_control import PositionLoop, PositionLoopGains
 from .rig import PushTrace, push_mass
 from .spec import CylinderSpec, ValveSpec
+from .steady import moving_chamber_pressures
 
 __all__ = [
     "CylinderSpec",
@@ -26,5 +27,6 @@ __all__ = [
     "PushTrace",
     "StepFlows",
     "ValveSpec",
+    "moving_chamber_pressures",
     "push_mass",
 ]

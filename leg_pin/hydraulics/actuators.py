@@ -46,6 +46,7 @@ import numpy as np
 
 from ..errors import HydraulicRangeError, HydraulicsError
 from .spec import CylinderSpec, ValveSpec
+from .steady import moving_chamber_pressures
 from .valve import signed_root, signed_root_slope, spool_step, spool_transition
 
 
@@ -486,14 +487,8 @@ class HydraulicActuators:
                 "(the stall forces)"
             )
         zero = np.zeros(self.count)
-        if self.leak <= 0.0:
-            r2 = (self.a_ann / self.a_cap) ** 2
-            p_cap = (force + self.a_ann * (c.return_pa + r2 * c.supply_pa)) / (
-                self.a_cap + r2 * self.a_ann
-            )
-            return HydraulicState(
-                zero, zero, np.stack((p_cap, c.return_pa + r2 * (c.supply_pa - p_cap)))
-            )
+        if self.leak <= 0.0:  # the slow limit's extending state
+            return HydraulicState(zero, zero, np.stack(moving_chamber_pressures(force, zero, c)))
         lo, hi = -np.ones(self.count), np.ones(self.count)
         for _ in range(60):
             mid = 0.5 * (lo + hi)

@@ -34,6 +34,7 @@ import numpy as np
 
 from ...errors import HydraulicsError
 from ...hydraulics.spec import CylinderSpec
+from ...hydraulics.steady import moving_chamber_pressures as moving_chamber_pressures
 
 
 def _array(values, what: str) -> np.ndarray:
@@ -63,45 +64,6 @@ def chamber_pressure(tau, cylinder: CylinderSpec | None = None) -> tuple[np.ndar
         (-tau + c.return_pa * c.cap_area_m2) / c.annulus_area_m2,
     )
     return pressure, cap
-
-
-def moving_chamber_pressures(
-    tau, ldot, cylinder: CylinderSpec | None = None
-) -> tuple[np.ndarray, np.ndarray]:
-    """Both chamber pressures of a cylinder moving steadily through a four-way valve.
-
-    :func:`chamber_pressure` vents the idle chamber to return; a four-way valve throttles it
-    instead, through a land of the same opening as the working one. With no leakage and no
-    compression (steady motion), each land passes the flow A l_dot of its chamber, so the drops
-    across the two open lands are in the ratio of the squared areas (Merritt, ch. 5):
-
-    * extending (l_dot >= 0: supply -> cap, annulus -> return):
-      p_ann - p_r = r^2 (p_s - p_cap), r = A_ann / A_cap;
-    * retracting (annulus from supply, cap to return): p_cap - p_r = (p_s - p_ann) / r^2;
-
-    and the pressure force p_cap A_cap - p_ann A_ann is tau. This is the slow limit of
-    :mod:`leg_pin.hydraulics` (its pressures at a constant rate, friction and leakage aside).
-
-    Args:
-        tau: Cylinder forces [N], any shape; > 0 pushes apart.
-        ldot: Cylinder rates [m/s], tau's shape (its sign picks the open lands).
-        cylinder: Cylinder and supply data (default: 32 mm bore, 20 mm rod, 21 MPa).
-
-    Returns:
-        (p_cap, p_ann) [Pa], each of tau's shape (beyond the stall forces one falls outside
-        [p_r, p_s]: the valve cannot carry the force at that rate).
-    """
-    c = cylinder or CylinderSpec()
-    tau = _array(tau, "cylinder force tau")
-    ldot = _array(ldot, "cylinder rate ldot")
-    a_cap, a_ann, ps, pr = c.cap_area_m2, c.annulus_area_m2, c.supply_pa, c.return_pa
-    r2 = (a_ann / a_cap) ** 2
-    ext_cap = (tau + a_ann * (pr + r2 * ps)) / (a_cap + r2 * a_ann)
-    ret_ann = (pr * a_cap + ps * a_cap / r2 - tau) / (a_cap / r2 + a_ann)
-    extending = ldot >= 0.0
-    p_cap = np.where(extending, ext_cap, pr + (ps - ret_ann) / r2)
-    p_ann = np.where(extending, pr + r2 * (ps - ext_cap), ret_ann)
-    return p_cap, p_ann
 
 
 def force_margin(tau, cylinder: CylinderSpec | None = None) -> np.ndarray:
