@@ -129,9 +129,24 @@ def _fit(f, t, force, settle_s, periods, amplitude_n) -> FrequencyResponse:
     for j, fj in enumerate(f):
         n_periods = max(periods, math.floor(periods * fj / f[0]))
         window = (t >= settle_s) & (t < settle_s + n_periods / fj)
-        w = 2.0 * math.pi * fj * t[window]
-        basis = np.stack((np.ones_like(w), np.sin(w), np.cos(w)), axis=1)
-        (_, s, c), *_ = np.linalg.lstsq(basis, force[window, j], rcond=None)
-        gain[j] = math.hypot(s, c) / amplitude_n
-        phase[j] = math.degrees(math.atan2(c, s))
+        a = sine_amplitude(t[window], force[window, j], fj)
+        gain[j] = abs(a) / amplitude_n
+        phase[j] = math.degrees(math.atan2(a.imag, a.real))
     return FrequencyResponse(f, gain, phase)
+
+
+def sine_amplitude(t_s: np.ndarray, y: np.ndarray, frequency_hz: float) -> complex:
+    """The complex amplitude s + i k of the least-squares fit y ~ c + s sin(w t) + k cos(w t).
+
+    Args:
+        t_s: Sample instants [s], (N,).
+        y: Samples, (N,) (any unit: the amplitude has y's).
+        frequency_hz: The sine's frequency w / (2 pi) [Hz].
+
+    Returns:
+        s + i k: its modulus is the amplitude, its angle the phase against sin(w t) [rad].
+    """
+    w = 2.0 * math.pi * frequency_hz * np.asarray(t_s, dtype=float)
+    basis = np.stack((np.ones_like(w), np.sin(w), np.cos(w)), axis=1)
+    (_, s, k), *_ = np.linalg.lstsq(basis, np.asarray(y, dtype=float), rcond=None)
+    return complex(s, k)

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from .._util.mujoco import import_mujoco
-from ..hydraulics.response import FrequencyResponse
+from ..hydraulics.response import FrequencyResponse, sine_amplitude
 from ..loaders.mujoco import mujoco_from_parameters
 from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters, load_quadruped_parameters
 from ._mujoco_quadruped import MujocoQuadruped
@@ -89,15 +89,10 @@ def stance_force_response(
             ref[i] = servo.reference_n[index]
             force[i] = servo.actuators.pressure_force_n(servo.state)[index]
         fit = t >= t[-1] + dt - periods / fj
-        a_ref, a_force = _sine(t[fit], ref[fit], fj), _sine(t[fit], force[fit], fj)
+        a_ref, a_force = (
+            sine_amplitude(t[fit], ref[fit], fj),
+            sine_amplitude(t[fit], force[fit], fj),
+        )
         gain[j] = abs(a_force) / abs(a_ref)
         phase[j] = math.degrees(np.angle(a_force / a_ref))
     return FrequencyResponse(f, gain, phase)
-
-
-def _sine(t: np.ndarray, y: np.ndarray, f: float) -> complex:
-    """The complex amplitude s + i k of y ~ c + s sin(2 pi f t) + k cos(2 pi f t)."""
-    w = 2.0 * math.pi * f * t
-    basis = np.stack((np.ones_like(w), np.sin(w), np.cos(w)), axis=1)
-    (_, s, k), *_ = np.linalg.lstsq(basis, y, rcond=None)
-    return complex(s, k)
