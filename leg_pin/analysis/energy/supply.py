@@ -289,11 +289,17 @@ def _cycle_integrals(t, tau, ldot, weights, c: CylinderSpec):
     return period, w, float(volume), work, net, t_closed, ldot_closed
 
 
-def _accumulator_swing(t_closed: np.ndarray, ldot_closed: np.ndarray, c: CylinderSpec) -> float:
-    """Range of the integral of (Q - Q_mean) dt over the closed cycle [m^3]."""
-    h_closed = np.diff(t_closed)
-    interval = _interval_flow(ldot_closed, h_closed, c)
-    excess = interval - h_closed * (interval.sum() / (t_closed[-1] - t_closed[0]))
+def accumulator_swing_m3(interval_m3: np.ndarray, h_s: np.ndarray) -> float:
+    """The oil an accumulator swings so that a pump of the mean flow carries the flow [m^3].
+
+    The range of int (Q - Q_mean) dt, Q_mean the mean of the same intervals (a mean taken
+    elsewhere would add a trend that grows with the record).
+
+    Args:
+        interval_m3: Supply volume int Q dt of each interval, (M,) [m^3].
+        h_s: The intervals' widths, (M,) [s].
+    """
+    excess = interval_m3 - h_s * (interval_m3.sum() / h_s.sum())
     swing = np.concatenate(([0.0], np.cumsum(excess)))
     return float(swing.max() - swing.min())
 
@@ -368,7 +374,9 @@ def supply_figures(
         pressure_max_pa=float(pressures.max()),
         valve_saturated_fraction=tuple(float(f) for f in per_cylinder),
         cavitation_instants=int(cavitating.sum()),
-        accumulator_m3=_accumulator_swing(t_closed, ldot_closed, c),
+        accumulator_m3=accumulator_swing_m3(
+            _interval_flow(ldot_closed, np.diff(t_closed), c), np.diff(t_closed)
+        ),
         eta_hyd=eta_hyd,
         eta=eta,
     )
@@ -429,4 +437,10 @@ def trot_supply(
     )
 
 
-__all__ = ["SupplyFigures", "supply_figures", "trot_legs", "trot_supply"]
+__all__ = [
+    "SupplyFigures",
+    "accumulator_swing_m3",
+    "supply_figures",
+    "trot_legs",
+    "trot_supply",
+]

@@ -27,6 +27,7 @@ from ...hydraulics.spec import L_PER_MIN
 from ...motion.gait import DIRECTIONS
 from ...sim.walk import START_S, WalkResult
 from ..energy.hydraulics import supply_flow
+from ..energy.supply import accumulator_swing_m3
 
 
 @dataclass(frozen=True)
@@ -108,13 +109,11 @@ def hydraulic_figures(result: WalkResult, weight_n: float) -> HydraulicFigures |
     t = result.t[w]
     robot_flow = h.supply_flow_m3_s[w].sum(axis=(1, 2))
     accumulator = 0.0
-    if t.size >= 2:
-        # the record's own mean: the drive's exact per-step mean differs from the 200 Hz
-        # record's, and the difference would add a trend to the swing that grows with the walk
-        interval = 0.5 * (robot_flow[1:] + robot_flow[:-1]) * np.diff(t)
-        excess = interval - np.diff(t) * (interval.sum() / (t[-1] - t[0]))
-        swing = np.concatenate(([0.0], np.cumsum(excess)))
-        accumulator = float(swing.max() - swing.min())
+    if t.size >= 2:  # the record's own mean, not the drive's per-step one (a growing trend)
+        widths = np.diff(t)
+        accumulator = accumulator_swing_m3(
+            0.5 * (robot_flow[1:] + robot_flow[:-1]) * widths, widths
+        )
     eta = eta_qs = None
     axis = DIRECTIONS[result.spec.trot.direction]
     if t.size >= 2:
