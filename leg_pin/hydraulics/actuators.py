@@ -40,6 +40,7 @@ the vapour volume and the event counted), above ``relief_pa`` it vents to return
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -210,6 +211,7 @@ class HydraulicActuators:
         )
         self._kernel_out = np.zeros((15, count))
         self._kernel_events = np.zeros((2, 2, count), dtype=np.int64)
+        self._spool_ab: tuple[float, np.ndarray] = (math.nan, np.zeros(6))
 
     # ------------------------------------------------------------------ the chambers
     def chamber_volumes_m3(self, length_m: np.ndarray) -> np.ndarray:
@@ -300,7 +302,12 @@ class HydraulicActuators:
         """:meth:`step` through the compiled kernel (the same results as :meth:`step_numpy`)."""
         from ._kernel import step_kernel
 
-        a, b = spool_transition(self.valve, dt_s)
+        if self._spool_ab[0] != dt_s:  # the spool's exact step, for this step length
+            a, b = spool_transition(self.valve, dt_s)
+            self._spool_ab = (
+                dt_s,
+                np.array([a[0, 0], a[0, 1], a[1, 0], a[1, 1], b[0, 0], b[1, 0]]),
+            )
         out, events = self._kernel_out, self._kernel_events
         events[:] = 0
         bad = step_kernel(
@@ -313,7 +320,7 @@ class HydraulicActuators:
             float(dt_s),
             self._kernel_consts,
             self.volume_at_zero,
-            np.array([a[0, 0], a[0, 1], a[1, 0], a[1, 1], b[0, 0], b[1, 0]]),
+            self._spool_ab[1],
             out,
             events,
         )

@@ -29,7 +29,7 @@ from .valve import signed_root
 
 #: Smallest land root used in the inversion [sqrt(Pa)] (a land with no drop left cannot pass
 #: flow: the command saturates instead of dividing by zero).
-_MIN_ROOT = 1.0
+MIN_LAND_ROOT = 1.0
 
 
 @dataclass(frozen=True)
@@ -120,7 +120,8 @@ class ForceLoop:
         root_cap = signed_root(np.where(extend, c.supply_pa - p_cap, p_cap - c.return_pa), lam)
         root_ann = signed_root(np.where(extend, p_ann - c.return_pa, c.supply_pa - p_ann), lam)
         gain = act.k_v * (
-            h_cap * np.maximum(root_cap, _MIN_ROOT) + h_ann * np.maximum(root_ann, _MIN_ROOT)
+            h_cap * np.maximum(root_cap, MIN_LAND_ROOT)
+            + h_ann * np.maximum(root_ann, MIN_LAND_ROOT)
         )
         u = need / gain
         self.saturated = np.abs(u) > 1.0

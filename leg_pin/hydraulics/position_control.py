@@ -21,10 +21,8 @@ import numpy as np
 
 from ..errors import HydraulicsError
 from .actuators import HydraulicActuators, HydraulicState
+from .force_control import MIN_LAND_ROOT
 from .valve import signed_root
-
-#: Smallest land root used in the inversion [sqrt(Pa)] (see :mod:`.force_control`).
-_MIN_ROOT = 1.0
 
 
 @dataclass(frozen=True)
@@ -117,6 +115,6 @@ class PositionLoop:
         extend = rate >= 0.0
         drop = np.where(extend, c.supply_pa - state.p_cap_pa, c.supply_pa - state.p_ann_pa)
         area = np.where(extend, act.a_cap, act.a_ann)
-        u = area * rate / (act.k_v * np.maximum(signed_root(drop, lam), _MIN_ROOT))
+        u = area * rate / (act.k_v * np.maximum(signed_root(drop, lam), MIN_LAND_ROOT))
         self.saturated = np.abs(u) > 1.0
         return np.clip(u, -1.0, 1.0)

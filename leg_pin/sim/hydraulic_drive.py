@@ -162,11 +162,9 @@ class HydraulicDrive:
         state, act, d, m = self._state(), self.actuators, self.data, self.model
         ps, pr = act.cylinder.supply_pa, act.cylinder.return_pa
         length, measuring, step, qadr = d.qpos[self.qadr], self.measuring, act.step, self.qadr
-        pressure_force = None
         for k in range(nstep):
-            if measuring:  # the pressure force acting over the step, for the piston work
-                pressure_force = act.pressure_force_n(state)
-            d.ctrl[self.ids] = act.force_n(state, d.qvel[self.dofadr])
+            pressure_force = act.pressure_force_n(state)  # over the step; the piston work's too
+            d.ctrl[self.ids] = pressure_force - act.friction_n(d.qvel[self.dofadr])
             self.mujoco.mj_step(m, d)
             new = d.qpos[qadr]  # a copy (fancy indexing)
             try:
