@@ -32,6 +32,7 @@ trot (its stance feet do not slip), ramped up from rest over ``ramp_s``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -195,17 +196,18 @@ class StanceForces:
 
 def _rotation_error(rotation: np.ndarray) -> np.ndarray:
     """Rotation vector taking the trunk back to level and heading +X, world axes [rad]."""
-    cos = np.clip(0.5 * (np.trace(rotation) - 1.0), -1.0, 1.0)
-    angle = float(np.arccos(cos))
-    axis = 0.5 * np.array(
-        [
-            rotation[2, 1] - rotation[1, 2],
-            rotation[0, 2] - rotation[2, 0],
-            rotation[1, 0] - rotation[0, 1],
-        ]
-    )
-    scale = 1.0 if angle < 1e-9 else angle / np.sin(angle)
-    return -scale * axis
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
+    cos = min(max(0.5 * (r00 + r11 + r22 - 1.0), -1.0), 1.0)
+    angle = math.acos(cos)
+    scale = 1.0 if angle < 1e-9 else angle / math.sin(angle)
+    return np.array([r21 - r12, r02 - r20, r10 - r01]) * (-0.5 * scale)
+
+
+def _cross(omega: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """Each row of r turned by omega: omega x r_k, (k, 3) (np.cross's arithmetic, no overhead)."""
+    wx, wy, wz = omega.tolist()
+    x, y, z = r.T
+    return np.stack([wy * z - wz * y, wz * x - wx * z, wx * y - wy * x], axis=-1)
 
 
 @dataclass
@@ -257,6 +259,13 @@ class TrotController:
         stance = np.tile([0.0, 0.0, -params.leg.nominal_height], (4, 1))
         self._jacobian = self.maps.evaluate(stance, 0 * stance, 0 * stance).jacobian
         self._memory = _SwingMemory()
+        g = self.gains  # the gains as arrays, once (the trunk wrench uses them every step)
+        self._kp, self._kv = np.asarray(g.position), np.asarray(g.velocity)
+        self._kr, self._kw = np.asarray(g.orientation), np.asarray(g.angular_velocity)
+        self._ramp_acc = (
+            self.axis * self.speed_m_s / self.ramp_s if self.ramp_s > 0 else 0 * self.axis
+        )
+        self._gravity_acc = np.array([0.0, 0.0, params.leg.gravity])
         self._origin_m: np.ndarray | None = None
         self._com_error_m = np.zeros(3)
         self.saturation_count = 0
@@ -293,24 +302,20 @@ class TrotController:
 
         Force [N], moment about the centre of mass [N m].
         """
-        g = self.gains
         _, v_cmd = self.command(m.t_s)
         target = com_m - self._com_error_m
         frame = self.walk_frame
         acc = frame.T @ (
-            np.asarray(g.position) * (frame @ (target - com_m))
-            + np.asarray(g.velocity) * (frame @ (v_cmd - m.trunk_velocity_m_s))
+            self._kp * (frame @ (target - com_m))
+            + self._kv * (frame @ (v_cmd - m.trunk_velocity_m_s))
         )
         u = m.t_s - self.schedule.start_s
-        ramp = (
-            self.axis * self.speed_m_s / self.ramp_s if 0.0 < u < self.ramp_s else np.zeros(3)
-        )  # feed-forward
-        force = self.body.mass_kg * (acc + ramp + np.array([0.0, 0.0, self.params.leg.gravity]))
-        alpha = (
-            np.asarray(g.orientation) * _rotation_error(m.trunk_rotation)
-            - np.asarray(g.angular_velocity) * omega_w
-        )
-        inertia_w = m.trunk_rotation @ self.body.inertia_kg_m2 @ m.trunk_rotation.T
+        if 0.0 < u < self.ramp_s:  # feed-forward of the speed ramp
+            acc = acc + self._ramp_acc
+        force = self.body.mass_kg * (acc + self._gravity_acc)
+        alpha = self._kr * _rotation_error(m.trunk_rotation) - self._kw * omega_w
+        rot = m.trunk_rotation
+        inertia_w = rot @ self.body.inertia_kg_m2 @ rot.T
         return np.concatenate([force, inertia_w @ alpha])
 
     def sense(self, m: Measurement, phase: LegPhase) -> Sensed:
@@ -353,7 +358,7 @@ class TrotController:
             self.schedule.swing_s,
             sensed.feet_w,
         )
-        pos, vel, acc, world = (np.full((4, 3), np.nan) for _ in range(4))
+        pos, vel, acc, world = np.full((4, 4, 3), np.nan)
         legs = np.flatnonzero(sensed.swing)
         if legs.size == 0:
             return SwingTargets(pos, vel, acc, world)
@@ -388,7 +393,7 @@ class TrotController:
             swing_s,
             self.swing,
         )
-        hip_velocity = m.trunk_velocity_m_s + np.cross(sensed.omega_w, hips_w)
+        hip_velocity = m.trunk_velocity_m_s + _cross(sensed.omega_w, hips_w)
         pos[legs] = (target.position_m - m.trunk_position_m - hips_w) @ rot
         vel[legs] = (target.velocity_m_s - hip_velocity) @ rot
         acc[legs] = target.acceleration_m_s2 @ rot

@@ -8,6 +8,7 @@ is eq. 106 (:mod:`leg_pin.motion.gait`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +21,7 @@ PAIRS = (("lf", "rh"), ("rf", "lh"))
 #: Cycle offset of each leg in LEG_NAMES order, as a fraction of the period: 0 for pair 0, 1/2 for
 #: pair 1.
 LEG_OFFSET = np.array([0.0 if leg in PAIRS[0] else 0.5 for leg in LEG_NAMES])
+_OFFSETS = tuple(float(x) for x in LEG_OFFSET)
 
 
 @dataclass(frozen=True)
@@ -84,13 +86,24 @@ class TrotSchedule:
             The :class:`LegPhase`. Before ``start_s`` every leg stands (stance, infinite duration);
             a leg of pair 1 stands until its own first lift-off, half a period later.
         """
-        cycle = (
-            t_s - self.start_s
-        ) / self.period_s - LEG_OFFSET  # cycles since each leg's first lift-off
-        standing = cycle < 0.0
-        u = np.mod(cycle, 1.0) * self.period_s
-        swing = (~standing) & (u < self.swing_s)
-        since = np.where(swing, u, u - self.swing_s)
-        since = np.where(standing, t_s, since)
-        duration = np.where(standing, np.inf, self.swing_s)
-        return LegPhase(stance=~swing, phase_time_s=since, phase_duration_s=duration)
+        # One leg at a time in plain floats (four legs: numpy's per-call overhead would dominate);
+        # Python's float % is numpy's np.mod, so the phases are the same bits.
+        stance, since, duration = [], [], []
+        swing_s, cycles = self.swing_s, (t_s - self.start_s) / self.period_s
+        for offset in _OFFSETS:
+            cycle = cycles - offset  # cycles since the leg's first lift-off
+            if cycle < 0.0:  # standing until its first lift-off
+                stance.append(True)
+                since.append(t_s)
+                duration.append(math.inf)
+                continue
+            u = (cycle % 1.0) * self.period_s
+            swing = u < swing_s
+            stance.append(not swing)
+            since.append(u if swing else u - swing_s)
+            duration.append(swing_s)
+        return LegPhase(
+            stance=np.array(stance),
+            phase_time_s=np.array(since),
+            phase_duration_s=np.array(duration),
+        )

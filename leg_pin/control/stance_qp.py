@@ -31,6 +31,7 @@ Built apart from solved: :func:`build_stance_qp` gives the :class:`StanceProblem
 
 from __future__ import annotations
 
+import functools
 import sys
 import types
 from dataclasses import dataclass
@@ -134,7 +135,7 @@ def wrench_matrix(feet_from_com_m: np.ndarray) -> np.ndarray:
     r = np.asarray(feet_from_com_m, dtype=float)
     n = r.shape[0]
     a = np.zeros((6, n, 3))
-    a[[0, 1, 2], :, [0, 1, 2]] = 1.0
+    a[0, :, 0] = a[1, :, 1] = a[2, :, 2] = 1.0
     x, y, z = r.T
     # moment rows: r x f = [[0, -z, y], [z, 0, -x], [-y, x, 0]] f
     a[3, :, 1], a[3, :, 2] = -z, y
@@ -163,13 +164,9 @@ def constraints(
         C (8 n, 3 n) [-, N/N], l and u (8 n,) [N].
     """
     s, n = settings, tau0_n.shape[0]
-    blocks = np.zeros((n, 8, 3))
-    mu = s.friction
-    blocks[:, :4] = [[1.0, 0.0, -mu], [-1.0, 0.0, -mu], [0.0, 1.0, -mu], [0.0, -1.0, -mu]]
-    blocks[:, 4, 2] = 1.0
-    blocks[:, 5:] = statics_world
-    c = np.zeros((n, 8, n, 3))
-    c[np.arange(n), :, np.arange(n), :] = blocks
+    c = _constraint_template(s.friction, n).copy()
+    for k in range(n):  # the cylinder rows: each leg's statics in its own block
+        c[8 * k + 5 : 8 * k + 8, 3 * k : 3 * k + 3] = statics_world[k]
     lo = np.empty((n, 8))
     hi = np.empty((n, 8))
     lo[:, :4], hi[:, :4] = -np.inf, 0.0
@@ -177,7 +174,23 @@ def constraints(
     tau_min_n, tau_max_n = tau_range_n
     lo[:, 5:] = s.tau_margin * tau_min_n - tau0_n
     hi[:, 5:] = s.tau_margin * tau_max_n - tau0_n
-    return c.reshape(8 * n, 3 * n), lo.ravel(), hi.ravel()
+    return c, lo.ravel(), hi.ravel()
+
+
+@functools.lru_cache(maxsize=32)
+def _constraint_template(friction: float, n: int) -> np.ndarray:
+    """C with its friction and normal-force rows filled, the cylinder rows zero, (8 n, 3 n).
+
+    Cached per (mu, n): a control step copies it and fills in the statics. Read only.
+    """
+    c = np.zeros((n, 8, n, 3))
+    rows = [[1.0, 0.0, -friction], [-1.0, 0.0, -friction], [0.0, 1.0, -friction]]
+    rows += [[0.0, -1.0, -friction], [0.0, 0.0, 1.0]]
+    for k in range(n):
+        c[k, :5, k, :] = rows
+    c = c.reshape(8 * n, 3 * n)
+    c.flags.writeable = False
+    return c
 
 
 def build_stance_qp(
@@ -208,11 +221,20 @@ def build_stance_qp(
     """
     s, n = settings, feet_from_com_m.shape[0]
     a = wrench_matrix(feet_from_com_m)
-    w = np.array([s.force_weight] * 3 + [s.moment_weight] * 3)
-    h = a.T @ (w[:, None] * a) + s.regularisation * np.eye(3 * n)
+    w = _wrench_weights(s.force_weight, s.moment_weight)
+    h = a.T @ (w[:, None] * a)
+    h.flat[:: 3 * n + 1] += s.regularisation  # + alpha 1
     g = -a.T @ (w * wrench)
     c, lo, hi = constraints(tau0_n, statics_world, s, tau_range_n)
     return StanceProblem(a, h, g, c, lo, hi, float(weight_n))
+
+
+@functools.lru_cache(maxsize=8)
+def _wrench_weights(force_weight: float, moment_weight: float) -> np.ndarray:
+    """W's diagonal, (6,): the force rows' weight, then the moment rows' (read only)."""
+    w = np.array([force_weight] * 3 + [moment_weight] * 3)
+    w.flags.writeable = False
+    return w
 
 
 def _proxsuite() -> Any:
