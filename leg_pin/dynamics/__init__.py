@@ -15,7 +15,7 @@
 Nothing here caches models or results at module level: a caller keeps the model it built
 (``get_model(name, params)``) as long as it needs it.
 
-Adding a model
+Adding a model:
     1. Write a class with a ``name`` (its registry name), a ``params`` attribute
        (:class:`~leg_pin.model.params.LegParameters`), a constructor ``Model(params=None)``
        (``None``: the packaged leg; otherwise build everything for ``params``, in memory) and
@@ -34,11 +34,12 @@ Adding a model
        first ``get_model("mujoco")``, so looking up another model never imports MuJoCo. A model
        outside the package registers at run time::
 
-           from leg_pin.dynamics import register_model
-           register_model("mine", MyModel)           # or "package.module:MyModel"
+            from leg_pin.dynamics import register_model
+            register_model("mine", MyModel)           # or "package.module:MyModel"
 
-       Names are lower-case identifiers; registering a taken name raises
-       :class:`~leg_pin.errors.DynamicsModelError` unless ``replace=True``.
+        Names are lower-case identifiers; registering a taken name raises
+        :class:`~leg_pin.errors.DynamicsModelError` unless ``replace=True``.
+
     3. Test it against ``"hand"`` through the interface, as ``tests/dynamics/test_registry.py`` does
        for ``"pinocchio"`` (same tau, lengths, ldot, lddot on random reachable motions; a varied
        leg); :func:`leg_pin.analysis.validation.compare_on_gait` runs a gait through both.

@@ -9,12 +9,14 @@ from .._util.lazy import lazy_exports
 if TYPE_CHECKING:
     from .gait import FootTrajectory, GaitSpec, gait_trajectory
     from .trajectory_csv import read_csv, write_csv
+    from .trot import TrotSpec
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
     "FootTrajectory": "gait",
     "GaitSpec": "gait",
     "gait_trajectory": "gait",
+    "TrotSpec": "trot",
     "read_csv": "trajectory_csv",
     "write_csv": "trajectory_csv",
 }
@@ -22,6 +24,7 @@ _EXPORTS = {
 __all__ = [
     "FootTrajectory",
     "GaitSpec",
+    "TrotSpec",
     "gait_trajectory",
     "read_csv",
     "write_csv",

@@ -25,7 +25,8 @@ Typical use for the leg::
     params = load_parameters("my_leg.yaml")  # or default_parameters(), the packaged leg
     leg = load_pinocchio("leg", params)  # the leg of those parameters
     rec = record_foot_motion(leg, t_s, foot_m, params=params, ground_force_n=f_n,
-    ground_z_m=-params.nominal_height) rec.write_html("gait.html")
+                             ground_z_m=-params.nominal_height)
+    rec.write_html("gait.html")
 """
 
 from __future__ import annotations
