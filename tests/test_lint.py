@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-PATHS = ["leg_pin", "scripts", "tests", ".ci"]
+PATHS = ["leg_pin", "scripts", "tests", "examples", ".ci"]
 
 
 def _ruff(*args: str) -> subprocess.CompletedProcess:

@@ -4,8 +4,8 @@ the output.
 
 A block that does not mention leg_pin must run without importing it (the plain-Pinocchio snippet
 needs only pinocchio and pyyaml). The README stays a front page (at most 250 lines: what it is,
-Quick start, the commands, loading in other tools, architecture, links); the rest lives in
-``docs/``, whose pages tests/test_docs.py builds and runs.
+its pictures, Quick start, the commands, loading in other tools, architecture, links); the rest
+lives in ``docs/``, whose pages tests/test_docs.py builds and runs.
 """
 
 from __future__ import annotations
@@ -36,6 +36,17 @@ def test_the_readme_is_a_front_page():
         "Architecture",
         "Documentation",
     ]
+
+
+def test_the_readme_opens_with_the_models_pictures_and_a_bare_quick_start():
+    """Who it is for, the leg and the quadruped as MuJoCo draws them, then three commands alone."""
+    opening, rest = README.split("\n## Quick start\n", 1)
+    pictures = re.findall(r'<img src="([^"]+)"[^>]* alt="([^"]+)">', opening)
+    assert [src for src, _ in pictures] == ["mjcf/quadruped.png", "mjcf/hybrid_leg.png"]
+    assert all((REPO / src).is_file() and len(alt.split()) >= 5 for src, alt in pictures)
+    assert "for robotics researchers" in opening.lower()
+    section = rest.split("\n## ", 1)[0].strip()
+    assert section.startswith("```bash\n") and section.endswith("```") and section.count("```") == 2
 
 
 def test_the_commands_table_lists_every_subcommand():
