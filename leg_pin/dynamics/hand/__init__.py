@@ -6,10 +6,15 @@ The paper's method, eq. 11-104.
   foot-coordinate maps and energies of :class:`~leg_pin.dynamics.base.FootCoordinateModel`);
 * :mod:`.velocity`: the explicit velocity model GV, G_i, GC_i (eq. 31-86) and the body
   accelerations;
-* :mod:`.lagrangian`: D, H v, Wg, T, U and the inverse dynamics tau = GV^-T (f - f_ground).
+* :mod:`.lagrangian`: D, H v, Wg, T, U and the inverse dynamics tau = GV^-T (f - f_ground);
+* :mod:`.compiled`: :class:`CompiledLegMaps`, the forward kinematics and the inverse dynamics
+  (affine in the ground force) of a few samples per call, compiled with numba (imported on first
+  use only), for a controller.
 
 Private helpers: ``_mechanism`` (position level), ``_forces`` (Kane's lumped fast path),
-``_bodies`` (body by body), ``_coordinates`` (the foot's spherical coordinates, input checks).
+``_bodies`` (body by body), ``_coordinates`` (the foot's spherical coordinates, input checks),
+``_formulas`` (the inverse dynamics written out flat, for numpy and numba), ``_batch`` (the
+vectorised path of :class:`HandModel`), ``_kernels`` (the numba compilation).
 Nothing here imports Pinocchio or MuJoCo.
 """
 
@@ -20,6 +25,7 @@ from typing import TYPE_CHECKING
 from ..._util.lazy import lazy_exports
 
 if TYPE_CHECKING:
+    from .compiled import AffineLegForces, CompiledLegMaps
     from .lagrangian import (
         BODY_NAMES,
         SINGULARITY_TOLERANCE,
@@ -36,6 +42,8 @@ if TYPE_CHECKING:
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
+    "AffineLegForces": "compiled",
+    "CompiledLegMaps": "compiled",
     "BODY_NAMES": "lagrangian",
     "SINGULARITY_TOLERANCE": "lagrangian",
     "HandDynamics": "lagrangian",
@@ -56,6 +64,8 @@ __all__ = [
     "BODY_NAMES",
     "SINGULARITY_TOLERANCE",
     "AccelerationModel",
+    "AffineLegForces",
+    "CompiledLegMaps",
     "HandDynamics",
     "HandModel",
     "VelocityModel",

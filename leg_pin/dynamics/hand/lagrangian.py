@@ -39,14 +39,15 @@ All functions are vectorised over N samples and accept one sample as shape (3,).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import functools
+from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
 from ..._util.samples import sample_array
 from ...errors import LegPinError
-from ...model.kinematics import LegPose
+from ...model.kinematics import LegPose, inverse_kinematics
 from ...model.params import LegParameters
 from ._bodies import BodyTable
 from ._coordinates import SINGULARITY_TOLERANCE, FootCoordinates, foot_jacobian
@@ -70,6 +71,9 @@ __all__ = [
 class HandDynamics:
     """Inverse dynamics of N samples from the hand-derived Lagrangian model.
 
+    Its :attr:`pose` is computed from :attr:`foot` on first read, unless the constructor's
+    init-only ``known_pose`` gives it (the reference path has it at hand).
+
     Attributes:
         tau: Cylinder forces (upper AB, lower CD, swing KN), (N, 3) [N]; > 0 pushes apart.
         lengths: Cylinder lengths (l2, l4, l8), (N, 3) [m].
@@ -78,7 +82,8 @@ class HandDynamics:
         f: Generalised force at the foot, f = D a + H v + Wg, (N, 3) [N] (eq. 102).
         Wg: Its gravity part, (N, 3) [N].
         f_ground: Force of the ground on the foot used, (N, 3) [N].
-        pose: The analytic pose of the samples.
+        foot: The foot points of the samples, (N, 3) [m].
+        params: The leg parameters of the model.
     """
 
     tau: npt.NDArray[np.float64]
@@ -88,7 +93,22 @@ class HandDynamics:
     f: npt.NDArray[np.float64]
     Wg: npt.NDArray[np.float64]
     f_ground: npt.NDArray[np.float64]
-    pose: LegPose
+    foot: npt.NDArray[np.float64]
+    params: LegParameters = field(repr=False)
+    known_pose: InitVar[LegPose | None] = None
+
+    def __post_init__(self, known_pose: LegPose | None) -> None:
+        """Keep a pose given at construction (what :attr:`pose` would compute)."""
+        if known_pose is not None:
+            self.__dict__["pose"] = known_pose
+
+    @functools.cached_property
+    def pose(self) -> LegPose:
+        """The analytic pose of the samples, computed on first read.
+
+        :func:`~leg_pin.model.kinematics.inverse_kinematics` of :attr:`foot`.
+        """
+        return inverse_kinematics(self.foot, self.params)
 
 
 def mass_matrix(
@@ -265,5 +285,7 @@ def inverse_dynamics(
         f=model.foot_force(f_u, ju),
         Wg=model.foot_force(gravity_force_u(model.geo, model.params.gravity), ju),
         f_ground=np.array(f_ground),
-        pose=model.pose,
+        foot=model.foot,
+        params=model.params,
+        known_pose=model.pose,
     )

@@ -11,6 +11,7 @@ import numpy.typing as npt
 from ...model.params import LegParameters, resolve_parameters
 from ..base import DynamicsResult
 from . import lagrangian, velocity
+from ._batch import fast_inverse_dynamics
 
 __all__ = ["HandModel"]
 
@@ -45,7 +46,11 @@ class HandModel:
     ) -> DynamicsResult:
         """Cylinder forces along a foot motion.
 
-        See :func:`~leg_pin.dynamics.hand.lagrangian.inverse_dynamics`.
+        See :func:`~leg_pin.dynamics.hand.lagrangian.inverse_dynamics` (the reference): this runs
+        the same equations written out flat, vectorised over the samples, and agrees with it to
+        round-off; a call with a sample near a border of the workspace or a singularity, or
+        with inputs other than finite (N, 3) arrays, is the reference's (its errors, its answer).
+        The result's ``pose`` is computed on first read.
 
         Args:
             p: Foot positions, (N, 3) [m], hip frame.
@@ -58,7 +63,7 @@ class HandModel:
             The :class:`~leg_pin.dynamics.base.DynamicsResult`; ``details`` is the
             :class:`~leg_pin.dynamics.hand.lagrangian.HandDynamics`.
         """
-        result = lagrangian.inverse_dynamics(p, v, a, f_ground, params=self.params)
+        result = fast_inverse_dynamics(p, v, a, f_ground, self.params)
         return DynamicsResult(
             self.name, result.tau, result.lengths, result.ldot, result.lddot, result
         )
