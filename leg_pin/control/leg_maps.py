@@ -6,12 +6,13 @@ A right leg is the single leg mirrored in the trunk's XZ plane, S = diag(1, -1, 
 velocity and forces in its hip frame are S times the single leg's, its cylinder lengths and forces
 are the single leg's.
 
-One evaluation (:meth:`LegMaps.evaluate`) makes two vectorised calls whatever the number of legs:
-the forward kinematics of the measured lengths, and one inverse-dynamics call of 16 samples (per
-leg: its motion with no ground force, and the same motion with a unit ground force along each
-hip-frame axis). The model is affine in the ground force, tau = tau_0 - GV^-T f_ground (GV: l_dot =
-GV v), so the differences give the exact statics map GV^-T and with it the foot Jacobian GV^-1 (no
-finite differences).
+One evaluation (:meth:`LegMaps.evaluate`) is one call of the compiled model
+(:class:`~leg_pin.dynamics.hand.CompiledLegMaps`) for the four legs: each leg's cylinder forces as
+an affine function of its ground force, tau = tau_0 + B f_ground, with the exact statics map B =
+-GV^-T (GV: l_dot = GV v) in closed form, and with it the foot Jacobian GV^-1. The compiled model
+equals the general, vectorised hand model to round-off (tests/control/test_leg_maps.py: 1e-12
+relative); at four samples numpy's per-call overhead made that model cost some 0.4 ms per call,
+the compiled one costs microseconds (``leg-pin bench``, ``leg_maps_us``).
 """
 
 from __future__ import annotations
@@ -20,17 +21,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dynamics import get_model
+from ..dynamics.hand import CompiledLegMaps
 from ..model.description import cylinder_force_range_n
-from ..model.kinematics import forward_kinematics
 from ..model.quadruped_description import LEG_NAMES, MIRROR_Y, QuadrupedParameters, is_mirrored
 
-#: Unit ground force of the statics samples [N] (the model is affine in it: any size is exact;
-#: 1 kN keeps the differences well above the round-off of forces of a few kN).
-UNIT_FORCE_N = 1000.0
 #: Mirror of each leg (LEG_NAMES order): S for the right legs, identity for the left ones, (4, 3,
 #: 3).
 MIRRORS = np.stack([MIRROR_Y if is_mirrored(leg) else np.eye(3) for leg in LEG_NAMES])
+#: The mirrors' diagonals, (4, 3): S x = SIGNS * x for a vector x of each leg.
+SIGNS = np.ascontiguousarray(np.diagonal(MIRRORS, axis1=1, axis2=2))
 
 
 @dataclass(frozen=True)
@@ -77,6 +76,9 @@ class AffineCylinderForces:
 class LegMaps:
     """The four legs' maps between cylinder space and their feet (hip frames).
 
+    Building one compiles the leg maps (numba, a few seconds once per installation) or loads them
+    from numba's cache (some 0.5 s per process), so that no control step pays for it.
+
     Args:
         params: Quadruped parameters (its legs' parameters are used).
 
@@ -94,9 +96,8 @@ class LegMaps:
         self.params = params.leg
         pull, push = cylinder_force_range_n(self.params)
         self.tau_min_n, self.tau_max_n = -pull, push
-        self.model = get_model(
-            "hand", self.params
-        )  # built once: evaluate() runs every control step
+        self.compiled = CompiledLegMaps(self.params)  # packed once: evaluate() runs every step
+        self.compiled.warm_up()  # compiled, or loaded from numba's cache, before the first step
 
     @property
     def tau_range_n(self) -> tuple[float, float]:
@@ -118,8 +119,7 @@ class LegMaps:
         Raises:
             WorkspaceError: Lengths outside the stroke or that cannot assemble the leg.
         """
-        p_leg = forward_kinematics(lengths_m, self.params, check=False).foot
-        foot = np.einsum("kij,kj->ki", MIRRORS, p_leg)
+        foot = SIGNS * self.compiled.forward_kinematics(lengths_m)
         velocity = np.einsum("kij,kj->ki", jacobian, rates_m_s)
         return LegState(foot, velocity, jacobian)
 
@@ -141,19 +141,8 @@ class LegMaps:
             WorkspaceError: A foot outside its leg's workspace.
             SingularityError: A singular configuration.
         """
-        p, v, a = (
-            np.einsum("kij,kj->ki", MIRRORS, x) for x in (foot_m, velocity_m_s, acceleration_m_s2)
+        maps = self.compiled.affine_inverse_dynamics(
+            SIGNS * foot_m, SIGNS * velocity_m_s, SIGNS * acceleration_m_s2
         )
-        f = np.zeros((4, 4, 3))
-        f[:, 1:, :] = UNIT_FORCE_N * np.eye(3)
-        p, v, a = (np.repeat(x, 4, axis=0) for x in (p, v, a))
-        result = self.model.inverse_dynamics(p, v, a, f.reshape(16, 3))
-        tau = result.tau.reshape(4, 4, 3)
-        tau0 = tau[:, 0, :]
-        per_unit = (tau[:, 1:, :] - tau0[:, None, :]).transpose(
-            0, 2, 1
-        ) / UNIT_FORCE_N  # d tau / d f_leg
-        statics = per_unit @ MIRRORS  # f_leg = S f_hip
-        return AffineCylinderForces(
-            tau0, statics, result.lengths[::4].copy(), result.ldot[::4].copy()
-        )
+        statics = maps.statics * SIGNS[:, None, :]  # d tau / d f_leg, and f_leg = S f_hip
+        return AffineCylinderForces(maps.tau0_n, statics, maps.lengths_m, maps.rates_m_s)

@@ -183,12 +183,12 @@ def _constraint_template(friction: float, n: int) -> np.ndarray:
 
     Cached per (mu, n): a control step copies it and fills in the statics. Read only.
     """
-    c = np.zeros((n, 8, n, 3))
+    blocks = np.zeros((n, 8, n, 3))
     rows = [[1.0, 0.0, -friction], [-1.0, 0.0, -friction], [0.0, 1.0, -friction]]
     rows += [[0.0, -1.0, -friction], [0.0, 0.0, 1.0]]
     for k in range(n):
-        c[k, :5, k, :] = rows
-    c = c.reshape(8 * n, 3 * n)
+        blocks[k, :5, k, :] = rows
+    c = blocks.reshape(8 * n, 3 * n)
     c.flags.writeable = False
     return c
 

@@ -82,3 +82,49 @@ def test_statics_map_is_the_virtual_work_of_the_velocity_model():
         assert_close(
             dyn.statics[k], -np.linalg.inv(gv).T @ MIRRORS[k], rtol=1e-10, what="d tau / d f"
         )
+
+
+def _reference_maps(params, feet, velocity, acceleration):
+    """The legs' maps from the general hand model (the controller's former path): per leg its motion
+    with no ground force and with a 1 kN ground force along each hip-frame axis (the model is affine
+    in the ground force), 16 samples in one vectorised call."""
+    from leg_pin.dynamics import get_model
+
+    model = get_model("hand", params.leg)
+    p, v, a = (np.einsum("kij,kj->ki", MIRRORS, x) for x in (feet, velocity, acceleration))
+    unit = np.zeros((4, 4, 3))
+    unit[:, 1:, :] = 1000.0 * np.eye(3)
+    result = model.inverse_dynamics(
+        *(np.repeat(x, 4, axis=0) for x in (p, v, a)), unit.reshape(16, 3)
+    )
+    tau = result.tau.reshape(4, 4, 3)
+    statics = (tau[:, 1:, :] - tau[:, :1, :]).transpose(0, 2, 1) / 1000.0 @ MIRRORS
+    return tau[:, 0, :], statics, result.lengths[::4], result.ldot[::4]
+
+
+def test_compiled_leg_maps_equal_the_general_hand_model_on_random_states():
+    from leg_pin.model.kinematics import reachable
+
+    params = load_quadruped_parameters()
+    maps = LegMaps(params)
+    rng = np.random.default_rng(27)
+    checked = 0
+    while checked < 50:
+        feet = np.array([0.0, 0.0, -0.8]) + rng.uniform(-1, 1, (4, 3)) * [0.3, 0.1, 0.12]
+        if not reachable(np.einsum("kij,kj->ki", MIRRORS, feet), params.leg).all():
+            continue
+        velocity, acceleration = rng.normal(0, 1.0, (4, 3)), rng.normal(0, 20.0, (4, 3))
+        dyn = maps.evaluate(feet, velocity, acceleration)
+        tau0, statics, lengths, rates = _reference_maps(params, feet, velocity, acceleration)
+        scale = max(1.0, float(np.abs(tau0).max()))
+        # tau = tau0 + B f: compared under a ground force of a stance's size
+        f = rng.normal(0, 3000.0, (4, 3))
+        tau_ref = tau0 + np.einsum("kij,kj->ki", statics, f)
+        tau = dyn.tau0_n + np.einsum("kij,kj->ki", dyn.statics, f)
+        assert np.abs(dyn.tau0_n - tau0).max() <= 1e-12 * scale
+        assert np.abs(tau - tau_ref).max() <= 1e-12 * max(scale, float(np.abs(tau_ref).max()))
+        assert np.abs(dyn.lengths_m - lengths).max() <= 1e-12
+        assert np.abs(dyn.rates_m_s - rates).max() <= 1e-12 * max(1.0, float(np.abs(rates).max()))
+        state = maps.feet(lengths, rates, dyn.jacobian)
+        assert np.abs(state.foot_m - feet).max() <= 1e-12  # forward kinematics inverts them
+        checked += 1
