@@ -256,11 +256,31 @@ def pareto_columns(run: DesignRun) -> list[str]:
     return ["evaluation", *run.problem.names, *objectives, *metrics, "params_file"]
 
 
+#: Unit of a column by the suffix of its name (the project names quantities with their units).
+_UNIT_SUFFIXES = (("_m3_s", "m^3/s"), ("_deg", "deg"), ("_m", "m"), ("_n", "N"), ("_w", "W"))
+
+
+def column_unit(name: str) -> str:
+    """The unit of a ``pareto.csv`` column, from its name's suffix.
+
+    ``_m`` metres, ``_deg`` degrees, ``_n`` newtons, ``_w`` watts, ``_m3_s`` cubic metres per
+    second; ``evaluation`` and ``params_file`` are labels (``-``); a name with none of these
+    suffixes is a ratio (``1``: eta, the margins and fractions).
+
+    Args:
+        name: The column's name.
+    """
+    if name in ("evaluation", "params_file"):
+        return "-"
+    return next((unit for suffix, unit in _UNIT_SUFFIXES if name.endswith(suffix)), "1")
+
+
 def _pareto_csv(run: DesignRun, files: dict[int, Path], out: Path) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     columns = pareto_columns(run)
     metric_names = columns[1 + len(run.problem.names) + len(run.problem.objectives) : -1]
+    buffer.write("# units: " + ",".join(column_unit(c) for c in columns) + "\n")
     writer.writerow(columns)
     for i in run.pareto_indices():
         e = run.evaluations[i]

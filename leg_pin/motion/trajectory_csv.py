@@ -5,6 +5,10 @@ Columns (header row first, in this order)::
     t,px,py,pz,vx,vy,vz,ax,ay,az,fx_ground,fy_ground,fz_ground,
     l_upper,l_lower,l_swing,ldot_upper,ldot_lower,ldot_swing,tau_upper,tau_lower,tau_swing
 
+:func:`write_csv` puts one comment line before the header, ``# units: s,m,m,m,m/s,...``: each
+column's unit, in column order (``pandas.read_csv(path, comment="#")`` and ``numpy.loadtxt``
+skip it; :func:`read_csv` skips any leading ``#`` lines).
+
 t [s]; foot position p [m], velocity v [m/s], acceleration a [m/s^2]; force of the ground on the
 foot f_ground [N]; cylinder lengths l [m], their rates ldot [m/s] and forces tau [N] (> 0 pushes
 the cylinder apart) for upper = cylinder AB, lower = CD, swing = KN. Values are written with
@@ -56,6 +60,21 @@ COLUMN_GROUPS = {
 }
 #: The header, exactly.
 COLUMNS = ("t", *(name for group in COLUMN_GROUPS.values() for name in group))
+#: Unit of each column group ("t": seconds).
+GROUP_UNITS = {
+    "t": "s",
+    "p": "m",
+    "v": "m/s",
+    "a": "m/s^2",
+    "f_ground": "N",
+    "lengths": "m",
+    "ldot": "m/s",
+    "tau": "N",
+}
+#: The comment line before the header: every column's unit, in column order.
+UNITS_LINE = "# units: " + ",".join(
+    ["s", *(GROUP_UNITS[group] for group, names in COLUMN_GROUPS.items() for _ in names)]
+)
 
 
 @dataclass(frozen=True)
@@ -196,19 +215,25 @@ def write_csv(
     }
     table = np.column_stack([t, *(_group(name, values, n) for name, values in groups.items())])
     _check_table(table, f"refusing to write {path}", lambda i: f"sample {i}")
-    lines = [",".join(COLUMNS)]
+    lines = [UNITS_LINE, ",".join(COLUMNS)]
     lines.extend(",".join(map(repr, row)) for row in table.tolist())
     write_atomic(path, "\n".join(lines) + "\n")
     return path
 
 
-def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
+def _parse_rows(path: Path, reader: Iterator[list[str]]) -> tuple[np.ndarray, int]:
     """Header check, then every data row parsed straight to floats: an (N, 22) table in file order.
 
-    Rows are converted as they are read (8 bytes per value held, not the text), blank rows are
-    tolerated at the end only, and reading stops past :data:`MAX_ROWS` data rows.
+    Leading comment lines (``#``, e.g. the units line) are skipped. Rows are converted as they are
+    read (8 bytes per value held, not the text), blank rows are tolerated at the end only, and
+    reading stops past :data:`MAX_ROWS` data rows. Returns the table and the header's line number.
     """
     first = next(reader, None)
+    line = 1  # 1-based line number in the file (one row per line)
+    while first and first[0].lstrip().startswith("#"):
+        first = next(reader, None)
+        line += 1
+    header_line = line
     if first is None:
         raise TrajectoryFileError(
             f"{path}: empty file (expected a header row: {','.join(COLUMNS)})"
@@ -229,7 +254,6 @@ def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
     blank: tuple[list[str], int] | None = (
         None  # first blank row since the last data row, and its line
     )
-    line = 1  # 1-based line number in the file (one row per line)
 
     def parse(row: list[str], line: int) -> None:
         if len(row) != len(header):
@@ -257,7 +281,7 @@ def _parse_rows(path: Path, reader: Iterator[list[str]]) -> np.ndarray:
                 f"{path}: more than the limit of {MAX_ROWS} samples (line {line})"
             )
         parse(row, line)
-    return np.frombuffer(values, dtype=float).reshape(-1, len(COLUMNS)).copy()
+    return np.frombuffer(values, dtype=float).reshape(-1, len(COLUMNS)).copy(), header_line
 
 
 def read_csv(path: str | Path) -> GaitTable:
@@ -300,7 +324,7 @@ def read_csv(path: str | Path) -> GaitTable:
     try:
         with path.open(newline="", encoding="utf-8-sig") as handle:
             reader = csv.reader(handle)
-            table = _parse_rows(path, reader)
+            table, header_line = _parse_rows(path, reader)
     except TrajectoryFileError:
         raise
     except UnicodeDecodeError as exc:
@@ -314,7 +338,8 @@ def read_csv(path: str | Path) -> GaitTable:
         raise TrajectoryFileError(f"{path}: line {line}: {exc}") from None
     except OSError as exc:
         raise TrajectoryFileError(f"cannot read gait CSV {path}: {exc.strerror or exc}") from exc
-    _check_table(table, str(path), lambda i: f"line {i + 2}")  # data row i sits on file line i + 2
+    # data row i sits on file line header_line + 1 + i
+    _check_table(table, str(path), lambda i: f"line {header_line + 1 + i}")
     arrays = {"t": table[:, 0].copy()}
     col = 1
     for group in COLUMN_GROUPS:

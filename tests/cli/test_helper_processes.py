@@ -154,7 +154,7 @@ def _consistent_design_folder(out: Path) -> str:
     """The folder is one run's whole result: its report names its seed, its CSV lists its design
     folders."""
     report = (out / "report.md").read_text()
-    rows = (out / "pareto.csv").read_text().splitlines()[1:]
+    rows = (out / "pareto.csv").read_text().splitlines()[2:]  # after the units and the header
     assert len(rows) == len(list(out.glob("design_*"))), (rows, list(out.iterdir()))
     assert (out / "front.png").stat().st_size > 0
     return report

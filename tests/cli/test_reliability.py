@@ -259,7 +259,7 @@ def test_a_design_folder_is_replaced_as_one_unit(tmp_path, capsys, monkeypatch):
     # file kept
     assert _design(out) == 0
     capsys.readouterr()
-    rows = (out / "pareto.csv").read_text().splitlines()[1:]
+    rows = (out / "pareto.csv").read_text().splitlines()[2:]  # after the units and the header
     designs = sorted(p.name for p in out.glob("design_*"))
     assert len(designs) == len(rows) == 1 and (out / "notes.txt").read_text() == "old notes.txt\n"
     assert (out / "report.md").read_text().startswith("#")

@@ -297,7 +297,7 @@ def test_a_run_sizing_the_cylinder_writes_each_designs_hydraulics(written, tmp_p
     result = json.loads(capsys.readouterr().out)
     assert result["objectives"] == HYDRAULIC and result["pareto"]
     with (folder / PARETO_CSV).open(newline="") as handle:
-        header, *rows = list(csv.reader(handle))
+        _, header, *rows = list(csv.reader(handle))  # after the units line
     assert header[1:6] == [BORE, ROD, SUPPLY, *HYDRAULIC]
     base = load_parameters(start).hydraulics.cylinder
     varied = 0

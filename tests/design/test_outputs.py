@@ -27,8 +27,14 @@ from leg_pin.model.params import load_parameters
 
 
 def _pareto_rows(out):
+    """The header and data rows of pareto.csv, after checking its leading units line."""
     with (out / PARETO_CSV).open(newline="") as handle:
-        return list(csv.reader(handle))
+        units, *rows = handle.read().splitlines()
+    header = next(csv.reader(rows[:1]))
+    assert units.startswith("# units: ")
+    unit = dict(zip(header, units.removeprefix("# units: ").split(","), strict=True))
+    assert (unit["evaluation"], unit["peak_force_n"], unit["eta"]) == ("-", "N", "1")
+    return list(csv.reader(rows))
 
 
 def test_pareto_csv_columns_are_unique_and_documented(written, small_run):
@@ -157,3 +163,23 @@ def test_no_pareto_design_writes_a_header_only_csv(tmp_path, small_run):
     header, *rows = _pareto_rows(tmp_path / "out")
     assert rows == [] and summary["pareto"] == [] and len(header) == len(set(header))
     assert np.isfinite(summary["baseline"]["peak_force_n"])
+
+
+@pytest.mark.parametrize(
+    ("name", "unit"),
+    [
+        ("geometry.l3_m", "m"),
+        ("geometry.theta3_deg", "deg"),
+        ("peak_force_upper_n", "N"),
+        ("mean_hydraulic_power_w", "W"),
+        ("peak_supply_flow_m3_s", "m^3/s"),
+        ("min_stroke_distance_m", "m"),
+        ("eta", "1"),
+        ("min_hydraulic_margin", "1"),
+        ("params_file", "-"),
+    ],
+)
+def test_pareto_column_units_follow_the_names(name, unit):
+    from leg_pin.design.outputs import column_unit
+
+    assert column_unit(name) == unit

@@ -31,12 +31,19 @@ def test_csv_round_trip_is_exact(tmp_path):
     lengths, ldot, tau = _dynamics_like(len(traj), 7)
     path = write_csv(tmp_path / "gait.csv", traj, lengths, ldot, tau)
     lines = path.read_text().splitlines()
-    assert lines[0] == ",".join(COLUMNS)
+    # the units line, one unit per column, then the header (column names unchanged)
     assert lines[0] == (
+        "# units: s,m,m,m,m/s,m/s,m/s,m/s^2,m/s^2,m/s^2,N,N,N,m,m,m,m/s,m/s,m/s,N,N,N"
+    )
+    assert len(lines[0].removeprefix("# units: ").split(",")) == len(COLUMNS)
+    assert lines[1] == ",".join(COLUMNS)
+    assert lines[1] == (
         "t,px,py,pz,vx,vy,vz,ax,ay,az,fx_ground,fy_ground,fz_ground,l_upper,l_lower,l_swing,"
         "ldot_upper,ldot_lower,ldot_swing,tau_upper,tau_lower,tau_swing"
     )
-    assert len(lines) == 1 + len(traj)
+    assert len(lines) == 2 + len(traj)
+    # numpy reads it as a table of numbers with its comment and header skipped
+    assert np.loadtxt(path, delimiter=",", skiprows=2).shape == (len(traj), len(COLUMNS))
     table = read_csv(path)
     for name, expected in [
         ("t", traj.t),
