@@ -363,8 +363,9 @@ class TrotController:
         if legs.size == 0:
             return SwingTargets(pos, vel, acc, world)
         lifted = mem.was_stance[legs]
-        mem.start_m[legs[lifted]] = feet_w[legs[lifted]]
-        mem.hold_xy_m[legs[lifted]] = feet_w[legs[lifted], :2]
+        if lifted.any():  # lift-off: the path starts where the foot is
+            mem.start_m[legs[lifted]] = feet_w[legs[lifted]]
+            mem.hold_xy_m[legs[lifted]] = feet_w[legs[lifted], :2]
         hips_w = (rot @ self.hips_m[legs].T).T
         scheduled = phase.stance[legs]
         timed = np.where(np.isfinite(phase.phase_duration_s[legs]), phase.phase_time_s[legs], 0.0)

@@ -116,20 +116,23 @@ def swing_target(
         settings: Touchdown depth and descent speed.
     """
     since = np.asarray(since_s, dtype=float)
-    u = np.clip(since, 0.0, swing_s)
+    u = np.minimum(np.maximum(since, 0.0), swing_s)
     s, sd, sdd = parabolic(u, swing_s, 1.0)
     z, zd, zdd = cycloid_lift(u, swing_s, lift_m)
-    end = np.column_stack([end_xy_m, np.full(len(u), ground_z_m - settings.touchdown_depth_m)])
-    span = end - start_m
+    span = np.empty((len(u), 3))  # lift-off point -> foothold (at the touchdown height)
+    span[:, :2] = end_xy_m
+    span[:, 2] = ground_z_m - settings.touchdown_depth_m
+    span -= start_m
     position = start_m + span * s[:, None]
     velocity = span * sd[:, None]
     acceleration = span * sdd[:, None]
     position[:, 2] += z
     velocity[:, 2] += zd
     acceleration[:, 2] += zdd
-    late = np.maximum(since - swing_s, 0.0)
-    position[:, 2] -= settings.descend_m_s * late
-    is_late = late > 0.0
-    velocity[is_late] = (0.0, 0.0, -settings.descend_m_s)
-    acceleration[is_late] = 0.0
+    late = since - swing_s
+    if (late > 0.0).any():  # late touchdown: straight down at the descent speed
+        is_late = late > 0.0
+        position[is_late, 2] -= settings.descend_m_s * late[is_late]
+        velocity[is_late] = (0.0, 0.0, -settings.descend_m_s)
+        acceleration[is_late] = 0.0
     return FootTarget(position, velocity, acceleration)
