@@ -1,7 +1,8 @@
 """Record one leg's gait cycle, off-screen, into one self-contained HTML page (--html).
 
 The Pinocchio model drawn with meshcat; the page plays the cycle in a loop. Optionally the scene
-is served live from a meshcat server on 127.0.0.1 (--live).
+is served live from a meshcat server on 127.0.0.1 (--live): its page opens with the title, caption
+and camera of the HTML page.
 
 The motion is the gait of leg-pin gait (same options and defaults: the paper's validation case)
 or a gait CSV written by it (--csv). Frames are sampled at --fps over one cycle (both ends
@@ -222,7 +223,7 @@ def run(args: argparse.Namespace) -> int:
         size = args.html.stat().st_size
         summary += (
             f"; wrote {args.html} ({size / 1e6:.2f} MB) in {written - recorded:.3f} s; "
-            f"record + write {written - start:.3f} s (targets: <= 2 MB, <= 1 s)"
+            f"record + write {written - start:.3f} s"
         )
     print(summary, flush=True)
     if args.live:

@@ -1,7 +1,8 @@
 """Record the quadruped's trot, off-screen, into one self-contained HTML page.
 
 The Pinocchio model drawn with meshcat, played in a loop: the trunk and four legs, the ground (z =
-0), every foot's path in the world and the ground force on each stance foot.
+0), every foot's path in the world and the ground force on each stance foot; the camera follows the
+trunk (its target moves with the trunk's horizontal position averaged over one period).
 
 The trot is :mod:`leg_pin.quadruped.trot`'s (trot options as leg-pin energy's; default: straight,
 step 0.6 m, lift 0.10 m, period 1 s, the parameter file's nominal height). With --trunk moving

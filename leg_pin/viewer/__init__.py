@@ -5,8 +5,13 @@
   tracks;
 * :mod:`.extras`: scene extras that render themselves (:class:`GroundPlane`, :class:`Polyline`,
   :class:`ForceArrow`, the :class:`SceneExtra` protocol);
-* :mod:`.camera`: :class:`Camera`, :func:`default_camera`;
-* :mod:`.live`: :class:`LiveServer`, the scene served live on 127.0.0.1;
+* :mod:`.camera`: :class:`Camera`, :func:`default_camera` (fixed), ``follow_camera`` and
+  ``smooth_path`` (a camera that follows the trunk);
+* :mod:`.live`: :class:`LiveServer`, the recording's page and scene served live on 127.0.0.1;
+* :mod:`.trot`: the quadruped's trot (``record_trot``) and a trot simulated in MuJoCo
+  (``write_mujoco_trot_page``), the camera following the trunk;
+* :mod:`.walk`: a MuJoCo walk's page (``write_walk_page``), captioned with what was commanded and
+  what was met;
 * :mod:`.picture`: :func:`render_model_png`, a model as MuJoCo draws it (the model files' picture).
 """
 

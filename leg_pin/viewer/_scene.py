@@ -367,12 +367,23 @@ def unpack(blob: bytes) -> dict:
     return umsgpack.unpackb(blob)
 
 
+#: Content-Security-Policy of the self-contained page: nothing is loaded from any URL.
+_CSP_FILE = (
+    "default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; "
+    "img-src data: blob:; worker-src blob:"
+)
+#: Content-Security-Policy of the live page: the bundle from its own server, the scene over the
+#: websocket of a server on 127.0.0.1, nothing else.
+_CSP_LIVE = (
+    "default-src 'none'; script-src 'self' 'unsafe-inline'; style-src 'unsafe-inline'; "
+    "img-src data: blob:; worker-src blob:; connect-src ws://127.0.0.1:*"
+)
+
 _PAGE = """<!DOCTYPE html>
 <html>
 <head>
 <meta charset="utf-8">
-<meta http-equiv="Content-Security-Policy" content="default-src 'none'; \
-script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:">
+<meta http-equiv="Content-Security-Policy" content="{csp}">
 <title>{title}</title>
 <style>
 body {{ margin: 0; }}
@@ -386,9 +397,7 @@ body {{ margin: 0; }}
 <div id="leg-pin-caption">{caption}</div>
 <script type="application/json" id="leg-pin-commands">{commands}</script>
 <script type="application/json" id="leg-pin-view">{view}</script>
-<script>
 {bundle}
-</script>
 <script>
 var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 (function () {{
@@ -397,6 +406,24 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
     for (var i = 0; i < text.length; i++) out[i] = text.charCodeAt(i);
     return out;
   }}
+  // The orbit target follows an animated node: the eye keeps its offset from the target (so the
+  // user's orbit and zoom are kept) while the target moves with the node.
+  function follow(path) {{
+    var names = path.split("/").filter(function (s) {{ return s.length > 0; }});
+    var node = viewer.scene_tree.find(names).object;
+    var render = viewer.render.bind(viewer);
+    var at = new MeshCat.THREE.Vector3(), offset = new MeshCat.THREE.Vector3();
+    viewer.render = function () {{
+      if (viewer.animator.actions.length > 0) {{
+        node.updateWorldMatrix(true, false);
+        at.setFromMatrixPosition(node.matrixWorld);
+        offset.copy(viewer.camera.position).sub(viewer.controls.target);
+        viewer.controls.target.copy(at);
+        viewer.camera.position.copy(at).add(offset);
+      }}
+      render();
+    }};
+  }}
   var commands = JSON.parse(document.getElementById("leg-pin-commands").textContent);
   commands.forEach(function (c) {{ viewer.handle_command_bytearray(bytes(c)); }});
   var view = JSON.parse(document.getElementById("leg-pin-view").textContent);
@@ -404,6 +431,8 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
   viewer.controls.update();
   viewer.gui.open();
   viewer.gui.__folders["Scene"].close();
+  if (view.follow) follow(view.follow);
+  if (view.live) viewer.connect();
   viewer.set_dirty();
 }})();
 </script>
@@ -416,33 +445,67 @@ def _escape_html(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
-def page(commands: list[dict], target_three: list[float], title: str, caption: str) -> str:
-    """The self-contained HTML page: meshcat bundle, packed commands, camera target, caption.
+def page(
+    commands: list[dict],
+    target_three: list[float],
+    title: str,
+    caption: str,
+    *,
+    follow_path: str | None = None,
+    live: bool = False,
+) -> str:
+    """The HTML page: meshcat bundle, packed commands, camera target, caption.
 
     Args:
         commands: Lowered meshcat commands, executed in order when the page loads.
         target_three: Orbit target of the camera in three.js axes (see :func:`three_position`).
         title: Page title.
         caption: Text shown over the top-left corner of the view.
+        follow_path: Scene path of an animated node the orbit target follows (None: fixed).
+        live: The page of a live server: the bundle from the server (``main.min.js`` beside the
+            page), the rest of the scene from its websocket once ``commands`` have run; otherwise
+            self-contained (bundle inlined, nothing loaded from any URL).
     """
-    bundle = bundle_path().read_text(encoding="utf-8")
-    if (
-        "</script" in bundle.lower()
-    ):  # cannot happen with meshcat 0.3.2's bundle; keep the page well-formed
-        raise ValueError("the meshcat bundle contains '</script' and cannot be inlined")
+    if live:
+        bundle = '<script src="main.min.js"></script>'
+    else:
+        text = bundle_path().read_text(encoding="utf-8")
+        if "</script" in text.lower():  # not in meshcat 0.3.2's bundle; keep the page well-formed
+            raise ValueError("the meshcat bundle contains '</script' and cannot be inlined")
+        bundle = f"<script>\n{text}\n</script>"
     blobs = [base64.b64encode(pack(c)).decode("ascii") for c in commands]
     return _PAGE.format(
+        csp=_CSP_LIVE if live else _CSP_FILE,
         title=_escape_html(title),
         caption=_escape_html(caption),
         commands=json.dumps(blobs),
-        view=json.dumps({"target": target_three}),
+        view=json.dumps(page_view(target_three, follow_path, live)),
         bundle=bundle,
     )
 
 
+def page_view(target_three: list[float], follow_path: str | None, live: bool) -> dict:
+    """The page's view settings (the ``leg-pin-view`` JSON): orbit target, followed node, live."""
+    return {"target": [float(x) for x in target_three], "follow": follow_path, "live": live}
+
+
+def embedded_view(html: str) -> dict:
+    """The view settings embedded in a page written by :func:`page` (for inspection and tests)."""
+    return json.loads(_element_text(html, '<script type="application/json" id="leg-pin-view">'))
+
+
+def embedded_caption(html: str) -> str:
+    """The caption of a page written by :func:`page`, unescaped (for inspection and tests)."""
+    text = _element_text(html, '<div id="leg-pin-caption">', "</div>")
+    return text.replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&")
+
+
+def _element_text(html: str, start_tag: str, end_tag: str = "</script>") -> str:
+    start = html.index(start_tag) + len(start_tag)
+    return html[start : html.index(end_tag, start)]
+
+
 def embedded_commands(html: str) -> list[dict]:
     """The commands embedded in a page written by :func:`page` (for inspection and tests)."""
-    start_tag = '<script type="application/json" id="leg-pin-commands">'
-    start = html.index(start_tag) + len(start_tag)
-    end = html.index("</script>", start)
-    return [unpack(base64.b64decode(b)) for b in json.loads(html[start:end])]
+    text = _element_text(html, '<script type="application/json" id="leg-pin-commands">')
+    return [unpack(base64.b64decode(b)) for b in json.loads(text)]

@@ -1,6 +1,8 @@
 """A recording shown live from a meshcat server bound to 127.0.0.1, in its own process group.
 
-The server is stopped (process group) when the ``with`` block ends, also on errors; it also exits
+The server's page is the recording's (:meth:`~leg_pin.viewer.recording.Recording.live_html`):
+the title, caption and camera of its self-contained HTML page, the scene sent to the server. The
+server is stopped (process group) when the ``with`` block ends, also on errors; it also exits
 by itself if the process that started it dies.
 """
 
@@ -18,14 +20,11 @@ from typing import TYPE_CHECKING
 
 from ..errors import ViewerError
 from . import _scene as scene
-from .camera import live_camera
+from ._wire import LIVE_HOST, PAGE_COMMAND
 from .recording import Recording
 
 if TYPE_CHECKING:
     import zmq
-
-#: Loopback address every live-server socket binds to.
-LIVE_HOST = "127.0.0.1"
 
 
 class LiveServer:
@@ -143,37 +142,57 @@ class LiveServer:
             stderr.close()
 
     def send(self, command: dict) -> None:
-        """Send one lowered meshcat command and wait for the server's acknowledgement."""
+        """Send one lowered meshcat command and wait for the server's acknowledgement.
+
+        Args:
+            command: A lowered meshcat command (``type``, ``path`` and its data).
+
+        Raises:
+            ViewerError: The server is not running, did not answer in time or refused it.
+        """
+        self._request(
+            [command["type"].encode("utf-8"), command["path"].encode("utf-8"), scene.pack(command)],
+            f"a {command['type']} command",
+        )
+
+    def show(self, recording: Recording) -> None:
+        """Serve a recording: its page (:meth:`~.Recording.live_html`), then its scene.
+
+        The page at :attr:`web_url` opens as the recording's self-contained page does: same title,
+        caption, camera (position, orbit target, field of view: in the page itself, so they are
+        set before the scene arrives) and, for a following camera, the same target following the
+        animated point.
+
+        Args:
+            recording: The recording to show.
+
+        Raises:
+            ViewerError: The server is not running, did not answer in time or refused a command.
+        """
+        self._request([PAGE_COMMAND, recording.live_html().encode("utf-8")], "the page")
+        for command in recording.scene_commands:
+            self.send(command)
+
+    def _request(self, frames: list[bytes], what: str) -> None:
+        """Send one multipart request and wait for the server's ``ok``.
+
+        Args:
+            frames: The request's frames.
+            what: What is sent, for the error message.
+        """
         import zmq
 
         if self._socket is None:
             raise ViewerError("the live server is not running")
         try:
-            self._socket.send_multipart(
-                [
-                    command["type"].encode("utf-8"),
-                    command["path"].encode("utf-8"),
-                    scene.pack(command),
-                ]
-            )
+            self._socket.send_multipart(frames)
             reply = self._socket.recv()
         except zmq.Again:
             raise ViewerError(
                 f"meshcat server did not answer within {self.reply_timeout_s:g} s"
             ) from None
         if reply != b"ok":
-            raise ViewerError(f"meshcat server refused a {command['type']} command: {reply!r}")
-
-    def show(self, recording: Recording) -> None:
-        """Send a recording's scene and animation.
-
-        The camera orbits meshcat's origin (see :func:`~leg_pin.viewer.camera.live_camera`).
-
-        Args:
-            recording: The recording to show.
-        """
-        for command in recording.commands(live_camera(recording.camera)):
-            self.send(command)
+            raise ViewerError(f"meshcat server refused {what}: {reply!r}")
 
     def stop(self) -> None:
         """Close the connection and terminate the server's process group (SIGTERM, then SIGKILL)."""

@@ -44,13 +44,19 @@ from .._util.atomic import check_output_writable, write_atomic
 from ..errors import OutputPathError, ViewerError, WorkspaceError
 from . import _scene as scene
 from ._checks import as_array, check_times, path_name
-from .bodies import Body, record_bodies, visual_model_of
-from .camera import Camera, default_camera
+from .bodies import Body, RecordedBodies, record_bodies, visual_model_of
+from .camera import Camera, default_camera, follow_camera
 from .extras import ForceArrow, GroundPlane, MotionContext, Polyline, RenderedExtra, SceneExtra
 
 if TYPE_CHECKING:
     from ..model.loader import ClosedLoopLeg
     from ..model.params import LegParameters
+
+
+#: Scene path of the point a following camera keeps its orbit target on (an animated group).
+FOLLOW_PATH = "/meshcat/camera_target"
+#: Scene path of meshcat's lights, moved along with a following camera.
+LIGHTS_PATH = "/Lights"
 
 
 @dataclass
@@ -66,6 +72,8 @@ class Recording:
         title: Page title.
         caption: Text over the view (what is shown, scales).
         loop: The animation repeats forever.
+        follow_path: Scene path of the animated node the camera follows (:data:`FOLLOW_PATH`),
+            None for a fixed camera.
     """
 
     times_s: np.ndarray
@@ -76,6 +84,7 @@ class Recording:
     title: str = "leg_pin motion"
     caption: str = ""
     loop: bool = True
+    follow_path: str | None = None
 
     @property
     def frame_count(self) -> int:
@@ -93,11 +102,22 @@ class Recording:
         return [name for name, body in self.bodies.items() if body.moving]
 
     def commands(self, camera: Camera | None = None) -> list[dict]:
-        """Scene commands followed by the camera commands (position and field of view)."""
+        """Scene commands followed by the camera commands (:meth:`camera_commands`).
+
+        Args:
+            camera: The camera (default: the recording's).
+        """
+        return [*self.scene_commands, *self.camera_commands(camera)]
+
+    def camera_commands(self, camera: Camera | None = None) -> list[dict]:
+        """The camera's commands: field of view and position (its orbit target is the page's).
+
+        Args:
+            camera: The camera (default: the recording's).
+        """
         camera = camera or self.camera
         path = "/Cameras/default/rotated/<object>"
         return [
-            *self.scene_commands,
             scene.set_property(path, "fov", float(camera.fov_deg)),
             scene.set_property(path, "position", scene.three_position(camera.position_m)),
         ]
@@ -105,7 +125,28 @@ class Recording:
     def html(self) -> str:
         """The self-contained HTML page (meshcat viewer + scene + animation) as text."""
         return scene.page(
-            self.commands(), scene.three_position(self.camera.target_m), self.title, self.caption
+            self.commands(),
+            scene.three_position(self.camera.target_m),
+            self.title,
+            self.caption,
+            follow_path=self.follow_path,
+        )
+
+    def live_html(self) -> str:
+        """The live server's page: :meth:`html`'s title, caption and camera; the scene comes later.
+
+        The page holds the camera's commands (run when it loads, as the self-contained page runs
+        them); the meshcat bundle is loaded from the server and the scene (:attr:`scene_commands`)
+        comes over its websocket. So the page opens with the camera of :meth:`html`, and a camera
+        that follows the trunk starts from it when the animation arrives.
+        """
+        return scene.page(
+            self.camera_commands(),
+            scene.three_position(self.camera.target_m),
+            self.title,
+            self.caption,
+            follow_path=self.follow_path,
+            live=True,
         )
 
     def write_html(self, path: str | Path) -> Path:
@@ -161,6 +202,7 @@ def record_motion(
     title: str = "leg_pin motion",
     caption: str = "",
     loop: bool = True,
+    follow_m: npt.ArrayLike | None = None,
 ) -> Recording:
     """Record configurations of a Pinocchio model as a meshcat animation (no server, no browser).
 
@@ -173,11 +215,18 @@ def record_motion(
         extras: Scene extras, each rendering itself (:class:`~leg_pin.viewer.extras.SceneExtra`):
             ground plane, polylines, force arrows (one force row per frame).
         camera: Camera; default :func:`~leg_pin.viewer.camera.default_camera` over everything
-            recorded.
+            recorded, or with ``follow_m`` :func:`~leg_pin.viewer.camera.follow_camera` framing
+            the model's bodies around the followed point.
         root: Scene name of the model under ``/meshcat``.
         title: Page title.
-        caption: First lines of the text shown over the view (arrow scales are appended).
+        caption: First lines of the text shown over the view (arrow scales are appended, a line
+            repeated is shown once).
         loop: Repeat the animation forever (else play once).
+        follow_m: Point the camera follows at each frame, (N, 3) [m] (e.g. the trunk's smoothed
+            path, :func:`~leg_pin.viewer.camera.smooth_path`); None: a fixed camera. The point is
+            animated at :data:`FOLLOW_PATH`, the page keeps the orbit target on it and the eye at
+            its offset from the target (the lights move along); ``camera``'s target should be its
+            first point.
 
     Returns:
         The :class:`Recording`.
@@ -189,8 +238,12 @@ def record_motion(
     root = path_name(root, "root name")
     q_all = as_array(qs, (model.nq,), f"configurations q (nq = {model.nq})")
     times = check_times(times_s, q_all.shape[0])
+    follow = (
+        None if follow_m is None else as_array(follow_m, (3,), "followed point [m]", len(times))
+    )
     recorded = record_bodies(model, visual_model, q_all, times, root)
-    commands, clips, view_points = recorded.commands, recorded.clips, recorded.view_points
+    commands, clips = recorded.commands, recorded.clips
+    view_points = list(recorded.view_points)  # the bodies' (kept apart for a follow camera)
     captions = [caption] if caption else []
     motion = MotionContext(model, model.createData(), q_all, times)
     for extra in extras:
@@ -199,11 +252,12 @@ def record_motion(
         clips.update(rendered.clips)
         captions.extend(rendered.caption)
         view_points.extend(rendered.view_points)
+    if follow is not None:
+        clips[FOLLOW_PATH] = [scene.Track("position", "vector3", times, follow)]
+        clips[LIGHTS_PATH] = [scene.Track("position", "vector3", times, follow - follow[0])]
     commands.append(scene.set_animation(clips, loop=loop))
     if camera is None:
-        moving = [b.poses[:, :3, 3] for b in recorded.bodies.values() if b.moving]
-        extent = np.sum([np.ptp(p, axis=0) for p in moving], axis=0) if moving else np.zeros(3)
-        camera = default_camera(np.concatenate(view_points), (extent[0], extent[1]))
+        camera = _camera_of(recorded, view_points, follow)
     return Recording(
         times_s=times,
         qs=q_all,
@@ -211,9 +265,29 @@ def record_motion(
         scene_commands=commands,
         camera=camera,
         title=title,
-        caption="\n".join(captions),
+        caption="\n".join(dict.fromkeys(captions)),
         loop=loop,
+        follow_path=None if follow is None else FOLLOW_PATH,
     )
+
+
+def _camera_of(
+    recorded: RecordedBodies, view_points: list[np.ndarray], follow: np.ndarray | None
+) -> Camera:
+    """The default camera: everything in view, or the bodies around a followed point.
+
+    Args:
+        recorded: The recorded bodies.
+        view_points: Every point to keep in view (bodies' and extras'), each (N, 3) or (K, 3) [m].
+        follow: The followed point at each frame, (N, 3) [m]; None: a fixed camera.
+    """
+    moving = [b.poses[:, :3, 3] for b in recorded.bodies.values() if b.moving]
+    if follow is None:
+        extent = np.sum([np.ptp(p, axis=0) for p in moving], axis=0) if moving else np.zeros(3)
+        return default_camera(np.concatenate(view_points), (extent[0], extent[1]))
+    travel = np.ptp(follow, axis=0)
+    around = [p - follow + follow[0] for p in recorded.view_points]  # as seen from the follower
+    return follow_camera(np.concatenate(around), follow[0], (travel[0], travel[1]))
 
 
 def _check_reachable(

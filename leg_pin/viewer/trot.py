@@ -2,7 +2,10 @@
 
 :func:`record_trot`: the trunk and four legs, the ground (z = 0), every foot's path in the world
 and the ground force on each stance foot, every frame an exact closed-loop configuration;
-:func:`write_mujoco_trot_page`: a trot simulated in MuJoCo, replayed the same way.
+:func:`mujoco_trot_recording` / :func:`write_mujoco_trot_page`: a trot simulated in MuJoCo,
+replayed the same way. The camera follows the trunk (:func:`trunk_follow_path`): its orbit target
+moves with the trunk's horizontal position smoothed over one trot period, so the robot stays in
+the middle of the view however far it walks.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from ..motion.trot import TrotSpec
 from ..quadruped.trot import TrotMotion, trot_configurations, trot_motion
 from ..sim.servo_trot import TrotResult, pinocchio_configurations
 from .bodies import visual_model_of
-from .camera import Camera
+from .camera import smooth_path
 from .extras import ForceArrow, GroundPlane, Polyline
 from .limits import MAX_PERIODS, frame_count
 from .recording import Recording, record_motion
@@ -32,6 +35,9 @@ PATH_RGB = {
 }
 #: Samples per period of the drawn foot paths.
 PATH_SAMPLES = 200
+#: Ground beyond the trunk's path on every side of a MuJoCo trot's page [m] (what the following
+#: camera sees around the robot at either end of the walk).
+GROUND_MARGIN_M = 3.0
 
 
 def record_trot(
@@ -43,7 +49,7 @@ def record_trot(
     fps: float = 25.0,
     visual_model=None,
 ) -> Recording:
-    """Record the quadruped trotting.
+    """Record the quadruped trotting, the camera following the trunk (:func:`trunk_follow_path`).
 
     Args:
         robot: The loaded :class:`~leg_pin.model.quadruped.ClosedLoopQuadruped`.
@@ -80,7 +86,6 @@ def record_trot(
     centre = 0.5 * (lo + hi)
     size = (float(hi[0] - lo[0]) + 1.6, float(hi[1] - lo[1]) + 1.2)
     extras = _trot_extras(trot, motion, path, (float(centre[0]), float(centre[1])), size)
-    camera = _trot_camera(trot, centre, reach=float(np.linalg.norm(hi - lo)) + 1.5)
     visual_model = visual_model or visual_model_of(robot)
     caption = _trot_caption(motion, fps, duration)
     return record_motion(
@@ -89,11 +94,36 @@ def record_trot(
         qs,
         t,
         extras=extras,
-        camera=camera,
         root="quadruped",
         title=f"leg_pin: quadruped trot, {trot.direction}, step {trot.step_m:g} m",
         caption=caption,
+        follow_m=trunk_follow_path(t, motion.trunk_position_m, trot.period_s, 0.5 * trot.height_m),
     )
+
+
+def trunk_follow_path(
+    times_s: np.ndarray, trunk_m: np.ndarray, period_s: float, height_m: float
+) -> np.ndarray:
+    """The point a camera following the trunk looks at: its horizontal position, smoothed.
+
+    The trunk's (x, y) averaged over one trot period centred on each frame
+    (:func:`~leg_pin.viewer.camera.smooth_path`, the ends continued by their periods), at a fixed
+    height, so the view glides with the trunk's mean progress instead of jerking with each step
+    (a held trunk's point stays put).
+
+    Args:
+        times_s: Frame instants, (N,) [s].
+        trunk_m: Trunk centre at those instants, (N, 3) [m].
+        period_s: Trot period [s] (the smoothing window).
+        height_m: Height of the point [m].
+
+    Returns:
+        The followed point at each frame, (N, 3) [m].
+    """
+    step = float(np.median(np.diff(times_s))) if len(times_s) > 1 else period_s
+    window = max(1, round(period_s / step)) if step > 0 else 1
+    xy = smooth_path(np.asarray(trunk_m, dtype=float)[:, :2], window)
+    return np.column_stack([xy, np.full(len(xy), float(height_m))])
 
 
 def _trot_extras(
@@ -125,20 +155,10 @@ def _trot_extras(
                 motion.feet[leg].f_ground,
                 origin_m=feet_world[leg],
                 scale_m_per_n=0.25 / trot.load_n,
-                label=f"ground force on the {leg} foot",
+                label="ground force on each foot",
             )
         )
     return extras
-
-
-def _trot_camera(trot: TrotSpec, centre: np.ndarray, reach: float) -> Camera:
-    """Camera aimed at half the trot's height above ``centre`` (3,) [m], ``reach`` [m] away."""
-    target = np.array([centre[0], centre[1], 0.5 * trot.height_m])
-    eye = target + reach * np.array([0.45, -0.85, 0.35])
-    return Camera(
-        (float(eye[0]), float(eye[1]), float(eye[2])),
-        (float(target[0]), float(target[1]), float(target[2])),
-    )
 
 
 def _trot_caption(motion: TrotMotion, fps: float, duration: float) -> str:
@@ -150,24 +170,68 @@ def _trot_caption(motion: TrotMotion, fps: float, duration: float) -> str:
         duration: Time recorded [s].
     """
     trot, trunk, t = motion.trot, motion.trunk, motion.t
-    speed = motion.distance_per_period_m / trot.period_s
+    if trunk == "fixed":
+        progress, camera = "trunk held still, the stance feet sliding back", ""
+    else:
+        speed = motion.distance_per_period_m / trot.period_s
+        progress = f"mean trunk speed {speed:g} m/s (stop-and-go)"
+        camera = "; the camera follows the trunk"
     return (
         f"hybrid quadruped trot ({trunk} trunk): {trot.direction}, step {trot.step_m:g} m, "
         f"lift {trot.lift_m:g} m, "
         f"period {trot.period_s:g} s "
         f"(swing {trot.period_s / 2:g} s, stance {trot.period_s / 2:g} s), "
-        f"diagonal pairs lf+rh / rf+lh; mean trunk speed {speed:g} m/s (stop-and-go)\n"
+        f"diagonal pairs lf+rh / rf+lh; {progress}\n"
         f"{len(t)} frames at {fps:g} fps over {duration:g} s, looping; "
-        "foot paths: lf magenta, rf blue, lh orange, rh green"
+        f"foot paths: lf magenta, rf blue, lh orange, rh green{camera}"
+    )
+
+
+def mujoco_trot_recording(
+    result: TrotResult, robot: ClosedLoopQuadruped, *, title: str, caption: str
+) -> Recording:
+    """A trot simulated in MuJoCo replayed through the Pinocchio model, the camera on the trunk.
+
+    The robot, the ground (z = 0) around its path, a camera following the trunk
+    (:func:`trunk_follow_path`, aimed at half the trunk's mean height).
+
+    Args:
+        result: The MuJoCo trot (:func:`leg_pin.sim.servo_trot.simulate_trot`, or a walk's
+            :meth:`~leg_pin.analysis.walk.report.WalkReport.as_trot_result`).
+        robot: The Pinocchio model of the simulated robot (see :func:`write_mujoco_trot_page`).
+        title: Page title.
+        caption: Text over the view.
+
+    Raises:
+        QuadrupedMotionError: ``robot`` is not the simulated robot.
+    """
+    qs = pinocchio_configurations(result, robot)
+    centre = qs[:, :2].mean(axis=0)
+    span = np.ptp(qs[:, :2], axis=0) + 2.0 * GROUND_MARGIN_M
+    height = 0.5 * float(np.median(result.trunk_position_m[:, 2]))
+    return record_motion(
+        robot.model,
+        visual_model_of(robot),
+        qs,
+        result.t,
+        extras=[
+            GroundPlane(0.0, (float(centre[0]), float(centre[1])), (float(span[0]), float(span[1])))
+        ],
+        root="quadruped",
+        title=title,
+        caption=caption,
+        follow_m=trunk_follow_path(result.t, result.trunk_position_m, result.trot.period_s, height),
     )
 
 
 def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuadruped) -> Path:
     """Write a trot simulated in MuJoCo as a self-contained HTML page of the project's viewer.
 
+    The camera follows the trunk (:func:`mujoco_trot_recording`); a walk's page, whose caption
+    says what was commanded and met, is :func:`leg_pin.viewer.walk.write_walk_page`'s.
+
     Args:
-        result: The MuJoCo trot (:func:`leg_pin.sim.servo_trot.simulate_trot`, or a walk's
-            :meth:`~leg_pin.analysis.walk.report.WalkReport.as_trot_result`).
+        result: The MuJoCo trot (:func:`leg_pin.sim.servo_trot.simulate_trot`).
         path: Destination HTML file.
         robot: The Pinocchio model of the simulated robot, ``load_pinocchio("quadruped", params)``
             of the parameters simulated (drawn with its own trunk and legs). No default: the result
@@ -180,37 +244,33 @@ def write_mujoco_trot_page(result: TrotResult, path: Path, robot: ClosedLoopQuad
         QuadrupedMotionError: ``robot`` is not the simulated robot (its feet are not where MuJoCo
             had them, :func:`~leg_pin.sim.servo_trot.pinocchio_configurations`).
     """
-    qs = pinocchio_configurations(result, robot)
-    centre = qs[:, :2].mean(axis=0)
-    span = np.ptp(qs[:, :2], axis=0) + 2.5
-    recording = record_motion(
-        robot.model,
-        visual_model_of(robot),
-        qs,
-        result.t,
-        extras=[
-            GroundPlane(0.0, (float(centre[0]), float(centre[1])), (float(span[0]), float(span[1])))
-        ],
-        root="quadruped",
-        title=(
-            f"leg_pin: quadruped trot simulated in MuJoCo, {result.trot.direction}, "
-            f"step {result.trot.step_m:g} m"
-        ),
+    s = result.trot
+    recording = mujoco_trot_recording(
+        result,
+        robot,
+        title=(f"leg_pin: quadruped trot simulated in MuJoCo, {s.direction}, step {s.step_m:g} m"),
         caption=_mujoco_caption(result),
     )
     return recording.write_html(path)
 
 
 def _mujoco_caption(result: TrotResult) -> str:
-    """Two caption lines of a MuJoCo trot's page.
+    """Three caption lines of a MuJoCo trot's page.
 
-    The trot, and how far the trunk went against the plan.
+    The trot; how far the trunk went beside the distance the trot's foot paths carry it (the
+    stance feet's slip makes up the difference); the frames.
+
+    Args:
+        result: The MuJoCo trot.
     """
     s = result.trot
+    planned = result.planned_distance_m()
+    share = f" ({100 * result.distance_m() / planned:.0f} %)" if planned > 0 else ""
     return (
-        f"quadruped trot in MuJoCo: {s.direction}, step {s.step_m:g} m, lift {s.lift_m:g} m, "
-        f"period {s.period_s:g} s, "
-        f"{result.t[-1]:g} s simulated\n"
-        f"trunk travelled {result.distance_m():.4f} m along the walking direction "
-        f"(planned {result.planned_distance_m():.4f} m)"
+        f"quadruped trot in MuJoCo, the cylinders servoed along the trot's foot paths: "
+        f"{s.direction}, step {s.step_m:g} m, lift {s.lift_m:g} m, period {s.period_s:g} s, "
+        f"{result.t[-1] - result.t[0]:g} s simulated\n"
+        f"trunk travelled {result.distance_m():.3f} m along the walking direction{share} of the "
+        f"{planned:.3f} m the foot paths carry it without slipping (2 x step per period)\n"
+        f"{len(result.t)} frames, looping; the camera follows the trunk"
     )
