@@ -2,7 +2,8 @@
 
 The URDFs and loop sidecars of the single leg and of the quadruped into --out (default ./urdf,
 which from the repository root is the committed folder; created when missing) and their MJCF files
-into --mjcf-out (default: mjcf/ beside --out), generated from the parameter files (--params,
+(the quadruped's in its three variants, precise, fast and learning, each with its scene) into
+--mjcf-out (default: mjcf/ beside --out), generated from the parameter files (--params,
 --quadruped-params; default: the packaged ones). --check writes nothing and exits 1 if any file
 there differs from what the generator writes. Before writing, MuJoCo, Pinocchio and yourdfpy load
 every generated model: a model one of them refuses (e.g. a mass below MuJoCo's minimum) is a
@@ -56,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     from ..loaders.generated import check_generated_models
     from ..model.mjcf import (
         MJCF_LEG_NAME,
-        MJCF_QUADRUPED_NAME,
+        QUADRUPED_FILES,
         SCENE_NAMES,
         stale_mjcf_files,
         write_mjcf_files,
@@ -81,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     outputs = {
         "--out": FolderOutput(args.out, urdf_names),
         "--mjcf-out": FolderOutput(
-            mjcf_out, (MJCF_LEG_NAME, MJCF_QUADRUPED_NAME, *SCENE_NAMES.values())
+            mjcf_out, (MJCF_LEG_NAME, *QUADRUPED_FILES.values(), *SCENE_NAMES.values())
         ),
     }
     check_outputs(outputs, opt.input_files(args))

@@ -5,10 +5,13 @@ the targets: mean speed against the commanded 2 lambda / T, attitude, trunk heig
 slip, cylinder forces; a ``--push`` sideways on the trunk; the peak forces and the energy index
 beside the quasi-static whole-robot inverse dynamics of the same trot. The gait is checked (its
 limits and its planned foot paths inside the legs' workspace) and a ``--push`` whose recovery the
-walk could not measure is refused, before anything is simulated. Exit 0 when the walk met its
-targets, 1 when it fell (at whatever instant, start-up included) or missed one or could not measure
-one (the report says which, "not measured" where the record cannot give a figure, and a ``--csv``
-holds every sample up to a fall), 2 on bad input.
+walk could not measure is refused, before anything is simulated. ``--model`` picks the MuJoCo
+quadruped: ``precise`` (``mjcf/quadruped.xml``, 5e-5 s step, the default), ``fast``
+(``quadruped_fast.xml``, 1 ms: faster than real time) or ``learning`` (``quadruped_learning.xml``,
+2 ms, control at 500 Hz); docs/fast-model.md says what they change and what that costs. Exit 0
+when the walk met its targets, 1 when it fell (at whatever instant, start-up included) or missed
+one or could not measure one (the report says which, "not measured" where the record cannot give a
+figure, and a ``--csv`` holds every sample up to a fall), 2 on bad input.
 """
 
 from __future__ import annotations
@@ -66,6 +69,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
+    from ..model.mjcf_settings import MODELS
     from ..sim.walk import MAX_DURATION_S, PUSH_RECOVERY_S
 
     d = WALK_DEFAULTS
@@ -99,6 +103,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="write the trunk path, attitude and cylinder forces here",
     )
     opt.add_actuation_option(parser)
+    parser.add_argument(
+        "--model",
+        choices=tuple(MODELS),
+        default="precise",
+        help="the MuJoCo quadruped walked on: precise (quadruped.xml, step 5e-5 s), fast "
+        "(quadruped_fast.xml, 1 ms) or learning (quadruped_learning.xml, 2 ms, control at "
+        "500 Hz); hydraulic actuation needs the precise one (default %(default)s)",
+    )
     opt.add_json_option(parser)
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
@@ -134,7 +146,7 @@ def run(args: argparse.Namespace) -> int:
     push = None if args.push is None else Push(*args.push)
     if push is not None:
         check_push(push, args.period, args.duration)
-    spec = WalkSpec(trot, args.duration, push, actuation=args.actuation)
+    spec = WalkSpec(trot, args.duration, push, actuation=args.actuation, model=args.model)
     result = simulate_walk(spec, params)  # checks the gait before simulating
     report = walk_report(result)
     summary = report_summary(report)
@@ -147,11 +159,9 @@ def run(args: argparse.Namespace) -> int:
     if args.figure is not None:
         write_figure(report, args.figure)
     if args.html is not None:
-        from ..viewer.trot import write_mujoco_trot_page
+        from ..viewer.walk import write_walk_page
 
-        write_mujoco_trot_page(
-            report.as_trot_result(), args.html, opt.quadruped_robot(args, params.leg)
-        )
+        write_walk_page(report, args.html, opt.quadruped_robot(args, params.leg))
     return 0 if report.metrics.met else 1
 
 

@@ -9,6 +9,9 @@
   setting: the position servos act (ctrl = target length [m]) and the force actuators' group is
   disabled; ``actuation="force"`` turns it round (``model.opt.disableactuator``, MuJoCo's
   ``actuatorgroupdisable``), so only the force actuators act, ctrl = cylinder force [N].
+  ``model`` picks the quadruped's variant (:data:`~leg_pin.model.mjcf.MODELS`): ``"precise"``
+  (default, ``quadruped.xml``), ``"fast"`` (``quadruped_fast.xml``, 1 ms step) or ``"learning"``
+  (``quadruped_learning.xml``, 2 ms); the leg has the precise model only.
 * :func:`load_mujoco_urdf` goes the other way a user without the MJCF would: the URDF through
   ``MjSpec``, a free joint for the quadruped, a site at every loop frame and one connect per loop,
   with the generated MJCF's timestep, solver options and connect ``solref``/``solimp``.
@@ -32,10 +35,13 @@ from ..model.mjcf import (
     FORCE_GROUP,
     MJCF_LEG_NAME,
     MJCF_QUADRUPED_NAME,
+    MODELS,
+    QUADRUPED_FILES,
     SCENE_NAMES,
     SERVO_GROUP,
     build_leg_mjcf,
     build_quadruped_mjcf,
+    model_settings,
     scene_files,
 )
 from ..model.mjcf_settings import (
@@ -107,6 +113,21 @@ def _check_actuation(actuation: object) -> str:
     return actuation
 
 
+def _robot_file(robot: str, model: object) -> str:
+    """The MJCF file name of ``robot`` in variant ``model``.
+
+    Raises:
+        LegPinValueError: An unknown variant, or a variant other than the precise one for the leg.
+    """
+    settings = model_settings(model)
+    if robot == "leg" and settings.name != "precise":
+        raise LegPinValueError(
+            f"model = {model!r}: the leg has the 'precise' model only "
+            f"(the quadruped's variants: {', '.join(MODELS)})"
+        )
+    return MJCF_LEG_NAME if robot == "leg" else QUADRUPED_FILES[settings.name]
+
+
 def _compile(
     xml: str, source: str, assets: dict[str, bytes] | None = None, path: Path | None = None
 ) -> Any:
@@ -152,6 +173,7 @@ def load_mujoco(
     *,
     actuation: str = "servo",
     scene: bool | None = None,
+    model: str = "precise",
 ) -> MujocoRobot:
     """Load the leg (hip fixed) or the quadruped (free trunk on a ground plane) from its MJCF.
 
@@ -168,18 +190,21 @@ def load_mujoco(
             disabled: ctrl of ``<joint>_force`` = cylinder force [N], the servos apply nothing).
         scene: Load the robot's scene file (ground plane, light) instead of the robot file; default
             ``None``: the quadruped in its scene, the leg alone. Ignored with ``path``.
+        model: The quadruped's variant: ``"precise"`` (``quadruped.xml``), ``"fast"``
+            (``quadruped_fast.xml``) or ``"learning"`` (``quadruped_learning.xml``); the leg's is
+            ``"precise"``. Ignored with ``path``.
 
     Raises:
-        LegPinValueError: Unknown robot name, actuation or scene value.
+        LegPinValueError: Unknown robot name, actuation, scene value or model.
         ModelFileError: A missing file, one that expands beyond a limit, one MuJoCo cannot compile
             (or not within the time limit), or loops open at ``qpos0``.
     """
     check_robot(robot)
     _check_actuation(actuation)
+    name = _robot_file(robot, model)
     if path is not None:
         file = Path(path)
     else:
-        name = MJCF_ROBOTS[robot]
         file = mjcf_dir() / (SCENE_NAMES[name] if _with_scene(robot, scene) else name)
     text = read_text_file(
         file, "MJCF file", ModelFileError, MAX_MJCF_BYTES
@@ -199,6 +224,7 @@ def mujoco_from_parameters(
     *,
     actuation: str = "servo",
     scene: bool | None = None,
+    model: str = "precise",
 ) -> MujocoRobot:
     """Build the leg or quadruped MuJoCo model in memory from parameters.
 
@@ -210,9 +236,11 @@ def mujoco_from_parameters(
         actuation: ``"servo"`` or ``"force"``, as in :func:`load_mujoco`.
         scene: With the robot's ground plane and light, as in :func:`load_mujoco` (default: the
             quadruped yes, the leg no).
+        model: The quadruped's variant, as in :func:`load_mujoco` (``"precise"``, ``"fast"``,
+            ``"learning"``).
 
     Raises:
-        LegPinValueError: Unknown robot name, actuation or scene value.
+        LegPinValueError: Unknown robot name, actuation, scene value or model.
         MujocoAssemblyError: A pose the model is built at (the stance pose, with its height in the
             error) is outside the leg's workspace: the leg cannot be assembled (a
             :class:`~leg_pin.errors.WorkspaceError`).
@@ -220,19 +248,19 @@ def mujoco_from_parameters(
     """
     check_robot(robot)
     _check_actuation(actuation)
+    name = _robot_file(robot, model)
     with_scene = _with_scene(robot, scene)
     try:
-        xml = build_leg_mjcf(params) if robot == "leg" else build_quadruped_mjcf(quadruped)
+        xml = build_leg_mjcf(params) if robot == "leg" else build_quadruped_mjcf(quadruped, model)
     except MujocoAssemblyError:  # the stance pose: the error says so already
         raise
     except (
         WorkspaceError
     ) as exc:  # another pose the model is built at (the reference pose, the trot's start)
         raise MujocoAssemblyError(str(exc)) from exc
-    source = f"<generated {robot}>"
+    source = f"<generated {robot}>" if model == "precise" else f"<generated {robot}, {model}>"
     if not with_scene:
         return _assemble(_compile(xml, source), source, actuation)
-    name = MJCF_ROBOTS[robot]
     scene_xml = scene_files(params)[SCENE_NAMES[name]]
     return _assemble(_compile(scene_xml, source, {name: xml.encode()}), source, actuation)
 

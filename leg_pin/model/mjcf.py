@@ -44,6 +44,14 @@ which opens the loops by ~1e-6 m). Conventions:
 
 The numbers (timestep, solver, softness, gains, friction) are :mod:`leg_pin.model.mjcf_settings`,
 importable from here too.
+
+The quadruped comes in three variants (:data:`MODELS`, :data:`QUADRUPED_FILES`), written from the
+same description: ``precise`` (``quadruped.xml``, step 5e-5 s, the files every result was
+validated on), ``fast`` (``quadruped_fast.xml``, 1 ms) and ``learning``
+(``quadruped_learning.xml``, MuJoCo Menagerie's 2 ms). Only the ``<option>`` (step, Jacobian),
+the loop connects' time constant (2 steps) and the servos' gains (the same stability margins at the
+step) differ; bodies, inertias, joints, loops, contacts, actuators' ranges, sensors and keyframes
+are identical (docs/fast-model.md).
 """
 
 from __future__ import annotations
@@ -53,7 +61,7 @@ from pathlib import Path
 import numpy as np
 
 from .._util.atomic import write_atomic
-from ..errors import ModelFileError, MujocoAssemblyError, WorkspaceError
+from ..errors import LegPinValueError, ModelFileError, MujocoAssemblyError, WorkspaceError
 from ._mjcf_xml import (
     TreeWriter,
     actuators,
@@ -88,6 +96,8 @@ from .mjcf_settings import (
     INTEGRATOR,
     LOOP_SOLIMP,
     LOOP_SOLREF,
+    MODELS,
+    PRECISE,
     SERVO_GROUP,
     SERVO_KP_N_PER_M,
     SERVO_KV_N_S_PER_M,
@@ -95,6 +105,7 @@ from .mjcf_settings import (
     TOUCH_MARGIN_M,
     TROT_START_STEP_M,
     VISUAL_GROUP,
+    SimulationSettings,
 )
 from .params import LegParameters, resolve_parameters
 from .quadruped_description import (
@@ -115,8 +126,30 @@ MJCF_QUADRUPED_NAME = "quadruped.xml"
 #: Menagerie's name for the pose a model starts from) and ``stance`` (the name the project's code
 #: and docs use).
 HOME_KEYS = ("home", "stance")
+#: The quadruped's variant (:data:`MODELS`) -> its robot file name.
+QUADRUPED_FILES = {
+    name: MJCF_QUADRUPED_NAME if name == PRECISE.name else f"quadruped_{name}.xml"
+    for name in MODELS
+}
 #: Robot file name -> its scene file name (ground plane and light; includes the robot file).
-SCENE_NAMES = {MJCF_LEG_NAME: "scene_hybrid_leg.xml", MJCF_QUADRUPED_NAME: "scene_quadruped.xml"}
+SCENE_NAMES = {
+    MJCF_LEG_NAME: "scene_hybrid_leg.xml",
+    **{name: f"scene_{name}" for name in QUADRUPED_FILES.values()},
+}
+
+
+def model_settings(model: object) -> SimulationSettings:
+    """The simulation settings of a quadruped variant named ``model``.
+
+    Args:
+        model: ``"precise"``, ``"fast"`` or ``"learning"`` (:data:`MODELS`).
+
+    Raises:
+        LegPinValueError: Another value.
+    """
+    if not isinstance(model, str) or model not in MODELS:
+        raise LegPinValueError(f"model = {model!r}: must be one of {', '.join(MODELS)}")
+    return MODELS[model]
 
 
 def stance_joint_values(params: LegParameters) -> dict[str, float]:
@@ -209,8 +242,17 @@ def _quadruped_pose(
     return values
 
 
-def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
-    """The quadruped's MJCF text: free trunk (standing at qpos0), 24 loop connects, 24 actuators."""
+def build_quadruped_mjcf(params: QuadrupedParameters | None = None, model: str = "precise") -> str:
+    """The quadruped's MJCF text: free trunk (standing at qpos0), 24 loop connects, 24 actuators.
+
+    Args:
+        params: Quadruped parameters (default: the packaged ones).
+        model: The variant (:data:`MODELS`): its step, Jacobian, loop time constant and servo gains.
+
+    Raises:
+        LegPinValueError: An unknown variant.
+    """
+    settings = model_settings(model)
     params = params or load_quadruped_parameters()
     links, joints = build_quadruped_tree(params)
     leg_stance = stance_joint_values(params.leg)
@@ -227,20 +269,22 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
     cylinders = quadruped_actuated_joints()
     trot = _quadruped_pose(params, trot_start_feet(params))
     base = [0.0, 0.0, height, 1.0, 0.0, 0.0, 0.0]
+    name = QUADRUPED_FILES[model]
     lines = header(
-        "hybrid_quadruped",
+        "hybrid_quadruped" + ("" if model == PRECISE.name else f"_{model}"),
         "Quadruped on four hybrid legs: free trunk, loops as site connects, feet touching the "
         f"ground z = 0 at qpos0 (stance: feet {num(params.leg.nominal_height)} m below the hips). "
         "Trunk frame: X forward, Z up, Y left. "
-        f"Ground and light: {SCENE_NAMES[MJCF_QUADRUPED_NAME]}.",
+        f"Ground and light: {SCENE_NAMES[name]}." + _variant_note(settings),
         params.leg.gravity,
+        settings,
     )
     lines += [
         "  <worldbody>",
         *body,
         "  </worldbody>",
         *equalities(quadruped_loops()),
-        *actuators(cylinders, params.leg),
+        *actuators(cylinders, params.leg, settings),
         *quadruped_sensors(cylinders),
         "  <keyframe>",
         *(
@@ -254,6 +298,18 @@ def build_quadruped_mjcf(params: QuadrupedParameters | None = None) -> str:
         "</mujoco>",
     ]
     return "\n".join(lines) + "\n"
+
+
+def _variant_note(settings: SimulationSettings) -> str:
+    """What a fast variant's header comment adds: what differs from ``quadruped.xml``."""
+    if settings.name == PRECISE.name:
+        return ""
+    return (
+        f" Variant {settings.name!r} of {MJCF_QUADRUPED_NAME}: the same bodies, inertias, loops, "
+        f"contacts, sensors and keyframes; step {num(settings.timestep_s)} s, "
+        f"{settings.jacobian} Jacobian, loop time constant 2 steps, servo gains of the same "
+        "stability margins (docs/fast-model.md)."
+    )
 
 
 def build_scene_mjcf(
@@ -308,9 +364,10 @@ def scene_files(params: LegParameters | None = None) -> dict[str, str]:
         SCENE_NAMES[MJCF_LEG_NAME]: build_scene_mjcf(
             MJCF_LEG_NAME, leg_ground, "0 -2 2", "0 1 -1", "0 0 -0.4", 1.0
         ),
-        SCENE_NAMES[MJCF_QUADRUPED_NAME]: build_scene_mjcf(
-            MJCF_QUADRUPED_NAME, 0.0, "0 -3 4", "0 1 -1.2", "0 0 0.45", 1.5
-        ),
+        **{
+            SCENE_NAMES[name]: build_scene_mjcf(name, 0.0, "0 -3 4", "0 1 -1.2", "0 0 0.45", 1.5)
+            for name in QUADRUPED_FILES.values()
+        },
     }
 
 
@@ -319,7 +376,7 @@ def mjcf_files(
 ) -> dict[str, str]:
     """File name -> text of the generated MJCF files.
 
-    Single leg and quadruped, each robot file and its scene.
+    Single leg and quadruped (its three variants), each robot file and its scene.
 
     Args:
         params: Leg parameters (default: the packaged ones).
@@ -330,7 +387,10 @@ def mjcf_files(
     quadruped_params = quadruped_params or load_quadruped_parameters(leg=params)
     return {
         MJCF_LEG_NAME: build_leg_mjcf(params),
-        MJCF_QUADRUPED_NAME: build_quadruped_mjcf(quadruped_params),
+        **{
+            name: build_quadruped_mjcf(quadruped_params, model)
+            for model, name in QUADRUPED_FILES.items()
+        },
         **scene_files(params),
     }
 
@@ -385,6 +445,8 @@ __all__ = [
     "LOOP_SOLREF",
     "MJCF_LEG_NAME",
     "MJCF_QUADRUPED_NAME",
+    "MODELS",
+    "QUADRUPED_FILES",
     "SCENE_NAMES",
     "SERVO_GROUP",
     "SERVO_KP_N_PER_M",
@@ -398,6 +460,7 @@ __all__ = [
     "build_scene_mjcf",
     "cylinder_force_range_n",
     "mjcf_files",
+    "model_settings",
     "quadruped_stance_height_m",
     "quat_from_matrix",
     "scene_files",

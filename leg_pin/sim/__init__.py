@@ -6,7 +6,8 @@
   (:class:`TrotResult`; :func:`pinocchio_configurations` for a replay);
 * :mod:`.walk`: :func:`simulate_walk`, the force-controlled walk under the trot controller of
   :mod:`leg_pin.control`, the twelve force actuators alone acting (:class:`WalkSpec`, :class:`Push`,
-  :class:`WalkResult`);
+  :class:`WalkResult`), on the precise MuJoCo quadruped or one of its faster variants
+  (``WalkSpec.model``: ``"fast"``, 1 ms step; ``"learning"``, 2 ms);
 * :mod:`.bench`: the walk's benchmarks (one control step, 10 s of walking).
 
 What the runs mean (reports, the walk's targets and metrics) is in :mod:`leg_pin.analysis.quadruped`

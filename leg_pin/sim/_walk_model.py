@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from .._util.mujoco import import_mujoco
 from ..control.controller import Measurement
@@ -21,26 +22,18 @@ from ..model.quadruped_description import LEG_NAMES
 
 
 def quat_to_matrix(quat_wxyz: np.ndarray) -> np.ndarray:
-    """Rotation matrix of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = np.asarray(quat_wxyz, dtype=float) / np.linalg.norm(quat_wxyz)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    """Rotation matrix of a quaternion (w, x, y, z), normalised first: MuJoCo's ``mju_quat2Mat``."""
+    mujoco = import_mujoco()
+
+    quat, out = np.array(quat_wxyz, dtype=float), np.empty(9)
+    mujoco.mju_normalize4(quat)
+    mujoco.mju_quat2Mat(out, quat)
+    return out.reshape(3, 3)
 
 
 def rpy(rotation: np.ndarray) -> np.ndarray:
-    """Roll, pitch, yaw (Z-Y-X) of a rotation matrix [rad]."""
-    return np.array(
-        [
-            np.arctan2(rotation[2, 1], rotation[2, 2]),
-            np.arcsin(np.clip(-rotation[2, 0], -1.0, 1.0)),
-            np.arctan2(rotation[1, 0], rotation[0, 0]),
-        ]
-    )
+    """Roll, pitch, yaw (Z-Y-X) of a rotation matrix [rad]: Pinocchio's ``rpy.matrixToRpy``."""
+    return np.asarray(pin.rpy.matrixToRpy(np.asarray(rotation, dtype=float)), dtype=float)
 
 
 class WalkModel:
@@ -61,6 +54,10 @@ class WalkModel:
         self.feet_body = np.array([model.body(f"{leg}_foot").id for leg in LEG_NAMES])
         free = model.joint("trunk_free")
         self.free_q, self.free_v = int(free.qposadr[0]), int(free.dofadr[0])
+        #: Geometry id -> foot index (-1: not a foot), for the contact flags.
+        self._foot_of_geom = np.full(model.ngeom, -1)
+        self._foot_of_geom[self.feet_geom] = np.arange(len(LEG_NAMES))
+        self._loop_sites = (np.asarray(model.eq_obj1id), np.asarray(model.eq_obj2id))
 
     def measure(self, data: Any, t_s: float) -> Measurement:
         """The controller's measurement.
@@ -73,22 +70,36 @@ class WalkModel:
         """
         qpos, qvel = data.qpos, data.qvel
         q, v = self.free_q, self.free_v
-        rotation = quat_to_matrix(qpos[q + 3 : q + 7])
         ncon = int(data.ncon)
-        geoms = np.asarray(data.contact.geom)[:ncon] if ncon else np.zeros((0, 2), dtype=int)
-        contact = np.array([bool(np.any(geoms == g)) for g in self.feet_geom])
+        contact = np.zeros(len(LEG_NAMES), dtype=bool)
+        if ncon:
+            feet = self._foot_of_geom[data.contact.geom[:ncon]]
+            contact[feet[feet >= 0]] = True
         return Measurement(
             t_s=t_s,
-            trunk_position_m=np.array(qpos[q : q + 3]),
-            trunk_rotation=rotation,
-            trunk_velocity_m_s=np.array(qvel[v : v + 3]),  # free joint: world-frame linear velocity
-            trunk_angular_velocity_rad_s=np.array(
-                qvel[v + 3 : v + 6]
-            ),  # and body-frame angular velocity
-            lengths_m=np.asarray(qpos)[self.qadr],
-            rates_m_s=np.asarray(qvel)[self.dofadr],
+            trunk_position_m=qpos[q : q + 3].copy(),
+            trunk_rotation=quat_to_matrix(qpos[q + 3 : q + 7]),
+            trunk_velocity_m_s=qvel[v : v + 3].copy(),  # free joint: world-frame linear velocity
+            trunk_angular_velocity_rad_s=qvel[v + 3 : v + 6].copy(),  # and body-frame angular
+            lengths_m=qpos[self.qadr],
+            rates_m_s=qvel[self.dofadr],
             contact=contact,
         )
+
+    def loop_gap_m(self, data: Any) -> float:
+        """The largest distance between the two sites of a loop connect at the current ``qpos`` [m].
+
+        Runs ``mj_kinematics`` first (``data.xpos`` and ``site_xpos`` are then the current
+        ``qpos``'s).
+        """
+        mujoco = import_mujoco()
+
+        mujoco.mj_kinematics(self.model, data)
+        one, two = self._loop_sites
+        if not one.size:
+            return 0.0
+        site = data.site_xpos
+        return float(np.sqrt(((site[one] - site[two]) ** 2).sum(axis=1).max()))
 
     def foot_twists(self, data: Any) -> tuple[np.ndarray, np.ndarray]:
         """For the record only: each foot sphere's centre velocity and angular velocity.

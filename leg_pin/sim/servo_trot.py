@@ -45,9 +45,11 @@ MAX_TROT_S = 60.0
 CHECK_INSTANTS = 401
 #: Farthest a replayed foot may lie from where MuJoCo had it [m]. The feet hang on the kinematic
 #: tree, so the Pinocchio model of the simulated robot puts them there to round-off, or within one
-#: time step's travel (~1e-4 m) for a record whose feet are the kinematics before the step's qpos;
-#: a robot with other hips or legs puts them centimetres away.
-SAME_ROBOT_TOL_M = 1e-3
+#: time step's travel for a record whose feet are the kinematics before the step's qpos (a swing
+#: foot moves up to ~2 m/s: 0.1 mm in the precise model's 5e-5 s, 1.8 mm measured in the fast
+#: model's 1 ms, some 4 mm in the 2 ms one); a robot with other hips or legs puts them decimetres
+#: away.
+SAME_ROBOT_TOL_M = 5e-3
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,12 @@
 """The quadruped walking in MuJoCo under the trot controller of :mod:`leg_pin.control`.
 
-Model: ``mjcf/quadruped.xml`` as generated (or built from the given parameters), with the position
-servos switched off: the twelve force actuators alone act, their forces the controller's, held for
-one control period (zero-order hold at :data:`CONTROL_HZ`). The controller reads the
+Model: ``mjcf/quadruped.xml`` as generated (or built from the given parameters), or one of its
+faster variants (:attr:`WalkSpec.model`: ``"fast"``, ``quadruped_fast.xml``, 1 ms step;
+``"learning"``, ``quadruped_learning.xml``, 2 ms), with the position servos switched off: the
+twelve force actuators alone act, their forces the controller's, held for one control period
+(zero-order hold at :data:`CONTROL_HZ`, or once per MuJoCo step when the step is longer: 500 Hz
+on the 2 ms model). MuJoCo's sensors are not computed (nothing here reads them; the dynamics are
+the same). The controller reads the
 :class:`~leg_pin.control.controller.Measurement` of :class:`~._walk_model.WalkModel` (``qpos``,
 ``qvel``, binary foot contacts) and nothing else; MuJoCo's contact forces are recorded for the
 report only.
@@ -29,16 +33,23 @@ from ..control.controller import ControlOutput, Measurement, TrotController
 from ..dynamics.mujoco import MAX_LOOP_GAP_M
 from ..errors import LegPinError, LegPinValueError
 from ..loaders.mujoco import mujoco_from_parameters
+from ..model.mjcf import MODELS, model_settings
 from ..model.quadruped_description import QuadrupedParameters, load_quadruped_parameters
 from ..motion.trot import TrotSpec
 from ..quadruped.trot import trot_motion
 from ._walk_model import WalkModel, rpy
 from .hydraulic_drive import ACTUATIONS, HydraulicDrive, HydraulicTotals
 
-#: Control rate [Hz] (zero-order hold between control steps).
+#: Control rate [Hz] (zero-order hold between control steps); on a model whose step is longer than
+#: its period, one control step per MuJoCo step (:func:`control_hz`).
 CONTROL_HZ = 1000.0
-#: Recorded samples per second [Hz].
+#: Recorded samples per second [Hz]: every ``round(control rate / RECORD_HZ)``-th control step
+#: (200 Hz at 1 kHz, 250 Hz at 500 Hz).
 RECORD_HZ = 200.0
+#: Longest MuJoCo step at which the hydraulic drive is accurate [s]: it advances the oil chambers
+#: once per MuJoCo step, and at 1 ms their pressures ring (a 3 s walk's energy index 1.50 against
+#: 0.79 at 5e-5 s; 0.795 at 5e-4 s). Measurements: docs/fast-model.md.
+HYDRAULIC_MAX_STEP_S = 5.0e-4
 #: Start-up before the measured walk [s]: standing until TROT_START_S, then the trot with its
 #: commanded speed ramped up over RAMP_S.
 START_S = 2.0
@@ -103,24 +114,38 @@ class WalkSpec:
             inside the measured walk.
         actuation: ``"ideal"``: MuJoCo applies the controller's cylinder forces as they are;
             ``"hydraulic"``: through each cylinder's force loop, servo valve and oil
-            (:mod:`leg_pin.sim.hydraulic_drive`).
+            (:mod:`leg_pin.sim.hydraulic_drive`; on a model stepping at most
+            :data:`HYDRAULIC_MAX_STEP_S`: the precise one).
+        model: The MuJoCo quadruped walked on (:data:`~leg_pin.model.mjcf.MODELS`):
+            ``"precise"`` (``quadruped.xml``, 5e-5 s step), ``"fast"`` (``quadruped_fast.xml``,
+            1 ms) or ``"learning"`` (``quadruped_learning.xml``, 2 ms, control at 500 Hz).
     """
 
     trot: TrotSpec
     duration_s: float = 10.0
     push: Push | None = None
     actuation: str = "ideal"
+    model: str = "precise"
 
     def __post_init__(self) -> None:
-        """Check the duration and the push.
+        """Check the duration, the push, the actuation and the model.
 
         Raises:
-            LegPinValueError: A duration or a push outside its range, or a push whose recovery the
-                walk ends before.
+            LegPinValueError: A duration or a push outside its range, a push whose recovery the
+                walk ends before, an unknown actuation or model, or hydraulic actuation on a model
+                whose step is longer than :data:`HYDRAULIC_MAX_STEP_S`.
         """
         if self.actuation not in ACTUATIONS:
             raise LegPinValueError(
                 f"actuation = {self.actuation!r}: must be one of {', '.join(ACTUATIONS)}"
+            )
+        if not isinstance(self.model, str) or self.model not in MODELS:
+            raise LegPinValueError(f"model = {self.model!r}: must be one of {', '.join(MODELS)}")
+        step = model_settings(self.model).timestep_s
+        if self.actuation == "hydraulic" and step > HYDRAULIC_MAX_STEP_S:
+            raise LegPinValueError(
+                f"actuation = 'hydraulic' on model = {self.model!r}: its step {step:g} s is longer "
+                f"than the hydraulic drive's {HYDRAULIC_MAX_STEP_S:g} s (use model 'precise')"
             )
         d = self.duration_s
         if (
@@ -164,9 +189,20 @@ class WalkSpec:
         return 2.0 * self.trot.step_m / self.trot.period_s
 
 
+def control_hz(timestep_s: float) -> float:
+    """The walk's control rate on a model stepping ``timestep_s`` [s] [Hz].
+
+    CONTROL_HZ, or one control step per MuJoCo step when the step is longer than its period.
+
+    Args:
+        timestep_s: MuJoCo's step [s].
+    """
+    return min(CONTROL_HZ, 1.0 / timestep_s)
+
+
 @dataclass(frozen=True)
 class WalkResult:
-    """The simulated walk, sampled at RECORD_HZ from t = 0 (start-up included).
+    """The simulated walk, sampled at RECORD_HZ (at 1 kHz control) from t = 0 (start-up included).
 
     Attributes:
         spec: The walk.
@@ -191,6 +227,10 @@ class WalkResult:
             [s].
         params: The robot that walked (its metrics and report are that robot's).
         hydraulics: Under hydraulic actuation, the valves' and chambers' record (None: ideal).
+        loop_gap_m: The largest loop gap of each sample (the distance between a loop connect's
+            two sites), (N,) [m].
+        cpu_s: CPU time of the walk (this process) [s]. control_cpu_s: Its share in the
+            controller [s].
     """
 
     spec: WalkSpec
@@ -218,6 +258,34 @@ class WalkResult:
     wall_s: float
     params: QuadrupedParameters
     hydraulics: HydraulicWalk | None = None
+    loop_gap_m: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))
+    cpu_s: float = 0.0
+    control_cpu_s: float = 0.0
+
+    @property
+    def loop_gap_max_m(self) -> float | None:
+        """The largest loop gap over the walk, start-up included [m] (None: no sample)."""
+        return float(self.loop_gap_m.max()) if self.loop_gap_m.size else None
+
+    @property
+    def simulated_s(self) -> float:
+        """The time simulated: the last sample's instant [s] (0 without a sample)."""
+        return float(self.t[-1]) if self.t.size else 0.0
+
+    @property
+    def realtime_factor(self) -> float | None:
+        """Simulated time over wall time, start-up included (None: nothing simulated)."""
+        return self.simulated_s / self.wall_s if self.simulated_s > 0 and self.wall_s > 0 else None
+
+    @property
+    def simulation_s(self) -> float:
+        """Wall time outside the controller: MuJoCo's steps and the walk's bookkeeping [s]."""
+        return self.wall_s - self.control_s
+
+    @property
+    def simulation_cpu_s(self) -> float:
+        """CPU time outside the controller [s]."""
+        return self.cpu_s - self.control_cpu_s
 
 
 @dataclass(frozen=True)
@@ -248,6 +316,7 @@ class RunCounters:
         fell_at_s: Instant of a fall or a stop (None: none) [s].
         fall_reason: Why ("" without fall).
         control_s: Wall time in the controller [s].
+        control_cpu_s: CPU time in the controller [s].
         saturated: Cylinder forces at the hydraulic limit over the measured walk's control steps.
         measured_steps: Control steps of the measured walk (t >= START_S).
     """
@@ -255,6 +324,7 @@ class RunCounters:
     fell_at_s: float | None = None
     fall_reason: str = ""
     control_s: float = 0.0
+    control_cpu_s: float = 0.0
     saturated: int = 0
     measured_steps: int = 0
 
@@ -273,13 +343,14 @@ def _diverged(data) -> bool:
 
     Such a state is never measured nor recorded.
     """
-    return not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all())
+    # a sum is finite only if every term is (a NaN or an infinity makes it NaN or infinite)
+    return not math.isfinite(float(data.qpos.sum()) + float(data.qvel.sum()))
 
 
-def _fall(position: np.ndarray, angles: np.ndarray, robot) -> str:
+def _fall(position: np.ndarray, angles: np.ndarray, gap: float) -> str:
     """Why the robot has fallen at this sample ("" when it stands).
 
-    Trunk too low or tilted, loops opened.
+    Trunk too low or tilted, loops opened (``gap``: the largest loop gap [m]).
     """
     if position[2] < FALL_HEIGHT_M:
         return f"trunk height {position[2]:.3f} m below {FALL_HEIGHT_M:g} m"
@@ -288,7 +359,6 @@ def _fall(position: np.ndarray, angles: np.ndarray, robot) -> str:
             f"trunk tilted: roll {math.degrees(angles[0]):+.1f} deg, "
             f"pitch {math.degrees(angles[1]):+.1f} deg"
         )
-    gap = float(robot.loop_gaps().max())
     if gap > MAX_LOOP_GAP_M:
         return f"loops opened by {gap:.3e} m (limit {MAX_LOOP_GAP_M:g} m)"
     return ""
@@ -310,12 +380,14 @@ _KEYS = (
     "ld",
     "tau",
     "qpos",
+    "gap",
 )
 #: Recorded under hydraulic actuation: pressures, spools, supply flows, applied forces.
 _HYDRAULIC_KEYS = ("hyd_p", "hyd_spool", "hyd_q", "hyd_f")
 #: Shape of one sample of each (``qpos``: (nq,)), for the arrays of a walk that recorded none.
 _SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
     "t": (),
+    "gap": (),
     "pos": (3,),
     "rpy": (3,),
     "vel": (3,),
@@ -327,8 +399,13 @@ _SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
 }
 
 
-def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarray, out) -> None:
-    """Append one sample: the measurement, record-only MuJoCo quantities, the controller output."""
+def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarray, out) -> float:
+    """Append one sample: the measurement, record-only MuJoCo quantities, the controller output.
+
+    Returns:
+        The sample's largest loop gap [m] (recorded last: it updates MuJoCo's positions to
+        ``qpos``).
+    """
     values = (
         meas.t_s,
         meas.trunk_position_m,
@@ -344,8 +421,11 @@ def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarra
         out.tau_n,
         data.qpos.copy(),
     )
-    for key, value in zip(_KEYS, values, strict=True):
+    for key, value in zip(_KEYS[:-1], values, strict=True):
         rec[key].append(value)
+    gap = walk.loop_gap_m(data)
+    rec["gap"].append(gap)
+    return gap
 
 
 def _arrays(rec: Mapping[str, list], nq: int) -> dict[str, np.ndarray]:
@@ -370,10 +450,19 @@ def _result(
     arr: dict[str, np.ndarray],
     ctl: TrotController,
     run: RunCounters,
-    wall_s: float,
+    clocks: tuple[float, float],
     params: QuadrupedParameters,
 ) -> WalkResult:
-    """The :class:`WalkResult` of the recorded samples and the run's counters."""
+    """The :class:`WalkResult` of the recorded samples and the run's counters.
+
+    Args:
+        spec: The walk.
+        arr: The recorded samples (:func:`_arrays`).
+        ctl: The controller.
+        run: The run's counters.
+        clocks: Wall and CPU time of the walk [s].
+        params: The robot that walked.
+    """
     return WalkResult(
         spec=spec,
         t=arr["t"],
@@ -397,8 +486,11 @@ def _result(
         fall_reason=run.fall_reason,
         control_s=run.control_s,
         control_steps=ctl.steps,
-        wall_s=wall_s,
+        wall_s=clocks[0],
         params=params,
+        loop_gap_m=arr["gap"],
+        cpu_s=clocks[1],
+        control_cpu_s=run.control_cpu_s,
     )
 
 
@@ -456,7 +548,9 @@ def simulate_walk(
     params = params or load_quadruped_parameters()
     check_gait(spec, params)
     mujoco = import_mujoco()
-    robot = mujoco_from_parameters(params.leg, params, "quadruped", actuation="force")  # servos off
+    robot = mujoco_from_parameters(
+        params.leg, params, "quadruped", actuation="force", model=spec.model
+    )  # servos off
     sim = _Simulation(
         mujoco,
         spec,
@@ -465,13 +559,14 @@ def simulate_walk(
     )
     rec: dict[str, list] = {k: [] for k in _KEYS + (_HYDRAULIC_KEYS if sim.drive else ())}
     sim.mujoco.mj_forward(sim.model, sim.data)
-    began = time.perf_counter()
+    began, began_cpu = time.perf_counter(), time.process_time()
     run = RunCounters()
     for i in range(sim.steps + 1):
         if not sim.advance(i, rec, run):
             break
+    clocks = (time.perf_counter() - began, time.process_time() - began_cpu)
     arrays = _arrays(rec, sim.model.nq)
-    result = _result(spec, arrays, sim.ctl, run, time.perf_counter() - began, params)
+    result = _result(spec, arrays, sim.ctl, run, clocks, params)
     if sim.drive is None:
         return result
     return dataclasses.replace(result, hydraulics=_hydraulic_walk(arrays, sim.drive.totals()))
@@ -504,13 +599,16 @@ class _Simulation:
         self.mujoco = mujoco
         self.spec, self.robot, self.ctl = spec, robot, ctl
         self.model, self.data = robot.model, robot.data
+        # nothing reads MuJoCo's sensors here; skipping them leaves the dynamics as they are
+        self.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
         self.walk = WalkModel(self.model)
-        self.substeps = max(1, round(1.0 / (CONTROL_HZ * self.model.opt.timestep)))
-        self.per_record = max(1, round(CONTROL_HZ / RECORD_HZ))
+        self.hz = control_hz(self.model.opt.timestep)
+        self.substeps = max(1, round(1.0 / (self.hz * self.model.opt.timestep)))
+        self.per_record = max(1, round(self.hz / RECORD_HZ))
         self.steps = math.ceil(
-            (START_S + spec.duration_s) * CONTROL_HZ - 1e-6
+            (START_S + spec.duration_s) * self.hz - 1e-6
         )  # at least the duration asked for
-        self.measured_from = round(START_S * CONTROL_HZ)
+        self.measured_from = round(START_S * self.hz)
         self.trunk_body = self.model.body("trunk").id
         self.drive: HydraulicDrive | None = None
         if spec.actuation == "hydraulic":
@@ -545,7 +643,7 @@ class _Simulation:
             run.stop(t, "the simulation diverged (non-finite state)")
             return None
         meas = self.walk.measure(d, t)
-        tic = time.perf_counter()
+        tic, tic_cpu = time.perf_counter(), time.process_time()
         try:
             out = self.ctl.step(meas)
         except (
@@ -554,6 +652,7 @@ class _Simulation:
             run.stop(t, f"the controller stopped: {exc}")
             return None
         run.control_s += time.perf_counter() - tic
+        run.control_cpu_s += time.process_time() - tic_cpu
         if i >= self.measured_from:
             run.measured_steps += 1
             run.saturated += int(out.saturated.sum())
@@ -563,7 +662,7 @@ class _Simulation:
             if i == 0:
                 self.drive.start(out.tau_n)
             self.drive.measuring = i >= self.measured_from
-            self.drive.control(out.tau_n, 1.0 / CONTROL_HZ)
+            self.drive.control(out.tau_n, 1.0 / self.hz)
         return meas, out
 
     def record(
@@ -584,14 +683,14 @@ class _Simulation:
             run: The run's counters.
         """
         angles = rpy(meas.trunk_rotation)
-        _record(rec, self.walk, self.data, meas, angles, out)
+        gap = _record(rec, self.walk, self.data, meas, angles, out)
         if self.drive is not None:
             sample = self.drive.sample()
             rec["hyd_p"].append(sample["pressures"])
             rec["hyd_spool"].append(sample["spool"])
             rec["hyd_q"].append(sample["q_supply"])
             rec["hyd_f"].append(sample["force"])
-        reason = _fall(meas.trunk_position_m, angles, self.robot)
+        reason = _fall(meas.trunk_position_m, angles, gap)
         if reason:
             run.stop(t, reason)
         return not reason
@@ -621,7 +720,7 @@ class _Simulation:
         Returns:
             False when the walk ends at this step (fall, stop, divergence or its last step).
         """
-        t = i / CONTROL_HZ
+        t = i / self.hz
         step = self.control(i, t, run)
         if step is None:
             return False

@@ -8,6 +8,7 @@ import importlib.metadata
 import pytest
 
 from leg_pin.cli import build_parser, main
+from leg_pin.model.mjcf import mjcf_files
 
 
 def _one_line(err: str, prefix: str) -> str:
@@ -58,7 +59,8 @@ def test_generate_urdf_creates_a_missing_nested_out_folder(tmp_path, capsys):
     assert main(["generate-urdf", "--out", str(out)]) == 0
     names = ["hybrid_leg.loops.yaml", "hybrid_leg.urdf", "quadruped.loops.yaml", "quadruped.urdf"]
     assert sorted(p.name for p in out.iterdir()) == names
-    assert len(list((tmp_path / "a" / "b" / "mjcf").glob("*.xml"))) == 4  # mjcf/ beside it
+    mjcf = sorted(p.name for p in (tmp_path / "a" / "b" / "mjcf").glob("*.xml"))  # beside it
+    assert mjcf == sorted(mjcf_files())  # the leg, the quadruped's three variants, their scenes
     assert main(["generate-urdf", "--check", "--out", str(out)]) == 0
     assert not list(tmp_path.rglob(".*.tmp"))
 

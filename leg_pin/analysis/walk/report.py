@@ -166,6 +166,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         },
         "duration_s": s.duration_s,
         "actuation": s.actuation,
+        "model": s.model,
         "start_up_s": START_S,
         "push": None
         if s.push is None
@@ -203,8 +204,10 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         if report.peak_quasi_static_n is None
         else float(report.peak_quasi_static_n.max()),
         "hydraulics": None if report.hydraulics is None else report.hydraulics.summary(),
+        "loop_gap_max_m": r.loop_gap_max_m,
         "control_step_us": 1e6 * r.control_s / max(r.control_steps, 1),
         "wall_s": r.wall_s,
+        "simulation_s": r.simulation_s,
         "checks": m.checks(),
         "not_measured": m.not_measured,
         "met": m.met,
@@ -325,7 +328,8 @@ def report_text(report: WalkReport) -> str:
     lines = [
         f"walk in MuJoCo: {s.trot.direction}, step {s.trot.step_m:g} m, lift {s.trot.lift_m:g} m, "
         f"period {s.trot.period_s:g} s; start-up {START_S:g} s, then {m.duration_s:.2f} s measured "
-        f"(wall {r.wall_s:.1f} s)"
+        f"(wall {r.wall_s:.1f} s, {r.simulation_s:.1f} s of it outside the controller)"
+        + ("" if s.model == "precise" else f"; model {s.model}")
         + ("; hydraulic actuation" if s.actuation == "hydraulic" else ""),
     ]
     if s.push is not None:
@@ -336,6 +340,8 @@ def report_text(report: WalkReport) -> str:
     lines += _fall_line(r) + _target_lines(m)
     lines += [
         f"  QP: {r.qp_solves} solved by ProxQP, {r.qp_fallbacks} fallbacks (static share)",
+        "  loops: largest gap "
+        + (NOT_MEASURED if r.loop_gap_max_m is None else f"{1e3 * r.loop_gap_max_m:.4f} mm"),
         f"  control step {1e6 * r.control_s / max(r.control_steps, 1):.0f} us (mean of "
         f"{r.control_steps})",
     ]
