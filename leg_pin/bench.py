@@ -11,8 +11,10 @@
   evaluations per second on one worker, the scaling over two workers (wall clock and CPU time), the
   cost of two budgets (``design_*`` keys; ``design_error`` says why if it could not run);
 * optionally the walk (:mod:`leg_pin.sim.bench`): one control step of the trot controller
-  (``walk_control_step_us``, target <= 1 ms) and 10 s of walking simulated in MuJoCo
-  (``walk_10s_s``, target <= 60 s); ``walk_error`` says why if it could not run;
+  (``walk_control_step_us``, target <= 0.25 ms; ``leg_maps_us``, its legs' maps), 10 s of walking
+  simulated in MuJoCo (``walk_10s_s``) and the real-time factors of the precise and the fast model
+  (``walk_realtime_factor_*``, ``fast_model_loop_gap_max_m``); ``walk_error`` says why if it could
+  not run;
 * optionally the MuJoCo virtual prototype's simulation of the validation gait
   (``simulate_validation_s``), when a ``"mujoco"`` model is registered in
   :mod:`leg_pin.dynamics.registry`; otherwise ``simulate_validation_error`` says why it was not
@@ -179,6 +181,8 @@ def default_walk_measure(repeats: int, clock: Clock, cpu_clock: Clock) -> dict[s
         WALK_DURATION_S,
         WALK_TROT,
         measure_hydraulic_update,
+        measure_leg_maps,
+        measure_realtime_factors,
         measure_walk_benchmark,
     )
     from .sim.walk import WalkSpec, simulate_walk
@@ -190,6 +194,8 @@ def default_walk_measure(repeats: int, clock: Clock, cpu_clock: Clock) -> dict[s
     out = measure_walk_benchmark(
         time_it, repeats, simulate_hydraulic=lambda: simulate_walk(hydraulic)
     )
+    out.update(measure_leg_maps(time_it, repeats))
+    out.update(measure_realtime_factors(time_it, precise_wall_s=out["walk_10s_s"]))
     out.update(measure_hydraulic_update(time_it, repeats))
     return out
 
@@ -377,13 +383,44 @@ def format_report(m: dict[str, float | str]) -> str:
         lines.append(
             f"MuJoCo simulation, validation gait not measured: {m['simulate_validation_error']}"
         )
+    lines += _walk_lines(m)
+    if "walk_error" in m:
+        lines.append(f"walk: not measured: {m['walk_error']}")
+    if "design_evals_per_s" in m:
+        lines += _design_lines(m)
+    if "design_error" in m:
+        lines.append(f"design optimisation              not measured: {m['design_error']}")
+    return "\n".join(lines)
+
+
+def _walk_lines(m: dict[str, float | str]) -> list[str]:
+    """Report lines of the walk's figures (those measured)."""
+    lines: list[str] = []
     if "walk_control_step_us" in m:
         lines += [
             f"walk: one control step           {m['walk_control_step_us']:12.1f} us        "
-            f"(CPU {m['walk_control_step_cpu_us']:.1f} us; target <= 1000 us)",
+            f"(CPU {m['walk_control_step_cpu_us']:.1f} us; target <= 250 us)",
             f"walk: 10 s of walking simulated  {m['walk_10s_s']:12.1f} s         "
             f"(CPU {m['walk_10s_cpu_s']:.1f} s; target <= 60 s; "
             f"control step in it {m['walk_10s_control_us']:.0f} us)",
+        ]
+    if "leg_maps_us" in m:
+        lines.append(
+            f"walk: the four legs' maps         {m['leg_maps_us']:12.1f} us        "
+            f"(CPU {m['leg_maps_cpu_us']:.1f} us; inside the control step)"
+        )
+    if "walk_realtime_factor_fast" in m:
+        gap = m["fast_model_loop_gap_max_m"]
+        lines += [
+            f"walk: real-time factor, precise   {m['walk_realtime_factor_precise']:12.2f}"
+            "           "
+            "(10 s walked / wall time with the start-up; target >= 0.5)",
+            f"walk: real-time factor, fast      {m['walk_realtime_factor_fast']:12.2f}"
+            "           "
+            f"({m['walk_fast_10s_s']:.1f} s wall, CPU {m['walk_fast_10s_cpu_s']:.1f} s; "
+            "target >= 2)",
+            f"walk: fast model's loop gaps      {1e3 * float(gap):12.3f} mm "
+            "       (largest recorded; target <= 0.5 mm)",
         ]
     if "walk_hydraulic_10s_s" in m:
         lines.append(
@@ -395,13 +432,7 @@ def format_report(m: dict[str, float | str]) -> str:
             f"walk: hydraulic update, 12 cyl.  {m['hydraulic_update_us']:12.1f} us        "
             "(per MuJoCo step; target <= 20 us)"
         )
-    if "walk_error" in m:
-        lines.append(f"walk: not measured: {m['walk_error']}")
-    if "design_evals_per_s" in m:
-        lines += _design_lines(m)
-    if "design_error" in m:
-        lines.append(f"design optimisation              not measured: {m['design_error']}")
-    return "\n".join(lines)
+    return lines
 
 
 def _design_lines(m: dict[str, float | str]) -> list[str]:

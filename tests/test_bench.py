@@ -333,7 +333,7 @@ def test_walk_figures_are_the_walk_measures_and_reported(monkeypatch):
     assert calls == [3] and m["walk_10s_s"] == 31.0
     report = bench.format_report(m)
     assert (
-        "walk: one control step                  612.5 us        (CPU 600.0 us; target <= 1000 us)"
+        "walk: one control step                  612.5 us        (CPU 600.0 us; target <= 250 us)"
         in report
     )
     assert "walk: 10 s of walking simulated          31.0 s" in report

@@ -4,12 +4,21 @@
   leg maps, QP, swing legs) on the planned trot's states
   (:func:`leg_pin.quadruped.trot.trot_motion`: two legs in stance, two swinging, at STEP_STATES
   instants over one period, lengths from the inverse kinematics), best of the repeats, divided by
-  the number of steps; target <= 1000 us (1 kHz).
+  the number of steps; target <= 250 us (a quarter of the 1 kHz period).
 * ``walk_10s_s``: wall time of :func:`~leg_pin.sim.walk.simulate_walk` of the straight
   trot at step 0.3 m, 10 s measured (plus the start-up); target <= 60 s. ``walk_10s_control_us`` is
   the mean control step inside that run.
 * ``walk_hydraulic_10s_s``: the same walk under hydraulic actuation, run right after it, and
   ``walk_hydraulic_over_ideal``, the ratio of the two wall times (target <= 1.5).
+* ``leg_maps_us``: the four legs' maps of one control step
+  (:class:`~leg_pin.control.leg_maps.LegMaps`: the forward kinematics of the measured lengths and
+  the affine inverse dynamics along the targets), on the same states, best of the repeats; its share
+  of ``walk_control_step_us``.
+* ``walk_realtime_factor_precise`` / ``walk_realtime_factor_fast``: the 10 s measured over the wall
+  time of the whole walk on the precise / the fast MuJoCo model (``WalkSpec.model``), so the 2 s
+  start-up's wall time counts against the 10 s (the factor of the simulated 12 s is 1.2 times it);
+  targets >= 0.5 and >= 2. ``fast_model_loop_gap_max_m``: the fast walk's largest loop gap, every
+  recorded sample (target <= 0.5 mm).
 * ``hydraulic_update_us``: what the hydraulic drive adds to one MuJoCo step for the twelve
   cylinders (:meth:`~leg_pin.hydraulics.HydraulicActuators.step` and
   :meth:`~leg_pin.hydraulics.HydraulicActuators.force_n`), best of the repeats over
@@ -129,6 +138,81 @@ def trot_measurements(states: int = STEP_STATES) -> tuple[Any, list[Any]]:
         for i in range(states)
     ]
     return controller, out
+
+
+def measure_leg_maps(
+    time_it: Callable[[Callable[[], object], int], Any], repeats: int, states: int = STEP_STATES
+) -> dict[str, float]:
+    """``leg_maps_us``: the four legs' maps of one control step [us], best of ``repeats``.
+
+    Each state: :meth:`~leg_pin.control.leg_maps.LegMaps.feet` of the measured lengths, then
+    :meth:`~leg_pin.control.leg_maps.LegMaps.evaluate` at the measured feet (stance legs at rest,
+    swing legs with a foot acceleration of 1 m/s^2).
+
+    Args:
+        time_it: (job, repeats) -> the fastest repeat, with ``wall_s`` and ``cpu_s`` [s].
+        repeats: Repeats (the best is kept).
+        states: States per repeat (the planned trot's, :func:`trot_measurements`).
+    """
+    controller, measurements = trot_measurements(states)
+    maps, jacobian = controller.maps, controller.maps.evaluate(*_rest_feet(controller)).jacobian
+    acceleration = np.ones((4, 3))
+
+    def run() -> None:
+        for m in measurements:
+            legs = maps.feet(m.lengths_m, m.rates_m_s, jacobian)
+            maps.evaluate(legs.foot_m, legs.foot_velocity_m_s, acceleration)
+
+    timing = time_it(run, repeats)
+    return {
+        "leg_maps_us": 1e6 * timing.wall_s / states,
+        "leg_maps_cpu_us": 1e6 * timing.cpu_s / states,
+    }
+
+
+def _rest_feet(controller: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The four feet at the nominal stance, at rest: (p, v, a) in the hip frames."""
+    stance = np.tile([0.0, 0.0, -controller.params.leg.nominal_height], (4, 1))
+    return stance, 0.0 * stance, 0.0 * stance
+
+
+def measure_realtime_factors(
+    time_it: Callable[[Callable[[], object], int], Any],
+    simulate: Callable[[str], Any] | None = None,
+    precise_wall_s: float | None = None,
+) -> dict[str, float]:
+    """The walk's real-time factors on the precise and the fast model, and the fast loop gap.
+
+    Args:
+        time_it: (job, repeats) -> the fastest repeat, with ``wall_s`` and ``cpu_s`` [s].
+        simulate: model name -> a WalkResult, the timed walk (default: the 10 s walk of
+            :data:`WALK_TROT` on that model).
+        precise_wall_s: Wall time of the precise walk if already measured [s] (not run again).
+    """
+    if simulate is None:
+        from ..motion.trot import TrotSpec
+        from .walk import WalkSpec, simulate_walk
+
+        def simulate(model: str) -> Any:
+            return simulate_walk(WalkSpec(TrotSpec(*WALK_TROT), WALK_DURATION_S, model=model))
+
+    if precise_wall_s is None:
+        precise_wall_s = time_it(lambda: simulate("precise"), 1).wall_s
+    result: list[Any] = []
+    fast = time_it(lambda: result.append(simulate("fast")), 1)
+    return {
+        "walk_realtime_factor_precise": WALK_DURATION_S / precise_wall_s,
+        "walk_realtime_factor_fast": WALK_DURATION_S / fast.wall_s,
+        "walk_fast_10s_s": fast.wall_s,
+        "walk_fast_10s_cpu_s": fast.cpu_s,
+        "fast_model_loop_gap_max_m": _loop_gap(result[0]),
+    }
+
+
+def _loop_gap(result: Any) -> float:
+    """A walk's largest loop gap over its recorded samples [m] (NaN: none recorded)."""
+    gap = result.loop_gap_max_m
+    return float("nan") if gap is None else gap
 
 
 def measure_walk_benchmark(

@@ -161,6 +161,39 @@ def test_walk_benchmark_arithmetic_with_known_ticks():
     assert m["walk_10s_control_us"] == pytest.approx(1250.0)
 
 
+def test_realtime_factors_arithmetic_with_known_ticks():
+    from types import SimpleNamespace
+
+    from leg_pin.bench import best_of
+    from leg_pin.sim.bench import WALK_DURATION_S, measure_realtime_factors
+
+    walked = []
+
+    def fake_walk(model):
+        walked.append(model)
+        return SimpleNamespace(loop_gap_max_m=2.5e-4)
+
+    wall, cpu = TickClock([4.0]), TickClock([3.5])  # the fast walk only: the precise one is given
+    m = measure_realtime_factors(
+        lambda job, n: best_of(job, n, wall, cpu), simulate=fake_walk, precise_wall_s=20.0
+    )
+    assert walked == ["fast"] and wall.durations == []
+    assert m["walk_realtime_factor_precise"] == pytest.approx(WALK_DURATION_S / 20.0)
+    assert m["walk_realtime_factor_fast"] == pytest.approx(WALK_DURATION_S / 4.0)
+    assert m["walk_fast_10s_cpu_s"] == pytest.approx(3.5)
+    assert m["fast_model_loop_gap_max_m"] == 2.5e-4
+
+
+def test_leg_maps_benchmark_times_the_four_legs_per_state():
+    from leg_pin.bench import best_of
+    from leg_pin.sim.bench import measure_leg_maps
+
+    wall, cpu = TickClock([0.002, 0.001]), TickClock([0.002, 0.0009])
+    m = measure_leg_maps(lambda job, n: best_of(job, n, wall, cpu), 2, states=4)
+    assert m["leg_maps_us"] == pytest.approx(1e6 * 0.001 / 4)
+    assert m["leg_maps_cpu_us"] == pytest.approx(1e6 * 0.0009 / 4)
+
+
 @pytest.mark.parametrize(
     ("push", "duration", "period", "message"),
     [
