@@ -259,6 +259,7 @@ class TrotController:
         stance = np.tile([0.0, 0.0, -params.leg.nominal_height], (4, 1))
         self._jacobian = self.maps.evaluate(stance, 0 * stance, 0 * stance).jacobian
         self._memory = _SwingMemory()
+        self._command_memo: tuple[float, tuple[np.ndarray, np.ndarray]] | None = None
         g = self.gains  # the gains as arrays, once (the trunk wrench uses them every step)
         self._kp, self._kv = np.asarray(g.position), np.asarray(g.velocity)
         self._kr, self._kw = np.asarray(g.orientation), np.asarray(g.angular_velocity)
@@ -275,17 +276,26 @@ class TrotController:
     def command(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
         """Commanded centre-of-mass displacement since the start [m] and velocity [m/s].
 
-        In world axes, each (3,).
+        In world axes, each (3,), read only (a control step asks for them three times: the last
+        instant's are kept).
         """
+        if self._command_memo is not None and self._command_memo[0] == t_s:
+            return self._command_memo[1]
         u = t_s - self.schedule.start_s
         r = self.ramp_s
         if u <= 0.0:
-            return np.zeros(3), np.zeros(3)
-        if u < r:
-            return self.axis * self.speed_m_s * u * u / (
-                2.0 * r
-            ), self.axis * self.speed_m_s * u / r
-        return self.axis * self.speed_m_s * (u - 0.5 * r), self.axis * self.speed_m_s
+            offset, velocity = np.zeros(3), np.zeros(3)
+        elif u < r:
+            offset = self.axis * self.speed_m_s * u * u / (2.0 * r)
+            velocity = self.axis * self.speed_m_s * u / r
+        else:
+            offset, velocity = (
+                self.axis * self.speed_m_s * (u - 0.5 * r),
+                self.axis * self.speed_m_s,
+            )
+        offset.flags.writeable = velocity.flags.writeable = False
+        self._command_memo = (t_s, (offset, velocity))
+        return offset, velocity
 
     def _track(self, m: Measurement, com_m: np.ndarray) -> None:
         """Commanded centre-of-mass position and its error.

@@ -294,8 +294,8 @@ def solve_stance_qp(
     status = qp.results.info.status
     solved = status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED and bool(np.isfinite(x).all())
     if solved:
-        c = p.constraints
-        slack = max(float(np.max(c @ x - p.upper)), float(np.max(p.lower - c @ x)))
+        cx = p.constraints @ x
+        slack = max(float((cx - p.upper).max()), float((p.lower - cx).max()))
         solved = slack <= 1e-6 * max(1.0, p.weight_n)
     if not solved:
         x = np.zeros(3 * n)
