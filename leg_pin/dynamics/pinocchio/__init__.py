@@ -13,7 +13,9 @@ Modules: :mod:`.kinematics` (:class:`LegKinematics`: position, velocity and acce
 quadruped), :mod:`.leg_dynamics` (:class:`LegDynamics`: inverse and forward dynamics, energies,
 foot-coordinate maps), :mod:`.results` (result types), :mod:`.model` (:class:`PinocchioModel`, the
 registry adapter); private: ``_batch`` (batched helpers, :func:`rnea_batch`), ``_constraint_index``
-(which Jacobian entries are computed and where they go), ``_block_triangular`` (the block inverse).
+(which Jacobian entries are computed and where they go), ``_block_triangular`` (the block-triangular
+form and its batched inverse), ``_row_program`` (the per-sample algebra below written out as
+straight-line programs over rows of samples).
 
 Position level
     q comes from the analytic pose (:func:`~leg_pin.model.configuration.configuration_from_pose`,
@@ -65,9 +67,14 @@ Acceleration level
 
 Batching
     Every step is batched over samples, in chunks of :data:`CHUNK_SAMPLES` (the samples are
-    independent: any chunk size gives the same numbers bit for bit). Sums over a body's
-    supporting joints walk the tree rather than multiplying by a 0/1 matrix, so no large BLAS
-    call starts BLAS threads, which on a shared 2-core machine cost more than they save.
+    independent: any chunk size gives the same numbers bit for bit). The per-sample algebra
+    between the Pinocchio calls -- the Jacobian entries, A^-1 and Z, the drift terms, the
+    actuation and loop-force solves -- is written out once at construction, entry by entry
+    without the structural zeros, and run one numpy call per scalar operation on rows of all the
+    samples (``_row_program``: ~3,000 operations, ~2.5 µs a sample, where the same algebra as
+    batched products of small matrices took ~6 µs). Sums over a body's supporting joints walk
+    the tree rather than multiplying by a 0/1 matrix, so no large BLAS call starts BLAS threads.
+    Measured: docs/results.md#pinocchio-inverse-dynamics-per-sample.
 
 Dynamics
     ``pin.rneaInParallel`` (one call for all samples) gives b0 = rnea(q, qdot, qddot). With S the
@@ -78,7 +85,8 @@ Dynamics
     [S^T, J_sel^T] is square and regular away from singularities, so tau and the 12 in-plane loop
     forces are unique; the six plane-normal components of lam multiply zero rows of J_c and are
     undetermined (returned as 0). Projecting on Z (J_c Z = 0): ``GV^T tau = Z^T b`` with
-    ``GV = S Z`` (l_dot = GV v), so ``tau = GV^-T Z^T b`` (:func:`actuation_forces`); the loop
+    ``GV = S Z`` (l_dot = GV v), so ``tau = GV^-T Z^T b`` (:func:`actuation_forces`, which the
+    quadruped uses; the single leg runs the same solve as a row program); the loop
     forces solve ``A^T [lam_sel; 0] = b - S^T tau``. tau > 0 pushes the cylinder apart (it is the
     generalised force on the prismatic coordinate = cylinder length). lam_k is the force on the body
     of the loop's first frame from the body of its second frame, leg-frame axes [N].

@@ -9,10 +9,24 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
+#: Size of the block :func:`keep_heap_pages` allocates and frees once [bytes]: above every
+#: temporary of a chunk of :data:`~leg_pin.dynamics.pinocchio.kinematics.CHUNK_SAMPLES` samples.
+HEAP_PRIMER_BYTES = 16 << 20
 
-def abs_max(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Largest |x| per row of (N, m), without an |x| temporary (exact: max(max x, -min x))."""
-    return np.maximum(x.max(axis=1), -x.min(axis=1))
+
+def keep_heap_pages() -> None:
+    """Let the C allocator keep the batched pipeline's temporaries mapped between chunks and calls.
+
+    glibc's malloc serves blocks above a threshold (128 KiB at start) with fresh ``mmap`` pages and
+    returns a free heap top above twice that threshold to the system; both thresholds follow the
+    largest ``mmap``-ed block freed so far (mallopt(3), "dynamic mmap threshold"). A chunk's
+    temporaries (0.1-1 MB each, ~10 MB in all) thus came back as new pages every chunk, and
+    touching them (~1700 page faults per 2001 samples) cost 10-15 % of the pipeline. Allocating
+    and freeing one block of :data:`HEAP_PRIMER_BYTES` (never touched) raises both thresholds once
+    for the process, as any program that once frees a 16 MB array does; other allocators ignore it.
+    Measured: docs/results.md#pinocchio-inverse-dynamics-per-sample.
+    """
+    np.empty(HEAP_PRIMER_BYTES, dtype=np.uint8)  # freed at once: only the threshold moves
 
 
 def cross(

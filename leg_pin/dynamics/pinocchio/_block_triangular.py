@@ -124,11 +124,7 @@ def condition_estimate(a: np.ndarray, a_inv: np.ndarray) -> np.ndarray:
 
 
 def matrix_abs_max(x: np.ndarray) -> np.ndarray:
-    """Largest |x_ij| of each matrix of a batch (``_batch.abs_max`` does rows, without a temporary).
-
-    One |x| temporary and one reduction per sample: a per-sample reduction over a short row costs
-    about as much as an elementwise pass over the whole batch, so for matrices this beats the two
-    reductions of max(max x, -min x) that ``_batch.abs_max`` makes for rows.
+    """Largest |x_ij| of each matrix of a batch: one |x| temporary and one reduction per sample.
 
     Args:
         x: Matrices, (N, a, b) (or rows, (N, a)).

@@ -8,9 +8,9 @@ forces: ``Z^T S^T tau = Z^T b``, and with ``GV = S Z`` (l_dot = GV v)
     tau = GV^-T Z^T b.
 
 :func:`actuation_forces` does this for N samples, with the singularity check of the actuation map GV
-(a cylinder at its dead point). The single leg (:class:`~leg_pin.dynamics.pinocchio.LegDynamics`)
-and every leg of the whole quadruped (:mod:`leg_pin.quadruped.dynamics`) use it. It needs numpy
-only.
+(a cylinder at its dead point). Every leg of the whole quadruped (:mod:`leg_pin.quadruped.dynamics`)
+uses it; the single leg (:class:`~leg_pin.dynamics.pinocchio.LegDynamics`) runs the same solve
+written out as a row program (the tests compare the two). It needs numpy only.
 """
 
 from __future__ import annotations

@@ -23,7 +23,7 @@ from ...model.description import reference_angles
 from ...model.kinematics import LegPose, inverse_kinematics
 from ...model.loader import ClosedLoopLeg
 from ...model.params import LegParameters, resolve_parameters
-from ._batch import abs_max, cross, to_leg_axes
+from ._batch import cross, keep_heap_pages, to_leg_axes
 from ._constraint_index import (
     STRUCTURAL_ZERO_RTOL,
     body_sums,
@@ -31,15 +31,16 @@ from ._constraint_index import (
     foot_map_index,
     kept_loop_rows,
 )
+from ._row_program import DriftProgram, EntryProgram, RowInverse
 from .actuation import check_singular
 from .results import JointTrajectory, merge_trajectories
 
 __all__ = ["CHUNK_SAMPLES", "LegKinematics"]
 
-#: Samples per pass of the batched pipeline: small enough that the (chunk, 15, 15) temporaries stay
-#: in cache, large enough that the per-pass Python overhead is small (measured on the validation
-#: gait).
-CHUNK_SAMPLES = 512
+#: Samples per pass of the batched pipeline: the 2001 of the validation gait in one pass, whose
+#: ~3,000 row operations then cost ~1 µs of call overhead each for all the samples; a pass's
+#: temporaries stay mapped (:func:`~leg_pin.dynamics.pinocchio._batch.keep_heap_pages`).
+CHUNK_SAMPLES = 2048
 
 _T = TypeVar("_T")
 
@@ -48,23 +49,34 @@ _T = TypeVar("_T")
 class _FootMap:
     """Position-level quantities of N samples (internal).
 
-    Attributes: q (N, nq); t, t_inv: A permuted to block-triangular form and its inverse
-    (N, nv, nv); jw: joint Jacobians (6, N, nv); pts: tracked points (3, N, F) [m]; vals_hip:
-    non-zero point-Jacobian entries, hip axes (3, N, E); flat_leg: the same in leg-frame axes,
-    flattened to (N, 3E) with index r * E + e; c, s: cos, sin of the hip roll (N,);
-    z: foot velocity -> qdot (N, nv, 3).
+    Attributes: q (N, nq); t_values: T's structural entries as rows, in the order of
+    ``inverse`` (the :class:`RowInverse` that inverted them; :attr:`t` is T dense); t_inv: T^-1
+    (N, nv, nv); jac: joint Jacobians as rows (6, nv, N); pts: tracked points (3, N, F) [m];
+    foot_hip: the foot Jacobian's non-zero entries, hip axes, rows (in the order of the index's
+    ``jfoot_src``); leg: every non-zero point-Jacobian entry in leg-frame axes, rows (3E, N) with
+    index r * E + e; c, s: cos, sin of the hip roll (N,);
+    z: foot velocity -> qdot (N, nv, 3); t_inv_rows: T^-1's structural entries as rows of N
+    samples (in the order of ``RowInverse.entries``); z_rows: Z's the same way (``z_entries``).
     """
 
     q: npt.NDArray[np.float64]
-    t: npt.NDArray[np.float64]
+    t_values: npt.NDArray[np.float64]
+    inverse: RowInverse
     t_inv: npt.NDArray[np.float64]
-    jw: npt.NDArray[np.float64]
+    jac: npt.NDArray[np.float64]
     pts: npt.NDArray[np.float64]
-    vals_hip: npt.NDArray[np.float64]
-    flat_leg: npt.NDArray[np.float64]
+    foot_hip: npt.NDArray[np.float64]
+    leg: npt.NDArray[np.float64]
     c: npt.NDArray[np.float64]
     s: npt.NDArray[np.float64]
     z: npt.NDArray[np.float64]
+    t_inv_rows: npt.NDArray[np.float64]
+    z_rows: npt.NDArray[np.float64]
+
+    @property
+    def t(self) -> npt.NDArray[np.float64]:
+        """A permuted to block-triangular form, dense (N, nv, nv) (built when asked for)."""
+        return self.inverse.dense(self.t_values)
 
 
 class LegKinematics:
@@ -131,6 +143,12 @@ class LegKinematics:
             *self._scatter_jacobians(vals_hip, flat_leg), [cm.name for cm in cms]
         )
         self._foot_index = foot_map_index(self._index, self.kept_rows, flat_leg)
+        self._inverse = RowInverse(
+            self._foot_index.blocks, self._foot_index.t_dst, self._foot_index.foot_t_rows
+        )
+        self._drift = DriftProgram(self._index, self.kept_rows)
+        self._entries = EntryProgram(self._index, self._index.jfoot_src)
+        keep_heap_pages()
 
     # ----------------------------------------------------------------------------------- set-up
     def _reference_feet(self) -> npt.NDArray[np.float64]:
@@ -187,15 +205,18 @@ class LegKinematics:
             q: Joint coordinates, (N, nq).
 
         Returns:
-            (6, N, nv): rows (linear at the hip origin, angular) [m or 1].
+            (6, N, nv): rows (linear at the hip origin, angular) [m or 1] (a view of
+            :meth:`_jacobian_rows`).
         """
-        model, data = self.model, self.data
-        out = np.empty((6, q.shape[0], model.nv))
-        for i, q_i in enumerate(
-            list(q)
-        ):  # iterating a list of row views is cheaper than indexing q
-            out[:, i] = pin.computeJointJacobians(model, data, q_i)
-        return out
+        return self._jacobian_rows(q).transpose(0, 2, 1)
+
+    def _jacobian_rows(self, q: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """The joint Jacobians as rows of samples, (6, nv, N) (contiguous)."""
+        model, data, jacobians = self.model, self.data, pin.computeJointJacobians
+        # one (6, nv) copy per sample from a list of row views, then one transposing copy
+        per_sample = np.array([jacobians(model, data, q_i) for q_i in list(q)])
+        rows = np.ascontiguousarray(per_sample.reshape(-1, 6 * model.nv).T)
+        return rows.reshape(6, model.nv, -1)
 
     def jacobian_time_variation(
         self, jw: npt.NDArray[np.float64], qdot: npt.NDArray[np.float64]
@@ -214,33 +235,6 @@ class LegKinematics:
         vp = v_body[self._index.parent_of_column].transpose(1, 2, 0)
         dj = np.concatenate([cross(vp[3:], jw[:3]) + cross(vp[:3], jw[3:]), cross(vp[3:], jw[3:])])
         return dj, v_body.transpose(1, 2, 0)
-
-    def _tracked_motion(
-        self, jw: npt.NDArray[np.float64], qdot: npt.NDArray[np.float64]
-    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Spatial velocity and drift acceleration of the bodies carrying the tracked frames.
-
-        Same identity as :meth:`jacobian_time_variation`, with dJ_k qdot_k = V_parent(k) x (J_k
-        qdot_k); the sums over each body's supporting columns walk the tree (:func:`body_sums`).
-
-        Args:
-            jw: Joint Jacobians, (6, N, nv).
-            qdot: Joint velocities, (N, nv).
-
-        Returns:
-            V and the spatial acceleration at qddot = 0, sum_k dJ_k qdot_k, each (6, N, F)
-            (linear at the origin, angular).
-        """
-        u = jw * qdot  # J_k qdot_k, (6, N, nv)
-        v_body = body_sums(self._index, u)  # (njoints, 6, N)
-        vp = v_body[self._index.parent_of_column].transpose(1, 2, 0)  # V_parent(k), (6, N, nv)
-        bias = np.empty_like(u)
-        cross(vp[3:], u[:3], out=bias[:3])
-        bias[:3] += cross(vp[:3], u[3:], out=bias[3:])
-        cross(vp[3:], u[3:], out=bias[3:])
-        a_body = body_sums(self._index, bias)
-        frames = self._index.frame_joints
-        return v_body[frames].transpose(1, 2, 0), a_body[frames].transpose(1, 2, 0)
 
     def _point_stack(self, points: dict[str, npt.NDArray[np.float64]]) -> npt.NDArray[np.float64]:
         """The tracked frames' points (loops' first frames, second frames, foot), (3, N, F) [m]."""
@@ -311,15 +305,14 @@ class LegKinematics:
         """Configuration, Jacobians and the inverse foot-coordinate map of foot points p (N, 3)."""
         pose = inverse_kinematics(p, self.params)
         q = configuration_from_pose(self.leg, pose, self.params, self._reference_angles)
-        jw = self.joint_jacobians(q)
+        jac = self._jacobian_rows(q)
         pts = self._point_stack(pose.points)
         c = np.cos(q[:, self.hip_idx_q])
         s = np.sin(q[:, self.hip_idx_q])
-        vals_hip, flat = self._entry_values(jw, pts, c, s)  # flat: (N, 3E), index r * E + e
-        n, nv = q.shape[0], self.model.nv
-        abs_flat = np.abs(flat)
-        scale = abs_flat.max(axis=1)
-        off = abs_flat[:, self._foot_index.roundoff_src].max(axis=1)
+        leg, foot_hip = self._entries(jac, pts, c, s)  # leg-frame rows, index r * E + e
+        abs_leg = np.abs(leg)
+        scale = abs_leg.max(axis=0)
+        off = abs_leg[self._foot_index.roundoff_src].max(axis=0)
         bad = ~(off <= STRUCTURAL_ZERO_RTOL * scale)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
@@ -328,21 +321,15 @@ class LegKinematics:
                 "a loop or foot Jacobian entry that is zero by structure "
                 f"(plane-normal row or decoupled joint) is {off[i]:.3e}, not round-off"
             )
-        t = np.zeros((n, nv * nv))
-        t[:, self._foot_index.t_dst] = flat[:, self._foot_index.t_src]
-        t = t.reshape(n, nv, nv)
-        t_inv = self._foot_index.blocks.inverse(t, scale)  # scale = max|A| >= max|T_ij|
+        values = leg[self._foot_index.t_src]  # T's structural entries, rows
+        # T^-1, Z = A^-1[:, foot rows] R_leg^T and max|A^-1|; scale = max|A| >= max|T_ij|
+        t_inv, z, inverse_max, t_inv_rows, z_rows = self._inverse.foot_map(values, scale, c, s)
         with np.errstate(invalid="ignore"):
-            cond = scale * abs_max(t_inv.reshape(n, -1))  # = condition_estimate(A, A^-1)
+            cond = scale * inverse_max  # = condition_estimate(A, A^-1)
         check_singular(cond, "the foot-coordinate map A = [J_loops; R_leg^T J_foot]", p)
-        rot_t = np.zeros((n, 3, 3))  # R_leg^T
-        rot_t[:, 0, 0] = 1.0
-        rot_t[:, 1, 1], rot_t[:, 1, 2], rot_t[:, 2, 1], rot_t[:, 2, 2] = c, s, -s, c
-        z = np.empty((n, nv, 3))
-        z[:, self._foot_index.blocks.cols] = t_inv[
-            :, :, self._foot_index.foot_t_rows
-        ]  # A^-1[:, foot rows]
-        return _FootMap(q, t, t_inv, jw, pts, vals_hip, flat, c, s, z @ rot_t)
+        return _FootMap(
+            q, values, self._inverse, t_inv, jac, pts, foot_hip, leg, c, s, z, t_inv_rows, z_rows
+        )
 
     def _solve(self, fm: _FootMap, rhs: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """A^-1 rhs for rhs (N, 15)."""
@@ -409,24 +396,13 @@ class LegKinematics:
         self, p: npt.NDArray[np.float64], v: npt.NDArray[np.float64], a: npt.NDArray[np.float64]
     ) -> tuple[JointTrajectory, _FootMap]:
         fm = self._foot_map(p)
-        n, nl = p.shape[0], self.n_loops
+        n = p.shape[0]
         qdot = (fm.z @ v[:, :, None])[:, :, 0]
-        vb, ab = self._tracked_motion(fm.jw, qdot)
-        v_pt = vb[:3] + cross(vb[3:], fm.pts)
-        gamma = (
-            ab[:3] + cross(ab[3:], fm.pts) + cross(vb[3:], v_pt)
-        )  # drift of the tracked frames, (3, N, F)
-        g_loops = to_leg_axes(
-            gamma[:, :, :nl] - gamma[:, :, nl : 2 * nl], fm.c[:, None], fm.s[:, None]
-        )
-        g_loops = g_loops.transpose(1, 2, 0).reshape(n, 3 * nl)
-        foot_rhs = to_leg_axes(a.T - gamma[:, :, -1], fm.c, fm.s).T  # R_leg^T (a - gamma_foot)
-        qddot = self._solve(fm, np.concatenate([-g_loops[:, self.kept_rows], foot_rhs], axis=1))
+        # [-R_leg^T (gamma_1 - gamma_2) of the kept loop rows; R_leg^T (a - gamma_foot)]
+        qddot = self._solve(fm, self._drift(fm.jac, qdot, fm.pts, fm.c, fm.s, a))
         jfoot = np.zeros((n, 3 * self.model.nv))
-        jfoot[:, self._index.jfoot_dst] = fm.vals_hip.transpose(1, 0, 2).reshape(n, -1)[
-            :, self._index.jfoot_src
-        ]
-        loop_entries = fm.flat_leg[:, self._index.jc_src]
+        jfoot[:, self._index.jfoot_dst] = fm.foot_hip.T
+        loop_entries = fm.leg[self._index.jc_src].T
         traj = JointTrajectory(
             fm.q, qdot, qddot, fm.z, jfoot.reshape(n, 3, -1), loop_entries, self._index.jc_dst
         )

@@ -20,7 +20,8 @@ from ...errors import SingularityError
 from ...model.loader import ClosedLoopLeg
 from ...model.params import LegParameters
 from ._batch import rnea_batch
-from .actuation import actuation_forces
+from ._row_program import ForceProgram
+from .actuation import check_singular
 from .kinematics import CHUNK_SAMPLES, LegKinematics
 from .results import ForwardDynamicsResult, InverseDynamicsResult, merge_trajectories
 
@@ -75,6 +76,18 @@ class LegDynamics(LegKinematics):
             self._cdatas.append(cm.createData())
         self._forward_data = self.model.createData()
         pin.initConstraintDynamics(self.model, self._forward_data, self._cmodels, self._cdatas)
+        idx = self._index
+        self._forces = ForceProgram(
+            self.model.nv,
+            self.idx_v,
+            self._foot_index.blocks,
+            self._inverse.entries,
+            self._inverse.z_entries,
+            [divmod(int(k), self.model.nv) for k in idx.jfoot_dst],
+            self.kept_rows,
+            idx.jc_rows,
+            idx.entry_flat_col[idx.jc_src],
+        )
 
     # ------------------------------------------------------------------------------- dynamics
     def rnea(
@@ -154,23 +167,14 @@ class LegDynamics(LegKinematics):
         f: npt.NDArray[np.float64],
     ) -> InverseDynamicsResult:
         """:meth:`inverse_dynamics` of validated (N, 3) arrays in one pass."""
-        n = p.shape[0]
-        idx = self._index
         traj, fm = self._joint_trajectory(p, v, a)
         b0 = self.rnea(traj.q, traj.qdot, traj.qddot)
-        b = b0 - (f[:, None, :] @ traj.foot_jacobian)[:, 0]
-        tau = actuation_forces(traj.z_map, b, self.idx_v, p)  # GV^-T Z^T b, GV = S Z checked
-        s_tau = np.zeros_like(b)
-        s_tau[:, self.idx_v] = tau
-        y = self._solve_transposed(fm, b - s_tau)  # A^-T (b - S^T tau) = [lam_sel; 0]
-        lam = np.zeros((n, 3 * self.n_loops))
-        lam[:, self.kept_rows] = y[:, : len(self.kept_rows)]
-        residual = s_tau - b
-        residual[:, idx.jc_columns] += np.add.reduceat(  # J_c^T lam, column by column
-            (traj.loop_entries * lam[:, idx.jc_rows])[:, idx.jc_by_column],
-            idx.jc_column_starts,
-            axis=1,
+        # tau = GV^-T Z^T b (GV = S Z checked), lam = A^-T (b - S^T tau), the residual, with
+        # b = rnea - J_foot^T F_ground
+        tau, cond, lam, residual = self._forces(
+            b0, f, fm.foot_hip, fm.z_rows, fm.t_inv_rows, traj.loop_entries
         )
+        check_singular(cond, "the actuation map GV = d l / d p", p)
         return InverseDynamicsResult(
             tau=tau,
             lam=lam,
@@ -222,27 +226,33 @@ class LegDynamics(LegKinematics):
         qddot = np.empty((n, model.nv))
         acc = np.empty((n, 3))
         iterations = np.empty(n, dtype=int)
-        for i in range(n):
-            pin.computeJointJacobians(model, data, q[i])
-            tau_full = pin.getFrameJacobian(model, data, fid, _LWA)[:3].T @ f[i]
+        step = np.empty(n)  # the loop forces' last proximal step [N]
+        settings = pin.ProximalSettings(
+            PROX_ABSOLUTE_ACCURACY, PROX_LAMBDA_STEP_N, PROX_MU, PROX_MAX_ITER
+        )
+        loaded = (f != 0.0).any(axis=1).tolist()  # J_foot^T f_ground only where it is not zero
+        zero = np.zeros(model.nv)
+        for i, (q_i, v_i) in enumerate(zip(list(q), list(qdot), strict=True)):
+            if loaded[i]:
+                pin.computeJointJacobians(model, data, q_i)
+                tau_full = pin.getFrameJacobian(model, data, fid, _LWA)[:3].T @ f[i]
+            else:
+                tau_full = zero.copy()
             tau_full[self.idx_v] += tau[i]
-            settings = pin.ProximalSettings(
-                PROX_ABSOLUTE_ACCURACY, PROX_LAMBDA_STEP_N, PROX_MU, PROX_MAX_ITER
-            )
             qddot[i] = pin.constraintDynamics(
-                model, data, q[i], qdot[i], tau_full, self._cmodels, self._cdatas, settings
+                model, data, q_i, v_i, tau_full, self._cmodels, self._cdatas, settings
             )
-            if not (
-                np.isfinite(qddot[i]).all() and settings.relative_residual <= PROX_LAMBDA_STEP_N
-            ):
-                raise SingularityError(
-                    f"sample {i}: pin.constraintDynamics did not converge in {settings.iter} "
-                    f"proximal iterations (loop-force step {settings.relative_residual:.3e} N > "
-                    f"{PROX_LAMBDA_STEP_N:g} N)"
-                )
-            iterations[i] = settings.iter
-            pin.forwardKinematics(model, data, q[i], qdot[i], qddot[i])
+            iterations[i], step[i] = settings.iter, settings.relative_residual
+            pin.forwardKinematics(model, data, q_i, v_i, qddot[i])
             acc[i] = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).linear
+        bad = ~(np.isfinite(qddot).all(axis=1) & (step <= PROX_LAMBDA_STEP_N))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise SingularityError(
+                f"sample {i}: pin.constraintDynamics did not converge in {iterations[i]} "
+                f"proximal iterations (loop-force step {step[i]:.3e} N > "
+                f"{PROX_LAMBDA_STEP_N:g} N)"
+            )
         return ForwardDynamicsResult(qddot=qddot, foot_acceleration=acc, iterations=iterations)
 
     # ----------------------------------------------------------------- energies and foot maps

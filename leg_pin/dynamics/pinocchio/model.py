@@ -44,9 +44,9 @@ class PinocchioModel:
         if leg is None:
             leg = load_pinocchio("leg", params)
         self.dynamics = LegDynamics(leg, self.params)
-        #: The foot maps (Z, q) of the last foot points asked for, keyed by their bytes: the four
-        #: foot-coordinate methods on the same samples (as the crosscheck calls them) share one
-        #: pass.
+        #: The foot maps (Z, q) of the last foot points asked for or run through
+        #: :meth:`inverse_dynamics`, keyed by their bytes: the four foot-coordinate methods on the
+        #: same samples (as the crosscheck calls them) share that pass.
         self._last_foot_maps: (
             tuple[bytes, npt.NDArray[np.float64], npt.NDArray[np.float64]] | None
         ) = None
@@ -80,7 +80,11 @@ class PinocchioModel:
             The :class:`~leg_pin.dynamics.base.DynamicsResult`; ``details`` is the
             :class:`~leg_pin.dynamics.pinocchio.results.InverseDynamicsResult`.
         """
+        p = sample_array(p, 3, "foot position p")
         result = self.dynamics.inverse_dynamics(p, v, a, f_ground)
+        # the pass computed the foot maps of these points: the foot-coordinate methods reuse them
+        traj = result.trajectory
+        self._last_foot_maps = (p.tobytes(), traj.z_map.copy(), traj.q.copy())
         lddot = result.qddot[:, self.dynamics.idx_v]
         return DynamicsResult(self.name, result.tau, result.lengths, result.ldot, lddot, result)
 

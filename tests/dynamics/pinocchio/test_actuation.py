@@ -45,8 +45,8 @@ def test_virtual_work_with_a_finite_difference_actuation_map(pin_model):
 
 
 def test_it_is_the_pinocchio_models_force_solve(pin_model):
-    """From the model's own Z and b = rnea - J_foot^T F it returns the model's cylinder forces, bit
-    for bit."""
+    """From the model's own Z and b = rnea - J_foot^T F it returns the model's cylinder forces (to
+    round-off: the model runs the same solve as a row program)."""
     rng = np.random.default_rng(3)
     v, a, f = rng.normal(size=(3, len(FEET), 3)) * np.array([[[0.5]], [[5.0]], [[300.0]]])
     res = pin_model.inverse_dynamics(FEET, v, a, f).details

@@ -12,6 +12,7 @@ from helpers import FILE_GEOMETRY_RTOL, assert_close, random_reachable_feet
 from leg_pin.dynamics import hand as lagrangian
 from leg_pin.dynamics.pinocchio import LegDynamics
 from leg_pin.dynamics.pinocchio._block_triangular import BlockTriangular, condition_estimate
+from leg_pin.dynamics.pinocchio._row_program import RowInverse
 from leg_pin.dynamics.pinocchio.actuation import check_singular
 from leg_pin.errors import LegPinError, SingularityError, WorkspaceError
 from leg_pin.model.configuration import configuration_from_pose
@@ -209,6 +210,74 @@ def test_bordered_pantograph_block_matches_dense(dyn):
         rtol=1e-12,
         what="bordered, good pivots",
     )
+
+
+def test_row_program_inverts_like_the_batched_form(dyn):
+    """The foot map's inverse written out entry by entry (RowInverse, what the pipeline runs) equals
+    the batched block form to round-off on random values with the map's pattern; a sample with a
+    poorly conditioned interior pivot is inverted again by the batched form (bit for bit its
+    answer), and a singular diagonal block gives non-finite entries the singularity check flags."""
+    blocks, index = dyn._foot_index.blocks, dyn._foot_index
+    rows = RowInverse(blocks, index.t_dst)
+    assert rows.program.registers < 200 < len(rows.program.ops) < 1000  # rows reused, zeros skipped
+    rng = np.random.default_rng(5)
+    n = 9
+    values = rng.normal(size=(n, len(index.t_dst)))
+    t = np.zeros((n, 225))
+    t[:, index.t_dst] = values
+    t = t.reshape(n, 15, 15) + 3.0 * np.eye(15)  # the diagonal is structural: regular blocks
+    values = t.reshape(n, -1)[:, index.t_dst]
+    o = next(o for o, k in blocks.blocks if k == 8)
+    first = o + blocks.bordered[[k for _, k in blocks.blocks].index(8)].interior.blocks[0][0]
+    t[4, first : first + 2, first : first + 2] = [[1.0, 2.0], [1.0, 2.0 + 1e-9]]
+    values[4] = t[4].reshape(-1)[index.t_dst]
+    t[7, 0, 0] = values[7, list(index.t_dst).index(0)] = 0.0  # the hip-roll block: singular
+    scale = np.abs(t).reshape(n, -1).max(axis=1)
+    batched, written_out = blocks.inverse(t, scale), rows(values, scale)
+    regular = [i for i in range(n) if i != 7]
+    assert_close(written_out[regular], batched[regular], rtol=1e-13, what="row program")
+    assert_close(written_out[regular], np.linalg.inv(t[regular]), rtol=1e-9, what="vs dense")
+    assert np.array_equal(written_out[4], batched[4])  # inverted again by the batched form
+    assert not np.isfinite(written_out[7]).all()
+    assert not np.isfinite(condition_estimate(t[7:8], written_out[7:8])).any()
+
+
+def test_row_programs_compute_the_entries_and_the_drift(dyn):
+    """The pipeline's Jacobian entries (EntryProgram) are those of the batched form kept for
+    jacobians_at, bit for bit; its acceleration right-hand side (DriftProgram) is Pinocchio's:
+    [-R_leg^T (gamma_1 - gamma_2) of the kept loop rows; R_leg^T (a - gamma_foot)] with gamma the
+    frames' classical accelerations at qddot = 0 (pin.getFrameClassicalAcceleration)."""
+    feet = random_reachable_feet(12, seed=21)
+    rng = np.random.default_rng(21)
+    v, a = rng.normal(scale=0.4, size=feet.shape), rng.normal(scale=4.0, size=feet.shape)
+    fm = dyn._foot_map(feet)
+    vals_hip, flat_leg = dyn._entry_values(
+        dyn.joint_jacobians(fm.q), fm.pts, fm.c, fm.s
+    )  # the batched form
+    assert np.array_equal(fm.leg, flat_leg.T)
+    assert np.array_equal(
+        fm.foot_hip, vals_hip.transpose(1, 0, 2).reshape(len(feet), -1).T[dyn._index.jfoot_src]
+    )
+    qdot = (fm.z @ v[:, :, None])[:, :, 0]
+    rhs = dyn._drift(fm.jac, qdot, fm.pts, fm.c, fm.s, a)
+    model, data = dyn.leg.model, dyn.leg.model.createData()
+    expected = np.empty_like(rhs)
+    for i in range(len(feet)):
+        pin.forwardKinematics(model, data, fm.q[i], qdot[i], np.zeros(model.nv))
+        pin.updateFramePlacements(model, data)
+        gamma = [
+            pin.getFrameClassicalAcceleration(model, data, fa, LWA).linear
+            - pin.getFrameClassicalAcceleration(model, data, fb, LWA).linear
+            for fa, fb in _frame_ids(dyn.leg)
+        ]
+        gamma.append(
+            pin.getFrameClassicalAcceleration(model, data, dyn.leg.foot_frame_id, LWA).linear - a[i]
+        )
+        c, s = fm.c[i], fm.s[i]
+        leg_axes = [np.array([g[0], c * g[1] + s * g[2], c * g[2] - s * g[1]]) for g in gamma]
+        expected[i] = -np.concatenate(leg_axes)[[*dyn.kept_rows, 18, 19, 20]]
+    scale = np.abs(expected).max()
+    assert_close(rhs, expected, atol=10 * FILE_GEOMETRY_RTOL * scale, what="drift right-hand side")
 
 
 def test_tau_is_unique_and_the_constrained_equation_holds(dyn, case):
