@@ -17,15 +17,13 @@ from .._util.folder import folder_unit
 from . import _options as opt
 from ._paths import FolderOutput, check_outputs
 
-#: Files written into --out (Fig. 4 and both models' CSVs of both default gaits,
-#: ``leg_pin.analysis.validation.crosscheck.DEFAULT_CASES``; not imported here, it loads Pinocchio).
+#: The default gaits, ``leg_pin.analysis.validation.crosscheck.DEFAULT_CASES`` (not imported here,
+#: it loads Pinocchio).
+CASE_NAMES = ("validation_lateral", "straight")
+#: Files written into --out (Fig. 4 and both models' CSVs of both default gaits).
 OUTPUT_NAMES = (
-    "fig4_cylinder_forces.png",
-    *(
-        f"{case}_{model}.csv"
-        for case in ("validation_lateral", "straight")
-        for model in ("hand", "pinocchio")
-    ),
+    "fig4_cylinder_forces.png",  # first: the figure
+    *(f"{case}_{model}.csv" for case in CASE_NAMES for model in ("hand", "pinocchio")),
 )
 
 
@@ -54,18 +52,20 @@ def run(args: argparse.Namespace) -> int:
     check_outputs({"--out": outputs}, opt.input_files(args))
     from ..analysis.validation.fig4 import FigureWorker
 
-    # The figure is drawn by a helper process that imports matplotlib while this one imports
-    # Pinocchio and the models (hence the imports here, after the helper has started) and runs them.
-    # The folder is locked and its files replaced as one unit (leg_pin._util.folder); the helper is
-    # stopped before the staging folder is swapped in or removed.
+    # The figure is drawn by a helper process (forked on Linux) that imports matplotlib and lays out
+    # the axes while this one imports Pinocchio and the models (hence the imports here, after the
+    # helper has started) and runs them; it gets the forces as soon as both models have them and
+    # draws while this process compares the other levels and writes the CSVs. The folder is locked
+    # and its files replaced as one unit (leg_pin._util.folder); the helper is stopped before the
+    # staging folder is swapped in or removed.
     with (
         folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage,
-        FigureWorker() as worker,
+        FigureWorker(columns=len(CASE_NAMES)) as worker,
     ):
         from ..analysis.validation.crosscheck import (
             DEFAULT_CASES,
             format_table,
-            run_case,
+            run_cases,
             write_crosscheck_outputs,
         )
 
@@ -75,10 +75,13 @@ def run(args: argparse.Namespace) -> int:
             name: dataclasses.replace(spec, height_m=params.nominal_height)
             for name, spec in DEFAULT_CASES.items()
         }
-        results = [
-            run_case(name, spec, args.instants, leg=leg, params=params)
-            for name, spec in cases.items()
-        ]
+        results = run_cases(
+            cases,
+            args.instants,
+            leg=leg,
+            params=params,
+            forces_done=lambda columns: worker.submit(columns, stage / OUTPUT_NAMES[0]),
+        )
         print(format_table(results))
         written = write_crosscheck_outputs(results, stage, worker)
     print(

@@ -10,18 +10,28 @@ forces. The paper's own check (theory against an ADAMS prototype) agreed within
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import cast
 
+import numpy.typing as npt
+
 from ...dynamics import get_model
+from ...dynamics.base import DynamicsModel
 from ...dynamics.hand import HandDynamics
 from ...dynamics.pinocchio import InverseDynamicsResult, PinocchioModel
 from ...model.loader import ClosedLoopLeg
 from ...model.params import LegParameters
 from ...motion.gait import FootTrajectory, GaitSpec
 from ...motion.trajectory_csv import write_csv
-from .compare import QuantityCheck, check_quantity, compare_on_gait, foot_coordinate_checks
+from .compare import (
+    GaitComparison,
+    QuantityCheck,
+    check_quantity,
+    compare_on_gait,
+    foot_coordinate_checks,
+)
 from .fig4 import FigureWorker, force_case, plot_cylinder_forces
 
 #: Relative tolerance (to the largest |value| of the case) for every static quantity and tau.
@@ -68,6 +78,8 @@ def run_case(
     samples: int = 2001,
     leg: ClosedLoopLeg | None = None,
     params: LegParameters | None = None,
+    *,
+    model: PinocchioModel | None = None,
 ) -> CaseResult:
     """Run one gait through both models and compare them.
 
@@ -77,17 +89,27 @@ def run_case(
         samples: Instants over one period, both ends included.
         leg: The Pinocchio model (default: the packaged one).
         params: Parameters of both models (default: the packaged ones).
+        model: An already built Pinocchio model of ``params`` to reuse (default: one built from
+            ``leg`` and ``params``; :func:`run_cases` builds one for all its cases).
 
     Raises:
         WorkspaceError: The gait leaves the workspace (when and where), before any computation.
     """
     hand_model = get_model("hand", params)
-    other = (
-        cast(PinocchioModel, get_model("pinocchio", params))
-        if leg is None
-        else PinocchioModel(params, leg)
-    )
+    if model is not None:
+        other = model
+    elif leg is None:
+        other = cast(PinocchioModel, get_model("pinocchio", params))
+    else:
+        other = PinocchioModel(params, leg)
     both = compare_on_gait(spec, samples, params, other=other, reference=hand_model)
+    return _checked(name, both, hand_model, other)
+
+
+def _checked(
+    name: str, both: GaitComparison, hand_model: DynamicsModel, other: PinocchioModel
+) -> CaseResult:
+    """Every level of one gait compared: the foot-coordinate maps, the forces, the forward check."""
     traj = both.trajectory
     hand, pin_result = both.reference.details, both.other.details
     forward = other.dynamics.forward_dynamics(
@@ -105,6 +127,44 @@ def run_case(
         ),
     ]
     return CaseResult(name, traj, hand, pin_result, checks)
+
+
+def run_cases(
+    cases: dict[str, GaitSpec],
+    samples: int = 2001,
+    leg: ClosedLoopLeg | None = None,
+    params: LegParameters | None = None,
+    *,
+    forces_done: Callable[[list[dict]], object] | None = None,
+) -> list[CaseResult]:
+    """:func:`run_case` of every gait, with one Pinocchio model built for all of them.
+
+    Args:
+        cases: Case name -> gait.
+        samples: Instants over one period, both ends included.
+        leg: The Pinocchio model (default: the packaged one, or one built from ``params``).
+        params: Parameters of both models (default: the packaged ones).
+        forces_done: Called with the Fig. 4 columns (:func:`figure_column`) once both models'
+            forces along every gait are known, before the other levels are compared (the
+            ``crosscheck`` command hands them to its figure helper there).
+
+    Raises:
+        WorkspaceError: A gait leaves the workspace (when and where), before its computation.
+    """
+    model = PinocchioModel(params, leg)
+    hand_model = get_model("hand", params)
+    compared = {
+        name: compare_on_gait(spec, samples, params, other=model, reference=hand_model)
+        for name, spec in cases.items()
+    }
+    if forces_done is not None:
+        forces_done(
+            [
+                figure_column(name, both.trajectory, both.other.tau, both.reference.tau)
+                for name, both in compared.items()
+            ]
+        )
+    return [_checked(name, both, hand_model, model) for name, both in compared.items()]
 
 
 def format_table(results: list[CaseResult]) -> str:
@@ -130,21 +190,28 @@ def format_table(results: list[CaseResult]) -> str:
     return "\n".join(lines)
 
 
+def figure_column(
+    name: str, trajectory: FootTrajectory, tau_pinocchio: npt.ArrayLike, tau_hand: npt.ArrayLike
+) -> dict:
+    """One Fig. 4 column (:func:`leg_pin.analysis.validation.fig4.force_case`) of a gait.
+
+    Args:
+        name: Case name.
+        trajectory: The gait's foot trajectory (its spec gives the column's title).
+        tau_pinocchio: Pinocchio's cylinder forces, (N, 3) [N].
+        tau_hand: The hand-derived model's cylinder forces, (N, 3) [N].
+    """
+    spec = trajectory.spec
+    title = (
+        f"{spec.direction}, step {spec.step_m:g} m, lift {spec.lift_m:g} m\n"
+        f"(shaded: stance, {spec.load_n:g} N ground force on the foot)"
+    )
+    return force_case(name, title, trajectory.t, trajectory.stance, tau_pinocchio, tau_hand)
+
+
 def force_cases(results: list[CaseResult]) -> list[dict]:
-    """The Fig. 4 columns (:func:`leg_pin.analysis.validation.fig4.force_case`) of the results."""
-    cases = []
-    for r in results:
-        spec = r.trajectory.spec
-        title = (
-            f"{spec.direction}, step {spec.step_m:g} m, lift {spec.lift_m:g} m\n"
-            f"(shaded: stance, {spec.load_n:g} N ground force on the foot)"
-        )
-        cases.append(
-            force_case(
-                r.name, title, r.trajectory.t, r.trajectory.stance, r.pinocchio.tau, r.hand.tau
-            )
-        )
-    return cases
+    """The Fig. 4 columns (:func:`figure_column`) of the results."""
+    return [figure_column(r.name, r.trajectory, r.pinocchio.tau, r.hand.tau) for r in results]
 
 
 def write_crosscheck_outputs(
@@ -156,12 +223,13 @@ def write_crosscheck_outputs(
         results: The compared cases.
         out_dir: Output folder (created).
         worker: A running :class:`~leg_pin.analysis.validation.fig4.FigureWorker` to draw the figure
-            while the CSVs are written; ``None`` draws it in this process.
+            while the CSVs are written (its cases are handed to it here unless they already were,
+            for ``out_dir / "fig4_cylinder_forces.png"``); ``None`` draws it in this process.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     figure = out_dir / "fig4_cylinder_forces.png"
-    if worker is not None:
+    if worker is not None and not worker.submitted:
         worker.submit(force_cases(results), figure)
     written = []
     for r in results:
