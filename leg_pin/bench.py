@@ -364,13 +364,13 @@ def format_report(m: dict[str, float | str]) -> str:
         f"bare pin.rnea call               {m['rnea_us']:12.2f} us        "
         f"(CPU {m['rnea_cpu_us']:.2f} us)",
         f"Pinocchio inv. dyn. / bare rnea  {m['pinocchio_over_rnea']:12.2f} x         "
-        f"(CPU {m['pinocchio_over_rnea_cpu']:.2f} x; target <= 5 x)",
+        f"(CPU {m['pinocchio_over_rnea_cpu']:.2f} x; target <= 3 x)",
         f"hand model / Pinocchio speed-up  {m['hand_over_pinocchio_speedup']:12.1f} x",
     ]
     if "crosscheck_s" in m:
         lines.append(
             f"crosscheck command end to end    {m['crosscheck_s']:12.2f} s         "
-            "(imports included; target <= 2 s)"
+            "(imports included; target <= 1 s)"
         )
     if "crosscheck_error" in m:
         lines.append(f"crosscheck command end to end    not measured: {m['crosscheck_error']}")

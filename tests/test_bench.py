@@ -98,7 +98,7 @@ def test_report_prints_the_figures(measured):
     )
     assert "1,275 samples/s" in report and "(784.31 us/sample)" in report
     assert "156.86 us        (CPU 176.47 us)" in report
-    assert "5.00 x         (CPU 4.00 x; target <= 5 x)" in report
+    assert "5.00 x         (CPU 4.00 x; target <= 3 x)" in report
     assert "20.0 x" in report
     assert "crosscheck" not in report  # not asked for, not reported
 

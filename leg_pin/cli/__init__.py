@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import gc
 import importlib
 import importlib.metadata
 import os
@@ -235,6 +236,9 @@ def console_main(argv: Sequence[str] | None = None) -> NoReturn:
     code = main(argv)
     for sig in SIGNALS:
         signal.signal(sig, signal.SIG_IGN)
+    # The objects left are freed by the process's end: the garbage collection at exit would walk
+    # them all (about 0.1 s after a crosscheck) for nothing.
+    gc.freeze()
     sys.exit(code)
 
 
