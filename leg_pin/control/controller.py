@@ -9,7 +9,10 @@ per foot. The controller never sees contact forces, constraint forces or a plan'
 
 One control step (:meth:`TrotController.step`):
 
-1. the schedule (:mod:`.schedule`) says which legs stand and which swing;
+1. the schedule (:mod:`.schedule`) says which legs stand and which swing: a leg stands when the
+   schedule puts it in stance and its foot touches; at a handover before the new pair has landed
+   (fewer than two such legs), the legs that stood the step before and still touch keep carrying
+   (so that no step loads one foot alone);
 2. the legs' maps (:mod:`.leg_maps`): foot points from the lengths (forward kinematics), their
    velocities through the closed-loop foot Jacobian, and one call of the hand-derived inverse
    dynamics giving each leg's cylinder forces as an affine function of its ground force;
@@ -344,6 +347,8 @@ class TrotController:
         feet_w = m.trunk_position_m + (rot @ (self.hips_m + legs.foot_m).T).T
         contact = np.asarray(m.contact, dtype=bool)
         stance = phase.stance & contact
+        if stance.sum() < 2:  # a handover before the new pair has landed: the old one still carries
+            stance = stance | (self._memory.was_stance & contact)
         com = m.trunk_position_m + rot @ self.body.com_m
         return Sensed(omega_w, legs, feet_w, stance, com)
 
