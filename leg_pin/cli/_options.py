@@ -9,7 +9,8 @@ Defaults are per command where they differ.
   the group with its own defaults and without ``--load`` and ``--height``);
 * counts: ``--instants`` (equally spaced instants per gait period), ``--nodes`` (quadrature nodes
   per period);
-* output: ``--out DIR``, ``--csv PATH``, ``--html PATH``, ``--png PATH``, ``--json``.
+* output: ``--out DIR``, ``--csv PATH``, ``--html PATH``, ``--png PATH``, ``--json``;
+* progress: ``--quiet`` (no progress bar; a bar is drawn on stderr only when it is a terminal).
 
 The value parsers (:mod:`leg_pin.cli._values`) and what the input options load
 (:mod:`leg_pin.cli._inputs`) are re-exported here, so a command reads ``opt.number``,
@@ -380,6 +381,28 @@ def add_json_option(parser: Parser) -> None:
         parser: An ``argparse`` parser or argument group.
     """
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def add_quiet_option(parser: Parser) -> None:
+    """Add ``--quiet``: no progress bar (one is drawn on stderr only when it is a terminal).
+
+    The name ``design`` gave it; :func:`show_progress` reads it (``args.quiet``).
+
+    Args:
+        parser: An ``argparse`` parser or argument group.
+    """
+    parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+
+
+def show_progress(args: argparse.Namespace) -> bool:
+    """Whether the command draws its progress bar: no ``--quiet`` and stderr is a terminal.
+
+    Args:
+        args: Parsed arguments of a command with :func:`add_quiet_option`.
+    """
+    from .._util.progress import is_terminal
+
+    return not getattr(args, "quiet", False) and is_terminal()
 
 
 def add_actuation_option(parser: Parser) -> None:

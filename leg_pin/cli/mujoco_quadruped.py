@@ -4,12 +4,15 @@ Standing: cylinders servoed to the nominal stance, a settling time, then a hold:
 change, sum of the vertical contact forces against m g, cylinder forces against leg_pin's
 whole-robot static forces. Trot: every leg's cylinders servoed along its trot foot path (no balance
 control, no feed-forward): how far it walks, how much it slips and tips, peak forces against the
-whole-robot inverse dynamics. ``--html`` writes the MuJoCo trot as a self-contained viewer page.
+whole-robot inverse dynamics. ``--html`` writes the MuJoCo trot as a self-contained viewer page
+(``wrote PATH``). On a terminal a progress bar on stderr counts the simulated seconds of both
+(none with ``--quiet``).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 
 from ..errors import LegPinValueError
 from ..motion.bounds import Bound
@@ -71,6 +74,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="write the MuJoCo trot as a viewer page here",
     )
     opt.add_actuation_option(parser)
+    opt.add_quiet_option(parser)
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
 
@@ -85,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
         0 when the standing test meets its targets, 1 when it misses one (bad input and diverging
         simulations raise a :class:`~leg_pin.errors.LegPinError`).
     """
+    from .._util.progress import progress_bar, reporting_simulated_time, seconds_reporter
     from ..analysis.quadruped import stand_report, trot_report
     from ..motion.trot import TrotSpec
     from ..sim.servo_trot import check_trot_run, simulate_trot
@@ -103,10 +108,19 @@ def run(args: argparse.Namespace) -> int:
             args.direction, args.step, args.lift, args.period, height_m=leg.nominal_height
         )
         check_trot_run(trot, args.periods, params)
-    stand = simulate_stand(args.settle, args.hold, params, args.actuation)
-    print(stand_report(stand))
-    if trot is not None:
-        result = simulate_trot(trot, args.periods, params=params, actuation=args.actuation)
+    stand_s = args.settle + args.hold
+    total = stand_s + (0.0 if trot is None else args.periods * args.period)
+    with progress_bar(
+        total, "s", "mujoco-quadruped", show=opt.show_progress(args), seconds=True
+    ) as bar:
+        with reporting_simulated_time(seconds_reporter(bar)):
+            stand = simulate_stand(args.settle, args.hold, params, args.actuation)
+        bar.write(stand_report(stand), file=sys.stdout)  # above the bar, which goes on below
+        result = None
+        if trot is not None:  # its own clock starts after its settling: the bar's after the stand's
+            with reporting_simulated_time(seconds_reporter(bar, stand_s)):
+                result = simulate_trot(trot, args.periods, params=params, actuation=args.actuation)
+    if result is not None:
         print(trot_report(result))
         if args.html is not None:
             robot = opt.quadruped_robot(args, leg)

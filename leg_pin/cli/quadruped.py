@@ -9,8 +9,10 @@ Fig. 6b step): per-leg peak cylinder forces and energies with the trunk fixed (h
 paper's analysis) and moving (stance feet not slipping), the energy index eta and the unbalanced
 base wrench. Sweep (unless --no-sweep): the energy sweeps of Fig. 6a (straight, lift 0.10 m, steps
 0.1-0.9 m) and Fig. 7a (lateral, lift 0.05 m, steps 0.05-0.25 m). HyQ (unless --no-hyq):
-``leg_pin.baselines.hyq.compare_with_hybrid`` on the same sweeps. Prints progress and where it
-wrote the files. --params / --quadruped-params: your own leg / trunk, built in memory.
+``leg_pin.baselines.hyq.compare_with_hybrid`` on the same sweeps. On a terminal a progress bar on
+stderr counts the stages (the main case, each sweep trot, HyQ; none with --quiet); stdout gets the
+headline and one ``wrote PATH`` line per file. --params / --quadruped-params: your own leg /
+trunk, built in memory.
 """
 
 from __future__ import annotations
@@ -52,6 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--no-sweep", action="store_true", help="skip the Fig. 6a / 7a sweeps")
     parser.add_argument("--no-hyq", action="store_true", help="skip the HyQ baseline")
+    opt.add_quiet_option(parser)
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
 
@@ -66,15 +69,24 @@ def run(args: argparse.Namespace) -> int:
         0.
     """
     from .._util.atomic import write_atomic
+    from .._util.progress import progress_bar
     from ..analysis.quadruped import build_report
+    from ..analysis.quadruped.report import sweep_trots
 
     outputs = FolderOutput(args.out, (REPORT_NAME, SUMMARY_NAME))
     check_outputs({"--out": outputs}, opt.input_files(args))
     params = opt.leg_parameters(args)
     trot = opt.trot_spec(args, params)
     robot = opt.quadruped_robot(args, params)
+    # stages: the main case, each sweep trot, HyQ (build_report reports each one it finishes)
+    stages = 1 + (0 if args.no_sweep else len(sweep_trots(trot.period_s, trot.height_m)))
+    stages += 0 if args.no_hyq else 1
+    show = opt.show_progress(args)
     # the folder is locked from here on; both files are replaced together at the end
-    with folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage:
+    with (
+        folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage,
+        progress_bar(stages, "stage", "quadruped", show=show) as bar,
+    ):
         report, summary = build_report(
             robot,
             trot,
@@ -82,8 +94,9 @@ def run(args: argparse.Namespace) -> int:
             peak_instants=args.peak_instants,
             sweep=not args.no_sweep,
             hyq=not args.no_hyq,
-            progress=lambda text: print(text, flush=True),
+            progress=lambda text: bar.update(1),
         )
+        bar.close()  # the bar's line ended before the files are written and named
         # peak_change is nan by definition where a fixed-trunk peak is round-off
         # (TrunkComparison.peak_change)
         require_finite(summary, "quadruped summary", undefined=("peak_change",))
@@ -96,5 +109,6 @@ def run(args: argparse.Namespace) -> int:
         f"peak unbalanced base force {m['moving']['base_force_peak_n']:.0f} N, moment "
         f"{m['moving']['base_moment_peak_nm']:.0f} N m"
     )
-    print(f"wrote {args.out / REPORT_NAME} and {args.out / SUMMARY_NAME}")
+    print(f"wrote {args.out / REPORT_NAME}")
+    print(f"wrote {args.out / SUMMARY_NAME}")
     return 0

@@ -2,8 +2,10 @@
 
 Writes into the output folder (default out/study/): fig5_peak_forces.png, fig6_energy_straight.png,
 fig7_energy_lateral.png, hydraulics.png and report.md (claims verdict table, peak-force, energy,
-hydraulic and sensitivity tables, all computed from the runs). Progress goes to stderr on stages
-that take more than a second; the verdicts are printed on stdout. --params studies your own leg.
+hydraulic and sensitivity tables, all computed from the runs). On a terminal a progress bar on
+stderr counts each stage's cases (the sweeps' gaits and trots, the sensitivity study's variants)
+once it lasts a second (none with --quiet); the verdicts are printed on stdout, then one
+``wrote PATH`` line per file. --params studies your own leg.
 """
 
 from __future__ import annotations
@@ -80,7 +82,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=argparse.SUPPRESS,
         help=argparse.SUPPRESS,
     )
-    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    opt.add_quiet_option(parser)
     opt.add_params_option(parser)
 
 
@@ -93,9 +95,10 @@ def run(args: argparse.Namespace) -> int:
     Returns:
         0.
     """
+    from .._util.progress import ending_bars
     from ..analysis.study import FIGURES, REPORT_NAME
 
-    stream = None if args.quiet else sys.stderr
+    stream = sys.stderr if opt.show_progress(args) else None
     start = time.perf_counter()
     settings = replace(
         StudySettings(),
@@ -106,18 +109,16 @@ def run(args: argparse.Namespace) -> int:
     outputs = FolderOutput(args.out, (REPORT_NAME, *FIGURES.values()))
     check_outputs({"--out": outputs}, opt.input_files(args))
     params = opt.leg_parameters(args)
-    with folder_unit(
-        args.out, outputs.owns, f"--out {args.out}"
-    ) as stage:  # locked, replaced as one unit
+    # locked, replaced as one unit; a bar a stage left open is ended before an interruption's line
+    with ending_bars(), folder_unit(args.out, outputs.owns, f"--out {args.out}") as stage:
         verdicts, failures = _run(args, params, settings, stream, start, stage)
     for v in verdicts:
         print(f"claim {v.claim:>2}: {v.verdict:<13} {v.model}")
     if failures:
         print(f"{len(failures)} sweep point(s) not evaluated (see the report)")
-    print(
-        f"wrote {args.out / REPORT_NAME} and {len(FIGURES)} figures "
-        f"in {time.perf_counter() - start:.2f} s"
-    )
+    print(f"done in {time.perf_counter() - start:.2f} s")
+    for name in (REPORT_NAME, *FIGURES.values()):
+        print(f"wrote {args.out / name}")
     return 0
 
 

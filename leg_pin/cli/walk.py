@@ -12,6 +12,12 @@ quadruped: ``precise`` (``mjcf/quadruped.xml``, 5e-5 s step, the default), ``fas
 when the walk met its targets, 1 when it fell (at whatever instant, start-up included) or missed
 one or could not measure one (the report says which, "not measured" where the record cannot give a
 figure, and a ``--csv`` holds every sample up to a fall), 2 on bad input.
+
+On a terminal a progress bar on stderr counts the simulated seconds (start-up included; none with
+``--quiet``). Ctrl-C during the walk writes the ``--csv`` (its first line says where the walk was
+stopped) and the ``--figure`` of the walk up to then, no ``--html`` page (a page shows a whole
+walk), prints one line on stderr and exits 130 (SIGTERM: 143). Each file written is named on
+stdout, ``wrote PATH`` (with ``--json`` stdout is the JSON alone).
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 from typing import TYPE_CHECKING
 
 from ..motion.bounds import Bound
@@ -26,7 +33,10 @@ from . import _options as opt
 from ._paths import check_outputs, file_path
 
 if TYPE_CHECKING:
-    from ..sim.walk import Push
+    from pathlib import Path
+
+    from ..model.quadruped_description import QuadrupedParameters
+    from ..sim.walk import Push, WalkInterrupted, WalkResult, WalkSpec
 
 #: Defaults of the walk: straight, step 0.3 m (0.6 m/s), lift 0.15 m, period 1 s, 10 s measured.
 WALK_DEFAULTS = {
@@ -112,6 +122,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "500 Hz); hydraulic actuation needs the precise one (default %(default)s)",
     )
     opt.add_json_option(parser)
+    opt.add_quiet_option(parser)
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)
 
@@ -123,7 +134,8 @@ def run(args: argparse.Namespace) -> int:
         args: Parsed arguments of :func:`add_arguments`.
 
     Returns:
-        0 when the walk met every target, 1 when it fell, missed one or could not measure one.
+        0 when the walk met every target, 1 when it fell, missed one or could not measure one;
+        130 (143) when Ctrl-C (SIGTERM) stopped it, the files written with the walk up to then.
     """
     from ..analysis.walk.report import (
         report_summary,
@@ -133,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
         write_walk_csv,
     )
     from ..motion.trot import TrotSpec
-    from ..sim.walk import Push, WalkSpec, simulate_walk
+    from ..sim.walk import Push, WalkInterrupted, WalkSpec
     from ._finite import require_finite
 
     params = opt.quadruped_parameters(args, opt.leg_parameters(args))
@@ -147,22 +159,93 @@ def run(args: argparse.Namespace) -> int:
     if push is not None:
         check_push(push, args.period, args.duration)
     spec = WalkSpec(trot, args.duration, push, actuation=args.actuation, model=args.model)
-    result = simulate_walk(spec, params)  # checks the gait before simulating
+    try:
+        result = _simulate(spec, params, opt.show_progress(args))  # checks the gait first
+    except WalkInterrupted as stop:
+        return _write_interrupted(stop, args)
     report = walk_report(result)
     summary = report_summary(report)
     require_finite(
         summary, "walk summary"
     )  # a figure the walk could not measure is None, never NaN
     print(json.dumps(summary, indent=2) if args.json else report_text(report))
+    written: list[Path] = []
     if args.csv is not None:
-        write_walk_csv(result, args.csv)
+        written.append(write_walk_csv(result, args.csv))
     if args.figure is not None:
-        write_figure(report, args.figure)
+        written.append(write_figure(report, args.figure))
     if args.html is not None:
         from ..viewer.walk import write_walk_page
 
-        write_walk_page(report, args.html, opt.quadruped_robot(args, params.leg))
+        written.append(write_walk_page(report, args.html, opt.quadruped_robot(args, params.leg)))
+    _say_written(written, args.json)
     return 0 if report.metrics.met else 1
+
+
+def _simulate(spec: WalkSpec, params: QuadrupedParameters, show: bool) -> WalkResult:
+    """The walk, under a progress bar of simulated seconds when ``show``.
+
+    Raises:
+        WalkInterrupted: Ctrl-C or a signal stopped it (the walk up to then).
+    """
+    from .._util.progress import progress_bar, seconds_reporter
+    from ..sim.walk import START_S, simulate_walk
+
+    total = START_S + spec.duration_s
+    with progress_bar(total, "s", "walk", show=show, seconds=True) as bar:
+        progress = seconds_reporter(bar) if show else None
+        return simulate_walk(spec, params, progress=progress, keep_partial=True)
+
+
+def _say_written(paths: list[Path], json_output: bool) -> None:
+    """One ``wrote PATH`` line per file on stdout (none under ``--json``: the JSON is stdout)."""
+    if not json_output:
+        for path in paths:
+            print(f"wrote {path}")
+
+
+def _write_interrupted(stop: WalkInterrupted, args: argparse.Namespace) -> int:
+    """Write the ``--csv`` and ``--figure`` of the walk up to the interruption; 128 + the signal.
+
+    Args:
+        stop: The interruption, with the walk up to then.
+        args: Parsed arguments of :func:`add_arguments`.
+
+    Returns:
+        130 (Ctrl-C) or 128 + the signal's number.
+    """
+    import signal
+
+    from ..analysis.walk.report import walk_report, write_figure, write_walk_csv
+    from ..sim.walk import START_S
+    from ._signals import SIGNAL_WORDS, Terminated
+
+    cause = stop.cause
+    if isinstance(cause, KeyboardInterrupt):
+        signum = int(signal.SIGINT)
+    elif isinstance(cause, Terminated):
+        signum = cause.signum
+    else:  # nothing the command line turned a signal into: not a stop this command handles
+        raise cause
+    by = "Ctrl-C" if signum == signal.SIGINT else signal.Signals(signum).name
+    written: list[Path] = []
+    if args.csv is not None:
+        written.append(
+            write_walk_csv(stop.result, args.csv, interrupted_at_s=stop.at_s, interrupted_by=by)
+        )
+    if args.figure is not None:  # the figure needs the walk's record only, not its targets
+        written.append(write_figure(walk_report(stop.result, quasi_static=False), args.figure))
+    _say_written(written, args.json)
+    line = (
+        f"leg-pin walk: {SIGNAL_WORDS.get(signum, 'terminated')} at t = {stop.at_s:.3f} s "
+        f"of {START_S + args.duration:g} s"
+    )
+    if written:
+        line += ": wrote the walk up to then"
+    if args.html is not None:
+        line += "; no --html page (a page shows a whole walk)"
+    print(line, file=sys.stderr)
+    return 128 + signum
 
 
 def check_push(push: Push, period_s: float, duration_s: float) -> None:

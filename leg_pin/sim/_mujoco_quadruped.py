@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from .._util.mujoco import import_mujoco
+from .._util.progress import simulated_time
 from ..dynamics.mujoco import MAX_LOOP_GAP_M
 from ..dynamics.mujoco.hydraulic_servo import HydraulicServo
 from ..errors import LegPinValueError, SimulationError
@@ -119,8 +120,11 @@ class MujocoQuadruped:
     def check(self, t_s: float) -> None:
         """Raise if the simulation has diverged by ``t_s`` [s].
 
-        A diverged simulation has a non-finite state, or loops open beyond the limit.
+        A diverged simulation has a non-finite state, or loops open beyond the limit. ``t_s`` is
+        also reported as the simulated time reached (:func:`leg_pin._util.progress.simulated_time`:
+        a progress bar, when one listens).
         """
+        simulated_time(t_s)
         d = self.robot.data
         gaps = self.robot.loop_gaps()
         if not (np.isfinite(d.qpos).all() and gaps.max() <= MAX_LOOP_GAP_M):

@@ -23,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,6 +59,9 @@ RAMP_S = 1.5
 MAX_DURATION_S = 60.0
 #: A push's recovery is measured this long after the push ends [s] (the walk must last until then).
 PUSH_RECOVERY_S = 2.0
+#: Simulated time between two calls of :func:`simulate_walk`'s ``progress`` [s] (50 control steps
+#: at 1 kHz: a progress bar costs nothing measurable).
+PROGRESS_S = 0.05
 #: A fall: trunk centre below this height [m], or roll or pitch beyond this angle [rad].
 FALL_HEIGHT_M = 0.5
 FALL_TILT_RAD = math.radians(30.0)
@@ -308,6 +311,30 @@ class HydraulicWalk:
     totals: HydraulicTotals | None
 
 
+class WalkInterrupted(BaseException):  # noqa: N818 (named like KeyboardInterrupt, its usual cause)
+    """A walk stopped from outside before its end (:func:`simulate_walk` with ``keep_partial``).
+
+    A ``BaseException``, as its cause: ``except Exception`` lets it by.
+
+    Attributes:
+        result: The walk up to the interruption: every sample recorded until then (none of the
+            unfinished control step), the run's counters and clocks so far.
+        at_s: The simulated time reached when it stopped [s] (the last sample's instant or later).
+        cause: What stopped it (``KeyboardInterrupt``, or the command line's exception of a signal).
+    """
+
+    def __init__(self, result: WalkResult, at_s: float, cause: BaseException) -> None:
+        """Hold the partial walk and its cause.
+
+        Args:
+            result: The walk up to the interruption.
+            at_s: The simulated time reached [s].
+            cause: What stopped it.
+        """
+        super().__init__(f"walk interrupted at t = {at_s:.3f} s")
+        self.result, self.at_s, self.cause = result, at_s, cause
+
+
 @dataclass
 class RunCounters:
     """The run's counters, filled in as the walk is simulated.
@@ -525,11 +552,15 @@ def simulate_walk(
     spec: WalkSpec,
     params: QuadrupedParameters | None = None,
     controller: TrotController | None = None,
+    *,
+    progress: Callable[[float], None] | None = None,
+    keep_partial: bool = False,
 ) -> WalkResult:
     """Walk the quadruped in MuJoCo: START_S of start-up, then ``spec.duration_s`` measured.
 
     The trot is checked against the robot first (:func:`check_gait`): a gait outside the workspace
-    is refused before MuJoCo is loaded.
+    is refused before MuJoCo is loaded. Neither ``progress`` nor ``keep_partial`` changes the walk:
+    its samples are the same, bit for bit.
 
     Args:
         spec: The walk.
@@ -537,6 +568,11 @@ def simulate_walk(
             them).
         controller: The controller (default: :class:`~leg_pin.control.controller.TrotController`
             with its default gains, trot starting at TROT_START_S, speed ramp RAMP_S).
+        progress: Called with the simulated time reached [s] every :data:`PROGRESS_S` of it, and
+            once at the end (a progress bar; None: not called).
+        keep_partial: On a ``KeyboardInterrupt`` (Ctrl-C) or another exception that is not an
+            ``Exception`` (a signal the command line turned into one) during the steps, raise
+            :class:`WalkInterrupted` holding the walk up to then instead of the bare exception.
 
     Returns:
         The :class:`WalkResult` (up to the fall if the robot fell).
@@ -544,6 +580,7 @@ def simulate_walk(
     Raises:
         WorkspaceError: A planned foot path outside its leg's workspace (nothing is simulated).
         ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
+        WalkInterrupted: With ``keep_partial``: the walk was stopped from outside (its ``cause``).
     """
     params = params or load_quadruped_parameters()
     check_gait(spec, params)
@@ -561,15 +598,60 @@ def simulate_walk(
     sim.mujoco.mj_forward(sim.model, sim.data)
     began, began_cpu = time.perf_counter(), time.process_time()
     run = RunCounters()
-    for i in range(sim.steps + 1):
-        if not sim.advance(i, rec, run):
-            break
+    try:
+        _steps(sim, rec, run, progress)
+    except BaseException as exc:
+        if not keep_partial or isinstance(exc, Exception):
+            raise
+        _trim(rec)
+        clocks = (time.perf_counter() - began, time.process_time() - began_cpu)
+        # raised here, so that no frame of its traceback keeps the exception (and the run) alive
+        raise WalkInterrupted(_finish(sim, rec, run, clocks, params), sim.reached_s, exc) from exc
     clocks = (time.perf_counter() - began, time.process_time() - began_cpu)
+    return _finish(sim, rec, run, clocks, params)
+
+
+def _finish(
+    sim: _Simulation,
+    rec: dict[str, list],
+    run: RunCounters,
+    clocks: tuple[float, float],
+    params: QuadrupedParameters,
+) -> WalkResult:
+    """The :class:`WalkResult` of the recorded samples (the hydraulic record too, if any)."""
     arrays = _arrays(rec, sim.model.nq)
-    result = _result(spec, arrays, sim.ctl, run, clocks, params)
+    result = _result(sim.spec, arrays, sim.ctl, run, clocks, params)
     if sim.drive is None:
         return result
     return dataclasses.replace(result, hydraulics=_hydraulic_walk(arrays, sim.drive.totals()))
+
+
+def _steps(
+    sim: _Simulation,
+    rec: dict[str, list],
+    run: RunCounters,
+    progress: Callable[[float], None] | None,
+) -> None:
+    """Every control step of the walk, ``progress`` called every PROGRESS_S and at the end."""
+    if progress is None:
+        for i in range(sim.steps + 1):
+            if not sim.advance(i, rec, run):
+                break
+        return
+    every = max(1, round(PROGRESS_S * sim.hz))
+    for i in range(sim.steps + 1):
+        if not sim.advance(i, rec, run):
+            break
+        if i % every == 0:
+            progress(sim.reached_s)
+    progress(sim.reached_s)
+
+
+def _trim(rec: dict[str, list]) -> None:
+    """Drop a sample an interruption left half-recorded: every list cut to the shortest one's."""
+    n = min((len(values) for values in rec.values()), default=0)
+    for values in rec.values():
+        del values[n:]
 
 
 def _hydraulic_walk(arrays: dict[str, np.ndarray], totals: HydraulicTotals | None) -> HydraulicWalk:
@@ -610,6 +692,7 @@ class _Simulation:
         )  # at least the duration asked for
         self.measured_from = round(START_S * self.hz)
         self.trunk_body = self.model.body("trunk").id
+        self.reached_s = 0.0  # the simulated time MuJoCo's state has reached [s]
         self.drive: HydraulicDrive | None = None
         if spec.actuation == "hydraulic":
             leg = ctl.params.leg
@@ -729,4 +812,5 @@ class _Simulation:
         if i == self.steps:
             return False
         self.integrate(t)
+        self.reached_s = (i + 1) / self.hz
         return True

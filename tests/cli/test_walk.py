@@ -73,8 +73,9 @@ def _stop_the_controller_at(monkeypatch, t_s: float) -> None:
 
 
 def _rows(path):
+    """The CSV's header and rows, after its leading comment lines (the units line)."""
     with path.open(newline="") as f:
-        rows = list(csv.reader(f))
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
     assert all(math.isfinite(float(x)) for row in rows[1:] for x in row)  # no NaN is ever written
     return rows
 
@@ -152,10 +153,10 @@ def test_a_trot_that_fails_in_the_start_up_reports_it(period, tmp_path, capsys):
     assert leg_pin_main(["walk", "--period", period, "--duration", "0.1", "--csv", str(table)]) == 1
     text = capsys.readouterr().out
     assert "during the start-up" in text and "not measured" in text and "nan" not in text.lower()
-    assert (
-        text.splitlines()[-1]
-        == "  targets: missed: no fall; not measured: speed, attitude, height, slip, forces"
-    )
+    assert text.splitlines()[-2:] == [
+        "  targets: missed: no fall; not measured: speed, attitude, height, slip, forces",
+        f"wrote {table}",
+    ]
     rows = _rows(table)
     assert 1.0 < float(rows[-1][0]) < 2.0 if period == "50" else 0.2 < float(rows[-1][0]) < 0.3
 

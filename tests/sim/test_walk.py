@@ -107,7 +107,8 @@ def test_three_second_straight_walk_meets_speed_attitude_height_and_slip_targets
     assert summary["max_slip_m"] <= 0.005
     assert summary["saturated_fraction"] <= 0.01 and summary["qp_fallbacks"] == 0
     assert code == (0 if summary["met"] else 1)
-    header = csv.read_text().splitlines()[0].split(",")
+    units, header = (line.split(",") for line in csv.read_text().splitlines()[:2])
+    assert units[0].startswith("# units: ") and len(units) == len(header)  # one unit per column
     for column in (
         "t",
         "trunk_x",

@@ -1,10 +1,18 @@
-"""Progress of a long computation on a stream, shown only once it lasts more than a second."""
+"""Progress of a long computation on a stream, shown only once it lasts more than a second.
+
+On a terminal it is a tqdm bar in ``design``'s style (:func:`leg_pin._util.progress.progress_bar`);
+on any other stream (a log file) one line per interval, ``label: 3/40 (note), 2.5 s``, and a closing
+``label: done, ...`` when a shown stage ends before its last unit. The command line passes a stream
+only when stderr is a terminal and ``--quiet`` is not given.
+"""
 
 from __future__ import annotations
 
 import math
 import sys
 import time
+
+from ..._util.progress import is_terminal, progress_bar
 
 
 class Progress:
@@ -13,9 +21,11 @@ class Progress:
     Args:
         label: What is being computed.
         total: Number of units.
-        stream: Where to write (None: silent).
-        delay_s: Nothing is shown before this much time has passed [s].
-        interval_s: Smallest time between two lines [s].
+        stream: Where to write (None: silent); a terminal gets a tqdm bar, any other stream lines.
+        delay_s: Nothing is shown before this much time has passed [s] (a bar's delay is
+            :data:`leg_pin._util.progress.DELAY_S`).
+        interval_s: Smallest time between two lines [s] (a bar redraws as tqdm does).
+        unit: The units' name on a bar (a case: a gait, a trot, a parameter variant).
     """
 
     def __init__(
@@ -25,6 +35,7 @@ class Progress:
         stream=sys.stderr,
         delay_s: float = 1.0,
         interval_s: float = 0.5,
+        unit: str = "case",
     ):
         self.label, self.total, self.stream = label, max(int(total), 1), stream
         self.delay_s, self.interval_s = delay_s, interval_s
@@ -32,9 +43,25 @@ class Progress:
         self.last = -math.inf
         self.done = 0
         self.shown = False
+        self.bar = (
+            progress_bar(self.total, unit, label, show=True, stream=stream)
+            if stream is not None and is_terminal(stream)
+            else None
+        )
 
     def advance(self, units: int = 1, note: str = "") -> None:
+        """Count ``units`` more done.
+
+        Args:
+            units: Units just finished.
+            note: What they were (shown after the count).
+        """
         self.done += units
+        if self.bar is not None:
+            if note:
+                self.bar.set_postfix_str(note, refresh=False)
+            self.bar.update(units)
+            return
         now = time.perf_counter()
         elapsed = now - self.start
         if self.stream is None or elapsed < self.delay_s:
@@ -51,6 +78,10 @@ class Progress:
         )
 
     def finish(self) -> None:
+        """End the stage: close the bar, or say ``done`` if lines were shown and units are left."""
+        if self.bar is not None:
+            self.bar.close()
+            return
         if self.stream is not None and self.shown and self.done < self.total:
             self.done = self.total
             print(

@@ -436,12 +436,74 @@ def _hydraulic_columns(
     return cols, parts
 
 
-def write_walk_csv(result: WalkResult, path: Path) -> Path:
-    """Write :func:`csv_text` (the walk's time series, not a gait CSV) atomically.
+def write_walk_csv(
+    result: WalkResult,
+    path: Path,
+    *,
+    interrupted_at_s: float | None = None,
+    interrupted_by: str = "Ctrl-C",
+) -> Path:
+    """Write the walk's time series (:func:`csv_text`; not a gait CSV) atomically.
 
-    Returns the path.
+    The file opens with comment lines, then :func:`csv_text`'s header and rows, unchanged:
+
+    * for a walk stopped from outside, ``# interrupted at t = 3.420 s (Ctrl-C): the walk stopped
+      before its end`` (the rows are every sample up to then);
+    * always ``# units: s,m,m,m,rad,...``, each column's unit in column order, as the gait CSV's
+      (:data:`leg_pin.motion.trajectory_csv.UNITS_LINE`): ``t`` s; trunk position and feet m,
+      roll / pitch / yaw rad, trunk velocity m/s (world), angular velocity rad/s (trunk axes);
+      contact forces N; ``stance_*`` 1 (a flag, 0 or 1); cylinder ``length_*`` m, ``rate_*`` m/s,
+      ``tau_*`` N, ``power_*`` W; under hydraulic actuation chamber pressures ``p_cap_*``,
+      ``p_ann_*`` Pa, ``valve_*`` 1 (spool, -1..1), ``q_supply_*`` m^3/s, ``force_*`` N.
+
+    ``pandas.read_csv(path, comment="#")`` and ``numpy.loadtxt(path, delimiter=",", skiprows=...)``
+    skip them.
+
+    Args:
+        result: The simulated walk (whole, up to a fall, or up to an interruption).
+        path: Destination CSV; its folder must exist.
+        interrupted_at_s: The simulated time the walk was stopped at [s] (None: it was not).
+        interrupted_by: What stopped it (``"Ctrl-C"``, ``"SIGTERM"``), for the comment line.
+
+    Returns:
+        ``path``.
+
+    Raises:
+        OutputPathError: The destination cannot be written.
     """
-    write_atomic(path, csv_text(result))
+    trunk = {"x": "m", "y": "m", "z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
+    trunk.update({f"{q}{a}": u for q, u in (("v", "m/s"), ("w", "rad/s")) for a in "xyz"})
+    exact = {"t": "s", **{f"trunk_{name}": unit for name, unit in trunk.items()}}
+    prefixes = (
+        ("foot_", "m"),
+        ("contact_", "N"),
+        ("stance_", "1"),
+        ("length_", "m"),
+        ("rate_", "m/s"),
+        ("tau_", "N"),
+        ("power_", "W"),
+        ("p_cap_", "Pa"),
+        ("p_ann_", "Pa"),
+        ("valve_", "1"),
+        ("q_supply_", "m^3/s"),
+        ("force_", "N"),
+    )
+    text = csv_text(result)
+    header = text.split("\n", 1)[0].split(",")
+    found = [
+        exact.get(c, next((u for prefix, u in prefixes if c.startswith(prefix)), None))
+        for c in header
+    ]
+    if None in found:  # a bug: a column csv_text gained without a unit here
+        raise RuntimeError(f"walk CSV column {header[found.index(None)]!r} has no unit")
+    lines = [f"# units: {','.join(u for u in found if u is not None)}"]
+    if interrupted_at_s is not None:
+        lines.insert(
+            0,
+            f"# interrupted at t = {interrupted_at_s:.3f} s ({interrupted_by}): "
+            "the walk stopped before its end",
+        )
+    write_atomic(path, "\n".join(lines) + "\n" + text)
     return path
 
 
