@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import time
+from pathlib import Path
 
 from .._util.folder import folder_unit
 from . import _options as opt
@@ -84,10 +85,8 @@ def run(args: argparse.Namespace) -> int:
         )
         print(format_table(results))
         written = write_crosscheck_outputs(results, stage, worker)
-    print(
-        f"wrote {len(written)} files into {args.out}/ "
-        "(fig4_cylinder_forces.png, *_hand.csv, *_pinocchio.csv)"
-    )
+    for path in written:
+        print(f"wrote {args.out / Path(path).name}")
     ok = all(r.passed for r in results)
     print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s)")
     return 0 if ok else 1

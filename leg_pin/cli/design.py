@@ -138,7 +138,8 @@ def run(args: argparse.Namespace) -> int:
             mark = f"  <- {entry['chosen']}" if entry["chosen"] else ""
             columns = "  ".join(o.cli_text(entry[o.name]) for o in specs)
             print(f"  {columns}  {entry['params_file']}{mark}")
-        print(f"wrote {summary['report']}")
+        for path in _files_written(args.out, outputs):  # not under --json: stdout is the JSON
+            print(f"wrote {path}")
     if result.interrupted:
         print(
             "leg-pin design: interrupted: wrote the results of the evaluations that finished",
@@ -146,3 +147,10 @@ def run(args: argparse.Namespace) -> int:
         )
         return 130
     return 0
+
+
+def _files_written(out: Path, outputs: FolderOutput) -> list[Path]:
+    """The files of the run in ``out`` (the folder entries it owns, their files), sorted."""
+    entries = sorted(p for p in out.iterdir() if outputs.owns(p.name))
+    files = (f for p in entries for f in ([p] if p.is_file() else sorted(p.rglob("*"))))
+    return [f for f in files if f.is_file()]

@@ -222,8 +222,8 @@ def run(args: argparse.Namespace) -> int:
         written = time.perf_counter()
         size = args.html.stat().st_size
         summary += (
-            f"; wrote {args.html} ({size / 1e6:.2f} MB) in {written - recorded:.3f} s; "
-            f"record + write {written - start:.3f} s"
+            f"; page of {size / 1e6:.2f} MB written in {written - recorded:.3f} s; "
+            f"record + write {written - start:.3f} s\nwrote {args.html}"
         )
     print(summary, flush=True)
     if args.live:

@@ -79,7 +79,8 @@ def run(args: argparse.Namespace) -> int:
     size = args.html.stat().st_size
     print(
         f"recorded {recording.frame_count} frames ({len(recording.moving_bodies)} moving bodies) "
-        f"in {recorded - start:.3f} s; wrote {args.html} ({size / 1e6:.2f} MB) "
+        f"in {recorded - start:.3f} s; page of {size / 1e6:.2f} MB written "
         f"in {written - recorded:.3f} s"
     )
+    print(f"wrote {args.html}")
     return 0

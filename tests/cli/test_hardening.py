@@ -521,9 +521,9 @@ def test_a_signal_during_a_long_write_leaves_the_previous_output_intact(tmp_path
     page = tmp_path / "trot.html"
     argv = ["view-quadruped", "--html", str(page), "--fps", "240", "--periods", "2"]
     out, after_handlers_s = _timed_run(argv, tmp_path)
-    # "recorded ... in R s; wrote PAGE (5.15 MB) in W s": the page is packed and written in the last
-    # W s
-    write_s = float(re.search(r"; wrote .* in ([0-9.]+) s", out).group(1))
+    # "recorded ... in R s; page of 5.15 MB written in W s": the page is packed and written in the
+    # last W s
+    write_s = float(re.search(r"; page of .* written in ([0-9.]+) s", out).group(1))
     write_start_s = after_handlers_s - write_s
     previous = page.read_bytes()
     interrupted = 0

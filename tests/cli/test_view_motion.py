@@ -57,8 +57,9 @@ def test_cli_writes_the_validation_gait_and_reports_size_and_time(tmp_path, caps
     out = tmp_path / "gait.html"
     assert main(["--html", str(out)]) == 0
     printed = capsys.readouterr().out
-    size_mb = float(re.search(r"\(([\d.]+) MB\)", printed).group(1))
+    size_mb = float(re.search(r"page of ([\d.]+) MB written", printed).group(1))
     assert "recorded 101 frames (15 moving bodies)" in printed and "record + write" in printed
+    assert printed.splitlines()[-1] == f"wrote {out}"  # the file on its own line
     assert abs(size_mb - out.stat().st_size / 1e6) < 0.01 and out.stat().st_size <= 2e6
     assert _folder_listing(tmp_path) == ["gait.html"]  # no temporary file left
 
