@@ -4,15 +4,21 @@ Runs the paper's validation gait and a straight gait through the
 hand-derived Lagrangian model and Pinocchio's constrained dynamics, prints their largest
 differences per quantity, writes Fig. 4 and the gait CSVs into --out, and exits 1 if the models
 disagree beyond tolerance. With --params the leg and its loops are built in memory from your
-parameter file and the gaits run at its nominal height.
+parameter file and the gaits run at its nominal height. On a terminal a progress bar on stderr
+counts each gait's forces and checks (it shows only on a run longer than a second, e.g. with a large
+--instants; none with --quiet).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import time
+import types
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 from .._util.folder import folder_unit
 from . import _options as opt
@@ -37,6 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_out_option(parser, "out/crosscheck", "Fig. 4 and both models' gait CSVs (created)")
     opt.add_instants_option(parser, "instants per gait period")
     opt.add_params_option(parser)
+    opt.add_quiet_option(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -76,13 +83,15 @@ def run(args: argparse.Namespace) -> int:
             name: dataclasses.replace(spec, height_m=params.nominal_height)
             for name, spec in DEFAULT_CASES.items()
         }
-        results = run_cases(
-            cases,
-            args.instants,
-            leg=leg,
-            params=params,
-            forces_done=lambda columns: worker.submit(columns, stage / OUTPUT_NAMES[0]),
-        )
+        with _progress(2 * len(cases), opt.show_progress(args)) as bar:
+            results = run_cases(
+                cases,
+                args.instants,
+                leg=leg,
+                params=params,
+                forces_done=lambda columns: worker.submit(columns, stage / OUTPUT_NAMES[0]),
+                step_done=bar.update,
+            )
         print(format_table(results))
         written = write_crosscheck_outputs(results, stage, worker)
     for path in written:
@@ -90,3 +99,18 @@ def run(args: argparse.Namespace) -> int:
     ok = all(r.passed for r in results)
     print(f"{'models agree' if ok else 'MODELS DISAGREE'} ({time.perf_counter() - start:.2f} s)")
     return 0 if ok else 1
+
+
+@contextlib.contextmanager
+def _progress(total: int, show: bool) -> Iterator[Any]:
+    """The crosscheck's bar (each gait's forces, then its checks), or a silent stand-in.
+
+    tqdm is imported only when a bar is drawn: the job stays under a second without it.
+    """
+    if not show:
+        yield types.SimpleNamespace(update=lambda n=1: None)
+        return
+    from .._util.progress import progress_bar
+
+    with progress_bar(total, "step", "crosscheck", show=True) as bar:
+        yield bar

@@ -189,3 +189,18 @@ def test_a_walk_on_a_pseudo_terminal_shows_the_bar_a_user_sees(tmp_path):
     assert code in (0, 1), drawn
     assert _last_bar(drawn, "walk") == (100.0, 4.00, 4.00)
     assert drawn.endswith("\r\n") and "mean speed" in out and "walk:" not in out
+
+
+@pytest.mark.parametrize("quiet", [False, True], ids=["bar", "quiet"])
+def test_crosscheck_counts_each_gait_s_forces_and_checks(quiet, capsys, monkeypatch, tmp_path):
+    terminal = _terminal(monkeypatch)
+    out_dir = tmp_path / "cc"
+    argv = ["crosscheck", "--out", str(out_dir), "--instants", "201"]
+    assert leg_pin_main(argv + (["--quiet"] if quiet else [])) == 0
+    bars = re.findall(r"crosscheck: +(\d+)%\|[^|]*\| (\d+)/(\d+) ", terminal.getvalue())
+    if quiet:
+        assert terminal.getvalue() == ""
+    else:  # two gaits: their forces, then their checks
+        assert bars[-1] == ("100", "4", "4")
+    wrote = _wrote(capsys.readouterr().out)
+    assert sorted(wrote) == sorted(str(p) for p in out_dir.iterdir())  # one line per file

@@ -136,6 +136,7 @@ def run_cases(
     params: LegParameters | None = None,
     *,
     forces_done: Callable[[list[dict]], object] | None = None,
+    step_done: Callable[[], object] | None = None,
 ) -> list[CaseResult]:
     """:func:`run_case` of every gait, with one Pinocchio model built for all of them.
 
@@ -147,16 +148,19 @@ def run_cases(
         forces_done: Called with the Fig. 4 columns (:func:`figure_column`) once both models'
             forces along every gait are known, before the other levels are compared (the
             ``crosscheck`` command hands them to its figure helper there).
+        step_done: Called after each gait's forces and after each gait's other levels (two calls
+            per gait: a progress bar's steps).
 
     Raises:
         WorkspaceError: A gait leaves the workspace (when and where), before its computation.
     """
     model = PinocchioModel(params, leg)
     hand_model = get_model("hand", params)
-    compared = {
-        name: compare_on_gait(spec, samples, params, other=model, reference=hand_model)
-        for name, spec in cases.items()
-    }
+    step = step_done or (lambda: None)
+    compared = {}
+    for name, spec in cases.items():
+        compared[name] = compare_on_gait(spec, samples, params, other=model, reference=hand_model)
+        step()
     if forces_done is not None:
         forces_done(
             [
@@ -164,7 +168,11 @@ def run_cases(
                 for name, both in compared.items()
             ]
         )
-    return [_checked(name, both, hand_model, model) for name, both in compared.items()]
+    results = []
+    for name, both in compared.items():
+        results.append(_checked(name, both, hand_model, model))
+        step()
+    return results
 
 
 def format_table(results: list[CaseResult]) -> str:
