@@ -336,3 +336,61 @@ def mutated_parameter_text(draw, source: str = PARAMS_TEXT):
         cut = draw(st.integers(0, len(data)))
         data = data[:cut] + draw(st.binary(max_size=16)) + data[cut:]
     return data
+
+
+def pty_run(argv: list[str], cwd, timeout_s: float, on_drawn=None) -> tuple[int, str, str, bool]:
+    """``python -m leg_pin ARGV`` with stderr a pseudo-terminal of 24 x 100 rows and columns.
+
+    Args:
+        argv: The command's arguments.
+        cwd: Its working folder.
+        timeout_s: Longest wait for its output, and then for its end [s].
+        on_drawn: Called with (what the terminal shows so far, the process) after each read
+            until it returns True (e.g. to send a signal once a bar is drawn); None: never.
+
+    Returns:
+        (exit code, stdout, what the terminal showed, whether ``on_drawn`` returned True).
+    """
+    import fcntl
+    import select
+    import struct
+    import termios
+
+    main_fd, child_fd = os.openpty()
+    fcntl.ioctl(child_fd, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    popen = subprocess.Popen(
+        [sys.executable, "-m", "leg_pin", *argv],
+        cwd=cwd,
+        env=env,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=child_fd,
+        preexec_fn=default_signals,
+    )
+    os.close(child_fd)
+    drawn, done = bytearray(), on_drawn is None
+    deadline = time.monotonic() + timeout_s
+    try:
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([main_fd], [], [], 0.05)
+            if ready:
+                try:
+                    chunk = os.read(main_fd, 65536)
+                except OSError:  # EIO: the child's side is closed
+                    break
+                if not chunk:
+                    break
+                drawn += chunk
+            elif popen.poll() is not None:
+                break
+            if not done:
+                done = bool(on_drawn(bytes(drawn), popen))
+        out, _ = popen.communicate(timeout=timeout_s)
+    finally:
+        os.close(main_fd)
+        if popen.poll() is None:
+            popen.kill()
+            popen.wait()
+    fired = on_drawn is not None and done
+    return popen.returncode, out.decode(), drawn.decode(errors="replace"), fired

@@ -8,19 +8,12 @@ run draws its bar too.
 
 from __future__ import annotations
 
-import fcntl
 import io
-import os
 import re
-import select
-import struct
-import subprocess
 import sys
-import termios
-import time
 
 import pytest
-from helpers import REPO, default_signals
+from helpers import pty_run
 
 import leg_pin._util.progress as progress
 from leg_pin.analysis.study import FIGURES, REPORT_NAME
@@ -146,41 +139,8 @@ def test_a_stage_s_bar_goes_to_a_terminal_and_lines_to_any_other_stream(monkeypa
 
 def _pty_run(argv: list[str], cwd) -> tuple[int, str, str]:
     """``python -m leg_pin ARGV``, stderr a pseudo-terminal of 24 x 100: (exit, stdout, stderr)."""
-    main_fd, child_fd = os.openpty()
-    fcntl.ioctl(child_fd, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
-    env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    popen = subprocess.Popen(
-        [sys.executable, "-m", "leg_pin", *argv],
-        cwd=cwd,
-        env=env,
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.PIPE,
-        stderr=child_fd,
-        preexec_fn=default_signals,
-    )
-    os.close(child_fd)
-    drawn = bytearray()
-    deadline = time.monotonic() + TIMEOUT_S
-    try:
-        while time.monotonic() < deadline:
-            ready, _, _ = select.select([main_fd], [], [], 0.1)
-            if ready:
-                try:
-                    chunk = os.read(main_fd, 65536)
-                except OSError:  # EIO: the child's side is closed
-                    break
-                if not chunk:
-                    break
-                drawn += chunk
-            elif popen.poll() is not None:
-                break
-        out, _ = popen.communicate(timeout=TIMEOUT_S)
-    finally:
-        os.close(main_fd)
-        if popen.poll() is None:
-            popen.kill()
-            popen.wait()
-    return popen.returncode, out.decode(), drawn.decode(errors="replace")
+    code, out, drawn, _ = pty_run(argv, cwd, TIMEOUT_S)
+    return code, out, drawn
 
 
 def test_a_walk_on_a_pseudo_terminal_shows_the_bar_a_user_sees(tmp_path):

@@ -9,20 +9,12 @@ walk has stepped for a second by then.
 from __future__ import annotations
 
 import dataclasses
-import fcntl
-import os
 import re
-import select
 import signal
-import struct
-import subprocess
-import sys
-import termios
-import time
 
 import numpy as np
 import pytest
-from helpers import REPO, default_signals
+from helpers import pty_run
 
 from leg_pin.analysis.walk.report import csv_text, write_walk_csv
 from leg_pin.motion.trot import TrotSpec
@@ -78,45 +70,16 @@ def test_the_walk_csv_opens_with_one_unit_per_column_hydraulic_columns_too(tmp_p
 def _interrupt_walk(argv: list[str], cwd, signum: int) -> tuple[int, str, str]:
     """Run ``python -m leg_pin walk ARGV``, stderr a pseudo-terminal, and send ``signum`` once its
     bar is drawn. Returns (exit code, stdout, what the terminal shows)."""
-    main_fd, child_fd = os.openpty()
-    fcntl.ioctl(child_fd, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
-    env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    popen = subprocess.Popen(
-        [sys.executable, "-m", "leg_pin", "walk", *argv],
-        cwd=cwd,
-        env=env,
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.PIPE,
-        stderr=child_fd,
-        preexec_fn=default_signals,
-    )
-    os.close(child_fd)
-    drawn, sent = bytearray(), False
-    deadline = time.monotonic() + 2 * TIMEOUT_S
-    try:
-        while time.monotonic() < deadline:
-            ready, _, _ = select.select([main_fd], [], [], 0.05)
-            if ready:
-                try:
-                    chunk = os.read(main_fd, 65536)
-                except OSError:  # EIO: the child's side is closed
-                    break
-                if not chunk:
-                    break
-                drawn += chunk
-            elif popen.poll() is not None:
-                break
-            if not sent and re.search(rb"walk: +\d+%", drawn):
-                popen.send_signal(signum)
-                sent = True
-        out, _ = popen.communicate(timeout=TIMEOUT_S)
-    finally:
-        os.close(main_fd)
-        if popen.poll() is None:
-            popen.kill()
-            popen.wait()
-    assert sent, f"the walk never drew its bar (exit {popen.returncode}): {drawn!r}"
-    return popen.returncode, out.decode(), drawn.decode(errors="replace")
+
+    def signal_once_drawn(drawn: bytes, popen) -> bool:
+        if re.search(rb"walk: +\d+%", drawn):
+            popen.send_signal(signum)
+            return True
+        return False
+
+    code, out, drawn, sent = pty_run(["walk", *argv], cwd, 2 * TIMEOUT_S, signal_once_drawn)
+    assert sent, f"the walk never drew its bar (exit {code}): {drawn!r}"
+    return code, out, drawn
 
 
 @pytest.mark.parametrize(
