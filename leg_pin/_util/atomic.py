@@ -291,18 +291,32 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
 
 
 def save_figure(figure: Any, path: str | Path, dpi: int = 100) -> None:
-    """Save a matplotlib figure as PNG atomically (rendered in memory, then written and renamed).
+    """Save a matplotlib figure atomically, as PNG, PDF or SVG by the path's extension.
+
+    Rendered in memory, then written and renamed (:func:`write_atomic`). The PDF and SVG files
+    carry no date and the SVG's element ids a fixed salt, so the same figure gives the same bytes.
 
     Args:
         figure: A matplotlib figure.
-        path: Destination PNG; its folder must exist.
-        dpi: Resolution [dots per inch].
+        path: Destination ``.png``, ``.pdf`` or ``.svg`` (case-insensitive); its folder must exist.
+        dpi: Resolution [dots per inch] of the PNG (and of any raster part of a PDF or SVG).
 
     Raises:
-        OutputPathError: The destination cannot be written (checked before rendering).
+        OutputPathError: Another extension (the message names it and the three allowed), or the
+            destination cannot be written (both checked before rendering).
     """
+    from .figures import figure_format
+
+    fmt = figure_format(path)
     check_output_writable(path)
     buffer = io.BytesIO()
-    # zlib level 1: files ~20 % larger than the default level 6, encoded several times faster
-    figure.savefig(buffer, dpi=dpi, format="png", pil_kwargs={"compress_level": 1})
+    if fmt == "png":
+        # zlib level 1: files ~20 % larger than the default level 6, encoded several times faster
+        figure.savefig(buffer, dpi=dpi, format="png", pil_kwargs={"compress_level": 1})
+    else:
+        import matplotlib
+
+        date = {"pdf": "CreationDate", "svg": "Date"}[fmt]
+        with matplotlib.rc_context({"svg.hashsalt": "leg_pin"}):
+            figure.savefig(buffer, dpi=dpi, format=fmt, metadata={date: None})
     write_atomic(path, buffer.getvalue())

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .._util.atomic import save_figure, write_atomic
+from .._util.figures import legend_outside
 from ..analysis.validation.compare import compare_models
 from ..errors import OutputPathError
 from ..model.params import parameters_yaml
@@ -203,6 +204,10 @@ def _write_design(problem: DesignProblem, e: DesignEvaluation, folder: Path, lab
 
 
 def _front_figure(run: DesignRun, baseline: DesignEvaluation, path: Path) -> None:
+    """The front (the first two objectives), the feasible designs and the starting design.
+
+    Written as PNG, PDF or SVG by the path's extension; the legend sits below the axes.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -214,7 +219,7 @@ def _front_figure(run: DesignRun, baseline: DesignEvaluation, path: Path) -> Non
     feasible = np.array([e.F for e in run.evaluations if e.feasible]).reshape(-1, n)
     front = np.array([e.F for e in run.pareto()]).reshape(-1, n)
     dx, dy = ox.axis_divisor, oy.axis_divisor
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = plt.subplots(figsize=(7, 5.6))
     if len(feasible):
         ax.scatter(feasible[:, 0] / dx, feasible[:, 1] / dy, s=8, c="0.7", label="feasible designs")
     if len(front):
@@ -233,8 +238,8 @@ def _front_figure(run: DesignRun, baseline: DesignEvaluation, path: Path) -> Non
     shown = f"; the first 2 of {n} objectives" if n > 2 else ""
     ax.set_title(f"NSGA-II, {len(run.evaluations)} evaluations, seed {run.seed}{shown}")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
+    legend_outside(ax, "below", ncol=2)
+    fig.subplots_adjust(left=0.12, right=0.97, top=0.93, bottom=0.24)
     save_figure(fig, path)
     plt.close(fig)
 

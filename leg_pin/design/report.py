@@ -25,8 +25,27 @@ def _hydraulic_columns(problem: DesignProblem) -> bool:
     return bool({"peak_supply_flow_m3_s", "mean_hydraulic_power_w"} & set(problem.objectives))
 
 
-def _row(label: str, e: DesignEvaluation, hydraulic: bool = False) -> str:
+def _decimals(values: Sequence[float], least: int, most: int = 8) -> int:
+    """The fewest decimals, from ``least`` to ``most``, at which distinct values print distinctly.
+
+    Two Pareto designs may differ in an objective's fifth digit only: the table then shows it.
+    """
+    distinct = {float(v) for v in values}
+    for digits in range(least, most + 1):
+        if len({f"{v:.{digits}f}" for v in distinct}) == len(distinct):
+            return digits
+    return most
+
+
+def _row(
+    label: str,
+    e: DesignEvaluation,
+    hydraulic: bool = False,
+    digits: Mapping[str, int] | None = None,
+) -> str:
+    """One design's row of the comparison table; ``digits``: decimals of the peak force and eta."""
     m = e.metrics
+    force, eta = (digits or {}).get("peak_force_n", 0), (digits or {}).get("eta", 4)
     status = "yes" if e.feasible else "no (" + ", ".join(e.violated) + ")"
     supply = (
         f"{m['peak_supply_flow_m3_s'] / L_PER_MIN:.2f} | {m['mean_hydraulic_power_w'] / 1e3:.3f} | "
@@ -34,8 +53,8 @@ def _row(label: str, e: DesignEvaluation, hydraulic: bool = False) -> str:
         else ""
     )
     return (
-        f"| {label} | {m['peak_force_n']:,.0f} | {m['peak_force_upper_n']:,.0f} / "
-        f"{m['peak_force_lower_n']:,.0f} / {m['peak_force_swing_n']:,.0f} | {m['eta']:.4f} | "
+        f"| {label} | {m['peak_force_n']:,.{force}f} | {m['peak_force_upper_n']:,.0f} / "
+        f"{m['peak_force_lower_n']:,.0f} / {m['peak_force_swing_n']:,.0f} | {m['eta']:.{eta}f} | "
         f"{supply}{100 * m['min_hydraulic_margin']:.1f} % | "
         f"{m['min_transmission_angle_upper_deg']:.2f} / "
         f"{m['min_transmission_angle_lower_deg']:.2f} / "
@@ -123,6 +142,11 @@ def _comparison_section(
         ("paper" if run.problem.starts_from_paper else "start"),
     )
     hydraulic = _hydraulic_columns(run.problem)
+    shown = [baseline, *(run.evaluations[i] for _, i in chosen)]
+    digits = {
+        key: _decimals([e.metrics[key] for e in shown], least)
+        for key, least in (("peak_force_n", 0), ("eta", 4))
+    }
     supply = "peak supply flow [L/min] | mean hydraulic power [kW] | " if hydraulic else ""
     lines = [
         f"## {name} against the chosen Pareto designs",
@@ -133,7 +157,7 @@ def _comparison_section(
         "| transmission angle (gaits) | stroke margin | workspace X x Z | "
         "feasible |",
         "|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if hydraulic else ""),
-        _row(label, baseline, hydraulic),
+        _row(label, baseline, hydraulic, digits),
     ]
     for chosen_label, i in chosen:  # not ``label``: the variables table heads its column with it
         folder = files[i].parent.name
@@ -142,6 +166,7 @@ def _comparison_section(
                 f"{chosen_label} ([{folder}]({folder}/{PARAMS_NAME}))",
                 run.evaluations[i],
                 hydraulic,
+                digits,
             )
         )
     lines += ["", f"{name} " + ("meets every constraint." if baseline.feasible else "breaks:"), ""]
@@ -150,7 +175,9 @@ def _comparison_section(
     lines += ["", "## Variables", "", f"| variable | bounds | {label} | {chosen_cols} |"]
     lines.append("|---|---|---|" + "---|" * len(chosen))
     for k, v in enumerate(run.problem.variables):
-        fmt = ",.0f" if v.unit == "Pa" else ".4f"  # pressures in whole pascals
+        row = [baseline.x[k], *(run.evaluations[i].x[k] for _, i in chosen)]
+        # pressures in whole pascals; every value with the digits that tell the designs apart
+        fmt = f",.{_decimals(row, 0 if v.unit == 'Pa' else 4)}f"
         values = " | ".join(f"{run.evaluations[i].x[k]:{fmt}}" for _, i in chosen)
         lines.append(
             f"| {v.name} | [{v.lower:g}, {v.upper:g}] | {baseline.x[k]:{fmt}} | {values} |"

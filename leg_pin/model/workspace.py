@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .._util.atomic import save_figure
+from .._util.figures import legend_outside
 from ..errors import WorkspaceError
 from .kinematics import forward_kinematics, reachable, within_limits
 from .params import LegParameters, resolve_parameters
@@ -93,7 +94,14 @@ def plane_slice(
 
 
 def plot_workspace(workspace: Workspace, path: Path, params: LegParameters | None = None) -> None:
-    """Write the Fig. 3 analogue as a PNG: a 3-D scatter of the workspace and its phi = 0 slice."""
+    """Write the Fig. 3 analogue: a 3-D scatter of the workspace and its phi = 0 slice.
+
+    Args:
+        workspace: The sampled workspace (foot points in the hip frame).
+        path: Destination ``.png``, ``.pdf`` or ``.svg`` (by its extension); its folder must exist.
+        params: Leg parameters of the slice and the nominal stance point (default: the packaged
+            ones).
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -107,10 +115,13 @@ def plot_workspace(workspace: Workspace, path: Path, params: LegParameters | Non
     ax.scatter(
         pts[::step, 0], pts[::step, 1], pts[::step, 2], s=1, c=pts[::step, 2], cmap="viridis"
     )
-    ax.set_xlabel("X [m]")
-    ax.set_ylabel("Y [m]")
-    ax.set_zlabel("Z [m]")
-    ax.set_title(f"Foot workspace ({len(pts)} of {workspace.grid_size**3} stroke-grid samples)")
+    ax.set_xlabel("foot position X [m]")
+    ax.set_ylabel("foot position Y [m]")
+    ax.set_zlabel("foot position Z [m]")
+    ax.set_title(
+        f"Foot workspace in the hip frame ({len(pts)} of {workspace.grid_size**3} stroke-grid "
+        "samples; colour: Z)"
+    )
     ax2 = fig.add_subplot(1, 2, 2)
     x = np.linspace(-0.85, 0.85, 341)
     z = np.linspace(-1.1, -0.1, 201)
@@ -118,11 +129,11 @@ def plot_workspace(workspace: Workspace, path: Path, params: LegParameters | Non
     ax2.contourf(x, z, inside.T.astype(float), levels=[0.5, 1.5], colors=["tab:blue"], alpha=0.6)
     ax2.plot([0.0], [-params.nominal_height], "k+", markersize=12, label="nominal stance point")
     ax2.set_aspect("equal")
-    ax2.set_xlabel("X [m]")
-    ax2.set_ylabel("Z [m]")
-    ax2.set_title("Slice Y = 0 (phi = 0): reachable region")
-    ax2.legend(loc="lower right")
+    ax2.set_xlabel("foot position X (hip frame) [m]")
+    ax2.set_ylabel("foot position Z (hip frame) [m]")
+    ax2.set_title("Slice Y = 0 (phi = 0): reachable region (shaded)")
+    legend_outside(ax2, "below")
     ax2.grid(True, alpha=0.3)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.02, right=0.98, top=0.9, bottom=0.16, wspace=0.15)
     save_figure(fig, path)
     plt.close(fig)

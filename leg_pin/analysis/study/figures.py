@@ -1,7 +1,9 @@
 """The study's figures: Fig. 5 (peak forces), Fig. 6 and 7 (energy index) and the hydraulic view.
 
-Each figure is saved atomically (:func:`leg_pin._util.atomic.save_figure`); matplotlib is imported
-on first use with the Agg backend.
+Each figure is saved atomically (:func:`leg_pin._util.atomic.save_figure`, PNG, PDF or SVG by the
+file's extension); matplotlib is imported on first use with the Agg backend. A cylinder keeps its
+colour and its line style in every panel (curves that coincide, as the upper and lower cylinders'
+often do, stay both visible), and every legend sits below its panel, off the data.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..._util.atomic import save_figure
+from ..._util.figures import legend_outside, negligible
 from ...dynamics.base import CYLINDERS
 from ..energy import PointFailure
 from ..energy.hydraulics import chamber_pressure
@@ -29,6 +32,12 @@ FIGURES = {
 
 
 _COLOURS = {"upper": "tab:blue", "lower": "tab:orange", "swing": "tab:green"}
+#: Line style of each cylinder's curves (two that coincide stay visible).
+_LINESTYLES = {"upper": "-", "lower": "--", "swing": "-."}
+#: Marker of each step length of the lift sweeps, in the order they are drawn.
+_STEP_MARKERS = ("o", "s", "^", "v", "D")
+#: A signed energy index below this share of the |tau ldot| one is zero: a cycle returns its work.
+_SIGNED_ZERO_REL = 1e-6
 
 
 def _pyplot():
@@ -41,11 +50,14 @@ def _pyplot():
 
 
 def _layout(fig, rows: int) -> None:
-    """Fixed margins (cheaper than tight_layout, which draws the figure once more)."""
+    """Fixed margins, with room below each panel for its legend.
+
+    Cheaper than tight_layout, which draws the figure once more.
+    """
     if rows == 1:
-        fig.subplots_adjust(left=0.06, right=0.98, bottom=0.11, top=0.87, wspace=0.2)
+        fig.subplots_adjust(left=0.06, right=0.98, bottom=0.27, top=0.87, wspace=0.2)
     else:
-        fig.subplots_adjust(left=0.06, right=0.98, bottom=0.06, top=0.92, wspace=0.2, hspace=0.28)
+        fig.subplots_adjust(left=0.06, right=0.98, bottom=0.12, top=0.92, wspace=0.2, hspace=0.52)
 
 
 def _peak_axes(ax, results: StudyResults, name: str, title: str) -> None:
@@ -59,7 +71,15 @@ def _peak_axes(ax, results: StudyResults, name: str, title: str) -> None:
             continue
         y = np.array([p.peak_n[j] for p in pts]) / 1e3
         td = np.array([p.at_touchdown[j] for p in pts])
-        ax.plot(1e3 * x, y, "-o", color=_COLOURS[cyl], label=f"{_LABELS[cyl]} peak", markersize=4)
+        ax.plot(
+            1e3 * x,
+            y,
+            ls=_LINESTYLES[cyl],
+            marker="o",
+            color=_COLOURS[cyl],
+            label=f"{_LABELS[cyl]} peak",
+            markersize=4,
+        )
         if td.any():
             ax.plot(
                 1e3 * x[td], y[td], "s", color=_COLOURS[cyl], markerfacecolor="none", markersize=9
@@ -75,7 +95,6 @@ def _peak_axes(ax, results: StudyResults, name: str, title: str) -> None:
 
 
 def _lift_axes(ax, results: StudyResults, direction: str) -> None:
-    styles = ["-", "--", "-."]
     k = 0
     for name, sweep in results.peak_sweeps.items():
         if not name.startswith(f"lift_{direction}"):
@@ -85,14 +104,23 @@ def _lift_axes(ax, results: StudyResults, direction: str) -> None:
             if not pts or not any(p.carries_force[j] for p in pts):
                 continue
             y = np.array([p.peak_n[j] for p in pts]) / 1e3
-            ax.plot(1e3 * x, y, styles[k % 3], marker="o", markersize=3, color=_COLOURS[cyl],
-                    label=f"{_LABELS[cyl]}, step {_mm(sweep.fixed)} mm")  # fmt: skip
+            ax.plot(
+                1e3 * x,
+                y,
+                ls=_LINESTYLES[cyl],
+                marker=_STEP_MARKERS[k % 5],
+                markersize=4,
+                color=_COLOURS[cyl],
+                label=f"{_LABELS[cyl]}, step {_mm(sweep.fixed)} mm",
+            )
         if pts:
             swing = np.array([p.swing_peak_n.max() for p in pts]) / 1e3
             ax.plot(
                 1e3 * x,
                 swing,
-                styles[k % 3],
+                ls=":",
+                marker=_STEP_MARKERS[k % 5],
+                markersize=3,
                 color="grey",
                 label=f"swing-phase peak, step {_mm(sweep.fixed)} mm",
             )
@@ -101,14 +129,14 @@ def _lift_axes(ax, results: StudyResults, direction: str) -> None:
     ax.set_ylabel("peak |cylinder force| [kN]")
     ax.set_title(f"{direction} walking: peak force vs lift height")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=6, ncol=2, loc="center right")
+    legend_outside(ax, "below", ncol=2, fontsize=7)
 
 
 def figure5(results: StudyResults, path: Path) -> None:
     """Fig. 5: peak cylinder forces vs step (straight, lateral) and vs lift height."""
     plt = _pyplot()
     s = results.settings
-    fig, axes = plt.subplots(2, 2, figsize=(13, 9))
+    fig, axes = plt.subplots(2, 2, figsize=(13, 11))
     _peak_axes(
         axes[0, 0],
         results,
@@ -121,12 +149,15 @@ def figure5(results: StudyResults, path: Path) -> None:
         "fig5_lateral",
         f"(b) lateral walking, lift {_mm(s.fig5_lateral_lift_m)} mm",
     )
-    axes[0, 0].legend(
-        fontsize=7, title="open squares: peak at touchdown", title_fontsize=7, loc="center right"
-    )
-    axes[0, 1].legend(
-        fontsize=7, title="open squares: peak at touchdown", title_fontsize=7, loc="center right"
-    )
+    for ax in axes[0]:
+        legend_outside(
+            ax,
+            "below",
+            ncol=3,
+            fontsize=7,
+            title="open squares: peak at touchdown",
+            title_fontsize=7,
+        )
     _lift_axes(axes[1, 0], results, "straight")
     _lift_axes(axes[1, 1], results, "lateral")
     axes[1, 0].set_title("(c) " + axes[1, 0].get_title())
@@ -151,17 +182,30 @@ def _energy_axes(ax, results: StudyResults, name: str, title: str) -> None:
             part = np.array([4 * p.leg_abs_J[j] / (weight * p.trot.distance_m) for p in pts])
             if part.max() > 0:
                 ax.plot(
-                    1e3 * x, part, "--", color=_COLOURS[cyl], label=f"{_LABELS[cyl]} contribution"
+                    1e3 * x,
+                    part,
+                    ls=_LINESTYLES[cyl],
+                    lw=1.2,
+                    color=_COLOURS[cyl],
+                    label=f"{_LABELS[cyl]} contribution",
                 )
         signed = np.array([p.eta_signed for p in pts])
-        ax.plot(1e3 * x, signed, ":", color="grey", label="eta with signed tau ldot")
+        ax.plot(1e3 * x, signed, ":", color="grey", label=_signed_label(signed, eta))
     for value, _ in sweep.failures():
         ax.axvline(1e3 * value, color="red", alpha=0.3, linewidth=6)
     ax.set_xlabel("step length lambda [mm]" if sweep.variable == "step_m" else "lift height H [mm]")
     ax.set_ylabel("energy index eta = PE / (m g L1) [-]")
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="center right")
+    legend_outside(ax, "below", ncol=2, fontsize=7)
+
+
+def _signed_label(signed: np.ndarray, eta: np.ndarray) -> str:
+    """The signed index's legend label; said to be zero when it is round-off next to eta."""
+    if negligible(signed, float(np.max(eta)), _SIGNED_ZERO_REL):
+        largest = float(np.max(np.abs(signed)))
+        return f"eta with signed tau ldot: zero (|eta| <= {largest:.0e}, a cycle returns its work)"
+    return "eta with signed tau ldot"
 
 
 def _energy_figure(
@@ -170,7 +214,7 @@ def _energy_figure(
     """Two energy-index panels (sweep name, title) side by side, as in the paper's Fig. 6 and 7."""
     plt = _pyplot()
     s = results.settings
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.8))
     for ax, (name, title) in zip(axes, panels, strict=True):
         _energy_axes(ax, results, name, title)
     fig.suptitle(
@@ -218,7 +262,13 @@ def _pressure_axes(ax, results: StudyResults, name: str, value: float, title: st
             pressure, cap = chamber_pressure(tau, c)
             for j, cyl in enumerate(CYLINDERS):
                 if p.carries_force[j]:
-                    ax.plot(t, pressure[:, j] / 1e6, color=_COLOURS[cyl], label=f"{_LABELS[cyl]}")
+                    ax.plot(
+                        t,
+                        pressure[:, j] / 1e6,
+                        color=_COLOURS[cyl],
+                        ls=_LINESTYLES[cyl],
+                        label=f"{_LABELS[cyl]}",
+                    )
             ax.axvline(p.spec.swing_s, color="grey", linestyle=":", label="touchdown")
             break
     ax.axhline(
@@ -228,7 +278,7 @@ def _pressure_axes(ax, results: StudyResults, name: str, value: float, title: st
     ax.set_ylabel("working-chamber pressure needed [MPa]")
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="center left")
+    legend_outside(ax, "below", ncol=3, fontsize=7)
 
 
 def _index_axes(ax, results: StudyResults, names: tuple[str, str], xlabel: str) -> None:
@@ -262,14 +312,14 @@ def _index_axes(ax, results: StudyResults, names: tuple[str, str], xlabel: str) 
     ax.set_xlabel(xlabel)
     ax.set_ylabel("energy index [-] (log scale)")
     ax.grid(True, alpha=0.3, which="both")
-    ax.legend(fontsize=7, loc="center right")
+    legend_outside(ax, "below", ncol=2, fontsize=7)
 
 
 def figure_hydraulics(results: StudyResults, path: Path) -> None:
     """Chamber pressures along two gaits, and the hydraulic vs mechanical energy index."""
     plt = _pyplot()
     s = results.settings
-    fig, axes = plt.subplots(2, 2, figsize=(13, 9))
+    fig, axes = plt.subplots(2, 2, figsize=(13, 11))
     step_lat = (
         0.10
         if any(math.isclose(v, 0.10) for v in s.fig5_lateral_steps_m)

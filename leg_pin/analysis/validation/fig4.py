@@ -1,6 +1,13 @@
 """The paper's Fig. 4: the three cylinder forces over the gait cycle from both models.
 
-The figure also shows the difference of the two models, one column per gait.
+One column per gait: the three cylinders' forces by both models (stance shaded), and below them
+the models' difference. A difference that is round-off (at most 1e-9 of the largest force, as
+between the hand-derived and the Pinocchio model) is given as a sentence, not drawn as a curve;
+otherwise its y-limits frame the samples the comparison keeps, and the samples it leaves out
+(``excluded``: the MuJoCo check's windows after the gait's jumps) are shaded in every panel and not
+drawn in the difference panel, whose title says how far the difference reaches there. A cylinder
+without force in a gait (the swing cylinder in straight walking) keeps a flat zero at the column's
+scale and a sentence. One legend below the axes; the file is PNG, PDF or SVG by its extension.
 
 Drawing needs matplotlib, whose import alone costs about half a second. :class:`FigureWorker`
 starts a helper process that imports it and lays out the axes while the caller computes, then draws
@@ -28,6 +35,7 @@ from typing import Any, BinaryIO, cast
 import numpy as np
 
 from ..._util.atomic import save_figure
+from ..._util.figures import agreement_band, negligible, roundoff_text, runs
 from ...errors import LegPinError
 from ._forked import ForkedHelper, HelperTimeout
 
@@ -39,10 +47,27 @@ STOP_TIMEOUT_S = 5.0
 
 #: Legend label of the model compared with the hand-derived one, unless a case names another.
 DEFAULT_LABEL = "Pinocchio (constrained RNEA)"
+#: A cylinder whose force in both models stays below this share of the column's largest force
+#: carries none in that gait (the swing cylinder in straight walking): its panel says so [-].
+IDLE_REL = 1e-6
+#: Colours and line styles of the difference curves per cylinder (apart from the models' blue and
+#: orange; two that coincide stay visible).
+DIFFERENCE_STYLES = (("tab:purple", "-"), ("tab:brown", "--"), ("tab:green", "-."))
+#: Shading of the stance phase and of the samples a comparison leaves out.
+STANCE_SHADE = {"color": "0.9", "zorder": 0}
+EXCLUDED_SHADE = {"color": "tab:red", "alpha": 0.22, "lw": 0, "zorder": 0}
 
 
 def force_case(
-    name: str, title: str, t, stance, tau_pinocchio, tau_hand, label: str = DEFAULT_LABEL
+    name: str,
+    title: str,
+    t,
+    stance,
+    tau_pinocchio,
+    tau_hand,
+    label: str = DEFAULT_LABEL,
+    excluded=None,
+    excluded_label: str = "left out of the comparison",
 ) -> dict[str, np.ndarray | str]:
     """One column of the figure.
 
@@ -55,15 +80,23 @@ def force_case(
         tau_hand: Cylinder forces of the hand-derived model, (N, 3) [N].
         label: Legend label of the model behind ``tau_pinocchio`` (e.g. the MuJoCo virtual
             prototype).
+        excluded: Mask of the samples the comparison leaves out, (N,) (default: none); they are
+            shaded, and the difference panel's y-limits frame the other samples.
+        excluded_label: Legend label of the shaded excluded samples.
     """
+    t = np.asarray(t, dtype=float)
     return {
         "name": name,
         "title": title,
-        "t": np.asarray(t, dtype=float),
+        "t": t,
         "stance": np.asarray(stance, dtype=bool),
         "tau_pinocchio": np.asarray(tau_pinocchio, dtype=float),
         "tau_hand": np.asarray(tau_hand, dtype=float),
         "label": label,
+        "excluded": (
+            np.zeros(t.shape, dtype=bool) if excluded is None else np.asarray(excluded, dtype=bool)
+        ),
+        "excluded_label": excluded_label,
     }
 
 
@@ -79,53 +112,151 @@ def _layout(columns: int, cylinders: Sequence[str]) -> tuple[Any, np.ndarray]:
     """The figure's frame without the data: axes, grids, the labels that do not depend on a case."""
     from matplotlib.figure import Figure  # no pyplot: nothing interactive, faster start-up
 
-    fig = Figure(figsize=(6.5 * columns, 10))
-    axes = fig.subplots(len(cylinders) + 1, columns, sharex="col", squeeze=False)
+    fig = Figure(figsize=(6.5 * columns, 10.5))
+    axes = fig.subplots(
+        len(cylinders) + 1,
+        columns,
+        sharex="col",
+        squeeze=False,
+        gridspec_kw={"height_ratios": [1.0] * len(cylinders) + [0.8]},
+    )
     for col in range(columns):
         for j, name in enumerate(cylinders):
-            axes[j, col].set_ylabel(f"tau_{name} [N]")
-            axes[j, col].grid(True, alpha=0.3)
-        axes[-1, col].set_xlabel("t [s]")
-        axes[-1, col].grid(True, alpha=0.3)
-    fig.subplots_adjust(left=0.08, right=0.98, top=0.94, bottom=0.05, hspace=0.12, wspace=0.22)
+            axes[j, col].set_ylabel(f"{name} cylinder force [N]")
+        axes[-1, col].set_xlabel("time t [s]")
+        for ax in axes[:, col]:
+            ax.grid(True, alpha=0.3)
+            ax.ticklabel_format(axis="y", style="plain", useOffset=False)
+    fig.subplots_adjust(left=0.09, right=0.98, top=0.94, bottom=0.1, hspace=0.2, wspace=0.25)
     return fig, axes
 
 
-def _draw_cases(axes: np.ndarray, cases: list[dict], cylinders: Sequence[str]) -> None:
-    """The cases' curves, stance shading, titles and legends into a :func:`_layout` frame."""
-    for col, case in enumerate(cases):
-        t, stance = case["t"], case["stance"]
-        label = str(case.get("label", DEFAULT_LABEL))
-        for j in range(len(cylinders)):
-            ax = axes[j, col]
-            ax.plot(t, case["tau_pinocchio"][:, j], lw=2.5, color="tab:blue", label=label)
-            ax.plot(
-                t,
-                case["tau_hand"][:, j],
-                lw=1.0,
-                ls="--",
-                color="tab:orange",
-                label="hand-derived Lagrangian",
+def _shade(ax: Any, case: dict, stance: bool) -> None:
+    """The stance phase (if ``stance``) and the excluded samples' windows, behind the curves."""
+    t, label = case["t"], str(case.get("excluded_label", ""))
+    if stance and case["stance"].any():
+        ax.axvspan(t[case["stance"]][0], t[case["stance"]][-1], label="stance", **STANCE_SHADE)
+    for first, last in runs(case.get("excluded", np.zeros(t.shape, dtype=bool))):
+        end = t[min(last + 1, t.size - 1)]  # the window reaches the next (included) sample
+        ax.axvspan(t[first], max(end, t[last]), label=label, **EXCLUDED_SHADE)
+
+
+def _draw_forces(axes: np.ndarray, case: dict, cylinders: Sequence[str]) -> None:
+    """The two models' forces, one cylinder per panel; an idle cylinder's panel says so."""
+    t, label = case["t"], str(case.get("label", DEFAULT_LABEL))
+    both = np.abs(np.concatenate([case["tau_pinocchio"], case["tau_hand"]]))
+    scale = float(both.max()) if both.size else 0.0
+    for j, name in enumerate(cylinders):
+        ax = axes[j]
+        ax.plot(t, case["tau_pinocchio"][:, j], lw=2.5, color="tab:blue", label=label)
+        ax.plot(
+            t,
+            case["tau_hand"][:, j],
+            lw=1.0,
+            ls="--",
+            color="tab:orange",
+            label="hand-derived Lagrangian",
+        )
+        _shade(ax, case, stance=True)
+        largest = float(both[:, j].max()) if both.size else 0.0
+        if scale > 0 and negligible(both[:, j], scale, IDLE_REL):
+            ax.set_ylim(-0.05 * scale, 0.05 * scale)  # a flat zero at the column's scale
+            size = "= 0 N" if largest == 0 else f"<= {largest:.1e} N"
+            ax.text(
+                0.5,
+                0.8,
+                f"no {name} cylinder force in this gait: |tau| {size} in both models",
+                transform=ax.transAxes,
+                ha="center",
+                fontsize=8,
             )
-            if stance.any():
-                ax.axvspan(t[stance][0], t[stance][-1], color="0.9", zorder=0)
+
+
+def _newtons(value: float) -> str:
+    return "0 N" if value == 0 else f"{value:.1e} N"
+
+
+def _difference_text(case: dict, cylinders: Sequence[str], name: str, scale: float) -> str:
+    """The sentence of a difference panel whose values are round-off."""
+    diff = np.abs(case["tau_hand"] - case["tau_pinocchio"])
+    largest = diff.max(axis=0) if diff.size else np.zeros(len(cylinders))
+    worst = float(largest.max())
+    share = f"{worst / scale:.0e} of the largest force" if scale > 0 else "no force at all"
+    per = ", ".join(f"{c} {_newtons(v)}" for c, v in zip(cylinders, largest, strict=True))
+    return (
+        f"hand-derived and {name} forces agree to {_newtons(worst)}\n"
+        f"({share}: round-off, not drawn)\nlargest |difference|: {per}"
+    )
+
+
+def _draw_difference(ax: Any, case: dict, cylinders: Sequence[str]) -> None:
+    """The difference of the models: a sentence if it is round-off, else curves.
+
+    The curves' y-limits frame the compared samples; the excluded windows are shaded and not
+    drawn, and the panel's title says how far the difference reaches in them.
+    """
+    name = str(case.get("label", DEFAULT_LABEL)).split(" (")[0]
+    diff = case["tau_hand"] - case["tau_pinocchio"]
+    both = np.abs(np.concatenate([case["tau_pinocchio"], case["tau_hand"]]))
+    scale = float(both.max()) if both.size else 0.0
+    if negligible(diff, scale):
+        roundoff_text(
+            ax, _difference_text(case, cylinders, name, scale), f"hand - {name}\n(round-off)"
+        )
+        return
+    t = case["t"]
+    excluded = np.asarray(case.get("excluded", np.zeros(t.shape, dtype=bool)), dtype=bool)
+    shown = np.where(excluded[:, None], np.nan, diff)  # the left-out samples are not drawn
+    for j, cyl in enumerate(cylinders):
+        colour, style = DIFFERENCE_STYLES[j % len(DIFFERENCE_STYLES)]
+        ax.plot(t, shown[:, j], lw=1.1, color=colour, ls=style, label=f"difference, {cyl} cylinder")
+    _shade(ax, case, stance=False)
+    lo, hi = agreement_band(diff, ~excluded)
+    ax.set_ylim(lo, hi)
+    ax.set_ylabel(f"force difference\nhand - {name} [N]")
+    if excluded.any():
+        ax.set_title(
+            "not drawn in the red windows, where it reaches "
+            f"{diff[excluded].min():+,.0f} .. {diff[excluded].max():+,.0f} N",
+            fontsize=8,
+        )
+
+
+def _figure_legend(fig: Any, axes: np.ndarray) -> None:
+    """One legend for the whole figure, below the axes: every label once, in drawing order."""
+    entries: dict[str, Any] = {}
+    for ax in axes.T.flat:  # column by column: the models, the shading, then the differences
+        for handle, text in zip(*ax.get_legend_handles_labels(), strict=True):
+            entries.setdefault(text, handle)
+    if entries:
+        fig.legend(
+            list(entries.values()),
+            list(entries),
+            loc="lower center",
+            bbox_to_anchor=(0.5, 0.0),
+            ncol=min(4, len(entries)),
+            fontsize=8,
+            frameon=False,
+        )
+
+
+def _draw_cases(axes: np.ndarray, cases: list[dict], cylinders: Sequence[str]) -> None:
+    """The cases' curves, shading, titles and the legend into a :func:`_layout` frame."""
+    for col, case in enumerate(cases):
+        _draw_forces(axes[:-1, col], case, cylinders)
+        _draw_difference(axes[-1, col], case, cylinders)
         axes[0, col].set_title(f"{case['name']}: {case['title']}", fontsize=10)
-        diff = axes[-1, col]
-        for j, name in enumerate(cylinders):
-            diff.plot(t, case["tau_hand"][:, j] - case["tau_pinocchio"][:, j], lw=0.8, label=name)
-        diff.set_ylabel(f"hand - {label.split(' (')[0]} [N]")
-        diff.legend(loc="upper left", fontsize=8)
-    axes[0, 0].legend(loc="center left", fontsize=8)
+    _figure_legend(axes[0, 0].figure, axes)
 
 
 def plot_cylinder_forces(
     cases: list[dict], path: str | Path, cylinders: Sequence[str] | None = None
 ) -> None:
-    """Draw the figure of ``cases`` (see :func:`force_case`) and write it as a PNG atomically.
+    """Draw the figure of ``cases`` (see :func:`force_case`) and write it atomically.
 
     Args:
         cases: The columns, one :func:`force_case` each.
-        path: Destination PNG; its folder must exist.
+        path: Destination ``.png``, ``.pdf`` or ``.svg`` (by its extension); its folder must exist.
         cylinders: Names of the three cylinders, in the columns' order of ``tau`` (default:
             :data:`leg_pin.model.kinematics.CYLINDERS`).
     """
@@ -151,9 +282,10 @@ def _unpack(data: bytes) -> tuple[list[dict], Path]:
     with np.load(io.BytesIO(data), allow_pickle=False) as z:
         cases = []
         for k in range(int(z["count"])):
-            case = {key: z[f"{k}/{key}"] for key in ("t", "stance", "tau_pinocchio", "tau_hand")}
-            case["name"], case["title"] = str(z[f"{k}/name"]), str(z[f"{k}/title"])
-            case["label"] = str(z[f"{k}/label"]) if f"{k}/label" in z else DEFAULT_LABEL
+            keys = ("t", "stance", "tau_pinocchio", "tau_hand", "excluded")
+            case = {key: z[f"{k}/{key}"] for key in keys}
+            for key in ("name", "title", "label", "excluded_label"):
+                case[key] = str(z[f"{k}/{key}"])
             cases.append(case)
         return cases, Path(str(z["path"]))
 

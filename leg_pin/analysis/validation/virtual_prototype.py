@@ -195,8 +195,29 @@ def report(checks: list[VirtualPrototypeCheck]) -> str:
     return "\n".join(lines)
 
 
+def excluded_label(window_s: float = JUMP_WINDOW_S) -> str:
+    """Legend label of the samples the check leaves out (:func:`away_from_jumps`).
+
+    Args:
+        window_s: Time left out after each jump [s].
+    """
+    return (
+        f"left out of the check: {1e3 * window_s:g} ms after lift-off, mid-swing, touchdown "
+        "and mid-stance"
+    )
+
+
 def plot_checks(checks: list[VirtualPrototypeCheck], path: str | Path) -> None:
-    """Draw the checks like the paper's Fig. 4 (MuJoCo and hand-derived forces, the difference)."""
+    """Draw the checks like the paper's Fig. 4 (MuJoCo and hand-derived forces, the difference).
+
+    The samples the check leaves out (20 ms after each jump of the gait) are shaded, and the
+    difference panels' y-limits frame the compared samples (the spikes inside the shaded windows
+    are clipped, the panel says how far they reach).
+
+    Args:
+        checks: The checks, one column each.
+        path: Destination ``.png``, ``.pdf`` or ``.svg`` (by its extension); its folder must exist.
+    """
     cases = [
         force_case(
             c.name,
@@ -206,6 +227,8 @@ def plot_checks(checks: list[VirtualPrototypeCheck], path: str | Path) -> None:
             c.mujoco.tau,
             c.hand.tau,
             label="MuJoCo (servoed virtual prototype)",
+            excluded=~c.away,
+            excluded_label=excluded_label(),
         )
         for c in checks
     ]

@@ -508,34 +508,106 @@ def write_walk_csv(
 
 
 def write_figure(report: WalkReport, path: Path) -> Path:
-    """Trunk path, attitude and cylinder forces, as a PNG written atomically; returns the path."""
+    """Trunk path, attitude and cylinder forces, written atomically; returns the path.
+
+    Five panels: the trunk's path and the stance feet seen from above, the trunk's attitude, and
+    one panel per cylinder (upper, lower, swing) with the four legs' forces. A leg keeps its colour
+    in every panel and a cylinder its line style, so no two lines of a panel look alike; the
+    start-up (and a push) are shaded; every legend sits right of its axes.
+
+    Args:
+        report: The walk (its record: a walk stopped early draws what it recorded).
+        path: Destination ``.png``, ``.pdf`` or ``.svg`` (by its extension); its folder must exist.
+    """
     from matplotlib.figure import Figure
 
+    from ..._util.figures import legend_outside
+
     r = report.result
-    fig = Figure(figsize=(10, 9))
-    ax_path, ax_att, ax_tau = fig.subplots(3, 1)
-    ax_path.plot(r.trunk_position_m[:, 0], r.trunk_position_m[:, 1], label="trunk")
-    for k, leg in enumerate(LEG_NAMES):
-        st = r.stance[:, k]
-        ax_path.plot(
-            r.foot_position_m[st, k, 0],
-            r.foot_position_m[st, k, 1],
-            ".",
-            ms=1,
-            label=f"{leg} stance",
-        )
-    ax_path.set(xlabel="x [m]", ylabel="y [m]", title="trunk path and stance feet (world)")
-    ax_path.legend(fontsize=7, ncol=5)
-    for i, name in enumerate(("roll", "pitch", "yaw")):
-        ax_att.plot(r.t, np.degrees(r.trunk_rpy_rad[:, i]), label=name)
-    ax_att.axvline(START_S, color="k", lw=0.5)
-    ax_att.set(xlabel="t [s]", ylabel="[deg]", title="trunk attitude")
-    ax_att.legend(fontsize=7)
-    for k, leg in enumerate(LEG_NAMES):
-        for j, c in enumerate(CYLINDER_NAMES):
-            ax_tau.plot(r.t, 1e-3 * r.tau_n[:, k, j], lw=0.6, label=f"{leg} {c}")
-    ax_tau.set(xlabel="t [s]", ylabel="[kN]", title="cylinder forces")
-    ax_tau.legend(fontsize=6, ncol=6)
-    fig.tight_layout()
+    fig = Figure(figsize=(11, 14))
+    ax_path = fig.add_gridspec(1, 1, left=0.08, right=0.8, top=0.97, bottom=0.77).subplots()
+    _walk_path_axes(ax_path, r)
+    grid = fig.add_gridspec(4, 1, left=0.08, right=0.8, top=0.7, bottom=0.04, hspace=0.3)
+    ax_att = fig.add_subplot(grid[0])
+    force_axes = [fig.add_subplot(grid[k], sharex=ax_att) for k in (1, 2, 3)]
+    time_axes = [ax_att, *force_axes]
+    for i, (name, colour) in enumerate(_ATTITUDE_STYLES):
+        ax_att.plot(r.t, np.degrees(r.trunk_rpy_rad[:, i]), color=colour, lw=1.0, label=name)
+    ax_att.set(ylabel="trunk attitude angle [deg]", title="trunk attitude (roll, pitch, yaw)")
+    for j, (c, style) in enumerate(zip(CYLINDER_NAMES, _CYLINDER_LINESTYLES, strict=True)):
+        ax = force_axes[j]
+        for k, leg in enumerate(LEG_NAMES):
+            ax.plot(
+                r.t,
+                1e-3 * r.tau_n[:, k, j],
+                color=_LEG_COLOURS[k],
+                ls=style,
+                lw=0.8,
+                label=f"{leg} leg",
+            )
+        ax.set(ylabel=f"{c} cylinder force [kN]", title=f"{c} cylinder forces of the four legs")
+    time_axes[-1].set_xlabel("time t [s]")
+    for ax in time_axes:
+        _walk_phases(ax, r)
+        ax.grid(True, alpha=0.3)
+        ax.ticklabel_format(axis="y", style="plain", useOffset=False)
+        ax.label_outer()  # one time axis, under the last panel
+    for ax in (ax_att, force_axes[0]):
+        legend_outside(ax)
     save_figure(fig, path)
     return path
+
+
+#: Colour of each leg in the walk figure (its stance feet and its cylinder forces).
+_LEG_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red")
+#: Line style of each cylinder's forces in the walk figure (upper, lower, swing).
+_CYLINDER_LINESTYLES = ("-", "--", "-.")
+#: (name, colour) of the trunk's roll, pitch and yaw curves (none of the legs' colours).
+_ATTITUDE_STYLES = (("roll", "tab:purple"), ("pitch", "tab:brown"), ("yaw", "tab:olive"))
+
+
+def _walk_path_axes(ax: Any, r: WalkResult) -> None:
+    """The trunk's path and each leg's stance feet, seen from above (world X, Y)."""
+    from ..._util.figures import legend_outside
+
+    ax.plot(
+        r.trunk_position_m[:, 0], r.trunk_position_m[:, 1], color="black", lw=1.2, label="trunk"
+    )
+    for k, leg in enumerate(LEG_NAMES):
+        st = r.stance[:, k]
+        ax.plot(
+            r.foot_position_m[st, k, 0],
+            r.foot_position_m[st, k, 1],
+            ls="none",
+            marker=".",
+            ms=2,
+            color=_LEG_COLOURS[k],
+            label=f"{leg} foot in stance",
+        )
+    ax.set(
+        xlabel="position x (world) [m]",
+        ylabel="position y (world) [m]",
+        title="trunk path and stance feet, seen from above",
+    )
+    ax.grid(True, alpha=0.3)
+    legend_outside(ax, markerscale=4)
+
+
+def _walk_phases(ax: Any, r: WalkResult) -> None:
+    """Shade the start-up and a push (within the record) behind a time axis's curves."""
+    if r.t.size == 0:
+        return
+    end = float(r.t[-1])
+    ax.axvspan(0.0, min(START_S, end), color="0.9", zorder=0, label="start-up")
+    push = r.spec.push
+    if push is not None and START_S + push.start_s < end:
+        first = START_S + push.start_s
+        ax.axvspan(
+            first,
+            min(first + push.duration_s, end),
+            color="tab:red",
+            alpha=0.2,
+            lw=0,
+            zorder=0,
+            label=f"push {push.force_n:g} N",
+        )

@@ -1,10 +1,13 @@
 """The study's figures: every axis labelled with its unit, one file per figure, a failed point
-marked."""
+marked, every figure in PNG, PDF and SVG with its legends below the panels."""
 
 from __future__ import annotations
 
 import re
 from dataclasses import replace
+
+import pytest
+from figure_checks import assert_every_format, labelled_axes_problems
 
 import leg_pin.analysis.study.figures as figures
 from leg_pin.analysis.energy import PointFailure
@@ -41,3 +44,23 @@ def test_every_figure_is_written_with_labelled_axes(baseline, tmp_path, monkeypa
     # the failed point, and only it, is marked where it lies (mm)
     assert marks[FIGURES["fig6"]] == [1e3 * sweep.values[2]]
     assert marks[FIGURES["fig5"]] == [] and marks[FIGURES["fig7"]] == []
+
+
+@pytest.mark.parametrize(
+    "draw", [figures.figure5, figures.figure6, figures.figure7, figures.figure_hydraulics]
+)
+def test_every_study_figure_in_every_format_legends_off_the_data(baseline, tmp_path, draw):
+    assert_every_format(lambda path: draw(baseline, path), tmp_path, draw.__name__)
+    recorded = []
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(figures, "save_figure", lambda fig, path: recorded.append(fig))
+        draw(baseline, tmp_path / "recorded.png")
+    (fig,) = recorded
+    assert labelled_axes_problems(fig) == []
+    fig.canvas.draw()
+    for ax in fig.axes:
+        legend, frame = ax.get_legend().get_window_extent(), ax.get_window_extent()
+        assert legend.y1 <= frame.y0  # below its panel (under the x label), never on the data
+    lines = [(line.get_color(), line.get_linestyle()) for line in fig.axes[0].lines]
+    cylinders = [style for style in lines if style[0] in figures._COLOURS.values()]
+    assert len(set(cylinders)) == len(cylinders)  # no two cylinders' curves alike
