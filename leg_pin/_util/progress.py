@@ -73,7 +73,7 @@ def _bar_class() -> type[tqdm]:
             # a bar stopped while it was being drawn (Ctrl-C) looks never drawn to tqdm, which
             # would then leave its line unended: the command's last line would follow on it
             if self.drawn and not self.disable:
-                self.last_print_t = max(self.last_print_t, self.start_t + self.delay)
+                self.last_print_t = max(self.last_print_t, self.start_t + (self.delay or 0.0))
             super().close()
 
     return _Bar
@@ -103,6 +103,7 @@ def progress_bar(
     """
     stream = sys.stderr if stream is None else stream
     shown = is_terminal(stream) if show is None else bool(show)
+    size = _unsized(stream) if shown else {}
     bar = _bar_class()(
         total=total,
         unit=unit,
@@ -111,7 +112,8 @@ def progress_bar(
         delay=DELAY_S,
         disable=not shown,
         unit_scale=seconds,
-        **(_unsized(stream) if shown else {}),
+        ncols=size.get("ncols"),
+        nrows=size.get("nrows"),
     )
     if shown:
         _DRAWN.add(bar)

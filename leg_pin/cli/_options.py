@@ -34,7 +34,7 @@ from ._inputs import closed_loop_leg as closed_loop_leg  # re-exported: opt.clos
 from ._inputs import leg_parameters as leg_parameters
 from ._inputs import quadruped_parameters as quadruped_parameters
 from ._inputs import quadruped_robot as quadruped_robot
-from ._paths import file_path
+from ._paths import figure_path, file_path
 from ._values import Parser
 from ._values import bound_range as bound_range
 from ._values import count as count
@@ -370,7 +370,11 @@ def add_png_option(parser: Parser) -> None:
         parser: An ``argparse`` parser or argument group.
     """
     parser.add_argument(
-        "--png", type=file_path, default=None, metavar="PATH", help="write the figure here"
+        "--png",
+        type=figure_path,
+        default=None,
+        metavar="PATH",
+        help="write the figure here (.png, .pdf or .svg)",
     )
 
 

@@ -30,6 +30,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+from .._util.figures import figure_format
 from .._util.folder import reserved
 from ..errors import OutputPathError
 
@@ -90,6 +91,32 @@ def file_path(text: str) -> Path:
 
 
 file_path.__name__ = "path"
+
+
+def figure_path(text: str) -> Path:
+    """An argparse ``type`` for a figure file: :func:`file_path` ending in .png, .pdf or .svg.
+
+    The format follows the extension (:func:`leg_pin._util.figures.figure_format`); a path with
+    another one is refused before anything runs.
+
+    Args:
+        text: The option's value.
+
+    Returns:
+        The path.
+
+    Raises:
+        argparse.ArgumentTypeError: A folder's path, or an extension that is not a figure format.
+    """
+    path = file_path(text)
+    try:
+        figure_format(path)
+    except OutputPathError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return path
+
+
+figure_path.__name__ = "figure path"
 
 
 def _refuse(option: str, path: Path, why: str) -> OutputPathError:

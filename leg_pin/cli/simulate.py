@@ -19,7 +19,7 @@ import argparse
 
 from ..errors import LegPinValueError
 from . import _options as opt
-from ._paths import check_outputs, file_path
+from ._paths import check_outputs, figure_path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,10 +34,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_csv_option(parser, "write the simulated cycle to this CSV file")
     parser.add_argument(
         "--figure",
-        type=file_path,
+        type=figure_path,
         default=None,
-        metavar="PNG",
-        help="draw the forces like the paper's Fig. 4 (PNG)",
+        metavar="PATH",
+        help="draw the forces like the paper's Fig. 4 (.png, .pdf or .svg, by the extension)",
     )
     opt.add_actuation_option(parser)
     parser.add_argument(

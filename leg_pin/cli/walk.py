@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING
 
 from ..motion.bounds import Bound
 from . import _options as opt
-from ._paths import check_outputs, file_path
+from ._paths import check_outputs, figure_path
 
 if TYPE_CHECKING:
     from pathlib import Path
@@ -107,10 +107,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     opt.add_html_option(parser)
     parser.add_argument(
         "--figure",
-        type=file_path,
+        type=figure_path,
         default=None,
-        metavar="PNG",
-        help="write the trunk path, attitude and cylinder forces here",
+        metavar="PATH",
+        help="write the trunk path, attitude and cylinder forces here (.png, .pdf or .svg)",
     )
     opt.add_actuation_option(parser)
     parser.add_argument(

@@ -84,3 +84,20 @@ def test_study_workers_and_its_former_name_jobs_are_one_option(capsys):
         parser.parse_args(["study", "--help"])
     help_text = capsys.readouterr().out
     assert "--workers" in help_text and "--jobs" not in help_text
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["walk", "--figure", "w.jpg"],
+        ["simulate", "--figure", "s.jpg"],
+        ["workspace", "--png", "ws.jpg"],
+    ],
+    ids=["walk", "simulate", "workspace"],
+)
+def test_a_figure_path_of_another_format_is_refused_before_anything_runs(argv, capsys, tmp_path):
+    assert main([*argv[:-1], str(tmp_path / argv[-1])]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1  # one line
+    assert "'.jpg' is not a figure format; end the path in .png, .pdf or .svg" in err[-1]
+    assert not list(tmp_path.iterdir())  # nothing written
