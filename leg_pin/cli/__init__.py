@@ -36,6 +36,7 @@ import gc
 import importlib
 import importlib.metadata
 import os
+import re
 import signal
 import sys
 import warnings
@@ -135,13 +136,35 @@ def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
             child = sub.add_parser(
                 name,
                 help=summary,
-                description=module.__doc__,
+                description=plain_text(module.__doc__ or ""),
                 formatter_class=argparse.RawDescriptionHelpFormatter,
             )
             module.add_arguments(child)
         else:
             sub.add_parser(name, help=summary, add_help=False)
     return parser
+
+
+#: reST roles in the commands' docstrings: ``:func:`~a.b.name```, ``:class:`a.B``` ...
+_ROLE = re.compile(r":(?:func|class|mod|meth|attr|data|exc|obj):`~?([^`]+)`")
+
+
+def plain_text(doc: str) -> str:
+    """A docstring as a terminal shows it: reST's roles and literal quotes removed.
+
+    ``:func:`~leg_pin.sim.walk.simulate_walk``` becomes ``simulate_walk`` (the ``~`` form keeps
+    the last name, as Sphinx shows it), ``:mod:`leg_pin.sim``` becomes ``leg_pin.sim``, and
+    ````--duration```` becomes ``--duration``; everything else is kept as written.
+
+    Args:
+        doc: The docstring.
+    """
+
+    def role(match: re.Match[str]) -> str:
+        target = match.group(1)
+        return target.rsplit(".", 1)[-1] if match.group(0).count("~") else target
+
+    return _ROLE.sub(role, doc).replace("``", "")
 
 
 def _did_you_mean(word: str, candidates: Sequence[str], cutoff: float) -> str:

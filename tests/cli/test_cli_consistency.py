@@ -4,6 +4,7 @@ every ``--out`` folder created when missing, and one name (``--workers``) for wo
 from __future__ import annotations
 
 import importlib.metadata
+import re
 
 import pytest
 
@@ -101,3 +102,22 @@ def test_a_figure_path_of_another_format_is_refused_before_anything_runs(argv, c
     assert len(err) == 1  # one line
     assert "'.jpg' is not a figure format; end the path in .png, .pdf or .svg" in err[-1]
     assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_help_texts_carry_no_rest_markup(capsys, monkeypatch):
+    from leg_pin.cli.commands import COMMANDS
+
+    monkeypatch.setenv("COLUMNS", "200")
+    for name in COMMANDS:
+        with pytest.raises(SystemExit):
+            main([name, "--help"])
+        text = capsys.readouterr().out
+        assert "``" not in text, name
+        assert not re.search(r":(func|class|mod|meth|attr|data|exc|obj):`", text), name
+
+
+def test_plain_text_drops_roles_and_literal_quotes():
+    from leg_pin.cli import plain_text
+
+    doc = "See :func:`~leg_pin.sim.walk.simulate_walk` and :mod:`leg_pin.sim`; ``--duration`` s."
+    assert plain_text(doc) == "See simulate_walk and leg_pin.sim; --duration s."
