@@ -149,8 +149,8 @@ def test_one_rule_for_what_outputs_and_inputs_may_share(tmp_path, capsys):
     assert main(["gait", "--csv", f"{tmp_path}/DIR/missing/"]) == 2
     assert "names a folder (it ends in '/')" in _error(capsys)
     assert not (tmp_path / "DIR" / "missing").exists()
-    same = tmp_path / "X"
-    assert main(["simulate", "--csv", str(same), "--figure", f"{tmp_path}/./X"]) == 2
+    same = tmp_path / "X.png"  # a figure's extension: --figure refuses any other at parsing
+    assert main(["simulate", "--csv", str(same), "--figure", f"{tmp_path}/./X.png"]) == 2
     assert "--csv" in (line := _error(capsys)) and "is the same file" in line
     (tmp_path / "loop").symlink_to(tmp_path / "loop")
     assert main(["design", "--out", str(tmp_path / "loop" / "x"), "--budget", "24"]) == 2
