@@ -57,7 +57,6 @@ class WalkModel:
         #: Geometry id -> foot index (-1: not a foot), for the contact flags.
         self._foot_of_geom = np.full(model.ngeom, -1)
         self._foot_of_geom[self.feet_geom] = np.arange(len(LEG_NAMES))
-        self._loop_sites = (np.asarray(model.eq_obj1id), np.asarray(model.eq_obj2id))
 
     def measure(self, data: Any, t_s: float) -> Measurement:
         """The controller's measurement.
@@ -85,21 +84,6 @@ class WalkModel:
             rates_m_s=qvel[self.dofadr],
             contact=contact,
         )
-
-    def loop_gap_m(self, data: Any) -> float:
-        """The largest distance between the two sites of a loop connect at the current ``qpos`` [m].
-
-        Runs ``mj_kinematics`` first (``data.xpos`` and ``site_xpos`` are then the current
-        ``qpos``'s).
-        """
-        mujoco = import_mujoco()
-
-        mujoco.mj_kinematics(self.model, data)
-        one, two = self._loop_sites
-        if not one.size:
-            return 0.0
-        site = data.site_xpos
-        return float(np.sqrt(((site[one] - site[two]) ** 2).sum(axis=1).max()))
 
     def foot_twists(self, data: Any) -> tuple[np.ndarray, np.ndarray]:
         """For the record only: each foot sphere's centre velocity and angular velocity.

@@ -426,13 +426,14 @@ _SAMPLE_SHAPES: dict[str, tuple[int, ...]] = {
 }
 
 
-def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarray, out) -> float:
+def _record(rec: dict[str, list], sim: _Simulation, meas, angles: np.ndarray, out) -> float:
     """Append one sample: the measurement, record-only MuJoCo quantities, the controller output.
 
     Returns:
-        The sample's largest loop gap [m] (recorded last: it updates MuJoCo's positions to
-        ``qpos``).
+        The sample's largest loop gap [m] (recorded last: ``loop_gaps`` updates MuJoCo's
+        positions to ``qpos``).
     """
+    walk, data = sim.walk, sim.data
     values = (
         meas.t_s,
         meas.trunk_position_m,
@@ -450,7 +451,7 @@ def _record(rec: dict[str, list], walk: WalkModel, data, meas, angles: np.ndarra
     )
     for key, value in zip(_KEYS[:-1], values, strict=True):
         rec[key].append(value)
-    gap = walk.loop_gap_m(data)
+    gap = float(sim.robot.loop_gaps().max())
     rec["gap"].append(gap)
     return gap
 
@@ -633,18 +634,14 @@ def _steps(
     progress: Callable[[float], None] | None,
 ) -> None:
     """Every control step of the walk, ``progress`` called every PROGRESS_S and at the end."""
-    if progress is None:
-        for i in range(sim.steps + 1):
-            if not sim.advance(i, rec, run):
-                break
-        return
     every = max(1, round(PROGRESS_S * sim.hz))
     for i in range(sim.steps + 1):
         if not sim.advance(i, rec, run):
             break
-        if i % every == 0:
+        if progress is not None and i % every == 0:
             progress(sim.reached_s)
-    progress(sim.reached_s)
+    if progress is not None:
+        progress(sim.reached_s)
 
 
 def _trim(rec: dict[str, list]) -> None:
@@ -766,7 +763,7 @@ class _Simulation:
             run: The run's counters.
         """
         angles = rpy(meas.trunk_rotation)
-        gap = _record(rec, self.walk, self.data, meas, angles, out)
+        gap = _record(rec, self, meas, angles, out)
         if self.drive is not None:
             sample = self.drive.sample()
             rec["hyd_p"].append(sample["pressures"])
