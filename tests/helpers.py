@@ -120,6 +120,28 @@ def random_reachable_feet(n: int, seed: int, params: LegParameters | None = None
     return forward_kinematics(random_reachable_lengths(n, seed, params), params).foot
 
 
+def random_motion(
+    n: int, seed: int, params: LegParameters | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Seeded random foot motions with ground forces, for the hand model's equality tests.
+
+    Args:
+        n: Number of samples.
+        seed: Seed of the random generator.
+        params: Leg parameters (default: the packaged ones).
+
+    Returns:
+        Reachable feet [m], velocities ~ 1 m/s, accelerations ~ 20 m/s^2 and ground forces
+        ~ 1 kN upward, each (n, 3).
+    """
+    rng = np.random.default_rng(seed)
+    p = random_reachable_feet(n, seed, params)
+    v = rng.normal(scale=1.0, size=(n, 3))
+    a = rng.normal(scale=20.0, size=(n, 3))
+    f = rng.normal(scale=300.0, size=(n, 3)) + np.array([0.0, 0.0, 1000.0])
+    return p, v, a, f
+
+
 def process_running(pid: int) -> bool:
     """Tell whether a process is alive and not a zombie.
 

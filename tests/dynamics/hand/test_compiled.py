@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 import pytest
-from helpers import random_reachable_feet, random_reachable_lengths
+from helpers import random_motion, random_reachable_feet, random_reachable_lengths
 
 from leg_pin.dynamics.hand import CompiledLegMaps, inverse_dynamics
 from leg_pin.errors import LegPinError
@@ -31,16 +31,6 @@ UNIT_N = 1000.0
 def bound(reference) -> float:
     """1e-12 max(1, largest |reference|), in the reference's unit."""
     return REL * max(1.0, float(np.abs(reference).max()))
-
-
-def random_motion(n, seed, params):
-    """Reachable feet [m], velocities ~ 1 m/s, accelerations ~ 20 m/s^2, ground forces ~ 1 kN."""
-    rng = np.random.default_rng(seed)
-    p = random_reachable_feet(n, seed, params)
-    v = rng.normal(scale=1.0, size=(n, 3))
-    a = rng.normal(scale=20.0, size=(n, 3))
-    f = rng.normal(scale=300.0, size=(n, 3)) + np.array([0.0, 0.0, 1000.0])
-    return p, v, a, f
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import random_reachable_feet, random_reachable_lengths
+from helpers import random_motion, random_reachable_lengths
 
 from leg_pin.dynamics.hand import HandModel, inverse_dynamics
 from leg_pin.errors import LegPinError
@@ -26,15 +26,6 @@ def assert_same_dynamics(got, ref):
         assert x.shape == y.shape, name
         tol = REL * max(1.0, float(np.abs(y).max()))
         assert np.abs(x - y).max() <= tol, f"{name}: {np.abs(x - y).max():.3e} > {tol:.3e}"
-
-
-def random_motion(n, seed, params):
-    rng = np.random.default_rng(seed)
-    p = random_reachable_feet(n, seed, params)
-    v = rng.normal(scale=1.0, size=(n, 3))
-    a = rng.normal(scale=20.0, size=(n, 3))
-    f = rng.normal(scale=300.0, size=(n, 3)) + np.array([0.0, 0.0, 1000.0])
-    return p, v, a, f
 
 
 def test_gait_samples_equal_the_reference(params):
