@@ -19,7 +19,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -225,6 +225,7 @@ def mujoco_from_parameters(
     actuation: str = "servo",
     scene: bool | None = None,
     model: str = "precise",
+    spec_hook: Callable[[Any], None] | None = None,
 ) -> MujocoRobot:
     """Build the leg or quadruped MuJoCo model in memory from parameters.
 
@@ -238,6 +239,9 @@ def mujoco_from_parameters(
             quadruped yes, the leg no).
         model: The quadruped's variant, as in :func:`load_mujoco` (``"precise"``, ``"fast"``,
             ``"learning"``).
+        spec_hook: Called with the ``mujoco.MjSpec`` of the model (its scene included) before it is
+            compiled, to edit it (a terrain, a payload, another friction); None: compiled as
+            generated.
 
     Raises:
         LegPinValueError: Unknown robot name, actuation, scene value or model.
@@ -259,10 +263,29 @@ def mujoco_from_parameters(
     ) as exc:  # another pose the model is built at (the reference pose, the trot's start)
         raise MujocoAssemblyError(str(exc)) from exc
     source = f"<generated {robot}>" if model == "precise" else f"<generated {robot}, {model}>"
-    if not with_scene:
-        return _assemble(_compile(xml, source), source, actuation)
-    scene_xml = scene_files(params)[SCENE_NAMES[name]]
-    return _assemble(_compile(scene_xml, source, {name: xml.encode()}), source, actuation)
+    if with_scene:
+        xml, assets = scene_files(params)[SCENE_NAMES[name]], {name: xml.encode()}
+    else:
+        assets = {}
+    if spec_hook is None:
+        return _assemble(_compile(xml, source, assets), source, actuation)
+    return _assemble(_compile_edited(xml, source, assets, spec_hook), source, actuation)
+
+
+def _compile_edited(
+    xml: str, source: str, assets: dict[str, bytes], hook: Callable[[Any], None]
+) -> Any:
+    """Compile ``xml`` through a ``mujoco.MjSpec`` that ``hook`` edits first."""
+    mujoco = import_mujoco()
+
+    spec = mujoco.MjSpec.from_string(xml, include=assets)  # the generated files parse
+    hook(spec)  # its own errors are its own
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        raise ModelFileError(
+            f"MuJoCo cannot compile {source} as edited: {' '.join(str(exc).split())}"
+        ) from exc
 
 
 def _simulation_settings(spec: Any, timestep_s: float) -> None:
