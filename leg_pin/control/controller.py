@@ -42,12 +42,19 @@ import numpy as np
 
 from ..errors import LegPinValueError
 from ..model.kinematics import reachable
-from ..model.mjcf import FOOT_RADIUS_M
 from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TrotSpec
 from ._body import robot_body
+from .ground import GroundEstimator, GroundEstimate, GroundSettings
 from .leg_maps import MIRRORS, AffineCylinderForces, LegMaps, LegState
+from .reference import (
+    CommandFunction,
+    Reference,
+    ReferenceSettings,
+    VelocityReference,
+    constant_command,
+)
 from .schedule import LegPhase, TrotSchedule
 from .stance_qp import QPSettings, StanceQP, StanceSolution
 from .swing import SwingSettings, foothold, swing_target
@@ -197,8 +204,13 @@ class StanceForces:
     solution: StanceSolution | None
 
 
-def _rotation_error(rotation: np.ndarray) -> np.ndarray:
-    """Rotation vector taking the trunk back to level and heading +X, world axes [rad]."""
+def _rotation_error(rotation: np.ndarray, target: np.ndarray | None = None) -> np.ndarray:
+    """Rotation vector taking the trunk to ``target`` (default: level, heading +X), world [rad].
+
+    The vector of log(target R^T): ``rotation`` R and ``target`` world-from-trunk, (3, 3).
+    """
+    if target is not None:
+        rotation = rotation @ target.T
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
     cos = min(max(0.5 * (r00 + r11 + r22 - 1.0), -1.0), 1.0)
     angle = math.acos(cos)
@@ -218,6 +230,7 @@ class _SwingMemory:
     start_m: np.ndarray = field(default_factory=lambda: np.full((4, 3), np.nan))
     hold_xy_m: np.ndarray = field(default_factory=lambda: np.full((4, 2), np.nan))
     was_stance: np.ndarray = field(default_factory=lambda: np.ones(4, dtype=bool))
+    horizontal_from_s: np.ndarray = field(default_factory=lambda: np.zeros(4))
 
 
 class TrotController:
@@ -227,10 +240,19 @@ class TrotController:
         params: Quadruped parameters.
         trot: The trot (direction, step lambda, lift H, period T; load and weight are not used).
         start_s: Instant the trot starts (every leg stands before) [s].
-        ramp_s: Time the commanded speed takes to rise from 0 to 2 lambda / T [s].
+        ramp_s: Time the commanded speed takes to rise from 0 to the command's first value at the
+            start [s] (the start-up's rate limit: its first speed over ``ramp_s``).
         gains: Feedback gains.
         qp: Force-distribution settings.
         swing: Foothold and swing-path settings.
+        command: The heading-frame velocity command, a function of the time since
+            ``command_from_s`` [s] returning (vx [m/s], vy [m/s], wz [rad/s]) (e.g. a
+            :class:`~.command.VelocityCommand`'s ``at``); default: the trot's 2 lambda / T along its
+            direction, constant.
+        command_from_s: Instant the command's time counts from [s] (default: the end of the
+            start-up's ramp, ``start_s + ramp_s``); before it, the command's first value.
+        reference: Rate limits of the reference velocity and heading.
+        ground: The ground-plane estimate's settings.
     """
 
     def __init__(
@@ -242,8 +264,13 @@ class TrotController:
         gains: Gains | None = None,
         qp: QPSettings | None = None,
         swing: SwingSettings | None = None,
+        *,
+        command: CommandFunction | None = None,
+        command_from_s: float | None = None,
+        reference: ReferenceSettings | None = None,
+        ground: GroundSettings | None = None,
     ) -> None:
-        """Set up the maps, the QP and the schedule (see the class docstring)."""
+        """Set up the maps, the QP, the schedule and the reference (see the class docstring)."""
         self.params, self.trot = params, trot
         self.gains, self.swing = gains or Gains(), swing or SwingSettings()
         self.body = robot_body(params)
@@ -254,79 +281,98 @@ class TrotController:
         self.ramp_s = float(ramp_s)
         self.hips_m = np.stack([params.hip_position(leg) for leg in LEG_NAMES])
         self.speed_m_s = 2.0 * trot.step_m / trot.period_s
-        self.axis = np.eye(3)[DIRECTIONS[trot.direction]]
-        #: Rows: along the walking direction, across it (horizontal), vertical (world axes).
-        self.walk_frame = np.stack(
-            [self.axis, np.cross([0.0, 0.0, 1.0], self.axis), [0.0, 0.0, 1.0]]
+        if command is None:
+            along = self.speed_m_s * np.eye(3)[DIRECTIONS[trot.direction]]
+            command = constant_command(along[0], along[1])
+        first = command(0.0)
+        startup = math.hypot(first[0], first[1]) / self.ramp_s if self.ramp_s > 0 else math.inf
+        self.reference = VelocityReference(
+            command,
+            start_s,
+            start_s + self.ramp_s if command_from_s is None else command_from_s,
+            startup,
+            reference,
         )
+        self.ground_settings = ground or GroundSettings()
+        self.ground: GroundEstimator | None = None
+        self.stand_height_m = params.leg.nominal_height - float(self.hips_m[0, 2])
         stance = np.tile([0.0, 0.0, -params.leg.nominal_height], (4, 1))
         self._jacobian = self.maps.evaluate(stance, 0 * stance, 0 * stance).jacobian
         self._memory = _SwingMemory()
-        self._command_memo: tuple[float, tuple[np.ndarray, np.ndarray]] | None = None
         g = self.gains  # the gains as arrays, once (the trunk wrench uses them every step)
         self._kp, self._kv = np.asarray(g.position), np.asarray(g.velocity)
         self._kr, self._kw = np.asarray(g.orientation), np.asarray(g.angular_velocity)
-        self._ramp_acc = (
-            self.axis * self.speed_m_s / self.ramp_s if self.ramp_s > 0 else 0 * self.axis
-        )
         self._gravity_acc = np.array([0.0, 0.0, params.leg.gravity])
-        self._origin_m: np.ndarray | None = None
-        self._com_error_m = np.zeros(3)
+        self._catch_up_m = np.zeros(3)  # integral of the horizontal velocity error (bounded)
+        self._t_last: float | None = None
+        self._target_rotation = np.eye(3)
         self.saturation_count = 0
         self.workspace_holds = 0
+        self.limit_holds = 0
+        limits = params.leg.limits
+        self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
         self.steps = 0
 
-    def command(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
-        """Commanded centre-of-mass displacement since the start [m] and velocity [m/s].
+    def command(self, t_s: float) -> Reference:
+        """The reference at ``t_s`` [s] (:class:`~.reference.Reference`: velocity and heading)."""
+        return self.reference.update(t_s)
 
-        In world axes, each (3,), read only (a control step asks for them three times: the last
-        instant's are kept).
+    def _track(self, m: Measurement, sensed: Sensed) -> None:
+        """Advance the ground plane and the bounded integral of the velocity error to ``m.t_s``."""
+        if self.ground is None:
+            self.ground = GroundEstimator(sensed.feet_w, self.ground_settings)
+        plane = self.ground.update(m.t_s, sensed.feet_w, sensed.stance)
+        ref = self.command(m.t_s)
+        dt = 0.0 if self._t_last is None else max(m.t_s - self._t_last, 0.0)
+        self._t_last = m.t_s
+        forward, left = self.reference.settings.catch_up_m
+        ex, ey, _ = (self._catch_up_m + dt * (ref.velocity_m_s - m.trunk_velocity_m_s)).tolist()
+        c, sn = math.cos(ref.yaw_rad), math.sin(ref.yaw_rad)
+        f = min(max(c * ex + sn * ey, -forward), forward)  # bounded in the heading frame
+        lat = min(max(-sn * ex + c * ey, -left), left)
+        self._catch_up_m = np.array([c * f - sn * lat, sn * f + c * lat, 0.0])
+        self._target_rotation = plane.heading_rotation(ref.yaw_rad)
+
+    def _height_target(self, plane: GroundEstimate, trunk_m: np.ndarray) -> float:
+        """The centre of mass's target height [m].
+
+        The trunk standing on the plane with its legs along the normal, stand height above it.
         """
-        if self._command_memo is not None and self._command_memo[0] == t_s:
-            return self._command_memo[1]
-        u = t_s - self.schedule.start_s
-        r = self.ramp_s
-        if u <= 0.0:
-            offset, velocity = np.zeros(3), np.zeros(3)
-        elif u < r:
-            offset = self.axis * self.speed_m_s * u * u / (2.0 * r)
-            velocity = self.axis * self.speed_m_s * u / r
-        else:
-            offset, velocity = (
-                self.axis * self.speed_m_s * (u - 0.5 * r),
-                self.axis * self.speed_m_s,
-            )
-        offset.flags.writeable = velocity.flags.writeable = False
-        self._command_memo = (t_s, (offset, velocity))
-        return offset, velocity
+        stand = self.stand_height_m / float(plane.normal[2])  # along the vertical
+        trunk_z = float(plane.height_at(float(trunk_m[0]), float(trunk_m[1]))) + stand
+        return trunk_z + float((self._target_rotation @ self.body.com_m)[2])
 
-    def _track(self, m: Measurement, com_m: np.ndarray) -> None:
-        """Commanded centre-of-mass position and its error.
-
-        The position is counted from where the centre of mass stood at the first step.
-        """
-        if self._origin_m is None:
-            self._origin_m = com_m.copy()
-        offset, _ = self.command(m.t_s)
-        self._com_error_m = com_m - (self._origin_m + offset)
+    def _heading_gains(self, gains: np.ndarray, yaw_rad: float, vector: np.ndarray) -> np.ndarray:
+        """``gains`` (forward, left, vertical) times a world ``vector``, in the heading frame."""
+        c, sn = math.cos(yaw_rad), math.sin(yaw_rad)
+        x, y, z = vector.tolist()
+        f, left = gains[0] * (c * x + sn * y), gains[1] * (-sn * x + c * y)
+        return np.array([c * f - sn * left, sn * f + c * left, gains[2] * z])
 
     def _wrench(self, m: Measurement, com_m: np.ndarray, omega_w: np.ndarray) -> np.ndarray:
         """Desired ground wrench on the robot, world.
 
         Force [N], moment about the centre of mass [N m].
         """
-        _, v_cmd = self.command(m.t_s)
-        target = com_m - self._com_error_m
-        frame = self.walk_frame
-        acc = frame.T @ (
-            self._kp * (frame @ (target - com_m))
-            + self._kv * (frame @ (v_cmd - m.trunk_velocity_m_s))
+        ref = self.command(m.t_s)
+        assert self.ground is not None  # set by _track
+        plane = self.ground.plane
+        v_ref = ref.velocity_m_s.copy()
+        v_ref[2] = plane.slope_x * v_ref[0] + plane.slope_y * v_ref[1]  # along the plane
+        error = self._catch_up_m.copy()
+        error[2] = self._height_target(plane, m.trunk_position_m) - com_m[2]
+        yaw = ref.yaw_rad
+        acc = (
+            self._heading_gains(self._kv, yaw, v_ref - m.trunk_velocity_m_s)
+            + self._heading_gains(self._kp, yaw, error)
+            + ref.acceleration_m_s2
         )
-        u = m.t_s - self.schedule.start_s
-        if 0.0 < u < self.ramp_s:  # feed-forward of the speed ramp
-            acc = acc + self._ramp_acc
         force = self.body.mass_kg * (acc + self._gravity_acc)
-        alpha = self._kr * _rotation_error(m.trunk_rotation) - self._kw * omega_w
+        target = self._target_rotation
+        omega_ref = np.array([0.0, 0.0, ref.yaw_rate_rad_s])
+        alpha = self._kr * _rotation_error(m.trunk_rotation, target) + self._kw * (
+            omega_ref - omega_w
+        )
         rot = m.trunk_rotation
         inertia_w = rot @ self.body.inertia_kg_m2 @ rot.T
         return np.concatenate([force, inertia_w @ alpha])
@@ -343,10 +389,17 @@ class TrotController:
         """
         rot = m.trunk_rotation
         omega_w = rot @ m.trunk_angular_velocity_rad_s
-        legs = self.maps.feet(m.lengths_m, m.rates_m_s, self._jacobian)
+        lengths = m.lengths_m
+        lo, hi = self._stroke_m
+        if lengths.min() < lo or lengths.max() > hi:  # a cylinder pressed past its end stop
+            self.limit_holds += int(((lengths < lo) | (lengths > hi)).sum())
+            lengths = np.clip(lengths, lo, hi)
+        legs = self.maps.feet(lengths, m.rates_m_s, self._jacobian)
         feet_w = m.trunk_position_m + (rot @ (self.hips_m + legs.foot_m).T).T
         contact = np.asarray(m.contact, dtype=bool)
-        stance = phase.stance & contact
+        # a swing foot touching in the second part of its swing has landed early (a higher ground)
+        early = phase.phase_time_s >= self.swing.early_touchdown_fraction * phase.phase_duration_s
+        stance = contact & (phase.stance | early)
         if stance.sum() < 2:  # a handover before the new pair has landed: the old one still carries
             stance = stance | (self._memory.was_stance & contact)
         com = m.trunk_position_m + rot @ self.body.com_m
@@ -381,33 +434,46 @@ class TrotController:
         if lifted.any():  # lift-off: the path starts where the foot is
             mem.start_m[legs[lifted]] = feet_w[legs[lifted]]
             mem.hold_xy_m[legs[lifted]] = feet_w[legs[lifted], :2]
+            mem.horizontal_from_s[legs[lifted]] = 0.0
         hips_w = (rot @ self.hips_m[legs].T).T
         scheduled = phase.stance[legs]
         timed = np.where(np.isfinite(phase.phase_duration_s[legs]), phase.phase_time_s[legs], 0.0)
         since = np.where(
             scheduled, swing_s + np.where(lifted, 0.0, timed), phase.phase_time_s[legs]
         )
+        # a swing foot still touching early in its swing is caught (against a riser): it rises
+        # where it is, and goes forward once free
+        early = phase.phase_time_s[legs] < self.swing.caught_fraction * swing_s
+        caught = legs[~scheduled & m.contact[legs] & early]
+        if caught.size:
+            mem.start_m[caught, :2] = feet_w[caught, :2]
+            mem.horizontal_from_s[caught] = phase.phase_time_s[caught]
         moving = legs[~scheduled]
         if moving.size:
-            _, v_cmd = self.command(m.t_s)
+            ref = self.command(m.t_s)
+            arm = hips_w[~scheduled]
+            omega_ref = np.array([0.0, 0.0, ref.yaw_rate_rad_s])
             mem.hold_xy_m[moving] = foothold(
-                m.trunk_position_m + hips_w[~scheduled],
-                m.trunk_velocity_m_s,
-                v_cmd,
+                m.trunk_position_m + arm,
+                m.trunk_velocity_m_s + _cross(sensed.omega_w, arm),
+                ref.velocity_m_s + _cross(omega_ref, arm),
                 swing_s - since[~scheduled],
                 self.schedule.stance_s,
                 rot @ self.body.com_m,
                 self.swing,
-                self._com_error_m,
+                -self._catch_up_m,
             )
+        assert self.ground is not None  # set by _track
+        hold = mem.hold_xy_m[legs]
         target = swing_target(
             mem.start_m[legs],
-            mem.hold_xy_m[legs],
-            FOOT_RADIUS_M,
+            hold,
+            self.ground.plane.height_at(hold[:, 0], hold[:, 1]),
             self.trot.lift_m,
             since,
             swing_s,
             self.swing,
+            mem.horizontal_from_s[legs],
         )
         hip_velocity = m.trunk_velocity_m_s + _cross(sensed.omega_w, hips_w)
         pos[legs] = (target.position_m - m.trunk_position_m - hips_w) @ rot
@@ -444,9 +510,26 @@ class TrotController:
                 np.where(out[:, None], x, y) for x, y in ((legs.foot_m, p), (0 * v, v), (0 * a, a))
             )
             world[out] = sensed.feet_w[out]
+            p = self._into_workspace(p)  # a measured foot at (or a hair past) a joint limit
             dyn = self.maps.evaluate(p, v, a)
         self._jacobian = np.where(sensed.stance[:, None, None], dyn.jacobian, self._jacobian)
         return LegForceTargets(dyn, world)
+
+    def _into_workspace(self, foot_m: np.ndarray) -> np.ndarray:
+        """Foot points moved towards the nominal stance point until inside the workspace, (4, 3).
+
+        A measured foot past a joint limit (MuJoCo's limits are soft, a push can press a leg on
+        one) is evaluated at the nearest point on the segment to the nominal stance point that
+        the leg reaches (counted in ``limit_holds``); points inside are returned as they are.
+        """
+        home = np.array([0.0, 0.0, -self.params.leg.nominal_height])
+        scale = np.linspace(1.0, 0.0, 41)[:, None, None]
+        trial = home + scale * (foot_m - home)  # (41, 4, 3)
+        mirrored = np.einsum("kij,skj->ski", MIRRORS, trial)
+        ok = reachable(mirrored.reshape(-1, 3), self.params.leg).reshape(41, 4)
+        first = np.argmax(ok, axis=0)  # the largest scale reached (the home point always is)
+        self.limit_holds += int((first > 0).sum())
+        return trial[first, np.arange(4)]
 
     def stance_forces(
         self, m: Measurement, sensed: Sensed, dyn: AffineCylinderForces
@@ -529,7 +612,7 @@ class TrotController:
         """
         phase = self.schedule.phase(m.t_s)
         sensed = self.sense(m, phase)
-        self._track(m, sensed.com_m)
+        self._track(m, sensed)
         targets = self.swing_targets(m, sensed, phase)
         self._memory.was_stance = sensed.stance.copy()
         legs = self.leg_dynamics(sensed, targets)

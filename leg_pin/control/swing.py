@@ -40,6 +40,11 @@ class SwingSettings:
             nominal height: |x| < 0.61 m, |y| < 0.21 m, the hip roll limit of 15 deg).
         touchdown_depth_m: Touchdown target below the ground contact height [m].
         descend_m_s: Descent speed of a foot the schedule puts in stance before it touches [m/s].
+        early_touchdown_fraction: A swing foot that touches after this fraction of its swing has
+            landed early (a higher ground: a kerb, a tile, a ramp's start) and stands [-]; before
+            it, a touch is a scuff and the swing goes on.
+        caught_fraction: A swing foot still touching before this fraction of its swing is caught
+            (against a riser): it rises where it is and goes forward once free [-].
     """
 
     raibert_gain_s: tuple[float, float] = (0.35, 0.25)
@@ -47,6 +52,8 @@ class SwingSettings:
     foothold_limit_m: tuple[float, float] = (0.45, 0.12)
     touchdown_depth_m: float = 0.02
     descend_m_s: float = 0.3
+    early_touchdown_fraction: float = 0.6
+    caught_fraction: float = 0.3
 
 
 @dataclass(frozen=True)
@@ -78,15 +85,15 @@ def foothold(
 
     Args:
         hip_world_m: Hips now, (k, 3) [m].
-        velocity_m_s: Trunk velocity (world), (3,) [m/s].
-        command_m_s: Commanded trunk velocity (world), (3,) [m/s].
+        velocity_m_s: Hip velocities (world), (k, 3), or the trunk's, (3,) [m/s].
+        command_m_s: Their commanded velocities (world), (k, 3) or (3,) [m/s].
         remaining_s: Time left until each touchdown, (k,) [s].
         stance_s: Stance duration [s].
         offset_m: Offset of the centre of mass from the trunk centre, world axes, (3,) [m].
         settings: Gains and limits.
         position_error_m: Centre of mass minus its commanded position, world, (3,) [m].
     """
-    v, vc = velocity_m_s[:2], command_m_s[:2]
+    v, vc = velocity_m_s[..., :2], command_m_s[..., :2]
     hip = hip_world_m[:, :2] + np.maximum(remaining_s, 0.0)[:, None] * v
     step = 0.5 * stance_s * vc + np.asarray(settings.raibert_gain_s) * (v - vc)
     step = step + np.asarray(settings.position_gain) * position_error_m[:2] + offset_m[:2]
@@ -97,27 +104,36 @@ def foothold(
 def swing_target(
     start_m: np.ndarray,
     end_xy_m: np.ndarray,
-    ground_z_m: float,
+    ground_z_m: float | np.ndarray,
     lift_m: float,
     since_s: np.ndarray,
     swing_s: float,
     settings: SwingSettings,
+    horizontal_from_s: np.ndarray | None = None,
 ) -> FootTarget:
     """The feet's desired motion ``since_s`` after lift-off (eq. 105 horizontal, eq. 106 vertical).
 
     Args:
         start_m: Feet at lift-off, world, (k, 3) [m].
         end_xy_m: Footholds, world (x, y), (k, 2) [m].
-        ground_z_m: Height of the foot point when it touches the ground [m].
+        ground_z_m: Height of the foot point when it touches the ground, (k,) or one for all
+            [m].
         lift_m: Lift height H [m].
         since_s: Time since lift-off, (k,) [s] (beyond ``swing_s``: late touchdown, the foot keeps
             descending).
         swing_s: Swing duration [s].
         settings: Touchdown depth and descent speed.
+        horizontal_from_s: Time since lift-off at which each foot's horizontal motion starts,
+            (k,) [s] (a foot held back by an obstacle starts late from where it is: ``start_m``'s
+            horizontal part is then that point); None: at lift-off.
     """
     since = np.asarray(since_s, dtype=float)
     u = np.minimum(np.maximum(since, 0.0), swing_s)
-    s, sd, sdd = parabolic(u, swing_s, 1.0)
+    if horizontal_from_s is None:
+        s, sd, sdd = parabolic(u, swing_s, 1.0)
+    else:
+        late = np.minimum(np.asarray(horizontal_from_s, dtype=float), 0.9 * swing_s)
+        s, sd, sdd = parabolic(np.maximum(u - late, 0.0), swing_s - late, 1.0)
     z, zd, zdd = cycloid_lift(u, swing_s, lift_m)
     span = np.empty((len(u), 3))  # lift-off point -> foothold (at the touchdown height)
     span[:, :2] = end_xy_m

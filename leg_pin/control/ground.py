@@ -1,0 +1,143 @@
+"""The ground under the robot, estimated from where its feet stand (as HyQ on slopes).
+
+Each foot's last stance point (its foot point, the contact sphere's centre, in the world) is kept;
+the plane z = h + s_x x + s_y y of least squares through the four is the plane the robot stands on
+(offset from the ground by the foot's radius along its normal). Its slopes are low-pass filtered
+(time constant :attr:`GroundSettings.slope_time_constant_s`: a kerb's transient tilt is damped,
+a ramp's persistent one followed); its height is that of the four points under the filtered slopes
+(no lag: on a ramp the height changes as the robot walks).
+
+The ground frame (:meth:`GroundEstimate.rotation`): its z axis the plane's upward normal, its x axis
+the heading's direction projected on the plane (the friction pyramids' frame); the trunk's attitude
+reference (:meth:`GroundEstimate.heading_rotation`) pitches with the plane along the heading and stays
+level across it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class GroundSettings:
+    """How the ground plane is estimated.
+
+    Attributes:
+        slope_time_constant_s: Low-pass time constant of the plane's slopes [s].
+        max_slope_rad: Largest slope the estimate reports [rad] (a plane beyond it is clipped to
+            it: feet far out of plane are a stumble, not a slope).
+    """
+
+    slope_time_constant_s: float = 0.4
+    max_slope_rad: float = math.radians(25.0)
+
+
+@dataclass(frozen=True)
+class GroundEstimate:
+    """z = height_m + slope_x x + slope_y y, the plane of the foot points, world frame.
+
+    Attributes:
+        height_m: Height at the world origin [m].
+        slope_x: dz/dx [-].
+        slope_y: dz/dy [-].
+    """
+
+    height_m: float
+    slope_x: float
+    slope_y: float
+
+    def height_at(self, x_m: np.ndarray | float, y_m: np.ndarray | float) -> np.ndarray:
+        """The plane's height over (x, y) [m]."""
+        return self.height_m + self.slope_x * np.asarray(x_m) + self.slope_y * np.asarray(y_m)
+
+    @property
+    def normal(self) -> np.ndarray:
+        """Unit upward normal, (3,)."""
+        n = np.array([-self.slope_x, -self.slope_y, 1.0])
+        return n / math.sqrt(float(n @ n))
+
+    def rotation(self, yaw_rad: float) -> np.ndarray:
+        """World-from-ground rotation, (3, 3): z the normal, x the heading's projection."""
+        n = self.normal
+        heading = np.array([math.cos(yaw_rad), math.sin(yaw_rad), 0.0])
+        x = heading - (heading @ n) * n
+        x /= math.sqrt(float(x @ x))
+        return np.stack([x, np.cross(n, x), n], axis=1)
+
+
+    def heading_rotation(self, yaw_rad: float) -> np.ndarray:
+        """World-from-trunk target: heading ``yaw_rad``, pitched with the plane, roll level, (3, 3).
+
+        The trunk's x axis is the heading's direction on the plane; its y axis stays horizontal
+        (on a cross slope the trunk stays level across it: its legs then stand vertically, under
+        their hips, and the centre of mass over the feet).
+        """
+        c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+        rise = self.slope_x * c + self.slope_y * s  # dz along the heading
+        x = np.array([c, s, rise]) / math.sqrt(1.0 + rise * rise)
+        y = np.array([-s, c, 0.0])
+        return np.stack([x, y, np.cross(x, y)], axis=1)
+
+
+def _fit(points: np.ndarray) -> tuple[float, float, float]:
+    """Least-squares plane z = h + a x + b y through (k, 3) points (k >= 3, not collinear)."""
+    x, y, z = points.T
+    mx, my, mz = float(x.mean()), float(y.mean()), float(z.mean())
+    dx, dy, dz = x - mx, y - my, z - mz
+    sxx, sxy, syy = float(dx @ dx), float(dx @ dy), float(dy @ dy)
+    sxz, syz = float(dx @ dz), float(dy @ dz)
+    det = sxx * syy - sxy * sxy
+    a = (sxz * syy - syz * sxy) / det
+    b = (syz * sxx - sxz * sxy) / det
+    return mz - a * mx - b * my, a, b
+
+
+class GroundEstimator:
+    """The filtered plane of the feet's last stance points (see the module docstring).
+
+    Args:
+        feet_m: The four foot points at the start (all standing), world, (4, 3) [m].
+        settings: Filter settings.
+    """
+
+    def __init__(self, feet_m: np.ndarray, settings: GroundSettings | None = None) -> None:
+        """Start from the plane of the feet at the start (see the class docstring)."""
+        self.settings = settings or GroundSettings()
+        self.points_m = np.array(feet_m, dtype=float)
+        _, self._sx, self._sy = self._clipped(*_fit(self.points_m)[1:])
+        self._t: float | None = None
+        self.plane = self._plane()
+
+    def _clipped(self, sx: float, sy: float) -> tuple[None, float, float]:
+        limit = math.tan(self.settings.max_slope_rad)
+        norm = math.hypot(sx, sy)
+        scale = 1.0 if norm <= limit else limit / norm
+        return None, sx * scale, sy * scale
+
+    def _plane(self) -> GroundEstimate:
+        p = self.points_m
+        h = float((p[:, 2] - self._sx * p[:, 0] - self._sy * p[:, 1]).mean())
+        return GroundEstimate(h, self._sx, self._sy)
+
+    def update(self, t_s: float, feet_m: np.ndarray, stance: np.ndarray) -> GroundEstimate:
+        """Take the stance feet's points and return the plane at ``t_s`` [s].
+
+        Args:
+            t_s: The instant [s].
+            feet_m: Foot points, world, (4, 3) [m].
+            stance: Feet standing (their points are taken), (4,).
+        """
+        if stance.any():
+            self.points_m[stance] = feet_m[stance]
+        dt = 0.0 if self._t is None else max(t_s - self._t, 0.0)
+        self._t = t_s
+        if dt > 0.0:
+            _, sx, sy = self._clipped(*_fit(self.points_m)[1:])
+            k = 1.0 - math.exp(-dt / self.settings.slope_time_constant_s)
+            self._sx += k * (sx - self._sx)
+            self._sy += k * (sy - self._sy)
+        self.plane = self._plane()
+        return self.plane
