@@ -81,6 +81,7 @@ nav:
       - Loading the models in other tools: loading.md
       - MuJoCo, PyBullet and Drake: simulators.md
       - Walking: walking.md
+      - Terrain: terrain.md
       - Fast MuJoCo models: fast-model.md
       - The paper's analyses: paper.md
       - Designing the leg: design.md

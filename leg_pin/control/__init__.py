@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 from .._util.lazy import lazy_exports
 
 if TYPE_CHECKING:
+    from .command import CommandSegment, VelocityCommand, parse_command
     from .controller import ControlOutput, Gains, Measurement, TrotController
     from .leg_maps import LegMaps
     from .schedule import TrotSchedule
@@ -17,6 +18,7 @@ if TYPE_CHECKING:
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
+    "CommandSegment": "command",
     "ControlOutput": "controller",
     "Gains": "controller",
     "LegMaps": "leg_maps",
@@ -25,9 +27,12 @@ _EXPORTS = {
     "StanceQP": "stance_qp",
     "TrotController": "controller",
     "TrotSchedule": "schedule",
+    "VelocityCommand": "command",
+    "parse_command": "command",
 }
 
 __all__ = [
+    "CommandSegment",
     "ControlOutput",
     "Gains",
     "LegMaps",
@@ -36,5 +41,7 @@ __all__ = [
     "StanceQP",
     "TrotController",
     "TrotSchedule",
+    "VelocityCommand",
+    "parse_command",
 ]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

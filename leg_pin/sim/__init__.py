@@ -23,12 +23,14 @@ from .._util.lazy import lazy_exports
 if TYPE_CHECKING:
     from .servo_trot import TrotResult, pinocchio_configurations, simulate_trot
     from .stand import StandResult, simulate_stand, whole_robot_static_forces
+    from .terrain import Terrain, parse_terrain
     from .walk import Push, WalkResult, WalkSpec, simulate_walk
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
     "Push": "walk",
     "StandResult": "stand",
+    "Terrain": "terrain",
     "TrotResult": "servo_trot",
     "WalkResult": "walk",
     "WalkSpec": "walk",
@@ -36,15 +38,18 @@ _EXPORTS = {
     "simulate_stand": "stand",
     "simulate_trot": "servo_trot",
     "simulate_walk": "walk",
+    "parse_terrain": "terrain",
     "whole_robot_static_forces": "stand",
 }
 
 __all__ = [
     "Push",
     "StandResult",
+    "Terrain",
     "TrotResult",
     "WalkResult",
     "WalkSpec",
+    "parse_terrain",
     "pinocchio_configurations",
     "simulate_stand",
     "simulate_trot",

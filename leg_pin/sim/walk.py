@@ -25,10 +25,12 @@ import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .._util.mujoco import import_mujoco
+from ..control.command import VelocityCommand
 from ..control.controller import ControlOutput, Measurement, TrotController
 from ..dynamics.mujoco import MAX_LOOP_GAP_M
 from ..errors import LegPinError, LegPinValueError
@@ -39,6 +41,7 @@ from ..motion.trot import TrotSpec
 from ..quadruped.trot import trot_motion
 from ._walk_model import WalkModel, rpy
 from .hydraulic_drive import ACTUATIONS, HydraulicDrive, HydraulicTotals
+from .terrain import Terrain
 
 #: Control rate [Hz] (zero-order hold between control steps); on a model whose step is longer than
 #: its period, one control step per MuJoCo step (:func:`control_hz`).
@@ -69,17 +72,23 @@ FALL_TILT_RAD = math.radians(30.0)
 
 @dataclass(frozen=True)
 class Push:
-    """A sideways trunk push: ``force_n`` along +Y (world) for ``duration_s`` from ``start_s``.
+    """A horizontal trunk push: ``force_n`` for ``duration_s`` from ``start_s``.
+
+    Its direction: ``direction_deg`` from the walking direction, counter-clockwise seen from above
+    (0 forward, 90 the robot's left, the default; 180 backward), fixed in the world for the push
+    (the trunk's heading when it begins). It acts at the trunk's centre.
 
     Attributes:
-        force_n: Force [N] (its sign: +Y, the robot's left).
+        force_n: Force [N] (negative: the opposite direction).
         duration_s: Duration [s].
         start_s: Instant it begins, from the start of the measured walk [s].
+        direction_deg: Direction from the walking direction [deg].
     """
 
     force_n: float
     duration_s: float
     start_s: float
+    direction_deg: float = 90.0
 
     @property
     def impulse_n_s(self) -> float:
@@ -122,6 +131,11 @@ class WalkSpec:
         model: The MuJoCo quadruped walked on (:data:`~leg_pin.model.mjcf.MODELS`):
             ``"precise"`` (``quadruped.xml``, 5e-5 s step), ``"fast"`` (``quadruped_fast.xml``,
             1 ms) or ``"learning"`` (``quadruped_learning.xml``, 2 ms, control at 500 Hz).
+        terrain: The ground (:class:`~.terrain.Terrain`, in the walking frame; default flat).
+        command: A heading-frame velocity command (:class:`~leg_pin.control.command.
+            VelocityCommand`, its time counted from the start of the measured walk; the start-up
+            brings the robot to its first value); None: the trot's 2 lambda / T along its
+            direction.
     """
 
     trot: TrotSpec
@@ -129,6 +143,8 @@ class WalkSpec:
     push: Push | None = None
     actuation: str = "ideal"
     model: str = "precise"
+    terrain: Terrain = Terrain()
+    command: VelocityCommand | None = None
 
     def __post_init__(self) -> None:
         """Check the duration, the push, the actuation and the model.
@@ -165,6 +181,7 @@ class WalkSpec:
                 (p.force_n, "push force", -1e5, 1e5),
                 (p.duration_s, "push duration", 0.0, d),
                 (p.start_s, "push start", 0.0, d),
+                (p.direction_deg, "push direction", -360.0, 360.0),
             ):
                 if not (math.isfinite(value) and lo <= value <= hi):
                     raise LegPinValueError(
@@ -188,8 +205,16 @@ class WalkSpec:
 
     @property
     def commanded_speed_m_s(self) -> float:
-        """2 lambda / T [m/s]."""
+        """2 lambda / T [m/s] (with a command: its first segment's horizontal speed)."""
+        if self.command is not None:
+            vx, vy, _ = self.command.at(0.0)
+            return math.hypot(vx, vy)
         return 2.0 * self.trot.step_m / self.trot.period_s
+
+    @property
+    def heading_rad(self) -> float:
+        """The walking direction in the world [rad] (0: +X, the straight trot; pi/2: +Y)."""
+        return 0.0 if self.trot.direction == "straight" else 0.5 * math.pi
 
 
 def control_hz(timestep_s: float) -> float:
@@ -374,13 +399,15 @@ def _diverged(data) -> bool:
     return not math.isfinite(float(data.qpos.sum()) + float(data.qvel.sum()))
 
 
-def _fall(position: np.ndarray, angles: np.ndarray, gap: float) -> str:
+def _fall(position: np.ndarray, angles: np.ndarray, gap: float, ground_m: float = 0.0) -> str:
     """Why the robot has fallen at this sample ("" when it stands).
 
-    Trunk too low or tilted, loops opened (``gap``: the largest loop gap [m]).
+    Trunk too low above the ground under it (``ground_m``: its height [m]) or tilted, loops opened
+    (``gap``: the largest loop gap [m]).
     """
-    if position[2] < FALL_HEIGHT_M:
-        return f"trunk height {position[2]:.3f} m below {FALL_HEIGHT_M:g} m"
+    height = position[2] - ground_m
+    if height < FALL_HEIGHT_M:
+        return f"trunk {height:.3f} m above the ground, below {FALL_HEIGHT_M:g} m"
     if max(abs(angles[0]), abs(angles[1])) > FALL_TILT_RAD:
         return (
             f"trunk tilted: roll {math.degrees(angles[0]):+.1f} deg, "
@@ -556,6 +583,7 @@ def simulate_walk(
     *,
     progress: Callable[[float], None] | None = None,
     keep_partial: bool = False,
+    spec_hook: Callable[[Any], None] | None = None,
 ) -> WalkResult:
     """Walk the quadruped in MuJoCo: START_S of start-up, then ``spec.duration_s`` measured.
 
@@ -574,6 +602,9 @@ def simulate_walk(
         keep_partial: On a ``KeyboardInterrupt`` (Ctrl-C) or another exception that is not an
             ``Exception`` (a signal the command line turned into one) during the steps, raise
             :class:`WalkInterrupted` holding the walk up to then instead of the bare exception.
+        spec_hook: Called with the MuJoCo model's ``mujoco.MjSpec`` (the terrain already in it)
+            before it is compiled: a payload, another friction, a body or a sensor of one's own
+            (None: the model as generated).
 
     Returns:
         The :class:`WalkResult` (up to the fall if the robot fell).
@@ -587,14 +618,15 @@ def simulate_walk(
     check_gait(spec, params)
     mujoco = import_mujoco()
     robot = mujoco_from_parameters(
-        params.leg, params, "quadruped", actuation="force", model=spec.model
+        params.leg,
+        params,
+        "quadruped",
+        actuation="force",
+        model=spec.model,
+        spec_hook=_spec_editor(spec, spec_hook),
     )  # servos off
-    sim = _Simulation(
-        mujoco,
-        spec,
-        robot,
-        controller or TrotController(params, spec.trot, start_s=TROT_START_S, ramp_s=RAMP_S),
-    )
+    _stand_on(spec.terrain.initial_tilt_rotation(spec.heading_rad), robot.model, robot.data)
+    sim = _Simulation(mujoco, spec, robot, controller or default_controller(spec, params))
     rec: dict[str, list] = {k: [] for k in _KEYS + (_HYDRAULIC_KEYS if sim.drive else ())}
     sim.mujoco.mj_forward(sim.model, sim.data)
     began, began_cpu = time.perf_counter(), time.process_time()
@@ -610,6 +642,58 @@ def simulate_walk(
         raise WalkInterrupted(_finish(sim, rec, run, clocks, params), sim.reached_s, exc) from exc
     clocks = (time.perf_counter() - began, time.process_time() - began_cpu)
     return _finish(sim, rec, run, clocks, params)
+
+
+def default_controller(spec: WalkSpec, params: QuadrupedParameters) -> TrotController:
+    """The walk's controller: default gains, the trot from TROT_START_S, the speed ramp RAMP_S.
+
+    With the walk's command (its time counted from START_S) if it has one.
+
+    Args:
+        spec: The walk.
+        params: Quadruped parameters.
+    """
+    command = None if spec.command is None else spec.command.at
+    return TrotController(
+        params,
+        spec.trot,
+        start_s=TROT_START_S,
+        ramp_s=RAMP_S,
+        command=command,
+        command_from_s=START_S if command is not None else None,
+    )
+
+
+def _spec_editor(
+    spec: WalkSpec, hook: Callable[[Any], None] | None
+) -> Callable[[Any], None] | None:
+    """The MjSpec edit of a walk: its terrain, then the caller's ``hook`` (None: nothing to do)."""
+    if spec.terrain.kind == "flat" and hook is None:
+        return None
+
+    def edit(mj_spec: Any) -> None:
+        spec.terrain.add_to_spec(mj_spec, spec.heading_rad)
+        if hook is not None:
+            hook(mj_spec)
+
+    return edit
+
+
+def _stand_on(rotation: np.ndarray, model: Any, data: Any) -> None:
+    """Turn the robot's start pose rigidly by ``rotation`` about the world origin (a cross slope).
+
+    The free joint's position p -> R p and orientation Q -> R Q; the joints unchanged.
+    """
+    if np.array_equal(rotation, np.eye(3)):
+        return
+    mujoco = import_mujoco()
+    adr = int(model.joint("trunk_free").qposadr[0])
+    q = data.qpos
+    q[adr : adr + 3] = rotation @ q[adr : adr + 3]
+    turn, quat = np.empty(4), np.empty(4)
+    mujoco.mju_mat2Quat(turn, np.ascontiguousarray(rotation).ravel())
+    mujoco.mju_mulQuat(quat, turn, q[adr + 3 : adr + 7].copy())
+    q[adr + 3 : adr + 7] = quat
 
 
 def _finish(
@@ -690,6 +774,7 @@ class _Simulation:
         self.measured_from = round(START_S * self.hz)
         self.trunk_body = self.model.body("trunk").id
         self.reached_s = 0.0  # the simulated time MuJoCo's state has reached [s]
+        self.push_direction: np.ndarray | None = None  # the push's, set when it begins
         self.drive: HydraulicDrive | None = None
         if spec.actuation == "hydraulic":
             leg = ctl.params.leg
@@ -770,7 +855,9 @@ class _Simulation:
             rec["hyd_spool"].append(sample["spool"])
             rec["hyd_q"].append(sample["q_supply"])
             rec["hyd_f"].append(sample["force"])
-        reason = _fall(meas.trunk_position_m, angles, gap)
+        x, y, _ = meas.trunk_position_m
+        ground = float(self.spec.terrain.height_m(x, y, self.spec.heading_rad))
+        reason = _fall(meas.trunk_position_m, angles, gap, ground)
         if reason:
             run.stop(t, reason)
         return not reason
@@ -783,7 +870,12 @@ class _Simulation:
             push is not None
             and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s
         ):
-            d.xfrc_applied[body, 1] = push.force_n
+            if self.push_direction is None:  # fixed in the world from the trunk's heading now
+                xmat = d.xmat[body]
+                yaw = math.atan2(float(xmat[3]), float(xmat[0]))
+                angle = self.spec.heading_rad + yaw + math.radians(push.direction_deg)
+                self.push_direction = np.array([math.cos(angle), math.sin(angle), 0.0])
+            d.xfrc_applied[body, :3] = push.force_n * self.push_direction
         if self.drive is None:
             self.mujoco.mj_step(self.model, d, nstep=self.substeps)
         else:
