@@ -46,7 +46,7 @@ from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters
 from ..motion.gait import DIRECTIONS
 from ..motion.trot import TrotSpec
 from ._body import robot_body
-from .ground import GroundEstimator, GroundEstimate, GroundSettings
+from .ground import GroundEstimate, GroundEstimator, GroundSettings
 from .leg_maps import MIRRORS, AffineCylinderForces, LegMaps, LegState
 from .reference import (
     CommandFunction,
@@ -548,11 +548,15 @@ class TrotController:
         if not stance.any():
             return StanceForces(dyn.tau0_n[stance], None)
         statics_w = dyn.statics[stance] @ m.trunk_rotation.T
+        assert self.ground is not None  # set by _track
+        plane = self.ground.plane
+        flat = plane.slope_x == 0.0 and plane.slope_y == 0.0
         problem = self.qp.build(
             sensed.feet_w[stance] - sensed.com_m,
             self._wrench(m, sensed.com_m, sensed.omega_w),
             dyn.tau0_n[stance],
             statics_w,
+            None if flat else plane.rotation(self.command(m.t_s).yaw_rad),
         )
         solution = self.qp.solve_problem(problem)
         return StanceForces(

@@ -7,10 +7,10 @@ the plane z = h + s_x x + s_y y of least squares through the four is the plane t
 a ramp's persistent one followed); its height is that of the four points under the filtered slopes
 (no lag: on a ramp the height changes as the robot walks).
 
-The ground frame (:meth:`GroundEstimate.rotation`): its z axis the plane's upward normal, its x axis
-the heading's direction projected on the plane (the friction pyramids' frame); the trunk's attitude
-reference (:meth:`GroundEstimate.heading_rotation`) pitches with the plane along the heading and stays
-level across it.
+The ground frame (:meth:`GroundEstimate.rotation`): its z axis the plane's upward normal, its x
+axis the heading's direction projected on the plane (the friction pyramids' frame); the trunk's
+attitude reference (:meth:`GroundEstimate.heading_rotation`) pitches with the plane along the
+heading and stays level across it.
 """
 
 from __future__ import annotations

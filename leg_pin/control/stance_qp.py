@@ -10,7 +10,8 @@ ground, find the ground forces f_i on the n stance feet (world frame) that
 (r_i: foot i from the centre of mass, W the wrench weights, alpha a small regularisation that also
 fixes the internal force a pair of feet could squeeze with), subject to, per foot,
 
-* the friction pyramid |f_x| <= mu f_z, |f_y| <= mu f_z (world axes, flat ground), mu below the
+* the friction pyramid |f_x| <= mu f_z, |f_y| <= mu f_z (in the ground frame, its z the ground's
+  normal: world axes on flat ground), mu below the
   simulated ground's friction coefficient (1.0) so that the feet stay off the edge of the cone;
 * the normal force f_z in [f_min, f_max];
 * the cylinder force limits: tau = tau_0 + B f inside the hydraulic range (scaled by a margin),
@@ -149,6 +150,7 @@ def constraints(
     statics_world: np.ndarray,
     settings: QPSettings,
     tau_range_n: tuple[float, float],
+    ground_rotation: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """C, l, u of l <= C f <= u: friction pyramids, normal force, cylinder limits (8 rows per foot).
 
@@ -159,12 +161,18 @@ def constraints(
         tau_range_n: Every cylinder's hydraulic force range (tau_min < 0, tau_max > 0) [N]
             (:attr:`~leg_pin.control.leg_maps.LegMaps.tau_range_n`); the QP uses
             ``settings.tau_margin`` of it.
+        ground_rotation: World-from-ground rotation, (3, 3): the pyramids and the normal force
+            in the ground frame (z the ground's normal); None: flat ground (world axes).
 
     Returns:
         C (8 n, 3 n) [-, N/N], l and u (8 n,) [N].
     """
     s, n = settings, tau0_n.shape[0]
     c = _constraint_template(s.friction, n).copy()
+    if ground_rotation is not None:  # rows on the ground-frame force R^T f
+        rows = c[:5, :3] @ ground_rotation.T
+        for k in range(n):
+            c[8 * k : 8 * k + 5, 3 * k : 3 * k + 3] = rows
     for k in range(n):  # the cylinder rows: each leg's statics in its own block
         c[8 * k + 5 : 8 * k + 8, 3 * k : 3 * k + 3] = statics_world[k]
     lo = np.empty((n, 8))
@@ -201,6 +209,7 @@ def build_stance_qp(
     weight_n: float,
     settings: QPSettings,
     tau_range_n: tuple[float, float],
+    ground_rotation: np.ndarray | None = None,
 ) -> StanceProblem:
     """The force-distribution QP for a desired wrench (see the module docstring), not solved.
 
@@ -216,6 +225,9 @@ def build_stance_qp(
         tau_range_n: Every cylinder's hydraulic force range (tau_min, tau_max) [N] (see
             :func:`constraints`).
 
+        ground_rotation: World-from-ground rotation for the friction pyramids (see
+            :func:`constraints`; None: flat ground).
+
     Returns:
         The :class:`StanceProblem`.
     """
@@ -225,7 +237,7 @@ def build_stance_qp(
     h = a.T @ (w[:, None] * a)
     h.flat[:: 3 * n + 1] += s.regularisation  # + alpha 1
     g = -a.T @ (w * wrench)
-    c, lo, hi = constraints(tau0_n, statics_world, s, tau_range_n)
+    c, lo, hi = constraints(tau0_n, statics_world, s, tau_range_n, ground_rotation)
     return StanceProblem(a, h, g, c, lo, hi, float(weight_n))
 
 
@@ -349,6 +361,7 @@ class StanceQP:
         wrench: np.ndarray,
         tau0_n: np.ndarray,
         statics_world: np.ndarray,
+        ground_rotation: np.ndarray | None = None,
     ) -> StanceProblem:
         """The QP with these settings and weight (:func:`build_stance_qp`).
 
@@ -362,6 +375,7 @@ class StanceQP:
             self.weight_n,
             self.settings,
             self.tau_range_n,
+            ground_rotation,
         )
 
     def solve_problem(self, problem: StanceProblem) -> StanceSolution:
