@@ -35,7 +35,9 @@ from ._paths import check_outputs, figure_path
 if TYPE_CHECKING:
     from pathlib import Path
 
+    from ..control.command import VelocityCommand
     from ..model.quadruped_description import QuadrupedParameters
+    from ..sim.terrain import Terrain
     from ..sim.walk import Push, WalkInterrupted, WalkResult, WalkSpec
 
 #: Defaults of the walk: straight, step 0.3 m (0.6 m/s), lift 0.15 m, period 1 s, 10 s measured.
@@ -48,10 +50,10 @@ WALK_DEFAULTS = {
 }
 
 
-def parse_push(text: str) -> tuple[float, float, float]:
-    """An argparse ``type``: ``N,S,T`` = force [N], duration [s], start [s].
+def parse_push(text: str) -> tuple[float, ...]:
+    """An argparse ``type``: ``N,S,T[,DEG]`` = force [N], duration [s], start [s], direction [deg].
 
-    Three finite numbers, S and T >= 0.
+    Three or four finite numbers, S and T >= 0, |DEG| <= 360 (0 forward, 90 left, the default).
 
     Args:
         text: The option's value.
@@ -61,16 +63,47 @@ def parse_push(text: str) -> tuple[float, float, float]:
         values = tuple(float(p) for p in parts)
     except ValueError:
         values = ()
-    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+    if len(values) not in (3, 4) or not all(math.isfinite(v) for v in values):
         raise argparse.ArgumentTypeError(
-            f"{text!r} is not N,S,T (three finite numbers: newtons, seconds, seconds)"
+            f"{text!r} is not N,S,T[,DEG] (three or four finite numbers: newtons, seconds, "
+            "seconds, degrees)"
         )
-    force, duration, start = values
+    force, duration, start = values[:3]
     if duration < 0 or start < 0:
         raise argparse.ArgumentTypeError(
             f"{text!r}: the push's duration S and start T must be >= 0 s"
         )
-    return force, duration, start
+    if len(values) == 4 and abs(values[3]) > 360.0:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: the push's direction DEG = {values[3]:g} deg is beyond +-360 deg"
+        )
+    return values
+
+
+def parse_terrain_option(text: str) -> Terrain:
+    """An argparse ``type``: a ``--terrain`` spec (:func:`~leg_pin.sim.terrain.parse_terrain`)."""
+    from ..errors import LegPinValueError
+    from ..sim.terrain import parse_terrain
+
+    try:
+        return parse_terrain(text)
+    except LegPinValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def parse_command_option(text: str) -> VelocityCommand:
+    """An argparse ``type``: a ``--command`` (:func:`~leg_pin.control.command.parse_command`).
+
+    Within the walk's command limits (:data:`~leg_pin.sim.walk.COMMAND_LIMITS`).
+    """
+    from ..control.command import parse_command
+    from ..errors import LegPinValueError
+    from ..sim.walk import COMMAND_LIMITS
+
+    try:
+        return parse_command(text, **COMMAND_LIMITS)
+    except LegPinValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -94,12 +127,33 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--push",
         type=parse_push,
         default=None,
-        metavar="N,S,T",
-        help="a push of N newtons sideways (+Y) on the trunk for S seconds, "
-        "T seconds into the measured walk; "
+        metavar="N,S,T[,DEG]",
+        help="a push of N newtons on the trunk for S seconds, T seconds into the measured walk, "
+        "horizontal at DEG degrees from the walking direction (0 forward, 90 left: the default); "
         f"its recovery is the speed over the period ending {PUSH_RECOVERY_S:g} s "
         "after the push, so "
         f"T + S + {PUSH_RECOVERY_S:g} <= --duration and T + S + {PUSH_RECOVERY_S:g} >= --period",
+    )
+    parser.add_argument(
+        "--terrain",
+        type=parse_terrain_option,
+        default=None,
+        metavar="SPEC",
+        help="the ground: flat (default), ramp:DEG[@X] (rising DEG deg along the walking "
+        "direction from X m ahead, default 1; negative descends), cross:DEG (tilted DEG deg "
+        "about the walking direction), step:H[@X] (a kerb of H m at X m; negative: down), "
+        "tiles:H[:SEED] (0.25 m tiles of random height 0..H m from 1 m ahead); docs/terrain.md",
+    )
+    parser.add_argument(
+        "--command",
+        type=parse_command_option,
+        default=None,
+        dest="velocity_command",  # "command" names the subcommand
+        metavar="T:VX:VY:WZ;...",
+        help="a velocity command instead of the trot's 2 lambda / T: from T s into the measured "
+        "walk, VX forward and VY left [m/s] in the trunk's heading frame, WZ the yaw rate "
+        "[rad/s] (the first T is 0; the start-up brings the robot to it); the step follows the "
+        "speed",
     )
     opt.add_csv_option(
         parser, "write every recorded sample (trunk, feet, contact forces, cylinders) here"
@@ -145,6 +199,7 @@ def run(args: argparse.Namespace) -> int:
         write_walk_csv,
     )
     from ..motion.trot import TrotSpec
+    from ..sim.terrain import Terrain
     from ..sim.walk import Push, WalkInterrupted, WalkSpec
     from ._finite import require_finite
 
@@ -158,7 +213,15 @@ def run(args: argparse.Namespace) -> int:
     push = None if args.push is None else Push(*args.push)
     if push is not None:
         check_push(push, args.period, args.duration)
-    spec = WalkSpec(trot, args.duration, push, actuation=args.actuation, model=args.model)
+    spec = WalkSpec(
+        trot,
+        args.duration,
+        push,
+        actuation=args.actuation,
+        model=args.model,
+        terrain=args.terrain or Terrain(),
+        command=args.velocity_command,
+    )
     try:
         result = _simulate(spec, params, opt.show_progress(args))  # checks the gait first
     except WalkInterrupted as stop:
