@@ -65,6 +65,11 @@ PUSH_RECOVERY_S = 2.0
 #: Simulated time between two calls of :func:`simulate_walk`'s ``progress`` [s] (50 control steps
 #: at 1 kHz: a progress bar costs nothing measurable).
 PROGRESS_S = 0.05
+#: Limits of a velocity command (:class:`~leg_pin.control.command.VelocityCommand`): forward speed
+#: up to the walk table's fast row (step 0.6 m at 1 s), sideways up to the lateral trot's 0.2 m
+#: step at 1 s, yaw rate [m/s, m/s, rad/s]; :func:`check_gait` also checks the steps that the
+#: command's speeds need at the trot's period against the workspace.
+COMMAND_LIMITS = {"max_speed_m_s": 1.2, "max_lateral_m_s": 0.4, "max_yaw_rate_rad_s": 0.6}
 #: A fall: trunk centre below this height [m], or roll or pitch beyond this angle [rad].
 FALL_HEIGHT_M = 0.5
 FALL_TILT_RAD = math.radians(30.0)
@@ -571,9 +576,18 @@ def check_gait(spec: WalkSpec, params: QuadrupedParameters) -> None:
         WorkspaceError: A planned foot path outside its leg's workspace (leg, time, point, limit).
         ClearanceError: Legs interfering with the trunk or each other at the nominal stance.
     """
-    trot_motion(
-        spec.trot, np.linspace(0.0, spec.trot.period_s, GAIT_CHECK_SAMPLES), params, trunk="moving"
-    )
+    instants = np.linspace(0.0, spec.trot.period_s, GAIT_CHECK_SAMPLES)
+    trot_motion(spec.trot, instants, params, trunk="moving")
+    if spec.command is None:
+        return
+    spec.command.check_limits(**COMMAND_LIMITS)
+    period = spec.trot.period_s
+    forward = max(abs(s.vx_m_s) for s in spec.command.segments)
+    lateral = max(abs(s.vy_m_s) for s in spec.command.segments)
+    for direction, speed in (("straight", forward), ("lateral", lateral)):
+        if speed > 0.0:  # the step the command's speed needs: lambda = v T / 2
+            trot = dataclasses.replace(spec.trot, direction=direction, step_m=0.5 * speed * period)
+            trot_motion(trot, instants, params, trunk="moving")
 
 
 def simulate_walk(
