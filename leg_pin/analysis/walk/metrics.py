@@ -6,9 +6,13 @@ Every figure is measured over the walk after the start-up (t >= START_S), on the
 
 * mean speed: the trunk centre's displacement along the walking direction over the measured time,
   against the commanded 2 lambda / T;
-* attitude: the largest |roll| and |pitch|;
+* attitude: the largest |roll| and |pitch| (off flat ground, relative to the local ground:
+  :func:`local_attitude_rad`);
 * height: the largest deviation of the trunk centre's height from its nominal standing height (the
-  MJCF's stance: hips ``nominal_height`` above the ground plus the foot sphere's radius);
+  MJCF's stance: hips ``nominal_height`` above the ground plus the foot sphere's radius), above the
+  ground under it along its normal (judged on flat ground only);
+* a velocity command: each change's mean velocity over its settled window (:func:`command_errors`)
+  in place of the mean speed;
 * slip: per stance (a run of samples in which the leg is force-controlled), the largest horizontal
   sliding of the foot's contact point over the middle 80 % of the stance (:func:`contact_slip_m`;
   the foot sphere's centre also rolls, reported beside it);
@@ -26,6 +30,7 @@ push's recovery period ends no recovery. Its target is then neither met nor miss
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +43,21 @@ from ...sim.walk import START_S, WalkResult
 #: Targets per gait class: (speed tolerance, attitude [deg], height [m], slip [m], saturated
 #: fraction).
 TARGETS = {"nominal": (0.05, 1.0, 0.010, 0.005, 0.01), "fast": (0.10, 3.0, 0.040, 0.010, 0.01)}
+#: Off flat ground (:class:`~leg_pin.sim.terrain.Terrain`), per kind: (speed tolerance, attitude
+#: relative to the local ground [deg], slip [m], saturated fraction); the height is reported, not
+#: judged (over a kerb or tiles the ideal height is a matter of definition).
+TERRAIN_TARGETS = {
+    "ramp": (0.05, 2.0, 0.005, 0.01),
+    "cross": (0.05, 2.0, 0.005, 0.01),
+    "step": (0.05, 3.0, 0.005, 0.01),
+    "tiles": (0.05, 3.0, 0.005, 0.01),
+}
+#: A velocity command's tracking: each change's mean velocity from this long after it to the next
+#: change [s] (a window of at least one trot period) within COMMAND_SPEED_TOLERANCE of the command
+#: (of 0.1 m/s for a command slower than that) and its yaw rate within COMMAND_YAW_RATE_TOLERANCE.
+COMMAND_SETTLE_S = 1.0
+COMMAND_SPEED_TOLERANCE = 0.05
+COMMAND_YAW_RATE_TOLERANCE = 0.03
 #: Steps from which a walk is judged against the "fast" row (the energy study's 0.6 m step).
 FAST_STEP_M = 0.6
 #: Push recovery: speed within this fraction, PUSH_RECOVERY_S after the push ends.
@@ -72,6 +92,11 @@ class WalkMetrics:
         fell: Whether the robot fell. targets: The row judged against (speed tol, deg, m, m,
             fraction).
         pushed: Whether the walk had a push (its recovery is a target, measured or not).
+        terrain: The terrain's kind; off flat ground the attitude is relative to the local ground
+            (:func:`local_attitude_rad`), the height above it, and the targets those of
+            :data:`TERRAIN_TARGETS` (the height not judged).
+        command_errors: Under a velocity command, per change measured (:func:`command_errors`):
+            (instant [s], speed error [-], yaw-rate error [rad/s]); None: no command.
     """
 
     duration_s: float
@@ -88,6 +113,8 @@ class WalkMetrics:
     fell: bool
     targets: tuple[float, float, float, float, float]
     pushed: bool = False
+    terrain: str = "flat"
+    command_errors: tuple[tuple[float, float, float], ...] | None = None
 
     @property
     def speed_error(self) -> float | None:
@@ -120,6 +147,18 @@ class WalkMetrics:
             "slip": _within(self.max_slip_m, slip),
             "forces": _within(self.saturated_fraction, saturation),
         }
+        if self.terrain != "flat":
+            del out["height"]
+        if self.command_errors is not None:
+            del out["speed"]
+            out["command"] = (
+                None
+                if not self.command_errors
+                else all(
+                    e <= COMMAND_SPEED_TOLERANCE and w <= COMMAND_YAW_RATE_TOLERANCE
+                    for _, e, w in self.command_errors
+                )
+            )
         if self.pushed or self.recovered_speed_m_s is not None:
             out["push recovery"] = _within(self.recovery_error, PUSH_SPEED_TOLERANCE)
         return out
@@ -225,6 +264,73 @@ def recovered_speed_m_s(result: WalkResult) -> float | None:
     return float((pp[-1] - pp[0]) / (tt[-1] - tt[0])) if tt.size > 1 and tt[-1] > tt[0] else None
 
 
+def local_attitude_rad(result: WalkResult) -> np.ndarray:
+    """Roll and pitch of the trunk relative to the local ground, (N, 2) [rad].
+
+    The local ground: the least-squares plane through the terrain under the four feet (what the
+    robot stands across: on a ramp its surface; over a ramp's foot, a kerb or tiles the plane of
+    the ground under its feet). Its frame: the trunk's heading on that plane, level across it (what
+    the controller aims at: pitched with a ramp, level across a cross slope). On flat ground, the
+    trunk's roll and pitch.
+
+    Args:
+        result: The simulated walk.
+    """
+    spec, rpy = result.spec, result.trunk_rpy_rad
+    if spec.terrain.kind == "flat" or rpy.shape[0] == 0:
+        return rpy[:, :2].copy()
+    c, s = np.cos(rpy[:, 2]), np.sin(rpy[:, 2])
+    x, y = result.foot_position_m[..., 0], result.foot_position_m[..., 1]  # (N, 4)
+    z = spec.terrain.height_m(x, y, spec.heading_rad)
+    dx, dy, dz = (a - a.mean(axis=1, keepdims=True) for a in (x, y, z))
+    sxx, sxy, syy = (dx * dx).sum(1), (dx * dy).sum(1), (dy * dy).sum(1)
+    sxz, syz = (dx * dz).sum(1), (dy * dz).sum(1)
+    det = sxx * syy - sxy * sxy
+    slope_x, slope_y = (sxz * syy - syz * sxy) / det, (syz * sxx - sxz * sxy) / det
+    ground_pitch = -np.arctan(slope_x * c + slope_y * s)  # ZYX pitch of a trunk lying on it
+    return np.stack([rpy[:, 0], rpy[:, 1] - ground_pitch], axis=-1)
+
+
+def _height_above_ground(result: WalkResult, mask: np.ndarray) -> np.ndarray:
+    """The trunk centre's height above the ground under it, along the ground's normal [m]."""
+    spec, pos = result.spec, result.trunk_position_m[mask]
+    ground = spec.terrain.height_m(pos[:, 0], pos[:, 1], spec.heading_rad)
+    normal_z = spec.terrain.normal(pos[:, 0], pos[:, 1], spec.heading_rad)[..., 2]
+    return (pos[:, 2] - ground) * normal_z
+
+
+def command_errors(result: WalkResult) -> tuple[tuple[float, float, float], ...] | None:
+    """Each command change's tracking: mean velocity over its settled window against the command.
+
+    The window: from COMMAND_SETTLE_S after the change to the next change (or the end of the
+    walk), if it lasts at least one trot period; the velocity in the trunk's heading frame.
+
+    Returns:
+        (instant [s], |v - v_cmd| / max(|v_cmd|, 0.1 m/s), |wz - wz_cmd| [rad/s]) per change
+        measured; None without a command.
+    """
+    command = result.spec.command
+    if command is None:
+        return None
+    out = []
+    t, period = result.t - START_S, result.spec.trot.period_s
+    changes = (*command.changes_s, math.inf)
+    for start, end in zip(changes[:-1], changes[1:], strict=True):
+        win = (t >= start + COMMAND_SETTLE_S - 1e-9) & (t <= min(end, t[-1] if t.size else 0.0))
+        if win.sum() < 2 or t[win][-1] - t[win][0] < period - 1e-6:
+            continue
+        yaw = np.unwrap(result.trunk_rpy_rad[win, 2])
+        v = result.trunk_velocity_m_s[win, :2].mean(axis=0)
+        c, s = math.cos(float(yaw.mean())), math.sin(float(yaw.mean()))
+        v_heading = np.array([c * v[0] + s * v[1], -s * v[0] + c * v[1]])
+        vx, vy, wz = command.at(start)
+        speed_error = float(np.hypot(*(v_heading - (vx, vy)))) / max(math.hypot(vx, vy), 0.1)
+        tt = result.t[win]
+        yaw_rate = float((yaw[-1] - yaw[0]) / (tt[-1] - tt[0]))
+        out.append((float(start), speed_error, abs(yaw_rate - wz)))
+    return tuple(out)
+
+
 def _acting_forces(result: WalkResult) -> np.ndarray:
     """The cylinder forces on the robot, (N, 4, 3) [N].
 
@@ -248,15 +354,21 @@ def walk_metrics(result: WalkResult) -> WalkMetrics:
     measured = bool(w.any())  # False: a fall in the start-up
     t, pos = result.t[w], result.trunk_position_m[w]
     duration = float(t[-1] - t[0]) if t.size > 1 else 0.0
-    rpy = np.degrees(np.abs(result.trunk_rpy_rad[w]))
+    rpy = np.degrees(np.abs(local_attitude_rad(result)[w]))
     row = "fast" if spec.trot.step_m >= FAST_STEP_M - 1e-12 else "nominal"
+    targets = TARGETS[row]
+    if spec.terrain.kind != "flat":
+        speed, tilt, slip, saturation = TERRAIN_TARGETS[spec.terrain.kind]
+        targets = (speed, tilt, targets[2], slip, saturation)
     return WalkMetrics(
         duration_s=duration,
         mean_speed_m_s=float((pos[-1, axis] - pos[0, axis]) / duration) if duration > 0 else None,
         commanded_speed_m_s=spec.commanded_speed_m_s,
         max_roll_deg=float(rpy[:, 0].max()) if measured else None,
         max_pitch_deg=float(rpy[:, 1].max()) if measured else None,
-        height_error_m=float(np.abs(pos[:, 2] - quadruped_stance_height_m(params)).max())
+        height_error_m=float(
+            np.abs(_height_above_ground(result, w) - quadruped_stance_height_m(params)).max()
+        )
         if measured
         else None,
         max_slip_m=contact_slip_m(
@@ -271,6 +383,8 @@ def walk_metrics(result: WalkResult) -> WalkMetrics:
         saturated_fraction=result.saturated_fraction,
         recovered_speed_m_s=recovered_speed_m_s(result),
         fell=result.fell_at_s is not None,
-        targets=TARGETS[row],
+        targets=targets,
         pushed=spec.push is not None,
+        terrain=spec.terrain.kind,
+        command_errors=command_errors(result),
     )
