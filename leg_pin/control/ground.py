@@ -31,7 +31,7 @@ class GroundSettings:
             it: feet far out of plane are a stumble, not a slope).
     """
 
-    slope_time_constant_s: float = 0.4
+    slope_time_constant_s: float = 0.1
     max_slope_rad: float = math.radians(25.0)
 
 
@@ -66,7 +66,6 @@ class GroundEstimate:
         x = heading - (heading @ n) * n
         x /= math.sqrt(float(x @ x))
         return np.stack([x, np.cross(n, x), n], axis=1)
-
 
     def heading_rotation(self, yaw_rad: float) -> np.ndarray:
         """World-from-trunk target: heading ``yaw_rad``, pitched with the plane, roll level, (3, 3).
