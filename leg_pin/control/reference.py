@@ -66,8 +66,13 @@ class Reference:
 
 
 def _towards(value: float, target: float, step: float) -> tuple[float, float]:
-    """``value`` moved towards ``target`` by at most ``step``, and the move's sign (-1, 0, 1)."""
+    """``value`` moved towards ``target`` by at most ``step``, and the move's sign (-1, 0, 1).
+
+    A step of 0 (no time passed) moves nothing; an infinite one (no rate limit) jumps.
+    """
     delta = target - value
+    if step == 0.0:
+        return value, 0.0
     if abs(delta) <= step:
         return target, 0.0
     return value + math.copysign(step, delta), math.copysign(1.0, delta)
@@ -123,17 +128,20 @@ class VelocityReference:
         if last is not None and self._t == t_s:
             return last
         dt = 0.0 if self._t is None else max(t_s - self._t, 0.0)
-        target = self.target(t_s)
+        # the command held since the previous instant moves the reference over the interval
+        before = t_s if self._t is None else self._t
+        target = self.target(before)
         s = self.settings
-        accel = self.startup_accel_m_s2 if t_s < self.command_from_s else s.accel_m_s2
+        accel = self.startup_accel_m_s2 if before < self.command_from_s else s.accel_m_s2
         self._yaw += dt * self._v[2]  # the heading integrates the yaw rate held over the step
-        vx, sx = _towards(self._v[0], target[0], accel * dt)
-        vy, sy = _towards(self._v[1], target[1], accel * dt)
-        wz, _ = _towards(self._v[2], target[2], s.yaw_accel_rad_s2 * dt)
+        step = accel * dt if dt > 0.0 else 0.0
+        vx, sx = _towards(self._v[0], target[0], step)
+        vy, sy = _towards(self._v[1], target[1], step)
+        wz, _ = _towards(self._v[2], target[2], s.yaw_accel_rad_s2 * dt if dt > 0.0 else 0.0)
         self._v, self._t = [vx, vy, wz], t_s
         c, sn = math.cos(self._yaw), math.sin(self._yaw)
         velocity = np.array([c * vx - sn * vy, sn * vx + c * vy, 0.0])
-        ax, ay = accel * sx, accel * sy
+        ax, ay = (accel * sign if sign else 0.0 for sign in (sx, sy))  # no inf * 0
         acceleration = np.array(
             [c * ax - sn * ay - wz * velocity[1], sn * ax + c * ay + wz * velocity[0], 0.0]
         )
@@ -141,9 +149,7 @@ class VelocityReference:
         return self._last
 
 
-def constant_command(
-    vx_m_s: float, vy_m_s: float = 0.0, wz_rad_s: float = 0.0
-) -> CommandFunction:
+def constant_command(vx_m_s: float, vy_m_s: float = 0.0, wz_rad_s: float = 0.0) -> CommandFunction:
     """A command that never changes: (vx, vy, wz) at every instant."""
     value = (float(vx_m_s), float(vy_m_s), float(wz_rad_s))
     return lambda _t: value

@@ -123,9 +123,14 @@ def test_commanded_distance_is_the_controllers_command():
 
     quadruped = load_quadruped_parameters()
     controller = TrotController(quadruped, TROT, start_s=TROT_START_S, ramp_s=RAMP_S)
+    # the controller's reference is a velocity, stepped at 1 kHz: its integral (trapezoids, exact
+    # for the piecewise-linear ramp whose kinks fall on the steps) is the distance
+    instants = np.arange(0, 12001) * 1e-3
+    velocity = np.array([controller.command(float(t)).velocity_m_s[0] for t in instants])
+    distance = np.concatenate([[0.0], np.cumsum(0.5 * (velocity[1:] + velocity[:-1]) * 1e-3)])
     for t in (0.0, 0.2, 0.9, TROT_START_S + RAMP_S, 4.0, 12.0):
-        offset, _ = controller.command(t)
-        assert commanded_distance_m(SPEED, t) == pytest.approx(offset[0], abs=1e-12), t
+        k = round(t * 1000)
+        assert commanded_distance_m(SPEED, t) == pytest.approx(distance[k], abs=1e-9), t
 
 
 @pytest.mark.slow
