@@ -35,6 +35,7 @@ trot (its stance feet do not slip), ramped up from rest over ``ramp_s``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -58,6 +59,12 @@ from .reference import (
 from .schedule import LegPhase, TrotSchedule
 from .stance_qp import QPSettings, StanceQP, StanceSolution
 from .swing import SwingSettings, foothold, swing_target
+
+#: The robot stands when its command is rest and its reference velocity has come below this
+#: [m/s] (and its yaw rate below STAND_YAW_RATE_RAD_S [rad/s]); it trots again when the command
+#: moves.
+STAND_SPEED_M_S = 0.02
+STAND_YAW_RATE_RAD_S = 0.02
 
 
 @dataclass(frozen=True)
@@ -312,6 +319,26 @@ class TrotController:
         limits = params.leg.limits
         self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
         self.steps = 0
+
+    def _start_or_stop(self, t_s: float) -> None:
+        """Stand when the command is rest and the reference has come to it; trot again when not.
+
+        Standing begins at the next touchdown (the swinging pair lands first); a command that
+        moves again cancels a stop not yet reached, or restarts the trot from now.
+        """
+        ref, sch = self.command(t_s), self.schedule
+        if t_s < sch.start_s:
+            return
+        rest = ref.command == (0.0, 0.0, 0.0)
+        settled = rest and float(np.abs(ref.velocity_m_s).max()) < STAND_SPEED_M_S
+        settled = settled and abs(ref.yaw_rate_rad_s) < STAND_YAW_RATE_RAD_S
+        if settled and math.isinf(sch.stop_s):
+            self.schedule = dataclasses.replace(sch, stop_s=sch.boundary_after(t_s))
+        elif not rest and math.isfinite(sch.stop_s):
+            if t_s < sch.stop_s:
+                self.schedule = dataclasses.replace(sch, stop_s=math.inf)
+            else:
+                self.schedule = TrotSchedule(sch.period_s, t_s)
 
     def command(self, t_s: float) -> Reference:
         """The reference at ``t_s`` [s] (:class:`~.reference.Reference`: velocity and heading)."""
@@ -614,6 +641,7 @@ class TrotController:
         Returns:
             The :class:`ControlOutput`.
         """
+        self._start_or_stop(m.t_s)
         phase = self.schedule.phase(m.t_s)
         sensed = self.sense(m, phase)
         self._track(m, sensed)

@@ -41,15 +41,18 @@ class LegPhase:
 
 @dataclass(frozen=True)
 class TrotSchedule:
-    """The trot's timing: four legs stand until ``start_s``, then trot with period ``period_s``.
+    """The trot's timing: stand until ``start_s``, trot at ``period_s``, stop at ``stop_s``.
 
     Attributes:
         period_s: Leg cycle period T [s] (swing T/2, then stance T/2).
         start_s: Instant the first pair lifts off [s].
+        stop_s: Instant every leg stands again, a touchdown (:meth:`boundary_after`) [s]
+            (infinite: never).
     """
 
     period_s: float
     start_s: float = 0.0
+    stop_s: float = math.inf
 
     def __post_init__(self) -> None:
         """Check the period and the start.
@@ -65,6 +68,19 @@ class TrotSchedule:
             raise LegPinValueError(
                 f"trot start = {self.start_s!r} s: must be a finite number >= 0 s"
             )
+        if math.isfinite(self.stop_s) and self.stop_s != self.boundary_after(self.stop_s):
+            raise LegPinValueError(
+                f"trot stop = {self.stop_s!r} s: must be a half-period boundary after the start "
+                f"(a touchdown: start + k T/2, T = {self.period_s:g} s)"
+            )
+
+    def boundary_after(self, t_s: float) -> float:
+        """The first half-period boundary (a pair's touchdown) at or after ``t_s`` [s].
+
+        The start itself before it.
+        """
+        k = math.ceil((t_s - self.start_s) / self.swing_s - 1e-9)
+        return self.start_s + max(k, 0) * self.swing_s
 
     @property
     def swing_s(self) -> float:
@@ -84,8 +100,15 @@ class TrotSchedule:
 
         Returns:
             The :class:`LegPhase`. Before ``start_s`` every leg stands (stance, infinite duration);
-            a leg of pair 1 stands until its own first lift-off, half a period later.
+            a leg of pair 1 stands until its own first lift-off, half a period later; from
+            ``stop_s`` on (a touchdown) every leg stands again.
         """
+        if t_s >= self.stop_s:
+            return LegPhase(
+                stance=np.ones(4, dtype=bool),
+                phase_time_s=np.full(4, t_s - self.stop_s),
+                phase_duration_s=np.full(4, math.inf),
+            )
         # One leg at a time in plain floats (four legs: numpy's per-call overhead would dominate);
         # Python's float % is numpy's np.mod, so the phases are the same bits.
         stance, since, duration = [], [], []

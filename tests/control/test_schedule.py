@@ -38,3 +38,15 @@ def test_pairs_alternate_with_half_period_swings():
 def test_bad_period_is_refused(period):
     with pytest.raises(LegPinValueError, match="period"):
         TrotSchedule(period)
+
+
+def test_a_stop_at_a_touchdown_stands_every_leg_and_a_stop_elsewhere_is_refused():
+    trot = TrotSchedule(1.0, 0.3)
+    assert trot.boundary_after(1.05) == pytest.approx(1.3) and trot.boundary_after(0.0) == 0.3
+    stopped = TrotSchedule(1.0, 0.3, stop_s=trot.boundary_after(1.05))
+    before, after = stopped.phase(1.29), stopped.phase(1.31)
+    assert not before.stance.all()  # a pair still swings until its touchdown
+    assert after.stance.all() and np.all(np.isinf(after.phase_duration_s))
+    with pytest.raises(LegPinValueError, match="half-period boundary"):
+        TrotSchedule(1.0, 0.3, stop_s=1.1)
+    assert np.isinf(TrotSchedule(1.0).stop_s)
