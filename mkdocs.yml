@@ -82,6 +82,7 @@ nav:
       - MuJoCo, PyBullet and Drake: simulators.md
       - Walking: walking.md
       - Terrain: terrain.md
+      - Sensors and state estimation: estimation.md
       - Fast MuJoCo models: fast-model.md
       - The paper's analyses: paper.md
       - Designing the leg: design.md

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 from .._util.lazy import lazy_exports
 
 if TYPE_CHECKING:
+    from .sensors import SensorSuite
     from .servo_trot import TrotResult, pinocchio_configurations, simulate_trot
     from .stand import StandResult, simulate_stand, whole_robot_static_forces
     from .terrain import Terrain, parse_terrain
@@ -29,6 +30,7 @@ if TYPE_CHECKING:
 #: Public name -> submodule that defines it.
 _EXPORTS = {
     "Push": "walk",
+    "SensorSuite": "sensors",
     "StandResult": "stand",
     "Terrain": "terrain",
     "TrotResult": "servo_trot",
@@ -44,6 +46,7 @@ _EXPORTS = {
 
 __all__ = [
     "Push",
+    "SensorSuite",
     "StandResult",
     "Terrain",
     "TrotResult",

@@ -5,11 +5,13 @@ faster variants (:attr:`WalkSpec.model`: ``"fast"``, ``quadruped_fast.xml``, 1 m
 ``"learning"``, ``quadruped_learning.xml``, 2 ms), with the position servos switched off: the
 twelve force actuators alone act, their forces the controller's, held for one control period
 (zero-order hold at :data:`CONTROL_HZ`, or once per MuJoCo step when the step is longer: 500 Hz
-on the 2 ms model). MuJoCo's sensors are not computed (nothing here reads them; the dynamics are
-the same). The controller reads the
+on the 2 ms model). The controller reads (:attr:`WalkSpec.state`) what the robot's sensors give
+through the state estimator (the MJCF's IMU, cylinder and touch sensors, computed once per control
+step by :class:`~.sensors.SensorSuite`, with noise and 1 ms latency; MuJoCo's sensors are off in
+its steps, the dynamics the same), or with ``state="perfect"`` the exact
 :class:`~leg_pin.control.controller.Measurement` of :class:`~._walk_model.WalkModel` (``qpos``,
-``qvel``, binary foot contacts) and nothing else; MuJoCo's contact forces are recorded for the
-report only.
+``qvel``, binary foot contacts). The record, the falls and the report use the exact state; MuJoCo's
+contact forces are recorded for the report only.
 
 A start-up of :data:`START_S` (standing, then the speed ramp) precedes the measured walk. The walk
 stops early when the robot falls (:data:`FALL_HEIGHT_M`, :data:`FALL_TILT_RAD`), the controller
@@ -32,6 +34,7 @@ import numpy as np
 from .._util.mujoco import import_mujoco
 from ..control.command import VelocityCommand
 from ..control.controller import ControlOutput, Measurement, TrotController
+from ..control.estimation import ImuNoise, StateEstimator
 from ..dynamics.mujoco import MAX_LOOP_GAP_M
 from ..errors import LegPinError, LegPinValueError
 from ..loaders.mujoco import mujoco_from_parameters
@@ -41,6 +44,7 @@ from ..motion.trot import TrotSpec
 from ..quadruped.trot import trot_motion
 from ._walk_model import WalkModel, rpy
 from .hydraulic_drive import ACTUATIONS, HydraulicDrive, HydraulicTotals
+from .sensors import SensorSuite
 from .terrain import Terrain
 
 #: Control rate [Hz] (zero-order hold between control steps); on a model whose step is longer than
@@ -65,6 +69,8 @@ PUSH_RECOVERY_S = 2.0
 #: Simulated time between two calls of :func:`simulate_walk`'s ``progress`` [s] (50 control steps
 #: at 1 kHz: a progress bar costs nothing measurable).
 PROGRESS_S = 0.05
+#: What the controller reads: the state estimator on the robot's sensors, or MuJoCo's exact state.
+STATES = ("estimated", "perfect")
 #: Limits of a velocity command (:class:`~leg_pin.control.command.VelocityCommand`): forward speed
 #: up to the walk table's fast row (step 0.6 m at 1 s), sideways up to the lateral trot's 0.2 m
 #: step at 1 s, yaw rate [m/s, m/s, rad/s]; :func:`check_gait` also checks the steps that the
@@ -141,6 +147,15 @@ class WalkSpec:
             VelocityCommand`, its time counted from the start of the measured walk; the start-up
             brings the robot to its first value); None: the trot's 2 lambda / T along its
             direction.
+        state: What the controller reads (:data:`STATES`): ``"estimated"``, the robot's sensors
+            (the MJCF's IMU, cylinder and touch sensors with ``noise``, 1 ms late) through the
+            state estimator (:class:`~leg_pin.control.estimation.StateEstimator`: a Kalman filter
+            fusing the IMU with leg kinematics); ``"perfect"``, MuJoCo's exact state and contacts.
+            The record and the falls are the exact state's either way.
+        noise: The sensors' noise, biases and latency (default
+            :class:`~leg_pin.control.estimation.ImuNoise`: a tactical-grade MEMS IMU;
+            ``ImuNoise.none()``: exact sensors); only with ``state="estimated"``.
+        noise_seed: Seed of the sensors' noise and biases.
     """
 
     trot: TrotSpec
@@ -150,6 +165,9 @@ class WalkSpec:
     model: str = "precise"
     terrain: Terrain = Terrain()
     command: VelocityCommand | None = None
+    state: str = "estimated"
+    noise: ImuNoise | None = None
+    noise_seed: int = 0
 
     def __post_init__(self) -> None:
         """Check the duration, the push, the actuation and the model.
@@ -165,6 +183,8 @@ class WalkSpec:
             )
         if not isinstance(self.model, str) or self.model not in MODELS:
             raise LegPinValueError(f"model = {self.model!r}: must be one of {', '.join(MODELS)}")
+        if not isinstance(self.state, str) or self.state not in STATES:
+            raise LegPinValueError(f"state = {self.state!r}: must be one of {', '.join(STATES)}")
         step = model_settings(self.model).timestep_s
         if self.actuation == "hydraulic" and step > HYDRAULIC_MAX_STEP_S:
             raise LegPinValueError(
@@ -780,6 +800,14 @@ class _Simulation:
         self.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
         self.walk = WalkModel(self.model)
         self.hz = control_hz(self.model.opt.timestep)
+        self.sensors: SensorSuite | None = None
+        self.estimator: StateEstimator | None = None
+        if spec.state == "estimated":
+            noise = ImuNoise() if spec.noise is None else spec.noise
+            self.sensors = SensorSuite(self.model, noise, seed=spec.noise_seed)
+            self.estimator = StateEstimator(ctl.params, 1.0 / self.hz, noise)
+            q = self.walk.free_q
+            self.estimator.reset(self.data.qpos[q : q + 3].copy())
         self.substeps = max(1, round(1.0 / (self.hz * self.model.opt.timestep)))
         self.per_record = max(1, round(self.hz / RECORD_HZ))
         self.steps = math.ceil(
@@ -821,10 +849,13 @@ class _Simulation:
         if _diverged(d):
             run.stop(t, "the simulation diverged (non-finite state)")
             return None
-        meas = self.walk.measure(d, t)
+        meas = self.walk.measure(d, t)  # the exact state: the record's, the falls'
         tic, tic_cpu = time.perf_counter(), time.process_time()
         try:
-            out = self.ctl.step(meas)
+            if self.estimator is None or self.sensors is None:
+                out = self.ctl.step(meas)
+            else:  # what the robot's sensors and its estimator give
+                out = self.ctl.step(self.estimator.update(self.sensors.read(d, t)))
         except (
             LegPinError
         ) as exc:  # e.g. a measured foot outside its leg's workspace: the walk has failed
