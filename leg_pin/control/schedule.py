@@ -58,16 +58,15 @@ class TrotSchedule:
         """Check the period and the start.
 
         Raises:
-            LegPinValueError: A period that is not a positive finite number, or a negative start.
+            LegPinValueError: A period that is not a positive finite number, a start that is not
+                finite, or a stop that is not a touchdown.
         """
         if not (np.isfinite(self.period_s) and self.period_s > 0.0):
             raise LegPinValueError(
                 f"trot period = {self.period_s!r} s: must be a finite number > 0 s"
             )
-        if not (np.isfinite(self.start_s) and self.start_s >= 0.0):
-            raise LegPinValueError(
-                f"trot start = {self.start_s!r} s: must be a finite number >= 0 s"
-            )
+        if not np.isfinite(self.start_s):  # before 0 s: a trot shifted by its step timing
+            raise LegPinValueError(f"trot start = {self.start_s!r} s: must be a finite number")
         if math.isfinite(self.stop_s) and self.stop_s != self.boundary_after(self.stop_s):
             raise LegPinValueError(
                 f"trot stop = {self.stop_s!r} s: must be a half-period boundary after the start "
