@@ -316,9 +316,35 @@ class TrotController:
         self.saturation_count = 0
         self.workspace_holds = 0
         self.limit_holds = 0
+        self.hurries = 0
         limits = params.leg.limits
+        self._roll_limit_rad = min(abs(limits.phi_min), abs(limits.phi_max))
         self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
         self.steps = 0
+
+    def _hurry(self, sensed: Sensed, phase: LegPhase, t_s: float) -> bool:
+        """End the swing early when a stance leg nears its hip-roll limit (step timing).
+
+        A push sideways carries the trunk over its stance feet; once a stance leg's hip roll passes
+        ``hurry_roll_fraction`` of its limit, the swinging pair is brought down within
+        ``hurry_s`` (the schedule shifted) so that it takes the load before the stance leg reaches
+        its limit. True when the schedule was shifted.
+        """
+        s = self.swing
+        swinging = ~phase.stance & np.isfinite(phase.phase_duration_s)
+        if not swinging.any() or not sensed.stance.any():
+            return False
+        left = float((phase.phase_duration_s - phase.phase_time_s)[swinging].max())
+        if left <= s.hurry_s or phase.phase_time_s[swinging].min() < 0.3 * self.schedule.swing_s:
+            return False
+        foot = sensed.legs.foot_m[sensed.stance]
+        roll = np.abs(np.arctan2(foot[:, 1], -foot[:, 2]))
+        if roll.max() < s.hurry_roll_fraction * self._roll_limit_rad:
+            return False
+        sch = self.schedule
+        self.schedule = dataclasses.replace(sch, start_s=sch.start_s - (left - s.hurry_s))
+        self.hurries += 1
+        return True
 
     def _start_or_stop(self, t_s: float) -> None:
         """Stand when the command is rest and the reference has come to it; trot again when not.
@@ -644,6 +670,9 @@ class TrotController:
         self._start_or_stop(m.t_s)
         phase = self.schedule.phase(m.t_s)
         sensed = self.sense(m, phase)
+        if self._hurry(sensed, phase, m.t_s):
+            phase = self.schedule.phase(m.t_s)
+            sensed = self.sense(m, phase)
         self._track(m, sensed)
         targets = self.swing_targets(m, sensed, phase)
         self._memory.was_stance = sensed.stance.copy()

@@ -45,6 +45,9 @@ class SwingSettings:
             it, a touch is a scuff and the swing goes on.
         caught_fraction: A swing foot still touching before this fraction of its swing is caught
             (against a riser): it rises where it is and goes forward once free [-].
+        hurry_roll_fraction: A stance leg past this fraction of its hip-roll limit ends the swing
+            early (:meth:`~leg_pin.control.controller.TrotController.step`'s step timing) [-].
+        hurry_s: What is left of a swing ended early [s].
     """
 
     raibert_gain_s: tuple[float, float] = (0.35, 0.25)
@@ -54,6 +57,8 @@ class SwingSettings:
     descend_m_s: float = 0.3
     early_touchdown_fraction: float = 0.6
     caught_fraction: float = 0.3
+    hurry_roll_fraction: float = 0.6
+    hurry_s: float = 0.06
 
 
 @dataclass(frozen=True)
