@@ -1,5 +1,5 @@
 """The walk measured: the slip measures, and the report of a synthetic record (falls, short walks,
-the push)."""
+the push). The physical-contact measures on a real walk: test_walk_metrics_contact.py."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from leg_pin.analysis.walk.metrics import contact_slip_m, stance_slip_m
+from leg_pin.analysis.walk.metrics import IMPACT_S, contact_slip_m, flagged_slip_m, stance_slip_m
 from leg_pin.model.mjcf import FOOT_RADIUS_M
 from leg_pin.model.quadruped_description import load_quadruped_parameters
 
@@ -31,7 +31,13 @@ def test_rolling_foot_does_not_slip_but_a_sliding_one_does():
     )
     sliding = np.zeros((101, 1, 3))
     sliding[:, 0, 0] = 0.01  # 10 mm/s
-    assert contact_slip_m(t, sliding, 0 * omega, stance, 0.0) == pytest.approx(0.01 * 0.4, rel=0.03)
+    # over a physical stance (here the whole record in contact): from IMPACT_S after touchdown to
+    # lift-off (the measure was the middle 80 % of the controller's stance flags, 0.01 * 0.4 m)
+    assert contact_slip_m(t, sliding, 0 * omega, stance, 0.0) == pytest.approx(
+        0.01 * (0.5 - IMPACT_S), rel=1e-9
+    )
+    # the former measure, over the middle 80 % of the flags, kept beside it
+    assert flagged_slip_m(t, sliding, 0 * omega, stance, 0.0) == pytest.approx(0.01 * 0.4, rel=0.03)
 
 
 # ------------------------------------------------------------------ a figure the record cannot give
@@ -47,6 +53,8 @@ def _record(t: np.ndarray, spec, fell_at_s=None, height_m: float = 0.837, speed_
     stance[:, [0, 3]] = ((t % 1.0) >= 0.5)[:, None]
     stance[:, [1, 2]] = ((t % 1.0) < 0.5)[:, None]
     zeros = np.zeros((n, 4, 3))
+    contact = np.zeros((n, 4, 3))
+    contact[..., 2] = 600.0 * stance
     return WalkResult(
         spec=spec,
         t=t,
@@ -57,7 +65,7 @@ def _record(t: np.ndarray, spec, fell_at_s=None, height_m: float = 0.837, speed_
         foot_position_m=zeros,
         foot_velocity_m_s=zeros,
         foot_angular_velocity_rad_s=zeros,
-        contact_force_n=zeros,
+        contact_force_n=contact,
         stance=stance,
         lengths_m=zeros + 0.28,
         rates_m_s=zeros,
@@ -107,6 +115,13 @@ def test_a_fall_in_the_start_up_is_reported_not_measured_never_nan(samples):
         "max_pitch_deg",
         "height_error_m",
         "max_slip_m",
+        "max_slip_at",
+        "flagged_slip_m",
+        "touchdown_slide_m",
+        "contact_stances",
+        "early_touchdowns",
+        "early_touchdown_lead_s",
+        "qp_cap_fraction",
     ):
         assert getattr(m, figure) is None, figure
     assert (
@@ -156,6 +171,11 @@ def test_a_walk_too_short_for_a_figure_leaves_only_that_figure_not_measured():
     report = _report(_record(np.arange(601) / 200.0, _spec(1.0)))
     assert report.metrics.mean_speed_m_s == pytest.approx(0.6) and report.metrics.max_slip_m == 0.0
     assert report.metrics.met and report_text(report).endswith("targets: all met")
+    # its feet touch down when flagged stance: six stances begin at t = 2.0 (rf, lh), 2.5 (lf, rh)
+    # and 3.0 s (rf, lh, the last sample), none early
+    m = report.metrics
+    assert m.contact_stances == 6 and m.early_touchdowns == 0 and m.early_touchdown_lead_s is None
+    assert m.max_slip_at == ("lf", 2.5) and m.qp_cap_fraction == 0.0  # 1 kN: far from the cap
 
 
 def test_the_push_recovery_is_not_measured_when_the_walk_falls_before_its_period_ends():

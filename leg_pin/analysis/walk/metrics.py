@@ -13,29 +13,41 @@ Every figure is measured over the walk after the start-up (t >= START_S), on the
   ground under it along its normal (judged on flat ground only);
 * a velocity command: each change's mean velocity over its settled window (:func:`command_errors`)
   in place of the mean speed;
-* slip: per stance (a run of samples in which the leg is force-controlled), the largest horizontal
-  sliding of the foot's contact point over the middle 80 % of the stance (:func:`contact_slip_m`;
-  the foot sphere's centre also rolls, reported beside it);
+* slip: per physical stance (a run of samples in which the ground's force on the foot exceeds
+  :data:`CONTACT_THRESHOLD_N`, what a touch sensor flags; not the controller's stance flag), the
+  largest horizontal sliding of the foot's contact point from :data:`IMPACT_S` after touchdown to
+  lift-off, the hand-over included (:func:`worst_contact_slip`; the foot sphere's centre also
+  rolls, reported beside it; the former measure, over the middle 80 % of the controller's stance
+  flags, too: :func:`flagged_slip_m`); with it the early touchdowns (contact while the leg is
+  still flagged swing, :func:`touchdowns`);
 * forces: the largest |tau| and the fraction of control steps x cylinders limited to the hydraulic
-  range;
+  range (a target); beside it, reported only, the fraction of samples x stance cylinders on the
+  stance QP's cap (:func:`qp_cap_fraction`);
 * a push: no fall, and the mean speed over the period that ends 2 s after the push ends within 5 %
   (:class:`~.simulate.WalkSpec` refuses a push whose period is not inside the measured walk).
 
 A figure the record cannot give is None, "not measured", never NaN or a stand-in number: after a
 fall in the start-up nothing is recorded after it (every figure), a walk shorter than one recorded
-interval has no speed, one in which no stance begins after the start-up no slip, a fall before the
-push's recovery period ends no recovery. Its target is then neither met nor missed (None in
-:meth:`WalkMetrics.checks`), and the walk has not met its targets (:attr:`WalkMetrics.met`).
+interval has no speed, one in which no physical stance of two samples or more begins after the
+start-up no slip (nor early touchdowns nor a QP-cap fraction after a fall in the start-up), a fall
+before the push's recovery period ends no recovery. Its target is then neither met nor missed
+(None in :meth:`WalkMetrics.checks`), and the walk has not met its targets
+(:attr:`WalkMetrics.met`).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from ...control.stance_qp import QPSettings
+from ...errors import LegPinValueError
+from ...model.description import cylinder_force_range_n
 from ...model.mjcf import FOOT_RADIUS_M, quadruped_stance_height_m
+from ...model.quadruped_description import LEG_NAMES
 from ...motion.gait import DIRECTIONS
 from ...sim.walk import PUSH_RECOVERY_S as PUSH_RECOVERY_S  # re-exported: the targets are here
 from ...sim.walk import START_S, WalkResult
@@ -62,6 +74,29 @@ COMMAND_YAW_RATE_TOLERANCE = 0.03
 FAST_STEP_M = 0.6
 #: Push recovery: speed within this fraction, PUSH_RECOVERY_S after the push ends.
 PUSH_SPEED_TOLERANCE = 0.05
+#: A foot touches the ground when the ground's force on it is larger than this [N]: what a foot's
+#: touch sensor (a load cell or MuJoCo's touch sensor, the normal force in its zone) flags, 3 % of
+#: a quarter of the robot's weight (600 N). The force's norm, not its z: a foot on a ramp
+#: or pressed against a kerb's riser carries its normal force off the vertical (on a riser the z
+#: is its friction only), and the record holds the summed world force of the foot's contacts, not
+#: their normals. The norm is the normal force and its friction together, at most sqrt(1 + mu^2)
+#: = 1.41 times the normal force on the walk's ground (mu = 1): 20 N of norm is >= 14 N normal.
+CONTACT_THRESHOLD_N = 20.0
+#: The impact left out of each physical stance's slip [s]: the foot touches down still moving
+#: (0.2-0.9 m/s horizontally at the first sample in contact, <= 25 mm/s at the next, 5 ms later,
+#: <= 1 mm/s at 10 ms: fast model, step 0.3 m, flat ground, a push, a 5 cm kerb); at the 200 Hz
+#: record the trapezoid rule turns that deceleration, which lasts a few ms, into 1-2.5 mm of a
+#: whole sample's travel. From 5 to 20 ms after touchdown the slip of those walks changes by
+#: <= 0.15 mm. The slip is measured from IMPACT_S after touchdown to lift-off
+#: (:func:`worst_contact_slip`); the travel over the impact is reported beside it
+#: (:attr:`WalkMetrics.touchdown_slide_m`).
+IMPACT_S = 0.010
+#: An early touchdown: a foot in contact while its leg is still flagged swing for longer than this
+#: from its touchdown [s] (two record intervals).
+EARLY_TOUCHDOWN_S = 0.010
+#: A stance cylinder's force is at the QP's cap from 1 - QP_CAP_RTOL of it (:func:`qp_cap_fraction`;
+#: the QP puts it there to 1e-12 relative).
+QP_CAP_RTOL = 1e-6
 
 
 def _within(value: float | None, limit: float) -> bool | None:
@@ -80,9 +115,10 @@ class WalkMetrics:
             / T.
         max_roll_deg, max_pitch_deg: Largest |roll|, |pitch| [deg].
         height_error_m: Largest |trunk height - nominal| [m].
-        max_slip_m: Largest stance-foot slip: sliding of the contact point (middle 80 % of a stance)
-            [m].
-        max_foot_travel_m: Largest travel of a stance foot's sphere centre, rolling included [m].
+        max_slip_m: Largest stance-foot slip: sliding of the contact point over a physical stance,
+            from IMPACT_S after touchdown to lift-off [m] (:func:`worst_contact_slip`).
+        max_foot_travel_m: Largest travel of a foot's sphere centre over the same windows, rolling
+            included [m].
         peak_tau_n: Largest |tau| per leg and cylinder, (4, 3) [N] (under hydraulic actuation, of
             the forces applied).
         saturated_fraction: Fraction of the measured control steps x cylinders at the hydraulic
@@ -97,6 +133,20 @@ class WalkMetrics:
             :data:`TERRAIN_TARGETS` (the height not judged).
         command_errors: Under a velocity command, per change measured (:func:`command_errors`):
             (instant [s], speed error [-], yaw-rate error [rad/s]); None: no command.
+        max_slip_at: The stance of ``max_slip_m``: its leg's name and touchdown instant (from
+            t = 0, the start-up included) [s] (None: not measured).
+        flagged_slip_m: The former measure (:func:`flagged_slip_m`, over the middle 80 % of the
+            controller's stance flags) [m], not a target (None: not measured).
+        touchdown_slide_m: Largest travel of a contact point over the first IMPACT_S of a
+            physical stance, from its first sample in contact [m], not a target (None: not
+            measured).
+        contact_stances: Physical stances begun in the measured walk (None: nothing measured).
+        early_touchdowns: Those whose foot touched while flagged swing for longer than
+            EARLY_TOUCHDOWN_S (None: nothing measured).
+        early_touchdown_lead_s: Their mean lead, touchdown to stance flag [s] (None: none).
+        early_touchdown_force_n: The largest ground force a foot carried then [N] (None: none).
+        qp_cap_fraction: Fraction of the measured samples x stance cylinders on the QP's cap
+            (:func:`qp_cap_fraction`), reported, not a target (None: not measured).
     """
 
     duration_s: float
@@ -115,21 +165,29 @@ class WalkMetrics:
     pushed: bool = False
     terrain: str = "flat"
     command_errors: tuple[tuple[float, float, float], ...] | None = None
+    max_slip_at: tuple[str, float] | None = None
+    flagged_slip_m: float | None = None
+    touchdown_slide_m: float | None = None
+    contact_stances: int | None = None
+    early_touchdowns: int | None = None
+    early_touchdown_lead_s: float | None = None
+    early_touchdown_force_n: float | None = None
+    qp_cap_fraction: float | None = None
 
     @property
     def speed_error(self) -> float | None:
-        """|mean speed / commanded - 1| (None: not measured)."""
-        return (
-            None
-            if self.mean_speed_m_s is None
-            else abs(self.mean_speed_m_s / self.commanded_speed_m_s - 1.0)
-        )
+        """|mean speed / commanded - 1| (None: not measured, or a command at rest)."""
+        if self.mean_speed_m_s is None or self.commanded_speed_m_s <= 0.0:
+            return None
+        return abs(self.mean_speed_m_s / self.commanded_speed_m_s - 1.0)
 
     @property
     def recovery_error(self) -> float | None:
         """|recovered speed / commanded - 1| (None: no push, or not measured)."""
         r = self.recovered_speed_m_s
-        return None if r is None else abs(r / self.commanded_speed_m_s - 1.0)
+        if r is None or self.commanded_speed_m_s <= 0.0:
+            return None
+        return abs(r / self.commanded_speed_m_s - 1.0)
 
     def checks(self) -> dict[str, bool | None]:
         """Target name -> met (True), missed (False) or not measured (None)."""
@@ -179,15 +237,123 @@ class WalkMetrics:
         return all(v is True for v in self.checks().values())
 
 
+@dataclass(frozen=True)
+class Windows:
+    """Runs of samples of the four legs: a leg's stance (contact or flags), as sample indices.
+
+    Attributes:
+        leg: The leg of each run, (M,) (0 .. 3, the order of
+            :data:`~leg_pin.model.quadruped_description.LEG_NAMES`).
+        first: Its first sample, (M,).
+        stop: One past its last sample, (M,).
+    """
+
+    leg: np.ndarray
+    first: np.ndarray
+    stop: np.ndarray
+
+
+@dataclass(frozen=True)
+class WorstTravel:
+    """The largest horizontal travel of a point over the windows measured, and where it was.
+
+    Attributes:
+        travel_m: The travel [m]: the largest distance from where the window's measured part
+            begins.
+        leg: Its leg (0 .. 3).
+        t_s: The instant its window begins (a physical stance: the touchdown) [s].
+    """
+
+    travel_m: float
+    leg: int
+    t_s: float
+
+
+def foot_contact(
+    contact_force_n: np.ndarray, threshold_n: float = CONTACT_THRESHOLD_N
+) -> np.ndarray:
+    """Physical contact of each foot: the ground's force on it larger than ``threshold_n``.
+
+    The norm of the force (:data:`CONTACT_THRESHOLD_N` says why the norm and not its z).
+
+    Args:
+        contact_force_n: The ground's force on each foot, world, (N, 4, 3) [N].
+        threshold_n: The touch threshold [N], finite and > 0.
+
+    Returns:
+        (N, 4) flags.
+
+    Raises:
+        LegPinValueError: A threshold that is not a finite positive number.
+    """
+    if not (math.isfinite(threshold_n) and threshold_n > 0.0):
+        raise LegPinValueError(
+            f"contact threshold = {threshold_n!r} N: must be a finite number > 0 N"
+        )
+    return np.linalg.norm(contact_force_n, axis=-1) > threshold_n
+
+
+def windows(flags: np.ndarray) -> Windows:
+    """The runs of True of each leg's flags, leg by leg, each in time order.
+
+    Args:
+        flags: (N, 4) flags (stance or contact).
+    """
+    padded = np.zeros((flags.shape[1], flags.shape[0] + 2), dtype=np.int8)
+    padded[:, 1:-1] = flags.T
+    edges = np.diff(padded, axis=1)
+    leg, first = np.nonzero(edges == 1)
+    stop = np.nonzero(edges == -1)[1]  # per leg as many stops as starts, in the same order
+    return Windows(leg, first, stop)
+
+
+def window_travel(
+    t: np.ndarray, points_m: np.ndarray, runs: Windows, skip: np.ndarray | int = 0
+) -> WorstTravel | None:
+    """The largest horizontal travel of the points within any window, from its sample ``skip``.
+
+    Over a window's samples first + skip .. stop - 1: the largest horizontal distance from the
+    point at its first of them (a window with fewer than two such samples gives none).
+
+    Args:
+        t: Instants, (N,) [s].
+        points_m: Points per leg, world, (N, 4, 3) [m].
+        runs: The windows.
+        skip: Samples left out at each window's beginning, one per window or one for all.
+
+    Returns:
+        The worst window's travel, leg and beginning (``t[first]``); None when no window has two
+        samples measured.
+    """
+    first = runs.first + np.broadcast_to(skip, runs.first.shape)
+    keep = runs.stop - first >= 2
+    first, stop, leg, begun = first[keep], runs.stop[keep], runs.leg[keep], runs.first[keep]
+    if first.size == 0:
+        return None
+    lengths = stop - first
+    offsets = np.concatenate([[0], np.cumsum(lengths)[:-1]])
+    window = np.repeat(np.arange(first.size), lengths)
+    sample = first[window] + np.arange(lengths.sum()) - offsets[window]
+    xy = points_m[sample, leg[window], :2] - points_m[first[window], leg[window], :2]
+    travel = np.maximum.reduceat(np.linalg.norm(xy, axis=1), offsets)
+    worst = int(np.argmax(travel))
+    return WorstTravel(float(travel[worst]), int(leg[worst]), float(t[begun[worst]]))
+
+
+def _since(t: np.ndarray, runs: Windows, t_from_s: float) -> Windows:
+    """The windows that begin at or after t_from_s [s]."""
+    keep = t[runs.first] >= t_from_s - 1e-9
+    return Windows(runs.leg[keep], runs.first[keep], runs.stop[keep])
+
+
 def stance_slip_m(
     t: np.ndarray, feet_m: np.ndarray, stance: np.ndarray, t_from_s: float
 ) -> float | None:
-    """Largest horizontal foot travel over the middle 80 % of any stance [m].
+    """Largest horizontal travel of a point over the middle 80 % of a flagged stance [m].
 
-    Only stances that begin at or after t_from_s count.
-
-    None when no such stance was recorded (none began at or after t_from_s with three samples or
-    more).
+    The former measure, over the controller's stance flags (:func:`flagged_slip_m`): stances that
+    begin at or after t_from_s with three samples or more, less round(10 %) of their samples (at
+    least one) at either end. None when no such stance was recorded.
 
     Args:
         t: Instants, (N,) [s].
@@ -195,51 +361,214 @@ def stance_slip_m(
         stance: Stance flags, (N, 4).
         t_from_s: First instant considered [s].
     """
-    worst = None
-    for k in range(feet_m.shape[1]):
-        edges = np.flatnonzero(np.diff(np.concatenate([[0], stance[:, k].astype(int), [0]])))
-        for a, b in zip(edges[::2], edges[1::2], strict=True):
-            if t[a] < t_from_s or b - a < 3:
-                continue
-            margin = max(1, round(0.1 * (b - a)))
-            seg = feet_m[a + margin : b - margin, k, :2]
-            if len(seg) > 1:
-                travel = float(np.linalg.norm(seg - seg[0], axis=1).max())
-                worst = travel if worst is None else max(worst, travel)
-    return worst
+    runs = _since(t, windows(stance), t_from_s)
+    n = runs.stop - runs.first
+    long_enough = n >= 3
+    margin = np.maximum(1, np.round(0.1 * n).astype(int))[long_enough]
+    trimmed = Windows(
+        runs.leg[long_enough], runs.first[long_enough], runs.stop[long_enough] - margin
+    )
+    worst = window_travel(t, feet_m, trimmed, margin)
+    return None if worst is None else worst.travel_m
+
+
+def contact_point_path_m(
+    t: np.ndarray, velocity_m_s: np.ndarray, omega_rad_s: np.ndarray
+) -> np.ndarray:
+    """The path of each foot's contact point: the integral of its velocity, (N, 4, 3) [m].
+
+    The foot is a sphere of radius r fixed to the foot body, which turns with the leg's axis (the
+    foot points along OI): over a stance it rolls, so its centre travels r times the leg's swing
+    angle (13 mm at step 0.3 m) without sliding. The material point in contact (the sphere's
+    lowest point) moves at v + omega x (0, 0, -r); integrated by the trapezoid rule on the
+    recorded samples, from 0 at the first.
+
+    Args:
+        t: Instants, (N,) [s].
+        velocity_m_s: Foot sphere centre velocities, world, (N, 4, 3) [m/s].
+        omega_rad_s: Foot angular velocities, world, (N, 4, 3) [rad/s].
+    """
+    contact = velocity_m_s + np.cross(omega_rad_s, np.array([0.0, 0.0, -FOOT_RADIUS_M]))
+    steps = 0.5 * (contact[1:] + contact[:-1]) * np.diff(t)[:, None, None]
+    return np.concatenate([np.zeros((1,) + contact.shape[1:]), np.cumsum(steps, axis=0)])
+
+
+def impact_samples(t: np.ndarray, runs: Windows, impact_s: float = IMPACT_S) -> np.ndarray:
+    """Samples of each window within ``impact_s`` of its first: those the slip leaves out, (M,).
+
+    Args:
+        t: Instants, (N,) [s].
+        runs: The windows.
+        impact_s: The impact's duration [s].
+    """
+    if runs.first.size == 0:
+        return np.zeros(0, dtype=int)
+    after = np.searchsorted(t, t[runs.first] + impact_s - 1e-9)  # first sample at or after
+    return after - runs.first
+
+
+def worst_contact_slip(
+    t: np.ndarray,
+    velocity_m_s: np.ndarray,
+    omega_rad_s: np.ndarray,
+    contact: np.ndarray,
+    t_from_s: float,
+    impact_s: float = IMPACT_S,
+) -> WorstTravel | None:
+    """The largest sliding of a foot's contact point over a physical stance, and where.
+
+    A physical stance: a run of samples in contact (:func:`foot_contact`) beginning at or after
+    t_from_s, measured from ``impact_s`` after its touchdown (:data:`IMPACT_S`) to its last sample
+    in contact (lift-off, the hand-over included); its slip: the contact point's largest
+    horizontal distance from where it was then (:func:`contact_point_path_m`).
+
+    Args:
+        t: Instants, (N,) [s].
+        velocity_m_s: Foot sphere centre velocities, world, (N, 4, 3) [m/s].
+        omega_rad_s: Foot angular velocities, world, (N, 4, 3) [rad/s].
+        contact: Contact flags, (N, 4).
+        t_from_s: First instant considered [s].
+        impact_s: The impact left out at each touchdown [s].
+
+    Returns:
+        The slip, its leg and touchdown instant; None when no physical stance has two samples
+        measured.
+    """
+    if t.size < 2:
+        return None
+    runs = _since(t, windows(contact), t_from_s)
+    path = contact_point_path_m(t, velocity_m_s, omega_rad_s)
+    return window_travel(t, path, runs, impact_samples(t, runs, impact_s))
 
 
 def contact_slip_m(
     t: np.ndarray,
     velocity_m_s: np.ndarray,
     omega_rad_s: np.ndarray,
+    contact: np.ndarray,
+    t_from_s: float,
+    impact_s: float = IMPACT_S,
+) -> float | None:
+    """Largest sliding of a foot's contact point over a physical stance [m].
+
+    :func:`worst_contact_slip`'s figure (its arguments); None when not measured.
+    """
+    worst = worst_contact_slip(t, velocity_m_s, omega_rad_s, contact, t_from_s, impact_s)
+    return None if worst is None else worst.travel_m
+
+
+def flagged_slip_m(
+    t: np.ndarray,
+    velocity_m_s: np.ndarray,
+    omega_rad_s: np.ndarray,
     stance: np.ndarray,
     t_from_s: float,
 ) -> float | None:
-    """Largest sliding of a foot's contact point over the middle 80 % of a stance [m].
+    """The former slip measure: the contact point over the middle 80 % of a flagged stance [m].
 
-    Only stances beginning at or after t_from_s count.
-
-    None when no such stance was recorded (as :func:`stance_slip_m`).
-
-    The foot is a sphere of radius r fixed to the foot body, which turns with the leg's axis (the
-    foot points along OI): over a stance it rolls, so its centre travels r times the leg's swing
-    angle (13 mm at step 0.3 m) without sliding. The slip is the travel of the material point in
-    contact, the integral of v + omega x (0, 0, -r) (trapezoid rule on the recorded samples).
-
-    Args:
-        t: Instants, (N,) [s].
-        velocity_m_s: Foot sphere centre velocities, world, (N, 4, 3) [m/s].
-        omega_rad_s: Foot angular velocities, world, (N, 4, 3) [rad/s].
-        stance: Stance flags, (N, 4).
-        t_from_s: First instant considered [s].
+    Over the controller's stance flags (:func:`stance_slip_m`), kept beside the physical measure
+    for comparison; not a target. Arguments as :func:`worst_contact_slip`'s, ``stance`` the
+    controller's flags, (N, 4).
     """
     if t.size < 2:
         return None
-    contact = velocity_m_s + np.cross(omega_rad_s, np.array([0.0, 0.0, -FOOT_RADIUS_M]))
-    steps = 0.5 * (contact[1:] + contact[:-1]) * np.diff(t)[:, None, None]
-    travel = np.concatenate([np.zeros((1,) + contact.shape[1:]), np.cumsum(steps, axis=0)])
-    return stance_slip_m(t, travel, stance, t_from_s)
+    return stance_slip_m(t, contact_point_path_m(t, velocity_m_s, omega_rad_s), stance, t_from_s)
+
+
+@dataclass(frozen=True)
+class Touchdowns:
+    """The physical stances of a walk and their early touchdowns.
+
+    An early touchdown: a foot in contact (:func:`foot_contact`) while the controller still flags
+    its leg as swing, from the touchdown on, for longer than :data:`EARLY_TOUCHDOWN_S`.
+
+    Attributes:
+        stances: Physical stances (runs of contact) that begin at or after the first instant.
+        early: Early touchdowns among them.
+        mean_lead_s: Their mean lead: from the touchdown to the first sample flagged stance (or
+            the end of the contact) [s] (None: no early touchdown).
+        max_force_n: The largest ground force a foot carried in contact while flagged swing
+            there [N] (None: no early touchdown).
+    """
+
+    stances: int
+    early: int
+    mean_lead_s: float | None
+    max_force_n: float | None
+
+
+def touchdowns(
+    t: np.ndarray,
+    contact_force_n: np.ndarray,
+    stance: np.ndarray,
+    t_from_s: float,
+    threshold_n: float = CONTACT_THRESHOLD_N,
+) -> Touchdowns:
+    """Count the physical stances beginning at or after t_from_s and their early touchdowns.
+
+    Args:
+        t: Instants, (N,) [s].
+        contact_force_n: The ground's force on each foot, world, (N, 4, 3) [N].
+        stance: The controller's stance flags, (N, 4).
+        t_from_s: First instant considered [s].
+        threshold_n: The touch threshold [N].
+    """
+    contact = foot_contact(contact_force_n, threshold_n)
+    runs = _since(t, windows(contact), t_from_s)
+    if runs.first.size == 0:
+        return Touchdowns(0, 0, None, None)
+    n = t.size
+    step = float(t[-1] - t[-2]) if n > 1 else 0.0
+    t_end = np.append(t, t[-1] + step)  # the instant after the last sample
+    flagged = np.where(stance, np.arange(n)[:, None], n)
+    next_flag = np.minimum.accumulate(flagged[::-1], axis=0)[::-1]  # next sample flagged stance
+    until = np.minimum(next_flag[runs.first, runs.leg], runs.stop)
+    lead = t_end[until] - t[runs.first]
+    early = lead > EARLY_TOUCHDOWN_S + 1e-9
+    if not early.any():
+        return Touchdowns(int(runs.first.size), 0, None, None)
+    marks = np.zeros((n + 1, stance.shape[1]), dtype=int)  # +1 at a lead's first sample, -1 after
+    np.add.at(marks, (runs.first[early], runs.leg[early]), 1)
+    np.add.at(marks, (until[early], runs.leg[early]), -1)
+    leading = np.cumsum(marks, axis=0)[:-1] > 0
+    peak = float(np.linalg.norm(contact_force_n, axis=-1)[leading].max())
+    return Touchdowns(int(runs.first.size), int(early.sum()), float(lead[early].mean()), peak)
+
+
+def qp_cap_fraction(result: WalkResult, tau_margin: float | None = None) -> float | None:
+    """Fraction of the measured samples x stance cylinders at the stance QP's cap.
+
+    The cap: ``tau_margin`` of the cylinder's hydraulic range on the side its force is on
+    (tau_margin tau_max pushing, tau_margin |tau_min| pulling,
+    :func:`~leg_pin.model.description.cylinder_force_range_n`); a force counts from
+    1 - :data:`QP_CAP_RTOL` of it (the QP's solution on its bound, to its tolerance). Over the
+    recorded samples after the start-up (t >= START_S) and the cylinders of the legs the
+    controller flags stance (the QP's), of its forces ``tau_n`` (also under hydraulic actuation,
+    where they are what the controller asked). Reported, not a target: a force on the cap is
+    within the hydraulic range, but the QP has no margin left on it.
+
+    Args:
+        result: The simulated walk.
+        tau_margin: The QP's fraction of the range (default: the default controller's,
+            :class:`~leg_pin.control.stance_qp.QPSettings`).
+
+    Returns:
+        The fraction; None when no stance leg was recorded after the start-up.
+
+    Raises:
+        LegPinValueError: A tau_margin outside (0, 1].
+    """
+    margin = QPSettings().tau_margin if tau_margin is None else tau_margin
+    if not (math.isfinite(margin) and 0.0 < margin <= 1.0):
+        raise LegPinValueError(f"tau_margin = {margin!r}: must be a number in (0, 1]")
+    pull, push = cylinder_force_range_n(result.params.leg)
+    w = result.t >= START_S - 1e-9
+    tau, stance = result.tau_n[w], result.stance[w]
+    if not stance.any():
+        return None
+    cap = margin * np.where(tau > 0.0, push, pull) * (1.0 - QP_CAP_RTOL)
+    at_cap = np.abs(tau) >= cap
+    return float(at_cap[stance].sum() / (3.0 * stance.sum()))
 
 
 def recovered_speed_m_s(result: WalkResult) -> float | None:
@@ -320,9 +649,11 @@ def command_errors(result: WalkResult) -> tuple[tuple[float, float, float], ...]
         if win.sum() < 2 or t[win][-1] - t[win][0] < period - 1e-6:
             continue
         yaw = np.unwrap(result.trunk_rpy_rad[win, 2])
-        v = result.trunk_velocity_m_s[win, :2].mean(axis=0)
-        c, s = math.cos(float(yaw.mean())), math.sin(float(yaw.mean()))
-        v_heading = np.array([c * v[0] + s * v[1], -s * v[0] + c * v[1]])
+        v = result.trunk_velocity_m_s[win, :2]
+        c, s = np.cos(yaw), np.sin(yaw)  # each sample in its own heading frame (a turn's arc)
+        v_heading = np.array(
+            [(c * v[:, 0] + s * v[:, 1]).mean(), (c * v[:, 1] - s * v[:, 0]).mean()]
+        )
         vx, vy, wz = command.at(start)
         speed_error = float(np.hypot(*(v_heading - (vx, vy)))) / max(math.hypot(vx, vy), 0.1)
         tt = result.t[win]
@@ -371,14 +702,6 @@ def walk_metrics(result: WalkResult) -> WalkMetrics:
         )
         if measured
         else None,
-        max_slip_m=contact_slip_m(
-            result.t,
-            result.foot_velocity_m_s,
-            result.foot_angular_velocity_rad_s,
-            result.stance,
-            START_S,
-        ),
-        max_foot_travel_m=stance_slip_m(result.t, result.foot_position_m, result.stance, START_S),
         peak_tau_n=np.abs(_acting_forces(result)[w]).max(axis=0) if measured else None,
         saturated_fraction=result.saturated_fraction,
         recovered_speed_m_s=recovered_speed_m_s(result),
@@ -387,4 +710,39 @@ def walk_metrics(result: WalkResult) -> WalkMetrics:
         pushed=spec.push is not None,
         terrain=spec.terrain.kind,
         command_errors=command_errors(result),
+        **_contact_figures(result, measured),
     )
+
+
+def _contact_figures(result: WalkResult, measured: bool) -> dict[str, Any]:
+    """The :class:`WalkMetrics` fields of the physical stances and the QP's cap.
+
+    Args:
+        result: The simulated walk.
+        measured: Whether anything was recorded after the start-up.
+    """
+    t = result.t
+    runs = _since(t, windows(foot_contact(result.contact_force_n)), START_S)
+    skip = impact_samples(t, runs)
+    slip = impact = None
+    if t.size >= 2:
+        path = contact_point_path_m(t, result.foot_velocity_m_s, result.foot_angular_velocity_rad_s)
+        slip = window_travel(t, path, runs, skip)
+        first_ms = Windows(runs.leg, runs.first, np.minimum(runs.first + skip + 1, runs.stop))
+        impact = window_travel(t, path, first_ms)
+    travel = window_travel(t, result.foot_position_m, runs, skip)
+    early = touchdowns(t, result.contact_force_n, result.stance, START_S)
+    return {
+        "max_slip_m": None if slip is None else slip.travel_m,
+        "max_slip_at": None if slip is None else (LEG_NAMES[slip.leg], slip.t_s),
+        "max_foot_travel_m": None if travel is None else travel.travel_m,
+        "flagged_slip_m": flagged_slip_m(
+            t, result.foot_velocity_m_s, result.foot_angular_velocity_rad_s, result.stance, START_S
+        ),
+        "touchdown_slide_m": None if impact is None else impact.travel_m,
+        "contact_stances": early.stances if measured else None,
+        "early_touchdowns": early.early if measured else None,
+        "early_touchdown_lead_s": early.mean_lead_s,
+        "early_touchdown_force_n": early.max_force_n,
+        "qp_cap_fraction": qp_cap_fraction(result),
+    }
