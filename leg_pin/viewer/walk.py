@@ -78,6 +78,11 @@ class WalkFigures(Protocol):
         ...
 
     @property
+    def qp_cap_fraction(self) -> float | None:
+        """Fraction of samples x stance cylinders on the stance QP's cap (not a target)."""
+        ...
+
+    @property
     def recovered_speed_m_s(self) -> float | None:
         """Mean speed over the period ending 2 s after a push [m/s]."""
         ...
@@ -152,19 +157,30 @@ def _figure_items(m: WalkFigures) -> list[str]:
     items = []
     if m.mean_speed_m_s is not None and m.speed_error is not None:
         figure = f"walked {m.mean_speed_m_s:.3f} m/s, {100 * m.speed_error:.1f} % off"
-        items.append(_judged(figure, f"within {100 * speed:g} %", checks["speed"]))
+        if "speed" in checks:
+            items.append(_judged(figure, f"within {100 * speed:g} %", checks["speed"]))
+        else:  # under a velocity command: judged change by change
+            items.append(f"{figure} (a velocity command: judged after each change)")
     if m.max_roll_deg is not None and m.max_pitch_deg is not None:
         figure = f"|roll| <= {m.max_roll_deg:.2f} deg, |pitch| <= {m.max_pitch_deg:.2f} deg"
         items.append(_judged(figure, f"{tilt:g} deg", checks["attitude"]))
     if m.height_error_m is not None:
         figure = f"trunk height within {1e3 * m.height_error_m:.1f} mm"
-        items.append(_judged(figure, f"{1e3 * height:g} mm", checks["height"]))
+        if "height" in checks:
+            items.append(_judged(figure, f"{1e3 * height:g} mm", checks["height"]))
+        else:
+            items.append(f"{figure} above the ground (off flat ground: reported, not a target)")
     if m.max_slip_m is not None:
         figure = f"stance-foot slip <= {1e3 * m.max_slip_m:.2f} mm"
         items.append(_judged(figure, f"{1e3 * slip:g} mm", checks["slip"]))
     if m.saturated_fraction is not None:
         figure = f"cylinders at their limit {100 * m.saturated_fraction:.2f} % of the time"
         items.append(_judged(figure, f"<= {100 * saturated:g} %", checks["forces"]))
+    if m.qp_cap_fraction is not None:
+        items.append(
+            f"stance cylinders on the QP's cap {100 * m.qp_cap_fraction:.2f} % "
+            "(reported, not a target)"
+        )
     if m.recovered_speed_m_s is not None and m.recovery_error is not None:
         figure = (
             f"speed after the push {m.recovered_speed_m_s:.3f} m/s, "
@@ -238,8 +254,13 @@ def walk_caption(result: WalkResult, metrics: WalkFigures, frames: int, fps: flo
         f"period {trot.period_s:g} s{extras}) after a {START_S:g} s start-up"
     )
     if s.push is not None:
+        way = (
+            "sideways"
+            if s.push.direction_deg % 180.0 == 90.0
+            else f"at {s.push.direction_deg:g} deg from the walking direction"
+        )
         commanded += (
-            f"; pushed {s.push.force_n:g} N sideways for {s.push.duration_s:g} s "
+            f"; pushed {s.push.force_n:g} N {way} for {s.push.duration_s:g} s "
             f"at {s.push.start_s:g} s"
         )
     items = _figure_items(metrics)

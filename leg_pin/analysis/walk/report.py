@@ -21,13 +21,24 @@ from typing import Any
 import numpy as np
 
 from ..._util.atomic import save_figure, write_atomic
+from ...control.stance_qp import QPSettings
 from ...model.description import ACTUATED_JOINTS
 from ...model.quadruped_description import LEG_NAMES
 from ...motion.gait import DIRECTIONS
 from ...sim.servo_trot import TrotResult
 from ...sim.walk import PUSH_RECOVERY_S, RECORD_HZ, START_S, WalkResult
 from .hydraulic_report import HydraulicFigures, hydraulic_figures
-from .metrics import PUSH_SPEED_TOLERANCE, WalkMetrics, walk_metrics
+from .metrics import (
+    COMMAND_SETTLE_S,
+    COMMAND_SPEED_TOLERANCE,
+    COMMAND_YAW_RATE_TOLERANCE,
+    CONTACT_THRESHOLD_N,
+    EARLY_TOUCHDOWN_S,
+    IMPACT_S,
+    PUSH_SPEED_TOLERANCE,
+    WalkMetrics,
+    walk_metrics,
+)
 
 #: Frames per second of the viewer page.
 VIEWER_FPS = 25.0
@@ -167,6 +178,10 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "duration_s": s.duration_s,
         "actuation": s.actuation,
         "model": s.model,
+        "terrain": str(s.terrain),
+        "state": s.state,
+        "command": None if s.command is None else str(s.command),
+        "change": None if s.change.neutral else s.change.describe(),
         "start_up_s": START_S,
         "push": None
         if s.push is None
@@ -175,6 +190,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
             "duration_s": s.push.duration_s,
             "start_s": s.push.start_s,
             "impulse_n_s": s.push.impulse_n_s,
+            "direction_deg": s.push.direction_deg,
         },
         "fell_at_s": r.fell_at_s,
         "fell_during_start_up": None if r.fell_at_s is None else r.fell_at_s < START_S,
@@ -187,7 +203,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "max_pitch_deg": m.max_pitch_deg,
         "height_error_m": m.height_error_m,
         "max_slip_m": m.max_slip_m,
-        "max_foot_travel_m": m.max_foot_travel_m,
+        **_contact_summary(m),
         "peak_tau_n": None
         if peaks is None
         else {
@@ -195,6 +211,7 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
             for k, leg in enumerate(LEG_NAMES)
         },
         "saturated_fraction": m.saturated_fraction,
+        "qp_cap_fraction": m.qp_cap_fraction,
         "recovered_speed_m_s": m.recovered_speed_m_s,
         "qp_solves": r.qp_solves,
         "qp_fallbacks": r.qp_fallbacks,
@@ -211,6 +228,26 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         "checks": m.checks(),
         "not_measured": m.not_measured,
         "met": m.met,
+    }
+
+
+def _contact_summary(m: WalkMetrics) -> dict[str, Any]:
+    """The summary's entries of the physical stances (None: not measured)."""
+    return {
+        "max_slip_at": None
+        if m.max_slip_at is None
+        else {"leg": m.max_slip_at[0], "touchdown_s": m.max_slip_at[1]},
+        "max_foot_travel_m": m.max_foot_travel_m,
+        "flagged_slip_m": m.flagged_slip_m,
+        "touchdown_slide_m": m.touchdown_slide_m,
+        "contact": {
+            "threshold_n": CONTACT_THRESHOLD_N,
+            "impact_s": IMPACT_S,
+            "stances": m.contact_stances,
+            "early_touchdowns": m.early_touchdowns,
+            "early_touchdown_lead_s": m.early_touchdown_lead_s,
+            "early_touchdown_force_n": m.early_touchdown_force_n,
+        },
     }
 
 
@@ -256,7 +293,12 @@ def _figures(m: WalkMetrics) -> dict[str, str | None]:
     if m.height_error_m is not None:
         out["height"] = f"within {_mm(m.height_error_m)} of nominal"
     if m.max_slip_m is not None:
-        out["slip"] = f"<= {_mm(m.max_slip_m)}"
+        where = (
+            ""
+            if m.max_slip_at is None
+            else " ({}, touchdown at t = {:.3f} s)".format(*m.max_slip_at)
+        )
+        out["slip"] = f"<= {_mm(m.max_slip_m)}{where}"
     if m.saturated_fraction is not None:
         peak = NOT_MEASURED if m.peak_tau_n is None else f"{m.peak_tau_n.max():.0f} N"
         out["forces"] = (
@@ -265,6 +307,11 @@ def _figures(m: WalkMetrics) -> dict[str, str | None]:
     if m.recovered_speed_m_s is not None and m.recovery_error is not None:
         out["push recovery"] = (
             f"{m.recovered_speed_m_s:.4f} m/s, {100 * m.recovery_error:.2f} % off"
+        )
+    if m.command_errors:
+        out["command"] = "; ".join(
+            f"from {t:g} s: velocity {100 * e:.1f} % off, yaw rate {w:.3f} rad/s off"
+            for t, e, w in m.command_errors
         )
     return out
 
@@ -276,11 +323,21 @@ def _target_lines(m: WalkMetrics) -> list[str]:
         "speed": ("mean speed", f"<= {100 * speed:g} %"),
         "attitude": ("attitude", f"<= {tilt:g} deg"),
         "height": ("trunk height", f"{1e3 * height:g} mm"),
-        "slip": ("stance-foot slip (contact point, middle 80 %)", f"{1e3 * slip:g} mm"),
+        "slip": (
+            f"stance-foot slip (contact point, physical contact from {1e3 * IMPACT_S:g} ms "
+            "after touchdown to lift-off)",
+            f"{1e3 * slip:g} mm",
+        ),
         "forces": ("cylinder forces", f"<= {100 * sat:g} % of the time at the limit"),
         "push recovery": (
             f"speed over the period ending {PUSH_RECOVERY_S:g} s after the push",
             f"<= {100 * PUSH_SPEED_TOLERANCE:g} % off",
+        ),
+        "command": (
+            f"velocity command, each change's mean from {COMMAND_SETTLE_S:g} s after it "
+            "(of max(|v_cmd|, 0.1 m/s))",
+            f"<= {100 * COMMAND_SPEED_TOLERANCE:g} %, yaw rate <= "
+            f"{COMMAND_YAW_RATE_TOLERANCE:g} rad/s",
         ),
     }
     figures, checks = _figures(m), m.checks()
@@ -293,7 +350,43 @@ def _target_lines(m: WalkMetrics) -> list[str]:
                 "; foot centre travel, rolling included: "
                 f"{_mm(m.max_foot_travel_m) or NOT_MEASURED}"
             )
+            lines += _contact_lines(m)
+        if name == "forces":
+            cap = m.qp_cap_fraction
+            lines.append(
+                f"  stance cylinders at the QP's cap ({100 * QPSettings().tau_margin:g} % of the "
+                "hydraulic range; reported, not a target): "
+                + (
+                    NOT_MEASURED
+                    if cap is None
+                    else f"{100 * cap:.3f} % of the samples x stance cylinders"
+                )
+            )
     return lines
+
+
+def _contact_lines(m: WalkMetrics) -> list[str]:
+    """The physical stances: touchdown slide, the former slip measure, early touchdowns."""
+    impact, former = _mm(m.touchdown_slide_m), _mm(m.flagged_slip_m)
+    stances = f"  touchdowns (ground force > {CONTACT_THRESHOLD_N:g} N, bounces included): "
+    if m.contact_stances is None or m.early_touchdowns is None:
+        stances += NOT_MEASURED
+    else:
+        stances += (
+            f"{m.contact_stances}, {m.early_touchdowns} early touchdowns (in contact, flagged "
+            f"swing > {1e3 * EARLY_TOUCHDOWN_S:g} ms)"
+        )
+        if m.early_touchdown_lead_s is not None and m.early_touchdown_force_n is not None:
+            stances += (
+                f", mean lead {1e3 * m.early_touchdown_lead_s:.1f} ms, carrying up to "
+                f"{m.early_touchdown_force_n:.0f} N"
+            )
+    return [
+        f"  not judged: contact-point travel over the first {1e3 * IMPACT_S:g} ms of a stance "
+        f"(the impact) {impact or NOT_MEASURED}; over the middle 80 % of the controller's "
+        f"stance flags (the former measure) {former or NOT_MEASURED}",
+        stances,
+    ]
 
 
 def _force_lines(report: WalkReport) -> list[str]:
@@ -331,11 +424,27 @@ def report_text(report: WalkReport) -> str:
         f"(wall {r.wall_s:.1f} s, {r.simulation_s:.1f} s of it outside the controller)"
         + ("" if s.model == "precise" else f"; model {s.model}")
         + ("; hydraulic actuation" if s.actuation == "hydraulic" else ""),
+        f"  ground {s.terrain}; the controller reads "
+        + (
+            "its sensors through its state estimator"
+            if s.state == "estimated"
+            else "the exact state"
+        ),
     ]
+    if s.command is not None:
+        lines.append(f"  velocity command (T:VX:VY:WZ from the measured walk's start): {s.command}")
+    if not s.change.neutral:
+        lines.append(f"  the robot walked differs from the modelled one: {s.change.describe()}")
+    for w in s.wrenches.wrenches:
+        lines.append(
+            f"  wrench: {tuple(w.force_n)} N at {tuple(w.point_m)} m (trunk frame) for "
+            f"{w.duration_s:g} s at {w.start_s:g} s"
+        )
     if s.push is not None:
         lines.append(
-            f"  push: {s.push.force_n:g} N sideways for {s.push.duration_s:g} s at "
-            f"{s.push.start_s:g} s ({s.push.impulse_n_s:g} N s)"
+            f"  push: {s.push.force_n:g} N at {s.push.direction_deg:g} deg from the walking "
+            f"direction for {s.push.duration_s:g} s at {s.push.start_s:g} s "
+            f"({s.push.impulse_n_s:g} N s)"
         )
     lines += _fall_line(r) + _target_lines(m)
     lines += [
