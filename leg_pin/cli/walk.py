@@ -37,6 +37,7 @@ if TYPE_CHECKING:
 
     from ..control.command import VelocityCommand
     from ..model.quadruped_description import QuadrupedParameters
+    from ..sim.experiment import ModelChange, Wrench, WrenchSchedule
     from ..sim.terrain import Terrain
     from ..sim.walk import Push, WalkInterrupted, WalkResult, WalkSpec
 
@@ -104,6 +105,104 @@ def parse_command_option(text: str) -> VelocityCommand:
         return parse_command(text, **COMMAND_LIMITS)
     except LegPinValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _numbers(text: str, count: int, what: str) -> tuple[float, ...]:
+    """``count`` finite comma-separated numbers, or an argparse error naming ``what``."""
+    try:
+        values = tuple(float(p) for p in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) != count or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r} is not {what}")
+    return values
+
+
+def parse_payload(text: str) -> tuple[float, tuple[float, ...]]:
+    """An argparse ``type``: ``KG[@X,Y,Z]``, a payload [kg] at a trunk-frame point [m]."""
+    mass, _, point = text.partition("@")
+    (kg,) = _numbers(mass, 1, "KG[@X,Y,Z] (kilograms, a point in metres)")
+    where = _numbers(point, 3, "KG[@X,Y,Z] (kilograms, a point in metres)") if point else (0.0,) * 3
+    return kg, where
+
+
+def parse_point(text: str) -> tuple[float, ...]:
+    """An argparse ``type``: ``X,Y,Z`` [m]."""
+    return _numbers(text, 3, "X,Y,Z (three finite numbers of metres)")
+
+
+def parse_wrench_option(text: str) -> Wrench:
+    """An argparse ``type``: ``--wrench`` (:func:`~leg_pin.sim.experiment.parse_wrench`)."""
+    from ..errors import LegPinValueError
+    from ..sim.experiment import parse_wrench
+
+    try:
+        return parse_wrench(text)
+    except LegPinValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
+    """The sensing option and what the walked robot differs in from the modelled one."""
+    from ..sim.walk import STATES
+
+    parser.add_argument(
+        "--state",
+        choices=STATES,
+        default="estimated",
+        help="what the controller reads: estimated (the robot's IMU, cylinder and touch sensors "
+        "with noise, 1 ms late, through its state estimator; docs/estimation.md) or perfect "
+        "(MuJoCo's exact state) (default %(default)s)",
+    )
+    parser.add_argument(
+        "--payload",
+        type=parse_payload,
+        default=None,
+        metavar="KG[@X,Y,Z]",
+        help="an unmodelled payload of KG kilograms fixed to the trunk at X,Y,Z m (trunk frame; "
+        "default its centre)",
+    )
+    parser.add_argument(
+        "--com-offset",
+        type=parse_point,
+        default=None,
+        metavar="X,Y,Z",
+        help="the trunk's centre of mass moved by X,Y,Z m (trunk frame), unknown to the controller",
+    )
+    parser.add_argument(
+        "--friction",
+        type=float,
+        default=None,
+        metavar="MU",
+        help="the ground's friction coefficient (default 1)",
+    )
+    parser.add_argument(
+        "--wrench",
+        type=parse_wrench_option,
+        action="append",
+        default=None,
+        metavar="T,S,FX,FY,FZ[,PX,PY,PZ]",
+        help="an external force on the trunk: from T s into the measured walk for S s, FX,FY,FZ N "
+        "(world), at PX,PY,PZ m (trunk frame; default its origin); repeat for more",
+    )
+
+
+def _experiment(args: argparse.Namespace) -> tuple[ModelChange, WrenchSchedule]:
+    """The ``--payload``, ``--com-offset``, ``--friction`` and ``--wrench`` options as objects.
+
+    Raises:
+        LegPinValueError: A value beyond its limit (the library's message).
+    """
+    from ..sim.experiment import ModelChange, WrenchSchedule
+
+    kg, where = args.payload if args.payload is not None else (0.0, (0.0, 0.0, 0.0))
+    change = ModelChange(
+        payload_kg=kg,
+        payload_position_m=where,
+        com_offset_m=args.com_offset or (0.0, 0.0, 0.0),
+        friction=args.friction,
+    )
+    return change, WrenchSchedule(tuple(args.wrench or ()))
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -175,6 +274,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "(quadruped_fast.xml, 1 ms) or learning (quadruped_learning.xml, 2 ms, control at "
         "500 Hz); hydraulic actuation needs the precise one (default %(default)s)",
     )
+    _add_experiment_arguments(parser)
     opt.add_json_option(parser)
     opt.add_quiet_option(parser)
     opt.add_params_option(parser)
@@ -213,6 +313,7 @@ def run(args: argparse.Namespace) -> int:
     push = None if args.push is None else Push(*args.push)
     if push is not None:
         check_push(push, args.period, args.duration)
+    change, wrenches = _experiment(args)
     spec = WalkSpec(
         trot,
         args.duration,
@@ -221,6 +322,9 @@ def run(args: argparse.Namespace) -> int:
         model=args.model,
         terrain=args.terrain or Terrain(),
         command=args.velocity_command,
+        state=args.state,
+        change=change,
+        wrenches=wrenches,
     )
     try:
         result = _simulate(spec, params, opt.show_progress(args))  # checks the gait first

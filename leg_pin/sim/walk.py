@@ -43,6 +43,7 @@ from ..model.quadruped_description import QuadrupedParameters, load_quadruped_pa
 from ..motion.trot import TrotSpec
 from ..quadruped.trot import trot_motion
 from ._walk_model import WalkModel, rpy
+from .experiment import ModelChange, WrenchSchedule
 from .hydraulic_drive import ACTUATIONS, HydraulicDrive, HydraulicTotals
 from .sensors import SensorSuite
 from .terrain import Terrain
@@ -156,6 +157,11 @@ class WalkSpec:
             :class:`~leg_pin.control.estimation.ImuNoise`: a tactical-grade MEMS IMU;
             ``ImuNoise.none()``: exact sensors); only with ``state="estimated"``.
         noise_seed: Seed of the sensors' noise and biases.
+        change: What the robot walked differs in from the one the controller models
+            (:class:`~.experiment.ModelChange`: a payload, a centre-of-mass offset, the ground's
+            friction, an ``MjSpec`` hook of one's own).
+        wrenches: External wrenches on the trunk over time (:class:`~.experiment.WrenchSchedule`,
+            times from the start of the measured walk).
     """
 
     trot: TrotSpec
@@ -168,6 +174,8 @@ class WalkSpec:
     state: str = "estimated"
     noise: ImuNoise | None = None
     noise_seed: int = 0
+    change: ModelChange = ModelChange()
+    wrenches: WrenchSchedule = WrenchSchedule()
 
     def __post_init__(self) -> None:
         """Check the duration, the push, the actuation and the model.
@@ -200,6 +208,7 @@ class WalkSpec:
             raise LegPinValueError(
                 f"walk duration = {d!r} s: must be a number in (0, {MAX_DURATION_S:g}] s"
             )
+        self.wrenches.check_within(d)
         p = self.push
         if p is not None:
             for value, what, lo, hi in (
@@ -701,12 +710,18 @@ def default_controller(spec: WalkSpec, params: QuadrupedParameters) -> TrotContr
 def _spec_editor(
     spec: WalkSpec, hook: Callable[[Any], None] | None
 ) -> Callable[[Any], None] | None:
-    """The MjSpec edit of a walk: its terrain, then the caller's ``hook`` (None: nothing to do)."""
-    if spec.terrain.kind == "flat" and hook is None:
+    """The MjSpec edit of a walk: its terrain, its model change, then the caller's ``hook``.
+
+    None: nothing to do.
+    """
+    change = spec.change.as_hook()
+    if spec.terrain.kind == "flat" and change is None and hook is None:
         return None
 
     def edit(mj_spec: Any) -> None:
         spec.terrain.add_to_spec(mj_spec, spec.heading_rad)
+        if change is not None:
+            change(mj_spec)
         if hook is not None:
             hook(mj_spec)
 
@@ -921,6 +936,10 @@ class _Simulation:
                 angle = self.spec.heading_rad + yaw + math.radians(push.direction_deg)
                 self.push_direction = np.array([math.cos(angle), math.sin(angle), 0.0])
             d.xfrc_applied[body, :3] = push.force_n * self.push_direction
+        if self.spec.wrenches.wrenches:
+            d.xfrc_applied[body] += self.spec.wrenches.applied(
+                t - START_S, d.xpos[body], d.xmat[body], d.xipos[body]
+            )
         if self.drive is None:
             self.mujoco.mj_step(self.model, d, nstep=self.substeps)
         else:

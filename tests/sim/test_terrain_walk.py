@@ -60,3 +60,30 @@ def test_a_push_along_the_walk_is_survived_and_its_recovery_measured(direction_d
     # the recovery (speed within 5 % 2 s after the push) is measured; the target is not met yet
     # at 300 N s forward (6.8 % measured): reported in the issue, not asserted here
     assert m.recovery_error is not None
+
+
+def test_a_wrench_at_the_trunk_origin_acts_as_the_same_push():
+    from leg_pin.sim.experiment import Wrench, WrenchSchedule
+
+    push = Push(300.0, 0.5, 1.0, 90.0)  # 300 N to the left (the trunk's heading is 0 at 1 s)
+    wrench = WrenchSchedule((Wrench(1.0, 0.5, (0.0, 300.0, 0.0)),))
+    pushed = simulate_walk(WalkSpec(TROT, 3.5, push=push, model="fast", state="perfect"))
+    wrenched = simulate_walk(WalkSpec(TROT, 3.5, wrenches=wrench, model="fast", state="perfect"))
+    moved = pushed.trunk_position_m[-1, 1] - pushed.trunk_position_m[0, 1]
+    assert abs(moved) > 0.01  # the push moved the trunk sideways ...
+    gap = np.abs(pushed.trunk_position_m - wrenched.trunk_position_m).max()
+    assert gap <= 2e-3, gap  # ... and the wrench the same within 2 mm (the push's heading)
+
+
+def test_a_payload_and_a_lower_friction_are_walked_with():
+    from leg_pin.sim.experiment import ModelChange
+
+    change = ModelChange(payload_kg=50.0, payload_position_m=(0.1, 0.0, 0.0), friction=0.5)
+    r = simulate_walk(WalkSpec(TROT, 2.0, model="fast", change=change))
+    m = walk_metrics(r)
+    assert r.fell_at_s is None, r.fall_reason
+    assert m.speed_error <= 0.05
+    # the stance feet carry the robot and its payload: the mean vertical ground force
+    weight = float(r.contact_force_n[r.t >= START_S, :, 2].sum(axis=1).mean())
+    robot = r.params.robot_weight + 50.0 * r.params.leg.gravity
+    assert weight == pytest.approx(robot, rel=0.02)
