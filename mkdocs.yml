@@ -83,6 +83,7 @@ nav:
       - Walking: walking.md
       - Terrain: terrain.md
       - Sensors and state estimation: estimation.md
+      - Experiments: experiments.md
       - Fast MuJoCo models: fast-model.md
       - The paper's analyses: paper.md
       - Designing the leg: design.md

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 from .._util.lazy import lazy_exports
 
 if TYPE_CHECKING:
+    from .experiment import ModelChange, Wrench, WrenchSchedule, parse_wrench
     from .sensors import SensorSuite
     from .servo_trot import TrotResult, pinocchio_configurations, simulate_trot
     from .stand import StandResult, simulate_stand, whole_robot_static_forces
@@ -29,6 +30,7 @@ if TYPE_CHECKING:
 
 #: Public name -> submodule that defines it.
 _EXPORTS = {
+    "ModelChange": "experiment",
     "Push": "walk",
     "SensorSuite": "sensors",
     "StandResult": "stand",
@@ -36,6 +38,9 @@ _EXPORTS = {
     "TrotResult": "servo_trot",
     "WalkResult": "walk",
     "WalkSpec": "walk",
+    "Wrench": "experiment",
+    "WrenchSchedule": "experiment",
+    "parse_wrench": "experiment",
     "pinocchio_configurations": "servo_trot",
     "simulate_stand": "stand",
     "simulate_trot": "servo_trot",
@@ -45,6 +50,7 @@ _EXPORTS = {
 }
 
 __all__ = [
+    "ModelChange",
     "Push",
     "SensorSuite",
     "StandResult",
@@ -52,7 +58,10 @@ __all__ = [
     "TrotResult",
     "WalkResult",
     "WalkSpec",
+    "Wrench",
+    "WrenchSchedule",
     "parse_terrain",
+    "parse_wrench",
     "pinocchio_configurations",
     "simulate_stand",
     "simulate_trot",
