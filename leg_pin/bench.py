@@ -180,6 +180,7 @@ def default_walk_measure(repeats: int, clock: Clock, cpu_clock: Clock) -> dict[s
     from .sim.bench import (
         WALK_DURATION_S,
         WALK_TROT,
+        measure_estimator,
         measure_hydraulic_update,
         measure_leg_maps,
         measure_realtime_factors,
@@ -195,6 +196,7 @@ def default_walk_measure(repeats: int, clock: Clock, cpu_clock: Clock) -> dict[s
         time_it, repeats, simulate_hydraulic=lambda: simulate_walk(hydraulic)
     )
     out.update(measure_leg_maps(time_it, repeats))
+    out.update(measure_estimator(time_it, repeats))
     out.update(measure_realtime_factors(time_it, precise_wall_s=out["walk_10s_s"]))
     out.update(measure_hydraulic_update(time_it, repeats))
     return out
@@ -408,6 +410,11 @@ def _walk_lines(m: dict[str, float | str]) -> list[str]:
         lines.append(
             f"walk: the four legs' maps         {m['leg_maps_us']:12.1f} us        "
             f"(CPU {m['leg_maps_cpu_us']:.1f} us; inside the control step)"
+        )
+    if "estimator_update_us" in m:
+        lines.append(
+            f"walk: one state-estimator update  {m['estimator_update_us']:12.1f} us        "
+            f"(CPU {m['estimator_update_cpu_us']:.1f} us; target <= 100 us)"
         )
     if "walk_realtime_factor_fast" in m:
         gap = m["fast_model_loop_gap_max_m"]

@@ -19,6 +19,10 @@
   start-up's wall time counts against the 10 s (the factor of the simulated 12 s is 1.2 times it);
   targets >= 0.5 and >= 2. ``fast_model_loop_gap_max_m``: the fast walk's largest loop gap, every
   recorded sample (target <= 0.5 mm).
+* ``estimator_update_us``: one update of the state estimator
+  (:class:`~leg_pin.control.estimation.StateEstimator`, the Kalman filter fusing the IMU with the
+  legs' kinematics) on the same states' readings, best of the repeats; target <= 100 us (what the
+  estimator adds to a control step).
 * ``hydraulic_update_us``: what the hydraulic drive adds to one MuJoCo step for the twelve
   cylinders (:meth:`~leg_pin.hydraulics.HydraulicActuators.step` and
   :meth:`~leg_pin.hydraulics.HydraulicActuators.force_n`), best of the repeats over
@@ -167,6 +171,51 @@ def measure_leg_maps(
     return {
         "leg_maps_us": 1e6 * timing.wall_s / states,
         "leg_maps_cpu_us": 1e6 * timing.cpu_s / states,
+    }
+
+
+def measure_estimator(
+    time_it: Callable[[Callable[[], object], int], Any], repeats: int, states: int = STEP_STATES
+) -> dict[str, float]:
+    """``estimator_update_us``: one state-estimator update [us], best of ``repeats``.
+
+    :meth:`~leg_pin.control.estimation.StateEstimator.update` on the planned trot's readings (the
+    states of :func:`trot_measurements`: their lengths, rates, contacts, orientation and gyro, the
+    accelerometer at rest), in order, each repeat from the same start.
+
+    Args:
+        time_it: (job, repeats) -> the fastest repeat, with ``wall_s`` and ``cpu_s`` [s].
+        repeats: Repeats (the best is kept).
+        states: Readings per repeat.
+    """
+    from ..control.estimation import SensorReading, StateEstimator
+
+    controller, measurements = trot_measurements(states)
+    params, dt = controller.params, 1e-3
+    estimator = StateEstimator(params, dt)
+    specific_force = np.array([0.0, 0.0, params.leg.gravity])
+    readings = [
+        SensorReading(
+            t_s=i * dt,
+            rotation=m.trunk_rotation,
+            gyro_rad_s=m.trunk_angular_velocity_rad_s,
+            accel_m_s2=specific_force,
+            lengths_m=m.lengths_m,
+            rates_m_s=m.rates_m_s,
+            touch=m.contact,
+        )
+        for i, m in enumerate(measurements)
+    ]
+
+    def run() -> None:
+        estimator.reset(np.zeros(3))
+        for reading in readings:
+            estimator.update(reading)
+
+    timing = time_it(run, repeats)
+    return {
+        "estimator_update_us": 1e6 * timing.wall_s / states,
+        "estimator_update_cpu_us": 1e6 * timing.cpu_s / states,
     }
 
 

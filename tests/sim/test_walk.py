@@ -275,3 +275,13 @@ def test_check_gait_accepts_the_default_walk():
         d["direction"], d["step"], d["lift"], d["period"], height_m=params.leg.nominal_height
     )
     assert check_gait(WalkSpec(trot, d["duration"]), params) is None
+
+
+def test_estimator_benchmark_times_one_update_per_reading():
+    from leg_pin.bench import best_of
+    from leg_pin.sim.bench import measure_estimator
+
+    wall, cpu = TickClock([0.0004, 0.0002]), TickClock([0.0004, 0.00018])
+    m = measure_estimator(lambda job, n: best_of(job, n, wall, cpu), 2, states=4)
+    assert m["estimator_update_us"] == pytest.approx(1e6 * 0.0002 / 4)
+    assert m["estimator_update_cpu_us"] == pytest.approx(1e6 * 0.00018 / 4)
