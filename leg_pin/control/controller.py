@@ -378,11 +378,16 @@ class TrotController:
         ref = self.command(m.t_s)
         dt = 0.0 if self._t_last is None else max(m.t_s - self._t_last, 0.0)
         self._t_last = m.t_s
-        forward, left = self.reference.settings.catch_up_m
-        ex, ey, _ = (self._catch_up_m + dt * (ref.velocity_m_s - m.trunk_velocity_m_s)).tolist()
+        settings = self.reference.settings
+        forward, left = settings.catch_up_m
+        rate = settings.catch_up_rate_m_s
         c, sn = math.cos(ref.yaw_rad), math.sin(ref.yaw_rad)
-        f = min(max(c * ex + sn * ey, -forward), forward)  # bounded in the heading frame
-        lat = min(max(-sn * ex + c * ey, -left), left)
+        (ex, ey, _), (dx, dy, _) = self._catch_up_m, ref.velocity_m_s - m.trunk_velocity_m_s
+        # in the heading frame: the error's rate bounded (a push is not integrated), the sum too
+        df = min(max(c * dx + sn * dy, -rate), rate)
+        dl = min(max(-sn * dx + c * dy, -rate), rate)
+        f = min(max(c * ex + sn * ey + dt * df, -forward), forward)
+        lat = min(max(-sn * ex + c * ey + dt * dl, -left), left)
         self._catch_up_m = np.array([c * f - sn * lat, sn * f + c * lat, 0.0])
         self._target_rotation = plane.heading_rotation(ref.yaw_rad)
 

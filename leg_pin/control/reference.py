@@ -39,11 +39,16 @@ class ReferenceSettings:
             Forward the stance forces alone cannot hold the speed (their moment about the centre
             of mass limits them): 0.15 m brings the mean speed within 0.1 % on flat ground and a
             10 deg ramp (0.05 m left it 5 % slow); sideways 0.05 m.
+        catch_up_rate_m_s: Largest velocity error the integral takes, per axis [m/s]: a steady
+            error (a few cm/s) is integrated whole, a push's (1-2 m/s) at this rate only, so the
+            robot does not slow down afterwards to give the push's distance back (with the whole
+            error, 450 N s forward left the speed 17 % low 1-2 s after the push).
     """
 
     accel_m_s2: float = 1.0
     yaw_accel_rad_s2: float = 1.0
     catch_up_m: tuple[float, float] = (0.15, 0.05)
+    catch_up_rate_m_s: float = 0.05
 
 
 @dataclass(frozen=True)
