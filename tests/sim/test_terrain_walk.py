@@ -1,10 +1,12 @@
 """Walks off flat ground (fast model, short): up a 10 deg ramp, onto a 5 cm kerb, pushed along.
 
-The controller reads the exact state here (``WalkSpec`` has no estimator yet); the targets are the
+The controller reads its sensors through its state estimator (the default); the targets are the
 issue's: no fall, speed within 5 %, attitude relative to the local ground (the plane of the terrain
-under the feet, :func:`~leg_pin.analysis.walk.metrics.local_attitude_rad`) within 2 deg on a ramp
-and 3 deg over a kerb. The ramp's foot is a transition the controller lags (measured 2.8 deg at
-10 deg): on the ramp proper, from 1.5 s after the trunk passes its foot, the 2 deg hold.
+where the feet stand or last stood, :func:`~leg_pin.analysis.walk.metrics.local_attitude_rad`)
+within 2 deg on a ramp and 3 deg over a kerb. At the ramp's foot the local ground changes by a
+step at each touchdown, which the trunk follows in about 0.1 s (1.9 deg at 10 deg over the whole
+walk, measured); the test holds the 2 deg on the ramp proper, from 1.5 s after the trunk passes its
+foot, where nothing but the controller's tracking counts.
 """
 
 from __future__ import annotations

@@ -596,11 +596,12 @@ def recovered_speed_m_s(result: WalkResult) -> float | None:
 def local_attitude_rad(result: WalkResult) -> np.ndarray:
     """Roll and pitch of the trunk relative to the local ground, (N, 2) [rad].
 
-    The local ground: the least-squares plane through the terrain under the four feet (what the
-    robot stands across: on a ramp its surface; over a ramp's foot, a kerb or tiles the plane of
-    the ground under its feet). Its frame: the trunk's heading on that plane, level across it (what
-    the controller aims at: pitched with a ramp, level across a cross slope). On flat ground, the
-    trunk's roll and pitch.
+    The local ground: the least-squares plane through the terrain where the four feet stand, or
+    last stood (a swinging foot's last contact, :func:`foot_contact`): what the robot stands on,
+    on a ramp its surface; over a ramp's foot, a kerb or tiles the plane of the ground under its
+    feet. Its frame: the trunk's heading on that plane, level across it (what the controller aims
+    at: pitched with a ramp, level across a cross slope). On flat ground, the trunk's roll and
+    pitch.
 
     Args:
         result: The simulated walk.
@@ -609,7 +610,12 @@ def local_attitude_rad(result: WalkResult) -> np.ndarray:
     if spec.terrain.kind == "flat" or rpy.shape[0] == 0:
         return rpy[:, :2].copy()
     c, s = np.cos(rpy[:, 2]), np.sin(rpy[:, 2])
-    x, y = result.foot_position_m[..., 0], result.foot_position_m[..., 1]  # (N, 4)
+    contact = foot_contact(result.contact_force_n)  # (N, 4)
+    contact[0] = True  # the start: every foot stands
+    index = np.where(contact, np.arange(len(contact))[:, None], 0)
+    last = np.maximum.accumulate(index, axis=0)  # each foot's last sample in contact
+    feet = result.foot_position_m[last, np.arange(4)]
+    x, y = feet[..., 0], feet[..., 1]  # (N, 4)
     z = spec.terrain.height_m(x, y, spec.heading_rad)
     dx, dy, dz = (a - a.mean(axis=1, keepdims=True) for a in (x, y, z))
     sxx, sxy, syy = (dx * dx).sum(1), (dx * dy).sum(1), (dy * dy).sum(1)
