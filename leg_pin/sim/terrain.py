@@ -317,6 +317,32 @@ class Terrain:
             return self._tile_height(x, y)
         return np.zeros_like(x)
 
+    def edge_distance_m(
+        self, x_m: ArrayLike, y_m: ArrayLike, heading_rad: float = 0.0
+    ) -> np.ndarray:
+        """Horizontal distance from world points to the nearest edge of the ground [m].
+
+        An edge: where the height jumps (a kerb's, a tile's sides, the tiled area's border);
+        infinite on ground without one (flat, a ramp, a cross slope).
+
+        Args:
+            x_m: World x of the points [m], any shape (broadcast with ``y_m``).
+            y_m: World y of the points [m].
+            heading_rad: The walking direction in the world [rad].
+        """
+        x, y = _walking_frame(x_m, y_m, heading_rad)
+        if self.kind == "step" and self.rise_m != 0.0:
+            return np.abs(x - self.start_m)
+        if self.kind != "tiles":
+            return np.full_like(x, np.inf)
+        # the tiles' sides: the grid's lines, each over the tiled area's span
+        hw, rows, columns = TILES_HALF_WIDTH_M, _TILE_ROWS, _TILE_COLUMNS
+        across = TILES_START_M + TILE_M * np.clip(np.round((x - TILES_START_M) / TILE_M), 0, rows)
+        along = -hw + TILE_M * np.clip(np.round((y + hw) / TILE_M), 0, columns)
+        to_across = np.hypot(x - across, y - np.clip(y, -hw, hw))
+        to_along = np.hypot(y - along, x - np.clip(x, TILES_START_M, TILES_END_M))
+        return np.minimum(to_across, to_along)
+
     def _tile_height(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """The tiles' height at walking-frame points [m].
 

@@ -433,3 +433,33 @@ def test_the_tilted_start_pose_stands_the_feet_on_the_ground(text, heading):
         n = terrain.normal(centre[0], centre[1], heading)
         # the sphere touches the surface: its centre one radius above it along the normal
         assert abs((centre - ground) @ n - radius) < 1e-12, (foot, (centre - ground) @ n)
+
+
+@pytest.mark.parametrize("spec", ["step:0.1@2", "step:-0.05", "tiles:0.05:3"])
+@pytest.mark.parametrize("heading", [0.0, math.pi / 2])
+def test_edge_distance_is_the_distance_to_the_nearest_jump_of_height(spec, heading):
+    """Against a brute force: the nearest of dense points where the height jumps (walking frame)."""
+    terrain = parse_terrain(spec)
+    rng = np.random.default_rng(7)
+    u, v = rng.uniform(-1.0, 6.0, 300), rng.uniform(-3.0, 3.0, 300)
+    c, s = math.cos(heading), math.sin(heading)
+    x, y = c * u - s * v, s * u + c * v  # walking frame -> world
+    grid = np.arange(-3.0, 7.0, 1e-3)
+    if terrain.kind == "step":
+        edges = np.stack([np.full_like(grid, terrain.start_m), grid], axis=-1)
+    else:
+        sides_y = np.arange(0, 17) * 0.25 - 2.0  # lines along x, over x in [1, 6] m
+        sides_x = 1.0 + 0.25 * np.arange(21)  # lines across, over |y| <= 2 m
+        along, across = grid[(grid >= 1.0) & (grid <= 6.0)], np.linspace(-2.0, 2.0, 4001)
+        edges = np.concatenate(
+            [
+                np.stack(np.meshgrid(along, sides_y), axis=-1).reshape(-1, 2),
+                np.stack(np.meshgrid(sides_x, across), axis=-1).reshape(-1, 2),
+            ]
+        )
+    brute = np.min(np.hypot(u[:, None] - edges[None, :, 0], v[:, None] - edges[None, :, 1]), axis=1)
+    if terrain.kind == "tiles":  # the brute force's lines stop at x = 6 m: points near it are out
+        keep = u < 5.5
+        u, brute, x, y = u[keep], brute[keep], x[keep], y[keep]
+    assert np.allclose(terrain.edge_distance_m(x, y, heading), brute, atol=3e-3)
+    assert np.all(np.isinf(parse_terrain("ramp:10").edge_distance_m(x, y, heading)))
