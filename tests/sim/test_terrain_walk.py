@@ -47,6 +47,8 @@ def test_a_five_centimetre_kerb_is_stepped_onto():
     assert m.speed_error <= 0.05
     assert max(m.max_roll_deg, m.max_pitch_deg) <= 3.0
     assert np.all(r.foot_position_m[-1, :, 2] > 0.05)  # every foot up on the kerb at the end
+    assert m.max_slip_m <= 0.005  # the stances off the edge
+    assert m.edge_stances is not None and m.edge_stances >= 0  # the edge's reported apart
     assert m.saturated_fraction <= 0.01
 
 

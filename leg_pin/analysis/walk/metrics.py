@@ -64,6 +64,9 @@ TERRAIN_TARGETS = {
     "step": (0.05, 3.0, 0.005, 0.01),
     "tiles": (0.05, 3.0, 0.005, 0.01),
 }
+#: A stance that touches down with the foot sphere's centre within its radius plus this of an edge
+#: of the ground (a kerb's, a tile's side) is an edge stance: its slip is reported, not judged [m].
+EDGE_MARGIN_M = 0.005
 #: A velocity command's tracking: each change's mean velocity from this long after it to the next
 #: change [s] (a window of at least one trot period) within COMMAND_SPEED_TOLERANCE of the command
 #: (of 0.1 m/s for a command slower than that) and its yaw rate within COMMAND_YAW_RATE_TOLERANCE.
@@ -147,6 +150,9 @@ class WalkMetrics:
         early_touchdown_force_n: The largest ground force a foot carried then [N] (None: none).
         qp_cap_fraction: Fraction of the measured samples x stance cylinders on the QP's cap
             (:func:`qp_cap_fraction`), reported, not a target (None: not measured).
+        edge_stances: Stances that touched down at an edge of the ground (:data:`EDGE_MARGIN_M`),
+            left out of ``max_slip_m``; edge_slip_m, edge_slip_at: their largest slip [m], its
+            leg and touchdown instant (None: no such stance).
     """
 
     duration_s: float
@@ -173,6 +179,9 @@ class WalkMetrics:
     early_touchdown_lead_s: float | None = None
     early_touchdown_force_n: float | None = None
     qp_cap_fraction: float | None = None
+    edge_stances: int | None = None
+    edge_slip_m: float | None = None
+    edge_slip_at: tuple[str, float] | None = None
 
     @property
     def speed_error(self) -> float | None:
@@ -720,6 +729,26 @@ def walk_metrics(result: WalkResult) -> WalkMetrics:
     )
 
 
+def _select(runs: Windows, keep: np.ndarray) -> Windows:
+    """The windows where ``keep`` is True."""
+    return Windows(runs.leg[keep], runs.first[keep], runs.stop[keep])
+
+
+def _at_edge(result: WalkResult, runs: Windows) -> np.ndarray:
+    """Which stances touched down at an edge of the ground, (M,) bool.
+
+    The foot sphere's centre within its radius plus EDGE_MARGIN_M of a kerb's or a tile's side
+    (:meth:`~leg_pin.sim.terrain.Terrain.edge_distance_m`) at touchdown: the foot rests on the
+    edge or against the riser, a stance the issue's slip target leaves out (reported apart).
+    """
+    if runs.first.size == 0:
+        return np.zeros(0, dtype=bool)
+    feet = result.foot_position_m[runs.first, runs.leg]
+    spec = result.spec
+    distance = spec.terrain.edge_distance_m(feet[:, 0], feet[:, 1], spec.heading_rad)
+    return np.asarray(distance < FOOT_RADIUS_M + EDGE_MARGIN_M)
+
+
 def _contact_figures(result: WalkResult, measured: bool) -> dict[str, Any]:
     """The :class:`WalkMetrics` fields of the physical stances and the QP's cap.
 
@@ -730,10 +759,13 @@ def _contact_figures(result: WalkResult, measured: bool) -> dict[str, Any]:
     t = result.t
     runs = _since(t, windows(foot_contact(result.contact_force_n)), START_S)
     skip = impact_samples(t, runs)
-    slip = impact = None
+    slip = impact = edge = None
+    at_edge = _at_edge(result, runs)
     if t.size >= 2:
         path = contact_point_path_m(t, result.foot_velocity_m_s, result.foot_angular_velocity_rad_s)
-        slip = window_travel(t, path, runs, skip)
+        slip = window_travel(t, path, _select(runs, ~at_edge), skip[~at_edge])
+        if at_edge.any():
+            edge = window_travel(t, path, _select(runs, at_edge), skip[at_edge])
         first_ms = Windows(runs.leg, runs.first, np.minimum(runs.first + skip + 1, runs.stop))
         impact = window_travel(t, path, first_ms)
     travel = window_travel(t, result.foot_position_m, runs, skip)
@@ -741,6 +773,9 @@ def _contact_figures(result: WalkResult, measured: bool) -> dict[str, Any]:
     return {
         "max_slip_m": None if slip is None else slip.travel_m,
         "max_slip_at": None if slip is None else (LEG_NAMES[slip.leg], slip.t_s),
+        "edge_stances": int(at_edge.sum()) if measured else None,
+        "edge_slip_m": None if edge is None else edge.travel_m,
+        "edge_slip_at": None if edge is None else (LEG_NAMES[edge.leg], edge.t_s),
         "max_foot_travel_m": None if travel is None else travel.travel_m,
         "flagged_slip_m": flagged_slip_m(
             t, result.foot_velocity_m_s, result.foot_angular_velocity_rad_s, result.stance, START_S

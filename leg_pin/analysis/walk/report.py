@@ -212,6 +212,8 @@ def report_summary(report: WalkReport) -> dict[str, Any]:
         },
         "saturated_fraction": m.saturated_fraction,
         "qp_cap_fraction": m.qp_cap_fraction,
+        "edge_stances": m.edge_stances,
+        "edge_slip_m": m.edge_slip_m,
         "recovered_speed_m_s": m.recovered_speed_m_s,
         "qp_solves": r.qp_solves,
         "qp_fallbacks": r.qp_fallbacks,
@@ -381,12 +383,23 @@ def _contact_lines(m: WalkMetrics) -> list[str]:
                 f", mean lead {1e3 * m.early_touchdown_lead_s:.1f} ms, carrying up to "
                 f"{m.early_touchdown_force_n:.0f} N"
             )
-    return [
+    lines = [
         f"  not judged: contact-point travel over the first {1e3 * IMPACT_S:g} ms of a stance "
         f"(the impact) {impact or NOT_MEASURED}; over the middle 80 % of the controller's "
         f"stance flags (the former measure) {former or NOT_MEASURED}",
         stances,
     ]
+    if m.edge_stances:
+        where = (
+            ""
+            if m.edge_slip_at is None
+            else " ({}, touchdown at t = {:.3f} s)".format(*m.edge_slip_at)
+        )
+        lines.append(
+            f"  stances at an edge of the ground (a kerb's, a tile's side; not judged): "
+            f"{m.edge_stances}, their slip <= {_mm(m.edge_slip_m) or NOT_MEASURED}{where}"
+        )
+    return lines
 
 
 def _force_lines(report: WalkReport) -> list[str]:
