@@ -58,7 +58,7 @@ from .reference import (
 )
 from .schedule import LegPhase, TrotSchedule
 from .stance_qp import QPSettings, StanceQP, StanceSolution
-from .swing import SwingSettings, foothold, swing_target
+from .swing import FootTarget, SwingSettings, foothold, swing_target
 
 #: The robot stands when its command is rest and its reference velocity has come below this
 #: [m/s] (and its yaw rate below STAND_YAW_RATE_RAD_S [rad/s]); it trots again when the command
@@ -238,6 +238,12 @@ class _SwingMemory:
     hold_xy_m: np.ndarray = field(default_factory=lambda: np.full((4, 2), np.nan))
     was_stance: np.ndarray = field(default_factory=lambda: np.ones(4, dtype=bool))
     horizontal_from_s: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    rising: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=bool))
+    hurried: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=bool))
+    rose: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=bool))
+    rise_to_m: np.ndarray = field(default_factory=lambda: np.full((4, 3), np.nan))
+    target_m: np.ndarray = field(default_factory=lambda: np.full((4, 3), np.nan))
+    target_velocity_m_s: np.ndarray = field(default_factory=lambda: np.zeros((4, 3)))
 
 
 class TrotController:
@@ -317,6 +323,7 @@ class TrotController:
         self.workspace_holds = 0
         self.limit_holds = 0
         self.hurries = 0
+        self.stumbles = 0
         limits = params.leg.limits
         self._roll_limit_rad = min(abs(limits.phi_min), abs(limits.phi_max))
         self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
@@ -343,6 +350,7 @@ class TrotController:
             return False
         sch = self.schedule
         self.schedule = dataclasses.replace(sch, start_s=sch.start_s - (left - s.hurry_s))
+        self._memory.hurried |= swinging
         self.hurries += 1
         return True
 
@@ -455,9 +463,21 @@ class TrotController:
         legs = self.maps.feet(lengths, m.rates_m_s, self._jacobian)
         feet_w = m.trunk_position_m + (rot @ (self.hips_m + legs.foot_m).T).T
         contact = np.asarray(m.contact, dtype=bool)
-        # a swing foot touching in the second part of its swing has landed early (a higher ground)
+        # a swing foot touching in the second part of its swing has landed early (a higher ground),
+        # unless it is still short of its foothold: then it has stumbled on a riser (once a swing)
         early = phase.phase_time_s >= self.swing.early_touchdown_fraction * phase.phase_duration_s
-        stance = contact & (phase.stance | early)
+        mem = self._memory
+        lag = mem.target_m[:, :2] - feet_w[:, :2]  # behind its path's last target, along it
+        heading = mem.target_velocity_m_s[:, :2]
+        speed = np.linalg.norm(heading, axis=1)
+        behind = np.einsum("ki,ki->k", lag, heading) > self.swing.arrive_m * np.maximum(speed, 1e-9)
+        stumbled = contact & ~phase.stance & early & behind & ~mem.rose & ~mem.rising
+        stumbled &= ~mem.hurried  # a swing brought down early is behind its path by design
+        if stumbled.any():  # it rises the lift height where it is, then goes on (swing_targets)
+            mem.rising |= stumbled
+            mem.rise_to_m[stumbled] = feet_w[stumbled] + [0.0, 0.0, self.trot.lift_m]
+            self.stumbles += int(stumbled.sum())
+        stance = contact & (phase.stance | early) & ~(mem.rising & ~phase.stance)
         if stance.sum() < 2:  # a handover before the new pair has landed: the old one still carries
             stance = stance | (self._memory.was_stance & contact)
         com = m.trunk_position_m + rot @ self.body.com_m
@@ -493,6 +513,8 @@ class TrotController:
             mem.start_m[legs[lifted]] = feet_w[legs[lifted]]
             mem.hold_xy_m[legs[lifted]] = feet_w[legs[lifted], :2]
             mem.horizontal_from_s[legs[lifted]] = 0.0
+            mem.rising[legs[lifted]] = mem.rose[legs[lifted]] = False
+            mem.hurried[legs[lifted]] = False
         hips_w = (rot @ self.hips_m[legs].T).T
         scheduled = phase.stance[legs]
         timed = np.where(np.isfinite(phase.phase_duration_s[legs]), phase.phase_time_s[legs], 0.0)
@@ -533,12 +555,41 @@ class TrotController:
             self.swing,
             mem.horizontal_from_s[legs],
         )
+        self._rise(legs, feet_w, phase, target)
+        mem.target_m[legs] = target.position_m
+        mem.target_velocity_m_s[legs] = target.velocity_m_s
         hip_velocity = m.trunk_velocity_m_s + _cross(sensed.omega_w, hips_w)
         pos[legs] = (target.position_m - m.trunk_position_m - hips_w) @ rot
         vel[legs] = (target.velocity_m_s - hip_velocity) @ rot
         acc[legs] = target.acceleration_m_s2 @ rot
         world[legs] = target.position_m
         return SwingTargets(pos, vel, acc, world)
+
+    def _rise(
+        self, legs: np.ndarray, feet_w: np.ndarray, phase: LegPhase, target: FootTarget
+    ) -> None:
+        """A stumbled foot's target: straight up to its rise point; risen, its path goes on.
+
+        Args:
+            legs: The swing legs (the rows of ``target``, edited in place).
+            feet_w: Foot points in the world, (4, 3) [m].
+            phase: The schedule's phase.
+            target: The swing legs' path targets.
+        """
+        mem = self._memory
+        rising = mem.rising[legs]
+        if not rising.any():
+            return
+        risen = rising & (feet_w[legs, 2] >= mem.rise_to_m[legs, 2] - self.swing.arrive_m)
+        if risen.any():  # from here the path runs on to the foothold, from where the foot is
+            done = legs[risen]
+            mem.rising[done], mem.rose[done] = False, True
+            mem.start_m[done] = feet_w[done]
+            mem.horizontal_from_s[done] = phase.phase_time_s[done]
+        up = rising & ~risen
+        target.position_m[up] = mem.rise_to_m[legs[up]]
+        target.velocity_m_s[up] = 0.0
+        target.acceleration_m_s2[up] = 0.0
 
     def leg_dynamics(self, sensed: Sensed, targets: SwingTargets) -> LegForceTargets:
         """Stage 3: each leg's cylinder forces, affine in its ground force, along its target.

@@ -45,6 +45,9 @@ class SwingSettings:
             it, a touch is a scuff and the swing goes on.
         caught_fraction: A swing foot still touching before this fraction of its swing is caught
             (against a riser): it rises where it is and goes forward once free [-].
+        arrive_m: A foot touching late in its swing farther than this from its foothold has
+            stumbled on a riser: it rises the lift height where it is (to within this) and goes on,
+            once a swing; nearer, it has landed [m].
         hurry_roll_fraction: A stance leg past this fraction of its hip-roll limit ends the swing
             early (:meth:`~leg_pin.control.controller.TrotController.step`'s step timing) [-].
         hurry_s: What is left of a swing ended early [s].
@@ -57,6 +60,7 @@ class SwingSettings:
     descend_m_s: float = 0.3
     early_touchdown_fraction: float = 0.6
     caught_fraction: float = 0.3
+    arrive_m: float = 0.05
     hurry_roll_fraction: float = 0.6
     hurry_s: float = 0.06
 
