@@ -3,33 +3,40 @@
 All in cylinder forces.
 
 Sensing (:class:`Measurement`): what the robot measures, nothing else: the trunk's position,
-orientation, linear velocity (world) and angular velocity (trunk frame) — read directly, state
-estimation is out of scope —, the twelve cylinder lengths and rates, and one binary contact flag
-per foot. The controller never sees contact forces, constraint forces or a plan's ideal forces.
+orientation, linear velocity (world) and angular velocity (trunk frame) — from the state estimator
+(:mod:`.estimation`) on the robot's sensors, or exact in simulation —, the twelve cylinder lengths
+and rates, and one binary contact flag per foot. The controller never sees contact forces,
+constraint forces or a plan's ideal forces, nor the terrain: it estimates the ground from its feet.
 
 One control step (:meth:`TrotController.step`):
 
 1. the schedule (:mod:`.schedule`) says which legs stand and which swing: a leg stands when the
-   schedule puts it in stance and its foot touches; at a handover before the new pair has landed
-   (fewer than two such legs), the legs that stood the step before and still touch keep carrying
-   (so that no step loads one foot alone);
+   schedule puts it in stance and its foot touches, or when it touches late in its swing (it has
+   landed early on higher ground; unless it is behind its path: a stumble on a riser, it rises and
+   goes on); at a handover before the new pair has landed (fewer than two such legs), the legs that
+   stood the step before and still touch keep carrying (so that no step loads one foot alone); a
+   stance leg near its hip-roll limit brings the swing down early (step timing); the robot stands
+   when its command is rest;
 2. the legs' maps (:mod:`.leg_maps`): foot points from the lengths (forward kinematics), their
    velocities through the closed-loop foot Jacobian, and one call of the hand-derived inverse
    dynamics giving each leg's cylinder forces as an affine function of its ground force;
-3. stance (:mod:`.stance_qp`): a trunk wrench from pose and twist feedback (PD on the centre of
-   mass's position and velocity, PD on the orientation and angular velocity, gravity and the
-   commanded acceleration of the speed ramp compensated with the total robot mass), spread over
-   the stance feet by the QP, and mapped to cylinder forces
-   through each leg's statics plus its own gravity and dynamics;
-4. swing (:mod:`.swing`): Raibert's foothold and the paper's foot path, tracked in cylinder space
-   (PD on the lengths and rates that the inverse kinematics of the path gives) with the leg's own
-   inverse dynamics along the path as feed-forward;
-5. every force inside the hydraulic range (a force beyond it is the cylinder's limit: counted),
+3. the reference (:mod:`.reference`: the command's velocity and heading, rate limited) and the
+   ground (:mod:`.ground`: the plane of the feet's last stance points);
+4. stance (:mod:`.stance_qp`): a trunk wrench from feedback on the velocity (with a bounded
+   integral of its error), the height above the ground plane, the orientation (pitched with the
+   plane along the heading, level across it) and the angular velocity (gravity and the reference's
+   acceleration compensated with the total robot mass), spread over the stance feet by the QP
+   (friction pyramids in the ground plane's frame), and mapped to cylinder forces through each
+   leg's statics plus its own gravity and dynamics;
+5. swing (:mod:`.swing`): Raibert's foothold on the ground plane and the paper's foot path,
+   tracked in cylinder space (PD on the lengths and rates that the inverse kinematics of the path
+   gives) with the leg's own inverse dynamics along the path as feed-forward;
+6. every force inside the hydraulic range (a force beyond it is the cylinder's limit: counted),
    the range of the legs' cylinders (:func:`~leg_pin.model.description.cylinder_force_range_n` of
    the parameters the controller is built with).
 
 The robot: :func:`leg_pin.control._body.robot_body` (one rigid body at the nominal stance). The
-commanded speed is 2 lambda / T along the walking direction, the speed of ``leg-pin quadruped``'s
+default command is 2 lambda / T along the trot's direction, the speed of ``leg-pin quadruped``'s
 trot (its stance feet do not slip), ramped up from rest over ``ramp_s``.
 """
 
