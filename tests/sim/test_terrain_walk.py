@@ -91,3 +91,26 @@ def test_a_payload_and_a_lower_friction_are_walked_with():
     weight = float(r.contact_force_n[r.t >= START_S, :, 2].sum(axis=1).mean())
     robot = r.params.robot_weight + 50.0 * r.params.leg.gravity
     assert weight == pytest.approx(robot, rel=0.02)
+
+
+def test_exact_sensors_through_the_estimator_walk_as_the_exact_state_does():
+    from leg_pin.control.estimation import ImuNoise
+
+    exact = simulate_walk(WalkSpec(TROT, 1.0, model="fast", state="perfect"))
+    sensed = simulate_walk(WalkSpec(TROT, 1.0, model="fast", noise=ImuNoise.none()))
+    noisy = simulate_walk(WalkSpec(TROT, 1.0, model="fast", noise_seed=3))
+    gap = np.abs(exact.trunk_position_m - sensed.trunk_position_m).max()
+    assert gap <= 0.01, gap  # the estimator's own error only (its feet, its touch flags)
+    for r in (sensed, noisy):
+        assert r.fell_at_s is None and walk_metrics(r).met, walk_metrics(r).missed
+    assert not np.array_equal(noisy.trunk_position_m, sensed.trunk_position_m)  # noise acts
+
+
+def test_an_unmodelled_centre_of_mass_offset_is_walked_with():
+    from leg_pin.sim.experiment import ModelChange
+
+    change = ModelChange(com_offset_m=(0.03, 0.02, 0.0))
+    r = simulate_walk(WalkSpec(TROT, 2.0, model="fast", change=change))
+    m = walk_metrics(r)
+    assert r.fell_at_s is None, r.fall_reason
+    assert m.speed_error <= 0.05 and max(m.max_roll_deg, m.max_pitch_deg) <= 1.0
