@@ -535,21 +535,8 @@ class TrotController:
         if caught.size:
             mem.start_m[caught, :2] = feet_w[caught, :2]
             mem.horizontal_from_s[caught] = phase.phase_time_s[caught]
-        moving = legs[~scheduled]
-        if moving.size:
-            ref = self.command(m.t_s)
-            arm = hips_w[~scheduled]
-            omega_ref = np.array([0.0, 0.0, ref.yaw_rate_rad_s])
-            mem.hold_xy_m[moving] = foothold(
-                m.trunk_position_m + arm,
-                m.trunk_velocity_m_s + _cross(sensed.omega_w, arm),
-                ref.velocity_m_s + _cross(omega_ref, arm),
-                swing_s - since[~scheduled],
-                self.schedule.stance_s,
-                rot @ self.body.com_m,
-                self.swing,
-                -self._catch_up_m,
-            )
+        if (~scheduled).any():
+            self._footholds(m, sensed, legs[~scheduled], hips_w[~scheduled], since[~scheduled])
         assert self.ground is not None  # set by _track
         hold = mem.hold_xy_m[legs]
         target = swing_target(
@@ -571,6 +558,31 @@ class TrotController:
         acc[legs] = target.acceleration_m_s2 @ rot
         world[legs] = target.position_m
         return SwingTargets(pos, vel, acc, world)
+
+    def _footholds(
+        self, m: Measurement, sensed: Sensed, moving: np.ndarray, arm: np.ndarray, since: np.ndarray
+    ) -> None:
+        """Raibert's footholds of the legs the schedule swings, into the swing memory.
+
+        Args:
+            m: The :class:`Measurement`.
+            sensed: Stage 1's :class:`Sensed`.
+            moving: The legs the schedule swings, (k,).
+            arm: Their hips from the trunk centre, world axes, (k, 3) [m].
+            since: Their time since lift-off, (k,) [s].
+        """
+        ref = self.command(m.t_s)
+        omega_ref = np.array([0.0, 0.0, ref.yaw_rate_rad_s])
+        self._memory.hold_xy_m[moving] = foothold(
+            m.trunk_position_m + arm,
+            m.trunk_velocity_m_s + _cross(sensed.omega_w, arm),
+            ref.velocity_m_s + _cross(omega_ref, arm),
+            self.schedule.swing_s - since,
+            self.schedule.stance_s,
+            m.trunk_rotation @ self.body.com_m,
+            self.swing,
+            -self._catch_up_m,
+        )
 
     def _rise(
         self, legs: np.ndarray, feet_w: np.ndarray, phase: LegPhase, target: FootTarget
