@@ -72,6 +72,9 @@ from .swing import FootTarget, SwingSettings, foothold, swing_target
 #: moves.
 STAND_SPEED_M_S = 0.02
 STAND_YAW_RATE_RAD_S = 0.02
+#: A ground plane whose slopes are both below this is flat for the friction pyramids (1e-4: 0.006
+#: deg; the QP keeps its constant friction rows, which ProxQP's warm start likes) [-].
+FLAT_SLOPE = 1e-4
 
 
 @dataclass(frozen=True)
@@ -474,12 +477,14 @@ class TrotController:
         # unless it is still short of its foothold: then it has stumbled on a riser (once a swing)
         early = phase.phase_time_s >= self.swing.early_touchdown_fraction * phase.phase_duration_s
         mem = self._memory
-        lag = mem.target_m[:, :2] - feet_w[:, :2]  # behind its path's last target, along it
-        heading = mem.target_velocity_m_s[:, :2]
-        speed = np.linalg.norm(heading, axis=1)
-        behind = np.einsum("ki,ki->k", lag, heading) > self.swing.arrive_m * np.maximum(speed, 1e-9)
-        stumbled = contact & ~phase.stance & early & behind & ~mem.rose & ~mem.rising
-        stumbled &= ~mem.hurried  # a swing brought down early is behind its path by design
+        # (a swing brought down early is behind its path by design: no stumble then)
+        stumbled = contact & ~phase.stance & early & ~mem.rose & ~mem.rising & ~mem.hurried
+        if stumbled.any():  # behind its path's last target, along the path?
+            lag = mem.target_m[:, :2] - feet_w[:, :2]
+            heading = mem.target_velocity_m_s[:, :2]
+            speed = np.sqrt((heading * heading).sum(axis=1))
+            behind = (lag * heading).sum(axis=1) > self.swing.arrive_m * np.maximum(speed, 1e-9)
+            stumbled &= behind
         if stumbled.any():  # it rises the lift height where it is, then goes on (swing_targets)
             mem.rising |= stumbled
             mem.rise_to_m[stumbled] = feet_w[stumbled] + [0.0, 0.0, self.trot.lift_m]
@@ -572,11 +577,11 @@ class TrotController:
             since: Their time since lift-off, (k,) [s].
         """
         ref = self.command(m.t_s)
-        omega_ref = np.array([0.0, 0.0, ref.yaw_rate_rad_s])
+        turn = ref.yaw_rate_rad_s * arm[:, [1, 0, 2]] * [-1.0, 1.0, 0.0]  # wz e_z x arm
         self._memory.hold_xy_m[moving] = foothold(
             m.trunk_position_m + arm,
             m.trunk_velocity_m_s + _cross(sensed.omega_w, arm),
-            ref.velocity_m_s + _cross(omega_ref, arm),
+            ref.velocity_m_s + turn,
             self.schedule.swing_s - since,
             self.schedule.stance_s,
             m.trunk_rotation @ self.body.com_m,
@@ -678,7 +683,7 @@ class TrotController:
         statics_w = dyn.statics[stance] @ m.trunk_rotation.T
         assert self.ground is not None  # set by _track
         plane = self.ground.plane
-        flat = plane.slope_x == 0.0 and plane.slope_y == 0.0
+        flat = max(abs(plane.slope_x), abs(plane.slope_y)) < FLAT_SLOPE
         problem = self.qp.build(
             sensed.feet_w[stance] - sensed.com_m,
             self._wrench(m, sensed.com_m, sensed.omega_w),

@@ -53,19 +53,26 @@ class GroundEstimate:
         """The plane's height over (x, y) [m]."""
         return self.height_m + self.slope_x * np.asarray(x_m) + self.slope_y * np.asarray(y_m)
 
+    def _normal(self) -> tuple[float, float, float]:
+        """The unit upward normal as three floats (a control step's arithmetic: no numpy)."""
+        scale = 1.0 / math.sqrt(1.0 + self.slope_x * self.slope_x + self.slope_y * self.slope_y)
+        return -self.slope_x * scale, -self.slope_y * scale, scale
+
     @property
     def normal(self) -> np.ndarray:
         """Unit upward normal, (3,)."""
-        n = np.array([-self.slope_x, -self.slope_y, 1.0])
-        return n / math.sqrt(float(n @ n))
+        return np.array(self._normal())
 
     def rotation(self, yaw_rad: float) -> np.ndarray:
         """World-from-ground rotation, (3, 3): z the normal, x the heading's projection."""
-        n = self.normal
-        heading = np.array([math.cos(yaw_rad), math.sin(yaw_rad), 0.0])
-        x = heading - (heading @ n) * n
-        x /= math.sqrt(float(x @ x))
-        return np.stack([x, np.cross(n, x), n], axis=1)
+        nx, ny, nz = self._normal()
+        hx, hy = math.cos(yaw_rad), math.sin(yaw_rad)
+        along = hx * nx + hy * ny
+        x0, x1, x2 = hx - along * nx, hy - along * ny, -along * nz  # the heading on the plane
+        scale = 1.0 / math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+        x0, x1, x2 = x0 * scale, x1 * scale, x2 * scale
+        y0, y1, y2 = ny * x2 - nz * x1, nz * x0 - nx * x2, nx * x1 - ny * x0  # n x x
+        return np.array([[x0, y0, nx], [x1, y1, ny], [x2, y2, nz]])
 
     def heading_rotation(self, yaw_rad: float) -> np.ndarray:
         """World-from-trunk target: heading ``yaw_rad``, pitched with the plane, roll level, (3, 3).
@@ -76,18 +83,22 @@ class GroundEstimate:
         """
         c, s = math.cos(yaw_rad), math.sin(yaw_rad)
         rise = self.slope_x * c + self.slope_y * s  # dz along the heading
-        x = np.array([c, s, rise]) / math.sqrt(1.0 + rise * rise)
-        y = np.array([-s, c, 0.0])
-        return np.stack([x, y, np.cross(x, y)], axis=1)
+        scale = 1.0 / math.sqrt(1.0 + rise * rise)
+        x0, x1, x2 = c * scale, s * scale, rise * scale
+        # y = (-s, c, 0); z = x cross y
+        return np.array([[x0, -s, -x2 * c], [x1, c, -x2 * s], [x2, 0.0, x0 * c + x1 * s]])
 
 
 def _fit(points: np.ndarray) -> tuple[float, float, float]:
     """Least-squares plane z = h + a x + b y through (k, 3) points (k >= 3, not collinear)."""
-    x, y, z = points.T
-    mx, my, mz = float(x.mean()), float(y.mean()), float(z.mean())
-    dx, dy, dz = x - mx, y - my, z - mz
-    sxx, sxy, syy = float(dx @ dx), float(dx @ dy), float(dy @ dy)
-    sxz, syz = float(dx @ dz), float(dy @ dz)
+    rows = points.tolist()  # four points: float arithmetic beats numpy's per-call cost
+    k = len(rows)
+    mx, my, mz = (sum(r[i] for r in rows) / k for i in range(3))
+    sxx = sxy = syy = sxz = syz = 0.0
+    for x, y, z in rows:
+        dx, dy, dz = x - mx, y - my, z - mz
+        sxx, sxy, syy = sxx + dx * dx, sxy + dx * dy, syy + dy * dy
+        sxz, syz = sxz + dx * dz, syz + dy * dz
     det = sxx * syy - sxy * sxy
     a = (sxz * syy - syz * sxy) / det
     b = (syz * sxx - sxz * sxy) / det
@@ -117,9 +128,10 @@ class GroundEstimator:
         return None, sx * scale, sy * scale
 
     def _plane(self) -> GroundEstimate:
-        p = self.points_m
-        h = float((p[:, 2] - self._sx * p[:, 0] - self._sy * p[:, 1]).mean())
-        return GroundEstimate(h, self._sx, self._sy)
+        sx, sy = self._sx, self._sy
+        rows = self.points_m.tolist()
+        h = sum(z - sx * x - sy * y for x, y, z in rows) / len(rows)
+        return GroundEstimate(h, sx, sy)
 
     def update(self, t_s: float, feet_m: np.ndarray, stance: np.ndarray) -> GroundEstimate:
         """Take the stance feet's points and return the plane at ``t_s`` [s].
