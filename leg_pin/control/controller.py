@@ -51,7 +51,7 @@ import numpy as np
 from ..errors import LegPinValueError
 from ..model.kinematics import reachable
 from ..model.quadruped_description import LEG_NAMES, QuadrupedParameters
-from ..motion.gait import DIRECTIONS
+from ..motion.gait import DIRECTIONS, cycloid_lift
 from ..motion.trot import TrotSpec
 from ._body import robot_body
 from .ground import GroundEstimate, GroundEstimator, GroundSettings
@@ -301,6 +301,8 @@ class TrotController:
         self.maps = LegMaps(params)
         self.qp = StanceQP(self.weight_n, qp, tau_range_n=self.maps.tau_range_n)
         self.schedule = TrotSchedule(trot.period_s, start_s)
+        if not (isinstance(ramp_s, int | float) and math.isfinite(ramp_s) and ramp_s >= 0.0):
+            raise LegPinValueError(f"ramp_s = {ramp_s!r} s: must be a finite number >= 0 s")
         self.ramp_s = float(ramp_s)
         self.hips_m = np.stack([params.hip_position(leg) for leg in LEG_NAMES])
         self.speed_m_s = 2.0 * trot.step_m / trot.period_s
@@ -339,7 +341,7 @@ class TrotController:
         self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
         self.steps = 0
 
-    def _hurry(self, sensed: Sensed, phase: LegPhase, t_s: float) -> bool:
+    def _hurry(self, sensed: Sensed, phase: LegPhase) -> bool:
         """End the swing early when a stance leg nears its hip-roll limit (step timing).
 
         A push sideways carries the trunk over its stance feet; once a stance leg's hip roll passes
@@ -358,8 +360,10 @@ class TrotController:
         roll = np.abs(np.arctan2(foot[:, 1], -foot[:, 2]))
         if roll.max() < s.hurry_roll_fraction * self._roll_limit_rad:
             return False
-        sch = self.schedule
-        self.schedule = dataclasses.replace(sch, start_s=sch.start_s - (left - s.hurry_s))
+        sch, shift = self.schedule, left - s.hurry_s
+        self.schedule = dataclasses.replace(
+            sch, start_s=sch.start_s - shift, stop_s=sch.stop_s - shift  # a pending stop too
+        )
         self._memory.hurried |= swinging
         self.hurries += 1
         return True
@@ -376,6 +380,8 @@ class TrotController:
         rest = ref.command == (0.0, 0.0, 0.0)
         settled = rest and float(np.abs(ref.velocity_m_s).max()) < STAND_SPEED_M_S
         settled = settled and abs(ref.yaw_rate_rad_s) < STAND_YAW_RATE_RAD_S
+        if t_s >= sch.stop_s:  # standing: no distance to catch up (nor after the restart)
+            self._catch_up_m = np.zeros(3)
         if settled and math.isinf(sch.stop_s):
             self.schedule = dataclasses.replace(sch, stop_s=sch.boundary_after(t_s))
         elif not rest and math.isfinite(sch.stop_s):
@@ -587,6 +593,7 @@ class TrotController:
             m.trunk_rotation @ self.body.com_m,
             self.swing,
             -self._catch_up_m,
+            ref.yaw_rad,
         )
 
     def _rise(
@@ -604,13 +611,24 @@ class TrotController:
         rising = mem.rising[legs]
         if not rising.any():
             return
-        risen = rising & (feet_w[legs, 2] >= mem.rise_to_m[legs, 2] - self.swing.arrive_m)
+        over = rising & phase.stance[legs]  # its swing time is up: it comes down where it is
+        risen = rising & ~over
+        risen &= feet_w[legs, 2] >= mem.rise_to_m[legs, 2] - self.swing.arrive_m
+        if over.any():
+            done = legs[over]
+            mem.rising[done], mem.rose[done] = False, True
+            mem.start_m[done], mem.hold_xy_m[done] = feet_w[done], feet_w[done, :2]
+            target.position_m[over] = feet_w[done]
+            target.velocity_m_s[over] = (0.0, 0.0, -self.swing.descend_m_s)
+            target.acceleration_m_s2[over] = 0.0
         if risen.any():  # from here the path runs on to the foothold, from where the foot is
             done = legs[risen]
             mem.rising[done], mem.rose[done] = False, True
-            mem.start_m[done] = feet_w[done]
+            u = np.minimum(phase.phase_time_s[done], self.schedule.swing_s)
+            lift, _, _ = cycloid_lift(u, self.schedule.swing_s, self.trot.lift_m)
+            mem.start_m[done] = feet_w[done] - lift[:, None] * [0.0, 0.0, 1.0]  # no lift twice
             mem.horizontal_from_s[done] = phase.phase_time_s[done]
-        up = rising & ~risen
+        up = rising & ~risen & ~over
         target.position_m[up] = mem.rise_to_m[legs[up]]
         target.velocity_m_s[up] = 0.0
         target.acceleration_m_s2[up] = 0.0
@@ -749,8 +767,12 @@ class TrotController:
         """
         self._start_or_stop(m.t_s)
         phase = self.schedule.phase(m.t_s)
+        mem = self._memory
+        before = (self.limit_holds, self.stumbles, mem.rising.copy(), mem.rise_to_m.copy())
         sensed = self.sense(m, phase)
-        if self._hurry(sensed, phase, m.t_s):
+        if self._hurry(sensed, phase):  # sensed again under the shifted schedule, counted once
+            self.limit_holds, self.stumbles = before[0], before[1]
+            mem.rising[:], mem.rise_to_m[:] = before[2], before[3]
             phase = self.schedule.phase(m.t_s)
             sensed = self.sense(m, phase)
         self._track(m, sensed)

@@ -89,8 +89,11 @@ def foothold(
     offset_m: np.ndarray,
     settings: SwingSettings,
     position_error_m: np.ndarray,
+    yaw_rad: float = 0.0,
 ) -> np.ndarray:
     """Raibert's footholds, world horizontal components (x, y), (k, 2) [m].
+
+    The gains and the limits act in the heading frame (forward, left) of ``yaw_rad``.
 
     Args:
         hip_world_m: Hips now, (k, 3) [m].
@@ -101,13 +104,17 @@ def foothold(
         offset_m: Offset of the centre of mass from the trunk centre, world axes, (3,) [m].
         settings: Gains and limits.
         position_error_m: Centre of mass minus its commanded position, world, (3,) [m].
+        yaw_rad: The heading the gains and limits are taken in [rad] (0: world axes).
     """
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    turn = np.array([[c, -s], [s, c]])  # world from heading
     v, vc = velocity_m_s[..., :2], command_m_s[..., :2]
     hip = hip_world_m[:, :2] + np.maximum(remaining_s, 0.0)[:, None] * v
-    step = 0.5 * stance_s * vc + np.asarray(settings.raibert_gain_s) * (v - vc)
-    step = step + np.asarray(settings.position_gain) * position_error_m[:2] + offset_m[:2]
+    step = 0.5 * stance_s * vc @ turn + np.asarray(settings.raibert_gain_s) * ((v - vc) @ turn)
+    step = step + np.asarray(settings.position_gain) * (position_error_m[:2] @ turn)
+    step = step + offset_m[:2] @ turn
     limit = np.asarray(settings.foothold_limit_m)
-    return hip + np.clip(step, -limit, limit)
+    return hip + np.clip(step, -limit, limit) @ turn.T
 
 
 def swing_target(
