@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import LegPinValueError
+
 
 @dataclass(frozen=True)
 class GroundSettings:
@@ -33,6 +35,14 @@ class GroundSettings:
 
     slope_time_constant_s: float = 0.1
     max_slope_rad: float = math.radians(25.0)
+
+    def __post_init__(self) -> None:
+        """Refuse a time constant that is not positive, or a slope bound outside (0, 90) deg."""
+        t, a = self.slope_time_constant_s, self.max_slope_rad
+        if not (isinstance(t, int | float) and math.isfinite(t) and t > 0.0):
+            raise LegPinValueError(f"slope_time_constant_s = {t!r} s: must be a number > 0 s")
+        if not (isinstance(a, int | float) and 0.0 < a < 0.5 * math.pi):
+            raise LegPinValueError(f"max_slope_rad = {a!r} rad: must be in (0, pi/2) rad")
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import LegPinValueError
+
 #: A command: instant [s] -> (vx [m/s], vy [m/s], wz [rad/s]) in the heading frame.
 CommandFunction = Callable[[float], tuple[float, float, float]]
 
@@ -49,6 +51,19 @@ class ReferenceSettings:
     yaw_accel_rad_s2: float = 1.0
     catch_up_m: tuple[float, float] = (0.15, 0.05)
     catch_up_rate_m_s: float = 0.05
+
+    def __post_init__(self) -> None:
+        """Refuse a rate limit or a bound that is not a number >= 0 (inf: no rate limit)."""
+        values = {
+            "accel_m_s2": self.accel_m_s2,
+            "yaw_accel_rad_s2": self.yaw_accel_rad_s2,
+            "catch_up_m[0]": self.catch_up_m[0],
+            "catch_up_m[1]": self.catch_up_m[1],
+            "catch_up_rate_m_s": self.catch_up_rate_m_s,
+        }
+        for name, value in values.items():
+            if not (isinstance(value, int | float) and value >= 0.0):  # NaN fails too
+                raise LegPinValueError(f"{name} = {value!r}: must be a number >= 0")
 
 
 @dataclass(frozen=True)
