@@ -393,9 +393,9 @@ class WrenchSchedule:
             LegPinValueError: The first such wrench (its index, start and the duration).
         """
         for i, w in enumerate(self.wrenches):
-            if w.start_s > duration_s:
+            if w.start_s >= duration_s:
                 raise LegPinValueError(
-                    f"wrench {i} starts at {w.start_s:g} s: after the measured walk's "
+                    f"wrench {i} starts at {w.start_s:g} s: not before the measured walk's end, "
                     f"{duration_s:g} s (it would never act)"
                 )
 

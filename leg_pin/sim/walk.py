@@ -86,15 +86,16 @@ FALL_TILT_RAD = math.radians(30.0)
 class Push:
     """A horizontal trunk push: ``force_n`` for ``duration_s`` from ``start_s``.
 
-    Its direction: ``direction_deg`` from the walking direction, counter-clockwise seen from above
-    (0 forward, 90 the robot's left, the default; 180 backward), fixed in the world for the push
-    (the trunk's heading when it begins). It acts at the trunk's centre.
+    Its direction: ``direction_deg`` from the trunk's heading, counter-clockwise seen from above
+    (0 forward, 90 the robot's left, the default, +Y on either trot; 180 backward), fixed in the
+    world for the push (the heading when it begins). It acts at the trunk's centre of mass (what
+    MuJoCo's ``xfrc_applied`` acts at).
 
     Attributes:
         force_n: Force [N] (negative: the opposite direction).
         duration_s: Duration [s].
         start_s: Instant it begins, from the start of the measured walk [s].
-        direction_deg: Direction from the walking direction [deg].
+        direction_deg: Direction from the trunk's heading [deg].
     """
 
     force_n: float
@@ -210,6 +211,11 @@ class WalkSpec:
             )
         self.wrenches.check_within(d)
         p = self.push
+        if p is not None and self.command is not None:
+            raise LegPinValueError(
+                "a push with a velocity command: its recovery is measured against the trot's "
+                "2 lambda / T; push a commanded walk with a wrench (WalkSpec.wrenches, --wrench)"
+            )
         if p is not None:
             for value, what, lo, hi in (
                 (p.force_n, "push force", -1e5, 1e5),
@@ -611,8 +617,11 @@ def check_gait(spec: WalkSpec, params: QuadrupedParameters) -> None:
         return
     spec.command.check_limits(**COMMAND_LIMITS)
     period = spec.trot.period_s
-    forward = max(abs(s.vx_m_s) for s in spec.command.segments)
-    lateral = max(abs(s.vy_m_s) for s in spec.command.segments)
+    # each hip's velocity: the trunk's and the yaw rate's at the hip (wz x hip)
+    hip_x, hip_y = params.hip_x, params.hip_y
+    segments = spec.command.segments
+    forward = max(abs(s.vx_m_s) + abs(s.wz_rad_s) * hip_y for s in segments)
+    lateral = max(abs(s.vy_m_s) + abs(s.wz_rad_s) * hip_x for s in segments)
     for direction, speed in (("straight", forward), ("lateral", lateral)):
         if speed > 0.0:  # the step the command's speed needs: lambda = v T / 2
             trot = dataclasses.replace(spec.trot, direction=direction, step_m=0.5 * speed * period)
@@ -811,7 +820,8 @@ class _Simulation:
         self.mujoco = mujoco
         self.spec, self.robot, self.ctl = spec, robot, ctl
         self.model, self.data = robot.model, robot.data
-        # nothing reads MuJoCo's sensors here; skipping them leaves the dynamics as they are
+        # MuJoCo's sensors off in its steps (the dynamics as they are): SensorSuite computes
+        # what the estimator reads once per control step
         self.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
         self.walk = WalkModel(self.model)
         self.hz = control_hz(self.model.opt.timestep)
@@ -933,7 +943,7 @@ class _Simulation:
             if self.push_direction is None:  # fixed in the world from the trunk's heading now
                 xmat = d.xmat[body]
                 yaw = math.atan2(float(xmat[3]), float(xmat[0]))
-                angle = self.spec.heading_rad + yaw + math.radians(push.direction_deg)
+                angle = yaw + math.radians(push.direction_deg)
                 self.push_direction = np.array([math.cos(angle), math.sin(angle), 0.0])
             d.xfrc_applied[body, :3] = push.force_n * self.push_direction
         if self.spec.wrenches.wrenches:

@@ -41,6 +41,7 @@ from leg_pin.cli import main as leg_pin_main
         (["--wrench", "1,2"], "not T,S,FX,FY,FZ[,PX,PY,PZ]"),
         (["--wrench", "20,1,0,100,0", "--duration", "5"], "wrench"),
         (["--state", "foo"], "--state: invalid choice: 'foo'"),
+        (["--push", "1000,0.1,2", "--command", "0:0.3:0:0"], "a push with a velocity command"),
         (["--push", "1000,x,1"], "is not N,S,T"),
         (["--push", "1000,-0.1,1"], "must be >= 0 s"),
         (

@@ -312,11 +312,13 @@ def test_a_schedule_holds_wrenches_only_and_refuses_one_after_the_walk():
     with pytest.raises(LegPinValueError, match=r"wrenches\[1\] = 3: must be a Wrench"):
         WrenchSchedule((Wrench(0, 1, (1, 0, 0)), 3))
     schedule = WrenchSchedule((Wrench(0, 20, (1, 0, 0)), Wrench(12, 1, (1, 0, 0))))
-    schedule.check_within(12.0)  # may end after the walk
-    with pytest.raises(
-        LegPinValueError, match="wrench 1 starts at 12 s: after the measured walk's 10 s"
-    ):
-        schedule.check_within(10.0)
+    schedule.check_within(12.5)  # may end after the walk
+    for duration in (10.0, 12.0):  # one starting at the walk's end would never act either
+        with pytest.raises(
+            LegPinValueError,
+            match=f"wrench 1 starts at 12 s: not before the measured walk's end, {duration:g} s",
+        ):
+            schedule.check_within(duration)
 
 
 @pytest.mark.parametrize(
