@@ -228,7 +228,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         metavar="N,S,T[,DEG]",
         help="a push of N newtons on the trunk for S seconds, T seconds into the measured walk, "
-        "horizontal at DEG degrees from the walking direction (0 forward, 90 left: the default); "
+        "horizontal at DEG degrees from the trunk's heading (0 forward, 90 left: the default); "
         f"its recovery is the speed over the period ending {PUSH_RECOVERY_S:g} s "
         "after the push, so "
         f"T + S + {PUSH_RECOVERY_S:g} <= --duration and T + S + {PUSH_RECOVERY_S:g} >= --period",
