@@ -362,7 +362,9 @@ class TrotController:
             return False
         sch, shift = self.schedule, left - s.hurry_s
         self.schedule = dataclasses.replace(
-            sch, start_s=sch.start_s - shift, stop_s=sch.stop_s - shift  # a pending stop too
+            sch,
+            start_s=sch.start_s - shift,
+            stop_s=sch.stop_s - shift,  # a pending stop too
         )
         self._memory.hurried |= swinging
         self.hurries += 1
