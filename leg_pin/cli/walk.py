@@ -1,9 +1,13 @@
 """The quadruped walks in MuJoCo under the trot controller (force control, servos off).
 
 A start-up (standing, then the speed ramped up) and ``--duration`` seconds of trot measured against
-the targets: mean speed against the commanded 2 lambda / T, attitude, trunk height, stance-foot
-slip, cylinder forces; a ``--push`` sideways on the trunk; the peak forces and the energy index
-beside the quasi-static whole-robot inverse dynamics of the same trot. The gait is checked (its
+the targets: mean speed against the commanded 2 lambda / T (or each change of a ``--command``),
+attitude (relative to the local ground on a ``--terrain``), trunk height, stance-foot slip,
+cylinder forces; a ``--push`` on the trunk; the peak forces and the energy index beside the
+quasi-static whole-robot inverse dynamics of the same trot. The controller reads the robot's
+sensors through its state estimator (``--state perfect``: MuJoCo's exact state); ``--payload``,
+``--com-offset``, ``--friction`` and ``--wrench`` make the walked robot differ from the modelled
+one. The gait is checked (its
 limits and its planned foot paths inside the legs' workspace) and a ``--push`` whose recovery the
 walk could not measure is refused, before anything is simulated. ``--model`` picks the MuJoCo
 quadruped: ``precise`` (``mjcf/quadruped.xml``, 5e-5 s step, the default), ``fast``
