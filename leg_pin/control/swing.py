@@ -1,17 +1,19 @@
 """Swing legs: a foothold from the trunk's velocity (Raibert), the paper's foot path to it.
 
-Foothold (world, horizontal): the hip's position at touchdown, predicted with the trunk's measured
-velocity, plus half the stance's travel v_cmd T_stance / 2 (so that the stance is centred under the
-hip), plus k (v - v_cmd) (Raibert's velocity feedback: a trunk that runs ahead steps further out),
-plus a shift with the centre of mass's position error, plus the offset of the robot's centre of
-mass from the trunk centre (so that each diagonal's support line passes under it), v in the world
-frame.
+Foothold (world, horizontal): the hip's position at touchdown, predicted with the hip's measured
+velocity (the trunk's and its turn's), plus half the stance's travel v_cmd T_stance / 2 (so that
+the stance is centred under the hip), plus k (v - v_cmd) (Raibert's velocity feedback: a trunk
+that runs ahead steps further out), plus a shift with the controller's catch-up (the bounded
+integral of its velocity error), plus the offset of the robot's centre of mass from the trunk
+centre (so that each diagonal's support line passes under it); the gains and the limits in the
+heading frame (forward, left).
 
 Path (world): from the lift-off point to the foothold with the paper's profiles: horizontal eq. 105
 (at rest in the world at lift-off and at touchdown: no tangential impact), vertical eq. 106 (lift H
-above the straight line from the lift-off height to the touchdown height). The touchdown height is
-a little below the ground contact so that the foot reaches the ground on time; a foot the schedule
-puts in stance that has not touched yet keeps descending at a set speed.
+above the straight line from the lift-off height to the touchdown height, the estimated ground's
+under the foothold). The touchdown height is a little below the ground contact so that the foot
+reaches the ground on time; a foot the schedule puts in stance that has not touched yet keeps
+descending at a set speed.
 """
 
 from __future__ import annotations
@@ -103,7 +105,8 @@ def foothold(
         stance_s: Stance duration [s].
         offset_m: Offset of the centre of mass from the trunk centre, world axes, (3,) [m].
         settings: Gains and limits.
-        position_error_m: Centre of mass minus its commanded position, world, (3,) [m].
+        position_error_m: The controller's catch-up, negated: where the centre of mass is ahead
+            of its reference, world, (3,) [m].
         yaw_rad: The heading the gains and limits are taken in [rad] (0: world axes).
     """
     c, s = np.cos(yaw_rad), np.sin(yaw_rad)
