@@ -1,8 +1,9 @@
 """Walk the quadruped in MuJoCo under its balance controller; plot the trunk's speed and height.
 
-A straight trot (step 0.3 m, lift 0.15 m, period 1 s) on ideal force-controlled cylinders: 2 s
-of start-up (standing, then the speed ramp), then DURATION_S measured (default 1 s; the simulation
-runs at about a third of real time). Prints the measured speed against the commanded one and
+A straight trot (step 0.3 m, lift 0.15 m, period 1 s) on ideal force-controlled cylinders, the
+controller reading the robot's sensors through its state estimator: 2 s of start-up (standing,
+then the speed ramp), then DURATION_S measured (default 1 s; the precise model simulates at about
+a third to a half of real time). Prints the measured speed against the commanded one and
 writes ``walk.png`` (trunk speed along X and trunk height against time).
 
 Run: ``python examples/walk_and_plot.py [OUT [DURATION_S]]`` (OUT: output folder, default a new
