@@ -11,6 +11,21 @@ from ..motion.bounds import Bound
 Parser = argparse.ArgumentParser | argparse._ArgumentGroup
 
 
+def finite_numbers(text: str) -> tuple[float, ...]:
+    """The comma-separated numbers of ``text``; () when one does not parse or is not finite.
+
+    The caller checks how many there are and says what it wanted in its own usage error.
+
+    Args:
+        text: An option's value, e.g. ``1000,0.1,2``.
+    """
+    try:
+        values = tuple(float(part) for part in text.split(","))
+    except ValueError:
+        return ()
+    return values if all(math.isfinite(v) for v in values) else ()
+
+
 def count(lo: int, hi: int, multiple: int = 1) -> Callable[[str], int]:
     """An argparse ``type``: an integer in [lo, hi], multiple of ``multiple``, else a usage error.
 

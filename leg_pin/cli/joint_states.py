@@ -15,10 +15,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
 from . import _options as opt
 from ._finite import require_finite
+from ._values import finite_numbers
 
 #: What --robot can name.
 ROBOTS = ("leg", "quadruped")
@@ -32,11 +32,8 @@ def parse_lengths(text: str) -> tuple[float, ...]:
     Args:
         text: The option's value, e.g. ``0.29,0.29,0.2975``.
     """
-    try:
-        values = tuple(float(part) for part in text.split(","))
-    except ValueError:
-        values = ()
-    if not values or not all(math.isfinite(v) for v in values):
+    values = finite_numbers(text)
+    if not values:
         raise argparse.ArgumentTypeError(
             f"{text!r} is not L1,L2,... (comma-separated finite lengths in metres)"
         )

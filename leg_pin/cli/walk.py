@@ -28,13 +28,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from typing import TYPE_CHECKING
 
 from ..motion.bounds import Bound
 from . import _options as opt
 from ._paths import check_outputs, figure_path
+from ._values import finite_numbers
 
 if TYPE_CHECKING:
     from pathlib import Path
@@ -63,12 +63,8 @@ def parse_push(text: str) -> tuple[float, ...]:
     Args:
         text: The option's value.
     """
-    parts = text.split(",")
-    try:
-        values = tuple(float(p) for p in parts)
-    except ValueError:
-        values = ()
-    if len(values) not in (3, 4) or not all(math.isfinite(v) for v in values):
+    values = finite_numbers(text)
+    if len(values) not in (3, 4):
         raise argparse.ArgumentTypeError(
             f"{text!r} is not N,S,T[,DEG] (three or four finite numbers: newtons, seconds, "
             "seconds, degrees)"
@@ -113,11 +109,8 @@ def parse_command_option(text: str) -> VelocityCommand:
 
 def _numbers(text: str, count: int, what: str) -> tuple[float, ...]:
     """``count`` finite comma-separated numbers, or an argparse error naming ``what``."""
-    try:
-        values = tuple(float(p) for p in text.split(","))
-    except ValueError:
-        values = ()
-    if len(values) != count or not all(math.isfinite(v) for v in values):
+    values = finite_numbers(text)
+    if len(values) != count:
         raise argparse.ArgumentTypeError(f"{text!r} is not {what}")
     return values
 
