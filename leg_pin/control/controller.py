@@ -221,14 +221,12 @@ class StanceForces:
     solution: StanceSolution | None
 
 
-def _rotation_error(rotation: np.ndarray, target: np.ndarray | None = None) -> np.ndarray:
-    """Rotation vector taking the trunk to ``target`` (default: level, heading +X), world [rad].
+def _rotation_error(rotation: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Rotation vector taking the trunk to ``target``, world axes [rad].
 
     The vector of log(target R^T): ``rotation`` R and ``target`` world-from-trunk, (3, 3).
     """
-    if target is not None:
-        rotation = rotation @ target.T
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = (rotation @ target.T).tolist()
     cos = min(max(0.5 * (r00 + r11 + r22 - 1.0), -1.0), 1.0)
     angle = math.acos(cos)
     scale = 1.0 if angle < 1e-9 else angle / math.sin(angle)

@@ -127,15 +127,16 @@ class GroundEstimator:
         """Start from the plane of the feet at the start (see the class docstring)."""
         self.settings = settings or GroundSettings()
         self.points_m = np.array(feet_m, dtype=float)
-        _, self._sx, self._sy = self._clipped(*_fit(self.points_m)[1:])
+        self._sx, self._sy = self._clipped(*_fit(self.points_m)[1:])
         self._t: float | None = None
         self.plane = self._plane()
 
-    def _clipped(self, sx: float, sy: float) -> tuple[None, float, float]:
+    def _clipped(self, sx: float, sy: float) -> tuple[float, float]:
+        """The slopes scaled back to ``max_slope_rad`` when steeper."""
         limit = math.tan(self.settings.max_slope_rad)
         norm = math.hypot(sx, sy)
         scale = 1.0 if norm <= limit else limit / norm
-        return None, sx * scale, sy * scale
+        return sx * scale, sy * scale
 
     def _plane(self) -> GroundEstimate:
         sx, sy = self._sx, self._sy
@@ -156,7 +157,7 @@ class GroundEstimator:
         dt = 0.0 if self._t is None else max(t_s - self._t, 0.0)
         self._t = t_s
         if dt > 0.0:
-            _, sx, sy = self._clipped(*_fit(self.points_m)[1:])
+            sx, sy = self._clipped(*_fit(self.points_m)[1:])
             k = 1.0 - math.exp(-dt / self.settings.slope_time_constant_s)
             self._sx += k * (sx - self._sx)
             self._sy += k * (sy - self._sy)
