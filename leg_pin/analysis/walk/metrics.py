@@ -349,10 +349,14 @@ def window_travel(
     return WorstTravel(float(travel[worst]), int(leg[worst]), float(t[begun[worst]]))
 
 
+def _select(runs: Windows, keep: np.ndarray) -> Windows:
+    """The windows where ``keep`` is True."""
+    return Windows(runs.leg[keep], runs.first[keep], runs.stop[keep])
+
+
 def _since(t: np.ndarray, runs: Windows, t_from_s: float) -> Windows:
     """The windows that begin at or after t_from_s [s]."""
-    keep = t[runs.first] >= t_from_s - 1e-9
-    return Windows(runs.leg[keep], runs.first[keep], runs.stop[keep])
+    return _select(runs, t[runs.first] >= t_from_s - 1e-9)
 
 
 def stance_slip_m(
@@ -727,11 +731,6 @@ def walk_metrics(result: WalkResult) -> WalkMetrics:
         command_errors=command_errors(result),
         **_contact_figures(result, measured),
     )
-
-
-def _select(runs: Windows, keep: np.ndarray) -> Windows:
-    """The windows where ``keep`` is True."""
-    return Windows(runs.leg[keep], runs.first[keep], runs.stop[keep])
 
 
 def _at_edge(result: WalkResult, runs: Windows) -> np.ndarray:
