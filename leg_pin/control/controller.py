@@ -336,7 +336,6 @@ class TrotController:
         self.stumbles = 0
         limits = params.leg.limits
         self._roll_limit_rad = min(abs(limits.phi_min), abs(limits.phi_max))
-        self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
         self.steps = 0
 
     def _hurry(self, sensed: Sensed, phase: LegPhase) -> bool:
@@ -471,11 +470,8 @@ class TrotController:
         """
         rot = m.trunk_rotation
         omega_w = rot @ m.trunk_angular_velocity_rad_s
-        lengths = m.lengths_m
-        lo, hi = self._stroke_m
-        if lengths.min() < lo or lengths.max() > hi:  # a cylinder pressed past its end stop
-            self.limit_holds += int(((lengths < lo) | (lengths > hi)).sum())
-            lengths = np.clip(lengths, lo, hi)
+        lengths, past = self.maps.within_stroke(m.lengths_m)  # a cylinder pressed on its stop
+        self.limit_holds += past
         legs = self.maps.feet(lengths, m.rates_m_s, self._jacobian)
         feet_w = m.trunk_position_m + (rot @ (self.hips_m + legs.foot_m).T).T
         contact = np.asarray(m.contact, dtype=bool)

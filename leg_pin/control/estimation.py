@@ -746,8 +746,6 @@ class StateEstimator:
         self.noise, self.settings = noise or ImuNoise(), settings or EstimatorSettings()
         self.maps = LegMaps(params)
         self.hips_m = np.stack([params.hip_position(leg) for leg in LEG_NAMES])
-        limits = params.leg.limits
-        self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
         n, s, dt = self.noise, self.settings, self.dt_s
         g = params.leg.gravity
         q_v = ((n.accel_noise_m_s2**2 + (g * n.attitude_noise_rad) ** 2) + s.accel_m_s2**2) * dt**2
@@ -841,9 +839,7 @@ class StateEstimator:
         lengths = np.ascontiguousarray(reading.lengths_m, dtype=float)
         if not (math.isfinite(reading.t_s) and math.isfinite(lengths.sum())):
             check_reading(reading)
-        lo, hi = self._stroke_m  # a reading past an end stop is the sensor's noise: at the stop
-        if lengths.min() < lo or lengths.max() > hi:
-            lengths = np.clip(lengths, lo, hi)
+        lengths, _ = self.maps.within_stroke(lengths)  # past an end stop: the sensor's noise
         compiled = self.maps.compiled
         foot = compiled.forward_kinematics(lengths, out=self._foot)
         try:  # the Jacobian at the measured points; else (a point beyond a limit) the last one

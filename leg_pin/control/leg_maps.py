@@ -99,6 +99,24 @@ class LegMaps:
         self.compiled = CompiledLegMaps(self.params)  # packed once: evaluate() runs every step
         self.compiled.warm_up()  # compiled, or loaded from numba's cache, before the first step
 
+    def within_stroke(self, lengths_m: np.ndarray) -> tuple[np.ndarray, int]:
+        """Cylinder lengths read past an end of the stroke, at that end, and how many were.
+
+        A measured length a hair past its end stop (MuJoCo's limits are soft, a sensor is noisy)
+        is read at the stop, where the forward kinematics is defined.
+
+        Args:
+            lengths_m: Cylinder lengths, (4, 3) [m].
+
+        Returns:
+            The lengths (the same array when none was outside), the count outside.
+        """
+        limits = self.params.limits
+        lo, hi = limits.stroke_min, limits.stroke_max
+        if lengths_m.min() >= lo and lengths_m.max() <= hi:
+            return lengths_m, 0
+        return np.clip(lengths_m, lo, hi), int(((lengths_m < lo) | (lengths_m > hi)).sum())
+
     @property
     def tau_range_n(self) -> tuple[float, float]:
         """(tau_min_n, tau_max_n): every cylinder's hydraulic force range [N]."""

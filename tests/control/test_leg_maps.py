@@ -128,3 +128,16 @@ def test_compiled_leg_maps_equal_the_general_hand_model_on_random_states():
         state = maps.feet(lengths, rates, dyn.jacobian)
         assert np.abs(state.foot_m - feet).max() <= 1e-12  # forward kinematics inverts them
         checked += 1
+
+
+def test_lengths_past_an_end_of_the_stroke_are_read_at_that_end_and_counted():
+    maps = LegMaps(load_quadruped_parameters())
+    limits = maps.params.limits
+    inside = np.full((4, 3), 0.5 * (limits.stroke_min + limits.stroke_max))
+    same, count = maps.within_stroke(inside)
+    assert same is inside and count == 0
+    past = inside.copy()
+    past[0, 0], past[3, 2] = limits.stroke_min - 1e-4, limits.stroke_max + 2e-4
+    read, count = maps.within_stroke(past)
+    assert count == 2 and read[0, 0] == limits.stroke_min and read[3, 2] == limits.stroke_max
+    assert np.array_equal(read[1:3], past[1:3]) and past[0, 0] < limits.stroke_min  # not in place
