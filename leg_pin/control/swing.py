@@ -18,11 +18,13 @@ descending at a set speed.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..motion.gait import cycloid_lift, parabolic
+from ..motion.gait import cycloid_lift_at, parabolic_at
 
 
 @dataclass(frozen=True)
@@ -95,7 +97,9 @@ def foothold(
 ) -> np.ndarray:
     """Raibert's footholds, world horizontal components (x, y), (k, 2) [m].
 
-    The gains and the limits act in the heading frame (forward, left) of ``yaw_rad``.
+    The gains and the limits act in the heading frame (forward, left) of ``yaw_rad``. Float
+    arithmetic, one foot at a time (a control step has one to four): no BLAS kernel, so the same
+    bits on every CPU.
 
     Args:
         hip_world_m: Hips now, (k, 3) [m].
@@ -109,15 +113,113 @@ def foothold(
             of its reference, world, (3,) [m].
         yaw_rad: The heading the gains and limits are taken in [rad] (0: world axes).
     """
-    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
-    turn = np.array([[c, -s], [s, c]])  # world from heading
-    v, vc = velocity_m_s[..., :2], command_m_s[..., :2]
-    hip = hip_world_m[:, :2] + np.maximum(remaining_s, 0.0)[:, None] * v
-    step = 0.5 * stance_s * vc @ turn + np.asarray(settings.raibert_gain_s) * ((v - vc) @ turn)
-    step = step + np.asarray(settings.position_gain) * (position_error_m[:2] @ turn)
-    step = step + offset_m[:2] @ turn
-    limit = np.asarray(settings.foothold_limit_m)
-    return hip + np.clip(step, -limit, limit) @ turn.T
+    k = len(hip_world_m)
+    v, vc = (_rows(x, k) for x in (velocity_m_s, command_m_s))
+    hips, remaining = np.asarray(hip_world_m)[:, :2].tolist(), np.asarray(remaining_s).tolist()
+    error, offset = np.asarray(position_error_m)[:2].tolist(), np.asarray(offset_m)[:2].tolist()
+    out = [
+        foothold_at(hip, vel, cmd, left, stance_s, offset, settings, error, yaw_rad)
+        for hip, vel, cmd, left in zip(hips, v, vc, remaining, strict=True)
+    ]
+    return np.array(out).reshape(k, 2)
+
+
+def foothold_at(
+    hip_xy_m: Sequence[float],
+    velocity_xy_m_s: Sequence[float],
+    command_xy_m_s: Sequence[float],
+    remaining_s: float,
+    stance_s: float,
+    offset_xy_m: Sequence[float],
+    settings: SwingSettings,
+    position_error_xy_m: Sequence[float],
+    yaw_rad: float = 0.0,
+) -> tuple[float, float]:
+    """One foot's :func:`foothold`, world (x, y) [m], from floats.
+
+    Args:
+        hip_xy_m: Its hip now, world (x, y) [m].
+        velocity_xy_m_s: The hip's velocity, world (x, y) [m/s].
+        command_xy_m_s: Its commanded velocity, world (x, y) [m/s].
+        remaining_s: Time left until touchdown [s].
+        stance_s: Stance duration [s].
+        offset_xy_m: Offset of the centre of mass from the trunk centre, world (x, y) [m].
+        settings: Gains and limits.
+        position_error_xy_m: Where the centre of mass is ahead of its reference, world (x, y) [m].
+        yaw_rad: The heading the gains and limits are taken in [rad].
+    """
+    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+    (kf, kl), (pf, pl) = settings.raibert_gain_s, settings.position_gain
+    limit_f, limit_l = settings.foothold_limit_m
+    (hx, hy), (vx, vy), (cx, cy) = hip_xy_m, velocity_xy_m_s, command_xy_m_s
+    (ex, ey), (ox, oy) = position_error_xy_m, offset_xy_m
+    dx, dy = vx - cx, vy - cy
+    # in the heading frame (forward, left)
+    f = 0.5 * stance_s * (c * cx + s * cy) + kf * (c * dx + s * dy)
+    f += pf * (c * ex + s * ey) + (c * ox + s * oy)
+    lat = 0.5 * stance_s * (c * cy - s * cx) + kl * (c * dy - s * dx)
+    lat += pl * (c * ey - s * ex) + (c * oy - s * ox)
+    f, lat = min(max(f, -limit_f), limit_f), min(max(lat, -limit_l), limit_l)
+    ahead = max(remaining_s, 0.0)
+    return hx + ahead * vx + (c * f - s * lat), hy + ahead * vy + (s * f + c * lat)
+
+
+def _rows(vector: np.ndarray, k: int) -> list:
+    """(x, y) of each of k rows of a (k, 3) array, or of one (3,) vector for all k, as floats."""
+    a = np.asarray(vector, dtype=float)
+    return a[:, :2].tolist() if a.ndim == 2 else [a[:2].tolist()] * k
+
+
+def _values(x: float | np.ndarray, k: int) -> list:
+    """The k floats of a (k,) array, or one number k times."""
+    a = np.asarray(x, dtype=float)
+    return a.tolist() if a.ndim == 1 else [float(a)] * k
+
+
+def swing_point(
+    start_m: tuple[float, float, float],
+    end_xy_m: tuple[float, float],
+    ground_z_m: float,
+    lift_m: float,
+    since_s: float,
+    swing_s: float,
+    settings: SwingSettings,
+    horizontal_from_s: float = 0.0,
+) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+    """One foot's desired motion ``since_s`` after lift-off: :func:`swing_target` for one foot.
+
+    Args:
+        start_m: Foot at lift-off, world (x, y, z) [m].
+        end_xy_m: Foothold, world (x, y) [m].
+        ground_z_m: Height of the foot point when it touches the ground [m].
+        lift_m: Lift height H [m].
+        since_s: Time since lift-off [s] (beyond ``swing_s``: late touchdown).
+        swing_s: Swing duration [s].
+        settings: Touchdown depth and descent speed.
+        horizontal_from_s: Time since lift-off at which the horizontal motion starts [s].
+
+    Returns:
+        Position [m], velocity [m/s], acceleration [m/s^2], world, each (x, y, z).
+    """
+    u = min(max(since_s, 0.0), swing_s)
+    late = min(horizontal_from_s, 0.9 * swing_s)
+    if late == 0.0 or u > late:
+        s, sd, sdd = parabolic_at(u - late, swing_s - late, 1.0)
+    else:  # held where it is (no horizontal acceleration either)
+        s = sd = sdd = 0.0
+    z, zd, zdd = cycloid_lift_at(u, swing_s, lift_m)
+    x0, y0, z0 = start_m
+    dx, dy = end_xy_m[0] - x0, end_xy_m[1] - y0
+    dz = (ground_z_m - settings.touchdown_depth_m) - z0
+    position = (x0 + dx * s, y0 + dy * s, z0 + dz * s + z)
+    if since_s > swing_s:  # late touchdown: straight down at the descent speed
+        drop = settings.descend_m_s
+        return (
+            (position[0], position[1], position[2] - drop * (since_s - swing_s)),
+            (0.0, 0.0, -drop),
+            (0.0, 0.0, 0.0),
+        )
+    return position, (dx * sd, dy * sd, dz * sd + zd), (dx * sdd, dy * sdd, dz * sdd + zdd)
 
 
 def swing_target(
@@ -131,6 +233,8 @@ def swing_target(
     horizontal_from_s: np.ndarray | None = None,
 ) -> FootTarget:
     """The feet's desired motion ``since_s`` after lift-off (eq. 105 horizontal, eq. 106 vertical).
+
+    Each foot through :func:`swing_point` (float arithmetic).
 
     Args:
         start_m: Feet at lift-off, world, (k, 3) [m].
@@ -146,28 +250,19 @@ def swing_target(
             (k,) [s] (a foot held back by an obstacle starts late from where it is: ``start_m``'s
             horizontal part is then that point); None: at lift-off.
     """
-    since = np.asarray(since_s, dtype=float)
-    u = np.minimum(np.maximum(since, 0.0), swing_s)
-    if horizontal_from_s is None:
-        s, sd, sdd = parabolic(u, swing_s, 1.0)
-    else:
-        late = np.minimum(np.asarray(horizontal_from_s, dtype=float), 0.9 * swing_s)
-        s, sd, sdd = parabolic(np.maximum(u - late, 0.0), swing_s - late, 1.0)
-    z, zd, zdd = cycloid_lift(u, swing_s, lift_m)
-    span = np.empty((len(u), 3))  # lift-off point -> foothold (at the touchdown height)
-    span[:, :2] = end_xy_m
-    span[:, 2] = ground_z_m - settings.touchdown_depth_m
-    span -= start_m
-    position = start_m + span * s[:, None]
-    velocity = span * sd[:, None]
-    acceleration = span * sdd[:, None]
-    position[:, 2] += z
-    velocity[:, 2] += zd
-    acceleration[:, 2] += zdd
-    late = since - swing_s
-    if (late > 0.0).any():  # late touchdown: straight down at the descent speed
-        is_late = late > 0.0
-        position[is_late, 2] -= settings.descend_m_s * late[is_late]
-        velocity[is_late] = (0.0, 0.0, -settings.descend_m_s)
-        acceleration[is_late] = 0.0
-    return FootTarget(position, velocity, acceleration)
+    k = len(start_m)
+    since, ground = (_values(x, k) for x in (since_s, ground_z_m))
+    late = [0.0] * k if horizontal_from_s is None else _values(horizontal_from_s, k)
+    rows = [
+        swing_point(tuple(p), tuple(e), g, lift_m, t, swing_s, settings, h)
+        for p, e, g, t, h in zip(
+            np.asarray(start_m).tolist(),
+            np.asarray(end_xy_m).tolist(),
+            ground,
+            since,
+            late,
+            strict=True,
+        )
+    ]
+    out = np.array(rows).reshape(k, 3, 3)
+    return FootTarget(out[:, 0].copy(), out[:, 1].copy(), out[:, 2].copy())

@@ -39,6 +39,7 @@ T0 = Ts. The ground force jumps from 0 to the load at touchdown and back at lift
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -174,6 +175,28 @@ def parabolic(
     return x, xd, xdd
 
 
+def parabolic_at(u: float, duration: float, step: float) -> tuple[float, float, float]:
+    """:func:`parabolic` at one instant, in float arithmetic (a controller's one step).
+
+    Args:
+        u: Time since the start of the phase, in [0, duration] [s].
+        duration: Phase duration [s].
+        step: Travel [m].
+
+    Returns:
+        x [m], dx/du [m/s], d2x/du2 [m/s^2].
+    """
+    acc = 4.0 * step / (duration * duration)
+    if u <= 0.5 * duration:
+        return 0.5 * acc * (u * u), acc * u, acc
+    w = u - 0.5 * duration
+    return (
+        0.5 * step + 2.0 * step * w / duration - 0.5 * acc * (w * w),
+        (2.0 * step / duration - acc * w),
+        -acc,
+    )
+
+
 def cycloid_lift(
     u: np.ndarray, duration: float, lift: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -212,6 +235,32 @@ def cycloid_lift(
     zd = np.where(first, rate * (1.0 - cos), rate * (cos - 1.0))
     zdd = np.where(first, 1.0, -1.0) * (8.0 * np.pi * lift / duration**2) * sin
     return z, zd, zdd
+
+
+def cycloid_lift_at(u: float, duration: float, lift: float) -> tuple[float, float, float]:
+    """:func:`cycloid_lift` at one instant, in float arithmetic (a controller's one step).
+
+    Args:
+        u: Time since lift-off, in [0, duration] [s].
+        duration: Swing duration T0 [s].
+        lift: Lift height H [m].
+
+    Returns:
+        z_lift [m], dz/du [m/s], d2z/du2 [m/s^2].
+    """
+    rate = 2.0 * lift / duration
+    peak = 8.0 * math.pi * lift / (duration * duration)
+    if u <= 0.5 * duration:
+        angle = 4.0 * math.pi / duration * u
+        sin = math.sin(angle)
+        return -lift / (2.0 * math.pi) * sin + rate * u, rate * (1.0 - math.cos(angle)), peak * sin
+    angle = 2.0 * math.pi * (2.0 * u - duration) / duration
+    sin = math.sin(angle)
+    return (
+        lift / (2.0 * math.pi) * sin - rate * u + 2.0 * lift,
+        rate * (math.cos(angle) - 1.0),
+        -peak * sin,
+    )
 
 
 def phase_time(spec: GaitSpec, t) -> tuple[np.ndarray, np.ndarray]:
