@@ -33,6 +33,7 @@ Built apart from solved: :func:`build_stance_qp` gives the :class:`StanceProblem
 from __future__ import annotations
 
 import functools
+import math
 import sys
 import types
 from dataclasses import dataclass
@@ -53,7 +54,11 @@ class QPSettings:
         moment_weight: Weight of the moment rows [1/(N m)^2].
         regularisation: alpha, weight of |f|^2 [1/N^2].
         tau_margin: Fraction of the hydraulic range the QP may use [-].
-        eps_abs: ProxQP's absolute tolerance [N].
+        eps_abs: ProxQP's absolute tolerance [N]. At 1e-5 the stacked forces give the wanted wrench
+            to 3e-6 N and 3e-7 N m (measured on a walk's QPs against 1e-9) in about 2 warm-started
+            iterations; 1e-7 takes 6 on average (up to 35) for no change a walk can feel. What a
+            looser tolerance leaves is the feet's internal (squeeze) force, fixed only by the tiny
+            regularisation: within 3 N of the 1e-9 solution.
         max_iter: ProxQP's iteration limit.
     """
 
@@ -64,7 +69,7 @@ class QPSettings:
     moment_weight: float = 20.0
     regularisation: float = 1e-6
     tau_margin: float = 0.95
-    eps_abs: float = 1e-7
+    eps_abs: float = 1e-5
     max_iter: int = 1000
 
 
@@ -133,16 +138,17 @@ def wrench_matrix(feet_from_com_m: np.ndarray) -> np.ndarray:
     Args:
         feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
     """
-    r = np.asarray(feet_from_com_m, dtype=float)
-    n = r.shape[0]
-    a = np.zeros((6, n, 3))
-    a[0, :, 0] = a[1, :, 1] = a[2, :, 2] = 1.0
-    x, y, z = r.T
-    # moment rows: r x f = [[0, -z, y], [z, 0, -x], [-y, x, 0]] f
-    a[3, :, 1], a[3, :, 2] = -z, y
-    a[4, :, 0], a[4, :, 2] = z, -x
-    a[5, :, 0], a[5, :, 1] = -y, x
-    return a.reshape(6, 3 * n)
+    r = np.asarray(feet_from_com_m, dtype=float).tolist()
+    n = len(r)
+    rows: list[list[float]] = [[1.0, 0.0, 0.0] * n, [0.0, 1.0, 0.0] * n, [0.0, 0.0, 1.0] * n]
+    mx: list[float] = []
+    my: list[float] = []
+    mz: list[float] = []
+    for x, y, z in r:  # moment rows: r x f = [[0, -z, y], [z, 0, -x], [-y, x, 0]] f
+        mx += (0.0, -z, y)
+        my += (z, 0.0, -x)
+        mz += (-y, x, 0.0)
+    return np.array(rows + [mx, my, mz]).reshape(6, 3 * n)
 
 
 def constraints(
@@ -168,37 +174,42 @@ def constraints(
         C (8 n, 3 n) [-, N/N], l and u (8 n,) [N].
     """
     s, n = settings, tau0_n.shape[0]
-    c = _constraint_template(s.friction, n).copy()
-    if ground_rotation is not None:  # rows on the ground-frame force R^T f
-        rows = c[:5, :3] @ ground_rotation.T
-        for k in range(n):
-            c[8 * k : 8 * k + 5, 3 * k : 3 * k + 3] = rows
-    for k in range(n):  # the cylinder rows: each leg's statics in its own block
-        c[8 * k + 5 : 8 * k + 8, 3 * k : 3 * k + 3] = statics_world[k]
-    lo = np.empty((n, 8))
-    hi = np.empty((n, 8))
-    lo[:, :4], hi[:, :4] = -np.inf, 0.0
-    lo[:, 4], hi[:, 4] = s.fz_min_n, s.fz_max_n
+    feet = _diagonal(n)
+    blocks = np.zeros((n, 8, n, 3))  # foot k's rows act on foot k's force only
+    pyramid = _pyramid_rows(s.friction)
+    blocks[feet, :5, feet, :] = pyramid if ground_rotation is None else pyramid @ ground_rotation.T
+    blocks[feet, 5:, feet, :] = statics_world  # the cylinder rows: each leg's statics
     tau_min_n, tau_max_n = tau_range_n
+    lo, hi = np.empty((n, 8)), np.empty((n, 8))
+    lo[:, :5] = (-np.inf,) * 4 + (s.fz_min_n,)
+    hi[:, :5] = (0.0,) * 4 + (s.fz_max_n,)
     lo[:, 5:] = s.tau_margin * tau_min_n - tau0_n
     hi[:, 5:] = s.tau_margin * tau_max_n - tau0_n
-    return c, lo.ravel(), hi.ravel()
+    return blocks.reshape(8 * n, 3 * n), lo.ravel(), hi.ravel()
 
 
-@functools.lru_cache(maxsize=32)
-def _constraint_template(friction: float, n: int) -> np.ndarray:
-    """C with its friction and normal-force rows filled, the cylinder rows zero, (8 n, 3 n).
+@functools.lru_cache(maxsize=8)
+def _diagonal(n: int) -> np.ndarray:
+    """0 .. n-1, the feet's indices into their own blocks (read only)."""
+    feet = np.arange(n)
+    feet.flags.writeable = False
+    return feet
 
-    Cached per (mu, n): a control step copies it and fills in the statics. Read only.
-    """
-    blocks = np.zeros((n, 8, n, 3))
-    rows = [[1.0, 0.0, -friction], [-1.0, 0.0, -friction], [0.0, 1.0, -friction]]
-    rows += [[0.0, -1.0, -friction], [0.0, 0.0, 1.0]]
-    for k in range(n):
-        blocks[k, :5, k, :] = rows
-    c = blocks.reshape(8 * n, 3 * n)
-    c.flags.writeable = False
-    return c
+
+@functools.lru_cache(maxsize=8)
+def _pyramid_rows(friction: float) -> np.ndarray:
+    """A foot's friction-pyramid and normal-force rows on its force, ground frame, (5, 3)."""
+    rows = np.array(
+        [
+            [1.0, 0.0, -friction],
+            [-1.0, 0.0, -friction],
+            [0.0, 1.0, -friction],
+            [0.0, -1.0, -friction],
+            [0.0, 0.0, 1.0],
+        ]
+    )
+    rows.flags.writeable = False
+    return rows
 
 
 def build_stance_qp(
@@ -247,6 +258,10 @@ def _wrench_weights(force_weight: float, moment_weight: float) -> np.ndarray:
     w = np.array([force_weight] * 3 + [moment_weight] * 3)
     w.flags.writeable = False
     return w
+
+
+_IDENTITY = np.eye(3)
+_IDENTITY.flags.writeable = False
 
 
 def _proxsuite() -> Any:
@@ -302,19 +317,20 @@ def solve_stance_qp(
     else:
         qp.update(p.hessian, p.gradient, None, None, p.constraints, p.lower, p.upper)
     qp.solve()
-    x = np.asarray(qp.results.x)
-    status = qp.results.info.status
-    solved = status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED and bool(np.isfinite(x).all())
-    if solved:
+    results = qp.results
+    x = np.array(results.x)
+    status = results.info.status
+    solved = status.name == "PROXQP_SOLVED" and math.isfinite(float(x.sum()))
+    if solved:  # inside its bounds, to the feasibility scale
         cx = p.constraints @ x
-        slack = max(float((cx - p.upper).max()), float((p.lower - cx).max()))
+        slack = max(float(np.max(cx - p.upper)), float(np.max(p.lower - cx)))
         solved = slack <= 1e-6 * max(1.0, p.weight_n)
     if not solved:
         x = np.zeros(3 * n)
         x[2::3] = p.weight_n / n
     forces = x.reshape(n, 3)
     return StanceSolution(
-        forces, str(status.name), int(qp.results.info.iter), not solved, p.wrench_matrix @ x
+        forces, str(status.name), int(results.info.iter), not solved, p.wrench_matrix @ x
     )
 
 
@@ -343,6 +359,20 @@ class StanceQP:
         self.solves = 0
         self.fallbacks = 0
         self._solvers: dict[int, Any] = {}
+        self._build: Any = None  # the compiled build, loaded on first use
+        s = self.settings
+        self._bounds = np.array(
+            [
+                s.friction,
+                s.fz_min_n,
+                s.fz_max_n,
+                s.force_weight,
+                s.moment_weight,
+                s.regularisation,
+                s.tau_margin,
+                *self.tau_range_n,
+            ]
+        )
 
     def constraints(
         self, tau0_n: np.ndarray, statics_world: np.ndarray
@@ -363,20 +393,24 @@ class StanceQP:
         statics_world: np.ndarray,
         ground_rotation: np.ndarray | None = None,
     ) -> StanceProblem:
-        """The QP with these settings and weight (:func:`build_stance_qp`).
+        """The QP with these settings and weight: :func:`build_stance_qp`, in one compiled call.
 
-        Same arguments, same units.
+        Same arguments, same units; the same matrices as :func:`build_stance_qp` to round-off.
         """
-        return build_stance_qp(
-            feet_from_com_m,
-            wrench,
-            tau0_n,
-            statics_world,
-            self.weight_n,
-            self.settings,
-            self.tau_range_n,
-            ground_rotation,
+        if self._build is None:
+            from ._qp_kernel import build_arrays
+
+            self._build = build_arrays
+        ground = _IDENTITY if ground_rotation is None else np.ascontiguousarray(ground_rotation)
+        a, h, g, c, lo, hi = self._build(
+            np.ascontiguousarray(feet_from_com_m, dtype=float),
+            np.ascontiguousarray(wrench, dtype=float),
+            np.ascontiguousarray(tau0_n, dtype=float),
+            np.ascontiguousarray(statics_world, dtype=float),
+            ground,
+            self._bounds,
         )
+        return StanceProblem(a, h, g, c, lo, hi, self.weight_n)
 
     def solve_problem(self, problem: StanceProblem) -> StanceSolution:
         """Solve a built QP with this object's warm-started solvers, counting solves and fallbacks.

@@ -94,3 +94,29 @@ def test_infeasible_qp_falls_back_to_the_static_share_and_counts(legs):
     assert_close(
         result.forces_n, np.tile([0.0, 0.0, WEIGHT_N / 4], (4, 1)), atol=0.0, what="fallback forces"
     )
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_compiled_build_equals_the_numpy_build(n):
+    """StanceQP.build (one compiled call) gives build_stance_qp's matrices, on seeded inputs."""
+    from leg_pin.control.stance_qp import build_stance_qp
+
+    rng = np.random.default_rng(n)
+    qp = StanceQP(WEIGHT_N, tau_range_n=TAU_RANGE_N)
+    for _ in range(20):
+        r, tau0 = rng.normal(size=(n, 3)), 1e3 * rng.normal(size=(n, 3))
+        wrench, statics = 1e2 * rng.normal(size=6), 10.0 * rng.normal(size=(n, 3, 3))
+        turned, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        for ground in (None, turned):
+            got = qp.build(r, wrench, tau0, statics, ground)
+            ref = build_stance_qp(
+                r, wrench, tau0, statics, WEIGHT_N, qp.settings, TAU_RANGE_N, ground
+            )
+            for name in ("wrench_matrix", "hessian", "gradient", "constraints", "lower", "upper"):
+                a, b = getattr(got, name), getattr(ref, name)
+                assert a.shape == b.shape, name
+                finite = np.isfinite(b)
+                assert np.array_equal(np.isfinite(a), finite), name  # the one-sided rows
+                scale = max(1.0, float(np.abs(b[finite]).max()))
+                assert np.abs(a[finite] - b[finite]).max() <= 1e-12 * scale, name
+            assert got.weight_n == ref.weight_n
