@@ -65,7 +65,7 @@ from .reference import (
 )
 from .schedule import LegPhase, TrotSchedule
 from .stance_qp import QPSettings, StanceQP, StanceSolution
-from .swing import FootTarget, SwingSettings, foothold, swing_target
+from .swing import FootTarget, SwingSettings, foothold_at, swing_point
 
 #: The robot stands when its command is rest and its reference velocity has come below this
 #: [m/s] (and its yaw rate below STAND_YAW_RATE_RAD_S [rad/s]); it trots again when the command
@@ -234,10 +234,11 @@ def _rotation_error(rotation: np.ndarray, target: np.ndarray) -> np.ndarray:
 
 
 def _cross(omega: np.ndarray, r: np.ndarray) -> np.ndarray:
-    """Each row of r turned by omega: omega x r_k, (k, 3) (np.cross's arithmetic, no overhead)."""
+    """Each row of r turned by omega: omega x r_k, (k, 3) (np.cross's arithmetic, in floats)."""
     wx, wy, wz = omega.tolist()
-    x, y, z = r.T
-    return np.stack([wy * z - wz * y, wz * x - wx * z, wx * y - wy * x], axis=-1)
+    return np.array(
+        [[wy * z - wz * y, wz * x - wx * z, wx * y - wy * x] for x, y, z in r.tolist()]
+    ).reshape(-1, 3)
 
 
 @dataclass
@@ -322,10 +323,8 @@ class TrotController:
         stance = np.tile([0.0, 0.0, -params.leg.nominal_height], (4, 1))
         self._jacobian = self.maps.evaluate(stance, 0 * stance, 0 * stance).jacobian
         self._memory = _SwingMemory()
-        g = self.gains  # the gains as arrays, once (the trunk wrench uses them every step)
-        self._kp, self._kv = np.asarray(g.position), np.asarray(g.velocity)
+        g = self.gains  # the attitude gains as arrays, once (the trunk wrench uses them every step)
         self._kr, self._kw = np.asarray(g.orientation), np.asarray(g.angular_velocity)
-        self._gravity_acc = np.array([0.0, 0.0, params.leg.gravity])
         self._catch_up_m = np.zeros(3)  # integral of the horizontal velocity error (bounded)
         self._t_last: float | None = None
         self._target_rotation = np.eye(3)
@@ -419,44 +418,43 @@ class TrotController:
 
         The trunk standing on the plane with its legs along the normal, stand height above it.
         """
-        stand = self.stand_height_m / float(plane.normal[2])  # along the vertical
-        trunk_z = float(plane.height_at(float(trunk_m[0]), float(trunk_m[1]))) + stand
-        return trunk_z + float((self._target_rotation @ self.body.com_m)[2])
-
-    def _heading_gains(self, gains: np.ndarray, yaw_rad: float, vector: np.ndarray) -> np.ndarray:
-        """``gains`` (forward, left, vertical) times a world ``vector``, in the heading frame."""
-        c, sn = math.cos(yaw_rad), math.sin(yaw_rad)
-        x, y, z = vector.tolist()
-        f, left = gains[0] * (c * x + sn * y), gains[1] * (-sn * x + c * y)
-        return np.array([c * f - sn * left, sn * f + c * left, gains[2] * z])
+        stand = self.stand_height_m / plane._normal()[2]  # along the vertical
+        x, y, _ = trunk_m.tolist()
+        trunk_z = plane.height_m + plane.slope_x * x + plane.slope_y * y + stand
+        return trunk_z + float(self._target_rotation[2] @ self.body.com_m)
 
     def _wrench(self, m: Measurement, com_m: np.ndarray, omega_w: np.ndarray) -> np.ndarray:
         """Desired ground wrench on the robot, world.
 
-        Force [N], moment about the centre of mass [N m].
+        Force [N], moment about the centre of mass [N m]. The gains (forward, left, vertical) act
+        in the heading frame; the velocity reference runs along the ground plane.
         """
         ref = self.command(m.t_s)
         assert self.ground is not None  # set by _track
         plane = self.ground.plane
-        v_ref = ref.velocity_m_s.copy()
-        v_ref[2] = plane.slope_x * v_ref[0] + plane.slope_y * v_ref[1]  # along the plane
-        error = self._catch_up_m.copy()
-        error[2] = self._height_target(plane, m.trunk_position_m) - com_m[2]
-        yaw = ref.yaw_rad
-        acc = (
-            self._heading_gains(self._kv, yaw, v_ref - m.trunk_velocity_m_s)
-            + self._heading_gains(self._kp, yaw, error)
-            + ref.acceleration_m_s2
+        (rx, ry, _), (vx, vy, vz) = ref.velocity_m_s.tolist(), m.trunk_velocity_m_s.tolist()
+        (ex, ey, _), (ax, ay, az) = self._catch_up_m.tolist(), ref.acceleration_m_s2.tolist()
+        dx, dy, dz = rx - vx, ry - vy, plane.slope_x * rx + plane.slope_y * ry - vz
+        ez = self._height_target(plane, m.trunk_position_m) - float(com_m[2])
+        c, sn = math.cos(ref.yaw_rad), math.sin(ref.yaw_rad)
+        (kvf, kvl, kvz), (kpf, kpl, kpz) = self.gains.velocity, self.gains.position
+        f = kvf * (c * dx + sn * dy) + kpf * (c * ex + sn * ey)  # heading frame
+        left = kvl * (-sn * dx + c * dy) + kpl * (-sn * ex + c * ey)
+        mass = self.body.mass_kg
+        force = (
+            mass * ((c * f - sn * left) + ax),
+            mass * ((sn * f + c * left) + ay),
+            mass * ((kvz * dz + kpz * ez) + az + self.params.leg.gravity),
         )
-        force = self.body.mass_kg * (acc + self._gravity_acc)
-        target = self._target_rotation
-        omega_ref = np.array([0.0, 0.0, ref.yaw_rate_rad_s])
-        alpha = self._kr * _rotation_error(m.trunk_rotation, target) + self._kw * (
-            omega_ref - omega_w
+        wx, wy, wz = omega_w.tolist()
+        alpha = self._kr * _rotation_error(m.trunk_rotation, self._target_rotation) + self._kw * (
+            -wx,
+            -wy,
+            ref.yaw_rate_rad_s - wz,
         )
         rot = m.trunk_rotation
-        inertia_w = rot @ self.body.inertia_kg_m2 @ rot.T
-        return np.concatenate([force, inertia_w @ alpha])
+        moment = rot @ (self.body.inertia_kg_m2 @ (alpha @ rot))  # R I R^T alpha
+        return np.array([*force, *moment.tolist()])
 
     def sense(self, m: Measurement, phase: LegPhase) -> Sensed:
         """Stage 1: the measured legs and feet, and which legs stand.
@@ -512,51 +510,15 @@ class TrotController:
         Returns:
             The :class:`SwingTargets`.
         """
-        rot, mem, swing_s, feet_w = (
-            m.trunk_rotation,
-            self._memory,
-            self.schedule.swing_s,
-            sensed.feet_w,
-        )
         pos, vel, acc, world = np.full((4, 4, 3), np.nan)
         legs = np.flatnonzero(sensed.swing)
         if legs.size == 0:
             return SwingTargets(pos, vel, acc, world)
-        lifted = mem.was_stance[legs]
-        if lifted.any():  # lift-off: the path starts where the foot is
-            mem.start_m[legs[lifted]] = feet_w[legs[lifted]]
-            mem.hold_xy_m[legs[lifted]] = feet_w[legs[lifted], :2]
-            mem.horizontal_from_s[legs[lifted]] = 0.0
-            mem.rising[legs[lifted]] = mem.rose[legs[lifted]] = False
-            mem.hurried[legs[lifted]] = False
+        rot, mem = m.trunk_rotation, self._memory
         hips_w = (rot @ self.hips_m[legs].T).T
-        scheduled = phase.stance[legs]
-        timed = np.where(np.isfinite(phase.phase_duration_s[legs]), phase.phase_time_s[legs], 0.0)
-        since = np.where(
-            scheduled, swing_s + np.where(lifted, 0.0, timed), phase.phase_time_s[legs]
-        )
-        # a swing foot still touching early in its swing is caught (against a riser): it rises
-        # where it is, and goes forward once free
-        early = phase.phase_time_s[legs] < self.swing.caught_fraction * swing_s
-        caught = legs[~scheduled & m.contact[legs] & early]
-        if caught.size:
-            mem.start_m[caught, :2] = feet_w[caught, :2]
-            mem.horizontal_from_s[caught] = phase.phase_time_s[caught]
-        if (~scheduled).any():
-            self._footholds(m, sensed, legs[~scheduled], hips_w[~scheduled], since[~scheduled])
-        assert self.ground is not None  # set by _track
-        hold = mem.hold_xy_m[legs]
-        target = swing_target(
-            mem.start_m[legs],
-            hold,
-            self.ground.plane.height_at(hold[:, 0], hold[:, 1]),
-            self.trot.lift_m,
-            since,
-            swing_s,
-            self.swing,
-            mem.horizontal_from_s[legs],
-        )
-        self._rise(legs, feet_w, phase, target)
+        since = self._swing_times(m, sensed, phase, legs)
+        target = self._paths(m, sensed, phase, legs, since, hips_w)
+        self._rise(legs, sensed.feet_w, phase, target)
         mem.target_m[legs] = target.position_m
         mem.target_velocity_m_s[legs] = target.velocity_m_s
         hip_velocity = m.trunk_velocity_m_s + _cross(sensed.omega_w, hips_w)
@@ -566,31 +528,96 @@ class TrotController:
         world[legs] = target.position_m
         return SwingTargets(pos, vel, acc, world)
 
-    def _footholds(
-        self, m: Measurement, sensed: Sensed, moving: np.ndarray, arm: np.ndarray, since: np.ndarray
-    ) -> None:
-        """Raibert's footholds of the legs the schedule swings, into the swing memory.
+    def _swing_times(
+        self, m: Measurement, sensed: Sensed, phase: LegPhase, legs: np.ndarray
+    ) -> np.ndarray:
+        """The swing legs' time since lift-off [s], (k,); lift-offs and catches into the memory.
+
+        A leg that stood the step before starts its path where its foot is. A leg the schedule
+        puts in stance (late touchdown) is past its swing: its time runs on from ``swing_s``. A
+        swing foot still touching early in its swing is caught (against a riser): it rises where it
+        is, and goes forward once free.
+        """
+        mem, swing_s, feet_w = self._memory, self.schedule.swing_s, sensed.feet_w
+        caught_s = self.swing.caught_fraction * swing_s
+        since = np.empty(legs.size)
+        for i, leg in enumerate(legs.tolist()):
+            lifted = bool(mem.was_stance[leg])
+            if lifted:  # lift-off: the path starts where the foot is
+                mem.start_m[leg] = feet_w[leg]
+                mem.hold_xy_m[leg] = feet_w[leg, :2]
+                mem.horizontal_from_s[leg] = 0.0
+                mem.rising[leg] = mem.rose[leg] = mem.hurried[leg] = False
+            t, duration = float(phase.phase_time_s[leg]), float(phase.phase_duration_s[leg])
+            if phase.stance[leg]:
+                since[i] = swing_s + (0.0 if lifted or not math.isfinite(duration) else t)
+                continue
+            since[i] = t
+            if m.contact[leg] and t < caught_s:
+                mem.start_m[leg, :2] = feet_w[leg, :2]
+                mem.horizontal_from_s[leg] = t
+        return since
+
+    def _paths(
+        self,
+        m: Measurement,
+        sensed: Sensed,
+        phase: LegPhase,
+        legs: np.ndarray,
+        since: np.ndarray,
+        arms: np.ndarray,
+    ) -> FootTarget:
+        """The swing legs' points on their paths, world; the footholds of those the schedule swings.
+
+        Raibert's foothold (:func:`~.swing.foothold_at`) from the hip's velocity (the trunk's and
+        its turn's) and the reference's (with its turn), into the swing memory; then each leg's
+        point on the path to its foothold (:func:`~.swing.swing_point`), on the ground plane.
 
         Args:
             m: The :class:`Measurement`.
             sensed: Stage 1's :class:`Sensed`.
-            moving: The legs the schedule swings, (k,).
-            arm: Their hips from the trunk centre, world axes, (k, 3) [m].
+            phase: The schedule's phase.
+            legs: The swing legs, (k,).
             since: Their time since lift-off, (k,) [s].
+            arms: Their hips from the trunk centre, world axes, (k, 3) [m].
         """
-        ref = self.command(m.t_s)
-        turn = ref.yaw_rate_rad_s * arm[:, [1, 0, 2]] * [-1.0, 1.0, 0.0]  # wz e_z x arm
-        self._memory.hold_xy_m[moving] = foothold(
-            m.trunk_position_m + arm,
-            m.trunk_velocity_m_s + _cross(sensed.omega_w, arm),
-            ref.velocity_m_s + turn,
-            self.schedule.swing_s - since,
-            self.schedule.stance_s,
-            m.trunk_rotation @ self.body.com_m,
-            self.swing,
-            -self._catch_up_m,
-            ref.yaw_rad,
-        )
+        assert self.ground is not None  # set by _track
+        mem, plane, ref, sch = self._memory, self.ground.plane, self.command(m.t_s), self.schedule
+        (px, py, _), (vx, vy, _) = m.trunk_position_m.tolist(), m.trunk_velocity_m_s.tolist()
+        (wx, wy, wz), (rx, ry, _) = sensed.omega_w.tolist(), ref.velocity_m_s.tolist()
+        turn = ref.yaw_rate_rad_s
+        offset = (m.trunk_rotation @ self.body.com_m)[:2].tolist()
+        error = (-self._catch_up_m[:2]).tolist()
+        rows = []
+        for (ax, ay, az), leg, t in zip(arms.tolist(), legs.tolist(), since.tolist(), strict=True):
+            if not phase.stance[leg]:  # hip velocity v + w x arm, command v_ref + w_ref e_z x arm
+                mem.hold_xy_m[leg] = foothold_at(
+                    (px + ax, py + ay),
+                    (vx + (wy * az - wz * ay), vy + (wz * ax - wx * az)),
+                    (rx - turn * ay, ry + turn * ax),
+                    sch.swing_s - t,
+                    sch.stance_s,
+                    offset,
+                    self.swing,
+                    error,
+                    ref.yaw_rad,
+                )
+            hx, hy = mem.hold_xy_m[leg].tolist()
+            ground = plane.height_m + plane.slope_x * hx + plane.slope_y * hy
+            rows.append(
+                swing_point(
+                    mem.start_m[leg].tolist(),
+                    (hx, hy),
+                    ground,
+                    self.trot.lift_m,
+                    t,
+                    sch.swing_s,
+                    self.swing,
+                    float(mem.horizontal_from_s[leg]),
+                )
+            )
+        out = np.array(rows).reshape(-1, 3, 3)
+        return FootTarget(out[:, 0].copy(), out[:, 1].copy(), out[:, 2].copy())
 
     def _rise(
         self, legs: np.ndarray, feet_w: np.ndarray, phase: LegPhase, target: FootTarget
@@ -720,11 +747,11 @@ class TrotController:
             sensed: Stage 1's :class:`Sensed`.
             dyn: Stage 3's affine maps (their lengths and rates the targets').
         """
-        g, swing = self.gains, sensed.swing
-        feedback = g.swing_kp_n_m * (
-            dyn.lengths_m[swing] - m.lengths_m[swing]
-        ) + g.swing_kd_n_s_m * (dyn.rates_m_s[swing] - m.rates_m_s[swing])
-        return dyn.tau0_n[swing] + feedback
+        g = self.gains
+        feedback = g.swing_kp_n_m * (dyn.lengths_m - m.lengths_m) + g.swing_kd_n_s_m * (
+            dyn.rates_m_s - m.rates_m_s
+        )
+        return (dyn.tau0_n + feedback)[sensed.swing]
 
     def assemble(
         self, sensed: Sensed, legs: LegForceTargets, stance: StanceForces, swing_n: np.ndarray
@@ -743,9 +770,9 @@ class TrotController:
         tau = legs.maps.tau0_n.copy()
         tau[sensed.stance] = stance.tau_n
         tau[sensed.swing] = swing_n
-        limited = np.clip(tau, self.maps.tau_min_n, self.maps.tau_max_n)
+        limited = np.minimum(np.maximum(tau, self.maps.tau_min_n), self.maps.tau_max_n)
         saturated = limited != tau
-        self.saturation_count += int(saturated.sum())
+        self.saturation_count += int(np.count_nonzero(saturated))
         self.steps += 1
         solved = stance.solution is None or stance.solution.solved
         return ControlOutput(
