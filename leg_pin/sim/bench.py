@@ -1,10 +1,13 @@
 """Benchmarks of the walk: one control step of the trot controller, and 10 s of walking simulated.
 
 * ``walk_control_step_us``: one :meth:`~leg_pin.control.controller.TrotController.step` (schedule,
-  leg maps, QP, swing legs) on the planned trot's states
-  (:func:`leg_pin.quadruped.trot.trot_motion`: two legs in stance, two swinging, at STEP_STATES
-  instants over one period, lengths from the inverse kinematics), best of the repeats, divided by
-  the number of steps; target <= 250 us (a quarter of the 1 kHz period).
+  leg maps, QP, swing legs) on the inputs it had in a closed-loop walk (:func:`record_control`:
+  the straight trot of :data:`WALK_TROT` on the fast model, the controller on its state
+  estimator), replayed in order: each repeat a fresh controller replays the start-up untimed,
+  then the :data:`TIMED_S` of trot after it are timed; best of the repeats, divided by the number
+  of steps; target <= 250 us (a quarter of the 1 kHz period). The controller is a deterministic
+  function of its inputs, so the replay solves the walk's own QPs (the tests check it gives the
+  walk's forces bit for bit).
 * ``walk_10s_s``: wall time of :func:`~leg_pin.sim.walk.simulate_walk` of the straight
   trot at step 0.3 m, 10 s measured (plus the start-up); target <= 60 s. ``walk_10s_control_us`` is
   the mean control step inside that run.
@@ -31,13 +34,17 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, cast
 
 import numpy as np
 
-#: Planned-trot instants timed per repeat of the control step.
+#: Planned-trot instants per repeat of the leg-map and estimator timings.
 STEP_STATES = 200
+#: Trot timed per repeat of the control step, after the walk's start-up [s] (1000 steps at 1 kHz).
+TIMED_S = 1.0
 #: The benchmarked walk: straight, step 0.3 m [m], lift 0.15 m [m], period 1 s [s]; 10 s measured
 #: [s].
 WALK_TROT = ("straight", 0.3, 0.15, 1.0)
@@ -219,6 +226,117 @@ def measure_estimator(
     }
 
 
+@dataclass(frozen=True)
+class ControlRecording:
+    """What a controller read in a walk, step by step, and what it answered.
+
+    Attributes:
+        spec: The walk (:class:`~.walk.WalkSpec`); its default controller
+            (:func:`~.walk.default_controller`) is the one recorded.
+        measurements: Every control step's input, in order.
+        tau_n: Every step's cylinder forces, (4, 3) each [N].
+        timed_from: Index of the first step after the start-up.
+    """
+
+    spec: Any
+    measurements: tuple[Any, ...]
+    tau_n: tuple[np.ndarray, ...]
+    timed_from: int
+
+    def controller(self, steps: int | None = None) -> Any:
+        """A fresh default controller of the walk after replaying its first ``steps`` inputs.
+
+        Args:
+            steps: Inputs replayed (None: the start-up's, :attr:`timed_from`).
+        """
+        from ..model.quadruped_description import load_quadruped_parameters
+        from .walk import default_controller
+
+        ctl = default_controller(self.spec, load_quadruped_parameters())
+        for m in self.measurements[: self.timed_from if steps is None else steps]:
+            ctl.step(m)
+        return ctl
+
+
+class _Recorder:
+    """A controller that keeps its inputs and forces (any other attribute: the wrapped one's)."""
+
+    def __init__(self, controller: Any) -> None:
+        self._controller = controller
+        self.measurements: list[Any] = []
+        self.tau_n: list[np.ndarray] = []
+
+    def step(self, m: Any) -> Any:
+        """The wrapped controller's step, recorded (the input's arrays copied)."""
+        fields = {f.name: getattr(m, f.name) for f in dataclasses.fields(m)}
+        copied = {k: v.copy() if isinstance(v, np.ndarray) else v for k, v in fields.items()}
+        self.measurements.append(type(m)(**copied))
+        out = self._controller.step(m)
+        self.tau_n.append(out.tau_n.copy())
+        return out
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._controller, name)
+
+
+def record_control(duration_s: float = TIMED_S, model: str = "fast") -> ControlRecording:
+    """Walk :data:`WALK_TROT` for ``duration_s`` after the start-up and record the controller.
+
+    Args:
+        duration_s: Measured walk after the start-up [s].
+        model: The MuJoCo quadruped walked on (``WalkSpec.model``).
+
+    Returns:
+        The :class:`ControlRecording`.
+
+    Raises:
+        LegPinError: The walk fell (a benchmark of a failed walk would time something else).
+    """
+    from ..errors import LegPinError
+    from ..model.quadruped_description import load_quadruped_parameters
+    from ..motion.trot import TrotSpec
+    from .walk import START_S, WalkSpec, default_controller, simulate_walk
+
+    spec = WalkSpec(TrotSpec(*WALK_TROT), duration_s, model=model)
+    params = load_quadruped_parameters()
+    recorder = _Recorder(default_controller(spec, params))
+    result = simulate_walk(spec, params, cast(Any, recorder))
+    if result.fell_at_s is not None:
+        raise LegPinError(f"the benchmark's walk fell at t = {result.fell_at_s:.3f} s")
+    times = [m.t_s for m in recorder.measurements]
+    first = next(i for i, t in enumerate(times) if t >= START_S - 1e-9)
+    return ControlRecording(spec, tuple(recorder.measurements), tuple(recorder.tau_n), first)
+
+
+def measure_control_step(
+    time_it: Callable[[Callable[[], object], int], Any],
+    repeats: int,
+    recording: ControlRecording | None = None,
+) -> dict[str, float]:
+    """``walk_control_step_us``: one control step on a walk's recorded inputs [us].
+
+    Args:
+        time_it: (job, repeats) -> the fastest repeat, with ``wall_s`` and ``cpu_s`` [s].
+        repeats: Repeats (the best is kept); each replays the trot on a fresh controller brought
+            through the start-up beforehand, untimed.
+        recording: The walk's inputs (default: :func:`record_control`).
+    """
+    recording = recording or record_control()
+    ready = [recording.controller() for _ in range(repeats)]
+    timed = recording.measurements[recording.timed_from :]
+
+    def steps() -> None:
+        controller = ready.pop()
+        for m in timed:
+            controller.step(m)
+
+    step = time_it(steps, repeats)
+    return {
+        "walk_control_step_us": 1e6 * step.wall_s / len(timed),
+        "walk_control_step_cpu_us": 1e6 * step.cpu_s / len(timed),
+    }
+
+
 def _rest_feet(controller: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The four feet at the nominal stance, at rest: (p, v, a) in the hip frames."""
     stance = np.tile([0.0, 0.0, -controller.params.leg.nominal_height], (4, 1))
@@ -268,7 +386,7 @@ def measure_walk_benchmark(
     time_it: Callable[[Callable[[], object], int], Any],
     repeats: int,
     simulate: Callable[[], Any] | None = None,
-    states: int = STEP_STATES,
+    recording: ControlRecording | None = None,
     simulate_hydraulic: Callable[[], Any] | None = None,
 ) -> dict[str, float]:
     """The walk's figures: control step [us] (best of ``repeats``), and one 10 s walk [s].
@@ -278,17 +396,11 @@ def measure_walk_benchmark(
             (:func:`leg_pin.bench.best_of` with its clocks).
         repeats: Repeats of the control-step timing (the best is kept).
         simulate: () -> a WalkResult, the timed walk (default: the 10 s walk of :data:`WALK_TROT`).
-        states: Control steps per repeat.
+        recording: The control step's recorded inputs (default: :func:`record_control`).
         simulate_hydraulic: () -> the same walk under hydraulic actuation, timed right after it
             (None: not measured).
     """
-    controller, measurements = trot_measurements(states)
-
-    def steps() -> None:
-        for m in measurements:
-            controller.step(m)
-
-    step = time_it(steps, repeats)
+    out = measure_control_step(time_it, repeats, recording)
     if simulate is None:
         from ..motion.trot import TrotSpec
         from .walk import WalkSpec, simulate_walk
@@ -301,13 +413,13 @@ def measure_walk_benchmark(
     result: list[Any] = []
     walk = time_it(lambda: result.append(simulate()), 1)
     r = result[0]
-    out = {
-        "walk_control_step_us": 1e6 * step.wall_s / states,
-        "walk_control_step_cpu_us": 1e6 * step.cpu_s / states,
-        "walk_10s_s": walk.wall_s,
-        "walk_10s_cpu_s": walk.cpu_s,
-        "walk_10s_control_us": 1e6 * r.control_s / max(r.control_steps, 1),
-    }
+    out.update(
+        {
+            "walk_10s_s": walk.wall_s,
+            "walk_10s_cpu_s": walk.cpu_s,
+            "walk_10s_control_us": 1e6 * r.control_s / max(r.control_steps, 1),
+        }
+    )
     if simulate_hydraulic is not None:
         hydraulic = time_it(simulate_hydraulic, 1)
         out["walk_hydraulic_10s_s"] = hydraulic.wall_s

@@ -134,7 +134,30 @@ class TickClock:
         return self.now
 
 
-def test_walk_benchmark_arithmetic_with_known_ticks():
+@pytest.fixture(scope="module")
+def control_recording():
+    """The controller's inputs and forces over a short closed-loop walk (fast model)."""
+    from leg_pin.sim.bench import record_control
+
+    return record_control(duration_s=0.2)
+
+
+def test_recorded_walk_replays_to_the_same_forces_bit_for_bit(control_recording):
+    """The controller is a deterministic function of its inputs: the bench's replay of a walk's
+    inputs solves that walk's QPs and gives its forces exactly."""
+    rec = control_recording
+    assert rec.timed_from > 0
+    assert len(rec.measurements) - rec.timed_from == 201  # 0.2 s at 1 kHz, both ends
+    controller = rec.controller(0)
+    for m, tau in zip(rec.measurements, rec.tau_n, strict=True):
+        assert np.array_equal(controller.step(m).tau_n, tau)
+    resumed = rec.controller()  # brought through the start-up: the trot's first step follows
+    assert np.array_equal(
+        resumed.step(rec.measurements[rec.timed_from]).tau_n, rec.tau_n[rec.timed_from]
+    )
+
+
+def test_walk_benchmark_arithmetic_with_known_ticks(control_recording):
     from types import SimpleNamespace
 
     from leg_pin.bench import best_of
@@ -146,18 +169,18 @@ def test_walk_benchmark_arithmetic_with_known_ticks():
         walked.append(True)
         return SimpleNamespace(control_s=1.5, control_steps=1200)
 
-    wall = TickClock([0.004, 0.003, 0.005, 12.0])  # three repeats of 5 control steps, then the walk
+    steps = len(control_recording.measurements) - control_recording.timed_from
+    wall = TickClock([0.004, 0.003, 0.005, 12.0])  # three repeats of the timed steps, the walk
     cpu = TickClock([0.0035, 0.0029, 0.0001, 11.0])
     m = measure_walk_benchmark(
-        lambda job, n: best_of(job, n, wall, cpu), 3, simulate=fake_walk, states=5
+        lambda job, n: best_of(job, n, wall, cpu),
+        3,
+        simulate=fake_walk,
+        recording=control_recording,
     )
     assert wall.durations == [] and cpu.durations == [] and walked == [True]
-    assert m["walk_control_step_us"] == pytest.approx(
-        1e6 * 0.003 / 5
-    )  # the fastest repeat, per step
-    assert m["walk_control_step_cpu_us"] == pytest.approx(
-        1e6 * 0.0029 / 5
-    )  # CPU of that same repeat
+    assert m["walk_control_step_us"] == pytest.approx(1e6 * 0.003 / steps)  # the fastest, per step
+    assert m["walk_control_step_cpu_us"] == pytest.approx(1e6 * 0.0029 / steps)  # that repeat's
     assert m["walk_10s_s"] == pytest.approx(12.0) and m["walk_10s_cpu_s"] == pytest.approx(11.0)
     assert m["walk_10s_control_us"] == pytest.approx(1250.0)
 
