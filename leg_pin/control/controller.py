@@ -73,7 +73,7 @@ from .swing import FootTarget, SwingSettings, foothold_at, swing_point
 STAND_SPEED_M_S = 0.02
 STAND_YAW_RATE_RAD_S = 0.02
 #: A ground plane whose slopes are both below this is flat for the friction pyramids (1e-4: 0.006
-#: deg; the QP keeps its constant friction rows, which ProxQP's warm start likes) [-].
+#: deg; the QP keeps its constant friction rows, which a warm-started ProxQP likes) [-].
 FLAT_SLOPE = 1e-4
 
 

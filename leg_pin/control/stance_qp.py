@@ -19,12 +19,16 @@ fixes the internal force a pair of feet could squeeze with), subject to, per foo
   the range is the legs' (:attr:`~leg_pin.control.leg_maps.LegMaps.tau_range_n`, from their
   parameters' ``hydraulics``), given to :class:`StanceQP` and :func:`build_stance_qp`.
 
-Solved by ProxQP (proxsuite, dense back-end). If the solver does not report the problem solved
-(infeasible constraints, e.g. a leg whose own dynamics already need more than a cylinder gives, or
-the iteration limit), the **fallback** is the static share: every stance foot carries m g / n
-vertically, no tangential force. Every fallback is counted (:attr:`StanceQP.fallbacks`). ProxQP's
-portable build is the one loaded (:func:`_proxsuite`): the same QP gives the same bits in every
-process.
+Solved by DAQP (``QPSettings.solver``, the default), a dual active-set solver for small dense
+QPs (as in embedded MPC), or by ProxQP (proxsuite, dense back-end, warm-started). On a walk's QPs
+(two to four feet) DAQP takes some 6 us a solve against ProxQP's 18 us at its 1e-5 tolerance, and
+its solution is the exact optimum of the active set (within 1e-3 N of ProxQP's at 1e-9, where
+ProxQP's at 1e-5 is within 3 N): each QP is solved cold, from the problem alone, so a step's forces
+do not depend on the steps before. If the solver does not report the problem solved (infeasible
+constraints, e.g. a leg whose own dynamics already need more than a cylinder gives, or the iteration
+limit), the **fallback** is the static share: every stance foot carries m g / n vertically, no
+tangential force. Every fallback is counted (:attr:`StanceQP.fallbacks`). ProxQP's portable build is
+the one loaded (:func:`_proxsuite`): the same QP gives the same bits in every process.
 
 Built apart from solved: :func:`build_stance_qp` gives the :class:`StanceProblem`,
 :func:`solve_stance_qp` its :class:`StanceSolution` (forces, solver status, iterations, fallback).
@@ -41,6 +45,8 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import LegPinValueError
+
 
 @dataclass(frozen=True)
 class QPSettings:
@@ -54,6 +60,7 @@ class QPSettings:
         moment_weight: Weight of the moment rows [1/(N m)^2].
         regularisation: alpha, weight of |f|^2 [1/N^2].
         tau_margin: Fraction of the hydraulic range the QP may use [-].
+        solver: ``"daqp"`` (the default) or ``"proxqp"`` (:data:`SOLVERS`).
         eps_abs: ProxQP's absolute tolerance [N]. At 1e-5 the stacked forces give the wanted wrench
             to 3e-6 N and 3e-7 N m (measured on a walk's QPs against 1e-9) in about 2 warm-started
             iterations; 1e-7 takes 6 on average (up to 35) for no change a walk can feel. What a
@@ -69,8 +76,18 @@ class QPSettings:
     moment_weight: float = 20.0
     regularisation: float = 1e-6
     tau_margin: float = 0.95
+    solver: str = "daqp"
     eps_abs: float = 1e-5
     max_iter: int = 1000
+
+    def __post_init__(self) -> None:
+        """Refuse a solver that is not one of :data:`SOLVERS`."""
+        if self.solver not in SOLVERS:
+            raise LegPinValueError(f"solver = {self.solver!r}: must be one of {', '.join(SOLVERS)}")
+
+
+#: The QP solvers a :class:`QPSettings` may name.
+SOLVERS = ("daqp", "proxqp")
 
 
 @dataclass(frozen=True)
@@ -290,20 +307,65 @@ def _proxsuite() -> Any:
 def solve_stance_qp(
     problem: StanceProblem, settings: QPSettings, solvers: dict[int, Any] | None = None
 ) -> StanceSolution:
-    """Solve a :class:`StanceProblem` with ProxQP, or fall back to the static share.
+    """Solve a :class:`StanceProblem` with the settings' solver, or fall back to the static share.
 
     Args:
         problem: The QP.
-        settings: The solver's tolerance and iteration limit.
+        settings: The solver, its tolerance and iteration limit.
         solvers: ProxQP solvers per number of feet, reused (warm-started from their previous result)
-            and filled in; None: a fresh solver.
+            and filled in; None: a fresh solver (DAQP keeps none: each QP is solved cold).
 
     Returns:
         The :class:`StanceSolution` (``fallback`` True: every foot carries m g / n vertically).
     """
+    p = problem
+    if settings.solver == "daqp":
+        x, status, iterations = _solve_daqp(p)
+    else:
+        x, status, iterations = _solve_proxqp(p, settings, {} if solvers is None else solvers)
+    solved = status.endswith("SOLVED") and math.isfinite(float(x.sum()))
+    if solved:  # inside its bounds, to the feasibility scale
+        cx = p.constraints @ x
+        slack = max(float(np.max(cx - p.upper)), float(np.max(p.lower - cx)))
+        solved = slack <= 1e-6 * max(1.0, p.weight_n)
+    if not solved:
+        x = np.zeros(3 * p.feet)
+        x[2::3] = p.weight_n / p.feet
+    return StanceSolution(x.reshape(p.feet, 3), status, iterations, not solved, p.wrench_matrix @ x)
+
+
+#: DAQP's exit flags (its documentation) -> the status reported.
+_DAQP_STATUS = {
+    1: "DAQP_SOLVED",
+    2: "DAQP_SOFT_SOLVED",
+    -1: "DAQP_INFEASIBLE",
+    -2: "DAQP_CYCLING",
+    -3: "DAQP_UNBOUNDED",
+    -4: "DAQP_ITERATION_LIMIT",
+    -5: "DAQP_NONCONVEX",
+    -6: "DAQP_OVERDETERMINED_INITIAL",
+}
+
+
+def _solve_daqp(p: StanceProblem) -> tuple[np.ndarray, str, int]:
+    """DAQP on the QP, cold: (x, status, iterations)."""
+    import daqp
+
+    sense = np.zeros(len(p.upper), dtype=np.intc)  # every row an inequality, none active at start
+    x, _, flag, info = daqp.solve(p.hessian, p.gradient, p.constraints, p.upper, p.lower, sense)
+    return (
+        np.asarray(x, dtype=float),
+        _DAQP_STATUS.get(int(flag), f"DAQP_{flag}"),
+        info["iterations"],
+    )
+
+
+def _solve_proxqp(
+    p: StanceProblem, s: QPSettings, solvers: dict[int, Any]
+) -> tuple[np.ndarray, str, int]:
+    """ProxQP on the QP, warm-started from its solver's previous result: (x, status, iterations)."""
     proxsuite = _proxsuite()
-    s, n, p = settings, problem.feet, problem
-    solvers = {} if solvers is None else solvers
+    n = p.feet
     qp = solvers.get(n)
     if qp is None:
         qp = proxsuite.proxqp.dense.QP(3 * n, 0, 8 * n)
@@ -318,20 +380,8 @@ def solve_stance_qp(
         qp.update(p.hessian, p.gradient, None, None, p.constraints, p.lower, p.upper)
     qp.solve()
     results = qp.results
-    x = np.array(results.x)
-    status = results.info.status
-    solved = status.name == "PROXQP_SOLVED" and math.isfinite(float(x.sum()))
-    if solved:  # inside its bounds, to the feasibility scale
-        cx = p.constraints @ x
-        slack = max(float(np.max(cx - p.upper)), float(np.max(p.lower - cx)))
-        solved = slack <= 1e-6 * max(1.0, p.weight_n)
-    if not solved:
-        x = np.zeros(3 * n)
-        x[2::3] = p.weight_n / n
-    forces = x.reshape(n, 3)
-    return StanceSolution(
-        forces, str(status.name), int(results.info.iter), not solved, p.wrench_matrix @ x
-    )
+    status = str(results.info.status.name)  # PROXQP_SOLVED, PROXQP_MAX_ITER_REACHED, ...
+    return np.array(results.x), status, int(results.info.iter)
 
 
 class StanceQP:

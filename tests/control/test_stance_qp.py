@@ -120,3 +120,30 @@ def test_compiled_build_equals_the_numpy_build(n):
                 scale = max(1.0, float(np.abs(b[finite]).max()))
                 assert np.abs(a[finite] - b[finite]).max() <= 1e-12 * scale, name
             assert got.weight_n == ref.weight_n
+
+
+@pytest.mark.parametrize("feet", [slice(None), [0, 3]], ids=["four feet", "diagonal pair"])
+def test_daqp_and_proxqp_find_the_same_forces(legs, feet):
+    """The two solvers agree on the optimum: DAQP's active set exactly, ProxQP to its tolerance
+    (the squeeze between the feet, fixed only by the small regularisation, the loosest part)."""
+    r = FEET[feet]
+    statics = legs.statics[feet]
+    wrench = np.array([150.0, -80.0, WEIGHT_N, 40.0, -60.0, 10.0])
+    tight = QPSettings(solver="proxqp", eps_abs=1e-9)
+    got = {
+        name: StanceQP(WEIGHT_N, settings, tau_range_n=TAU_RANGE_N).solve(
+            r, wrench, legs.tau0_n[feet], statics
+        )
+        for name, settings in (("daqp", QPSettings()), ("proxqp", tight))
+    }
+    assert all(s.solved for s in got.values())
+    assert got["daqp"].status == "DAQP_SOLVED" and got["proxqp"].status == "PROXQP_SOLVED"
+    assert np.abs(got["daqp"].forces_n - got["proxqp"].forces_n).max() <= 5e-3  # N
+    assert_close(got["daqp"].wrench, got["proxqp"].wrench, atol=1e-6)
+
+
+def test_unknown_solver_is_refused_with_the_choices():
+    from leg_pin.errors import LegPinValueError
+
+    with pytest.raises(LegPinValueError, match="solver = 'osqp': must be one of daqp, proxqp"):
+        QPSettings(solver="osqp")

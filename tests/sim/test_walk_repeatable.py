@@ -2,7 +2,8 @@
 
 The seed moved the heap, and ProxQP's vectorised builds (AVX2, AVX-512) round according to where
 their buffers fall: the stance forces, then the walk, differed in the last bits from process to
-process. The stance QP loads proxsuite's portable build (``leg_pin.control.stance_qp``).
+process. The stance QP loads proxsuite's portable build (``leg_pin.control.stance_qp``); its default
+solver, DAQP, solves each QP cold from the problem alone.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import numpy as np
 import pytest
 from helpers import REPO
 
-from leg_pin.control.stance_qp import StanceQP
+from leg_pin.control.stance_qp import SOLVERS, QPSettings, StanceQP
 
 #: The shortest walk (after the 2 s start-up): its qpos and tau_n differed before, from the first
 #: samples on. The first block (its size argv[1]) moves the heap as another hash seed does.
@@ -51,7 +52,8 @@ def test_walk_is_identical_across_hash_seeds():
     assert outputs[0][0] == outputs[1][0]
 
 
-def test_stance_qp_gives_the_same_bits_wherever_its_solver_lies_in_memory():
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_stance_qp_gives_the_same_bits_wherever_its_solver_lies_in_memory(solver):
     rng = np.random.default_rng(0)
     feet = np.array(
         [[0.5, 0.25, -0.85], [0.5, -0.25, -0.85], [-0.5, 0.25, -0.85], [-0.5, -0.25, -0.85]]
@@ -60,7 +62,7 @@ def test_stance_qp_gives_the_same_bits_wherever_its_solver_lies_in_memory():
     wrench = np.array([20.0, -10.0, 2400.0, 30.0, -40.0, 5.0])
     forces, heap = set(), []
     for k in range(16):  # a new solver each time (all kept), after a block 8 bytes longer
-        qp = StanceQP(2400.0, tau_range_n=(-60000.0, 90000.0))
+        qp = StanceQP(2400.0, QPSettings(solver=solver), tau_range_n=(-60000.0, 90000.0))
         heap += [bytearray(600 + 8 * k), qp]
         forces.add(qp.solve(feet, wrench, np.zeros((4, 3)), statics).forces_n.tobytes())
     assert len(forces) == 1

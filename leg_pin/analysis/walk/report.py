@@ -461,7 +461,7 @@ def report_text(report: WalkReport) -> str:
         )
     lines += _fall_line(r) + _target_lines(m)
     lines += [
-        f"  QP: {r.qp_solves} solved by ProxQP, {r.qp_fallbacks} fallbacks (static share)",
+        f"  QP: {r.qp_solves} solved, {r.qp_fallbacks} fallbacks (static share)",
         "  loops: largest gap "
         + (NOT_MEASURED if r.loop_gap_max_m is None else f"{1e3 * r.loop_gap_max_m:.4f} mm"),
         f"  control step {1e6 * r.control_s / max(r.control_steps, 1):.0f} us (mean of "
