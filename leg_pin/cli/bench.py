@@ -29,6 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--repeats",
         type=opt.count(1, MAX_REPEATS),
         default=7,
+        metavar="N",
         help=f"repeats per timing, best kept, 1..{MAX_REPEATS} (default %(default)s)",
     )
     parser.add_argument(

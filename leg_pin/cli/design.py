@@ -49,15 +49,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--budget",
         type=int,
         default=480,
+        metavar="N",
         help=f"design evaluations, 1..{MAX_BUDGET} (default %(default)s)",
     )
     parser.add_argument(
-        "--seed", type=int, default=0, help="seed of the optimiser, >= 0 (default %(default)s)"
+        "--seed",
+        type=int,
+        default=0,
+        metavar="N",
+        help="seed of the optimiser, >= 0 (default %(default)s)",
     )
     parser.add_argument(
         "--workers",
         type=int,
         default=None,
+        metavar="N",
         help=f"local worker processes, 1..{MAX_WORKERS} (default: every core)",
     )
     parser.add_argument(
@@ -70,15 +76,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--connect-timeout",
         type=number(Bound(0.0, MAX_CONNECT_TIMEOUT_S, "s", lo_open=True), "connect_timeout"),
         default=None,
+        metavar="SECONDS",
         help="with --scheduler: seconds allowed to reach the scheduler "
         "and complete its handshake, "
         f"(0, {MAX_CONNECT_TIMEOUT_S:g}] (default {CONNECT_TIMEOUT_S:g})",
     )
     parser.add_argument(
-        "--out", type=Path, default=Path("out/design"), help="output folder (default %(default)s)"
+        "--out",
+        type=Path,
+        default=Path("out/design"),
+        metavar="DIR",
+        help="output folder (created; default %(default)s)",
     )
     parser.add_argument(
-        "--problem", type=Path, default=None, help="design problem YAML (default: the packaged one)"
+        "--problem",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="design problem YAML (default: the packaged one)",
     )
     add_params_option(parser)
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")

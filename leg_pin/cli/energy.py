@@ -30,7 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
-    opt.add_trot_options(parser)
+    opt.add_gait_options(parser, "energy")
     parser.add_argument(
         "--signed", action="store_true", help="integrate tau ldot instead of |tau ldot|"
     )

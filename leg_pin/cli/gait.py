@@ -7,9 +7,9 @@ throttling loss, chamber pressures, valve saturation, cavitation, the pump, and 
 eta_hyd beside eta over m g = the stance load and L1 = the step). --json prints the summary and
 the supply figures (``"supply"``) as one JSON object instead.
 
-Defaults: the paper's validation case (lateral, step 0.10 m, lift 0.20 m, swing 1 s, stance 1 s,
-load 1200 N, height = the parameter file's nominal height, 0.80 m), 2001 instants, hand-derived
-Lagrangian model, the packaged leg (--params: your own leg parameter file).
+Defaults: the paper's validation case (lateral, step 0.10 m, lift 0.20 m, swing 1 s, stance 1 s:
+--period 2, load 1200 N, height = the parameter file's nominal height, 0.80 m), 2001 instants,
+hand-derived Lagrangian model, the packaged leg (--params: your own leg parameter file).
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
-    opt.add_gait_options(parser)
+    opt.add_gait_options(parser, "gait")
     opt.add_instants_option(parser, "equally spaced instants over one period, both ends included")
     opt.add_model_option(parser)
     opt.add_params_option(parser)

@@ -16,8 +16,6 @@ import sys
 
 from ..errors import LegPinValueError
 from ..motion.bounds import Bound
-from ..motion.gait import DIRECTIONS
-from ..motion.trot import TROT_BOUNDS
 from ..sim.servo_trot import MAX_PERIODS, MAX_TROT_S
 from ..sim.stand import MAX_HOLD_S, MAX_SETTLE_S
 from . import _options as opt
@@ -30,40 +28,34 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
-    parser.add_argument(
+    opt.add_number_option(
+        parser,
         "--settle",
-        type=opt.number(Bound(0.0, MAX_SETTLE_S, "s"), "settle_s"),
+        Bound(0.0, MAX_SETTLE_S, "s"),
+        "settle_s",
+        "standing: settling time [s]",
         default=1.0,
-        help=f"standing: settling time, 0..{MAX_SETTLE_S:g} s (default %(default)g)",
+        help_tail="(default %(default)g)",
     )
-    parser.add_argument(
+    opt.add_number_option(
+        parser,
         "--hold",
-        type=opt.number(Bound(0.0, MAX_HOLD_S, "s", lo_open=True), "hold_s"),
+        Bound(0.0, MAX_HOLD_S, "s", lo_open=True),
+        "hold_s",
+        "standing: recorded hold [s]",
         default=5.0,
-        help=f"standing: recorded hold, (0, {MAX_HOLD_S:g}] s (default %(default)g)",
+        help_tail="(default %(default)g)",
     )
-    parser.add_argument(
-        "--direction", choices=sorted(DIRECTIONS), default="straight", help="trot direction"
-    )
-    for option, field, default, what in (
-        ("step", "step_m", 0.1, "trot step lambda [m]"),
-        ("lift", "lift_m", 0.05, "trot lift H [m]"),
-        ("period", "period_s", 1.0, "trot period T [s]"),
-    ):
-        bound = TROT_BOUNDS[field][1]
-        parser.add_argument(
-            f"--{option}",
-            type=opt.number(bound, field),
-            default=default,
-            help=f"{what}, in {opt.bound_range(bound)} (default %(default)g)",
-        )
-    parser.add_argument(
+    gait = opt.add_gait_options(parser, "mujoco-quadruped", note="; not with --no-trot")
+    opt.add_number_option(
+        gait,
         "--periods",
-        type=opt.number(Bound(0.0, MAX_PERIODS, "periods", lo_open=True), "periods"),
+        Bound(0.0, MAX_PERIODS, "periods", lo_open=True),
+        "periods",
+        "trot periods simulated",
         default=3.0,
-        help=f"trot periods simulated, (0, {MAX_PERIODS:g}], "
-        f"at most {MAX_TROT_S:g} s simulated in all "
-        "(periods x period; default %(default)g)",
+        help_tail=f"(at most {MAX_TROT_S:g} s simulated in all, periods x period; "
+        "default %(default)g)",
     )
     parser.add_argument("--no-trot", action="store_true", help="only the standing test")
     parser.add_argument(
@@ -91,7 +83,6 @@ def run(args: argparse.Namespace) -> int:
     """
     from .._util.progress import progress_bar, reporting_simulated_time, seconds_reporter
     from ..analysis.quadruped import stand_report, trot_report
-    from ..motion.trot import TrotSpec
     from ..sim.servo_trot import check_trot_run, simulate_trot
     from ..sim.stand import simulate_stand
     from ..viewer.trot import write_mujoco_trot_page
@@ -104,9 +95,7 @@ def run(args: argparse.Namespace) -> int:
     params = opt.quadruped_parameters(args, leg)
     trot = None
     if not args.no_trot:  # every check before the standing test
-        trot = TrotSpec(
-            args.direction, args.step, args.lift, args.period, height_m=leg.nominal_height
-        )
+        trot = opt.trot_spec(args, leg)
         check_trot_run(trot, args.periods, params)
     stand_s = args.settle + args.hold
     total = stand_s + (0.0 if trot is None else args.periods * args.period)

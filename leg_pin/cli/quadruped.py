@@ -40,7 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         parser: The subcommand's parser.
     """
     opt.add_out_option(parser, "quadruped_out", f"{REPORT_NAME} and {SUMMARY_NAME} (created)")
-    opt.add_trot_options(parser)
+    opt.add_gait_options(parser, "quadruped")
     opt.add_nodes_option(parser, default=DEFAULT_NODES)
     peak_instants = opt.count(2, MAX_PEAK_INSTANTS, multiple=2)
     parser.add_argument(

@@ -9,8 +9,8 @@ and the servo forces as ``tau_*``. ``--adams-check`` runs the validation gait an
 (step 0.6 m, lift 0.15 m) instead of the gait options. Exit 1 if a gait misses a target (17 N per
 cylinder, foot within 1 mm of its path).
 
-Defaults: the paper's validation case (lateral, step 0.10 m, lift 0.20 m, swing 1 s, stance 1 s,
-load 1200 N, height = the parameter file's nominal height), 2001 instants.
+Defaults: the paper's validation case (lateral, step 0.10 m, lift 0.20 m, swing 1 s, stance 1 s:
+--period 2, load 1200 N, height = the parameter file's nominal height), 2001 instants.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
-    opt.add_gait_options(parser)
+    opt.add_gait_options(parser, "simulate")
     opt.add_instants_option(parser, "equally spaced instants over one period, both ends included")
     opt.add_params_option(parser)
     opt.add_csv_option(parser, "write the simulated cycle to this CSV file")

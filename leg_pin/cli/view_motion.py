@@ -65,29 +65,36 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     Args:
         parser: The subcommand's parser.
     """
-    gait = parser.add_argument_group("gait (as leg-pin gait; not with --csv)")
-    opt.add_gait_options(gait, with_defaults=False)
+    gait = opt.add_gait_options(
+        parser,
+        "view-motion",
+        note="; the gait of leg-pin gait, not with --csv",
+        with_defaults=False,
+    )
     opt.add_instants_option(
         gait, "gait instants of the drawn foot path and of the workspace check", default=None
     )
     opt.add_csv_option(parser, "record the motion of this gait CSV (written by leg-pin gait)")
     opt.add_html_option(parser)
-    parser.add_argument(
+    opt.add_number_option(
+        parser,
         "--fps",
-        type=opt.number(Bound(0.0, MAX_FPS, "1/s", lo_open=True), "fps"),
+        Bound(0.0, MAX_FPS, "1/s", lo_open=True),
+        "fps",
+        "recorded frames per second",
         default=50.0,
-        help=f"recorded frames per second, in (0, {MAX_FPS:g}]; "
-        f"at most {MAX_FRAMES} frames over the cycle "
-        "(default %(default)g)",
+        help_tail=f"(at most {MAX_FRAMES} frames over the cycle; default %(default)g)",
     )
     parser.add_argument(
         "--live", action="store_true", help="serve the scene from a meshcat server on 127.0.0.1"
     )
-    parser.add_argument(
+    opt.add_number_option(
+        parser,
         "--live-seconds",
-        type=opt.number(Bound(0.0, MAX_LIVE_SECONDS, "s"), "seconds"),
-        help="with --live: stop the server after this many seconds, "
-        f"in [0, {MAX_LIVE_SECONDS:g}] (default: Ctrl-C)",
+        Bound(0.0, MAX_LIVE_SECONDS, "s"),
+        "seconds",
+        "with --live: stop the server after this many seconds",
+        help_tail="(default: Ctrl-C)",
     )
     opt.add_params_option(parser)
 
@@ -189,11 +196,9 @@ def run(args: argparse.Namespace) -> int:
     if args.html is None and not args.live:
         raise LegPinValueError("nothing to do: give --html PATH and/or --live")
     if args.csv is not None:
-        clash = [
-            f"--{option}"
-            for option in [*opt.GAIT_OPTIONS, "instants"]
-            if getattr(args, option) is not None
-        ]
+        clash = opt.given_gait_option_names(args)
+        if args.instants is not None:
+            clash.append("--instants")
         if clash:
             raise LegPinValueError(f"--csv replaces the gait options; drop {', '.join(clash)}")
     if args.live_seconds is not None and not args.live:

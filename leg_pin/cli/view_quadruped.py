@@ -31,7 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         parser: The subcommand's parser.
     """
     opt.add_html_option(parser, required=True)
-    opt.add_trot_options(parser)
+    opt.add_gait_options(parser, "view-quadruped")
     parser.add_argument(
         "--trunk", choices=TRUNK_MODES, default="moving", help="default %(default)s"
     )
@@ -39,14 +39,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--periods",
         type=opt.count(1, MAX_PERIODS),
         default=2,
+        metavar="N",
         help=f"periods recorded, 1..{MAX_PERIODS} (default %(default)d)",
     )
-    parser.add_argument(
+    opt.add_number_option(
+        parser,
         "--fps",
-        type=opt.number(Bound(0.0, MAX_FPS, "1/s", lo_open=True), "fps"),
+        Bound(0.0, MAX_FPS, "1/s", lo_open=True),
+        "fps",
+        "frames per second",
         default=25.0,
-        help=f"frames per second, in (0, {MAX_FPS:g}]; "
-        f"at most {MAX_FRAMES} frames in all (default %(default)g)",
+        help_tail=f"(at most {MAX_FRAMES} frames in all; default %(default)g)",
     )
     opt.add_params_option(parser)
     opt.add_quadruped_params_option(parser)

@@ -22,6 +22,14 @@ On a terminal a progress bar on stderr counts the simulated seconds (start-up in
 stopped) and the ``--figure`` of the walk up to then, no ``--html`` page (a page shows a whole
 walk), prints one line on stderr and exits 130 (SIGTERM: 143). Each file written is named on
 stdout, ``wrote PATH`` (with ``--json`` stdout is the JSON alone).
+
+``--viewer`` shows the walk in MuJoCo's interactive viewer as it runs (a copy of the model and its
+state, synced at every control step: the results are the same, bit for bit, only the wall time
+grows), held back to real time when the simulation runs faster (the fast and learning models); the
+camera follows the trunk. Without a display (Linux: neither DISPLAY nor WAYLAND_DISPLAY set) or
+where no window opens it exits 2, one line on stderr, before anything is simulated. Closing the
+window stops the walk as Ctrl-C does (the files of the walk up to then, exit 130, ``leg-pin walk:
+viewer closed at t = ...``); the window closes when the walk ends.
 """
 
 from __future__ import annotations
@@ -45,18 +53,19 @@ if TYPE_CHECKING:
     from ..sim.terrain import Terrain
     from ..sim.walk import Push, WalkInterrupted, WalkResult, WalkSpec
 
-#: Defaults of the walk: straight, step 0.3 m (0.6 m/s), lift 0.15 m, period 1 s, 10 s measured.
+#: Defaults of the walk: its trot (:data:`~leg_pin.cli._options.GAIT_DEFAULTS`' ``walk`` row:
+#: straight, step 0.3 m (0.6 m/s), lift 0.15 m, period 1 s), 10 s measured.
 WALK_DEFAULTS = {
-    "direction": "straight",
-    "step": 0.3,
-    "lift": 0.15,
-    "period": 1.0,
+    "direction": opt.GAIT_DEFAULTS["walk"].direction,
+    "step": opt.GAIT_DEFAULTS["walk"].step,
+    "lift": opt.GAIT_DEFAULTS["walk"].lift,
+    "period": opt.GAIT_DEFAULTS["walk"].period,
     "duration": 10.0,
 }
 
 
 def parse_push(text: str) -> tuple[float, ...]:
-    """An argparse ``type``: ``N,S,T[,DEG]`` = force [N], duration [s], start [s], direction [deg].
+    """An argparse ``type``: ``F,S,T[,DEG]`` = force [N], duration [s], start [s], direction [deg].
 
     Three or four finite numbers, S and T >= 0, |DEG| <= 360 (0 forward, 90 left, the default).
 
@@ -66,7 +75,7 @@ def parse_push(text: str) -> tuple[float, ...]:
     values = finite_numbers(text)
     if len(values) not in (3, 4):
         raise argparse.ArgumentTypeError(
-            f"{text!r} is not N,S,T[,DEG] (three or four finite numbers: newtons, seconds, "
+            f"{text!r} is not F,S,T[,DEG] (three or four finite numbers: newtons, seconds, "
             "seconds, degrees)"
         )
     force, duration, start = values[:3]
@@ -170,7 +179,7 @@ def _add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
         "--friction",
         type=float,
         default=None,
-        metavar="MU",
+        metavar="NUMBER",
         help="the ground's friction coefficient (default 1)",
     )
     parser.add_argument(
@@ -202,6 +211,17 @@ def _experiment(args: argparse.Namespace) -> tuple[ModelChange, WrenchSchedule]:
     return change, WrenchSchedule(tuple(args.wrench or ()))
 
 
+def _add_viewer_argument(parser: argparse.ArgumentParser) -> None:
+    """``--viewer``: MuJoCo's interactive viewer on the running walk (:mod:`._viewer`)."""
+    parser.add_argument(
+        "--viewer",
+        action="store_true",
+        help="show the walk in MuJoCo's interactive viewer as it runs, held back to real time "
+        "when it runs faster; closing the window stops the walk as Ctrl-C does (needs a display; "
+        "the results are the same)",
+    )
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the gait, walk and output options.
 
@@ -211,20 +231,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from ..model.mjcf_settings import MODELS
     from ..sim.walk import MAX_DURATION_S, PUSH_RECOVERY_S
 
-    d = WALK_DEFAULTS
-    opt.add_trot_options(parser, d, load=False, height=False)
-    parser.add_argument(
+    opt.add_gait_options(parser, "walk")
+    opt.add_number_option(
+        parser,
         "--duration",
-        type=opt.number(Bound(0.0, MAX_DURATION_S, "s", lo_open=True), "duration_s"),
-        default=d["duration"],
-        help=f"measured walk after the start-up, (0, {MAX_DURATION_S:g}] s (default %(default)g)",
+        Bound(0.0, MAX_DURATION_S, "s", lo_open=True),
+        "duration_s",
+        "measured walk after the start-up [s]",
+        default=WALK_DEFAULTS["duration"],
+        help_tail="(default %(default)g)",
     )
     parser.add_argument(
         "--push",
         type=parse_push,
         default=None,
-        metavar="N,S,T[,DEG]",
-        help="a push of N newtons on the trunk for S seconds, T seconds into the measured walk, "
+        metavar="F,S,T[,DEG]",
+        help="a push of F newtons on the trunk for S seconds, T seconds into the measured walk, "
         "horizontal at DEG degrees from the trunk's heading (0 forward, 90 left: the default); "
         f"its recovery is the speed over the period ending {PUSH_RECOVERY_S:g} s "
         "after the push, so "
@@ -272,6 +294,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "500 Hz); hydraulic actuation needs the precise one (default %(default)s)",
     )
     _add_experiment_arguments(parser)
+    _add_viewer_argument(parser)
     opt.add_json_option(parser)
     opt.add_quiet_option(parser)
     opt.add_params_option(parser)
@@ -295,18 +318,20 @@ def run(args: argparse.Namespace) -> int:
         write_figure,
         write_walk_csv,
     )
-    from ..motion.trot import TrotSpec
     from ..sim.terrain import Terrain
     from ..sim.walk import Push, WalkInterrupted, WalkSpec
     from ._finite import require_finite
 
+    if args.viewer:  # before anything else: no display, no walk
+        from ._viewer import check_display, check_window
+
+        check_display()
+        check_window()
     params = opt.quadruped_parameters(args, opt.leg_parameters(args))
     check_outputs(
         {"--csv": args.csv, "--html": args.html, "--figure": args.figure}, opt.input_files(args)
     )
-    trot = TrotSpec(
-        args.direction, args.step, args.lift, args.period, height_m=params.leg.nominal_height
-    )
+    trot = opt.trot_spec(args, params.leg)
     push = None if args.push is None else Push(*args.push)
     if push is not None:
         check_push(push, args.period, args.duration)
@@ -324,7 +349,8 @@ def run(args: argparse.Namespace) -> int:
         wrenches=wrenches,
     )
     try:
-        result = _simulate(spec, params, opt.show_progress(args))  # checks the gait first
+        # checks the gait first
+        result = _simulate(spec, params, opt.show_progress(args), args.viewer)
     except WalkInterrupted as stop:
         return _write_interrupted(stop, args)
     report = walk_report(result)
@@ -346,19 +372,31 @@ def run(args: argparse.Namespace) -> int:
     return 0 if report.metrics.met else 1
 
 
-def _simulate(spec: WalkSpec, params: QuadrupedParameters, show: bool) -> WalkResult:
-    """The walk, under a progress bar of simulated seconds when ``show``.
+def _simulate(
+    spec: WalkSpec, params: QuadrupedParameters, show: bool, viewer: bool = False
+) -> WalkResult:
+    """The walk, under a progress bar of simulated seconds when ``show``, in a viewer if asked.
 
     Raises:
-        WalkInterrupted: Ctrl-C or a signal stopped it (the walk up to then).
+        WalkInterrupted: Ctrl-C, a signal or the viewer's window closed stopped it (the walk up to
+            then).
     """
     from .._util.progress import progress_bar, seconds_reporter
     from ..sim.walk import START_S, simulate_walk
 
+    live = None
+    if viewer:
+        from ._viewer import LiveViewer
+
+        live = LiveViewer()
     total = START_S + spec.duration_s
-    with progress_bar(total, "s", "walk", show=show, seconds=True) as bar:
-        progress = seconds_reporter(bar) if show else None
-        return simulate_walk(spec, params, progress=progress, keep_partial=True)
+    try:
+        with progress_bar(total, "s", "walk", show=show, seconds=True) as bar:
+            progress = seconds_reporter(bar) if show else None
+            return simulate_walk(spec, params, progress=progress, keep_partial=True, step_hook=live)
+    finally:
+        if live is not None:
+            live.close()
 
 
 def _say_written(paths: list[Path], json_output: bool) -> None:
@@ -371,27 +409,32 @@ def _say_written(paths: list[Path], json_output: bool) -> None:
 def _write_interrupted(stop: WalkInterrupted, args: argparse.Namespace) -> int:
     """Write the ``--csv`` and ``--figure`` of the walk up to the interruption; 128 + the signal.
 
+    The viewer's window closed (``--viewer``) is a stop like Ctrl-C (130), said as such.
+
     Args:
         stop: The interruption, with the walk up to then.
         args: Parsed arguments of :func:`add_arguments`.
 
     Returns:
-        130 (Ctrl-C) or 128 + the signal's number.
+        130 (Ctrl-C, or the viewer's window closed) or 128 + the signal's number.
     """
     import signal
 
     from ..analysis.walk.report import walk_report, write_figure, write_walk_csv
     from ..sim.walk import START_S
     from ._signals import SIGNAL_WORDS, Terminated
+    from ._viewer import ViewerClosed
 
     cause = stop.cause
-    if isinstance(cause, KeyboardInterrupt):
+    if isinstance(cause, KeyboardInterrupt):  # Ctrl-C, or the viewer's window closed
         signum = int(signal.SIGINT)
     elif isinstance(cause, Terminated):
         signum = cause.signum
     else:  # nothing the command line turned a signal into: not a stop this command handles
         raise cause
+    closed = isinstance(cause, ViewerClosed)
     by = "Ctrl-C" if signum == signal.SIGINT else signal.Signals(signum).name
+    by = "viewer closed" if closed else by
     written: list[Path] = []
     if args.csv is not None:
         written.append(
@@ -400,10 +443,8 @@ def _write_interrupted(stop: WalkInterrupted, args: argparse.Namespace) -> int:
     if args.figure is not None:  # the figure needs the walk's record only, not its targets
         written.append(write_figure(walk_report(stop.result, quasi_static=False), args.figure))
     _say_written(written, args.json)
-    line = (
-        f"leg-pin walk: {SIGNAL_WORDS.get(signum, 'terminated')} at t = {stop.at_s:.3f} s "
-        f"of {START_S + args.duration:g} s"
-    )
+    word = "viewer closed" if closed else SIGNAL_WORDS.get(signum, "terminated")
+    line = f"leg-pin walk: {word} at t = {stop.at_s:.3f} s of {START_S + args.duration:g} s"
     if written:
         line += ": wrote the walk up to then"
     if args.html is not None:

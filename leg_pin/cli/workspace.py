@@ -24,6 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--grid",
         type=opt.count(2, MAX_GRID),
         default=40,
+        metavar="N",
         help=f"samples per cylinder stroke, 2..{MAX_GRID} (grid^3 poses; default %(default)s)",
     )
     opt.add_params_option(parser)

@@ -636,12 +636,13 @@ def simulate_walk(
     progress: Callable[[float], None] | None = None,
     keep_partial: bool = False,
     spec_hook: Callable[[Any], None] | None = None,
+    step_hook: Callable[[Any, Any, float], None] | None = None,
 ) -> WalkResult:
     """Walk the quadruped in MuJoCo: START_S of start-up, then ``spec.duration_s`` measured.
 
     The trot is checked against the robot first (:func:`check_gait`): a gait outside the workspace
-    is refused before MuJoCo is loaded. Neither ``progress`` nor ``keep_partial`` changes the walk:
-    its samples are the same, bit for bit.
+    is refused before MuJoCo is loaded. Neither ``progress``, ``keep_partial`` nor a ``step_hook``
+    that only reads changes the walk: its samples are the same, bit for bit.
 
     Args:
         spec: The walk.
@@ -657,6 +658,12 @@ def simulate_walk(
         spec_hook: Called with the MuJoCo model's ``mujoco.MjSpec`` (the terrain already in it)
             before it is compiled: a payload, another friction, a body or a sensor of one's own
             (None: the model as generated).
+        step_hook: Called at the start of every control step, before the controller reads the
+            state, with MuJoCo's model, its data and the simulated time t [s] that data is at (t
+            = 0: nothing simulated yet): a live viewer (it must only read them; None: not called,
+            and the control step does no work for it). What it raises ends the walk as it would
+            at that point of a step (a ``KeyboardInterrupt``, with ``keep_partial``: a
+            :class:`WalkInterrupted` holding the walk up to t).
 
     Returns:
         The :class:`WalkResult` (up to the fall if the robot fell).
@@ -684,7 +691,7 @@ def simulate_walk(
     began, began_cpu = time.perf_counter(), time.process_time()
     run = RunCounters()
     try:
-        _steps(sim, rec, run, progress)
+        _steps(sim, rec, run, progress, step_hook)
     except BaseException as exc:
         if not keep_partial or isinstance(exc, Exception):
             raise
@@ -774,16 +781,34 @@ def _steps(
     rec: dict[str, list],
     run: RunCounters,
     progress: Callable[[float], None] | None,
+    step_hook: Callable[[Any, Any, float], None] | None = None,
 ) -> None:
-    """Every control step of the walk, ``progress`` called every PROGRESS_S and at the end."""
+    """Every control step of the walk, ``progress`` called every PROGRESS_S and at the end.
+
+    ``step_hook`` (model, data, t) is called before each step (none: the step as it is).
+    """
     every = max(1, round(PROGRESS_S * sim.hz))
+    advance = sim.advance if step_hook is None else _hooked(sim, step_hook)
     for i in range(sim.steps + 1):
-        if not sim.advance(i, rec, run):
+        if not advance(i, rec, run):
             break
         if progress is not None and i % every == 0:
             progress(sim.reached_s)
     if progress is not None:
         progress(sim.reached_s)
+
+
+def _hooked(
+    sim: _Simulation, hook: Callable[[Any, Any, float], None]
+) -> Callable[[int, dict[str, list], RunCounters], bool]:
+    """``sim.advance`` with ``hook(model, data, t)`` called first, t = the step's instant [s]."""
+    model, data, hz, advance = sim.model, sim.data, sim.hz, sim.advance
+
+    def hooked(i: int, rec: dict[str, list], run: RunCounters) -> bool:
+        hook(model, data, i / hz)
+        return advance(i, rec, run)
+
+    return hooked
 
 
 def _trim(rec: dict[str, list]) -> None:

@@ -1,14 +1,19 @@
 """One command line: ``--version``, close-match suggestions for a mistyped subcommand or option,
-every ``--out`` folder created when missing, and one name (``--workers``) for worker counts."""
+every ``--out`` folder created when missing, one name (``--workers``) for worker counts, and one
+placeholder style (``leg_pin.cli._options``' docstring) in every ``--help``."""
 
 from __future__ import annotations
 
+import argparse
 import importlib.metadata
+import inspect
 import re
+from pathlib import Path
 
 import pytest
 
 from leg_pin.cli import build_parser, main
+from leg_pin.cli.commands import COMMANDS
 from leg_pin.model.mjcf import mjcf_files
 
 
@@ -121,3 +126,77 @@ def test_plain_text_drops_roles_and_literal_quotes():
 
     doc = "See :func:`~leg_pin.sim.walk.simulate_walk` and :mod:`leg_pin.sim`; ``--duration`` s."
     assert plain_text(doc) == "See simulate_walk and leg_pin.sim; --duration s."
+
+
+#: A value of several parts: its parts' symbols with their separators (``X,Y,Z``,
+#: ``F,S,T[,DEG]``, ``T:VX:VY:WZ;...``), ``[...]`` an optional part, ``;...`` repeats.
+_PARTS = re.compile(r"[A-Z][A-Z0-9]*(?:\[?[,:;@][A-Z][A-Z0-9]*\]?)+(?:;\.\.\.)?")
+
+
+def _subparser(name: str) -> argparse.ArgumentParser:
+    (subs,) = [a for a in build_parser(name)._actions if isinstance(a, argparse._SubParsersAction)]
+    return subs.choices[name]
+
+
+def _placeholder_problem(action: argparse.Action) -> str | None:
+    """What is wrong with the option's placeholder (None: it is of the documented style)."""
+    from leg_pin.cli import _options as opt
+    from leg_pin.cli._paths import figure_path, file_path
+
+    option, metavar = max(action.option_strings, key=len), action.metavar
+    if metavar is None:
+        return None if action.choices else f"{option}: no placeholder (argparse shows its dest)"
+    if not (metavar in opt.PLACEHOLDERS or _PARTS.fullmatch(metavar)):
+        return f"{option} {metavar}: neither a placeholder nor a value of several parts"
+    held = {}
+    if inspect.isfunction(action.type) and action.type.__closure__:
+        held = inspect.getclosurevars(action.type).nonlocals
+    wanted = None
+    if "bound" in held:  # a number in a range: its unit in words
+        wanted = opt.placeholder(held["bound"])
+    elif {"lo", "hi", "multiple"} <= held.keys() or action.type is int:
+        wanted = "N"
+    elif action.type is float:
+        wanted = "NUMBER"
+    elif action.type in (Path, file_path, figure_path):
+        wanted = "DIR" if option.endswith("out") else "PATH"
+    if wanted is not None and metavar != wanted:
+        return f"{option} {metavar}: should be {wanted}"
+    return None
+
+
+def test_every_placeholder_is_of_the_documented_style():
+    """Files PATH, folders DIR, whole numbers N, quantities their unit, parts their symbols."""
+    problems, seen = [], set()
+    for name in COMMANDS:
+        for action in _subparser(name)._actions:
+            if not action.option_strings or action.nargs == 0 or action.help == argparse.SUPPRESS:
+                continue
+            seen.add(action.metavar)
+            problem = _placeholder_problem(action)
+            if problem is not None:
+                problems.append(f"{name} {problem}")
+    assert not problems, problems
+    assert {"PATH", "DIR", "N", "METRES", "SECONDS", "NEWTONS", "HZ", "NUMBER"} <= seen
+    assert {"F,S,T[,DEG]", "KG[@X,Y,Z]", "T:VX:VY:WZ;...", "L1,L2,L3"} <= seen
+
+
+def test_the_placeholder_check_finds_a_metavar_out_of_style():
+    parser = argparse.ArgumentParser()
+    from leg_pin.cli import _options as opt
+    from leg_pin.motion.bounds import Bound
+
+    bad = [
+        parser.add_argument("--step", type=opt.number(Bound(0, 1, "m"), "step_m")),  # STEP
+        parser.add_argument("--lift", type=opt.number(Bound(0, 1, "m"), "lift_m"), metavar="M"),
+        parser.add_argument("--load", type=opt.number(Bound(0, 1, "N"), "load_n"), metavar="N"),
+        parser.add_argument("--count", type=opt.count(1, 3), metavar="COUNT"),
+        parser.add_argument("--out", type=Path, metavar="PATH"),
+    ]
+    assert [_placeholder_problem(action) for action in bad] == [
+        "--step: no placeholder (argparse shows its dest)",
+        "--lift M: neither a placeholder nor a value of several parts",
+        "--load N: should be NEWTONS",
+        "--count COUNT: neither a placeholder nor a value of several parts",
+        "--out PATH: should be DIR",
+    ]
