@@ -346,15 +346,24 @@ class TrotController:
         its limit. True when the schedule was shifted.
         """
         s = self.swing
-        swinging = ~phase.stance & np.isfinite(phase.phase_duration_s)
-        if not swinging.any() or not sensed.stance.any():
+        times, durations = phase.phase_time_s.tolist(), phase.phase_duration_s.tolist()
+        swinging = [
+            not stands and math.isfinite(d)
+            for stands, d in zip(phase.stance.tolist(), durations, strict=True)
+        ]
+        stance = sensed.stance.tolist()
+        if not any(swinging) or not any(stance):
             return False
-        left = float((phase.phase_duration_s - phase.phase_time_s)[swinging].max())
-        if left <= s.hurry_s or phase.phase_time_s[swinging].min() < 0.3 * self.schedule.swing_s:
+        left = max(d - t for d, t, k in zip(durations, times, swinging, strict=True) if k)
+        began = min(t for t, k in zip(times, swinging, strict=True) if k)
+        if left <= s.hurry_s or began < 0.3 * self.schedule.swing_s:
             return False
-        foot = sensed.legs.foot_m[sensed.stance]
-        roll = np.abs(np.arctan2(foot[:, 1], -foot[:, 2]))
-        if roll.max() < s.hurry_roll_fraction * self._roll_limit_rad:
+        roll = max(  # the stance legs' hip roll [rad]
+            abs(math.atan2(y, -z))
+            for (_, y, z), k in zip(sensed.legs.foot_m.tolist(), stance, strict=True)
+            if k
+        )
+        if roll < s.hurry_roll_fraction * self._roll_limit_rad:
             return False
         sch, shift = self.schedule, left - s.hurry_s
         self.schedule = dataclasses.replace(
@@ -362,7 +371,7 @@ class TrotController:
             start_s=sch.start_s - shift,
             stop_s=sch.stop_s - shift,  # a pending stop too
         )
-        self._memory.hurried |= swinging
+        self._memory.hurried |= np.array(swinging)
         self.hurries += 1
         return True
 
@@ -478,22 +487,35 @@ class TrotController:
         early = phase.phase_time_s >= self.swing.early_touchdown_fraction * phase.phase_duration_s
         mem = self._memory
         # (a swing brought down early is behind its path by design: no stumble then)
-        stumbled = contact & ~phase.stance & early & ~mem.rose & ~mem.rising & ~mem.hurried
-        if stumbled.any():  # behind its path's last target, along the path?
-            lag = mem.target_m[:, :2] - feet_w[:, :2]
-            heading = mem.target_velocity_m_s[:, :2]
-            speed = np.sqrt((heading * heading).sum(axis=1))
-            behind = (lag * heading).sum(axis=1) > self.swing.arrive_m * np.maximum(speed, 1e-9)
-            stumbled &= behind
+        touched = contact & ~phase.stance & early
+        if touched.any():
+            self._stumbles(touched & ~mem.rose & ~mem.rising & ~mem.hurried, feet_w)
+        stance = contact & (phase.stance | early) & ~(mem.rising & ~phase.stance)
+        if np.count_nonzero(stance) < 2:  # a handover before the new pair has landed: the old one
+            stance = stance | (self._memory.was_stance & contact)  # still carries
+        com = m.trunk_position_m + rot @ self.body.com_m
+        return Sensed(omega_w, legs, feet_w, stance, com)
+
+    def _stumbles(self, stumbled: np.ndarray, feet_w: np.ndarray) -> None:
+        """The touching swing feet behind their path's last target: they rise where they are.
+
+        Args:
+            stumbled: Swing feet touching late in their swing, not risen yet this swing, (4,).
+            feet_w: Foot points in the world, (4, 3) [m].
+        """
+        if not stumbled.any():
+            return
+        mem = self._memory
+        lag = mem.target_m[:, :2] - feet_w[:, :2]  # behind the target, along the path?
+        heading = mem.target_velocity_m_s[:, :2]
+        speed = np.sqrt((heading * heading).sum(axis=1))
+        stumbled = stumbled & (
+            (lag * heading).sum(axis=1) > self.swing.arrive_m * np.maximum(speed, 1e-9)
+        )
         if stumbled.any():  # it rises the lift height where it is, then goes on (swing_targets)
             mem.rising |= stumbled
             mem.rise_to_m[stumbled] = feet_w[stumbled] + [0.0, 0.0, self.trot.lift_m]
             self.stumbles += int(stumbled.sum())
-        stance = contact & (phase.stance | early) & ~(mem.rising & ~phase.stance)
-        if stance.sum() < 2:  # a handover before the new pair has landed: the old one still carries
-            stance = stance | (self._memory.was_stance & contact)
-        com = m.trunk_position_m + rot @ self.body.com_m
-        return Sensed(omega_w, legs, feet_w, stance, com)
 
     def swing_targets(self, m: Measurement, sensed: Sensed, phase: LegPhase) -> SwingTargets:
         """Stage 2: desired hip-frame motion of the swing legs, and their world points.
