@@ -326,7 +326,7 @@ def solve_stance_qp(
     solved = status.endswith("SOLVED") and math.isfinite(float(x.sum()))
     if solved:  # inside its bounds, to the feasibility scale
         cx = p.constraints @ x
-        slack = max(float(np.max(cx - p.upper)), float(np.max(p.lower - cx)))
+        slack = float(np.maximum(cx - p.upper, p.lower - cx).max())
         solved = slack <= 1e-6 * max(1.0, p.weight_n)
     if not solved:
         x = np.zeros(3 * p.feet)
