@@ -23,6 +23,7 @@ def _build(
     tau0: np.ndarray,
     statics_world: np.ndarray,
     ground: np.ndarray,
+    pyramid: np.ndarray,
     bounds: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """A, H, g, C, l, u of the stance QP (the formulas of ``build_stance_qp``).
@@ -33,10 +34,11 @@ def _build(
         tau0: Cylinder forces at zero ground force, (n, 3) [N].
         statics_world: d(tau)/d(f), world-frame force, (n, 3, 3) [N/N].
         ground: World-from-ground rotation of the friction pyramids, (3, 3).
-        bounds: mu, fz_min [N], fz_max [N], force weight, moment weight, alpha, tau margin,
+        pyramid: A foot's friction-pyramid and normal-force rows, ground frame, (5, 3).
+        bounds: fz_min [N], fz_max [N], force weight, moment weight, alpha, tau margin,
             tau_min [N], tau_max [N].
     """
-    mu, fz_min, fz_max, w_force, w_moment, alpha, margin, tau_min, tau_max = bounds
+    fz_min, fz_max, w_force, w_moment, alpha, margin, tau_min, tau_max = bounds
     n = r.shape[0]
     m = 3 * n
     a = np.zeros((6, m))
@@ -59,15 +61,6 @@ def _build(
                 s += a[q, i] * (w[q] * a[q, j])
             h[i, j] = s
         h[i, i] += alpha
-    pyramid = np.array(
-        [
-            [1.0, 0.0, -mu],
-            [-1.0, 0.0, -mu],
-            [0.0, 1.0, -mu],
-            [0.0, -1.0, -mu],
-            [0.0, 0.0, 1.0],
-        ]
-    )
     c = np.zeros((8 * n, m))
     lo = np.empty(8 * n)
     hi = np.empty(8 * n)

@@ -413,7 +413,6 @@ class StanceQP:
         s = self.settings
         self._bounds = np.array(
             [
-                s.friction,
                 s.fz_min_n,
                 s.fz_max_n,
                 s.force_weight,
@@ -458,6 +457,7 @@ class StanceQP:
             np.ascontiguousarray(tau0_n, dtype=float),
             np.ascontiguousarray(statics_world, dtype=float),
             ground,
+            _pyramid_rows(self.settings.friction),
             self._bounds,
         )
         return StanceProblem(a, h, g, c, lo, hi, self.weight_n)
