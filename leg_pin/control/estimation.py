@@ -253,6 +253,11 @@ def rotation_exp(vector_rad: np.ndarray) -> np.ndarray:
         vector_rad: Axis times angle, (3,) [rad].
     """
     x, y, z = np.asarray(vector_rad, dtype=float).tolist()
+    return _rotation_exp(x, y, z)
+
+
+def _rotation_exp(x: float, y: float, z: float) -> np.ndarray:
+    """:func:`rotation_exp` of the rotation vector (x, y, z) [rad], given as floats."""
     angle2 = x * x + y * y + z * z
     if angle2 < 1e-16:  # the series: sin(a) / a and (1 - cos(a)) / a^2
         a, b = 1.0 - angle2 / 6.0, 0.5 - angle2 / 24.0
@@ -261,11 +266,11 @@ def rotation_exp(vector_rad: np.ndarray) -> np.ndarray:
         a, b = math.sin(angle) / angle, (1.0 - math.cos(angle)) / angle2
     return np.array(
         [
-            [1.0 - b * (y * y + z * z), b * x * y - a * z, b * x * z + a * y],
-            [b * x * y + a * z, 1.0 - b * (x * x + z * z), b * y * z - a * x],
-            [b * x * z - a * y, b * y * z + a * x, 1.0 - b * (x * x + y * y)],
+            *(1.0 - b * (y * y + z * z), b * x * y - a * z, b * x * z + a * y),
+            *(b * x * y + a * z, 1.0 - b * (x * x + z * z), b * y * z - a * x),
+            *(b * x * z - a * y, b * y * z + a * x, 1.0 - b * (x * x + y * y)),
         ]
-    )
+    ).reshape(3, 3)
 
 
 @dataclass(frozen=True)
@@ -317,7 +322,16 @@ class NoisySensors:
             ],
             [3, 3, 3, 12, 12],
         )
-        self._queue: deque[SensorReading] = deque()
+        #: The readings taken and not yet superseded, oldest first: (sampled_s, rotation, gyro,
+        #: accelerometer, lengths, rates, touch) each.
+        self._queue: deque[tuple] = deque()
+
+    def _attitude(self, rotation: np.ndarray, e: np.ndarray) -> np.ndarray:
+        """The reported rotation of the exact ``rotation``: exp(bias + noise ``e[6:9]``) R."""
+        b = self.bias
+        if self.noise.attitude_noise_rad > 0 or b.attitude_rad.any():
+            return _rotation_exp(*(b.attitude_rad + e[6:9]).tolist()) @ rotation
+        return rotation
 
     def sample(self, exact: SensorReading) -> SensorReading:
         """The reading the sensors give of an exact one (noise and biases, no latency).
@@ -327,12 +341,9 @@ class NoisySensors:
         """
         e = self._sigma * self._rng.standard_normal(33)
         b = self.bias
-        rotation = exact.rotation
-        if self.noise.attitude_noise_rad > 0 or b.attitude_rad.any():
-            rotation = rotation_exp(b.attitude_rad + e[6:9]) @ rotation
         return SensorReading(
             exact.t_s,
-            rotation,
+            self._attitude(exact.rotation, e),
             exact.gyro_rad_s + b.gyro_rad_s + e[:3],
             exact.accel_m_s2 + b.accel_m_s2 + e[3:6],
             exact.lengths_m + e[9:21].reshape(4, 3),
@@ -353,16 +364,22 @@ class NoisySensors:
         Returns:
             The delayed reading, its ``t_s`` the delivery's, ``sampled_s`` when it was taken.
         """
+        r = reading
+        return self._deliver(
+            (r.sample_time_s, r.rotation, r.gyro_rad_s, r.accel_m_s2, r.lengths_m, r.rates_m_s,
+             r.touch),
+            t_s,
+        )  # fmt: skip
+
+    def _deliver(self, taken: tuple, t_s: float) -> SensorReading:
+        """:meth:`deliver` of a reading given as a queue entry (see ``_queue``)."""
         queue = self._queue
-        queue.append(reading)
+        queue.append(taken)
         due = t_s - self.noise.latency_s + 1e-9
-        while len(queue) > 1 and queue[1].sample_time_s <= due:
+        while len(queue) > 1 and queue[1][0] <= due:
             queue.popleft()
         r = queue[0]
-        return SensorReading(
-            t_s, r.rotation, r.gyro_rad_s, r.accel_m_s2, r.lengths_m, r.rates_m_s, r.touch,
-            r.sample_time_s,
-        )  # fmt: skip
+        return SensorReading(t_s, r[1], r[2], r[3], r[4], r[5], r[6], r[0])
 
     def __call__(self, exact: SensorReading, t_s: float) -> SensorReading:
         """Noise, biases and latency: :meth:`sample`, then :meth:`deliver` at ``t_s`` [s].
@@ -372,6 +389,34 @@ class NoisySensors:
             t_s: The instant of delivery [s].
         """
         return self.deliver(self.sample(exact), t_s)
+
+    def _read(
+        self, t_s: float, rotation: np.ndarray, values: np.ndarray, touch: np.ndarray
+    ) -> SensorReading:
+        """:meth:`__call__` at ``t_s`` [s] of the exact reading sampled at ``t_s``, given flat.
+
+        The same draws and the same arithmetic as :meth:`sample` then :meth:`deliver`, with
+        fewer arrays (the walk's sensors, :meth:`leg_pin.sim.sensors.SensorSuite.read`).
+
+        Args:
+            t_s: The instant the reading is sampled and delivered at [s].
+            rotation: The exact rotation, (3, 3).
+            values: The exact values in the order of the noise draws: gyro 0:3, accelerometer
+                3:6 (6:9 not read), lengths 9:21, rates 21:33 (legs in LEG_NAMES order), (>= 33,);
+                written into (its gyro and accelerometer biased), so the caller's own.
+            touch: The touch flags, (4,) bool.
+        """
+        e = self._sigma * self._rng.standard_normal(33)
+        b = self.bias
+        rotation = self._attitude(rotation, e)
+        values[0:3] += b.gyro_rad_s
+        values[3:6] += b.accel_m_s2
+        noisy = values[:33] + e  # new: what the reading's arrays are views of
+        return self._deliver(
+            (t_s, rotation, noisy[0:3], noisy[3:6], noisy[9:21].reshape(4, 3),
+             noisy[21:33].reshape(4, 3), touch),
+            t_s,
+        )  # fmt: skip
 
 
 # ------------------------------------------------------------------ the filter, compiled (numba)
@@ -760,6 +805,8 @@ class StateEstimator:
             self.maps.evaluate(stance, self._zero, self._zero).lengths_m
         )
         self._affine = self.maps.compiled.allocate(4)
+        limits = self.maps.params.limits
+        self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
         self._jacobian = np.zeros((4, 3, 3))
         self._feet_m = np.full((4, 3), np.nan)
         self._step = _kernel()
@@ -817,12 +864,21 @@ class StateEstimator:
         """The state covariance, (18, 18) (p [m], v [m/s], the feet [m])."""
         return self._p.copy()
 
-    def update(self, reading: SensorReading, stance: np.ndarray | None = None) -> Measurement:
+    def update(
+        self,
+        reading: SensorReading,
+        stance: np.ndarray | None = None,
+        *,
+        shapes_checked: bool = False,
+    ) -> Measurement:
         """One filter step: predict with the IMU, correct with the stance legs.
 
         Args:
             reading: The :class:`SensorReading` (one per ``dt_s``).
             stance: Feet the filter treats as standing, (4,) bool (default: ``reading.touch``).
+            shapes_checked: The reading's arrays have their shapes by construction (those of
+                :meth:`leg_pin.sim.sensors.SensorSuite.read`, slices of fixed sizes): their check
+                is skipped; every other check stays.
 
         Returns:
             The controller's :class:`~leg_pin.control.controller.Measurement`: the estimated trunk
@@ -835,11 +891,17 @@ class StateEstimator:
             WorkspaceError: Cylinder lengths that do not assemble a leg (lengths past an end of the
                 stroke are read at that end: a sensor's noise).
         """
-        check_shapes(reading)
+        if not shapes_checked:
+            check_shapes(reading)
+        return self._update(reading, stance)
+
+    def _update(self, reading: SensorReading, stance: np.ndarray | None = None) -> Measurement:
+        """:meth:`update` after its shape check (the reading's shapes are right)."""
         lengths = np.ascontiguousarray(reading.lengths_m, dtype=float)
-        if not (math.isfinite(reading.t_s) and math.isfinite(lengths.sum())):
-            check_reading(reading)
-        lengths, _ = self.maps.within_stroke(lengths)  # past an end stop: the sensor's noise
+        if not self._inside_stroke(reading.t_s, lengths):  # else these checks pass it as it is
+            if not (math.isfinite(reading.t_s) and math.isfinite(lengths.sum())):
+                check_reading(reading)
+            lengths, _ = self.maps.within_stroke(lengths)  # past an end stop: the sensor's noise
         compiled = self.maps.compiled
         foot = compiled.forward_kinematics(lengths, out=self._foot)
         try:  # the Jacobian at the measured points; else (a point beyond a limit) the last one
@@ -847,11 +909,12 @@ class StateEstimator:
             fresh = True
         except LegPinValueError:
             fresh = False
-        contact = np.asarray(reading.touch if stance is None else stance, dtype=bool)
-        rot, omega, acc, rates = (
-            np.ascontiguousarray(a, dtype=float)
-            for a in (reading.rotation, reading.gyro_rad_s, reading.accel_m_s2, reading.rates_m_s)
-        )
+        touch = np.asarray(reading.touch, dtype=bool)
+        contact = touch if stance is None else np.asarray(stance, dtype=bool)
+        rot = np.ascontiguousarray(reading.rotation, dtype=float)
+        omega = np.ascontiguousarray(reading.gyro_rad_s, dtype=float)
+        acc = np.ascontiguousarray(reading.accel_m_s2, dtype=float)
+        rates = np.ascontiguousarray(reading.rates_m_s, dtype=float)
         last = rot if self._rot_prev is None else self._rot_prev
         code = self._step(
             self._x, self._p, self._since, self._was, contact, rot, last, omega, acc, foot,
@@ -873,7 +936,22 @@ class StateEstimator:
             trunk_angular_velocity_rad_s=omega,
             lengths_m=lengths,
             rates_m_s=rates,
-            contact=np.asarray(reading.touch, dtype=bool),
+            contact=touch,
+        )
+
+    def _inside_stroke(self, t_s: float, lengths: np.ndarray) -> bool:
+        """Whether ``t_s`` is finite and every length finite and inside the stroke (its ends in).
+
+        The sum of floats is finite only if each one is (it cannot overflow: lengths past the
+        stroke fail anyway).
+        """
+        values = lengths.ravel().tolist()
+        lo, hi = self._stroke_m
+        return (
+            math.isfinite(t_s)
+            and math.isfinite(sum(values))
+            and lo <= min(values)
+            and max(values) <= hi
         )
 
 

@@ -16,7 +16,6 @@ import pinocchio as pin
 
 from .._util.mujoco import import_mujoco
 from ..control.controller import Measurement
-from ..loaders.mujoco import geom_contact_forces
 from ..model.description import ACTUATED_JOINTS
 from ..model.quadruped_description import LEG_NAMES
 
@@ -54,9 +53,25 @@ class WalkModel:
         self.feet_body = np.array([model.body(f"{leg}_foot").id for leg in LEG_NAMES])
         free = model.joint("trunk_free")
         self.free_q, self.free_v = int(free.qposadr[0]), int(free.dofadr[0])
-        #: Geometry id -> foot index (-1: not a foot), for the contact flags.
-        self._foot_of_geom = np.full(model.ngeom, -1)
-        self._foot_of_geom[self.feet_geom] = np.arange(len(LEG_NAMES))
+        #: Foot geometry id -> foot index, as Python ints (what the per-step loops compare).
+        self._foot_index = {int(g): k for k, g in enumerate(self.feet_geom)}
+        self._feet = [int(g) for g in self.feet_geom]
+        self._bodies = [int(b) for b in self.feet_body]
+        mujoco = import_mujoco()
+        self._mj = mujoco
+        self._body_type = mujoco.mjtObj.mjOBJ_BODY
+
+    def contact_flags(self, data: Any) -> np.ndarray:
+        """Whether any contact involves each foot's sphere, (4,) bool (the geometry ids alone)."""
+        contact = [False] * len(LEG_NAMES)
+        ncon = data.ncon
+        if ncon:
+            foot = self._foot_index.get
+            for geom in data.contact.geom[:ncon].ravel().tolist():
+                k = foot(geom)
+                if k is not None:
+                    contact[k] = True
+        return np.array(contact)
 
     def measure(self, data: Any, t_s: float) -> Measurement:
         """The controller's measurement.
@@ -69,38 +84,47 @@ class WalkModel:
         """
         qpos, qvel = data.qpos, data.qvel
         q, v = self.free_q, self.free_v
-        ncon = int(data.ncon)
-        contact = np.zeros(len(LEG_NAMES), dtype=bool)
-        if ncon:
-            feet = self._foot_of_geom[data.contact.geom[:ncon]]
-            contact[feet[feet >= 0]] = True
+        quat, rotation = qpos[q + 3 : q + 7].copy(), np.empty(9)  # quat_to_matrix's steps
+        self._mj.mju_normalize4(quat)
+        self._mj.mju_quat2Mat(rotation, quat)
         return Measurement(
             t_s=t_s,
             trunk_position_m=qpos[q : q + 3].copy(),
-            trunk_rotation=quat_to_matrix(qpos[q + 3 : q + 7]),
+            trunk_rotation=rotation.reshape(3, 3),
             trunk_velocity_m_s=qvel[v : v + 3].copy(),  # free joint: world-frame linear velocity
             trunk_angular_velocity_rad_s=qvel[v + 3 : v + 6].copy(),  # and body-frame angular
             lengths_m=qpos[self.qadr],
             rates_m_s=qvel[self.dofadr],
-            contact=contact,
+            contact=self.contact_flags(data),
         )
 
     def foot_twists(self, data: Any) -> tuple[np.ndarray, np.ndarray]:
         """For the record only: each foot sphere's centre velocity and angular velocity.
 
-        World axes, (4, 3) each.
+        World axes, (4, 3) each (views of one (4, 6) array of their own).
         """
-        mujoco = import_mujoco()
-
-        linear, angular = np.zeros((4, 3)), np.zeros((4, 3))
-        twist = np.zeros(6)
-        for k, body in enumerate(self.feet_body):
-            mujoco.mj_objectVelocity(
-                self.model, data, mujoco.mjtObj.mjOBJ_BODY, int(body), twist, 0
-            )
-            angular[k], linear[k] = twist[:3], twist[3:]
-        return linear, angular
+        twists = np.empty((len(self._bodies), 6))
+        velocity, model, body_type = self._mj.mj_objectVelocity, self.model, self._body_type
+        for k, body in enumerate(self._bodies):
+            velocity(model, data, body_type, body, twists[k], 0)
+        return twists[:, 3:], twists[:, :3]
 
     def contact_forces(self, data: Any) -> np.ndarray:
-        """For the record only: the world force of the ground on each foot, (4, 3) [N]."""
-        return geom_contact_forces(self.model, data, self.feet_geom)
+        """For the record only: the world force of the ground on each foot, (4, 3) [N].
+
+        :func:`~leg_pin.loaders.mujoco.geom_contact_forces` of the feet, the same sums in the same
+        order, with the contacts' ids and frames read at once.
+        """
+        out = np.zeros((len(self._feet), 3))
+        ncon = data.ncon
+        if not ncon:
+            return out
+        contacts = data.contact
+        frames, wrench, force_of = contacts.frame, np.zeros(6), self._mj.mj_contactForce
+        for i, (one, two) in enumerate(contacts.geom[:ncon].tolist()):
+            for k, geom in enumerate(self._feet):
+                if geom in (one, two):
+                    force_of(self.model, data, i, wrench)
+                    force = frames[i].reshape(3, 3).T @ wrench[:3]  # on geom2, along normal 1 -> 2
+                    out[k] += force if two == geom else -force
+        return out

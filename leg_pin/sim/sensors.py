@@ -118,13 +118,22 @@ class SensorSuite:
             np.array([[_sensor_rows(model, f"{n}_{kind}", 1)[0] for n in row] for row in cylinders])
             for kind in ("jointpos", "jointvel")
         )
-        #: Every row read, in one index: quaternion 0:4, gyro 4:7, accelerometer 7:10,
-        #: velocimeter 10:13, touch 13:17, lengths 17:29, rates 29:41.
+        #: Every row read, in one index, the noisy ones in the order of the noise draws
+        #: (:class:`~leg_pin.control.estimation.NoisySensors`): gyro 0:3, accelerometer 3:6,
+        #: velocimeter 6:9, lengths 9:21, rates 21:33, quaternion 33:37, touch 37:41.
         self._rows = np.concatenate(
-            [self._quat, self._gyro, self._accel, self._velocity, self._touch]
-            + [self._lengths.ravel(), self._rates.ravel()]
+            [self._gyro, self._accel, self._velocity, self._lengths.ravel(), self._rates.ravel()]
+            + [self._quat, self._touch]
         )
         self._flag = int(self._mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        self._opt = model.opt
+        mj = self._mujoco
+        #: What :meth:`prepare` calls, in order (see the module docstring).
+        self._stages = (
+            mj.mj_sensorAcc, mj.mj_kinematics, mj.mj_comPos, mj.mj_sensorPos, mj.mj_comVel,
+            mj.mj_sensorVel,
+        )  # fmt: skip
+        self._quat2mat = mj.mju_quat2Mat
         self._gravity = np.asarray(model.opt.gravity, dtype=float).copy()
         #: The last reading's instant [s], rotation, world velocity [m/s] and mean specific force.
         self._last: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None
@@ -138,18 +147,14 @@ class SensorSuite:
         Args:
             data: The ``mujoco.MjData``.
         """
-        mj, m = self._mujoco, self.model
-        flags = m.opt.disableflags
-        m.opt.disableflags = flags & ~self._flag
+        m, opt = self.model, self._opt
+        flags = opt.disableflags
+        opt.disableflags = flags & ~self._flag
         try:
-            mj.mj_sensorAcc(m, data)
-            mj.mj_kinematics(m, data)
-            mj.mj_comPos(m, data)
-            mj.mj_sensorPos(m, data)
-            mj.mj_comVel(m, data)
-            mj.mj_sensorVel(m, data)
+            for stage in self._stages:
+                stage(m, data)
         finally:
-            m.opt.disableflags = flags
+            opt.disableflags = flags
 
     def touch_forces_n(self, data: Any) -> np.ndarray:
         """The touch sensors' normal forces, (4,) [N] (as computed last)."""
@@ -158,15 +163,16 @@ class SensorSuite:
     def _specific_force(self, t_s: float, rotation: np.ndarray, values: np.ndarray) -> np.ndarray:
         """The accelerometer's reading at ``t_s`` [s], trunk axes [m/s^2] (see the class).
 
-        ``values``: the rows of ``_rows``.
+        ``values``: the rows of ``_rows``. The reading kept for the next one is an array of its
+        own (not a view of ``values``).
         """
-        sample = values[7:10]
+        sample = values[3:6]
         if self.accelerometer == "sample":
             return sample
-        velocity = rotation @ values[10:13]
+        velocity = rotation @ values[6:9]
         last = self._last
         if last is None:
-            force = sample
+            force = sample.copy()
         elif t_s <= last[0]:  # read again at the same instant: the same period's mean
             force = last[3]
         else:
@@ -175,6 +181,22 @@ class SensorSuite:
         if last is None or t_s > last[0]:
             self._last = (t_s, rotation, velocity, force)
         return force
+
+    def _values(self, data: Any, t_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """The rotation and the rows of ``_rows`` (a new array), the accelerometer's the reading's.
+
+        The accelerometer's rows (3:6) hold what :meth:`_specific_force` gives.
+
+        Args:
+            data: The ``mujoco.MjData`` (its ``sensordata``).
+            t_s: Instant of the reading [s].
+        """
+        values = data.sensordata[self._rows]
+        flat = np.empty(9)
+        self._quat2mat(flat, values[33:37])
+        rotation = flat.reshape(3, 3)
+        values[3:6] = self._specific_force(t_s, rotation, values)
+        return rotation, values
 
     def exact(self, data: Any, t_s: float) -> SensorReading:
         """The sensors' values as computed last, no noise, no latency.
@@ -186,22 +208,22 @@ class SensorSuite:
             data: The ``mujoco.MjData`` (its ``sensordata``).
             t_s: Instant of the reading [s].
         """
-        values = data.sensordata[self._rows]
-        flat = np.empty(9)
-        self._mujoco.mju_quat2Mat(flat, values[:4])
-        rotation = flat.reshape(3, 3)
+        rotation, values = self._values(data, t_s)
         return SensorReading(
             t_s=t_s,
             rotation=rotation,
-            gyro_rad_s=values[4:7],
-            accel_m_s2=self._specific_force(t_s, rotation, values),
-            lengths_m=values[17:29].reshape(4, 3),
-            rates_m_s=values[29:41].reshape(4, 3),
-            touch=values[13:17] > self.noise.touch_threshold_n,
+            gyro_rad_s=values[0:3],
+            accel_m_s2=values[3:6],
+            lengths_m=values[9:21].reshape(4, 3),
+            rates_m_s=values[21:33].reshape(4, 3),
+            touch=values[37:41] > self.noise.touch_threshold_n,
         )
 
     def read(self, data: Any, t_s: float, *, compute: bool = True) -> SensorReading:
         """What the controller reads at ``t_s``: the sensors with their noise, biases and latency.
+
+        The noise of :meth:`exact`'s reading at ``t_s`` (``errors``), with no reading of the exact
+        values in between.
 
         Args:
             data: The ``mujoco.MjData``.
@@ -211,7 +233,9 @@ class SensorSuite:
         """
         if compute:
             self.prepare(data)
-        return self.errors(self.exact(data, t_s), t_s)
+        rotation, values = self._values(data, t_s)
+        touch = values[37:41] > self.noise.touch_threshold_n
+        return self.errors._read(t_s, rotation, values, touch)
 
 
 def measure_sensor_costs_us(model: str = "fast", control_steps: int = 300) -> dict[str, float]:

@@ -27,7 +27,7 @@ import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -507,7 +507,7 @@ def _record(rec: dict[str, list], sim: _Simulation, meas, angles: np.ndarray, ou
         angles,
         meas.trunk_velocity_m_s,
         meas.trunk_angular_velocity_rad_s,
-        data.xpos[walk.feet_body].copy(),
+        data.xpos[walk.feet_body],  # a copy (an index array)
         *walk.foot_twists(data),
         walk.contact_forces(data),
         out.stance,
@@ -865,6 +865,9 @@ class _Simulation:
         )  # at least the duration asked for
         self.measured_from = round(START_S * self.hz)
         self.trunk_body = self.model.body("trunk").id
+        #: The trunk's row of ``xfrc_applied`` and the force actuators' ``ctrl`` indices, (12,).
+        self._trunk_wrench = self.data.xfrc_applied[self.trunk_body]
+        self._force_index = self.walk.force.ravel()
         self.reached_s = 0.0  # the simulated time MuJoCo's state has reached [s]
         self.push_direction: np.ndarray | None = None  # the push's, set when it begins
         self.drive: HydraulicDrive | None = None
@@ -884,8 +887,8 @@ class _Simulation:
             )
 
     def control(
-        self, i: int, t: float, run: RunCounters
-    ) -> tuple[Measurement, ControlOutput] | None:
+        self, i: int, t: float, run: RunCounters, exact: bool = True
+    ) -> tuple[Measurement | None, ControlOutput] | None:
         """Stage 1: measure, run the controller, apply its forces.
 
         None if the walk diverged or stopped (the reason in ``run``).
@@ -894,18 +897,25 @@ class _Simulation:
             i: Control step.
             t: Its instant [s].
             run: The run's counters (controller time, saturation, an early end).
+            exact: Measure the exact state (the record's) also when the controller reads its
+                sensors (False: the measurement returned is None then).
         """
         d = self.data
         if _diverged(d):
             run.stop(t, "the simulation diverged (non-finite state)")
             return None
-        meas = self.walk.measure(d, t)  # the exact state: the record's, the falls'
+        # the exact state: the record's, the falls' (and the controller's, state="perfect")
+        perfect = self.estimator is None or self.sensors is None
+        meas = self.walk.measure(d, t) if exact or perfect else None
         tic, tic_cpu = time.perf_counter(), time.process_time()
         try:
             if self.estimator is None or self.sensors is None:
+                assert meas is not None  # measured above (perfect)
                 out = self.ctl.step(meas)
             else:  # what the robot's sensors and its estimator give
-                out = self.ctl.step(self.estimator.update(self.sensors.read(d, t)))
+                # the reading's shapes are SensorSuite.read's by construction: not checked again
+                reading = self.sensors.read(d, t)
+                out = self.ctl.step(self.estimator.update(reading, shapes_checked=True))
         except (
             LegPinError
         ) as exc:  # e.g. a measured foot outside its leg's workspace: the walk has failed
@@ -917,7 +927,7 @@ class _Simulation:
             run.measured_steps += 1
             run.saturated += int(out.saturated.sum())
         if self.drive is None:
-            d.ctrl[self.walk.force.ravel()] = out.tau_n.ravel()
+            d.ctrl[self._force_index] = out.tau_n.ravel()
         else:
             if i == 0:
                 self.drive.start(out.tau_n)
@@ -950,8 +960,11 @@ class _Simulation:
             rec["hyd_spool"].append(sample["spool"])
             rec["hyd_q"].append(sample["q_supply"])
             rec["hyd_f"].append(sample["force"])
-        x, y, _ = meas.trunk_position_m
-        ground = float(self.spec.terrain.height_m(x, y, self.spec.heading_rad))
+        terrain = self.spec.terrain
+        ground = 0.0  # flat: Terrain.height_m's zero
+        if terrain.kind != "flat":
+            x, y, _ = meas.trunk_position_m
+            ground = float(terrain.height_m(x, y, self.spec.heading_rad))
         reason = _fall(meas.trunk_position_m, angles, gap, ground)
         if reason:
             run.stop(t, reason)
@@ -960,7 +973,7 @@ class _Simulation:
     def integrate(self, t: float) -> None:
         """Stage 3: the push (if it acts at ``t`` [s]) and one control period of MuJoCo steps."""
         d, push, body = self.data, self.spec.push, self.trunk_body
-        d.xfrc_applied[body, :] = 0.0
+        self._trunk_wrench[:] = 0.0
         if (
             push is not None
             and START_S + push.start_s <= t < START_S + push.start_s + push.duration_s
@@ -992,11 +1005,13 @@ class _Simulation:
             False when the walk ends at this step (fall, stop, divergence or its last step).
         """
         t = i / self.hz
-        step = self.control(i, t, run)
+        records = i % self.per_record == 0 or i == self.steps  # the last instant too
+        step = self.control(i, t, run, exact=records)
         if step is None:
             return False
-        if (i % self.per_record == 0 or i == self.steps) and not self.record(t, rec, *step, run):
-            return False  # the last instant is recorded too: the walk is recorded to its end
+        meas, out = step
+        if records and not self.record(t, rec, cast(Measurement, meas), out, run):
+            return False  # the walk is recorded to its end
         if i == self.steps:
             return False
         self.integrate(t)
