@@ -60,13 +60,14 @@ class QPSettings:
         moment_weight: Weight of the moment rows [1/(N m)^2].
         regularisation: alpha, weight of |f|^2 [1/N^2].
         tau_margin: Fraction of the hydraulic range the QP may use [-].
-        solver: ``"daqp"`` (the default) or ``"proxqp"`` (:data:`SOLVERS`).
+        solver: ``"daqp"`` (the default) or ``"proxqp"`` (:data:`SOLVERS`). DAQP solves to its
+            own tolerances (primal 1e-6 N) and is given ``max_iter``; ``eps_abs`` is ProxQP's.
         eps_abs: ProxQP's absolute tolerance [N]. At 1e-5 the stacked forces give the wanted wrench
             to 3e-6 N and 3e-7 N m (measured on a walk's QPs against 1e-9) in about 2 warm-started
             iterations; 1e-7 takes 6 on average (up to 35) for no change a walk can feel. What a
             looser tolerance leaves is the feet's internal (squeeze) force, fixed only by the tiny
             regularisation: within 3 N of the 1e-9 solution.
-        max_iter: ProxQP's iteration limit.
+        max_iter: The solver's iteration limit.
     """
 
     friction: float = 0.6
@@ -277,10 +278,6 @@ def _wrench_weights(force_weight: float, moment_weight: float) -> np.ndarray:
     return w
 
 
-_IDENTITY = np.eye(3)
-_IDENTITY.flags.writeable = False
-
-
 def _proxsuite() -> Any:
     """proxsuite, its portable build loaded if this process has not imported proxsuite yet.
 
@@ -320,10 +317,10 @@ def solve_stance_qp(
     """
     p = problem
     if settings.solver == "daqp":
-        x, status, iterations = _solve_daqp(p)
+        x, status, iterations = _solve_daqp(p, settings)
     else:
         x, status, iterations = _solve_proxqp(p, settings, {} if solvers is None else solvers)
-    solved = status.endswith("SOLVED") and math.isfinite(float(x.sum()))
+    solved = status in SOLVED and math.isfinite(float(x.sum()))
     if solved:  # inside its bounds, to the feasibility scale
         cx = p.constraints @ x
         slack = float(np.maximum(cx - p.upper, p.lower - cx).max())
@@ -334,10 +331,12 @@ def solve_stance_qp(
     return StanceSolution(x.reshape(p.feet, 3), status, iterations, not solved, p.wrench_matrix @ x)
 
 
+#: The statuses of a solved QP (DAQP's soft optimum, with soft constraints violated, is not one).
+SOLVED = frozenset({"DAQP_SOLVED", "PROXQP_SOLVED"})
 #: DAQP's exit flags (its documentation) -> the status reported.
 _DAQP_STATUS = {
     1: "DAQP_SOLVED",
-    2: "DAQP_SOFT_SOLVED",
+    2: "DAQP_SOFT_OPTIMAL",
     -1: "DAQP_INFEASIBLE",
     -2: "DAQP_CYCLING",
     -3: "DAQP_UNBOUNDED",
@@ -347,12 +346,14 @@ _DAQP_STATUS = {
 }
 
 
-def _solve_daqp(p: StanceProblem) -> tuple[np.ndarray, str, int]:
-    """DAQP on the QP, cold: (x, status, iterations)."""
+def _solve_daqp(p: StanceProblem, s: QPSettings) -> tuple[np.ndarray, str, int]:
+    """DAQP on the QP, cold: (x, status, iterations); its own tolerances, the iteration limit's."""
     import daqp
 
     sense = np.zeros(len(p.upper), dtype=np.intc)  # every row an inequality, none active at start
-    x, _, flag, info = daqp.solve(p.hessian, p.gradient, p.constraints, p.upper, p.lower, sense)
+    x, _, flag, info = daqp.solve(
+        p.hessian, p.gradient, p.constraints, p.upper, p.lower, sense, iter_limit=s.max_iter
+    )
     return (
         np.asarray(x, dtype=float),
         _DAQP_STATUS.get(int(flag), f"DAQP_{flag}"),
@@ -409,19 +410,11 @@ class StanceQP:
         self.solves = 0
         self.fallbacks = 0
         self._solvers: dict[int, Any] = {}
-        self._build: Any = None  # the compiled build, loaded on first use
-        s = self.settings
-        self._bounds = np.array(
-            [
-                s.fz_min_n,
-                s.fz_max_n,
-                s.force_weight,
-                s.moment_weight,
-                s.regularisation,
-                s.tau_margin,
-                *self.tau_range_n,
-            ]
-        )
+        from ._qp_kernel import build_arrays  # numba: compiled, or loaded from its cache, now
+
+        self._build = build_arrays
+        feet = np.array([[0.5, 0.2, -0.8], [-0.5, -0.2, -0.8]])
+        self.build(feet, np.zeros(6), np.zeros((2, 3)), np.zeros((2, 3, 3)))  # not in a step
 
     def constraints(
         self, tau0_n: np.ndarray, statics_world: np.ndarray
@@ -446,24 +439,34 @@ class StanceQP:
 
         Same arguments, same units; the same matrices as :func:`build_stance_qp` to round-off.
         """
-        if self._build is None:
-            from ._qp_kernel import build_arrays
-
-            self._build = build_arrays
-        ground = _IDENTITY if ground_rotation is None else np.ascontiguousarray(ground_rotation)
+        s, (tau_min_n, tau_max_n) = self.settings, self.tau_range_n
+        bounds = np.array(  # read now: settings or range set after construction count
+            [
+                s.fz_min_n,
+                s.fz_max_n,
+                s.force_weight,
+                s.moment_weight,
+                s.regularisation,
+                s.tau_margin,
+                tau_min_n,
+                tau_max_n,
+            ]
+        )
+        # every input a writable C-contiguous float array: one compiled signature for all
+        ground = np.eye(3) if ground_rotation is None else np.array(ground_rotation, dtype=float)
         a, h, g, c, lo, hi = self._build(
-            np.ascontiguousarray(feet_from_com_m, dtype=float),
-            np.ascontiguousarray(wrench, dtype=float),
-            np.ascontiguousarray(tau0_n, dtype=float),
-            np.ascontiguousarray(statics_world, dtype=float),
+            np.array(feet_from_com_m, dtype=float),
+            np.array(wrench, dtype=float),
+            np.array(tau0_n, dtype=float),
+            np.array(statics_world, dtype=float),
             ground,
-            _pyramid_rows(self.settings.friction),
-            self._bounds,
+            np.array(_pyramid_rows(s.friction)),
+            bounds,
         )
         return StanceProblem(a, h, g, c, lo, hi, self.weight_n)
 
     def solve_problem(self, problem: StanceProblem) -> StanceSolution:
-        """Solve a built QP with this object's warm-started solvers, counting solves and fallbacks.
+        """Solve a built QP (DAQP cold, or ProxQP's solvers warm-started), counting fallbacks too.
 
         Args:
             problem: The QP (:meth:`build`).
