@@ -427,7 +427,7 @@ class TrotController:
 
         The trunk standing on the plane with its legs along the normal, stand height above it.
         """
-        stand = self.stand_height_m / plane._normal()[2]  # along the vertical
+        stand = self.stand_height_m / plane.unit_normal()[2]  # along the vertical
         x, y, _ = trunk_m.tolist()
         trunk_z = plane.height_m + plane.slope_x * x + plane.slope_y * y + stand
         return trunk_z + float(self._target_rotation[2] @ self.body.com_m)
@@ -559,6 +559,12 @@ class TrotController:
         puts in stance (late touchdown) is past its swing: its time runs on from ``swing_s``. A
         swing foot still touching early in its swing is caught (against a riser): it rises where it
         is, and goes forward once free.
+
+        Args:
+            m: The :class:`Measurement`.
+            sensed: Stage 1's :class:`Sensed`.
+            phase: The schedule's phase.
+            legs: The swing legs, (k,).
         """
         mem, swing_s, feet_w = self._memory, self.schedule.swing_s, sensed.feet_w
         caught_s = self.swing.caught_fraction * swing_s

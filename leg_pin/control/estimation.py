@@ -390,7 +390,7 @@ class NoisySensors:
         """
         return self.deliver(self.sample(exact), t_s)
 
-    def _read(
+    def read_values(
         self, t_s: float, rotation: np.ndarray, values: np.ndarray, touch: np.ndarray
     ) -> SensorReading:
         """:meth:`__call__` at ``t_s`` [s] of the exact reading sampled at ``t_s``, given flat.

@@ -63,7 +63,7 @@ class GroundEstimate:
         """The plane's height over (x, y) [m]."""
         return self.height_m + self.slope_x * np.asarray(x_m) + self.slope_y * np.asarray(y_m)
 
-    def _normal(self) -> tuple[float, float, float]:
+    def unit_normal(self) -> tuple[float, float, float]:
         """The unit upward normal as three floats (a control step's arithmetic: no numpy)."""
         scale = 1.0 / math.sqrt(1.0 + self.slope_x * self.slope_x + self.slope_y * self.slope_y)
         return -self.slope_x * scale, -self.slope_y * scale, scale
@@ -71,11 +71,11 @@ class GroundEstimate:
     @property
     def normal(self) -> np.ndarray:
         """Unit upward normal, (3,)."""
-        return np.array(self._normal())
+        return np.array(self.unit_normal())
 
     def rotation(self, yaw_rad: float) -> np.ndarray:
         """World-from-ground rotation, (3, 3): z the normal, x the heading's projection."""
-        nx, ny, nz = self._normal()
+        nx, ny, nz = self.unit_normal()
         hx, hy = math.cos(yaw_rad), math.sin(yaw_rad)
         along = hx * nx + hy * ny
         x0, x1, x2 = hx - along * nx, hy - along * ny, -along * nz  # the heading on the plane

@@ -235,7 +235,7 @@ class SensorSuite:
             self.prepare(data)
         rotation, values = self._values(data, t_s)
         touch = values[37:41] > self.noise.touch_threshold_n
-        return self.errors._read(t_s, rotation, values, touch)
+        return self.errors.read_values(t_s, rotation, values, touch)
 
 
 def measure_sensor_costs_us(model: str = "fast", control_steps: int = 300) -> dict[str, float]:
