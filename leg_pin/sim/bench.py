@@ -261,10 +261,12 @@ class ControlRecording:
 class _Recorder:
     """A controller that keeps its inputs and forces (any other attribute: the wrapped one's)."""
 
+    _OWN = ("_controller", "measurements", "tau_n")
+
     def __init__(self, controller: Any) -> None:
-        self._controller = controller
-        self.measurements: list[Any] = []
-        self.tau_n: list[np.ndarray] = []
+        object.__setattr__(self, "_controller", controller)
+        object.__setattr__(self, "measurements", [])
+        object.__setattr__(self, "tau_n", [])
 
     def step(self, m: Any) -> Any:
         """The wrapped controller's step, recorded (the input's arrays copied)."""
@@ -277,6 +279,12 @@ class _Recorder:
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._controller, name)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name in self._OWN:
+            object.__setattr__(self, name, value)
+        else:  # the controller's, as if no recorder were there
+            setattr(self._controller, name, value)
 
 
 def record_control(duration_s: float = TIMED_S, model: str = "fast") -> ControlRecording:
@@ -321,11 +329,18 @@ def measure_control_step(
             through the start-up beforehand, untimed.
         recording: The walk's inputs (default: :func:`record_control`).
     """
+    from ..errors import LegPinError
+
     recording = recording or record_control()
     ready = [recording.controller() for _ in range(repeats)]
     timed = recording.measurements[recording.timed_from :]
 
     def steps() -> None:
+        if not ready:
+            raise LegPinError(
+                f"the control-step job was called more than its {repeats} repeats (each needs "
+                "a controller brought through the start-up beforehand)"
+            )
         controller = ready.pop()
         for m in timed:
             controller.step(m)

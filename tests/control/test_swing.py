@@ -126,3 +126,23 @@ def test_foothold_step_is_limited_in_the_heading_frame_and_the_array_form_agrees
             0.4,
         )
         assert tuple(rows[k]) == one
+
+
+def test_foothold_limit_turns_with_the_heading():
+    """At yaw 0.7 rad a large forward command is clipped along the heading, not the world axes."""
+    yaw = 0.7
+    heading = np.array([math.cos(yaw), math.sin(yaw)])
+    left = np.array([-math.sin(yaw), math.cos(yaw)])
+    command = tuple(50.0 * heading)  # the step 0.5 * 0.5 * 50 m far beyond the limit, forward
+    x, y = foothold_at(
+        (0.0, 0.0), command, command, 0.0, 0.5, (0.0, 0.0), SETTINGS, (0.0, 0.0), yaw
+    )
+    limit_f, _ = SETTINGS.foothold_limit_m
+    np.testing.assert_allclose((x, y), limit_f * heading, atol=1e-15)
+    assert abs(np.dot((x, y), left)) < 1e-15  # nothing sideways in the heading frame
+
+
+def test_held_foot_has_no_horizontal_acceleration_until_it_moves():
+    _, v, a = _path(0.08, horizontal_from_s=0.1)
+    _, _, zdd = cycloid_lift_at(0.08, SWING_S, LIFT_M)
+    assert v[:2] == (0.0, 0.0) and a == (0.0, 0.0, zdd)
