@@ -6,7 +6,8 @@
   :class:`~leg_pin.dynamics.pinocchio.LegDynamics` behind it) on the same samples;
 * one bare ``pin.rnea`` call on the same model, the unit the constrained pipeline is priced in;
 * optionally the main job, the installed ``crosscheck`` command, end to end in a fresh interpreter
-  (imports included), writing into a temporary folder;
+  (imports included, Python's bytecode cache on: :func:`job_environment`), writing into a
+  temporary folder;
 * optionally the design optimisation (:func:`leg_pin.design.bench.measure_design_benchmark`):
   evaluations per second on one worker, the scaling over two workers (wall clock and CPU time), the
   cost of two budgets (``design_*`` keys; ``design_error`` says why if it could not run);
@@ -28,6 +29,7 @@ be checked against a clock with known ticks.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -109,9 +111,27 @@ class _JobFailed(Exception):
     """The crosscheck job could not run or exited with an error."""
 
 
+def job_environment() -> dict[str, str]:
+    """The crosscheck job's environment: this one's, Python's bytecode cache on.
+
+    Python writes and reads compiled modules (``__pycache__``) unless PYTHONDONTWRITEBYTECODE is
+    set; a machine that sets it compiles every module from source at each run (some 0.15 s of
+    the main job measured on the development machine), which no installed copy does. The job is
+    timed as an installed Python runs it; the best of the repeats is kept, so the first repeat
+    may write the cache.
+    """
+    return {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def _run_job(argv: list[str]) -> None:
     try:
-        done = subprocess.run(argv, capture_output=True, text=True, timeout=CROSSCHECK_TIMEOUT_S)
+        done = subprocess.run(
+            argv,
+            capture_output=True,
+            text=True,
+            timeout=CROSSCHECK_TIMEOUT_S,
+            env=job_environment(),
+        )
     except (OSError, subprocess.TimeoutExpired) as exc:
         raise _JobFailed(f"{argv[0]}: {exc}") from exc
     if done.returncode != 0:

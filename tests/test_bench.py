@@ -356,3 +356,11 @@ def test_a_walk_benchmark_that_cannot_run_is_reported():
     assert "walk: not measured: walk benchmark did not run: no MuJoCo here" in bench.format_report(
         m
     )
+
+
+def test_the_crosscheck_job_runs_with_pythons_bytecode_cache(monkeypatch):
+    """A machine's PYTHONDONTWRITEBYTECODE is not the job's: an installed copy reads its cache."""
+    monkeypatch.setenv("PYTHONDONTWRITEBYTECODE", "1")
+    monkeypatch.setenv("LEG_PIN_BENCH_PROBE", "kept")
+    env = bench.job_environment()
+    assert "PYTHONDONTWRITEBYTECODE" not in env and env["LEG_PIN_BENCH_PROBE"] == "kept"
