@@ -110,6 +110,7 @@ def check_window() -> None:
         glfw.destroy_window(window)
     finally:
         glfw.set_error_callback(previous)  # type: ignore[arg-type]  # None: GLFW's default
+        glfw.terminate()  # as it was found: MuJoCo's viewer initialises GLFW in its own thread
 
 
 class RealTimePacer:
