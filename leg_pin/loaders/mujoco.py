@@ -400,16 +400,17 @@ def geom_contact_forces(model: Any, data: Any, geoms: Sequence[int] | np.ndarray
     Returns:
         (len(geoms), 3) forces [N], world axes, summed over each geom's active contacts.
     """
-    mujoco = import_mujoco()
     out = np.zeros((len(geoms), 3))
-    wrench = np.zeros(6)
-    for i in range(data.ncon):
-        contact = data.contact[i]
-        for k, geom in enumerate(geoms):
-            if geom in (contact.geom1, contact.geom2):
-                mujoco.mj_contactForce(model, data, i, wrench)
-                force = (
-                    contact.frame.reshape(3, 3).T @ wrench[:3]
-                )  # on geom2, along the normal 1 -> 2
-                out[k] += force if contact.geom2 == geom else -force
+    ncon = data.ncon
+    if not ncon:
+        return out
+    force_of, wrench = import_mujoco().mj_contactForce, np.zeros(6)
+    contacts = data.contact  # the contacts' ids and frames read at once
+    frames, ids = contacts.frame, [int(g) for g in geoms]
+    for i, (one, two) in enumerate(contacts.geom[:ncon].tolist()):
+        for k, geom in enumerate(ids):
+            if geom in (one, two):
+                force_of(model, data, i, wrench)
+                force = frames[i].reshape(3, 3).T @ wrench[:3]  # on geom2, along normal 1 -> 2
+                out[k] += force if two == geom else -force
     return out

@@ -16,6 +16,7 @@ import pinocchio as pin
 
 from .._util.mujoco import import_mujoco
 from ..control.controller import Measurement
+from ..loaders.mujoco import geom_contact_forces
 from ..model.description import ACTUATED_JOINTS
 from ..model.quadruped_description import LEG_NAMES
 
@@ -112,19 +113,6 @@ class WalkModel:
     def contact_forces(self, data: Any) -> np.ndarray:
         """For the record only: the world force of the ground on each foot, (4, 3) [N].
 
-        :func:`~leg_pin.loaders.mujoco.geom_contact_forces` of the feet, the same sums in the same
-        order, with the contacts' ids and frames read at once.
+        :func:`~leg_pin.loaders.mujoco.geom_contact_forces` of the feet.
         """
-        out = np.zeros((len(self._feet), 3))
-        ncon = data.ncon
-        if not ncon:
-            return out
-        contacts = data.contact
-        frames, wrench, force_of = contacts.frame, np.zeros(6), self._mj.mj_contactForce
-        for i, (one, two) in enumerate(contacts.geom[:ncon].tolist()):
-            for k, geom in enumerate(self._feet):
-                if geom in (one, two):
-                    force_of(self.model, data, i, wrench)
-                    force = frames[i].reshape(3, 3).T @ wrench[:3]  # on geom2, along normal 1 -> 2
-                    out[k] += force if two == geom else -force
-        return out
+        return geom_contact_forces(self.model, data, self._feet)
