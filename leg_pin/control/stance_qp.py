@@ -156,17 +156,16 @@ def wrench_matrix(feet_from_com_m: np.ndarray) -> np.ndarray:
     Args:
         feet_from_com_m: Stance feet relative to the centre of mass, world frame, (n, 3) [m].
     """
-    r = np.asarray(feet_from_com_m, dtype=float).tolist()
-    n = len(r)
-    rows: list[list[float]] = [[1.0, 0.0, 0.0] * n, [0.0, 1.0, 0.0] * n, [0.0, 0.0, 1.0] * n]
-    mx: list[float] = []
-    my: list[float] = []
-    mz: list[float] = []
-    for x, y, z in r:  # moment rows: r x f = [[0, -z, y], [z, 0, -x], [-y, x, 0]] f
-        mx += (0.0, -z, y)
-        my += (z, 0.0, -x)
-        mz += (-y, x, 0.0)
-    return np.array(rows + [mx, my, mz]).reshape(6, 3 * n)
+    r = np.asarray(feet_from_com_m, dtype=float)
+    n = r.shape[0]
+    a = np.zeros((6, n, 3))
+    a[0, :, 0] = a[1, :, 1] = a[2, :, 2] = 1.0
+    x, y, z = r.T
+    # moment rows: r x f = [[0, -z, y], [z, 0, -x], [-y, x, 0]] f
+    a[3, :, 1], a[3, :, 2] = -z, y
+    a[4, :, 0], a[4, :, 2] = z, -x
+    a[5, :, 0], a[5, :, 1] = -y, x
+    return a.reshape(6, 3 * n)
 
 
 def constraints(
