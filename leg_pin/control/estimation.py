@@ -805,8 +805,6 @@ class StateEstimator:
             self.maps.evaluate(stance, self._zero, self._zero).lengths_m
         )
         self._affine = self.maps.compiled.allocate(4)
-        limits = self.maps.params.limits
-        self._stroke_m = (float(limits.stroke_min), float(limits.stroke_max))
         self._jacobian = np.zeros((4, 3, 3))
         self._feet_m = np.full((4, 3), np.nan)
         self._step = _kernel()
@@ -898,10 +896,9 @@ class StateEstimator:
     def _update(self, reading: SensorReading, stance: np.ndarray | None = None) -> Measurement:
         """:meth:`update` after its shape check (the reading's shapes are right)."""
         lengths = np.ascontiguousarray(reading.lengths_m, dtype=float)
-        if not self._inside_stroke(reading.t_s, lengths):  # else these checks pass it as it is
-            if not (math.isfinite(reading.t_s) and math.isfinite(lengths.sum())):
-                check_reading(reading)
-            lengths, _ = self.maps.within_stroke(lengths)  # past an end stop: the sensor's noise
+        if not (math.isfinite(reading.t_s) and math.isfinite(sum(lengths.ravel().tolist()))):
+            check_reading(reading)
+        lengths, _ = self.maps.within_stroke(lengths)  # past an end stop: the sensor's noise
         compiled = self.maps.compiled
         foot = compiled.forward_kinematics(lengths, out=self._foot)
         try:  # the Jacobian at the measured points; else (a point beyond a limit) the last one
@@ -937,21 +934,6 @@ class StateEstimator:
             lengths_m=lengths,
             rates_m_s=rates,
             contact=touch,
-        )
-
-    def _inside_stroke(self, t_s: float, lengths: np.ndarray) -> bool:
-        """Whether ``t_s`` is finite and every length finite and inside the stroke (its ends in).
-
-        The sum of floats is finite only if each one is (it cannot overflow: lengths past the
-        stroke fail anyway).
-        """
-        values = lengths.ravel().tolist()
-        lo, hi = self._stroke_m
-        return (
-            math.isfinite(t_s)
-            and math.isfinite(sum(values))
-            and lo <= min(values)
-            and max(values) <= hi
         )
 
 

@@ -113,7 +113,8 @@ class LegMaps:
         """
         limits = self.params.limits
         lo, hi = limits.stroke_min, limits.stroke_max
-        if lengths_m.min() >= lo and lengths_m.max() <= hi:
+        # twelve floats: no numpy call in the common case (a NaN fails the test: clipped below)
+        if all(lo <= v <= hi for v in lengths_m.ravel().tolist()):
             return lengths_m, 0
         return np.clip(lengths_m, lo, hi), int(((lengths_m < lo) | (lengths_m > hi)).sum())
 
