@@ -429,7 +429,7 @@ class TrotController:
         """
         stand = self.stand_height_m / plane.unit_normal()[2]  # along the vertical
         x, y, _ = trunk_m.tolist()
-        trunk_z = plane.height_m + plane.slope_x * x + plane.slope_y * y + stand
+        trunk_z = plane.height_at(x, y) + stand
         return trunk_z + float(self._target_rotation[2] @ self.body.com_m)
 
     def _wrench(self, m: Measurement, com_m: np.ndarray, omega_w: np.ndarray) -> np.ndarray:
@@ -631,7 +631,7 @@ class TrotController:
                     ref.yaw_rad,
                 )
             hx, hy = mem.hold_xy_m[leg].tolist()
-            ground = plane.height_m + plane.slope_x * hx + plane.slope_y * hy
+            ground = plane.height_at(hx, hy)
             rows.append(
                 swing_point(
                     mem.start_m[leg].tolist(),

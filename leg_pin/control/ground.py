@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -59,9 +60,9 @@ class GroundEstimate:
     slope_x: float
     slope_y: float
 
-    def height_at(self, x_m: np.ndarray | float, y_m: np.ndarray | float) -> np.ndarray:
-        """The plane's height over (x, y) [m]."""
-        return self.height_m + self.slope_x * np.asarray(x_m) + self.slope_y * np.asarray(y_m)
+    def height_at(self, x_m: Any, y_m: Any) -> Any:
+        """The plane's height over (x, y) [m]: a float for floats, an array for arrays."""
+        return self.height_m + self.slope_x * x_m + self.slope_y * y_m
 
     def unit_normal(self) -> tuple[float, float, float]:
         """The unit upward normal as three floats (a control step's arithmetic: no numpy)."""
